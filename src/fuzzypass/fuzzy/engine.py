@@ -1,0 +1,801 @@
+"""Vectorised evaluation of fuzzy systems, in MATLAB, GNU Octave or fuzzylite conventions.
+
+:func:`evaluate` maps a batch of input rows ``x`` of shape (N, n_inputs) to
+outputs of shape (N, n_outputs); :func:`infer` also returns the mask of rows
+where no rule fired; :func:`explain` gives everything a Rule Viewer draws for
+one row. There is no Python loop over rows or output samples: all rows of a
+chunk (bounded memory) go through the same array operations.
+
+The three compatibility modes differ as ``docs`` describe (output samples,
+integration rule, what "nothing fired" gives, ...):
+
+==============  ==========================  =================  ==============
+mode            output samples              centroid           nothing fired
+==============  ==========================  =================  ==============
+``matlab``      101, endpoints included     plain sum          middle of range
+``octave``      101, endpoints included     trapezoid rule     NaN
+``fuzzylite``   100 cell midpoints          midpoint rule      NaN
+==============  ==========================  =================  ==============
+
+Example:
+    >>> import numpy as np
+    >>> from fuzzypass.fuzzy.system import FuzzySystem, Rule, Term, Variable
+    >>> x = Variable("x", (0.0, 10.0), (Term("low", "trimf", (-10.0, 0.0, 10.0)),
+    ...                                  Term("high", "trimf", (0.0, 10.0, 20.0))))
+    >>> y = Variable("y", (0.0, 10.0), (Term("small", "trimf", (-10.0, 0.0, 10.0)),
+    ...                                 Term("big", "trimf", (0.0, 10.0, 20.0))))
+    >>> s = FuzzySystem("demo", "mamdani", (x,), (y,), (Rule((1,), (1,)), Rule((2,), (2,))))
+    >>> evaluate(s, np.array([[0.0], [5.0], [10.0]])).round(4)
+    array([[3.3333],
+           [5.    ],
+           [6.6667]])
+"""
+
+from __future__ import annotations
+
+import threading
+import weakref
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fuzzypass.fuzzy.membership import MEMBERSHIP, evaluate_term
+from fuzzypass.fuzzy.norms import binary_norm, identity, reduce_norm
+from fuzzypass.fuzzy.system import FuzzySystem
+
+__all__ = [
+    "COMPAT_MODES",
+    "Compat",
+    "Explanation",
+    "Inference",
+    "evaluate",
+    "explain",
+    "infer",
+    "output_samples",
+]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+BoolArray = NDArray[np.bool_]
+CompatName = Literal["matlab", "octave", "fuzzylite"]
+
+# Elements of the largest temporary array of one chunk (about 32 MB of floats).
+_CHUNK_ELEMENTS = 1 << 22
+
+
+@dataclass(frozen=True)
+class Compat:
+    """What a tool does where tools disagree.
+
+    Attributes:
+        name: ``matlab``, ``octave`` or ``fuzzylite``.
+        points: Default number of output samples.
+        midpoints: Sample the centres of ``points`` equal cells instead of a
+            ``linspace`` that includes both ends.
+        trapezoid: Integrate with the trapezoid rule (else a plain sum).
+        nothing_fired: ``"midrange"`` or ``"nan"``.
+        hedges: Fractional rule indices are Octave hedges.
+        sugeno_merge: Merge Sugeno rules with the same output value with
+            ``AggMethod`` before averaging (Octave).
+        not_on_degree: A NOT consequent negates the firing degree, not the set
+            (fuzzylite).
+        abs_som_lom: ``som`` / ``lom`` pick by absolute value (MATLAB).
+        octave_bisector: ``bisector`` returns Octave's sample index.
+        plateau_mom: ``mom`` / ``som`` / ``lom`` look at the first plateau of
+            the maximum, with fuzzylite's tolerance.
+    """
+
+    name: str
+    points: int
+    midpoints: bool
+    trapezoid: bool
+    nothing_fired: Literal["midrange", "nan"]
+    hedges: bool = False
+    sugeno_merge: bool = False
+    not_on_degree: bool = False
+    abs_som_lom: bool = False
+    octave_bisector: bool = False
+    plateau_mom: bool = False
+
+
+#: The three supported conventions.
+COMPAT_MODES: dict[str, Compat] = {
+    "matlab": Compat("matlab", 101, False, False, "midrange", abs_som_lom=True),
+    "octave": Compat(
+        "octave", 101, False, True, "nan", hedges=True, sugeno_merge=True, octave_bisector=True
+    ),
+    "fuzzylite": Compat(
+        "fuzzylite", 100, True, False, "nan", not_on_degree=True, plateau_mom=True
+    ),
+}
+
+# fuzzylite compares memberships with this tolerance (fl::fuzzylite::macheps).
+_FL_EPS = 1e-6
+
+
+def _compat(compat: str | Compat) -> Compat:
+    if isinstance(compat, Compat):
+        return compat
+    try:
+        return COMPAT_MODES[compat]
+    except KeyError:
+        raise ValueError(
+            f"unknown compat mode {compat!r} (expected one of {', '.join(COMPAT_MODES)})"
+        ) from None
+
+
+def output_samples(lo: float, hi: float, points: int, compat: str | Compat = "matlab") -> FloatArray:
+    """The points where a mode samples an output universe.
+
+    Example:
+        >>> output_samples(0.0, 1.0, 5)
+        array([0.  , 0.25, 0.5 , 0.75, 1.  ])
+        >>> output_samples(0.0, 1.0, 4, "fuzzylite")
+        array([0.125, 0.375, 0.625, 0.875])
+    """
+    c = _compat(compat)
+    if points < 2:
+        raise ValueError(f"points must be at least 2, got {points}")
+    if c.midpoints:
+        return lo + (np.arange(points) + 0.5) * ((hi - lo) / points)
+    return np.linspace(lo, hi, points)
+
+
+def _split_index(idx: float) -> tuple[int, float, bool]:
+    """(1-based set index or 0, hedge power or 0, NOT) of a rule index, as Octave reads it."""
+    neg = idx < 0
+    a = abs(idx)
+    whole = int(a)
+    hedge = round(100 * (a - whole)) / 10 if whole else 0.0
+    return whole, hedge, neg
+
+
+# ---------------------------------------------------------------------------
+# Compilation: everything that depends on the system only, done once.
+
+
+@dataclass(frozen=True)
+class _TermGroup:
+    kind: str
+    cols: IntArray  # columns of the membership matrix
+    inputs: IntArray  # input column of each term
+    params: tuple[FloatArray, ...]  # one (T, 1) array per parameter
+
+
+@dataclass(frozen=True)
+class _MamdaniOut:
+    y: FloatArray  # (P,) samples
+    grouped: bool
+    # grouped (max aggregation): rules with the same consequent merged
+    members: IntArray  # (G, L) rules of each group, padded by repeating a member
+    neg_degree: BoolArray  # (R,) fuzzylite NOT on degree
+    sparse_idx: IntArray  # (P, K) groups positive at each point (pads have curve 0)
+    sparse_curve: FloatArray  # (P, K)
+    # dense (other aggregations): one curve per rule
+    rule_curves: FloatArray  # (R, P), zero rows where the consequent is 0
+    active: BoolArray  # (R,) consequent != 0
+
+
+@dataclass(frozen=True)
+class _SugenoOut:
+    term_kinds: tuple[str, ...]
+    term_params: tuple[tuple[float, ...], ...]
+    idx: IntArray  # (R,) 0-based term index (0 where inactive)
+    active: BoolArray  # (R,)
+    neg: BoolArray  # (R,)
+    hedge: FloatArray  # (R,) 0 = none
+
+
+@dataclass(frozen=True)
+class _Compiled:
+    system: FuzzySystem
+    compat: Compat
+    points: int
+    groups: tuple[_TermGroup, ...]
+    n_cols: int
+    ante_idx: IntArray  # (R, n_in) columns; don't care -> identity column
+    ante_neg: BoolArray
+    ante_pow: FloatArray | None
+    and_rules: IntArray
+    or_rules: IntArray
+    weights: FloatArray
+    mamdani: tuple[_MamdaniOut, ...]
+    sugeno: tuple[_SugenoOut, ...]
+    per_row: int  # elements of the largest temporary per row
+
+
+def _compile(system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
+    system.validate(allow_hedges=compat.hedges)
+    n_in = system.n_inputs
+    rules = system.rules
+    n_rules = len(rules)
+    # Membership columns: every input term, then identity columns 1, 0, NaN.
+    by_kind: dict[str, list[tuple[int, int, tuple[float, ...]]]] = {}
+    col = 0
+    first_col = []
+    for i, var in enumerate(system.inputs):
+        first_col.append(col)
+        for t in var.terms:
+            by_kind.setdefault(t.kind, []).append((col, i, t.params))
+            col += 1
+    one_col, zero_col, nan_col = col, col + 1, col + 2
+    groups = []
+    for kind, items in by_kind.items():
+        cols = np.array([c for c, _, _ in items], dtype=np.intp)
+        inputs = np.array([i for _, i, _ in items], dtype=np.intp)
+        pmat = np.array([p for _, _, p in items], dtype=float).reshape(len(items), -1)
+        groups.append(_TermGroup(kind, cols, inputs, tuple(col[:, None] for col in pmat.T)))
+    ante_idx = np.zeros((n_rules, n_in), dtype=np.intp)
+    ante_neg = np.zeros((n_rules, n_in), dtype=bool)
+    ante_pow = np.ones((n_rules, n_in))
+    octave_drastic = compat.name == "octave"
+    for r, rule in enumerate(rules):
+        method = system.and_method if rule.connection == 1 else system.or_method
+        if octave_drastic and method.startswith("drastic"):
+            pad = nan_col
+        else:
+            pad = one_col if identity(method) == 1.0 else zero_col
+        for i, idx in enumerate(rule.antecedent):
+            whole, hedge, neg = _split_index(idx)
+            if whole == 0:
+                ante_idx[r, i] = pad
+                continue
+            ante_idx[r, i] = first_col[i] + whole - 1
+            ante_neg[r, i] = neg
+            if hedge:
+                ante_pow[r, i] = hedge
+    conn = np.array([r.connection for r in rules], dtype=np.intp)
+    weights = np.array([r.weight for r in rules], dtype=float)
+    mamdani: list[_MamdaniOut] = []
+    sugeno: list[_SugenoOut] = []
+    per_row = max(1, n_rules * n_in)
+    for o, var in enumerate(system.outputs):
+        if system.type == "mamdani":
+            out = _compile_mamdani_output(system, compat, points, o)
+            mamdani.append(out)
+            if out.grouped:
+                per_row = max(per_row, out.sparse_idx.size, n_rules)
+            else:
+                per_row = max(per_row, n_rules * points)
+        else:
+            s_out = _compile_sugeno_output(system, o)
+            sugeno.append(s_out)
+            per_row = max(per_row, n_rules * n_rules if compat.sugeno_merge else n_rules)
+        del var
+    return _Compiled(
+        system=system,
+        compat=compat,
+        points=points,
+        groups=tuple(groups),
+        n_cols=col + 3,
+        ante_idx=ante_idx,
+        ante_neg=ante_neg,
+        ante_pow=ante_pow if np.any(ante_pow != 1.0) else None,
+        and_rules=np.flatnonzero(conn == 1),
+        or_rules=np.flatnonzero(conn == 2),
+        weights=weights,
+        mamdani=tuple(mamdani),
+        sugeno=tuple(sugeno),
+        per_row=per_row,
+    )
+
+
+def _set_curve(system: FuzzySystem, o: int, idx: float, y: FloatArray, compat: Compat) -> FloatArray:
+    """Membership curve over ``y`` of the consequent ``idx`` of output ``o`` (NOT and hedge applied)."""
+    whole, hedge, neg = _split_index(idx)
+    term = system.outputs[o].terms[whole - 1]
+    curve = MEMBERSHIP[term.kind](y, term.params)
+    if hedge:
+        curve = curve**hedge
+    if neg and not compat.not_on_degree:
+        curve = 1.0 - curve
+    return np.asarray(curve, dtype=float)
+
+
+def _compile_mamdani_output(system: FuzzySystem, compat: Compat, points: int, o: int) -> _MamdaniOut:
+    lo, hi = system.outputs[o].range
+    y = output_samples(lo, hi, points, compat)
+    cons = [rule.consequent[o] for rule in system.rules]
+    active = np.array([c != 0 for c in cons], dtype=bool)
+    neg_degree = np.array([compat.not_on_degree and c < 0 for c in cons], dtype=bool)
+    n_rules = len(cons)
+    grouped = system.agg_method == "max"
+    empty_i = np.zeros(0, dtype=np.intp)
+    if grouped:
+        # Rules sharing a consequent curve merge exactly: max_r T(w_r, mu) = T(max_r w_r, mu).
+        keys: dict[float, int] = {}
+        group_of = np.full(n_rules, -1, dtype=np.intp)
+        for r, c in enumerate(cons):
+            if c == 0:
+                continue
+            key = abs(c) if compat.not_on_degree else c
+            group_of[r] = keys.setdefault(key, len(keys))
+        n_groups = len(keys)
+        curves = np.zeros((n_groups + 1, points))
+        for key, g in keys.items():
+            curves[g] = _set_curve(system, o, key, y, compat)
+        lists = [np.flatnonzero(group_of == g) for g in range(n_groups)]
+        width = max((len(m) for m in lists), default=1)
+        # Max is idempotent, so a group is padded by repeating its first rule.
+        members = np.array(
+            [np.r_[m, np.full(width - len(m), m[0])] for m in lists], dtype=np.intp
+        ).reshape(n_groups, width)
+        nz = curves[:n_groups] > 0.0  # (G, P)
+        k = max(1, int(nz.sum(axis=0).max(initial=0)))
+        # For each sample, the groups whose curve is positive there, padded with the
+        # zero group G; pads then point at group 0 with curve value 0 (T(w, 0) = 0).
+        rank = np.where(nz, np.arange(n_groups)[:, None], n_groups)
+        sparse_idx = np.sort(rank, axis=0)[:k].T.copy() if n_groups else np.full((points, 1), n_groups)
+        sparse_curve = curves[sparse_idx, np.arange(points)[:, None]]
+        sparse_idx[sparse_idx == n_groups] = 0
+        return _MamdaniOut(
+            y, True, members, neg_degree, sparse_idx.astype(np.intp), sparse_curve,
+            np.zeros((0, points)), active,
+        )  # fmt: skip
+    rule_curves = np.zeros((n_rules, points))
+    for r, c in enumerate(cons):
+        if c != 0:
+            rule_curves[r] = _set_curve(system, o, c, y, compat)
+    return _MamdaniOut(
+        y, False, np.zeros((0, 1), np.intp), neg_degree, np.zeros((points, 0), np.intp),
+        np.zeros((points, 0)), rule_curves, active,
+    )  # fmt: skip
+
+
+def _compile_sugeno_output(system: FuzzySystem, o: int) -> _SugenoOut:
+    var = system.outputs[o]
+    idx, active, neg, hedge = [], [], [], []
+    for rule in system.rules:
+        whole, h, n = _split_index(rule.consequent[o])
+        idx.append(max(whole - 1, 0))
+        active.append(whole != 0)
+        neg.append(n)
+        hedge.append(h)
+    return _SugenoOut(
+        tuple(t.kind for t in var.terms),
+        tuple(t.params for t in var.terms),
+        np.array(idx, dtype=np.intp),
+        np.array(active, dtype=bool),
+        np.array(neg, dtype=bool),
+        np.array(hedge, dtype=float),
+    )
+
+
+class _Cache:
+    """Compiled systems keyed by identity; entries die with their system."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._items: dict[tuple[int, str, int], tuple[weakref.ref[FuzzySystem], _Compiled]] = {}
+
+    def get(self, system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
+        key = (id(system), compat.name, points)
+        item = self._items.get(key)
+        if item is not None and item[0]() is system and item[1].compat is compat:
+            return item[1]
+        compiled = _compile(system, compat, points)
+        with self._lock:
+            if len(self._items) > 256:
+                self._items = {k: v for k, v in self._items.items() if v[0]() is not None}
+            self._items[key] = (weakref.ref(system), compiled)
+        return compiled
+
+
+_CACHE = _Cache()
+
+
+def _compiled(system: FuzzySystem, compat: str | Compat, points: int | None) -> _Compiled:
+    c = _compat(compat)
+    p = c.points if points is None else int(points)
+    if p < 2:
+        raise ValueError(f"points must be at least 2, got {p}")
+    return _CACHE.get(system, c, p)
+
+
+# ---------------------------------------------------------------------------
+# Evaluation.
+
+
+# Internally the row axis is last: (..., n) arrays keep every operation on
+# contiguous runs of n values, which is what makes a few hundred rows fast.
+
+
+def _memberships(cp: _Compiled, x: FloatArray) -> FloatArray:
+    """(n_cols, n) degrees of every input term, then the identity rows 1, 0, NaN."""
+    xt = x.T
+    m = np.empty((cp.n_cols, x.shape[0]))
+    for g in cp.groups:
+        m[g.cols] = MEMBERSHIP[g.kind](xt[g.inputs], g.params)
+    m[-3] = 1.0
+    m[-2] = 0.0
+    m[-1] = np.nan
+    return m
+
+
+def _firing(cp: _Compiled, m: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Antecedent degrees (R, n_in, n) and firing strengths (R, n), weights applied."""
+    a = m[cp.ante_idx]
+    if cp.ante_pow is not None:
+        a = a ** cp.ante_pow[:, :, None]
+    if cp.ante_neg.any():
+        a = np.where(cp.ante_neg[:, :, None], 1.0 - a, a)
+    system = cp.system
+    octave = cp.compat.name == "octave"
+    if cp.or_rules.size == 0:
+        w = reduce_norm(system.and_method, a, axis=1, octave_drastic=octave)
+    else:
+        w = np.empty((a.shape[0], a.shape[2]))
+        w[cp.and_rules] = reduce_norm(
+            system.and_method, a[cp.and_rules], axis=1, octave_drastic=octave
+        )
+        w[cp.or_rules] = reduce_norm(system.or_method, a[cp.or_rules], axis=1, octave_drastic=octave)
+    return a, w * cp.weights[:, None]
+
+
+def _aggregate_mamdani(cp: _Compiled, out: _MamdaniOut, w: FloatArray) -> FloatArray:
+    """Aggregated output curves (n, P) from firing strengths (R, n)."""
+    system = cp.system
+    w = np.where(out.neg_degree[:, None], 1.0 - w, w) if out.neg_degree.any() else w
+    if out.grouped:
+        if out.members.shape[0] == 0:
+            return np.zeros((w.shape[1], out.y.size))
+        wg = w[out.members].max(axis=1)  # (G, n)
+        vals = wg[out.sparse_idx]  # (P, K, n), fresh: safe to work in place
+        curve = out.sparse_curve[:, :, None]
+        if system.imp_method == "min":
+            np.minimum(vals, curve, out=vals)
+        elif system.imp_method in ("prod", "algebraic_product"):
+            np.multiply(vals, curve, out=vals)
+        else:
+            vals = binary_norm(system.imp_method, vals, curve)
+        return np.max(vals, axis=1).T
+    wa = np.where(out.active[:, None], w, 0.0)
+    vals = binary_norm(system.imp_method, wa[:, None, :], out.rule_curves[:, :, None])
+    octave = cp.compat.name == "octave"
+    return reduce_norm(system.agg_method, vals, axis=0, octave_drastic=octave).T
+
+
+def _defuzz(cp: _Compiled, y: FloatArray, agg: FloatArray) -> FloatArray:
+    """Crisp values (n,) of aggregated curves (n, P) sampled at ``y`` (P,)."""
+    method = cp.system.defuzz_method
+    c = cp.compat
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if method == "centroid":
+            if c.trapezoid:
+                return np.asarray(_trapz(agg * y, y) / _trapz(agg, y))
+            return np.asarray((agg @ y) / agg.sum(axis=1))
+        if method == "bisector":
+            return _bisector(c, y, agg)
+    peak = agg.max(axis=1, keepdims=True)
+    if c.plateau_mom:
+        # fuzzylite: first plateau of the maximum, memberships equal within its tolerance.
+        near = np.abs(agg - peak) <= _FL_EPS
+        first = np.argmax(near, axis=1)
+        after = np.arange(agg.shape[1]) >= first[:, None]
+        broken = np.cumsum(after & ~near, axis=1) > 0
+        plateau = near & after & ~broken
+        last = agg.shape[1] - 1 - np.argmax(plateau[:, ::-1], axis=1)
+        if method == "som":
+            return y[first]
+        if method == "lom":
+            return y[last]
+        return (y[first] + y[last]) / 2.0
+    at_max = agg == peak
+    if method == "mom":
+        return np.asarray((at_max @ y) / at_max.sum(axis=1))
+    if c.abs_som_lom:
+        mag = np.where(at_max, np.abs(y), np.inf if method == "som" else -np.inf)
+        pick = np.argmin(mag, axis=1) if method == "som" else np.argmax(mag, axis=1)
+        return y[pick]
+    if method == "som":
+        return y[np.argmax(at_max, axis=1)]
+    return y[agg.shape[1] - 1 - np.argmax(at_max[:, ::-1], axis=1)]
+
+
+def _trapz(f: FloatArray, y: FloatArray) -> FloatArray:
+    """Trapezoid rule along the last axis of ``f`` (n, P) over samples ``y`` (P,)."""
+    return np.asarray(((f[:, 1:] + f[:, :-1]) / 2.0) @ np.diff(y))
+
+
+def _bisector(c: Compat, y: FloatArray, agg: FloatArray) -> FloatArray:
+    n, p = agg.shape
+    if c.octave_bisector:
+        # Octave 0.4.6 bisects on the trapezoid area of the first `mid` samples and
+        # returns the 1-based sample index itself (a bug reproduced on purpose).
+        h = np.diff(y)
+        cum = np.concatenate([np.zeros((n, 1)), np.cumsum(h * (agg[:, :-1] + agg[:, 1:]) / 2, axis=1)], axis=1)
+        left_area = cum + np.concatenate([h, [0.0]]) * agg / 2  # area of samples 1..mid, mid 1-based
+        half = _trapz(agg, y) / 2
+        lower = np.ones(n, dtype=np.intp)
+        upper = np.full(n, p, dtype=np.intp)
+        mid = lower.copy()
+        rows = np.arange(n)
+        for _ in range(p - 1):  # Octave's fixed iteration count; converges in ~log2(p)
+            mid = np.floor((lower + upper) / 2 + 0.5).astype(np.intp)
+            err = left_area[rows, mid - 1] - half
+            new_upper = np.where(err > 0, mid, upper)
+            new_lower = np.where(err > 0, lower, mid)
+            if np.array_equal(new_upper, upper) and np.array_equal(new_lower, lower):
+                break
+            lower, upper = new_lower, new_upper
+        return mid.astype(float)
+    if c.midpoints:
+        # fuzzylite: grow the left and right areas one cell at a time, the smaller side
+        # first, then weigh the two frontier points. Equivalent to a stable merge of the
+        # two cumulative sums; the left side takes the first `k` cells.
+        left_cum = np.concatenate([np.zeros((n, 1)), np.cumsum(agg, axis=1)], axis=1)  # (n, p+1)
+        right_cum = np.concatenate([np.zeros((n, 1)), np.cumsum(agg[:, ::-1], axis=1)], axis=1)
+        # Left step i+1 is taken when left_cum[i] <= right_cum[j]; its merge rank is
+        # i + #{j : right_cum[j] < left_cum[i]}. The left count k is the number of
+        # left steps with rank < p.
+        less = (right_cum[:, None, :] < left_cum[:, :, None]).sum(axis=2)  # (n, p+1)
+        rank = np.arange(p + 1) + less
+        k = (rank[:, :p] < p).sum(axis=1)
+        left_area = left_cum[np.arange(n), k]
+        right_area = right_cum[np.arange(n), p - k]
+        x_left = np.where(k > 0, y[np.maximum(k - 1, 0)], y[0] - (y[1] - y[0]) / 2)
+        x_right = np.where(k < p, y[np.minimum(k, p - 1)], y[-1] + (y[1] - y[0]) / 2)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.asarray((left_area * x_right + right_area * x_left) / (left_area + right_area))
+    total = agg.sum(axis=1, keepdims=True)
+    k = np.argmax(np.cumsum(agg, axis=1) >= total / 2, axis=1)
+    return y[k]
+
+
+def _sugeno(cp: _Compiled, out: _SugenoOut, x: FloatArray, w: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Crisp Sugeno outputs (n,) and the total weight (n,) (0 = nothing fired)."""
+    system = cp.system
+    c = cp.compat
+    z_terms = np.stack(
+        [evaluate_term(k, p, x) if k == "linear" else np.full(x.shape[0], p[0])
+         for k, p in zip(out.term_kinds, out.term_params, strict=True)],
+        axis=1,
+    )  # fmt: skip
+    z = z_terms[:, out.idx]
+    h = w
+    if c.hedges and np.any(out.hedge):
+        with np.errstate(divide="ignore"):
+            h = np.where(out.hedge > 0, h ** (1.0 / np.where(out.hedge > 0, out.hedge, 1.0)), h)
+    if out.neg.any():
+        h = np.where(out.neg, 1.0 - h, h)
+        if c.sugeno_merge:  # Octave skips rules that did not fire
+            h = np.where(w == 0.0, 0.0, h)
+    h = np.where(out.active, h, 0.0)
+    if c.sugeno_merge:
+        z = np.where(h == 0.0, 0.0, z)
+        same = z[:, :, None] == z[:, None, :]  # (n, R, R)
+        r = z.shape[1]
+        earlier = np.tril(np.ones((r, r), dtype=bool), k=-1)
+        rep = ~np.any(same & earlier, axis=2)
+        agg = system.agg_method
+        fill = np.nan if agg.startswith("drastic") else identity(agg)
+        members = np.where(same, h[:, None, :], fill)
+        merged = reduce_norm(agg, members, axis=2, octave_drastic=True)
+        h = np.where(rep, merged, 0.0)
+    total = h.sum(axis=1)
+    num = (h * z).sum(axis=1)
+    if system.defuzz_method == "wtsum":
+        return num, total
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return num / total, total
+
+
+@dataclass(frozen=True)
+class Inference:
+    """Result of :func:`infer`.
+
+    Attributes:
+        outputs: (N, n_outputs) crisp outputs.
+        nothing_fired: (N, n_outputs) True where no rule contributed to the
+            output (the aggregated set is empty, or the Sugeno weights sum to 0).
+    """
+
+    outputs: FloatArray
+    nothing_fired: BoolArray
+
+
+def _as_rows(system: FuzzySystem, x: ArrayLike) -> FloatArray:
+    arr = np.asarray(x, dtype=float)
+    if arr.ndim == 1:
+        arr = arr[None, :] if system.n_inputs > 1 or arr.size == 0 else arr[:, None]
+    if arr.ndim != 2 or arr.shape[1] != system.n_inputs:
+        raise ValueError(
+            f"inputs must have shape (N, {system.n_inputs}) for system {system.name!r}, "
+            f"got {np.shape(x)}"
+        )
+    return arr
+
+
+def _infer_chunk(cp: _Compiled, x: FloatArray) -> tuple[FloatArray, BoolArray]:
+    system = cp.system
+    m = _memberships(cp, x)
+    _, w = _firing(cp, m)
+    n = x.shape[0]
+    y_out = np.empty((n, system.n_outputs))
+    none = np.empty((n, system.n_outputs), dtype=bool)
+    for o, var in enumerate(system.outputs):
+        if system.type == "mamdani":
+            out = cp.mamdani[o]
+            agg = _aggregate_mamdani(cp, out, w)
+            value = _defuzz(cp, out.y, agg)
+            empty = ~(agg.sum(axis=1) > 0.0)
+        else:
+            value, total = _sugeno(cp, cp.sugeno[o], x, w.T)
+            empty = ~(np.abs(total) > 0.0)
+        if cp.compat.nothing_fired == "midrange":
+            value = np.where(empty, (var.range[0] + var.range[1]) / 2.0, value)
+        elif cp.compat.name == "fuzzylite":
+            value = np.where(empty, np.nan, value)
+        y_out[:, o] = value
+        none[:, o] = empty
+    bad = np.isnan(x).any(axis=1)
+    if bad.any():
+        y_out[bad] = np.nan
+        none[bad] = False
+    return y_out, none
+
+
+def infer(
+    system: FuzzySystem,
+    x: ArrayLike,
+    *,
+    compat: str | Compat = "matlab",
+    points: int | None = None,
+) -> Inference:
+    """Evaluate a batch and report where no rule fired.
+
+    Args:
+        system: The fuzzy system.
+        x: (N, n_inputs) input rows (a 1-D array is one row, or one column
+            for a single-input system). Values outside the input ranges are
+            evaluated as given, as every tool does. A row with a NaN gives NaN.
+        compat: ``"matlab"`` (default), ``"octave"`` or ``"fuzzylite"``.
+        points: Output samples (Mamdani); the mode's default when ``None``.
+
+    Returns:
+        The outputs and the nothing-fired mask, both (N, n_outputs).
+
+    Example:
+        >>> import numpy as np
+        >>> from fuzzypass.fuzzy.system import FuzzySystem, Rule, Term, Variable
+        >>> v = Variable("v", (0.0, 1.0), (Term("a", "trimf", (0.0, 0.0, 0.5)),))
+        >>> s = FuzzySystem("s", "mamdani", (v,), (v,), (Rule((1,), (1,)),))
+        >>> r = infer(s, np.array([[0.0], [0.9]]), compat="octave")
+        >>> r.nothing_fired[:, 0], np.isnan(r.outputs[1, 0])
+        (array([False,  True]), np.True_)
+    """
+    rows = _as_rows(system, x)
+    cp = _compiled(system, compat, points)
+    n = rows.shape[0]
+    chunk = max(16, _CHUNK_ELEMENTS // cp.per_row)
+    if n <= chunk:
+        y, none = _infer_chunk(cp, rows)
+        return Inference(y, none)
+    y = np.empty((n, system.n_outputs))
+    none = np.empty((n, system.n_outputs), dtype=bool)
+    for start in range(0, n, chunk):  # bounded memory: one chunk of rows at a time
+        y[start : start + chunk], none[start : start + chunk] = _infer_chunk(
+            cp, rows[start : start + chunk]
+        )
+    return Inference(y, none)
+
+
+def evaluate(
+    system: FuzzySystem,
+    x: ArrayLike,
+    *,
+    compat: str | Compat = "matlab",
+    points: int | None = None,
+) -> FloatArray:
+    """Crisp outputs (N, n_outputs) of a batch of input rows (N, n_inputs).
+
+    See :func:`infer` for the arguments; this drops the nothing-fired mask.
+
+    Example:
+        >>> import fuzzypass
+        >>> s = fuzzypass.load_system("paper")
+        >>> float(evaluate(s, [[11, 3, 2, 3]])[0, 0]).__round__(4)
+        14.6374
+    """
+    return infer(system, x, compat=compat, points=points).outputs
+
+
+# ---------------------------------------------------------------------------
+# Explanation (the Rule Viewer).
+
+
+@dataclass(frozen=True)
+class Explanation:
+    """Everything a Rule Viewer draws for one input row.
+
+    Attributes:
+        inputs: (n_inputs,) the row.
+        degrees: Per input, (n_terms,) membership degree of every set.
+        antecedents: (R, n_inputs) degree of each rule's clause (NaN = don't care).
+        firing: (R,) firing strength of every rule (weights applied).
+        samples: Per output, (P,) output samples (Mamdani; empty for Sugeno).
+        implied: Per output, (R, P) each rule's implied output curve.
+        aggregated: Per output, (P,) the aggregated curve.
+        outputs: (n_outputs,) crisp outputs.
+        nothing_fired: (n_outputs,) no rule contributed.
+    """
+
+    inputs: FloatArray
+    degrees: tuple[FloatArray, ...]
+    antecedents: FloatArray
+    firing: FloatArray
+    samples: tuple[FloatArray, ...]
+    implied: tuple[FloatArray, ...]
+    aggregated: tuple[FloatArray, ...]
+    outputs: FloatArray
+    nothing_fired: BoolArray
+
+
+def explain(
+    system: FuzzySystem,
+    row: ArrayLike,
+    *,
+    compat: str | Compat = "matlab",
+    points: int | None = None,
+) -> Explanation:
+    """Membership degrees, rule strengths, implied and aggregated curves of one row.
+
+    Args:
+        system: The fuzzy system.
+        row: (n_inputs,) one input row.
+        compat: Compatibility mode.
+        points: Output samples.
+
+    Returns:
+        The :class:`Explanation`; its ``outputs`` equal :func:`evaluate` on the row.
+
+    Example:
+        >>> import fuzzypass
+        >>> e = explain(fuzzypass.load_system("paper"), [11, 3, 2, 3])
+        >>> int((e.firing > 0).sum()), round(float(e.outputs[0]), 4)
+        (4, 14.6374)
+    """
+    x = _as_rows(system, np.asarray(row, dtype=float).reshape(1, -1))
+    cp = _compiled(system, compat, points)
+    m = _memberships(cp, x)
+    a, w = _firing(cp, m)
+    degrees = []
+    col = 0
+    for var in system.inputs:
+        degrees.append(m[col : col + len(var.terms), 0].copy())
+        col += len(var.terms)
+    dont_care = np.array([[idx == 0 for idx in r.antecedent] for r in system.rules], dtype=bool)
+    ante = np.where(dont_care, np.nan, a[:, :, 0]) if system.rules else np.zeros((0, system.n_inputs))
+    res = infer(system, x, compat=cp.compat, points=cp.points)
+    samples, implied, aggregated = [], [], []
+    if system.type == "mamdani":
+        for o in range(system.n_outputs):
+            out = cp.mamdani[o]
+            wo = np.where(out.neg_degree, 1.0 - w[:, 0], w[:, 0])
+            curves = np.zeros((len(system.rules), out.y.size))
+            for r, rule in enumerate(system.rules):
+                if rule.consequent[o] != 0:
+                    curves[r] = _set_curve(system, o, rule.consequent[o], out.y, cp.compat)
+            imp = binary_norm(system.imp_method, wo[:, None], curves)
+            imp = np.where(out.active[:, None], imp, 0.0)
+            samples.append(out.y.copy())
+            implied.append(imp)
+            aggregated.append(_aggregate_mamdani(cp, out, w)[0])
+    else:
+        for _ in system.outputs:
+            samples.append(np.zeros(0))
+            implied.append(np.zeros((len(system.rules), 0)))
+            aggregated.append(np.zeros(0))
+    return Explanation(
+        inputs=x[0].copy(),
+        degrees=tuple(degrees),
+        antecedents=ante,
+        firing=w[:, 0].copy(),
+        samples=tuple(samples),
+        implied=tuple(implied),
+        aggregated=tuple(aggregated),
+        outputs=res.outputs[0],
+        nothing_fired=res.nothing_fired[0],
+    )
