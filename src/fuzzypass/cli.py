@@ -7,7 +7,7 @@ status 2; never a traceback.
 Example:
     >>> import io
     >>> main(["fis", "eval", "paper", "-"], stdin=io.StringIO("11 3 2 3\\n"))
-    14.63736263736264
+    14.637362637362637
     0
 """
 

@@ -26,9 +26,9 @@ Example:
     ...                                 Term("big", "trimf", (0.0, 10.0, 20.0))))
     >>> s = FuzzySystem("demo", "mamdani", (x,), (y,), (Rule((1,), (1,)), Rule((2,), (2,))))
     >>> evaluate(s, np.array([[0.0], [5.0], [10.0]])).round(4)
-    array([[3.3333],
-           [5.    ],
-           [6.6667]])
+    array([[3.3],
+           [5. ],
+           [6.7]])
 """
 
 from __future__ import annotations
@@ -465,7 +465,7 @@ def _defuzz(cp: _Compiled, y: FloatArray, agg: FloatArray) -> FloatArray:
         if method == "centroid":
             if c.trapezoid:
                 return np.asarray(_trapz(agg * y, y) / _trapz(agg, y))
-            return np.asarray((agg @ y) / agg.sum(axis=1))
+            return _rowsum(agg * y) / _rowsum(agg)
         if method == "bisector":
             return _bisector(c, y, agg)
     peak = agg.max(axis=1, keepdims=True)
@@ -484,7 +484,7 @@ def _defuzz(cp: _Compiled, y: FloatArray, agg: FloatArray) -> FloatArray:
         return (y[first] + y[last]) / 2.0
     at_max = agg == peak
     if method == "mom":
-        return np.asarray((at_max @ y) / at_max.sum(axis=1))
+        return _rowsum(at_max * y) / _rowsum(at_max.astype(float))
     if c.abs_som_lom:
         mag = np.where(at_max, np.abs(y), np.inf if method == "som" else -np.inf)
         pick = np.argmin(mag, axis=1) if method == "som" else np.argmax(mag, axis=1)
@@ -494,9 +494,22 @@ def _defuzz(cp: _Compiled, y: FloatArray, agg: FloatArray) -> FloatArray:
     return y[agg.shape[1] - 1 - np.argmax(at_max[:, ::-1], axis=1)]
 
 
+def _rowsum(f: FloatArray) -> FloatArray:
+    """Sum along the last axis of (n, P), strictly in sample order.
+
+    Reducing the outer axis of a C-contiguous (P, n) array with n >= 2 adds
+    whole rows in order, so a row gives the same bits alone or in a batch
+    (``@`` and a reduction along a contiguous axis regroup the additions).
+    """
+    t = np.ascontiguousarray(f.T)
+    if t.shape[1] == 1:
+        return np.asarray(np.repeat(t, 2, axis=1).sum(axis=0)[:1])
+    return np.asarray(t.sum(axis=0))
+
+
 def _trapz(f: FloatArray, y: FloatArray) -> FloatArray:
     """Trapezoid rule along the last axis of ``f`` (n, P) over samples ``y`` (P,)."""
-    return np.asarray(((f[:, 1:] + f[:, :-1]) / 2.0) @ np.diff(y))
+    return _rowsum((f[:, 1:] + f[:, :-1]) / 2.0 * np.diff(y))
 
 
 def _bisector(c: Compat, y: FloatArray, agg: FloatArray) -> FloatArray:
@@ -539,7 +552,7 @@ def _bisector(c: Compat, y: FloatArray, agg: FloatArray) -> FloatArray:
         x_right = np.where(k < p, y[np.minimum(k, p - 1)], y[-1] + (y[1] - y[0]) / 2)
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.asarray((left_area * x_right + right_area * x_left) / (left_area + right_area))
-    total = agg.sum(axis=1, keepdims=True)
+    total = _rowsum(agg)[:, None]
     k = np.argmax(np.cumsum(agg, axis=1) >= total / 2, axis=1)
     return y[k]
 
@@ -574,8 +587,8 @@ def _sugeno(cp: _Compiled, out: _SugenoOut, x: FloatArray, w: FloatArray) -> tup
         members = np.where(same, h[:, None, :], fill)
         merged = reduce_norm(agg, members, axis=2, octave_drastic=True)
         h = np.where(rep, merged, 0.0)
-    total = h.sum(axis=1)
-    num = (h * z).sum(axis=1)
+    total = _rowsum(h)
+    num = _rowsum(h * z)
     if system.defuzz_method == "wtsum":
         return num, total
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -609,6 +622,13 @@ def _as_rows(system: FuzzySystem, x: ArrayLike) -> FloatArray:
 
 
 def _infer_chunk(cp: _Compiled, x: FloatArray) -> tuple[FloatArray, BoolArray]:
+    # Degenerate user parameters may overflow or divide by zero; the results
+    # (inf, NaN) are handled explicitly, so floating-point warnings are noise.
+    with np.errstate(all="ignore"):
+        return _infer_chunk_raw(cp, x)
+
+
+def _infer_chunk_raw(cp: _Compiled, x: FloatArray) -> tuple[FloatArray, BoolArray]:
     system = cp.system
     m = _memberships(cp, x)
     _, w = _firing(cp, m)
@@ -755,12 +775,13 @@ def explain(
         >>> import fuzzypass
         >>> e = explain(fuzzypass.load_system("paper"), [11, 3, 2, 3])
         >>> int((e.firing > 0).sum()), round(float(e.outputs[0]), 4)
-        (4, 14.6374)
+        (2, 14.6374)
     """
     x = _as_rows(system, np.asarray(row, dtype=float).reshape(1, -1))
     cp = _compiled(system, compat, points)
-    m = _memberships(cp, x)
-    a, w = _firing(cp, m)
+    with np.errstate(all="ignore"):
+        m = _memberships(cp, x)
+        a, w = _firing(cp, m)
     degrees = []
     col = 0
     for var in system.inputs:

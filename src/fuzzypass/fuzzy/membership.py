@@ -51,14 +51,14 @@ def _f(v: float | FloatArray) -> FloatArray:
 
 def _rising(x: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:
     """0 left of ``a``, linear to 1 at ``b``, 1 from ``b`` on (a step at ``a`` if ``a == b``)."""
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(all="ignore"):
         ramp = np.clip((x - a) / (b - a), 0.0, 1.0)
     return np.where(a == b, np.where(x >= a, 1.0, 0.0), ramp)
 
 
 def _falling(x: FloatArray, c: FloatArray, d: FloatArray) -> FloatArray:
     """1 up to ``c``, linear to 0 at ``d``, 0 after ``d`` (a step at ``d`` if ``c == d``)."""
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(all="ignore"):
         ramp = np.clip((d - x) / (d - c), 0.0, 1.0)
     return np.where(c == d, np.where(x <= d, 1.0, 0.0), ramp)
 
@@ -108,8 +108,9 @@ def gaussmf(x: FloatArray, p: Params) -> FloatArray:
     """
     sigma, c = _f(p[0]), _f(p[1])
     x = _f(x)
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        return np.exp(-((x - c) ** 2) / (2.0 * sigma**2))
+    with np.errstate(all="ignore"):
+        # x == c is 1 even for a vanishing sigma (where the quotient would be 0/0).
+        return np.where(x == c, 1.0, np.exp(-((x - c) ** 2) / (2.0 * sigma**2)))
 
 
 def gauss2mf(x: FloatArray, p: Params) -> FloatArray:
@@ -135,7 +136,7 @@ def gbellmf(x: FloatArray, p: Params) -> FloatArray:
     """
     a, b, c = _f(p[0]), _f(p[1]), _f(p[2])
     x = _f(x)
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+    with np.errstate(all="ignore"):
         return np.asarray(1.0 / (1.0 + np.abs((x - c) / a) ** (2.0 * b)), dtype=float)
 
 
@@ -148,7 +149,7 @@ def sigmf(x: FloatArray, p: Params) -> FloatArray:
     """
     a, c = _f(p[0]), _f(p[1])
     x = _f(x)
-    with np.errstate(over="ignore", invalid="ignore"):
+    with np.errstate(all="ignore"):
         return np.asarray(1.0 / (1.0 + np.exp(-a * (x - c))), dtype=float)
 
 
@@ -182,7 +183,7 @@ def smf(x: FloatArray, p: Params) -> FloatArray:
     a, b = _f(p[0]), _f(p[1])
     x = _f(x)
     mid = (a + b) / 2.0
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(all="ignore"):
         y = np.where(
             x <= mid, 2.0 * ((x - a) / (b - a)) ** 2, 1.0 - 2.0 * ((x - b) / (b - a)) ** 2
         )
@@ -201,7 +202,7 @@ def zmf(x: FloatArray, p: Params) -> FloatArray:
     a, b = _f(p[0]), _f(p[1])
     x = _f(x)
     mid = (a + b) / 2.0
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(all="ignore"):
         y = np.where(
             x <= mid, 1.0 - 2.0 * ((x - a) / (b - a)) ** 2, 2.0 * ((x - b) / (b - a)) ** 2
         )

@@ -1,0 +1,914 @@
+"""Read and write MATLAB ``.fis`` files.
+
+The reader takes the text format of MATLAB's Fuzzy Logic Toolbox with the
+quirks real files have (comments, blank lines, keys and sections in any
+order, CRLF line ends, a byte-order mark, names with spaces, parameter lists
+padded with zeros, ...) and returns an immutable
+:class:`~fuzzypass.fuzzy.system.FuzzySystem`. Every problem in a file is a
+:class:`FisFormatError` that names the line. Nothing in a file is ever
+executed.
+
+The writer produces MATLAB's layout, which GNU Octave's fuzzy-logic-toolkit
+(``readfis``) and the fuzzylite CLI also read. Numbers are written with
+``repr`` precision, so ``loads(dumps(s)) == s`` holds exactly (when
+``s.version`` is not ``None``: ``None`` is written as ``Version=2.0``).
+
+Example:
+    >>> text = '''
+    ... [System]
+    ... Name='demo'
+    ... Type='mamdani'
+    ... Version=2.0
+    ... NumInputs=1
+    ... NumOutputs=1
+    ... NumRules=2
+    ... [Input1]
+    ... Name='x'
+    ... Range=[0 10]
+    ... NumMFs=2
+    ... MF1='low':'trimf',[-10 0 10]
+    ... MF2='high':'trimf',[0 10 20]
+    ... [Output1]
+    ... Name='y'
+    ... Range=[0 1]
+    ... NumMFs=2
+    ... MF1='small':'trimf',[-1 0 1]
+    ... MF2='big':'trimf',[0 1 2]
+    ... [Rules]
+    ... 1, 1 (1) : 1
+    ... 2, 2 (0.5) : 1
+    ... '''
+    >>> s = loads(text)
+    >>> s.inputs[0].terms[1]
+    Term(name='high', kind='trimf', params=(0.0, 10.0, 20.0))
+    >>> s.rules[1]
+    Rule(antecedent=(2,), consequent=(2,), weight=0.5, connection=1)
+    >>> print(dumps(s).splitlines()[-1])
+    2, 2 (0.5) : 1
+    >>> loads(dumps(s)) == s
+    True
+    >>> loads(text.replace("[-10 0 10]", "[-10 0]"), source="demo.fis")
+    Traceback (most recent call last):
+        ...
+    fuzzypass.fuzzy.fis.FisFormatError: demo.fis, line 13: expected 3 parameters for trimf, got 2
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import secrets
+import stat
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from fuzzypass.fuzzy.system import (
+    AGG_METHODS,
+    AND_METHODS,
+    DEFUZZ_METHODS,
+    IMP_METHODS,
+    MEMBERSHIP_PARAM_COUNTS,
+    OR_METHODS,
+    SUGENO_DEFUZZ,
+    FuzzySystem,
+    Rule,
+    SystemError_,
+    Term,
+    Variable,
+)
+
+__all__ = [
+    "MAX_BYTES",
+    "MAX_MFS",
+    "MAX_RULES",
+    "MAX_VARIABLES",
+    "FisFormatError",
+    "dump",
+    "dumps",
+    "load",
+    "loads",
+]
+
+#: Largest file (bytes for :func:`load`, characters for :func:`loads`) that is read.
+MAX_BYTES = 1_048_576
+#: Largest ``NumInputs`` / ``NumOutputs``.
+MAX_VARIABLES = 1000
+#: Largest ``NumMFs``.
+MAX_MFS = 1000
+#: Largest ``NumRules``.
+MAX_RULES = 100_000
+#: Accepted values of the ``compat`` argument (only ``"octave"`` reads hedges).
+COMPAT_MODES: tuple[str, ...] = ("matlab", "octave", "fuzzylite")
+
+_SYSTEM_KEYS = {
+    "name": "Name",
+    "type": "Type",
+    "version": "Version",
+    "numinputs": "NumInputs",
+    "numoutputs": "NumOutputs",
+    "numrules": "NumRules",
+    "andmethod": "AndMethod",
+    "ormethod": "OrMethod",
+    "impmethod": "ImpMethod",
+    "aggmethod": "AggMethod",
+    "defuzzmethod": "DefuzzMethod",
+}
+_VARIABLE_KEYS = {"name": "Name", "range": "Range", "nummfs": "NumMFs"}
+# Keys fuzzylite writes into [Input]/[Output] sections; they say nothing we keep.
+_IGNORED_VARIABLE_KEYS = frozenset({"enabled", "default", "lockprevious", "lockrange", "lockvalid"})
+# MATLAB's defaults (newfis) for the operator keys a file leaves out.
+_DEFAULT_METHODS = {
+    "mamdani": {
+        "andmethod": "min",
+        "ormethod": "max",
+        "impmethod": "min",
+        "aggmethod": "max",
+        "defuzzmethod": "centroid",
+    },
+    "sugeno": {
+        "andmethod": "prod",
+        "ormethod": "probor",
+        "impmethod": "prod",
+        "aggmethod": "sum",
+        "defuzzmethod": "wtaver",
+    },
+}
+
+_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?", re.ASCII)
+_COUNT = re.compile(r"\d{1,9}", re.ASCII)
+_KEY_LINE = re.compile(r"([A-Za-z][A-Za-z0-9_]*)\s*=\s*(.*)", re.ASCII)
+_HEADER = re.compile(r"\[\s*([A-Za-z]+)\s*(\d*)\s*\]", re.ASCII)
+_MF_KEY = re.compile(r"mf(\d+)", re.ASCII)
+_LIST_SEP = re.compile(r"\s*,\s*|\s+", re.ASCII)
+_BARE_VERSION = re.compile(r"[A-Za-z0-9._+-]+", re.ASCII)
+_SPECIAL = re.compile(r"['%#]")
+
+
+class FisFormatError(ValueError):
+    """A ``.fis`` text is malformed, inconsistent or refused.
+
+    Attributes:
+        message: What is wrong (and what was expected).
+        line: 1-based line number of the problem, or ``None`` when no line
+            is to blame (a missing section, a file too large).
+        source: The file name, or ``None`` for text that came from no file.
+
+    Example:
+        >>> str(FisFormatError("expected 3 parameters for trimf, got 2", 12, "pass.fis"))
+        'pass.fis, line 12: expected 3 parameters for trimf, got 2'
+        >>> str(FisFormatError("no [System] section"))
+        'no [System] section'
+    """
+
+    def __init__(self, message: str, line: int | None = None, source: str | None = None) -> None:
+        self.message = message
+        self.line = line
+        self.source = source
+        super().__init__(message, line, source)
+
+    def __str__(self) -> str:
+        where = [] if self.source is None else [self.source]
+        if self.line is not None:
+            where.append(f"line {self.line}")
+        return f"{', '.join(where)}: {self.message}" if where else self.message
+
+
+# ----------------------------------------------------------------------------- reading
+
+
+@dataclass
+class _Entry:
+    key: str  # as written in the file
+    value: str
+    line: int
+
+
+@dataclass
+class _Section:
+    kind: str  # "system" | "input" | "output" | "rules"
+    index: int
+    line: int
+    title: str
+    entries: dict[str, _Entry] = field(default_factory=dict)
+    rules: list[tuple[int, str]] = field(default_factory=list)
+
+
+class _Reader:
+    """One pass over a text: syntax first (in line order), then meaning."""
+
+    def __init__(self, text: str, compat: str, source: str | None) -> None:
+        self.text = text
+        self.compat = compat
+        self.source = source
+        self.sections: dict[tuple[str, int], _Section] = {}
+        self.last_section: _Section | None = None
+        self.last_line = 0
+
+    def error(self, message: str, line: int | None) -> FisFormatError:
+        return FisFormatError(message, line, self.source)
+
+    # -- syntax ---------------------------------------------------------------
+
+    def _lines(self) -> Iterator[tuple[int, str]]:
+        text = self.text.removeprefix("\ufeff").replace("\r\n", "\n").replace("\r", "\n")
+        lineno = 0
+        for lineno, raw in enumerate(text.split("\n"), start=1):
+            line = raw.strip()
+            if not line or line[0] in "%#":
+                continue
+            line = self._strip_comment(line, lineno)
+            if line:
+                yield lineno, line
+        self.last_line = lineno
+
+    def _strip_comment(self, line: str, lineno: int) -> str:
+        in_quote = False
+        for m in _SPECIAL.finditer(line):
+            if m.group() == "'":
+                in_quote = not in_quote
+            elif not in_quote:
+                return line[: m.start()].rstrip()
+        if in_quote:
+            raise self.error("unterminated quote: a closing ' is missing", lineno)
+        return line
+
+    def scan(self) -> None:
+        current: _Section | None = None
+        for lineno, line in self._lines():
+            if line.startswith("["):
+                current = self._header(line, lineno)
+                continue
+            if current is None:
+                raise self.error(
+                    f"expected a section header such as [System] before {_show(line)}", lineno
+                )
+            if current.kind == "rules":
+                current.rules.append((lineno, line))
+                continue
+            m = _KEY_LINE.fullmatch(line)
+            if m is None:
+                raise self.error(
+                    f"expected Key=value in {current.title}, got {_show(line)}", lineno
+                )
+            raw_key, value = m.group(1), m.group(2)
+            key = self._key(current, raw_key, lineno)
+            if key is None:
+                continue
+            first = current.entries.get(key)
+            if first is not None:
+                raise self.error(
+                    f"duplicate key {raw_key} in {current.title} (first on line {first.line})",
+                    lineno,
+                )
+            current.entries[key] = _Entry(raw_key, value, lineno)
+        self.last_section = current
+
+    def _header(self, line: str, lineno: int) -> _Section:
+        if "]" not in line:
+            raise self.error(f"unterminated section header {_show(line)}: ']' is missing", lineno)
+        m = _HEADER.fullmatch(line)
+        if m is None:
+            raise self.error(f"malformed section header {_show(line)}", lineno)
+        kind, digits = m.group(1).lower(), m.group(2)
+        if kind in ("system", "rules"):
+            if digits:
+                raise self.error(f"[{m.group(1)}] takes no number, got {_show(line)}", lineno)
+            index = 0
+            title = f"[{kind.capitalize()}]"
+        elif kind in ("input", "output"):
+            if not digits:
+                raise self.error(f"expected a number in {_show(line)}, as in [Input1]", lineno)
+            index = int(digits) if len(digits) <= 9 else MAX_VARIABLES + 1
+            if not 1 <= index <= MAX_VARIABLES:
+                raise self.error(f"section number {digits} is outside 1..{MAX_VARIABLES}", lineno)
+            title = f"[{kind.capitalize()}{index}]"
+        else:
+            raise self.error(
+                f"unknown section {_show(line)} (expected [System], [InputN], [OutputN] "
+                "or [Rules])",
+                lineno,
+            )
+        first = self.sections.get((kind, index))
+        if first is not None:
+            raise self.error(f"duplicate section {title} (first on line {first.line})", lineno)
+        section = _Section(kind, index, lineno, title)
+        self.sections[(kind, index)] = section
+        return section
+
+    def _key(self, section: _Section, raw_key: str, lineno: int) -> str | None:
+        key = raw_key.lower()
+        if section.kind == "system":
+            if key in _SYSTEM_KEYS:
+                return key
+        else:
+            if key in _VARIABLE_KEYS:
+                return key
+            if key in _IGNORED_VARIABLE_KEYS:
+                return None
+            m = _MF_KEY.fullmatch(key)
+            if m is not None:
+                digits = m.group(1)
+                index = int(digits) if len(digits) <= 9 else MAX_MFS + 1
+                if not 1 <= index <= MAX_MFS:
+                    raise self.error(f"{raw_key}: MF number is outside 1..{MAX_MFS}", lineno)
+                return f"mf{index}"
+        known = _SYSTEM_KEYS if section.kind == "system" else {**_VARIABLE_KEYS, "mfk": "MFk"}
+        raise self.error(
+            f"unknown key {raw_key} in {section.title} (expected one of "
+            f"{', '.join(known.values())})",
+            lineno,
+        )
+
+    # -- values ---------------------------------------------------------------
+
+    def _string(self, entry: _Entry) -> str:
+        value = entry.value
+        if value.startswith("'"):
+            end = value.index("'", 1)  # balanced: checked when comments were stripped
+            rest = value[end + 1 :].strip()
+            if rest:
+                raise self.error(
+                    f"unexpected {_show(rest)} after the closing quote of {entry.key}", entry.line
+                )
+            return value[1:end]
+        if not value:
+            raise self.error(f"expected a value for {entry.key}", entry.line)
+        if "'" in value:
+            raise self.error(f"misplaced quote in the value of {entry.key}", entry.line)
+        return value
+
+    def _count(self, entry: _Entry, limit: int) -> int:
+        value = entry.value
+        if _COUNT.fullmatch(value) is None:
+            raise self.error(
+                f"expected a whole number for {entry.key}, got {_show(value)}", entry.line
+            )
+        count = int(value)
+        if count > limit:
+            raise self.error(
+                f"{entry.key}={count} is more than this reader accepts (at most {limit})",
+                entry.line,
+            )
+        return count
+
+    def _number(self, token: str, what: str, line: int) -> float:
+        if _NUMBER.fullmatch(token) is None:
+            raise self.error(f"expected a number for {what}, got {_show(token)}", line)
+        value = float(token)
+        if not math.isfinite(value):
+            raise self.error(f"number {_show(token)} for {what} is out of range", line)
+        return value
+
+    def _list(self, text: str, what: str, line: int) -> list[float]:
+        text = text.strip()
+        if not text.startswith("["):
+            raise self.error(f"expected [...] for {what}, got {_show(text)}", line)
+        end = text.find("]")
+        if end < 0:
+            raise self.error(f"unterminated list for {what}: ']' is missing", line)
+        if text[end + 1 :].strip():
+            raise self.error(f"unexpected {_show(text[end + 1 :].strip())} after ']'", line)
+        inner = text[1:end].strip()
+        if not inner:
+            return []
+        return [self._number(tok, what, line) for tok in _LIST_SEP.split(inner)]
+
+    # -- meaning --------------------------------------------------------------
+
+    def _missing(self, section: _Section, key: str) -> FisFormatError:
+        message = f"{section.title} has no {key} key"
+        if section is self.last_section:
+            message += f" (the file ends at line {self.last_line}: is it truncated?)"
+        return self.error(message, section.line)
+
+    def _required(self, section: _Section, key: str, names: dict[str, str]) -> _Entry:
+        entry = section.entries.get(key)
+        if entry is None:
+            raise self._missing(section, names[key])
+        return entry
+
+    def _method(self, entries: dict[str, _Entry], key: str, sys_type: str) -> str:
+        entry = entries.get(key)
+        if entry is None:
+            return _DEFAULT_METHODS[sys_type][key]
+        value = self._string(entry).strip().lower()
+        allowed = {
+            "andmethod": AND_METHODS,
+            "ormethod": OR_METHODS,
+            "impmethod": IMP_METHODS,
+            "aggmethod": AGG_METHODS,
+            "defuzzmethod": DEFUZZ_METHODS if sys_type == "mamdani" else SUGENO_DEFUZZ,
+        }[key]
+        if value not in allowed:
+            for_type = f" for a {sys_type} system" if key == "defuzzmethod" else ""
+            raise self.error(
+                f"unknown {entry.key} {_show(value)}{for_type} (expected one of "
+                f"{', '.join(allowed)})",
+                entry.line,
+            )
+        return value
+
+    def build(self) -> FuzzySystem:
+        system = self.sections.get(("system", 0))
+        if system is None:
+            raise self.error("no [System] section", None)
+        entries = system.entries
+        name = self._string(self._required(system, "name", _SYSTEM_KEYS))
+        type_entry = self._required(system, "type", _SYSTEM_KEYS)
+        sys_type = self._string(type_entry).strip().lower()
+        if sys_type not in ("mamdani", "sugeno"):
+            raise self.error(
+                f"unknown {type_entry.key} {_show(sys_type)} (expected 'mamdani' or 'sugeno')",
+                type_entry.line,
+            )
+        version_entry = entries.get("version")
+        version = None if version_entry is None else self._string(version_entry)
+        counts: dict[str, int] = {}
+        for key, limit in (
+            ("numinputs", MAX_VARIABLES),
+            ("numoutputs", MAX_VARIABLES),
+            ("numrules", MAX_RULES),
+        ):
+            counts[key] = self._count(self._required(system, key, _SYSTEM_KEYS), limit)
+        methods = {
+            key: self._method(entries, key, sys_type)
+            for key in ("andmethod", "ormethod", "impmethod", "aggmethod", "defuzzmethod")
+        }
+        n_inputs, n_outputs = counts["numinputs"], counts["numoutputs"]
+        inputs = self._variables(entries["numinputs"], "input", n_inputs, sys_type, 0)
+        outputs = self._variables(entries["numoutputs"], "output", n_outputs, sys_type, n_inputs)
+        rules = self._rules(entries["numrules"], counts["numrules"], inputs, outputs)
+        fis = FuzzySystem(
+            name=name,
+            type=sys_type,
+            inputs=inputs,
+            outputs=outputs,
+            rules=rules,
+            and_method=methods["andmethod"],
+            or_method=methods["ormethod"],
+            imp_method=methods["impmethod"],
+            agg_method=methods["aggmethod"],
+            defuzz_method=methods["defuzzmethod"],
+            version=version,
+        )
+        try:  # a safety net: every check above already named its line
+            fis.validate(allow_hedges=self.compat == "octave")
+        except SystemError_ as exc:  # pragma: no cover - kept in step with system.py
+            raise self.error(str(exc), None) from exc
+        return fis
+
+    def _variables(
+        self, count_entry: _Entry, role: str, count: int, sys_type: str, n_inputs: int
+    ) -> tuple[Variable, ...]:
+        if count == 0:
+            raise self.error(
+                f"{count_entry.key}=0: a system needs at least one {role}", count_entry.line
+            )
+        for (kind, number), extra in self.sections.items():
+            if kind == role and number > count:
+                raise self.error(f"{extra.title} but {count_entry.key}={count}", extra.line)
+        variables = []
+        for index in range(1, count + 1):
+            section = self.sections.get((role, index))
+            if section is None:
+                raise self.error(
+                    f"{count_entry.key}={count} but there is no [{role.capitalize()}{index}] "
+                    "section",
+                    count_entry.line,
+                )
+            variables.append(self._variable(section, role, sys_type, n_inputs))
+        return tuple(variables)
+
+    def _variable(self, section: _Section, role: str, sys_type: str, n_inputs: int) -> Variable:
+        name = self._string(self._required(section, "name", _VARIABLE_KEYS))
+        range_entry = self._required(section, "range", _VARIABLE_KEYS)
+        bounds = self._list(range_entry.value, range_entry.key, range_entry.line)
+        if len(bounds) != 2:
+            raise self.error(
+                f"expected 2 numbers [low high] for {range_entry.key}, got {len(bounds)}",
+                range_entry.line,
+            )
+        if not bounds[0] < bounds[1]:
+            raise self.error(
+                f"{range_entry.key} [{_fmt(bounds[0])} {_fmt(bounds[1])}] is not increasing",
+                range_entry.line,
+            )
+        count_entry = self._required(section, "nummfs", _VARIABLE_KEYS)
+        n_mfs = self._count(count_entry, MAX_MFS)
+        for key, extra in section.entries.items():
+            if key.startswith("mf") and int(key[2:]) > n_mfs:
+                raise self.error(f"{extra.key} but {count_entry.key}={n_mfs}", extra.line)
+        terms = []
+        for k in range(1, n_mfs + 1):
+            entry = section.entries.get(f"mf{k}")
+            if entry is None:
+                message = f"{count_entry.key}={n_mfs} but MF{k} is missing in {section.title}"
+                if section is self.last_section:
+                    message += f" (the file ends at line {self.last_line}: is it truncated?)"
+                raise self.error(message, count_entry.line)
+            terms.append(self._term(entry, role, sys_type, n_inputs))
+        return Variable(name, (bounds[0], bounds[1]), tuple(terms))
+
+    def _term(self, entry: _Entry, role: str, sys_type: str, n_inputs: int) -> Term:
+        value, line = entry.value, entry.line
+        name, pos = self._mf_string(value, 0, ":", "set name", line)
+        pos = _skip_space(value, pos)
+        if value[pos : pos + 1] != ":":
+            raise self.error(
+                f"expected ':' after the set name in {entry.key}, as in MF1='low':'trimf',[0 1 2]",
+                line,
+            )
+        pos = _skip_space(value, pos + 1)
+        raw_kind, pos = self._mf_string(value, pos, ",[", "membership function", line)
+        pos = _skip_space(value, pos)
+        if value[pos : pos + 1] == ",":
+            pos = _skip_space(value, pos + 1)
+        kind = raw_kind.strip().lower()
+        params = self._list(value[pos:], f"the parameters of {entry.key}", line)
+        if kind not in MEMBERSHIP_PARAM_COUNTS:
+            raise self.error(
+                f"unknown membership function {_show(raw_kind)} (expected one of "
+                f"{', '.join(MEMBERSHIP_PARAM_COUNTS)})",
+                line,
+            )
+        sugeno_out = sys_type == "sugeno" and role == "output"
+        if sugeno_out and kind not in ("constant", "linear"):
+            raise self.error(
+                f"a sugeno output takes 'constant' or 'linear' sets, got {_show(raw_kind)}", line
+            )
+        if not sugeno_out and kind in ("constant", "linear"):
+            where = "input" if role == "input" else "output of a mamdani system"
+            raise self.error(f"{_show(raw_kind)} is not allowed in an {where}", line)
+        want = MEMBERSHIP_PARAM_COUNTS[kind]
+        if want is None:  # linear: one coefficient per input and a constant
+            want = n_inputs + 1
+        if len(params) > want:
+            extra = params[want:]
+            if any(p != 0.0 for p in extra):
+                raise self.error(
+                    f"expected {want} parameters for {kind}, got {len(params)} "
+                    "(only zeros may pad the list)",
+                    line,
+                )
+            params = params[:want]
+        if len(params) < want:
+            raise self.error(f"expected {want} parameters for {kind}, got {len(params)}", line)
+        return Term(name, kind, tuple(params))
+
+    def _mf_string(self, value: str, pos: int, stops: str, what: str, line: int) -> tuple[str, int]:
+        if value[pos : pos + 1] == "'":
+            end = value.index("'", pos + 1)
+            return value[pos + 1 : end], end + 1
+        end = pos
+        while end < len(value) and value[end] not in stops and value[end] != "'":
+            end += 1
+        text = value[pos:end].strip()
+        if not text:
+            raise self.error(f"expected the {what} in {_show(value)}", line)
+        return text, end
+
+    def _rules(
+        self,
+        count_entry: _Entry,
+        count: int,
+        inputs: tuple[Variable, ...],
+        outputs: tuple[Variable, ...],
+    ) -> tuple[Rule, ...]:
+        section = self.sections.get(("rules", 0))
+        if section is None:
+            raise self.error(
+                f"{count_entry.key}={count} but there is no [Rules] section", count_entry.line
+            )
+        rules = []
+        for i, (line, text) in enumerate(section.rules, start=1):
+            if i > count:
+                raise self.error(f"rule {i} but {count_entry.key}={count}", line)
+            rules.append(self._rule(text, line, inputs, outputs))
+        if len(rules) < count:
+            message = f"{count_entry.key}={count} but [Rules] has {len(rules)} rule lines"
+            if section is self.last_section:
+                message += f" (the file ends at line {self.last_line}: is it truncated?)"
+            raise self.error(message, count_entry.line)
+        return tuple(rules)
+
+    def _rule(
+        self, text: str, line: int, inputs: tuple[Variable, ...], outputs: tuple[Variable, ...]
+    ) -> Rule:
+        n_in, n_out = len(inputs), len(outputs)
+        example = _rule_example(n_in, n_out)
+        opening = text.find("(")
+        if opening < 0:
+            raise self.error(f"expected a rule like '{example}', got {_show(text)}", line)
+        closing = text.find(")", opening)
+        if closing < 0:
+            raise self.error("unterminated rule weight: ')' is missing", line)
+        head, tail = text[:opening], text[closing + 1 :].strip()
+        if not tail.startswith(":"):
+            raise self.error(
+                f"expected ': <connection>' after the rule weight, as in '{example}'", line
+            )
+        parts = head.split(",")
+        if len(parts) > 2:
+            raise self.error(f"more than one ',' in the rule (expected '{example}')", line)
+        if len(parts) == 2:
+            ant, cons = parts[0].split(), parts[1].split()
+            if len(ant) != n_in:
+                raise self.error(
+                    f"expected {n_in} antecedent indices (one per input), got {len(ant)}", line
+                )
+            if len(cons) != n_out:
+                raise self.error(
+                    f"expected {n_out} consequent indices (one per output), got {len(cons)}", line
+                )
+        else:
+            tokens = head.split()
+            if len(tokens) != n_in + n_out:
+                raise self.error(
+                    f"expected {n_in} + {n_out} rule indices (one per input, then one per "
+                    f"output), got {len(tokens)}",
+                    line,
+                )
+            ant, cons = tokens[:n_in], tokens[n_in:]
+        weight = self._number(text[opening + 1 : closing].strip(), "the rule weight", line)
+        if not 0.0 <= weight <= 1.0:
+            raise self.error(f"rule weight {_fmt(weight)} is outside [0, 1]", line)
+        conn_text = tail[1:].strip()
+        if conn_text not in ("1", "2"):
+            conn = self._number(conn_text, "the rule connection", line)
+            if conn not in (1.0, 2.0):
+                raise self.error(
+                    f"expected the connection 1 (AND) or 2 (OR), got {_show(conn_text)}", line
+                )
+            conn_text = "1" if conn == 1.0 else "2"
+        return Rule(
+            antecedent=tuple(
+                self._index(t, "input", v, line) for t, v in zip(ant, inputs, strict=True)
+            ),
+            consequent=tuple(
+                self._index(t, "output", v, line) for t, v in zip(cons, outputs, strict=True)
+            ),
+            weight=weight,
+            connection=int(conn_text),
+        )
+
+    def _index(self, token: str, role: str, variable: Variable, line: int) -> float:
+        value = self._number(token, f"a rule index of {role} {variable.name!r}", line)
+        magnitude = abs(value)
+        whole = int(magnitude)
+        if whole != magnitude and self.compat != "octave":
+            raise self.error(
+                f"fractional rule index {token} for {role} {variable.name!r} (hedges are only "
+                "read with compat='octave')",
+                line,
+            )
+        if whole > len(variable.terms) or (whole == 0 and value != 0):
+            raise self.error(
+                f"rule index {token} for {role} {variable.name!r} is out of range "
+                f"(it has {len(variable.terms)} sets)",
+                line,
+            )
+        return int(value) if whole == magnitude else value
+
+
+def _rule_example(n_in: int, n_out: int) -> str:
+    if n_in + n_out > 8:
+        return "i1 ... in, o1 ... om (weight) : connection"
+    return " ".join(["1"] * n_in) + ", " + " ".join(["1"] * n_out) + " (1) : 1"
+
+
+def _skip_space(text: str, pos: int) -> int:
+    while pos < len(text) and text[pos].isspace():
+        pos += 1
+    return pos
+
+
+def _show(text: str) -> str:
+    """Quote a piece of a file for a message, cut short if long."""
+    return repr(text if len(text) <= 60 else text[:57] + "...")
+
+
+def loads(text: str, *, compat: str = "matlab", source: str | None = None) -> FuzzySystem:
+    """Read a fuzzy system from the text of a ``.fis`` file.
+
+    Args:
+        text: The file's text.
+        compat: ``"matlab"`` or ``"fuzzylite"`` (fractional rule indices
+            are errors), or ``"octave"`` (they are kept: Octave's hedges).
+        source: The file name for error messages.
+
+    Returns:
+        The system, validated.
+
+    Raises:
+        FisFormatError: Naming the line and what was expected.
+        ValueError: ``compat`` is not one of :data:`COMPAT_MODES`.
+
+    Example:
+        >>> s = loads('''[System]
+        ... Name = 'one' % a comment
+        ... Type = 'sugeno'
+        ... NumInputs = 1
+        ... NumOutputs = 1
+        ... NumRules = 1
+        ... [Rules]
+        ... 1, 1 (1) : 1
+        ... [Output1]
+        ... Name = 'y'
+        ... Range = [0, 10]
+        ... NumMFs = 1
+        ... MF1 = 'c' : 'constant', [5 0 0]
+        ... [Input1]
+        ... Name = 'pass grade'
+        ... Range = [0 1]
+        ... NumMFs = 1
+        ... mf1 = 'all' : 'trapmf', [0 0 1 1]
+        ... ''')
+        >>> s.inputs[0].name, s.outputs[0].terms[0].params, s.defuzz_method, s.version
+        ('pass grade', (5.0,), 'wtaver', None)
+    """
+    if compat not in COMPAT_MODES:
+        raise ValueError(f"compat must be one of {COMPAT_MODES}, got {compat!r}")
+    if len(text) > MAX_BYTES:
+        raise FisFormatError(
+            f"text is larger than {MAX_BYTES} characters: not a .fis file this reader accepts",
+            None,
+            source,
+        )
+    reader = _Reader(text, compat, source)
+    reader.scan()
+    return reader.build()
+
+
+def load(path: str | os.PathLike[str], *, compat: str = "matlab") -> FuzzySystem:
+    """Read a fuzzy system from a ``.fis`` file.
+
+    The file is refused, before it is read whole, if it is larger than
+    :data:`MAX_BYTES`. It is decoded as UTF-8, or as Latin-1 if it is not
+    valid UTF-8.
+
+    Args:
+        path: The file.
+        compat: As for :func:`loads`.
+
+    Returns:
+        The system, validated.
+
+    Raises:
+        FisFormatError: Naming the file, the line and what was expected.
+        OSError: The file cannot be read.
+    """
+    p = Path(path)
+    with p.open("rb") as f:
+        if os.fstat(f.fileno()).st_size > MAX_BYTES:
+            raise FisFormatError(f"file is larger than {MAX_BYTES} bytes", None, p.name)
+        data = f.read(MAX_BYTES + 1)
+    if len(data) > MAX_BYTES:
+        raise FisFormatError(f"file is larger than {MAX_BYTES} bytes", None, p.name)
+    data = data.removeprefix(b"\xef\xbb\xbf")
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError:
+        text = data.decode("latin-1")
+    return loads(text, compat=compat, source=p.name)
+
+
+# ----------------------------------------------------------------------------- writing
+
+
+def _fmt(x: float) -> str:
+    """A number as the shortest text that reads back exactly (``3``, not ``3.0``)."""
+    f = float(x)
+    if f.is_integer() and abs(f) < 1e16:
+        return str(int(f))
+    return repr(f)
+
+
+def _quoted(text: str, what: str) -> str:
+    if "'" in text or "\n" in text or "\r" in text:
+        raise FisFormatError(
+            f"{what} {text!r} cannot be written to a .fis file (quote or line end)"
+        )
+    return f"'{text}'"
+
+
+def dumps(system: FuzzySystem) -> str:
+    r"""The ``.fis`` text of a system, in MATLAB's layout.
+
+    ``loads(dumps(s)) == s`` holds exactly, except that a ``version`` of
+    ``None`` is written as ``Version=2.0``.
+
+    Args:
+        system: The system (hedged rule indices are allowed).
+
+    Returns:
+        The text, with ``\n`` line ends.
+
+    Raises:
+        SystemError_: The system is inconsistent.
+        FisFormatError: A name cannot be written (it holds a quote or a line end).
+
+    Example:
+        >>> from fuzzypass.fuzzy.system import FuzzySystem, Rule, Term, Variable
+        >>> x = Variable("pass grade", (0.0, 1.0), (Term("low", "trimf", (0.0, 0.0, 1 / 3)),))
+        >>> y = Variable("y", (0.0, 1.0), (Term("c", "constant", (0.1,)),))
+        >>> s = FuzzySystem("demo", "sugeno", (x,), (y,), (Rule((-1,), (1,), 0.5),),
+        ...                 defuzz_method="wtaver")
+        >>> print(dumps(s))  # doctest: +ELLIPSIS
+        [System]
+        Name='demo'
+        Type='sugeno'
+        Version=2.0
+        ...
+        [Input1]
+        Name='pass grade'
+        Range=[0 1]
+        NumMFs=1
+        MF1='low':'trimf',[0 0 0.3333333333333333]
+        <BLANKLINE>
+        [Output1]
+        Name='y'
+        Range=[0 1]
+        NumMFs=1
+        MF1='c':'constant',[0.1]
+        <BLANKLINE>
+        [Rules]
+        -1, 1 (0.5) : 1
+        <BLANKLINE>
+    """
+    system.validate(allow_hedges=True)
+    version = "2.0" if system.version is None else system.version
+    if _BARE_VERSION.fullmatch(version) is None:
+        version = _quoted(version, "version")
+    out = [
+        "[System]",
+        f"Name={_quoted(system.name, 'system name')}",
+        f"Type={_quoted(system.type, 'system type')}",
+        f"Version={version}",
+        f"NumInputs={system.n_inputs}",
+        f"NumOutputs={system.n_outputs}",
+        f"NumRules={len(system.rules)}",
+        f"AndMethod={_quoted(system.and_method, 'AndMethod')}",
+        f"OrMethod={_quoted(system.or_method, 'OrMethod')}",
+        f"ImpMethod={_quoted(system.imp_method, 'ImpMethod')}",
+        f"AggMethod={_quoted(system.agg_method, 'AggMethod')}",
+        f"DefuzzMethod={_quoted(system.defuzz_method, 'DefuzzMethod')}",
+    ]
+    for role, variables in (("Input", system.inputs), ("Output", system.outputs)):
+        for i, v in enumerate(variables, start=1):
+            out += [
+                "",
+                f"[{role}{i}]",
+                f"Name={_quoted(v.name, f'{role.lower()} name')}",
+                f"Range=[{_fmt(v.range[0])} {_fmt(v.range[1])}]",
+                f"NumMFs={len(v.terms)}",
+            ]
+            for k, t in enumerate(v.terms, start=1):
+                params = " ".join(_fmt(p) for p in t.params)
+                name = _quoted(t.name, f"set name of {role.lower()} {v.name!r}")
+                out.append(f"MF{k}={name}:'{t.kind}',[{params}]")
+    out += ["", "[Rules]"]
+    for r in system.rules:
+        ant = " ".join(_fmt(i) for i in r.antecedent)
+        cons = " ".join(_fmt(i) for i in r.consequent)
+        out.append(f"{ant}, {cons} ({_fmt(r.weight)}) : {r.connection}")
+    return "\n".join(out) + "\n"
+
+
+def dump(system: FuzzySystem, path: str | os.PathLike[str]) -> None:
+    r"""Write a system to a ``.fis`` file, atomically.
+
+    The text goes to a temporary file in the same directory, which then
+    replaces ``path`` (:func:`os.replace`): readers see the old file or the
+    new one, never half of one. A file that already exists keeps its
+    permissions; a new one gets the usual ones (0666 less the umask).
+
+    Args:
+        system: The system.
+        path: The file to write (UTF-8, ``\n`` line ends).
+
+    Raises:
+        SystemError_: The system is inconsistent (nothing is written).
+        FisFormatError: A name cannot be written (nothing is written).
+        OSError: The file cannot be written (nothing is left behind).
+    """
+    data = dumps(system).encode("utf-8")
+    target = Path(path)
+    try:
+        mode: int | None = stat.S_IMODE(target.stat().st_mode)
+    except FileNotFoundError:
+        mode = None
+    tmp = target.with_name(f".{target.name}.{secrets.token_hex(6)}.tmp")
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        if mode is not None:
+            os.chmod(tmp, mode)
+        os.replace(tmp, target)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise

@@ -1,0 +1,479 @@
+"""Pass geometry over arrays: pass-line projections, danger ratios, Apollonius disks.
+
+Everything here is a pure function over numpy arrays, following the formulas of
+``docs/pass-model.md`` ("The four inputs of a pass"). Shapes:
+
+- ``a``: the passer (ball holder) ``A``, shape ``(2,)``.
+- ``c``: pass points ``C``, any shape ``(..., 2)``. A single pass is a batch of
+  one: ``c`` of shape ``(2,)`` gives per-pass results of shape ``()``.
+- ``o``: opponents ``O``, shape ``(m, 2)``; ``m`` may be 0.
+
+Per-opponent results have shape ``(..., m)``, per-pass results ``(...,)``.
+Nothing loops over pass points or opponents in Python.
+
+A danger ratio whose denominator is 0 (an opponent exactly on the pass line, or
+exactly on the pass point) is ``inf`` here; :func:`clip_inputs` turns it into
+the universe's maximum before the fuzzy system sees it.
+
+    >>> import numpy as np
+    >>> a = np.array([0.0, 0.0])
+    >>> c = np.array([[4.0, 0.0], [0.0, 3.0]])
+    >>> o = np.array([[2.0, 0.5]])
+    >>> pass_inputs(a, c, o, goal=(7.5, 0.0))
+    array([[4.        , 4.        , 1.940285  , 3.5       ],
+           [3.        , 0.25      , 0.93704257, 8.07774721]])
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = [
+    "INPUT_NAMES",
+    "INPUT_RANGES",
+    "apollonius_disk",
+    "candidate_points",
+    "clip_inputs",
+    "goal_distance",
+    "inside_field",
+    "line_danger",
+    "pass_inputs",
+    "project_on_lines",
+    "receiver_danger",
+]
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+
+INPUT_NAMES: tuple[str, str, str, str] = (
+    "distance",
+    "line_danger",
+    "receiver_danger",
+    "goal_distance",
+)
+"""The four fuzzy inputs, in the order of :func:`pass_inputs`' last axis."""
+
+INPUT_RANGES: tuple[tuple[float, float], ...] = ((0.0, 18.0), (0.0, 6.0), (0.0, 6.0), (0.0, 18.0))
+"""Default universes of the four inputs (the paper's), in :data:`INPUT_NAMES` order."""
+
+
+def _points(x: ArrayLike, name: str) -> FloatArray:
+    arr = np.asarray(x, dtype=np.float64)
+    if arr.ndim < 1 or arr.shape[-1] != 2:
+        raise ValueError(f"{name} must have shape (..., 2), got {arr.shape}")
+    return arr
+
+
+def _point(x: ArrayLike, name: str) -> FloatArray:
+    arr = np.asarray(x, dtype=np.float64)
+    if arr.shape != (2,):
+        raise ValueError(f"{name} must have shape (2,), got {arr.shape}")
+    return arr
+
+
+def _opponents(x: ArrayLike) -> FloatArray:
+    arr = np.asarray(x, dtype=np.float64)
+    if arr.size == 0:
+        return arr.reshape(0, 2)
+    if arr.ndim != 2 or arr.shape[1] != 2:
+        raise ValueError(f"o must have shape (m, 2), got {arr.shape}")
+    return arr
+
+
+class _Passes:
+    """Flattened pass batch: ``N`` pass points by ``m`` opponents, opponent axis first.
+
+    The kernels work on ``(m, N)`` arrays and reduce over axis 0, which numpy
+    does with contiguous inner loops (several times faster than reducing a
+    short last axis). Public functions reshape back to ``(..., m)`` / ``(...,)``.
+    """
+
+    __slots__ = ("acx", "acy", "aox", "aoy", "batch", "cx", "cy", "l2", "ox", "oy")
+
+    def __init__(self, a: ArrayLike, c: ArrayLike, o: ArrayLike) -> None:
+        a_ = _point(a, "a")
+        c_ = _points(c, "c")
+        o_ = _opponents(o)
+        self.batch: tuple[int, ...] = c_.shape[:-1]
+        flat = c_.reshape(-1, 2)
+        ax, ay = float(a_[0]), float(a_[1])
+        self.cx: FloatArray = np.ascontiguousarray(flat[:, 0])
+        self.cy: FloatArray = np.ascontiguousarray(flat[:, 1])
+        self.acx: FloatArray = self.cx - ax
+        self.acy: FloatArray = self.cy - ay
+        self.l2: FloatArray = self.acx * self.acx + self.acy * self.acy
+        self.ox: FloatArray = o_[:, 0, None]
+        self.oy: FloatArray = o_[:, 1, None]
+        self.aox: FloatArray = self.ox - ax
+        self.aoy: FloatArray = self.oy - ay
+
+    def dot_cross(self) -> tuple[FloatArray, FloatArray]:
+        """``AC . AO`` and ``AC x AO``, shape ``(m, N)``.
+
+        Elementwise (not ``@``, which may fuse multiply-adds) so that ``O == C``
+        gives ``dot == |AC|^2`` bit for bit: an opponent on the pass point has
+        ``t == 1`` exactly.
+        """
+        dot = self.aox * self.acx
+        dot += self.aoy * self.acy
+        cross = self.aoy * self.acx
+        cross -= self.aox * self.acy
+        return dot, cross
+
+    def line_danger(self, scale: float) -> FloatArray:
+        """Unclipped line danger, shape ``(N,)``."""
+        # With L = |AC| > 0: t = dot / L^2, AM = dot / L and h = |cross| / L, so
+        # AM / h = dot / |cross|, and 0 < t <= 1 is 0 < dot <= L^2 (never true if L == 0).
+        dot, ratio = self.dot_cross()
+        counts = dot > 0.0
+        counts &= dot <= self.l2
+        np.abs(ratio, out=ratio)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            np.divide(dot, ratio, out=ratio)  # dot > 0, h == 0: inf
+            ratio *= counts  # not counting: 0, or nan (0/0, inf*0) that fmax skips
+        result: FloatArray = np.fmax.reduce(ratio, axis=0, initial=0.0)
+        result *= scale
+        return result
+
+    def receiver_danger(self, length: FloatArray, scale: float) -> FloatArray:
+        """Unclipped receiver danger for ``|AC| = length``, shape ``(N,)``."""
+        # The maximum over opponents of |AC| / |CO| is |AC| / min |CO|.
+        d2 = self.ox - self.cx
+        d2 *= d2
+        dy = self.oy - self.cy
+        dy *= dy
+        d2 += dy
+        nearest: FloatArray = np.sqrt(np.minimum.reduce(d2, axis=0, initial=np.inf))
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            ratio: FloatArray = np.where(nearest > 0.0, length / nearest, np.inf)
+        ratio *= scale
+        return ratio
+
+
+def _danger_scale(k: float) -> float:
+    """The factor ``3 / k`` that puts the crisp danger threshold at 3 for any ``k``."""
+    kf = float(k)
+    if not (math.isfinite(kf) and kf > 0.0):
+        raise ValueError(f"k must be a positive finite number, got {k!r}")
+    return 3.0 / kf
+
+
+def _check_apollonius_k(k: float) -> float:
+    kf = float(k)
+    if not (math.isfinite(kf) and kf > 1.0):
+        raise ValueError(
+            f"k = ball speed / robot speed must be a finite number > 1, got {k!r} "
+            "(the receiver could never beat the ball)"
+        )
+    return kf
+
+
+def project_on_lines(
+    a: ArrayLike, c: ArrayLike, o: ArrayLike
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Project every opponent on every pass line ``A -> C``.
+
+    For each pass point ``C`` and opponent ``O``: ``t = ((O - A) . (C - A)) / |AC|^2``,
+    the foot of the perpendicular ``M = A + t (C - A)``, ``AM = t |AC|`` and
+    ``h = |O - M|``. When ``C == A`` there is no line: ``t = 0``, ``M = A`` and
+    ``h = |AO|``.
+
+    Args:
+        a: Passer, shape ``(2,)``.
+        c: Pass points, shape ``(..., 2)``.
+        o: Opponents, shape ``(m, 2)``.
+
+    Returns:
+        ``(t, am, h)``, each of shape ``(..., m)``. ``am`` is signed (negative
+        behind the passer); ``h >= 0``.
+
+    Example:
+        >>> t, am, h = project_on_lines([0, 0], [[4, 0], [0, 0]], [[2, 1], [-1, 0], [6, -2]])
+        >>> t
+        array([[ 0.5 , -0.25,  1.5 ],
+               [ 0.  ,  0.  ,  0.  ]])
+        >>> am
+        array([[ 2., -1.,  6.],
+               [ 0.,  0.,  0.]])
+        >>> h
+        array([[1.        , 0.        , 2.        ],
+               [2.23606798, 1.        , 6.32455532]])
+    """
+    p = _Passes(a, c, o)
+    dot, cross = p.dot_cross()
+    length = np.sqrt(p.l2)
+    has_line = length > 0.0
+    t = np.zeros_like(dot)
+    h = np.broadcast_to(np.hypot(p.aox, p.aoy), dot.shape).copy()
+    np.abs(cross, out=cross)
+    with np.errstate(over="ignore"):  # |AC| tiny but not 0
+        np.divide(dot, p.l2, out=t, where=has_line)
+        am = t * length
+        np.divide(cross, length, out=h, where=has_line)
+    shape = (*p.batch, dot.shape[0])
+    return t.T.reshape(shape), am.T.reshape(shape), h.T.reshape(shape)
+
+
+def line_danger(a: ArrayLike, c: ArrayLike, o: ArrayLike, k: float = 3.0) -> FloatArray:
+    """Danger of interception on the pass line (paper 3.2), unclipped.
+
+    For opponents that project inside the pass, ``0 < t <= 1``, the danger is
+    ``(AM / h) * (3 / k)``; the result is the maximum over them, 0 when none
+    counts (or there are no opponents). An opponent exactly on the line
+    (``h == 0``, hence ``AM > 0``) gives ``inf``: the caller clips it to the
+    universe's maximum (:func:`clip_inputs`). A pass point on the passer
+    (``C == A``) has no line and danger 0.
+
+    Args:
+        a: Passer, shape ``(2,)``.
+        c: Pass points, shape ``(..., 2)``.
+        o: Opponents, shape ``(m, 2)``.
+        k: Ball speed over robot speed (> 0); the crisp threshold is 3 for any ``k``.
+
+    Returns:
+        Dangers, shape ``(...,)``, in ``[0, inf]``.
+
+    Example:
+        >>> o = [[2.0, 0.5], [-1.0, 0.1], [5.0, 0.1]]  # on the pass, behind A, beyond C
+        >>> line_danger([0, 0], [[4, 0], [4, 4]], o)
+        array([4.        , 1.66666667])
+        >>> line_danger([0, 0], [4, 0], [[2.0, 0.0]])  # exactly on the line
+        array(inf)
+        >>> line_danger([0, 0], [4, 0], np.empty((0, 2)))
+        array(0.)
+    """
+    scale = _danger_scale(k)
+    p = _Passes(a, c, o)
+    return p.line_danger(scale).reshape(p.batch)
+
+
+def receiver_danger(a: ArrayLike, c: ArrayLike, o: ArrayLike, k: float = 3.0) -> FloatArray:
+    """Danger near the pass point (paper 3.3, the paper's ``d_AB / d_BC``), unclipped.
+
+    The maximum over opponents of ``(|AC| / |CO|) * (3 / k)``; 0 with no
+    opponents. An opponent exactly on the pass point (``|CO| == 0``) gives
+    ``inf``, also when ``C == A`` (a ``0 / 0`` counts as infinitely dangerous).
+
+    Args:
+        a: Passer, shape ``(2,)``.
+        c: Pass points, shape ``(..., 2)``.
+        o: Opponents, shape ``(m, 2)``.
+        k: Ball speed over robot speed (> 0); the crisp threshold is 3 for any ``k``.
+
+    Returns:
+        Dangers, shape ``(...,)``, in ``[0, inf]``.
+
+    Example:
+        >>> receiver_danger([0, 0], [[6, 0], [0, 3]], [[6, 1], [0, 1]])
+        array([6. , 1.5])
+        >>> receiver_danger([0, 0], [6, 0], [[6, 0]]), receiver_danger([0, 0], [6, 0], [])
+        (array(inf), array(0.))
+    """
+    scale = _danger_scale(k)
+    p = _Passes(a, c, o)
+    return p.receiver_danger(np.sqrt(p.l2), scale).reshape(p.batch)
+
+
+def goal_distance(c: ArrayLike, goal: ArrayLike) -> FloatArray:
+    """Distance from each pass point to the goal centre, ``|C - G|`` (paper 3.4).
+
+    Args:
+        c: Pass points, shape ``(..., 2)``.
+        goal: Goal centre ``G``, shape ``(2,)``.
+
+    Returns:
+        Distances, shape ``(...,)``.
+
+    Example:
+        >>> goal_distance([[7.5, 0.0], [4.5, 4.0]], (7.5, 0.0))
+        array([0., 5.])
+    """
+    c_ = _points(c, "c")
+    g = _point(goal, "goal")
+    result: FloatArray = np.hypot(c_[..., 0] - g[0], c_[..., 1] - g[1])
+    return result
+
+
+def pass_inputs(
+    a: ArrayLike, c: ArrayLike, o: ArrayLike, goal: ArrayLike, k: float = 3.0
+) -> FloatArray:
+    """The four unclipped fuzzy inputs of every pass ``A -> C``.
+
+    One pass over the arrays computes, in :data:`INPUT_NAMES` order:
+    ``distance`` ``|AC|``, :func:`line_danger`, :func:`receiver_danger` and
+    :func:`goal_distance`. Dangers may be ``inf``; clip with :func:`clip_inputs`.
+
+    Args:
+        a: Passer, shape ``(2,)``.
+        c: Pass points, shape ``(..., 2)``.
+        o: Opponents, shape ``(m, 2)``.
+        goal: Goal centre, shape ``(2,)``.
+        k: Ball speed over robot speed (> 0).
+
+    Returns:
+        Inputs, shape ``(..., 4)``.
+
+    Example:
+        >>> pass_inputs([0, 0], [3, 4], [[1.5, 2.0]], goal=(7.5, 0))  # opponent on the line
+        array([5.        ,        inf, 2.        , 6.02079729])
+    """
+    scale = _danger_scale(k)
+    g = _point(goal, "goal")
+    p = _Passes(a, c, o)
+    out = np.empty((p.l2.shape[0], 4))
+    length = np.sqrt(p.l2)
+    out[:, 0] = length
+    out[:, 1] = p.line_danger(scale)
+    out[:, 2] = p.receiver_danger(length, scale)
+    out[:, 3] = np.hypot(p.cx - g[0], p.cy - g[1])
+    return out.reshape((*p.batch, 4))
+
+
+def clip_inputs(
+    inputs: ArrayLike, ranges: ArrayLike | tuple[tuple[float, float], ...] = INPUT_RANGES
+) -> FloatArray:
+    """Clip every input to its universe (``inf`` becomes the universe's maximum).
+
+    Args:
+        inputs: Inputs, shape ``(..., n)``, e.g. from :func:`pass_inputs`.
+        ranges: ``(n, 2)`` universes ``(min, max)``, one per column; the paper's
+            by default (:data:`INPUT_RANGES`).
+
+    Returns:
+        Clipped copy, shape ``(..., n)``. ``nan`` stays ``nan``.
+
+    Example:
+        >>> clip_inputs([[20.0, np.inf, 2.0, 3.0]])
+        array([[18.,  6.,  2.,  3.]])
+    """
+    x = np.asarray(inputs, dtype=np.float64)
+    r = np.asarray(ranges, dtype=np.float64)
+    if r.ndim != 2 or r.shape[1] != 2 or x.ndim < 1 or x.shape[-1] != r.shape[0]:
+        raise ValueError(f"ranges must have shape ({x.shape[-1:]}, 2), got {r.shape}")
+    result: FloatArray = np.clip(x, r[:, 0], r[:, 1])
+    return result
+
+
+def apollonius_disk(a: ArrayLike, b: ArrayLike, k: float) -> tuple[FloatArray, FloatArray]:
+    """The points a receiver at ``B`` reaches no later than a ball from ``A``.
+
+    With the ball ``k`` times faster than the robot, these are the ``C`` with
+    ``|AC| >= k |BC|``: a disk with centre ``Q = B + (B - A) / (k^2 - 1)`` and
+    radius ``rho = k |AB| / (k^2 - 1)`` (paper 3.5; for ``k = 3``, ``Q`` is
+    ``|AB| / 8`` beyond ``B`` and ``rho = 3 |AB| / 8``).
+
+    Args:
+        a: Passer, shape ``(2,)``.
+        b: Receivers, shape ``(..., 2)``.
+        k: Ball speed over robot speed, ``> 1``.
+
+    Returns:
+        ``(centre, radius)`` of shapes ``(..., 2)`` and ``(...,)``.
+
+    Raises:
+        ValueError: If ``k <= 1`` (the receiver could never beat the ball).
+
+    Example:
+        >>> apollonius_disk([0, 0], [[8, 0], [0, -4]], k=3)
+        (array([[ 9. ,  0. ],
+               [ 0. , -4.5]]), array([3. , 1.5]))
+    """
+    kf = _check_apollonius_k(k)
+    a_ = _point(a, "a")
+    b_ = _points(b, "b")
+    ab = b_ - a_
+    inv = 1.0 / (kf * kf - 1.0)
+    centre: FloatArray = b_ + ab * inv
+    radius: FloatArray = np.hypot(ab[..., 0], ab[..., 1]) * (kf * inv)
+    return centre, radius
+
+
+@lru_cache(maxsize=16)
+def _ring_offsets(radii: int, angles: int) -> FloatArray:
+    """Unit-disk offsets ``(r / n_r)(cos a, sin a)``, radius-major, shape ``(n_r * n_a, 2)``."""
+    r = np.arange(1, radii + 1, dtype=np.float64) / radii if radii else np.empty(0)
+    theta = 2.0 * np.pi * np.arange(angles, dtype=np.float64) / max(angles, 1)
+    unit = np.stack([np.cos(theta), np.sin(theta)], axis=-1)
+    offsets: FloatArray = (r[:, None, None] * unit[None, :, :]).reshape(radii * angles, 2)
+    offsets.flags.writeable = False
+    return offsets
+
+
+def candidate_points(
+    a: ArrayLike, b: ArrayLike, k: float, radii: int = 4, angles: int = 16
+) -> FloatArray:
+    """Candidate pass points of the dynamic analysis, all inside the Apollonius disk.
+
+    For each receiver: ``B`` itself, the disk centre ``Q``, then
+    ``Q + r (cos a, sin a)`` for ``r = rho / n_r, 2 rho / n_r, ..., rho``
+    (outer loop) and ``a = 0, 2 pi / n_a, ...`` (inner loop): ``2 + n_r n_a``
+    points, 66 with the defaults. Points outside the field are kept; drop them
+    with :func:`inside_field`.
+
+    Args:
+        a: Passer, shape ``(2,)``.
+        b: Receivers, shape ``(..., 2)``.
+        k: Ball speed over robot speed, ``> 1``.
+        radii: Number of rings ``n_r >= 0``.
+        angles: Number of angles per ring ``n_a >= 0``.
+
+    Returns:
+        Candidates, shape ``(..., 2 + radii * angles, 2)``.
+
+    Raises:
+        ValueError: If ``k <= 1`` or a count is negative.
+
+    Example:
+        >>> candidate_points([0, 0], [8, 0], k=3, radii=1, angles=4).round(12) + 0.0
+        array([[ 8.,  0.],
+               [ 9.,  0.],
+               [12.,  0.],
+               [ 9.,  3.],
+               [ 6.,  0.],
+               [ 9., -3.]])
+        >>> candidate_points([0, 0], np.zeros((10, 2)) + 1, k=3).shape
+        (10, 66, 2)
+    """
+    if isinstance(radii, bool) or isinstance(angles, bool) or radii < 0 or angles < 0:
+        raise ValueError(f"radii and angles must be non-negative integers, got {radii}, {angles}")
+    centre, radius = apollonius_disk(a, b, k)
+    b_ = _points(b, "b")
+    offsets = _ring_offsets(int(radii), int(angles))
+    out = np.empty((*b_.shape[:-1], 2 + offsets.shape[0], 2))
+    out[..., 0, :] = b_
+    out[..., 1, :] = centre
+    np.multiply(radius[..., None, None], offsets, out=out[..., 2:, :])
+    out[..., 2:, :] += centre[..., None, :]
+    return out
+
+
+def inside_field(points: ArrayLike, length: float, width: float, margin: float = 0.0) -> BoolArray:
+    """Whether points lie inside a ``length x width`` field centred at the origin.
+
+    A point is inside when ``|x| <= length / 2 - margin`` and
+    ``|y| <= width / 2 - margin``: the boundary is inside. ``nan`` is outside.
+
+    Args:
+        points: Points, shape ``(..., 2)``.
+        length: Field length along ``x``.
+        width: Field width along ``y``.
+        margin: Distance to keep from the lines (e.g. a robot radius).
+
+    Returns:
+        Booleans, shape ``(...,)``.
+
+    Example:
+        >>> inside_field([[7.5, 5.0], [7.6, 0.0], [0.0, -4.95]], 15, 10, margin=0.09)
+        array([False, False, False])
+        >>> inside_field([[7.5, 5.0], [7.6, 0.0], [0.0, -4.95]], 15, 10)
+        array([ True, False,  True])
+    """
+    p = _points(points, "points")
+    hx = 0.5 * float(length) - float(margin)
+    hy = 0.5 * float(width) - float(margin)
+    result: BoolArray = (np.abs(p[..., 0]) <= hx) & (np.abs(p[..., 1]) <= hy)
+    return result
