@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -116,3 +117,85 @@ def test_console_script_runs_without_traceback(tmp_path: Path) -> None:
     )  # fmt: skip
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and "nope.fis" in proc.stderr
+
+
+# ---------------------------------------------------------------------------
+# plan and random
+
+
+def write_scene(tmp_path: Path, name: str, seed: int, preset: str = "paper") -> Path:
+    f = tmp_path / name
+    f.write_text(fuzzypass.random_scenario(seed, preset).to_json())
+    return f
+
+
+def test_random_is_reproducible_and_valid() -> None:
+    code, a, _ = run("random", "--seed", "9", "--preset", "ssl-b", "--players", "6")
+    _, b, _ = run("random", "--seed", "9", "--preset", "ssl-b", "--players", "6")
+    assert code == 0 and a == b
+    s = fuzzypass.Scenario.from_json(a)
+    assert len(s.team_ids) == 6 and s.preset == "ssl-b"
+    assert s == fuzzypass.random_scenario(9, "ssl-b", 6)
+
+
+def test_random_errors() -> None:
+    code, _, err = run("random", "--seed", "1", "--players", "12")
+    assert code == 2 and "12" in err
+    code, _, err = run("random", "--seed", "1", "--preset", "rugby")
+    assert code == 2 and "rugby" in err
+
+
+def test_plan_json_one_line_per_scene_in_order(tmp_path: Path) -> None:
+    files = [write_scene(tmp_path, f"s{i}.json", i) for i in range(3)]
+    code, out, err = run("plan", "--json", *map(str, files))
+    assert code == 0 and err == ""
+    lines = out.splitlines()
+    assert len(lines) == 3
+    for f, line in zip(files, lines, strict=True):
+        want = fuzzypass.plan(fuzzypass.Scenario.from_json(f.read_text())).to_dict()
+        assert json.loads(line) == want
+
+
+def test_plan_static_fis_and_candidates(tmp_path: Path) -> None:
+    f = write_scene(tmp_path, "s.json", 4)
+    s = fuzzypass.Scenario.from_json(f.read_text())
+    code, out, _ = run("plan", "--json", "--static", "--fis", builtin_path("paper"), str(f))
+    assert json.loads(out) == fuzzypass.plan(s, dynamic=False).to_dict()
+    code, out, _ = run("plan", "--json", "--radii", "2", "--angles", "5", str(f))
+    assert json.loads(out) == fuzzypass.plan(s, radii=2, angles=5).to_dict()
+
+
+def test_plan_table(tmp_path: Path) -> None:
+    f = write_scene(tmp_path, "s.json", 2)
+    code, out, _ = run("plan", str(f))
+    p = fuzzypass.plan(fuzzypass.Scenario.from_json(f.read_text()))
+    assert code == 0
+    assert f"best pass: to {p.best.receiver}" in out
+    assert out.count("\n") == 2 + len(p.options) + 1
+
+
+def test_bad_scene_does_not_stop_the_others(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    good = write_scene(tmp_path, "good.json", 1)
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"team": [{"id": 1, "x": 99, "y": 0}, {"id": 2, "x": 0, "y": 0}], "opponents": [], "possessor": 1}')
+    broken = tmp_path / "broken.json"
+    broken.write_text("{not json")
+    out = io.StringIO()
+    code = main(["plan", "--json", str(bad), str(good), str(broken), str(tmp_path / "missing.json")], stdout=out)
+    err = capsys.readouterr().err
+    assert code == 2
+    assert len(out.getvalue().splitlines()) == 1
+    lines = err.splitlines()
+    assert len(lines) == 3 and "Traceback" not in err
+    assert "bad.json: team[0].x: 99" in lines[0]
+    assert "broken.json" in lines[1] and "missing.json" in lines[2]
+
+
+def test_plan_plot_writes_png(tmp_path: Path) -> None:
+    f = write_scene(tmp_path, "s.json", 3)
+    g = write_scene(tmp_path, "t.json", 4)
+    code, _, _ = run("plan", str(f), "--plot", str(tmp_path / "one.png"))
+    assert code == 0 and (tmp_path / "one.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    code, _, _ = run("plan", str(f), str(g), "--plot", str(tmp_path / "many.png"))
+    assert (tmp_path / "many-1.png").exists() and (tmp_path / "many-2.png").exists()
+    assert not list(tmp_path.glob(".fuzzypass-*"))

@@ -25,15 +25,42 @@ from fuzzypass.fuzzy import (
     infer,
     load_system,
 )
+from fuzzypass.fuzzy import builtin_path
 from fuzzypass.fuzzy import dump as dump_fis
 from fuzzypass.fuzzy import dumps as dumps_fis
 from fuzzypass.fuzzy import load as load_fis
 from fuzzypass.fuzzy import loads as loads_fis
 
+from fuzzypass.planner import GradeMap, PassEvaluation, PassOption, Plan, evaluate_pass, grade_map, plan
+from fuzzypass.world import (
+    FIELD_PRESETS,
+    Field,
+    Preset,
+    Scenario,
+    ScenarioError,
+    Speeds,
+    random_scenario,
+)
+
 __version__ = "0.1.0"
 
 __all__ = [
     "COMPAT_MODES",
+    "FIELD_PRESETS",
+    "Field",
+    "GradeMap",
+    "PassEvaluation",
+    "PassOption",
+    "Plan",
+    "Preset",
+    "Scenario",
+    "ScenarioError",
+    "Speeds",
+    "builtin_path",
+    "evaluate_pass",
+    "grade_map",
+    "plan",
+    "random_scenario",
     "Explanation",
     "FisFormatError",
     "FuzzySystem",

@@ -14,6 +14,7 @@ Example:
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import sys
 from collections.abc import Callable, Sequence
@@ -32,6 +33,8 @@ from fuzzypass.fuzzy import (
     infer,
     load_system,
 )
+from fuzzypass.planner import Plan, plan
+from fuzzypass.world import Scenario, ScenarioError, random_scenario
 
 __all__ = ["UsageError", "main", "read_matrix"]
 
@@ -192,6 +195,94 @@ def _sparkline(curve: NDArray[np.float64], width: int = 50) -> str:
     return "".join(marks[int(round(v * (len(marks) - 1)))] for v in vals)
 
 
+def _plan_table(name: str, scene: Scenario, result: Plan) -> str:
+    head = (
+        f"{name}: possessor {result.possessor}, {len(result.options)} receivers, "
+        f"{'dynamic' if result.dynamic else 'static'} analysis"
+    )
+    cols = f"  {'rank':>4} {'receiver':>8} {'grade':>7} {'static':>7} {'pass point':>15} {'move':>6}"
+    cols += f" {'dist':>6} {'line':>6} {'recv':>6} {'goal':>6}"
+    lines = [head, cols]
+    for rank, o in enumerate(result.options, start=1):
+        i = o.inputs
+        point = f"({o.pass_point[0]:.2f}, {o.pass_point[1]:.2f})"
+        lines.append(
+            f"  {rank:>4} {o.receiver:>8} {o.grade:>7.3f} {o.static_grade:>7.3f} {point:>15} "
+            f"{o.move:>6.2f} {i['distance']:>6.2f} {i['line_danger']:>6.2f} "
+            f"{i['receiver_danger']:>6.2f} {i['goal_distance']:>6.2f}"
+        )
+    b = result.best
+    lines.append(
+        f"  best pass: to {b.receiver} at ({b.pass_point[0]:.2f}, {b.pass_point[1]:.2f}), "
+        f"grade {b.grade:.3f}"
+    )
+    del scene
+    return "\n".join(lines) + "\n"
+
+
+def _plot_name(base: str, index: int, count: int) -> str:
+    if count == 1:
+        return base
+    stem, ext = os.path.splitext(base)
+    return f"{stem}-{index + 1}{ext or '.png'}"
+
+
+def _cmd_plan(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
+    system = _system(args.fis)
+    if system.n_inputs != 4:
+        raise UsageError(f"{args.fis}: a pass system needs 4 inputs, this one has {system.n_inputs}")
+    if args.radii < 0 or args.angles < 0:
+        raise UsageError("--radii and --angles must be >= 0")
+    if args.plot:
+        from fuzzypass.plot import _pyplot
+
+        try:
+            _pyplot()
+        except ImportError as exc:
+            raise UsageError(str(exc)) from None
+    status = 0
+    err = sys.stderr
+    for index, path in enumerate(args.scenarios):
+        name = "<stdin>" if path == "-" else path
+        try:
+            scene = Scenario.from_json(_open_text(path, stdin))
+        except (UsageError, ScenarioError) as exc:
+            msg = str(exc) if isinstance(exc, UsageError) else f"{name}: {exc}"
+            err.write(f"fuzzypass: error: {msg}\n")
+            status = 2
+            continue
+        result = plan(scene, system, dynamic=not args.static, radii=args.radii, angles=args.angles)
+        if args.json:
+            out.write(json.dumps(result.to_dict(), allow_nan=False) + "\n")
+        else:
+            out.write(_plan_table(name, scene, result))
+        if args.plot:
+            from fuzzypass.plot import plot_plan, save_figure
+
+            target = _plot_name(args.plot, index, len(args.scenarios))
+            try:
+                save_figure(plot_plan(scene, result), target)
+            except OSError as exc:
+                raise UsageError(f"{target}: cannot write ({exc.strerror or exc})") from None
+        out.flush()
+    return status
+
+
+def _cmd_random(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
+    seed = args.seed
+    if seed is None:
+        seed = int(np.random.SeedSequence().generate_state(1)[0])
+        sys.stderr.write(f"fuzzypass: seed {seed}\n")
+    if seed < 0:
+        raise UsageError(f"--seed must be >= 0, got {seed}")
+    try:
+        scene = random_scenario(seed, args.preset, args.players)
+    except (ScenarioError, ValueError) as exc:
+        raise UsageError(str(exc)) from None
+    out.write(scene.to_json() + "\n")
+    return 0
+
+
 def _add_compat(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--compat",
@@ -237,6 +328,22 @@ def _build_parser() -> _Parser:
     p.add_argument("values", nargs="+", help="one value per input")
     _add_compat(p)
     p.set_defaults(handler=_cmd_fis_explain)
+
+    p = sub.add_parser("plan", help="plan the best pass of one or more scenario files")
+    p.add_argument("scenarios", nargs="+", help="scenario JSON files (- for standard input)")
+    p.add_argument("--json", action="store_true", help="one JSON object per scene, one per line")
+    p.add_argument("--static", action="store_true", help="static analysis only (no receiver motion)")
+    p.add_argument("--fis", default="paper", help=f"the fuzzy system: {', '.join(BUILTIN_SYSTEMS)} or a .fis path")
+    p.add_argument("--radii", type=int, default=4, help="candidate rings per receiver (default 4)")
+    p.add_argument("--angles", type=int, default=16, help="candidates per ring (default 16)")
+    p.add_argument("--plot", metavar="OUT.png", help="draw the planned scene (OUT-2.png, ... for more scenes)")
+    p.set_defaults(handler=_cmd_plan)
+
+    p = sub.add_parser("random", help="print a random scenario file (the paper's Random Positioning)")
+    p.add_argument("--preset", default="paper", help="field preset: paper, ssl-a or ssl-b")
+    p.add_argument("--players", type=int, default=None, help="players per side (default: the preset's)")
+    p.add_argument("--seed", type=int, default=None, help="random seed (default: a fresh one, printed on stderr)")
+    p.set_defaults(handler=_cmd_random)
 
     for add in _EXTRA_COMMANDS:
         add(sub)

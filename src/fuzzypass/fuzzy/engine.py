@@ -35,13 +35,14 @@ from __future__ import annotations
 
 import threading
 import weakref
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fuzzypass.fuzzy.membership import MEMBERSHIP, evaluate_term
+from fuzzypass.fuzzy.membership import MEMBERSHIP, MEMBERSHIP_OCTAVE, Params, evaluate_term
 from fuzzypass.fuzzy.norms import binary_norm, identity, reduce_norm
 from fuzzypass.fuzzy.system import FuzzySystem
 
@@ -61,8 +62,9 @@ IntArray = NDArray[np.intp]
 BoolArray = NDArray[np.bool_]
 CompatName = Literal["matlab", "octave", "fuzzylite"]
 
-# Elements of the largest temporary array of one chunk (about 32 MB of floats).
-_CHUNK_ELEMENTS = 1 << 22
+# Elements of the largest temporary array of one chunk (2 MB of floats: measured
+# fastest on large batches, 1.1 us/row against 3.1 us/row at 32 MB).
+_CHUNK_ELEMENTS = 1 << 18
 
 
 @dataclass(frozen=True)
@@ -75,7 +77,13 @@ class Compat:
         midpoints: Sample the centres of ``points`` equal cells instead of a
             ``linspace`` that includes both ends.
         trapezoid: Integrate with the trapezoid rule (else a plain sum).
-        nothing_fired: ``"midrange"`` or ``"nan"``.
+        nothing_fired: ``"midrange"`` (MATLAB: the middle of the output
+            range) or ``"nan"``. With ``"nan"`` an output no rule triggered
+            is NaN for Sugeno systems (Octave's ``evalfis`` raises an error
+            there) and, when ``min_firing`` is set, for every defuzzifier
+            (fuzzylite); otherwise a Mamdani output is what the defuzzifier
+            makes of the all-zero set (Octave: ``centroid`` NaN, ``mom`` the
+            middle, ``som`` / ``lom`` the ends, ``bisector`` an index).
         hedges: Fractional rule indices are Octave hedges.
         sugeno_merge: Merge Sugeno rules with the same output value with
             ``AggMethod`` before averaging (Octave).
@@ -83,8 +91,17 @@ class Compat:
             (fuzzylite).
         abs_som_lom: ``som`` / ``lom`` pick by absolute value (MATLAB).
         octave_bisector: ``bisector`` returns Octave's sample index.
-        plateau_mom: ``mom`` / ``som`` / ``lom`` look at the first plateau of
-            the maximum, with fuzzylite's tolerance.
+        plateau_mom: ``mom`` / ``som`` / ``lom`` compare memberships with
+            fuzzylite's tolerance: ``som`` is the first sample of the maximum,
+            ``mom`` the middle of its first plateau, ``lom`` its last sample.
+        octave_mf: Membership functions as Octave computes them
+            (:data:`~fuzzypass.fuzzy.membership.MEMBERSHIP_OCTAVE`: ``dsigmf``
+            is ``s1 - s2`` clipped to ``[0, 1]``, not ``|s1 - s2|``).
+        min_firing: A rule whose firing strength is below this is not
+            triggered: it adds no term, so a NOT consequent does not turn its
+            0 into 1, and an output that no rule triggered has no value
+            (fuzzylite: ``w > 0`` beyond its 1e-6 tolerance). 0 = every rule
+            takes part.
     """
 
     name: str
@@ -98,20 +115,27 @@ class Compat:
     abs_som_lom: bool = False
     octave_bisector: bool = False
     plateau_mom: bool = False
+    octave_mf: bool = False
+    min_firing: float = 0.0
 
 
 #: The three supported conventions.
 COMPAT_MODES: dict[str, Compat] = {
     "matlab": Compat("matlab", 101, False, False, "midrange", abs_som_lom=True),
     "octave": Compat(
-        "octave", 101, False, True, "nan", hedges=True, sugeno_merge=True, octave_bisector=True
+        "octave", 101, False, True, "nan", hedges=True, sugeno_merge=True, octave_bisector=True,
+        octave_mf=True,
     ),
     "fuzzylite": Compat(
-        "fuzzylite", 100, True, False, "nan", not_on_degree=True, plateau_mom=True
+        "fuzzylite", 100, True, False, "nan", not_on_degree=True, plateau_mom=True,
+        min_firing=1e-6,
     ),
-}
+}  # fmt: skip
 
-# fuzzylite compares memberships with this tolerance (fl::fuzzylite::macheps).
+# fuzzylite compares memberships with this tolerance (fl::fuzzylite::macheps): its
+# Op::isEq(a, b) is |a - b| < 1e-6, and the CLI triggers a rule only if Op::isGt(w, 0),
+# i.e. w >= 1e-6 (established against the fuzzylite 6.0 CLI: a rule firing 9.8e-7 adds
+# nothing, one firing 1.0001e-6 does).
 _FL_EPS = 1e-6
 
 
@@ -141,6 +165,10 @@ def output_samples(lo: float, hi: float, points: int, compat: str | Compat = "ma
     if c.midpoints:
         return lo + (np.arange(points) + 0.5) * ((hi - lo) / points)
     return np.linspace(lo, hi, points)
+
+
+def _mf_table(c: Compat) -> dict[str, Callable[[FloatArray, Params], FloatArray]]:
+    return MEMBERSHIP_OCTAVE if c.octave_mf else MEMBERSHIP
 
 
 def _split_index(idx: float) -> tuple[int, float, bool]:
@@ -286,7 +314,7 @@ def _set_curve(system: FuzzySystem, o: int, idx: float, y: FloatArray, compat: C
     """Membership curve over ``y`` of the consequent ``idx`` of output ``o`` (NOT and hedge applied)."""
     whole, hedge, neg = _split_index(idx)
     term = system.outputs[o].terms[whole - 1]
-    curve = MEMBERSHIP[term.kind](y, term.params)
+    curve = _mf_table(compat)[term.kind](y, term.params)
     if hedge:
         curve = curve**hedge
     if neg and not compat.not_on_degree:
@@ -406,8 +434,9 @@ def _memberships(cp: _Compiled, x: FloatArray) -> FloatArray:
     """(n_cols, n) degrees of every input term, then the identity rows 1, 0, NaN."""
     xt = x.T
     m = np.empty((cp.n_cols, x.shape[0]))
+    table = _mf_table(cp.compat)
     for g in cp.groups:
-        m[g.cols] = MEMBERSHIP[g.kind](xt[g.inputs], g.params)
+        m[g.cols] = table[g.kind](xt[g.inputs], g.params)
     m[-3] = 1.0
     m[-2] = 0.0
     m[-1] = np.nan
@@ -434,10 +463,28 @@ def _firing(cp: _Compiled, m: FloatArray) -> tuple[FloatArray, FloatArray]:
     return a, w * cp.weights[:, None]
 
 
+def _consequent_degrees(c: Compat, neg_degree: BoolArray, w: FloatArray) -> FloatArray:
+    """The degrees (R, n) that a Mamdani output's consequents receive from firing strengths (R, n)."""
+    # fuzzylite (established with its CLI): "then y is not B" hedges the rule's activation
+    # degree, 1 - w, but only for a triggered rule (w >= 1e-6); an untriggered rule adds no
+    # term at all, so its NOT never turns 0 into 1.
+    trig = w >= c.min_firing if c.min_firing > 0.0 else None
+    if neg_degree.any():
+        w = np.where(neg_degree[:, None], 1.0 - w, w)
+    if trig is not None:
+        w = np.where(trig, w, 0.0)
+    return w
+
+
+def _triggered(c: Compat, w: FloatArray) -> BoolArray:
+    """Rules (R, n) that take part, by their firing strengths (R, n)."""
+    return w >= c.min_firing if c.min_firing > 0.0 else w != 0.0
+
+
 def _aggregate_mamdani(cp: _Compiled, out: _MamdaniOut, w: FloatArray) -> FloatArray:
     """Aggregated output curves (n, P) from firing strengths (R, n)."""
     system = cp.system
-    w = np.where(out.neg_degree[:, None], 1.0 - w, w) if out.neg_degree.any() else w
+    w = _consequent_degrees(cp.compat, out.neg_degree, w)
     if out.grouped:
         if out.members.shape[0] == 0:
             return np.zeros((w.shape[1], out.y.size))
@@ -470,17 +517,21 @@ def _defuzz(cp: _Compiled, y: FloatArray, agg: FloatArray) -> FloatArray:
             return _bisector(c, y, agg)
     peak = agg.max(axis=1, keepdims=True)
     if c.plateau_mom:
-        # fuzzylite: first plateau of the maximum, memberships equal within its tolerance.
-        near = np.abs(agg - peak) <= _FL_EPS
+        # fuzzylite scans the samples once, comparing with its tolerance (|a - b| < 1e-6 is
+        # equal); established with its CLI on sets with two equal plateaus: som is the first
+        # sample of the maximum, mom the middle of the first plateau of the maximum, lom the
+        # last sample of the maximum on any plateau. (Its running maximum can drift by less
+        # than 1e-6 per sample on nearly flat slopes; comparing with the true maximum ignores that.)
+        near = np.abs(agg - peak) < _FL_EPS
         first = np.argmax(near, axis=1)
+        if method == "som":
+            return y[first]
+        if method == "lom":
+            return y[agg.shape[1] - 1 - np.argmax(near[:, ::-1], axis=1)]
         after = np.arange(agg.shape[1]) >= first[:, None]
         broken = np.cumsum(after & ~near, axis=1) > 0
         plateau = near & after & ~broken
         last = agg.shape[1] - 1 - np.argmax(plateau[:, ::-1], axis=1)
-        if method == "som":
-            return y[first]
-        if method == "lom":
-            return y[last]
         return (y[first] + y[last]) / 2.0
     at_max = agg == peak
     if method == "mom":
@@ -535,15 +586,17 @@ def _bisector(c: Compat, y: FloatArray, agg: FloatArray) -> FloatArray:
             lower, upper = new_lower, new_upper
         return mid.astype(float)
     if c.midpoints:
-        # fuzzylite: grow the left and right areas one cell at a time, the smaller side
-        # first, then weigh the two frontier points. Equivalent to a stable merge of the
-        # two cumulative sums; the left side takes the first `k` cells.
+        # fuzzylite: grow the left and right areas one cell at a time, the left one while
+        # leftArea <= rightArea within its tolerance (Op::isLE: left - right < 1e-6), then
+        # weigh the two frontier points. Equivalent to a merge of the two cumulative sums;
+        # the left side takes the first `k` cells.
         left_cum = np.concatenate([np.zeros((n, 1)), np.cumsum(agg, axis=1)], axis=1)  # (n, p+1)
         right_cum = np.concatenate([np.zeros((n, 1)), np.cumsum(agg[:, ::-1], axis=1)], axis=1)
-        # Left step i+1 is taken when left_cum[i] <= right_cum[j]; its merge rank is
-        # i + #{j : right_cum[j] < left_cum[i]}. The left count k is the number of
-        # left steps with rank < p.
-        less = (right_cum[:, None, :] < left_cum[:, :, None]).sum(axis=2)  # (n, p+1)
+        # Left step i+1 is taken in a state (i, j) with left_cum[i] - right_cum[j] < eps; as
+        # both sums grow, it comes after exactly the right steps j with
+        # left_cum[i] - right_cum[j] >= eps, at rank i + #{those j}. The left count k is the
+        # number of left steps with rank < p.
+        less = ((left_cum[:, :, None] - right_cum[:, None, :]) >= _FL_EPS).sum(axis=2)  # (n, p+1)
         rank = np.arange(p + 1) + less
         k = (rank[:, :p] < p).sum(axis=1)
         left_area = left_cum[np.arange(n), k]
@@ -572,9 +625,13 @@ def _sugeno(cp: _Compiled, out: _SugenoOut, x: FloatArray, w: FloatArray) -> tup
         with np.errstate(divide="ignore"):
             h = np.where(out.hedge > 0, h ** (1.0 / np.where(out.hedge > 0, out.hedge, 1.0)), h)
     if out.neg.any():
+        # Octave and fuzzylite: a NOT consequent gives the rule the height 1 - w, but only if
+        # the rule fired (Octave: w != 0, fuzzylite: w >= 1e-6); both established by running them.
         h = np.where(out.neg, 1.0 - h, h)
-        if c.sugeno_merge:  # Octave skips rules that did not fire
-            h = np.where(w == 0.0, 0.0, h)
+        if c.sugeno_merge or c.min_firing > 0.0:
+            h = np.where(_triggered(c, w), h, 0.0)
+    elif c.min_firing > 0.0:
+        h = np.where(w >= c.min_firing, h, 0.0)
     h = np.where(out.active, h, 0.0)
     if c.sugeno_merge:
         z = np.where(h == 0.0, 0.0, z)
@@ -636,18 +693,32 @@ def _infer_chunk_raw(cp: _Compiled, x: FloatArray) -> tuple[FloatArray, BoolArra
     y_out = np.empty((n, system.n_outputs))
     none = np.empty((n, system.n_outputs), dtype=bool)
     for o, var in enumerate(system.outputs):
+        c = cp.compat
         if system.type == "mamdani":
             out = cp.mamdani[o]
             agg = _aggregate_mamdani(cp, out, w)
             value = _defuzz(cp, out.y, agg)
             empty = ~(agg.sum(axis=1) > 0.0)
+            active = out.active
         else:
-            value, total = _sugeno(cp, cp.sugeno[o], x, w.T)
+            s_out = cp.sugeno[o]
+            value, total = _sugeno(cp, s_out, x, w.T)
             empty = ~(np.abs(total) > 0.0)
-        if cp.compat.nothing_fired == "midrange":
+            active = s_out.active
+            if c.nothing_fired == "nan" and c.min_firing == 0.0:
+                # Octave's evalfis stops with an error ("out of bound; value 1 out of bound
+                # 0") when no Sugeno rule is left (all heights 0): we give NaN there.
+                value = np.where(empty, np.nan, value)
+        if c.nothing_fired == "midrange":
             value = np.where(empty, (var.range[0] + var.range[1]) / 2.0, value)
-        elif cp.compat.name == "fuzzylite":
-            value = np.where(empty, np.nan, value)
+        elif c.min_firing > 0.0:
+            # fuzzylite: an output no rule triggered is NaN whatever the defuzzifier. If a rule
+            # triggered with degree 0 (NOT of w = 1), the defuzzifier sees the all-zero set:
+            # centroid, bisector and wtaver give NaN (0 / 0), wtsum 0, mom the middle of the
+            # range, som / lom its first / last sample (all established with its CLI).
+            fired = (_triggered(c, w) & active[:, None]).any(axis=0)
+            value = np.where(fired, value, np.nan)
+            empty |= ~fired
         y_out[:, o] = value
         none[:, o] = empty
     bad = np.isnan(x).any(axis=1)
@@ -794,7 +865,7 @@ def explain(
     if system.type == "mamdani":
         for o in range(system.n_outputs):
             out = cp.mamdani[o]
-            wo = np.where(out.neg_degree, 1.0 - w[:, 0], w[:, 0])
+            wo = _consequent_degrees(cp.compat, out.neg_degree, w)[:, 0]
             curves = np.zeros((len(system.rules), out.y.size))
             for r, rule in enumerate(system.rules):
                 if rule.consequent[o] != 0:

@@ -23,7 +23,9 @@ from numpy.typing import NDArray
 
 __all__ = [
     "MEMBERSHIP",
+    "MEMBERSHIP_OCTAVE",
     "dsigmf",
+    "dsigmf_clipped",
     "evaluate_term",
     "gauss2mf",
     "gaussmf",
@@ -163,6 +165,22 @@ def dsigmf(x: FloatArray, p: Params) -> FloatArray:
     return np.abs(sigmf(x, (p[0], p[1])) - sigmf(x, (p[2], p[3])))
 
 
+def dsigmf_clipped(x: FloatArray, p: Params) -> FloatArray:
+    """GNU Octave's ``dsigmf``: ``sigmf(a1, c1) - sigmf(a2, c2)`` clipped to ``[0, 1]``.
+
+    Octave's fuzzy-logic-toolkit 0.4.6 computes ``max(0, min(1, s1 - s2))`` where
+    MATLAB and fuzzylite take ``|s1 - s2|``; they differ where ``s2 > s1`` (e.g.
+    ``c1 > c2``). Used in ``octave`` mode.
+
+    Example:
+        >>> dsigmf_clipped(np.array([5.0]), (5, 2, 5, 7)).round(6)
+        array([0.99995])
+        >>> float(dsigmf_clipped(np.array([2.0]), (2, 2, 1, -2))[0]), round(float(dsigmf(np.array([2.0]), (2, 2, 1, -2))[0]), 6)
+        (0.0, 0.482014)
+    """
+    return np.clip(sigmf(x, (p[0], p[1])) - sigmf(x, (p[2], p[3])), 0.0, 1.0)
+
+
 def psigmf(x: FloatArray, p: Params) -> FloatArray:
     """Product of two sigmoids ``[a1 c1 a2 c2]``.
 
@@ -234,6 +252,15 @@ MEMBERSHIP: dict[str, Callable[[FloatArray, Params], FloatArray]] = {
     "smf": smf,
     "zmf": zmf,
     "pimf": pimf,
+}
+
+#: The membership functions as GNU Octave's fuzzy-logic-toolkit 0.4.6 computes them:
+#: the same as :data:`MEMBERSHIP` except ``dsigmf`` (see :func:`dsigmf_clipped`).
+#: Its ``smf``, ``zmf``, ``pimf`` (piecewise, for ``a < b <= c < d``) and ``gauss2mf``
+#: formulas were checked to be the ones above.
+MEMBERSHIP_OCTAVE: dict[str, Callable[[FloatArray, Params], FloatArray]] = {
+    **MEMBERSHIP,
+    "dsigmf": dsigmf_clipped,
 }
 
 

@@ -1,0 +1,155 @@
+"""fuzzypass benchmarks: figures and ratios, printed (``make bench``).
+
+Timings are medians of repeated runs on this machine; nothing here asserts a
+speed. Run ``python benchmarks/run.py --help`` for options.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import statistics
+import sys
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+import fuzzypass
+from fuzzypass.geometry import INPUT_NAMES
+from fuzzypass.memory import keep_freed_memory
+
+
+def median_time(fn: Callable[[], object], repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
+def bench_engine(rows: int) -> None:
+    s = fuzzypass.load_system("paper")
+    x = np.random.default_rng(0).uniform(0, [18, 6, 6, 18], size=(rows, 4))
+    fuzzypass.evaluate(s, x[:100])
+    for compat in ("matlab", "octave", "fuzzylite"):
+        t = median_time(lambda c=compat: fuzzypass.evaluate(s, x, compat=c), 5)
+        print(f"engine  {compat:<9} {rows:>7} rows: {t * 1e3:8.1f} ms  = {t / rows * 1e6:6.2f} us/row")
+
+
+def bench_plan(preset: str, scenes: int) -> float:
+    sc = [fuzzypass.random_scenario(i, preset) for i in range(scenes)]
+    fuzzypass.plan(sc[0])
+    times = []
+    for s in sc:
+        t = time.perf_counter()
+        fuzzypass.plan(s)
+        times.append(time.perf_counter() - t)
+    med = statistics.median(times)
+    p95 = float(np.percentile(times, 95))
+    n_recv = len(sc[0].team_ids) - 1
+    print(
+        f"plan    {preset:<6} {len(sc[0].team_ids)}v{len(sc[0].opponent_ids)} ({n_recv} receivers x 66 candidates, dynamic): "
+        f"median {med * 1e3:.3f} ms, p95 {p95 * 1e3:.3f} ms over {scenes} scenes"
+    )
+    return med
+
+
+def skfuzzy_evaluator() -> Callable[[np.ndarray], np.ndarray]:
+    """The paper's system built with scikit-fuzzy's control API, one compute() per row."""
+    import skfuzzy as fuzz
+    from skfuzzy import control as ctrl
+
+    system = fuzzypass.load_system("paper")
+    ants = []
+    for var in system.inputs:
+        lo, hi = var.range
+        a = ctrl.Antecedent(np.linspace(lo, hi, 181), var.name)
+        for t in var.terms:
+            fn = fuzz.trapmf if t.kind == "trapmf" else fuzz.trimf
+            a[t.name] = fn(a.universe, list(t.params))
+        ants.append(a)
+    out_var = system.outputs[0]
+    cons = ctrl.Consequent(np.linspace(*out_var.range, 101), out_var.name, defuzzify_method="centroid")
+    for t in out_var.terms:
+        cons[t.name] = fuzz.trimf(cons.universe, list(t.params))
+    rules = []
+    for r in system.rules:
+        expr = None
+        for a, idx, var in zip(ants, r.antecedent, system.inputs, strict=True):
+            if idx == 0:
+                continue
+            term = a[var.terms[int(idx) - 1].name]
+            expr = term if expr is None else expr & term
+        rules.append(ctrl.Rule(expr, cons[out_var.terms[int(r.consequent[0]) - 1].name]))
+    sim = ctrl.ControlSystemSimulation(ctrl.ControlSystem(rules), cache=False)
+
+    def evaluate(x: np.ndarray) -> np.ndarray:
+        out = np.empty(len(x))
+        for i, row in enumerate(x):  # what a scikit-fuzzy user writes: one compute() per pass
+            for name, v in zip(INPUT_NAMES, row, strict=True):
+                sim.input[name] = float(v)
+            sim.compute()
+            out[i] = sim.output[out_var.name]
+        return out
+
+    return evaluate
+
+
+def bench_vs_skfuzzy(preset: str, scenes: int, ours: float) -> None:
+    try:
+        sk = skfuzzy_evaluator()
+    except ImportError:
+        print("scikit-fuzzy not installed (pip install 'fuzzypass[bench]'): comparison skipped")
+        return
+    from fuzzypass.geometry import candidate_points, clip_inputs, pass_inputs
+
+    times = []
+    for i in range(scenes):
+        s = fuzzypass.random_scenario(i, preset)
+        t = time.perf_counter()
+        a = s.possessor_xy
+        _, b = s.receivers
+        cand = candidate_points(a, b, s.speeds.k)
+        valid = s.field.contains(cand)
+        valid[:, 0] = True
+        x = clip_inputs(pass_inputs(a, cand[valid], s.opponent_xy, s.field.goal, s.speeds.k))
+        grades = np.full(valid.shape, -np.inf)
+        grades[valid] = sk(x)
+        grades.max(axis=1).argmax()
+        times.append(time.perf_counter() - t)
+    med = statistics.median(times)
+    print(
+        f"plan    {preset:<6} same decisions with scikit-fuzzy as the evaluator: median {med * 1e3:.0f} ms "
+        f"over {scenes} scenes -> fuzzypass is {med / ours:,.0f}x faster"
+    )
+
+
+def bench_map(nx: int, ny: int) -> None:
+    s = fuzzypass.random_scenario(0)
+    fuzzypass.grade_map(s, nx, ny)
+    t = median_time(lambda: fuzzypass.grade_map(s, nx, ny), 20)
+    print(f"grade_map {nx} x {ny}: median {t * 1e3:.1f} ms")
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--scenes", type=int, default=1000, help="scenes per planner benchmark")
+    ap.add_argument("--sk-scenes", type=int, default=3, help="scenes for the scikit-fuzzy comparison")
+    ap.add_argument("--rows", type=int, default=200_000, help="rows for the engine benchmark")
+    ap.add_argument("--no-tuning", action="store_true", help="leave glibc's malloc settings alone")
+    args = ap.parse_args()
+    tuned = False if args.no_tuning else keep_freed_memory()
+    print(f"fuzzypass {fuzzypass.__version__}, numpy {np.__version__}, Python {platform.python_version()}, "
+          f"{platform.machine()}, malloc tuning {'on' if tuned else 'off'}")  # fmt: skip
+    bench_engine(args.rows)
+    for preset in ("paper", "ssl-a"):
+        ours = bench_plan(preset, args.scenes)
+        bench_vs_skfuzzy(preset, args.sk_scenes, ours)
+    bench_map(120, 80)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

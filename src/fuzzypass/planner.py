@@ -1,0 +1,354 @@
+"""The pass planner: the paper's static and dynamic analysis over a whole scene.
+
+For every teammate of the ball holder, :func:`plan` rates the pass to where the
+teammate stands (static analysis) and to every candidate reception point in the
+region it reaches before the ball (dynamic analysis, the Apollonius disk), and
+picks the best. All candidates of all receivers go through one batched
+evaluation of the fuzzy system.
+
+Example:
+    >>> import fuzzypass
+    >>> scene = fuzzypass.random_scenario(7)
+    >>> p = plan(scene)
+    >>> p.best.receiver in scene.team_ids, p.best.grade >= p.best.static_grade
+    (True, True)
+    >>> [o.grade for o in p.options] == sorted((o.grade for o in p.options), reverse=True)
+    True
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fuzzypass.fuzzy import FuzzySystem, infer, load_system
+from fuzzypass.geometry import INPUT_NAMES, candidate_points, clip_inputs, pass_inputs
+from fuzzypass.world import Scenario
+
+__all__ = [
+    "GradeMap",
+    "PassEvaluation",
+    "PassOption",
+    "Plan",
+    "evaluate_pass",
+    "grade_map",
+    "plan",
+]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+BoolArray = NDArray[np.bool_]
+
+
+def _system(system: FuzzySystem | None) -> FuzzySystem:
+    s = load_system("paper") if system is None else system
+    if s.n_inputs != 4 or s.n_outputs < 1:
+        raise ValueError(
+            f"a pass system needs 4 inputs ({', '.join(INPUT_NAMES)}) and an output; "
+            f"{s.name!r} has {s.n_inputs} inputs and {s.n_outputs} outputs"
+        )
+    return s
+
+
+def _ranges(system: FuzzySystem) -> FloatArray:
+    return np.array([v.range for v in system.inputs], dtype=float)
+
+
+def _grades(system: FuzzySystem, inputs: FloatArray, compat: str) -> FloatArray:
+    """Grades (N,) of unclipped inputs (N, 4): clipped to the universes, one batch."""
+    clipped = clip_inputs(inputs, _ranges(system))
+    return infer(system, clipped, compat=compat).outputs[:, 0]
+
+
+def _json_number(v: float) -> float | None:
+    """JSON has no infinity: an infinitely dangerous ratio is written as ``null``."""
+    return float(v) if math.isfinite(v) else None
+
+
+@dataclass(frozen=True)
+class PassOption:
+    """The planner's answer for one receiver.
+
+    Attributes:
+        receiver: The teammate's id.
+        grade: The dynamic grade (the static one with the dynamic analysis off).
+        static_grade: The grade of the pass to where the receiver stands.
+        pass_point: ``(x, y)`` where the ball is played.
+        move: How far the receiver moves to reach it, ``|BC|``.
+        inputs: The four unclipped inputs of the chosen pass point, by name.
+    """
+
+    receiver: int
+    grade: float
+    static_grade: float
+    pass_point: tuple[float, float]
+    move: float
+    inputs: dict[str, float]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON object of ``pass-model.md`` ("Plan output")."""
+        return {
+            "receiver": self.receiver,
+            "grade": _json_number(self.grade),
+            "static_grade": _json_number(self.static_grade),
+            "pass_point": [self.pass_point[0], self.pass_point[1]],
+            "move": self.move,
+            "inputs": {k: _json_number(v) for k, v in self.inputs.items()},
+        }
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A decision for one scene.
+
+    Attributes:
+        possessor: Id of the ball holder.
+        options: One :class:`PassOption` per teammate, best first.
+        dynamic: Whether the dynamic analysis ran.
+        receivers: (n,) receiver ids in scene order (the arrays below follow it).
+        candidates: (n, n_cand, 2) every candidate pass point (index 0 is ``B``).
+        valid: (n, n_cand) candidates on the field.
+        candidate_grades: (n, n_cand) their grades (``-inf`` where not valid).
+        disks: (n, 3) each receiver's Apollonius disk: centre x, centre y, radius.
+    """
+
+    possessor: int
+    options: tuple[PassOption, ...]
+    dynamic: bool
+    receivers: IntArray = field(repr=False)
+    candidates: FloatArray = field(repr=False)
+    valid: BoolArray = field(repr=False)
+    candidate_grades: FloatArray = field(repr=False)
+    disks: FloatArray = field(repr=False)
+
+    @property
+    def best(self) -> PassOption:
+        """The best pass: highest grade, ties to the lower id."""
+        return self.options[0]
+
+    def option(self, receiver: int) -> PassOption:
+        """The option of one receiver (``KeyError`` if it is not a receiver)."""
+        for o in self.options:
+            if o.receiver == receiver:
+                return o
+        raise KeyError(f"robot {receiver} is not a receiver in this plan")
+
+    def to_dict(self) -> dict[str, Any]:
+        """Exactly the plan JSON of ``pass-model.md``: possessor, best, options (best first)."""
+        options = [o.to_dict() for o in self.options]
+        return {"possessor": self.possessor, "best": options[0], "options": options}
+
+
+def plan(
+    scenario: Scenario,
+    system: FuzzySystem | None = None,
+    dynamic: bool = True,
+    radii: int = 4,
+    angles: int = 16,
+    *,
+    compat: str = "matlab",
+) -> Plan:
+    """Rate every pass of a scene and pick the best.
+
+    Args:
+        scenario: The scene.
+        system: A fuzzy system with the four inputs in order
+            (``distance, line_danger, receiver_danger, goal_distance``); the
+            paper's when ``None``. The first output is the grade.
+        dynamic: Run the dynamic analysis (candidates in the Apollonius disk).
+        radii: Rings of candidates ``n_r``.
+        angles: Candidates per ring ``n_a``.
+        compat: Engine conventions (``matlab`` by default).
+
+    Returns:
+        The :class:`Plan`.
+
+    Raises:
+        ValueError: A system without four inputs, or negative counts.
+
+    Example:
+        >>> import fuzzypass
+        >>> s = fuzzypass.Scenario.from_json('''{"team": [{"id": 1, "x": -4, "y": 0.5},
+        ...   {"id": 2, "x": 1, "y": 2}], "opponents": [{"id": 1, "x": 3, "y": -1}],
+        ...   "possessor": 1}''')
+        >>> p = plan(s)
+        >>> p.best.receiver, round(p.best.static_grade, 2), round(p.best.grade, 2)
+        (2, 18.0, 18.0)
+    """
+    sys_ = _system(system)
+    if radii < 0 or angles < 0:
+        raise ValueError(f"radii and angles must be >= 0, got {radii} and {angles}")
+    a = scenario.possessor_xy
+    ids, b = scenario.receivers
+    k = scenario.speeds.k
+    goal = scenario.field.goal
+    opp = scenario.opponent_xy
+    n = ids.shape[0]
+    if dynamic:
+        cand = candidate_points(a, b, k, radii, angles)  # (n, n_c, 2)
+        valid = scenario.field.contains(cand)
+        valid[:, 0] = True  # B itself: robots stand on the field
+    else:
+        cand = b[:, None, :].copy()
+        valid = np.ones((n, 1), dtype=bool)
+    inputs = pass_inputs(a, cand[valid], opp, goal, k)  # (V, 4) for the valid ones only
+    grades = np.full(valid.shape, -np.inf)
+    g = _grades(sys_, inputs, compat)
+    grades[valid] = np.where(np.isnan(g), -np.inf, g)
+    move = np.hypot(cand[..., 0] - b[:, None, 0], cand[..., 1] - b[:, None, 1])
+    # Highest grade; among equal grades the smallest move.
+    top = grades.max(axis=1, keepdims=True)
+    choice = np.argmin(np.where(grades == top, move, np.inf), axis=1)
+    rows = np.arange(n)
+    all_inputs = np.full((*valid.shape, 4), np.nan)
+    all_inputs[valid] = inputs
+    chosen_inputs = all_inputs[rows, choice]
+    dyn = grades[rows, choice]
+    static = grades[:, 0]
+    order = np.lexsort((ids, -dyn))  # grade descending, then lower id
+    options = tuple(
+        PassOption(
+            receiver=int(ids[i]),
+            grade=float(dyn[i]),
+            static_grade=float(static[i]),
+            pass_point=(float(cand[i, choice[i], 0]), float(cand[i, choice[i], 1])),
+            move=float(move[i, choice[i]]),
+            inputs=dict(zip(INPUT_NAMES, map(float, chosen_inputs[i]), strict=True)),
+        )
+        for i in order
+    )
+    if k > 1.0:
+        denom = k * k - 1.0
+        centre = b + (b - a) / denom
+        radius = k * np.hypot(b[:, 0] - a[0], b[:, 1] - a[1]) / denom
+        disks = np.column_stack([centre, radius])
+    else:  # pragma: no cover - scenarios guarantee k > 1
+        disks = np.column_stack([b, np.zeros(n)])
+    return Plan(
+        possessor=int(scenario.possessor),
+        options=options,
+        dynamic=dynamic,
+        receivers=ids.copy(),
+        candidates=cand,
+        valid=valid,
+        candidate_grades=grades,
+        disks=disks,
+    )
+
+
+@dataclass(frozen=True)
+class PassEvaluation:
+    """One pass, as the paper's Destination panel shows it.
+
+    Attributes:
+        receiver: The teammate's id.
+        pass_point: ``(x, y)``.
+        grade: Its grade.
+        inputs: The four unclipped inputs, by name.
+        clipped: The four inputs as the fuzzy system saw them, by name.
+        move: ``|BC|``.
+        reachable: Whether the receiver gets there no later than the ball
+            (``k |BC| <= |AC|``).
+    """
+
+    receiver: int
+    pass_point: tuple[float, float]
+    grade: float
+    inputs: dict[str, float]
+    clipped: dict[str, float]
+    move: float
+    reachable: bool
+
+
+def evaluate_pass(
+    scenario: Scenario,
+    receiver: int,
+    pass_point: ArrayLike | None = None,
+    system: FuzzySystem | None = None,
+    *,
+    compat: str = "matlab",
+) -> PassEvaluation:
+    """Grade one pass: to ``pass_point``, or to where ``receiver`` stands when ``None``.
+
+    Example:
+        >>> import fuzzypass
+        >>> s = fuzzypass.random_scenario(3)
+        >>> r = int(s.receivers[0][0])
+        >>> e = evaluate_pass(s, r)
+        >>> e.grade == plan(s).option(r).static_grade, e.move
+        (True, 0.0)
+    """
+    sys_ = _system(system)
+    ids, b = scenario.receivers
+    hits = np.flatnonzero(ids == receiver)
+    if hits.size == 0:
+        raise ValueError(
+            f"receiver: {receiver} is not a teammate of the possessor "
+            f"(receivers: {', '.join(map(str, ids.tolist()))})"
+        )
+    bi = b[hits[0]]
+    c = bi.copy() if pass_point is None else np.asarray(pass_point, dtype=float).reshape(2)
+    if not np.all(np.isfinite(c)):
+        raise ValueError(f"pass_point: {c.tolist()} is not finite")
+    a = scenario.possessor_xy
+    k = scenario.speeds.k
+    raw = pass_inputs(a, c[None, :], scenario.opponent_xy, scenario.field.goal, k)
+    clipped = clip_inputs(raw, _ranges(sys_))
+    grade = float(infer(sys_, clipped, compat=compat).outputs[0, 0])
+    move = float(np.hypot(*(c - bi)))
+    reach = k * move <= float(np.hypot(*(c - a))) + 1e-12
+    return PassEvaluation(
+        receiver=int(receiver),
+        pass_point=(float(c[0]), float(c[1])),
+        grade=grade,
+        inputs=dict(zip(INPUT_NAMES, map(float, raw[0]), strict=True)),
+        clipped=dict(zip(INPUT_NAMES, map(float, clipped[0]), strict=True)),
+        move=move,
+        reachable=bool(reach),
+    )
+
+
+@dataclass(frozen=True)
+class GradeMap:
+    """Grades of a pass from the possessor to every cell centre of a grid.
+
+    Attributes:
+        x: (nx,) cell-centre x coordinates.
+        y: (ny,) cell-centre y coordinates.
+        grades: (ny, nx) grade of the pass to ``(x[j], y[i])`` at ``grades[i, j]``.
+    """
+
+    x: FloatArray
+    y: FloatArray
+    grades: FloatArray
+
+
+def grade_map(
+    scenario: Scenario,
+    nx: int = 120,
+    ny: int = 80,
+    system: FuzzySystem | None = None,
+    *,
+    compat: str = "matlab",
+) -> GradeMap:
+    """The heatmap of pass grades over the field (one batched evaluation).
+
+    Example:
+        >>> import fuzzypass
+        >>> m = grade_map(fuzzypass.random_scenario(1), nx=12, ny=8)
+        >>> m.grades.shape, bool(m.grades.min() >= 0 and m.grades.max() <= 20)
+        ((8, 12), True)
+    """
+    if nx < 1 or ny < 1 or nx * ny > 4_000_000:
+        raise ValueError(f"grid size must be between 1x1 and 4,000,000 cells, got {nx}x{ny}")
+    sys_ = _system(system)
+    f = scenario.field
+    xs = (np.arange(nx) + 0.5) * (f.length / nx) - f.half_length
+    ys = (np.arange(ny) + 0.5) * (f.width / ny) - f.half_width
+    pts = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
+    inputs = pass_inputs(scenario.possessor_xy, pts, scenario.opponent_xy, f.goal, scenario.speeds.k)
+    return GradeMap(xs, ys, _grades(sys_, inputs, compat).reshape(ny, nx))
