@@ -25,7 +25,7 @@ $(VENV)/.bench-stamp: pyproject.toml | $(PY)
 	touch $@
 
 run: $(VENV)/.run-stamp
-	$(BIN)/fuzzypass fis explain src/fuzzypass/data/pass.fis 11 3 2 3
+	$(BIN)/fuzzypass random | $(BIN)/fuzzypass plan -
 
 deb-test-deps:
 	@missing=""; for p in $(DEB_TEST_PKGS); do \

@@ -67,7 +67,10 @@ def test_eval_200k_rows(tmp_path: Path) -> None:
 def test_show_lists_rules_in_words() -> None:
     code, out, _ = run("fis", "show", "paper")
     assert code == 0
-    assert "IF distance IS medium AND line_danger IS low AND receiver_danger IS low AND goal_distance IS near THEN pass_grade IS g20 (weight 1)" in out
+    assert (
+        "IF distance IS medium AND line_danger IS low AND receiver_danger IS low AND goal_distance IS near THEN pass_grade IS g20 (weight 1)"
+        in out
+    )
     assert out.count(" IF ") == 42
 
 
@@ -84,7 +87,11 @@ def test_explain_table() -> None:
     [
         (("fis", "eval", "missing.fis", "-"), "", "missing.fis: cannot read"),
         (("fis", "eval", "paper", "-"), "1 2 3\n", "<stdin>, line 1: expected 4 values"),
-        (("fis", "eval", "paper", "-"), "1 2 3 4\n1 x 3 4\n", "<stdin>, line 2: 'x' is not a number"),
+        (
+            ("fis", "eval", "paper", "-"),
+            "1 2 3 4\n1 x 3 4\n",
+            "<stdin>, line 2: 'x' is not a number",
+        ),
         (("fis", "eval", "paper", "-", "--compat", "excel"), "", "invalid choice: 'excel'"),
         (("fis", "eval", "paper", "-", "--points", "1"), "", "--points must be at least 2"),
         (("fis", "explain", "paper", "1", "2"), "", "expected 4 input values"),
@@ -101,7 +108,11 @@ def test_errors_exit_2_with_one_line(argv: tuple[str, ...], stdin: str, message:
 
 
 def test_bad_fis_names_file_and_line(tmp_path: Path) -> None:
-    text = Path(builtin_path("paper")).read_text().replace("MF2='medium':'trapmf',[2 5 8 11]", "MF2='medium':'trapmf',[2 5 8]")
+    text = (
+        Path(builtin_path("paper"))
+        .read_text()
+        .replace("MF2='medium':'trapmf',[2 5 8 11]", "MF2='medium':'trapmf',[2 5 8]")
+    )
     f = tmp_path / "broken.fis"
     f.write_text(text)
     code, _, err = run("fis", "show", str(f))
@@ -160,9 +171,9 @@ def test_plan_static_fis_and_candidates(tmp_path: Path) -> None:
     f = write_scene(tmp_path, "s.json", 4)
     s = fuzzypass.Scenario.from_json(f.read_text())
     code, out, _ = run("plan", "--json", "--static", "--fis", builtin_path("paper"), str(f))
-    assert json.loads(out) == fuzzypass.plan(s, dynamic=False).to_dict()
+    assert code == 0 and json.loads(out) == fuzzypass.plan(s, dynamic=False).to_dict()
     code, out, _ = run("plan", "--json", "--radii", "2", "--angles", "5", str(f))
-    assert json.loads(out) == fuzzypass.plan(s, radii=2, angles=5).to_dict()
+    assert code == 0 and json.loads(out) == fuzzypass.plan(s, radii=2, angles=5).to_dict()
 
 
 def test_plan_table(tmp_path: Path) -> None:
@@ -177,11 +188,16 @@ def test_plan_table(tmp_path: Path) -> None:
 def test_bad_scene_does_not_stop_the_others(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     good = write_scene(tmp_path, "good.json", 1)
     bad = tmp_path / "bad.json"
-    bad.write_text('{"team": [{"id": 1, "x": 99, "y": 0}, {"id": 2, "x": 0, "y": 0}], "opponents": [], "possessor": 1}')
+    bad.write_text(
+        '{"team": [{"id": 1, "x": 99, "y": 0}, {"id": 2, "x": 0, "y": 0}], "opponents": [], "possessor": 1}'
+    )
     broken = tmp_path / "broken.json"
     broken.write_text("{not json")
     out = io.StringIO()
-    code = main(["plan", "--json", str(bad), str(good), str(broken), str(tmp_path / "missing.json")], stdout=out)
+    code = main(
+        ["plan", "--json", str(bad), str(good), str(broken), str(tmp_path / "missing.json")],
+        stdout=out,
+    )
     err = capsys.readouterr().err
     assert code == 2
     assert len(out.getvalue().splitlines()) == 1

@@ -12,8 +12,16 @@ from fuzzypass.fuzzy import engine
 from fuzzypass.fuzzy.engine import evaluate, explain, infer
 from fuzzypass.fuzzy.system import FuzzySystem, Rule, Term, Variable
 
-X = Variable("x", (0.0, 10.0), (Term("low", "trimf", (0.0, 0.0, 10.0)), Term("high", "trimf", (0.0, 10.0, 10.0))))
-Y = Variable("y", (0.0, 10.0), (Term("small", "trimf", (0.0, 0.0, 10.0)), Term("big", "trimf", (0.0, 10.0, 10.0))))
+X = Variable(
+    "x",
+    (0.0, 10.0),
+    (Term("low", "trimf", (0.0, 0.0, 10.0)), Term("high", "trimf", (0.0, 10.0, 10.0))),
+)
+Y = Variable(
+    "y",
+    (0.0, 10.0),
+    (Term("small", "trimf", (0.0, 0.0, 10.0)), Term("big", "trimf", (0.0, 10.0, 10.0))),
+)
 TWO_RULES = (Rule((1,), (1,)), Rule((2,), (2,)))
 
 
@@ -73,7 +81,9 @@ def test_not_in_consequent() -> None:
     assert fl == pytest.approx(agg @ np.array([1.25, 3.75, 6.25, 8.75]) / agg.sum())
 
 
-@pytest.mark.parametrize(("method", "expected"), [("mom", 0.0), ("som", 0.0), ("lom", 0.0), ("bisector", 2.5)])
+@pytest.mark.parametrize(
+    ("method", "expected"), [("mom", 0.0), ("som", 0.0), ("lom", 0.0), ("bisector", 2.5)]
+)
 def test_other_defuzzifiers_matlab(method: str, expected: float) -> None:
     # the maximum .8 is only at y = 0; cumulative sums .8, 1.55 pass half of 2.5 at y = 2.5
     assert one(mamdani(defuzz_method=method), 2.0, points=5) == expected
@@ -110,8 +120,15 @@ def test_nan_input_gives_nan_output() -> None:
 def sugeno(rules: tuple[Rule, ...], **kw: object) -> FuzzySystem:
     lin = Variable("x", (0.0, 1.0), (Term("lin", "trimf", (0.0, 1.0, 1.0)),))
     x2 = Variable("x2", (0.0, 1.0), lin.terms)
-    out = Variable("z", (0.0, 10.0), (Term("five", "constant", (5.0,)), Term("zero", "constant", (0.0,)),
-                                      Term("line", "linear", (2.0, 0.0, 1.0))))
+    out = Variable(
+        "z",
+        (0.0, 10.0),
+        (
+            Term("five", "constant", (5.0,)),
+            Term("zero", "constant", (0.0,)),
+            Term("line", "linear", (2.0, 0.0, 1.0)),
+        ),
+    )
     return FuzzySystem("s", "sugeno", (lin, x2), (out,), rules, defuzz_method="wtaver").with_(**kw)
 
 
@@ -143,7 +160,9 @@ def test_octave_hedges() -> None:
 
 
 def test_several_outputs_and_a_zero_consequent() -> None:
-    y2 = Variable("y2", (0.0, 1.0), (Term("a", "trimf", (0.0, 0.0, 1.0)), Term("b", "trimf", (0.0, 1.0, 1.0))))
+    y2 = Variable(
+        "y2", (0.0, 1.0), (Term("a", "trimf", (0.0, 0.0, 1.0)), Term("b", "trimf", (0.0, 1.0, 1.0)))
+    )
     s = FuzzySystem("m", "mamdani", (X,), (Y, y2), (Rule((1,), (1, 0)), Rule((2,), (2, 2))))
     out = evaluate(s, [[2.0], [9.0]], points=5)
     single = evaluate(mamdani(), [[2.0], [9.0]], points=5)
@@ -249,7 +268,11 @@ def systems(draw: st.DrawFn) -> FuzzySystem:
 
 
 @settings(max_examples=150, deadline=None)
-@given(system=systems(), seed=st.integers(0, 2**32 - 1), compat=st.sampled_from(["matlab", "octave", "fuzzylite"]))
+@given(
+    system=systems(),
+    seed=st.integers(0, 2**32 - 1),
+    compat=st.sampled_from(["matlab", "octave", "fuzzylite"]),
+)
 def test_random_systems_stay_in_range(system: FuzzySystem, seed: int, compat: str) -> None:
     rng = np.random.default_rng(seed)
     lo = np.array([v.range[0] for v in system.inputs])

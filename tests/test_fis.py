@@ -957,16 +957,12 @@ def test_dump_into_missing_directory(tmp_path: Path) -> None:
 
 # --------------------------------------------------------------------------- property tests
 
-_NAME_CHARS = st.characters(
-    exclude_characters="'\r\n", exclude_categories=("Cs",), max_codepoint=0x2FFF
-)
+_NAME_CHARS = st.characters(exclude_characters="'\r\n", exclude_categories=("Cs",), max_codepoint=0x2FFF)
 names = st.text(_NAME_CHARS, max_size=10) | st.sampled_from(["pass grade", " x ", "a:b,[c]"])
 finite = st.floats(allow_nan=False, allow_infinity=False) | st.sampled_from(
     [0.1, 1 / 3, 1e-300, 5e-324, -0.0, 3.0, 2.0**60, 1e16]
 )
-_MAMDANI_KINDS = [
-    k for k, n in MEMBERSHIP_PARAM_COUNTS.items() if n is not None and k != "constant"
-]
+_MAMDANI_KINDS = [k for k, n in MEMBERSHIP_PARAM_COUNTS.items() if n is not None and k != "constant"]
 
 
 @st.composite
@@ -1127,9 +1123,7 @@ def test_octave_readfis_reads_written_file(tmp_path: Path) -> None:
     def expected(s: FuzzySystem) -> list[str]:
         lines = [f"{s.name}|{s.type}|{s.or_method}|{s.n_inputs}|{s.n_outputs}|{len(s.rules)}"]
         for v in s.inputs:
-            mfs = "".join(
-                f"{t.name}:{t.kind}:{''.join(f'{p:.17g} ' for p in t.params)};" for t in v.terms
-            )
+            mfs = "".join(f"{t.name}:{t.kind}:{''.join(f'{p:.17g} ' for p in t.params)};" for t in v.terms)
             lines.append(f"in|{v.name}|{v.range[0]:.17g} {v.range[1]:.17g}|{mfs}")
         for r in s.rules:
             ant = "".join(f"{i:.17g} " for i in r.antecedent)
@@ -1170,9 +1164,7 @@ def test_fuzzylite_reads_written_file_and_we_read_its_file(tmp_path: Path) -> No
         again = load(tmp_path / f"{name}2.fis")
         # fuzzylite writes a one-clause OR rule with connection 1 (the same rule)
         one_clause = tuple(
-            Rule(r.antecedent, r.consequent, r.weight, 1)
-            if sum(i != 0 for i in r.antecedent) <= 1
-            else r
+            Rule(r.antecedent, r.consequent, r.weight, 1) if sum(i != 0 for i in r.antecedent) <= 1 else r
             for r in system.rules
         )
         assert again == system.with_(version="6.0", rules=one_clause)

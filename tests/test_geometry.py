@@ -271,9 +271,7 @@ def test_line_danger_crisp_threshold(a: np.ndarray, c: np.ndarray, o: np.ndarray
 
 
 @given(a=point, b=point, o=point, k=st.one_of(st.just(3.0), speed_ratio))
-def test_receiver_danger_crisp_threshold(
-    a: np.ndarray, b: np.ndarray, o: np.ndarray, k: float
-) -> None:
+def test_receiver_danger_crisp_threshold(a: np.ndarray, b: np.ndarray, o: np.ndarray, k: float) -> None:
     """Static analysis (C = B): dangerous exactly when d_AB / d_BO > k (3 for k=3)."""
     d_bo = math.dist(b, o)
     assume(d_bo > 1e-9)

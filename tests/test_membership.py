@@ -76,7 +76,12 @@ def test_degrees_are_in_unit_interval(kind: str, raw: list[float], x: list[float
     if kind in ("gaussmf", "gbellmf") and params[0] == 0:
         params[0] = 1.0
     if kind == "gauss2mf":
-        params = [params[0] or 1.0, min(params[1], params[3]), params[2] or 1.0, max(params[1], params[3])]
+        params = [
+            params[0] or 1.0,
+            min(params[1], params[3]),
+            params[2] or 1.0,
+            max(params[1], params[3]),
+        ]
     y = MEMBERSHIP[kind](np.array(x), params)
     assert np.all((y >= 0) & (y <= 1))
 

@@ -35,7 +35,10 @@ INPUTS = {
     "type": "object",
     "required": ["distance", "line_danger", "receiver_danger", "goal_distance"],
     "additionalProperties": False,
-    "properties": {k: {"type": ["number", "null"]} for k in ["distance", "line_danger", "receiver_danger", "goal_distance"]},
+    "properties": {
+        k: {"type": ["number", "null"]}
+        for k in ["distance", "line_danger", "receiver_danger", "goal_distance"]
+    },
 }
 OPTION = {
     "type": "object",
@@ -54,7 +57,11 @@ PLAN_SCHEMA: dict[str, Any] = {
     "type": "object",
     "required": ["possessor", "best", "options"],
     "additionalProperties": False,
-    "properties": {"possessor": {"type": "integer"}, "best": OPTION, "options": {"type": "array", "items": OPTION, "minItems": 1}},
+    "properties": {
+        "possessor": {"type": "integer"},
+        "best": OPTION,
+        "options": {"type": "array", "items": OPTION, "minItems": 1},
+    },
 }
 
 

@@ -20,18 +20,25 @@ from fuzzypass.fuzzy import (
     Rule,
     Term,
     Variable,
+    builtin_path,
     evaluate,
     explain,
     infer,
     load_system,
 )
-from fuzzypass.fuzzy import builtin_path
 from fuzzypass.fuzzy import dump as dump_fis
 from fuzzypass.fuzzy import dumps as dumps_fis
 from fuzzypass.fuzzy import load as load_fis
 from fuzzypass.fuzzy import loads as loads_fis
-
-from fuzzypass.planner import GradeMap, PassEvaluation, PassOption, Plan, evaluate_pass, grade_map, plan
+from fuzzypass.planner import (
+    GradeMap,
+    PassEvaluation,
+    PassOption,
+    Plan,
+    evaluate_pass,
+    grade_map,
+    plan,
+)
 from fuzzypass.world import (
     FIELD_PRESETS,
     Field,
@@ -47,34 +54,34 @@ __version__ = "0.1.0"
 __all__ = [
     "COMPAT_MODES",
     "FIELD_PRESETS",
+    "Explanation",
     "Field",
+    "FisFormatError",
+    "FuzzySystem",
     "GradeMap",
+    "Inference",
     "PassEvaluation",
     "PassOption",
     "Plan",
     "Preset",
+    "Rule",
     "Scenario",
     "ScenarioError",
     "Speeds",
-    "builtin_path",
-    "evaluate_pass",
-    "grade_map",
-    "plan",
-    "random_scenario",
-    "Explanation",
-    "FisFormatError",
-    "FuzzySystem",
-    "Inference",
-    "Rule",
     "Term",
     "Variable",
     "__version__",
+    "builtin_path",
     "dump_fis",
     "dumps_fis",
     "evaluate",
+    "evaluate_pass",
     "explain",
+    "grade_map",
     "infer",
     "load_fis",
     "load_system",
     "loads_fis",
+    "plan",
+    "random_scenario",
 ]

@@ -1,4 +1,4 @@
-"""The ``fuzzypass`` command line.
+r"""The ``fuzzypass`` command line.
 
 Every user error (a bad file, a bad value) ends with one line on standard
 error naming the file, the line where there is one, and the problem, and exit
@@ -61,7 +61,7 @@ def _open_text(path: str, stdin: TextIO) -> str:
 
 
 def read_matrix(text: str, columns: int, source: str = "<input>") -> NDArray[np.float64]:
-    """Parse a whitespace-separated matrix the way Octave's ``load`` reads one.
+    r"""Parse a whitespace-separated matrix the way Octave's ``load`` reads one.
 
     ``%`` and ``#`` start comments; commas also separate values; blank lines
     are skipped. Every row must have ``columns`` values.
@@ -153,7 +153,7 @@ def _cmd_fis_show(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
 
 
 def _bar(v: float, width: int = 20) -> str:
-    n = int(round(max(0.0, min(1.0, v)) * width))
+    n = round(max(0.0, min(1.0, v)) * width)
     return "#" * n + "." * (width - n)
 
 
@@ -192,7 +192,7 @@ def _sparkline(curve: NDArray[np.float64], width: int = 50) -> str:
     marks = " .:-=+*#%@"
     idx = np.linspace(0, curve.size - 1, width).round().astype(int)
     vals = np.clip(curve[idx], 0.0, 1.0)
-    return "".join(marks[int(round(v * (len(marks) - 1)))] for v in vals)
+    return "".join(marks[round(v * (len(marks) - 1))] for v in vals)
 
 
 def _plan_table(name: str, scene: Scenario, result: Plan) -> str:
@@ -213,8 +213,7 @@ def _plan_table(name: str, scene: Scenario, result: Plan) -> str:
         )
     b = result.best
     lines.append(
-        f"  best pass: to {b.receiver} at ({b.pass_point[0]:.2f}, {b.pass_point[1]:.2f}), "
-        f"grade {b.grade:.3f}"
+        f"  best pass: to {b.receiver} at ({b.pass_point[0]:.2f}, {b.pass_point[1]:.2f}), grade {b.grade:.3f}"
     )
     del scene
     return "\n".join(lines) + "\n"
@@ -333,16 +332,27 @@ def _build_parser() -> _Parser:
     p.add_argument("scenarios", nargs="+", help="scenario JSON files (- for standard input)")
     p.add_argument("--json", action="store_true", help="one JSON object per scene, one per line")
     p.add_argument("--static", action="store_true", help="static analysis only (no receiver motion)")
-    p.add_argument("--fis", default="paper", help=f"the fuzzy system: {', '.join(BUILTIN_SYSTEMS)} or a .fis path")
+    p.add_argument(
+        "--fis",
+        default="paper",
+        help=f"the fuzzy system: {', '.join(BUILTIN_SYSTEMS)} or a .fis path",
+    )
     p.add_argument("--radii", type=int, default=4, help="candidate rings per receiver (default 4)")
     p.add_argument("--angles", type=int, default=16, help="candidates per ring (default 16)")
-    p.add_argument("--plot", metavar="OUT.png", help="draw the planned scene (OUT-2.png, ... for more scenes)")
+    p.add_argument(
+        "--plot", metavar="OUT.png", help="draw the planned scene (OUT-2.png, ... for more scenes)"
+    )
     p.set_defaults(handler=_cmd_plan)
 
     p = sub.add_parser("random", help="print a random scenario file (the paper's Random Positioning)")
     p.add_argument("--preset", default="paper", help="field preset: paper, ssl-a or ssl-b")
     p.add_argument("--players", type=int, default=None, help="players per side (default: the preset's)")
-    p.add_argument("--seed", type=int, default=None, help="random seed (default: a fresh one, printed on stderr)")
+    p.add_argument(
+        "--seed",
+        type=int,
+        default=None,
+        help="random seed (default: a fresh one, printed on stderr)",
+    )
     p.set_defaults(handler=_cmd_random)
 
     for add in _EXTRA_COMMANDS:
@@ -361,7 +371,9 @@ def main(
 
     Args:
         argv: Arguments without the program name (default: ``sys.argv[1:]``).
-        stdout, stderr, stdin: Streams (default: the process's).
+        stdout: Output stream (default: the process's).
+        stderr: Error stream (default: the process's).
+        stdin: Input stream (default: the process's).
     """
     from fuzzypass.memory import keep_freed_memory
 
@@ -387,4 +399,3 @@ def main(
 
 if __name__ == "__main__":  # pragma: no cover
     sys.exit(main())
-

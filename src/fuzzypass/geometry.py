@@ -172,9 +172,7 @@ def _check_apollonius_k(k: float) -> float:
     return kf
 
 
-def project_on_lines(
-    a: ArrayLike, c: ArrayLike, o: ArrayLike
-) -> tuple[FloatArray, FloatArray, FloatArray]:
+def project_on_lines(a: ArrayLike, c: ArrayLike, o: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Project every opponent on every pass line ``A -> C``.
 
     For each pass point ``C`` and opponent ``O``: ``t = ((O - A) . (C - A)) / |AC|^2``,
@@ -298,9 +296,7 @@ def goal_distance(c: ArrayLike, goal: ArrayLike) -> FloatArray:
     return result
 
 
-def pass_inputs(
-    a: ArrayLike, c: ArrayLike, o: ArrayLike, goal: ArrayLike, k: float = 3.0
-) -> FloatArray:
+def pass_inputs(a: ArrayLike, c: ArrayLike, o: ArrayLike, goal: ArrayLike, k: float = 3.0) -> FloatArray:
     """The four unclipped fuzzy inputs of every pass ``A -> C``.
 
     One pass over the arrays computes, in :data:`INPUT_NAMES` order:
@@ -403,9 +399,7 @@ def _ring_offsets(radii: int, angles: int) -> FloatArray:
     return offsets
 
 
-def candidate_points(
-    a: ArrayLike, b: ArrayLike, k: float, radii: int = 4, angles: int = 16
-) -> FloatArray:
+def candidate_points(a: ArrayLike, b: ArrayLike, k: float, radii: int = 4, angles: int = 16) -> FloatArray:
     """Candidate pass points of the dynamic analysis, all inside the Apollonius disk.
 
     For each receiver: ``B`` itself, the disk centre ``Q``, then

@@ -347,8 +347,8 @@ def grade_map(
         raise ValueError(f"grid size must be between 1x1 and 4,000,000 cells, got {nx}x{ny}")
     sys_ = _system(system)
     f = scenario.field
-    xs = (np.arange(nx) + 0.5) * (f.length / nx) - f.half_length
-    ys = (np.arange(ny) + 0.5) * (f.width / ny) - f.half_width
+    xs = np.asarray((np.arange(nx) + 0.5) * (f.length / nx) - f.half_length, dtype=np.float64)
+    ys = np.asarray((np.arange(ny) + 0.5) * (f.width / ny) - f.half_width, dtype=np.float64)
     pts = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
     inputs = pass_inputs(scenario.possessor_xy, pts, scenario.opponent_xy, f.goal, scenario.speeds.k)
     return GradeMap(xs, ys, _grades(sys_, inputs, compat).reshape(ny, nx))

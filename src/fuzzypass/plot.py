@@ -52,12 +52,19 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
 
     f = scenario.field
     fig, ax = plt.subplots(figsize=(9, 9 * f.width / f.length + 0.8), dpi=110)
-    ax.add_patch(Rectangle((-f.half_length, -f.half_width), f.length, f.width, fc="#35503a", ec="white", lw=2))
+    ax.add_patch(
+        Rectangle((-f.half_length, -f.half_width), f.length, f.width, fc="#35503a", ec="white", lw=2)
+    )
     ax.plot([0, 0], [-f.half_width, f.half_width], color="white", lw=1)
     ax.add_patch(Circle((0, 0), min(f.width, f.length) * 0.1, fill=False, ec="white", lw=1))
     for side in (-1, 1):
         gx = side * f.half_length
-        ax.plot([gx, gx], [-f.goal_width / 2, f.goal_width / 2], color="#ffd54f" if side > 0 else "white", lw=5)
+        ax.plot(
+            [gx, gx],
+            [-f.goal_width / 2, f.goal_width / 2],
+            color="#ffd54f" if side > 0 else "white",
+            lw=5,
+        )
     cmap = plt.get_cmap("RdYlGn")
     norm = Normalize(0, 20)
     a = scenario.possessor_xy
@@ -77,7 +84,13 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
         )  # fmt: skip
         b = scenario.team_xy[list(scenario.team_ids).index(opt.receiver)]
         if opt.move > 0:
-            ax.plot([b[0], opt.pass_point[0]], [b[1], opt.pass_point[1]], color="#90caf9", lw=1.2, ls=":")
+            ax.plot(
+                [b[0], opt.pass_point[0]],
+                [b[1], opt.pass_point[1]],
+                color="#90caf9",
+                lw=1.2,
+                ls=":",
+            )
         ax.text(opt.pass_point[0], opt.pass_point[1] + 0.25, f"{opt.grade:.1f}", color="white",
                 fontsize=8, ha="center", zorder=6)  # fmt: skip
     rr = max(scenario.robot_radius * 2.2, 0.15)
@@ -90,11 +103,11 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
     ax.add_patch(Circle((a[0] + rr, a[1] + rr * 0.3), rr * 0.45, fc="#ff9800", ec="black", zorder=6))
     sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
     fig.colorbar(sm, ax=ax, fraction=0.03, pad=0.02, label="pass grade")
-    best = plan.best
+    top = plan.best
     ax.set_title(
         title
-        or f"possessor {plan.possessor} -> {best.receiver}: grade {best.grade:.2f} "
-        f"(static {best.static_grade:.2f}), move {best.move:.2f} m"
+        or f"possessor {plan.possessor} -> {top.receiver}: grade {top.grade:.2f} "
+        f"(static {top.static_grade:.2f}), move {top.move:.2f} m"
     )
     ax.set_xlim(-f.half_length - 0.4, f.half_length + 0.4)
     ax.set_ylim(-f.half_width - 0.4, f.half_width + 0.4)
@@ -109,7 +122,8 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
         loc="upper left", fontsize=8, framealpha=0.8,
     )  # fmt: skip
     fig.tight_layout()
-    return fig
+    figure: Figure = fig
+    return figure
 
 
 def save_figure(fig: Figure, path: str | os.PathLike[str]) -> None:
@@ -131,4 +145,3 @@ def save_figure(fig: Figure, path: str | os.PathLike[str]) -> None:
         raise
     finally:
         _pyplot().close(fig)
-

@@ -160,9 +160,7 @@ class Field:
         for name in ("length", "width", "goal_width"):
             object.__setattr__(self, name, _positive(getattr(self, name), name))
         if self.goal_width > self.width:
-            raise ScenarioError(
-                "goal_width", f"{self.goal_width} is wider than the field ({self.width})"
-            )
+            raise ScenarioError("goal_width", f"{self.goal_width} is wider than the field ({self.width})")
 
     @property
     def goal(self) -> FloatArray:
@@ -305,9 +303,7 @@ def _check_side(side: str, ids: IntArray, xy: FloatArray, fld: Field, limit: int
         if not 0 <= rid <= _MAX_ID:
             raise ScenarioError(f"{side}[{i}].id", f"{rid} is not an id in [0, {_MAX_ID}]")
         if rid in seen:
-            raise ScenarioError(
-                f"{side}[{i}].id", f"duplicate id {rid} (also {side}[{seen[rid]}].id)"
-            )
+            raise ScenarioError(f"{side}[{i}].id", f"duplicate id {rid} (also {side}[{seen[rid]}].id)")
         seen[rid] = i
     bounds = (fld.half_length, fld.half_width)
     for axis, name in enumerate("xy"):
@@ -391,9 +387,7 @@ class Scenario:
         possessor = _integer(self.possessor, "possessor")
         set_(self, "possessor", possessor)
         if possessor not in team_ids.tolist():
-            raise ScenarioError(
-                "possessor", f"{possessor} is not the id of a team robot {team_ids.tolist()}"
-            )
+            raise ScenarioError("possessor", f"{possessor} is not the id of a team robot {team_ids.tolist()}")
         if len(team_ids) < 2:
             raise ScenarioError("team", f"no teammate to pass to (only the possessor {possessor})")
 
@@ -530,9 +524,7 @@ class Scenario:
             spec = _object(top["field"], "field", required=("length", "width", "goal_width"))
             preset, fld = None, _prefixed("field", lambda: Field(**spec))
         else:
-            raise ScenarioError(
-                "field", f"expected a preset name or an object, got {_show(top['field'])}"
-            )
+            raise ScenarioError("field", f"expected a preset name or an object, got {_show(top['field'])}")
         speeds = Speeds()
         if "speeds" in top:
             spec = _object(top["speeds"], "speeds", optional=("ball", "robot"))
@@ -720,6 +712,4 @@ def _non_overlapping(rng: np.random.Generator, fld: Field, count: int, radius: f
         if ok.any():
             result: FloatArray = scenes[int(np.argmax(ok))]
             return result
-    raise ScenarioError(
-        "players", f"could not place {count} robots on {fld} without overlaps; use fewer"
-    )
+    raise ScenarioError("players", f"could not place {count} robots on {fld} without overlaps; use fewer")

@@ -94,6 +94,11 @@ class Compat:
         plateau_mom: ``mom`` / ``som`` / ``lom`` compare memberships with
             fuzzylite's tolerance: ``som`` is the first sample of the maximum,
             ``mom`` the middle of its first plateau, ``lom`` its last sample.
+        symmetric_samples: Compute the ``linspace`` samples as Octave 7 does,
+            ``lo + i * step`` for the first half and ``hi - (P - 1 - i) * step``
+            for the second, so they are bit-identical to Octave's (``mom`` /
+            ``som`` / ``lom`` compare maxima that are equal in exact
+            arithmetic; a last-bit difference moves them).
         octave_mf: Membership functions as Octave computes them
             (:data:`~fuzzypass.fuzzy.membership.MEMBERSHIP_OCTAVE`: ``dsigmf``
             is ``s1 - s2`` clipped to ``[0, 1]``, not ``|s1 - s2|``).
@@ -115,6 +120,7 @@ class Compat:
     abs_som_lom: bool = False
     octave_bisector: bool = False
     plateau_mom: bool = False
+    symmetric_samples: bool = False
     octave_mf: bool = False
     min_firing: float = 0.0
 
@@ -124,7 +130,7 @@ COMPAT_MODES: dict[str, Compat] = {
     "matlab": Compat("matlab", 101, False, False, "midrange", abs_som_lom=True),
     "octave": Compat(
         "octave", 101, False, True, "nan", hedges=True, sugeno_merge=True, octave_bisector=True,
-        octave_mf=True,
+        symmetric_samples=True, octave_mf=True,
     ),
     "fuzzylite": Compat(
         "fuzzylite", 100, True, False, "nan", not_on_degree=True, plateau_mom=True,
@@ -164,6 +170,12 @@ def output_samples(lo: float, hi: float, points: int, compat: str | Compat = "ma
         raise ValueError(f"points must be at least 2, got {points}")
     if c.midpoints:
         return lo + (np.arange(points) + 0.5) * ((hi - lo) / points)
+    if c.symmetric_samples:
+        # Octave 7.3's linspace, checked bit for bit against it (numpy's differs in the
+        # last bit of about a quarter of the samples of the second half).
+        i = np.arange(points)
+        step = (hi - lo) / (points - 1)
+        return np.where(i < points // 2, lo + i * step, hi - (points - 1 - i) * step)
     return np.linspace(lo, hi, points)
 
 
@@ -347,9 +359,9 @@ def _compile_mamdani_output(system: FuzzySystem, compat: Compat, points: int, o:
         lists = [np.flatnonzero(group_of == g) for g in range(n_groups)]
         width = max((len(m) for m in lists), default=1)
         # Max is idempotent, so a group is padded by repeating its first rule.
-        members = np.array(
-            [np.r_[m, np.full(width - len(m), m[0])] for m in lists], dtype=np.intp
-        ).reshape(n_groups, width)
+        members = np.array([np.r_[m, np.full(width - len(m), m[0])] for m in lists], dtype=np.intp).reshape(
+            n_groups, width
+        )
         nz = curves[:n_groups] > 0.0  # (G, P)
         k = max(1, int(nz.sum(axis=0).max(initial=0)))
         # For each sample, the groups whose curve is positive there, padded with the
@@ -456,9 +468,7 @@ def _firing(cp: _Compiled, m: FloatArray) -> tuple[FloatArray, FloatArray]:
         w = reduce_norm(system.and_method, a, axis=1, octave_drastic=octave)
     else:
         w = np.empty((a.shape[0], a.shape[2]))
-        w[cp.and_rules] = reduce_norm(
-            system.and_method, a[cp.and_rules], axis=1, octave_drastic=octave
-        )
+        w[cp.and_rules] = reduce_norm(system.and_method, a[cp.and_rules], axis=1, octave_drastic=octave)
         w[cp.or_rules] = reduce_norm(system.or_method, a[cp.or_rules], axis=1, octave_drastic=octave)
     return a, w * cp.weights[:, None]
 
@@ -569,7 +579,9 @@ def _bisector(c: Compat, y: FloatArray, agg: FloatArray) -> FloatArray:
         # Octave 0.4.6 bisects on the trapezoid area of the first `mid` samples and
         # returns the 1-based sample index itself (a bug reproduced on purpose).
         h = np.diff(y)
-        cum = np.concatenate([np.zeros((n, 1)), np.cumsum(h * (agg[:, :-1] + agg[:, 1:]) / 2, axis=1)], axis=1)
+        cum = np.concatenate(
+            [np.zeros((n, 1)), np.cumsum(h * (agg[:, :-1] + agg[:, 1:]) / 2, axis=1)], axis=1
+        )
         left_area = cum + np.concatenate([h, [0.0]]) * agg / 2  # area of samples 1..mid, mid 1-based
         half = _trapz(agg, y) / 2
         lower = np.ones(n, dtype=np.intp)
@@ -672,8 +684,7 @@ def _as_rows(system: FuzzySystem, x: ArrayLike) -> FloatArray:
         arr = arr[None, :] if system.n_inputs > 1 or arr.size == 0 else arr[:, None]
     if arr.ndim != 2 or arr.shape[1] != system.n_inputs:
         raise ValueError(
-            f"inputs must have shape (N, {system.n_inputs}) for system {system.name!r}, "
-            f"got {np.shape(x)}"
+            f"inputs must have shape (N, {system.n_inputs}) for system {system.name!r}, got {np.shape(x)}"
         )
     return arr
 
@@ -767,9 +778,7 @@ def infer(
     y = np.empty((n, system.n_outputs))
     none = np.empty((n, system.n_outputs), dtype=bool)
     for start in range(0, n, chunk):  # bounded memory: one chunk of rows at a time
-        y[start : start + chunk], none[start : start + chunk] = _infer_chunk(
-            cp, rows[start : start + chunk]
-        )
+        y[start : start + chunk], none[start : start + chunk] = _infer_chunk(cp, rows[start : start + chunk])
     return Inference(y, none)
 
 

@@ -241,17 +241,13 @@ class _Reader:
                 current = self._header(line, lineno)
                 continue
             if current is None:
-                raise self.error(
-                    f"expected a section header such as [System] before {_show(line)}", lineno
-                )
+                raise self.error(f"expected a section header such as [System] before {_show(line)}", lineno)
             if current.kind == "rules":
                 current.rules.append((lineno, line))
                 continue
             m = _KEY_LINE.fullmatch(line)
             if m is None:
-                raise self.error(
-                    f"expected Key=value in {current.title}, got {_show(line)}", lineno
-                )
+                raise self.error(f"expected Key=value in {current.title}, got {_show(line)}", lineno)
             raw_key, value = m.group(1), m.group(2)
             key = self._key(current, raw_key, lineno)
             if key is None:
@@ -286,8 +282,7 @@ class _Reader:
             title = f"[{kind.capitalize()}{index}]"
         else:
             raise self.error(
-                f"unknown section {_show(line)} (expected [System], [InputN], [OutputN] "
-                "or [Rules])",
+                f"unknown section {_show(line)} (expected [System], [InputN], [OutputN] or [Rules])",
                 lineno,
             )
         first = self.sections.get((kind, index))
@@ -316,8 +311,7 @@ class _Reader:
                 return f"mf{index}"
         known = _SYSTEM_KEYS if section.kind == "system" else {**_VARIABLE_KEYS, "mfk": "MFk"}
         raise self.error(
-            f"unknown key {raw_key} in {section.title} (expected one of "
-            f"{', '.join(known.values())})",
+            f"unknown key {raw_key} in {section.title} (expected one of {', '.join(known.values())})",
             lineno,
         )
 
@@ -342,9 +336,7 @@ class _Reader:
     def _count(self, entry: _Entry, limit: int) -> int:
         value = entry.value
         if _COUNT.fullmatch(value) is None:
-            raise self.error(
-                f"expected a whole number for {entry.key}, got {_show(value)}", entry.line
-            )
+            raise self.error(f"expected a whole number for {entry.key}, got {_show(value)}", entry.line)
         count = int(value)
         if count > limit:
             raise self.error(
@@ -404,8 +396,7 @@ class _Reader:
         if value not in allowed:
             for_type = f" for a {sys_type} system" if key == "defuzzmethod" else ""
             raise self.error(
-                f"unknown {entry.key} {_show(value)}{for_type} (expected one of "
-                f"{', '.join(allowed)})",
+                f"unknown {entry.key} {_show(value)}{for_type} (expected one of {', '.join(allowed)})",
                 entry.line,
             )
         return value
@@ -463,9 +454,7 @@ class _Reader:
         self, count_entry: _Entry, role: str, count: int, sys_type: str, n_inputs: int
     ) -> tuple[Variable, ...]:
         if count == 0:
-            raise self.error(
-                f"{count_entry.key}=0: a system needs at least one {role}", count_entry.line
-            )
+            raise self.error(f"{count_entry.key}=0: a system needs at least one {role}", count_entry.line)
         for (kind, number), extra in self.sections.items():
             if kind == role and number > count:
                 raise self.error(f"{extra.title} but {count_entry.key}={count}", extra.line)
@@ -474,8 +463,7 @@ class _Reader:
             section = self.sections.get((role, index))
             if section is None:
                 raise self.error(
-                    f"{count_entry.key}={count} but there is no [{role.capitalize()}{index}] "
-                    "section",
+                    f"{count_entry.key}={count} but there is no [{role.capitalize()}{index}] section",
                     count_entry.line,
                 )
             variables.append(self._variable(section, role, sys_type, n_inputs))
@@ -548,8 +536,7 @@ class _Reader:
             extra = params[want:]
             if any(p != 0.0 for p in extra):
                 raise self.error(
-                    f"expected {want} parameters for {kind}, got {len(params)} "
-                    "(only zeros may pad the list)",
+                    f"expected {want} parameters for {kind}, got {len(params)} (only zeros may pad the list)",
                     line,
                 )
             params = params[:want]
@@ -578,9 +565,7 @@ class _Reader:
     ) -> tuple[Rule, ...]:
         section = self.sections.get(("rules", 0))
         if section is None:
-            raise self.error(
-                f"{count_entry.key}={count} but there is no [Rules] section", count_entry.line
-            )
+            raise self.error(f"{count_entry.key}={count} but there is no [Rules] section", count_entry.line)
         rules = []
         for i, (line, text) in enumerate(section.rules, start=1):
             if i > count:
@@ -606,18 +591,14 @@ class _Reader:
             raise self.error("unterminated rule weight: ')' is missing", line)
         head, tail = text[:opening], text[closing + 1 :].strip()
         if not tail.startswith(":"):
-            raise self.error(
-                f"expected ': <connection>' after the rule weight, as in '{example}'", line
-            )
+            raise self.error(f"expected ': <connection>' after the rule weight, as in '{example}'", line)
         parts = head.split(",")
         if len(parts) > 2:
             raise self.error(f"more than one ',' in the rule (expected '{example}')", line)
         if len(parts) == 2:
             ant, cons = parts[0].split(), parts[1].split()
             if len(ant) != n_in:
-                raise self.error(
-                    f"expected {n_in} antecedent indices (one per input), got {len(ant)}", line
-                )
+                raise self.error(f"expected {n_in} antecedent indices (one per input), got {len(ant)}", line)
             if len(cons) != n_out:
                 raise self.error(
                     f"expected {n_out} consequent indices (one per output), got {len(cons)}", line
@@ -638,17 +619,11 @@ class _Reader:
         if conn_text not in ("1", "2"):
             conn = self._number(conn_text, "the rule connection", line)
             if conn not in (1.0, 2.0):
-                raise self.error(
-                    f"expected the connection 1 (AND) or 2 (OR), got {_show(conn_text)}", line
-                )
+                raise self.error(f"expected the connection 1 (AND) or 2 (OR), got {_show(conn_text)}", line)
             conn_text = "1" if conn == 1.0 else "2"
         return Rule(
-            antecedent=tuple(
-                self._index(t, "input", v, line) for t, v in zip(ant, inputs, strict=True)
-            ),
-            consequent=tuple(
-                self._index(t, "output", v, line) for t, v in zip(cons, outputs, strict=True)
-            ),
+            antecedent=tuple(self._index(t, "input", v, line) for t, v in zip(ant, inputs, strict=True)),
+            consequent=tuple(self._index(t, "output", v, line) for t, v in zip(cons, outputs, strict=True)),
             weight=weight,
             connection=int(conn_text),
         )
@@ -787,9 +762,7 @@ def _fmt(x: float) -> str:
 
 def _quoted(text: str, what: str) -> str:
     if "'" in text or "\n" in text or "\r" in text:
-        raise FisFormatError(
-            f"{what} {text!r} cannot be written to a .fis file (quote or line end)"
-        )
+        raise FisFormatError(f"{what} {text!r} cannot be written to a .fis file (quote or line end)")
     return f"'{text}'"
 
 

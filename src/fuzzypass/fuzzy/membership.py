@@ -202,9 +202,7 @@ def smf(x: FloatArray, p: Params) -> FloatArray:
     x = _f(x)
     mid = (a + b) / 2.0
     with np.errstate(all="ignore"):
-        y = np.where(
-            x <= mid, 2.0 * ((x - a) / (b - a)) ** 2, 1.0 - 2.0 * ((x - b) / (b - a)) ** 2
-        )
+        y = np.where(x <= mid, 2.0 * ((x - a) / (b - a)) ** 2, 1.0 - 2.0 * ((x - b) / (b - a)) ** 2)
     y = np.where(x <= a, 0.0, np.where(x >= b, 1.0, y))
     y = np.where(a >= b, np.where(x >= mid, 1.0, 0.0), y)
     return _nan_through(x, y)
@@ -221,9 +219,7 @@ def zmf(x: FloatArray, p: Params) -> FloatArray:
     x = _f(x)
     mid = (a + b) / 2.0
     with np.errstate(all="ignore"):
-        y = np.where(
-            x <= mid, 1.0 - 2.0 * ((x - a) / (b - a)) ** 2, 2.0 * ((x - b) / (b - a)) ** 2
-        )
+        y = np.where(x <= mid, 1.0 - 2.0 * ((x - a) / (b - a)) ** 2, 2.0 * ((x - b) / (b - a)) ** 2)
     y = np.where(x <= a, 1.0, np.where(x >= b, 0.0, y))
     y = np.where(a >= b, np.where(x <= mid, 1.0, 0.0), y)
     return _nan_through(x, y)

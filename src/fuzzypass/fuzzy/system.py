@@ -24,13 +24,13 @@ import math
 from dataclasses import dataclass, field, replace
 
 __all__ = [
+    "AGG_METHODS",
     "AND_METHODS",
     "DEFUZZ_METHODS",
     "IMP_METHODS",
     "MEMBERSHIP_PARAM_COUNTS",
     "OR_METHODS",
     "SUGENO_DEFUZZ",
-    "AGG_METHODS",
     "FuzzySystem",
     "Rule",
     "SystemError_",
@@ -87,7 +87,7 @@ DEFUZZ_METHODS: tuple[str, ...] = ("centroid", "bisector", "mom", "som", "lom")
 SUGENO_DEFUZZ: tuple[str, ...] = ("wtaver", "wtsum")
 
 
-class SystemError_(ValueError):  # noqa: N801 - avoid shadowing the builtin SystemError
+class SystemError_(ValueError):
     """A fuzzy system description is inconsistent (raised by :meth:`FuzzySystem.validate`)."""
 
 
@@ -151,14 +151,10 @@ class Rule:
         """The rule in words, e.g. ``IF distance IS medium AND ... THEN pass_grade IS g20``."""
         joiner = " AND " if self.connection == 1 else " OR "
         parts = [
-            _clause(var, idx)
-            for var, idx in zip(system.inputs, self.antecedent, strict=True)
-            if idx != 0
+            _clause(var, idx) for var, idx in zip(system.inputs, self.antecedent, strict=True) if idx != 0
         ]
         outs = [
-            _clause(var, idx)
-            for var, idx in zip(system.outputs, self.consequent, strict=True)
-            if idx != 0
+            _clause(var, idx) for var, idx in zip(system.outputs, self.consequent, strict=True) if idx != 0
         ]
         weight = f"{self.weight:g}"
         return f"IF {joiner.join(parts) or 'TRUE'} THEN {', '.join(outs) or 'NOTHING'} (weight {weight})"
