@@ -205,11 +205,14 @@ def mirrored(s: Scenario) -> Scenario:
 @settings(max_examples=60, deadline=None)
 @given(s=scenes)
 def test_mirroring_in_y_changes_nothing(s: Scenario) -> None:
-    p, q = plan(s), plan(mirrored(s))
+    q_scene = mirrored(s)
+    p, q = plan(s), plan(q_scene)
     for a in p.options:
         b = q.option(a.receiver)
         assert b.static_grade == a.static_grade
         assert b.grade == pytest.approx(a.grade, abs=1e-9)
-        for name, v in a.inputs.items():
-            if b.grade == a.grade:
-                assert b.inputs[name] == pytest.approx(v, rel=1e-9, abs=1e-9)
+        # Several candidates may share the top grade, so compare the inputs of the static pass.
+        ia = evaluate_pass(s, a.receiver).inputs
+        ib = evaluate_pass(q_scene, a.receiver).inputs
+        for name, v in ia.items():
+            assert ib[name] == pytest.approx(v, rel=1e-9, abs=1e-12)

@@ -42,6 +42,7 @@ __all__ = [
     "inside_field",
     "line_danger",
     "pass_inputs",
+    "pass_inputs_many",
     "project_on_lines",
     "receiver_danger",
 ]
@@ -111,6 +112,36 @@ class _Passes:
         self.aox: FloatArray = self.ox - ax
         self.aoy: FloatArray = self.oy - ay
 
+    @classmethod
+    def many(cls, a: ArrayLike, c: ArrayLike, o: ArrayLike) -> _Passes:
+        """Passes of ``S`` scenes at once: passers (S, 2), points (S, ..., 2), opponents (S, m, 2)."""
+        a_ = np.asarray(a, dtype=np.float64)
+        c_ = np.asarray(c, dtype=np.float64)
+        o_ = np.asarray(o, dtype=np.float64)
+        n_s = a_.shape[0]
+        if a_.shape != (n_s, 2) or c_.shape[:1] != (n_s,) or c_.shape[-1] != 2:
+            raise ValueError(f"a must be (S, 2) and c (S, ..., 2), got {a_.shape} and {c_.shape}")
+        if o_.size == 0:
+            o_ = o_.reshape(n_s, 0, 2)
+        if o_.ndim != 3 or o_.shape[0] != n_s or o_.shape[2] != 2:
+            raise ValueError(f"o must have shape (S, m, 2), got {o_.shape}")
+        self = cls.__new__(cls)
+        self.batch = c_.shape[:-1]
+        per = int(np.prod(c_.shape[1:-1], dtype=np.int64))
+        flat = c_.reshape(-1, 2)
+        ax = np.repeat(a_[:, 0], per)
+        ay = np.repeat(a_[:, 1], per)
+        self.cx = np.ascontiguousarray(flat[:, 0])
+        self.cy = np.ascontiguousarray(flat[:, 1])
+        self.acx = self.cx - ax
+        self.acy = self.cy - ay
+        self.l2 = self.acx * self.acx + self.acy * self.acy
+        self.ox = np.repeat(o_[:, :, 0].T, per, axis=1)
+        self.oy = np.repeat(o_[:, :, 1].T, per, axis=1)
+        self.aox = self.ox - ax
+        self.aoy = self.oy - ay
+        return self
+
     def dot_cross(self) -> tuple[FloatArray, FloatArray]:
         """``AC . AO`` and ``AC x AO``, shape ``(m, N)``.
 
@@ -147,7 +178,8 @@ class _Passes:
         dy = self.oy - self.cy
         dy *= dy
         d2 += dy
-        nearest: FloatArray = np.sqrt(np.minimum.reduce(d2, axis=0, initial=np.inf))
+        # fmin: a NaN row (an absent opponent in a padded batch) never counts.
+        nearest: FloatArray = np.sqrt(np.fmin.reduce(d2, axis=0, initial=np.inf))
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             ratio: FloatArray = np.where(nearest > 0.0, length / nearest, np.inf)
         ratio *= scale
@@ -319,7 +351,40 @@ def pass_inputs(a: ArrayLike, c: ArrayLike, o: ArrayLike, goal: ArrayLike, k: fl
     """
     scale = _danger_scale(k)
     g = _point(goal, "goal")
-    p = _Passes(a, c, o)
+    return _inputs(_Passes(a, c, o), g, scale)
+
+
+def pass_inputs_many(
+    a: ArrayLike, c: ArrayLike, o: ArrayLike, goal: ArrayLike, k: float = 3.0
+) -> FloatArray:
+    """:func:`pass_inputs` for many scenes at once (the same formulas, one batch).
+
+    Args:
+        a: Passers, shape ``(S, 2)``, one per scene.
+        c: Pass points, shape ``(S, ..., 2)``.
+        o: Opponents, shape ``(S, m, 2)``; rows of NaN are absent opponents
+            (scenes with fewer opponents are padded so).
+        goal: Goal centre, shape ``(2,)``.
+        k: Ball speed over robot speed (> 0), the same for all scenes.
+
+    Returns:
+        Inputs, shape ``(S, ..., 4)``; row ``s`` equals ``pass_inputs(a[s], c[s], o[s])``.
+
+    Example:
+        >>> a = np.array([[0.0, 0.0], [1.0, 1.0]])
+        >>> c = np.array([[[3.0, 4.0]], [[4.0, 5.0]]])
+        >>> o = np.array([[[1.5, 2.0]], [[np.nan, np.nan]]])
+        >>> pass_inputs_many(a, c, o, goal=(7.5, 0))
+        array([[[5.        ,        inf, 2.        , 6.02079729]],
+        <BLANKLINE>
+               [[5.        , 0.        , 0.        , 6.10327781]]])
+    """
+    scale = _danger_scale(k)
+    g = _point(goal, "goal")
+    return _inputs(_Passes.many(a, c, o), g, scale)
+
+
+def _inputs(p: _Passes, g: FloatArray, scale: float) -> FloatArray:
     out = np.empty((p.l2.shape[0], 4))
     length = np.sqrt(p.l2)
     out[:, 0] = length
@@ -363,7 +428,7 @@ def apollonius_disk(a: ArrayLike, b: ArrayLike, k: float) -> tuple[FloatArray, F
     ``|AB| / 8`` beyond ``B`` and ``rho = 3 |AB| / 8``).
 
     Args:
-        a: Passer, shape ``(2,)``.
+        a: Passer, shape ``(2,)``, or passers ``(..., 2)`` broadcasting against ``b``.
         b: Receivers, shape ``(..., 2)``.
         k: Ball speed over robot speed, ``> 1``.
 
@@ -379,7 +444,7 @@ def apollonius_disk(a: ArrayLike, b: ArrayLike, k: float) -> tuple[FloatArray, F
                [ 0. , -4.5]]), array([3. , 1.5]))
     """
     kf = _check_apollonius_k(k)
-    a_ = _point(a, "a")
+    a_ = _points(a, "a")  # (2,) or one passer per receiver, broadcasting against b
     b_ = _points(b, "b")
     ab = b_ - a_
     inv = 1.0 / (kf * kf - 1.0)
@@ -409,7 +474,7 @@ def candidate_points(a: ArrayLike, b: ArrayLike, k: float, radii: int = 4, angle
     with :func:`inside_field`.
 
     Args:
-        a: Passer, shape ``(2,)``.
+        a: Passer, shape ``(2,)``, or passers ``(..., 2)`` broadcasting against ``b``.
         b: Receivers, shape ``(..., 2)``.
         k: Ball speed over robot speed, ``> 1``.
         radii: Number of rings ``n_r >= 0``.

@@ -26,14 +26,23 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fuzzypass.fuzzy import FuzzySystem, infer, load_system
-from fuzzypass.geometry import INPUT_NAMES, candidate_points, clip_inputs, pass_inputs
-from fuzzypass.world import Scenario
+from fuzzypass.geometry import (
+    INPUT_NAMES,
+    apollonius_disk,
+    candidate_points,
+    clip_inputs,
+    pass_inputs,
+    pass_inputs_many,
+)
+from fuzzypass.world import Field, Scenario
 
 __all__ = [
+    "Decision",
     "GradeMap",
     "PassEvaluation",
     "PassOption",
     "Plan",
+    "decide",
     "evaluate_pass",
     "grade_map",
     "plan",
@@ -180,63 +189,156 @@ def plan(
         (2, 18.0, 18.0)
     """
     sys_ = _system(system)
-    if radii < 0 or angles < 0:
-        raise ValueError(f"radii and angles must be >= 0, got {radii} and {angles}")
-    a = scenario.possessor_xy
     ids, b = scenario.receivers
-    k = scenario.speeds.k
-    goal = scenario.field.goal
-    opp = scenario.opponent_xy
-    n = ids.shape[0]
-    if dynamic:
-        cand = candidate_points(a, b, k, radii, angles)  # (n, n_c, 2)
-        valid = scenario.field.contains(cand)
-        valid[:, 0] = True  # B itself: robots stand on the field
-    else:
-        cand = b[:, None, :].copy()
-        valid = np.ones((n, 1), dtype=bool)
-    inputs = pass_inputs(a, cand[valid], opp, goal, k)  # (V, 4) for the valid ones only
-    grades = np.full(valid.shape, -np.inf)
-    g = _grades(sys_, inputs, compat)
-    grades[valid] = np.where(np.isnan(g), -np.inf, g)
-    move = np.hypot(cand[..., 0] - b[:, None, 0], cand[..., 1] - b[:, None, 1])
-    # Highest grade; among equal grades the smallest move.
-    top = grades.max(axis=1, keepdims=True)
-    choice = np.argmin(np.where(grades == top, move, np.inf), axis=1)
-    rows = np.arange(n)
-    all_inputs = np.full((*valid.shape, 4), np.nan)
-    all_inputs[valid] = inputs
-    chosen_inputs = all_inputs[rows, choice]
-    dyn = grades[rows, choice]
-    static = grades[:, 0]
-    order = np.lexsort((ids, -dyn))  # grade descending, then lower id
+    d = decide(
+        scenario.possessor_xy[None, :],
+        b[None],
+        scenario.opponent_xy[None],
+        scenario.field,
+        scenario.speeds.k,
+        sys_,
+        dynamic=dynamic,
+        radii=radii,
+        angles=angles,
+        compat=compat,
+    )
+    choice = d.choice[0]
+    cand = d.candidates[0]
+    order = np.lexsort((ids, -d.grade[0]))  # grade descending, then lower id
     options = tuple(
         PassOption(
             receiver=int(ids[i]),
-            grade=float(dyn[i]),
-            static_grade=float(static[i]),
+            grade=float(d.grade[0, i]),
+            static_grade=float(d.static_grade[0, i]),
             pass_point=(float(cand[i, choice[i], 0]), float(cand[i, choice[i], 1])),
-            move=float(move[i, choice[i]]),
-            inputs=dict(zip(INPUT_NAMES, map(float, chosen_inputs[i]), strict=True)),
+            move=float(d.move[0, i, choice[i]]),
+            inputs=dict(zip(INPUT_NAMES, map(float, d.inputs[0, i, choice[i]]), strict=True)),
         )
         for i in order
     )
-    if k > 1.0:
-        denom = k * k - 1.0
-        centre = b + (b - a) / denom
-        radius = k * np.hypot(b[:, 0] - a[0], b[:, 1] - a[1]) / denom
-        disks = np.column_stack([centre, radius])
-    else:  # pragma: no cover - scenarios guarantee k > 1
-        disks = np.column_stack([b, np.zeros(n)])
     return Plan(
         possessor=int(scenario.possessor),
         options=options,
         dynamic=dynamic,
         receivers=ids.copy(),
         candidates=cand,
+        valid=d.valid[0],
+        candidate_grades=d.grades[0],
+        disks=d.disks[0],
+    )
+
+
+@dataclass(frozen=True)
+class Decision:
+    """The planner's arrays for ``S`` scenes of ``n`` receivers and ``n_c`` candidates each.
+
+    Attributes:
+        candidates: (S, n, n_c, 2) candidate pass points (index 0: the receiver).
+        valid: (S, n, n_c) candidates on the field.
+        inputs: (S, n, n_c, 4) unclipped inputs (NaN where not valid).
+        grades: (S, n, n_c) grades (``-inf`` where not valid).
+        move: (S, n, n_c) distance from the receiver to each candidate.
+        choice: (S, n) index of each receiver's chosen candidate.
+        grade: (S, n) dynamic grade (of the chosen candidate).
+        static_grade: (S, n) grade of the pass to the receiver's spot.
+        best: (S,) index of the best receiver (highest grade, ties: first index).
+        disks: (S, n, 3) Apollonius disks: centre x, centre y, radius.
+    """
+
+    candidates: FloatArray
+    valid: BoolArray
+    inputs: FloatArray
+    grades: FloatArray
+    move: FloatArray
+    choice: IntArray
+    grade: FloatArray
+    static_grade: FloatArray
+    best: IntArray
+    disks: FloatArray
+
+    def pass_points(self) -> FloatArray:
+        """(S, n, 2) each receiver's chosen pass point."""
+        s, n = self.choice.shape
+        return self.candidates[np.arange(s)[:, None], np.arange(n)[None, :], self.choice]
+
+
+def decide(
+    a: ArrayLike,
+    b: ArrayLike,
+    o: ArrayLike,
+    field: Field,
+    k: float,
+    system: FuzzySystem | None = None,
+    *,
+    dynamic: bool = True,
+    radii: int = 4,
+    angles: int = 16,
+    compat: str = "matlab",
+) -> Decision:
+    """The planner over many scenes of the same shape at once (what :func:`plan` runs).
+
+    Receivers are in array order; ``best`` breaks ties by the lower index, so
+    order receivers by id to get :func:`plan`'s choice.
+
+    Args:
+        a: (S, 2) ball holders.
+        b: (S, n, 2) receivers.
+        o: (S, m, 2) opponents (NaN rows: absent).
+        field: The field (candidates off it are dropped).
+        k: Ball speed over robot speed (> 1).
+        system: The fuzzy system (the paper's when ``None``).
+        dynamic: Run the dynamic analysis.
+        radii: Candidate rings.
+        angles: Candidates per ring.
+        compat: Engine conventions.
+
+    Returns:
+        The :class:`Decision` arrays.
+
+    Example:
+        >>> import fuzzypass
+        >>> s = fuzzypass.random_scenario(0)
+        >>> ids, b = s.receivers
+        >>> d = decide(s.possessor_xy[None], b[None], s.opponent_xy[None], s.field, s.speeds.k)
+        >>> int(ids[d.best[0]]) == fuzzypass.plan(s).best.receiver
+        True
+    """
+    sys_ = _system(system)
+    if radii < 0 or angles < 0:
+        raise ValueError(f"radii and angles must be >= 0, got {radii} and {angles}")
+    a_ = np.asarray(a, dtype=float)
+    b_ = np.asarray(b, dtype=float)
+    n_s, n = b_.shape[:2]
+    if dynamic:
+        cand = candidate_points(a_[:, None, :], b_, k, radii, angles)  # (S, n, n_c, 2)
+        valid = field.contains(cand)
+        valid[:, :, 0] = True  # B itself: robots stand on the field
+    else:
+        cand = b_[:, :, None, :].copy()
+        valid = np.ones((n_s, n, 1), dtype=bool)
+    inputs = pass_inputs_many(a_, cand, o, field.goal, k)  # (S, n, n_c, 4)
+    grades = np.full(valid.shape, -np.inf)
+    g = _grades(sys_, inputs[valid], compat)  # one evaluation for every valid candidate
+    grades[valid] = np.where(np.isnan(g), -np.inf, g)
+    inputs[~valid] = np.nan
+    move = np.hypot(cand[..., 0] - b_[:, :, None, 0], cand[..., 1] - b_[:, :, None, 1])
+    # Highest grade; among equal grades the smallest move.
+    top = grades.max(axis=2, keepdims=True)
+    choice = np.argmin(np.where(grades == top, move, np.inf), axis=2)
+    grade = top[..., 0]
+    best = np.argmax(grade, axis=1)  # first maximum: the lower index
+    centre, radius = apollonius_disk(a_[:, None, :], b_, k)
+    return Decision(
+        candidates=cand,
         valid=valid,
-        candidate_grades=grades,
-        disks=disks,
+        inputs=inputs,
+        grades=grades,
+        move=move,
+        choice=choice,
+        grade=grade,
+        static_grade=grades[:, :, 0].copy(),
+        best=best,
+        disks=np.concatenate([centre, radius[..., None]], axis=-1),
     )
 
 

@@ -210,7 +210,7 @@ class _MamdaniOut:
     grouped: bool
     # grouped (max aggregation): rules with the same consequent merged
     members: IntArray  # (G, L) rules of each group, padded by repeating a member
-    neg_degree: BoolArray  # (R,) fuzzylite NOT on degree
+    not_count: IntArray  # (R,) fuzzylite: NOTs applied to the degree, see _not_counts
     sparse_idx: IntArray  # (P, K) groups positive at each point (pads have curve 0)
     sparse_curve: FloatArray  # (P, K)
     # dense (other aggregations): one curve per rule
@@ -226,6 +226,7 @@ class _SugenoOut:
     active: BoolArray  # (R,)
     neg: BoolArray  # (R,)
     hedge: FloatArray  # (R,) 0 = none
+    not_count: IntArray  # (R,) fuzzylite: NOTs applied to the degree, see _not_counts
 
 
 @dataclass(frozen=True)
@@ -300,7 +301,7 @@ def _compile(system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
             else:
                 per_row = max(per_row, n_rules * points)
         else:
-            s_out = _compile_sugeno_output(system, o)
+            s_out = _compile_sugeno_output(system, compat, o)
             sugeno.append(s_out)
             per_row = max(per_row, n_rules * n_rules if compat.sugeno_merge else n_rules)
         del var
@@ -334,12 +335,29 @@ def _set_curve(system: FuzzySystem, o: int, idx: float, y: FloatArray, compat: C
     return np.asarray(curve, dtype=float)
 
 
+def _not_counts(system: FuzzySystem, compat: Compat, o: int) -> IntArray:
+    """How many times fuzzylite negates each rule's degree before it reaches output ``o``.
+
+    fuzzylite 6.0 applies a consequent's hedges to the rule's activation degree in
+    place, so a NOT on one output carries over to the outputs after it in the same
+    rule (``1, -1 1`` gives ``y1`` 1 - w and ``y2`` 1 - w too; ``1, -1 -1`` gives
+    ``y2`` 1 - (1 - w)). Established with its CLI. 0 everywhere in other modes.
+    """
+    counts = [
+        sum(1 for c in rule.consequent[: o + 1] if c < 0)
+        if compat.not_on_degree and rule.consequent[o] != 0
+        else 0
+        for rule in system.rules
+    ]
+    return np.array(counts, dtype=np.intp)
+
+
 def _compile_mamdani_output(system: FuzzySystem, compat: Compat, points: int, o: int) -> _MamdaniOut:
     lo, hi = system.outputs[o].range
     y = output_samples(lo, hi, points, compat)
     cons = [rule.consequent[o] for rule in system.rules]
     active = np.array([c != 0 for c in cons], dtype=bool)
-    neg_degree = np.array([compat.not_on_degree and c < 0 for c in cons], dtype=bool)
+    not_count = _not_counts(system, compat, o)
     n_rules = len(cons)
     grouped = system.agg_method == "max"
     empty_i = np.zeros(0, dtype=np.intp)
@@ -371,7 +389,7 @@ def _compile_mamdani_output(system: FuzzySystem, compat: Compat, points: int, o:
         sparse_curve = curves[sparse_idx, np.arange(points)[:, None]]
         sparse_idx[sparse_idx == n_groups] = 0
         return _MamdaniOut(
-            y, True, members, neg_degree, sparse_idx.astype(np.intp), sparse_curve,
+            y, True, members, not_count, sparse_idx.astype(np.intp), sparse_curve,
             np.zeros((0, points)), active,
         )  # fmt: skip
     rule_curves = np.zeros((n_rules, points))
@@ -379,12 +397,12 @@ def _compile_mamdani_output(system: FuzzySystem, compat: Compat, points: int, o:
         if c != 0:
             rule_curves[r] = _set_curve(system, o, c, y, compat)
     return _MamdaniOut(
-        y, False, np.zeros((0, 1), np.intp), neg_degree, np.zeros((points, 0), np.intp),
+        y, False, np.zeros((0, 1), np.intp), not_count, np.zeros((points, 0), np.intp),
         np.zeros((points, 0)), rule_curves, active,
     )  # fmt: skip
 
 
-def _compile_sugeno_output(system: FuzzySystem, o: int) -> _SugenoOut:
+def _compile_sugeno_output(system: FuzzySystem, compat: Compat, o: int) -> _SugenoOut:
     var = system.outputs[o]
     idx, active, neg, hedge = [], [], [], []
     for rule in system.rules:
@@ -400,6 +418,7 @@ def _compile_sugeno_output(system: FuzzySystem, o: int) -> _SugenoOut:
         np.array(active, dtype=bool),
         np.array(neg, dtype=bool),
         np.array(hedge, dtype=float),
+        _not_counts(system, compat, o),
     )
 
 
@@ -473,28 +492,23 @@ def _firing(cp: _Compiled, m: FloatArray) -> tuple[FloatArray, FloatArray]:
     return a, w * cp.weights[:, None]
 
 
-def _consequent_degrees(c: Compat, neg_degree: BoolArray, w: FloatArray) -> FloatArray:
-    """The degrees (R, n) that a Mamdani output's consequents receive from firing strengths (R, n)."""
+def _consequent_degrees(c: Compat, not_count: IntArray, w: FloatArray) -> FloatArray:
+    """The degrees (R, n) that an output's consequents receive from firing strengths (R, n)."""
     # fuzzylite (established with its CLI): "then y is not B" hedges the rule's activation
     # degree, 1 - w, but only for a triggered rule (w >= 1e-6); an untriggered rule adds no
     # term at all, so its NOT never turns 0 into 1.
     trig = w >= c.min_firing if c.min_firing > 0.0 else None
-    if neg_degree.any():
-        w = np.where(neg_degree[:, None], 1.0 - w, w)
+    for k in range(1, int(not_count.max(initial=0)) + 1):  # at most the number of outputs
+        w = np.where((not_count >= k)[:, None], 1.0 - w, w)
     if trig is not None:
         w = np.where(trig, w, 0.0)
     return w
 
 
-def _triggered(c: Compat, w: FloatArray) -> BoolArray:
-    """Rules (R, n) that take part, by their firing strengths (R, n)."""
-    return w >= c.min_firing if c.min_firing > 0.0 else w != 0.0
-
-
 def _aggregate_mamdani(cp: _Compiled, out: _MamdaniOut, w: FloatArray) -> FloatArray:
     """Aggregated output curves (n, P) from firing strengths (R, n)."""
     system = cp.system
-    w = _consequent_degrees(cp.compat, out.neg_degree, w)
+    w = _consequent_degrees(cp.compat, out.not_count, w)
     if out.grouped:
         if out.members.shape[0] == 0:
             return np.zeros((w.shape[1], out.y.size))
@@ -636,14 +650,16 @@ def _sugeno(cp: _Compiled, out: _SugenoOut, x: FloatArray, w: FloatArray) -> tup
     if c.hedges and np.any(out.hedge):
         with np.errstate(divide="ignore"):
             h = np.where(out.hedge > 0, h ** (1.0 / np.where(out.hedge > 0, out.hedge, 1.0)), h)
-    if out.neg.any():
-        # Octave and fuzzylite: a NOT consequent gives the rule the height 1 - w, but only if
-        # the rule fired (Octave: w != 0, fuzzylite: w >= 1e-6); both established by running them.
+    if c.not_on_degree:
+        # fuzzylite: as for Mamdani outputs (NOT on the degree, carried over to the outputs
+        # after it, untriggered rules left out).
+        h = _consequent_degrees(c, out.not_count, h.T).T
+    elif out.neg.any():
         h = np.where(out.neg, 1.0 - h, h)
-        if c.sugeno_merge or c.min_firing > 0.0:
-            h = np.where(_triggered(c, w), h, 0.0)
-    elif c.min_firing > 0.0:
-        h = np.where(w >= c.min_firing, h, 0.0)
+        if c.sugeno_merge:
+            # Octave: a NOT consequent gives a rule that fired (w != 0) the height 1 - w
+            # (established by running it); rules that did not fire are skipped.
+            h = np.where(w != 0.0, h, 0.0)
     h = np.where(out.active, h, 0.0)
     if c.sugeno_merge:
         z = np.where(h == 0.0, 0.0, z)
@@ -727,7 +743,7 @@ def _infer_chunk_raw(cp: _Compiled, x: FloatArray) -> tuple[FloatArray, BoolArra
             # triggered with degree 0 (NOT of w = 1), the defuzzifier sees the all-zero set:
             # centroid, bisector and wtaver give NaN (0 / 0), wtsum 0, mom the middle of the
             # range, som / lom its first / last sample (all established with its CLI).
-            fired = (_triggered(c, w) & active[:, None]).any(axis=0)
+            fired = ((w >= c.min_firing) & active[:, None]).any(axis=0)
             value = np.where(fired, value, np.nan)
             empty |= ~fired
         y_out[:, o] = value
@@ -874,7 +890,7 @@ def explain(
     if system.type == "mamdani":
         for o in range(system.n_outputs):
             out = cp.mamdani[o]
-            wo = _consequent_degrees(cp.compat, out.neg_degree, w)[:, 0]
+            wo = _consequent_degrees(cp.compat, out.not_count, w)[:, 0]
             curves = np.zeros((len(system.rules), out.y.size))
             for r, rule in enumerate(system.rules):
                 if rule.consequent[o] != 0:
