@@ -282,6 +282,71 @@ def _cmd_random(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
     return 0
 
 
+def _progress(total: int, what: str) -> tuple[Callable[[int], None], Callable[[], None]]:
+    """A progress bar on standard error that shows itself after a second (tqdm when installed)."""
+    try:
+        from tqdm import tqdm
+    except ImportError:  # pragma: no cover - tqdm ships with the tune extra
+        return (lambda n: None), (lambda: None)
+    bar = tqdm(total=total, desc=what, unit="scene", delay=1.0, file=sys.stderr, leave=False)
+    return bar.update, bar.close
+
+
+def _cmd_evaluate(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
+    from fuzzypass.evaluation import evaluate_policies
+    from fuzzypass.policies import POLICIES
+
+    system = _system(args.fis)
+    if system.n_inputs != 4:
+        raise UsageError(f"{args.fis}: a pass system needs 4 inputs, this one has {system.n_inputs}")
+    for name in ("scenarios", "kicks"):
+        if getattr(args, name) < 1:
+            raise UsageError(f"--{name} must be at least 1, got {getattr(args, name)}")
+    if args.seed < 0:
+        raise UsageError(f"--seed must be >= 0, got {args.seed}")
+    names = None
+    if args.policies:
+        names = [n.strip() for n in args.policies.split(",") if n.strip()]
+        bad = [n for n in names if n not in POLICIES]
+        if bad:
+            raise UsageError(f"--policies: unknown policy {bad[0]!r} (choose from {', '.join(POLICIES)})")
+    update, close = _progress(args.scenarios, "evaluate")
+    try:
+        report = evaluate_policies(
+            args.scenarios, args.seed, preset=args.preset, players=args.players, system=system,
+            kicks=args.kicks, penalty=args.penalty, kick_sigma_deg=args.kick_sigma, policies=names,
+            progress=update,
+        )  # fmt: skip
+    except (ScenarioError, ValueError) as exc:
+        raise UsageError(str(exc)) from None
+    finally:
+        close()
+    if args.json:
+        out.write(json.dumps(report.to_dict(), allow_nan=False) + "\n")
+    else:
+        from fuzzypass.report import policy_table
+
+        st = report.settings
+        out.write(
+            f"{st['scenarios']} scenes ({st['preset']}, {st['players']} per side), {st['kicks']} kicks "
+            f"per pass, seed {st['seed']}, system {st['system']!r}\n\n{policy_table(report)}\n"
+        )
+        if report.calibration:
+            out.write("\ncalibration (grade bin: candidates, completion):\n")
+            for b in report.calibration:
+                if b.count:
+                    out.write(f"  {b.low:>4g}-{b.high:<4g} {b.count:>9} {100 * b.completion:6.1f}%\n")
+    if args.report:
+        from fuzzypass.report import write_report
+
+        command = "fuzzypass " + " ".join(sys.argv[1:]) if sys.argv[1:2] == ["evaluate"] else "fuzzypass evaluate"
+        try:
+            write_report(report, args.report, command=command)
+        except OSError as exc:
+            raise UsageError(f"{args.report}: cannot write the report ({exc.strerror or exc})") from None
+    return 0
+
+
 def _add_compat(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--compat",
@@ -354,6 +419,20 @@ def _build_parser() -> _Parser:
         help="random seed (default: a fresh one, printed on stderr)",
     )
     p.set_defaults(handler=_cmd_random)
+
+    p = sub.add_parser("evaluate", help="compare pass policies on random scenes (completion, gain, calibration)")
+    p.add_argument("--scenarios", type=int, default=1000, help="random scenes (default 1000)")
+    p.add_argument("--seed", type=int, default=0, help="seed of scenes and kicks (default 0)")
+    p.add_argument("--preset", default="paper", help="field preset: paper, ssl-a or ssl-b")
+    p.add_argument("--players", type=int, default=None, help="players per side (default: the preset's)")
+    p.add_argument("--fis", default="paper", help=f"system of the fuzzy policies: {', '.join(BUILTIN_SYSTEMS)} or a path")
+    p.add_argument("--kicks", type=int, default=20, help="kicks per pass (default 20)")
+    p.add_argument("--penalty", type=float, default=3.0, help="turnover penalty in metres (default 3)")
+    p.add_argument("--kick-sigma", type=float, default=2.0, help="kick direction error, degrees (default 2)")
+    p.add_argument("--policies", default=None, help="comma-separated subset (default: all)")
+    p.add_argument("--json", action="store_true", help="print the results as JSON")
+    p.add_argument("--report", metavar="DIR", help="write a Markdown report with plots into DIR")
+    p.set_defaults(handler=_cmd_evaluate)
 
     for add in _EXTRA_COMMANDS:
         add(sub)

@@ -46,12 +46,14 @@ __all__ = [
     "ROBOT_RADIUS",
     "Field",
     "Preset",
+    "SceneBatch",
     "Scenario",
     "ScenarioError",
     "Side",
     "Speeds",
     "get_preset",
     "random_scenario",
+    "random_scenes",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -713,3 +715,117 @@ def _non_overlapping(rng: np.random.Generator, fld: Field, count: int, radius: f
             result: FloatArray = scenes[int(np.argmax(ok))]
             return result
     raise ScenarioError("players", f"could not place {count} robots on {fld} without overlaps; use fewer")
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class SceneBatch:
+    """Many random scenes of the same shape, as stacked arrays (for simulation).
+
+    Our robots have ids ``1..n`` and the opponents ``1..m`` in every scene.
+
+    Attributes:
+        field: The field of every scene.
+        speeds: The speeds of every scene.
+        preset: Preset name, or ``None`` for a custom field.
+        team_xy: (S, n, 2) our robots.
+        opponent_xy: (S, m, 2) opponents.
+        possessor: (S,) index (0-based) of the ball holder in ``team_xy``.
+    """
+
+    field: Field
+    speeds: Speeds
+    preset: str | None
+    team_xy: FloatArray
+    opponent_xy: FloatArray
+    possessor: IntArray
+
+    def __len__(self) -> int:
+        return int(self.team_xy.shape[0])
+
+    def __getitem__(self, index: slice) -> SceneBatch:
+        """Scenes ``index`` (a slice) as a smaller batch."""
+        return dataclasses.replace(
+            self,
+            team_xy=self.team_xy[index],
+            opponent_xy=self.opponent_xy[index],
+            possessor=self.possessor[index],
+        )
+
+    def receivers(self) -> tuple[IntArray, IntArray]:
+        """(S, n - 1) indices of every scene's receivers into ``team_xy``, and their ids."""
+        n = self.team_xy.shape[1]
+        base = np.arange(n - 1)[None, :]
+        idx = base + (base >= self.possessor[:, None])
+        return idx, idx + 1
+
+    def scenario(self, i: int) -> Scenario:
+        """Scene ``i`` as a :class:`Scenario`."""
+        ids = np.arange(1, self.team_xy.shape[1] + 1)
+        return Scenario(
+            field=self.field,
+            speeds=self.speeds,
+            team_ids=ids,
+            team_xy=self.team_xy[i],
+            opponent_ids=np.arange(1, self.opponent_xy.shape[1] + 1),
+            opponent_xy=self.opponent_xy[i],
+            possessor=int(self.possessor[i]) + 1,
+            preset=self.preset,
+        )
+
+
+def random_scenes(
+    seed_or_rng: int | np.random.Generator,
+    count: int,
+    preset: str = DEFAULT_PRESET,
+    players: int | None = None,
+    *,
+    speeds: Speeds | None = None,
+) -> SceneBatch:
+    """``count`` scenes of :func:`random_scenario`'s distribution, drawn together.
+
+    Whole configurations are drawn in batches and those with an overlapping
+    pair rejected, so every scene is uniform over the valid layouts, as in
+    :func:`random_scenario` (the two draw in a different order, so the same seed
+    gives different scenes).
+
+    Example:
+        >>> b = random_scenes(1, 100, "ssl-a")
+        >>> b.team_xy.shape, b.opponent_xy.shape, len(b)
+        ((100, 11, 2), (100, 11, 2), 100)
+        >>> bool((random_scenes(1, 100, "ssl-a").team_xy == b.team_xy).all())
+        True
+    """
+    rng = seed_or_rng if isinstance(seed_or_rng, np.random.Generator) else np.random.default_rng(seed_or_rng)
+    p = get_preset(preset, "preset")
+    n = p.default_players if players is None else int(players)
+    if not MIN_PLAYERS <= n <= p.max_players:
+        raise ScenarioError("players", f"{n} is not in [{MIN_PLAYERS}, {p.max_players}] for this field")
+    if count < 0:
+        raise ValueError(f"count must be >= 0, got {count}")
+    fld = p.field
+    radius = ROBOT_RADIUS
+    high = np.array([fld.half_length - radius, fld.half_width - radius])
+    i, j = np.triu_indices(2 * n, 1)
+    min_d2 = (2.0 * radius) ** 2
+    kept: list[FloatArray] = []
+    have = 0
+    for _ in range(_MAX_BATCHES):
+        if have >= count:
+            break
+        want = max(16, int((count - have) * 1.3))
+        scenes = rng.uniform(-high, high, size=(want, 2 * n, 2))
+        gap = scenes[:, i] - scenes[:, j]
+        ok = (np.einsum("bpk,bpk->bp", gap, gap) >= min_d2).all(axis=1)
+        kept.append(scenes[ok])
+        have += int(ok.sum())
+    else:  # pragma: no cover - only for fields far too small
+        raise ScenarioError("players", f"could not place {2 * n} robots on {fld} without overlaps")
+    xy = np.concatenate(kept)[:count] if kept else np.zeros((0, 2 * n, 2))
+    return SceneBatch(
+        field=fld,
+        speeds=Speeds() if speeds is None else speeds,
+        preset=p.name,
+        team_xy=xy[:, :n].copy(),
+        opponent_xy=xy[:, n:].copy(),
+        possessor=rng.integers(0, n, size=count),
+    )

@@ -80,7 +80,7 @@ class Compat:
         nothing_fired: ``"midrange"`` (MATLAB: the middle of the output
             range) or ``"nan"``. With ``"nan"`` an output no rule triggered
             is NaN for Sugeno systems (Octave's ``evalfis`` raises an error
-            there) and, when ``min_firing`` is set, for every defuzzifier
+            there) and, when ``tolerance`` is set, for every defuzzifier
             (fuzzylite); otherwise a Mamdani output is what the defuzzifier
             makes of the all-zero set (Octave: ``centroid`` NaN, ``mom`` the
             middle, ``som`` / ``lom`` the ends, ``bisector`` an index).
@@ -102,11 +102,12 @@ class Compat:
         octave_mf: Membership functions as Octave computes them
             (:data:`~fuzzypass.fuzzy.membership.MEMBERSHIP_OCTAVE`: ``dsigmf``
             is ``s1 - s2`` clipped to ``[0, 1]``, not ``|s1 - s2|``).
-        min_firing: A rule whose firing strength is below this is not
-            triggered: it adds no term, so a NOT consequent does not turn its
-            0 into 1, and an output that no rule triggered has no value
-            (fuzzylite: ``w > 0`` beyond its 1e-6 tolerance). 0 = every rule
-            takes part.
+        tolerance: fuzzylite's comparison tolerance (1e-6; 0 = exact). A rule
+            whose firing strength is below it is not triggered: it adds no
+            term, so a NOT consequent does not turn its 0 into 1, and an
+            output that no rule triggered has no value (fuzzylite triggers on
+            ``w > 0`` beyond its tolerance). The drastic and Hamacher norms
+            take values within it of 0 or 1 as 0 or 1.
     """
 
     name: str
@@ -122,7 +123,7 @@ class Compat:
     plateau_mom: bool = False
     symmetric_samples: bool = False
     octave_mf: bool = False
-    min_firing: float = 0.0
+    tolerance: float = 0.0
 
 
 #: The three supported conventions.
@@ -134,7 +135,7 @@ COMPAT_MODES: dict[str, Compat] = {
     ),
     "fuzzylite": Compat(
         "fuzzylite", 100, True, False, "nan", not_on_degree=True, plateau_mom=True,
-        min_firing=1e-6,
+        tolerance=1e-6,
     ),
 }  # fmt: skip
 
@@ -483,12 +484,17 @@ def _firing(cp: _Compiled, m: FloatArray) -> tuple[FloatArray, FloatArray]:
         a = np.where(cp.ante_neg[:, :, None], 1.0 - a, a)
     system = cp.system
     octave = cp.compat.name == "octave"
+    tol = cp.compat.tolerance
     if cp.or_rules.size == 0:
-        w = reduce_norm(system.and_method, a, axis=1, octave_drastic=octave)
+        w = reduce_norm(system.and_method, a, axis=1, octave_drastic=octave, tolerance=tol)
     else:
         w = np.empty((a.shape[0], a.shape[2]))
-        w[cp.and_rules] = reduce_norm(system.and_method, a[cp.and_rules], axis=1, octave_drastic=octave)
-        w[cp.or_rules] = reduce_norm(system.or_method, a[cp.or_rules], axis=1, octave_drastic=octave)
+        w[cp.and_rules] = reduce_norm(
+            system.and_method, a[cp.and_rules], axis=1, octave_drastic=octave, tolerance=tol
+        )
+        w[cp.or_rules] = reduce_norm(
+            system.or_method, a[cp.or_rules], axis=1, octave_drastic=octave, tolerance=tol
+        )
     return a, w * cp.weights[:, None]
 
 
@@ -497,7 +503,7 @@ def _consequent_degrees(c: Compat, not_count: IntArray, w: FloatArray) -> FloatA
     # fuzzylite (established with its CLI): "then y is not B" hedges the rule's activation
     # degree, 1 - w, but only for a triggered rule (w >= 1e-6); an untriggered rule adds no
     # term at all, so its NOT never turns 0 into 1.
-    trig = w >= c.min_firing if c.min_firing > 0.0 else None
+    trig = w >= c.tolerance if c.tolerance > 0.0 else None
     for k in range(1, int(not_count.max(initial=0)) + 1):  # at most the number of outputs
         w = np.where((not_count >= k)[:, None], 1.0 - w, w)
     if trig is not None:
@@ -520,12 +526,13 @@ def _aggregate_mamdani(cp: _Compiled, out: _MamdaniOut, w: FloatArray) -> FloatA
         elif system.imp_method in ("prod", "algebraic_product"):
             np.multiply(vals, curve, out=vals)
         else:
-            vals = binary_norm(system.imp_method, vals, curve)
+            vals = binary_norm(system.imp_method, vals, curve, tolerance=cp.compat.tolerance)
         return np.max(vals, axis=1).T
     wa = np.where(out.active[:, None], w, 0.0)
-    vals = binary_norm(system.imp_method, wa[:, None, :], out.rule_curves[:, :, None])
+    tol = cp.compat.tolerance
+    vals = binary_norm(system.imp_method, wa[:, None, :], out.rule_curves[:, :, None], tolerance=tol)
     octave = cp.compat.name == "octave"
-    return reduce_norm(system.agg_method, vals, axis=0, octave_drastic=octave).T
+    return reduce_norm(system.agg_method, vals, axis=0, octave_drastic=octave, tolerance=tol).T
 
 
 def _defuzz(cp: _Compiled, y: FloatArray, agg: FloatArray) -> FloatArray:
@@ -667,10 +674,12 @@ def _sugeno(cp: _Compiled, out: _SugenoOut, x: FloatArray, w: FloatArray) -> tup
         r = z.shape[1]
         earlier = np.tril(np.ones((r, r), dtype=bool), k=-1)
         rep = ~np.any(same & earlier, axis=2)
+        # Octave sorts the (value, height) pairs and merges neighbours with equal values
+        # pairwise, agg(agg(h1, h2), h3): a binary fold, also for the drastic norms
+        # (established: a lone rule keeps its height under drastic_sum, it is not 1).
         agg = system.agg_method
-        fill = np.nan if agg.startswith("drastic") else identity(agg)
-        members = np.where(same, h[:, None, :], fill)
-        merged = reduce_norm(agg, members, axis=2, octave_drastic=True)
+        members = np.where(same, h[:, None, :], identity(agg))
+        merged = reduce_norm(agg, members, axis=2)
         h = np.where(rep, merged, 0.0)
     total = _rowsum(h)
     num = _rowsum(h * z)
@@ -732,18 +741,18 @@ def _infer_chunk_raw(cp: _Compiled, x: FloatArray) -> tuple[FloatArray, BoolArra
             value, total = _sugeno(cp, s_out, x, w.T)
             empty = ~(np.abs(total) > 0.0)
             active = s_out.active
-            if c.nothing_fired == "nan" and c.min_firing == 0.0:
+            if c.nothing_fired == "nan" and c.tolerance == 0.0:
                 # Octave's evalfis stops with an error ("out of bound; value 1 out of bound
                 # 0") when no Sugeno rule is left (all heights 0): we give NaN there.
                 value = np.where(empty, np.nan, value)
         if c.nothing_fired == "midrange":
             value = np.where(empty, (var.range[0] + var.range[1]) / 2.0, value)
-        elif c.min_firing > 0.0:
+        elif c.tolerance > 0.0:
             # fuzzylite: an output no rule triggered is NaN whatever the defuzzifier. If a rule
             # triggered with degree 0 (NOT of w = 1), the defuzzifier sees the all-zero set:
             # centroid, bisector and wtaver give NaN (0 / 0), wtsum 0, mom the middle of the
             # range, som / lom its first / last sample (all established with its CLI).
-            fired = ((w >= c.min_firing) & active[:, None]).any(axis=0)
+            fired = ((w >= c.tolerance) & active[:, None]).any(axis=0)
             value = np.where(fired, value, np.nan)
             empty |= ~fired
         y_out[:, o] = value
@@ -895,7 +904,7 @@ def explain(
             for r, rule in enumerate(system.rules):
                 if rule.consequent[o] != 0:
                     curves[r] = _set_curve(system, o, rule.consequent[o], out.y, cp.compat)
-            imp = binary_norm(system.imp_method, wo[:, None], curves)
+            imp = binary_norm(system.imp_method, wo[:, None], curves, tolerance=cp.compat.tolerance)
             imp = np.where(out.active[:, None], imp, 0.0)
             samples.append(out.y.copy())
             implied.append(imp)

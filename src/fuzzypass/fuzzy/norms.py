@@ -60,6 +60,24 @@ def _drastic_sum(a: FloatArray, b: FloatArray) -> FloatArray:
     return np.where(np.minimum(a, b) == 0.0, np.maximum(a, b), 1.0)
 
 
+# fuzzylite compares with a tolerance (Op::isEq: |a - b| < tol); established with its CLI
+# for the drastic norms (a degree of 1 - 1.3e-8 counts as 1). Its Hamacher norms test
+# a + b == 0 and a * b == 1 the same way.
+def _tolerant(name: str, a: FloatArray, b: FloatArray, tol: float) -> FloatArray | None:
+    if name == "drastic_product":
+        return np.where(np.abs(np.maximum(a, b) - 1.0) < tol, np.minimum(a, b), 0.0)
+    if name == "drastic_sum":
+        return np.where(np.abs(np.minimum(a, b)) < tol, np.maximum(a, b), 1.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if name == "hamacher_product":
+            den = a + b - a * b
+            return np.where(np.abs(a + b) < tol, 0.0, a * b / den)
+        if name == "hamacher_sum":
+            ab = a * b
+            return np.where(np.abs(ab - 1.0) < tol, 1.0, (a + b - 2.0 * ab) / (1.0 - ab))
+    return None
+
+
 _BINARY: dict[str, Binary] = {
     "min": np.minimum,
     "prod": np.multiply,
@@ -84,16 +102,31 @@ def identity(name: str) -> float:
     return 1.0 if name in T_NORM_NAMES else 0.0
 
 
-def binary_norm(name: str, a: FloatArray, b: FloatArray) -> FloatArray:
-    """Apply the norm ``name`` elementwise to broadcastable ``a`` and ``b``."""
+def binary_norm(name: str, a: FloatArray, b: FloatArray, *, tolerance: float = 0.0) -> FloatArray:
+    """Apply the norm ``name`` elementwise to broadcastable ``a`` and ``b``.
+
+    With a ``tolerance`` (fuzzylite's 1e-6), the drastic and Hamacher norms take
+    values within it of 0 or 1 as 0 or 1, as fuzzylite does:
+
+        >>> binary_norm("drastic_product", np.array([0.5]), np.array([1 - 1e-8]))
+        array([0.])
+        >>> binary_norm("drastic_product", np.array([0.5]), np.array([1 - 1e-8]), tolerance=1e-6)
+        array([0.5])
+    """
     try:
         fn = _BINARY[name]
     except KeyError:
         raise ValueError(f"unknown norm {name!r}") from None
+    if tolerance > 0.0:
+        out = _tolerant(name, a, b, tolerance)
+        if out is not None:
+            return np.asarray(out, dtype=float)
     return np.asarray(fn(a, b), dtype=float)
 
 
-def reduce_norm(name: str, x: FloatArray, axis: int, *, octave_drastic: bool = False) -> FloatArray:
+def reduce_norm(
+    name: str, x: FloatArray, axis: int, *, octave_drastic: bool = False, tolerance: float = 0.0
+) -> FloatArray:
     """Fold the norm ``name`` along ``axis`` (the n-ary operator).
 
     An empty axis gives the identity. ``octave_drastic`` uses GNU Octave's
@@ -106,6 +139,7 @@ def reduce_norm(name: str, x: FloatArray, axis: int, *, octave_drastic: bool = F
         x: Degrees in ``[0, 1]``.
         axis: The axis to reduce.
         octave_drastic: See above.
+        tolerance: Passed to :func:`binary_norm` when the norm is folded.
 
     Returns:
         ``x`` with ``axis`` removed.
@@ -136,5 +170,5 @@ def reduce_norm(name: str, x: FloatArray, axis: int, *, octave_drastic: bool = F
     moved = np.moveaxis(x, axis, 0)
     acc = np.full(moved.shape[1:], identity(name))
     for sl in moved:  # a short axis: inputs of a rule or rules at a point
-        acc = binary_norm(name, acc, sl)
+        acc = binary_norm(name, acc, sl, tolerance=tolerance)
     return acc

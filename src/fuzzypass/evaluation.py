@@ -1,0 +1,282 @@
+"""Does the fuzzy passer pass well? Completion, progress and calibration of pass policies.
+
+:func:`evaluate_policies` draws random scenes (the paper's Random positioning),
+lets every policy choose a pass, kicks each chosen pass ``K`` times with the
+same kick errors for every policy, and measures completion, interception and
+out rates (95% confidence intervals over scenes), the forward progress of
+completed passes and the expected gain (progress when completed, minus a
+turnover penalty otherwise). It also measures calibration: the grade of every
+candidate pass against its completion rate.
+
+Example:
+    >>> r = evaluate_policies(scenes=40, seed=1, kicks=5)
+    >>> sorted(r.policies)[:3]
+    ['fuzzy-dynamic', 'fuzzy-static', 'most-advanced']
+    >>> r.policies["oracle"].completion_rate >= r.policies["random"].completion_rate
+    True
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from fuzzypass.fuzzy import FuzzySystem, load_system
+from fuzzypass.policies import POLICIES, Policy, Situation
+from fuzzypass.simulate import COMPLETED, INTERCEPTED, KICK_SIGMA_DEG, OUT, simulate_kicks
+from fuzzypass.world import random_scenes
+
+__all__ = ["CalibrationBin", "EvaluationReport", "PolicyStats", "evaluate_policies"]
+
+FloatArray = NDArray[np.float64]
+
+#: Grade bins of the calibration table.
+CALIBRATION_EDGES = np.arange(0.0, 20.0 + 1e-9, 2.0)
+
+
+@dataclass(frozen=True)
+class PolicyStats:
+    """One policy's results.
+
+    Attributes:
+        completion_rate: Share of kicks completed.
+        interception_rate: Share intercepted.
+        out_rate: Share that went out.
+        ci95: 95% interval of the completion rate (over scenes).
+        ci95_interception: 95% interval of the interception rate.
+        ci95_out: 95% interval of the out rate.
+        mean_progress: Mean forward progress of completed passes (m): goal
+            distance of the ball holder minus that of the receive point.
+        expected_gain: Mean over all kicks of progress when completed, minus
+            the turnover penalty otherwise (m).
+        passes: Number of kicks.
+    """
+
+    completion_rate: float
+    interception_rate: float
+    out_rate: float
+    ci95: tuple[float, float]
+    ci95_interception: tuple[float, float]
+    ci95_out: tuple[float, float]
+    mean_progress: float
+    expected_gain: float
+    passes: int
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON object of ``fuzzypass evaluate --json`` (NaN, e.g. no completed pass, is ``null``)."""
+        return {
+            "completion_rate": _num(self.completion_rate),
+            "interception_rate": _num(self.interception_rate),
+            "out_rate": _num(self.out_rate),
+            "ci95": [_num(v) for v in self.ci95],
+            "ci95_interception": [_num(v) for v in self.ci95_interception],
+            "ci95_out": [_num(v) for v in self.ci95_out],
+            "mean_progress": _num(self.mean_progress),
+            "expected_gain": _num(self.expected_gain),
+            "passes": self.passes,
+        }
+
+
+def _num(v: float) -> float | None:
+    return None if math.isnan(v) else v
+
+
+@dataclass(frozen=True)
+class CalibrationBin:
+    """Candidate passes with grades in ``[low, high)`` (the last bin includes 20)."""
+
+    low: float
+    high: float
+    count: int
+    mean_grade: float
+    completion: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON object."""
+        return {
+            "grade_low": self.low,
+            "grade_high": self.high,
+            "count": self.count,
+            "mean_grade": self.mean_grade if self.count else None,
+            "completion": self.completion if self.count else None,
+        }
+
+
+@dataclass(frozen=True)
+class EvaluationReport:
+    """The result of :func:`evaluate_policies`."""
+
+    policies: dict[str, PolicyStats]
+    calibration: tuple[CalibrationBin, ...]
+    settings: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON of ``fuzzypass evaluate --json``."""
+        return {
+            "policies": {k: v.to_dict() for k, v in self.policies.items()},
+            "calibration": [b.to_dict() for b in self.calibration],
+            "settings": dict(self.settings),
+        }
+
+
+class _Tally:
+    """Per-scene sums of one policy, over chunks."""
+
+    def __init__(self) -> None:
+        self.rates: list[FloatArray] = []  # (S, 3) per-scene shares of the three outcomes
+        self.progress_sum = 0.0
+        self.completed = 0
+        self.gain_sum = 0.0
+        self.kicks = 0
+
+    def add(self, outcome: NDArray[np.int8], progress: FloatArray, penalty: float) -> None:
+        done = outcome == COMPLETED
+        self.rates.append(
+            np.stack([done.mean(1), (outcome == INTERCEPTED).mean(1), (outcome == OUT).mean(1)], axis=1)
+        )
+        self.progress_sum += float(progress[done].sum())
+        self.completed += int(done.sum())
+        self.gain_sum += float(np.where(done, progress, -penalty).sum())
+        self.kicks += outcome.size
+
+    def stats(self) -> PolicyStats:
+        rates = np.concatenate(self.rates) if self.rates else np.zeros((0, 3))
+        n = rates.shape[0]
+        mean = rates.mean(axis=0) if n else np.full(3, math.nan)
+        half = 1.96 * rates.std(axis=0, ddof=1) / math.sqrt(n) if n > 1 else np.full(3, math.nan)
+        ci = [(max(0.0, float(m - h)), min(1.0, float(m + h))) for m, h in zip(mean, half, strict=True)]
+        return PolicyStats(
+            completion_rate=float(mean[0]),
+            interception_rate=float(mean[1]),
+            out_rate=float(mean[2]),
+            ci95=ci[0],
+            ci95_interception=ci[1],
+            ci95_out=ci[2],
+            mean_progress=self.progress_sum / self.completed if self.completed else math.nan,
+            expected_gain=self.gain_sum / self.kicks if self.kicks else math.nan,
+            passes=self.kicks,
+        )
+
+
+def _chunk_size(preset_players: int, kicks: int, calibrate: bool) -> int:
+    if not calibrate:
+        return 2000
+    # The oracle and calibration simulate every candidate: S x R x 66 x K x m values.
+    per_scene = max(1, (preset_players - 1) * 66 * kicks * preset_players)
+    return max(4, min(2000, (1 << 21) // per_scene))
+
+
+def evaluate_policies(
+    scenes: int,
+    seed: int,
+    *,
+    preset: str = "paper",
+    players: int | None = None,
+    system: FuzzySystem | None = None,
+    kicks: int = 20,
+    penalty: float = 3.0,
+    kick_sigma_deg: float = KICK_SIGMA_DEG,
+    policies: Sequence[str] | None = None,
+    calibration: bool = True,
+    progress: Callable[[int], None] | None = None,
+) -> EvaluationReport:
+    """Compare pass policies on random scenes with Monte Carlo kicks.
+
+    Args:
+        scenes: Number of random scenes.
+        seed: Seed of everything random (scenes, kicks, random policy).
+        preset: Field preset.
+        players: Players per side (the preset's default when ``None``).
+        system: Fuzzy system of the fuzzy policies (the paper's by default).
+        kicks: Kicks per chosen pass.
+        penalty: Turnover penalty (m) of a pass that is not completed.
+        kick_sigma_deg: Kick direction error (standard deviation, degrees).
+        policies: Names from :data:`~fuzzypass.policies.POLICIES` (all by default).
+        calibration: Also measure the grade/completion calibration of every
+            candidate (needed by the oracle; it simulates every candidate).
+        progress: Called with the number of scenes finished after each chunk.
+
+    Returns:
+        The :class:`EvaluationReport`; the same seed gives the same report.
+
+    Raises:
+        ValueError: For an unknown policy or bad counts.
+    """
+    names = list(POLICIES) if policies is None else list(policies)
+    unknown = [n for n in names if n not in POLICIES]
+    if unknown:
+        raise ValueError(f"unknown policy {unknown[0]!r} (choose from {', '.join(POLICIES)})")
+    if scenes < 1 or kicks < 1:
+        raise ValueError(f"scenes and kicks must be >= 1, got {scenes} and {kicks}")
+    if not (math.isfinite(penalty) and math.isfinite(kick_sigma_deg) and kick_sigma_deg >= 0):
+        raise ValueError("penalty and kick_sigma_deg must be finite, sigma >= 0")
+    sys_ = load_system("paper") if system is None else system
+    seq = np.random.SeedSequence(seed)
+    scene_seq, kick_seq, policy_seq = seq.spawn(3)
+    batch = random_scenes(np.random.default_rng(scene_seq), scenes, preset, players)
+    kick_rng = np.random.default_rng(kick_seq)
+    policy_rng = np.random.default_rng(policy_seq)
+    n_players = batch.team_xy.shape[1]
+    calibrate = calibration or "oracle" in names
+    chunk = _chunk_size(max(n_players, batch.opponent_xy.shape[1]), kicks, calibrate)
+    tallies = {n: _Tally() for n in names}
+    n_bins = CALIBRATION_EDGES.size - 1
+    bin_count = np.zeros(n_bins, dtype=np.int64)
+    bin_grade = np.zeros(n_bins)
+    bin_done = np.zeros(n_bins)
+    goal = batch.field.goal
+    done_scenes = 0
+    for start in range(0, scenes, chunk):
+        part = batch[start : start + chunk]
+        sit = Situation.draw(part, sys_, kicks=kicks, rng=kick_rng, kick_sigma_deg=kick_sigma_deg)
+        sit.rng = policy_rng
+        before = np.hypot(*(sit.a - goal).T)  # (S,)
+        rows = np.arange(len(part))
+        for name in names:
+            policy: Policy = POLICIES[name]
+            r, point = policy(sit)
+            out = simulate_kicks(
+                sit.a, sit.receiver_xy[rows, r], point, sit.opponents, part.field, part.speeds, sit.errors
+            )
+            after = np.hypot(out.point[..., 0] - goal[0], out.point[..., 1] - goal[1])
+            tallies[name].add(out.outcome, before[:, None] - after, penalty)
+        if calibration:
+            comp = sit.completion()
+            grades = sit.decision(True).grades
+            ok = comp >= 0.0
+            g = grades[ok]
+            which = np.clip(np.searchsorted(CALIBRATION_EDGES, g, side="right") - 1, 0, n_bins - 1)
+            bin_count += np.bincount(which, minlength=n_bins)
+            bin_grade += np.bincount(which, weights=g, minlength=n_bins)
+            bin_done += np.bincount(which, weights=comp[ok], minlength=n_bins)
+        done_scenes += len(part)
+        if progress is not None:
+            progress(len(part))
+    bins = tuple(
+        CalibrationBin(
+            low=float(CALIBRATION_EDGES[i]),
+            high=float(CALIBRATION_EDGES[i + 1]),
+            count=int(bin_count[i]),
+            mean_grade=float(bin_grade[i] / bin_count[i]) if bin_count[i] else math.nan,
+            completion=float(bin_done[i] / bin_count[i]) if bin_count[i] else math.nan,
+        )
+        for i in range(n_bins)
+    ) if calibration else ()  # fmt: skip
+    settings = {
+        "scenarios": scenes,
+        "seed": seed,
+        "preset": batch.preset,
+        "players": n_players,
+        "system": sys_.name,
+        "kicks": kicks,
+        "penalty": penalty,
+        "kick_sigma_deg": kick_sigma_deg,
+        "ball_speed": batch.speeds.ball,
+        "robot_speed": batch.speeds.robot,
+    }
+    return EvaluationReport({n: tallies[n].stats() for n in names}, bins, settings)

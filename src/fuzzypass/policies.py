@@ -1,0 +1,215 @@
+"""Pass policies: the fuzzy passer and the simple rules a team would use otherwise.
+
+A policy is a function of a :class:`Situation` (a chunk of scenes with their
+kicks) returning, per scene, the index of the chosen receiver and the pass
+point. Adding one is a few lines::
+
+    def longest(sit: Situation) -> Choice:
+        d = np.hypot(*(sit.receiver_xy - sit.a[:, None, :]).transpose(2, 0, 1))
+        r = d.argmax(axis=1)
+        return r, sit.receiver_xy[np.arange(len(r)), r]
+
+    POLICIES["longest"] = longest
+
+Example:
+    >>> import fuzzypass
+    >>> from fuzzypass.world import random_scenes
+    >>> sit = Situation.draw(random_scenes(0, 8), fuzzypass.load_system("paper"), kicks=4, rng=1)
+    >>> r, point = POLICIES["nearest"](sit)
+    >>> r.shape, point.shape
+    ((8,), (8, 2))
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from fuzzypass.fuzzy import FuzzySystem
+from fuzzypass.planner import Decision, decide
+from fuzzypass.simulate import COMPLETED, KICK_SIGMA_DEG, simulate_kicks
+from fuzzypass.world import SceneBatch
+
+__all__ = ["POLICIES", "Choice", "Policy", "Situation"]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+Choice = tuple[IntArray, FloatArray]
+
+
+@dataclass
+class Situation:
+    """A chunk of scenes, their kick errors and shared, lazily computed analyses.
+
+    Attributes:
+        scenes: The scenes.
+        system: The fuzzy system of the fuzzy policies.
+        a: (S, 2) ball holders.
+        receiver_index: (S, R) receivers' indices into ``scenes.team_xy``.
+        receiver_xy: (S, R, 2) receivers.
+        opponents: (S, m, 2) opponents.
+        errors: (S, K) kick direction errors (radians), the same for every policy.
+        rng: Randomness for randomised policies.
+    """
+
+    scenes: SceneBatch
+    system: FuzzySystem
+    a: FloatArray
+    receiver_index: IntArray
+    receiver_xy: FloatArray
+    opponents: FloatArray
+    errors: FloatArray
+    rng: np.random.Generator
+    _cache: dict[str, object] = field(default_factory=dict, repr=False)
+
+    @classmethod
+    def draw(
+        cls,
+        scenes: SceneBatch,
+        system: FuzzySystem,
+        *,
+        kicks: int,
+        rng: int | np.random.Generator,
+        kick_sigma_deg: float = KICK_SIGMA_DEG,
+    ) -> Situation:
+        """Set up ``scenes`` with ``kicks`` kick errors each, drawn from ``rng``."""
+        gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+        n_s = len(scenes)
+        rows = np.arange(n_s)
+        idx, _ = scenes.receivers()
+        errors = gen.normal(0.0, math.radians(kick_sigma_deg), size=(n_s, kicks))
+        return cls(
+            scenes=scenes,
+            system=system,
+            a=scenes.team_xy[rows, scenes.possessor],
+            receiver_index=idx,
+            receiver_xy=scenes.team_xy[rows[:, None], idx],
+            opponents=scenes.opponent_xy,
+            errors=errors,
+            rng=gen,
+        )
+
+    @property
+    def goal(self) -> FloatArray:
+        """(2,) the goal attacked."""
+        return self.scenes.field.goal
+
+    def decision(self, dynamic: bool = True) -> Decision:
+        """The planner's :class:`~fuzzypass.planner.Decision` for every scene (cached)."""
+        key = f"decision-{dynamic}"
+        if key not in self._cache:
+            self._cache[key] = decide(
+                self.a,
+                self.receiver_xy,
+                self.opponents,
+                self.scenes.field,
+                self.scenes.speeds.k,
+                self.system,
+                dynamic=dynamic,
+            )
+        d = self._cache[key]
+        assert isinstance(d, Decision)
+        return d
+
+    def completion(self) -> FloatArray:
+        """(S, R, n_c) share of this situation's kicks that complete, for every dynamic candidate.
+
+        ``-1`` for candidates off the field. Cached.
+        """
+        if "completion" not in self._cache:
+            d = self.decision(True)
+            out = simulate_kicks(
+                self.a[:, None, None, :],
+                self.receiver_xy[:, :, None, :],
+                d.candidates,
+                self.opponents[:, None, None, :, :],
+                self.scenes.field,
+                self.scenes.speeds,
+                self.errors[:, None, None, :],
+            )
+            rate = (out.outcome == COMPLETED).mean(axis=-1)
+            self._cache["completion"] = np.where(d.valid, rate, -1.0)
+        c = self._cache["completion"]
+        assert isinstance(c, np.ndarray)
+        return c
+
+    def at_receiver(self, r: IntArray) -> Choice:
+        """A choice of receivers ``r`` (S,) with the pass played to where they stand."""
+        return r, self.receiver_xy[np.arange(r.shape[0]), r]
+
+
+Policy = Callable[[Situation], Choice]
+
+
+def fuzzy_dynamic(sit: Situation) -> Choice:
+    """The planner with the dynamic analysis: its best pass."""
+    d = sit.decision(True)
+    rows = np.arange(d.best.shape[0])
+    return d.best.astype(np.int64), d.pass_points()[rows, d.best]
+
+
+def fuzzy_static(sit: Situation) -> Choice:
+    """The planner without receiver motion: its best receiver, at its spot."""
+    return sit.at_receiver(sit.decision(False).best.astype(np.int64))
+
+
+def nearest(sit: Situation) -> Choice:
+    """The nearest teammate."""
+    d = sit.receiver_xy - sit.a[:, None, :]
+    return sit.at_receiver(np.argmin(np.hypot(d[..., 0], d[..., 1]), axis=1))
+
+
+def most_advanced(sit: Situation) -> Choice:
+    """The teammate nearest the opponent goal."""
+    d = sit.receiver_xy - sit.goal
+    return sit.at_receiver(np.argmin(np.hypot(d[..., 0], d[..., 1]), axis=1))
+
+
+def open_line(sit: Situation) -> Choice:
+    """The teammate whose pass line (segment) is farthest from every opponent."""
+    a = sit.a[:, None, None, :]
+    ab = sit.receiver_xy[:, :, None, :] - a  # (S, R, 1, 2)
+    ao = sit.opponents[:, None, :, :] - a  # (S, 1, m, 2)
+    l2 = np.maximum((ab * ab).sum(-1), 1e-300)
+    t = np.clip((ao * ab).sum(-1) / l2, 0.0, 1.0)  # (S, R, m)
+    gap = ao - t[..., None] * ab
+    dist = np.hypot(gap[..., 0], gap[..., 1])
+    clearance = np.fmin.reduce(dist, axis=2, initial=np.inf) if dist.shape[2] else np.full(l2.shape[:2], np.inf)
+    return sit.at_receiver(np.argmax(clearance.reshape(l2.shape[0], -1), axis=1))
+
+
+def random_teammate(sit: Situation) -> Choice:
+    """A teammate drawn uniformly."""
+    n_s, n_r = sit.receiver_index.shape
+    return sit.at_receiver(sit.rng.integers(0, n_r, size=n_s))
+
+
+def oracle(sit: Situation) -> Choice:
+    """Among every candidate point of every receiver, the one that completes most often.
+
+    The completion rate is measured on the same kicks that evaluate every
+    policy, so on those kicks no policy choosing among the candidates (all of
+    the above do) completes more often: an upper bound.
+    """
+    comp = sit.completion()
+    n_s, n_r, n_c = comp.shape
+    flat = np.argmax(comp.reshape(n_s, -1), axis=1)
+    r, j = np.divmod(flat, n_c)
+    points = sit.decision(True).candidates[np.arange(n_s), r, j]
+    return r.astype(np.int64), points
+
+
+#: The policies ``fuzzypass evaluate`` compares, by name.
+POLICIES: dict[str, Policy] = {
+    "fuzzy-dynamic": fuzzy_dynamic,
+    "fuzzy-static": fuzzy_static,
+    "nearest": nearest,
+    "most-advanced": most_advanced,
+    "open-line": open_line,
+    "random": random_teammate,
+    "oracle": oracle,
+}

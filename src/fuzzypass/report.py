@@ -1,0 +1,152 @@
+"""Markdown reports with PNG plots for ``fuzzypass evaluate --report DIR``.
+
+Example:
+    >>> import tempfile, pathlib
+    >>> from fuzzypass.evaluation import evaluate_policies
+    >>> r = evaluate_policies(scenes=20, seed=0, kicks=4)
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     sorted(p.name for p in write_report(r, d, command="fuzzypass evaluate ..."))
+    ['calibration.png', 'policies.png', 'report.json', 'report.md']
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from pathlib import Path
+
+from fuzzypass.evaluation import EvaluationReport
+from fuzzypass.plot import _pyplot, save_figure
+
+__all__ = ["policy_table", "write_report"]
+
+
+def _pct(v: float) -> str:
+    return "n/a" if math.isnan(v) else f"{100 * v:.1f}%"
+
+
+def policy_table(report: EvaluationReport) -> str:
+    """The policy comparison as a Markdown table."""
+    lines = [
+        "| policy | completed (95% CI) | intercepted | out | mean progress (m) | expected gain (m) |",
+        "|---|---|---|---|---|---|",
+    ]
+    for name, s in report.policies.items():
+        lines.append(
+            f"| {name} | {_pct(s.completion_rate)} ({_pct(s.ci95[0])} - {_pct(s.ci95[1])}) | "
+            f"{_pct(s.interception_rate)} | {_pct(s.out_rate)} | {s.mean_progress:.2f} | {s.expected_gain:.2f} |"
+        )
+    return "\n".join(lines)
+
+
+def _calibration_table(report: EvaluationReport) -> str:
+    lines = ["| grade | candidates | mean grade | completion |", "|---|---|---|---|"]
+    for b in report.calibration:
+        if b.count:
+            lines.append(f"| {b.low:g}-{b.high:g} | {b.count} | {b.mean_grade:.2f} | {_pct(b.completion)} |")
+    return "\n".join(lines)
+
+
+def _atomic_text(path: Path, text: str) -> None:
+    fd, tmp = tempfile.mkstemp(prefix=".fuzzypass-", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def plot_policies(report: EvaluationReport):  # type: ignore[no-untyped-def]
+    """Stacked outcome shares and expected gain per policy."""
+    plt = _pyplot()
+    names = list(report.policies)
+    stats = [report.policies[n] for n in names]
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2), dpi=110)
+    comp = [s.completion_rate for s in stats]
+    inter = [s.interception_rate for s in stats]
+    out = [s.out_rate for s in stats]
+    ax1.barh(names, comp, color="#2e7d32", label="completed")
+    ax1.barh(names, inter, left=comp, color="#c62828", label="intercepted")
+    ax1.barh(names, out, left=[c + i for c, i in zip(comp, inter, strict=True)], color="#9e9e9e", label="out")
+    err = [[s.completion_rate - s.ci95[0] for s in stats], [s.ci95[1] - s.completion_rate for s in stats]]
+    ax1.errorbar(comp, names, xerr=err, fmt="none", ecolor="black", capsize=3, lw=1)
+    ax1.set_xlim(0, 1)
+    ax1.invert_yaxis()
+    ax1.set_xlabel("share of passes")
+    ax1.legend(loc="lower right", fontsize=8)
+    ax1.set_title("pass outcomes")
+    gains = [s.expected_gain for s in stats]
+    ax2.barh(names, gains, color=["#1565c0" if g >= 0 else "#ef6c00" for g in gains])
+    ax2.axvline(0, color="black", lw=0.8)
+    ax2.invert_yaxis()
+    ax2.set_xlabel("expected gain per pass (m)")
+    ax2.set_title(f"progress if completed, -{report.settings.get('penalty', 3):g} m otherwise")
+    fig.tight_layout()
+    return fig
+
+
+def plot_calibration(report: EvaluationReport):  # type: ignore[no-untyped-def]
+    """Completion rate against pass grade, in bins, with bin sizes."""
+    plt = _pyplot()
+    bins = [b for b in report.calibration if b.count]
+    fig, ax = plt.subplots(figsize=(6.5, 4.2), dpi=110)
+    ax.plot([b.mean_grade for b in bins], [b.completion for b in bins], "o-", color="#1565c0")
+    for b in bins:
+        ax.annotate(f"{b.count}", (b.mean_grade, b.completion), textcoords="offset points", xytext=(0, 6),
+                    ha="center", fontsize=7, color="#555555")  # fmt: skip
+    ax.set_xlim(0, 20)
+    ax.set_ylim(0, 1.05)
+    ax.set_xlabel("pass grade (bin mean)")
+    ax.set_ylabel("completion rate (Monte Carlo)")
+    ax.set_title("calibration: is a higher grade a safer pass?")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def write_report(report: EvaluationReport, folder: str | os.PathLike[str], *, command: str) -> list[Path]:
+    """Write ``report.md``, ``report.json``, ``policies.png`` and ``calibration.png`` into ``folder``.
+
+    Each file is written to a temporary name and renamed.
+
+    Returns:
+        The paths written.
+    """
+    out = Path(folder)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    save_figure(plot_policies(report), out / "policies.png")
+    written.append(out / "policies.png")
+    if report.calibration:
+        save_figure(plot_calibration(report), out / "calibration.png")
+        written.append(out / "calibration.png")
+    st = report.settings
+    md = [
+        "# fuzzypass pass evaluation",
+        "",
+        f"`{command}`",
+        "",
+        f"{st.get('scenarios')} random scenes ({st.get('preset')}, {st.get('players')} per side), "
+        f"{st.get('kicks')} kicks per pass with a {st.get('kick_sigma_deg')} degree direction error, "
+        f"ball {st.get('ball_speed')} m/s, robots {st.get('robot_speed')} m/s, system `{st.get('system')}`, "
+        f"seed {st.get('seed')}.",
+        "",
+        "## Policies",
+        "",
+        policy_table(report),
+        "",
+        "![policies](policies.png)",
+        "",
+    ]
+    if report.calibration:
+        md += ["## Calibration", "", _calibration_table(report), "", "![calibration](calibration.png)", ""]
+    _atomic_text(out / "report.md", "\n".join(md))
+    _atomic_text(out / "report.json", json.dumps(report.to_dict(), indent=2, allow_nan=False) + "\n")
+    written += [out / "report.md", out / "report.json"]
+    return written
