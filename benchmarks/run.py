@@ -133,11 +133,31 @@ def bench_map(nx: int, ny: int) -> None:
     print(f"grade_map {nx} x {ny}: median {t * 1e3:.1f} ms")
 
 
+def bench_evaluate(scenes: int) -> None:
+    from fuzzypass.evaluation import evaluate_policies
+    from fuzzypass.simulate import simulate_kicks
+    from fuzzypass.world import Field, Speeds
+
+    evaluate_policies(200, 0, policies=["fuzzy-dynamic"], calibration=False)
+    t = median_time(lambda: evaluate_policies(scenes, 1, policies=["fuzzy-dynamic"], calibration=False), 3)
+    print(f"evaluate fuzzy-dynamic, paper 5v5, 20 kicks a pass: {scenes / t:,.0f} scenes/s ({scenes} scenes in {t:.2f} s)")
+    rng = np.random.default_rng(0)
+    n = 20_000
+    a = rng.uniform([-7, -4.5], [7, 4.5], size=(n, 2))
+    b = rng.uniform([-7, -4.5], [7, 4.5], size=(n, 2))
+    o = rng.uniform([-7, -4.5], [7, 4.5], size=(n, 5, 2))
+    e = rng.normal(0, np.radians(2), size=(n, 20))
+    f, sp = Field(15, 10, 1.8), Speeds()
+    t = median_time(lambda: simulate_kicks(a, b, b, o, f, sp, e), 5)
+    print(f"kick simulations (5 opponents each): {n * 20 / t / 1e6:.2f} million kicks/s")
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--scenes", type=int, default=1000, help="scenes per planner benchmark")
     ap.add_argument("--sk-scenes", type=int, default=3, help="scenes for the scikit-fuzzy comparison")
     ap.add_argument("--rows", type=int, default=200_000, help="rows for the engine benchmark")
+    ap.add_argument("--eval-scenes", type=int, default=10_000, help="scenes for the evaluate benchmark")
     ap.add_argument("--no-tuning", action="store_true", help="leave glibc's malloc settings alone")
     args = ap.parse_args()
     tuned = False if args.no_tuning else keep_freed_memory()
@@ -146,8 +166,10 @@ def main() -> int:
     bench_engine(args.rows)
     for preset in ("paper", "ssl-a"):
         ours = bench_plan(preset, args.scenes)
-        bench_vs_skfuzzy(preset, args.sk_scenes, ours)
+        if args.sk_scenes > 0:
+            bench_vs_skfuzzy(preset, args.sk_scenes, ours)
     bench_map(120, 80)
+    bench_evaluate(args.eval_scenes)
     return 0
 
 

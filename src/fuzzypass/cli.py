@@ -347,6 +347,59 @@ def _cmd_evaluate(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
     return 0
 
 
+def _cmd_tune(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
+    from fuzzypass.evaluation import evaluate_policies
+    from fuzzypass.tune import tune
+
+    base = _system(args.fis)
+    if base.n_inputs != 4:
+        raise UsageError(f"{args.fis}: a pass system needs 4 inputs, this one has {base.n_inputs}")
+    for name in ("scenarios", "generations", "kicks"):
+        if getattr(args, name) < 1:
+            raise UsageError(f"--{name} must be at least 1, got {getattr(args, name)}")
+    folder = os.path.dirname(os.path.abspath(args.out))
+    if not os.path.isdir(folder):
+        raise UsageError(f"{args.out}: folder {folder} does not exist")
+
+    def report(gen: int, gain: float) -> None:
+        sys.stderr.write(f"generation {gen}: best training gain {gain:.4f} m per pass\n")
+
+    try:
+        result = tune(
+            args.out, scenes=args.scenarios, seed=args.seed, generations=args.generations,
+            rules=args.rules, base=base, preset=args.preset, kicks=args.kicks, popsize=args.popsize,
+            workers=args.workers, resume=args.resume, on_generation=report,
+        )  # fmt: skip
+    except KeyboardInterrupt:
+        sys.stderr.write(f"fuzzypass: interrupted; the best system so far is in {args.out}\n")
+        return 130
+    except (ScenarioError, ValueError) as exc:
+        raise UsageError(str(exc)) from None
+    holdout = args.holdout or args.scenarios
+    held_seed = args.seed + 1_000_003
+    rows = []
+    for label, system in (("start", base), ("tuned", result.system)):
+        r = evaluate_policies(
+            holdout, held_seed, preset=args.preset, system=system, kicks=args.kicks,
+            policies=["fuzzy-dynamic"], calibration=False,
+        ).policies["fuzzy-dynamic"]  # fmt: skip
+        rows.append((label, r))
+    out.write(
+        f"training: {args.scenarios} scenes, seed {args.seed}; gain {result.start_gain:.4f} -> "
+        f"{result.train_gain:.4f} m per pass after {result.generations} generations\n"
+        f"held-out: {holdout} scenes, seed {held_seed}\n"
+        "| system | completed | intercepted | out | mean progress (m) | expected gain (m) |\n"
+        "|---|---|---|---|---|---|\n"
+    )
+    for label, r in rows:
+        out.write(
+            f"| {label} | {100 * r.completion_rate:.1f}% | {100 * r.interception_rate:.1f}% | "
+            f"{100 * r.out_rate:.1f}% | {r.mean_progress:.3f} | {r.expected_gain:.3f} |\n"
+        )
+    out.write(f"written: {args.out}\n")
+    return 0
+
+
 def _add_compat(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--compat",
@@ -433,6 +486,21 @@ def _build_parser() -> _Parser:
     p.add_argument("--json", action="store_true", help="print the results as JSON")
     p.add_argument("--report", metavar="DIR", help="write a Markdown report with plots into DIR")
     p.set_defaults(handler=_cmd_evaluate)
+
+    p = sub.add_parser("tune", help="tune the membership functions (and rules) with CMA-ES on simulated passes")
+    p.add_argument("--scenarios", type=int, default=1000, help="training scenes (default 1000)")
+    p.add_argument("--seed", type=int, default=0, help="seed of scenes, kicks and CMA-ES (default 0)")
+    p.add_argument("--out", required=True, help="where the tuned .fis goes (rewritten after every generation)")
+    p.add_argument("--generations", type=int, default=30, help="CMA-ES generations (default 30)")
+    p.add_argument("--rules", action="store_true", help="also tune the rule consequents")
+    p.add_argument("--fis", default="paper", help="starting system (default: paper)")
+    p.add_argument("--preset", default="paper", help="field preset of the scenes")
+    p.add_argument("--kicks", type=int, default=20, help="kicks per pass (default 20)")
+    p.add_argument("--popsize", type=int, default=None, help="CMA-ES population (default: CMA-ES's)")
+    p.add_argument("--holdout", type=int, default=None, help="held-out scenes (default: as many as training)")
+    p.add_argument("--workers", type=int, default=None, help="processes (default: 2)")
+    p.add_argument("--resume", action="store_true", help="continue from OUT.ckpt")
+    p.set_defaults(handler=_cmd_tune)
 
     for add in _EXTRA_COMMANDS:
         add(sub)

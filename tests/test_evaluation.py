@@ -1,0 +1,126 @@
+"""Policies, the evaluation and tuning."""
+
+from __future__ import annotations
+
+import io
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import fuzzypass
+from fuzzypass.cli import main
+from fuzzypass.evaluation import evaluate_policies
+from fuzzypass.policies import POLICIES, Situation
+from fuzzypass.simulate import COMPLETED, simulate_kicks
+from fuzzypass.tune import SearchSpace, tune
+from fuzzypass.world import random_scenes
+
+
+def test_oracle_completes_at_least_as_often_as_every_policy() -> None:
+    for preset in ("paper", "ssl-b"):
+        r = evaluate_policies(120, 7, preset=preset, kicks=10)
+        oracle = r.policies["oracle"].completion_rate
+        for name, stats in r.policies.items():
+            assert oracle >= stats.completion_rate, name
+
+
+def test_oracle_beats_every_policy_scene_by_scene() -> None:
+    sit = Situation.draw(random_scenes(3, 60), fuzzypass.load_system("paper"), kicks=8, rng=4)
+    rows = np.arange(60)
+
+    def completed(name: str) -> np.ndarray:
+        r, point = POLICIES[name](sit)
+        out = simulate_kicks(sit.a, sit.receiver_xy[rows, r], point, sit.opponents, sit.scenes.field, sit.scenes.speeds, sit.errors)
+        return (out.outcome == COMPLETED).sum(axis=1)
+
+    best = completed("oracle")
+    for name in POLICIES:
+        assert np.all(best >= completed(name)), name
+
+
+def test_fuzzy_dynamic_policy_is_the_planner() -> None:
+    batch = random_scenes(11, 20)
+    sit = Situation.draw(batch, fuzzypass.load_system("paper"), kicks=2, rng=0)
+    r, point = POLICIES["fuzzy-dynamic"](sit)
+    ids = batch.receivers()[1]
+    for i in range(20):
+        p = fuzzypass.plan(batch.scenario(i))
+        assert p.best.receiver == ids[i, r[i]]
+        assert p.best.pass_point == pytest.approx(tuple(point[i]), abs=1e-12)
+
+
+def test_simple_policies_by_hand() -> None:
+    batch = random_scenes(2, 30)
+    sit = Situation.draw(batch, fuzzypass.load_system("paper"), kicks=1, rng=0)
+    d = np.hypot(*(sit.receiver_xy - sit.a[:, None, :]).transpose(2, 0, 1))
+    r, point = POLICIES["nearest"](sit)
+    np.testing.assert_array_equal(r, d.argmin(axis=1))
+    np.testing.assert_array_equal(point, sit.receiver_xy[np.arange(30), r])
+    g = np.hypot(*(sit.receiver_xy - sit.goal).transpose(2, 0, 1))
+    np.testing.assert_array_equal(POLICIES["most-advanced"](sit)[0], g.argmin(axis=1))
+
+
+def test_same_seed_same_report_and_json_shape() -> None:
+    a = evaluate_policies(60, 5, kicks=5).to_dict()
+    b = evaluate_policies(60, 5, kicks=5).to_dict()
+    assert a == b
+    c = evaluate_policies(60, 6, kicks=5).to_dict()
+    assert a != c
+    for stats in a["policies"].values():
+        assert set(stats) >= {"completion_rate", "interception_rate", "out_rate", "ci95", "mean_progress", "expected_gain"}
+        total = stats["completion_rate"] + stats["interception_rate"] + stats["out_rate"]
+        assert total == pytest.approx(1.0)
+        assert stats["ci95"][0] <= stats["completion_rate"] <= stats["ci95"][1]
+    assert sum(b["count"] for b in a["calibration"]) > 0
+    assert a["settings"]["seed"] == 5
+
+
+def test_higher_grades_complete_more_often() -> None:
+    r = evaluate_policies(300, 1, kicks=10, policies=["fuzzy-dynamic"])
+    bins = [b for b in r.calibration if b.count > 200]
+    assert bins[-1].completion > bins[0].completion + 0.5
+
+
+def test_evaluate_cli_json_report_and_errors(tmp_path: Path) -> None:
+    out = io.StringIO()
+    assert main(["evaluate", "--scenarios", "30", "--seed", "2", "--kicks", "4", "--json", "--report", str(tmp_path / "r")], stdout=out) == 0
+    data = json.loads(out.getvalue())
+    assert data == evaluate_policies(30, 2, kicks=4).to_dict()
+    assert {p.name for p in (tmp_path / "r").iterdir()} == {"report.md", "report.json", "policies.png", "calibration.png"}
+    assert "| fuzzy-dynamic |" in (tmp_path / "r" / "report.md").read_text()
+    err = io.StringIO()
+    assert main(["evaluate", "--scenarios", "0"], stderr=err) == 2 and "--scenarios" in err.getvalue()
+    err = io.StringIO()
+    assert main(["evaluate", "--policies", "nearest,psychic"], stderr=err) == 2 and "psychic" in err.getvalue()
+    err = io.StringIO()
+    assert main(["evaluate", "--fis", str(tmp_path / "none.fis")], stderr=err) == 2
+
+
+def test_search_space_keeps_sets_ordered_and_shoulders() -> None:
+    base = fuzzypass.load_system("paper")
+    space = SearchSpace(base, rules=True)
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        s = space.decode(rng.normal(0, 3, space.size))
+        s.validate()
+        for var, var0 in zip(s.inputs, base.inputs, strict=True):
+            for t, t0 in zip(var.terms, var0.terms, strict=True):
+                assert list(t.params) == sorted(t.params)
+                for p, p0 in zip(t.params, t0.params, strict=True):
+                    if not var0.range[0] < p0 < var0.range[1]:
+                        assert p == p0  # shoulders stay
+        assert all(1 <= r.consequent[0] <= 21 for r in s.rules)
+
+
+def test_tiny_tuning_run_improves_training_gain_and_resumes(tmp_path: Path) -> None:
+    out = tmp_path / "tuned.fis"
+    r = tune(out, scenes=60, seed=3, generations=2, popsize=6, workers=1)
+    assert r.train_gain > r.start_gain
+    assert fuzzypass.load_system(str(out)) == r.system
+    assert (tmp_path / "tuned.fis.ckpt").exists()
+    again = tune(out, scenes=60, seed=3, generations=1, popsize=6, workers=1, resume=True)
+    assert again.generations == 3 and again.train_gain >= r.train_gain
+    with pytest.raises(ValueError, match="other settings"):
+        tune(out, scenes=61, seed=3, generations=1, workers=1, resume=True)
