@@ -400,6 +400,27 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
     return 0
 
 
+def _cmd_serve(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
+    if not 0 < args.port < 65536:
+        raise UsageError(f"--port must be in 1..65535, got {args.port}")
+    try:
+        from fuzzypass.web import serve
+    except ImportError as exc:
+        raise UsageError(str(exc)) from None
+    import socket
+
+    try:  # fail early, with one line, when the port is taken
+        with socket.create_server((args.host, args.port)):
+            pass
+    except OSError as exc:
+        raise UsageError(f"cannot listen on {args.host}:{args.port} ({exc.strerror or exc})") from None
+    host = f"[{args.host}]" if ":" in args.host else args.host
+    out.write(f"fuzzypass simulator: http://{host}:{args.port}/  (Ctrl-C to stop)\n")
+    out.flush()
+    serve(args.host, args.port)
+    return 0
+
+
 def _add_compat(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--compat",
@@ -501,6 +522,11 @@ def _build_parser() -> _Parser:
     p.add_argument("--workers", type=int, default=None, help="processes (default: 2)")
     p.add_argument("--resume", action="store_true", help="continue from OUT.ckpt")
     p.set_defaults(handler=_cmd_tune)
+
+    p = sub.add_parser("serve", help="the simulation page in the browser (needs the web extra)")
+    p.add_argument("--host", default="127.0.0.1", help="interface to listen on (default: loopback only)")
+    p.add_argument("--port", type=int, default=8000, help="port (default 8000)")
+    p.set_defaults(handler=_cmd_serve)
 
     for add in _EXTRA_COMMANDS:
         add(sub)

@@ -1,0 +1,167 @@
+"""The simulator's JSON API against the library, and every bad request."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pytest
+from fastapi.testclient import TestClient
+
+import fuzzypass
+from fuzzypass.fuzzy import builtin_path
+from fuzzypass.web import MAX_BODY, create_app
+
+
+@pytest.fixture()
+def client() -> TestClient:
+    return TestClient(create_app())
+
+
+def scene(seed: int = 3, preset: str = "paper") -> dict[str, Any]:
+    return fuzzypass.random_scenario(seed, preset).to_dict()
+
+
+def test_random_scene_is_the_library_scene(client: TestClient) -> None:
+    r = client.post("/api/random", json={"preset": "ssl-b", "players": 4, "seed": 12})
+    assert r.status_code == 200
+    assert r.json() == {"scenario": fuzzypass.random_scenario(12, "ssl-b", 4).to_dict(), "seed": 12}
+    fresh = client.post("/api/random", json={}).json()
+    assert fuzzypass.Scenario.from_dict(fresh["scenario"]) == fuzzypass.random_scenario(fresh["seed"])
+
+
+def test_plan_matches_the_library(client: TestClient) -> None:
+    for seed, preset in [(1, "paper"), (2, "ssl-a"), (3, "ssl-b")]:
+        sc = scene(seed, preset)
+        body = client.post("/api/plan", json={"scenario": sc}).json()
+        want = fuzzypass.plan(fuzzypass.Scenario.from_dict(sc)).to_dict()
+        assert {k: body[k] for k in want} == json.loads(json.dumps(want))
+        assert len(body["receivers"]) == len(want["options"])
+        static = client.post("/api/plan", json={"scenario": sc, "dynamic": False}).json()
+        assert static["best"] == fuzzypass.plan(fuzzypass.Scenario.from_dict(sc), dynamic=False).to_dict()["best"]
+
+
+def test_pass_and_rule_viewer_match_the_library(client: TestClient) -> None:
+    sc = scene(4)
+    s = fuzzypass.Scenario.from_dict(sc)
+    rid = int(s.receivers[0][0])
+    body = client.post("/api/pass", json={"scenario": sc, "receiver": rid, "pass_point": [1.0, 1.5]}).json()
+    e = fuzzypass.evaluate_pass(s, rid, (1.0, 1.5))
+    assert body["grade"] == e.grade and body["move"] == e.move
+    ex = body["explain"]
+    assert ex["outputs"][0] == pytest.approx(e.grade, abs=1e-12)
+    assert len(ex["rules"]) == 42 and len(ex["degrees"]) == 4
+    assert ex["rules"][0]["text"] == s_rule_text(0)
+
+
+def s_rule_text(i: int) -> str:
+    system = fuzzypass.load_system("paper")
+    return system.rules[i].describe(system)
+
+
+def test_grade_map_matches_the_library(client: TestClient) -> None:
+    sc = scene(5)
+    body = client.post("/api/grade_map", json={"scenario": sc, "nx": 12, "ny": 8}).json()
+    m = fuzzypass.grade_map(fuzzypass.Scenario.from_dict(sc), 12, 8)
+    assert body["grades"] == m.grades.round(3).tolist()
+    assert body["x"] == pytest.approx(m.x.tolist())
+
+
+def test_simulate_is_reproducible_with_its_seed(client: TestClient) -> None:
+    sc = scene(6)
+    s = fuzzypass.Scenario.from_dict(sc)
+    p = fuzzypass.plan(s).best
+    req = {"scenario": sc, "receiver": p.receiver, "pass_point": list(p.pass_point), "seed": 77}
+    body = client.post("/api/simulate", json=req).json()
+    want = fuzzypass.simulate.simulate_pass(s, p.receiver, p.pass_point, 77).to_dict()
+    assert body == json.loads(json.dumps(want))
+    unseeded = client.post("/api/simulate", json={**req, "seed": None}).json()
+    assert isinstance(unseeded["seed"], int)
+
+
+def test_system_upload_is_per_session(client: TestClient) -> None:
+    text = Path(builtin_path("paper")).read_text().replace("Name='pass'", "Name='mine'")
+    r = client.post("/api/system/upload?name=mine.fis", content=text.encode())
+    assert r.status_code == 200 and r.json()["name"] == "mine"
+    assert client.get("/api/system").json()["source"] == "uploaded: mine.fis"
+    assert "Name='mine'" in client.get("/api/system/download").text
+    other = TestClient(client.app)  # another browser: no cookie
+    assert other.get("/api/system").json()["name"] == "pass"
+    assert client.post("/api/system/choose", json={"name": "paper"}).json()["source"] == "paper"
+
+
+def test_broken_fis_keeps_the_current_system(client: TestClient) -> None:
+    text = Path(builtin_path("paper")).read_text().replace("NumMFs=21", "NumMFs=22")
+    r = client.post("/api/system/upload?name=broken.fis", content=text.encode())
+    assert r.status_code == 400
+    line = text.splitlines().index("NumMFs=22") + 1
+    assert r.json()["detail"].startswith(f"broken.fis, line {line}") or "broken.fis, line" in r.json()["detail"]
+    assert r.json()["line"] is not None
+    assert client.get("/api/system").json()["name"] == "pass"
+    three = "[System]\nName='x'\nType='mamdani'\nNumInputs=1\nNumOutputs=1\nNumRules=0\n[Input1]\nName='a'\nRange=[0 1]\nNumMFs=1\nMF1='m':'trimf',[0 0.5 1]\n[Output1]\nName='b'\nRange=[0 1]\nNumMFs=1\nMF1='m':'trimf',[0 0.5 1]\n[Rules]\n"
+    r = client.post("/api/system/upload?name=one.fis", content=three.encode())
+    assert r.status_code == 400 and "4 inputs" in r.json()["detail"]
+
+
+@pytest.mark.parametrize(
+    ("path", "body", "field"),
+    [
+        ("/api/plan", {}, "scenario"),
+        ("/api/plan", {"scenario": {"team": [], "opponents": [], "possessor": 1}}, "scenario.possessor"),
+        ("/api/plan", {"scenario": {**scene(), "possessor": 99}}, "scenario.possessor"),
+        ("/api/plan", {"scenario": {**scene(), "field": "rugby"}}, "scenario.field"),
+        ("/api/plan", {"scenario": scene(), "radii": -1}, "radii"),
+        ("/api/plan", {"scenario": scene(), "angles": "many"}, "angles"),
+        ("/api/plan", {"scenario": scene(), "bogus": 1}, "bogus"),
+        ("/api/pass", {"scenario": scene(), "receiver": 42}, "receiver"),
+        ("/api/pass", {"scenario": scene(), "receiver": 2, "pass_point": [1]}, "pass_point"),
+        ("/api/grade_map", {"scenario": scene(), "nx": 100000}, "nx"),
+        ("/api/simulate", {"scenario": scene(), "receiver": 2, "seed": -5}, "seed"),
+        ("/api/simulate", {"scenario": scene(), "receiver": 2, "kick_sigma_deg": 1e9}, "kick_sigma_deg"),
+        ("/api/random", {"preset": "moon"}, "preset"),
+        ("/api/random", {"players": 40}, "players"),
+        ("/api/system/choose", {"name": "best"}, "name"),
+    ],
+)
+def test_bad_requests_name_the_field(client: TestClient, path: str, body: dict[str, Any], field: str) -> None:
+    r = client.post(path, json=body)
+    assert 400 <= r.status_code < 500, r.text
+    assert field in r.json()["detail"]
+
+
+def test_bad_scene_coordinate_names_the_robot(client: TestClient) -> None:
+    sc = scene()
+    sc["team"][1]["x"] = 40.0
+    r = client.post("/api/plan", json={"scenario": sc})
+    assert r.status_code == 422 and "scenario.team[1].x" in r.json()["detail"]
+
+
+def test_malformed_json_and_huge_bodies(client: TestClient) -> None:
+    r = client.post("/api/plan", content=b"{not json", headers={"content-type": "application/json"})
+    assert r.status_code == 422
+    r = client.post("/api/plan", content=b"x" * (MAX_BODY + 1), headers={"content-type": "application/json"})
+    assert r.status_code == 413
+    r = client.post("/api/system/upload", content=b"%" * (MAX_BODY + 10))
+    assert r.status_code == 413
+    assert client.get("/api/health").json() == {"status": "ok"}  # still serving
+
+
+def test_streamed_body_over_the_limit_is_refused(client: TestClient) -> None:
+    def chunks():  # type: ignore[no-untyped-def]
+        for _ in range(40):
+            yield b"x" * 65536
+
+    r = client.post("/api/system/upload", content=chunks())
+    assert r.status_code == 413
+
+
+def test_page_and_static_files_ship_with_the_package(client: TestClient) -> None:
+    html = client.get("/").text
+    assert "<script" in html
+    for ref in ("/static/app.js", "/static/style.css"):
+        assert ref in html
+        assert client.get(ref).status_code == 200
+    assert "http://" not in html.replace("http://127.0.0.1", "") and "https://" not in html
+    assert client.get("/docs").status_code == 200
+    assert client.get("/openapi.json").status_code == 200
