@@ -140,7 +140,9 @@ def bench_evaluate(scenes: int) -> None:
 
     evaluate_policies(200, 0, policies=["fuzzy-dynamic"], calibration=False)
     t = median_time(lambda: evaluate_policies(scenes, 1, policies=["fuzzy-dynamic"], calibration=False), 3)
-    print(f"evaluate fuzzy-dynamic, paper 5v5, 20 kicks a pass: {scenes / t:,.0f} scenes/s ({scenes} scenes in {t:.2f} s)")
+    print(
+        f"evaluate fuzzy-dynamic, paper 5v5, 20 kicks a pass: {scenes / t:,.0f} scenes/s ({scenes} scenes in {t:.2f} s)"
+    )
     rng = np.random.default_rng(0)
     n = 20_000
     a = rng.uniform([-7, -4.5], [7, 4.5], size=(n, 2))
@@ -161,8 +163,10 @@ def main() -> int:
     ap.add_argument("--no-tuning", action="store_true", help="leave glibc's malloc settings alone")
     args = ap.parse_args()
     tuned = False if args.no_tuning else keep_freed_memory()
-    print(f"fuzzypass {fuzzypass.__version__}, numpy {np.__version__}, Python {platform.python_version()}, "
-          f"{platform.machine()}, malloc tuning {'on' if tuned else 'off'}")  # fmt: skip
+    print(
+        f"fuzzypass {fuzzypass.__version__}, numpy {np.__version__}, Python {platform.python_version()}, "
+        f"{platform.machine()}, malloc tuning {'on' if tuned else 'off'}"
+    )
     bench_engine(args.rows)
     for preset in ("paper", "ssl-a"):
         ours = bench_plan(preset, args.scenes)

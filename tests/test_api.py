@@ -39,7 +39,10 @@ def test_plan_matches_the_library(client: TestClient) -> None:
         assert {k: body[k] for k in want} == json.loads(json.dumps(want))
         assert len(body["receivers"]) == len(want["options"])
         static = client.post("/api/plan", json={"scenario": sc, "dynamic": False}).json()
-        assert static["best"] == fuzzypass.plan(fuzzypass.Scenario.from_dict(sc), dynamic=False).to_dict()["best"]
+        assert (
+            static["best"]
+            == fuzzypass.plan(fuzzypass.Scenario.from_dict(sc), dynamic=False).to_dict()["best"]
+        )
 
 
 def test_pass_and_rule_viewer_match_the_library(client: TestClient) -> None:
@@ -96,7 +99,9 @@ def test_broken_fis_keeps_the_current_system(client: TestClient) -> None:
     r = client.post("/api/system/upload?name=broken.fis", content=text.encode())
     assert r.status_code == 400
     line = text.splitlines().index("NumMFs=22") + 1
-    assert r.json()["detail"].startswith(f"broken.fis, line {line}") or "broken.fis, line" in r.json()["detail"]
+    assert (
+        r.json()["detail"].startswith(f"broken.fis, line {line}") or "broken.fis, line" in r.json()["detail"]
+    )
     assert r.json()["line"] is not None
     assert client.get("/api/system").json()["name"] == "pass"
     three = "[System]\nName='x'\nType='mamdani'\nNumInputs=1\nNumOutputs=1\nNumRules=0\n[Input1]\nName='a'\nRange=[0 1]\nNumMFs=1\nMF1='m':'trimf',[0 0.5 1]\n[Output1]\nName='b'\nRange=[0 1]\nNumMFs=1\nMF1='m':'trimf',[0 0.5 1]\n[Rules]\n"

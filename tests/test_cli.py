@@ -124,8 +124,11 @@ def test_bad_fis_names_file_and_line(tmp_path: Path) -> None:
 def test_console_script_runs_without_traceback(tmp_path: Path) -> None:
     proc = subprocess.run(
         [sys.executable, "-m", "fuzzypass.cli", "fis", "eval", str(tmp_path / "nope.fis"), "-"],
-        capture_output=True, text=True, input="", check=False,
-    )  # fmt: skip
+        capture_output=True,
+        text=True,
+        input="",
+        check=False,
+    )
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and "nope.fis" in proc.stderr
 

@@ -32,7 +32,15 @@ def test_oracle_beats_every_policy_scene_by_scene() -> None:
 
     def completed(name: str) -> np.ndarray:
         r, point = POLICIES[name](sit)
-        out = simulate_kicks(sit.a, sit.receiver_xy[rows, r], point, sit.opponents, sit.scenes.field, sit.scenes.speeds, sit.errors)
+        out = simulate_kicks(
+            sit.a,
+            sit.receiver_xy[rows, r],
+            point,
+            sit.opponents,
+            sit.scenes.field,
+            sit.scenes.speeds,
+            sit.errors,
+        )
         return (out.outcome == COMPLETED).sum(axis=1)
 
     best = completed("oracle")
@@ -69,7 +77,14 @@ def test_same_seed_same_report_and_json_shape() -> None:
     c = evaluate_policies(60, 6, kicks=5).to_dict()
     assert a != c
     for stats in a["policies"].values():
-        assert set(stats) >= {"completion_rate", "interception_rate", "out_rate", "ci95", "mean_progress", "expected_gain"}
+        assert set(stats) >= {
+            "completion_rate",
+            "interception_rate",
+            "out_rate",
+            "ci95",
+            "mean_progress",
+            "expected_gain",
+        }
         total = stats["completion_rate"] + stats["interception_rate"] + stats["out_rate"]
         assert total == pytest.approx(1.0)
         assert stats["ci95"][0] <= stats["completion_rate"] <= stats["ci95"][1]
@@ -85,15 +100,39 @@ def test_higher_grades_complete_more_often() -> None:
 
 def test_evaluate_cli_json_report_and_errors(tmp_path: Path) -> None:
     out = io.StringIO()
-    assert main(["evaluate", "--scenarios", "30", "--seed", "2", "--kicks", "4", "--json", "--report", str(tmp_path / "r")], stdout=out) == 0
+    assert (
+        main(
+            [
+                "evaluate",
+                "--scenarios",
+                "30",
+                "--seed",
+                "2",
+                "--kicks",
+                "4",
+                "--json",
+                "--report",
+                str(tmp_path / "r"),
+            ],
+            stdout=out,
+        )
+        == 0
+    )
     data = json.loads(out.getvalue())
     assert data == evaluate_policies(30, 2, kicks=4).to_dict()
-    assert {p.name for p in (tmp_path / "r").iterdir()} == {"report.md", "report.json", "policies.png", "calibration.png"}
+    assert {p.name for p in (tmp_path / "r").iterdir()} == {
+        "report.md",
+        "report.json",
+        "policies.png",
+        "calibration.png",
+    }
     assert "| fuzzy-dynamic |" in (tmp_path / "r" / "report.md").read_text()
     err = io.StringIO()
     assert main(["evaluate", "--scenarios", "0"], stderr=err) == 2 and "--scenarios" in err.getvalue()
     err = io.StringIO()
-    assert main(["evaluate", "--policies", "nearest,psychic"], stderr=err) == 2 and "psychic" in err.getvalue()
+    assert (
+        main(["evaluate", "--policies", "nearest,psychic"], stderr=err) == 2 and "psychic" in err.getvalue()
+    )
     err = io.StringIO()
     assert main(["evaluate", "--fis", str(tmp_path / "none.fis")], stderr=err) == 2
 

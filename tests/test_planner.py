@@ -18,8 +18,12 @@ from fuzzypass.geometry import clip_inputs, pass_inputs
 PAPER = fuzzypass.load_system("paper")
 
 
-def scene(team: list[tuple[float, float]], opponents: list[tuple[float, float]], possessor: int = 1,
-          field: str = "paper") -> Scenario:  # fmt: skip
+def scene(
+    team: list[tuple[float, float]],
+    opponents: list[tuple[float, float]],
+    possessor: int = 1,
+    field: str = "paper",
+) -> Scenario:
     return Scenario.from_dict(
         {
             "field": field,

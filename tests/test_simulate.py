@@ -76,7 +76,9 @@ def test_robot_already_within_reach() -> None:
     vb=st.floats(3.0, 8.0),
     vp=st.floats(0.5, 2.9),
 )
-def test_closed_form_matches_a_time_stepped_search(r: tuple[float, float], angle: float, vb: float, vp: float) -> None:
+def test_closed_form_matches_a_time_stepped_search(
+    r: tuple[float, float], angle: float, vb: float, vp: float
+) -> None:
     v = np.array([np.cos(angle), np.sin(angle)]) * vb
     t = reach_times(np.array([r]), np.zeros(2), v[None], vp)[0, 0]
     ts = np.linspace(0, 10, 200_001)
@@ -95,7 +97,9 @@ def test_simulate_pass_is_reproducible_and_animatable() -> None:
     r2 = simulate_pass(s, p.best.receiver, p.best.pass_point, rng=42)
     assert r1 == r2 and r1.seed == 42
     assert r1.outcome in ("completed", "intercepted", "out")
-    assert {(r.side, r.id) for r in r1.runs} == {("team", p.best.receiver)} | {("opponents", int(i)) for i in s.opponent_ids}
+    assert {(r.side, r.id) for r in r1.runs} == {("team", p.best.receiver)} | {
+        ("opponents", int(i)) for i in s.opponent_ids
+    }
     if r1.outcome == "intercepted":
         assert r1.interceptor is not None
     d = r1.to_dict()

@@ -6,7 +6,7 @@ status 2; never a traceback.
 
 Example:
     >>> import io
-    >>> main(["fis", "eval", "paper", "-"], stdin=io.StringIO("11 3 2 3\\n"))
+    >>> main(["fis", "eval", "paper", "-"], stdin=io.StringIO("11 3 2 3\n"))
     14.637362637362637
     0
 """
@@ -78,7 +78,7 @@ def read_matrix(text: str, columns: int, source: str = "<input>") -> NDArray[np.
         UsageError: Naming the line and the problem.
 
     Example:
-        >>> read_matrix("1 2\\n% note\\n3,4\\n", 2)
+        >>> read_matrix("1 2\n% note\n3,4\n", 2)
         array([[1., 2.],
                [3., 4.]])
     """
@@ -313,10 +313,17 @@ def _cmd_evaluate(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
     update, close = _progress(args.scenarios, "evaluate")
     try:
         report = evaluate_policies(
-            args.scenarios, args.seed, preset=args.preset, players=args.players, system=system,
-            kicks=args.kicks, penalty=args.penalty, kick_sigma_deg=args.kick_sigma, policies=names,
+            args.scenarios,
+            args.seed,
+            preset=args.preset,
+            players=args.players,
+            system=system,
+            kicks=args.kicks,
+            penalty=args.penalty,
+            kick_sigma_deg=args.kick_sigma,
+            policies=names,
             progress=update,
-        )  # fmt: skip
+        )
     except (ScenarioError, ValueError) as exc:
         raise UsageError(str(exc)) from None
     finally:
@@ -339,7 +346,9 @@ def _cmd_evaluate(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
     if args.report:
         from fuzzypass.report import write_report
 
-        command = "fuzzypass " + " ".join(sys.argv[1:]) if sys.argv[1:2] == ["evaluate"] else "fuzzypass evaluate"
+        command = (
+            "fuzzypass " + " ".join(sys.argv[1:]) if sys.argv[1:2] == ["evaluate"] else "fuzzypass evaluate"
+        )
         try:
             write_report(report, args.report, command=command)
         except OSError as exc:
@@ -366,10 +375,19 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
 
     try:
         result = tune(
-            args.out, scenes=args.scenarios, seed=args.seed, generations=args.generations,
-            rules=args.rules, base=base, preset=args.preset, kicks=args.kicks, popsize=args.popsize,
-            workers=args.workers, resume=args.resume, on_generation=report,
-        )  # fmt: skip
+            args.out,
+            scenes=args.scenarios,
+            seed=args.seed,
+            generations=args.generations,
+            rules=args.rules,
+            base=base,
+            preset=args.preset,
+            kicks=args.kicks,
+            popsize=args.popsize,
+            workers=args.workers,
+            resume=args.resume,
+            on_generation=report,
+        )
     except KeyboardInterrupt:
         sys.stderr.write(f"fuzzypass: interrupted; the best system so far is in {args.out}\n")
         return 130
@@ -380,9 +398,14 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
     rows = []
     for label, system in (("start", base), ("tuned", result.system)):
         r = evaluate_policies(
-            holdout, held_seed, preset=args.preset, system=system, kicks=args.kicks,
-            policies=["fuzzy-dynamic"], calibration=False,
-        ).policies["fuzzy-dynamic"]  # fmt: skip
+            holdout,
+            held_seed,
+            preset=args.preset,
+            system=system,
+            kicks=args.kicks,
+            policies=["fuzzy-dynamic"],
+            calibration=False,
+        ).policies["fuzzy-dynamic"]
         rows.append((label, r))
     out.write(
         f"training: {args.scenarios} scenes, seed {args.seed}; gain {result.start_gain:.4f} -> "
@@ -494,12 +517,16 @@ def _build_parser() -> _Parser:
     )
     p.set_defaults(handler=_cmd_random)
 
-    p = sub.add_parser("evaluate", help="compare pass policies on random scenes (completion, gain, calibration)")
+    p = sub.add_parser(
+        "evaluate", help="compare pass policies on random scenes (completion, gain, calibration)"
+    )
     p.add_argument("--scenarios", type=int, default=1000, help="random scenes (default 1000)")
     p.add_argument("--seed", type=int, default=0, help="seed of scenes and kicks (default 0)")
     p.add_argument("--preset", default="paper", help="field preset: paper, ssl-a or ssl-b")
     p.add_argument("--players", type=int, default=None, help="players per side (default: the preset's)")
-    p.add_argument("--fis", default="paper", help=f"system of the fuzzy policies: {', '.join(BUILTIN_SYSTEMS)} or a path")
+    p.add_argument(
+        "--fis", default="paper", help=f"system of the fuzzy policies: {', '.join(BUILTIN_SYSTEMS)} or a path"
+    )
     p.add_argument("--kicks", type=int, default=20, help="kicks per pass (default 20)")
     p.add_argument("--penalty", type=float, default=3.0, help="turnover penalty in metres (default 3)")
     p.add_argument("--kick-sigma", type=float, default=2.0, help="kick direction error, degrees (default 2)")
@@ -508,10 +535,14 @@ def _build_parser() -> _Parser:
     p.add_argument("--report", metavar="DIR", help="write a Markdown report with plots into DIR")
     p.set_defaults(handler=_cmd_evaluate)
 
-    p = sub.add_parser("tune", help="tune the membership functions (and rules) with CMA-ES on simulated passes")
+    p = sub.add_parser(
+        "tune", help="tune the membership functions (and rules) with CMA-ES on simulated passes"
+    )
     p.add_argument("--scenarios", type=int, default=1000, help="training scenes (default 1000)")
     p.add_argument("--seed", type=int, default=0, help="seed of scenes, kicks and CMA-ES (default 0)")
-    p.add_argument("--out", required=True, help="where the tuned .fis goes (rewritten after every generation)")
+    p.add_argument(
+        "--out", required=True, help="where the tuned .fis goes (rewritten after every generation)"
+    )
     p.add_argument("--generations", type=int, default=30, help="CMA-ES generations (default 30)")
     p.add_argument("--rules", action="store_true", help="also tune the rule consequents")
     p.add_argument("--fis", default="paper", help="starting system (default: paper)")

@@ -257,16 +257,20 @@ def evaluate_policies(
         done_scenes += len(part)
         if progress is not None:
             progress(len(part))
-    bins = tuple(
-        CalibrationBin(
-            low=float(CALIBRATION_EDGES[i]),
-            high=float(CALIBRATION_EDGES[i + 1]),
-            count=int(bin_count[i]),
-            mean_grade=float(bin_grade[i] / bin_count[i]) if bin_count[i] else math.nan,
-            completion=float(bin_done[i] / bin_count[i]) if bin_count[i] else math.nan,
+    bins = (
+        tuple(
+            CalibrationBin(
+                low=float(CALIBRATION_EDGES[i]),
+                high=float(CALIBRATION_EDGES[i + 1]),
+                count=int(bin_count[i]),
+                mean_grade=float(bin_grade[i] / bin_count[i]) if bin_count[i] else math.nan,
+                completion=float(bin_done[i] / bin_count[i]) if bin_count[i] else math.nan,
+            )
+            for i in range(n_bins)
         )
-        for i in range(n_bins)
-    ) if calibration else ()  # fmt: skip
+        if calibration
+        else ()
+    )
     settings = {
         "scenarios": scenes,
         "seed": seed,

@@ -354,9 +354,7 @@ def pass_inputs(a: ArrayLike, c: ArrayLike, o: ArrayLike, goal: ArrayLike, k: fl
     return _inputs(_Passes(a, c, o), g, scale)
 
 
-def pass_inputs_many(
-    a: ArrayLike, c: ArrayLike, o: ArrayLike, goal: ArrayLike, k: float = 3.0
-) -> FloatArray:
+def pass_inputs_many(a: ArrayLike, c: ArrayLike, o: ArrayLike, goal: ArrayLike, k: float = 3.0) -> FloatArray:
     """:func:`pass_inputs` for many scenes at once (the same formulas, one batch).
 
     Args:

@@ -78,10 +78,12 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
         best = opt is plan.best
         color = cmap(norm(opt.grade))
         ax.annotate(
-            "", xy=opt.pass_point, xytext=tuple(a),
+            "",
+            xy=opt.pass_point,
+            xytext=tuple(a),
             arrowprops={"arrowstyle": "-|>", "color": color, "lw": 3.5 if best else 1.8},
             zorder=3,
-        )  # fmt: skip
+        )
         b = scenario.team_xy[list(scenario.team_ids).index(opt.receiver)]
         if opt.move > 0:
             ax.plot(
@@ -91,8 +93,15 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
                 lw=1.2,
                 ls=":",
             )
-        ax.text(opt.pass_point[0], opt.pass_point[1] + 0.25, f"{opt.grade:.1f}", color="white",
-                fontsize=8, ha="center", zorder=6)  # fmt: skip
+        ax.text(
+            opt.pass_point[0],
+            opt.pass_point[1] + 0.25,
+            f"{opt.grade:.1f}",
+            color="white",
+            fontsize=8,
+            ha="center",
+            zorder=6,
+        )
     rr = max(scenario.robot_radius * 2.2, 0.15)
     for rid, (x, y) in zip(scenario.team_ids, scenario.team_xy, strict=True):
         ax.add_patch(Circle((x, y), rr, fc="#1565c0", ec="white", zorder=4))
@@ -119,8 +128,10 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
             Circle((0, 0), 1, fc="#1565c0", label="me"),
             Circle((0, 0), 1, fc="#c62828", label="rival"),
         ],
-        loc="upper left", fontsize=8, framealpha=0.8,
-    )  # fmt: skip
+        loc="upper left",
+        fontsize=8,
+        framealpha=0.8,
+    )
     fig.tight_layout()
     figure: Figure = fig
     return figure

@@ -178,14 +178,14 @@ def open_line(sit: Situation) -> Choice:
     t = np.clip((ao * ab).sum(-1) / l2, 0.0, 1.0)  # (S, R, m)
     gap = ao - t[..., None] * ab
     dist = np.hypot(gap[..., 0], gap[..., 1])
-    clearance = np.fmin.reduce(dist, axis=2, initial=np.inf) if dist.shape[2] else np.full(l2.shape[:2], np.inf)
-    return sit.at_receiver(np.argmax(clearance.reshape(l2.shape[0], -1), axis=1))
+    clearance = np.fmin.reduce(dist, axis=2, initial=np.inf)  # (S, R); inf with no opponents
+    return sit.at_receiver(np.argmax(clearance, axis=1).astype(np.int64))
 
 
 def random_teammate(sit: Situation) -> Choice:
     """A teammate drawn uniformly."""
     n_s, n_r = sit.receiver_index.shape
-    return sit.at_receiver(sit.rng.integers(0, n_r, size=n_s))
+    return sit.at_receiver(np.asarray(sit.rng.integers(0, n_r, size=n_s), dtype=np.int64))
 
 
 def oracle(sit: Situation) -> Choice:
@@ -196,7 +196,7 @@ def oracle(sit: Situation) -> Choice:
     the above do) completes more often: an upper bound.
     """
     comp = sit.completion()
-    n_s, n_r, n_c = comp.shape
+    n_s, _, n_c = comp.shape
     flat = np.argmax(comp.reshape(n_s, -1), axis=1)
     r, j = np.divmod(flat, n_c)
     points = sit.decision(True).candidates[np.arange(n_s), r, j]

@@ -36,7 +36,8 @@ def policy_table(report: EvaluationReport) -> str:
     for name, s in report.policies.items():
         lines.append(
             f"| {name} | {_pct(s.completion_rate)} ({_pct(s.ci95[0])} - {_pct(s.ci95[1])}) | "
-            f"{_pct(s.interception_rate)} | {_pct(s.out_rate)} | {s.mean_progress:.2f} | {s.expected_gain:.2f} |"
+            f"{_pct(s.interception_rate)} | {_pct(s.out_rate)} | "
+            f"{s.mean_progress:.2f} | {s.expected_gain:.2f} |"
         )
     return "\n".join(lines)
 
@@ -98,8 +99,15 @@ def plot_calibration(report: EvaluationReport):  # type: ignore[no-untyped-def]
     fig, ax = plt.subplots(figsize=(6.5, 4.2), dpi=110)
     ax.plot([b.mean_grade for b in bins], [b.completion for b in bins], "o-", color="#1565c0")
     for b in bins:
-        ax.annotate(f"{b.count}", (b.mean_grade, b.completion), textcoords="offset points", xytext=(0, 6),
-                    ha="center", fontsize=7, color="#555555")  # fmt: skip
+        ax.annotate(
+            f"{b.count}",
+            (b.mean_grade, b.completion),
+            textcoords="offset points",
+            xytext=(0, 6),
+            ha="center",
+            fontsize=7,
+            color="#555555",
+        )
     ax.set_xlim(0, 20)
     ax.set_ylim(0, 1.05)
     ax.set_xlabel("pass grade (bin mean)")

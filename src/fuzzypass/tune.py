@@ -70,7 +70,9 @@ class SearchSpace:
         out = base.outputs[0]
         self._n_out = len(out.terms)
         self._rule_slots = tuple(
-            i for i, r in enumerate(base.rules) if rules and float(r.consequent[0]).is_integer() and r.consequent[0] > 0
+            i
+            for i, r in enumerate(base.rules)
+            if rules and float(r.consequent[0]).is_integer() and r.consequent[0] > 0
         )
         self.size = len(self._slots) + len(self._rule_slots)
         self.x0 = np.zeros(self.size)
@@ -84,7 +86,10 @@ class SearchSpace:
             start = self.base.inputs[s.var].terms[s.term].params[s.param]
             params[s.var][s.term][s.param] = float(np.clip(start + z * s.scale, lo, hi))
         inputs = tuple(
-            replace(var, terms=tuple(replace(t, params=tuple(sorted(p))) for t, p in zip(var.terms, ps, strict=True)))
+            replace(
+                var,
+                terms=tuple(replace(t, params=tuple(sorted(p))) for t, p in zip(var.terms, ps, strict=True)),
+            )
             for var, ps in zip(self.base.inputs, params, strict=True)
         )
         rules = list(self.base.rules)
@@ -102,13 +107,26 @@ def _init_worker(settings: dict[str, Any]) -> None:
     _WORKER.update(settings)
 
 
-def score(system: FuzzySystem, *, scenes: int, seed: int, preset: str = "paper", kicks: int = 20,
-          penalty: float = 3.0) -> float:  # fmt: skip
+def score(
+    system: FuzzySystem,
+    *,
+    scenes: int,
+    seed: int,
+    preset: str = "paper",
+    kicks: int = 20,
+    penalty: float = 3.0,
+) -> float:
     """Expected gain (m per pass) of the ``fuzzy-dynamic`` policy with ``system``."""
     r = evaluate_policies(
-        scenes, seed, preset=preset, system=system, kicks=kicks, penalty=penalty,
-        policies=["fuzzy-dynamic"], calibration=False,
-    )  # fmt: skip
+        scenes,
+        seed,
+        preset=preset,
+        system=system,
+        kicks=kicks,
+        penalty=penalty,
+        policies=["fuzzy-dynamic"],
+        calibration=False,
+    )
     return r.policies["fuzzy-dynamic"].expected_gain
 
 
@@ -197,7 +215,13 @@ def tune(
     base_sys = load_system("paper") if base is None else base
     out_path = Path(out)
     ckpt = Path(checkpoint) if checkpoint is not None else out_path.with_name(out_path.name + ".ckpt")
-    score_args = {"scenes": scenes, "seed": seed, "preset": preset, "kicks": kicks, "penalty": penalty}
+    score_args: dict[str, Any] = {
+        "scenes": scenes,
+        "seed": seed,
+        "preset": preset,
+        "kicks": kicks,
+        "penalty": penalty,
+    }
     space = SearchSpace(base_sys, rules=rules)
     state: dict[str, Any]
     if resume and ckpt.exists():
@@ -212,11 +236,24 @@ def tune(
             opts["popsize"] = popsize
         es = cma.CMAEvolutionStrategy(space.x0, sigma0, opts)
         start_gain = score(base_sys, **score_args)
-        state = {"es": es, "best_x": space.x0.copy(), "best_f": start_gain, "start_gain": start_gain,
-                 "generation": 0, "history": [], "score": score_args, "rules": rules}  # fmt: skip
+        state = {
+            "es": es,
+            "best_x": space.x0.copy(),
+            "best_f": start_gain,
+            "start_gain": start_gain,
+            "generation": 0,
+            "history": [],
+            "score": score_args,
+            "rules": rules,
+        }
     n_workers = workers or min(2, os.cpu_count() or 1)
-    pool = ProcessPoolExecutor(n_workers, initializer=_init_worker,
-                               initargs=({"space": space, "score": score_args},)) if n_workers > 1 else None  # fmt: skip
+    pool = (
+        ProcessPoolExecutor(
+            n_workers, initializer=_init_worker, initargs=({"space": space, "score": score_args},)
+        )
+        if n_workers > 1
+        else None
+    )
     if pool is None:
         _init_worker({"space": space, "score": score_args})
     try:
@@ -239,6 +276,10 @@ def tune(
             pool.shutdown(cancel_futures=True)
         dump(space.decode(state["best_x"]), out_path)
     best = space.decode(state["best_x"])
-    return TuneResult(best, float(state["best_f"]), float(state["start_gain"]), int(state["generation"]),
-                      list(state["history"]))  # fmt: skip
-
+    return TuneResult(
+        best,
+        float(state["best_f"]),
+        float(state["start_gain"]),
+        int(state["generation"]),
+        list(state["history"]),
+    )

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
-from fastapi.responses import HTMLResponse, JSONResponse, PlainTextResponse, Response
+from fastapi.responses import HTMLResponse, JSONResponse, PlainTextResponse
 from fastapi.staticfiles import StaticFiles
 
 from fuzzypass.fuzzy import FisFormatError, FuzzySystem, SystemError_, dumps, explain, load_system, loads
@@ -248,7 +248,9 @@ def create_app() -> FastAPI:
     def simulate_route(body: SimulateRequest) -> dict[str, Any]:
         scene = scenario_of(body.scenario)
         seed = body.seed if body.seed is not None else int(np.random.SeedSequence().generate_state(1)[0])
-        result = simulate_pass(scene, body.receiver, body.pass_point, seed, kick_sigma_deg=body.kick_sigma_deg)
+        result = simulate_pass(
+            scene, body.receiver, body.pass_point, seed, kick_sigma_deg=body.kick_sigma_deg
+        )
         return result.to_dict()
 
     @app.get("/api/system")
@@ -297,8 +299,8 @@ def create_app() -> FastAPI:
         )
 
     app.mount("/static", StaticFiles(directory=_static_dir()), name="static")
-    app.add_middleware(SessionCookie)  # type: ignore[arg-type]
-    app.add_middleware(BodyLimit)  # type: ignore[arg-type]  # outermost of ours
+    app.add_middleware(SessionCookie)
+    app.add_middleware(BodyLimit)  # outermost of ours
     return app
 
 

@@ -155,7 +155,9 @@ def system_json(system: FuzzySystem, source: str, points: int = 121) -> dict[str
             terms = []
             for t in v.terms:
                 curve = MEMBERSHIP[t.kind](xs, t.params) if t.kind in MEMBERSHIP else np.zeros(0)
-                terms.append({"name": t.name, "kind": t.kind, "params": list(t.params), "curve": _round(curve, 4)})
+                terms.append(
+                    {"name": t.name, "kind": t.kind, "params": list(t.params), "curve": _round(curve, 4)}
+                )
             out.append({"name": v.name, "range": list(v.range), "x": _round(xs, 4), "terms": terms})
         return out
 
