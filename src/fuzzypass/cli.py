@@ -288,7 +288,8 @@ def _progress(total: int, what: str) -> tuple[Callable[[int], None], Callable[[]
         from tqdm import tqdm
     except ImportError:  # pragma: no cover - tqdm ships with the tune extra
         return (lambda n: None), (lambda: None)
-    bar = tqdm(total=total, desc=what, unit="scene", delay=1.0, file=sys.stderr, leave=False)
+    quiet = not (hasattr(sys.stderr, "isatty") and sys.stderr.isatty())  # no bar in logs and pipes
+    bar = tqdm(total=total, desc=what, unit="scene", delay=1.0, file=sys.stderr, leave=False, disable=quiet)
     return bar.update, bar.close
 
 
