@@ -25,7 +25,7 @@ $(VENV)/.bench-stamp: pyproject.toml | $(PY)
 	touch $@
 
 run: $(VENV)/.run-stamp
-	$(BIN)/fuzzypass random | $(BIN)/fuzzypass plan -
+	$(BIN)/fuzzypass serve
 
 deb-test-deps:
 	@missing=""; for p in $(DEB_TEST_PKGS); do \

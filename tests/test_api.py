@@ -78,9 +78,19 @@ def test_simulate_is_reproducible_with_its_seed(client: TestClient) -> None:
     req = {"scenario": sc, "receiver": p.receiver, "pass_point": list(p.pass_point), "seed": 77}
     body = client.post("/api/simulate", json=req).json()
     want = fuzzypass.simulate.simulate_pass(s, p.receiver, p.pass_point, 77).to_dict()
+    assert body.pop("speeds") == {"ball": 6.0, "robot": 2.0}
     assert body == json.loads(json.dumps(want))
     unseeded = client.post("/api/simulate", json={**req, "seed": None}).json()
     assert isinstance(unseeded["seed"], int)
+
+
+def test_validate_scene_and_available_systems(client: TestClient) -> None:
+    sc = scene(8)
+    assert client.post("/api/scenario/validate", json={"scenario": sc}).json()["ok"] is True
+    sc["opponents"][0]["y"] = float("1e9")
+    r = client.post("/api/scenario/validate", json={"scenario": sc})
+    assert r.status_code == 422 and "scenario.opponents[0].y" in r.json()["detail"]
+    assert client.get("/api/system").json()["available"] == ["paper", "tuned"]
 
 
 def test_system_upload_is_per_session(client: TestClient) -> None:

@@ -27,7 +27,7 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import HTMLResponse, JSONResponse, PlainTextResponse
 from fastapi.staticfiles import StaticFiles
 
-from fuzzypass.fuzzy import FisFormatError, FuzzySystem, SystemError_, dumps, explain, load_system, loads
+from fuzzypass.fuzzy import BUILTIN_SYSTEMS, FisFormatError, FuzzySystem, SystemError_, dumps, explain, load_system, loads
 from fuzzypass.planner import evaluate_pass, grade_map, plan
 from fuzzypass.simulate import simulate_pass
 from fuzzypass.web.schemas import (
@@ -36,6 +36,7 @@ from fuzzypass.web.schemas import (
     PassRequest,
     PlanRequest,
     RandomRequest,
+    ScenarioRequest,
     SimulateRequest,
     explanation_json,
     plan_json,
@@ -192,6 +193,21 @@ def create_app() -> FastAPI:
     def current(request: Request) -> tuple[str, FuzzySystem]:
         return sessions.get(request.state.sid)
 
+    def available() -> list[str]:
+        names = []
+        for name in BUILTIN_SYSTEMS:
+            try:
+                load_system(name)
+            except OSError:
+                continue
+            names.append(name)
+        return names
+
+    def system_body(system: FuzzySystem, source: str) -> dict[str, Any]:
+        body = system_json(system, source)
+        body["available"] = available()
+        return body
+
     @app.get("/", response_class=HTMLResponse, include_in_schema=False)
     def index() -> HTMLResponse:
         html = resources.files("fuzzypass").joinpath("web", "static", "index.html").read_text("utf-8")
@@ -251,12 +267,19 @@ def create_app() -> FastAPI:
         result = simulate_pass(
             scene, body.receiver, body.pass_point, seed, kick_sigma_deg=body.kick_sigma_deg
         )
-        return result.to_dict()
+        out = result.to_dict()
+        out["speeds"] = {"ball": scene.speeds.ball, "robot": scene.speeds.robot}
+        return out
+
+    @app.post("/api/scenario/validate")
+    def validate(body: ScenarioRequest) -> dict[str, Any]:
+        scene = scenario_of(body.scenario)
+        return {"ok": True, "scenario": scene.to_dict()}
 
     @app.get("/api/system")
     def get_system(request: Request) -> dict[str, Any]:
         source, system = current(request)
-        return system_json(system, source)
+        return system_body(system, source)
 
     @app.post("/api/system/choose")
     def choose(body: ChooseRequest, request: Request) -> dict[str, Any]:
@@ -267,7 +290,7 @@ def create_app() -> FastAPI:
                 {"detail": f"name: the {body.name!r} system is not installed"}, status_code=404
             )
         sessions.set(request.state.sid, body.name, system)
-        return system_json(system, body.name)
+        return system_body(system, body.name)
 
     @app.post("/api/system/upload")
     async def upload(request: Request) -> Any:
@@ -287,7 +310,7 @@ def create_app() -> FastAPI:
         except (FisFormatError, SystemError_) as exc:
             return JSONResponse({"detail": str(exc), "line": getattr(exc, "line", None)}, status_code=400)
         sessions.set(request.state.sid, f"uploaded: {name}", system)
-        return system_json(system, f"uploaded: {name}")
+        return system_body(system, f"uploaded: {name}")
 
     @app.get("/api/system/download")
     def download(request: Request) -> PlainTextResponse:

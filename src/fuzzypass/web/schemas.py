@@ -23,6 +23,7 @@ __all__ = [
     "PassRequest",
     "PlanRequest",
     "RandomRequest",
+    "ScenarioRequest",
     "SimulateRequest",
     "explanation_json",
     "plan_json",
@@ -41,6 +42,12 @@ class RandomRequest(_Body):
     preset: Literal["paper", "ssl-a", "ssl-b"] = "paper"
     players: int | None = Field(default=None, ge=2, le=11)
     seed: int | None = Field(default=None, ge=0, le=2**63 - 1)
+
+
+class ScenarioRequest(_Body):
+    """``POST /api/scenario/validate``: check a scene (a 422 names the problem)."""
+
+    scenario: dict[str, Any]
 
 
 class PlanRequest(_Body):

@@ -1,0 +1,522 @@
+"""The simulation page in a real browser: Playwright driving Debian's chromium against the real server.
+
+The server runs in-process (uvicorn in a thread) on a free loopback port. No browser is
+downloaded: the module is skipped when ``/usr/bin/chromium`` is missing.
+
+``python tests/test_page.py --screenshot docs/simulator.png`` saves the README screenshot
+(a planned scene with every overlay on, 1280x800); it is not part of the test run.
+"""
+
+from __future__ import annotations
+
+import json
+import socket
+import statistics
+import sys
+import threading
+import time
+import urllib.request
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+CHROMIUM = Path("/usr/bin/chromium")
+if not CHROMIUM.exists():
+    pytest.skip(
+        "the page tests drive Debian's chromium at /usr/bin/chromium, which is missing",
+        allow_module_level=True,
+    )
+
+pytest.importorskip("fastapi", reason="the page tests need the web extra (pip install fuzzypass[web])")
+uvicorn = pytest.importorskip(
+    "uvicorn", reason="the page tests need the web extra (pip install fuzzypass[web])"
+)
+sync_api = pytest.importorskip(
+    "playwright.sync_api", reason="the page tests need playwright (pip install playwright)"
+)
+
+from fuzzypass.web.app import create_app  # noqa: E402
+
+ARGS = [
+    "--no-sandbox",
+    "--headless=new",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
+VIEWPORT = {"width": 1280, "height": 800}
+BROKEN_FIS = """[System]
+Name='broken'
+Type='mamdani'
+NumInputs=four
+NumOutputs=1
+"""
+
+
+# ---------------------------------------------------------------- server, browser, page
+
+
+class Server:
+    """The real app on 127.0.0.1 in a background thread."""
+
+    def __init__(self) -> None:
+        with socket.socket() as s:
+            s.bind(("127.0.0.1", 0))
+            self.port = s.getsockname()[1]
+        self.url = f"http://127.0.0.1:{self.port}"
+        config = uvicorn.Config(create_app(), host="127.0.0.1", port=self.port, log_level="warning")
+        self.server = uvicorn.Server(config)
+        self.thread = threading.Thread(target=self.server.run, daemon=True)
+
+    def start(self) -> None:
+        self.thread.start()
+        deadline = time.monotonic() + 15
+        while True:
+            try:
+                with urllib.request.urlopen(f"{self.url}/api/health", timeout=1) as r:
+                    if json.load(r)["status"] == "ok":
+                        return
+            except OSError:
+                if time.monotonic() > deadline:
+                    raise
+                time.sleep(0.05)
+
+    def stop(self) -> None:
+        self.server.should_exit = True
+        self.thread.join(timeout=10)
+
+    def post(self, path: str, body: dict[str, Any]) -> Any:
+        """POST JSON to the API (a fresh session: the paper's system)."""
+        req = urllib.request.Request(
+            f"{self.url}{path}", data=json.dumps(body).encode(), headers={"Content-Type": "application/json"}
+        )
+        with urllib.request.urlopen(req, timeout=10) as r:
+            return json.load(r)
+
+
+@pytest.fixture(scope="module")
+def server() -> Iterator[Server]:
+    s = Server()
+    s.start()
+    yield s
+    s.stop()
+
+
+@pytest.fixture(scope="module")
+def browser() -> Iterator[Any]:
+    with sync_api.sync_playwright() as p:
+        b = p.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
+        yield b
+        b.close()
+
+
+class Page:
+    """A page on the simulator with its JavaScript errors and console errors collected."""
+
+    def __init__(self, browser: Any, server: Server) -> None:
+        self.server = server
+        self.context = browser.new_context(viewport=VIEWPORT, accept_downloads=True)
+        self.page = self.context.new_page()
+        self.errors: list[str] = []
+        self.page.on("pageerror", lambda e: self.errors.append(f"pageerror: {e}"))
+        self.page.on(
+            "console", lambda m: self.errors.append(f"console: {m.text}") if m.type == "error" else None
+        )
+
+    def open(self, scene: dict[str, Any] | None = None) -> Any:
+        hash_ = "" if scene is None else "#scene=" + urllib.request.quote(json.dumps(scene))
+        self.page.goto(f"{self.server.url}/{hash_}")
+        self.page.wait_for_selector("body[data-ready='1']")
+        self.idle()
+        return self.page
+
+    def idle(self) -> None:
+        self.page.evaluate("window.fuzzypassPage.idle()")
+
+    def scene(self) -> dict[str, Any]:
+        return self.page.evaluate("window.fuzzypassPage.scene()")
+
+    def table(self) -> str:
+        return self.page.inner_text("#pass-table tbody")
+
+    def wait_plan_current(self) -> None:
+        self.page.wait_for_function("window.fuzzypassPage.planCurrent()")
+        self.idle()
+
+
+@pytest.fixture
+def page(browser: Any, server: Server) -> Iterator[Page]:
+    p = Page(browser, server)
+    yield p
+    p.context.close()
+
+
+def seeded_scene(server: Server, seed: int = 11, preset: str = "paper") -> dict[str, Any]:
+    return server.post("/api/random", {"seed": seed, "preset": preset})["scenario"]
+
+
+def fmt(v: float | None, d: int = 2) -> str:
+    """The page's number format (unicode minus, infinity for null)."""
+    if v is None:
+        return "∞"
+    s = f"{v:.{d}f}"
+    return ("0." + "0" * d if s.lstrip("-") == "0." + "0" * d else s).replace("-", "−")
+
+
+def fmt_point(p: list[float], d: int = 2) -> str:
+    return f"({fmt(p[0], d)}, {fmt(p[1], d)})"
+
+
+def free_teammate(pg: Any, scene: dict[str, Any]) -> int:
+    """A teammate other than the possessor whose robot is on top at its own centre (so it can be grabbed)."""
+    for p in scene["team"]:
+        if p["id"] == scene["possessor"]:
+            continue
+        on_top = pg.evaluate(
+            """id => { const g = document.getElementById('robot-me-' + id); const b = g.getBoundingClientRect();
+                 const hit = document.elementFromPoint(b.x + b.width / 2, b.y + b.height / 2);
+                 return !!hit && hit.closest('.robot') === g; }""",
+            p["id"],
+        )
+        if on_top:
+            return int(p["id"])
+    raise AssertionError("no teammate can be grabbed")
+
+
+# ---------------------------------------------------------------- tests
+
+
+def test_page_loads_without_errors(page: Page) -> None:
+    pg = page.open()
+    scene = page.scene()
+    assert pg.locator("#field .robot[data-side='me']").count() == len(scene["team"])
+    assert pg.locator("#field .robot[data-side='rival']").count() == len(scene["opponents"])
+    assert pg.locator(f"#robot-me-{scene['possessor']}.possessor").count() == 1
+    assert pg.locator("#ball").count() == 1
+    assert pg.inner_text("#best-player").startswith("me ")
+    assert pg.locator("#mf-plots figure").count() == 5
+    assert pg.locator("#rules-list li").count() == 42
+    assert pg.locator("#rv-rules tbody tr").count() == 42
+    for label in ("Random Positioning", "Calculate", "send to DEST", "send to best DEST", "SET"):
+        assert pg.get_by_role("button", name=label, exact=True).count() == 1
+    assert page.errors == []
+
+
+def test_random_positioning_and_calculate_match_the_api(page: Page, server: Server) -> None:
+    pg = page.open()
+    pg.select_option("#preset", "ssl-b")
+    pg.select_option("#players", "4")
+    pg.fill("#random-seed", "7")
+    pg.click("#random-positioning")
+    pg.wait_for_function("window.fuzzypassPage.scene().field === 'ssl-b'")
+    pg.click("#calculate")
+    page.wait_plan_current()
+    scene = page.scene()
+    assert scene == server.post("/api/random", {"preset": "ssl-b", "players": 4, "seed": 7})["scenario"]
+    assert pg.inner_text("#random-seed-used") == "seed 7"
+    plan = server.post("/api/plan", {"scenario": scene})
+    best = plan["best"]
+    assert pg.inner_text("#best-player") == f"me {best['receiver']}"
+    assert pg.inner_text("#best-point") == fmt_point(best["pass_point"])
+    assert pg.inner_text("#best-grade") == f"{fmt(best['grade'])} (static {fmt(best['static_grade'])})"
+    assert fmt_point(best["pass_point"]) in pg.inner_text("#best-move")
+    rows = pg.locator("#pass-table tbody tr")
+    assert rows.count() == len(plan["options"]) == len(scene["team"]) - 1
+    for i, o in enumerate(plan["options"]):
+        row = rows.nth(i)
+        assert row.get_attribute("data-receiver") == str(o["receiver"])
+        cells = row.locator("td").all_inner_texts()
+        assert cells[0].strip() == fmt(o["grade"])
+        assert cells[1] == fmt(o["static_grade"])
+        assert cells[2] == fmt_point(o["pass_point"], 1)
+        assert cells[4:] == [
+            fmt(o["inputs"][k]) for k in ("distance", "line_danger", "receiver_danger", "goal_distance")
+        ]
+    # the Destination row is marked; another Destination moves the mark and the Rule Viewer
+    other = plan["options"][-1]
+    pg.select_option("#destination", str(other["receiver"]))
+    dest_row = pg.locator("#pass-table tbody tr.dest")
+    assert dest_row.count() == 1
+    assert dest_row.get_attribute("data-receiver") == str(other["receiver"])
+    assert "DEST" in dest_row.inner_text()
+    pg.wait_for_function(
+        "r => document.querySelector('#rv-subject').textContent.includes('me ' + r)", arg=other["receiver"]
+    )
+    page.idle()
+    explain = server.post(
+        "/api/pass", {"scenario": scene, "receiver": other["receiver"], "pass_point": other["pass_point"]}
+    )
+    assert pg.inner_text("#rv-grade").startswith(f"pass_grade = {fmt(explain['explain']['outputs'][0])}")
+    firing = [r for r in explain["explain"]["rules"] if r["firing"] > 0]
+    assert pg.locator("#rv-rules tbody tr.fires").count() == len(firing)
+    assert page.errors == []
+
+
+def test_position_setting_and_sliders(page: Page, server: Server) -> None:
+    scene0 = seeded_scene(server)
+    pg = page.open(scene0)
+    rid = next(p["id"] for p in scene0["team"] if p["id"] != scene0["possessor"])
+    before = page.table()
+    # bad values are flagged beside their box and the scene stays as it was
+    pg.fill(f"#me-{rid}-x", "abc")
+    pg.fill("#rival-1-y", "99")
+    pg.click("#set")
+    assert pg.inner_text(f"#me-{rid}-x-error") == "not a number"
+    assert "outside the field" in pg.inner_text("#rival-1-y-error")
+    assert page.scene() == scene0
+    # a good value moves the robot and the table follows
+    pg.fill(f"#me-{rid}-x", "-6.5")
+    pg.fill("#rival-1-y", str(scene0["opponents"][0]["y"]))
+    pg.click("#set")
+    assert pg.inner_text(f"#me-{rid}-x-error") == ""
+    page.wait_plan_current()
+    assert pg.get_attribute(f"#robot-me-{rid}", "data-x") == "-6.5"
+    assert pg.get_attribute(f"#robot-me-{rid}", "transform").startswith("translate(-6.5 ")
+    after_set = page.table()
+    assert after_set != before
+    # sliders: the scene follows each step of the slider
+    pg.select_option("#slider-player", f"me-{rid}")
+    y0 = float(pg.get_attribute(f"#robot-me-{rid}", "data-y"))
+    pg.focus("#slider-y")
+    ys = []
+    for _ in range(6):
+        pg.keyboard.press("ArrowUp" if y0 < 0 else "ArrowDown")
+        ys.append(float(pg.get_attribute(f"#robot-me-{rid}", "data-y")))
+    assert len(set(ys)) == 6
+    assert abs(abs(ys[-1] - y0) - 0.3) < 0.051
+    page.wait_plan_current()
+    assert page.table() != after_set
+    # keyboard on the field: the selected player moves 0.1 m per arrow key
+    pg.focus(f"#robot-me-{rid}")
+    x0 = page.scene()["team"][[p["id"] for p in scene0["team"]].index(rid)]["x"]
+    pg.keyboard.press("ArrowRight")
+    x1 = page.scene()["team"][[p["id"] for p in scene0["team"]].index(rid)]["x"]
+    assert abs(x1 - x0 - 0.1) < 1e-6
+    assert pg.get_attribute(f"#robot-me-{rid}", "tabindex") == "0"  # the one tab stop on the field
+    pg.keyboard.press("n")
+    assert pg.evaluate("document.activeElement.id") != f"robot-me-{rid}"
+    assert pg.get_attribute(f"#robot-me-{rid}", "tabindex") == "-1"
+    assert page.errors == []
+
+
+def test_drag_updates_table_and_latency(page: Page, server: Server) -> None:
+    scene0 = seeded_scene(server, seed=3)
+    pg = page.open(scene0)
+    rid = free_teammate(pg, scene0)
+    before = page.table()
+    box = pg.locator(f"#robot-me-{rid} .body").bounding_box()
+    cx, cy = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+    direction = 1 if cx < 640 else -1
+    pg.mouse.move(cx, cy)
+    pg.mouse.down()
+    # one continuous drag: moves come faster than plans, requests coalesce
+    t0 = time.perf_counter()
+    pg.mouse.move(cx + direction * 150, cy + 40, steps=30)
+    fast_python = time.perf_counter() - t0
+    page.wait_plan_current()
+    n_fast = len(pg.evaluate("window.fuzzypassPage.stats.dragLatencies"))
+    # then moves one at a time, each waiting for its table (measured in the page and from here)
+    python_ms = []
+    for i in range(1, 11):
+        v = pg.evaluate("window.fuzzypassPage.version()")
+        t = time.perf_counter()
+        pg.mouse.move(cx + direction * (150 + 8 * i), cy + 40)
+        pg.wait_for_function("v => window.fuzzypassPage.stats.renderedVersion > v", arg=v, polling="raf")
+        python_ms.append((time.perf_counter() - t) * 1000)
+    pg.mouse.up()
+    page.idle()
+    assert page.table() != before
+    moved = next(p for p in page.scene()["team"] if p["id"] == rid)
+    start = next(p for p in scene0["team"] if p["id"] == rid)
+    assert abs(moved["x"] - start["x"]) > 1.0
+    stats = pg.evaluate("window.fuzzypassPage.stats")
+    lat = stats["dragLatencies"]
+    paint = stats["dragPaintLatencies"]
+    assert len(lat) >= 10 + n_fast >= 11
+
+    def summary(xs: list[float]) -> str:
+        xs = sorted(xs)
+        return f"n={len(xs)} median {statistics.median(xs):.1f} ms, p90 {xs[int(0.9 * (len(xs) - 1))]:.1f} ms, max {xs[-1]:.1f} ms"
+
+    print(
+        "\ndrag latency, pointermove -> table rendered with that position or a newer one (page clock):"
+        f"\n  continuous drag (30 steps in {fast_python * 1000:.0f} ms, requests coalesced): {summary(lat[:n_fast])}"
+        f"\n  single moves: {summary(lat[n_fast:])}; to the next frame: {summary(paint[n_fast:])}"
+        f"\n  single moves timed from Python (CDP round trip included): {summary(python_ms)}"
+    )
+    assert max(lat) < 2000
+    assert page.errors == []
+
+
+def test_send_to_best_dest(page: Page, server: Server) -> None:
+    scene0 = seeded_scene(server, seed=5)
+    pg = page.open(scene0)
+    plan = server.post("/api/plan", {"scenario": scene0})
+    pg.click("summary")
+    pg.fill("#sim-seed", "42")
+    pg.select_option("#anim-speed", "2")
+    pg.click("#send-best")
+    pg.wait_for_function(
+        "['completed', 'intercepted', 'out'].includes(document.querySelector('#outcome').dataset.outcome)",
+        timeout=20000,
+    )
+    text = pg.inner_text("#outcome")
+    best = plan["best"]
+    sim = server.post(
+        "/api/simulate",
+        {"scenario": scene0, "receiver": best["receiver"], "pass_point": best["pass_point"], "seed": 42},
+    )
+    expected = {
+        "completed": "completed",
+        "intercepted": f"intercepted by rival {sim['interceptor']}",
+        "out": "out",
+    }
+    assert text.startswith(expected[sim["outcome"]])
+    assert "seed 42" in text
+    page.idle()
+    scene1 = page.scene()
+    if sim["outcome"] == "completed":
+        assert scene1["possessor"] == best["receiver"]
+        me = next(p for p in scene1["team"] if p["id"] == best["receiver"])
+        assert abs(me["x"] - sim["point"][0]) < 2e-3 and abs(me["y"] - sim["point"][1]) < 2e-3
+        assert pg.locator(f"#robot-me-{best['receiver']}.possessor").count() == 1
+    else:
+        assert scene1 == scene0
+    # send to DEST: the Destination's pass
+    pg.click("#send-dest")
+    pg.wait_for_function("document.querySelector('#outcome').dataset.outcome === 'running'")
+    pg.wait_for_function(
+        "['completed', 'intercepted', 'out'].includes(document.querySelector('#outcome').dataset.outcome)",
+        timeout=20000,
+    )
+    assert "seed 42" in pg.inner_text("#outcome")
+    assert page.errors == []
+
+
+def test_broken_fis_upload_keeps_the_system(page: Page, server: Server) -> None:
+    pg = page.open()
+    shown = pg.inner_text("#system-source")
+    assert shown.startswith("paper")
+    pg.set_input_files(
+        "#fis-upload", files=[{"name": "broken.fis", "mimeType": "text/plain", "buffer": BROKEN_FIS.encode()}]
+    )
+    pg.wait_for_function("document.querySelector('#fis-error').textContent.length > 0")
+    err = pg.inner_text("#fis-error")
+    assert "broken.fis, line 4" in err
+    assert pg.get_attribute("#fis-error", "data-line") == "4"
+    assert pg.inner_text("#system-source") == shown
+    assert pg.evaluate("fetch('/api/system').then(r => r.json()).then(s => s.source)") == "paper"
+    # the browser logs the 400 itself; nothing else may be logged
+    assert [e for e in page.errors if "status of 400" not in e] == []
+    # a good file (the current one, downloaded) replaces the system for this session
+    with pg.expect_download() as dl:
+        pg.click("#fis-download")
+    fis = Path(dl.value.path()).read_text()
+    assert "[System]" in fis
+    pg.set_input_files(
+        "#fis-upload", files=[{"name": "copy.fis", "mimeType": "text/plain", "buffer": fis.encode()}]
+    )
+    pg.wait_for_function(
+        "document.querySelector('#system-source').textContent.startsWith('uploaded: copy.fis')"
+    )
+    assert pg.inner_text("#fis-error") == ""
+
+
+def test_overlays_toggle(page: Page, server: Server) -> None:
+    pg = page.open(seeded_scene(server, seed=9))
+    assert pg.get_attribute("#layer-passes", "visibility") == "visible"
+    assert pg.locator("#layer-passes line.pass-line").count() == 4
+    pg.uncheck("#overlay-lines")
+    assert pg.get_attribute("#layer-passes", "visibility") == "hidden"
+    pg.check("#overlay-lines")
+    assert pg.get_attribute("#layer-passes", "visibility") == "visible"
+
+    assert pg.get_attribute("#layer-disks", "visibility") == "hidden"
+    pg.check("#overlay-disks")
+    assert pg.get_attribute("#layer-disks", "visibility") == "visible"
+    assert pg.locator("#layer-disks circle.disk").count() == 4
+    assert pg.locator("#layer-disks circle.candidate").count() > 20
+    pg.uncheck("#overlay-disks")
+    assert pg.get_attribute("#layer-disks", "visibility") == "hidden"
+
+    assert pg.get_attribute("#layer-heatmap", "visibility") == "hidden"
+    pg.check("#overlay-heatmap")
+    pg.wait_for_function("document.querySelector('#layer-heatmap').getAttribute('visibility') === 'visible'")
+    assert pg.get_attribute("#layer-heatmap", "href").startswith("data:image/png")
+    assert pg.locator("#grade-legend .legend-bar").is_visible()
+    pg.uncheck("#overlay-heatmap")
+    assert pg.get_attribute("#layer-heatmap", "visibility") == "hidden"
+    assert page.errors == []
+
+
+def test_scene_download_upload_and_reload(page: Page, server: Server, tmp_path: Path) -> None:
+    scene0 = seeded_scene(server, seed=21, preset="ssl-a")
+    pg = page.open(scene0)
+    assert page.scene() == scene0
+    with pg.expect_download() as dl:
+        pg.click("#scene-download")
+    assert json.loads(Path(dl.value.path()).read_text()) == scene0
+    # upload another scene; a broken one is refused and the scene stays
+    scene1 = seeded_scene(server, seed=22)
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(scene1))
+    pg.set_input_files("#scene-upload", str(path))
+    pg.wait_for_function("window.fuzzypassPage.scene().field === 'paper'")
+    assert page.scene() == scene1
+    bad = dict(scene1, possessor=99)
+    pg.set_input_files(
+        "#scene-upload",
+        files=[{"name": "bad.json", "mimeType": "application/json", "buffer": json.dumps(bad).encode()}],
+    )
+    pg.wait_for_function("document.querySelector('#scene-error').textContent.length > 0")
+    assert "bad.json" in pg.inner_text("#scene-error")
+    assert page.scene() == scene1
+    # the scene survives a reload, with and without the address
+    pg.wait_for_function(
+        "location.hash === '#scene=' + encodeURIComponent(JSON.stringify(window.fuzzypassPage.scene()))"
+    )
+    pg.reload()
+    pg.wait_for_selector("body[data-ready='1']")
+    assert page.scene() == scene1
+    pg.goto(server.url + "/")
+    pg.wait_for_selector("body[data-ready='1']")
+    assert page.scene() == scene1
+    assert [e for e in page.errors if "status of 422" not in e] == []
+
+
+# ---------------------------------------------------------------- the README screenshot
+
+
+def save_screenshot(path: Path) -> None:
+    """A planned scene with the heatmap, pass lines and disks on, at 1280x800."""
+    s = Server()
+    s.start()
+    try:
+        with sync_api.sync_playwright() as p:
+            b = p.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
+            page = Page(b, s)
+            pg = page.open(seeded_scene(s, seed=11))
+            for box in ("#overlay-lines", "#overlay-disks", "#overlay-heatmap"):
+                pg.check(box)
+            pg.wait_for_function(
+                "document.querySelector('#layer-heatmap').getAttribute('visibility') === 'visible'"
+            )
+            page.idle()
+            path.parent.mkdir(parents=True, exist_ok=True)
+            pg.screenshot(path=str(path))
+            b.close()
+            assert page.errors == [], page.errors
+    finally:
+        s.stop()
+
+
+if __name__ == "__main__":
+    if len(sys.argv) == 3 and sys.argv[1] == "--screenshot":
+        save_screenshot(Path(sys.argv[2]))
+    else:
+        sys.exit("usage: python tests/test_page.py --screenshot docs/simulator.png")
