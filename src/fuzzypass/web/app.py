@@ -27,7 +27,16 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import HTMLResponse, JSONResponse, PlainTextResponse
 from fastapi.staticfiles import StaticFiles
 
-from fuzzypass.fuzzy import BUILTIN_SYSTEMS, FisFormatError, FuzzySystem, SystemError_, dumps, explain, load_system, loads
+from fuzzypass.fuzzy import (
+    BUILTIN_SYSTEMS,
+    FisFormatError,
+    FuzzySystem,
+    SystemError_,
+    dumps,
+    explain,
+    load_system,
+    loads,
+)
 from fuzzypass.planner import evaluate_pass, grade_map, plan
 from fuzzypass.simulate import simulate_pass
 from fuzzypass.web.schemas import (
