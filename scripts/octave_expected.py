@@ -20,7 +20,9 @@ running it:
   an output (every height 0). Then the rows are evaluated one at a time and
   the failing ones are recorded in ``failed`` (with NaN outputs).
 * ``readfis`` wants the ``[System]`` keys in MATLAB's order, a ``Version`` line,
-  and names without spaces; the test systems are written that way.
+  and names without spaces; it rejects shoulders (``trimf`` needs ``a < b < c``,
+  ``trapmf`` / ``pimf`` ``a < b <= c < d``, ``smf`` / ``zmf`` ``a < b``) and a
+  ``gbellmf`` whose ``b`` is not an integer. The test systems are written so.
 
 Usage (takes a few minutes; Octave runs each row through interpreted code)::
 
@@ -78,14 +80,19 @@ class SystemFile:
         return "matlab" if self.tools - {"octave"} else "octave"
 
 
+TOOLS = frozenset({"matlab", "octave", "fuzzylite"})
+
+
 def _tools(path: Path) -> frozenset[str]:
-    """The tools named on the file's ``% Tools:`` comment line (all three if there is none)."""
+    """The tools named on the file's ``% Tools: ...`` comment line (all three if there is none)."""
     for line in path.read_text().splitlines():
-        m = re.match(r"\s*[%#]\s*Tools:\s*(.*)", line)
+        m = re.fullmatch(r"\s*[%#]\s*Tools:\s*(.*?)\s*", line)
         if m:
-            words = re.findall(r"[a-z]+", m.group(1).lower())
-            return frozenset(words)
-    return frozenset({"matlab", "octave", "fuzzylite"})
+            words = frozenset(m.group(1).split())
+            if not words or not words <= TOOLS:
+                raise ValueError(f"{path}: the Tools line must name some of {sorted(TOOLS)}: {line!r}")
+            return words
+    return TOOLS
 
 
 def all_systems() -> list[SystemFile]:

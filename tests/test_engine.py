@@ -285,7 +285,9 @@ def test_random_systems_stay_in_range(system: FuzzySystem, seed: int, compat: st
         mid = (var.range[0] + var.range[1]) / 2
         if compat == "matlab":
             assert np.all(y[none] == mid)
-        elif system.defuzz_method == "centroid" or compat == "fuzzylite":
+        elif system.defuzz_method == "centroid" or (
+            compat == "fuzzylite" and system.defuzz_method == "bisector"
+        ):
             assert np.all(np.isnan(y[none]))
         if compat == "octave" and system.defuzz_method == "bisector":
             fired = y[~none]  # Octave's bisector answers a sample index

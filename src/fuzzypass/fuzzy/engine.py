@@ -9,13 +9,19 @@ chunk (bounded memory) go through the same array operations.
 The three compatibility modes differ as ``docs`` describe (output samples,
 integration rule, what "nothing fired" gives, ...):
 
-==============  ==========================  =================  ==============
+==============  ==========================  =================  ====================================
 mode            output samples              centroid           nothing fired
-==============  ==========================  =================  ==============
+==============  ==========================  =================  ====================================
 ``matlab``      101, endpoints included     plain sum          middle of range
-``octave``      101, endpoints included     trapezoid rule     NaN
-``fuzzylite``   100 cell midpoints          midpoint rule      NaN
-==============  ==========================  =================  ==============
+``octave``      101, endpoints included     trapezoid rule     NaN for centroid and Sugeno; others
+                (Octave 7's ``linspace``)                      defuzzify the all-zero set
+``fuzzylite``   100 cell midpoints          midpoint rule      NaN (no rule with w >= 1e-6)
+==============  ==========================  =================  ====================================
+
+The ``octave`` and ``fuzzylite`` modes were checked against GNU Octave 7.3
+with fuzzy-logic-toolkit 0.4.6 and the fuzzylite 6.0 CLI on the systems of
+``tests/systems`` (``tests/test_interop.py``); :class:`Compat` lists what each
+mode does and the comments where it is implemented say what was established.
 
 Example:
     >>> import numpy as np
@@ -170,7 +176,7 @@ def output_samples(lo: float, hi: float, points: int, compat: str | Compat = "ma
     if points < 2:
         raise ValueError(f"points must be at least 2, got {points}")
     if c.midpoints:
-        return lo + (np.arange(points) + 0.5) * ((hi - lo) / points)
+        return np.asarray(lo + (np.arange(points) + 0.5) * ((hi - lo) / points), dtype=np.float64)
     if c.symmetric_samples:
         # Octave 7.3's linspace, checked bit for bit against it (numpy's differs in the
         # last bit of about a quarter of the samples of the second half).
@@ -185,7 +191,12 @@ def _mf_table(c: Compat) -> dict[str, Callable[[FloatArray, Params], FloatArray]
 
 
 def _split_index(idx: float) -> tuple[int, float, bool]:
-    """(1-based set index or 0, hedge power or 0, NOT) of a rule index, as Octave reads it."""
+    """(1-based set index or 0, hedge power or 0, NOT) of a rule index, as Octave reads it.
+
+    Octave's hedge power is round(100 * fraction) / 10 (2.3 -> 3, 1.05 -> 0.5); a set
+    is raised to it before NOT, a Sugeno height to its inverse (established with
+    tests/systems/hedges_*.fis and the toolkit's investment_portfolio.fis).
+    """
     neg = idx < 0
     a = abs(idx)
     whole = int(a)
@@ -301,6 +312,8 @@ def _compile(system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
                 per_row = max(per_row, out.sparse_idx.size, n_rules)
             else:
                 per_row = max(per_row, n_rules * points)
+            if system.defuzz_method == "bisector" and compat.midpoints:
+                per_row = max(per_row, (points + 1) ** 2)  # fuzzylite's bisector merge
         else:
             s_out = _compile_sugeno_output(system, compat, o)
             sugeno.append(s_out)
@@ -361,7 +374,6 @@ def _compile_mamdani_output(system: FuzzySystem, compat: Compat, points: int, o:
     not_count = _not_counts(system, compat, o)
     n_rules = len(cons)
     grouped = system.agg_method == "max"
-    empty_i = np.zeros(0, dtype=np.intp)
     if grouped:
         # Rules sharing a consequent curve merge exactly: max_r T(w_r, mu) = T(max_r w_r, mu).
         keys: dict[float, int] = {}
@@ -527,7 +539,7 @@ def _aggregate_mamdani(cp: _Compiled, out: _MamdaniOut, w: FloatArray) -> FloatA
             np.multiply(vals, curve, out=vals)
         else:
             vals = binary_norm(system.imp_method, vals, curve, tolerance=cp.compat.tolerance)
-        return np.max(vals, axis=1).T
+        return np.asarray(np.max(vals, axis=1).T, dtype=np.float64)
     wa = np.where(out.active[:, None], w, 0.0)
     tol = cp.compat.tolerance
     vals = binary_norm(system.imp_method, wa[:, None, :], out.rule_curves[:, :, None], tolerance=tol)
@@ -556,24 +568,27 @@ def _defuzz(cp: _Compiled, y: FloatArray, agg: FloatArray) -> FloatArray:
         near = np.abs(agg - peak) < _FL_EPS
         first = np.argmax(near, axis=1)
         if method == "som":
-            return y[first]
+            return np.asarray(y[first], dtype=np.float64)
         if method == "lom":
-            return y[agg.shape[1] - 1 - np.argmax(near[:, ::-1], axis=1)]
+            return np.asarray(y[agg.shape[1] - 1 - np.argmax(near[:, ::-1], axis=1)], dtype=np.float64)
         after = np.arange(agg.shape[1]) >= first[:, None]
         broken = np.cumsum(after & ~near, axis=1) > 0
         plateau = near & after & ~broken
         last = agg.shape[1] - 1 - np.argmax(plateau[:, ::-1], axis=1)
-        return (y[first] + y[last]) / 2.0
+        return np.asarray((y[first] + y[last]) / 2.0, dtype=np.float64)
+    # Octave (established): exact equality with the maximum; som / lom are the true
+    # smallest / largest such sample, mom their mean, so an all-zero set gives the first
+    # sample, the last, and the middle of the range. MATLAB picks som / lom by |y|.
     at_max = agg == peak
     if method == "mom":
         return _rowsum(at_max * y) / _rowsum(at_max.astype(float))
     if c.abs_som_lom:
         mag = np.where(at_max, np.abs(y), np.inf if method == "som" else -np.inf)
         pick = np.argmin(mag, axis=1) if method == "som" else np.argmax(mag, axis=1)
-        return y[pick]
+        return np.asarray(y[pick], dtype=np.float64)
     if method == "som":
-        return y[np.argmax(at_max, axis=1)]
-    return y[agg.shape[1] - 1 - np.argmax(at_max[:, ::-1], axis=1)]
+        return np.asarray(y[np.argmax(at_max, axis=1)], dtype=np.float64)
+    return np.asarray(y[agg.shape[1] - 1 - np.argmax(at_max[:, ::-1], axis=1)], dtype=np.float64)
 
 
 def _rowsum(f: FloatArray) -> FloatArray:
@@ -598,7 +613,8 @@ def _bisector(c: Compat, y: FloatArray, agg: FloatArray) -> FloatArray:
     n, p = agg.shape
     if c.octave_bisector:
         # Octave 0.4.6 bisects on the trapezoid area of the first `mid` samples and
-        # returns the 1-based sample index itself (a bug reproduced on purpose).
+        # returns the 1-based sample index itself (a bug reproduced on purpose; this
+        # matches its evalfis exactly on tests/systems/bisector_sum.fis).
         h = np.diff(y)
         cum = np.concatenate(
             [np.zeros((n, 1)), np.cumsum(h * (agg[:, :-1] + agg[:, 1:]) / 2, axis=1)], axis=1
@@ -640,7 +656,7 @@ def _bisector(c: Compat, y: FloatArray, agg: FloatArray) -> FloatArray:
             return np.asarray((left_area * x_right + right_area * x_left) / (left_area + right_area))
     total = _rowsum(agg)[:, None]
     k = np.argmax(np.cumsum(agg, axis=1) >= total / 2, axis=1)
-    return y[k]
+    return np.asarray(y[k], dtype=np.float64)
 
 
 def _sugeno(cp: _Compiled, out: _SugenoOut, x: FloatArray, w: FloatArray) -> tuple[FloatArray, FloatArray]:

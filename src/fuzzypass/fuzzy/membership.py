@@ -40,7 +40,7 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
-Params = Sequence[float] | Sequence[FloatArray]
+Params = Sequence[float | FloatArray]
 
 
 def _nan_through(x: FloatArray, y: FloatArray) -> FloatArray:
@@ -175,7 +175,8 @@ def dsigmf_clipped(x: FloatArray, p: Params) -> FloatArray:
     Example:
         >>> dsigmf_clipped(np.array([5.0]), (5, 2, 5, 7)).round(6)
         array([0.99995])
-        >>> float(dsigmf_clipped(np.array([2.0]), (2, 2, 1, -2))[0]), round(float(dsigmf(np.array([2.0]), (2, 2, 1, -2))[0]), 6)
+        >>> x, p = np.array([2.0]), (2, 2, 1, -2)
+        >>> float(dsigmf_clipped(x, p)[0]), round(float(dsigmf(x, p)[0]), 6)
         (0.0, 0.482014)
     """
     return np.clip(sigmf(x, (p[0], p[1])) - sigmf(x, (p[2], p[3])), 0.0, 1.0)

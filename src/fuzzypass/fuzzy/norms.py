@@ -4,6 +4,16 @@ MATLAB names (``min``, ``prod``, ``max``, ``probor``, ``sum``) and GNU Octave's
 extra names (``algebraic_product``, ``algebraic_sum``, ``bounded_*``,
 ``drastic_*``, ``einstein_*``, ``hamacher_*``) are accepted.
 
+What the tools do with these names (established by running them): Octave's
+toolkit has every one of its names but no ``probor`` (``algebraic_sum`` is its
+name for it) and evaluates the drastic norms over a whole vector at once (see
+:func:`reduce_norm`). fuzzylite 6's ``.fis`` importer maps ``min``, ``prod``,
+``max``, ``probor``, ``sum`` to its Minimum, AlgebraicProduct, Maximum,
+AlgebraicSum and UnboundedSum, the ``bounded_*``, ``drastic_*``,
+``einstein_*`` and ``hamacher_*`` names to its norms of those names (folded
+pairwise, with its 1e-6 tolerance), and rejects ``algebraic_product`` and
+``algebraic_sum``.
+
 Example:
     >>> import numpy as np
     >>> a = np.array([[0.2, 0.5], [1.0, 0.4]])
@@ -145,20 +155,20 @@ def reduce_norm(
         ``x`` with ``axis`` removed.
     """
     if name == "min":
-        return np.min(x, axis=axis, initial=1.0)
+        return np.asarray(np.min(x, axis=axis, initial=1.0), dtype=np.float64)
     if name == "max":
-        return np.max(x, axis=axis, initial=0.0)
+        return np.asarray(np.max(x, axis=axis, initial=0.0), dtype=np.float64)
     if name in ("prod", "algebraic_product"):
-        return np.prod(x, axis=axis)
+        return np.asarray(np.prod(x, axis=axis), dtype=np.float64)
     if name == "sum":
-        return np.sum(x, axis=axis)
+        return np.asarray(np.sum(x, axis=axis), dtype=np.float64)
     if name in ("probor", "algebraic_sum"):
-        return 1.0 - np.prod(1.0 - x, axis=axis)
+        return np.asarray(1.0 - np.prod(1.0 - x, axis=axis), dtype=np.float64)
     if name == "bounded_sum":
-        return np.minimum(1.0, np.sum(x, axis=axis))
+        return np.asarray(np.minimum(1.0, np.sum(x, axis=axis)), dtype=np.float64)
     if name == "bounded_difference":
         n = x.shape[axis]
-        return np.maximum(0.0, np.sum(x, axis=axis) - (n - 1))
+        return np.asarray(np.maximum(0.0, np.sum(x, axis=axis) - (n - 1)), dtype=np.float64)
     if octave_drastic and name in ("drastic_product", "drastic_sum"):
         # NaN marks a missing operand (a don't-care antecedent) in Octave's vector forms.
         hi = np.fmax.reduce(x, axis=axis, initial=-np.inf)
