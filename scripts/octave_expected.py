@@ -55,6 +55,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SYSTEMS_DIR = ROOT / "tests" / "systems"
 DATA_DIR = ROOT / "tests" / "data" / "octave"
 PAPER = ROOT / "src" / "fuzzypass" / "data" / "pass.fis"
+TUNED = ROOT / "src" / "fuzzypass" / "data" / "pass_tuned.fis"
 
 #: Output samples passed to evalfis.
 POINTS = 101
@@ -96,8 +97,8 @@ def _tools(path: Path) -> frozenset[str]:
 
 
 def all_systems() -> list[SystemFile]:
-    """Every test system: ``tests/systems/*.fis`` and the paper's ``pass.fis``, sorted by name."""
-    paths = [*sorted(SYSTEMS_DIR.glob("*.fis")), PAPER]
+    """Every test system: ``tests/systems/*.fis`` and the shipped ``pass.fis`` and ``pass_tuned.fis``."""
+    paths = [*sorted(SYSTEMS_DIR.glob("*.fis")), PAPER, TUNED]
     return [SystemFile(p.stem, p, _tools(p)) for p in paths]
 
 

@@ -195,7 +195,7 @@ def _sparkline(curve: NDArray[np.float64], width: int = 50) -> str:
     return "".join(marks[round(v * (len(marks) - 1))] for v in vals)
 
 
-def _plan_table(name: str, scene: Scenario, result: Plan) -> str:
+def _plan_table(name: str, result: Plan) -> str:
     head = (
         f"{name}: possessor {result.possessor}, {len(result.options)} receivers, "
         f"{'dynamic' if result.dynamic else 'static'} analysis"
@@ -215,7 +215,6 @@ def _plan_table(name: str, scene: Scenario, result: Plan) -> str:
     lines.append(
         f"  best pass: to {b.receiver} at ({b.pass_point[0]:.2f}, {b.pass_point[1]:.2f}), grade {b.grade:.3f}"
     )
-    del scene
     return "\n".join(lines) + "\n"
 
 
@@ -254,7 +253,7 @@ def _cmd_plan(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
         if args.json:
             out.write(json.dumps(result.to_dict(), allow_nan=False) + "\n")
         else:
-            out.write(_plan_table(name, scene, result))
+            out.write(_plan_table(name, result))
         if args.plot:
             from fuzzypass.plot import plot_plan, save_figure
 
@@ -461,7 +460,6 @@ class _Parser(argparse.ArgumentParser):
 
 
 Handler = Callable[[argparse.Namespace, TextIO, TextIO], int]
-_EXTRA_COMMANDS: list[Callable[[argparse._SubParsersAction[_Parser]], None]] = []
 
 
 def _build_parser() -> _Parser:
@@ -560,8 +558,6 @@ def _build_parser() -> _Parser:
     p.add_argument("--port", type=int, default=8000, help="port (default 8000)")
     p.set_defaults(handler=_cmd_serve)
 
-    for add in _EXTRA_COMMANDS:
-        add(sub)
     return parser
 
 
