@@ -32,22 +32,15 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import NDArray
 
+from fuzzypass.fuzzy.system import AND_METHODS
+
 __all__ = ["T_NORM_NAMES", "binary_norm", "identity", "reduce_norm"]
 
 FloatArray = NDArray[np.float64]
 Binary = Callable[[FloatArray, FloatArray], FloatArray]
 
-T_NORM_NAMES = frozenset(
-    {
-        "min",
-        "prod",
-        "algebraic_product",
-        "bounded_difference",
-        "drastic_product",
-        "einstein_product",
-        "hamacher_product",
-    }
-)
+#: Names of the t-norms (``AndMethod`` / ``ImpMethod`` values); the rest are s-norms.
+T_NORM_NAMES = frozenset(AND_METHODS)
 
 
 def _hamacher_product(a: FloatArray, b: FloatArray) -> FloatArray:
