@@ -396,6 +396,8 @@ def evaluate_pass(
     c = bi.copy() if pass_point is None else np.asarray(pass_point, dtype=float).reshape(2)
     if not np.all(np.isfinite(c)):
         raise ValueError(f"pass_point: {c.tolist()} is not finite")
+    if not scenario.field.contains(c):
+        raise ValueError(f"pass_point: ({c[0]:g}, {c[1]:g}) is off the field")
     a = scenario.possessor_xy
     k = scenario.speeds.k
     raw = pass_inputs(a, c[None, :], scenario.opponent_xy, scenario.field.goal, k)

@@ -117,10 +117,16 @@ def _number(value: object, path: str) -> float:
     return x
 
 
+#: Largest accepted field size (m) and speed (m/s): beyond this a value is a typo.
+MAX_MAGNITUDE = 1000.0
+
+
 def _positive(value: object, path: str) -> float:
     x = _number(value, path)
     if x <= 0.0:
         raise ScenarioError(path, f"{x} must be positive")
+    if x > MAX_MAGNITUDE:
+        raise ScenarioError(path, f"{x} is too large (at most {MAX_MAGNITUDE:g})")
     return x
 
 

@@ -8,10 +8,10 @@ Example:
 from __future__ import annotations
 
 import math
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, StrictInt
 
 from fuzzypass.fuzzy import Explanation, FuzzySystem
 from fuzzypass.planner import Plan
@@ -30,6 +30,9 @@ __all__ = [
     "scenario_of",
     "system_json",
 ]
+
+
+Coordinate = Annotated[float, Field(ge=-1000.0, le=1000.0)]
 
 
 class _Body(BaseModel):
@@ -63,8 +66,8 @@ class PassRequest(_Body):
     """``POST /api/pass``: one pass (the Destination panel) and its rule viewer."""
 
     scenario: dict[str, Any]
-    receiver: int
-    pass_point: tuple[float, float] | None = None
+    receiver: StrictInt
+    pass_point: tuple[Coordinate, Coordinate] | None = None
 
 
 class GradeMapRequest(_Body):
@@ -79,8 +82,8 @@ class SimulateRequest(_Body):
     """``POST /api/simulate``: send the ball."""
 
     scenario: dict[str, Any]
-    receiver: int
-    pass_point: tuple[float, float] | None = None
+    receiver: StrictInt
+    pass_point: tuple[Coordinate, Coordinate] | None = None
     seed: int | None = Field(default=None, ge=0, le=2**63 - 1)
     kick_sigma_deg: float = Field(default=2.0, ge=0.0, le=45.0)
 
