@@ -163,3 +163,32 @@ def test_tiny_tuning_run_improves_training_gain_and_resumes(tmp_path: Path) -> N
     assert again.generations == 3 and again.train_gain >= r.train_gain
     with pytest.raises(ValueError, match="other settings"):
         tune(out, scenes=61, seed=3, generations=1, workers=1, resume=True)
+
+
+def test_ctrl_c_leaves_the_best_system_on_disk(tmp_path: Path) -> None:
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "t.fis"
+    code = (
+        "import signal; signal.signal(signal.SIGINT, signal.default_int_handler);"
+        "from fuzzypass.cli import main;"
+        f"raise SystemExit(main(['tune', '--scenarios', '80', '--generations', '500', '--out', {str(out)!r}, '--seed', '1']))"
+    )
+    proc = subprocess.Popen(
+        [sys.executable, "-c", code], stderr=subprocess.PIPE, text=True, start_new_session=True
+    )
+    deadline = time.monotonic() + 60
+    while not (tmp_path / "t.fis.ckpt").exists() and time.monotonic() < deadline:
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "best system so far" in err and "Traceback" not in err
+    best = fuzzypass.load_system(str(out))
+    best.validate()
+    resumed = tune(out, scenes=80, seed=1, generations=1, workers=1, resume=True)
+    assert resumed.generations >= 2
