@@ -187,5 +187,8 @@ def test_page_and_static_files_ship_with_the_package(client: TestClient) -> None
         assert ref in html
         assert client.get(ref).status_code == 200
     assert "http://" not in html.replace("http://127.0.0.1", "") and "https://" not in html
-    assert client.get("/docs").status_code == 200
+    docs = client.get("/docs")
+    assert docs.status_code == 200 and "cdn." not in docs.text and "https://" not in docs.text
+    for ref in ("/docs-assets/swagger-ui-bundle.js", "/docs-assets/swagger-ui.css", "/static/favicon.svg"):
+        assert ref in docs.text and client.get(ref).status_code == 200
     assert client.get("/openapi.json").status_code == 200

@@ -24,8 +24,10 @@ from typing import Any
 import numpy as np
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
+from fastapi.openapi.docs import get_swagger_ui_html
 from fastapi.responses import HTMLResponse, JSONResponse, PlainTextResponse
 from fastapi.staticfiles import StaticFiles
+from swagger_ui_bundle import swagger_ui_path
 
 from fuzzypass.fuzzy import (
     BUILTIN_SYSTEMS,
@@ -177,6 +179,8 @@ def create_app() -> FastAPI:
         title="fuzzypass simulator",
         description="Plan, grade and simulate passes with the paper's fuzzy system.",
         version="0.1.0",
+        docs_url=None,  # served below from packaged assets: FastAPI's default pulls them from a CDN
+        redoc_url=None,
     )
     sessions = Sessions()
     app.state.sessions = sessions
@@ -221,6 +225,16 @@ def create_app() -> FastAPI:
     def index() -> HTMLResponse:
         html = resources.files("fuzzypass").joinpath("web", "static", "index.html").read_text("utf-8")
         return HTMLResponse(html)
+
+    @app.get("/docs", include_in_schema=False)
+    def docs() -> HTMLResponse:
+        return get_swagger_ui_html(
+            openapi_url="/openapi.json",
+            title="fuzzypass simulator API",
+            swagger_js_url="/docs-assets/swagger-ui-bundle.js",
+            swagger_css_url="/docs-assets/swagger-ui.css",
+            swagger_favicon_url="/static/favicon.svg",
+        )
 
     @app.get("/api/health")
     def health() -> dict[str, str]:
@@ -331,6 +345,7 @@ def create_app() -> FastAPI:
         )
 
     app.mount("/static", StaticFiles(directory=_static_dir()), name="static")
+    app.mount("/docs-assets", StaticFiles(directory=str(swagger_ui_path)), name="docs-assets")
     app.add_middleware(SessionCookie)
     app.add_middleware(BodyLimit)  # outermost of ours
     return app
