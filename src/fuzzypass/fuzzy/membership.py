@@ -111,8 +111,15 @@ def gaussmf(x: FloatArray, p: Params) -> FloatArray:
     sigma, c = _f(p[0]), _f(p[1])
     x = _f(x)
     with np.errstate(all="ignore"):
-        # x == c is 1 even for a vanishing sigma (where the quotient would be 0/0).
-        return np.where(x == c, 1.0, np.exp(-((x - c) ** 2) / (2.0 * sigma**2)))
+        # The tools' formula; where its quotient is 0/0 or inf/inf (extreme sigma or
+        # distance), the same value computed as exp(-z^2 / 2) with z = (x - c) / sigma.
+        y = np.exp(-((x - c) ** 2) / (2.0 * sigma**2))
+        lost = np.isnan(y) & ~np.isnan(x)
+        if np.any(lost):
+            z = (x - c) / sigma
+            y = np.where(lost, np.exp(-(z * z) / 2.0), y)
+        # x == c is 1 even for a vanishing sigma.
+        return np.where(x == c, 1.0, y)
 
 
 def gauss2mf(x: FloatArray, p: Params) -> FloatArray:
