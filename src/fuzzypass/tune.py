@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import os
 import pickle
+import signal
 import tempfile
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
@@ -105,6 +106,12 @@ _WORKER: dict[str, Any] = {}
 
 def _init_worker(settings: dict[str, Any]) -> None:
     _WORKER.update(settings)
+
+
+def _init_pool_worker(settings: dict[str, Any]) -> None:
+    # Ctrl-C is the parent's to handle: it stops the run and keeps the best system.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _init_worker(settings)
 
 
 def score(
@@ -249,7 +256,7 @@ def tune(
     n_workers = workers or min(2, os.cpu_count() or 1)
     pool = (
         ProcessPoolExecutor(
-            n_workers, initializer=_init_worker, initargs=({"space": space, "score": score_args},)
+            n_workers, initializer=_init_pool_worker, initargs=({"space": space, "score": score_args},)
         )
         if n_workers > 1
         else None
