@@ -11,6 +11,7 @@ Example:
 
 from __future__ import annotations
 
+from fuzzypass.evaluation import EvaluationReport, PolicyStats, evaluate_policies
 from fuzzypass.fuzzy import (
     COMPAT_MODES,
     Explanation,
@@ -31,22 +32,29 @@ from fuzzypass.fuzzy import dumps as dumps_fis
 from fuzzypass.fuzzy import load as load_fis
 from fuzzypass.fuzzy import loads as loads_fis
 from fuzzypass.planner import (
+    Decision,
     GradeMap,
     PassEvaluation,
     PassOption,
     Plan,
+    decide,
     evaluate_pass,
     grade_map,
     plan,
 )
+from fuzzypass.policies import POLICIES, Situation
+from fuzzypass.simulate import KickOutcomes, PassResult, simulate_kicks, simulate_pass
+from fuzzypass.tune import TuneResult, tune
 from fuzzypass.world import (
     FIELD_PRESETS,
     Field,
     Preset,
     Scenario,
     ScenarioError,
+    SceneBatch,
     Speeds,
     random_scenario,
+    random_scenes,
 )
 
 __version__ = "0.1.0"
@@ -54,28 +62,39 @@ __version__ = "0.1.0"
 __all__ = [
     "COMPAT_MODES",
     "FIELD_PRESETS",
+    "POLICIES",
+    "Decision",
+    "EvaluationReport",
     "Explanation",
     "Field",
     "FisFormatError",
     "FuzzySystem",
     "GradeMap",
     "Inference",
+    "KickOutcomes",
     "PassEvaluation",
     "PassOption",
+    "PassResult",
     "Plan",
+    "PolicyStats",
     "Preset",
     "Rule",
     "Scenario",
     "ScenarioError",
+    "SceneBatch",
+    "Situation",
     "Speeds",
     "Term",
+    "TuneResult",
     "Variable",
     "__version__",
     "builtin_path",
+    "decide",
     "dump_fis",
     "dumps_fis",
     "evaluate",
     "evaluate_pass",
+    "evaluate_policies",
     "explain",
     "grade_map",
     "infer",
@@ -84,4 +103,8 @@ __all__ = [
     "loads_fis",
     "plan",
     "random_scenario",
+    "random_scenes",
+    "simulate_kicks",
+    "simulate_pass",
+    "tune",
 ]
