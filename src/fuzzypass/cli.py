@@ -218,6 +218,22 @@ def _plan_table(name: str, result: Plan) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _pass_system(arg: str) -> FuzzySystem:
+    """A system for the planner: four inputs in the paper's order."""
+    system = _system(arg)
+    if system.n_inputs != 4 or system.n_outputs < 1:
+        raise UsageError(
+            f"{arg}: a pass system needs 4 inputs and an output, this one has {system.n_inputs} inputs"
+        )
+    return system
+
+
+def _at_least_one(args: argparse.Namespace, *names: str) -> None:
+    for name in names:
+        if getattr(args, name) < 1:
+            raise UsageError(f"--{name} must be at least 1, got {getattr(args, name)}")
+
+
 def _plot_name(base: str, index: int, count: int) -> str:
     if count == 1:
         return base
@@ -226,9 +242,7 @@ def _plot_name(base: str, index: int, count: int) -> str:
 
 
 def _cmd_plan(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
-    system = _system(args.fis)
-    if system.n_inputs != 4:
-        raise UsageError(f"{args.fis}: a pass system needs 4 inputs, this one has {system.n_inputs}")
+    system = _pass_system(args.fis)
     if args.radii < 0 or args.angles < 0:
         raise UsageError("--radii and --angles must be >= 0")
     if args.plot:
@@ -296,12 +310,8 @@ def _cmd_evaluate(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
     from fuzzypass.evaluation import evaluate_policies
     from fuzzypass.policies import POLICIES
 
-    system = _system(args.fis)
-    if system.n_inputs != 4:
-        raise UsageError(f"{args.fis}: a pass system needs 4 inputs, this one has {system.n_inputs}")
-    for name in ("scenarios", "kicks"):
-        if getattr(args, name) < 1:
-            raise UsageError(f"--{name} must be at least 1, got {getattr(args, name)}")
+    system = _pass_system(args.fis)
+    _at_least_one(args, "scenarios", "kicks")
     if args.seed < 0:
         raise UsageError(f"--seed must be >= 0, got {args.seed}")
     names = None
@@ -360,12 +370,8 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
     from fuzzypass.evaluation import evaluate_policies
     from fuzzypass.tune import tune
 
-    base = _system(args.fis)
-    if base.n_inputs != 4:
-        raise UsageError(f"{args.fis}: a pass system needs 4 inputs, this one has {base.n_inputs}")
-    for name in ("scenarios", "generations", "kicks"):
-        if getattr(args, name) < 1:
-            raise UsageError(f"--{name} must be at least 1, got {getattr(args, name)}")
+    base = _pass_system(args.fis)
+    _at_least_one(args, "scenarios", "generations", "kicks")
     folder = os.path.dirname(os.path.abspath(args.out))
     if not os.path.isdir(folder):
         raise UsageError(f"{args.out}: folder {folder} does not exist")

@@ -230,7 +230,6 @@ def evaluate_policies(
     bin_grade = np.zeros(n_bins)
     bin_done = np.zeros(n_bins)
     goal = batch.field.goal
-    done_scenes = 0
     for start in range(0, scenes, chunk):
         part = batch[start : start + chunk]
         sit = Situation.draw(part, sys_, kicks=kicks, rng=kick_rng, kick_sigma_deg=kick_sigma_deg)
@@ -254,7 +253,6 @@ def evaluate_policies(
             bin_count += np.bincount(which, minlength=n_bins)
             bin_grade += np.bincount(which, weights=g, minlength=n_bins)
             bin_done += np.bincount(which, weights=comp[ok], minlength=n_bins)
-        done_scenes += len(part)
         if progress is not None:
             progress(len(part))
     bins = (

@@ -698,6 +698,14 @@ _BATCH = 16
 _MAX_BATCHES = 10_000
 
 
+def _overlap_free(scenes: FloatArray, radius: float) -> BoolArray:
+    """(B,) whether every pair of the (B, count, 2) robot layouts is at least ``2 radius`` apart."""
+    i, j = np.triu_indices(scenes.shape[1], 1)
+    gap = scenes[:, i] - scenes[:, j]
+    ok: BoolArray = (np.einsum("bpk,bpk->bp", gap, gap) >= (2.0 * radius) ** 2).all(axis=1)
+    return ok
+
+
 def _non_overlapping(rng: np.random.Generator, fld: Field, count: int, radius: float) -> FloatArray:
     """``(count, 2)`` points on the field, ``radius`` from the lines and ``2 radius`` apart.
 
@@ -710,13 +718,9 @@ def _non_overlapping(rng: np.random.Generator, fld: Field, count: int, radius: f
     if count * math.pi * radius**2 > 0.9069 * fld.length * fld.width:  # densest disk packing
         raise ScenarioError("players", f"{count} robots cannot fit on {fld} without overlaps")
     high = np.array([hx, hy])
-    i, j = np.triu_indices(count, 1)
-    min_d2 = (2.0 * radius) ** 2
     for _ in range(_MAX_BATCHES):
         scenes = rng.uniform(-high, high, size=(_BATCH, count, 2))
-        gap = scenes[:, i] - scenes[:, j]
-        d2 = np.einsum("bpk,bpk->bp", gap, gap)
-        ok = (d2 >= min_d2).all(axis=1)
+        ok = _overlap_free(scenes, radius)
         if ok.any():
             result: FloatArray = scenes[int(np.argmax(ok))]
             return result
@@ -811,8 +815,6 @@ def random_scenes(
     fld = p.field
     radius = ROBOT_RADIUS
     high = np.array([fld.half_length - radius, fld.half_width - radius])
-    i, j = np.triu_indices(2 * n, 1)
-    min_d2 = (2.0 * radius) ** 2
     kept: list[FloatArray] = []
     have = 0
     for _ in range(_MAX_BATCHES):
@@ -820,8 +822,7 @@ def random_scenes(
             break
         want = max(16, int((count - have) * 1.3))
         scenes = rng.uniform(-high, high, size=(want, 2 * n, 2))
-        gap = scenes[:, i] - scenes[:, j]
-        ok = (np.einsum("bpk,bpk->bp", gap, gap) >= min_d2).all(axis=1)
+        ok = _overlap_free(scenes, radius)
         kept.append(scenes[ok])
         have += int(ok.sum())
     else:  # pragma: no cover - only for fields far too small
