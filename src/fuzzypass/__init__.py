@@ -31,6 +31,7 @@ from fuzzypass.fuzzy import dump as dump_fis
 from fuzzypass.fuzzy import dumps as dumps_fis
 from fuzzypass.fuzzy import load as load_fis
 from fuzzypass.fuzzy import loads as loads_fis
+from fuzzypass.model import PAPER, PASS_MODELS, ModelError, PassInput, PassModel, get_model
 from fuzzypass.planner import (
     Decision,
     GradeMap,
@@ -42,7 +43,7 @@ from fuzzypass.planner import (
     grade_map,
     plan,
 )
-from fuzzypass.policies import POLICIES, Situation
+from fuzzypass.policies import POLICIES, Policy, Situation
 from fuzzypass.simulate import KickOutcomes, PassResult, simulate_kicks, simulate_pass
 from fuzzypass.tune import TuneResult, tune
 from fuzzypass.world import (
@@ -52,6 +53,7 @@ from fuzzypass.world import (
     Scenario,
     ScenarioError,
     SceneBatch,
+    SceneSource,
     Speeds,
     random_scenario,
     random_scenes,
@@ -62,6 +64,8 @@ __version__ = "0.1.0"
 __all__ = [
     "COMPAT_MODES",
     "FIELD_PRESETS",
+    "PAPER",
+    "PASS_MODELS",
     "POLICIES",
     "Decision",
     "EvaluationReport",
@@ -72,16 +76,21 @@ __all__ = [
     "GradeMap",
     "Inference",
     "KickOutcomes",
+    "ModelError",
     "PassEvaluation",
+    "PassInput",
+    "PassModel",
     "PassOption",
     "PassResult",
     "Plan",
+    "Policy",
     "PolicyStats",
     "Preset",
     "Rule",
     "Scenario",
     "ScenarioError",
     "SceneBatch",
+    "SceneSource",
     "Situation",
     "Speeds",
     "Term",
@@ -96,6 +105,7 @@ __all__ = [
     "evaluate_pass",
     "evaluate_policies",
     "explain",
+    "get_model",
     "grade_map",
     "infer",
     "load_fis",

@@ -14,10 +14,12 @@ Example:
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import sys
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import TextIO
 
 import numpy as np
@@ -33,16 +35,27 @@ from fuzzypass.fuzzy import (
     infer,
     load_system,
 )
+from fuzzypass.model import PAPER, PASS_MODELS, ModelError, PassModel
 from fuzzypass.planner import Plan, plan
-from fuzzypass.world import Scenario, ScenarioError, random_scenario
+from fuzzypass.util import fresh_seed
+from fuzzypass.world import FIELD_PRESETS, Scenario, ScenarioError, random_scenario
 
-__all__ = ["UsageError", "main", "read_matrix"]
+__all__ = ["Streams", "UsageError", "main", "read_matrix"]
 
 MAX_MATRIX_BYTES = 512 << 20
 
 
 class UsageError(Exception):
     """A user error: printed as one line, exit status 2."""
+
+
+@dataclass(frozen=True)
+class Streams:
+    """The streams a command reads and writes: those :func:`main` was given."""
+
+    out: TextIO
+    err: TextIO
+    inp: TextIO
 
 
 def _open_text(path: str, stdin: TextIO) -> str:
@@ -134,21 +147,21 @@ def _fmt(v: float) -> str:
     return repr(float(v))
 
 
-def _cmd_fis_eval(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
+def _cmd_fis_eval(args: argparse.Namespace, io: Streams) -> int:
     system = _system(args.system, args.compat)
     if args.points is not None and args.points < 2:
         raise UsageError(f"--points must be at least 2, got {args.points}")
     name = "<stdin>" if args.inputs == "-" else args.inputs
-    x = read_matrix(_open_text(args.inputs, stdin), system.n_inputs, name)
+    x = read_matrix(_open_text(args.inputs, io.inp), system.n_inputs, name)
     y = infer(system, x, compat=args.compat, points=args.points).outputs
     if y.size:
         text = "\n".join(" ".join(map(_fmt, row)) for row in y.tolist())
-        out.write(text + "\n")
+        io.out.write(text + "\n")
     return 0
 
 
-def _cmd_fis_show(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
-    out.write(_system(args.system, args.compat).describe() + "\n")
+def _cmd_fis_show(args: argparse.Namespace, io: Streams) -> int:
+    io.out.write(_system(args.system, args.compat).describe() + "\n")
     return 0
 
 
@@ -157,7 +170,7 @@ def _bar(v: float, width: int = 20) -> str:
     return "#" * n + "." * (width - n)
 
 
-def _cmd_fis_explain(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
+def _cmd_fis_explain(args: argparse.Namespace, io: Streams) -> int:
     system = _system(args.system, args.compat)
     if len(args.values) != system.n_inputs:
         names = ", ".join(v.name for v in system.inputs)
@@ -169,7 +182,7 @@ def _cmd_fis_explain(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> in
     except ValueError:
         raise UsageError(f"input values must be numbers, got {' '.join(args.values)}") from None
     e = explain(system, row, compat=args.compat, points=args.points)
-    w = out.write
+    w = io.out.write
     w(f"System {system.name!r} ({system.type}, {len(system.rules)} rules, compat={args.compat})\n\n")
     w("Inputs and membership degrees:\n")
     for var, value, deg in zip(system.inputs, e.inputs, e.degrees, strict=True):
@@ -195,21 +208,20 @@ def _sparkline(curve: NDArray[np.float64], width: int = 50) -> str:
     return "".join(marks[round(v * (len(marks) - 1))] for v in vals)
 
 
-def _plan_table(name: str, result: Plan) -> str:
+def _plan_table(name: str, result: Plan, model: PassModel) -> str:
     head = (
         f"{name}: possessor {result.possessor}, {len(result.options)} receivers, "
         f"{'dynamic' if result.dynamic else 'static'} analysis"
     )
     cols = f"  {'rank':>4} {'receiver':>8} {'grade':>7} {'static':>7} {'pass point':>15} {'move':>6}"
-    cols += f" {'dist':>6} {'line':>6} {'recv':>6} {'goal':>6}"
+    cols += "".join(f" {i.short:>6}" for i in model.inputs)
     lines = [head, cols]
     for rank, o in enumerate(result.options, start=1):
-        i = o.inputs
         point = f"({o.pass_point[0]:.2f}, {o.pass_point[1]:.2f})"
+        values = "".join(f" {o.inputs[name]:>6.2f}" for name in model.input_names)
         lines.append(
             f"  {rank:>4} {o.receiver:>8} {o.grade:>7.3f} {o.static_grade:>7.3f} {point:>15} "
-            f"{o.move:>6.2f} {i['distance']:>6.2f} {i['line_danger']:>6.2f} "
-            f"{i['receiver_danger']:>6.2f} {i['goal_distance']:>6.2f}"
+            f"{o.move:>6.2f}{values}"
         )
     b = result.best
     lines.append(
@@ -218,13 +230,17 @@ def _plan_table(name: str, result: Plan) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _pass_system(arg: str) -> FuzzySystem:
-    """A system for the planner: four inputs in the paper's order."""
+def _model(args: argparse.Namespace) -> PassModel:
+    return PASS_MODELS[args.model]
+
+
+def _pass_system(arg: str, model: PassModel) -> FuzzySystem:
+    """A system for the planner: the model's inputs in order, and a grade output."""
     system = _system(arg)
-    if system.n_inputs != 4 or system.n_outputs < 1:
-        raise UsageError(
-            f"{arg}: a pass system needs 4 inputs and an output, this one has {system.n_inputs} inputs"
-        )
+    try:
+        model.check(system)
+    except ModelError as exc:
+        raise UsageError(f"{arg}: {exc}") from None
     return system
 
 
@@ -241,9 +257,12 @@ def _plot_name(base: str, index: int, count: int) -> str:
     return f"{stem}-{index + 1}{ext or '.png'}"
 
 
-def _cmd_plan(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
-    system = _pass_system(args.fis)
-    if args.radii < 0 or args.angles < 0:
+def _cmd_plan(args: argparse.Namespace, io: Streams) -> int:
+    model = _model(args)
+    system = _pass_system(args.fis, model)
+    radii = model.radii if args.radii is None else args.radii
+    angles = model.angles if args.angles is None else args.angles
+    if radii < 0 or angles < 0:
         raise UsageError("--radii and --angles must be >= 0")
     if args.plot:
         from fuzzypass.plot import _pyplot
@@ -253,21 +272,20 @@ def _cmd_plan(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
         except ImportError as exc:
             raise UsageError(str(exc)) from None
     status = 0
-    err = sys.stderr
     for index, path in enumerate(args.scenarios):
         name = "<stdin>" if path == "-" else path
         try:
-            scene = Scenario.from_json(_open_text(path, stdin))
+            scene = Scenario.from_json(_open_text(path, io.inp))
         except (UsageError, ScenarioError) as exc:
             msg = str(exc) if isinstance(exc, UsageError) else f"{name}: {exc}"
-            err.write(f"fuzzypass: error: {msg}\n")
+            io.err.write(f"fuzzypass: error: {msg}\n")
             status = 2
             continue
-        result = plan(scene, system, dynamic=not args.static, radii=args.radii, angles=args.angles)
+        result = plan(scene, system, dynamic=not args.static, radii=radii, angles=angles, model=model)
         if args.json:
-            out.write(json.dumps(result.to_dict(), allow_nan=False) + "\n")
+            io.out.write(json.dumps(result.to_dict(), allow_nan=False) + "\n")
         else:
-            out.write(_plan_table(name, result))
+            io.out.write(_plan_table(name, result, model))
         if args.plot:
             from fuzzypass.plot import plot_plan, save_figure
 
@@ -276,51 +294,52 @@ def _cmd_plan(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
                 save_figure(plot_plan(scene, result), target)
             except OSError as exc:
                 raise UsageError(f"{target}: cannot write ({exc.strerror or exc})") from None
-        out.flush()
+        io.out.flush()
     return status
 
 
-def _cmd_random(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
+def _cmd_random(args: argparse.Namespace, io: Streams) -> int:
     seed = args.seed
     if seed is None:
-        seed = int(np.random.SeedSequence().generate_state(1)[0])
-        sys.stderr.write(f"fuzzypass: seed {seed}\n")
+        seed = fresh_seed()
+        io.err.write(f"fuzzypass: seed {seed}\n")
     if seed < 0:
         raise UsageError(f"--seed must be >= 0, got {seed}")
     try:
         scene = random_scenario(seed, args.preset, args.players)
     except (ScenarioError, ValueError) as exc:
         raise UsageError(str(exc)) from None
-    out.write(scene.to_json() + "\n")
+    io.out.write(scene.to_json() + "\n")
     return 0
 
 
-def _progress(total: int, what: str) -> tuple[Callable[[int], None], Callable[[], None]]:
-    """A progress bar on standard error that shows itself after a second (tqdm when installed)."""
+def _progress(total: int, what: str, err: TextIO) -> tuple[Callable[[int], None], Callable[[], None]]:
+    """A progress bar on ``err`` that shows itself after a second, on a terminal only (tqdm)."""
     try:
         from tqdm import tqdm
     except ImportError:  # pragma: no cover - tqdm ships with the tune extra
         return (lambda n: None), (lambda: None)
-    quiet = not (hasattr(sys.stderr, "isatty") and sys.stderr.isatty())  # no bar in logs and pipes
-    bar = tqdm(total=total, desc=what, unit="scene", delay=1.0, file=sys.stderr, leave=False, disable=quiet)
+    quiet = not (hasattr(err, "isatty") and err.isatty())  # no bar in logs and pipes
+    bar = tqdm(total=total, desc=what, unit="scene", delay=1.0, file=err, leave=False, disable=quiet)
     return bar.update, bar.close
 
 
-def _cmd_evaluate(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
+def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
     from fuzzypass.evaluation import evaluate_policies
-    from fuzzypass.policies import POLICIES
+    from fuzzypass.policies import select_policies
 
-    system = _pass_system(args.fis)
+    model = _model(args)
+    system = _pass_system(args.fis, model)
     _at_least_one(args, "scenarios", "kicks")
     if args.seed < 0:
         raise UsageError(f"--seed must be >= 0, got {args.seed}")
     names = None
     if args.policies:
-        names = [n.strip() for n in args.policies.split(",") if n.strip()]
-        bad = [n for n in names if n not in POLICIES]
-        if bad:
-            raise UsageError(f"--policies: unknown policy {bad[0]!r} (choose from {', '.join(POLICIES)})")
-    update, close = _progress(args.scenarios, "evaluate")
+        try:
+            names = list(select_policies([n.strip() for n in args.policies.split(",") if n.strip()]))
+        except ValueError as exc:
+            raise UsageError(f"--policies: {exc}") from None
+    update, close = _progress(args.scenarios, "evaluate", io.err)
     try:
         report = evaluate_policies(
             args.scenarios,
@@ -333,11 +352,13 @@ def _cmd_evaluate(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
             kick_sigma_deg=args.kick_sigma,
             policies=names,
             progress=update,
+            model=model,
         )
     except (ScenarioError, ValueError) as exc:
         raise UsageError(str(exc)) from None
     finally:
         close()
+    out = io.out
     if args.json:
         out.write(json.dumps(report.to_dict(), allow_nan=False) + "\n")
     else:
@@ -357,7 +378,7 @@ def _cmd_evaluate(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
         from fuzzypass.report import write_report
 
         command = (
-            "fuzzypass " + " ".join(sys.argv[1:]) if sys.argv[1:2] == ["evaluate"] else "fuzzypass evaluate"
+            "fuzzypass " + " ".join(args.argv) if args.argv[:1] == ["evaluate"] else "fuzzypass evaluate"
         )
         try:
             write_report(report, args.report, command=command)
@@ -366,18 +387,19 @@ def _cmd_evaluate(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
     return 0
 
 
-def _cmd_tune(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
-    from fuzzypass.evaluation import evaluate_policies
-    from fuzzypass.tune import tune
+def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
+    from fuzzypass.report import holdout_table
+    from fuzzypass.tune import HOLDOUT_SEED_OFFSET, holdout_comparison, tune
 
-    base = _pass_system(args.fis)
+    model = _model(args)
+    base = _pass_system(args.fis, model)
     _at_least_one(args, "scenarios", "generations", "kicks")
     folder = os.path.dirname(os.path.abspath(args.out))
     if not os.path.isdir(folder):
         raise UsageError(f"{args.out}: folder {folder} does not exist")
 
     def report(gen: int, gain: float) -> None:
-        sys.stderr.write(f"generation {gen}: best training gain {gain:.4f} m per pass\n")
+        io.err.write(f"generation {gen}: best training gain {gain:.4f} m per pass\n")
 
     try:
         result = tune(
@@ -393,43 +415,33 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
             workers=args.workers,
             resume=args.resume,
             on_generation=report,
+            model=model,
         )
     except KeyboardInterrupt:
-        sys.stderr.write(f"fuzzypass: interrupted; the best system so far is in {args.out}\n")
+        io.err.write(f"fuzzypass: interrupted; the best system so far is in {args.out}\n")
         return 130
     except (ScenarioError, ValueError) as exc:
         raise UsageError(str(exc)) from None
     holdout = args.holdout or args.scenarios
-    held_seed = args.seed + 1_000_003
-    rows = []
-    for label, system in (("start", base), ("tuned", result.system)):
-        r = evaluate_policies(
-            holdout,
-            held_seed,
-            preset=args.preset,
-            system=system,
-            kicks=args.kicks,
-            policies=["fuzzy-dynamic"],
-            calibration=False,
-        ).policies["fuzzy-dynamic"]
-        rows.append((label, r))
-    out.write(
+    rows = holdout_comparison(
+        {"start": base, "tuned": result.system},
+        scenes=holdout,
+        seed=args.seed,
+        preset=args.preset,
+        kicks=args.kicks,
+        model=model,
+    )
+    io.out.write(
         f"training: {args.scenarios} scenes, seed {args.seed}; gain {result.start_gain:.4f} -> "
         f"{result.train_gain:.4f} m per pass after {result.generations} generations\n"
-        f"held-out: {holdout} scenes, seed {held_seed}\n"
-        "| system | completed | intercepted | out | mean progress (m) | expected gain (m) |\n"
-        "|---|---|---|---|---|---|\n"
+        f"held-out: {holdout} scenes, seed {args.seed + HOLDOUT_SEED_OFFSET}\n"
+        f"{holdout_table(rows)}\n"
+        f"written: {args.out}\n"
     )
-    for label, r in rows:
-        out.write(
-            f"| {label} | {100 * r.completion_rate:.1f}% | {100 * r.interception_rate:.1f}% | "
-            f"{100 * r.out_rate:.1f}% | {r.mean_progress:.3f} | {r.expected_gain:.3f} |\n"
-        )
-    out.write(f"written: {args.out}\n")
     return 0
 
 
-def _cmd_serve(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
+def _cmd_serve(args: argparse.Namespace, io: Streams) -> int:
     if not 0 < args.port < 65536:
         raise UsageError(f"--port must be in 1..65535, got {args.port}")
     try:
@@ -444,10 +456,19 @@ def _cmd_serve(args: argparse.Namespace, out: TextIO, stdin: TextIO) -> int:
     except OSError as exc:
         raise UsageError(f"cannot listen on {args.host}:{args.port} ({exc.strerror or exc})") from None
     host = f"[{args.host}]" if ":" in args.host else args.host
-    out.write(f"fuzzypass simulator: http://{host}:{args.port}/  (Ctrl-C to stop)\n")
-    out.flush()
-    serve(args.host, args.port)
+    io.out.write(f"fuzzypass simulator: http://{host}:{args.port}/  (Ctrl-C to stop)\n")
+    io.out.flush()
+    serve(args.host, args.port, model=_model(args))
     return 0
+
+
+def _add_model(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--model",
+        choices=sorted(PASS_MODELS),
+        default=PAPER.name,
+        help=f"the pass model: its inputs and defaults (default: {PAPER.name})",
+    )
 
 
 def _add_compat(p: argparse.ArgumentParser) -> None:
@@ -465,7 +486,12 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(f"{self.prog}: {message}")
 
 
-Handler = Callable[[argparse.Namespace, TextIO, TextIO], int]
+Handler = Callable[[argparse.Namespace, Streams], int]
+
+
+def _presets() -> str:
+    names = list(FIELD_PRESETS)
+    return ", ".join(names[:-1]) + f" or {names[-1]}"
 
 
 def _build_parser() -> _Parser:
@@ -504,15 +530,18 @@ def _build_parser() -> _Parser:
         default="paper",
         help=f"the fuzzy system: {', '.join(BUILTIN_SYSTEMS)} or a .fis path",
     )
-    p.add_argument("--radii", type=int, default=4, help="candidate rings per receiver (default 4)")
-    p.add_argument("--angles", type=int, default=16, help="candidates per ring (default 16)")
+    p.add_argument(
+        "--radii", type=int, default=None, help=f"candidate rings per receiver (default {PAPER.radii})"
+    )
+    p.add_argument("--angles", type=int, default=None, help=f"candidates per ring (default {PAPER.angles})")
     p.add_argument(
         "--plot", metavar="OUT.png", help="draw the planned scene (OUT-2.png, ... for more scenes)"
     )
+    _add_model(p)
     p.set_defaults(handler=_cmd_plan)
 
     p = sub.add_parser("random", help="print a random scenario file (the paper's Random Positioning)")
-    p.add_argument("--preset", default="paper", help="field preset: paper, ssl-a or ssl-b")
+    p.add_argument("--preset", default="paper", help=f"field preset: {_presets()}")
     p.add_argument("--players", type=int, default=None, help="players per side (default: the preset's)")
     p.add_argument(
         "--seed",
@@ -527,17 +556,23 @@ def _build_parser() -> _Parser:
     )
     p.add_argument("--scenarios", type=int, default=1000, help="random scenes (default 1000)")
     p.add_argument("--seed", type=int, default=0, help="seed of scenes and kicks (default 0)")
-    p.add_argument("--preset", default="paper", help="field preset: paper, ssl-a or ssl-b")
+    p.add_argument("--preset", default="paper", help=f"field preset: {_presets()}")
     p.add_argument("--players", type=int, default=None, help="players per side (default: the preset's)")
     p.add_argument(
         "--fis", default="paper", help=f"system of the fuzzy policies: {', '.join(BUILTIN_SYSTEMS)} or a path"
     )
     p.add_argument("--kicks", type=int, default=20, help="kicks per pass (default 20)")
     p.add_argument("--penalty", type=float, default=3.0, help="turnover penalty in metres (default 3)")
-    p.add_argument("--kick-sigma", type=float, default=2.0, help="kick direction error, degrees (default 2)")
+    p.add_argument(
+        "--kick-sigma",
+        type=float,
+        default=None,
+        help=f"kick direction error, degrees (default {PAPER.kick_sigma_deg:g})",
+    )
     p.add_argument("--policies", default=None, help="comma-separated subset (default: all)")
     p.add_argument("--json", action="store_true", help="print the results as JSON")
     p.add_argument("--report", metavar="DIR", help="write a Markdown report with plots into DIR")
+    _add_model(p)
     p.set_defaults(handler=_cmd_evaluate)
 
     p = sub.add_parser(
@@ -557,11 +592,13 @@ def _build_parser() -> _Parser:
     p.add_argument("--holdout", type=int, default=None, help="held-out scenes (default: as many as training)")
     p.add_argument("--workers", type=int, default=None, help="processes (default: 2)")
     p.add_argument("--resume", action="store_true", help="continue from OUT.ckpt")
+    _add_model(p)
     p.set_defaults(handler=_cmd_tune)
 
     p = sub.add_parser("serve", help="the simulation page in the browser (needs the web extra)")
     p.add_argument("--host", default="127.0.0.1", help="interface to listen on (default: loopback only)")
     p.add_argument("--port", type=int, default=8000, help="port (default 8000)")
+    _add_model(p)
     p.set_defaults(handler=_cmd_serve)
 
     return parser
@@ -585,13 +622,15 @@ def main(
     from fuzzypass.memory import keep_freed_memory
 
     keep_freed_memory()
-    out = stdout or sys.stdout
-    err = stderr or sys.stderr
-    inp = stdin or sys.stdin
+    io = Streams(out=stdout or sys.stdout, err=stderr or sys.stderr, inp=stdin or sys.stdin)
+    err = io.err
+    words = list(sys.argv[1:] if argv is None else argv)
     try:
-        args = _build_parser().parse_args(list(sys.argv[1:] if argv is None else argv))
+        with contextlib.redirect_stdout(io.out):  # --help and --version
+            args = _build_parser().parse_args(words)
+        args.argv = words
         handler: Handler = args.handler
-        return handler(args, out, inp)
+        return handler(args, io)
     except UsageError as exc:
         err.write(f"fuzzypass: error: {exc}\n")
         return 2

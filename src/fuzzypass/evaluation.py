@@ -19,7 +19,7 @@ Example:
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -27,16 +27,16 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzypass.fuzzy import FuzzySystem, load_system
-from fuzzypass.policies import POLICIES, Policy, Situation
-from fuzzypass.simulate import COMPLETED, INTERCEPTED, KICK_SIGMA_DEG, OUT, simulate_kicks
+from fuzzypass.model import PassModel, get_model
+from fuzzypass.policies import Choice, Policy, Situation, select_policies
+from fuzzypass.simulate import COMPLETED, INTERCEPTED, OUT, simulate_kicks
+from fuzzypass.util import FloatArray, finite_or_none
 from fuzzypass.world import random_scenes
 
-__all__ = ["CalibrationBin", "EvaluationReport", "PolicyStats", "evaluate_policies"]
+__all__ = ["CALIBRATION_BINS", "CalibrationBin", "EvaluationReport", "PolicyStats", "evaluate_policies"]
 
-FloatArray = NDArray[np.float64]
-
-#: Grade bins of the calibration table.
-CALIBRATION_EDGES = np.arange(0.0, 20.0 + 1e-9, 2.0)
+#: Number of equal grade bins of the calibration table, over the system's grade range.
+CALIBRATION_BINS = 10
 
 
 @dataclass(frozen=True)
@@ -70,25 +70,21 @@ class PolicyStats:
     def to_dict(self) -> dict[str, Any]:
         """JSON object of ``fuzzypass evaluate --json`` (NaN, e.g. no completed pass, is ``null``)."""
         return {
-            "completion_rate": _num(self.completion_rate),
-            "interception_rate": _num(self.interception_rate),
-            "out_rate": _num(self.out_rate),
-            "ci95": [_num(v) for v in self.ci95],
-            "ci95_interception": [_num(v) for v in self.ci95_interception],
-            "ci95_out": [_num(v) for v in self.ci95_out],
-            "mean_progress": _num(self.mean_progress),
-            "expected_gain": _num(self.expected_gain),
+            "completion_rate": finite_or_none(self.completion_rate),
+            "interception_rate": finite_or_none(self.interception_rate),
+            "out_rate": finite_or_none(self.out_rate),
+            "ci95": [finite_or_none(v) for v in self.ci95],
+            "ci95_interception": [finite_or_none(v) for v in self.ci95_interception],
+            "ci95_out": [finite_or_none(v) for v in self.ci95_out],
+            "mean_progress": finite_or_none(self.mean_progress),
+            "expected_gain": finite_or_none(self.expected_gain),
             "passes": self.passes,
         }
 
 
-def _num(v: float) -> float | None:
-    return None if math.isnan(v) else v
-
-
 @dataclass(frozen=True)
 class CalibrationBin:
-    """Candidate passes with grades in ``[low, high)`` (the last bin includes 20)."""
+    """Candidate passes with grades in ``[low, high)`` (the last bin includes the top grade)."""
 
     low: float
     high: float
@@ -109,11 +105,19 @@ class CalibrationBin:
 
 @dataclass(frozen=True)
 class EvaluationReport:
-    """The result of :func:`evaluate_policies`."""
+    """The result of :func:`evaluate_policies`.
+
+    Attributes:
+        policies: Each policy's results, by name.
+        calibration: The grade bins (empty when calibration was off).
+        settings: What was run (written to JSON).
+        grade_range: The system's grade range (for plots; not in the JSON).
+    """
 
     policies: dict[str, PolicyStats]
     calibration: tuple[CalibrationBin, ...]
     settings: dict[str, Any] = field(default_factory=dict)
+    grade_range: tuple[float, float] = (0.0, 20.0)
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON of ``fuzzypass evaluate --json``."""
@@ -163,11 +167,11 @@ class _Tally:
         )
 
 
-def _chunk_size(preset_players: int, kicks: int, calibrate: bool) -> int:
+def _chunk_size(players: int, candidates: int, kicks: int, calibrate: bool) -> int:
     if not calibrate:
         return 2000
-    # The oracle and calibration simulate every candidate: S x R x 66 x K x m values.
-    per_scene = max(1, (preset_players - 1) * 66 * kicks * preset_players)
+    # Candidate simulation (calibration, the oracle) is S x R x n_c x K x m values.
+    per_scene = max(1, (players - 1) * candidates * kicks * players)
     return max(4, min(2000, (1 << 21) // per_scene))
 
 
@@ -180,10 +184,11 @@ def evaluate_policies(
     system: FuzzySystem | None = None,
     kicks: int = 20,
     penalty: float = 3.0,
-    kick_sigma_deg: float = KICK_SIGMA_DEG,
-    policies: Sequence[str] | None = None,
+    kick_sigma_deg: float | None = None,
+    policies: Mapping[str, Policy | Callable[[Situation], Choice]] | Sequence[str] | None = None,
     calibration: bool = True,
     progress: Callable[[int], None] | None = None,
+    model: PassModel | str | None = None,
 ) -> EvaluationReport:
     """Compare pass policies on random scenes with Monte Carlo kicks.
 
@@ -195,11 +200,14 @@ def evaluate_policies(
         system: Fuzzy system of the fuzzy policies (the paper's by default).
         kicks: Kicks per chosen pass.
         penalty: Turnover penalty (m) of a pass that is not completed.
-        kick_sigma_deg: Kick direction error (standard deviation, degrees).
-        policies: Names from :data:`~fuzzypass.policies.POLICIES` (all by default).
+        kick_sigma_deg: Kick direction error (standard deviation, degrees; the
+            model's default when ``None``).
+        policies: Names from :data:`~fuzzypass.policies.POLICIES`, or a
+            mapping of names to policies (all of :data:`POLICIES` by default).
         calibration: Also measure the grade/completion calibration of every
-            candidate (needed by the oracle; it simulates every candidate).
+            candidate.
         progress: Called with the number of scenes finished after each chunk.
+        model: The pass model (:data:`~fuzzypass.model.PAPER` when ``None``).
 
     Returns:
         The :class:`EvaluationReport`; the same seed gives the same report.
@@ -207,37 +215,38 @@ def evaluate_policies(
     Raises:
         ValueError: For an unknown policy or bad counts.
     """
-    names = list(POLICIES) if policies is None else list(policies)
-    unknown = [n for n in names if n not in POLICIES]
-    if unknown:
-        raise ValueError(f"unknown policy {unknown[0]!r} (choose from {', '.join(POLICIES)})")
+    chosen = select_policies(policies)
+    names = list(chosen)
+    m = get_model(model)
+    sigma = m.kick_sigma_deg if kick_sigma_deg is None else kick_sigma_deg
     if scenes < 1 or kicks < 1:
         raise ValueError(f"scenes and kicks must be >= 1, got {scenes} and {kicks}")
-    if not (math.isfinite(penalty) and math.isfinite(kick_sigma_deg) and kick_sigma_deg >= 0):
+    if not (math.isfinite(penalty) and math.isfinite(sigma) and sigma >= 0):
         raise ValueError("penalty and kick_sigma_deg must be finite, sigma >= 0")
-    sys_ = load_system("paper") if system is None else system
+    sys_ = load_system(m.default_system) if system is None else system
+    low, high = m.check(sys_)
+    edges = np.linspace(low, high, CALIBRATION_BINS + 1)
     seq = np.random.SeedSequence(seed)
     scene_seq, kick_seq, policy_seq = seq.spawn(3)
-    batch = random_scenes(np.random.default_rng(scene_seq), scenes, preset, players)
+    batch = random_scenes(np.random.default_rng(scene_seq), scenes, preset, players, speeds=m.speeds)
     kick_rng = np.random.default_rng(kick_seq)
     policy_rng = np.random.default_rng(policy_seq)
     n_players = batch.team_xy.shape[1]
-    calibrate = calibration or "oracle" in names
-    chunk = _chunk_size(max(n_players, batch.opponent_xy.shape[1]), kicks, calibrate)
+    calibrate = calibration or any(p.simulates_candidates for p in chosen.values())
+    chunk = _chunk_size(max(n_players, batch.opponent_xy.shape[1]), m.candidate_count(), kicks, calibrate)
     tallies = {n: _Tally() for n in names}
-    n_bins = CALIBRATION_EDGES.size - 1
+    n_bins = CALIBRATION_BINS
     bin_count = np.zeros(n_bins, dtype=np.int64)
     bin_grade = np.zeros(n_bins)
     bin_done = np.zeros(n_bins)
     goal = batch.field.goal
     for start in range(0, scenes, chunk):
         part = batch[start : start + chunk]
-        sit = Situation.draw(part, sys_, kicks=kicks, rng=kick_rng, kick_sigma_deg=kick_sigma_deg)
+        sit = Situation.draw(part, sys_, kicks=kicks, rng=kick_rng, kick_sigma_deg=sigma, model=m)
         sit.rng = policy_rng
         before = np.hypot(*(sit.a - goal).T)  # (S,)
         rows = np.arange(len(part))
-        for name in names:
-            policy: Policy = POLICIES[name]
+        for name, policy in chosen.items():
             r, point = policy(sit)
             out = simulate_kicks(
                 sit.a, sit.receiver_xy[rows, r], point, sit.opponents, part.field, part.speeds, sit.errors
@@ -249,7 +258,7 @@ def evaluate_policies(
             grades = sit.decision(True).grades
             ok = comp >= 0.0
             g = grades[ok]
-            which = np.clip(np.searchsorted(CALIBRATION_EDGES, g, side="right") - 1, 0, n_bins - 1)
+            which = np.clip(np.searchsorted(edges, g, side="right") - 1, 0, n_bins - 1)
             bin_count += np.bincount(which, minlength=n_bins)
             bin_grade += np.bincount(which, weights=g, minlength=n_bins)
             bin_done += np.bincount(which, weights=comp[ok], minlength=n_bins)
@@ -258,8 +267,8 @@ def evaluate_policies(
     bins = (
         tuple(
             CalibrationBin(
-                low=float(CALIBRATION_EDGES[i]),
-                high=float(CALIBRATION_EDGES[i + 1]),
+                low=float(edges[i]),
+                high=float(edges[i + 1]),
                 count=int(bin_count[i]),
                 mean_grade=float(bin_grade[i] / bin_count[i]) if bin_count[i] else math.nan,
                 completion=float(bin_done[i] / bin_count[i]) if bin_count[i] else math.nan,
@@ -277,8 +286,8 @@ def evaluate_policies(
         "system": sys_.name,
         "kicks": kicks,
         "penalty": penalty,
-        "kick_sigma_deg": kick_sigma_deg,
+        "kick_sigma_deg": sigma,
         "ball_speed": batch.speeds.ball,
         "robot_speed": batch.speeds.robot,
     }
-    return EvaluationReport({n: tallies[n].stats() for n in names}, bins, settings)
+    return EvaluationReport({n: tallies[n].stats() for n in names}, bins, settings, (low, high))

@@ -18,23 +18,17 @@ Example:
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-from fuzzypass.fuzzy import FuzzySystem, infer, load_system
-from fuzzypass.geometry import (
-    INPUT_NAMES,
-    apollonius_disk,
-    candidate_points,
-    clip_inputs,
-    pass_inputs,
-    pass_inputs_many,
-)
-from fuzzypass.world import Field, Scenario
+from fuzzypass.fuzzy import FuzzySystem, load_system
+from fuzzypass.geometry import apollonius_disk, candidate_points, clip_inputs
+from fuzzypass.model import PassModel, get_model
+from fuzzypass.util import BoolArray, FloatArray, IndexArray, IntArray, finite_or_none
+from fuzzypass.world import Scenario, SceneBatch
 
 __all__ = [
     "Decision",
@@ -48,34 +42,14 @@ __all__ = [
     "plan",
 ]
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.intp]
-BoolArray = NDArray[np.bool_]
 
-
-def _system(system: FuzzySystem | None) -> FuzzySystem:
-    s = load_system("paper") if system is None else system
-    if s.n_inputs != 4 or s.n_outputs < 1:
-        raise ValueError(
-            f"a pass system needs 4 inputs ({', '.join(INPUT_NAMES)}) and an output; "
-            f"{s.name!r} has {s.n_inputs} inputs and {s.n_outputs} outputs"
-        )
-    return s
-
-
-def _ranges(system: FuzzySystem) -> FloatArray:
-    return np.array([v.range for v in system.inputs], dtype=float)
-
-
-def _grades(system: FuzzySystem, inputs: FloatArray, compat: str) -> FloatArray:
-    """Grades (N,) of unclipped inputs (N, 4): clipped to the universes, one batch."""
-    clipped = clip_inputs(inputs, _ranges(system))
-    return infer(system, clipped, compat=compat).outputs[:, 0]
-
-
-def _json_number(v: float) -> float | None:
-    """JSON has no infinity: an infinitely dangerous ratio is written as ``null``."""
-    return float(v) if math.isfinite(v) else None
+def _setup(
+    system: FuzzySystem | None, model: PassModel | str | None
+) -> tuple[FuzzySystem, PassModel, tuple[float, float]]:
+    """The system (the model's default when ``None``), the model, and the grade range; checked."""
+    m = get_model(model)
+    s = load_system(m.default_system) if system is None else system
+    return s, m, m.check(s)
 
 
 @dataclass(frozen=True)
@@ -88,7 +62,7 @@ class PassOption:
         static_grade: The grade of the pass to where the receiver stands.
         pass_point: ``(x, y)`` where the ball is played.
         move: How far the receiver moves to reach it, ``|BC|``.
-        inputs: The four unclipped inputs of the chosen pass point, by name.
+        inputs: The unclipped inputs of the chosen pass point, by the model's input names.
     """
 
     receiver: int
@@ -102,11 +76,11 @@ class PassOption:
         """The JSON object of ``pass-model.md`` ("Plan output")."""
         return {
             "receiver": self.receiver,
-            "grade": _json_number(self.grade),
-            "static_grade": _json_number(self.static_grade),
+            "grade": finite_or_none(self.grade),
+            "static_grade": finite_or_none(self.static_grade),
             "pass_point": [self.pass_point[0], self.pass_point[1]],
             "move": self.move,
-            "inputs": {k: _json_number(v) for k, v in self.inputs.items()},
+            "inputs": {k: finite_or_none(v) for k, v in self.inputs.items()},
         }
 
 
@@ -123,6 +97,8 @@ class Plan:
         valid: (n, n_cand) candidates on the field.
         candidate_grades: (n, n_cand) their grades (``-inf`` where not valid).
         disks: (n, 3) each receiver's Apollonius disk: centre x, centre y, radius.
+        grade_range: The system's grade range ``(low, high)``.
+        model: The pass model planned with.
     """
 
     possessor: int
@@ -133,6 +109,8 @@ class Plan:
     valid: BoolArray = field(repr=False)
     candidate_grades: FloatArray = field(repr=False)
     disks: FloatArray = field(repr=False)
+    grade_range: tuple[float, float] = (0.0, 20.0)
+    model: PassModel | None = field(default=None, repr=False)
 
     @property
     def best(self) -> PassOption:
@@ -156,28 +134,30 @@ def plan(
     scenario: Scenario,
     system: FuzzySystem | None = None,
     dynamic: bool = True,
-    radii: int = 4,
-    angles: int = 16,
+    radii: int | None = None,
+    angles: int | None = None,
     *,
     compat: str = "matlab",
+    model: PassModel | str | None = None,
 ) -> Plan:
     """Rate every pass of a scene and pick the best.
 
     Args:
         scenario: The scene.
-        system: A fuzzy system with the four inputs in order
-            (``distance, line_danger, receiver_danger, goal_distance``); the
-            paper's when ``None``. The first output is the grade.
+        system: A fuzzy system with the model's inputs in order (for the
+            paper's model: ``distance, line_danger, receiver_danger,
+            goal_distance``); the model's default system when ``None``.
         dynamic: Run the dynamic analysis (candidates in the Apollonius disk).
-        radii: Rings of candidates ``n_r``.
-        angles: Candidates per ring ``n_a``.
+        radii: Rings of candidates ``n_r`` (the model's default when ``None``).
+        angles: Candidates per ring ``n_a`` (the model's default when ``None``).
         compat: Engine conventions (``matlab`` by default).
+        model: The pass model (:data:`~fuzzypass.model.PAPER` when ``None``).
 
     Returns:
         The :class:`Plan`.
 
     Raises:
-        ValueError: A system without four inputs, or negative counts.
+        ValueError: A system that does not fit the model, or negative counts.
 
     Example:
         >>> import fuzzypass
@@ -188,20 +168,17 @@ def plan(
         >>> p.best.receiver, round(p.best.static_grade, 2), round(p.best.grade, 2)
         (2, 18.0, 18.0)
     """
-    sys_ = _system(system)
-    ids, b = scenario.receivers
+    sys_, m, grade_range = _setup(system, model)
     d = decide(
-        scenario.possessor_xy[None, :],
-        b[None],
-        scenario.opponent_xy[None],
-        scenario.field,
-        scenario.speeds.k,
+        SceneBatch.of([scenario]),
         sys_,
+        model=m,
         dynamic=dynamic,
         radii=radii,
         angles=angles,
         compat=compat,
     )
+    ids = d.receivers[0]
     choice = d.choice[0]
     cand = d.candidates[0]
     order = np.lexsort((ids, -d.grade[0]))  # grade descending, then lower id
@@ -212,7 +189,7 @@ def plan(
             static_grade=float(d.static_grade[0, i]),
             pass_point=(float(cand[i, choice[i], 0]), float(cand[i, choice[i], 1])),
             move=float(d.move[0, i, choice[i]]),
-            inputs=dict(zip(INPUT_NAMES, map(float, d.inputs[0, i, choice[i]]), strict=True)),
+            inputs=dict(zip(m.input_names, map(float, d.inputs[0, i, choice[i]]), strict=True)),
         )
         for i in order
     )
@@ -225,6 +202,8 @@ def plan(
         valid=d.valid[0],
         candidate_grades=d.grades[0],
         disks=d.disks[0],
+        grade_range=grade_range,
+        model=m,
     )
 
 
@@ -233,9 +212,11 @@ class Decision:
     """The planner's arrays for ``S`` scenes of ``n`` receivers and ``n_c`` candidates each.
 
     Attributes:
+        receivers: (S, n) the receivers' ids, in scene (file) order.
+        receiver_index: (S, n) their rows in the batch's ``team_xy``.
         candidates: (S, n, n_c, 2) candidate pass points (index 0: the receiver).
         valid: (S, n, n_c) candidates on the field.
-        inputs: (S, n, n_c, 4) unclipped inputs (NaN where not valid).
+        inputs: (S, n, n_c, n_inputs) unclipped inputs (NaN where not valid).
         grades: (S, n, n_c) grades (``-inf`` where not valid).
         move: (S, n, n_c) distance from the receiver to each candidate.
         choice: (S, n) index of each receiver's chosen candidate.
@@ -245,51 +226,53 @@ class Decision:
         disks: (S, n, 3) Apollonius disks: centre x, centre y, radius.
     """
 
+    receivers: IntArray
+    receiver_index: IndexArray
     candidates: FloatArray
     valid: BoolArray
     inputs: FloatArray
     grades: FloatArray
     move: FloatArray
-    choice: IntArray
+    choice: IndexArray
     grade: FloatArray
     static_grade: FloatArray
-    best: IntArray
+    best: IndexArray
     disks: FloatArray
 
     def pass_points(self) -> FloatArray:
         """(S, n, 2) each receiver's chosen pass point."""
         s, n = self.choice.shape
-        return self.candidates[np.arange(s)[:, None], np.arange(n)[None, :], self.choice]
+        points: FloatArray = self.candidates[np.arange(s)[:, None], np.arange(n)[None, :], self.choice]
+        return points
+
+    def best_receiver(self) -> IntArray:
+        """(S,) the id of each scene's best receiver."""
+        ids: IntArray = self.receivers[np.arange(self.best.shape[0]), self.best]
+        return ids
 
 
 def decide(
-    a: ArrayLike,
-    b: ArrayLike,
-    o: ArrayLike,
-    field: Field,
-    k: float,
+    scenes: SceneBatch,
     system: FuzzySystem | None = None,
     *,
+    model: PassModel | str | None = None,
     dynamic: bool = True,
-    radii: int = 4,
-    angles: int = 16,
+    radii: int | None = None,
+    angles: int | None = None,
     compat: str = "matlab",
 ) -> Decision:
     """The planner over many scenes of the same shape at once (what :func:`plan` runs).
 
-    Receivers are in array order; ``best`` breaks ties by the lower index, so
-    order receivers by id to get :func:`plan`'s choice.
+    Receivers are in scene order; ``best`` breaks ties by the lower index, so
+    with receivers in id order it is :func:`plan`'s choice.
 
     Args:
-        a: (S, 2) ball holders.
-        b: (S, n, 2) receivers.
-        o: (S, m, 2) opponents (NaN rows: absent).
-        field: The field (candidates off it are dropped).
-        k: Ball speed over robot speed (> 1).
-        system: The fuzzy system (the paper's when ``None``).
+        scenes: The scenes (:class:`~fuzzypass.world.SceneBatch`).
+        system: The fuzzy system (the model's default when ``None``).
+        model: The pass model (:data:`~fuzzypass.model.PAPER` when ``None``).
         dynamic: Run the dynamic analysis.
-        radii: Candidate rings.
-        angles: Candidates per ring.
+        radii: Candidate rings (the model's default when ``None``).
+        angles: Candidates per ring (the model's default when ``None``).
         compat: Engine conventions.
 
     Returns:
@@ -298,27 +281,31 @@ def decide(
     Example:
         >>> import fuzzypass
         >>> s = fuzzypass.random_scenario(0)
-        >>> ids, b = s.receivers
-        >>> d = decide(s.possessor_xy[None], b[None], s.opponent_xy[None], s.field, s.speeds.k)
-        >>> int(ids[d.best[0]]) == fuzzypass.plan(s).best.receiver
+        >>> d = decide(SceneBatch.of([s]))
+        >>> int(d.best_receiver()[0]) == fuzzypass.plan(s).best.receiver
         True
     """
-    sys_ = _system(system)
+    sys_, m, _ = _setup(system, model)
+    radii = m.radii if radii is None else radii
+    angles = m.angles if angles is None else angles
     if radii < 0 or angles < 0:
         raise ValueError(f"radii and angles must be >= 0, got {radii} and {angles}")
-    a_ = np.asarray(a, dtype=float)
-    b_ = np.asarray(b, dtype=float)
+    fld, speeds = scenes.field, scenes.speeds
+    k = speeds.k
+    a_ = scenes.possessor_xy
+    index, ids = scenes.receivers()
+    b_ = np.take_along_axis(scenes.team_xy, index[..., None], axis=1)
     n_s, n = b_.shape[:2]
     if dynamic:
         cand = candidate_points(a_[:, None, :], b_, k, radii, angles)  # (S, n, n_c, 2)
-        valid = field.contains(cand)
+        valid = fld.contains(cand)
         valid[:, :, 0] = True  # B itself: robots stand on the field
     else:
         cand = b_[:, :, None, :].copy()
         valid = np.ones((n_s, n, 1), dtype=bool)
-    inputs = pass_inputs_many(a_, cand, o, field.goal, k)  # (S, n, n_c, 4)
+    inputs = m.features_many(a_, cand, scenes.opponent_xy, fld, speeds)  # (S, n, n_c, n_inputs)
     grades = np.full(valid.shape, -np.inf)
-    g = _grades(sys_, inputs[valid], compat)  # one evaluation for every valid candidate
+    g = m.grades(sys_, inputs[valid], compat)  # one evaluation for every valid candidate
     grades[valid] = np.where(np.isnan(g), -np.inf, g)
     inputs[~valid] = np.nan
     move = np.hypot(cand[..., 0] - b_[:, :, None, 0], cand[..., 1] - b_[:, :, None, 1])
@@ -329,6 +316,8 @@ def decide(
     best = np.argmax(grade, axis=1)  # first maximum: the lower index
     centre, radius = apollonius_disk(a_[:, None, :], b_, k)
     return Decision(
+        receivers=ids,
+        receiver_index=index,
         candidates=cand,
         valid=valid,
         inputs=inputs,
@@ -350,8 +339,8 @@ class PassEvaluation:
         receiver: The teammate's id.
         pass_point: ``(x, y)``.
         grade: Its grade.
-        inputs: The four unclipped inputs, by name.
-        clipped: The four inputs as the fuzzy system saw them, by name.
+        inputs: The unclipped inputs, by name.
+        clipped: The inputs as the fuzzy system saw them, by name.
         move: ``|BC|``.
         reachable: Whether the receiver gets there no later than the ball
             (``k |BC| <= |AC|``).
@@ -373,6 +362,7 @@ def evaluate_pass(
     system: FuzzySystem | None = None,
     *,
     compat: str = "matlab",
+    model: PassModel | str | None = None,
 ) -> PassEvaluation:
     """Grade one pass: to ``pass_point``, or to where ``receiver`` stands when ``None``.
 
@@ -384,7 +374,7 @@ def evaluate_pass(
         >>> e.grade == plan(s).option(r).static_grade, e.move
         (True, 0.0)
     """
-    sys_ = _system(system)
+    sys_, m, _ = _setup(system, model)
     ids, b = scenario.receivers
     hits = np.flatnonzero(ids == receiver)
     if hits.size == 0:
@@ -400,17 +390,17 @@ def evaluate_pass(
         raise ValueError(f"pass_point: ({c[0]:g}, {c[1]:g}) is off the field")
     a = scenario.possessor_xy
     k = scenario.speeds.k
-    raw = pass_inputs(a, c[None, :], scenario.opponent_xy, scenario.field.goal, k)
-    clipped = clip_inputs(raw, _ranges(sys_))
-    grade = float(infer(sys_, clipped, compat=compat).outputs[0, 0])
+    raw = m.features_one(a, c[None, :], scenario.opponent_xy, scenario.field, scenario.speeds)
+    clipped = clip_inputs(raw, np.array([v.range for v in sys_.inputs], dtype=float))
+    grade = float(m.grades(sys_, raw, compat)[0])
     move = float(np.hypot(*(c - bi)))
     reach = k * move <= float(np.hypot(*(c - a))) + 1e-12
     return PassEvaluation(
         receiver=int(receiver),
         pass_point=(float(c[0]), float(c[1])),
         grade=grade,
-        inputs=dict(zip(INPUT_NAMES, map(float, raw[0]), strict=True)),
-        clipped=dict(zip(INPUT_NAMES, map(float, clipped[0]), strict=True)),
+        inputs=dict(zip(m.input_names, map(float, raw[0]), strict=True)),
+        clipped=dict(zip(m.input_names, map(float, clipped[0]), strict=True)),
         move=move,
         reachable=bool(reach),
     )
@@ -438,6 +428,7 @@ def grade_map(
     system: FuzzySystem | None = None,
     *,
     compat: str = "matlab",
+    model: PassModel | str | None = None,
 ) -> GradeMap:
     """The heatmap of pass grades over the field (one batched evaluation).
 
@@ -449,10 +440,10 @@ def grade_map(
     """
     if nx < 1 or ny < 1 or nx * ny > 4_000_000:
         raise ValueError(f"grid size must be between 1x1 and 4,000,000 cells, got {nx}x{ny}")
-    sys_ = _system(system)
+    sys_, m, _ = _setup(system, model)
     f = scenario.field
     xs = np.asarray((np.arange(nx) + 0.5) * (f.length / nx) - f.half_length, dtype=np.float64)
     ys = np.asarray((np.arange(ny) + 0.5) * (f.width / ny) - f.half_width, dtype=np.float64)
     pts = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
-    inputs = pass_inputs(scenario.possessor_xy, pts, scenario.opponent_xy, f.goal, scenario.speeds.k)
-    return GradeMap(xs, ys, _grades(sys_, inputs, compat).reshape(ny, nx))
+    inputs = m.features_one(scenario.possessor_xy, pts, scenario.opponent_xy, f, scenario.speeds)
+    return GradeMap(xs, ys, m.grades(sys_, inputs, compat).reshape(ny, nx))

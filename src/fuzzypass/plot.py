@@ -12,10 +12,10 @@ Example:
 from __future__ import annotations
 
 import os
-import tempfile
 from typing import TYPE_CHECKING, Any
 
 from fuzzypass.planner import Plan
+from fuzzypass.util import atomic_open
 from fuzzypass.world import Scenario
 
 if TYPE_CHECKING:
@@ -66,7 +66,7 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
             lw=5,
         )
     cmap = plt.get_cmap("RdYlGn")
-    norm = Normalize(0, 20)
+    norm = Normalize(*plan.grade_range)
     a = scenario.possessor_xy
     ids = list(plan.receivers)
     for opt in plan.options[::-1]:
@@ -111,7 +111,8 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
         ax.text(x, y, str(rid), color="white", fontsize=8, ha="center", va="center", zorder=5)
     ax.add_patch(Circle((a[0] + rr, a[1] + rr * 0.3), rr * 0.45, fc="#ff9800", ec="black", zorder=6))
     sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
-    fig.colorbar(sm, ax=ax, fraction=0.03, pad=0.02, label="pass grade")
+    label = plan.model.grade_label if plan.model is not None else "grade"
+    fig.colorbar(sm, ax=ax, fraction=0.03, pad=0.02, label=f"pass {label}")
     top = plan.best
     ax.set_title(
         title
@@ -138,21 +139,14 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
 
 
 def save_figure(fig: Figure, path: str | os.PathLike[str]) -> None:
-    """Save a figure atomically: a temporary file in the same folder, then a rename."""
+    """Save a figure atomically (:func:`fuzzypass.util.atomic_open`) and close it.
+
+    The format follows the file's extension (PNG when there is none).
+    """
     target = os.fspath(path)
-    folder = os.path.dirname(os.path.abspath(target))
     ext = os.path.splitext(target)[1].lstrip(".") or "png"
-    fd, tmp = tempfile.mkstemp(prefix=".fuzzypass-", suffix="." + ext, dir=folder)
     try:
-        with os.fdopen(fd, "wb") as fh:
+        with atomic_open(target) as fh:
             fig.savefig(fh, format=ext)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, target)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
     finally:
         _pyplot().close(fig)

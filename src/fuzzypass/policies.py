@@ -1,15 +1,16 @@
 """Pass policies: the fuzzy passer and the simple rules a team would use otherwise.
 
-A policy is a function of a :class:`Situation` (a chunk of scenes with their
-kicks) returning, per scene, the index of the chosen receiver and the pass
-point. Adding one is a few lines::
+A :class:`Policy` is a value: a name, a function of a :class:`Situation` (a
+chunk of scenes with their kicks) returning, per scene, the index of the chosen
+receiver and the pass point, and whether it needs every candidate pass
+simulated (as the Monte Carlo oracle does). Adding one is a few lines::
 
     def longest(sit: Situation) -> Choice:
         d = np.hypot(*(sit.receiver_xy - sit.a[:, None, :]).transpose(2, 0, 1))
         r = d.argmax(axis=1)
         return r, sit.receiver_xy[np.arange(len(r)), r]
 
-    POLICIES["longest"] = longest
+    evaluate_policies(1000, 1, policies={**POLICIES, "longest": Policy("longest", longest)})
 
 Example:
     >>> import fuzzypass
@@ -23,22 +24,22 @@ Example:
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from types import MappingProxyType
 
 import numpy as np
-from numpy.typing import NDArray
 
 from fuzzypass.fuzzy import FuzzySystem
+from fuzzypass.model import PassModel, get_model
 from fuzzypass.planner import Decision, decide
-from fuzzypass.simulate import COMPLETED, KICK_SIGMA_DEG, simulate_kicks
+from fuzzypass.simulate import COMPLETED, simulate_kicks
+from fuzzypass.util import FloatArray, IndexArray, generator
 from fuzzypass.world import SceneBatch
 
-__all__ = ["POLICIES", "Choice", "Policy", "Situation"]
+__all__ = ["POLICIES", "Choice", "Policy", "Situation", "select_policies"]
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-Choice = tuple[IntArray, FloatArray]
+Choice = tuple[IndexArray, FloatArray]
 
 
 @dataclass
@@ -54,16 +55,18 @@ class Situation:
         opponents: (S, m, 2) opponents.
         errors: (S, K) kick direction errors (radians), the same for every policy.
         rng: Randomness for randomised policies.
+        model: The pass model of the fuzzy policies.
     """
 
     scenes: SceneBatch
     system: FuzzySystem
     a: FloatArray
-    receiver_index: IntArray
+    receiver_index: IndexArray
     receiver_xy: FloatArray
     opponents: FloatArray
     errors: FloatArray
     rng: np.random.Generator
+    model: PassModel = field(default_factory=lambda: get_model(None))
     _cache: dict[str, object] = field(default_factory=dict, repr=False)
 
     @classmethod
@@ -74,23 +77,29 @@ class Situation:
         *,
         kicks: int,
         rng: int | np.random.Generator,
-        kick_sigma_deg: float = KICK_SIGMA_DEG,
+        kick_sigma_deg: float | None = None,
+        model: PassModel | str | None = None,
     ) -> Situation:
-        """Set up ``scenes`` with ``kicks`` kick errors each, drawn from ``rng``."""
-        gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+        """Set up ``scenes`` with ``kicks`` kick errors each, drawn from ``rng``.
+
+        The kick error is the model's default when ``kick_sigma_deg`` is ``None``.
+        """
+        m = get_model(model)
+        gen = generator(rng)
         n_s = len(scenes)
-        rows = np.arange(n_s)
         idx, _ = scenes.receivers()
-        errors = gen.normal(0.0, math.radians(kick_sigma_deg), size=(n_s, kicks))
+        sigma = m.kick_sigma_deg if kick_sigma_deg is None else kick_sigma_deg
+        errors = gen.normal(0.0, math.radians(sigma), size=(n_s, kicks))
         return cls(
             scenes=scenes,
             system=system,
-            a=scenes.team_xy[rows, scenes.possessor],
+            a=scenes.possessor_xy,
             receiver_index=idx,
-            receiver_xy=scenes.team_xy[rows[:, None], idx],
+            receiver_xy=scenes.receiver_xy(),
             opponents=scenes.opponent_xy,
             errors=errors,
             rng=gen,
+            model=m,
         )
 
     @property
@@ -102,15 +111,7 @@ class Situation:
         """The planner's :class:`~fuzzypass.planner.Decision` for every scene (cached)."""
         key = f"decision-{dynamic}"
         if key not in self._cache:
-            self._cache[key] = decide(
-                self.a,
-                self.receiver_xy,
-                self.opponents,
-                self.scenes.field,
-                self.scenes.speeds.k,
-                self.system,
-                dynamic=dynamic,
-            )
+            self._cache[key] = decide(self.scenes, self.system, model=self.model, dynamic=dynamic)
         d = self._cache[key]
         assert isinstance(d, Decision)
         return d
@@ -137,24 +138,48 @@ class Situation:
         assert isinstance(c, np.ndarray)
         return c
 
-    def at_receiver(self, r: IntArray) -> Choice:
+    def at_receiver(self, r: IndexArray) -> Choice:
         """A choice of receivers ``r`` (S,) with the pass played to where they stand."""
         return r, self.receiver_xy[np.arange(r.shape[0]), r]
 
 
-Policy = Callable[[Situation], Choice]
+@dataclass(frozen=True)
+class Policy:
+    """A pass policy as a value.
+
+    Attributes:
+        name: Its name in tables and JSON.
+        choose: The policy: a :class:`Situation` to the chosen receivers (S,)
+            (indices into ``receiver_xy``) and pass points (S, 2).
+        simulates_candidates: Whether it needs every candidate pass simulated
+            (:meth:`Situation.completion`); an evaluation sizes its chunks by it.
+        description: One line for people.
+
+    Example:
+        >>> Policy("stay", lambda sit: sit.at_receiver(np.zeros(len(sit.a), dtype=np.intp))).name
+        'stay'
+    """
+
+    name: str
+    choose: Callable[[Situation], Choice]
+    simulates_candidates: bool = False
+    description: str = ""
+
+    def __call__(self, sit: Situation) -> Choice:
+        """The choice of this policy in ``sit``."""
+        return self.choose(sit)
 
 
 def fuzzy_dynamic(sit: Situation) -> Choice:
     """The planner with the dynamic analysis: its best pass."""
     d = sit.decision(True)
     rows = np.arange(d.best.shape[0])
-    return d.best.astype(np.int64), d.pass_points()[rows, d.best]
+    return d.best, d.pass_points()[rows, d.best]
 
 
 def fuzzy_static(sit: Situation) -> Choice:
     """The planner without receiver motion: its best receiver, at its spot."""
-    return sit.at_receiver(sit.decision(False).best.astype(np.int64))
+    return sit.at_receiver(sit.decision(False).best)
 
 
 def nearest(sit: Situation) -> Choice:
@@ -179,13 +204,13 @@ def open_line(sit: Situation) -> Choice:
     gap = ao - t[..., None] * ab
     dist = np.hypot(gap[..., 0], gap[..., 1])
     clearance = np.fmin.reduce(dist, axis=2, initial=np.inf)  # (S, R); inf with no opponents
-    return sit.at_receiver(np.argmax(clearance, axis=1).astype(np.int64))
+    return sit.at_receiver(np.argmax(clearance, axis=1))
 
 
 def random_teammate(sit: Situation) -> Choice:
     """A teammate drawn uniformly."""
     n_s, n_r = sit.receiver_index.shape
-    return sit.at_receiver(np.asarray(sit.rng.integers(0, n_r, size=n_s), dtype=np.int64))
+    return sit.at_receiver(np.asarray(sit.rng.integers(0, n_r, size=n_s), dtype=np.intp))
 
 
 def oracle(sit: Situation) -> Choice:
@@ -200,16 +225,56 @@ def oracle(sit: Situation) -> Choice:
     flat = np.argmax(comp.reshape(n_s, -1), axis=1)
     r, j = np.divmod(flat, n_c)
     points = sit.decision(True).candidates[np.arange(n_s), r, j]
-    return r.astype(np.int64), points
+    return r, points
 
 
-#: The policies ``fuzzypass evaluate`` compares, by name.
-POLICIES: dict[str, Policy] = {
-    "fuzzy-dynamic": fuzzy_dynamic,
-    "fuzzy-static": fuzzy_static,
-    "nearest": nearest,
-    "most-advanced": most_advanced,
-    "open-line": open_line,
-    "random": random_teammate,
-    "oracle": oracle,
-}
+def _policy(fn: Callable[[Situation], Choice], name: str, simulates: bool = False) -> Policy:
+    return Policy(name, fn, simulates, (fn.__doc__ or "").strip().split("\n")[0])
+
+
+#: The policies ``fuzzypass evaluate`` compares, by name (read-only).
+POLICIES: Mapping[str, Policy] = MappingProxyType(
+    {
+        p.name: p
+        for p in (
+            _policy(fuzzy_dynamic, "fuzzy-dynamic"),
+            _policy(fuzzy_static, "fuzzy-static"),
+            _policy(nearest, "nearest"),
+            _policy(most_advanced, "most-advanced"),
+            _policy(open_line, "open-line"),
+            _policy(random_teammate, "random"),
+            _policy(oracle, "oracle", simulates=True),
+        )
+    }
+)
+
+
+def select_policies(
+    policies: Mapping[str, Policy | Callable[[Situation], Choice]] | Sequence[str] | None,
+) -> dict[str, Policy]:
+    """Policies by name: all of :data:`POLICIES` (``None``), some of them by name, or your own.
+
+    A plain function in a mapping becomes a :class:`Policy` that needs no
+    candidate simulation.
+
+    Raises:
+        ValueError: For an unknown name.
+
+    Example:
+        >>> list(select_policies(["nearest", "oracle"]))
+        ['nearest', 'oracle']
+        >>> select_policies(["best"])  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        ValueError: unknown policy 'best' (choose from fuzzy-dynamic, fuzzy-static, ..., oracle)
+    """
+    if policies is None:
+        return dict(POLICIES)
+    if isinstance(policies, Mapping):
+        return {name: p if isinstance(p, Policy) else Policy(name, p) for name, p in policies.items()}
+    chosen: dict[str, Policy] = {}
+    for name in policies:
+        if name not in POLICIES:
+            raise ValueError(f"unknown policy {name!r} (choose from {', '.join(POLICIES)})")
+        chosen[name] = POLICIES[name]
+    return chosen

@@ -14,13 +14,13 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from pathlib import Path
 
-from fuzzypass.evaluation import EvaluationReport
+from fuzzypass.evaluation import EvaluationReport, PolicyStats
 from fuzzypass.plot import _pyplot, save_figure
+from fuzzypass.util import atomic_write
 
-__all__ = ["policy_table", "write_report"]
+__all__ = ["holdout_table", "policy_table", "write_report"]
 
 
 def _pct(v: float) -> str:
@@ -50,17 +50,25 @@ def _calibration_table(report: EvaluationReport) -> str:
     return "\n".join(lines)
 
 
-def _atomic_text(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=".fuzzypass-", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+def holdout_table(rows: dict[str, PolicyStats]) -> str:
+    """Systems compared on held-out scenes (``fuzzypass tune``) as a Markdown table.
+
+    Example:
+        >>> from fuzzypass.evaluation import evaluate_policies
+        >>> r = evaluate_policies(scenes=5, seed=0, kicks=2, policies=["fuzzy-dynamic"], calibration=False)
+        >>> print(holdout_table({"start": r.policies["fuzzy-dynamic"]}).splitlines()[0])
+        | system | completed | intercepted | out | mean progress (m) | expected gain (m) |
+    """
+    lines = [
+        "| system | completed | intercepted | out | mean progress (m) | expected gain (m) |",
+        "|---|---|---|---|---|---|",
+    ]
+    for label, r in rows.items():
+        lines.append(
+            f"| {label} | {100 * r.completion_rate:.1f}% | {100 * r.interception_rate:.1f}% | "
+            f"{100 * r.out_rate:.1f}% | {r.mean_progress:.3f} | {r.expected_gain:.3f} |"
+        )
+    return "\n".join(lines)
 
 
 def plot_policies(report: EvaluationReport):  # type: ignore[no-untyped-def]
@@ -108,7 +116,7 @@ def plot_calibration(report: EvaluationReport):  # type: ignore[no-untyped-def]
             fontsize=7,
             color="#555555",
         )
-    ax.set_xlim(0, 20)
+    ax.set_xlim(*report.grade_range)
     ax.set_ylim(0, 1.05)
     ax.set_xlabel("pass grade (bin mean)")
     ax.set_ylabel("completion rate (Monte Carlo)")
@@ -121,7 +129,7 @@ def plot_calibration(report: EvaluationReport):  # type: ignore[no-untyped-def]
 def write_report(report: EvaluationReport, folder: str | os.PathLike[str], *, command: str) -> list[Path]:
     """Write ``report.md``, ``report.json``, ``policies.png`` and ``calibration.png`` into ``folder``.
 
-    Each file is written to a temporary name and renamed.
+    Each file is written atomically (:func:`fuzzypass.util.atomic_write`).
 
     Returns:
         The paths written.
@@ -154,7 +162,7 @@ def write_report(report: EvaluationReport, folder: str | os.PathLike[str], *, co
     ]
     if report.calibration:
         md += ["## Calibration", "", _calibration_table(report), "", "![calibration](calibration.png)", ""]
-    _atomic_text(out / "report.md", "\n".join(md))
-    _atomic_text(out / "report.json", json.dumps(report.to_dict(), indent=2, allow_nan=False) + "\n")
+    atomic_write(out / "report.md", "\n".join(md))
+    atomic_write(out / "report.json", json.dumps(report.to_dict(), indent=2, allow_nan=False) + "\n")
     written += [out / "report.md", out / "report.json"]
     return written

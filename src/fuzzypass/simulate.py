@@ -28,6 +28,8 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fuzzypass.model import KICK_SIGMA_DEG, PassModel, get_model
+from fuzzypass.util import FloatArray, IntArray, generator
 from fuzzypass.world import BALL_RADIUS, ROBOT_RADIUS, Field, Scenario, Speeds
 
 __all__ = [
@@ -45,24 +47,11 @@ __all__ = [
     "simulate_pass",
 ]
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-
-#: Default standard deviation of the kick direction error, degrees (95% within 4).
-KICK_SIGMA_DEG = 2.0
 #: A robot controls the ball within robot radius + ball radius.
 CAPTURE_RADIUS = ROBOT_RADIUS + BALL_RADIUS
 #: Outcome codes of :class:`KickOutcomes`.
 COMPLETED, INTERCEPTED, OUT = 0, 1, 2
 OUTCOME_NAMES = ("completed", "intercepted", "out")
-
-
-def _rng(seed_or_rng: int | np.random.Generator | None) -> np.random.Generator:
-    if isinstance(seed_or_rng, np.random.Generator):
-        return seed_or_rng
-    if seed_or_rng is None:
-        raise TypeError("pass a seed or a numpy Generator: randomness is always explicit")
-    return np.random.default_rng(seed_or_rng)
 
 
 def reach_times(
@@ -299,7 +288,8 @@ def simulate_pass(
     pass_point: ArrayLike | None,
     rng: int | np.random.Generator,
     *,
-    kick_sigma_deg: float = KICK_SIGMA_DEG,
+    kick_sigma_deg: float | None = None,
+    model: PassModel | str | None = None,
 ) -> PassResult:
     """Kick one pass and see what happens.
 
@@ -308,7 +298,9 @@ def simulate_pass(
         receiver: The teammate the pass is for.
         pass_point: Where the pass is aimed (the receiver's spot when ``None``).
         rng: A seed or a numpy Generator (the kick error is drawn from it).
-        kick_sigma_deg: Standard deviation of the direction error.
+        kick_sigma_deg: Standard deviation of the direction error (the model's
+            default when ``None``).
+        model: The pass model (:data:`~fuzzypass.model.PAPER` when ``None``).
 
     Returns:
         The :class:`PassResult`, with each robot's run for an animation.
@@ -321,12 +313,13 @@ def simulate_pass(
     if hit.size == 0:
         raise ValueError(f"receiver: {receiver} is not a teammate of the possessor")
     bi = b[hit[0]]
+    sigma = get_model(model).kick_sigma_deg if kick_sigma_deg is None else kick_sigma_deg
     c = bi if pass_point is None else np.asarray(pass_point, dtype=float).reshape(2)
-    if not np.all(np.isfinite(c)) or not math.isfinite(kick_sigma_deg) or kick_sigma_deg < 0:
+    if not np.all(np.isfinite(c)) or not math.isfinite(sigma) or sigma < 0:
         raise ValueError("pass_point and kick_sigma_deg must be finite (sigma >= 0)")
     seed = int(rng) if isinstance(rng, int | np.integer) and not isinstance(rng, bool) else None
-    gen = _rng(rng)
-    err = gen.normal(0.0, math.radians(kick_sigma_deg), size=1)
+    gen = generator(rng)
+    err = gen.normal(0.0, math.radians(sigma), size=1)
     a = scenario.possessor_xy
     res = simulate_kicks(a, bi, c, scenario.opponent_xy, scenario.field, scenario.speeds, err)
     v = res.velocity[0]

@@ -19,7 +19,6 @@ from __future__ import annotations
 import os
 import pickle
 import signal
-import tempfile
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field, replace
@@ -27,14 +26,16 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
-from fuzzypass.evaluation import evaluate_policies
+from fuzzypass.evaluation import PolicyStats, evaluate_policies
 from fuzzypass.fuzzy import FuzzySystem, Rule, dump, load_system
+from fuzzypass.model import PassModel, get_model
+from fuzzypass.util import FloatArray, atomic_write
 
-__all__ = ["SearchSpace", "TuneResult", "score", "tune"]
+__all__ = ["HOLDOUT_SEED_OFFSET", "SearchSpace", "TuneResult", "holdout_comparison", "score", "tune"]
 
-FloatArray = NDArray[np.float64]
+#: The held-out scenes of a tuning run with seed ``s`` are drawn with seed ``s + HOLDOUT_SEED_OFFSET``.
+HOLDOUT_SEED_OFFSET = 1_000_003
 
 
 @dataclass(frozen=True)
@@ -122,8 +123,21 @@ def score(
     preset: str = "paper",
     kicks: int = 20,
     penalty: float = 3.0,
+    model: PassModel | str | None = None,
 ) -> float:
     """Expected gain (m per pass) of the ``fuzzy-dynamic`` policy with ``system``."""
+    return _fuzzy_dynamic(system, scenes, seed, preset, kicks, penalty, model).expected_gain
+
+
+def _fuzzy_dynamic(
+    system: FuzzySystem,
+    scenes: int,
+    seed: int,
+    preset: str,
+    kicks: int,
+    penalty: float,
+    model: PassModel | str | None,
+) -> PolicyStats:
     r = evaluate_policies(
         scenes,
         seed,
@@ -133,8 +147,37 @@ def score(
         penalty=penalty,
         policies=["fuzzy-dynamic"],
         calibration=False,
+        model=model,
     )
-    return r.policies["fuzzy-dynamic"].expected_gain
+    return r.policies["fuzzy-dynamic"]
+
+
+def holdout_comparison(
+    systems: dict[str, FuzzySystem],
+    *,
+    scenes: int,
+    seed: int,
+    preset: str = "paper",
+    kicks: int = 20,
+    penalty: float = 3.0,
+    model: PassModel | str | None = None,
+) -> dict[str, PolicyStats]:
+    """The ``fuzzy-dynamic`` results of each system on held-out scenes of a run with ``seed``.
+
+    The scenes are drawn with seed ``seed + HOLDOUT_SEED_OFFSET``: none of them is a
+    training scene of that run.
+
+    Example:
+        >>> import fuzzypass
+        >>> rows = holdout_comparison({"start": fuzzypass.load_system("paper")}, scenes=5, seed=0, kicks=2)
+        >>> list(rows), rows["start"].passes
+        (['start'], 10)
+    """
+    held = seed + HOLDOUT_SEED_OFFSET
+    return {
+        label: _fuzzy_dynamic(system, scenes, held, preset, kicks, penalty, model)
+        for label, system in systems.items()
+    }
 
 
 def _score_vector(x: FloatArray) -> float:
@@ -161,18 +204,6 @@ class TuneResult:
     history: list[float] = field(default_factory=list)
 
 
-def _atomic_bytes(path: Path, data: bytes) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=".fuzzypass-", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
 def tune(
     out: str | os.PathLike[str],
     *,
@@ -190,6 +221,7 @@ def tune(
     checkpoint: str | os.PathLike[str] | None = None,
     resume: bool = False,
     on_generation: Callable[[int, float], None] | None = None,
+    model: PassModel | str | None = None,
 ) -> TuneResult:
     """Run CMA-ES; write the best system to ``out`` after every generation.
 
@@ -210,6 +242,7 @@ def tune(
             after every generation.
         resume: Continue from the checkpoint if it exists.
         on_generation: Called with (generation, best gain so far).
+        model: The pass model (:data:`~fuzzypass.model.PAPER` when ``None``).
 
     Returns:
         The :class:`TuneResult`. On Ctrl-C the best system so far is already on
@@ -219,7 +252,9 @@ def tune(
         import cma
     except ImportError:  # pragma: no cover - depends on the environment
         raise ImportError("tuning needs the cma package: pip install 'fuzzypass[tune]'") from None
-    base_sys = load_system("paper") if base is None else base
+    m = get_model(model)
+    base_sys = load_system(m.default_system) if base is None else base
+    m.check(base_sys)
     out_path = Path(out)
     ckpt = Path(checkpoint) if checkpoint is not None else out_path.with_name(out_path.name + ".ckpt")
     score_args: dict[str, Any] = {
@@ -228,6 +263,7 @@ def tune(
         "preset": preset,
         "kicks": kicks,
         "penalty": penalty,
+        "model": m,
     }
     space = SearchSpace(base_sys, rules=rules)
     state: dict[str, Any]
@@ -275,7 +311,7 @@ def tune(
             state["generation"] += 1
             state["history"].append(state["best_f"])
             dump(space.decode(state["best_x"]), out_path)
-            _atomic_bytes(ckpt, pickle.dumps(state))
+            atomic_write(ckpt, pickle.dumps(state))
             if on_generation is not None:
                 on_generation(state["generation"], state["best_f"])
     finally:

@@ -1,21 +1,22 @@
 """Request and response bodies of the simulator's JSON API: the only place JSON meets numpy.
 
 Example:
-    >>> PlanRequest.model_validate({"scenario": {"team": [], "opponents": [], "possessor": 1}}).radii
-    4
+    >>> PlanRequest.model_validate({"scenario": {"team": [], "opponents": [], "possessor": 1}}).dynamic
+    True
 """
 
 from __future__ import annotations
 
-import math
 from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, StrictInt
 
 from fuzzypass.fuzzy import Explanation, FuzzySystem
+from fuzzypass.model import PAPER
 from fuzzypass.planner import Plan
-from fuzzypass.world import Scenario, ScenarioError
+from fuzzypass.util import finite_or_none, rounded_or_none
+from fuzzypass.world import CUSTOM_MAX_PLAYERS, FIELD_PRESETS, MIN_PLAYERS, Scenario, ScenarioError
 
 __all__ = [
     "ChooseRequest",
@@ -42,8 +43,8 @@ class _Body(BaseModel):
 class RandomRequest(_Body):
     """``POST /api/random``: the paper's Random Positioning."""
 
-    preset: Literal["paper", "ssl-a", "ssl-b"] = "paper"
-    players: int | None = Field(default=None, ge=2, le=11)
+    preset: Literal[tuple(FIELD_PRESETS)] = "paper"  # type: ignore[valid-type]
+    players: int | None = Field(default=None, ge=MIN_PLAYERS, le=CUSTOM_MAX_PLAYERS)
     seed: int | None = Field(default=None, ge=0, le=2**63 - 1)
 
 
@@ -58,8 +59,8 @@ class PlanRequest(_Body):
 
     scenario: dict[str, Any]
     dynamic: bool = True
-    radii: int = Field(default=4, ge=0, le=12)
-    angles: int = Field(default=16, ge=0, le=64)
+    radii: int | None = Field(default=None, ge=0, le=PAPER.max_radii, description="default: the model's")
+    angles: int | None = Field(default=None, ge=0, le=PAPER.max_angles, description="default: the model's")
 
 
 class PassRequest(_Body):
@@ -85,7 +86,7 @@ class SimulateRequest(_Body):
     receiver: StrictInt
     pass_point: tuple[Coordinate, Coordinate] | None = None
     seed: int | None = Field(default=None, ge=0, le=2**63 - 1)
-    kick_sigma_deg: float = Field(default=2.0, ge=0.0, le=45.0)
+    kick_sigma_deg: float | None = Field(default=None, ge=0.0, le=45.0, description="default: the model's")
 
 
 class ChooseRequest(_Body):
@@ -102,10 +103,6 @@ def scenario_of(obj: dict[str, Any]) -> Scenario:
         raise ScenarioError(f"scenario.{exc.path}" if exc.path else "scenario", exc.problem) from None
 
 
-def _num(v: float) -> float | None:
-    return float(v) if math.isfinite(v) else None
-
-
 def plan_json(p: Plan) -> dict[str, Any]:
     """The plan of ``pass-model.md`` plus what the page draws: candidates, grades and disks."""
     body = p.to_dict()
@@ -115,7 +112,7 @@ def plan_json(p: Plan) -> dict[str, Any]:
             "receiver": int(rid),
             "disk": {"x": float(p.disks[i, 0]), "y": float(p.disks[i, 1]), "r": float(p.disks[i, 2])},
             "candidates": [
-                [float(c[0]), float(c[1]), _num(g)]
+                [float(c[0]), float(c[1]), finite_or_none(g)]
                 for c, g, ok in zip(p.candidates[i], p.candidate_grades[i], p.valid[i], strict=True)
                 if ok
             ],
@@ -123,10 +120,6 @@ def plan_json(p: Plan) -> dict[str, Any]:
         for i, rid in enumerate(p.receivers)
     ]
     return body
-
-
-def _round(a: np.ndarray, digits: int = 6) -> list[Any]:
-    return [None if not math.isfinite(v) else round(float(v), digits) for v in np.ravel(a)]
 
 
 def explanation_json(system: FuzzySystem, e: Explanation) -> dict[str, Any]:
@@ -139,17 +132,17 @@ def explanation_json(system: FuzzySystem, e: Explanation) -> dict[str, Any]:
                 "text": rule.describe(system),
                 "antecedent": [float(v) for v in rule.antecedent],
                 "consequent": [float(v) for v in rule.consequent],
-                "degrees": _round(e.antecedents[r]),
+                "degrees": rounded_or_none(e.antecedents[r]),
                 "firing": float(e.firing[r]),
             }
         )
     return {
         "inputs": [float(v) for v in e.inputs],
-        "degrees": [_round(d) for d in e.degrees],
+        "degrees": [rounded_or_none(d) for d in e.degrees],
         "rules": rules,
-        "samples": [_round(s) for s in e.samples],
-        "aggregated": [_round(a) for a in e.aggregated],
-        "outputs": [_num(v) for v in e.outputs],
+        "samples": [rounded_or_none(s) for s in e.samples],
+        "aggregated": [rounded_or_none(a) for a in e.aggregated],
+        "outputs": [finite_or_none(v) for v in e.outputs],
         "nothing_fired": [bool(v) for v in e.nothing_fired],
     }
 
@@ -166,9 +159,14 @@ def system_json(system: FuzzySystem, source: str, points: int = 121) -> dict[str
             for t in v.terms:
                 curve = MEMBERSHIP[t.kind](xs, t.params) if t.kind in MEMBERSHIP else np.zeros(0)
                 terms.append(
-                    {"name": t.name, "kind": t.kind, "params": list(t.params), "curve": _round(curve, 4)}
+                    {
+                        "name": t.name,
+                        "kind": t.kind,
+                        "params": list(t.params),
+                        "curve": rounded_or_none(curve, 4),
+                    }
                 )
-            out.append({"name": v.name, "range": list(v.range), "x": _round(xs, 4), "terms": terms})
+            out.append({"name": v.name, "range": list(v.range), "x": rounded_or_none(xs, 4), "terms": terms})
         return out
 
     return {

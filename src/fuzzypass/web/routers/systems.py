@@ -1,0 +1,94 @@
+"""The fuzzy system of a session: see it, choose a shipped one, upload or download a ``.fis``.
+
+Example:
+    >>> sorted(r.path for r in router.routes)
+    ['/api/system', '/api/system/choose', '/api/system/download', '/api/system/upload']
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from fastapi import APIRouter, Request
+from fastapi.responses import JSONResponse, PlainTextResponse
+
+from fuzzypass.fuzzy import (
+    BUILTIN_SYSTEMS,
+    FisFormatError,
+    FuzzySystem,
+    SystemError_,
+    dumps,
+    load_system,
+    loads,
+)
+from fuzzypass.model import ModelError, PassModel
+from fuzzypass.web.schemas import ChooseRequest, system_json
+
+__all__ = ["router"]
+
+router = APIRouter(prefix="/api/system")
+
+
+def _available() -> list[str]:
+    names = []
+    for name in BUILTIN_SYSTEMS:
+        try:
+            load_system(name)
+        except OSError:
+            continue
+        names.append(name)
+    return names
+
+
+def _body(system: FuzzySystem, source: str) -> dict[str, Any]:
+    body = system_json(system, source)
+    body["available"] = _available()
+    return body
+
+
+@router.get("")
+def get_system(request: Request) -> dict[str, Any]:
+    """This session's system: variables with sampled curves, rules in words."""
+    source, system = request.app.state.sessions.get(request.state.sid)
+    return _body(system, source)
+
+
+@router.post("/choose")
+def choose(body: ChooseRequest, request: Request) -> Any:
+    """Plan with a shipped system in this session."""
+    try:
+        system = load_system(body.name)
+    except OSError:
+        return JSONResponse({"detail": f"name: the {body.name!r} system is not installed"}, status_code=404)
+    request.app.state.sessions.set(request.state.sid, body.name, system)
+    return _body(system, body.name)
+
+
+@router.post("/upload")
+async def upload(request: Request) -> Any:
+    """Plan with an uploaded ``.fis`` in this session (400 with the parser's line when it is broken)."""
+    raw = await request.body()
+    name = request.query_params.get("name", "upload.fis")[:200]
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        text = raw.decode("latin-1")
+    model: PassModel = request.app.state.model
+    try:
+        system = loads(text, source=name)
+        model.check(system)
+    except (FisFormatError, SystemError_, ModelError) as exc:
+        return JSONResponse({"detail": str(exc), "line": getattr(exc, "line", None)}, status_code=400)
+    request.app.state.sessions.set(request.state.sid, f"uploaded: {name}", system)
+    return _body(system, f"uploaded: {name}")
+
+
+@router.get("/download")
+def download(request: Request) -> PlainTextResponse:
+    """This session's system as a ``.fis`` file."""
+    _, system = request.app.state.sessions.get(request.state.sid)
+    safe = "".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in system.name) or "system"
+    return PlainTextResponse(
+        dumps(system),
+        headers={"Content-Disposition": f'attachment; filename="{safe}.fis"'},
+    )
