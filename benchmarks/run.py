@@ -16,8 +16,8 @@ from collections.abc import Callable
 import numpy as np
 
 import fuzzypass
-from fuzzypass.geometry import INPUT_NAMES
 from fuzzypass.memory import keep_freed_memory
+from fuzzypass.model import PAPER as MODEL
 
 
 def median_time(fn: Callable[[], object], repeat: int) -> float:
@@ -88,7 +88,7 @@ def skfuzzy_evaluator() -> Callable[[np.ndarray], np.ndarray]:
     def evaluate(x: np.ndarray) -> np.ndarray:
         out = np.empty(len(x))
         for i, row in enumerate(x):  # what a scikit-fuzzy user writes: one compute() per pass
-            for name, v in zip(INPUT_NAMES, row, strict=True):
+            for name, v in zip(MODEL.input_names, row, strict=True):
                 sim.input[name] = float(v)
             sim.compute()
             out[i] = sim.output[out_var.name]
@@ -114,7 +114,7 @@ def bench_vs_skfuzzy(preset: str, scenes: int, ours: float) -> None:
         cand = candidate_points(a, b, s.speeds.k)
         valid = s.field.contains(cand)
         valid[:, 0] = True
-        x = clip_inputs(pass_inputs(a, cand[valid], s.opponent_xy, s.field.goal, s.speeds.k))
+        x = clip_inputs(pass_inputs(a, cand[valid], s.opponent_xy, s.field.goal, s.speeds.k), MODEL.universes)
         grades = np.full(valid.shape, -np.inf)
         grades[valid] = sk(x)
         grades.max(axis=1).argmax()

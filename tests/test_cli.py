@@ -218,3 +218,29 @@ def test_plan_plot_writes_png(tmp_path: Path) -> None:
     code, _, _ = run("plan", str(f), str(g), "--plot", str(tmp_path / "many.png"))
     assert (tmp_path / "many-1.png").exists() and (tmp_path / "many-2.png").exists()
     assert not list(tmp_path.glob(".fuzzypass-*"))
+
+
+def test_commands_write_only_to_the_streams_main_was_given(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    bad = tmp_path / "bad.json"
+    bad.write_text("{not json")
+    code, out, err = run("plan", "--json", str(bad), str(write_scene(tmp_path, "good.json", 2)))
+    assert code == 2 and len(out.splitlines()) == 1 and "bad.json" in err
+    code, out, err = run("random")
+    assert code == 0 and err.startswith("fuzzypass: seed ")
+    seed = int(err.split()[-1])
+    assert fuzzypass.Scenario.from_json(out) == fuzzypass.random_scenario(seed)
+    code, out, err = run("evaluate", "--help")
+    assert code == 0 and "--policies" in out and err == ""
+    code, out, err = run("--version")
+    assert code == 0 and out.startswith("fuzzypass ")
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err == ""
+
+
+def test_unknown_policy_and_model_are_usage_errors() -> None:
+    code, _, err = run("evaluate", "--scenarios", "5", "--policies", "nearest,best")
+    assert code == 2 and "--policies: unknown policy 'best'" in err
+    code, _, err = run("plan", "--model", "nope", "x.json")
+    assert code == 2 and "--model" in err and "invalid choice" in err

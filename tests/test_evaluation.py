@@ -192,3 +192,45 @@ def test_ctrl_c_leaves_the_best_system_on_disk(tmp_path: Path) -> None:
     best.validate()
     resumed = tune(out, scenes=80, seed=1, generations=1, workers=1, resume=True)
     assert resumed.generations >= 2
+
+
+def test_policies_are_values_and_a_mapping_of_your_own_is_evaluated() -> None:
+    from fuzzypass.policies import Policy, select_policies
+
+    assert all(isinstance(p, Policy) and p.name == n for n, p in POLICIES.items())
+    assert [n for n, p in POLICIES.items() if p.simulates_candidates] == ["oracle"]
+    with pytest.raises(TypeError):
+        POLICIES["mine"] = POLICIES["nearest"]  # type: ignore[index]
+
+    def farthest(sit: Situation) -> tuple[np.ndarray, np.ndarray]:
+        d = np.hypot(*(sit.receiver_xy - sit.a[:, None, :]).transpose(2, 0, 1))
+        return sit.at_receiver(d.argmax(axis=1))
+
+    mine = {"nearest": POLICIES["nearest"], "farthest": farthest}
+    assert list(select_policies(mine)) == ["nearest", "farthest"]
+    r = evaluate_policies(30, 2, kicks=3, policies=mine, calibration=False)
+    assert list(r.policies) == ["nearest", "farthest"]
+    ref = evaluate_policies(30, 2, kicks=3, policies=["nearest"], calibration=False)
+    assert r.policies["nearest"] == ref.policies["nearest"]
+    with pytest.raises(ValueError, match="unknown policy 'best'"):
+        evaluate_policies(5, 0, policies=["best"])
+
+
+def test_calibration_bins_follow_the_systems_grade_range() -> None:
+    import dataclasses
+
+    paper = fuzzypass.load_system("paper")
+    out = paper.outputs[0]
+    stretched = paper.with_(
+        outputs=(
+            dataclasses.replace(
+                out,
+                range=(0.0, 40.0),
+                terms=tuple(dataclasses.replace(t, params=tuple(2 * p for p in t.params)) for t in out.terms),
+            ),
+        )
+    )
+    r = evaluate_policies(20, 1, kicks=2, system=stretched, policies=["fuzzy-dynamic"])
+    assert r.grade_range == (0.0, 40.0)
+    assert [b.low for b in r.calibration] == [4.0 * i for i in range(10)]
+    assert r.calibration[-1].high == 40.0

@@ -9,8 +9,6 @@ from hypothesis import strategies as st
 from numpy.typing import ArrayLike
 
 from fuzzypass.geometry import (
-    INPUT_NAMES,
-    INPUT_RANGES,
     apollonius_disk,
     candidate_points,
     clip_inputs,
@@ -21,6 +19,7 @@ from fuzzypass.geometry import (
     project_on_lines,
     receiver_danger,
 )
+from fuzzypass.model import PAPER
 
 A = np.array([0.0, 0.0])
 C = np.array([4.0, 0.0])
@@ -71,7 +70,7 @@ def test_opponent_exactly_on_the_line_is_infinitely_dangerous() -> None:
     assert float(line_danger(A, diagonal, [[1.0, 1.0]])) == math.inf
     x = pass_inputs(A, C, [[2.0, 0.0]], GOAL)
     assert x[1] == math.inf
-    assert clip_inputs(x)[1] == 6.0
+    assert clip_inputs(x, PAPER.universes)[1] == 6.0
 
 
 def test_opponent_exactly_on_the_pass_point() -> None:
@@ -82,7 +81,7 @@ def test_opponent_exactly_on_the_pass_point() -> None:
     t, _, h = project_on_lines(A + 0.3, c, [c])
     assert t.tolist() == [1.0]
     assert h.tolist() == [0.0]
-    assert clip_inputs(pass_inputs(A + 0.3, c, [c], GOAL))[1:3].tolist() == [6.0, 6.0]
+    assert clip_inputs(pass_inputs(A + 0.3, c, [c], GOAL), PAPER.universes)[1:3].tolist() == [6.0, 6.0]
 
 
 def test_pass_point_on_passer() -> None:
@@ -159,13 +158,13 @@ def test_goal_distance() -> None:
 
 def test_clip_inputs() -> None:
     x = np.array([[20.0, math.inf, 2.0, -1.0], [1.0, 7.0, math.inf, 18.5]])
-    assert clip_inputs(x).tolist() == [[18.0, 6.0, 2.0, 0.0], [1.0, 6.0, 6.0, 18.0]]
+    assert clip_inputs(x, PAPER.universes).tolist() == [[18.0, 6.0, 2.0, 0.0], [1.0, 6.0, 6.0, 18.0]]
     assert clip_inputs(x, [(0, 10)] * 4).tolist() == [[10, 10, 2, 0], [1, 7, 10, 10]]
     assert x[0, 1] == math.inf  # not modified in place
     with pytest.raises(ValueError, match="ranges"):
         clip_inputs(x, [(0, 1)] * 3)
-    assert INPUT_NAMES == ("distance", "line_danger", "receiver_danger", "goal_distance")
-    assert INPUT_RANGES == ((0, 18), (0, 6), (0, 6), (0, 18))
+    assert PAPER.input_names == ("distance", "line_danger", "receiver_danger", "goal_distance")
+    assert PAPER.universes.tolist() == [[0, 18], [0, 6], [0, 6], [0, 18]]
 
 
 def test_bad_arguments() -> None:

@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 import fuzzypass
 from fuzzypass import Scenario, evaluate_pass, grade_map, plan, random_scenario
 from fuzzypass.geometry import clip_inputs, pass_inputs
+from fuzzypass.model import PAPER as MODEL
 
 PAPER = fuzzypass.load_system("paper")
 
@@ -75,7 +76,7 @@ def test_static_grade_is_the_pass_to_the_receiver() -> None:
     for opt in p.options:
         b = s.team_xy[list(s.team_ids).index(opt.receiver)]
         raw = pass_inputs(s.possessor_xy, b[None], s.opponent_xy, s.field.goal)
-        want = fuzzypass.evaluate(PAPER, clip_inputs(raw))[0, 0]
+        want = fuzzypass.evaluate(PAPER, clip_inputs(raw, MODEL.universes))[0, 0]
         assert opt.static_grade == want
 
 

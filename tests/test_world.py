@@ -20,9 +20,11 @@ from fuzzypass.world import (
     Field,
     Scenario,
     ScenarioError,
+    SceneBatch,
     Speeds,
     get_preset,
     random_scenario,
+    random_scenes,
 )
 
 BASE: dict[str, Any] = {
@@ -559,3 +561,73 @@ def test_random_scenario_seed_type() -> None:
         random_scenario(True)
     with pytest.raises(TypeError, match="seed_or_rng"):
         random_scenario(1.5)  # type: ignore[arg-type]
+
+
+# -- one world contract: SceneBatch follows Scenario's ids and possessor -------------------
+
+
+def test_scene_batch_of_scenarios_round_trips() -> None:
+    scenes = [random_scenario(s, "ssl-b", 4) for s in range(5)]
+    batch = SceneBatch.of(scenes)
+    assert len(batch) == 5
+    assert batch.possessor.tolist() == [s.possessor for s in scenes]
+    assert all(batch.scenario(i) == s for i, s in enumerate(scenes))
+    _, ids = batch.receivers()
+    for i, s in enumerate(scenes):
+        want_ids, want_xy = s.receivers
+        assert ids[i].tolist() == want_ids.tolist()
+        np.testing.assert_array_equal(batch.receiver_xy()[i], want_xy)
+        np.testing.assert_array_equal(batch.possessor_xy[i], s.possessor_xy)
+    assert batch[1:3].scenario(0) == scenes[1]
+
+
+def test_scene_batch_keeps_explicit_ids() -> None:
+    s = Scenario(
+        field=Field(9, 6, 1),
+        team_ids=[7, 3, 12],
+        team_xy=[[0, 0], [1, 1], [-1, 2]],
+        opponent_ids=[40],
+        opponent_xy=[[2, 0]],
+        possessor=12,
+    )
+    b = SceneBatch.of([s])
+    assert b.possessor_index.tolist() == [2]
+    assert b.receivers()[1].tolist() == [[7, 3]]
+    assert b.scenario(0) == s
+
+
+def test_scene_batch_refuses_inconsistent_scenes() -> None:
+    with pytest.raises(ValueError, match="at least one"):
+        SceneBatch.of([])
+    with pytest.raises(ValueError, match="team sizes"):
+        SceneBatch.of([random_scenario(1, players=3), random_scenario(1, players=4)])
+    with pytest.raises(ValueError, match="field or speeds"):
+        SceneBatch.of([random_scenario(1), random_scenario(1, "ssl-b", 5)])
+    b = random_scenes(0, 3)
+    with pytest.raises(ValueError, match="scene 1: possessor 9"):
+        dataclasses.replace(b, possessor=np.array([1, 9, 2]))
+
+
+def test_absent_opponents_are_dropped_from_a_scenario() -> None:
+    b = random_scenes(2, 2, players=3)
+    opp = b.opponent_xy.copy()
+    opp[0, 1] = np.nan
+    s = dataclasses.replace(b, opponent_xy=opp).scenario(0)
+    assert s.opponent_ids.tolist() == [1, 3]
+
+
+def test_one_sampler_for_one_scene_and_many() -> None:
+    for seed, preset, players in [(0, "paper", 5), (3, "ssl-b", 6), (5, "ssl-a", 11)]:
+        assert random_scenario(seed, preset, players) == random_scenes(seed, 4, preset, players).scenario(0)
+    custom = Field(6.0, 4.0, 1.0)
+    b = random_scenes(1, 10, custom, 3)
+    assert b.preset is None and b.field == custom
+    assert random_scenario(1, custom, 3) == b.scenario(0)
+
+
+def test_batched_sampler_has_the_packing_rule() -> None:
+    tiny = Field(0.5, 0.5, 0.2)
+    with pytest.raises(ScenarioError, match="cannot fit"):
+        random_scenes(0, 10, tiny, 11)
+    with pytest.raises(ScenarioError, match="cannot fit"):
+        random_scenario(0, tiny, 11)

@@ -444,6 +444,8 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
 def _cmd_serve(args: argparse.Namespace, io: Streams) -> int:
     if not 0 < args.port < 65536:
         raise UsageError(f"--port must be in 1..65535, got {args.port}")
+    model = _model(args)
+    system = _pass_system(args.fis, model) if args.fis is not None else None
     try:
         from fuzzypass.web import serve
     except ImportError as exc:
@@ -458,7 +460,7 @@ def _cmd_serve(args: argparse.Namespace, io: Streams) -> int:
     host = f"[{args.host}]" if ":" in args.host else args.host
     io.out.write(f"fuzzypass simulator: http://{host}:{args.port}/  (Ctrl-C to stop)\n")
     io.out.flush()
-    serve(args.host, args.port, model=_model(args))
+    serve(args.host, args.port, model=model, system=system, source=args.fis)
     return 0
 
 
@@ -598,6 +600,9 @@ def _build_parser() -> _Parser:
     p = sub.add_parser("serve", help="the simulation page in the browser (needs the web extra)")
     p.add_argument("--host", default="127.0.0.1", help="interface to listen on (default: loopback only)")
     p.add_argument("--port", type=int, default=8000, help="port (default 8000)")
+    p.add_argument(
+        "--fis", default=None, help="the system a new browser session starts with (default: the model's)"
+    )
     _add_model(p)
     p.set_defaults(handler=_cmd_serve)
 

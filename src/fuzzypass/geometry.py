@@ -30,11 +30,11 @@ import math
 from functools import lru_cache
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
+
+from fuzzypass.util import BoolArray, FloatArray
 
 __all__ = [
-    "INPUT_NAMES",
-    "INPUT_RANGES",
     "apollonius_disk",
     "candidate_points",
     "clip_inputs",
@@ -46,20 +46,6 @@ __all__ = [
     "project_on_lines",
     "receiver_danger",
 ]
-
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
-
-INPUT_NAMES: tuple[str, str, str, str] = (
-    "distance",
-    "line_danger",
-    "receiver_danger",
-    "goal_distance",
-)
-"""The four fuzzy inputs, in the order of :func:`pass_inputs`' last axis."""
-
-INPUT_RANGES: tuple[tuple[float, float], ...] = ((0.0, 18.0), (0.0, 6.0), (0.0, 6.0), (0.0, 18.0))
-"""Default universes of the four inputs (the paper's), in :data:`INPUT_NAMES` order."""
 
 
 def _points(x: ArrayLike, name: str) -> FloatArray:
@@ -331,7 +317,7 @@ def goal_distance(c: ArrayLike, goal: ArrayLike) -> FloatArray:
 def pass_inputs(a: ArrayLike, c: ArrayLike, o: ArrayLike, goal: ArrayLike, k: float = 3.0) -> FloatArray:
     """The four unclipped fuzzy inputs of every pass ``A -> C``.
 
-    One pass over the arrays computes, in :data:`INPUT_NAMES` order:
+    One pass over the arrays computes, in the order of :data:`fuzzypass.model.PAPER`'s inputs:
     ``distance`` ``|AC|``, :func:`line_danger`, :func:`receiver_danger` and
     :func:`goal_distance`. Dangers may be ``inf``; clip with :func:`clip_inputs`.
 
@@ -392,21 +378,20 @@ def _inputs(p: _Passes, g: FloatArray, scale: float) -> FloatArray:
     return out.reshape((*p.batch, 4))
 
 
-def clip_inputs(
-    inputs: ArrayLike, ranges: ArrayLike | tuple[tuple[float, float], ...] = INPUT_RANGES
-) -> FloatArray:
+def clip_inputs(inputs: ArrayLike, ranges: ArrayLike) -> FloatArray:
     """Clip every input to its universe (``inf`` becomes the universe's maximum).
 
     Args:
         inputs: Inputs, shape ``(..., n)``, e.g. from :func:`pass_inputs`.
-        ranges: ``(n, 2)`` universes ``(min, max)``, one per column; the paper's
-            by default (:data:`INPUT_RANGES`).
+        ranges: ``(n, 2)`` universes ``(min, max)``, one per column (a pass
+            model's :attr:`~fuzzypass.model.PassModel.universes`, or a system's
+            input ranges).
 
     Returns:
         Clipped copy, shape ``(..., n)``. ``nan`` stays ``nan``.
 
     Example:
-        >>> clip_inputs([[20.0, np.inf, 2.0, 3.0]])
+        >>> clip_inputs([[20.0, np.inf, 2.0, 3.0]], [(0, 18), (0, 6), (0, 6), (0, 18)])
         array([[18.,  6.,  2.,  3.]])
     """
     x = np.asarray(inputs, dtype=np.float64)

@@ -23,6 +23,7 @@ from fastapi.responses import JSONResponse
 from fastapi.staticfiles import StaticFiles
 from swagger_ui_bundle import swagger_ui_path
 
+from fuzzypass.fuzzy import FuzzySystem, load_system
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.web.middleware import COOKIE, MAX_BODY, BodyLimit, SessionCookie
 from fuzzypass.web.routers import pages, planning, systems
@@ -32,13 +33,23 @@ from fuzzypass.world import ScenarioError
 __all__ = ["COOKIE", "MAX_BODY", "MAX_SESSIONS", "create_app", "serve"]
 
 
-def create_app(model: PassModel | str | None = None) -> FastAPI:
+def create_app(
+    model: PassModel | str | None = None, system: FuzzySystem | None = None, source: str | None = None
+) -> FastAPI:
     """Build the application (one per server; sessions live in it).
 
     Args:
         model: The pass model every route plans with (the paper's when ``None``).
+        system: The system a new session plans with (the model's default when ``None``).
+        source: What the page calls that system (its file name, say).
+
+    Raises:
+        ModelError: The system does not fit the model.
     """
     m = get_model(model)
+    if system is None:
+        system, source = load_system(m.default_system), m.default_system
+    m.check(system)
     app = FastAPI(
         title="fuzzypass simulator",
         description="Plan, grade and simulate passes with the paper's fuzzy system.",
@@ -47,7 +58,7 @@ def create_app(model: PassModel | str | None = None) -> FastAPI:
         redoc_url=None,
     )
     app.state.model = m
-    app.state.sessions = Sessions(default=m.default_system)
+    app.state.sessions = Sessions(default=(source or system.name, system))
 
     @app.exception_handler(RequestValidationError)
     async def bad_request(request: Request, exc: RequestValidationError) -> JSONResponse:
@@ -88,9 +99,13 @@ def _plain(errors: Any) -> Any:
 
 
 def serve(
-    host: str = "127.0.0.1", port: int = 8000, model: PassModel | str | None = None
+    host: str = "127.0.0.1",
+    port: int = 8000,
+    model: PassModel | str | None = None,
+    system: FuzzySystem | None = None,
+    source: str | None = None,
 ) -> None:  # pragma: no cover - runs forever
-    """Run the server (blocking)."""
+    """Run the server (blocking); the arguments are :func:`create_app`'s."""
     import uvicorn
 
-    uvicorn.run(create_app(model), host=host, port=port, log_level="warning")
+    uvicorn.run(create_app(model, system, source), host=host, port=port, log_level="warning")

@@ -22,7 +22,7 @@ MAX_SESSIONS = 2000
 class Sessions:
     """Per-browser systems (uploaded or chosen), a bounded LRU; the default is shared."""
 
-    def __init__(self, limit: int = MAX_SESSIONS, default: str = "paper") -> None:
+    def __init__(self, limit: int = MAX_SESSIONS, default: tuple[str, FuzzySystem] | None = None) -> None:
         self._items: OrderedDict[str, tuple[str, FuzzySystem]] = OrderedDict()
         self._lock = threading.Lock()
         self.limit = limit
@@ -34,7 +34,7 @@ class Sessions:
             if sid is not None and sid in self._items:
                 self._items.move_to_end(sid)
                 return self._items[sid]
-        return self.default, load_system(self.default)
+        return self.default if self.default is not None else ("paper", load_system("paper"))
 
     def set(self, sid: str, source: str, system: FuzzySystem) -> None:
         """Give session ``sid`` its own system."""
