@@ -111,7 +111,7 @@ def bench_vs_skfuzzy(preset: str, scenes: int, ours: float) -> None:
         t = time.perf_counter()
         a = s.possessor_xy
         _, b = s.receivers
-        cand = candidate_points(a, b, s.speeds.k)
+        cand = candidate_points(a, b, s.speeds.k, MODEL.radii, MODEL.angles)
         valid = s.field.contains(cand)
         valid[:, 0] = True
         x = clip_inputs(pass_inputs(a, cand[valid], s.opponent_xy, s.field.goal, s.speeds.k), MODEL.universes)

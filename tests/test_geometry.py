@@ -196,12 +196,12 @@ def test_apollonius_rejects_slow_ball(k: float) -> None:
     with pytest.raises(ValueError, match="k = ball speed / robot speed"):
         apollonius_disk(A, C, k)
     with pytest.raises(ValueError, match="k = ball speed / robot speed"):
-        candidate_points(A, C, k)
+        candidate_points(A, C, k, 4, 16)
 
 
 def test_candidate_points_layout() -> None:
     b = np.array([8.0, 0.0])
-    pts = candidate_points(A, b, 3.0)
+    pts = candidate_points(A, b, 3.0, 4, 16)
     assert pts.shape == (66, 2)
     np.testing.assert_array_equal(pts[0], b)
     np.testing.assert_allclose(pts[1], [9.0, 0.0])  # Q
@@ -221,11 +221,11 @@ def test_candidate_points_layout() -> None:
     )
     assert candidate_points(A, b, 3.0, radii=0, angles=0).shape == (2, 2)
     with pytest.raises(ValueError, match="non-negative"):
-        candidate_points(A, b, 3.0, radii=-1)
+        candidate_points(A, b, 3.0, radii=-1, angles=16)
 
 
 def test_candidate_points_for_receiver_on_passer() -> None:
-    pts = candidate_points(A, A, 3.0)
+    pts = candidate_points(A, A, 3.0, 4, 16)
     np.testing.assert_array_equal(pts, np.zeros((66, 2)))
 
 

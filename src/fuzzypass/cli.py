@@ -38,7 +38,7 @@ from fuzzypass.fuzzy import (
 from fuzzypass.model import PAPER, PASS_MODELS, ModelError, PassModel
 from fuzzypass.planner import Plan, plan
 from fuzzypass.util import fresh_seed
-from fuzzypass.world import FIELD_PRESETS, Scenario, ScenarioError, random_scenario
+from fuzzypass.world import DEFAULT_PRESET, FIELD_PRESETS, Scenario, ScenarioError, random_scenario
 
 __all__ = ["Streams", "UsageError", "main", "read_matrix"]
 
@@ -234,8 +234,9 @@ def _model(args: argparse.Namespace) -> PassModel:
     return PASS_MODELS[args.model]
 
 
-def _pass_system(arg: str, model: PassModel) -> FuzzySystem:
-    """A system for the planner: the model's inputs in order, and a grade output."""
+def _pass_system(arg: str | None, model: PassModel) -> FuzzySystem:
+    """A system for the planner (the model's default for ``None``): its inputs in order, a grade output."""
+    arg = model.default_system if arg is None else arg
     system = _system(arg)
     try:
         model.check(system)
@@ -529,8 +530,8 @@ def _build_parser() -> _Parser:
     p.add_argument("--static", action="store_true", help="static analysis only (no receiver motion)")
     p.add_argument(
         "--fis",
-        default="paper",
-        help=f"the fuzzy system: {', '.join(BUILTIN_SYSTEMS)} or a .fis path",
+        default=None,
+        help=f"the fuzzy system: {', '.join(BUILTIN_SYSTEMS)} or a .fis path (default: the model's)",
     )
     p.add_argument(
         "--radii", type=int, default=None, help=f"candidate rings per receiver (default {PAPER.radii})"
@@ -543,7 +544,7 @@ def _build_parser() -> _Parser:
     p.set_defaults(handler=_cmd_plan)
 
     p = sub.add_parser("random", help="print a random scenario file (the paper's Random Positioning)")
-    p.add_argument("--preset", default="paper", help=f"field preset: {_presets()}")
+    p.add_argument("--preset", default=DEFAULT_PRESET, help=f"field preset: {_presets()}")
     p.add_argument("--players", type=int, default=None, help="players per side (default: the preset's)")
     p.add_argument(
         "--seed",
@@ -558,10 +559,12 @@ def _build_parser() -> _Parser:
     )
     p.add_argument("--scenarios", type=int, default=1000, help="random scenes (default 1000)")
     p.add_argument("--seed", type=int, default=0, help="seed of scenes and kicks (default 0)")
-    p.add_argument("--preset", default="paper", help=f"field preset: {_presets()}")
+    p.add_argument("--preset", default=DEFAULT_PRESET, help=f"field preset: {_presets()}")
     p.add_argument("--players", type=int, default=None, help="players per side (default: the preset's)")
     p.add_argument(
-        "--fis", default="paper", help=f"system of the fuzzy policies: {', '.join(BUILTIN_SYSTEMS)} or a path"
+        "--fis",
+        default=None,
+        help=f"system of the fuzzy policies (default: the model's): {', '.join(BUILTIN_SYSTEMS)} or a path",
     )
     p.add_argument("--kicks", type=int, default=20, help="kicks per pass (default 20)")
     p.add_argument("--penalty", type=float, default=3.0, help="turnover penalty in metres (default 3)")
@@ -587,8 +590,8 @@ def _build_parser() -> _Parser:
     )
     p.add_argument("--generations", type=int, default=30, help="CMA-ES generations (default 30)")
     p.add_argument("--rules", action="store_true", help="also tune the rule consequents")
-    p.add_argument("--fis", default="paper", help="starting system (default: paper)")
-    p.add_argument("--preset", default="paper", help="field preset of the scenes")
+    p.add_argument("--fis", default=None, help="starting system (default: the model's)")
+    p.add_argument("--preset", default=DEFAULT_PRESET, help="field preset of the scenes")
     p.add_argument("--kicks", type=int, default=20, help="kicks per pass (default 20)")
     p.add_argument("--popsize", type=int, default=None, help="CMA-ES population (default: CMA-ES's)")
     p.add_argument("--holdout", type=int, default=None, help="held-out scenes (default: as many as training)")

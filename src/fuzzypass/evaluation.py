@@ -31,7 +31,7 @@ from fuzzypass.model import PassModel, get_model
 from fuzzypass.policies import Choice, Policy, Situation, select_policies
 from fuzzypass.simulate import COMPLETED, INTERCEPTED, OUT, simulate_kicks
 from fuzzypass.util import FloatArray, finite_or_none
-from fuzzypass.world import random_scenes
+from fuzzypass.world import DEFAULT_PRESET, random_scenes
 
 __all__ = ["CALIBRATION_BINS", "CalibrationBin", "EvaluationReport", "PolicyStats", "evaluate_policies"]
 
@@ -110,14 +110,14 @@ class EvaluationReport:
     Attributes:
         policies: Each policy's results, by name.
         calibration: The grade bins (empty when calibration was off).
-        settings: What was run (written to JSON).
         grade_range: The system's grade range (for plots; not in the JSON).
+        settings: What was run (written to JSON).
     """
 
     policies: dict[str, PolicyStats]
     calibration: tuple[CalibrationBin, ...]
+    grade_range: tuple[float, float]
     settings: dict[str, Any] = field(default_factory=dict)
-    grade_range: tuple[float, float] = (0.0, 20.0)
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON of ``fuzzypass evaluate --json``."""
@@ -179,7 +179,7 @@ def evaluate_policies(
     scenes: int,
     seed: int,
     *,
-    preset: str = "paper",
+    preset: str = DEFAULT_PRESET,
     players: int | None = None,
     system: FuzzySystem | None = None,
     kicks: int = 20,
@@ -290,4 +290,4 @@ def evaluate_policies(
         "ball_speed": batch.speeds.ball,
         "robot_speed": batch.speeds.robot,
     }
-    return EvaluationReport({n: tallies[n].stats() for n in names}, bins, settings, (low, high))
+    return EvaluationReport({n: tallies[n].stats() for n in names}, bins, (low, high), settings)

@@ -447,13 +447,13 @@ def _ring_offsets(radii: int, angles: int) -> FloatArray:
     return offsets
 
 
-def candidate_points(a: ArrayLike, b: ArrayLike, k: float, radii: int = 4, angles: int = 16) -> FloatArray:
+def candidate_points(a: ArrayLike, b: ArrayLike, k: float, radii: int, angles: int) -> FloatArray:
     """Candidate pass points of the dynamic analysis, all inside the Apollonius disk.
 
     For each receiver: ``B`` itself, the disk centre ``Q``, then
     ``Q + r (cos a, sin a)`` for ``r = rho / n_r, 2 rho / n_r, ..., rho``
     (outer loop) and ``a = 0, 2 pi / n_a, ...`` (inner loop): ``2 + n_r n_a``
-    points, 66 with the defaults. Points outside the field are kept; drop them
+    points (66 with the paper model's 4 x 16). Points outside the field are kept; drop them
     with :func:`inside_field`.
 
     Args:
@@ -477,7 +477,7 @@ def candidate_points(a: ArrayLike, b: ArrayLike, k: float, radii: int = 4, angle
                [ 9.,  3.],
                [ 6.,  0.],
                [ 9., -3.]])
-        >>> candidate_points([0, 0], np.zeros((10, 2)) + 1, k=3).shape
+        >>> candidate_points([0, 0], np.zeros((10, 2)) + 1, k=3, radii=4, angles=16).shape
         (10, 66, 2)
     """
     if isinstance(radii, bool) or isinstance(angles, bool) or radii < 0 or angles < 0:

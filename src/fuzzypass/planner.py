@@ -109,8 +109,8 @@ class Plan:
     valid: BoolArray = field(repr=False)
     candidate_grades: FloatArray = field(repr=False)
     disks: FloatArray = field(repr=False)
-    grade_range: tuple[float, float] = (0.0, 20.0)
-    model: PassModel | None = field(default=None, repr=False)
+    grade_range: tuple[float, float]
+    model: PassModel = field(repr=False)
 
     @property
     def best(self) -> PassOption:

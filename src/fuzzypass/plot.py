@@ -111,8 +111,7 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
         ax.text(x, y, str(rid), color="white", fontsize=8, ha="center", va="center", zorder=5)
     ax.add_patch(Circle((a[0] + rr, a[1] + rr * 0.3), rr * 0.45, fc="#ff9800", ec="black", zorder=6))
     sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
-    label = plan.model.grade_label if plan.model is not None else "grade"
-    fig.colorbar(sm, ax=ax, fraction=0.03, pad=0.02, label=f"pass {label}")
+    fig.colorbar(sm, ax=ax, fraction=0.03, pad=0.02, label=f"pass {plan.model.grade_label}")
     top = plan.best
     ax.set_title(
         title

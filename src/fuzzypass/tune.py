@@ -31,6 +31,7 @@ from fuzzypass.evaluation import PolicyStats, evaluate_policies
 from fuzzypass.fuzzy import FuzzySystem, Rule, dump, load_system
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.util import FloatArray, atomic_write
+from fuzzypass.world import DEFAULT_PRESET
 
 __all__ = ["HOLDOUT_SEED_OFFSET", "SearchSpace", "TuneResult", "holdout_comparison", "score", "tune"]
 
@@ -120,7 +121,7 @@ def score(
     *,
     scenes: int,
     seed: int,
-    preset: str = "paper",
+    preset: str = DEFAULT_PRESET,
     kicks: int = 20,
     penalty: float = 3.0,
     model: PassModel | str | None = None,
@@ -157,7 +158,7 @@ def holdout_comparison(
     *,
     scenes: int,
     seed: int,
-    preset: str = "paper",
+    preset: str = DEFAULT_PRESET,
     kicks: int = 20,
     penalty: float = 3.0,
     model: PassModel | str | None = None,
@@ -212,7 +213,7 @@ def tune(
     generations: int = 30,
     rules: bool = False,
     base: FuzzySystem | None = None,
-    preset: str = "paper",
+    preset: str = DEFAULT_PRESET,
     kicks: int = 20,
     penalty: float = 3.0,
     popsize: int | None = None,

@@ -58,7 +58,7 @@ def create_app(
         redoc_url=None,
     )
     app.state.model = m
-    app.state.sessions = Sessions(default=(source or system.name, system))
+    app.state.sessions = Sessions((source or system.name, system))
 
     @app.exception_handler(RequestValidationError)
     async def bad_request(request: Request, exc: RequestValidationError) -> JSONResponse:

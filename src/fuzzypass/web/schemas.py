@@ -12,11 +12,18 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, StrictInt
 
-from fuzzypass.fuzzy import Explanation, FuzzySystem
+from fuzzypass.fuzzy import BUILTIN_SYSTEMS, Explanation, FuzzySystem
 from fuzzypass.model import PAPER
 from fuzzypass.planner import Plan
 from fuzzypass.util import finite_or_none, rounded_or_none
-from fuzzypass.world import CUSTOM_MAX_PLAYERS, FIELD_PRESETS, MIN_PLAYERS, Scenario, ScenarioError
+from fuzzypass.world import (
+    CUSTOM_MAX_PLAYERS,
+    DEFAULT_PRESET,
+    FIELD_PRESETS,
+    MIN_PLAYERS,
+    Scenario,
+    ScenarioError,
+)
 
 __all__ = [
     "ChooseRequest",
@@ -43,7 +50,7 @@ class _Body(BaseModel):
 class RandomRequest(_Body):
     """``POST /api/random``: the paper's Random Positioning."""
 
-    preset: Literal[tuple(FIELD_PRESETS)] = "paper"  # type: ignore[valid-type]
+    preset: Literal[tuple(FIELD_PRESETS)] = DEFAULT_PRESET  # type: ignore[valid-type]
     players: int | None = Field(default=None, ge=MIN_PLAYERS, le=CUSTOM_MAX_PLAYERS)
     seed: int | None = Field(default=None, ge=0, le=2**63 - 1)
 
@@ -92,7 +99,7 @@ class SimulateRequest(_Body):
 class ChooseRequest(_Body):
     """``POST /api/system/choose``."""
 
-    name: Literal["paper", "tuned"]
+    name: Literal[tuple(BUILTIN_SYSTEMS)]  # type: ignore[valid-type]
 
 
 def scenario_of(obj: dict[str, Any]) -> Scenario:

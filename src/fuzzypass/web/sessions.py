@@ -1,9 +1,10 @@
 """Per-browser state of the server: which fuzzy system each session plans with.
 
 Example:
-    >>> s = Sessions(limit=2)
-    >>> s.get(None)[0]
-    'paper'
+    >>> from fuzzypass.fuzzy import load_system
+    >>> s = Sessions(("paper", load_system("paper")), limit=2)
+    >>> s.get(None)[0], s.get("no such session")[0]
+    ('paper', 'paper')
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ from __future__ import annotations
 import threading
 from collections import OrderedDict
 
-from fuzzypass.fuzzy import FuzzySystem, load_system
+from fuzzypass.fuzzy import FuzzySystem
 
 __all__ = ["MAX_SESSIONS", "Sessions"]
 
@@ -22,7 +23,7 @@ MAX_SESSIONS = 2000
 class Sessions:
     """Per-browser systems (uploaded or chosen), a bounded LRU; the default is shared."""
 
-    def __init__(self, limit: int = MAX_SESSIONS, default: tuple[str, FuzzySystem] | None = None) -> None:
+    def __init__(self, default: tuple[str, FuzzySystem], limit: int = MAX_SESSIONS) -> None:
         self._items: OrderedDict[str, tuple[str, FuzzySystem]] = OrderedDict()
         self._lock = threading.Lock()
         self.limit = limit
@@ -34,7 +35,7 @@ class Sessions:
             if sid is not None and sid in self._items:
                 self._items.move_to_end(sid)
                 return self._items[sid]
-        return self.default if self.default is not None else ("paper", load_system("paper"))
+        return self.default
 
     def set(self, sid: str, source: str, system: FuzzySystem) -> None:
         """Give session ``sid`` its own system."""
