@@ -170,7 +170,7 @@ def plan(
     """
     sys_, m, grade_range = _setup(system, model)
     d = decide(
-        SceneBatch.of([scenario]),
+        SceneBatch.one(scenario),
         sys_,
         model=m,
         dynamic=dynamic,
@@ -292,9 +292,13 @@ def decide(
         raise ValueError(f"radii and angles must be >= 0, got {radii} and {angles}")
     fld, speeds = scenes.field, scenes.speeds
     k = speeds.k
-    a_ = scenes.possessor_xy
-    index, ids = scenes.receivers()
-    b_ = np.take_along_axis(scenes.team_xy, index[..., None], axis=1)
+    rows = np.arange(len(scenes))
+    pidx = np.argmax(scenes.team_ids == scenes.possessor[:, None], axis=1)
+    a_ = scenes.team_xy[rows, pidx]
+    base = np.arange(scenes.team_xy.shape[1] - 1)[None, :]
+    index = base + (base >= pidx[:, None])  # receivers in file order: everyone but the possessor
+    ids = scenes.team_ids[rows[:, None], index]
+    b_ = scenes.team_xy[rows[:, None], index]
     n_s, n = b_.shape[:2]
     if dynamic:
         cand = candidate_points(a_[:, None, :], b_, k, radii, angles)  # (S, n, n_c, 2)

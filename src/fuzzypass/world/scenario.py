@@ -460,6 +460,31 @@ class SceneBatch:
             possessor=np.array([s.possessor for s in scenarios], dtype=np.int64),
         )
 
+    @classmethod
+    def one(cls, scenario: Scenario) -> SceneBatch:
+        """A batch of the one scene ``scenario`` (views of its arrays, no copies, no checks).
+
+        A :class:`Scenario` is valid by construction, so this skips the batch's
+        checks: the fixed cost of planning a single frame stays small.
+
+        Example:
+            >>> from fuzzypass.world import random_scenario
+            >>> s = random_scenario(3)
+            >>> SceneBatch.one(s).scenario(0) == s
+            True
+        """
+        batch = cls.__new__(cls)
+        set_ = object.__setattr__
+        set_(batch, "field", scenario.field)
+        set_(batch, "speeds", scenario.speeds)
+        set_(batch, "preset", scenario.preset)
+        set_(batch, "team_ids", scenario.team_ids[None])
+        set_(batch, "team_xy", scenario.team_xy[None])
+        set_(batch, "opponent_ids", scenario.opponent_ids[None])
+        set_(batch, "opponent_xy", scenario.opponent_xy.reshape(1, -1, 2))
+        set_(batch, "possessor", np.array([scenario.possessor], dtype=np.int64))
+        return batch
+
     def __len__(self) -> int:
         return int(self.team_xy.shape[0])
 
@@ -491,12 +516,13 @@ class SceneBatch:
         n = self.team_xy.shape[1]
         base = np.arange(n - 1)[None, :]
         idx: IndexArray = base + (base >= self.possessor_index[:, None])
-        return idx, np.take_along_axis(self.team_ids, idx, axis=1)
+        ids: IntArray = self.team_ids[np.arange(len(self))[:, None], idx]
+        return idx, ids
 
     def receiver_xy(self) -> FloatArray:
         """(S, n - 1, 2) the receivers' positions, in :meth:`receivers` order."""
         idx, _ = self.receivers()
-        xy: FloatArray = np.take_along_axis(self.team_xy, idx[..., None], axis=1)
+        xy: FloatArray = self.team_xy[np.arange(len(self))[:, None], idx]
         return xy
 
     def scenario(self, i: int) -> Scenario:
