@@ -186,3 +186,11 @@ def test_model_json_is_what_the_page_reads() -> None:
     }
     client = TestClient(create_app())
     assert client.get("/api/model").json() == json.loads(json.dumps(body))
+
+
+def test_serve_refuses_a_system_that_does_not_fit(tmp_path: Path) -> None:
+    fis = tmp_path / "five.fis"
+    dump(five_input_system(), fis)
+    out, err = io.StringIO(), io.StringIO()
+    assert main(["serve", "--fis", str(fis), "--port", "1"], stdout=out, stderr=err) == 2
+    assert "needs 4 inputs" in err.getvalue() and out.getvalue() == ""
