@@ -7,6 +7,7 @@ Regenerate only when an output is meant to change, and say why in the commit.
 
 from __future__ import annotations
 
+import contextlib
 import io
 import sys
 from pathlib import Path
@@ -62,16 +63,17 @@ CASES: dict[str, list[str]] = {
 
 
 def argv(name: str) -> list[str]:
-    """The arguments of case ``name`` with the folders filled in."""
-    return [a.format(docs=ROOT / "docs", golden=GOLDEN) for a in CASES[name]]
+    """The arguments of case ``name`` with the folders filled in (relative to the repository)."""
+    return [a.format(docs="docs", golden="tests/data/golden") for a in CASES[name]]
 
 
 def run(name: str) -> tuple[int, str]:
-    """Exit status and standard output of case ``name``."""
+    """Exit status and standard output of case ``name``, run from the repository's root."""
     from fuzzypass.cli import main
 
     out, err = io.StringIO(), io.StringIO()
-    status = main(argv(name), stdout=out, stderr=err)
+    with contextlib.chdir(ROOT):  # file names in the output do not depend on the checkout
+        status = main(argv(name), stdout=out, stderr=err)
     return status, out.getvalue()
 
 
