@@ -240,6 +240,73 @@ def create_app() -> FastAPI:
     def health() -> dict[str, str]:
         return {"status": "ok"}
 
+    @app.get("/api/model")
+    def model_route() -> dict[str, Any]:
+        from fuzzypass.world import BALL_RADIUS, CUSTOM_MAX_PLAYERS, FIELD_PRESETS, MIN_PLAYERS, ROBOT_RADIUS
+
+        return {
+            "name": "paper",
+            "description": "The paper's four inputs, a constant-speed ball and robots at full speed at once.",
+            "inputs": [
+                {
+                    "name": "distance",
+                    "label": "distance",
+                    "short": "dist",
+                    "unit": "m",
+                    "universe": [0.0, 18.0],
+                    "description": "pass distance |AC| (m)",
+                },
+                {
+                    "name": "line_danger",
+                    "label": "line danger",
+                    "short": "line",
+                    "unit": "",
+                    "universe": [0.0, 6.0],
+                    "description": "danger of an opponent on the pass line",
+                },
+                {
+                    "name": "receiver_danger",
+                    "label": "receiver danger",
+                    "short": "recv",
+                    "unit": "",
+                    "universe": [0.0, 6.0],
+                    "description": "danger of an opponent near the pass point",
+                },
+                {
+                    "name": "goal_distance",
+                    "label": "goal distance",
+                    "short": "goal",
+                    "unit": "m",
+                    "universe": [0.0, 18.0],
+                    "description": "distance from the pass point to the goal centre (m)",
+                },
+            ],
+            "grade": {
+                "label": "grade",
+                "output": 0,
+                "range": [0.0, 20.0],
+                "ramp": [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]],
+            },
+            "candidates": {"radii": 4, "angles": 16, "count": 66, "max_radii": 12, "max_angles": 64},
+            "speeds": {"ball": 6.0, "robot": 2.0},
+            "kick_sigma_deg": 2.0,
+            "robot_radius": ROBOT_RADIUS,
+            "ball_radius": BALL_RADIUS,
+            "min_players": MIN_PLAYERS,
+            "custom_max_players": CUSTOM_MAX_PLAYERS,
+            "default_preset": "paper",
+            "presets": {
+                n: {
+                    "length": p.field.length,
+                    "width": p.field.width,
+                    "goal_width": p.field.goal_width,
+                    "default_players": p.default_players,
+                    "max_players": p.max_players,
+                }
+                for n, p in FIELD_PRESETS.items()
+            },
+        }
+
     @app.post("/api/random")
     def random(body: RandomRequest) -> dict[str, Any]:
         seed = body.seed if body.seed is not None else int(np.random.SeedSequence().generate_state(1)[0])
