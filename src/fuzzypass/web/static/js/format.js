@@ -1,0 +1,35 @@
+/* Number formatting of the page: two decimals, a real minus sign, ∞ for a missing value. */
+
+/**
+ * Format a number the way every panel shows it.
+ * `null`, `undefined` and non-finite values (the API's "no such value", e.g. an
+ * unreachable pass) print as ∞; a value that rounds to zero never shows a minus sign.
+ * @param {number|null|undefined} v
+ * @param {number} [digits=2] decimals
+ * @returns {string}
+ */
+export function fmt(v, digits = 2) {
+  if (v === null || v === undefined || !Number.isFinite(v)) return "∞";
+  const s = v.toFixed(digits);
+  if (s.startsWith("-") && Number(s) === 0) return s.slice(1); // -0, -0.001: no "−0.00"
+  return s.replace("-", "−");
+}
+
+/**
+ * Format a point as `(x, y)`.
+ * @param {number[]} p `[x, y]`
+ * @param {number} [digits=2]
+ * @returns {string}
+ */
+export function fmtPoint(p, digits = 2) {
+  return `(${fmt(p[0], digits)}, ${fmt(p[1], digits)})`;
+}
+
+/**
+ * A short plain number for axis ticks and ranges (at most two decimals, no trailing zeros).
+ * @param {number} v
+ * @returns {string}
+ */
+export function tick(v) {
+  return String(Math.round(v * 100) / 100);
+}

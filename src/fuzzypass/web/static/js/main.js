@@ -1,0 +1,639 @@
+/* fuzzypass simulation page: the wiring. Plain ES modules, no build step, no network
+ * beyond this server.
+ *
+ * The pass model (GET /api/model) is loaded once, before anything else; the table columns,
+ * labels, colour ramp, presets and defaults come from it. The scene is the scenario JSON of
+ * pass-model.md; every change goes through a state transition (state.js) and then
+ * afterChange(), which redraws, re-plans (at most one /api/plan in flight, always the latest
+ * scene) and saves. window.fuzzypassPage exposes the scene and timing figures (used by the tests).
+ */
+
+import { api } from "./api.js";
+import * as controls from "./controls.js";
+import { el } from "./dom.js";
+import { lookUpElements } from "./elements.js";
+import { createField } from "./field.js";
+import { attachFieldInput } from "./field-input.js";
+import { gradeRamp, loadModel } from "./model.js";
+import { renderBestPass, renderPlanHead, renderPlanRows } from "./plan-table.js";
+import { renderRuleViewer } from "./rule-viewer.js";
+import { clone, parseSeed, sceneFromJson, sceneToJson } from "./scene.js";
+import { coalesced } from "./schedule.js";
+import { animationAt, outcomeText, runsOf, trailsOf } from "./simulation.js";
+import * as S from "./state.js";
+import { createStats, timed } from "./stats.js";
+import { readStored, restored, writeLink, writeStored } from "./storage.js";
+import { isBuiltIn, renderSystemPanel } from "./system-panel.js";
+
+const els = lookUpElements(document);
+
+// ------------------------------------------------------------------ page state
+
+const stats = createStats();
+let model = null; // GET /api/model
+let state = null; // state.js
+let ramp = null; // the grade's colour ramp for the current system
+let field = null; // field.js view
+let positions = null; // the Position Setting (controls.js)
+
+const schedulePlan = coalesced(runPlan, { onError: reportError });
+// the Rule Viewer is a big table: it waits for the end of a drag, and follows at most every 150 ms
+const schedulePass = coalesced(runPass, { minInterval: 150, onError: reportError });
+const scheduleGradeMap = coalesced(runGradeMap, { minInterval: 120, onError: reportError });
+
+function setStatus(msg, kind = "") {
+  els.status.textContent = msg;
+  els.status.className = `status ${kind}`;
+}
+
+function reportError(e) {
+  const msg = String(e && e.message ? e.message : e);
+  stats.errors.push(msg);
+  setStatus(msg, "error");
+}
+
+function storage() {
+  try {
+    return window.localStorage;
+  } catch {
+    return null; // disabled storage: the address still has the scene
+  }
+}
+
+const isPlanCurrent = () => !!state && S.planCurrent(state);
+
+// ------------------------------------------------------------------ scene changes
+
+/** Redraw, re-plan and save after a state transition of the scene. */
+function afterChange(change, source) {
+  if (change.structureChanged) rebuildStructure();
+  renderScene();
+  syncControls(source);
+  if (els.live.checked || source === "calculate") schedulePlan();
+  else markStale();
+  if (els.overlayHeatmap.checked) scheduleGradeMap();
+  saveSoon(source === "drag" ? 400 : 50);
+}
+
+function moveRobot(side, id, x, y, source, stamp = null) {
+  const change = S.moveRobot(state, side, id, x, y, source, performance.now());
+  if (!change) return;
+  afterChange(change, source);
+  // a drag's latency counts from the event's own time stamp (when the browser got the move)
+  if (source === "drag") S.recordDragMove(state, stamp);
+}
+
+/** Install a new scene (random, upload, saved). */
+function setScene(scene, source, destination = null) {
+  const change = S.installScene(state, scene, { source, now: performance.now(), destination });
+  const preset = S.presetOf(state);
+  if (preset) {
+    els.preset.value = preset;
+    controls.renderPlayersChoice(els.players, model, preset, false);
+    controls.chooseIfPresent(els.players, String(Math.max(state.scene.team.length, state.scene.opponents.length)));
+  }
+  afterChange(change, source);
+}
+
+function rebuildStructure() {
+  const dims = S.fieldOf(state);
+  field.drawPitch(dims);
+  field.rebuildRobots(state.scene);
+  positions.rebuild(state);
+  controls.rebuildSelectors(els.choosers, state, dims);
+}
+
+function select(side, id) {
+  S.selectRobot(state, side, id);
+  controls.syncSliders(els.choosers, state, "select");
+  renderScene();
+}
+
+function setDestination(id) {
+  S.chooseDestination(state, id);
+  els.choosers.destination.value = String(id);
+  renderPlan();
+  renderScene();
+  schedulePass();
+  saveSoon(50);
+}
+
+/** A new grade ramp (the system's output range may differ): the legend and the table head follow. */
+function updateRamp() {
+  ramp = gradeRamp(model, state.system);
+  renderPlanHead(els.passTable.tHead, model, ramp);
+  controls.renderLegend(els.legend, ramp, model.grade.label || "grade");
+}
+
+// ------------------------------------------------------------------ rendering (timed)
+
+const renderScene = timed(stats, "renderScene", () => {
+  field.renderRobots(state.scene, { anim: state.anim, destination: state.destination, selected: state.selected });
+  const opt = isPlanCurrent() ? S.optionOf(state, state.destination) : null;
+  field.renderBall({ anim: state.anim, possessor: S.possessorRobot(state), toward: opt ? opt.pass_point : null });
+  renderOverlays();
+});
+
+const renderOverlays = timed(stats, "renderOverlays", () => {
+  field.renderTrails(state.trails);
+  field.renderOverlays({
+    plan: state.anim ? null : state.plan,
+    stale: !isPlanCurrent(),
+    possessor: S.possessorRobot(state),
+    destination: state.destination,
+    robotOf: (id) => S.robot(state, "team", id),
+    linesOn: els.overlayLines.checked,
+    disksOn: els.overlayDisks.checked,
+    ramp,
+  });
+});
+
+const renderPlan = timed(stats, "renderPlan", () => {
+  const plan = state.plan;
+  const current = isPlanCurrent();
+  const from = plan && plan.best ? S.robot(state, "team", plan.best.receiver) : null;
+  renderBestPass(els.best, { plan, current, error: state.planError, version: state.planVersion, from });
+  renderPlanRows(els.passTable, { plan, current, destination: state.destination, model, ramp });
+});
+
+const renderRules = timed(stats, "renderRuleViewer", () => {
+  const e = state.explain;
+  renderRuleViewer(els.ruleViewer, {
+    explain: e,
+    system: state.system,
+    model,
+    planPoint: !!e && !!S.optionOf(state, e.receiver) && isPlanCurrent(),
+    onlyFiring: els.onlyFiring.checked,
+  });
+});
+
+const syncControls = timed(stats, "syncControls", (source) => {
+  controls.syncChoosers(els.choosers, state, source);
+  positions.sync(state);
+});
+
+const drawHeatmap = timed(stats, "drawHeatmap", () => {
+  field.renderHeatmap(els.overlayHeatmap.checked ? state.gradeMap : null, ramp, state.version);
+});
+
+function renderSystem() {
+  if (state.system) renderSystemPanel(els.system, state.system, model);
+}
+
+function markStale() {
+  els.best.box.classList.add("stale");
+  els.passTable.classList.add("stale");
+  renderOverlays();
+}
+
+// ------------------------------------------------------------------ server calls
+
+async function runGradeMap() {
+  if (!els.overlayHeatmap.checked || !state.scene) return;
+  const key = S.gradeMapKey(state);
+  if (key === state.gradeKey) return;
+  const f = S.fieldOf(state);
+  const nx = 120;
+  const ny = Math.max(2, Math.round((nx * f.width) / f.length));
+  const m = await api("/api/grade_map", { scenario: clone(state.scene), nx, ny });
+  state.gradeMap = m;
+  state.gradeKey = key;
+  drawHeatmap();
+}
+
+async function runPlan() {
+  if (!state || !state.scene) return;
+  const v = state.version;
+  const changedAt = state.changedAt;
+  const scene = clone(state.scene);
+  const t0 = performance.now();
+  let p;
+  try {
+    p = await api("/api/plan", { scenario: scene, dynamic: els.dynamic.checked });
+  } catch (e) {
+    S.planFailed(state, v, e.message);
+    renderPlan();
+    setStatus(`Calculate: ${e.message}`, "error");
+    return;
+  }
+  const wasAuto = state.destinationAuto;
+  if (!S.acceptPlan(state, p, v)) return;
+  if (wasAuto && !state.destinationAuto) els.choosers.destination.value = String(state.destination);
+  renderPlan();
+  renderScene();
+  const now = performance.now();
+  stats.plans += 1;
+  stats.renderedVersion = v;
+  stats.lastPlanRenderedAt = now;
+  stats.lastLatency = now - changedAt;
+  // every drag move this plan covers (its scene is at least as new) is answered now
+  const answered = S.answeredMoves(state, v);
+  for (const t of answered) stats.dragLatencies.push(now - t);
+  if (answered.length) {
+    requestAnimationFrame(() => {
+      const painted = performance.now();
+      for (const t of answered) stats.dragPaintLatencies.push(painted - t);
+    });
+  }
+  stats.planRoundTrips.push(now - t0);
+  if (stats.planRoundTrips.length > 200) stats.planRoundTrips.shift();
+  els.timing.textContent = `plan ${Math.round(now - t0)} ms`;
+  if (els.status.classList.contains("error") && els.status.textContent.startsWith("Calculate")) setStatus("");
+  schedulePass();
+}
+
+async function ensurePlan() {
+  if (isPlanCurrent()) return state.plan;
+  schedulePlan();
+  await schedulePlan.idle();
+  if (!isPlanCurrent()) {
+    schedulePlan();
+    await schedulePlan.idle();
+  }
+  return isPlanCurrent() ? state.plan : null;
+}
+
+async function runPass() {
+  if (!state || !state.scene || state.destination === null) return;
+  if (state.dragging) {
+    state.passAfterDrag = true;
+    return;
+  }
+  const dest = state.destination;
+  const opt = isPlanCurrent() ? S.optionOf(state, dest) : null;
+  const body = { scenario: clone(state.scene), receiver: dest };
+  if (opt) body.pass_point = opt.pass_point;
+  state.explain = await api("/api/pass", body);
+  renderRules();
+}
+
+function systemChanged(sys) {
+  state.system = sys;
+  state.systemVersion += 1;
+  state.gradeKey = null;
+  updateRamp();
+  renderSystem();
+  S.invalidatePlan(state);
+  schedulePlan();
+  if (els.overlayHeatmap.checked) scheduleGradeMap();
+}
+
+async function chooseSystem(name) {
+  els.fisError.textContent = "";
+  try {
+    systemChanged(await api("/api/system/choose", { name }));
+  } catch (e) {
+    els.fisError.textContent = e.status === 404 ? `The ${name} system is not installed yet; the current system stays.` : e.message;
+    renderSystem();
+  }
+}
+
+async function uploadFis(file) {
+  const text = await file.text();
+  const err = els.fisError;
+  err.textContent = "";
+  delete err.dataset.line;
+  try {
+    systemChanged(await api(`/api/system/upload?name=${encodeURIComponent(file.name)}`, text, { raw: true }));
+  } catch (e) {
+    err.textContent = `${e.message} — the current system stays.`;
+    if (e.data && e.data.line !== null && e.data.line !== undefined) err.dataset.line = e.data.line;
+  }
+}
+
+async function randomPositioning() {
+  let seed;
+  try {
+    seed = parseSeed(els.randomSeed.value);
+  } catch (e) {
+    setStatus(e.message, "error");
+    return;
+  }
+  const body = { preset: els.preset.value, players: Number(els.players.value) };
+  if (seed !== undefined) body.seed = seed;
+  try {
+    const r = await api("/api/random", body);
+    els.randomSeedUsed.textContent = `seed ${r.seed}`;
+    els.outcome.textContent = "";
+    delete els.outcome.dataset.outcome;
+    setStatus("");
+    setScene(r.scenario, "random");
+  } catch (e) {
+    reportError(e);
+  }
+}
+
+function applyPositionSetting() {
+  const updates = positions.read(S.fieldOf(state));
+  if (updates === null) return false;
+  for (const [side, id, axis, v] of updates) S.robot(state, side, id)[axis] = v;
+  afterChange(S.noteChange(state, "set", performance.now()), "set");
+  return true;
+}
+
+// ------------------------------------------------------------------ send (simulate + animate)
+
+const busyControls = () => [els.sendDest, els.sendBest, els.randomPositioning, els.set, els.calculate, els.choosers.possessor];
+
+async function send(which) {
+  if (state.animating || !state.scene) return;
+  const out = els.outcome;
+  let receiver;
+  let passPoint;
+  const plan = await ensurePlan();
+  if (which === "best") {
+    if (!plan) {
+      out.textContent = "Calculate first: there is no best pass.";
+      return;
+    }
+    receiver = plan.best.receiver;
+    passPoint = plan.best.pass_point;
+  } else {
+    receiver = state.destination;
+    if (receiver === null) {
+      out.textContent = "Choose a Destination first.";
+      return;
+    }
+    const o = plan ? S.optionOf(state, receiver) : null;
+    passPoint = o ? o.pass_point : undefined;
+  }
+  let seed;
+  try {
+    seed = parseSeed(els.simSeed.value);
+  } catch (e) {
+    out.textContent = e.message;
+    return;
+  }
+  const sigma = Number(els.kickSigma.value);
+  const body = { scenario: clone(state.scene), receiver, kick_sigma_deg: Number.isFinite(sigma) ? sigma : model.kick_sigma_deg };
+  if (passPoint) body.pass_point = passPoint;
+  if (seed !== undefined) body.seed = seed;
+  let res;
+  try {
+    res = await api("/api/simulate", body);
+  } catch (e) {
+    out.textContent = `send: ${e.message}`;
+    return;
+  }
+  out.textContent = `sending to me ${receiver}…`;
+  out.dataset.outcome = "running";
+  await animate(res);
+  out.textContent = outcomeText(res);
+  out.dataset.outcome = res.outcome;
+  out.dataset.seed = String(res.seed);
+  state.trails = trailsOf(res, state.anim.positions);
+  state.anim = null;
+  state.animating = false;
+  controls.setBusy(busyControls(), document.body, false);
+  const change = S.applySimulation(state, res, performance.now());
+  if (change) afterChange(change, "sim");
+  else renderScene();
+}
+
+function animate(res) {
+  const speed = Number(els.animSpeed.value) || 1;
+  const vp = S.robotSpeed(state);
+  const runs = runsOf(res);
+  state.animating = true;
+  controls.setBusy(busyControls(), document.body, true);
+  const step = (t) => {
+    state.anim = animationAt(res, runs, t, vp);
+    state.trails = { start: res.start, ball: state.anim.ball, outcome: "completed", runs: [] };
+    renderScene();
+  };
+  return new Promise((resolve) => {
+    const t0 = performance.now();
+    const frame = (now) => {
+      const t = Math.min(res.time, ((now - t0) / 1000) * speed);
+      step(t);
+      if (t < res.time) requestAnimationFrame(frame);
+      else setTimeout(resolve, 150);
+    };
+    step(0);
+    requestAnimationFrame(frame);
+  });
+}
+
+// ------------------------------------------------------------------ pointer + keyboard
+
+function setupFieldInput() {
+  attachFieldInput(els.field.svg, field, {
+    busy: () => state.animating,
+    position: (side, id) => {
+      const p = S.robot(state, side, id);
+      return [p.x, p.y];
+    },
+    selected: () => state.selected,
+    select,
+    grab: (side, id) => {
+      state.dragging = { side, id };
+    },
+    move: moveRobot,
+    release: () => {
+      state.dragging = null;
+      if (state.passAfterDrag) {
+        state.passAfterDrag = false;
+        schedulePass();
+      }
+      saveSoon(0);
+    },
+    step: (dir) => {
+      const [side, id] = S.neighbour(state, dir);
+      select(side, id);
+      field.robotElement(side, id).focus();
+    },
+    activate: (side, id) => {
+      if (side === "team" && id !== state.scene.possessor) setDestination(id);
+    },
+  });
+}
+
+// ------------------------------------------------------------------ persistence
+
+let saveTimer = null;
+function saveSoon(ms) {
+  clearTimeout(saveTimer);
+  saveTimer = setTimeout(save, ms);
+}
+
+function save() {
+  if (!state || !state.scene) return;
+  const overlays = { lines: els.overlayLines.checked, disks: els.overlayDisks.checked, heatmap: els.overlayHeatmap.checked };
+  writeStored(storage(), { scene: state.scene, destination: state.destination, overlays });
+  writeLink(location, history, state.scene);
+}
+
+async function validScene(scene) {
+  await api("/api/scenario/validate", { scenario: scene });
+  return scene;
+}
+
+function downloadScene() {
+  const blob = new Blob([sceneToJson(state.scene, true)], { type: "application/json" });
+  const a = el("a", { href: URL.createObjectURL(blob), download: "scene.json" });
+  document.body.appendChild(a);
+  a.click();
+  setTimeout(() => {
+    URL.revokeObjectURL(a.href);
+    a.remove();
+  }, 1000);
+}
+
+async function uploadScene(file) {
+  const err = els.sceneError;
+  err.textContent = "";
+  let scene;
+  try {
+    scene = sceneFromJson(await file.text());
+  } catch (e) {
+    err.textContent = `${file.name}: ${e.message}; the scene is unchanged.`;
+    return;
+  }
+  try {
+    await validScene(scene);
+  } catch (e) {
+    err.textContent = `${file.name}: ${e.message}; the scene is unchanged.`;
+    return;
+  }
+  setScene(scene, "upload");
+}
+
+// ------------------------------------------------------------------ wiring
+
+function wire() {
+  els.preset.addEventListener("change", () => controls.renderPlayersChoice(els.players, model, els.preset.value, false));
+  els.randomPositioning.addEventListener("click", randomPositioning);
+  els.choosers.possessor.addEventListener("change", (ev) => {
+    afterChange(S.setPossessor(state, Number(ev.target.value), performance.now()), "possessor");
+  });
+  els.choosers.destination.addEventListener("change", (ev) => setDestination(Number(ev.target.value)));
+  els.calculate.addEventListener("click", () => {
+    S.invalidatePlan(state);
+    schedulePlan();
+  });
+  els.live.addEventListener("change", () => {
+    if (els.live.checked) schedulePlan();
+  });
+  els.dynamic.addEventListener("change", () => {
+    S.invalidatePlan(state);
+    schedulePlan();
+  });
+  els.sendDest.addEventListener("click", () => send("dest"));
+  els.sendBest.addEventListener("click", () => send("best"));
+  els.set.addEventListener("click", applyPositionSetting);
+  els.choosers.sliderPlayer.addEventListener("change", (ev) => {
+    const [label, id] = ev.target.value.split("-");
+    select(S.SIDE_OF_LABEL[label], Number(id));
+  });
+  for (const [axis, slider] of [
+    ["x", els.choosers.sliderX],
+    ["y", els.choosers.sliderY],
+  ]) {
+    slider.addEventListener("input", (ev) => {
+      const sel = state.selected;
+      if (!sel || state.animating) return;
+      const p = S.robot(state, sel.side, sel.id);
+      const v = Number(ev.target.value);
+      moveRobot(sel.side, sel.id, axis === "x" ? v : p.x, axis === "y" ? v : p.y, "slider");
+    });
+  }
+  for (const box of [els.overlayLines, els.overlayDisks]) {
+    box.addEventListener("change", () => {
+      renderOverlays();
+      saveSoon(50);
+    });
+  }
+  els.overlayHeatmap.addEventListener("change", () => {
+    if (els.overlayHeatmap.checked) scheduleGradeMap();
+    drawHeatmap();
+    saveSoon(50);
+  });
+  els.onlyFiring.addEventListener("change", renderRules);
+  els.passTable.tBodies[0].addEventListener("click", (ev) => {
+    const tr = ev.target.closest("tr");
+    if (tr && tr.dataset.receiver) setDestination(Number(tr.dataset.receiver));
+  });
+  els.system.choice.addEventListener("change", (ev) => {
+    const v = ev.target.value;
+    if (isBuiltIn(els.system.choice, v)) chooseSystem(v);
+  });
+  els.fisUpload.addEventListener("change", async (ev) => {
+    const f = ev.target.files[0];
+    if (f) await uploadFis(f);
+    ev.target.value = "";
+  });
+  els.sceneDownload.addEventListener("click", downloadScene);
+  els.sceneUpload.addEventListener("change", async (ev) => {
+    const f = ev.target.files[0];
+    if (f) await uploadScene(f);
+    ev.target.value = "";
+  });
+  window.addEventListener("pagehide", save);
+  setupFieldInput();
+}
+
+// ------------------------------------------------------------------ start
+
+async function start() {
+  let system = null;
+  try {
+    const sys = api("/api/system").catch((e) => {
+      reportError(e);
+      return null;
+    });
+    model = await loadModel(api);
+    system = await sys;
+  } catch (e) {
+    reportError(e);
+    setStatus(`The page cannot start: ${e.message}`, "error");
+    return;
+  }
+  state = S.createState(model);
+  state.system = system;
+  field = createField(els.field, { robotRadius: model.robot_radius });
+  positions = controls.createPositionSetting(els.position, applyPositionSetting);
+  controls.renderPresetChoice(els.preset, model);
+  controls.renderPlayersChoice(els.players, model, els.preset.value);
+  els.kickSigma.value = String(model.kick_sigma_deg);
+  updateRamp();
+  renderSystem();
+  wire();
+
+  const saved = restored(readStored(storage()), location.hash);
+  if (saved.overlays) {
+    els.overlayLines.checked = !!saved.overlays.lines;
+    els.overlayDisks.checked = !!saved.overlays.disks;
+    els.overlayHeatmap.checked = !!saved.overlays.heatmap;
+  }
+  const notices = [];
+  if (saved.linkError) notices.push(`${saved.linkError[0].toUpperCase()}${saved.linkError.slice(1)}; ${saved.scene ? "the saved scene was used" : "a new one was drawn"}.`);
+  let scene = null;
+  if (saved.scene) {
+    try {
+      scene = await validScene(saved.scene);
+    } catch (e) {
+      notices.push(`The saved scene was not valid (${e.message}); a new one was drawn.`);
+      scene = null;
+    }
+  }
+  if (scene) setScene(scene, "restore", saved.destination);
+  else await randomPositioning();
+  if (notices.length) setStatus(notices.join(" "), "error");
+  document.body.dataset.ready = "1";
+}
+
+window.fuzzypassPage = {
+  scene: () => (state && state.scene ? clone(state.scene) : null),
+  plan: () => (state && state.plan ? clone(state.plan) : null),
+  planCurrent: isPlanCurrent,
+  destination: () => (state ? state.destination : null),
+  version: () => (state ? state.version : 0),
+  stats,
+  idle: async () => {
+    await schedulePlan.idle();
+    await schedulePass.idle();
+    await scheduleGradeMap.idle();
+  },
+};
+
+start();

@@ -1,0 +1,75 @@
+/* Membership-function plots (SVG), for the Rule Viewer and the system panel. */
+
+import { svg } from "./dom.js";
+import { fmt, tick } from "./format.js";
+
+function plotFrame(w, h, pad) {
+  const s = svg("svg", { viewBox: `0 0 ${w} ${h}`, class: "plot", width: w, height: h });
+  svg("rect", { x: pad.l, y: pad.t, width: w - pad.l - pad.r, height: h - pad.t - pad.b, class: "plot-bg" }, s);
+  return s;
+}
+
+/**
+ * Draw the membership curves of a variable of /api/system.
+ * @param {{range: number[], x: number[], terms: {name: string, curve: (number|null)[]}[]}} variable
+ * @param {object} [options]
+ * @param {number} [options.w] width (px)
+ * @param {number} [options.h] height (px)
+ * @param {number|null} [options.value] a value to mark with a line
+ * @param {(number|null)[]|null} [options.degrees] the terms' degrees (hot terms are highlighted)
+ * @param {boolean} [options.labels] term names above the curves
+ * @param {number[][]|null} [options.fillCurve] `[xs, ys]` of an aggregated output to fill
+ * @param {string|null} [options.marker] class of the value line
+ * @returns {SVGSVGElement}
+ */
+export function mfPlot(variable, { w = 260, h = 110, value = null, degrees = null, labels = true, fillCurve = null, marker = null } = {}) {
+  const pad = { l: 6, r: 6, t: labels ? 16 : 6, b: 18 };
+  const s = plotFrame(w, h, pad);
+  const [lo, hi] = variable.range;
+  const X = (x) => pad.l + ((x - lo) / (hi - lo || 1)) * (w - pad.l - pad.r);
+  const Y = (y) => h - pad.b - y * (h - pad.t - pad.b);
+  const many = variable.terms.length > 6;
+  variable.terms.forEach((t, k) => {
+    if (!t.curve.length) return;
+    const pts = variable.x.map((x, i) => `${X(x).toFixed(2)},${Y(t.curve[i] ?? 0).toFixed(2)}`).join(" ");
+    const hot = degrees && degrees[k] > 0;
+    svg("polyline", { points: pts, class: `mf${hot ? " hot" : ""}${many ? " thin" : ""}`, "data-term": t.name }, s);
+    if (labels && (!many || k % 5 === 0)) {
+      let im = 0;
+      t.curve.forEach((c, i) => {
+        if ((c ?? 0) > (t.curve[im] ?? 0)) im = i;
+      });
+      const lx = Math.max(pad.l + 12, Math.min(w - pad.r - 12, X(variable.x[im])));
+      const txt = svg("text", { x: lx, y: pad.t - 4, class: "mf-label", "text-anchor": "middle" }, s);
+      txt.textContent = degrees ? `${t.name} ${degrees[k] === null ? "" : fmt(degrees[k])}` : t.name;
+    }
+  });
+  if (fillCurve) {
+    const [xs, ys] = fillCurve;
+    const pts = xs.map((x, i) => `${X(x).toFixed(2)},${Y(ys[i] ?? 0).toFixed(2)}`);
+    svg("polygon", { points: `${X(xs[0])},${Y(0)} ${pts.join(" ")} ${X(xs[xs.length - 1])},${Y(0)}`, class: "aggregated" }, s);
+  }
+  for (const tx of [lo, (lo + hi) / 2, hi]) {
+    const anchor = tx === lo ? "start" : tx === hi ? "end" : "middle";
+    const tt = svg("text", { x: X(tx), y: h - 5, class: "tick", "text-anchor": anchor }, s);
+    tt.textContent = tick(tx);
+  }
+  if (value !== null && Number.isFinite(value)) {
+    const vx = X(Math.max(lo, Math.min(hi, value)));
+    svg("line", { x1: vx, x2: vx, y1: pad.t - 2, y2: h - pad.b, class: marker || "value-line" }, s);
+  }
+  return s;
+}
+
+/**
+ * The name of a rule's term: index 1.. into the variable's terms, negative for "not".
+ * @param {{terms: {name: string}[]}} variable
+ * @param {number} idx 0 for "any"
+ * @returns {string|null} null for "any"
+ */
+export function termName(variable, idx) {
+  if (!idx) return null;
+  const t = variable.terms[Math.abs(idx) - 1];
+  const name = t ? t.name : `#${Math.abs(idx)}`;
+  return idx < 0 ? `not ${name}` : name;
+}

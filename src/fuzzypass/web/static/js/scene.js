@@ -1,0 +1,124 @@
+/* The scene: the scenario JSON of pass-model.md. Serialisation, `#scene=` links and the
+ * checks the page makes before asking the server (which validates for real). Pure: no DOM.
+ */
+
+/** The address fragment that carries a scene. */
+export const SCENE_LINK = "#scene=";
+
+/** A scene that could not be read (from a file or a link). */
+export class SceneError extends Error {
+  constructor(message) {
+    super(message);
+    this.name = "SceneError";
+  }
+}
+
+/**
+ * A deep copy of plain JSON data.
+ * @template T
+ * @param {T} o
+ * @returns {T}
+ */
+export function clone(o) {
+  return JSON.parse(JSON.stringify(o));
+}
+
+/**
+ * What is wrong with the shape of a would-be scene, or "" when it looks like one
+ * (an object with `team` and `opponents` lists). The server checks the rest.
+ * @param {*} value
+ * @returns {string}
+ */
+export function sceneShapeProblem(value) {
+  if (value === null || typeof value !== "object" || Array.isArray(value)) return "not a scene (a JSON object)";
+  for (const side of ["team", "opponents"]) {
+    if (!Array.isArray(value[side])) return `not a scene: "${side}" is not a list`;
+  }
+  return "";
+}
+
+/**
+ * The scene as JSON text; `pretty` is the downloaded file's layout (indented, final newline).
+ * @param {object} scene
+ * @param {boolean} [pretty=false]
+ * @returns {string}
+ */
+export function sceneToJson(scene, pretty = false) {
+  return pretty ? `${JSON.stringify(scene, null, 2)}\n` : JSON.stringify(scene);
+}
+
+/**
+ * Read a scene from JSON text.
+ * @param {string} text
+ * @returns {object} the scene
+ * @throws {SceneError} "not JSON (...)" or a shape problem
+ */
+export function sceneFromJson(text) {
+  let value;
+  try {
+    value = JSON.parse(text);
+  } catch (e) {
+    throw new SceneError(`not JSON (${e.message})`);
+  }
+  const problem = sceneShapeProblem(value);
+  if (problem) throw new SceneError(problem);
+  return value;
+}
+
+/**
+ * The address fragment of a scene: `#scene=` and the URI-encoded JSON.
+ * @param {object} scene
+ * @returns {string}
+ */
+export function encodeSceneLink(scene) {
+  return `${SCENE_LINK}${encodeURIComponent(sceneToJson(scene))}`;
+}
+
+/**
+ * Read the scene of an address fragment.
+ * @param {string} hash `location.hash`
+ * @returns {{scene: object|null, error: string|null}} no scene and no error when the
+ *   fragment carries no scene; an error (and no scene) when it carries a broken one
+ */
+export function decodeSceneLink(hash) {
+  if (typeof hash !== "string" || !hash.startsWith(SCENE_LINK)) return { scene: null, error: null };
+  let text;
+  try {
+    text = decodeURIComponent(hash.slice(SCENE_LINK.length));
+  } catch {
+    return { scene: null, error: "the scene link is not properly encoded" };
+  }
+  try {
+    return { scene: sceneFromJson(text), error: null };
+  } catch (e) {
+    return { scene: null, error: `the scene link is broken: ${e.message}` };
+  }
+}
+
+/**
+ * Parse a seed box: empty means "random" (undefined).
+ * @param {string} text
+ * @returns {number|undefined}
+ * @throws {Error} when it is not a whole number
+ */
+export function parseSeed(text) {
+  const t = text.trim();
+  if (!t) return undefined;
+  if (!/^\d+$/.test(t)) throw new Error(`seed: ${t} is not a whole number`);
+  return Number(t);
+}
+
+/**
+ * Parse a coordinate typed in the Position Setting (a unicode minus and a decimal comma are fine).
+ * @param {string} text
+ * @param {string} axis "x" or "y"
+ * @param {number} half the field's half length (x) or half width (y)
+ * @returns {{value: number, problem: ""} | {value: null, problem: string}}
+ */
+export function parseCoordinate(text, axis, half) {
+  const t = text.trim().replace("−", "-").replace(",", ".");
+  const v = Number(t);
+  if (t === "" || !Number.isFinite(v)) return { value: null, problem: "not a number" };
+  if (Math.abs(v) > half) return { value: null, problem: `outside the field (|${axis}| ≤ ${half})` };
+  return { value: v, problem: "" };
+}
