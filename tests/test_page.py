@@ -489,6 +489,76 @@ def test_scene_download_upload_and_reload(page: Page, server: Server, tmp_path: 
     assert [e for e in page.errors if "status of 422" not in e] == []
 
 
+def test_page_builds_from_the_model(page: Page, server: Server) -> None:
+    """Table columns, presets, players and the kick error box come from /api/model: a model with
+    a fifth input shows a fifth column (cells from the plan's ``inputs``) with no page change."""
+    with urllib.request.urlopen(f"{server.url}/api/model", timeout=10) as r:
+        model = json.load(r)
+    model["inputs"].append(
+        {
+            "name": "keeper_distance",
+            "label": "keeper distance",
+            "short": "keep",
+            "unit": "m",
+            "universe": [0.0, 18.0],
+            "description": "distance from the pass point to their keeper (m)",
+        }
+    )
+    model["kick_sigma_deg"] = 3.5
+    model["presets"]["tiny"] = {
+        "length": 6.0,
+        "width": 4.0,
+        "goal_width": 0.8,
+        "default_players": 3,
+        "max_players": 4,
+    }
+    pg = page.page
+    pg.route(
+        "**/api/model",
+        lambda route: route.fulfill(status=200, content_type="application/json", body=json.dumps(model)),
+    )
+
+    def plan_with_a_fifth_input(route: Any) -> None:
+        response = route.fetch()
+        body = response.json()
+        for i, o in enumerate(body["options"]):
+            o["inputs"]["keeper_distance"] = 1.25 + i
+        route.fulfill(response=response, body=json.dumps(body))
+
+    pg.route("**/api/plan", plan_with_a_fifth_input)
+    page.open(seeded_scene(server, seed=11))
+    heads = pg.locator("#pass-table thead th")
+    assert heads.all_inner_texts()[5:] == [v["short"] for v in model["inputs"]]
+    assert [heads.nth(5 + i).get_attribute("title") for i in range(5)] == [
+        v["description"] for v in model["inputs"]
+    ]
+    rows = pg.locator("#pass-table tbody tr")
+    assert rows.count() == 4
+    for i in range(rows.count()):
+        cells = rows.nth(i).locator("td").all_inner_texts()
+        assert len(cells) == 4 + len(model["inputs"])
+        assert cells[-1] == fmt(1.25 + i)
+    assert pg.input_value("#kick-sigma") == "3.5"
+    assert pg.locator("#preset option").evaluate_all("os => os.map(o => o.value)") == list(model["presets"])
+    assert pg.locator("#preset option[value='tiny']").text_content() == "tiny 6 × 4"
+    pg.select_option("#preset", "tiny")
+    assert pg.locator("#players option").evaluate_all("os => os.map(o => o.value)") == ["2", "3", "4"]
+    assert pg.input_value("#players") == "3"
+    assert pg.inner_text("#grade-legend .legend-ticks").split() == ["0", "5", "10", "15", "20"]
+    assert page.errors == []
+
+
+def test_broken_scene_link_is_reported(page: Page, server: Server) -> None:
+    scene0 = seeded_scene(server, seed=21)
+    page.open(scene0)
+    pg = page.context.new_page()  # same storage: the stored scene is scene0
+    pg.goto(f"{server.url}/#scene=%7B%22team%22%3A")
+    pg.wait_for_selector("body[data-ready='1']")
+    assert pg.evaluate("window.fuzzypassPage.scene()") == scene0
+    status = pg.inner_text("#status")
+    assert "scene link is broken" in status and "saved scene was used" in status
+
+
 # ---------------------------------------------------------------- the README screenshot
 
 
