@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 from typing import Any
 
@@ -182,10 +183,20 @@ def test_streamed_body_over_the_limit_is_refused(client: TestClient) -> None:
 
 def test_page_and_static_files_ship_with_the_package(client: TestClient) -> None:
     html = client.get("/").text
-    assert "<script" in html
-    for ref in ("/static/app.js", "/static/style.css"):
+    assert '<script type="module" src="/static/js/main.js">' in html
+    for ref in ("/static/js/main.js", "/static/style.css"):
         assert ref in html
         assert client.get(ref).status_code == 200
+    # Every module the page imports, transitively, is served (shipped as package data).
+    seen, todo = set(), ["main.js"]
+    while todo:
+        name = todo.pop()
+        seen.add(name)
+        r = client.get(f"/static/js/{name}")
+        assert r.status_code == 200, name
+        assert r.headers["content-type"].startswith(("text/javascript", "application/javascript")), name
+        todo += [m for m in re.findall(r'from "\./([\w-]+\.js)"', r.text) if m not in seen]
+    assert {"main.js", "api.js", "state.js", "field.js", "plan-table.js", "rule-viewer.js"} <= seen
     assert "http://" not in html.replace("http://127.0.0.1", "") and "https://" not in html
     docs = client.get("/docs")
     assert docs.status_code == 200 and "cdn." not in docs.text and "https://" not in docs.text
