@@ -199,6 +199,25 @@ def psigmf(x: FloatArray, p: Params) -> FloatArray:
     return sigmf(x, (p[0], p[1])) * sigmf(x, (p[2], p[3]))
 
 
+def _spline(x: FloatArray, p: Params, rising: bool) -> FloatArray:
+    """The S-shaped (``rising``) or Z-shaped spline ``[a b]`` of :func:`smf` and :func:`zmf`."""
+    a, b = _f(p[0]), _f(p[1])
+    x = _f(x)
+    mid = (a + b) / 2.0
+    with np.errstate(all="ignore"):
+        left = 2.0 * ((x - a) / (b - a)) ** 2
+        right = 2.0 * ((x - b) / (b - a)) ** 2
+    if rising:
+        y = np.where(x <= mid, left, 1.0 - right)
+        y = np.where(x <= a, 0.0, np.where(x >= b, 1.0, y))
+        y = np.where(a >= b, np.where(x >= mid, 1.0, 0.0), y)
+    else:
+        y = np.where(x <= mid, 1.0 - left, right)
+        y = np.where(x <= a, 1.0, np.where(x >= b, 0.0, y))
+        y = np.where(a >= b, np.where(x <= mid, 1.0, 0.0), y)
+    return _nan_through(x, y)
+
+
 def smf(x: FloatArray, p: Params) -> FloatArray:
     """S-shaped spline ``[a b]``: 0 up to ``a``, 1 from ``b`` on (a step at the midpoint if ``a >= b``).
 
@@ -206,14 +225,7 @@ def smf(x: FloatArray, p: Params) -> FloatArray:
         >>> smf(np.array([0.0, 0.25, 0.5, 0.75, 1.0]), (0, 1))
         array([0.   , 0.125, 0.5  , 0.875, 1.   ])
     """
-    a, b = _f(p[0]), _f(p[1])
-    x = _f(x)
-    mid = (a + b) / 2.0
-    with np.errstate(all="ignore"):
-        y = np.where(x <= mid, 2.0 * ((x - a) / (b - a)) ** 2, 1.0 - 2.0 * ((x - b) / (b - a)) ** 2)
-    y = np.where(x <= a, 0.0, np.where(x >= b, 1.0, y))
-    y = np.where(a >= b, np.where(x >= mid, 1.0, 0.0), y)
-    return _nan_through(x, y)
+    return _spline(x, p, rising=True)
 
 
 def zmf(x: FloatArray, p: Params) -> FloatArray:
@@ -223,14 +235,7 @@ def zmf(x: FloatArray, p: Params) -> FloatArray:
         >>> zmf(np.array([0.0, 0.25, 0.5, 0.75, 1.0]), (0, 1))
         array([1.   , 0.875, 0.5  , 0.125, 0.   ])
     """
-    a, b = _f(p[0]), _f(p[1])
-    x = _f(x)
-    mid = (a + b) / 2.0
-    with np.errstate(all="ignore"):
-        y = np.where(x <= mid, 1.0 - 2.0 * ((x - a) / (b - a)) ** 2, 2.0 * ((x - b) / (b - a)) ** 2)
-    y = np.where(x <= a, 1.0, np.where(x >= b, 0.0, y))
-    y = np.where(a >= b, np.where(x <= mid, 1.0, 0.0), y)
-    return _nan_through(x, y)
+    return _spline(x, p, rising=False)
 
 
 def pimf(x: FloatArray, p: Params) -> FloatArray:
