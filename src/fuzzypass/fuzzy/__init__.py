@@ -24,17 +24,20 @@ from fuzzypass.fuzzy.engine import (
 )
 from fuzzypass.fuzzy.fis import FisFormatError, dump, dumps, load, loads
 from fuzzypass.fuzzy.membership import MEMBERSHIP, evaluate_term
+from fuzzypass.fuzzy.norms import NORMS, Norm
 from fuzzypass.fuzzy.system import FuzzySystem, Rule, SystemError_, Term, Variable
 
 __all__ = [
     "BUILTIN_SYSTEMS",
     "COMPAT_MODES",
     "MEMBERSHIP",
+    "NORMS",
     "Compat",
     "Explanation",
     "FisFormatError",
     "FuzzySystem",
     "Inference",
+    "Norm",
     "Rule",
     "SystemError_",
     "Term",

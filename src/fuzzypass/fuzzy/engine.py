@@ -49,7 +49,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fuzzypass.fuzzy.membership import MEMBERSHIP, MEMBERSHIP_OCTAVE, Params, evaluate_term
-from fuzzypass.fuzzy.norms import binary_norm, identity, reduce_norm
+from fuzzypass.fuzzy.norms import NORMS, binary_norm, identity, reduce_norm
 from fuzzypass.fuzzy.system import FuzzySystem
 
 __all__ = [
@@ -285,11 +285,11 @@ def _compile(system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
     ante_pow = np.ones((n_rules, n_in))
     octave_drastic = compat.name == "octave"
     for r, rule in enumerate(rules):
-        method = system.and_method if rule.connection == 1 else system.or_method
-        if octave_drastic and method.startswith("drastic"):
-            pad = nan_col
+        norm = NORMS[system.and_method if rule.connection == 1 else system.or_method]
+        if octave_drastic and norm.octave_reduction is not None:
+            pad = nan_col  # Octave's vector form: NaN is a missing operand
         else:
-            pad = one_col if identity(method) == 1.0 else zero_col
+            pad = one_col if norm.identity == 1.0 else zero_col
         for i, idx in enumerate(rule.antecedent):
             whole, hedge, neg = _split_index(idx)
             if whole == 0:
@@ -533,10 +533,9 @@ def _aggregate_mamdani(cp: _Compiled, out: _MamdaniOut, w: FloatArray) -> FloatA
         wg = w[out.members].max(axis=1)  # (G, n)
         vals = wg[out.sparse_idx]  # (P, K, n), fresh: safe to work in place
         curve = out.sparse_curve[:, :, None]
-        if system.imp_method == "min":
-            np.minimum(vals, curve, out=vals)
-        elif system.imp_method in ("prod", "algebraic_product"):
-            np.multiply(vals, curve, out=vals)
+        imp = NORMS[system.imp_method]
+        if isinstance(imp.pairwise, np.ufunc) and imp.tolerant is None:  # min, prod: in place
+            imp.pairwise(vals, curve, out=vals)
         else:
             vals = binary_norm(system.imp_method, vals, curve, tolerance=cp.compat.tolerance)
         return np.asarray(np.max(vals, axis=1).T, dtype=np.float64)

@@ -23,6 +23,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
+from fuzzypass.fuzzy.norms import NORMS
+
 __all__ = [
     "AGG_METHODS",
     "AND_METHODS",
@@ -55,32 +57,14 @@ MEMBERSHIP_PARAM_COUNTS: dict[str, int | None] = {
     "linear": None,
 }
 
-_T_NORMS = (
-    "min",
-    "prod",
-    "algebraic_product",
-    "bounded_difference",
-    "drastic_product",
-    "einstein_product",
-    "hamacher_product",
-)
-_S_NORMS = (
-    "max",
-    "probor",
-    "algebraic_sum",
-    "bounded_sum",
-    "drastic_sum",
-    "einstein_sum",
-    "hamacher_sum",
-)
-#: Accepted ``AndMethod`` values (t-norms).
-AND_METHODS: tuple[str, ...] = _T_NORMS
-#: Accepted ``OrMethod`` values (s-norms).
-OR_METHODS: tuple[str, ...] = _S_NORMS
-#: Accepted ``ImpMethod`` values.
-IMP_METHODS: tuple[str, ...] = _T_NORMS
-#: Accepted ``AggMethod`` values.
-AGG_METHODS: tuple[str, ...] = (*_S_NORMS, "sum")
+#: Accepted ``AndMethod`` values (the t-norms of :data:`~fuzzypass.fuzzy.norms.NORMS`).
+AND_METHODS: tuple[str, ...] = tuple(n.name for n in NORMS.values() if n.kind == "t")
+#: Accepted ``OrMethod`` values (the s-norms).
+OR_METHODS: tuple[str, ...] = tuple(n.name for n in NORMS.values() if n.kind == "s")
+#: Accepted ``ImpMethod`` values (the t-norms).
+IMP_METHODS: tuple[str, ...] = AND_METHODS
+#: Accepted ``AggMethod`` values (the s-norms and ``sum``).
+AGG_METHODS: tuple[str, ...] = tuple(n.name for n in NORMS.values() if n.kind in ("s", "sum"))
 #: Mamdani defuzzification methods.
 DEFUZZ_METHODS: tuple[str, ...] = ("centroid", "bisector", "mom", "som", "lom")
 #: Sugeno defuzzification methods.
