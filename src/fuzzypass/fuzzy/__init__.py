@@ -23,7 +23,7 @@ from fuzzypass.fuzzy.engine import (
     output_samples,
 )
 from fuzzypass.fuzzy.fis import FisFormatError, dump, dumps, load, loads
-from fuzzypass.fuzzy.membership import MEMBERSHIP, evaluate_term
+from fuzzypass.fuzzy.membership import MEMBERSHIP, MEMBERSHIP_KINDS, MembershipKind, evaluate_term
 from fuzzypass.fuzzy.norms import NORMS, Norm
 from fuzzypass.fuzzy.system import FuzzySystem, Rule, SystemError_, Term, Variable
 
@@ -31,12 +31,14 @@ __all__ = [
     "BUILTIN_SYSTEMS",
     "COMPAT_MODES",
     "MEMBERSHIP",
+    "MEMBERSHIP_KINDS",
     "NORMS",
     "Compat",
     "Explanation",
     "FisFormatError",
     "FuzzySystem",
     "Inference",
+    "MembershipKind",
     "Norm",
     "Rule",
     "SystemError_",

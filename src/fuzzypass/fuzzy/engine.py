@@ -41,14 +41,13 @@ from __future__ import annotations
 
 import threading
 import weakref
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fuzzypass.fuzzy.membership import MEMBERSHIP, MEMBERSHIP_OCTAVE, Params, evaluate_term
+from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS, MembershipFunction
 from fuzzypass.fuzzy.norms import NORMS, binary_norm, identity, reduce_norm
 from fuzzypass.fuzzy.system import FuzzySystem
 
@@ -105,9 +104,10 @@ class Compat:
             for the second, so they are bit-identical to Octave's (``mom`` /
             ``som`` / ``lom`` compare maxima that are equal in exact
             arithmetic; a last-bit difference moves them).
-        octave_mf: Membership functions as Octave computes them
-            (:data:`~fuzzypass.fuzzy.membership.MEMBERSHIP_OCTAVE`: ``dsigmf``
-            is ``s1 - s2`` clipped to ``[0, 1]``, not ``|s1 - s2|``).
+        octave_mf: Membership functions as Octave computes them (the
+            ``octave_function`` of each
+            :data:`~fuzzypass.fuzzy.membership.MEMBERSHIP_KINDS` record:
+            ``dsigmf`` is ``s1 - s2`` clipped to ``[0, 1]``, not ``|s1 - s2|``).
         tolerance: fuzzylite's comparison tolerance (1e-6; 0 = exact). A rule
             whose firing strength is below it is not triggered: it adds no
             term, so a NOT consequent does not turn its 0 into 1, and an
@@ -186,8 +186,16 @@ def output_samples(lo: float, hi: float, points: int, compat: str | Compat = "ma
     return np.linspace(lo, hi, points)
 
 
-def _mf_table(c: Compat) -> dict[str, Callable[[FloatArray, Params], FloatArray]]:
-    return MEMBERSHIP_OCTAVE if c.octave_mf else MEMBERSHIP
+def _mf_function(kind: str, c: Compat) -> MembershipFunction:
+    spec = MEMBERSHIP_KINDS[kind]
+    return spec.octave_function if c.octave_mf else spec.function
+
+
+def _sugeno_values(kind: str, params: tuple[float, ...], x: FloatArray) -> FloatArray:
+    """(n,) values of a Sugeno output set on input rows ``x`` (n, n_inputs)."""
+    spec = MEMBERSHIP_KINDS[kind]
+    # linear reads whole rows; constant ignores its points and needs one per row
+    return spec.function(x if spec.on_rows else x[:, 0], params)
 
 
 def _split_index(idx: float) -> tuple[int, float, bool]:
@@ -210,7 +218,7 @@ def _split_index(idx: float) -> tuple[int, float, bool]:
 
 @dataclass(frozen=True)
 class _TermGroup:
-    kind: str
+    function: MembershipFunction  # of the terms' kind, in the compat mode
     cols: IntArray  # columns of the membership matrix
     inputs: IntArray  # input column of each term
     params: tuple[FloatArray, ...]  # one (T, 1) array per parameter
@@ -279,7 +287,9 @@ def _compile(system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
         cols = np.array([c for c, _, _ in items], dtype=np.intp)
         inputs = np.array([i for _, i, _ in items], dtype=np.intp)
         pmat = np.array([p for _, _, p in items], dtype=float).reshape(len(items), -1)
-        groups.append(_TermGroup(kind, cols, inputs, tuple(col[:, None] for col in pmat.T)))
+        groups.append(
+            _TermGroup(_mf_function(kind, compat), cols, inputs, tuple(col[:, None] for col in pmat.T))
+        )
     ante_idx = np.zeros((n_rules, n_in), dtype=np.intp)
     ante_neg = np.zeros((n_rules, n_in), dtype=bool)
     ante_pow = np.ones((n_rules, n_in))
@@ -341,7 +351,7 @@ def _set_curve(system: FuzzySystem, o: int, idx: float, y: FloatArray, compat: C
     """Membership curve over ``y`` of the consequent ``idx`` of output ``o`` (NOT and hedge applied)."""
     whole, hedge, neg = _split_index(idx)
     term = system.outputs[o].terms[whole - 1]
-    curve = _mf_table(compat)[term.kind](y, term.params)
+    curve = _mf_function(term.kind, compat)(y, term.params)
     if hedge:
         curve = curve**hedge
     if neg and not compat.not_on_degree:
@@ -478,9 +488,8 @@ def _memberships(cp: _Compiled, x: FloatArray) -> FloatArray:
     """(n_cols, n) degrees of every input term, then the identity rows 1, 0, NaN."""
     xt = x.T
     m = np.empty((cp.n_cols, x.shape[0]))
-    table = _mf_table(cp.compat)
     for g in cp.groups:
-        m[g.cols] = table[g.kind](xt[g.inputs], g.params)
+        m[g.cols] = g.function(xt[g.inputs], g.params)
     m[-3] = 1.0
     m[-2] = 0.0
     m[-1] = np.nan
@@ -663,10 +672,8 @@ def _sugeno(cp: _Compiled, out: _SugenoOut, x: FloatArray, w: FloatArray) -> tup
     system = cp.system
     c = cp.compat
     z_terms = np.stack(
-        [evaluate_term(k, p, x) if k == "linear" else np.full(x.shape[0], p[0])
-         for k, p in zip(out.term_kinds, out.term_params, strict=True)],
-        axis=1,
-    )  # fmt: skip
+        [_sugeno_values(k, p, x) for k, p in zip(out.term_kinds, out.term_params, strict=True)], axis=1
+    )
     z = z_terms[:, out.idx]
     h = w
     if c.hedges and np.any(out.hedge):

@@ -64,20 +64,26 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS
 from fuzzypass.fuzzy.system import (
-    AGG_METHODS,
-    AND_METHODS,
-    DEFUZZ_METHODS,
-    IMP_METHODS,
-    MEMBERSHIP_PARAM_COUNTS,
-    OR_METHODS,
-    SUGENO_DEFUZZ,
     FuzzySystem,
     Rule,
     SystemError_,
     Term,
     Variable,
+    connection_problem,
+    index_count_problem,
+    index_problem,
+    kind_problem,
+    method_problem,
+    params_problem,
+    range_problem,
+    type_problem,
+    variables_problem,
+    weight_problem,
 )
+from fuzzypass.fuzzy.text import number_text as _fmt
+from fuzzypass.fuzzy.text import show_text as _show
 
 __all__ = [
     "MAX_BYTES",
@@ -196,7 +202,12 @@ class _Section:
 
 
 class _Reader:
-    """One pass over a text: syntax first (in line order), then meaning."""
+    """One pass over a text: syntax first (in line order), then meaning.
+
+    The meaning checks are those of :mod:`fuzzypass.fuzzy.system` (the
+    ``*_problem`` functions), applied as each value is read so that an error
+    names its line.
+    """
 
     def __init__(self, text: str, compat: str, source: str | None) -> None:
         self.text = text
@@ -386,19 +397,9 @@ class _Reader:
         if entry is None:
             return _DEFAULT_METHODS[sys_type][key]
         value = self._string(entry).strip().lower()
-        allowed = {
-            "andmethod": AND_METHODS,
-            "ormethod": OR_METHODS,
-            "impmethod": IMP_METHODS,
-            "aggmethod": AGG_METHODS,
-            "defuzzmethod": DEFUZZ_METHODS if sys_type == "mamdani" else SUGENO_DEFUZZ,
-        }[key]
-        if value not in allowed:
-            for_type = f" for a {sys_type} system" if key == "defuzzmethod" else ""
-            raise self.error(
-                f"unknown {entry.key} {_show(value)}{for_type} (expected one of {', '.join(allowed)})",
-                entry.line,
-            )
+        problem = method_problem(_SYSTEM_KEYS[key], value, sys_type)
+        if problem is not None:
+            raise self.error(problem, entry.line)
         return value
 
     def build(self) -> FuzzySystem:
@@ -409,11 +410,9 @@ class _Reader:
         name = self._string(self._required(system, "name", _SYSTEM_KEYS))
         type_entry = self._required(system, "type", _SYSTEM_KEYS)
         sys_type = self._string(type_entry).strip().lower()
-        if sys_type not in ("mamdani", "sugeno"):
-            raise self.error(
-                f"unknown {type_entry.key} {_show(sys_type)} (expected 'mamdani' or 'sugeno')",
-                type_entry.line,
-            )
+        problem = type_problem(sys_type)
+        if problem is not None:
+            raise self.error(problem, type_entry.line)
         version_entry = entries.get("version")
         version = None if version_entry is None else self._string(version_entry)
         counts: dict[str, int] = {}
@@ -453,8 +452,9 @@ class _Reader:
     def _variables(
         self, count_entry: _Entry, role: str, count: int, sys_type: str, n_inputs: int
     ) -> tuple[Variable, ...]:
-        if count == 0:
-            raise self.error(f"{count_entry.key}=0: a system needs at least one {role}", count_entry.line)
+        problem = variables_problem(role, count)
+        if problem is not None:
+            raise self.error(f"{count_entry.key}={count}: {problem}", count_entry.line)
         for (kind, number), extra in self.sections.items():
             if kind == role and number > count:
                 raise self.error(f"{extra.title} but {count_entry.key}={count}", extra.line)
@@ -478,11 +478,9 @@ class _Reader:
                 f"expected 2 numbers [low high] for {range_entry.key}, got {len(bounds)}",
                 range_entry.line,
             )
-        if not bounds[0] < bounds[1]:
-            raise self.error(
-                f"{range_entry.key} [{_fmt(bounds[0])} {_fmt(bounds[1])}] is not increasing",
-                range_entry.line,
-            )
+        problem = range_problem(bounds[0], bounds[1])
+        if problem is not None:
+            raise self.error(f"{range_entry.key} {problem}", range_entry.line)
         count_entry = self._required(section, "nummfs", _VARIABLE_KEYS)
         n_mfs = self._count(count_entry, MAX_MFS)
         for key, extra in section.entries.items():
@@ -515,33 +513,17 @@ class _Reader:
             pos = _skip_space(value, pos + 1)
         kind = raw_kind.strip().lower()
         params = self._list(value[pos:], f"the parameters of {entry.key}", line)
-        if kind not in MEMBERSHIP_PARAM_COUNTS:
-            raise self.error(
-                f"unknown membership function {_show(raw_kind)} (expected one of "
-                f"{', '.join(MEMBERSHIP_PARAM_COUNTS)})",
-                line,
-            )
-        sugeno_out = sys_type == "sugeno" and role == "output"
-        if sugeno_out and kind not in ("constant", "linear"):
-            raise self.error(
-                f"a sugeno output takes 'constant' or 'linear' sets, got {_show(raw_kind)}", line
-            )
-        if not sugeno_out and kind in ("constant", "linear"):
-            where = "input" if role == "input" else "output of a mamdani system"
-            raise self.error(f"{_show(raw_kind)} is not allowed in an {where}", line)
-        want = MEMBERSHIP_PARAM_COUNTS[kind]
-        if want is None:  # linear: one coefficient per input and a constant
-            want = n_inputs + 1
-        if len(params) > want:
-            extra = params[want:]
-            if any(p != 0.0 for p in extra):
-                raise self.error(
-                    f"expected {want} parameters for {kind}, got {len(params)} (only zeros may pad the list)",
-                    line,
-                )
-            params = params[:want]
-        if len(params) < want:
-            raise self.error(f"expected {want} parameters for {kind}, got {len(params)}", line)
+        problem = kind_problem(kind, role, sys_type)
+        if problem is not None:
+            raise self.error(problem, line)
+        want = MEMBERSHIP_KINDS[kind].param_count(n_inputs)
+        if len(params) > want and not any(p != 0.0 for p in params[want:]):
+            params = params[:want]  # real files pad parameter lists with zeros
+        problem = params_problem(kind, tuple(params), n_inputs)
+        if problem is not None:
+            if len(params) > want:
+                problem += " (only zeros may pad the list)"
+            raise self.error(problem, line)
         return Term(name, kind, tuple(params))
 
     def _mf_string(self, value: str, pos: int, stops: str, what: str, line: int) -> tuple[str, int]:
@@ -597,12 +579,10 @@ class _Reader:
             raise self.error(f"more than one ',' in the rule (expected '{example}')", line)
         if len(parts) == 2:
             ant, cons = parts[0].split(), parts[1].split()
-            if len(ant) != n_in:
-                raise self.error(f"expected {n_in} antecedent indices (one per input), got {len(ant)}", line)
-            if len(cons) != n_out:
-                raise self.error(
-                    f"expected {n_out} consequent indices (one per output), got {len(cons)}", line
-                )
+            for role, got, want in (("input", len(ant), n_in), ("output", len(cons), n_out)):
+                problem = index_count_problem(role, got, want)
+                if problem is not None:
+                    raise self.error(problem, line)
         else:
             tokens = head.split()
             if len(tokens) != n_in + n_out:
@@ -613,38 +593,30 @@ class _Reader:
                 )
             ant, cons = tokens[:n_in], tokens[n_in:]
         weight = self._number(text[opening + 1 : closing].strip(), "the rule weight", line)
-        if not 0.0 <= weight <= 1.0:
-            raise self.error(f"rule weight {_fmt(weight)} is outside [0, 1]", line)
+        problem = weight_problem(weight)
+        if problem is not None:
+            raise self.error(problem, line)
         conn_text = tail[1:].strip()
-        if conn_text not in ("1", "2"):
-            conn = self._number(conn_text, "the rule connection", line)
-            if conn not in (1.0, 2.0):
-                raise self.error(f"expected the connection 1 (AND) or 2 (OR), got {_show(conn_text)}", line)
-            conn_text = "1" if conn == 1.0 else "2"
+        if conn_text in ("1", "2"):  # as nearly every file writes it
+            connection = float(conn_text)
+        else:
+            connection = self._number(conn_text, "the rule connection", line)
+        problem = connection_problem(connection)
+        if problem is not None:
+            raise self.error(problem, line)
         return Rule(
             antecedent=tuple(self._index(t, "input", v, line) for t, v in zip(ant, inputs, strict=True)),
             consequent=tuple(self._index(t, "output", v, line) for t, v in zip(cons, outputs, strict=True)),
             weight=weight,
-            connection=int(conn_text),
+            connection=int(connection),
         )
 
     def _index(self, token: str, role: str, variable: Variable, line: int) -> float:
         value = self._number(token, f"a rule index of {role} {variable.name!r}", line)
-        magnitude = abs(value)
-        whole = int(magnitude)
-        if whole != magnitude and self.compat != "octave":
-            raise self.error(
-                f"fractional rule index {token} for {role} {variable.name!r} (hedges are only "
-                "read with compat='octave')",
-                line,
-            )
-        if whole > len(variable.terms) or (whole == 0 and value != 0):
-            raise self.error(
-                f"rule index {token} for {role} {variable.name!r} is out of range "
-                f"(it has {len(variable.terms)} sets)",
-                line,
-            )
-        return int(value) if whole == magnitude else value
+        problem = index_problem(value, role, variable, allow_hedges=self.compat == "octave")
+        if problem is not None:
+            raise self.error(problem, line)
+        return int(value) if value.is_integer() else value
 
 
 def _rule_example(n_in: int, n_out: int) -> str:
@@ -657,11 +629,6 @@ def _skip_space(text: str, pos: int) -> int:
     while pos < len(text) and text[pos].isspace():
         pos += 1
     return pos
-
-
-def _show(text: str) -> str:
-    """Quote a piece of a file for a message, cut short if long."""
-    return repr(text if len(text) <= 60 else text[:57] + "...")
 
 
 def loads(text: str, *, compat: str = "matlab", source: str | None = None) -> FuzzySystem:
@@ -750,14 +717,6 @@ def load(path: str | os.PathLike[str], *, compat: str = "matlab") -> FuzzySystem
 
 
 # ----------------------------------------------------------------------------- writing
-
-
-def _fmt(x: float) -> str:
-    """A number as the shortest text that reads back exactly (``3``, not ``3.0``)."""
-    f = float(x)
-    if f.is_integer() and abs(f) < 1e16:
-        return str(int(f))
-    return repr(f)
 
 
 def _quoted(text: str, what: str) -> str:

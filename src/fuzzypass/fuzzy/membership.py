@@ -1,35 +1,47 @@
-"""MATLAB-named membership functions over numpy arrays.
+"""MATLAB-named membership functions over numpy arrays, and the registry of the kinds.
 
 Every function takes ``x`` of any shape and a parameter sequence in MATLAB's
 order, and returns degrees of the same shape. ``NaN`` in gives ``NaN`` out.
 Shoulders (``a == b`` in ``trimf`` / ``trapmf``) are accepted: the flat side
 is 1 from the shared point on.
 
-Look a function up by its ``.fis`` name with :data:`MEMBERSHIP`:
+:data:`MEMBERSHIP_KINDS` holds one :class:`MembershipKind` record per ``.fis``
+set type (the 11 MATLAB membership functions and the Sugeno output types
+``constant`` and ``linear``): its parameter count, the function as MATLAB and as
+GNU Octave compute it, and where it is allowed. The parser, the system checks
+and the engine all read it.
 
     >>> import numpy as np
-    >>> MEMBERSHIP["trimf"](np.array([0.0, 2.5, 5.0, 7.5, 10.0]), (0, 5, 10))
+    >>> MEMBERSHIP_KINDS["trimf"].function(np.array([0.0, 2.5, 5.0, 7.5, 10.0]), (0, 5, 10))
     array([0. , 0.5, 1. , 0.5, 0. ])
+    >>> MEMBERSHIP_KINDS["trapmf"].params, MEMBERSHIP_KINDS["linear"].param_count(n_inputs=4)
+    (4, 5)
     >>> MEMBERSHIP["trapmf"](np.array([-1.0, 0.0, 1.0, 4.0, np.nan]), (0, 0, 1, 3))
     array([ 0.,  1.,  1.,  0., nan])
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from types import MappingProxyType
 
 import numpy as np
 from numpy.typing import NDArray
 
 __all__ = [
     "MEMBERSHIP",
-    "MEMBERSHIP_OCTAVE",
+    "MEMBERSHIP_KINDS",
+    "MembershipFunction",
+    "MembershipKind",
+    "constant",
     "dsigmf",
     "dsigmf_clipped",
     "evaluate_term",
     "gauss2mf",
     "gaussmf",
     "gbellmf",
+    "linear",
     "pimf",
     "psigmf",
     "sigmf",
@@ -41,6 +53,8 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 Params = Sequence[float | FloatArray]
+#: A membership function: ``f(x, params)``, degrees of the points ``x``.
+MembershipFunction = Callable[[FloatArray, Params], FloatArray]
 
 
 def _nan_through(x: FloatArray, y: FloatArray) -> FloatArray:
@@ -248,29 +262,106 @@ def pimf(x: FloatArray, p: Params) -> FloatArray:
     return smf(x, (p[0], p[1])) * zmf(x, (p[2], p[3]))
 
 
-#: Membership functions of input and Mamdani output sets, by MATLAB name.
-MEMBERSHIP: dict[str, Callable[[FloatArray, Params], FloatArray]] = {
-    "trimf": trimf,
-    "trapmf": trapmf,
-    "gaussmf": gaussmf,
-    "gauss2mf": gauss2mf,
-    "gbellmf": gbellmf,
-    "sigmf": sigmf,
-    "dsigmf": dsigmf,
-    "psigmf": psigmf,
-    "smf": smf,
-    "zmf": zmf,
-    "pimf": pimf,
-}
+def constant(x: FloatArray, p: Params) -> FloatArray:
+    """Sugeno output ``[c]``: ``c`` wherever ``x`` is (it ignores the values).
 
-#: The membership functions as GNU Octave's fuzzy-logic-toolkit 0.4.6 computes them:
-#: the same as :data:`MEMBERSHIP` except ``dsigmf`` (see :func:`dsigmf_clipped`).
-#: Its ``smf``, ``zmf``, ``pimf`` (piecewise, for ``a < b <= c < d``) and ``gauss2mf``
-#: formulas were checked to be the ones above.
-MEMBERSHIP_OCTAVE: dict[str, Callable[[FloatArray, Params], FloatArray]] = {
-    **MEMBERSHIP,
-    "dsigmf": dsigmf_clipped,
-}
+    Example:
+        >>> constant(np.array([1.0, 5.0]), (7.5,))
+        array([7.5, 7.5])
+    """
+    return np.full(_f(x).shape, float(p[0]))
+
+
+def linear(x: FloatArray, p: Params) -> FloatArray:
+    """Sugeno output ``[a1 .. an c]`` of input rows ``x`` of shape (..., n): ``a1 x1 + .. + an xn + c``.
+
+    Example:
+        >>> linear(np.array([[1.0, 1.0], [0.0, 2.0]]), (1, 2, 3))
+        array([6., 7.])
+    """
+    coef = np.asarray(p, dtype=float)
+    return np.asarray(_f(x) @ coef[:-1] + coef[-1], dtype=float)
+
+
+@dataclass(frozen=True)
+class MembershipKind:
+    """Everything about one kind of ``.fis`` set (the text after the set name in ``MF1='near':'trapmf',...``).
+
+    Attributes:
+        name: The MATLAB name, as ``.fis`` files write it.
+        params: How many parameters it takes; ``None``: one per input and a
+            constant (``linear``), see :meth:`param_count`.
+        function: The function as MATLAB (and fuzzylite) compute it.
+        octave_function: The function as GNU Octave's fuzzy-logic-toolkit 0.4.6
+            computes it (``octave`` mode); the same as ``function`` except for
+            ``dsigmf`` (see :func:`dsigmf_clipped`). Its ``smf``, ``zmf``,
+            ``pimf`` (piecewise, for ``a < b <= c < d``) and ``gauss2mf``
+            formulas were checked to be the ones here.
+        description: The shape and its parameters, in words.
+        sugeno: A Sugeno output kind: allowed in the outputs of a Sugeno system,
+            and the only kinds allowed there. Its function gives the output
+            value instead of a degree.
+
+    Example:
+        >>> k = MEMBERSHIP_KINDS["gaussmf"]
+        >>> k.params, k.sugeno, k.description
+        (2, False, 'Gaussian [sigma c]')
+    """
+
+    name: str
+    params: int | None
+    function: MembershipFunction
+    octave_function: MembershipFunction
+    description: str
+    sugeno: bool = False
+
+    @property
+    def on_rows(self) -> bool:
+        """Its function reads whole input rows (shape (..., n_inputs)), not points (``linear``).
+
+        Example:
+            >>> MEMBERSHIP_KINDS["linear"].on_rows, MEMBERSHIP_KINDS["constant"].on_rows
+            (True, False)
+        """
+        return self.params is None
+
+    def param_count(self, n_inputs: int) -> int:
+        """The number of parameters in a system with ``n_inputs`` inputs.
+
+        Example:
+            >>> MEMBERSHIP_KINDS["trimf"].param_count(4), MEMBERSHIP_KINDS["linear"].param_count(2)
+            (3, 3)
+        """
+        return n_inputs + 1 if self.params is None else self.params
+
+
+#: Every kind of set a ``.fis`` file may name, by MATLAB name, in the order messages list them.
+MEMBERSHIP_KINDS: Mapping[str, MembershipKind] = MappingProxyType(
+    {
+        k.name: k
+        for k in (
+            MembershipKind("trimf", 3, trimf, trimf, "triangle [a b c]"),
+            MembershipKind("trapmf", 4, trapmf, trapmf, "trapezoid [a b c d]"),
+            MembershipKind("gaussmf", 2, gaussmf, gaussmf, "Gaussian [sigma c]"),
+            MembershipKind("gauss2mf", 4, gauss2mf, gauss2mf, "two-sided Gaussian [s1 c1 s2 c2]"),
+            MembershipKind("gbellmf", 3, gbellmf, gbellmf, "generalised bell [a b c]"),
+            MembershipKind("sigmf", 2, sigmf, sigmf, "sigmoid [a c]"),
+            MembershipKind("dsigmf", 4, dsigmf, dsigmf_clipped, "difference of two sigmoids [a1 c1 a2 c2]"),
+            MembershipKind("psigmf", 4, psigmf, psigmf, "product of two sigmoids [a1 c1 a2 c2]"),
+            MembershipKind("smf", 2, smf, smf, "S-shaped spline [a b]"),
+            MembershipKind("zmf", 2, zmf, zmf, "Z-shaped spline [a b]"),
+            MembershipKind("pimf", 4, pimf, pimf, "pi-shaped [a b c d]"),
+            MembershipKind("constant", 1, constant, constant, "Sugeno output [c]", sugeno=True),
+            MembershipKind("linear", None, linear, linear, "Sugeno output [a1 .. an c]", sugeno=True),
+        )
+    }
+)
+
+#: The membership functions of input and Mamdani output sets, by MATLAB name
+#: (a read-only view of :data:`MEMBERSHIP_KINDS`).
+MEMBERSHIP: Mapping[str, MembershipFunction] = MappingProxyType(
+    {k.name: k.function for k in MEMBERSHIP_KINDS.values() if not k.sugeno}
+)
 
 
 def evaluate_term(kind: str, params: Params, x: FloatArray) -> FloatArray:
@@ -287,18 +378,15 @@ def evaluate_term(kind: str, params: Params, x: FloatArray) -> FloatArray:
     Returns:
         Degrees (or Sugeno output values), shape of ``x`` (``linear``: ``x.shape[:-1]``).
 
+    Raises:
+        ValueError: ``kind`` is not in :data:`MEMBERSHIP_KINDS`.
+
     Example:
         >>> evaluate_term("linear", (1, 2, 3), np.array([[1.0, 1.0]]))
         array([6.])
     """
-    x = np.asarray(x, dtype=float)
-    if kind == "constant":
-        return np.full(x.shape, float(params[0]))
-    if kind == "linear":
-        coef = np.asarray(params, dtype=float)
-        return np.asarray(x @ coef[:-1] + coef[-1], dtype=float)
     try:
-        fn = MEMBERSHIP[kind]
+        spec = MEMBERSHIP_KINDS[kind]
     except KeyError:
         raise ValueError(f"unknown membership function {kind!r}") from None
-    return fn(x, params)
+    return spec.function(np.asarray(x, dtype=float), params)

@@ -21,9 +21,13 @@ Example:
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field, replace
+from types import MappingProxyType
 
+from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS
 from fuzzypass.fuzzy.norms import NORMS
+from fuzzypass.fuzzy.text import number_text, show_text
 
 __all__ = [
     "AGG_METHODS",
@@ -33,30 +37,32 @@ __all__ = [
     "MEMBERSHIP_PARAM_COUNTS",
     "OR_METHODS",
     "SUGENO_DEFUZZ",
+    "SYSTEM_TYPES",
     "FuzzySystem",
     "Rule",
     "SystemError_",
     "Term",
     "Variable",
+    "connection_problem",
+    "index_count_problem",
+    "index_problem",
+    "kind_problem",
+    "method_problem",
+    "params_problem",
+    "range_problem",
+    "type_problem",
+    "variables_problem",
+    "weight_problem",
 ]
 
-#: Number of parameters of each MATLAB membership function (``None``: any count).
-MEMBERSHIP_PARAM_COUNTS: dict[str, int | None] = {
-    "trimf": 3,
-    "trapmf": 4,
-    "gaussmf": 2,
-    "gauss2mf": 4,
-    "gbellmf": 3,
-    "sigmf": 2,
-    "dsigmf": 4,
-    "psigmf": 4,
-    "smf": 2,
-    "zmf": 2,
-    "pimf": 4,
-    "constant": 1,
-    "linear": None,
-}
+#: Number of parameters of each kind of set (``None``: one per input and a constant),
+#: a read-only view of :data:`~fuzzypass.fuzzy.membership.MEMBERSHIP_KINDS`.
+MEMBERSHIP_PARAM_COUNTS: Mapping[str, int | None] = MappingProxyType(
+    {k.name: k.params for k in MEMBERSHIP_KINDS.values()}
+)
 
+#: The system types.
+SYSTEM_TYPES: tuple[str, ...] = ("mamdani", "sugeno")
 #: Accepted ``AndMethod`` values (the t-norms of :data:`~fuzzypass.fuzzy.norms.NORMS`).
 AND_METHODS: tuple[str, ...] = tuple(n.name for n in NORMS.values() if n.kind == "t")
 #: Accepted ``OrMethod`` values (the s-norms).
@@ -204,40 +210,61 @@ class FuzzySystem:
     def validate(self, *, allow_hedges: bool = False) -> None:
         """Check the description is consistent.
 
+        Each check is one of the ``*_problem`` functions of this module, which
+        the ``.fis`` parser applies too (naming the line instead).
+
         Args:
             allow_hedges: Accept fractional rule indices (Octave hedges).
 
         Raises:
             SystemError_: Naming the first problem found.
+
+        Example:
+            >>> from fuzzypass.fuzzy import load_system
+            >>> load_system("paper").with_(or_method="maximum").validate()  # doctest: +ELLIPSIS
+            Traceback (most recent call last):
+                ...
+            fuzzypass.fuzzy.system.SystemError_: unknown OrMethod 'maximum' (expected one of max, ...)
         """
-        if self.type not in ("mamdani", "sugeno"):
-            raise SystemError_(f"unknown system type {self.type!r}")
-        if self.and_method not in AND_METHODS:
-            raise SystemError_(f"unknown AndMethod {self.and_method!r}")
-        if self.or_method not in OR_METHODS:
-            raise SystemError_(f"unknown OrMethod {self.or_method!r}")
-        if self.type == "mamdani":
-            if self.imp_method not in IMP_METHODS:
-                raise SystemError_(f"unknown ImpMethod {self.imp_method!r}")
-            if self.agg_method not in AGG_METHODS:
-                raise SystemError_(f"unknown AggMethod {self.agg_method!r}")
-            if self.defuzz_method not in DEFUZZ_METHODS:
-                raise SystemError_(f"unknown DefuzzMethod {self.defuzz_method!r} for mamdani")
-        elif self.defuzz_method not in SUGENO_DEFUZZ:
-            raise SystemError_(f"unknown DefuzzMethod {self.defuzz_method!r} for sugeno")
-        if not self.inputs:
-            raise SystemError_("a system needs at least one input")
-        if not self.outputs:
-            raise SystemError_("a system needs at least one output")
+        problem = next(self._problems(allow_hedges), None)
+        if problem is not None:
+            raise SystemError_(problem)
+
+    def _problems(self, allow_hedges: bool) -> Iterator[str]:
+        """Every problem of the description in words, in the order :meth:`validate` reports them."""
+        problem = type_problem(self.type)
+        if problem is not None:
+            yield problem
+            return
+        for key, value in (
+            ("AndMethod", self.and_method),
+            ("OrMethod", self.or_method),
+            ("ImpMethod", self.imp_method),
+            ("AggMethod", self.agg_method),
+            ("DefuzzMethod", self.defuzz_method),
+        ):
+            problem = method_problem(key, value, self.type)
+            if problem is not None:
+                yield problem
+        for role, variables in (("input", self.inputs), ("output", self.outputs)):
+            problem = variables_problem(role, len(variables))
+            if problem is not None:
+                yield problem
         for role, variables in (("input", self.inputs), ("output", self.outputs)):
             for v in variables:
-                lo, hi = v.range
-                if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
-                    raise SystemError_(f"{role} {v.name!r}: range [{lo} {hi}] is not increasing")
+                problem = range_problem(*v.range)
+                if problem is not None:
+                    yield f"{role} {v.name!r}: range {problem}"
                 for t in v.terms:
-                    _check_term(self, role, v, t)
+                    problem = kind_problem(t.kind, role, self.type) or params_problem(
+                        t.kind, t.params, self.n_inputs
+                    )
+                    if problem is not None:
+                        yield f"{role} {v.name!r}, set {t.name!r}: {problem}"
         for r_i, rule in enumerate(self.rules, start=1):
-            _check_rule(self, r_i, rule, allow_hedges)
+            problem = _rule_problem(self, rule, allow_hedges)
+            if problem is not None:
+                yield f"rule {r_i}: {problem}"
 
     def describe(self) -> str:
         """Variables, sets and rules in words (what ``fuzzypass fis show`` prints)."""
@@ -258,53 +285,212 @@ class FuzzySystem:
         return "\n".join(lines)
 
 
-def _check_term(system: FuzzySystem, role: str, v: Variable, t: Term) -> None:
-    kinds = MEMBERSHIP_PARAM_COUNTS
-    if t.kind not in kinds:
-        raise SystemError_(f"{role} {v.name!r}, set {t.name!r}: unknown membership function {t.kind!r}")
-    sugeno_out = system.type == "sugeno" and role == "output"
-    if sugeno_out != (t.kind in ("constant", "linear")):
-        where = "a sugeno output" if sugeno_out else f"a {role} of a {system.type} system"
-        raise SystemError_(f"{role} {v.name!r}, set {t.name!r}: {t.kind!r} is not allowed in {where}")
-    want = kinds[t.kind]
-    if t.kind == "linear":
-        want = system.n_inputs + 1
-    if want is not None and len(t.params) != want:
-        raise SystemError_(
-            f"{role} {v.name!r}, set {t.name!r}: {t.kind} takes {want} parameters, got {len(t.params)}"
-        )
-    if not all(math.isfinite(p) for p in t.params):
-        raise SystemError_(f"{role} {v.name!r}, set {t.name!r}: parameters must be finite")
+def _rule_problem(system: FuzzySystem, rule: Rule, allow_hedges: bool) -> str | None:
+    problem = index_count_problem("input", len(rule.antecedent), system.n_inputs) or index_count_problem(
+        "output", len(rule.consequent), system.n_outputs
+    )
+    if problem is not None:
+        return problem
+    problem = weight_problem(rule.weight) or connection_problem(rule.connection)
+    if problem is not None:
+        return problem
+    for v, idx in zip(system.inputs, rule.antecedent, strict=True):
+        problem = index_problem(idx, "input", v, allow_hedges)
+        if problem is not None:
+            return problem
+    for v, idx in zip(system.outputs, rule.consequent, strict=True):
+        problem = index_problem(idx, "output", v, allow_hedges)
+        if problem is not None:
+            return problem
+    return None
 
 
-def _check_rule(system: FuzzySystem, r_i: int, rule: Rule, allow_hedges: bool) -> None:
-    if len(rule.antecedent) != system.n_inputs:
-        raise SystemError_(
-            f"rule {r_i}: {len(rule.antecedent)} antecedent indices for {system.n_inputs} inputs"
+# ----------------------------------------------------------------------------- the checks
+#
+# Each rule of what a description may say is written once, here: a function that returns
+# the problem in words (or None), without saying where. FuzzySystem.validate adds the
+# variable, set or rule; the .fis parser adds the line.
+
+
+def type_problem(sys_type: str) -> str | None:
+    """What is wrong with a system type.
+
+    Example:
+        >>> type_problem("mamdani") is None, type_problem("tsk")
+        (True, "unknown Type 'tsk' (expected 'mamdani' or 'sugeno')")
+    """
+    if sys_type in SYSTEM_TYPES:
+        return None
+    return f"unknown Type {show_text(sys_type)} (expected {' or '.join(map(repr, SYSTEM_TYPES))})"
+
+
+def _allowed_methods(key: str, sys_type: str) -> tuple[str, ...]:
+    if key == "DefuzzMethod":
+        return DEFUZZ_METHODS if sys_type == "mamdani" else SUGENO_DEFUZZ
+    return {
+        "AndMethod": AND_METHODS,
+        "OrMethod": OR_METHODS,
+        "ImpMethod": IMP_METHODS,
+        "AggMethod": AGG_METHODS,
+    }[key]
+
+
+def method_problem(key: str, value: str, sys_type: str) -> str | None:
+    """What is wrong with the operator ``value`` of ``key`` in a system of type ``sys_type``.
+
+    Args:
+        key: ``"AndMethod"``, ``"OrMethod"``, ``"ImpMethod"``, ``"AggMethod"``
+            or ``"DefuzzMethod"``.
+        value: The operator's name.
+        sys_type: ``"mamdani"`` or ``"sugeno"`` (the defuzzifiers differ).
+
+    Returns:
+        The problem, or ``None``.
+
+    Example:
+        >>> method_problem("AggMethod", "sum", "mamdani") is None
+        True
+        >>> method_problem("DefuzzMethod", "centroid", "sugeno")
+        "unknown DefuzzMethod 'centroid' for a sugeno system (expected one of wtaver, wtsum)"
+    """
+    allowed = _allowed_methods(key, sys_type)
+    if value in allowed:
+        return None
+    for_type = f" for a {sys_type} system" if key == "DefuzzMethod" else ""
+    return f"unknown {key} {show_text(value)}{for_type} (expected one of {', '.join(allowed)})"
+
+
+def variables_problem(role: str, count: int) -> str | None:
+    """What is wrong with having ``count`` variables of ``role`` (``"input"`` or ``"output"``).
+
+    Example:
+        >>> variables_problem("output", 0)
+        'a system needs at least one output'
+    """
+    return f"a system needs at least one {role}" if count == 0 else None
+
+
+def range_problem(lo: float, hi: float) -> str | None:
+    """What is wrong with the range ``[lo hi]`` of a variable.
+
+    Example:
+        >>> range_problem(0.0, 10.0) is None, range_problem(10.0, 0.0)
+        (True, '[10 0] is not increasing')
+    """
+    if math.isfinite(lo) and math.isfinite(hi) and lo < hi:
+        return None
+    return f"[{number_text(lo)} {number_text(hi)}] is not increasing"
+
+
+def kind_problem(kind: str, role: str, sys_type: str) -> str | None:
+    """What is wrong with a set of kind ``kind`` in a variable of ``role`` in a ``sys_type`` system.
+
+    The kind must be in :data:`~fuzzypass.fuzzy.membership.MEMBERSHIP_KINDS`;
+    a Sugeno output takes the Sugeno kinds (``constant``, ``linear``) and
+    nothing else does.
+
+    Example:
+        >>> kind_problem("trimf", "input", "sugeno") is None
+        True
+        >>> kind_problem("trimf", "output", "sugeno")
+        "a sugeno output takes 'constant' or 'linear' sets, got 'trimf'"
+        >>> kind_problem("linear", "output", "mamdani")
+        "'linear' is not allowed in an output of a mamdani system"
+    """
+    spec = MEMBERSHIP_KINDS.get(kind)
+    if spec is None:
+        return (
+            f"unknown membership function {show_text(kind)} (expected one of {', '.join(MEMBERSHIP_KINDS)})"
         )
-    if len(rule.consequent) != system.n_outputs:
-        raise SystemError_(
-            f"rule {r_i}: {len(rule.consequent)} consequent indices for {system.n_outputs} outputs"
+    sugeno_out = sys_type == "sugeno" and role == "output"
+    if sugeno_out and not spec.sugeno:
+        sugeno_kinds = " or ".join(repr(k.name) for k in MEMBERSHIP_KINDS.values() if k.sugeno)
+        return f"a sugeno output takes {sugeno_kinds} sets, got {show_text(kind)}"
+    if spec.sugeno and not sugeno_out:
+        where = "an input" if role == "input" else f"an output of a {sys_type} system"
+        return f"{show_text(kind)} is not allowed in {where}"
+    return None
+
+
+def params_problem(kind: str, params: tuple[float, ...], n_inputs: int) -> str | None:
+    """What is wrong with the parameters of a set of the known kind ``kind``.
+
+    Example:
+        >>> params_problem("trimf", (0.0, 1.0), 4)
+        'expected 3 parameters for trimf, got 2'
+        >>> params_problem("linear", (1.0, 2.0, 0.5), 2) is None
+        True
+    """
+    want = MEMBERSHIP_KINDS[kind].param_count(n_inputs)
+    if len(params) != want:
+        return f"expected {want} parameters for {kind}, got {len(params)}"
+    if not all(math.isfinite(p) for p in params):
+        return "parameters must be finite"
+    return None
+
+
+def index_count_problem(role: str, got: int, want: int) -> str | None:
+    """What is wrong with a rule that has ``got`` indices for ``want`` variables of ``role``.
+
+    Example:
+        >>> index_count_problem("input", 3, 4)
+        'expected 4 antecedent indices (one per input), got 3'
+    """
+    if got == want:
+        return None
+    part = "antecedent" if role == "input" else "consequent"
+    return f"expected {want} {part} indices (one per {role}), got {got}"
+
+
+def weight_problem(weight: float) -> str | None:
+    """What is wrong with a rule weight.
+
+    Example:
+        >>> weight_problem(1.5)
+        'weight 1.5 is outside [0, 1]'
+    """
+    return None if 0.0 <= weight <= 1.0 else f"weight {number_text(weight)} is outside [0, 1]"
+
+
+def connection_problem(connection: float) -> str | None:
+    """What is wrong with a rule connection.
+
+    Example:
+        >>> connection_problem(2) is None, connection_problem(3)
+        (True, 'connection must be 1 (AND) or 2 (OR), got 3')
+    """
+    if connection in (1, 2):
+        return None
+    return f"connection must be 1 (AND) or 2 (OR), got {number_text(connection)}"
+
+
+def index_problem(idx: float, role: str, variable: Variable, allow_hedges: bool) -> str | None:
+    """What is wrong with the rule index ``idx`` for ``variable`` (of ``role``).
+
+    An index is 0 (don't care), or a set's 1-based number, negative for NOT;
+    a fractional part is an Octave hedge, accepted only with ``allow_hedges``.
+
+    Example:
+        >>> v = Variable("x", (0.0, 1.0), (Term("low", "trimf", (0.0, 0.0, 1.0)),))
+        >>> index_problem(-1, "input", v, False) is None, index_problem(1.2, "input", v, True) is None
+        (True, True)
+        >>> index_problem(2, "input", v, False)
+        "index 2 for input 'x' is out of range (it has 1 sets)"
+        >>> index_problem(1.2, "input", v, False)
+        "fractional index 1.2 for input 'x' (hedges are only accepted with compat='octave')"
+    """
+    if not math.isfinite(idx):
+        return f"index {number_text(idx)} for {role} {variable.name!r} is not finite"
+    magnitude = abs(idx)
+    whole = int(magnitude)
+    if whole != magnitude and not allow_hedges:
+        return (
+            f"fractional index {number_text(idx)} for {role} {variable.name!r} "
+            "(hedges are only accepted with compat='octave')"
         )
-    if rule.connection not in (1, 2):
-        raise SystemError_(f"rule {r_i}: connection must be 1 (AND) or 2 (OR), got {rule.connection}")
-    if not (0.0 <= rule.weight <= 1.0):
-        raise SystemError_(f"rule {r_i}: weight {rule.weight} is outside [0, 1]")
-    for role, variables, idxs in (
-        ("input", system.inputs, rule.antecedent),
-        ("output", system.outputs, rule.consequent),
-    ):
-        for v, idx in zip(variables, idxs, strict=True):
-            if not math.isfinite(idx):
-                raise SystemError_(f"rule {r_i}: index {idx} for {role} {v.name!r} is not finite")
-            whole = int(abs(idx))
-            if whole != abs(idx) and not allow_hedges:
-                raise SystemError_(
-                    f"rule {r_i}: fractional index {idx:g} for {role} {v.name!r} "
-                    "(hedges are only accepted in octave mode)"
-                )
-            if whole > len(v.terms) or (whole == 0 and idx != 0):
-                raise SystemError_(
-                    f"rule {r_i}: index {idx:g} for {role} {v.name!r} is out of range "
-                    f"(it has {len(v.terms)} sets)"
-                )
+    if whole > len(variable.terms) or (whole == 0 and idx != 0):
+        return (
+            f"index {number_text(idx)} for {role} {variable.name!r} is out of range "
+            f"(it has {len(variable.terms)} sets)"
+        )
+    return None
