@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 import fuzzypass
 from fuzzypass.fuzzy import engine
 from fuzzypass.fuzzy.engine import evaluate, explain, infer
+from fuzzypass.fuzzy.norms import NORMS
 from fuzzypass.fuzzy.system import FuzzySystem, Rule, Term, Variable
 
 X = Variable(
@@ -53,6 +54,17 @@ def test_prod_implication_sum_and_probor_aggregation() -> None:
     assert one(mamdani(imp_method="prod"), 2.0, points=5) == pytest.approx(7.0 / 2.2, abs=1e-12)
     assert one(mamdani(agg_method="sum"), 2.0, points=5) == pytest.approx(11.25 / 3.1, abs=1e-12)
     assert one(mamdani(agg_method="probor"), 2.0, points=5) == pytest.approx(10.0 / 2.8, abs=1e-12)
+
+
+@pytest.mark.parametrize("compat", ["matlab", "octave", "fuzzylite"])
+@pytest.mark.parametrize("imp", [n.name for n in NORMS.values() if n.kind == "t"])
+def test_every_implication_aggregated_by_max(imp: str, compat: str) -> None:
+    """The max-aggregation path (in place for numpy's min and prod) equals the max of the implied sets."""
+    rules = (Rule((1,), (1,)), Rule((2,), (2,)), Rule((-1,), (2,), 0.5))
+    s = mamdani(rules=rules, imp_method=imp)
+    for x in (0.0, 2.0, 3.7, 10.0):
+        e = explain(s, [x], compat=compat, points=21)
+        np.testing.assert_array_equal(e.aggregated[0], e.implied[0].max(axis=0))
 
 
 def test_rule_weight_multiplies_firing_strength() -> None:

@@ -18,12 +18,13 @@ from hypothesis import strategies as st
 
 from fuzzypass.fuzzy import fis
 from fuzzypass.fuzzy.fis import FisFormatError, dump, dumps, load, loads
+from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS, MembershipKind
+from fuzzypass.fuzzy.norms import NORMS, Norm
 from fuzzypass.fuzzy.system import (
     AGG_METHODS,
     AND_METHODS,
     DEFUZZ_METHODS,
     IMP_METHODS,
-    MEMBERSHIP_PARAM_COUNTS,
     OR_METHODS,
     SUGENO_DEFUZZ,
     FuzzySystem,
@@ -31,6 +32,7 @@ from fuzzypass.fuzzy.system import (
     SystemError_,
     Term,
     Variable,
+    kind_problem,
 )
 
 # A small Mamdani system of our own, in MATLAB's layout.
@@ -668,6 +670,132 @@ def test_sugeno_output_needs_constant_or_linear() -> None:
     assert "sugeno" in err.message
 
 
+# --------------------------------------------------------------------------- the registries
+
+# Where a set of each kind can go: BASE's input set "ahead", SUGENO's output set "fair".
+_KIND_SLOT = {
+    False: (BASE, "MF2='ahead':'gaussmf',[0.2 0]"),
+    True: (SUGENO, "MF2='fair':'linear',[0.5 0.25 3]"),
+}
+
+
+def _with_set(kind: MembershipKind, params: list[float]) -> tuple[str, int]:
+    """The text with one set of ``kind`` and ``params``, and the line of that set."""
+    text, old = _KIND_SLOT[kind.sugeno]
+    new = old.split(":")[0] + f":'{kind.name}',[{' '.join(map(repr, params))}]"
+    return sub(text, old, new), line_of(text, old)
+
+
+@pytest.mark.parametrize("kind", list(MEMBERSHIP_KINDS.values()), ids=lambda k: k.name)
+def test_every_kind_takes_its_parameter_count(kind: MembershipKind) -> None:
+    count = kind.param_count(n_inputs=2)  # both texts have 2 inputs
+    params = [float(i) for i in range(1, count + 1)]
+    text, line = _with_set(kind, params)
+    s = loads(text)
+    assert (s.outputs[0].terms[1] if kind.sugeno else s.inputs[1].terms[1]) == Term(
+        "fair" if kind.sugeno else "ahead", kind.name, tuple(params)
+    )
+    assert loads(_with_set(kind, [*params, 0.0, 0.0])[0]) == s  # zeros pad
+    err = fails(_with_set(kind, params[:-1])[0])
+    assert (err.line, err.message) == (line, f"expected {count} parameters for {kind.name}, got {count - 1}")
+    err = fails(_with_set(kind, [*params, 5.0])[0])
+    assert err.line == line
+    assert err.message == (
+        f"expected {count} parameters for {kind.name}, got {count + 1} (only zeros may pad the list)"
+    )
+
+
+_PLACES = {
+    ("mamdani", "input"): (BASE, "MF2='ahead':'gaussmf',[0.2 0]"),
+    ("mamdani", "output"): (BASE, "MF2='mid':'trimf',[5 10 15]"),
+    ("sugeno", "input"): (SUGENO, "MF2='good':'gaussmf',[1.5 10]"),
+    ("sugeno", "output"): (SUGENO, "MF2='fair':'linear',[0.5 0.25 3]"),
+}
+
+
+@pytest.mark.parametrize("place", list(_PLACES), ids="-".join)
+@pytest.mark.parametrize("kind", list(MEMBERSHIP_KINDS.values()), ids=lambda k: k.name)
+def test_sugeno_kinds_only_in_sugeno_outputs(kind: MembershipKind, place: tuple[str, str]) -> None:
+    text, old = _PLACES[place]
+    params = " ".join(str(i) for i in range(1, kind.param_count(n_inputs=2) + 1))
+    changed = sub(text, old, old.split(":")[0] + f":'{kind.name}',[{params}]")
+    if kind.sugeno == (place == ("sugeno", "output")):
+        loads(changed)
+    else:
+        err = fails(changed)
+        assert err.line == line_of(text, old)
+        assert err.message == kind_problem(kind.name, place[1], place[0])
+
+
+@pytest.mark.parametrize("key", ["AndMethod", "OrMethod", "ImpMethod", "AggMethod"])
+@pytest.mark.parametrize("norm", list(NORMS.values()), ids=lambda n: n.name)
+def test_every_norm_where_its_kind_belongs(norm: Norm, key: str) -> None:
+    kinds, attr = {
+        "AndMethod": ({"t"}, "and_method"),
+        "OrMethod": ({"s"}, "or_method"),
+        "ImpMethod": ({"t"}, "imp_method"),
+        "AggMethod": ({"s", "sum"}, "agg_method"),
+    }[key]
+    old = next(ln for ln in BASE.splitlines() if ln.startswith(key))
+    text = sub(BASE, old, f"{key}='{norm.name}'")
+    if norm.kind in kinds:
+        assert loads(text) == BASE_SYSTEM.with_(**{attr: norm.name})
+    else:
+        err = fails(text)
+        assert err.line == line_of(BASE, old)
+        assert err.message.startswith(f"unknown {key} '{norm.name}' (expected one of ")
+
+
+def _set(s: FuzzySystem, role: str, v: int, t: int, term: Term) -> FuzzySystem:
+    variables = list(s.inputs if role == "input" else s.outputs)
+    terms = list(variables[v].terms)
+    terms[t] = term
+    variables[v] = Variable(variables[v].name, variables[v].range, tuple(terms))
+    return s.with_(**{f"{role}s": tuple(variables)})
+
+
+_SHARED = [
+    # (id, text edit, the same problem in a system built in code)
+    ("type", ("Type='mamdani'", "Type='tsk'"), BASE_SYSTEM.with_(type="tsk")),
+    ("and", ("AndMethod='min'", "AndMethod='max'"), BASE_SYSTEM.with_(and_method="max")),
+    ("defuzz", ("'centroid'", "'wtsum'"), BASE_SYSTEM.with_(defuzz_method="wtsum")),
+    (
+        "range",
+        ("Range=[0 10]", "Range=[10 0]"),
+        BASE_SYSTEM.with_(
+            inputs=(Variable("dist", (10.0, 0.0), BASE_SYSTEM.inputs[0].terms), BASE_SYSTEM.inputs[1])
+        ),
+    ),
+    (
+        "kind",
+        ("'gaussmf'", "'gaussianmf'"),
+        _set(BASE_SYSTEM, "input", 1, 1, Term("ahead", "gaussianmf", (0.2, 0.0))),
+    ),
+    ("count", ("[0.2 0]", "[0.2]"), _set(BASE_SYSTEM, "input", 1, 1, Term("ahead", "gaussmf", (0.2,)))),
+    (
+        "linear-out",
+        ("'trimf',[5 10 15]", "'linear',[5 10 15]"),
+        _set(BASE_SYSTEM, "output", 0, 1, Term("mid", "linear", (5.0, 10.0, 15.0))),
+    ),
+    ("index", (RULE1, "3 2, 3 (1) : 1"), BASE_SYSTEM.with_(rules=(Rule((3, 2), (3,)),))),
+    ("fraction", (RULE1, "1 2.5, 3 (1) : 1"), BASE_SYSTEM.with_(rules=(Rule((1, 2.5), (3,)),))),
+    ("weight", (RULE1, "1 2, 3 (1.5) : 1"), BASE_SYSTEM.with_(rules=(Rule((1, 2), (3,), 1.5),))),
+    ("connection", (RULE1, "1 2, 3 (1) : 3"), BASE_SYSTEM.with_(rules=(Rule((1, 2), (3,), 1.0, 3),))),
+    ("antecedents", (RULE1, "1, 3 (1) : 1"), BASE_SYSTEM.with_(rules=(Rule((1,), (3,)),))),
+]
+
+
+@pytest.mark.parametrize(("edit", "built"), [pytest.param(*c[1:], id=c[0]) for c in _SHARED])
+def test_parser_and_validate_report_the_same_problem(edit: tuple[str, str], built: FuzzySystem) -> None:
+    """Each check is written once: the parser names the line, validate the variable, set or rule."""
+    err = fails(sub(BASE, *edit))
+    with pytest.raises(SystemError_) as info:
+        built.validate()
+    problem = err.message.removeprefix("Range ")
+    assert str(info.value).endswith(problem), (str(info.value), err.message)
+    assert err.line == line_of(BASE, edit[0])
+
+
 @pytest.mark.parametrize(
     ("cut_after", "line_needle", "word"),
     [
@@ -962,7 +1090,8 @@ names = st.text(_NAME_CHARS, max_size=10) | st.sampled_from(["pass grade", " x "
 finite = st.floats(allow_nan=False, allow_infinity=False) | st.sampled_from(
     [0.1, 1 / 3, 1e-300, 5e-324, -0.0, 3.0, 2.0**60, 1e16]
 )
-_MAMDANI_KINDS = [k for k, n in MEMBERSHIP_PARAM_COUNTS.items() if n is not None and k != "constant"]
+_MAMDANI_KINDS = [k.name for k in MEMBERSHIP_KINDS.values() if not k.sugeno]
+_SUGENO_KINDS = [k.name for k in MEMBERSHIP_KINDS.values() if k.sugeno]
 
 
 @st.composite
@@ -978,8 +1107,7 @@ def variables(draw: st.DrawFn, kinds: list[str], n_inputs: int) -> Variable:
     terms = []
     for _ in range(draw(st.integers(0, 4))):
         kind = draw(st.sampled_from(kinds))
-        count = MEMBERSHIP_PARAM_COUNTS[kind]
-        n = n_inputs + 1 if count is None else count
+        n = MEMBERSHIP_KINDS[kind].param_count(n_inputs)
         params = tuple(draw(st.lists(finite, min_size=n, max_size=n)))
         terms.append(Term(draw(names), kind, params))
     return Variable(draw(names), draw(ranges()), tuple(terms))
@@ -999,7 +1127,7 @@ def systems(draw: st.DrawFn, hedges: bool = False) -> FuzzySystem:
     sys_type = draw(st.sampled_from(["mamdani", "sugeno"]))
     n_in = draw(st.integers(1, 3))
     inputs = tuple(draw(variables(_MAMDANI_KINDS, n_in)) for _ in range(n_in))
-    out_kinds = ["constant", "linear"] if sys_type == "sugeno" else _MAMDANI_KINDS
+    out_kinds = _SUGENO_KINDS if sys_type == "sugeno" else _MAMDANI_KINDS
     outputs = tuple(draw(variables(out_kinds, n_in)) for _ in range(draw(st.integers(1, 2))))
     rules = []
     for _ in range(draw(st.integers(0, 5))):

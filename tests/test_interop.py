@@ -31,8 +31,9 @@ import numpy as np
 import pytest
 
 from fuzzypass.fuzzy.engine import explain, infer
-from fuzzypass.fuzzy.fis import FisFormatError, load
-from fuzzypass.fuzzy.system import FuzzySystem
+from fuzzypass.fuzzy.fis import FisFormatError, dump, load
+from fuzzypass.fuzzy.norms import NORMS, Norm
+from fuzzypass.fuzzy.system import FuzzySystem, Rule, Term, Variable
 
 ROOT = Path(__file__).resolve().parents[1]
 OCTAVE_DATA = ROOT / "tests" / "data" / "octave"
@@ -163,6 +164,36 @@ def test_fuzzylite_live(sf: Any, tmp_path: Path) -> None:
     agreement(system, ours.outputs, ref, x, f"{sf.name} (fuzzylite)", "fuzzylite")
     # fuzzylite's NaN: no rule triggered, or a defuzzifier divided 0 by 0 (an all-zero set).
     assert np.all(ours.nothing_fired[np.isnan(ref)])
+
+
+@pytest.mark.parametrize("norm", list(NORMS.values()), ids=lambda n: n.name)
+def test_fuzzylite_reads_norm_names_as_recorded(norm: Norm, tmp_path: Path) -> None:
+    """fuzzylite's .fis importer maps each name to the norm ``NORMS`` records, or rejects it."""
+    exe = _need_fuzzylite()
+    v = Variable("x", (0.0, 1.0), (Term("a", "trimf", (0.0, 0.5, 1.0)),))
+    t_norm = norm.kind == "t"
+    system = FuzzySystem(
+        "n", "mamdani", (v,), (v,), (Rule((1,), (1,)),),
+        and_method=norm.name if t_norm else "min", agg_method="max" if t_norm else norm.name,
+    )  # fmt: skip
+    dump(system, tmp_path / "n.fis")
+    r = subprocess.run([exe, "n.fis", "n.fll"], cwd=tmp_path, capture_output=True, text=True, timeout=60)
+    fll = (tmp_path / "n.fll").read_text()
+    if norm.fuzzylite is None:
+        assert "not registered" in r.stdout + r.stderr and not fll
+    else:
+        assert f"{'conjunction' if t_norm else 'aggregation'}: {norm.fuzzylite}\n" in fll, fll
+
+
+@pytest.mark.parametrize("sf", OE.all_systems(), ids=_ids(OE.all_systems()))
+def test_tools_lines_agree_with_the_norm_registry(sf: Any) -> None:
+    """A test system names a tool only if that tool takes each of its operator names (see ``NORMS``)."""
+    system = load(sf.path, compat=sf.compat_for_loading)
+    for name in (system.and_method, system.or_method, system.imp_method, system.agg_method):
+        norm = NORMS[name]
+        assert norm.matlab or "matlab" not in sf.tools, name
+        assert norm.octave or "octave" not in sf.tools, name
+        assert norm.fuzzylite is not None or "fuzzylite" not in sf.tools, name
 
 
 # ---------------------------------------------------------------------------

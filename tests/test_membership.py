@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from fuzzypass.fuzzy.membership import MEMBERSHIP, evaluate_term
+from fuzzypass.fuzzy.membership import MEMBERSHIP, MEMBERSHIP_KINDS, evaluate_term
 
 NAN = float("nan")
 
@@ -34,6 +34,12 @@ CASES = [
     ("zmf", (1, 3), [0, 1, 1.5, 2, 2.5, 3, 4], [1, 1, 0.875, 0.5, 0.125, 0, 0]),
     ("pimf", (0, 2, 4, 6), [-1, 1, 3, 5, 7], [0, 0.5, 1, 0.5, 0]),
 ]
+
+
+def test_cases_cover_every_membership_function() -> None:
+    assert {k for k, _, _, _ in CASES} == {k.name for k in MEMBERSHIP_KINDS.values() if not k.sugeno}
+    for kind, params, _, _ in CASES:
+        assert len(params) == MEMBERSHIP_KINDS[kind].params, kind
 
 
 @pytest.mark.parametrize(("kind", "params", "x", "expected"), CASES)
@@ -71,7 +77,7 @@ def test_array_parameters_match_scalar_parameters(kind: str) -> None:
     x=st.lists(st.floats(-1e6, 1e6), min_size=1, max_size=20),
 )
 def test_degrees_are_in_unit_interval(kind: str, raw: list[float], x: list[float]) -> None:
-    count = {"trimf": 3, "gbellmf": 3, "gaussmf": 2, "sigmf": 2, "smf": 2, "zmf": 2}.get(kind, 4)
+    count = MEMBERSHIP_KINDS[kind].param_count(n_inputs=1)
     params = sorted(raw)[:count] if kind in ("trimf", "trapmf", "pimf") else raw[:count]
     if kind in ("gaussmf", "gbellmf") and params[0] == 0:
         params[0] = 1.0
@@ -92,3 +98,14 @@ def test_sugeno_terms() -> None:
     np.testing.assert_array_equal(evaluate_term("linear", (2, 3, 1), x), [9.0, -2.0])
     with pytest.raises(ValueError, match="unknown membership function 'bogus'"):
         evaluate_term("bogus", (1,), x)
+
+
+@given(
+    a=st.floats(-10, 10),
+    b=st.floats(-10, 10),
+    x=st.lists(st.floats(-20, 20), min_size=1, max_size=20),
+)
+def test_zmf_mirrors_smf(a: float, b: float, x: list[float]) -> None:
+    """zmf(a, b) at x is smf(-b, -a) at -x (they share one spline)."""
+    xs = np.array(x)
+    np.testing.assert_allclose(MEMBERSHIP["zmf"](xs, (a, b)), MEMBERSHIP["smf"](-xs, (-b, -a)), atol=1e-12)

@@ -21,9 +21,8 @@ Example:
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator
 from dataclasses import dataclass, field, replace
-from types import MappingProxyType
 
 from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS
 from fuzzypass.fuzzy.norms import NORMS
@@ -34,7 +33,6 @@ __all__ = [
     "AND_METHODS",
     "DEFUZZ_METHODS",
     "IMP_METHODS",
-    "MEMBERSHIP_PARAM_COUNTS",
     "OR_METHODS",
     "SUGENO_DEFUZZ",
     "SYSTEM_TYPES",
@@ -54,12 +52,6 @@ __all__ = [
     "variables_problem",
     "weight_problem",
 ]
-
-#: Number of parameters of each kind of set (``None``: one per input and a constant),
-#: a read-only view of :data:`~fuzzypass.fuzzy.membership.MEMBERSHIP_KINDS`.
-MEMBERSHIP_PARAM_COUNTS: Mapping[str, int | None] = MappingProxyType(
-    {k.name: k.params for k in MEMBERSHIP_KINDS.values()}
-)
 
 #: The system types.
 SYSTEM_TYPES: tuple[str, ...] = ("mamdani", "sugeno")
