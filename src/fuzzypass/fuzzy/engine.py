@@ -45,11 +45,12 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS, MembershipFunction
 from fuzzypass.fuzzy.norms import NORMS, binary_norm, identity, reduce_norm
 from fuzzypass.fuzzy.system import FuzzySystem
+from fuzzypass.util import BoolArray, FloatArray, IndexArray
 
 __all__ = [
     "COMPAT_MODES",
@@ -62,9 +63,6 @@ __all__ = [
     "output_samples",
 ]
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.intp]
-BoolArray = NDArray[np.bool_]
 CompatName = Literal["matlab", "octave", "fuzzylite"]
 
 # Elements of the largest temporary array of one chunk (2 MB of floats: measured
@@ -219,8 +217,8 @@ def _split_index(idx: float) -> tuple[int, float, bool]:
 @dataclass(frozen=True)
 class _TermGroup:
     function: MembershipFunction  # of the terms' kind, in the compat mode
-    cols: IntArray  # columns of the membership matrix
-    inputs: IntArray  # input column of each term
+    cols: IndexArray  # columns of the membership matrix
+    inputs: IndexArray  # input column of each term
     params: tuple[FloatArray, ...]  # one (T, 1) array per parameter
 
 
@@ -229,9 +227,9 @@ class _MamdaniOut:
     y: FloatArray  # (P,) samples
     grouped: bool
     # grouped (max aggregation): rules with the same consequent merged
-    members: IntArray  # (G, L) rules of each group, padded by repeating a member
-    not_count: IntArray  # (R,) fuzzylite: NOTs applied to the degree, see _not_counts
-    sparse_idx: IntArray  # (P, K) groups positive at each point (pads have curve 0)
+    members: IndexArray  # (G, L) rules of each group, padded by repeating a member
+    not_count: IndexArray  # (R,) fuzzylite: NOTs applied to the degree, see _not_counts
+    sparse_idx: IndexArray  # (P, K) groups positive at each point (pads have curve 0)
     sparse_curve: FloatArray  # (P, K)
     # dense (other aggregations): one curve per rule
     rule_curves: FloatArray  # (R, P), zero rows where the consequent is 0
@@ -242,11 +240,11 @@ class _MamdaniOut:
 class _SugenoOut:
     term_kinds: tuple[str, ...]
     term_params: tuple[tuple[float, ...], ...]
-    idx: IntArray  # (R,) 0-based term index (0 where inactive)
+    idx: IndexArray  # (R,) 0-based term index (0 where inactive)
     active: BoolArray  # (R,)
     neg: BoolArray  # (R,)
     hedge: FloatArray  # (R,) 0 = none
-    not_count: IntArray  # (R,) fuzzylite: NOTs applied to the degree, see _not_counts
+    not_count: IndexArray  # (R,) fuzzylite: NOTs applied to the degree, see _not_counts
 
 
 @dataclass(frozen=True)
@@ -256,11 +254,11 @@ class _Compiled:
     points: int
     groups: tuple[_TermGroup, ...]
     n_cols: int
-    ante_idx: IntArray  # (R, n_in) columns; don't care -> identity column
+    ante_idx: IndexArray  # (R, n_in) columns; don't care -> identity column
     ante_neg: BoolArray
     ante_pow: FloatArray | None
-    and_rules: IntArray
-    or_rules: IntArray
+    and_rules: IndexArray
+    or_rules: IndexArray
     weights: FloatArray
     mamdani: tuple[_MamdaniOut, ...]
     sugeno: tuple[_SugenoOut, ...]
@@ -359,7 +357,7 @@ def _set_curve(system: FuzzySystem, o: int, idx: float, y: FloatArray, compat: C
     return np.asarray(curve, dtype=float)
 
 
-def _not_counts(system: FuzzySystem, compat: Compat, o: int) -> IntArray:
+def _not_counts(system: FuzzySystem, compat: Compat, o: int) -> IndexArray:
     """How many times fuzzylite negates each rule's degree before it reaches output ``o``.
 
     fuzzylite 6.0 applies a consequent's hedges to the rule's activation degree in
@@ -519,7 +517,7 @@ def _firing(cp: _Compiled, m: FloatArray) -> tuple[FloatArray, FloatArray]:
     return a, w * cp.weights[:, None]
 
 
-def _consequent_degrees(c: Compat, not_count: IntArray, w: FloatArray) -> FloatArray:
+def _consequent_degrees(c: Compat, not_count: IndexArray, w: FloatArray) -> FloatArray:
     """The degrees (R, n) that an output's consequents receive from firing strengths (R, n)."""
     # fuzzylite (established with its CLI): "then y is not B" hedges the rule's activation
     # degree, 1 - w, but only for a triggered rule (w >= 1e-6); an untriggered rule adds no

@@ -58,8 +58,6 @@ from __future__ import annotations
 import math
 import os
 import re
-import secrets
-import stat
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -84,6 +82,7 @@ from fuzzypass.fuzzy.system import (
 )
 from fuzzypass.fuzzy.text import number_text as _fmt
 from fuzzypass.fuzzy.text import show_text as _show
+from fuzzypass.util import atomic_write
 
 __all__ = [
     "MAX_BYTES",
@@ -811,9 +810,8 @@ def dumps(system: FuzzySystem) -> str:
 def dump(system: FuzzySystem, path: str | os.PathLike[str]) -> None:
     r"""Write a system to a ``.fis`` file, atomically.
 
-    The text goes to a temporary file in the same directory, which then
-    replaces ``path`` (:func:`os.replace`): readers see the old file or the
-    new one, never half of one. A file that already exists keeps its
+    Written with :func:`fuzzypass.util.atomic_write`: readers see the old file
+    or the new one, never half of one. A file that already exists keeps its
     permissions; a new one gets the usual ones (0666 less the umask).
 
     Args:
@@ -825,22 +823,4 @@ def dump(system: FuzzySystem, path: str | os.PathLike[str]) -> None:
         FisFormatError: A name cannot be written (nothing is written).
         OSError: The file cannot be written (nothing is left behind).
     """
-    data = dumps(system).encode("utf-8")
-    target = Path(path)
-    try:
-        mode: int | None = stat.S_IMODE(target.stat().st_mode)
-    except FileNotFoundError:
-        mode = None
-    tmp = target.with_name(f".{target.name}.{secrets.token_hex(6)}.tmp")
-    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        if mode is not None:
-            os.chmod(tmp, mode)
-        os.replace(tmp, target)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
+    atomic_write(path, dumps(system))

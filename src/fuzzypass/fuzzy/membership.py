@@ -27,7 +27,8 @@ from dataclasses import dataclass
 from types import MappingProxyType
 
 import numpy as np
-from numpy.typing import NDArray
+
+from fuzzypass.util import FloatArray
 
 __all__ = [
     "MEMBERSHIP",
@@ -51,7 +52,6 @@ __all__ = [
     "zmf",
 ]
 
-FloatArray = NDArray[np.float64]
 Params = Sequence[float | FloatArray]
 #: A membership function: ``f(x, params)``, degrees of the points ``x``.
 MembershipFunction = Callable[[FloatArray, Params], FloatArray]

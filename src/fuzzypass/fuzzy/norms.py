@@ -38,11 +38,11 @@ from types import MappingProxyType
 from typing import Literal
 
 import numpy as np
-from numpy.typing import NDArray
+
+from fuzzypass.util import FloatArray
 
 __all__ = ["NORMS", "T_NORM_NAMES", "Norm", "binary_norm", "identity", "reduce_norm"]
 
-FloatArray = NDArray[np.float64]
 #: ``f(a, b)``: the norm elementwise on two broadcastable arrays.
 Binary = Callable[[FloatArray, FloatArray], FloatArray]
 #: ``f(a, b, tolerance)``: the same, comparing with fuzzylite's tolerance.

@@ -156,7 +156,7 @@ def explanation_json(system: FuzzySystem, e: Explanation) -> dict[str, Any]:
 
 def system_json(system: FuzzySystem, source: str, points: int = 121) -> dict[str, Any]:
     """The current fuzzy system: variables with sampled membership curves, rules in words."""
-    from fuzzypass.fuzzy.membership import MEMBERSHIP
+    from fuzzypass.fuzzy import MEMBERSHIP_KINDS
 
     def variables(vs: tuple[Any, ...]) -> list[dict[str, Any]]:
         out = []
@@ -164,7 +164,8 @@ def system_json(system: FuzzySystem, source: str, points: int = 121) -> dict[str
             xs = np.linspace(v.range[0], v.range[1], points)
             terms = []
             for t in v.terms:
-                curve = MEMBERSHIP[t.kind](xs, t.params) if t.kind in MEMBERSHIP else np.zeros(0)
+                kind = MEMBERSHIP_KINDS[t.kind]  # a valid system's kinds are all known
+                curve = np.zeros(0) if kind.sugeno else kind.function(xs, t.params)
                 terms.append(
                     {
                         "name": t.name,
