@@ -22,6 +22,7 @@ Example:
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections.abc import Callable
 from typing import Any
 
@@ -111,6 +112,13 @@ class PassInput:
         }
 
 
+def _floats(x: ArrayLike) -> FloatArray:
+    """``x`` as a float64 array (itself when it already is one: the hot path makes no copies)."""
+    if isinstance(x, np.ndarray) and x.dtype == np.float64:
+        return x
+    return np.asarray(x, dtype=np.float64)
+
+
 def _paper_features(a: FloatArray, c: FloatArray, o: FloatArray, field: Field, speeds: Speeds) -> FloatArray:
     return pass_inputs_many(a, c, o, field.goal, speeds.k)
 
@@ -164,12 +172,12 @@ class PassModel:
     kick_sigma_deg: float = KICK_SIGMA_DEG
     default_system: str = "paper"
 
-    @property
+    @functools.cached_property
     def input_names(self) -> tuple[str, ...]:
         """The input names, in order."""
         return tuple(i.name for i in self.inputs)
 
-    @property
+    @functools.cached_property
     def n_inputs(self) -> int:
         """Number of inputs."""
         return len(self.inputs)
@@ -228,10 +236,8 @@ class PassModel:
             >>> PAPER.features_many(a, c, o, Field(15, 10, 1.8), Speeds())
             array([[[5.        ,        inf, 2.        , 6.02079729]]])
         """
-        a_ = np.asarray(a, dtype=np.float64)
-        c_ = np.asarray(c, dtype=np.float64)
-        out = self.features(a_, c_, np.asarray(o, dtype=np.float64), field, speeds)
-        return self._shaped(out, c_.shape[:-1])
+        a_, c_, o_ = _floats(a), _floats(c), _floats(o)
+        return self._shaped(self.features(a_, c_, o_, field, speeds), c_.shape[:-1])
 
     def features_one(
         self, a: ArrayLike, c: ArrayLike, o: ArrayLike, field: Field, speeds: Speeds
@@ -253,7 +259,7 @@ class PassModel:
         return self._shaped(out, c_.shape[:-1])
 
     def _shaped(self, out: FloatArray, batch: tuple[int, ...]) -> FloatArray:
-        arr = np.asarray(out, dtype=np.float64)
+        arr = _floats(out)
         if arr.shape != (*batch, self.n_inputs):
             raise ModelError(
                 f"model {self.name!r}: the feature function returned shape {arr.shape}, "

@@ -169,15 +169,7 @@ def plan(
         (2, 18.0, 18.0)
     """
     sys_, m, grade_range = _setup(system, model)
-    d = decide(
-        SceneBatch.one(scenario),
-        sys_,
-        model=m,
-        dynamic=dynamic,
-        radii=radii,
-        angles=angles,
-        compat=compat,
-    )
+    d = _decide(SceneBatch.one(scenario), sys_, m, dynamic, radii, angles, compat)
     ids = d.receivers[0]
     choice = d.choice[0]
     cand = d.candidates[0]
@@ -286,14 +278,26 @@ def decide(
         True
     """
     sys_, m, _ = _setup(system, model)
+    return _decide(scenes, sys_, m, dynamic, radii, angles, compat)
+
+
+def _decide(
+    scenes: SceneBatch,
+    sys_: FuzzySystem,
+    m: PassModel,
+    dynamic: bool,
+    radii: int | None,
+    angles: int | None,
+    compat: str,
+) -> Decision:
     radii = m.radii if radii is None else radii
     angles = m.angles if angles is None else angles
     if radii < 0 or angles < 0:
         raise ValueError(f"radii and angles must be >= 0, got {radii} and {angles}")
     fld, speeds = scenes.field, scenes.speeds
     k = speeds.k
-    rows = np.arange(len(scenes))
-    pidx = np.argmax(scenes.team_ids == scenes.possessor[:, None], axis=1)
+    rows = np.arange(scenes.team_xy.shape[0])
+    pidx = (scenes.team_ids == scenes.possessor[:, None]).argmax(axis=1)
     a_ = scenes.team_xy[rows, pidx]
     base = np.arange(scenes.team_xy.shape[1] - 1)[None, :]
     index = base + (base >= pidx[:, None])  # receivers in file order: everyone but the possessor
