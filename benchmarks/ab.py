@@ -6,7 +6,13 @@ same measurements alternately in both trees (separate processes, the same
 Python and numpy), ``--rounds`` times, and prints the best figure of each side
 and their ratio. Only the stable public API is timed, so old revisions work.
 
+With ``--instructions`` it counts CPU instructions under valgrind's callgrind
+instead of timing: each operation is run once and then ``k`` more times, and the
+difference divided by ``k`` is its cost, start-up excluded. The counts repeat
+from run to run whatever else the machine does (it takes a few minutes).
+
     python benchmarks/ab.py --base 55af331 --rounds 4
+    python benchmarks/ab.py --base 55af331 --instructions
 """
 
 from __future__ import annotations
@@ -59,6 +65,73 @@ print(json.dumps(out))
 """
 
 
+#: Operations counted with --instructions: name -> (set-up code, one operation, extra repetitions).
+OPERATIONS: dict[str, tuple[str, str, int]] = {
+    "plan() paper, M instructions": (
+        "scenes = [fuzzypass.random_scenario(i) for i in range(50)]",
+        "for s in scenes: fuzzypass.plan(s, S)",
+        4,
+    ),
+    "plan() ssl-a, M instructions": (
+        "scenes = [fuzzypass.random_scenario(i, 'ssl-a') for i in range(50)]",
+        "for s in scenes: fuzzypass.plan(s, S)",
+        4,
+    ),
+    "grade_map() 120x80, M instructions": (
+        "scene = fuzzypass.random_scenario(1)",
+        "fuzzypass.grade_map(scene, 120, 80, S)",
+        5,
+    ),
+    "engine matlab 20k rows, M instructions": (
+        "x = np.random.default_rng(0).uniform([0, 0, 0, 0], [18, 6, 6, 18], size=(20_000, 4))",
+        "fuzzypass.evaluate(S, x)",
+        3,
+    ),
+    "evaluate 200 scenes, M instructions": (
+        "from fuzzypass.evaluation import evaluate_policies",
+        "evaluate_policies(200, 1, policies=['fuzzy-dynamic'], calibration=False)",
+        2,
+    ),
+}
+
+COUNT = """
+import sys
+import numpy as np
+import fuzzypass
+S = fuzzypass.load_system("paper")
+{setup}
+for _ in range(int(sys.argv[1])):
+    {op}
+"""
+
+
+def instructions(src: Path, setup: str, op: str, reps: int) -> float:
+    """Instructions (millions) of one ``op`` under callgrind, start-up excluded."""
+    env = dict(os.environ, PYTHONPATH=str(src), PYTHONHASHSEED="0")
+    code = COUNT.format(setup=setup, op=op)
+    counts = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in (1, 1 + reps):
+            done = subprocess.run(
+                [
+                    "valgrind",
+                    "--tool=callgrind",
+                    f"--callgrind-out-file={tmp}/out",
+                    sys.executable,
+                    "-c",
+                    code,
+                    str(n),
+                ],
+                env=env,
+                capture_output=True,
+                text=True,
+                check=True,
+            )
+            line = next(x for x in done.stderr.splitlines() if "Collected" in x)
+            counts.append(int(line.split(":")[-1]))
+    return (counts[1] - counts[0]) / reps / 1e6
+
+
 def measure(src: Path) -> dict[str, float]:
     env = dict(os.environ, PYTHONPATH=str(src))
     done = subprocess.run(
@@ -72,6 +145,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--base", required=True, help="git revision to compare with")
     ap.add_argument("--rounds", type=int, default=4, help="alternations (default 4)")
+    ap.add_argument("--instructions", action="store_true", help="count instructions (valgrind) instead")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory(prefix="fuzzypass-ab-") as tmp:
         base = Path(tmp) / "base"
@@ -82,13 +156,18 @@ def main() -> int:
         )
         try:
             best: dict[str, dict[str, float]] = {"base": {}, "this": {}}
-            for _ in range(args.rounds):
+            if args.instructions:
+                for k, (setup, op, reps) in OPERATIONS.items():
+                    for side, src in (("base", base / "src"), ("this", ROOT / "src")):
+                        best[side][k] = instructions(src, setup, op, reps)
+            for _ in range(0 if args.instructions else args.rounds):
                 for side, src in (("base", base / "src"), ("this", ROOT / "src")):
                     for k, v in measure(src).items():
                         best[side][k] = min(v, best[side].get(k, float("inf")))
         finally:
             subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(base)], check=False)
-    print(f"best of {args.rounds} interleaved rounds; ratio = this / {args.base} (below 1: faster)")
+    how = "instructions under callgrind" if args.instructions else f"best of {args.rounds} interleaved rounds"
+    print(f"{how}; ratio = this / {args.base} (below 1: faster)")
     print(f"| measure | {args.base} | this | ratio |\n|---|---|---|---|")
     for k, b in best["base"].items():
         t = best["this"][k]

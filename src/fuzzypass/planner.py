@@ -173,15 +173,20 @@ def plan(
     ids = d.receivers[0]
     choice = d.choice[0]
     cand = d.candidates[0]
-    order = np.lexsort((ids, -d.grade[0]))  # grade descending, then lower id
+    order = np.lexsort((ids, -d.grade[0])).tolist()  # grade descending, then lower id
+    rows = np.arange(ids.shape[0])
+    # Python numbers once per array, not one numpy scalar per value (the fixed cost of a frame).
+    id_list, grade, static = ids.tolist(), d.grade[0].tolist(), d.static_grade[0].tolist()
+    points, move = cand[rows, choice].tolist(), d.move[0, rows, choice].tolist()
+    inputs, names = d.inputs[0, rows, choice].tolist(), m.input_names
     options = tuple(
         PassOption(
-            receiver=int(ids[i]),
-            grade=float(d.grade[0, i]),
-            static_grade=float(d.static_grade[0, i]),
-            pass_point=(float(cand[i, choice[i], 0]), float(cand[i, choice[i], 1])),
-            move=float(d.move[0, i, choice[i]]),
-            inputs=dict(zip(m.input_names, map(float, d.inputs[0, i, choice[i]]), strict=True)),
+            receiver=id_list[i],
+            grade=grade[i],
+            static_grade=static[i],
+            pass_point=(points[i][0], points[i][1]),
+            move=move[i],
+            inputs=dict(zip(names, inputs[i], strict=True)),
         )
         for i in order
     )
