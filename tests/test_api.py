@@ -203,3 +203,34 @@ def test_page_and_static_files_ship_with_the_package(client: TestClient) -> None
     for ref in ("/docs-assets/swagger-ui-bundle.js", "/docs-assets/swagger-ui.css", "/static/favicon.svg"):
         assert ref in docs.text and client.get(ref).status_code == 200
     assert client.get("/openapi.json").status_code == 200
+
+
+def _paper_fis_with(old: str, new: str) -> bytes:
+    text = Path(builtin_path("paper")).read_text(encoding="utf-8")
+    assert old in text
+    return text.replace(old, new, 1).encode("utf-8")
+
+
+def test_item15_upload_with_the_wrong_inputs_names_the_file(client: TestClient) -> None:
+    one_input = fuzzypass.dumps_fis(
+        fuzzypass.load_system("paper").with_(inputs=fuzzypass.load_system("paper").inputs[:1], rules=())
+    )
+    r = client.post("/api/system/upload?name=mine.fis", content=one_input.encode())
+    assert r.status_code == 400
+    assert r.json()["detail"].startswith("mine.fis: a pass system needs 4 inputs")
+    assert "has 1 inputs" in r.json()["detail"]
+
+
+def test_item15_renamed_input_and_backwards_set_are_warned_about(client: TestClient) -> None:
+    renamed = _paper_fis_with("Name='distance'", "Name='speed'")
+    r = client.post("/api/system/upload?name=speed.fis", content=renamed)
+    assert r.status_code == 200
+    assert r.json()["warnings"] == [
+        "input 1 is called 'speed', but the model feeds it distance (pass distance |AC| (m))"
+    ]
+    assert client.get("/api/system").json()["warnings"] == r.json()["warnings"]
+    backwards = _paper_fis_with("MF3='far':'trapmf',[8 11 18 19]", "MF3='far':'trapmf',[9 2 1 0]")
+    r = client.post("/api/system/upload?name=back.fis", content=backwards)
+    assert r.status_code == 200
+    assert any("[9 2 1 0] are not in order (a <= b <= c <= d)" in w for w in r.json()["warnings"])
+    assert client.post("/api/system/choose", json={"name": "paper"}).json()["warnings"] == []

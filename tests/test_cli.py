@@ -244,3 +244,17 @@ def test_unknown_policy_and_model_are_usage_errors() -> None:
     assert code == 2 and "--policies: unknown policy 'best'" in err
     code, _, err = run("plan", "--model", "nope", "x.json")
     assert code == 2 and "--model" in err and "invalid choice" in err
+
+
+def test_item15_a_renamed_input_is_a_warning_on_stderr(tmp_path: Path) -> None:
+    fis = tmp_path / "speed.fis"
+    fis.write_text(Path(builtin_path("paper")).read_text().replace("Name='distance'", "Name='speed'", 1))
+    scene = write_scene(tmp_path, "s.json", 1)
+    code, out, err = run("plan", "--json", "--fis", str(fis), str(scene))
+    assert code == 0 and json.loads(out)["best"]
+    assert (
+        err
+        == f"fuzzypass: warning: {fis}: input 1 is called 'speed', but the model feeds it distance (pass distance |AC| (m))\n"
+    )
+    code, _, err = run("plan", "--json", str(scene))
+    assert code == 0 and err == ""

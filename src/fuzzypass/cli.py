@@ -234,14 +234,19 @@ def _model(args: argparse.Namespace) -> PassModel:
     return PASS_MODELS[args.model]
 
 
-def _pass_system(arg: str | None, model: PassModel) -> FuzzySystem:
-    """A system for the planner (the model's default for ``None``): its inputs in order, a grade output."""
+def _pass_system(arg: str | None, model: PassModel, io: Streams) -> FuzzySystem:
+    """A system for the planner (the model's default for ``None``): its inputs in order, a grade output.
+
+    What looks wrong but is valid (a renamed input, a set out of order) is a warning on ``io.err``.
+    """
     arg = model.default_system if arg is None else arg
     system = _system(arg)
     try:
         model.check(system)
     except ModelError as exc:
         raise UsageError(f"{arg}: {exc}") from None
+    for warning in model.warnings(system):
+        io.err.write(f"fuzzypass: warning: {arg}: {warning}\n")
     return system
 
 
@@ -260,7 +265,7 @@ def _plot_name(base: str, index: int, count: int) -> str:
 
 def _cmd_plan(args: argparse.Namespace, io: Streams) -> int:
     model = _model(args)
-    system = _pass_system(args.fis, model)
+    system = _pass_system(args.fis, model, io)
     radii = model.radii if args.radii is None else args.radii
     angles = model.angles if args.angles is None else args.angles
     if radii < 0 or angles < 0:
@@ -330,7 +335,7 @@ def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
     from fuzzypass.policies import select_policies
 
     model = _model(args)
-    system = _pass_system(args.fis, model)
+    system = _pass_system(args.fis, model, io)
     _at_least_one(args, "scenarios", "kicks")
     if args.seed < 0:
         raise UsageError(f"--seed must be >= 0, got {args.seed}")
@@ -393,7 +398,7 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
     from fuzzypass.tune import HOLDOUT_SEED_OFFSET, holdout_comparison, tune
 
     model = _model(args)
-    base = _pass_system(args.fis, model)
+    base = _pass_system(args.fis, model, io)
     _at_least_one(args, "scenarios", "generations", "kicks")
     folder = os.path.dirname(os.path.abspath(args.out))
     if not os.path.isdir(folder):
@@ -446,7 +451,7 @@ def _cmd_serve(args: argparse.Namespace, io: Streams) -> int:
     if not 0 < args.port < 65536:
         raise UsageError(f"--port must be in 1..65535, got {args.port}")
     model = _model(args)
-    system = _pass_system(args.fis, model) if args.fis is not None else None
+    system = _pass_system(args.fis, model, io) if args.fis is not None else None
     try:
         from fuzzypass.web import serve
     except ImportError as exc:

@@ -216,6 +216,30 @@ class PassModel:
         lo, hi = system.outputs[self.grade_output].range
         return float(lo), float(hi)
 
+    def warnings(self, system: FuzzySystem) -> list[str]:
+        """What looks wrong in a system that :meth:`check` accepts: renamed inputs, sets out of order.
+
+        The planner feeds the model's inputs in order whatever the system calls
+        them, so an input named differently is most likely a different quantity.
+
+        Example:
+            >>> import fuzzypass
+            >>> paper = fuzzypass.load_system("paper")
+            >>> PAPER.warnings(paper)
+            []
+            >>> renamed = (dataclasses.replace(paper.inputs[0], name="speed"), *paper.inputs[1:])
+            >>> PAPER.warnings(paper.with_(inputs=renamed))
+            ["input 1 is called 'speed', but the model feeds it distance (pass distance |AC| (m))"]
+        """
+        from fuzzypass.fuzzy.system import order_warnings
+
+        out = [
+            f"input {i + 1} is called {v.name!r}, but the model feeds it {inp.name} ({inp.description})"
+            for i, (v, inp) in enumerate(zip(system.inputs, self.inputs, strict=False))
+            if v.name.casefold() != inp.name.casefold()
+        ]
+        return out + order_warnings(system)
+
     def features_many(
         self, a: ArrayLike, c: ArrayLike, o: ArrayLike, field: Field, speeds: Speeds
     ) -> FloatArray:

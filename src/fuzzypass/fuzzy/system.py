@@ -46,6 +46,7 @@ __all__ = [
     "index_problem",
     "kind_problem",
     "method_problem",
+    "order_warnings",
     "params_problem",
     "range_problem",
     "type_problem",
@@ -486,3 +487,38 @@ def index_problem(idx: float, role: str, variable: Variable, allow_hedges: bool)
             f"(it has {len(variable.terms)} sets)"
         )
     return None
+
+
+#: Kinds whose parameters MATLAB documents as ordered (``a <= b <= c [<= d]``).
+_ORDERED_KINDS = frozenset({"trimf", "trapmf"})
+
+
+def order_warnings(system: FuzzySystem) -> list[str]:
+    """Sets whose parameters are out of order: valid to every tool, but almost always a typo.
+
+    MATLAB documents ``trimf [a b c]`` and ``trapmf [a b c d]`` with ``a <= b <= c
+    (<= d)``; out of order, the shape is not the triangle or trapezoid the numbers
+    suggest (``trapmf [9 2 1 0]`` is a spike at 9 and 0 everywhere else).
+
+    Example:
+        >>> from fuzzypass.fuzzy import load_system
+        >>> paper = load_system("paper")
+        >>> order_warnings(paper)
+        []
+        >>> v = paper.inputs[0]
+        >>> bad = Term("far", "trapmf", (9.0, 2.0, 1.0, 0.0))
+        >>> order_warnings(paper.with_(inputs=(Variable(v.name, v.range, (bad,)), *paper.inputs[1:])))
+        ["input 'distance', set 'far': trapmf parameters [9 2 1 0] are not in order (a <= b <= c <= d)"]
+    """
+    out = []
+    for role, variables in (("input", system.inputs), ("output", system.outputs)):
+        for v in variables:
+            for t in v.terms:
+                if t.kind in _ORDERED_KINDS and any(
+                    x > y for x, y in zip(t.params, t.params[1:], strict=False)
+                ):
+                    order = " <= ".join("abcd"[: len(t.params)])
+                    params = " ".join(f"{x:g}" for x in t.params)
+                    where = f"{role} {v.name!r}, set {t.name!r}"
+                    out.append(f"{where}: {t.kind} parameters [{params}] are not in order ({order})")
+    return out

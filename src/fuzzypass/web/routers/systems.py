@@ -40,9 +40,11 @@ def _available() -> list[str]:
     return names
 
 
-def _body(system: FuzzySystem, source: str) -> dict[str, Any]:
+def _body(request: Request, system: FuzzySystem, source: str) -> dict[str, Any]:
     body = system_json(system, source)
     body["available"] = _available()
+    model: PassModel = request.app.state.model
+    body["warnings"] = model.warnings(system)
     return body
 
 
@@ -50,7 +52,7 @@ def _body(system: FuzzySystem, source: str) -> dict[str, Any]:
 def get_system(request: Request) -> dict[str, Any]:
     """This session's system: variables with sampled curves, rules in words."""
     source, system = request.app.state.sessions.get(request.state.sid)
-    return _body(system, source)
+    return _body(request, system, source)
 
 
 @router.post("/choose")
@@ -61,7 +63,7 @@ def choose(body: ChooseRequest, request: Request) -> Any:
     except OSError:
         return JSONResponse({"detail": f"name: the {body.name!r} system is not installed"}, status_code=404)
     request.app.state.sessions.set(request.state.sid, body.name, system)
-    return _body(system, body.name)
+    return _body(request, system, body.name)
 
 
 @router.post("/upload")
@@ -77,10 +79,12 @@ async def upload(request: Request) -> Any:
     try:
         system = loads(text, source=name)
         model.check(system)
-    except (FisFormatError, SystemError_, ModelError) as exc:
+    except (FisFormatError, SystemError_) as exc:
         return JSONResponse({"detail": str(exc), "line": getattr(exc, "line", None)}, status_code=400)
+    except ModelError as exc:
+        return JSONResponse({"detail": f"{name}: {exc}", "line": None}, status_code=400)
     request.app.state.sessions.set(request.state.sid, f"uploaded: {name}", system)
-    return _body(system, f"uploaded: {name}")
+    return _body(request, system, f"uploaded: {name}")
 
 
 @router.get("/download")
