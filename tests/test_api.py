@@ -234,3 +234,11 @@ def test_item15_renamed_input_and_backwards_set_are_warned_about(client: TestCli
     assert r.status_code == 200
     assert any("[9 2 1 0] are not in order (a <= b <= c <= d)" in w for w in r.json()["warnings"])
     assert client.post("/api/system/choose", json={"name": "paper"}).json()["warnings"] == []
+
+
+def test_item12_plan_says_how_long_the_server_computed(client: TestClient) -> None:
+    r = client.post("/api/plan", json={"scenario": scene()})
+    name, _, dur = r.headers["server-timing"].partition(";dur=")
+    assert name == "plan" and 0.0 < float(dur) < 10_000.0
+    r = client.post("/api/grade_map", json={"scenario": scene(), "nx": 10, "ny": 8})
+    assert r.headers["server-timing"].startswith("grade_map;dur=")

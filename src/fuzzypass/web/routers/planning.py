@@ -7,10 +7,11 @@ Example:
 
 from __future__ import annotations
 
+import time
 from typing import Any
 
 import numpy as np
-from fastapi import APIRouter, Request
+from fastapi import APIRouter, Request, Response
 
 from fuzzypass.fuzzy import FuzzySystem, explain
 from fuzzypass.model import PassModel
@@ -67,14 +68,21 @@ def random(body: RandomRequest, request: Request) -> dict[str, Any]:
     return {"scenario": scene.to_dict(), "seed": seed}
 
 
+def _server_timing(response: Response, name: str, start: float) -> None:
+    """Say in a ``Server-Timing`` header how long the server computed (the page shows it)."""
+    response.headers["Server-Timing"] = f"{name};dur={(time.perf_counter() - start) * 1e3:.3f}"
+
+
 @router.post("/plan")
-def plan_route(body: PlanRequest, request: Request) -> dict[str, Any]:
-    """The plan of a scene with this session's system."""
+def plan_route(body: PlanRequest, request: Request, response: Response) -> dict[str, Any]:
+    """The plan of a scene with this session's system (``Server-Timing: plan;dur=<ms>``)."""
+    start = time.perf_counter()
     scene = scenario_of(body.scenario)
     source, system = _system(request)
     result = plan(
         scene, system, dynamic=body.dynamic, radii=body.radii, angles=body.angles, model=_model(request)
     )
+    _server_timing(response, "plan", start)
     out = plan_json(result)
     out["system"] = source
     return out
@@ -100,11 +108,13 @@ def pass_route(body: PassRequest, request: Request) -> dict[str, Any]:
 
 
 @router.post("/grade_map")
-def grade_map_route(body: GradeMapRequest, request: Request) -> dict[str, Any]:
-    """The grade of a pass to every cell of a grid."""
+def grade_map_route(body: GradeMapRequest, request: Request, response: Response) -> dict[str, Any]:
+    """The grade of a pass to every cell of a grid (``Server-Timing: grade_map;dur=<ms>``)."""
+    start = time.perf_counter()
     scene = scenario_of(body.scenario)
     _, system = _system(request)
     m = grade_map(scene, body.nx, body.ny, system, model=_model(request))
+    _server_timing(response, "grade_map", start)
     return {
         "x": m.x.round(6).tolist(),
         "y": m.y.round(6).tolist(),
