@@ -559,6 +559,66 @@ def test_broken_scene_link_is_reported(page: Page, server: Server) -> None:
     assert "scene link is broken" in status and "saved scene was used" in status
 
 
+# ---------------------------------------------------------------- issue 9
+
+SMALL_SCENE: dict[str, Any] = {
+    "field": "paper",
+    "possessor": 1,
+    "team": [{"id": 1, "x": -3.0, "y": 0.5}, {"id": 2, "x": 1.25, "y": -2.0}, {"id": 3, "x": 4.0, "y": 3.0}],
+    "opponents": [{"id": 1, "x": 0.0, "y": 0.0}, {"id": 2, "x": 5.5, "y": -1.0}],
+    "speeds": {"ball": 5.0, "robot": 1.0},
+}
+
+
+def small_scene(server: Server) -> dict[str, Any]:
+    scene = json.loads(json.dumps(SMALL_SCENE))
+    scene["speeds"] = server.post("/api/random", {"seed": 1})["scenario"]["speeds"]
+    return scene
+
+
+def centre(pg: Any, key: str) -> tuple[float, float]:
+    b = pg.locator(f"#robot-{key}").bounding_box()
+    return b["x"] + b["width"] / 2, b["y"] + b["height"] / 2
+
+
+def test_item1_overlapping_set_is_refused(page: Page, server: Server) -> None:
+    scene0 = small_scene(server)
+    pg = page.open(scene0)
+    radius = pg.evaluate("fetch('/api/model').then(r => r.json()).then(m => m.robot_radius)")
+    # dragging a robot onto another is refused with a message; the robot stays clear
+    x0, y0 = centre(pg, "rival-2")
+    x1, y1 = centre(pg, "me-3")
+    pg.mouse.move(x0, y0)
+    pg.mouse.down()
+    for i in range(1, 11):
+        pg.mouse.move(x0 + (x1 - x0) * i / 10, y0 + (y1 - y0) * i / 10)
+    pg.mouse.up()
+    page.idle()
+    status = pg.inner_text("#status")
+    assert "rival 2 not moved" in status and "overlap" in status
+    s = page.scene()
+    r2, me3 = s["opponents"][1], s["team"][2]
+    assert ((r2["x"] - me3["x"]) ** 2 + (r2["y"] - me3["y"]) ** 2) ** 0.5 >= 2 * radius - 1e-9
+    assert r2 != scene0["opponents"][1], "the drag moved it as far as it could"
+    # a rival typed onto the possessor's spot is refused beside its box
+    scene1 = page.scene()
+    pg.fill("#rival-1-x", "-3")
+    pg.fill("#rival-1-y", "0.5")
+    pg.click("#set")
+    msg = pg.inner_text("#rival-1-x-error")
+    assert "rival 1" in msg and "me 1" in msg and "overlap" in msg
+    assert pg.get_attribute("#rival-1-x", "aria-invalid") == "true"
+    assert "unchanged" in pg.inner_text("#set-status")
+    assert page.scene() == scene1
+    # two radii apart is fine
+    pg.fill("#rival-1-x", str(round(-3 + 2 * radius + 0.001, 3)))
+    pg.click("#set")
+    assert pg.inner_text("#rival-1-x-error") == ""
+    page.wait_plan_current()
+    assert page.scene()["opponents"][0]["y"] == 0.5
+    assert page.errors == []
+
+
 # ---------------------------------------------------------------- the README screenshot
 
 

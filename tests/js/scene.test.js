@@ -10,6 +10,8 @@ import {
   decodeSceneLink,
   encodeSceneLink,
   parseCoordinate,
+  overlapOf,
+  overlapText,
   parseSeed,
   sceneFromJson,
   sceneShapeProblem,
@@ -152,4 +154,26 @@ test("the link is written only when it changes", () => {
   location.hash = calls[0];
   writeLink(location, history, smallScene());
   assert.equal(calls.length, 1, "same scene: no new history entry");
+});
+
+test("overlapOf finds robots closer than two radii", async () => {
+  const r = 0.09;
+  assert.equal(overlapOf(smallScene(), r), null, "the small scene is overlap-free");
+  const s = smallScene();
+  s.opponents[0].x = s.team[0].x + 0.1;
+  s.opponents[0].y = s.team[0].y;
+  const o = overlapOf(s, r);
+  assert.deepEqual([o.a, o.b], [{ side: "team", id: 1 }, { side: "opponents", id: 1 }]);
+  assert.ok(Math.abs(o.distance - 0.1) < 1e-9);
+  assert.ok(overlapText(o, r).includes("me 1 and rival 1 would overlap"));
+  s.opponents[0].x = s.team[0].x + 2 * r;
+  assert.equal(overlapOf(s, r), null, "exactly two radii apart is fine");
+});
+
+test("overlapOf can look only at the pairs of some robots", async () => {
+  const s = smallScene();
+  s.opponents[0].x = s.team[0].x;
+  s.opponents[0].y = s.team[0].y;
+  assert.equal(overlapOf(s, 0.09, [{ side: "team", id: 2 }]), null, "me 2 overlaps nobody");
+  assert.ok(overlapOf(s, 0.09, [{ side: "opponents", id: 1 }]), "rival 1 does");
 });

@@ -185,15 +185,38 @@ export function createPositionSetting(els, onEnter) {
       els.status.textContent = `${bad} value${bad > 1 ? "s" : ""} flagged; the scene is unchanged.`;
       return null;
     }
+    return updates;
+  }
+
+  /** The values read were applied: the boxes follow the scene again. */
+  function done() {
     for (const b of boxes) {
       delete b.input.dataset.dirty;
       b.input.classList.remove("dirty");
     }
     els.status.textContent = "positions set.";
-    return updates;
   }
 
-  return { rebuild, sync, read };
+  /**
+   * Refuse the values read: flag the boxes of the given robots (the edited ones among them
+   * when there are some) with the message; the boxes keep what was typed.
+   * @param {Array<{side: string, id: number}>} robots
+   * @param {string} message
+   */
+  function refuse(robots, message) {
+    const of = (r) => boxes.filter((b) => b.side === r.side && b.id === r.id);
+    const edited = robots.filter((r) => of(r).some((b) => b.input.dataset.dirty));
+    for (const r of edited.length ? edited : robots) {
+      for (const b of of(r)) {
+        b.error.textContent = b.axis === "x" ? message : "";
+        b.input.classList.add("invalid");
+        b.input.setAttribute("aria-invalid", "true");
+      }
+    }
+    els.status.textContent = `${message}; the scene is unchanged.`;
+  }
+
+  return { rebuild, sync, read, done, refuse };
 }
 
 /**

@@ -17,7 +17,7 @@ import { attachFieldInput } from "./field-input.js";
 import { gradeRamp, loadModel } from "./model.js";
 import { renderBestPass, renderPlanHead, renderPlanRows } from "./plan-table.js";
 import { renderRuleViewer } from "./rule-viewer.js";
-import { clone, parseSeed, sceneFromJson, sceneToJson } from "./scene.js";
+import { clone, overlapOf, overlapText, parseSeed, sceneFromJson, sceneToJson } from "./scene.js";
 import { coalesced } from "./schedule.js";
 import { animationAt, outcomeText, runsOf, trailsOf } from "./simulation.js";
 import * as S from "./state.js";
@@ -76,6 +76,21 @@ function afterChange(change, source) {
 }
 
 function moveRobot(side, id, x, y, source, stamp = null) {
+  const next = clone(state.scene);
+  const q = next[side].find((p) => p.id === id);
+  if (!q) return;
+  [q.x, q.y] = S.clampToField(S.fieldOf(state), x, y);
+  const o = overlapOf(next, model.robot_radius, [{ side, id }]);
+  if (o) {
+    // refused: the robot stays where it was (a drag goes on from there once it is clear)
+    setStatus(`${S.LABEL[side]} ${id} not moved: ${overlapText(o, model.robot_radius)}.`, "error");
+    els.status.dataset.refused = "overlap";
+    return;
+  }
+  if (els.status.dataset.refused === "overlap") {
+    delete els.status.dataset.refused;
+    setStatus("");
+  }
   const change = S.moveRobot(state, side, id, x, y, source, performance.now());
   if (!change) return;
   afterChange(change, source);
@@ -326,6 +341,15 @@ async function randomPositioning() {
 function applyPositionSetting() {
   const updates = positions.read(S.fieldOf(state));
   if (updates === null) return false;
+  const next = clone(state.scene);
+  for (const [side, id, axis, v] of updates) next[side].find((p) => p.id === id)[axis] = v;
+  const moved = updates.map(([side, id]) => ({ side, id }));
+  const o = overlapOf(next, model.robot_radius, moved);
+  if (o) {
+    positions.refuse([o.a, o.b], overlapText(o, model.robot_radius));
+    return false;
+  }
+  positions.done();
   for (const [side, id, axis, v] of updates) S.robot(state, side, id)[axis] = v;
   afterChange(S.noteChange(state, "set", performance.now()), "set");
   return true;

@@ -122,3 +122,37 @@ export function parseCoordinate(text, axis, half) {
   if (Math.abs(v) > half) return { value: null, problem: `outside the field (|${axis}| ≤ ${half})` };
   return { value: v, problem: "" };
 }
+
+/**
+ * The first pair of robots closer than two robot radii (the rule of Random Positioning:
+ * every pair at least `2 * radius` apart), or null when there is none.
+ * @param {object} scene `{team, opponents}` lists of `{id, x, y}`
+ * @param {number} radius the robot radius (m), /api/model `robot_radius`
+ * @param {Array<{side: string, id: number}>|null} [only] look only at pairs with one of these robots
+ * @returns {{a: {side: string, id: number}, b: {side: string, id: number}, distance: number}|null}
+ */
+export function overlapOf(scene, radius, only = null) {
+  const picked = (r) => !only || only.some((o) => o.side === r.side && o.id === r.id);
+  const all = [];
+  for (const side of ["team", "opponents"]) for (const p of scene[side] || []) all.push({ side, id: p.id, x: +p.x, y: +p.y });
+  const min = 2 * radius;
+  for (let i = 0; i < all.length; i++) {
+    for (let j = i + 1; j < all.length; j++) {
+      if (!picked(all[i]) && !picked(all[j])) continue;
+      const d = Math.hypot(all[i].x - all[j].x, all[i].y - all[j].y);
+      if (d < min - 1e-9) return { a: { side: all[i].side, id: all[i].id }, b: { side: all[j].side, id: all[j].id }, distance: d };
+    }
+  }
+  return null;
+}
+
+/**
+ * The sentence for an overlap found by overlapOf().
+ * @param {{a: {side: string, id: number}, b: {side: string, id: number}, distance: number}} o
+ * @param {number} radius
+ * @returns {string}
+ */
+export function overlapText(o, radius) {
+  const name = (r) => `${r.side === "team" ? "me" : "rival"} ${r.id}`;
+  return `${name(o.a)} and ${name(o.b)} would overlap (${o.distance.toFixed(2)} m apart; robots must be at least ${(2 * radius).toFixed(2)} m apart)`;
+}
