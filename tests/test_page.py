@@ -619,6 +619,60 @@ def test_item1_overlapping_set_is_refused(page: Page, server: Server) -> None:
     assert page.errors == []
 
 
+def dest_badges(pg: Any) -> dict[str, Any]:
+    return pg.evaluate(
+        """() => ({
+            box: document.querySelector('#destination').value,
+            table: [...document.querySelectorAll('#pass-table tbody tr')].filter(r => r.querySelector('.dest-badge'))
+                .map(r => r.dataset.receiver),
+            field: [...document.querySelectorAll('#field .robot.dest')].map(g => g.id),
+        })"""
+    )
+
+
+def test_item2_results_of_an_older_scene_are_marked(page: Page, server: Server) -> None:
+    pg = page.open(seeded_scene(server, seed=5))
+    assert pg.inner_text("#best-stale") == "" and pg.inner_text("#rv-stale") == ""
+    pg.uncheck("#live")
+    # Random Positioning with live off: the old scene's results leave or say they are out of date
+    old_best = pg.inner_text("#best-player")
+    pg.fill("#random-seed", "8")
+    pg.click("#random-positioning")
+    pg.wait_for_function("window.fuzzypassPage.version() > 1")
+    page.idle()
+    assert "out of date — press Calculate" in pg.inner_text("#best-stale")
+    assert pg.is_visible("#best-stale")
+    assert pg.inner_text("#best-player") in ("—", old_best)
+    assert pg.locator("#pass-table tbody tr").count() == 0 or "out of date" in pg.inner_text("#table-stale")
+    assert "out of date — press Calculate" in pg.inner_text("#rv-stale") or pg.inner_text("#rv-grade") == ""
+    b = dest_badges(pg)
+    assert b["field"] == [f"robot-me-{b['box']}"]
+    assert b["table"] in ([], [b["box"]])
+    # Calculate: current again, the badges on the Destination
+    pg.click("#calculate")
+    page.wait_plan_current()
+    assert pg.inner_text("#best-stale") == "" and pg.inner_text("#table-stale") == ""
+    assert pg.inner_text("#rv-stale") == ""
+    b = dest_badges(pg)
+    assert b["table"] == [b["box"]] and b["field"] == [f"robot-me-{b['box']}"]
+    # a move with live off: the plan and the Rule Viewer say they are out of date
+    scene = page.scene()
+    rid = free_teammate(pg, scene)
+    pg.focus(f"#robot-me-{rid}")
+    pg.keyboard.press("ArrowUp")
+    assert "out of date — press Calculate" in pg.inner_text("#best-stale")
+    assert "out of date — press Calculate" in pg.inner_text("#table-stale")
+    assert "out of date" in pg.inner_text("#rv-stale")
+    assert "stale" in (pg.get_attribute("#rule-viewer", "class") or "")
+    # another Destination while out of date: the table's DEST badge follows the box
+    other = next(p["id"] for p in scene["team"] if p["id"] not in (scene["possessor"], int(b["box"])))
+    pg.select_option("#destination", str(other))
+    page.idle()
+    b = dest_badges(pg)
+    assert b["box"] == str(other) and b["table"] == [str(other)] and b["field"] == [f"robot-me-{other}"]
+    assert page.errors == []
+
+
 # ---------------------------------------------------------------- the README screenshot
 
 

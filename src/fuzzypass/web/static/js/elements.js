@@ -58,6 +58,7 @@ export function lookUpElements(doc) {
     animSpeed: byId("anim-speed"),
     best: { box: byId("best-pass"), player: byId("best-player"), point: byId("best-point"), move: byId("best-move"), grade: byId("best-grade") },
     passTable: byId("pass-table"),
+    stale: { best: byId("best-stale"), table: byId("table-stale"), rules: byId("rv-stale"), heatmap: byId("heatmap-stale") },
     position: { tables: { team: byId("ps-me").tBodies[0], opponents: byId("ps-rival").tBodies[0] }, status: byId("set-status") },
     set: byId("set"),
     ruleViewer: {

@@ -70,8 +70,10 @@ function afterChange(change, source) {
   renderScene();
   syncControls(source);
   if (els.live.checked || source === "calculate") schedulePlan();
-  else markStale();
+  else renderPlan(); // the old plan stays, marked out of date, its DEST badge on the Destination
   if (els.overlayHeatmap.checked) scheduleGradeMap();
+  if (!state.explain) renderRules(); // a new scene: the old one's pass leaves the Rule Viewer
+  renderStale();
   saveSoon(source === "drag" ? 400 : 50);
 }
 
@@ -129,6 +131,7 @@ function setDestination(id) {
   els.choosers.destination.value = String(id);
   renderPlan();
   renderScene();
+  renderStale();
   schedulePass();
   saveSoon(50);
 }
@@ -169,6 +172,7 @@ const renderPlan = timed(stats, "renderPlan", () => {
   const from = plan && plan.best ? S.robot(state, "team", plan.best.receiver) : null;
   renderBestPass(els.best, { plan, current, error: state.planError, version: state.planVersion, from });
   renderPlanRows(els.passTable, { plan, current, destination: state.destination, model, ramp });
+  renderStale();
 });
 
 const renderRules = timed(stats, "renderRuleViewer", () => {
@@ -180,6 +184,7 @@ const renderRules = timed(stats, "renderRuleViewer", () => {
     planPoint: !!e && !!S.optionOf(state, e.receiver) && isPlanCurrent(),
     onlyFiring: els.onlyFiring.checked,
   });
+  renderStale();
 });
 
 const syncControls = timed(stats, "syncControls", (source) => {
@@ -195,10 +200,20 @@ function renderSystem() {
   if (state.system) renderSystemPanel(els.system, state.system, model);
 }
 
-function markStale() {
-  els.best.box.classList.add("stale");
-  els.passTable.classList.add("stale");
-  renderOverlays();
+/** The words "out of date" on every result of an older scene (plan, Rule Viewer, heatmap). */
+function renderStale() {
+  if (!state || !state.scene) return;
+  const note = els.live.checked ? "out of date — recalculating…" : "out of date — press Calculate";
+  const failed = state.planError !== null && state.planVersion === state.version;
+  const planStale = !isPlanCurrent() && !failed;
+  els.stale.best.textContent = planStale ? note : "";
+  els.stale.table.textContent = planStale && state.plan ? note : "";
+  const rulesStale = !S.explainCurrent(state);
+  els.ruleViewer.root.classList.toggle("stale", rulesStale);
+  els.stale.rules.textContent = rulesStale ? (state.dragging ? "out of date — follows when the drag ends" : note) : "";
+  const mapStale = els.overlayHeatmap.checked && state.gradeKey !== S.gradeMapKey(state);
+  els.field.heatmap.classList.toggle("stale", mapStale);
+  els.stale.heatmap.textContent = mapStale ? "heatmap out of date — recalculating…" : "";
 }
 
 // ------------------------------------------------------------------ server calls
@@ -214,6 +229,7 @@ async function runGradeMap() {
   state.gradeMap = m;
   state.gradeKey = key;
   drawHeatmap();
+  renderStale();
 }
 
 async function runPlan() {
@@ -275,10 +291,12 @@ async function runPass() {
     return;
   }
   const dest = state.destination;
+  const v = state.version;
   const opt = isPlanCurrent() ? S.optionOf(state, dest) : null;
   const body = { scenario: clone(state.scene), receiver: dest };
   if (opt) body.pass_point = opt.pass_point;
   state.explain = await api("/api/pass", body);
+  state.explainVersion = v;
   renderRules();
 }
 
@@ -455,6 +473,7 @@ function setupFieldInput() {
     move: moveRobot,
     release: () => {
       state.dragging = null;
+      renderStale();
       if (state.passAfterDrag) {
         state.passAfterDrag = false;
         schedulePass();
@@ -537,6 +556,7 @@ function wire() {
   });
   els.live.addEventListener("change", () => {
     if (els.live.checked) schedulePlan();
+    renderStale();
   });
   els.dynamic.addEventListener("change", () => {
     S.invalidatePlan(state);
@@ -570,6 +590,7 @@ function wire() {
   els.overlayHeatmap.addEventListener("change", () => {
     if (els.overlayHeatmap.checked) scheduleGradeMap();
     drawHeatmap();
+    renderStale();
     saveSoon(50);
   });
   els.onlyFiring.addEventListener("change", renderRules);

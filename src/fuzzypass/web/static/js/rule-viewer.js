@@ -28,7 +28,16 @@ export function passInputName(model, passInputs, variable, i) {
  *   of /api/pass; `planPoint` whether its pass point is the current plan's
  */
 export function renderRuleViewer(els, { explain: e, system: sys, model, planPoint, onlyFiring }) {
-  if (!e || !sys) return;
+  if (!e || !sys) {
+    // nothing for this scene: no pass of an older one stays on screen
+    els.subject.textContent = "";
+    els.inputs.replaceChildren();
+    els.output.replaceChildren();
+    els.grade.textContent = "";
+    els.rules.tBodies[0].replaceChildren();
+    delete els.root.dataset.grade;
+    return;
+  }
   const x = e.explain;
   const k = model.grade.output || 0;
   const out = sys.outputs[k] || sys.outputs[0];

@@ -35,6 +35,7 @@ export function createState(model) {
     renderedVersion: -1, // the newest scene version a plan was accepted for
     planError: null,
     explain: null,
+    explainVersion: -1, // the scene version the Rule Viewer's pass is for
     gradeMap: null,
     gradeKey: null,
     system: null,
@@ -288,6 +289,15 @@ export function installScene(state, scene, { source, now, destination = null }) 
  */
 export function planCurrent(state) {
   return state.plan !== null && state.planVersion === state.version;
+}
+
+/**
+ * Is the Rule Viewer's pass the one of the current scene and Destination?
+ * @param {object} state
+ * @returns {boolean}
+ */
+export function explainCurrent(state) {
+  return !!state.explain && state.explainVersion === state.version && state.explain.receiver === state.destination;
 }
 
 /**
