@@ -673,6 +673,48 @@ def test_item2_results_of_an_older_scene_are_marked(page: Page, server: Server) 
     assert page.errors == []
 
 
+def send_and_wait(pg: Any, which: str = "#send-dest") -> str:
+    pg.evaluate("delete document.querySelector('#outcome').dataset.outcome")
+    pg.click(which)
+    pg.wait_for_function(
+        "['completed', 'intercepted', 'out'].includes(document.querySelector('#outcome').dataset.outcome)",
+        timeout=20000,
+    )
+    return str(pg.inner_text("#outcome"))
+
+
+def test_item3_empty_kick_sigma_means_the_default(page: Page, server: Server) -> None:
+    scene0 = seeded_scene(server, seed=5)
+    pg = page.open(scene0)
+    sigma = pg.evaluate("fetch('/api/model').then(r => r.json()).then(m => m.kick_sigma_deg)")
+    assert sigma > 0
+    pg.click("summary")
+    pg.select_option("#anim-speed", "2")
+    pg.fill("#sim-seed", "42")
+    pg.fill("#kick-sigma", "")
+    dest = int(pg.input_value("#destination"))
+    plan = server.post("/api/plan", {"scenario": scene0})
+    opt = next(o for o in plan["options"] if o["receiver"] == dest)
+    text = send_and_wait(pg)
+    sim = server.post(
+        "/api/simulate",
+        {"scenario": scene0, "receiver": dest, "pass_point": opt["pass_point"], "seed": 42},
+    )
+    assert f"kick error {fmt(sim['kick_error_deg'])}°" in text
+    assert abs(sim["kick_error_deg"]) > 0.005
+    assert f"(σ {fmt(sigma)}°, the default)" in text
+    # a typed σ is said too; a bad one is refused beside its box
+    page.idle()
+    pg.fill("#kick-sigma", "abc")
+    pg.click("#send-dest")
+    assert "not a number" in pg.inner_text("#kick-sigma-error")
+    assert "nothing was sent" in pg.inner_text("#outcome")
+    pg.fill("#kick-sigma", "0")
+    text = send_and_wait(pg)
+    assert "(σ 0.00°)" in text and pg.inner_text("#kick-sigma-error") == ""
+    assert page.errors == []
+
+
 # ---------------------------------------------------------------- the README screenshot
 
 

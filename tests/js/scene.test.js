@@ -12,6 +12,7 @@ import {
   parseCoordinate,
   overlapOf,
   overlapText,
+  parseKickSigma,
   parseSeed,
   sceneFromJson,
   sceneShapeProblem,
@@ -176,4 +177,14 @@ test("overlapOf can look only at the pairs of some robots", async () => {
   s.opponents[0].y = s.team[0].y;
   assert.equal(overlapOf(s, 0.09, [{ side: "team", id: 2 }]), null, "me 2 overlaps nobody");
   assert.ok(overlapOf(s, 0.09, [{ side: "opponents", id: 1 }]), "rival 1 does");
+});
+
+test("an empty kick error box means the model's default", () => {
+  assert.deepEqual(parseKickSigma("", 2), { value: 2, defaulted: true, problem: "" });
+  assert.deepEqual(parseKickSigma("  ", 2.5), { value: 2.5, defaulted: true, problem: "" });
+  assert.deepEqual(parseKickSigma("0", 2), { value: 0, defaulted: false, problem: "" });
+  assert.deepEqual(parseKickSigma("1,5", 2), { value: 1.5, defaulted: false, problem: "" });
+  assert.ok(parseKickSigma("abc", 2).problem.includes("not a number"));
+  assert.ok(parseKickSigma("-1", 2).problem.includes("0 to 45"));
+  assert.ok(parseKickSigma("46", 2).problem.includes("0 to 45"));
 });

@@ -122,3 +122,9 @@ test("the outcome sentence", () => {
   assert.ok(outcomeText({ ...base, outcome: "intercepted", interceptor: 2 }).startsWith("intercepted by rival 2 at"));
   assert.ok(outcomeText({ ...base, outcome: "out" }).startsWith("out: the ball left the field"));
 });
+
+test("the outcome sentence says which kick error σ was used", () => {
+  const res = { point: [1, -2], time: 1.5, kick_error_deg: 0.5, seed: 7, outcome: "out" };
+  assert.ok(outcomeText(res, { value: 2, defaulted: true }).endsWith("kick error 0.50° (σ 2.00°, the default), seed 7"));
+  assert.ok(outcomeText(res, { value: 0, defaulted: false }).endsWith("kick error 0.50° (σ 0.00°), seed 7"));
+});

@@ -55,6 +55,7 @@ export function lookUpElements(doc) {
     sendBest: byId("send-best"),
     simSeed: byId("sim-seed"),
     kickSigma: byId("kick-sigma"),
+    kickSigmaError: byId("kick-sigma-error"),
     animSpeed: byId("anim-speed"),
     best: { box: byId("best-pass"), player: byId("best-player"), point: byId("best-point"), move: byId("best-move"), grade: byId("best-grade") },
     passTable: byId("pass-table"),

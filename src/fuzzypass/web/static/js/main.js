@@ -17,7 +17,7 @@ import { attachFieldInput } from "./field-input.js";
 import { gradeRamp, loadModel } from "./model.js";
 import { renderBestPass, renderPlanHead, renderPlanRows } from "./plan-table.js";
 import { renderRuleViewer } from "./rule-viewer.js";
-import { clone, overlapOf, overlapText, parseSeed, sceneFromJson, sceneToJson } from "./scene.js";
+import { clone, overlapOf, overlapText, parseKickSigma, parseSeed, sceneFromJson, sceneToJson } from "./scene.js";
 import { coalesced } from "./schedule.js";
 import { animationAt, outcomeText, runsOf, trailsOf } from "./simulation.js";
 import * as S from "./state.js";
@@ -406,8 +406,14 @@ async function send(which) {
     out.textContent = e.message;
     return;
   }
-  const sigma = Number(els.kickSigma.value);
-  const body = { scenario: clone(state.scene), receiver, kick_sigma_deg: Number.isFinite(sigma) ? sigma : model.kick_sigma_deg };
+  const sigma = parseKickSigma(els.kickSigma.value, model.kick_sigma_deg);
+  els.kickSigmaError.textContent = sigma.problem;
+  els.kickSigma.setAttribute("aria-invalid", sigma.problem ? "true" : "false");
+  if (sigma.problem) {
+    out.textContent = `${sigma.problem}; nothing was sent.`;
+    return;
+  }
+  const body = { scenario: clone(state.scene), receiver, kick_sigma_deg: sigma.value };
   if (passPoint) body.pass_point = passPoint;
   if (seed !== undefined) body.seed = seed;
   let res;
@@ -420,7 +426,7 @@ async function send(which) {
   out.textContent = `sending to me ${receiver}…`;
   out.dataset.outcome = "running";
   await animate(res);
-  out.textContent = outcomeText(res);
+  out.textContent = outcomeText(res, sigma);
   out.dataset.outcome = res.outcome;
   out.dataset.seed = String(res.seed);
   state.trails = trailsOf(res, state.anim.positions);

@@ -156,3 +156,18 @@ export function overlapText(o, radius) {
   const name = (r) => `${r.side === "team" ? "me" : "rival"} ${r.id}`;
   return `${name(o.a)} and ${name(o.b)} would overlap (${o.distance.toFixed(2)} m apart; robots must be at least ${(2 * radius).toFixed(2)} m apart)`;
 }
+
+/**
+ * Parse the kick error σ box (degrees): empty means the model's default.
+ * @param {string} text
+ * @param {number} fallback the model's `kick_sigma_deg`
+ * @returns {{value: number, defaulted: boolean, problem: ""} | {value: null, defaulted: false, problem: string}}
+ */
+export function parseKickSigma(text, fallback) {
+  const t = String(text).trim().replace(",", ".");
+  if (t === "") return { value: fallback, defaulted: true, problem: "" };
+  const v = Number(t);
+  if (!Number.isFinite(v)) return { value: null, defaulted: false, problem: "kick error σ: not a number" };
+  if (v < 0 || v > 45) return { value: null, defaulted: false, problem: "kick error σ: must be from 0 to 45°" };
+  return { value: v, defaulted: false, problem: "" };
+}

@@ -51,13 +51,15 @@ export function trailsOf(res, positions) {
 /**
  * The sentence of the outcome.
  * @param {object} res
+ * @param {{value: number, defaulted: boolean}|null} [sigma] the kick error σ that was sent (said when given)
  * @returns {string}
  */
-export function outcomeText(res) {
+export function outcomeText(res, sigma = null) {
   const where = fmtPoint(res.point);
   let text;
   if (res.outcome === "completed") text = `completed: me ${res.receiver} received the ball at ${where} after ${fmt(res.time)} s`;
   else if (res.outcome === "intercepted") text = `intercepted by rival ${res.interceptor} at ${where} after ${fmt(res.time)} s`;
   else text = `out: the ball left the field at ${where} after ${fmt(res.time)} s`;
-  return `${text} — kick error ${fmt(res.kick_error_deg)}°, seed ${res.seed}`;
+  const used = sigma ? ` (σ ${fmt(sigma.value)}°${sigma.defaulted ? ", the default" : ""})` : "";
+  return `${text} — kick error ${fmt(res.kick_error_deg)}°${used}, seed ${res.seed}`;
 }
