@@ -715,6 +715,62 @@ def test_item3_empty_kick_sigma_means_the_default(page: Page, server: Server) ->
     assert page.errors == []
 
 
+def test_item5_a_pass_keeps_the_runners_and_can_be_undone(page: Page, server: Server) -> None:
+    scene0 = seeded_scene(server, seed=1)
+    pg = page.open(scene0)
+    plan = server.post("/api/plan", {"scenario": scene0})
+    best = plan["best"]
+    sim = server.post(
+        "/api/simulate",
+        {
+            "scenario": scene0,
+            "receiver": best["receiver"],
+            "pass_point": best["pass_point"],
+            "seed": 1,
+            "kick_sigma_deg": 0,
+        },
+    )
+    assert sim["outcome"] == "completed"
+    assert pg.is_disabled("#undo-pass")
+    pg.click("summary")
+    pg.select_option("#anim-speed", "2")
+    pg.fill("#sim-seed", "1")
+    pg.fill("#kick-sigma", "0")
+    send_and_wait(pg, "#send-best")
+    page.idle()
+    scene1 = page.scene()
+    speed = scene0["speeds"]["robot"]
+    for r in sim["runs"]:
+        side = scene1[r["side"]]
+        q = next(p for p in side if p["id"] == r["id"])
+        dx, dy = r["target"][0] - r["start"][0], r["target"][1] - r["start"][1]
+        d = (dx * dx + dy * dy) ** 0.5
+        s = min(d, speed * sim["time"])
+        want = [r["start"][0] + dx / d * s, r["start"][1] + dy / d * s] if d > 0 else r["start"]
+        if r["side"] == "team" and r["id"] == best["receiver"]:
+            want = sim["point"]
+        assert abs(q["x"] - want[0]) < 2e-3 and abs(q["y"] - want[1]) < 2e-3, (r, q, want)
+    moved_rivals = [p for p, p0 in zip(scene1["opponents"], scene0["opponents"], strict=True) if p != p0]
+    assert moved_rivals, "the rivals stay where they ran to"
+    assert scene1["possessor"] == best["receiver"]
+    # the stored scene follows what is shown
+    pg.wait_for_function(
+        "location.hash === '#scene=' + encodeURIComponent(JSON.stringify(window.fuzzypassPage.scene()))"
+    )
+    # Undo pass: the scene before the kick, once
+    assert pg.is_enabled("#undo-pass")
+    pg.click("#undo-pass")
+    page.idle()
+    assert page.scene() == scene0
+    assert pg.is_disabled("#undo-pass")
+    assert "undone" in pg.inner_text("#outcome")
+    pg.wait_for_function(
+        "location.hash === '#scene=' + encodeURIComponent(JSON.stringify(window.fuzzypassPage.scene()))"
+    )
+    page.wait_plan_current()
+    assert page.errors == []
+
+
 # ---------------------------------------------------------------- the README screenshot
 
 

@@ -211,3 +211,36 @@ test("the grade map depends on the possessor and the opponents, not on teammates
   state.systemVersion += 1;
   assert.notEqual(S.gradeMapKey(state), k1);
 });
+
+test("a completed pass leaves the runners where they ran to, and can be undone once", async () => {
+  const state = await fresh();
+  const scene0 = JSON.parse(JSON.stringify(state.scene));
+  const res = {
+    outcome: "completed",
+    receiver: 3,
+    point: [3.5, 2.5],
+    runs: [
+      { side: "team", id: 3, start: [4, 3], target: [3.5, 2.5] },
+      { side: "opponents", id: 2, start: [5.5, -1], target: [4, 1] },
+    ],
+  };
+  const positions = new Map([
+    ["me-3", [3.5, 2.5]],
+    ["rival-2", [4.8, 0.2]],
+  ]);
+  assert.equal(S.canUndoPass(state), false);
+  assert.ok(S.applySimulation(state, res, 7, positions));
+  assert.deepEqual(S.robot(state, "opponents", 2), { id: 2, x: 4.8, y: 0.2 }, "the rival stays where it ran to");
+  assert.deepEqual(S.robot(state, "team", 3), { id: 3, x: 3.5, y: 2.5 });
+  assert.deepEqual(S.robot(state, "opponents", 1), scene0.opponents[0], "a robot that did not run stays");
+  assert.equal(S.canUndoPass(state), true);
+  const v = state.version;
+  assert.ok(S.undoPass(state, 8));
+  assert.deepEqual(state.scene, scene0, "the scene before the kick");
+  assert.ok(state.version > v);
+  assert.equal(S.canUndoPass(state), false, "one level");
+  assert.equal(S.undoPass(state, 9), null);
+  S.applySimulation(state, res, 10, positions);
+  S.installScene(state, scene0, { source: "random", now: 11 });
+  assert.equal(S.canUndoPass(state), false, "a new scene forgets the pass");
+});

@@ -53,6 +53,7 @@ export function lookUpElements(doc) {
     timing: byId("timing"),
     sendDest: byId("send-dest"),
     sendBest: byId("send-best"),
+    undoPass: byId("undo-pass"),
     simSeed: byId("sim-seed"),
     kickSigma: byId("kick-sigma"),
     kickSigmaError: byId("kick-sigma-error"),

@@ -110,6 +110,7 @@ function setScene(scene, source, destination = null) {
     controls.chooseIfPresent(els.players, String(Math.max(state.scene.team.length, state.scene.opponents.length)));
   }
   afterChange(change, source);
+  syncUndo();
 }
 
 function rebuildStructure() {
@@ -429,13 +430,30 @@ async function send(which) {
   out.textContent = outcomeText(res, sigma);
   out.dataset.outcome = res.outcome;
   out.dataset.seed = String(res.seed);
-  state.trails = trailsOf(res, state.anim.positions);
+  const positions = state.anim.positions;
+  state.trails = trailsOf(res, positions);
   state.anim = null;
   state.animating = false;
   controls.setBusy(busyControls(), document.body, false);
-  const change = S.applySimulation(state, res, performance.now());
+  const change = S.applySimulation(state, res, performance.now(), positions);
   if (change) afterChange(change, "sim");
   else renderScene();
+  syncUndo();
+}
+
+/** The Undo pass button: enabled when there is a pass to undo. */
+function syncUndo() {
+  els.undoPass.disabled = state.animating || !S.canUndoPass(state);
+}
+
+function undoPass() {
+  if (state.animating) return;
+  const change = S.undoPass(state, performance.now());
+  if (!change) return;
+  els.outcome.textContent = "pass undone: the scene is as it was before the kick.";
+  delete els.outcome.dataset.outcome;
+  afterChange(change, "undo");
+  syncUndo();
 }
 
 function animate(res) {
@@ -444,6 +462,7 @@ function animate(res) {
   const runs = runsOf(res);
   state.animating = true;
   controls.setBusy(busyControls(), document.body, true);
+  syncUndo();
   const step = (t) => {
     state.anim = animationAt(res, runs, t, vp);
     state.trails = { start: res.start, ball: state.anim.ball, outcome: "completed", runs: [] };
@@ -570,6 +589,7 @@ function wire() {
   });
   els.sendDest.addEventListener("click", () => send("dest"));
   els.sendBest.addEventListener("click", () => send("best"));
+  els.undoPass.addEventListener("click", undoPass);
   els.set.addEventListener("click", applyPositionSetting);
   els.choosers.sliderPlayer.addEventListener("change", (ev) => {
     const [label, id] = ev.target.value.split("-");

@@ -43,6 +43,7 @@ export function createState(model) {
     animating: false,
     anim: null, // {positions: Map key -> [x, y], ball: [x, y]}
     trails: null,
+    beforePass: null, // {scene, destination} before the last pass that moved robots (one undo level)
     dragging: null,
     passAfterDrag: false,
     pendingMoves: [], // drag moves not yet answered by a rendered plan: {v, t}
@@ -269,6 +270,7 @@ export function neighbour(state, step) {
  */
 export function installScene(state, scene, { source, now, destination = null }) {
   const s = clone(scene);
+  state.beforePass = null;
   if (!s.speeds) s.speeds = { ball: state.model.speeds.ball, robot: state.model.speeds.robot };
   state.scene = s;
   state.destination = destination;
@@ -365,17 +367,52 @@ export function gradeMapKey(state) {
 }
 
 /**
- * After a simulated pass: a completed pass puts the receiver where it got the ball, with it.
+ * After a simulated pass: a completed pass leaves everyone where the pass left them (the
+ * receiver where it got the ball, with it; every other runner where it ran to). The scene
+ * before the kick is kept for undoPass().
  * @param {object} state
  * @param {object} res the body of /api/simulate
  * @param {number} now
+ * @param {Map<string, number[]>|null} [positions] the runners' last positions (keyOf keys), as animated
  * @returns {{version: number, structureChanged: boolean}|null} null when the scene stays
  */
-export function applySimulation(state, res, now) {
+export function applySimulation(state, res, now, positions = null) {
   if (res.outcome !== "completed") return null;
   const p = robot(state, "team", res.receiver);
   if (!p) return null;
-  [p.x, p.y] = clampToField(fieldOf(state), res.point[0], res.point[1]);
+  state.beforePass = { scene: clone(state.scene), destination: state.destination };
+  const dims = fieldOf(state);
+  for (const r of res.runs || []) {
+    const q = robot(state, r.side, r.id);
+    const end = positions ? positions.get(keyOf(r.side, r.id)) : null;
+    if (q && end) [q.x, q.y] = clampToField(dims, end[0], end[1]);
+  }
+  [p.x, p.y] = clampToField(dims, res.point[0], res.point[1]);
   state.scene.possessor = res.receiver;
   return noteChange(state, "sim", now);
+}
+
+/**
+ * Is there a pass to undo?
+ * @param {object} state
+ * @returns {boolean}
+ */
+export function canUndoPass(state) {
+  return state.beforePass !== null;
+}
+
+/**
+ * Put the scene back as it was before the last completed pass (one level).
+ * @param {object} state
+ * @param {number} now
+ * @returns {{version: number, structureChanged: boolean}|null} null when there is nothing to undo
+ */
+export function undoPass(state, now) {
+  const b = state.beforePass;
+  if (!b) return null;
+  state.beforePass = null;
+  state.scene = clone(b.scene);
+  state.destination = b.destination;
+  state.destinationAuto = false;
+  return noteChange(state, "undo", now);
 }
