@@ -771,6 +771,44 @@ def test_item5_a_pass_keeps_the_runners_and_can_be_undone(page: Page, server: Se
     assert page.errors == []
 
 
+def test_item6_upload_updates_seed_label_and_field_box(page: Page, server: Server) -> None:
+    pg = page.open()
+    pg.select_option("#preset", "ssl-b")
+    pg.fill("#random-seed", "7")
+    pg.click("#random-positioning")
+    pg.wait_for_function("window.fuzzypassPage.scene().field === 'ssl-b'")
+    assert pg.inner_text("#random-seed-used") == "seed 7"
+    scene1 = seeded_scene(server, seed=22, preset="paper")
+    pg.set_input_files(
+        "#scene-upload",
+        files=[{"name": "a.json", "mimeType": "application/json", "buffer": json.dumps(scene1).encode()}],
+    )
+    pg.wait_for_function("window.fuzzypassPage.scene().field === 'paper'")
+    assert pg.inner_text("#random-seed-used") == "uploaded scene"
+    assert pg.input_value("#preset") == "paper"
+    # a custom field: the field box names it; Random Positioning asks for a preset
+    custom = dict(small_scene(server), field={"length": 12, "width": 7, "goal_width": 1.2})
+    pg.set_input_files(
+        "#scene-upload",
+        files=[{"name": "b.json", "mimeType": "application/json", "buffer": json.dumps(custom).encode()}],
+    )
+    pg.wait_for_function("typeof window.fuzzypassPage.scene().field === 'object'")
+    assert pg.input_value("#preset") == ""
+    assert "12 × 7" in pg.locator("#preset option:checked").inner_text()
+    assert pg.inner_text("#random-seed-used") == "uploaded scene"
+    v = pg.evaluate("window.fuzzypassPage.version()")
+    pg.click("#random-positioning")
+    assert "choose a preset field" in pg.inner_text("#preset-error")
+    assert pg.evaluate("window.fuzzypassPage.version()") == v
+    pg.select_option("#preset", "paper")
+    assert pg.inner_text("#preset-error") == ""
+    pg.click("#random-positioning")
+    pg.wait_for_function("window.fuzzypassPage.scene().field === 'paper'")
+    assert pg.locator("#preset option[data-scene-field]").count() == 0 or pg.input_value("#preset") == "paper"
+    assert pg.inner_text("#random-seed-used").startswith("seed ")
+    assert page.errors == []
+
+
 # ---------------------------------------------------------------- the README screenshot
 
 

@@ -19,6 +19,28 @@ export function renderPresetChoice(select, model) {
 }
 
 /**
+ * Show a scene's field in the preset chooser: its preset, or an extra option for a custom field
+ * (value "", removed again when a preset scene comes).
+ * @param {HTMLSelectElement} select
+ * @param {object} model
+ * @param {string|object|undefined} field the scene's `field`
+ * @returns {string|null} the preset shown, or null for a custom field
+ */
+export function showSceneField(select, model, field) {
+  for (const o of [...select.options]) if (o.dataset.sceneField) o.remove();
+  const name = field === undefined || field === null ? model.default_preset : field;
+  if (typeof name === "string" && model.presets[name]) {
+    select.value = name;
+    return name;
+  }
+  const label = typeof name === "object" ? `the scene's field ${tick(+name.length)} × ${tick(+name.width)}` : "the scene's field";
+  const opt = el("option", { value: "", "data-scene-field": "1" }, label);
+  select.appendChild(opt);
+  select.value = "";
+  return null;
+}
+
+/**
  * Fill the players-per-side chooser for a preset: the model's minimum to the preset's maximum.
  * @param {HTMLSelectElement} select
  * @param {object} model

@@ -103,12 +103,12 @@ function moveRobot(side, id, x, y, source, stamp = null) {
 /** Install a new scene (random, upload, saved). */
 function setScene(scene, source, destination = null) {
   const change = S.installScene(state, scene, { source, now: performance.now(), destination });
-  const preset = S.presetOf(state);
-  if (preset) {
-    els.preset.value = preset;
-    controls.renderPlayersChoice(els.players, model, preset, false);
-    controls.chooseIfPresent(els.players, String(Math.max(state.scene.team.length, state.scene.opponents.length)));
-  }
+  const preset = controls.showSceneField(els.preset, model, state.scene.field);
+  els.presetError.textContent = "";
+  controls.renderPlayersChoice(els.players, model, preset || model.default_preset, false);
+  controls.chooseIfPresent(els.players, String(Math.max(state.scene.team.length, state.scene.opponents.length)));
+  if (source === "upload") els.randomSeedUsed.textContent = "uploaded scene";
+  else if (source === "restore") els.randomSeedUsed.textContent = "saved scene";
   afterChange(change, source);
   syncUndo();
 }
@@ -336,6 +336,11 @@ async function uploadFis(file) {
 }
 
 async function randomPositioning() {
+  els.presetError.textContent = "";
+  if (!els.preset.value) {
+    els.presetError.textContent = "choose a preset field: Random Positioning draws on presets only";
+    return;
+  }
   let seed;
   try {
     seed = parseSeed(els.randomSeed.value);
@@ -569,7 +574,10 @@ async function uploadScene(file) {
 // ------------------------------------------------------------------ wiring
 
 function wire() {
-  els.preset.addEventListener("change", () => controls.renderPlayersChoice(els.players, model, els.preset.value, false));
+  els.preset.addEventListener("change", () => {
+    els.presetError.textContent = "";
+    controls.renderPlayersChoice(els.players, model, els.preset.value || model.default_preset, false);
+  });
   els.randomPositioning.addEventListener("click", randomPositioning);
   els.choosers.possessor.addEventListener("change", (ev) => {
     afterChange(S.setPossessor(state, Number(ev.target.value), performance.now()), "possessor");
