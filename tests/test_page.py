@@ -809,6 +809,44 @@ def test_item6_upload_updates_seed_label_and_field_box(page: Page, server: Serve
     assert page.errors == []
 
 
+def test_item13_seed_errors_beside_their_box(page: Page, server: Server) -> None:
+    pg = page.open(seeded_scene(server, seed=5))
+    v = pg.evaluate("window.fuzzypassPage.version()")
+    cases = [
+        ("-1", "must be 0 or more"),
+        ("4.5", "must be a whole number"),
+        ("abc", "must be a whole number"),
+        ("12345678901234567890", "must be at most 9223372036854775807"),
+    ]
+    for text, words in cases:
+        pg.fill("#random-seed", text)
+        pg.click("#random-positioning")
+        assert words in pg.inner_text("#random-seed-error"), text
+        assert pg.get_attribute("#random-seed", "aria-invalid") == "true"
+        assert pg.inner_text("#status") == ""
+    assert "error" in (pg.get_attribute("#random-seed-error", "class") or "")
+    assert pg.evaluate("window.fuzzypassPage.version()") == v
+    pg.fill("#random-seed", "9223372036854775807")
+    pg.click("#random-positioning")
+    pg.wait_for_function("v => window.fuzzypassPage.version() > v", arg=v)
+    assert pg.inner_text("#random-seed-error") == ""
+    assert pg.inner_text("#random-seed-used") == "seed 9223372036854775807"
+    # the kick seed: beside its box, not in the outcome line
+    pg.click("summary")
+    for text, words in cases:
+        pg.fill("#sim-seed", text)
+        pg.click("#send-dest")
+        assert words in pg.inner_text("#sim-seed-error"), text
+        assert pg.inner_text("#outcome") == ""
+    color = pg.eval_on_selector("#sim-seed-error", "e => getComputedStyle(e).color")
+    assert color == pg.eval_on_selector("#scene-error", "e => getComputedStyle(e).color")
+    pg.fill("#sim-seed", "3")
+    pg.select_option("#anim-speed", "2")
+    assert "seed 3" in send_and_wait(pg)
+    assert pg.inner_text("#sim-seed-error") == ""
+    assert page.errors == []
+
+
 # ---------------------------------------------------------------- the README screenshot
 
 

@@ -90,8 +90,13 @@ test("sceneFromJson() refuses what is not a scene", () => {
 test("seeds: empty is random, digits only", () => {
   assert.equal(parseSeed("  "), undefined);
   assert.equal(parseSeed(" 42 "), 42);
-  assert.throws(() => parseSeed("4.2"), "seed: 4.2 is not a whole number");
-  assert.throws(() => parseSeed("-1"), "not a whole number");
+  assert.throws(() => parseSeed("4.2"), "seed: must be a whole number");
+  assert.throws(() => parseSeed("abc"), "seed: must be a whole number");
+  assert.throws(() => parseSeed("-1"), "seed: must be 0 or more");
+  assert.equal(parseSeed("9223372036854775807"), "9223372036854775807", "too big for a number: the digits");
+  assert.equal(parseSeed("9007199254740991"), 9007199254740991);
+  assert.throws(() => parseSeed("9223372036854775808"), "seed: must be at most 9223372036854775807");
+  assert.throws(() => parseSeed("12345678901234567890"), "seed: must be at most 9223372036854775807");
 });
 
 test("coordinates: unicode minus and decimal comma, flagged when wrong", () => {

@@ -341,24 +341,36 @@ async function randomPositioning() {
     els.presetError.textContent = "choose a preset field: Random Positioning draws on presets only";
     return;
   }
-  let seed;
-  try {
-    seed = parseSeed(els.randomSeed.value);
-  } catch (e) {
-    setStatus(e.message, "error");
-    return;
-  }
+  const seed = readSeed(els.randomSeed, els.randomSeedError);
+  if (seed === null) return;
   const body = { preset: els.preset.value, players: Number(els.players.value) };
   if (seed !== undefined) body.seed = seed;
   try {
     const r = await api("/api/random", body);
-    els.randomSeedUsed.textContent = `seed ${r.seed}`;
+    els.randomSeedUsed.textContent = `seed ${typeof seed === "string" ? seed : r.seed}`;
     els.outcome.textContent = "";
     delete els.outcome.dataset.outcome;
     setStatus("");
     setScene(r.scenario, "random");
   } catch (e) {
     reportError(e);
+  }
+}
+
+/**
+ * Read a seed box; a wrong seed is said beside it (in the error style).
+ * @returns {number|string|undefined|null} the seed (undefined: random), null when it is wrong
+ */
+function readSeed(input, error) {
+  try {
+    const seed = parseSeed(input.value);
+    error.textContent = "";
+    input.setAttribute("aria-invalid", "false");
+    return seed;
+  } catch (e) {
+    error.textContent = e.message;
+    input.setAttribute("aria-invalid", "true");
+    return null;
   }
 }
 
@@ -405,11 +417,10 @@ async function send(which) {
     const o = plan ? S.optionOf(state, receiver) : null;
     passPoint = o ? o.pass_point : undefined;
   }
-  let seed;
-  try {
-    seed = parseSeed(els.simSeed.value);
-  } catch (e) {
-    out.textContent = e.message;
+  const seed = readSeed(els.simSeed, els.simSeedError);
+  if (seed === null) {
+    out.textContent = "";
+    delete out.dataset.outcome;
     return;
   }
   const sigma = parseKickSigma(els.kickSigma.value, model.kick_sigma_deg);

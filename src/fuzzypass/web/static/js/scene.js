@@ -95,17 +95,28 @@ export function decodeSceneLink(hash) {
   }
 }
 
+/** The largest seed the server takes (2**63 - 1), as text. */
+export const MAX_SEED = "9223372036854775807";
+
 /**
  * Parse a seed box: empty means "random" (undefined).
  * @param {string} text
- * @returns {number|undefined}
- * @throws {Error} when it is not a whole number
+ * @returns {number|string|undefined} the seed: a number, or its digits as text when it is too
+ *   big for a JavaScript number to hold exactly (the server reads both)
+ * @throws {Error} "seed: must be a whole number", "seed: must be 0 or more" or
+ *   "seed: must be at most 9223372036854775807"
  */
 export function parseSeed(text) {
   const t = text.trim();
   if (!t) return undefined;
-  if (!/^\d+$/.test(t)) throw new Error(`seed: ${t} is not a whole number`);
-  return Number(t);
+  if (/^[-−]\s*\d+$/.test(t)) throw new Error(`seed: must be 0 or more (${t} is negative)`);
+  if (!/^\+?\d+$/.test(t)) throw new Error(`seed: must be a whole number (${t} is not)`);
+  const digits = t.replace(/^\+/, "").replace(/^0+(?=\d)/, "");
+  if (digits.length > MAX_SEED.length || (digits.length === MAX_SEED.length && digits > MAX_SEED)) {
+    throw new Error(`seed: must be at most ${MAX_SEED}`);
+  }
+  const n = Number(digits);
+  return Number.isSafeInteger(n) ? n : digits;
 }
 
 /**
