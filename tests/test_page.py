@@ -847,6 +847,41 @@ def test_item13_seed_errors_beside_their_box(page: Page, server: Server) -> None
     assert page.errors == []
 
 
+def test_item14_server_down_and_empty_box(page: Page, server: Server) -> None:
+    scene0 = seeded_scene(server, seed=5)
+    pg = page.open(scene0)
+    rid = next(p["id"] for p in scene0["team"] if p["id"] != scene0["possessor"])
+    # an empty box is called empty
+    pg.fill(f"#me-{rid}-x", "")
+    pg.click("#set")
+    assert pg.inner_text(f"#me-{rid}-x-error") == "empty: type a number"
+    pg.fill(f"#me-{rid}-x", str(next(p["x"] for p in scene0["team"] if p["id"] == rid)))
+    pg.click("#set")
+    page.idle()
+    # the server stops answering: the status line says so, the results are out of date
+    best = pg.inner_text("#best-player")
+    pg.route("**/api/**", lambda route: route.abort())
+    pg.focus(f"#robot-me-{rid}")
+    pg.keyboard.press("ArrowUp")
+    pg.wait_for_function("document.querySelector('#status').textContent.includes('not answering')")
+    page.idle()
+    assert pg.inner_text("#status") == "the server is not answering (is fuzzypass serve running?)"
+    assert "error" in (pg.get_attribute("#status", "class") or "")
+    assert "Failed to fetch" not in pg.inner_text("#best-pass")
+    assert pg.inner_text("#best-player") == best
+    assert "out of date" in pg.inner_text("#best-stale")
+    assert "out of date" in pg.inner_text("#table-stale")
+    assert "out of date" in pg.inner_text("#rv-stale")
+    assert not pg.evaluate("window.fuzzypassPage.planCurrent()")
+    # back again: Calculate brings the results and clears the status
+    pg.unroute("**/api/**")
+    pg.click("#calculate")
+    page.wait_plan_current()
+    assert pg.inner_text("#status") == ""
+    assert pg.inner_text("#best-stale") == ""
+    assert [e for e in page.errors if "net::ERR_FAILED" not in e] == []
+
+
 # ---------------------------------------------------------------- the README screenshot
 
 

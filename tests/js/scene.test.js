@@ -103,7 +103,8 @@ test("coordinates: unicode minus and decimal comma, flagged when wrong", () => {
   assert.deepEqual(parseCoordinate("−6,5", "x", 7.5), { value: -6.5, problem: "" });
   assert.deepEqual(parseCoordinate(" 7.5 ", "x", 7.5), { value: 7.5, problem: "" });
   assert.deepEqual(parseCoordinate("abc", "x", 7.5), { value: null, problem: "not a number" });
-  assert.deepEqual(parseCoordinate("", "y", 5), { value: null, problem: "not a number" });
+  assert.deepEqual(parseCoordinate("", "y", 5), { value: null, problem: "empty: type a number" });
+  assert.deepEqual(parseCoordinate("  ", "y", 5), { value: null, problem: "empty: type a number" });
   assert.deepEqual(parseCoordinate("99", "y", 5), { value: null, problem: "outside the field (|y| ≤ 5)" });
 });
 

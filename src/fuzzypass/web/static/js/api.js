@@ -15,6 +15,9 @@ export class ApiError extends Error {
   }
 }
 
+/** What the page says when the server does not answer at all. */
+export const NOT_ANSWERING = "the server is not answering (is fuzzypass serve running?)";
+
 /**
  * Call the API: GET without a body, POST JSON with one, POST text with `raw`.
  * @param {string} path e.g. "/api/plan"
@@ -29,8 +32,17 @@ export async function api(path, body, { raw = false } = {}) {
   else if (body !== undefined) {
     init = { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(body) };
   }
-  const r = await fetch(path, init);
-  const text = await r.text();
+  let r;
+  let text;
+  try {
+    r = await fetch(path, init);
+    text = await r.text();
+  } catch {
+    // a network failure (fetch's TypeError "Failed to fetch"): no status, no body
+    const e = new ApiError(NOT_ANSWERING, 0, null);
+    e.network = true;
+    throw e;
+  }
   let data = null;
   try {
     data = text ? JSON.parse(text) : null;

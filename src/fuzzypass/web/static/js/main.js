@@ -8,7 +8,7 @@
  * scene) and saves. window.fuzzypassPage exposes the scene and timing figures (used by the tests).
  */
 
-import { api } from "./api.js";
+import { NOT_ANSWERING, api } from "./api.js";
 import * as controls from "./controls.js";
 import { el } from "./dom.js";
 import { lookUpElements } from "./elements.js";
@@ -49,7 +49,29 @@ function setStatus(msg, kind = "") {
 function reportError(e) {
   const msg = String(e && e.message ? e.message : e);
   stats.errors.push(msg);
-  setStatus(msg, "error");
+  if (e && e.network) serverDown();
+  else setStatus(msg, "error");
+}
+
+/** The server does not answer: said in the status line; every result is marked out of date. */
+function serverDown() {
+  setStatus(NOT_ANSWERING, "error");
+  els.status.dataset.network = "1";
+  if (state && state.scene) {
+    state.offline = true;
+    renderStale();
+  }
+}
+
+/** A call was answered: a "not answering" status goes. */
+function serverUp() {
+  if (!state || !state.offline) return;
+  state.offline = false;
+  if (els.status.dataset.network) {
+    delete els.status.dataset.network;
+    setStatus("");
+  }
+  renderStale();
 }
 
 function storage() {
@@ -204,7 +226,11 @@ function renderSystem() {
 /** The words "out of date" on every result of an older scene (plan, Rule Viewer, heatmap). */
 function renderStale() {
   if (!state || !state.scene) return;
-  const note = els.live.checked ? "out of date — recalculating…" : "out of date — press Calculate";
+  const note = state.offline
+    ? "out of date — the server is not answering"
+    : els.live.checked
+      ? "out of date — recalculating…"
+      : "out of date — press Calculate";
   const failed = state.planError !== null && state.planVersion === state.version;
   const planStale = !isPlanCurrent() && !failed;
   els.stale.best.textContent = planStale ? note : "";
@@ -243,11 +269,19 @@ async function runPlan() {
   try {
     p = await api("/api/plan", { scenario: scene, dynamic: els.dynamic.checked });
   } catch (e) {
+    if (e.network) {
+      // the plan shown stays, marked out of date: it is not this scene's
+      if (state.planVersion === v) S.invalidatePlan(state);
+      serverDown();
+      renderPlan();
+      return;
+    }
     S.planFailed(state, v, e.message);
     renderPlan();
     setStatus(`Calculate: ${e.message}`, "error");
     return;
   }
+  serverUp();
   const wasAuto = state.destinationAuto;
   if (!S.acceptPlan(state, p, v)) return;
   if (wasAuto && !state.destinationAuto) els.choosers.destination.value = String(state.destination);
@@ -438,6 +472,7 @@ async function send(which) {
     res = await api("/api/simulate", body);
   } catch (e) {
     out.textContent = `send: ${e.message}`;
+    if (e.network) serverDown();
     return;
   }
   out.textContent = `sending to me ${receiver}…`;

@@ -129,7 +129,8 @@ export function parseSeed(text) {
 export function parseCoordinate(text, axis, half) {
   const t = text.trim().replace("−", "-").replace(",", ".");
   const v = Number(t);
-  if (t === "" || !Number.isFinite(v)) return { value: null, problem: "not a number" };
+  if (t === "") return { value: null, problem: "empty: type a number" };
+  if (!Number.isFinite(v)) return { value: null, problem: "not a number" };
   if (Math.abs(v) > half) return { value: null, problem: `outside the field (|${axis}| ≤ ${half})` };
   return { value: v, problem: "" };
 }

@@ -43,6 +43,7 @@ export function createState(model) {
     animating: false,
     anim: null, // {positions: Map key -> [x, y], ball: [x, y]}
     trails: null,
+    offline: false, // the server did not answer the last call
     beforePass: null, // {scene, destination} before the last pass that moved robots (one undo level)
     dragging: null,
     passAfterDrag: false,
