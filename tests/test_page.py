@@ -683,6 +683,30 @@ def send_and_wait(pg: Any, which: str = "#send-dest") -> str:
     return str(pg.inner_text("#outcome"))
 
 
+def test_item2_rule_viewer_is_marked_during_a_drag(page: Page, server: Server) -> None:
+    scene0 = seeded_scene(server, seed=3)
+    pg = page.open(scene0)
+    pg.check("#overlay-heatmap")
+    page.idle()
+    assert pg.inner_text("#rv-stale") == "" and pg.inner_text("#heatmap-stale") == ""
+    rid = free_teammate(pg, scene0)
+    cx, cy = centre(pg, f"me-{rid}")
+    pg.mouse.move(cx, cy)
+    pg.mouse.down()
+    for i in range(1, 6):
+        pg.mouse.move(cx - 10 * i, cy + 5 * i)
+    page.idle()
+    # the plan follows the drag; the Rule Viewer waits for its end, and says so
+    assert "out of date" in pg.inner_text("#rv-stale")
+    assert "stale" in (pg.get_attribute("#rule-viewer", "class") or "")
+    pg.mouse.up()
+    page.idle()
+    assert pg.inner_text("#rv-stale") == ""
+    assert "stale" not in (pg.get_attribute("#rule-viewer", "class") or "")
+    assert pg.inner_text("#heatmap-stale") == ""
+    assert page.errors == []
+
+
 def test_item3_empty_kick_sigma_means_the_default(page: Page, server: Server) -> None:
     scene0 = seeded_scene(server, seed=5)
     pg = page.open(scene0)
