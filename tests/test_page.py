@@ -559,6 +559,353 @@ def test_broken_scene_link_is_reported(page: Page, server: Server) -> None:
     assert "scene link is broken" in status and "saved scene was used" in status
 
 
+# ---------------------------------------------------------------- issue 9
+
+SMALL_SCENE: dict[str, Any] = {
+    "field": "paper",
+    "possessor": 1,
+    "team": [{"id": 1, "x": -3.0, "y": 0.5}, {"id": 2, "x": 1.25, "y": -2.0}, {"id": 3, "x": 4.0, "y": 3.0}],
+    "opponents": [{"id": 1, "x": 0.0, "y": 0.0}, {"id": 2, "x": 5.5, "y": -1.0}],
+    "speeds": {"ball": 5.0, "robot": 1.0},
+}
+
+
+def small_scene(server: Server) -> dict[str, Any]:
+    scene = json.loads(json.dumps(SMALL_SCENE))
+    scene["speeds"] = server.post("/api/random", {"seed": 1})["scenario"]["speeds"]
+    return scene
+
+
+def centre(pg: Any, key: str) -> tuple[float, float]:
+    b = pg.locator(f"#robot-{key}").bounding_box()
+    return b["x"] + b["width"] / 2, b["y"] + b["height"] / 2
+
+
+def test_item1_overlapping_set_is_refused(page: Page, server: Server) -> None:
+    scene0 = small_scene(server)
+    pg = page.open(scene0)
+    radius = pg.evaluate("fetch('/api/model').then(r => r.json()).then(m => m.robot_radius)")
+    # dragging a robot onto another is refused with a message; the robot stays clear
+    x0, y0 = centre(pg, "rival-2")
+    x1, y1 = centre(pg, "me-3")
+    pg.mouse.move(x0, y0)
+    pg.mouse.down()
+    for i in range(1, 11):
+        pg.mouse.move(x0 + (x1 - x0) * i / 10, y0 + (y1 - y0) * i / 10)
+    pg.mouse.up()
+    page.idle()
+    status = pg.inner_text("#status")
+    assert "rival 2 not moved" in status and "overlap" in status
+    s = page.scene()
+    r2, me3 = s["opponents"][1], s["team"][2]
+    assert ((r2["x"] - me3["x"]) ** 2 + (r2["y"] - me3["y"]) ** 2) ** 0.5 >= 2 * radius - 1e-9
+    assert r2 != scene0["opponents"][1], "the drag moved it as far as it could"
+    # a rival typed onto the possessor's spot is refused beside its box
+    scene1 = page.scene()
+    pg.fill("#rival-1-x", "-3")
+    pg.fill("#rival-1-y", "0.5")
+    pg.click("#set")
+    msg = pg.inner_text("#rival-1-x-error")
+    assert "rival 1" in msg and "me 1" in msg and "overlap" in msg
+    assert pg.get_attribute("#rival-1-x", "aria-invalid") == "true"
+    assert "unchanged" in pg.inner_text("#set-status")
+    assert page.scene() == scene1
+    # two radii apart is fine
+    pg.fill("#rival-1-x", str(round(-3 + 2 * radius + 0.001, 3)))
+    pg.click("#set")
+    assert pg.inner_text("#rival-1-x-error") == ""
+    page.wait_plan_current()
+    assert page.scene()["opponents"][0]["y"] == 0.5
+    assert page.errors == []
+
+
+def dest_badges(pg: Any) -> dict[str, Any]:
+    return pg.evaluate(
+        """() => ({
+            box: document.querySelector('#destination').value,
+            table: [...document.querySelectorAll('#pass-table tbody tr')].filter(r => r.querySelector('.dest-badge'))
+                .map(r => r.dataset.receiver),
+            field: [...document.querySelectorAll('#field .robot.dest')].map(g => g.id),
+        })"""
+    )
+
+
+def test_item2_results_of_an_older_scene_are_marked(page: Page, server: Server) -> None:
+    pg = page.open(seeded_scene(server, seed=5))
+    assert pg.inner_text("#best-stale") == "" and pg.inner_text("#rv-stale") == ""
+    pg.uncheck("#live")
+    # Random Positioning with live off: the old scene's results leave or say they are out of date
+    old_best = pg.inner_text("#best-player")
+    pg.fill("#random-seed", "8")
+    pg.click("#random-positioning")
+    pg.wait_for_function("window.fuzzypassPage.version() > 1")
+    page.idle()
+    assert "out of date — press Calculate" in pg.inner_text("#best-stale")
+    assert pg.is_visible("#best-stale")
+    assert pg.inner_text("#best-player") in ("—", old_best)
+    assert pg.locator("#pass-table tbody tr").count() == 0 or "out of date" in pg.inner_text("#table-stale")
+    assert "out of date — press Calculate" in pg.inner_text("#rv-stale") or pg.inner_text("#rv-grade") == ""
+    b = dest_badges(pg)
+    assert b["field"] == [f"robot-me-{b['box']}"]
+    assert b["table"] in ([], [b["box"]])
+    # Calculate: current again, the badges on the Destination
+    pg.click("#calculate")
+    page.wait_plan_current()
+    assert pg.inner_text("#best-stale") == "" and pg.inner_text("#table-stale") == ""
+    assert pg.inner_text("#rv-stale") == ""
+    b = dest_badges(pg)
+    assert b["table"] == [b["box"]] and b["field"] == [f"robot-me-{b['box']}"]
+    # a move with live off: the plan and the Rule Viewer say they are out of date
+    scene = page.scene()
+    rid = free_teammate(pg, scene)
+    pg.focus(f"#robot-me-{rid}")
+    pg.keyboard.press("ArrowUp")
+    assert "out of date — press Calculate" in pg.inner_text("#best-stale")
+    assert "out of date — press Calculate" in pg.inner_text("#table-stale")
+    assert "out of date" in pg.inner_text("#rv-stale")
+    assert "stale" in (pg.get_attribute("#rule-viewer", "class") or "")
+    # another Destination while out of date: the table's DEST badge follows the box
+    other = next(p["id"] for p in scene["team"] if p["id"] not in (scene["possessor"], int(b["box"])))
+    pg.select_option("#destination", str(other))
+    page.idle()
+    b = dest_badges(pg)
+    assert b["box"] == str(other) and b["table"] == [str(other)] and b["field"] == [f"robot-me-{other}"]
+    assert page.errors == []
+
+
+def send_and_wait(pg: Any, which: str = "#send-dest") -> str:
+    pg.evaluate("delete document.querySelector('#outcome').dataset.outcome")
+    pg.click(which)
+    pg.wait_for_function(
+        "['completed', 'intercepted', 'out'].includes(document.querySelector('#outcome').dataset.outcome)",
+        timeout=20000,
+    )
+    return str(pg.inner_text("#outcome"))
+
+
+def test_item2_rule_viewer_is_marked_during_a_drag(page: Page, server: Server) -> None:
+    scene0 = seeded_scene(server, seed=3)
+    pg = page.open(scene0)
+    pg.check("#overlay-heatmap")
+    page.idle()
+    assert pg.inner_text("#rv-stale") == "" and pg.inner_text("#heatmap-stale") == ""
+    rid = free_teammate(pg, scene0)
+    cx, cy = centre(pg, f"me-{rid}")
+    pg.mouse.move(cx, cy)
+    pg.mouse.down()
+    for i in range(1, 6):
+        pg.mouse.move(cx - 10 * i, cy + 5 * i)
+    page.idle()
+    # the plan follows the drag; the Rule Viewer waits for its end, and says so
+    assert "out of date" in pg.inner_text("#rv-stale")
+    assert "stale" in (pg.get_attribute("#rule-viewer", "class") or "")
+    pg.mouse.up()
+    page.idle()
+    assert pg.inner_text("#rv-stale") == ""
+    assert "stale" not in (pg.get_attribute("#rule-viewer", "class") or "")
+    assert pg.inner_text("#heatmap-stale") == ""
+    assert page.errors == []
+
+
+def test_item3_empty_kick_sigma_means_the_default(page: Page, server: Server) -> None:
+    scene0 = seeded_scene(server, seed=5)
+    pg = page.open(scene0)
+    sigma = pg.evaluate("fetch('/api/model').then(r => r.json()).then(m => m.kick_sigma_deg)")
+    assert sigma > 0
+    pg.click("summary")
+    pg.select_option("#anim-speed", "2")
+    pg.fill("#sim-seed", "42")
+    pg.fill("#kick-sigma", "")
+    dest = int(pg.input_value("#destination"))
+    plan = server.post("/api/plan", {"scenario": scene0})
+    opt = next(o for o in plan["options"] if o["receiver"] == dest)
+    text = send_and_wait(pg)
+    sim = server.post(
+        "/api/simulate",
+        {"scenario": scene0, "receiver": dest, "pass_point": opt["pass_point"], "seed": 42},
+    )
+    assert f"kick error {fmt(sim['kick_error_deg'])}°" in text
+    assert abs(sim["kick_error_deg"]) > 0.005
+    assert f"(σ {fmt(sigma)}°, the default)" in text
+    # a typed σ is said too; a bad one is refused beside its box
+    page.idle()
+    pg.fill("#kick-sigma", "abc")
+    pg.click("#send-dest")
+    assert "not a number" in pg.inner_text("#kick-sigma-error")
+    assert "nothing was sent" in pg.inner_text("#outcome")
+    pg.fill("#kick-sigma", "0")
+    text = send_and_wait(pg)
+    assert "(σ 0.00°)" in text and pg.inner_text("#kick-sigma-error") == ""
+    assert page.errors == []
+
+
+def test_item5_a_pass_keeps_the_runners_and_can_be_undone(page: Page, server: Server) -> None:
+    scene0 = seeded_scene(server, seed=1)
+    pg = page.open(scene0)
+    plan = server.post("/api/plan", {"scenario": scene0})
+    best = plan["best"]
+    sim = server.post(
+        "/api/simulate",
+        {
+            "scenario": scene0,
+            "receiver": best["receiver"],
+            "pass_point": best["pass_point"],
+            "seed": 1,
+            "kick_sigma_deg": 0,
+        },
+    )
+    assert sim["outcome"] == "completed"
+    assert pg.is_disabled("#undo-pass")
+    pg.click("summary")
+    pg.select_option("#anim-speed", "2")
+    pg.fill("#sim-seed", "1")
+    pg.fill("#kick-sigma", "0")
+    send_and_wait(pg, "#send-best")
+    page.idle()
+    scene1 = page.scene()
+    speed = scene0["speeds"]["robot"]
+    for r in sim["runs"]:
+        side = scene1[r["side"]]
+        q = next(p for p in side if p["id"] == r["id"])
+        dx, dy = r["target"][0] - r["start"][0], r["target"][1] - r["start"][1]
+        d = (dx * dx + dy * dy) ** 0.5
+        s = min(d, speed * sim["time"])
+        want = [r["start"][0] + dx / d * s, r["start"][1] + dy / d * s] if d > 0 else r["start"]
+        if r["side"] == "team" and r["id"] == best["receiver"]:
+            want = sim["point"]
+        assert abs(q["x"] - want[0]) < 2e-3 and abs(q["y"] - want[1]) < 2e-3, (r, q, want)
+    moved_rivals = [p for p, p0 in zip(scene1["opponents"], scene0["opponents"], strict=True) if p != p0]
+    assert moved_rivals, "the rivals stay where they ran to"
+    assert scene1["possessor"] == best["receiver"]
+    # the stored scene follows what is shown
+    pg.wait_for_function(
+        "location.hash === '#scene=' + encodeURIComponent(JSON.stringify(window.fuzzypassPage.scene()))"
+    )
+    # Undo pass: the scene before the kick, once
+    assert pg.is_enabled("#undo-pass")
+    pg.click("#undo-pass")
+    page.idle()
+    assert page.scene() == scene0
+    assert pg.is_disabled("#undo-pass")
+    assert "undone" in pg.inner_text("#outcome")
+    pg.wait_for_function(
+        "location.hash === '#scene=' + encodeURIComponent(JSON.stringify(window.fuzzypassPage.scene()))"
+    )
+    page.wait_plan_current()
+    assert page.errors == []
+
+
+def test_item6_upload_updates_seed_label_and_field_box(page: Page, server: Server) -> None:
+    pg = page.open()
+    pg.select_option("#preset", "ssl-b")
+    pg.fill("#random-seed", "7")
+    pg.click("#random-positioning")
+    pg.wait_for_function("window.fuzzypassPage.scene().field === 'ssl-b'")
+    assert pg.inner_text("#random-seed-used") == "seed 7"
+    scene1 = seeded_scene(server, seed=22, preset="paper")
+    pg.set_input_files(
+        "#scene-upload",
+        files=[{"name": "a.json", "mimeType": "application/json", "buffer": json.dumps(scene1).encode()}],
+    )
+    pg.wait_for_function("window.fuzzypassPage.scene().field === 'paper'")
+    assert pg.inner_text("#random-seed-used") == "uploaded scene"
+    assert pg.input_value("#preset") == "paper"
+    # a custom field: the field box names it; Random Positioning asks for a preset
+    custom = dict(small_scene(server), field={"length": 12, "width": 7, "goal_width": 1.2})
+    pg.set_input_files(
+        "#scene-upload",
+        files=[{"name": "b.json", "mimeType": "application/json", "buffer": json.dumps(custom).encode()}],
+    )
+    pg.wait_for_function("typeof window.fuzzypassPage.scene().field === 'object'")
+    assert pg.input_value("#preset") == ""
+    assert "12 × 7" in pg.locator("#preset option:checked").inner_text()
+    assert pg.inner_text("#random-seed-used") == "uploaded scene"
+    v = pg.evaluate("window.fuzzypassPage.version()")
+    pg.click("#random-positioning")
+    assert "choose a preset field" in pg.inner_text("#preset-error")
+    assert pg.evaluate("window.fuzzypassPage.version()") == v
+    pg.select_option("#preset", "paper")
+    assert pg.inner_text("#preset-error") == ""
+    pg.click("#random-positioning")
+    pg.wait_for_function("window.fuzzypassPage.scene().field === 'paper'")
+    assert pg.locator("#preset option[data-scene-field]").count() == 0 or pg.input_value("#preset") == "paper"
+    assert pg.inner_text("#random-seed-used").startswith("seed ")
+    assert page.errors == []
+
+
+def test_item13_seed_errors_beside_their_box(page: Page, server: Server) -> None:
+    pg = page.open(seeded_scene(server, seed=5))
+    v = pg.evaluate("window.fuzzypassPage.version()")
+    cases = [
+        ("-1", "must be 0 or more"),
+        ("4.5", "must be a whole number"),
+        ("abc", "must be a whole number"),
+        ("12345678901234567890", "must be at most 9223372036854775807"),
+    ]
+    for text, words in cases:
+        pg.fill("#random-seed", text)
+        pg.click("#random-positioning")
+        assert words in pg.inner_text("#random-seed-error"), text
+        assert pg.get_attribute("#random-seed", "aria-invalid") == "true"
+        assert pg.inner_text("#status") == ""
+    assert "error" in (pg.get_attribute("#random-seed-error", "class") or "")
+    assert pg.evaluate("window.fuzzypassPage.version()") == v
+    pg.fill("#random-seed", "9223372036854775807")
+    pg.click("#random-positioning")
+    pg.wait_for_function("v => window.fuzzypassPage.version() > v", arg=v)
+    assert pg.inner_text("#random-seed-error") == ""
+    assert pg.inner_text("#random-seed-used") == "seed 9223372036854775807"
+    # the kick seed: beside its box, not in the outcome line
+    pg.click("summary")
+    for text, words in cases:
+        pg.fill("#sim-seed", text)
+        pg.click("#send-dest")
+        assert words in pg.inner_text("#sim-seed-error"), text
+        assert pg.inner_text("#outcome") == ""
+    color = pg.eval_on_selector("#sim-seed-error", "e => getComputedStyle(e).color")
+    assert color == pg.eval_on_selector("#scene-error", "e => getComputedStyle(e).color")
+    pg.fill("#sim-seed", "3")
+    pg.select_option("#anim-speed", "2")
+    assert "seed 3" in send_and_wait(pg)
+    assert pg.inner_text("#sim-seed-error") == ""
+    assert page.errors == []
+
+
+def test_item14_server_down_and_empty_box(page: Page, server: Server) -> None:
+    scene0 = seeded_scene(server, seed=5)
+    pg = page.open(scene0)
+    rid = next(p["id"] for p in scene0["team"] if p["id"] != scene0["possessor"])
+    # an empty box is called empty
+    pg.fill(f"#me-{rid}-x", "")
+    pg.click("#set")
+    assert pg.inner_text(f"#me-{rid}-x-error") == "empty: type a number"
+    pg.fill(f"#me-{rid}-x", str(next(p["x"] for p in scene0["team"] if p["id"] == rid)))
+    pg.click("#set")
+    page.idle()
+    # the server stops answering: the status line says so, the results are out of date
+    best = pg.inner_text("#best-player")
+    pg.route("**/api/**", lambda route: route.abort())
+    pg.focus(f"#robot-me-{rid}")
+    pg.keyboard.press("ArrowUp")
+    pg.wait_for_function("document.querySelector('#status').textContent.includes('not answering')")
+    page.idle()
+    assert pg.inner_text("#status") == "the server is not answering (is fuzzypass serve running?)"
+    assert "error" in (pg.get_attribute("#status", "class") or "")
+    assert "Failed to fetch" not in pg.inner_text("#best-pass")
+    assert pg.inner_text("#best-player") == best
+    assert "out of date" in pg.inner_text("#best-stale")
+    assert "out of date" in pg.inner_text("#table-stale")
+    assert "out of date" in pg.inner_text("#rv-stale")
+    assert not pg.evaluate("window.fuzzypassPage.planCurrent()")
+    # back again: Calculate brings the results and clears the status
+    pg.unroute("**/api/**")
+    pg.click("#calculate")
+    page.wait_plan_current()
+    assert pg.inner_text("#status") == ""
+    assert pg.inner_text("#best-stale") == ""
+    assert [e for e in page.errors if "net::ERR_FAILED" not in e] == []
+
+
 # ---------------------------------------------------------------- the README screenshot
 
 

@@ -10,6 +10,9 @@ import {
   decodeSceneLink,
   encodeSceneLink,
   parseCoordinate,
+  overlapOf,
+  overlapText,
+  parseKickSigma,
   parseSeed,
   sceneFromJson,
   sceneShapeProblem,
@@ -87,15 +90,21 @@ test("sceneFromJson() refuses what is not a scene", () => {
 test("seeds: empty is random, digits only", () => {
   assert.equal(parseSeed("  "), undefined);
   assert.equal(parseSeed(" 42 "), 42);
-  assert.throws(() => parseSeed("4.2"), "seed: 4.2 is not a whole number");
-  assert.throws(() => parseSeed("-1"), "not a whole number");
+  assert.throws(() => parseSeed("4.2"), "seed: must be a whole number");
+  assert.throws(() => parseSeed("abc"), "seed: must be a whole number");
+  assert.throws(() => parseSeed("-1"), "seed: must be 0 or more");
+  assert.equal(parseSeed("9223372036854775807"), "9223372036854775807", "too big for a number: the digits");
+  assert.equal(parseSeed("9007199254740991"), 9007199254740991);
+  assert.throws(() => parseSeed("9223372036854775808"), "seed: must be at most 9223372036854775807");
+  assert.throws(() => parseSeed("12345678901234567890"), "seed: must be at most 9223372036854775807");
 });
 
 test("coordinates: unicode minus and decimal comma, flagged when wrong", () => {
   assert.deepEqual(parseCoordinate("−6,5", "x", 7.5), { value: -6.5, problem: "" });
   assert.deepEqual(parseCoordinate(" 7.5 ", "x", 7.5), { value: 7.5, problem: "" });
   assert.deepEqual(parseCoordinate("abc", "x", 7.5), { value: null, problem: "not a number" });
-  assert.deepEqual(parseCoordinate("", "y", 5), { value: null, problem: "not a number" });
+  assert.deepEqual(parseCoordinate("", "y", 5), { value: null, problem: "empty: type a number" });
+  assert.deepEqual(parseCoordinate("  ", "y", 5), { value: null, problem: "empty: type a number" });
   assert.deepEqual(parseCoordinate("99", "y", 5), { value: null, problem: "outside the field (|y| ≤ 5)" });
 });
 
@@ -152,4 +161,36 @@ test("the link is written only when it changes", () => {
   location.hash = calls[0];
   writeLink(location, history, smallScene());
   assert.equal(calls.length, 1, "same scene: no new history entry");
+});
+
+test("overlapOf finds robots closer than two radii", async () => {
+  const r = 0.09;
+  assert.equal(overlapOf(smallScene(), r), null, "the small scene is overlap-free");
+  const s = smallScene();
+  s.opponents[0].x = s.team[0].x + 0.1;
+  s.opponents[0].y = s.team[0].y;
+  const o = overlapOf(s, r);
+  assert.deepEqual([o.a, o.b], [{ side: "team", id: 1 }, { side: "opponents", id: 1 }]);
+  assert.ok(Math.abs(o.distance - 0.1) < 1e-9);
+  assert.ok(overlapText(o, r).includes("me 1 and rival 1 would overlap"));
+  s.opponents[0].x = s.team[0].x + 2 * r;
+  assert.equal(overlapOf(s, r), null, "exactly two radii apart is fine");
+});
+
+test("overlapOf can look only at the pairs of some robots", async () => {
+  const s = smallScene();
+  s.opponents[0].x = s.team[0].x;
+  s.opponents[0].y = s.team[0].y;
+  assert.equal(overlapOf(s, 0.09, [{ side: "team", id: 2 }]), null, "me 2 overlaps nobody");
+  assert.ok(overlapOf(s, 0.09, [{ side: "opponents", id: 1 }]), "rival 1 does");
+});
+
+test("an empty kick error box means the model's default", () => {
+  assert.deepEqual(parseKickSigma("", 2), { value: 2, defaulted: true, problem: "" });
+  assert.deepEqual(parseKickSigma("  ", 2.5), { value: 2.5, defaulted: true, problem: "" });
+  assert.deepEqual(parseKickSigma("0", 2), { value: 0, defaulted: false, problem: "" });
+  assert.deepEqual(parseKickSigma("1,5", 2), { value: 1.5, defaulted: false, problem: "" });
+  assert.ok(parseKickSigma("abc", 2).problem.includes("not a number"));
+  assert.ok(parseKickSigma("-1", 2).problem.includes("0 to 45"));
+  assert.ok(parseKickSigma("46", 2).problem.includes("0 to 45"));
 });

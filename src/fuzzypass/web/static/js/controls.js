@@ -19,6 +19,28 @@ export function renderPresetChoice(select, model) {
 }
 
 /**
+ * Show a scene's field in the preset chooser: its preset, or an extra option for a custom field
+ * (value "", removed again when a preset scene comes).
+ * @param {HTMLSelectElement} select
+ * @param {object} model
+ * @param {string|object|undefined} field the scene's `field`
+ * @returns {string|null} the preset shown, or null for a custom field
+ */
+export function showSceneField(select, model, field) {
+  for (const o of [...select.options]) if (o.dataset.sceneField) o.remove();
+  const name = field === undefined || field === null ? model.default_preset : field;
+  if (typeof name === "string" && model.presets[name]) {
+    select.value = name;
+    return name;
+  }
+  const label = typeof name === "object" ? `the scene's field ${tick(+name.length)} × ${tick(+name.width)}` : "the scene's field";
+  const opt = el("option", { value: "", "data-scene-field": "1" }, label);
+  select.appendChild(opt);
+  select.value = "";
+  return null;
+}
+
+/**
  * Fill the players-per-side chooser for a preset: the model's minimum to the preset's maximum.
  * @param {HTMLSelectElement} select
  * @param {object} model
@@ -185,15 +207,38 @@ export function createPositionSetting(els, onEnter) {
       els.status.textContent = `${bad} value${bad > 1 ? "s" : ""} flagged; the scene is unchanged.`;
       return null;
     }
+    return updates;
+  }
+
+  /** The values read were applied: the boxes follow the scene again. */
+  function done() {
     for (const b of boxes) {
       delete b.input.dataset.dirty;
       b.input.classList.remove("dirty");
     }
     els.status.textContent = "positions set.";
-    return updates;
   }
 
-  return { rebuild, sync, read };
+  /**
+   * Refuse the values read: flag the boxes of the given robots (the edited ones among them
+   * when there are some) with the message; the boxes keep what was typed.
+   * @param {Array<{side: string, id: number}>} robots
+   * @param {string} message
+   */
+  function refuse(robots, message) {
+    const of = (r) => boxes.filter((b) => b.side === r.side && b.id === r.id);
+    const edited = robots.filter((r) => of(r).some((b) => b.input.dataset.dirty));
+    for (const r of edited.length ? edited : robots) {
+      for (const b of of(r)) {
+        b.error.textContent = b.axis === "x" ? message : "";
+        b.input.classList.add("invalid");
+        b.input.setAttribute("aria-invalid", "true");
+      }
+    }
+    els.status.textContent = `${message}; the scene is unchanged.`;
+  }
+
+  return { rebuild, sync, read, done, refuse };
 }
 
 /**

@@ -8,7 +8,7 @@
  * scene) and saves. window.fuzzypassPage exposes the scene and timing figures (used by the tests).
  */
 
-import { api } from "./api.js";
+import { NOT_ANSWERING, api } from "./api.js";
 import * as controls from "./controls.js";
 import { el } from "./dom.js";
 import { lookUpElements } from "./elements.js";
@@ -17,7 +17,7 @@ import { attachFieldInput } from "./field-input.js";
 import { gradeRamp, loadModel } from "./model.js";
 import { renderBestPass, renderPlanHead, renderPlanRows } from "./plan-table.js";
 import { renderRuleViewer } from "./rule-viewer.js";
-import { clone, parseSeed, sceneFromJson, sceneToJson } from "./scene.js";
+import { clone, overlapOf, overlapText, parseKickSigma, parseSeed, sceneFromJson, sceneToJson } from "./scene.js";
 import { coalesced } from "./schedule.js";
 import { animationAt, outcomeText, runsOf, trailsOf } from "./simulation.js";
 import * as S from "./state.js";
@@ -49,7 +49,29 @@ function setStatus(msg, kind = "") {
 function reportError(e) {
   const msg = String(e && e.message ? e.message : e);
   stats.errors.push(msg);
-  setStatus(msg, "error");
+  if (e && e.network) serverDown();
+  else setStatus(msg, "error");
+}
+
+/** The server does not answer: said in the status line; every result is marked out of date. */
+function serverDown() {
+  setStatus(NOT_ANSWERING, "error");
+  els.status.dataset.network = "1";
+  if (state && state.scene) {
+    state.offline = true;
+    renderStale();
+  }
+}
+
+/** A call was answered: a "not answering" status goes. */
+function serverUp() {
+  if (!state || !state.offline) return;
+  state.offline = false;
+  if (els.status.dataset.network) {
+    delete els.status.dataset.network;
+    setStatus("");
+  }
+  renderStale();
 }
 
 function storage() {
@@ -70,12 +92,29 @@ function afterChange(change, source) {
   renderScene();
   syncControls(source);
   if (els.live.checked || source === "calculate") schedulePlan();
-  else markStale();
+  else renderPlan(); // the old plan stays, marked out of date, its DEST badge on the Destination
   if (els.overlayHeatmap.checked) scheduleGradeMap();
+  if (!state.explain) renderRules(); // a new scene: the old one's pass leaves the Rule Viewer
+  renderStale();
   saveSoon(source === "drag" ? 400 : 50);
 }
 
 function moveRobot(side, id, x, y, source, stamp = null) {
+  const next = clone(state.scene);
+  const q = next[side].find((p) => p.id === id);
+  if (!q) return;
+  [q.x, q.y] = S.clampToField(S.fieldOf(state), x, y);
+  const o = overlapOf(next, model.robot_radius, [{ side, id }]);
+  if (o) {
+    // refused: the robot stays where it was (a drag goes on from there once it is clear)
+    setStatus(`${S.LABEL[side]} ${id} not moved: ${overlapText(o, model.robot_radius)}.`, "error");
+    els.status.dataset.refused = "overlap";
+    return;
+  }
+  if (els.status.dataset.refused === "overlap") {
+    delete els.status.dataset.refused;
+    setStatus("");
+  }
   const change = S.moveRobot(state, side, id, x, y, source, performance.now());
   if (!change) return;
   afterChange(change, source);
@@ -86,13 +125,14 @@ function moveRobot(side, id, x, y, source, stamp = null) {
 /** Install a new scene (random, upload, saved). */
 function setScene(scene, source, destination = null) {
   const change = S.installScene(state, scene, { source, now: performance.now(), destination });
-  const preset = S.presetOf(state);
-  if (preset) {
-    els.preset.value = preset;
-    controls.renderPlayersChoice(els.players, model, preset, false);
-    controls.chooseIfPresent(els.players, String(Math.max(state.scene.team.length, state.scene.opponents.length)));
-  }
+  const preset = controls.showSceneField(els.preset, model, state.scene.field);
+  els.presetError.textContent = "";
+  controls.renderPlayersChoice(els.players, model, preset || model.default_preset, false);
+  controls.chooseIfPresent(els.players, String(Math.max(state.scene.team.length, state.scene.opponents.length)));
+  if (source === "upload") els.randomSeedUsed.textContent = "uploaded scene";
+  else if (source === "restore") els.randomSeedUsed.textContent = "saved scene";
   afterChange(change, source);
+  syncUndo();
 }
 
 function rebuildStructure() {
@@ -114,6 +154,7 @@ function setDestination(id) {
   els.choosers.destination.value = String(id);
   renderPlan();
   renderScene();
+  renderStale();
   schedulePass();
   saveSoon(50);
 }
@@ -154,6 +195,7 @@ const renderPlan = timed(stats, "renderPlan", () => {
   const from = plan && plan.best ? S.robot(state, "team", plan.best.receiver) : null;
   renderBestPass(els.best, { plan, current, error: state.planError, version: state.planVersion, from });
   renderPlanRows(els.passTable, { plan, current, destination: state.destination, model, ramp });
+  renderStale();
 });
 
 const renderRules = timed(stats, "renderRuleViewer", () => {
@@ -165,6 +207,7 @@ const renderRules = timed(stats, "renderRuleViewer", () => {
     planPoint: !!e && !!S.optionOf(state, e.receiver) && isPlanCurrent(),
     onlyFiring: els.onlyFiring.checked,
   });
+  renderStale();
 });
 
 const syncControls = timed(stats, "syncControls", (source) => {
@@ -180,10 +223,24 @@ function renderSystem() {
   if (state.system) renderSystemPanel(els.system, state.system, model);
 }
 
-function markStale() {
-  els.best.box.classList.add("stale");
-  els.passTable.classList.add("stale");
-  renderOverlays();
+/** The words "out of date" on every result of an older scene (plan, Rule Viewer, heatmap). */
+function renderStale() {
+  if (!state || !state.scene) return;
+  const note = state.offline
+    ? "out of date — the server is not answering"
+    : els.live.checked
+      ? "out of date — recalculating…"
+      : "out of date — press Calculate";
+  const failed = state.planError !== null && state.planVersion === state.version;
+  const planStale = !isPlanCurrent() && !failed;
+  els.stale.best.textContent = planStale ? note : "";
+  els.stale.table.textContent = planStale && state.plan ? note : "";
+  const rulesStale = !S.explainCurrent(state);
+  els.ruleViewer.root.classList.toggle("stale", rulesStale);
+  els.stale.rules.textContent = rulesStale ? (state.dragging ? "out of date — follows when the drag ends" : note) : "";
+  const mapStale = els.overlayHeatmap.checked && state.gradeKey !== S.gradeMapKey(state);
+  els.field.heatmap.classList.toggle("stale", mapStale);
+  els.stale.heatmap.textContent = mapStale ? "heatmap out of date — recalculating…" : "";
 }
 
 // ------------------------------------------------------------------ server calls
@@ -199,6 +256,7 @@ async function runGradeMap() {
   state.gradeMap = m;
   state.gradeKey = key;
   drawHeatmap();
+  renderStale();
 }
 
 async function runPlan() {
@@ -211,11 +269,19 @@ async function runPlan() {
   try {
     p = await api("/api/plan", { scenario: scene, dynamic: els.dynamic.checked });
   } catch (e) {
+    if (e.network) {
+      // the plan shown stays, marked out of date: it is not this scene's
+      if (state.planVersion === v) S.invalidatePlan(state);
+      serverDown();
+      renderPlan();
+      return;
+    }
     S.planFailed(state, v, e.message);
     renderPlan();
     setStatus(`Calculate: ${e.message}`, "error");
     return;
   }
+  serverUp();
   const wasAuto = state.destinationAuto;
   if (!S.acceptPlan(state, p, v)) return;
   if (wasAuto && !state.destinationAuto) els.choosers.destination.value = String(state.destination);
@@ -260,10 +326,12 @@ async function runPass() {
     return;
   }
   const dest = state.destination;
+  const v = state.version;
   const opt = isPlanCurrent() ? S.optionOf(state, dest) : null;
   const body = { scenario: clone(state.scene), receiver: dest };
   if (opt) body.pass_point = opt.pass_point;
   state.explain = await api("/api/pass", body);
+  state.explainVersion = v;
   renderRules();
 }
 
@@ -302,18 +370,18 @@ async function uploadFis(file) {
 }
 
 async function randomPositioning() {
-  let seed;
-  try {
-    seed = parseSeed(els.randomSeed.value);
-  } catch (e) {
-    setStatus(e.message, "error");
+  els.presetError.textContent = "";
+  if (!els.preset.value) {
+    els.presetError.textContent = "choose a preset field: Random Positioning draws on presets only";
     return;
   }
+  const seed = readSeed(els.randomSeed, els.randomSeedError);
+  if (seed === null) return;
   const body = { preset: els.preset.value, players: Number(els.players.value) };
   if (seed !== undefined) body.seed = seed;
   try {
     const r = await api("/api/random", body);
-    els.randomSeedUsed.textContent = `seed ${r.seed}`;
+    els.randomSeedUsed.textContent = `seed ${typeof seed === "string" ? seed : r.seed}`;
     els.outcome.textContent = "";
     delete els.outcome.dataset.outcome;
     setStatus("");
@@ -323,9 +391,35 @@ async function randomPositioning() {
   }
 }
 
+/**
+ * Read a seed box; a wrong seed is said beside it (in the error style).
+ * @returns {number|string|undefined|null} the seed (undefined: random), null when it is wrong
+ */
+function readSeed(input, error) {
+  try {
+    const seed = parseSeed(input.value);
+    error.textContent = "";
+    input.setAttribute("aria-invalid", "false");
+    return seed;
+  } catch (e) {
+    error.textContent = e.message;
+    input.setAttribute("aria-invalid", "true");
+    return null;
+  }
+}
+
 function applyPositionSetting() {
   const updates = positions.read(S.fieldOf(state));
   if (updates === null) return false;
+  const next = clone(state.scene);
+  for (const [side, id, axis, v] of updates) next[side].find((p) => p.id === id)[axis] = v;
+  const moved = updates.map(([side, id]) => ({ side, id }));
+  const o = overlapOf(next, model.robot_radius, moved);
+  if (o) {
+    positions.refuse([o.a, o.b], overlapText(o, model.robot_radius));
+    return false;
+  }
+  positions.done();
   for (const [side, id, axis, v] of updates) S.robot(state, side, id)[axis] = v;
   afterChange(S.noteChange(state, "set", performance.now()), "set");
   return true;
@@ -357,15 +451,20 @@ async function send(which) {
     const o = plan ? S.optionOf(state, receiver) : null;
     passPoint = o ? o.pass_point : undefined;
   }
-  let seed;
-  try {
-    seed = parseSeed(els.simSeed.value);
-  } catch (e) {
-    out.textContent = e.message;
+  const seed = readSeed(els.simSeed, els.simSeedError);
+  if (seed === null) {
+    out.textContent = "";
+    delete out.dataset.outcome;
     return;
   }
-  const sigma = Number(els.kickSigma.value);
-  const body = { scenario: clone(state.scene), receiver, kick_sigma_deg: Number.isFinite(sigma) ? sigma : model.kick_sigma_deg };
+  const sigma = parseKickSigma(els.kickSigma.value, model.kick_sigma_deg);
+  els.kickSigmaError.textContent = sigma.problem;
+  els.kickSigma.setAttribute("aria-invalid", sigma.problem ? "true" : "false");
+  if (sigma.problem) {
+    out.textContent = `${sigma.problem}; nothing was sent.`;
+    return;
+  }
+  const body = { scenario: clone(state.scene), receiver, kick_sigma_deg: sigma.value };
   if (passPoint) body.pass_point = passPoint;
   if (seed !== undefined) body.seed = seed;
   let res;
@@ -373,21 +472,39 @@ async function send(which) {
     res = await api("/api/simulate", body);
   } catch (e) {
     out.textContent = `send: ${e.message}`;
+    if (e.network) serverDown();
     return;
   }
   out.textContent = `sending to me ${receiver}…`;
   out.dataset.outcome = "running";
   await animate(res);
-  out.textContent = outcomeText(res);
+  out.textContent = outcomeText(res, sigma);
   out.dataset.outcome = res.outcome;
   out.dataset.seed = String(res.seed);
-  state.trails = trailsOf(res, state.anim.positions);
+  const positions = state.anim.positions;
+  state.trails = trailsOf(res, positions);
   state.anim = null;
   state.animating = false;
   controls.setBusy(busyControls(), document.body, false);
-  const change = S.applySimulation(state, res, performance.now());
+  const change = S.applySimulation(state, res, performance.now(), positions);
   if (change) afterChange(change, "sim");
   else renderScene();
+  syncUndo();
+}
+
+/** The Undo pass button: enabled when there is a pass to undo. */
+function syncUndo() {
+  els.undoPass.disabled = state.animating || !S.canUndoPass(state);
+}
+
+function undoPass() {
+  if (state.animating) return;
+  const change = S.undoPass(state, performance.now());
+  if (!change) return;
+  els.outcome.textContent = "pass undone: the scene is as it was before the kick.";
+  delete els.outcome.dataset.outcome;
+  afterChange(change, "undo");
+  syncUndo();
 }
 
 function animate(res) {
@@ -396,6 +513,7 @@ function animate(res) {
   const runs = runsOf(res);
   state.animating = true;
   controls.setBusy(busyControls(), document.body, true);
+  syncUndo();
   const step = (t) => {
     state.anim = animationAt(res, runs, t, vp);
     state.trails = { start: res.start, ball: state.anim.ball, outcome: "completed", runs: [] };
@@ -431,6 +549,7 @@ function setupFieldInput() {
     move: moveRobot,
     release: () => {
       state.dragging = null;
+      renderStale();
       if (state.passAfterDrag) {
         state.passAfterDrag = false;
         schedulePass();
@@ -501,7 +620,10 @@ async function uploadScene(file) {
 // ------------------------------------------------------------------ wiring
 
 function wire() {
-  els.preset.addEventListener("change", () => controls.renderPlayersChoice(els.players, model, els.preset.value, false));
+  els.preset.addEventListener("change", () => {
+    els.presetError.textContent = "";
+    controls.renderPlayersChoice(els.players, model, els.preset.value || model.default_preset, false);
+  });
   els.randomPositioning.addEventListener("click", randomPositioning);
   els.choosers.possessor.addEventListener("change", (ev) => {
     afterChange(S.setPossessor(state, Number(ev.target.value), performance.now()), "possessor");
@@ -513,6 +635,7 @@ function wire() {
   });
   els.live.addEventListener("change", () => {
     if (els.live.checked) schedulePlan();
+    renderStale();
   });
   els.dynamic.addEventListener("change", () => {
     S.invalidatePlan(state);
@@ -520,6 +643,7 @@ function wire() {
   });
   els.sendDest.addEventListener("click", () => send("dest"));
   els.sendBest.addEventListener("click", () => send("best"));
+  els.undoPass.addEventListener("click", undoPass);
   els.set.addEventListener("click", applyPositionSetting);
   els.choosers.sliderPlayer.addEventListener("change", (ev) => {
     const [label, id] = ev.target.value.split("-");
@@ -546,6 +670,7 @@ function wire() {
   els.overlayHeatmap.addEventListener("change", () => {
     if (els.overlayHeatmap.checked) scheduleGradeMap();
     drawHeatmap();
+    renderStale();
     saveSoon(50);
   });
   els.onlyFiring.addEventListener("change", renderRules);

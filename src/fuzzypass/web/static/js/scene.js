@@ -95,17 +95,28 @@ export function decodeSceneLink(hash) {
   }
 }
 
+/** The largest seed the server takes (2**63 - 1), as text. */
+export const MAX_SEED = "9223372036854775807";
+
 /**
  * Parse a seed box: empty means "random" (undefined).
  * @param {string} text
- * @returns {number|undefined}
- * @throws {Error} when it is not a whole number
+ * @returns {number|string|undefined} the seed: a number, or its digits as text when it is too
+ *   big for a JavaScript number to hold exactly (the server reads both)
+ * @throws {Error} "seed: must be a whole number", "seed: must be 0 or more" or
+ *   "seed: must be at most 9223372036854775807"
  */
 export function parseSeed(text) {
   const t = text.trim();
   if (!t) return undefined;
-  if (!/^\d+$/.test(t)) throw new Error(`seed: ${t} is not a whole number`);
-  return Number(t);
+  if (/^[-−]\s*\d+$/.test(t)) throw new Error(`seed: must be 0 or more (${t} is negative)`);
+  if (!/^\+?\d+$/.test(t)) throw new Error(`seed: must be a whole number (${t} is not)`);
+  const digits = t.replace(/^\+/, "").replace(/^0+(?=\d)/, "");
+  if (digits.length > MAX_SEED.length || (digits.length === MAX_SEED.length && digits > MAX_SEED)) {
+    throw new Error(`seed: must be at most ${MAX_SEED}`);
+  }
+  const n = Number(digits);
+  return Number.isSafeInteger(n) ? n : digits;
 }
 
 /**
@@ -118,7 +129,57 @@ export function parseSeed(text) {
 export function parseCoordinate(text, axis, half) {
   const t = text.trim().replace("−", "-").replace(",", ".");
   const v = Number(t);
-  if (t === "" || !Number.isFinite(v)) return { value: null, problem: "not a number" };
+  if (t === "") return { value: null, problem: "empty: type a number" };
+  if (!Number.isFinite(v)) return { value: null, problem: "not a number" };
   if (Math.abs(v) > half) return { value: null, problem: `outside the field (|${axis}| ≤ ${half})` };
   return { value: v, problem: "" };
+}
+
+/**
+ * The first pair of robots closer than two robot radii (the rule of Random Positioning:
+ * every pair at least `2 * radius` apart), or null when there is none.
+ * @param {object} scene `{team, opponents}` lists of `{id, x, y}`
+ * @param {number} radius the robot radius (m), /api/model `robot_radius`
+ * @param {Array<{side: string, id: number}>|null} [only] look only at pairs with one of these robots
+ * @returns {{a: {side: string, id: number}, b: {side: string, id: number}, distance: number}|null}
+ */
+export function overlapOf(scene, radius, only = null) {
+  const picked = (r) => !only || only.some((o) => o.side === r.side && o.id === r.id);
+  const all = [];
+  for (const side of ["team", "opponents"]) for (const p of scene[side] || []) all.push({ side, id: p.id, x: +p.x, y: +p.y });
+  const min = 2 * radius;
+  for (let i = 0; i < all.length; i++) {
+    for (let j = i + 1; j < all.length; j++) {
+      if (!picked(all[i]) && !picked(all[j])) continue;
+      const d = Math.hypot(all[i].x - all[j].x, all[i].y - all[j].y);
+      if (d < min - 1e-9) return { a: { side: all[i].side, id: all[i].id }, b: { side: all[j].side, id: all[j].id }, distance: d };
+    }
+  }
+  return null;
+}
+
+/**
+ * The sentence for an overlap found by overlapOf().
+ * @param {{a: {side: string, id: number}, b: {side: string, id: number}, distance: number}} o
+ * @param {number} radius
+ * @returns {string}
+ */
+export function overlapText(o, radius) {
+  const name = (r) => `${r.side === "team" ? "me" : "rival"} ${r.id}`;
+  return `${name(o.a)} and ${name(o.b)} would overlap (${o.distance.toFixed(2)} m apart; robots must be at least ${(2 * radius).toFixed(2)} m apart)`;
+}
+
+/**
+ * Parse the kick error σ box (degrees): empty means the model's default.
+ * @param {string} text
+ * @param {number} fallback the model's `kick_sigma_deg`
+ * @returns {{value: number, defaulted: boolean, problem: ""} | {value: null, defaulted: false, problem: string}}
+ */
+export function parseKickSigma(text, fallback) {
+  const t = String(text).trim().replace(",", ".");
+  if (t === "") return { value: fallback, defaulted: true, problem: "" };
+  const v = Number(t);
+  if (!Number.isFinite(v)) return { value: null, defaulted: false, problem: "kick error σ: not a number" };
+  if (v < 0 || v > 45) return { value: null, defaulted: false, problem: "kick error σ: must be from 0 to 45°" };
+  return { value: v, defaulted: false, problem: "" };
 }
