@@ -906,6 +906,80 @@ def test_item14_server_down_and_empty_box(page: Page, server: Server) -> None:
     assert [e for e in page.errors if "net::ERR_FAILED" not in e] == []
 
 
+def rgb_of(css: str) -> tuple[float, float, float]:
+    """An rgb()/rgba() or #rrggbb computed colour as 0..255 channels (alpha ignored)."""
+    css = css.strip()
+    if css.startswith("#"):
+        return tuple(int(css[i : i + 2], 16) for i in (1, 3, 5))  # type: ignore[return-value]
+    inner = css[css.index("(") + 1 : css.index(")")].replace(",", " ").split()
+    return float(inner[0]), float(inner[1]), float(inner[2])
+
+
+def luminance(css: str) -> float:
+    """WCAG relative luminance."""
+
+    def lin(c: float) -> float:
+        c = c / 255
+        return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
+
+    r, g, b = (lin(c) for c in rgb_of(css))
+    return 0.2126 * r + 0.7152 * g + 0.0722 * b
+
+
+def contrast(a: str, b: str) -> float:
+    """WCAG contrast ratio of two colours."""
+    la, lb = sorted((luminance(a), luminance(b)), reverse=True)
+    return (la + 0.05) / (lb + 0.05)
+
+
+def style_of(pg: Any, selector: str, prop: str) -> str:
+    return str(pg.eval_on_selector(selector, f"e => getComputedStyle(e).{prop}"))
+
+
+def test_item7_teams_differ_without_colour(page: Page, server: Server) -> None:
+    scene = seeded_scene(server, seed=11)
+    pg = page.open(scene)
+    pitch = style_of(pg, "#layer-pitch .pitch", "fill")
+    me = f"#robot-me-{scene['team'][0]['id']} .body"
+    rival = f"#robot-rival-{scene['opponents'][0]['id']} .body"
+    for sel in (me, rival):
+        assert contrast(style_of(pg, sel, "fill"), pitch) >= 3, sel
+    # not by colour only: the shapes differ (element and data-shape)
+    me_shape = pg.eval_on_selector(me, "e => [e.tagName, e.dataset.shape]")
+    rival_shape = pg.eval_on_selector(rival, "e => [e.tagName, e.dataset.shape]")
+    assert me_shape == ["circle", "circle"]
+    assert rival_shape == ["rect", "square"]
+    assert pg.locator("#field .robot.rival rect.body").count() == len(scene["opponents"])
+    assert pg.locator("#field .robot.me circle.body").count() == len(scene["team"])
+    # the numbers read on their fills
+    for sel in (me, rival):
+        g = sel.replace(" .body", "")
+        assert contrast(style_of(pg, f"{g} .num", "fill"), style_of(pg, sel, "fill")) >= 3
+    assert page.errors == []
+
+
+def test_item9_possessor_and_selection_rings_differ(page: Page, server: Server) -> None:
+    scene = seeded_scene(server, seed=11)
+    pg = page.open(scene)
+    poss = f"#robot-me-{scene['possessor']}"
+    assert pg.locator(f"{poss}.possessor.selected").count() == 1  # the possessor starts selected
+    halo = style_of(pg, f"{poss} .halo", "stroke")
+    ring = style_of(pg, f"{poss} .sel-ring", "stroke")
+    pitch = style_of(pg, "#layer-pitch .pitch", "fill")
+    assert contrast(halo, ring) >= 3
+    assert contrast(ring, pitch) >= 3 and contrast(halo, pitch) >= 3
+    # and in pattern: the selection is dashed, the possessor's ring solid
+    assert style_of(pg, f"{poss} .sel-ring", "strokeDasharray") not in ("none", "")
+    assert style_of(pg, f"{poss} .halo", "strokeDasharray") in ("none", "")
+    # another player selected: its ring shows, the possessor keeps only its halo
+    other = next(p["id"] for p in scene["team"] if p["id"] != scene["possessor"])
+    pg.select_option("#slider-player", f"me-{other}")
+    assert style_of(pg, f"#robot-me-{other} .sel-ring", "stroke") == ring
+    assert style_of(pg, f"{poss} .sel-ring", "stroke") == "none"
+    assert style_of(pg, f"{poss} .halo", "stroke") == halo
+    assert page.errors == []
+
+
 # ---------------------------------------------------------------- the README screenshot
 
 

@@ -81,7 +81,11 @@ export function createField(els, { robotRadius }) {
           els.robots,
         );
         svg("circle", { r: r * 1.45, class: "halo" }, g);
-        svg("circle", { r, class: "body" }, g);
+        // the selection ring: dashed and dark, unlike the possessor's solid yellow halo
+        svg("circle", { r: r * 1.75, class: "sel-ring", "data-ring": "selection" }, g);
+        // the teams differ in shape as well as colour: teammates circles, rivals squares
+        if (side === "team") svg("circle", { r, class: "body", "data-shape": "circle" }, g);
+        else svg("rect", { x: -r, y: -r, width: 2 * r, height: 2 * r, rx: r * 0.12, class: "body", "data-shape": "square" }, g);
         svg("circle", { r: robotRadius, class: "true-size" }, g);
         const t = svg("text", { class: "num", "font-size": r * 1.25, y: r * 0.43, "text-anchor": "middle" }, g);
         t.textContent = String(p.id);
