@@ -980,6 +980,41 @@ def test_item9_possessor_and_selection_rings_differ(page: Page, server: Server) 
     assert page.errors == []
 
 
+def test_item8_pass_lines_and_candidates_have_a_casing(page: Page, server: Server) -> None:
+    pg = page.open(seeded_scene(server, seed=9))
+    pg.check("#overlay-disks")
+    pg.check("#overlay-heatmap")
+    pg.wait_for_function("document.querySelector('#layer-heatmap').getAttribute('visibility') === 'visible'")
+    page.idle()
+    pitch = style_of(pg, "#layer-pitch .pitch", "fill")
+    n = pg.locator("#layer-passes line.pass-line").count()
+    assert n == 4
+    # each pass line: a dark and a light casing under it, both >= 3:1 against the pitch, and
+    # >= 3:1 between each other (so any heatmap colour is far from one of them)
+    dark = pg.locator("#layer-passes line.pass-casing.dark")
+    light = pg.locator("#layer-passes line.pass-casing.light")
+    assert dark.count() == light.count() == n
+    d = style_of(pg, "#layer-passes line.pass-casing.dark", "stroke")
+    li = style_of(pg, "#layer-passes line.pass-casing.light", "stroke")
+    assert contrast(d, pitch) >= 3 and contrast(li, pitch) >= 3 and contrast(d, li) >= 3
+    widths = pg.evaluate(
+        """() => [...document.querySelectorAll('#layer-passes line.pass-line')].map(l => {
+             const s = l.previousElementSibling, o = s.previousElementSibling;
+             return [o.classList.contains('dark'), s.classList.contains('light'),
+                     +o.getAttribute('stroke-width') > +s.getAttribute('stroke-width'),
+                     +s.getAttribute('stroke-width') > +l.getAttribute('stroke-width')]; })"""
+    )
+    assert all(all(w) for w in widths), widths
+    # every candidate dot: a dark casing disk and a light ring
+    cands = pg.locator("#layer-disks circle.candidate").count()
+    assert cands > 20
+    assert pg.locator("#layer-disks circle.candidate-casing").count() == cands
+    cd = style_of(pg, "#layer-disks circle.candidate-casing", "fill")
+    cl = style_of(pg, "#layer-disks circle.candidate", "stroke")
+    assert contrast(cd, pitch) >= 3 and contrast(cl, pitch) >= 3 and contrast(cd, cl) >= 3
+    assert page.errors == []
+
+
 # ---------------------------------------------------------------- the README screenshot
 
 

@@ -166,6 +166,8 @@ export function createField(els, { robotRadius }) {
         const d = rec.disk;
         svg("circle", { cx: d.x, cy: -d.y, r: d.r, class: "disk", "data-receiver": rec.receiver }, disks);
         for (const c of rec.candidates) {
+          // a dark casing and a light ring: one of them stands out on the pitch and on any heatmap colour
+          svg("circle", { cx: c[0], cy: -c[1], r: r * 0.3, class: "candidate-casing" }, disks);
           svg("circle", { cx: c[0], cy: -c[1], r: r * 0.22, fill: ramp.css(c[2]), class: "candidate" }, disks);
         }
       }
@@ -180,7 +182,9 @@ export function createField(els, { robotRadius }) {
         const c = o.pass_point;
         const colour = ramp.css(o.grade);
         const cls = `pass-line${best ? " best" : ""}${o.receiver === destination ? " dest" : ""}${stale ? " stale" : ""}`;
-        svg("line", { x1: a.x, y1: -a.y, x2: c[0], y2: -c[1], class: "pass-casing", "stroke-width": lw * (best ? 2.6 : 1.9) }, passes);
+        // casings: dark outside, light inside, so the line stays >= 3:1 against the pitch and the heatmap
+        svg("line", { x1: a.x, y1: -a.y, x2: c[0], y2: -c[1], class: "pass-casing dark", "stroke-width": lw * (best ? 3.2 : 2.5) }, passes);
+        svg("line", { x1: a.x, y1: -a.y, x2: c[0], y2: -c[1], class: "pass-casing light", "stroke-width": lw * (best ? 2.5 : 1.8) }, passes);
         svg(
           "line",
           { x1: a.x, y1: -a.y, x2: c[0], y2: -c[1], class: cls, stroke: colour, "stroke-width": lw * (best ? 1.8 : 1.1), "data-receiver": o.receiver },
