@@ -10,6 +10,7 @@ downloaded: the module is skipped when ``/usr/bin/chromium`` is missing.
 from __future__ import annotations
 
 import json
+import re
 import socket
 import statistics
 import sys
@@ -1012,6 +1013,23 @@ def test_item8_pass_lines_and_candidates_have_a_casing(page: Page, server: Serve
     cd = style_of(pg, "#layer-disks circle.candidate-casing", "fill")
     cl = style_of(pg, "#layer-disks circle.candidate", "stroke")
     assert contrast(cd, pitch) >= 3 and contrast(cl, pitch) >= 3 and contrast(cd, cl) >= 3
+    assert page.errors == []
+
+
+def test_item12_timing_shows_server_time_and_round_trip(page: Page, server: Server) -> None:
+    pg = page.open(seeded_scene(server, seed=5))
+    with pg.expect_response("**/api/plan") as resp:
+        pg.click("#calculate")
+    header = resp.value.headers["server-timing"]
+    page.wait_plan_current()
+    text = pg.inner_text("#timing")
+    m = re.fullmatch(r"plan (\d+(?:\.\d)?) ms on the server, (\d+) ms round trip", text)
+    assert m, text
+    dur = float(header.split("dur=")[1])
+    assert pg.evaluate("window.fuzzypassPage.stats.planServerMs") == pytest.approx(dur)
+    shown = f"{dur:.1f}" if dur < 10 else str(round(dur))
+    assert m.group(1) == shown
+    assert float(m.group(1)) <= int(m.group(2)) + 1
     assert page.errors == []
 
 

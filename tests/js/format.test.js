@@ -1,7 +1,8 @@
 /* Number formatting (format.js). */
 
 import { assert, test } from "./harness.js";
-import { fmt, fmtPoint, tick } from "/static/js/format.js";
+import { fmt, fmtPoint, tick, timingText } from "/static/js/format.js";
+import { serverTimingMs } from "/static/js/api.js";
 
 test("a missing value is ∞", () => {
   assert.equal(fmt(null), "∞");
@@ -40,4 +41,18 @@ test("ticks are short plain numbers", () => {
   assert.equal(tick(20), "20");
   assert.equal(tick(2.5), "2.5");
   assert.equal(tick(1 / 3), "0.33");
+});
+
+test("the timing line names the server's time and the round trip", () => {
+  assert.equal(timingText(1.234, 29.4), "plan 1.2 ms on the server, 29 ms round trip");
+  assert.equal(timingText(12.6, 40), "plan 13 ms on the server, 40 ms round trip");
+  assert.equal(timingText(null, 29.4), "plan: 29 ms round trip");
+});
+
+test("a Server-Timing header gives the named metric's duration", () => {
+  assert.equal(serverTimingMs("plan;dur=1.234", "plan"), 1.234);
+  assert.equal(serverTimingMs("db;dur=3, plan;desc=\"x\";dur=0.5", "plan"), 0.5);
+  assert.equal(serverTimingMs("grade_map;dur=7", "plan"), null);
+  assert.equal(serverTimingMs(null, "plan"), null);
+  assert.equal(serverTimingMs("plan", "plan"), null);
 });

@@ -22,11 +22,12 @@ export const NOT_ANSWERING = "the server is not answering (is fuzzypass serve ru
  * Call the API: GET without a body, POST JSON with one, POST text with `raw`.
  * @param {string} path e.g. "/api/plan"
  * @param {*} [body] sent as JSON (or as text with `raw`)
- * @param {{raw?: boolean}} [options]
+ * @param {{raw?: boolean, onResponse?: (r: Response) => void}} [options] `onResponse` sees the
+ *   answer (its headers) before its body is read
  * @returns {Promise<*>} the parsed JSON answer
  * @throws {ApiError} on an error status (message: the server's `detail`)
  */
-export async function api(path, body, { raw = false } = {}) {
+export async function api(path, body, { raw = false, onResponse = null } = {}) {
   let init = { method: "GET" };
   if (raw) init = { method: "POST", headers: { "Content-Type": "text/plain" }, body };
   else if (body !== undefined) {
@@ -36,6 +37,7 @@ export async function api(path, body, { raw = false } = {}) {
   let text;
   try {
     r = await fetch(path, init);
+    if (onResponse) onResponse(r);
     text = await r.text();
   } catch {
     // a network failure (fetch's TypeError "Failed to fetch"): no status, no body
@@ -51,4 +53,23 @@ export async function api(path, body, { raw = false } = {}) {
   }
   if (!r.ok) throw new ApiError((data && data.detail) || `${r.status} ${r.statusText}`, r.status, data);
   return data;
+}
+
+/**
+ * The duration of one metric of a `Server-Timing` header, e.g. `plan;dur=1.23` -> 1.23.
+ * @param {string|null} header the header's value
+ * @param {string} name the metric ("plan", "grade_map")
+ * @returns {number|null} milliseconds, null when the header lacks that metric
+ */
+export function serverTimingMs(header, name) {
+  if (!header) return null;
+  for (const part of header.split(",")) {
+    const [metric, ...params] = part.trim().split(";");
+    if (metric.trim() !== name) continue;
+    for (const p of params) {
+      const m = /^\s*dur\s*=\s*"?([0-9.eE+-]+)"?\s*$/.exec(p);
+      if (m && Number.isFinite(Number(m[1]))) return Number(m[1]);
+    }
+  }
+  return null;
 }

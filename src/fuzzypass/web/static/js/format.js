@@ -33,3 +33,16 @@ export function fmtPoint(p, digits = 2) {
 export function tick(v) {
   return String(Math.round(v * 100) / 100);
 }
+
+/**
+ * The plan's timing line: the server's compute time (Server-Timing) and the browser's round trip.
+ * @param {number|null} serverMs the server's time, null when it did not say
+ * @param {number} roundTripMs
+ * @returns {string} e.g. "plan 1.2 ms on the server, 29 ms round trip"
+ */
+export function timingText(serverMs, roundTripMs) {
+  const rt = `${Math.round(roundTripMs)} ms round trip`;
+  if (serverMs === null || serverMs === undefined) return `plan: ${rt}`;
+  const srv = serverMs < 10 ? serverMs.toFixed(1) : String(Math.round(serverMs));
+  return `plan ${srv} ms on the server, ${rt}`;
+}

@@ -8,9 +8,10 @@
  * scene) and saves. window.fuzzypassPage exposes the scene and timing figures (used by the tests).
  */
 
-import { NOT_ANSWERING, api } from "./api.js";
+import { NOT_ANSWERING, api, serverTimingMs } from "./api.js";
 import * as controls from "./controls.js";
 import { el } from "./dom.js";
+import { timingText } from "./format.js";
 import { lookUpElements } from "./elements.js";
 import { createField } from "./field.js";
 import { attachFieldInput } from "./field-input.js";
@@ -266,8 +267,12 @@ async function runPlan() {
   const scene = clone(state.scene);
   const t0 = performance.now();
   let p;
+  let serverMs = null;
+  const onResponse = (r) => {
+    serverMs = serverTimingMs(r.headers.get("Server-Timing"), "plan");
+  };
   try {
-    p = await api("/api/plan", { scenario: scene, dynamic: els.dynamic.checked });
+    p = await api("/api/plan", { scenario: scene, dynamic: els.dynamic.checked }, { onResponse });
   } catch (e) {
     if (e.network) {
       // the plan shown stays, marked out of date: it is not this scene's
@@ -303,7 +308,9 @@ async function runPlan() {
   }
   stats.planRoundTrips.push(now - t0);
   if (stats.planRoundTrips.length > 200) stats.planRoundTrips.shift();
-  els.timing.textContent = `plan ${Math.round(now - t0)} ms`;
+  stats.planServerMs = serverMs;
+  els.timing.textContent = timingText(serverMs, now - t0);
+  els.timing.dataset.serverMs = serverMs === null ? "" : String(serverMs);
   if (els.status.classList.contains("error") && els.status.textContent.startsWith("Calculate")) setStatus("");
   schedulePass();
 }
