@@ -1033,6 +1033,40 @@ def test_item12_timing_shows_server_time_and_round_trip(page: Page, server: Serv
     assert page.errors == []
 
 
+def test_item15_system_warnings_are_shown(page: Page, server: Server) -> None:
+    from fuzzypass.fuzzy import builtin_path
+
+    pg = page.open()
+    assert not pg.locator("#system-warnings-box").is_visible()  # the paper's system: no warnings
+    assert pg.locator("#system-warnings li").count() == 0
+    text = Path(builtin_path("paper")).read_text()
+    assert "Name='distance'" in text
+    renamed = text.replace("Name='distance'", "Name='speed'", 1)
+    pg.set_input_files(
+        "#fis-upload", files=[{"name": "renamed.fis", "mimeType": "text/plain", "buffer": renamed.encode()}]
+    )
+    pg.wait_for_function(
+        "document.querySelector('#system-source').textContent.startsWith('uploaded: renamed.fis')"
+    )
+    warnings = pg.evaluate("fetch('/api/system').then(r => r.json()).then(s => s.warnings)")
+    assert warnings, "the server warns about the renamed input"
+    assert pg.locator("#system-warnings-box").is_visible()
+    assert pg.locator("#system-warnings li").all_inner_texts() == warnings
+    assert any("speed" in w for w in warnings)
+    # an upload that does not fit: its detail (naming the file) is shown; the system and its warnings stay
+    pg.set_input_files(
+        "#fis-upload", files=[{"name": "broken.fis", "mimeType": "text/plain", "buffer": BROKEN_FIS.encode()}]
+    )
+    pg.wait_for_function("document.querySelector('#fis-error').textContent.length > 0")
+    assert pg.inner_text("#fis-error").startswith("broken.fis")
+    assert pg.locator("#system-warnings li").all_inner_texts() == warnings
+    # back to the paper's system: no warnings
+    pg.select_option("#system-choice", "paper")
+    pg.wait_for_function("document.querySelector('#system-source').textContent.startsWith('paper')")
+    assert not pg.locator("#system-warnings-box").is_visible()
+    assert [e for e in page.errors if "status of 400" not in e] == []
+
+
 # ---------------------------------------------------------------- the README screenshot
 
 

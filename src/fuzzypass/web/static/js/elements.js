@@ -81,6 +81,8 @@ export function lookUpElements(doc) {
       choice: byId("system-choice"),
       plots: byId("mf-plots"),
       rules: byId("rules-list"),
+      warnings: byId("system-warnings"),
+      warningsBox: byId("system-warnings-box"),
     },
     fisError: byId("fis-error"),
     fisUpload: byId("fis-upload"),

@@ -10,7 +10,7 @@ const BUILT_IN = (choice) => [...choice.options].filter((o) => !o.dataset.upload
 
 /**
  * Draw the system panel.
- * @param {object} els `{source, methods, choice, plots, rules}`
+ * @param {object} els `{source, methods, choice, plots, rules, warnings, warningsBox}`
  * @param {object} system the body of /api/system
  * @param {object} model
  */
@@ -40,6 +40,20 @@ export function renderSystemPanel(els, system, model) {
   }
   els.plots.replaceChildren(plots);
   els.rules.replaceChildren(...s.rules.map((r) => el("li", {}, r)));
+  renderWarnings(els, s.warnings);
+}
+
+/**
+ * The system's warnings (a renamed input, parameters out of order, ...) as a visible list;
+ * the list is hidden when there are none.
+ * @param {{warnings: HTMLElement, warningsBox: HTMLElement}} els
+ * @param {string[]|undefined} warnings
+ */
+export function renderWarnings(els, warnings) {
+  const list = Array.isArray(warnings) ? warnings : [];
+  if (!els.warnings) return;
+  els.warnings.replaceChildren(...list.map((w) => el("li", {}, String(w))));
+  if (els.warningsBox) els.warningsBox.hidden = list.length === 0;
 }
 
 /**
