@@ -1067,6 +1067,90 @@ def test_item15_system_warnings_are_shown(page: Page, server: Server) -> None:
     assert [e for e in page.errors if "status of 400" not in e] == []
 
 
+def test_item10_key_names_every_marker(page: Page, server: Server) -> None:
+    pg = page.open(seeded_scene(server, seed=11))
+    model = pg.evaluate("fetch('/api/model').then(r => r.json())")
+    # keyboard reachable: the summary takes the focus and Enter opens the key
+    pg.focus("#key summary")
+    assert pg.evaluate("document.activeElement.closest('#key') !== null")
+    pg.keyboard.press("Enter")
+    assert pg.evaluate("document.querySelector('#key').open")
+    markers = pg.eval_on_selector_all("#key-markers li", "ls => ls.map(l => l.dataset.marker)")
+    for m in (
+        "teammate",
+        "rival",
+        "possessor",
+        "selection",
+        "pass-line",
+        "best-pass",
+        "receiver-run",
+        "disk",
+        "candidate",
+        "trail",
+    ):
+        assert m in markers, m
+    key = pg.inner_text("#key")
+    for words in (
+        "circles",
+        "squares",
+        "yellow ring",
+        "dashed dark ring",
+        "Apollonius",
+        "candidate",
+        "trails",
+    ):
+        assert words in key, words
+    lo, hi = model["grade"]["range"]
+    notes = pg.inner_text("#key-notes")
+    assert f"from {lo:g} to {hi:g}" in notes and "higher is safer and more useful" in notes
+    assert "Static grade" in notes and "Dynamic grade" in notes and "heatmap" in notes
+    assert "above 3" in notes and "opponent can get there first" in notes
+    assert f"{model['speeds']['ball']:g} m/s" in notes and f"{model['speeds']['robot']:g} m/s" in notes
+    assert "smaller move" in notes and "lower id" in notes
+    assert pg.get_attribute("#key a#key-docs", "href") == "/docs"
+    assert page.errors == []
+
+
+def test_item11_speeds_are_editable_and_the_plan_follows(page: Page, server: Server) -> None:
+    scene0 = seeded_scene(server, seed=11)
+    pg = page.open(scene0)
+    assert pg.input_value("#speed-ball") == f"{scene0['speeds']['ball']:g}"
+    assert pg.input_value("#speed-robot") == f"{scene0['speeds']['robot']:g}"
+    before = server.post("/api/plan", {"scenario": scene0})
+    pg.fill("#speed-robot", "4")
+    pg.press("#speed-robot", "Enter")
+    pg.wait_for_function("window.fuzzypassPage.scene().speeds.robot === 4")
+    page.wait_plan_current()
+    scene1 = page.scene()
+    assert scene1["speeds"] == {"ball": scene0["speeds"]["ball"], "robot": 4}
+    expected = server.post("/api/plan", {"scenario": scene1})
+    assert expected["options"] != before["options"]
+    plan = pg.evaluate("window.fuzzypassPage.plan()")
+    assert [o["grade"] for o in plan["options"]] == [o["grade"] for o in expected["options"]]
+    assert pg.inner_text("#speed-robot-error") == ""
+    assert "4 m/s" in (pg.text_content("#key-notes") or "")
+    # a ball no faster than the robots is refused beside the box; the scene keeps its speeds
+    v = pg.evaluate("window.fuzzypassPage.version()")
+    pg.fill("#speed-ball", "3")
+    pg.press("#speed-ball", "Enter")
+    assert "must be faster than the robots" in pg.inner_text("#speed-ball-error")
+    assert pg.get_attribute("#speed-ball", "aria-invalid") == "true"
+    assert pg.evaluate("window.fuzzypassPage.version()") == v
+    assert page.scene()["speeds"] == scene1["speeds"]
+    pg.fill("#speed-robot", "0")
+    pg.press("#speed-robot", "Enter")
+    assert "must be more than 0" in pg.inner_text("#speed-robot-error")
+    assert pg.evaluate("window.fuzzypassPage.version()") == v
+    # fixed: accepted, the errors go
+    pg.fill("#speed-robot", "2")
+    pg.fill("#speed-ball", "8")
+    pg.press("#speed-ball", "Enter")
+    pg.wait_for_function("window.fuzzypassPage.scene().speeds.ball === 8")
+    assert page.scene()["speeds"] == {"ball": 8, "robot": 2}
+    assert pg.inner_text("#speed-ball-error") == "" and pg.inner_text("#speed-robot-error") == ""
+    assert page.errors == []
+
+
 # ---------------------------------------------------------------- the README screenshot
 
 

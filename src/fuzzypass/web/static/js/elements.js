@@ -84,6 +84,8 @@ export function lookUpElements(doc) {
       warnings: byId("system-warnings"),
       warningsBox: byId("system-warnings-box"),
     },
+    speeds: { ball: byId("speed-ball"), robot: byId("speed-robot"), ballError: byId("speed-ball-error"), robotError: byId("speed-robot-error") },
+    key: { markers: byId("key-markers"), notes: byId("key-notes") },
     fisError: byId("fis-error"),
     fisUpload: byId("fis-upload"),
     sceneDownload: byId("scene-download"),

@@ -15,10 +15,11 @@ import { timingText } from "./format.js";
 import { lookUpElements } from "./elements.js";
 import { createField } from "./field.js";
 import { attachFieldInput } from "./field-input.js";
+import { renderKey } from "./key.js";
 import { gradeRamp, loadModel } from "./model.js";
 import { renderBestPass, renderPlanHead, renderPlanRows } from "./plan-table.js";
 import { renderRuleViewer } from "./rule-viewer.js";
-import { clone, overlapOf, overlapText, parseKickSigma, parseSeed, sceneFromJson, sceneToJson } from "./scene.js";
+import { clone, overlapOf, overlapText, parseKickSigma, parseSeed, parseSpeeds, sceneFromJson, sceneToJson } from "./scene.js";
 import { coalesced } from "./schedule.js";
 import { animationAt, outcomeText, runsOf, trailsOf } from "./simulation.js";
 import * as S from "./state.js";
@@ -90,6 +91,8 @@ const isPlanCurrent = () => !!state && S.planCurrent(state);
 /** Redraw, re-plan and save after a state transition of the scene. */
 function afterChange(change, source) {
   if (change.structureChanged) rebuildStructure();
+  if (source !== "speeds") syncSpeeds();
+  renderKeyPanel();
   renderScene();
   syncControls(source);
   if (els.live.checked || source === "calculate") schedulePlan();
@@ -98,6 +101,42 @@ function afterChange(change, source) {
   if (!state.explain) renderRules(); // a new scene: the old one's pass leaves the Rule Viewer
   renderStale();
   saveSoon(source === "drag" ? 400 : 50);
+}
+
+/** The speed boxes show the scene's speeds (their errors go). */
+function syncSpeeds() {
+  const sp = state.scene.speeds || model.speeds;
+  const b = els.speeds;
+  b.ball.value = String(sp.ball);
+  b.robot.value = String(sp.robot);
+  for (const [box, err] of [
+    [b.ball, b.ballError],
+    [b.robot, b.robotError],
+  ]) {
+    err.textContent = "";
+    box.setAttribute("aria-invalid", "false");
+  }
+}
+
+/** A speed box was edited: the scene's speeds change (and the plan follows), or the problem is said beside its box. */
+function editSpeeds() {
+  const b = els.speeds;
+  const r = parseSpeeds(b.ball.value, b.robot.value);
+  b.ballError.textContent = r.problems.ball;
+  b.robotError.textContent = r.problems.robot;
+  b.ball.setAttribute("aria-invalid", r.problems.ball ? "true" : "false");
+  b.robot.setAttribute("aria-invalid", r.problems.robot ? "true" : "false");
+  if (!r.value) return;
+  const sp = state.scene.speeds || {};
+  if (sp.ball === r.value.ball && sp.robot === r.value.robot) return;
+  state.scene.speeds = { ball: r.value.ball, robot: r.value.robot };
+  afterChange(S.noteChange(state, "speeds", performance.now()), "speeds");
+}
+
+/** The key and "how to read this" (the grade's range of the current system, the scene's speeds). */
+function renderKeyPanel() {
+  const sp = (state.scene && state.scene.speeds) || model.speeds;
+  renderKey(els.key, model, ramp.range, sp);
 }
 
 function moveRobot(side, id, x, y, source, stamp = null) {
@@ -164,6 +203,7 @@ function setDestination(id) {
 function updateRamp() {
   ramp = gradeRamp(model, state.system);
   renderPlanHead(els.passTable.tHead, model, ramp);
+  if (state.scene) renderKeyPanel();
   controls.renderLegend(els.legend, ramp, model.grade.label || "grade");
 }
 
@@ -648,6 +688,8 @@ function wire() {
     S.invalidatePlan(state);
     schedulePlan();
   });
+  els.speeds.ball.addEventListener("change", editSpeeds);
+  els.speeds.robot.addEventListener("change", editSpeeds);
   els.sendDest.addEventListener("click", () => send("dest"));
   els.sendBest.addEventListener("click", () => send("best"));
   els.undoPass.addEventListener("click", undoPass);

@@ -183,3 +183,30 @@ export function parseKickSigma(text, fallback) {
   if (v < 0 || v > 45) return { value: null, defaulted: false, problem: "kick error σ: must be from 0 to 45°" };
   return { value: v, defaulted: false, problem: "" };
 }
+
+/**
+ * Parse the two speed boxes (m/s). Each must be a positive number, at most 1000, and the ball
+ * faster than the robots (the server's rule); a problem is said for the box it belongs to.
+ * @param {string} ballText
+ * @param {string} robotText
+ * @returns {{value: {ball: number, robot: number}|null, problems: {ball: string, robot: string}}}
+ */
+export function parseSpeeds(ballText, robotText) {
+  const one = (text, what) => {
+    const t = String(text).trim().replace(",", ".");
+    if (t === "") return [null, `${what}: empty: type a number`];
+    const v = Number(t);
+    if (!Number.isFinite(v)) return [null, `${what}: not a number`];
+    if (v <= 0) return [null, `${what}: must be more than 0`];
+    if (v > 1000) return [null, `${what}: must be at most 1000 m/s`];
+    return [v, ""];
+  };
+  const [ball, pb] = one(ballText, "ball speed");
+  const [robot, pr] = one(robotText, "robot speed");
+  const problems = { ball: pb, robot: pr };
+  if (ball !== null && robot !== null && ball <= robot) {
+    problems.ball = `ball speed: must be faster than the robots (${robot} m/s)`;
+  }
+  const ok = !problems.ball && !problems.robot;
+  return { value: ok ? { ball, robot } : null, problems };
+}

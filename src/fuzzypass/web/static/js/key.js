@@ -1,0 +1,69 @@
+/* The key of the field and a short "how to read this": its markers and what the numbers mean.
+ * The model's facts (the grade's range, the inputs' labels) come from /api/model.
+ */
+
+import { el } from "./dom.js";
+import { inputLabel } from "./model.js";
+import { tick } from "./format.js";
+
+/**
+ * The field's markers, each with its words.
+ * @returns {{marker: string, name: string, text: string}[]}
+ */
+export function keyMarkers() {
+  return [
+    { marker: "teammate", name: "me (our robots)", text: "light blue circles, the robot's number inside" },
+    { marker: "rival", name: "rival (opponents)", text: "dark red squares" },
+    { marker: "possessor", name: "ball holder", text: "solid yellow ring: the possessor, who passes; the ball sits in front of it" },
+    { marker: "selection", name: "selection", text: "dashed dark ring: the player the arrow keys and sliders move" },
+    { marker: "destination", name: "Destination (DEST)", text: "dashed white ring: the teammate 'send to DEST' passes to" },
+    { marker: "pass-line", name: "pass lines", text: "from the possessor to each teammate's pass point, coloured by the grade, with a dark and a light casing; the number beside a teammate is its grade" },
+    { marker: "best-pass", name: "best pass", text: "the thickest line, drawn on top" },
+    { marker: "receiver-run", name: "receiver's run", text: "dashed white arrow: where the receiver runs to meet the ball (dynamic analysis)" },
+    { marker: "disk", name: "Apollonius disks", text: "dashed circles: the points a teammate reaches before every opponent" },
+    { marker: "candidate", name: "candidate dots", text: "the pass points tried inside each disk, coloured by their grade" },
+    { marker: "trail", name: "trails", text: "after a pass: the ball's dashed orange path, the runners' dashed paths, and a red cross where the ball was lost" },
+  ];
+}
+
+/**
+ * The "how to read this" paragraphs.
+ * @param {object} model the body of /api/model
+ * @param {number[]} range the grade's range `[lo, hi]` (of the current system)
+ * @param {{ball: number, robot: number}} speeds the scene's speeds (m/s)
+ * @returns {{topic: string, text: string}[]}
+ */
+export function readingNotes(model, range, speeds) {
+  const grade = (model.grade && model.grade.label) || "grade";
+  const line = inputLabel(model, "line_danger");
+  const recv = inputLabel(model, "receiver_danger");
+  return [
+    { topic: "grade", text: `The ${grade} of a pass runs from ${tick(range[0])} to ${tick(range[1])}: higher is safer and more useful.` },
+    {
+      topic: "static-dynamic",
+      text: "Static grade: the pass to where the teammate stands. Dynamic grade (dynamic analysis on): the teammate may move to a better point it reaches before every opponent; the best of those points is its pass point.",
+    },
+    { topic: "heatmap", text: `The heatmap colours each spot of the field by the ${grade} of a pass to it (legend under the field).` },
+    { topic: "danger", text: `${line} and ${recv} above 3 mean an opponent can get there first (to the pass line, or to the pass point).` },
+    { topic: "speeds", text: `Speeds: the ball travels at ${tick(speeds.ball)} m/s, robots run at ${tick(speeds.robot)} m/s (editable above; the ball must be faster).` },
+    { topic: "ties", text: "Equal grades: the pass with the smaller move wins, then the lower id." },
+  ];
+}
+
+/**
+ * Fill the key panel.
+ * @param {{markers: HTMLElement, notes: HTMLElement}} els a list for the markers and one for the notes
+ * @param {object} model
+ * @param {number[]} range the grade's range
+ * @param {{ball: number, robot: number}} speeds
+ */
+export function renderKey(els, model, range, speeds) {
+  els.markers.replaceChildren(
+    ...keyMarkers().map((m) => {
+      const li = el("li", { "data-marker": m.marker });
+      li.append(el("strong", {}, m.name), ` — ${m.text}`);
+      return li;
+    }),
+  );
+  els.notes.replaceChildren(...readingNotes(model, range, speeds).map((n) => el("li", { "data-topic": n.topic }, n.text)));
+}
