@@ -20,7 +20,7 @@ export function keyMarkers() {
     { marker: "pass-line", name: "pass lines", text: "from the possessor to each teammate's pass point, coloured by the grade, with a dark and a light casing; the number beside a teammate is its grade" },
     { marker: "best-pass", name: "best pass", text: "the thickest line, drawn on top" },
     { marker: "receiver-run", name: "receiver's run", text: "dashed white arrow: where the receiver runs to meet the ball (dynamic analysis)" },
-    { marker: "disk", name: "Apollonius disks", text: "dashed circles: the points a teammate reaches before every opponent" },
+    { marker: "disk", name: "Apollonius disks", text: "dashed circles: the points a teammate reaches no later than the ball (the ball is k times faster)" },
     { marker: "candidate", name: "candidate dots", text: "the pass points tried inside each disk, coloured by their grade" },
     { marker: "trail", name: "trails", text: "after a pass: the ball's dashed orange path, the runners' dashed paths, and a red cross where the ball was lost" },
   ];
@@ -41,7 +41,7 @@ export function readingNotes(model, range, speeds) {
     { topic: "grade", text: `The ${grade} of a pass runs from ${tick(range[0])} to ${tick(range[1])}: higher is safer and more useful.` },
     {
       topic: "static-dynamic",
-      text: "Static grade: the pass to where the teammate stands. Dynamic grade (dynamic analysis on): the teammate may move to a better point it reaches before every opponent; the best of those points is its pass point.",
+      text: "Static grade: the pass to where the teammate stands. Dynamic grade (dynamic analysis on): the teammate may run to a better point inside its Apollonius disk, one it reaches no later than the ball; the best of those points is its pass point.",
     },
     { topic: "heatmap", text: `The heatmap colours each spot of the field by the ${grade} of a pass to it (legend under the field).` },
     { topic: "danger", text: `${line} and ${recv} above 3 mean an opponent can get there first (to the pass line, or to the pass point).` },
