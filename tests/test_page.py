@@ -1182,3 +1182,25 @@ if __name__ == "__main__":
         save_screenshot(Path(sys.argv[2]))
     else:
         sys.exit("usage: python tests/test_page.py --screenshot docs/simulator.png")
+
+
+def in_viewport(pg: Any, selector: str) -> bool:
+    """Whether the element's bounding box lies inside the viewport."""
+    return bool(
+        pg.evaluate(
+            """s => { const b = document.querySelector(s).getBoundingClientRect();
+                 return b.top >= 0 && b.left >= 0 && b.bottom <= innerHeight && b.right <= innerWidth; }""",
+            selector,
+        )
+    )
+
+
+def test_item16_field_and_set_in_view_at_1400x900(page: Page, server: Server) -> None:
+    page.page.set_viewport_size({"width": 1400, "height": 900})
+    pg = page.open(seeded_scene(server))
+    assert in_viewport(pg, "#field")
+    assert in_viewport(pg, "#set")
+    pg.click("#set")
+    page.idle()
+    assert in_viewport(pg, "#field")
+    assert page.errors == []
