@@ -1204,3 +1204,19 @@ def test_item16_field_and_set_in_view_at_1400x900(page: Page, server: Server) ->
     page.idle()
     assert in_viewport(pg, "#field")
     assert page.errors == []
+
+
+def test_item17_field_and_labels_large_enough_at_1024x768(page: Page, server: Server) -> None:
+    page.page.set_viewport_size({"width": 1024, "height": 768})
+    pg = page.open(seeded_scene(server))
+    assert pg.locator("#field").bounding_box()["width"] >= 600
+    label_px = pg.evaluate(
+        """() => { const t = document.querySelector('#field .robot .num');
+             return parseFloat(getComputedStyle(t).fontSize) * document.getElementById('field').getScreenCTM().a; }"""
+    )
+    assert label_px >= 10
+    for axis in ("x", "y"):
+        lab = pg.locator(f"label[for=slider-{axis}]").bounding_box()
+        sl = pg.locator(f"#slider-{axis}").bounding_box()
+        assert abs((lab["y"] + lab["height"] / 2) - (sl["y"] + sl["height"] / 2)) < 8, axis
+    assert page.errors == []
