@@ -1220,3 +1220,33 @@ def test_item17_field_and_labels_large_enough_at_1024x768(page: Page, server: Se
         sl = pg.locator(f"#slider-{axis}").bounding_box()
         assert abs((lab["y"] + lab["height"] / 2) - (sl["y"] + sl["height"] / 2)) < 8, axis
     assert page.errors == []
+
+
+def test_item18_phone_has_no_horizontal_overflow(page: Page, server: Server) -> None:
+    page.page.set_viewport_size({"width": 390, "height": 844})
+    pg = page.open(seeded_scene(server))
+    assert pg.evaluate("document.documentElement.scrollWidth <= innerWidth")
+    pg.click("#calculate")
+    page.wait_plan_current()
+    assert pg.evaluate("document.documentElement.scrollWidth <= innerWidth")
+    assert page.errors == []
+
+
+def test_item18_phone_touch_targets_are_32_px(page: Page, server: Server) -> None:
+    page.page.set_viewport_size({"width": 390, "height": 844})
+    scene = seeded_scene(server)
+    pg = page.open(scene)
+    sizes = pg.evaluate(
+        "() => [...document.querySelectorAll('#field .robot .hit')].map(c => c.getBoundingClientRect().width)"
+    )
+    assert len(sizes) == len(scene["team"]) + len(scene["opponents"])
+    assert min(sizes) >= 32
+    # a tap just outside the body but within the hit circle grabs the robot
+    rid = free_teammate(pg, scene)
+    body = pg.locator(f"#robot-me-{rid} .body").bounding_box()
+    hit = pg.evaluate(
+        """([x, y]) => { const e = document.elementFromPoint(x, y); return e && e.closest('.robot') ? e.closest('.robot').id : null; }""",
+        [body["x"] + body["width"] / 2, body["y"] - 3],
+    )
+    assert hit is not None
+    assert page.errors == []

@@ -8,6 +8,8 @@ import { LABEL, SIDES, SIDE_OF_LABEL, keyOf } from "./state.js";
 
 /** Metres drawn around the field. */
 const MARGIN = 0.7;
+/** Smallest touch target of a robot on screen (px across). */
+export const HIT_PX = 36;
 
 /**
  * The field view.
@@ -80,6 +82,8 @@ export function createField(els, { robotRadius }) {
           },
           els.robots,
         );
+        // an invisible hit circle: at least HIT_PX across on screen (touch), see fitHitTargets
+        svg("circle", { r: r * 1.45, class: "hit" }, g);
         svg("circle", { r: r * 1.45, class: "halo" }, g);
         // the selection ring: dashed and dark, unlike the possessor's solid yellow halo
         svg("circle", { r: r * 1.75, class: "sel-ring", "data-ring": "selection" }, g);
@@ -97,10 +101,26 @@ export function createField(els, { robotRadius }) {
   }
 
   /**
+   * Size the robots' invisible hit circles: the halo's size, or HIT_PX across on screen
+   * when the field is drawn small (phones).
+   */
+  function fitHitTargets() {
+    const ctm = els.svg.getScreenCTM ? els.svg.getScreenCTM() : null;
+    const scale = ctm && ctm.a > 0 ? ctm.a : 0;
+    const hitR = Math.max(radius() * 1.45, scale ? HIT_PX / 2 / scale : 0);
+    for (const g of robotEls.values()) {
+      const hit = g.querySelector(".hit");
+      if (hit) hit.setAttribute("r", hitR);
+    }
+  }
+  if (typeof window !== "undefined") window.addEventListener("resize", fitHitTargets);
+
+  /**
    * @param {object} scene
    * @param {{anim: object|null, destination: number|null, selected: object|null}} view
    */
   function renderRobots(scene, { anim, destination, selected }) {
+    fitHitTargets();
     const poss = scene.possessor;
     for (const [side, label] of SIDES) {
       for (const p of scene[side]) {
