@@ -1250,3 +1250,29 @@ def test_item18_phone_touch_targets_are_32_px(page: Page, server: Server) -> Non
     )
     assert hit is not None
     assert page.errors == []
+
+
+def test_item19_grade_labels_inside_and_term_labels_apart(page: Page, server: Server) -> None:
+    scene = seeded_scene(server)
+    # a teammate at the corner: its grade label would leave the drawing
+    mate = next(p for p in scene["team"] if p["id"] != scene["possessor"])
+    mate["x"], mate["y"] = 4.4, 2.9
+    pg = page.open(scene)
+    pg.click("#calculate")
+    page.wait_plan_current()
+    inside = pg.evaluate(
+        """() => { const svg = document.getElementById('field'); const vb = svg.viewBox.baseVal;
+             return [...document.querySelectorAll('#field .grade-label')].map(t => { const b = t.getBBox();
+               return b.x >= vb.x && b.y >= vb.y && b.x + b.width <= vb.x + vb.width && b.y + b.height <= vb.y + vb.height; }); }"""
+    )
+    assert inside and all(inside)
+    overlaps = pg.evaluate(
+        """() => { let n = 0; for (const plot of document.querySelectorAll('#mf-plots svg')) {
+             const bs = [...plot.querySelectorAll('.mf-label')].map(t => t.getBoundingClientRect());
+             for (let i = 0; i < bs.length; i++) for (let j = i + 1; j < bs.length; j++) {
+               const a = bs[i], b = bs[j];
+               if (a.left < b.right && b.left < a.right && a.top < b.bottom && b.top < a.bottom) n++; } }
+             return n; }"""
+    )
+    assert overlaps == 0
+    assert page.errors == []

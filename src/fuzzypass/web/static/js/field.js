@@ -215,8 +215,14 @@ export function createField(els, { robotRadius }) {
         }
         svg("circle", { cx: c[0], cy: -c[1], r: r * 0.35, class: "pass-point", fill: colour }, passes);
         if (b) {
-          const t = svg("text", { x: b.x + r * 1.1, y: -b.y - r * 1.1, class: "grade-label", "font-size": r * 1.1 }, passes);
-          t.textContent = fmt(o.grade, 1);
+          const text = fmt(o.grade);
+          const fs = r * 1.1;
+          // kept inside the drawing: clamped to the viewBox (width estimated from the text)
+          const tw = text.length * fs * 0.62;
+          const gx = Math.min(dims.length / 2 + MARGIN - tw - 0.02, Math.max(-dims.length / 2 - MARGIN + 0.02, b.x + r * 1.1));
+          const gy = Math.min(dims.width / 2 + MARGIN - fs * 0.25, Math.max(-dims.width / 2 - MARGIN + fs, -b.y - r * 1.1));
+          const t = svg("text", { x: gx, y: gy, class: "grade-label", "font-size": fs, "data-receiver": o.receiver }, passes);
+          t.textContent = text;
         }
       }
     }

@@ -3,6 +3,11 @@
 import { svg } from "./dom.js";
 import { fmt, tick } from "./format.js";
 
+/** Estimated width of a character of a term label (10 px font), px. */
+const LABEL_CHAR_PX = 6;
+/** Height of a row of term labels, px. */
+const LABEL_ROW_PX = 11;
+
 function plotFrame(w, h, pad) {
   const s = svg("svg", { viewBox: `0 0 ${w} ${h}`, class: "plot", width: w, height: h });
   svg("rect", { x: pad.l, y: pad.t, width: w - pad.l - pad.r, height: h - pad.t - pad.b, class: "plot-bg" }, s);
@@ -23,27 +28,43 @@ function plotFrame(w, h, pad) {
  * @returns {SVGSVGElement}
  */
 export function mfPlot(variable, { w = 260, h = 110, value = null, degrees = null, labels = true, fillCurve = null, marker = null } = {}) {
-  const pad = { l: 6, r: 6, t: labels ? 16 : 6, b: 18 };
-  const s = plotFrame(w, h, pad);
+  const many = variable.terms.length > 6;
+  // term labels: placed first, on as many rows as it takes for none to overlap (staggered)
+  const placed = []; // {k, text, x, row, x0, x1}
+  const pad0 = { l: 6, r: 6 };
+  const X0 = (x) => pad0.l + ((x - variable.range[0]) / (variable.range[1] - variable.range[0] || 1)) * (w - pad0.l - pad0.r);
+  if (labels) {
+    variable.terms.forEach((t, k) => {
+      if (!t.curve.length || (many && k % 5 !== 0)) return;
+      let im = 0;
+      t.curve.forEach((c, i) => {
+        if ((c ?? 0) > (t.curve[im] ?? 0)) im = i;
+      });
+      const text = degrees ? `${t.name} ${degrees[k] === null ? "" : fmt(degrees[k])}` : t.name;
+      const half = (text.length * LABEL_CHAR_PX) / 2 + 2;
+      const x = Math.max(pad0.l + half, Math.min(w - pad0.r - half, X0(variable.x[im])));
+      let row = 0;
+      while (placed.some((q) => q.row === row && x - half < q.x1 && x + half > q.x0)) row++;
+      placed.push({ k, text, x, row, x0: x - half, x1: x + half });
+    });
+  }
+  const rows = placed.reduce((m, q) => Math.max(m, q.row + 1), 1);
+  const pad = { l: 6, r: 6, t: labels ? 16 + LABEL_ROW_PX * (rows - 1) : 6, b: 18 };
+  const s = plotFrame(w, h + (pad.t - (labels ? 16 : 6)), pad);
+  h += pad.t - (labels ? 16 : 6);
   const [lo, hi] = variable.range;
   const X = (x) => pad.l + ((x - lo) / (hi - lo || 1)) * (w - pad.l - pad.r);
   const Y = (y) => h - pad.b - y * (h - pad.t - pad.b);
-  const many = variable.terms.length > 6;
   variable.terms.forEach((t, k) => {
     if (!t.curve.length) return;
     const pts = variable.x.map((x, i) => `${X(x).toFixed(2)},${Y(t.curve[i] ?? 0).toFixed(2)}`).join(" ");
     const hot = degrees && degrees[k] > 0;
     svg("polyline", { points: pts, class: `mf${hot ? " hot" : ""}${many ? " thin" : ""}`, "data-term": t.name }, s);
-    if (labels && (!many || k % 5 === 0)) {
-      let im = 0;
-      t.curve.forEach((c, i) => {
-        if ((c ?? 0) > (t.curve[im] ?? 0)) im = i;
-      });
-      const lx = Math.max(pad.l + 12, Math.min(w - pad.r - 12, X(variable.x[im])));
-      const txt = svg("text", { x: lx, y: pad.t - 4, class: "mf-label", "text-anchor": "middle" }, s);
-      txt.textContent = degrees ? `${t.name} ${degrees[k] === null ? "" : fmt(degrees[k])}` : t.name;
-    }
   });
+  for (const q of placed) {
+    const txt = svg("text", { x: q.x, y: 12 + LABEL_ROW_PX * q.row, class: "mf-label", "text-anchor": "middle", "data-row": q.row }, s);
+    txt.textContent = q.text;
+  }
   if (fillCurve) {
     const [xs, ys] = fillCurve;
     const pts = xs.map((x, i) => `${X(x).toFixed(2)},${Y(ys[i] ?? 0).toFixed(2)}`);
