@@ -234,7 +234,7 @@ def test_random_positioning_and_calculate_match_the_api(page: Page, server: Serv
         cells = row.locator("td").all_inner_texts()
         assert cells[0].strip() == fmt(o["grade"])
         assert cells[1] == fmt(o["static_grade"])
-        assert cells[2] == fmt_point(o["pass_point"], 1)
+        assert cells[2] == fmt_point(o["pass_point"])
         assert cells[4:] == [
             fmt(o["inputs"][k]) for k in ("distance", "line_danger", "receiver_danger", "goal_distance")
         ]
@@ -478,9 +478,7 @@ def test_scene_download_upload_and_reload(page: Page, server: Server, tmp_path: 
     assert "bad.json" in pg.inner_text("#scene-error")
     assert page.scene() == scene1
     # the scene survives a reload, with and without the address
-    pg.wait_for_function(
-        "location.hash === '#scene=' + encodeURIComponent(JSON.stringify(window.fuzzypassPage.scene()))"
-    )
+    pg.wait_for_function("location.hash === window.fuzzypassPage.link()")
     pg.reload()
     pg.wait_for_selector("body[data-ready='1']")
     assert page.scene() == scene1
@@ -779,9 +777,7 @@ def test_item5_a_pass_keeps_the_runners_and_can_be_undone(page: Page, server: Se
     assert moved_rivals, "the rivals stay where they ran to"
     assert scene1["possessor"] == best["receiver"]
     # the stored scene follows what is shown
-    pg.wait_for_function(
-        "location.hash === '#scene=' + encodeURIComponent(JSON.stringify(window.fuzzypassPage.scene()))"
-    )
+    pg.wait_for_function("location.hash === window.fuzzypassPage.link()")
     # Undo pass: the scene before the kick, once
     assert pg.is_enabled("#undo-pass")
     pg.click("#undo-pass")
@@ -789,9 +785,7 @@ def test_item5_a_pass_keeps_the_runners_and_can_be_undone(page: Page, server: Se
     assert page.scene() == scene0
     assert pg.is_disabled("#undo-pass")
     assert "undone" in pg.inner_text("#outcome")
-    pg.wait_for_function(
-        "location.hash === '#scene=' + encodeURIComponent(JSON.stringify(window.fuzzypassPage.scene()))"
-    )
+    pg.wait_for_function("location.hash === window.fuzzypassPage.link()")
     page.wait_plan_current()
     assert page.errors == []
 
@@ -1275,4 +1269,21 @@ def test_item19_grade_labels_inside_and_term_labels_apart(page: Page, server: Se
              return n; }"""
     )
     assert overlaps == 0
+    assert page.errors == []
+
+
+def test_item20_one_decimals_rule_and_short_links(page: Page, server: Server) -> None:
+    scene = server.post("/api/random", {"seed": 4, "players": 5})["scenario"]
+    pg = page.open(scene)
+    pg.click("#calculate")
+    page.wait_plan_current()
+    two = re.compile(r"^−?\d+\.\d\d$")
+    for t in pg.evaluate("[...document.querySelectorAll('#field .grade-label')].map(t => t.textContent)"):
+        assert two.match(t), t
+    for t in pg.locator("#pass-table tbody td.point").all_inner_texts():
+        assert re.fullmatch(r"\(−?\d+\.\d\d, −?\d+\.\d\d\)", t), t
+    pg.wait_for_function("location.hash.startsWith('#scene=')")
+    link = pg.evaluate("location.hash")
+    assert len(link) < 400, len(link)
+    assert not re.search(r"\d\.\d{4}", urllib.parse.unquote(link))
     assert page.errors == []

@@ -45,13 +45,34 @@ test("a scene from the server survives a link round trip", async () => {
   const scene = (await r.json()).scenario;
   const link = encodeSceneLink(scene);
   assert.ok(link.startsWith(SCENE_LINK));
-  assert.deepEqual(decodeSceneLink(link), { scene, error: null });
+  const mm = (v) => Number(v.toFixed(3));
+  const rounded = { ...scene };
+  for (const side of ["team", "opponents"]) rounded[side] = scene[side].map((p) => ({ ...p, x: mm(p.x), y: mm(p.y) }));
+  assert.deepEqual(decodeSceneLink(link), { scene: rounded, error: null });
 });
 
-test("a link is the URI-encoded JSON after #scene=", () => {
+test("a 5 v 5 link carries millimetres and is under 400 characters", async () => {
+  const r = await fetch("/api/random", { method: "POST", headers: { "Content-Type": "application/json" }, body: '{"seed": 4, "players": 5}' });
+  const scene = (await r.json()).scenario;
+  const link = encodeSceneLink(scene);
+  assert.ok(link.length < 400, `link of ${link.length} characters`);
+  const back = decodeSceneLink(link).scene;
+  for (const side of ["team", "opponents"]) {
+    scene[side].forEach((p, i) => {
+      assert.ok(Math.abs(back[side][i].x - p.x) <= 0.0005 && Math.abs(back[side][i].y - p.y) <= 0.0005, "within half a millimetre");
+    });
+  }
+});
+
+test("an old link of the full JSON still reads", () => {
+  const s = customScene();
+  assert.deepEqual(decodeSceneLink(`#scene=${encodeURIComponent(JSON.stringify(s))}`).scene, s);
+});
+
+test("a link is the URI-encoded compact JSON after #scene=", () => {
   const s = customScene();
   const link = encodeSceneLink(s);
-  assert.equal(link, `#scene=${encodeURIComponent(JSON.stringify(s))}`);
+  assert.ok(link.startsWith("#scene="));
   assert.equal(/[{}" ]/.test(link), false, "nothing left unescaped");
   assert.deepEqual(decodeSceneLink(link).scene, s);
 });

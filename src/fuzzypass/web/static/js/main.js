@@ -19,7 +19,7 @@ import { renderKey } from "./key.js";
 import { gradeRamp, loadModel } from "./model.js";
 import { renderBestPass, renderPlanHead, renderPlanRows } from "./plan-table.js";
 import { renderRuleViewer } from "./rule-viewer.js";
-import { clone, overlapOf, overlapText, parseKickSigma, parseSeed, parseSpeeds, sceneFromJson, sceneToJson } from "./scene.js";
+import { clone, encodeSceneLink, overlapOf, overlapText, parseKickSigma, parseSeed, parseSpeeds, sceneFromJson, sceneToJson } from "./scene.js";
 import { coalesced } from "./schedule.js";
 import { animationAt, outcomeText, runsOf, trailsOf } from "./simulation.js";
 import * as S from "./state.js";
@@ -798,6 +798,7 @@ async function start() {
 
 window.fuzzypassPage = {
   scene: () => (state && state.scene ? clone(state.scene) : null),
+  link: () => (state && state.scene ? encodeSceneLink(state.scene) : null),
   plan: () => (state && state.plan ? clone(state.plan) : null),
   planCurrent: isPlanCurrent,
   destination: () => (state ? state.destination : null),

@@ -85,7 +85,7 @@ export function renderPlanRows(table, { plan, current, destination, model, ramp 
     g.appendChild(document.createTextNode(fmt(o.grade)));
     tr.appendChild(g);
     tr.appendChild(el("td", { class: "num" }, fmt(o.static_grade)));
-    tr.appendChild(el("td", { class: "num point" }, fmtPoint(o.pass_point, 1)));
+    tr.appendChild(el("td", { class: "num point" }, fmtPoint(o.pass_point)));
     tr.appendChild(el("td", { class: "num" }, fmt(o.move)));
     const inputs = o.inputs || {};
     for (const v of model.inputs) tr.appendChild(el("td", { class: "num", "data-input": v.name }, fmt(inputs[v.name])));

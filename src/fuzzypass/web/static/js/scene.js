@@ -65,13 +65,55 @@ export function sceneFromJson(text) {
   return value;
 }
 
+/** Decimals of the coordinates in a link: millimetres. */
+export const LINK_DECIMALS = 3;
+
+const roundTo = (v, d) => (typeof v === "number" && Number.isFinite(v) ? Number(v.toFixed(d)) : v);
+const isPlainPlayer = (p) => p && typeof p === "object" && !Array.isArray(p) && Object.keys(p).sort().join() === "id,x,y";
+
 /**
- * The address fragment of a scene: `#scene=` and the URI-encoded JSON.
+ * The scene of a link: coordinates rounded to millimetres and each plain player
+ * (`{id, x, y}` only) written as `[id, x, y]`, which linkToScene reads back.
+ * @param {object} scene
+ * @returns {object}
+ */
+export function sceneForLink(scene) {
+  const out = { ...scene };
+  for (const side of ["team", "opponents"]) {
+    if (!Array.isArray(scene[side])) continue;
+    const plain = scene[side].every(isPlainPlayer);
+    out[side] = scene[side].map((p) =>
+      plain ? [p.id, roundTo(p.x, LINK_DECIMALS), roundTo(p.y, LINK_DECIMALS)] : { ...p, x: roundTo(p.x, LINK_DECIMALS), y: roundTo(p.y, LINK_DECIMALS) },
+    );
+  }
+  return out;
+}
+
+/**
+ * Undo sceneForLink's `[id, x, y]` players (other values are left as they are).
+ * @param {*} value parsed link JSON
+ * @returns {*}
+ */
+export function linkToScene(value) {
+  if (!value || typeof value !== "object" || Array.isArray(value)) return value;
+  const out = { ...value };
+  for (const side of ["team", "opponents"]) {
+    if (Array.isArray(value[side])) {
+      out[side] = value[side].map((p) => (Array.isArray(p) && p.length === 3 ? { id: p[0], x: p[1], y: p[2] } : p));
+    }
+  }
+  return out;
+}
+
+/**
+ * The address fragment of a scene: `#scene=` and the URI-encoded compact JSON of
+ * sceneForLink (millimetres; `:` and `,` left unescaped, as a fragment allows).
  * @param {object} scene
  * @returns {string}
  */
 export function encodeSceneLink(scene) {
-  return `${SCENE_LINK}${encodeURIComponent(sceneToJson(scene))}`;
+  const text = encodeURIComponent(JSON.stringify(sceneForLink(scene))).replace(/%3A/g, ":").replace(/%2C/g, ",");
+  return `${SCENE_LINK}${text}`;
 }
 
 /**
@@ -89,7 +131,13 @@ export function decodeSceneLink(hash) {
     return { scene: null, error: "the scene link is not properly encoded" };
   }
   try {
-    return { scene: sceneFromJson(text), error: null };
+    let value;
+    try {
+      value = linkToScene(JSON.parse(text));
+    } catch {
+      value = undefined; // sceneFromJson says what is wrong
+    }
+    return { scene: value === undefined ? sceneFromJson(text) : sceneFromJson(JSON.stringify(value)), error: null };
   } catch (e) {
     return { scene: null, error: `the scene link is broken: ${e.message}` };
   }

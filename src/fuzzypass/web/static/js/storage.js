@@ -59,7 +59,8 @@ export function writeLink(location, history, scene) {
 export function restored(stored, hash) {
   const link = decodeSceneLink(hash);
   const storedScene = stored && stored.scene ? stored.scene : null;
-  const scene = link.scene || storedScene;
+  // the link rounds to millimetres: when it is the stored scene's link, the stored scene (exact) is meant
+  const scene = storedScene !== null && link.scene && encodeSceneLink(storedScene) === hash ? storedScene : link.scene || storedScene;
   const sameScene = storedScene !== null && scene !== null && sceneToJson(storedScene) === sceneToJson(scene);
   const destination = sameScene && stored.destination !== undefined ? stored.destination : null;
   return { scene, destination, overlays: (stored && stored.overlays) || null, linkError: link.error };
