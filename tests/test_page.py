@@ -1287,3 +1287,15 @@ def test_item20_one_decimals_rule_and_short_links(page: Page, server: Server) ->
     assert len(link) < 400, len(link)
     assert not re.search(r"\d\.\d{4}", urllib.parse.unquote(link))
     assert page.errors == []
+
+
+def test_item21_seeds_and_sliders_have_distinct_names(page: Page, server: Server) -> None:
+    scene = seeded_scene(server)
+    pg = page.open(scene)
+    assert pg.get_by_label("scene seed", exact=True).get_attribute("id") == "random-seed"
+    assert pg.get_by_label("kick seed", exact=True).get_attribute("id") == "sim-seed"
+    rid = next(p["id"] for p in scene["team"] if p["id"] != scene["possessor"])
+    pg.select_option("#slider-player", f"me-{rid}")
+    assert pg.get_by_label(f"x of me {rid}", exact=True).get_attribute("id") == "slider-x"
+    assert pg.get_by_label(f"y of me {rid}", exact=True).get_attribute("id") == "slider-y"
+    assert page.errors == []

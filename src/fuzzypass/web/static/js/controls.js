@@ -6,7 +6,7 @@ import { el } from "./dom.js";
 import { fmt, tick } from "./format.js";
 import { presetLabel } from "./model.js";
 import { parseCoordinate } from "./scene.js";
-import { SIDES, keyOf, players, robot } from "./state.js";
+import { LABEL, SIDES, keyOf, players, robot } from "./state.js";
 
 /**
  * Fill the preset chooser with the model's presets (the default one chosen).
@@ -124,6 +124,15 @@ export function syncSliders(els, state, source) {
   if (source !== "slider") {
     els.sliderX.value = p.x;
     els.sliderY.value = p.y;
+  }
+  // the sliders' labels name the player ("x of me 3")
+  const who = `${LABEL[sel.side]} ${sel.id}`;
+  for (const [input, axis] of [
+    [els.sliderX, "x"],
+    [els.sliderY, "y"],
+  ]) {
+    const text = `${axis} of ${who}`;
+    if (input.labels && input.labels[0] && input.labels[0].textContent !== text) input.labels[0].textContent = text;
   }
   els.sliderXValue.textContent = fmt(p.x);
   els.sliderYValue.textContent = fmt(p.y);
