@@ -1299,3 +1299,49 @@ def test_item21_seeds_and_sliders_have_distinct_names(page: Page, server: Server
     assert pg.get_by_label(f"x of me {rid}", exact=True).get_attribute("id") == "slider-x"
     assert pg.get_by_label(f"y of me {rid}", exact=True).get_attribute("id") == "slider-y"
     assert page.errors == []
+
+
+def wcag_contrast(a: str, b: str) -> float:
+    """The WCAG 2 contrast ratio of two CSS rgb()/rgba() colours (alpha ignored)."""
+
+    def lum(c: str) -> float:
+        r, g, b_ = (int(v) / 255 for v in re.findall(r"[\d.]+", c)[:3])
+        lin = [v / 12.92 if v <= 0.03928 else ((v + 0.055) / 1.055) ** 2.4 for v in (r, g, b_)]
+        return 0.2126 * lin[0] + 0.7152 * lin[1] + 0.0722 * lin[2]
+
+    hi, lo = sorted((lum(a), lum(b)), reverse=True)
+    return (hi + 0.05) / (lo + 0.05)
+
+
+def test_item22_table_rows_reachable_by_keyboard(page: Page, server: Server) -> None:
+    pg = page.open(seeded_scene(server))
+    pg.click("#calculate")
+    page.wait_plan_current()
+    rows = pg.locator("#pass-table tbody tr")
+    target = next(
+        rows.nth(i).get_attribute("data-receiver")
+        for i in range(rows.count())
+        if rows.nth(i).get_attribute("data-receiver") != pg.input_value("#destination")
+    )
+    # Tab from the control before the table reaches its rows
+    pg.focus("#send-best")
+    for _ in range(60):
+        pg.keyboard.press("Tab")
+        if pg.evaluate("document.activeElement.closest('#pass-table tbody tr') !== null"):
+            break
+    else:
+        raise AssertionError("Tab never reached a table row")
+    pg.focus(f"#pass-table tbody tr[data-receiver='{target}']")
+    pg.keyboard.press("Enter")
+    assert pg.input_value("#destination") == target
+    # no positive tabindex anywhere
+    assert pg.evaluate("[...document.querySelectorAll('[tabindex]')].filter(e => e.tabIndex > 0).length") == 0
+    # rules that do not fire: >= 4.5:1 against their background
+    fg, bg = pg.evaluate(
+        """() => { const tr = document.querySelector('#rv-rules tbody tr:not(.fires)');
+             let e = tr, bg = 'rgba(0, 0, 0, 0)';
+             while (e && (bg === 'rgba(0, 0, 0, 0)' || bg === 'transparent')) { bg = getComputedStyle(e).backgroundColor; e = e.parentElement; }
+             return [getComputedStyle(tr.querySelector('td')).color, bg]; }"""
+    )
+    assert wcag_contrast(fg, bg) >= 4.5, (fg, bg)
+    assert page.errors == []

@@ -727,6 +727,17 @@ function wire() {
     const tr = ev.target.closest("tr");
     if (tr && tr.dataset.receiver) setDestination(Number(tr.dataset.receiver));
   });
+  // keyboard: a focused row (tabindex 0) becomes the Destination with Enter or Space
+  els.passTable.tBodies[0].addEventListener("keydown", (ev) => {
+    if (ev.key !== "Enter" && ev.key !== " ") return;
+    const tr = ev.target.closest("tr");
+    if (!tr || !tr.dataset.receiver) return;
+    ev.preventDefault();
+    const receiver = Number(tr.dataset.receiver);
+    setDestination(receiver);
+    const again = els.passTable.tBodies[0].querySelector(`tr[data-receiver="${receiver}"]`);
+    if (again) again.focus();
+  });
   els.system.choice.addEventListener("change", (ev) => {
     const v = ev.target.value;
     if (isBuiltIn(els.system.choice, v)) chooseSystem(v);

@@ -74,7 +74,7 @@ export function renderPlanRows(table, { plan, current, destination, model, ramp 
   for (const o of plan.options) {
     const isBest = best && o.receiver === best.receiver;
     const isDest = o.receiver === destination;
-    const tr = el("tr", { "data-receiver": o.receiver, class: `${isBest ? "best" : ""} ${isDest ? "dest" : ""}`.trim(), tabindex: "-1" });
+    const tr = el("tr", { "data-receiver": o.receiver, class: `${isBest ? "best" : ""} ${isDest ? "dest" : ""}`.trim(), tabindex: "0" });
     if (isDest) tr.setAttribute("aria-current", "true");
     const who = el("th", { scope: "row" }, `me ${o.receiver}`);
     if (isDest) who.appendChild(el("span", { class: "badge dest-badge", title: "Destination" }, "DEST"));
