@@ -234,7 +234,7 @@ def test_random_positioning_and_calculate_match_the_api(page: Page, server: Serv
         cells = row.locator("td").all_inner_texts()
         assert cells[0].strip() == fmt(o["grade"])
         assert cells[1] == fmt(o["static_grade"])
-        assert cells[2] == fmt_point(o["pass_point"], 1)
+        assert cells[2] == fmt_point(o["pass_point"])
         assert cells[4:] == [
             fmt(o["inputs"][k]) for k in ("distance", "line_danger", "receiver_danger", "goal_distance")
         ]
@@ -478,9 +478,7 @@ def test_scene_download_upload_and_reload(page: Page, server: Server, tmp_path: 
     assert "bad.json" in pg.inner_text("#scene-error")
     assert page.scene() == scene1
     # the scene survives a reload, with and without the address
-    pg.wait_for_function(
-        "location.hash === '#scene=' + encodeURIComponent(JSON.stringify(window.fuzzypassPage.scene()))"
-    )
+    pg.wait_for_function("location.hash === window.fuzzypassPage.link()")
     pg.reload()
     pg.wait_for_selector("body[data-ready='1']")
     assert page.scene() == scene1
@@ -779,9 +777,7 @@ def test_item5_a_pass_keeps_the_runners_and_can_be_undone(page: Page, server: Se
     assert moved_rivals, "the rivals stay where they ran to"
     assert scene1["possessor"] == best["receiver"]
     # the stored scene follows what is shown
-    pg.wait_for_function(
-        "location.hash === '#scene=' + encodeURIComponent(JSON.stringify(window.fuzzypassPage.scene()))"
-    )
+    pg.wait_for_function("location.hash === window.fuzzypassPage.link()")
     # Undo pass: the scene before the kick, once
     assert pg.is_enabled("#undo-pass")
     pg.click("#undo-pass")
@@ -789,9 +785,7 @@ def test_item5_a_pass_keeps_the_runners_and_can_be_undone(page: Page, server: Se
     assert page.scene() == scene0
     assert pg.is_disabled("#undo-pass")
     assert "undone" in pg.inner_text("#outcome")
-    pg.wait_for_function(
-        "location.hash === '#scene=' + encodeURIComponent(JSON.stringify(window.fuzzypassPage.scene()))"
-    )
+    pg.wait_for_function("location.hash === window.fuzzypassPage.link()")
     page.wait_plan_current()
     assert page.errors == []
 
@@ -1182,3 +1176,172 @@ if __name__ == "__main__":
         save_screenshot(Path(sys.argv[2]))
     else:
         sys.exit("usage: python tests/test_page.py --screenshot docs/simulator.png")
+
+
+def in_viewport(pg: Any, selector: str) -> bool:
+    """Whether the element's bounding box lies inside the viewport."""
+    return bool(
+        pg.evaluate(
+            """s => { const b = document.querySelector(s).getBoundingClientRect();
+                 return b.top >= 0 && b.left >= 0 && b.bottom <= innerHeight && b.right <= innerWidth; }""",
+            selector,
+        )
+    )
+
+
+def test_item16_field_and_set_in_view_at_1400x900(page: Page, server: Server) -> None:
+    page.page.set_viewport_size({"width": 1400, "height": 900})
+    pg = page.open(seeded_scene(server))
+    assert in_viewport(pg, "#field")
+    assert in_viewport(pg, "#set")
+    pg.click("#set")
+    page.idle()
+    assert in_viewport(pg, "#field")
+    assert page.errors == []
+
+
+def test_item17_field_and_labels_large_enough_at_1024x768(page: Page, server: Server) -> None:
+    page.page.set_viewport_size({"width": 1024, "height": 768})
+    pg = page.open(seeded_scene(server))
+    assert pg.locator("#field").bounding_box()["width"] >= 600
+    label_px = pg.evaluate(
+        """() => { const t = document.querySelector('#field .robot .num');
+             return parseFloat(getComputedStyle(t).fontSize) * document.getElementById('field').getScreenCTM().a; }"""
+    )
+    assert label_px >= 10
+    for axis in ("x", "y"):
+        lab = pg.locator(f"label[for=slider-{axis}]").bounding_box()
+        sl = pg.locator(f"#slider-{axis}").bounding_box()
+        assert abs((lab["y"] + lab["height"] / 2) - (sl["y"] + sl["height"] / 2)) < 8, axis
+    assert page.errors == []
+
+
+def test_item18_phone_has_no_horizontal_overflow(page: Page, server: Server) -> None:
+    page.page.set_viewport_size({"width": 390, "height": 844})
+    pg = page.open(seeded_scene(server))
+    assert pg.evaluate("document.documentElement.scrollWidth <= innerWidth")
+    pg.click("#calculate")
+    page.wait_plan_current()
+    assert pg.evaluate("document.documentElement.scrollWidth <= innerWidth")
+    assert page.errors == []
+
+
+def test_item18_phone_touch_targets_are_32_px(page: Page, server: Server) -> None:
+    page.page.set_viewport_size({"width": 390, "height": 844})
+    scene = seeded_scene(server)
+    pg = page.open(scene)
+    sizes = pg.evaluate(
+        "() => [...document.querySelectorAll('#field .robot .hit')].map(c => c.getBoundingClientRect().width)"
+    )
+    assert len(sizes) == len(scene["team"]) + len(scene["opponents"])
+    assert min(sizes) >= 32
+    # a tap just outside the body but within the hit circle grabs the robot
+    rid = free_teammate(pg, scene)
+    body = pg.locator(f"#robot-me-{rid} .body").bounding_box()
+    hit = pg.evaluate(
+        """([x, y]) => { const e = document.elementFromPoint(x, y); return e && e.closest('.robot') ? e.closest('.robot').id : null; }""",
+        [body["x"] + body["width"] / 2, body["y"] - 3],
+    )
+    assert hit is not None
+    assert page.errors == []
+
+
+def test_item19_grade_labels_inside_and_term_labels_apart(page: Page, server: Server) -> None:
+    scene = seeded_scene(server)
+    # a teammate at the corner: its grade label would leave the drawing
+    mate = next(p for p in scene["team"] if p["id"] != scene["possessor"])
+    mate["x"], mate["y"] = 4.4, 2.9
+    pg = page.open(scene)
+    pg.click("#calculate")
+    page.wait_plan_current()
+    inside = pg.evaluate(
+        """() => { const svg = document.getElementById('field'); const vb = svg.viewBox.baseVal;
+             return [...document.querySelectorAll('#field .grade-label')].map(t => { const b = t.getBBox();
+               return b.x >= vb.x && b.y >= vb.y && b.x + b.width <= vb.x + vb.width && b.y + b.height <= vb.y + vb.height; }); }"""
+    )
+    assert inside and all(inside)
+    overlaps = pg.evaluate(
+        """() => { let n = 0; for (const plot of document.querySelectorAll('#mf-plots svg')) {
+             const bs = [...plot.querySelectorAll('.mf-label')].map(t => t.getBoundingClientRect());
+             for (let i = 0; i < bs.length; i++) for (let j = i + 1; j < bs.length; j++) {
+               const a = bs[i], b = bs[j];
+               if (a.left < b.right && b.left < a.right && a.top < b.bottom && b.top < a.bottom) n++; } }
+             return n; }"""
+    )
+    assert overlaps == 0
+    assert page.errors == []
+
+
+def test_item20_one_decimals_rule_and_short_links(page: Page, server: Server) -> None:
+    scene = server.post("/api/random", {"seed": 4, "players": 5})["scenario"]
+    pg = page.open(scene)
+    pg.click("#calculate")
+    page.wait_plan_current()
+    two = re.compile(r"^−?\d+\.\d\d$")
+    for t in pg.evaluate("[...document.querySelectorAll('#field .grade-label')].map(t => t.textContent)"):
+        assert two.match(t), t
+    for t in pg.locator("#pass-table tbody td.point").all_inner_texts():
+        assert re.fullmatch(r"\(−?\d+\.\d\d, −?\d+\.\d\d\)", t), t
+    pg.wait_for_function("location.hash.startsWith('#scene=')")
+    link = pg.evaluate("location.hash")
+    assert len(link) < 400, len(link)
+    assert not re.search(r"\d\.\d{4}", urllib.parse.unquote(link))
+    assert page.errors == []
+
+
+def test_item21_seeds_and_sliders_have_distinct_names(page: Page, server: Server) -> None:
+    scene = seeded_scene(server)
+    pg = page.open(scene)
+    assert pg.get_by_label("scene seed", exact=True).get_attribute("id") == "random-seed"
+    assert pg.get_by_label("kick seed", exact=True).get_attribute("id") == "sim-seed"
+    rid = next(p["id"] for p in scene["team"] if p["id"] != scene["possessor"])
+    pg.select_option("#slider-player", f"me-{rid}")
+    assert pg.get_by_label(f"x of me {rid}", exact=True).get_attribute("id") == "slider-x"
+    assert pg.get_by_label(f"y of me {rid}", exact=True).get_attribute("id") == "slider-y"
+    assert page.errors == []
+
+
+def wcag_contrast(a: str, b: str) -> float:
+    """The WCAG 2 contrast ratio of two CSS rgb()/rgba() colours (alpha ignored)."""
+
+    def lum(c: str) -> float:
+        r, g, b_ = (int(v) / 255 for v in re.findall(r"[\d.]+", c)[:3])
+        lin = [v / 12.92 if v <= 0.03928 else ((v + 0.055) / 1.055) ** 2.4 for v in (r, g, b_)]
+        return 0.2126 * lin[0] + 0.7152 * lin[1] + 0.0722 * lin[2]
+
+    hi, lo = sorted((lum(a), lum(b)), reverse=True)
+    return (hi + 0.05) / (lo + 0.05)
+
+
+def test_item22_table_rows_reachable_by_keyboard(page: Page, server: Server) -> None:
+    pg = page.open(seeded_scene(server))
+    pg.click("#calculate")
+    page.wait_plan_current()
+    rows = pg.locator("#pass-table tbody tr")
+    target = next(
+        rows.nth(i).get_attribute("data-receiver")
+        for i in range(rows.count())
+        if rows.nth(i).get_attribute("data-receiver") != pg.input_value("#destination")
+    )
+    # Tab from the control before the table reaches its rows
+    pg.focus("#send-best")
+    for _ in range(60):
+        pg.keyboard.press("Tab")
+        if pg.evaluate("document.activeElement.closest('#pass-table tbody tr') !== null"):
+            break
+    else:
+        raise AssertionError("Tab never reached a table row")
+    pg.focus(f"#pass-table tbody tr[data-receiver='{target}']")
+    pg.keyboard.press("Enter")
+    assert pg.input_value("#destination") == target
+    # no positive tabindex anywhere
+    assert pg.evaluate("[...document.querySelectorAll('[tabindex]')].filter(e => e.tabIndex > 0).length") == 0
+    # rules that do not fire: >= 4.5:1 against their background
+    fg, bg = pg.evaluate(
+        """() => { const tr = document.querySelector('#rv-rules tbody tr:not(.fires)');
+             let e = tr, bg = 'rgba(0, 0, 0, 0)';
+             while (e && (bg === 'rgba(0, 0, 0, 0)' || bg === 'transparent')) { bg = getComputedStyle(e).backgroundColor; e = e.parentElement; }
+             return [getComputedStyle(tr.querySelector('td')).color, bg]; }"""
+    )
+    assert wcag_contrast(fg, bg) >= 4.5, (fg, bg)
+    assert page.errors == []

@@ -19,7 +19,7 @@ import { renderKey } from "./key.js";
 import { gradeRamp, loadModel } from "./model.js";
 import { renderBestPass, renderPlanHead, renderPlanRows } from "./plan-table.js";
 import { renderRuleViewer } from "./rule-viewer.js";
-import { clone, overlapOf, overlapText, parseKickSigma, parseSeed, parseSpeeds, sceneFromJson, sceneToJson } from "./scene.js";
+import { clone, encodeSceneLink, overlapOf, overlapText, parseKickSigma, parseSeed, parseSpeeds, sceneFromJson, sceneToJson } from "./scene.js";
 import { coalesced } from "./schedule.js";
 import { animationAt, outcomeText, runsOf, trailsOf } from "./simulation.js";
 import * as S from "./state.js";
@@ -727,6 +727,17 @@ function wire() {
     const tr = ev.target.closest("tr");
     if (tr && tr.dataset.receiver) setDestination(Number(tr.dataset.receiver));
   });
+  // keyboard: a focused row (tabindex 0) becomes the Destination with Enter or Space
+  els.passTable.tBodies[0].addEventListener("keydown", (ev) => {
+    if (ev.key !== "Enter" && ev.key !== " ") return;
+    const tr = ev.target.closest("tr");
+    if (!tr || !tr.dataset.receiver) return;
+    ev.preventDefault();
+    const receiver = Number(tr.dataset.receiver);
+    setDestination(receiver);
+    const again = els.passTable.tBodies[0].querySelector(`tr[data-receiver="${receiver}"]`);
+    if (again) again.focus();
+  });
   els.system.choice.addEventListener("change", (ev) => {
     const v = ev.target.value;
     if (isBuiltIn(els.system.choice, v)) chooseSystem(v);
@@ -798,6 +809,7 @@ async function start() {
 
 window.fuzzypassPage = {
   scene: () => (state && state.scene ? clone(state.scene) : null),
+  link: () => (state && state.scene ? encodeSceneLink(state.scene) : null),
   plan: () => (state && state.plan ? clone(state.plan) : null),
   planCurrent: isPlanCurrent,
   destination: () => (state ? state.destination : null),

@@ -74,7 +74,7 @@ export function renderPlanRows(table, { plan, current, destination, model, ramp 
   for (const o of plan.options) {
     const isBest = best && o.receiver === best.receiver;
     const isDest = o.receiver === destination;
-    const tr = el("tr", { "data-receiver": o.receiver, class: `${isBest ? "best" : ""} ${isDest ? "dest" : ""}`.trim(), tabindex: "-1" });
+    const tr = el("tr", { "data-receiver": o.receiver, class: `${isBest ? "best" : ""} ${isDest ? "dest" : ""}`.trim(), tabindex: "0" });
     if (isDest) tr.setAttribute("aria-current", "true");
     const who = el("th", { scope: "row" }, `me ${o.receiver}`);
     if (isDest) who.appendChild(el("span", { class: "badge dest-badge", title: "Destination" }, "DEST"));
@@ -85,7 +85,7 @@ export function renderPlanRows(table, { plan, current, destination, model, ramp 
     g.appendChild(document.createTextNode(fmt(o.grade)));
     tr.appendChild(g);
     tr.appendChild(el("td", { class: "num" }, fmt(o.static_grade)));
-    tr.appendChild(el("td", { class: "num point" }, fmtPoint(o.pass_point, 1)));
+    tr.appendChild(el("td", { class: "num point" }, fmtPoint(o.pass_point)));
     tr.appendChild(el("td", { class: "num" }, fmt(o.move)));
     const inputs = o.inputs || {};
     for (const v of model.inputs) tr.appendChild(el("td", { class: "num", "data-input": v.name }, fmt(inputs[v.name])));
