@@ -351,6 +351,30 @@ def test_drag_updates_table_and_latency(page: Page, server: Server) -> None:
         f"\n  single moves timed from Python (CDP round trip included): {summary(python_ms)}"
     )
     assert max(lat) < 2000
+    # 11 v 11, pointer moves at 60 Hz: a measurement, printed, not asserted
+    scene11 = server.post("/api/random", {"seed": 3, "players": 11})["scenario"]
+    pg = page.open(scene11)
+    rid = free_teammate(pg, scene11)
+    box = pg.locator(f"#robot-me-{rid} .body").bounding_box()
+    cx, cy = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+    direction = 1 if cx < 640 else -1
+    n0 = len(pg.evaluate("window.fuzzypassPage.stats.dragLatencies"))
+    pg.mouse.move(cx, cy)
+    pg.mouse.down()
+    t_next = time.perf_counter()
+    for i in range(1, 61):
+        pg.mouse.move(cx + direction * 2.5 * i, cy + 0.5 * i)
+        t_next += 1 / 60
+        time.sleep(max(0.0, t_next - time.perf_counter()))
+    page.wait_plan_current()
+    pg.mouse.up()
+    page.idle()
+    lat11 = sorted(pg.evaluate("window.fuzzypassPage.stats.dragLatencies")[n0:])
+    if lat11:
+        print(
+            f"\ndrag latency at 60 Hz, 11 v 11: p50 {statistics.median(lat11):.1f} p90 "
+            f"{lat11[int(0.9 * (len(lat11) - 1))]:.1f} max {lat11[-1]:.1f} ms (target p90 <= 50 ms)"
+        )
     assert page.errors == []
 
 
