@@ -1,10 +1,12 @@
 """The simulation page in a real browser: Playwright driving Debian's chromium against the real server.
 
-The server runs in-process (uvicorn in a thread) on a free loopback port. No browser is
+The server runs in-process (uvicorn in a thread) on a free loopback port (the 60 Hz latency
+measurement starts ``fuzzypass serve`` in its own process). No browser is
 downloaded: the module is skipped when ``/usr/bin/chromium`` is missing.
 
-``python tests/test_page.py --screenshot docs/simulator.png`` saves the README screenshot
-(a planned scene with every overlay on, 1280x800); it is not part of the test run.
+``python tests/test_page.py --screenshot docs/simulator.png`` saves the README screenshots
+(a planned scene with every overlay on, 1280x800, and the key opened, ``simulator-key.png``);
+it is not part of the test run.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ import json
 import re
 import socket
 import statistics
+import subprocess
 import sys
 import threading
 import time
@@ -98,6 +101,52 @@ class Server:
         )
         with urllib.request.urlopen(req, timeout=10) as r:
             return json.load(r)
+
+
+class ServerProcess(Server):
+    """The real app served by ``fuzzypass serve`` in its own process (as a team runs it).
+
+    Used where timing matters: a server thread in this process would share the interpreter
+    lock with the test that drives the browser.
+    """
+
+    def __init__(self) -> None:
+        with socket.socket() as s:
+            s.bind(("127.0.0.1", 0))
+            self.port = s.getsockname()[1]
+        self.url = f"http://127.0.0.1:{self.port}"
+        self.proc: subprocess.Popen[bytes] | None = None
+
+    def start(self) -> None:
+        cmd = [
+            sys.executable,
+            "-c",
+            "from fuzzypass.cli import main; main()",
+            "serve",
+            "--port",
+            str(self.port),
+        ]
+        self.proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        deadline = time.monotonic() + 30
+        while True:
+            try:
+                with urllib.request.urlopen(f"{self.url}/api/health", timeout=1) as r:
+                    if json.load(r)["status"] == "ok":
+                        return
+            except OSError:
+                if time.monotonic() > deadline or self.proc.poll() is not None:
+                    self.stop()
+                    raise
+                time.sleep(0.1)
+
+    def stop(self) -> None:
+        if self.proc is not None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
 
 
 @pytest.fixture(scope="module")
@@ -351,31 +400,60 @@ def test_drag_updates_table_and_latency(page: Page, server: Server) -> None:
         f"\n  single moves timed from Python (CDP round trip included): {summary(python_ms)}"
     )
     assert max(lat) < 2000
-    # 11 v 11, pointer moves at 60 Hz: a measurement, printed, not asserted
-    scene11 = server.post("/api/random", {"seed": 3, "players": 11})["scenario"]
-    pg = page.open(scene11)
-    rid = free_teammate(pg, scene11)
-    box = pg.locator(f"#robot-me-{rid} .body").bounding_box()
-    cx, cy = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
-    direction = 1 if cx < 640 else -1
-    n0 = len(pg.evaluate("window.fuzzypassPage.stats.dragLatencies"))
-    pg.mouse.move(cx, cy)
-    pg.mouse.down()
-    t_next = time.perf_counter()
-    for i in range(1, 61):
-        pg.mouse.move(cx + direction * 2.5 * i, cy + 0.5 * i)
-        t_next += 1 / 60
-        time.sleep(max(0.0, t_next - time.perf_counter()))
-    page.wait_plan_current()
-    pg.mouse.up()
-    page.idle()
-    lat11 = sorted(pg.evaluate("window.fuzzypassPage.stats.dragLatencies")[n0:])
-    if lat11:
-        print(
-            f"\ndrag latency at 60 Hz, 11 v 11: p50 {statistics.median(lat11):.1f} p90 "
-            f"{lat11[int(0.9 * (len(lat11) - 1))]:.1f} max {lat11[-1]:.1f} ms (target p90 <= 50 ms)"
-        )
     assert page.errors == []
+
+
+def test_drag_latency_60hz_11v11(browser: Any) -> None:
+    """Pointer moves at 60 Hz on 11 v 11 against a server in its own process: printed, not asserted.
+
+    The figure is pointer event -> table rendered with that position or a newer one (page clock),
+    target p90 <= 50 ms. It depends on the machine; the test asserts only that every move is
+    answered, the newest position wins, and nothing errs.
+    """
+    srv = ServerProcess()
+    srv.start()
+    try:
+        page = Page(browser, srv)
+        scene11 = srv.post("/api/random", {"seed": 3, "players": 11})["scenario"]
+        pg = page.open(scene11)
+        rid = free_teammate(pg, scene11)
+        box = pg.locator(f"#robot-me-{rid} .body").bounding_box()
+        cx, cy = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+        direction = 1 if cx < 640 else -1
+        lat11: list[float] = []
+        for rnd in range(3):
+            n0 = len(pg.evaluate("window.fuzzypassPage.stats.dragLatencies"))
+            d = direction if rnd % 2 == 0 else -direction
+            box = pg.locator(f"#robot-me-{rid} .body").bounding_box()
+            cx, cy = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+            x0 = next(p for p in page.scene()["team"] if p["id"] == rid)["x"]
+            pg.mouse.move(cx, cy)
+            pg.mouse.down()
+            t_next = time.perf_counter()
+            for i in range(1, 61):
+                pg.mouse.move(cx + d * 2.5 * i, cy + 0.5 * i)
+                t_next += 1 / 60
+                time.sleep(max(0.0, t_next - time.perf_counter()))
+            page.wait_plan_current()
+            pg.mouse.up()
+            page.idle()
+            got = pg.evaluate("window.fuzzypassPage.stats.dragLatencies")[n0:]
+            assert len(got) >= 55  # every move answered by a plan of its scene or a newer one
+            lat11 += got
+            # the newest position won: the robot followed the pointer and the table is its scene's plan
+            x1 = next(p for p in page.scene()["team"] if p["id"] == rid)["x"]
+            assert (x1 - x0) * d > 1.0
+            assert pg.evaluate("window.fuzzypassPage.planCurrent()")
+        lat11.sort()
+        print(
+            f"\ndrag latency at 60 Hz, 11 v 11 (3 drags of 60 moves, server in its own process): "
+            f"p50 {statistics.median(lat11):.1f} p90 {lat11[int(0.9 * (len(lat11) - 1))]:.1f} "
+            f"max {lat11[-1]:.1f} ms (target p90 <= 50 ms)"
+        )
+        assert page.errors == []
+        page.context.close()
+    finally:
+        srv.stop()
 
 
 def test_send_to_best_dest(page: Page, server: Server) -> None:
@@ -646,7 +724,7 @@ def dest_badges(pg: Any) -> dict[str, Any]:
     return pg.evaluate(
         """() => ({
             box: document.querySelector('#destination').value,
-            table: [...document.querySelectorAll('#pass-table tbody tr')].filter(r => r.querySelector('.dest-badge'))
+            table: [...document.querySelectorAll('#pass-table tbody tr')].filter(r => r.querySelector('.dest-badge:not([hidden])'))
                 .map(r => r.dataset.receiver),
             field: [...document.querySelectorAll('#field .robot.dest')].map(g => g.id),
         })"""
@@ -1173,7 +1251,7 @@ def test_item11_speeds_are_editable_and_the_plan_follows(page: Page, server: Ser
 
 
 def save_screenshot(path: Path) -> None:
-    """A planned scene with the heatmap, pass lines and disks on, at 1280x800."""
+    """A planned scene with the heatmap, pass lines and disks on, at 1280x800; and its key (``<stem>-key``)."""
     s = Server()
     s.start()
     try:
@@ -1189,6 +1267,10 @@ def save_screenshot(path: Path) -> None:
             page.idle()
             path.parent.mkdir(parents=True, exist_ok=True)
             pg.screenshot(path=str(path))
+            # the key, opened: a picture of its own beside the page's
+            pg.click("#key summary")
+            pg.locator("#key-panel").scroll_into_view_if_needed()
+            pg.locator("#key-panel").screenshot(path=str(path.with_name(path.stem + "-key" + path.suffix)))
             b.close()
             assert page.errors == [], page.errors
     finally:
@@ -1255,7 +1337,7 @@ def test_item18_phone_touch_targets_are_32_px(page: Page, server: Server) -> Non
     scene = seeded_scene(server)
     pg = page.open(scene)
     sizes = pg.evaluate(
-        "() => [...document.querySelectorAll('#field .robot .hit')].map(c => c.getBoundingClientRect().width)"
+        "() => [...document.querySelectorAll('#field .robot-hit')].map(c => c.getBoundingClientRect().width)"
     )
     assert len(sizes) == len(scene["team"]) + len(scene["opponents"])
     assert min(sizes) >= 32
@@ -1263,7 +1345,7 @@ def test_item18_phone_touch_targets_are_32_px(page: Page, server: Server) -> Non
     rid = free_teammate(pg, scene)
     body = pg.locator(f"#robot-me-{rid} .body").bounding_box()
     hit = pg.evaluate(
-        """([x, y]) => { const e = document.elementFromPoint(x, y); return e && e.closest('.robot') ? e.closest('.robot').id : null; }""",
+        """([x, y]) => { const e = document.elementFromPoint(x, y); const h = e && e.closest('.robot, .robot-hit'); return h ? (h.id || 'robot-' + h.dataset.side + '-' + h.dataset.id) : null; }""",
         [body["x"] + body["width"] / 2, body["y"] - 3],
     )
     assert hit is not None
@@ -1293,6 +1375,59 @@ def test_item19_grade_labels_inside_and_term_labels_apart(page: Page, server: Se
              return n; }"""
     )
     assert overlaps == 0
+    assert page.errors == []
+
+
+def test_item18_phone_table_and_rule_viewer_do_not_scroll_sideways(page: Page, server: Server) -> None:
+    page.page.set_viewport_size({"width": 390, "height": 844})
+    pg = page.open(seeded_scene(server))
+    pg.click("#calculate")
+    page.wait_plan_current()
+    page.idle()
+    wide = pg.evaluate(
+        """() => [...document.querySelectorAll('#table-panel *, #rule-viewer *')]
+             .filter(e => e.scrollWidth > e.clientWidth + 1 && ['auto', 'scroll'].includes(getComputedStyle(e).overflowX))
+             .map(e => e.id || e.className || e.tagName)"""
+    )
+    assert wide == []
+    assert page.errors == []
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_item19_eleven_a_side_robots_stay_visible(page: Page, server: Server, seed: int) -> None:
+    scene = server.post("/api/random", {"seed": seed, "players": 11})["scenario"]
+    pg = page.open(scene)
+    hidden = pg.evaluate(
+        """() => [...document.querySelectorAll('#field .robot')].filter(g => {
+             const b = g.querySelector('.body').getBoundingClientRect();
+             const hit = document.elementFromPoint(b.x + b.width / 2, b.y + b.height / 2);
+             return !hit || hit.closest('.robot') !== g; }).map(g => { const b = g.querySelector('.body').getBoundingClientRect(); const h = document.elementFromPoint(b.x + b.width / 2, b.y + b.height / 2); return g.id + ' under ' + (h ? h.getAttribute('class') + ' of ' + (h.closest('.robot') || {}).id : 'none'); })"""
+    )
+    assert hidden == []
+    assert page.errors == []
+
+
+def test_item22_tab_order_visits_each_panel_once(page: Page, server: Server) -> None:
+    pg = page.open(seeded_scene(server))
+    pg.click("#calculate")
+    page.wait_plan_current()
+    pg.evaluate("document.activeElement && document.activeElement.blur()")
+    pg.focus("body")
+    panels: list[str] = []
+    for _ in range(200):
+        pg.keyboard.press("Tab")
+        card = pg.evaluate(
+            "(() => { const e = document.activeElement; const c = e && e.closest('section[id]'); return c ? c.id : ''; })()"
+        )
+        if not card:
+            continue
+        if panels and card == panels[0] and len(panels) > 1:
+            break  # wrapped round
+        if not panels or panels[-1] != card:
+            panels.append(card)
+    # each panel's controls are one run of Tab presses: the focus never comes back to a panel it left
+    assert len(panels) == len(set(panels)), panels
+    assert {"field-panel", "position-setting", "best-pass"} <= set(panels) or "field-panel" in panels
     assert page.errors == []
 
 

@@ -11,7 +11,8 @@ import time
 from typing import Any
 
 import numpy as np
-from fastapi import APIRouter, Request, Response
+from fastapi import APIRouter, Request
+from fastapi.responses import JSONResponse
 
 from fuzzypass.fuzzy import FuzzySystem, explain
 from fuzzypass.model import PassModel
@@ -68,13 +69,18 @@ def random(body: RandomRequest, request: Request) -> dict[str, Any]:
     return {"scenario": scene.to_dict(), "seed": seed}
 
 
-def _server_timing(response: Response, name: str, start: float) -> None:
-    """Say in a ``Server-Timing`` header how long the server computed (the page shows it)."""
-    response.headers["Server-Timing"] = f"{name};dur={(time.perf_counter() - start) * 1e3:.3f}"
+def _timed_json(body: dict[str, Any], name: str, start: float) -> JSONResponse:
+    """Answer ``body`` as JSON, saying in a ``Server-Timing`` header how long the server computed.
+
+    The body holds only JSON types already, so it is encoded directly (no second walk through
+    FastAPI's encoder: a 11 v 11 plan is about 700 numbers, and that walk cost more than the plan).
+    """
+    ms = (time.perf_counter() - start) * 1e3
+    return JSONResponse(body, headers={"Server-Timing": f"{name};dur={ms:.3f}"})
 
 
-@router.post("/plan")
-def plan_route(body: PlanRequest, request: Request, response: Response) -> dict[str, Any]:
+@router.post("/plan", response_class=JSONResponse)
+def plan_route(body: PlanRequest, request: Request) -> JSONResponse:
     """The plan of a scene with this session's system (``Server-Timing: plan;dur=<ms>``)."""
     start = time.perf_counter()
     scene = scenario_of(body.scenario)
@@ -82,10 +88,9 @@ def plan_route(body: PlanRequest, request: Request, response: Response) -> dict[
     result = plan(
         scene, system, dynamic=body.dynamic, radii=body.radii, angles=body.angles, model=_model(request)
     )
-    _server_timing(response, "plan", start)
     out = plan_json(result)
     out["system"] = source
-    return out
+    return _timed_json(out, "plan", start)
 
 
 @router.post("/pass")
@@ -107,19 +112,19 @@ def pass_route(body: PassRequest, request: Request) -> dict[str, Any]:
     }
 
 
-@router.post("/grade_map")
-def grade_map_route(body: GradeMapRequest, request: Request, response: Response) -> dict[str, Any]:
+@router.post("/grade_map", response_class=JSONResponse)
+def grade_map_route(body: GradeMapRequest, request: Request) -> JSONResponse:
     """The grade of a pass to every cell of a grid (``Server-Timing: grade_map;dur=<ms>``)."""
     start = time.perf_counter()
     scene = scenario_of(body.scenario)
     _, system = _system(request)
     m = grade_map(scene, body.nx, body.ny, system, model=_model(request))
-    _server_timing(response, "grade_map", start)
-    return {
+    out = {
         "x": m.x.round(6).tolist(),
         "y": m.y.round(6).tolist(),
         "grades": np.round(m.grades, 3).tolist(),
     }
+    return _timed_json(out, "grade_map", start)
 
 
 @router.post("/simulate")

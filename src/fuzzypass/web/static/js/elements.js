@@ -24,6 +24,7 @@ export function lookUpElements(doc) {
       disks: byId("layer-disks"),
       passes: byId("layer-passes"),
       trails: byId("layer-trails"),
+      hits: byId("layer-hits"),
       robots: byId("layer-robots"),
       ball: byId("layer-ball"),
       clipRect: byId("field-clip-rect"),

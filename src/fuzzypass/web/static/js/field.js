@@ -13,19 +13,27 @@ export const HIT_PX = 36;
 
 /**
  * The field view.
- * @param {object} els `{svg, pitch, lines, heatmap, disks, passes, trails, robots, ball, clipRect}`:
+ * @param {object} els `{svg, pitch, lines, heatmap, disks, passes, trails, hits, robots, ball, clipRect}`:
  *   the root `<svg>`, its layers and the clip rectangle
  * @param {{robotRadius: number}} sizes the robots' true radius (m)
  */
 export function createField(els, { robotRadius }) {
   let dims = { length: 1, width: 1, goal_width: 0 };
   const robotEls = new Map(); // key -> <g>
+  const hitEls = new Map(); // key -> the robot's invisible hit circle (in the layer under every robot)
+  let hitsDirty = true; // the hit circles need sizing (a new field, new robots or a new size on screen)
+  const drawnLines = new Map(); // receiver id -> {key, g}: the pass lines drawn
+  let drawnDisks = null; // {plan, ramp, radius} the disks layer shows: redrawn only when one changes
 
   /** Drawing radius of a robot: its true size, larger on big fields so it stays visible. */
   const radius = () => Math.max(robotRadius, dims.length * 0.017);
 
   function drawPitch(d) {
     dims = d;
+    hitsDirty = true;
+    drawnDisks = null;
+    drawnLines.clear();
+    els.passes.replaceChildren();
     const L = d.length;
     const W = d.width;
     els.svg.setAttribute("viewBox", `${-L / 2 - MARGIN} ${-W / 2 - MARGIN} ${L + 2 * MARGIN} ${W + 2 * MARGIN}`);
@@ -65,7 +73,10 @@ export function createField(els, { robotRadius }) {
 
   function rebuildRobots(scene) {
     els.robots.replaceChildren();
+    els.hits.replaceChildren();
     robotEls.clear();
+    hitEls.clear();
+    hitsDirty = true;
     const r = radius();
     for (const [side, label] of SIDES) {
       for (const p of scene[side]) {
@@ -82,8 +93,10 @@ export function createField(els, { robotRadius }) {
           },
           els.robots,
         );
-        // an invisible hit circle: at least HIT_PX across on screen (touch), see fitHitTargets
-        svg("circle", { r: r * 1.45, class: "hit" }, g);
+        // an invisible hit circle, at least HIT_PX across on screen (touch, see fitHitTargets), in
+        // a layer under every robot: it never covers a neighbour's body, so no robot hides
+        const hit = svg("circle", { r: r * 1.45, class: "robot-hit", "data-side": label, "data-id": p.id }, els.hits);
+        hitEls.set(keyOf(side, p.id), hit);
         svg("circle", { r: r * 1.45, class: "halo" }, g);
         // the selection ring: dashed and dark, unlike the possessor's solid yellow halo
         svg("circle", { r: r * 1.75, class: "sel-ring", "data-ring": "selection" }, g);
@@ -105,31 +118,49 @@ export function createField(els, { robotRadius }) {
    * when the field is drawn small (phones).
    */
   function fitHitTargets() {
+    hitsDirty = false;
     const ctm = els.svg.getScreenCTM ? els.svg.getScreenCTM() : null;
     const scale = ctm && ctm.a > 0 ? ctm.a : 0;
     const hitR = Math.max(radius() * 1.45, scale ? HIT_PX / 2 / scale : 0);
-    for (const g of robotEls.values()) {
-      const hit = g.querySelector(".hit");
-      if (hit) hit.setAttribute("r", hitR);
-    }
+    for (const hit of hitEls.values()) hit.setAttribute("r", hitR);
   }
-  if (typeof window !== "undefined") window.addEventListener("resize", fitHitTargets);
+  // reading the screen transform forces a layout: done once per new size, not on every frame of a drag
+  if (typeof ResizeObserver !== "undefined") {
+    new ResizeObserver(() => {
+      hitsDirty = true;
+    }).observe(els.svg);
+  } else if (typeof window !== "undefined") {
+    window.addEventListener("resize", () => {
+      hitsDirty = true;
+    });
+  }
 
   /**
    * @param {object} scene
    * @param {{anim: object|null, destination: number|null, selected: object|null}} view
    */
   function renderRobots(scene, { anim, destination, selected }) {
-    fitHitTargets();
+    if (hitsDirty) fitHitTargets();
     const poss = scene.possessor;
+    const at = [];
+    for (const [side] of SIDES) {
+      for (const p of scene[side]) {
+        const a = anim ? anim.positions.get(keyOf(side, p.id)) : null;
+        at.push(a || [p.x, p.y]);
+      }
+    }
+    const scales = drawScales(at);
+    let k = 0;
     for (const [side, label] of SIDES) {
       for (const p of scene[side]) {
+        const [x, y] = at[k];
+        const scale = scales[k++];
         const g = robotEls.get(keyOf(side, p.id));
         if (!g) continue;
-        const a = anim ? anim.positions.get(keyOf(side, p.id)) : null;
-        const [x, y] = a || [p.x, p.y];
         const isPoss = side === "team" && p.id === poss;
-        g.setAttribute("transform", `translate(${x} ${-y})`);
+        g.setAttribute("transform", `translate(${x} ${-y}) scale(${scale})`);
+        g.dataset.scale = String(scale);
+        hitEls.get(keyOf(side, p.id)).setAttribute("transform", `translate(${x} ${-y})`);
         g.setAttribute("aria-label", `${label} ${p.id} at x ${fmt(p.x)}, y ${fmt(p.y)}${isPoss ? ", possessor" : ""}`);
         g.classList.toggle("possessor", isPoss);
         g.classList.toggle("dest", side === "team" && p.id === destination);
@@ -140,6 +171,24 @@ export function createField(els, { robotRadius }) {
         g.dataset.y = p.y;
       }
     }
+  }
+
+  /**
+   * How much each robot is drawn smaller than the drawing radius so that no drawn body covers
+   * another's centre: a robot closer than two drawing radii to its nearest neighbour is drawn
+   * with half that distance as radius, never below its true size (true bodies never overlap:
+   * SET and Random Positioning refuse that). Only crowded robots shrink.
+   * @param {number[][]} at positions (m), `[x, y]` per robot
+   * @returns {number[]} scale per robot, in (0, 1]
+   */
+  function drawScales(at) {
+    const R = radius();
+    const least = Math.min(1, robotRadius / R);
+    return at.map(([x, y], i) => {
+      let d = Infinity;
+      for (let j = 0; j < at.length; j++) if (j !== i) d = Math.min(d, Math.hypot(at[j][0] - x, at[j][1] - y));
+      return Math.max(least, Math.min(1, d / 2 / R));
+    });
   }
 
   /**
@@ -175,13 +224,22 @@ export function createField(els, { robotRadius }) {
   function renderOverlays({ plan, stale, possessor, destination, robotOf, linesOn, disksOn, ramp }) {
     const passes = els.passes;
     const disks = els.disks;
-    passes.replaceChildren();
-    disks.replaceChildren();
     passes.setAttribute("visibility", linesOn ? "visible" : "hidden");
     disks.setAttribute("visibility", disksOn ? "visible" : "hidden");
-    if (!plan) return;
     const r = radius();
-    if (disksOn) {
+    // hundreds of candidate dots: redrawn only for a new plan, ramp or size (not on every drag frame)
+    const wanted = { plan: disksOn ? plan : null, ramp, radius: r };
+    const redraw = !drawnDisks || drawnDisks.plan !== wanted.plan || drawnDisks.ramp !== ramp || drawnDisks.radius !== r;
+    if (redraw) {
+      disks.replaceChildren();
+      drawnDisks = wanted;
+    }
+    if (!plan) {
+      passes.replaceChildren();
+      drawnLines.clear();
+      return;
+    }
+    if (disksOn && redraw) {
       for (const rec of plan.receivers || []) {
         const d = rec.disk;
         svg("circle", { cx: d.x, cy: -d.y, r: d.r, class: "disk", "data-receiver": rec.receiver }, disks);
@@ -193,38 +251,70 @@ export function createField(els, { robotRadius }) {
       }
     }
     const a = possessor;
-    if (linesOn && a) {
-      const lw = Math.max(0.04, dims.length / 250);
-      const ordered = [...plan.options].reverse(); // best drawn last (on top)
-      for (const o of ordered) {
-        const best = plan.best && o.receiver === plan.best.receiver;
-        const b = robotOf(o.receiver);
-        const c = o.pass_point;
-        const colour = ramp.css(o.grade);
-        const cls = `pass-line${best ? " best" : ""}${o.receiver === destination ? " dest" : ""}${stale ? " stale" : ""}`;
-        // casings: dark outside, light inside, so the line stays >= 3:1 against the pitch and the heatmap
-        svg("line", { x1: a.x, y1: -a.y, x2: c[0], y2: -c[1], class: "pass-casing dark", "stroke-width": lw * (best ? 3.2 : 2.5) }, passes);
-        svg("line", { x1: a.x, y1: -a.y, x2: c[0], y2: -c[1], class: "pass-casing light", "stroke-width": lw * (best ? 2.5 : 1.8) }, passes);
-        svg(
-          "line",
-          { x1: a.x, y1: -a.y, x2: c[0], y2: -c[1], class: cls, stroke: colour, "stroke-width": lw * (best ? 1.8 : 1.1), "data-receiver": o.receiver },
-          passes,
-        );
-        if (b && o.move > 1e-6) {
-          svg("line", { x1: b.x, y1: -b.y, x2: c[0], y2: -c[1], class: "move-line", "stroke-width": lw * 0.7, "marker-end": "url(#arrow-head)" }, passes);
-        }
-        svg("circle", { cx: c[0], cy: -c[1], r: r * 0.35, class: "pass-point", fill: colour }, passes);
-        if (b) {
-          const text = fmt(o.grade);
-          const fs = r * 1.1;
-          // kept inside the drawing: clamped to the viewBox (width estimated from the text)
-          const tw = text.length * fs * 0.62;
-          const gx = Math.min(dims.length / 2 + MARGIN - tw - 0.02, Math.max(-dims.length / 2 - MARGIN + 0.02, b.x + r * 1.1));
-          const gy = Math.min(dims.width / 2 + MARGIN - fs * 0.25, Math.max(-dims.width / 2 - MARGIN + fs, -b.y - r * 1.1));
-          const t = svg("text", { x: gx, y: gy, class: "grade-label", "font-size": fs, "data-receiver": o.receiver }, passes);
-          t.textContent = text;
-        }
+    if (!(linesOn && a)) {
+      passes.replaceChildren();
+      drawnLines.clear();
+      return;
+    }
+    const lw = Math.max(0.04, dims.length / 250);
+    const ordered = [...plan.options].reverse(); // best drawn last (on top)
+    const keep = new Set();
+    let previous = null;
+    for (const o of ordered) {
+      const best = !!plan.best && o.receiver === plan.best.receiver;
+      const b = robotOf(o.receiver);
+      const dest = o.receiver === destination;
+      // a pass's drawing is rebuilt only when something it shows changed: during a drag only the
+      // dragged robot's lines are redrawn, not the whole field (software raster is the cost)
+      const key = [a.x, a.y, b ? b.x : "", b ? b.y : "", o.pass_point[0], o.pass_point[1], o.grade, o.move, best, dest, stale, lw, r, ramp.range].join(" ");
+      let entry = drawnLines.get(o.receiver);
+      if (!entry || entry.key !== key) {
+        const g = svg("g", { "data-pass": o.receiver });
+        drawPass(g, { a, b, o, best, dest, stale, lw, r, ramp });
+        if (entry) entry.g.replaceWith(g);
+        entry = { key, g };
+        drawnLines.set(o.receiver, entry);
       }
+      keep.add(o.receiver);
+      // order: best last; a node is moved only when it is out of place
+      const want = previous ? previous.nextSibling : passes.firstChild;
+      if (entry.g !== want) passes.insertBefore(entry.g, want);
+      previous = entry.g;
+    }
+    for (const [rid, entry] of drawnLines) {
+      if (!keep.has(rid)) {
+        entry.g.remove();
+        drawnLines.delete(rid);
+      }
+    }
+  }
+
+  /** One pass: casings, the line in its grade's colour, the receiver's run, the pass point, the grade label. */
+  function drawPass(g, { a, b, o, best, dest, stale, lw, r, ramp }) {
+    const c = o.pass_point;
+    const colour = ramp.css(o.grade);
+    const cls = `pass-line${best ? " best" : ""}${dest ? " dest" : ""}${stale ? " stale" : ""}`;
+    // casings: dark outside, light inside, so the line stays >= 3:1 against the pitch and the heatmap
+    svg("line", { x1: a.x, y1: -a.y, x2: c[0], y2: -c[1], class: "pass-casing dark", "stroke-width": lw * (best ? 3.2 : 2.5) }, g);
+    svg("line", { x1: a.x, y1: -a.y, x2: c[0], y2: -c[1], class: "pass-casing light", "stroke-width": lw * (best ? 2.5 : 1.8) }, g);
+    svg(
+      "line",
+      { x1: a.x, y1: -a.y, x2: c[0], y2: -c[1], class: cls, stroke: colour, "stroke-width": lw * (best ? 1.8 : 1.1), "data-receiver": o.receiver },
+      g,
+    );
+    if (b && o.move > 1e-6) {
+      svg("line", { x1: b.x, y1: -b.y, x2: c[0], y2: -c[1], class: "move-line", "stroke-width": lw * 0.7, "marker-end": "url(#arrow-head)" }, g);
+    }
+    svg("circle", { cx: c[0], cy: -c[1], r: r * 0.35, class: "pass-point", fill: colour }, g);
+    if (b) {
+      const text = fmt(o.grade);
+      const fs = r * 1.1;
+      // kept inside the drawing: clamped to the viewBox (width estimated from the text)
+      const tw = text.length * fs * 0.62;
+      const gx = Math.min(dims.length / 2 + MARGIN - tw - 0.02, Math.max(-dims.length / 2 - MARGIN + 0.02, b.x + r * 1.1));
+      const gy = Math.min(dims.width / 2 + MARGIN - fs * 0.25, Math.max(-dims.width / 2 - MARGIN + fs, -b.y - r * 1.1));
+      const t = svg("text", { x: gx, y: gy, class: "grade-label", "font-size": fs, "data-receiver": o.receiver }, g);
+      t.textContent = text;
     }
   }
 
@@ -304,9 +394,12 @@ export function createField(els, { robotRadius }) {
    * @returns {{g: SVGGElement, side: string, id: number}|null}
    */
   function robotOfTarget(target) {
-    const g = target && target.closest ? target.closest(".robot") : null;
-    if (!g) return null;
-    return { g, side: SIDE_OF_LABEL[g.dataset.side], id: Number(g.dataset.id) };
+    const e = target && target.closest ? target.closest(".robot, .robot-hit") : null;
+    if (!e) return null;
+    const side = SIDE_OF_LABEL[e.dataset.side];
+    const id = Number(e.dataset.id);
+    const g = robotEls.get(keyOf(side, id));
+    return g ? { g, side, id } : null;
   }
 
   /** The `<g>` of a robot. */

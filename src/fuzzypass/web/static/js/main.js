@@ -90,6 +90,10 @@ const isPlanCurrent = () => !!state && S.planCurrent(state);
 
 /** Redraw, re-plan and save after a state transition of the scene. */
 function afterChange(change, source) {
+  if (source === "drag" && !change.structureChanged) {
+    afterDragMove();
+    return;
+  }
   if (change.structureChanged) rebuildStructure();
   if (source !== "speeds") syncSpeeds();
   renderKeyPanel();
@@ -101,6 +105,25 @@ function afterChange(change, source) {
   if (!state.explain) renderRules(); // a new scene: the old one's pass leaves the Rule Viewer
   renderStale();
   saveSoon(source === "drag" ? 400 : 50);
+}
+
+let dragFrame = 0;
+/**
+ * A drag move: the plan request leaves first, the drawing follows once per frame (several moves
+ * within a frame are drawn once), so the page's own work does not delay the newest plan.
+ */
+function afterDragMove() {
+  if (els.live.checked) schedulePlan();
+  if (els.overlayHeatmap.checked) scheduleGradeMap();
+  saveSoon(400);
+  if (dragFrame) return;
+  dragFrame = requestAnimationFrame(() => {
+    dragFrame = 0;
+    renderScene();
+    syncControls("drag");
+    if (!els.live.checked) renderPlan();
+    renderStale();
+  });
 }
 
 /** The speed boxes show the scene's speeds (their errors go). */
@@ -216,11 +239,34 @@ const renderScene = timed(stats, "renderScene", () => {
   renderOverlays();
 });
 
+/** While a live drag is answered within this many ms, its results are not marked out of date in between. */
+const DRAG_GRACE_MS = 250;
+let graceTimer = null;
+
+/**
+ * Whether the plan on screen is shown as out of date (faded lines, faded table, the words
+ * "out of date"). During a live drag the plan is a frame or two behind and follows within a
+ * round trip: marking and unmarking it at every move would only flicker. It is marked when no
+ * plan has come for DRAG_GRACE_MS (a slow or absent server), and at once in every other case.
+ */
+function planShownStale() {
+  if (isPlanCurrent()) return false;
+  if (!state.dragging || !els.live.checked || state.offline) return true;
+  const waited = performance.now() - Math.max(stats.lastPlanRenderedAt, state.dragStartedAt);
+  if (waited >= DRAG_GRACE_MS) return true;
+  clearTimeout(graceTimer);
+  graceTimer = setTimeout(() => {
+    renderOverlays();
+    renderPlan();
+  }, DRAG_GRACE_MS - waited + 1);
+  return false;
+}
+
 const renderOverlays = timed(stats, "renderOverlays", () => {
   field.renderTrails(state.trails);
   field.renderOverlays({
     plan: state.anim ? null : state.plan,
-    stale: !isPlanCurrent(),
+    stale: planShownStale(),
     possessor: S.possessorRobot(state),
     destination: state.destination,
     robotOf: (id) => S.robot(state, "team", id),
@@ -232,7 +278,7 @@ const renderOverlays = timed(stats, "renderOverlays", () => {
 
 const renderPlan = timed(stats, "renderPlan", () => {
   const plan = state.plan;
-  const current = isPlanCurrent();
+  const current = !planShownStale();
   const from = plan && plan.best ? S.robot(state, "team", plan.best.receiver) : null;
   renderBestPass(els.best, { plan, current, error: state.planError, version: state.planVersion, from });
   renderPlanRows(els.passTable, { plan, current, destination: state.destination, model, ramp });
@@ -273,7 +319,7 @@ function renderStale() {
       ? "out of date — recalculating…"
       : "out of date — press Calculate";
   const failed = state.planError !== null && state.planVersion === state.version;
-  const planStale = !isPlanCurrent() && !failed;
+  const planStale = planShownStale() && !failed;
   els.stale.best.textContent = planStale ? note : "";
   els.stale.table.textContent = planStale && state.plan ? note : "";
   const rulesStale = !S.explainCurrent(state);
@@ -592,11 +638,13 @@ function setupFieldInput() {
     select,
     grab: (side, id) => {
       state.dragging = { side, id };
+      state.dragStartedAt = performance.now();
     },
     move: moveRobot,
     release: () => {
       state.dragging = null;
-      renderStale();
+      renderOverlays(); // out of date now shows at once (the drag's grace ends)
+      renderPlan();
       if (state.passAfterDrag) {
         state.passAfterDrag = false;
         schedulePass();

@@ -70,26 +70,68 @@ export function renderPlanRows(table, { plan, current, destination, model, ramp 
     return;
   }
   const best = plan.best;
-  const rows = document.createDocumentFragment();
-  for (const o of plan.options) {
-    const isBest = best && o.receiver === best.receiver;
+  const n = plan.options.length;
+  // rows are kept and only their changed texts rewritten: a plan per drag frame then costs
+  // little layout and paint, and a focused row keeps the keyboard focus
+  while (body.rows.length > n) body.lastElementChild.remove();
+  while (body.rows.length < n) body.appendChild(emptyRow(model));
+  plan.options.forEach((o, i) => {
+    const tr = body.rows[i];
+    const isBest = !!best && o.receiver === best.receiver;
     const isDest = o.receiver === destination;
-    const tr = el("tr", { "data-receiver": o.receiver, class: `${isBest ? "best" : ""} ${isDest ? "dest" : ""}`.trim(), tabindex: "0" });
-    if (isDest) tr.setAttribute("aria-current", "true");
-    const who = el("th", { scope: "row" }, `me ${o.receiver}`);
-    if (isDest) who.appendChild(el("span", { class: "badge dest-badge", title: "Destination" }, "DEST"));
-    if (isBest) who.appendChild(el("span", { class: "badge best-badge", title: "best pass" }, "best"));
-    tr.appendChild(who);
-    const g = el("td", { class: "num grade" });
-    g.appendChild(el("span", { class: "swatch", style: `background:${ramp.css(o.grade)}` }));
-    g.appendChild(document.createTextNode(fmt(o.grade)));
-    tr.appendChild(g);
-    tr.appendChild(el("td", { class: "num" }, fmt(o.static_grade)));
-    tr.appendChild(el("td", { class: "num point" }, fmtPoint(o.pass_point)));
-    tr.appendChild(el("td", { class: "num" }, fmt(o.move)));
+    setAttr(tr, "data-receiver", String(o.receiver));
+    setAttr(tr, "class", `${isBest ? "best" : ""} ${isDest ? "dest" : ""}`.trim());
+    if (isDest) setAttr(tr, "aria-current", "true");
+    else tr.removeAttribute("aria-current");
+    const [who, g, st, point, move, ...ins] = tr.cells;
+    setText(who.firstChild, `me ${o.receiver}`);
+    who.querySelector(".dest-badge").hidden = !isDest;
+    who.querySelector(".best-badge").hidden = !isBest;
+    const sw = g.firstChild;
+    const colour = ramp.css(o.grade);
+    if (sw.dataset.colour !== colour) {
+      sw.style.background = colour;
+      sw.dataset.colour = colour;
+    }
+    setText(g.lastChild, fmt(o.grade));
+    setText(st.firstChild, fmt(o.static_grade));
+    setText(point.firstChild, fmtPoint(o.pass_point));
+    setText(move.firstChild, fmt(o.move));
     const inputs = o.inputs || {};
-    for (const v of model.inputs) tr.appendChild(el("td", { class: "num", "data-input": v.name }, fmt(inputs[v.name])));
-    rows.appendChild(tr);
+    model.inputs.forEach((v, k) => setText(ins[k].firstChild, fmt(inputs[v.name])));
+  });
+}
+
+/** A table row with its cells and badges, texts empty (filled by renderPlanRows). */
+function emptyRow(model) {
+  const text = () => document.createTextNode("");
+  const tr = el("tr", { tabindex: "0" });
+  const who = el("th", { scope: "row" });
+  who.append(text(), el("span", { class: "badge dest-badge", title: "Destination" }, "DEST"));
+  who.appendChild(el("span", { class: "badge best-badge", title: "best pass" }, "best"));
+  // data-label: the column's name, shown beside the value where the table is drawn as cards (phones)
+  const g = el("td", { class: "num grade", "data-label": model.grade.label || "grade" });
+  g.append(el("span", { class: "swatch" }), text());
+  tr.append(who, g);
+  for (const [cls, label] of [
+    ["num", "static"],
+    ["num point", "pass point"],
+    ["num", "move"],
+  ]) {
+    tr.appendChild(el("td", { class: cls, "data-label": label })).appendChild(text());
   }
-  body.replaceChildren(rows);
+  for (const v of model.inputs) {
+    const label = v.short || v.label || v.name;
+    tr.appendChild(el("td", { class: "num", "data-input": v.name, "data-label": label })).appendChild(text());
+  }
+  return tr;
+}
+
+/** Write a text node only when its text changes (an unchanged text costs no layout). */
+function setText(node, text) {
+  if (node.nodeValue !== text) node.nodeValue = text;
+}
+
+function setAttr(node, name, value) {
+  if (node.getAttribute(name) !== value) node.setAttribute(name, value);
 }

@@ -46,6 +46,7 @@ export function createState(model) {
     offline: false, // the server did not answer the last call
     beforePass: null, // {scene, destination} before the last pass that moved robots (one undo level)
     dragging: null,
+    dragStartedAt: 0, // performance.now() of the drag's start
     passAfterDrag: false,
     pendingMoves: [], // drag moves not yet answered by a rendered plan: {v, t}
     structure: "",
