@@ -19,6 +19,7 @@ import subprocess
 import sys
 import threading
 import time
+import urllib.error
 import urllib.request
 from collections.abc import Iterator
 from pathlib import Path
@@ -60,6 +61,29 @@ Type='mamdani'
 NumInputs=four
 NumOutputs=1
 """
+
+
+def wait_for(pg: Any, expression: str, arg: Any = None, timeout: float = 30000, polling: Any = "raf") -> Any:
+    """Playwright's ``wait_for_function`` under the page's Content-Security-Policy.
+
+    Playwright's own polls with ``eval``, which a policy without ``'unsafe-eval'``
+    refuses; here the test is compiled once, as part of the evaluated function.
+    ``expression`` is an expression or a function of ``arg``; ``polling`` is
+    ``"raf"`` (every animation frame) or milliseconds.
+    """
+    source = (
+        "([arg, timeout, polling]) => new Promise((resolve, reject) => {"
+        f" const test = () => {{ const r = ({expression}); return typeof r === 'function' ? r(arg) : r; }};"
+        " const end = performance.now() + timeout;"
+        " const step = () => {"
+        "  let r; try { r = test(); } catch (e) { reject(e); return; }"
+        "  if (r) resolve(true);"
+        "  else if (performance.now() > end) reject(new Error('timed out after ' + timeout + ' ms'));"
+        "  else if (polling === 'raf') requestAnimationFrame(step); else setTimeout(step, polling);"
+        " };"
+        " step(); })"
+    )
+    return pg.evaluate(source, [arg, timeout, polling])
 
 
 # ---------------------------------------------------------------- server, browser, page
@@ -195,7 +219,7 @@ class Page:
         return self.page.inner_text("#pass-table tbody")
 
     def wait_plan_current(self) -> None:
-        self.page.wait_for_function("window.fuzzypassPage.planCurrent()")
+        wait_for(self.page, "window.fuzzypassPage.planCurrent()")
         self.idle()
 
 
@@ -263,7 +287,7 @@ def test_random_positioning_and_calculate_match_the_api(page: Page, server: Serv
     pg.select_option("#players", "4")
     pg.fill("#random-seed", "7")
     pg.click("#random-positioning")
-    pg.wait_for_function("window.fuzzypassPage.scene().field === 'ssl-b'")
+    wait_for(pg, "window.fuzzypassPage.scene().field === 'ssl-b'")
     pg.click("#calculate")
     page.wait_plan_current()
     scene = page.scene()
@@ -294,8 +318,10 @@ def test_random_positioning_and_calculate_match_the_api(page: Page, server: Serv
     assert dest_row.count() == 1
     assert dest_row.get_attribute("data-receiver") == str(other["receiver"])
     assert "DEST" in dest_row.inner_text()
-    pg.wait_for_function(
-        "r => document.querySelector('#rv-subject').textContent.includes('me ' + r)", arg=other["receiver"]
+    wait_for(
+        pg,
+        "r => document.querySelector('#rv-subject').textContent.includes('me ' + r)",
+        arg=other["receiver"],
     )
     page.idle()
     explain = server.post(
@@ -376,7 +402,7 @@ def test_drag_updates_table_and_latency(page: Page, server: Server) -> None:
         v = pg.evaluate("window.fuzzypassPage.version()")
         t = time.perf_counter()
         pg.mouse.move(cx + direction * (150 + 8 * i), cy + 40)
-        pg.wait_for_function("v => window.fuzzypassPage.stats.renderedVersion > v", arg=v, polling="raf")
+        wait_for(pg, "v => window.fuzzypassPage.stats.renderedVersion > v", arg=v, polling="raf")
         python_ms.append((time.perf_counter() - t) * 1000)
     pg.mouse.up()
     page.idle()
@@ -464,7 +490,8 @@ def test_send_to_best_dest(page: Page, server: Server) -> None:
     pg.fill("#sim-seed", "42")
     pg.select_option("#anim-speed", "2")
     pg.click("#send-best")
-    pg.wait_for_function(
+    wait_for(
+        pg,
         "['completed', 'intercepted', 'out'].includes(document.querySelector('#outcome').dataset.outcome)",
         timeout=20000,
     )
@@ -492,8 +519,9 @@ def test_send_to_best_dest(page: Page, server: Server) -> None:
         assert scene1 == scene0
     # send to DEST: the Destination's pass
     pg.click("#send-dest")
-    pg.wait_for_function("document.querySelector('#outcome').dataset.outcome === 'running'")
-    pg.wait_for_function(
+    wait_for(pg, "document.querySelector('#outcome').dataset.outcome === 'running'")
+    wait_for(
+        pg,
         "['completed', 'intercepted', 'out'].includes(document.querySelector('#outcome').dataset.outcome)",
         timeout=20000,
     )
@@ -508,7 +536,7 @@ def test_broken_fis_upload_keeps_the_system(page: Page, server: Server) -> None:
     pg.set_input_files(
         "#fis-upload", files=[{"name": "broken.fis", "mimeType": "text/plain", "buffer": BROKEN_FIS.encode()}]
     )
-    pg.wait_for_function("document.querySelector('#fis-error').textContent.length > 0")
+    wait_for(pg, "document.querySelector('#fis-error').textContent.length > 0")
     err = pg.inner_text("#fis-error")
     assert "broken.fis, line 4" in err
     assert pg.get_attribute("#fis-error", "data-line") == "4"
@@ -524,9 +552,7 @@ def test_broken_fis_upload_keeps_the_system(page: Page, server: Server) -> None:
     pg.set_input_files(
         "#fis-upload", files=[{"name": "copy.fis", "mimeType": "text/plain", "buffer": fis.encode()}]
     )
-    pg.wait_for_function(
-        "document.querySelector('#system-source').textContent.startsWith('uploaded: copy.fis')"
-    )
+    wait_for(pg, "document.querySelector('#system-source').textContent.startsWith('uploaded: copy.fis')")
     assert pg.inner_text("#fis-error") == ""
 
 
@@ -549,7 +575,7 @@ def test_overlays_toggle(page: Page, server: Server) -> None:
 
     assert pg.get_attribute("#layer-heatmap", "visibility") == "hidden"
     pg.check("#overlay-heatmap")
-    pg.wait_for_function("document.querySelector('#layer-heatmap').getAttribute('visibility') === 'visible'")
+    wait_for(pg, "document.querySelector('#layer-heatmap').getAttribute('visibility') === 'visible'")
     assert pg.get_attribute("#layer-heatmap", "href").startswith("data:image/png")
     assert pg.locator("#grade-legend .legend-bar").is_visible()
     pg.uncheck("#overlay-heatmap")
@@ -569,18 +595,18 @@ def test_scene_download_upload_and_reload(page: Page, server: Server, tmp_path: 
     path = tmp_path / "scene.json"
     path.write_text(json.dumps(scene1))
     pg.set_input_files("#scene-upload", str(path))
-    pg.wait_for_function("window.fuzzypassPage.scene().field === 'paper'")
+    wait_for(pg, "window.fuzzypassPage.scene().field === 'paper'")
     assert page.scene() == scene1
     bad = dict(scene1, possessor=99)
     pg.set_input_files(
         "#scene-upload",
         files=[{"name": "bad.json", "mimeType": "application/json", "buffer": json.dumps(bad).encode()}],
     )
-    pg.wait_for_function("document.querySelector('#scene-error').textContent.length > 0")
+    wait_for(pg, "document.querySelector('#scene-error').textContent.length > 0")
     assert "bad.json" in pg.inner_text("#scene-error")
     assert page.scene() == scene1
     # the scene survives a reload, with and without the address
-    pg.wait_for_function("location.hash === window.fuzzypassPage.link()")
+    wait_for(pg, "location.hash === window.fuzzypassPage.link()")
     pg.reload()
     pg.wait_for_selector("body[data-ready='1']")
     assert page.scene() == scene1
@@ -739,7 +765,7 @@ def test_item2_results_of_an_older_scene_are_marked(page: Page, server: Server) 
     old_best = pg.inner_text("#best-player")
     pg.fill("#random-seed", "8")
     pg.click("#random-positioning")
-    pg.wait_for_function("window.fuzzypassPage.version() > 1")
+    wait_for(pg, "window.fuzzypassPage.version() > 1")
     page.idle()
     assert "out of date — press Calculate" in pg.inner_text("#best-stale")
     assert pg.is_visible("#best-stale")
@@ -777,7 +803,8 @@ def test_item2_results_of_an_older_scene_are_marked(page: Page, server: Server) 
 def send_and_wait(pg: Any, which: str = "#send-dest") -> str:
     pg.evaluate("delete document.querySelector('#outcome').dataset.outcome")
     pg.click(which)
-    pg.wait_for_function(
+    wait_for(
+        pg,
         "['completed', 'intercepted', 'out'].includes(document.querySelector('#outcome').dataset.outcome)",
         timeout=20000,
     )
@@ -879,7 +906,7 @@ def test_item5_a_pass_keeps_the_runners_and_can_be_undone(page: Page, server: Se
     assert moved_rivals, "the rivals stay where they ran to"
     assert scene1["possessor"] == best["receiver"]
     # the stored scene follows what is shown
-    pg.wait_for_function("location.hash === window.fuzzypassPage.link()")
+    wait_for(pg, "location.hash === window.fuzzypassPage.link()")
     # Undo pass: the scene before the kick, once
     assert pg.is_enabled("#undo-pass")
     pg.click("#undo-pass")
@@ -887,7 +914,7 @@ def test_item5_a_pass_keeps_the_runners_and_can_be_undone(page: Page, server: Se
     assert page.scene() == scene0
     assert pg.is_disabled("#undo-pass")
     assert "undone" in pg.inner_text("#outcome")
-    pg.wait_for_function("location.hash === window.fuzzypassPage.link()")
+    wait_for(pg, "location.hash === window.fuzzypassPage.link()")
     page.wait_plan_current()
     assert page.errors == []
 
@@ -897,14 +924,14 @@ def test_item6_upload_updates_seed_label_and_field_box(page: Page, server: Serve
     pg.select_option("#preset", "ssl-b")
     pg.fill("#random-seed", "7")
     pg.click("#random-positioning")
-    pg.wait_for_function("window.fuzzypassPage.scene().field === 'ssl-b'")
+    wait_for(pg, "window.fuzzypassPage.scene().field === 'ssl-b'")
     assert pg.inner_text("#random-seed-used") == "seed 7"
     scene1 = seeded_scene(server, seed=22, preset="paper")
     pg.set_input_files(
         "#scene-upload",
         files=[{"name": "a.json", "mimeType": "application/json", "buffer": json.dumps(scene1).encode()}],
     )
-    pg.wait_for_function("window.fuzzypassPage.scene().field === 'paper'")
+    wait_for(pg, "window.fuzzypassPage.scene().field === 'paper'")
     assert pg.inner_text("#random-seed-used") == "uploaded scene"
     assert pg.input_value("#preset") == "paper"
     # a custom field: the field box names it; Random Positioning asks for a preset
@@ -913,7 +940,7 @@ def test_item6_upload_updates_seed_label_and_field_box(page: Page, server: Serve
         "#scene-upload",
         files=[{"name": "b.json", "mimeType": "application/json", "buffer": json.dumps(custom).encode()}],
     )
-    pg.wait_for_function("typeof window.fuzzypassPage.scene().field === 'object'")
+    wait_for(pg, "typeof window.fuzzypassPage.scene().field === 'object'")
     assert pg.input_value("#preset") == ""
     assert "12 × 7" in pg.locator("#preset option:checked").inner_text()
     assert pg.inner_text("#random-seed-used") == "uploaded scene"
@@ -924,7 +951,7 @@ def test_item6_upload_updates_seed_label_and_field_box(page: Page, server: Serve
     pg.select_option("#preset", "paper")
     assert pg.inner_text("#preset-error") == ""
     pg.click("#random-positioning")
-    pg.wait_for_function("window.fuzzypassPage.scene().field === 'paper'")
+    wait_for(pg, "window.fuzzypassPage.scene().field === 'paper'")
     assert pg.locator("#preset option[data-scene-field]").count() == 0 or pg.input_value("#preset") == "paper"
     assert pg.inner_text("#random-seed-used").startswith("seed ")
     assert page.errors == []
@@ -949,7 +976,7 @@ def test_item13_seed_errors_beside_their_box(page: Page, server: Server) -> None
     assert pg.evaluate("window.fuzzypassPage.version()") == v
     pg.fill("#random-seed", "9223372036854775807")
     pg.click("#random-positioning")
-    pg.wait_for_function("v => window.fuzzypassPage.version() > v", arg=v)
+    wait_for(pg, "v => window.fuzzypassPage.version() > v", arg=v)
     assert pg.inner_text("#random-seed-error") == ""
     assert pg.inner_text("#random-seed-used") == "seed 9223372036854775807"
     # the kick seed: beside its box, not in the outcome line
@@ -984,7 +1011,7 @@ def test_item14_server_down_and_empty_box(page: Page, server: Server) -> None:
     pg.route("**/api/**", lambda route: route.abort())
     pg.focus(f"#robot-me-{rid}")
     pg.keyboard.press("ArrowUp")
-    pg.wait_for_function("document.querySelector('#status').textContent.includes('not answering')")
+    wait_for(pg, "document.querySelector('#status').textContent.includes('not answering')")
     page.idle()
     assert pg.inner_text("#status") == "the server is not answering (is fuzzypass serve running?)"
     assert "error" in (pg.get_attribute("#status", "class") or "")
@@ -1081,7 +1108,7 @@ def test_item8_pass_lines_and_candidates_have_a_casing(page: Page, server: Serve
     pg = page.open(seeded_scene(server, seed=9))
     pg.check("#overlay-disks")
     pg.check("#overlay-heatmap")
-    pg.wait_for_function("document.querySelector('#layer-heatmap').getAttribute('visibility') === 'visible'")
+    wait_for(pg, "document.querySelector('#layer-heatmap').getAttribute('visibility') === 'visible'")
     page.idle()
     pitch = style_of(pg, "#layer-pitch .pitch", "fill")
     n = pg.locator("#layer-passes line.pass-line").count()
@@ -1141,9 +1168,7 @@ def test_item15_system_warnings_are_shown(page: Page, server: Server) -> None:
     pg.set_input_files(
         "#fis-upload", files=[{"name": "renamed.fis", "mimeType": "text/plain", "buffer": renamed.encode()}]
     )
-    pg.wait_for_function(
-        "document.querySelector('#system-source').textContent.startsWith('uploaded: renamed.fis')"
-    )
+    wait_for(pg, "document.querySelector('#system-source').textContent.startsWith('uploaded: renamed.fis')")
     warnings = pg.evaluate("fetch('/api/system').then(r => r.json()).then(s => s.warnings)")
     assert warnings, "the server warns about the renamed input"
     assert pg.locator("#system-warnings-box").is_visible()
@@ -1153,12 +1178,12 @@ def test_item15_system_warnings_are_shown(page: Page, server: Server) -> None:
     pg.set_input_files(
         "#fis-upload", files=[{"name": "broken.fis", "mimeType": "text/plain", "buffer": BROKEN_FIS.encode()}]
     )
-    pg.wait_for_function("document.querySelector('#fis-error').textContent.length > 0")
+    wait_for(pg, "document.querySelector('#fis-error').textContent.length > 0")
     assert pg.inner_text("#fis-error").startswith("broken.fis")
     assert pg.locator("#system-warnings li").all_inner_texts() == warnings
     # back to the paper's system: no warnings
     pg.select_option("#system-choice", "paper")
-    pg.wait_for_function("document.querySelector('#system-source').textContent.startsWith('paper')")
+    wait_for(pg, "document.querySelector('#system-source').textContent.startsWith('paper')")
     assert not pg.locator("#system-warnings-box").is_visible()
     assert [e for e in page.errors if "status of 400" not in e] == []
 
@@ -1215,7 +1240,7 @@ def test_item11_speeds_are_editable_and_the_plan_follows(page: Page, server: Ser
     before = server.post("/api/plan", {"scenario": scene0})
     pg.fill("#speed-robot", "4")
     pg.press("#speed-robot", "Enter")
-    pg.wait_for_function("window.fuzzypassPage.scene().speeds.robot === 4")
+    wait_for(pg, "window.fuzzypassPage.scene().speeds.robot === 4")
     page.wait_plan_current()
     scene1 = page.scene()
     assert scene1["speeds"] == {"ball": scene0["speeds"]["ball"], "robot": 4}
@@ -1241,7 +1266,7 @@ def test_item11_speeds_are_editable_and_the_plan_follows(page: Page, server: Ser
     pg.fill("#speed-robot", "2")
     pg.fill("#speed-ball", "8")
     pg.press("#speed-ball", "Enter")
-    pg.wait_for_function("window.fuzzypassPage.scene().speeds.ball === 8")
+    wait_for(pg, "window.fuzzypassPage.scene().speeds.ball === 8")
     assert page.scene()["speeds"] == {"ball": 8, "robot": 2}
     assert pg.inner_text("#speed-ball-error") == "" and pg.inner_text("#speed-robot-error") == ""
     assert page.errors == []
@@ -1261,9 +1286,7 @@ def save_screenshot(path: Path) -> None:
             pg = page.open(seeded_scene(s, seed=11))
             for box in ("#overlay-lines", "#overlay-disks", "#overlay-heatmap"):
                 pg.check(box)
-            pg.wait_for_function(
-                "document.querySelector('#layer-heatmap').getAttribute('visibility') === 'visible'"
-            )
+            wait_for(pg, "document.querySelector('#layer-heatmap').getAttribute('visibility') === 'visible'")
             page.idle()
             path.parent.mkdir(parents=True, exist_ok=True)
             pg.screenshot(path=str(path))
@@ -1441,7 +1464,7 @@ def test_item20_one_decimals_rule_and_short_links(page: Page, server: Server) ->
         assert two.match(t), t
     for t in pg.locator("#pass-table tbody td.point").all_inner_texts():
         assert re.fullmatch(r"\(−?\d+\.\d\d, −?\d+\.\d\d\)", t), t
-    pg.wait_for_function("location.hash.startsWith('#scene=')")
+    wait_for(pg, "location.hash.startsWith('#scene=')")
     link = pg.evaluate("location.hash")
     assert len(link) < 400, len(link)
     assert not re.search(r"\d\.\d{4}", urllib.parse.unquote(link))
@@ -1504,3 +1527,48 @@ def test_item22_table_rows_reachable_by_keyboard(page: Page, server: Server) -> 
     )
     assert wcag_contrast(fg, bg) >= 4.5, (fg, bg)
     assert page.errors == []
+
+
+# ---------------------------------------------------------------- hardening (issue 10)
+
+
+CSP_LOG = (
+    "window.cspViolations = [];"
+    "document.addEventListener('securitypolicyviolation',"
+    " e => window.cspViolations.push(e.violatedDirective + ' ' + e.blockedURI));"
+)
+
+
+def test_page_runs_under_its_content_security_policy(page: Page, server: Server) -> None:
+    page.page.add_init_script(CSP_LOG)
+    pg = page.open(seeded_scene(server))
+    pg.click("#calculate")
+    page.wait_plan_current()
+    pg.check("#overlay-heatmap")  # a canvas's PNG as a data: URL
+    wait_for(pg, "document.querySelector('#layer-heatmap').getAttribute('visibility') === 'visible'")
+    with pg.expect_download():
+        pg.click("#scene-download")  # a blob: URL
+    assert pg.evaluate("window.cspViolations") == []
+    assert page.errors == []
+
+
+def test_docs_run_under_their_content_security_policy(page: Page, server: Server) -> None:
+    page.page.add_init_script(CSP_LOG)
+    page.page.goto(f"{server.url}/docs")
+    page.page.wait_for_selector("#swagger-ui .swagger-ui")  # rendered by the inline start-up script
+    page.page.wait_for_load_state("networkidle")
+    assert page.page.evaluate("window.cspViolations") == []
+    assert page.errors == []
+
+
+def test_real_server_refuses_a_foreign_host_and_signs_its_cookie(server: Server) -> None:
+    req = urllib.request.Request(f"{server.url}/api/health", headers={"Host": "evil.example"})
+    with pytest.raises(urllib.error.HTTPError) as err:
+        urllib.request.urlopen(req, timeout=5)
+    err.value.close()
+    assert err.value.code == 400
+    with urllib.request.urlopen(f"{server.url}/api/health", timeout=5) as r:
+        cookie = r.headers["set-cookie"]
+        assert r.headers["x-frame-options"] == "DENY"
+    assert cookie.startswith(f"fuzzypass_session_{server.port}=")
+    assert "HttpOnly" in cookie and "SameSite=Strict" in cookie

@@ -223,6 +223,7 @@ def evaluate_policies(
         raise ValueError(f"scenes and kicks must be >= 1, got {scenes} and {kicks}")
     if not (math.isfinite(penalty) and math.isfinite(sigma) and sigma >= 0):
         raise ValueError("penalty and kick_sigma_deg must be finite, sigma >= 0")
+    sigma = float(sigma) + 0.0  # -0.0 is 0
     sys_ = load_system(m.default_system) if system is None else system
     low, high = m.check(sys_)
     edges = np.linspace(low, high, CALIBRATION_BINS + 1)

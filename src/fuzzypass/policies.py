@@ -83,12 +83,18 @@ class Situation:
         """Set up ``scenes`` with ``kicks`` kick errors each, drawn from ``rng``.
 
         The kick error is the model's default when ``kick_sigma_deg`` is ``None``.
+
+        Raises:
+            ValueError: ``kick_sigma_deg`` is negative or not finite (``-0.0`` is 0).
         """
         m = get_model(model)
         gen = generator(rng)
         n_s = len(scenes)
         idx, _ = scenes.receivers()
         sigma = m.kick_sigma_deg if kick_sigma_deg is None else kick_sigma_deg
+        if not (math.isfinite(sigma) and sigma >= 0):
+            raise ValueError(f"kick_sigma_deg: must be finite and at least 0, not {sigma!r}")
+        sigma = float(sigma) + 0.0  # -0.0 is 0 (numpy would refuse it as a negative scale)
         errors = gen.normal(0.0, math.radians(sigma), size=(n_s, kicks))
         return cls(
             scenes=scenes,

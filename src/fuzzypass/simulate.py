@@ -317,6 +317,7 @@ def simulate_pass(
     c = bi if pass_point is None else np.asarray(pass_point, dtype=float).reshape(2)
     if not np.all(np.isfinite(c)) or not math.isfinite(sigma) or sigma < 0:
         raise ValueError("pass_point and kick_sigma_deg must be finite (sigma >= 0)")
+    sigma = float(sigma) + 0.0  # -0.0 is 0 (numpy would refuse it as a negative scale)
     seed = int(rng) if isinstance(rng, int | np.integer) and not isinstance(rng, bool) else None
     gen = generator(rng)
     err = gen.normal(0.0, math.radians(sigma), size=1)

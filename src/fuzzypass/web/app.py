@@ -15,6 +15,8 @@ Example:
 
 from __future__ import annotations
 
+import secrets
+from collections.abc import Iterable
 from typing import Any
 
 from fastapi import FastAPI, Request
@@ -25,7 +27,14 @@ from swagger_ui_bundle import swagger_ui_path
 
 from fuzzypass.fuzzy import FuzzySystem, load_system
 from fuzzypass.model import PassModel, get_model
-from fuzzypass.web.middleware import COOKIE, MAX_BODY, BodyLimit, SessionCookie
+from fuzzypass.web.middleware import (
+    COOKIE,
+    MAX_BODY,
+    BodyLimit,
+    HostAllowList,
+    SecurityHeaders,
+    SessionCookie,
+)
 from fuzzypass.web.routers import pages, planning, systems
 from fuzzypass.web.sessions import MAX_SESSIONS, Sessions
 from fuzzypass.world import ScenarioError
@@ -34,7 +43,10 @@ __all__ = ["COOKIE", "MAX_BODY", "MAX_SESSIONS", "create_app", "serve"]
 
 
 def create_app(
-    model: PassModel | str | None = None, system: FuzzySystem | None = None, source: str | None = None
+    model: PassModel | str | None = None,
+    system: FuzzySystem | None = None,
+    source: str | None = None,
+    allowed_hosts: Iterable[str] | None = None,
 ) -> FastAPI:
     """Build the application (one per server; sessions live in it).
 
@@ -42,6 +54,8 @@ def create_app(
         model: The pass model every route plans with (the paper's when ``None``).
         system: The system a new session plans with (the model's default when ``None``).
         source: What the page calls that system (its file name, say).
+        allowed_hosts: ``Host`` names answered besides ``localhost``, ``127.0.0.1``, ``[::1]``
+            and the address a connection came in on (``"*"``: any); other names get 400.
 
     Raises:
         ModelError: The system does not fit the model.
@@ -83,8 +97,10 @@ def create_app(
     app.include_router(systems.router)
     app.mount("/static", StaticFiles(directory=pages.static_dir()), name="static")
     app.mount("/docs-assets", StaticFiles(directory=str(swagger_ui_path)), name="docs-assets")
-    app.add_middleware(SessionCookie)
-    app.add_middleware(BodyLimit)  # outermost of ours
+    app.add_middleware(SessionCookie, secret=secrets.token_bytes(32))
+    app.add_middleware(BodyLimit)
+    app.add_middleware(HostAllowList, extra=tuple(allowed_hosts or ()))
+    app.add_middleware(SecurityHeaders)  # outermost of ours: every answer has the headers
     return app
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, StrictInt
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, StrictInt
 
 from fuzzypass.fuzzy import BUILTIN_SYSTEMS, Explanation, FuzzySystem
 from fuzzypass.model import PAPER
@@ -35,12 +35,25 @@ __all__ = [
     "SimulateRequest",
     "explanation_json",
     "plan_json",
+    "plus_zero",
     "scenario_of",
     "system_json",
 ]
 
 
-Coordinate = Annotated[float, Field(ge=-1000.0, le=1000.0)]
+def plus_zero(value: float) -> float:
+    """``value`` with ``-0.0`` made ``0.0`` (numpy refuses a scale of ``-0.0`` as negative).
+
+    Example:
+        >>> str(plus_zero(-0.0)), plus_zero(-2.5)
+        ('0.0', -2.5)
+    """
+    return value + 0.0
+
+
+Coordinate = Annotated[float, Field(ge=-1000.0, le=1000.0), AfterValidator(plus_zero)]
+#: A kick direction error in degrees, from 0 (``-0.0`` included) to 45.
+KickSigma = Annotated[float, Field(ge=0.0, le=45.0), AfterValidator(plus_zero)]
 
 
 class _Body(BaseModel):
@@ -93,7 +106,7 @@ class SimulateRequest(_Body):
     receiver: StrictInt
     pass_point: tuple[Coordinate, Coordinate] | None = None
     seed: int | None = Field(default=None, ge=0, le=2**63 - 1)
-    kick_sigma_deg: float | None = Field(default=None, ge=0.0, le=45.0, description="default: the model's")
+    kick_sigma_deg: KickSigma | None = Field(default=None, description="default: the model's")
 
 
 class ChooseRequest(_Body):

@@ -13,6 +13,8 @@ from fastapi import APIRouter
 from fastapi.openapi.docs import get_swagger_ui_html
 from fastapi.responses import HTMLResponse
 
+from fuzzypass.web.middleware import csp_with_inline_scripts
+
 __all__ = ["router", "static_dir"]
 
 router = APIRouter(include_in_schema=False)
@@ -32,11 +34,16 @@ def index() -> HTMLResponse:
 
 @router.get("/docs")
 def docs() -> HTMLResponse:
-    """Swagger UI from packaged assets (FastAPI's default pulls them from a CDN)."""
-    return get_swagger_ui_html(
+    """Swagger UI from packaged assets (FastAPI's default pulls them from a CDN).
+
+    Its policy allows its one start-up script by hash (see :func:`csp_with_inline_scripts`).
+    """
+    page = get_swagger_ui_html(
         openapi_url="/openapi.json",
         title="fuzzypass simulator API",
         swagger_js_url="/docs-assets/swagger-ui-bundle.js",
         swagger_css_url="/docs-assets/swagger-ui.css",
         swagger_favicon_url="/static/favicon.svg",
     )
+    page.headers["content-security-policy"] = csp_with_inline_scripts(bytes(page.body).decode("utf-8"))
+    return page

@@ -7,7 +7,10 @@ Example:
 
 from __future__ import annotations
 
+import re
+import unicodedata
 from typing import Any
+from urllib.parse import quote
 
 from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse, PlainTextResponse
@@ -24,7 +27,7 @@ from fuzzypass.fuzzy import (
 from fuzzypass.model import ModelError, PassModel
 from fuzzypass.web.schemas import ChooseRequest, system_json
 
-__all__ = ["router"]
+__all__ = ["attachment", "router"]
 
 router = APIRouter(prefix="/api/system")
 
@@ -89,10 +92,31 @@ async def upload(request: Request) -> Any:
 
 @router.get("/download")
 def download(request: Request) -> PlainTextResponse:
-    """This session's system as a ``.fis`` file."""
+    """This session's system as a ``.fis`` file, named after the system (any name, Unicode too)."""
     _, system = request.app.state.sessions.get(request.state.sid)
-    safe = "".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in system.name) or "system"
-    return PlainTextResponse(
-        dumps(system),
-        headers={"Content-Disposition": f'attachment; filename="{safe}.fis"'},
+    return PlainTextResponse(dumps(system), headers={"Content-Disposition": attachment(system.name, ".fis")})
+
+
+def attachment(name: str, suffix: str) -> str:
+    r"""A ``Content-Disposition`` for a download called ``name + suffix`` (RFC 6266 with RFC 5987).
+
+    ``filename`` is an ASCII fallback (accents dropped; quotes, backslashes,
+    control characters and path separators replaced); ``filename*`` is the
+    name in UTF-8, percent-encoded, with only control characters and path
+    separators replaced.
+
+    Example:
+        >>> attachment("日本語système", ".fis")
+        'attachment; filename="systeme.fis"; filename*=UTF-8\'\'%E6%97%A5%E6%9C%AC%E8%AA%9Esyst%C3%A8me.fis'
+        >>> attachment('../a"b\\c', ".fis")
+        'attachment; filename="a_b_c.fis"; filename*=UTF-8\'\'.._a%22b_c.fis'
+    """
+    full = "".join("_" if ch in "/\\" or unicodedata.category(ch)[0] == "C" else ch for ch in name)
+    full = full.strip() or "system"
+    ascii_ = "".join(
+        ch if ch.isascii() and (ch.isalnum() or ch in "-_.") else "_"
+        for ch in unicodedata.normalize("NFKD", full)
+        if not unicodedata.combining(ch)
     )
+    ascii_ = re.sub(r"_+", "_", ascii_).strip("._") or "system"
+    return f"attachment; filename=\"{ascii_}{suffix}\"; filename*=UTF-8''{quote(full + suffix, safe='')}"
