@@ -77,6 +77,9 @@ def test_extra_allowed_hosts_and_wildcard() -> None:
     assert named.get("/api/health", headers={"Host": "fuzzy.lan:8000"}).status_code == 200
     assert named.get("/api/health", headers={"Host": "[fe80::1]:8000"}).status_code == 200
     assert named.get("/api/health", headers={"Host": "evil.example"}).status_code == 400
+    wildcard = TestClient(create_app(allowed_hosts=["0.0.0.0", "[::]"]))  # bind addresses, not names
+    assert wildcard.get("/api/health", headers={"Host": "0.0.0.0:8000"}).status_code == 400
+    assert wildcard.get("/api/health", headers={"Host": "[::]:8000"}).status_code == 400
     anything = TestClient(create_app(allowed_hosts=["*"]))
     assert anything.get("/api/health", headers={"Host": "evil.example"}).status_code == 200
 

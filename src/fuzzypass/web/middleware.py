@@ -173,12 +173,13 @@ class HostAllowList:
     That stops DNS rebinding: a page on another site that makes its name point
     to this server still sends its own name. Allowed are :data:`DEFAULT_HOSTS`,
     the address the connection came in on (the bound address), and ``extra``.
-    ``"*"`` in ``extra`` allows any name.
+    ``"*"`` in ``extra`` allows any name; the wildcard bind addresses ``0.0.0.0``
+    and ``::`` in ``extra`` are ignored.
 
     Example:
         >>> async def app(scope, receive, send):
         ...     pass
-        >>> sorted(HostAllowList(app, ["Example.org", "[fe80::1]"]).allowed)
+        >>> sorted(HostAllowList(app, ["Example.org", "[fe80::1]", "0.0.0.0"]).allowed)
         ['127.0.0.1', '::1', 'example.org', 'fe80::1', 'localhost']
     """
 
@@ -186,7 +187,8 @@ class HostAllowList:
         self.app = app
         names = {_plain_host(n) for n in extra}
         self.any = "*" in names
-        self.allowed = frozenset(names - {"*", ""}) | frozenset(DEFAULT_HOSTS)
+        # a wildcard bind address is not a name: a page could reach 0.0.0.0 from any site
+        self.allowed = frozenset(names - {"*", "", "0.0.0.0", "::"}) | frozenset(DEFAULT_HOSTS)
 
     def allows(self, scope: Scope) -> tuple[bool, str | None]:
         """Whether the request may go on, and its host name (``None``: missing or malformed)."""
