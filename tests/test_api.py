@@ -172,6 +172,41 @@ def test_malformed_json_and_huge_bodies(client: TestClient) -> None:
     assert client.get("/api/health").json() == {"status": "ok"}  # still serving
 
 
+@pytest.mark.parametrize(
+    ("value", "answer"),
+    [
+        (str(10**400), "an integer of about 401 digits is too large for a number"),
+        ("-" + str(10**308 * 2), "too large for a number"),
+        ("NaN", "nan is not a finite number"),
+        ("1e400", "inf is not a finite number"),
+        ("9" * 5000, None),  # past Python's int limit: the body is not read (400)
+    ],
+)
+def test_item10_4_huge_json_numbers_in_a_scene_are_a_4xx_not_a_500(
+    client: TestClient, value: str, answer: str | None
+) -> None:
+    sc = scene()
+    sc["team"][1]["x"] = 1234.5  # a placeholder, replaced in the text
+    text = json.dumps({"scenario": sc}).replace("1234.5", value)
+    for path in ("/api/plan", "/api/scenario/validate"):
+        r = client.post(path, content=text, headers={"content-type": "application/json"})
+        if answer is None:
+            assert r.status_code == 400, r.text
+            continue
+        assert r.status_code == 422, r.text
+        assert r.json()["field"] == "scenario.team[1].x" and answer in r.json()["detail"]
+
+
+def test_item10_4_deeply_nested_json_is_a_4xx_not_a_500(client: TestClient) -> None:
+    for depth in (100, 100_000):
+        sc = scene()
+        sc["team"][1]["x"] = 1234.5
+        text = json.dumps({"scenario": sc}).replace("1234.5", "[" * depth + "]" * depth)
+        r = client.post("/api/plan", content=text, headers={"content-type": "application/json"})
+        assert 400 <= r.status_code < 500, r.text
+    assert client.get("/api/health").json() == {"status": "ok"}
+
+
 def test_streamed_body_over_the_limit_is_refused(client: TestClient) -> None:
     def chunks():  # type: ignore[no-untyped-def]
         for _ in range(40):

@@ -631,3 +631,60 @@ def test_batched_sampler_has_the_packing_rule() -> None:
         random_scenes(0, 10, tiny, 11)
     with pytest.raises(ScenarioError, match="cannot fit"):
         random_scenario(0, tiny, 11)
+
+
+HOSTILE_TEXTS = [
+    # (case, text, message start)
+    (
+        "100k levels deep",
+        "[" * 100_000 + "]" * 100_000,
+        "json: line 1, column 65: nested deeper than 64 levels",
+    ),
+    (
+        "deep inside a scene",
+        json.dumps(BASE).replace("-4.0", "[" * 2000 + "]" * 2000),
+        "json: line 1, column",
+    ),
+    ("10**400 as a coordinate", json.dumps(BASE).replace("-4.0", str(10**400)), "json: line 1, column"),
+    ("5,000 digits", json.dumps(BASE).replace("-4.0", "9" * 5000), "json: line 1, column"),
+    (
+        "10**400 as the possessor",
+        json.dumps(BASE).replace('"possessor": 1', f'"possessor": {10**400}'),
+        "json",
+    ),
+]
+
+
+@pytest.mark.parametrize(("case", "text", "message"), HOSTILE_TEXTS, ids=[c[0] for c in HOSTILE_TEXTS])
+def test_item10_4_hostile_scene_files_raise_scenario_error(case: str, text: str, message: str) -> None:
+    with pytest.raises(ScenarioError) as e:
+        Scenario.from_json(text)
+    assert str(e.value).startswith(message), (case, str(e.value))
+
+
+def test_item10_4_depth_and_digit_limits_are_exact() -> None:
+    from fuzzypass.world.validation import MAX_JSON_DEPTH, MAX_NUMBER_DIGITS, parse_json
+
+    ok = "[" * MAX_JSON_DEPTH + "]" * MAX_JSON_DEPTH
+    assert parse_json(ok) is not None
+    with pytest.raises(ScenarioError, match="nested deeper than 64 levels"):
+        parse_json("[" + ok + "]")
+    # Brackets inside strings (with escaped quotes) are not nesting.
+    assert parse_json(json.dumps(["[" * 200 + '\\"{' * 100])) == ["[" * 200 + '\\"{' * 100]
+    assert parse_json("-" + "9" * MAX_NUMBER_DIGITS) == -int("9" * MAX_NUMBER_DIGITS)
+    with pytest.raises(ScenarioError, match=r"line 2, column 6: an integer of 401 digits"):
+        parse_json('{"a": "9999",\n "b":' + "9" * (MAX_NUMBER_DIGITS + 1) + "}")
+
+
+def test_item10_4_scenario_from_dict_refuses_python_ints_too_large_for_a_float() -> None:
+    for value in (10**400, -(10**5000)):
+        obj = copy.deepcopy(BASE)
+        obj["team"][0]["x"] = value
+        with pytest.raises(
+            ScenarioError, match=r"^team\[0\]\.x: an integer of about \d+ digits is too large"
+        ):
+            Scenario.from_dict(obj)
+    obj = copy.deepcopy(BASE)
+    obj["possessor"] = 10**5000
+    with pytest.raises(ScenarioError, match=r"^possessor: an integer of about 5001 digits is not an id"):
+        Scenario.from_dict(obj)

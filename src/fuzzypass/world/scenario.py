@@ -52,8 +52,8 @@ from fuzzypass.world.validation import (
     ScenarioError,
     integer,
     json_object,
-    no_duplicate_keys,
     number,
+    parse_json,
     positive,
     prefixed,
     show,
@@ -273,11 +273,7 @@ class Scenario:
             ...
             fuzzypass.world.ScenarioError: json: line 1, column 11: Expecting value
         """
-        try:
-            obj = json.loads(text, object_pairs_hook=no_duplicate_keys)
-        except json.JSONDecodeError as e:
-            raise ScenarioError("json", f"line {e.lineno}, column {e.colno}: {e.msg}") from None
-        return cls.from_dict(obj)
+        return cls.from_dict(parse_json(text))
 
     @classmethod
     def from_dict(cls, obj: object) -> Scenario:
