@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -308,3 +310,50 @@ def test_random_systems_stay_in_range(system: FuzzySystem, seed: int, compat: st
         fired = y[~none]
         assert np.all(np.isfinite(fired))
         assert np.all((fired >= var.range[0] - 1e-9) & (fired <= var.range[1] + 1e-9))
+
+
+def _scaled_copy(system: FuzzySystem, k: float) -> FuzzySystem:
+    """The system with its output range and output sets multiplied by ``k``."""
+    out = system.outputs[0]
+    terms = tuple(Term(t.name, t.kind, tuple(p * k for p in t.params)) for t in out.terms)
+    scaled = Variable(out.name, (out.range[0] * k, out.range[1] * k), terms)
+    return dataclasses.replace(system, outputs=(scaled,))
+
+
+@pytest.mark.parametrize("compat", ["matlab", "octave", "fuzzylite"])
+@pytest.mark.parametrize("defuzz", ["centroid", "mom", "som", "lom", "bisector"])
+def test_item10_7_defuzzifying_over_a_huge_range_does_not_overflow(compat: str, defuzz: str) -> None:
+    base = mamdani(defuzz_method=defuzz)
+    x = np.array([[0.0], [2.5], [5.0], [10.0]])
+    k = 1e307  # the range becomes [0, 1e308]
+    want = evaluate(base, x, compat=compat)
+    got = evaluate(_scaled_copy(base, k), x, compat=compat)
+    if compat == "octave" and defuzz == "bisector":
+        np.testing.assert_array_equal(got, want)  # Octave's bisector returns a sample index
+    else:
+        assert np.isfinite(got).all()
+        np.testing.assert_allclose(got, want * k, rtol=1e-12)
+
+
+def test_item10_7_scaling_leaves_normal_ranges_bit_for_bit() -> None:
+    # Scaling is by a power of two, so a system over [0, 10 * 2**600] gives 2**600 times the bits.
+    for defuzz in ("centroid", "mom", "bisector"):
+        base = mamdani(defuzz_method=defuzz)
+        x = np.linspace(0.0, 10.0, 41)[:, None]
+        got = evaluate(_scaled_copy(base, 2.0**600), x)
+        np.testing.assert_array_equal(got, evaluate(base, x) * 2.0**600)
+
+
+@pytest.mark.parametrize("compat", ["matlab", "octave", "fuzzylite"])
+def test_item10_7_a_sugeno_rule_that_does_not_fire_adds_nothing_even_if_its_output_overflows(
+    compat: str,
+) -> None:
+    x = Variable(
+        "x",
+        (0.0, 1e300),
+        (Term("low", "trimf", (0.0, 0.0, 1.0)), Term("high", "trapmf", (0.5, 1.0, 1e300, 1e300))),
+    )
+    y = Variable("y", (0.0, 10.0), (Term("steep", "linear", (1e10, 0.0)), Term("five", "constant", (5.0,))))
+    s = FuzzySystem("overflow", "sugeno", (x,), (y,), TWO_RULES, defuzz_method="wtaver")
+    # At 1e299 only "high -> five" fires; "low -> steep" has weight 0 and output 1e309 = inf.
+    np.testing.assert_array_equal(evaluate(s, [[1e299], [0.25]], compat=compat), [[5.0], [2.5e9]])

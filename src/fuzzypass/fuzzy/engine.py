@@ -39,6 +39,7 @@ Example:
 
 from __future__ import annotations
 
+import math
 import threading
 import weakref
 from dataclasses import dataclass
@@ -553,8 +554,26 @@ def _aggregate_mamdani(cp: _Compiled, out: _MamdaniOut, w: FloatArray) -> FloatA
     return reduce_norm(system.agg_method, vals, axis=0, octave_drastic=octave, tolerance=tol).T
 
 
+_HUGE = 2.0**500
+"""Output samples beyond this magnitude are scaled before defuzzifying (sums of them may overflow)."""
+
+
 def _defuzz(cp: _Compiled, y: FloatArray, agg: FloatArray) -> FloatArray:
-    """Crisp values (n,) of aggregated curves (n, P) sampled at ``y`` (P,)."""
+    """Crisp values (n,) of aggregated curves (n, P) sampled at ``y`` (P,).
+
+    Over a huge range ([0, 1e308]) the samples are divided by a power of two
+    first and the result multiplied back: both are exact, so the result is the
+    same bits as without scaling wherever no sum overflows.
+    """
+    big = max(abs(float(y[0])), abs(float(y[-1])))
+    octave_index = cp.compat.octave_bisector and cp.system.defuzz_method == "bisector"
+    if big > _HUGE and not octave_index and np.isfinite(big):
+        scale = math.ldexp(1.0, math.frexp(big)[1] - 1)  # |y| / scale < 2
+        return np.asarray(_defuzz_unscaled(cp, y / scale, agg) * scale, dtype=np.float64)
+    return _defuzz_unscaled(cp, y, agg)
+
+
+def _defuzz_unscaled(cp: _Compiled, y: FloatArray, agg: FloatArray) -> FloatArray:
     method = cp.system.defuzz_method
     c = cp.compat
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -702,7 +721,8 @@ def _sugeno(cp: _Compiled, out: _SugenoOut, x: FloatArray, w: FloatArray) -> tup
         merged = reduce_norm(agg, members, axis=2)
         h = np.where(rep, merged, 0.0)
     total = _rowsum(h)
-    num = _rowsum(h * z)
+    # A rule that did not fire adds nothing, even where its output is not finite (0 * inf).
+    num = _rowsum(np.where(h != 0.0, h * z, 0.0))
     if system.defuzz_method == "wtsum":
         return num, total
     with np.errstate(divide="ignore", invalid="ignore"):
