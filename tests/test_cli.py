@@ -93,7 +93,7 @@ def test_explain_table() -> None:
             "<stdin>, line 2: 'x' is not a number",
         ),
         (("fis", "eval", "paper", "-", "--compat", "excel"), "", "invalid choice: 'excel'"),
-        (("fis", "eval", "paper", "-", "--points", "1"), "", "--points must be at least 2"),
+        (("fis", "eval", "paper", "-", "--points", "1"), "", "argument --points: must be in 2..100000"),
         (("fis", "explain", "paper", "1", "2"), "", "expected 4 input values"),
         (("fis", "explain", "paper", "1", "2", "3", "x"), "", "must be numbers"),
         (("fis", "frobnicate"), "", "invalid choice"),

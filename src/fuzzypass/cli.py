@@ -16,9 +16,11 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
+import math
 import os
 import sys
-from collections.abc import Callable, Sequence
+import warnings
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import TextIO
 
@@ -35,14 +37,45 @@ from fuzzypass.fuzzy import (
     infer,
     load_system,
 )
+from fuzzypass.fuzzy.text import printable, show_text
 from fuzzypass.model import PAPER, PASS_MODELS, ModelError, PassModel
 from fuzzypass.planner import Plan, plan
 from fuzzypass.util import fresh_seed
-from fuzzypass.world import DEFAULT_PRESET, FIELD_PRESETS, Scenario, ScenarioError, random_scenario
+from fuzzypass.world import (
+    CUSTOM_MAX_PLAYERS,
+    DEFAULT_PRESET,
+    FIELD_PRESETS,
+    MAX_MAGNITUDE,
+    MIN_PLAYERS,
+    Scenario,
+    ScenarioError,
+    random_scenario,
+)
 
 __all__ = ["Streams", "UsageError", "main", "read_matrix"]
 
-MAX_MATRIX_BYTES = 512 << 20
+# The ranges of the arguments, checked before any work starts (the same as the API's where
+# they overlap: seeds, players, kick error, candidate rings and angles).
+MAX_SCENE_BYTES = 16 << 20
+"""Largest scene file (or standard input) ``plan`` reads."""
+EVAL_CHUNK_CHARS = 1 << 20
+"""``fis eval`` reads, evaluates and writes its input in pieces of about this many characters."""
+MAX_SCENES = 1_000_000
+"""Most random scenes of ``evaluate`` and ``tune`` (and held-out scenes)."""
+MAX_KICKS = 1_000
+"""Most simulated kicks per pass."""
+MAX_GENERATIONS = 10_000
+MAX_POPSIZE = 1_000
+MAX_WORKERS = 256
+MAX_POINTS = 100_000
+"""Most output samples of ``fis eval`` / ``fis explain``."""
+MAX_RULE_SAMPLES = 50_000_000
+"""Most rules x output samples (the size of the curves ``fis`` computes)."""
+MAX_SEED = 2**63 - 1
+MAX_TUNE_SEED = 2**32 - 2
+"""CMA-ES seeds numpy's legacy generator with ``seed + 1``, which stops at 2**32 - 1."""
+MAX_KICK_SIGMA = 45.0
+ISSUES_HINT = "please report it, with the command that caused it, to the fuzzypass issue tracker"
 
 
 class UsageError(Exception):
@@ -58,22 +91,59 @@ class Streams:
     inp: TextIO
 
 
-def _open_text(path: str, stdin: TextIO) -> str:
-    if path == "-":
-        return stdin.read()
+def _int_in(lo: int, hi: int) -> Callable[[str], int]:
+    """An argparse ``type=``: an integer in ``lo..hi``."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected an integer in {lo}..{hi}, got {show_text(text)}"
+            ) from None
+        if not lo <= value <= hi:
+            raise argparse.ArgumentTypeError(f"must be in {lo}..{hi}, got {show_text(text)}")
+        return value
+
+    return parse
+
+
+def _float_in(lo: float, hi: float) -> Callable[[str], float]:
+    """An argparse ``type=``: a finite number in ``[lo, hi]`` (``-0`` is 0)."""
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected a number in {lo:g}..{hi:g}, got {show_text(text)}"
+            ) from None
+        if not (math.isfinite(value) and lo <= value <= hi):
+            raise argparse.ArgumentTypeError(f"must be a number in {lo:g}..{hi:g}, got {show_text(text)}")
+        return value + 0.0
+
+    return parse
+
+
+def _open_text(path: str, stdin: TextIO, limit: int = MAX_SCENE_BYTES) -> str:
     try:
+        if path == "-":
+            text = stdin.read(limit + 1)
+            if len(text) > limit:
+                raise UsageError(f"<stdin>: input is too large (more than {limit} characters)")
+            return text
         size = os.path.getsize(path)
-        if size > MAX_MATRIX_BYTES:
-            raise UsageError(f"{path}: file is too large ({size} bytes)")
+        if size > limit:
+            raise UsageError(f"{path}: file is too large ({size} bytes, at most {limit})")
         with open(path, encoding="utf-8", errors="strict") as fh:
             return fh.read()
     except UnicodeDecodeError as exc:
-        raise UsageError(f"{path}: not a text file ({exc.reason})") from None
+        raise UsageError(f"{'<stdin>' if path == '-' else path}: not a text file ({exc.reason})") from None
     except OSError as exc:
         raise UsageError(f"{path}: cannot read ({exc.strerror or exc})") from None
 
 
-def read_matrix(text: str, columns: int, source: str = "<input>") -> NDArray[np.float64]:
+def read_matrix(text: str, columns: int, source: str = "<input>", first_line: int = 1) -> NDArray[np.float64]:
     r"""Parse a whitespace-separated matrix the way Octave's ``load`` reads one.
 
     ``%`` and ``#`` start comments; commas also separate values; blank lines
@@ -83,6 +153,7 @@ def read_matrix(text: str, columns: int, source: str = "<input>") -> NDArray[np.
         text: The matrix text.
         columns: Expected values per row.
         source: Name for error messages.
+        first_line: Number of the text's first line in its file (for messages).
 
     Returns:
         (N, columns) array.
@@ -116,7 +187,7 @@ def read_matrix(text: str, columns: int, source: str = "<input>") -> NDArray[np.
         if counts_ok:
             return flat.reshape(-1, columns)
     # Slow path, only to name the offending line.
-    for no, line in enumerate(lines, start=1):
+    for no, line in enumerate(lines, start=first_line):
         parts = line.split()
         if not parts:
             continue
@@ -147,21 +218,61 @@ def _fmt(v: float) -> str:
     return repr(float(v))
 
 
+def _matrix_chunks(stream: TextIO, columns: int, source: str) -> Iterator[NDArray[np.float64]]:
+    """The rows of a matrix stream, :data:`EVAL_CHUNK_CHARS` characters (whole lines) at a time."""
+    chunk = EVAL_CHUNK_CHARS
+    line, rest = 1, ""
+    while True:
+        block = stream.read(chunk)
+        text = rest + block
+        if not block:
+            if text.strip():
+                yield read_matrix(text, columns, source, first_line=line)
+            return
+        cut = text.rfind("\n") + 1
+        if cut == 0:
+            if len(text) > chunk:
+                raise UsageError(f"{source}, line {line}: line is longer than {chunk} characters")
+            rest = text
+            continue
+        piece, rest = text[:cut], text[cut:]
+        yield read_matrix(piece, columns, source, first_line=line)
+        line += piece.count("\n")
+
+
+def _check_samples(system: FuzzySystem, points: int | None) -> None:
+    samples = points if points is not None else 101
+    if system.type == "mamdani" and len(system.rules) * samples > MAX_RULE_SAMPLES:
+        raise UsageError(
+            f"{len(system.rules)} rules x {samples} output samples is more than {MAX_RULE_SAMPLES}; "
+            "use fewer --points"
+        )
+
+
 def _cmd_fis_eval(args: argparse.Namespace, io: Streams) -> int:
     system = _system(args.system, args.compat)
-    if args.points is not None and args.points < 2:
-        raise UsageError(f"--points must be at least 2, got {args.points}")
+    _check_samples(system, args.points)
     name = "<stdin>" if args.inputs == "-" else args.inputs
-    x = read_matrix(_open_text(args.inputs, io.inp), system.n_inputs, name)
-    y = infer(system, x, compat=args.compat, points=args.points).outputs
-    if y.size:
-        text = "\n".join(" ".join(map(_fmt, row)) for row in y.tolist())
-        io.out.write(text + "\n")
+    with contextlib.ExitStack() as stack:
+        try:
+            stream = (
+                io.inp if args.inputs == "-" else stack.enter_context(open(args.inputs, encoding="utf-8"))
+            )
+            for x in _matrix_chunks(stream, system.n_inputs, name):
+                y = infer(system, x, compat=args.compat, points=args.points).outputs
+                if y.size:
+                    io.out.write("\n".join(" ".join(map(_fmt, row)) for row in y.tolist()) + "\n")
+        except UnicodeDecodeError as exc:
+            raise UsageError(f"{name}: not a text file ({exc.reason})") from None
+        except OSError as exc:
+            if isinstance(exc, BrokenPipeError):
+                raise
+            raise UsageError(f"{name}: cannot read ({exc.strerror or exc})") from None
     return 0
 
 
 def _cmd_fis_show(args: argparse.Namespace, io: Streams) -> int:
-    io.out.write(_system(args.system, args.compat).describe() + "\n")
+    io.out.write(printable(_system(args.system, args.compat).describe()) + "\n")
     return 0
 
 
@@ -181,8 +292,10 @@ def _cmd_fis_explain(args: argparse.Namespace, io: Streams) -> int:
         row = np.array([float(v) for v in args.values])
     except ValueError:
         raise UsageError(f"input values must be numbers, got {' '.join(args.values)}") from None
+    _check_samples(system, args.points)
     e = explain(system, row, compat=args.compat, points=args.points)
-    w = io.out.write
+    lines: list[str] = []
+    w = lines.append
     w(f"System {system.name!r} ({system.type}, {len(system.rules)} rules, compat={args.compat})\n\n")
     w("Inputs and membership degrees:\n")
     for var, value, deg in zip(system.inputs, e.inputs, e.degrees, strict=True):
@@ -198,14 +311,16 @@ def _cmd_fis_explain(args: argparse.Namespace, io: Streams) -> int:
         w(f"  {var.name} = {_fmt(e.outputs[o])}{note}\n")
         if e.aggregated[o].size:
             w(f"  aggregated set: {_sparkline(e.aggregated[o])}  [{var.range[0]:g} .. {var.range[1]:g}]\n")
+    io.out.write(printable("".join(lines)))
     return 0
 
 
 def _sparkline(curve: NDArray[np.float64], width: int = 50) -> str:
     marks = " .:-=+*#%@"
     idx = np.linspace(0, curve.size - 1, width).round().astype(int)
-    vals = np.clip(curve[idx], 0.0, 1.0)
-    return "".join(marks[round(v * (len(marks) - 1))] for v in vals)
+    vals = curve[idx]
+    level = np.round(np.clip(np.nan_to_num(vals, nan=0.0), 0.0, 1.0) * (len(marks) - 1)).astype(int)
+    return "".join("?" if np.isnan(v) else marks[i] for v, i in zip(vals, level, strict=True))
 
 
 def _plan_table(name: str, result: Plan, model: PassModel) -> str:
@@ -246,14 +361,8 @@ def _pass_system(arg: str | None, model: PassModel, io: Streams) -> FuzzySystem:
     except ModelError as exc:
         raise UsageError(f"{arg}: {exc}") from None
     for warning in model.warnings(system):
-        io.err.write(f"fuzzypass: warning: {arg}: {warning}\n")
+        io.err.write(printable(f"fuzzypass: warning: {arg}: {warning}") + "\n")
     return system
-
-
-def _at_least_one(args: argparse.Namespace, *names: str) -> None:
-    for name in names:
-        if getattr(args, name) < 1:
-            raise UsageError(f"--{name} must be at least 1, got {getattr(args, name)}")
 
 
 def _plot_name(base: str, index: int, count: int) -> str:
@@ -265,11 +374,14 @@ def _plot_name(base: str, index: int, count: int) -> str:
 
 def _cmd_plan(args: argparse.Namespace, io: Streams) -> int:
     model = _model(args)
-    system = _pass_system(args.fis, model, io)
     radii = model.radii if args.radii is None else args.radii
     angles = model.angles if args.angles is None else args.angles
-    if radii < 0 or angles < 0:
-        raise UsageError("--radii and --angles must be >= 0")
+    if radii > model.max_radii or angles > model.max_angles:
+        raise UsageError(
+            f"--radii must be in 0..{model.max_radii} and --angles in 0..{model.max_angles} "
+            f"(model {model.name!r}), got {radii} and {angles}"
+        )
+    system = _pass_system(args.fis, model, io)
     if args.plot:
         from fuzzypass.plot import _pyplot
 
@@ -284,7 +396,7 @@ def _cmd_plan(args: argparse.Namespace, io: Streams) -> int:
             scene = Scenario.from_json(_open_text(path, io.inp))
         except (UsageError, ScenarioError) as exc:
             msg = str(exc) if isinstance(exc, UsageError) else f"{name}: {exc}"
-            io.err.write(f"fuzzypass: error: {msg}\n")
+            io.err.write(printable(f"fuzzypass: error: {msg}") + "\n")
             status = 2
             continue
         result = plan(scene, system, dynamic=not args.static, radii=radii, angles=angles, model=model)
@@ -309,8 +421,6 @@ def _cmd_random(args: argparse.Namespace, io: Streams) -> int:
     if seed is None:
         seed = fresh_seed()
         io.err.write(f"fuzzypass: seed {seed}\n")
-    if seed < 0:
-        raise UsageError(f"--seed must be >= 0, got {seed}")
     try:
         scene = random_scenario(seed, args.preset, args.players)
     except (ScenarioError, ValueError) as exc:
@@ -336,9 +446,6 @@ def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
 
     model = _model(args)
     system = _pass_system(args.fis, model, io)
-    _at_least_one(args, "scenarios", "kicks")
-    if args.seed < 0:
-        raise UsageError(f"--seed must be >= 0, got {args.seed}")
     names = None
     if args.policies:
         try:
@@ -399,10 +506,16 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
 
     model = _model(args)
     base = _pass_system(args.fis, model, io)
-    _at_least_one(args, "scenarios", "generations", "kicks")
     folder = os.path.dirname(os.path.abspath(args.out))
+    if os.path.isdir(args.out):
+        raise UsageError(f"{args.out}: is a folder; --out names the .fis file to write")
     if not os.path.isdir(folder):
         raise UsageError(f"{args.out}: folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise UsageError(f"{args.out}: folder {folder} is not writable")
+    checkpoint = args.out + ".ckpt"
+    if args.resume and not os.path.isfile(checkpoint):
+        raise UsageError(f"--resume: there is no checkpoint {checkpoint} to resume from")
 
     def report(gen: int, gain: float) -> None:
         io.err.write(f"generation {gen}: best training gain {gain:.4f} m per pass\n")
@@ -424,10 +537,12 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
             model=model,
         )
     except KeyboardInterrupt:
-        io.err.write(f"fuzzypass: interrupted; the best system so far is in {args.out}\n")
+        io.err.write(printable(f"fuzzypass: interrupted; the best system so far is in {args.out}") + "\n")
         return 130
     except (ScenarioError, ValueError) as exc:
         raise UsageError(str(exc)) from None
+    except OSError as exc:
+        raise UsageError(f"{args.out}: cannot write ({exc.strerror or exc})") from None
     holdout = args.holdout or args.scenarios
     rows = holdout_comparison(
         {"start": base, "tuned": result.system},
@@ -486,7 +601,12 @@ def _add_compat(p: argparse.ArgumentParser) -> None:
         default="matlab",
         help="whose conventions to follow (default: matlab)",
     )
-    p.add_argument("--points", type=int, default=None, help="output samples (default: the mode's)")
+    p.add_argument(
+        "--points",
+        type=_int_in(2, MAX_POINTS),
+        default=None,
+        help=f"output samples, 2..{MAX_POINTS} (default: the mode's)",
+    )
 
 
 class _Parser(argparse.ArgumentParser):
@@ -539,9 +659,17 @@ def _build_parser() -> _Parser:
         help=f"the fuzzy system: {', '.join(BUILTIN_SYSTEMS)} or a .fis path (default: the model's)",
     )
     p.add_argument(
-        "--radii", type=int, default=None, help=f"candidate rings per receiver (default {PAPER.radii})"
+        "--radii",
+        type=_int_in(0, 10**6),
+        default=None,
+        help=f"candidate rings per receiver, 0..{PAPER.max_radii} (default {PAPER.radii})",
     )
-    p.add_argument("--angles", type=int, default=None, help=f"candidates per ring (default {PAPER.angles})")
+    p.add_argument(
+        "--angles",
+        type=_int_in(0, 10**6),
+        default=None,
+        help=f"candidates per ring, 0..{PAPER.max_angles} (default {PAPER.angles})",
+    )
     p.add_argument(
         "--plot", metavar="OUT.png", help="draw the planned scene (OUT-2.png, ... for more scenes)"
     )
@@ -550,10 +678,15 @@ def _build_parser() -> _Parser:
 
     p = sub.add_parser("random", help="print a random scenario file (the paper's Random Positioning)")
     p.add_argument("--preset", default=DEFAULT_PRESET, help=f"field preset: {_presets()}")
-    p.add_argument("--players", type=int, default=None, help="players per side (default: the preset's)")
+    p.add_argument(
+        "--players",
+        type=_int_in(MIN_PLAYERS, CUSTOM_MAX_PLAYERS),
+        default=None,
+        help="players per side (default: the preset's)",
+    )
     p.add_argument(
         "--seed",
-        type=int,
+        type=_int_in(0, MAX_SEED),
         default=None,
         help="random seed (default: a fresh one, printed on stderr)",
     )
@@ -562,20 +695,39 @@ def _build_parser() -> _Parser:
     p = sub.add_parser(
         "evaluate", help="compare pass policies on random scenes (completion, gain, calibration)"
     )
-    p.add_argument("--scenarios", type=int, default=1000, help="random scenes (default 1000)")
-    p.add_argument("--seed", type=int, default=0, help="seed of scenes and kicks (default 0)")
+    p.add_argument(
+        "--scenarios",
+        type=_int_in(1, MAX_SCENES),
+        default=1000,
+        help=f"random scenes, 1..{MAX_SCENES} (default 1000)",
+    )
+    p.add_argument(
+        "--seed", type=_int_in(0, MAX_SEED), default=0, help="seed of scenes and kicks (default 0)"
+    )
     p.add_argument("--preset", default=DEFAULT_PRESET, help=f"field preset: {_presets()}")
-    p.add_argument("--players", type=int, default=None, help="players per side (default: the preset's)")
+    p.add_argument(
+        "--players",
+        type=_int_in(MIN_PLAYERS, CUSTOM_MAX_PLAYERS),
+        default=None,
+        help="players per side (default: the preset's)",
+    )
     p.add_argument(
         "--fis",
         default=None,
         help=f"system of the fuzzy policies (default: the model's): {', '.join(BUILTIN_SYSTEMS)} or a path",
     )
-    p.add_argument("--kicks", type=int, default=20, help="kicks per pass (default 20)")
-    p.add_argument("--penalty", type=float, default=3.0, help="turnover penalty in metres (default 3)")
+    p.add_argument(
+        "--kicks", type=_int_in(1, MAX_KICKS), default=20, help=f"kicks per pass, 1..{MAX_KICKS} (default 20)"
+    )
+    p.add_argument(
+        "--penalty",
+        type=_float_in(-MAX_MAGNITUDE, MAX_MAGNITUDE),
+        default=3.0,
+        help="turnover penalty in metres (default 3)",
+    )
     p.add_argument(
         "--kick-sigma",
-        type=float,
+        type=_float_in(0.0, MAX_KICK_SIGMA),
         default=None,
         help=f"kick direction error, degrees (default {PAPER.kick_sigma_deg:g})",
     )
@@ -588,19 +740,38 @@ def _build_parser() -> _Parser:
     p = sub.add_parser(
         "tune", help="tune the membership functions (and rules) with CMA-ES on simulated passes"
     )
-    p.add_argument("--scenarios", type=int, default=1000, help="training scenes (default 1000)")
-    p.add_argument("--seed", type=int, default=0, help="seed of scenes, kicks and CMA-ES (default 0)")
+    p.add_argument(
+        "--scenarios",
+        type=_int_in(1, MAX_SCENES),
+        default=1000,
+        help=f"training scenes, 1..{MAX_SCENES} (default 1000)",
+    )
+    p.add_argument(
+        "--seed",
+        type=_int_in(0, MAX_TUNE_SEED),
+        default=0,
+        help="seed of scenes, kicks and CMA-ES (default 0)",
+    )
     p.add_argument(
         "--out", required=True, help="where the tuned .fis goes (rewritten after every generation)"
     )
-    p.add_argument("--generations", type=int, default=30, help="CMA-ES generations (default 30)")
+    p.add_argument(
+        "--generations", type=_int_in(1, MAX_GENERATIONS), default=30, help="CMA-ES generations (default 30)"
+    )
     p.add_argument("--rules", action="store_true", help="also tune the rule consequents")
     p.add_argument("--fis", default=None, help="starting system (default: the model's)")
     p.add_argument("--preset", default=DEFAULT_PRESET, help="field preset of the scenes")
-    p.add_argument("--kicks", type=int, default=20, help="kicks per pass (default 20)")
-    p.add_argument("--popsize", type=int, default=None, help="CMA-ES population (default: CMA-ES's)")
-    p.add_argument("--holdout", type=int, default=None, help="held-out scenes (default: as many as training)")
-    p.add_argument("--workers", type=int, default=None, help="processes (default: 2)")
+    p.add_argument("--kicks", type=_int_in(1, MAX_KICKS), default=20, help="kicks per pass (default 20)")
+    p.add_argument(
+        "--popsize", type=_int_in(2, MAX_POPSIZE), default=None, help="CMA-ES population (default: CMA-ES's)"
+    )
+    p.add_argument(
+        "--holdout",
+        type=_int_in(1, MAX_SCENES),
+        default=None,
+        help="held-out scenes (default: as many as training)",
+    )
+    p.add_argument("--workers", type=_int_in(1, MAX_WORKERS), default=None, help="processes (default: 2)")
     p.add_argument("--resume", action="store_true", help="continue from OUT.ckpt")
     _add_model(p)
     p.set_defaults(handler=_cmd_tune)
@@ -639,13 +810,17 @@ def main(
     err = io.err
     words = list(sys.argv[1:] if argv is None else argv)
     try:
-        with contextlib.redirect_stdout(io.out):  # --help and --version
-            args = _build_parser().parse_args(words)
-        args.argv = words
-        handler: Handler = args.handler
-        return handler(args, io)
+        with warnings.catch_warnings():
+            # Third-party warnings (numpy, cma, ...) are not for the user; ours still show.
+            warnings.simplefilter("ignore")
+            warnings.filterwarnings("default", module=r"fuzzypass(\.|$)")
+            with contextlib.redirect_stdout(io.out):  # --help and --version
+                args = _build_parser().parse_args(words)
+            args.argv = words
+            handler: Handler = args.handler
+            return handler(args, io)
     except UsageError as exc:
-        err.write(f"fuzzypass: error: {exc}\n")
+        err.write(printable(f"fuzzypass: error: {exc}") + "\n")
         return 2
     except KeyboardInterrupt:
         err.write("fuzzypass: interrupted\n")
@@ -654,6 +829,21 @@ def main(
         return 0
     except SystemExit as exc:  # --help / --version
         return int(exc.code or 0)
+    except MemoryError:
+        err.write("fuzzypass: error: out of memory; try a smaller input\n")
+        return 1
+    except Exception as exc:  # the last resort: a bug, never a user's mistake
+        err.write(printable(f"fuzzypass: internal error: {_describe(exc)} ({ISSUES_HINT})") + "\n")
+        return 70
+
+
+def _describe(exc: BaseException) -> str:
+    try:
+        text = str(exc)
+    except Exception:  # a message that cannot be written is still an error
+        text = ""
+    first = text.splitlines()[0] if text else ""
+    return f"{type(exc).__name__}: {first}" if first else type(exc).__name__
 
 
 if __name__ == "__main__":  # pragma: no cover
