@@ -258,3 +258,154 @@ def test_item15_a_renamed_input_is_a_warning_on_stderr(tmp_path: Path) -> None:
     )
     code, _, err = run("plan", "--json", str(scene))
     assert code == 0 and err == ""
+
+
+def _deep_scene(tmp_path: Path, name: str, text: str) -> str:
+    f = tmp_path / name
+    f.write_text(text)
+    return str(f)
+
+
+def _hostile_cases(tmp_path: Path) -> list[tuple[str, ...]]:
+    base = fuzzypass.random_scenario(3).to_json(indent=None)
+    x = json.dumps(json.loads(base)["team"][0]["x"])
+    return [
+        ("plan", _deep_scene(tmp_path, "deep.json", "[" * 100_000 + "]" * 100_000)),
+        ("plan", _deep_scene(tmp_path, "big.json", base.replace(x, str(10**400), 1))),
+        ("plan", _deep_scene(tmp_path, "digits.json", base.replace(x, "9" * 5000, 1))),
+        ("fis", "explain", "paper", "--points", "10000000", "11", "3", "2", "3"),
+        ("fis", "eval", "paper", "-", "--points", "99999999999999999999"),
+        ("fis", "eval", "paper", "-", "--points", "1000000000"),
+        ("plan", "--radii", "100000", "--angles", "100000", "-"),
+        ("evaluate", "--kicks", "1000000000"),
+        ("evaluate", "--scenarios", "1000000000000"),
+        ("evaluate", "--kick-sigma", "nan"),
+        ("evaluate", "--penalty", "inf"),
+        ("random", "--seed", "-1"),
+        ("random", "--players", "100000"),
+        ("tune", "--out", str(tmp_path)),
+        ("tune", "--out", str(tmp_path / "t.fis"), "--holdout", "-1"),
+        ("tune", "--out", str(tmp_path / "t.fis"), "--popsize", "0"),
+        ("tune", "--out", str(tmp_path / "t.fis"), "--popsize", "-3"),
+        ("tune", "--out", str(tmp_path / "t.fis"), "--workers", "0"),
+        ("tune", "--out", str(tmp_path / "t.fis"), "--workers", "-2"),
+        ("tune", "--out", str(tmp_path / "t.fis"), "--resume"),
+        ("tune", "--out", str(tmp_path / "t.fis"), "--seed", str(2**40)),
+    ]
+
+
+def test_item10_5_hostile_arguments_and_files_are_one_line_and_exit_2(tmp_path: Path) -> None:
+    for argv in _hostile_cases(tmp_path):
+        code, _, err = run(*argv, stdin="11 3 2 3\n")
+        assert code == 2, (argv, err)
+        assert err.count("\n") == 1 and err.startswith("fuzzypass: error: "), (argv, err)
+        assert "internal error" not in err and "Traceback" not in err, argv
+    assert not (tmp_path / "t.fis").exists()  # nothing ran, nothing half-written
+
+
+def test_item10_5_fis_explain_with_a_nan_input_draws_its_curve() -> None:
+    code, out, err = run("fis", "explain", "paper", "--", "nan", "3", "2", "3")
+    assert code == 0 and err == ""
+    assert "pass_grade = nan" in out
+    assert "?" in out.split("aggregated set:")[1]  # NaN samples drawn as '?'
+
+
+def test_item10_5_the_last_resort_handler_prints_one_line(monkeypatch: pytest.MonkeyPatch) -> None:
+    import fuzzypass.cli as cli
+
+    def broken(args: object, io: object) -> int:
+        raise KeyError("a bug")
+
+    monkeypatch.setattr(cli, "_cmd_random", broken)
+    code, _, err = run("random", "--seed", "1")
+    assert code == 70
+    assert err == f"fuzzypass: internal error: KeyError: 'a bug' ({cli.ISSUES_HINT})\n"
+
+
+def test_item10_5_third_party_warnings_do_not_reach_the_user(monkeypatch: pytest.MonkeyPatch) -> None:
+    import warnings
+
+    import fuzzypass.cli as cli
+
+    def noisy(args: object, io: cli.Streams) -> int:
+        warnings.warn("a library's complaint", UserWarning, stacklevel=1)  # attributed to this test module
+        np.log(np.zeros(1))  # numpy's RuntimeWarning
+        io.out.write("done\n")
+        return 0
+
+    monkeypatch.setattr(cli, "_cmd_random", noisy)
+    assert run("random") == (0, "done\n", "")
+
+
+ESC_FIS = (
+    "[System]\nName='s\x1b]0;pwned\x07'\nType='mamdani'\nNumInputs=1\nNumOutputs=1\nNumRules=1\n"
+    "AndMethod='min'\nOrMethod='max'\nImpMethod='min'\nAggMethod='max'\nDefuzzMethod='centroid'\n"
+    "[Input1]\nName='x\x1b[2J'\nRange=[0 10]\nNumMFs=1\nMF1='lo\x9b31m':'trimf',[0 1 2]\n"
+    "[Output1]\nName='y\x1b[31m'\nRange=[0 10]\nNumMFs=1\nMF1='a\u202e':'trimf',[0 5 10]\n"
+    "[Rules]\n1, 1 (1) : 1\n"
+)
+
+
+def test_item10_11_control_characters_from_files_are_escaped_on_the_terminal(tmp_path: Path) -> None:
+    f = tmp_path / "esc.fis"
+    f.write_text(ESC_FIS, encoding="utf-8")
+    for argv in (("fis", "show", str(f)), ("fis", "explain", str(f), "1")):
+        code, out, err = run(*argv)
+        assert code == 0, err
+        assert not any(c in out for c in "\x1b\x07\x9b\u202e"), argv
+        assert "x\\x1b[2J" in out and "\\u202e" in out, argv
+    # And in a warning or an error naming the file.
+    bad = tmp_path / "bad\x1b[31m.json"
+    bad.write_text("{")
+    code, _, err = run("plan", str(bad))
+    assert code == 2 and "\x1b" not in err and "bad\\x1b[31m.json" in err
+
+
+class _Sink(io.TextIOBase):
+    """A stream that forgets what it is given (so only the command's own memory is measured)."""
+
+    def write(self, text: str) -> int:
+        return len(text)
+
+
+def _eval_peak(rows: int) -> int:
+    import tracemalloc
+
+    line = "11 3 2 3\n"
+    stdin = io.StringIO(line * rows)
+    tracemalloc.start()
+    try:
+        code = main(["fis", "eval", "paper", "-"], stdout=_Sink(), stderr=io.StringIO(), stdin=stdin)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert code == 0
+    return peak
+
+
+def test_item10_6_fis_eval_streams_so_memory_does_not_grow_with_the_input(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    import fuzzypass.cli as cli
+
+    monkeypatch.setattr(cli, "EVAL_CHUNK_CHARS", 1 << 16)
+    chunk_rows = (1 << 16) // len("11 3 2 3\n")
+    _eval_peak(10)  # compile and cache the system first
+    one = _eval_peak(chunk_rows)
+    ten = _eval_peak(10 * chunk_rows)
+    # Reading all of it at once would need about 10x; streamed, a chunk is all that is held.
+    assert ten < 2 * one, (one, ten)
+
+
+def test_item10_6_fis_eval_errors_name_the_line_across_chunks(monkeypatch: pytest.MonkeyPatch) -> None:
+    import fuzzypass.cli as cli
+
+    monkeypatch.setattr(cli, "EVAL_CHUNK_CHARS", 100)
+    text = "11 3 2 3\n" * 50 + "11 3 x 3\n"
+    code, out, err = run("fis", "eval", "paper", "-", stdin=text)
+    assert code == 2 and err == "fuzzypass: error: <stdin>, line 51: 'x' is not a number\n"
+    assert out.count("\n") >= 40  # the rows before it were written as they were read
+    code, out, err = run("fis", "eval", "paper", "-", stdin="11 3 2 3\n" + "1 " * 100 + "\n")
+    assert code == 2 and err == "fuzzypass: error: <stdin>, line 2: line is longer than 100 characters\n"
+    code, out, _ = run("fis", "eval", "paper", "-", stdin="11 3 2 3\n" * 30 + "11 3 2 3")  # no final newline
+    assert code == 0 and out.count("\n") == 31
