@@ -154,12 +154,51 @@ def bench_evaluate(scenes: int) -> None:
     print(f"kick simulations (5 opponents each): {n * 20 / t / 1e6:.2f} million kicks/s")
 
 
+def bench_fis_eval_memory(megabytes: list[int]) -> None:
+    """Peak RSS of ``fuzzypass fis eval paper -`` fed ``megabytes`` of rows on standard input."""
+    import subprocess
+
+    code = (
+        "import resource, sys; from fuzzypass.cli import main; code = main(['fis', 'eval', 'paper', '-']); "
+        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, file=sys.stderr); sys.exit(code)"
+    )
+    block = b"11 3 2 3\n" * (1 << 17)  # about 1.2 MB
+    for mb in megabytes:
+        t = time.perf_counter()
+        p = subprocess.Popen(
+            [sys.executable, "-c", code],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+        )
+        assert p.stdin is not None and p.stderr is not None
+        sent = 0
+        while sent < mb * 1_000_000:
+            p.stdin.write(block)
+            sent += len(block)
+        p.stdin.close()
+        rss_kb = int(p.stderr.read().split()[-1])
+        p.wait()
+        t = time.perf_counter() - t
+        print(
+            f"fis eval, {sent / 1e6:.0f} MB ({sent // 9:,} rows) on stdin: peak RSS {rss_kb / 1024:.0f} MB "
+            f"({t:.1f} s)"
+        )
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--scenes", type=int, default=1000, help="scenes per planner benchmark")
     ap.add_argument("--sk-scenes", type=int, default=3, help="scenes for the scikit-fuzzy comparison")
     ap.add_argument("--rows", type=int, default=200_000, help="rows for the engine benchmark")
     ap.add_argument("--eval-scenes", type=int, default=10_000, help="scenes for the evaluate benchmark")
+    ap.add_argument(
+        "--eval-mb",
+        type=int,
+        nargs="*",
+        default=[1, 50],
+        help="input sizes (MB) of the fis eval memory benchmark",
+    )
     ap.add_argument("--no-tuning", action="store_true", help="leave glibc's malloc settings alone")
     args = ap.parse_args()
     tuned = False if args.no_tuning else keep_freed_memory()
@@ -174,6 +213,7 @@ def main() -> int:
             bench_vs_skfuzzy(preset, args.sk_scenes, ours)
     bench_map(120, 80)
     bench_evaluate(args.eval_scenes)
+    bench_fis_eval_memory(args.eval_mb)
     return 0
 
 
