@@ -357,3 +357,14 @@ def test_item10_7_a_sugeno_rule_that_does_not_fire_adds_nothing_even_if_its_outp
     s = FuzzySystem("overflow", "sugeno", (x,), (y,), TWO_RULES, defuzz_method="wtaver")
     # At 1e299 only "high -> five" fires; "low -> steep" has weight 0 and output 1e309 = inf.
     np.testing.assert_array_equal(evaluate(s, [[1e299], [0.25]], compat=compat), [[5.0], [2.5e9]])
+
+
+@pytest.mark.parametrize("compat", ["matlab", "octave", "fuzzylite"])
+@pytest.mark.parametrize("defuzz", ["wtaver", "wtsum"])
+def test_item10_7_sugeno_outputs_near_the_float_limit_do_not_overflow(compat: str, defuzz: str) -> None:
+    x = Variable("x", (0.0, 1.0), (Term("any", "trapmf", (-1.0, 0.0, 1.0, 2.0)),) * 2)
+    y = Variable("y", (0.0, 1e308), (Term("a", "constant", (1.5e308,)), Term("b", "constant", (0.5e308,))))
+    s = FuzzySystem("huge", "sugeno", (x,), (y,), (Rule((1,), (1,)), Rule((2,), (2,))), defuzz_method=defuzz)
+    got = evaluate(s, [[0.5], [0.25]], compat=compat)
+    want = 1e308 if defuzz == "wtaver" else np.inf  # (1.5 + 0.5) / 2; a sum of 2e308 is beyond a float
+    np.testing.assert_allclose(got, [[want], [want]], rtol=1e-15)

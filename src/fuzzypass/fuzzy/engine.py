@@ -721,12 +721,20 @@ def _sugeno(cp: _Compiled, out: _SugenoOut, x: FloatArray, w: FloatArray) -> tup
         merged = reduce_norm(agg, members, axis=2)
         h = np.where(rep, merged, 0.0)
     total = _rowsum(h)
+    fired = h != 0.0
+    # Rows whose outputs are huge (1e308) are divided by a power of two first (exact), so the
+    # weighted sum does not overflow where the average does not.
+    peak = np.where(fired, np.abs(z), 0.0).max(axis=1, initial=0.0)
+    huge = (peak > _HUGE) & np.isfinite(peak)
+    scale = np.where(huge, np.ldexp(1.0, np.frexp(peak)[1] - 1), 1.0) if huge.any() else None
+    if scale is not None:
+        z = z / scale[:, None]
     # A rule that did not fire adds nothing, even where its output is not finite (0 * inf).
-    num = _rowsum(np.where(h != 0.0, h * z, 0.0))
-    if system.defuzz_method == "wtsum":
-        return num, total
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return num / total, total
+    num = _rowsum(np.where(fired, h * z, 0.0))
+    if system.defuzz_method != "wtsum":
+        with np.errstate(divide="ignore", invalid="ignore"):
+            num = num / total
+    return (num if scale is None else num * scale), total
 
 
 @dataclass(frozen=True)
