@@ -359,6 +359,8 @@ def test_item10_11_control_characters_from_files_are_escaped_on_the_terminal(tmp
     bad.write_text("{")
     code, _, err = run("plan", str(bad))
     assert code == 2 and "\x1b" not in err and "bad\\x1b[31m.json" in err
+    code, _, err = run("plan", str(tmp_path / "two\nlines.json"))  # an error is one line
+    assert code == 2 and err.count("\n") == 1 and "two\\x0alines.json" in err
 
 
 class _Sink(io.TextIOBase):

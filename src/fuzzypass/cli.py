@@ -361,7 +361,7 @@ def _pass_system(arg: str | None, model: PassModel, io: Streams) -> FuzzySystem:
     except ModelError as exc:
         raise UsageError(f"{arg}: {exc}") from None
     for warning in model.warnings(system):
-        io.err.write(printable(f"fuzzypass: warning: {arg}: {warning}") + "\n")
+        io.err.write(printable(f"fuzzypass: warning: {arg}: {warning}", one_line=True) + "\n")
     return system
 
 
@@ -396,7 +396,7 @@ def _cmd_plan(args: argparse.Namespace, io: Streams) -> int:
             scene = Scenario.from_json(_open_text(path, io.inp))
         except (UsageError, ScenarioError) as exc:
             msg = str(exc) if isinstance(exc, UsageError) else f"{name}: {exc}"
-            io.err.write(printable(f"fuzzypass: error: {msg}") + "\n")
+            io.err.write(printable(f"fuzzypass: error: {msg}", one_line=True) + "\n")
             status = 2
             continue
         result = plan(scene, system, dynamic=not args.static, radii=radii, angles=angles, model=model)
@@ -537,7 +537,10 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
             model=model,
         )
     except KeyboardInterrupt:
-        io.err.write(printable(f"fuzzypass: interrupted; the best system so far is in {args.out}") + "\n")
+        io.err.write(
+            printable(f"fuzzypass: interrupted; the best system so far is in {args.out}", one_line=True)
+            + "\n"
+        )
         return 130
     except (ScenarioError, ValueError) as exc:
         raise UsageError(str(exc)) from None
@@ -820,7 +823,7 @@ def main(
             handler: Handler = args.handler
             return handler(args, io)
     except UsageError as exc:
-        err.write(printable(f"fuzzypass: error: {exc}") + "\n")
+        err.write(printable(f"fuzzypass: error: {exc}", one_line=True) + "\n")
         return 2
     except KeyboardInterrupt:
         err.write("fuzzypass: interrupted\n")
@@ -833,7 +836,9 @@ def main(
         err.write("fuzzypass: error: out of memory; try a smaller input\n")
         return 1
     except Exception as exc:  # the last resort: a bug, never a user's mistake
-        err.write(printable(f"fuzzypass: internal error: {_describe(exc)} ({ISSUES_HINT})") + "\n")
+        err.write(
+            printable(f"fuzzypass: internal error: {_describe(exc)} ({ISSUES_HINT})", one_line=True) + "\n"
+        )
         return 70
 
 
