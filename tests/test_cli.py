@@ -269,7 +269,17 @@ def _deep_scene(tmp_path: Path, name: str, text: str) -> str:
 def _hostile_cases(tmp_path: Path) -> list[tuple[str, ...]]:
     base = fuzzypass.random_scenario(3).to_json(indent=None)
     x = json.dumps(json.loads(base)["team"][0]["x"])
+    many = tmp_path / "many.fis"  # 200 rules x 100,000 samples is more than the curves may hold
+    many.write_text(
+        "[System]\nName='m'\nType='mamdani'\nNumInputs=1\nNumOutputs=1\nNumRules=200\n"
+        "AndMethod='min'\nOrMethod='max'\nImpMethod='min'\nAggMethod='sum'\nDefuzzMethod='centroid'\n"
+        "[Input1]\nName='x'\nRange=[0 10]\nNumMFs=1\nMF1='a':'trimf',[0 5 10]\n"
+        "[Output1]\nName='y'\nRange=[0 10]\nNumMFs=1\nMF1='a':'trimf',[0 5 10]\n"
+        "[Rules]\n" + "1, 1 (1) : 1\n" * 200
+    )
     return [
+        ("fis", "eval", str(many), "-", "--points", "100000"),
+        ("fis", "explain", str(many), "--points", "100000", "1"),
         ("plan", _deep_scene(tmp_path, "deep.json", "[" * 100_000 + "]" * 100_000)),
         ("plan", _deep_scene(tmp_path, "big.json", base.replace(x, str(10**400), 1))),
         ("plan", _deep_scene(tmp_path, "digits.json", base.replace(x, "9" * 5000, 1))),

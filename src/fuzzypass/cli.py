@@ -60,16 +60,16 @@ MAX_SCENE_BYTES = 16 << 20
 """Largest scene file (or standard input) ``plan`` reads."""
 EVAL_CHUNK_CHARS = 1 << 20
 """``fis eval`` reads, evaluates and writes its input in pieces of about this many characters."""
-MAX_SCENES = 1_000_000
+MAX_SCENES = 50_000
 """Most random scenes of ``evaluate`` and ``tune`` (and held-out scenes)."""
-MAX_KICKS = 1_000
+MAX_KICKS = 200
 """Most simulated kicks per pass."""
 MAX_GENERATIONS = 10_000
 MAX_POPSIZE = 1_000
 MAX_WORKERS = 256
 MAX_POINTS = 100_000
 """Most output samples of ``fis eval`` / ``fis explain``."""
-MAX_RULE_SAMPLES = 50_000_000
+MAX_RULE_SAMPLES = 10_000_000
 """Most rules x output samples (the size of the curves ``fis`` computes)."""
 MAX_SEED = 2**63 - 1
 MAX_TUNE_SEED = 2**32 - 2
@@ -663,13 +663,13 @@ def _build_parser() -> _Parser:
     )
     p.add_argument(
         "--radii",
-        type=_int_in(0, 10**6),
+        type=_int_in(0, max(m.max_radii for m in PASS_MODELS.values())),
         default=None,
         help=f"candidate rings per receiver, 0..{PAPER.max_radii} (default {PAPER.radii})",
     )
     p.add_argument(
         "--angles",
-        type=_int_in(0, 10**6),
+        type=_int_in(0, max(m.max_angles for m in PASS_MODELS.values())),
         default=None,
         help=f"candidates per ring, 0..{PAPER.max_angles} (default {PAPER.angles})",
     )
