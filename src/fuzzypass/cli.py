@@ -240,18 +240,18 @@ def _matrix_chunks(stream: TextIO, columns: int, source: str) -> Iterator[NDArra
         line += piece.count("\n")
 
 
-def _check_samples(system: FuzzySystem, points: int | None) -> None:
+def _check_samples(name: str, system: FuzzySystem, points: int | None) -> None:
     samples = points if points is not None else 101
     if system.type == "mamdani" and len(system.rules) * samples > MAX_RULE_SAMPLES:
         raise UsageError(
-            f"{len(system.rules)} rules x {samples} output samples is more than {MAX_RULE_SAMPLES}; "
+            f"{name}: {len(system.rules)} rules x {samples} output samples is more than {MAX_RULE_SAMPLES}; "
             "use fewer --points"
         )
 
 
 def _cmd_fis_eval(args: argparse.Namespace, io: Streams) -> int:
     system = _system(args.system, args.compat)
-    _check_samples(system, args.points)
+    _check_samples(args.system, system, args.points)
     name = "<stdin>" if args.inputs == "-" else args.inputs
     with contextlib.ExitStack() as stack:
         try:
@@ -292,7 +292,7 @@ def _cmd_fis_explain(args: argparse.Namespace, io: Streams) -> int:
         row = np.array([float(v) for v in args.values])
     except ValueError:
         raise UsageError(f"input values must be numbers, got {' '.join(args.values)}") from None
-    _check_samples(system, args.points)
+    _check_samples(args.system, system, args.points)
     e = explain(system, row, compat=args.compat, points=args.points)
     lines: list[str] = []
     w = lines.append
