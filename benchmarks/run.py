@@ -196,7 +196,7 @@ def main() -> int:
         "--eval-mb",
         type=int,
         nargs="*",
-        default=[1, 50],
+        default=[1, 20],
         help="input sizes (MB) of the fis eval memory benchmark",
     )
     ap.add_argument("--no-tuning", action="store_true", help="leave glibc's malloc settings alone")

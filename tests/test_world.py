@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import contextlib
 import copy
 import dataclasses
 import json
@@ -688,3 +689,26 @@ def test_item10_4_scenario_from_dict_refuses_python_ints_too_large_for_a_float()
     obj["possessor"] = 10**5000
     with pytest.raises(ScenarioError, match=r"^possessor: an integer of about 5001 digits is not an id"):
         Scenario.from_dict(obj)
+
+
+_JSON = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.floats(allow_nan=False) | st.text(max_size=5),
+    lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.text(max_size=3), inner, max_size=3),
+    max_leaves=20,
+)
+
+
+@given(_JSON)
+def test_item10_4_parse_json_reads_what_json_reads(value: Any) -> None:
+    from fuzzypass.world.validation import parse_json
+
+    text = json.dumps(value)
+    assert parse_json(text) == json.loads(text)
+
+
+@given(st.text(alphabet='[]{}"\\:,0123456789-eE.aNInfinty \n', max_size=200))
+def test_item10_4_parse_json_raises_only_scenario_error(text: str) -> None:
+    from fuzzypass.world.validation import parse_json
+
+    with contextlib.suppress(ScenarioError):  # any other exception fails the test
+        parse_json(text)
