@@ -278,6 +278,7 @@ def _hostile_cases(tmp_path: Path) -> list[tuple[str, ...]]:
         "[Rules]\n" + "1, 1 (1) : 1\n" * 200
     )
     return [
+        ("plan", _deep_scene(tmp_path, "good.json", base), "--plot", str(tmp_path / "out.xyz")),
         ("fis", "eval", str(many), "-", "--points", "100000"),
         ("fis", "explain", str(many), "--points", "100000", "1"),
         ("plan", _deep_scene(tmp_path, "deep.json", "[" * 100_000 + "]" * 100_000)),

@@ -386,9 +386,16 @@ def _cmd_plan(args: argparse.Namespace, io: Streams) -> int:
         from fuzzypass.plot import _pyplot
 
         try:
-            _pyplot()
+            pyplot = _pyplot()
         except ImportError as exc:
             raise UsageError(str(exc)) from None
+        ext = os.path.splitext(args.plot)[1].lstrip(".").lower() or "png"
+        formats = pyplot.figure().canvas.get_supported_filetypes()
+        pyplot.close("all")
+        if ext not in formats:
+            raise UsageError(
+                f"--plot {args.plot}: unknown picture format {ext!r} (known: {', '.join(formats)})"
+            )
     status = 0
     for index, path in enumerate(args.scenarios):
         name = "<stdin>" if path == "-" else path
