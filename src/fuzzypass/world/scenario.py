@@ -264,8 +264,11 @@ class Scenario:
         """Parse a scenario file (see :meth:`from_dict`).
 
         Raises:
-            ScenarioError: At path ``json`` for text that is not JSON (with line
-                and column) or has a repeated key; else as :meth:`from_dict`.
+            ScenarioError: At path ``json`` for text that is not JSON, has a
+                repeated key, nests deeper than 64 levels or has an integer of
+                more than 400 digits (all with line and column, see
+                :func:`~fuzzypass.world.validation.parse_json`); else as
+                :meth:`from_dict`.
 
         Example:
             >>> Scenario.from_json('{"team": [}')
