@@ -52,8 +52,8 @@ from fuzzypass.world.validation import (
     ScenarioError,
     integer,
     json_object,
-    no_duplicate_keys,
     number,
+    parse_json,
     positive,
     prefixed,
     show,
@@ -264,8 +264,11 @@ class Scenario:
         """Parse a scenario file (see :meth:`from_dict`).
 
         Raises:
-            ScenarioError: At path ``json`` for text that is not JSON (with line
-                and column) or has a repeated key; else as :meth:`from_dict`.
+            ScenarioError: At path ``json`` for text that is not JSON, has a
+                repeated key, nests deeper than 64 levels or has an integer of
+                more than 400 digits (all with line and column, see
+                :func:`~fuzzypass.world.validation.parse_json`); else as
+                :meth:`from_dict`.
 
         Example:
             >>> Scenario.from_json('{"team": [}')
@@ -273,11 +276,7 @@ class Scenario:
             ...
             fuzzypass.world.ScenarioError: json: line 1, column 11: Expecting value
         """
-        try:
-            obj = json.loads(text, object_pairs_hook=no_duplicate_keys)
-        except json.JSONDecodeError as e:
-            raise ScenarioError("json", f"line {e.lineno}, column {e.colno}: {e.msg}") from None
-        return cls.from_dict(obj)
+        return cls.from_dict(parse_json(text))
 
     @classmethod
     def from_dict(cls, obj: object) -> Scenario:
