@@ -6,7 +6,7 @@ PY     := $(BIN)/python
 # Debian packages the tests use: the fuzzylite CLI (cross-checks) and chromium (browser tests).
 DEB_TEST_PKGS := fuzzylite chromium
 
-.PHONY: run test bench lint deb-test-deps clean
+.PHONY: run test bench fuzz loadtest lint deb-test-deps clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -22,6 +22,10 @@ $(VENV)/.test-stamp: pyproject.toml | $(PY)
 
 $(VENV)/.bench-stamp: pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet -e ".[test,bench]"
+	touch $@
+
+$(VENV)/.fuzz-stamp: pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet -e ".[test,fuzz]"
 	touch $@
 
 run: $(VENV)/.run-stamp
@@ -47,6 +51,28 @@ test: $(VENV)/.test-stamp deb-test-deps lint
 
 bench: $(VENV)/.bench-stamp
 	$(PY) benchmarks/run.py
+
+# The attack suite. Each fuzz target runs FUZZ_SECONDS; new inputs go to build/fuzz/<target>/,
+# a finding (the input that raised) to build/fuzz/finding-<target>-*, and the seed corpus in
+# tests/fuzz/corpus/<target>/ is only read. Every target runs; make fails if any found something.
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS := fis scene
+fuzz: $(VENV)/.fuzz-stamp
+	@failed=""; for t in $(FUZZ_TARGETS); do \
+	  mkdir -p build/fuzz/$$t; \
+	  echo "fuzz $$t: $(FUZZ_SECONDS) s"; \
+	  $(PY) tests/fuzz/fuzz_$$t.py -max_total_time=$(FUZZ_SECONDS) -timeout=20 -rss_limit_mb=2048 \
+	    -dict=tests/fuzz/$$t.dict \
+	    -artifact_prefix=build/fuzz/finding-$$t- build/fuzz/$$t tests/fuzz/corpus/$$t \
+	    || failed="$$failed $$t"; \
+	done; \
+	if [ -n "$$failed" ]; then echo "fuzz: findings in:$$failed (see build/fuzz/finding-*)"; exit 1; fi; \
+	echo "fuzz: no finding in $(FUZZ_TARGETS)"
+
+# A bounded load test of `fuzzypass serve` on 127.0.0.1 (LOAD_SECONDS, at most 60).
+LOAD_SECONDS ?= 30
+loadtest: $(VENV)/.test-stamp
+	$(PY) scripts/loadtest.py --seconds $(LOAD_SECONDS)
 
 clean:
 	rm -rf $(VENV) build .pytest_cache .mypy_cache .ruff_cache

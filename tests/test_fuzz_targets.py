@@ -1,0 +1,202 @@
+"""The fuzz targets of ``make fuzz`` (tests/fuzz/targets.py), run briefly under Hypothesis on every run.
+
+Each target returns normally for an input its reader accepts (and that reads back the same after
+writing) or refuses with the project's own error; anything else escapes and fails the test. The inputs
+are random bytes, random edits of the seed corpus, and structured text (``.fis`` lines recombined,
+JSON values). The general strategies stay within what the readers are known to handle; the known
+hostile scene files (huge integers, deep nesting) are the explicit cases at the end.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import sys
+from pathlib import Path
+from types import ModuleType
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from fuzzypass.fuzzy import FisFormatError, loads
+from fuzzypass.world import Scenario, ScenarioError
+
+
+def _load_targets() -> ModuleType:
+    path = Path(__file__).resolve().parent / "fuzz" / "targets.py"
+    spec = importlib.util.spec_from_file_location("fuzzypass_fuzz_targets", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+targets = _load_targets()
+FIS_CORPUS = targets.corpus("fis")
+SCENE_CORPUS = targets.corpus("scene")
+FIS_LINES = sorted({line for data in FIS_CORPUS for line in data.splitlines()})
+
+SHORT = settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+@st.composite
+def edited(draw: st.DrawFn, corpus: list[bytes]) -> bytes:
+    """A corpus file with up to 8 random edits: bytes replaced, deleted, inserted or copied."""
+    data = bytearray(draw(st.sampled_from(corpus)))
+    for _ in range(draw(st.integers(1, 8))):
+        at = draw(st.integers(0, len(data)))
+        op = draw(st.sampled_from(("replace", "delete", "insert", "copy")))
+        if op == "replace" and at < len(data):
+            data[at] = draw(st.integers(0, 255))
+        elif op == "delete":
+            del data[at : at + draw(st.integers(1, 40))]
+        elif op == "insert":
+            data[at:at] = draw(st.binary(min_size=1, max_size=12))
+        elif op == "copy" and data:
+            start = draw(st.integers(0, len(data) - 1))
+            data[at:at] = data[start : start + draw(st.integers(1, 80))]
+    return bytes(data)
+
+
+# -- the seeds ---------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", sorted(targets.TARGETS))
+def test_seed_corpus_passes_its_target_and_holds_accepted_and_refused_inputs(name: str) -> None:
+    """Every seed goes through its target, and the corpus has both inputs its reader accepts and refuses."""
+    accepted = refused = 0
+    for data in targets.corpus(name):
+        targets.TARGETS[name](data)
+        try:
+            if name == "fis":
+                loads(targets.decode_fis(data))
+            else:
+                Scenario.from_json(data.decode("utf-8"))
+            accepted += 1
+        except (FisFormatError, ScenarioError):
+            refused += 1
+    assert accepted >= 3 and refused >= 3, (accepted, refused)
+
+
+def test_fis_target_lets_an_unexpected_exception_escape(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A reader failing with anything but FisFormatError is reported, not swallowed."""
+
+    def broken(text: str, **kwargs: object) -> None:
+        raise IndexError("out of range")
+
+    monkeypatch.setattr(targets, "loads", broken)
+    with pytest.raises(IndexError):
+        targets.fis_target(FIS_CORPUS[0])
+
+
+def test_scene_target_lets_a_plain_value_error_escape(monkeypatch: pytest.MonkeyPatch) -> None:
+    """ScenarioError is a ValueError, but a plain ValueError from the reader is a finding."""
+
+    class Broken:
+        @staticmethod
+        def from_json(text: str) -> None:
+            raise ValueError("not the project's error")
+
+    monkeypatch.setattr(targets, "Scenario", Broken)
+    with pytest.raises(ValueError, match="not the project's error"):
+        targets.scene_target(SCENE_CORPUS[0])
+
+
+# -- the .fis reader ---------------------------------------------------------------------------------
+
+
+@SHORT
+@given(st.binary(max_size=3000))
+def test_fis_reader_raises_only_its_own_error_for_random_bytes(data: bytes) -> None:
+    targets.fis_target(data)
+
+
+@SHORT
+@given(edited(FIS_CORPUS))
+def test_fis_reader_raises_only_its_own_error_for_edited_corpus_files(data: bytes) -> None:
+    targets.fis_target(data)
+
+
+@SHORT
+@given(st.lists(st.sampled_from(FIS_LINES), max_size=80))
+def test_fis_reader_raises_only_its_own_error_for_recombined_corpus_lines(lines: list[bytes]) -> None:
+    targets.fis_target(b"\n".join(lines))
+
+
+# -- the scene reader --------------------------------------------------------------------------------
+
+SCENE_KEYS = ("team", "opponents", "possessor", "field", "speeds", "id", "x", "y", "ball", "robot", "length")
+SCALARS = (
+    st.none()
+    | st.booleans()
+    | st.integers(-(10**300), 10**300)  # within float range: larger ones are the known cases below
+    | st.floats(allow_nan=True, allow_infinity=True)
+    | st.text(max_size=12)
+    | st.sampled_from(("paper", "ssl-a", "ssl-b"))
+)
+JSON_VALUES = st.recursive(
+    SCALARS,
+    lambda inner: (
+        st.lists(inner, max_size=6)
+        | st.dictionaries(st.sampled_from(SCENE_KEYS) | st.text(max_size=6), inner, max_size=6)
+    ),
+    max_leaves=30,
+)
+NUMBERS = st.integers(-20, 2**31) | st.floats(-20, 20) | SCALARS
+ROBOT = st.fixed_dictionaries({"id": NUMBERS, "x": NUMBERS, "y": NUMBERS})
+SCENE_LIKE = st.fixed_dictionaries(
+    {"team": st.lists(ROBOT, max_size=12), "opponents": st.lists(ROBOT, max_size=12), "possessor": NUMBERS},
+    optional={
+        "field": st.sampled_from(("paper", "ssl-a", "ssl-b"))
+        | st.fixed_dictionaries({"length": NUMBERS, "width": NUMBERS, "goal_width": NUMBERS})
+        | SCALARS,
+        "speeds": st.fixed_dictionaries({}, optional={"ball": NUMBERS, "robot": NUMBERS}),
+    },
+)
+
+
+@SHORT
+@given(st.binary(max_size=2000))
+def test_scene_reader_raises_only_its_own_error_for_random_bytes(data: bytes) -> None:
+    targets.scene_target(data)
+
+
+@SHORT
+@given(edited(SCENE_CORPUS))
+def test_scene_reader_raises_only_its_own_error_for_edited_corpus_files(data: bytes) -> None:
+    targets.scene_target(data)
+
+
+@SHORT
+@given(JSON_VALUES)
+def test_scene_reader_raises_only_its_own_error_for_json_values(value: object) -> None:
+    targets.scene_target(json.dumps(value).encode())
+
+
+@SHORT
+@given(SCENE_LIKE)
+def test_scene_reader_raises_only_its_own_error_for_scene_shaped_objects(value: object) -> None:
+    targets.scene_target(json.dumps(value).encode())
+
+
+# -- known hostile scene files -----------------------------------------------------------------------
+
+_SCENE = '{"team": [{"id": 1, "x": %s, "y": 0}, {"id": 2, "x": 1, "y": 1}], "opponents": [], "possessor": 1}'
+HOSTILE_SCENES = {
+    "integer 10**400": _SCENE % ("1" + "0" * 400),
+    "5,000-digit integer": _SCENE % ("7" * 5000),
+    "arrays 100k deep": "[" * 100_000 + "]" * 100_000,
+    "objects 100k deep": '{"team": ' * 100_000 + "1" + "}" * 100_000,
+}
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="Scenario.from_json raises OverflowError / ValueError / RecursionError here "
+    "(issue 10, finding 4); flip when it raises ScenarioError",
+)
+@pytest.mark.parametrize("text", list(HOSTILE_SCENES.values()), ids=list(HOSTILE_SCENES))
+def test_scene_reader_raises_only_its_own_error_for_huge_integers_and_deep_nesting(text: str) -> None:
+    targets.scene_target(text.encode())
