@@ -46,6 +46,7 @@ MAX_SECONDS = 60.0
 MAX_CLIENTS = 200
 REQUEST_TIMEOUT = 10.0  # seconds for one request: bounds the run when the server hangs
 PROBE_EVERY = 0.05
+MAX_PROBES_IN_FLIGHT = 100
 COOKIE = "fuzzypass_session"
 
 TARGET_PLAN_P99_MS = 250.0
@@ -179,6 +180,20 @@ def rss_mb(root: int) -> tuple[float, int] | None:
         except OSError:
             continue
     return (total_kb / 1024, found - 1) if found else None
+
+
+def cpu_seconds(root: int) -> float | None:
+    """User + system CPU seconds of ``root`` and its descendants (and the children they waited for)."""
+    ticks, found = 0, False
+    for pid in process_tree(root):
+        try:
+            text = Path(f"/proc/{pid}/stat").read_text()
+        except OSError:
+            continue
+        fields = text[text.rindex(")") + 2 :].split()
+        ticks += sum(int(f) for f in fields[11:15])
+        found = True
+    return ticks / os.sysconf("SC_CLK_TCK") if found else None
 
 
 def listening_pid(port: int) -> int | None:
@@ -337,12 +352,9 @@ class Client:
         self.recorder.add(Sample(endpoint, status, ms, error))
         return status, data
 
-    def post(self, endpoint: str, path: str, obj: object, **kw: object) -> tuple[int | None, object]:
-        status, data = self.call(endpoint, "POST", path, json.dumps(obj).encode(), **kw)  # type: ignore[arg-type]
-        try:
-            return status, json.loads(data) if status == 200 else None
-        except ValueError:
-            return status, None
+    def post(self, endpoint: str, path: str, obj: object, **kw: object) -> int | None:
+        """POST ``obj`` as JSON; the status (not parsed: the clients share the CPUs with the server)."""
+        return self.call(endpoint, "POST", path, json.dumps(obj).encode(), **kw)[0]  # type: ignore[arg-type]
 
 
 FOUR_XX = frozenset(range(400, 500))
@@ -386,9 +398,9 @@ def run_client(
             if scene is None or step % 5 == 0:
                 players, preset = (5, "paper") if rng.random() < 0.5 else (11, ("paper", "ssl-a")[step % 2])
                 body = {"preset": preset, "players": players, "seed": int(rng.integers(0, 2**31))}
-                _, out = client.post("/api/random", "/api/random", body)
-                if isinstance(out, dict) and isinstance(out.get("scenario"), dict):
-                    scene = out["scenario"]
+                status, data = client.call("/api/random", "POST", "/api/random", json.dumps(body).encode())
+                with contextlib.suppress(ValueError, TypeError, KeyError):
+                    scene = json.loads(data)["scenario"] if status == 200 else scene
                 if scene is None:
                     time.sleep(0.05)
                     step += 1
@@ -439,13 +451,32 @@ def run_client(
 
 
 def run_prober(port: int, recorder: Recorder, stop: threading.Event) -> None:
-    client = Client(port, recorder)
+    """A probe of /api/health every PROBE_EVERY seconds, each on its own connection and thread.
+
+    The probes keep their pace while the server is slow, so a stall shows in their latency (at most
+    MAX_PROBES_IN_FLIGHT wait at once; a probe that finds that many waiting is not sent).
+    """
+    slots = threading.Semaphore(MAX_PROBES_IN_FLIGHT)
+    probes: list[threading.Thread] = []
+
+    def probe() -> None:
+        client = Client(port, recorder)
+        try:
+            client.call(HEALTH, "GET", HEALTH)
+        finally:
+            client.close()
+            slots.release()
+
     next_at = time.monotonic()
     while not stop.is_set():
-        client.call(HEALTH, "GET", HEALTH)
+        if slots.acquire(blocking=False):
+            t = threading.Thread(target=probe, daemon=True)
+            t.start()
+            probes.append(t)
         next_at += PROBE_EVERY
         stop.wait(max(0.0, next_at - time.monotonic()))
-    client.close()
+    for t in probes:
+        t.join(REQUEST_TIMEOUT + 1)
 
 
 def run_rss_sampler(pid: int | None, peak: list[float], stop: threading.Event) -> None:
@@ -465,26 +496,36 @@ def percentiles(ms: list[float]) -> tuple[float, float, float]:
     return float(p50), float(p95), float(p99)
 
 
-def report(
-    samples: list[Sample],
-    planned: float,
-    seconds: float,
-    clients: int,
-    url: str,
-    rss_before: tuple[float, int] | None,
-    rss_peak: float,
-    rss_after: tuple[float, int] | None,
-    stop_seconds: float | str | None,
-) -> list[tuple[str, bool | None]]:
+@dataclasses.dataclass
+class Run:
+    """What one run measured besides the samples."""
+
+    planned: float  # seconds asked for
+    seconds: float  # seconds the clients ran
+    clients: int
+    url: str
+    rss_before: tuple[float, int] | None  # MB, child processes
+    rss_peak: float
+    rss_after: tuple[float, int] | None
+    stop_seconds: float | str | None  # None: a server the load test did not start
+    server_cpu: float | None
+    client_cpu: float
+
+
+def report(samples: list[Sample], run: Run) -> list[tuple[str, bool | None]]:
     """Print the figures; return each target's (name, passed), passed None when not measured."""
     by: dict[str, list[Sample]] = defaultdict(list)
     for s in samples:
         by[s.endpoint].append(s)
     load = [s for s in samples if s.endpoint != HEALTH]
     errors = [s for s in samples if s.error is not None]
-    print(f"fuzzypass load test: {clients} clients with their own cookies for {planned:g} s on {url}")
     print(
-        f"requests: {len(load)} from the clients in {seconds:.1f} s = {len(load) / seconds:.1f} requests/s "
+        f"fuzzypass load test: {run.clients} clients with their own cookies "
+        f"for {run.planned:g} s on {run.url}"
+    )
+    print(
+        f"requests: {len(load)} from the clients in {run.seconds:.1f} s "
+        f"= {len(load) / run.seconds:.1f} requests/s "
         f"(and {len(by[HEALTH])} health probes); errors: {len(errors)}"
     )
     print()
@@ -511,11 +552,16 @@ def report(
     def mb(r: tuple[float, int] | None) -> str:
         return "n/a" if r is None else f"{r[0]:.1f} MB"
 
-    children = "" if rss_after is None else f" (the server and {rss_after[1]} child processes)"
-    peak = "n/a" if rss_before is None else f"{rss_peak:.1f} MB"
-    print(f"server RSS: before {mb(rss_before)}, peak {peak}, after {mb(rss_after)}{children}")
-    if stop_seconds is not None:
-        took = stop_seconds if isinstance(stop_seconds, str) else f"{stop_seconds:.2f} s"
+    children = "" if run.rss_after is None else f" (the server and {run.rss_after[1]} child processes)"
+    peak = "n/a" if run.rss_before is None else f"{run.rss_peak:.1f} MB"
+    print(f"server RSS: before {mb(run.rss_before)}, peak {peak}, after {mb(run.rss_after)}{children}")
+    server_cpu = "n/a" if run.server_cpu is None else f"{run.server_cpu:.1f} s"
+    print(
+        f"CPU: server {server_cpu}, the load test's own clients {run.client_cpu:.1f} s, "
+        f"in {run.seconds:.1f} s on {os.cpu_count()} CPUs"
+    )
+    if run.stop_seconds is not None:
+        took = run.stop_seconds if isinstance(run.stop_seconds, str) else f"{run.stop_seconds:.2f} s"
         print(f"server exit after SIGTERM: {took}")
     print()
 
@@ -524,7 +570,7 @@ def report(
     rows = [
         ("errors", f"{len(errors)}", "= 0", len(errors) == 0),
         (
-            f"{PLAN} p99 at {clients} clients",
+            f"{PLAN} p99 at {run.clients} clients",
             f"{plan_p99:.1f} ms",
             f"<= {TARGET_PLAN_P99_MS:g} ms",
             None if np.isnan(plan_p99) else bool(plan_p99 <= TARGET_PLAN_P99_MS),
@@ -537,9 +583,9 @@ def report(
         ),
         (
             "server RSS at the end",
-            mb(rss_after),
+            mb(run.rss_after),
             f"<= {TARGET_RSS_MB:g} MB",
-            None if rss_after is None else bool(rss_after[0] <= TARGET_RSS_MB),
+            None if run.rss_after is None else bool(run.rss_after[0] <= TARGET_RSS_MB),
         ),
     ]
     print("targets:")
@@ -590,6 +636,8 @@ def main(argv: list[str] | None = None) -> int:
 
     recorder = Recorder()
     rss_before = rss_mb(pid) if pid is not None else None
+    cpu_before = cpu_seconds(pid) if pid is not None else None
+    own_cpu_before = time.process_time()
     peak = [rss_before[0] if rss_before else 0.0]
     stop = threading.Event()
     helpers = [
@@ -615,6 +663,7 @@ def main(argv: list[str] | None = None) -> int:
     for t in helpers:
         t.join(REQUEST_TIMEOUT + 1)
     rss_after = rss_mb(pid) if pid is not None else None
+    cpu_after = cpu_seconds(pid) if pid is not None else None
     if rss_after is not None:
         peak[0] = max(peak[0], rss_after[0])
     stop_seconds: float | str | None = None
@@ -623,9 +672,19 @@ def main(argv: list[str] | None = None) -> int:
         stop_seconds = took if took is not None else "did not exit within 10 s (killed)"
     with recorder.lock:
         samples = list(recorder.samples)
-    results = report(
-        samples, args.seconds, elapsed, args.clients, url, rss_before, peak[0], rss_after, stop_seconds
+    run = Run(
+        planned=args.seconds,
+        seconds=elapsed,
+        clients=args.clients,
+        url=url,
+        rss_before=rss_before,
+        rss_peak=peak[0],
+        rss_after=rss_after,
+        stop_seconds=stop_seconds,
+        server_cpu=None if cpu_before is None or cpu_after is None else cpu_after - cpu_before,
+        client_cpu=time.process_time() - own_cpu_before,
     )
+    results = report(samples, run)
     return 1 if args.strict and any(passed is False for _, passed in results) else 0
 
 
