@@ -458,9 +458,13 @@ def run_prober(port: int, recorder: Recorder, stop: threading.Event) -> None:
     """
     slots = threading.Semaphore(MAX_PROBES_IN_FLIGHT)
     probes: list[threading.Thread] = []
+    first = Client(port, recorder)  # one session for all probes, as one monitoring client would have
+    first.call(HEALTH, "GET", HEALTH)
+    first.close()
 
     def probe() -> None:
         client = Client(port, recorder)
+        client.cookie = first.cookie
         try:
             client.call(HEALTH, "GET", HEALTH)
         finally:
