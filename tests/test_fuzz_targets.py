@@ -193,6 +193,7 @@ HOSTILE_SCENES = {
 
 
 @pytest.mark.xfail(
+    raises=(OverflowError, ValueError, RecursionError),
     strict=True,
     reason="Scenario.from_json raises OverflowError / ValueError / RecursionError here "
     "(issue 10, finding 4); flip when it raises ScenarioError",
