@@ -9,13 +9,14 @@ host is refused), then for ``--seconds`` (30 by default, at most 60) runs ``--cl
 - hostile uploads: a large ``.fis`` with many rules (then one plan with it, then back to the paper's
   system), broken ``.fis`` files, and bodies over the server's limit;
 
-while a prober asks ``/api/health`` every 50 ms. It prints requests/s, per-endpoint p50/p95/p99
-latency (as the clients saw it, send to last byte), errors, the prober's latency and the server's
-RSS (the process and its children) before, at the peak and after; then each target beside its
-figure with pass or miss. An error is a connection error or timeout, a 5xx, or a status the request
-did not expect: a hostile upload expects a 4xx (the large one may also be accepted), and its plan may
-also get 503 (refused by a work budget). The exit status is 0 even when a target is missed (it is a
-measurement) unless ``--strict``; 2 for bad arguments.
+while a prober asks ``/api/health`` every 50 ms (on a connection of its own each, at most 5
+waiting). It prints requests/s, per-endpoint p50/p95/p99 latency (as the clients saw it, send to last
+byte), errors, the prober's latency, the server's RSS (the process and its children) before, at the
+peak and after, and its CPU time; then each target beside its figure with pass or MISS. An error is
+a connection error or timeout, a 5xx, or a status the request did not expect: a hostile upload
+expects a 4xx (the large one may also be accepted), and the plan with it may also get 503 (refused
+by a work budget). The exit status is 0 even when a target is missed (it is a measurement) unless
+``--strict``; 2 for bad arguments.
 
 Run: ``python scripts/loadtest.py --seconds 30`` (``make loadtest``).
 """
@@ -46,7 +47,7 @@ MAX_SECONDS = 60.0
 MAX_CLIENTS = 200
 REQUEST_TIMEOUT = 10.0  # seconds for one request: bounds the run when the server hangs
 PROBE_EVERY = 0.05
-MAX_PROBES_IN_FLIGHT = 100
+MAX_PROBES_IN_FLIGHT = 5  # few, so the prober adds little to the queue it measures
 COOKIE = "fuzzypass_session"
 
 TARGET_PLAN_P99_MS = 250.0
@@ -450,11 +451,12 @@ def run_client(
         client.close()
 
 
-def run_prober(port: int, recorder: Recorder, stop: threading.Event) -> None:
+def run_prober(port: int, recorder: Recorder, stop: threading.Event, skipped: list[int]) -> None:
     """A probe of /api/health every PROBE_EVERY seconds, each on its own connection and thread.
 
     The probes keep their pace while the server is slow, so a stall shows in their latency (at most
-    MAX_PROBES_IN_FLIGHT wait at once; a probe that finds that many waiting is not sent).
+    MAX_PROBES_IN_FLIGHT wait at once; a probe that finds that many waiting is not sent, and counted in
+    ``skipped[0]``).
     """
     slots = threading.Semaphore(MAX_PROBES_IN_FLIGHT)
     probes: list[threading.Thread] = []
@@ -477,6 +479,8 @@ def run_prober(port: int, recorder: Recorder, stop: threading.Event) -> None:
             t = threading.Thread(target=probe, daemon=True)
             t.start()
             probes.append(t)
+        else:
+            skipped[0] += 1
         next_at += PROBE_EVERY
         stop.wait(max(0.0, next_at - time.monotonic()))
     for t in probes:
@@ -514,6 +518,7 @@ class Run:
     stop_seconds: float | str | None  # None: a server the load test did not start
     server_cpu: float | None
     client_cpu: float
+    probes_skipped: int
 
 
 def report(samples: list[Sample], run: Run) -> list[tuple[str, bool | None]]:
@@ -530,7 +535,8 @@ def report(samples: list[Sample], run: Run) -> list[tuple[str, bool | None]]:
     print(
         f"requests: {len(load)} from the clients in {run.seconds:.1f} s "
         f"= {len(load) / run.seconds:.1f} requests/s "
-        f"(and {len(by[HEALTH])} health probes); errors: {len(errors)}"
+        f"(and {len(by[HEALTH])} health probes, {run.probes_skipped} not sent while "
+        f"{MAX_PROBES_IN_FLIGHT} waited); errors: {len(errors)}"
     )
     print()
     print(f"{'endpoint':<32}{'count':>7}{'p50 ms':>10}{'p95 ms':>10}{'p99 ms':>10}{'errors':>8}")
@@ -644,8 +650,9 @@ def main(argv: list[str] | None = None) -> int:
     own_cpu_before = time.process_time()
     peak = [rss_before[0] if rss_before else 0.0]
     stop = threading.Event()
+    skipped = [0]
     helpers = [
-        threading.Thread(target=run_prober, args=(port, recorder, stop), daemon=True),
+        threading.Thread(target=run_prober, args=(port, recorder, stop, skipped), daemon=True),
         threading.Thread(target=run_rss_sampler, args=(pid, peak, stop), daemon=True),
     ]
     for t in helpers:
@@ -687,6 +694,7 @@ def main(argv: list[str] | None = None) -> int:
         stop_seconds=stop_seconds,
         server_cpu=None if cpu_before is None or cpu_after is None else cpu_after - cpu_before,
         client_cpu=time.process_time() - own_cpu_before,
+        probes_skipped=skipped[0],
     )
     results = report(samples, run)
     return 1 if args.strict and any(passed is False for _, passed in results) else 0
