@@ -131,7 +131,7 @@ SCENE_KEYS = ("team", "opponents", "possessor", "field", "speeds", "id", "x", "y
 SCALARS = (
     st.none()
     | st.booleans()
-    | st.integers(-(10**300), 10**300)  # within float range: larger ones are the known cases below
+    | st.integers(-(10**300), 10**300)  # in float range; larger: the known cases below (widen once they pass)
     | st.floats(allow_nan=True, allow_infinity=True)
     | st.text(max_size=12)
     | st.sampled_from(("paper", "ssl-a", "ssl-b"))
