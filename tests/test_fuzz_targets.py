@@ -3,8 +3,8 @@
 Each target returns normally for an input its reader accepts (and that reads back the same after
 writing) or refuses with the project's own error; anything else escapes and fails the test. The inputs
 are random bytes, random edits of the seed corpus, and structured text (``.fis`` lines recombined,
-JSON values). The general strategies stay within what the readers are known to handle; the known
-hostile scene files (huge integers, deep nesting) are the explicit cases at the end.
+JSON values), integers far beyond a float's range included; the hostile scene files of issue 10
+(huge integers, deep nesting) are explicit cases at the end, and seeds of the corpus.
 """
 
 from __future__ import annotations
@@ -131,7 +131,7 @@ SCENE_KEYS = ("team", "opponents", "possessor", "field", "speeds", "id", "x", "y
 SCALARS = (
     st.none()
     | st.booleans()
-    | st.integers(-(10**300), 10**300)  # in float range; larger: the known cases below (widen once they pass)
+    | st.integers(-(10**450), 10**450)  # beyond float range too: refused with ScenarioError
     | st.floats(allow_nan=True, allow_infinity=True)
     | st.text(max_size=12)
     | st.sampled_from(("paper", "ssl-a", "ssl-b"))
@@ -192,12 +192,6 @@ HOSTILE_SCENES = {
 }
 
 
-@pytest.mark.xfail(
-    raises=(OverflowError, ValueError, RecursionError),
-    strict=True,
-    reason="Scenario.from_json raises OverflowError / ValueError / RecursionError here "
-    "(issue 10, finding 4); flip when it raises ScenarioError",
-)
 @pytest.mark.parametrize("text", list(HOSTILE_SCENES.values()), ids=list(HOSTILE_SCENES))
 def test_scene_reader_raises_only_its_own_error_for_huge_integers_and_deep_nesting(text: str) -> None:
     targets.scene_target(text.encode())
