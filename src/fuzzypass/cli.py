@@ -25,6 +25,7 @@ from typing import TextIO
 import numpy as np
 from numpy.typing import NDArray
 
+from fuzzypass.budget import Limits
 from fuzzypass.fuzzy import (
     BUILTIN_SYSTEMS,
     COMPAT_MODES,
@@ -447,9 +448,55 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
     return 0
 
 
+def _loopback(host: str) -> bool:
+    """Whether ``host`` is a loopback address (127.0.0.0/8, ::1) or ``localhost``.
+
+    Example:
+        >>> _loopback("127.0.0.2"), _loopback("::1"), _loopback("localhost"), _loopback("0.0.0.0")
+        (True, True, True, False)
+    """
+    import ipaddress
+
+    if host.strip().lower() in ("localhost", "localhost."):
+        return True
+    try:
+        return ipaddress.ip_address(host.strip("[]")).is_loopback
+    except ValueError:
+        return False
+
+
+def _serve_limits(args: argparse.Namespace) -> Limits:
+    """The work budget of ``serve`` from its options, each checked against its range."""
+    values = {
+        "in_process": ("--in-process-cost", args.in_process_cost, 1.0),
+        "max_cost": ("--max-cost", args.max_cost, 1.0),
+        "time_limit": ("--time-limit", args.time_limit, 1.0),
+        "workers": ("--workers", args.workers, 1.0),
+        "upload_memory": ("--upload-memory", args.upload_memory, float(1 << 20)),
+    }
+    fields: dict[str, float] = {}
+    for name, (option, value, scale) in values.items():
+        lo, hi = Limits.RANGES[name]
+        if value is None:
+            continue
+        if not (lo <= value * scale <= hi):  # NaN fails too
+            raise UsageError(f"{option} must be in [{lo / scale:.10g}, {hi / scale:.10g}], got {value:g}")
+        fields[name] = value * scale
+    if fields.get("in_process", Limits.in_process) > fields.get("max_cost", Limits.max_cost):
+        raise UsageError("--in-process-cost must not be over --max-cost")
+    return Limits(
+        in_process=int(fields.get("in_process", Limits.in_process)),
+        max_cost=int(fields.get("max_cost", Limits.max_cost)),
+        time_limit=float(fields.get("time_limit", Limits.time_limit)),
+        workers=int(fields.get("workers", Limits.workers)),
+        upload_memory=int(fields.get("upload_memory", Limits.upload_memory)),
+    )
+
+
 def _cmd_serve(args: argparse.Namespace, io: Streams) -> int:
     if not 0 < args.port < 65536:
         raise UsageError(f"--port must be in 1..65535, got {args.port}")
+    limits = _serve_limits(args)
     model = _model(args)
     system = _pass_system(args.fis, model, io) if args.fis is not None else None
     try:
@@ -463,10 +510,16 @@ def _cmd_serve(args: argparse.Namespace, io: Streams) -> int:
             pass
     except OSError as exc:
         raise UsageError(f"cannot listen on {args.host}:{args.port} ({exc.strerror or exc})") from None
+    if not _loopback(args.host):
+        io.err.write(
+            f"fuzzypass: warning: listening on {args.host}, beyond this machine: anyone who can reach "
+            "it can use the page and its API (the default, 127.0.0.1, is this machine only)\n"
+        )
+        io.err.flush()
     host = f"[{args.host}]" if ":" in args.host else args.host
     io.out.write(f"fuzzypass simulator: http://{host}:{args.port}/  (Ctrl-C to stop)\n")
     io.out.flush()
-    serve(args.host, args.port, model=model, system=system, source=args.fis)
+    serve(args.host, args.port, model=model, system=system, source=args.fis, limits=limits)
     return 0
 
 
@@ -610,6 +663,38 @@ def _build_parser() -> _Parser:
     p.add_argument("--port", type=int, default=8000, help="port (default 8000)")
     p.add_argument(
         "--fis", default=None, help="the system a new browser session starts with (default: the model's)"
+    )
+    d = Limits()
+    p.add_argument(
+        "--max-cost",
+        type=float,
+        default=None,
+        metavar="UNITS",
+        help=f"refuse a request estimated over this many cost units (default {d.max_cost:.0e})",
+    )
+    p.add_argument(
+        "--in-process-cost",
+        type=float,
+        default=None,
+        metavar="UNITS",
+        help=f"run requests up to this cost in the server, others in workers (default {d.in_process:.0e})",
+    )
+    p.add_argument(
+        "--time-limit",
+        type=float,
+        default=None,
+        metavar="SECONDS",
+        help=f"stop a worker's request after this long, with a 503 (default {d.time_limit:g})",
+    )
+    p.add_argument(
+        "--workers", type=int, default=None, help=f"worker processes for dear requests (default {d.workers})"
+    )
+    p.add_argument(
+        "--upload-memory",
+        type=float,
+        default=None,
+        metavar="MB",
+        help=f"memory for uploaded systems over all sessions, MiB (default {d.upload_memory >> 20})",
     )
     _add_model(p)
     p.set_defaults(handler=_cmd_serve)

@@ -15,6 +15,9 @@ Example:
 
 from __future__ import annotations
 
+import threading
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
 from typing import Any
 
 from fastapi import FastAPI, Request
@@ -23,18 +26,24 @@ from fastapi.responses import JSONResponse
 from fastapi.staticfiles import StaticFiles
 from swagger_ui_bundle import swagger_ui_path
 
+from fuzzypass.budget import BudgetError, Limits
 from fuzzypass.fuzzy import FuzzySystem, load_system
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.web.middleware import COOKIE, MAX_BODY, BodyLimit, SessionCookie
 from fuzzypass.web.routers import pages, planning, systems
 from fuzzypass.web.sessions import MAX_SESSIONS, Sessions
+from fuzzypass.web.workers import WorkerError, WorkerPool
 from fuzzypass.world import ScenarioError
 
 __all__ = ["COOKIE", "MAX_BODY", "MAX_SESSIONS", "create_app", "serve"]
 
 
 def create_app(
-    model: PassModel | str | None = None, system: FuzzySystem | None = None, source: str | None = None
+    model: PassModel | str | None = None,
+    system: FuzzySystem | None = None,
+    source: str | None = None,
+    *,
+    limits: Limits | None = None,
 ) -> FastAPI:
     """Build the application (one per server; sessions live in it).
 
@@ -42,6 +51,9 @@ def create_app(
         model: The pass model every route plans with (the paper's when ``None``).
         system: The system a new session plans with (the model's default when ``None``).
         source: What the page calls that system (its file name, say).
+        limits: The work budget (:class:`~fuzzypass.budget.Limits`; its defaults when ``None``).
+            Its worker processes start on the first expensive request and stop
+            with the app's lifespan.
 
     Raises:
         ModelError: The system does not fit the model.
@@ -50,15 +62,27 @@ def create_app(
     if system is None:
         system, source = load_system(m.default_system), m.default_system
     m.check(system)
+    limits = Limits() if limits is None else limits
+    workers = WorkerPool(limits.workers, limits.time_limit)
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        threading.Thread(target=workers.start, daemon=True).start()  # warm, off the event loop
+        yield
+        workers.close()
+
     app = FastAPI(
         title="fuzzypass simulator",
         description="Plan, grade and simulate passes with the paper's fuzzy system.",
         version="0.1.0",
         docs_url=None,  # served by the pages router from packaged assets
         redoc_url=None,
+        lifespan=lifespan,
     )
     app.state.model = m
-    app.state.sessions = Sessions((source or system.name, system))
+    app.state.limits = limits
+    app.state.workers = workers
+    app.state.sessions = Sessions((source or system.name, system), max_bytes=limits.upload_memory)
 
     @app.exception_handler(RequestValidationError)
     async def bad_request(request: Request, exc: RequestValidationError) -> JSONResponse:
@@ -73,6 +97,14 @@ def create_app(
     @app.exception_handler(ScenarioError)
     async def bad_scene(request: Request, exc: ScenarioError) -> JSONResponse:
         return JSONResponse({"detail": str(exc), "field": exc.path}, status_code=422)
+
+    @app.exception_handler(BudgetError)
+    async def over_budget(request: Request, exc: BudgetError) -> JSONResponse:
+        return JSONResponse({"detail": str(exc), "cost": exc.cost, "limit": exc.limit}, status_code=422)
+
+    @app.exception_handler(WorkerError)
+    async def stopped(request: Request, exc: WorkerError) -> JSONResponse:
+        return JSONResponse({"detail": str(exc)}, status_code=503)
 
     @app.exception_handler(ValueError)
     async def bad_value(request: Request, exc: ValueError) -> JSONResponse:
@@ -104,8 +136,14 @@ def serve(
     model: PassModel | str | None = None,
     system: FuzzySystem | None = None,
     source: str | None = None,
+    limits: Limits | None = None,
 ) -> None:  # pragma: no cover - runs forever
-    """Run the server (blocking); the arguments are :func:`create_app`'s."""
+    """Run the server (blocking); the arguments are :func:`create_app`'s.
+
+    On SIGTERM or Ctrl-C the server waits at most one second for running
+    requests (expensive ones run in worker processes, which are then killed).
+    """
     import uvicorn
 
-    uvicorn.run(create_app(model, system, source), host=host, port=port, log_level="warning")
+    app = create_app(model, system, source, limits=limits)
+    uvicorn.run(app, host=host, port=port, log_level="warning", timeout_graceful_shutdown=1)

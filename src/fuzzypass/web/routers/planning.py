@@ -8,17 +8,19 @@ Example:
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from typing import Any
 
-import numpy as np
 from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse
+from starlette.concurrency import run_in_threadpool
 
-from fuzzypass.fuzzy import FuzzySystem, explain
+from fuzzypass.budget import BudgetError, Limits, grade_map_cost, pass_cost, plan_cost, simulate_cost
+from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.model import PassModel
-from fuzzypass.planner import evaluate_pass, grade_map, plan
 from fuzzypass.simulate import simulate_pass
-from fuzzypass.util import finite_or_none, fresh_seed
+from fuzzypass.util import fresh_seed
+from fuzzypass.web.jobs import grade_map_job, model_ref, pass_job, plan_job
 from fuzzypass.web.schemas import (
     GradeMapRequest,
     PassRequest,
@@ -26,13 +28,12 @@ from fuzzypass.web.schemas import (
     RandomRequest,
     ScenarioRequest,
     SimulateRequest,
-    explanation_json,
-    plan_json,
     scenario_of,
 )
+from fuzzypass.web.workers import WorkerPool
 from fuzzypass.world import random_scenario
 
-__all__ = ["router"]
+__all__ = ["router", "run_budgeted"]
 
 router = APIRouter(prefix="/api")
 
@@ -42,14 +43,38 @@ def _model(request: Request) -> PassModel:
     return model
 
 
+def _limits(request: Request) -> Limits:
+    limits: Limits = request.app.state.limits
+    return limits
+
+
+async def run_budgeted(
+    request: Request, what: str, cost: int, job: Callable[..., Any], system: FuzzySystem | None, *args: Any
+) -> Any:
+    """Run ``job(system, *args)`` within the app's :class:`~fuzzypass.budget.Limits`.
+
+    Over ``max_cost``: refused (:class:`~fuzzypass.budget.BudgetError`, a 422) before any work.
+    Up to ``in_process``: in a thread of this process. Between: in a worker process with
+    the time limit (a 503 past it, and the worker is killed).
+    """
+    limits = _limits(request)
+    where = limits.where(cost)
+    if where == "refused":
+        raise BudgetError(what, cost, limits.max_cost)
+    if where == "in-process":
+        return await run_in_threadpool(job, system, *args)
+    pool: WorkerPool = request.app.state.workers
+    return await pool.run(job, system, *args, disconnected=request.is_disconnected)
+
+
 def _system(request: Request) -> tuple[str, FuzzySystem]:
     current: tuple[str, FuzzySystem] = request.app.state.sessions.get(request.state.sid)
     return current
 
 
 @router.get("/health")
-def health() -> dict[str, str]:
-    """Whether the server answers."""
+async def health() -> dict[str, str]:
+    """Whether the server answers (on the event loop: it answers while every worker is busy)."""
     return {"status": "ok"}
 
 
@@ -80,57 +105,49 @@ def _timed_json(body: dict[str, Any], name: str, start: float) -> JSONResponse:
 
 
 @router.post("/plan", response_class=JSONResponse)
-def plan_route(body: PlanRequest, request: Request) -> JSONResponse:
+async def plan_route(body: PlanRequest, request: Request) -> JSONResponse:
     """The plan of a scene with this session's system (``Server-Timing: plan;dur=<ms>``)."""
     start = time.perf_counter()
     scene = scenario_of(body.scenario)
     source, system = _system(request)
-    result = plan(
-        scene, system, dynamic=body.dynamic, radii=body.radii, angles=body.angles, model=_model(request)
-    )
-    out = plan_json(result)
+    model = _model(request)
+    cost = plan_cost(scene, system, body.dynamic, body.radii, body.angles, model)
+    args = (scene, body.dynamic, body.radii, body.angles, model_ref(model))
+    out = await run_budgeted(request, "plan", cost, plan_job, system, *args)
     out["system"] = source
     return _timed_json(out, "plan", start)
 
 
 @router.post("/pass")
-def pass_route(body: PassRequest, request: Request) -> dict[str, Any]:
+async def pass_route(body: PassRequest, request: Request) -> dict[str, Any]:
     """One pass (the Destination panel) and its rule viewer."""
     scene = scenario_of(body.scenario)
     _, system = _system(request)
-    e = evaluate_pass(scene, body.receiver, body.pass_point, system, model=_model(request))
-    x = np.array([e.clipped[k] for k in e.clipped])
-    return {
-        "receiver": e.receiver,
-        "pass_point": list(e.pass_point),
-        "grade": e.grade,
-        "inputs": {k: finite_or_none(v) for k, v in e.inputs.items()},
-        "clipped": e.clipped,
-        "move": e.move,
-        "reachable": e.reachable,
-        "explain": explanation_json(system, explain(system, x)),
-    }
+    model = _model(request)
+    cost = pass_cost(scene, system, model)
+    args = (scene, body.receiver, body.pass_point, model_ref(model))
+    out: dict[str, Any] = await run_budgeted(request, "pass", cost, pass_job, system, *args)
+    return out
 
 
 @router.post("/grade_map", response_class=JSONResponse)
-def grade_map_route(body: GradeMapRequest, request: Request) -> JSONResponse:
+async def grade_map_route(body: GradeMapRequest, request: Request) -> JSONResponse:
     """The grade of a pass to every cell of a grid (``Server-Timing: grade_map;dur=<ms>``)."""
     start = time.perf_counter()
     scene = scenario_of(body.scenario)
     _, system = _system(request)
-    m = grade_map(scene, body.nx, body.ny, system, model=_model(request))
-    out = {
-        "x": m.x.round(6).tolist(),
-        "y": m.y.round(6).tolist(),
-        "grades": np.round(m.grades, 3).tolist(),
-    }
+    model = _model(request)
+    cost = grade_map_cost(scene, body.nx, body.ny, system, model)
+    args = (scene, body.nx, body.ny, model_ref(model))
+    out = await run_budgeted(request, "grade_map", cost, grade_map_job, system, *args)
     return _timed_json(out, "grade_map", start)
 
 
 @router.post("/simulate")
 def simulate_route(body: SimulateRequest, request: Request) -> dict[str, Any]:
-    """Send the ball: one kick (a fresh seed, returned, when none is given)."""
+    """Send the ball: one kick (a fresh seed, returned, when none is given; no fuzzy system: cheap)."""
     scene = scenario_of(body.scenario)
+    _limits(request).check("simulate", simulate_cost(scene))
     seed = body.seed if body.seed is not None else fresh_seed()
     result = simulate_pass(
         scene,

@@ -12,6 +12,7 @@ from typing import Any
 from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse, PlainTextResponse
 
+from fuzzypass.budget import parse_cost, system_bytes
 from fuzzypass.fuzzy import (
     BUILTIN_SYSTEMS,
     FisFormatError,
@@ -19,9 +20,10 @@ from fuzzypass.fuzzy import (
     SystemError_,
     dumps,
     load_system,
-    loads,
 )
 from fuzzypass.model import ModelError, PassModel
+from fuzzypass.web.jobs import model_ref, parse_job
+from fuzzypass.web.routers.planning import run_budgeted
 from fuzzypass.web.schemas import ChooseRequest, system_json
 
 __all__ = ["router"]
@@ -68,7 +70,13 @@ def choose(body: ChooseRequest, request: Request) -> Any:
 
 @router.post("/upload")
 async def upload(request: Request) -> Any:
-    """Plan with an uploaded ``.fis`` in this session (400 with the parser's line when it is broken)."""
+    """Plan with an uploaded ``.fis`` in this session (400 with the parser's line when it is broken).
+
+    The text is parsed off the event loop (in a thread, or in a worker process with the time
+    limit when it is large). The answer is a summary (name, variables, rule count,
+    warnings); ``GET /api/system`` has the whole system. A system too large for the upload
+    memory budget gets a 413.
+    """
     raw = await request.body()
     name = request.query_params.get("name", "upload.fis")[:200]
     try:
@@ -77,14 +85,29 @@ async def upload(request: Request) -> Any:
         text = raw.decode("latin-1")
     model: PassModel = request.app.state.model
     try:
-        system = loads(text, source=name)
-        model.check(system)
+        system, warnings = await run_budgeted(
+            request, "upload", parse_cost(len(raw)), parse_job, None, text, name, model_ref(model)
+        )
     except (FisFormatError, SystemError_) as exc:
         return JSONResponse({"detail": str(exc), "line": getattr(exc, "line", None)}, status_code=400)
     except ModelError as exc:
         return JSONResponse({"detail": f"{name}: {exc}", "line": None}, status_code=400)
-    request.app.state.sessions.set(request.state.sid, f"uploaded: {name}", system)
-    return _body(request, system, f"uploaded: {name}")
+    source = f"uploaded: {name}"
+    size = system_bytes(system, len(raw))
+    try:
+        request.app.state.sessions.set(request.state.sid, source, system, size)
+    except ValueError as exc:
+        return JSONResponse({"detail": f"{name}: {exc}", "line": None}, status_code=413)
+    return {
+        "source": source,
+        "name": system.name,
+        "type": system.type,
+        "inputs": [v.name for v in system.inputs],
+        "outputs": [v.name for v in system.outputs],
+        "rules": len(system.rules),
+        "memory": size,
+        "warnings": warnings,
+    }
 
 
 @router.get("/download")

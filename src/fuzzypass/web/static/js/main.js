@@ -455,7 +455,9 @@ async function uploadFis(file) {
   err.textContent = "";
   delete err.dataset.line;
   try {
-    systemChanged(await api(`/api/system/upload?name=${encodeURIComponent(file.name)}`, text, { raw: true }));
+    // the upload answers a summary; the panel draws the whole system
+    await api(`/api/system/upload?name=${encodeURIComponent(file.name)}`, text, { raw: true });
+    systemChanged(await api("/api/system"));
   } catch (e) {
     err.textContent = `${e.message} — the current system stays.`;
     if (e.data && e.data.line !== null && e.data.line !== undefined) err.dataset.line = e.data.line;

@@ -1,0 +1,111 @@
+"""The work behind the expensive routes, as plain functions ``job(system, *args) -> JSON body``.
+
+A route runs a job in a thread when it is cheap and in a worker process
+(:mod:`fuzzypass.web.workers`) when it is not; the answer is the same.
+
+Example:
+    >>> import fuzzypass
+    >>> scene = fuzzypass.random_scenario(3)
+    >>> body = plan_job(fuzzypass.load_system("paper"), scene, True, None, None, "paper")
+    >>> body["best"]["receiver"] == fuzzypass.plan(scene).best.receiver
+    True
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from fuzzypass.fuzzy import FuzzySystem, explain, loads
+from fuzzypass.model import PASS_MODELS, PassModel, get_model
+from fuzzypass.planner import evaluate_pass, grade_map, plan
+from fuzzypass.util import finite_or_none
+from fuzzypass.web.schemas import explanation_json, plan_json
+from fuzzypass.world import Scenario
+
+__all__ = ["grade_map_job", "model_ref", "parse_job", "pass_job", "plan_job"]
+
+
+def model_ref(model: PassModel) -> PassModel | str:
+    """What to send a worker for ``model``: its name when it is registered, else the model itself.
+
+    Example:
+        >>> from fuzzypass.model import PAPER
+        >>> model_ref(PAPER)
+        'paper'
+    """
+    return model.name if PASS_MODELS.get(model.name) is model else model
+
+
+def plan_job(
+    system: FuzzySystem,
+    scene: Scenario,
+    dynamic: bool,
+    radii: int | None,
+    angles: int | None,
+    model: PassModel | str,
+) -> dict[str, Any]:
+    """The body of ``POST /api/plan`` (without its ``system`` name)."""
+    result = plan(scene, system, dynamic=dynamic, radii=radii, angles=angles, model=get_model(model))
+    return plan_json(result)
+
+
+def grade_map_job(
+    system: FuzzySystem, scene: Scenario, nx: int, ny: int, model: PassModel | str
+) -> dict[str, Any]:
+    """The body of ``POST /api/grade_map``.
+
+    Example:
+        >>> import fuzzypass
+        >>> b = grade_map_job(fuzzypass.load_system("paper"), fuzzypass.random_scenario(1), 3, 2, "paper")
+        >>> len(b["x"]), len(b["grades"])
+        (3, 2)
+    """
+    m = grade_map(scene, nx, ny, system, model=get_model(model))
+    return {"x": m.x.round(6).tolist(), "y": m.y.round(6).tolist(), "grades": np.round(m.grades, 3).tolist()}
+
+
+def pass_job(
+    system: FuzzySystem,
+    scene: Scenario,
+    receiver: int,
+    pass_point: tuple[float, float] | None,
+    model: PassModel | str,
+) -> dict[str, Any]:
+    """The body of ``POST /api/pass``: one pass and its rule viewer."""
+    e = evaluate_pass(scene, receiver, pass_point, system, model=get_model(model))
+    x = np.array([e.clipped[k] for k in e.clipped])
+    return {
+        "receiver": e.receiver,
+        "pass_point": list(e.pass_point),
+        "grade": e.grade,
+        "inputs": {k: finite_or_none(v) for k, v in e.inputs.items()},
+        "clipped": e.clipped,
+        "move": e.move,
+        "reachable": e.reachable,
+        "explain": explanation_json(system, explain(system, x)),
+    }
+
+
+def parse_job(
+    system: FuzzySystem | None, text: str, name: str, model: PassModel | str
+) -> tuple[FuzzySystem, list[str]]:
+    """Parse an uploaded ``.fis`` and check it against the model: the system and its warnings.
+
+    Raises:
+        FisFormatError: The text is malformed (naming the line).
+        ModelError: The system does not fit the model.
+
+    Example:
+        >>> from fuzzypass.fuzzy import builtin_path
+        >>> from pathlib import Path
+        >>> s, warnings = parse_job(None, Path(builtin_path("paper")).read_text(), "p.fis", "paper")
+        >>> s.name, warnings
+        ('pass', [])
+    """
+    del system
+    m = get_model(model)
+    parsed = loads(text, source=name)
+    m.check(parsed)
+    return parsed, m.warnings(parsed)

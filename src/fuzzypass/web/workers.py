@@ -1,0 +1,362 @@
+"""A small pool of worker processes that runs expensive requests with a time limit.
+
+A job is a module-level function ``fn(system, *args)`` run in a worker
+process. The server waits for its answer without a thread (the event loop
+watches the worker's pipe), so ``/api/health`` and the static files answer
+while every worker is busy. A job that passes the time limit gets
+:class:`WorkerTimeout` (a 503) and its worker is killed (``SIGKILL``) and
+replaced, so no CPU keeps burning for it; the same happens when the client
+goes away or the request is cancelled (the server shutting down).
+
+A fuzzy system goes to a worker once, pickled, under a token; the worker keeps
+the last few it was sent, so the next job with the same system sends only the
+token.
+
+Example:
+    >>> import asyncio
+    >>> from fuzzypass.fuzzy import load_system
+    >>> pool = WorkerPool(workers=1, time_limit=30.0)
+    >>> asyncio.run(pool.run(rule_count, load_system("paper")))
+    42
+    >>> pool.close()
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import multiprocessing
+import os
+import pickle
+import threading
+import time
+import weakref
+from collections import OrderedDict
+from collections.abc import Awaitable, Callable
+from multiprocessing.connection import Connection
+from typing import Any
+
+import anyio
+
+from fuzzypass.fuzzy import FuzzySystem
+
+__all__ = ["WorkerBusy", "WorkerError", "WorkerPool", "WorkerTimeout", "rule_count"]
+
+#: Systems each worker keeps (the parent mirrors the order, so it knows what to send).
+SYSTEMS_PER_WORKER = 4
+#: Messages bigger than this are sent from a thread (a pipe holds about 64 KB).
+_INLINE_SEND = 32 << 10
+#: How often a waiting request checks whether its client is still there (s).
+_POLL = 0.25
+
+
+class WorkerError(Exception):
+    """A job could not be run in a worker (the answer is a 503)."""
+
+
+class WorkerTimeout(WorkerError):
+    """A job passed the time limit: its worker was killed and replaced."""
+
+
+class WorkerBusy(WorkerError):
+    """Every worker stayed busy for a whole time limit."""
+
+
+def rule_count(system: FuzzySystem | None) -> int:
+    """How many rules ``system`` has (a trivial job, for tests and examples).
+
+    Example:
+        >>> rule_count(None)
+        0
+    """
+    return 0 if system is None else len(system.rules)
+
+
+def _watch_parent(alive: Connection) -> None:
+    """Exit the worker as soon as the server's end of ``alive`` closes (the server died)."""
+    with contextlib.suppress(EOFError, OSError):
+        alive.recv_bytes()
+    os._exit(1)
+
+
+def _worker_main(conn: Connection, alive: Connection) -> None:  # pragma: no cover - in the worker
+    """A worker's loop: read a job, run it, send ``("ok", value)`` or ``("error", exception)``."""
+    threading.Thread(target=_watch_parent, args=(alive,), daemon=True).start()
+    systems: OrderedDict[int, FuzzySystem] = OrderedDict()
+    while True:
+        try:
+            msg = conn.recv_bytes()
+        except (EOFError, OSError):
+            return
+        token, payload, fn, args = pickle.loads(msg)
+        system = None
+        if payload is not None:
+            systems[token] = system = pickle.loads(payload)
+            while len(systems) > SYSTEMS_PER_WORKER:
+                systems.popitem(last=False)
+        elif token is not None:
+            system = systems.get(token)
+            if system is None:
+                conn.send_bytes(pickle.dumps(("missing", token)))
+                continue
+            systems.move_to_end(token)
+        try:
+            answer = pickle.dumps(("ok", fn(system, *args)))
+        except Exception as exc:  # sent back and raised in the server
+            try:
+                answer = pickle.dumps(("error", exc))
+                pickle.loads(answer)
+            except Exception:
+                answer = pickle.dumps(("error", ValueError(str(exc))))
+        conn.send_bytes(answer)
+
+
+class _Worker:
+    """One worker process, its pipe, and the tokens of the systems it holds."""
+
+    def __init__(self, ctx: Any) -> None:
+        self.conn, child = ctx.Pipe()
+        alive_r, self.alive = ctx.Pipe(duplex=False)
+        self.process = ctx.Process(target=_worker_main, args=(child, alive_r), daemon=True)
+        self.process.start()
+        child.close()
+        alive_r.close()
+        self.tokens: OrderedDict[int, None] = OrderedDict()
+
+    def kill(self) -> None:
+        """Stop the process now (``SIGKILL``) and close its pipes."""
+        with contextlib.suppress(Exception):
+            self.process.kill()
+        with contextlib.suppress(Exception):
+            self.process.join(1.0)
+        for c in (self.conn, self.alive):
+            with contextlib.suppress(Exception):
+                c.close()
+
+
+class WorkerPool:
+    """Worker processes (``forkserver`` on Linux, else ``spawn``), started on first use.
+
+    Args:
+        workers: How many processes.
+        time_limit: Seconds a job may run (and may wait for a free worker).
+
+    Attributes:
+        killed: How many workers were killed at the time limit (or for a gone client).
+    """
+
+    def __init__(self, workers: int = 2, time_limit: float = 10.0) -> None:
+        self.size = workers
+        self.time_limit = time_limit
+        self.killed = 0
+        methods = multiprocessing.get_all_start_methods()
+        self._ctx = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+        if self._ctx.get_start_method() == "forkserver":
+            # Workers fork from a process that has imported the jobs (numpy, the planner) once:
+            # a replacement for a killed worker is ready in milliseconds.
+            self._ctx.set_forkserver_preload(["fuzzypass.web.jobs"])
+        self._lock = threading.Lock()
+        self._idle: list[_Worker] = []
+        self._all: list[_Worker] = []
+        self._started = False
+        self._closed = threading.Event()
+        self._tokens: dict[int, tuple[weakref.ref[FuzzySystem], int]] = {}
+        self._next_token = 1
+        weakref.finalize(self, _kill_all, self._all)
+
+    @property
+    def pids(self) -> list[int]:
+        """The process ids of the live workers."""
+        with self._lock:
+            return [w.process.pid for w in self._all if w.process.pid is not None]
+
+    def _start(self) -> None:
+        with self._lock:
+            if self._started or self._closed.is_set():
+                return
+            self._started = True
+        for _ in range(self.size):  # outside the lock: the first fork waits for the forkserver
+            w = _Worker(self._ctx)
+            with self._lock:
+                if self._closed.is_set():
+                    w.kill()
+                    return
+                self._all.append(w)
+                self._idle.append(w)
+
+    def _token(self, system: FuzzySystem) -> int:
+        with self._lock:
+            item = self._tokens.get(id(system))
+            if item is not None and item[0]() is system:
+                return item[1]
+            if len(self._tokens) > 256:
+                self._tokens = {k: v for k, v in self._tokens.items() if v[0]() is not None}
+            token = self._next_token
+            self._next_token += 1
+            self._tokens[id(system)] = (weakref.ref(system), token)
+            return token
+
+    def start(self) -> None:
+        """Start the workers now (else the first job does); blocks until they are forked."""
+        self._start()
+
+    async def _acquire(self) -> _Worker:
+        if not self._started:
+            await anyio.to_thread.run_sync(self._start)  # the first start imports the jobs: ~1 s
+        deadline = time.monotonic() + self.time_limit
+        while True:
+            with self._lock:
+                if self._closed.is_set():
+                    raise WorkerError("the server is shutting down")
+                if self._idle:
+                    return self._idle.pop()
+            if time.monotonic() >= deadline:
+                raise WorkerBusy(
+                    f"every worker stayed busy for {self.time_limit:g} s (the time limit); try again later"
+                )
+            await asyncio.sleep(0.01)
+
+    def _release(self, w: _Worker) -> None:
+        with self._lock:
+            if self._closed.is_set():
+                w.kill()
+            else:
+                self._idle.append(w)
+
+    def _replace(self, w: _Worker) -> None:
+        w.kill()
+        with self._lock:
+            if w in self._all:
+                self._all.remove(w)
+            if self._closed.is_set():
+                return
+        fresh = _Worker(self._ctx)
+        with self._lock:
+            if self._closed.is_set():
+                fresh.kill()
+                return
+            self._all.append(fresh)
+            self._idle.append(fresh)
+
+    async def run(
+        self,
+        fn: Callable[..., Any],
+        system: FuzzySystem | None,
+        *args: Any,
+        disconnected: Callable[[], Awaitable[bool]] | None = None,
+    ) -> Any:
+        """Run ``fn(system, *args)`` in a worker and return its value (or raise its exception).
+
+        Args:
+            fn: A module-level function (pickled by reference).
+            system: The fuzzy system (sent once per worker), or ``None``.
+            args: Picklable arguments.
+            disconnected: Checked while waiting; when it says ``True`` the job is
+                stopped (its worker killed) and :class:`WorkerError` raised.
+
+        Raises:
+            WorkerTimeout: The job passed the time limit (its worker was killed and replaced).
+            WorkerBusy: No worker became free within the time limit.
+            WorkerError: The worker died, or the client went away.
+        """
+        w = await self._acquire()
+        deadline = time.monotonic() + self.time_limit
+        ok = False
+        try:
+            token = None if system is None else self._token(system)
+            value = await self._exchange(w, token, system, fn, args, deadline, disconnected)
+            ok = True
+            return value
+        finally:
+            if ok:
+                self._release(w)
+            else:
+                self._replace(w)  # timed out, cancelled, failed: the process goes
+
+    async def _exchange(
+        self,
+        w: _Worker,
+        token: int | None,
+        system: FuzzySystem | None,
+        fn: Callable[..., Any],
+        args: tuple[Any, ...],
+        deadline: float,
+        disconnected: Callable[[], Awaitable[bool]] | None,
+    ) -> Any:
+        resend = False
+        while True:
+            payload = None
+            if token is not None and (resend or token not in w.tokens):
+                payload = pickle.dumps(system, protocol=pickle.HIGHEST_PROTOCOL)
+            if token is not None:
+                w.tokens[token] = None
+                w.tokens.move_to_end(token)
+                while len(w.tokens) > SYSTEMS_PER_WORKER:
+                    w.tokens.popitem(last=False)
+            msg = pickle.dumps((token, payload, fn, args), protocol=pickle.HIGHEST_PROTOCOL)
+            if len(msg) > _INLINE_SEND:
+                await anyio.to_thread.run_sync(w.conn.send_bytes, msg)
+            else:
+                w.conn.send_bytes(msg)
+            await self._wait_readable(w, deadline, disconnected)
+            try:
+                data = w.conn.recv_bytes()
+            except (EOFError, OSError):
+                raise WorkerError("the worker process stopped unexpectedly") from None
+            kind, value = pickle.loads(data)
+            if kind == "missing" and not resend:
+                resend = True
+                continue
+            if kind == "ok":
+                return value
+            if isinstance(value, BaseException):
+                raise value
+            raise WorkerError(f"the worker could not run the job ({kind})")
+
+    async def _wait_readable(
+        self, w: _Worker, deadline: float, disconnected: Callable[[], Awaitable[bool]] | None
+    ) -> None:
+        loop = asyncio.get_running_loop()
+        ready = loop.create_future()
+
+        def wake() -> None:
+            if not ready.done():
+                ready.set_result(None)
+
+        fd = w.conn.fileno()
+        loop.add_reader(fd, wake)
+        try:
+            while True:
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    self.killed += 1
+                    raise WorkerTimeout(
+                        f"the request passed the time limit of {self.time_limit:g} s and was stopped; "
+                        "ask for less (fewer cells or candidates, a smaller system)"
+                    )
+                with contextlib.suppress(TimeoutError):
+                    await asyncio.wait_for(asyncio.shield(ready), min(left, _POLL))
+                if ready.done():
+                    return
+                if disconnected is not None and await disconnected():
+                    self.killed += 1
+                    raise WorkerError("the client went away; the request was stopped")
+        finally:
+            loop.remove_reader(fd)
+            # uvloop makes a watched descriptor non-blocking; the answer is then read whole.
+            with contextlib.suppress(OSError):
+                os.set_blocking(fd, True)
+
+    def close(self) -> None:
+        """Kill every worker (busy or not); later jobs raise :class:`WorkerError`."""
+        with self._lock:
+            self._closed.set()
+            workers = list(self._all)
+            self._all.clear()
+            self._idle.clear()
+        _kill_all(workers)
+
+
+def _kill_all(workers: list[_Worker]) -> None:
+    for w in list(workers):
+        w.kill()

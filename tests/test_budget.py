@@ -1,0 +1,270 @@
+"""The work budget: cost estimates, refusals, worker time limits, SIGTERM, and upload memory."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+import urllib.error
+import urllib.request
+from pathlib import Path
+from typing import Any
+
+import pytest
+from fastapi.testclient import TestClient
+
+import fuzzypass
+from fuzzypass.budget import (
+    BudgetError,
+    Limits,
+    evaluation_cost,
+    grade_map_cost,
+    parse_cost,
+    plan_cost,
+    row_cost,
+    system_bytes,
+)
+from fuzzypass.cli import _loopback, main
+from fuzzypass.fuzzy import builtin_path, loads
+from fuzzypass.web import create_app
+from fuzzypass.web.sessions import Sessions
+
+
+def hostile_fis(rules: int = 10_000, agg: str = "sum") -> str:
+    """The paper's system with its 42 rules repeated to ``rules`` rules, aggregated with ``agg``."""
+    text = Path(builtin_path("paper")).read_text(encoding="utf-8")
+    head, _, body = text.partition("[Rules]\n")
+    lines = [line for line in body.splitlines() if line.strip()]
+    head = head.replace("NumRules=42", f"NumRules={rules}").replace("AggMethod='max'", f"AggMethod='{agg}'")
+    return head + "[Rules]\n" + "\n".join(lines[i % len(lines)] for i in range(rules)) + "\n"
+
+
+def scene(players: int = 11) -> dict[str, Any]:
+    return fuzzypass.random_scenario(3, players=players).to_dict()
+
+
+def test_paper_system_on_an_11v11_scene_stays_in_process() -> None:
+    paper, s = fuzzypass.load_system("paper"), fuzzypass.random_scenario(3, players=11)
+    limits = Limits()
+    assert limits.where(plan_cost(s, paper)) == "in-process"
+    assert limits.where(grade_map_cost(s, 120, 80, paper)) == "in-process"
+    assert limits.where(plan_cost(s, paper, radii=12, angles=64)) == "in-process"
+
+
+def test_cost_grows_with_rules_samples_and_rows() -> None:
+    paper = fuzzypass.load_system("paper")
+    summed = paper.with_(agg_method="sum")
+    assert row_cost(summed) >= len(paper.rules) * 101
+    assert row_cost(summed, points=202) > row_cost(summed)
+    assert row_cost(summed.with_(rules=summed.rules * 10)) > 9 * row_cost(summed)
+    assert evaluation_cost(paper, 0) == 0 and evaluation_cost(paper, 10) == 10 * row_cost(paper)
+    assert parse_cost(2_000_000) > parse_cost(1_000)
+
+
+def test_hostile_system_grade_map_is_over_the_limit_before_it_runs() -> None:
+    hostile = loads(hostile_fis())
+    cost = grade_map_cost(fuzzypass.random_scenario(3), 120, 80, hostile)
+    assert Limits().where(cost) == "refused"
+    with pytest.raises(BudgetError, match=r"over the limit of 2e\+09 units per request") as info:
+        Limits().check("grade_map", cost)
+    assert info.value.cost == cost and f"{cost:.3g}" in str(info.value)
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [
+        {"workers": 0},
+        {"time_limit": 0.0},
+        {"time_limit": float("nan")},
+        {"upload_memory": 10},
+        {"max_cost": 0},
+    ],
+)
+def test_limits_out_of_range_are_refused(changes: dict[str, float]) -> None:
+    with pytest.raises(ValueError, match="is not in"):
+        Limits(**changes)  # type: ignore[arg-type]
+
+
+def test_upload_answer_is_a_small_summary() -> None:
+    client = TestClient(create_app())
+    r = client.post("/api/system/upload?name=big.fis", content=hostile_fis(2_000).encode())
+    assert r.status_code == 200
+    body = r.json()
+    assert len(r.content) < 1000
+    assert body["rules"] == 2_000 and body["inputs"][0] == "distance" and body["outputs"] == ["pass_grade"]
+    assert body["source"] == "uploaded: big.fis" and body["warnings"] == []
+    assert client.get("/api/system").json()["source"] == "uploaded: big.fis"
+
+
+def test_hostile_upload_then_default_grade_map_is_refused_up_front() -> None:
+    client = TestClient(create_app())
+    assert client.post("/api/system/upload?name=h.fis", content=hostile_fis().encode()).status_code == 200
+    start = time.perf_counter()
+    r = client.post("/api/grade_map", json={"scenario": scene()})
+    assert r.status_code == 422
+    assert "over the limit" in r.json()["detail"] and r.json()["cost"] > r.json()["limit"]
+    assert time.perf_counter() - start < 5.0  # nothing ran (it would take minutes)
+
+
+def test_cheap_plan_stays_in_process() -> None:
+    app = create_app()
+    client = TestClient(app)
+    assert client.post("/api/plan", json={"scenario": scene()}).status_code == 200
+    assert client.post("/api/grade_map", json={"scenario": scene()}).status_code == 200
+    assert app.state.workers.pids == []  # no worker was ever started
+
+
+def test_expensive_plan_is_stopped_at_the_time_limit_and_its_worker_replaced() -> None:
+    app = create_app(limits=Limits(time_limit=1.0, workers=1))
+    with TestClient(app) as client:
+        r = client.post("/api/system/upload?name=h.fis", content=hostile_fis().encode())
+        assert r.status_code == 200  # parsed in the worker (a large upload)
+        before = app.state.workers.pids
+        start = time.perf_counter()
+        r = client.post("/api/plan", json={"scenario": scene()})  # ~7 s of work
+        took = time.perf_counter() - start
+        assert r.status_code == 503 and "time limit of 1 s" in r.json()["detail"]
+        assert took < 4.0
+        after = app.state.workers.pids
+        assert len(after) == 1 and after != before and app.state.workers.killed == 1
+        with pytest.raises(ProcessLookupError):
+            os.kill(before[0], 0)
+        start = time.perf_counter()
+        assert client.get("/api/health").json() == {"status": "ok"}
+        print(f"health after a kill: {(time.perf_counter() - start) * 1e3:.1f} ms")
+        # the fresh worker serves the next request of the same session
+        r = client.post("/api/plan", json={"scenario": scene(3), "radii": 0, "angles": 0, "dynamic": False})
+        assert r.status_code == 200
+
+
+def test_session_byte_budget_drops_the_oldest_sessions() -> None:
+    paper = fuzzypass.load_system("paper")
+    s = Sessions(("paper", paper), max_bytes=1000)
+    for sid in "abc":
+        s.set(sid, f"mine {sid}", paper, size=400)
+    assert [s.get(sid)[0] for sid in "abc"] == ["paper", "mine b", "mine c"]
+    assert s.bytes == 800 and len(s) == 2
+    s.get("b")  # b is now the most recent: c goes first
+    s.set("d", "mine d", paper, size=400)
+    assert [s.get(sid)[0] for sid in "bcd"] == ["mine b", "paper", "mine d"]
+    with pytest.raises(ValueError, match="over the server's upload memory budget"):
+        s.set("e", "huge", paper, size=2000)
+    assert s.bytes == 800 and s.get("e")[0] == "paper"
+
+
+def test_uploads_share_one_memory_budget_across_sessions() -> None:
+    text = hostile_fis(3_000).encode()
+    one = system_bytes(loads(text.decode()), len(text))
+    app = create_app(limits=Limits(upload_memory=max(1 << 20, int(one * 1.5))))
+    first, second = TestClient(app), TestClient(app)
+    assert first.post("/api/system/upload?name=1.fis", content=text).status_code == 200
+    assert second.post("/api/system/upload?name=2.fis", content=text).status_code == 200
+    assert first.get("/api/system").json()["source"] == "paper"  # the oldest went
+    assert second.get("/api/system").json()["source"] == "uploaded: 2.fis"
+    small = create_app(limits=Limits(upload_memory=1 << 20))
+    r = TestClient(small).post("/api/system/upload?name=big.fis", content=hostile_fis(10_000).encode())
+    assert r.status_code == 413 and "upload memory budget" in r.json()["detail"]
+
+
+@pytest.mark.parametrize(
+    ("option", "message"),
+    [
+        (["--workers", "0"], "--workers must be in [1, 64], got 0"),
+        (["--time-limit", "nan"], "--time-limit must be in"),
+        (["--max-cost", "-5"], "--max-cost must be in"),
+        (["--upload-memory", "0"], "--upload-memory must be in"),
+        (["--in-process-cost", "1e10", "--max-cost", "1e9"], "must not be over --max-cost"),
+    ],
+)
+def test_serve_limit_options_out_of_range_exit_2(
+    option: list[str], message: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["serve", *option]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+
+
+def test_non_loopback_addresses_are_told_apart() -> None:
+    assert all(_loopback(h) for h in ("127.0.0.1", "127.9.9.9", "::1", "[::1]", "localhost"))
+    assert not any(_loopback(h) for h in ("0.0.0.0", "::", "192.168.1.2", "example.org"))
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port: int = s.getsockname()[1]
+        return port
+
+
+def _post(url: str, data: bytes, timeout: float, content_type: str = "application/json") -> int:
+    req = urllib.request.Request(url, data=data, headers={"Content-Type": content_type}, method="POST")
+    try:
+        with urllib.request.urlopen(req, timeout=timeout) as r:
+            status: int = r.status
+            return status
+    except urllib.error.HTTPError as exc:
+        return exc.code
+
+
+def test_health_answers_while_a_worker_is_busy_and_sigterm_stops_the_server() -> None:
+    port = _free_port()
+    base = f"http://127.0.0.1:{port}"
+    cmd = [sys.executable, "-m", "fuzzypass.cli", "serve", "--port", str(port), "--workers", "1"]
+    cmd += ["--time-limit", "30"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    try:
+        for _ in range(200):  # bounded: up to 20 s for the server to come up
+            try:
+                with urllib.request.urlopen(base + "/api/health", timeout=1):
+                    break
+            except OSError:
+                time.sleep(0.1)
+        # one client: the cookie of the upload goes with the plan
+        opener = urllib.request.build_opener(urllib.request.HTTPCookieProcessor())
+        req = urllib.request.Request(base + "/api/system/upload?name=h.fis", data=hostile_fis().encode())
+        with opener.open(req, timeout=30) as r:
+            assert r.status == 200
+        body = json.dumps({"scenario": scene()}).encode()
+        plan_req = urllib.request.Request(
+            base + "/api/plan", data=body, headers={"Content-Type": "application/json"}
+        )
+        outcome: list[object] = []
+
+        def long_plan() -> None:
+            try:
+                with opener.open(plan_req, timeout=30) as r:
+                    outcome.append(r.status)
+            except Exception as exc:
+                outcome.append(exc)
+
+        t = threading.Thread(target=long_plan, daemon=True)
+        t.start()
+        time.sleep(1.0)  # the plan is in the worker now (about 7 s of work)
+        times = []
+        for _ in range(10):
+            start = time.perf_counter()
+            with urllib.request.urlopen(base + "/api/health", timeout=5) as r:
+                assert r.status == 200
+            times.append(time.perf_counter() - start)
+        assert not outcome  # the plan was still running all along
+        print(f"/api/health while a worker is busy: max {max(times) * 1e3:.1f} ms")
+        assert max(times) < 1.0
+        start = time.perf_counter()
+        proc.send_signal(signal.SIGTERM)
+        proc.wait(timeout=10)
+        took = time.perf_counter() - start
+        print(f"SIGTERM to exit during a long request: {took:.2f} s")
+        assert took < 2.0
+        t.join(5)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        assert proc.stdout is not None and proc.stderr is not None
+        proc.stdout.close()
+        proc.stderr.close()
