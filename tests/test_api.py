@@ -98,6 +98,8 @@ def test_system_upload_is_per_session(client: TestClient) -> None:
     text = Path(builtin_path("paper")).read_text().replace("Name='pass'", "Name='mine'")
     r = client.post("/api/system/upload?name=mine.fis", content=text.encode())
     assert r.status_code == 200 and r.json()["name"] == "mine"
+    assert r.json()["inputs"] == ["distance", "line_danger", "receiver_danger", "goal_distance"]
+    assert r.json()["rules"] == 42 and len(r.content) < 1000  # a summary, not the system's echo
     assert client.get("/api/system").json()["source"] == "uploaded: mine.fis"
     assert "Name='mine'" in client.get("/api/system/download").text
     other = TestClient(client.app)  # another browser: no cookie

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import http.client
+import http.cookiejar
 import json
 import os
 import signal
@@ -142,6 +144,23 @@ def test_expensive_plan_is_stopped_at_the_time_limit_and_its_worker_replaced() -
         assert r.status_code == 200
 
 
+def test_worker_answers_equal_in_process_answers_and_job_errors_keep_the_worker() -> None:
+    app = create_app(limits=Limits(in_process=0, workers=1))  # everything goes to the worker
+    here = TestClient(create_app())
+    with TestClient(app) as client:
+        for path, body in [
+            ("/api/plan", {"scenario": scene()}),
+            ("/api/grade_map", {"scenario": scene(), "nx": 12, "ny": 8}),
+            ("/api/pass", {"scenario": scene(), "receiver": 2}),
+        ]:
+            r = client.post(path, json=body)
+            assert r.status_code == 200 and r.json() == here.post(path, json=body).json()
+        pids = app.state.workers.pids
+        bad = client.post("/api/pass", json={"scenario": scene(), "receiver": 99})
+        assert bad.status_code == 422 and "99 is not a teammate" in bad.json()["detail"]
+        assert app.state.workers.pids == pids and app.state.workers.killed == 0
+
+
 def test_session_byte_budget_drops_the_oldest_sessions() -> None:
     paper = fuzzypass.load_system("paper")
     s = Sessions(("paper", paper), max_bytes=1000)
@@ -189,6 +208,12 @@ def test_serve_limit_options_out_of_range_exit_2(
     assert message in err and err.count("\n") == 1
 
 
+def test_docs_state_the_limits() -> None:
+    client = TestClient(create_app(limits=Limits(time_limit=3.0, workers=4)))
+    description = client.get("/openapi.json").json()["info"]["description"]
+    assert "one of 4 worker processes, stopped after 3 s with a 503" in description
+
+
 def test_non_loopback_addresses_are_told_apart() -> None:
     assert all(_loopback(h) for h in ("127.0.0.1", "127.9.9.9", "::1", "[::1]", "localhost"))
     assert not any(_loopback(h) for h in ("0.0.0.0", "::", "192.168.1.2", "example.org"))
@@ -225,11 +250,27 @@ def test_health_answers_while_a_worker_is_busy_and_sigterm_stops_the_server() ->
             except OSError:
                 time.sleep(0.1)
         # one client: the cookie of the upload goes with the plan
-        opener = urllib.request.build_opener(urllib.request.HTTPCookieProcessor())
+        jar = http.cookiejar.CookieJar()
+        opener = urllib.request.build_opener(urllib.request.HTTPCookieProcessor(jar))
         req = urllib.request.Request(base + "/api/system/upload?name=h.fis", data=hostile_fis().encode())
         with opener.open(req, timeout=30) as r:
             assert r.status == 200
         body = json.dumps({"scenario": scene()}).encode()
+        # a client that gives up: its job is stopped, so the one worker is free again at once
+        cookie = "; ".join(f"{c.name}={c.value}" for c in jar)
+        gone = http.client.HTTPConnection("127.0.0.1", port, timeout=1.0)
+        try:
+            headers = {"Content-Type": "application/json", "Cookie": cookie}
+            gone.request("POST", "/api/plan", body=body, headers=headers)
+            with pytest.raises(TimeoutError):
+                gone.getresponse()
+        finally:
+            gone.close()
+        start = time.perf_counter()
+        with opener.open(req, timeout=30) as r:  # a large upload: parsed in the worker
+            assert r.status == 200
+        print(f"worker free again after a client gave up: {time.perf_counter() - start:.2f} s")
+        assert time.perf_counter() - start < 3.0  # not after the ~7 s the abandoned plan needs
         plan_req = urllib.request.Request(
             base + "/api/plan", data=body, headers={"Content-Type": "application/json"}
         )

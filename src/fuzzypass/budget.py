@@ -135,6 +135,22 @@ class Limits:
             if not lo <= value <= hi:
                 raise ValueError(f"{name}: {value:g} is not in [{lo:g}, {hi:g}]")
 
+    def describe(self) -> str:
+        """The limits in words (what ``/docs`` says).
+
+        Example:
+            >>> print(Limits().describe())  # doctest: +ELLIPSIS
+            Work budget: requests estimated up to 3e+07 cost units run in the server; up to 2e+09 ...
+        """
+        return (
+            f"Work budget: requests estimated up to {self.in_process:.0e} cost units run in the server; "
+            f"up to {self.max_cost:.0e} in one of {self.workers} worker processes, stopped after "
+            f"{self.time_limit:g} s with a 503; over that they are refused up front with a 422 naming "
+            "the estimate and the limit (one unit: about one element of rows x rules x output samples). "
+            f"Uploaded systems share {self.upload_memory / (1 << 20):g} MiB over all sessions; the least "
+            "recently used sessions go first."
+        )
+
     def where(self, cost: int) -> Where:
         """Where work of ``cost`` units runs: ``"in-process"``, ``"worker"`` or ``"refused"``.
 

@@ -73,7 +73,7 @@ def create_app(
 
     app = FastAPI(
         title="fuzzypass simulator",
-        description="Plan, grade and simulate passes with the paper's fuzzy system.",
+        description="Plan, grade and simulate passes with the paper's fuzzy system.\n\n" + limits.describe(),
         version="0.1.0",
         docs_url=None,  # served by the pages router from packaged assets
         redoc_url=None,

@@ -72,6 +72,10 @@ def rule_count(system: FuzzySystem | None) -> int:
     return 0 if system is None else len(system.rules)
 
 
+def _dumps(obj: object) -> bytes:
+    return pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
+
+
 def _watch_parent(alive: Connection) -> None:
     """Exit the worker as soon as the server's end of ``alive`` closes (the server died)."""
     with contextlib.suppress(EOFError, OSError):
@@ -264,14 +268,16 @@ class WorkerPool:
         ok = False
         try:
             token = None if system is None else self._token(system)
-            value = await self._exchange(w, token, system, fn, args, deadline, disconnected)
+            kind, value = await self._exchange(w, token, system, fn, args, deadline, disconnected)
             ok = True
-            return value
         finally:
             if ok:
                 self._release(w)
             else:
                 self._replace(w)  # timed out, cancelled, failed: the process goes
+        if kind == "error":
+            raise value  # the job's own exception (a bad receiver, say): the worker stays
+        return value
 
     async def _exchange(
         self,
@@ -282,12 +288,13 @@ class WorkerPool:
         args: tuple[Any, ...],
         deadline: float,
         disconnected: Callable[[], Awaitable[bool]] | None,
-    ) -> Any:
+    ) -> tuple[str, Any]:
         resend = False
         while True:
             payload = None
             if token is not None and (resend or token not in w.tokens):
-                payload = pickle.dumps(system, protocol=pickle.HIGHEST_PROTOCOL)
+                # a large system takes tens of ms to pickle: not on the event loop
+                payload = await anyio.to_thread.run_sync(_dumps, system)
             if token is not None:
                 w.tokens[token] = None
                 w.tokens.move_to_end(token)
@@ -303,14 +310,15 @@ class WorkerPool:
                 data = w.conn.recv_bytes()
             except (EOFError, OSError):
                 raise WorkerError("the worker process stopped unexpectedly") from None
-            kind, value = pickle.loads(data)
+            if len(data) > _INLINE_SEND:
+                kind, value = await anyio.to_thread.run_sync(pickle.loads, data)
+            else:
+                kind, value = pickle.loads(data)
             if kind == "missing" and not resend:
                 resend = True
                 continue
-            if kind == "ok":
-                return value
-            if isinstance(value, BaseException):
-                raise value
+            if kind in ("ok", "error"):
+                return kind, value
             raise WorkerError(f"the worker could not run the job ({kind})")
 
     async def _wait_readable(
