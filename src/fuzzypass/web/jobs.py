@@ -22,6 +22,7 @@ from fuzzypass.model import PASS_MODELS, PassModel, get_model
 from fuzzypass.planner import evaluate_pass, grade_map, plan
 from fuzzypass.util import finite_or_none
 from fuzzypass.web.schemas import explanation_json, plan_json
+from fuzzypass.web.workers import Packed, pack_system
 from fuzzypass.world import Scenario
 
 __all__ = ["grade_map_job", "model_ref", "parse_job", "pass_job", "plan_job"]
@@ -90,8 +91,11 @@ def pass_job(
 
 def parse_job(
     system: FuzzySystem | None, text: str, name: str, model: PassModel | str
-) -> tuple[FuzzySystem, list[str]]:
-    """Parse an uploaded ``.fis`` and check it against the model: the system and its warnings.
+) -> tuple[Packed, list[str]]:
+    """Parse an uploaded ``.fis`` and check it against the model: the system (packed) and its warnings.
+
+    The system comes packed (:func:`~fuzzypass.web.workers.pack_system`): it may travel
+    back from a worker process.
 
     Raises:
         FisFormatError: The text is malformed (naming the line).
@@ -99,13 +103,14 @@ def parse_job(
 
     Example:
         >>> from fuzzypass.fuzzy import builtin_path
+        >>> from fuzzypass.web.workers import unpack_system
         >>> from pathlib import Path
-        >>> s, warnings = parse_job(None, Path(builtin_path("paper")).read_text(), "p.fis", "paper")
-        >>> s.name, warnings
+        >>> packed, warnings = parse_job(None, Path(builtin_path("paper")).read_text(), "p.fis", "paper")
+        >>> unpack_system(packed).name, warnings
         ('pass', [])
     """
     del system
     m = get_model(model)
     parsed = loads(text, source=name)
     m.check(parsed)
-    return parsed, m.warnings(parsed)
+    return pack_system(parsed), m.warnings(parsed)

@@ -37,10 +37,20 @@ from multiprocessing.connection import Connection
 from typing import Any
 
 import anyio
+import numpy as np
 
-from fuzzypass.fuzzy import FuzzySystem
+from fuzzypass.fuzzy import FuzzySystem, Rule
+from fuzzypass.util import FloatArray
 
-__all__ = ["WorkerBusy", "WorkerError", "WorkerPool", "WorkerTimeout", "rule_count"]
+__all__ = [
+    "WorkerBusy",
+    "WorkerError",
+    "WorkerPool",
+    "WorkerTimeout",
+    "pack_system",
+    "rule_count",
+    "unpack_system",
+]
 
 #: Systems each worker keeps (the parent mirrors the order, so it knows what to send).
 SYSTEMS_PER_WORKER = 4
@@ -76,6 +86,51 @@ def _dumps(obj: object) -> bytes:
     return pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
 
 
+Packed = tuple[FuzzySystem, FloatArray]
+
+
+def pack_system(system: FuzzySystem) -> Packed:
+    """A system as its description without rules plus one (R, inputs + outputs + 2) array of rules.
+
+    Pickling tens of thousands of rule objects is one C call that holds the GIL (the event
+    loop of the server stalls); an array pickles at memory speed, and the rules are built
+    again by :func:`unpack_system` in Python, which lets other threads run.
+
+    Example:
+        >>> from fuzzypass.fuzzy import load_system
+        >>> paper = load_system("paper")
+        >>> unpack_system(pack_system(paper)) == paper
+        True
+    """
+    width = system.n_inputs + system.n_outputs + 2
+    rows = [(*r.antecedent, *r.consequent, r.weight, r.connection) for r in system.rules]
+    return system.with_(rules=()), np.array(rows, dtype=np.float64).reshape(len(rows), width)
+
+
+def _pack_dumps(system: FuzzySystem) -> bytes:
+    return _dumps(pack_system(system))
+
+
+def _number(v: float) -> float:
+    return int(v) if v.is_integer() else v
+
+
+def unpack_system(packed: Packed) -> FuzzySystem:
+    """The system that :func:`pack_system` packed (equal to it, rule for rule)."""
+    base, table = packed
+    n_in, n_out = base.n_inputs, base.n_outputs
+    rules = tuple(
+        Rule(
+            tuple(map(_number, row[:n_in])),
+            tuple(map(_number, row[n_in : n_in + n_out])),
+            row[-2],
+            int(row[-1]),
+        )
+        for row in table.tolist()
+    )
+    return base.with_(rules=rules)
+
+
 def _watch_parent(alive: Connection) -> None:
     """Exit the worker as soon as the server's end of ``alive`` closes (the server died)."""
     with contextlib.suppress(EOFError, OSError):
@@ -95,7 +150,7 @@ def _worker_main(conn: Connection, alive: Connection) -> None:  # pragma: no cov
         token, payload, fn, args = pickle.loads(msg)
         system = None
         if payload is not None:
-            systems[token] = system = pickle.loads(payload)
+            systems[token] = system = unpack_system(pickle.loads(payload))
             while len(systems) > SYSTEMS_PER_WORKER:
                 systems.popitem(last=False)
         elif token is not None:
@@ -292,9 +347,9 @@ class WorkerPool:
         resend = False
         while True:
             payload = None
-            if token is not None and (resend or token not in w.tokens):
-                # a large system takes tens of ms to pickle: not on the event loop
-                payload = await anyio.to_thread.run_sync(_dumps, system)
+            if system is not None and token is not None and (resend or token not in w.tokens):
+                # packed in a thread, in Python: the event loop keeps running meanwhile
+                payload = await anyio.to_thread.run_sync(_pack_dumps, system)
             if token is not None:
                 w.tokens[token] = None
                 w.tokens.move_to_end(token)

@@ -11,6 +11,7 @@ from typing import Any
 
 from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse, PlainTextResponse
+from starlette.concurrency import run_in_threadpool
 
 from fuzzypass.budget import parse_cost, system_bytes
 from fuzzypass.fuzzy import (
@@ -25,6 +26,7 @@ from fuzzypass.model import ModelError, PassModel
 from fuzzypass.web.jobs import model_ref, parse_job
 from fuzzypass.web.routers.planning import run_budgeted
 from fuzzypass.web.schemas import ChooseRequest, system_json
+from fuzzypass.web.workers import unpack_system
 
 __all__ = ["router"]
 
@@ -85,13 +87,14 @@ async def upload(request: Request) -> Any:
         text = raw.decode("latin-1")
     model: PassModel = request.app.state.model
     try:
-        system, warnings = await run_budgeted(
+        packed, warnings = await run_budgeted(
             request, "upload", parse_cost(len(raw)), parse_job, None, text, name, model_ref(model)
         )
     except (FisFormatError, SystemError_) as exc:
         return JSONResponse({"detail": str(exc), "line": getattr(exc, "line", None)}, status_code=400)
     except ModelError as exc:
         return JSONResponse({"detail": f"{name}: {exc}", "line": None}, status_code=400)
+    system = await run_in_threadpool(unpack_system, packed)  # Python-level: the loop keeps running
     source = f"uploaded: {name}"
     size = system_bytes(system, len(raw))
     try:
