@@ -331,7 +331,9 @@ class WorkerPool:
             else:
                 self._replace(w)  # timed out, cancelled, failed: the process goes
         if kind == "error":
-            raise value  # the job's own exception (a bad receiver, say): the worker stays
+            if isinstance(value, ValueError):
+                raise value  # the job's own refusal (a bad receiver, say): the worker stays
+            raise WorkerError(f"the request failed in its worker ({type(value).__name__}: {value})")
         return value
 
     async def _exchange(
