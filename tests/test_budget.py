@@ -287,13 +287,13 @@ def test_health_answers_while_a_worker_is_busy_and_sigterm_stops_the_server() ->
         t.start()
         time.sleep(1.0)  # the plan is in the worker now (about 7 s of work)
         times = []
-        for _ in range(10):
+        for path in ["/api/health", "/static/style.css", "/"] * 4:
             start = time.perf_counter()
-            with urllib.request.urlopen(base + "/api/health", timeout=5) as r:
+            with urllib.request.urlopen(base + path, timeout=5) as r:
                 assert r.status == 200
             times.append(time.perf_counter() - start)
         assert not outcome  # the plan was still running all along
-        print(f"/api/health while a worker is busy: max {max(times) * 1e3:.1f} ms")
+        print(f"/api/health and static files while a worker is busy: max {max(times) * 1e3:.1f} ms")
         assert max(times) < 1.0
         start = time.perf_counter()
         proc.send_signal(signal.SIGTERM)

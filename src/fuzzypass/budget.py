@@ -134,6 +134,8 @@ class Limits:
             value = getattr(self, name)
             if not lo <= value <= hi:
                 raise ValueError(f"{name}: {value:g} is not in [{lo:g}, {hi:g}]")
+        if self.in_process > self.max_cost:
+            raise ValueError(f"in_process: {self.in_process:g} is over max_cost ({self.max_cost:g})")
 
     def describe(self) -> str:
         """The limits in words (what ``/docs`` says).
@@ -166,7 +168,7 @@ class Limits:
         """Raise :class:`BudgetError` when ``cost`` is over ``max_cost``.
 
         Example:
-            >>> Limits(max_cost=100).check("plan", 1000)  # doctest: +ELLIPSIS
+            >>> Limits(in_process=10, max_cost=100).check("plan", 1000)  # doctest: +ELLIPSIS
             Traceback (most recent call last):
                 ...
             fuzzypass.budget.BudgetError: plan: this request would cost about 1e+03 units ...

@@ -8,9 +8,14 @@ while every worker is busy. A job that passes the time limit gets
 replaced, so no CPU keeps burning for it; the same happens when the client
 goes away or the request is cancelled (the server shutting down).
 
-A fuzzy system goes to a worker once, pickled, under a token; the worker keeps
-the last few it was sent, so the next job with the same system sends only the
-token.
+A fuzzy system goes to a worker once, packed (:func:`pack_system`: its rules
+as one array), under a token; the worker keeps the last few it was sent, so
+the next job with the same system sends only the token.
+
+Workers are forked from a ``forkserver`` (Linux) that has imported the jobs
+once. As with any ``multiprocessing`` start method other than ``fork``, a
+worker imports the main module of the server: a script that serves the app
+keeps its start-up under ``if __name__ == "__main__":``.
 
 Example:
     >>> import asyncio
