@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import gc
 import multiprocessing
 import os
 import pickle
@@ -37,7 +38,7 @@ import threading
 import time
 import weakref
 from collections import OrderedDict
-from collections.abc import Awaitable, Callable
+from collections.abc import Awaitable, Callable, Iterator
 from multiprocessing.connection import Connection
 from typing import Any
 
@@ -120,8 +121,38 @@ def _number(v: float) -> float:
     return int(v) if v.is_integer() else v
 
 
+_GC_LOCK = threading.Lock()
+_GC_HOLDS = 0
+
+
+@contextlib.contextmanager
+def _no_gc() -> Iterator[None]:
+    """No cyclic garbage collection meanwhile (nested and thread-safe).
+
+    Building many rule objects triggers full collections, each of which holds the GIL (and
+    so the event loop) for as long as it takes to walk the whole heap.
+    """
+    global _GC_HOLDS
+    with _GC_LOCK:
+        _GC_HOLDS += 1
+        if _GC_HOLDS == 1:
+            gc.disable()
+    try:
+        yield
+    finally:
+        with _GC_LOCK:
+            _GC_HOLDS -= 1
+            if _GC_HOLDS == 0:
+                gc.enable()
+
+
 def unpack_system(packed: Packed) -> FuzzySystem:
     """The system that :func:`pack_system` packed (equal to it, rule for rule)."""
+    with _no_gc():
+        return _unpack(packed)
+
+
+def _unpack(packed: Packed) -> FuzzySystem:
     base, table = packed
     n_in, n_out = base.n_inputs, base.n_outputs
     rules = tuple(
