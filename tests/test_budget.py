@@ -125,7 +125,8 @@ def test_expensive_plan_is_stopped_at_the_time_limit_and_its_worker_replaced() -
     app = create_app(limits=Limits(time_limit=1.0, workers=1))
     with TestClient(app) as client:
         r = client.post("/api/system/upload?name=h.fis", content=hostile_fis().encode())
-        assert r.status_code == 200  # parsed in the worker (a large upload)
+        assert r.status_code == 200
+        app.state.workers.start()  # begun by the lifespan: wait until the worker is there
         before = app.state.workers.pids
         start = time.perf_counter()
         r = client.post("/api/plan", json={"scenario": scene()})  # ~7 s of work

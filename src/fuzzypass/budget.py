@@ -11,7 +11,7 @@ machine (see :data:`NS_PER_UNIT`).
 
 :class:`Limits` holds the documented limits: work up to ``in_process`` units
 runs where it is asked for (the paper's system on an 11 v 11 scene and its
-default grade map stay there, ~2e6 and ~2.4e7 units), work up to ``max_cost`` units runs in a worker
+default grade map stay there, ~1.7e6 and ~2.5e7 units), work up to ``max_cost`` units runs in a worker
 process with a time limit, and work over ``max_cost`` is refused before it
 starts (:class:`BudgetError`, naming the estimate and the limit).
 
@@ -94,8 +94,8 @@ class Limits:
     Attributes:
         in_process: Work up to this many units runs where it is asked for (no
             worker, no time limit: it is bounded by this). The default keeps
-            the paper's system on an 11 v 11 scene (a plan: ~1.6e6 units, a
-            120 x 80 grade map: ~2.4e7) in-process.
+            the paper's system on an 11 v 11 scene (a plan: ~1.7e6 units, a
+            120 x 80 grade map: ~2.5e7) in-process.
         max_cost: Work over this many units is refused up front (a 4xx).
             About 20 s of one core by default.
         time_limit: Seconds a worker job may run; then the worker is killed
@@ -114,7 +114,7 @@ class Limits:
         ValueError: workers: 0 is not in [1, 64]
     """
 
-    in_process: int = 30_000_000
+    in_process: int = 40_000_000
     max_cost: int = 2_000_000_000
     time_limit: float = 10.0
     workers: int = 2
@@ -142,7 +142,7 @@ class Limits:
 
         Example:
             >>> print(Limits().describe())  # doctest: +ELLIPSIS
-            Work budget: requests estimated up to 3e+07 cost units run in the server; up to 2e+09 ...
+            Work budget: requests estimated up to 4e+07 cost units run in the server; up to 2e+09 ...
         """
         return (
             f"Work budget: requests estimated up to {self.in_process:.0e} cost units run in the server; "
@@ -180,7 +180,7 @@ class Limits:
 def row_cost(system: FuzzySystem, compat: str = "matlab", points: int | None = None) -> int:
     """Units of evaluating ``system`` on one input row (the engine's work per row).
 
-    Memberships (one per input set), firing strengths (rules x inputs), and per
+    Memberships (one per input set), firing strengths (2 x rules x inputs), and per
     output: a Mamdani output with ``max`` aggregation merges rules with the same
     consequent (groups x largest group, then samples x groups), other
     aggregations build one curve per rule (rules x samples); a Sugeno output
@@ -195,7 +195,8 @@ def row_cost(system: FuzzySystem, compat: str = "matlab", points: int | None = N
     c = COMPAT_MODES.get(compat, COMPAT_MODES["matlab"])
     p = c.points if points is None else int(points)
     n_rules = len(system.rules)
-    units = sum(len(v.terms) for v in system.inputs) + n_rules * system.n_inputs
+    # the firing strengths gather one membership per rule and input (fancy indexing: 2 units each)
+    units = sum(len(v.terms) for v in system.inputs) + 2 * n_rules * system.n_inputs
     for o, var in enumerate(system.outputs):
         if system.type == "mamdani":
             if system.agg_method == "max":

@@ -140,10 +140,12 @@ def serve(
 ) -> None:  # pragma: no cover - runs forever
     """Run the server (blocking); the arguments are :func:`create_app`'s.
 
-    On SIGTERM or Ctrl-C the server waits at most one second for running
+    On SIGTERM or Ctrl-C the server waits at most half a second for running
     requests (expensive ones run in worker processes, which are then killed).
     """
     import uvicorn
 
     app = create_app(model, system, source, limits=limits)
-    uvicorn.run(app, host=host, port=port, log_level="warning", timeout_graceful_shutdown=1)
+    config = uvicorn.Config(app, host=host, port=port, log_level="warning")
+    config.timeout_graceful_shutdown = 0.5  # type: ignore[assignment]  # (typed int; a float works)
+    uvicorn.Server(config).run()

@@ -22,7 +22,7 @@ from fuzzypass.model import PASS_MODELS, PassModel, get_model
 from fuzzypass.planner import evaluate_pass, grade_map, plan
 from fuzzypass.util import finite_or_none
 from fuzzypass.web.schemas import explanation_json, plan_json
-from fuzzypass.web.workers import Packed, pack_system
+from fuzzypass.web.workers import Packed, no_gc, pack_system
 from fuzzypass.world import Scenario
 
 __all__ = ["grade_map_job", "model_ref", "parse_job", "pass_job", "plan_job"]
@@ -111,6 +111,7 @@ def parse_job(
     """
     del system
     m = get_model(model)
-    parsed = loads(text, source=name)
+    with no_gc():  # in a thread of the server, full collections would stall its event loop
+        parsed = loads(text, source=name)
     m.check(parsed)
     return pack_system(parsed), m.warnings(parsed)

@@ -53,6 +53,7 @@ __all__ = [
     "WorkerError",
     "WorkerPool",
     "WorkerTimeout",
+    "no_gc",
     "pack_system",
     "rule_count",
     "unpack_system",
@@ -62,6 +63,8 @@ __all__ = [
 SYSTEMS_PER_WORKER = 4
 #: Messages bigger than this are sent from a thread (a pipe holds about 64 KB).
 _INLINE_SEND = 32 << 10
+#: Longest wait for the first workers to start (s).
+_START_TIMEOUT = 60.0
 #: How often a waiting request checks whether its client is still there (s).
 _POLL = 0.25
 
@@ -126,8 +129,14 @@ _GC_HOLDS = 0
 
 
 @contextlib.contextmanager
-def _no_gc() -> Iterator[None]:
+def no_gc() -> Iterator[None]:
     """No cyclic garbage collection meanwhile (nested and thread-safe).
+
+    Example:
+        >>> import gc
+        >>> with no_gc():
+        ...     gc.isenabled()
+        False
 
     Building many rule objects triggers full collections, each of which holds the GIL (and
     so the event loop) for as long as it takes to walk the whole heap.
@@ -148,7 +157,7 @@ def _no_gc() -> Iterator[None]:
 
 def unpack_system(packed: Packed) -> FuzzySystem:
     """The system that :func:`pack_system` packed (equal to it, rule for rule)."""
-    with _no_gc():
+    with no_gc():
         return _unpack(packed)
 
 
@@ -255,6 +264,7 @@ class WorkerPool:
         self._all: list[_Worker] = []
         self._started = False
         self._closed = threading.Event()
+        self._ready = threading.Event()
         self._tokens: dict[int, tuple[weakref.ref[FuzzySystem], int]] = {}
         self._next_token = 1
         weakref.finalize(self, _kill_all, self._all)
@@ -270,14 +280,17 @@ class WorkerPool:
             if self._started or self._closed.is_set():
                 return
             self._started = True
-        for _ in range(self.size):  # outside the lock: the first fork waits for the forkserver
-            w = _Worker(self._ctx)
-            with self._lock:
-                if self._closed.is_set():
-                    w.kill()
-                    return
-                self._all.append(w)
-                self._idle.append(w)
+        try:
+            for _ in range(self.size):  # outside the lock: the first fork waits for the forkserver
+                w = _Worker(self._ctx)
+                with self._lock:
+                    if self._closed.is_set():
+                        w.kill()
+                        return
+                    self._all.append(w)
+                    self._idle.append(w)
+        finally:
+            self._ready.set()
 
     def _token(self, system: FuzzySystem) -> int:
         with self._lock:
@@ -294,10 +307,16 @@ class WorkerPool:
     def start(self) -> None:
         """Start the workers now (else the first job does); blocks until they are forked."""
         self._start()
+        self._ready.wait(_START_TIMEOUT)
 
     async def _acquire(self) -> _Worker:
         if not self._started:
             await anyio.to_thread.run_sync(self._start)  # the first start imports the jobs: ~1 s
+        started = time.monotonic()
+        while not self._ready.is_set():  # started elsewhere (the lifespan): the wait is not the job's
+            if time.monotonic() - started > _START_TIMEOUT:
+                raise WorkerError("the worker processes did not start")
+            await asyncio.sleep(0.01)
         deadline = time.monotonic() + self.time_limit
         while True:
             with self._lock:
