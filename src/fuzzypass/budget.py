@@ -31,6 +31,7 @@ Example:
 
 from __future__ import annotations
 
+import weakref
 from collections import Counter
 from dataclasses import dataclass
 from typing import ClassVar, Literal
@@ -192,6 +193,23 @@ def row_cost(system: FuzzySystem, compat: str = "matlab", points: int | None = N
         >>> row_cost(paper) < row_cost(paper.with_(agg_method="sum"))
         True
     """
+    key = (id(system), compat, points)
+    hit = _ROW_COSTS.get(key)
+    if hit is not None and hit[0]() is system:
+        return hit[1]
+    units = _row_cost(system, compat, points)
+    if len(_ROW_COSTS) > 256:
+        for k in [k for k, v in _ROW_COSTS.items() if v[0]() is None]:
+            _ROW_COSTS.pop(k, None)
+    _ROW_COSTS[key] = (weakref.ref(system), units)
+    return units
+
+
+# Row costs by system identity (a route estimates on the event loop: once per system).
+_ROW_COSTS: dict[tuple[int, str, int | None], tuple[weakref.ref[FuzzySystem], int]] = {}
+
+
+def _row_cost(system: FuzzySystem, compat: str, points: int | None) -> int:
     c = COMPAT_MODES.get(compat, COMPAT_MODES["matlab"])
     p = c.points if points is None else int(points)
     n_rules = len(system.rules)

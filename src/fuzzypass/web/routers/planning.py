@@ -1,5 +1,9 @@
 """Planning routes: the model, random scenes, plans, single passes, grade maps and simulated kicks.
 
+Plans, passes and grade maps are estimated first (:mod:`fuzzypass.budget`) and run by
+:func:`run_budgeted`: in a thread when cheap, in a worker process with the time limit when
+not, refused with a 422 when over the maximum cost.
+
 Example:
     >>> sorted(r.path for r in router.routes)[:3]
     ['/api/grade_map', '/api/health', '/api/model']
