@@ -418,8 +418,8 @@ class WorkerPool:
             else:
                 w.conn.send_bytes(msg)
             await self._wait_readable(w, deadline, disconnected)
-            try:
-                data = w.conn.recv_bytes()
+            try:  # in a thread: a large answer arrives as fast as the worker is scheduled to write it
+                data = await anyio.to_thread.run_sync(w.conn.recv_bytes)
             except (EOFError, OSError):
                 raise WorkerError("the worker process stopped unexpectedly") from None
             if len(data) > _INLINE_SEND:
