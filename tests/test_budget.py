@@ -145,6 +145,30 @@ def test_expensive_plan_is_stopped_at_the_time_limit_and_its_worker_replaced() -
         assert r.status_code == 200
 
 
+def test_many_expensive_requests_at_once_all_end_in_bounded_time() -> None:
+    app = create_app(limits=Limits(time_limit=1.0, workers=1))
+    with TestClient(app) as client:
+        assert client.post("/api/system/upload?name=h.fis", content=hostile_fis().encode()).status_code == 200
+        app.state.workers.start()
+        answers: list[int] = []
+
+        def one() -> None:
+            answers.append(client.post("/api/plan", json={"scenario": scene()}).status_code)
+
+        threads = [threading.Thread(target=one) for _ in range(4)]
+        start = time.perf_counter()
+        for t in threads:
+            t.start()
+        time.sleep(0.3)
+        assert client.get("/api/health").status_code == 200 and len(answers) == 0
+        for t in threads:
+            t.join(10)
+        took = time.perf_counter() - start
+        # each one either waits at most a time limit for the worker or runs at most one
+        assert answers == [503] * 4 and took < 6.0
+        assert len(app.state.workers.pids) == 1
+
+
 def test_worker_answers_equal_in_process_answers_and_job_errors_keep_the_worker() -> None:
     app = create_app(limits=Limits(in_process=0, workers=1))  # everything goes to the worker
     here = TestClient(create_app())
