@@ -16,7 +16,9 @@ Example:
 from __future__ import annotations
 
 import secrets
-from collections.abc import Iterable
+import threading
+from collections.abc import AsyncIterator, Iterable
+from contextlib import asynccontextmanager
 from typing import Any
 
 from fastapi import FastAPI, Request
@@ -25,6 +27,7 @@ from fastapi.responses import JSONResponse
 from fastapi.staticfiles import StaticFiles
 from swagger_ui_bundle import swagger_ui_path
 
+from fuzzypass.budget import BudgetError, Limits
 from fuzzypass.fuzzy import FuzzySystem, load_system
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.web.middleware import (
@@ -37,6 +40,7 @@ from fuzzypass.web.middleware import (
 )
 from fuzzypass.web.routers import pages, planning, systems
 from fuzzypass.web.sessions import MAX_SESSIONS, Sessions
+from fuzzypass.web.workers import WorkerError, WorkerPool
 from fuzzypass.world import ScenarioError
 
 __all__ = ["COOKIE", "MAX_BODY", "MAX_SESSIONS", "create_app", "serve"]
@@ -47,6 +51,8 @@ def create_app(
     system: FuzzySystem | None = None,
     source: str | None = None,
     allowed_hosts: Iterable[str] | None = None,
+    *,
+    limits: Limits | None = None,
 ) -> FastAPI:
     """Build the application (one per server; sessions live in it).
 
@@ -56,6 +62,9 @@ def create_app(
         source: What the page calls that system (its file name, say).
         allowed_hosts: ``Host`` names answered besides ``localhost``, ``127.0.0.1``, ``[::1]``
             and the address a connection came in on (``"*"``: any); other names get 400.
+        limits: The work budget (:class:`~fuzzypass.budget.Limits`; its defaults when ``None``).
+            Its worker processes start on the first expensive request and stop
+            with the app's lifespan.
 
     Raises:
         ModelError: The system does not fit the model.
@@ -64,15 +73,27 @@ def create_app(
     if system is None:
         system, source = load_system(m.default_system), m.default_system
     m.check(system)
+    limits = Limits() if limits is None else limits
+    workers = WorkerPool(limits.workers, limits.time_limit)
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        threading.Thread(target=workers.start, daemon=True).start()  # warm, off the event loop
+        yield
+        workers.close()
+
     app = FastAPI(
         title="fuzzypass simulator",
-        description="Plan, grade and simulate passes with the paper's fuzzy system.",
+        description="Plan, grade and simulate passes with the paper's fuzzy system.\n\n" + limits.describe(),
         version="0.1.0",
         docs_url=None,  # served by the pages router from packaged assets
         redoc_url=None,
+        lifespan=lifespan,
     )
     app.state.model = m
-    app.state.sessions = Sessions((source or system.name, system))
+    app.state.limits = limits
+    app.state.workers = workers
+    app.state.sessions = Sessions((source or system.name, system), max_bytes=limits.upload_memory)
 
     @app.exception_handler(RequestValidationError)
     async def bad_request(request: Request, exc: RequestValidationError) -> JSONResponse:
@@ -87,6 +108,14 @@ def create_app(
     @app.exception_handler(ScenarioError)
     async def bad_scene(request: Request, exc: ScenarioError) -> JSONResponse:
         return JSONResponse({"detail": str(exc), "field": exc.path}, status_code=422)
+
+    @app.exception_handler(BudgetError)
+    async def over_budget(request: Request, exc: BudgetError) -> JSONResponse:
+        return JSONResponse({"detail": str(exc), "cost": exc.cost, "limit": exc.limit}, status_code=422)
+
+    @app.exception_handler(WorkerError)
+    async def stopped(request: Request, exc: WorkerError) -> JSONResponse:
+        return JSONResponse({"detail": str(exc)}, status_code=503)
 
     @app.exception_handler(ValueError)
     async def bad_value(request: Request, exc: ValueError) -> JSONResponse:
@@ -120,8 +149,19 @@ def serve(
     model: PassModel | str | None = None,
     system: FuzzySystem | None = None,
     source: str | None = None,
+    limits: Limits | None = None,
+    allowed_hosts: Iterable[str] | None = None,
 ) -> None:  # pragma: no cover - runs forever
-    """Run the server (blocking); the arguments are :func:`create_app`'s."""
+    """Run the server (blocking); the arguments are :func:`create_app`'s.
+
+    The bound ``host`` is always an allowed ``Host`` name, besides ``allowed_hosts``.
+
+    On SIGTERM or Ctrl-C the server waits at most half a second for running
+    requests (expensive ones run in worker processes, which are then killed).
+    """
     import uvicorn
 
-    uvicorn.run(create_app(model, system, source), host=host, port=port, log_level="warning")
+    app = create_app(model, system, source, [host, *(allowed_hosts or ())], limits=limits)
+    config = uvicorn.Config(app, host=host, port=port, log_level="warning")
+    config.timeout_graceful_shutdown = 0.5  # type: ignore[assignment]  # (typed int; a float works)
+    uvicorn.Server(config).run()

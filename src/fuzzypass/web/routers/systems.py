@@ -14,7 +14,9 @@ from urllib.parse import quote
 
 from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse, PlainTextResponse
+from starlette.concurrency import run_in_threadpool
 
+from fuzzypass.budget import parse_cost, system_bytes
 from fuzzypass.fuzzy import (
     BUILTIN_SYSTEMS,
     FisFormatError,
@@ -22,10 +24,12 @@ from fuzzypass.fuzzy import (
     SystemError_,
     dumps,
     load_system,
-    loads,
 )
 from fuzzypass.model import ModelError, PassModel
+from fuzzypass.web.jobs import model_ref, parse_job
+from fuzzypass.web.routers.planning import run_budgeted
 from fuzzypass.web.schemas import ChooseRequest, system_json
+from fuzzypass.web.workers import unpack_system
 
 __all__ = ["attachment", "router"]
 
@@ -71,7 +75,13 @@ def choose(body: ChooseRequest, request: Request) -> Any:
 
 @router.post("/upload")
 async def upload(request: Request) -> Any:
-    """Plan with an uploaded ``.fis`` in this session (400 with the parser's line when it is broken)."""
+    """Plan with an uploaded ``.fis`` in this session (400 with the parser's line when it is broken).
+
+    The text is parsed off the event loop (in a thread, or in a worker process with the time
+    limit when it is large). The answer is a summary (name, variables, rule count,
+    warnings); ``GET /api/system`` has the whole system. A system too large for the upload
+    memory budget gets a 413.
+    """
     raw = await request.body()
     name = request.query_params.get("name", "upload.fis")[:200]
     try:
@@ -80,14 +90,30 @@ async def upload(request: Request) -> Any:
         text = raw.decode("latin-1")
     model: PassModel = request.app.state.model
     try:
-        system = loads(text, source=name)
-        model.check(system)
+        packed, warnings = await run_budgeted(
+            request, "upload", parse_cost(len(raw)), parse_job, None, text, name, model_ref(model)
+        )
     except (FisFormatError, SystemError_) as exc:
         return JSONResponse({"detail": str(exc), "line": getattr(exc, "line", None)}, status_code=400)
     except ModelError as exc:
         return JSONResponse({"detail": f"{name}: {exc}", "line": None}, status_code=400)
-    request.app.state.sessions.set(request.state.sid, f"uploaded: {name}", system)
-    return _body(request, system, f"uploaded: {name}")
+    system = await run_in_threadpool(unpack_system, packed)  # Python-level: the loop keeps running
+    source = f"uploaded: {name}"
+    size = system_bytes(system, len(raw))
+    try:
+        request.app.state.sessions.set(request.state.sid, source, system, size)
+    except ValueError as exc:
+        return JSONResponse({"detail": f"{name}: {exc}", "line": None}, status_code=413)
+    return {
+        "source": source,
+        "name": system.name,
+        "type": system.type,
+        "inputs": [v.name for v in system.inputs],
+        "outputs": [v.name for v in system.outputs],
+        "rules": len(system.rules),
+        "memory": size,
+        "warnings": warnings,
+    }
 
 
 @router.get("/download")
