@@ -39,6 +39,7 @@ from fuzzypass.web.middleware import (
     SessionCookie,
 )
 from fuzzypass.web.routers import pages, planning, systems
+from fuzzypass.web.scheduler import Scheduler
 from fuzzypass.web.sessions import MAX_SESSIONS, Sessions
 from fuzzypass.web.workers import WorkerError, WorkerPool
 from fuzzypass.world import ScenarioError
@@ -93,6 +94,7 @@ def create_app(
     app.state.model = m
     app.state.limits = limits
     app.state.workers = workers
+    app.state.scheduler = Scheduler()  # in-process work: one per core, cheapest first
     app.state.sessions = Sessions((source or system.name, system), max_bytes=limits.upload_memory)
 
     @app.exception_handler(RequestValidationError)

@@ -17,7 +17,6 @@ from typing import Any
 
 from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse
-from starlette.concurrency import run_in_threadpool
 
 from fuzzypass.budget import BudgetError, Limits, grade_map_cost, pass_cost, plan_cost, simulate_cost
 from fuzzypass.fuzzy import FuzzySystem
@@ -25,6 +24,7 @@ from fuzzypass.model import PassModel
 from fuzzypass.simulate import simulate_pass
 from fuzzypass.util import fresh_seed
 from fuzzypass.web.jobs import grade_map_job, model_ref, pass_job, plan_job
+from fuzzypass.web.scheduler import Scheduler
 from fuzzypass.web.schemas import (
     GradeMapRequest,
     PassRequest,
@@ -58,15 +58,17 @@ async def run_budgeted(
     """Run ``job(system, *args)`` within the app's :class:`~fuzzypass.budget.Limits`.
 
     Over ``max_cost``: refused (:class:`~fuzzypass.budget.BudgetError`, a 422) before any work.
-    Up to ``in_process``: in a thread of this process. Between: in a worker process with
-    the time limit (a 503 past it, and the worker is killed).
+    Up to ``in_process``: in a thread of this process, as many at a time as there are cores
+    (:class:`~fuzzypass.web.scheduler.Scheduler`, cheapest first with ageing). Between: in a
+    worker process with the time limit (a 503 past it, and the worker is killed).
     """
     limits = _limits(request)
     where = limits.where(cost)
     if where == "refused":
         raise BudgetError(what, cost, limits.max_cost)
     if where == "in-process":
-        return await run_in_threadpool(job, system, *args)
+        scheduler: Scheduler = request.app.state.scheduler
+        return await scheduler.run(cost, job, system, *args)
     pool: WorkerPool = request.app.state.workers
     return await pool.run(job, system, *args, disconnected=request.is_disconnected)
 
@@ -147,22 +149,24 @@ async def grade_map_route(body: GradeMapRequest, request: Request) -> JSONRespon
     return _timed_json(out, "grade_map", start)
 
 
-@router.post("/simulate")
-def simulate_route(body: SimulateRequest, request: Request) -> dict[str, Any]:
-    """Send the ball: one kick (a fresh seed, returned, when none is given; no fuzzy system: cheap)."""
-    scene = scenario_of(body.scenario)
-    _limits(request).check("simulate", simulate_cost(scene))
-    seed = body.seed if body.seed is not None else fresh_seed()
+def _simulate(body: SimulateRequest, scene: Any, seed: int, model: PassModel) -> dict[str, Any]:
     result = simulate_pass(
-        scene,
-        body.receiver,
-        body.pass_point,
-        seed,
-        kick_sigma_deg=body.kick_sigma_deg,
-        model=_model(request),
+        scene, body.receiver, body.pass_point, seed, kick_sigma_deg=body.kick_sigma_deg, model=model
     )
     out = result.to_dict()
     out["speeds"] = {"ball": scene.speeds.ball, "robot": scene.speeds.robot}
+    return out
+
+
+@router.post("/simulate")
+async def simulate_route(body: SimulateRequest, request: Request) -> dict[str, Any]:
+    """Send the ball: one kick (a fresh seed, returned, when none is given; no fuzzy system: cheap)."""
+    scene = scenario_of(body.scenario)
+    cost = simulate_cost(scene)
+    _limits(request).check("simulate", cost)
+    seed = body.seed if body.seed is not None else fresh_seed()
+    scheduler: Scheduler = request.app.state.scheduler
+    out: dict[str, Any] = await scheduler.run(cost, _simulate, body, scene, seed, _model(request))
     return out
 
 
