@@ -1558,6 +1558,13 @@ def test_docs_run_under_their_content_security_policy(page: Page, server: Server
     page.page.wait_for_selector("#swagger-ui .swagger-ui")  # rendered by the inline start-up script
     page.page.wait_for_load_state("networkidle")
     assert page.page.evaluate("window.cspViolations") == []
+    # the API is listed (the packaged Swagger UI cannot read OpenAPI 3.1: it gets the 3.0 form)
+    page.page.wait_for_selector("#swagger-ui .opblock-summary-path", timeout=10_000)
+    paths = page.page.locator("#swagger-ui .opblock-summary-path").all_inner_texts()
+    assert "/api/plan" in [p.strip().replace("\u200b", "") for p in paths]
+    assert "Unable to render" not in page.page.inner_text("#swagger-ui")
+    # and the limits are stated there
+    assert "units" in page.page.inner_text("#swagger-ui .info")
     assert page.errors == []
 
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 import asyncio
 import base64
 import hashlib
+import json
 import re
 from pathlib import Path
 from typing import Any
@@ -326,3 +327,13 @@ def test_library_kick_error_minus_zero_and_negative() -> None:
         Situation.draw(batch, system, kicks=4, rng=1, kick_sigma_deg=-1.0)
     with pytest.raises(ValueError, match="kick_sigma_deg"):
         Situation.draw(batch, system, kicks=4, rng=1, kick_sigma_deg=float("nan"))
+
+
+def test_docs_get_an_openapi_30_description_the_packaged_ui_reads(client: TestClient) -> None:
+    ref = client.get("/openapi.json").json()
+    doc = client.get("/openapi-3.0.json").json()
+    assert ref["openapi"].startswith("3.1") and doc["openapi"] == "3.0.3"
+    text = json.dumps(doc)
+    assert '"type": "null"' not in text and "prefixItems" not in text
+    assert set(doc["paths"]) == set(ref["paths"])
+    assert "/openapi-3.0.json" in client.get("/docs").text

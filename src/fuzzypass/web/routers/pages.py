@@ -2,18 +2,19 @@
 
 Example:
     >>> [r.path for r in router.routes]
-    ['/', '/docs']
+    ['/', '/docs', '/openapi-3.0.json']
 """
 
 from __future__ import annotations
 
 from importlib import resources
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Request
 from fastapi.openapi.docs import get_swagger_ui_html
-from fastapi.responses import HTMLResponse
+from fastapi.responses import HTMLResponse, JSONResponse
 
 from fuzzypass.web.middleware import csp_with_inline_scripts
+from fuzzypass.web.openapi import as_openapi_30
 
 __all__ = ["router", "static_dir"]
 
@@ -37,9 +38,11 @@ def docs() -> HTMLResponse:
     """Swagger UI from packaged assets (FastAPI's default pulls them from a CDN).
 
     Its policy allows its one start-up script by hash (see :func:`csp_with_inline_scripts`).
+    The packaged Swagger UI reads OpenAPI 3.0, so it is given ``/openapi-3.0.json``; the
+    reference description stays ``/openapi.json`` (3.1).
     """
     page = get_swagger_ui_html(
-        openapi_url="/openapi.json",
+        openapi_url="/openapi-3.0.json",
         title="fuzzypass simulator API",
         swagger_js_url="/docs-assets/swagger-ui-bundle.js",
         swagger_css_url="/docs-assets/swagger-ui.css",
@@ -47,3 +50,9 @@ def docs() -> HTMLResponse:
     )
     page.headers["content-security-policy"] = csp_with_inline_scripts(bytes(page.body).decode("utf-8"))
     return page
+
+
+@router.get("/openapi-3.0.json")
+def openapi_30(request: Request) -> JSONResponse:
+    """The API description of ``/openapi.json`` in OpenAPI 3.0 form (what ``/docs`` reads)."""
+    return JSONResponse(as_openapi_30(request.app.openapi()))
