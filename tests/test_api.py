@@ -7,6 +7,7 @@ import re
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 
@@ -279,3 +280,31 @@ def test_item12_plan_says_how_long_the_server_computed(client: TestClient) -> No
     assert name == "plan" and 0.0 < float(dur) < 10_000.0
     r = client.post("/api/grade_map", json={"scenario": scene(), "nx": 10, "ny": 8})
     assert r.headers["server-timing"].startswith("grade_map;dur=")
+
+
+def test_a_large_system_gets_bounded_answers_that_say_how_many_rules_there_are() -> None:
+    from fuzzypass.web.schemas import MAX_RULES_SHOWN
+
+    c = TestClient(create_app())
+    paper = c.get("/api/system/download").text
+    head, _, rules = paper.partition("[Rules]\n")
+    lines = [ln for ln in rules.splitlines() if ln.strip()]
+    many = (lines * (3 * MAX_RULES_SHOWN // len(lines) + 1))[: 3 * MAX_RULES_SHOWN]
+    text = (
+        head.replace(f"NumRules={len(lines)}", f"NumRules={len(many)}") + "[Rules]\n" + "\n".join(many) + "\n"
+    )
+    assert c.post("/api/system/upload?name=many.fis", content=text).status_code == 200
+    s = c.get("/api/system").json()
+    assert s["rules_total"] == len(many) and len(s["rules"]) == MAX_RULES_SHOWN
+    scene = c.post("/api/random", json={"seed": 1}).json()["scenario"]
+    mate = next(p["id"] for p in scene["team"] if p["id"] != scene["possessor"])
+    e = c.post("/api/pass", json={"scenario": scene, "receiver": mate}).json()["explain"]
+    assert e["rules_total"] == len(many) and len(e["rules"]) == MAX_RULES_SHOWN
+    assert [r["index"] for r in e["rules"]] == sorted(r["index"] for r in e["rules"])
+    # the rules that fire most: their strengths are the top of all the system's strengths
+    from fuzzypass.fuzzy import explain, loads
+
+    every = explain(loads(text), np.array(e["inputs"])).firing
+    top = np.sort(np.asarray(every, dtype=float))[::-1][:MAX_RULES_SHOWN]
+    assert np.allclose(sorted((r["firing"] for r in e["rules"]), reverse=True), top)
+    assert top[0] > 0

@@ -556,6 +556,26 @@ def test_broken_fis_upload_keeps_the_system(page: Page, server: Server) -> None:
     assert pg.inner_text("#fis-error") == ""
 
 
+def test_a_large_uploaded_system_says_how_many_rules_are_not_listed(page: Page, server: Server) -> None:
+    pg = page.open(seeded_scene(server))
+    paper = (Path(__file__).parents[1] / "src" / "fuzzypass" / "data" / "pass.fis").read_text()
+    head, _, rules = paper.partition("[Rules]\n")
+    lines = [ln for ln in rules.splitlines() if ln.strip()]
+    many = (lines * 50)[:2000]
+    text = head.replace(f"NumRules={len(lines)}", "NumRules=2000") + "[Rules]\n" + "\n".join(many) + "\n"
+    pg.set_input_files(
+        "#fis-upload", files=[{"name": "many.fis", "mimeType": "text/plain", "buffer": text.encode()}]
+    )
+    wait_for(pg, "document.querySelector('#system-source').textContent.startsWith('uploaded: many.fis')")
+    more = pg.locator("#fuzzy-system li[data-more]")
+    assert more.get_attribute("data-more") == "1500"
+    assert "1,500 more rules" in more.inner_text()
+    page.idle()
+    wait_for(pg, "document.querySelector('#rv-rules tr.more') !== null")
+    assert pg.get_attribute("#rv-rules tr.more", "data-more") == "1500"
+    assert page.errors == []
+
+
 def test_overlays_toggle(page: Page, server: Server) -> None:
     pg = page.open(seeded_scene(server, seed=9))
     assert pg.get_attribute("#layer-passes", "visibility") == "visible"

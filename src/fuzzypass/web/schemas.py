@@ -15,7 +15,7 @@ from pydantic import AfterValidator, BaseModel, ConfigDict, Field, StrictInt
 from fuzzypass.fuzzy import BUILTIN_SYSTEMS, Explanation, FuzzySystem
 from fuzzypass.model import PAPER
 from fuzzypass.planner import Plan
-from fuzzypass.util import finite_or_none, rounded_or_none
+from fuzzypass.util import FloatArray, IndexArray, finite_or_none, rounded_or_none
 from fuzzypass.world import (
     CUSTOM_MAX_PLAYERS,
     DEFAULT_PRESET,
@@ -142,10 +142,36 @@ def plan_json(p: Plan) -> dict[str, Any]:
     return body
 
 
+#: The most rules an answer lists (the system panel and the Rule Viewer); the answer says how
+#: many there are. A large uploaded system then costs a bounded answer, not megabytes.
+MAX_RULES_SHOWN = 500
+
+
+def shown_rules(firing: FloatArray | None, n: int, limit: int = MAX_RULES_SHOWN) -> IndexArray:
+    """The indices of the rules an answer lists, in order.
+
+    All of them, or the ``limit`` that fire most (ties: the lower index) when there are more.
+
+    Example:
+        >>> shown_rules(None, 3).tolist(), shown_rules(np.array([0.1, 0.9, 0.0, 0.5]), 4, 2).tolist()
+        ([0, 1, 2], [1, 3])
+    """
+    if n <= limit:
+        return np.arange(n)
+    if firing is None:
+        return np.arange(limit)
+    strongest = np.argsort(-np.asarray(firing, dtype=float), kind="stable")[:limit]
+    return np.sort(strongest)
+
+
 def explanation_json(system: FuzzySystem, e: Explanation) -> dict[str, Any]:
-    """What the Rule Viewer draws (the paper's Fig. 19)."""
+    """What the Rule Viewer draws (the paper's Fig. 19).
+
+    At most :data:`MAX_RULES_SHOWN` rules, the ones that fire most, with ``rules_total``.
+    """
     rules = []
-    for r, rule in enumerate(system.rules):
+    for r in shown_rules(e.firing, len(system.rules)).tolist():
+        rule = system.rules[r]
         rules.append(
             {
                 "index": r + 1,
@@ -160,6 +186,7 @@ def explanation_json(system: FuzzySystem, e: Explanation) -> dict[str, Any]:
         "inputs": [float(v) for v in e.inputs],
         "degrees": [rounded_or_none(d) for d in e.degrees],
         "rules": rules,
+        "rules_total": len(system.rules),
         "samples": [rounded_or_none(s) for s in e.samples],
         "aggregated": [rounded_or_none(a) for a in e.aggregated],
         "outputs": [finite_or_none(v) for v in e.outputs],
@@ -168,7 +195,10 @@ def explanation_json(system: FuzzySystem, e: Explanation) -> dict[str, Any]:
 
 
 def system_json(system: FuzzySystem, source: str, points: int = 121) -> dict[str, Any]:
-    """The current fuzzy system: variables with sampled membership curves, rules in words."""
+    """The current fuzzy system: variables with sampled membership curves, rules in words.
+
+    The rules are the first :data:`MAX_RULES_SHOWN`, with ``rules_total``.
+    """
     from fuzzypass.fuzzy import MEMBERSHIP_KINDS
 
     def variables(vs: tuple[Any, ...]) -> list[dict[str, Any]]:
@@ -203,5 +233,6 @@ def system_json(system: FuzzySystem, source: str, points: int = 121) -> dict[str
         },
         "inputs": variables(system.inputs),
         "outputs": variables(system.outputs),
-        "rules": [r.describe(system) for r in system.rules],
+        "rules": [system.rules[i].describe(system) for i in shown_rules(None, len(system.rules)).tolist()],
+        "rules_total": len(system.rules),
     }

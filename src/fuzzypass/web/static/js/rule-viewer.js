@@ -95,6 +95,12 @@ export function renderRuleViewer(els, { explain: e, system: sys, model, planPoin
     tr.appendChild(el("td", {}, termName(out, r.consequent[k]) || "·"));
     rows.appendChild(tr);
   }
+  const hidden = (x.rules_total ?? x.rules.length) - x.rules.length;
+  if (hidden > 0) {
+    const tr = el("tr", { class: "more", "data-more": hidden });
+    tr.appendChild(el("td", { colspan: String(sys.inputs.length + 3) }, `${x.rules.length} rules that fire most shown of ${x.rules_total.toLocaleString("en")}`));
+    rows.appendChild(tr);
+  }
   els.rules.tBodies[0].replaceChildren(rows);
   const y = x.outputs[k];
   els.output.replaceChildren(

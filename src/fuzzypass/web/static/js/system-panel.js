@@ -40,6 +40,8 @@ export function renderSystemPanel(els, system, model) {
   }
   els.plots.replaceChildren(plots);
   els.rules.replaceChildren(...s.rules.map((r) => el("li", {}, r)));
+  const more = (s.rules_total ?? s.rules.length) - s.rules.length;
+  if (more > 0) els.rules.appendChild(el("li", { class: "muted", "data-more": more }, `… and ${more.toLocaleString("en")} more rules (download the .fis to see them all)`));
   renderWarnings(els, s.warnings);
 }
 
