@@ -21,7 +21,7 @@ import threading
 import time
 import urllib.error
 import urllib.request
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -89,6 +89,20 @@ def wait_for(pg: Any, expression: str, arg: Any = None, timeout: float = 30000, 
 # ---------------------------------------------------------------- server, browser, page
 
 
+def wait_healthy(url: str, seconds: float, alive: Callable[[], bool] = lambda: True) -> None:
+    """Wait until ``url`` answers ``/api/health`` (re-raise the last error after ``seconds``, or once not ``alive``)."""
+    deadline = time.monotonic() + seconds
+    while True:
+        try:
+            with urllib.request.urlopen(f"{url}/api/health", timeout=1) as r:
+                if json.load(r)["status"] == "ok":
+                    return
+        except OSError:
+            if time.monotonic() > deadline or not alive():
+                raise
+            time.sleep(0.05)
+
+
 class Server:
     """The real app on 127.0.0.1 in a background thread."""
 
@@ -103,16 +117,7 @@ class Server:
 
     def start(self) -> None:
         self.thread.start()
-        deadline = time.monotonic() + 15
-        while True:
-            try:
-                with urllib.request.urlopen(f"{self.url}/api/health", timeout=1) as r:
-                    if json.load(r)["status"] == "ok":
-                        return
-            except OSError:
-                if time.monotonic() > deadline:
-                    raise
-                time.sleep(0.05)
+        wait_healthy(self.url, 15)
 
     def stop(self) -> None:
         self.server.should_exit = True
@@ -151,17 +156,12 @@ class ServerProcess(Server):
             str(self.port),
         ]
         self.proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        deadline = time.monotonic() + 30
-        while True:
-            try:
-                with urllib.request.urlopen(f"{self.url}/api/health", timeout=1) as r:
-                    if json.load(r)["status"] == "ok":
-                        return
-            except OSError:
-                if time.monotonic() > deadline or self.proc.poll() is not None:
-                    self.stop()
-                    raise
-                time.sleep(0.1)
+        proc = self.proc
+        try:
+            wait_healthy(self.url, 30, alive=lambda: proc.poll() is None)
+        except OSError:
+            self.stop()
+            raise
 
     def stop(self) -> None:
         if self.proc is not None:
