@@ -32,6 +32,7 @@ from fuzzypass.fuzzy import dumps as dumps_fis
 from fuzzypass.fuzzy import load as load_fis
 from fuzzypass.fuzzy import loads as loads_fis
 from fuzzypass.model import PAPER, PASS_MODELS, ModelError, PassInput, PassModel, get_model
+from fuzzypass.physics import PHYSICS, BallModel, PaperPhysics, RealisticPhysics, RobotModel, get_physics
 from fuzzypass.planner import (
     Decision,
     GradeMap,
@@ -66,7 +67,9 @@ __all__ = [
     "FIELD_PRESETS",
     "PAPER",
     "PASS_MODELS",
+    "PHYSICS",
     "POLICIES",
+    "BallModel",
     "Decision",
     "EvaluationReport",
     "Explanation",
@@ -77,6 +80,7 @@ __all__ = [
     "Inference",
     "KickOutcomes",
     "ModelError",
+    "PaperPhysics",
     "PassEvaluation",
     "PassInput",
     "PassModel",
@@ -86,6 +90,8 @@ __all__ = [
     "Policy",
     "PolicyStats",
     "Preset",
+    "RealisticPhysics",
+    "RobotModel",
     "Rule",
     "Scenario",
     "ScenarioError",
@@ -106,6 +112,7 @@ __all__ = [
     "evaluate_policies",
     "explain",
     "get_model",
+    "get_physics",
     "grade_map",
     "infer",
     "load_fis",

@@ -32,7 +32,7 @@ import dataclasses
 import json
 import math
 from collections.abc import Sequence
-from typing import Any, Literal, TypeAlias
+from typing import TYPE_CHECKING, Any, Literal, TypeAlias
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -58,6 +58,9 @@ from fuzzypass.world.validation import (
     prefixed,
     show,
 )
+
+if TYPE_CHECKING:  # fuzzypass.physics imports fuzzypass.world: read it at run time inside functions
+    from fuzzypass.physics import Physics
 
 __all__ = ["Scenario", "SceneBatch", "Side"]
 
@@ -130,6 +133,9 @@ class Scenario:
         preset: Name of the field preset, or ``None`` for a custom field
             (then at most :data:`CUSTOM_MAX_PLAYERS` per side).
         robot_radius: Robot radius in metres (not part of the file format).
+        physics: The pass physics the file asks for (its ``"physics"`` object,
+            see :mod:`fuzzypass.physics`), or ``None`` when it names none (the
+            paper's; such a file is written without the key).
 
     Example:
         >>> s = Scenario(field=Field(9, 6, 1), team_ids=[1, 2], team_xy=[[0, 0], [1, 1]],
@@ -151,9 +157,11 @@ class Scenario:
     speeds: Speeds = Speeds()  # noqa: RUF009 - frozen, shared safely
     preset: str | None = None
     robot_radius: float = ROBOT_RADIUS
+    physics: Physics | None = None
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
+        _check_physics(self.physics)
         if not isinstance(self.field, Field):
             raise ScenarioError("field", f"expected a Field, got {self.field!r}")
         if not isinstance(self.speeds, Speeds):
@@ -194,6 +202,7 @@ class Scenario:
             self.possessor,
             self.preset,
             self.robot_radius,
+            self.physics,
         )
 
     def __eq__(self, other: object) -> bool:
@@ -285,7 +294,9 @@ class Scenario:
         The object has ``team``, ``opponents`` (lists of ``{"id", "x", "y"}``)
         and ``possessor``; ``field`` (a preset name or ``{"length", "width",
         "goal_width"}``, default ``"paper"``) and ``speeds`` (``{"ball",
-        "robot"}``, each defaulting to :class:`Speeds`') are optional. Unknown
+        "robot"}``, each defaulting to :class:`Speeds`') and ``physics``
+        (``{"model": "paper"}`` or ``{"model": "realistic", ...}``, see
+        :func:`fuzzypass.physics.physics_from_dict`) are optional. Unknown
         keys are errors.
 
         Raises:
@@ -302,7 +313,7 @@ class Scenario:
             obj,
             "scenario",
             required=("team", "opponents", "possessor"),
-            optional=("field", "speeds"),
+            optional=("field", "speeds", "physics"),
         )
         preset: str | None
         if "field" not in top:
@@ -318,6 +329,11 @@ class Scenario:
         if "speeds" in top:
             spec = json_object(top["speeds"], "speeds", optional=("ball", "robot"))
             speeds = prefixed("speeds", lambda: Speeds(**spec))
+        physics = None
+        if "physics" in top:
+            from fuzzypass.physics import physics_from_dict
+
+            physics = physics_from_dict(top["physics"], "physics")
         team_ids, team_xy = _players(top["team"], "team")
         opp_ids, opp_xy = _players(top["opponents"], "opponents")
         if isinstance(top["possessor"], bool) or not isinstance(top["possessor"], int):
@@ -331,27 +347,38 @@ class Scenario:
             opponent_xy=np.array(opp_xy, dtype=np.float64),
             possessor=top["possessor"],
             preset=preset,
+            physics=physics,
         )
 
     def to_dict(self) -> dict[str, Any]:
-        """The scenario file as plain Python objects (``speeds`` always written).
+        """The scenario file as plain Python objects (``speeds`` always written, ``physics`` if set).
 
         Example:
             >>> from fuzzypass.world import random_scenario
             >>> random_scenario(0, "ssl-b", players=2).to_dict()["field"]
             'ssl-b'
         """
-        return {
+        out: dict[str, Any] = {
             "field": self.preset if self.preset is not None else self.field.to_dict(),
             "speeds": self.speeds.to_dict(),
-            "team": _rows(self.team_ids, self.team_xy),
-            "opponents": _rows(self.opponent_ids, self.opponent_xy),
-            "possessor": self.possessor,
         }
+        if self.physics is not None:
+            out["physics"] = self.physics.to_dict()
+        out["team"] = _rows(self.team_ids, self.team_xy)
+        out["opponents"] = _rows(self.opponent_ids, self.opponent_xy)
+        out["possessor"] = self.possessor
+        return out
 
     def to_json(self, indent: int | None = 2) -> str:
         """The scenario file; ``Scenario.from_json(s.to_json()) == s``."""
         return json.dumps(self.to_dict(), indent=indent, allow_nan=False)
+
+
+def _check_physics(physics: object) -> None:
+    from fuzzypass.physics import PaperPhysics, RealisticPhysics
+
+    if physics is not None and not isinstance(physics, PaperPhysics | RealisticPhysics):
+        raise ScenarioError("physics", f"expected a physics model or None, got {physics!r}")
 
 
 def _players(obj: object, side: str) -> tuple[list[int], list[list[float]]]:
@@ -389,6 +416,7 @@ class SceneBatch:
         opponent_ids: (S, m) the opponents' ids.
         opponent_xy: (S, m, 2) opponents (NaN rows: absent).
         possessor: (S,) id of each scene's ball holder, one of its ``team_ids``.
+        physics: The physics of every scene (:attr:`Scenario.physics`), ``None`` if they name none.
 
     Example:
         >>> s = Scenario.from_json('''{"team": [{"id": 4, "x": 0, "y": 0},
@@ -408,9 +436,11 @@ class SceneBatch:
     opponent_ids: IntArray
     opponent_xy: FloatArray
     possessor: IntArray
+    physics: Physics | None = None
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
+        _check_physics(self.physics)
         team_xy = np.asarray(self.team_xy, dtype=np.float64)
         opp_xy = np.asarray(self.opponent_xy, dtype=np.float64)
         if team_xy.ndim != 3 or team_xy.shape[2] != 2:
@@ -435,10 +465,10 @@ class SceneBatch:
 
     @classmethod
     def of(cls, scenarios: Sequence[Scenario]) -> SceneBatch:
-        """Stack scenes that share a field, speeds and team sizes.
+        """Stack scenes that share a field, speeds, physics and team sizes.
 
         Raises:
-            ValueError: For no scenes, or scenes that differ in field, speeds or sizes.
+            ValueError: For no scenes, or scenes that differ in field, speeds, physics or sizes.
         """
         if not scenarios:
             raise ValueError("a batch needs at least one scene")
@@ -446,6 +476,8 @@ class SceneBatch:
         for i, s in enumerate(scenarios):
             if (s.field, s.speeds, s.preset) != (first.field, first.speeds, first.preset):
                 raise ValueError(f"scene {i}: field or speeds differ from scene 0")
+            if s.physics != first.physics:
+                raise ValueError(f"scene {i}: physics differ from scene 0")
             if s.team_ids.shape != first.team_ids.shape or s.opponent_ids.shape != first.opponent_ids.shape:
                 raise ValueError(f"scene {i}: team sizes differ from scene 0")
         return cls(
@@ -457,6 +489,7 @@ class SceneBatch:
             opponent_ids=np.stack([s.opponent_ids for s in scenarios]),
             opponent_xy=np.stack([s.opponent_xy for s in scenarios]),
             possessor=np.array([s.possessor for s in scenarios], dtype=np.int64),
+            physics=first.physics,
         )
 
     @classmethod
@@ -482,6 +515,7 @@ class SceneBatch:
         set_(batch, "opponent_ids", scenario.opponent_ids[None])
         set_(batch, "opponent_xy", scenario.opponent_xy.reshape(1, -1, 2))
         set_(batch, "possessor", np.array([scenario.possessor], dtype=np.int64))
+        set_(batch, "physics", scenario.physics)
         return batch
 
     def __len__(self) -> int:
@@ -536,4 +570,5 @@ class SceneBatch:
             opponent_xy=self.opponent_xy[i][present],
             possessor=int(self.possessor[i]),
             preset=self.preset,
+            physics=self.physics,
         )
