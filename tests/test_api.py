@@ -308,3 +308,55 @@ def test_a_large_system_gets_bounded_answers_that_say_how_many_rules_there_are()
     top = np.sort(np.asarray(every, dtype=float))[::-1][:MAX_RULES_SHOWN]
     assert np.allclose(sorted((r["firing"] for r in e["rules"]), reverse=True), top)
     assert top[0] > 0
+
+
+@pytest.mark.parametrize(
+    ("physics", "field", "answer"),
+    [
+        (
+            {"model": "realistic", "ball": {"acc_roll": 0}},
+            "scenario.physics.ball.acc_roll",
+            "must be negative",
+        ),
+        (
+            {"model": "realistic", "ball": {"k_switch": 0}},
+            "scenario.physics.ball.k_switch",
+            "must be in (0, 1]",
+        ),
+        ({"model": "realistic", "robot": {"v_max": -2}}, "scenario.physics.robot.v_max", "must be positive"),
+        (
+            {"model": "realistic", "v_receive": 7},
+            "scenario.physics.v_receive",
+            "faster than the fastest kick",
+        ),
+        (
+            {"model": "realistic", "delay_receiver": -1},
+            "scenario.physics.delay_receiver",
+            "must not be negative",
+        ),
+        ({"model": "paper", "k_switch": 1}, "scenario.physics.k_switch", "unknown key"),
+        ({"v_receive": 2}, "scenario.physics.model", "missing"),
+    ],
+)
+def test_plan_422_names_the_bad_physics_field(
+    client: TestClient, physics: dict[str, Any], field: str, answer: str
+) -> None:
+    for path in ("/api/plan", "/api/scenario/validate"):
+        r = client.post(path, json={"scenario": {**scene(), "physics": physics}})
+        assert r.status_code == 422, r.text
+        assert r.json()["field"] == field and answer in r.json()["detail"]
+
+
+def test_plan_of_a_scene_with_physics_nan_is_422_naming_the_field(client: TestClient) -> None:
+    text = json.dumps({"scenario": {**scene(), "physics": {"model": "realistic", "v_kick_max": 1234.5}}})
+    r = client.post(
+        "/api/plan", content=text.replace("1234.5", "NaN"), headers={"content-type": "application/json"}
+    )
+    assert r.status_code == 422, r.text
+    assert r.json()["field"] == "scenario.physics.v_kick_max" and "not a finite number" in r.json()["detail"]
+
+
+def test_plan_accepts_a_scene_with_a_physics_object(client: TestClient) -> None:
+    sc = {**scene(), "physics": {"model": "realistic", "delay_opponent": 0.1}}
+    assert client.post("/api/plan", json={"scenario": sc}).status_code == 200
+    assert client.post("/api/scenario/validate", json={"scenario": sc}).status_code == 200

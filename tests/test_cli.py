@@ -422,3 +422,35 @@ def test_item10_6_fis_eval_errors_name_the_line_across_chunks(monkeypatch: pytes
     assert code == 2 and err == "fuzzypass: error: <stdin>, line 2: line is longer than 100 characters\n"
     code, out, _ = run("fis", "eval", "paper", "-", stdin="11 3 2 3\n" * 30 + "11 3 2 3")  # no final newline
     assert code == 0 and out.count("\n") == 31
+
+
+@pytest.mark.parametrize(
+    ("physics", "message"),
+    [
+        ({"model": "realistic", "ball": {"acc_slide": 3.0}}, "physics.ball.acc_slide: 3.0 must be negative"),
+        ({"model": "realistic", "ball": {"k_switch": 1.5}}, "physics.ball.k_switch: 1.5 must be in (0, 1]"),
+        ({"model": "realistic", "robot": {"a_max": 0}}, "physics.robot.a_max: 0.0 must be positive"),
+        ({"model": "realistic", "v_receive": 9}, "physics.v_receive: 9.0 is faster than the fastest kick"),
+        ({"model": "realistic", "delay_opponent": -0.2}, "physics.delay_opponent: -0.2 must not be negative"),
+        ({"model": "realistic", "spin": 1}, "physics.spin: unknown key"),
+        ({"model": "rolling"}, 'physics.model: unknown model "rolling"'),
+    ],
+)
+def test_plan_names_the_bad_physics_field_and_exits_2(
+    tmp_path: Path, physics: dict[str, object], message: str
+) -> None:
+    obj = fuzzypass.random_scenario(5).to_dict()
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({**obj, "physics": physics}))
+    code, out, err = run("plan", str(bad))
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert f"bad.json: {message}" in err
+
+
+def test_plan_reads_a_scene_with_a_physics_object(tmp_path: Path) -> None:
+    obj = fuzzypass.random_scenario(5).to_dict()
+    good = tmp_path / "good.json"
+    good.write_text(json.dumps({**obj, "physics": {"model": "realistic", "robot": {"v_max": 3}}}))
+    code, out, err = run("plan", "--json", str(good))
+    assert code == 0 and err == "" and len(out.splitlines()) == 1

@@ -30,23 +30,29 @@ def stepped_ball(
 ) -> tuple[list[float], list[float], list[float]]:
     """Explicit time stepping of the two-phase ball: times, distances and speeds every ``every`` steps.
 
-    The deceleration is chosen from the state (sliding while faster than k_switch * v0), the speed
-    never goes below 0, and the position advances by the step's mean speed.
+    The deceleration is chosen from the state (sliding while faster than k_switch * v0); the step
+    that crosses the switch speed or zero is split there (event location), and the position
+    advances by each part's mean speed.
     """
     switch = ball.k_switch * v0
-    x, v, n = 0.0, v0, 0
+    x, v, t, n = 0.0, v0, 0.0, 0
     ts, xs, vs = [0.0], [0.0], [v0]
     while v > 0.0:
-        a = ball.acc_slide if v > switch else ball.acc_roll
-        v_new = max(v + a * dt, 0.0)
-        x += 0.5 * (v + v_new) * dt
-        v = v_new
+        left = dt
+        while left > 0.0 and v > 0.0:
+            sliding = v > switch
+            a = ball.acc_slide if sliding else ball.acc_roll
+            floor = switch if sliding else 0.0
+            h = min(left, (floor - v) / a)  # up to the event, if it comes within the step
+            v_new = floor if h < left else v + a * h
+            x += 0.5 * (v + v_new) * h
+            v, left, t = v_new, left - h, t + h
         n += 1
         if n % every == 0:
-            ts.append(n * dt)
+            ts.append(t)
             xs.append(x)
             vs.append(v)
-    ts.append(n * dt)
+    ts.append(t)
     xs.append(x)
     vs.append(v)
     return ts, xs, vs
@@ -63,14 +69,15 @@ def stepped_ball(
 )
 def test_ball_closed_form_matches_time_stepping_at_1e5_s(ball: BallModel, v0: float) -> None:
     ts, xs, vs = (np.array(a) for a in stepped_ball(ball, v0, dt=1e-5, every=2000))
-    assert np.abs(ball.distance(v0, ts) - xs).max() < 1e-4
-    assert np.abs(ball.speed(v0, ts) - vs).max() < 1e-4
-    assert abs(float(ball.reach(v0)) - xs[-1]) < 1e-4
-    assert abs(float(ball.stop_time(v0)) - ts[-1]) < 1e-4
-    # time_to inverts the stepped trajectory where the ball still moves (there time = distance / speed)
+    assert np.abs(ball.distance(v0, ts) - xs).max() < 1e-6
+    assert np.abs(ball.speed(v0, ts) - vs).max() < 1e-6
+    assert abs(float(ball.reach(v0)) - xs[-1]) < 1e-6
+    assert abs(float(ball.stop_time(v0)) - ts[-1]) < 1e-6
+    # time_to and speed_at invert the stepped trajectory where the ball still moves (a time error is
+    # a distance error over the speed)
     moving = vs > 0.05
-    assert np.abs(ball.time_to(v0, xs[moving]) - ts[moving]).max() < 1e-4 / 0.05
-    assert np.abs(ball.speed_at(v0, xs[moving]) - vs[moving]).max() < 1e-3
+    assert np.abs(ball.time_to(v0, xs[moving]) - ts[moving]).max() < 1e-6
+    assert np.abs(ball.speed_at(v0, xs[moving]) - vs[moving]).max() < 1e-6
 
 
 ball_models = st.builds(
