@@ -442,3 +442,16 @@ def test_physics_is_exported_from_the_package() -> None:
     assert fuzzypass.RobotModel is RobotModel
     assert fuzzypass.PHYSICS is PHYSICS
     assert fuzzypass.get_physics is get_physics
+
+
+@given(st.lists(st.floats(0.0, 40.0), min_size=1, max_size=20))
+def test_kick_is_kick_speed_ball_time_and_speed_at_in_one(d: list[float]) -> None:
+    p = RealisticPhysics(v_receive=2.0, ball=BallModel(acc_roll=-0.5))
+    k = p.kick(d)
+    v0, ok = p.kick_speed(d)
+    np.testing.assert_array_equal(k.speed, v0)
+    np.testing.assert_array_equal(k.ok, ok)
+    np.testing.assert_array_equal(k.time, p.ball_time(d, v0))
+    np.testing.assert_allclose(k.receive_speed, p.ball.speed_at(v0, d), atol=1e-9)
+    assert (k.receive_speed <= p.v_receive).all()
+    assert np.isinf(k.time[~k.ok]).all() and (k.receive_speed[~k.ok] == 0).all()

@@ -1,4 +1,4 @@
-"""Pass physics: how fast the ball and the robots get somewhere (issue 11).
+"""Pass physics: how fast the ball and the robots get somewhere.
 
 Two models, chosen per call:
 
@@ -31,7 +31,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Mapping
 from types import MappingProxyType
-from typing import Any, ClassVar, TypeAlias
+from typing import Any, ClassVar, NamedTuple, TypeAlias
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -43,6 +43,7 @@ from fuzzypass.world.validation import ScenarioError, json_object, number, posit
 __all__ = [
     "PHYSICS",
     "BallModel",
+    "Kick",
     "PaperPhysics",
     "Physics",
     "RealisticPhysics",
@@ -201,16 +202,38 @@ class BallModel:
         return out
 
     def _arrival(self, v0: FloatArray, d: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """Speed and time at distance ``d`` (no care for ``d <= 0`` or ``d > reach``), and reach."""
-        v1, t1, d1 = self._switch(v0)
-        reach = d1 - v1 * v1 / (2.0 * self.acc_roll)
+        """Time and speed at distance ``d`` (no care for ``d <= 0`` or ``d > reach``), and the reach."""
+        k, a1, a2 = self.k_switch, self.acc_slide, self.acc_roll
+        c1 = (k * k - 1.0) / (2.0 * a1)  # switch distance over v0^2
+        v0sq = v0 * v0
+        d1 = c1 * v0sq
+        reach = (c1 - k * k / (2.0 * a2)) * v0sq
         sliding = d <= d1
-        v2 = np.where(sliding, v0 * v0 + 2.0 * self.acc_slide * d, v1 * v1 + 2.0 * self.acc_roll * (d - d1))
+        dd = d + d
+        # speed^2 at d: v0^2 + 2 a1 d sliding; (k v0)^2 + 2 a2 (d - d1) = c2 v0^2 + 2 a2 d rolling
+        v2 = np.where(sliding, v0sq + a1 * dd, (k * k - 2.0 * a2 * c1) * v0sq + a2 * dd)
         v_end = np.sqrt(np.maximum(v2, 0.0))
         with np.errstate(divide="ignore", invalid="ignore"):
             # uniform deceleration over a stretch: time = 2 * length / (start speed + end speed)
-            t = np.where(sliding, 2.0 * d / (v0 + v_end), t1 + 2.0 * (d - d1) / (v1 + v_end))
-        return v_end, t, reach
+            t = np.where(
+                sliding, dd / (v0 + v_end), ((k - 1.0) / a1) * v0 + 2.0 * (d - d1) / (k * v0 + v_end)
+            )
+        return t, v_end, reach
+
+    def arrival(self, v0: ArrayLike, d: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """:meth:`time_to` and :meth:`speed_at` at once (cheaper than both), s and m/s.
+
+        Example:
+            >>> t, v = BallModel(-3.0, -0.5, 0.5).arrival(6.0, [0.0, 4.5, 13.5, 14.0])
+            >>> t.tolist(), v.tolist()
+            ([0.0, 1.0, 7.0, inf], [6.0, 3.0, 0.0, 0.0])
+        """
+        v0a, da = _f(v0), _f(d)
+        t, v_end, reach = self._arrival(v0a, da)
+        start = da <= 0.0
+        time: FloatArray = np.where(start, 0.0, np.where(da > reach, np.inf, t))
+        speed: FloatArray = np.where(da >= reach, 0.0, np.where(start, v0a, v_end))
+        return time, speed
 
     def time_to(self, v0: ArrayLike, d: ArrayLike) -> FloatArray:
         """First time the ball kicked at ``v0`` has travelled ``d``, s.
@@ -229,8 +252,8 @@ class BallModel:
             >>> BallModel(-3.0, -0.5, 0.5).time_to(6.0, [0.0, 4.5, 7.25, 13.5, 14.0]).tolist()
             [0.0, 1.0, 2.0, 7.0, inf]
         """
-        v0a, da = np.broadcast_arrays(_f(v0), _f(d))
-        _, t, reach = self._arrival(v0a, da)
+        v0a, da = _f(v0), _f(d)
+        t, _, reach = self._arrival(v0a, da)
         out: FloatArray = np.where(da <= 0.0, 0.0, np.where(da > reach, np.inf, t))
         return out
 
@@ -244,8 +267,8 @@ class BallModel:
             >>> BallModel(-3.0, -0.5, 0.5).speed_at(6.0, [0.0, 4.5, 7.25, 13.5, 14.0]).tolist()
             [6.0, 3.0, 2.5, 0.0, 0.0]
         """
-        v0a, da = np.broadcast_arrays(_f(v0), _f(d))
-        v_end, _, reach = self._arrival(v0a, da)
+        v0a, da = _f(v0), _f(d)
+        _, v_end, reach = self._arrival(v0a, da)
         out: FloatArray = np.where(da >= reach, 0.0, np.where(da <= 0.0, v0a, v_end))
         return out
 
@@ -270,15 +293,14 @@ class BallModel:
             >>> ball.kick_speed_for([0.0, 4.5, 7.25, 13.5], [6.0, 3.0, 2.5, 0.0]).tolist()
             [6.0, 6.0, 6.0, 6.0]
         """
-        da, vr = np.broadcast_arrays(_f(d), _f(v_receive))
-        k = self.k_switch
+        da, vr = _f(d), _f(v_receive)
+        k2, a1, a2 = self.k_switch**2, self.acc_slide, self.acc_roll
         vr2 = vr * vr
-        v_slide = np.sqrt(np.maximum(vr2 - 2.0 * self.acc_slide * da, 0.0))
-        v_roll = np.sqrt(
-            np.maximum(vr2 - 2.0 * self.acc_roll * da, 0.0)
-            / (k * k + (1.0 - k * k) * self.acc_roll / self.acc_slide)
-        )
-        out: FloatArray = np.where(da <= 0.0, vr, np.where(k * v_slide <= vr, v_slide, v_roll))
+        dd = da + da
+        # it still slides at d iff k * v0 <= v_r for the sliding v0, i.e. 2 |a1| k^2 d <= (1 - k^2) v_r^2
+        sliding = dd * (-a1 * k2) <= vr2 * (1.0 - k2)
+        v0sq = np.where(sliding, vr2 - a1 * dd, (vr2 - a2 * dd) * (1.0 / (k2 + (1.0 - k2) * a2 / a1)))
+        out: FloatArray = np.where(da <= 0.0, vr, np.sqrt(np.maximum(v0sq, 0.0)))
         return out
 
     def to_dict(self) -> dict[str, float]:
@@ -362,6 +384,25 @@ class RobotModel:
             {'a_max': 3.0, 'v_max': 2.0}
         """
         return {name: getattr(self, name) for name in self.FIELDS}
+
+
+class Kick(NamedTuple):
+    """The kick of a pass under :class:`RealisticPhysics` (:meth:`RealisticPhysics.kick`).
+
+    Every array has the shape of the pass distances.
+
+    Attributes:
+        speed: Kick speed, m/s (the cap where the ball does not get there).
+        ok: Whether the ball gets there at all (else the point is not a candidate).
+        time: The ball's time to the point, s (``inf`` where not ``ok``).
+        receive_speed: The ball's speed there, m/s (``v_receive`` where the kick is not
+            capped, less where it is, 0 where not ``ok``).
+    """
+
+    speed: FloatArray
+    ok: BoolArray
+    time: FloatArray
+    receive_speed: FloatArray
 
 
 @dataclasses.dataclass(frozen=True)
@@ -458,6 +499,25 @@ class RealisticPhysics:
         v0: FloatArray = np.minimum(self.ball.kick_speed_for(da, self.v_receive), self.v_kick_max)
         ok: BoolArray = da <= self.ball.reach(self.v_kick_max)
         return v0, ok
+
+    def kick(self, d: ArrayLike) -> Kick:
+        """The kick for a pass over ``d``: :meth:`kick_speed`, the ball's time there and its speed there.
+
+        Args:
+            d: Pass distances, m, any shape.
+
+        Example:
+            >>> k = RealisticPhysics().kick([0.0, 3.0, 20.0, 30.0])
+            >>> k.speed.round(2).tolist(), k.ok.tolist()
+            ([2.5, 4.38, 6.5, 6.5], [True, True, True, False])
+            >>> k.time.round(2).tolist(), k.receive_speed.round(2).tolist()
+            ([0.0, 0.96, 6.04, inf], [2.5, 2.5, 2.09, 0.0])
+        """
+        da = _f(d)
+        v0, ok = self.kick_speed(da)
+        time, speed = self.ball.arrival(v0, da)
+        receive: FloatArray = np.where(v0 < self.v_kick_max, self.v_receive, speed)
+        return Kick(v0, ok, time, receive)
 
     def ball_time(self, d: ArrayLike, v0: ArrayLike) -> FloatArray:
         """The ball's time to distance ``d`` when kicked at ``v0`` (:meth:`BallModel.time_to`), s."""

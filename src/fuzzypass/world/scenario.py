@@ -375,9 +375,11 @@ class Scenario:
 
 
 def _check_physics(physics: object) -> None:
+    if physics is None:
+        return
     from fuzzypass.physics import PaperPhysics, RealisticPhysics
 
-    if physics is not None and not isinstance(physics, PaperPhysics | RealisticPhysics):
+    if not isinstance(physics, PaperPhysics | RealisticPhysics):
         raise ScenarioError("physics", f"expected a physics model or None, got {physics!r}")
 
 
