@@ -455,3 +455,16 @@ def test_kick_is_kick_speed_ball_time_and_speed_at_in_one(d: list[float]) -> Non
     np.testing.assert_allclose(k.receive_speed, p.ball.speed_at(v0, d), atol=1e-9)
     assert (k.receive_speed <= p.v_receive).all()
     assert np.isinf(k.time[~k.ok]).all() and (k.receive_speed[~k.ok] == 0).all()
+
+
+@given(ball_models, st.floats(0.1, 8.0), st.floats(0.0, 2.0), st.floats(0.0, 30.0), st.floats(0.0, 5.0))
+def test_a_harder_kick_never_arrives_later_or_slower_and_a_longer_pass_never_needs_a_softer_kick(
+    ball: BallModel, v0: float, more: float, d: float, further: float
+) -> None:
+    ulps = 1 + 1e-12  # rounding may differ in the last digits between two nearly equal arguments
+    assert float(ball.time_to(v0 + more, d)) <= float(ball.time_to(v0, d)) * ulps
+    assert float(ball.speed_at(v0 + more, d)) * ulps >= float(ball.speed_at(v0, d))
+    assert float(ball.time_to(v0, d + further)) * ulps >= float(ball.time_to(v0, d))
+    p = RealisticPhysics(ball=ball)
+    (near, far), (ok_near, ok_far) = p.kick_speed([d, d + further])
+    assert far * ulps >= near and (ok_near or not ok_far)

@@ -131,12 +131,17 @@ class BallModel:
         _set(self, "acc_roll", _negative(self.acc_roll, "acc_roll"))
         _set(self, "k_switch", _fraction(self.k_switch, "k_switch"))
 
-    def _switch(self, v0: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """Speed, time and distance at the switch from sliding to rolling."""
-        v1 = self.k_switch * v0
-        t1 = (v1 - v0) / self.acc_slide
-        d1 = (v1 * v1 - v0 * v0) / (2.0 * self.acc_slide)
-        return v1, t1, d1
+    def _coefficients(self) -> tuple[float, float, float]:
+        """Switch time over ``v0``, switch distance and reach over ``v0^2``: one formula for all methods."""
+        k, a1, a2 = self.k_switch, self.acc_slide, self.acc_roll
+        c_d1 = (k * k - 1.0) / (2.0 * a1)
+        return (k - 1.0) / a1, c_d1, c_d1 - k * k / (2.0 * a2)
+
+    def _switch(self, v0: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """Speed, time and distance at the switch from sliding to rolling, and the reach."""
+        c_t1, c_d1, c_reach = self._coefficients()
+        v0sq = v0 * v0
+        return self.k_switch * v0, c_t1 * v0, c_d1 * v0sq, c_reach * v0sq
 
     def stop_time(self, v0: ArrayLike) -> FloatArray:
         """Time at which a ball kicked at ``v0`` stops, s (same shape as ``v0``).
@@ -145,8 +150,8 @@ class BallModel:
             >>> BallModel(-3.0, -0.5, 0.5).stop_time([0.0, 6.0]).tolist()
             [0.0, 7.0]
         """
-        v1, t1, _ = self._switch(_f(v0))
-        out: FloatArray = t1 - v1 / self.acc_roll
+        c_t1, _, _ = self._coefficients()
+        out: FloatArray = (c_t1 - self.k_switch / self.acc_roll) * _f(v0)
         return out
 
     def reach(self, v0: ArrayLike) -> FloatArray:
@@ -156,8 +161,8 @@ class BallModel:
             >>> BallModel(-3.0, -0.5, 0.5).reach([0.0, 6.0]).tolist()
             [0.0, 13.5]
         """
-        v1, _, d1 = self._switch(_f(v0))
-        out: FloatArray = d1 - v1 * v1 / (2.0 * self.acc_roll)
+        v0a = _f(v0)
+        out: FloatArray = self._coefficients()[2] * (v0a * v0a)
         return out
 
     def distance(self, v0: ArrayLike, t: ArrayLike) -> FloatArray:
@@ -175,13 +180,12 @@ class BallModel:
             [0.0, 4.5, 7.25, 13.5]
         """
         v0a = _f(v0)
-        v1, t1, d1 = self._switch(v0a)
-        t_stop = t1 - v1 / self.acc_roll
+        v1, t1, d1, reach = self._switch(v0a)
+        t_stop = self.stop_time(v0a)
         tt = np.minimum(np.maximum(_f(t), 0.0), t_stop)
         slide = v0a * tt + 0.5 * self.acc_slide * tt * tt
         tau = tt - t1
         roll = d1 + v1 * tau + 0.5 * self.acc_roll * tau * tau
-        reach = d1 - v1 * v1 / (2.0 * self.acc_roll)
         out: FloatArray = np.where(tt >= t_stop, reach, np.where(tt <= t1, slide, roll))
         return out
 
@@ -193,21 +197,19 @@ class BallModel:
             [6.0, 3.0, 2.5, 0.0]
         """
         v0a = _f(v0)
-        v1, t1, _ = self._switch(v0a)
+        v1, t1, _, _ = self._switch(v0a)
         tt = np.maximum(_f(t), 0.0)
-        rolling = np.where(
-            tt >= t1 - v1 / self.acc_roll, 0.0, np.maximum(v1 + self.acc_roll * (tt - t1), 0.0)
-        )
+        rolling = np.where(tt >= self.stop_time(v0a), 0.0, np.maximum(v1 + self.acc_roll * (tt - t1), 0.0))
         out: FloatArray = np.where(tt <= t1, v0a + self.acc_slide * tt, rolling)
         return out
 
     def _arrival(self, v0: FloatArray, d: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Time and speed at distance ``d`` (no care for ``d <= 0`` or ``d > reach``), and the reach."""
         k, a1, a2 = self.k_switch, self.acc_slide, self.acc_roll
-        c1 = (k * k - 1.0) / (2.0 * a1)  # switch distance over v0^2
+        c_t1, c1, c_reach = self._coefficients()
         v0sq = v0 * v0
         d1 = c1 * v0sq
-        reach = (c1 - k * k / (2.0 * a2)) * v0sq
+        reach = c_reach * v0sq
         sliding = d <= d1
         dd = d + d
         # speed^2 at d: v0^2 + 2 a1 d sliding; (k v0)^2 + 2 a2 (d - d1) = c2 v0^2 + 2 a2 d rolling
@@ -215,9 +217,7 @@ class BallModel:
         v_end = np.sqrt(np.maximum(v2, 0.0))
         with np.errstate(divide="ignore", invalid="ignore"):
             # uniform deceleration over a stretch: time = 2 * length / (start speed + end speed)
-            t = np.where(
-                sliding, dd / (v0 + v_end), ((k - 1.0) / a1) * v0 + 2.0 * (d - d1) / (k * v0 + v_end)
-            )
+            t = np.where(sliding, dd / (v0 + v_end), c_t1 * v0 + 2.0 * (d - d1) / (k * v0 + v_end))
         return t, v_end, reach
 
     def arrival(self, v0: ArrayLike, d: ArrayLike) -> tuple[FloatArray, FloatArray]:
