@@ -30,7 +30,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from fuzzypass.fuzzy import FuzzySystem, infer
-from fuzzypass.geometry import clip_inputs, pass_inputs, pass_inputs_many
+from fuzzypass.geometry import clip_inputs, goal_distance, pass_inputs, pass_inputs_many
+from fuzzypass.physics import Physics, RealisticPhysics
+from fuzzypass.timing import time_dangers_many
 from fuzzypass.util import FloatArray
 from fuzzypass.world import (
     BALL_RADIUS,
@@ -74,6 +76,9 @@ unclipped inputs (S, ..., n_inputs)."""
 
 SceneFeatures = Callable[[FloatArray, FloatArray, FloatArray, Field, Speeds], FloatArray]
 """The same for one scene: ``a`` (2,), ``c`` (..., 2), ``o`` (m, 2) to (..., n_inputs)."""
+
+PhysicsFeatures = Callable[[FloatArray, FloatArray, FloatArray, Field, Speeds, RealisticPhysics], FloatArray]
+"""A feature function over a batch under realistic physics: :data:`Features` and the physics last."""
 
 
 class ModelError(ValueError):
@@ -123,6 +128,17 @@ def _paper_features(a: FloatArray, c: FloatArray, o: FloatArray, field: Field, s
     return pass_inputs_many(a, c, o, field.goal, speeds.k)
 
 
+def _paper_realistic_features(
+    a: FloatArray, c: FloatArray, o: FloatArray, field: Field, speeds: Speeds, physics: RealisticPhysics
+) -> FloatArray:
+    ac = c - a.reshape(a.shape[0], *([1] * (c.ndim - 2)), 2)
+    out = np.empty((*c.shape[:-1], 4))
+    out[..., 0] = np.sqrt(ac[..., 0] * ac[..., 0] + ac[..., 1] * ac[..., 1])
+    out[..., 1], out[..., 2] = time_dangers_many(a, c, o, physics, speeds)
+    out[..., 3] = goal_distance(c, field.goal)
+    return out
+
+
 def _paper_scene_features(
     a: FloatArray, c: FloatArray, o: FloatArray, field: Field, speeds: Speeds
 ) -> FloatArray:
@@ -141,6 +157,12 @@ class PassModel:
         features: The feature function over a batch of scenes (:data:`Features`).
         scene_features: The same for one scene; derived from ``features`` when
             ``None``. Give it when a one-scene kernel is faster.
+        realistic_features: The feature function under
+            :class:`~fuzzypass.physics.RealisticPhysics` (:data:`PhysicsFeatures`),
+            or ``None`` if the model has none. The paper's physics always uses
+            ``features`` (so its answers stay bit for bit); the physics is a
+            parameter of :meth:`features_many` and :meth:`features_one`, not a
+            second model.
         grade_output: Which output of the system is the grade.
         grade_label: What the grade is called.
         radii: Default candidate rings of the dynamic analysis.
@@ -162,6 +184,7 @@ class PassModel:
     inputs: tuple[PassInput, ...]
     features: Features
     scene_features: SceneFeatures | None = None
+    realistic_features: PhysicsFeatures | None = None
     grade_output: int = 0
     grade_label: str = "grade"
     radii: int = 4
@@ -241,7 +264,13 @@ class PassModel:
         return out + order_warnings(system)
 
     def features_many(
-        self, a: ArrayLike, c: ArrayLike, o: ArrayLike, field: Field, speeds: Speeds
+        self,
+        a: ArrayLike,
+        c: ArrayLike,
+        o: ArrayLike,
+        field: Field,
+        speeds: Speeds,
+        physics: Physics | None = None,
     ) -> FloatArray:
         """Unclipped inputs of passes in many scenes.
 
@@ -251,9 +280,13 @@ class PassModel:
             o: (S, m, 2) opponents (NaN rows: absent).
             field: The field of every scene.
             speeds: The speeds of every scene.
+            physics: The pass physics (the paper's when ``None``).
 
         Returns:
             (S, ..., n_inputs) inputs.
+
+        Raises:
+            ModelError: Realistic physics for a model without :attr:`realistic_features`.
 
         Example:
             >>> a, c, o = np.zeros((1, 2)), np.array([[[3.0, 4.0]]]), np.array([[[1.5, 2.0]]])
@@ -261,12 +294,32 @@ class PassModel:
             array([[[5.        ,        inf, 2.        , 6.02079729]]])
         """
         a_, c_, o_ = _floats(a), _floats(c), _floats(o)
+        realistic = self._realistic(physics)
+        if realistic is not None:
+            assert self.realistic_features is not None
+            return self._shaped(self.realistic_features(a_, c_, o_, field, speeds, realistic), c_.shape[:-1])
         return self._shaped(self.features(a_, c_, o_, field, speeds), c_.shape[:-1])
 
+    def _realistic(self, physics: Physics | None) -> RealisticPhysics | None:
+        """``physics`` if it is realistic (checking that the model has features for it), else ``None``."""
+        if physics is None or physics.name == "paper":
+            return None
+        if self.realistic_features is None or not isinstance(physics, RealisticPhysics):
+            raise ModelError(f"model {self.name!r} has no feature function for {physics.name} physics")
+        return physics
+
     def features_one(
-        self, a: ArrayLike, c: ArrayLike, o: ArrayLike, field: Field, speeds: Speeds
+        self,
+        a: ArrayLike,
+        c: ArrayLike,
+        o: ArrayLike,
+        field: Field,
+        speeds: Speeds,
+        physics: Physics | None = None,
     ) -> FloatArray:
         """Unclipped inputs of passes in one scene: ``a`` (2,), ``c`` (..., 2), ``o`` (m, 2) to (..., n).
+
+        ``physics`` as in :meth:`features_many`.
 
         Example:
             >>> PAPER.features_one([0, 0], [3, 4], [[1.5, 2.0]], Field(15, 10, 1.8), Speeds())
@@ -275,6 +328,10 @@ class PassModel:
         a_ = np.asarray(a, dtype=np.float64)
         c_ = np.asarray(c, dtype=np.float64)
         o_ = np.asarray(o, dtype=np.float64)
+        if self._realistic(physics) is not None:
+            o3 = o_.reshape(1, -1, 2) if o_.size else np.zeros((1, 0, 2))
+            many: FloatArray = self.features_many(a_[None], c_[None], o3, field, speeds, physics)[0]
+            return many
         if self.scene_features is not None:
             out = self.scene_features(a_, c_, o_, field, speeds)
         else:
@@ -377,6 +434,7 @@ PAPER = PassModel(
     ),
     features=_paper_features,
     scene_features=_paper_scene_features,
+    realistic_features=_paper_realistic_features,
 )
 """The paper's pass model: the default of every planner, simulator and page call."""
 

@@ -6,6 +6,12 @@ region it reaches before the ball (dynamic analysis, the Apollonius disk), and
 picks the best. All candidates of all receivers go through one batched
 evaluation of the fuzzy system.
 
+Every entry point takes ``physics=`` (:mod:`fuzzypass.physics`): ``None`` is
+the scene's own (its file's ``"physics"`` object) or else the paper's. Under
+realistic physics the dangers are the time form of :mod:`fuzzypass.timing`,
+the reach region is found by bisection along rays from the receiver, and each
+option carries its kick (speed, ball time, receive speed).
+
 Example:
     >>> import fuzzypass
     >>> scene = fuzzypass.random_scenario(7)
@@ -27,6 +33,8 @@ from numpy.typing import ArrayLike
 from fuzzypass.fuzzy import FuzzySystem, load_system
 from fuzzypass.geometry import apollonius_disk, candidate_points, clip_inputs
 from fuzzypass.model import PassModel, get_model
+from fuzzypass.physics import PaperPhysics, Physics, RealisticPhysics, get_physics
+from fuzzypass.timing import kick_of, reach_candidates, reaches
 from fuzzypass.util import BoolArray, FloatArray, IndexArray, IntArray, finite_or_none
 from fuzzypass.world import Scenario, SceneBatch
 
@@ -52,6 +60,13 @@ def _setup(
     return s, m, m.check(s)
 
 
+def _physics(physics: Physics | str | None, scene: Scenario | SceneBatch) -> Physics:
+    """``physics`` by name or itself; for ``None`` the scene's own (if it names one), else the paper's."""
+    if physics is None:
+        physics = getattr(scene, "physics", None)
+    return get_physics(physics)
+
+
 @dataclass(frozen=True)
 class PassOption:
     """The planner's answer for one receiver.
@@ -63,6 +78,10 @@ class PassOption:
         pass_point: ``(x, y)`` where the ball is played.
         move: How far the receiver moves to reach it, ``|BC|``.
         inputs: The unclipped inputs of the chosen pass point, by the model's input names.
+        kick_speed: The kick speed, m/s (the paper's physics: the constant ball speed).
+        ball_time: The ball's travel time to the pass point, s (the paper's: ``|AC| / v_ball``).
+        receive_speed: The ball's speed on arrival, m/s (the paper's: the ball speed).
+        physics: The name of the physics planned with.
     """
 
     receiver: int
@@ -71,10 +90,18 @@ class PassOption:
     pass_point: tuple[float, float]
     move: float
     inputs: dict[str, float]
+    kick_speed: float = float("nan")
+    ball_time: float = float("nan")
+    receive_speed: float = float("nan")
+    physics: str = "paper"
 
     def to_dict(self) -> dict[str, Any]:
-        """The JSON object of ``pass-model.md`` ("Plan output")."""
-        return {
+        """The JSON object of ``pass-model.md`` ("Plan output").
+
+        The kick (``kick_speed``, ``ball_time``, ``receive_speed``) is written
+        under realistic physics only: the paper-physics JSON stays what it was.
+        """
+        out: dict[str, Any] = {
             "receiver": self.receiver,
             "grade": finite_or_none(self.grade),
             "static_grade": finite_or_none(self.static_grade),
@@ -82,6 +109,11 @@ class PassOption:
             "move": self.move,
             "inputs": {k: finite_or_none(v) for k, v in self.inputs.items()},
         }
+        if self.physics != "paper":
+            out["kick_speed"] = finite_or_none(self.kick_speed)
+            out["ball_time"] = finite_or_none(self.ball_time)
+            out["receive_speed"] = finite_or_none(self.receive_speed)
+        return out
 
 
 @dataclass(frozen=True)
@@ -96,9 +128,13 @@ class Plan:
         candidates: (n, n_cand, 2) every candidate pass point (index 0 is ``B``).
         valid: (n, n_cand) candidates on the field.
         candidate_grades: (n, n_cand) their grades (``-inf`` where not valid).
-        disks: (n, 3) each receiver's Apollonius disk: centre x, centre y, radius.
+        disks: (n, 3) each receiver's Apollonius disk: centre x, centre y, radius (under
+            realistic physics: the mean of the region's edge points and the farthest edge).
         grade_range: The system's grade range ``(low, high)``.
         model: The pass model planned with.
+        physics: The physics planned with.
+        regions: (n, n_a, 2) under realistic physics the edge of each receiver's reach region
+            along the candidate rays; ``None`` under the paper's (the disks are exact).
     """
 
     possessor: int
@@ -111,6 +147,8 @@ class Plan:
     disks: FloatArray = field(repr=False)
     grade_range: tuple[float, float]
     model: PassModel = field(repr=False)
+    physics: Physics = field(default=PaperPhysics(), repr=False)
+    regions: FloatArray | None = field(default=None, repr=False)
 
     @property
     def best(self) -> PassOption:
@@ -139,6 +177,7 @@ def plan(
     *,
     compat: str = "matlab",
     model: PassModel | str | None = None,
+    physics: Physics | str | None = None,
 ) -> Plan:
     """Rate every pass of a scene and pick the best.
 
@@ -152,6 +191,7 @@ def plan(
         angles: Candidates per ring ``n_a`` (the model's default when ``None``).
         compat: Engine conventions (``matlab`` by default).
         model: The pass model (:data:`~fuzzypass.model.PAPER` when ``None``).
+        physics: The pass physics, or its name; ``None``: the scene's own, else the paper's.
 
     Returns:
         The :class:`Plan`.
@@ -167,9 +207,13 @@ def plan(
         >>> p = plan(s)
         >>> p.best.receiver, round(p.best.static_grade, 2), round(p.best.grade, 2)
         (2, 18.0, 18.0)
+        >>> r = plan(s, physics="realistic").best
+        >>> r.receiver, round(r.kick_speed, 2), round(r.ball_time, 2), round(r.receive_speed, 9)
+        (2, 4.82, 1.76, 2.5)
     """
     sys_, m, grade_range = _setup(system, model)
-    d = _decide(SceneBatch.one(scenario), sys_, m, dynamic, radii, angles, compat)
+    ph = _physics(physics, scenario)
+    d = _decide(SceneBatch.one(scenario), sys_, m, dynamic, radii, angles, compat, ph)
     ids = d.receivers[0]
     choice = d.choice[0]
     cand = d.candidates[0]
@@ -179,6 +223,7 @@ def plan(
     id_list, grade, static = ids.tolist(), d.grade[0].tolist(), d.static_grade[0].tolist()
     points, move = cand[rows, choice].tolist(), d.move[0, rows, choice].tolist()
     inputs, names = d.inputs[0, rows, choice].tolist(), m.input_names
+    kick, ball_time, receive = d.kick_speed[0].tolist(), d.ball_time[0].tolist(), d.receive_speed[0].tolist()
     options = tuple(
         PassOption(
             receiver=id_list[i],
@@ -187,6 +232,10 @@ def plan(
             pass_point=(points[i][0], points[i][1]),
             move=move[i],
             inputs=dict(zip(names, inputs[i], strict=True)),
+            kick_speed=kick[i],
+            ball_time=ball_time[i],
+            receive_speed=receive[i],
+            physics=ph.name,
         )
         for i in order
     )
@@ -201,6 +250,8 @@ def plan(
         disks=d.disks[0],
         grade_range=grade_range,
         model=m,
+        physics=ph,
+        regions=None if d.regions is None else d.regions[0],
     )
 
 
@@ -220,7 +271,12 @@ class Decision:
         grade: (S, n) dynamic grade (of the chosen candidate).
         static_grade: (S, n) grade of the pass to the receiver's spot.
         best: (S,) index of the best receiver (highest grade, ties: first index).
-        disks: (S, n, 3) Apollonius disks: centre x, centre y, radius.
+        disks: (S, n, 3) Apollonius disks: centre x, centre y, radius (realistic physics: see
+            :attr:`Plan.disks`).
+        kick_speed: (S, n) the kick speed of each receiver's chosen pass, m/s.
+        ball_time: (S, n) its ball travel time, s.
+        receive_speed: (S, n) its speed on arrival, m/s.
+        regions: (S, n, n_a, 2) the reach regions' edge points (realistic physics), else ``None``.
     """
 
     receivers: IntArray
@@ -235,6 +291,10 @@ class Decision:
     static_grade: FloatArray
     best: IndexArray
     disks: FloatArray
+    kick_speed: FloatArray
+    ball_time: FloatArray
+    receive_speed: FloatArray
+    regions: FloatArray | None = None
 
     def pass_points(self) -> FloatArray:
         """(S, n, 2) each receiver's chosen pass point."""
@@ -257,6 +317,7 @@ def decide(
     radii: int | None = None,
     angles: int | None = None,
     compat: str = "matlab",
+    physics: Physics | str | None = None,
 ) -> Decision:
     """The planner over many scenes of the same shape at once (what :func:`plan` runs).
 
@@ -271,6 +332,7 @@ def decide(
         radii: Candidate rings (the model's default when ``None``).
         angles: Candidates per ring (the model's default when ``None``).
         compat: Engine conventions.
+        physics: The pass physics, or its name; ``None``: the batch's own, else the paper's.
 
     Returns:
         The :class:`Decision` arrays.
@@ -283,7 +345,7 @@ def decide(
         True
     """
     sys_, m, _ = _setup(system, model)
-    return _decide(scenes, sys_, m, dynamic, radii, angles, compat)
+    return _decide(scenes, sys_, m, dynamic, radii, angles, compat, _physics(physics, scenes))
 
 
 def _decide(
@@ -294,6 +356,7 @@ def _decide(
     radii: int | None,
     angles: int | None,
     compat: str,
+    ph: Physics,
 ) -> Decision:
     radii = m.radii if radii is None else radii
     angles = m.angles if angles is None else angles
@@ -309,14 +372,19 @@ def _decide(
     ids = scenes.team_ids[rows[:, None], index]
     b_ = scenes.team_xy[rows[:, None], index]
     n_s, n = b_.shape[:2]
-    if dynamic:
+    regions: FloatArray | None = None
+    if dynamic and isinstance(ph, RealisticPhysics):
+        cand, regions, valid = reach_candidates(a_[:, None, :], b_, ph, radii, angles)
+        valid &= fld.contains(cand)  # in time (the ball gets there) and on the field
+        valid[:, :, 0] = True
+    elif dynamic:
         cand = candidate_points(a_[:, None, :], b_, k, radii, angles)  # (S, n, n_c, 2)
         valid = fld.contains(cand)
         valid[:, :, 0] = True  # B itself: robots stand on the field
     else:
         cand = b_[:, :, None, :].copy()
         valid = np.ones((n_s, n, 1), dtype=bool)
-    inputs = m.features_many(a_, cand, scenes.opponent_xy, fld, speeds)  # (S, n, n_c, n_inputs)
+    inputs = m.features_many(a_, cand, scenes.opponent_xy, fld, speeds, ph)  # (S, n, n_c, n_inputs)
     grades = np.full(valid.shape, -np.inf)
     g = m.grades(sys_, inputs[valid], compat)  # one evaluation for every valid candidate
     grades[valid] = np.where(np.isnan(g), -np.inf, g)
@@ -327,7 +395,16 @@ def _decide(
     choice = np.argmin(np.where(grades == top, move, np.inf), axis=2)
     grade = top[..., 0]
     best = np.argmax(grade, axis=1)  # first maximum: the lower index
-    centre, radius = apollonius_disk(a_[:, None, :], b_, k)
+    if regions is None:
+        centre, radius = apollonius_disk(a_[:, None, :], b_, k)
+    else:
+        centre = cand[:, :, 1]
+        reach = np.hypot(regions[..., 0] - b_[:, :, None, 0], regions[..., 1] - b_[:, :, None, 1])
+        radius = reach.max(axis=2, initial=0.0)
+    chosen = cand[np.arange(n_s)[:, None], np.arange(n)[None, :], choice]  # (S, n, 2)
+    kick, ball_time, receive, _ = kick_of(
+        ph, np.hypot(chosen[..., 0] - a_[:, None, 0], chosen[..., 1] - a_[:, None, 1]), speeds
+    )
     return Decision(
         receivers=ids,
         receiver_index=index,
@@ -341,6 +418,10 @@ def _decide(
         static_grade=grades[:, :, 0].copy(),
         best=best,
         disks=np.concatenate([centre, radius[..., None]], axis=-1),
+        kick_speed=kick,
+        ball_time=ball_time,
+        receive_speed=receive,
+        regions=regions,
     )
 
 
@@ -356,7 +437,11 @@ class PassEvaluation:
         clipped: The inputs as the fuzzy system saw them, by name.
         move: ``|BC|``.
         reachable: Whether the receiver gets there no later than the ball
-            (``k |BC| <= |AC|``).
+            (``k |BC| <= |AC|``; realistic physics: its time, and the ball gets there at all).
+        kick_speed: The kick speed, m/s (as in :class:`PassOption`).
+        ball_time: The ball's travel time to the pass point, s.
+        receive_speed: The ball's speed on arrival, m/s.
+        physics: The name of the physics graded with.
     """
 
     receiver: int
@@ -366,6 +451,10 @@ class PassEvaluation:
     clipped: dict[str, float]
     move: float
     reachable: bool
+    kick_speed: float = float("nan")
+    ball_time: float = float("nan")
+    receive_speed: float = float("nan")
+    physics: str = "paper"
 
 
 def evaluate_pass(
@@ -376,8 +465,11 @@ def evaluate_pass(
     *,
     compat: str = "matlab",
     model: PassModel | str | None = None,
+    physics: Physics | str | None = None,
 ) -> PassEvaluation:
     """Grade one pass: to ``pass_point``, or to where ``receiver`` stands when ``None``.
+
+    ``physics`` as in :func:`plan`.
 
     Example:
         >>> import fuzzypass
@@ -386,8 +478,14 @@ def evaluate_pass(
         >>> e = evaluate_pass(s, r)
         >>> e.grade == plan(s).option(r).static_grade, e.move
         (True, 0.0)
+        >>> e = evaluate_pass(s, r, physics="realistic")
+        >>> e.grade == plan(s, physics="realistic").option(r).static_grade
+        True
+        >>> round(e.receive_speed, 9), e.reachable
+        (2.5, True)
     """
     sys_, m, _ = _setup(system, model)
+    ph = _physics(physics, scenario)
     ids, b = scenario.receivers
     hits = np.flatnonzero(ids == receiver)
     if hits.size == 0:
@@ -403,11 +501,13 @@ def evaluate_pass(
         raise ValueError(f"pass_point: ({c[0]:g}, {c[1]:g}) is off the field")
     a = scenario.possessor_xy
     k = scenario.speeds.k
-    raw = m.features_one(a, c[None, :], scenario.opponent_xy, scenario.field, scenario.speeds)
+    raw = m.features_one(a, c[None, :], scenario.opponent_xy, scenario.field, scenario.speeds, ph)
     clipped = clip_inputs(raw, np.array([v.range for v in sys_.inputs], dtype=float))
     grade = float(m.grades(sys_, raw, compat)[0])
     move = float(np.hypot(*(c - bi)))
-    reach = k * move <= float(np.hypot(*(c - a))) + 1e-12
+    distance = float(np.hypot(*(c - a)))
+    reach = bool(reaches(a, bi, c, ph)) if isinstance(ph, RealisticPhysics) else k * move <= distance + 1e-12
+    kick, ball_time, receive, _ = kick_of(ph, distance, scenario.speeds)
     return PassEvaluation(
         receiver=int(receiver),
         pass_point=(float(c[0]), float(c[1])),
@@ -416,6 +516,10 @@ def evaluate_pass(
         clipped=dict(zip(m.input_names, map(float, clipped[0]), strict=True)),
         move=move,
         reachable=bool(reach),
+        kick_speed=float(kick),
+        ball_time=float(ball_time),
+        receive_speed=float(receive),
+        physics=ph.name,
     )
 
 
@@ -442,8 +546,9 @@ def grade_map(
     *,
     compat: str = "matlab",
     model: PassModel | str | None = None,
+    physics: Physics | str | None = None,
 ) -> GradeMap:
-    """The heatmap of pass grades over the field (one batched evaluation).
+    """The heatmap of pass grades over the field (one batched evaluation); ``physics`` as in :func:`plan`.
 
     Example:
         >>> import fuzzypass
@@ -458,5 +563,6 @@ def grade_map(
     xs = np.asarray((np.arange(nx) + 0.5) * (f.length / nx) - f.half_length, dtype=np.float64)
     ys = np.asarray((np.arange(ny) + 0.5) * (f.width / ny) - f.half_width, dtype=np.float64)
     pts = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
-    inputs = m.features_one(scenario.possessor_xy, pts, scenario.opponent_xy, f, scenario.speeds)
+    ph = _physics(physics, scenario)
+    inputs = m.features_one(scenario.possessor_xy, pts, scenario.opponent_xy, f, scenario.speeds, ph)
     return GradeMap(xs, ys, m.grades(sys_, inputs, compat).reshape(ny, nx))

@@ -1,0 +1,305 @@
+"""The paper's inputs as times, and the reach region under any physics (issue 11).
+
+Under the paper's physics the line danger ``(AM / h) * 3 / k`` and the receiver
+danger ``(|AC| / |CO|) * 3 / k`` are both ``3 * t_ball / t_opponent``: the
+ball's time to the point (the foot ``M`` of the opponent on the pass line, or
+the pass point ``C``) over the opponent's time to it. :func:`time_dangers_many`
+computes them in that form for any :mod:`fuzzypass.physics` model, so the
+fuzzy system, its universes and "3 is the crisp threshold" keep their meaning.
+Under realistic physics the kick speed is the one chosen for ``|AC|``
+(:meth:`~fuzzypass.physics.RealisticPhysics.kick_speed`), and ``t_ball(M)`` is
+the time of that same kick to travel ``|AM|``; the opponents start at rest,
+react after ``delay_opponent`` and touch the ball at ``touch``.
+
+The reach region of a receiver ``B`` is the set of points it reaches no later
+than the ball. Under the paper's physics it is the Apollonius disk
+(:func:`fuzzypass.geometry.candidate_points` samples it); under realistic
+physics :func:`reach_edges` finds its edge along rays from ``B`` by bisection,
+and :func:`reach_candidates` samples inside it with the same ring and angle
+counts.
+
+Example:
+    >>> from fuzzypass.physics import PHYSICS
+    >>> a, b = np.zeros((1, 2)), np.array([[4.0, 0.0]])
+    >>> edges = reach_edges(a, b, PHYSICS["realistic"], angles=4)   # towards +x, +y, -x, -y
+    >>> edges.round(2).tolist()
+    [[4.81, 2.32, 1.15, 2.32]]
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from fuzzypass.geometry import _Passes, _ring_offsets
+from fuzzypass.physics import PaperPhysics, Physics, RealisticPhysics
+from fuzzypass.util import BoolArray, FloatArray
+from fuzzypass.world import Speeds
+
+__all__ = [
+    "REACH_SCAN",
+    "REACH_STEPS",
+    "kick_of",
+    "reach_candidates",
+    "reach_edges",
+    "reaches",
+    "time_dangers_many",
+]
+
+#: Points of the coarse scan along each ray in :func:`reach_edges` (before the bisection).
+REACH_SCAN = 16
+
+#: Bisection steps of :func:`reach_edges`: the edge is found to within
+#: ``hi / (REACH_SCAN * 2**REACH_STEPS)``, ``hi`` the ray's length inside the ball's reach (at
+#: most ``|AB| + reach(v_kick_max)``, about 45 m with the defaults on the largest field: an error
+#: below 3e-6 m).
+REACH_STEPS = 20
+
+
+def _f(x: ArrayLike) -> FloatArray:
+    return np.asarray(x, dtype=np.float64)
+
+
+def kick_of(
+    physics: Physics, d: ArrayLike, speeds: Speeds
+) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray]:
+    """The kick of a pass over ``d``: kick speed, ball time, receive speed, and whether the ball gets there.
+
+    Under the paper's physics: the constant ball speed, ``d / v_ball``, the same
+    speed, always there. Under realistic physics: the chosen kick speed
+    (:meth:`~fuzzypass.physics.RealisticPhysics.kick_speed`), its travel time
+    and its speed on arrival (``inf`` and 0 where even the fastest kick stops short).
+
+    Args:
+        physics: The physics model.
+        d: Pass distances ``|AC|``, m, any shape.
+        speeds: The scene's speeds (the paper's ball speed).
+
+    Returns:
+        ``(kick_speed, ball_time, receive_speed, ok)``, each the shape of ``d``.
+
+    Example:
+        >>> from fuzzypass.physics import PHYSICS
+        >>> [x.round(3).tolist() for x in kick_of(PHYSICS["paper"], [3.0], Speeds())[:3]]
+        [[6.0], [0.5], [6.0]]
+        >>> v0, t, v_r, ok = kick_of(PHYSICS["realistic"], [3.0, 30.0], Speeds())
+        >>> v0.round(3).tolist(), t.round(3).tolist(), v_r.round(3).tolist(), ok.tolist()
+        ([4.383, 6.5], [0.955, inf], [2.5, 0.0], [True, False])
+    """
+    da = _f(d)
+    if isinstance(physics, PaperPhysics):
+        v = np.full(da.shape, speeds.ball)
+        return v, physics.ball_time(da, speeds.ball), v.copy(), np.ones(da.shape, dtype=bool)
+    v0, ok = physics.kick_speed(da)
+    return v0, physics.ball_time(da, v0), physics.ball.speed_at(v0, da), ok
+
+
+def time_dangers_many(
+    a: ArrayLike, c: ArrayLike, o: ArrayLike, physics: Physics, speeds: Speeds
+) -> tuple[FloatArray, FloatArray]:
+    """Line and receiver danger in their time form ``3 * t_ball / t_opponent``, unclipped.
+
+    Line danger: the largest ratio over the opponents whose foot ``M`` on the
+    pass line lies inside the pass (``0 < t <= 1``), with ``t_ball`` the time
+    to ``|AM|`` and ``t_opponent`` the time to cover ``h``; 0 when none counts.
+    Receiver danger: ``t_ball`` to ``|AC|`` over the nearest opponent's time to
+    cover ``|CO|``; 0 with no opponents. A zero opponent time gives ``inf`` (as
+    a zero distance does in :mod:`fuzzypass.geometry`); so does a pass point the
+    ball cannot reach. With :class:`~fuzzypass.physics.PaperPhysics` these are
+    :func:`fuzzypass.geometry.pass_inputs_many`'s columns 1 and 2 (to rounding).
+
+    Args:
+        a: Passers, shape ``(S, 2)``.
+        c: Pass points, shape ``(S, ..., 2)``.
+        o: Opponents, shape ``(S, m, 2)``; NaN rows are absent.
+        physics: The physics model.
+        speeds: The scene's speeds (used by the paper's physics only).
+
+    Returns:
+        ``(line_danger, receiver_danger)``, each of shape ``(S, ...)``.
+
+    Example:
+        >>> from fuzzypass.physics import PHYSICS
+        >>> a, c, o = np.zeros((1, 2)), np.array([[[4.0, 0.0]]]), np.array([[[2.0, 0.5]]])
+        >>> [float(x[0, 0]) for x in time_dangers_many(a, c, o, PHYSICS["paper"], Speeds())]
+        [4.0, 1.9402850002906638]
+        >>> [round(float(x[0, 0]), 3) for x in time_dangers_many(a, c, o, PHYSICS["realistic"], Speeds())]
+        [2.247, 2.561]
+    """
+    p = _Passes.many(a, c, o)
+    dot, cross = p.dot_cross()  # (m, N)
+    length = np.sqrt(p.l2)  # (N,)
+    counts = (dot > 0.0) & (dot <= p.l2)
+    co = np.hypot(p.ox - p.cx, p.oy - p.cy)  # (m, N), NaN for absent opponents
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        am = dot / length
+        h = np.abs(cross) / length
+        if isinstance(physics, PaperPhysics):
+            tb_m = physics.ball_time(am, speeds.ball)
+            tb_c = physics.ball_time(length, speeds.ball)
+            to_h = physics.robot_time(h, speeds.robot)
+            to_c = physics.robot_time(np.fmin.reduce(co, axis=0, initial=np.inf), speeds.robot)
+        else:
+            v0, _ = physics.kick_speed(length)
+            tb_m = physics.ball_time(np.where(counts, am, 0.0), v0)
+            tb_c = physics.ball_time(length, v0)
+            delay = physics.delay_opponent
+            to_h = physics.robot_time(np.where(counts, h, 0.0), delay)
+            to_c = physics.robot_time(np.fmin.reduce(co, axis=0, initial=np.inf), delay)
+        line_r = np.where(to_h > 0.0, 3.0 * tb_m / to_h, np.inf)
+        line_r = np.where(counts, line_r, 0.0)
+        recv = np.where(to_c > 0.0, 3.0 * tb_c / to_c, np.inf)
+    recv = np.where(np.isinf(to_c), 0.0, recv)  # no opponent
+    line: FloatArray = np.fmax.reduce(line_r, axis=0, initial=0.0)
+    return line.reshape(p.batch), recv.reshape(p.batch)
+
+
+def reaches(a: ArrayLike, b: ArrayLike, points: ArrayLike, physics: RealisticPhysics) -> BoolArray:
+    """Whether the receiver at ``b`` touches the ball at each point no later than the ball gets there.
+
+    The ball is kicked from ``a`` at the speed chosen for the point; a point the
+    ball cannot reach is out.
+
+    Args:
+        a: Passers, shape ``(..., 2)``, broadcasting against ``points``.
+        b: Receivers, shape ``(..., 2)``, broadcasting against ``points``.
+        points: Points, shape ``(..., 2)``.
+        physics: The realistic physics.
+
+    Returns:
+        Booleans, the broadcast shape without the last axis.
+
+    Example:
+        >>> from fuzzypass.physics import PHYSICS
+        >>> reaches([0, 0], [4, 0], [[4, 0], [8, 0], [10, 0]], PHYSICS["realistic"]).tolist()
+        [True, True, False]
+    """
+    a_, b_, p_ = _f(a), _f(b), _f(points)
+    d_ball = np.hypot(p_[..., 0] - a_[..., 0], p_[..., 1] - a_[..., 1])
+    v0, ok = physics.kick_speed(d_ball)
+    t_ball = physics.ball_time(d_ball, v0)
+    t_recv = physics.receiver_time(np.hypot(p_[..., 0] - b_[..., 0], p_[..., 1] - b_[..., 1]))
+    out: BoolArray = ok & (t_recv <= t_ball)
+    return out
+
+
+def reach_edges(
+    a: ArrayLike, b: ArrayLike, physics: RealisticPhysics, angles: int, steps: int = REACH_STEPS
+) -> FloatArray:
+    """The edge of each receiver's reach region along ``angles`` rays from it, by bisection.
+
+    Ray ``j`` leaves ``B`` at the angle ``2 pi j / angles``. Its search interval
+    ``[0, hi]`` ends where the ray leaves the ball's reach (``|AP| =
+    reach(v_kick_max)``, closed form, less 1e-12 of it so that rounding keeps
+    ``hi`` inside). A scan of :data:`REACH_SCAN` evenly
+    spaced points finds the first one out of time (:func:`reaches`); if none
+    is, the edge is ``hi``. Otherwise ``steps`` bisection steps between it and
+    the point before keep the last point in time, so the edge is at most
+    ``hi / (REACH_SCAN * 2**steps)`` short of the crossing and never past it.
+    All rays of all receivers are searched at once.
+
+    Along a ray the condition holds on one interval from ``B`` while the ball
+    arrives at least as fast as a robot runs (``v_max``; past the receiver's
+    touch distance its time then grows faster than the ball's): with the
+    default physics over the first 20 m of the ball's path (the capped kick
+    arrives at 2.09 m/s there). Near the end of its reach the ball crawls and a
+    receiver running after it is in time again; the scan keeps the first
+    interval (a gap narrower than ``hi / REACH_SCAN`` may be missed, and
+    :func:`reach_candidates` drops any sample that is not in time).
+
+    Args:
+        a: Passers, shape ``(..., 2)``, broadcasting against ``b``.
+        b: Receivers, shape ``(..., 2)``.
+        physics: The realistic physics.
+        angles: Number of rays ``n_a >= 0``.
+        steps: Bisection steps.
+
+    Returns:
+        Edge radii from ``B``, shape ``(..., angles)``, m (0 for a receiver beyond the ball's reach).
+
+    Example:
+        >>> from fuzzypass.physics import PHYSICS
+        >>> p = PHYSICS["realistic"]
+        >>> e = float(reach_edges([0, 0], [[4, 0]], p, angles=1, steps=40)[0, 0])
+        >>> inside, outside = reaches([0, 0], [4, 0], [[4 + e, 0], [4 + e + 1e-9, 0]], p)
+        >>> bool(inside), bool(outside)
+        (True, False)
+    """
+    a_, b_ = _f(a), _f(b)
+    unit = _ring_offsets(1, int(angles))  # (n_a, 2) unit vectors
+    ux, uy = unit[:, 0], unit[:, 1]
+    abx = (b_[..., 0] - a_[..., 0])[..., None]
+    aby = (b_[..., 1] - a_[..., 1])[..., None]
+    reach = float(physics.ball.reach(physics.v_kick_max)) * (1.0 - 1e-12)  # inside it after rounding
+    proj = abx * ux + aby * uy  # (..., n_a)
+    ab2 = abx * abx + aby * aby
+    with np.errstate(invalid="ignore"):
+        hi = np.nan_to_num(np.maximum(-proj + np.sqrt(proj * proj - ab2 + reach * reach), 0.0))
+
+    def in_time(r: FloatArray, scan: bool = False) -> BoolArray:
+        if scan:  # r (..., n_a, REACH_SCAN)
+            px, py = abx[..., None] + r * ux[:, None], aby[..., None] + r * uy[:, None]
+        else:
+            px, py = abx + r * ux, aby + r * uy
+        d_ball = np.sqrt(px * px + py * py)
+        v0, ok = physics.kick_speed(d_ball)
+        t_ok: BoolArray = ok & (physics.receiver_time(r) <= physics.ball_time(d_ball, v0))
+        return t_ok
+
+    # The first grid point out of time on each ray, then bisection between it and the one before.
+    grid = np.arange(1, REACH_SCAN + 1, dtype=np.float64) / REACH_SCAN
+    out_of_time = ~in_time(hi[..., None] * grid, scan=True)  # (..., n_a, REACH_SCAN)
+    first = np.argmax(out_of_time, axis=-1)
+    span = hi / REACH_SCAN
+    lo = first * span
+    for _ in range(int(steps)):  # a fixed number of steps over every ray at once
+        span = span * 0.5
+        mid = lo + span
+        lo = np.where(in_time(mid), mid, lo)
+    out: FloatArray = np.where(out_of_time.any(axis=-1), lo, hi)
+    return out
+
+
+def reach_candidates(
+    a: ArrayLike, b: ArrayLike, physics: RealisticPhysics, radii: int, angles: int
+) -> tuple[FloatArray, FloatArray, BoolArray]:
+    """Candidate pass points inside the realistic reach region, the region's edge, and which are in time.
+
+    For each receiver: ``B`` itself, the mean of the edge points, then
+    ``B + (i / n_r) e_j (cos a_j, sin a_j)`` for ``i = 1..n_r`` (outer loop)
+    and the rays ``j`` of :func:`reach_edges` (inner loop): ``2 + n_r n_a``
+    points, the count of :func:`fuzzypass.geometry.candidate_points`.
+
+    Args:
+        a: Passers, shape ``(..., 2)``, broadcasting against ``b``.
+        b: Receivers, shape ``(..., 2)``.
+        physics: The realistic physics.
+        radii: Rings ``n_r >= 0``.
+        angles: Rays ``n_a >= 0``.
+
+    Returns:
+        ``(candidates (..., 2 + n_r n_a, 2), edge points (..., n_a, 2), in_time (..., 2 + n_r n_a))``;
+        ``in_time`` is :func:`reaches` of every candidate (``B`` always counts).
+
+    Example:
+        >>> from fuzzypass.physics import PHYSICS
+        >>> cand, edge, ok = reach_candidates([0, 0], [[4, 0]], PHYSICS["realistic"], 4, 16)
+        >>> cand.shape, edge.shape, bool(ok.all())
+        ((1, 66, 2), (1, 16, 2), True)
+    """
+    if isinstance(radii, bool) or isinstance(angles, bool) or radii < 0 or angles < 0:
+        raise ValueError(f"radii and angles must be non-negative integers, got {radii}, {angles}")
+    a_, b_ = _f(a), _f(b)
+    unit = _ring_offsets(1, int(angles))
+    r = reach_edges(a_, b_, physics, angles)  # (..., n_a)
+    edge = b_[..., None, :] + r[..., None] * unit  # (..., n_a, 2)
+    batch = np.broadcast_shapes(a_.shape[:-1], b_.shape[:-1])
+    out = np.empty((*batch, 2 + radii * angles, 2))
+    out[..., 0, :] = b_
+    out[..., 1, :] = edge.mean(axis=-2) if angles else b_
+    frac = np.arange(1, radii + 1, dtype=np.float64) / max(radii, 1)
+    rings = b_[..., None, None, :] + (frac[:, None, None] * (r[..., None, :, None] * unit))
+    out[..., 2:, :] = rings.reshape((*batch, radii * angles, 2))
+    ok = reaches(a_[..., None, :], b_[..., None, :], out, physics)
+    ok[..., 0] = True
+    return out, edge, ok
