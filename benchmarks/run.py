@@ -56,6 +56,26 @@ def bench_plan(preset: str, scenes: int) -> float:
     return med
 
 
+def bench_plan_physics(preset: str, scenes: int) -> None:
+    """plan() under realistic physics against the paper's, on the same scenes (target: at most 2x)."""
+    sc = [fuzzypass.random_scenario(i, preset) for i in range(scenes)]
+    for physics in ("paper", "realistic"):
+        fuzzypass.plan(sc[0], physics=physics)
+    times: dict[str, list[float]] = {"paper": [], "realistic": []}
+    for s in sc:  # interleaved, so that both see the same machine state
+        for physics, out in times.items():
+            t = time.perf_counter()
+            fuzzypass.plan(s, physics=physics)
+            out.append(time.perf_counter() - t)
+    paper, realistic = statistics.median(times["paper"]), statistics.median(times["realistic"])
+    ratio = realistic / paper
+    print(
+        f"plan    {preset:<6} physics: paper median {paper * 1e3:.3f} ms, realistic median "
+        f"{realistic * 1e3:.3f} ms, ratio {ratio:.2f}x (target <= 2x: {'met' if ratio <= 2.0 else 'NOT met'}) "
+        f"over {scenes} scenes"
+    )
+
+
 def skfuzzy_evaluator() -> Callable[[np.ndarray], np.ndarray]:
     """The paper's system built with scikit-fuzzy's control API, one compute() per row."""
     import skfuzzy as fuzz
@@ -211,6 +231,7 @@ def main() -> int:
         ours = bench_plan(preset, args.scenes)
         if args.sk_scenes > 0:
             bench_vs_skfuzzy(preset, args.sk_scenes, ours)
+        bench_plan_physics(preset, args.scenes)
     bench_map(120, 80)
     bench_evaluate(args.eval_scenes)
     bench_fis_eval_memory(args.eval_mb)

@@ -12,10 +12,11 @@ import fuzzypass
 from fuzzypass import Scenario, decide, evaluate_pass, grade_map, plan
 from fuzzypass.geometry import candidate_points, pass_inputs_many
 from fuzzypass.model import PAPER, ModelError
-from fuzzypass.physics import PHYSICS, PaperPhysics, RealisticPhysics, RobotModel
+from fuzzypass.physics import PHYSICS, BallModel, PaperPhysics, RealisticPhysics, RobotModel
 from fuzzypass.timing import (
     REACH_SCAN,
     REACH_STEPS,
+    _clock,
     reach_candidates,
     reach_edges,
     reaches,
@@ -119,7 +120,7 @@ def test_the_reach_edge_is_in_time_and_a_bisection_bound_beyond_it_is_not() -> N
     unit = np.stack([np.cos(2 * np.pi * np.arange(16) / 16), np.sin(2 * np.pi * np.arange(16) / 16)], -1)
     inside = recv[..., None, :] + edges[..., None] * unit
     assert reaches(a[..., None, :], recv[..., None, :], inside, REALISTIC).all()
-    bound = 50.0 / (REACH_SCAN * 2**REACH_STEPS)
+    bound = 50.0 / REACH_SCAN ** (REACH_STEPS + 1)
     beyond = recv[..., None, :] + (edges[..., None] + bound) * unit
     assert not reaches(a[..., None, :], recv[..., None, :], beyond, REALISTIC).any()
 
@@ -185,3 +186,24 @@ def test_a_model_without_realistic_features_refuses_realistic_physics() -> None:
 def test_an_unknown_physics_name_is_refused_by_name() -> None:
     with pytest.raises(ValueError, match="unknown physics 'fast'"):
         plan(fuzzypass.random_scenario(15), physics="fast")
+
+
+@pytest.mark.parametrize(
+    "physics",
+    [
+        REALISTIC,
+        RealisticPhysics(ball=BallModel(-2.0, -0.5, 1.0), v_receive=4.0),
+        RealisticPhysics(ball=BallModel(-5.0, -0.2, 0.3), v_receive=1.0, v_kick_max=3.0),
+    ],
+)
+def test_the_fused_search_clock_agrees_with_the_physics_model(physics: RealisticPhysics) -> None:
+    d = np.linspace(0.0, 60.0, 30001)
+    v0, ok = physics.kick_speed(d)
+    reference = np.where(ok, physics.ball_time(d, v0), np.inf)
+    fused = _clock(physics).ball_time(d)
+    assert np.array_equal(np.isfinite(fused), np.isfinite(reference)) and not ok.all()
+    np.testing.assert_allclose(fused[ok], reference[ok], rtol=1e-12, atol=1e-12)
+    rng = np.random.default_rng(0)
+    a, b, p = rng.uniform(-9, 9, (3, 5000, 2))
+    r = np.hypot(*(p - b).T)
+    assert np.array_equal(_clock(physics).in_time(*(p - a).T, r), reaches(a, b, p, physics))

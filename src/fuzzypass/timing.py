@@ -28,6 +28,8 @@ Example:
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -46,14 +48,15 @@ __all__ = [
     "time_dangers_many",
 ]
 
-#: Points of the coarse scan along each ray in :func:`reach_edges` (before the bisection).
+#: Points per section in :func:`reach_edges`: each step splits the bracket into this many parts
+#: (four bisection steps at once, in one numpy pass).
 REACH_SCAN = 16
 
-#: Bisection steps of :func:`reach_edges`: the edge is found to within
-#: ``hi / (REACH_SCAN * 2**REACH_STEPS)``, ``hi`` the ray's length inside the ball's reach (at
-#: most ``|AB| + reach(v_kick_max)``, about 45 m with the defaults on the largest field: an error
-#: below 3e-6 m).
-REACH_STEPS = 20
+#: Refining steps of :func:`reach_edges` after the first scan: the edge is found to within
+#: ``hi / REACH_SCAN**(REACH_STEPS + 1)`` (``2**-24 hi``), ``hi`` the ray's length inside the
+#: ball's reach (at most ``|AB| + reach(v_kick_max)``, about 45 m with the defaults on the
+#: largest field: an error below 3e-6 m).
+REACH_STEPS = 5
 
 
 def _f(x: ArrayLike) -> FloatArray:
@@ -142,7 +145,7 @@ def time_dangers_many(
         else:
             v0, _ = physics.kick_speed(length)
             tb_m = physics.ball_time(np.where(counts, am, 0.0), v0)
-            tb_c = physics.ball_time(length, v0)
+            tb_c = _clock(physics).ball_time(length)
             delay = physics.delay_opponent
             to_h = physics.robot_time(np.where(counts, h, 0.0), delay)
             to_c = physics.robot_time(np.fmin.reduce(co, axis=0, initial=np.inf), delay)
@@ -191,12 +194,14 @@ def reach_edges(
     Ray ``j`` leaves ``B`` at the angle ``2 pi j / angles``. Its search interval
     ``[0, hi]`` ends where the ray leaves the ball's reach (``|AP| =
     reach(v_kick_max)``, closed form, less 1e-12 of it so that rounding keeps
-    ``hi`` inside). A scan of :data:`REACH_SCAN` evenly
-    spaced points finds the first one out of time (:func:`reaches`); if none
-    is, the edge is ``hi``. Otherwise ``steps`` bisection steps between it and
-    the point before keep the last point in time, so the edge is at most
-    ``hi / (REACH_SCAN * 2**steps)`` short of the crossing and never past it.
-    All rays of all receivers are searched at once.
+    ``hi`` inside). A scan of :data:`REACH_SCAN` evenly spaced points finds the
+    first one out of time (the condition of :func:`reaches`, in a closed form
+    fused for speed); if none is, the edge is ``hi``. Otherwise the bracket
+    between it and the point before is cut the same way ``steps`` more times
+    (a section into 16 is four bisection steps in one numpy pass), keeping the
+    last point in time: the edge is at most ``hi / REACH_SCAN**(steps + 1)``
+    short of the crossing and never past it. All rays of all receivers are
+    searched at once.
 
     Along a ray the condition holds on one interval from ``B`` while the ball
     arrives at least as fast as a robot runs (``v_max``; past the receiver's
@@ -233,31 +238,97 @@ def reach_edges(
     reach = float(physics.ball.reach(physics.v_kick_max)) * (1.0 - 1e-12)  # inside it after rounding
     proj = abx * ux + aby * uy  # (..., n_a)
     ab2 = abx * abx + aby * aby
-    with np.errstate(invalid="ignore"):
-        hi = np.nan_to_num(np.maximum(-proj + np.sqrt(proj * proj - ab2 + reach * reach), 0.0))
+    disc = proj * proj - ab2 + reach * reach
+    hi = np.maximum(np.sqrt(np.maximum(disc, 0.0)) - proj, 0.0)
+    hi[disc < 0.0] = 0.0  # the ray misses the ball's reach (a receiver beyond it)
 
-    def in_time(r: FloatArray, scan: bool = False) -> BoolArray:
-        if scan:  # r (..., n_a, REACH_SCAN)
-            px, py = abx[..., None] + r * ux[:, None], aby[..., None] + r * uy[:, None]
+    clock = _clock(physics)
+    n = REACH_SCAN
+    grid = np.arange(1, n + 1, dtype=np.float64) / n
+    ax3, ay3, ux3, uy3 = abx[..., None], aby[..., None], ux[:, None], uy[:, None]
+    lo = np.zeros_like(hi)
+    span = hi
+    anywhere: BoolArray = np.ones(hi.shape, dtype=bool)
+    for step in range(int(steps) + 1):  # a fixed number of sections over every ray at once
+        r = lo[..., None] + span[..., None] * grid  # (..., n_a, n)
+        out_of_time = ~clock.in_time(ax3 + r * ux3, ay3 + r * uy3, r)
+        if step == 0:
+            anywhere = np.asarray(out_of_time.any(axis=-1))  # else the whole ray to hi is in time
         else:
-            px, py = abx + r * ux, aby + r * uy
-        d_ball = np.sqrt(px * px + py * py)
-        v0, ok = physics.kick_speed(d_ball)
-        t_ok: BoolArray = ok & (physics.receiver_time(r) <= physics.ball_time(d_ball, v0))
-        return t_ok
-
-    # The first grid point out of time on each ray, then bisection between it and the one before.
-    grid = np.arange(1, REACH_SCAN + 1, dtype=np.float64) / REACH_SCAN
-    out_of_time = ~in_time(hi[..., None] * grid, scan=True)  # (..., n_a, REACH_SCAN)
-    first = np.argmax(out_of_time, axis=-1)
-    span = hi / REACH_SCAN
-    lo = first * span
-    for _ in range(int(steps)):  # a fixed number of steps over every ray at once
-        span = span * 0.5
-        mid = lo + span
-        lo = np.where(in_time(mid), mid, lo)
-    out: FloatArray = np.where(out_of_time.any(axis=-1), lo, hi)
+            out_of_time[..., -1] = True  # the bracket's end: out of time in the step before
+        first = np.argmax(out_of_time, axis=-1)  # the first point out of time; the one before is in
+        lo = lo + span * (first / n)
+        span = span / n
+    out: FloatArray = np.where(anywhere, lo, hi)
     return out
+
+
+class _Clock:
+    """The realistic time condition with the physics' constants folded in (the hot loop of the search).
+
+    :meth:`in_time` is :func:`reaches` for a point at ``(px, py)`` from the passer and ``r`` from
+    the receiver, written out: the chosen kick's travel time in closed form (uncapped, it arrives
+    at exactly ``v_receive``, sliding up to ``d_sw`` and rolling beyond; capped past ``d_cap``),
+    and the receiver's reaction, acceleration and cruise without branches.
+    """
+
+    def __init__(self, p: RealisticPhysics) -> None:
+        ball, robot = p.ball, p.robot
+        self.a_s, self.a_r, self.k, self.vr = ball.acc_slide, ball.acc_roll, ball.k_switch, p.v_receive
+        self.big_k = self.k**2 + (1.0 - self.k**2) * self.a_r / self.a_s
+        self.alpha = (self.k - 1.0) / self.a_s - self.k / self.a_r  # rolling arrival: alpha v0 + vr / a_r
+        self.d_sw = self.vr**2 * (1.0 / self.k**2 - 1.0) / (-2.0 * self.a_s)  # uncapped: arrives sliding
+        self.vmax = p.v_kick_max
+        self.v1 = self.k * self.vmax
+        self.t1 = (self.v1 - self.vmax) / self.a_s
+        self.d1 = (self.v1**2 - self.vmax**2) / (2.0 * self.a_s)
+        self.reach = float(ball.reach(self.vmax))
+        self.d_cap = float(
+            (self.vmax**2 - self.vr**2) / (-2.0 * self.a_s)
+            if self.vr >= self.v1
+            else self.d1 + (self.v1**2 - self.vr**2) / (-2.0 * self.a_r)
+        )  # the chosen kick is the cap beyond it
+        self.delay, self.touch = p.delay_receiver, p.touch
+        self.a_max, self.v_top = robot.a_max, robot.v_max
+        self.d_acc = 0.5 * robot.v_max**2 / robot.a_max
+
+    def ball_time(self, d: FloatArray) -> FloatArray:
+        """The travel time of the kick chosen for ``d`` (``inf`` beyond the ball's reach), s.
+
+        Each phase decelerates uniformly, so its time is its change of speed over its
+        deceleration; uncapped, the ball arrives at exactly ``v_receive``.
+        """
+        vr = self.vr
+        with np.errstate(invalid="ignore"):
+            t_slide = (vr - np.sqrt(vr * vr - 2.0 * self.a_s * d)) / self.a_s
+            t_roll = self.alpha * np.sqrt((vr * vr - 2.0 * self.a_r * d) / self.big_k) + vr / self.a_r
+        t_ball: FloatArray = np.where(d <= self.d_sw, t_slide, t_roll)
+        capped = d > self.d_cap
+        if capped.any():
+            dc = d[capped]
+            sliding = dc <= self.d1
+            v2 = np.where(
+                sliding, self.vmax**2 + 2.0 * self.a_s * dc, self.v1**2 + 2.0 * self.a_r * (dc - self.d1)
+            )
+            v_end = np.sqrt(np.maximum(v2, 0.0))
+            t_cap = np.where(sliding, (v_end - self.vmax) / self.a_s, self.t1 + (v_end - self.v1) / self.a_r)
+            t_ball[capped] = np.where(dc > self.reach, np.inf, t_cap)
+        return t_ball
+
+    def in_time(self, px: FloatArray, py: FloatArray, r: FloatArray) -> BoolArray:
+        """Whether a receiver ``r`` away touches the ball ``|(px, py)|`` from the passer in time."""
+        d = np.sqrt(px * px + py * py)
+        run = np.maximum(r - self.touch, 0.0)
+        t_recv = self.delay + np.sqrt(2.0 * np.minimum(run, self.d_acc) / self.a_max)
+        t_recv += np.maximum(run - self.d_acc, 0.0) / self.v_top
+        ok: BoolArray = t_recv <= self.ball_time(d)
+        ok &= d <= self.reach
+        return ok
+
+
+@functools.lru_cache(maxsize=8)
+def _clock(physics: RealisticPhysics) -> _Clock:
+    return _Clock(physics)
 
 
 def reach_candidates(
@@ -279,7 +350,8 @@ def reach_candidates(
 
     Returns:
         ``(candidates (..., 2 + n_r n_a, 2), edge points (..., n_a, 2), in_time (..., 2 + n_r n_a))``;
-        ``in_time`` is :func:`reaches` of every candidate (``B`` always counts).
+        ``in_time`` is :func:`reaches` of every candidate (``B`` always counts; in the fused form
+        of :func:`reach_edges`, which agrees with it but for rounding on the edge).
 
     Example:
         >>> from fuzzypass.physics import PHYSICS
@@ -300,6 +372,8 @@ def reach_candidates(
     frac = np.arange(1, radii + 1, dtype=np.float64) / max(radii, 1)
     rings = b_[..., None, None, :] + (frac[:, None, None] * (r[..., None, :, None] * unit))
     out[..., 2:, :] = rings.reshape((*batch, radii * angles, 2))
-    ok = reaches(a_[..., None, :], b_[..., None, :], out, physics)
+    ap = out - a_[..., None, :]
+    bp = out - b_[..., None, :]
+    ok = _clock(physics).in_time(ap[..., 0], ap[..., 1], np.sqrt(bp[..., 0] ** 2 + bp[..., 1] ** 2))
     ok[..., 0] = True
     return out, edge, ok
