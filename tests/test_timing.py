@@ -159,6 +159,8 @@ def test_none_means_the_scenes_own_physics() -> None:
     own = plan(s)
     assert own.physics == s.physics and own.to_dict() == plan(s, physics=s.physics).to_dict()
     assert plan(s, physics="paper").to_dict() != own.to_dict()
+    assert plan(s, physics="realistic").physics == s.physics  # a name keeps the scene's parameters
+    assert plan(s, physics=REALISTIC).physics == REALISTIC
     r = own.best.receiver
     assert evaluate_pass(s, r).physics == "realistic"
     assert np.array_equal(grade_map(s, 6, 4).grades, grade_map(s, 6, 4, physics=s.physics).grades)

@@ -40,6 +40,7 @@ from fuzzypass.fuzzy import (
 )
 from fuzzypass.fuzzy.text import printable, show_text
 from fuzzypass.model import PAPER, PASS_MODELS, ModelError, PassModel
+from fuzzypass.physics import PHYSICS
 from fuzzypass.planner import Plan, plan
 from fuzzypass.util import fresh_seed
 from fuzzypass.world import (
@@ -325,23 +326,32 @@ def _sparkline(curve: NDArray[np.float64], width: int = 50) -> str:
 
 
 def _plan_table(name: str, result: Plan, model: PassModel) -> str:
+    realistic = result.physics.name != "paper"
     head = (
         f"{name}: possessor {result.possessor}, {len(result.options)} receivers, "
         f"{'dynamic' if result.dynamic else 'static'} analysis"
     )
+    if realistic:
+        head += f", {result.physics.name} physics"
     cols = f"  {'rank':>4} {'receiver':>8} {'grade':>7} {'static':>7} {'pass point':>15} {'move':>6}"
     cols += "".join(f" {i.short:>6}" for i in model.inputs)
+    if realistic:  # the kick: speed (m/s), ball travel time (s), speed on arrival (m/s)
+        cols += f" {'kick':>6} {'t_ball':>6} {'v_recv':>6}"
     lines = [head, cols]
     for rank, o in enumerate(result.options, start=1):
         point = f"({o.pass_point[0]:.2f}, {o.pass_point[1]:.2f})"
         values = "".join(f" {o.inputs[name]:>6.2f}" for name in model.input_names)
+        if realistic:
+            values += f" {o.kick_speed:>6.2f} {o.ball_time:>6.2f} {o.receive_speed:>6.2f}"
         lines.append(
             f"  {rank:>4} {o.receiver:>8} {o.grade:>7.3f} {o.static_grade:>7.3f} {point:>15} "
             f"{o.move:>6.2f}{values}"
         )
     b = result.best
+    kick = f", kick {b.kick_speed:.2f} m/s, ball {b.ball_time:.2f} s" if realistic else ""
     lines.append(
-        f"  best pass: to {b.receiver} at ({b.pass_point[0]:.2f}, {b.pass_point[1]:.2f}), grade {b.grade:.3f}"
+        f"  best pass: to {b.receiver} at ({b.pass_point[0]:.2f}, {b.pass_point[1]:.2f}), "
+        f"grade {b.grade:.3f}{kick}"
     )
     return "\n".join(lines) + "\n"
 
@@ -407,7 +417,15 @@ def _cmd_plan(args: argparse.Namespace, io: Streams) -> int:
             io.err.write(printable(f"fuzzypass: error: {msg}", one_line=True) + "\n")
             status = 2
             continue
-        result = plan(scene, system, dynamic=not args.static, radii=radii, angles=angles, model=model)
+        result = plan(
+            scene,
+            system,
+            dynamic=not args.static,
+            radii=radii,
+            angles=angles,
+            model=model,
+            physics=args.physics,
+        )
         if args.json:
             io.out.write(json.dumps(result.to_dict(), allow_nan=False) + "\n")
         else:
@@ -743,6 +761,14 @@ def _build_parser() -> _Parser:
     )
     p.add_argument(
         "--plot", metavar="OUT.png", help="draw the planned scene (OUT-2.png, ... for more scenes)"
+    )
+    p.add_argument(
+        "--physics",
+        choices=sorted(PHYSICS),
+        default=None,
+        help="the pass physics: paper (constant-speed ball) or realistic (rolling ball, accelerating "
+        "robots, a chosen kick speed) with the scene file's parameters if it names the same model, else "
+        'the defaults; default: the scene file\'s "physics", else paper',
     )
     _add_model(p)
     p.set_defaults(handler=_cmd_plan)

@@ -61,9 +61,14 @@ def _setup(
 
 
 def _physics(physics: Physics | str | None, scene: Scenario | SceneBatch) -> Physics:
-    """``physics`` by name or itself; for ``None`` the scene's own (if it names one), else the paper's."""
-    if physics is None:
-        physics = getattr(scene, "physics", None)
+    """The physics to plan with: ``None`` is the scene's own (if it names one), else the paper's.
+
+    A name picks the model; the scene's parameters when its own physics is that model, else
+    the model's defaults (:data:`~fuzzypass.physics.PHYSICS`).
+    """
+    own = getattr(scene, "physics", None)
+    if physics is None or (isinstance(physics, str) and own is not None and own.name == physics):
+        physics = own
     return get_physics(physics)
 
 

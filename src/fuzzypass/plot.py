@@ -48,7 +48,7 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
     """
     plt = _pyplot()
     from matplotlib.colors import Normalize
-    from matplotlib.patches import Circle, Rectangle
+    from matplotlib.patches import Circle, Polygon, Rectangle
 
     f = scenario.field
     fig, ax = plt.subplots(figsize=(9, 9 * f.width / f.length + 0.8), dpi=110)
@@ -71,8 +71,13 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
     ids = list(plan.receivers)
     for opt in plan.options[::-1]:
         i = ids.index(opt.receiver)
-        cx, cy, r = plan.disks[i]
-        ax.add_patch(Circle((cx, cy), r, fill=False, ec="white", lw=0.8, ls="--", alpha=0.6))
+        if plan.regions is not None and plan.regions.shape[1] > 2:  # realistic physics: the reach region
+            ax.add_patch(
+                Polygon(plan.regions[i], closed=True, fill=False, ec="white", lw=0.8, ls="--", alpha=0.6)
+            )
+        else:
+            cx, cy, r = plan.disks[i]
+            ax.add_patch(Circle((cx, cy), r, fill=False, ec="white", lw=0.8, ls="--", alpha=0.6))
         pts = plan.candidates[i][plan.valid[i]]
         ax.scatter(pts[:, 0], pts[:, 1], s=4, c="white", alpha=0.35, zorder=2)
         best = opt is plan.best

@@ -46,14 +46,17 @@ def plan_job(
     radii: int | None,
     angles: int | None,
     model: PassModel | str,
+    physics: str | None = None,
 ) -> dict[str, Any]:
-    """The body of ``POST /api/plan`` (without its ``system`` name)."""
-    result = plan(scene, system, dynamic=dynamic, radii=radii, angles=angles, model=get_model(model))
+    """The body of ``POST /api/plan`` (without its ``system`` name); ``physics`` as in :func:`plan`."""
+    result = plan(
+        scene, system, dynamic=dynamic, radii=radii, angles=angles, model=get_model(model), physics=physics
+    )
     return plan_json(result)
 
 
 def grade_map_job(
-    system: FuzzySystem, scene: Scenario, nx: int, ny: int, model: PassModel | str
+    system: FuzzySystem, scene: Scenario, nx: int, ny: int, model: PassModel | str, physics: str | None = None
 ) -> dict[str, Any]:
     """The body of ``POST /api/grade_map``.
 
@@ -63,7 +66,7 @@ def grade_map_job(
         >>> len(b["x"]), len(b["grades"])
         (3, 2)
     """
-    m = grade_map(scene, nx, ny, system, model=get_model(model))
+    m = grade_map(scene, nx, ny, system, model=get_model(model), physics=physics)
     return {"x": m.x.round(6).tolist(), "y": m.y.round(6).tolist(), "grades": np.round(m.grades, 3).tolist()}
 
 
@@ -73,10 +76,21 @@ def pass_job(
     receiver: int,
     pass_point: tuple[float, float] | None,
     model: PassModel | str,
+    physics: str | None = None,
 ) -> dict[str, Any]:
-    """The body of ``POST /api/pass``: one pass and its rule viewer."""
-    e = evaluate_pass(scene, receiver, pass_point, system, model=get_model(model))
+    """The body of ``POST /api/pass``: one pass and its rule viewer (the kick under realistic physics)."""
+    e = evaluate_pass(scene, receiver, pass_point, system, model=get_model(model), physics=physics)
     x = np.array([e.clipped[k] for k in e.clipped])
+    kick = (
+        {
+            "physics": e.physics,
+            "kick_speed": finite_or_none(e.kick_speed),
+            "ball_time": finite_or_none(e.ball_time),
+            "receive_speed": finite_or_none(e.receive_speed),
+        }
+        if e.physics != "paper"
+        else {}
+    )
     return {
         "receiver": e.receiver,
         "pass_point": list(e.pass_point),
@@ -86,6 +100,7 @@ def pass_job(
         "move": e.move,
         "reachable": e.reachable,
         "explain": explanation_json(system, explain(system, x)),
+        **kick,
     }
 
 

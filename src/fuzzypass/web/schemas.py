@@ -51,6 +51,10 @@ def plus_zero(value: float) -> float:
     return value + 0.0
 
 
+#: The pass physics of a request: ``None`` is the scene's own ``"physics"`` object, else the paper's;
+#: a name keeps the scene's parameters when the scene names the same model.
+PhysicsName = Literal["paper", "realistic"] | None
+
 Coordinate = Annotated[float, Field(ge=-1000.0, le=1000.0), AfterValidator(plus_zero)]
 #: A kick direction error in degrees, from 0 (``-0.0`` included) to 45.
 KickSigma = Annotated[float, Field(ge=0.0, le=45.0), AfterValidator(plus_zero)]
@@ -81,6 +85,7 @@ class PlanRequest(_Body):
     dynamic: bool = True
     radii: int | None = Field(default=None, ge=0, le=PAPER.max_radii, description="default: the model's")
     angles: int | None = Field(default=None, ge=0, le=PAPER.max_angles, description="default: the model's")
+    physics: PhysicsName = Field(default=None, description="default: the scene's, else paper")
 
 
 class PassRequest(_Body):
@@ -89,6 +94,7 @@ class PassRequest(_Body):
     scenario: dict[str, Any]
     receiver: StrictInt
     pass_point: tuple[Coordinate, Coordinate] | None = None
+    physics: PhysicsName = Field(default=None, description="default: the scene's, else paper")
 
 
 class GradeMapRequest(_Body):
@@ -97,6 +103,7 @@ class GradeMapRequest(_Body):
     scenario: dict[str, Any]
     nx: int = Field(default=120, ge=2, le=400)
     ny: int = Field(default=80, ge=2, le=300)
+    physics: PhysicsName = Field(default=None, description="default: the scene's, else paper")
 
 
 class SimulateRequest(_Body):
@@ -124,7 +131,11 @@ def scenario_of(obj: dict[str, Any]) -> Scenario:
 
 
 def plan_json(p: Plan) -> dict[str, Any]:
-    """The plan of ``pass-model.md`` plus what the page draws: candidates, grades and disks."""
+    """The plan of ``pass-model.md`` plus what the page draws: candidates, grades and disks.
+
+    Under realistic physics also ``"physics"`` (its name) and each receiver's ``"region"``: the
+    edge points of its reach region (the disk is then only a bound); the paper's answer is unchanged.
+    """
     body = p.to_dict()
     body["dynamic"] = p.dynamic
     body["receivers"] = [
@@ -139,6 +150,11 @@ def plan_json(p: Plan) -> dict[str, Any]:
         }
         for i, rid in enumerate(p.receivers)
     ]
+    if p.physics.name != "paper":
+        body["physics"] = p.physics.name
+        if p.regions is not None:
+            for i, row in enumerate(body["receivers"]):
+                row["region"] = np.round(p.regions[i], 6).tolist()
     return body
 
 
