@@ -1599,3 +1599,27 @@ def test_real_server_refuses_a_foreign_host_and_signs_its_cookie(server: Server)
         assert r.headers["x-frame-options"] == "DENY"
     assert cookie.startswith(f"fuzzypass_session_{server.port}=")
     assert "HttpOnly" in cookie and "SameSite=Strict" in cookie
+
+
+def test_the_physics_chooser_plans_realistically_and_shows_the_kick(page: Page, server: Server) -> None:
+    scene = seeded_scene(server, 5)
+    pg = page.open(scene)
+    pg.click("#calculate")
+    page.wait_plan_current()
+    assert pg.locator("#best-kick").is_hidden() and pg.locator("#layer-disks polygon").count() == 0
+    pg.select_option("#physics", "realistic")
+    wait_for(pg, "!document.querySelector('#best-kick').hidden")
+    page.wait_plan_current()
+    best = server.post("/api/plan", {"scenario": page.scene(), "physics": "realistic"})["best"]
+    assert pg.inner_text("#best-player") == f"me {best['receiver']}"
+    assert pg.inner_text("#best-grade") == f"{fmt(best['grade'])} (static {fmt(best['static_grade'])})"
+    assert pg.inner_text("#best-kick") == (
+        f"{fmt(best['kick_speed'])} m/s, ball {fmt(best['ball_time'])} s, "
+        f"arrives at {fmt(best['receive_speed'])} m/s"
+    )
+    pg.check("#overlay-disks")  # the reach regions are drawn as polygons, the paper's disks as circles
+    wait_for(pg, "document.querySelectorAll('#layer-disks polygon').length > 0")
+    assert pg.locator("#layer-disks polygon").count() == len(page.scene()["team"]) - 1
+    pg.select_option("#physics", "paper")
+    wait_for(pg, "document.querySelector('#best-kick').hidden")
+    assert page.errors == []

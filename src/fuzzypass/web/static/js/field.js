@@ -242,7 +242,11 @@ export function createField(els, { robotRadius }) {
     if (disksOn && redraw) {
       for (const rec of plan.receivers || []) {
         const d = rec.disk;
-        svg("circle", { cx: d.x, cy: -d.y, r: d.r, class: "disk", "data-receiver": rec.receiver }, disks);
+        if (rec.region && rec.region.length > 2) {
+          // realistic physics: the reach region's edge along the candidate rays
+          const points = rec.region.map(([x, y]) => `${x},${-y}`).join(" ");
+          svg("polygon", { points, class: "disk", "data-receiver": rec.receiver }, disks);
+        } else svg("circle", { cx: d.x, cy: -d.y, r: d.r, class: "disk", "data-receiver": rec.receiver }, disks);
         for (const c of rec.candidates) {
           // a dark casing and a light ring: one of them stands out on the pitch and on any heatmap colour
           svg("circle", { cx: c[0], cy: -c[1], r: r * 0.3, class: "candidate-casing" }, disks);

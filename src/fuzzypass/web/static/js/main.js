@@ -339,7 +339,7 @@ async function runGradeMap() {
   const f = S.fieldOf(state);
   const nx = 120;
   const ny = Math.max(2, Math.round((nx * f.width) / f.length));
-  const m = await api("/api/grade_map", { scenario: clone(state.scene), nx, ny });
+  const m = await api("/api/grade_map", { scenario: clone(state.scene), nx, ny, physics: els.physics.value });
   state.gradeMap = m;
   state.gradeKey = key;
   drawHeatmap();
@@ -358,7 +358,7 @@ async function runPlan() {
     serverMs = serverTimingMs(r.headers.get("Server-Timing"), "plan");
   };
   try {
-    p = await api("/api/plan", { scenario: scene, dynamic: els.dynamic.checked }, { onResponse });
+    p = await api("/api/plan", { scenario: scene, dynamic: els.dynamic.checked, physics: els.physics.value }, { onResponse });
   } catch (e) {
     if (e.network) {
       // the plan shown stays, marked out of date: it is not this scene's
@@ -421,7 +421,7 @@ async function runPass() {
   const dest = state.destination;
   const v = state.version;
   const opt = isPlanCurrent() ? S.optionOf(state, dest) : null;
-  const body = { scenario: clone(state.scene), receiver: dest };
+  const body = { scenario: clone(state.scene), receiver: dest, physics: els.physics.value };
   if (opt) body.pass_point = opt.pass_point;
   state.explain = await api("/api/pass", body);
   state.explainVersion = v;
@@ -737,6 +737,12 @@ function wire() {
   els.dynamic.addEventListener("change", () => {
     S.invalidatePlan(state);
     schedulePlan();
+  });
+  els.physics.addEventListener("change", () => {
+    state.physics = els.physics.value; // the heatmap's key: a new physics is a new map
+    S.invalidatePlan(state);
+    schedulePlan();
+    scheduleGradeMap();
   });
   els.speeds.ball.addEventListener("change", editSpeeds);
   els.speeds.robot.addEventListener("change", editSpeeds);

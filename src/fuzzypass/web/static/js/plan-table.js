@@ -35,12 +35,21 @@ export function renderPlanHead(thead, model, ramp) {
 }
 
 /**
- * Fill the Best Pass box.
- * @param {object} els `{box, player, point, move, grade}`
+ * Fill the Best Pass box (the kick row only when the plan carries a kick: realistic physics).
+ * @param {object} els `{box, player, point, move, grade, kick, kickLabel}`
  * @param {object} view `{plan, current, error, version, from}`: `from` is the best receiver's robot
  */
 export function renderBestPass(els, { plan, current, error, version, from }) {
   els.box.classList.toggle("stale", !current);
+  const kick = plan && plan.best && plan.best.kick_speed !== undefined ? plan.best : null;
+  if (els.kick) {
+    // the kick: only under realistic physics (the paper's ball has one speed)
+    els.kick.hidden = !kick;
+    els.kickLabel.hidden = !kick;
+    els.kick.textContent = kick
+      ? `${fmt(kick.kick_speed)} m/s, ball ${fmt(kick.ball_time)} s, arrives at ${fmt(kick.receive_speed)} m/s`
+      : "—";
+  }
   if (!plan) {
     for (const k of ["player", "point", "move", "grade"]) els[k].textContent = "—";
     delete els.box.dataset.receiver;

@@ -365,7 +365,7 @@ export function optionOf(state, receiver) {
 export function gradeMapKey(state) {
   const s = state.scene;
   const a = possessorRobot(state);
-  return JSON.stringify([s.field, s.speeds, a && [a.x, a.y], s.opponents, state.systemVersion]);
+  return JSON.stringify([s.field, s.speeds, a && [a.x, a.y], s.opponents, state.systemVersion, state.physics || "paper"]);
 }
 
 /**
