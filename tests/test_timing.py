@@ -57,6 +57,30 @@ def test_the_time_form_under_the_paper_physics_gives_todays_dangers() -> None:
             assert old[fin].max() > 3.0  # dangerous passes are in the sample
 
 
+def test_the_realistic_dangers_are_the_time_formula_with_the_physics_models_times() -> None:
+    a, c, o = passes(9)
+    for physics in (REALISTIC, RealisticPhysics(ball=BallModel(-5.0, -0.2, 0.3), v_kick_max=3.0)):
+        line, recv = time_dangers_many(a, c, o, physics, Speeds())
+        # the reference: the physics model's own methods, opponent by opponent axis (m, S, n, 66)
+        ac = c - a[:, None, None, :]
+        length = np.hypot(ac[..., 0], ac[..., 1])
+        ao = o.transpose(1, 0, 2)[:, :, None, None, :] - a[None, :, None, None, :]
+        dot = (ao * ac).sum(-1)
+        am = dot / length
+        h = np.abs(ao[..., 0] * ac[..., 1] - ao[..., 1] * ac[..., 0]) / length
+        counts = (dot > 0) & (dot <= length**2)
+        v0, ok = physics.kick_speed(length)
+        ratio = 3 * physics.ball_time(am, v0) / physics.robot_time(h, physics.delay_opponent)
+        expected_line = np.where(counts, ratio, 0.0).max(axis=0, initial=0.0)
+        co = np.hypot(*(o.transpose(1, 0, 2)[:, :, None, None, :] - c[None]).transpose(4, 0, 1, 2, 3))
+        t_opp = physics.robot_time(co, physics.delay_opponent).min(axis=0)
+        expected_recv = 3 * physics.ball_time(length, v0) / t_opp
+        assert not ok.all() or physics is REALISTIC
+        np.testing.assert_allclose(line, expected_line, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(recv[ok], expected_recv[ok], rtol=1e-12, atol=1e-12)
+        assert np.isinf(recv[~ok]).all()
+
+
 def test_a_faster_opponent_never_lowers_a_danger() -> None:
     a, c, o = passes(4)
     slow = time_dangers_many(a, c, o, REALISTIC, Speeds())

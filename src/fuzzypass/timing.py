@@ -143,12 +143,12 @@ def time_dangers_many(
             to_h = physics.robot_time(h, speeds.robot)
             to_c = physics.robot_time(np.fmin.reduce(co, axis=0, initial=np.inf), speeds.robot)
         else:
-            v0, _ = physics.kick_speed(length)
-            tb_m = physics.ball_time(np.where(counts, am, 0.0), v0)
-            tb_c = _clock(physics).ball_time(length)
+            clock = _clock(physics)
+            tb_m = clock.kick_time(length, np.where(counts, am, 0.0))
+            tb_c = clock.ball_time(length)
             delay = physics.delay_opponent
-            to_h = physics.robot_time(np.where(counts, h, 0.0), delay)
-            to_c = physics.robot_time(np.fmin.reduce(co, axis=0, initial=np.inf), delay)
+            to_h = clock.robot_time(np.where(counts, h, 0.0), delay)
+            to_c = clock.robot_time(np.fmin.reduce(co, axis=0, initial=np.inf), delay)
         line_r = np.where(to_h > 0.0, 3.0 * tb_m / to_h, np.inf)
         line_r = np.where(counts, line_r, 0.0)
         recv = np.where(to_c > 0.0, 3.0 * tb_c / to_c, np.inf)
@@ -315,13 +315,37 @@ class _Clock:
             t_ball[capped] = np.where(dc > self.reach, np.inf, t_cap)
         return t_ball
 
+    def kick_time(self, length: FloatArray, d: FloatArray) -> FloatArray:
+        """Time of the kick chosen for ``length`` (N,) to travel ``d`` (..., N), s (past its reach: inf)."""
+        vr2 = self.vr * self.vr
+        v0 = np.where(
+            length <= self.d_sw,
+            np.sqrt(vr2 - 2.0 * self.a_s * length),
+            np.sqrt((vr2 - 2.0 * self.a_r * length) / self.big_k),
+        )
+        v0 = np.minimum(v0, self.vmax)
+        v1 = self.k * v0
+        t1 = (v1 - v0) / self.a_s
+        d1 = (v1 * v1 - v0 * v0) / (2.0 * self.a_s)
+        reach = d1 - v1 * v1 / (2.0 * self.a_r)
+        sliding = d <= d1
+        v2 = np.where(sliding, v0 * v0 + 2.0 * self.a_s * d, v1 * v1 + 2.0 * self.a_r * (d - d1))
+        v_end = np.sqrt(np.maximum(v2, 0.0))
+        t = np.where(sliding, (v_end - v0) / self.a_s, t1 + (v_end - v1) / self.a_r)
+        out: FloatArray = np.where(d > reach, np.inf, t)
+        return out
+
+    def robot_time(self, d: FloatArray, delay: float) -> FloatArray:
+        """A robot's time to touch a ball ``d`` from its centre (:meth:`RealisticPhysics.robot_time`)."""
+        run = np.maximum(d - self.touch, 0.0)
+        t: FloatArray = delay + np.sqrt(2.0 * np.minimum(run, self.d_acc) / self.a_max)
+        t += np.maximum(run - self.d_acc, 0.0) / self.v_top
+        return t
+
     def in_time(self, px: FloatArray, py: FloatArray, r: FloatArray) -> BoolArray:
         """Whether a receiver ``r`` away touches the ball ``|(px, py)|`` from the passer in time."""
         d = np.sqrt(px * px + py * py)
-        run = np.maximum(r - self.touch, 0.0)
-        t_recv = self.delay + np.sqrt(2.0 * np.minimum(run, self.d_acc) / self.a_max)
-        t_recv += np.maximum(run - self.d_acc, 0.0) / self.v_top
-        ok: BoolArray = t_recv <= self.ball_time(d)
+        ok: BoolArray = self.robot_time(r, self.delay) <= self.ball_time(d)
         ok &= d <= self.reach
         return ok
 
