@@ -17,6 +17,7 @@ from fuzzypass.timing import (
     REACH_SCAN,
     REACH_STEPS,
     _clock,
+    kick_of,
     reach_candidates,
     reach_edges,
     reaches,
@@ -229,7 +230,12 @@ def test_the_fused_search_clock_agrees_with_the_physics_model(physics: Realistic
     fused = _clock(physics).ball_time(d)
     assert np.array_equal(np.isfinite(fused), np.isfinite(reference)) and not ok.all()
     np.testing.assert_allclose(fused[ok], reference[ok], rtol=1e-12, atol=1e-12)
+    kick, t, v_recv, there = kick_of(physics, d, Speeds())
+    assert np.array_equal(there, ok)
+    np.testing.assert_allclose(kick, v0, rtol=1e-12)
+    np.testing.assert_allclose(t[ok], reference[ok], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(v_recv, np.where(ok, physics.ball.speed_at(v0, d), 0.0), rtol=1e-9, atol=1e-9)
     rng = np.random.default_rng(0)
     a, b, p = rng.uniform(-9, 9, (3, 5000, 2))
     r = np.hypot(*(p - b).T)
-    assert np.array_equal(_clock(physics).in_time(*(p - a).T, r), reaches(a, b, p, physics))
+    assert np.array_equal(_clock(physics).in_time(np.hypot(*(p - a).T), r), reaches(a, b, p, physics))

@@ -93,8 +93,7 @@ def kick_of(
     if isinstance(physics, PaperPhysics):
         v = np.full(da.shape, speeds.ball)
         return v, physics.ball_time(da, speeds.ball), v.copy(), np.ones(da.shape, dtype=bool)
-    v0, ok = physics.kick_speed(da)
-    return v0, physics.ball_time(da, v0), physics.ball.speed_at(v0, da), ok
+    return _clock(physics).kick(da)
 
 
 def time_dangers_many(
@@ -245,13 +244,14 @@ def reach_edges(
     clock = _clock(physics)
     n = REACH_SCAN
     grid = np.arange(1, n + 1, dtype=np.float64) / n
-    ax3, ay3, ux3, uy3 = abx[..., None], aby[..., None], ux[:, None], uy[:, None]
+    # |AP|^2 = |AB|^2 + r (2 AB.u + r) for P = B + r u
+    ab2_3, proj2_3 = ab2[..., None], 2.0 * proj[..., None]
     lo = np.zeros_like(hi)
     span = hi
     anywhere: BoolArray = np.ones(hi.shape, dtype=bool)
     for step in range(int(steps) + 1):  # a fixed number of sections over every ray at once
         r = lo[..., None] + span[..., None] * grid  # (..., n_a, n)
-        out_of_time = ~clock.in_time(ax3 + r * ux3, ay3 + r * uy3, r)
+        out_of_time = ~clock.in_time(np.sqrt(np.maximum(ab2_3 + r * (proj2_3 + r), 0.0)), r)
         if step == 0:
             anywhere = np.asarray(out_of_time.any(axis=-1))  # else the whole ray to hi is in time
         else:
@@ -315,15 +315,32 @@ class _Clock:
             t_ball[capped] = np.where(dc > self.reach, np.inf, t_cap)
         return t_ball
 
+    def kick_speed(self, length: FloatArray) -> FloatArray:
+        """The kick speed chosen for ``length`` (:meth:`RealisticPhysics.kick_speed`), m/s."""
+        vr2 = self.vr * self.vr
+        with np.errstate(invalid="ignore"):
+            v0 = np.where(
+                length <= self.d_sw,
+                np.sqrt(vr2 - 2.0 * self.a_s * length),
+                np.sqrt((vr2 - 2.0 * self.a_r * length) / self.big_k),
+            )
+        out: FloatArray = np.minimum(v0, self.vmax)
+        return out
+
+    def kick(self, d: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray]:
+        """:func:`kick_of`: kick speed, ball time and receive speed for ``d``, and whether it gets there."""
+        v0 = self.kick_speed(d)
+        ok: BoolArray = d <= self.reach
+        capped = d > self.d_cap
+        v2 = np.where(
+            d <= self.d1, self.vmax**2 + 2.0 * self.a_s * d, self.v1**2 + 2.0 * self.a_r * (d - self.d1)
+        )
+        v_recv = np.where(capped, np.sqrt(np.maximum(v2, 0.0)), self.vr)
+        return v0, self.ball_time(d), np.where(ok, v_recv, 0.0), ok
+
     def kick_time(self, length: FloatArray, d: FloatArray) -> FloatArray:
         """Time of the kick chosen for ``length`` (N,) to travel ``d`` (..., N), s (past its reach: inf)."""
-        vr2 = self.vr * self.vr
-        v0 = np.where(
-            length <= self.d_sw,
-            np.sqrt(vr2 - 2.0 * self.a_s * length),
-            np.sqrt((vr2 - 2.0 * self.a_r * length) / self.big_k),
-        )
-        v0 = np.minimum(v0, self.vmax)
+        v0 = self.kick_speed(length)
         v1 = self.k * v0
         t1 = (v1 - v0) / self.a_s
         d1 = (v1 * v1 - v0 * v0) / (2.0 * self.a_s)
@@ -342,9 +359,8 @@ class _Clock:
         t += np.maximum(run - self.d_acc, 0.0) / self.v_top
         return t
 
-    def in_time(self, px: FloatArray, py: FloatArray, r: FloatArray) -> BoolArray:
-        """Whether a receiver ``r`` away touches the ball ``|(px, py)|`` from the passer in time."""
-        d = np.sqrt(px * px + py * py)
+    def in_time(self, d: FloatArray, r: FloatArray) -> BoolArray:
+        """Whether a receiver ``r`` away touches the ball ``d`` from the passer in time."""
         ok: BoolArray = self.robot_time(r, self.delay) <= self.ball_time(d)
         ok &= d <= self.reach
         return ok
@@ -398,6 +414,6 @@ def reach_candidates(
     out[..., 2:, :] = rings.reshape((*batch, radii * angles, 2))
     ap = out - a_[..., None, :]
     bp = out - b_[..., None, :]
-    ok = _clock(physics).in_time(ap[..., 0], ap[..., 1], np.sqrt(bp[..., 0] ** 2 + bp[..., 1] ** 2))
+    ok = _clock(physics).in_time(np.hypot(ap[..., 0], ap[..., 1]), np.hypot(bp[..., 0], bp[..., 1]))
     ok[..., 0] = True
     return out, edge, ok
