@@ -174,6 +174,10 @@ def test_realistic_physics_plans_carry_the_kick() -> None:
         assert row["ball_time"] == pytest.approx(float(REALISTIC.ball_time(dist, v0)))
         assert row["receive_speed"] <= REALISTIC.v_receive + 1e-9
     assert p.regions is not None and p.regions.shape == (len(p.options), 16, 2)
+    # the disk of a realistic plan: about the mean edge point, through the farthest one
+    centre, radius = p.disks[:, None, :2], p.disks[:, 2]
+    np.testing.assert_allclose(centre[:, 0], p.regions.mean(axis=1))
+    np.testing.assert_allclose(np.hypot(*(p.regions - centre).transpose(2, 0, 1)).max(axis=1), radius)
     assert p.physics is REALISTIC
 
 

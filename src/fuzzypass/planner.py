@@ -134,7 +134,8 @@ class Plan:
         valid: (n, n_cand) candidates on the field.
         candidate_grades: (n, n_cand) their grades (``-inf`` where not valid).
         disks: (n, 3) each receiver's Apollonius disk: centre x, centre y, radius (under
-            realistic physics: the mean of the region's edge points and the farthest edge).
+            realistic physics: the circle about the mean of the region's edge points through
+            the farthest of them, which holds every edge point).
         grade_range: The system's grade range ``(low, high)``.
         model: The pass model planned with.
         physics: The physics planned with.
@@ -403,8 +404,8 @@ def _decide(
     if regions is None:
         centre, radius = apollonius_disk(a_[:, None, :], b_, k)
     else:
-        centre = cand[:, :, 1]
-        reach = np.hypot(regions[..., 0] - b_[:, :, None, 0], regions[..., 1] - b_[:, :, None, 1])
+        centre = cand[:, :, 1]  # the mean of the edge points; the circle about it through the farthest
+        reach = np.hypot(regions[..., 0] - centre[:, :, None, 0], regions[..., 1] - centre[:, :, None, 1])
         radius = reach.max(axis=2, initial=0.0)
     chosen = cand[np.arange(n_s)[:, None], np.arange(n)[None, :], choice]  # (S, n, 2)
     kick, ball_time, receive, _ = kick_of(
