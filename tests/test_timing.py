@@ -150,6 +150,18 @@ def test_the_reach_edge_is_in_time_and_a_bisection_bound_beyond_it_is_not() -> N
     assert not reaches(a[..., None, :], recv[..., None, :], beyond, REALISTIC).any()
 
 
+def test_the_reach_edges_of_a_large_batch_are_the_small_batchs(monkeypatch: pytest.MonkeyPatch) -> None:
+    import fuzzypass.timing as timing
+
+    b = random_scenes(10, 400)
+    a, recv = b.possessor_xy[:, None, :], b.receiver_xy()
+    monkeypatch.setattr(timing, "_PROBE_ABOVE", 10**12)  # sections of 16 points at once
+    sections = reach_edges(a, recv, REALISTIC, 16)
+    monkeypatch.setattr(timing, "_PROBE_ABOVE", 0)  # bisection over each section's points
+    probes = reach_edges(a, recv, REALISTIC, 16)
+    assert np.array_equal(sections, probes) and (sections > 0).all()
+
+
 def test_the_paper_physics_plans_as_before_and_writes_no_kick() -> None:
     for seed in range(5):
         s = fuzzypass.random_scenario(seed)

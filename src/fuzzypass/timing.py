@@ -52,6 +52,12 @@ __all__ = [
 #: (four bisection steps at once, in one numpy pass).
 REACH_SCAN = 16
 
+#: Above this many points per section (rays x REACH_SCAN), :func:`reach_edges` refines by
+#: bisection over each section's points: fewer points for large batches, fewer numpy calls for
+#: small ones. Both give the same edge wherever the time condition changes at most once inside
+#: a bracket (the same points, the same arithmetic).
+_PROBE_ABOVE = 1 << 15
+
 #: Refining steps of :func:`reach_edges` after the first scan: the edge is found to within
 #: ``hi / REACH_SCAN**(REACH_STEPS + 1)`` (``2**-24 hi``), ``hi`` the ray's length inside the
 #: ball's reach (at most ``|AB| + reach(v_kick_max)``, about 45 m with the defaults on the
@@ -243,20 +249,37 @@ def reach_edges(
 
     clock = _clock(physics)
     n = REACH_SCAN
+    if n < 2 or n & (n - 1):
+        raise ValueError(f"REACH_SCAN must be a power of 2, got {n}")
     grid = np.arange(1, n + 1, dtype=np.float64) / n
     # |AP|^2 = |AB|^2 + r (2 AB.u + r) for P = B + r u
     ab2_3, proj2_3 = ab2[..., None], 2.0 * proj[..., None]
+    proj2 = 2.0 * proj
     lo = np.zeros_like(hi)
     span = hi
     anywhere: BoolArray = np.ones(hi.shape, dtype=bool)
+    probe = hi.size * n > _PROBE_ABOVE
     for step in range(int(steps) + 1):  # a fixed number of sections over every ray at once
-        r = lo[..., None] + span[..., None] * grid  # (..., n_a, n)
-        out_of_time = ~clock.in_time(np.sqrt(np.maximum(ab2_3 + r * (proj2_3 + r), 0.0)), r)
-        if step == 0:
-            anywhere = np.asarray(out_of_time.any(axis=-1))  # else the whole ray to hi is in time
+        if step == 0 or not probe:
+            r = lo[..., None] + span[..., None] * grid  # (..., n_a, n)
+            out_of_time = ~clock.in_time(np.sqrt(np.maximum(ab2_3 + r * (proj2_3 + r), 0.0)), r)
+            if step == 0:
+                anywhere = np.asarray(out_of_time.any(axis=-1))  # else the whole ray to hi is in time
+            else:
+                out_of_time[..., -1] = True  # the bracket's end: out of time in the step before
+            first = np.argmax(out_of_time, axis=-1)  # the first point out of time; the one before is in
         else:
-            out_of_time[..., -1] = True  # the bracket's end: out of time in the step before
-        first = np.argmax(out_of_time, axis=-1)  # the first point out of time; the one before is in
+            # Many rays: find the same first point by bisection over the section's points
+            # (log2(n) probes of one point, the same arithmetic, instead of n points at once).
+            low = np.zeros(hi.shape, dtype=np.intp)
+            high = np.full(hi.shape, n - 1, dtype=np.intp)  # the last point: out of time
+            for _ in range(n.bit_length() - 1):
+                mid = (low + high) // 2
+                r1 = lo + span * grid[mid]
+                out1 = ~clock.in_time(np.sqrt(np.maximum(ab2 + r1 * (proj2 + r1), 0.0)), r1)
+                high = np.where(out1, mid, high)
+                low = np.where(out1, low, mid + 1)
+            first = low
         lo = lo + span * (first / n)
         span = span / n
     out: FloatArray = np.where(anywhere, lo, hi)
