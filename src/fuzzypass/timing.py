@@ -140,22 +140,27 @@ def time_dangers_many(
     counts = (dot > 0.0) & (dot <= p.l2)
     co = np.hypot(p.ox - p.cx, p.oy - p.cy)  # (m, N), NaN for absent opponents
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        am = dot / length
-        h = np.abs(cross) / length
         if isinstance(physics, PaperPhysics):
+            am = dot / length
+            h = np.abs(cross) / length
             tb_m = physics.ball_time(am, speeds.ball)
             tb_c = physics.ball_time(length, speeds.ball)
             to_h = physics.robot_time(h, speeds.robot)
             to_c = physics.robot_time(np.fmin.reduce(co, axis=0, initial=np.inf), speeds.robot)
+            line_r = np.where(to_h > 0.0, 3.0 * tb_m / to_h, np.inf)
+            line_r = np.where(counts, line_r, 0.0)
         else:
+            # only the opponents that count (about half): gathered, timed, scattered back
             clock = _clock(physics)
-            tb_m = clock.kick_time(length, np.where(counts, am, 0.0))
-            tb_c = clock.ball_time(length)
             delay = physics.delay_opponent
-            to_h = clock.robot_time(np.where(counts, h, 0.0), delay)
+            rows, cols = np.nonzero(counts)
+            at = length[cols]
+            tb_k = clock.kick_time(at, dot[rows, cols] / at)
+            to_k = clock.robot_time(np.abs(cross[rows, cols]) / at, delay)
+            line_r = np.zeros(counts.shape)
+            line_r[rows, cols] = np.where(to_k > 0.0, 3.0 * tb_k / to_k, np.inf)
+            tb_c = clock.ball_time(length)
             to_c = clock.robot_time(np.fmin.reduce(co, axis=0, initial=np.inf), delay)
-        line_r = np.where(to_h > 0.0, 3.0 * tb_m / to_h, np.inf)
-        line_r = np.where(counts, line_r, 0.0)
         recv = np.where(to_c > 0.0, 3.0 * tb_c / to_c, np.inf)
     recv = np.where(np.isinf(to_c), 0.0, recv)  # no opponent
     line: FloatArray = np.fmax.reduce(line_r, axis=0, initial=0.0)
@@ -362,7 +367,7 @@ class _Clock:
         return v0, self.ball_time(d), np.where(ok, v_recv, 0.0), ok
 
     def kick_time(self, length: FloatArray, d: FloatArray) -> FloatArray:
-        """Time of the kick chosen for ``length`` (N,) to travel ``d`` (..., N), s (past its reach: inf)."""
+        """Time of the kick chosen for ``length`` to travel ``d`` (broadcast), s (past its reach: inf)."""
         v0 = self.kick_speed(length)
         v1 = self.k * v0
         t1 = (v1 - v0) / self.a_s
