@@ -76,6 +76,20 @@ def bench_plan_physics(preset: str, scenes: int) -> None:
     )
 
 
+def bench_decide_physics(scenes: int) -> None:
+    """decide() over one batch under both physics (the planner part of an evaluation)."""
+    batch = fuzzypass.random_scenes(0, scenes)
+    for physics in ("paper", "realistic"):
+        fuzzypass.decide(batch[:10], physics=physics)
+    t = {
+        ph: median_time(lambda ph=ph: fuzzypass.decide(batch, physics=ph), 3) for ph in ("paper", "realistic")
+    }
+    print(
+        f"decide  paper  {scenes} scenes in one batch: paper {scenes / t['paper']:,.0f} scenes/s, "
+        f"realistic {scenes / t['realistic']:,.0f} scenes/s (ratio {t['realistic'] / t['paper']:.2f}x)"
+    )
+
+
 def skfuzzy_evaluator() -> Callable[[np.ndarray], np.ndarray]:
     """The paper's system built with scikit-fuzzy's control API, one compute() per row."""
     import skfuzzy as fuzz
@@ -232,6 +246,7 @@ def main() -> int:
         if args.sk_scenes > 0:
             bench_vs_skfuzzy(preset, args.sk_scenes, ours)
         bench_plan_physics(preset, args.scenes)
+    bench_decide_physics(2000)
     bench_map(120, 80)
     bench_evaluate(args.eval_scenes)
     bench_fis_eval_memory(args.eval_mb)
