@@ -227,7 +227,8 @@ def reach_edges(
         b: Receivers, shape ``(..., 2)``.
         physics: The realistic physics.
         angles: Number of rays ``n_a >= 0``.
-        steps: Bisection steps.
+        steps: Refining sections after the first scan (each worth four bisection steps; over
+            many rays each is done as four probes of one point, see ``_PROBE_ABOVE``).
 
     Returns:
         Edge radii from ``B``, shape ``(..., angles)``, m (0 for a receiver beyond the ball's reach).
