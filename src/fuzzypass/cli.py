@@ -22,7 +22,7 @@ import sys
 import warnings
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
-from typing import TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 import numpy as np
 from numpy.typing import NDArray
@@ -52,6 +52,9 @@ from fuzzypass.world import (
     ScenarioError,
     random_scenario,
 )
+
+if TYPE_CHECKING:  # the evaluation is imported when ``evaluate`` runs
+    from fuzzypass.evaluation import EvaluationReport
 
 __all__ = ["Streams", "UsageError", "main", "read_matrix"]
 
@@ -460,25 +463,47 @@ def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
             names = list(select_policies([n.strip() for n in args.policies.split(",") if n.strip()]))
         except ValueError as exc:
             raise UsageError(f"--policies: {exc}") from None
-    update, close = _progress(args.scenarios, "evaluate", io.err)
+    if args.physics == "both":
+        if args.report:
+            raise UsageError("--report: takes one physics (--physics paper or realistic), not both")
+        # (planned with, judged with): each model on its own, then the cross table
+        runs = [
+            ("paper", "paper"),
+            ("realistic", "realistic"),
+            ("paper", "realistic"),
+            ("realistic", "paper"),
+        ]
+    else:
+        runs = [(args.physics, args.physics)]
+    update, close = _progress(args.scenarios * len(runs), "evaluate", io.err)
+    reports = []
     try:
-        report = evaluate_policies(
-            args.scenarios,
-            args.seed,
-            preset=args.preset,
-            players=args.players,
-            system=system,
-            kicks=args.kicks,
-            penalty=args.penalty,
-            kick_sigma_deg=args.kick_sigma,
-            policies=names,
-            progress=update,
-            model=model,
-        )
+        for planned, judged in runs:
+            reports.append(
+                evaluate_policies(
+                    args.scenarios,
+                    args.seed,
+                    preset=args.preset,
+                    players=args.players,
+                    system=system,
+                    kicks=args.kicks,
+                    penalty=args.penalty,
+                    kick_sigma_deg=args.kick_sigma,
+                    policies=names,
+                    progress=update,
+                    model=model,
+                    physics=judged,
+                    planned_with=planned,
+                )
+            )
     except (ScenarioError, ValueError) as exc:
         raise UsageError(str(exc)) from None
     finally:
         close()
+    if len(reports) > 1:
+        _write_evaluations(reports, args.json, io.out)
+        return 0
+    report = reports[0]
     out = io.out
     if args.json:
         out.write(json.dumps(report.to_dict(), allow_nan=False) + "\n")
@@ -488,8 +513,10 @@ def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
         st = report.settings
         out.write(
             f"{st['scenarios']} scenes ({st['preset']}, {st['players']} per side), {st['kicks']} kicks "
-            f"per pass, seed {st['seed']}, system {st['system']!r}\n\n{policy_table(report)}\n"
+            f"per pass, seed {st['seed']}, system {st['system']!r}{_physics_note(st)}\n\n"
+            f"{policy_table(report)}\n"
         )
+        _write_stopped(report, out)
         if report.calibration:
             out.write("\ncalibration (grade bin: candidates, completion):\n")
             for b in report.calibration:
@@ -506,6 +533,62 @@ def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
         except OSError as exc:
             raise UsageError(f"{args.report}: cannot write the report ({exc.strerror or exc})") from None
     return 0
+
+
+def _physics_note(settings: dict[str, Any]) -> str:
+    """``, physics ...`` of an evaluation's header line ("" under the paper's physics)."""
+    if "physics" not in settings:
+        return ""
+    note = f", judged with {settings['physics']} physics"
+    if settings["planned_with"] != settings["physics"]:
+        note += f", planned with {settings['planned_with']} physics"
+    return note
+
+
+def _write_stopped(report: EvaluationReport, out: TextIO) -> None:
+    """The share of balls that stopped untouched, per policy (realistic physics only)."""
+    stopped = {n: s.stopped_rate for n, s in report.policies.items() if s.stopped_rate is not None}
+    if stopped:
+        out.write("stopped untouched: " + ", ".join(f"{n} {100 * r:.1f}%" for n, r in stopped.items()) + "\n")
+
+
+def _judged(report: EvaluationReport) -> str:
+    return str(report.settings.get("physics", "paper"))
+
+
+def _planned(report: EvaluationReport) -> str:
+    return str(report.settings.get("planned_with", "paper"))
+
+
+def _write_evaluations(reports: list[EvaluationReport], as_json: bool, out: TextIO) -> None:
+    """``evaluate --physics both``: each model's table, then the cross table.
+
+    The cross table has every run: planned and judged with the same physics,
+    and planned with one and judged with the other.
+    """
+    from fuzzypass.report import policy_table
+
+    if as_json:
+        out.write(json.dumps({"runs": [r.to_dict() for r in reports]}, allow_nan=False) + "\n")
+        return
+    st = reports[0].settings
+    out.write(
+        f"{st['scenarios']} scenes ({st['preset']}, {st['players']} per side), {st['kicks']} kicks "
+        f"per pass, seed {st['seed']}, system {st['system']!r}\n"
+    )
+    for r in reports[:2]:
+        out.write(f"\njudged (and planned) with {_judged(r)} physics\n{policy_table(r)}\n")
+        _write_stopped(r, out)
+    out.write("\ncross table: completed / expected gain (m), by planning and judging physics\n")
+    heads = [f"planned {_planned(r)}, judged {_judged(r)}" for r in reports]
+    out.write("| policy | " + " | ".join(heads) + " |\n|---|" + "---|" * len(reports) + "\n")
+    for name in reports[0].policies:
+        stats = [r.policies[name] for r in reports]
+        cells = [f"{100 * st.completion_rate:.1f}% / {st.expected_gain:.2f}" for st in stats]
+        out.write(f"| {name} | " + " | ".join(cells) + " |\n")
+    planned = {_planned(r) for r in reports}
+    if planned == {"paper"}:
+        out.write("(the planner has no realistic physics yet: every run was planned with the paper's)\n")
 
 
 def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
@@ -805,6 +888,12 @@ def _build_parser() -> _Parser:
     p.add_argument("--policies", default=None, help="comma-separated subset (default: all)")
     p.add_argument("--json", action="store_true", help="print the results as JSON")
     p.add_argument("--report", metavar="DIR", help="write a Markdown report with plots into DIR")
+    p.add_argument(
+        "--physics",
+        choices=("paper", "realistic", "both"),
+        default="paper",
+        help="physics that plans and judges the passes; both: each, and the cross table (default paper)",
+    )
     _add_model(p)
     p.set_defaults(handler=_cmd_evaluate)
 

@@ -28,8 +28,9 @@ from numpy.typing import NDArray
 
 from fuzzypass.fuzzy import FuzzySystem, load_system
 from fuzzypass.model import PassModel, get_model
-from fuzzypass.policies import Choice, Policy, Situation, select_policies
-from fuzzypass.simulate import COMPLETED, INTERCEPTED, OUT, simulate_kicks
+from fuzzypass.physics import Physics, get_physics
+from fuzzypass.policies import Choice, Policy, Situation, planning_physics, select_policies
+from fuzzypass.simulate import COMPLETED, INTERCEPTED, OUT, STOPPED, simulate_kicks
 from fuzzypass.util import FloatArray, finite_or_none
 from fuzzypass.world import DEFAULT_PRESET, random_scenes
 
@@ -55,6 +56,9 @@ class PolicyStats:
         expected_gain: Mean over all kicks of progress when completed, minus
             the turnover penalty otherwise (m).
         passes: Number of kicks.
+        stopped_rate: Share that stopped on the field untouched (``None`` under
+            the paper's physics, where the ball never stops).
+        ci95_stopped: 95% interval of the stopped rate (``None`` likewise).
     """
 
     completion_rate: float
@@ -66,9 +70,20 @@ class PolicyStats:
     mean_progress: float
     expected_gain: float
     passes: int
+    stopped_rate: float | None = None
+    ci95_stopped: tuple[float, float] | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON object of ``fuzzypass evaluate --json`` (NaN, e.g. no completed pass, is ``null``)."""
+        """JSON object of ``fuzzypass evaluate --json`` (NaN, e.g. no completed pass, is ``null``).
+
+        ``stopped_rate`` and ``ci95_stopped`` are written when they are not ``None``.
+        """
+        stopped: dict[str, Any] = {}
+        if self.stopped_rate is not None and self.ci95_stopped is not None:
+            stopped = {
+                "stopped_rate": finite_or_none(self.stopped_rate),
+                "ci95_stopped": [finite_or_none(v) for v in self.ci95_stopped],
+            }
         return {
             "completion_rate": finite_or_none(self.completion_rate),
             "interception_rate": finite_or_none(self.interception_rate),
@@ -79,6 +94,7 @@ class PolicyStats:
             "mean_progress": finite_or_none(self.mean_progress),
             "expected_gain": finite_or_none(self.expected_gain),
             "passes": self.passes,
+            **stopped,
         }
 
 
@@ -131,8 +147,9 @@ class EvaluationReport:
 class _Tally:
     """Per-scene sums of one policy, over chunks."""
 
-    def __init__(self) -> None:
-        self.rates: list[FloatArray] = []  # (S, 3) per-scene shares of the three outcomes
+    def __init__(self, stops: bool = False) -> None:
+        self.stops = stops  # the ball can stop (realistic physics): tally a fourth outcome
+        self.rates: list[FloatArray] = []  # (S, 4) per-scene shares of the four outcomes
         self.progress_sum = 0.0
         self.completed = 0
         self.gain_sum = 0.0
@@ -141,7 +158,15 @@ class _Tally:
     def add(self, outcome: NDArray[np.int8], progress: FloatArray, penalty: float) -> None:
         done = outcome == COMPLETED
         self.rates.append(
-            np.stack([done.mean(1), (outcome == INTERCEPTED).mean(1), (outcome == OUT).mean(1)], axis=1)
+            np.stack(
+                [
+                    done.mean(1),
+                    (outcome == INTERCEPTED).mean(1),
+                    (outcome == OUT).mean(1),
+                    (outcome == STOPPED).mean(1),
+                ],
+                axis=1,
+            )
         )
         self.progress_sum += float(progress[done].sum())
         self.completed += int(done.sum())
@@ -149,10 +174,10 @@ class _Tally:
         self.kicks += outcome.size
 
     def stats(self) -> PolicyStats:
-        rates = np.concatenate(self.rates) if self.rates else np.zeros((0, 3))
+        rates = np.concatenate(self.rates) if self.rates else np.zeros((0, 4))
         n = rates.shape[0]
-        mean = rates.mean(axis=0) if n else np.full(3, math.nan)
-        half = 1.96 * rates.std(axis=0, ddof=1) / math.sqrt(n) if n > 1 else np.full(3, math.nan)
+        mean = rates.mean(axis=0) if n else np.full(4, math.nan)
+        half = 1.96 * rates.std(axis=0, ddof=1) / math.sqrt(n) if n > 1 else np.full(4, math.nan)
         ci = [(max(0.0, float(m - h)), min(1.0, float(m + h))) for m, h in zip(mean, half, strict=True)]
         return PolicyStats(
             completion_rate=float(mean[0]),
@@ -164,6 +189,8 @@ class _Tally:
             mean_progress=self.progress_sum / self.completed if self.completed else math.nan,
             expected_gain=self.gain_sum / self.kicks if self.kicks else math.nan,
             passes=self.kicks,
+            stopped_rate=float(mean[3]) if self.stops else None,
+            ci95_stopped=ci[3] if self.stops else None,
         )
 
 
@@ -189,8 +216,16 @@ def evaluate_policies(
     calibration: bool = True,
     progress: Callable[[int], None] | None = None,
     model: PassModel | str | None = None,
+    physics: Physics | str | None = None,
+    planned_with: Physics | str | None = None,
 ) -> EvaluationReport:
     """Compare pass policies on random scenes with Monte Carlo kicks.
+
+    Every pass is judged (kicked) with ``physics``; the planner of the fuzzy
+    policies plans with ``planned_with`` (``physics`` when ``None``), so a
+    cross run (planned with one model, judged with the other) says whether a
+    plan holds up under the other model. The same seed gives the same scenes
+    and kick errors whatever the physics.
 
     Args:
         scenes: Number of random scenes.
@@ -208,9 +243,22 @@ def evaluate_policies(
             candidate.
         progress: Called with the number of scenes finished after each chunk.
         model: The pass model (:data:`~fuzzypass.model.PAPER` when ``None``).
+        physics: The physics that judges the passes (the paper's when ``None``), or its name.
+        planned_with: The physics the planner plans with (``physics`` when
+            ``None``). HOOK: until :func:`~fuzzypass.planner.decide` takes
+            ``physics=``, the planner plans with the paper's physics
+            (:func:`~fuzzypass.policies.planning_physics`); the report's
+            settings name the physics it actually planned with.
 
     Returns:
         The :class:`EvaluationReport`; the same seed gives the same report.
+        Under physics other than the paper's its settings hold ``physics``
+        and ``planned_with``, and each policy its ``stopped_rate``.
+
+    Example:
+        >>> r = evaluate_policies(20, 3, kicks=4, policies=["nearest"], physics="realistic")
+        >>> r.settings["physics"], r.policies["nearest"].stopped_rate is not None
+        ('realistic', True)
 
     Raises:
         ValueError: For an unknown policy or bad counts.
@@ -224,6 +272,8 @@ def evaluate_policies(
     if not (math.isfinite(penalty) and math.isfinite(sigma) and sigma >= 0):
         raise ValueError("penalty and kick_sigma_deg must be finite, sigma >= 0")
     sigma = float(sigma) + 0.0  # -0.0 is 0
+    judge = get_physics(physics)
+    planner_physics = planning_physics(judge if planned_with is None else planned_with)
     sys_ = load_system(m.default_system) if system is None else system
     low, high = m.check(sys_)
     edges = np.linspace(low, high, CALIBRATION_BINS + 1)
@@ -235,7 +285,7 @@ def evaluate_policies(
     n_players = batch.team_xy.shape[1]
     calibrate = calibration or any(p.simulates_candidates for p in chosen.values())
     chunk = _chunk_size(max(n_players, batch.opponent_xy.shape[1]), m.candidate_count(), kicks, calibrate)
-    tallies = {n: _Tally() for n in names}
+    tallies = {n: _Tally(stops=judge.name != "paper") for n in names}
     n_bins = CALIBRATION_BINS
     bin_count = np.zeros(n_bins, dtype=np.int64)
     bin_grade = np.zeros(n_bins)
@@ -243,14 +293,30 @@ def evaluate_policies(
     goal = batch.field.goal
     for start in range(0, scenes, chunk):
         part = batch[start : start + chunk]
-        sit = Situation.draw(part, sys_, kicks=kicks, rng=kick_rng, kick_sigma_deg=sigma, model=m)
+        sit = Situation.draw(
+            part,
+            sys_,
+            kicks=kicks,
+            rng=kick_rng,
+            kick_sigma_deg=sigma,
+            model=m,
+            physics=judge,
+            planned_with=planner_physics,
+        )
         sit.rng = policy_rng
         before = np.hypot(*(sit.a - goal).T)  # (S,)
         rows = np.arange(len(part))
         for name, policy in chosen.items():
             r, point = policy(sit)
             out = simulate_kicks(
-                sit.a, sit.receiver_xy[rows, r], point, sit.opponents, part.field, part.speeds, sit.errors
+                sit.a,
+                sit.receiver_xy[rows, r],
+                point,
+                sit.opponents,
+                part.field,
+                part.speeds,
+                sit.errors,
+                physics=judge,
             )
             after = np.hypot(out.point[..., 0] - goal[0], out.point[..., 1] - goal[1])
             tallies[name].add(out.outcome, before[:, None] - after, penalty)
@@ -291,4 +357,7 @@ def evaluate_policies(
         "ball_speed": batch.speeds.ball,
         "robot_speed": batch.speeds.robot,
     }
+    if judge.name != "paper" or planner_physics.name != "paper":
+        settings["physics"] = judge.name
+        settings["planned_with"] = planner_physics.name
     return EvaluationReport({n: tallies[n].stats() for n in names}, bins, (low, high), settings)

@@ -23,6 +23,7 @@ Example:
 
 from __future__ import annotations
 
+import inspect
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -32,14 +33,33 @@ import numpy as np
 
 from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.model import PassModel, get_model
+from fuzzypass.physics import PHYSICS, Physics, get_physics
 from fuzzypass.planner import Decision, decide
 from fuzzypass.simulate import COMPLETED, simulate_kicks
 from fuzzypass.util import FloatArray, IndexArray, generator
 from fuzzypass.world import SceneBatch
 
-__all__ = ["POLICIES", "Choice", "Policy", "Situation", "select_policies"]
+__all__ = ["POLICIES", "Choice", "Policy", "Situation", "planning_physics", "select_policies"]
 
 Choice = tuple[IndexArray, FloatArray]
+
+
+def planning_physics(planned_with: Physics | str | None) -> Physics:
+    """The physics the planner will actually plan with when asked for ``planned_with``.
+
+    HOOK (issue 11, planning with realistic physics): the planner plans with
+    ``planned_with`` once :func:`~fuzzypass.planner.decide` takes a
+    ``physics=`` argument; until then it plans with the paper's physics, and
+    this says so (evaluation reports write it in their settings).
+
+    Example:
+        >>> planning_physics(None).name
+        'paper'
+    """
+    wanted = get_physics(planned_with)
+    if wanted.name == "paper" or "physics" in inspect.signature(decide).parameters:
+        return wanted
+    return PHYSICS["paper"]
 
 
 @dataclass
@@ -56,6 +76,8 @@ class Situation:
         errors: (S, K) kick direction errors (radians), the same for every policy.
         rng: Randomness for randomised policies.
         model: The pass model of the fuzzy policies.
+        physics: The physics that judges the passes (:meth:`completion` kicks with it).
+        planned_with: The physics the planner plans with (see :func:`planning_physics`).
     """
 
     scenes: SceneBatch
@@ -67,6 +89,8 @@ class Situation:
     errors: FloatArray
     rng: np.random.Generator
     model: PassModel = field(default_factory=lambda: get_model(None))
+    physics: Physics = field(default_factory=lambda: get_physics(None))
+    planned_with: Physics = field(default_factory=lambda: get_physics(None))
     _cache: dict[str, object] = field(default_factory=dict, repr=False)
 
     @classmethod
@@ -79,10 +103,15 @@ class Situation:
         rng: int | np.random.Generator,
         kick_sigma_deg: float | None = None,
         model: PassModel | str | None = None,
+        physics: Physics | str | None = None,
+        planned_with: Physics | str | None = None,
     ) -> Situation:
         """Set up ``scenes`` with ``kicks`` kick errors each, drawn from ``rng``.
 
         The kick error is the model's default when ``kick_sigma_deg`` is ``None``.
+        ``physics`` judges the passes (the paper's when ``None``); the planner
+        plans with ``planned_with`` (``physics`` when ``None``; see
+        :func:`planning_physics`).
 
         Raises:
             ValueError: ``kick_sigma_deg`` is negative or not finite (``-0.0`` is 0).
@@ -106,6 +135,8 @@ class Situation:
             errors=errors,
             rng=gen,
             model=m,
+            physics=get_physics(physics),
+            planned_with=planning_physics(physics if planned_with is None else planned_with),
         )
 
     @property
@@ -117,13 +148,19 @@ class Situation:
         """The planner's :class:`~fuzzypass.planner.Decision` for every scene (cached)."""
         key = f"decision-{dynamic}"
         if key not in self._cache:
-            self._cache[key] = decide(self.scenes, self.system, model=self.model, dynamic=dynamic)
+            if self.planned_with.name == "paper":
+                self._cache[key] = decide(self.scenes, self.system, model=self.model, dynamic=dynamic)
+            else:  # the planner takes physics= (planning_physics checked it)
+                plan_with: Callable[..., Decision] = decide
+                self._cache[key] = plan_with(
+                    self.scenes, self.system, model=self.model, dynamic=dynamic, physics=self.planned_with
+                )
         d = self._cache[key]
         assert isinstance(d, Decision)
         return d
 
     def completion(self) -> FloatArray:
-        """(S, R, n_c) share of this situation's kicks that complete, for every dynamic candidate.
+        """(S, R, n_c) share of this situation's kicks that complete (by :attr:`physics`), per candidate.
 
         ``-1`` for candidates off the field. Cached.
         """
@@ -137,6 +174,7 @@ class Situation:
                 self.scenes.field,
                 self.scenes.speeds,
                 self.errors[:, None, None, :],
+                physics=self.physics,
             )
             rate = (out.outcome == COMPLETED).mean(axis=-1)
             self._cache["completion"] = np.where(d.valid, rate, -1.0)

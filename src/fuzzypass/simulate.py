@@ -10,6 +10,15 @@ opponent reaches the ball before the receiver does and before it leaves the
 field, the pass is intercepted; else, if the receiver reaches it on the
 field, it is completed; else it went out.
 
+Under :class:`~fuzzypass.physics.RealisticPhysics` (``physics="realistic"``)
+the passer kicks at :meth:`~fuzzypass.physics.RealisticPhysics.kick_speed`
+for the pass point's distance, the ball slides, rolls and stops along its
+line, and each robot (from rest, after its reaction delay) touches it at the
+earliest ``t`` with ``|R - P(t)| <= rho(t)``, ``rho`` the robot's distance
+covered by ``t`` plus the touch distance: see :func:`realistic_reach_times`
+for the method and its error bound. A ball that comes to rest on the field
+before anyone touches it is :data:`STOPPED`.
+
 Example:
     >>> import fuzzypass
     >>> s = fuzzypass.Scenario.from_json('''{"team": [{"id": 1, "x": 0, "y": 0},
@@ -29,7 +38,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fuzzypass.model import KICK_SIGMA_DEG, PassModel, get_model
-from fuzzypass.util import FloatArray, IntArray, generator
+from fuzzypass.physics import PaperPhysics, Physics, RealisticPhysics, get_physics
+from fuzzypass.util import BoolArray, FloatArray, IndexArray, IntArray, generator
 from fuzzypass.world import BALL_RADIUS, ROBOT_RADIUS, Field, Scenario, Speeds
 
 __all__ = [
@@ -38,20 +48,27 @@ __all__ = [
     "INTERCEPTED",
     "KICK_SIGMA_DEG",
     "OUT",
+    "STOPPED",
     "KickOutcomes",
     "PassResult",
     "RobotRun",
     "exit_times",
     "reach_times",
+    "realistic_reach_times",
     "simulate_kicks",
     "simulate_pass",
 ]
 
 #: A robot controls the ball within robot radius + ball radius.
 CAPTURE_RADIUS = ROBOT_RADIUS + BALL_RADIUS
-#: Outcome codes of :class:`KickOutcomes`.
-COMPLETED, INTERCEPTED, OUT = 0, 1, 2
-OUTCOME_NAMES = ("completed", "intercepted", "out")
+#: Outcome codes of :class:`KickOutcomes` (:data:`STOPPED` only under realistic physics:
+#: the ball came to rest on the field before any robot touched it).
+COMPLETED, INTERCEPTED, OUT, STOPPED = 0, 1, 2, 3
+OUTCOME_NAMES = ("completed", "intercepted", "out", "stopped")
+#: Bisection steps of :func:`realistic_reach_times` (time error ``t_end / 2**BISECTION_STEPS``).
+BISECTION_STEPS = 34
+#: Grid steps over the chase of :func:`realistic_reach_times` (see its error bound).
+CHASE_STEPS = 64
 
 
 def reach_times(
@@ -118,6 +135,180 @@ def exit_times(a: ArrayLike, v: ArrayLike, field: Field) -> FloatArray:
     return np.asarray(np.maximum(t.min(axis=-1), 0.0), dtype=float)
 
 
+class _Race:
+    """The ball and one robot per element (flat or broadcast arrays), in closed form, for root finding.
+
+    The robot touches the ball at ``t`` when ``s - w <= along <= s + w``
+    (:meth:`within` and :meth:`reached`); ``s`` is the ball's run, ``w`` the
+    half-chord of the robot's reach disk on the ball's line (``-inf`` while the
+    disk misses the line).
+    """
+
+    def __init__(
+        self, physics: RealisticPhysics, delay: float, v0: FloatArray, along: FloatArray, h2: FloatArray
+    ) -> None:
+        ball, robot = physics.ball, physics.robot
+        self.a1, self.a2 = ball.acc_slide, ball.acc_roll
+        self.v0, self.along, self.h2 = v0, along, h2
+        self.v1 = ball.k_switch * v0
+        self.t1 = (self.v1 - v0) / self.a1
+        self.d1 = (self.v1 * self.v1 - v0 * v0) / (2.0 * self.a1)
+        self.t_stop = self.t1 - self.v1 / self.a2
+        self.delay, self.touch = delay, physics.touch
+        self.acc, self.v_max = robot.a_max, robot.v_max
+        self.t_acc = robot.v_max / robot.a_max
+        self.d_acc = 0.5 * robot.v_max * self.t_acc
+
+    def sub(self, idx: tuple[IndexArray, ...]) -> _Race:
+        """The elements at ``idx`` (flat)."""
+        out = object.__new__(_Race)
+        out.__dict__.update(self.__dict__)
+        for name in ("v0", "along", "h2", "v1", "t1", "d1", "t_stop"):
+            setattr(out, name, getattr(self, name)[idx])
+        return out
+
+    def sw(self, t: FloatArray, ndim: int = 0) -> tuple[FloatArray, FloatArray]:
+        """``(s, w)`` at ``t`` (``ndim`` trailing axes added to the parameters)."""
+        ex = (...,) + (None,) * ndim
+        tt = np.minimum(t, self.t_stop[ex])
+        tau = tt - self.t1[ex]
+        s = np.where(
+            tau <= 0.0,
+            (self.v0[ex] + 0.5 * self.a1 * tt) * tt,
+            self.d1[ex] + (self.v1[ex] + 0.5 * self.a2 * tau) * tau,
+        )
+        run = np.maximum(t - self.delay, 0.0)
+        moved = np.where(
+            run <= self.t_acc, 0.5 * self.acc * run * run, self.d_acc + self.v_max * (run - self.t_acc)
+        )
+        rho = moved + self.touch
+        w2 = rho * rho - self.h2[ex]
+        w = np.where(w2 >= 0.0, np.sqrt(np.maximum(w2, 0.0)), -np.inf)
+        return s, w
+
+    def reached(self, t: FloatArray) -> BoolArray:
+        """``s + w >= along``: the ball has come within the reach disk's front on the line (only grows)."""
+        s, w = self.sw(t)
+        out: BoolArray = s + w >= self.along
+        return out
+
+    def within(self, t: FloatArray, ndim: int = 0) -> BoolArray:
+        """``s - w <= along``: the ball is not past the reach disk's back on the line."""
+        s, w = self.sw(t, ndim)
+        out: BoolArray = s - w <= self.along[(...,) + (None,) * ndim]
+        return out
+
+
+def realistic_reach_times(
+    robots: ArrayLike,
+    a: ArrayLike,
+    u: ArrayLike,
+    v0: ArrayLike,
+    t_end: ArrayLike,
+    physics: RealisticPhysics,
+    delay: float,
+) -> FloatArray:
+    """Earliest time each robot touches a two-phase ball, up to ``t_end`` (``inf``: not by then).
+
+    The ball runs from ``a`` along the unit vector ``u`` and has travelled
+    ``s(t)`` (:meth:`~fuzzypass.physics.BallModel.distance`) at ``t``. A robot
+    at ``R``, ``along = (R - A).u`` down the line and ``h`` off it, covers by
+    ``t`` the disk of radius ``rho(t)`` (its :meth:`~fuzzypass.physics.RobotModel.distance`
+    from rest after ``delay``, plus the touch distance), so it touches the ball
+    when ``|s(t) - along| <= w(t) = sqrt(rho^2 - h^2)``. ``s`` and ``w`` never
+    decrease, so the first time ``t_a`` with ``s + w >= along`` is found by
+    bisection (exact up to ``t_end / 2**BISECTION_STEPS``, below 1e-9 s).
+    Where the ball is then within reach (``s - w <= along``: the robot meets
+    it from in front or from the side, nearly every kick) ``t_a`` is the
+    answer. Otherwise the robot chases a ball that has passed it: a robot with
+    ``s(t_a) - w(t_end) > along`` never catches it (both only grow); for the
+    others the first ``t > t_a`` with ``s - w <= along`` is looked for on a
+    grid of :data:`CHASE_STEPS` steps over ``[t_a, t_end]`` and refined by
+    bisection in the first step where it holds. The chase is the only
+    approximate part: a touch is missed only if the ball's lead
+    ``s - w - along`` dips below 0 and rises again within one grid step
+    ``dt = (t_end - t_a) / CHASE_STEPS``, a graze at most ``(v0 + v_max) dt / 2``
+    deep where the robot cruises; a touch found is exact to the bisection's
+    error. Against a brute-force time stepping at 1 ms
+    (``tests/test_simulate_realistic.py``), outcomes agree on more than 99.5%
+    of random kicks (measured: all of 3,000).
+
+    Args:
+        robots: (..., m, 2) robot positions (NaN rows: absent, never reach).
+        a: (..., 2) where the ball starts.
+        u: (..., K, 2) unit directions of the ball.
+        v0: (..., K) kick speeds.
+        t_end: (..., K) when the ball leaves the field or stops (no touch after it).
+        physics: The ball, the robots and the touch distance.
+        delay: The robots' reaction delay, s.
+
+    Returns:
+        (..., K, m) times.
+
+    Example:
+        >>> from fuzzypass.physics import RealisticPhysics
+        >>> p = RealisticPhysics(delay_receiver=0.0)
+        >>> t = realistic_reach_times([[[3.0, 0.0], [-1.0, 0.0]]], [[0.0, 0.0]], [[[1.0, 0.0]]],
+        ...                           [[4.0]], [[10.0]], p, 0.0)
+        >>> t.round(4).tolist()               # ahead on the line; behind the passer: when the ball slows
+        [[[0.7123, 5.3977]]]
+        >>> ta = t[0, 0, 0]                   # they meet: ball run + robot run + touch = 3 m
+        >>> round(float(p.ball.distance(4.0, ta) + p.robot.distance(ta, 0.0) + p.touch), 9)
+        3.0
+    """
+    r = np.asarray(robots, dtype=float)
+    a_ = np.asarray(a, dtype=float)
+    u_ = np.asarray(u, dtype=float)
+    dx = (r[..., 0] - a_[..., 0, None])[..., None, :]  # (..., 1, m)
+    dy = (r[..., 1] - a_[..., 1, None])[..., None, :]
+    ux = u_[..., 0, None]  # (..., K, 1)
+    uy = u_[..., 1, None]
+    along = dx * ux + dy * uy  # (..., K, m)
+    h2 = np.maximum(dx * dx + dy * dy - along * along, 0.0)
+    v = np.broadcast_to(np.asarray(v0, dtype=float)[..., None], along.shape)
+    end = np.broadcast_to(np.asarray(t_end, dtype=float)[..., None], along.shape)
+    race = _Race(physics, delay, v, along, h2)
+    ahead_0 = race.reached(np.zeros(along.shape))
+    ahead_end = race.reached(end)
+    lo = np.zeros(along.shape)
+    hi = end.copy()
+    for _ in range(BISECTION_STEPS):
+        mid = 0.5 * (lo + hi)
+        ok = race.reached(mid)
+        hi = np.where(ok, mid, hi)
+        lo = np.where(ok, lo, mid)
+    t_a = np.where(ahead_0, 0.0, np.where(ahead_end, hi, np.inf))
+    found = np.isfinite(t_a)
+    t_safe = np.where(found, t_a, 0.0)
+    caught = found & race.within(t_safe)
+    t = np.where(caught, t_a, np.inf)
+    # a chase can succeed only if the ball's run at t_a is within the reach disk's back at t_end
+    s_a = race.sw(t_safe)[0]
+    w_end = race.sw(end)[1]
+    chase = np.nonzero(found & ~caught & (s_a - w_end <= along))
+    if chase[0].size:
+        t[chase] = _chase(race.sub(chase), t_a[chase], end[chase])
+    return t
+
+
+def _chase(race: _Race, t_a: FloatArray, end: FloatArray) -> FloatArray:
+    """First ``t`` in ``(t_a, end]`` with ``s - w <= along`` (flat arrays): a grid, then bisection."""
+    n = CHASE_STEPS
+    grid = t_a[:, None] + (end - t_a)[:, None] * (np.arange(1, n + 1) / n)  # (c, n)
+    hit = race.within(grid, 1)
+    anyhit = hit.any(axis=1)
+    j = np.argmax(hit, axis=1)
+    rows = np.arange(grid.shape[0])
+    hi = grid[rows, j]
+    lo = np.where(j > 0, grid[rows, np.maximum(j - 1, 0)], t_a)
+    for _ in range(BISECTION_STEPS):
+        mid = 0.5 * (lo + hi)
+        ok = race.within(mid)
+        hi = np.where(ok, mid, hi)
+        lo = np.where(ok, lo, mid)
+    return np.asarray(np.where(anyhit, hi, np.inf), dtype=float)
+
+
 @dataclass(frozen=True)
 class KickOutcomes:
     """Outcomes of K kicks of each of a batch of passes.
@@ -150,8 +341,18 @@ def simulate_kicks(
     speeds: Speeds,
     errors: ArrayLike,
     capture: float = CAPTURE_RADIUS,
+    *,
+    physics: Physics | str | None = None,
 ) -> KickOutcomes:
     """Simulate passes with given kick direction errors (vectorised over everything).
+
+    Under the paper's physics (``physics=None``) the ball runs at
+    ``speeds.ball`` and robots at ``speeds.robot``. Under realistic physics
+    the kick speed is the physics' choice for the distance to ``target``
+    (the passer aims there), robots react after their delays (the receiver's,
+    the opponents') and touch at the physics' touch distance (``speeds`` and
+    ``capture`` are then unused), and a ball that stops on the field untouched
+    is :data:`STOPPED`.
 
     Args:
         a: (..., 2) passers.
@@ -162,16 +363,21 @@ def simulate_kicks(
         speeds: Ball and robot speeds.
         errors: (..., K) direction errors in radians (broadcasting against the batch).
         capture: Capture radius.
+        physics: The pass physics (the paper's when ``None``), or its name.
 
     Returns:
-        The :class:`KickOutcomes`.
+        The :class:`KickOutcomes` (``velocity`` is the ball's velocity at the kick).
 
     Example:
         >>> f, sp = Field(15, 10, 1.8), Speeds()
         >>> o = simulate_kicks([0, 0], [4, 0], [4, 0], np.zeros((0, 2)), f, sp, [0.0, 0.1])
         >>> o.outcome.tolist(), o.point.round(2).tolist()
         ([0, 0], [[2.92, 0.0], [2.94, 0.3]])
+        >>> o = simulate_kicks([0, 0], [4, 0], [4, 0], np.zeros((0, 2)), f, sp, [0, 0.1], physics="realistic")
+        >>> o.outcome.tolist(), o.point.round(2).tolist(), o.velocity.round(2).tolist()
+        ([0, 0], [[2.92, 0.0], [2.94, 0.29]], [[4.56, 0.0], [4.54, 0.46]])
     """
+    phys = get_physics(physics)
     a_ = np.asarray(a, dtype=float)
     b_ = np.asarray(receiver, dtype=float)
     c_ = np.asarray(target, dtype=float)
@@ -184,6 +390,8 @@ def simulate_kicks(
     o_ = np.broadcast_to(o_, (*batch, *o_.shape[-2:]))
     e = np.broadcast_to(e, (*batch, e.shape[-1]))
     heading = np.arctan2(c_[..., 1] - a_[..., 1], c_[..., 0] - a_[..., 0])[..., None] + e  # (..., K)
+    if isinstance(phys, RealisticPhysics):
+        return _realistic_kicks(a_, b_, c_, o_, field, heading, phys)
     v = speeds.ball * np.stack([np.cos(heading), np.sin(heading)], axis=-1)  # (..., K, 2)
     t_recv = reach_times(b_[..., None, :], a_, v, speeds.robot, capture)[..., 0]  # (..., K)
     t_opp = reach_times(o_, a_, v, speeds.robot, capture)  # (..., K, m)
@@ -207,6 +415,48 @@ def simulate_kicks(
         receiver_time=t_recv,
         opponent_times=t_opp,
         velocity=v,
+    )
+
+
+def _realistic_kicks(
+    a: FloatArray,
+    b: FloatArray,
+    c: FloatArray,
+    o: FloatArray,
+    field: Field,
+    heading: FloatArray,
+    phys: RealisticPhysics,
+) -> KickOutcomes:
+    """:func:`simulate_kicks` under realistic physics (broadcast arrays, ``heading`` (..., K))."""
+    u = np.stack([np.cos(heading), np.sin(heading)], axis=-1)  # (..., K, 2)
+    v0, _ = phys.kick_speed(np.hypot(c[..., 0] - a[..., 0], c[..., 1] - a[..., 1]))
+    v0k = np.broadcast_to(v0[..., None], heading.shape)
+    s_out = exit_times(a, u, field)  # unit speed: the distance to the field's edge
+    reach = phys.ball.reach(v0k)
+    goes_out = s_out <= reach
+    t_end = phys.ball.time_to(v0k, np.minimum(s_out, reach))
+    t_recv = realistic_reach_times(b[..., None, :], a, u, v0k, t_end, phys, phys.delay_receiver)[..., 0]
+    t_opp = realistic_reach_times(o, a, u, v0k, t_end, phys, phys.delay_opponent)
+    if t_opp.shape[-1]:
+        who = np.argmin(t_opp, axis=-1)
+        first = np.take_along_axis(t_opp, who[..., None], axis=-1)[..., 0]
+    else:
+        who = np.full(t_recv.shape, -1)
+        first = np.full(t_recv.shape, np.inf)
+    intercepted = np.isfinite(first) & (first < t_recv)
+    completed = ~intercepted & np.isfinite(t_recv)
+    ended = np.where(goes_out, OUT, STOPPED)
+    outcome = np.where(intercepted, INTERCEPTED, np.where(completed, COMPLETED, ended)).astype(np.int8)
+    time = np.where(intercepted, first, np.where(completed, t_recv, t_end))
+    point = a[..., None, :] + u * phys.ball.distance(v0k, time)[..., None]
+    return KickOutcomes(
+        outcome=outcome,
+        interceptor=np.where(intercepted, who, -1).astype(np.int64),
+        time=time,
+        point=point,
+        receiver_time=t_recv,
+        opponent_times=t_opp,
+        velocity=u * v0k[..., None],
     )
 
 
@@ -290,6 +540,7 @@ def simulate_pass(
     *,
     kick_sigma_deg: float | None = None,
     model: PassModel | str | None = None,
+    physics: Physics | str | None = None,
 ) -> PassResult:
     """Kick one pass and see what happens.
 
@@ -301,9 +552,20 @@ def simulate_pass(
         kick_sigma_deg: Standard deviation of the direction error (the model's
             default when ``None``).
         model: The pass model (:data:`~fuzzypass.model.PAPER` when ``None``).
+        physics: The pass physics or its name; when ``None``, the scene's own
+            (:attr:`~fuzzypass.world.Scenario.physics`) if it names one, else the paper's.
 
     Returns:
-        The :class:`PassResult`, with each robot's run for an animation.
+        The :class:`PassResult`, with each robot's run for an animation
+        (``outcome`` may be ``"stopped"`` under realistic physics).
+
+    Example:
+        >>> import fuzzypass
+        >>> s = fuzzypass.Scenario.from_json('''{"team": [{"id": 1, "x": 0, "y": 0},
+        ...   {"id": 2, "x": 4, "y": 0}], "opponents": [], "possessor": 1}''')
+        >>> r = simulate_pass(s, 2, (4, 0), rng=0, physics="realistic")
+        >>> r.outcome, round(r.time, 3), [round(v, 2) for v in r.velocity]
+        ('completed', 0.868, [4.56, 0.0])
 
     Raises:
         ValueError: ``receiver`` is not a teammate of the possessor.
@@ -322,13 +584,14 @@ def simulate_pass(
     gen = generator(rng)
     err = gen.normal(0.0, math.radians(sigma), size=1)
     a = scenario.possessor_xy
-    res = simulate_kicks(a, bi, c, scenario.opponent_xy, scenario.field, scenario.speeds, err)
+    phys = get_physics(scenario.physics if physics is None else physics)
+    res = simulate_kicks(a, bi, c, scenario.opponent_xy, scenario.field, scenario.speeds, err, physics=phys)
     v = res.velocity[0]
     outcome = OUTCOME_NAMES[int(res.outcome[0])]
     end = float(res.time[0])
-    runs = [_run("team", int(receiver), bi, a, v, float(res.receiver_time[0]), end)]
+    runs = [_run("team", int(receiver), bi, a, v, float(res.receiver_time[0]), end, phys)]
     for j, (oid, oxy) in enumerate(zip(scenario.opponent_ids, scenario.opponent_xy, strict=True)):
-        runs.append(_run("opponents", int(oid), oxy, a, v, float(res.opponent_times[0, j]), end))
+        runs.append(_run("opponents", int(oid), oxy, a, v, float(res.opponent_times[0, j]), end, phys))
     who = int(res.interceptor[0])
     return PassResult(
         outcome=outcome,
@@ -352,10 +615,15 @@ def _run(
     v: FloatArray,
     reach: float,
     end: float,
+    physics: Physics,
 ) -> RobotRun:
     # A robot heads for where it meets the ball; one that never can heads for the ball's last spot.
     t = reach if math.isfinite(reach) else end
-    target = a + v * t
+    if isinstance(physics, PaperPhysics):
+        target = a + v * t
+    else:
+        speed = math.hypot(float(v[0]), float(v[1]))
+        target = a + v / speed * float(physics.ball.distance(speed, t))
     return RobotRun(
         side=side,
         id=rid,

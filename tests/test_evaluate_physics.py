@@ -1,0 +1,71 @@
+"""``evaluate`` under both physics models: the judge switches, the cross table, the CLI."""
+
+from __future__ import annotations
+
+import io
+import json
+
+from fuzzypass.cli import main
+from fuzzypass.evaluation import evaluate_policies
+from fuzzypass.policies import planning_physics
+
+
+def run(argv: list[str]) -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()
+    code = main(argv, stdout=out, stderr=err)
+    return code, out.getvalue(), err.getvalue()
+
+
+def test_the_realistic_judge_gives_other_results_with_a_stopped_rate() -> None:
+    kw = dict(kicks=5, policies=["nearest", "fuzzy-dynamic"], calibration=False)
+    paper = evaluate_policies(60, 4, **kw)  # type: ignore[arg-type]
+    real = evaluate_policies(60, 4, physics="realistic", **kw)  # type: ignore[arg-type]
+    assert "physics" not in paper.settings and paper.policies["nearest"].stopped_rate is None
+    assert real.settings["physics"] == "realistic"
+    assert real.settings["planned_with"] == planning_physics("realistic").name
+    st = real.policies["nearest"]
+    assert st.stopped_rate is not None
+    total = st.completion_rate + st.interception_rate + st.out_rate + st.stopped_rate
+    assert abs(total - 1.0) < 1e-12
+    assert paper.policies["nearest"].to_dict() != st.to_dict()
+    assert "stopped_rate" in st.to_dict() and "stopped_rate" not in paper.policies["nearest"].to_dict()
+
+
+def test_the_same_seed_gives_the_same_realistic_evaluation() -> None:
+    kw = dict(kicks=3, policies=["open-line", "oracle"], physics="realistic")
+    a = evaluate_policies(12, 9, **kw)  # type: ignore[arg-type]
+    b = evaluate_policies(12, 9, **kw)  # type: ignore[arg-type]
+    assert a.to_dict() == b.to_dict()
+
+
+def test_evaluate_physics_both_prints_each_model_and_the_cross_table() -> None:
+    argv = ["evaluate", "--scenarios", "20", "--kicks", "3", "--policies", "nearest,fuzzy-dynamic"]
+    code, text, err = run([*argv, "--physics", "both"])
+    assert code == 0, err
+    assert "judged (and planned) with paper physics" in text
+    assert "judged (and planned) with realistic physics" in text
+    assert "planned paper, judged realistic" in text or "planned with" in text
+    assert text.count("| nearest |") == 3  # two model tables and the cross table
+    code, text, err = run([*argv, "--physics", "both", "--json"])
+    assert code == 0, err
+    runs = json.loads(text)["runs"]
+    assert [r["settings"].get("physics", "paper") for r in runs] == [
+        "paper",
+        "realistic",
+        "realistic",
+        "paper",
+    ]
+
+
+def test_evaluate_physics_paper_is_todays_output() -> None:
+    argv = ["evaluate", "--scenarios", "15", "--kicks", "2", "--policies", "nearest"]
+    assert run(argv) == run([*argv, "--physics", "paper"])
+    code, text, _ = run([*argv, "--physics", "realistic"])
+    assert code == 0 and "judged with realistic physics" in text and "stopped untouched: nearest" in text
+
+
+def test_evaluate_physics_refuses_unknown_models_and_both_with_a_report(tmp_path: object) -> None:
+    code, _, err = run(["evaluate", "--physics", "fast"])
+    assert code == 2 and "--physics" in err and "Traceback" not in err
+    code, _, err = run(["evaluate", "--physics", "both", "--report", str(tmp_path)])
+    assert code == 2 and err.count("\n") == 1 and "--report" in err
