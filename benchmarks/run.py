@@ -152,6 +152,21 @@ def bench_evaluate(scenes: int) -> None:
     f, sp = Field(15, 10, 1.8), Speeds()
     t = median_time(lambda: simulate_kicks(a, b, b, o, f, sp, e), 5)
     print(f"kick simulations (5 opponents each): {n * 20 / t / 1e6:.2f} million kicks/s")
+    # issue 11: the same under realistic physics (target: evaluate at 1,000 scenes/s or more)
+    target = 1000.0
+    evaluate_policies(200, 0, policies=["fuzzy-dynamic"], calibration=False, physics="realistic")
+    t = median_time(
+        lambda: evaluate_policies(
+            scenes, 1, policies=["fuzzy-dynamic"], calibration=False, physics="realistic"
+        ),
+        3,
+    )
+    print(
+        f"evaluate fuzzy-dynamic, realistic 5v5, 20 kicks a pass: {scenes / t:,.0f} scenes/s "
+        f"({scenes} scenes in {t:.2f} s; target {target:,.0f} scenes/s, ratio {scenes / t / target:.2f})"
+    )
+    t = median_time(lambda: simulate_kicks(a, b, b, o, f, sp, e, physics="realistic"), 3)
+    print(f"kick simulations, realistic (5 opponents each): {n * 20 / t / 1e6:.2f} million kicks/s")
 
 
 def bench_fis_eval_memory(megabytes: list[int]) -> None:
