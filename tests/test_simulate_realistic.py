@@ -122,7 +122,7 @@ def test_a_ball_kicked_to_the_receiver_standing_on_its_line_is_completed() -> No
     t = out.time[0]
     assert PHYS.ball.distance(out.velocity[0, 0], t) + PHYS.robot.distance(
         t, PHYS.delay_receiver
-    ) + PHYS.touch == pytest.approx(3.0, abs=1e-8)
+    ) + PHYS.touch == pytest.approx(3.0, abs=1e-5)  # the bisection: t_end / 2**24 s at <= 8.5 m/s
 
 
 def test_a_ball_already_at_the_receivers_feet_is_completed_at_once() -> None:

@@ -66,9 +66,11 @@ CAPTURE_RADIUS = ROBOT_RADIUS + BALL_RADIUS
 COMPLETED, INTERCEPTED, OUT, STOPPED = 0, 1, 2, 3
 OUTCOME_NAMES = ("completed", "intercepted", "out", "stopped")
 #: Bisection steps of :func:`realistic_reach_times` (time error ``t_end / 2**BISECTION_STEPS``).
-BISECTION_STEPS = 34
+BISECTION_STEPS = 24
+#: Coarse steps of the chase of :func:`realistic_reach_times` (they prove where no touch can be).
+CHASE_COARSE = 8
 #: Grid steps over the chase of :func:`realistic_reach_times` (see its error bound).
-CHASE_STEPS = 64
+CHASE_STEPS = 32
 
 
 def reach_times(
@@ -217,21 +219,24 @@ def realistic_reach_times(
     from rest after ``delay``, plus the touch distance), so it touches the ball
     when ``|s(t) - along| <= w(t) = sqrt(rho^2 - h^2)``. ``s`` and ``w`` never
     decrease, so the first time ``t_a`` with ``s + w >= along`` is found by
-    bisection (exact up to ``t_end / 2**BISECTION_STEPS``, below 1e-9 s).
+    bisection (exact up to ``t_end / 2**BISECTION_STEPS``, below 1e-6 s).
     Where the ball is then within reach (``s - w <= along``: the robot meets
     it from in front or from the side, nearly every kick) ``t_a`` is the
     answer. Otherwise the robot chases a ball that has passed it: a robot with
-    ``s(t_a) - w(t_end) > along`` never catches it (both only grow); for the
-    others the first ``t > t_a`` with ``s - w <= along`` is looked for on a
-    grid of :data:`CHASE_STEPS` steps over ``[t_a, t_end]`` and refined by
-    bisection in the first step where it holds. The chase is the only
-    approximate part: a touch is missed only if the ball's lead
-    ``s - w - along`` dips below 0 and rises again within one grid step
-    ``dt = (t_end - t_a) / CHASE_STEPS``, a graze at most ``(v0 + v_max) dt / 2``
-    deep where the robot cruises; a touch found is exact to the bisection's
-    error. Against a brute-force time stepping at 1 ms
+    ``s(t_a) - w(t_end) > along`` never catches it (both only grow), nor in a
+    step ``[t_k, t_k+1]`` with ``s(t_k) - w(t_k+1) > along`` (a coarse grid of
+    :data:`CHASE_COARSE` steps rules such steps out); from the first step not
+    ruled out, the first ``t`` with ``s - w <= along`` is looked for on a grid
+    of :data:`CHASE_STEPS` steps up to ``t_end`` and refined by bisection in
+    the first step where it holds. So this is a vectorised time grid only in
+    the chase, and that is its only approximate part: a touch is missed (or
+    a later one found) only if the ball's lead ``s - w - along`` dips below 0
+    and rises again within one grid step ``dt <= (t_end - t_a) / CHASE_STEPS``,
+    a graze at most ``(v0 + v_max) dt / 2`` deep; a touch found is exact to
+    the bisection's error. Against a brute-force time stepping at 1 ms
     (``tests/test_simulate_realistic.py``), outcomes agree on more than 99.5%
-    of random kicks (measured: all of 3,000).
+    of random kicks (measured: 5,998 of 6,000 on two seeds; times within the
+    reference's step where they agree).
 
     Args:
         robots: (..., m, 2) robot positions (NaN rows: absent, never reach).
@@ -292,21 +297,39 @@ def realistic_reach_times(
 
 
 def _chase(race: _Race, t_a: FloatArray, end: FloatArray) -> FloatArray:
-    """First ``t`` in ``(t_a, end]`` with ``s - w <= along`` (flat arrays): a grid, then bisection."""
+    """First ``t`` in ``(t_a, end]`` with ``s - w <= along`` (flat arrays).
+
+    A coarse grid of :data:`CHASE_COARSE` steps first: ``s`` and ``w`` only grow,
+    so ``s(t_k) - w(t_k+1) > along`` proves no touch in ``[t_k, t_k+1]``; robots
+    with no step left never touch, the others are searched on a grid of
+    :data:`CHASE_STEPS` steps from the first step left, then by bisection.
+    """
+    nc = CHASE_COARSE
+    coarse = t_a[:, None] + (end - t_a)[:, None] * (np.arange(nc + 1) / nc)  # (c, nc + 1)
+    s_c, w_c = race.sw(coarse, 1)
+    may = s_c[:, :-1] - w_c[:, 1:] <= race.along[:, None]  # a touch may lie in step k
+    out = np.full(t_a.shape, np.inf)
+    left = np.nonzero(may.any(axis=1))[0]
+    if not left.size:
+        return out
+    race = race.sub((left,))
+    start = coarse[left, np.argmax(may[left], axis=1)]
+    stop = end[left]
     n = CHASE_STEPS
-    grid = t_a[:, None] + (end - t_a)[:, None] * (np.arange(1, n + 1) / n)  # (c, n)
+    grid = start[:, None] + (stop - start)[:, None] * (np.arange(1, n + 1) / n)  # (c, n)
     hit = race.within(grid, 1)
     anyhit = hit.any(axis=1)
     j = np.argmax(hit, axis=1)
     rows = np.arange(grid.shape[0])
     hi = grid[rows, j]
-    lo = np.where(j > 0, grid[rows, np.maximum(j - 1, 0)], t_a)
+    lo = np.where(j > 0, grid[rows, np.maximum(j - 1, 0)], start)
     for _ in range(BISECTION_STEPS):
         mid = 0.5 * (lo + hi)
         ok = race.within(mid)
         hi = np.where(ok, mid, hi)
         lo = np.where(ok, lo, mid)
-    return np.asarray(np.where(anyhit, hi, np.inf), dtype=float)
+    out[left] = np.where(anyhit, hi, np.inf)
+    return out
 
 
 @dataclass(frozen=True)
