@@ -31,6 +31,7 @@ Example:
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -65,8 +66,12 @@ CAPTURE_RADIUS = ROBOT_RADIUS + BALL_RADIUS
 #: the ball came to rest on the field before any robot touched it).
 COMPLETED, INTERCEPTED, OUT, STOPPED = 0, 1, 2, 3
 OUTCOME_NAMES = ("completed", "intercepted", "out", "stopped")
-#: Bisection steps of :func:`realistic_reach_times` (time error ``t_end / 2**BISECTION_STEPS``).
+#: Bisection steps of :func:`realistic_reach_times` where its Illinois steps left a wide bracket.
 BISECTION_STEPS = 24
+#: Illinois steps before bisection finds when a robot first reaches the ball's line ahead of it.
+ILLINOIS_STEPS = 12
+#: Bracket width (s) at which the Illinois steps stop needing a bisection.
+ROOT_TOLERANCE = 1e-7
 #: Coarse steps of the chase of :func:`realistic_reach_times` (they prove where no touch can be).
 CHASE_COARSE = 8
 #: Grid steps over the chase of :func:`realistic_reach_times` (see its error bound).
@@ -171,6 +176,12 @@ class _Race:
 
     def sw(self, t: FloatArray, ndim: int = 0) -> tuple[FloatArray, FloatArray]:
         """``(s, w)`` at ``t`` (``ndim`` trailing axes added to the parameters)."""
+        s, w2 = self.s_w2(t, ndim)
+        w = np.where(w2 >= 0.0, np.sqrt(np.maximum(w2, 0.0)), -np.inf)
+        return s, w
+
+    def s_w2(self, t: FloatArray, ndim: int = 0) -> tuple[FloatArray, FloatArray]:
+        """``(s, w**2)`` at ``t`` (``w**2 < 0`` while the reach disk misses the line)."""
         ex = (...,) + (None,) * ndim
         tt = np.minimum(t, self.t_stop[ex])
         tau = tt - self.t1[ex]
@@ -184,9 +195,8 @@ class _Race:
             run <= self.t_acc, 0.5 * self.acc * run * run, self.d_acc + self.v_max * (run - self.t_acc)
         )
         rho = moved + self.touch
-        w2 = rho * rho - self.h2[ex]
-        w = np.where(w2 >= 0.0, np.sqrt(np.maximum(w2, 0.0)), -np.inf)
-        return s, w
+        w2: FloatArray = rho * rho - self.h2[ex]
+        return s, w2
 
     def reached(self, t: FloatArray) -> BoolArray:
         """``s + w >= along``: the ball has come within the reach disk's front on the line (only grows)."""
@@ -218,8 +228,11 @@ def realistic_reach_times(
     ``t`` the disk of radius ``rho(t)`` (its :meth:`~fuzzypass.physics.RobotModel.distance`
     from rest after ``delay``, plus the touch distance), so it touches the ball
     when ``|s(t) - along| <= w(t) = sqrt(rho^2 - h^2)``. ``s`` and ``w`` never
-    decrease, so the first time ``t_a`` with ``s + w >= along`` is found by
-    bisection (exact up to ``t_end / 2**BISECTION_STEPS``, below 1e-6 s).
+    decrease, so the first time ``t_a`` with ``s + w >= along`` is bracketed
+    between the time the reach disk first meets the line (closed form) and
+    ``t_end``, and found by Illinois steps and then bisection where needed
+    (time error at most ``max(ROOT_TOLERANCE, t_end / 2**BISECTION_STEPS)``,
+    below 1e-6 s).
     Where the ball is then within reach (``s - w <= along``: the robot meets
     it from in front or from the side, nearly every kick) ``t_a`` is the
     answer. Otherwise the robot chases a ball that has passed it: a robot with
@@ -227,13 +240,13 @@ def realistic_reach_times(
     step ``[t_k, t_k+1]`` with ``s(t_k) - w(t_k+1) > along`` (a coarse grid of
     :data:`CHASE_COARSE` steps rules such steps out); from the first step not
     ruled out, the first ``t`` with ``s - w <= along`` is looked for on a grid
-    of :data:`CHASE_STEPS` steps up to ``t_end`` and refined by bisection in
+    of :data:`CHASE_STEPS` steps up to ``t_end`` and refined (as ``t_a``) in
     the first step where it holds. So this is a vectorised time grid only in
     the chase, and that is its only approximate part: a touch is missed (or
     a later one found) only if the ball's lead ``s - w - along`` dips below 0
     and rises again within one grid step ``dt <= (t_end - t_a) / CHASE_STEPS``,
     a graze at most ``(v0 + v_max) dt / 2`` deep; a touch found is exact to
-    the bisection's error. Against a brute-force time stepping at 1 ms
+    the root finder's error. Against a brute-force time stepping at 1 ms
     (``tests/test_simulate_realistic.py``), outcomes agree on more than 99.5%
     of random kicks (measured: 5,998 of 6,000 on two seeds; times within the
     reference's step where they agree).
@@ -275,14 +288,10 @@ def realistic_reach_times(
     race = _Race(physics, delay, v, along, h2)
     ahead_0 = race.reached(np.zeros(along.shape))
     ahead_end = race.reached(end)
-    lo = np.zeros(along.shape)
-    hi = end.copy()
-    for _ in range(BISECTION_STEPS):
-        mid = 0.5 * (lo + hi)
-        ok = race.reached(mid)
-        hi = np.where(ok, mid, hi)
-        lo = np.where(ok, lo, mid)
-    t_a = np.where(ahead_0, 0.0, np.where(ahead_end, hi, np.inf))
+    t_a = np.where(ahead_0, 0.0, np.where(ahead_end, np.nan, np.inf))
+    search = np.nonzero(np.isnan(t_a))
+    if search[0].size:
+        t_a[search] = _first_reach(race.sub(search), end[search])
     found = np.isfinite(t_a)
     t_safe = np.where(found, t_a, 0.0)
     caught = found & race.within(t_safe)
@@ -296,13 +305,83 @@ def realistic_reach_times(
     return t
 
 
+def _first_reach(race: _Race, end: FloatArray) -> FloatArray:
+    """First ``t`` in ``(0, end]`` with ``s + w >= along`` (flat arrays, it holds at ``end``).
+
+    ``s + w - along`` is continuous and never decreases from the time ``t_h``
+    the reach disk first meets the line (closed form), so the root is
+    bracketed in ``[t_h, end]``: Illinois steps (regula falsi that halves a
+    stale end), then bisection where the bracket is still wider than
+    :data:`ROOT_TOLERANCE`. The answer is the bracket's upper end: a time at
+    which the condition holds.
+    """
+    h = np.sqrt(race.h2)
+    gap = np.maximum(h - race.touch, 0.0)
+    accel = np.sqrt(2.0 * np.minimum(gap, race.d_acc) / race.acc)
+    t_h = race.delay + np.where(gap <= race.d_acc, accel, race.t_acc + (gap - race.d_acc) / race.v_max)
+    a = np.minimum(np.where(h <= race.touch, 0.0, t_h), end)
+
+    return _root(race, _ahead, a, end.copy())
+
+
+def _ahead(race: _Race, t: FloatArray) -> FloatArray:
+    """``s + w - along`` once the reach disk meets the line (continuous, never decreasing)."""
+    s, w2 = race.s_w2(t)
+    out: FloatArray = s + np.sqrt(np.maximum(w2, 0.0)) - race.along
+    return out
+
+
+def _behind(race: _Race, t: FloatArray) -> FloatArray:
+    """``along + w - s``: ``>= 0`` while the ball is not past the back of the reach disk."""
+    s, w2 = race.s_w2(t)
+    out: FloatArray = race.along + np.sqrt(np.maximum(w2, 0.0)) - s
+    return out
+
+
+def _root(
+    race: _Race, f: Callable[[_Race, FloatArray], FloatArray], a: FloatArray, b: FloatArray
+) -> FloatArray:
+    """A root of ``f`` bracketed in ``[a, b]`` with ``f(b) >= 0`` (``a`` itself where ``f(a) >= 0``).
+
+    Illinois steps (regula falsi that halves a stale end's value), then
+    bisection where the bracket is still wider than :data:`ROOT_TOLERANCE`;
+    the answer is the bracket's upper end, where ``f >= 0``.
+    """
+    fa, fb = f(race, a), f(race, b)
+    at_a = fa >= 0.0
+    side = np.zeros(a.shape, dtype=np.int8)
+    for _ in range(ILLINOIS_STEPS):
+        denom = fb - fa
+        with np.errstate(divide="ignore", invalid="ignore"):
+            c = np.where(denom > 0.0, b - fb * (b - a) / denom, 0.5 * (a + b))
+        c = np.minimum(np.maximum(c, a), b)
+        fc = f(race, c)
+        pos = fc >= 0.0
+        b, fb_new = np.where(pos, c, b), np.where(pos, fc, fb)
+        a, fa_new = np.where(pos, a, c), np.where(pos, fa, fc)
+        fa = np.where(pos & (side > 0), 0.5 * fa_new, fa_new)  # kept a twice: halve f(a)
+        fb = np.where(~pos & (side < 0), 0.5 * fb_new, fb_new)  # kept b twice: halve f(b)
+        side = np.where(pos, 1, -1).astype(np.int8)
+    wide = np.nonzero(~at_a & (b - a > ROOT_TOLERANCE))[0]
+    if wide.size:
+        sub = race.sub((wide,))
+        lo, hi = a[wide], b[wide]
+        for _ in range(BISECTION_STEPS):
+            mid = 0.5 * (lo + hi)
+            ok = f(sub, mid) >= 0.0
+            hi = np.where(ok, mid, hi)
+            lo = np.where(ok, lo, mid)
+        b[wide] = hi
+    return np.asarray(np.where(at_a, a, b), dtype=float)
+
+
 def _chase(race: _Race, t_a: FloatArray, end: FloatArray) -> FloatArray:
     """First ``t`` in ``(t_a, end]`` with ``s - w <= along`` (flat arrays).
 
     A coarse grid of :data:`CHASE_COARSE` steps first: ``s`` and ``w`` only grow,
     so ``s(t_k) - w(t_k+1) > along`` proves no touch in ``[t_k, t_k+1]``; robots
     with no step left never touch, the others are searched on a grid of
-    :data:`CHASE_STEPS` steps from the first step left, then by bisection.
+    :data:`CHASE_STEPS` steps from the first step left, then refined by :func:`_root`.
     """
     nc = CHASE_COARSE
     coarse = t_a[:, None] + (end - t_a)[:, None] * (np.arange(nc + 1) / nc)  # (c, nc + 1)
@@ -323,12 +402,7 @@ def _chase(race: _Race, t_a: FloatArray, end: FloatArray) -> FloatArray:
     rows = np.arange(grid.shape[0])
     hi = grid[rows, j]
     lo = np.where(j > 0, grid[rows, np.maximum(j - 1, 0)], start)
-    for _ in range(BISECTION_STEPS):
-        mid = 0.5 * (lo + hi)
-        ok = race.within(mid)
-        hi = np.where(ok, mid, hi)
-        lo = np.where(ok, lo, mid)
-    out[left] = np.where(anyhit, hi, np.inf)
+    out[left] = np.where(anyhit, _root(race, _behind, lo, hi), np.inf)
     return out
 
 
