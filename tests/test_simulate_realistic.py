@@ -172,3 +172,18 @@ def test_absent_opponents_never_intercept() -> None:
     assert out.outcome.tolist() == [[INTERCEPTED]]
     assert out.interceptor.tolist() == [[1]]
     assert out.opponent_times[0, 0, 0] == np.inf
+
+
+def test_blocks_of_a_large_batch_give_the_same_outcomes(monkeypatch: pytest.MonkeyPatch) -> None:
+    import fuzzypass.simulate as simulate
+
+    a, b, c, o, err = random_kicks(60, 2, seed=5)
+    errors = np.stack([err, -err, 0.5 * err], axis=1).reshape(20, 3, 3)
+    shape = (20, 3)
+    args = (a.reshape(*shape, 2), b.reshape(*shape, 2), c.reshape(*shape, 2), o.reshape(*shape, 2, 2))
+    whole = simulate_kicks(*args, FIELD, Speeds(), errors, physics=PHYS)
+    monkeypatch.setattr(simulate, "REALISTIC_BLOCK", 20)  # two passes a block
+    blocks = simulate_kicks(*args, FIELD, Speeds(), errors, physics=PHYS)
+    assert whole.outcome.shape == (20, 3, 3) and whole.opponent_times.shape == (20, 3, 3, 2)
+    for name in ("outcome", "interceptor", "time", "point", "receiver_time", "opponent_times", "velocity"):
+        np.testing.assert_array_equal(getattr(blocks, name), getattr(whole, name))

@@ -30,6 +30,7 @@ Example:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -72,6 +73,8 @@ BISECTION_STEPS = 24
 ILLINOIS_STEPS = 12
 #: Bracket width (s) at which the Illinois steps stop needing a bisection.
 ROOT_TOLERANCE = 1e-7
+#: Robot-kicks per block of a realistic simulation (blocks that stay in the cache run fastest).
+REALISTIC_BLOCK = 1 << 15
 #: Coarse steps of the chase of :func:`realistic_reach_times` (they prove where no touch can be).
 CHASE_COARSE = 8
 #: Grid steps over the chase of :func:`realistic_reach_times` (see its error bound).
@@ -524,7 +527,54 @@ def _realistic_kicks(
     heading: FloatArray,
     phys: RealisticPhysics,
 ) -> KickOutcomes:
-    """:func:`simulate_kicks` under realistic physics (broadcast arrays, ``heading`` (..., K))."""
+    """:func:`simulate_kicks` under realistic physics (broadcast arrays, ``heading`` (..., K)).
+
+    The passes go in blocks of about :data:`REALISTIC_BLOCK` robot-kicks: the
+    root finding makes many passes over its arrays, and blocks that stay in
+    the processor's cache run about twice as fast as one large batch.
+    """
+    batch, k, m = heading.shape[:-1], heading.shape[-1], o.shape[-2]
+    n = math.prod(batch)
+    rows = max(1, REALISTIC_BLOCK // max(1, k * (m + 1)))
+    if n <= rows:
+        return _realistic_block(a, b, c, o, field, heading, phys)
+    a2, b2, c2, o2, h2 = (
+        a.reshape(n, 2),
+        b.reshape(n, 2),
+        c.reshape(n, 2),
+        o.reshape(n, m, 2),
+        heading.reshape(n, k),
+    )
+    parts = [
+        _realistic_block(
+            a2[i : i + rows],
+            b2[i : i + rows],
+            c2[i : i + rows],
+            o2[i : i + rows],
+            field,
+            h2[i : i + rows],
+            phys,
+        )
+        for i in range(0, n, rows)
+    ]
+
+    def join(name: str) -> Any:
+        whole = np.concatenate([getattr(p, name) for p in parts])
+        return whole.reshape(*batch, *whole.shape[1:])
+
+    return KickOutcomes(*(join(f.name) for f in dataclasses.fields(KickOutcomes)))
+
+
+def _realistic_block(
+    a: FloatArray,
+    b: FloatArray,
+    c: FloatArray,
+    o: FloatArray,
+    field: Field,
+    heading: FloatArray,
+    phys: RealisticPhysics,
+) -> KickOutcomes:
+    """One block of :func:`_realistic_kicks`."""
     u = np.stack([np.cos(heading), np.sin(heading)], axis=-1)  # (..., K, 2)
     v0, _ = phys.kick_speed(np.hypot(c[..., 0] - a[..., 0], c[..., 1] - a[..., 1]))
     v0k = np.broadcast_to(v0[..., None], heading.shape)
