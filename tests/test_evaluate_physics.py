@@ -5,6 +5,8 @@ from __future__ import annotations
 import io
 import json
 
+import pytest
+
 from fuzzypass.cli import main
 from fuzzypass.evaluation import evaluate_policies
 from fuzzypass.policies import planning_physics
@@ -69,3 +71,36 @@ def test_evaluate_physics_refuses_unknown_models_and_both_with_a_report(tmp_path
     assert code == 2 and "--physics" in err and "Traceback" not in err
     code, _, err = run(["evaluate", "--physics", "both", "--report", str(tmp_path)])
     assert code == 2 and err.count("\n") == 1 and "--report" in err
+
+
+def test_planned_with_reaches_a_planner_that_takes_physics(monkeypatch: pytest.MonkeyPatch) -> None:
+    import fuzzypass.policies as policies
+
+    seen: list[str] = []
+    real_decide = policies.decide
+
+    def decide_with_physics(scenes, system=None, *, model=None, dynamic=True, physics=None):  # type: ignore[no-untyped-def]
+        seen.append(getattr(physics, "name", "none"))
+        return real_decide(scenes, system, model=model, dynamic=dynamic)
+
+    monkeypatch.setattr(policies, "decide", decide_with_physics)
+    assert planning_physics("realistic").name == "realistic"
+    r = evaluate_policies(
+        10, 1, kicks=2, policies=["fuzzy-dynamic"], calibration=False, planned_with="realistic"
+    )
+    assert seen == ["realistic"]
+    assert (r.settings["physics"], r.settings["planned_with"]) == ("paper", "realistic")
+
+
+def test_without_a_physics_planner_the_settings_say_it_planned_with_the_papers(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    import fuzzypass.policies as policies
+
+    def decide_without_physics(scenes, system=None, *, model=None, dynamic=True):  # type: ignore[no-untyped-def]
+        raise AssertionError("not called")
+
+    monkeypatch.setattr(policies, "decide", decide_without_physics)
+    assert planning_physics("realistic").name == "paper"
+    r = evaluate_policies(5, 1, kicks=2, policies=["nearest"], calibration=False, physics="realistic")
+    assert r.settings["planned_with"] == "paper"
