@@ -187,3 +187,18 @@ def test_blocks_of_a_large_batch_give_the_same_outcomes(monkeypatch: pytest.Monk
     assert whole.outcome.shape == (20, 3, 3) and whole.opponent_times.shape == (20, 3, 3, 2)
     for name in ("outcome", "interceptor", "time", "point", "receiver_time", "opponent_times", "velocity"):
         np.testing.assert_array_equal(getattr(blocks, name), getattr(whole, name))
+
+
+def test_a_realistic_pass_result_names_its_physics_and_a_paper_one_does_not() -> None:
+    s = Scenario.from_json(
+        '{"team": [{"id": 1, "x": 0, "y": 0}, {"id": 2, "x": 5, "y": 1}], "opponents": [], "possessor": 1}'
+    )
+    real = simulate_pass(s, 2, None, rng=3, physics=RealisticPhysics(v_receive=2.0))
+    assert real.to_dict()["physics"] == RealisticPhysics(v_receive=2.0).to_dict()
+    assert "physics" not in simulate_pass(s, 2, None, rng=3).to_dict()
+    # the receiver's run ends where the slowing ball is when it touches it
+    run = real.runs[0]
+    speed = float(np.hypot(*real.velocity))
+    travelled = float(RealisticPhysics(v_receive=2.0).ball.distance(speed, real.time))
+    assert np.hypot(*np.subtract(run.target, real.start)) == pytest.approx(travelled)
+    assert run.target == pytest.approx(real.point)

@@ -641,6 +641,10 @@ class PassResult:
         velocity: ``(vx, vy)`` of the ball.
         runs: Every robot that runs: the receiver and all opponents.
         seed: The seed used, when one was given.
+        physics: The physics of the kick (``None``: the paper's, the ball at
+            constant velocity). Under realistic physics the ball slows down
+            along ``velocity``: its run after ``t`` s is
+            ``physics.ball.distance(|velocity|, t)``.
     """
 
     outcome: str
@@ -653,9 +657,11 @@ class PassResult:
     velocity: tuple[float, float]
     runs: tuple[RobotRun, ...]
     seed: int | None
+    physics: RealisticPhysics | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        """A JSON-friendly dict."""
+        """A JSON-friendly dict (with ``"physics"``, the scene file's object, under realistic physics)."""
+        extra = {} if self.physics is None else {"physics": self.physics.to_dict()}
         return {
             "outcome": self.outcome,
             "receiver": self.receiver,
@@ -676,6 +682,7 @@ class PassResult:
                 for r in self.runs
             ],
             "seed": self.seed,
+            **extra,
         }
 
 
@@ -711,8 +718,8 @@ def simulate_pass(
         >>> s = fuzzypass.Scenario.from_json('''{"team": [{"id": 1, "x": 0, "y": 0},
         ...   {"id": 2, "x": 4, "y": 0}], "opponents": [], "possessor": 1}''')
         >>> r = simulate_pass(s, 2, (4, 0), rng=0, physics="realistic")
-        >>> r.outcome, round(r.time, 3), [round(v, 2) for v in r.velocity]
-        ('completed', 0.868, [4.56, 0.0])
+        >>> r.outcome, round(r.time, 3), [round(v, 2) for v in r.velocity], r.to_dict()["physics"]["model"]
+        ('completed', 0.868, [4.56, 0.0], 'realistic')
 
     Raises:
         ValueError: ``receiver`` is not a teammate of the possessor.
@@ -751,6 +758,7 @@ def simulate_pass(
         velocity=(float(v[0]), float(v[1])),
         runs=tuple(runs),
         seed=seed,
+        physics=phys if isinstance(phys, RealisticPhysics) else None,
     )
 
 
