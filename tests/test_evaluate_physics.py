@@ -44,9 +44,10 @@ def test_evaluate_physics_both_prints_each_model_and_the_cross_table() -> None:
     argv = ["evaluate", "--scenarios", "20", "--kicks", "3", "--policies", "nearest,fuzzy-dynamic"]
     code, text, err = run([*argv, "--physics", "both"])
     assert code == 0, err
-    assert "judged (and planned) with paper physics" in text
-    assert "judged (and planned) with realistic physics" in text
-    assert "planned paper, judged realistic" in text or "planned with" in text
+    assert "planned with paper physics, judged with paper" in text
+    planned = planning_physics("realistic").name  # paper until the planner takes physics=
+    assert f"planned with {planned} physics, judged with realistic" in text
+    assert f"planned paper, judged realistic | planned {planned}, judged paper |" in text
     assert text.count("| nearest |") == 3  # two model tables and the cross table
     code, text, err = run([*argv, "--physics", "both", "--json"])
     assert code == 0, err

@@ -577,7 +577,7 @@ def _write_evaluations(reports: list[EvaluationReport], as_json: bool, out: Text
         f"per pass, seed {st['seed']}, system {st['system']!r}\n"
     )
     for r in reports[:2]:
-        out.write(f"\njudged (and planned) with {_judged(r)} physics\n{policy_table(r)}\n")
+        out.write(f"\nplanned with {_planned(r)} physics, judged with {_judged(r)}\n{policy_table(r)}\n")
         _write_stopped(r, out)
     out.write("\ncross table: completed / expected gain (m), by planning and judging physics\n")
     heads = [f"planned {_planned(r)}, judged {_judged(r)}" for r in reports]
