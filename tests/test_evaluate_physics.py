@@ -9,6 +9,7 @@ import pytest
 
 from fuzzypass.cli import main
 from fuzzypass.evaluation import evaluate_policies
+from fuzzypass.physics import RealisticPhysics
 from fuzzypass.policies import planning_physics
 
 
@@ -24,6 +25,7 @@ def test_the_realistic_judge_gives_other_results_with_a_stopped_rate() -> None:
     real = evaluate_policies(60, 4, physics="realistic", **kw)  # type: ignore[arg-type]
     assert "physics" not in paper.settings and paper.policies["nearest"].stopped_rate is None
     assert real.settings["physics"] == "realistic"
+    assert real.settings["judge_parameters"] == {**RealisticPhysics().to_dict()}
     assert real.settings["planned_with"] == planning_physics("realistic").name
     st = real.policies["nearest"]
     assert st.stopped_rate is not None

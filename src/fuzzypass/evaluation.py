@@ -360,4 +360,5 @@ def evaluate_policies(
     if judge.name != "paper" or planner_physics.name != "paper":
         settings["physics"] = judge.name
         settings["planned_with"] = planner_physics.name
+        settings["judge_parameters"] = judge.to_dict()  # ball_speed and robot_speed are the paper's
     return EvaluationReport({n: tallies[n].stats() for n in names}, bins, (low, high), settings)
