@@ -202,3 +202,17 @@ def test_a_realistic_pass_result_names_its_physics_and_a_paper_one_does_not() ->
     travelled = float(RealisticPhysics(v_receive=2.0).ball.distance(speed, real.time))
     assert np.hypot(*np.subtract(run.target, real.start)) == pytest.approx(travelled)
     assert run.target == pytest.approx(real.point)
+
+
+def test_simulator_matches_brute_force_with_weak_kicks_that_stop() -> None:
+    weak = RealisticPhysics(
+        v_kick_max=3.0, v_receive=2.0, robot=RobotModel(a_max=1.5, v_max=1.0), delay_opponent=0.3
+    )
+    a, b, c, o, err = random_kicks(1000, 2, seed=21)
+    res = simulate_kicks(a, b, c, o, FIELD, Speeds(), err[:, None], physics=weak)
+    ref, t_ref = reference(a, b, c, o, err, weak, dt=1e-3)
+    got = res.outcome[:, 0]
+    assert set(np.unique(ref)) >= {COMPLETED, INTERCEPTED, STOPPED}
+    assert np.mean(got != ref) < 0.005
+    same = got == ref
+    assert np.all(np.abs(res.time[same, 0] - t_ref[same]) <= 2e-3)
