@@ -79,6 +79,8 @@ REALISTIC_BLOCK = 1 << 15
 CHASE_COARSE = 8
 #: Grid steps over the chase of :func:`realistic_reach_times` (see its error bound).
 CHASE_STEPS = 32
+#: The chase grid is denser near its start (step j ends at (j / CHASE_STEPS) ** CHASE_POWER of the way).
+CHASE_POWER = 2
 
 
 def reach_times(
@@ -243,16 +245,17 @@ def realistic_reach_times(
     step ``[t_k, t_k+1]`` with ``s(t_k) - w(t_k+1) > along`` (a coarse grid of
     :data:`CHASE_COARSE` steps rules such steps out); from the first step not
     ruled out, the first ``t`` with ``s - w <= along`` is looked for on a grid
-    of :data:`CHASE_STEPS` steps up to ``t_end`` and refined (as ``t_a``) in
-    the first step where it holds. So this is a vectorised time grid only in
+    of :data:`CHASE_STEPS` steps up to ``t_end`` (denser near its start, where
+    the reach disk has just met the line and grows fastest across it) and
+    refined (as ``t_a``) in the first step where it holds. So this is a vectorised time grid only in
     the chase, and that is its only approximate part: a touch is missed (or
     a later one found) only if the ball's lead ``s - w - along`` dips below 0
-    and rises again within one grid step ``dt <= (t_end - t_a) / CHASE_STEPS``,
+    and rises again within one grid step ``dt <= 2 (t_end - t_a) / CHASE_STEPS``,
     a graze at most ``(v0 + v_max) dt / 2`` deep; a touch found is exact to
     the root finder's error. Against a brute-force time stepping at 1 ms
     (``tests/test_simulate_realistic.py``), outcomes agree on more than 99.5%
-    of random kicks (measured: 5,998 of 6,000 on two seeds; times within the
-    reference's step where they agree).
+    of random kicks (measured: 11,999 of 12,000 on four seeds; times within
+    the reference's step where they agree).
 
     Args:
         robots: (..., m, 2) robot positions (NaN rows: absent, never reach).
@@ -398,7 +401,7 @@ def _chase(race: _Race, t_a: FloatArray, end: FloatArray) -> FloatArray:
     start = coarse[left, np.argmax(may[left], axis=1)]
     stop = end[left]
     n = CHASE_STEPS
-    grid = start[:, None] + (stop - start)[:, None] * (np.arange(1, n + 1) / n)  # (c, n)
+    grid = start[:, None] + (stop - start)[:, None] * (np.arange(1, n + 1) / n) ** CHASE_POWER  # (c, n)
     hit = race.within(grid, 1)
     anyhit = hit.any(axis=1)
     j = np.argmax(hit, axis=1)
