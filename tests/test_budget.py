@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import http.client
 import http.cookiejar
 import json
@@ -334,3 +335,18 @@ def test_health_answers_while_a_worker_is_busy_and_sigterm_stops_the_server() ->
         assert proc.stdout is not None and proc.stderr is not None
         proc.stdout.close()
         proc.stderr.close()
+
+
+def test_realistic_physics_costs_more_in_the_budget() -> None:
+    import fuzzypass
+    from fuzzypass.budget import REALISTIC_COST_FACTOR, grade_map_cost, plan_cost
+    from fuzzypass.fuzzy import load_system
+    from fuzzypass.physics import RealisticPhysics
+
+    scene = fuzzypass.random_scenario(3, players=11)
+    paper = load_system("paper")
+    assert plan_cost(scene, paper, physics="realistic") == REALISTIC_COST_FACTOR * plan_cost(scene, paper)
+    assert grade_map_cost(scene, 120, 80, paper, physics="realistic") > grade_map_cost(scene, 120, 80, paper)
+    # the scene's own physics counts when the request names none
+    own = dataclasses.replace(scene, physics=RealisticPhysics())
+    assert plan_cost(own, paper) == plan_cost(scene, paper, physics="realistic")

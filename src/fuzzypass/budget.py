@@ -44,6 +44,7 @@ __all__ = [
     "FEATURE_UNITS",
     "NS_PER_UNIT",
     "PARSE_UNITS_PER_BYTE",
+    "REALISTIC_COST_FACTOR",
     "RULE_PYTHON_UNITS",
     "BudgetError",
     "Limits",
@@ -51,6 +52,7 @@ __all__ = [
     "grade_map_cost",
     "parse_cost",
     "pass_cost",
+    "physics_factor",
     "plan_cost",
     "row_cost",
     "simulate_cost",
@@ -244,6 +246,27 @@ def _feature_cost(scene: Scenario, rows: int) -> int:
     return rows * FEATURE_UNITS * (len(scene.opponent_ids) + 1)
 
 
+#: How much more a plan, pass or grade map costs under realistic physics (the reach region found
+#: along rays, the kick and robot times): measured 1.9x for a plan and 1.3x for a grade map of the
+#: paper's system on an 11 v 11 scene; 2 bounds both.
+REALISTIC_COST_FACTOR = 2
+
+
+def physics_factor(scene: Scenario, physics: object = None) -> int:
+    """The cost factor of the physics a request plans with (``None``: the scene's own, else the paper's).
+
+    Example:
+        >>> import fuzzypass
+        >>> s = fuzzypass.random_scenario(3)
+        >>> physics_factor(s), physics_factor(s, "realistic")
+        (1, 2)
+    """
+    from fuzzypass.physics import RealisticPhysics, get_physics
+
+    chosen = physics if physics is not None else getattr(scene, "physics", None)
+    return REALISTIC_COST_FACTOR if isinstance(get_physics(chosen), RealisticPhysics) else 1  # type: ignore[arg-type]
+
+
 def plan_cost(
     scene: Scenario,
     system: FuzzySystem,
@@ -251,8 +274,11 @@ def plan_cost(
     radii: int | None = None,
     angles: int | None = None,
     model: PassModel | str | None = None,
+    physics: object = None,
 ) -> int:
     """Units of :func:`fuzzypass.planner.plan`: receivers x candidates rows of features and evaluation.
+
+    Under realistic physics (``physics``, or the scene's own) the cost is :data:`REALISTIC_COST_FACTOR` times.
 
     Example:
         >>> import fuzzypass
@@ -264,11 +290,16 @@ def plan_cost(
     m = get_model(model)
     candidates = m.candidate_count(radii, angles) if dynamic else 1
     rows = max(0, len(scene.team_ids) - 1) * candidates
-    return _feature_cost(scene, rows) + evaluation_cost(system, rows)
+    return physics_factor(scene, physics) * (_feature_cost(scene, rows) + evaluation_cost(system, rows))
 
 
 def grade_map_cost(
-    scene: Scenario, nx: int, ny: int, system: FuzzySystem, model: PassModel | str | None = None
+    scene: Scenario,
+    nx: int,
+    ny: int,
+    system: FuzzySystem,
+    model: PassModel | str | None = None,
+    physics: object = None,
 ) -> int:
     """Units of :func:`fuzzypass.planner.grade_map`: ``nx x ny`` rows.
 
@@ -281,10 +312,12 @@ def grade_map_cost(
     """
     del model  # one row per cell whatever the model
     rows = max(0, nx) * max(0, ny)
-    return _feature_cost(scene, rows) + evaluation_cost(system, rows)
+    return physics_factor(scene, physics) * (_feature_cost(scene, rows) + evaluation_cost(system, rows))
 
 
-def pass_cost(scene: Scenario, system: FuzzySystem, model: PassModel | str | None = None) -> int:
+def pass_cost(
+    scene: Scenario, system: FuzzySystem, model: PassModel | str | None = None, physics: object = None
+) -> int:
     """Units of one pass with its rule viewer (:func:`fuzzypass.fuzzy.explain`, rule by rule).
 
     Example:
@@ -296,7 +329,8 @@ def pass_cost(scene: Scenario, system: FuzzySystem, model: PassModel | str | Non
     del model
     p = COMPAT_MODES["matlab"].points
     per_rule = RULE_PYTHON_UNITS + p * system.n_outputs + system.n_inputs
-    return _feature_cost(scene, 1) + evaluation_cost(system, 2) + len(system.rules) * per_rule
+    rules = len(system.rules) * per_rule
+    return physics_factor(scene, physics) * (_feature_cost(scene, 1) + evaluation_cost(system, 2)) + rules
 
 
 def simulate_cost(scene: Scenario, kicks: int = 1) -> int:

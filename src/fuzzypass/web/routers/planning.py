@@ -117,7 +117,7 @@ async def plan_route(body: PlanRequest, request: Request) -> JSONResponse:
     scene = scenario_of(body.scenario)
     source, system = _system(request)
     model = _model(request)
-    cost = plan_cost(scene, system, body.dynamic, body.radii, body.angles, model)
+    cost = plan_cost(scene, system, body.dynamic, body.radii, body.angles, model, body.physics)
     args = (scene, body.dynamic, body.radii, body.angles, model_ref(model), body.physics)
     out = await run_budgeted(request, "plan", cost, plan_job, system, *args)
     out["system"] = source
@@ -130,7 +130,7 @@ async def pass_route(body: PassRequest, request: Request) -> dict[str, Any]:
     scene = scenario_of(body.scenario)
     _, system = _system(request)
     model = _model(request)
-    cost = pass_cost(scene, system, model)
+    cost = pass_cost(scene, system, model, body.physics)
     args = (scene, body.receiver, body.pass_point, model_ref(model), body.physics)
     out: dict[str, Any] = await run_budgeted(request, "pass", cost, pass_job, system, *args)
     return out
@@ -143,7 +143,7 @@ async def grade_map_route(body: GradeMapRequest, request: Request) -> JSONRespon
     scene = scenario_of(body.scenario)
     _, system = _system(request)
     model = _model(request)
-    cost = grade_map_cost(scene, body.nx, body.ny, system, model)
+    cost = grade_map_cost(scene, body.nx, body.ny, system, model, body.physics)
     args = (scene, body.nx, body.ny, model_ref(model), body.physics)
     out = await run_budgeted(request, "grade_map", cost, grade_map_job, system, *args)
     return _timed_json(out, "grade_map", start)
