@@ -34,11 +34,14 @@ from __future__ import annotations
 import weakref
 from collections import Counter
 from dataclasses import dataclass
-from typing import ClassVar, Literal
+from typing import TYPE_CHECKING, ClassVar, Literal
 
 from fuzzypass.fuzzy import COMPAT_MODES, FuzzySystem
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.world import Scenario
+
+if TYPE_CHECKING:
+    from fuzzypass.physics import Physics
 
 __all__ = [
     "FEATURE_UNITS",
@@ -252,7 +255,7 @@ def _feature_cost(scene: Scenario, rows: int) -> int:
 REALISTIC_COST_FACTOR = 2
 
 
-def physics_factor(scene: Scenario, physics: object = None) -> int:
+def physics_factor(scene: Scenario, physics: Physics | str | None = None) -> int:
     """The cost factor of the physics a request plans with (``None``: the scene's own, else the paper's).
 
     Example:
@@ -263,8 +266,8 @@ def physics_factor(scene: Scenario, physics: object = None) -> int:
     """
     from fuzzypass.physics import RealisticPhysics, get_physics
 
-    chosen = physics if physics is not None else getattr(scene, "physics", None)
-    return REALISTIC_COST_FACTOR if isinstance(get_physics(chosen), RealisticPhysics) else 1  # type: ignore[arg-type]
+    chosen = physics if physics is not None else scene.physics
+    return REALISTIC_COST_FACTOR if isinstance(get_physics(chosen), RealisticPhysics) else 1
 
 
 def plan_cost(
@@ -274,7 +277,7 @@ def plan_cost(
     radii: int | None = None,
     angles: int | None = None,
     model: PassModel | str | None = None,
-    physics: object = None,
+    physics: Physics | str | None = None,
 ) -> int:
     """Units of :func:`fuzzypass.planner.plan`: receivers x candidates rows of features and evaluation.
 
@@ -299,7 +302,7 @@ def grade_map_cost(
     ny: int,
     system: FuzzySystem,
     model: PassModel | str | None = None,
-    physics: object = None,
+    physics: Physics | str | None = None,
 ) -> int:
     """Units of :func:`fuzzypass.planner.grade_map`: ``nx x ny`` rows.
 
@@ -316,7 +319,10 @@ def grade_map_cost(
 
 
 def pass_cost(
-    scene: Scenario, system: FuzzySystem, model: PassModel | str | None = None, physics: object = None
+    scene: Scenario,
+    system: FuzzySystem,
+    model: PassModel | str | None = None,
+    physics: Physics | str | None = None,
 ) -> int:
     """Units of one pass with its rule viewer (:func:`fuzzypass.fuzzy.explain`, rule by rule).
 

@@ -20,7 +20,7 @@ export function keyMarkers() {
     { marker: "pass-line", name: "pass lines", text: "from the possessor to each teammate's pass point, coloured by the grade, with a dark and a light casing; the number beside a teammate is its grade" },
     { marker: "best-pass", name: "best pass", text: "the thickest line, drawn on top" },
     { marker: "receiver-run", name: "receiver's run", text: "dashed white arrow: where the receiver runs to meet the ball (dynamic analysis)" },
-    { marker: "disk", name: "Apollonius disks", text: "dashed circles: the points a teammate reaches no later than the ball (the ball is k times faster)" },
+    { marker: "disk", name: "Apollonius disks", text: "dashed outlines: the points a teammate reaches no later than the ball; circles under the paper's physics (the ball is k times faster), other shapes under realistic physics (a ball that slows down, robots that accelerate)" },
     { marker: "candidate", name: "candidate dots", text: "the pass points tried inside each disk, coloured by their grade" },
     { marker: "trail", name: "trails", text: "after a pass: the ball's dashed orange path, the runners' dashed paths, and a red cross where the ball was lost" },
   ];
