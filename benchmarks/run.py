@@ -207,9 +207,12 @@ def bench_fis_eval_memory(megabytes: list[int]) -> None:
     """Peak RSS of ``fuzzypass fis eval paper -`` fed ``megabytes`` of rows on standard input."""
     import subprocess
 
+    # VmHWM, the high-water mark of this process's own memory: ru_maxrss would carry over the peak
+    # of this benchmark process, which a child inherits on Linux
     code = (
-        "import resource, sys; from fuzzypass.cli import main; code = main(['fis', 'eval', 'paper', '-']); "
-        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, file=sys.stderr); sys.exit(code)"
+        "import sys; from fuzzypass.cli import main; code = main(['fis', 'eval', 'paper', '-']); "
+        "hwm = [ln for ln in open('/proc/self/status') if ln.startswith('VmHWM:')][0].split()[1]; "
+        "print(hwm, file=sys.stderr); sys.exit(code)"
     )
     block = b"11 3 2 3\n" * (1 << 17)  # about 1.2 MB
     for mb in megabytes:
