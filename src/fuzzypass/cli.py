@@ -40,8 +40,9 @@ from fuzzypass.fuzzy import (
 )
 from fuzzypass.fuzzy.text import printable, show_text
 from fuzzypass.model import PAPER, PASS_MODELS, ModelError, PassModel
-from fuzzypass.physics import PHYSICS
+from fuzzypass.physics import PHYSICS, Physics, physics_from_dict
 from fuzzypass.planner import Plan, plan
+from fuzzypass.planner import _physics as _physics
 from fuzzypass.util import fresh_seed
 from fuzzypass.world import (
     CUSTOM_MAX_PLAYERS,
@@ -396,6 +397,9 @@ def _cmd_plan(args: argparse.Namespace, io: Streams) -> int:
             f"(model {model.name!r}), got {radii} and {angles}"
         )
     system = _pass_system(args.fis, model, io)
+    params = _physics_params(args.physics_param)
+    if params and args.physics == "paper":
+        _with_params(PHYSICS["paper"], params)  # the paper's physics has no parameters: say so now
     if args.plot:
         from fuzzypass.plot import _pyplot
 
@@ -420,6 +424,12 @@ def _cmd_plan(args: argparse.Namespace, io: Streams) -> int:
             io.err.write(printable(f"fuzzypass: error: {msg}", one_line=True) + "\n")
             status = 2
             continue
+        try:
+            physics = _with_params(_physics(args.physics, scene), params) if params else args.physics
+        except UsageError as exc:
+            io.err.write(printable(f"fuzzypass: error: {name}: {exc}", one_line=True) + "\n")
+            status = 2
+            continue
         result = plan(
             scene,
             system,
@@ -427,7 +437,7 @@ def _cmd_plan(args: argparse.Namespace, io: Streams) -> int:
             radii=radii,
             angles=angles,
             model=model,
-            physics=args.physics,
+            physics=physics,
         )
         if args.json:
             io.out.write(json.dumps(result.to_dict(), allow_nan=False) + "\n")
@@ -493,6 +503,10 @@ def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
         ]
     else:
         runs = [(args.physics, args.physics)]
+    params = _physics_params(args.physics_param)
+    if params and args.physics == "paper":
+        _with_params(PHYSICS["paper"], params)
+    named = {name: _with_params(ph, params) if name != "paper" else ph for name, ph in PHYSICS.items()}
     update, close = _progress(args.scenarios * len(runs), "evaluate", io.err)
     reports = []
     try:
@@ -510,8 +524,8 @@ def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
                     policies=names,
                     progress=update,
                     model=model,
-                    physics=judged,
-                    planned_with=planned,
+                    physics=named[judged],
+                    planned_with=named[planned],
                 )
             )
     except (ScenarioError, ValueError) as exc:
@@ -626,6 +640,8 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
     if args.resume and not os.path.isfile(checkpoint):
         raise UsageError(f"--resume: there is no checkpoint {checkpoint} to resume from")
 
+    physics = _with_params(PHYSICS[args.physics], _physics_params(args.physics_param))
+
     def report(gen: int, gain: float) -> None:
         io.err.write(f"generation {gen}: best training gain {gain:.4f} m per pass\n")
 
@@ -644,6 +660,7 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
             resume=args.resume,
             on_generation=report,
             model=model,
+            physics=physics,
         )
     except KeyboardInterrupt:
         io.err.write(
@@ -663,9 +680,11 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
         preset=args.preset,
         kicks=args.kicks,
         model=model,
+        physics=physics,
     )
     io.out.write(
-        f"training: {args.scenarios} scenes, seed {args.seed}; gain {result.start_gain:.4f} -> "
+        (f"physics: {physics.name}\n" if physics.name != "paper" else "")
+        + f"training: {args.scenarios} scenes, seed {args.seed}; gain {result.start_gain:.4f} -> "
         f"{result.train_gain:.4f} m per pass after {result.generations} generations\n"
         f"held-out: {holdout} scenes, seed {args.seed + HOLDOUT_SEED_OFFSET}\n"
         f"{holdout_table(rows)}\n"
@@ -755,6 +774,78 @@ def _cmd_serve(args: argparse.Namespace, io: Streams) -> int:
         allowed_hosts=args.allow_host,
     )
     return 0
+
+
+def _physics_params(pairs: Sequence[str] | None) -> dict[str, float]:
+    """``--physics-param KEY=VALUE`` options as ``{"robot.v_max": 3.0, ...}``, each checked for form.
+
+    Example:
+        >>> _physics_params(["robot.v_max=3", "delay_opponent=0.1"])
+        {'robot.v_max': 3.0, 'delay_opponent': 0.1}
+    """
+    out: dict[str, float] = {}
+    for pair in pairs or ():
+        key, sep, value = pair.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise UsageError(f"--physics-param {pair!r}: expected KEY=VALUE, e.g. robot.v_max=3")
+        try:
+            number = float(value)
+        except ValueError:
+            raise UsageError(f"--physics-param {key}: expected a number, got {value.strip()!r}") from None
+        out[key] = number
+    return out
+
+
+def _with_params(physics: Physics, params: dict[str, float]) -> Physics:
+    """``physics`` with the ``--physics-param`` values set; each value and key checked by the model.
+
+    Raises:
+        UsageError: Under the paper's physics (it has no parameters), or for a bad key or value,
+            naming it.
+
+    Example:
+        >>> _with_params(PHYSICS["realistic"], {"robot.v_max": 3.0}).robot.v_max
+        3.0
+        >>> _with_params(PHYSICS["realistic"], {"robot.a_max": -1.0})
+        Traceback (most recent call last):
+        ...
+        fuzzypass.cli.UsageError: --physics-param robot.a_max: -1.0 must be positive
+    """
+    if not params:
+        return physics
+    if physics.name == "paper":
+        raise UsageError(
+            f"--physics-param {next(iter(params))}: the paper's physics has no parameters; "
+            "add --physics realistic"
+        )
+    obj: dict[str, Any] = physics.to_dict()
+    for key, value in params.items():
+        *parents, leaf = key.split(".")
+        node = obj
+        for part in parents:
+            child = node.get(part)
+            if not isinstance(child, dict):
+                known = ", ".join(k for k in obj if k != "model")
+                raise UsageError(f"--physics-param {key}: unknown key (known: {known})")
+            node = child
+        node[leaf] = value
+    try:
+        return physics_from_dict(obj)
+    except ScenarioError as exc:
+        raise UsageError(f"--physics-param {str(exc).removeprefix('physics.')}") from None
+
+
+def _add_physics_params(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--physics-param",
+        action="append",
+        metavar="KEY=VALUE",
+        default=None,
+        help="set one realistic-physics parameter (repeatable): ball.acc_slide, ball.acc_roll, "
+        "ball.k_switch, robot.a_max, robot.v_max, v_receive, v_kick_max, delay_receiver, "
+        "delay_opponent, ball_radius, robot_radius (SI units: m, s, m/s, m/s^2)",
+    )
 
 
 def _add_model(p: argparse.ArgumentParser) -> None:
@@ -853,6 +944,7 @@ def _build_parser() -> _Parser:
         "robots, a chosen kick speed) with the scene file's parameters if it names the same model, else "
         'the defaults; default: the scene file\'s "physics", else paper',
     )
+    _add_physics_params(p)
     _add_model(p)
     p.set_defaults(handler=_cmd_plan)
 
@@ -920,6 +1012,7 @@ def _build_parser() -> _Parser:
         default="paper",
         help="physics that plans and judges the passes; both: each, and the cross table (default paper)",
     )
+    _add_physics_params(p)
     _add_model(p)
     p.set_defaults(handler=_cmd_evaluate)
 
@@ -959,6 +1052,13 @@ def _build_parser() -> _Parser:
     )
     p.add_argument("--workers", type=_int_in(1, MAX_WORKERS), default=None, help="processes (default: 2)")
     p.add_argument("--resume", action="store_true", help="continue from OUT.ckpt")
+    p.add_argument(
+        "--physics",
+        choices=sorted(PHYSICS),
+        default="paper",
+        help="physics that plans and judges every training and held-out pass (default paper)",
+    )
+    _add_physics_params(p)
     _add_model(p)
     p.set_defaults(handler=_cmd_tune)
 

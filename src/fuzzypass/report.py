@@ -59,14 +59,19 @@ def holdout_table(rows: dict[str, PolicyStats]) -> str:
         >>> print(holdout_table({"start": r.policies["fuzzy-dynamic"]}).splitlines()[0])
         | system | completed | intercepted | out | mean progress (m) | expected gain (m) |
     """
+    stopped = any(r.stopped_rate is not None for r in rows.values())  # realistic physics only
     lines = [
-        "| system | completed | intercepted | out | mean progress (m) | expected gain (m) |",
-        "|---|---|---|---|---|---|",
+        "| system | completed | intercepted | out |"
+        + (" stopped |" if stopped else "")
+        + " mean progress (m) | expected gain (m) |",
+        "|---|---|---|---|" + ("---|" if stopped else "") + "---|---|",
     ]
     for label, r in rows.items():
         lines.append(
             f"| {label} | {100 * r.completion_rate:.1f}% | {100 * r.interception_rate:.1f}% | "
-            f"{100 * r.out_rate:.1f}% | {r.mean_progress:.3f} | {r.expected_gain:.3f} |"
+            f"{100 * r.out_rate:.1f}% | "
+            + (f"{100 * (r.stopped_rate or 0.0):.1f}% | " if stopped else "")
+            + f"{r.mean_progress:.3f} | {r.expected_gain:.3f} |"
         )
     return "\n".join(lines)
 

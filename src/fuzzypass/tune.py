@@ -30,6 +30,7 @@ import numpy as np
 from fuzzypass.evaluation import PolicyStats, evaluate_policies
 from fuzzypass.fuzzy import FuzzySystem, Rule, dump, load_system
 from fuzzypass.model import PassModel, get_model
+from fuzzypass.physics import Physics, get_physics
 from fuzzypass.util import FloatArray, atomic_write
 from fuzzypass.world import DEFAULT_PRESET
 
@@ -125,9 +126,13 @@ def score(
     kicks: int = 20,
     penalty: float = 3.0,
     model: PassModel | str | None = None,
+    physics: Physics | str | None = None,
 ) -> float:
-    """Expected gain (m per pass) of the ``fuzzy-dynamic`` policy with ``system``."""
-    return _fuzzy_dynamic(system, scenes, seed, preset, kicks, penalty, model).expected_gain
+    """Expected gain (m per pass) of the ``fuzzy-dynamic`` policy with ``system``.
+
+    The passes are planned and judged with ``physics`` (the paper's when ``None``).
+    """
+    return _fuzzy_dynamic(system, scenes, seed, preset, kicks, penalty, model, physics).expected_gain
 
 
 def _fuzzy_dynamic(
@@ -138,6 +143,7 @@ def _fuzzy_dynamic(
     kicks: int,
     penalty: float,
     model: PassModel | str | None,
+    physics: Physics | str | None = None,
 ) -> PolicyStats:
     r = evaluate_policies(
         scenes,
@@ -149,6 +155,7 @@ def _fuzzy_dynamic(
         policies=["fuzzy-dynamic"],
         calibration=False,
         model=model,
+        physics=get_physics(physics),
     )
     return r.policies["fuzzy-dynamic"]
 
@@ -162,11 +169,12 @@ def holdout_comparison(
     kicks: int = 20,
     penalty: float = 3.0,
     model: PassModel | str | None = None,
+    physics: Physics | str | None = None,
 ) -> dict[str, PolicyStats]:
     """The ``fuzzy-dynamic`` results of each system on held-out scenes of a run with ``seed``.
 
     The scenes are drawn with seed ``seed + HOLDOUT_SEED_OFFSET``: none of them is a
-    training scene of that run.
+    training scene of that run. Each pass is planned and judged with ``physics``.
 
     Example:
         >>> import fuzzypass
@@ -176,7 +184,7 @@ def holdout_comparison(
     """
     held = seed + HOLDOUT_SEED_OFFSET
     return {
-        label: _fuzzy_dynamic(system, scenes, held, preset, kicks, penalty, model)
+        label: _fuzzy_dynamic(system, scenes, held, preset, kicks, penalty, model, physics)
         for label, system in systems.items()
     }
 
@@ -223,6 +231,7 @@ def tune(
     resume: bool = False,
     on_generation: Callable[[int, float], None] | None = None,
     model: PassModel | str | None = None,
+    physics: Physics | str | None = None,
 ) -> TuneResult:
     """Run CMA-ES; write the best system to ``out`` after every generation.
 
@@ -244,6 +253,8 @@ def tune(
         resume: Continue from the checkpoint if it exists.
         on_generation: Called with (generation, best gain so far).
         model: The pass model (:data:`~fuzzypass.model.PAPER` when ``None``).
+        physics: The physics that plans and judges every training pass (the
+            paper's when ``None``).
 
     Returns:
         The :class:`TuneResult`. On Ctrl-C the best system so far is already on
@@ -265,6 +276,7 @@ def tune(
         "kicks": kicks,
         "penalty": penalty,
         "model": m,
+        "physics": get_physics(physics),
     }
     space = SearchSpace(base_sys, rules=rules)
     state: dict[str, Any]
