@@ -292,19 +292,21 @@ def realistic_reach_times(
     v = np.broadcast_to(np.asarray(v0, dtype=float)[..., None], along.shape)
     end = np.broadcast_to(np.asarray(t_end, dtype=float)[..., None], along.shape)
     race = _Race(physics, delay, v, along, h2)
-    ahead_0 = race.reached(np.zeros(along.shape))
-    ahead_end = race.reached(end)
+    # at the kick the ball has not moved and a robot covers its touch distance only
+    w2_0 = physics.touch * physics.touch - h2
+    ahead_0 = (w2_0 >= 0.0) & (np.sqrt(np.maximum(w2_0, 0.0)) >= along)
+    s_end, w_end = race.sw(end)
+    ahead_end = s_end + w_end >= along
     t_a = np.where(ahead_0, 0.0, np.where(ahead_end, np.nan, np.inf))
     search = np.nonzero(np.isnan(t_a))
     if search[0].size:
         t_a[search] = _first_reach(race.sub(search), end[search])
     found = np.isfinite(t_a)
     t_safe = np.where(found, t_a, 0.0)
-    caught = found & race.within(t_safe)
+    s_a, w_a = race.sw(t_safe)
+    caught = found & (s_a - w_a <= along)
     t = np.where(caught, t_a, np.inf)
     # a chase can succeed only if the ball's run at t_a is within the reach disk's back at t_end
-    s_a = race.sw(t_safe)[0]
-    w_end = race.sw(end)[1]
     chase = np.nonzero(found & ~caught & (s_a - w_end <= along))
     if chase[0].size:
         t[chase] = _chase(race.sub(chase), t_a[chase], end[chase])
@@ -355,8 +357,16 @@ def _root(
     """
     fa, fb = f(race, a), f(race, b)
     at_a = fa >= 0.0
+    out = np.where(at_a, a, b)
+    # Only the brackets still wider than the tolerance take further steps: each stops at its
+    # own first narrow bracket (so its answer does not depend on the others in the batch), and
+    # the rest are gathered, so converged ones cost nothing.
+    act = np.flatnonzero(~at_a & (b - a > ROOT_TOLERANCE))
+    race, a, b, fa, fb = race.sub((act,)), a[act], b[act], fa[act], fb[act]
     side = np.zeros(a.shape, dtype=np.int8)
     for _ in range(ILLINOIS_STEPS):
+        if not act.size:
+            break
         denom = fb - fa
         with np.errstate(divide="ignore", invalid="ignore"):
             c = np.where(denom > 0.0, b - fb * (b - a) / denom, 0.5 * (a + b))
@@ -368,17 +378,26 @@ def _root(
         fa = np.where(pos & (side > 0), 0.5 * fa_new, fa_new)  # kept a twice: halve f(a)
         fb = np.where(~pos & (side < 0), 0.5 * fb_new, fb_new)  # kept b twice: halve f(b)
         side = np.where(pos, 1, -1).astype(np.int8)
-    wide = np.nonzero(~at_a & (b - a > ROOT_TOLERANCE))[0]
-    if wide.size:
-        sub = race.sub((wide,))
-        lo, hi = a[wide], b[wide]
+        wide = b - a > ROOT_TOLERANCE
+        n_wide = int(np.count_nonzero(wide))
+        if n_wide < act.size:
+            done = ~wide
+            out[act[done]] = b[done]
+            keep = np.flatnonzero(wide)
+            act, race = act[keep], race.sub((keep,))
+            a, b, fa, fb, side = a[keep], b[keep], fa[keep], fb[keep], side[keep]
+    out[act] = b
+    wide_idx = np.flatnonzero(b - a > ROOT_TOLERANCE)
+    if wide_idx.size:
+        sub = race.sub((wide_idx,))
+        lo, hi = a[wide_idx], b[wide_idx]
         for _ in range(BISECTION_STEPS):
             mid = 0.5 * (lo + hi)
             ok = f(sub, mid) >= 0.0
             hi = np.where(ok, mid, hi)
             lo = np.where(ok, lo, mid)
-        b[wide] = hi
-    return np.asarray(np.where(at_a, a, b), dtype=float)
+        out[act[wide_idx]] = hi
+    return np.asarray(out, dtype=float)
 
 
 def _chase(race: _Race, t_a: FloatArray, end: FloatArray) -> FloatArray:
