@@ -121,3 +121,39 @@ def test_tune_physics_realistic_trains_and_holds_out_under_that_physics(tmp_path
     assert "| stopped |" in text and f" {100 * (held.stopped_rate or 0):.1f}% |" in row
     paper = run(*args)[1]
     assert not paper.startswith("physics:") and paper.startswith("training:")
+
+
+def test_the_shipped_realistic_system_loads_by_name_and_plans() -> None:
+    system = fuzzypass.load_system("tuned-realistic")
+    assert system.name == "pass_tuned_realistic" and fuzzypass.PAPER.check(system) == (0.0, 20.0)
+    assert system != fuzzypass.load_system("tuned")
+    code, out, err = run(
+        "plan", "-", "--fis", "tuned-realistic", "--physics", "realistic", "--json", stdin=SCENE.to_json()
+    )
+    assert code == 0, err
+    expected = fuzzypass.plan(SCENE, system, physics="realistic").to_dict()
+    assert json.loads(out) == json.loads(json.dumps(expected))
+
+
+def test_the_realistic_system_with_realistic_planning_beats_the_papers_on_the_realistic_judge() -> None:
+    # the shipped result of docs/evaluation/physics-comparison.md, on a smaller held-out sample
+    from fuzzypass.tune import HOLDOUT_SEED_OFFSET
+
+    seed = 2026 + HOLDOUT_SEED_OFFSET + 1  # not the documented sample either
+
+    def gain(name: str, planned: str) -> float:
+        r = fuzzypass.evaluate_policies(
+            400,
+            seed,
+            system=fuzzypass.load_system(name),
+            kicks=10,
+            policies=["fuzzy-dynamic"],
+            calibration=False,
+            physics="realistic",
+            planned_with=planned,
+        )
+        return r.policies["fuzzy-dynamic"].expected_gain
+
+    ours = gain("tuned-realistic", "realistic")
+    assert ours >= gain("paper", "paper") + 0.5
+    assert ours > gain("tuned", "paper")

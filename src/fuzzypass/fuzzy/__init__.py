@@ -58,13 +58,17 @@ __all__ = [
 ]
 
 #: Systems shipped with the package, by the name the CLI and the page use.
-BUILTIN_SYSTEMS: dict[str, str] = {"paper": "pass.fis", "tuned": "pass_tuned.fis"}
+BUILTIN_SYSTEMS: dict[str, str] = {
+    "paper": "pass.fis",
+    "tuned": "pass_tuned.fis",
+    "tuned-realistic": "pass_tuned_realistic.fis",
+}
 
 _LOADED: dict[tuple[str, str], FuzzySystem] = {}
 
 
 def builtin_path(name: str) -> str:
-    """File path of a shipped system (``"paper"`` or ``"tuned"``)."""
+    """File path of a shipped system (``"paper"``, ``"tuned"`` or ``"tuned-realistic"``)."""
     try:
         filename = BUILTIN_SYSTEMS[name]
     except KeyError:
@@ -75,7 +79,7 @@ def builtin_path(name: str) -> str:
 
 
 def load_system(name_or_path: str | os.PathLike[str] = "paper", *, compat: str = "matlab") -> FuzzySystem:
-    """Load a shipped system by name (``"paper"``, ``"tuned"``) or any ``.fis`` file by path.
+    """Load a shipped system by name (``"paper"``, ``"tuned"``, ``"tuned-realistic"``) or a ``.fis`` path.
 
     The shipped systems are ordinary ``.fis`` files read by the same parser as
     user files; they are read once and then shared (the description is immutable).
