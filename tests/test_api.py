@@ -92,7 +92,7 @@ def test_validate_scene_and_available_systems(client: TestClient) -> None:
     sc["opponents"][0]["y"] = float("1e9")
     r = client.post("/api/scenario/validate", json={"scenario": sc})
     assert r.status_code == 422 and "scenario.opponents[0].y" in r.json()["detail"]
-    assert client.get("/api/system").json()["available"] == ["paper", "tuned"]
+    assert client.get("/api/system").json()["available"] == ["paper", "tuned", "tuned-realistic"]
 
 
 def test_system_upload_is_per_session(client: TestClient) -> None:
