@@ -360,3 +360,172 @@ def test_plan_accepts_a_scene_with_a_physics_object(client: TestClient) -> None:
     sc = {**scene(), "physics": {"model": "realistic", "delay_opponent": 0.1}}
     assert client.post("/api/plan", json={"scenario": sc}).status_code == 200
     assert client.post("/api/scenario/validate", json={"scenario": sc}).status_code == 200
+
+
+# -- the physics of a request: a name, null or the scene file's physics object (issue 11) ----------
+
+REQUESTS = {
+    "/api/plan": {},
+    "/api/pass": {"receiver": 2},
+    "/api/grade_map": {"nx": 6, "ny": 4},
+    "/api/simulate": {"receiver": 2, "seed": 1},
+}
+
+
+def request_to(path: str, sc: dict[str, Any], physics: object) -> dict[str, Any]:
+    mate = next(p["id"] for p in sc["team"] if p["id"] != sc["possessor"])
+    extra = {k: (mate if k == "receiver" else v) for k, v in REQUESTS[path].items()}
+    return {"scenario": sc, **extra, "physics": physics}
+
+
+@pytest.mark.parametrize("path", list(REQUESTS))
+@pytest.mark.parametrize(
+    ("physics", "field", "answer"),
+    [
+        ({"model": "realistic", "ball": {"acc_slide": 1.0}}, "physics.ball.acc_slide", "must be negative"),
+        ({"model": "realistic", "ball": {"acc_roll": 0}}, "physics.ball.acc_roll", "must be negative"),
+        ({"model": "realistic", "robot": {"a_max": -3}}, "physics.robot.a_max", "must be positive"),
+        ({"model": "realistic", "robot": {"v_max": 0}}, "physics.robot.v_max", "must be positive"),
+        ({"model": "realistic", "ball": {"k_switch": 1.5}}, "physics.ball.k_switch", "must be in (0, 1]"),
+        ({"model": "realistic", "ball": {"k_switch": 0}}, "physics.ball.k_switch", "must be in (0, 1]"),
+        ({"model": "realistic", "v_receive": 7}, "physics.v_receive", "faster than the fastest kick"),
+        (
+            {"model": "realistic", "v_kick_max": 2, "v_receive": 2.5},
+            "physics.v_receive",
+            "faster than the fastest kick",
+        ),
+        ({"model": "realistic", "delay_opponent": -0.1}, "physics.delay_opponent", "must not be negative"),
+        ({"model": "realistic", "delay_receiver": -1}, "physics.delay_receiver", "must not be negative"),
+        ({"model": "realistic", "robot": {"vmax": 3}}, "physics.robot.vmax", "unknown key"),
+        ({"model": "realistic", "spin": 1}, "physics.spin", "unknown key"),
+        ({"model": "realistic", "robot": {"v_max": "fast"}}, "physics.robot.v_max", "expected a number"),
+        ({"model": "warp"}, "physics.model", "unknown model"),
+        ({"v_receive": 2}, "physics.model", "missing"),
+        ("fast", "physics", "expected 'paper', 'realistic'"),
+        (3, "physics", "a physics object or null"),
+    ],
+)
+def test_a_bad_physics_parameter_is_422_naming_its_field(
+    client: TestClient, path: str, physics: object, field: str, answer: str
+) -> None:
+    r = client.post(path, json=request_to(path, scene(), physics))
+    assert r.status_code == 422, r.text
+    assert r.json()["field"] == field, r.json()
+    assert r.json()["detail"].startswith(f"{field}: ") and answer in r.json()["detail"], r.json()
+
+
+@pytest.mark.parametrize("path", list(REQUESTS))
+def test_a_nan_physics_parameter_is_422_naming_its_field(client: TestClient, path: str) -> None:
+    body = request_to(path, scene(), {"model": "realistic", "robot": {"a_max": 1234.5}})
+    text = json.dumps(body).replace("1234.5", "NaN")
+    r = client.post(path, content=text, headers={"content-type": "application/json"})
+    assert r.status_code == 422, r.text
+    assert r.json()["field"] == "physics.robot.a_max" and "not a finite number" in r.json()["detail"]
+
+
+SLOW_ROBOTS = {"model": "realistic", "robot": {"a_max": 1.0, "v_max": 1.2}, "delay_opponent": 0.4}
+
+
+def slow_robots() -> fuzzypass.physics.RealisticPhysics:
+    from fuzzypass.physics import physics_from_dict
+
+    p = physics_from_dict(SLOW_ROBOTS)
+    assert isinstance(p, fuzzypass.physics.RealisticPhysics)
+    return p
+
+
+def test_a_physics_object_plans_with_its_parameters(client: TestClient) -> None:
+    sc = scene(9)
+    s = fuzzypass.Scenario.from_dict(sc)
+    body = client.post("/api/plan", json={"scenario": sc, "physics": SLOW_ROBOTS}).json()
+    want = fuzzypass.plan(s, physics=slow_robots()).to_dict()
+    assert {k: body[k] for k in want} == json.loads(json.dumps(want))
+    default = client.post("/api/plan", json={"scenario": sc, "physics": "realistic"}).json()
+    # the parameters matter: slower robots reach other points than the defaults' robots
+    assert [o["pass_point"] for o in body["options"]] != [o["pass_point"] for o in default["options"]]
+    rid = body["best"]["receiver"]
+    one = client.post("/api/pass", json={"scenario": sc, "receiver": rid, "physics": SLOW_ROBOTS}).json()
+    e = fuzzypass.evaluate_pass(s, rid, physics=slow_robots())
+    assert one["grade"] == e.grade and one["kick_speed"] == pytest.approx(e.kick_speed)
+    m = client.post("/api/grade_map", json={"scenario": sc, "nx": 8, "ny": 5, "physics": SLOW_ROBOTS}).json()
+    assert m["grades"] == np.round(fuzzypass.grade_map(s, 8, 5, physics=slow_robots()).grades, 3).tolist()
+
+
+def test_a_name_keeps_the_scenes_own_parameters_and_null_is_the_scenes_physics(client: TestClient) -> None:
+    sc = {**scene(9), "physics": SLOW_ROBOTS}
+    by_object = client.post("/api/plan", json={"scenario": scene(9), "physics": SLOW_ROBOTS}).json()[
+        "options"
+    ]
+    for physics in ("realistic", None):
+        assert (
+            client.post("/api/plan", json={"scenario": sc, "physics": physics}).json()["options"] == by_object
+        )
+    req = {"scenario": sc, "receiver": by_object[0]["receiver"], "seed": 4}
+    named = client.post("/api/simulate", json={**req, "physics": "realistic"}).json()
+    assert named["physics"] == slow_robots().to_dict()
+    paper = client.post("/api/plan", json={"scenario": sc, "physics": "paper"}).json()
+    assert "physics" not in paper and paper["options"] != by_object
+
+
+def test_the_budget_counts_a_physics_object_as_realistic() -> None:
+    from fuzzypass.budget import grade_map_cost, pass_cost, plan_cost
+
+    s = fuzzypass.random_scenario(3)
+    system = fuzzypass.load_system("paper")
+    for cost in (
+        lambda p: plan_cost(s, system, True, None, None, None, p),
+        lambda p: pass_cost(s, system, None, p),
+        lambda p: grade_map_cost(s, 20, 10, system, None, p),
+    ):
+        assert cost(slow_robots()) == cost("realistic") > cost("paper")
+
+
+def test_simulate_under_realistic_physics_carries_the_motion_the_page_plays(client: TestClient) -> None:
+    sc = scene(6)
+    s = fuzzypass.Scenario.from_dict(sc)
+    best = fuzzypass.plan(s, physics=slow_robots()).best
+    req = {"scenario": sc, "receiver": best.receiver, "pass_point": list(best.pass_point), "seed": 5}
+    body = client.post("/api/simulate", json={**req, "physics": SLOW_ROBOTS}).json()
+    want = fuzzypass.simulate.simulate_pass(s, best.receiver, best.pass_point, 5, physics=slow_robots())
+    assert {k: body[k] for k in want.to_dict()} == json.loads(json.dumps(want.to_dict()))
+    p = slow_robots()
+    assert body["physics"] == p.to_dict()
+    assert body["kick_speed"] == pytest.approx(np.hypot(*body["velocity"]))
+    assert body["stop_time"] == pytest.approx(float(p.ball.stop_time(body["kick_speed"])))
+    assert body["delays"] == {"team": p.delay_receiver, "opponents": p.delay_opponent}
+    # the page's formula (distance along the kick's direction) puts the ball where the pass ended
+    u = np.asarray(body["velocity"]) / body["kick_speed"]
+    at_end = np.asarray(body["start"]) + u * float(p.ball.distance(body["kick_speed"], body["time"]))
+    assert at_end == pytest.approx(body["point"], abs=1e-9)
+    paper = client.post("/api/simulate", json=req).json()
+    assert not {"physics", "kick_speed", "stop_time", "delays"} & set(paper)
+
+
+def test_a_weak_kick_far_from_everyone_stops_and_says_when(client: TestClient) -> None:
+    sc = {
+        "team": [{"id": 1, "x": 0.0, "y": 0.0}, {"id": 2, "x": -6.0, "y": 4.0}],
+        "opponents": [{"id": 1, "x": -6.0, "y": -4.0}],
+        "possessor": 1,
+    }
+    weak = {"model": "realistic", "v_receive": 0.3}
+    req = {"scenario": sc, "receiver": 2, "pass_point": [1.0, 0.0], "kick_sigma_deg": 0.0, "seed": 0}
+    body = client.post("/api/simulate", json={**req, "physics": weak}).json()
+    assert body["outcome"] == "stopped" and body["interceptor"] is None
+    assert body["time"] == pytest.approx(body["stop_time"])
+    reach = float(fuzzypass.physics.BallModel().reach(body["kick_speed"]))
+    assert body["point"] == pytest.approx([reach, 0.0]) and 1.0 < reach < 1.5
+    assert all(r["reach_time"] is None for r in body["runs"])
+    # the same kick under the default receive speed gets there
+    strong = client.post("/api/simulate", json={**req, "physics": "realistic"}).json()
+    assert strong["outcome"] != "stopped"
+
+
+def test_the_physics_route_gives_the_defaults_and_a_row_for_every_parameter(client: TestClient) -> None:
+    body = client.get("/api/physics").json()
+    realistic = fuzzypass.physics.RealisticPhysics().to_dict()
+    assert body["models"] == {"paper": {"model": "paper"}, "realistic": json.loads(json.dumps(realistic))}
+    flat = {f"{k}.{kk}" for k, v in realistic.items() if isinstance(v, dict) for kk in v}
+    flat |= {k for k, v in realistic.items() if not isinstance(v, dict) and k != "model"}
+    shown = [p["path"] for p in body["parameters"]]
+    assert len(shown) == len(set(shown)) and set(shown) | set(body["not_shown"]) == flat
+    assert all(p["label"] and p["hint"] and "unit" in p for p in body["parameters"])

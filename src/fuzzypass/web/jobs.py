@@ -19,13 +19,14 @@ import numpy as np
 
 from fuzzypass.fuzzy import FuzzySystem, explain, loads
 from fuzzypass.model import PASS_MODELS, PassModel, get_model
+from fuzzypass.physics import PHYSICS, Physics
 from fuzzypass.planner import evaluate_pass, grade_map, plan
 from fuzzypass.util import finite_or_none
 from fuzzypass.web.schemas import explanation_json, plan_json
 from fuzzypass.web.workers import Packed, no_gc, pack_system
 from fuzzypass.world import Scenario
 
-__all__ = ["grade_map_job", "model_ref", "parse_job", "pass_job", "plan_job"]
+__all__ = ["grade_map_job", "model_ref", "parse_job", "pass_job", "physics_ref", "plan_job"]
 
 
 def model_ref(model: PassModel) -> PassModel | str:
@@ -39,6 +40,17 @@ def model_ref(model: PassModel) -> PassModel | str:
     return model.name if PASS_MODELS.get(model.name) is model else model
 
 
+def physics_ref(physics: Physics) -> Physics | str:
+    """What to send a worker for ``physics``: its name when it has the default parameters, else itself.
+
+    Example:
+        >>> from fuzzypass.physics import PHYSICS, RealisticPhysics, RobotModel
+        >>> physics_ref(PHYSICS["realistic"]), physics_ref(RealisticPhysics(robot=RobotModel(v_max=3.0))).name
+        ('realistic', 'realistic')
+    """
+    return physics.name if PHYSICS.get(physics.name) == physics else physics
+
+
 def plan_job(
     system: FuzzySystem,
     scene: Scenario,
@@ -46,7 +58,7 @@ def plan_job(
     radii: int | None,
     angles: int | None,
     model: PassModel | str,
-    physics: str | None = None,
+    physics: Physics | str | None = None,
 ) -> dict[str, Any]:
     """The body of ``POST /api/plan`` (without its ``system`` name); ``physics`` as in :func:`plan`."""
     result = plan(
@@ -56,7 +68,12 @@ def plan_job(
 
 
 def grade_map_job(
-    system: FuzzySystem, scene: Scenario, nx: int, ny: int, model: PassModel | str, physics: str | None = None
+    system: FuzzySystem,
+    scene: Scenario,
+    nx: int,
+    ny: int,
+    model: PassModel | str,
+    physics: Physics | str | None = None,
 ) -> dict[str, Any]:
     """The body of ``POST /api/grade_map``.
 
@@ -76,7 +93,7 @@ def pass_job(
     receiver: int,
     pass_point: tuple[float, float] | None,
     model: PassModel | str,
-    physics: str | None = None,
+    physics: Physics | str | None = None,
 ) -> dict[str, Any]:
     """The body of ``POST /api/pass``: one pass and its rule viewer (the kick under realistic physics)."""
     e = evaluate_pass(scene, receiver, pass_point, system, model=get_model(model), physics=physics)

@@ -10,10 +10,11 @@ from __future__ import annotations
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, StrictInt
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, PlainValidator, StrictInt, WithJsonSchema
 
 from fuzzypass.fuzzy import BUILTIN_SYSTEMS, Explanation, FuzzySystem
 from fuzzypass.model import PAPER
+from fuzzypass.physics import PHYSICS, Physics, get_physics, physics_from_dict
 from fuzzypass.planner import Plan
 from fuzzypass.util import FloatArray, IndexArray, finite_or_none, rounded_or_none
 from fuzzypass.world import (
@@ -24,6 +25,7 @@ from fuzzypass.world import (
     Scenario,
     ScenarioError,
 )
+from fuzzypass.world.validation import show
 
 __all__ = [
     "ChooseRequest",
@@ -34,6 +36,7 @@ __all__ = [
     "ScenarioRequest",
     "SimulateRequest",
     "explanation_json",
+    "physics_of",
     "plan_json",
     "plus_zero",
     "scenario_of",
@@ -51,9 +54,28 @@ def plus_zero(value: float) -> float:
     return value + 0.0
 
 
-#: The pass physics of a request: ``None`` is the scene's own ``"physics"`` object, else the paper's;
-#: a name keeps the scene's parameters when the scene names the same model.
-PhysicsName = Literal["paper", "realistic"] | None
+#: The pass physics of a request: a model's name, the scene file's ``"physics"`` object (every
+#: parameter checked, :func:`~fuzzypass.physics.physics_from_dict`), or ``None``: the scene's own,
+#: else the paper's. A name keeps the scene's parameters when the scene names the same model.
+
+
+def _physics_param(value: object) -> str | dict[str, Any] | None:
+    """A request's ``physics`` as sent (a known name, an object, ``None``); the object is read later."""
+    if value is None or isinstance(value, dict) or (isinstance(value, str) and value in PHYSICS):
+        return value
+    raise ValueError(f"expected {', '.join(map(repr, PHYSICS))}, a physics object or null, got {show(value)}")
+
+
+PhysicsParam = Annotated[
+    str | dict[str, Any] | None,
+    PlainValidator(_physics_param),
+    WithJsonSchema({"anyOf": [{"enum": list(PHYSICS)}, {"type": "object"}, {"type": "null"}]}),
+]
+
+_PHYSICS_HELP = (
+    'a name ("paper", "realistic"), the scene file\'s "physics" object '
+    '({"model": "realistic", "ball": {...}, "robot": {...}, ...}), or null: the scene\'s own, else paper'
+)
 
 Coordinate = Annotated[float, Field(ge=-1000.0, le=1000.0), AfterValidator(plus_zero)]
 #: A kick direction error in degrees, from 0 (``-0.0`` included) to 45.
@@ -85,7 +107,7 @@ class PlanRequest(_Body):
     dynamic: bool = True
     radii: int | None = Field(default=None, ge=0, le=PAPER.max_radii, description="default: the model's")
     angles: int | None = Field(default=None, ge=0, le=PAPER.max_angles, description="default: the model's")
-    physics: PhysicsName = Field(default=None, description="default: the scene's, else paper")
+    physics: PhysicsParam = Field(default=None, description=_PHYSICS_HELP)
 
 
 class PassRequest(_Body):
@@ -94,7 +116,7 @@ class PassRequest(_Body):
     scenario: dict[str, Any]
     receiver: StrictInt
     pass_point: tuple[Coordinate, Coordinate] | None = None
-    physics: PhysicsName = Field(default=None, description="default: the scene's, else paper")
+    physics: PhysicsParam = Field(default=None, description=_PHYSICS_HELP)
 
 
 class GradeMapRequest(_Body):
@@ -103,7 +125,7 @@ class GradeMapRequest(_Body):
     scenario: dict[str, Any]
     nx: int = Field(default=120, ge=2, le=400)
     ny: int = Field(default=80, ge=2, le=300)
-    physics: PhysicsName = Field(default=None, description="default: the scene's, else paper")
+    physics: PhysicsParam = Field(default=None, description=_PHYSICS_HELP)
 
 
 class SimulateRequest(_Body):
@@ -114,12 +136,43 @@ class SimulateRequest(_Body):
     pass_point: tuple[Coordinate, Coordinate] | None = None
     seed: int | None = Field(default=None, ge=0, le=2**63 - 1)
     kick_sigma_deg: KickSigma | None = Field(default=None, description="default: the model's")
+    physics: PhysicsParam = Field(default=None, description=_PHYSICS_HELP)
 
 
 class ChooseRequest(_Body):
     """``POST /api/system/choose``."""
 
     name: Literal[tuple(BUILTIN_SYSTEMS)]  # type: ignore[valid-type]
+
+
+def physics_of(value: str | dict[str, Any] | None, scene: Scenario) -> Physics:
+    """The physics a request plans with (the planner's rule, and its objects read with their checks).
+
+    Args:
+        value: The request's ``physics``: a name, the scene file's ``"physics"`` object, or ``None``.
+        scene: The request's scene (its own physics, if any, for ``None`` and for its own name).
+
+    Raises:
+        ScenarioError: A bad physics object, naming the field (``physics.robot.a_max: ...``).
+
+    Example:
+        >>> import fuzzypass
+        >>> s = fuzzypass.random_scenario(1)
+        >>> physics_of(None, s).name, physics_of("realistic", s).robot.v_max
+        ('paper', 2.0)
+        >>> physics_of({"model": "realistic", "robot": {"v_max": 3}}, s).robot.v_max
+        3.0
+        >>> physics_of({"model": "realistic", "robot": {"a_max": 0}}, s)
+        Traceback (most recent call last):
+        ...
+        fuzzypass.world.ScenarioError: physics.robot.a_max: 0.0 must be positive
+    """
+    if isinstance(value, dict):
+        return physics_from_dict(value, "physics")
+    own = scene.physics
+    if value is None or (own is not None and own.name == value):
+        return get_physics(own)
+    return get_physics(value)
 
 
 def scenario_of(obj: dict[str, Any]) -> Scenario:

@@ -11,6 +11,7 @@ Example:
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from typing import Any
@@ -21,9 +22,11 @@ from fastapi.responses import JSONResponse
 from fuzzypass.budget import BudgetError, Limits, grade_map_cost, pass_cost, plan_cost, simulate_cost
 from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.model import PassModel
-from fuzzypass.simulate import simulate_pass
+from fuzzypass.physics import Physics
+from fuzzypass.simulate import PassResult, simulate_pass
 from fuzzypass.util import fresh_seed
-from fuzzypass.web.jobs import grade_map_job, model_ref, pass_job, plan_job
+from fuzzypass.web.jobs import grade_map_job, model_ref, pass_job, physics_ref, plan_job
+from fuzzypass.web.parameters import physics_json
 from fuzzypass.web.scheduler import Scheduler
 from fuzzypass.web.schemas import (
     GradeMapRequest,
@@ -32,12 +35,13 @@ from fuzzypass.web.schemas import (
     RandomRequest,
     ScenarioRequest,
     SimulateRequest,
+    physics_of,
     scenario_of,
 )
 from fuzzypass.web.workers import WorkerPool
-from fuzzypass.world import random_scenario
+from fuzzypass.world import Scenario, random_scenario
 
-__all__ = ["router", "run_budgeted"]
+__all__ = ["router", "run_budgeted", "simulation_motion"]
 
 router = APIRouter(prefix="/api")
 
@@ -92,6 +96,12 @@ def model_route(request: Request) -> dict[str, Any]:
     return model.to_dict(model.check(system))
 
 
+@router.get("/physics")
+def physics_route() -> dict[str, Any]:
+    """The pass physics: each model's default ``physics`` object and the page's parameter panel."""
+    return physics_json()
+
+
 @router.post("/random")
 def random(body: RandomRequest, request: Request) -> dict[str, Any]:
     """The paper's Random Positioning (a fresh seed, returned, when none is given)."""
@@ -117,8 +127,9 @@ async def plan_route(body: PlanRequest, request: Request) -> JSONResponse:
     scene = scenario_of(body.scenario)
     source, system = _system(request)
     model = _model(request)
-    cost = plan_cost(scene, system, body.dynamic, body.radii, body.angles, model, body.physics)
-    args = (scene, body.dynamic, body.radii, body.angles, model_ref(model), body.physics)
+    physics = physics_of(body.physics, scene)
+    cost = plan_cost(scene, system, body.dynamic, body.radii, body.angles, model, physics)
+    args = (scene, body.dynamic, body.radii, body.angles, model_ref(model), physics_ref(physics))
     out = await run_budgeted(request, "plan", cost, plan_job, system, *args)
     out["system"] = source
     return _timed_json(out, "plan", start)
@@ -130,8 +141,9 @@ async def pass_route(body: PassRequest, request: Request) -> dict[str, Any]:
     scene = scenario_of(body.scenario)
     _, system = _system(request)
     model = _model(request)
-    cost = pass_cost(scene, system, model, body.physics)
-    args = (scene, body.receiver, body.pass_point, model_ref(model), body.physics)
+    physics = physics_of(body.physics, scene)
+    cost = pass_cost(scene, system, model, physics)
+    args = (scene, body.receiver, body.pass_point, model_ref(model), physics_ref(physics))
     out: dict[str, Any] = await run_budgeted(request, "pass", cost, pass_job, system, *args)
     return out
 
@@ -143,19 +155,58 @@ async def grade_map_route(body: GradeMapRequest, request: Request) -> JSONRespon
     scene = scenario_of(body.scenario)
     _, system = _system(request)
     model = _model(request)
-    cost = grade_map_cost(scene, body.nx, body.ny, system, model, body.physics)
-    args = (scene, body.nx, body.ny, model_ref(model), body.physics)
+    physics = physics_of(body.physics, scene)
+    cost = grade_map_cost(scene, body.nx, body.ny, system, model, physics)
+    args = (scene, body.nx, body.ny, model_ref(model), physics_ref(physics))
     out = await run_budgeted(request, "grade_map", cost, grade_map_job, system, *args)
     return _timed_json(out, "grade_map", start)
 
 
-def _simulate(body: SimulateRequest, scene: Any, seed: int, model: PassModel) -> dict[str, Any]:
+def _simulate(
+    body: SimulateRequest, scene: Scenario, seed: int, model: PassModel, physics: Physics
+) -> dict[str, Any]:
     result = simulate_pass(
-        scene, body.receiver, body.pass_point, seed, kick_sigma_deg=body.kick_sigma_deg, model=model
+        scene,
+        body.receiver,
+        body.pass_point,
+        seed,
+        kick_sigma_deg=body.kick_sigma_deg,
+        model=model,
+        physics=physics,
     )
     out = result.to_dict()
     out["speeds"] = {"ball": scene.speeds.ball, "robot": scene.speeds.robot}
+    out.update(simulation_motion(result))
     return out
+
+
+def simulation_motion(result: PassResult) -> dict[str, Any]:
+    """What the page needs to play back a slowing ball and accelerating robots (realistic physics only).
+
+    The page moves the ball ``BallModel.distance(kick_speed, t)`` along ``velocity`` (the closed
+    form, over ``physics.ball`` of the answer) and each runner ``RobotModel.distance(t, delay)``
+    toward its target (``physics.robot``, ``delays[side]``); ``stop_time`` is when the ball stops.
+    Under the paper's physics: nothing (a constant-speed ball, robots at the scene's speed).
+
+    Example:
+        >>> import fuzzypass
+        >>> s = fuzzypass.Scenario.from_json('''{"team": [{"id": 1, "x": 0, "y": 0},
+        ...   {"id": 2, "x": 4, "y": 0}], "opponents": [], "possessor": 1}''')
+        >>> m = simulation_motion(simulate_pass(s, 2, (4, 0), 0, physics="realistic"))
+        >>> round(m["kick_speed"], 2), round(m["stop_time"], 2), m["delays"]
+        (4.56, 8.43, {'team': 0.05, 'opponents': 0.2})
+        >>> simulation_motion(simulate_pass(s, 2, (4, 0), 0))
+        {}
+    """
+    phys = result.physics
+    if phys is None:
+        return {}
+    v0 = math.hypot(*result.velocity)
+    return {
+        "kick_speed": v0,
+        "stop_time": float(phys.ball.stop_time(v0)),
+        "delays": {"team": phys.delay_receiver, "opponents": phys.delay_opponent},
+    }
 
 
 @router.post("/simulate")
@@ -164,9 +215,10 @@ async def simulate_route(body: SimulateRequest, request: Request) -> dict[str, A
     scene = scenario_of(body.scenario)
     cost = simulate_cost(scene)
     _limits(request).check("simulate", cost)
+    physics = physics_of(body.physics, scene)
     seed = body.seed if body.seed is not None else fresh_seed()
     scheduler: Scheduler = request.app.state.scheduler
-    out: dict[str, Any] = await scheduler.run(cost, _simulate, body, scene, seed, _model(request))
+    out: dict[str, Any] = await scheduler.run(cost, _simulate, body, scene, seed, _model(request), physics)
     return out
 
 
