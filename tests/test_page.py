@@ -25,6 +25,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 
 CHROMIUM = Path("/usr/bin/chromium")
@@ -486,7 +487,7 @@ def test_send_to_best_dest(page: Page, server: Server) -> None:
     scene0 = seeded_scene(server, seed=5)
     pg = page.open(scene0)
     plan = server.post("/api/plan", {"scenario": scene0})
-    pg.click("summary")
+    pg.click(".sim-options summary")
     pg.fill("#sim-seed", "42")
     pg.select_option("#anim-speed", "2")
     pg.click("#send-best")
@@ -825,7 +826,7 @@ def send_and_wait(pg: Any, which: str = "#send-dest") -> str:
     pg.click(which)
     wait_for(
         pg,
-        "['completed', 'intercepted', 'out'].includes(document.querySelector('#outcome').dataset.outcome)",
+        "['completed', 'intercepted', 'out', 'stopped'].includes(document.querySelector('#outcome').dataset.outcome)",
         timeout=20000,
     )
     return str(pg.inner_text("#outcome"))
@@ -860,7 +861,7 @@ def test_item3_empty_kick_sigma_means_the_default(page: Page, server: Server) ->
     pg = page.open(scene0)
     sigma = pg.evaluate("fetch('/api/model').then(r => r.json()).then(m => m.kick_sigma_deg)")
     assert sigma > 0
-    pg.click("summary")
+    pg.click(".sim-options summary")
     pg.select_option("#anim-speed", "2")
     pg.fill("#sim-seed", "42")
     pg.fill("#kick-sigma", "")
@@ -904,7 +905,7 @@ def test_item5_a_pass_keeps_the_runners_and_can_be_undone(page: Page, server: Se
     )
     assert sim["outcome"] == "completed"
     assert pg.is_disabled("#undo-pass")
-    pg.click("summary")
+    pg.click(".sim-options summary")
     pg.select_option("#anim-speed", "2")
     pg.fill("#sim-seed", "1")
     pg.fill("#kick-sigma", "0")
@@ -1000,7 +1001,7 @@ def test_item13_seed_errors_beside_their_box(page: Page, server: Server) -> None
     assert pg.inner_text("#random-seed-error") == ""
     assert pg.inner_text("#random-seed-used") == "seed 9223372036854775807"
     # the kick seed: beside its box, not in the outcome line
-    pg.click("summary")
+    pg.click(".sim-options summary")
     for text, words in cases:
         pg.fill("#sim-seed", text)
         pg.click("#send-dest")
@@ -1622,4 +1623,136 @@ def test_the_physics_chooser_plans_realistically_and_shows_the_kick(page: Page, 
     assert pg.locator("#layer-disks polygon").count() == len(page.scene()["team"]) - 1
     pg.select_option("#physics", "paper")
     wait_for(pg, "document.querySelector('#best-kick').hidden")
+    assert page.errors == []
+
+
+# ---------------------------------------------------------------- the physics parameters (issue 11)
+
+
+def choose_realistic(page: Page) -> Any:
+    pg = page.page
+    pg.select_option("#physics", "realistic")
+    page.wait_plan_current()
+    return pg
+
+
+def test_the_physics_parameters_panel_is_labelled_prefilled_and_kept_in_the_scene(
+    page: Page, server: Server
+) -> None:
+    with urllib.request.urlopen(f"{server.url}/api/physics", timeout=10) as r:
+        info = json.load(r)
+    pg = page.open(seeded_scene(server, 5))
+    assert pg.locator("#physics-params").is_hidden()  # the paper's physics has no parameters
+    choose_realistic(page)
+    assert pg.locator("#physics-params").is_visible()
+    pg.click("#physics-params summary")
+    defaults = info["models"]["realistic"]
+    for p in info["parameters"]:
+        box = pg.get_by_label(p["label"], exact=True)
+        assert box.count() == 1, p["label"]
+        assert box.get_attribute("type") == "number"
+        head, _, tail = p["path"].rpartition(".")
+        want = defaults[head][tail] if head else defaults[tail]
+        assert float(box.input_value()) == want, p["path"]
+        row = pg.locator(f"#phys-{p['path'].replace('.', '-')}-hint")
+        assert row.inner_text() == p["hint"] and p["hint"]
+        assert p["unit"] == "" or p["unit"] in pg.inner_text("#physics-params-list")
+    assert page.scene()["physics"] == defaults  # the scene file's "physics" object
+    # a change re-plans with the parameter, is kept in the scene and survives a reload
+    pg.get_by_label("robot top speed", exact=True).fill("1.4")
+    pg.get_by_label("robot top speed", exact=True).dispatch_event("change")
+    page.wait_plan_current()
+    scene = page.scene()
+    assert scene["physics"]["robot"]["v_max"] == 1.4
+    layout = {k: v for k, v in scene.items() if k != "physics"}
+    want_plan = server.post("/api/plan", {"scenario": layout, "physics": scene["physics"]})
+    assert window_plan(pg)["options"] == want_plan["options"]
+    default_plan = server.post("/api/plan", {"scenario": layout, "physics": "realistic"})
+    assert want_plan["options"] != default_plan["options"]  # the parameter mattered
+    pg.reload()
+    pg.wait_for_selector("body[data-ready='1']")
+    page.idle()
+    assert pg.input_value("#physics") == "realistic"
+    assert pg.get_by_label("robot top speed", exact=True).input_value() == "1.4"
+    assert page.scene()["physics"]["robot"]["v_max"] == 1.4
+    assert page.errors == []
+
+
+def window_plan(pg: Any) -> Any:
+    return pg.evaluate("window.fuzzypassPage.plan()")
+
+
+def test_an_invalid_physics_parameter_is_said_beside_its_box_and_the_plan_is_not_current(
+    page: Page, server: Server
+) -> None:
+    pg = page.open(seeded_scene(server, 5))
+    choose_realistic(page)
+    pg.click("#physics-params summary")
+    box = pg.get_by_label("robot top speed", exact=True)
+    box.fill("-1")
+    box.dispatch_event("change")
+    error = pg.locator("[data-testid='param-error-robot.v_max']")
+    wait_for(pg, "document.querySelector(\"[data-testid='param-error-robot.v_max']\").textContent !== ''")
+    page.idle()
+    assert error.inner_text().startswith("physics.robot.v_max: ") and "positive" in error.inner_text()
+    assert box.get_attribute("aria-invalid") == "true"
+    assert not pg.evaluate("window.fuzzypassPage.planCurrent()")
+    assert "physics.robot.v_max" in pg.inner_text("#best-player")  # no old plan shown as if current
+    assert "physics.robot.v_max" in pg.inner_text("#status")
+    # mended: the message goes and the plan is the scene's again
+    box.fill("2.5")
+    box.dispatch_event("change")
+    page.wait_plan_current()
+    wait_for(pg, "document.querySelector(\"[data-testid='param-error-robot.v_max']\").textContent === ''")
+    assert box.get_attribute("aria-invalid") == "false"
+    assert page.scene()["physics"]["robot"]["v_max"] == 2.5
+    assert [e for e in page.errors if "status of 422" not in e] == []
+
+
+def test_a_realistic_pass_slows_down_on_the_page(page: Page, server: Server) -> None:
+    pg = page.open(seeded_scene(server, 5))
+    choose_realistic(page)
+    pg.click(".sim-options summary")
+    pg.fill("#sim-seed", "3")
+    pg.select_option("#anim-speed", "2")
+    text = send_and_wait(pg)
+    res = pg.evaluate("window.fuzzypassPage.simulation()")
+    assert res["physics"]["model"] == "realistic" and text.startswith(res["outcome"])
+    # the page's own playback of that answer, at five times of the flight
+    ts = [res["time"] * f for f in (0.0, 0.2, 0.5, 0.8, 1.0)]
+    frames = pg.evaluate(
+        """async ([res, ts]) => {
+             const sim = await import('/static/js/simulation.js');
+             const runs = sim.runsOf(res);
+             return ts.map((t) => { const a = sim.animationAt(res, runs, t, 2);
+               return {ball: a.ball, robots: Object.fromEntries(a.positions)}; });
+           }""",
+        [res, ts],
+    )
+    ball = [f["ball"] for f in frames]
+    first = float(np.hypot(*np.subtract(ball[1], ball[0])))
+    last = float(np.hypot(*np.subtract(ball[4], ball[3])))
+    assert last < 0.8 * first, (first, last)  # the ball slows down (a constant speed: equal)
+    assert ball[4] == pytest.approx(res["point"], abs=1e-9)  # and ends where the server says
+    # the receiver waits its reaction delay, then accelerates (not at full speed at once)
+    key = f"me-{res['receiver']}"
+    delay, v_max = res["delays"]["team"], res["physics"]["robot"]["v_max"]
+    start = res["runs"][0]["start"]
+    target = res["runs"][0]["target"]
+    at = pg.evaluate(
+        """async ([res, ts, key]) => {
+             const sim = await import('/static/js/simulation.js');
+             const runs = sim.runsOf(res);
+             return ts.map((t) => sim.animationAt(res, runs, t, 2).positions.get(key));
+           }""",
+        [res, [delay * 0.9, delay + 0.2], key],
+    )
+    assert at[0] == pytest.approx(start)
+    moved = float(np.hypot(*np.subtract(at[1], start)))
+    assert 0 < moved < 0.5 * v_max * (delay + 0.2) or moved == pytest.approx(
+        np.hypot(*np.subtract(target, start))
+    )
+    # the ball on the field was played from the same answer: its trail ends where the pass ended
+    x2 = float(pg.get_attribute("#layer-trails line.ball-trail", "x2") or "nan")
+    assert x2 == pytest.approx(res["point"][0], abs=1e-6)
     assert page.errors == []

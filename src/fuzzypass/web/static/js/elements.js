@@ -55,6 +55,7 @@ export function lookUpElements(doc) {
     live: byId("live"),
     dynamic: byId("dynamic"),
     physics: byId("physics"),
+    physicsParams: { panel: byId("physics-params"), list: byId("physics-params-list"), error: byId("physics-error"), defaults: byId("physics-defaults") },
     timing: byId("timing"),
     sendDest: byId("send-dest"),
     sendBest: byId("send-best"),

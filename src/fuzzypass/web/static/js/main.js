@@ -17,6 +17,8 @@ import { createField } from "./field.js";
 import { attachFieldInput } from "./field-input.js";
 import { renderKey } from "./key.js";
 import { gradeRamp, loadModel } from "./model.js";
+import { parameterOfError, parameterValue, physicsModel, requestParts, withParameter, withPath } from "./physics.js";
+import { createPhysicsPanel } from "./physics-panel.js";
 import { renderBestPass, renderPlanHead, renderPlanRows } from "./plan-table.js";
 import { renderRuleViewer } from "./rule-viewer.js";
 import { clone, encodeSceneLink, overlapOf, overlapText, parseKickSigma, parseSeed, parseSpeeds, sceneFromJson, sceneToJson } from "./scene.js";
@@ -33,6 +35,9 @@ const els = lookUpElements(document);
 
 const stats = createStats();
 let model = null; // GET /api/model
+let physicsInfo = null; // GET /api/physics: the default physics objects and the panel's parameters
+let physicsPanel = null; // physics-panel.js
+let lastSimulation = null; // the body of the last /api/simulate (for the tests)
 let state = null; // state.js
 let ramp = null; // the grade's colour ramp for the current system
 let field = null; // field.js view
@@ -51,6 +56,7 @@ function setStatus(msg, kind = "") {
 function reportError(e) {
   const msg = String(e && e.message ? e.message : e);
   stats.errors.push(msg);
+  showPhysicsError(e);
   if (e && e.network) serverDown();
   else setStatus(msg, "error");
 }
@@ -96,6 +102,7 @@ function afterChange(change, source) {
   }
   if (change.structureChanged) rebuildStructure();
   if (source !== "speeds") syncSpeeds();
+  if (source !== "physics") syncPhysics();
   renderKeyPanel();
   renderScene();
   syncControls(source);
@@ -154,6 +161,56 @@ function editSpeeds() {
   if (sp.ball === r.value.ball && sp.robot === r.value.robot) return;
   state.scene.speeds = { ball: r.value.ball, robot: r.value.robot };
   afterChange(S.noteChange(state, "speeds", performance.now()), "speeds");
+}
+
+/** The physics chooser and its parameters panel show the scene's physics. */
+function syncPhysics() {
+  const name = physicsModel(state.scene);
+  if ([...els.physics.options].some((o) => o.value === name)) els.physics.value = name;
+  physicsPanel.sync(state.scene);
+}
+
+/**
+ * The server refused a request: when it names a physics parameter, say so beside its box.
+ * @param {*} e the error (an ApiError with the answer's `field`)
+ */
+function showPhysicsError(e) {
+  const path = parameterOfError(e && e.data ? e.data.field : null);
+  if (path !== null && physicsPanel) physicsPanel.showError(path, String(e.message));
+}
+
+/** The realistic physics object of the panel's boxes (the defaults where a box has no value). */
+function physicsOfPanel() {
+  let p = physicsInfo.models.realistic;
+  for (const q of physicsInfo.parameters) {
+    const box = physicsPanel.input(q.path);
+    if (box && box.value.trim() !== "") p = withPath(p, q.path, parameterValue(box.value));
+  }
+  return p;
+}
+
+/** The physics chooser changed: the scene's physics follows (realistic: the panel's values). */
+function choosePhysics() {
+  if (els.physics.value === "realistic") state.scene.physics = physicsOfPanel();
+  else delete state.scene.physics; // the file's default: the paper's
+  physicsPanel.clearErrors();
+  physicsPanel.sync(state.scene);
+  afterChange(S.noteChange(state, "physics", performance.now()), "physics");
+}
+
+/** A parameter box changed: the scene's physics object takes the value (the server checks it). */
+function editParameter(path, text) {
+  state.scene.physics = withParameter(state.scene, physicsInfo.models.realistic, path, parameterValue(text));
+  physicsPanel.clearErrors();
+  afterChange(S.noteChange(state, "physics", performance.now()), "physics");
+}
+
+/** The defaults button: every parameter back to the realistic defaults. */
+function physicsDefaults() {
+  state.scene.physics = physicsInfo.models.realistic;
+  physicsPanel.clearErrors();
+  physicsPanel.sync(state.scene);
+  afterChange(S.noteChange(state, "physics", performance.now()), "physics");
 }
 
 /** The key and "how to read this" (the grade's range of the current system, the scene's speeds). */
@@ -339,7 +396,7 @@ async function runGradeMap() {
   const f = S.fieldOf(state);
   const nx = 120;
   const ny = Math.max(2, Math.round((nx * f.width) / f.length));
-  const m = await api("/api/grade_map", { scenario: clone(state.scene), nx, ny, physics: els.physics.value });
+  const m = await api("/api/grade_map", { ...requestParts(state.scene), nx, ny });
   state.gradeMap = m;
   state.gradeKey = key;
   drawHeatmap();
@@ -350,7 +407,7 @@ async function runPlan() {
   if (!state || !state.scene) return;
   const v = state.version;
   const changedAt = state.changedAt;
-  const scene = clone(state.scene);
+  const parts = requestParts(state.scene);
   const t0 = performance.now();
   let p;
   let serverMs = null;
@@ -358,7 +415,7 @@ async function runPlan() {
     serverMs = serverTimingMs(r.headers.get("Server-Timing"), "plan");
   };
   try {
-    p = await api("/api/plan", { scenario: scene, dynamic: els.dynamic.checked, physics: els.physics.value }, { onResponse });
+    p = await api("/api/plan", { ...parts, dynamic: els.dynamic.checked }, { onResponse });
   } catch (e) {
     if (e.network) {
       // the plan shown stays, marked out of date: it is not this scene's
@@ -368,6 +425,7 @@ async function runPlan() {
       return;
     }
     S.planFailed(state, v, e.message);
+    showPhysicsError(e);
     renderPlan();
     setStatus(`Calculate: ${e.message}`, "error");
     return;
@@ -375,6 +433,7 @@ async function runPlan() {
   serverUp();
   const wasAuto = state.destinationAuto;
   if (!S.acceptPlan(state, p, v)) return;
+  if (isPlanCurrent()) physicsPanel.clearErrors(); // the scene's physics was accepted
   if (wasAuto && !state.destinationAuto) els.choosers.destination.value = String(state.destination);
   renderPlan();
   renderScene();
@@ -421,7 +480,7 @@ async function runPass() {
   const dest = state.destination;
   const v = state.version;
   const opt = isPlanCurrent() ? S.optionOf(state, dest) : null;
-  const body = { scenario: clone(state.scene), receiver: dest, physics: els.physics.value };
+  const body = { ...requestParts(state.scene), receiver: dest };
   if (opt) body.pass_point = opt.pass_point;
   state.explain = await api("/api/pass", body);
   state.explainVersion = v;
@@ -476,6 +535,8 @@ async function randomPositioning() {
   if (seed !== undefined) body.seed = seed;
   try {
     const r = await api("/api/random", body);
+    // a new layout keeps the physics chosen (the server's random scenes name none)
+    if (state.scene && state.scene.physics) r.scenario.physics = clone(state.scene.physics);
     els.randomSeedUsed.textContent = `seed ${typeof seed === "string" ? seed : r.seed}`;
     els.outcome.textContent = "";
     delete els.outcome.dataset.outcome;
@@ -559,7 +620,7 @@ async function send(which) {
     out.textContent = `${sigma.problem}; nothing was sent.`;
     return;
   }
-  const body = { scenario: clone(state.scene), receiver, kick_sigma_deg: sigma.value };
+  const body = { ...requestParts(state.scene), receiver, kick_sigma_deg: sigma.value };
   if (passPoint) body.pass_point = passPoint;
   if (seed !== undefined) body.seed = seed;
   let res;
@@ -567,9 +628,11 @@ async function send(which) {
     res = await api("/api/simulate", body);
   } catch (e) {
     out.textContent = `send: ${e.message}`;
+    showPhysicsError(e);
     if (e.network) serverDown();
     return;
   }
+  lastSimulation = res;
   out.textContent = `sending to me ${receiver}…`;
   out.dataset.outcome = "running";
   await animate(res);
@@ -738,12 +801,8 @@ function wire() {
     S.invalidatePlan(state);
     schedulePlan();
   });
-  els.physics.addEventListener("change", () => {
-    state.physics = els.physics.value; // the heatmap's key: a new physics is a new map
-    S.invalidatePlan(state);
-    schedulePlan();
-    scheduleGradeMap();
-  });
+  els.physics.addEventListener("change", choosePhysics);
+  els.physicsParams.defaults.addEventListener("click", physicsDefaults);
   els.speeds.ball.addEventListener("change", editSpeeds);
   els.speeds.robot.addEventListener("change", editSpeeds);
   els.sendDest.addEventListener("click", () => send("dest"));
@@ -822,7 +881,9 @@ async function start() {
       reportError(e);
       return null;
     });
+    const phys = api("/api/physics");
     model = await loadModel(api);
+    physicsInfo = await phys;
     system = await sys;
   } catch (e) {
     reportError(e);
@@ -833,6 +894,7 @@ async function start() {
   state.system = system;
   field = createField(els.field, { robotRadius: model.robot_radius });
   positions = controls.createPositionSetting(els.position, applyPositionSetting);
+  physicsPanel = createPhysicsPanel(els.physicsParams, physicsInfo, editParameter);
   controls.renderPresetChoice(els.preset, model);
   controls.renderPlayersChoice(els.players, model, els.preset.value);
   els.kickSigma.value = String(model.kick_sigma_deg);
@@ -853,8 +915,18 @@ async function start() {
     try {
       scene = await validScene(saved.scene);
     } catch (e) {
-      notices.push(`The saved scene was not valid (${e.message}); a new one was drawn.`);
       scene = null;
+      if (parameterOfError(e.data && e.data.field) !== null) {
+        // only its physics was wrong (a parameter left invalid): the layout stays, the paper's physics
+        const { physics: _, ...layout } = saved.scene;
+        try {
+          scene = await validScene(layout);
+          notices.push(`The saved physics parameters were not valid (${e.message}); the paper's physics is used.`);
+        } catch {
+          scene = null;
+        }
+      }
+      if (!scene) notices.push(`The saved scene was not valid (${e.message}); a new one was drawn.`);
     }
   }
   if (scene) setScene(scene, "restore", saved.destination);
@@ -868,6 +940,7 @@ window.fuzzypassPage = {
   link: () => (state && state.scene ? encodeSceneLink(state.scene) : null),
   plan: () => (state && state.plan ? clone(state.plan) : null),
   planCurrent: isPlanCurrent,
+  simulation: () => (lastSimulation ? clone(lastSimulation) : null),
   destination: () => (state ? state.destination : null),
   version: () => (state ? state.version : 0),
   stats,

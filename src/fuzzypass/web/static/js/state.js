@@ -358,14 +358,15 @@ export function optionOf(state, receiver) {
 }
 
 /**
- * What the grade map depends on (the possessor, the opponents, the field, the system).
+ * What the grade map depends on (the possessor, the opponents, the field, the speeds, the system and
+ * the physics with its parameters).
  * @param {object} state
  * @returns {string}
  */
 export function gradeMapKey(state) {
   const s = state.scene;
   const a = possessorRobot(state);
-  return JSON.stringify([s.field, s.speeds, a && [a.x, a.y], s.opponents, state.systemVersion, state.physics || "paper"]);
+  return JSON.stringify([s.field, s.speeds, a && [a.x, a.y], s.opponents, state.systemVersion, s.physics || "paper"]);
 }
 
 /**
