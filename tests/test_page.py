@@ -1756,3 +1756,61 @@ def test_a_realistic_pass_slows_down_on_the_page(page: Page, server: Server) -> 
     x2 = float(pg.get_attribute("#layer-trails line.ball-trail", "x2") or "nan")
     assert x2 == pytest.approx(res["point"][0], abs=1e-6)
     assert page.errors == []
+
+
+def test_an_uploaded_scene_brings_its_physics_and_a_random_one_keeps_the_chosen(
+    page: Page, server: Server, tmp_path: Path
+) -> None:
+    pg = page.open(seeded_scene(server, 5))
+    own = {"model": "realistic", "robot": {"a_max": 1.5, "v_max": 2.5}, "delay_opponent": 0.3}
+    scene1 = {**seeded_scene(server, 6), "physics": own}
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(scene1))
+    pg.set_input_files("#scene-upload", str(path))
+    wait_for(pg, "window.fuzzypassPage.scene().physics !== undefined")
+    page.wait_plan_current()
+    assert pg.input_value("#physics") == "realistic" and pg.locator("#physics-params").is_visible()
+    pg.click("#physics-params summary")
+    assert pg.get_by_label("robot acceleration", exact=True).input_value() == "1.5"
+    assert pg.get_by_label("opponents react after", exact=True).input_value() == "0.3"
+    assert pg.get_by_label("fastest kick", exact=True).input_value() == "6.5"  # not in the file: the default
+    layout = {k: v for k, v in scene1.items() if k != "physics"}
+    assert (
+        window_plan(pg)["options"]
+        == server.post("/api/plan", {"scenario": layout, "physics": own})["options"]
+    )
+    with pg.expect_download() as dl:
+        pg.click("#scene-download")
+    assert json.loads(Path(dl.value.path()).read_text())["physics"] == own
+    # Random Positioning draws a new layout and keeps the physics chosen
+    before = pg.evaluate("window.fuzzypassPage.version()")
+    pg.click("#random-positioning")
+    wait_for(pg, "(v) => window.fuzzypassPage.version() > v", before)
+    page.idle()
+    assert page.scene()["physics"] == own and pg.input_value("#physics") == "realistic"
+    # the paper's physics: the scene names none (as a file without "physics")
+    pg.select_option("#physics", "paper")
+    page.wait_plan_current()
+    assert "physics" not in page.scene() and pg.locator("#physics-params").is_hidden()
+    assert page.errors == []
+
+
+def test_a_saved_scene_with_a_refused_parameter_keeps_its_layout(page: Page, server: Server) -> None:
+    pg = page.open(seeded_scene(server, 5))
+    choose_realistic(page)
+    pg.click("#physics-params summary")
+    box = pg.get_by_label("roll from", exact=True)
+    box.fill("1.5")
+    box.dispatch_event("change")
+    wait_for(pg, "document.querySelector(\"[data-testid='param-error-ball.k_switch']\").textContent !== ''")
+    assert "physics.ball.k_switch" in pg.inner_text("[data-testid='param-error-ball.k_switch']")
+    layout = {k: v for k, v in page.scene().items() if k != "physics"}
+    pg.evaluate("window.dispatchEvent(new Event('pagehide'))")
+    pg.goto(server.url + "/")
+    pg.wait_for_selector("body[data-ready='1']")
+    page.idle()
+    assert page.scene() == layout
+    assert "saved physics parameters were not valid" in pg.inner_text("#status")
+    assert "physics.ball.k_switch" in pg.inner_text("#status")
+    assert pg.input_value("#physics") == "paper"
+    assert [e for e in page.errors if "status of 422" not in e] == []
