@@ -1814,3 +1814,35 @@ def test_a_saved_scene_with_a_refused_parameter_keeps_its_layout(page: Page, ser
     assert "physics.ball.k_switch" in pg.inner_text("#status")
     assert pg.input_value("#physics") == "paper"
     assert [e for e in page.errors if "status of 422" not in e] == []
+
+
+def test_a_ball_that_stops_untouched_is_said_on_the_page(page: Page, server: Server) -> None:
+    scene = {
+        "team": [{"id": 1, "x": 0.0, "y": 0.0}, {"id": 2, "x": -6.0, "y": 4.0}],
+        "opponents": [{"id": 1, "x": -6.0, "y": -4.0}],
+        "possessor": 1,
+        "physics": {"model": "realistic", "v_receive": 0.3},
+    }
+    pg = page.open(scene)
+    assert pg.input_value("#physics") == "realistic"
+
+    def aim_short(route: Any) -> None:  # the page's request, aimed 1 m ahead without a kick error
+        body = json.loads(route.request.post_data)
+        assert body["physics"] == scene["physics"]
+        body.update(pass_point=[1.0, 0.0], kick_sigma_deg=0.0, seed=0)
+        route.continue_(post_data=json.dumps(body))
+
+    pg.route("**/api/simulate", aim_short)
+    text = send_and_wait(pg)
+    res = pg.evaluate("window.fuzzypassPage.simulation()")
+    assert res["outcome"] == "stopped" and pg.get_attribute("#outcome", "data-outcome") == "stopped"
+    assert text.startswith(
+        f"stopped: the ball came to rest at {fmt_point(res['point'])} after {fmt(res['time'])} s, "
+        "before anyone reached it"
+    )
+    assert float(pg.get_attribute("#layer-trails line.ball-trail", "x2") or "nan") == pytest.approx(
+        res["point"][0]
+    )
+    page.idle()
+    assert {k: v for k, v in page.scene().items() if k != "speeds"} == scene  # nobody got the ball
+    assert page.errors == []
