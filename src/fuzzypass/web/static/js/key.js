@@ -46,6 +46,10 @@ export function readingNotes(model, range, speeds) {
     { topic: "heatmap", text: `The heatmap colours each spot of the field by the ${grade} of a pass to it (legend under the field).` },
     { topic: "danger", text: `${line} and ${recv} above 3 mean an opponent can get there first (to the pass line, or to the pass point).` },
     { topic: "speeds", text: `Speeds: the ball travels at ${tick(speeds.ball)} m/s, robots run at ${tick(speeds.robot)} m/s (editable above; the ball must be faster).` },
+    {
+      topic: "physics",
+      text: "Physics: the paper's (the speeds above) or realistic: the ball slides, rolls and stops, robots react after a delay and accelerate, and the kick is chosen to arrive controllably (its values under \"physics parameters\"). A sent pass plays the same way: under realistic physics the ball slows, and it may stop before anyone reaches it.",
+    },
     { topic: "ties", text: "Equal grades: the pass with the smaller move wins, then the lower id." },
   ];
 }
