@@ -68,15 +68,17 @@ def markdown(rows: dict[tuple[str, str, str], PolicyStats], scenes: int, seed: i
     target = rows[("tuned-realistic", "realistic", "realistic")].expected_gain
     base = rows[("paper", "paper", "realistic")].expected_gain
     tuned = rows[("tuned", "paper", "realistic")].expected_gain
+    met_base = "met" if target - base >= 0.5 else "NOT met"
+    met_tuned = "met" if target > tuned else "NOT met"
     lines += [
         "",
         "## On the realistic judge",
         "",
         f"- realistic planner with `pass_tuned_realistic.fis`: {target:.3f} m per pass",
         f"- the paper's planner with the paper's system: {base:.3f} m "
-        f"(difference {target - base:+.3f} m; target at least +0.5 m: {'met' if target - base >= 0.5 else 'NOT met'})",
+        f"(difference {target - base:+.3f} m; target at least +0.5 m: {met_base})",
         f"- the paper's planner with `pass_tuned.fis`: {tuned:.3f} m "
-        f"(difference {target - tuned:+.3f} m; target above 0: {'met' if target > tuned else 'NOT met'})",
+        f"(difference {target - tuned:+.3f} m; target above 0: {met_tuned})",
         "",
     ]
     return "\n".join(lines)

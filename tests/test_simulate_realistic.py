@@ -216,3 +216,16 @@ def test_simulator_matches_brute_force_with_weak_kicks_that_stop() -> None:
     assert np.mean(got != ref) < 0.005
     same = got == ref
     assert np.all(np.abs(res.time[same, 0] - t_ref[same]) <= 2e-3)
+
+
+def test_simulate_pass_keeps_the_scenes_own_parameters_for_the_same_models_name() -> None:
+    s = Scenario.from_json(
+        '{"team": [{"id": 1, "x": 0, "y": 0}, {"id": 2, "x": 5, "y": 1}], "opponents": [], "possessor": 1,'
+        ' "physics": {"model": "realistic", "v_receive": 2.0}}'
+    )
+    named = simulate_pass(s, 2, None, rng=3, physics="realistic")
+    assert named.to_dict()["physics"]["v_receive"] == 2.0
+    assert named.to_dict() == simulate_pass(s, 2, None, rng=3).to_dict()
+    assert (
+        simulate_pass(s, 2, None, rng=3, physics=RealisticPhysics()).to_dict()["physics"]["v_receive"] == 2.5
+    )

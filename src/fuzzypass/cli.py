@@ -40,9 +40,8 @@ from fuzzypass.fuzzy import (
 )
 from fuzzypass.fuzzy.text import printable, show_text
 from fuzzypass.model import PAPER, PASS_MODELS, ModelError, PassModel
-from fuzzypass.physics import PHYSICS, Physics, physics_from_dict
+from fuzzypass.physics import PHYSICS, Physics, physics_from_dict, resolve_physics
 from fuzzypass.planner import Plan, plan
-from fuzzypass.planner import _physics as _physics
 from fuzzypass.util import fresh_seed
 from fuzzypass.world import (
     CUSTOM_MAX_PLAYERS,
@@ -425,7 +424,8 @@ def _cmd_plan(args: argparse.Namespace, io: Streams) -> int:
             status = 2
             continue
         try:
-            physics = _with_params(_physics(args.physics, scene), params) if params else args.physics
+            own = resolve_physics(args.physics, scene.physics)
+            physics = _with_params(own, params) if params else args.physics
         except UsageError as exc:
             io.err.write(printable(f"fuzzypass: error: {name}: {exc}", one_line=True) + "\n")
             status = 2

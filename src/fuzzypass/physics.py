@@ -50,6 +50,7 @@ __all__ = [
     "RobotModel",
     "get_physics",
     "physics_from_dict",
+    "resolve_physics",
 ]
 
 
@@ -691,3 +692,22 @@ def get_physics(physics: Physics | str | None) -> Physics:
         except KeyError:
             raise ValueError(f"unknown physics {physics!r} (known: {', '.join(PHYSICS)})") from None
     raise TypeError(f"expected a physics model or its name, got {physics!r}")
+
+
+def resolve_physics(physics: Physics | str | None, own: Physics | None) -> Physics:
+    """The physics a call runs with, given a scene's own (``own``, its file's ``"physics"``).
+
+    ``None`` is the scene's own, else the paper's. A name picks the model: with the
+    scene's parameters when the scene's own physics is that model, else the
+    model's defaults. A model object is itself.
+
+    Example:
+        >>> own = RealisticPhysics(v_receive=2.0)
+        >>> resolve_physics("realistic", own).v_receive, resolve_physics(None, None).name
+        (2.0, 'paper')
+        >>> resolve_physics("paper", own).name, resolve_physics("realistic", None).v_receive
+        ('paper', 2.5)
+    """
+    if physics is None or (isinstance(physics, str) and own is not None and own.name == physics):
+        physics = own
+    return get_physics(physics)

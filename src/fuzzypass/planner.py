@@ -33,7 +33,7 @@ from numpy.typing import ArrayLike
 from fuzzypass.fuzzy import FuzzySystem, load_system
 from fuzzypass.geometry import apollonius_disk, candidate_points, clip_inputs
 from fuzzypass.model import PassModel, get_model
-from fuzzypass.physics import PaperPhysics, Physics, RealisticPhysics, get_physics
+from fuzzypass.physics import PaperPhysics, Physics, RealisticPhysics, resolve_physics
 from fuzzypass.timing import kick_of, reach_candidates, reaches
 from fuzzypass.util import BoolArray, FloatArray, IndexArray, IntArray, finite_or_none
 from fuzzypass.world import Scenario, SceneBatch
@@ -61,15 +61,8 @@ def _setup(
 
 
 def _physics(physics: Physics | str | None, scene: Scenario | SceneBatch) -> Physics:
-    """The physics to plan with: ``None`` is the scene's own (if it names one), else the paper's.
-
-    A name picks the model; the scene's parameters when its own physics is that model, else
-    the model's defaults (:data:`~fuzzypass.physics.PHYSICS`).
-    """
-    own = getattr(scene, "physics", None)
-    if physics is None or (isinstance(physics, str) and own is not None and own.name == physics):
-        physics = own
-    return get_physics(physics)
+    """The physics to plan with (:func:`~fuzzypass.physics.resolve_physics` with the scene's own)."""
+    return resolve_physics(physics, getattr(scene, "physics", None))
 
 
 @dataclass(frozen=True)

@@ -40,7 +40,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fuzzypass.model import KICK_SIGMA_DEG, PassModel, get_model
-from fuzzypass.physics import PaperPhysics, Physics, RealisticPhysics, get_physics
+from fuzzypass.physics import PaperPhysics, Physics, RealisticPhysics, get_physics, resolve_physics
 from fuzzypass.util import BoolArray, FloatArray, IndexArray, IntArray, generator
 from fuzzypass.world import BALL_RADIUS, ROBOT_RADIUS, Field, Scenario, Speeds
 
@@ -728,8 +728,10 @@ def simulate_pass(
         kick_sigma_deg: Standard deviation of the direction error (the model's
             default when ``None``).
         model: The pass model (:data:`~fuzzypass.model.PAPER` when ``None``).
-        physics: The pass physics or its name; when ``None``, the scene's own
-            (:attr:`~fuzzypass.world.Scenario.physics`) if it names one, else the paper's.
+        physics: The pass physics or its name, as in :func:`fuzzypass.plan`
+            (:func:`~fuzzypass.physics.resolve_physics`): ``None`` is the scene's own
+            (:attr:`~fuzzypass.world.Scenario.physics`) if it names one, else the paper's; a
+            name keeps the scene's parameters when the scene names that model.
 
     Returns:
         The :class:`PassResult`, with each robot's run for an animation
@@ -760,7 +762,7 @@ def simulate_pass(
     gen = generator(rng)
     err = gen.normal(0.0, math.radians(sigma), size=1)
     a = scenario.possessor_xy
-    phys = get_physics(scenario.physics if physics is None else physics)
+    phys = resolve_physics(physics, scenario.physics)
     res = simulate_kicks(a, bi, c, scenario.opponent_xy, scenario.field, scenario.speeds, err, physics=phys)
     v = res.velocity[0]
     outcome = OUTCOME_NAMES[int(res.outcome[0])]

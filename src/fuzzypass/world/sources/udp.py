@@ -176,7 +176,7 @@ class Receiver:
         return Address(str(host), int(port))
 
     def poll(self, timeout: float | None) -> list[Datagram]:
-        """Every datagram waiting on any stream, oldest first per stream; waits up to ``timeout`` s for one."""
+        """Every datagram waiting on any stream, oldest first per stream (waits up to ``timeout`` s)."""
         out: list[Datagram] = []
         for key, _ in self._selector.select(timeout):
             name = str(key.data)
