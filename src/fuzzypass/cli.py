@@ -1062,6 +1062,10 @@ def _build_parser() -> _Parser:
     _add_model(p)
     p.set_defaults(handler=_cmd_tune)
 
+    from fuzzypass.cli_live import add_parsers as add_live_parsers
+
+    add_live_parsers(sub)
+
     p = sub.add_parser("serve", help="the simulation page in the browser (needs the web extra)")
     p.add_argument("--host", default="127.0.0.1", help="interface to listen on (default: loopback only)")
     p.add_argument("--port", type=int, default=8000, help="port (default 8000)")

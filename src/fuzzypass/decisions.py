@@ -1,0 +1,294 @@
+"""Decisions on a stream: the loop behind ``fuzzypass live``, ``replay`` and ``record``.
+
+A :class:`Decider` takes raw datagrams (or log records) of the league's
+streams, decodes them (:mod:`fuzzypass.world.sources.ssl_decode`), updates the
+world model (:class:`fuzzypass.world.live.WorldModel`) and, for a new world
+frame, plans the pass and writes one JSON object: the decision line.
+
+A decision line holds ``timestamp`` (the frame's capture time, Unix s),
+``frame`` (its frame number), ``source`` (``"vision:<camera>"`` or
+``"tracker"``), ``possessor`` (our robot with the ball, or ``null``),
+``reason`` (why there is no plan, else ``null``), ``plan`` (the JSON of
+``fuzzypass plan --json``, or ``null``), ``ball`` (``[x, y]`` in our frame:
+we attack ``+x``), ``clipped`` (robots moved onto the field lines for
+planning), ``skipped`` (frames that arrived while this one waited and were
+superseded by it) and ``latency_ms`` (from the datagram's receipt to the
+decision).
+
+Bad input never stops the loop: every datagram that cannot be used is counted
+by kind (``malformed``, ``missing``, ``bad_value``, ``wrong_type``, ``stale``,
+``unknown_source``) and skipped. The loop never queues work: all datagrams
+waiting are read, the world model takes every one (cheap), and the planner
+runs once, on the newest frame.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import time
+from array import array
+from collections import Counter
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from typing import IO, Any
+
+import numpy as np
+
+from fuzzypass.fuzzy import FuzzySystem
+from fuzzypass.model import PassModel, get_model
+from fuzzypass.physics import Physics, RealisticPhysics, get_physics
+from fuzzypass.planner import plan
+
+__all__ = ["DROP_KINDS", "STREAMS", "Decider", "DecisionStats"]
+
+#: The streams a decider reads, by the name used on the command line and in counts.
+STREAMS = ("vision", "tracker", "referee")
+
+#: Why a datagram was not used (the summary's ``dropped`` keys).
+DROP_KINDS = ("malformed", "missing", "bad_value", "wrong_type", "stale", "unknown_source")
+
+
+@dataclass
+class DecisionStats:
+    """What a run did: frames, decisions, drops by kind and decision latencies.
+
+    Example:
+        >>> s = DecisionStats()
+        >>> s.latency(1.0); s.latency(3.0); s.frames = 2
+        >>> s.summary()["latency_ms"]
+        {'p50': 2.0, 'p99': 2.98, 'max': 3.0}
+    """
+
+    frames: int = 0
+    decisions: int = 0
+    plans: int = 0
+    skipped: int = 0
+    packets: Counter[str] = field(default_factory=Counter)
+    dropped: Counter[str] = field(default_factory=Counter)
+    _latencies: array[float] = field(default_factory=lambda: array("d"))
+
+    def latency(self, ms: float) -> None:
+        """Record one decision's latency."""
+        self._latencies.append(ms)
+
+    def summary(self) -> dict[str, Any]:
+        """The figures of the summary (JSON-ready)."""
+        lat = np.frombuffer(self._latencies, dtype=np.float64) if len(self._latencies) else None
+        figures = (
+            {
+                "p50": round(float(np.percentile(lat, 50)), 3),
+                "p99": round(float(np.percentile(lat, 99)), 3),
+                "max": round(float(lat.max()), 3),
+            }
+            if lat is not None
+            else {"p50": None, "p99": None, "max": None}
+        )
+        return {
+            "frames": self.frames,
+            "decisions": self.decisions,
+            "plans": self.plans,
+            "skipped": self.skipped,
+            "packets": dict(self.packets),
+            "dropped": {k: self.dropped.get(k, 0) for k in DROP_KINDS}
+            | {k: v for k, v in self.dropped.items() if k not in DROP_KINDS},
+            "latency_ms": figures,
+        }
+
+    def text(self) -> str:
+        """The summary in a few lines for people (stderr at the end of a run)."""
+        s = self.summary()
+        lat = s["latency_ms"]
+        drops = ", ".join(f"{k} {v}" for k, v in s["dropped"].items())
+        p = "n/a" if lat["p50"] is None else f"p50 {lat['p50']:.3f} ms, p99 {lat['p99']:.3f} ms"
+        return (
+            f"frames {s['frames']}, decisions {s['decisions']} ({s['plans']} with a plan), "
+            f"skipped {s['skipped']}\n"
+            f"packets: {', '.join(f'{k} {v}' for k, v in s['packets'].items()) or 'none'}\n"
+            f"dropped: {drops}\n"
+            f"latency: {p}\n"
+        )
+
+
+class Decider:
+    """Datagrams in, decision lines out.
+
+    Args:
+        world: The world model (:class:`fuzzypass.world.live.WorldModel`).
+        system: The fuzzy system (the model's when ``None``).
+        dynamic: Plan with the dynamic analysis.
+        physics: ``"paper"``, ``"realistic"`` or a physics model. Under realistic
+            physics the geometry's two-phase ball model replaces the given one's
+            ball when a geometry packet carried it.
+        model: The pass model.
+        stats: Where the counts go (a new :class:`DecisionStats` when ``None``).
+        frame_streams: The streams whose frames are world frames: ``("vision",)``, or
+            ``("tracker",)`` (vision then gives the geometry only).
+    """
+
+    def __init__(
+        self,
+        world: Any,
+        system: FuzzySystem | None = None,
+        *,
+        dynamic: bool = True,
+        physics: Physics | str | None = None,
+        model: PassModel | str | None = None,
+        stats: DecisionStats | None = None,
+        frame_streams: tuple[str, ...] = ("vision",),
+    ) -> None:
+        from fuzzypass.world.sources import ssl_decode
+
+        self.world = world
+        self.model = get_model(model)
+        self.system = system
+        self.dynamic = dynamic
+        self.physics = get_physics(physics)
+        self.stats = stats if stats is not None else DecisionStats()
+        self._decode = ssl_decode
+        self.frame_streams = frame_streams
+        self._t_frame_ns: int | None = None
+        self._pending = 0
+
+    def feed(self, stream: str, data: bytes, t_recv_ns: int) -> bool:
+        """Take one datagram; whether it made a new world frame (a decision is due).
+
+        A datagram that cannot be used is counted in ``stats.dropped`` by kind.
+        """
+        dec = self._decode
+        self.stats.packets[stream] += 1
+        t_recv = t_recv_ns * 1e-9
+        try:
+            if stream == "vision":
+                frame, geometry = dec.decode_vision(data)
+                if geometry is not None:
+                    self.world.on_geometry(geometry)
+                if frame is None or "vision" not in self.frame_streams:
+                    return False
+                if not self.world.on_vision(frame, t_recv):
+                    self.stats.dropped["stale"] += 1
+                    return False
+            elif stream == "tracker" and "tracker" in self.frame_streams:
+                tracked = dec.decode_tracker(data)
+                if tracked is None:
+                    return False
+                if not self.world.on_tracker(tracked, t_recv):
+                    self.stats.dropped["stale"] += 1
+                    return False
+            elif stream == "referee":
+                self.world.on_referee(dec.decode_referee(data))
+                return False
+            else:
+                self.stats.dropped["unknown_stream"] += 1
+                return False
+        except dec.PacketError as exc:
+            self.stats.dropped[exc.kind] += 1
+            return False
+        self.stats.frames += 1
+        self._pending += 1
+        self._t_frame_ns = t_recv_ns
+        return True
+
+    def discard(self) -> None:
+        """Forget the frames that came since the last decision (decode-and-track-only runs)."""
+        self._pending = 0
+
+    def _physics_for(self, frame: Any) -> Physics:
+        own = getattr(frame, "physics", None)
+        if isinstance(self.physics, RealisticPhysics) and isinstance(own, RealisticPhysics):
+            return dataclasses.replace(self.physics, ball=own.ball)  # the league's ball, our settings
+        return self.physics
+
+    def decide(self) -> dict[str, Any] | None:
+        """The decision on the newest world frame (``None`` when no frame came since the last one)."""
+        if not self._pending or self._t_frame_ns is None:
+            return None
+        skipped = self._pending - 1
+        self.stats.skipped += skipped
+        self._pending = 0
+        frame = self.world.snapshot()
+        scene = frame.scene
+        reason = frame.reason or None
+        plan_json: dict[str, Any] | None = None
+        if scene is not None and scene.team_ids.shape[0] < 2:
+            scene, reason = None, "no teammate to pass to"
+        if scene is not None:
+            try:
+                result = plan(
+                    scene,
+                    self.system,
+                    dynamic=self.dynamic,
+                    model=self.model,
+                    physics=self._physics_for(frame),
+                )
+                plan_json = result.to_dict()
+                self.stats.plans += 1
+            except ValueError as exc:  # a scene the planner cannot rate: say so, keep going
+                reason = f"no plan: {exc}"
+        ball = frame.ball_xy
+        line = {
+            "timestamp": frame.timestamp,
+            "frame": frame.frame_number,
+            "source": frame.source,
+            "possessor": frame.possessor if plan_json is not None else None,
+            "reason": reason,
+            "plan": plan_json,
+            "ball": None if ball is None else [round(float(ball[0]), 4), round(float(ball[1]), 4)],
+            "clipped": int(frame.clipped),
+            "skipped": skipped,
+        }
+        latency = (time.time_ns() - self._t_frame_ns) / 1e6
+        line["latency_ms"] = round(latency, 3)
+        self.stats.decisions += 1
+        self.stats.latency(latency)
+        return line
+
+
+def write_line(line: dict[str, Any], out: IO[str]) -> str:
+    """Write one decision as a JSON line (no NaN: ``null``); the text written."""
+    text = json.dumps(line, allow_nan=False, default=_jsonable) + "\n"
+    out.write(text)
+    return text
+
+
+def _jsonable(x: Any) -> Any:
+    if isinstance(x, np.integer):
+        return int(x)
+    if isinstance(x, np.floating):
+        v = float(x)
+        return v if math.isfinite(v) else None
+    raise TypeError(f"not JSON: {type(x).__name__}")
+
+
+def run_loop(
+    poll: Callable[[float], Iterable[tuple[str, bytes, int]]],
+    decider: Decider,
+    emit: Callable[[dict[str, Any]], None],
+    *,
+    max_frames: int | None = None,
+    duration: float | None = None,
+    should_stop: Callable[[], bool] = lambda: False,
+) -> None:
+    """Read, feed and decide until told to stop (``max_frames`` decisions, ``duration`` s, ``should_stop``).
+
+    Args:
+        poll: Gives the datagrams waiting, as ``(stream, data, t_recv_ns)``, waiting up to its argument (s).
+        decider: The decider.
+        emit: Called with each decision line.
+        max_frames: Stop after this many decisions.
+        duration: Stop after this many seconds.
+        should_stop: Polled between reads.
+    """
+    end = None if duration is None else time.monotonic() + duration
+    while not should_stop():
+        timeout = 0.1 if end is None else max(0.0, min(0.1, end - time.monotonic()))
+        for stream, data, t_ns in poll(timeout):
+            decider.feed(stream, data, t_ns)
+        line = decider.decide()
+        if line is not None:
+            emit(line)
+            if max_frames is not None and decider.stats.decisions >= max_frames:
+                return
+        if end is not None and time.monotonic() >= end:
+            return
