@@ -268,7 +268,7 @@ def reach_edges(
     for step in range(int(steps) + 1):  # a fixed number of sections over every ray at once
         if step == 0 or not probe:
             r = lo[..., None] + span[..., None] * grid  # (..., n_a, n)
-            out_of_time = ~clock.in_time(np.sqrt(np.maximum(ab2_3 + r * (proj2_3 + r), 0.0)), r)
+            out_of_time = clock.out_of_time_sq(ab2_3 + r * (proj2_3 + r), r)
             if step == 0:
                 anywhere = np.asarray(out_of_time.any(axis=-1))  # else the whole ray to hi is in time
             else:
@@ -282,7 +282,7 @@ def reach_edges(
             for _ in range(n.bit_length() - 1):
                 mid = (low + high) // 2
                 r1 = lo + span * grid[mid]
-                out1 = ~clock.in_time(np.sqrt(np.maximum(ab2 + r1 * (proj2 + r1), 0.0)), r1)
+                out1 = clock.out_of_time_sq(ab2 + r1 * (proj2 + r1), r1)
                 high = np.where(out1, mid, high)
                 low = np.where(out1, low, mid + 1)
             first = low
@@ -317,6 +317,17 @@ class _Clock:
             if self.vr >= self.v1
             else self.d1 + (self.v1**2 - self.vr**2) / (-2.0 * self.a_r)
         )  # the chosen kick is the cap beyond it
+        # the inverse of the chosen kick's travel time (ball_distance_by)
+        self.t_sw = self.vr * (1.0 / self.k - 1.0) / -self.a_s  # uncapped kicks arrive sliding until then
+        self.t_cap = float(
+            (self.vr - self.vmax) / self.a_s if self.vr >= self.v1 else self.t1 + (self.vr - self.v1) / self.a_r
+        )  # the capped kick arrives at v_receive: beyond, kicks are capped
+        self.c_roll = self.vr / self.a_r
+        beta = (self.k**2 - 1.0) / (2.0 * self.a_s) - self.k**2 / (2.0 * self.a_r)
+        self.beta_alpha2 = beta / self.alpha**2
+        self.gamma = self.vr**2 / (2.0 * self.a_r)
+        self.t_stop = self.t1 - self.v1 / self.a_r
+        self.reach2 = self.reach * self.reach
         self.delay, self.touch = p.delay_receiver, p.touch
         self.a_max, self.v_top = robot.a_max, robot.v_max
         self.d_acc = 0.5 * robot.v_max**2 / robot.a_max
@@ -387,6 +398,34 @@ class _Clock:
         t: FloatArray = delay + np.sqrt(2.0 * np.minimum(run, self.d_acc) / self.a_max)
         t += np.maximum(run - self.d_acc, 0.0) / self.v_top
         return t
+
+    def ball_distance_by(self, t: FloatArray) -> FloatArray:
+        """The farthest distance the kick chosen for it reaches within ``t``: the inverse of :meth:`ball_time`.
+
+        The travel time of the chosen kick grows with the distance, so ``t_robot <= ball_time(d)``
+        exactly when ``ball_distance_by(t_robot) <= d``. Uncapped kicks arrive at ``v_receive``:
+        sliding all the way, ``d = vr t - a_s t^2 / 2``; rolling at the end, ``d = beta v0^2 + gamma``
+        with ``v0 = (t - vr / a_r) / alpha``. Past the cap it is the capped kick's own distance by
+        ``t``, which stops growing when that ball stops (at :attr:`reach`). Piecewise polynomial:
+        no square root, which makes the search's inner loop cheaper.
+        """
+        p1 = t * (self.vr - 0.5 * self.a_s * t)
+        u = t - self.c_roll
+        p2 = self.beta_alpha2 * (u * u) + self.gamma
+        tc = np.minimum(t, self.t_stop)
+        w = tc - self.t1
+        pc = np.where(
+            tc <= self.t1, tc * (self.vmax + 0.5 * self.a_s * tc), self.d1 + w * (self.v1 + 0.5 * self.a_r * w)
+        )
+        out: FloatArray = np.where(t <= self.t_cap, np.where(t <= self.t_sw, p1, p2), pc)
+        return out
+
+    def out_of_time_sq(self, d2: FloatArray, r: FloatArray) -> BoolArray:
+        """``~in_time(sqrt(d2), r)`` through :meth:`ball_distance_by` (squared distances; rounding aside)."""
+        reach = self.ball_distance_by(self.robot_time(r, self.delay))
+        out: BoolArray = reach * reach > d2
+        out |= d2 > self.reach2
+        return out
 
     def in_time(self, d: FloatArray, r: FloatArray) -> BoolArray:
         """Whether a receiver ``r`` away touches the ball ``d`` from the passer in time."""
