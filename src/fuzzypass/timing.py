@@ -319,9 +319,10 @@ class _Clock:
         )  # the chosen kick is the cap beyond it
         # the inverse of the chosen kick's travel time (ball_distance_by)
         self.t_sw = self.vr * (1.0 / self.k - 1.0) / -self.a_s  # uncapped kicks arrive sliding until then
-        self.t_cap = float(
-            (self.vr - self.vmax) / self.a_s if self.vr >= self.v1 else self.t1 + (self.vr - self.v1) / self.a_r
-        )  # the capped kick arrives at v_receive: beyond, kicks are capped
+        sliding_cap = (self.vr - self.vmax) / self.a_s
+        rolling_cap = self.t1 + (self.vr - self.v1) / self.a_r
+        # when the capped kick arrives at v_receive: later arrivals are capped kicks
+        self.t_cap = float(sliding_cap if self.vr >= self.v1 else rolling_cap)
         self.c_roll = self.vr / self.a_r
         beta = (self.k**2 - 1.0) / (2.0 * self.a_s) - self.k**2 / (2.0 * self.a_r)
         self.beta_alpha2 = beta / self.alpha**2
