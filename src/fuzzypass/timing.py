@@ -401,7 +401,7 @@ class _Clock:
         return t
 
     def ball_distance_by(self, t: FloatArray) -> FloatArray:
-        """The farthest distance the kick chosen for it reaches within ``t``: the inverse of :meth:`ball_time`.
+        """The farthest distance its chosen kick reaches within ``t``: the inverse of :meth:`ball_time`.
 
         The travel time of the chosen kick grows with the distance, so ``t_robot <= ball_time(d)``
         exactly when ``ball_distance_by(t_robot) <= d``. Uncapped kicks arrive at ``v_receive``:
@@ -415,9 +415,8 @@ class _Clock:
         p2 = self.beta_alpha2 * (u * u) + self.gamma
         tc = np.minimum(t, self.t_stop)
         w = tc - self.t1
-        pc = np.where(
-            tc <= self.t1, tc * (self.vmax + 0.5 * self.a_s * tc), self.d1 + w * (self.v1 + 0.5 * self.a_r * w)
-        )
+        sliding = tc * (self.vmax + 0.5 * self.a_s * tc)
+        pc = np.where(tc <= self.t1, sliding, self.d1 + w * (self.v1 + 0.5 * self.a_r * w))
         out: FloatArray = np.where(t <= self.t_cap, np.where(t <= self.t_sw, p1, p2), pc)
         return out
 
