@@ -7,6 +7,9 @@
   :class:`SceneBatch` (many).
 - :mod:`~fuzzypass.world.sampling`: random scenes, :func:`random_scenes` and :func:`random_scenario`.
 - :mod:`~fuzzypass.world.sources`: scenes from other sources (recorded and live games).
+- :mod:`~fuzzypass.world.live`: :class:`WorldModel` (the world of a running game from the league's
+  camera, tracker, geometry and referee frames) and :class:`LiveFrame` (one moment of it, in our frame).
+  Imported on first use (it needs :mod:`fuzzypass.physics`, which imports this package).
 
 Example:
     >>> s = random_scenario(7)
@@ -15,6 +18,9 @@ Example:
 """
 
 from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING
 
 from fuzzypass.world.fields import (
     BALL_RADIUS,
@@ -34,6 +40,9 @@ from fuzzypass.world.scenario import Scenario, SceneBatch, Side
 from fuzzypass.world.sources import SceneSource
 from fuzzypass.world.validation import ScenarioError
 
+if TYPE_CHECKING:
+    from fuzzypass.world.live import LiveFrame, WorldModel
+
 __all__ = [
     "BALL_RADIUS",
     "CUSTOM_MAX_PLAYERS",
@@ -43,6 +52,7 @@ __all__ = [
     "MIN_PLAYERS",
     "ROBOT_RADIUS",
     "Field",
+    "LiveFrame",
     "Preset",
     "Scenario",
     "ScenarioError",
@@ -50,8 +60,18 @@ __all__ = [
     "SceneSource",
     "Side",
     "Speeds",
+    "WorldModel",
     "get_preset",
     "random_layouts",
     "random_scenario",
     "random_scenes",
 ]
+
+_LAZY = ("LiveFrame", "WorldModel")
+
+
+def __getattr__(name: str) -> object:
+    """The live world model's names, imported on first use (``fuzzypass.physics`` imports this package)."""
+    if name in _LAZY:
+        return getattr(importlib.import_module("fuzzypass.world.live"), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
