@@ -49,14 +49,16 @@ geometry's radii (other parameters default), else ``None``.
 ``blue_team_on_positive_half`` does (true: blue's goal is on ``+x``, so blue
 attacks ``-x``):
 
-=============  ====================  ================  =============
-``side``       our goal              we attack          world rotated
-=============  ====================  ================  =============
-``negative``   on ``-x``             ``+x``             no
-``positive``   on ``+x``             ``-x``             yes
-``auto``       from the referee's ``blue_team_on_positive_half`` for our
-               colour; before the referee says, ``attack_positive_default``
-=============  ====================  ================  =============
+=============  ===============  =============  =============
+``side``       our goal         we attack      world turned
+=============  ===============  =============  =============
+``negative``   on ``-x``        ``+x``         no
+``positive``   on ``+x``        ``-x``         yes
+=============  ===============  =============  =============
+
+``auto`` takes our half from the referee's ``blue_team_on_positive_half`` for
+our colour (yellow's goal is on ``+x`` when it is false), and before the
+referee says (or when a packet lacks it) ``attack_positive_default``.
 
 When we attack ``-x`` the world is turned by 180 degrees: ``(x, y) -> (-x,
 -y)`` and orientation ``+ pi`` (:func:`turn_half`; flipping ``x`` alone would
@@ -134,8 +136,9 @@ Example:
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Literal, NamedTuple
 
 import numpy as np
@@ -318,8 +321,8 @@ class LiveFrame:
     clipped: int
     dropped: int
     physics: RealisticPhysics | None
-    team: RobotDetections = field(default_factory=RobotDetections.empty)
-    opponents: RobotDetections = field(default_factory=RobotDetections.empty)
+    team: RobotDetections = dataclasses.field(default_factory=RobotDetections.empty)
+    opponents: RobotDetections = dataclasses.field(default_factory=RobotDetections.empty)
     attack_positive: bool = True
     command: str | None = None
     field: Field | None = None
