@@ -290,8 +290,8 @@ def test_auto_side_follows_the_referee(team, blue_on_positive, attack_positive):
     assert wm.attack_positive is (not attack_positive)  # the default before the referee says
     wm.on_referee(referee("FORCE_START", 1, blue_on_positive=blue_on_positive))
     assert wm.attack_positive is attack_positive
-    wm.on_referee(referee("FORCE_START", 1, blue_on_positive=None))  # a packet without it: the default
-    assert wm.attack_positive is (not attack_positive)
+    wm.on_referee(referee("FORCE_START", 1, blue_on_positive=None))  # a packet without it: the last said
+    assert wm.attack_positive is attack_positive
 
 
 def test_the_side_can_change_with_the_same_frames():

@@ -57,8 +57,9 @@ attacks ``-x``):
 =============  ===============  =============  =============
 
 ``auto`` takes our half from the referee's ``blue_team_on_positive_half`` for
-our colour (yellow's goal is on ``+x`` when it is false), and before the
-referee says (or when a packet lacks it) ``attack_positive_default``.
+our colour (yellow's goal is on ``+x`` when it is false; a packet without it
+keeps the last one said), and before the referee says,
+``attack_positive_default``.
 
 When we attack ``-x`` the world is turned by 180 degrees: ``(x, y) -> (-x,
 -y)`` and orientation ``+ pi`` (:func:`turn_half`; flipping ``x`` alone would
@@ -449,6 +450,7 @@ class WorldModel:
         self._challenger_n = 0
         self._possession_seq = -1
         self._referee: RefereeState | None = None
+        self._blue_on_positive: bool | None = None  # the last the referee said
         self._command_key: tuple[int, int] | None = None
         self._previous_command: str | None = None
         self._restart_ball: FloatArray | None = None
@@ -464,10 +466,10 @@ class WorldModel:
             return True
         if self.side == "positive":
             return False
-        ref = self._referee
-        if ref is None or ref.blue_on_positive is None:
+        bop = self._blue_on_positive
+        if bop is None:
             return self.attack_positive_default
-        ours_on_positive = ref.blue_on_positive if self.team == "blue" else not ref.blue_on_positive
+        ours_on_positive = bop if self.team == "blue" else not bop
         return not ours_on_positive
 
     def _forget(self, t_recv: float) -> None:
@@ -625,7 +627,8 @@ class WorldModel:
             self._in_play = False
             self.counters["referee_commands"] += 1
             self._cache = None
-        elif old is None or old.blue_on_positive != state.blue_on_positive:
+        if state.blue_on_positive is not None and state.blue_on_positive != self._blue_on_positive:
+            self._blue_on_positive = bool(state.blue_on_positive)
             self._cache = None
         self._referee = state
 
