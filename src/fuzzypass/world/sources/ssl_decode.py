@@ -146,7 +146,7 @@ def _is_vision(m: Any) -> bool:
 
 def _retyped(error: PacketError, data: bytes, expected: str) -> PacketError:
     """``error``, or a ``wrong_type`` one when the bytes are another league message."""
-    if error.kind in ("malformed", "missing"):
+    if error.kind in ("malformed", "missing", "wrong_type"):
         other = _looks_like(data)
         if other is not None and other != expected:
             return PacketError("wrong_type", f"a {other} packet, not a {expected} packet ({error.message})")

@@ -213,7 +213,13 @@ class LogReader:
         self.skipped[key] = self.skipped.get(key, 0) + 1
 
     def __iter__(self) -> Iterator[LogRecord]:
-        """The records, in file order (the reader can be iterated once)."""
+        """The records in file order (iterate once; a file the reader opened is closed at the end)."""
+        try:
+            yield from self._records()
+        finally:
+            self.close()
+
+    def _records(self) -> Iterator[LogRecord]:
         buf = b""
         pos = 0  # in buf
         base = self._position  # file offset of buf[0]
