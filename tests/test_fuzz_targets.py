@@ -4,12 +4,14 @@ Each target returns normally for an input its reader accepts (and that reads bac
 writing) or refuses with the project's own error; anything else escapes and fails the test. The inputs
 are random bytes, random edits of the seed corpus, and structured text (``.fis`` lines recombined,
 JSON values), integers far beyond a float's range included; the hostile scene files of issue 10
-(huge integers, deep nesting) are explicit cases at the end, and seeds of the corpus.
+(huge integers, deep nesting) are explicit cases at the end, and seeds of the corpus. The SSL target
+gets random bytes, edited packets and logs, and packets spliced from pieces of the seeds.
 """
 
 from __future__ import annotations
 
 import importlib.util
+import io
 import json
 import sys
 from pathlib import Path
@@ -21,6 +23,8 @@ from hypothesis import strategies as st
 
 from fuzzypass.fuzzy import FisFormatError, loads
 from fuzzypass.world import Scenario, ScenarioError
+from fuzzypass.world.sources.ssl_decode import PacketError
+from fuzzypass.world.sources.ssl_log import LogFormatError, LogReader
 
 
 def _load_targets() -> ModuleType:
@@ -36,6 +40,7 @@ def _load_targets() -> ModuleType:
 targets = _load_targets()
 FIS_CORPUS = targets.corpus("fis")
 SCENE_CORPUS = targets.corpus("scene")
+SSL_CORPUS = targets.corpus("ssl")
 FIS_LINES = sorted({line for data in FIS_CORPUS for line in data.splitlines()})
 
 SHORT = settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -69,15 +74,41 @@ def test_seed_corpus_passes_its_target_and_holds_accepted_and_refused_inputs(nam
     accepted = refused = 0
     for data in targets.corpus(name):
         targets.TARGETS[name](data)
-        try:
-            if name == "fis":
-                loads(targets.decode_fis(data))
-            else:
-                Scenario.from_json(data.decode("utf-8"))
+        if _accepted(name, data):
             accepted += 1
-        except (FisFormatError, ScenarioError):
+        else:
             refused += 1
     assert accepted >= 3 and refused >= 3, (accepted, refused)
+
+
+def _accepted(name: str, data: bytes) -> bool:
+    """Whether the target's reader takes ``data`` (for ``ssl``: one decoder, or the log reader in full)."""
+    try:
+        if name == "fis":
+            loads(targets.decode_fis(data))
+        elif name == "scene":
+            Scenario.from_json(data.decode("utf-8"))
+        else:
+            return any(_decodes(decode, data) for decode in targets.SSL_DECODERS) or _whole_log(data)
+    except (FisFormatError, ScenarioError):
+        return False
+    return True
+
+
+def _decodes(decode: object, data: bytes) -> bool:
+    try:
+        decode(data)  # type: ignore[operator]
+    except PacketError:
+        return False
+    return True
+
+
+def _whole_log(data: bytes) -> bool:
+    try:
+        reader = LogReader(io.BytesIO(data))
+        return bool(list(reader)) and reader.truncated is None
+    except LogFormatError:
+        return False
 
 
 def test_fis_target_lets_an_unexpected_exception_escape(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -102,6 +133,31 @@ def test_scene_target_lets_a_plain_value_error_escape(monkeypatch: pytest.Monkey
     monkeypatch.setattr(targets, "Scenario", Broken)
     with pytest.raises(ValueError, match="not the project's error"):
         targets.scene_target(SCENE_CORPUS[0])
+
+
+def test_ssl_target_lets_an_unexpected_decoder_exception_escape(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A decoder failing with anything but PacketError is reported, not swallowed."""
+
+    def broken(data: bytes) -> None:
+        raise KeyError("robots_blue")
+
+    monkeypatch.setattr(targets, "SSL_DECODERS", (broken,))
+    with pytest.raises(KeyError):
+        targets.ssl_target(SSL_CORPUS[0])
+
+
+def test_ssl_target_refuses_a_decoded_frame_that_breaks_its_promises(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A decoder that lets a robot 500 m away through (or a duplicate id) is a finding."""
+    from fuzzypass.world.sources.ssl_frames import RobotDetections, TrackedFrame
+
+    far = TrackedFrame(1, 0.0, None, None, RobotDetections.of([1], [[500.0, 0.0]]), RobotDetections.empty())
+    twice = TrackedFrame(
+        1, 0.0, None, None, RobotDetections.empty(), RobotDetections.of([2, 2], [[0, 0], [1, 1]])
+    )
+    for frame in (far, twice):
+        monkeypatch.setattr(targets, "SSL_DECODERS", (lambda data, frame=frame: frame,))
+        with pytest.raises(AssertionError, match="beyond 100 m or a duplicate id"):
+            targets.ssl_target(b"")
 
 
 # -- the .fis reader ---------------------------------------------------------------------------------
@@ -195,3 +251,30 @@ HOSTILE_SCENES = {
 @pytest.mark.parametrize("text", list(HOSTILE_SCENES.values()), ids=list(HOSTILE_SCENES))
 def test_scene_reader_raises_only_its_own_error_for_huge_integers_and_deep_nesting(text: str) -> None:
     targets.scene_target(text.encode())
+
+
+# -- the SSL packets and logs ------------------------------------------------------------------------
+
+#: Pieces of the seed packets split at every byte that could start a protobuf field.
+SSL_PIECES = sorted(
+    {data[i : i + n] for data in SSL_CORPUS for i in range(0, len(data), 7) for n in (2, 5, 11)}
+)
+
+
+@SHORT
+@given(st.binary(max_size=1500))
+def test_ssl_decoders_and_log_reader_raise_only_their_own_errors_for_random_bytes(data: bytes) -> None:
+    targets.ssl_target(data)
+    targets.ssl_target(b"SSL_LOG_FILE\x00\x00\x00\x01" + data)
+
+
+@SHORT
+@given(edited(SSL_CORPUS))
+def test_ssl_decoders_and_log_reader_raise_only_their_own_errors_for_edited_seeds(data: bytes) -> None:
+    targets.ssl_target(data)
+
+
+@SHORT
+@given(st.lists(st.sampled_from(SSL_PIECES), min_size=1, max_size=40))
+def test_ssl_decoders_raise_only_their_own_errors_for_spliced_seed_pieces(pieces: list[bytes]) -> None:
+    targets.ssl_target(b"".join(pieces))

@@ -13,10 +13,16 @@ The module is loaded by path (``tests/`` is not a package), so it imports only
 from __future__ import annotations
 
 import dataclasses
+import io
 from pathlib import Path
+
+import numpy as np
 
 from fuzzypass.fuzzy import FisFormatError, dumps, loads
 from fuzzypass.world import Scenario, ScenarioError
+from fuzzypass.world.sources.ssl_decode import PacketError, decode_referee, decode_tracker, decode_vision
+from fuzzypass.world.sources.ssl_frames import RobotDetections, TrackedFrame, VisionFrame
+from fuzzypass.world.sources.ssl_log import LogFormatError, LogReader, LogWriter
 
 #: The seed corpus of each target, one folder per target.
 CORPUS = Path(__file__).resolve().parent / "corpus"
@@ -64,8 +70,59 @@ def scene_target(data: bytes) -> None:
         raise AssertionError(f"Scenario.from_json(s.to_json()) != s for input {data[:200]!r}")
 
 
+#: The SSL packet decoders the ``ssl`` target feeds every input to.
+SSL_DECODERS = (decode_vision, decode_tracker, decode_referee)
+PACKET_ERROR_KINDS = ("malformed", "missing", "bad_value", "wrong_type")
+
+
+def _check_detections(side: RobotDetections, what: str) -> None:
+    if not (np.all(np.abs(side.xy) <= 100.0) and len(set(side.ids.tolist())) == len(side)):
+        raise AssertionError(f"{what}: a decoded robot beyond 100 m or a duplicate id")
+    if not np.all((side.confidence >= 0.0) & (side.confidence <= 1.0)):
+        raise AssertionError(f"{what}: a confidence outside [0, 1]")
+
+
+def _check_decoded(out: object, data: bytes) -> None:
+    """What the decoders promise of every frame they return: finite, in range, no duplicates."""
+    for frame in out if isinstance(out, tuple) else (out,):
+        if isinstance(frame, VisionFrame | TrackedFrame):
+            _check_detections(frame.yellow, f"yellow of {data[:80]!r}")
+            _check_detections(frame.blue, f"blue of {data[:80]!r}")
+        if isinstance(frame, VisionFrame) and not (
+            0 <= frame.camera_id <= 63 and np.all(np.abs(frame.balls_xy) <= 100.0)
+        ):
+            raise AssertionError(f"camera id or ball out of range for input {data[:80]!r}")
+
+
+def ssl_target(data: bytes) -> None:
+    """Decode ``data`` as each SSL packet and read it as a log file.
+
+    Only :class:`PacketError` (with one of its four kinds) and :class:`LogFormatError` may come out; an
+    accepted log must write and read back to the same records.
+    """
+    for decode in SSL_DECODERS:
+        try:
+            out = decode(data)
+        except PacketError as e:
+            if e.kind not in PACKET_ERROR_KINDS:
+                raise AssertionError(f"unknown PacketError kind {e.kind!r}") from e
+            continue
+        _check_decoded(out, data)
+    try:
+        records = list(LogReader(io.BytesIO(data)))
+    except LogFormatError:
+        return
+    buf = io.BytesIO()
+    with LogWriter(buf) as w:
+        for rec in records:
+            w.write(rec.t_ns, rec.kind, rec.payload)
+    again = [(r.t_ns, r.kind, r.payload) for r in LogReader(io.BytesIO(buf.getvalue()))]
+    if again != [(r.t_ns, r.kind, r.payload) for r in records]:
+        raise AssertionError(f"a log read, written and read again differs for input {data[:200]!r}")
+
+
 #: Each target by the name of its corpus folder (and of its ``fuzz_<name>.py`` script).
-TARGETS = {"fis": fis_target, "scene": scene_target}
+TARGETS = {"fis": fis_target, "scene": scene_target, "ssl": ssl_target}
 
 
 def corpus(name: str) -> list[bytes]:
