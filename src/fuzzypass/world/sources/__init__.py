@@ -9,6 +9,14 @@ detection frames) and follows the :class:`SceneSource` protocol: it yields
 (``+x`` attacking, metres), or ``None`` with a reason when a frame has no scene
 to plan (no ball, no possessor).
 
+The league's streams (issue 12) live here too. Without protobuf this package
+gives the decoded frames (:mod:`.ssl_frames`: ``VisionFrame``, ``TrackedFrame``,
+``FieldGeometry``, ``RefereeState``, loaded on first use so that
+:mod:`fuzzypass.physics` and this package can import each other) and the log
+files (:mod:`.ssl_log`); the schema, the decoders and the synthetic packets need
+the ``ssl`` extra and are imported from their modules:
+``fuzzypass.world.sources.ssl_decode``, ``.ssl_schema``, ``.ssl_synthetic``.
+
 Example:
     >>> from fuzzypass.world import random_scenario
     >>> class Fixed:
@@ -20,12 +28,79 @@ Example:
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Iterator
-from typing import Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 from fuzzypass.world.scenario import Scenario
+from fuzzypass.world.sources.ssl_log import (
+    MSG_BLANK,
+    MSG_INDEX,
+    MSG_REFEREE,
+    MSG_TRACKER_2020,
+    MSG_UNKNOWN,
+    MSG_VISION_2010,
+    MSG_VISION_2014,
+    LogFormatError,
+    LogReader,
+    LogRecord,
+    LogWriter,
+)
 
-__all__ = ["SceneSource"]
+if TYPE_CHECKING:
+    from fuzzypass.world.sources.ssl_frames import (
+        COMMAND_NAMES,
+        STAGE_NAMES,
+        Color,
+        FieldGeometry,
+        RefereeState,
+        RobotDetections,
+        TrackedFrame,
+        VisionFrame,
+    )
+
+__all__ = [
+    "COMMAND_NAMES",
+    "MSG_BLANK",
+    "MSG_INDEX",
+    "MSG_REFEREE",
+    "MSG_TRACKER_2020",
+    "MSG_UNKNOWN",
+    "MSG_VISION_2010",
+    "MSG_VISION_2014",
+    "STAGE_NAMES",
+    "Color",
+    "FieldGeometry",
+    "LogFormatError",
+    "LogReader",
+    "LogRecord",
+    "LogWriter",
+    "RefereeState",
+    "RobotDetections",
+    "SceneSource",
+    "TrackedFrame",
+    "VisionFrame",
+]
+
+_FRAMES = frozenset(
+    {
+        "COMMAND_NAMES",
+        "STAGE_NAMES",
+        "Color",
+        "FieldGeometry",
+        "RefereeState",
+        "RobotDetections",
+        "TrackedFrame",
+        "VisionFrame",
+    }
+)
+
+
+def __getattr__(name: str) -> Any:
+    """The :mod:`.ssl_frames` names, imported on first use (it imports :mod:`fuzzypass.physics`)."""
+    if name in _FRAMES:
+        return getattr(importlib.import_module("fuzzypass.world.sources.ssl_frames"), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 @runtime_checkable
