@@ -20,8 +20,10 @@ from typing import Any
 
 import pytest
 
-pytest.importorskip("google.protobuf")
-
+import fuzzypass
+from fuzzypass.cli import main
+from fuzzypass.physics import BallModel, RealisticPhysics
+from fuzzypass.world import Scenario
 from fuzzypass.world.sources.ssl_log import MSG_REFEREE, MSG_TRACKER_2020, MSG_VISION_2014, LogWriter
 from fuzzypass.world.sources.ssl_synthetic import (
     geometry_packet,
@@ -29,11 +31,6 @@ from fuzzypass.world.sources.ssl_synthetic import (
     tracker_packet,
     vision_packets,
 )
-
-import fuzzypass
-from fuzzypass.cli import main
-from fuzzypass.physics import BallModel, RealisticPhysics
-from fuzzypass.world import Scenario
 
 SCENE = fuzzypass.random_scenario(5, "ssl-a")
 T0 = 1_700_000_000.0
@@ -95,7 +92,7 @@ def test_replay_plans_every_frame_once_possession_is_held(tmp_path: Path) -> Non
     got = lines(out)
     assert len(got) == 24  # one decision per camera frame
     first, last = got[0], got[-1]
-    assert first["plan"] is None and first["reason"] == "nobody has the ball"  # not held long enough yet
+    assert first["plan"] is None and first["reason"].startswith("nobody has the ball yet")  # not held yet
     assert {"timestamp", "frame", "source", "possessor", "reason", "plan", "latency_ms"} <= set(last)
     assert last["source"].startswith("vision:") and last["frame"] == 5 and last["reason"] is None
     same_plan(last["plan"], expected_plan())
@@ -261,13 +258,13 @@ def test_live_over_udp_plans_frames_and_counts_bad_datagrams() -> None:
     live.send(referee_packet("NORMAL_START", timestamp=T0), live.referee)
     live.send(b"\x00garbage\xff", live.vision)
     live.send(referee_packet("STOP"), live.vision)  # the wrong message on the vision port
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as other:  # a second sender on the vision port
+        other.sendto(vision_packets(SCENE, frame_number=99, t_capture=T0 + 2)[0], ("127.0.0.1", live.vision))
     for i in range(6):
         for packet in vision_packets(SCENE, frame_number=i, t_capture=T0 + i / 60):
             live.send(packet, live.vision)
             time.sleep(0.002)
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as other:  # a second sender on the vision port
-        other.sendto(vision_packets(SCENE, frame_number=99, t_capture=T0 + 2)[0], ("127.0.0.1", live.vision))
-        code, out, err = live.finish()
+    code, out, err = live.finish()
     assert code == 0, err
     got = lines(out)
     assert 1 <= len(got) <= 12 and all(g["latency_ms"] >= 0 for g in got)

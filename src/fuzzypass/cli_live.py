@@ -185,7 +185,11 @@ def _records(reader: Any, path: str) -> Iterator[Any]:
 
 def _cmd_replay(args: argparse.Namespace, io: Streams) -> int:
     _ssl()
-    reader = _reader(args.file)
+    with _reader(args.file) as reader:
+        return _replay(args, reader, io)
+
+
+def _replay(args: argparse.Namespace, reader: Any, io: Streams) -> int:
     if args.send or args.send_vision or args.send_referee or args.send_tracker:
         return _send(args, reader, io)
     decider = _decider(args, io)
