@@ -43,6 +43,7 @@ from fuzzypass.planner import (
     evaluate_pass,
     grade_map,
     plan,
+    plan_many,
 )
 from fuzzypass.policies import POLICIES, Policy, Situation
 from fuzzypass.simulate import KickOutcomes, PassResult, simulate_kicks, simulate_pass
@@ -119,6 +120,7 @@ __all__ = [
     "load_system",
     "loads_fis",
     "plan",
+    "plan_many",
     "random_scenario",
     "random_scenes",
     "simulate_kicks",

@@ -37,6 +37,9 @@ DEFAULT_VISION = "224.5.23.2:10006"
 DEFAULT_TRACKER = "224.5.23.2:10010"
 DEFAULT_REFEREE = "224.5.23.1:10003"
 
+#: Frames planned together by a replay that runs as fast as it can.
+REPLAY_BATCH = 16
+
 #: Log message types of the streams (the league's log format).
 _LOG_KIND = {"referee": 3, "vision": 4, "tracker": 5}
 _STREAM_OF_KIND = {v: k for k, v in _LOG_KIND.items()}
@@ -198,6 +201,16 @@ def _replay(args: argparse.Namespace, reader: Any, io: Streams) -> int:
     stats = decider.stats
     use = {"vision", "referee"} | ({"tracker"} if args.tracker else set())
     pace: tuple[int, float] | None = None
+    # As fast as it can, frames are planned in batches (the same plans, less fixed cost per frame);
+    # at the recorded pace each frame is planned when it comes.
+    batch = 1 if args.realtime else REPLAY_BATCH
+    taken: list[Any] = []
+
+    def flush() -> None:
+        for line in decider.finish(taken):
+            write_line(line, io.out)
+        taken.clear()
+
     try:
         for rec in _records(reader, args.file):
             stream = _STREAM_OF_KIND.get(rec.kind)
@@ -206,16 +219,21 @@ def _replay(args: argparse.Namespace, reader: Any, io: Streams) -> int:
                 continue
             if args.realtime:
                 pace = _wait(pace, rec.t_ns)
-            if decider.feed(stream, rec.payload, time.time_ns()) and not args.no_plan:
-                line = decider.decide()
-                if line is not None:
-                    write_line(line, io.out)
-            elif args.no_plan:
-                decider.discard()
+            if decider.feed(stream, rec.payload, time.time_ns()):
+                if args.no_plan:
+                    decider.discard()
+                else:
+                    frame = decider.take()
+                    if frame is not None:
+                        taken.append(frame)
+                    if len(taken) >= batch:
+                        flush()
             if args.max_frames is not None and stats.frames >= args.max_frames:
                 break
     except KeyboardInterrupt:
         pass
+    finally:
+        flush()
     io.out.flush()
     note = f"fuzzypass: note: {reader.truncated}; the replay ends there\n" if reader.truncated else ""
     _summary(stats, io, note)

@@ -39,7 +39,7 @@ import numpy as np
 from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.physics import Physics, RealisticPhysics, get_physics
-from fuzzypass.planner import plan
+from fuzzypass.planner import plan_many
 
 __all__ = ["DROP_KINDS", "STREAMS", "Decider", "DecisionStats"]
 
@@ -202,47 +202,76 @@ class Decider:
 
     def decide(self) -> dict[str, Any] | None:
         """The decision on the newest world frame (``None`` when no frame came since the last one)."""
+        taken = self.take()
+        return None if taken is None else self.finish([taken])[0]
+
+    def take(self) -> _Taken | None:
+        """The newest world frame, to be planned by :meth:`finish` (``None`` if none came since)."""
         if not self._pending or self._t_frame_ns is None:
             return None
         skipped = self._pending - 1
         self.stats.skipped += skipped
         self._pending = 0
         frame = self.world.snapshot()
-        scene = frame.scene
-        reason = frame.reason or None
-        plan_json: dict[str, Any] | None = None
+        scene, reason = frame.scene, frame.reason or None
         if scene is not None and scene.team_ids.shape[0] < 2:
             scene, reason = None, "no teammate to pass to"
-        if scene is not None:
+        return _Taken(frame, scene, reason, skipped, self._t_frame_ns, self._physics_for(frame))
+
+    def finish(self, taken: list[_Taken]) -> list[dict[str, Any]]:
+        """The decision lines of frames from :meth:`take`, planned together (a replay plans in batches).
+
+        Each plan is what :func:`fuzzypass.plan` gives for its frame's scene.
+        """
+        todo = [t for t in taken if t.scene is not None]
+        plans: dict[int, dict[str, Any]] = {}
+        errors: dict[int, str] = {}
+        if todo:
             try:
-                result = plan(
-                    scene,
+                results = plan_many(
+                    [t.scene for t in todo if t.scene is not None],
                     self.system,
                     dynamic=self.dynamic,
                     model=self.model,
-                    physics=self._physics_for(frame),
+                    physics=[t.physics for t in todo],
                 )
-                plan_json = result.to_dict()
-                self.stats.plans += 1
+                plans = {id(t): r.to_dict() for t, r in zip(todo, results, strict=True)}
             except ValueError as exc:  # a scene the planner cannot rate: say so, keep going
-                reason = f"no plan: {exc}"
-        ball = frame.ball_xy
-        line = {
-            "timestamp": frame.timestamp,
-            "frame": frame.frame_number,
-            "source": frame.source,
-            "possessor": frame.possessor if plan_json is not None else None,
-            "reason": reason,
-            "plan": plan_json,
-            "ball": None if ball is None else [round(float(ball[0]), 4), round(float(ball[1]), 4)],
-            "clipped": int(frame.clipped),
-            "skipped": skipped,
-        }
-        latency = (time.time_ns() - self._t_frame_ns) / 1e6
-        line["latency_ms"] = round(latency, 3)
-        self.stats.decisions += 1
-        self.stats.latency(latency)
-        return line
+                errors = {id(t): f"no plan: {exc}" for t in todo}
+        lines = []
+        for t in taken:
+            plan_json = plans.get(id(t))
+            frame, ball = t.frame, t.frame.ball_xy
+            line = {
+                "timestamp": frame.timestamp,
+                "frame": frame.frame_number,
+                "source": frame.source,
+                "possessor": frame.possessor,
+                "reason": errors.get(id(t), t.reason),
+                "plan": plan_json,
+                "ball": None if ball is None else [round(float(ball[0]), 4), round(float(ball[1]), 4)],
+                "clipped": int(frame.clipped),
+                "skipped": t.skipped,
+            }
+            latency = (time.time_ns() - t.t_recv_ns) / 1e6
+            line["latency_ms"] = round(latency, 3)
+            self.stats.decisions += 1
+            self.stats.plans += plan_json is not None
+            self.stats.latency(latency)
+            lines.append(line)
+        return lines
+
+
+@dataclass(frozen=True)
+class _Taken:
+    """A world frame taken for a decision: its snapshot, the scene to plan (or why none), and when it came."""
+
+    frame: Any
+    scene: Any
+    reason: str | None
+    skipped: int
+    t_recv_ns: int
+    physics: Physics
 
 
 def write_line(line: dict[str, Any], out: IO[str]) -> str:

@@ -24,6 +24,7 @@ Example:
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -48,6 +49,7 @@ __all__ = [
     "evaluate_pass",
     "grade_map",
     "plan",
+    "plan_many",
 ]
 
 
@@ -213,16 +215,30 @@ def plan(
     sys_, m, grade_range = _setup(system, model)
     ph = _physics(physics, scenario)
     d = _decide(SceneBatch.one(scenario), sys_, m, dynamic, radii, angles, compat, ph)
-    ids = d.receivers[0]
-    choice = d.choice[0]
-    cand = d.candidates[0]
-    order = np.lexsort((ids, -d.grade[0])).tolist()  # grade descending, then lower id
+    return _plan_of(d, 0, int(scenario.possessor), dynamic, grade_range, m, ph)
+
+
+def _plan_of(
+    d: Decision,
+    row: int,
+    possessor: int,
+    dynamic: bool,
+    grade_range: tuple[float, float],
+    m: PassModel,
+    ph: Physics,
+) -> Plan:
+    """Scene ``row`` of a decision as a :class:`Plan`."""
+    ids = d.receivers[row]
+    choice = d.choice[row]
+    cand = d.candidates[row]
+    order = np.lexsort((ids, -d.grade[row])).tolist()  # grade descending, then lower id
     rows = np.arange(ids.shape[0])
     # Python numbers once per array, not one numpy scalar per value (the fixed cost of a frame).
-    id_list, grade, static = ids.tolist(), d.grade[0].tolist(), d.static_grade[0].tolist()
-    points, move = cand[rows, choice].tolist(), d.move[0, rows, choice].tolist()
-    inputs, names = d.inputs[0, rows, choice].tolist(), m.input_names
-    kick, ball_time, receive = d.kick_speed[0].tolist(), d.ball_time[0].tolist(), d.receive_speed[0].tolist()
+    id_list, grade, static = ids.tolist(), d.grade[row].tolist(), d.static_grade[row].tolist()
+    points, move = cand[rows, choice].tolist(), d.move[row, rows, choice].tolist()
+    inputs, names = d.inputs[row, rows, choice].tolist(), m.input_names
+    kick, ball_time = d.kick_speed[row].tolist(), d.ball_time[row].tolist()
+    receive = d.receive_speed[row].tolist()
     options = tuple(
         PassOption(
             receiver=id_list[i],
@@ -239,19 +255,77 @@ def plan(
         for i in order
     )
     return Plan(
-        possessor=int(scenario.possessor),
+        possessor=possessor,
         options=options,
         dynamic=dynamic,
         receivers=ids.copy(),
         candidates=cand,
-        valid=d.valid[0],
-        candidate_grades=d.grades[0],
-        disks=d.disks[0],
+        valid=d.valid[row],
+        candidate_grades=d.grades[row],
+        disks=d.disks[row],
         grade_range=grade_range,
         model=m,
         physics=ph,
-        regions=None if d.regions is None else d.regions[0],
+        regions=None if d.regions is None else d.regions[row],
     )
+
+
+def plan_many(
+    scenarios: Sequence[Scenario],
+    system: FuzzySystem | None = None,
+    *,
+    dynamic: bool = True,
+    radii: int | None = None,
+    angles: int | None = None,
+    compat: str = "matlab",
+    model: PassModel | str | None = None,
+    physics: Physics | str | Sequence[Physics | str | None] | None = None,
+) -> list[Plan]:
+    """:func:`plan` of many scenes at once: the same plans, in one batched evaluation per kind of scene.
+
+    Scenes that share a field, speeds, physics and team sizes are planned
+    together (:func:`decide`), which saves most of the fixed cost of a call; a
+    recorded game's frames are such scenes. Each plan equals :func:`plan` of
+    its scene (rows of a batch are evaluated independently).
+
+    Args:
+        scenarios: The scenes.
+        system: As in :func:`plan`.
+        dynamic: As in :func:`plan`.
+        radii: As in :func:`plan`.
+        angles: As in :func:`plan`.
+        compat: As in :func:`plan`.
+        model: As in :func:`plan`.
+        physics: One physics for every scene, or one per scene (as in :func:`plan`).
+
+    Returns:
+        The plans, in the order of ``scenarios``.
+
+    Example:
+        >>> import fuzzypass
+        >>> scenes = [fuzzypass.random_scenario(i) for i in range(3)]
+        >>> [p.to_dict() for p in plan_many(scenes)] == [plan(s).to_dict() for s in scenes]
+        True
+    """
+    sys_, m, grade_range = _setup(system, model)
+    if isinstance(physics, Sequence) and not isinstance(physics, str):
+        if len(physics) != len(scenarios):
+            raise ValueError(f"physics: {len(physics)} given for {len(scenarios)} scenes")
+        each = [_physics(p, s) for p, s in zip(physics, scenarios, strict=True)]
+    else:
+        each = [_physics(physics, s) for s in scenarios]
+    groups: dict[tuple[Any, ...], list[int]] = {}
+    for i, (s, ph) in enumerate(zip(scenarios, each, strict=True)):
+        key = (s.field, s.speeds, s.preset, s.physics, ph, s.team_ids.shape[0], s.opponent_ids.shape[0])
+        groups.setdefault(key, []).append(i)
+    out: list[Plan | None] = [None] * len(scenarios)
+    for members in groups.values():
+        batch = SceneBatch.of([scenarios[i] for i in members])
+        ph = each[members[0]]
+        d = _decide(batch, sys_, m, dynamic, radii, angles, compat, ph)
+        for row, i in enumerate(members):
+            out[i] = _plan_of(d, row, int(scenarios[i].possessor), dynamic, grade_range, m, ph)
+    return [p for p in out if p is not None]
 
 
 @dataclass(frozen=True)
