@@ -221,3 +221,20 @@ def test_mirroring_in_y_changes_nothing(s: Scenario) -> None:
         ib = evaluate_pass(q_scene, a.receiver).inputs
         for name, v in ia.items():
             assert ib[name] == pytest.approx(v, rel=1e-9, abs=1e-12)
+
+
+def test_plan_many_gives_each_scenes_own_plan_whatever_the_mix() -> None:
+    scenes = [
+        fuzzypass.random_scenario(i, preset) for i, preset in enumerate(["paper", "ssl-a", "paper", "ssl-b"])
+    ]
+    scenes.append(fuzzypass.random_scenario(9, "paper", players=3))  # other team sizes
+    physics = ["paper", "realistic", "realistic", None, "paper"]
+    got = fuzzypass.plan_many(scenes, physics=physics)
+    assert [p.to_dict() for p in got] == [
+        fuzzypass.plan(s, physics=ph).to_dict() for s, ph in zip(scenes, physics, strict=True)
+    ]
+    assert [p.to_dict() for p in fuzzypass.plan_many(scenes, dynamic=False)] == [
+        fuzzypass.plan(s, dynamic=False).to_dict() for s in scenes
+    ]
+    with pytest.raises(ValueError, match="physics: 2 given for 5 scenes"):
+        fuzzypass.plan_many(scenes, physics=["paper", "paper"])
