@@ -12,6 +12,7 @@ import statistics
 import sys
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
@@ -251,6 +252,7 @@ def main() -> int:
         default=[1, 20],
         help="input sizes (MB) of the fis eval memory benchmark",
     )
+    ap.add_argument("--live-seconds", type=float, default=10.0, help="length of the live latency run")
     ap.add_argument("--no-tuning", action="store_true", help="leave glibc's malloc settings alone")
     args = ap.parse_args()
     tuned = False if args.no_tuning else keep_freed_memory()
@@ -268,6 +270,12 @@ def main() -> int:
     bench_map(120, 80)
     bench_evaluate(args.eval_scenes)
     bench_fis_eval_memory(args.eval_mb)
+    # issue 12: live games (loopback only)
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import live
+
+    live.bench_replay()
+    live.bench_live(args.live_seconds)
     return 0
 
 
