@@ -25,6 +25,7 @@ runs once, on the newest frame.
 from __future__ import annotations
 
 import dataclasses
+import gc
 import json
 import math
 import time
@@ -310,6 +311,10 @@ def run_loop(
         should_stop: Polled between reads.
     """
     end = None if duration is None else time.monotonic() + duration
+    # What exists now (modules, the system, the world model) lives for the whole run: out of the
+    # garbage collector's sight, so that its full collections do not stall a decision.
+    gc.collect()
+    gc.freeze()
     while not should_stop():
         timeout = 0.1 if end is None else max(0.0, min(0.1, end - time.monotonic()))
         for stream, data, t_ns in poll(timeout):
