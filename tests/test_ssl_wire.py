@@ -503,6 +503,9 @@ def test_another_league_message_is_the_wrong_type() -> None:
         (decode_referee, VALID_VISION, "vision"),
         (decode_referee, VALID_TRACKER, "tracker"),
         (decode_tracker, VALID_REFEREE, "referee"),
+        (decode_tracker, VALID_VISION, "vision"),
+        (decode_tracker, geometry_packet(SCENE.field), "vision"),
+        (decode_vision, VALID_TRACKER, "tracker"),
     ):
         e = _error(decode, data)
         assert e.kind == "wrong_type" and f"a {other} packet" in e.message, (decode, e)

@@ -108,7 +108,7 @@ class PacketError(ValueError):
 
 def _parse(cls: Any, data: bytes, what: str) -> Any:
     try:
-        return cls.FromString(bytes(data))
+        return cls.FromString(data if type(data) is bytes else bytes(data))
     except (DecodeError, RuntimeError, ValueError, TypeError):
         raise PacketError("malformed", f"{what}: {len(data)} bytes that do not parse") from None
 
@@ -206,6 +206,7 @@ def decode_vision(data: bytes) -> tuple[VisionFrame | None, FieldGeometry | None
 #: (orientation may also be NaN: absent). A ball's row repeats its confidence as id and orientation.
 _ROW_CENTRE = np.array([0.0, 0.0, 0.0, 0.0, 0.5])
 _ROW_HALF = np.array([np.inf, _LIMIT_MM, _LIMIT_MM, 1e3, 0.5])
+_ROW_SCALE = np.array([1.0, _MM, _MM, 1.0, 1.0])
 _ROBOT_ROW = operator.attrgetter("robot_id", "x", "y", "orientation", "confidence")
 _BALL_ROW = operator.attrgetter("confidence", "x", "y", "confidence", "confidence")
 
@@ -302,7 +303,7 @@ def _vision_frame(det: Any) -> VisionFrame:
         _name_bad_field(yellow_msgs, "detection.robots_yellow", True)
         _name_bad_field(blue_msgs, "detection.robots_blue", True)
         raise PacketError("bad_value", "detection: a value out of range")  # pragma: no cover
-    rows[:, 1:3] *= _MM
+    rows *= _ROW_SCALE  # mm to m, one contiguous pass
     rows.flags.writeable = False
     nb, ny = n_balls // 5, n_yellow // 5
     ids = _readonly(rows[:, 0].astype(np.int64))
@@ -397,6 +398,9 @@ def decode_tracker(data: bytes) -> TrackedFrame | None:
             raise PacketError("missing", "uuid: required field is absent")
         uuid, source = packet.uuid, packet.source_name
         if not packet.HasField("tracked_frame"):
+            other = _looks_like(data)  # rare in a tracker's stream: worth telling another message apart
+            if other not in (None, "tracker"):
+                raise PacketError("wrong_type", f"a {other} packet, not a tracker packet (no tracked_frame)")
             return None
         return _tracked_frame(packet.tracked_frame, uuid, source)
     except UnicodeDecodeError:
