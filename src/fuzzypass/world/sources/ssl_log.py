@@ -294,7 +294,8 @@ class LogWriter:
     A path is written atomically (to a temporary file renamed over it when the
     block ends without an error; see :func:`fuzzypass.util.atomic_open`), and
     gzip-compressed when its name ends in ``.gz``. A file object is written
-    as it is (not closed).
+    as it is (not closed). An exception leaving the block discards the file, so a
+    recording stopped with Ctrl-C should catch ``KeyboardInterrupt`` inside the block.
 
     Args:
         target: A path, or a binary file object open for writing.

@@ -252,6 +252,13 @@ _TABLES: dict[str, tuple[_Field, ...]] = {
     "Referee.Point": _xy(),
 }
 
+#: What the league's messages hold that this schema leaves out (a proto2 reader skips it).
+_LEFT_OUT = {
+    "SSL_GeometryData": "calib = 2 (repeated SSL_GeometryCameraCalibration): not needed for planning",
+    "Referee": "game_events = 16 and the fields this list does not name: not needed for planning",
+    "Referee.TeamInfo": "the optional fields from 9 on: not needed for planning",
+}
+
 #: The league's enums (for reference: the fields that carry them are int32, see the module notes).
 ENUMS: Mapping[str, Mapping[int, str]] = MappingProxyType(
     {
@@ -403,6 +410,8 @@ def _message_text(full_name: str, indent: str) -> list[str]:
     for nested in (n for n in _TABLES if n.rpartition(".")[0] == full_name):
         lines += _message_text(nested, indent + "  ")
     lines += [_field_line(fld, indent + "  ") for fld in _TABLES[full_name]]
+    if full_name in _LEFT_OUT:
+        lines.append(f"{indent}  // left out: {_LEFT_OUT[full_name]}")
     lines.append(f"{indent}}}")
     return lines
 

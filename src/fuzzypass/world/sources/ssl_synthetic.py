@@ -114,7 +114,7 @@ def vision_packets(
     we_attack_positive: bool = True,
     ball_xy: ArrayLike | None = None,
     noise: float = 0.0,
-    rng: int | np.random.Generator = 0,
+    rng: int | np.random.Generator | None = None,
     extra_balls: int = 0,
     geometry: bool = False,
     ball_model: BallModel | None = None,
@@ -131,7 +131,7 @@ def vision_packets(
         we_attack_positive: ``False`` turns the world by 180 degrees.
         ball_xy: The ball in our frame (default: touching the possessor on its ``+x`` side).
         noise: Standard deviation (m) of Gaussian noise on each detection, drawn per camera.
-        rng: Seed or generator for noise and extra balls.
+        rng: Seed or generator for noise and extra balls (``None``: seed 0, so still deterministic).
         extra_balls: False ball detections (confidence 0.1 to 0.3) anywhere on the field.
         geometry: Whether camera 0's packet also carries the geometry (as grSim does).
         ball_model: The geometry's two-phase ball model, when ``geometry``.
@@ -144,7 +144,7 @@ def vision_packets(
         >>> len(vision_packets(random_scenario(1), cameras=2, extra_balls=2, noise=0.01, rng=5))
         2
     """
-    gen = generator(rng)
+    gen = generator(0 if rng is None else rng)
     tiles = camera_tiles(scene.field, cameras)
     ball = league_frame(_ball_of(scene) if ball_xy is None else ball_xy, we_attack_positive).reshape(2)
     (y_ids, y_xy), (b_ids, b_xy) = _sides(scene, our_color)
