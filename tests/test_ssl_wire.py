@@ -595,3 +595,18 @@ def test_hand_encoded_huge_and_negative_varints_do_not_escape() -> None:
         zz(3, -(2**62)) + v(1, 1) + v(2, 1) + v(4, 2**63) + v(5, 1),
     ):
         _decode_all(data)
+
+
+def test_tracker_teams_split_in_wire_order_and_duplicates_keep_the_most_visible() -> None:
+    def tracked(rid: int, team: int, x: float, vis: float) -> bytes:
+        return m(4, m(1, v(1, rid) + v(2, team)) + m(2, f(1, x) + f(2, 0.0)) + f(3, 0.0) + f(6, vis))
+
+    robots = (
+        tracked(5, 2, 1.0, 1.0) + tracked(3, 1, 2.0, 0.5) + tracked(5, 1, 3.0, 1.0) + tracked(3, 1, 4.0, 0.75)
+    )
+    robots += tracked(1, 0, 5.0, 1.0) + tracked(2, 2, 6.0, 1.0)
+    t = decode_tracker(m(1, b"u") + m(3, v(1, 1) + d(2, 1.0) + robots))
+    assert t is not None
+    assert t.yellow.ids.tolist() == [5, 3] and t.blue.ids.tolist() == [5, 2]
+    np.testing.assert_allclose(t.yellow.xy[:, 0], [3.0, 4.0])
+    np.testing.assert_allclose(t.blue.xy[:, 0], [1.0, 6.0])

@@ -211,18 +211,16 @@ _ROBOT_ROW = operator.attrgetter("robot_id", "x", "y", "orientation", "confidenc
 _BALL_ROW = operator.attrgetter("confidence", "x", "y", "confidence", "confidence")
 
 
-def _rows_fine(flat: list[float], rows: Any) -> bool:
-    """Whether all rows hold fine values: a sum and one pass of array operations.
+def _rows_fine(flat: list[float], rows: Any, centre: Any = _ROW_CENTRE, half: Any = _ROW_HALF) -> bool:
+    """Whether all rows (id, x, y, orientation, confidence, ...) hold fine values.
 
     Fine: every coordinate finite and within the limit, every confidence in [0, 1], every
-    orientation NaN (absent) or a finite angle.
+    orientation NaN (absent) or a finite angle. A sum and one pass of array operations.
     """
-    if math.isfinite(sum(flat)):  # no NaN or infinity anywhere: only the ranges remain
-        return not bool((np.abs(rows - _ROW_CENTRE) > _ROW_HALF).any())
-    values = rows[:, 1:]
-    if bool((np.abs(values - _ROW_CENTRE[1:]) > _ROW_HALF[1:]).any()):
+    if bool((np.abs(rows - centre) > half).any()):  # NaN passes here
         return False
-    return not math.isnan(float(values[:, 0:2].sum()) + float(values[:, 3].sum()))
+    # NaN anywhere but in the orientations: the sum of the flat list catches the usual case at once
+    return math.isfinite(sum(flat)) or not math.isnan(float(rows[:, 1:3].sum()) + float(rows[:, 4].sum()))
 
 
 def _name_bad_field(msgs: Any, path: str, has_orientation: bool) -> None:
@@ -409,6 +407,15 @@ def decode_tracker(data: bytes) -> TrackedFrame | None:
         raise _retyped(error, data, "tracker") from None
 
 
+#: Tracker rows are (id, x, y, orientation, visibility, team), in metres.
+_TRACKED_ROW = operator.attrgetter(
+    "robot_id.id", "pos.x", "pos.y", "orientation", "visibility", "robot_id.team"
+)
+_TRACKED_CENTRE = np.array([0.0, 0.0, 0.0, 0.0, 0.5, 0.0])
+_TRACKED_HALF = np.array([np.inf, MAX_COORDINATE, MAX_COORDINATE, 1e3, 0.5, np.inf])
+_TEAM_EDGES = np.array([_YELLOW, _BLUE, _BLUE + 1])
+
+
 def _tracked_frame(frame: Any, uuid: str, source: str) -> TrackedFrame:
     path = "tracked_frame."
     _require(frame, ("frame_number", "timestamp"), path)
@@ -423,20 +430,17 @@ def _tracked_frame(frame: Any, uuid: str, source: str) -> TrackedFrame:
         if ball.HasField("vel"):
             ball_velocity = _point(ball.vel.x, ball.vel.y, f"{path}balls[0].vel")
     robots = frame.robots
-    flat = [
-        v
-        for r in robots
-        for v in (r.robot_id.id, r.robot_id.team, r.pos.x, r.pos.y, r.orientation, r.visibility)
-    ]
+    flat = list(chain.from_iterable(map(_TRACKED_ROW, robots)))
     rows = np.array(flat, dtype=np.float64).reshape(-1, 6)
-    if not (
-        bool((np.abs(rows[:, 2:4]) <= MAX_COORDINATE).all())
-        and bool(((rows[:, 5] >= 0.0) & (rows[:, 5] <= 1.0)).all())
-        and not bool((np.abs(rows[:, 4]) > 1e3).any())
-    ):
+    if not _rows_fine(flat, rows, _TRACKED_CENTRE, _TRACKED_HALF):
         _bad_tracked_robot(robots, f"{path}robots")
-    team = rows[:, 1]
-    yellow, blue = (_team_rows(rows[team == colour]) for colour in (_YELLOW, _BLUE))
+    # the teams as two contiguous blocks (stable: wire order within a team); unknown teams fall outside
+    rows = _readonly(rows[np.argsort(rows[:, 5], kind="stable")])
+    y0, y1, b1 = np.searchsorted(rows[:, 5], _TEAM_EDGES).tolist()
+    ids = _readonly(rows[:, 0].astype(np.int64))
+    id_list = ids.tolist()
+    yellow = _detections(rows[y0:y1, :5], id_list[y0:y1], ids[y0:y1])[0]
+    blue = _detections(rows[y1:b1, :5], id_list[y1:b1], ids[y1:b1])[0]
     return TrackedFrame(
         frame_number=frame.frame_number,
         timestamp=timestamp,
@@ -447,12 +451,6 @@ def _tracked_frame(frame: Any, uuid: str, source: str) -> TrackedFrame:
         source=source,
         uuid=uuid,
     )
-
-
-def _team_rows(rows: Any) -> RobotDetections:
-    """One team's detections from tracker rows (id, team, x, y, orientation, visibility)."""
-    five = _readonly(rows[:, [0, 2, 3, 4, 5]])
-    return _detections(five, five[:, 0].tolist(), _readonly(five[:, 0].astype(np.int64)))[0]
 
 
 def _point(x: float, y: float, path: str, limit: float = MAX_COORDINATE) -> FloatArray:
