@@ -257,10 +257,10 @@ def _detections(rows: Any, ids: list[int], id_array: Any) -> tuple[RobotDetectio
     ``ids`` are the rows' ids as a list and ``id_array`` as a read-only int array. Returns the
     detections, how many rows had no id and how many were less confident duplicates.
     """
+    if NO_ID not in ids and len(set(ids)) == len(ids):  # the usual case: views of the rows
+        return RobotDetections(id_array, rows[:, 1:3], rows[:, 3], rows[:, 4]), 0, 0
     unnamed = duplicates = 0
-    filtered = False
     if NO_ID in ids:
-        filtered = True
         named = rows[:, 0] != NO_ID
         rows = rows[named]
         unnamed = len(ids) - rows.shape[0]
@@ -272,15 +272,16 @@ def _detections(rows: Any, ids: list[int], id_array: Any) -> tuple[RobotDetectio
         keep = np.sort(order[np.unique(id_col[order], return_index=True)[1]])
         duplicates = rows.shape[0] - keep.shape[0]
         rows = _readonly(rows[keep])
-        filtered = True
-    if filtered:
-        id_array = _readonly(rows[:, 0].astype(np.int64))
-    detections = RobotDetections(ids=id_array, xy=rows[:, 1:3], orientation=rows[:, 3], confidence=rows[:, 4])
+    id_array = _readonly(rows[:, 0].astype(np.int64))
+    detections = RobotDetections(id_array, rows[:, 1:3], rows[:, 3], rows[:, 4])
     return detections, unnamed, duplicates
 
 
+_FRAME_REQUIRED = ("frame_number", "t_capture", "t_sent", "camera_id")
+
+
 def _vision_frame(det: Any) -> VisionFrame:
-    _require(det, ("frame_number", "t_capture", "t_sent", "camera_id"), "detection.")
+    _require(det, _FRAME_REQUIRED, "detection.")
     camera_id = det.camera_id
     if camera_id > MAX_CAMERA_ID:
         raise PacketError("bad_value", f"detection.camera_id: {camera_id} is above {MAX_CAMERA_ID}")
