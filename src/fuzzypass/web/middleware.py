@@ -294,7 +294,8 @@ class SessionCookie:
     Example:
         >>> mw = SessionCookie(lambda scope, receive, send: None, secret=b"k" * 32)
         >>> value = mw.issue()
-        >>> mw.verify(value) == value[:32], mw.verify(value[:-1] + "0"), mw.verify("abc")
+        >>> tampered = value[:-1] + ("1" if value[-1] == "0" else "0")
+        >>> mw.verify(value) == value[:32], mw.verify(tampered), mw.verify("abc")
         (True, None, None)
     """
 
