@@ -155,7 +155,7 @@ def time_dangers_many(
             delay = physics.delay_opponent
             rows, cols = np.nonzero(counts)
             at = length[cols]
-            tb_k = clock.kick_time(at, dot[rows, cols] / at)
+            tb_k = clock.kick_time(at, dot[rows, cols] / at, clock.kick_speed(length)[cols])
             to_k = clock.robot_time(np.abs(cross[rows, cols]) / at, delay)
             line_r = np.zeros(counts.shape)
             line_r[rows, cols] = np.where(to_k > 0.0, 3.0 * tb_k / to_k, np.inf)
@@ -340,9 +340,9 @@ class _Clock:
         deceleration; uncapped, the ball arrives at exactly ``v_receive``.
         """
         vr = self.vr
-        with np.errstate(invalid="ignore"):
-            t_slide = (vr - np.sqrt(vr * vr - 2.0 * self.a_s * d)) / self.a_s
-            t_roll = self.alpha * np.sqrt((vr * vr - 2.0 * self.a_r * d) / self.big_k) + vr / self.a_r
+        # both roots' arguments are positive for d >= 0 (decelerations are negative)
+        t_slide = (vr - np.sqrt(vr * vr - 2.0 * self.a_s * d)) / self.a_s
+        t_roll = self.alpha * np.sqrt((vr * vr - 2.0 * self.a_r * d) / self.big_k) + vr / self.a_r
         t_ball: FloatArray = np.where(d <= self.d_sw, t_slide, t_roll)
         capped = d > self.d_cap
         if capped.any():
@@ -359,12 +359,11 @@ class _Clock:
     def kick_speed(self, length: FloatArray) -> FloatArray:
         """The kick speed chosen for ``length`` (:meth:`RealisticPhysics.kick_speed`), m/s."""
         vr2 = self.vr * self.vr
-        with np.errstate(invalid="ignore"):
-            v0 = np.where(
-                length <= self.d_sw,
-                np.sqrt(vr2 - 2.0 * self.a_s * length),
-                np.sqrt((vr2 - 2.0 * self.a_r * length) / self.big_k),
-            )
+        v0 = np.where(  # both arguments positive for length >= 0
+            length <= self.d_sw,
+            np.sqrt(vr2 - 2.0 * self.a_s * length),
+            np.sqrt((vr2 - 2.0 * self.a_r * length) / self.big_k),
+        )
         out: FloatArray = np.minimum(v0, self.vmax)
         return out
 
@@ -379,9 +378,13 @@ class _Clock:
         v_recv = np.where(capped, np.sqrt(np.maximum(v2, 0.0)), self.vr)
         return v0, self.ball_time(d), np.where(ok, v_recv, 0.0), ok
 
-    def kick_time(self, length: FloatArray, d: FloatArray) -> FloatArray:
-        """Time of the kick chosen for ``length`` to travel ``d`` (broadcast), s (past its reach: inf)."""
-        v0 = self.kick_speed(length)
+    def kick_time(self, length: FloatArray, d: FloatArray, v0: FloatArray | None = None) -> FloatArray:
+        """Time of the kick chosen for ``length`` to travel ``d`` (broadcast), s (past its reach: inf).
+
+        ``v0``, when given, is that kick's speed (:meth:`kick_speed` of ``length``), computed once.
+        """
+        if v0 is None:
+            v0 = self.kick_speed(length)
         v1 = self.k * v0
         t1 = (v1 - v0) / self.a_s
         d1 = (v1 * v1 - v0 * v0) / (2.0 * self.a_s)
@@ -482,6 +485,8 @@ def reach_candidates(
     out[..., 2:, :] = rings.reshape((*batch, radii * angles, 2))
     ap = out - a_[..., None, :]
     bp = out - b_[..., None, :]
-    ok = _clock(physics).in_time(np.hypot(ap[..., 0], ap[..., 1]), np.hypot(bp[..., 0], bp[..., 1]))
+    ok = ~_clock(physics).out_of_time_sq(
+        ap[..., 0] * ap[..., 0] + ap[..., 1] * ap[..., 1], np.hypot(bp[..., 0], bp[..., 1])
+    )
     ok[..., 0] = True
     return out, edge, ok
