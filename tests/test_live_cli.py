@@ -370,3 +370,27 @@ def test_the_live_commands_say_when_the_ssl_extra_is_missing(monkeypatch: pytest
     )
     code, _, err = run("replay", "x.log", "--team", "yellow")
     assert code == 2 and "pip install 'fuzzypass[ssl]'" in err
+
+
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+def test_ctrl_c_or_sigterm_ends_live_with_its_summary(sig: str) -> None:
+    import signal
+
+    live = Live(
+        "live",
+        "--vision",
+        "127.0.0.1:{vision}",
+        "--referee",
+        "127.0.0.1:{referee}",
+        "--team",
+        "blue",
+        "--duration",
+        "30",
+    )
+    live.send(b"\x01\x02", live.vision)
+    time.sleep(0.3)
+    live.proc.send_signal(getattr(signal, sig))
+    code, out, err = live.finish()
+    assert code == 0 and out == ""
+    assert "frames 0, decisions 0" in err and "malformed 1" in err and "latency: n/a" in err
+    assert "Traceback" not in err
