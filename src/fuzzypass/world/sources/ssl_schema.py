@@ -43,6 +43,8 @@ from collections.abc import Mapping
 from types import MappingProxyType
 from typing import Any, NamedTuple
 
+from fuzzypass.world.sources.ssl_frames import COMMAND_NAMES, STAGE_NAMES
+
 try:
     from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
 except ImportError as exc:  # pragma: no cover - exercised in a subprocess test
@@ -292,46 +294,9 @@ ENUMS: Mapping[str, Mapping[int, str]] = MappingProxyType(
         ),
         "Team": MappingProxyType({0: "TEAM_UNKNOWN", 1: "TEAM_YELLOW", 2: "TEAM_BLUE"}),
         "Capability": MappingProxyType({0: "CAPABILITY_UNKNOWN"}),
-        "Stage": MappingProxyType(
-            {
-                0: "NORMAL_FIRST_HALF_PRE",
-                1: "NORMAL_FIRST_HALF",
-                2: "NORMAL_HALF_TIME",
-                3: "NORMAL_SECOND_HALF_PRE",
-                4: "NORMAL_SECOND_HALF",
-                5: "EXTRA_TIME_BREAK",
-                6: "EXTRA_FIRST_HALF_PRE",
-                7: "EXTRA_FIRST_HALF",
-                8: "EXTRA_HALF_TIME",
-                9: "EXTRA_SECOND_HALF_PRE",
-                10: "EXTRA_SECOND_HALF",
-                11: "PENALTY_SHOOTOUT_BREAK",
-                12: "PENALTY_SHOOTOUT",
-                13: "POST_GAME",
-            }
-        ),
-        "Command": MappingProxyType(
-            {
-                0: "HALT",
-                1: "STOP",
-                2: "NORMAL_START",
-                3: "FORCE_START",
-                4: "PREPARE_KICKOFF_YELLOW",
-                5: "PREPARE_KICKOFF_BLUE",
-                6: "PREPARE_PENALTY_YELLOW",
-                7: "PREPARE_PENALTY_BLUE",
-                8: "DIRECT_FREE_YELLOW",
-                9: "DIRECT_FREE_BLUE",
-                10: "INDIRECT_FREE_YELLOW",
-                11: "INDIRECT_FREE_BLUE",
-                12: "TIMEOUT_YELLOW",
-                13: "TIMEOUT_BLUE",
-                14: "GOAL_YELLOW",
-                15: "GOAL_BLUE",
-                16: "BALL_PLACEMENT_YELLOW",
-                17: "BALL_PLACEMENT_BLUE",
-            }
-        ),
+        # the referee's enums: the one table of each, in ssl_frames (which needs no protobuf)
+        "Stage": STAGE_NAMES,
+        "Command": COMMAND_NAMES,
     }
 )
 
