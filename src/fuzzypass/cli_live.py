@@ -19,6 +19,7 @@ from fuzzypass.cli import (
     UsageError,
     _add_model,
     _add_physics_params,
+    _float_in,
     _int_in,
     _model,
     _pass_system,
@@ -188,8 +189,34 @@ def _records(reader: Any, path: str) -> Iterator[Any]:
 
 def _cmd_replay(args: argparse.Namespace, io: Streams) -> int:
     _ssl()
+    if args.moments is not None:
+        return _moments(args, io)
     with _reader(args.file) as reader:
         return _replay(args, reader, io)
+
+
+def _moments(args: argparse.Namespace, io: Streams) -> int:
+    """``replay --moments N``: the N best passing chances of the log, one JSON line each, best first."""
+    import json
+
+    from fuzzypass.games import GameLog, moments
+    from fuzzypass.world.sources.ssl_log import LogFormatError
+
+    _decider(args, io)  # bad options fail before the log is read
+    try:
+        game = GameLog.open(args.file, tracker=args.tracker)
+    except LogFormatError as exc:
+        raise UsageError(f"{args.file}: {exc}") from None
+    except OSError as exc:
+        raise UsageError(f"{args.file}: cannot read ({exc.strerror or exc})") from None
+    with game:
+        samples = game.strip(lambda: _decider(args, io), args.samples_per_second)
+        for m in moments(samples, args.moments, args.min_gap):
+            io.out.write(json.dumps(m, allow_nan=False) + "\n")
+    io.out.flush()
+    if game.truncated:
+        io.err.write(f"fuzzypass: note: {game.truncated}; the log ends there\n")
+    return 0
 
 
 def _replay(args: argparse.Namespace, reader: Any, io: Streams) -> int:
@@ -428,6 +455,26 @@ def add_parsers(sub: Any) -> None:
         "--speed", type=float, default=1.0, help="with --send: pace factor (1: recorded pace; 0: at once)"
     )
     p.add_argument("--allow-remote", action="store_true", help="let --send go beyond this machine")
+    p.add_argument(
+        "--moments",
+        type=_int_in(1, 10_000),
+        default=None,
+        metavar="N",
+        help="print the N best passing chances of the log instead (JSON lines: t, possessor, receiver, "
+        "grade, pass_point; best first)",
+    )
+    p.add_argument(
+        "--samples-per-second",
+        type=_float_in(0.1, 60.0),
+        default=4.0,
+        help="with --moments: decisions sampled per second of the log (default 4)",
+    )
+    p.add_argument(
+        "--min-gap",
+        type=_float_in(0.0, 3600.0),
+        default=3.0,
+        help="with --moments: seconds between two (default 3)",
+    )
     p.set_defaults(handler=_cmd_replay)
 
     p = sub.add_parser("record", help="write what `live` would receive to an SSL log file")
