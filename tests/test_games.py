@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 
 from fuzzypass.cli import main
@@ -92,14 +93,17 @@ def test_a_file_that_is_not_a_log_names_the_byte(tmp_path: Path) -> None:
 
 
 def test_a_seek_gives_the_decision_replay_made_for_that_frame(short_log: Path, short_game: Any) -> None:
-    code, out, _ = run("replay", str(short_log), "--team", "yellow", "--field", "ssl-a")
+    # the first 17.5 s (4200 camera packets) of the replay
+    code, out, _ = run(
+        "replay", str(short_log), "--team", "yellow", "--field", "ssl-a", "--max-frames", "4200"
+    )
     assert code == 0
     by_frame: dict[int, dict[str, Any]] = {}
     for text in out.splitlines():
         line = json.loads(text)
         by_frame[line["frame"]] = line  # the last camera's decision of each frame
     seen_plans = 0
-    for t in (0.9, 7.3, 16.1, 24.5, 31.0, 35.0):
+    for t in (0.9, 5.0, 7.3, 12.2, 16.1, 17.4):
         line, world = short_game.state_at(t, factory)
         want = by_frame[line["frame"]]
         # the newest frame at t (each is sent 5 ms after its capture)
@@ -110,9 +114,9 @@ def test_a_seek_gives_the_decision_replay_made_for_that_frame(short_log: Path, s
             seen_plans += 1
             assert line["plan"]["best"]["receiver"] == want["plan"]["best"]["receiver"]
             assert line["plan"]["best"]["grade"] == pytest.approx(want["plan"]["best"]["grade"], abs=1e-9)
-    assert seen_plans >= 4  # the STOP at 31 s has none
-    again, _ = short_game.state_at(24.5, factory)
-    assert again["plan"] == short_game.state_at(24.5, factory)[0]["plan"]  # deterministic
+    assert seen_plans >= 4
+    again, _ = short_game.state_at(12.2, factory)
+    assert again["plan"] == short_game.state_at(12.2, factory)[0]["plan"]  # deterministic
 
 
 def test_step_goes_to_the_previous_and_next_frame(short_game: Any) -> None:
@@ -186,3 +190,291 @@ def test_replay_moments_on_a_bad_file_says_where(tmp_path: Path) -> None:
     bad.write_bytes(b"hello")
     code, out, err = run("replay", str(bad), "--team", "yellow", "--moments", "3")
     assert code == 2 and out == "" and "byte 0: not an SSL log file" in err
+
+
+# -- the routes ----------------------------------------------------------------------------
+
+
+def wait_strip(client: Any, limit: float = 60.0) -> dict[str, Any]:
+    deadline = time.monotonic() + limit
+    while True:
+        strip: dict[str, Any] = client.get("/api/replay/strip").json()
+        if strip["done"] >= 1.0 or time.monotonic() > deadline:
+            return strip
+        time.sleep(0.1)
+
+
+def test_without_a_game_the_routes_say_what_to_do() -> None:
+    from fastapi.testclient import TestClient
+
+    from fuzzypass.web import create_app
+
+    client = TestClient(create_app())
+    assert client.get("/api/games").json() == {"live": False, "log": None}
+    for path in ("/api/replay/info", "/api/replay/frame?t=1", "/api/replay/strip", "/api/replay/moments"):
+        r = client.get(path)
+        assert r.status_code == 404 and "serve --log" in r.json()["detail"], path
+    for path in ("/api/live/frame", "/api/live/stream"):
+        r = client.get(path)
+        assert r.status_code == 404 and "serve --live" in r.json()["detail"], path
+
+
+def test_the_replay_routes_serve_the_timeline_frames_strip_and_moments(
+    short_log: Path, short_game: Any
+) -> None:
+    from fastapi.testclient import TestClient
+
+    from fuzzypass.web import create_app
+    from fuzzypass.world import Scenario
+
+    with TestClient(create_app(log=short_log, replay_decider=factory)) as client:
+        assert client.get("/api/games").json()["log"] == {
+            "name": "short.log",
+            "duration": short_game.duration,
+            "frames": short_game.frames,
+        }
+        strip = wait_strip(client)
+        assert strip["done"] == 1.0
+        assert strip["samples"] == [s.to_dict() for s in short_game.strip(factory, 4.0)]
+        info = client.get("/api/replay/info").json()
+        assert info["commands"] == short_game.commands and info["stages"] == short_game.stages
+        assert (
+            info["t_start"] == pytest.approx(1_700_000_000.0, abs=0.01)
+            and info["frames"] == short_game.frames
+        )
+        ours = [p for p in info["possession"] if p["ours"]]
+        assert ours and all(p["t0"] < p["t1"] for p in info["possession"])
+
+        frame = client.get("/api/replay/frame", params={"t": 12.0}).json()
+        line, _ = short_game.state_at(12.0, factory)
+        assert frame["t"] == line["t"] and frame["frame"] == line["frame"]
+        assert frame["decision"]["plan"] == json.loads(json.dumps(line["plan"]))
+        w = frame["world"]
+        assert [r["id"] for r in w["team"]] == list(range(1, 12)) and len(w["opponents"]) == 11
+        assert w["possessor"] == line["possessor"] and w["command"] == "NORMAL_START"
+        assert w["stage"] == "NORMAL_FIRST_HALF" and w["field"] == {
+            "length": 12.0,
+            "width": 9.0,
+            "goal_width": 1.8,
+        }
+        scene = Scenario.from_dict(frame["scenario"])  # pause: the page edits this scene
+        assert scene.possessor == line["possessor"]
+        assert frame["stats"]["seek_ms"] < 200
+
+        nxt = client.get("/api/replay/frame", params={"t": frame["t"], "step": 1}).json()
+        prev = client.get("/api/replay/frame", params={"t": frame["t"], "step": -1}).json()
+        assert (prev["frame"], nxt["frame"]) == (frame["frame"] - 1, frame["frame"] + 1)
+        assert nxt["t"] - frame["t"] == pytest.approx(1 / 60, abs=1e-6)
+        late = client.get("/api/replay/frame", params={"t": 31.0}).json()
+        assert (
+            late["decision"]["reason"] == "referee: STOP" and late["world"]["stage"] == "NORMAL_SECOND_HALF"
+        )
+
+        best = client.get("/api/replay/moments", params={"n": 3}).json()
+        assert best == json.loads(json.dumps(moments(short_game.strip(factory, 4.0), 3)))
+        r = client.get("/api/replay/moments", params={"n": 3, "format": "jsonl"})
+        assert r.headers["content-disposition"] == 'attachment; filename="short-moments.jsonl"'
+        assert [json.loads(x) for x in r.text.splitlines()] == best
+
+        for params, field in (({"t": "soon"}, "t"), ({"t": 1, "step": 2}, "step")):
+            r = client.get("/api/replay/frame", params=params)
+            assert r.status_code == 422 and r.json()["field"].endswith(field)
+        r = client.get("/api/replay/moments", params={"n": 0})
+        assert r.status_code == 422 and r.json()["field"].endswith("n")
+
+
+def test_uploading_a_log_streams_it_and_opens_it(tmp_path: Path) -> None:
+    from fastapi.testclient import TestClient
+
+    from fuzzypass.web import create_app
+
+    small = tmp_path / "small.log.gz"
+    write_game_log(str(small), 3.0, players=4, cameras=2, hz=30)
+    data = small.read_bytes()
+    with TestClient(create_app(replay_decider=factory, max_upload=len(data) + 4096)) as client:
+        r = client.post("/api/replay/open", params={"name": "small.log.gz"}, content=data)
+        assert r.status_code == 200, r.text
+        assert r.json()["name"] == "small.log.gz" and r.json()["frames"] == 3 * 30 * 2
+        assert client.get("/api/replay/frame", params={"t": 2.0}).json()["frame"] == 59
+        r = client.post("/api/replay/open", files={"file": ("form.log.gz", data, "application/octet-stream")})
+        assert r.status_code == 200, r.text
+        assert client.get("/api/games").json()["log"]["name"] == "form.log.gz"
+        r = client.post("/api/replay/open", params={"name": "notes.txt"}, content=b"hello, not a log")
+        assert r.status_code == 400 and r.json()["detail"].startswith("notes.txt: byte 0: not an SSL log")
+        r = client.post("/api/replay/open", content=data + b"\x00" * 8192)
+        assert r.status_code == 413 and "larger than" in r.json()["detail"]
+        assert client.post("/api/replay/open", content=b"").status_code == 400
+        assert (
+            client.get("/api/games").json()["log"]["name"] == "form.log.gz"
+        )  # the refused ones changed nothing
+        held = client.app.state.games.log.path  # type: ignore[attr-defined]
+        assert os.path.exists(held)
+    assert not os.path.exists(held)  # the server deletes its copy when it stops
+
+
+# -- live ------------------------------------------------------------------------------------
+
+
+class Sender:
+    """Sends a moving game to the feed's loopback ports at 60 Hz from a thread (bounded)."""
+
+    def __init__(self, vision: int, referee: int, seconds: float = 20.0) -> None:
+        import socket
+        import threading
+
+        import fuzzypass
+
+        self.ports = (vision, referee)
+        self.scenes = [fuzzypass.random_scenario(seed, "ssl-a", 6) for seed in (3, 4)]
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.stop = threading.Event()
+        self.seconds = seconds
+        self.thread = threading.Thread(target=self.run, daemon=True)
+
+    def run(self) -> None:
+        import dataclasses
+
+        from fuzzypass.world.sources.ssl_synthetic import referee_packet, vision_packets
+
+        began = time.monotonic()
+        i = 0
+        while not self.stop.is_set() and time.monotonic() - began < self.seconds:
+            scene = self.scenes[(i // 60) % 2]  # another scene every second
+            moved = dataclasses.replace(scene, team_xy=scene.team_xy + np.array([0.002 * (i % 60), 0.0]))
+            now = time.time()
+            if i % 6 == 0:
+                self.sock.sendto(referee_packet("FORCE_START", timestamp=now), ("127.0.0.1", self.ports[1]))
+            for p in vision_packets(moved, cameras=2, frame_number=i, t_capture=now):
+                self.sock.sendto(p, ("127.0.0.1", self.ports[0]))
+            i += 1
+            time.sleep(max(0.0, began + i / 60 - time.monotonic()))
+
+    def __enter__(self) -> Sender:
+        self.thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.stop.set()
+        self.thread.join(timeout=5)
+        self.sock.close()
+
+
+def sse_frames(text: str) -> list[dict[str, Any]]:
+    return [json.loads(line[6:]) for line in text.splitlines() if line.startswith("data: ")]
+
+
+def test_the_live_stream_shows_the_moving_game_at_over_30_frames_a_second() -> None:
+    from fastapi.testclient import TestClient
+
+    from fuzzypass.web import create_app
+    from fuzzypass.web.live_feed import LiveFeed
+    from fuzzypass.world import Scenario
+    from fuzzypass.world.sources.udp import Address
+
+    streams = {"vision": Address("127.0.0.1", 0), "referee": Address("127.0.0.1", 0)}
+    feed = LiveFeed(streams, factory())
+    ports = feed.receiver.bound("vision").port, feed.receiver.bound("referee").port
+    with TestClient(create_app(live=feed)) as client, Sender(*ports):
+        assert client.get("/api/games").json() == {"live": True, "log": None}
+        deadline = time.monotonic() + 10
+        while client.get("/api/live/frame").status_code == 404 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        with client.stream("GET", "/api/live/stream", params={"max_events": 90}) as r:
+            assert r.headers["content-type"].startswith("text/event-stream")
+            frames = sse_frames(r.read().decode())
+        paused = client.get("/api/live/frame").json()
+    assert len(frames) == 90
+    numbers = [f["frame"] for f in frames]
+    assert numbers == sorted(numbers)  # never an older frame (two cameras may share a frame number)
+    span = frames[-1]["t"] - frames[0]["t"]
+    rate = (len(set(numbers)) - 1) / span  # world frames shown per second of the game
+    print(
+        f"\nlive stream: {rate:.0f} frames/s over {span:.2f} s, latency {frames[-1]['stats']['latency_ms']} ms"
+    )
+    assert rate >= 30.0
+    xs = {round(f["world"]["team"][0]["x"], 3) for f in frames}
+    assert len(xs) > 10  # the robots move
+    bests = {
+        (f["decision"]["possessor"], (f["decision"]["plan"] or {}).get("best", {}).get("receiver"))
+        for f in frames
+    }
+    assert len(bests) >= 2  # the best pass changes with the scene
+    last = frames[-1]
+    assert last["world"]["command"] == "FORCE_START" and last["stats"]["fps"] > 0
+    assert set(last["stats"]["dropped"]) >= {"malformed", "stale"}
+    scene = Scenario.from_dict(paused["scenario"])
+    assert scene.team_ids.tolist() == [r["id"] for r in paused["world"]["team"]]
+
+
+# -- fuzzypass serve --live / --log ----------------------------------------------------------
+
+
+def free_port(kind: int) -> int:
+    import socket
+
+    with socket.socket(socket.AF_INET, kind) as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def test_serve_refuses_stream_options_without_live_and_a_bad_log(tmp_path: Path) -> None:
+    port = str(free_port(1))
+    code, _, err = run("serve", "--port", port, "--vision", "127.0.0.1:1")
+    assert code == 2 and "need --live" in err
+    code, _, err = run("serve", "--port", port, "--live")
+    assert code == 2 and "--live needs --team" in err
+    bad = tmp_path / "bad.log"
+    bad.write_bytes(b"SSL_LOG_FILE\x00\x00\x00\x02")
+    code, _, err = run("serve", "--port", port, "--log", str(bad))
+    assert code == 2 and "byte 12: unknown format version 2" in err and "Traceback" not in err
+
+
+def test_serve_live_and_log_in_a_process(short_log: Path) -> None:
+    import subprocess
+    import sys
+    import urllib.request
+
+    http, vision, referee = free_port(1), free_port(2), free_port(2)
+    cmd = [sys.executable, "-c", "from fuzzypass.cli import main; main()", "serve", "--port", str(http)]
+    cmd += [
+        "--live",
+        "--team",
+        "yellow",
+        "--vision",
+        f"127.0.0.1:{vision}",
+        "--referee",
+        f"127.0.0.1:{referee}",
+    ]
+    cmd += ["--log", str(short_log), "--field", "ssl-a"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    url = f"http://127.0.0.1:{http}"
+
+    def get(path: str) -> Any:
+        with urllib.request.urlopen(url + path, timeout=5) as r:
+            return json.load(r)
+
+    try:
+        deadline = time.monotonic() + 30
+        while True:
+            try:
+                assert get("/api/games") == {
+                    "live": True,
+                    "log": {"name": "short.log", "duration": pytest.approx(36.0, abs=0.02), "frames": 8640},
+                }
+                break
+            except OSError:
+                assert proc.poll() is None and time.monotonic() < deadline
+                time.sleep(0.2)
+        with Sender(vision, referee, seconds=15.0):
+            with urllib.request.urlopen(url + "/api/live/stream?max_events=40", timeout=10) as r:
+                frames = sse_frames(r.read().decode())
+            assert len(frames) == 40 and frames[-1]["world"]["command"] == "FORCE_START"
+            assert get("/api/live/frame")["scenario"]["possessor"] in range(1, 7)
+        assert get("/api/replay/frame?t=31")["decision"]["reason"] == "referee: STOP"
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()

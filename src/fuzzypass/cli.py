@@ -761,19 +761,95 @@ def _cmd_serve(args: argparse.Namespace, io: Streams) -> int:
             "it can use the page and its API (the default, 127.0.0.1, is this machine only)\n"
         )
         io.err.flush()
+    live, log, factory = _serve_games(args, io, model, system)
     host = f"[{args.host}]" if ":" in args.host else args.host
     io.out.write(f"fuzzypass simulator: http://{host}:{args.port}/  (Ctrl-C to stop)\n")
     io.out.flush()
-    serve(
-        args.host,
-        args.port,
-        model=model,
-        system=system,
-        source=args.fis,
-        limits=limits,
-        allowed_hosts=args.allow_host,
-    )
+    try:
+        serve(
+            args.host,
+            args.port,
+            model=model,
+            system=system,
+            source=args.fis,
+            limits=limits,
+            allowed_hosts=args.allow_host,
+            live=live,
+            log=log,
+            replay_decider=factory,
+        )
+    finally:
+        if live is not None:
+            live.close()
+        if log is not None:
+            log.close()
     return 0
+
+
+def _serve_games(
+    args: argparse.Namespace, io: Streams, model: PassModel, system: FuzzySystem | None
+) -> tuple[Any, Any, Any]:
+    """``serve --live`` and ``--log``: the live feed (sockets open), the indexed log, the replay decider."""
+    stream_options = ("vision", "tracker", "interface")
+    if not args.live and any(getattr(args, o) is not None for o in stream_options):
+        raise UsageError("--vision, --tracker and --interface need --live")
+    if not (args.live or args.log):
+        return None, None, None
+    from fuzzypass.cli_live import DEFAULT_VISION, _address, _ssl
+
+    _ssl()
+    from fuzzypass.decisions import Decider
+    from fuzzypass.world.live import WorldModel
+
+    if args.live and args.team is None:
+        raise UsageError("--live needs --team yellow|blue (our colour)")
+    team: Any = args.team or "yellow"
+    plan_system = system if system is not None else _pass_system(None, model, io)
+    physics = _with_params(PHYSICS[args.physics], _physics_params(args.physics_param))
+
+    def decider() -> Decider:
+        world = WorldModel(team=team, side=args.side, preset=args.field)
+        return Decider(world, plan_system, dynamic=not args.static, physics=physics, model=model)
+
+    try:
+        decider()
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    log = None
+    if args.log:
+        from fuzzypass.games import GameLog
+        from fuzzypass.world.sources.ssl_log import LogFormatError
+
+        try:
+            log = GameLog.open(args.log, tracker=args.tracker is not None and not args.live)
+        except LogFormatError as exc:
+            raise UsageError(f"{args.log}: {exc}") from None
+        except OSError as exc:
+            raise UsageError(f"{args.log}: cannot read ({exc.strerror or exc})") from None
+        io.err.write(f"fuzzypass: replaying {log.name} ({log.duration:.1f} s, {log.frames} frames)\n")
+    live = None
+    if args.live:
+        from fuzzypass.web.live_feed import LiveFeed
+
+        streams: dict[str, Any] = {}
+        if args.tracker is not None:
+            streams["tracker"] = _address("--tracker", args.tracker)
+            if args.vision is not None:
+                streams["vision"] = _address("--vision", args.vision)
+        else:
+            streams["vision"] = _address("--vision", args.vision or DEFAULT_VISION)
+        if not args.no_referee:
+            streams["referee"] = _address("--referee", args.referee)
+        try:
+            live = LiveFeed(streams, decider(), interface=args.interface)
+        except OSError as exc:
+            if log is not None:
+                log.close()
+            raise UsageError(str(exc.strerror or exc)) from None
+        listening = ", ".join(f"{name} {address}" for name, address in streams.items())
+        io.err.write(f"fuzzypass: live, {team}, listening to {listening}\n")
+    io.err.flush()
+    return live, log, decider
 
 
 def _physics_params(pairs: Sequence[str] | None) -> dict[str, float]:
@@ -846,6 +922,54 @@ def _add_physics_params(p: argparse.ArgumentParser) -> None:
         "ball.k_switch, robot.a_max, robot.v_max, v_receive, v_kick_max, delay_receiver, "
         "delay_opponent, ball_radius, robot_radius (SI units: m, s, m/s, m/s^2)",
     )
+
+
+def _add_serve_games(p: argparse.ArgumentParser) -> None:
+    """``serve``'s options of watched games: ``--live`` with the stream options of ``live``, ``--log``."""
+    from fuzzypass.cli_live import DEFAULT_REFEREE, DEFAULT_TRACKER, DEFAULT_VISION
+
+    g = p.add_argument_group("watched games (need the ssl extra)")
+    g.add_argument("--live", action="store_true", help="watch a running game on the page (the options below)")
+    g.add_argument("--log", metavar="FILE", default=None, help="a recorded log (.log or .log.gz) to replay")
+    g.add_argument(
+        "--vision", metavar="HOST:PORT", default=None, help=f"SSL-Vision (default {DEFAULT_VISION})"
+    )
+    g.add_argument(
+        "--tracker",
+        metavar="HOST:PORT",
+        nargs="?",
+        const=DEFAULT_TRACKER,
+        default=None,
+        help=f"use a tracker's frames instead of vision (default {DEFAULT_TRACKER})",
+    )
+    g.add_argument("--referee", metavar="HOST:PORT", default=DEFAULT_REFEREE, help="the game controller")
+    g.add_argument("--no-referee", action="store_true", help="do not listen to the referee")
+    g.add_argument(
+        "--interface", metavar="ADDRESS", default=None, help="local address of the joining interface"
+    )
+    g.add_argument(
+        "--team",
+        choices=("yellow", "blue"),
+        default=None,
+        help="our colour (needed by --live; --log: yellow)",
+    )
+    g.add_argument(
+        "--side",
+        choices=("auto", "positive", "negative"),
+        default="auto",
+        help="the half we defend (as `live`: auto follows the referee)",
+    )
+    g.add_argument(
+        "--field",
+        default=DEFAULT_PRESET,
+        choices=sorted(FIELD_PRESETS),
+        help=f"field preset until a geometry packet arrives (default {DEFAULT_PRESET})",
+    )
+    g.add_argument(
+        "--physics", choices=sorted(PHYSICS), default="paper", help="the pass physics of the games"
+    )
+    g.add_argument("--static", action="store_true", help="no dynamic analysis in the games' decisions")
+    _add_physics_params(g)  # type: ignore[arg-type]
 
 
 def _add_model(p: argparse.ArgumentParser) -> None:
@@ -1113,6 +1237,7 @@ def _build_parser() -> _Parser:
         help=f"memory for uploaded systems over all sessions, MiB (default {d.upload_memory >> 20})",
     )
     _add_model(p)
+    _add_serve_games(p)
     p.set_defaults(handler=_cmd_serve)
 
     return parser

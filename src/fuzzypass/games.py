@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import contextlib
 import gzip
+import json
 import math
 import os
 import tempfile
@@ -50,7 +51,7 @@ from fuzzypass.world.sources.ssl_log import (
     LogReader,
 )
 
-__all__ = ["WARMUP", "GameLog", "Sample", "frame_json", "moments", "possession"]
+__all__ = ["WARMUP", "GameLog", "Sample", "dumps", "frame_json", "moments", "possession"]
 
 #: Seconds of records fed before the frame a seek shows (cameras, ball and possession settle in it).
 WARMUP = 0.25
@@ -721,3 +722,24 @@ def frame_json(
     if scenario:
         out["scenario"] = None if frame.scene is None else frame.scene.to_dict()
     return out
+
+
+def dumps(value: Any) -> str:
+    """Strict JSON text of a frame or a line (numpy numbers as numbers; a numpy NaN is ``null``).
+
+    Example:
+        >>> dumps({"a": np.float32("nan"), "b": np.int64(3)})
+        '{"a": null, "b": 3}'
+    """
+    return json.dumps(value, allow_nan=False, default=_jsonable)
+
+
+def _jsonable(x: Any) -> Any:
+    if isinstance(x, np.integer):
+        return int(x)
+    if isinstance(x, np.floating):
+        v = float(x)
+        return v if math.isfinite(v) else None
+    if isinstance(x, np.ndarray):
+        return [_jsonable(v) if isinstance(v, np.generic) else v for v in x.tolist()]
+    raise TypeError(f"not JSON: {type(x).__name__}")

@@ -15,9 +15,10 @@ Example:
 
 from __future__ import annotations
 
+import os
 import secrets
 import threading
-from collections.abc import AsyncIterator, Iterable
+from collections.abc import AsyncIterator, Callable, Iterable
 from contextlib import asynccontextmanager
 from typing import Any
 
@@ -29,16 +30,16 @@ from swagger_ui_bundle import swagger_ui_path
 
 from fuzzypass.budget import BudgetError, Limits
 from fuzzypass.fuzzy import FuzzySystem, load_system
+from fuzzypass.games import GameLog
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.web.middleware import (
     COOKIE,
     MAX_BODY,
-    BodyLimit,
     HostAllowList,
     SecurityHeaders,
     SessionCookie,
 )
-from fuzzypass.web.routers import pages, planning, systems
+from fuzzypass.web.routers import games, pages, planning, systems
 from fuzzypass.web.scheduler import Scheduler
 from fuzzypass.web.sessions import MAX_SESSIONS, Sessions
 from fuzzypass.web.workers import WorkerError, WorkerPool
@@ -54,6 +55,10 @@ def create_app(
     allowed_hosts: Iterable[str] | None = None,
     *,
     limits: Limits | None = None,
+    live: Any = None,
+    log: str | os.PathLike[str] | Any = None,
+    replay_decider: Callable[[], Any] | None = None,
+    max_upload: int = games.MAX_UPLOAD,
 ) -> FastAPI:
     """Build the application (one per server; sessions live in it).
 
@@ -66,6 +71,12 @@ def create_app(
         limits: The work budget (:class:`~fuzzypass.budget.Limits`; its defaults when ``None``).
             Its worker processes start on the first expensive request and stop
             with the app's lifespan.
+        live: A :class:`~fuzzypass.web.live_feed.LiveFeed` to watch (started and stopped with the
+            app's lifespan), or ``None``.
+        log: A log to replay: a path (opened and indexed now) or a :class:`~fuzzypass.games.GameLog`.
+        replay_decider: Makes the decider a replayed log's world is rebuilt in (default: we play
+            yellow, the server's system and model).
+        max_upload: The largest log an upload may send, bytes.
 
     Raises:
         ModelError: The system does not fit the model.
@@ -76,12 +87,18 @@ def create_app(
     m.check(system)
     limits = Limits() if limits is None else limits
     workers = WorkerPool(limits.workers, limits.time_limit)
+    watched = games.Games(replay_decider or _yellow(m, system), live, max_upload=max_upload)
+    if log is not None:
+        watched.use(log if isinstance(log, GameLog) else GameLog.open(log))
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
         threading.Thread(target=workers.start, daemon=True).start()  # warm, off the event loop
+        if live is not None:
+            live.start()
         yield
         workers.close()
+        watched.close()
 
     app = FastAPI(
         title="fuzzypass simulator",
@@ -96,6 +113,7 @@ def create_app(
     app.state.workers = workers
     app.state.scheduler = Scheduler()  # in-process work: one per core, cheapest first
     app.state.sessions = Sessions((source or system.name, system), max_bytes=limits.upload_memory)
+    app.state.games = watched
 
     @app.exception_handler(RequestValidationError)
     async def bad_request(request: Request, exc: RequestValidationError) -> JSONResponse:
@@ -126,13 +144,27 @@ def create_app(
     app.include_router(pages.router)
     app.include_router(planning.router)
     app.include_router(systems.router)
+    app.include_router(games.router)
+    games.install(app)
     app.mount("/static", StaticFiles(directory=pages.static_dir()), name="static")
     app.mount("/docs-assets", StaticFiles(directory=str(swagger_ui_path)), name="docs-assets")
     app.add_middleware(SessionCookie, secret=secrets.token_bytes(32))
-    app.add_middleware(BodyLimit)
+    app.add_middleware(games.BodyLimits, upload_limit=max_upload)  # the middleware's cap; uploads: theirs
     app.add_middleware(HostAllowList, extra=tuple(allowed_hosts or ()))
     app.add_middleware(SecurityHeaders)  # outermost of ours: every answer has the headers
     return app
+
+
+def _yellow(model: PassModel, system: FuzzySystem) -> Callable[[], Any]:
+    """The default replay decider: we play yellow, with the server's system and model."""
+
+    def make() -> Any:
+        from fuzzypass.decisions import Decider
+        from fuzzypass.world.live import WorldModel
+
+        return Decider(WorldModel(team="yellow"), system, model=model)
+
+    return make
 
 
 def _plain(errors: Any) -> Any:
@@ -153,6 +185,10 @@ def serve(
     source: str | None = None,
     limits: Limits | None = None,
     allowed_hosts: Iterable[str] | None = None,
+    *,
+    live: Any = None,
+    log: Any = None,
+    replay_decider: Callable[[], Any] | None = None,
 ) -> None:  # pragma: no cover - runs forever
     """Run the server (blocking); the arguments are :func:`create_app`'s.
 
@@ -163,7 +199,16 @@ def serve(
     """
     import uvicorn
 
-    app = create_app(model, system, source, [host, *(allowed_hosts or ())], limits=limits)
+    app = create_app(
+        model,
+        system,
+        source,
+        [host, *(allowed_hosts or ())],
+        limits=limits,
+        live=live,
+        log=log,
+        replay_decider=replay_decider,
+    )
     config = uvicorn.Config(app, host=host, port=port, log_level="warning")
     config.timeout_graceful_shutdown = 0.5  # type: ignore[assignment]  # (typed int; a float works)
     uvicorn.Server(config).run()
