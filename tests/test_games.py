@@ -53,6 +53,12 @@ def short_game(short_log: Path) -> Any:
         yield game
 
 
+@pytest.fixture(scope="module")
+def short_strip(short_game: Any) -> list[Any]:
+    """The short game's strip at 4 samples a second (one pass: a few seconds)."""
+    return list(short_game.strip(factory, 4.0))
+
+
 def test_the_index_counts_frames_and_reads_the_referee_timeline(short_log: Path, short_game: Any) -> None:
     g = short_game
     assert g.frames == 36 * 60 * 4  # every camera packet; the geometry-only packets are not frames
@@ -155,8 +161,8 @@ def test_seek_on_a_ten_minute_game_takes_under_200_ms(tmp_path: Path) -> None:
     assert times[-1] < 200.0
 
 
-def test_the_strip_and_its_moments_agree_with_seeking(short_game: Any) -> None:
-    samples = short_game.strip(factory, 4.0)
+def test_the_strip_and_its_moments_agree_with_seeking(short_game: Any, short_strip: list[Any]) -> None:
+    samples = short_strip
     assert len(samples) == int(short_game.duration * 4) + 1
     assert [s.t for s in samples[:3]] == [0.0, 0.25, 0.5]
     graded = [s for s in samples if s.grade is not None]
@@ -174,11 +180,11 @@ def test_the_strip_and_its_moments_agree_with_seeking(short_game: Any) -> None:
         assert line["plan"]["best"]["receiver"] == m["receiver"] and line["possessor"] == m["possessor"]
 
 
-def test_replay_moments_prints_the_moments_as_json_lines(short_log: Path, short_game: Any) -> None:
+def test_replay_moments_prints_the_moments_as_json_lines(short_log: Path, short_strip: list[Any]) -> None:
     code, out, err = run("replay", str(short_log), "--team", "yellow", "--field", "ssl-a", "--moments", "3")
     assert code == 0, err
     got = [json.loads(line) for line in out.splitlines()]
-    want = moments(short_game.strip(factory, 4.0), 3)
+    want = moments(short_strip, 3)
     assert got == json.loads(json.dumps(want))
     assert [set(m) for m in got] == [{"t", "possessor", "receiver", "grade", "pass_point"}] * 3
     code, out, err = run("replay", str(short_log), "--team", "yellow", "--moments", "0")
@@ -220,7 +226,7 @@ def test_without_a_game_the_routes_say_what_to_do() -> None:
 
 
 def test_the_replay_routes_serve_the_timeline_frames_strip_and_moments(
-    short_log: Path, short_game: Any
+    short_log: Path, short_game: Any, short_strip: list[Any]
 ) -> None:
     from fastapi.testclient import TestClient
 
@@ -235,7 +241,7 @@ def test_the_replay_routes_serve_the_timeline_frames_strip_and_moments(
         }
         strip = wait_strip(client)
         assert strip["done"] == 1.0
-        assert strip["samples"] == [s.to_dict() for s in short_game.strip(factory, 4.0)]
+        assert strip["samples"] == [s.to_dict() for s in short_strip]
         info = client.get("/api/replay/info").json()
         assert info["commands"] == short_game.commands and info["stages"] == short_game.stages
         assert (
@@ -271,7 +277,7 @@ def test_the_replay_routes_serve_the_timeline_frames_strip_and_moments(
         )
 
         best = client.get("/api/replay/moments", params={"n": 3}).json()
-        assert best == json.loads(json.dumps(moments(short_game.strip(factory, 4.0), 3)))
+        assert best == json.loads(json.dumps(moments(short_strip, 3)))
         r = client.get("/api/replay/moments", params={"n": 3, "format": "jsonl"})
         assert r.headers["content-disposition"] == 'attachment; filename="short-moments.jsonl"'
         assert [json.loads(x) for x in r.text.splitlines()] == best
