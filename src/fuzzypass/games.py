@@ -343,7 +343,8 @@ class GameLog:
 
     def _read(self, first: int, last: int) -> bytes:
         """The bytes from record ``first``'s payload to record ``last``'s end (one read)."""
-        assert self._fd is not None, "the log is closed"
+        if self._fd is None:
+            raise ValueError(f"{self.name}: the log was closed (another one was opened)")
         start = int(self._offset[first])
         end = int(self._offset[last] + self._size[last])
         return os.pread(self._fd, end - start, start)
@@ -360,6 +361,19 @@ class GameLog:
 
         Raises:
             ValueError: ``t`` is not finite, or the log has no frame.
+
+        Example:
+            >>> import os, tempfile
+            >>> from fuzzypass.decisions import Decider
+            >>> from fuzzypass.world.live import WorldModel
+            >>> from fuzzypass.world.sources.ssl_game import write_game_log
+            >>> with tempfile.TemporaryDirectory() as d:
+            ...     _ = write_game_log(os.path.join(d, "g.log"), 3.0, players=4, cameras=2, hz=30)
+            ...     with GameLog.open(os.path.join(d, "g.log")) as game:
+            ...         line, world = game.state_at(2.0, lambda: Decider(WorldModel(team="yellow")))
+            ...         nxt = game.step(line["t"], 1)
+            >>> line["frame"], world.possessor == line["possessor"] is not None, round(nxt - line["t"], 4)
+            (59, True, 0.0333)
         """
         began = time.perf_counter()
         if self._frames.size == 0:
