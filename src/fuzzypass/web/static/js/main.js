@@ -14,6 +14,8 @@ import { el } from "./dom.js";
 import { timingText } from "./format.js";
 import { lookUpElements } from "./elements.js";
 import { createField } from "./field.js";
+import { framePlan, frameScene, noDecisionReason, sameField, sameRobots } from "./games.js";
+import { createGames } from "./games-view.js";
 import { attachFieldInput } from "./field-input.js";
 import { renderKey } from "./key.js";
 import { gradeRamp, loadModel } from "./model.js";
@@ -42,6 +44,10 @@ let state = null; // state.js
 let ramp = null; // the grade's colour ramp for the current system
 let field = null; // field.js view
 let positions = null; // the Position Setting (controls.js)
+let games = null; // games-view.js: the live and replay views
+let watching = false; // a game's frame is on the field (not the editable scene)
+let watchedScene = null; // the scene of the game's frame drawn last
+let gameTableAt = 0; // when the plan panels last showed a game's frame (ms)
 
 const schedulePlan = coalesced(runPlan, { onError: reportError });
 // the Rule Viewer is a big table: it waits for the end of a drag, and follows at most every 150 ms
@@ -96,6 +102,7 @@ const isPlanCurrent = () => !!state && S.planCurrent(state);
 
 /** Redraw, re-plan and save after a state transition of the scene. */
 function afterChange(change, source) {
+  if (watching) games.interrupt(); // an edit while a game is shown: the game stops, the edit stands
   if (source === "drag" && !change.structureChanged) {
     afterDragMove();
     return;
@@ -251,6 +258,7 @@ function setScene(scene, source, destination = null) {
   controls.chooseIfPresent(els.players, String(Math.max(state.scene.team.length, state.scene.opponents.length)));
   if (source === "upload") els.randomSeedUsed.textContent = "uploaded scene";
   else if (source === "restore") els.randomSeedUsed.textContent = "saved scene";
+  else if (source === "game") els.randomSeedUsed.textContent = "a game's frame";
   afterChange(change, source);
   syncUndo();
 }
@@ -285,11 +293,84 @@ function updateRamp() {
   renderPlanHead(els.passTable.tHead, model, ramp);
   if (state.scene) renderKeyPanel();
   controls.renderLegend(els.legend, ramp, model.grade.label || "grade");
+  if (games) games.redraw();
+}
+
+// ------------------------------------------------------------------ games (live and replay)
+
+/**
+ * A game's frame goes on the field (or the editable scene comes back): while watching, the
+ * scene's own drawing and plan panels stand aside.
+ */
+function setWatching(on) {
+  if (watching === on) return;
+  watching = on;
+  watchedScene = null;
+  gameTableAt = 0;
+  document.body.classList.toggle("watching", on);
+  if (on) {
+    field.renderHeatmap(null, ramp, 0);
+    field.renderTrails(null);
+    for (const note of Object.values(els.stale)) note.textContent = "";
+    els.field.heatmap.classList.remove("stale");
+    return;
+  }
+  if (!state.scene) return;
+  rebuildStructure();
+  renderScene();
+  renderPlan();
+  syncControls("game");
+  drawHeatmap();
+  renderStale();
+}
+
+/** Draw a game's frame: its robots, ball, possessor, every option with its grade and the best pass. */
+function showFrame(frame) {
+  const scene = frameScene(frame);
+  const plan = framePlan(frame);
+  if (!watchedScene || !sameField(watchedScene.field, scene.field)) {
+    field.drawPitch(scene.field);
+    watchedScene = null;
+  }
+  if (!watchedScene || !sameRobots(watchedScene, scene)) field.rebuildRobots(scene);
+  watchedScene = scene;
+  const robotOf = (id) => scene.team.find((p) => p.id === id);
+  const possessor = scene.possessor === null ? undefined : robotOf(scene.possessor);
+  field.renderRobots(scene, { anim: null, destination: null, selected: null });
+  const ball = frame.world.ball;
+  const hasBall = Array.isArray(ball) && Number.isFinite(ball[0]) && Number.isFinite(ball[1]);
+  field.renderBall({ anim: hasBall ? { ball } : null, possessor, toward: plan ? plan.best.pass_point : null });
+  field.renderOverlays({
+    plan,
+    stale: false,
+    possessor,
+    destination: null,
+    robotOf,
+    linesOn: els.overlayLines.checked,
+    disksOn: els.overlayDisks.checked,
+    ramp,
+  });
+  // the plan panels follow at most five times a second (a table at 60 Hz is only flicker)
+  const now = performance.now();
+  if (now - gameTableAt < 200) return;
+  gameTableAt = now;
+  const error = plan ? null : `no decision: ${noDecisionReason(frame)}`;
+  renderBestPass(els.best, { plan, current: true, error, version: frame.frame, from: plan ? robotOf(plan.best.receiver) : null });
+  renderPlanRows(els.passTable, { plan, current: true, destination: null, model, ramp });
+}
+
+/** A game's frame becomes the editable scene (false when it has none: no "scenario"). */
+function editFrame(frame) {
+  if (!frame.scenario || typeof frame.scenario !== "object") return false;
+  setWatching(false);
+  setScene(clone(frame.scenario), "game");
+  return true;
 }
 
 // ------------------------------------------------------------------ rendering (timed)
 
 const renderScene = timed(stats, "renderScene", () => {
+  if (watching) return;
   field.renderRobots(state.scene, { anim: state.anim, destination: state.destination, selected: state.selected });
   const opt = isPlanCurrent() ? S.optionOf(state, state.destination) : null;
   field.renderBall({ anim: state.anim, possessor: S.possessorRobot(state), toward: opt ? opt.pass_point : null });
@@ -320,6 +401,7 @@ function planShownStale() {
 }
 
 const renderOverlays = timed(stats, "renderOverlays", () => {
+  if (watching) return;
   field.renderTrails(state.trails);
   field.renderOverlays({
     plan: state.anim ? null : state.plan,
@@ -334,6 +416,7 @@ const renderOverlays = timed(stats, "renderOverlays", () => {
 });
 
 const renderPlan = timed(stats, "renderPlan", () => {
+  if (watching) return;
   const plan = state.plan;
   const current = !planShownStale();
   const from = plan && plan.best ? S.robot(state, "team", plan.best.receiver) : null;
@@ -355,11 +438,13 @@ const renderRules = timed(stats, "renderRuleViewer", () => {
 });
 
 const syncControls = timed(stats, "syncControls", (source) => {
+  if (watching) return;
   controls.syncChoosers(els.choosers, state, source);
   positions.sync(state);
 });
 
 const drawHeatmap = timed(stats, "drawHeatmap", () => {
+  if (watching) return;
   field.renderHeatmap(els.overlayHeatmap.checked ? state.gradeMap : null, ramp, state.version);
 });
 
@@ -369,7 +454,7 @@ function renderSystem() {
 
 /** The words "out of date" on every result of an older scene (plan, Rule Viewer, heatmap). */
 function renderStale() {
-  if (!state || !state.scene) return;
+  if (!state || !state.scene || watching) return;
   const note = state.offline
     ? "out of date — the server is not answering"
     : els.live.checked
@@ -694,7 +779,7 @@ function animate(res) {
 
 function setupFieldInput() {
   attachFieldInput(els.field.svg, field, {
-    busy: () => state.animating,
+    busy: () => state.animating || watching,
     position: (side, id) => {
       const p = S.robot(state, side, id);
       return [p.x, p.y];
@@ -932,6 +1017,8 @@ async function start() {
   if (scene) setScene(scene, "restore", saved.destination);
   else await randomPositioning();
   if (notices.length) setStatus(notices.join(" "), "error");
+  games = createGames(els.games, { api, ramp: () => ramp, show: showFrame, edit: editFrame, watching: setWatching });
+  await games.start();
   document.body.dataset.ready = "1";
 }
 
@@ -944,6 +1031,7 @@ window.fuzzypassPage = {
   destination: () => (state ? state.destination : null),
   version: () => (state ? state.version : 0),
   stats,
+  games: () => (games ? games.view() : null),
   idle: async () => {
     await schedulePlan.idle();
     await schedulePass.idle();
