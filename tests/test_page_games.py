@@ -541,6 +541,11 @@ def open_log(page: Page, tmp_path: Path) -> Any:
     return pg
 
 
+SHOWN_T = (
+    "window.fuzzypassPage.games().frame.t"  # the time of the frame shown (loaded), not the one asked for
+)
+
+
 def frame_from_server(server: Server, t: float, step: int = 0) -> dict[str, Any]:
     q = urllib.parse.urlencode({"t": f"{t:.4f}", **({"step": step} if step else {})})
     return server.get(f"/api/replay/frame?{q}")
@@ -561,18 +566,18 @@ def test_replay_open_seek_step_play_and_click_a_moment(page: Page, server: Serve
     # jump to a time: the frame there becomes the scene
     pg.fill("#replay-jump", "0:05.5")
     pg.click("#replay-go")
-    wait_for(pg, "Math.abs(window.fuzzypassPage.games().t - 5.5) < 1e-6 && !!window.fuzzypassPage.scene()")
+    wait_for(pg, "Math.abs(window.fuzzypassPage.games().frame.t - 5.5) < 1e-6")
     page.idle()
     assert same_robots(page.scene(), frame_from_server(server, 5.5)["scenario"])
     assert pg.inner_text("#replay-clock") == "0:05.5 / 0:20.0"
     # step forward and back: the next and previous frames
     pg.click("#replay-forward")
     nxt = frame_from_server(server, 5.5, 1)
-    wait_for(pg, "t => Math.abs(window.fuzzypassPage.games().t - t) < 1e-9", arg=nxt["t"])
+    wait_for(pg, "t => Math.abs(window.fuzzypassPage.games().frame.t - t) < 1e-9", arg=nxt["t"])
     page.idle()
     assert nxt["t"] > 5.5 and same_robots(page.scene(), nxt["scenario"])
     pg.click("#replay-back")
-    wait_for(pg, "Math.abs(window.fuzzypassPage.games().t - 5.5) < 1e-9")
+    wait_for(pg, "Math.abs(window.fuzzypassPage.games().frame.t - 5.5) < 1e-9")
     # a wrong time is said beside its box, and nothing moves
     pg.fill("#replay-jump", "1:99")
     pg.click("#replay-go")
@@ -581,12 +586,12 @@ def test_replay_open_seek_step_play_and_click_a_moment(page: Page, server: Serve
     # a click on the grade strip goes to that time
     box = pg.locator("#replay-strip").bounding_box()
     pg.mouse.click(box["x"] + box["width"] * 0.75, box["y"] + box["height"] / 2)
-    wait_for(pg, "Math.abs(window.fuzzypassPage.games().t - 15) < 0.2")
+    wait_for(pg, "Math.abs(window.fuzzypassPage.games().frame.t - 15) < 0.2")
     # play at 4x: the replay's time runs four times the wall clock
     pg.select_option("#replay-speed", "4")
     pg.fill("#replay-jump", "2")
     pg.click("#replay-go")
-    wait_for(pg, "Math.abs(window.fuzzypassPage.games().t - 2) < 1e-6")
+    wait_for(pg, "Math.abs(window.fuzzypassPage.games().frame.t - 2) < 1e-6")
     pg.click("#replay-play")
     wait_for(pg, "window.fuzzypassPage.games().playing && window.fuzzypassPage.games().drawn > 0")
     g0, w0 = page.games()["t"], time.perf_counter()
@@ -604,7 +609,7 @@ def test_replay_open_seek_step_play_and_click_a_moment(page: Page, server: Serve
     # a moment: a click goes there
     m = expected_moments[1]
     pg.click("#moments-list li:nth-child(2) button")
-    wait_for(pg, "t => Math.abs(window.fuzzypassPage.games().t - t) < 1e-6", arg=m["t"])
+    wait_for(pg, "t => Math.abs(window.fuzzypassPage.games().frame.t - t) < 1e-6", arg=m["t"])
     page.wait_plan_current()
     assert same_robots(page.scene(), frame_from_server(server, m["t"])["scenario"])
     assert pg.inner_text("#best-player") == f"me {m['receiver']}"
@@ -622,7 +627,7 @@ def test_replay_seek_time_is_measured(page: Page, tmp_path: Path) -> None:
     for t in (3.0, 17.25, 9.5, 1.5, 19.0):
         pg.fill("#replay-jump", str(t))
         pg.click("#replay-go")
-        wait_for(pg, "t => Math.abs(window.fuzzypassPage.games().t - t) < 1e-6", arg=t)
+        wait_for(pg, "t => Math.abs(window.fuzzypassPage.games().frame.t - t) < 1e-6", arg=t)
         times.append(float(pg.evaluate("Number(document.getElementById('games-view').dataset.seekMs)")))
     print(
         f"\nreplay seek, request to frame answered (browser clock; FAKE server): median {sorted(times)[2]:.1f} ms, max {max(times):.1f} ms"
@@ -654,7 +659,8 @@ def test_the_served_log_opens_and_stop_watching_brings_the_scene_back(page: Page
     wait_for(
         pg, "window.fuzzypassPage.games().mode === 'replay' && window.fuzzypassPage.games().frame !== null"
     )
-    assert pg.inner_text("#games-mode") == "Replay: served.log"
+    # the log open on the server (one per server: the served one, or the last uploaded)
+    assert pg.inner_text("#games-mode") == f"Replay: {page.server.get('/api/replay/info')['name']}"
     pg.click("#games-close")
     wait_for(pg, "window.fuzzypassPage.games().mode === null")
     assert pg.is_hidden("#games-view")
@@ -693,5 +699,42 @@ def test_replay_on_a_phone_has_no_horizontal_scroll_and_keyboard_reaches_the_con
     # Enter in the time box jumps
     pg.fill("#replay-jump", "12")
     pg.press("#replay-jump", "Enter")
-    wait_for(pg, "Math.abs(window.fuzzypassPage.games().t - 12) < 1e-6")
+    wait_for(pg, "Math.abs(window.fuzzypassPage.games().frame.t - 12) < 1e-6")
     assert page.errors == []
+
+
+def save_screenshot(path: Path) -> None:
+    """Replay mode at 1280x900: the timeline, the grade strip and the moments list, at the best moment.
+
+    TEST-ONLY FAKE as the server until the real games routes are in (then: the real app with a written log).
+    """
+    s = Server(games_app(FakeGames()))
+    s.start()
+    try:
+        with sync_api.sync_playwright() as p:
+            b = p.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
+            page = Page(b, s)
+            page.page.set_viewport_size({"width": 1280, "height": 900})
+            pg = page.page
+            pg.goto(f"{s.url}/")
+            pg.wait_for_selector("body[data-ready='1']")
+            pg.click("#games-served")
+            wait_for(pg, "window.fuzzypassPage.games().moments > 0")
+            pg.click("#moments-list li:first-child button")
+            wait_for(pg, "!!window.fuzzypassPage.scene() && window.fuzzypassPage.planCurrent()")
+            page.idle()
+            path.parent.mkdir(parents=True, exist_ok=True)
+            pg.screenshot(path=str(path))
+            b.close()
+            assert page.errors == [], page.errors
+    finally:
+        s.stop()
+
+
+if __name__ == "__main__":
+    import sys
+
+    if len(sys.argv) == 3 and sys.argv[1] == "--screenshot":
+        save_screenshot(Path(sys.argv[2]))
+    else:
+        sys.exit("usage: python tests/test_page_games.py --screenshot docs/replay.png")

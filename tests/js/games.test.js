@@ -13,6 +13,7 @@ import {
   noDecisionReason,
   parseClock,
   playbackTime,
+  possessionOfStrip,
   sameField,
   sameRobots,
   segments,
@@ -195,4 +196,19 @@ test("a moment in words, and stable colours per name", () => {
   assert.equal(colourOf("STOP"), colourOf("STOP"));
   assert.ok(/^#[0-9a-f]{6}$/.test(colourOf("FORCE_START")));
   assert.equal(colourOf(null), "#9aa6b2");
+});
+
+test("possession spans from the strip join consecutive samples with a possessor", () => {
+  const ss = [
+    { t: 0, possessor: null },
+    { t: 0.25, possessor: 2 },
+    { t: 0.5, possessor: 3 },
+    { t: 0.75, possessor: null },
+    { t: 1, possessor: 2 },
+  ];
+  assert.deepEqual(possessionOfStrip(ss, 1.1), [
+    { t0: 0.25, t1: 0.75, ours: true },
+    { t0: 1, t1: 1.1, ours: true },
+  ]);
+  assert.deepEqual(possessionOfStrip(null, 5), []);
 });

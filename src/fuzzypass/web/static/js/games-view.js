@@ -99,6 +99,7 @@ export function createGames(els, hooks) {
 
   function stopLive() {
     liveRunning = false;
+    els.pause.textContent = "Resume";
     if (source) source.close();
     source = null;
   }
@@ -357,6 +358,7 @@ export function createGames(els, hooks) {
     }
     if (!keep()) return;
     drawStrip();
+    drawTimeline();
     const done = Number(strip.done) || 0;
     if (done < 1) {
       els.stripStatus.textContent = `grade strip: ${Math.floor(done * 100)}% computed…`;
@@ -425,7 +427,9 @@ export function createGames(els, hooks) {
     }
     ctx.fillStyle = "#e6eaee";
     ctx.fillRect(0, band, w, band);
-    for (const p of info.possession || []) {
+    // where we had the ball: the log's own spans, else the strip's samples with a possessor of ours
+    const spans = Array.isArray(info.possession) && info.possession.length ? info.possession : G.possessionOfStrip(strip ? strip.samples : [], d);
+    for (const p of spans) {
       ctx.fillStyle = p.ours ? "#0b6e4f" : "#c62828";
       ctx.fillRect(G.xOfTime(p.t0, w, d), band, Math.max(1, G.xOfTime(p.t1, w, d) - G.xOfTime(p.t0, w, d)), band);
     }

@@ -275,3 +275,23 @@ export function stripBars(samples, range, duration) {
   }
   return out;
 }
+
+/**
+ * Where we had the ball, from the grade strip's samples: spans of consecutive samples with a
+ * possessor (a sample lasts until the next one; the last one a quarter second).
+ * @param {{t: number, possessor: number|null}[]} samples sorted by time
+ * @param {number} duration
+ * @returns {{t0: number, t1: number, ours: boolean}[]}
+ */
+export function possessionOfStrip(samples, duration) {
+  const out = [];
+  const ss = Array.isArray(samples) ? samples.filter((s) => s && Number.isFinite(s.t)) : [];
+  for (let i = 0; i < ss.length; i++) {
+    if (!Number.isInteger(ss[i].possessor)) continue;
+    const t1 = i + 1 < ss.length ? ss[i + 1].t : Math.min(duration, ss[i].t + 0.25);
+    const last = out[out.length - 1];
+    if (last && Math.abs(last.t1 - ss[i].t) < 1e-9) last.t1 = t1;
+    else out.push({ t0: ss[i].t, t1, ours: true });
+  }
+  return out;
+}
