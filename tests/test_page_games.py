@@ -16,6 +16,7 @@ sender and a written log, and delete ``FakeGames``.
 from __future__ import annotations
 
 import asyncio
+import importlib.util
 import json
 import socket
 import threading
@@ -297,9 +298,11 @@ def games_app(fake: FakeGames | None) -> FastAPI:
     """The app under test: the real app, plus the fake games routes (None: the real app alone)."""
     app = create_app()
     if fake is not None:
+        # the fake's routes go first: they answer before the page's static files and before the
+        # server's own games routes, if this tree has them
+        n = len(app.router.routes)
         app.include_router(fake.router())
-        # the routes must come before the static mount and the page's own catch-alls
-        app.router.routes.sort(key=lambda r: 0 if getattr(r, "path", "").startswith("/api/") else 1)
+        app.router.routes[:] = app.router.routes[n:] + app.router.routes[:n]
     return app
 
 
@@ -738,3 +741,201 @@ if __name__ == "__main__":
         save_screenshot(Path(sys.argv[2]))
     else:
         sys.exit("usage: python tests/test_page_games.py --screenshot docs/replay.png")
+
+
+# ---------------------------------------------------------------- the real server (once its games routes are in)
+
+REAL = importlib.util.find_spec("fuzzypass.games") is not None
+real_only = pytest.mark.skipif(
+    not REAL, reason="the server's games routes (fuzzypass.games) are not in this tree"
+)
+
+
+class LoopbackSender:
+    """A moving 6 v 6 game sent to loopback at 60 Hz from a thread: two scenes in turn, a second each."""
+
+    def __init__(self, vision: int, referee: int, seconds: float = 60.0) -> None:
+        import dataclasses
+
+        from fuzzypass import random_scenario
+        from fuzzypass.world.sources.ssl_synthetic import referee_packet, vision_packets
+
+        self.replace, self.vision_packets, self.referee_packet = (
+            dataclasses.replace,
+            vision_packets,
+            referee_packet,
+        )
+        self.ports = (vision, referee)
+        self.scenes = [random_scenario(seed, "ssl-a", 6) for seed in (3, 4)]
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.stop = threading.Event()
+        self.seconds = seconds
+        self.thread = threading.Thread(target=self.run, daemon=True)
+
+    def run(self) -> None:
+        began = time.monotonic()
+        i = 0
+        while not self.stop.is_set() and time.monotonic() - began < self.seconds:
+            scene = self.scenes[(i // 60) % 2]
+            moved = self.replace(scene, team_xy=scene.team_xy + np.array([0.003 * (i % 60), 0.0]))
+            now = time.time()
+            if i % 6 == 0:
+                self.sock.sendto(
+                    self.referee_packet("FORCE_START", timestamp=now), ("127.0.0.1", self.ports[1])
+                )
+            for p in self.vision_packets(moved, cameras=2, frame_number=i, t_capture=now):
+                self.sock.sendto(p, ("127.0.0.1", self.ports[0]))
+            i += 1
+            time.sleep(max(0.0, began + i / 60 - time.monotonic()))
+
+    def __enter__(self) -> LoopbackSender:
+        self.thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.stop.set()
+        self.thread.join(timeout=5)
+        self.sock.close()
+
+
+@real_only
+def test_real_live_server_fed_over_loopback_udp(browser: Any) -> None:
+    from fuzzypass.web.live_feed import LiveFeed
+
+    from fuzzypass.decisions import Decider
+    from fuzzypass.world.live import WorldModel
+    from fuzzypass.world.sources.udp import Address
+
+    streams = {"vision": Address("127.0.0.1", 0), "referee": Address("127.0.0.1", 0)}
+    feed = LiveFeed(streams, Decider(WorldModel(team="yellow", preset="ssl-a")))
+    ports = feed.receiver.bound("vision").port, feed.receiver.bound("referee").port
+    s = Server(create_app(live=feed))  # type: ignore[call-arg]
+    s.start()
+    try:
+        with LoopbackSender(*ports):
+            page = Page(browser, s)
+            pg = start_live(page)
+            bests: set[int] = set()
+            n0, t0 = page.games()["drawn"], time.perf_counter()
+            while time.perf_counter() - t0 < 3.0:
+                b = best_drawn(pg)
+                if b is not None:
+                    bests.add(b)
+                pg.wait_for_timeout(50)
+            fps = (page.games()["drawn"] - n0) / (time.perf_counter() - t0)
+            print(f"\nreal live server over loopback UDP: {fps:.1f} frames/s drawn in the browser")
+            assert fps >= 30
+            assert len(bests) >= 2, bests
+            assert "referee FORCE_START" in pg.inner_text("#games-stats")
+            pg.click("#live-pause")
+            wait_for(
+                pg, "!window.fuzzypassPage.games().live && !document.body.classList.contains('watching')"
+            )
+            page.wait_plan_current()
+            before = pg.inner_text("#pass-table tbody")
+            scene = page.scene()
+            rid = next(p["id"] for p in scene["team"] if p["id"] != scene["possessor"])
+            box = pg.locator(f"#robot-me-{rid} .body").bounding_box()
+            cx, cy = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+            pg.mouse.move(cx, cy)
+            pg.mouse.down()
+            pg.mouse.move(cx + (120 if cx < 600 else -120), cy + 30, steps=10)
+            pg.mouse.up()
+            page.wait_plan_current()
+            assert pg.inner_text("#pass-table tbody") != before
+            n = page.games()["drawn"]
+            pg.click("#live-pause")
+            wait_for(pg, "n => window.fuzzypassPage.games().drawn > n + 20", arg=n, timeout=15000)
+            assert page.errors == []
+            page.context.close()
+    finally:
+        s.stop()
+
+
+@real_only
+def test_real_replay_of_a_written_log(browser: Any, tmp_path: Path) -> None:
+    from fuzzypass.world.sources.ssl_game import write_game_log
+
+    served = tmp_path / "served.log"
+    write_game_log(str(served), 30.0, players=6, cameras=2, hz=30)
+    small = tmp_path / "small.log"
+    write_game_log(str(small), 12.0, players=4, cameras=2, hz=30)
+    s = Server(create_app(log=str(served)))  # type: ignore[call-arg]
+    s.start()
+    try:
+        page = Page(browser, s)
+        pg = page.open()
+        pg.wait_for_selector("#games-served:not([hidden])")
+        pg.set_input_files("#log-upload", str(small))
+        wait_for(
+            pg,
+            "window.fuzzypassPage.games().mode === 'replay' && window.fuzzypassPage.games().frame !== null",
+        )
+        assert pg.inner_text("#games-mode") == "Replay: small.log"
+        wait_for(
+            pg,
+            "window.fuzzypassPage.games().stripDone === 1 && window.fuzzypassPage.games().moments > 0",
+            timeout=60000,
+        )
+        pg.fill("#replay-jump", "6")
+        pg.click("#replay-go")
+        wait_for(pg, "Math.abs(window.fuzzypassPage.games().frame.t - 6) < 0.05")
+        t = page.games()["frame"]["t"]
+        nxt = s.get(f"/api/replay/frame?t={t:.6f}&step=1")["t"]
+        pg.click("#replay-forward")
+        wait_for(pg, "t => Math.abs(window.fuzzypassPage.games().frame.t - t) < 1e-6", arg=nxt)
+        pg.select_option("#replay-speed", "4")
+        pg.fill("#replay-jump", "1")
+        pg.click("#replay-go")
+        wait_for(pg, "Math.abs(window.fuzzypassPage.games().frame.t - 1) < 0.05")
+        pg.click("#replay-play")
+        wait_for(pg, "window.fuzzypassPage.games().playing")
+        g0, w0 = page.games()["t"], time.perf_counter()
+        pg.wait_for_timeout(1200)
+        rate = (page.games()["t"] - g0) / (time.perf_counter() - w0)
+        print(f"\nreal replay at 4x: {rate:.2f}x")
+        assert 2.5 < rate < 4.8
+        pg.click("#replay-play")
+        wait_for(pg, "!window.fuzzypassPage.games().playing")
+        m = s.get("/api/replay/moments?n=10")[0]
+        pg.click("#moments-list li:first-child button")
+        wait_for(pg, "t => Math.abs(window.fuzzypassPage.games().frame.t - t) < 0.05", arg=m["t"])
+        assert page.errors == []
+        page.context.close()
+    finally:
+        s.stop()
+
+
+@real_only
+def test_real_seek_time_on_a_ten_minute_11v11_60hz_log(browser: Any, tmp_path: Path) -> None:
+    from fuzzypass.world.sources.ssl_game import write_game_log
+
+    path = tmp_path / "ten.log"
+    write_game_log(str(path), 600.0)
+    s = Server(create_app(log=str(path)))  # type: ignore[call-arg]
+    s.start()
+    try:
+        page = Page(browser, s)
+        pg = page.open()
+        pg.wait_for_selector("#games-served:not([hidden])")
+        pg.click("#games-served")
+        wait_for(
+            pg,
+            "window.fuzzypassPage.games().mode === 'replay' && window.fuzzypassPage.games().frame !== null",
+        )
+        times = []
+        for t in (312.5, 17.25, 599.0, 140.0, 455.75, 60.0, 233.3):
+            pg.fill("#replay-jump", str(t))
+            pg.click("#replay-go")
+            wait_for(pg, "t => Math.abs(window.fuzzypassPage.games().frame.t - t) < 0.05", arg=t)
+            times.append(float(pg.evaluate("Number(document.getElementById('games-view').dataset.seekMs)")))
+        times.sort()
+        print(
+            f"\nseek on a 10-minute 11 v 11 60 Hz log, request to frame (browser clock): "
+            f"median {times[len(times) // 2]:.1f} ms, max {times[-1]:.1f} ms"
+        )
+        assert times[-1] < 200
+        assert page.errors == []
+        page.context.close()
+    finally:
+        s.stop()

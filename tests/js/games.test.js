@@ -212,3 +212,10 @@ test("possession spans from the strip join consecutive samples with a possessor"
   ]);
   assert.deepEqual(possessionOfStrip(null, 5), []);
 });
+
+test("a frame without a field takes the fallback field", () => {
+  const f = frame();
+  f.world.field = null;
+  assert.deepEqual(frameScene(f, FIELD).field, FIELD);
+  assert.throws(() => frameScene(f), /"field"/);
+});

@@ -224,7 +224,7 @@ export function createGames(els, hooks) {
       if (es.readyState === 2) {
         stopLive();
         els.pause.textContent = "Resume";
-        say("Live: the server refused the stream (was it started with --live?). Resume tries again.", "error");
+        say("Live: the server refused the stream (no live game, or too many viewers). Resume tries again.", "error");
       } else say("Live: the connection was lost — reconnecting…", "error");
     };
     ensureLoop();
@@ -360,6 +360,11 @@ export function createGames(els, hooks) {
     drawStrip();
     drawTimeline();
     const done = Number(strip.done) || 0;
+    if (strip.error) {
+      els.stripStatus.textContent = `grade strip stopped: ${strip.error}`;
+      loadMoments(my);
+      return;
+    }
     if (done < 1) {
       els.stripStatus.textContent = `grade strip: ${Math.floor(done * 100)}% computed…`;
       els.momentsStatus.textContent = "moments: waiting for the grade strip…";
@@ -368,6 +373,16 @@ export function createGames(els, hooks) {
     }
     els.stripStatus.textContent = `grade strip: ${strip.samples.length} samples — click it to go there`;
     loadMoments(my);
+    // where we had the ball may come from the strip: the timeline is asked again once it is whole
+    try {
+      const again = await api("/api/replay/info");
+      if (keep()) {
+        info = { ...again, duration: info.duration };
+        drawTimeline();
+      }
+    } catch {
+      // the timeline drawn stays
+    }
   }
 
   async function loadMoments(my) {

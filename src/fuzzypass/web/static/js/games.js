@@ -13,14 +13,15 @@ export const SPEEDS = [0.25, 0.5, 1, 2, 4];
  * The scene the field draws for a frame: the world's robots (in our frame: we attack +x),
  * its field and possessor, in the scenario's shape (`{field, team, opponents, possessor}`).
  * @param {object} frame a frame JSON (`{t, frame, world, decision, stats}`)
+ * @param {object|null} [fallbackField] the field when the frame has none (before any geometry)
  * @returns {object} the scene; robots without a finite position are left out
- * @throws {Error} when the frame has no world (naming the missing part)
+ * @throws {Error} when the frame has no world, or no field and no fallback (naming the part)
  */
-export function frameScene(frame) {
+export function frameScene(frame, fallbackField = null) {
   if (!frame || typeof frame !== "object") throw new Error("the frame is not a JSON object");
   const w = frame.world;
   if (!w || typeof w !== "object") throw new Error("the frame has no \"world\"");
-  const f = w.field;
+  const f = w.field || fallbackField;
   if (!f || !(f.length > 0) || !(f.width > 0)) throw new Error("the frame's world has no \"field\" (length, width)");
   const robots = (list) =>
     (Array.isArray(list) ? list : [])

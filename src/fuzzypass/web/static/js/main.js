@@ -326,7 +326,7 @@ function setWatching(on) {
 
 /** Draw a game's frame: its robots, ball, possessor, every option with its grade and the best pass. */
 function showFrame(frame) {
-  const scene = frameScene(frame);
+  const scene = frameScene(frame, watchedScene ? watchedScene.field : S.fieldOf(state));
   const plan = framePlan(frame);
   if (!watchedScene || !sameField(watchedScene.field, scene.field)) {
     field.drawPitch(scene.field);
