@@ -798,8 +798,6 @@ def _serve_games(
     from fuzzypass.cli_live import DEFAULT_VISION, _address, _ssl
 
     _ssl()
-    from fuzzypass.decisions import Decider
-    from fuzzypass.world.live import WorldModel
 
     if args.live and args.team is None:
         raise UsageError("--live needs --team yellow|blue (our colour)")
@@ -807,9 +805,12 @@ def _serve_games(
     plan_system = system if system is not None else _pass_system(None, model, io)
     physics = _with_params(PHYSICS[args.physics], _physics_params(args.physics_param))
 
-    def decider() -> Decider:
-        world = WorldModel(team=team, side=args.side, preset=args.field)
-        return Decider(world, plan_system, dynamic=not args.static, physics=physics, model=model)
+    from fuzzypass.games import DeciderSpec
+
+    decider = DeciderSpec(
+        team=team, side=args.side, preset=args.field, system=plan_system, model=model, physics=physics,
+        dynamic=not args.static,
+    )  # fmt: skip
 
     try:
         decider()

@@ -62,6 +62,41 @@ _CHUNK = 1 << 20
 _NS = 1_000_000_000
 
 DeciderFactory = Callable[[], Any]
+
+
+@dataclass(frozen=True)
+class DeciderSpec:
+    """A :data:`DeciderFactory` that can be sent to another process: the settings of a decider.
+
+    Calling it makes a fresh :class:`~fuzzypass.decisions.Decider` with a new
+    :class:`~fuzzypass.world.live.WorldModel`. The grade strip is computed in a child
+    process from such a spec, so that it never holds the server's interpreter while a
+    seek waits.
+
+    Example:
+        >>> spec = DeciderSpec(team="blue")
+        >>> d = spec()
+        >>> d.world.team, d.dynamic, d.physics.name
+        ('blue', True, 'paper')
+    """
+
+    team: str = "yellow"
+    side: str = "auto"
+    preset: str | None = None
+    system: Any = None
+    model: Any = None
+    physics: Any = None
+    dynamic: bool = True
+
+    def __call__(self) -> Any:
+        from fuzzypass.decisions import Decider
+        from fuzzypass.world.live import WorldModel
+
+        extra: dict[str, Any] = {} if self.preset is None else {"preset": self.preset}
+        world = WorldModel(team=self.team, side=self.side, **extra)  # type: ignore[arg-type]
+        return Decider(world, self.system, dynamic=self.dynamic, physics=self.physics, model=self.model)
+
+
 """Makes a fresh :class:`~fuzzypass.decisions.Decider` (its own world model) for one seek or pass."""
 
 
@@ -503,7 +538,12 @@ class GameLog:
         return samples
 
     def start_strip(self, factory: DeciderFactory, samples_per_second: float = 4.0) -> None:
-        """Compute the strip in a background thread (once; see :meth:`strip_state`)."""
+        """Compute the strip in the background (once; see :meth:`strip_state`).
+
+        A :class:`DeciderSpec` runs in a child process that reads the same file, so the
+        strip's minute of planning never competes with a seek for this interpreter; any
+        other factory runs in a thread.
+        """
         with self._strip_lock:
             if self._strip.thread is not None:
                 return
@@ -514,7 +554,10 @@ class GameLog:
 
             def run() -> None:
                 try:
-                    samples = self.strip(factory, samples_per_second, progress=progress)
+                    if isinstance(factory, DeciderSpec):
+                        samples = self._strip_in_child(factory, samples_per_second, progress)
+                    else:
+                        samples = self.strip(factory, samples_per_second, progress=progress)
                     with self._strip_lock:
                         self._strip.samples = samples
                         self._strip.done = 1.0 if not self._stop.is_set() else self._strip.done
@@ -525,6 +568,44 @@ class GameLog:
             self._strip.thread = threading.Thread(target=run, name="fuzzypass-strip", daemon=True)
             self._strip.thread.start()
 
+    def _strip_in_child(
+        self, spec: DeciderSpec, samples_per_second: float, progress: Callable[[float, list[Sample]], None]
+    ) -> list[Sample]:
+        """:meth:`strip` in a child process; its progress comes over a pipe (this thread waits in I/O)."""
+        import multiprocessing
+
+        ctx = multiprocessing.get_context("spawn")
+        receive, send = ctx.Pipe(duplex=False)
+        child = ctx.Process(
+            target=_strip_child,
+            args=(self.path, self.name, self.tracker, spec, samples_per_second, send),
+            name="fuzzypass-strip",
+            daemon=True,
+        )
+        child.start()
+        send.close()
+        self._child = child
+        samples: list[Sample] = []
+        try:
+            while True:
+                try:
+                    kind, done, new = receive.recv()
+                except EOFError:
+                    if self._stop.is_set():
+                        return samples
+                    raise RuntimeError("the strip's process ended early") from None
+                if kind == "error":
+                    raise RuntimeError(str(new))
+                samples.extend(new)
+                progress(done, samples)
+                if kind == "done":
+                    return samples
+        finally:
+            receive.close()
+            child.join(timeout=5)
+            if child.is_alive():
+                child.kill()
+
     def strip_state(self) -> tuple[float, list[Sample], str | None]:
         """``(fraction done, samples so far, error or None)`` of the background strip."""
         with self._strip_lock:
@@ -533,6 +614,9 @@ class GameLog:
     def close(self) -> None:
         """Stop the strip, close the file and delete a temporary one."""
         self._stop.set()
+        child = getattr(self, "_child", None)
+        if child is not None and child.is_alive():
+            child.kill()
         thread = self._strip.thread
         if thread is not None and thread is not threading.current_thread():
             thread.join(timeout=5)
@@ -549,6 +633,27 @@ class GameLog:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def _strip_child(
+    path: str, name: str, tracker: bool, spec: DeciderSpec, samples_per_second: float, conn: Any
+) -> None:
+    """The strip's process: index the file again, run :meth:`GameLog.strip`, send the samples as they come."""
+    sent = 0
+    try:
+        with GameLog(path, name, tracker=tracker) as log:
+
+            def progress(done: float, samples: list[Sample]) -> None:
+                nonlocal sent
+                conn.send(("part", done, samples[sent:]))
+                sent = len(samples)
+
+            samples = log.strip(spec, samples_per_second, progress=progress)
+            conn.send(("done", 1.0, samples[sent:]))
+    except Exception as exc:  # said on the strip by the parent
+        conn.send(("error", 1.0, str(exc)))
+    finally:
+        conn.close()
 
 
 def _gunzip(path: str) -> str:

@@ -30,7 +30,7 @@ from swagger_ui_bundle import swagger_ui_path
 
 from fuzzypass.budget import BudgetError, Limits
 from fuzzypass.fuzzy import FuzzySystem, load_system
-from fuzzypass.games import GameLog
+from fuzzypass.games import DeciderSpec, GameLog
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.web.middleware import (
     COOKIE,
@@ -157,14 +157,7 @@ def create_app(
 
 def _yellow(model: PassModel, system: FuzzySystem) -> Callable[[], Any]:
     """The default replay decider: we play yellow, with the server's system and model."""
-
-    def make() -> Any:
-        from fuzzypass.decisions import Decider
-        from fuzzypass.world.live import WorldModel
-
-        return Decider(WorldModel(team="yellow"), system, model=model)
-
-    return make
+    return DeciderSpec(team="yellow", system=system, model=model)
 
 
 def _plain(errors: Any) -> Any:
