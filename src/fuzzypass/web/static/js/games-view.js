@@ -159,7 +159,10 @@ export function createGames(els, hooks) {
         draw(newest, now);
       }
       const silent = newestAt && now - newestAt > LIVE_SILENT_MS;
-      if (silent && source && source.readyState === 1) say(`Live: no frame for ${((now - newestAt) / 1000).toFixed(1)} s — is the game running?`, "warn");
+      // said once (a status announced at every frame would drown a screen reader)
+      if (silent && source && source.readyState === 1 && els.message.dataset.kind !== "warn") {
+        say(`Live: no frame for over ${LIVE_SILENT_MS / 1000} s — is the game running?`, "warn");
+      }
       els.stats.textContent = newest ? G.frameStatus(newest, meter.fps(now)) : "";
       ensureLoop();
     } else if (mode === "replay" && run) {
