@@ -19,6 +19,8 @@ import asyncio
 import importlib.util
 import json
 import socket
+import subprocess
+import sys
 import threading
 import time
 import urllib.parse
@@ -511,6 +513,15 @@ def test_live_pause_makes_the_frame_the_scene_drag_changes_the_table_resume(
     moved = next(p for p in page.scene()["team"] if p["id"] == rid)
     start = next(p for p in scene["team"] if p["id"] == rid)
     assert np.hypot(moved["x"] - start["x"], moved["y"] - start["y"]) > 0.5
+    # the other panels work on it too: the Rule Viewer explains the Destination, a pass is sent
+    wait_for(pg, "document.querySelectorAll('#rv-rules tbody tr').length > 0")
+    pg.evaluate("delete document.querySelector('#outcome').dataset.outcome")
+    pg.click("#send-best")
+    wait_for(
+        pg,
+        "['completed', 'intercepted', 'out', 'stopped'].includes(document.querySelector('#outcome').dataset.outcome)",
+        timeout=20000,
+    )
     # Resume: live frames again, drawn over the edited scene
     n = page.games()["drawn"]
     pg.click("#live-pause")
@@ -906,16 +917,54 @@ def test_real_replay_of_a_written_log(browser: Any, tmp_path: Path) -> None:
         s.stop()
 
 
+class ServeProcess:
+    """``fuzzypass serve ARGS`` in its own process on a free loopback port (as a team runs it)."""
+
+    def __init__(self, *args: str) -> None:
+        with socket.socket() as so:
+            so.bind(("127.0.0.1", 0))
+            self.port = so.getsockname()[1]
+        self.url = f"http://127.0.0.1:{self.port}"
+        cmd = [
+            sys.executable,
+            "-c",
+            "from fuzzypass.cli import main; main()",
+            "serve",
+            "--port",
+            str(self.port),
+        ]
+        self.proc = subprocess.Popen([*cmd, *args], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        deadline = time.monotonic() + 60
+        while True:
+            try:
+                with urllib.request.urlopen(f"{self.url}/api/health", timeout=1) as r:
+                    if json.load(r)["status"] == "ok":
+                        return
+            except OSError:
+                if time.monotonic() > deadline or self.proc.poll() is not None:
+                    self.stop()
+                    raise
+                time.sleep(0.1)
+
+    def stop(self) -> None:
+        self.proc.terminate()
+        try:
+            self.proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait()
+
+
 @real_only
 def test_real_seek_time_on_a_ten_minute_11v11_60hz_log(browser: Any, tmp_path: Path) -> None:
+    """The seek, from the browser's request to its answer, while the server computes the grade strip."""
     from fuzzypass.world.sources.ssl_game import write_game_log
 
     path = tmp_path / "ten.log"
     write_game_log(str(path), 600.0)
-    s = Server(create_app(log=str(path)))  # type: ignore[call-arg]
-    s.start()
+    s = ServeProcess("--log", str(path))
     try:
-        page = Page(browser, s)
+        page = Page(browser, s)  # type: ignore[arg-type]
         pg = page.open()
         pg.wait_for_selector("#games-served:not([hidden])")
         pg.click("#games-served")
