@@ -810,9 +810,8 @@ class LoopbackSender:
 
 @real_only
 def test_real_live_server_fed_over_loopback_udp(browser: Any) -> None:
-    from fuzzypass.web.live_feed import LiveFeed
-
     from fuzzypass.decisions import Decider
+    from fuzzypass.web.live_feed import LiveFeed
     from fuzzypass.world.live import WorldModel
     from fuzzypass.world.sources.udp import Address
 
