@@ -13,7 +13,7 @@ $(PY):
 	$(PY) -m pip install --quiet --upgrade pip
 
 $(VENV)/.run-stamp: pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e ".[web,plot,tune]"
+	$(PY) -m pip install --quiet -e ".[web,plot,tune,ssl]"
 	touch $@
 
 $(VENV)/.test-stamp: pyproject.toml | $(PY)
