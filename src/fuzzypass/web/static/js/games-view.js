@@ -502,7 +502,9 @@ export function createGames(els, hooks) {
   // ---------------------------------------------------------------- replay: moving in time
 
   function frameQuery(t, step = 0) {
-    return `/api/replay/frame?t=${encodeURIComponent(t.toFixed(4))}${step ? `&step=${step}` : ""}`;
+    // the time in full (String: the shortest text that reads back as the same number), so that a
+    // step from a frame starts at that frame, not at a neighbour its rounded time would name
+    return `/api/replay/frame?t=${encodeURIComponent(String(t))}${step ? `&step=${step}` : ""}`;
   }
 
   /**
