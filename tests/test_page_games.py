@@ -5,28 +5,26 @@ The page's requests (see ``static/js/games-view.js``): ``GET /api/games``; an Ev
 ``file``); ``GET /api/replay/info``, ``/api/replay/frame?t=`` (``&step=-1|1``),
 ``/api/replay/strip`` (polled until ``done`` is 1) and ``/api/replay/moments?n=`` (``&format=jsonl``).
 
-TEST-ONLY FAKE. The server's games routes are built elsewhere; until they are in this tree, the
-app under test is the real ``create_app()`` with :class:`FakeGames` (below, a few canned routes
-following the design contract) added. The tests read what they expect from the server over HTTP
-(the frame at a time, the moments), never from the fake's internals, so switching to the real
-server is: build the app in :func:`games_app` from ``create_app(live=..., log=...)`` fed by a test
-sender and a written log, and delete ``FakeGames``.
+The app under test is the real one: ``create_app(live=LiveFeed(...), log=...)`` on 127.0.0.1, its
+live feed fed over loopback UDP by :class:`LoopbackSender` (a moving 6 v 6 game at 60 Hz) and its
+served log written by :func:`~fuzzypass.world.sources.ssl_game.write_game_log`. What a test expects
+(the frame at a time, the moments, the server's words) it reads from the server over HTTP.
+Speeds (frames/s, seek times, the replay rate) are printed; only loose bounds are asserted.
 """
 
 from __future__ import annotations
 
-import asyncio
-import importlib.util
 import json
+import re
 import socket
 import subprocess
 import sys
 import threading
 import time
+import urllib.error
 import urllib.parse
 import urllib.request
-from collections.abc import AsyncIterator, Iterator
-from functools import lru_cache
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -48,10 +46,8 @@ sync_api = pytest.importorskip(
     "playwright.sync_api", reason="the page tests need playwright (pip install playwright)"
 )
 
-from fastapi import APIRouter, FastAPI, Request  # noqa: E402
-from fastapi.responses import JSONResponse, PlainTextResponse, StreamingResponse  # noqa: E402
+from fastapi import FastAPI  # noqa: E402
 
-from fuzzypass import FIELD_PRESETS, PAPER, Scenario, load_system, plan  # noqa: E402
 from fuzzypass.web.app import create_app  # noqa: E402
 
 ARGS = [
@@ -65,7 +61,6 @@ ARGS = [
     "--disable-sync",
 ]
 VIEWPORT = {"width": 1280, "height": 800}
-LOG_MAGIC = b"SSL_LOG_FILE"
 
 
 def wait_for(pg: Any, expression: str, arg: Any = None, timeout: float = 30000, polling: Any = "raf") -> Any:
@@ -85,230 +80,54 @@ def wait_for(pg: Any, expression: str, arg: Any = None, timeout: float = 30000, 
     return pg.evaluate(source, [arg, timeout, polling])
 
 
-# ---------------------------------------------------------------- TEST-ONLY FAKE of the games routes
-
-
-class FakeGames:
-    """Canned games routes after the issue-13 contract: a moving 5 v 5 scene, planned by the real planner.
-
-    Live: 60 frames a second over server-sent events, cycling through a 4 s motion. Replay: a 20 s
-    "log" at 60 Hz (referee HALT for the first second: no decision, no scenario), a grade strip that
-    takes three polls to finish, and the moments (local maxima of the strip 3 s apart).
-    """
-
-    RATE = 60
-    DURATION = 20.0
-    LIVE_PERIOD = 4.0
-
-    def __init__(self, seed: int = 5) -> None:
-        from fuzzypass import random_scenario
-
-        self.base = random_scenario(seed, "paper", 5).to_dict()
-        self.system = load_system(PAPER.default_system)
-        self.field = FIELD_PRESETS["paper"].field
-        self.t0 = time.monotonic()
-        self.strip_calls = 0
-        self.opened: str | None = None
-        self.frame_json = lru_cache(maxsize=4096)(self._frame_json)
-
-    # -- the world
-    def scene_at(self, t: float) -> dict[str, Any]:
-        """The scene at time t: each teammate but the possessor runs its own loop (radius 1.2 m)."""
-        s = json.loads(json.dumps(self.base))
-        half_l, half_w = self.field.length / 2 - 0.3, self.field.width / 2 - 0.3
-        for i, p in enumerate(s["team"]):
-            if p["id"] == s["possessor"]:
-                continue
-            a = 2 * np.pi * t / self.LIVE_PERIOD + 1.7 * i
-            p["x"] = float(np.clip(p["x"] + 1.2 * np.cos(a), -half_l, half_l))
-            p["y"] = float(np.clip(p["y"] + 1.2 * np.sin(a), -half_w, half_w))
-        return s
-
-    def _frame_json(self, k: int, replay: bool) -> dict[str, Any]:
-        t = k / self.RATE
-        s = self.scene_at(t)
-        halted = replay and t < 1.0
-        command = "HALT" if halted else "FORCE_START"
-        plan_json = None if halted else plan(Scenario.from_dict(s), self.system).to_dict()
-        poss = next(p for p in s["team"] if p["id"] == s["possessor"])
-        ball = [round(poss["x"] + 0.12, 4), round(poss["y"], 4)]
-        side = lambda ps: [{"id": p["id"], "x": p["x"], "y": p["y"], "orientation": 0.0} for p in ps]  # noqa: E731
-        return {
-            "t": t,
-            "frame": k,
-            "world": {
-                "team": side(s["team"]),
-                "opponents": side(s["opponents"]),
-                "ball": ball,
-                "possessor": s["possessor"],
-                "field": {
-                    "length": self.field.length,
-                    "width": self.field.width,
-                    "goal_width": self.field.goal_width,
-                },
-                "command": command,
-                "stage": "NORMAL_FIRST_HALF",
-            },
-            "decision": {
-                "timestamp": 1.7e9 + t,
-                "frame": k,
-                "source": "vision:0",
-                "possessor": s["possessor"],
-                "reason": "the referee says HALT" if halted else None,
-                "plan": plan_json,
-                "ball": ball,
-                "clipped": 0,
-                "skipped": 0,
-                "latency_ms": 1.5,
-            },
-            "stats": {"fps": 60.0, "latency_ms": 1.5, "skipped": 0, "dropped": {}},
-            "scenario": None if halted else s,
-        }
-
-    def live_index(self) -> int:
-        return int((time.monotonic() - self.t0) * self.RATE) % int(self.LIVE_PERIOD * self.RATE)
-
-    def replay_index(self, t: float, step: int) -> int:
-        last = int(self.DURATION * self.RATE)
-        return int(min(last, max(0, round(t * self.RATE) + step)))
-
-    @lru_cache(maxsize=1)  # noqa: B019 (one fake per module)
-    def samples(self) -> list[dict[str, Any]]:
-        out = []
-        for t in np.arange(0.0, self.DURATION, 0.25):
-            f = self.frame_json(self.replay_index(float(t), 0), True)
-            best = f["decision"]["plan"]["best"] if f["decision"]["plan"] else None
-            out.append(
-                {
-                    "t": float(t),
-                    "grade": best["grade"] if best else None,
-                    "possessor": f["world"]["possessor"],
-                }
-            )
-        return out
-
-    def moments(self, n: int) -> list[dict[str, Any]]:
-        ss = self.samples()
-        g = [s["grade"] if s["grade"] is not None else -np.inf for s in ss]
-        peaks = [i for i in range(len(ss)) if g[i] > -np.inf and g[i] >= max(g[max(0, i - 1) : i + 2])]
-        chosen: list[int] = []
-        for i in sorted(peaks, key=lambda i: -g[i]):
-            if all(abs(ss[i]["t"] - ss[j]["t"]) >= 3.0 for j in chosen):
-                chosen.append(i)
-        out = []
-        for i in chosen[:n]:
-            f = self.frame_json(self.replay_index(ss[i]["t"], 0), True)
-            best = f["decision"]["plan"]["best"]
-            out.append(
-                {
-                    "t": ss[i]["t"],
-                    "possessor": f["world"]["possessor"],
-                    "receiver": best["receiver"],
-                    "grade": best["grade"],
-                    "pass_point": best["pass_point"],
-                }
-            )
-        return out
-
-    def router(self) -> APIRouter:
-        r = APIRouter()
-
-        @r.get("/api/games")
-        def games() -> dict[str, Any]:
-            return {
-                "live": True,
-                "log": {
-                    "name": "served.log",
-                    "duration": self.DURATION,
-                    "frames": int(self.DURATION * self.RATE) + 1,
-                },
-            }
-
-        @r.get("/api/live/stream")
-        async def stream(request: Request) -> StreamingResponse:
-            async def events() -> AsyncIterator[str]:
-                end = time.monotonic() + 120
-                while time.monotonic() < end and not await request.is_disconnected():
-                    yield f"data: {json.dumps(self.frame_json(self.live_index(), False))}\n\n"
-                    await asyncio.sleep(1 / self.RATE)
-
-            return StreamingResponse(
-                events(), media_type="text/event-stream", headers={"Cache-Control": "no-store"}
-            )
-
-        @r.get("/api/live/frame")
-        def live_frame() -> dict[str, Any]:
-            return self.frame_json(self.live_index(), False)
-
-        @r.post("/api/replay/open")
-        async def open_log(request: Request) -> JSONResponse:
-            body = await request.body()
-            if not request.headers.get("content-type", "").startswith("multipart/form-data"):
-                return JSONResponse({"detail": "file: send the log as multipart/form-data"}, status_code=400)
-            if LOG_MAGIC not in body:
-                return JSONResponse(
-                    {"detail": "file: not a log file (wrong header at byte 0)"}, status_code=400
-                )
-            self.opened = "game.log"
-            self.strip_calls = 0
-            return JSONResponse({"name": "game.log", "duration": self.DURATION})
-
-        @r.get("/api/replay/info")
-        def info() -> dict[str, Any]:
-            return {
-                "name": self.opened or "served.log",
-                "duration": self.DURATION,
-                "t_start": 1.7e9,
-                "frames": int(self.DURATION * self.RATE) + 1,
-                "stages": [
-                    {"t": 0.0, "stage": "NORMAL_FIRST_HALF_PRE"},
-                    {"t": 1.0, "stage": "NORMAL_FIRST_HALF"},
-                ],
-                "commands": [{"t": 0.0, "command": "HALT"}, {"t": 1.0, "command": "FORCE_START"}],
-                "possession": [{"t0": 1.0, "t1": 9.0, "ours": True}, {"t0": 11.0, "t1": 20.0, "ours": True}],
-            }
-
-        @r.get("/api/replay/frame")
-        def frame(t: float, step: int = 0) -> Any:
-            if not 0 <= t <= self.DURATION or step not in (-1, 0, 1):
-                return JSONResponse({"detail": "t: outside the log"}, status_code=400)
-            return self.frame_json(self.replay_index(t, step), True)
-
-        @r.get("/api/replay/strip")
-        def strip() -> dict[str, Any]:
-            self.strip_calls += 1
-            done = min(1.0, self.strip_calls / 3)
-            ss = self.samples()
-            return {"done": done, "samples": ss[: int(len(ss) * done)]}
-
-        @r.get("/api/replay/moments")
-        def moments(n: int = 10, format: str = "json") -> Any:
-            ms = self.moments(n)
-            if format == "jsonl":
-                text = "".join(json.dumps(m) + "\n" for m in ms)
-                return PlainTextResponse(
-                    text,
-                    media_type="application/x-ndjson",
-                    headers={"Content-Disposition": 'attachment; filename="moments.jsonl"'},
-                )
-            return ms
-
-        return r
-
-
-def games_app(fake: FakeGames | None) -> FastAPI:
-    """The app under test: the real app, plus the fake games routes (None: the real app alone)."""
-    app = create_app()
-    if fake is not None:
-        # the fake's routes go first: they answer before the page's static files and before the
-        # server's own games routes, if this tree has them
-        n = len(app.router.routes)
-        app.include_router(fake.router())
-        app.router.routes[:] = app.router.routes[n:] + app.router.routes[:n]
-    return app
-
-
 # ---------------------------------------------------------------- server, browser, page
+
+
+class LoopbackSender:
+    """A moving 6 v 6 game sent to loopback at 60 Hz from a thread: two scenes in turn, a second each."""
+
+    def __init__(self, vision: int, referee: int, seconds: float = 60.0) -> None:
+        import dataclasses
+
+        from fuzzypass import random_scenario
+        from fuzzypass.world.sources.ssl_synthetic import referee_packet, vision_packets
+
+        self.replace, self.vision_packets, self.referee_packet = (
+            dataclasses.replace,
+            vision_packets,
+            referee_packet,
+        )
+        self.ports = (vision, referee)
+        self.scenes = [random_scenario(seed, "ssl-a", 6) for seed in (3, 4)]
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.stop = threading.Event()
+        self.seconds = seconds
+        self.thread = threading.Thread(target=self.run, daemon=True)
+
+    def run(self) -> None:
+        began = time.monotonic()
+        i = 0
+        while not self.stop.is_set() and time.monotonic() - began < self.seconds:
+            scene = self.scenes[(i // 60) % 2]
+            moved = self.replace(scene, team_xy=scene.team_xy + np.array([0.003 * (i % 60), 0.0]))
+            now = time.time()
+            if i % 6 == 0:
+                self.sock.sendto(
+                    self.referee_packet("FORCE_START", timestamp=now), ("127.0.0.1", self.ports[1])
+                )
+            for p in self.vision_packets(moved, cameras=2, frame_number=i, t_capture=now):
+                self.sock.sendto(p, ("127.0.0.1", self.ports[0]))
+            i += 1
+            time.sleep(max(0.0, began + i / 60 - time.monotonic()))
+
+    def __enter__(self) -> LoopbackSender:
+        self.thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.stop.set()
+        self.thread.join(timeout=5)
+        self.sock.close()
 
 
 class Server:
@@ -348,11 +167,40 @@ class Server:
 
 
 @pytest.fixture(scope="module")
-def server() -> Iterator[Server]:
-    s = Server(games_app(FakeGames()))
+def logs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    """Two written games: the one the server is started with, and one the page uploads (36 s: STOP at 30)."""
+    from fuzzypass.world.sources.ssl_game import write_game_log
+
+    d = tmp_path_factory.mktemp("games")
+    served, game = d / "served.log", d / "game.log"
+    write_game_log(str(served), 20.0, players=5, cameras=2, hz=30, seed=1)
+    write_game_log(str(game), 36.0, players=5, cameras=2, hz=30, seed=2)
+    return {"served": served, "game": game}
+
+
+def live_feed() -> tuple[Any, tuple[int, int]]:
+    """The server's live feed on two free loopback ports (we play yellow, SSL division A): it and its ports."""
+    from fuzzypass.decisions import Decider
+    from fuzzypass.web.live_feed import LiveFeed
+    from fuzzypass.world.live import WorldModel
+    from fuzzypass.world.sources.udp import Address
+
+    streams = {"vision": Address("127.0.0.1", 0), "referee": Address("127.0.0.1", 0)}
+    feed = LiveFeed(streams, Decider(WorldModel(team="yellow", preset="ssl-a")))
+    return feed, (feed.receiver.bound("vision").port, feed.receiver.bound("referee").port)
+
+
+@pytest.fixture(scope="module")
+def server(logs: dict[str, Path]) -> Iterator[Server]:
+    """The real app: a live feed fed over loopback UDP by :class:`LoopbackSender`, and a served log."""
+    feed, ports = live_feed()
+    s = Server(create_app(live=feed, log=str(logs["served"])))
     s.start()
-    yield s
-    s.stop()
+    try:
+        with LoopbackSender(*ports, seconds=600.0):
+            yield s
+    finally:
+        s.stop()
 
 
 @pytest.fixture(scope="module")
@@ -442,25 +290,31 @@ def start_live(page: Page) -> Any:
 # ---------------------------------------------------------------- live
 
 
-def test_the_games_bar_offers_what_the_server_has(page: Page) -> None:
+def test_the_games_bar_offers_what_the_server_has(page: Page, server: Server) -> None:
     pg = page.open()
     pg.wait_for_selector("#games-live:not([hidden])")
+    games = server.get("/api/games")
+    assert games["live"] and games["log"]["name"] == "served.log"
     assert pg.inner_text("#games-served") == "watch served.log"
     assert pg.get_by_label("Open log").count() == 1
     assert pg.is_hidden("#games-view")
     assert page.errors == []
 
 
-def test_live_frames_move_the_robots_and_change_the_best_pass(page: Page) -> None:
+def test_live_frames_move_the_robots_and_change_the_best_pass(page: Page, server: Server) -> None:
     pg = start_live(page)
     first = robot_positions(pg)
+    farthest = dict.fromkeys(first, 0.0)  # how far each robot got from where it was first drawn
     bests: set[int] = set()
     n0 = page.games()["drawn"]
     t0 = time.perf_counter()
-    while time.perf_counter() - t0 < 4.5:  # a whole motion cycle of the sender
+    while time.perf_counter() - t0 < 3.0:  # the sender's two scenes, a second each, and their motion
         b = best_drawn(pg)
         if b is not None:
             bests.add(b)
+        now = robot_positions(pg)
+        for k in first.keys() & now.keys():
+            farthest[k] = max(farthest[k], float(np.hypot(now[k][0] - first[k][0], now[k][1] - first[k][1])))
         pg.wait_for_timeout(50)
     seconds = time.perf_counter() - t0
     drawn = page.games()["drawn"] - n0
@@ -468,18 +322,19 @@ def test_live_frames_move_the_robots_and_change_the_best_pass(page: Page) -> Non
     print(
         f"\nlive view: {drawn} frames drawn in {seconds:.2f} s = {fps:.1f} frames/s in the browser (the sender sends 60/s)"
     )
-    moved = robot_positions(pg)
-    assert moved.keys() == first.keys() and len(first) == 10
-    assert sum(1 for k in first if np.hypot(moved[k][0] - first[k][0], moved[k][1] - first[k][1]) > 0.05) >= 3
+    # every robot the server sees is drawn (the sender's 6 v 6), and they move
+    world = server.get("/api/live/frame")["world"]
+    assert len(first) == len(world["team"]) + len(world["opponents"]) == 12
+    assert robot_positions(pg).keys() == first.keys()
+    assert sum(1 for d in farthest.values() if d > 0.05) >= 3, farthest
     assert len(bests) >= 2, bests
     assert fps >= 10  # frames keep coming (the figure is printed; speed is not asserted here)
     status = pg.inner_text("#games-stats")
-    assert "frames/s drawn" in status and "latency 1.5 ms" in status
-    assert "referee FORCE_START" in status and "stage NORMAL_FIRST_HALF" in status
-    assert "best pass to me" in status
-    # the plan panels show the game's plan, and the field cannot be dragged while live
+    assert "frames/s drawn" in status and re.search(r"latency [0-9.]+ ms", status), status
+    assert "referee FORCE_START" in status and "best pass to me" in status, status
+    # the plan panels show the game's plan: a row for each teammate but the one on the ball
     assert pg.inner_text("#best-player").startswith("me ")
-    assert pg.locator("#pass-table tbody tr").count() == 4
+    assert pg.locator("#pass-table tbody tr").count() == len(world["team"]) - 1
     assert page.errors == []
 
 
@@ -495,10 +350,10 @@ def test_live_pause_makes_the_frame_the_scene_drag_changes_the_table_resume(
     assert "it is the scene now" in pg.inner_text("#games-message")
     page.wait_plan_current()
     scene = page.scene()
-    assert scene is not None and len(scene["team"]) == 5
-    # the paused frame is one of the sender's frames: the page's plan of it is the server's
+    # the paused frame is one of the sender's frames (6 v 6), and it is the scene now
     frame = page.games()["frame"]
-    assert frame is not None
+    assert frame is not None and frame["frame"] is not None
+    assert len(scene["team"]) == len(scene["opponents"]) == 6
     assert pg.inner_text("#pass-table tbody") != ""
     before = pg.inner_text("#pass-table tbody")
     rid = next(p["id"] for p in scene["team"] if p["id"] != scene["possessor"])
@@ -544,68 +399,101 @@ def test_an_edit_while_live_pauses_the_game_and_keeps_the_edit(page: Page) -> No
 # ---------------------------------------------------------------- replay
 
 
-def open_log(page: Page, tmp_path: Path) -> Any:
+def open_log(page: Page, log: Path) -> Any:
+    """Open the page and upload ``log`` through its "Open log" box; the page once its first frame is in."""
     pg = page.open()
-    log = tmp_path / "game.log"
-    log.write_bytes(LOG_MAGIC + bytes(range(256)) * 40)
-    pg.set_input_files("#log-upload", str(log))
+    pg.get_by_label("Open log").set_input_files(str(log))
     wait_for(
-        pg, "window.fuzzypassPage.games().mode === 'replay' && window.fuzzypassPage.games().frame !== null"
+        pg,
+        "n => { const g = window.fuzzypassPage.games(); return g.mode === 'replay' && g.frame !== null"
+        " && document.getElementById('games-mode').textContent === 'Replay: ' + n; }",
+        arg=log.name,
     )
     return pg
 
 
-SHOWN_T = (
-    "window.fuzzypassPage.games().frame.t"  # the time of the frame shown (loaded), not the one asked for
-)
-
-
 def frame_from_server(server: Server, t: float, step: int = 0) -> dict[str, Any]:
-    q = urllib.parse.urlencode({"t": f"{t:.4f}", **({"step": step} if step else {})})
+    """The replay's frame at ``t`` (the last one at or before it), as the server answers it."""
+    q = urllib.parse.urlencode({"t": repr(float(t)), **({"step": step} if step else {})})
     return server.get(f"/api/replay/frame?{q}")
 
 
-def test_replay_open_seek_step_play_and_click_a_moment(page: Page, server: Server, tmp_path: Path) -> None:
-    pg = open_log(page, tmp_path)
-    assert pg.inner_text("#games-mode") == "Replay: game.log"
-    # t = 0 is under HALT: no scenario, said so, and the frame is drawn as it is
-    msg = pg.inner_text("#games-message")
-    assert "nothing to edit" in msg and "the referee says HALT" in msg, msg
-    assert "no decision: the referee says HALT" in pg.inner_text("#games-stats")
-    # the grade strip fills in, then the moments come
-    wait_for(pg, "window.fuzzypassPage.games().stripDone === 1 && window.fuzzypassPage.games().moments > 0")
+def clock(s: float) -> str:
+    """A time as the page writes it (``m:ss.s``)."""
+    tenths = int(np.floor(max(0.0, s) * 10 + 0.5))
+    return f"{tenths // 600}:{(tenths % 600) / 10:04.1f}"
+
+
+def shown_t(page: Page) -> float:
+    """The time of the frame the page shows (loaded), not the one asked for."""
+    return float(page.games()["frame"]["t"])
+
+
+def wait_shown(pg: Any, t: float, tol: float = 1e-6, timeout: float = 30000) -> None:
+    """Wait until the frame the page shows is the one at ``t`` (to ``tol`` s)."""
+    wait_for(pg, f"t => Math.abs(window.fuzzypassPage.games().frame.t - t) < {tol}", arg=t, timeout=timeout)
+
+
+def test_replay_open_seek_step_play_and_click_a_moment(
+    page: Page, server: Server, logs: dict[str, Path]
+) -> None:
+    pg = open_log(page, logs["game"])
+    info = server.get("/api/replay/info")
+    assert info["name"] == "game.log"
+    # the grade strip fills in, then the moments come (the strip is computed on the server)
+    wait_for(
+        pg,
+        "window.fuzzypassPage.games().stripDone === 1 && window.fuzzypassPage.games().moments > 0",
+        timeout=90000,
+    )
     assert "samples" in pg.inner_text("#strip-status")
     expected_moments = server.get("/api/replay/moments?n=10")
-    assert pg.locator("#moments-list button").count() == len(expected_moments)
+    assert pg.locator("#moments-list button").count() == len(expected_moments) > 1
     # jump to a time: the frame there becomes the scene
+    at = frame_from_server(server, 5.5)
+    assert at["scenario"] is not None
     pg.fill("#replay-jump", "0:05.5")
     pg.click("#replay-go")
-    wait_for(pg, "Math.abs(window.fuzzypassPage.games().frame.t - 5.5) < 1e-6")
+    wait_shown(pg, at["t"])
     page.idle()
-    assert same_robots(page.scene(), frame_from_server(server, 5.5)["scenario"])
-    assert pg.inner_text("#replay-clock") == "0:05.5 / 0:20.0"
+    assert same_robots(page.scene(), at["scenario"])
+    assert pg.inner_text("#replay-clock") == f"0:05.5 / {clock(info['duration'])}"
     # step forward and back: the next and previous frames
+    nxt = frame_from_server(server, at["t"], 1)
     pg.click("#replay-forward")
-    nxt = frame_from_server(server, 5.5, 1)
-    wait_for(pg, "t => Math.abs(window.fuzzypassPage.games().frame.t - t) < 1e-9", arg=nxt["t"])
+    wait_shown(pg, nxt["t"])
     page.idle()
-    assert nxt["t"] > 5.5 and same_robots(page.scene(), nxt["scenario"])
-    pg.click("#replay-back")
-    wait_for(pg, "Math.abs(window.fuzzypassPage.games().frame.t - 5.5) < 1e-9")
+    assert nxt["t"] > at["t"] and same_robots(page.scene(), nxt["scenario"])
+    pg.click("#replay-back")  # an earlier frame (which one exactly: the xfail test below)
+    wait_for(pg, "t => window.fuzzypassPage.games().frame.t < t - 1e-3", arg=nxt["t"])
+    page.idle()
+    back = frame_from_server(server, shown_t(page))
+    assert back["t"] == shown_t(page) and same_robots(page.scene(), back["scenario"])
+    at = back
     # a wrong time is said beside its box, and nothing moves
+    t_before = page.games()["t"]
     pg.fill("#replay-jump", "1:99")
     pg.click("#replay-go")
     assert "below 60" in pg.inner_text("#replay-jump-error")
-    assert abs(page.games()["t"] - 5.5) < 1e-9
+    assert page.games()["t"] == t_before and shown_t(page) == at["t"]
+    # the referee stops the game at 30 s: nothing to edit there, and the page says why
+    stop = frame_from_server(server, 31.0)
+    assert stop["world"]["command"] == "STOP" and stop["scenario"] is None
+    pg.fill("#replay-jump", "31")
+    pg.click("#replay-go")
+    wait_shown(pg, stop["t"])
+    msg = pg.inner_text("#games-message")
+    assert "nothing to edit" in msg and stop["decision"]["reason"] in msg, msg
+    assert f"no decision: {stop['decision']['reason']}" in pg.inner_text("#games-stats")
     # a click on the grade strip goes to that time
     box = pg.locator("#replay-strip").bounding_box()
-    pg.mouse.click(box["x"] + box["width"] * 0.75, box["y"] + box["height"] / 2)
-    wait_for(pg, "Math.abs(window.fuzzypassPage.games().frame.t - 15) < 0.2")
+    pg.mouse.click(box["x"] + box["width"] * 0.5, box["y"] + box["height"] / 2)
+    wait_for(pg, "d => Math.abs(window.fuzzypassPage.games().frame.t - d / 2) < 0.3", arg=info["duration"])
     # play at 4x: the replay's time runs four times the wall clock
     pg.select_option("#replay-speed", "4")
     pg.fill("#replay-jump", "2")
     pg.click("#replay-go")
-    wait_for(pg, "Math.abs(window.fuzzypassPage.games().frame.t - 2) < 1e-6")
+    wait_shown(pg, frame_from_server(server, 2.0)["t"])
     pg.click("#replay-play")
     wait_for(pg, "window.fuzzypassPage.games().playing && window.fuzzypassPage.games().drawn > 0")
     g0, w0 = page.games()["t"], time.perf_counter()
@@ -617,15 +505,20 @@ def test_replay_open_seek_step_play_and_click_a_moment(page: Page, server: Serve
     assert pg.evaluate("document.body.classList.contains('watching')")
     pg.click("#replay-play")  # pause: the shown frame becomes the scene
     wait_for(pg, "!window.fuzzypassPage.games().playing && !document.body.classList.contains('watching')")
-    page.wait_plan_current()
-    t_paused = page.games()["t"]
-    assert same_robots(page.scene(), frame_from_server(server, t_paused)["scenario"])
-    # a moment: a click goes there
+    paused = frame_from_server(server, shown_t(page))
+    assert paused["t"] == shown_t(page)
+    if paused["scenario"] is not None:
+        page.wait_plan_current()
+        assert same_robots(page.scene(), paused["scenario"])
+    else:
+        assert "nothing to edit" in pg.inner_text("#games-message")
+    # a moment: a click goes there, and the page's best pass there is the moment's
     m = expected_moments[1]
+    there = frame_from_server(server, m["t"])
     pg.click("#moments-list li:nth-child(2) button")
-    wait_for(pg, "t => Math.abs(window.fuzzypassPage.games().frame.t - t) < 1e-6", arg=m["t"])
+    wait_shown(pg, there["t"])
     page.wait_plan_current()
-    assert same_robots(page.scene(), frame_from_server(server, m["t"])["scenario"])
+    assert same_robots(page.scene(), there["scenario"])
     assert pg.inner_text("#best-player") == f"me {m['receiver']}"
     # the moments as JSON lines
     with pg.expect_download() as dl:
@@ -635,30 +528,56 @@ def test_replay_open_seek_step_play_and_click_a_moment(page: Page, server: Serve
     assert page.errors == []
 
 
-def test_replay_seek_time_is_measured(page: Page, tmp_path: Path) -> None:
-    pg = open_log(page, tmp_path)
+@pytest.mark.xfail(
+    strict=True,
+    reason="games-view.js frameQuery() sends t.toFixed(4): a frame whose time rounds down (5.505100032 -> "
+    "5.5051) is looked up as the one before it, so Back from it goes two frames back",
+)
+def test_replay_back_from_a_stepped_frame_is_the_frame_before_it(
+    page: Page, server: Server, logs: dict[str, Path]
+) -> None:
+    pg = open_log(page, logs["game"])
+    frames = [frame_from_server(server, 5.5)]
+    for _ in range(4):  # four frames forward, each the next one (whatever its time's rounding)
+        frames.append(frame_from_server(server, frames[-1]["t"], 1))
+        pg.click("#replay-forward")
+        wait_shown(pg, frames[-1]["t"], timeout=5000)
+    for want in reversed(frames[:-1]):  # and back, each the previous one
+        pg.click("#replay-back")
+        wait_shown(pg, want["t"], timeout=3000)
+
+
+def test_replay_seek_time_is_measured(page: Page, server: Server, logs: dict[str, Path]) -> None:
+    pg = open_log(page, logs["game"])
     times = []
-    for t in (3.0, 17.25, 9.5, 1.5, 19.0):
+    for t in (3.0, 27.25, 9.5, 1.5, 35.0):
         pg.fill("#replay-jump", str(t))
         pg.click("#replay-go")
-        wait_for(pg, "t => Math.abs(window.fuzzypassPage.games().frame.t - t) < 1e-6", arg=t)
+        wait_shown(pg, frame_from_server(server, t)["t"])
         times.append(float(pg.evaluate("Number(document.getElementById('games-view').dataset.seekMs)")))
     print(
-        f"\nreplay seek, request to frame answered (browser clock; FAKE server): median {sorted(times)[2]:.1f} ms, max {max(times):.1f} ms"
+        f"\nreplay seek on a 36 s 5 v 5 log, request to frame answered (browser clock): "
+        f"median {sorted(times)[2]:.1f} ms, max {max(times):.1f} ms"
     )
     assert page.errors == []
 
 
-def test_a_file_that_is_not_a_log_is_refused_with_the_servers_words(page: Page, tmp_path: Path) -> None:
+def test_a_file_that_is_not_a_log_is_refused_with_the_servers_words(
+    page: Page, server: Server, tmp_path: Path
+) -> None:
+    # what the server says of it (a refused upload leaves the open log as it was)
+    req = urllib.request.Request(f"{server.url}/api/replay/open?name=notes.txt", data=b"hello", method="POST")
+    with pytest.raises(urllib.error.HTTPError) as refused:
+        urllib.request.urlopen(req, timeout=10)
+    assert refused.value.code == 400
+    words = json.load(refused.value)["detail"]
+    assert words.startswith("notes.txt: byte 0: ")
     pg = page.open()
     bad = tmp_path / "notes.txt"
     bad.write_text("hello")
-    pg.set_input_files("#log-upload", str(bad))
+    pg.get_by_label("Open log").set_input_files(str(bad))
     wait_for(pg, "document.getElementById('games-message').dataset.kind === 'error'")
-    assert (
-        pg.inner_text("#games-message")
-        == "notes.txt was not opened: file: not a log file (wrong header at byte 0)"
-    )
+    assert pg.inner_text("#games-message") == f"notes.txt was not opened: {words}"
     assert pg.is_hidden("#games-view")
     # the browser logs the 400 itself; nothing else may be logged
     assert [e for e in page.errors if "status of 400" not in e] == []
@@ -683,11 +602,11 @@ def test_the_served_log_opens_and_stop_watching_brings_the_scene_back(page: Page
 
 
 def test_replay_on_a_phone_has_no_horizontal_scroll_and_keyboard_reaches_the_controls(
-    page: Page, tmp_path: Path
+    page: Page, server: Server, logs: dict[str, Path]
 ) -> None:
     page.page.set_viewport_size({"width": 390, "height": 844})
-    pg = open_log(page, tmp_path)
-    wait_for(pg, "window.fuzzypassPage.games().moments > 0")
+    pg = open_log(page, logs["game"])
+    wait_for(pg, "window.fuzzypassPage.games().moments > 0", timeout=90000)
     assert pg.evaluate("document.documentElement.scrollWidth <= innerWidth")
     # every replay control has a name and is reached by Tab
     for sel in (
@@ -712,36 +631,58 @@ def test_replay_on_a_phone_has_no_horizontal_scroll_and_keyboard_reaches_the_con
     # Enter in the time box jumps
     pg.fill("#replay-jump", "12")
     pg.press("#replay-jump", "Enter")
-    wait_for(pg, "Math.abs(window.fuzzypassPage.games().frame.t - 12) < 1e-6")
+    wait_shown(pg, frame_from_server(server, 12.0)["t"])
     assert page.errors == []
 
 
 def save_screenshot(path: Path) -> None:
-    """Replay mode at 1280x900: the timeline, the grade strip and the moments list, at the best moment.
+    """Replay mode at 1280x1000 on a written 60 s 11 v 11 log: the strip computed, paused at the best moment."""
+    import tempfile
 
-    TEST-ONLY FAKE as the server until the real games routes are in (then: the real app with a written log).
-    """
-    s = Server(games_app(FakeGames()))
-    s.start()
-    try:
-        with sync_api.sync_playwright() as p:
-            b = p.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
-            page = Page(b, s)
-            page.page.set_viewport_size({"width": 1280, "height": 900})
-            pg = page.page
-            pg.goto(f"{s.url}/")
-            pg.wait_for_selector("body[data-ready='1']")
-            pg.click("#games-served")
-            wait_for(pg, "window.fuzzypassPage.games().moments > 0")
-            pg.click("#moments-list li:first-child button")
-            wait_for(pg, "!!window.fuzzypassPage.scene() && window.fuzzypassPage.planCurrent()")
-            page.idle()
-            path.parent.mkdir(parents=True, exist_ok=True)
-            pg.screenshot(path=str(path))
-            b.close()
-            assert page.errors == [], page.errors
-    finally:
-        s.stop()
+    from fuzzypass.world.sources.ssl_game import write_game_log
+
+    with tempfile.TemporaryDirectory() as d:
+        log = Path(d) / "game.log"
+        write_game_log(str(log), 60.0, players=11)
+        s = Server(create_app(log=str(log)))
+        s.start()
+        try:
+            with sync_api.sync_playwright() as p:
+                b = p.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
+                page = Page(b, s)
+                page.page.set_viewport_size({"width": 1280, "height": 1000})
+                pg = page.page
+                pg.goto(f"{s.url}/")
+                pg.wait_for_selector("body[data-ready='1']")
+                pg.click("#games-served")
+                deadline = time.monotonic() + 300
+                while s.get("/api/replay/strip")["done"] < 1:
+                    if time.monotonic() > deadline:
+                        raise TimeoutError("the grade strip was not done in 300 s")
+                    time.sleep(0.5)
+                wait_for(
+                    pg,
+                    "window.fuzzypassPage.games().stripDone === 1 && window.fuzzypassPage.games().moments > 0",
+                    timeout=60000,
+                )
+                best = s.get("/api/replay/moments?n=10")[0]
+                there = frame_from_server(s, best["t"])
+                pg.click("#moments-list li:first-child button")
+                wait_shown(pg, there["t"])
+                page.wait_plan_current()
+                pg.evaluate("document.activeElement && document.activeElement.blur()")
+                # the field at the top of the picture, the timeline, the strip and the moments below it
+                pg.evaluate("document.getElementById('field').scrollIntoView({block: 'start'})")
+                page.idle()
+                path.parent.mkdir(parents=True, exist_ok=True)
+                pg.screenshot(path=str(path))
+                b.close()
+                assert page.errors == [], page.errors
+                print(
+                    f"{path}: {log.name} at {clock(best['t'])}, best pass {best['possessor']} -> {best['receiver']}"
+                )
+        finally:
+            s.stop()
 
 
 if __name__ == "__main__":
@@ -753,62 +694,6 @@ if __name__ == "__main__":
         sys.exit("usage: python tests/test_page_games.py --screenshot docs/replay.png")
 
 
-# ---------------------------------------------------------------- the real server (once its games routes are in)
-
-REAL = importlib.util.find_spec("fuzzypass.games") is not None
-real_only = pytest.mark.skipif(
-    not REAL, reason="the server's games routes (fuzzypass.games) are not in this tree"
-)
-
-
-class LoopbackSender:
-    """A moving 6 v 6 game sent to loopback at 60 Hz from a thread: two scenes in turn, a second each."""
-
-    def __init__(self, vision: int, referee: int, seconds: float = 60.0) -> None:
-        import dataclasses
-
-        from fuzzypass import random_scenario
-        from fuzzypass.world.sources.ssl_synthetic import referee_packet, vision_packets
-
-        self.replace, self.vision_packets, self.referee_packet = (
-            dataclasses.replace,
-            vision_packets,
-            referee_packet,
-        )
-        self.ports = (vision, referee)
-        self.scenes = [random_scenario(seed, "ssl-a", 6) for seed in (3, 4)]
-        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        self.stop = threading.Event()
-        self.seconds = seconds
-        self.thread = threading.Thread(target=self.run, daemon=True)
-
-    def run(self) -> None:
-        began = time.monotonic()
-        i = 0
-        while not self.stop.is_set() and time.monotonic() - began < self.seconds:
-            scene = self.scenes[(i // 60) % 2]
-            moved = self.replace(scene, team_xy=scene.team_xy + np.array([0.003 * (i % 60), 0.0]))
-            now = time.time()
-            if i % 6 == 0:
-                self.sock.sendto(
-                    self.referee_packet("FORCE_START", timestamp=now), ("127.0.0.1", self.ports[1])
-                )
-            for p in self.vision_packets(moved, cameras=2, frame_number=i, t_capture=now):
-                self.sock.sendto(p, ("127.0.0.1", self.ports[0]))
-            i += 1
-            time.sleep(max(0.0, began + i / 60 - time.monotonic()))
-
-    def __enter__(self) -> LoopbackSender:
-        self.thread.start()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.stop.set()
-        self.thread.join(timeout=5)
-        self.sock.close()
-
-
-@real_only
 def test_real_live_server_fed_over_loopback_udp(browser: Any) -> None:
     from fuzzypass.decisions import Decider
     from fuzzypass.web.live_feed import LiveFeed
@@ -818,7 +703,7 @@ def test_real_live_server_fed_over_loopback_udp(browser: Any) -> None:
     streams = {"vision": Address("127.0.0.1", 0), "referee": Address("127.0.0.1", 0)}
     feed = LiveFeed(streams, Decider(WorldModel(team="yellow", preset="ssl-a")))
     ports = feed.receiver.bound("vision").port, feed.receiver.bound("referee").port
-    s = Server(create_app(live=feed))  # type: ignore[call-arg]
+    s = Server(create_app(live=feed))
     s.start()
     try:
         with LoopbackSender(*ports):
@@ -861,7 +746,6 @@ def test_real_live_server_fed_over_loopback_udp(browser: Any) -> None:
         s.stop()
 
 
-@real_only
 def test_real_replay_of_a_written_log(browser: Any, tmp_path: Path) -> None:
     from fuzzypass.world.sources.ssl_game import write_game_log
 
@@ -869,7 +753,7 @@ def test_real_replay_of_a_written_log(browser: Any, tmp_path: Path) -> None:
     write_game_log(str(served), 30.0, players=6, cameras=2, hz=30)
     small = tmp_path / "small.log"
     write_game_log(str(small), 12.0, players=4, cameras=2, hz=30)
-    s = Server(create_app(log=str(served)))  # type: ignore[call-arg]
+    s = Server(create_app(log=str(served)))
     s.start()
     try:
         page = Page(browser, s)
@@ -953,7 +837,6 @@ class ServeProcess:
             self.proc.wait()
 
 
-@real_only
 def test_real_seek_time_on_a_ten_minute_11v11_60hz_log(browser: Any, tmp_path: Path) -> None:
     """The seek, from the browser's request to its answer, while the server computes the grade strip."""
     from fuzzypass.world.sources.ssl_game import write_game_log
