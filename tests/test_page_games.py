@@ -528,16 +528,14 @@ def test_replay_open_seek_step_play_and_click_a_moment(
     assert page.errors == []
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="games-view.js frameQuery() sends t.toFixed(4): a frame whose time rounds down (5.505100032 -> "
-    "5.5051) is looked up as the one before it, so Back from it goes two frames back",
-)
 def test_replay_back_from_a_stepped_frame_is_the_frame_before_it(
     page: Page, server: Server, logs: dict[str, Path]
 ) -> None:
     pg = open_log(page, logs["game"])
     frames = [frame_from_server(server, 5.5)]
+    pg.fill("#replay-jump", "5.5")
+    pg.click("#replay-go")
+    wait_shown(pg, frames[0]["t"], timeout=5000)
     for _ in range(4):  # four frames forward, each the next one (whatever its time's rounding)
         frames.append(frame_from_server(server, frames[-1]["t"], 1))
         pg.click("#replay-forward")
