@@ -18,6 +18,8 @@ from typing import Any
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from fuzzypass.cli import main
 from fuzzypass.decisions import Decider
@@ -484,3 +486,52 @@ def test_serve_live_and_log_in_a_process(short_log: Path) -> None:
         except subprocess.TimeoutExpired:
             proc.kill()
             proc.wait()
+
+
+def _form(boundary: bytes, fields: list[tuple[str, bytes]], filename: str, data: bytes) -> bytes:
+    body = b""
+    for name, value in fields:
+        body += (
+            b"--" + boundary + b'\r\nContent-Disposition: form-data; name="' + name.encode() + b'"\r\n\r\n'
+        )
+        body += value + b"\r\n"
+    body += b"--" + boundary + b'\r\nContent-Disposition: form-data; name="file"; filename="'
+    body += filename.encode() + b'"\r\nContent-Type: application/octet-stream\r\n\r\n' + data + b"\r\n"
+    return body + b"--" + boundary + b"--\r\n"
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    data=st.binary(max_size=3000),
+    fields=st.lists(st.tuples(st.sampled_from(["a", "name", "x y"]), st.binary(max_size=50)), max_size=3),
+    cuts=st.lists(st.integers(min_value=1, max_value=97), min_size=1, max_size=40),
+)
+def test_the_upload_form_reader_gives_the_files_bytes_however_the_body_is_cut(
+    data: bytes, fields: list[tuple[str, bytes]], cuts: list[int]
+) -> None:
+    from fuzzypass.web.routers.games import _FilePart
+
+    boundary = b"----fuzzypassBoundary7MA4YWxk"
+    if boundary in data or any(boundary in v for _, v in fields):
+        return
+    body = _form(boundary, fields, "game.log", data)
+    reader = _FilePart(boundary)
+    got, i, k = b"", 0, 0
+    while i < len(body):
+        step = cuts[k % len(cuts)]
+        got += reader.feed(body[i : i + step])
+        i, k = i + step, k + 1
+    assert got == data and reader.filename == "game.log" and reader.found and reader.done
+
+
+@settings(max_examples=300, deadline=None)
+@given(body=st.binary(max_size=4000), boundary=st.binary(min_size=1, max_size=70))
+def test_the_upload_form_reader_takes_any_bytes_without_crashing(body: bytes, boundary: bytes) -> None:
+    from fuzzypass.web.routers.games import _FilePart
+
+    reader = _FilePart(boundary)
+    try:
+        for i in range(0, len(body), 64):
+            reader.feed(body[i : i + 64])
+    except ValueError:
+        pass  # a header too long: said to the user as a 400
