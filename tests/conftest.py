@@ -5,7 +5,14 @@
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 from hypothesis import settings
+
+# the browser tests share tests/pagekit.py (imported as ``pagekit``; pytest imports test files
+# without putting their folder on the path)
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 settings.register_profile("default", derandomize=True, deadline=None)
 settings.register_profile("explore", max_examples=1000, deadline=None)

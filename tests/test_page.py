@@ -13,22 +13,20 @@ from __future__ import annotations
 
 import json
 import re
-import socket
 import statistics
-import subprocess
 import sys
-import threading
 import time
 import urllib.error
 import urllib.request
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 
-CHROMIUM = Path("/usr/bin/chromium")
+from pagekit import ARGS, CHROMIUM, Page, Server, ServerProcess, launch_browser, wait_for
+
 if not CHROMIUM.exists():
     pytest.skip(
         "the page tests drive Debian's chromium at /usr/bin/chromium, which is missing",
@@ -36,142 +34,16 @@ if not CHROMIUM.exists():
     )
 
 pytest.importorskip("fastapi", reason="the page tests need the web extra (pip install fuzzypass[web])")
-uvicorn = pytest.importorskip(
-    "uvicorn", reason="the page tests need the web extra (pip install fuzzypass[web])"
-)
+pytest.importorskip("uvicorn", reason="the page tests need the web extra (pip install fuzzypass[web])")
 sync_api = pytest.importorskip(
     "playwright.sync_api", reason="the page tests need playwright (pip install playwright)"
 )
-
-from fuzzypass.web.app import create_app  # noqa: E402
-
-ARGS = [
-    "--no-sandbox",
-    "--headless=new",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
-VIEWPORT = {"width": 1280, "height": 800}
 BROKEN_FIS = """[System]
 Name='broken'
 Type='mamdani'
 NumInputs=four
 NumOutputs=1
 """
-
-
-def wait_for(pg: Any, expression: str, arg: Any = None, timeout: float = 30000, polling: Any = "raf") -> Any:
-    """Playwright's ``wait_for_function`` under the page's Content-Security-Policy.
-
-    Playwright's own polls with ``eval``, which a policy without ``'unsafe-eval'``
-    refuses; here the test is compiled once, as part of the evaluated function.
-    ``expression`` is an expression or a function of ``arg``; ``polling`` is
-    ``"raf"`` (every animation frame) or milliseconds.
-    """
-    source = (
-        "([arg, timeout, polling]) => new Promise((resolve, reject) => {"
-        f" const test = () => {{ const r = ({expression}); return typeof r === 'function' ? r(arg) : r; }};"
-        " const end = performance.now() + timeout;"
-        " const step = () => {"
-        "  let r; try { r = test(); } catch (e) { reject(e); return; }"
-        "  if (r) resolve(true);"
-        "  else if (performance.now() > end) reject(new Error('timed out after ' + timeout + ' ms'));"
-        "  else if (polling === 'raf') requestAnimationFrame(step); else setTimeout(step, polling);"
-        " };"
-        " step(); })"
-    )
-    return pg.evaluate(source, [arg, timeout, polling])
-
-
-# ---------------------------------------------------------------- server, browser, page
-
-
-def wait_healthy(url: str, seconds: float, alive: Callable[[], bool] = lambda: True) -> None:
-    """Wait until ``url`` answers ``/api/health`` (re-raise the last error after ``seconds``, or once not ``alive``)."""
-    deadline = time.monotonic() + seconds
-    while True:
-        try:
-            with urllib.request.urlopen(f"{url}/api/health", timeout=1) as r:
-                if json.load(r)["status"] == "ok":
-                    return
-        except OSError:
-            if time.monotonic() > deadline or not alive():
-                raise
-            time.sleep(0.05)
-
-
-class Server:
-    """The real app on 127.0.0.1 in a background thread."""
-
-    def __init__(self) -> None:
-        with socket.socket() as s:
-            s.bind(("127.0.0.1", 0))
-            self.port = s.getsockname()[1]
-        self.url = f"http://127.0.0.1:{self.port}"
-        config = uvicorn.Config(create_app(), host="127.0.0.1", port=self.port, log_level="warning")
-        self.server = uvicorn.Server(config)
-        self.thread = threading.Thread(target=self.server.run, daemon=True)
-
-    def start(self) -> None:
-        self.thread.start()
-        wait_healthy(self.url, 15)
-
-    def stop(self) -> None:
-        self.server.should_exit = True
-        self.thread.join(timeout=10)
-
-    def post(self, path: str, body: dict[str, Any]) -> Any:
-        """POST JSON to the API (a fresh session: the paper's system)."""
-        req = urllib.request.Request(
-            f"{self.url}{path}", data=json.dumps(body).encode(), headers={"Content-Type": "application/json"}
-        )
-        with urllib.request.urlopen(req, timeout=10) as r:
-            return json.load(r)
-
-
-class ServerProcess(Server):
-    """The real app served by ``fuzzypass serve`` in its own process (as a team runs it).
-
-    Used where timing matters: a server thread in this process would share the interpreter
-    lock with the test that drives the browser.
-    """
-
-    def __init__(self) -> None:
-        with socket.socket() as s:
-            s.bind(("127.0.0.1", 0))
-            self.port = s.getsockname()[1]
-        self.url = f"http://127.0.0.1:{self.port}"
-        self.proc: subprocess.Popen[bytes] | None = None
-
-    def start(self) -> None:
-        cmd = [
-            sys.executable,
-            "-c",
-            "from fuzzypass.cli import main; main()",
-            "serve",
-            "--port",
-            str(self.port),
-        ]
-        self.proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        proc = self.proc
-        try:
-            wait_healthy(self.url, 30, alive=lambda: proc.poll() is None)
-        except OSError:
-            self.stop()
-            raise
-
-    def stop(self) -> None:
-        if self.proc is not None:
-            self.proc.terminate()
-            try:
-                self.proc.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
 
 
 @pytest.fixture(scope="module")
@@ -184,44 +56,7 @@ def server() -> Iterator[Server]:
 
 @pytest.fixture(scope="module")
 def browser() -> Iterator[Any]:
-    with sync_api.sync_playwright() as p:
-        b = p.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
-        yield b
-        b.close()
-
-
-class Page:
-    """A page on the simulator with its JavaScript errors and console errors collected."""
-
-    def __init__(self, browser: Any, server: Server) -> None:
-        self.server = server
-        self.context = browser.new_context(viewport=VIEWPORT, accept_downloads=True)
-        self.page = self.context.new_page()
-        self.errors: list[str] = []
-        self.page.on("pageerror", lambda e: self.errors.append(f"pageerror: {e}"))
-        self.page.on(
-            "console", lambda m: self.errors.append(f"console: {m.text}") if m.type == "error" else None
-        )
-
-    def open(self, scene: dict[str, Any] | None = None) -> Any:
-        hash_ = "" if scene is None else "#scene=" + urllib.request.quote(json.dumps(scene))
-        self.page.goto(f"{self.server.url}/{hash_}")
-        self.page.wait_for_selector("body[data-ready='1']")
-        self.idle()
-        return self.page
-
-    def idle(self) -> None:
-        self.page.evaluate("window.fuzzypassPage.idle()")
-
-    def scene(self) -> dict[str, Any]:
-        return self.page.evaluate("window.fuzzypassPage.scene()")
-
-    def table(self) -> str:
-        return self.page.inner_text("#pass-table tbody")
-
-    def wait_plan_current(self) -> None:
-        wait_for(self.page, "window.fuzzypassPage.planCurrent()")
-        self.idle()
+    yield from launch_browser()
 
 
 @pytest.fixture

@@ -17,7 +17,6 @@ from __future__ import annotations
 import json
 import re
 import socket
-import subprocess
 import sys
 import threading
 import time
@@ -31,7 +30,9 @@ from typing import Any
 import numpy as np
 import pytest
 
-CHROMIUM = Path("/usr/bin/chromium")
+from pagekit import ARGS, CHROMIUM, Page, ServerProcess, launch_browser, wait_for
+from pagekit import Server as _ThreadServer
+
 if not CHROMIUM.exists():
     pytest.skip(
         "the page tests drive Debian's chromium at /usr/bin/chromium, which is missing",
@@ -39,46 +40,12 @@ if not CHROMIUM.exists():
     )
 
 pytest.importorskip("fastapi", reason="the page tests need the web extra (pip install fuzzypass[web])")
-uvicorn = pytest.importorskip(
-    "uvicorn", reason="the page tests need the web extra (pip install fuzzypass[web])"
-)
+pytest.importorskip("uvicorn", reason="the page tests need the web extra (pip install fuzzypass[web])")
 sync_api = pytest.importorskip(
     "playwright.sync_api", reason="the page tests need playwright (pip install playwright)"
 )
 
-from fastapi import FastAPI  # noqa: E402
-
 from fuzzypass.web.app import create_app  # noqa: E402
-
-ARGS = [
-    "--no-sandbox",
-    "--headless=new",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
-VIEWPORT = {"width": 1280, "height": 800}
-
-
-def wait_for(pg: Any, expression: str, arg: Any = None, timeout: float = 30000, polling: Any = "raf") -> Any:
-    """``wait_for_function`` under the page's Content-Security-Policy (as in test_page.py: no eval)."""
-    source = (
-        "([arg, timeout, polling]) => new Promise((resolve, reject) => {"
-        f" const test = () => {{ const r = ({expression}); return typeof r === 'function' ? r(arg) : r; }};"
-        " const end = performance.now() + timeout;"
-        " const step = () => {"
-        "  let r; try { r = test(); } catch (e) { reject(e); return; }"
-        "  if (r) resolve(true);"
-        "  else if (performance.now() > end) reject(new Error('timed out after ' + timeout + ' ms'));"
-        "  else if (polling === 'raf') requestAnimationFrame(step); else setTimeout(step, polling);"
-        " };"
-        " step(); })"
-    )
-    return pg.evaluate(source, [arg, timeout, polling])
-
 
 # ---------------------------------------------------------------- server, browser, page
 
@@ -130,40 +97,11 @@ class LoopbackSender:
         self.sock.close()
 
 
-class Server:
-    """An app on 127.0.0.1 in a background thread."""
+class Server(_ThreadServer):
+    """An app on 127.0.0.1 in a background thread; its event streams get 2 s to close when it stops."""
 
-    def __init__(self, app: FastAPI) -> None:
-        with socket.socket() as s:
-            s.bind(("127.0.0.1", 0))
-            self.port = s.getsockname()[1]
-        self.url = f"http://127.0.0.1:{self.port}"
-        config = uvicorn.Config(
-            app, host="127.0.0.1", port=self.port, log_level="warning", timeout_graceful_shutdown=2
-        )
-        self.server = uvicorn.Server(config)
-        self.thread = threading.Thread(target=self.server.run, daemon=True)
-
-    def start(self) -> None:
-        self.thread.start()
-        deadline = time.monotonic() + 15
-        while True:
-            try:
-                with urllib.request.urlopen(f"{self.url}/api/health", timeout=1) as r:
-                    if json.load(r)["status"] == "ok":
-                        return
-            except OSError:
-                if time.monotonic() > deadline:
-                    raise
-                time.sleep(0.05)
-
-    def stop(self) -> None:
-        self.server.should_exit = True
-        self.thread.join(timeout=10)
-
-    def get(self, path: str) -> Any:
-        with urllib.request.urlopen(f"{self.url}{path}", timeout=10) as r:
-            return json.load(r)
+    def __init__(self, app: Any) -> None:
+        super().__init__(app, graceful=2)
 
 
 @pytest.fixture(scope="module")
@@ -205,43 +143,7 @@ def server(logs: dict[str, Path]) -> Iterator[Server]:
 
 @pytest.fixture(scope="module")
 def browser() -> Iterator[Any]:
-    with sync_api.sync_playwright() as p:
-        b = p.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
-        yield b
-        b.close()
-
-
-class Page:
-    """A page with its JavaScript errors and console errors collected."""
-
-    def __init__(self, browser: Any, server: Server) -> None:
-        self.server = server
-        self.context = browser.new_context(viewport=VIEWPORT, accept_downloads=True)
-        self.page = self.context.new_page()
-        self.errors: list[str] = []
-        self.page.on("pageerror", lambda e: self.errors.append(f"pageerror: {e}"))
-        self.page.on(
-            "console", lambda m: self.errors.append(f"console: {m.text}") if m.type == "error" else None
-        )
-
-    def open(self) -> Any:
-        self.page.goto(f"{self.server.url}/")
-        self.page.wait_for_selector("body[data-ready='1']")
-        self.idle()
-        return self.page
-
-    def idle(self) -> None:
-        self.page.evaluate("window.fuzzypassPage.idle()")
-
-    def games(self) -> dict[str, Any]:
-        return self.page.evaluate("window.fuzzypassPage.games()")
-
-    def scene(self) -> dict[str, Any]:
-        return self.page.evaluate("window.fuzzypassPage.scene()")
-
-    def wait_plan_current(self) -> None:
-        wait_for(self.page, "window.fuzzypassPage.planCurrent()")
-        self.idle()
+    yield from launch_browser()
 
 
 @pytest.fixture
@@ -797,51 +699,14 @@ def test_real_replay_of_a_written_log(browser: Any, tmp_path: Path) -> None:
         s.stop()
 
 
-class ServeProcess:
-    """``fuzzypass serve ARGS`` in its own process on a free loopback port (as a team runs it)."""
-
-    def __init__(self, *args: str) -> None:
-        with socket.socket() as so:
-            so.bind(("127.0.0.1", 0))
-            self.port = so.getsockname()[1]
-        self.url = f"http://127.0.0.1:{self.port}"
-        cmd = [
-            sys.executable,
-            "-c",
-            "from fuzzypass.cli import main; main()",
-            "serve",
-            "--port",
-            str(self.port),
-        ]
-        self.proc = subprocess.Popen([*cmd, *args], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        deadline = time.monotonic() + 60
-        while True:
-            try:
-                with urllib.request.urlopen(f"{self.url}/api/health", timeout=1) as r:
-                    if json.load(r)["status"] == "ok":
-                        return
-            except OSError:
-                if time.monotonic() > deadline or self.proc.poll() is not None:
-                    self.stop()
-                    raise
-                time.sleep(0.1)
-
-    def stop(self) -> None:
-        self.proc.terminate()
-        try:
-            self.proc.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            self.proc.kill()
-            self.proc.wait()
-
-
 def test_real_seek_time_on_a_ten_minute_11v11_60hz_log(browser: Any, tmp_path: Path) -> None:
     """The seek, from the browser's request to its answer, while the server computes the grade strip."""
     from fuzzypass.world.sources.ssl_game import write_game_log
 
     path = tmp_path / "ten.log"
     write_game_log(str(path), 600.0)
-    s = ServeProcess("--log", str(path))
+    s = ServerProcess("--log", str(path), seconds=60)
+    s.start()
     try:
         page = Page(browser, s)  # type: ignore[arg-type]
         pg = page.open()

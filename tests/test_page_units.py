@@ -16,9 +16,6 @@ from __future__ import annotations
 import json
 import mimetypes
 import re
-import socket
-import threading
-import time
 import urllib.request
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -26,7 +23,8 @@ from typing import Any
 
 import pytest
 
-CHROMIUM = Path("/usr/bin/chromium")
+from pagekit import ARGS, CHROMIUM, Server
+
 if not CHROMIUM.exists():
     pytest.skip(
         "the page tests drive Debian's chromium at /usr/bin/chromium, which is missing",
@@ -34,25 +32,14 @@ if not CHROMIUM.exists():
     )
 
 pytest.importorskip("fastapi", reason="the page tests need the web extra (pip install fuzzypass[web])")
-uvicorn = pytest.importorskip(
-    "uvicorn", reason="the page tests need the web extra (pip install fuzzypass[web])"
-)
+pytest.importorskip("uvicorn", reason="the page tests need the web extra (pip install fuzzypass[web])")
 sync_api = pytest.importorskip(
     "playwright.sync_api", reason="the page tests need playwright (pip install playwright)"
 )
 
-from fuzzypass.web.app import create_app  # noqa: E402
-
 JS_DIR = Path(__file__).parent / "js"
 PREFIX = "/__js_tests__/"
 RUNNER = "<!doctype html><meta charset='utf-8'><title>fuzzypass JS unit tests</title><body></body>"
-ARGS = [
-    "--no-sandbox",
-    "--headless=new",
-    "--disable-gpu",
-    "--no-first-run",
-    "--disable-background-networking",
-]
 CASE = re.compile(r"""^\s*test\(\s*(["'])(.+?)\1\s*,""", re.MULTILINE)
 
 
@@ -66,36 +53,6 @@ def declared_cases(name: str) -> list[str]:
 
 
 CASES = [(f, case) for f in js_files() for case in declared_cases(f)]
-
-
-class Server:
-    """The real app on 127.0.0.1 in a background thread."""
-
-    def __init__(self) -> None:
-        with socket.socket() as s:
-            s.bind(("127.0.0.1", 0))
-            self.port = s.getsockname()[1]
-        self.url = f"http://127.0.0.1:{self.port}"
-        config = uvicorn.Config(create_app(), host="127.0.0.1", port=self.port, log_level="warning")
-        self.server = uvicorn.Server(config)
-        self.thread = threading.Thread(target=self.server.run, daemon=True)
-
-    def __enter__(self) -> Server:
-        self.thread.start()
-        deadline = time.monotonic() + 15
-        while True:
-            try:
-                with urllib.request.urlopen(f"{self.url}/api/health", timeout=1) as r:
-                    if json.load(r)["status"] == "ok":
-                        return self
-            except OSError:
-                if time.monotonic() > deadline:
-                    raise
-                time.sleep(0.05)
-
-    def __exit__(self, *exc: object) -> None:
-        self.server.should_exit = True
-        self.thread.join(timeout=10)
 
 
 def serve_tests_folder(route: Any) -> None:
