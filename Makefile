@@ -6,7 +6,7 @@ PY     := $(BIN)/python
 # Debian packages the tests use: the fuzzylite CLI (cross-checks) and chromium (browser tests).
 DEB_TEST_PKGS := fuzzylite chromium
 
-.PHONY: run test bench fuzz loadtest lint deb-test-deps clean
+.PHONY: run test bench bench-baseline fuzz loadtest lint deb-test-deps clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -49,7 +49,24 @@ lint: $(VENV)/.test-stamp
 test: $(VENV)/.test-stamp deb-test-deps lint
 	$(BIN)/pytest
 
-bench: $(VENV)/.bench-stamp
+# The code before the compiled evaluation path, installed from this repository's own history into a
+# scratch environment (same Python, same numpy), so that `make bench` measures both in one run.
+BASELINE_REV := 55af331
+BASELINE     := build/baseline/$(BASELINE_REV)
+$(BASELINE)/.stamp: | $(PY)
+	@git cat-file -e $(BASELINE_REV)^{commit} 2>/dev/null || { \
+	  echo "commit $(BASELINE_REV) is not in this clone (a shallow clone?): git fetch --unshallow"; exit 1; }
+	rm -rf $(BASELINE) && mkdir -p $(BASELINE)/src
+	git archive $(BASELINE_REV) | tar -x -C $(BASELINE)/src
+	$(PYTHON) -m venv $(BASELINE)/venv
+	$(BASELINE)/venv/bin/python -m pip install --quiet \
+	  "numpy==$$($(PY) -c 'import numpy; print(numpy.__version__)')" $(BASELINE)/src
+	touch $@
+
+bench-baseline: $(BASELINE)/.stamp
+
+bench: $(VENV)/.bench-stamp $(BASELINE)/.stamp
+	$(PY) benchmarks/speed.py --baseline-python $(BASELINE)/venv/bin/python
 	$(PY) benchmarks/run.py
 
 # The attack suite. Each fuzz target runs FUZZ_SECONDS; new inputs go to build/fuzz/<target>/,

@@ -1,7 +1,9 @@
 """fuzzypass benchmarks: figures and ratios, printed (``make bench``).
 
 Timings are medians of repeated runs on this machine; nothing here asserts a
-speed. Run ``python benchmarks/run.py --help`` for options.
+speed. The issue-14 targets (engine, plan, grade_map, evaluate, fis eval) and
+their ratios to the baseline commit are in ``benchmarks/speed.py``, which
+``make bench`` runs first. Run ``python benchmarks/run.py --help`` for options.
 """
 
 from __future__ import annotations
@@ -28,15 +30,6 @@ def median_time(fn: Callable[[], object], repeat: int) -> float:
         fn()
         times.append(time.perf_counter() - t)
     return statistics.median(times)
-
-
-def bench_engine(rows: int) -> None:
-    s = fuzzypass.load_system("paper")
-    x = np.random.default_rng(0).uniform(0, [18, 6, 6, 18], size=(rows, 4))
-    fuzzypass.evaluate(s, x[:100])
-    for compat in ("matlab", "octave", "fuzzylite"):
-        t = median_time(lambda c=compat: fuzzypass.evaluate(s, x, compat=c), 5)
-        print(f"engine  {compat:<9} {rows:>7} rows: {t * 1e3:8.1f} ms  = {t / rows * 1e6:6.2f} us/row")
 
 
 def bench_plan(preset: str, scenes: int) -> float:
@@ -161,23 +154,11 @@ def bench_vs_skfuzzy(preset: str, scenes: int, ours: float) -> None:
     )
 
 
-def bench_map(nx: int, ny: int) -> None:
-    s = fuzzypass.random_scenario(0)
-    fuzzypass.grade_map(s, nx, ny)
-    t = median_time(lambda: fuzzypass.grade_map(s, nx, ny), 20)
-    print(f"grade_map {nx} x {ny}: median {t * 1e3:.1f} ms")
-
-
 def bench_evaluate(scenes: int) -> None:
     from fuzzypass.evaluation import evaluate_policies
     from fuzzypass.simulate import simulate_kicks
     from fuzzypass.world import Field, Speeds
 
-    evaluate_policies(200, 0, policies=["fuzzy-dynamic"], calibration=False)
-    t = median_time(lambda: evaluate_policies(scenes, 1, policies=["fuzzy-dynamic"], calibration=False), 3)
-    print(
-        f"evaluate fuzzy-dynamic, paper 5v5, 20 kicks a pass: {scenes / t:,.0f} scenes/s ({scenes} scenes in {t:.2f} s)"
-    )
     rng = np.random.default_rng(0)
     n = 20_000
     a = rng.uniform([-7, -4.5], [7, 4.5], size=(n, 2))
@@ -204,54 +185,11 @@ def bench_evaluate(scenes: int) -> None:
     print(f"kick simulations, realistic (5 opponents each): {n * 20 / t / 1e6:.2f} million kicks/s")
 
 
-def bench_fis_eval_memory(megabytes: list[int]) -> None:
-    """Peak RSS of ``fuzzypass fis eval paper -`` fed ``megabytes`` of rows on standard input."""
-    import subprocess
-
-    # VmHWM, the high-water mark of this process's own memory: ru_maxrss would carry over the peak
-    # of this benchmark process, which a child inherits on Linux
-    code = (
-        "import sys; from fuzzypass.cli import main; code = main(['fis', 'eval', 'paper', '-']); "
-        "hwm = [ln for ln in open('/proc/self/status') if ln.startswith('VmHWM:')][0].split()[1]; "
-        "print(hwm, file=sys.stderr); sys.exit(code)"
-    )
-    block = b"11 3 2 3\n" * (1 << 17)  # about 1.2 MB
-    for mb in megabytes:
-        t = time.perf_counter()
-        p = subprocess.Popen(
-            [sys.executable, "-c", code],
-            stdin=subprocess.PIPE,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.PIPE,
-        )
-        assert p.stdin is not None and p.stderr is not None
-        sent = 0
-        while sent < mb * 1_000_000:
-            p.stdin.write(block)
-            sent += len(block)
-        p.stdin.close()
-        rss_kb = int(p.stderr.read().split()[-1])
-        p.wait()
-        t = time.perf_counter() - t
-        print(
-            f"fis eval, {sent / 1e6:.0f} MB ({sent // 9:,} rows) on stdin: peak RSS {rss_kb / 1024:.0f} MB "
-            f"({t:.1f} s)"
-        )
-
-
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--scenes", type=int, default=1000, help="scenes per planner benchmark")
     ap.add_argument("--sk-scenes", type=int, default=3, help="scenes for the scikit-fuzzy comparison")
-    ap.add_argument("--rows", type=int, default=200_000, help="rows for the engine benchmark")
     ap.add_argument("--eval-scenes", type=int, default=10_000, help="scenes for the evaluate benchmark")
-    ap.add_argument(
-        "--eval-mb",
-        type=int,
-        nargs="*",
-        default=[1, 20],
-        help="input sizes (MB) of the fis eval memory benchmark",
-    )
     ap.add_argument("--live-seconds", type=float, default=10.0, help="length of the live latency run")
     ap.add_argument("--no-tuning", action="store_true", help="leave glibc's malloc settings alone")
     args = ap.parse_args()
@@ -260,16 +198,13 @@ def main() -> int:
         f"fuzzypass {fuzzypass.__version__}, numpy {np.__version__}, Python {platform.python_version()}, "
         f"{platform.machine()}, malloc tuning {'on' if tuned else 'off'}"
     )
-    bench_engine(args.rows)
     for preset in ("paper", "ssl-a"):
         ours = bench_plan(preset, args.scenes)
         if args.sk_scenes > 0:
             bench_vs_skfuzzy(preset, args.sk_scenes, ours)
         bench_plan_physics(preset, args.scenes)
     bench_decide_physics(2000)
-    bench_map(120, 80)
     bench_evaluate(args.eval_scenes)
-    bench_fis_eval_memory(args.eval_mb)
     # issue 12: live games (loopback only)
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     import live
