@@ -42,12 +42,13 @@ from __future__ import annotations
 import math
 import threading
 import weakref
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from fuzzypass.fuzzy.kernels import FastPlan, aggregate, centroid, group_strengths, plan_for
 from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS, MembershipFunction
 from fuzzypass.fuzzy.norms import NORMS, binary_norm, identity, reduce_norm
 from fuzzypass.fuzzy.system import FuzzySystem
@@ -264,6 +265,7 @@ class _Compiled:
     mamdani: tuple[_MamdaniOut, ...]
     sugeno: tuple[_SugenoOut, ...]
     per_row: int  # elements of the largest temporary per row
+    fast: FastPlan | None = None  # the fast form (fuzzypass.fuzzy.kernels), where it applies
 
 
 def _compile(system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
@@ -328,7 +330,7 @@ def _compile(system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
             sugeno.append(s_out)
             per_row = max(per_row, n_rules * n_rules if compat.sugeno_merge else n_rules)
         del var
-    return _Compiled(
+    compiled = _Compiled(
         system=system,
         compat=compat,
         points=points,
@@ -344,6 +346,7 @@ def _compile(system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
         sugeno=tuple(sugeno),
         per_row=per_row,
     )
+    return replace(compiled, fast=plan_for(compiled))
 
 
 def _set_curve(system: FuzzySystem, o: int, idx: float, y: FloatArray, compat: Compat) -> FloatArray:
@@ -812,6 +815,45 @@ def _infer_chunk_raw(cp: _Compiled, x: FloatArray) -> tuple[FloatArray, BoolArra
     return y_out, none
 
 
+def _infer_chunk_fast(cp: _Compiled, plan: FastPlan, x: FloatArray) -> tuple[FloatArray, BoolArray]:
+    """:func:`_infer_chunk_raw` through the fast form: the same bits (``fuzzypass.fuzzy.kernels``)."""
+    system = cp.system
+    c = cp.compat
+    n = x.shape[0]
+    # The sums over samples add whole rows in order only with at least 2 columns.
+    xx = x if n >= 2 else np.repeat(x, 2, axis=0)
+    y_out = np.empty((xx.shape[0], system.n_outputs))
+    none = np.empty((xx.shape[0], system.n_outputs), dtype=bool)
+    with np.errstate(all="ignore"):
+        strengths = group_strengths(plan, xx)
+        for o, (out, wg) in enumerate(zip(plan.outputs, strengths, strict=True)):
+            agg = aggregate(out, wg)
+            if plan.centroid:
+                value, total = centroid(out, agg)
+                empty = ~(total > 0.0)
+            else:
+                value = _defuzz(cp, cp.mamdani[o].y, agg.T)
+                empty = ~(agg.T.sum(axis=1) > 0.0)
+            if c.nothing_fired == "midrange":
+                lo, hi = system.outputs[o].range
+                value = np.where(empty, (lo + hi) / 2.0, value)
+            elif c.tolerance > 0.0:
+                fired = (wg > 0.0).any(axis=0)  # strengths under the threshold are 0 already
+                value = np.where(fired, value, np.nan)
+                empty |= ~fired
+            y_out[:, o] = value
+            none[:, o] = empty
+    bad = np.isnan(xx).any(axis=1)
+    if bad.any():
+        y_out[bad] = np.nan
+        none[bad] = False
+    return y_out[:n], none[:n]
+
+
+# Rows per chunk of the fast path: its (P, n) temporaries stay in the L2 cache.
+_FAST_CHUNK = 512
+
+
 def infer(
     system: FuzzySystem,
     x: ArrayLike,
@@ -844,14 +886,21 @@ def infer(
     rows = _as_rows(system, x)
     cp = _compiled(system, compat, points)
     n = rows.shape[0]
-    chunk = max(16, _CHUNK_ELEMENTS // cp.per_row)
-    if n <= chunk:
-        y, none = _infer_chunk(cp, rows)
-        return Inference(y, none)
+    plan = cp.fast
+    if plan is not None:
+        chunk = _FAST_CHUNK
+        if n <= chunk:
+            return Inference(*_infer_chunk_fast(cp, plan, rows))
+    else:
+        chunk = max(16, _CHUNK_ELEMENTS // cp.per_row)
+        if n <= chunk:
+            return Inference(*_infer_chunk(cp, rows))
     y = np.empty((n, system.n_outputs))
     none = np.empty((n, system.n_outputs), dtype=bool)
     for start in range(0, n, chunk):  # bounded memory: one chunk of rows at a time
-        y[start : start + chunk], none[start : start + chunk] = _infer_chunk(cp, rows[start : start + chunk])
+        part = rows[start : start + chunk]
+        y_part, none_part = _infer_chunk(cp, part) if plan is None else _infer_chunk_fast(cp, plan, part)
+        y[start : start + chunk], none[start : start + chunk] = y_part, none_part
     return Inference(y, none)
 
 

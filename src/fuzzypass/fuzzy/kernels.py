@@ -1,0 +1,436 @@
+"""The fast evaluation form of a Mamdani system: a few whole-array numpy steps per chunk of rows.
+
+:func:`plan_for` looks at a system once (from the engine's compiled form) and,
+when the system has the structure real systems have, returns a
+:class:`FastPlan`: everything the evaluation needs laid out for the fewest and
+cheapest array operations. The engine then runs each chunk of rows through
+:func:`group_strengths` and :func:`aggregate` (and :func:`centroid` for the
+centroid defuzzifier) instead of its general path; systems outside the covered
+structure keep the general path.
+
+Covered: Mamdani systems with ``AggMethod`` ``max``, ``ImpMethod`` ``min`` or
+``prod``, ``AndMethod`` ``min`` (for AND rules) and ``OrMethod`` ``max`` (for OR
+rules), input sets of any kind (``trimf`` and ``trapmf`` get their own kernel),
+NOT antecedents, rule weights, NOT consequents (except in fuzzylite mode, where
+NOT acts on the degree), every defuzzifier, every compat mode. Not covered
+(general path): Sugeno systems, Octave hedges, other norms, output ranges
+beyond 2**500.
+
+The results are the same bits as the general path (``tests/test_engine_compiled.py``
+checks it over generated systems and edge inputs), because every step does the
+same floating-point operations on the same values; only operations that are
+exact in any order are reordered:
+
+* Memberships: a non-degenerate triangle ``[a b c]`` is evaluated as the
+  trapezoid ``[a b b c]``, and ``min(clip(r1), clip(r2))`` as
+  ``clip(min(r1, r2))`` (clip is monotone); the ratios ``(x - a) / (b - a)``
+  and ``(d - x) / (d - c)`` are the ones of :mod:`~fuzzypass.fuzzy.membership`
+  (a multiplication by a precomputed inverse would differ in the last bit).
+* Firing: ``min`` (and ``max``) of a rule's antecedents is taken as a tree of
+  pairwise minima, and a pair of antecedents that several rules share is
+  computed once.
+* Rules with the same consequent are folded by the maximum of their strengths
+  before implication: ``max_r T(w_r, mu) = T(max_r w_r, mu)`` for the monotone
+  ``min`` and ``prod``; fuzzylite's activation threshold commutes with the
+  maximum too.
+* Aggregation reads, per output sample, only the (at most K) rule groups whose
+  consequent is positive there, in the engine's order; for the centroid in
+  MATLAB and fuzzylite modes the samples where no consequent is positive are
+  left out of both sums (they add zeros, which changes no sum).
+* Sums over samples stay strictly in sample order: the reductions run over the
+  outer axis of C-contiguous (P, n) arrays with n >= 2, so a row gives the same
+  bits alone or in any batch.
+
+Example:
+    >>> import numpy as np
+    >>> import fuzzypass
+    >>> from fuzzypass.fuzzy.engine import _compiled
+    >>> cp = _compiled(fuzzypass.load_system("paper"), "matlab", None)
+    >>> plan = cp.fast
+    >>> plan is not None, plan.n_rules, [o.n_groups for o in plan.outputs]
+    (True, 42, [16])
+    >>> wg = group_strengths(plan, np.array([[11.0, 3.0, 2.0, 3.0], [11.0, 3.0, 2.0, 3.0]]))
+    >>> agg = aggregate(plan.outputs[0], wg[0])
+    >>> round(float(centroid(plan.outputs[0], agg)[0][0]), 4)
+    14.6374
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from fuzzypass.fuzzy import membership
+from fuzzypass.fuzzy.membership import MembershipFunction
+from fuzzypass.util import FloatArray, IndexArray
+
+if TYPE_CHECKING:
+    from fuzzypass.fuzzy.engine import _Compiled
+
+__all__ = ["FastOutput", "FastPlan", "aggregate", "centroid", "group_strengths", "plan_for"]
+
+_HUGE = 2.0**500  # as the engine's: larger output samples are scaled there first
+
+
+@dataclass(frozen=True)
+class _OtherTerms:
+    """Input sets of one kind without a kernel of their own: the kind's function, called once."""
+
+    function: MembershipFunction
+    cols: slice  # rows of the work matrix
+    inputs: IndexArray  # (T,) input column of each set
+    params: tuple[FloatArray, ...]  # one (T, 1) array per parameter
+
+
+@dataclass(frozen=True)
+class _Level:
+    """One level of pairwise minima (or maxima): rows ``start:start + len(left)`` of the work matrix."""
+
+    op: np.ufunc
+    left: IndexArray
+    right: IndexArray
+    start: int
+
+
+@dataclass(frozen=True)
+class FastOutput:
+    """What one Mamdani output needs, in the cheapest layout.
+
+    Attributes:
+        n_groups: G, rule groups (rules with the same consequent).
+        order: (R_o,) work-matrix rows of this output's active rules, sorted by group.
+        starts: (G,) first position of each group in ``order``.
+        weights: (R_o, 1) rule weights in ``order``; ``None`` when all are 1.
+        imp: ``np.minimum`` or ``np.multiply`` (``ImpMethod``).
+        idx: K arrays (P',) of the groups positive at each kept sample (pads: group 0).
+        curve: K arrays (P', 1) of their consequent curves there (pads: 0).
+        y: (P', 1) kept samples.
+        samples: (P',) indices of the kept samples among the P.
+        all_samples: The kept samples are all P (needed by other than the centroid
+            of MATLAB and fuzzylite modes).
+        trapezoid: Centroid by the trapezoid rule (Octave) instead of a plain sum.
+        h: (P' - 1, 1) sample spacing (trapezoid rule).
+    """
+
+    n_groups: int
+    order: IndexArray
+    starts: IndexArray
+    weights: FloatArray | None
+    imp: np.ufunc
+    idx: tuple[IndexArray, ...]
+    curve: tuple[FloatArray, ...]
+    y: FloatArray
+    samples: IndexArray
+    all_samples: bool
+    trapezoid: bool
+    h: FloatArray
+
+
+@dataclass(frozen=True)
+class FastPlan:
+    """The fast form of a system: memberships, firing tree and per-output aggregation.
+
+    Attributes:
+        n_inputs: Input columns.
+        n_rules: Rules.
+        n_rows: Rows of the (n_rows, n) work matrix: membership degrees, the
+            constants 1 and 0, negated degrees, pairwise minima, rule strengths.
+        trap_inputs: (T,) input column of each trapezoid-kernel set.
+        trap: ``a``, ``b - a``, ``d``, ``d - c``, each (T, 1).
+        others: Sets of other kinds.
+        one_row: Row holding 1.0 (identity of min).
+        zero_row: Row holding 0.0 (identity of max).
+        neg_src: (M,) rows whose ``1 - degree`` fills rows ``neg_start:neg_start + M``.
+        neg_start: First negated row.
+        levels: Pairwise levels, in order; the last gives the rule strengths.
+        tolerance: fuzzylite's activation threshold (0: none).
+        outputs: One :class:`FastOutput` per output.
+        centroid: The defuzzifier is the centroid.
+    """
+
+    n_inputs: int
+    n_rules: int
+    n_rows: int
+    trap_inputs: IndexArray
+    trap: tuple[FloatArray, FloatArray, FloatArray, FloatArray]
+    others: tuple[_OtherTerms, ...]
+    one_row: int
+    zero_row: int
+    neg_src: IndexArray
+    neg_start: int
+    levels: tuple[_Level, ...]
+    tolerance: float
+    outputs: tuple[FastOutput, ...]
+    centroid: bool
+
+
+def _trapezoid(kind: str, function: MembershipFunction, p: tuple[float, ...]) -> tuple[float, ...] | None:
+    """``(a, b, c, d)`` when the trapezoid kernel computes the set exactly, else ``None``."""
+    if not all(np.isfinite(p)):
+        return None
+    if kind == "trimf" and function is membership.trimf and p[0] < p[1] < p[2]:
+        return (p[0], p[1], p[1], p[2])
+    if kind == "trapmf" and function is membership.trapmf and p[0] < p[1] <= p[2] < p[3]:
+        return (p[0], p[1], p[2], p[3])
+    return None
+
+
+def _tree(
+    lists: list[list[int]], op: np.ufunc, pad: int, next_row: int
+) -> tuple[list[_Level], list[int], int]:
+    """Levels of pairwise ``op`` reducing each list of rows to one row; shared pairs once.
+
+    Returns the levels, the row of each list's result and the next free row.
+    """
+    levels: list[_Level] = []
+    cur = [list(ls) if ls else [pad] for ls in lists]
+    while True:
+        pairs: dict[tuple[int, int], int] = {}
+        nxt: list[list[int]] = []
+        final = all(len(ls) <= 2 for ls in cur)
+        for ls in cur:
+            if final:
+                key = (ls[0], ls[-1])
+                nxt.append([pairs.setdefault(key, next_row + len(pairs))])
+                continue
+            if len(ls) == 1:
+                nxt.append(ls)
+                continue
+            row = []
+            for i in range(0, len(ls) - 1, 2):
+                key = (min(ls[i], ls[i + 1]), max(ls[i], ls[i + 1]))
+                row.append(pairs.setdefault(key, next_row + len(pairs)))
+            if len(ls) % 2:
+                row.append(ls[-1])
+            nxt.append(row)
+        if pairs:
+            keys = list(pairs)  # dicts keep insertion order: row next_row + i is keys[i]
+            levels.append(
+                _Level(
+                    op,
+                    np.array([k[0] for k in keys], dtype=np.intp),
+                    np.array([k[1] for k in keys], dtype=np.intp),
+                    next_row,
+                )
+            )
+            next_row += len(pairs)
+        cur = nxt
+        if final:
+            return levels, [ls[0] for ls in cur], next_row
+
+
+def plan_for(cp: _Compiled) -> FastPlan | None:
+    """The fast form of the engine's compiled system, or ``None`` where the general path is needed.
+
+    Example:
+        >>> import fuzzypass
+        >>> from fuzzypass.fuzzy.engine import _compiled
+        >>> plan_for(_compiled(fuzzypass.load_system("paper"), "octave", None)).outputs[0].trapezoid
+        True
+    """
+    system = cp.system
+    c = cp.compat
+    rules = system.rules
+    if system.type != "mamdani" or system.agg_method != "max" or not rules:
+        return None
+    if system.imp_method not in ("min", "prod") or cp.ante_pow is not None:
+        return None
+    if (cp.and_rules.size and system.and_method != "min") or (cp.or_rules.size and system.or_method != "max"):
+        return None
+    for out in cp.mamdani:
+        if out.not_count.any() or not out.grouped or out.members.shape[0] == 0:
+            return None
+        big = max(abs(float(out.y[0])), abs(float(out.y[-1])))
+        if not big <= _HUGE:
+            return None
+    if any(t.kind in ("constant", "linear") for v in system.inputs for t in v.terms):
+        return None
+
+    # Work-matrix rows: trapezoid-kernel sets, other sets by kind, 1, 0, negated degrees, tree.
+    row_of: dict[tuple[int, int], int] = {}
+    trap_inputs: list[int] = []
+    trap_params: list[tuple[float, ...]] = []
+    other: dict[str, list[tuple[int, int, tuple[float, ...]]]] = {}
+    for i, var in enumerate(system.inputs):
+        for j, term in enumerate(var.terms):
+            fn = _mf_of(cp, term.kind)
+            tp = _trapezoid(term.kind, fn, tuple(float(v) for v in term.params))
+            if tp is not None:
+                row_of[(i, j)] = len(trap_inputs)
+                trap_inputs.append(i)
+                trap_params.append(tp)
+            else:
+                other.setdefault(term.kind, []).append((i, j, term.params))
+    row = len(trap_inputs)
+    others: list[_OtherTerms] = []
+    for kind, items in other.items():
+        start = row
+        for i, j, _ in items:
+            row_of[(i, j)] = row
+            row += 1
+        pmat = np.array([p for _, _, p in items], dtype=float).reshape(len(items), -1)
+        others.append(
+            _OtherTerms(
+                _mf_of(cp, kind),
+                slice(start, row),
+                np.array([i for i, _, _ in items], dtype=np.intp),
+                tuple(col[:, None].copy() for col in pmat.T),
+            )
+        )
+    one_row, zero_row = row, row + 1
+    row += 2
+    neg_rows: dict[int, int] = {}
+    neg_start = row
+    and_lists: list[list[int]] = []
+    or_lists: list[list[int]] = []
+    kind_of_rule: list[bool] = []  # True: AND
+    for r, rule in enumerate(rules):
+        ls = []
+        for i, idx in enumerate(rule.antecedent):
+            if idx == 0:
+                continue
+            base = row_of[(i, int(abs(idx)) - 1)]
+            if cp.ante_neg[r, i]:
+                base = neg_rows.setdefault(base, neg_start + len(neg_rows))
+            ls.append(base)
+        is_and = rule.connection == 1
+        kind_of_rule.append(is_and)
+        (and_lists if is_and else or_lists).append(ls)
+    row = neg_start + len(neg_rows)
+    levels_and, res_and, row = _tree(and_lists, np.minimum, one_row, row)
+    levels_or, res_or, row = _tree(or_lists, np.maximum, zero_row, row)
+    it_and, it_or = iter(res_and), iter(res_or)
+    rule_row = [next(it_and) if is_and else next(it_or) for is_and in kind_of_rule]
+
+    outputs = []
+    for o, out in enumerate(cp.mamdani):
+        groups = [list(dict.fromkeys(m.tolist())) for m in out.members]
+        members = [r for g in groups for r in g]
+        order = np.array([rule_row[r] for r in members], dtype=np.intp)
+        starts = np.cumsum([0] + [len(g) for g in groups[:-1]]).astype(np.intp)
+        w = cp.weights[members]
+        p = out.y.size
+        keep_all = not (system.defuzz_method == "centroid" and not c.trapezoid)
+        covered = (out.sparse_curve > 0.0).any(axis=1)
+        samples = np.arange(p) if keep_all else np.flatnonzero(covered)
+        if samples.size == 0:
+            samples = np.arange(1)
+        k = out.sparse_idx.shape[1]
+        outputs.append(
+            FastOutput(
+                n_groups=len(groups),
+                order=order,
+                starts=starts,
+                weights=None if np.all(w == 1.0) else w[:, None].copy(),
+                imp=np.minimum if system.imp_method == "min" else np.multiply,
+                idx=tuple(out.sparse_idx[samples, j].copy() for j in range(k)),
+                curve=tuple(out.sparse_curve[samples, j][:, None].copy() for j in range(k)),
+                y=out.y[samples][:, None].copy(),
+                samples=samples,
+                all_samples=samples.size == p,
+                trapezoid=c.trapezoid,
+                h=np.diff(out.y)[:, None].copy(),
+            )
+        )
+        del o
+    tpar = np.array(trap_params, dtype=float).reshape(-1, 4)
+    return FastPlan(
+        n_inputs=system.n_inputs,
+        n_rules=len(rules),
+        n_rows=row,
+        trap_inputs=np.array(trap_inputs, dtype=np.intp),
+        trap=(
+            tpar[:, :1].copy(),
+            tpar[:, 1:2] - tpar[:, :1],
+            tpar[:, 3:4].copy(),
+            tpar[:, 3:4] - tpar[:, 2:3],
+        ),
+        others=tuple(others),
+        one_row=one_row,
+        zero_row=zero_row,
+        neg_src=np.array(list(neg_rows), dtype=np.intp),
+        neg_start=neg_start,
+        levels=(*levels_and, *levels_or),
+        tolerance=c.tolerance,
+        outputs=tuple(outputs),
+        centroid=system.defuzz_method == "centroid",
+    )
+
+
+def _mf_of(cp: _Compiled, kind: str) -> MembershipFunction:
+    spec = membership.MEMBERSHIP_KINDS[kind]
+    return spec.octave_function if cp.compat.octave_mf else spec.function
+
+
+def group_strengths(plan: FastPlan, x: FloatArray) -> list[FloatArray]:
+    """Per output, the (G, n) strength of each rule group for input rows ``x`` (n, n_inputs), n >= 2.
+
+    In fuzzylite mode strengths below its threshold are 0 (the rule is not triggered).
+    """
+    n = x.shape[0]
+    xt = np.ascontiguousarray(x.T)
+    m = np.empty((plan.n_rows, n))
+    t = plan.trap_inputs.size
+    if t:
+        a, ba, d, dc = plan.trap
+        xs = xt[plan.trap_inputs]
+        rise = np.subtract(xs, a)
+        np.divide(rise, ba, out=rise)
+        np.subtract(d, xs, out=xs)
+        np.divide(xs, dc, out=xs)
+        np.minimum(rise, xs, out=rise)
+        np.clip(rise, 0.0, 1.0, out=m[:t])
+    for g in plan.others:
+        m[g.cols] = g.function(xt[g.inputs], g.params)
+    m[plan.one_row] = 1.0
+    m[plan.zero_row] = 0.0
+    if plan.neg_src.size:
+        np.subtract(1.0, m[plan.neg_src], out=m[plan.neg_start : plan.neg_start + plan.neg_src.size])
+    for lv in plan.levels:
+        lv.op(m[lv.left], m[lv.right], out=m[lv.start : lv.start + lv.left.size])
+    result = []
+    for out in plan.outputs:
+        w = m[out.order]
+        if out.weights is not None:
+            np.multiply(w, out.weights, out=w)
+        wg = np.maximum.reduceat(w, out.starts, axis=0) if out.n_groups < w.shape[0] else w
+        if plan.tolerance > 0.0:
+            wg = np.where(wg >= plan.tolerance, wg, 0.0)
+        result.append(wg)
+    return result
+
+
+def aggregate(out: FastOutput, wg: FloatArray) -> FloatArray:
+    """(P', n) aggregated curves at the kept samples from group strengths ``wg`` (G, n); C-contiguous."""
+    agg = wg[out.idx[0]]
+    out.imp(agg, out.curve[0], out=agg)
+    for idx, curve in zip(out.idx[1:], out.curve[1:], strict=True):
+        part = wg[idx]
+        out.imp(part, curve, out=part)
+        np.maximum(agg, part, out=agg)
+    return agg
+
+
+def centroid(out: FastOutput, agg: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Centroids (n,) of aggregated curves ``agg`` (P', n), and the curves' sums (n,) (0: empty set).
+
+    The sums run strictly in sample order (see the module docstring).
+    """
+    f = agg * out.y
+    if out.trapezoid:
+        h = out.h
+        num = f[1:] + f[:-1]
+        num /= 2.0
+        num *= h
+        den = agg[1:] + agg[:-1]
+        den /= 2.0
+        den *= h
+        top = np.add.reduce(num, axis=0)
+        bottom = np.add.reduce(den, axis=0)
+        total = np.add.reduce(agg, axis=0)
+    else:
+        top = np.add.reduce(f, axis=0)
+        bottom = total = np.add.reduce(agg, axis=0)
+    return np.asarray(top / bottom, dtype=np.float64), np.asarray(total, dtype=np.float64)
