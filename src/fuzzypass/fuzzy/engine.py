@@ -48,7 +48,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
-from fuzzypass.fuzzy.kernels import FastPlan, aggregate, centroid, group_strengths, plan_for
+from fuzzypass.fuzzy.kernels import CHUNK, FastPlan, aggregate, centroid, group_strengths, plan_for
 from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS, MembershipFunction
 from fuzzypass.fuzzy.norms import NORMS, binary_norm, identity, reduce_norm
 from fuzzypass.fuzzy.system import FuzzySystem
@@ -850,10 +850,6 @@ def _infer_chunk_fast(cp: _Compiled, plan: FastPlan, x: FloatArray) -> tuple[Flo
     return y_out[:n], none[:n]
 
 
-# Rows per chunk of the fast path: its (P, n) temporaries stay in the L2 cache.
-_FAST_CHUNK = 512
-
-
 def infer(
     system: FuzzySystem,
     x: ArrayLike,
@@ -888,7 +884,7 @@ def infer(
     n = rows.shape[0]
     plan = cp.fast
     if plan is not None:
-        chunk = _FAST_CHUNK
+        chunk = -(-n // -(-n // CHUNK)) if n else 1  # equal chunks of at most CHUNK rows
         if n <= chunk:
             return Inference(*_infer_chunk_fast(cp, plan, rows))
     else:

@@ -30,9 +30,9 @@ exact in any order are reordered:
   pairwise minima, and a pair of antecedents that several rules share is
   computed once.
 * Rules with the same consequent are folded by the maximum of their strengths
-  before implication: ``max_r T(w_r, mu) = T(max_r w_r, mu)`` for the monotone
-  ``min`` and ``prod``; fuzzylite's activation threshold commutes with the
-  maximum too.
+  (again a tree of pairwise maxima) before implication:
+  ``max_r T(w_r, mu) = T(max_r w_r, mu)`` for the monotone ``min`` and ``prod``;
+  fuzzylite's activation threshold commutes with the maximum too.
 * Aggregation reads, per output sample, only the (at most K) rule groups whose
   consequent is positive there, in the engine's order; for the centroid in
   MATLAB and fuzzylite modes the samples where no consequent is positive are
@@ -57,7 +57,7 @@ Example:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -69,9 +69,12 @@ from fuzzypass.util import FloatArray, IndexArray
 if TYPE_CHECKING:
     from fuzzypass.fuzzy.engine import _Compiled
 
-__all__ = ["FastOutput", "FastPlan", "aggregate", "centroid", "group_strengths", "plan_for"]
+__all__ = ["CHUNK", "FastOutput", "FastPlan", "aggregate", "centroid", "group_strengths", "plan_for"]
 
 _HUGE = 2.0**500  # as the engine's: larger output samples are scaled there first
+
+#: Rows per chunk: the (P, n) temporaries of a chunk stay in the L2 cache.
+CHUNK = 512
 
 
 @dataclass(frozen=True)
@@ -100,9 +103,7 @@ class FastOutput:
 
     Attributes:
         n_groups: G, rule groups (rules with the same consequent).
-        order: (R_o,) work-matrix rows of this output's active rules, sorted by group.
-        starts: (G,) first position of each group in ``order``.
-        weights: (R_o, 1) rule weights in ``order``; ``None`` when all are 1.
+        rows: (G,) work-matrix row of each group's strength.
         imp: ``np.minimum`` or ``np.multiply`` (``ImpMethod``).
         idx: K arrays (P',) of the groups positive at each kept sample (pads: group 0).
         curve: K arrays (P', 1) of their consequent curves there (pads: 0).
@@ -115,9 +116,7 @@ class FastOutput:
     """
 
     n_groups: int
-    order: IndexArray
-    starts: IndexArray
-    weights: FloatArray | None
+    rows: IndexArray
     imp: np.ufunc
     idx: tuple[IndexArray, ...]
     curve: tuple[FloatArray, ...]
@@ -126,6 +125,26 @@ class FastOutput:
     all_samples: bool
     trapezoid: bool
     h: FloatArray
+    # (K curves, y) broadcast to (P', CHUNK): elementwise ops against whole arrays run about
+    # twice as fast as against (P', 1) columns. Read-only once built, so threads can share it.
+    _wide: list[tuple[tuple[FloatArray, ...], FloatArray]] = field(
+        default_factory=list, compare=False, repr=False
+    )
+
+    def wide(self, n: int) -> tuple[tuple[FloatArray, ...], FloatArray]:
+        """The curves and samples as (P', n) arrays (views of a cached (P', CHUNK) array when n <= CHUNK)."""
+        if n > CHUNK:
+            return tuple(np.broadcast_to(c, (c.shape[0], n)) for c in self.curve), np.broadcast_to(
+                self.y, (self.y.shape[0], n)
+            )
+        if not self._wide:
+            curves = tuple(np.ascontiguousarray(np.broadcast_to(c, (c.shape[0], CHUNK))) for c in self.curve)
+            y = np.ascontiguousarray(np.broadcast_to(self.y, (self.y.shape[0], CHUNK)))
+            for a in (*curves, y):
+                a.flags.writeable = False
+            self._wide.append((curves, y))
+        curves, y = self._wide[0]
+        return tuple(c[:, :n] for c in curves), y[:, :n]
 
 
 @dataclass(frozen=True)
@@ -144,7 +163,12 @@ class FastPlan:
         zero_row: Row holding 0.0 (identity of max).
         neg_src: (M,) rows whose ``1 - degree`` fills rows ``neg_start:neg_start + M``.
         neg_start: First negated row.
-        levels: Pairwise levels, in order; the last gives the rule strengths.
+        levels: Pairwise levels giving the rule strengths, in order.
+        weight_src: (W,) rows of weighted rules' strengths, whose products with
+            ``weights`` fill rows ``weight_start:weight_start + W``.
+        weights: (W, 1) their weights.
+        weight_start: First weighted row.
+        group_levels: Pairwise maxima giving the group strengths of every output.
         tolerance: fuzzylite's activation threshold (0: none).
         outputs: One :class:`FastOutput` per output.
         centroid: The defuzzifier is the centroid.
@@ -161,6 +185,10 @@ class FastPlan:
     neg_src: IndexArray
     neg_start: int
     levels: tuple[_Level, ...]
+    weight_src: IndexArray
+    weights: FloatArray
+    weight_start: int
+    group_levels: tuple[_Level, ...]
     tolerance: float
     outputs: tuple[FastOutput, ...]
     centroid: bool
@@ -191,8 +219,8 @@ def _tree(
         nxt: list[list[int]] = []
         final = all(len(ls) <= 2 for ls in cur)
         for ls in cur:
-            if final:
-                key = (ls[0], ls[-1])
+            if final and len(ls) == 2:
+                key = (min(ls[0], ls[1]), max(ls[0], ls[1]))
                 nxt.append([pairs.setdefault(key, next_row + len(pairs))])
                 continue
             if len(ls) == 1:
@@ -304,13 +332,18 @@ def plan_for(cp: _Compiled) -> FastPlan | None:
     it_and, it_or = iter(res_and), iter(res_or)
     rule_row = [next(it_and) if is_and else next(it_or) for is_and in kind_of_rule]
 
+    # Weighted rules get rows of their own (two rules may share a strength row, not a weight).
+    weighted = [r for r, rule in enumerate(rules) if rule.weight != 1.0]
+    weight_src = np.array([rule_row[r] for r in weighted], dtype=np.intp)
+    weight_start = row
+    for r in weighted:
+        rule_row[r], row = row, row + 1
     outputs = []
-    for o, out in enumerate(cp.mamdani):
-        groups = [list(dict.fromkeys(m.tolist())) for m in out.members]
-        members = [r for g in groups for r in g]
-        order = np.array([rule_row[r] for r in members], dtype=np.intp)
-        starts = np.cumsum([0] + [len(g) for g in groups[:-1]]).astype(np.intp)
-        w = cp.weights[members]
+    group_levels: list[_Level] = []
+    for out in cp.mamdani:
+        groups = [[rule_row[r] for r in dict.fromkeys(m.tolist())] for m in out.members]
+        levels_g, group_rows, row = _tree(groups, np.maximum, zero_row, row)
+        group_levels.extend(levels_g)
         p = out.y.size
         keep_all = not (system.defuzz_method == "centroid" and not c.trapezoid)
         covered = (out.sparse_curve > 0.0).any(axis=1)
@@ -321,9 +354,7 @@ def plan_for(cp: _Compiled) -> FastPlan | None:
         outputs.append(
             FastOutput(
                 n_groups=len(groups),
-                order=order,
-                starts=starts,
-                weights=None if np.all(w == 1.0) else w[:, None].copy(),
+                rows=np.array(group_rows, dtype=np.intp),
                 imp=np.minimum if system.imp_method == "min" else np.multiply,
                 idx=tuple(out.sparse_idx[samples, j].copy() for j in range(k)),
                 curve=tuple(out.sparse_curve[samples, j][:, None].copy() for j in range(k)),
@@ -334,7 +365,6 @@ def plan_for(cp: _Compiled) -> FastPlan | None:
                 h=np.diff(out.y)[:, None].copy(),
             )
         )
-        del o
     tpar = np.array(trap_params, dtype=float).reshape(-1, 4)
     return FastPlan(
         n_inputs=system.n_inputs,
@@ -353,6 +383,10 @@ def plan_for(cp: _Compiled) -> FastPlan | None:
         neg_src=np.array(list(neg_rows), dtype=np.intp),
         neg_start=neg_start,
         levels=(*levels_and, *levels_or),
+        weight_src=weight_src,
+        weights=np.array([rules[r].weight for r in weighted], dtype=float)[:, None],
+        weight_start=weight_start,
+        group_levels=tuple(group_levels),
         tolerance=c.tolerance,
         outputs=tuple(outputs),
         centroid=system.defuzz_method == "centroid",
@@ -390,12 +424,14 @@ def group_strengths(plan: FastPlan, x: FloatArray) -> list[FloatArray]:
         np.subtract(1.0, m[plan.neg_src], out=m[plan.neg_start : plan.neg_start + plan.neg_src.size])
     for lv in plan.levels:
         lv.op(m[lv.left], m[lv.right], out=m[lv.start : lv.start + lv.left.size])
+    if plan.weight_src.size:
+        ws = plan.weight_start
+        np.multiply(m[plan.weight_src], plan.weights, out=m[ws : ws + plan.weight_src.size])
+    for lv in plan.group_levels:
+        lv.op(m[lv.left], m[lv.right], out=m[lv.start : lv.start + lv.left.size])
     result = []
     for out in plan.outputs:
-        w = m[out.order]
-        if out.weights is not None:
-            np.multiply(w, out.weights, out=w)
-        wg = np.maximum.reduceat(w, out.starts, axis=0) if out.n_groups < w.shape[0] else w
+        wg = m[out.rows]
         if plan.tolerance > 0.0:
             wg = np.where(wg >= plan.tolerance, wg, 0.0)
         result.append(wg)
@@ -404,9 +440,10 @@ def group_strengths(plan: FastPlan, x: FloatArray) -> list[FloatArray]:
 
 def aggregate(out: FastOutput, wg: FloatArray) -> FloatArray:
     """(P', n) aggregated curves at the kept samples from group strengths ``wg`` (G, n); C-contiguous."""
+    curves, _ = out.wide(wg.shape[1])
     agg = wg[out.idx[0]]
-    out.imp(agg, out.curve[0], out=agg)
-    for idx, curve in zip(out.idx[1:], out.curve[1:], strict=True):
+    out.imp(agg, curves[0], out=agg)
+    for idx, curve in zip(out.idx[1:], curves[1:], strict=True):
         part = wg[idx]
         out.imp(part, curve, out=part)
         np.maximum(agg, part, out=agg)
@@ -418,7 +455,7 @@ def centroid(out: FastOutput, agg: FloatArray) -> tuple[FloatArray, FloatArray]:
 
     The sums run strictly in sample order (see the module docstring).
     """
-    f = agg * out.y
+    f = agg * out.wide(agg.shape[1])[1]
     if out.trapezoid:
         h = out.h
         num = f[1:] + f[:-1]
