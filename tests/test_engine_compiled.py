@@ -14,7 +14,19 @@ from fuzzypass.fuzzy.system import FuzzySystem, Rule, Term, Variable
 
 MODES = ("matlab", "octave", "fuzzylite")
 SYSTEMS_DIR = Path(__file__).parent / "systems"
-KINDS = ("trimf", "trapmf", "gaussmf", "gauss2mf", "gbellmf", "sigmf", "dsigmf", "psigmf", "smf", "zmf", "pimf")
+KINDS = (
+    "trimf",
+    "trapmf",
+    "gaussmf",
+    "gauss2mf",
+    "gbellmf",
+    "sigmf",
+    "dsigmf",
+    "psigmf",
+    "smf",
+    "zmf",
+    "pimf",
+)
 
 
 def reference(system: FuzzySystem, x: np.ndarray, compat: str) -> tuple[np.ndarray, np.ndarray]:
@@ -88,7 +100,9 @@ def edge_rows(system: FuzzySystem, rng: np.random.Generator, n: int) -> np.ndarr
     hi = np.array([v.range[1] for v in system.inputs])
     x = rng.uniform(lo - 1, hi + 1, size=(n, system.n_inputs))
     for i, var in enumerate(system.inputs):
-        points = np.array([p for t in var.terms for p in t.params] + [var.range[0], var.range[1]], dtype=float)
+        points = np.array(
+            [p for t in var.terms for p in t.params] + [var.range[0], var.range[1]], dtype=float
+        )
         pick = rng.random(n) < 0.4
         x[pick, i] = rng.choice(points, size=int(pick.sum()))
         special = rng.random(n) < 0.06

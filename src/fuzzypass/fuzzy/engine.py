@@ -6,6 +6,12 @@ where no rule fired; :func:`explain` gives everything a Rule Viewer draws for
 one row. There is no Python loop over rows or output samples: all rows of a
 chunk (bounded memory) go through the same array operations.
 
+A system is compiled once per (system, compat mode, points) and cached. Where a
+Mamdani system has the structure real systems have (max aggregation, min / max
+norms: the shipped systems do), the compiled form includes a fast form
+(:mod:`fuzzypass.fuzzy.kernels`) that evaluates chunks in a few whole-array
+steps with the same bits as the general path here, which every other system uses.
+
 The three compatibility modes differ as ``docs`` describe (output samples,
 integration rule, what "nothing fired" gives, ...):
 
