@@ -54,7 +54,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
-from fuzzypass.fuzzy.kernels import CHUNK, FastPlan, aggregate, centroid, group_strengths, plan_for
+from fuzzypass.fuzzy.kernels import CHUNK, FastPlan, aggregate, centroid, plan_for, strengths
 from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS, MembershipFunction
 from fuzzypass.fuzzy.norms import NORMS, binary_norm, identity, reduce_norm
 from fuzzypass.fuzzy.system import FuzzySystem
@@ -827,13 +827,13 @@ def _infer_chunk_fast(cp: _Compiled, plan: FastPlan, x: FloatArray) -> tuple[Flo
     c = cp.compat
     n = x.shape[0]
     # The sums over samples add whole rows in order only with at least 2 columns.
-    xx = x if n >= 2 else np.repeat(x, 2, axis=0)
-    y_out = np.empty((xx.shape[0], system.n_outputs))
-    none = np.empty((xx.shape[0], system.n_outputs), dtype=bool)
+    xt = np.ascontiguousarray(x.T) if n >= 2 else np.repeat(x.T, 2, axis=1)
+    y_out = np.empty((xt.shape[1], system.n_outputs))
+    none = np.empty((xt.shape[1], system.n_outputs), dtype=bool)
     with np.errstate(all="ignore"):
-        strengths = group_strengths(plan, xx)
-        for o, (out, wg) in enumerate(zip(plan.outputs, strengths, strict=True)):
-            agg = aggregate(out, wg)
+        m = strengths(plan, xt)
+        for o, out in enumerate(plan.outputs):
+            agg, wg = aggregate(plan, out, m)
             if plan.centroid:
                 value, total = centroid(out, agg)
                 empty = ~(total > 0.0)
@@ -843,13 +843,13 @@ def _infer_chunk_fast(cp: _Compiled, plan: FastPlan, x: FloatArray) -> tuple[Flo
             if c.nothing_fired == "midrange":
                 lo, hi = system.outputs[o].range
                 value = np.where(empty, (lo + hi) / 2.0, value)
-            elif c.tolerance > 0.0:
+            elif wg is not None:
                 fired = (wg > 0.0).any(axis=0)  # strengths under the threshold are 0 already
                 value = np.where(fired, value, np.nan)
                 empty |= ~fired
             y_out[:, o] = value
             none[:, o] = empty
-    bad = np.isnan(xx).any(axis=1)
+    bad = np.isnan(xt).any(axis=0)
     if bad.any():
         y_out[bad] = np.nan
         none[bad] = False

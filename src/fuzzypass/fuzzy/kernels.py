@@ -4,7 +4,7 @@
 when the system has the structure real systems have, returns a
 :class:`FastPlan`: everything the evaluation needs laid out for the fewest and
 cheapest array operations. The engine then runs each chunk of rows through
-:func:`group_strengths` and :func:`aggregate` (and :func:`centroid` for the
+:func:`strengths` and :func:`aggregate` (and :func:`centroid` for the
 centroid defuzzifier) instead of its general path; systems outside the covered
 structure keep the general path.
 
@@ -49,8 +49,8 @@ Example:
     >>> plan = cp.fast
     >>> plan is not None, plan.n_rules, [o.n_groups for o in plan.outputs]
     (True, 42, [16])
-    >>> wg = group_strengths(plan, np.array([[11.0, 3.0, 2.0, 3.0], [11.0, 3.0, 2.0, 3.0]]))
-    >>> agg = aggregate(plan.outputs[0], wg[0])
+    >>> m = strengths(plan, np.array([[11.0, 11.0], [3.0, 3.0], [2.0, 2.0], [3.0, 3.0]]))
+    >>> agg, _ = aggregate(plan, plan.outputs[0], m)
     >>> round(float(centroid(plan.outputs[0], agg)[0][0]), 4)
     14.6374
 """
@@ -69,7 +69,7 @@ from fuzzypass.util import FloatArray, IndexArray
 if TYPE_CHECKING:
     from fuzzypass.fuzzy.engine import _Compiled
 
-__all__ = ["CHUNK", "FastOutput", "FastPlan", "aggregate", "centroid", "group_strengths", "plan_for"]
+__all__ = ["CHUNK", "FastOutput", "FastPlan", "aggregate", "centroid", "plan_for", "strengths"]
 
 _HUGE = 2.0**500  # as the engine's: larger output samples are scaled there first
 
@@ -104,6 +104,7 @@ class FastOutput:
     Attributes:
         n_groups: G, rule groups (rules with the same consequent).
         rows: (G,) work-matrix row of each group's strength.
+        row_idx: ``rows[idx[k]]``: the work-matrix rows of ``idx``.
         imp: ``np.minimum`` or ``np.multiply`` (``ImpMethod``).
         idx: K arrays (P',) of the groups positive at each kept sample (pads: group 0).
         curve: K arrays (P', 1) of their consequent curves there (pads: 0).
@@ -117,6 +118,7 @@ class FastOutput:
 
     n_groups: int
     rows: IndexArray
+    row_idx: tuple[IndexArray, ...]
     imp: np.ufunc
     idx: tuple[IndexArray, ...]
     curve: tuple[FloatArray, ...]
@@ -161,6 +163,7 @@ class FastPlan:
         others: Sets of other kinds.
         one_row: Row holding 1.0 (identity of min).
         zero_row: Row holding 0.0 (identity of max).
+        uses_constants: Some operation reads ``one_row`` or ``zero_row``.
         neg_src: (M,) rows whose ``1 - degree`` fills rows ``neg_start:neg_start + M``.
         neg_start: First negated row.
         levels: Pairwise levels giving the rule strengths, in order.
@@ -182,6 +185,7 @@ class FastPlan:
     others: tuple[_OtherTerms, ...]
     one_row: int
     zero_row: int
+    uses_constants: bool
     neg_src: IndexArray
     neg_start: int
     levels: tuple[_Level, ...]
@@ -355,6 +359,9 @@ def plan_for(cp: _Compiled) -> FastPlan | None:
             FastOutput(
                 n_groups=len(groups),
                 rows=np.array(group_rows, dtype=np.intp),
+                row_idx=tuple(
+                    np.array(group_rows, dtype=np.intp)[out.sparse_idx[samples, j]] for j in range(k)
+                ),
                 imp=np.minimum if system.imp_method == "min" else np.multiply,
                 idx=tuple(out.sparse_idx[samples, j].copy() for j in range(k)),
                 curve=tuple(out.sparse_curve[samples, j][:, None].copy() for j in range(k)),
@@ -365,6 +372,11 @@ def plan_for(cp: _Compiled) -> FastPlan | None:
                 h=np.diff(out.y)[:, None].copy(),
             )
         )
+    used = np.concatenate(
+        [np.zeros(0, np.intp), weight_src]
+        + [a for lv in (*levels_and, *levels_or, *group_levels) for a in (lv.left, lv.right)]
+        + [o.rows for o in outputs]
+    )
     tpar = np.array(trap_params, dtype=float).reshape(-1, 4)
     return FastPlan(
         n_inputs=system.n_inputs,
@@ -380,6 +392,7 @@ def plan_for(cp: _Compiled) -> FastPlan | None:
         others=tuple(others),
         one_row=one_row,
         zero_row=zero_row,
+        uses_constants=bool(np.isin([one_row, zero_row], used).any()),
         neg_src=np.array(list(neg_rows), dtype=np.intp),
         neg_start=neg_start,
         levels=(*levels_and, *levels_or),
@@ -398,13 +411,9 @@ def _mf_of(cp: _Compiled, kind: str) -> MembershipFunction:
     return spec.octave_function if cp.compat.octave_mf else spec.function
 
 
-def group_strengths(plan: FastPlan, x: FloatArray) -> list[FloatArray]:
-    """Per output, the (G, n) strength of each rule group for input rows ``x`` (n, n_inputs), n >= 2.
-
-    In fuzzylite mode strengths below its threshold are 0 (the rule is not triggered).
-    """
-    n = x.shape[0]
-    xt = np.ascontiguousarray(x.T)
+def strengths(plan: FastPlan, xt: FloatArray) -> FloatArray:
+    """The (n_rows, n) work matrix of input columns ``xt`` (n_inputs, n): degrees up to group strengths."""
+    n = xt.shape[1]
     m = np.empty((plan.n_rows, n))
     t = plan.trap_inputs.size
     if t:
@@ -418,8 +427,9 @@ def group_strengths(plan: FastPlan, x: FloatArray) -> list[FloatArray]:
         np.clip(rise, 0.0, 1.0, out=m[:t])
     for g in plan.others:
         m[g.cols] = g.function(xt[g.inputs], g.params)
-    m[plan.one_row] = 1.0
-    m[plan.zero_row] = 0.0
+    if plan.uses_constants:
+        m[plan.one_row] = 1.0
+        m[plan.zero_row] = 0.0
     if plan.neg_src.size:
         np.subtract(1.0, m[plan.neg_src], out=m[plan.neg_start : plan.neg_start + plan.neg_src.size])
     for lv in plan.levels:
@@ -429,25 +439,31 @@ def group_strengths(plan: FastPlan, x: FloatArray) -> list[FloatArray]:
         np.multiply(m[plan.weight_src], plan.weights, out=m[ws : ws + plan.weight_src.size])
     for lv in plan.group_levels:
         lv.op(m[lv.left], m[lv.right], out=m[lv.start : lv.start + lv.left.size])
-    result = []
-    for out in plan.outputs:
+    return m
+
+
+def aggregate(plan: FastPlan, out: FastOutput, m: FloatArray) -> tuple[FloatArray, FloatArray | None]:
+    """(P', n) aggregated curves at the kept samples (C-contiguous) from the work matrix ``m``.
+
+    Also returns, in fuzzylite mode, the (G, n) group strengths after its
+    activation threshold (0 below it), else ``None``.
+    """
+    n = m.shape[1]
+    curves, _ = out.wide(n)
+    if plan.tolerance > 0.0:
         wg = m[out.rows]
-        if plan.tolerance > 0.0:
-            wg = np.where(wg >= plan.tolerance, wg, 0.0)
-        result.append(wg)
-    return result
-
-
-def aggregate(out: FastOutput, wg: FloatArray) -> FloatArray:
-    """(P', n) aggregated curves at the kept samples from group strengths ``wg`` (G, n); C-contiguous."""
-    curves, _ = out.wide(wg.shape[1])
-    agg = wg[out.idx[0]]
+        wg = np.where(wg >= plan.tolerance, wg, 0.0)
+        src, idxs = wg, out.idx
+    else:
+        wg = None
+        src, idxs = m, out.row_idx
+    agg = src[idxs[0]]
     out.imp(agg, curves[0], out=agg)
-    for idx, curve in zip(out.idx[1:], curves[1:], strict=True):
-        part = wg[idx]
+    for idx, curve in zip(idxs[1:], curves[1:], strict=True):
+        part = src[idx]
         out.imp(part, curve, out=part)
         np.maximum(agg, part, out=agg)
-    return agg
+    return agg, wg
 
 
 def centroid(out: FastOutput, agg: FloatArray) -> tuple[FloatArray, FloatArray]:
