@@ -127,26 +127,34 @@ class FastOutput:
     all_samples: bool
     trapezoid: bool
     h: FloatArray
-    # (K curves, y) broadcast to (P', CHUNK): elementwise ops against whole arrays run about
+    # (K curves, y, h) broadcast to (P', CHUNK): elementwise ops against whole arrays run about
     # twice as fast as against (P', 1) columns. Read-only once built, so threads can share it.
-    _wide: list[tuple[tuple[FloatArray, ...], FloatArray]] = field(
+    _wide: list[tuple[tuple[FloatArray, ...], FloatArray, FloatArray]] = field(
         default_factory=list, compare=False, repr=False
     )
 
-    def wide(self, n: int) -> tuple[tuple[FloatArray, ...], FloatArray]:
-        """The curves and samples as (P', n) arrays (views of a cached (P', CHUNK) array when n <= CHUNK)."""
+    def wide(self, n: int) -> tuple[tuple[FloatArray, ...], FloatArray, FloatArray]:
+        """The curves, samples and spacings as (P', n) and (P' - 1, n) arrays.
+
+        Views of cached (., CHUNK) arrays when n <= CHUNK.
+        """
         if n > CHUNK:
-            return tuple(np.broadcast_to(c, (c.shape[0], n)) for c in self.curve), np.broadcast_to(
-                self.y, (self.y.shape[0], n)
+            return (
+                tuple(np.broadcast_to(c, (c.shape[0], n)) for c in self.curve),
+                np.broadcast_to(self.y, (self.y.shape[0], n)),
+                np.broadcast_to(self.h, (self.h.shape[0], n)),
             )
         if not self._wide:
             curves = tuple(np.ascontiguousarray(np.broadcast_to(c, (c.shape[0], CHUNK))) for c in self.curve)
             y = np.ascontiguousarray(np.broadcast_to(self.y, (self.y.shape[0], CHUNK)))
-            for a in (*curves, y):
-                a.flags.writeable = False
-            self._wide.append((curves, y))
-        curves, y = self._wide[0]
-        return tuple(c[:, :n] for c in curves), y[:, :n]
+            h = np.ascontiguousarray(
+                np.broadcast_to(self.h, (self.h.shape[0], CHUNK if self.trapezoid else 1))
+            )
+            for arr in (*curves, y, h):
+                arr.flags.writeable = False
+            self._wide.append((curves, y, h))
+        curves, y, h = self._wide[0]
+        return tuple(c[:, :n] for c in curves), y[:, :n], h[:, :n]
 
 
 @dataclass(frozen=True)
@@ -449,7 +457,7 @@ def aggregate(plan: FastPlan, out: FastOutput, m: FloatArray) -> tuple[FloatArra
     activation threshold (0 below it), else ``None``.
     """
     n = m.shape[1]
-    curves, _ = out.wide(n)
+    curves = out.wide(n)[0]
     if plan.tolerance > 0.0:
         wg = m[out.rows]
         wg = np.where(wg >= plan.tolerance, wg, 0.0)
@@ -471,14 +479,15 @@ def centroid(out: FastOutput, agg: FloatArray) -> tuple[FloatArray, FloatArray]:
 
     The sums run strictly in sample order (see the module docstring).
     """
-    f = agg * out.wide(agg.shape[1])[1]
+    _, y, h = out.wide(agg.shape[1])
+    f = agg * y
     if out.trapezoid:
-        h = out.h
+        # The engine's ((f[1:] + f[:-1]) / 2) * h; halving by * 0.5 is the same bits as / 2.
         num = f[1:] + f[:-1]
-        num /= 2.0
+        num *= 0.5
         num *= h
         den = agg[1:] + agg[:-1]
-        den /= 2.0
+        den *= 0.5
         den *= h
         top = np.add.reduce(num, axis=0)
         bottom = np.add.reduce(den, axis=0)
