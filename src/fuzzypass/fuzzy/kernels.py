@@ -104,7 +104,8 @@ class FastOutput:
     Attributes:
         n_groups: G, rule groups (rules with the same consequent).
         rows: (G,) work-matrix row of each group's strength.
-        row_idx: ``rows[idx[k]]``: the work-matrix rows of ``idx``.
+        idx_all: (K P',) the K arrays of ``idx`` one after the other.
+        row_idx_all: (K P',) ``rows[idx_all]``: their work-matrix rows.
         imp: ``np.minimum`` or ``np.multiply`` (``ImpMethod``).
         idx: K arrays (P',) of the groups positive at each kept sample (pads: group 0).
         curve: K arrays (P', 1) of their consequent curves there (pads: 0).
@@ -118,7 +119,8 @@ class FastOutput:
 
     n_groups: int
     rows: IndexArray
-    row_idx: tuple[IndexArray, ...]
+    idx_all: IndexArray
+    row_idx_all: IndexArray
     imp: np.ufunc
     idx: tuple[IndexArray, ...]
     curve: tuple[FloatArray, ...]
@@ -129,32 +131,33 @@ class FastOutput:
     h: FloatArray
     # (K curves, y, h) broadcast to (P', CHUNK): elementwise ops against whole arrays run about
     # twice as fast as against (P', 1) columns. Read-only once built, so threads can share it.
-    _wide: list[tuple[tuple[FloatArray, ...], FloatArray, FloatArray]] = field(
+    _wide: list[tuple[FloatArray, FloatArray, FloatArray]] = field(
         default_factory=list, compare=False, repr=False
     )
 
-    def wide(self, n: int) -> tuple[tuple[FloatArray, ...], FloatArray, FloatArray]:
-        """The curves, samples and spacings as (P', n) and (P' - 1, n) arrays.
+    def wide(self, n: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The K curves stacked (K P', n), the samples (P', n) and the spacings (P' - 1, n).
 
         Views of cached (., CHUNK) arrays when n <= CHUNK.
         """
+        stacked = np.concatenate(self.curve)
         if n > CHUNK:
             return (
-                tuple(np.broadcast_to(c, (c.shape[0], n)) for c in self.curve),
+                np.broadcast_to(stacked, (stacked.shape[0], n)),
                 np.broadcast_to(self.y, (self.y.shape[0], n)),
                 np.broadcast_to(self.h, (self.h.shape[0], n)),
             )
         if not self._wide:
-            curves = tuple(np.ascontiguousarray(np.broadcast_to(c, (c.shape[0], CHUNK))) for c in self.curve)
+            curves = np.ascontiguousarray(np.broadcast_to(stacked, (stacked.shape[0], CHUNK)))
             y = np.ascontiguousarray(np.broadcast_to(self.y, (self.y.shape[0], CHUNK)))
             h = np.ascontiguousarray(
                 np.broadcast_to(self.h, (self.h.shape[0], CHUNK if self.trapezoid else 1))
             )
-            for arr in (*curves, y, h):
+            for arr in (curves, y, h):
                 arr.flags.writeable = False
             self._wide.append((curves, y, h))
         curves, y, h = self._wide[0]
-        return tuple(c[:, :n] for c in curves), y[:, :n], h[:, :n]
+        return curves[:, :n], y[:, :n], h[:, :n]
 
 
 @dataclass(frozen=True)
@@ -367,9 +370,8 @@ def plan_for(cp: _Compiled) -> FastPlan | None:
             FastOutput(
                 n_groups=len(groups),
                 rows=np.array(group_rows, dtype=np.intp),
-                row_idx=tuple(
-                    np.array(group_rows, dtype=np.intp)[out.sparse_idx[samples, j]] for j in range(k)
-                ),
+                idx_all=out.sparse_idx[samples].T.ravel().copy(),
+                row_idx_all=np.array(group_rows, dtype=np.intp)[out.sparse_idx[samples].T.ravel()],
                 imp=np.minimum if system.imp_method == "min" else np.multiply,
                 idx=tuple(out.sparse_idx[samples, j].copy() for j in range(k)),
                 curve=tuple(out.sparse_curve[samples, j][:, None].copy() for j in range(k)),
@@ -456,21 +458,20 @@ def aggregate(plan: FastPlan, out: FastOutput, m: FloatArray) -> tuple[FloatArra
     Also returns, in fuzzylite mode, the (G, n) group strengths after its
     activation threshold (0 below it), else ``None``.
     """
-    n = m.shape[1]
-    curves = out.wide(n)[0]
+    curves = out.wide(m.shape[1])[0]
     if plan.tolerance > 0.0:
         wg = m[out.rows]
         wg = np.where(wg >= plan.tolerance, wg, 0.0)
-        src, idxs = wg, out.idx
+        stack = wg[out.idx_all]
     else:
         wg = None
-        src, idxs = m, out.row_idx
-    agg = src[idxs[0]]
-    out.imp(agg, curves[0], out=agg)
-    for idx, curve in zip(idxs[1:], curves[1:], strict=True):
-        part = src[idx]
-        out.imp(part, curve, out=part)
-        np.maximum(agg, part, out=agg)
+        stack = m[out.row_idx_all]
+    # All K slots at once: (K P', n), then the maximum over the slots in slot order.
+    out.imp(stack, curves, out=stack)
+    p = out.samples.size
+    agg = stack[:p]
+    for k in range(1, stack.shape[0] // p):
+        np.maximum(agg, stack[k * p : (k + 1) * p], out=agg)
     return agg, wg
 
 
