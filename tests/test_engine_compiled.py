@@ -175,3 +175,18 @@ def test_systems_outside_the_fast_form_keep_the_general_path() -> None:
     x = np.random.default_rng(0).uniform(0, [18, 6, 6, 18], size=(50, 4))
     s = paper.with_(agg_method="probor")
     np.testing.assert_array_equal(engine.evaluate(s, x), reference(s, x, "matlab")[0])
+
+
+def test_threads_share_a_compiled_system() -> None:
+    # The page server evaluates from several threads: the fast form's cached arrays are read-only.
+    import concurrent.futures
+
+    system = fuzzypass.load_system("paper")
+    batches = [
+        edge_rows(system, np.random.default_rng(i), n) for i, n in enumerate((1, 37, 264, 660, 1500) * 4)
+    ]
+    with concurrent.futures.ThreadPoolExecutor(4) as pool:
+        got = list(pool.map(lambda x: bits(engine.evaluate(system, x)), batches))
+    want = [bits(reference(system, x, "matlab")[0]) for x in batches]
+    for g, w in zip(got, want, strict=True):
+        np.testing.assert_array_equal(g, w)
