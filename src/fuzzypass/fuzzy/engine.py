@@ -828,29 +828,33 @@ def _infer_chunk_fast(cp: _Compiled, plan: FastPlan, x: FloatArray) -> tuple[Flo
     n = x.shape[0]
     # The sums over samples add whole rows in order only with at least 2 columns.
     xt = np.ascontiguousarray(x.T) if n >= 2 else np.repeat(x.T, 2, axis=1)
-    y_out = np.empty((xt.shape[1], system.n_outputs))
-    none = np.empty((xt.shape[1], system.n_outputs), dtype=bool)
+    values: list[FloatArray] = []
+    empties: list[BoolArray] = []
     with np.errstate(all="ignore"):
         m = strengths(plan, xt)
         for o, out in enumerate(plan.outputs):
             agg, wg = aggregate(plan, out, m)
             if plan.centroid:
                 value, total = centroid(out, agg)
-                empty = ~(total > 0.0)
+                empty = total > 0.0
             else:
                 value = _defuzz(cp, cp.mamdani[o].y, agg.T)
-                empty = ~(agg.T.sum(axis=1) > 0.0)
+                empty = agg.T.sum(axis=1) > 0.0
+            np.logical_not(empty, out=empty)
             if c.nothing_fired == "midrange":
                 lo, hi = system.outputs[o].range
-                value = np.where(empty, (lo + hi) / 2.0, value)
+                np.copyto(value, (lo + hi) / 2.0, where=empty)
             elif wg is not None:
                 fired = (wg > 0.0).any(axis=0)  # strengths under the threshold are 0 already
-                value = np.where(fired, value, np.nan)
+                np.copyto(value, np.nan, where=~fired)
                 empty |= ~fired
-            y_out[:, o] = value
-            none[:, o] = empty
-    bad = np.isnan(xt).any(axis=0)
-    if bad.any():
+            values.append(value)
+            empties.append(empty)
+        some_nan = np.isnan(np.add.reduce(xt, axis=None))  # a NaN somewhere, or inf - inf
+    y_out = values[0][:, None] if len(values) == 1 else np.stack(values, axis=1)
+    none = empties[0][:, None] if len(empties) == 1 else np.stack(empties, axis=1)
+    if some_nan:
+        bad = np.isnan(xt).any(axis=0)
         y_out[bad] = np.nan
         none[bad] = False
     return y_out[:n], none[:n]

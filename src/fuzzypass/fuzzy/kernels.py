@@ -140,14 +140,15 @@ class FastOutput:
 
         Views of cached (., CHUNK) arrays when n <= CHUNK.
         """
-        stacked = np.concatenate(self.curve)
         if n > CHUNK:
+            stacked = np.concatenate(self.curve)
             return (
                 np.broadcast_to(stacked, (stacked.shape[0], n)),
                 np.broadcast_to(self.y, (self.y.shape[0], n)),
                 np.broadcast_to(self.h, (self.h.shape[0], n)),
             )
         if not self._wide:
+            stacked = np.concatenate(self.curve)
             curves = np.ascontiguousarray(np.broadcast_to(stacked, (stacked.shape[0], CHUNK)))
             y = np.ascontiguousarray(np.broadcast_to(self.y, (self.y.shape[0], CHUNK)))
             h = np.ascontiguousarray(
@@ -428,27 +429,29 @@ def strengths(plan: FastPlan, xt: FloatArray) -> FloatArray:
     t = plan.trap_inputs.size
     if t:
         a, ba, d, dc = plan.trap
-        xs = xt[plan.trap_inputs]
+        xs = xt.take(plan.trap_inputs, axis=0)
         rise = np.subtract(xs, a)
         np.divide(rise, ba, out=rise)
         np.subtract(d, xs, out=xs)
         np.divide(xs, dc, out=xs)
         np.minimum(rise, xs, out=rise)
-        np.clip(rise, 0.0, 1.0, out=m[:t])
+        rise.clip(0.0, 1.0, out=m[:t])  # the method: np.clip without its wrapper
     for g in plan.others:
         m[g.cols] = g.function(xt[g.inputs], g.params)
     if plan.uses_constants:
         m[plan.one_row] = 1.0
         m[plan.zero_row] = 0.0
     if plan.neg_src.size:
-        np.subtract(1.0, m[plan.neg_src], out=m[plan.neg_start : plan.neg_start + plan.neg_src.size])
+        np.subtract(
+            1.0, m.take(plan.neg_src, axis=0), out=m[plan.neg_start : plan.neg_start + plan.neg_src.size]
+        )
     for lv in plan.levels:
-        lv.op(m[lv.left], m[lv.right], out=m[lv.start : lv.start + lv.left.size])
+        lv.op(m.take(lv.left, axis=0), m.take(lv.right, axis=0), out=m[lv.start : lv.start + lv.left.size])
     if plan.weight_src.size:
         ws = plan.weight_start
-        np.multiply(m[plan.weight_src], plan.weights, out=m[ws : ws + plan.weight_src.size])
+        np.multiply(m.take(plan.weight_src, axis=0), plan.weights, out=m[ws : ws + plan.weight_src.size])
     for lv in plan.group_levels:
-        lv.op(m[lv.left], m[lv.right], out=m[lv.start : lv.start + lv.left.size])
+        lv.op(m.take(lv.left, axis=0), m.take(lv.right, axis=0), out=m[lv.start : lv.start + lv.left.size])
     return m
 
 
@@ -460,12 +463,12 @@ def aggregate(plan: FastPlan, out: FastOutput, m: FloatArray) -> tuple[FloatArra
     """
     curves = out.wide(m.shape[1])[0]
     if plan.tolerance > 0.0:
-        wg = m[out.rows]
+        wg = m.take(out.rows, axis=0)
         wg = np.where(wg >= plan.tolerance, wg, 0.0)
-        stack = wg[out.idx_all]
+        stack = wg.take(out.idx_all, axis=0)
     else:
         wg = None
-        stack = m[out.row_idx_all]
+        stack = m.take(out.row_idx_all, axis=0)
     # All K slots at once: (K P', n), then the maximum over the slots in slot order.
     out.imp(stack, curves, out=stack)
     p = out.samples.size
@@ -496,4 +499,5 @@ def centroid(out: FastOutput, agg: FloatArray) -> tuple[FloatArray, FloatArray]:
     else:
         top = np.add.reduce(f, axis=0)
         bottom = total = np.add.reduce(agg, axis=0)
-    return np.asarray(top / bottom, dtype=np.float64), np.asarray(total, dtype=np.float64)
+    value: FloatArray = top / bottom
+    return value, total
