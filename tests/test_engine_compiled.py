@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import fuzzypass
-from fuzzypass.fuzzy import engine
+from fuzzypass.fuzzy import engine, kernels
 from fuzzypass.fuzzy.fis import load
 from fuzzypass.fuzzy.system import FuzzySystem, Rule, Term, Variable
 
@@ -190,3 +190,26 @@ def test_threads_share_a_compiled_system() -> None:
     want = [bits(reference(system, x, "matlab")[0]) for x in batches]
     for g, w in zip(got, want, strict=True):
         np.testing.assert_array_equal(g, w)
+
+
+@pytest.mark.parametrize("compat", MODES)
+def test_big_batches_sorted_into_windows_same_bits(compat: str) -> None:
+    system = fuzzypass.load_system("paper")
+    x = edge_rows(system, np.random.default_rng(11), 9000)  # above the size from which rows are sorted
+    assert x.shape[0] >= engine._SORT_MIN
+    assert_same_bits(system, x, compat)
+
+
+def test_sorted_windows_on_generated_systems(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(engine, "_SORT_MIN", 2)
+    monkeypatch.setattr(engine, "_SORT_BLOCK", 97)  # several blocks, odd sizes
+    sorted_runs = 0
+    for seed in range(300):
+        system = random_system(seed)
+        x = edge_rows(system, np.random.default_rng(seed), 300)
+        for compat in MODES:
+            plan = engine._compiled(system, compat, None).fast
+            if plan is not None and plan.sortable:
+                sorted_runs += kernels.sort_order(plan, np.ascontiguousarray(x.T)) is not None
+            assert_same_bits(system, x, compat)
+    assert sorted_runs >= 30  # the sorted path ran, not only the fallbacks

@@ -54,7 +54,17 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
-from fuzzypass.fuzzy.kernels import CHUNK, FastPlan, aggregate, centroid, plan_for, strengths
+from fuzzypass.fuzzy.kernels import (
+    CHUNK,
+    FastPlan,
+    aggregate,
+    centroid,
+    centroid_window,
+    plan_for,
+    sort_order,
+    strengths,
+    window,
+)
 from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS, MembershipFunction
 from fuzzypass.fuzzy.norms import NORMS, binary_norm, identity, reduce_norm
 from fuzzypass.fuzzy.system import FuzzySystem
@@ -821,8 +831,14 @@ def _infer_chunk_raw(cp: _Compiled, x: FloatArray) -> tuple[FloatArray, BoolArra
     return y_out, none
 
 
-def _infer_chunk_fast(cp: _Compiled, plan: FastPlan, x: FloatArray) -> tuple[FloatArray, BoolArray]:
-    """:func:`_infer_chunk_raw` through the fast form: the same bits (``fuzzypass.fuzzy.kernels``)."""
+def _infer_chunk_fast(
+    cp: _Compiled, plan: FastPlan, x: FloatArray, windowed: bool = False
+) -> tuple[FloatArray, BoolArray]:
+    """:func:`_infer_chunk_raw` through the fast form: the same bits (``fuzzypass.fuzzy.kernels``).
+
+    ``windowed`` (sortable plans): aggregate only over the samples where some row's curve
+    is not 0, which pays when the rows were sorted by their windows (:func:`_infer_sorted`).
+    """
     system = cp.system
     c = cp.compat
     n = x.shape[0]
@@ -833,11 +849,15 @@ def _infer_chunk_fast(cp: _Compiled, plan: FastPlan, x: FloatArray) -> tuple[Flo
     with np.errstate(all="ignore"):
         m = strengths(plan, xt)
         for o, out in enumerate(plan.outputs):
-            agg, wg = aggregate(plan, out, m)
-            if plan.centroid:
+            if windowed:
+                value, total, wg = centroid_window(plan, out, m, *window(plan, out, m))
+                empty = total > 0.0
+            elif plan.centroid:
+                agg, wg = aggregate(plan, out, m)
                 value, total = centroid(out, agg)
                 empty = total > 0.0
             else:
+                agg, wg = aggregate(plan, out, m)
                 value = _defuzz(cp, cp.mamdani[o].y, agg.T)
                 empty = agg.T.sum(axis=1) > 0.0
             np.logical_not(empty, out=empty)
@@ -858,6 +878,36 @@ def _infer_chunk_fast(cp: _Compiled, plan: FastPlan, x: FloatArray) -> tuple[Flo
         y_out[bad] = np.nan
         none[bad] = False
     return y_out[:n], none[:n]
+
+
+# Batches from this size on are sorted (in blocks of _SORT_BLOCK rows) so that each chunk's
+# rows have their aggregated curves in the same narrow window of samples.
+_SORT_MIN = 4096
+_SORT_BLOCK = 1 << 16
+
+
+def _infer_sorted(cp: _Compiled, plan: FastPlan, x: FloatArray) -> tuple[FloatArray, BoolArray] | None:
+    """A big batch through the fast form with rows grouped by window; ``None``: not possible here.
+
+    Sorting only groups rows: each chunk aggregates over the samples where one of its rows
+    has a non-zero curve, and the others would add zeros, so every row gets the bits it gets
+    alone.
+    """
+    n = x.shape[0]
+    y = np.empty((n, 1))
+    none = np.empty((n, 1), dtype=bool)
+    for b0 in range(0, n, _SORT_BLOCK):
+        block = x[b0 : b0 + _SORT_BLOCK]
+        order = sort_order(plan, np.ascontiguousarray(block.T))
+        if order is None:
+            return None
+        sorted_rows = block[order]
+        nb = block.shape[0]
+        chunk = -(-nb // -(-nb // CHUNK))
+        for s in range(0, nb, chunk):
+            sel = order[s : s + chunk] + b0
+            y[sel], none[sel] = _infer_chunk_fast(cp, plan, sorted_rows[s : s + chunk], windowed=True)
+    return y, none
 
 
 def infer(
@@ -893,6 +943,10 @@ def infer(
     cp = _compiled(system, compat, points)
     n = rows.shape[0]
     plan = cp.fast
+    if plan is not None and plan.sortable and n >= _SORT_MIN:
+        done = _infer_sorted(cp, plan, rows)
+        if done is not None:
+            return Inference(*done)
     if plan is not None:
         chunk = -(-n // -(-n // CHUNK)) if n else 1  # equal chunks of at most CHUNK rows
         if n <= chunk:

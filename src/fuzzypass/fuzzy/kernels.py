@@ -40,6 +40,18 @@ exact in any order are reordered:
 * Sums over samples stay strictly in sample order: the reductions run over the
   outer axis of C-contiguous (P, n) arrays with n >= 2, so a row gives the same
   bits alone or in any batch.
+* Big batches (one output, centroid by plain sums): a row's aggregated curve is 0
+  outside the samples of the groups it fires, typically a third of them. The
+  engine sorts the rows by that window (:func:`sort_order`: a table lookup on
+  which cells between set ends each input falls in) and each chunk of sorted rows
+  aggregates and sums over the union of its rows' windows only
+  (:func:`window`, :func:`centroid_window`). The samples left out would add
+  zeros; the sort only groups rows and never changes a result.
+
+Signed zeros and NaN payloads are the only places where "the same bits" needs an
+argument: the minimum of two equal zeros may take either's sign, but no output
+depends on it (a zero strength adds a zero to sums that are positive or empty),
+and NaN outputs are NaN whatever their payload.
 
 Example:
     >>> import numpy as np
@@ -57,10 +69,12 @@ Example:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import NDArray
 
 from fuzzypass.fuzzy import membership
 from fuzzypass.fuzzy.membership import MembershipFunction
@@ -69,7 +83,10 @@ from fuzzypass.util import FloatArray, IndexArray
 if TYPE_CHECKING:
     from fuzzypass.fuzzy.engine import _Compiled
 
-__all__ = ["CHUNK", "FastOutput", "FastPlan", "aggregate", "centroid", "plan_for", "strengths"]
+__all__ = [
+    "CHUNK", "FastOutput", "FastPlan", "aggregate", "centroid", "centroid_window", "plan_for",
+    "sort_order", "strengths", "window",
+]  # fmt: skip
 
 _HUGE = 2.0**500  # as the engine's: larger output samples are scaled there first
 
@@ -115,6 +132,8 @@ class FastOutput:
             of MATLAB and fuzzylite modes).
         trapezoid: Centroid by the trapezoid rule (Octave) instead of a plain sum.
         h: (P' - 1, 1) sample spacing (trapezoid rule).
+        first: (G,) first kept sample where each group's consequent is positive (P' if none).
+        stop: (G,) one past the last such sample (0 if none).
     """
 
     n_groups: int
@@ -129,6 +148,8 @@ class FastOutput:
     all_samples: bool
     trapezoid: bool
     h: FloatArray
+    first: IndexArray
+    stop: IndexArray
     # (K curves, y, h) broadcast to (P', CHUNK): elementwise ops against whole arrays run about
     # twice as fast as against (P', 1) columns. Read-only once built, so threads can share it.
     _wide: list[tuple[FloatArray, FloatArray, FloatArray]] = field(
@@ -187,6 +208,10 @@ class FastPlan:
         tolerance: fuzzylite's activation threshold (0: none).
         outputs: One :class:`FastOutput` per output.
         centroid: The defuzzifier is the centroid.
+        breaks: Per input, the sorted ends ``a`` and ``d`` of its trapezoid-kernel
+            sets: between two of them the same sets are positive.
+        sortable: One output, the centroid by plain sums (MATLAB and fuzzylite
+            modes): big batches can be sorted into windows (:func:`sort_order`).
     """
 
     n_inputs: int
@@ -208,6 +233,9 @@ class FastPlan:
     tolerance: float
     outputs: tuple[FastOutput, ...]
     centroid: bool
+    breaks: tuple[FloatArray, ...]
+    sortable: bool
+    _keys: list[NDArray[np.int16] | None] = field(default_factory=list, compare=False, repr=False)
 
 
 def _trapezoid(kind: str, function: MembershipFunction, p: tuple[float, ...]) -> tuple[float, ...] | None:
@@ -367,6 +395,12 @@ def plan_for(cp: _Compiled) -> FastPlan | None:
         if samples.size == 0:
             samples = np.arange(1)
         k = out.sparse_idx.shape[1]
+        first = np.full(len(groups), samples.size, dtype=np.intp)
+        stop = np.zeros(len(groups), dtype=np.intp)
+        for j in range(k):
+            pos = np.flatnonzero(out.sparse_curve[samples, j] > 0.0)
+            np.minimum.at(first, out.sparse_idx[samples, j][pos], pos)
+            np.maximum.at(stop, out.sparse_idx[samples, j][pos], pos + 1)
         outputs.append(
             FastOutput(
                 n_groups=len(groups),
@@ -381,6 +415,8 @@ def plan_for(cp: _Compiled) -> FastPlan | None:
                 all_samples=samples.size == p,
                 trapezoid=c.trapezoid,
                 h=np.diff(out.y)[:, None].copy(),
+                first=first,
+                stop=stop,
             )
         )
     used = np.concatenate(
@@ -414,6 +450,18 @@ def plan_for(cp: _Compiled) -> FastPlan | None:
         tolerance=c.tolerance,
         outputs=tuple(outputs),
         centroid=system.defuzz_method == "centroid",
+        breaks=tuple(
+            np.unique(
+                [
+                    v
+                    for (i, tp) in zip(trap_inputs, trap_params, strict=True)
+                    if i == k
+                    for v in (tp[0], tp[3])
+                ]
+            )
+            for k in range(system.n_inputs)
+        ),
+        sortable=system.defuzz_method == "centroid" and not c.trapezoid and len(outputs) == 1,
     )
 
 
@@ -476,6 +524,104 @@ def aggregate(plan: FastPlan, out: FastOutput, m: FloatArray) -> tuple[FloatArra
     for k in range(1, stack.shape[0] // p):
         np.maximum(agg, stack[k * p : (k + 1) * p], out=agg)
     return agg, wg
+
+
+_MAX_CELLS = 1 << 15  # cell combinations of a sort table (one int16 key each)
+
+
+def _cells(plan: FastPlan, xt: FloatArray) -> NDArray[np.int16]:
+    """(n,) index of the combination of input cells (between consecutive breaks) of each row."""
+    combo = np.zeros(xt.shape[1], dtype=np.int16)
+    stride = 1
+    for i, br in enumerate(plan.breaks):
+        cell = np.zeros(xt.shape[1], dtype=np.int16)
+        for b in br:
+            cell += xt[i] >= b
+        if stride > 1:
+            cell *= stride
+        combo += cell
+        stride *= br.size + 1
+    return combo
+
+
+def _sort_keys(plan: FastPlan) -> NDArray[np.int16] | None:
+    """Per cell combination, the key ``lo * (P' + 1) + hi`` of its rows' window; ``None``: too many."""
+    if plan._keys:
+        return plan._keys[0]
+    sizes = [br.size + 1 for br in plan.breaks]
+    out = plan.outputs[0]
+    p = out.samples.size
+    keys: NDArray[np.int16] | None = None
+    if math.prod(sizes) <= _MAX_CELLS and (p + 1) ** 2 < 2**15:
+        # One point inside each cell (the sets positive there are the cell's), all combinations.
+        points = []
+        for br in plan.breaks:
+            ends = np.concatenate(
+                [[br[0] - 1.0] if br.size else [0.0], br, [br[-1] + 1.0] if br.size else []]
+            )
+            points.append((ends[:-1] + ends[1:]) / 2.0 if br.size else np.zeros(1))
+        grid = np.stack(np.meshgrid(*points[::-1], indexing="ij")[::-1]).reshape(len(points), -1)
+        with np.errstate(all="ignore"):
+            wg = strengths(plan, np.ascontiguousarray(grid)).take(out.rows, axis=0)
+        fired = wg >= max(plan.tolerance, np.finfo(float).tiny)
+        lo = np.where(fired, out.first[:, None], p).min(axis=0, initial=p)
+        hi = np.where(fired, out.stop[:, None], 0).max(axis=0, initial=0)
+        keys = (lo * (p + 1) + hi).astype(np.int16)
+    plan._keys.append(keys)
+    return keys
+
+
+def sort_order(plan: FastPlan, xt: FloatArray) -> IndexArray | None:
+    """An order of the rows (columns of ``xt``) that puts rows with the same window side by side.
+
+    Only a grouping: results never depend on it (:func:`window` takes each chunk's true
+    window). ``None`` where the system has too many cell combinations.
+    """
+    keys = _sort_keys(plan)
+    if keys is None:
+        return None
+    return np.argsort(keys.take(_cells(plan, xt)), kind="stable")
+
+
+def window(plan: FastPlan, out: FastOutput, m: FloatArray) -> tuple[int, int]:
+    """Kept samples ``[lo, hi)`` outside which every aggregated curve of the chunk ``m`` is 0."""
+    wg = m.take(out.rows, axis=0)
+    # fuzzylite: strengths under its threshold (and NaN) count as 0; else NaN spreads and counts.
+    fired = wg >= plan.tolerance if plan.tolerance > 0.0 else ~(wg <= 0.0)
+    act = fired.any(axis=1)
+    lo = int(out.first[act].min(initial=out.samples.size))
+    hi = int(out.stop[act].max(initial=0))
+    return (lo, hi) if lo < hi else (0, 1)
+
+
+def centroid_window(
+    plan: FastPlan, out: FastOutput, m: FloatArray, lo: int, hi: int
+) -> tuple[FloatArray, FloatArray, FloatArray | None]:
+    """:func:`aggregate` and :func:`centroid` over kept samples ``lo:hi`` only (plain sums).
+
+    Exact when every aggregated curve of the chunk is 0 outside them: the samples left
+    out would add zeros.
+    """
+    n = m.shape[1]
+    curves, y, _ = out.wide(n)
+    p = out.samples.size
+    k = out.idx_all.size // p
+    rows = out.row_idx_all.reshape(k, p)[:, lo:hi]
+    if plan.tolerance > 0.0:
+        wg = m.take(out.rows, axis=0)
+        wg = np.where(wg >= plan.tolerance, wg, 0.0)
+        stack = wg.take(out.idx_all.reshape(k, p)[:, lo:hi], axis=0)
+    else:
+        wg = None
+        stack = m.take(rows, axis=0)  # (K, W, n)
+    out.imp(stack, curves.reshape(k, p, -1)[:, lo:hi], out=stack)
+    agg = stack[0]
+    for j in range(1, k):
+        np.maximum(agg, stack[j], out=agg)
+    top = np.add.reduce(agg * y[lo:hi], axis=0)
+    total = np.add.reduce(agg, axis=0)
+    value: FloatArray = top / total
+    return value, total, wg
 
 
 def centroid(out: FastOutput, agg: FloatArray) -> tuple[FloatArray, FloatArray]:
