@@ -40,13 +40,14 @@ exact in any order are reordered:
 * Sums over samples stay strictly in sample order: the reductions run over the
   outer axis of C-contiguous (P, n) arrays with n >= 2, so a row gives the same
   bits alone or in any batch.
-* Big batches (one output, centroid by plain sums): a row's aggregated curve is 0
+* Big batches (one output, centroid): a row's aggregated curve is 0
   outside the samples of the groups it fires, typically a third of them. The
   engine sorts the rows by that window (:func:`sort_order`: a table lookup on
   which cells between set ends each input falls in) and each chunk of sorted rows
   aggregates and sums over the union of its rows' windows only
-  (:func:`window`, :func:`centroid_window`). The samples left out would add
-  zeros; the sort only groups rows and never changes a result.
+  (:func:`window`, :func:`centroid_window`; Octave's trapezoid rule takes the
+  intervals that touch it too). The samples left out would add zeros; the sort
+  only groups rows and never changes a result.
 
 Signed zeros and NaN payloads are the only places where "the same bits" needs an
 argument: the minimum of two equal zeros may take either's sign, but no output
@@ -210,8 +211,8 @@ class FastPlan:
         centroid: The defuzzifier is the centroid.
         breaks: Per input, the sorted ends ``a`` and ``d`` of its trapezoid-kernel
             sets: between two of them the same sets are positive.
-        sortable: One output, the centroid by plain sums (MATLAB and fuzzylite
-            modes): big batches can be sorted into windows (:func:`sort_order`).
+        sortable: One output and the centroid: big batches can be sorted into
+            windows (:func:`sort_order`).
     """
 
     n_inputs: int
@@ -461,7 +462,7 @@ def plan_for(cp: _Compiled) -> FastPlan | None:
             )
             for k in range(system.n_inputs)
         ),
-        sortable=system.defuzz_method == "centroid" and not c.trapezoid and len(outputs) == 1,
+        sortable=system.defuzz_method == "centroid" and len(outputs) == 1,
     )
 
 
@@ -597,15 +598,17 @@ def window(plan: FastPlan, out: FastOutput, m: FloatArray) -> tuple[int, int]:
 def centroid_window(
     plan: FastPlan, out: FastOutput, m: FloatArray, lo: int, hi: int
 ) -> tuple[FloatArray, FloatArray, FloatArray | None]:
-    """:func:`aggregate` and :func:`centroid` over kept samples ``lo:hi`` only (plain sums).
+    """:func:`aggregate` and :func:`centroid` over kept samples ``lo:hi`` only.
 
     Exact when every aggregated curve of the chunk is 0 outside them: the samples left
     out would add zeros.
     """
     n = m.shape[1]
-    curves, y, _ = out.wide(n)
+    curves, y, h = out.wide(n)
     p = out.samples.size
     k = out.idx_all.size // p
+    if out.trapezoid:  # the intervals on either side of the window too (one end non-zero)
+        lo, hi = max(lo - 1, 0), min(hi + 1, p)
     rows = out.row_idx_all.reshape(k, p)[:, lo:hi]
     if plan.tolerance > 0.0:
         wg = m.take(out.rows, axis=0)
@@ -618,9 +621,18 @@ def centroid_window(
     agg = stack[0]
     for j in range(1, k):
         np.maximum(agg, stack[j], out=agg)
-    top = np.add.reduce(agg * y[lo:hi], axis=0)
+    f = agg * y[lo:hi]
     total = np.add.reduce(agg, axis=0)
-    value: FloatArray = top / total
+    if out.trapezoid:  # as centroid()
+        num = f[1:] + f[:-1]
+        num *= 0.5
+        num *= h[lo : hi - 1]
+        den = agg[1:] + agg[:-1]
+        den *= 0.5
+        den *= h[lo : hi - 1]
+        value: FloatArray = np.add.reduce(num, axis=0) / np.add.reduce(den, axis=0)
+    else:
+        value = np.add.reduce(f, axis=0) / total
     return value, total, wg
 
 
