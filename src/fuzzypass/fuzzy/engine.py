@@ -880,9 +880,11 @@ def _infer_chunk_fast(
     return y_out[:n], none[:n]
 
 
-# Batches from this size on are sorted (in blocks of _SORT_BLOCK rows) so that each chunk's
-# rows have their aggregated curves in the same narrow window of samples.
-_SORT_MIN = 4096
+# Batches from this size on are sorted (in blocks of _SORT_BLOCK rows) so that each chunk of
+# _SORT_CHUNK rows has its aggregated curves in a narrow window of samples (measured: sorting
+# pays from about 2000 rows of the paper system on).
+_SORT_MIN = 2048
+_SORT_CHUNK = CHUNK
 _SORT_BLOCK = 1 << 16
 
 
@@ -903,7 +905,7 @@ def _infer_sorted(cp: _Compiled, plan: FastPlan, x: FloatArray) -> tuple[FloatAr
             return None
         sorted_rows = block[order]
         nb = block.shape[0]
-        chunk = -(-nb // -(-nb // CHUNK))
+        chunk = -(-nb // -(-nb // _SORT_CHUNK))
         for s in range(0, nb, chunk):
             sel = order[s : s + chunk] + b0
             y[sel], none[sel] = _infer_chunk_fast(cp, plan, sorted_rows[s : s + chunk], windowed=True)
