@@ -6,6 +6,12 @@ where no rule fired; :func:`explain` gives everything a Rule Viewer draws for
 one row. There is no Python loop over rows or output samples: all rows of a
 chunk (bounded memory) go through the same array operations.
 
+A system is compiled once per (system, compat mode, points) and cached. Where a
+Mamdani system has the structure real systems have (max aggregation, min / max
+norms: the shipped systems do), the compiled form includes a fast form
+(:mod:`fuzzypass.fuzzy.kernels`) that evaluates chunks in a few whole-array
+steps with the same bits as the general path here, which every other system uses.
+
 The three compatibility modes differ as ``docs`` describe (output samples,
 integration rule, what "nothing fired" gives, ...):
 
@@ -42,12 +48,23 @@ from __future__ import annotations
 import math
 import threading
 import weakref
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from fuzzypass.fuzzy.kernels import (
+    CHUNK,
+    FastPlan,
+    aggregate,
+    centroid,
+    centroid_window,
+    plan_for,
+    sort_order,
+    strengths,
+    window,
+)
 from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS, MembershipFunction
 from fuzzypass.fuzzy.norms import NORMS, binary_norm, identity, reduce_norm
 from fuzzypass.fuzzy.system import FuzzySystem
@@ -264,6 +281,7 @@ class _Compiled:
     mamdani: tuple[_MamdaniOut, ...]
     sugeno: tuple[_SugenoOut, ...]
     per_row: int  # elements of the largest temporary per row
+    fast: FastPlan | None = None  # the fast form (fuzzypass.fuzzy.kernels), where it applies
 
 
 def _compile(system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
@@ -328,7 +346,7 @@ def _compile(system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
             sugeno.append(s_out)
             per_row = max(per_row, n_rules * n_rules if compat.sugeno_merge else n_rules)
         del var
-    return _Compiled(
+    compiled = _Compiled(
         system=system,
         compat=compat,
         points=points,
@@ -344,6 +362,7 @@ def _compile(system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
         sugeno=tuple(sugeno),
         per_row=per_row,
     )
+    return replace(compiled, fast=plan_for(compiled))
 
 
 def _set_curve(system: FuzzySystem, o: int, idx: float, y: FloatArray, compat: Compat) -> FloatArray:
@@ -812,6 +831,87 @@ def _infer_chunk_raw(cp: _Compiled, x: FloatArray) -> tuple[FloatArray, BoolArra
     return y_out, none
 
 
+def _infer_chunk_fast(
+    cp: _Compiled, plan: FastPlan, x: FloatArray, windowed: bool = False
+) -> tuple[FloatArray, BoolArray]:
+    """:func:`_infer_chunk_raw` through the fast form: the same bits (``fuzzypass.fuzzy.kernels``).
+
+    ``windowed`` (sortable plans): aggregate only over the samples where some row's curve
+    is not 0, which pays when the rows were sorted by their windows (:func:`_infer_sorted`).
+    """
+    system = cp.system
+    c = cp.compat
+    n = x.shape[0]
+    # The sums over samples add whole rows in order only with at least 2 columns.
+    xt = np.ascontiguousarray(x.T) if n >= 2 else np.repeat(x.T, 2, axis=1)
+    values: list[FloatArray] = []
+    empties: list[BoolArray] = []
+    with np.errstate(all="ignore"):
+        m = strengths(plan, xt)
+        for o, out in enumerate(plan.outputs):
+            if windowed:
+                value, total, wg = centroid_window(plan, out, m, *window(plan, out, m))
+                empty = total > 0.0
+            elif plan.centroid:
+                agg, wg = aggregate(plan, out, m)
+                value, total = centroid(out, agg)
+                empty = total > 0.0
+            else:
+                agg, wg = aggregate(plan, out, m)
+                value = _defuzz(cp, cp.mamdani[o].y, agg.T)
+                empty = agg.T.sum(axis=1) > 0.0
+            np.logical_not(empty, out=empty)
+            if c.nothing_fired == "midrange":
+                lo, hi = system.outputs[o].range
+                np.copyto(value, (lo + hi) / 2.0, where=empty)
+            elif wg is not None:
+                fired = (wg > 0.0).any(axis=0)  # strengths under the threshold are 0 already
+                np.copyto(value, np.nan, where=~fired)
+                empty |= ~fired
+            values.append(value)
+            empties.append(empty)
+        some_nan = np.isnan(np.add.reduce(xt, axis=None))  # a NaN somewhere, or inf - inf
+    y_out = values[0][:, None] if len(values) == 1 else np.stack(values, axis=1)
+    none = empties[0][:, None] if len(empties) == 1 else np.stack(empties, axis=1)
+    if some_nan:
+        bad = np.isnan(xt).any(axis=0)
+        y_out[bad] = np.nan
+        none[bad] = False
+    return y_out[:n], none[:n]
+
+
+# Batches from this size on are sorted (in blocks of _SORT_BLOCK rows) so that each chunk of
+# _SORT_CHUNK rows has its aggregated curves in a narrow window of samples (measured: sorting
+# pays from about 2000 rows of the paper system on).
+_SORT_MIN = 2048
+_SORT_CHUNK = CHUNK
+_SORT_BLOCK = 1 << 16
+
+
+def _infer_sorted(cp: _Compiled, plan: FastPlan, x: FloatArray) -> tuple[FloatArray, BoolArray] | None:
+    """A big batch through the fast form with rows grouped by window; ``None``: not possible here.
+
+    Sorting only groups rows: each chunk aggregates over the samples where one of its rows
+    has a non-zero curve, and the others would add zeros, so every row gets the bits it gets
+    alone.
+    """
+    n = x.shape[0]
+    y = np.empty((n, 1))
+    none = np.empty((n, 1), dtype=bool)
+    for b0 in range(0, n, _SORT_BLOCK):
+        block = x[b0 : b0 + _SORT_BLOCK]
+        order = sort_order(plan, np.ascontiguousarray(block.T))
+        if order is None:
+            return None
+        sorted_rows = block[order]
+        nb = block.shape[0]
+        chunk = -(-nb // -(-nb // _SORT_CHUNK))
+        for s in range(0, nb, chunk):
+            sel = order[s : s + chunk] + b0
+            y[sel], none[sel] = _infer_chunk_fast(cp, plan, sorted_rows[s : s + chunk], windowed=True)
+    return y, none
+
+
 def infer(
     system: FuzzySystem,
     x: ArrayLike,
@@ -844,14 +944,25 @@ def infer(
     rows = _as_rows(system, x)
     cp = _compiled(system, compat, points)
     n = rows.shape[0]
-    chunk = max(16, _CHUNK_ELEMENTS // cp.per_row)
-    if n <= chunk:
-        y, none = _infer_chunk(cp, rows)
-        return Inference(y, none)
+    plan = cp.fast
+    if plan is not None and plan.sortable and n >= _SORT_MIN:
+        done = _infer_sorted(cp, plan, rows)
+        if done is not None:
+            return Inference(*done)
+    if plan is not None:
+        chunk = -(-n // -(-n // CHUNK)) if n else 1  # equal chunks of at most CHUNK rows
+        if n <= chunk:
+            return Inference(*_infer_chunk_fast(cp, plan, rows))
+    else:
+        chunk = max(16, _CHUNK_ELEMENTS // cp.per_row)
+        if n <= chunk:
+            return Inference(*_infer_chunk(cp, rows))
     y = np.empty((n, system.n_outputs))
     none = np.empty((n, system.n_outputs), dtype=bool)
     for start in range(0, n, chunk):  # bounded memory: one chunk of rows at a time
-        y[start : start + chunk], none[start : start + chunk] = _infer_chunk(cp, rows[start : start + chunk])
+        part = rows[start : start + chunk]
+        y_part, none_part = _infer_chunk(cp, part) if plan is None else _infer_chunk_fast(cp, plan, part)
+        y[start : start + chunk], none[start : start + chunk] = y_part, none_part
     return Inference(y, none)
 
 
