@@ -72,11 +72,14 @@ def _opponents(x: ArrayLike) -> FloatArray:
 
 
 class _Passes:
-    """Flattened pass batch: ``N`` pass points by ``m`` opponents, opponent axis first.
+    """A pass batch: ``N`` pass points by ``m`` opponents, opponent axis first.
 
-    The kernels work on ``(m, N)`` arrays and reduce over axis 0, which numpy
+    The kernels work on ``(m, *B)`` arrays and reduce over axis 0, which numpy
     does with contiguous inner loops (several times faster than reducing a
-    short last axis). Public functions reshape back to ``(..., m)`` / ``(...,)``.
+    short last axis). ``B`` is ``(N,)`` for one scene and ``(S, P)`` for ``S``
+    scenes of ``P`` points each: every scene's opponents broadcast against its
+    own points (no copies of them per point). Results come back flat, ``(N,)``;
+    public functions reshape them to ``(..., m)`` / ``(...,)``.
     """
 
     __slots__ = ("acx", "acy", "aox", "aoy", "batch", "cx", "cy", "l2", "ox", "oy")
@@ -111,25 +114,29 @@ class _Passes:
             o_ = o_.reshape(n_s, 0, 2)
         if o_.ndim != 3 or o_.shape[0] != n_s or o_.shape[2] != 2:
             raise ValueError(f"o must have shape (S, m, 2), got {o_.shape}")
+        return cls._many(a_, c_, o_)
+
+    @classmethod
+    def _many(cls, a: FloatArray, c: FloatArray, o: FloatArray) -> _Passes:
+        """:meth:`many` of arrays already checked: ``a`` (S, 2), ``c`` (S, ..., 2), ``o`` (S, m, 2)."""
         self = cls.__new__(cls)
-        self.batch = c_.shape[:-1]
-        per = int(np.prod(c_.shape[1:-1], dtype=np.int64))
-        flat = c_.reshape(-1, 2)
-        ax = np.repeat(a_[:, 0], per)
-        ay = np.repeat(a_[:, 1], per)
-        self.cx = np.ascontiguousarray(flat[:, 0])
-        self.cy = np.ascontiguousarray(flat[:, 1])
+        self.batch = c.shape[:-1]
+        n_s = a.shape[0]
+        pts = c.reshape(n_s, -1, 2)  # (S, P, 2)
+        ax, ay = a[:, 0, None], a[:, 1, None]  # (S, 1)
+        self.cx = np.ascontiguousarray(pts[:, :, 0])  # (S, P)
+        self.cy = np.ascontiguousarray(pts[:, :, 1])
         self.acx = self.cx - ax
         self.acy = self.cy - ay
         self.l2 = self.acx * self.acx + self.acy * self.acy
-        self.ox = np.repeat(o_[:, :, 0].T, per, axis=1)
-        self.oy = np.repeat(o_[:, :, 1].T, per, axis=1)
+        self.ox = o[:, :, 0].T[:, :, None]  # (m, S, 1): each scene's opponents, broadcast over its points
+        self.oy = o[:, :, 1].T[:, :, None]
         self.aox = self.ox - ax
         self.aoy = self.oy - ay
         return self
 
     def dot_cross(self) -> tuple[FloatArray, FloatArray]:
-        """``AC . AO`` and ``AC x AO``, shape ``(m, N)``.
+        """``AC . AO`` and ``AC x AO``, shape ``(m, *B)``.
 
         Elementwise (not ``@``, which may fuse multiply-adds) so that ``O == C``
         gives ``dot == |AC|^2`` bit for bit: an opponent on the pass point has
@@ -142,22 +149,24 @@ class _Passes:
         return dot, cross
 
     def line_danger(self, scale: float) -> FloatArray:
-        """Unclipped line danger, shape ``(N,)``."""
+        """Unclipped line danger, shape ``(N,)`` (call under ``np.errstate(all="ignore")``)."""
         # With L = |AC| > 0: t = dot / L^2, AM = dot / L and h = |cross| / L, so
         # AM / h = dot / |cross|, and 0 < t <= 1 is 0 < dot <= L^2 (never true if L == 0).
         dot, ratio = self.dot_cross()
         counts = dot > 0.0
         counts &= dot <= self.l2
         np.abs(ratio, out=ratio)
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            np.divide(dot, ratio, out=ratio)  # dot > 0, h == 0: inf
-            ratio *= counts  # not counting: 0, or nan (0/0, inf*0) that fmax skips
-        result: FloatArray = np.fmax.reduce(ratio, axis=0, initial=0.0)
+        np.divide(dot, ratio, out=ratio)  # dot > 0, h == 0: inf
+        ratio *= counts  # not counting: 0, or nan (0/0, inf*0) that fmax skips
+        result: FloatArray = np.fmax.reduce(ratio, axis=0, initial=0.0).reshape(-1)
         result *= scale
+        # The vectorised maximum may keep a -0 (a not-counting opponent) over the initial 0,
+        # depending on where a value sits in memory: + 0.0 makes every zero danger +0.
+        result += 0.0
         return result
 
     def receiver_danger(self, length: FloatArray, scale: float) -> FloatArray:
-        """Unclipped receiver danger for ``|AC| = length``, shape ``(N,)``."""
+        """Unclipped receiver danger for ``|AC| = length`` (N,), shape ``(N,)`` (under errstate)."""
         # The maximum over opponents of |AC| / |CO| is |AC| / min |CO|.
         d2 = self.ox - self.cx
         d2 *= d2
@@ -165,9 +174,8 @@ class _Passes:
         dy *= dy
         d2 += dy
         # fmin: a NaN row (an absent opponent in a padded batch) never counts.
-        nearest: FloatArray = np.sqrt(np.fmin.reduce(d2, axis=0, initial=np.inf))
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            ratio: FloatArray = np.where(nearest > 0.0, length / nearest, np.inf)
+        nearest: FloatArray = np.sqrt(np.fmin.reduce(d2, axis=0, initial=np.inf).reshape(-1))
+        ratio: FloatArray = np.where(nearest > 0.0, length / nearest, np.inf)
         ratio *= scale
         return ratio
 
@@ -264,7 +272,8 @@ def line_danger(a: ArrayLike, c: ArrayLike, o: ArrayLike, k: float = 3.0) -> Flo
     """
     scale = _danger_scale(k)
     p = _Passes(a, c, o)
-    return p.line_danger(scale).reshape(p.batch)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        return p.line_danger(scale).reshape(p.batch)
 
 
 def receiver_danger(a: ArrayLike, c: ArrayLike, o: ArrayLike, k: float = 3.0) -> FloatArray:
@@ -291,7 +300,8 @@ def receiver_danger(a: ArrayLike, c: ArrayLike, o: ArrayLike, k: float = 3.0) ->
     """
     scale = _danger_scale(k)
     p = _Passes(a, c, o)
-    return p.receiver_danger(np.sqrt(p.l2), scale).reshape(p.batch)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        return p.receiver_danger(np.sqrt(p.l2), scale).reshape(p.batch)
 
 
 def goal_distance(c: ArrayLike, goal: ArrayLike) -> FloatArray:
@@ -337,7 +347,11 @@ def pass_inputs(a: ArrayLike, c: ArrayLike, o: ArrayLike, goal: ArrayLike, k: fl
     """
     scale = _danger_scale(k)
     g = _point(goal, "goal")
-    return _inputs(_Passes(a, c, o), g, scale)
+    p = _Passes(a, c, o)
+    out = np.empty((4, p.l2.shape[0]))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        _inputs(p, g, scale, out)
+    return _by_pass(out, p.batch)
 
 
 def pass_inputs_many(a: ArrayLike, c: ArrayLike, o: ArrayLike, goal: ArrayLike, k: float = 3.0) -> FloatArray:
@@ -365,17 +379,72 @@ def pass_inputs_many(a: ArrayLike, c: ArrayLike, o: ArrayLike, goal: ArrayLike, 
     """
     scale = _danger_scale(k)
     g = _point(goal, "goal")
-    return _inputs(_Passes.many(a, c, o), g, scale)
+    a_, c_, o_ = _checked_many(a, c, o)
+    n_s = a_.shape[0]
+    per = int(np.prod(c_.shape[1:-1], dtype=np.int64))
+    out = np.empty((4, n_s * per))
+    # Scenes in chunks of about _CHUNK opponent-point pairs: the (m, N) temporaries stay in the
+    # cache, and a large batch costs what its chunks cost (a loop over chunks, not over scenes).
+    step = max(1, _CHUNK // max(1, o_.shape[1] * per))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for s0 in range(0, n_s, step):
+            s1 = min(s0 + step, n_s)
+            _inputs(_Passes._many(a_[s0:s1], c_[s0:s1], o_[s0:s1]), g, scale, out[:, s0 * per : s1 * per])
+    return _by_pass(out, c_.shape[:-1])
 
 
-def _inputs(p: _Passes, g: FloatArray, scale: float) -> FloatArray:
-    out = np.empty((p.l2.shape[0], 4))
-    length = np.sqrt(p.l2)
-    out[:, 0] = length
-    out[:, 1] = p.line_danger(scale)
-    out[:, 2] = p.receiver_danger(length, scale)
-    out[:, 3] = np.hypot(p.cx - g[0], p.cy - g[1])
-    return out.reshape((*p.batch, 4))
+#: Opponent-by-pass-point pairs per chunk of :func:`pass_inputs_many`.
+_CHUNK = 1 << 14
+
+
+def _checked_many(a: ArrayLike, c: ArrayLike, o: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Passers (S, 2), points (S, ..., 2) and opponents (S, m, 2) as float arrays, shapes checked."""
+    a_ = np.asarray(a, dtype=np.float64)
+    c_ = np.asarray(c, dtype=np.float64)
+    o_ = np.asarray(o, dtype=np.float64)
+    n_s = a_.shape[0] if a_.ndim else -1
+    if a_.shape != (n_s, 2) or c_.shape[:1] != (n_s,) or c_.shape[-1] != 2:
+        raise ValueError(f"a must be (S, 2) and c (S, ..., 2), got {a_.shape} and {c_.shape}")
+    if o_.size == 0:
+        o_ = o_.reshape(n_s, 0, 2)
+    if o_.ndim != 3 or o_.shape[0] != n_s or o_.shape[2] != 2:
+        raise ValueError(f"o must have shape (S, m, 2), got {o_.shape}")
+    return a_, c_, o_
+
+
+def _inputs(p: _Passes, g: FloatArray, scale: float, out: FloatArray) -> None:
+    """The four inputs of the passes ``p`` into the rows of ``out`` (4, N) (under errstate)."""
+    length = np.sqrt(p.l2.reshape(-1), out=out[0])
+    out[1] = p.line_danger(scale)
+    out[2] = p.receiver_danger(length, scale)
+    np.hypot(p.cx.reshape(-1) - g[0], p.cy.reshape(-1) - g[1], out=out[3])
+
+
+def _by_pass(columns: FloatArray, batch: tuple[int, ...]) -> FloatArray:
+    """Inputs (n, N), one row per input, as ``(*batch, n)``: a view, inputs the slowest axis in memory.
+
+    The fuzzy engine and :func:`clip_inputs` read inputs column by column, so this layout
+    saves them a transpose; the values are those of any other layout.
+    """
+    view: FloatArray = columns.T.reshape((*batch, columns.shape[0]))
+    return view
+
+
+def _input_columns(inputs: FloatArray) -> FloatArray:
+    """Inputs ``(..., n)`` as ``(n, N)`` rows, one per input: a view where the layout allows, else a copy.
+
+    Example:
+        >>> x = pass_inputs_many(np.zeros((1, 2)), np.ones((1, 3, 2)), np.zeros((1, 0, 2)), (7.5, 0))
+        >>> cols = _input_columns(x)
+        >>> cols.shape, np.shares_memory(cols, x), cols[0].round(4).tolist()
+        ((4, 3), True, [1.4142, 1.4142, 1.4142])
+    """
+    n = inputs.shape[-1]
+    cols = np.moveaxis(inputs, -1, 0)
+    if cols.flags.c_contiguous:
+        flat: FloatArray = cols.reshape(n, -1)
+        return flat
+    return np.ascontiguousarray(cols.reshape(n, -1))
 
 
 def clip_inputs(inputs: ArrayLike, ranges: ArrayLike) -> FloatArray:
@@ -398,6 +467,13 @@ def clip_inputs(inputs: ArrayLike, ranges: ArrayLike) -> FloatArray:
     r = np.asarray(ranges, dtype=np.float64)
     if r.ndim != 2 or r.shape[1] != 2 or x.ndim < 1 or x.shape[-1] != r.shape[0]:
         raise ValueError(f"ranges must have shape ({x.shape[-1:]}, 2), got {r.shape}")
+    cols = np.moveaxis(x, -1, 0)
+    if x.ndim > 1 and cols.flags.c_contiguous:
+        # Inputs the slowest axis (pass_inputs' layout): one contiguous row per input, with
+        # scalar bounds, several times faster than bounds broadcast along a short last axis.
+        bounds = r.reshape(r.shape[0], *([1] * (x.ndim - 1)), 2)
+        clipped: FloatArray = np.moveaxis(np.clip(cols, bounds[..., 0], bounds[..., 1]), 0, -1)
+        return clipped
     result: FloatArray = np.clip(x, r[:, 0], r[:, 1])
     return result
 

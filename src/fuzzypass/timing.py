@@ -135,10 +135,12 @@ def time_dangers_many(
         [2.247, 2.561]
     """
     p = _Passes.many(a, c, o)
-    dot, cross = p.dot_cross()  # (m, N)
-    length = np.sqrt(p.l2)  # (N,)
-    counts = (dot > 0.0) & (dot <= p.l2)
-    co = np.hypot(p.ox - p.cx, p.oy - p.cy)  # (m, N), NaN for absent opponents
+    dot, cross = p.dot_cross()  # (m, S, P): flattened to (m, N)
+    m = dot.shape[0]
+    dot, cross, l2 = dot.reshape(m, -1), cross.reshape(m, -1), p.l2.reshape(-1)
+    length = np.sqrt(l2)  # (N,)
+    counts = (dot > 0.0) & (dot <= l2)
+    co = np.hypot(p.ox - p.cx, p.oy - p.cy).reshape(m, -1)  # (m, N), NaN for absent opponents
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         if isinstance(physics, PaperPhysics):
             am = dot / length
