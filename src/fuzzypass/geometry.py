@@ -72,107 +72,136 @@ def _opponents(x: ArrayLike) -> FloatArray:
 
 
 class _Passes:
-    """A pass batch: ``N`` pass points by ``m`` opponents, opponent axis first.
+    """A pass batch: ``S`` scenes of ``P`` pass points each, against their ``m`` opponents.
 
-    The kernels work on ``(m, *B)`` arrays and reduce over axis 0, which numpy
-    does with contiguous inner loops (several times faster than reducing a
-    short last axis). ``B`` is ``(N,)`` for one scene and ``(S, P)`` for ``S``
-    scenes of ``P`` points each: every scene's opponents broadcast against its
-    own points (no copies of them per point). Results come back flat, ``(N,)``;
+    Coordinates are stacked on a leading axis of 2 (x, then y), so one numpy
+    operation does both; per-opponent arrays are ``(m, S, P)`` and the
+    kernels reduce over axis 0, which numpy does with contiguous inner loops
+    (several times faster than reducing a short last axis). Every scene's
+    opponents broadcast against its own points (no copies of them per point).
+    One scene is ``S = 1``. Results come back flat, ``(N,)`` with ``N = S P``;
     public functions reshape them to ``(..., m)`` / ``(...,)``.
+
+    Attributes:
+        batch: The shape of the pass points without their last axis.
+        c: (2, S, P) pass points ``C``.
+        ac: (2, S, P) ``C - A``.
+        l2: (S, P) ``|AC|^2``.
+        o: (2, m, S, 1) opponents ``O``.
+        ao: (2, m, S, 1) ``O - A``.
     """
 
-    __slots__ = ("acx", "acy", "aox", "aoy", "batch", "cx", "cy", "l2", "ox", "oy")
+    __slots__ = ("ac", "ao", "batch", "c", "l2", "o")
 
     def __init__(self, a: ArrayLike, c: ArrayLike, o: ArrayLike) -> None:
         a_ = _point(a, "a")
         c_ = _points(c, "c")
-        o_ = _opponents(o)
-        self.batch: tuple[int, ...] = c_.shape[:-1]
-        flat = c_.reshape(-1, 2)
-        ax, ay = float(a_[0]), float(a_[1])
-        self.cx: FloatArray = np.ascontiguousarray(flat[:, 0])
-        self.cy: FloatArray = np.ascontiguousarray(flat[:, 1])
-        self.acx: FloatArray = self.cx - ax
-        self.acy: FloatArray = self.cy - ay
-        self.l2: FloatArray = self.acx * self.acx + self.acy * self.acy
-        self.ox: FloatArray = o_[:, 0, None]
-        self.oy: FloatArray = o_[:, 1, None]
-        self.aox: FloatArray = self.ox - ax
-        self.aoy: FloatArray = self.oy - ay
+        self._fill(a_[None], c_.reshape(1, -1, 2), _opponents(o)[None], c_.shape[:-1])
 
     @classmethod
     def many(cls, a: ArrayLike, c: ArrayLike, o: ArrayLike) -> _Passes:
         """Passes of ``S`` scenes at once: passers (S, 2), points (S, ..., 2), opponents (S, m, 2)."""
-        a_ = np.asarray(a, dtype=np.float64)
-        c_ = np.asarray(c, dtype=np.float64)
-        o_ = np.asarray(o, dtype=np.float64)
-        n_s = a_.shape[0]
-        if a_.shape != (n_s, 2) or c_.shape[:1] != (n_s,) or c_.shape[-1] != 2:
-            raise ValueError(f"a must be (S, 2) and c (S, ..., 2), got {a_.shape} and {c_.shape}")
-        if o_.size == 0:
-            o_ = o_.reshape(n_s, 0, 2)
-        if o_.ndim != 3 or o_.shape[0] != n_s or o_.shape[2] != 2:
-            raise ValueError(f"o must have shape (S, m, 2), got {o_.shape}")
-        return cls._many(a_, c_, o_)
+        return cls._many(*_checked_many(a, c, o))
 
     @classmethod
     def _many(cls, a: FloatArray, c: FloatArray, o: FloatArray) -> _Passes:
         """:meth:`many` of arrays already checked: ``a`` (S, 2), ``c`` (S, ..., 2), ``o`` (S, m, 2)."""
         self = cls.__new__(cls)
-        self.batch = c.shape[:-1]
-        n_s = a.shape[0]
-        pts = c.reshape(n_s, -1, 2)  # (S, P, 2)
-        ax, ay = a[:, 0, None], a[:, 1, None]  # (S, 1)
-        self.cx = np.ascontiguousarray(pts[:, :, 0])  # (S, P)
-        self.cy = np.ascontiguousarray(pts[:, :, 1])
-        self.acx = self.cx - ax
-        self.acy = self.cy - ay
-        self.l2 = self.acx * self.acx + self.acy * self.acy
-        self.ox = o[:, :, 0].T[:, :, None]  # (m, S, 1): each scene's opponents, broadcast over its points
-        self.oy = o[:, :, 1].T[:, :, None]
-        self.aox = self.ox - ax
-        self.aoy = self.oy - ay
+        self._fill(a, c, o, c.shape[:-1])
         return self
 
+    def _fill(self, a: FloatArray, c: FloatArray, o: FloatArray, batch: tuple[int, ...]) -> None:
+        self.batch = batch
+        # (2, S, P): a view when the points are stored coordinate-major (the planner's candidates)
+        self.c = c.transpose((c.ndim - 1, *range(c.ndim - 1))).reshape(2, a.shape[0], -1)
+        # Small operands contiguous too, so that numpy keeps the points' axis innermost.
+        at = np.ascontiguousarray(a.T)[:, :, None]  # (2, S, 1)
+        self.ac = self.c - at
+        sq = self.ac * self.ac
+        self.l2 = np.add(sq[0], sq[1], out=sq[0])
+        self.o = np.ascontiguousarray(o.transpose(2, 1, 0))[..., None]  # (2, m, S, 1)
+        self.ao = self.o - at[:, None]
+
     def dot_cross(self) -> tuple[FloatArray, FloatArray]:
-        """``AC . AO`` and ``AC x AO``, shape ``(m, *B)``.
+        """``AC . AO`` and ``AC x AO``, shape ``(m, S, P)``.
 
         Elementwise (not ``@``, which may fuse multiply-adds) so that ``O == C``
         gives ``dot == |AC|^2`` bit for bit: an opponent on the pass point has
         ``t == 1`` exactly.
         """
-        dot = self.aox * self.acx
-        dot += self.aoy * self.acy
-        cross = self.aoy * self.acx
-        cross -= self.aox * self.acy
+        by_x = self.ao * self.ac[0]  # AO_x AC_x, AO_y AC_x
+        by_y = self.ao * self.ac[1]  # AO_x AC_y, AO_y AC_y
+        dot = np.add(by_x[0], by_y[1], out=by_x[0])
+        cross = np.subtract(by_x[1], by_y[0], out=by_y[0])
         return dot, cross
+
+    def opponent_offsets(self) -> FloatArray:
+        """(2, m, S, P) ``O - C``."""
+        d: FloatArray = self.o - self.c[:, None]
+        return d
+
+    # One scene: the opponent-by-point products as matrix products, which numpy hands to BLAS
+    # (two to three times faster than a broadcast elementwise product). A product of inner
+    # dimension 1 is each ``a * b`` rounded once, and ``[o, -1] . [1, c]`` is ``o - c`` rounded
+    # once, as elementwise: the same numbers, but for the sign of an exact zero (fused
+    # multiply-adds start from +0). The dangers do not depend on it (line_danger makes a zero
+    # danger +0, and |CO| is squared); dot_cross, which callers read, stays elementwise.
+
+    def _dot_cross_one(self) -> tuple[FloatArray, FloatArray]:
+        """:meth:`dot_cross` of one scene (S == 1) by BLAS, up to the sign of zeros."""
+        m = self.o.shape[1]
+        ao = self.ao.reshape(2 * m, 1)
+        ac = self.ac.reshape(2, 1, -1)
+        by_x = np.dot(ao, ac[0])  # AO_x AC_x (m rows), AO_y AC_x (m rows)
+        by_y = np.dot(ao, ac[1])
+        dot = np.add(by_x[:m], by_y[m:], out=by_x[:m])
+        cross = np.subtract(by_x[m:], by_y[:m], out=by_y[:m])
+        shape = (m, *self.l2.shape)
+        return dot.reshape(shape), cross.reshape(shape)
+
+    def _squared_distances(self) -> FloatArray:
+        """(m, S, P) ``|O - C|^2``."""
+        if self.c.shape[1] == 1:
+            m, n = self.o.shape[1], self.l2.size
+            om = np.empty((2, m, 2))
+            om[:, :, 0] = self.o[:, :, 0, 0]
+            om[:, :, 1] = -1.0
+            oc = np.empty((2, 2, n))
+            oc[:, 0] = 1.0
+            oc[:, 1] = self.c.reshape(2, n)
+            dx = np.dot(om[0], oc[0])
+            dx *= dx
+            dy = np.dot(om[1], oc[1])
+            dy *= dy
+            dx += dy
+            return dx.reshape(m, *self.l2.shape)
+        d = self.opponent_offsets()
+        d *= d
+        d2: FloatArray = np.add(d[0], d[1], out=d[0])
+        return d2
 
     def line_danger(self, scale: float) -> FloatArray:
         """Unclipped line danger, shape ``(N,)`` (call under ``np.errstate(all="ignore")``)."""
         # With L = |AC| > 0: t = dot / L^2, AM = dot / L and h = |cross| / L, so
         # AM / h = dot / |cross|, and 0 < t <= 1 is 0 < dot <= L^2 (never true if L == 0).
-        dot, ratio = self.dot_cross()
-        counts = dot > 0.0
-        counts &= dot <= self.l2
+        # Only dot <= L^2 is masked: where dot <= 0 the ratio is <= 0 or NaN (0 / 0), which the
+        # maximum from 0 never takes (and the zero it may give is made +0 below).
+        dot, ratio = self._dot_cross_one() if self.c.shape[1] == 1 else self.dot_cross()
+        counts = dot <= self.l2
         np.abs(ratio, out=ratio)
         np.divide(dot, ratio, out=ratio)  # dot > 0, h == 0: inf
-        ratio *= counts  # not counting: 0, or nan (0/0, inf*0) that fmax skips
+        ratio *= counts  # beyond C: 0, or NaN (inf * 0), which fmax skips
         result: FloatArray = np.fmax.reduce(ratio, axis=0, initial=0.0).reshape(-1)
         result *= scale
-        # The vectorised maximum may keep a -0 (a not-counting opponent) over the initial 0,
-        # depending on where a value sits in memory: + 0.0 makes every zero danger +0.
+        # The vectorised maximum may keep a -0 over the initial +0, depending on where a value
+        # sits in memory: + 0.0 makes every zero danger +0.
         result += 0.0
         return result
 
     def receiver_danger(self, length: FloatArray, scale: float) -> FloatArray:
         """Unclipped receiver danger for ``|AC| = length`` (N,), shape ``(N,)`` (under errstate)."""
         # The maximum over opponents of |AC| / |CO| is |AC| / min |CO|.
-        d2 = self.ox - self.cx
-        d2 *= d2
-        dy = self.oy - self.cy
-        dy *= dy
-        d2 += dy
+        d2 = self._squared_distances()
         # fmin: a NaN row (an absent opponent in a padded batch) never counts.
         nearest: FloatArray = np.sqrt(np.fmin.reduce(d2, axis=0, initial=np.inf).reshape(-1))
         ratio: FloatArray = np.where(nearest > 0.0, length / nearest, np.inf)
@@ -229,13 +258,15 @@ def project_on_lines(a: ArrayLike, c: ArrayLike, o: ArrayLike) -> tuple[FloatArr
     """
     p = _Passes(a, c, o)
     dot, cross = p.dot_cross()
-    length = np.sqrt(p.l2)
+    shape = (dot.shape[0], p.l2.size)  # (m, N)
+    dot, cross, l2 = dot.reshape(shape), cross.reshape(shape), p.l2.reshape(-1)
+    length = np.sqrt(l2)
     has_line = length > 0.0
     t = np.zeros_like(dot)
-    h = np.broadcast_to(np.hypot(p.aox, p.aoy), dot.shape).copy()
+    h = np.broadcast_to(np.hypot(p.ao[0], p.ao[1]).reshape(shape[0], 1), shape).copy()
     np.abs(cross, out=cross)
     with np.errstate(over="ignore"):  # |AC| tiny but not 0
-        np.divide(dot, p.l2, out=t, where=has_line)
+        np.divide(dot, l2, out=t, where=has_line)
         am = t * length
         np.divide(cross, length, out=h, where=has_line)
     shape = (*p.batch, dot.shape[0])
@@ -348,7 +379,7 @@ def pass_inputs(a: ArrayLike, c: ArrayLike, o: ArrayLike, goal: ArrayLike, k: fl
     scale = _danger_scale(k)
     g = _point(goal, "goal")
     p = _Passes(a, c, o)
-    out = np.empty((4, p.l2.shape[0]))
+    out = np.empty((4, p.l2.size))
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         _inputs(p, g, scale, out)
     return _by_pass(out, p.batch)
@@ -417,7 +448,8 @@ def _inputs(p: _Passes, g: FloatArray, scale: float, out: FloatArray) -> None:
     length = np.sqrt(p.l2.reshape(-1), out=out[0])
     out[1] = p.line_danger(scale)
     out[2] = p.receiver_danger(length, scale)
-    np.hypot(p.cx.reshape(-1) - g[0], p.cy.reshape(-1) - g[1], out=out[3])
+    to_goal = p.c - g[:, None, None]
+    np.hypot(to_goal[0].reshape(-1), to_goal[1].reshape(-1), out=out[3])
 
 
 def _by_pass(columns: FloatArray, batch: tuple[int, ...]) -> FloatArray:
@@ -440,7 +472,7 @@ def _input_columns(inputs: FloatArray) -> FloatArray:
         ((4, 3), True, [1.4142, 1.4142, 1.4142])
     """
     n = inputs.shape[-1]
-    cols = np.moveaxis(inputs, -1, 0)
+    cols = inputs.transpose((inputs.ndim - 1, *range(inputs.ndim - 1)))
     if cols.flags.c_contiguous:
         flat: FloatArray = cols.reshape(n, -1)
         return flat
@@ -467,12 +499,12 @@ def clip_inputs(inputs: ArrayLike, ranges: ArrayLike) -> FloatArray:
     r = np.asarray(ranges, dtype=np.float64)
     if r.ndim != 2 or r.shape[1] != 2 or x.ndim < 1 or x.shape[-1] != r.shape[0]:
         raise ValueError(f"ranges must have shape ({x.shape[-1:]}, 2), got {r.shape}")
-    cols = np.moveaxis(x, -1, 0)
+    cols = x.transpose((x.ndim - 1, *range(x.ndim - 1)))
     if x.ndim > 1 and cols.flags.c_contiguous:
         # Inputs the slowest axis (pass_inputs' layout): one contiguous row per input, with
         # scalar bounds, several times faster than bounds broadcast along a short last axis.
         bounds = r.reshape(r.shape[0], *([1] * (x.ndim - 1)), 2)
-        clipped: FloatArray = np.moveaxis(np.clip(cols, bounds[..., 0], bounds[..., 1]), 0, -1)
+        clipped: FloatArray = cols.clip(bounds[..., 0], bounds[..., 1]).transpose((*range(1, x.ndim), 0))
         return clipped
     result: FloatArray = np.clip(x, r[:, 0], r[:, 1])
     return result
@@ -558,15 +590,58 @@ def candidate_points(a: ArrayLike, b: ArrayLike, k: float, radii: int, angles: i
     """
     if isinstance(radii, bool) or isinstance(angles, bool) or radii < 0 or angles < 0:
         raise ValueError(f"radii and angles must be non-negative integers, got {radii}, {angles}")
-    centre, radius = apollonius_disk(a, b, k)
-    b_ = _points(b, "b")
-    offsets = _ring_offsets(int(radii), int(angles))
-    out = np.empty((*b_.shape[:-1], 2 + offsets.shape[0], 2))
-    out[..., 0, :] = b_
-    out[..., 1, :] = centre
-    np.multiply(radius[..., None, None], offsets, out=out[..., 2:, :])
-    out[..., 2:, :] += centre[..., None, :]
-    return out
+    c2 = _disk_candidates(_points(a, "a"), _points(b, "b"), _check_apollonius_k(k), int(radii), int(angles))[0]
+    return np.ascontiguousarray(_coordinates_last(c2))
+
+
+def _coordinates_last(c2: FloatArray) -> FloatArray:
+    """Coordinate-major points (2, ...) as a view of shape (..., 2)."""
+    view: FloatArray = c2.transpose((*range(1, c2.ndim), 0))
+    return view
+
+
+def _disk_candidates(
+    a: FloatArray, b: FloatArray, k: float, radii: int, angles: int
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """:func:`candidate_points` of checked arguments, coordinate-major, and the disks.
+
+    Returns:
+        ``(candidates (2, ..., 2 + radii * angles), centre (..., 2), radius (...,))``: x of
+        every candidate, then y, each contiguous (what the planner's kernels read).
+    """
+    ab = b - a
+    inv = 1.0 / (k * k - 1.0)
+    centre: FloatArray = b + ab * inv  # apollonius_disk, written out once for both
+    radius: FloatArray = np.hypot(ab[..., 0], ab[..., 1]) * (k * inv)
+    offsets = _ring_offsets_by_axis(radii, angles)  # (2, R)
+    batch = centre.shape[:-1]
+    out = np.empty((2, *batch, 2 + offsets.shape[1]))
+    first = (centre.ndim - 1, *range(centre.ndim - 1))
+    out[..., 0] = (b if b.shape == centre.shape else np.broadcast_to(b, centre.shape)).transpose(first)
+    q = centre.transpose(first)
+    out[..., 1] = q
+    rings = out[..., 2:]
+    np.multiply(radius[..., None], offsets.reshape(2, *([1] * len(batch)), -1), out=rings)
+    rings += q[..., None]
+    return out, centre, radius
+
+
+@lru_cache(maxsize=16)
+def _ring_offsets_by_axis(radii: int, angles: int) -> FloatArray:
+    """:func:`_ring_offsets` transposed: ``(2, n_r * n_a)``, x then y."""
+    offsets: FloatArray = np.ascontiguousarray(_ring_offsets(radii, angles).T)
+    offsets.flags.writeable = False
+    return offsets
+
+
+def _inside(c2: FloatArray, length: float, width: float) -> BoolArray:
+    """:func:`inside_field` (no margin) of coordinate-major points (2, ...)."""
+    hx = 0.5 * float(length) - 0.0
+    hy = 0.5 * float(width) - 0.0
+    off = np.abs(c2)
+    result: BoolArray = off[0] <= hx
+    result &= off[1] <= hy
+    return result
 
 
 def inside_field(points: ArrayLike, length: float, width: float, margin: float = 0.0) -> BoolArray:

@@ -32,7 +32,15 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from fuzzypass.fuzzy import FuzzySystem, load_system
-from fuzzypass.geometry import apollonius_disk, candidate_points, clip_inputs
+from fuzzypass.geometry import (
+    _by_pass,
+    _check_apollonius_k,
+    _disk_candidates,
+    _input_columns,
+    _inside,
+    apollonius_disk,
+    clip_inputs,
+)
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.physics import PaperPhysics, Physics, RealisticPhysics, resolve_physics
 from fuzzypass.timing import kick_of, reach_candidates, reaches
@@ -431,52 +439,77 @@ def _decide(
     compat: str,
     ph: Physics,
 ) -> Decision:
+    # One pass of whole-batch array operations; gathers are flat ``take``s (several times
+    # cheaper than fancy or boolean indexing on the small arrays of one frame).
     radii = m.radii if radii is None else radii
     angles = m.angles if angles is None else angles
     if radii < 0 or angles < 0:
         raise ValueError(f"radii and angles must be >= 0, got {radii} and {angles}")
     fld, speeds = scenes.field, scenes.speeds
-    k = speeds.k
-    rows = np.arange(scenes.team_xy.shape[0])
-    pidx = (scenes.team_ids == scenes.possessor[:, None]).argmax(axis=1)
-    a_ = scenes.team_xy[rows, pidx]
-    base = np.arange(scenes.team_xy.shape[1] - 1)[None, :]
+    team_ids, team_xy = scenes.team_ids, scenes.team_xy
+    n_s, n_team = team_ids.shape
+    n = n_team - 1
+    pidx = (team_ids == scenes.possessor[:, None]).argmax(axis=1)
+    base = np.arange(n)
     index = base + (base >= pidx[:, None])  # receivers in file order: everyone but the possessor
-    ids = scenes.team_ids[rows[:, None], index]
-    b_ = scenes.team_xy[rows[:, None], index]
-    n_s, n = b_.shape[:2]
+    flat = index + (np.arange(n_s) * n_team)[:, None]
+    ids = team_ids.reshape(-1).take(flat)
+    points = team_xy.reshape(-1, 2)
+    a_ = points.take(pidx + np.arange(n_s) * n_team, axis=0)  # (S, 2)
+    b_ = points.take(flat, axis=0)  # (S, n, 2)
     regions: FloatArray | None = None
+    centre: FloatArray | None = None
+    radius: FloatArray | None = None
+    # Candidates coordinate-major, c2 (2, S, n, n_c): x of all, then y of all, each contiguous.
     if dynamic and isinstance(ph, RealisticPhysics):
         cand, regions, valid = reach_candidates(a_[:, None, :], b_, ph, radii, angles)
-        valid &= fld.contains(cand)  # in time (the ball gets there) and on the field
+        c2 = cand.transpose(3, 0, 1, 2)
+        valid &= _inside(c2, fld.length, fld.width)  # in time (the ball gets there) and on the field
         valid[:, :, 0] = True
-    elif dynamic:
-        cand = candidate_points(a_[:, None, :], b_, k, radii, angles)  # (S, n, n_c, 2)
-        valid = fld.contains(cand)
-        valid[:, :, 0] = True  # B itself: robots stand on the field
     else:
-        cand = b_[:, :, None, :].copy()
-        valid = np.ones((n_s, n, 1), dtype=bool)
-    inputs = m.features_many(a_, cand, scenes.opponent_xy, fld, speeds, ph)  # (S, n, n_c, n_inputs)
-    grades = np.full(valid.shape, -np.inf)
-    g = m.grades(sys_, inputs[valid], compat)  # one evaluation for every valid candidate
-    grades[valid] = np.where(np.isnan(g), -np.inf, g)
-    inputs[~valid] = np.nan
-    move = np.hypot(cand[..., 0] - b_[:, :, None, 0], cand[..., 1] - b_[:, :, None, 1])
+        if dynamic:
+            c2, centre, radius = _disk_candidates(a_[:, None, :], b_, _check_apollonius_k(speeds.k), radii, angles)
+            valid = _inside(c2, fld.length, fld.width)  # (S, n, n_c)
+            valid[:, :, 0] = True  # B itself: robots stand on the field
+        else:
+            c2 = np.ascontiguousarray(b_.transpose(2, 0, 1))[..., None]
+            valid = np.ones((n_s, n, 1), dtype=bool)
+        cand = np.ascontiguousarray(c2.transpose(1, 2, 3, 0))  # (S, n, n_c, 2)
+    n_c = cand.shape[2]
+    # The features read the coordinate-major view (no copy); the plan keeps ``cand``.
+    inputs = m.features_many(a_, c2.transpose(1, 2, 3, 0), scenes.opponent_xy, fld, speeds, ph)
+    cols = _input_columns(inputs)  # (n_inputs, N), one row per input
+    ok = valid.reshape(-1)
+    if dynamic:
+        at = np.flatnonzero(ok)
+        g = m.grades(sys_, cols.take(at, axis=1).T, compat)  # one evaluation for every valid candidate
+        grades = np.full(ok.shape, -np.inf)
+        grades[at] = np.fmax(g, -np.inf)  # NaN (nothing fired) is -inf
+        inputs = _by_pass(np.where(ok, cols, np.nan), cand.shape[:-1])
+    else:  # every candidate is valid
+        grades = np.fmax(m.grades(sys_, cols.T, compat), -np.inf)
+    grades = grades.reshape(n_s, n, n_c)
+    b2 = b_.transpose(2, 0, 1)[..., None]  # (2, S, n, 1)
+    to_b = c2 - b2
+    move = np.hypot(to_b[0], to_b[1])
     # Highest grade; among equal grades the smallest move.
     top = grades.max(axis=2, keepdims=True)
     choice = np.argmin(np.where(grades == top, move, np.inf), axis=2)
     grade = top[..., 0]
     best = np.argmax(grade, axis=1)  # first maximum: the lower index
-    if regions is None:
-        centre, radius = apollonius_disk(a_[:, None, :], b_, k)
-    else:
-        centre = cand[:, :, 1]  # the mean of the edge points; the circle about it through the farthest
-        reach = np.hypot(regions[..., 0] - centre[:, :, None, 0], regions[..., 1] - centre[:, :, None, 1])
-        radius = reach.max(axis=2, initial=0.0)
-    chosen = cand[np.arange(n_s)[:, None], np.arange(n)[None, :], choice]  # (S, n, 2)
+    if centre is None or radius is None:
+        if regions is None:
+            centre, radius = apollonius_disk(a_[:, None, :], b_, speeds.k)
+        else:
+            centre = cand[:, :, 1]  # the mean of the edge points; the circle about it through the farthest
+            reach = np.hypot(regions[..., 0] - centre[:, :, None, 0], regions[..., 1] - centre[:, :, None, 1])
+            radius = reach.max(axis=2, initial=0.0)
+    disks = np.empty((n_s, n, 3))
+    disks[..., :2] = centre
+    disks[..., 2] = radius
+    chosen = c2.reshape(2, -1).take(choice + (np.arange(n_s * n) * n_c).reshape(n_s, n), axis=1)  # (2, S, n)
     kick, ball_time, receive, _ = kick_of(
-        ph, np.hypot(chosen[..., 0] - a_[:, None, 0], chosen[..., 1] - a_[:, None, 1]), speeds
+        ph, np.hypot(chosen[0] - a_[:, 0, None], chosen[1] - a_[:, 1, None]), speeds
     )
     return Decision(
         receivers=ids,
@@ -490,7 +523,7 @@ def _decide(
         grade=grade,
         static_grade=grades[:, :, 0].copy(),
         best=best,
-        disks=np.concatenate([centre, radius[..., None]], axis=-1),
+        disks=disks,
         kick_speed=kick,
         ball_time=ball_time,
         receive_speed=receive,

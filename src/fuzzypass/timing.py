@@ -136,11 +136,12 @@ def time_dangers_many(
     """
     p = _Passes.many(a, c, o)
     dot, cross = p.dot_cross()  # (m, S, P): flattened to (m, N)
-    m = dot.shape[0]
-    dot, cross, l2 = dot.reshape(m, -1), cross.reshape(m, -1), p.l2.reshape(-1)
+    shape = (dot.shape[0], p.l2.size)
+    dot, cross, l2 = dot.reshape(shape), cross.reshape(shape), p.l2.reshape(-1)
     length = np.sqrt(l2)  # (N,)
     counts = (dot > 0.0) & (dot <= l2)
-    co = np.hypot(p.ox - p.cx, p.oy - p.cy).reshape(m, -1)  # (m, N), NaN for absent opponents
+    oc = p.opponent_offsets()
+    co = np.hypot(oc[0], oc[1]).reshape(shape)  # (m, N), NaN for absent opponents
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         if isinstance(physics, PaperPhysics):
             am = dot / length
