@@ -16,6 +16,7 @@ from fuzzypass.geometry import (
     inside_field,
     line_danger,
     pass_inputs,
+    pass_inputs_many,
     project_on_lines,
     receiver_danger,
 )
@@ -372,3 +373,67 @@ def test_candidates_lie_in_the_apollonius_disk(
     assert np.all(k * bc <= ac + 1e-9 * scale)
     q, rho = apollonius_disk(a, bs, k)
     assert np.all(np.linalg.norm(pts - q[:, None, :], axis=-1) <= rho[:, None] * (1 + 1e-9) + 1e-12)
+
+
+# -- the batched kernels give the numbers of one scene at a time --------------------------
+
+
+def _awkward_scenes(n_s: int, shape: tuple[int, ...], m: int, seed: int) -> tuple[np.ndarray, ...]:
+    """Random scenes with the exact cases in them: opponents on a pass point, on a pass line and on
+    the passer, a pass point on the passer, and absent (NaN) opponents."""
+    rng = np.random.default_rng(seed)
+    a = rng.uniform(-6, 6, (n_s, 2))
+    c = rng.uniform(-7, 7, (n_s, *shape, 2))
+    o = rng.uniform(-7, 7, (n_s, m, 2))
+    first = (slice(None), *([0] * len(shape)))
+    o[:, 0] = c[first]  # on the first pass point
+    c[(slice(None), *([1] * len(shape)))] = a  # a pass point on the passer
+    o[:, 1] = a  # an opponent on the passer
+    a[::3] = 0.0
+    c[(slice(None, None, 3), *([2] * len(shape)))] = (4.0, 0.0)
+    o[::3, 2] = (2.0, 0.0)  # exactly on that pass line
+    return a, c, o
+
+
+def test_many_scenes_in_chunks_equal_each_scene_alone() -> None:
+    # 240 scenes x 66 points x 7 opponents: several chunks of the batched kernel
+    a, c, o = _awkward_scenes(240, (3, 22), 7, seed=5)
+    o[::4, -2:] = np.nan  # padded: those scenes have 5 opponents
+    x = pass_inputs_many(a, c, o, GOAL, k=2.5)
+    assert x.shape == (240, 3, 22, 4)
+    assert np.isinf(x[..., 1]).any() and np.isinf(x[..., 2]).any()
+    assert not np.signbit(x).any()  # no -0: a zero danger is +0 whatever its place in memory
+    for s in range(240):
+        present = ~np.isnan(o[s]).any(axis=1)
+        alone = pass_inputs(a[s], c[s], o[s][present], GOAL, k=2.5)
+        np.testing.assert_array_equal(alone, x[s])
+        assert np.array_equal(np.signbit(alone), np.signbit(x[s]))
+
+
+def test_one_large_scene_equals_its_points_one_by_one() -> None:
+    # 700 points x 11 opponents: one scene's products go through BLAS; each point alone does not
+    a, c, o = _awkward_scenes(1, (700,), 11, seed=6)
+    x = pass_inputs(a[0], c[0], o[0], GOAL)
+    assert np.isinf(x[:, 1]).any() and np.isinf(x[:, 2]).any() and (x[:, 1] == 0.0).any()
+    assert not np.signbit(x).any()
+    one_by_one = np.array([pass_inputs(a[0], p, o[0], GOAL) for p in c[0]])
+    np.testing.assert_array_equal(x, one_by_one)
+    np.testing.assert_array_equal(
+        x, pass_inputs_many(np.repeat(a, 2, 0), np.repeat(c, 2, 0), np.repeat(o, 2, 0), GOAL)[1]
+    )
+    np.testing.assert_array_equal(line_danger(a[0], c[0], o[0]), x[:, 1])
+    np.testing.assert_array_equal(receiver_danger(a[0], c[0], o[0]), x[:, 2])
+
+
+def test_clip_inputs_reads_either_layout() -> None:
+    a, c, o = _awkward_scenes(1, (40,), 3, seed=7)
+    x = pass_inputs(a[0], c[0] * 3.0, o[0], GOAL)  # one row per input in memory
+    x[5] = np.nan
+    assert not x.flags.c_contiguous
+    ranges = [(0, 18), (0, 6), (0, 6), (0, 18)]
+    got, want = clip_inputs(x, ranges), clip_inputs(np.ascontiguousarray(x), ranges)
+    assert got.shape == want.shape == (40, 4)
+    np.testing.assert_array_equal(got, want)
+    assert np.array_equal(np.signbit(got), np.signbit(want))
+    assert (np.nanmax(got, axis=0) <= [18.0, 6.0, 6.0, 18.0]).all() and np.isnan(got[5]).all()
+    assert (np.nanmax(got, axis=0)[:2] == [18.0, 6.0]).all()  # clipped

@@ -238,3 +238,36 @@ def test_plan_many_gives_each_scenes_own_plan_whatever_the_mix() -> None:
     ]
     with pytest.raises(ValueError, match="physics: 2 given for 5 scenes"):
         fuzzypass.plan_many(scenes, physics=["paper", "paper"])
+
+
+@pytest.mark.parametrize("physics", ["paper", "realistic"])
+def test_a_batch_decides_each_scene_as_alone(physics: str) -> None:
+    # A batch runs the chunked kernels, one scene the one-scene ones: the same numbers.
+    import dataclasses
+
+    from fuzzypass.planner import Decision, decide
+    from fuzzypass.world import SceneBatch
+
+    scenes = [random_scenario(i, "ssl-a") for i in range(12)]
+    both = decide(SceneBatch.of(scenes), physics=physics)
+    for i, s in enumerate(scenes):
+        one = decide(SceneBatch.one(s), physics=physics)
+        for f in dataclasses.fields(Decision):
+            x, y = getattr(both, f.name), getattr(one, f.name)
+            if x is None:
+                assert y is None
+                continue
+            np.testing.assert_array_equal(x[i], y[0], err_msg=f.name)
+
+
+def test_plans_are_ordinary_dataclasses() -> None:
+    import dataclasses
+
+    p = plan(random_scenario(4, "ssl-a"))
+    for o in p.options:
+        assert fuzzypass.PassOption(**{f.name: getattr(o, f.name) for f in dataclasses.fields(o)}) == o
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        p.best.grade = 0.0  # type: ignore[misc]
+    again = dataclasses.replace(p)
+    assert again.options == p.options and again.to_dict() == p.to_dict()
+    assert p.candidates.flags.c_contiguous and p.candidates.shape == (10, 66, 2)

@@ -147,6 +147,10 @@ class _Passes:
     # multiply-adds start from +0). The dangers do not depend on it (line_danger makes a zero
     # danger +0, and |CO| is squared); dot_cross, which callers read, stays elementwise.
 
+    def _by_blas(self) -> bool:
+        """Whether to take the matrix products: one scene, and enough pairs to pay for the set-up."""
+        return self.c.shape[1] == 1 and self.o.shape[1] * self.l2.size >= _BLAS_ABOVE
+
     def _dot_cross_one(self) -> tuple[FloatArray, FloatArray]:
         """:meth:`dot_cross` of one scene (S == 1) by BLAS, up to the sign of zeros."""
         m = self.o.shape[1]
@@ -161,7 +165,7 @@ class _Passes:
 
     def _squared_distances(self) -> FloatArray:
         """(m, S, P) ``|O - C|^2``."""
-        if self.c.shape[1] == 1:
+        if self._by_blas():
             m, n = self.o.shape[1], self.l2.size
             om = np.empty((2, m, 2))
             om[:, :, 0] = self.o[:, :, 0, 0]
@@ -169,7 +173,7 @@ class _Passes:
             oc = np.empty((2, 2, n))
             oc[:, 0] = 1.0
             oc[:, 1] = self.c.reshape(2, n)
-            dx = np.dot(om[0], oc[0])
+            dx: FloatArray = np.dot(om[0], oc[0])
             dx *= dx
             dy = np.dot(om[1], oc[1])
             dy *= dy
@@ -186,7 +190,7 @@ class _Passes:
         # AM / h = dot / |cross|, and 0 < t <= 1 is 0 < dot <= L^2 (never true if L == 0).
         # Only dot <= L^2 is masked: where dot <= 0 the ratio is <= 0 or NaN (0 / 0), which the
         # maximum from 0 never takes (and the zero it may give is made +0 below).
-        dot, ratio = self._dot_cross_one() if self.c.shape[1] == 1 else self.dot_cross()
+        dot, ratio = self._dot_cross_one() if self._by_blas() else self.dot_cross()
         counts = dot <= self.l2
         np.abs(ratio, out=ratio)
         np.divide(dot, ratio, out=ratio)  # dot > 0, h == 0: inf
@@ -424,6 +428,9 @@ def pass_inputs_many(a: ArrayLike, c: ArrayLike, o: ArrayLike, goal: ArrayLike, 
     return _by_pass(out, c_.shape[:-1])
 
 
+#: Opponent-by-pass-point pairs from which one scene's products go through BLAS (see _Passes).
+_BLAS_ABOVE = 3000
+
 #: Opponent-by-pass-point pairs per chunk of :func:`pass_inputs_many`.
 _CHUNK = 1 << 14
 
@@ -590,7 +597,9 @@ def candidate_points(a: ArrayLike, b: ArrayLike, k: float, radii: int, angles: i
     """
     if isinstance(radii, bool) or isinstance(angles, bool) or radii < 0 or angles < 0:
         raise ValueError(f"radii and angles must be non-negative integers, got {radii}, {angles}")
-    c2 = _disk_candidates(_points(a, "a"), _points(b, "b"), _check_apollonius_k(k), int(radii), int(angles))[0]
+    c2 = _disk_candidates(_points(a, "a"), _points(b, "b"), _check_apollonius_k(k), int(radii), int(angles))[
+        0
+    ]
     return np.ascontiguousarray(_coordinates_last(c2))
 
 

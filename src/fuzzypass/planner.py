@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -46,6 +46,8 @@ from fuzzypass.physics import PaperPhysics, Physics, RealisticPhysics, resolve_p
 from fuzzypass.timing import kick_of, reach_candidates, reaches
 from fuzzypass.util import BoolArray, FloatArray, IndexArray, IntArray, finite_or_none
 from fuzzypass.world import Scenario, SceneBatch
+
+_T = TypeVar("_T")
 
 __all__ = [
     "Decision",
@@ -226,6 +228,17 @@ def plan(
     return _plan_of(d, 0, int(scenario.possessor), dynamic, grade_range, m, ph)
 
 
+def _frozen(cls: type[_T], values: dict[str, Any]) -> _T:
+    """An instance of the frozen dataclass ``cls`` with these field values (all of them).
+
+    What its ``__init__`` does for a class without defaults to fill in or ``__post_init__``,
+    at a fraction of the cost: the planner builds a few of these per frame.
+    """
+    obj = object.__new__(cls)
+    obj.__dict__.update(values)
+    return obj
+
+
 def _plan_of(
     d: Decision,
     row: int,
@@ -237,44 +250,52 @@ def _plan_of(
 ) -> Plan:
     """Scene ``row`` of a decision as a :class:`Plan`."""
     ids = d.receivers[row]
-    choice = d.choice[row]
     cand = d.candidates[row]
+    n, n_c = cand.shape[:2]
     order = np.lexsort((ids, -d.grade[row])).tolist()  # grade descending, then lower id
-    rows = np.arange(ids.shape[0])
+    at = d.choice[row] + np.arange(n) * n_c  # each receiver's chosen candidate, flat
     # Python numbers once per array, not one numpy scalar per value (the fixed cost of a frame).
     id_list, grade, static = ids.tolist(), d.grade[row].tolist(), d.static_grade[row].tolist()
-    points, move = cand[rows, choice].tolist(), d.move[row, rows, choice].tolist()
-    inputs, names = d.inputs[row, rows, choice].tolist(), m.input_names
+    points, move = cand.reshape(-1, 2).take(at, axis=0).tolist(), d.move[row].reshape(-1).take(at).tolist()
+    inputs = d.inputs[row].reshape(n * n_c, -1).take(at, axis=0).tolist()
+    names = m.input_names
     kick, ball_time = d.kick_speed[row].tolist(), d.ball_time[row].tolist()
     receive = d.receive_speed[row].tolist()
+    name = ph.name
     options = tuple(
-        PassOption(
-            receiver=id_list[i],
-            grade=grade[i],
-            static_grade=static[i],
-            pass_point=(points[i][0], points[i][1]),
-            move=move[i],
-            inputs=dict(zip(names, inputs[i], strict=True)),
-            kick_speed=kick[i],
-            ball_time=ball_time[i],
-            receive_speed=receive[i],
-            physics=ph.name,
+        _frozen(
+            PassOption,
+            {
+                "receiver": id_list[i],
+                "grade": grade[i],
+                "static_grade": static[i],
+                "pass_point": (points[i][0], points[i][1]),
+                "move": move[i],
+                "inputs": dict(zip(names, inputs[i], strict=True)),
+                "kick_speed": kick[i],
+                "ball_time": ball_time[i],
+                "receive_speed": receive[i],
+                "physics": name,
+            },
         )
         for i in order
     )
-    return Plan(
-        possessor=possessor,
-        options=options,
-        dynamic=dynamic,
-        receivers=ids.copy(),
-        candidates=cand,
-        valid=d.valid[row],
-        candidate_grades=d.grades[row],
-        disks=d.disks[row],
-        grade_range=grade_range,
-        model=m,
-        physics=ph,
-        regions=None if d.regions is None else d.regions[row],
+    return _frozen(
+        Plan,
+        {
+            "possessor": possessor,
+            "options": options,
+            "dynamic": dynamic,
+            "receivers": ids.copy(),
+            "candidates": cand,
+            "valid": d.valid[row],
+            "candidate_grades": d.grades[row],
+            "disks": d.disks[row],
+            "grade_range": grade_range,
+            "model": m,
+            "physics": ph,
+            "regions": None if d.regions is None else d.regions[row],
+        },
     )
 
 
@@ -468,7 +489,9 @@ def _decide(
         valid[:, :, 0] = True
     else:
         if dynamic:
-            c2, centre, radius = _disk_candidates(a_[:, None, :], b_, _check_apollonius_k(speeds.k), radii, angles)
+            c2, centre, radius = _disk_candidates(
+                a_[:, None, :], b_, _check_apollonius_k(speeds.k), radii, angles
+            )
             valid = _inside(c2, fld.length, fld.width)  # (S, n, n_c)
             valid[:, :, 0] = True  # B itself: robots stand on the field
         else:
@@ -483,12 +506,12 @@ def _decide(
     if dynamic:
         at = np.flatnonzero(ok)
         g = m.grades(sys_, cols.take(at, axis=1).T, compat)  # one evaluation for every valid candidate
-        grades = np.full(ok.shape, -np.inf)
-        grades[at] = np.fmax(g, -np.inf)  # NaN (nothing fired) is -inf
+        flat_grades = np.full(ok.shape, -np.inf)
+        flat_grades[at] = np.fmax(g, -np.inf)  # NaN (nothing fired) is -inf
         inputs = _by_pass(np.where(ok, cols, np.nan), cand.shape[:-1])
     else:  # every candidate is valid
-        grades = np.fmax(m.grades(sys_, cols.T, compat), -np.inf)
-    grades = grades.reshape(n_s, n, n_c)
+        flat_grades = np.fmax(m.grades(sys_, cols.T, compat), -np.inf)
+    grades = flat_grades.reshape(n_s, n, n_c)
     b2 = b_.transpose(2, 0, 1)[..., None]  # (2, S, n, 1)
     to_b = c2 - b2
     move = np.hypot(to_b[0], to_b[1])
@@ -511,23 +534,26 @@ def _decide(
     kick, ball_time, receive, _ = kick_of(
         ph, np.hypot(chosen[0] - a_[:, 0, None], chosen[1] - a_[:, 1, None]), speeds
     )
-    return Decision(
-        receivers=ids,
-        receiver_index=index,
-        candidates=cand,
-        valid=valid,
-        inputs=inputs,
-        grades=grades,
-        move=move,
-        choice=choice,
-        grade=grade,
-        static_grade=grades[:, :, 0].copy(),
-        best=best,
-        disks=disks,
-        kick_speed=kick,
-        ball_time=ball_time,
-        receive_speed=receive,
-        regions=regions,
+    return _frozen(
+        Decision,
+        {
+            "receivers": ids,
+            "receiver_index": index,
+            "candidates": cand,
+            "valid": valid,
+            "inputs": inputs,
+            "grades": grades,
+            "move": move,
+            "choice": choice,
+            "grade": grade,
+            "static_grade": grades[:, :, 0].copy(),
+            "best": best,
+            "disks": disks,
+            "kick_speed": kick,
+            "ball_time": ball_time,
+            "receive_speed": receive,
+            "regions": regions,
+        },
     )
 
 
