@@ -416,7 +416,7 @@ def pass_inputs_many(a: ArrayLike, c: ArrayLike, o: ArrayLike, goal: ArrayLike, 
     g = _point(goal, "goal")
     a_, c_, o_ = _checked_many(a, c, o)
     n_s = a_.shape[0]
-    per = int(np.prod(c_.shape[1:-1], dtype=np.int64))
+    per = math.prod(c_.shape[1:-1])
     out = np.empty((4, n_s * per))
     # Scenes in chunks of about _CHUNK opponent-point pairs: the (m, N) temporaries stay in the
     # cache, and a large batch costs what its chunks cost (a loop over chunks, not over scenes).

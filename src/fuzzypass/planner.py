@@ -26,6 +26,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Any, TypeVar
 
 import numpy as np
@@ -450,6 +451,15 @@ def decide(
     return _decide(scenes, sys_, m, dynamic, radii, angles, compat, _physics(physics, scenes))
 
 
+@lru_cache(maxsize=64)
+def _others(n: int) -> IndexArray:
+    """(n, n - 1): row ``p`` lists ``0 .. n - 1`` but ``p``, in order (read-only)."""
+    base = np.arange(n - 1)
+    rows: IndexArray = base + (base >= np.arange(n)[:, None])
+    rows.flags.writeable = False
+    return rows
+
+
 def _decide(
     scenes: SceneBatch,
     sys_: FuzzySystem,
@@ -471,12 +481,14 @@ def _decide(
     n_s, n_team = team_ids.shape
     n = n_team - 1
     pidx = (team_ids == scenes.possessor[:, None]).argmax(axis=1)
-    base = np.arange(n)
-    index = base + (base >= pidx[:, None])  # receivers in file order: everyone but the possessor
-    flat = index + (np.arange(n_s) * n_team)[:, None]
-    ids = team_ids.reshape(-1).take(flat)
+    index = _others(n_team)[pidx]  # (S, n) receivers in file order: everyone but the possessor
     points = team_xy.reshape(-1, 2)
-    a_ = points.take(pidx + np.arange(n_s) * n_team, axis=0)  # (S, 2)
+    if n_s == 1:
+        flat, a_ = index, points[pidx]
+    else:
+        start = np.arange(n_s) * n_team
+        flat, a_ = index + start[:, None], points.take(pidx + start, axis=0)  # a_: (S, 2)
+    ids = team_ids.reshape(-1).take(flat)
     b_ = points.take(flat, axis=0)  # (S, n, 2)
     regions: FloatArray | None = None
     centre: FloatArray | None = None
