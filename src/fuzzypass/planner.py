@@ -511,16 +511,27 @@ def _decide(
             valid = np.ones((n_s, n, 1), dtype=bool)
         cand = np.ascontiguousarray(c2.transpose(1, 2, 3, 0))  # (S, n, n_c, 2)
     n_c = cand.shape[2]
-    # The features read the coordinate-major view (no copy); the plan keeps ``cand``.
-    inputs = m.features_many(a_, c2.transpose(1, 2, 3, 0), scenes.opponent_xy, fld, speeds, ph)
-    cols = _input_columns(inputs)  # (n_inputs, N), one row per input
     ok = valid.reshape(-1)
-    if dynamic:
+    if dynamic and n_s == 1:
+        # One frame: the features of the valid candidates only (a quarter are off the field).
         at = np.flatnonzero(ok)
-        g = m.grades(sys_, cols.take(at, axis=1).T, compat)  # one evaluation for every valid candidate
+        pts = c2.reshape(2, 1, -1).take(at, axis=2).transpose(1, 2, 0)  # (1, N_valid, 2), x then y
+        sel = _input_columns(m.features_many(a_, pts, scenes.opponent_xy, fld, speeds, ph))
+        g = m.grades(sys_, sel.T, compat)  # one evaluation for every valid candidate
+        cols = np.full((sel.shape[0], ok.shape[0]), np.nan)
+        cols[:, at] = sel
+        inputs = _by_pass(cols, cand.shape[:-1])
+    else:
+        # The features read the coordinate-major view (no copy); the plan keeps ``cand``.
+        inputs = m.features_many(a_, c2.transpose(1, 2, 3, 0), scenes.opponent_xy, fld, speeds, ph)
+        cols = _input_columns(inputs)  # (n_inputs, N), one row per input
+        if dynamic:
+            at = np.flatnonzero(ok)
+            g = m.grades(sys_, cols.take(at, axis=1).T, compat)  # one evaluation for every valid candidate
+            inputs = _by_pass(np.where(ok, cols, np.nan), cand.shape[:-1])
+    if dynamic:
         flat_grades = np.full(ok.shape, -np.inf)
         flat_grades[at] = np.fmax(g, -np.inf)  # NaN (nothing fired) is -inf
-        inputs = _by_pass(np.where(ok, cols, np.nan), cand.shape[:-1])
     else:  # every candidate is valid
         flat_grades = np.fmax(m.grades(sys_, cols.T, compat), -np.inf)
     grades = flat_grades.reshape(n_s, n, n_c)
