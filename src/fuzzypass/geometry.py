@@ -382,11 +382,16 @@ def pass_inputs(a: ArrayLike, c: ArrayLike, o: ArrayLike, goal: ArrayLike, k: fl
     """
     scale = _danger_scale(k)
     g = _point(goal, "goal")
-    p = _Passes(a, c, o)
-    out = np.empty((4, p.l2.size))
+    a_, c_, o_ = _point(a, "a"), _points(c, "c"), _opponents(o)
+    flat = c_.reshape(1, -1, 2)
+    n = flat.shape[1]
+    out = np.empty((4, n))
+    step = max(256, _CHUNK // max(1, o_.shape[0]))  # points per chunk (a grade map has thousands)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        _inputs(p, g, scale, out)
-    return _by_pass(out, p.batch)
+        for p0 in range(0, n, step):
+            p1 = min(p0 + step, n)
+            _inputs(_Passes._many(a_[None], flat[:, p0:p1], o_[None]), g, scale, out[:, p0:p1])
+    return _by_pass(out, c_.shape[:-1])
 
 
 def pass_inputs_many(a: ArrayLike, c: ArrayLike, o: ArrayLike, goal: ArrayLike, k: float = 3.0) -> FloatArray:
