@@ -48,8 +48,6 @@ from fuzzypass.timing import kick_of, reach_candidates, reaches
 from fuzzypass.util import BoolArray, FloatArray, IndexArray, IntArray, finite_or_none
 from fuzzypass.world import Scenario, SceneBatch
 
-_T = TypeVar("_T")
-
 __all__ = [
     "Decision",
     "GradeMap",
@@ -62,6 +60,8 @@ __all__ = [
     "plan",
     "plan_many",
 ]
+
+_T = TypeVar("_T")
 
 
 def _setup(
