@@ -26,13 +26,22 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from functools import lru_cache
+from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from fuzzypass.fuzzy import FuzzySystem, load_system
-from fuzzypass.geometry import apollonius_disk, candidate_points, clip_inputs
+from fuzzypass.geometry import (
+    _by_pass,
+    _check_apollonius_k,
+    _disk_candidates,
+    _input_columns,
+    _inside,
+    apollonius_disk,
+    clip_inputs,
+)
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.physics import PaperPhysics, Physics, RealisticPhysics, resolve_physics
 from fuzzypass.timing import kick_of, reach_candidates, reaches
@@ -51,6 +60,8 @@ __all__ = [
     "plan",
     "plan_many",
 ]
+
+_T = TypeVar("_T")
 
 
 def _setup(
@@ -218,6 +229,17 @@ def plan(
     return _plan_of(d, 0, int(scenario.possessor), dynamic, grade_range, m, ph)
 
 
+def _frozen(cls: type[_T], values: dict[str, Any]) -> _T:
+    """An instance of the frozen dataclass ``cls`` with these field values (all of them).
+
+    What its ``__init__`` does for a class without defaults to fill in or ``__post_init__``,
+    at a fraction of the cost: the planner builds a few of these per frame.
+    """
+    obj = object.__new__(cls)
+    obj.__dict__.update(values)
+    return obj
+
+
 def _plan_of(
     d: Decision,
     row: int,
@@ -229,44 +251,52 @@ def _plan_of(
 ) -> Plan:
     """Scene ``row`` of a decision as a :class:`Plan`."""
     ids = d.receivers[row]
-    choice = d.choice[row]
     cand = d.candidates[row]
+    n, n_c = cand.shape[:2]
     order = np.lexsort((ids, -d.grade[row])).tolist()  # grade descending, then lower id
-    rows = np.arange(ids.shape[0])
+    at = d.choice[row] + np.arange(n) * n_c  # each receiver's chosen candidate, flat
     # Python numbers once per array, not one numpy scalar per value (the fixed cost of a frame).
     id_list, grade, static = ids.tolist(), d.grade[row].tolist(), d.static_grade[row].tolist()
-    points, move = cand[rows, choice].tolist(), d.move[row, rows, choice].tolist()
-    inputs, names = d.inputs[row, rows, choice].tolist(), m.input_names
+    points, move = cand.reshape(-1, 2).take(at, axis=0).tolist(), d.move[row].reshape(-1).take(at).tolist()
+    inputs = d.inputs[row].reshape(n * n_c, -1).take(at, axis=0).tolist()
+    names = m.input_names
     kick, ball_time = d.kick_speed[row].tolist(), d.ball_time[row].tolist()
     receive = d.receive_speed[row].tolist()
+    name = ph.name
     options = tuple(
-        PassOption(
-            receiver=id_list[i],
-            grade=grade[i],
-            static_grade=static[i],
-            pass_point=(points[i][0], points[i][1]),
-            move=move[i],
-            inputs=dict(zip(names, inputs[i], strict=True)),
-            kick_speed=kick[i],
-            ball_time=ball_time[i],
-            receive_speed=receive[i],
-            physics=ph.name,
+        _frozen(
+            PassOption,
+            {
+                "receiver": id_list[i],
+                "grade": grade[i],
+                "static_grade": static[i],
+                "pass_point": (points[i][0], points[i][1]),
+                "move": move[i],
+                "inputs": dict(zip(names, inputs[i], strict=True)),
+                "kick_speed": kick[i],
+                "ball_time": ball_time[i],
+                "receive_speed": receive[i],
+                "physics": name,
+            },
         )
         for i in order
     )
-    return Plan(
-        possessor=possessor,
-        options=options,
-        dynamic=dynamic,
-        receivers=ids.copy(),
-        candidates=cand,
-        valid=d.valid[row],
-        candidate_grades=d.grades[row],
-        disks=d.disks[row],
-        grade_range=grade_range,
-        model=m,
-        physics=ph,
-        regions=None if d.regions is None else d.regions[row],
+    return _frozen(
+        Plan,
+        {
+            "possessor": possessor,
+            "options": options,
+            "dynamic": dynamic,
+            "receivers": ids.copy(),
+            "candidates": cand,
+            "valid": d.valid[row],
+            "candidate_grades": d.grades[row],
+            "disks": d.disks[row],
+            "grade_range": grade_range,
+            "model": m,
+            "physics": ph,
+            "regions": None if d.regions is None else d.regions[row],
+        },
     )
 
 
@@ -421,6 +451,15 @@ def decide(
     return _decide(scenes, sys_, m, dynamic, radii, angles, compat, _physics(physics, scenes))
 
 
+@lru_cache(maxsize=64)
+def _others(n: int) -> IndexArray:
+    """(n, n - 1): row ``p`` lists ``0 .. n - 1`` but ``p``, in order (read-only)."""
+    base = np.arange(n - 1)
+    rows: IndexArray = base + (base >= np.arange(n)[:, None])
+    rows.flags.writeable = False
+    return rows
+
+
 def _decide(
     scenes: SceneBatch,
     sys_: FuzzySystem,
@@ -431,70 +470,113 @@ def _decide(
     compat: str,
     ph: Physics,
 ) -> Decision:
+    # One pass of whole-batch array operations; gathers are flat ``take``s (several times
+    # cheaper than fancy or boolean indexing on the small arrays of one frame).
     radii = m.radii if radii is None else radii
     angles = m.angles if angles is None else angles
     if radii < 0 or angles < 0:
         raise ValueError(f"radii and angles must be >= 0, got {radii} and {angles}")
     fld, speeds = scenes.field, scenes.speeds
-    k = speeds.k
-    rows = np.arange(scenes.team_xy.shape[0])
-    pidx = (scenes.team_ids == scenes.possessor[:, None]).argmax(axis=1)
-    a_ = scenes.team_xy[rows, pidx]
-    base = np.arange(scenes.team_xy.shape[1] - 1)[None, :]
-    index = base + (base >= pidx[:, None])  # receivers in file order: everyone but the possessor
-    ids = scenes.team_ids[rows[:, None], index]
-    b_ = scenes.team_xy[rows[:, None], index]
-    n_s, n = b_.shape[:2]
+    team_ids, team_xy = scenes.team_ids, scenes.team_xy
+    n_s, n_team = team_ids.shape
+    n = n_team - 1
+    pidx = (team_ids == scenes.possessor[:, None]).argmax(axis=1)
+    index = _others(n_team)[pidx]  # (S, n) receivers in file order: everyone but the possessor
+    points = team_xy.reshape(-1, 2)
+    if n_s == 1:
+        flat, a_ = index, points[pidx]
+    else:
+        start = np.arange(n_s) * n_team
+        flat, a_ = index + start[:, None], points.take(pidx + start, axis=0)  # a_: (S, 2)
+    ids = team_ids.reshape(-1).take(flat)
+    b_ = points.take(flat, axis=0)  # (S, n, 2)
     regions: FloatArray | None = None
+    centre: FloatArray | None = None
+    radius: FloatArray | None = None
+    # Candidates coordinate-major, c2 (2, S, n, n_c): x of all, then y of all, each contiguous.
     if dynamic and isinstance(ph, RealisticPhysics):
         cand, regions, valid = reach_candidates(a_[:, None, :], b_, ph, radii, angles)
-        valid &= fld.contains(cand)  # in time (the ball gets there) and on the field
+        c2 = cand.transpose(3, 0, 1, 2)
+        valid &= _inside(c2, fld.length, fld.width)  # in time (the ball gets there) and on the field
         valid[:, :, 0] = True
-    elif dynamic:
-        cand = candidate_points(a_[:, None, :], b_, k, radii, angles)  # (S, n, n_c, 2)
-        valid = fld.contains(cand)
-        valid[:, :, 0] = True  # B itself: robots stand on the field
     else:
-        cand = b_[:, :, None, :].copy()
-        valid = np.ones((n_s, n, 1), dtype=bool)
-    inputs = m.features_many(a_, cand, scenes.opponent_xy, fld, speeds, ph)  # (S, n, n_c, n_inputs)
-    grades = np.full(valid.shape, -np.inf)
-    g = m.grades(sys_, inputs[valid], compat)  # one evaluation for every valid candidate
-    grades[valid] = np.where(np.isnan(g), -np.inf, g)
-    inputs[~valid] = np.nan
-    move = np.hypot(cand[..., 0] - b_[:, :, None, 0], cand[..., 1] - b_[:, :, None, 1])
+        if dynamic:
+            c2, centre, radius = _disk_candidates(
+                a_[:, None, :], b_, _check_apollonius_k(speeds.k), radii, angles
+            )
+            valid = _inside(c2, fld.length, fld.width)  # (S, n, n_c)
+            valid[:, :, 0] = True  # B itself: robots stand on the field
+        else:
+            c2 = np.ascontiguousarray(b_.transpose(2, 0, 1))[..., None]
+            valid = np.ones((n_s, n, 1), dtype=bool)
+        cand = np.ascontiguousarray(c2.transpose(1, 2, 3, 0))  # (S, n, n_c, 2)
+    n_c = cand.shape[2]
+    ok = valid.reshape(-1)
+    if dynamic and n_s == 1:
+        # One frame: the features of the valid candidates only (a quarter are off the field).
+        at = np.flatnonzero(ok)
+        pts = c2.reshape(2, 1, -1).take(at, axis=2).transpose(1, 2, 0)  # (1, N_valid, 2), x then y
+        sel = _input_columns(m.features_many(a_, pts, scenes.opponent_xy, fld, speeds, ph))
+        g = m.grades(sys_, sel.T, compat)  # one evaluation for every valid candidate
+        cols = np.full((sel.shape[0], ok.shape[0]), np.nan)
+        cols[:, at] = sel
+        inputs = _by_pass(cols, cand.shape[:-1])
+    else:
+        # The features read the coordinate-major view (no copy); the plan keeps ``cand``.
+        inputs = m.features_many(a_, c2.transpose(1, 2, 3, 0), scenes.opponent_xy, fld, speeds, ph)
+        cols = _input_columns(inputs)  # (n_inputs, N), one row per input
+        if dynamic:
+            at = np.flatnonzero(ok)
+            g = m.grades(sys_, cols.take(at, axis=1).T, compat)  # one evaluation for every valid candidate
+            inputs = _by_pass(np.where(ok, cols, np.nan), cand.shape[:-1])
+    if dynamic:
+        flat_grades = np.full(ok.shape, -np.inf)
+        flat_grades[at] = np.fmax(g, -np.inf)  # NaN (nothing fired) is -inf
+    else:  # every candidate is valid
+        flat_grades = np.fmax(m.grades(sys_, cols.T, compat), -np.inf)
+    grades = flat_grades.reshape(n_s, n, n_c)
+    b2 = b_.transpose(2, 0, 1)[..., None]  # (2, S, n, 1)
+    to_b = c2 - b2
+    move = np.hypot(to_b[0], to_b[1])
     # Highest grade; among equal grades the smallest move.
     top = grades.max(axis=2, keepdims=True)
     choice = np.argmin(np.where(grades == top, move, np.inf), axis=2)
     grade = top[..., 0]
     best = np.argmax(grade, axis=1)  # first maximum: the lower index
-    if regions is None:
-        centre, radius = apollonius_disk(a_[:, None, :], b_, k)
-    else:
-        centre = cand[:, :, 1]  # the mean of the edge points; the circle about it through the farthest
-        reach = np.hypot(regions[..., 0] - centre[:, :, None, 0], regions[..., 1] - centre[:, :, None, 1])
-        radius = reach.max(axis=2, initial=0.0)
-    chosen = cand[np.arange(n_s)[:, None], np.arange(n)[None, :], choice]  # (S, n, 2)
+    if centre is None or radius is None:
+        if regions is None:
+            centre, radius = apollonius_disk(a_[:, None, :], b_, speeds.k)
+        else:
+            centre = cand[:, :, 1]  # the mean of the edge points; the circle about it through the farthest
+            reach = np.hypot(regions[..., 0] - centre[:, :, None, 0], regions[..., 1] - centre[:, :, None, 1])
+            radius = reach.max(axis=2, initial=0.0)
+    disks = np.empty((n_s, n, 3))
+    disks[..., :2] = centre
+    disks[..., 2] = radius
+    chosen = c2.reshape(2, -1).take(choice + (np.arange(n_s * n) * n_c).reshape(n_s, n), axis=1)  # (2, S, n)
     kick, ball_time, receive, _ = kick_of(
-        ph, np.hypot(chosen[..., 0] - a_[:, None, 0], chosen[..., 1] - a_[:, None, 1]), speeds
+        ph, np.hypot(chosen[0] - a_[:, 0, None], chosen[1] - a_[:, 1, None]), speeds
     )
-    return Decision(
-        receivers=ids,
-        receiver_index=index,
-        candidates=cand,
-        valid=valid,
-        inputs=inputs,
-        grades=grades,
-        move=move,
-        choice=choice,
-        grade=grade,
-        static_grade=grades[:, :, 0].copy(),
-        best=best,
-        disks=np.concatenate([centre, radius[..., None]], axis=-1),
-        kick_speed=kick,
-        ball_time=ball_time,
-        receive_speed=receive,
-        regions=regions,
+    return _frozen(
+        Decision,
+        {
+            "receivers": ids,
+            "receiver_index": index,
+            "candidates": cand,
+            "valid": valid,
+            "inputs": inputs,
+            "grades": grades,
+            "move": move,
+            "choice": choice,
+            "grade": grade,
+            "static_grade": grades[:, :, 0].copy(),
+            "best": best,
+            "disks": disks,
+            "kick_speed": kick,
+            "ball_time": ball_time,
+            "receive_speed": receive,
+            "regions": regions,
+        },
     )
 
 
