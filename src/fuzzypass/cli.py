@@ -20,14 +20,15 @@ import math
 import os
 import sys
 import warnings
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, TextIO
 
 import numpy as np
 from numpy.typing import NDArray
 
-from fuzzypass.budget import Limits
+# Only the fuzzy engine is imported up front (every command but ``random`` needs it); the rest
+# is imported by the commands that use it, so that ``fis eval`` starts fast.
 from fuzzypass.fuzzy import (
     BUILTIN_SYSTEMS,
     COMPAT_MODES,
@@ -39,23 +40,16 @@ from fuzzypass.fuzzy import (
     load_system,
 )
 from fuzzypass.fuzzy.text import printable, show_text
-from fuzzypass.model import PAPER, PASS_MODELS, ModelError, PassModel
-from fuzzypass.physics import PHYSICS, Physics, physics_from_dict, resolve_physics
-from fuzzypass.planner import Plan, plan
-from fuzzypass.util import fresh_seed
-from fuzzypass.world import (
-    CUSTOM_MAX_PLAYERS,
-    DEFAULT_PRESET,
-    FIELD_PRESETS,
-    MAX_MAGNITUDE,
-    MIN_PLAYERS,
-    Scenario,
-    ScenarioError,
-    random_scenario,
-)
+from fuzzypass.matrix_text import MatrixError, format_matrix, matrix_chunks
+from fuzzypass.matrix_text import read_matrix as _read_matrix
+from fuzzypass.parallel import MAX_JOBS, WorkerError, ordered_map
 
-if TYPE_CHECKING:  # the evaluation is imported when ``evaluate`` runs
+if TYPE_CHECKING:
+    from fuzzypass.budget import Limits
     from fuzzypass.evaluation import EvaluationReport
+    from fuzzypass.model import PassModel
+    from fuzzypass.physics import Physics
+    from fuzzypass.planner import Plan
 
 __all__ = ["Streams", "UsageError", "main", "read_matrix"]
 
@@ -152,7 +146,9 @@ def read_matrix(text: str, columns: int, source: str = "<input>", first_line: in
     r"""Parse a whitespace-separated matrix the way Octave's ``load`` reads one.
 
     ``%`` and ``#`` start comments; commas also separate values; blank lines
-    are skipped. Every row must have ``columns`` values.
+    are skipped. Every row must have ``columns`` values. (The reader is
+    :func:`fuzzypass.matrix_text.read_matrix`; this one says what is wrong as
+    a :class:`UsageError`.)
 
     Args:
         text: The matrix text.
@@ -171,41 +167,10 @@ def read_matrix(text: str, columns: int, source: str = "<input>", first_line: in
         array([[1., 2.],
                [3., 4.]])
     """
-    cleaned = text
-    if "%" in cleaned or "#" in cleaned or "," in cleaned:
-        out_lines = []
-        for line in cleaned.splitlines():
-            for mark in "%#":
-                cut = line.find(mark)
-                if cut >= 0:
-                    line = line[:cut]
-            out_lines.append(line.replace(",", " "))
-        cleaned = "\n".join(out_lines)
-    lines = cleaned.split("\n")
-    tokens = cleaned.split()
     try:
-        flat = np.array(tokens, dtype=float)
-    except ValueError:
-        flat = None
-    if flat is not None and flat.size % columns == 0:
-        counts_ok = all(len(line.split()) in (0, columns) for line in lines) if columns > 1 else True
-        if counts_ok:
-            return flat.reshape(-1, columns)
-    # Slow path, only to name the offending line.
-    for no, line in enumerate(lines, start=first_line):
-        parts = line.split()
-        if not parts:
-            continue
-        for p in parts:
-            try:
-                float(p)
-            except ValueError:
-                raise UsageError(f"{source}, line {no}: {p!r} is not a number") from None
-        if len(parts) != columns:
-            raise UsageError(
-                f"{source}, line {no}: expected {columns} values (one per input), got {len(parts)}"
-            )
-    raise UsageError(f"{source}: could not read the matrix")
+        return _read_matrix(text, columns, source, first_line)
+    except MatrixError as exc:
+        raise UsageError(str(exc)) from None
 
 
 def _system(arg: str, compat: str = "matlab") -> FuzzySystem:
@@ -223,28 +188,6 @@ def _fmt(v: float) -> str:
     return repr(float(v))
 
 
-def _matrix_chunks(stream: TextIO, columns: int, source: str) -> Iterator[NDArray[np.float64]]:
-    """The rows of a matrix stream, :data:`EVAL_CHUNK_CHARS` characters (whole lines) at a time."""
-    chunk = EVAL_CHUNK_CHARS
-    line, rest = 1, ""
-    while True:
-        block = stream.read(chunk)
-        text = rest + block
-        if not block:
-            if text.strip():
-                yield read_matrix(text, columns, source, first_line=line)
-            return
-        cut = text.rfind("\n") + 1
-        if cut == 0:
-            if len(text) > chunk:
-                raise UsageError(f"{source}, line {line}: line is longer than {chunk} characters")
-            rest = text
-            continue
-        piece, rest = text[:cut], text[cut:]
-        yield read_matrix(piece, columns, source, first_line=line)
-        line += piece.count("\n")
-
-
 def _check_samples(name: str, system: FuzzySystem, points: int | None) -> None:
     samples = points if points is not None else 101
     if system.type == "mamdani" and len(system.rules) * samples > MAX_RULE_SAMPLES:
@@ -254,19 +197,50 @@ def _check_samples(name: str, system: FuzzySystem, points: int | None) -> None:
         )
 
 
+_EVAL: dict[str, Any] = {}
+"""What every piece of a ``fis eval`` run shares (set in each worker by :func:`_eval_setup`)."""
+
+
+def _eval_setup(settings: dict[str, Any]) -> None:
+    _EVAL.clear()
+    _EVAL.update(settings)
+
+
+def _eval_piece(piece: tuple[str, int]) -> str:
+    """The output text of one piece of a ``fis eval`` input (its text and its first line number)."""
+    text, first_line = piece
+    s = _EVAL
+    x = _read_matrix(text, s["system"].n_inputs, s["source"], first_line)
+    return format_matrix(infer(s["system"], x, compat=s["compat"], points=s["points"]).outputs)
+
+
 def _cmd_fis_eval(args: argparse.Namespace, io: Streams) -> int:
     system = _system(args.system, args.compat)
     _check_samples(args.system, system, args.points)
     name = "<stdin>" if args.inputs == "-" else args.inputs
+    settings = {"system": system, "compat": args.compat, "points": args.points, "source": name}
     with contextlib.ExitStack() as stack:
         try:
             stream = (
                 io.inp if args.inputs == "-" else stack.enter_context(open(args.inputs, encoding="utf-8"))
             )
-            for x in _matrix_chunks(stream, system.n_inputs, name):
-                y = infer(system, x, compat=args.compat, points=args.points).outputs
-                if y.size:
-                    io.out.write("\n".join(" ".join(map(_fmt, row)) for row in y.tolist()) + "\n")
+            # Pieces of about EVAL_CHUNK_CHARS characters: an input of two or more goes to the workers,
+            # which parse, evaluate and print it; the results come back and are written in order.
+            outputs = ordered_map(
+                _eval_piece,
+                matrix_chunks(stream, name, EVAL_CHUNK_CHARS),
+                jobs=args.jobs,
+                initializer=_eval_setup,
+                initargs=(settings,),
+                min_items=2,
+            )
+            for text in stack.enter_context(contextlib.closing(outputs)):
+                if text:
+                    io.out.write(text)
+        except MatrixError as exc:
+            raise UsageError(str(exc)) from None
+        except WorkerError as exc:
+            raise UsageError(f"{name}: {exc}") from None
         except UnicodeDecodeError as exc:
             raise UsageError(f"{name}: not a text file ({exc.reason})") from None
         except OSError as exc:
@@ -360,6 +334,8 @@ def _plan_table(name: str, result: Plan, model: PassModel) -> str:
 
 
 def _model(args: argparse.Namespace) -> PassModel:
+    from fuzzypass.model import PASS_MODELS
+
     return PASS_MODELS[args.model]
 
 
@@ -368,6 +344,8 @@ def _pass_system(arg: str | None, model: PassModel, io: Streams) -> FuzzySystem:
 
     What looks wrong but is valid (a renamed input, a set out of order) is a warning on ``io.err``.
     """
+    from fuzzypass.model import ModelError
+
     arg = model.default_system if arg is None else arg
     system = _system(arg)
     try:
@@ -387,6 +365,10 @@ def _plot_name(base: str, index: int, count: int) -> str:
 
 
 def _cmd_plan(args: argparse.Namespace, io: Streams) -> int:
+    from fuzzypass.physics import PHYSICS, resolve_physics
+    from fuzzypass.planner import plan
+    from fuzzypass.world import Scenario, ScenarioError
+
     model = _model(args)
     radii = model.radii if args.radii is None else args.radii
     angles = model.angles if args.angles is None else args.angles
@@ -456,6 +438,9 @@ def _cmd_plan(args: argparse.Namespace, io: Streams) -> int:
 
 
 def _cmd_random(args: argparse.Namespace, io: Streams) -> int:
+    from fuzzypass.util import fresh_seed
+    from fuzzypass.world import ScenarioError, random_scenario
+
     seed = args.seed
     if seed is None:
         seed = fresh_seed()
@@ -481,7 +466,9 @@ def _progress(total: int, what: str, err: TextIO) -> tuple[Callable[[int], None]
 
 def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
     from fuzzypass.evaluation import evaluate_policies
+    from fuzzypass.physics import PHYSICS
     from fuzzypass.policies import select_policies
+    from fuzzypass.world import ScenarioError
 
     model = _model(args)
     system = _pass_system(args.fis, model, io)
@@ -624,8 +611,10 @@ def _write_evaluations(reports: list[EvaluationReport], as_json: bool, out: Text
 
 
 def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
+    from fuzzypass.physics import PHYSICS
     from fuzzypass.report import holdout_table
     from fuzzypass.tune import HOLDOUT_SEED_OFFSET, holdout_comparison, tune
+    from fuzzypass.world import ScenarioError
 
     model = _model(args)
     base = _pass_system(args.fis, model, io)
@@ -712,6 +701,8 @@ def _loopback(host: str) -> bool:
 
 def _serve_limits(args: argparse.Namespace) -> Limits:
     """The work budget of ``serve`` from its options, each checked against its range."""
+    from fuzzypass.budget import Limits
+
     values = {
         "in_process": ("--in-process-cost", args.in_process_cost, 1.0),
         "max_cost": ("--max-cost", args.max_cost, 1.0),
@@ -796,6 +787,7 @@ def _serve_games(
     if not (args.live or args.log):
         return None, None, None
     from fuzzypass.cli_live import DEFAULT_VISION, _address, _ssl
+    from fuzzypass.physics import PHYSICS
 
     _ssl()
 
@@ -882,6 +874,7 @@ def _with_params(physics: Physics, params: dict[str, float]) -> Physics:
             naming it.
 
     Example:
+        >>> from fuzzypass.physics import PHYSICS
         >>> _with_params(PHYSICS["realistic"], {"robot.v_max": 3.0}).robot.v_max
         3.0
         >>> _with_params(PHYSICS["realistic"], {"robot.a_max": -1.0})
@@ -889,6 +882,9 @@ def _with_params(physics: Physics, params: dict[str, float]) -> Physics:
         ...
         fuzzypass.cli.UsageError: --physics-param robot.a_max: -1.0 must be positive
     """
+    from fuzzypass.physics import physics_from_dict
+    from fuzzypass.world import ScenarioError
+
     if not params:
         return physics
     if physics.name == "paper":
@@ -928,6 +924,8 @@ def _add_physics_params(p: argparse.ArgumentParser) -> None:
 def _add_serve_games(p: argparse.ArgumentParser) -> None:
     """``serve``'s options of watched games: ``--live`` with the stream options of ``live``, ``--log``."""
     from fuzzypass.cli_live import DEFAULT_REFEREE, DEFAULT_TRACKER, DEFAULT_VISION
+    from fuzzypass.physics import PHYSICS
+    from fuzzypass.world import DEFAULT_PRESET, FIELD_PRESETS
 
     g = p.add_argument_group("watched games (need the ssl extra)")
     g.add_argument("--live", action="store_true", help="watch a running game on the page (the options below)")
@@ -974,6 +972,8 @@ def _add_serve_games(p: argparse.ArgumentParser) -> None:
 
 
 def _add_model(p: argparse.ArgumentParser) -> None:
+    from fuzzypass.model import PAPER, PASS_MODELS
+
     p.add_argument(
         "--model",
         choices=sorted(PASS_MODELS),
@@ -997,6 +997,16 @@ def _add_compat(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_jobs(p: argparse.ArgumentParser, what: str) -> None:
+    p.add_argument(
+        "--jobs",
+        type=_int_in(1, MAX_JOBS),
+        default=None,
+        metavar="N",
+        help=f"worker processes for {what} (default: every core; 1: none; smaller jobs run in-process)",
+    )
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # type: ignore[override]
         raise UsageError(f"{self.prog}: {message}")
@@ -1006,16 +1016,13 @@ Handler = Callable[[argparse.Namespace, Streams], int]
 
 
 def _presets() -> str:
+    from fuzzypass.world import FIELD_PRESETS
+
     names = list(FIELD_PRESETS)
     return ", ".join(names[:-1]) + f" or {names[-1]}"
 
 
-def _build_parser() -> _Parser:
-    parser = _Parser(prog="fuzzypass", description="Pass decisions for robot soccer with fuzzy logic.")
-    from fuzzypass import __version__
-
-    parser.add_argument("--version", action="version", version=f"fuzzypass {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+def _add_fis_parser(sub: Any) -> None:
     fis = sub.add_parser("fis", help="evaluate, show and explain MATLAB .fis systems")
     fis_sub = fis.add_subparsers(dest="fis_command", required=True, parser_class=_Parser)
     system_help = f"a .fis file, or a shipped system: {', '.join(BUILTIN_SYSTEMS)}"
@@ -1024,6 +1031,7 @@ def _build_parser() -> _Parser:
     p.add_argument("system", help=system_help)
     p.add_argument("inputs", help="whitespace-separated matrix file, or - for standard input")
     _add_compat(p)
+    _add_jobs(p, "inputs over 1 MB")
     p.set_defaults(handler=_cmd_fis_eval)
 
     p = fis_sub.add_parser("show", help="variables, sets and rules in words")
@@ -1036,6 +1044,11 @@ def _build_parser() -> _Parser:
     p.add_argument("values", nargs="+", help="one value per input")
     _add_compat(p)
     p.set_defaults(handler=_cmd_fis_explain)
+
+
+def _add_plan_parser(sub: Any) -> None:
+    from fuzzypass.model import PAPER, PASS_MODELS
+    from fuzzypass.physics import PHYSICS
 
     p = sub.add_parser("plan", help="plan the best pass of one or more scenario files")
     p.add_argument("scenarios", nargs="+", help="scenario JSON files (- for standard input)")
@@ -1073,6 +1086,10 @@ def _build_parser() -> _Parser:
     _add_model(p)
     p.set_defaults(handler=_cmd_plan)
 
+
+def _add_random_parser(sub: Any) -> None:
+    from fuzzypass.world import CUSTOM_MAX_PLAYERS, DEFAULT_PRESET, MIN_PLAYERS
+
     p = sub.add_parser("random", help="print a random scenario file (the paper's Random Positioning)")
     p.add_argument("--preset", default=DEFAULT_PRESET, help=f"field preset: {_presets()}")
     p.add_argument(
@@ -1088,6 +1105,11 @@ def _build_parser() -> _Parser:
         help="random seed (default: a fresh one, printed on stderr)",
     )
     p.set_defaults(handler=_cmd_random)
+
+
+def _add_evaluate_parser(sub: Any) -> None:
+    from fuzzypass.model import PAPER
+    from fuzzypass.world import CUSTOM_MAX_PLAYERS, DEFAULT_PRESET, MAX_MAGNITUDE, MIN_PLAYERS
 
     p = sub.add_parser(
         "evaluate", help="compare pass policies on random scenes (completion, gain, calibration)"
@@ -1141,6 +1163,11 @@ def _build_parser() -> _Parser:
     _add_model(p)
     p.set_defaults(handler=_cmd_evaluate)
 
+
+def _add_tune_parser(sub: Any) -> None:
+    from fuzzypass.physics import PHYSICS
+    from fuzzypass.world import DEFAULT_PRESET
+
     p = sub.add_parser(
         "tune", help="tune the membership functions (and rules) with CMA-ES on simulated passes"
     )
@@ -1187,9 +1214,15 @@ def _build_parser() -> _Parser:
     _add_model(p)
     p.set_defaults(handler=_cmd_tune)
 
-    from fuzzypass.cli_live import add_parsers as add_live_parsers
 
-    add_live_parsers(sub)
+def _add_live_parsers(sub: Any) -> None:
+    from fuzzypass.cli_live import add_parsers
+
+    add_parsers(sub)
+
+
+def _add_serve_parser(sub: Any) -> None:
+    from fuzzypass.budget import Limits
 
     p = sub.add_parser("serve", help="the simulation page in the browser (needs the web extra)")
     p.add_argument("--host", default="127.0.0.1", help="interface to listen on (default: loopback only)")
@@ -1241,6 +1274,38 @@ def _build_parser() -> _Parser:
     _add_serve_games(p)
     p.set_defaults(handler=_cmd_serve)
 
+
+#: The commands, in the order of ``fuzzypass --help``; each adds its own parser(s).
+_COMMANDS: dict[str, Callable[[Any], None]] = {
+    "fis": _add_fis_parser,
+    "plan": _add_plan_parser,
+    "random": _add_random_parser,
+    "evaluate": _add_evaluate_parser,
+    "tune": _add_tune_parser,
+    "live": _add_live_parsers,
+    "replay": _add_live_parsers,
+    "record": _add_live_parsers,
+    "serve": _add_serve_parser,
+}
+
+
+def _build_parser(words: Sequence[str] | None = None) -> _Parser:
+    """The parser of ``words``: only the named command's options when the first word is one.
+
+    Each command imports what its options need (presets, models, physics), so
+    ``fis eval`` does not wait for the planner and the simulator to load.
+    """
+    parser = _Parser(prog="fuzzypass", description="Pass decisions for robot soccer with fuzzy logic.")
+    from fuzzypass import __version__
+
+    parser.add_argument("--version", action="version", version=f"fuzzypass {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    first = words[0] if words else None
+    if first in _COMMANDS:
+        _COMMANDS[first](sub)
+    else:  # help, a mistake, or no command: all of them
+        for add in dict.fromkeys(_COMMANDS.values()):
+            add(sub)
     return parser
 
 
@@ -1271,7 +1336,7 @@ def main(
             warnings.simplefilter("ignore")
             warnings.filterwarnings("default", module=r"fuzzypass(\.|$)")
             with contextlib.redirect_stdout(io.out):  # --help and --version
-                args = _build_parser().parse_args(words)
+                args = _build_parser(words).parse_args(words)
             args.argv = words
             handler: Handler = args.handler
             return handler(args, io)
