@@ -18,8 +18,10 @@ Example:
 
 from __future__ import annotations
 
+import contextlib
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections import deque
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -28,13 +30,21 @@ from numpy.typing import NDArray
 
 from fuzzypass.fuzzy import FuzzySystem, load_system
 from fuzzypass.model import PassModel, get_model
+from fuzzypass.parallel import ordered_map, resolve_jobs
 from fuzzypass.physics import Physics, get_physics
-from fuzzypass.policies import Choice, Policy, Situation, planning_physics, select_policies
+from fuzzypass.policies import POLICIES, Choice, Policy, Situation, planning_physics, select_policies
 from fuzzypass.simulate import COMPLETED, INTERCEPTED, OUT, STOPPED, simulate_kicks
 from fuzzypass.util import FloatArray, finite_or_none
-from fuzzypass.world import DEFAULT_PRESET, random_scenes
+from fuzzypass.world import DEFAULT_PRESET, SceneBatch, random_scenes
 
-__all__ = ["CALIBRATION_BINS", "CalibrationBin", "EvaluationReport", "PolicyStats", "evaluate_policies"]
+__all__ = [
+    "CALIBRATION_BINS",
+    "MIN_PARALLEL_SCENES",
+    "CalibrationBin",
+    "EvaluationReport",
+    "PolicyStats",
+    "evaluate_policies",
+]
 
 #: Number of equal grade bins of the calibration table, over the system's grade range.
 CALIBRATION_BINS = 10
@@ -202,6 +212,90 @@ def _chunk_size(players: int, candidates: int, kicks: int, calibrate: bool) -> i
     return max(4, min(2000, (1 << 21) // per_scene))
 
 
+#: The shipped policies that draw nothing from :attr:`Situation.rng`: a worker process can play
+#: them on its share of a chunk. Any other policy plays in the calling process, in chunk order,
+#: so every random draw comes from the same stream whatever the number of jobs.
+_PURE_POLICIES = frozenset(
+    {"fuzzy-dynamic", "fuzzy-static", "nearest", "most-advanced", "open-line", "oracle"}
+)
+
+#: Fewest scenes worth starting worker processes for (about 0.1 s of work on one core).
+MIN_PARALLEL_SCENES = 300
+
+_SHARED: dict[str, Any] = {}
+"""What every piece of an evaluation shares (set in each worker by :func:`_setup`)."""
+
+
+def _setup(settings: dict[str, Any]) -> None:
+    _SHARED.clear()
+    _SHARED.update(settings)
+
+
+@dataclass
+class _Piece:
+    """What the policies played on some scenes: per policy (outcome, progress), and the calibration."""
+
+    kicks: dict[str, tuple[NDArray[np.int8], FloatArray]]
+    grades: FloatArray | None = None  # (n,) grades of the candidates on the field, in scene order
+    completion: FloatArray | None = None  # (n,) their completion rates
+
+
+def _play(
+    sit: Situation, names: Sequence[str], policies: Mapping[str, Policy], calibrate: bool, judge: Physics
+) -> _Piece:
+    """Play ``names`` on ``sit`` and kick each choice (with ``judge``); the calibration when asked."""
+    goal = sit.scenes.field.goal
+    before = np.hypot(*(sit.a - goal).T)  # (S,)
+    rows = np.arange(len(sit.a))
+    kicks = {}
+    for name in names:
+        r, point = policies[name](sit)
+        out = simulate_kicks(
+            sit.a,
+            sit.receiver_xy[rows, r],
+            point,
+            sit.opponents,
+            sit.scenes.field,
+            sit.scenes.speeds,
+            sit.errors,
+            physics=judge,
+        )
+        after = np.hypot(out.point[..., 0] - goal[0], out.point[..., 1] - goal[1])
+        kicks[name] = (out.outcome, before[:, None] - after)
+    piece = _Piece(kicks)
+    if calibrate:
+        comp = sit.completion()
+        grades = sit.decision(True).grades
+        ok = comp >= 0.0
+        piece.grades, piece.completion = grades[ok], comp[ok]
+    return piece
+
+
+def _play_share(task: tuple[SceneBatch, FloatArray]) -> _Piece:
+    """A worker's share of a chunk: its scenes and their kick errors; the policies that draw nothing."""
+    scenes, errors = task
+    s = _SHARED
+    sit = Situation.draw(
+        scenes,
+        s["system"],
+        kicks=errors.shape[1],
+        rng=0,  # the errors are the parent's: these are replaced
+        kick_sigma_deg=0.0,
+        model=s["model"],
+        physics=s["judge"],
+        planned_with=s["planned_with"],
+    )
+    sit.errors = errors
+    return _play(sit, s["pure"], POLICIES, s["calibrate"], s["judge"])
+
+
+def _shares(n: int, jobs: int) -> list[tuple[int, int]]:
+    """``jobs`` near-equal consecutive ranges of ``0..n`` (fewer when ``n`` is small)."""
+    k = max(1, min(jobs, n))
+    edges = [round(i * n / k) for i in range(k + 1)]
+    return [(edges[i], edges[i + 1]) for i in range(k) if edges[i + 1] > edges[i]]
+
+
 def evaluate_policies(
     scenes: int,
     seed: int,
@@ -218,6 +312,7 @@ def evaluate_policies(
     model: PassModel | str | None = None,
     physics: Physics | str | None = None,
     planned_with: Physics | str | None = None,
+    jobs: int | None = None,
 ) -> EvaluationReport:
     """Compare pass policies on random scenes with Monte Carlo kicks.
 
@@ -249,6 +344,10 @@ def evaluate_policies(
             ``physics=``, the planner plans with the paper's physics
             (:func:`~fuzzypass.policies.planning_physics`); the report's
             settings name the physics it actually planned with.
+        jobs: Worker processes (:func:`fuzzypass.parallel.resolve_jobs`: ``None`` is every
+            core, 1 this process only); runs under :data:`MIN_PARALLEL_SCENES` scenes
+            stay in this process. The report is the same, bit for bit, whatever ``jobs``:
+            the scenes, kick errors and random choices are all drawn here, in order.
 
     Returns:
         The :class:`EvaluationReport`; the same seed gives the same report.
@@ -290,47 +389,78 @@ def evaluate_policies(
     bin_count = np.zeros(n_bins, dtype=np.int64)
     bin_grade = np.zeros(n_bins)
     bin_done = np.zeros(n_bins)
-    goal = batch.field.goal
-    for start in range(0, scenes, chunk):
-        part = batch[start : start + chunk]
-        sit = Situation.draw(
-            part,
-            sys_,
-            kicks=kicks,
-            rng=kick_rng,
-            kick_sigma_deg=sigma,
-            model=m,
-            physics=judge,
-            planned_with=planner_physics,
-        )
-        sit.rng = policy_rng
-        before = np.hypot(*(sit.a - goal).T)  # (S,)
-        rows = np.arange(len(part))
-        for name, policy in chosen.items():
-            r, point = policy(sit)
-            out = simulate_kicks(
-                sit.a,
-                sit.receiver_xy[rows, r],
-                point,
-                sit.opponents,
-                part.field,
-                part.speeds,
-                sit.errors,
+    n_jobs = resolve_jobs(jobs) if scenes >= MIN_PARALLEL_SCENES else 1
+    pure = [n for n in names if n in _PURE_POLICIES and chosen[n] is POLICIES[n]] if n_jobs > 1 else []
+    local = [n for n in names if n not in pure]
+    shared = {
+        "system": sys_,
+        "model": m,
+        "judge": judge,
+        "planned_with": planner_physics,
+        "pure": pure,
+        "calibrate": calibration,
+    }
+    # Each chunk: (its size, the policies played here, how many shares went to the workers).
+    chunks: deque[tuple[int, _Piece, int]] = deque()
+
+    def shares() -> Iterator[tuple[SceneBatch, FloatArray]]:
+        """The chunks drawn in order (kick errors, then this process's policies), cut into shares."""
+        for start in range(0, scenes, chunk):
+            part = batch[start : start + chunk]
+            sit = Situation.draw(
+                part,
+                sys_,
+                kicks=kicks,
+                rng=kick_rng,
+                kick_sigma_deg=sigma,
+                model=m,
                 physics=judge,
+                planned_with=planner_physics,
             )
-            after = np.hypot(out.point[..., 0] - goal[0], out.point[..., 1] - goal[1])
-            tallies[name].add(out.outcome, before[:, None] - after, penalty)
+            sit.rng = policy_rng
+            if not pure:  # everything here: the calibration too
+                chunks.append((len(part), _play(sit, local, chosen, calibration, judge), 0))
+                continue
+            cuts = _shares(len(part), n_jobs)
+            chunks.append((len(part), _play(sit, local, chosen, False, judge), len(cuts)))
+            for lo, hi in cuts:
+                yield part[lo:hi], sit.errors[lo:hi]
+
+    def finished() -> Iterator[tuple[int, _Piece, list[_Piece]]]:
+        """Each chunk with its pieces, in order."""
+        results = ordered_map(
+            _play_share, shares(), jobs=n_jobs, initializer=_setup, initargs=(shared,), min_items=2
+        )
+        with contextlib.closing(results):
+            got: list[_Piece] = []
+            for piece in results:
+                got.append(piece)
+                while chunks and len(got) >= chunks[0][2]:
+                    size, here, count = chunks.popleft()
+                    yield size, here, got[:count]
+                    got = got[count:]
+            while chunks:  # chunks with no share (none left to wait for)
+                size, here, count = chunks.popleft()
+                yield size, here, []
+
+    for size, here, pieces in finished():
+        for name in names:
+            if name in here.kicks:
+                outcome, gained = here.kicks[name]
+            else:
+                outcome = np.concatenate([p.kicks[name][0] for p in pieces])
+                gained = np.concatenate([p.kicks[name][1] for p in pieces])
+            tallies[name].add(outcome, gained, penalty)
         if calibration:
-            comp = sit.completion()
-            grades = sit.decision(True).grades
-            ok = comp >= 0.0
-            g = grades[ok]
+            done = [here] if here.grades is not None else pieces
+            g = np.concatenate([p.grades for p in done if p.grades is not None])
+            comp = np.concatenate([p.completion for p in done if p.completion is not None])
             which = np.clip(np.searchsorted(edges, g, side="right") - 1, 0, n_bins - 1)
             bin_count += np.bincount(which, minlength=n_bins)
             bin_grade += np.bincount(which, weights=g, minlength=n_bins)
-            bin_done += np.bincount(which, weights=comp[ok], minlength=n_bins)
+            bin_done += np.bincount(which, weights=comp, minlength=n_bins)
         if progress is not None:
-            progress(len(part))
+            progress(size)
     bins = (
         tuple(
             CalibrationBin(
