@@ -50,6 +50,7 @@ if TYPE_CHECKING:
     from fuzzypass.model import PassModel
     from fuzzypass.physics import Physics
     from fuzzypass.planner import Plan
+    from fuzzypass.world import Scenario
 
 __all__ = ["Streams", "UsageError", "main", "read_matrix"]
 
@@ -59,13 +60,18 @@ MAX_SCENE_BYTES = 16 << 20
 """Largest scene file (or standard input) ``plan`` reads."""
 EVAL_CHUNK_CHARS = 1 << 20
 """``fis eval`` reads, evaluates and writes its input in pieces of about this many characters."""
+MIN_PARALLEL_FILES = 64
+"""Fewest scene files ``plan`` shares among worker processes (fewer: planned in-process)."""
+PLAN_BATCH = 16
+"""Files a ``plan`` worker takes at a time (one file is too little work to send to a process)."""
 MAX_SCENES = 50_000
 """Most random scenes of ``evaluate`` and ``tune`` (and held-out scenes)."""
 MAX_KICKS = 200
 """Most simulated kicks per pass."""
 MAX_GENERATIONS = 10_000
 MAX_POPSIZE = 1_000
-MAX_WORKERS = 256
+MAX_WORKERS = MAX_JOBS
+"""Most ``--jobs`` (``--workers``) of ``tune``."""
 MAX_POINTS = 100_000
 """Most output samples of ``fis eval`` / ``fis explain``."""
 MAX_RULE_SAMPLES = 10_000_000
@@ -365,9 +371,7 @@ def _plot_name(base: str, index: int, count: int) -> str:
 
 
 def _cmd_plan(args: argparse.Namespace, io: Streams) -> int:
-    from fuzzypass.physics import PHYSICS, resolve_physics
-    from fuzzypass.planner import plan
-    from fuzzypass.world import Scenario, ScenarioError
+    from fuzzypass.physics import PHYSICS
 
     model = _model(args)
     radii = model.radii if args.radii is None else args.radii
@@ -395,46 +399,99 @@ def _cmd_plan(args: argparse.Namespace, io: Streams) -> int:
             raise UsageError(
                 f"--plot {args.plot}: unknown picture format {ext!r} (known: {', '.join(formats)})"
             )
+    settings = {
+        "system": system,
+        "model": model,
+        "radii": radii,
+        "angles": angles,
+        "dynamic": not args.static,
+        "json": args.json,
+        "physics": args.physics,
+        "params": params,
+    }
     status = 0
-    for index, path in enumerate(args.scenarios):
-        name = "<stdin>" if path == "-" else path
-        try:
-            scene = Scenario.from_json(_open_text(path, io.inp))
-        except (UsageError, ScenarioError) as exc:
-            msg = str(exc) if isinstance(exc, UsageError) else f"{name}: {exc}"
-            io.err.write(printable(f"fuzzypass: error: {msg}", one_line=True) + "\n")
-            status = 2
-            continue
-        try:
-            own = resolve_physics(args.physics, scene.physics)
-            physics = _with_params(own, params) if params else args.physics
-        except UsageError as exc:
-            io.err.write(printable(f"fuzzypass: error: {name}: {exc}", one_line=True) + "\n")
-            status = 2
-            continue
-        result = plan(
-            scene,
-            system,
-            dynamic=not args.static,
-            radii=radii,
-            angles=angles,
-            model=model,
-            physics=physics,
+    paths: list[str] = args.scenarios
+    if not args.plot and "-" not in paths and len(paths) >= MIN_PARALLEL_FILES:
+        # Many files: the workers read, plan and print them; the texts are written here, in order.
+        batches = [paths[i : i + PLAN_BATCH] for i in range(0, len(paths), PLAN_BATCH)]
+        results = ordered_map(
+            _plan_files, batches, jobs=args.jobs, initializer=_plan_setup, initargs=(settings,), min_items=2
         )
-        if args.json:
-            io.out.write(json.dumps(result.to_dict(), allow_nan=False) + "\n")
-        else:
-            io.out.write(_plan_table(name, result, model))
-        if args.plot:
+        with contextlib.closing(results):
+            for batch in results:
+                for out, err in batch:
+                    io.out.write(out)
+                    io.err.write(err)
+                    status = 2 if err else status
+        return status
+    for index, path in enumerate(paths):
+        out, err, scene, result = _plan_one(path, settings, io.inp)
+        io.out.write(out)
+        io.err.write(err)
+        if err:
+            status = 2
+            continue
+        if args.plot and scene is not None and result is not None:
             from fuzzypass.plot import plot_plan, save_figure
 
-            target = _plot_name(args.plot, index, len(args.scenarios))
+            target = _plot_name(args.plot, index, len(paths))
             try:
                 save_figure(plot_plan(scene, result), target)
             except OSError as exc:
                 raise UsageError(f"{target}: cannot write ({exc.strerror or exc})") from None
         io.out.flush()
     return status
+
+
+_PLAN: dict[str, Any] = {}
+"""What every file of a ``plan`` run shares (set in each worker by :func:`_plan_setup`)."""
+
+
+def _plan_setup(settings: dict[str, Any]) -> None:
+    _PLAN.clear()
+    _PLAN.update(settings)
+
+
+def _plan_files(paths: list[str]) -> list[tuple[str, str]]:
+    """A worker's ``plan`` of some files: each one's output text and error line ("" when none)."""
+    return [_plan_one(path, _PLAN, sys.stdin)[:2] for path in paths]
+
+
+def _plan_one(
+    path: str, settings: dict[str, Any], stdin: TextIO
+) -> tuple[str, str, Scenario | None, Plan | None]:
+    """Plan one scene file: (output text, error line or "", the scene, the plan)."""
+    from fuzzypass.physics import resolve_physics
+    from fuzzypass.planner import plan
+    from fuzzypass.world import Scenario, ScenarioError
+
+    name = "<stdin>" if path == "-" else path
+    try:
+        scene = Scenario.from_json(_open_text(path, stdin))
+    except (UsageError, ScenarioError) as exc:
+        msg = str(exc) if isinstance(exc, UsageError) else f"{name}: {exc}"
+        return "", printable(f"fuzzypass: error: {msg}", one_line=True) + "\n", None, None
+    params = settings["params"]
+    try:
+        own = resolve_physics(settings["physics"], scene.physics)
+        physics = _with_params(own, params) if params else settings["physics"]
+    except UsageError as exc:
+        return "", printable(f"fuzzypass: error: {name}: {exc}", one_line=True) + "\n", None, None
+    model = settings["model"]
+    result = plan(
+        scene,
+        settings["system"],
+        dynamic=settings["dynamic"],
+        radii=settings["radii"],
+        angles=settings["angles"],
+        model=model,
+        physics=physics,
+    )
+    if settings["json"]:
+        out = json.dumps(result.to_dict(), allow_nan=False) + "\n"
+    else:
+        out = _plan_table(name, result, model)
+    return out, "", scene, result
 
 
 def _cmd_random(args: argparse.Namespace, io: Streams) -> int:
@@ -513,6 +570,7 @@ def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
                     model=model,
                     physics=named[judged],
                     planned_with=named[planned],
+                    jobs=args.jobs,
                 )
             )
     except (ScenarioError, ValueError) as exc:
@@ -645,7 +703,7 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
             preset=args.preset,
             kicks=args.kicks,
             popsize=args.popsize,
-            workers=args.workers,
+            jobs=args.jobs,
             resume=args.resume,
             on_generation=report,
             model=model,
@@ -670,6 +728,7 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
         kicks=args.kicks,
         model=model,
         physics=physics,
+        jobs=args.jobs,
     )
     io.out.write(
         (f"physics: {physics.name}\n" if physics.name != "paper" else "")
@@ -1084,6 +1143,7 @@ def _add_plan_parser(sub: Any) -> None:
     )
     _add_physics_params(p)
     _add_model(p)
+    _add_jobs(p, f"{MIN_PARALLEL_FILES} files or more (without --plot or -)")
     p.set_defaults(handler=_cmd_plan)
 
 
@@ -1161,6 +1221,7 @@ def _add_evaluate_parser(sub: Any) -> None:
     )
     _add_physics_params(p)
     _add_model(p)
+    _add_jobs(p, "runs of 300 scenes or more (the same report whatever N)")
     p.set_defaults(handler=_cmd_evaluate)
 
 
@@ -1202,7 +1263,15 @@ def _add_tune_parser(sub: Any) -> None:
         default=None,
         help="held-out scenes (default: as many as training)",
     )
-    p.add_argument("--workers", type=_int_in(1, MAX_WORKERS), default=None, help="processes (default: 2)")
+    p.add_argument(
+        "--jobs",
+        "--workers",
+        dest="jobs",
+        type=_int_in(1, MAX_JOBS),
+        default=None,
+        metavar="N",
+        help="worker processes scoring the candidates (default: every core; 1: none)",
+    )
     p.add_argument("--resume", action="store_true", help="continue from OUT.ckpt")
     p.add_argument(
         "--physics",

@@ -47,6 +47,7 @@ __all__ = [
     "MAX_JOBS",
     "MIN_THREAD_ROWS",
     "WorkerError",
+    "WorkerPool",
     "cpu_count",
     "evaluate_rows",
     "in_worker",
@@ -208,6 +209,59 @@ def ordered_map(
         for f in pending:
             f.cancel()
         pool.shutdown(wait=True, cancel_futures=True)
+
+
+class WorkerPool:
+    """Worker processes started once for many batches of work (tuning: one batch a generation).
+
+    With one job (or inside a worker) there are no processes: ``initializer``
+    runs here and :meth:`map` calls ``fn`` in this process. Use it as a
+    context manager; leaving it stops the workers.
+
+    Example:
+        >>> with WorkerPool(1) as pool:
+        ...     pool.map(abs, [-1, 2, -3])
+        [1, 2, 3]
+    """
+
+    def __init__(
+        self,
+        jobs: int | None = None,
+        *,
+        initializer: Callable[..., None] | None = None,
+        initargs: tuple[Any, ...] = (),
+    ) -> None:
+        self.jobs = resolve_jobs(jobs)
+        self._pool: ProcessPoolExecutor | None = None
+        if self.jobs > 1:
+            self._pool = ProcessPoolExecutor(
+                self.jobs, mp_context=_context(), initializer=_start_worker, initargs=(initializer, initargs)
+            )
+        elif initializer is not None:
+            initializer(*initargs)
+
+    def map(self, fn: Callable[[T], R], items: Iterable[T]) -> list[R]:
+        """``[fn(item) for item in items]``, the items shared among the workers."""
+        if self._pool is None:
+            return [fn(item) for item in items]
+        futures = [self._pool.submit(fn, item) for item in items]
+        try:
+            return [_result(f) for f in futures]
+        finally:
+            for f in futures:
+                f.cancel()
+
+    def close(self) -> None:
+        """Stop the workers (what is queued is dropped; what runs is awaited)."""
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+
+    def __enter__(self) -> WorkerPool:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
 
 
 def _chain(head: list[T], rest: Iterator[T]) -> Iterator[T]:

@@ -18,9 +18,7 @@ from __future__ import annotations
 
 import os
 import pickle
-import signal
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -30,6 +28,7 @@ import numpy as np
 from fuzzypass.evaluation import PolicyStats, evaluate_policies
 from fuzzypass.fuzzy import FuzzySystem, Rule, dump, load_system
 from fuzzypass.model import PassModel, get_model
+from fuzzypass.parallel import WorkerPool
 from fuzzypass.physics import Physics, get_physics
 from fuzzypass.util import FloatArray, atomic_write
 from fuzzypass.world import DEFAULT_PRESET
@@ -108,13 +107,8 @@ _WORKER: dict[str, Any] = {}
 
 
 def _init_worker(settings: dict[str, Any]) -> None:
+    # In a worker Ctrl-C is ignored (fuzzypass.parallel): the parent stops the run, keeping the best.
     _WORKER.update(settings)
-
-
-def _init_pool_worker(settings: dict[str, Any]) -> None:
-    # Ctrl-C is the parent's to handle: it stops the run and keeps the best system.
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    _init_worker(settings)
 
 
 def score(
@@ -127,12 +121,14 @@ def score(
     penalty: float = 3.0,
     model: PassModel | str | None = None,
     physics: Physics | str | None = None,
+    jobs: int | None = None,
 ) -> float:
     """Expected gain (m per pass) of the ``fuzzy-dynamic`` policy with ``system``.
 
-    The passes are planned and judged with ``physics`` (the paper's when ``None``).
+    The passes are planned and judged with ``physics`` (the paper's when ``None``),
+    on up to ``jobs`` processes (as :func:`~fuzzypass.evaluation.evaluate_policies`).
     """
-    return _fuzzy_dynamic(system, scenes, seed, preset, kicks, penalty, model, physics).expected_gain
+    return _fuzzy_dynamic(system, scenes, seed, preset, kicks, penalty, model, physics, jobs).expected_gain
 
 
 def _fuzzy_dynamic(
@@ -144,6 +140,7 @@ def _fuzzy_dynamic(
     penalty: float,
     model: PassModel | str | None,
     physics: Physics | str | None = None,
+    jobs: int | None = None,
 ) -> PolicyStats:
     r = evaluate_policies(
         scenes,
@@ -156,6 +153,7 @@ def _fuzzy_dynamic(
         calibration=False,
         model=model,
         physics=get_physics(physics),
+        jobs=jobs,
     )
     return r.policies["fuzzy-dynamic"]
 
@@ -170,11 +168,13 @@ def holdout_comparison(
     penalty: float = 3.0,
     model: PassModel | str | None = None,
     physics: Physics | str | None = None,
+    jobs: int | None = None,
 ) -> dict[str, PolicyStats]:
     """The ``fuzzy-dynamic`` results of each system on held-out scenes of a run with ``seed``.
 
     The scenes are drawn with seed ``seed + HOLDOUT_SEED_OFFSET``: none of them is a
-    training scene of that run. Each pass is planned and judged with ``physics``.
+    training scene of that run. Each pass is planned and judged with ``physics``, on up
+    to ``jobs`` processes.
 
     Example:
         >>> import fuzzypass
@@ -184,14 +184,14 @@ def holdout_comparison(
     """
     held = seed + HOLDOUT_SEED_OFFSET
     return {
-        label: _fuzzy_dynamic(system, scenes, held, preset, kicks, penalty, model, physics)
+        label: _fuzzy_dynamic(system, scenes, held, preset, kicks, penalty, model, physics, jobs)
         for label, system in systems.items()
     }
 
 
 def _score_vector(x: FloatArray) -> float:
     space: SearchSpace = _WORKER["space"]
-    return score(space.decode(x), **_WORKER["score"])
+    return score(space.decode(x), **_WORKER["score"], jobs=1)  # the candidates share the cores
 
 
 @dataclass
@@ -226,6 +226,7 @@ def tune(
     penalty: float = 3.0,
     popsize: int | None = None,
     sigma0: float = 0.3,
+    jobs: int | None = None,
     workers: int | None = None,
     checkpoint: str | os.PathLike[str] | None = None,
     resume: bool = False,
@@ -247,7 +248,9 @@ def tune(
         penalty: Turnover penalty (m).
         popsize: CMA-ES population (its default when ``None``).
         sigma0: Initial step, in tenths of each input's universe.
-        workers: Processes evaluating candidates (both cores by default).
+        jobs: Processes evaluating candidates (:func:`fuzzypass.parallel.resolve_jobs`:
+            every core when ``None``, 1 for this process only); started once for the run.
+        workers: The former name of ``jobs`` (used when ``jobs`` is ``None``).
         checkpoint: Checkpoint file (default: ``out`` + ``.ckpt``), written
             after every generation.
         resume: Continue from the checkpoint if it exists.
@@ -291,7 +294,7 @@ def tune(
         if popsize:
             opts["popsize"] = popsize
         es = cma.CMAEvolutionStrategy(space.x0, sigma0, opts)
-        start_gain = score(base_sys, **score_args)
+        start_gain = score(base_sys, **score_args, jobs=jobs if jobs is not None else workers)
         state = {
             "es": es,
             "best_x": space.x0.copy(),
@@ -302,20 +305,15 @@ def tune(
             "score": score_args,
             "rules": rules,
         }
-    n_workers = workers or min(2, os.cpu_count() or 1)
-    pool = (
-        ProcessPoolExecutor(
-            n_workers, initializer=_init_pool_worker, initargs=({"space": space, "score": score_args},)
-        )
-        if n_workers > 1
-        else None
+    pool = WorkerPool(
+        jobs if jobs is not None else workers,
+        initializer=_init_worker,
+        initargs=({"space": space, "score": score_args},),
     )
-    if pool is None:
-        _init_worker({"space": space, "score": score_args})
     try:
         for _ in range(generations):
             xs = es.ask()
-            gains = list(pool.map(_score_vector, xs)) if pool else [_score_vector(x) for x in xs]
+            gains = pool.map(_score_vector, xs)
             es.tell(xs, [-g for g in gains])
             i = int(np.argmax(gains))
             if gains[i] > state["best_f"]:
@@ -328,8 +326,7 @@ def tune(
             if on_generation is not None:
                 on_generation(state["generation"], state["best_f"])
     finally:
-        if pool is not None:
-            pool.shutdown(cancel_futures=True)
+        pool.close()
         dump(space.decode(state["best_x"]), out_path)
     best = space.decode(state["best_x"])
     return TuneResult(
