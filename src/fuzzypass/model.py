@@ -31,6 +31,7 @@ from numpy.typing import ArrayLike
 
 from fuzzypass.fuzzy import FuzzySystem, infer
 from fuzzypass.geometry import clip_inputs, goal_distance, pass_inputs, pass_inputs_many
+from fuzzypass.parallel import MIN_THREAD_ROWS, evaluate_rows
 from fuzzypass.physics import Physics, RealisticPhysics
 from fuzzypass.timing import time_dangers_many
 from fuzzypass.util import FloatArray
@@ -348,8 +349,12 @@ class PassModel:
             )
         return arr
 
-    def grades(self, system: FuzzySystem, inputs: FloatArray, compat: str = "matlab") -> FloatArray:
+    def grades(
+        self, system: FuzzySystem, inputs: FloatArray, compat: str = "matlab", *, jobs: int | None = None
+    ) -> FloatArray:
         """Grades (N,) of unclipped inputs (N, n_inputs): clipped to the system's universes, one batch.
+
+        ``jobs``: threads of a big batch (:func:`fuzzypass.parallel.evaluate_rows`; same bits).
 
         Example:
             >>> import fuzzypass
@@ -358,6 +363,9 @@ class PassModel:
         """
         ranges = np.array([v.range for v in system.inputs], dtype=float)
         clipped = clip_inputs(inputs, ranges)
+        if clipped.shape[0] >= MIN_THREAD_ROWS and jobs != 1:  # a big batch: on threads (same bits)
+            big: FloatArray = evaluate_rows(system, clipped, compat=compat, jobs=jobs)[:, self.grade_output]
+            return big
         grades: FloatArray = infer(system, clipped, compat=compat).outputs[:, self.grade_output]
         return grades
 

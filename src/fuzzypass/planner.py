@@ -620,8 +620,11 @@ def grade_map(
     compat: str = "matlab",
     model: PassModel | str | None = None,
     physics: Physics | str | None = None,
+    jobs: int | None = None,
 ) -> GradeMap:
     """The heatmap of pass grades over the field (one batched evaluation); ``physics`` as in :func:`plan`.
+
+    ``jobs``: threads of the evaluation of big grids (:func:`fuzzypass.parallel.evaluate_rows`).
 
     Example:
         >>> import fuzzypass
@@ -638,4 +641,4 @@ def grade_map(
     pts = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
     ph = _physics(physics, scenario)
     inputs = m.features_one(scenario.possessor_xy, pts, scenario.opponent_xy, f, scenario.speeds, ph)
-    return GradeMap(xs, ys, m.grades(sys_, inputs, compat).reshape(ny, nx))
+    return GradeMap(xs, ys, m.grades(sys_, inputs, compat, jobs=jobs).reshape(ny, nx))
