@@ -28,19 +28,18 @@ Example:
 
 from __future__ import annotations
 
-import multiprocessing
 import os
 import signal
 from collections import deque
 from collections.abc import Callable, Generator, Iterable, Iterator
-from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor
-from concurrent.futures.process import BrokenProcessPool
 from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
 
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # multiprocessing and concurrent.futures load when a pool starts (not for small jobs)
+    from concurrent.futures import Future, ProcessPoolExecutor
+
     from fuzzypass.fuzzy import FuzzySystem
 
 __all__ = [
@@ -116,10 +115,21 @@ def _start_worker(initializer: Callable[..., None] | None, initargs: tuple[Any, 
         initializer(*initargs)
 
 
-def _context() -> Any:
-    """Fork where the system has it: the workers start in milliseconds with the parent's state."""
+def _process_pool(
+    jobs: int, initializer: Callable[..., None] | None, initargs: tuple[Any, ...]
+) -> ProcessPoolExecutor:
+    """``jobs`` worker processes, forked where the system can.
+
+    Forked workers start in milliseconds with this process's state, and ``initargs`` need no pickling.
+    """
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
     methods = multiprocessing.get_all_start_methods()
-    return multiprocessing.get_context("fork" if "fork" in methods else None)
+    context = multiprocessing.get_context("fork" if "fork" in methods else None)
+    return ProcessPoolExecutor(
+        jobs, mp_context=context, initializer=_start_worker, initargs=(initializer, initargs)
+    )
 
 
 def ordered_map(
@@ -184,9 +194,7 @@ def ordered_map(
             yield fn(item)
         return
     limit = ahead if ahead is not None else 4 * n
-    pool = ProcessPoolExecutor(
-        n, mp_context=_context(), initializer=_start_worker, initargs=(initializer, initargs)
-    )
+    pool = _process_pool(n, initializer, initargs)
     pending: deque[Future[R]] = deque()
     rest = _chain(head, source)
     try:
@@ -234,9 +242,7 @@ class WorkerPool:
         self.jobs = resolve_jobs(jobs)
         self._pool: ProcessPoolExecutor | None = None
         if self.jobs > 1:
-            self._pool = ProcessPoolExecutor(
-                self.jobs, mp_context=_context(), initializer=_start_worker, initargs=(initializer, initargs)
-            )
+            self._pool = _process_pool(self.jobs, initializer, initargs)
         elif initializer is not None:
             initializer(*initargs)
 
@@ -270,6 +276,8 @@ def _chain(head: list[T], rest: Iterator[T]) -> Iterator[T]:
 
 
 def _result(future: Future[R]) -> R:
+    from concurrent.futures.process import BrokenProcessPool
+
     try:
         return future.result()
     except BrokenProcessPool:
@@ -296,6 +304,8 @@ def evaluate_rows(
         >>> evaluate_rows(fuzzypass.load_system("paper"), np.array([[11.0, 3, 2, 3]]))
         array([[14.63736264]])
     """
+    from concurrent.futures import ThreadPoolExecutor
+
     from fuzzypass.fuzzy import infer
 
     x = np.asarray(x, dtype=np.float64)
