@@ -60,6 +60,8 @@ MAX_SCENE_BYTES = 16 << 20
 """Largest scene file (or standard input) ``plan`` reads."""
 EVAL_CHUNK_CHARS = 1 << 20
 """``fis eval`` reads, evaluates and writes its input in pieces of about this many characters."""
+EVAL_PARALLEL_PIECES = 4
+"""Fewest pieces of ``fis eval`` input worth the worker processes (about 50,000 rows of 4 values)."""
 MIN_PARALLEL_FILES = 64
 """Fewest scene files ``plan`` shares among worker processes (fewer: planned in-process)."""
 PLAN_BATCH = 16
@@ -230,15 +232,16 @@ def _cmd_fis_eval(args: argparse.Namespace, io: Streams) -> int:
             stream = (
                 io.inp if args.inputs == "-" else stack.enter_context(open(args.inputs, encoding="utf-8"))
             )
-            # Pieces of about EVAL_CHUNK_CHARS characters: an input of two or more goes to the workers,
-            # which parse, evaluate and print it; the results come back and are written in order.
+            # Pieces of about EVAL_CHUNK_CHARS characters: an input of EVAL_PARALLEL_PIECES or more goes
+            # to the workers, which parse, evaluate and print it; the texts come back in order. (Starting
+            # the pool costs about 40 ms: multiprocessing's import and the forks.)
             outputs = ordered_map(
                 _eval_piece,
                 matrix_chunks(stream, name, EVAL_CHUNK_CHARS),
                 jobs=args.jobs,
                 initializer=_eval_setup,
                 initargs=(settings,),
-                min_items=2,
+                min_items=EVAL_PARALLEL_PIECES,
             )
             for text in stack.enter_context(contextlib.closing(outputs)):
                 if text:
@@ -1090,7 +1093,7 @@ def _add_fis_parser(sub: Any) -> None:
     p.add_argument("system", help=system_help)
     p.add_argument("inputs", help="whitespace-separated matrix file, or - for standard input")
     _add_compat(p)
-    _add_jobs(p, "inputs over 1 MB")
+    _add_jobs(p, "inputs over 4 MB")
     p.set_defaults(handler=_cmd_fis_eval)
 
     p = fis_sub.add_parser("show", help="variables, sets and rules in words")
