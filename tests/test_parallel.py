@@ -239,3 +239,23 @@ def test_the_package_names_load_on_first_use() -> None:
     assert r.stdout.split() == ["False", "True", "True", "True"]
     with pytest.raises(AttributeError, match="no attribute 'nope'"):
         fuzzypass.nope  # type: ignore[attr-defined]  # noqa: B018
+
+
+def test_evaluate_tallies_chunk_by_chunk_whatever_the_jobs() -> None:
+    # The progress of each chunk is reported as it is done, not once everything has been played.
+    for jobs in (1, 2):
+        log: list[str] = []
+
+        def mine(sit: Situation, log: list[str] = log) -> tuple[np.ndarray, np.ndarray]:
+            log.append("play")
+            return _stay(sit)
+
+        policies = {"mine": Policy("mine", mine), "fuzzy-dynamic": POLICIES["fuzzy-dynamic"]}
+        evaluate_policies(
+            400, 0, kicks=40, policies=policies, jobs=jobs, progress=lambda n, log=log: log.append("done")
+        )
+        assert log.count("play") == log.count("done") >= 3
+        if jobs == 1:
+            assert log == ["play", "done"] * log.count("play")
+        else:  # the chunks are drawn a few ahead of the workers, never all of them first
+            assert log.index("done") < len(log) - log[::-1].index("play") - 1

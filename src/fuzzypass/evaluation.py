@@ -400,11 +400,9 @@ def evaluate_policies(
         "pure": pure,
         "calibrate": calibration,
     }
-    # Each chunk: (its size, the policies played here, how many shares went to the workers).
-    chunks: deque[tuple[int, _Piece, int]] = deque()
 
-    def shares() -> Iterator[tuple[SceneBatch, FloatArray]]:
-        """The chunks drawn in order (kick errors, then this process's policies), cut into shares."""
+    def drawn() -> Iterator[tuple[SceneBatch, Situation]]:
+        """The chunks in order, each with its kick errors drawn (the one stream of kick errors)."""
         for start in range(0, scenes, chunk):
             part = batch[start : start + chunk]
             sit = Situation.draw(
@@ -418,16 +416,25 @@ def evaluate_policies(
                 planned_with=planner_physics,
             )
             sit.rng = policy_rng
-            if not pure:  # everything here: the calibration too
-                chunks.append((len(part), _play(sit, local, chosen, calibration, judge), 0))
-                continue
+            yield part, sit
+
+    # Each chunk on its way: (its size, the policies played here, how many shares went to the workers).
+    chunks: deque[tuple[int, _Piece, int]] = deque()
+
+    def shares() -> Iterator[tuple[SceneBatch, FloatArray]]:
+        """The workers' shares of the chunks; this process plays its own policies as it draws each."""
+        for part, sit in drawn():
             cuts = _shares(len(part), n_jobs)
             chunks.append((len(part), _play(sit, local, chosen, False, judge), len(cuts)))
             for lo, hi in cuts:
                 yield part[lo:hi], sit.errors[lo:hi]
 
     def finished() -> Iterator[tuple[int, _Piece, list[_Piece]]]:
-        """Each chunk with its pieces, in order."""
+        """Each chunk, in order: its size, what was played here, and the workers' pieces."""
+        if not pure:  # everything here, the calibration too, one chunk at a time
+            for part, sit in drawn():
+                yield len(part), _play(sit, local, chosen, calibration, judge), []
+            return
         results = ordered_map(
             _play_share, shares(), jobs=n_jobs, initializer=_setup, initargs=(shared,), min_items=2
         )
@@ -439,9 +446,6 @@ def evaluate_policies(
                     size, here, count = chunks.popleft()
                     yield size, here, got[:count]
                     got = got[count:]
-            while chunks:  # chunks with no share (none left to wait for)
-                size, here, count = chunks.popleft()
-                yield size, here, []
 
     for size, here, pieces in finished():
         for name in names:
