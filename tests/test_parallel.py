@@ -8,6 +8,7 @@ import json
 import os
 import subprocess
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -259,3 +260,20 @@ def test_evaluate_tallies_chunk_by_chunk_whatever_the_jobs() -> None:
             assert log == ["play", "done"] * log.count("play")
         else:  # the chunks are drawn a few ahead of the workers, never all of them first
             assert log.index("done") < len(log) - log[::-1].index("play") - 1
+
+
+def test_results_of_a_slow_stream_come_back_as_they_are_done() -> None:
+    import time
+
+    log: list[str] = []
+
+    def slow() -> Iterator[int]:
+        for i in range(10):
+            time.sleep(0.05)
+            log.append(f"item {i}")
+            yield i
+
+    for r in par.ordered_map(_square_or_fail, slow(), jobs=2, min_items=2, ahead=100):
+        log.append(f"result {r}")
+    assert log.index("result 0") < log.index("item 9")  # not held back until the stream ends
+    assert [x for x in log if x.startswith("result")] == [f"result {i * i}" for i in range(10)]

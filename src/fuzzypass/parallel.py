@@ -207,7 +207,8 @@ def ordered_map(
                 failure = exc
                 break
             pending.append(pool.submit(fn, item))
-            if len(pending) >= limit:
+            # What is done is handed back at once (a slow stream of items sees its results early).
+            while pending and (len(pending) >= limit or pending[0].done()):
                 yield _result(pending.popleft())
         while pending:
             yield _result(pending.popleft())
