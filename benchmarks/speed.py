@@ -120,7 +120,7 @@ def measure(python: str, quick: bool) -> dict[str, float]:
         text=True,
         check=False,
         cwd=tempfile.gettempdir(),
-        env={k: v for k, v in os.environ.items() if k != "PYTHONPATH"},
+        env=_PROCESS_ENV,
     )
     if done.returncode != 0:
         raise RuntimeError(f"{python}: the measurement failed:\n{done.stderr[-2000:]}")
@@ -128,14 +128,27 @@ def measure(python: str, quick: bool) -> dict[str, float]:
     return result
 
 
+# Whole processes run as a user's shell runs them: with Python's bytecode cache (an environment that
+# sets PYTHONDONTWRITEBYTECODE would make every start compile the sources again), after one warm-up run.
+_PROCESS_ENV = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONDONTWRITEBYTECODE")}
+
+
 def whole_process(cmd: list[str], stdin_path: Path, repeat: int) -> float:
-    """Median wall time (s) of a command reading ``stdin_path``, output discarded."""
+    """Median wall time (s) of a command reading ``stdin_path``, output discarded, after a warm-up run."""
     times = []
-    for _ in range(repeat):
+    for i in range(repeat + 1):
         with stdin_path.open("rb") as f:
             t = time.perf_counter()
-            subprocess.run(cmd, stdin=f, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
-            times.append(time.perf_counter() - t)
+            subprocess.run(
+                cmd,
+                stdin=f,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+                check=True,
+                env=_PROCESS_ENV,
+            )
+            if i:
+                times.append(time.perf_counter() - t)
     return statistics.median(times)
 
 
