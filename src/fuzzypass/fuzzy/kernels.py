@@ -562,8 +562,11 @@ def _sort_keys(plan: FastPlan) -> NDArray[np.int16] | None:
             )
             points.append((ends[:-1] + ends[1:]) / 2.0 if br.size else np.zeros(1))
         grid = np.stack(np.meshgrid(*points[::-1], indexing="ij")[::-1]).reshape(len(points), -1)
+        wg = np.empty((out.n_groups, grid.shape[1]))
         with np.errstate(all="ignore"):
-            wg = strengths(plan, np.ascontiguousarray(grid)).take(out.rows, axis=0)
+            for s in range(0, grid.shape[1], CHUNK):  # bounded memory
+                part = np.ascontiguousarray(grid[:, s : s + CHUNK])
+                wg[:, s : s + CHUNK] = strengths(plan, part).take(out.rows, axis=0)
         fired = wg >= max(plan.tolerance, np.finfo(float).tiny)
         lo = np.where(fired, out.first[:, None], p).min(axis=0, initial=p)
         hi = np.where(fired, out.stop[:, None], 0).max(axis=0, initial=0)
