@@ -13,13 +13,18 @@ Covered: Mamdani systems with ``AggMethod`` ``max``, ``ImpMethod`` ``min`` or
 rules), input sets of any kind (``trimf`` and ``trapmf`` get their own kernel),
 NOT antecedents, rule weights, NOT consequents (except in fuzzylite mode, where
 NOT acts on the degree), every defuzzifier, every compat mode. Not covered
-(general path): Sugeno systems, Octave hedges, other norms, output ranges
-beyond 2**500.
+(general path): Sugeno systems, Octave hedges, other norms, outputs that no
+rule concludes on, output ranges beyond 2**500.
 
-The results are the same bits as the general path (``tests/test_engine_compiled.py``
-checks it over generated systems and edge inputs), because every step does the
-same floating-point operations on the same values; only operations that are
-exact in any order are reordered:
+Memory: per output the fast form caches its curves and samples broadcast to
+:data:`CHUNK` columns (about 1.1 MB for the paper system in MATLAB mode), built
+on first use and read-only after, so threads share them.
+
+The results are the same bits as the general path in every mode
+(``tests/test_engine_compiled.py`` checks it over the shipped, cross-check and
+generated systems and edge inputs; no tolerance is used), because every step
+does the same floating-point operations on the same values, and only operations
+that are exact in any order are reordered:
 
 * Memberships: a non-degenerate triangle ``[a b c]`` is evaluated as the
   trapezoid ``[a b b c]``, and ``min(clip(r1), clip(r2))`` as
