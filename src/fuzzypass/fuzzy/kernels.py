@@ -13,13 +13,18 @@ Covered: Mamdani systems with ``AggMethod`` ``max``, ``ImpMethod`` ``min`` or
 rules), input sets of any kind (``trimf`` and ``trapmf`` get their own kernel),
 NOT antecedents, rule weights, NOT consequents (except in fuzzylite mode, where
 NOT acts on the degree), every defuzzifier, every compat mode. Not covered
-(general path): Sugeno systems, Octave hedges, other norms, output ranges
-beyond 2**500.
+(general path): Sugeno systems, Octave hedges, other norms, outputs that no
+rule concludes on, output ranges beyond 2**500.
 
-The results are the same bits as the general path (``tests/test_engine_compiled.py``
-checks it over generated systems and edge inputs), because every step does the
-same floating-point operations on the same values; only operations that are
-exact in any order are reordered:
+Memory: per output the fast form caches its curves and samples broadcast to
+:data:`CHUNK` columns (about 1.1 MB for the paper system in MATLAB mode), built
+on first use and read-only after, so threads share them.
+
+The results are the same bits as the general path in every mode
+(``tests/test_engine_compiled.py`` checks it over the shipped, cross-check and
+generated systems and edge inputs; no tolerance is used), because every step
+does the same floating-point operations on the same values, and only operations
+that are exact in any order are reordered:
 
 * Memberships: a non-degenerate triangle ``[a b c]`` is evaluated as the
   trapezoid ``[a b b c]``, and ``min(clip(r1), clip(r2))`` as
@@ -562,8 +567,11 @@ def _sort_keys(plan: FastPlan) -> NDArray[np.int16] | None:
             )
             points.append((ends[:-1] + ends[1:]) / 2.0 if br.size else np.zeros(1))
         grid = np.stack(np.meshgrid(*points[::-1], indexing="ij")[::-1]).reshape(len(points), -1)
+        wg = np.empty((out.n_groups, grid.shape[1]))
         with np.errstate(all="ignore"):
-            wg = strengths(plan, np.ascontiguousarray(grid)).take(out.rows, axis=0)
+            for s in range(0, grid.shape[1], CHUNK):  # bounded memory
+                part = np.ascontiguousarray(grid[:, s : s + CHUNK])
+                wg[:, s : s + CHUNK] = strengths(plan, part).take(out.rows, axis=0)
         fired = wg >= max(plan.tolerance, np.finfo(float).tiny)
         lo = np.where(fired, out.first[:, None], p).min(axis=0, initial=p)
         hi = np.where(fired, out.stop[:, None], 0).max(axis=0, initial=0)
