@@ -112,8 +112,11 @@ class _Passes:
 
     def _fill(self, a: FloatArray, c: FloatArray, o: FloatArray, batch: tuple[int, ...]) -> None:
         self.batch = batch
-        # (2, S, P): a view when the points are stored coordinate-major (the planner's candidates)
+        # (2, S, P): a view when the points are stored coordinate-major (the planner's candidates),
+        # else a copy: every kernel below reads x and y as contiguous runs.
         self.c = c.transpose((c.ndim - 1, *range(c.ndim - 1))).reshape(2, a.shape[0], -1)
+        if not self.c[0].flags.c_contiguous:
+            self.c = np.ascontiguousarray(self.c)
         # Small operands contiguous too, so that numpy keeps the points' axis innermost.
         at = np.ascontiguousarray(a.T)[:, :, None]  # (2, S, 1)
         self.ac = self.c - at
@@ -149,7 +152,7 @@ class _Passes:
 
     def _by_blas(self) -> bool:
         """Whether to take the matrix products: one scene, and enough pairs to pay for the set-up."""
-        return self.c.shape[1] == 1 and self.o.shape[1] * self.l2.size >= _BLAS_ABOVE
+        return self.c.shape[1] == 1 and _BLAS_ABOVE <= self.o.shape[1] * self.l2.size <= _CHUNK
 
     def _dot_cross_one(self) -> tuple[FloatArray, FloatArray]:
         """:meth:`dot_cross` of one scene (S == 1) by BLAS, up to the sign of zeros."""
@@ -386,7 +389,7 @@ def pass_inputs(a: ArrayLike, c: ArrayLike, o: ArrayLike, goal: ArrayLike, k: fl
     flat = c_.reshape(1, -1, 2)
     n = flat.shape[1]
     out = np.empty((4, n))
-    step = max(256, _CHUNK // max(1, o_.shape[0]))  # points per chunk (a grade map has thousands)
+    step = max(256, _ONE_SCENE_CHUNK // max(1, o_.shape[0]))  # points per chunk: a grid may have millions
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for p0 in range(0, n, step):
             p1 = min(p0 + step, n)
@@ -433,11 +436,15 @@ def pass_inputs_many(a: ArrayLike, c: ArrayLike, o: ArrayLike, goal: ArrayLike, 
     return _by_pass(out, c_.shape[:-1])
 
 
-#: Opponent-by-pass-point pairs from which one scene's products go through BLAS (see _Passes).
+#: One scene's products go through BLAS from this many opponent-by-point pairs up to _CHUNK (a
+#: frame of a large team: measured faster there, and slower on grade maps' larger sets).
 _BLAS_ABOVE = 3000
 
-#: Opponent-by-pass-point pairs per chunk of :func:`pass_inputs_many`.
+#: Opponent-by-pass-point pairs per chunk of :func:`pass_inputs_many` (batches of scenes).
 _CHUNK = 1 << 14
+
+#: Opponent-by-pass-point pairs per chunk of :func:`pass_inputs` (one scene, e.g. a grade map).
+_ONE_SCENE_CHUNK = 1 << 17
 
 
 def _checked_many(a: ArrayLike, c: ArrayLike, o: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
