@@ -189,11 +189,18 @@ def fis_eval_figures(ours: Path, base: Path | None, repeat: int) -> list[str]:
 
 
 def fis_eval_memory(python: str, rows: int) -> str:
-    """Peak RSS of ``fis eval paper -`` reading ``rows`` rows on standard input (VmHWM of the process)."""
+    """Peak memory of ``fis eval paper -`` reading ``rows`` rows on standard input.
+
+    The parent's own high-water mark (VmHWM) and the largest of its worker processes'
+    (``RUSAGE_CHILDREN``), and their sum with one such peak per worker: an upper bound of
+    what the command held at once.
+    """
     code = (
-        "import sys; from fuzzypass.cli import main; code = main(['fis', 'eval', 'paper', '-']); "
+        "import resource, sys; from fuzzypass.cli import main; from fuzzypass.parallel import cpu_count; "
+        "code = main(['fis', 'eval', 'paper', '-']); "
         "hwm = [ln for ln in open('/proc/self/status') if ln.startswith('VmHWM:')][0].split()[1]; "
-        "print(hwm, file=sys.stderr); sys.exit(code)"
+        "kids = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss; "
+        "print(hwm, kids, cpu_count(), file=sys.stderr); sys.exit(code)"
     )
     block = b"11.123456 3.123456 2.123456 3.123456\n" * 10_000
     p = subprocess.Popen(
@@ -203,11 +210,13 @@ def fis_eval_memory(python: str, rows: int) -> str:
     for _ in range(rows // 10_000):
         p.stdin.write(block)
     p.stdin.close()
-    rss_mb = int(p.stderr.read().split()[-1]) / 1024
+    parent_kb, child_kb, cores = (int(v) for v in p.stderr.read().split()[-3:])
     p.wait()
+    total = (parent_kb + (child_kb * cores if child_kb else 0)) / 1024
     return (
-        f"fis eval, {rows:,} rows on stdin: peak RSS {rss_mb:.0f} MB "
-        f"(target <= 300 MB: {'met' if rss_mb <= 300 else 'NOT met'})"
+        f"fis eval, {rows:,} rows on stdin: peak RSS {parent_kb / 1024:.0f} MB in the parent, "
+        f"{child_kb / 1024:.0f} MB in the largest of {cores} workers, at most {total:.0f} MB in all "
+        f"(target <= 300 MB: {'met' if total <= 300 else 'NOT met'})"
     )
 
 
