@@ -231,7 +231,9 @@ def main() -> int:
     ap.add_argument("--quick", action="store_true", help="fewer repetitions (a smoke run)")
     args = ap.parse_args()
     ours = sys.executable
-    base: str | None = args.baseline_python if Path(args.baseline_python).exists() else None
+    # absolute (the measurements run in another folder), not resolved (a venv's python is a symlink)
+    base_path = os.path.abspath(args.baseline_python)
+    base: str | None = base_path if Path(base_path).exists() else None
     if base is None:
         print(f"baseline {BASELINE_REV} not installed (make bench-baseline): ratios skipped")
     runs: dict[str, list[dict[str, float]]] = {"this": [], "base": []}
