@@ -10,23 +10,13 @@ import pytest
 import fuzzypass
 from fuzzypass.fuzzy import engine, kernels
 from fuzzypass.fuzzy.fis import load
+from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS
 from fuzzypass.fuzzy.system import FuzzySystem, Rule, Term, Variable
 
 MODES = ("matlab", "octave", "fuzzylite")
 SYSTEMS_DIR = Path(__file__).parent / "systems"
-KINDS = (
-    "trimf",
-    "trapmf",
-    "gaussmf",
-    "gauss2mf",
-    "gbellmf",
-    "sigmf",
-    "dsigmf",
-    "psigmf",
-    "smf",
-    "zmf",
-    "pimf",
-)
+# every set kind an input may use (the Sugeno-only output kinds left out)
+KINDS = tuple(name for name, kind in MEMBERSHIP_KINDS.items() if not kind.sugeno)
 
 
 def reference(system: FuzzySystem, x: np.ndarray, compat: str) -> tuple[np.ndarray, np.ndarray]:

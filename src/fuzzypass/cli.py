@@ -151,24 +151,7 @@ def _open_text(path: str, stdin: TextIO, limit: int = MAX_SCENE_BYTES) -> str:
 
 
 def read_matrix(text: str, columns: int, source: str = "<input>", first_line: int = 1) -> NDArray[np.float64]:
-    r"""Parse a whitespace-separated matrix the way Octave's ``load`` reads one.
-
-    ``%`` and ``#`` start comments; commas also separate values; blank lines
-    are skipped. Every row must have ``columns`` values. (The reader is
-    :func:`fuzzypass.matrix_text.read_matrix`; this one says what is wrong as
-    a :class:`UsageError`.)
-
-    Args:
-        text: The matrix text.
-        columns: Expected values per row.
-        source: Name for error messages.
-        first_line: Number of the text's first line in its file (for messages).
-
-    Returns:
-        (N, columns) array.
-
-    Raises:
-        UsageError: Naming the line and the problem.
+    r""":func:`fuzzypass.matrix_text.read_matrix`, its errors as a :class:`UsageError` (exit status 2).
 
     Example:
         >>> read_matrix("1 2\n% note\n3,4\n", 2)
