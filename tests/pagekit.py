@@ -213,6 +213,15 @@ class Page:
     def games(self) -> dict[str, Any]:
         return self.page.evaluate("window.fuzzypassPage.games()")
 
+    def replay_clock(self) -> tuple[float, float]:
+        """(replay time, the page's own clock) in seconds, read in one step inside the page.
+
+        A playback rate measured between two such readings leaves out the time a
+        reading takes to reach the test, which a loaded machine stretches.
+        """
+        t, now = self.page.evaluate("[window.fuzzypassPage.games().t, performance.now() / 1000]")
+        return float(t), float(now)
+
     def table(self) -> str:
         return self.page.inner_text("#pass-table tbody")
 
