@@ -1,4 +1,4 @@
-"""The fuzzy inference engine: description, membership functions, evaluation, .fis files.
+"""The fuzzy inference engine: description, membership functions, evaluation, .fis and .fll files.
 
 Example:
     >>> from fuzzypass import fuzzy
@@ -12,6 +12,7 @@ from __future__ import annotations
 import os
 from importlib import resources
 
+from fuzzypass.fuzzy import fis, fll
 from fuzzypass.fuzzy.engine import (
     COMPAT_MODES,
     Compat,
@@ -22,7 +23,7 @@ from fuzzypass.fuzzy.engine import (
     infer,
     output_samples,
 )
-from fuzzypass.fuzzy.fis import FisFormatError, dump, dumps, load, loads
+from fuzzypass.fuzzy.fis import FisFormatError
 from fuzzypass.fuzzy.membership import MEMBERSHIP, MEMBERSHIP_KINDS, MembershipKind, evaluate_term
 from fuzzypass.fuzzy.norms import NORMS, Norm
 from fuzzypass.fuzzy.system import FuzzySystem, Rule, SystemError_, Term, Variable
@@ -30,6 +31,7 @@ from fuzzypass.fuzzy.system import FuzzySystem, Rule, SystemError_, Term, Variab
 __all__ = [
     "BUILTIN_SYSTEMS",
     "COMPAT_MODES",
+    "FORMATS",
     "MEMBERSHIP",
     "MEMBERSHIP_KINDS",
     "NORMS",
@@ -50,6 +52,7 @@ __all__ = [
     "evaluate",
     "evaluate_term",
     "explain",
+    "format_of",
     "infer",
     "load",
     "load_system",
@@ -63,6 +66,9 @@ BUILTIN_SYSTEMS: dict[str, str] = {
     "tuned": "pass_tuned.fis",
     "tuned-realistic": "pass_tuned_realistic.fis",
 }
+
+#: The file formats :func:`load` and :func:`dump` read and write: MATLAB's and fuzzylite's.
+FORMATS: tuple[str, ...] = ("fis", "fll")
 
 _LOADED: dict[tuple[str, str], FuzzySystem] = {}
 
@@ -78,8 +84,83 @@ def builtin_path(name: str) -> str:
     return str(resources.files("fuzzypass").joinpath("data", filename))
 
 
+def format_of(path: str | os.PathLike[str], format: str | None = None) -> str:
+    """The format of a file: ``format`` if given, else ``"fll"`` for a ``.fll`` name and ``"fis"`` otherwise.
+
+    Raises:
+        ValueError: ``format`` is not one of :data:`FORMATS`.
+
+    Example:
+        >>> format_of("tipper.FLL"), format_of("pass.fis"), format_of("x", "fll")
+        ('fll', 'fis', 'fll')
+    """
+    if format is None:
+        return "fll" if os.fspath(path).lower().endswith(".fll") else "fis"
+    if format not in FORMATS:
+        raise ValueError(f"format must be one of {FORMATS}, got {format!r}")
+    return format
+
+
+def load(path: str | os.PathLike[str], *, compat: str = "matlab", format: str | None = None) -> FuzzySystem:
+    """Read a system from a ``.fis`` or ``.fll`` file (the format by extension unless ``format`` is given).
+
+    See :func:`fuzzypass.fuzzy.fis.load` and :func:`fuzzypass.fuzzy.fll.load`.
+
+    Raises:
+        FisFormatError: Naming the file, the line and what was expected.
+        OSError: The file cannot be read.
+        ValueError: ``format`` or ``compat`` is unknown.
+
+    Example:
+        >>> load(builtin_path("paper")).name
+        'pass'
+    """
+    if format_of(path, format) == "fll":
+        return fll.load(path, compat=compat)
+    return fis.load(path, compat=compat)
+
+
+def loads(
+    text: str, *, compat: str = "matlab", source: str | None = None, format: str | None = None
+) -> FuzzySystem:
+    """Read a system from the text of a ``.fis`` (``format="fis"``) or ``.fll`` (``"fll"``) file.
+
+    Without ``format``, a ``source`` ending in ``.fll`` means FLL, anything else ``.fis``
+    (so an upload named ``tipper.fll`` is read as FLL).
+
+    Raises:
+        FisFormatError: Naming the line and what was expected.
+        ValueError: ``format`` or ``compat`` is unknown.
+
+    Example:
+        >>> loads(dumps(load_system("paper"), format="fll"), format="fll").n_inputs
+        4
+    """
+    if format_of(source or "", format) == "fll":
+        return fll.loads(text, compat=compat, source=source)
+    return fis.loads(text, compat=compat, source=source)
+
+
+def dumps(system: FuzzySystem, *, format: str = "fis") -> str:
+    """The ``.fis`` (``format="fis"``) or ``.fll`` (``"fll"``) text of a system.
+
+    Example:
+        >>> dumps(load_system("paper"), format="fll").splitlines()[0]
+        'Engine: pass'
+    """
+    return fll.dumps(system) if format_of("", format) == "fll" else fis.dumps(system)
+
+
+def dump(system: FuzzySystem, path: str | os.PathLike[str], *, format: str | None = None) -> None:
+    """Write a system to a ``.fis`` or ``.fll`` file, atomically (the format by extension by default)."""
+    if format_of(path, format) == "fll":
+        fll.dump(system, path)
+    else:
+        fis.dump(system, path)
+
+
 def load_system(name_or_path: str | os.PathLike[str] = "paper", *, compat: str = "matlab") -> FuzzySystem:
-    """Load a shipped system by name (``"paper"``, ``"tuned"``, ``"tuned-realistic"``) or a ``.fis`` path.
+    """Load a shipped system by name (``"paper"``, ...) or a ``.fis`` / ``.fll`` path (by its extension).
 
     The shipped systems are ordinary ``.fis`` files read by the same parser as
     user files; they are read once and then shared (the description is immutable).
@@ -92,7 +173,7 @@ def load_system(name_or_path: str | os.PathLike[str] = "paper", *, compat: str =
         The system.
 
     Raises:
-        FisFormatError: The file is not a valid ``.fis`` file.
+        FisFormatError: The file is not a valid ``.fis`` (or ``.fll``) file.
         OSError: The file cannot be read.
 
     Example:

@@ -1,0 +1,296 @@
+"""fuzzylite's FLL format: reading, writing, round trips, and the Debian examples against the fuzzylite CLI.
+
+The live checks run the fuzzylite CLI (Debian package ``fuzzylite``) and skip
+without it: its own ``.fis`` -> FLL export must read back as the ``.fis``
+system, and every FLL example it ships that fuzzypass reads must evaluate in
+``compat="fuzzylite"`` as the CLI does, within 1e-9 of each output's range on
+1,000 seeded rows. The examples fuzzypass refuses are printed with the reason.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fuzzypass import fuzzy
+from fuzzypass.fuzzy import fis, fll
+from fuzzypass.fuzzy.engine import infer
+from fuzzypass.fuzzy.fis import FisFormatError
+from fuzzypass.fuzzy.system import FuzzySystem, Rule, Term, Variable
+
+ROOT = Path(__file__).resolve().parents[1]
+SYSTEMS = sorted((ROOT / "tests" / "systems").glob("*.fis"))
+EXAMPLES = Path("/usr/share/doc/fuzzylite/examples")
+EXAMPLE_FILES = sorted(EXAMPLES.glob("**/*.fll"))
+ROWS = 1000
+TOLERANCE = 1e-9  # of each output's range
+
+DIMMER = """Engine: dimmer
+InputVariable: ambient
+  enabled: true
+  range: 0.000 1.000
+  lock-range: false
+  term: DARK Triangle 0.000 0.250 0.500
+  term: BRIGHT Trapezoid 0.500 0.750 1.000 1.000
+OutputVariable: power
+  enabled: true
+  range: 0.000 1.000
+  lock-range: false
+  aggregation: Maximum
+  defuzzifier: Centroid 200
+  default: nan
+  lock-previous: false
+  term: LOW Gaussian 0.250 0.100
+  term: HIGH Bell 0.750 0.200 2.000
+RuleBlock:
+  enabled: true
+  conjunction: none
+  disjunction: none
+  implication: Minimum
+  activation: General
+  rule: if ambient is DARK then power is HIGH
+  rule: if ambient is not DARK then power is LOW with 0.5
+"""
+
+
+def _fis_systems() -> list[Path]:
+    # The Octave-only systems use hedges or names fuzzylite does not know.
+    return [p for p in SYSTEMS if "octave" not in p.stem]
+
+
+def test_reads_terms_in_fuzzylites_parameter_order() -> None:
+    engine = fll.read(DIMMER)
+    s = engine.system
+    assert engine.resolution == 200
+    assert (s.type, s.imp_method, s.agg_method, s.defuzz_method) == ("mamdani", "min", "max", "centroid")
+    assert s.outputs[0].terms == (
+        Term("LOW", "gaussmf", (0.1, 0.25)),
+        Term("HIGH", "gbellmf", (0.2, 2.0, 0.75)),
+    )
+    assert s.rules == (Rule((1,), (2,)), Rule((-1,), (1,), 0.5))
+
+
+@pytest.mark.parametrize("path", [*SYSTEMS, Path(fuzzy.builtin_path("paper"))], ids=lambda p: p.stem)
+def test_round_trip_fis_fll_fis(path: Path) -> None:
+    """.fis -> FLL -> system is the .fis system (FLL keeps no Version), and its .fis text is the same."""
+    compat = "octave" if "octave" in path.stem else "matlab"
+    system = fis.load(path, compat=compat)
+    try:
+        text = fll.dumps(system)
+    except FisFormatError as exc:  # hedges: FLL has other ones
+        assert "hedge" in str(exc)
+        return
+    back = fll.loads(text)
+    # FLL has one name for each norm: Octave's aliases come back as MATLAB's names.
+    alias = {"algebraic_product": "prod", "algebraic_sum": "probor"}
+    methods = ("and_method", "or_method", "imp_method", "agg_method")
+    system = system.with_(**{m: alias.get(getattr(system, m), getattr(system, m)) for m in methods})
+    assert back == system.with_(version=None)
+    assert fis.dumps(back) == fis.dumps(system.with_(version=None))
+    assert fll.dumps(back) == text  # FLL -> system -> FLL
+
+
+def test_round_trip_fll_system_fll() -> None:
+    s = fll.loads(DIMMER)
+    assert fll.loads(fll.dumps(s)) == s
+    assert fll.loads(fll.dumps(s, resolution=200)) == s
+    assert fll.read(fll.dumps(s, resolution=200)).resolution == 200
+
+
+def _fuzzylite() -> str:
+    exe = shutil.which("fuzzylite")
+    if exe is None:
+        pytest.skip("the fuzzylite CLI is not on PATH (make test installs the Debian package fuzzylite)")
+    return exe
+
+
+@pytest.mark.parametrize("path", _fis_systems(), ids=lambda p: p.stem)
+def test_fuzzylites_own_export_reads_as_the_fis(path: Path) -> None:
+    """fuzzylite's .fis importer and FLL exporter agree with our reader on every term, norm and rule."""
+    exe = _fuzzylite()
+    r = subprocess.run(
+        [exe, "-i", str(path), "-if", "fis", "-of", "fll"], capture_output=True, text=True, timeout=60
+    )
+    system = fis.load(path, compat="fuzzylite")
+    if "factory error" in r.stdout + r.stderr:  # a norm name fuzzylite's importer lacks (algebraic_sum)
+        pytest.skip(f"fuzzylite cannot import {path.name}")
+    assert fll.loads(r.stdout, source=path.name) == system.with_(version=None)
+
+
+RULE = "rule: if ambient is DARK then power is HIGH"
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "line", "message"),
+    [
+        (
+            "Triangle 0.000 0.250 0.500",
+            "Triangle 0.000 0.250",
+            6,
+            "expected 3 parameters for Triangle, got 2",
+        ),
+        (
+            "Triangle 0.000 0.250 0.500",
+            "Triangle 0 0.25 0.5 0.5",
+            6,
+            "a height other than 1 is not supported",
+        ),
+        (
+            "Triangle 0.000 0.250 0.500",
+            "Triangle 0 0.25 0.5 1 1",
+            6,
+            "expected 3 parameters for Triangle, got 5",
+        ),
+        ("Triangle 0.000 0.250 0.500", "Triangle 0 0.25 x", 6, "Triangle parameter: 'x' is not a number"),
+        ("Triangle 0.000 0.250 0.500", "Ramp 0.000 0.250", 6, "Ramp terms are not supported"),
+        ("Triangle 0.000 0.250 0.500", "Function 0.25*x", 6, "Function terms are not supported (they need a"),
+        ("Triangle 0.000 0.250 0.500", "Wobble 1", 6, "unknown term kind 'Wobble'"),
+        ("aggregation: Maximum", "aggregation: Minimum", 12, "unknown aggregation 'Minimum'"),
+        ("Centroid 200", "Centre 200", 13, "unknown defuzzifier 'Centre 200'"),
+        ("Centroid 200", "Centroid 1.5", 13, "resolution must be a whole number in 2..100000, got 1.5"),
+        ("default: nan", "default: 0", 14, "default: 0 is not supported"),
+        ("lock-range: false", "lock-range: true", 5, "lock-range: true is not supported"),
+        ("lock-previous: false", "lock-previous: true", 15, "lock-previous: true is not supported"),
+        ("enabled: true", "enabled: false", 3, "enabled: false"),
+        ("is DARK then", "is very DARK then", 24, "hedge 'very' is not supported (only 'not')"),
+        ("is DARK then", "is DIM then", 24, "input 'ambient' has no term 'DIM'"),
+        ("if ambient is DARK", "if light is DARK", 24, "unknown input variable 'light'"),
+        ("if ambient is DARK", "if (ambient is DARK)", 24, "rules with parentheses are not supported"),
+        ("power is HIGH\n", "power is HIGH with 2\n", 24, "rule weight must be in [0, 1], got 2"),
+        (
+            "if ambient is DARK",
+            "if ambient are DARK",
+            24,
+            "expected 'is' after 'ambient' in the antecedent, got 'are'",
+        ),
+        ("power is HIGH\n", "power\n", 24, "incomplete consequent"),
+        ("if ambient is DARK", "when ambient is DARK", 24, "expected 'if ... then ...'"),
+        ("conjunction: none", "conjunction: Maximum", 20, "unknown conjunction 'Maximum'"),
+        ("conjunction: none", "weird: 1", 20, "unknown key 'weird' in RuleBlock"),
+        (
+            "  enabled: true\n  range: 0.000 1.000",
+            "  enabled: true\n  range: 0 1 2",
+            4,
+            "range needs 2 numbers",
+        ),
+        ("Engine: dimmer", "Engine: dimmer\nnonsense", 2, "expected 'key: value'"),
+    ],
+)
+def test_errors_name_the_line(old: str, new: str, line: int, message: str) -> None:
+    text = DIMMER.replace(old, new, 1)
+    assert text != DIMMER
+    with pytest.raises(FisFormatError) as err:
+        fll.loads(text, source="d.fll")
+    assert message in str(err.value)
+    assert err.value.line == line
+    assert str(err.value).startswith(f"d.fll, line {line}: ")
+
+
+def test_refuses_what_fuzzypass_cannot_evaluate() -> None:
+    hybrid = DIMMER + "RuleBlock: second\n  rule: if ambient is DARK then power is LOW\n"
+    with pytest.raises(FisFormatError, match=r"line 26: a second RuleBlock.*hybrid.*not supported"):
+        fll.loads(hybrid)
+    tsukamoto = DIMMER.replace("Centroid 200", "WeightedAverage Tsukamoto")
+    with pytest.raises(FisFormatError, match="line 13: Tsukamoto inference is not supported"):
+        fll.loads(tsukamoto)
+    monotonic = DIMMER.replace("Centroid 200", "WeightedAverage Automatic")
+    with pytest.raises(FisFormatError, match=r"line 13: .*Tsukamoto inference, which is not supported"):
+        fll.loads(monotonic)
+    mixed = DIMMER.replace(
+        "then power is HIGH\n", "or ambient is BRIGHT and ambient is DARK then power is HIGH\n"
+    )
+    with pytest.raises(FisFormatError, match="line 24: rules mixing 'and' and 'or' are not supported"):
+        fll.loads(mixed)
+
+
+def test_writer_refuses_what_fll_cannot_say() -> None:
+    x = Variable("pass grade", (0.0, 1.0), (Term("a", "trimf", (0.0, 0.5, 1.0)),))
+    y = Variable("y", (0.0, 1.0), (Term("a", "trimf", (0.0, 0.5, 1.0)),))
+    s = FuzzySystem("s", "mamdani", (x,), (y,), (Rule((1,), (1,)),))
+    with pytest.raises(FisFormatError, match="input name 'pass grade' cannot be written to an FLL file"):
+        fll.dumps(s)
+    s = s.with_(inputs=(x.__class__("x", x.range, x.terms),), rules=(Rule((0,), (1,)),))
+    with pytest.raises(FisFormatError, match="rule 1: a rule without antecedent"):
+        fll.dumps(s)
+
+
+def test_format_by_extension(tmp_path: Path) -> None:
+    s = fll.loads(DIMMER)
+    fuzzy.dump(s, tmp_path / "d.fll")
+    fuzzy.dump(s, tmp_path / "d.fis")
+    assert (tmp_path / "d.fll").read_text().startswith("Engine: dimmer\n")
+    assert (tmp_path / "d.fis").read_text().startswith("[System]\n")
+    assert fuzzy.load(tmp_path / "d.fll") == s
+    assert fuzzy.load_system(tmp_path / "d.fll") == s
+    assert fuzzy.load(tmp_path / "d.fis") == s.with_(version="2.0")
+    assert fuzzy.loads(DIMMER, source="up.fll") == s
+    assert fuzzy.loads(fuzzy.dumps(s, format="fll"), format="fll") == s
+    with pytest.raises(FisFormatError, match=r"up\.fis, line 1"):
+        fuzzy.loads(DIMMER, source="up.fis")
+    with pytest.raises(ValueError, match="format must be one of"):
+        fuzzy.dumps(s, format="json")
+
+
+# ---------------------------------------------------------------------------
+# The Debian package's examples, live.
+
+
+def _example_id(p: Path) -> str:
+    return str(p.relative_to(EXAMPLES))
+
+
+def _rows(system: FuzzySystem, seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    lo = np.array([v.range[0] for v in system.inputs])
+    hi = np.array([v.range[1] for v in system.inputs])
+    return lo + rng.random((ROWS, system.n_inputs)) * (hi - lo)
+
+
+def _run_fll(exe: str, path: Path, system: FuzzySystem, x: np.ndarray, tmp_path: Path) -> np.ndarray:
+    rows, out = tmp_path / "rows.fld", tmp_path / "out.fld"
+    header = " ".join(v.name for v in system.inputs)
+    rows.write_text(header + "\n" + "\n".join(" ".join(repr(float(v)) for v in row) for row in x) + "\n")
+    cmd = [exe, "-i", str(path), "-if", "fll", "-of", "fld", "-d", str(rows), "-dheader", "true",
+           "-dinputs", "true", "-decimals", "15", "-o", str(out)]  # fmt: skip
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=120, check=False)
+    assert r.returncode == 0 and out.exists(), f"fuzzylite failed on {path}: {r.stderr}"
+    table = np.array(
+        [[float(v) for v in ln.split()] for ln in out.read_text().splitlines()[1:] if ln.strip()]
+    )
+    assert table.shape == (len(x), system.n_inputs + system.n_outputs)
+    np.testing.assert_allclose(table[:, : system.n_inputs], x, rtol=0, atol=1e-12 * (1 + np.abs(x).max()))
+    return table[:, system.n_inputs :]
+
+
+def test_examples_are_there() -> None:
+    if not EXAMPLES.is_dir():
+        pytest.skip("the Debian package fuzzylite is not installed")
+    assert len(EXAMPLE_FILES) >= 31
+
+
+@pytest.mark.parametrize("path", EXAMPLE_FILES, ids=_example_id)
+def test_debian_example_against_the_cli(path: Path, tmp_path: Path) -> None:
+    exe = _fuzzylite()
+    try:
+        engine = fll.read(path.read_text(), source=_example_id(path))
+    except FisFormatError as exc:
+        print(f"refused: {exc}")
+        # The reason is one fuzzypass states (never a parse slip on a valid file).
+        assert "not supported" in str(exc)
+        return
+    system = engine.system
+    x = _rows(system, seed=sum(path.name.encode()))
+    ref = _run_fll(exe, path, system, x, tmp_path)
+    ours = infer(system, x, compat="fuzzylite", points=engine.resolution).outputs
+    span = np.array([hi - lo for lo, hi in (v.range for v in system.outputs)])
+    assert np.array_equal(np.isnan(ours), np.isnan(ref)), f"{path}: NaN differs"
+    err = np.where(np.isnan(ref), 0.0, np.abs(np.nan_to_num(ours - ref))) / span
+    worst = np.unravel_index(int(np.argmax(err)), err.shape)
+    assert err.max() <= TOLERANCE, (
+        f"{path}: error {err.max():.3g} of the range at x={x[worst[0]].tolist()}: "
+        f"ours={ours[worst[0]].tolist()} fuzzylite={ref[worst[0]].tolist()}"
+    )
