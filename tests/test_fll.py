@@ -294,3 +294,47 @@ def test_debian_example_against_the_cli(path: Path, tmp_path: Path) -> None:
         f"{path}: error {err.max():.3g} of the range at x={x[worst[0]].tolist()}: "
         f"ours={ours[worst[0]].tolist()} fuzzylite={ref[worst[0]].tolist()}"
     )
+
+
+# ---------------------------------------------------------------------------
+# The CLI and the page pick the format by the file's name.
+
+
+def test_cli_reads_fll_by_extension(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from fuzzypass.cli import main
+
+    path = tmp_path / "dimmer.fll"
+    path.write_text(DIMMER)
+    rows = tmp_path / "rows.txt"
+    rows.write_text("0.3\n0.8\n")
+    assert main(["fis", "eval", str(path), str(rows), "--compat", "fuzzylite"]) == 0
+    out = np.array([float(v) for v in capsys.readouterr().out.split()])
+    engine = fll.read(DIMMER)
+    want = infer(engine.system, [[0.3], [0.8]], compat="fuzzylite", points=200).outputs[:, 0]
+    np.testing.assert_array_equal(out, want)  # the file's resolution, 200, not the mode's 100
+    assert not np.array_equal(want, infer(engine.system, [[0.3], [0.8]], compat="fuzzylite").outputs[:, 0])
+    assert main(["fis", "show", str(path)]) == 0
+    assert "System 'dimmer': mamdani, 2 rules" in capsys.readouterr().out
+    assert main(["fis", "explain", str(path), "0.3"]) == 0
+    path.write_text(DIMMER.replace("Bell", "Cosine"))
+    assert main(["fis", "show", str(path)]) == 2
+    assert "dimmer.fll, line 17: term 'HIGH': Cosine terms are not supported" in capsys.readouterr().err
+
+
+def test_page_uploads_and_downloads_fll() -> None:
+    from fastapi.testclient import TestClient
+
+    from fuzzypass.web.app import create_app
+
+    client = TestClient(create_app())
+    text = fll.dumps(fuzzy.load_system("paper")).replace("Engine: pass", "Engine: mine")
+    r = client.post("/api/system/upload?name=mine.fll", content=text.encode())
+    assert r.status_code == 200 and r.json()["name"] == "mine" and r.json()["rules"] == 42
+    down = client.get("/api/system/download?format=fll")
+    assert down.status_code == 200 and down.text == text
+    assert 'filename="mine.fll"' in down.headers["content-disposition"]
+    assert client.get("/api/system/download").text.startswith("[System]\nName='mine'")
+    assert client.get("/api/system/download?format=json").status_code == 400
+    r = client.post("/api/system/upload?name=bad.fll", content=text.replace("Trapezoid", "Ramp", 1).encode())
+    assert r.status_code == 400 and r.json()["line"] == 6
+    assert r.json()["detail"].startswith("bad.fll, line 6: term 'near': Ramp terms are not supported")

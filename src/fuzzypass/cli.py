@@ -179,6 +179,18 @@ def _fmt(v: float) -> str:
     return repr(float(v))
 
 
+def _points(arg: str, points: int | None) -> int | None:
+    """``--points``, or else a ``.fll`` file's defuzzifier resolution (``None``: the mode's default)."""
+    if points is not None or not arg.lower().endswith(".fll"):
+        return points
+    from fuzzypass.fuzzy import fll
+
+    try:
+        return fll.read(fll.load_text(arg), source=arg).resolution
+    except (FisFormatError, OSError) as exc:  # read once already: only a file changed since
+        raise UsageError(f"{arg}: {exc}") from None
+
+
 def _check_samples(name: str, system: FuzzySystem, points: int | None) -> None:
     samples = points if points is not None else 101
     if system.type == "mamdani" and len(system.rules) * samples > MAX_RULE_SAMPLES:
@@ -207,9 +219,10 @@ def _eval_piece(piece: tuple[str, int]) -> str:
 
 def _cmd_fis_eval(args: argparse.Namespace, io: Streams) -> int:
     system = _system(args.system, args.compat)
-    _check_samples(args.system, system, args.points)
+    points = _points(args.system, args.points)
+    _check_samples(args.system, system, points)
     name = "<stdin>" if args.inputs == "-" else args.inputs
-    settings = {"system": system, "compat": args.compat, "points": args.points, "source": name}
+    settings = {"system": system, "compat": args.compat, "points": points, "source": name}
     with contextlib.ExitStack() as stack:
         try:
             stream = (
@@ -263,8 +276,9 @@ def _cmd_fis_explain(args: argparse.Namespace, io: Streams) -> int:
         row = np.array([float(v) for v in args.values])
     except ValueError:
         raise UsageError(f"input values must be numbers, got {' '.join(args.values)}") from None
-    _check_samples(args.system, system, args.points)
-    e = explain(system, row, compat=args.compat, points=args.points)
+    points = _points(args.system, args.points)
+    _check_samples(args.system, system, points)
+    e = explain(system, row, compat=args.compat, points=points)
     lines: list[str] = []
     w = lines.append
     w(f"System {system.name!r} ({system.type}, {len(system.rules)} rules, compat={args.compat})\n\n")
@@ -1038,7 +1052,7 @@ def _add_compat(p: argparse.ArgumentParser) -> None:
         "--points",
         type=_int_in(2, MAX_POINTS),
         default=None,
-        help=f"output samples, 2..{MAX_POINTS} (default: the mode's)",
+        help=f"output samples, 2..{MAX_POINTS} (default: a .fll file's resolution, else the mode's)",
     )
 
 
@@ -1068,9 +1082,9 @@ def _presets() -> str:
 
 
 def _add_fis_parser(sub: Any) -> None:
-    fis = sub.add_parser("fis", help="evaluate, show and explain MATLAB .fis systems")
+    fis = sub.add_parser("fis", help="evaluate, show and explain MATLAB .fis and fuzzylite .fll systems")
     fis_sub = fis.add_subparsers(dest="fis_command", required=True, parser_class=_Parser)
-    system_help = f"a .fis file, or a shipped system: {', '.join(BUILTIN_SYSTEMS)}"
+    system_help = f"a .fis or .fll file (by its extension), or a shipped system: {', '.join(BUILTIN_SYSTEMS)}"
 
     p = fis_sub.add_parser("eval", help="evaluate a matrix of inputs, one row per line")
     p.add_argument("system", help=system_help)
@@ -1102,7 +1116,7 @@ def _add_plan_parser(sub: Any) -> None:
     p.add_argument(
         "--fis",
         default=None,
-        help=f"the fuzzy system: {', '.join(BUILTIN_SYSTEMS)} or a .fis path (default: the model's)",
+        help=f"the fuzzy system: {', '.join(BUILTIN_SYSTEMS)} or a .fis / .fll path (default: the model's)",
     )
     p.add_argument(
         "--radii",

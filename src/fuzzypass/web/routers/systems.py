@@ -1,4 +1,4 @@
-"""The fuzzy system of a session: see it, choose a shipped one, upload or download a ``.fis``.
+"""The fuzzy system of a session: see it, choose a shipped one, upload or download a ``.fis`` or ``.fll``.
 
 Example:
     >>> sorted(r.path for r in router.routes)
@@ -19,6 +19,7 @@ from starlette.concurrency import run_in_threadpool
 from fuzzypass.budget import parse_cost, system_bytes
 from fuzzypass.fuzzy import (
     BUILTIN_SYSTEMS,
+    FORMATS,
     FisFormatError,
     FuzzySystem,
     SystemError_,
@@ -75,7 +76,7 @@ def choose(body: ChooseRequest, request: Request) -> Any:
 
 @router.post("/upload")
 async def upload(request: Request) -> Any:
-    """Plan with an uploaded ``.fis`` in this session (400 with the parser's line when it is broken).
+    """Plan with an uploaded ``.fis`` or ``.fll`` (by ``name``) in this session (400 naming the broken line).
 
     The text is parsed off the event loop (in a thread, or in a worker process with the time
     limit when it is large). The answer is a summary (name, variables, rule count,
@@ -116,11 +117,20 @@ async def upload(request: Request) -> Any:
     }
 
 
-@router.get("/download")
-def download(request: Request) -> PlainTextResponse:
-    """This session's system as a ``.fis`` file, named after the system (any name, Unicode too)."""
+@router.get("/download", response_model=None)
+def download(request: Request, format: str = "fis") -> PlainTextResponse | JSONResponse:
+    """This session's system as a ``.fis`` file (``?format=fll``: fuzzylite's ``.fll``), named after it.
+
+    A system FLL cannot express (a name with a space, an Octave hedge, ...) gets a 400 that says why.
+    """
+    if format not in FORMATS:
+        return JSONResponse({"detail": f"format must be one of {', '.join(FORMATS)}"}, status_code=400)
     _, system = request.app.state.sessions.get(request.state.sid)
-    return PlainTextResponse(dumps(system), headers={"Content-Disposition": attachment(system.name, ".fis")})
+    try:
+        text = dumps(system, format=format)
+    except FisFormatError as exc:
+        return JSONResponse({"detail": f"cannot write a .{format} file: {exc}"}, status_code=400)
+    return PlainTextResponse(text, headers={"Content-Disposition": attachment(system.name, f".{format}")})
 
 
 def attachment(name: str, suffix: str) -> str:
