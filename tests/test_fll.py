@@ -146,7 +146,7 @@ RULE = "rule: if ambient is DARK then power is HIGH"
             "expected 3 parameters for Triangle, got 5",
         ),
         ("Triangle 0.000 0.250 0.500", "Triangle 0 0.25 x", 6, "Triangle parameter: 'x' is not a number"),
-        ("Triangle 0.000 0.250 0.500", "Ramp 0.000 0.250", 6, "Ramp terms are not supported"),
+        ("Triangle 0.000 0.250 0.500", "Cosine 0.000 0.250", 6, "Cosine terms are not supported"),
         ("Triangle 0.000 0.250 0.500", "Function 0.25*x", 6, "Function terms are not supported (they need a"),
         ("Triangle 0.000 0.250 0.500", "Wobble 1", 6, "unknown term kind 'Wobble'"),
         ("aggregation: Maximum", "aggregation: Minimum", 12, "unknown aggregation 'Minimum'"),
@@ -335,6 +335,83 @@ def test_page_uploads_and_downloads_fll() -> None:
     assert 'filename="mine.fll"' in down.headers["content-disposition"]
     assert client.get("/api/system/download").text.startswith("[System]\nName='mine'")
     assert client.get("/api/system/download?format=json").status_code == 400
-    r = client.post("/api/system/upload?name=bad.fll", content=text.replace("Trapezoid", "Ramp", 1).encode())
+    r = client.post("/api/system/upload?name=bad.fll", content=text.replace("Trapezoid", "Spike", 1).encode())
     assert r.status_code == 400 and r.json()["line"] == 6
-    assert r.json()["detail"].startswith("bad.fll, line 6: term 'near': Ramp terms are not supported")
+    assert r.json()["detail"].startswith("bad.fll, line 6: term 'near': Spike terms are not supported")
+
+
+# ---------------------------------------------------------------------------
+# Each term kind against the CLI: a Takagi-Sugeno engine whose output is the degree of one term.
+
+TERMS = [
+    "Triangle -0.2 0.3 0.9",
+    "Triangle 0.2 0.2 0.9",
+    "Trapezoid -0.2 0.3 0.5 0.9",
+    "Gaussian 0.4 0.15",
+    "GaussianProduct 0.3 0.1 0.6 0.2",
+    "Bell 0.5 0.2 3.0",
+    "Sigmoid 0.4 12.0",
+    "SigmoidDifference 0.25 20.0 15.0 0.7",
+    "SigmoidProduct 0.25 20.0 -15.0 0.7",
+    "SShape 0.2 0.8",
+    "ZShape 0.2 0.8",
+    "PiShape 0.1 0.4 0.6 0.95",
+    "Ramp 0.2 0.7",
+    "Ramp 0.7 0.2",
+    "Rectangle 0.25 0.65",
+    "Binary 0.4 inf",
+    "Binary 0.4 -inf",
+]
+
+
+def _degree_engine(term: str) -> str:
+    return (
+        "Engine: degree\nInputVariable: x\n  range: 0.000 1.000\n"
+        f"  term: t {term}\n"
+        "OutputVariable: y\n  range: 0.000 1.000\n  aggregation: none\n"
+        "  defuzzifier: WeightedSum TakagiSugeno\n  default: nan\n  term: one Constant 1.000\n"
+        "RuleBlock: \n  conjunction: none\n  disjunction: none\n  implication: none\n"
+        "  activation: General\n  rule: if x is t then y is one\n"
+    )
+
+
+@pytest.mark.parametrize("term", TERMS)
+def test_term_kind_against_the_cli(term: str, tmp_path: Path) -> None:
+    exe = _fuzzylite()
+    text = _degree_engine(term)
+    path = tmp_path / "degree.fll"
+    path.write_text(text)
+    system = fll.loads(text)
+    assert fll.loads(fll.dumps(system)) == system
+    rng = np.random.default_rng(15)
+    breakpoints = [float(v) for v in term.split()[1:] if np.isfinite(float(v))]
+    x = np.concatenate([rng.uniform(-0.5, 1.5, 1000), breakpoints, [-1e300, 1e300]])[:, None]
+    ref = _run_fll(exe, path, system, x, tmp_path)
+    ours = infer(system, x, compat="fuzzylite").outputs
+    # fuzzylite's NaN: the rule did not trigger (a degree of 0, or within its 1e-6 of 0).
+    assert np.array_equal(np.isnan(ours), np.isnan(ref)), (
+        f"{term}: NaN at {x[np.isnan(ours) != np.isnan(ref)]}"
+    )
+    np.testing.assert_allclose(ours, ref, rtol=0, atol=1e-12, equal_nan=True, err_msg=term)
+    assert np.nanmax(ref) > 0.9  # the rows reach the set
+
+
+def test_ramps_steps_and_rectangles_are_exact_trapezoids() -> None:
+    s = fll.loads(_degree_engine("Ramp 0.7 0.2"))
+    assert s.inputs[0].terms[0].kind == "trapmf"
+    assert "term: t Ramp 0.7 0.2\n" in fll.dumps(s)
+    assert "term: t Binary 0.4 -inf\n" in fll.dumps(fll.loads(_degree_engine("Binary 0.4 -inf")))
+    with pytest.raises(
+        FisFormatError, match="line 4: term 't': a Ramp whose start is its end is 0 everywhere"
+    ):
+        fll.loads(_degree_engine("Ramp 0.5 0.5"))
+    with pytest.raises(FisFormatError, match="line 4: term 't': Binary needs a direction"):
+        fll.loads(_degree_engine("Binary 0.5 0.5"))
+
+
+def test_tsukamoto_is_named_before_a_missing_term_kind() -> None:
+    text = DIMMER.replace("Centroid 200", "WeightedAverage Automatic").replace("Bell", "Concave")
+    with pytest.raises(FisFormatError, match=r"line 13: .*Tsukamoto inference, which is not supported"):
+        fll.loads(text)
+    with pytest.raises(FisFormatError, match="line 17: term 'HIGH': Concave terms are not supported"):
+        fll.loads(DIMMER.replace("Bell", "Concave"))

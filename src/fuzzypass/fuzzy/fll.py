@@ -51,6 +51,7 @@ from __future__ import annotations
 import math
 import os
 import re
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -59,7 +60,17 @@ from fuzzypass.fuzzy.norms import NORMS
 from fuzzypass.fuzzy.system import FuzzySystem, Rule, SystemError_, Term, Variable
 from fuzzypass.util import atomic_write
 
-__all__ = ["FLL_DEFUZZIFIERS", "FLL_TERMS", "FllEngine", "dump", "dumps", "load", "loads", "read"]
+__all__ = [
+    "FLL_AS_TRAPEZOID",
+    "FLL_DEFUZZIFIERS",
+    "FLL_TERMS",
+    "FllEngine",
+    "dump",
+    "dumps",
+    "load",
+    "loads",
+    "read",
+]
 
 #: fuzzylite term name -> (``.fis`` kind, order: for each ``.fis`` parameter, the
 #: index of the FLL parameter it is; ``None``: as many as the system needs, same order).
@@ -80,6 +91,13 @@ FLL_TERMS: dict[str, tuple[str, tuple[int, ...] | None]] = {
 }
 _FIS_TERMS = {kind: (name, order) for name, (kind, order) in FLL_TERMS.items()}
 
+#: The far end of the flat side of a ramp or a step written as a ``trapmf``: with ``c == d``
+#: a trapezoid is 1 up to ``d`` and the largest float is beyond every finite input.
+_FAR = sys.float_info.max
+
+#: fuzzylite terms read as an exact ``trapmf`` (for every finite input): Ramp, Rectangle, Binary.
+FLL_AS_TRAPEZOID: tuple[str, ...] = ("Ramp", "Rectangle", "Binary")
+
 #: fuzzylite defuzzifier name -> ``.fis`` ``DefuzzMethod``.
 FLL_DEFUZZIFIERS: dict[str, str] = {
     "Centroid": "centroid",
@@ -99,7 +117,7 @@ _FLL_NORM["algebraic_product"] = "AlgebraicProduct"
 _FLL_NORM["algebraic_sum"] = "AlgebraicSum"
 
 _OTHER_TERMS = (
-    "Binary", "Concave", "Cosine", "Discrete", "Ramp", "Rectangle", "SemiEllipse", "Spike",
+    "Concave", "Cosine", "Discrete", "SemiEllipse", "Spike",
 )  # fmt: skip
 _HEDGES = ("any", "very", "somewhat", "extremely", "seldom")
 _KEYWORDS = {"if", "is", "and", "or", "then", "with", "not", *_HEDGES}
@@ -148,6 +166,7 @@ class _Reader:
         self.blocks = 0
         self.norms: dict[str, tuple[str | None, int]] = {}
         self.rules: list[tuple[int, str]] = []
+        self.deferred: FisFormatError | None = None
 
     def fail(self, message: str, line: int | None) -> FisFormatError:
         return FisFormatError(message, line, self.source)
@@ -198,7 +217,13 @@ class _Reader:
                     _number(parts[1], n, self.source, "range"),
                 )
             elif key == "term":
-                var.terms.append(self.term(value, n))
+                try:
+                    var.terms.append(self.term(value, n))
+                except FisFormatError as exc:
+                    # A kind fuzzypass lacks: reported after the engine-level refusals (Tsukamoto).
+                    if "terms are not supported" not in exc.message:
+                        raise
+                    self.deferred = self.deferred or exc
             elif key == "aggregation" and var.output:
                 var.aggregation = (self.norm(value, n, "aggregation", ("s", "sum")), n)
             elif key == "defuzzifier" and var.output:
@@ -279,8 +304,10 @@ class _Reader:
             raise self.fail(
                 f"term {name!r}: Function terms are not supported (they need a formula parser)", n
             )
+        if kind in FLL_AS_TRAPEZOID:
+            return Term(name, "trapmf", self.trapezoid(name, kind, args, n))
         if kind not in FLL_TERMS:
-            known = ", ".join(FLL_TERMS)
+            known = ", ".join([*FLL_TERMS, *FLL_AS_TRAPEZOID])
             if kind in _OTHER_TERMS:
                 raise self.fail(f"term {name!r}: {kind} terms are not supported yet (supported: {known})", n)
             raise self.fail(f"term {name!r}: unknown term kind {kind!r} (supported: {known})", n)
@@ -295,6 +322,27 @@ class _Reader:
         if len(values) != len(order):
             raise self.fail(f"expected {len(order)} parameters for {kind}, got {len(values)}", n)
         return Term(name, fis_kind, tuple(values[i] for i in order))
+
+    def trapezoid(self, name: str, kind: str, args: list[str], n: int) -> tuple[float, float, float, float]:
+        values = [_number(a, n, self.source, f"{kind} parameter") for a in args]
+        if len(values) == 3:
+            if values[-1] != 1.0:
+                raise self.fail(f"term {name!r}: a height other than 1 is not supported", n)
+            values.pop()
+        if len(values) != 2:
+            raise self.fail(f"expected 2 parameters for {kind}, got {len(values)}", n)
+        a, b = values
+        if not all(math.isfinite(v) for v in (a, b) if not (kind == "Binary" and v is b)):
+            raise self.fail(f"term {name!r}: {kind} parameters must be finite", n)
+        if kind == "Rectangle":
+            return (a, a, b, b) if a <= b else (b, b, a, a)
+        if kind == "Binary":  # start, direction: 1 from start on towards the direction
+            if b == a or math.isnan(b):
+                raise self.fail(f"term {name!r}: Binary needs a direction other than its start", n)
+            return (a, a, _FAR, _FAR) if b > a else (-_FAR, -_FAR, a, a)
+        if a == b:  # Ramp
+            raise self.fail(f"term {name!r}: a Ramp whose start is its end is 0 everywhere", n)
+        return (a, b, _FAR, _FAR) if a < b else (-_FAR, -_FAR, b, a)
 
     def build(self) -> FllEngine:
         inputs = [v for v in self.vars if not v.output]
@@ -326,6 +374,8 @@ class _Reader:
                 "hybrid engines (Mamdani and Takagi-Sugeno outputs in one engine) are not supported",
                 defuzz[0][2],
             )
+        if self.deferred is not None:
+            raise self.deferred
         for d in defuzz[1:]:
             if d[:2] != defuzz[0][:2]:
                 raise self.fail(
@@ -563,6 +613,10 @@ def dumps(system: FuzzySystem, *, resolution: int = 100) -> str:
                     "  lock-previous: false",
                 ]
             for t in v.terms:
+                special = _as_ramp(t)
+                if special is not None:
+                    out.append(f"  term: {_name(t.name, f'set name of {v.name!r}')} {special}")
+                    continue
                 kind, order = _FIS_TERMS[t.kind]
                 params = list(t.params)
                 if order is not None:
@@ -586,6 +640,18 @@ def dumps(system: FuzzySystem, *, resolution: int = 100) -> str:
     for k, r in enumerate(system.rules, start=1):
         out.append(f"  rule: {_rule_text(system, r, k)}")
     return "\n".join(out) + "\n"
+
+
+def _as_ramp(t: Term) -> str | None:
+    """The FLL text of a ``trapmf`` that is a Ramp or a Binary (:data:`FLL_AS_TRAPEZOID`), else ``None``."""
+    if t.kind != "trapmf":
+        return None
+    a, b, c, d = t.params
+    if c == d == _FAR:
+        return f"Binary {_num(a)} inf" if a == b else f"Ramp {_num(a)} {_num(b)}"
+    if a == b == -_FAR:
+        return f"Binary {_num(d)} -inf" if c == d else f"Ramp {_num(d)} {_num(c)}"
+    return None
 
 
 def _rule_text(system: FuzzySystem, r: Rule, k: int) -> str:
