@@ -348,7 +348,7 @@ class _Reader:
         inputs = [v for v in self.vars if not v.output]
         outputs = [v for v in self.vars if v.output]
         if not outputs:
-            raise self.fail("no OutputVariable", None)
+            raise self.deferred or self.fail("no OutputVariable", None)
         for v in self.vars:
             if v.range is None:
                 raise self.fail(f"variable {v.name!r} has no range", v.line)
