@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from fuzzypass import fuzzy
-from fuzzypass.fuzzy import fis, fll
+from fuzzypass.fuzzy import fis, fll, membership
 from fuzzypass.fuzzy.engine import infer
 from fuzzypass.fuzzy.fis import FisFormatError
 from fuzzypass.fuzzy.system import FuzzySystem, Rule, Term, Variable
@@ -415,3 +415,32 @@ def test_tsukamoto_is_named_before_a_missing_term_kind() -> None:
         fll.loads(text)
     with pytest.raises(FisFormatError, match="line 17: term 'HIGH': Concave terms are not supported"):
         fll.loads(DIMMER.replace("Bell", "Concave"))
+
+
+@pytest.mark.parametrize(
+    ("term", "function", "params"),
+    [
+        ("Concave 0.4 0.8", membership.concave, (0.4, 0.8)),
+        ("Concave 0.6 0.2", membership.concave, (0.6, 0.2)),
+        ("Cosine 0.5 0.6", membership.cosine, (0.5, 0.6)),
+        ("Spike 0.4 0.5", membership.spike, (0.4, 0.5)),
+        ("Discrete 0.0 0.0 0.3 1.0 0.5 0.4 0.9 0.0", membership.discrete, (0, 0, 0.3, 1, 0.5, 0.4, 0.9, 0)),
+    ],
+    ids=lambda v: v if isinstance(v, str) else "",
+)
+def test_fuzzylite_only_functions_against_the_cli(
+    term: str, function: membership.MembershipFunction, params: tuple[float, ...], tmp_path: Path
+) -> None:
+    """fuzzylite's other shapes as :mod:`fuzzypass.fuzzy.membership` computes them (not read from FLL yet)."""
+    exe = _fuzzylite()
+    path = tmp_path / "degree.fll"
+    path.write_text(_degree_engine(term))
+    x = np.concatenate([np.random.default_rng(15).uniform(-0.5, 1.5, 1000), params[0::2]])
+    one = Variable("x", (0.0, 1.0), (Term("t", "trimf", (0.0, 0.5, 1.0)),))
+    ref = _run_fll(exe, path, FuzzySystem("d", "sugeno", (one,), (one,), ()), x[:, None], tmp_path)[:, 0]
+    ours = function(x, params)
+    fired = ~np.isnan(ref)  # fuzzylite triggers the rule on a degree above its 1e-6
+    np.testing.assert_allclose(ours[fired], ref[fired], rtol=0, atol=1e-12, err_msg=term)
+    assert np.all(ours[~fired] <= 1e-6) and fired.sum() > 100
+    with pytest.raises(FisFormatError, match=f"{term.split()[0]} terms are not supported"):
+        fll.loads(_degree_engine(term))

@@ -31,11 +31,15 @@ import numpy as np
 from fuzzypass.util import FloatArray
 
 __all__ = [
+    "FUZZYLITE_KINDS",
     "MEMBERSHIP",
     "MEMBERSHIP_KINDS",
     "MembershipFunction",
     "MembershipKind",
+    "concave",
     "constant",
+    "cosine",
+    "discrete",
     "dsigmf",
     "dsigmf_clipped",
     "evaluate_term",
@@ -47,6 +51,7 @@ __all__ = [
     "psigmf",
     "sigmf",
     "smf",
+    "spike",
     "trapmf",
     "trimf",
     "zmf",
@@ -390,3 +395,81 @@ def evaluate_term(kind: str, params: Params, x: FloatArray) -> FloatArray:
     except KeyError:
         raise ValueError(f"unknown membership function {kind!r}") from None
     return spec.function(np.asarray(x, dtype=float), params)
+
+
+# ----------------------------------------------------------------------------- fuzzylite's other terms
+
+
+def concave(x: FloatArray, p: Params) -> FloatArray:
+    """Fuzzylite's Concave ``[inflection end]``: 0.5 at the inflection, 1 from ``end`` on (towards ``end``).
+
+    Rising when ``inflection <= end``: ``(end - i) / (2 end - i - x)`` below ``end``; falling otherwise.
+
+    Example:
+        >>> concave(np.array([0.0, 0.5, 1.0, 2.0]), (0.5, 1.0))
+        array([0.33333333, 0.5       , 1.        , 1.        ])
+    """
+    i, e = _f(p[0]), _f(p[1])
+    x = _f(x)
+    with np.errstate(all="ignore"):
+        rising = np.where(x < e, (e - i) / (2.0 * e - i - x), 1.0)
+        falling = np.where(x > e, (i - e) / (-2.0 * e + i + x), 1.0)
+    return _nan_through(x, np.where(i <= e, rising, falling))
+
+
+def cosine(x: FloatArray, p: Params) -> FloatArray:
+    """Fuzzylite's Cosine ``[center width]``: ``(1 + cos(2 pi (x - center) / width)) / 2`` within the width.
+
+    Example:
+        >>> cosine(np.array([0.0, 0.25, 0.5, 2.0]), (0.5, 1.0))
+        array([0. , 0.5, 1. , 0. ])
+    """
+    c, w = _f(p[0]), _f(p[1])
+    x = _f(x)
+    with np.errstate(all="ignore"):
+        y = 0.5 * (1.0 + np.cos(2.0 / w * np.pi * (x - c)))
+    return _nan_through(x, np.where((x < c - w / 2.0) | (x > c + w / 2.0), 0.0, y))
+
+
+def spike(x: FloatArray, p: Params) -> FloatArray:
+    """Fuzzylite's Spike ``[center width]``: ``exp(-|10 (x - center) / width|)``.
+
+    Example:
+        >>> spike(np.array([0.5, 0.6]), (0.5, 1.0)).round(6)
+        array([1.      , 0.367879])
+    """
+    c, w = _f(p[0]), _f(p[1])
+    x = _f(x)
+    with np.errstate(all="ignore"):
+        return np.asarray(np.exp(-np.abs(10.0 / w * (x - c))), dtype=float)
+
+
+def discrete(x: FloatArray, p: Params) -> FloatArray:
+    """Fuzzylite's Discrete ``[x1 y1 x2 y2 ...]``: linear between the points, the end values beyond them.
+
+    The ``x`` values must increase, as fuzzylite requires.
+
+    Example:
+        >>> discrete(np.array([-1.0, 0.25, 0.75, 2.0]), (0, 0, 0.5, 1, 1, 0))
+        array([0. , 0.5, 0.5, 0. ])
+    """
+    values = np.asarray(p, dtype=float)
+    x = _f(x)
+    return _nan_through(x, np.interp(x, values[0::2], values[1::2]))
+
+
+#: fuzzylite's term kinds that no ``.fis`` kind expresses, by fuzzylite name, checked against the
+#: fuzzylite 6.0 CLI (``tests/test_fll.py``). They are not in :data:`MEMBERSHIP_KINDS`: neither the
+#: ``.fis`` reader nor the engine takes them yet (``Discrete``, with any even number of parameters,
+#: is :func:`discrete`). fuzzylite's ``Ramp``, ``Rectangle`` and ``Binary`` are exact ``trapmf``
+#: sets (see :mod:`fuzzypass.fuzzy.fll`); ``SemiEllipse`` is not in fuzzylite 6.0.
+FUZZYLITE_KINDS: Mapping[str, MembershipKind] = MappingProxyType(
+    {
+        k.name: k
+        for k in (
+            MembershipKind("Concave", 2, concave, concave, "concave [inflection end]"),
+            MembershipKind("Cosine", 2, cosine, cosine, "cosine [center width]"),
+            MembershipKind("Spike", 2, spike, spike, "spike [center width]"),
+        )
+    }
+)
