@@ -194,6 +194,9 @@ def test_refuses_what_fuzzypass_cannot_evaluate() -> None:
     hybrid = DIMMER + "RuleBlock: second\n  rule: if ambient is DARK then power is LOW\n"
     with pytest.raises(FisFormatError, match=r"line 26: a second RuleBlock.*hybrid.*not supported"):
         fll.loads(hybrid)
+    locked = hybrid.replace("lock-range: false", "lock-range: true", 1)
+    with pytest.raises(FisFormatError, match="line 26: a second RuleBlock"):  # the engine first
+        fll.loads(locked)
     tsukamoto = DIMMER.replace("Centroid 200", "WeightedAverage Tsukamoto")
     with pytest.raises(FisFormatError, match="line 13: Tsukamoto inference is not supported"):
         fll.loads(tsukamoto)
@@ -270,6 +273,15 @@ def test_examples_are_there() -> None:
     if not EXAMPLES.is_dir():
         pytest.skip("the Debian package fuzzylite is not installed")
     assert len(EXAMPLE_FILES) >= 31
+    read, refused = [], []
+    for path in EXAMPLE_FILES:
+        try:
+            fll.read(path.read_text(), source=_example_id(path))
+            read.append(_example_id(path))
+        except FisFormatError as exc:
+            refused.append(str(exc))
+    print(f"{len(read)} of {len(EXAMPLE_FILES)} read; refused:", *refused, sep="\n  ")
+    assert len(read) >= 14  # both SimpleDimmer, ObstacleAvoidance, the octave tip and approximator examples
 
 
 @pytest.mark.parametrize("path", EXAMPLE_FILES, ids=_example_id)

@@ -206,7 +206,10 @@ class _Reader:
 
     def entry(self, section: str, var: _Var | None, key: str, value: str, n: int) -> None:
         if key in _TOLERATED:
-            self.tolerated(key, value, n, var if section == "var" else None)
+            try:
+                self.tolerated(key, value, n, var if section == "var" else None)
+            except FisFormatError as exc:  # reported after the engine-level refusals, as a term kind
+                self.deferred = self.deferred or exc
         elif section == "var" and var is not None:
             if key == "range":
                 parts = value.split()
@@ -220,7 +223,7 @@ class _Reader:
                 try:
                     var.terms.append(self.term(value, n))
                 except FisFormatError as exc:
-                    # A kind fuzzypass lacks: reported after the engine-level refusals (Tsukamoto).
+                    # A kind fuzzypass lacks: reported after the engine-level refusals (hybrid, Tsukamoto).
                     if "terms are not supported" not in exc.message:
                         raise
                     self.deferred = self.deferred or exc
@@ -362,9 +365,8 @@ class _Reader:
             kinds = {t.kind for t in o.terms}
             if s and not kinds <= {"constant", "linear"}:
                 raise self.fail(
-                    f"output {o.name!r}: a weighted defuzzifier over {', '.join(sorted(kinds))} sets is "
-                    "Tsukamoto inference, which is not supported "
-                    "(Takagi-Sugeno needs Constant or Linear terms)",
+                    f"output {o.name!r}: a weighted defuzzifier over terms other than Constant and Linear "
+                    "is Tsukamoto inference, which is not supported (only Takagi-Sugeno)",
                     d[2],
                 )
             if not s and kinds & {"constant", "linear"}:
