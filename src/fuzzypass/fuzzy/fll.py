@@ -68,6 +68,7 @@ __all__ = [
     "dump",
     "dumps",
     "load",
+    "load_text",
     "loads",
     "read",
 ]
