@@ -112,9 +112,12 @@ class Compat:
             (fuzzylite).
         abs_som_lom: ``som`` / ``lom`` pick by absolute value (MATLAB).
         octave_bisector: ``bisector`` returns Octave's sample index.
-        plateau_mom: ``mom`` / ``som`` / ``lom`` compare memberships with
-            fuzzylite's tolerance: ``som`` is the first sample of the maximum,
-            ``mom`` the middle of its first plateau, ``lom`` its last sample.
+        plateau_mom: ``mom`` / ``som`` / ``lom`` scan the samples in order
+            as fuzzylite does, with a running value and its tolerance: ``som``
+            moves on a sample greater by 1e-6 or more, ``lom`` on every sample
+            not smaller by 1e-6 or more, ``mom`` takes the middle of the last
+            plateau that started (see :func:`_fuzzylite_mom`). On sets that
+            peak below about 1e-5 the answer drifts along the slopes.
         symmetric_samples: Compute the ``linspace`` samples as Octave 7 does,
             ``lo + i * step`` for the first half and ``hi - (P - 1 - i) * step``
             for the second, so they are bit-identical to Octave's (``mom`` /
@@ -602,24 +605,13 @@ def _defuzz_unscaled(cp: _Compiled, y: FloatArray, agg: FloatArray) -> FloatArra
             return _rowsum(agg * y) / _rowsum(agg)
         if method == "bisector":
             return _bisector(c, y, agg)
-    peak = agg.max(axis=1, keepdims=True)
     if c.plateau_mom:
-        # fuzzylite scans the samples once, comparing with its tolerance (|a - b| < 1e-6 is
-        # equal); established with its CLI on sets with two equal plateaus: som is the first
-        # sample of the maximum, mom the middle of the first plateau of the maximum, lom the
-        # last sample of the maximum on any plateau. (Its running maximum can drift by less
-        # than 1e-6 per sample on nearly flat slopes; comparing with the true maximum ignores that.)
-        near = np.abs(agg - peak) < _FL_EPS
-        first = np.argmax(near, axis=1)
-        if method == "som":
-            return np.asarray(y[first], dtype=np.float64)
-        if method == "lom":
-            return np.asarray(y[agg.shape[1] - 1 - np.argmax(near[:, ::-1], axis=1)], dtype=np.float64)
-        after = np.arange(agg.shape[1]) >= first[:, None]
-        broken = np.cumsum(after & ~near, axis=1) > 0
-        plateau = near & after & ~broken
-        last = agg.shape[1] - 1 - np.argmax(plateau[:, ::-1], axis=1)
-        return np.asarray((y[first] + y[last]) / 2.0, dtype=np.float64)
+        # fuzzylite's sequential scans with its tolerance, step by step (established with its
+        # CLI, including sets that peak below 1e-5 where the running value drifts along a slope).
+        if method == "mom":
+            return _fuzzylite_mom(y, agg)
+        return np.asarray(y[_fuzzylite_scan(method, agg)], dtype=np.float64)
+    peak = agg.max(axis=1, keepdims=True)
     # Octave (established): exact equality with the maximum; som / lom are the true
     # smallest / largest such sample, mom their mean, so an all-zero set gives the first
     # sample, the last, and the middle of the range. MATLAB picks som / lom by |y|.
@@ -633,6 +625,83 @@ def _defuzz_unscaled(cp: _Compiled, y: FloatArray, agg: FloatArray) -> FloatArra
     if method == "som":
         return np.asarray(y[np.argmax(at_max, axis=1)], dtype=np.float64)
     return np.asarray(y[agg.shape[1] - 1 - np.argmax(at_max[:, ::-1], axis=1)], dtype=np.float64)
+
+
+def _fuzzylite_scan(method: str, agg: FloatArray) -> IndexArray:
+    """The sample fuzzylite's ``som`` / ``lom`` picks in each row of ``agg`` (n, P), as indices (n,).
+
+    fuzzylite 6.0 scans the samples in order with a running value ``ymax``
+    (starting at -1) and its tolerance (``a`` equals ``b`` if ``|a - b| < 1e-6``):
+    ``som`` moves to a sample that is greater and not equal, and so does
+    ``ymax``; ``lom`` moves to every sample that is greater or equal, and
+    ``ymax`` follows it, so it can creep down a slope of less than 1e-6 per
+    sample. On a set that peaks below about 1e-5 neither is the sample of the
+    true maximum. The loop is over the samples; each step works on all rows.
+
+    Example:
+        >>> agg = np.array([[0.0, 0.5, 0.5 - 1e-7, 0.2], [0.0, 4e-7, 8e-7, 1.2e-6]])
+        >>> _fuzzylite_scan("som", agg).tolist(), _fuzzylite_scan("lom", agg).tolist()
+        ([1, 3], [2, 3])
+    """
+    # Memberships are finite, so "v > ymax and not equal" is v - ymax >= 1e-6 and "v > ymax
+    # or equal" is v - ymax > -1e-6: one subtraction and one comparison a step.
+    cols = np.ascontiguousarray(agg.T)  # (P, n): each step reads one contiguous row
+    n = agg.shape[0]
+    ymax = np.full(n, -1.0)
+    pick = np.zeros(n, dtype=np.intp)
+    d = np.empty(n)
+    move = np.empty(n, dtype=bool)
+    som = method == "som"
+    for i in range(cols.shape[0]):
+        v = cols[i]
+        np.subtract(v, ymax, out=d)
+        if som:
+            np.greater_equal(d, _FL_EPS, out=move)
+        else:
+            np.greater(d, -_FL_EPS, out=move)
+        np.copyto(pick, i, where=move)
+        np.copyto(ymax, v, where=move)
+    return pick
+
+
+def _fuzzylite_mom(y: FloatArray, agg: FloatArray) -> FloatArray:
+    """The ``mom`` of fuzzylite for each row of ``agg`` (n, P) sampled at ``y`` (P,): values (n,).
+
+    fuzzylite 6.0 scans the samples in order: a sample greater than ``ymax``
+    and not equal to it (tolerance 1e-6) starts a new plateau there and becomes
+    ``ymax``; a sample equal to ``ymax`` extends the current plateau (``ymax``
+    stays); a smaller one ends it. The answer is the middle of the last plateau
+    started. On a set that peaks below about 1e-5, a slope of less than 1e-6
+    per sample counts as a plateau, so the answer can sit far from the peak;
+    comparing with the true maximum would miss that. The loop is over the
+    samples; each step works on all rows.
+
+    Example:
+        >>> y = np.array([0.0, 1.0, 2.0, 3.0])
+        >>> agg = np.array([[0.0, 0.5, 0.5, 0.2], [4e-7, 8e-7, 1.2e-6, 1.6e-6]])
+        >>> _fuzzylite_mom(y, agg).tolist()  # row 2: 0..2 is one "plateau", 3 starts another
+        [1.5, 3.0]
+    """
+    cols = np.ascontiguousarray(agg.T)  # (P, n)
+    n = agg.shape[0]
+    ymax = np.full(n, -1.0)
+    lo = np.zeros(n, dtype=np.intp)
+    hi = np.zeros(n, dtype=np.intp)
+    open_ = np.zeros(n, dtype=bool)  # the current plateau has not ended yet
+    d = np.empty(n)
+    up = np.empty(n, dtype=bool)
+    extend = np.empty(n, dtype=bool)
+    for i in range(cols.shape[0]):
+        v = cols[i]
+        np.subtract(v, ymax, out=d)  # memberships are finite: up, equal or down by d alone
+        np.greater_equal(d, _FL_EPS, out=up)
+        np.greater(d, -_FL_EPS, out=extend)  # up or equal: the plateau goes on (if open)
+        np.logical_and(extend, open_, out=open_)
+        np.logical_or(open_, up, out=open_)
+        np.copyto(lo, i, where=up)
+        np.copyto(hi, i, where=open_)
+        np.copyto(ymax, v, where=up)
+    return np.asarray((y[lo] + y[hi]) / 2.0, dtype=np.float64)
 
 
 def _rowsum(f: FloatArray) -> FloatArray:
