@@ -11,6 +11,7 @@
 
 from __future__ import annotations
 
+import itertools
 import shutil
 import subprocess
 from pathlib import Path
@@ -18,7 +19,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fuzzypass.fuzzy import explain, infer, load
+from fuzzypass.budget import Limits, evaluation_cost
+from fuzzypass.fuzzy import dumps, explain, fis, infer, load, loads
+from fuzzypass.fuzzy.fis import MAX_RULES, FisFormatError
 
 SYSTEMS = Path(__file__).parent / "systems"
 LOW = SYSTEMS / "mom_low_plateau.fis"
@@ -113,3 +116,151 @@ def test_low_plateau_live_against_the_cli(method: str, tmp_path: Path) -> None:
         naive = {"som": y[near[0]], "lom": y[near[-1]], "mom": (y[near[0]] + y[near[-1]]) / 2}[method]
         off += abs(naive - ref[i, 0]) > 0.1
     assert off >= 50, off
+
+
+# ---------------------------------------------------------------------------------------- 2. big grid Sugeno
+
+
+def _grid_sugeno(n_in: int = 4, n_sets: int = 7, seed: int = 15) -> str:
+    """A MATLAB-style grid-partition Sugeno system: n_sets ** n_in rules, one constant output each."""
+    rng = np.random.default_rng(seed)
+    n = n_sets**n_in
+    lines = ["[System]", "Name='grid'", "Type='sugeno'", "Version=2.0", f"NumInputs={n_in}", "NumOutputs=1",
+             f"NumRules={n}", "AndMethod='prod'", "OrMethod='probor'", "ImpMethod='prod'", "AggMethod='sum'",
+             "DefuzzMethod='wtaver'", ""]  # fmt: skip
+    for i in range(n_in):
+        lines += [f"[Input{i + 1}]", f"Name='x{i + 1}'", "Range=[0 1]", f"NumMFs={n_sets}"]
+        lines += [
+            f"MF{k + 1}='s{k + 1}':'gaussmf',[0.08 {c:.6g}]" for k, c in enumerate(np.linspace(0, 1, n_sets))
+        ]
+        lines.append("")
+    lines += ["[Output1]", "Name='y'", "Range=[0 1]", f"NumMFs={n}"]
+    lines += [f"MF{k + 1}='out{k + 1}':'constant',[{v:.6f}]" for k, v in enumerate(rng.uniform(0, 1, n))]
+    lines += ["", "[Rules]"]
+    for k, combo in enumerate(itertools.product(range(1, n_sets + 1), repeat=n_in)):
+        lines.append(" ".join(map(str, combo)) + f", {k + 1} (1) : 1")
+    return "\n".join(lines) + "\n"
+
+
+def test_grid_sugeno_with_2401_outputs_is_read_and_evaluated(tmp_path: Path) -> None:
+    text = _grid_sugeno()
+    system = loads(text)
+    assert len(system.rules) == 2401 and len(system.outputs[0].terms) == 2401
+    assert system.outputs[0].terms[2400].name == "out2401"
+    x = np.random.default_rng(16).uniform(0.0, 1.0, size=(300, 4))
+    ours = infer(system, x).outputs
+    # Each rule is one cell of the grid (itertools.product order: the last input varies fastest), its
+    # output a constant: the weighted average of the constants by the product of the memberships.
+    centres = np.array([[t.params[1] for t in v.terms] for v in system.inputs])  # (4, 7)
+    mu = np.exp(-((x[:, :, None] - centres) ** 2) / (2 * 0.08**2))  # (300, 4, 7)
+    w = np.einsum("na,nb,nc,nd->nabcd", mu[:, 0], mu[:, 1], mu[:, 2], mu[:, 3]).reshape(300, -1)
+    z = np.array([t.params[0] for t in system.outputs[0].terms])
+    np.testing.assert_allclose(ours[:, 0], (w @ z) / w.sum(axis=1), rtol=1e-12)
+    assert np.all(np.isfinite(ours))
+    path = tmp_path / "grid.fis"
+    path.write_text(text)
+    if shutil.which("fuzzylite"):
+        ref = _run_fuzzylite(path, [v.name for v in system.inputs], x, tmp_path)
+        np.testing.assert_allclose(infer(system, x, compat="fuzzylite").outputs, ref, rtol=0, atol=1e-9)
+    assert loads(dumps(system)) == system
+
+
+def test_output_sets_limited_by_the_rule_limit_inputs_by_their_own() -> None:
+    big_out = _grid_sugeno(1, 3).replace(
+        "NumMFs=3\nMF1='out1'", f"NumMFs={fis.MAX_OUTPUT_MFS + 1}\nMF1='out1'"
+    )
+    with pytest.raises(
+        FisFormatError, match=rf"NumMFs={fis.MAX_OUTPUT_MFS + 1} is more .*at most {MAX_RULES}"
+    ):
+        loads(big_out)
+    big_in = _grid_sugeno(1, 3).replace("NumMFs=3\nMF1='s1'", f"NumMFs={fis.MAX_MFS + 1}\nMF1='s1'")
+    with pytest.raises(FisFormatError, match=rf"at most {fis.MAX_MFS}\)"):
+        loads(big_in)
+    with pytest.raises(FisFormatError, match=r"MF1001: MF number is outside 1\.\.1000 \(inputs\)") as info:
+        loads(_grid_sugeno(1, 3).replace("MF3='s3'", "MF1001='s3'"))
+    assert info.value.line is not None
+
+
+def test_the_work_budget_still_guards_big_sugeno_systems() -> None:
+    system = loads(_grid_sugeno())
+    limits = Limits()
+    # Octave's merge of equal outputs compares every pair of rules: 2401 ** 2 a row.
+    assert evaluation_cost(system, 1000, "octave") > limits.max_cost
+    assert evaluation_cost(system, 1000, "octave") >= 1000 * 2401**2
+    assert evaluation_cost(system, 1, "matlab") <= limits.in_process
+
+
+# ---------------------------------------------------------------------------------------- 3. refusals
+
+TYPE1 = """\
+[System]
+Name='t'
+Type='mamdani'
+Version=2.0
+NumInputs=1
+NumOutputs=1
+NumRules=2
+AndMethod='min'
+OrMethod='max'
+ImpMethod='min'
+AggMethod='max'
+DefuzzMethod='centroid'
+
+[Input1]
+Name='x1'
+Range=[0 1]
+NumMFs=2
+MF1='s1':'gaussmf',[0.08 0]
+MF2='s2':'gaussmf',[0.08 1]
+
+[Output1]
+Name='y'
+Range=[0 1]
+NumMFs=2
+MF1='low':'trimf',[0 0 1]
+MF2='high':'trimf',[0 1 1]
+
+[Rules]
+1, 1 (1) : 1
+2, 2 (1) : 1
+"""
+
+
+def test_type2_key_refused_with_its_line() -> None:
+    assert len(loads(TYPE1).rules) == 2  # the type-1 system it is made from is read
+    text = TYPE1.replace("Version=2.0", "Version=3.0").replace(
+        "DefuzzMethod", "TypeReductionMethod='karnikmendel'\nDefuzzMethod"
+    )
+    with pytest.raises(FisFormatError, match="type-2 fuzzy systems are not supported") as info:
+        loads(text)
+    assert info.value.line == text.splitlines().index("TypeReductionMethod='karnikmendel'") + 1
+
+
+def test_type2_set_with_a_lower_membership_function_refused_with_its_line() -> None:
+    line = "MF1='s1':'gaussmf',[0.08 0]"
+    text = TYPE1.replace(line, line + ",[0.05 0 0.8]")
+    with pytest.raises(
+        FisFormatError, match=r"type-2 fuzzy systems are not supported.*MF1 has a second"
+    ) as info:
+        loads(text)
+    assert info.value.line == text.splitlines().index(line + ",[0.05 0 0.8]") + 1
+
+
+@pytest.mark.parametrize("compat", ["matlab", "octave", "fuzzylite"])
+def test_one_rule_line_more_than_numrules_gives_the_fix(compat: str) -> None:
+    text = _grid_sugeno(2, 7).replace("NumRules=49", "NumRules=48")
+    with pytest.raises(FisFormatError) as info:
+        loads(text, compat=compat)
+    assert "rule 49 but NumRules=48" in info.value.message
+    assert "the file has 49 rule lines; set NumRules=49" in info.value.message
+    assert info.value.line == len(text.splitlines())
+    fixed = loads(text.replace("NumRules=48", "NumRules=49"), compat=compat)
+    assert len(fixed.rules) == 49
+
+
+def test_extra_rule_line_that_is_broken_is_named_itself() -> None:
+    text = (
+        _grid_sugeno(2, 7).replace("NumRules=49", "NumRules=48").replace("7 7, 49 (1) : 1", "7 7, 49 (1 : 1")
+    )
+    with pytest.raises(FisFormatError, match="unterminated rule weight"):
+        loads(text)

@@ -87,6 +87,7 @@ from fuzzypass.util import atomic_write
 __all__ = [
     "MAX_BYTES",
     "MAX_MFS",
+    "MAX_OUTPUT_MFS",
     "MAX_RULES",
     "MAX_VARIABLES",
     "FisFormatError",
@@ -100,10 +101,13 @@ __all__ = [
 MAX_BYTES = 1_048_576
 #: Largest ``NumInputs`` / ``NumOutputs``.
 MAX_VARIABLES = 1000
-#: Largest ``NumMFs``.
+#: Largest ``NumMFs`` of an input.
 MAX_MFS = 1000
 #: Largest ``NumRules``.
 MAX_RULES = 100_000
+#: Largest ``NumMFs`` of an output: as many sets as rules, which is what MATLAB's grid
+#: partition writes for a Sugeno system (4 inputs x 7 sets: 2,401 rules, 2,401 outputs).
+MAX_OUTPUT_MFS = MAX_RULES
 #: Accepted values of the ``compat`` argument (only ``"octave"`` reads hedges).
 COMPAT_MODES: tuple[str, ...] = ("matlab", "octave", "fuzzylite")
 
@@ -121,6 +125,8 @@ _SYSTEM_KEYS = {
     "defuzzmethod": "DefuzzMethod",
 }
 _VARIABLE_KEYS = {"name": "Name", "range": "Range", "nummfs": "NumMFs"}
+# [System] keys of MATLAB's interval type-2 systems (mamfistype2 / sugfistype2, Version=3.0).
+_TYPE2_KEYS = frozenset({"typereductionmethod"})
 # Keys fuzzylite writes into [Input]/[Output] sections; they say nothing we keep.
 _IGNORED_VARIABLE_KEYS = frozenset({"enabled", "default", "lockprevious", "lockrange", "lockvalid"})
 # MATLAB's defaults (newfis) for the operator keys a file leaves out.
@@ -307,6 +313,9 @@ class _Reader:
         if section.kind == "system":
             if key in _SYSTEM_KEYS:
                 return key
+            if key in _TYPE2_KEYS:
+                message = f"type-2 fuzzy systems are not supported ({raw_key} is a type-2 key)"
+                raise self.error(message, lineno)
         else:
             if key in _VARIABLE_KEYS:
                 return key
@@ -315,9 +324,10 @@ class _Reader:
             m = _MF_KEY.fullmatch(key)
             if m is not None:
                 digits = m.group(1)
-                index = int(digits) if len(digits) <= 9 else MAX_MFS + 1
-                if not 1 <= index <= MAX_MFS:
-                    raise self.error(f"{raw_key}: MF number is outside 1..{MAX_MFS}", lineno)
+                most = MAX_OUTPUT_MFS if section.kind == "output" else MAX_MFS
+                index = int(digits) if len(digits) <= 9 else most + 1
+                if not 1 <= index <= most:
+                    raise self.error(f"{raw_key}: MF number is outside 1..{most} ({section.kind}s)", lineno)
                 return f"mf{index}"
         known = _SYSTEM_KEYS if section.kind == "system" else {**_VARIABLE_KEYS, "mfk": "MFk"}
         raise self.error(
@@ -481,7 +491,7 @@ class _Reader:
         if problem is not None:
             raise self.error(f"{range_entry.key} {problem}", range_entry.line)
         count_entry = self._required(section, "nummfs", _VARIABLE_KEYS)
-        n_mfs = self._count(count_entry, MAX_MFS)
+        n_mfs = self._count(count_entry, MAX_OUTPUT_MFS if role == "output" else MAX_MFS)
         for key, extra in section.entries.items():
             if key.startswith("mf") and int(key[2:]) > n_mfs:
                 raise self.error(f"{extra.key} but {count_entry.key}={n_mfs}", extra.line)
@@ -511,6 +521,15 @@ class _Reader:
         if value[pos : pos + 1] == ",":
             pos = _skip_space(value, pos + 1)
         kind = raw_kind.strip().lower()
+        close = value.find("]", pos)
+        if close >= 0 and _skip_space(value, close + 1) < len(value):
+            after = value[_skip_space(value, close + 1) :]
+            if after.startswith(",") and after[1:].lstrip().startswith("["):
+                raise self.error(
+                    f"type-2 fuzzy systems are not supported ({entry.key} has a second [...] list, "
+                    "the lower membership function of a type-2 set)",
+                    line,
+                )
         params = self._list(value[pos:], f"the parameters of {entry.key}", line)
         problem = kind_problem(kind, role, sys_type)
         if problem is not None:
@@ -550,7 +569,14 @@ class _Reader:
         rules = []
         for i, (line, text) in enumerate(section.rules, start=1):
             if i > count:
-                raise self.error(f"rule {i} but {count_entry.key}={count}", line)
+                for extra_line, extra_text in section.rules[i - 1 :]:
+                    self._rule(extra_text, extra_line, inputs, outputs)  # a broken line is named first
+                n_lines = len(section.rules)
+                raise self.error(
+                    f"rule {i} but {count_entry.key}={count}: the file has {n_lines} rule lines; "
+                    f"set {count_entry.key}={n_lines} (on line {count_entry.line}) to read them all",
+                    line,
+                )
             rules.append(self._rule(text, line, inputs, outputs))
         if len(rules) < count:
             message = f"{count_entry.key}={count} but [Rules] has {len(rules)} rule lines"
