@@ -1156,6 +1156,7 @@ def systems(draw: st.DrawFn, hedges: bool = False) -> FuzzySystem:
     )
 
 
+@pytest.mark.filterwarnings("ignore::fuzzypass.fuzzy.system.FuzzyliteNameWarning")  # random names
 @settings(max_examples=300, deadline=None)
 @given(systems())
 def test_random_systems_round_trip(s: FuzzySystem) -> None:
@@ -1166,6 +1167,7 @@ def test_random_systems_round_trip(s: FuzzySystem) -> None:
     assert dumps(back) == text
 
 
+@pytest.mark.filterwarnings("ignore::fuzzypass.fuzzy.system.FuzzyliteNameWarning")  # random names
 @settings(max_examples=100, deadline=None)
 @given(systems(hedges=True))
 def test_random_hedged_systems_round_trip_in_octave_mode(s: FuzzySystem) -> None:

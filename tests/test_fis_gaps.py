@@ -11,17 +11,21 @@
 
 from __future__ import annotations
 
+import io
 import itertools
 import shutil
 import subprocess
+import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from fuzzypass.budget import Limits, evaluation_cost
-from fuzzypass.fuzzy import dumps, explain, fis, infer, load, loads
+from fuzzypass.cli import main
+from fuzzypass.fuzzy import dumps, explain, fis, infer, load, load_system, loads
 from fuzzypass.fuzzy.fis import MAX_RULES, FisFormatError
+from fuzzypass.fuzzy.system import FuzzyliteNameWarning, fuzzylite_name, fuzzylite_name_warnings
 
 SYSTEMS = Path(__file__).parent / "systems"
 LOW = SYSTEMS / "mom_low_plateau.fis"
@@ -264,3 +268,83 @@ def test_extra_rule_line_that_is_broken_is_named_itself() -> None:
     )
     with pytest.raises(FisFormatError, match="unterminated rule weight"):
         loads(text)
+
+
+# ---------------------------------------------------------------------------------------- 4. name collisions
+
+NAMES = TYPE1.replace("MF1='s1'", "MF1='A1'").replace("MF2='s2'", "MF2='!A1'")
+
+
+def test_fuzzylite_name_keeps_letters_digits_underscore_and_dot() -> None:
+    assert [fuzzylite_name(n) for n in ("A1", "!A1", "a b", "x.y_z-w", "1abc", "(p)[q]", "é", "!!")] == [
+        "A1", "A1", "ab", "x.y_zw", "1abc", "pq", "unnamed", "unnamed"
+    ]  # fmt: skip
+
+
+def test_fuzzylite_name_is_what_the_cli_reads(tmp_path: Path) -> None:
+    """Each set and variable name, exported by the fuzzylite CLI to FLL, comes out as fuzzylite_name says."""
+    exe = _fuzzylite()
+    odd = ["A1", "!A1x", "a b", "x.y_z-w", "1abc", "(p)[q]{r}", "é€ü", 'm@$%^&*+/|<>?;~`"', "u\\v", "c,d"]
+    for name in odd:
+        text = TYPE1.replace("MF2='s2'", f"MF2='{name}'").replace("Name='x1'", f"Name='{name}'")
+        (tmp_path / "n.fis").write_text(text)
+        r = subprocess.run([exe, "-i", "n.fis", "-if", "fis", "-of", "fll"], cwd=tmp_path, capture_output=True,
+                           text=True, timeout=60, check=False)  # fmt: skip
+        fll = r.stdout.splitlines()
+        assert f"InputVariable: {fuzzylite_name(name)}" in fll, (name, r.stdout[:300])
+        assert any(ln.startswith(f"  term: {fuzzylite_name(name)} Gaussian") for ln in fll), (
+            name,
+            r.stdout[:300],
+        )
+
+
+def test_colliding_sets_really_merge_in_fuzzylite(tmp_path: Path) -> None:
+    """The warning's claim: fuzzylite's rule on the second set uses the first."""
+    exe = _fuzzylite()
+    (tmp_path / "n.fis").write_text(NAMES)
+    r = subprocess.run([exe, "-i", "n.fis", "-if", "fis", "-of", "fll"], cwd=tmp_path, capture_output=True,
+                       text=True, timeout=60, check=False)  # fmt: skip
+    rules = [ln.strip() for ln in r.stdout.splitlines() if ln.strip().startswith("rule:")]
+    assert rules == ["rule: if x1 is A1 then y is low", "rule: if x1 is A1 then y is high"]
+
+
+def test_collisions_warned_by_name() -> None:
+    warnings_ = fuzzylite_name_warnings(loads(NAMES))
+    assert len(warnings_) == 1
+    assert "input 'x1': sets 'A1' and '!A1' are both 'A1' to fuzzylite" in warnings_[0]
+    two = loads(_grid_sugeno(2, 2).replace("Name='x2'", "Name='x1!'"))
+    assert fuzzylite_name_warnings(two) == [
+        "inputs 'x1' and 'x1!' are both 'x1' to fuzzylite (it keeps only letters, digits, _ and . of a name): "
+        "its rules on the second use the first"
+    ]
+    # An input and an output may share a name: fuzzylite evaluates such a system as written.
+    assert fuzzylite_name_warnings(loads(NAMES.replace("Name='y'", "Name='x1!'").replace("!A1", "B1"))) == []
+    assert fuzzylite_name_warnings(loads(TYPE1)) == []
+    assert fuzzylite_name_warnings(load_system("paper")) == []
+    same = NAMES.replace("MF2='!A1'", "MF2='A1'")  # the same name twice is one name to fuzzylite too
+    assert len(fuzzylite_name_warnings(loads(same))) == 1
+
+
+def test_dumps_warns_and_still_writes() -> None:
+    system = loads(NAMES)
+    with pytest.warns(FuzzyliteNameWarning, match="sets 'A1' and '!A1' are both 'A1'"):
+        text = dumps(system)
+    assert loads(text) == system
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        dumps(loads(TYPE1))  # no warning without a collision
+
+
+def test_fis_show_warns_on_stderr(tmp_path: Path) -> None:
+    path = tmp_path / "names.fis"
+    path.write_text(NAMES)
+    out, err = io.StringIO(), io.StringIO()
+    assert main(["fis", "show", str(path)], stdout=out, stderr=err, stdin=io.StringIO()) == 0
+    assert "1. A1: gaussmf" in out.getvalue() and "2. !A1: gaussmf" in out.getvalue()
+    assert err.getvalue().startswith(
+        f"fuzzypass: warning: {path}: input 'x1': sets 'A1' and '!A1' are both 'A1'"
+    )
+    assert err.getvalue().count("\n") == 1
+    out, err = io.StringIO(), io.StringIO()
+    assert main(["fis", "show", "paper"], stdout=out, stderr=err, stdin=io.StringIO()) == 0
+    assert err.getvalue() == ""

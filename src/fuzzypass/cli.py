@@ -243,7 +243,12 @@ def _cmd_fis_eval(args: argparse.Namespace, io: Streams) -> int:
 
 
 def _cmd_fis_show(args: argparse.Namespace, io: Streams) -> int:
-    io.out.write(printable(_system(args.system, args.compat).describe()) + "\n")
+    from fuzzypass.fuzzy.system import fuzzylite_name_warnings
+
+    system = _system(args.system, args.compat)
+    io.out.write(printable(system.describe()) + "\n")
+    for warning in fuzzylite_name_warnings(system):
+        io.err.write(printable(f"fuzzypass: warning: {args.system}: {warning}", one_line=True) + "\n")
     return 0
 
 

@@ -58,18 +58,21 @@ from __future__ import annotations
 import math
 import os
 import re
+import warnings
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS
 from fuzzypass.fuzzy.system import (
+    FuzzyliteNameWarning,
     FuzzySystem,
     Rule,
     SystemError_,
     Term,
     Variable,
     connection_problem,
+    fuzzylite_name_warnings,
     index_count_problem,
     index_problem,
     kind_problem,
@@ -766,6 +769,12 @@ def dumps(system: FuzzySystem) -> str:
         SystemError_: The system is inconsistent.
         FisFormatError: A name cannot be written (it holds a quote or a line end).
 
+    Warns:
+        FuzzyliteNameWarning: Two names would be one to fuzzylite's importer
+            (``A1`` and ``!A1``): the file is written, but fuzzylite would send
+            the second's rules to the first (see
+            :func:`~fuzzypass.fuzzy.system.fuzzylite_name_warnings`).
+
     Example:
         >>> from fuzzypass.fuzzy.system import FuzzySystem, Rule, Term, Variable
         >>> x = Variable("pass grade", (0.0, 1.0), (Term("low", "trimf", (0.0, 0.0, 1 / 3)),))
@@ -795,6 +804,8 @@ def dumps(system: FuzzySystem) -> str:
         <BLANKLINE>
     """
     system.validate(allow_hedges=True)
+    for warning in fuzzylite_name_warnings(system):
+        warnings.warn(warning, FuzzyliteNameWarning, stacklevel=2)
     version = "2.0" if system.version is None else system.version
     if _BARE_VERSION.fullmatch(version) is None:
         version = _quoted(version, "version")

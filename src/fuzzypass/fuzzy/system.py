@@ -37,11 +37,14 @@ __all__ = [
     "SUGENO_DEFUZZ",
     "SYSTEM_TYPES",
     "FuzzySystem",
+    "FuzzyliteNameWarning",
     "Rule",
     "SystemError_",
     "Term",
     "Variable",
     "connection_problem",
+    "fuzzylite_name",
+    "fuzzylite_name_warnings",
     "index_count_problem",
     "index_problem",
     "kind_problem",
@@ -521,4 +524,66 @@ def order_warnings(system: FuzzySystem) -> list[str]:
                     params = " ".join(f"{x:g}" for x in t.params)
                     where = f"{role} {v.name!r}, set {t.name!r}"
                     out.append(f"{where}: {t.kind} parameters [{params}] are not in order ({order})")
+    return out
+
+
+class FuzzyliteNameWarning(UserWarning):
+    """Names of a system that fuzzylite would read as one (see :func:`fuzzylite_name_warnings`)."""
+
+
+def fuzzylite_name(name: str) -> str:
+    """The name fuzzylite 6.0's ``.fis`` importer gives a variable or a set.
+
+    It keeps the ASCII letters, digits, ``_`` and ``.`` and drops every other
+    character; a name with nothing left becomes ``unnamed`` (established with
+    the fuzzylite CLI, exporting ``.fis`` files to FLL). The system's own
+    ``Name`` is kept as written.
+
+    Example:
+        >>> [fuzzylite_name(n) for n in ("!A1", "pass grade", "x.y_z-w", "é")]
+        ['A1', 'passgrade', 'x.y_zw', 'unnamed']
+    """
+    kept = "".join(ch for ch in name if (ch.isascii() and ch.isalnum()) or ch in "_.")
+    return kept or "unnamed"
+
+
+def fuzzylite_name_warnings(system: FuzzySystem) -> list[str]:
+    """Names that collide once fuzzylite's importer has cleaned them (:func:`fuzzylite_name`).
+
+    Two sets of one variable, or two inputs, or two outputs, that become the
+    same name are one to fuzzylite: every rule on the second goes to the
+    first. (An input and an output may share a name: fuzzylite looks inputs
+    up in a rule's antecedent and outputs in its consequent.) Valid here and
+    in MATLAB and Octave, so a warning, not an error.
+
+    Example:
+        >>> a = Variable("x", (0.0, 1.0), (Term("A1", "trimf", (0, 0, 1)), Term("!A1", "trimf", (0, 1, 1))))
+        >>> b = Variable("x!", (0.0, 1.0), (Term("A1", "trimf", (0, 0, 1)),))
+        >>> s = FuzzySystem("s", "mamdani", (a, b), (b,), (Rule((1, 1), (1,)),))
+        >>> for w in fuzzylite_name_warnings(s):
+        ...     print(w)
+        inputs 'x' and 'x!' are both 'x' to fuzzylite (it keeps only letters, digits, _ and . of a name): its rules on the second use the first
+        input 'x': sets 'A1' and '!A1' are both 'A1' to fuzzylite (it keeps only letters, digits, _ and . of a name): its rules on the second use the first
+    """  # noqa: E501
+    why = "to fuzzylite (it keeps only letters, digits, _ and . of a name): "
+    why += "its rules on the second use the first"
+    out: list[str] = []
+    roles = [("input", v) for v in system.inputs] + [("output", v) for v in system.outputs]
+    for role, variables in (("inputs", system.inputs), ("outputs", system.outputs)):
+        seen: dict[str, str] = {}
+        for v in variables:
+            clean = fuzzylite_name(v.name)
+            if clean in seen:
+                out.append(f"{role} {seen[clean]!r} and {v.name!r} are both {clean!r} {why}")
+            else:
+                seen[clean] = v.name
+    for role, v in roles:
+        names: dict[str, str] = {}
+        for t in v.terms:
+            clean = fuzzylite_name(t.name)
+            if clean in names:
+                pair = f"sets {names[clean]!r} and {t.name!r}"
+                out.append(f"{role} {v.name!r}: {pair} are both {clean!r} {why}")
+            else:
+                names[clean] = t.name
     return out
