@@ -113,7 +113,11 @@ def test_fuzzylites_own_export_reads_as_the_fis(path: Path) -> None:
     """fuzzylite's .fis importer and FLL exporter agree with our reader on every term, norm and rule."""
     exe = _fuzzylite()
     r = subprocess.run(
-        [exe, "-i", str(path), "-if", "fis", "-of", "fll"], capture_output=True, text=True, timeout=60
+        # 15 decimals: at its default of 3 the exporter would write a weight of 2e-5 as 0.000
+        [exe, "-i", str(path), "-if", "fis", "-of", "fll", "-decimals", "15"],
+        capture_output=True,
+        text=True,
+        timeout=60,
     )
     system = fis.load(path, compat="fuzzylite")
     if "factory error" in r.stdout + r.stderr:  # a norm name fuzzylite's importer lacks (algebraic_sum)
