@@ -987,29 +987,14 @@ def _add_physics_params(p: argparse.ArgumentParser) -> None:
 
 def _add_serve_games(p: argparse.ArgumentParser) -> None:
     """``serve``'s options of watched games: ``--live`` with the stream options of ``live``, ``--log``."""
-    from fuzzypass.cli_live import DEFAULT_REFEREE, DEFAULT_TRACKER, DEFAULT_VISION
+    from fuzzypass.cli_live import add_stream_options
     from fuzzypass.physics import PHYSICS
     from fuzzypass.world import DEFAULT_PRESET, FIELD_PRESETS
 
     g = p.add_argument_group("watched games (need the ssl extra)")
     g.add_argument("--live", action="store_true", help="watch a running game on the page (the options below)")
     g.add_argument("--log", metavar="FILE", default=None, help="a recorded log (.log or .log.gz) to replay")
-    g.add_argument(
-        "--vision", metavar="HOST:PORT", default=None, help=f"SSL-Vision (default {DEFAULT_VISION})"
-    )
-    g.add_argument(
-        "--tracker",
-        metavar="HOST:PORT",
-        nargs="?",
-        const=DEFAULT_TRACKER,
-        default=None,
-        help=f"use a tracker's frames instead of vision (default {DEFAULT_TRACKER})",
-    )
-    g.add_argument("--referee", metavar="HOST:PORT", default=DEFAULT_REFEREE, help="the game controller")
-    g.add_argument("--no-referee", action="store_true", help="do not listen to the referee")
-    g.add_argument(
-        "--interface", metavar="ADDRESS", default=None, help="local address of the joining interface"
-    )
+    add_stream_options(g, None)
     g.add_argument(
         "--team",
         choices=("yellow", "blue"),

@@ -399,7 +399,13 @@ def _add_world(p: argparse.ArgumentParser) -> None:
     p.add_argument("--max-frames", type=_int_in(1, 10**9), default=None, help="stop after this many frames")
 
 
-def _add_sockets(p: argparse.ArgumentParser, vision_default: str | None) -> None:
+def add_stream_options(
+    p: argparse.ArgumentParser | argparse._ArgumentGroup, vision_default: str | None
+) -> None:
+    """Add the stream options of ``live``, ``record`` and ``serve --live`` to a parser or group.
+
+    They are ``--vision``, ``--tracker``, ``--referee``, ``--no-referee`` and ``--interface``.
+    """
     p.add_argument(
         "--vision",
         metavar="HOST:PORT",
@@ -425,6 +431,10 @@ def _add_sockets(p: argparse.ArgumentParser, vision_default: str | None) -> None
     p.add_argument(
         "--interface", metavar="ADDRESS", default=None, help="local address of the interface that joins"
     )
+
+
+def _add_sockets(p: argparse.ArgumentParser, vision_default: str | None) -> None:
+    add_stream_options(p, vision_default)
     p.add_argument("--duration", type=float, default=None, help="stop after this many seconds")
 
 
