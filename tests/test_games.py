@@ -16,7 +16,6 @@ import time
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -27,6 +26,7 @@ from fuzzypass.games import GameLog, moments
 from fuzzypass.world.live import WorldModel
 from fuzzypass.world.sources.ssl_game import write_game_log
 from fuzzypass.world.sources.ssl_log import LogFormatError
+from loopback import LoopbackSender
 
 pytest.importorskip("google.protobuf")
 
@@ -323,50 +323,6 @@ def test_uploading_a_log_streams_it_and_opens_it(tmp_path: Path) -> None:
 # -- live ------------------------------------------------------------------------------------
 
 
-class Sender:
-    """Sends a moving game to the feed's loopback ports at 60 Hz from a thread (bounded)."""
-
-    def __init__(self, vision: int, referee: int, seconds: float = 20.0) -> None:
-        import socket
-        import threading
-
-        import fuzzypass
-
-        self.ports = (vision, referee)
-        self.scenes = [fuzzypass.random_scenario(seed, "ssl-a", 6) for seed in (3, 4)]
-        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        self.stop = threading.Event()
-        self.seconds = seconds
-        self.thread = threading.Thread(target=self.run, daemon=True)
-
-    def run(self) -> None:
-        import dataclasses
-
-        from fuzzypass.world.sources.ssl_synthetic import referee_packet, vision_packets
-
-        began = time.monotonic()
-        i = 0
-        while not self.stop.is_set() and time.monotonic() - began < self.seconds:
-            scene = self.scenes[(i // 60) % 2]  # another scene every second
-            moved = dataclasses.replace(scene, team_xy=scene.team_xy + np.array([0.002 * (i % 60), 0.0]))
-            now = time.time()
-            if i % 6 == 0:
-                self.sock.sendto(referee_packet("FORCE_START", timestamp=now), ("127.0.0.1", self.ports[1]))
-            for p in vision_packets(moved, cameras=2, frame_number=i, t_capture=now):
-                self.sock.sendto(p, ("127.0.0.1", self.ports[0]))
-            i += 1
-            time.sleep(max(0.0, began + i / 60 - time.monotonic()))
-
-    def __enter__(self) -> Sender:
-        self.thread.start()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.stop.set()
-        self.thread.join(timeout=5)
-        self.sock.close()
-
-
 def sse_frames(text: str) -> list[dict[str, Any]]:
     return [json.loads(line[6:]) for line in text.splitlines() if line.startswith("data: ")]
 
@@ -382,7 +338,7 @@ def test_the_live_stream_shows_the_moving_game_at_over_30_frames_a_second() -> N
     streams = {"vision": Address("127.0.0.1", 0), "referee": Address("127.0.0.1", 0)}
     feed = LiveFeed(streams, factory())
     ports = feed.receiver.bound("vision").port, feed.receiver.bound("referee").port
-    with TestClient(create_app(live=feed)) as client, Sender(*ports):
+    with TestClient(create_app(live=feed)) as client, LoopbackSender(*ports, seconds=20.0, step=0.002):
         assert client.get("/api/games").json() == {"live": True, "log": None}
         deadline = time.monotonic() + 10
         while client.get("/api/live/frame").status_code == 404 and time.monotonic() < deadline:
@@ -473,7 +429,7 @@ def test_serve_live_and_log_in_a_process(short_log: Path) -> None:
             except OSError:
                 assert proc.poll() is None and time.monotonic() < deadline
                 time.sleep(0.2)
-        with Sender(vision, referee, seconds=15.0):
+        with LoopbackSender(vision, referee, seconds=15.0, step=0.002):
             with urllib.request.urlopen(url + "/api/live/stream?max_events=40", timeout=10) as r:
                 frames = sse_frames(r.read().decode())
             assert len(frames) == 40 and frames[-1]["world"]["command"] == "FORCE_START"

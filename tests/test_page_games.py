@@ -16,9 +16,7 @@ from __future__ import annotations
 
 import json
 import re
-import socket
 import sys
-import threading
 import time
 import urllib.error
 import urllib.parse
@@ -30,6 +28,7 @@ from typing import Any
 import numpy as np
 import pytest
 
+from loopback import LoopbackSender
 from pagekit import ARGS, CHROMIUM, Page, ServerProcess, launch_browser, wait_for
 from pagekit import Server as _ThreadServer
 
@@ -48,53 +47,6 @@ sync_api = pytest.importorskip(
 from fuzzypass.web.app import create_app  # noqa: E402
 
 # ---------------------------------------------------------------- server, browser, page
-
-
-class LoopbackSender:
-    """A moving 6 v 6 game sent to loopback at 60 Hz from a thread: two scenes in turn, a second each."""
-
-    def __init__(self, vision: int, referee: int, seconds: float = 60.0) -> None:
-        import dataclasses
-
-        from fuzzypass import random_scenario
-        from fuzzypass.world.sources.ssl_synthetic import referee_packet, vision_packets
-
-        self.replace, self.vision_packets, self.referee_packet = (
-            dataclasses.replace,
-            vision_packets,
-            referee_packet,
-        )
-        self.ports = (vision, referee)
-        self.scenes = [random_scenario(seed, "ssl-a", 6) for seed in (3, 4)]
-        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        self.stop = threading.Event()
-        self.seconds = seconds
-        self.thread = threading.Thread(target=self.run, daemon=True)
-
-    def run(self) -> None:
-        began = time.monotonic()
-        i = 0
-        while not self.stop.is_set() and time.monotonic() - began < self.seconds:
-            scene = self.scenes[(i // 60) % 2]
-            moved = self.replace(scene, team_xy=scene.team_xy + np.array([0.003 * (i % 60), 0.0]))
-            now = time.time()
-            if i % 6 == 0:
-                self.sock.sendto(
-                    self.referee_packet("FORCE_START", timestamp=now), ("127.0.0.1", self.ports[1])
-                )
-            for p in self.vision_packets(moved, cameras=2, frame_number=i, t_capture=now):
-                self.sock.sendto(p, ("127.0.0.1", self.ports[0]))
-            i += 1
-            time.sleep(max(0.0, began + i / 60 - time.monotonic()))
-
-    def __enter__(self) -> LoopbackSender:
-        self.thread.start()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.stop.set()
-        self.thread.join(timeout=5)
-        self.sock.close()
 
 
 class Server(_ThreadServer):
