@@ -489,11 +489,22 @@ def test_zero_rules() -> None:
 
 def test_fractional_index_rejected_in_matlab_mode() -> None:
     text = sub(BASE, "1 2, 3 (1) : 1", "1 2.3, 3 (1) : 1")
-    for compat in ("matlab", "fuzzylite"):
-        err = fails(text, compat=compat)
+    err = fails(text, compat="matlab")
+    assert err.line == line_of(BASE, "1 2, 3 (1) : 1")
+    assert "fractional" in err.message
+    assert "2.3" in err.message
+
+
+def test_fuzzylite_mode_reads_only_fuzzylites_hedge_codes() -> None:
+    # fuzzylite's FIS importer: .01 seldom, .05 somewhat, .2 very, .3 extremely, .4 very very.
+    text = sub(BASE, "1 2, 3 (1) : 1", "1.01 -2.3, 3.4 (1) : 1")
+    s = loads(text, compat="fuzzylite")
+    assert s.rules[0] == Rule((1.01, -2.3), (3.4,), 1.0, 1)
+    assert loads(dumps(s), compat="fuzzylite") == s
+    for index, word in (("2.25", ".25"), ("2.5", ".5"), ("1.99", "Any hedge")):
+        err = fails(sub(BASE, "1 2, 3 (1) : 1", f"1 {index}, 3 (1) : 1"), compat="fuzzylite")
         assert err.line == line_of(BASE, "1 2, 3 (1) : 1")
-        assert "fractional" in err.message
-        assert "2.3" in err.message
+        assert f"index {index} for input" in err.message and word in err.message, err.message
 
 
 def test_fractional_index_kept_in_octave_mode() -> None:

@@ -160,7 +160,9 @@ RULE = "rule: if ambient is DARK then power is HIGH"
         ("lock-range: false", "lock-range: true", 5, "lock-range: true is not supported"),
         ("lock-previous: false", "lock-previous: true", 15, "lock-previous: true is not supported"),
         ("enabled: true", "enabled: false", 3, "enabled: false"),
-        ("is DARK then", "is very DARK then", 24, "hedge 'very' is not supported (only 'not')"),
+        ("is DARK then", "is any then", 24, "'is any' (fuzzylite's Any hedge: always true) is not supported"),
+        ("is DARK then", "is very not DARK then", 24, "'very not' (a hedge before 'not') is not supported"),
+        ("is DARK then", "is somewhat very DARK then", 24, "hedges 'somewhat very' are not supported"),
         ("is DARK then", "is DIM then", 24, "input 'ambient' has no term 'DIM'"),
         ("if ambient is DARK", "if light is DARK", 24, "unknown input variable 'light'"),
         ("if ambient is DARK", "if (ambient is DARK)", 24, "rules with parentheses are not supported"),
@@ -285,7 +287,7 @@ def test_examples_are_there() -> None:
         except FisFormatError as exc:
             refused.append(str(exc))
     print(f"{len(read)} of {len(EXAMPLE_FILES)} read; refused:", *refused, sep="\n  ")
-    assert len(read) >= 14  # both SimpleDimmer, ObstacleAvoidance, the octave tip and approximator examples
+    assert len(read) >= 18  # both SimpleDimmer, ObstacleAvoidance, the octave tip and approximator examples
 
 
 @pytest.mark.parametrize("path", EXAMPLE_FILES, ids=_example_id)
@@ -310,6 +312,92 @@ def test_debian_example_against_the_cli(path: Path, tmp_path: Path) -> None:
         f"{path}: error {err.max():.3g} of the range at x={x[worst[0]].tolist()}: "
         f"ours={ours[worst[0]].tolist()} fuzzylite={ref[worst[0]].tolist()}"
     )
+
+
+_HEDGED_INPUTS = """Engine: hedged
+InputVariable: a
+  range: 0.0 1.0
+  term: lo Triangle 0.0 0.0 1.0
+  term: hi Triangle 0.0 1.0 1.0
+InputVariable: b
+  range: 0.0 1.0
+  term: lo Ramp 1.0 0.0
+  term: mid Gaussian 0.5 0.2
+"""
+_HEDGED_RULES = """RuleBlock:
+  conjunction: Minimum
+  disjunction: Maximum
+  implication: {implication}
+  rule: if a is seldom lo and b is mid then y is lo and z is very hi
+  rule: if a is somewhat hi or b is not extremely lo then y is not mid and z is mid
+  rule: if a is very very hi and b is not seldom mid then y is extremely hi and z is not somewhat lo
+  rule: if a is not very lo then y is somewhat mid with 0.7
+  rule: if b is extremely mid then y is not very lo and z is seldom hi
+  rule: if a is hi and b is not lo then z is lo and y is hi
+"""
+_HEDGED_OUTPUTS = {
+    "mamdani": """OutputVariable: y
+  range: 0.0 1.0
+  aggregation: Maximum
+  defuzzifier: Centroid 100
+  term: lo Triangle 0.0 0.2 0.5
+  term: mid Triangle 0.2 0.5 0.8
+  term: hi Triangle 0.5 0.8 1.0
+OutputVariable: z
+  range: 0.0 1.0
+  aggregation: Maximum
+  defuzzifier: Centroid 100
+  term: lo Triangle 0.0 0.2 0.5
+  term: mid Triangle 0.2 0.5 0.8
+  term: hi Triangle 0.5 0.8 1.0
+""",
+    "sugeno": """OutputVariable: y
+  range: 0.0 1.0
+  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  term: lo Constant 0.1
+  term: mid Linear 0.5 -0.2 0.3
+  term: hi Constant 0.9
+OutputVariable: z
+  range: 0.0 1.0
+  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  term: lo Constant 0.1
+  term: mid Constant 0.5
+  term: hi Linear 0.25 0.25 0.25
+""",
+}
+
+
+@pytest.mark.parametrize("kind", ["mamdani", "sugeno"])
+def test_fuzzylite_hedges_against_the_cli(kind: str, tmp_path: Path) -> None:
+    """Every hedge fuzzypass reads, after NOT, in antecedents and in consequents, where
+    fuzzylite applies them to the degree and carries them over to the outputs after."""
+    exe = _fuzzylite()
+    text = _HEDGED_INPUTS + _HEDGED_OUTPUTS[kind]
+    text += _HEDGED_RULES.format(implication="AlgebraicProduct" if kind == "mamdani" else "none")
+    if kind == "sugeno":
+        text = text.replace("  implication: none\n", "")
+    path = tmp_path / "hedged.fll"
+    path.write_text(text)
+    engine = fll.read(text)
+    system = engine.system
+    assert system.rules[2].antecedent == (2.4, -2.01) and system.rules[2].consequent == (3.3, -1.05)
+    corners = np.array([[0.5, 0.5], [0.0, 1.0], [1.0, 0.0], [0.5000005, 0.25], [0.4999995, 0.75]])
+    x = np.vstack([_rows(system, seed=5), corners])
+    ref = _run_fll(exe, path, system, x, tmp_path)
+    ours = infer(system, x, compat="fuzzylite", points=engine.resolution).outputs
+    assert np.array_equal(np.isnan(ours), np.isnan(ref))
+    assert np.nanmax(np.abs(ours - ref)) <= TOLERANCE
+    assert fll.loads(fll.dumps(system)) == system
+    assert fis.loads(fis.dumps(system), compat="fuzzylite").with_(version=None) == system
+    # fuzzylite carries a consequent's NOT and hedges on in the order they are written.
+    swapped = text.replace(
+        "then y is not very lo and z is seldom hi", "then z is seldom hi and y is not very lo"
+    )
+    with pytest.raises(FisFormatError, match="reaches output 'z' in another order"):
+        fll.read(swapped)
+    assert system.rules[5].consequent == (3, 1)  # clauses without NOT or hedges: any order
 
 
 # ---------------------------------------------------------------------------

@@ -295,7 +295,7 @@ FL_EXAMPLES = _fuzzylite_examples()
 def test_fuzzylite_examples(path: Path | None, tmp_path: Path) -> None:
     if path is None:
         pytest.skip("no example systems of fuzzylite or of Octave's toolkit are installed")
-    system = _load_or_skip(path, "matlab")  # fractional indices: fuzzylite's own hedges, not read
+    system = _load_or_skip(path, "fuzzylite")  # fractional indices are fuzzylite's hedges
     x = OE.input_rows(system, 1000, seed=11)
     ref = run_fuzzylite(path, system, x, tmp_path)
     agreement(

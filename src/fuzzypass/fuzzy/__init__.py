@@ -167,7 +167,7 @@ def load_system(name_or_path: str | os.PathLike[str] = "paper", *, compat: str =
 
     Args:
         name_or_path: A built-in name or a path.
-        compat: Parser mode (``"octave"`` accepts hedges).
+        compat: Parser mode (``"octave"`` and ``"fuzzylite"`` accept hedges).
 
     Returns:
         The system.

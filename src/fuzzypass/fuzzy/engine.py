@@ -67,7 +67,13 @@ from fuzzypass.fuzzy.kernels import (
 )
 from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS, MembershipFunction
 from fuzzypass.fuzzy.norms import NORMS, binary_norm, identity, reduce_norm
-from fuzzypass.fuzzy.system import FuzzySystem
+from fuzzypass.fuzzy.system import (
+    FUZZYLITE_HEDGES,
+    FuzzySystem,
+    SystemError_,
+    fuzzylite_hedge_problem,
+    hedge_code,
+)
 from fuzzypass.util import BoolArray, FloatArray, IndexArray
 
 __all__ = [
@@ -105,11 +111,13 @@ class Compat:
             (fuzzylite); otherwise a Mamdani output is what the defuzzifier
             makes of the all-zero set (Octave: ``centroid`` NaN, ``mom`` the
             middle, ``som`` / ``lom`` the ends, ``bisector`` an index).
-        hedges: Fractional rule indices are Octave hedges.
+        hedges: Fractional rule indices are hedges: Octave's powers, or with
+            ``not_on_degree`` fuzzylite's hedges (:data:`FUZZYLITE_HEDGES`).
         sugeno_merge: Merge Sugeno rules with the same output value with
             ``AggMethod`` before averaging (Octave).
-        not_on_degree: A NOT consequent negates the firing degree, not the set
-            (fuzzylite).
+        not_on_degree: A NOT or a hedge in a consequent changes the firing
+            degree, not the set, and the change carries over to the outputs
+            after it in the rule (fuzzylite 6.0, see :func:`_degree_chains`).
         abs_som_lom: ``som`` / ``lom`` pick by absolute value (MATLAB).
         octave_bisector: ``bisector`` returns Octave's sample index.
         plateau_mom: ``mom`` / ``som`` / ``lom`` scan the samples in order
@@ -159,7 +167,7 @@ COMPAT_MODES: dict[str, Compat] = {
         symmetric_samples=True, octave_mf=True,
     ),
     "fuzzylite": Compat(
-        "fuzzylite", 100, True, False, "nan", not_on_degree=True, plateau_mom=True,
+        "fuzzylite", 100, True, False, "nan", hedges=True, not_on_degree=True, plateau_mom=True,
         tolerance=1e-6,
     ),
 }  # fmt: skip
@@ -217,6 +225,36 @@ def _sugeno_values(kind: str, params: tuple[float, ...], x: FloatArray) -> Float
     return spec.function(x if spec.on_rows else x[:, 0], params)
 
 
+def _fl_is_low(x: FloatArray) -> BoolArray:
+    """Where ``x`` is low by fuzzylite's ``Op::isLE(x, 0.5)``: below 0.5 or within 1e-6 of it."""
+    return np.asarray(x < 0.5 + _FL_EPS, dtype=bool)
+
+
+def _fuzzylite_hedge(code: int, x: FloatArray) -> FloatArray:
+    """The fuzzylite hedge with ``.fis`` code ``code`` (:data:`FUZZYLITE_HEDGES`) applied to ``x``.
+
+    Established with its CLI (a hedged clause into a ``WeightedSum`` output): the
+    S-shaped ones switch branch at 0.5 with fuzzylite's 1e-6 tolerance.
+
+    Example:
+        >>> _fuzzylite_hedge(30, np.array([0.1, 0.5, 0.75]))  # extremely
+        array([0.02 , 0.5  , 0.875])
+    """
+    with np.errstate(invalid="ignore"):
+        if code == 1:  # seldom
+            return np.where(_fl_is_low(x), np.sqrt(0.5 * x), 1.0 - np.sqrt(0.5 * (1.0 - x)))
+        if code == 5:  # somewhat
+            return np.sqrt(x)
+        if code == 20:  # very
+            return x * x
+        if code == 30:  # extremely
+            return np.where(_fl_is_low(x), 2.0 * x * x, 1.0 - 2.0 * (1.0 - x) * (1.0 - x))
+        if code == 40:  # very very
+            v = x * x
+            return v * v
+    raise ValueError(f"no fuzzylite hedge with code {code} (expected one of {sorted(FUZZYLITE_HEDGES)})")
+
+
 def _split_index(idx: float) -> tuple[int, float, bool]:
     """(1-based set index or 0, hedge power or 0, NOT) of a rule index, as Octave reads it.
 
@@ -243,13 +281,18 @@ class _TermGroup:
     params: tuple[FloatArray, ...]  # one (T, 1) array per parameter
 
 
+#: (rules, steps): the rules whose degree, on its way to an output, goes through the
+#: same steps, each a fuzzylite hedge code (0: none) and then a NOT (True) or not.
+_Chain = tuple[IndexArray, tuple[tuple[int, bool], ...]]
+
+
 @dataclass(frozen=True)
 class _MamdaniOut:
     y: FloatArray  # (P,) samples
     grouped: bool
     # grouped (max aggregation): rules with the same consequent merged
     members: IndexArray  # (G, L) rules of each group, padded by repeating a member
-    not_count: IndexArray  # (R,) fuzzylite: NOTs applied to the degree, see _not_counts
+    chains: tuple[_Chain, ...]  # fuzzylite: what reaches the degree, see _degree_chains
     sparse_idx: IndexArray  # (P, K) groups positive at each point (pads have curve 0)
     sparse_curve: FloatArray  # (P, K)
     # dense (other aggregations): one curve per rule
@@ -265,7 +308,7 @@ class _SugenoOut:
     active: BoolArray  # (R,)
     neg: BoolArray  # (R,)
     hedge: FloatArray  # (R,) 0 = none
-    not_count: IndexArray  # (R,) fuzzylite: NOTs applied to the degree, see _not_counts
+    chains: tuple[_Chain, ...]  # fuzzylite: what reaches the degree, see _degree_chains
 
 
 @dataclass(frozen=True)
@@ -277,7 +320,7 @@ class _Compiled:
     n_cols: int
     ante_idx: IndexArray  # (R, n_in) columns; don't care -> identity column
     ante_neg: BoolArray
-    ante_pow: FloatArray | None
+    ante_pow: FloatArray | None  # (R, n_in) Octave's hedge powers
     and_rules: IndexArray
     or_rules: IndexArray
     weights: FloatArray
@@ -285,10 +328,13 @@ class _Compiled:
     sugeno: tuple[_SugenoOut, ...]
     per_row: int  # elements of the largest temporary per row
     fast: FastPlan | None = None  # the fast form (fuzzypass.fuzzy.kernels), where it applies
+    ante_hedge: tuple[tuple[int, BoolArray], ...] = ()  # fuzzylite: (code, (R, n_in) mask)
 
 
 def _compile(system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
     system.validate(allow_hedges=compat.hedges)
+    if compat.hedges and compat.not_on_degree:
+        _check_fuzzylite_hedges(system)
     n_in = system.n_inputs
     rules = system.rules
     n_rules = len(rules)
@@ -313,6 +359,7 @@ def _compile(system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
     ante_idx = np.zeros((n_rules, n_in), dtype=np.intp)
     ante_neg = np.zeros((n_rules, n_in), dtype=bool)
     ante_pow = np.ones((n_rules, n_in))
+    ante_code = np.zeros((n_rules, n_in), dtype=np.intp)
     octave_drastic = compat.name == "octave"
     for r, rule in enumerate(rules):
         norm = NORMS[system.and_method if rule.connection == 1 else system.or_method]
@@ -327,7 +374,9 @@ def _compile(system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
                 continue
             ante_idx[r, i] = first_col[i] + whole - 1
             ante_neg[r, i] = neg
-            if hedge:
+            if hedge and compat.not_on_degree:
+                ante_code[r, i] = hedge_code(idx)
+            elif hedge:
                 ante_pow[r, i] = hedge
     conn = np.array([r.connection for r in rules], dtype=np.intp)
     weights = np.array([r.weight for r in rules], dtype=float)
@@ -364,8 +413,22 @@ def _compile(system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
         mamdani=tuple(mamdani),
         sugeno=tuple(sugeno),
         per_row=per_row,
+        ante_hedge=tuple((int(k), ante_code == k) for k in np.unique(ante_code[ante_code != 0])),
     )
     return replace(compiled, fast=plan_for(compiled))
+
+
+def _check_fuzzylite_hedges(system: FuzzySystem) -> None:
+    """Raise :class:`SystemError_` for a fractional rule index that is not a fuzzylite hedge."""
+    for r_i, rule in enumerate(system.rules, start=1):
+        for role, variables, indices in (
+            ("input", system.inputs, rule.antecedent),
+            ("output", system.outputs, rule.consequent),
+        ):
+            for v, idx in zip(variables, indices, strict=True):
+                problem = fuzzylite_hedge_problem(idx, role, v)
+                if problem is not None:
+                    raise SystemError_(f"rule {r_i}: {problem}")
 
 
 def _set_curve(system: FuzzySystem, o: int, idx: float, y: FloatArray, compat: Compat) -> FloatArray:
@@ -373,28 +436,33 @@ def _set_curve(system: FuzzySystem, o: int, idx: float, y: FloatArray, compat: C
     whole, hedge, neg = _split_index(idx)
     term = system.outputs[o].terms[whole - 1]
     curve = _mf_function(term.kind, compat)(y, term.params)
-    if hedge:
+    if hedge and not compat.not_on_degree:
         curve = curve**hedge
     if neg and not compat.not_on_degree:
         curve = 1.0 - curve
     return np.asarray(curve, dtype=float)
 
 
-def _not_counts(system: FuzzySystem, compat: Compat, o: int) -> IndexArray:
-    """How many times fuzzylite negates each rule's degree before it reaches output ``o``.
+def _degree_chains(system: FuzzySystem, compat: Compat, o: int) -> tuple[_Chain, ...]:
+    """What fuzzylite does to each rule's degree before it reaches output ``o``.
 
-    fuzzylite 6.0 applies a consequent's hedges to the rule's activation degree in
-    place, so a NOT on one output carries over to the outputs after it in the same
-    rule (``1, -1 1`` gives ``y1`` 1 - w and ``y2`` 1 - w too; ``1, -1 -1`` gives
-    ``y2`` 1 - (1 - w)). Established with its CLI. 0 everywhere in other modes.
+    fuzzylite 6.0 applies a consequent's hedges and NOT to the rule's activation
+    degree in place, so they carry over to the outputs after it in the same rule
+    (``1, -1 1`` gives ``y1`` 1 - w and ``y2`` 1 - w too; ``1, -1 -1`` gives ``y2``
+    1 - (1 - w); ``1, 1.3 -1`` gives ``y2`` 1 - extremely(w)). Established with its
+    CLI. Rules with no steps are left out; nothing in other modes.
     """
-    counts = [
-        sum(1 for c in rule.consequent[: o + 1] if c < 0)
-        if compat.not_on_degree and rule.consequent[o] != 0
-        else 0
-        for rule in system.rules
-    ]
-    return np.array(counts, dtype=np.intp)
+    if not compat.not_on_degree:
+        return ()
+    by_steps: dict[tuple[tuple[int, bool], ...], list[int]] = {}
+    for r, rule in enumerate(system.rules):
+        if rule.consequent[o] == 0:
+            continue
+        steps = tuple((hedge_code(c), c < 0) for c in rule.consequent[: o + 1] if c != 0)
+        steps = tuple(step for step in steps if step != (0, False))
+        if steps:
+            by_steps.setdefault(steps, []).append(r)
+    return tuple((np.array(rules, dtype=np.intp), steps) for steps, rules in by_steps.items())
 
 
 def _compile_mamdani_output(system: FuzzySystem, compat: Compat, points: int, o: int) -> _MamdaniOut:
@@ -402,7 +470,7 @@ def _compile_mamdani_output(system: FuzzySystem, compat: Compat, points: int, o:
     y = output_samples(lo, hi, points, compat)
     cons = [rule.consequent[o] for rule in system.rules]
     active = np.array([c != 0 for c in cons], dtype=bool)
-    not_count = _not_counts(system, compat, o)
+    chains = _degree_chains(system, compat, o)
     n_rules = len(cons)
     grouped = system.agg_method == "max"
     if grouped:
@@ -412,7 +480,7 @@ def _compile_mamdani_output(system: FuzzySystem, compat: Compat, points: int, o:
         for r, c in enumerate(cons):
             if c == 0:
                 continue
-            key = abs(c) if compat.not_on_degree else c
+            key = float(int(abs(c))) if compat.not_on_degree else c
             group_of[r] = keys.setdefault(key, len(keys))
         n_groups = len(keys)
         curves = np.zeros((n_groups + 1, points))
@@ -433,7 +501,7 @@ def _compile_mamdani_output(system: FuzzySystem, compat: Compat, points: int, o:
         sparse_curve = curves[sparse_idx, np.arange(points)[:, None]]
         sparse_idx[sparse_idx == n_groups] = 0
         return _MamdaniOut(
-            y, True, members, not_count, sparse_idx.astype(np.intp), sparse_curve,
+            y, True, members, chains, sparse_idx.astype(np.intp), sparse_curve,
             np.zeros((0, points)), active,
         )  # fmt: skip
     rule_curves = np.zeros((n_rules, points))
@@ -441,7 +509,7 @@ def _compile_mamdani_output(system: FuzzySystem, compat: Compat, points: int, o:
         if c != 0:
             rule_curves[r] = _set_curve(system, o, c, y, compat)
     return _MamdaniOut(
-        y, False, np.zeros((0, 1), np.intp), not_count, np.zeros((points, 0), np.intp),
+        y, False, np.zeros((0, 1), np.intp), chains, np.zeros((points, 0), np.intp),
         np.zeros((points, 0)), rule_curves, active,
     )  # fmt: skip
 
@@ -462,7 +530,7 @@ def _compile_sugeno_output(system: FuzzySystem, compat: Compat, o: int) -> _Suge
         np.array(active, dtype=bool),
         np.array(neg, dtype=bool),
         np.array(hedge, dtype=float),
-        _not_counts(system, compat, o),
+        _degree_chains(system, compat, o),
     )
 
 
@@ -522,6 +590,8 @@ def _firing(cp: _Compiled, m: FloatArray) -> tuple[FloatArray, FloatArray]:
     a = m[cp.ante_idx]
     if cp.ante_pow is not None:
         a = a ** cp.ante_pow[:, :, None]
+    for code, mask in cp.ante_hedge:
+        a = np.where(mask[:, :, None], _fuzzylite_hedge(code, a), a)
     if cp.ante_neg.any():
         a = np.where(cp.ante_neg[:, :, None], 1.0 - a, a)
     system = cp.system
@@ -540,14 +610,24 @@ def _firing(cp: _Compiled, m: FloatArray) -> tuple[FloatArray, FloatArray]:
     return a, w * cp.weights[:, None]
 
 
-def _consequent_degrees(c: Compat, not_count: IndexArray, w: FloatArray) -> FloatArray:
+def _consequent_degrees(c: Compat, chains: tuple[_Chain, ...], w: FloatArray) -> FloatArray:
     """The degrees (R, n) that an output's consequents receive from firing strengths (R, n)."""
     # fuzzylite (established with its CLI): "then y is not B" hedges the rule's activation
     # degree, 1 - w, but only for a triggered rule (w >= 1e-6); an untriggered rule adds no
     # term at all, so its NOT never turns 0 into 1.
+    if not chains and c.tolerance <= 0.0:
+        return w
     trig = w >= c.tolerance if c.tolerance > 0.0 else None
-    for k in range(1, int(not_count.max(initial=0)) + 1):  # at most the number of outputs
-        w = np.where((not_count >= k)[:, None], 1.0 - w, w)
+    if chains:
+        w = w.copy()
+    for rules, steps in chains:  # one per distinct chain of steps, not per rule
+        d = w[rules]
+        for code, neg in steps:
+            if code:
+                d = _fuzzylite_hedge(code, d)
+            if neg:
+                d = 1.0 - d
+        w[rules] = d
     if trig is not None:
         w = np.where(trig, w, 0.0)
     return w
@@ -556,7 +636,7 @@ def _consequent_degrees(c: Compat, not_count: IndexArray, w: FloatArray) -> Floa
 def _aggregate_mamdani(cp: _Compiled, out: _MamdaniOut, w: FloatArray) -> FloatArray:
     """Aggregated output curves (n, P) from firing strengths (R, n)."""
     system = cp.system
-    w = _consequent_degrees(cp.compat, out.not_count, w)
+    w = _consequent_degrees(cp.compat, out.chains, w)
     if out.grouped:
         if out.members.shape[0] == 0:
             return np.zeros((w.shape[1], out.y.size))
@@ -781,13 +861,13 @@ def _sugeno(cp: _Compiled, out: _SugenoOut, x: FloatArray, w: FloatArray) -> tup
     )
     z = z_terms[:, out.idx]
     h = w
-    if c.hedges and np.any(out.hedge):
+    if c.hedges and not c.not_on_degree and np.any(out.hedge):
         with np.errstate(divide="ignore"):
             h = np.where(out.hedge > 0, h ** (1.0 / np.where(out.hedge > 0, out.hedge, 1.0)), h)
     if c.not_on_degree:
         # fuzzylite: as for Mamdani outputs (NOT on the degree, carried over to the outputs
         # after it, untriggered rules left out).
-        h = _consequent_degrees(c, out.not_count, h.T).T
+        h = _consequent_degrees(c, out.chains, h.T).T
     elif out.neg.any():
         h = np.where(out.neg, 1.0 - h, h)
         if c.sugeno_merge:
@@ -1127,7 +1207,7 @@ def explain(
     if system.type == "mamdani":
         for o in range(system.n_outputs):
             out = cp.mamdani[o]
-            wo = _consequent_degrees(cp.compat, out.not_count, w)[:, 0]
+            wo = _consequent_degrees(cp.compat, out.chains, w)[:, 0]
             curves = np.zeros((len(system.rules), out.y.size))
             for r, rule in enumerate(system.rules):
                 if rule.consequent[o] != 0:

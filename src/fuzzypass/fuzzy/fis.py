@@ -72,6 +72,7 @@ from fuzzypass.fuzzy.system import (
     Term,
     Variable,
     connection_problem,
+    fuzzylite_hedge_problem,
     fuzzylite_name_warnings,
     index_count_problem,
     index_problem,
@@ -111,7 +112,7 @@ MAX_RULES = 100_000
 #: Largest ``NumMFs`` of an output: as many sets as rules, which is what MATLAB's grid
 #: partition writes for a Sugeno system (4 inputs x 7 sets: 2,401 rules, 2,401 outputs).
 MAX_OUTPUT_MFS = MAX_RULES
-#: Accepted values of the ``compat`` argument (only ``"octave"`` reads hedges).
+#: Accepted values of the ``compat`` argument (``"octave"`` and ``"fuzzylite"`` read hedges).
 COMPAT_MODES: tuple[str, ...] = ("matlab", "octave", "fuzzylite")
 
 _SYSTEM_KEYS = {
@@ -456,7 +457,7 @@ class _Reader:
             version=version,
         )
         try:  # a safety net: every check above already named its line
-            fis.validate(allow_hedges=self.compat == "octave")
+            fis.validate(allow_hedges=self.compat != "matlab")
         except SystemError_ as exc:  # pragma: no cover - kept in step with system.py
             raise self.error(str(exc), None) from exc
         return fis
@@ -641,7 +642,9 @@ class _Reader:
 
     def _index(self, token: str, role: str, variable: Variable, line: int) -> float:
         value = self._number(token, f"a rule index of {role} {variable.name!r}", line)
-        problem = index_problem(value, role, variable, allow_hedges=self.compat == "octave")
+        problem = index_problem(value, role, variable, allow_hedges=self.compat != "matlab")
+        if problem is None and self.compat == "fuzzylite":
+            problem = fuzzylite_hedge_problem(value, role, variable)
         if problem is not None:
             raise self.error(problem, line)
         return int(value) if value.is_integer() else value
@@ -664,8 +667,10 @@ def loads(text: str, *, compat: str = "matlab", source: str | None = None) -> Fu
 
     Args:
         text: The file's text.
-        compat: ``"matlab"`` or ``"fuzzylite"`` (fractional rule indices
-            are errors), or ``"octave"`` (they are kept: Octave's hedges).
+        compat: ``"matlab"`` (fractional rule indices are errors),
+            ``"octave"`` (they are kept: Octave's hedges) or ``"fuzzylite"``
+            (kept if they are fuzzylite's hedge codes, see
+            :data:`~fuzzypass.fuzzy.system.FUZZYLITE_HEDGES`).
         source: The file name for error messages.
 
     Returns:

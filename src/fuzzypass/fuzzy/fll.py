@@ -57,7 +57,16 @@ from pathlib import Path
 
 from fuzzypass.fuzzy.fis import COMPAT_MODES, MAX_BYTES, FisFormatError
 from fuzzypass.fuzzy.norms import NORMS
-from fuzzypass.fuzzy.system import FuzzySystem, Rule, SystemError_, Term, Variable
+from fuzzypass.fuzzy.system import (
+    FUZZYLITE_HEDGES,
+    FuzzySystem,
+    Rule,
+    SystemError_,
+    Term,
+    Variable,
+    fuzzylite_hedge_problem,
+    hedge_code,
+)
 from fuzzypass.util import atomic_write
 
 __all__ = [
@@ -121,6 +130,8 @@ _OTHER_TERMS = (
     "Concave", "Cosine", "Discrete", "SemiEllipse", "Spike",
 )  # fmt: skip
 _HEDGES = ("any", "very", "somewhat", "extremely", "seldom")
+# The hedge words fuzzypass reads -> their .fis code (the hundredths of a rule index).
+_HEDGE_CODES = {word: code for code, word in FUZZYLITE_HEDGES.items()}
 _KEYWORDS = {"if", "is", "and", "or", "then", "with", "not", *_HEDGES}
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_.]*", re.ASCII)
 _TOLERATED = {"description", "enabled", "lock-range", "lock-previous", "default", "activation"}
@@ -410,7 +421,7 @@ class _Reader:
             version=None,
         )
         try:
-            system.validate()
+            system.validate(allow_hedges=True)
         except SystemError_ as exc:
             raise self.fail(str(exc), None) from None
         return FllEngine(system, defuzz[0][1])
@@ -438,13 +449,36 @@ class _Reader:
         antecedent = self.indices(clauses, inputs, n, "input")
         cons_clauses, _ = self.clauses(cons_words, n, "consequent", ("and",))
         consequent = self.indices(cons_clauses, outputs, n, "output")
+        self.carry_order(cons_clauses, outputs, n)
         connection = 2 if joiners == {"or"} else 1
         return Rule(antecedent, consequent, weight, connection)
 
+    def carry_order(self, clauses: list[tuple[str, bool, str, int]], outputs: list[_Var], n: int) -> None:
+        """Refuse consequents whose 'not' or hedge fuzzylite carries differently than their index form.
+
+        fuzzylite applies a consequent's NOT and hedges to the rule's degree in the order
+        the clauses are written, and the changed degree goes on to the clauses after it;
+        a rule's index form keeps only the order of the outputs.
+        """
+        position = {v.name: k for k, v in enumerate(outputs)}
+        written = [(position[var], (code, negated)) for var, negated, _, code in clauses]
+        in_order = sorted(written)
+        for k, (o, _) in enumerate(written):
+            fuzzylite = [step for _, step in written[: k + 1] if step != (0, False)]
+            ours = [step for p, step in in_order if p <= o and step != (0, False)]
+            if fuzzylite != ours:
+                names = ", ".join(v.name for v in outputs)
+                raise self.fail(
+                    f"the consequent's 'not' or hedge reaches output {outputs[o].name!r} in another "
+                    "order than fuzzypass keeps: fuzzylite carries them on to the clauses after "
+                    f"them, so write the clauses in the order of the outputs ({names})",
+                    n,
+                )
+
     def clauses(
         self, words: list[str], n: int, part: str, joiners: tuple[str, ...]
-    ) -> tuple[list[tuple[str, bool, str]], list[str]]:
-        out: list[tuple[str, bool, str]] = []
+    ) -> tuple[list[tuple[str, bool, str, int]], list[str]]:
+        out: list[tuple[str, bool, str, int]] = []
         joins: list[str] = []
         i = 0
         while True:
@@ -457,11 +491,13 @@ class _Reader:
             negated = False
             if words[j] == "not":
                 negated, j = True, j + 1
-            if j < len(words) and words[j] in _HEDGES:
-                raise self.fail(f"hedge {words[j]!r} is not supported (only 'not')", n)
+            k = j
+            while j < len(words) and words[j] in _HEDGES:
+                j += 1
+            code = self.hedge(words[k:j], words[j] if j < len(words) else "", n)
             if j >= len(words):
                 raise self.fail(f"incomplete {part}: expected a term after {var!r} is", n)
-            out.append((var, negated, words[j]))
+            out.append((var, negated, words[j], code))
             i = j + 1
             if i == len(words):
                 return out, joins
@@ -472,12 +508,27 @@ class _Reader:
             joins.append(words[i])
             i += 1
 
+    def hedge(self, hedges: list[str], after: str, n: int) -> int:
+        """The ``.fis`` hedge code of the hedge words of a clause (0: none)."""
+        text = " ".join(hedges)
+        if "any" in hedges:
+            raise self.fail("'is any' (fuzzylite's Any hedge: always true) is not supported", n)
+        if after == "not":
+            raise self.fail(
+                f"'{text} not' (a hedge before 'not') is not supported: a clause is "
+                "'[not] [hedge] term' with one of the hedges " + ", ".join(_HEDGE_CODES),
+                n,
+            )
+        if hedges and text not in _HEDGE_CODES:
+            raise self.fail(f"hedges {text!r} are not supported (one of {', '.join(_HEDGE_CODES)})", n)
+        return _HEDGE_CODES.get(text, 0)
+
     def indices(
-        self, clauses: list[tuple[str, bool, str]], variables: list[_Var], n: int, role: str
-    ) -> tuple[int, ...]:
-        idx = [0] * len(variables)
+        self, clauses: list[tuple[str, bool, str, int]], variables: list[_Var], n: int, role: str
+    ) -> tuple[float, ...]:
+        idx: list[float] = [0] * len(variables)
         by_name = {v.name: k for k, v in enumerate(variables)}
-        for var, negated, term in clauses:
+        for var, negated, term, code in clauses:
             k = by_name.get(var)
             if k is None:
                 raise self.fail(f"unknown {role} variable {var!r}", n)
@@ -486,7 +537,8 @@ class _Reader:
             names = [t.name for t in variables[k].terms]
             if term not in names:
                 raise self.fail(f"{role} {var!r} has no term {term!r}", n)
-            idx[k] = (names.index(term) + 1) * (-1 if negated else 1)
+            whole = names.index(term) + 1
+            idx[k] = (whole + code / 100 if code else whole) * (-1 if negated else 1)
         return tuple(idx)
 
 
@@ -658,19 +710,22 @@ def _as_ramp(t: Term) -> str | None:
 
 
 def _rule_text(system: FuzzySystem, r: Rule, k: int) -> str:
-    def clauses(variables: tuple[Variable, ...], idx: tuple[float, ...]) -> list[str]:
+    def clauses(variables: tuple[Variable, ...], idx: tuple[float, ...], role: str) -> list[str]:
         parts = []
         for v, i in zip(variables, idx, strict=True):
             if i == 0:
                 continue
-            if i != int(i):
-                raise FisFormatError(f"rule {k}: hedges cannot be written to an FLL file")
+            problem = fuzzylite_hedge_problem(i, role, v)
+            if problem is not None:
+                raise FisFormatError(f"rule {k}: {problem}, so it cannot be written to an FLL file")
             neg = "not " if i < 0 else ""
-            parts.append(f"{v.name} is {neg}{v.terms[abs(int(i)) - 1].name}")
+            code = hedge_code(i)
+            hedge = f"{FUZZYLITE_HEDGES[code]} " if code else ""
+            parts.append(f"{v.name} is {neg}{hedge}{v.terms[abs(int(i)) - 1].name}")
         return parts
 
-    ant = clauses(system.inputs, r.antecedent)
-    cons = clauses(system.outputs, r.consequent)
+    ant = clauses(system.inputs, r.antecedent, "input")
+    cons = clauses(system.outputs, r.consequent, "output")
     if not ant or not cons:
         raise FisFormatError(f"rule {k}: a rule without antecedent or consequent cannot be written to FLL")
     text = f"if {(' and ' if r.connection == 1 else ' or ').join(ant)} then {' and '.join(cons)}"

@@ -313,12 +313,12 @@ def plan_for(cp: _Compiled) -> FastPlan | None:
     rules = system.rules
     if system.type != "mamdani" or system.agg_method != "max" or not rules:
         return None
-    if system.imp_method not in ("min", "prod") or cp.ante_pow is not None:
+    if system.imp_method not in ("min", "prod") or cp.ante_pow is not None or cp.ante_hedge:
         return None
     if (cp.and_rules.size and system.and_method != "min") or (cp.or_rules.size and system.or_method != "max"):
         return None
     for out in cp.mamdani:
-        if out.not_count.any() or not out.grouped or out.members.shape[0] == 0:
+        if out.chains or not out.grouped or out.members.shape[0] == 0:
             return None
         big = max(abs(float(out.y[0])), abs(float(out.y[-1])))
         if not big <= _HUGE:

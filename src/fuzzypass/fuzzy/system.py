@@ -473,7 +473,7 @@ def index_problem(idx: float, role: str, variable: Variable, allow_hedges: bool)
         >>> index_problem(2, "input", v, False)
         "index 2 for input 'x' is out of range (it has 1 sets)"
         >>> index_problem(1.2, "input", v, False)
-        "fractional index 1.2 for input 'x' (hedges are only accepted with compat='octave')"
+        "fractional index 1.2 for input 'x' (hedges are only accepted with compat='octave' or 'fuzzylite')"
     """
     if not math.isfinite(idx):
         return f"index {number_text(idx)} for {role} {variable.name!r} is not finite"
@@ -482,7 +482,7 @@ def index_problem(idx: float, role: str, variable: Variable, allow_hedges: bool)
     if whole != magnitude and not allow_hedges:
         return (
             f"fractional index {number_text(idx)} for {role} {variable.name!r} "
-            "(hedges are only accepted with compat='octave')"
+            "(hedges are only accepted with compat='octave' or 'fuzzylite')"
         )
     if whole > len(variable.terms) or (whole == 0 and idx != 0):
         return (
@@ -490,6 +490,53 @@ def index_problem(idx: float, role: str, variable: Variable, allow_hedges: bool)
             f"(it has {len(variable.terms)} sets)"
         )
     return None
+
+
+#: fuzzylite's hedges by their ``.fis`` code, the hundredths of a rule index's fraction, as
+#: its FIS importer reads them (``1.3`` is "extremely" the first set). Its sixth, ``.99``
+#: (``any``, a clause that is always true), is not read.
+FUZZYLITE_HEDGES: dict[int, str] = {1: "seldom", 5: "somewhat", 20: "very", 30: "extremely", 40: "very very"}
+
+
+def hedge_code(idx: float) -> int:
+    """The hedge code of a rule index: its fraction in hundredths, 0 for none.
+
+    Example:
+        >>> hedge_code(-2.3), hedge_code(1.05), hedge_code(3)
+        (30, 5, 0)
+    """
+    a = abs(idx)
+    return round(100 * (a - int(a)))
+
+
+def fuzzylite_hedge_problem(idx: float, role: str, variable: Variable) -> str | None:
+    """What fuzzylite cannot read in the hedge of the rule index ``idx`` (None: nothing).
+
+    Example:
+        >>> v = Variable("x", (0.0, 1.0), (Term("low", "trimf", (0.0, 0.0, 1.0)),))
+        >>> fuzzylite_hedge_problem(-1.3, "input", v) is None
+        True
+        >>> fuzzylite_hedge_problem(1.25, "input", v)  # doctest: +ELLIPSIS
+        "index 1.25 for input 'x': fuzzylite has no hedge .25 (it reads .01 seldom, .05 somewhat, ..."
+    """
+    if not math.isfinite(idx):
+        return None
+    a = abs(idx)
+    frac = a - int(a)
+    if frac == 0.0:
+        return None
+    code = hedge_code(idx)
+    if code in FUZZYLITE_HEDGES and abs(100 * frac - code) < 1e-4:
+        return None
+    known = ", ".join(f".{c:02d} {w}" for c, w in FUZZYLITE_HEDGES.items())
+    digits = number_text(a).partition(".")[2]
+    shown = f".{digits}" if digits and "e" not in digits else number_text(frac)
+    what = (
+        "the Any hedge (a clause that is always true) is not supported"
+        if code == 99
+        else f"fuzzylite has no hedge {shown} (it reads {known})"
+    )
+    return f"index {number_text(idx)} for {role} {variable.name!r}: {what}"
 
 
 #: Kinds whose parameters MATLAB documents as ordered (``a <= b <= c [<= d]``).
