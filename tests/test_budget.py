@@ -69,6 +69,21 @@ def test_cost_grows_with_rules_samples_and_rows() -> None:
     assert parse_cost(2_000_000) > parse_cost(1_000)
 
 
+def test_sugeno_cost_is_linear_in_rules_except_for_octaves_merge() -> None:
+    """A MATLAB grid Sugeno system (2,401 rules and outputs) runs at about 0.2-0.3 ms a row in
+    MATLAB and fuzzylite modes and about 50 ms in
+    Octave's, which compares every pair of rules; the estimate follows both."""
+    from test_fis_gaps import _grid_sugeno
+
+    grid = loads(_grid_sugeno())
+    rules = len(grid.rules)
+    for compat in ("matlab", "fuzzylite"):
+        assert 10 * rules <= row_cost(grid, compat) <= 30 * rules
+    assert row_cost(grid, "octave") >= rules * rules
+    small = loads(_grid_sugeno(2, 7))
+    assert row_cost(grid) > 40 * row_cost(small)  # 49 times the rules
+
+
 def test_hostile_system_grade_map_is_over_the_limit_before_it_runs() -> None:
     hostile = loads(hostile_fis())
     cost = grade_map_cost(fuzzypass.random_scenario(3), 120, 80, hostile)

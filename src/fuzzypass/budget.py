@@ -190,7 +190,8 @@ def row_cost(system: FuzzySystem, compat: str = "matlab", points: int | None = N
     output: a Mamdani output with ``max`` aggregation merges rules with the same
     consequent (groups x largest group, then samples x groups), other
     aggregations build one curve per rule (rules x samples); a Sugeno output
-    costs its rules (rules squared when Octave merges equal outputs).
+    costs each set's value (inputs + 1 for a linear set) and ten steps per rule
+    (rules squared when Octave merges equal outputs).
 
     Example:
         >>> from fuzzypass.fuzzy import load_system
@@ -230,7 +231,10 @@ def _row_cost(system: FuzzySystem, compat: str, points: int | None) -> int:
                 units += n_rules * p
             units += (p + 1) ** 2 if system.defuzz_method == "bisector" and c.midpoints else p
         else:
-            units += n_rules * n_rules if c.sugeno_merge else n_rules * (1 + len(var.terms))
+            # each output set's value on every row (a linear one reads every input), then about
+            # ten elementwise steps per rule; Octave's merge compares every pair of rules
+            sets = sum(system.n_inputs + 1 if t.kind == "linear" else 1 for t in var.terms)
+            units += n_rules * n_rules if c.sugeno_merge else 10 * n_rules + sets
     return max(1, units)
 
 
