@@ -6,14 +6,39 @@
 from __future__ import annotations
 
 import sys
+from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
+import pytest
 from hypothesis import settings
 
 # the browser tests share tests/pagekit.py (imported as ``pagekit``; pytest imports test files
 # without putting their folder on the path)
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+_TESTS = Path(__file__).resolve().parent
+sys.path.insert(0, str(_TESTS))
 
 settings.register_profile("default", derandomize=True, deadline=None)
 settings.register_profile("explore", max_examples=1000, deadline=None)
 settings.load_profile("default")
+
+
+@pytest.fixture(scope="session")
+def ray_local() -> Iterator[Any]:
+    """One local Ray instance with 2 CPUs for the whole session (skips without the ``cluster`` extra).
+
+    The test modules (``tests/``) are sent to the workers by value, so a test can run its own
+    functions as tasks.
+    """
+    ray = pytest.importorskip("ray")
+    from ray import cloudpickle
+
+    started = not ray.is_initialized()
+    if started:
+        ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    for name, module in list(sys.modules.items()):
+        if name.startswith("test_") and getattr(module, "__file__", "").startswith(str(_TESTS)):
+            cloudpickle.register_pickle_by_value(module)
+    yield ray
+    if started:
+        ray.shutdown()

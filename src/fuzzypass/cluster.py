@@ -1,0 +1,212 @@
+"""Jobs that outgrow one machine, on a Ray cluster (the ``cluster`` extra: ``fuzzypass[cluster]``).
+
+This is the one place fuzzypass talks to Ray; ``tune``, ``evaluate`` and
+``replay`` reach it with ``--ray ADDRESS``. Ray schedules the tasks, moves
+the data and retries the tasks of a worker (or a machine) that died; fuzzypass
+decides what a task is and puts the results back together in order, so a run
+gives the same numbers locally, on a local Ray instance and on a cluster.
+
+- :func:`connect` joins a cluster (or starts a local instance) once per process.
+- :func:`ray_map` runs ``fn(shared, item)`` for every item as Ray tasks and
+  yields the results in input order, with a bounded number in flight. The
+  ``shared`` object (the fuzzy system, the model, the physics) goes into the
+  object store once; each worker process reads it once and keeps it for the
+  next tasks of the same run.
+
+What goes to the workers: the functions by reference (the package must be
+importable there, installed or shipped with :func:`connect`'s
+``ship_package``), the shared object and the items by value (pickled). What
+they read themselves: paths in the items (logs, on shared storage).
+
+Example:
+    >>> import ray
+    >>> ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)  # doctest: +SKIP
+    >>> list(ray_map(pow, [1, 2, 3], shared=10))  # doctest: +SKIP
+    [10, 100, 1000]
+"""
+
+from __future__ import annotations
+
+import os
+import uuid
+from collections import deque
+from collections.abc import Callable, Iterable, Iterator
+from typing import Any, TypeVar
+
+__all__ = [
+    "DEFAULT_RETRIES",
+    "ClusterError",
+    "cluster_cpus",
+    "connect",
+    "ray_available",
+    "ray_map",
+]
+
+S = TypeVar("S")
+T = TypeVar("T")
+R = TypeVar("R")
+
+#: How many times Ray runs a task again whose worker process (or machine) died.
+DEFAULT_RETRIES = 3
+
+
+class ClusterError(RuntimeError):
+    """The cluster cannot be reached, or a task failed on every try."""
+
+
+def ray_available() -> bool:
+    """Whether Ray is installed (the ``cluster`` extra).
+
+    Example:
+        >>> isinstance(ray_available(), bool)
+        True
+    """
+    try:
+        import ray  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _ray() -> Any:
+    try:
+        import ray
+    except ImportError:
+        raise ClusterError("--ray needs Ray: pip install 'fuzzypass[cluster]'") from None
+    return ray
+
+
+def connect(address: str, *, ship_package: bool | None = None) -> None:
+    """Join the Ray cluster at ``address`` (once per process; later calls keep the first).
+
+    Args:
+        address: ``"local"`` starts a Ray instance on this machine with its
+            cores; ``"auto"`` joins the cluster this machine was added to with
+            ``ray start``; anything else is a cluster address (``HOST:PORT`` of
+            the head, or ``ray://HOST:10001`` for Ray Client).
+        ship_package: Send this copy of the fuzzypass package to the workers
+            (Ray's ``py_modules``), for clusters whose machines do not have it
+            installed. Default: ship it to every cluster but a local instance.
+
+    Raises:
+        ClusterError: Ray is not installed, or the cluster cannot be reached.
+    """
+    ray = _ray()
+    if ray.is_initialized():
+        return
+    if ship_package is None:
+        ship_package = address != "local"
+    kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
+    if ship_package:
+        import fuzzypass
+
+        kwargs["runtime_env"] = {"py_modules": [os.path.dirname(fuzzypass.__file__)]}
+    try:
+        if address == "local":
+            ray.init(**kwargs)
+        else:
+            ray.init(address=address, **kwargs)
+    except Exception as exc:  # Ray raises ConnectionError, ValueError, RuntimeError, ...
+        raise ClusterError(f"cannot join the Ray cluster at {address!r}: {exc}") from None
+
+
+def cluster_cpus() -> int:
+    """CPUs of the connected cluster (at least 1).
+
+    Raises:
+        ClusterError: Not connected (see :func:`connect`).
+    """
+    ray = _ray()
+    if not ray.is_initialized():
+        raise ClusterError("not connected to a Ray cluster (fuzzypass.cluster.connect)")
+    return max(1, int(ray.cluster_resources().get("CPU", 1)))
+
+
+# In each worker process: the shared object of the run it last served.
+_WORKER_SHARED: dict[str, Any] = {}
+
+
+def _task(fn: Callable[[Any, Any], Any], token: str, shared: list[Any], item: Any) -> Any:
+    """One item on a worker: ``fn(shared, item)``, the shared object read once per run and process."""
+    if _WORKER_SHARED.get("token") != token:
+        ray = _ray()
+        value = ray.get(shared[0])  # wrapped in a list so that Ray does not read it for every task
+        _WORKER_SHARED.clear()
+        _WORKER_SHARED.update(token=token, value=value)
+    return fn(_WORKER_SHARED["value"], item)
+
+
+_REMOTE: dict[int, Any] = {}
+
+
+def _remote(retries: int) -> Any:
+    if retries not in _REMOTE:
+        _REMOTE[retries] = _ray().remote(num_cpus=1, max_retries=retries)(_task)
+    return _REMOTE[retries]
+
+
+def ray_map(
+    fn: Callable[[S, T], R],
+    items: Iterable[T],
+    *,
+    shared: S,
+    ahead: int | None = None,
+    retries: int = DEFAULT_RETRIES,
+) -> Iterator[R]:
+    """``fn(shared, item)`` for every item as Ray tasks, yielded in input order.
+
+    At most ``ahead`` tasks (default twice the cluster's CPUs) are submitted
+    and not yet handed back, so memory stays bounded however many items there
+    are. A task whose worker dies is run again (up to ``retries`` times) by
+    Ray, and its result is taken once. An exception raised by ``fn`` reaches
+    the caller when its turn comes, as itself.
+
+    Args:
+        fn: The work of one item (a module-level function: workers import it).
+        items: The items (picklable), consumed lazily.
+        shared: What every task needs (put in the object store once).
+        ahead: Most tasks in flight.
+        retries: Tries after a worker's death.
+
+    Yields:
+        ``fn(shared, item)``, item by item.
+
+    Raises:
+        ClusterError: Not connected, or a task's worker died on every try.
+    """
+    ray = _ray()
+    limit = ahead if ahead is not None else 2 * cluster_cpus()
+    remote = _remote(retries)
+    token = uuid.uuid4().hex
+    shared_ref = [ray.put(shared)]
+    pending: deque[Any] = deque()
+    source = iter(items)
+    try:
+        for item in source:
+            pending.append(remote.remote(fn, token, shared_ref, item))
+            while pending and (len(pending) >= limit or _ready(ray, pending[0])):
+                yield _get(ray, pending.popleft())
+        while pending:
+            yield _get(ray, pending.popleft())
+    finally:
+        for ref in pending:
+            ray.cancel(ref, force=False)
+
+
+def _ready(ray: Any, ref: Any) -> bool:
+    done, _ = ray.wait([ref], timeout=0)
+    return bool(done)
+
+
+def _get(ray: Any, ref: Any) -> Any:
+    from ray.exceptions import RayError, RayTaskError
+
+    try:
+        return ray.get(ref)
+    except RayTaskError as exc:  # fn raised: the caller sees its exception, as in-process
+        cause = getattr(exc, "cause", None)
+        if isinstance(cause, Exception):
+            raise cause from None
+        raise ClusterError(f"a task failed: {exc}") from None
+    except RayError as exc:  # the worker, its machine or the object died on every try
+        raise ClusterError(f"a task failed on every try: {type(exc).__name__}: {exc}") from None

@@ -1,0 +1,76 @@
+"""fuzzypass.cluster on a local Ray instance with 2 CPUs: order, errors, retries, the shared object."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from fuzzypass import cluster
+
+
+def _scaled(shared: int, item: int) -> int:
+    return shared * item
+
+
+def test_results_come_back_in_input_order_with_few_in_flight(ray_local: Any) -> None:
+    items = list(range(50))
+    assert list(cluster.ray_map(_scaled, iter(items), shared=3, ahead=3)) == [3 * i for i in items]
+    assert cluster.cluster_cpus() == 2
+
+
+def _fails_on_zero(shared: int, item: int) -> float:
+    return shared / item
+
+
+def test_an_exception_of_the_task_reaches_the_caller_as_itself(ray_local: Any) -> None:
+    got = []
+    with pytest.raises(ZeroDivisionError):
+        for value in cluster.ray_map(_fails_on_zero, [1, 2, 0, 4], shared=1):
+            got.append(value)
+    assert got == [1.0, 0.5]  # the results before it are delivered
+
+
+def _dies_once(marker_dir: str, item: int) -> tuple[int, int]:
+    marker = Path(marker_dir) / f"{item}"
+    if item % 2 == 0 and not marker.exists():
+        marker.write_text("tried")
+        os._exit(1)  # the worker process dies in the middle of the task
+    return item, os.getpid()
+
+
+def test_a_task_whose_worker_dies_is_run_again_and_counted_once(ray_local: Any, tmp_path: Path) -> None:
+    got = list(cluster.ray_map(_dies_once, range(6), shared=str(tmp_path)))
+    assert [item for item, _ in got] == list(range(6))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["0", "2", "4"]
+
+
+def test_a_task_that_dies_on_every_try_is_a_cluster_error(ray_local: Any, tmp_path: Path) -> None:
+    with pytest.raises(cluster.ClusterError, match="failed on every try"):
+        list(cluster.ray_map(_dies_once, [0], shared=str(tmp_path), retries=0))
+
+
+def _pid_and_shared_id(shared: dict[str, int], item: int) -> tuple[int, int]:
+    return os.getpid(), id(shared)
+
+
+def test_each_worker_reads_the_shared_object_once_per_run(ray_local: Any) -> None:
+    got = list(cluster.ray_map(_pid_and_shared_id, range(40), shared={"big": 1}))
+    by_pid: dict[int, set[int]] = {}
+    for pid, ident in got:
+        by_pid.setdefault(pid, set()).add(ident)
+    assert all(len(ids) == 1 for ids in by_pid.values())  # one object per worker process
+
+
+def test_connect_without_a_cluster_names_the_address(monkeypatch: pytest.MonkeyPatch) -> None:
+    ray = pytest.importorskip("ray")
+    monkeypatch.setattr(ray, "is_initialized", lambda: False)
+
+    def refuse(**kwargs: Any) -> None:
+        raise ConnectionError("Could not find any running Ray instance")
+
+    monkeypatch.setattr(ray, "init", refuse)
+    with pytest.raises(cluster.ClusterError, match=r"cannot join the Ray cluster at '10\.9\.9\.9:6379'"):
+        cluster.connect("10.9.9.9:6379")
