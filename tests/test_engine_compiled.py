@@ -15,8 +15,10 @@ from fuzzypass.fuzzy.system import FuzzySystem, Rule, Term, Variable
 
 MODES = ("matlab", "octave", "fuzzylite")
 SYSTEMS_DIR = Path(__file__).parent / "systems"
-# every set kind an input may use (the Sugeno-only output kinds left out)
-KINDS = tuple(name for name, kind in MEMBERSHIP_KINDS.items() if not kind.sugeno)
+# every MATLAB set kind an input may use (the Sugeno-only output kinds left out)
+KINDS = tuple(name for name, kind in MEMBERSHIP_KINDS.items() if not kind.sugeno and kind.fuzzylite is None)
+# fuzzylite's own kinds, evaluated in compat="fuzzylite" only
+FL_KINDS = tuple(name for name, kind in MEMBERSHIP_KINDS.items() if kind.fuzzylite is not None)
 
 
 def reference(system: FuzzySystem, x: np.ndarray, compat: str) -> tuple[np.ndarray, np.ndarray]:
@@ -49,15 +51,23 @@ def random_term(rng: np.random.Generator, lo: float, hi: float, kind: str) -> Te
         "gbellmf": [width, 2.0, pts[1]], "sigmf": [slope, pts[1]],
         "dsigmf": [abs(slope), pts[1], abs(slope), pts[2]],
         "psigmf": [abs(slope), pts[1], -abs(slope), pts[2]],
+        "concavemf": pts[:2] if rng.random() < 0.5 else pts[1::-1], "cosinemf": [pts[1], width],
+        "spikemf": [pts[1], width], "semiellipsemf": pts[:2],
+        "discretemf": np.ravel(np.c_[np.unique(pts), rng.random(np.unique(pts).size)]),
     }[kind]  # fmt: skip
     return Term(f"t{rng.integers(100)}", kind, tuple(float(p) for p in params))
 
 
-def random_system(seed: int) -> FuzzySystem:
-    """A Mamdani system the fast form covers most of the time (max aggregation, min / max norms)."""
+def random_system(seed: int, fuzzylite: bool = False) -> FuzzySystem:
+    """A Mamdani system the fast form covers most of the time (max aggregation, min / max norms).
+
+    With ``fuzzylite``, its sets are of fuzzylite's own kinds and triangles, its consequents positive.
+    """
     rng = np.random.default_rng(seed)
     n_in, n_out = int(rng.integers(1, 5)), int(rng.integers(1, 3))
     kinds = ("trimf", "trapmf") if rng.random() < 0.6 else KINDS
+    if fuzzylite:
+        kinds = (*FL_KINDS, "trimf")
     variables = []
     for i in range(n_in + n_out):
         lo = float(rng.uniform(-10, 10)) if rng.random() < 0.7 else 0.0
@@ -70,7 +80,7 @@ def random_system(seed: int) -> FuzzySystem:
     for _ in range(int(rng.integers(1, 25))):
         ante = tuple(int(rng.integers(-len(v.terms), len(v.terms) + 1)) for v in ins)
         cons = tuple(int(rng.integers(-len(v.terms), len(v.terms) + 1)) for v in outs)
-        if rng.random() < 0.7:
+        if rng.random() < 0.7 or fuzzylite:  # fuzzylite: NOT on the degree keeps the general path
             cons = tuple(abs(c) for c in cons)
         weight = 1.0 if rng.random() < 0.7 else float(rng.choice([0.5, 0.25, 0.0, 0.9]))
         rules.append(Rule(ante, cons, weight, int(rng.choice([1, 1, 2]))))
@@ -133,6 +143,18 @@ def test_generated_systems_same_bits(chunk: int) -> None:
             fast += engine._compiled(system, compat, None).fast is not None
             assert_same_bits(system, x, compat)
     assert fast >= 40  # most generated systems exercise the fast form, not only the fallback
+
+
+@pytest.mark.parametrize("chunk", range(3))
+def test_generated_systems_with_fuzzylites_kinds_same_bits(chunk: int) -> None:
+    fast = 0
+    for seed in range(chunk * 20, chunk * 20 + 20):
+        system = random_system(1000 + seed, fuzzylite=True)
+        assert {t.kind for v in system.inputs for t in v.terms} - {"trimf", *FL_KINDS} == set()
+        x = edge_rows(system, np.random.default_rng(seed), 200)
+        fast += engine._compiled(system, "fuzzylite", None).fast is not None
+        assert_same_bits(system, x, "fuzzylite")
+    assert fast >= 10
 
 
 def test_points_other_than_the_default() -> None:

@@ -686,7 +686,11 @@ def _with_set(kind: MembershipKind, params: list[float]) -> tuple[str, int]:
     return sub(text, old, new), line_of(text, old)
 
 
-@pytest.mark.parametrize("kind", list(MEMBERSHIP_KINDS.values()), ids=lambda k: k.name)
+_MATLAB_KINDS = [k for k in MEMBERSHIP_KINDS.values() if k.fuzzylite is None]
+_FUZZYLITE_KINDS = [k for k in MEMBERSHIP_KINDS.values() if k.fuzzylite is not None]
+
+
+@pytest.mark.parametrize("kind", _MATLAB_KINDS, ids=lambda k: k.name)
 def test_every_kind_takes_its_parameter_count(kind: MembershipKind) -> None:
     count = kind.param_count(n_inputs=2)  # both texts have 2 inputs
     params = [float(i) for i in range(1, count + 1)]
@@ -713,8 +717,25 @@ _PLACES = {
 }
 
 
+@pytest.mark.parametrize("kind", _FUZZYLITE_KINDS, ids=lambda k: k.name)
+def test_fuzzylites_kinds_only_in_fuzzylite_mode(kind: MembershipKind) -> None:
+    params = [0.25, 0.5] if not kind.pairs else [0.0, 0.0, 0.5, 1.0, 2.0, 0.0]
+    text, line = _with_set(kind, params)
+    s = loads(text, compat="fuzzylite")
+    assert s.inputs[1].terms[1] == Term("ahead", kind.name, tuple(params))
+    for compat in ("matlab", "octave"):
+        err = fails(text, compat=compat)
+        assert (err.line, err.message) == (line, kind_problem(kind.name, "input", "mamdani", compat))
+        assert f"is fuzzylite's {kind.fuzzylite} term" in err.message
+    if kind.pairs:  # any number of x y pairs, no zero padding, x increasing
+        err = fails(_with_set(kind, params[:-1])[0], compat="fuzzylite")
+        assert (err.line, err.message) == (line, "expected x y pairs for discretemf, got 5 parameters")
+        err = fails(_with_set(kind, [0.0, 0.0, 2.0, 1.0, 0.5, 0.0])[0], compat="fuzzylite")
+        assert err.message == "the x values of discretemf must increase, got [0 2 0.5]"
+
+
 @pytest.mark.parametrize("place", list(_PLACES), ids="-".join)
-@pytest.mark.parametrize("kind", list(MEMBERSHIP_KINDS.values()), ids=lambda k: k.name)
+@pytest.mark.parametrize("kind", _MATLAB_KINDS, ids=lambda k: k.name)
 def test_sugeno_kinds_only_in_sugeno_outputs(kind: MembershipKind, place: tuple[str, str]) -> None:
     text, old = _PLACES[place]
     params = " ".join(str(i) for i in range(1, kind.param_count(n_inputs=2) + 1))
@@ -1090,7 +1111,7 @@ names = st.text(_NAME_CHARS, max_size=10) | st.sampled_from(["pass grade", " x "
 finite = st.floats(allow_nan=False, allow_infinity=False) | st.sampled_from(
     [0.1, 1 / 3, 1e-300, 5e-324, -0.0, 3.0, 2.0**60, 1e16]
 )
-_MAMDANI_KINDS = [k.name for k in MEMBERSHIP_KINDS.values() if not k.sugeno]
+_MAMDANI_KINDS = [k.name for k in MEMBERSHIP_KINDS.values() if not k.sugeno and k.fuzzylite is None]
 _SUGENO_KINDS = [k.name for k in MEMBERSHIP_KINDS.values() if k.sugeno]
 
 

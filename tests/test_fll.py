@@ -20,7 +20,7 @@ from fuzzypass import fuzzy
 from fuzzypass.fuzzy import fis, fll, membership
 from fuzzypass.fuzzy.engine import infer
 from fuzzypass.fuzzy.fis import FisFormatError
-from fuzzypass.fuzzy.system import FuzzySystem, Rule, Term, Variable
+from fuzzypass.fuzzy.system import FuzzySystem, Rule, SystemError_, Term, Variable
 
 ROOT = Path(__file__).resolve().parents[1]
 SYSTEMS = sorted((ROOT / "tests" / "systems").glob("*.fis"))
@@ -150,7 +150,19 @@ RULE = "rule: if ambient is DARK then power is HIGH"
             "expected 3 parameters for Triangle, got 5",
         ),
         ("Triangle 0.000 0.250 0.500", "Triangle 0 0.25 x", 6, "Triangle parameter: 'x' is not a number"),
-        ("Triangle 0.000 0.250 0.500", "Cosine 0.000 0.250", 6, "Cosine terms are not supported"),
+        ("Triangle 0.000 0.250 0.500", "Discrete 0 0 0.5", 6, "term 'DARK': a height other than 1 is not"),
+        (
+            "Triangle 0.000 0.250 0.500",
+            "Discrete 0 0 0.5 1 0.2 0",
+            6,
+            "term 'DARK': the x values of discretemf must increase, got [0 0.5 0.2]",
+        ),
+        (
+            "power is HIGH\n",
+            "power is HIGH\n  rule: if power is LOW then power is HIGH\n",
+            25,
+            "chained rules",
+        ),
         ("Triangle 0.000 0.250 0.500", "Function 0.25*x", 6, "Function terms are not supported (they need a"),
         ("Triangle 0.000 0.250 0.500", "Wobble 1", 6, "unknown term kind 'Wobble'"),
         ("aggregation: Maximum", "aggregation: Minimum", 12, "unknown aggregation 'Minimum'"),
@@ -202,11 +214,14 @@ def test_refuses_what_fuzzypass_cannot_evaluate() -> None:
     with pytest.raises(FisFormatError, match="line 26: a second RuleBlock"):  # the engine first
         fll.loads(locked)
     tsukamoto = DIMMER.replace("Centroid 200", "WeightedAverage Tsukamoto")
-    with pytest.raises(FisFormatError, match="line 13: Tsukamoto inference is not supported"):
+    with pytest.raises(
+        FisFormatError,
+        match=r"line 13: .* over term 'LOW' is not supported \(Tsukamoto inference takes monotonic",
+    ):
         fll.loads(tsukamoto)
-    monotonic = DIMMER.replace("Centroid 200", "WeightedAverage Automatic")
-    with pytest.raises(FisFormatError, match=r"line 13: .*Tsukamoto inference, which is not supported"):
-        fll.loads(monotonic)
+    sugeno = DIMMER.replace("Centroid 200", "WeightedAverage TakagiSugeno")
+    with pytest.raises(FisFormatError, match=r"line 13: .*not supported \(Takagi-Sugeno takes Constant"):
+        fll.loads(sugeno)
     mixed = DIMMER.replace(
         "then power is HIGH\n", "or ambient is BRIGHT and ambient is DARK then power is HIGH\n"
     )
@@ -285,7 +300,8 @@ def test_examples_are_there() -> None:
         except FisFormatError as exc:
             refused.append(str(exc))
     print(f"{len(read)} of {len(EXAMPLE_FILES)} read; refused:", *refused, sep="\n  ")
-    assert len(read) >= 14  # both SimpleDimmer, ObstacleAvoidance, the octave tip and approximator examples
+    # both SimpleDimmer, ObstacleAvoidance, the octave tip and approximator examples, AllTerms, tsukamoto
+    assert len(read) >= 18
 
 
 @pytest.mark.parametrize("path", EXAMPLE_FILES, ids=_example_id)
@@ -332,9 +348,9 @@ def test_cli_reads_fll_by_extension(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert main(["fis", "show", str(path)]) == 0
     assert "System 'dimmer': mamdani, 2 rules" in capsys.readouterr().out
     assert main(["fis", "explain", str(path), "0.3"]) == 0
-    path.write_text(DIMMER.replace("Bell", "Cosine"))
+    path.write_text(DIMMER.replace("Bell 0.750 0.200 2.000", "Function 0.5"))
     assert main(["fis", "show", str(path)]) == 2
-    assert "dimmer.fll, line 17: term 'HIGH': Cosine terms are not supported" in capsys.readouterr().err
+    assert "dimmer.fll, line 17: term 'HIGH': Function terms are not supported" in capsys.readouterr().err
 
 
 def test_page_uploads_and_downloads_fll() -> None:
@@ -351,9 +367,11 @@ def test_page_uploads_and_downloads_fll() -> None:
     assert 'filename="mine.fll"' in down.headers["content-disposition"]
     assert client.get("/api/system/download").text.startswith("[System]\nName='mine'")
     assert client.get("/api/system/download?format=json").status_code == 400
-    r = client.post("/api/system/upload?name=bad.fll", content=text.replace("Trapezoid", "Spike", 1).encode())
+    r = client.post(
+        "/api/system/upload?name=bad.fll", content=text.replace("Trapezoid", "Function", 1).encode()
+    )
     assert r.status_code == 400 and r.json()["line"] == 6
-    assert r.json()["detail"].startswith("bad.fll, line 6: term 'near': Spike terms are not supported")
+    assert r.json()["detail"].startswith("bad.fll, line 6: term 'near': Function terms are not supported")
 
 
 # ---------------------------------------------------------------------------
@@ -377,6 +395,13 @@ TERMS = [
     "Rectangle 0.25 0.65",
     "Binary 0.4 inf",
     "Binary 0.4 -inf",
+    # fuzzylite's own kinds (compat="fuzzylite" only)
+    "Concave 0.4 0.8",
+    "Concave 0.6 0.2",
+    "Cosine 0.5 0.6",
+    "Spike 0.4 0.5",
+    "Discrete 0.0 0.0 0.3 1.0 0.5 0.4 0.9 0.0",
+    "Discrete 0.2 1.0 0.6 0.0",
 ]
 
 
@@ -425,29 +450,35 @@ def test_ramps_steps_and_rectangles_are_exact_trapezoids() -> None:
         fll.loads(_degree_engine("Binary 0.5 0.5"))
 
 
-def test_tsukamoto_is_named_before_a_missing_term_kind() -> None:
-    text = DIMMER.replace("Centroid 200", "WeightedAverage Automatic").replace("Bell", "Concave")
-    with pytest.raises(FisFormatError, match=r"line 13: .*Tsukamoto inference, which is not supported"):
+def test_engine_level_refusals_come_before_a_missing_term_kind() -> None:
+    text = DIMMER.replace("Bell 0.750 0.200 2.000", "Function 0.5")
+    hybrid = text + "RuleBlock: second\n  rule: if ambient is DARK then power is LOW\n"
+    with pytest.raises(FisFormatError, match="line 26: a second RuleBlock"):
+        fll.loads(hybrid)
+    with pytest.raises(FisFormatError, match="line 17: term 'HIGH': Function terms are not supported"):
         fll.loads(text)
-    with pytest.raises(FisFormatError, match="line 17: term 'HIGH': Concave terms are not supported"):
-        fll.loads(DIMMER.replace("Bell", "Concave"))
 
 
 @pytest.mark.parametrize(
-    ("term", "function", "params"),
+    ("term", "kind", "function", "params"),
     [
-        ("Concave 0.4 0.8", membership.concave, (0.4, 0.8)),
-        ("Concave 0.6 0.2", membership.concave, (0.6, 0.2)),
-        ("Cosine 0.5 0.6", membership.cosine, (0.5, 0.6)),
-        ("Spike 0.4 0.5", membership.spike, (0.4, 0.5)),
-        ("Discrete 0.0 0.0 0.3 1.0 0.5 0.4 0.9 0.0", membership.discrete, (0, 0, 0.3, 1, 0.5, 0.4, 0.9, 0)),
+        ("Concave 0.4 0.8", "concavemf", membership.concave, (0.4, 0.8)),
+        ("Concave 0.6 0.2", "concavemf", membership.concave, (0.6, 0.2)),
+        ("Cosine 0.5 0.6", "cosinemf", membership.cosine, (0.5, 0.6)),
+        ("Spike 0.4 0.5", "spikemf", membership.spike, (0.4, 0.5)),
+        (
+            "Discrete 0.0 0.0 0.3 1.0 0.5 0.4 0.9 0.0",
+            "discretemf",
+            membership.discrete,
+            (0, 0, 0.3, 1, 0.5, 0.4, 0.9, 0),
+        ),
     ],
-    ids=lambda v: v if isinstance(v, str) else "",
+    ids=lambda v: v if isinstance(v, str) and " " in v else "",
 )
 def test_fuzzylite_only_functions_against_the_cli(
-    term: str, function: membership.MembershipFunction, params: tuple[float, ...], tmp_path: Path
+    term: str, kind: str, function: membership.MembershipFunction, params: tuple[float, ...], tmp_path: Path
 ) -> None:
-    """fuzzylite's other shapes as :mod:`fuzzypass.fuzzy.membership` computes them (not read from FLL yet)."""
+    """fuzzylite's other shapes as :mod:`fuzzypass.fuzzy.membership` computes them, and as FLL reads them."""
     exe = _fuzzylite()
     path = tmp_path / "degree.fll"
     path.write_text(_degree_engine(term))
@@ -458,5 +489,75 @@ def test_fuzzylite_only_functions_against_the_cli(
     fired = ~np.isnan(ref)  # fuzzylite triggers the rule on a degree above its 1e-6
     np.testing.assert_allclose(ours[fired], ref[fired], rtol=0, atol=1e-12, err_msg=term)
     assert np.all(ours[~fired] <= 1e-6) and fired.sum() > 100
-    with pytest.raises(FisFormatError, match=f"{term.split()[0]} terms are not supported"):
-        fll.loads(_degree_engine(term))
+    assert fll.loads(_degree_engine(term)).inputs[0].terms[0] == Term(
+        "t", kind, tuple(float(p) for p in params)
+    )
+
+
+def test_fuzzylite_kinds_are_refused_in_the_other_modes() -> None:
+    system = fll.loads(_degree_engine("Cosine 0.5 0.6"))
+    for compat in ("matlab", "octave"):
+        with pytest.raises(SystemError_, match="'cosinemf' is fuzzylite's Cosine term: it is only read and"):
+            infer(system, [[0.5]], compat=compat)
+    text = fis.dumps(system)
+    assert "MF1='t':'cosinemf',[0.5 0.6]" in text
+    with pytest.raises(
+        FisFormatError, match=r"line 18: 'cosinemf' is fuzzylite's Cosine term.*compat='fuzzylite'"
+    ):
+        fis.loads(text)
+    assert fis.loads(text, compat="fuzzylite") == system.with_(version="2.0")
+
+
+def test_semi_ellipse_follows_fuzzylites_documented_formula() -> None:
+    """SemiEllipse is fuzzylite 7's (the installed 6.0 CLI lacks it): h sqrt(r^2 - (x - c)^2) / r on [s, e]."""
+    system = fll.loads(_degree_engine("SemiEllipse 0.7 0.2"))
+    assert system.inputs[0].terms[0] == Term("t", "semiellipsemf", (0.7, 0.2))
+    assert fll.loads(fll.dumps(system)) == system
+    x = np.array([-1.0, 0.2, 0.3, 0.45, 0.6, 0.7, 0.71, np.nan])
+    c, r = 0.45, 0.25
+    want = np.where((x >= 0.2) & (x <= 0.7), np.sqrt(np.clip(1 - ((x - c) / r) ** 2, 0, None)), 0.0)
+    got = membership.semi_ellipse(x, (0.7, 0.2))
+    # the square root turns a last-bit difference at the ends into about 1e-8
+    np.testing.assert_allclose(got[:-1], want[:-1], rtol=0, atol=1e-7)
+    assert got[1] == want[1] == 0.0 or got[1] < 1e-7
+    assert np.isnan(got[-1]) and got[3] == 1.0
+    y = infer(system, np.array([[0.3], [0.45], [0.9]]), compat="fuzzylite").outputs[:, 0]
+    np.testing.assert_allclose(y[:2], [np.sqrt(1 - 0.36), 1.0], rtol=0, atol=1e-15)
+    assert np.isnan(y[2])  # degree 0: the rule does not trigger
+
+
+def test_fuzzylites_fis_names_of_its_ramps_and_steps_are_exact_trapezoids() -> None:
+    fis_text = fis.dumps(fll.loads(_degree_engine("Ramp 0.2 0.7")))
+    rampmf = fis_text.replace(
+        "'trapmf',[0.2 0.7 1.7976931348623157e+308 1.7976931348623157e+308]", "'rampmf',[0.2 0.7]"
+    )
+    assert rampmf != fis_text
+    assert fis.loads(rampmf, compat="fuzzylite") == fis.loads(fis_text)
+    for fl_name, fis_name, args in (("Rectangle", "rectmf", "0.6 0.2"), ("Binary", "binarymf", "0.4 0.0")):
+        text = rampmf.replace("'rampmf',[0.2 0.7]", f"'{fis_name}',[{args}]")
+        assert fis.loads(text, compat="fuzzylite") == fis.loads(
+            fis.dumps(fll.loads(_degree_engine(f"{fl_name} {args}")))
+        )
+    with pytest.raises(
+        FisFormatError, match=r"line 18: unknown membership function 'rampmf'.*read with compat='fuzzylite'"
+    ):
+        fis.loads(rampmf)
+    with pytest.raises(
+        FisFormatError, match="line 18: set 't': a Ramp whose start is its end is 0 everywhere"
+    ):
+        fis.loads(rampmf.replace("[0.2 0.7]", "[0.2 0.2]"), compat="fuzzylite")
+
+
+def test_page_refuses_fuzzylites_kinds_it_cannot_plan_with() -> None:
+    from fastapi.testclient import TestClient
+
+    from fuzzypass.web.app import create_app
+
+    client = TestClient(create_app())
+    text = fll.dumps(fuzzy.load_system("paper")).replace("Trapezoid -1.0 0.0 2.0 5.0", "Cosine 0.0 4.0", 1)
+    r = client.post("/api/system/upload?name=cos.fll", content=text.encode())
+    assert r.status_code == 400
+    assert r.json()["detail"] == (
+        "cos.fll: input 'distance', set 'near': 'cosinemf' is fuzzylite's Cosine term: it is only read and "
+        "evaluated with compat='fuzzylite'; the page plans with compat='matlab'"
+    )

@@ -295,7 +295,8 @@ FL_EXAMPLES = _fuzzylite_examples()
 def test_fuzzylite_examples(path: Path | None, tmp_path: Path) -> None:
     if path is None:
         pytest.skip("no example systems of fuzzylite or of Octave's toolkit are installed")
-    system = _load_or_skip(path, "matlab")  # fractional indices: fuzzylite's own hedges, not read
+    # fuzzylite mode: its own kinds and Tsukamoto are read; fractional indices (its hedges) are not
+    system = _load_or_skip(path, "fuzzylite")
     x = OE.input_rows(system, 1000, seed=11)
     ref = run_fuzzylite(path, system, x, tmp_path)
     agreement(

@@ -33,13 +33,23 @@ CASES = [
     ("smf", (3, 1), [1.9, 2, 2.1], [0, 1, 1]),  # a >= b: a step at the midpoint
     ("zmf", (1, 3), [0, 1, 1.5, 2, 2.5, 3, 4], [1, 1, 0.875, 0.5, 0.125, 0, 0]),
     ("pimf", (0, 2, 4, 6), [-1, 1, 3, 5, 7], [0, 0.5, 1, 0.5, 0]),
+    # fuzzylite's own kinds, from its definitions (and checked against its CLI in tests/test_fll.py)
+    ("concavemf", (0.5, 1.0), [0, 0.5, 1, 2], [1 / 3, 0.5, 1, 1]),
+    ("concavemf", (1.0, 0.5), [0, 0.5, 0.75, 1], [1, 1, 2 / 3, 0.5]),  # falling
+    ("cosinemf", (0.5, 1.0), [-1, 0, 0.25, 0.5, 0.75, 2], [0, 0, 0.5, 1, 0.5, 0]),
+    ("spikemf", (0.5, 1.0), [0.5, 0.6, 0.4], [1, math.exp(-1), math.exp(-1)]),
+    ("discretemf", (0, 0, 1, 1), [-1, 0, 0.5, 1, 2], [0, 0, 0.5, 1, 1]),
+    ("discretemf", (2, 1, 4, 0), [1, 3, 5], [1, 0.5, 0]),
+    ("semiellipsemf", (0, 2), [-1, 0, 0.5, 1, 2, 3], [0, 0, math.sqrt(0.75), 1, 0, 0]),
+    ("semiellipsemf", (3, 3), [2.9, 3, 3.1], [0, 1, 0]),  # start == end: a spike
 ]
 
 
 def test_cases_cover_every_membership_function() -> None:
     assert {k for k, _, _, _ in CASES} == {k.name for k in MEMBERSHIP_KINDS.values() if not k.sugeno}
     for kind, params, _, _ in CASES:
-        assert len(params) == MEMBERSHIP_KINDS[kind].params, kind
+        spec = MEMBERSHIP_KINDS[kind]
+        assert len(params) == spec.params or (spec.pairs and len(params) % 2 == 0), kind
 
 
 @pytest.mark.parametrize(("kind", "params", "x", "expected"), CASES)
@@ -81,6 +91,10 @@ def test_degrees_are_in_unit_interval(kind: str, raw: list[float], x: list[float
     params = sorted(raw)[:count] if kind in ("trimf", "trapmf", "pimf") else raw[:count]
     if kind in ("gaussmf", "gbellmf") and params[0] == 0:
         params[0] = 1.0
+    if kind in ("cosinemf", "spikemf") and abs(params[1]) < 1e-300:  # 2 / width overflows, as in fuzzylite
+        params[1] = 1.0
+    if kind == "discretemf":
+        params[1] = abs(params[1]) / 50
     if kind == "gauss2mf":
         params = [
             params[0] or 1.0,

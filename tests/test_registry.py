@@ -37,8 +37,16 @@ def norm_id(n: Norm) -> str:
 # --------------------------------------------------------------------------- set kinds
 
 
-def test_kinds_are_matlabs_and_the_sugeno_outputs() -> None:
-    assert set(MEMBERSHIP_KINDS) == MATLAB_MFS | {"constant", "linear"}
+def test_kinds_are_matlabs_the_sugeno_outputs_and_fuzzylites() -> None:
+    fuzzylite = {
+        "concavemf",
+        "cosinemf",
+        "spikemf",
+        "discretemf",
+        "semiellipsemf",
+    }  # its .fis exporter's names
+    assert set(MEMBERSHIP_KINDS) == MATLAB_MFS | {"constant", "linear"} | fuzzylite
+    assert {k.name for k in KINDS if k.fuzzylite is not None} == fuzzylite
     assert {k.name for k in KINDS if k.sugeno} == {"constant", "linear"}
     assert all(name == k.name for name, k in MEMBERSHIP_KINDS.items())
 
@@ -58,6 +66,8 @@ def test_every_kind_has_functions_of_its_parameter_count(kind: MembershipKind) -
     assert count == (n_inputs + 1 if kind.params is None else kind.params)
     assert kind.on_rows == (kind.params is None)
     params = tuple(np.linspace(0.5, 4.0, count))
+    if kind.pairs:  # x y pairs: the y values are degrees
+        params = (0.5, 0.25, 4.0, 1.0)
     x = np.random.default_rng(0).uniform(-1, 5, size=(7, n_inputs) if kind.on_rows else (7, 2))
     for fn in (kind.function, kind.octave_function):
         y = fn(x, params)
@@ -83,7 +93,9 @@ def test_every_kind_is_in_the_system_checks(kind: MembershipKind) -> None:
     good = tuple(float(i) for i in range(kind.param_count(n_inputs)))
     assert system.params_problem(kind.name, good, n_inputs) is None
     assert system.params_problem(kind.name, (*good, 1.0), n_inputs) == (
-        f"expected {len(good)} parameters for {kind.name}, got {len(good) + 1}"
+        f"expected x y pairs for {kind.name}, got {len(good) + 1} parameters"
+        if kind.pairs
+        else f"expected {len(good)} parameters for {kind.name}, got {len(good) + 1}"
     )
     where = ("output", "sugeno") if kind.sugeno else ("input", "mamdani")
     assert system.kind_problem(kind.name, *where) is None

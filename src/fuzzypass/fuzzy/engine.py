@@ -24,6 +24,12 @@ mode            output samples              centroid           nothing fired
 ``fuzzylite``   100 cell midpoints          midpoint rule      NaN (no rule with w >= 1e-6)
 ==============  ==========================  =================  ====================================
 
+``compat="fuzzylite"`` also evaluates fuzzylite's own set kinds (``concavemf``,
+``cosinemf``, ``spikemf``, ``discretemf``, ``semiellipsemf``) and its Tsukamoto
+inference (system type ``tsukamoto``: each rule's output value is its term's
+inverse at the rule's degree, :mod:`fuzzypass.fuzzy.tsukamoto`); the other
+modes refuse them with a :class:`~fuzzypass.fuzzy.system.SystemError_`.
+
 The ``octave`` and ``fuzzylite`` modes were checked against GNU Octave 7.3
 with fuzzy-logic-toolkit 0.4.6 and the fuzzylite 6.0 CLI on the systems of
 ``tests/systems`` (``tests/test_interop.py``); :class:`Compat` lists what each
@@ -67,7 +73,8 @@ from fuzzypass.fuzzy.kernels import (
 )
 from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS, MembershipFunction
 from fuzzypass.fuzzy.norms import NORMS, binary_norm, identity, reduce_norm
-from fuzzypass.fuzzy.system import FuzzySystem
+from fuzzypass.fuzzy.system import FuzzySystem, SystemError_, compat_problem
+from fuzzypass.fuzzy.tsukamoto import inverse as tsukamoto_inverse
 from fuzzypass.util import BoolArray, FloatArray, IndexArray
 
 __all__ = [
@@ -266,6 +273,7 @@ class _SugenoOut:
     neg: BoolArray  # (R,)
     hedge: FloatArray  # (R,) 0 = none
     not_count: IndexArray  # (R,) fuzzylite: NOTs applied to the degree, see _not_counts
+    range: tuple[float, float]  # the output's range (fuzzylite's Tsukamoto clips Sigmoids to it)
 
 
 @dataclass(frozen=True)
@@ -289,21 +297,25 @@ class _Compiled:
 
 def _compile(system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
     system.validate(allow_hedges=compat.hedges)
+    problem = compat_problem(system, compat.name)
+    if problem is not None:
+        raise SystemError_(problem)
     n_in = system.n_inputs
     rules = system.rules
     n_rules = len(rules)
-    # Membership columns: every input term, then identity columns 1, 0, NaN.
-    by_kind: dict[str, list[tuple[int, int, tuple[float, ...]]]] = {}
+    # Membership columns: every input term, then identity columns 1, 0, NaN. Terms are grouped
+    # by kind and parameter count (discretemf sets differ in their number of points).
+    by_kind: dict[tuple[str, int], list[tuple[int, int, tuple[float, ...]]]] = {}
     col = 0
     first_col = []
     for i, var in enumerate(system.inputs):
         first_col.append(col)
         for t in var.terms:
-            by_kind.setdefault(t.kind, []).append((col, i, t.params))
+            by_kind.setdefault((t.kind, len(t.params)), []).append((col, i, t.params))
             col += 1
     one_col, zero_col, nan_col = col, col + 1, col + 2
     groups = []
-    for kind, items in by_kind.items():
+    for (kind, _), items in by_kind.items():
         cols = np.array([c for c, _, _ in items], dtype=np.intp)
         inputs = np.array([i for _, i, _ in items], dtype=np.intp)
         pmat = np.array([p for _, _, p in items], dtype=float).reshape(len(items), -1)
@@ -331,6 +343,11 @@ def _compile(system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
                 ante_pow[r, i] = hedge
     conn = np.array([r.connection for r in rules], dtype=np.intp)
     weights = np.array([r.weight for r in rules], dtype=float)
+    if compat.tolerance > 0.0:
+        # fuzzylite cannot load a rule without antecedent (its .fis importer makes it "if then ..."),
+        # so it never fires: weight 0 is below its threshold (established with its CLI on the .fis
+        # files it exports for chained engines, e.g. mamdani/SimpleDimmerInverse.fis).
+        weights = np.where([all(i == 0 for i in r.antecedent) for r in rules], 0.0, weights)
     mamdani: list[_MamdaniOut] = []
     sugeno: list[_SugenoOut] = []
     per_row = max(1, n_rules * n_in)
@@ -463,6 +480,7 @@ def _compile_sugeno_output(system: FuzzySystem, compat: Compat, o: int) -> _Suge
         np.array(neg, dtype=bool),
         np.array(hedge, dtype=float),
         _not_counts(system, compat, o),
+        var.range,
     )
 
 
@@ -776,10 +794,12 @@ def _sugeno(cp: _Compiled, out: _SugenoOut, x: FloatArray, w: FloatArray) -> tup
     """Crisp Sugeno outputs (n,) and the total weight (n,) (0 = nothing fired)."""
     system = cp.system
     c = cp.compat
-    z_terms = np.stack(
-        [_sugeno_values(k, p, x) for k, p in zip(out.term_kinds, out.term_params, strict=True)], axis=1
-    )
-    z = z_terms[:, out.idx]
+    tsukamoto = system.type == "tsukamoto"
+    if not tsukamoto:
+        z_terms = np.stack(
+            [_sugeno_values(k, p, x) for k, p in zip(out.term_kinds, out.term_params, strict=True)], axis=1
+        )
+        z = z_terms[:, out.idx]
     h = w
     if c.hedges and np.any(out.hedge):
         with np.errstate(divide="ignore"):
@@ -795,6 +815,8 @@ def _sugeno(cp: _Compiled, out: _SugenoOut, x: FloatArray, w: FloatArray) -> tup
             # (established by running it); rules that did not fire are skipped.
             h = np.where(w != 0.0, h, 0.0)
     h = np.where(out.active, h, 0.0)
+    if tsukamoto:
+        z = _tsukamoto_values(out, h)
     if c.sugeno_merge:
         z = np.where(h == 0.0, 0.0, z)
         same = z[:, :, None] == z[:, None, :]  # (n, R, R)
@@ -823,6 +845,16 @@ def _sugeno(cp: _Compiled, out: _SugenoOut, x: FloatArray, w: FloatArray) -> tup
         with np.errstate(divide="ignore", invalid="ignore"):
             num = num / total
     return (num if scale is None else num * scale), total
+
+
+def _tsukamoto_values(out: _SugenoOut, h: FloatArray) -> FloatArray:
+    """(n, R) fuzzylite's Tsukamoto output value of each rule: its term's inverse at its degree ``h``."""
+    z = np.zeros_like(h)
+    for k, (kind, params) in enumerate(zip(out.term_kinds, out.term_params, strict=True)):
+        rules = np.flatnonzero(out.active & (out.idx == k))  # the loop is over terms, not rows
+        if rules.size:
+            z[:, rules] = tsukamoto_inverse(kind, params, h[:, rules], *out.range)
+    return z
 
 
 @dataclass(frozen=True)

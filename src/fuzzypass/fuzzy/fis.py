@@ -6,7 +6,12 @@ order, CRLF line ends, a byte-order mark, names with spaces, parameter lists
 padded with zeros, ...) and returns an immutable
 :class:`~fuzzypass.fuzzy.system.FuzzySystem`. Every problem in a file is a
 :class:`FisFormatError` that names the line. Nothing in a file is ever
-executed.
+executed. With ``compat="fuzzylite"`` it also reads what fuzzylite's ``.fis``
+exporter writes: ``Type='tsukamoto'``, its own kinds (``concavemf``,
+``cosinemf``, ``spikemf``, ``discretemf``, ``semiellipsemf``) and ``rampmf``,
+``rectmf`` and ``binarymf`` (as the exact ``trapmf`` of
+:func:`~fuzzypass.fuzzy.membership.fuzzylite_trapezoid`); the other modes
+refuse them, naming the line.
 
 The writer produces MATLAB's layout, which GNU Octave's fuzzy-logic-toolkit
 (``readfis``) and the fuzzylite CLI also read. Numbers are written with
@@ -63,7 +68,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS
+from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS, fuzzylite_trapezoid
 from fuzzypass.fuzzy.system import (
     FuzzyliteNameWarning,
     FuzzySystem,
@@ -85,6 +90,8 @@ from fuzzypass.fuzzy.system import (
 )
 from fuzzypass.fuzzy.text import number_text as _fmt
 from fuzzypass.fuzzy.text import show_text as _show
+from fuzzypass.fuzzy.tsukamoto import ramp_ends
+from fuzzypass.fuzzy.tsukamoto import term_problem as tsukamoto_term_problem
 from fuzzypass.util import atomic_write
 
 __all__ = [
@@ -148,7 +155,16 @@ _DEFAULT_METHODS = {
         "aggmethod": "sum",
         "defuzzmethod": "wtaver",
     },
+    "tsukamoto": {  # fuzzylite's (compat="fuzzylite" only): norms as its .fis exporter writes them
+        "andmethod": "min",
+        "ormethod": "max",
+        "impmethod": "min",
+        "aggmethod": "max",
+        "defuzzmethod": "wtaver",
+    },
 }
+# fuzzylite's .fis names of its Ramp, Rectangle and Binary, read as exact trapmf in compat="fuzzylite".
+_FUZZYLITE_TRAPEZOIDS = {"rampmf": "Ramp", "rectmf": "Rectangle", "binarymf": "Binary"}
 
 _NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?", re.ASCII)
 _COUNT = re.compile(r"\d{1,9}", re.ASCII)
@@ -422,7 +438,7 @@ class _Reader:
         name = self._string(self._required(system, "name", _SYSTEM_KEYS))
         type_entry = self._required(system, "type", _SYSTEM_KEYS)
         sys_type = self._string(type_entry).strip().lower()
-        problem = type_problem(sys_type)
+        problem = type_problem(sys_type, self.compat)
         if problem is not None:
             raise self.error(problem, type_entry.line)
         version_entry = entries.get("version")
@@ -534,15 +550,26 @@ class _Reader:
                     line,
                 )
         params = self._list(value[pos:], f"the parameters of {entry.key}", line)
-        problem = kind_problem(kind, role, sys_type)
+        if kind in _FUZZYLITE_TRAPEZOIDS and self.compat == "fuzzylite":
+            try:
+                shape = fuzzylite_trapezoid(_FUZZYLITE_TRAPEZOIDS[kind], tuple(params))
+            except ValueError as exc:
+                raise self.error(f"set {name!r}: {exc}", line) from None
+            kind, params = "trapmf", list(shape)
+        problem = kind_problem(kind, role, sys_type, self.compat)
         if problem is not None:
+            if kind in _FUZZYLITE_TRAPEZOIDS:
+                problem += " (fuzzylite's Ramp, Rectangle and Binary are read with compat='fuzzylite')"
             raise self.error(problem, line)
-        want = MEMBERSHIP_KINDS[kind].param_count(n_inputs)
-        if len(params) > want and not any(p != 0.0 for p in params[want:]):
+        spec = MEMBERSHIP_KINDS[kind]
+        want = spec.param_count(n_inputs)
+        if len(params) > want and not spec.pairs and not any(p != 0.0 for p in params[want:]):
             params = params[:want]  # real files pad parameter lists with zeros
         problem = params_problem(kind, tuple(params), n_inputs)
+        if problem is None and role == "output" and sys_type == "tsukamoto":
+            problem = tsukamoto_term_problem(kind, tuple(params))
         if problem is not None:
-            if len(params) > want:
+            if len(params) > want and not spec.pairs:
                 problem += " (only zeros may pad the list)"
             raise self.error(problem, line)
         return Term(name, kind, tuple(params))
@@ -833,9 +860,13 @@ def dumps(system: FuzzySystem) -> str:
                 f"NumMFs={len(v.terms)}",
             ]
             for k, t in enumerate(v.terms, start=1):
-                params = " ".join(_fmt(p) for p in t.params)
+                kind, values = t.kind, t.params
+                ramp = ramp_ends(t.params) if t.kind == "trapmf" else None
+                if ramp is not None and role == "Output" and system.type == "tsukamoto":
+                    kind, values = "rampmf", ramp  # what fuzzylite reads as a monotonic Ramp
+                params = " ".join(_fmt(p) for p in values)
                 name = _quoted(t.name, f"set name of {role.lower()} {v.name!r}")
-                out.append(f"MF{k}={name}:'{t.kind}',[{params}]")
+                out.append(f"MF{k}={name}:'{kind}',[{params}]")
     out += ["", "[Rules]"]
     for r in system.rules:
         ant = " ".join(_fmt(i) for i in r.antecedent)

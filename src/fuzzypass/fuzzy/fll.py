@@ -2,16 +2,20 @@
 
 The reader takes what fuzzypass evaluates: one rule block, Mamdani outputs
 (``Centroid``, ``Bisector``, ``MeanOfMaximum``, ``SmallestOfMaximum``,
-``LargestOfMaximum``) or Takagi-Sugeno outputs (``WeightedAverage`` /
-``WeightedSum`` over ``Constant`` and ``Linear`` terms), the terms that map
-onto a ``.fis`` kind (:data:`FLL_TERMS`), rules in fuzzylite's text form
-(``if a is x and b is not y then z is w with 0.5``), fuzzylite's norm names and
-the defuzzifier's resolution. Everything else is a
-:class:`~fuzzypass.fuzzy.fis.FisFormatError` that names the line and the
-missing part (hedges other than ``not``, ``Function`` terms, Tsukamoto and
-hybrid engines, ``lock-range``, a ``default`` other than ``nan``, ...). The
-system it returns evaluates as fuzzylite does in ``compat="fuzzylite"``, with
-the file's resolution as ``points`` (:func:`read` gives it).
+``LargestOfMaximum``), Takagi-Sugeno outputs (``WeightedAverage`` /
+``WeightedSum`` over ``Constant`` and ``Linear`` terms) or Tsukamoto outputs
+(the same defuzzifiers over Ramp, Sigmoid, SShape, ZShape and Concave terms:
+a ``tsukamoto`` system, see :mod:`fuzzypass.fuzzy.tsukamoto`), the terms that
+map onto a ``.fis`` kind (:data:`FLL_TERMS`; fuzzylite's own Concave, Cosine,
+Spike, Discrete and SemiEllipse map onto the kinds only ``compat="fuzzylite"``
+evaluates), rules in fuzzylite's text form (``if a is x and b is not y then z
+is w with 0.5``), fuzzylite's norm names and the defuzzifier's resolution.
+Everything else is a :class:`~fuzzypass.fuzzy.fis.FisFormatError` that names
+the line and the missing part (hedges other than ``not``, ``Function`` terms,
+hybrid engines, chained rules with an output in an antecedent, outputs with
+different resolutions, ``lock-range``, a ``default`` other than ``nan``, ...).
+The system it returns evaluates as fuzzylite does in ``compat="fuzzylite"``,
+with the file's resolution as ``points`` (:func:`read` gives it).
 
 The writer produces fuzzylite's layout, with numbers in ``repr`` precision,
 so ``loads(dumps(s)) == s`` for every system FLL can express (``version`` is
@@ -51,13 +55,15 @@ from __future__ import annotations
 import math
 import os
 import re
-import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from fuzzypass.fuzzy.fis import COMPAT_MODES, MAX_BYTES, FisFormatError
+from fuzzypass.fuzzy.membership import fuzzylite_trapezoid
 from fuzzypass.fuzzy.norms import NORMS
-from fuzzypass.fuzzy.system import FuzzySystem, Rule, SystemError_, Term, Variable
+from fuzzypass.fuzzy.system import FuzzySystem, Rule, SystemError_, Term, Variable, params_problem
+from fuzzypass.fuzzy.tsukamoto import FAR as _FAR
+from fuzzypass.fuzzy.tsukamoto import term_problem as tsukamoto_term_problem
 from fuzzypass.util import atomic_write
 
 __all__ = [
@@ -89,12 +95,14 @@ FLL_TERMS: dict[str, tuple[str, tuple[int, ...] | None]] = {
     "PiShape": ("pimf", (0, 1, 2, 3)),
     "Constant": ("constant", (0,)),
     "Linear": ("linear", None),
+    # fuzzylite's own kinds, evaluated in compat="fuzzylite" only
+    "Concave": ("concavemf", (0, 1)),  # inflection end
+    "Cosine": ("cosinemf", (0, 1)),  # center width
+    "Spike": ("spikemf", (0, 1)),  # center width
+    "Discrete": ("discretemf", None),  # x1 y1 x2 y2 ...
+    "SemiEllipse": ("semiellipsemf", (0, 1)),  # start end (fuzzylite 7)
 }
 _FIS_TERMS = {kind: (name, order) for name, (kind, order) in FLL_TERMS.items()}
-
-#: The far end of the flat side of a ramp or a step written as a ``trapmf``: with ``c == d``
-#: a trapezoid is 1 up to ``d`` and the largest float is beyond every finite input.
-_FAR = sys.float_info.max
 
 #: fuzzylite terms read as an exact ``trapmf`` (for every finite input): Ramp, Rectangle, Binary.
 FLL_AS_TRAPEZOID: tuple[str, ...] = ("Ramp", "Rectangle", "Binary")
@@ -117,9 +125,6 @@ _FLL_NORM = {n.name: n.fuzzylite for n in NORMS.values() if n.fuzzylite is not N
 _FLL_NORM["algebraic_product"] = "AlgebraicProduct"
 _FLL_NORM["algebraic_sum"] = "AlgebraicSum"
 
-_OTHER_TERMS = (
-    "Concave", "Cosine", "Discrete", "SemiEllipse", "Spike",
-)  # fmt: skip
 _HEDGES = ("any", "very", "somewhat", "extremely", "seldom")
 _KEYWORDS = {"if", "is", "and", "or", "then", "with", "not", *_HEDGES}
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_.]*", re.ASCII)
@@ -148,6 +153,7 @@ class _Var:
     range: tuple[float, float] | None = None
     terms: list[Term] = field(default_factory=list)
     defuzz: tuple[str, int | None, int] | None = None  # (.fis name, resolution, line)
+    weighted: str = "Automatic"  # a weighted defuzzifier's type: Automatic, TakagiSugeno or Tsukamoto
     aggregation: tuple[str | None, int] | None = None
 
 
@@ -232,6 +238,8 @@ class _Reader:
                 var.aggregation = (self.norm(value, n, "aggregation", ("s", "sum")), n)
             elif key == "defuzzifier" and var.output:
                 var.defuzz = self.defuzzifier(value, n)
+                parts = value.split()
+                var.weighted = parts[1] if var.defuzz[1] is None and len(parts) > 1 else "Automatic"
             else:
                 raise self.fail(f"unknown key {key!r} in {'Output' if var.output else 'Input'}Variable", n)
         elif section == "rules":
@@ -282,9 +290,7 @@ class _Reader:
         name = FLL_DEFUZZIFIERS[parts[0]]
         if name in ("wtaver", "wtsum"):
             kind = parts[1] if len(parts) > 1 else "Automatic"
-            if kind == "Tsukamoto":
-                raise self.fail("Tsukamoto inference is not supported (only Takagi-Sugeno)", n)
-            if kind not in ("Automatic", "TakagiSugeno") or len(parts) > 2:
+            if kind not in ("Automatic", "TakagiSugeno", "Tsukamoto") or len(parts) > 2:
                 raise self.fail(f"unknown {parts[0]} type {' '.join(parts[1:])!r}", n)
             return name, None, n
         if len(parts) > 2:
@@ -312,12 +318,18 @@ class _Reader:
             return Term(name, "trapmf", self.trapezoid(name, kind, args, n))
         if kind not in FLL_TERMS:
             known = ", ".join([*FLL_TERMS, *FLL_AS_TRAPEZOID])
-            if kind in _OTHER_TERMS:
-                raise self.fail(f"term {name!r}: {kind} terms are not supported yet (supported: {known})", n)
             raise self.fail(f"term {name!r}: unknown term kind {kind!r} (supported: {known})", n)
         fis_kind, order = FLL_TERMS[kind]
         values = [_number(a, n, self.source, f"{kind} parameter") for a in args]
+        if kind == "Discrete" and len(values) % 2:  # an odd count ends with the height
+            if values[-1] != 1.0:
+                raise self.fail(f"term {name!r}: a height other than 1 is not supported", n)
+            values.pop()
         if order is None:
+            if kind == "Discrete":
+                problem = params_problem(fis_kind, tuple(values), 0)
+                if problem is not None:
+                    raise self.fail(f"term {name!r}: {problem}", n)
             return Term(name, fis_kind, tuple(values))
         if len(values) == len(order) + 1:
             if values[-1] != 1.0:
@@ -329,24 +341,13 @@ class _Reader:
 
     def trapezoid(self, name: str, kind: str, args: list[str], n: int) -> tuple[float, float, float, float]:
         values = [_number(a, n, self.source, f"{kind} parameter") for a in args]
-        if len(values) == 3:
-            if values[-1] != 1.0:
-                raise self.fail(f"term {name!r}: a height other than 1 is not supported", n)
-            values.pop()
-        if len(values) != 2:
-            raise self.fail(f"expected 2 parameters for {kind}, got {len(values)}", n)
-        a, b = values
-        if not all(math.isfinite(v) for v in (a, b) if not (kind == "Binary" and v is b)):
-            raise self.fail(f"term {name!r}: {kind} parameters must be finite", n)
-        if kind == "Rectangle":
-            return (a, a, b, b) if a <= b else (b, b, a, a)
-        if kind == "Binary":  # start, direction: 1 from start on towards the direction
-            if b == a or math.isnan(b):
-                raise self.fail(f"term {name!r}: Binary needs a direction other than its start", n)
-            return (a, a, _FAR, _FAR) if b > a else (-_FAR, -_FAR, a, a)
-        if a == b:  # Ramp
-            raise self.fail(f"term {name!r}: a Ramp whose start is its end is 0 everywhere", n)
-        return (a, b, _FAR, _FAR) if a < b else (-_FAR, -_FAR, b, a)
+        try:
+            return fuzzylite_trapezoid(kind, values)
+        except ValueError as exc:
+            message = str(exc)
+            if not message.startswith("expected"):
+                message = f"term {name!r}: {message}"
+            raise self.fail(message, n) from None
 
     def build(self) -> FllEngine:
         inputs = [v for v in self.vars if not v.output]
@@ -361,28 +362,23 @@ class _Reader:
             if names.count(v.name) > 1:
                 raise self.fail(f"two variables are called {v.name!r}", v.line)
         defuzz = [o.defuzz or ("centroid", 100, o.line) for o in outputs]
-        sugeno = [d[0] in ("wtaver", "wtsum") for d in defuzz]
-        for o, d, s in zip(outputs, defuzz, sugeno, strict=True):
-            kinds = {t.kind for t in o.terms}
-            if s and not kinds <= {"constant", "linear"}:
-                raise self.fail(
-                    f"output {o.name!r}: a weighted defuzzifier over terms other than Constant and Linear "
-                    "is Tsukamoto inference, which is not supported (only Takagi-Sugeno)",
-                    d[2],
-                )
-            if not s and kinds & {"constant", "linear"}:
-                raise self.fail(f"output {o.name!r}: Constant and Linear terms need WeightedAverage", d[2])
-        if any(sugeno) and not all(sugeno):
+        types = [self.output_type(o, d) for o, d in zip(outputs, defuzz, strict=True)]
+        sugeno = [t != "mamdani" for t in types]
+        if len(set(types)) > 1:
             raise self.fail(
-                "hybrid engines (Mamdani and Takagi-Sugeno outputs in one engine) are not supported",
+                f"hybrid engines ({' and '.join(sorted(set(types)))} outputs in one engine) "
+                "are not supported",
                 defuzz[0][2],
             )
         if self.deferred is not None:
             raise self.deferred
+        self.chained(outputs)
         for d in defuzz[1:]:
             if d[:2] != defuzz[0][:2]:
                 raise self.fail(
-                    "every output must use the same defuzzifier and resolution in fuzzypass", d[2]
+                    "outputs with different defuzzifiers or resolutions are not supported "
+                    "(fuzzypass uses one per system)",
+                    d[2],
                 )
         aggs = [o.aggregation for o in outputs if o.aggregation is not None and o.aggregation[0] is not None]
         for a in aggs[1:]:
@@ -398,7 +394,7 @@ class _Reader:
         rules = tuple(self.rule(text, n, inputs, outputs) for n, text in self.rules)
         system = FuzzySystem(
             self.name,
-            "sugeno" if sugeno[0] else "mamdani",
+            types[0],
             ins,
             outs,
             rules,
@@ -414,6 +410,42 @@ class _Reader:
         except SystemError_ as exc:
             raise self.fail(str(exc), None) from None
         return FllEngine(system, defuzz[0][1])
+
+    def output_type(self, o: _Var, d: tuple[str, int | None, int]) -> str:
+        """``mamdani``, ``sugeno`` or ``tsukamoto``: what an output's defuzzifier and terms make it."""
+        kinds = {t.kind for t in o.terms}
+        if d[0] not in ("wtaver", "wtsum"):
+            if kinds & {"constant", "linear"}:
+                raise self.fail(f"output {o.name!r}: Constant and Linear terms need WeightedAverage", d[2])
+            return "mamdani"
+        if kinds <= {"constant", "linear"} and o.weighted != "Tsukamoto":
+            return "sugeno"
+        odd = [t for t in o.terms if tsukamoto_term_problem(t.kind, t.params) is not None]
+        if not odd and o.weighted != "TakagiSugeno":
+            return "tsukamoto"
+        what = (
+            "Takagi-Sugeno takes Constant and Linear terms"
+            if o.weighted == "TakagiSugeno"
+            else ("Tsukamoto inference takes monotonic terms (Ramp, Sigmoid, SShape, ZShape, Concave)")
+        )
+        bad = odd[0].name if odd else next(t.name for t in o.terms if t.kind not in ("constant", "linear"))
+        raise self.fail(
+            f"output {o.name!r}: a weighted defuzzifier over term {bad!r} is not supported ({what})", d[2]
+        )
+
+    def chained(self, outputs: list[_Var]) -> None:
+        """Refuse a rule whose antecedent names an output (fuzzylite's chained rules)."""
+        names = {o.name for o in outputs} - {v.name for v in self.vars if not v.output}
+        for n, text in self.rules:
+            words = text.split()
+            then = words.index("then") if "then" in words else len(words)
+            for k, w in enumerate(words[1:then], start=1):
+                if w in names and k + 1 < then and words[k + 1] == "is":
+                    raise self.fail(
+                        f"output {w!r} in an antecedent: chained rules (one output's sets feeding "
+                        "another's rules) are not supported",
+                        n,
+                    )
 
     def rule(self, text: str, n: int, inputs: list[_Var], outputs: list[_Var]) -> Rule:
         words = text.split()
@@ -435,6 +467,7 @@ class _Reader:
         clauses, joiner = self.clauses(ant_words, n, "antecedent", ("and", "or"))
         if len(joiners := set(joiner)) > 1:
             raise self.fail("rules mixing 'and' and 'or' are not supported", n)
+
         antecedent = self.indices(clauses, inputs, n, "input")
         cons_clauses, _ = self.clauses(cons_words, n, "consequent", ("and",))
         consequent = self.indices(cons_clauses, outputs, n, "output")
@@ -595,7 +628,7 @@ def dumps(system: FuzzySystem, *, resolution: int = 100) -> str:
     """
     system.validate(allow_hedges=True)
     out = [f"Engine: {_name(system.name, 'system name') if system.name else ''}".rstrip()]
-    sugeno = system.type == "sugeno"
+    weighted = {"sugeno": "TakagiSugeno", "tsukamoto": "Tsukamoto"}.get(system.type)
     for role, variables in (("Input", system.inputs), ("Output", system.outputs)):
         for v in variables:
             out += [
@@ -611,7 +644,7 @@ def dumps(system: FuzzySystem, *, resolution: int = 100) -> str:
                 defuzz = _FIS_DEFUZZ[system.defuzz_method]
                 out += [
                     f"  aggregation: {agg}",
-                    f"  defuzzifier: {defuzz} {'TakagiSugeno' if sugeno else resolution}",
+                    f"  defuzzifier: {defuzz} {weighted or resolution}",
                     "  default: nan",
                     "  lock-previous: false",
                 ]

@@ -13,8 +13,9 @@ Covered: Mamdani systems with ``AggMethod`` ``max``, ``ImpMethod`` ``min`` or
 rules), input sets of any kind (``trimf`` and ``trapmf`` get their own kernel),
 NOT antecedents, rule weights, NOT consequents (except in fuzzylite mode, where
 NOT acts on the degree), every defuzzifier, every compat mode. Not covered
-(general path): Sugeno systems, Octave hedges, other norms, outputs that no
-rule concludes on, output ranges beyond 2**500.
+(general path): Sugeno and Tsukamoto systems, Octave hedges, other norms,
+outputs that no rule concludes on, output ranges beyond 2**500, and in
+fuzzylite mode rules without antecedent (which fuzzylite never fires).
 
 Memory: per output the fast form caches its curves and samples broadcast to
 :data:`CHUNK` columns (about 1.1 MB for the paper system in MATLAB mode), built
@@ -325,12 +326,14 @@ def plan_for(cp: _Compiled) -> FastPlan | None:
             return None
     if any(t.kind in ("constant", "linear") for v in system.inputs for t in v.terms):
         return None
+    if c.tolerance > 0.0 and any(all(i == 0 for i in r.antecedent) for r in rules):
+        return None  # fuzzylite: rules without antecedent never fire (the engine's weights say so)
 
     # Work-matrix rows: trapezoid-kernel sets, other sets by kind, 1, 0, negated degrees, tree.
     row_of: dict[tuple[int, int], int] = {}
     trap_inputs: list[int] = []
     trap_params: list[tuple[float, ...]] = []
-    other: dict[str, list[tuple[int, int, tuple[float, ...]]]] = {}
+    other: dict[tuple[str, int], list[tuple[int, int, tuple[float, ...]]]] = {}  # by kind and count
     for i, var in enumerate(system.inputs):
         for j, term in enumerate(var.terms):
             fn = _mf_of(cp, term.kind)
@@ -340,10 +343,10 @@ def plan_for(cp: _Compiled) -> FastPlan | None:
                 trap_inputs.append(i)
                 trap_params.append(tp)
             else:
-                other.setdefault(term.kind, []).append((i, j, term.params))
+                other.setdefault((term.kind, len(term.params)), []).append((i, j, term.params))
     row = len(trap_inputs)
     others: list[_OtherTerms] = []
-    for kind, items in other.items():
+    for (kind, _), items in other.items():
         start = row
         for i, j, _ in items:
             row_of[(i, j)] = row

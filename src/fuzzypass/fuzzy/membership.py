@@ -1,4 +1,4 @@
-"""MATLAB-named membership functions over numpy arrays, and the registry of the kinds.
+"""MATLAB-named membership functions (and fuzzylite's own) over numpy arrays, and the registry of the kinds.
 
 Every function takes ``x`` of any shape and a parameter sequence in MATLAB's
 order, and returns degrees of the same shape. ``NaN`` in gives ``NaN`` out.
@@ -6,10 +6,12 @@ Shoulders (``a == b`` in ``trimf`` / ``trapmf``) are accepted: the flat side
 is 1 from the shared point on.
 
 :data:`MEMBERSHIP_KINDS` holds one :class:`MembershipKind` record per ``.fis``
-set type (the 11 MATLAB membership functions and the Sugeno output types
-``constant`` and ``linear``): its parameter count, the function as MATLAB and as
-GNU Octave compute it, and where it is allowed. The parser, the system checks
-and the engine all read it.
+set type (the 11 MATLAB membership functions, the Sugeno output types
+``constant`` and ``linear``, and fuzzylite's ``concavemf``, ``cosinemf``,
+``spikemf``, ``discretemf`` and ``semiellipsemf``, which only
+``compat="fuzzylite"`` evaluates): its parameter count, the function as MATLAB
+and as GNU Octave compute it, and where it is allowed. The parser, the system
+checks and the engine all read it.
 
     >>> import numpy as np
     >>> MEMBERSHIP_KINDS["trimf"].function(np.array([0.0, 2.5, 5.0, 7.5, 10.0]), (0, 5, 10))
@@ -22,16 +24,17 @@ and the engine all read it.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from types import MappingProxyType
 
 import numpy as np
 
+from fuzzypass.fuzzy.tsukamoto import FAR, ramp_trapezoid
 from fuzzypass.util import FloatArray
 
 __all__ = [
-    "FUZZYLITE_KINDS",
     "MEMBERSHIP",
     "MEMBERSHIP_KINDS",
     "MembershipFunction",
@@ -43,12 +46,14 @@ __all__ = [
     "dsigmf",
     "dsigmf_clipped",
     "evaluate_term",
+    "fuzzylite_trapezoid",
     "gauss2mf",
     "gaussmf",
     "gbellmf",
     "linear",
     "pimf",
     "psigmf",
+    "semi_ellipse",
     "sigmf",
     "smf",
     "spike",
@@ -306,6 +311,11 @@ class MembershipKind:
         sugeno: A Sugeno output kind: allowed in the outputs of a Sugeno system,
             and the only kinds allowed there. Its function gives the output
             value instead of a degree.
+        fuzzylite: For fuzzylite's own kinds (``concavemf``, ``cosinemf``,
+            ``spikemf``, ``discretemf``, ``semiellipsemf``), its FLL name: they are
+            evaluated only in ``compat="fuzzylite"``; ``None`` for MATLAB's kinds.
+        pairs: It takes any number of ``x y`` pairs (``params`` is the least
+            number of values, one pair): ``discretemf``.
 
     Example:
         >>> k = MEMBERSHIP_KINDS["gaussmf"]
@@ -319,6 +329,8 @@ class MembershipKind:
     octave_function: MembershipFunction
     description: str
     sugeno: bool = False
+    fuzzylite: str | None = None
+    pairs: bool = False
 
     @property
     def on_rows(self) -> bool:
@@ -338,35 +350,6 @@ class MembershipKind:
             (3, 3)
         """
         return n_inputs + 1 if self.params is None else self.params
-
-
-#: Every kind of set a ``.fis`` file may name, by MATLAB name, in the order messages list them.
-MEMBERSHIP_KINDS: Mapping[str, MembershipKind] = MappingProxyType(
-    {
-        k.name: k
-        for k in (
-            MembershipKind("trimf", 3, trimf, trimf, "triangle [a b c]"),
-            MembershipKind("trapmf", 4, trapmf, trapmf, "trapezoid [a b c d]"),
-            MembershipKind("gaussmf", 2, gaussmf, gaussmf, "Gaussian [sigma c]"),
-            MembershipKind("gauss2mf", 4, gauss2mf, gauss2mf, "two-sided Gaussian [s1 c1 s2 c2]"),
-            MembershipKind("gbellmf", 3, gbellmf, gbellmf, "generalised bell [a b c]"),
-            MembershipKind("sigmf", 2, sigmf, sigmf, "sigmoid [a c]"),
-            MembershipKind("dsigmf", 4, dsigmf, dsigmf_clipped, "difference of two sigmoids [a1 c1 a2 c2]"),
-            MembershipKind("psigmf", 4, psigmf, psigmf, "product of two sigmoids [a1 c1 a2 c2]"),
-            MembershipKind("smf", 2, smf, smf, "S-shaped spline [a b]"),
-            MembershipKind("zmf", 2, zmf, zmf, "Z-shaped spline [a b]"),
-            MembershipKind("pimf", 4, pimf, pimf, "pi-shaped [a b c d]"),
-            MembershipKind("constant", 1, constant, constant, "Sugeno output [c]", sugeno=True),
-            MembershipKind("linear", None, linear, linear, "Sugeno output [a1 .. an c]", sugeno=True),
-        )
-    }
-)
-
-#: The membership functions of input and Mamdani output sets, by MATLAB name
-#: (a read-only view of :data:`MEMBERSHIP_KINDS`).
-MEMBERSHIP: Mapping[str, MembershipFunction] = MappingProxyType(
-    {k.name: k.function for k in MEMBERSHIP_KINDS.values() if not k.sugeno}
-)
 
 
 def evaluate_term(kind: str, params: Params, x: FloatArray) -> FloatArray:
@@ -447,29 +430,123 @@ def spike(x: FloatArray, p: Params) -> FloatArray:
 def discrete(x: FloatArray, p: Params) -> FloatArray:
     """Fuzzylite's Discrete ``[x1 y1 x2 y2 ...]``: linear between the points, the end values beyond them.
 
-    The ``x`` values must increase, as fuzzylite requires.
+    The ``x`` values must increase, as fuzzylite requires. Parameters may be arrays
+    broadcasting against ``x`` (one set per column, all with the same number of
+    points); the loop is over the segments, each step works on every point.
 
     Example:
         >>> discrete(np.array([-1.0, 0.25, 0.75, 2.0]), (0, 0, 0.5, 1, 1, 0))
         array([0. , 0.5, 0.5, 0. ])
     """
-    values = np.asarray(p, dtype=float)
+    xs, ys = [_f(v) for v in p[0::2]], [_f(v) for v in p[1::2]]
     x = _f(x)
-    return _nan_through(x, np.interp(x, values[0::2], values[1::2]))
+    y = np.where(x <= xs[0], ys[0], ys[-1])
+    with np.errstate(all="ignore"):
+        for k in range(len(xs) - 1):
+            # fuzzylite: the segment whose left end is the last x_k <= x, then Op::scale.
+            inside = (x >= xs[k]) & (x < xs[k + 1]) & (x > xs[0])
+            seg = (ys[k + 1] - ys[k]) / (xs[k + 1] - xs[k]) * (x - xs[k]) + ys[k]
+            y = np.where(inside, seg, y)
+    return _nan_through(x, np.asarray(y, dtype=float))
 
 
-#: fuzzylite's term kinds that no ``.fis`` kind expresses, by fuzzylite name, checked against the
-#: fuzzylite 6.0 CLI (``tests/test_fll.py``). They are not in :data:`MEMBERSHIP_KINDS`: neither the
-#: ``.fis`` reader nor the engine takes them yet (``Discrete``, with any even number of parameters,
-#: is :func:`discrete`). fuzzylite's ``Ramp``, ``Rectangle`` and ``Binary`` are exact ``trapmf``
-#: sets (see :mod:`fuzzypass.fuzzy.fll`); ``SemiEllipse`` is not in fuzzylite 6.0.
-FUZZYLITE_KINDS: Mapping[str, MembershipKind] = MappingProxyType(
+def fuzzylite_trapezoid(kind: str, params: Sequence[float]) -> tuple[float, float, float, float]:
+    """The ``trapmf`` of fuzzylite's ``Ramp``, ``Rectangle`` or ``Binary`` ``[a b]``, exact for finite inputs.
+
+    A ramp or a step is a trapezoid whose flat side reaches the largest float
+    (:data:`fuzzypass.fuzzy.tsukamoto.FAR`). A third parameter is fuzzylite's
+    height, which must be 1.
+
+    Raises:
+        ValueError: Naming what is wrong.
+
+    Example:
+        >>> fuzzylite_trapezoid("Rectangle", (0.6, 0.2))
+        (0.2, 0.2, 0.6, 0.6)
+        >>> fuzzylite_trapezoid("Ramp", (0.5, 0.5))
+        Traceback (most recent call last):
+            ...
+        ValueError: a Ramp whose start is its end is 0 everywhere
+    """
+    values = [float(v) for v in params]
+    if len(values) == 3:
+        if values[-1] != 1.0:
+            raise ValueError("a height other than 1 is not supported")
+        values.pop()
+    if len(values) != 2:
+        raise ValueError(f"expected 2 parameters for {kind}, got {len(values)}")
+    a, b = values
+    if not (math.isfinite(a) and (math.isfinite(b) or kind == "Binary")):
+        raise ValueError(f"{kind} parameters must be finite")
+    if kind == "Rectangle":
+        return (a, a, b, b) if a <= b else (b, b, a, a)
+    if kind == "Binary":  # start, direction: 1 from start on towards the direction
+        if b == a or math.isnan(b):
+            raise ValueError("Binary needs a direction other than its start")
+        return (a, a, FAR, FAR) if b > a else (-FAR, -FAR, a, a)
+    if a == b:
+        raise ValueError("a Ramp whose start is its end is 0 everywhere")
+    return ramp_trapezoid(a, b)
+
+
+def semi_ellipse(x: FloatArray, p: Params) -> FloatArray:
+    """Fuzzylite 7's SemiEllipse ``[start end]``: the upper half of an ellipse over ``[start, end]``.
+
+    ``sqrt(r^2 - (x - c)^2) / r`` with centre ``c`` and radius ``r`` of the
+    interval, 0 outside it (the formula of fuzzylite's documentation; the
+    fuzzylite 6.0 CLI does not have this term). With ``start == end`` it is 1
+    at that point only.
+
+    Example:
+        >>> semi_ellipse(np.array([-1.0, 0.0, 0.5, 1.0, 2.0]), (0.0, 1.0))
+        array([0., 0., 1., 0., 0.])
+    """
+    a, b = _f(p[0]), _f(p[1])
+    x = _f(x)
+    s, e = np.minimum(a, b), np.maximum(a, b)
+    r = (e - s) / 2.0
+    c = s + r
+    with np.errstate(all="ignore"):
+        # The radicand is clipped at 0: at the ends it may round below 0, which would give NaN.
+        y = np.sqrt(np.maximum(r**2 - (x - c) ** 2, 0.0)) / r
+    y = np.where(r == 0.0, 1.0, y)  # start == end: 1 at that point (the formula's 0 / 0)
+    return _nan_through(x, np.where((x >= s) & (x <= e), y, 0.0))
+
+
+#: Every kind of set a ``.fis`` file may name, by MATLAB name (fuzzylite's name for its own
+#: kinds, as its ``.fis`` exporter writes them), in the order messages list them.
+MEMBERSHIP_KINDS: Mapping[str, MembershipKind] = MappingProxyType(
     {
         k.name: k
         for k in (
-            MembershipKind("Concave", 2, concave, concave, "concave [inflection end]"),
-            MembershipKind("Cosine", 2, cosine, cosine, "cosine [center width]"),
-            MembershipKind("Spike", 2, spike, spike, "spike [center width]"),
+            MembershipKind("trimf", 3, trimf, trimf, "triangle [a b c]"),
+            MembershipKind("trapmf", 4, trapmf, trapmf, "trapezoid [a b c d]"),
+            MembershipKind("gaussmf", 2, gaussmf, gaussmf, "Gaussian [sigma c]"),
+            MembershipKind("gauss2mf", 4, gauss2mf, gauss2mf, "two-sided Gaussian [s1 c1 s2 c2]"),
+            MembershipKind("gbellmf", 3, gbellmf, gbellmf, "generalised bell [a b c]"),
+            MembershipKind("sigmf", 2, sigmf, sigmf, "sigmoid [a c]"),
+            MembershipKind("dsigmf", 4, dsigmf, dsigmf_clipped, "difference of two sigmoids [a1 c1 a2 c2]"),
+            MembershipKind("psigmf", 4, psigmf, psigmf, "product of two sigmoids [a1 c1 a2 c2]"),
+            MembershipKind("smf", 2, smf, smf, "S-shaped spline [a b]"),
+            MembershipKind("zmf", 2, zmf, zmf, "Z-shaped spline [a b]"),
+            MembershipKind("pimf", 4, pimf, pimf, "pi-shaped [a b c d]"),
+            MembershipKind("constant", 1, constant, constant, "Sugeno output [c]", sugeno=True),
+            MembershipKind("linear", None, linear, linear, "Sugeno output [a1 .. an c]", sugeno=True),
+            MembershipKind("concavemf", 2, concave, concave, "concave [inflection end]", fuzzylite="Concave"),
+            MembershipKind("cosinemf", 2, cosine, cosine, "cosine [center width]", fuzzylite="Cosine"),
+            MembershipKind("spikemf", 2, spike, spike, "spike [center width]", fuzzylite="Spike"),
+            MembershipKind(
+                "discretemf", 2, discrete, discrete, "points [x1 y1 ...]", fuzzylite="Discrete", pairs=True
+            ),
+            MembershipKind(
+                "semiellipsemf", 2, semi_ellipse, semi_ellipse, "semi-ellipse [s e]", fuzzylite="SemiEllipse"
+            ),
         )
     }
+)
+
+#: The membership functions of input and Mamdani output sets, by MATLAB name
+#: (a read-only view of :data:`MEMBERSHIP_KINDS`).
+MEMBERSHIP: Mapping[str, MembershipFunction] = MappingProxyType(
+    {k.name: k.function for k in MEMBERSHIP_KINDS.values() if not k.sugeno}
 )

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field, replace
 from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS
 from fuzzypass.fuzzy.norms import NORMS
 from fuzzypass.fuzzy.text import number_text, show_text
+from fuzzypass.fuzzy.tsukamoto import term_problem as tsukamoto_term_problem
 
 __all__ = [
     "AGG_METHODS",
@@ -42,6 +43,7 @@ __all__ = [
     "SystemError_",
     "Term",
     "Variable",
+    "compat_problem",
     "connection_problem",
     "fuzzylite_name",
     "fuzzylite_name_warnings",
@@ -57,8 +59,9 @@ __all__ = [
     "weight_problem",
 ]
 
-#: The system types.
-SYSTEM_TYPES: tuple[str, ...] = ("mamdani", "sugeno")
+#: The system types (``tsukamoto``: fuzzylite's Tsukamoto inference, only evaluated in ``compat="fuzzylite"``,
+#: see :mod:`fuzzypass.fuzzy.tsukamoto`).
+SYSTEM_TYPES: tuple[str, ...] = ("mamdani", "sugeno", "tsukamoto")
 #: Accepted ``AndMethod`` values (the t-norms of :data:`~fuzzypass.fuzzy.norms.NORMS`).
 AND_METHODS: tuple[str, ...] = tuple(n.name for n in NORMS.values() if n.kind == "t")
 #: Accepted ``OrMethod`` values (the s-norms).
@@ -255,6 +258,8 @@ class FuzzySystem:
                     problem = kind_problem(t.kind, role, self.type) or params_problem(
                         t.kind, t.params, self.n_inputs
                     )
+                    if problem is None and role == "output" and self.type == "tsukamoto":
+                        problem = tsukamoto_term_problem(t.kind, t.params)
                     if problem is not None:
                         yield f"{role} {v.name!r}, set {t.name!r}: {problem}"
         for r_i, rule in enumerate(self.rules, start=1):
@@ -308,21 +313,29 @@ def _rule_problem(system: FuzzySystem, rule: Rule, allow_hedges: bool) -> str | 
 # variable, set or rule; the .fis parser adds the line.
 
 
-def type_problem(sys_type: str) -> str | None:
-    """What is wrong with a system type.
+def type_problem(sys_type: str, compat: str | None = None) -> str | None:
+    """What is wrong with a system type (in the mode ``compat``; ``None``: any mode).
 
     Example:
         >>> type_problem("mamdani") is None, type_problem("tsk")
-        (True, "unknown Type 'tsk' (expected 'mamdani' or 'sugeno')")
-    """
+        (True, "unknown Type 'tsk' (expected 'mamdani', 'sugeno' or 'tsukamoto')")
+        >>> type_problem("tsukamoto", "matlab")
+        "Type 'tsukamoto' is fuzzylite's Tsukamoto inference: it is only read and evaluated with compat='fuzzylite'"
+    """  # noqa: E501
+    if sys_type == "tsukamoto" and compat not in (None, "fuzzylite"):
+        return (
+            "Type 'tsukamoto' is fuzzylite's Tsukamoto inference: "
+            "it is only read and evaluated with compat='fuzzylite'"
+        )
     if sys_type in SYSTEM_TYPES:
         return None
-    return f"unknown Type {show_text(sys_type)} (expected {' or '.join(map(repr, SYSTEM_TYPES))})"
+    names = [repr(t) for t in SYSTEM_TYPES]
+    return f"unknown Type {show_text(sys_type)} (expected {', '.join(names[:-1])} or {names[-1]})"
 
 
 def _allowed_methods(key: str, sys_type: str) -> tuple[str, ...]:
     if key == "DefuzzMethod":
-        return DEFUZZ_METHODS if sys_type == "mamdani" else SUGENO_DEFUZZ
+        return DEFUZZ_METHODS if sys_type == "mamdani" else SUGENO_DEFUZZ  # tsukamoto: wtaver, wtsum
     return {
         "AndMethod": AND_METHODS,
         "OrMethod": OR_METHODS,
@@ -378,12 +391,13 @@ def range_problem(lo: float, hi: float) -> str | None:
     return f"[{number_text(lo)} {number_text(hi)}] is not increasing"
 
 
-def kind_problem(kind: str, role: str, sys_type: str) -> str | None:
+def kind_problem(kind: str, role: str, sys_type: str, compat: str | None = None) -> str | None:
     """What is wrong with a set of kind ``kind`` in a variable of ``role`` in a ``sys_type`` system.
 
     The kind must be in :data:`~fuzzypass.fuzzy.membership.MEMBERSHIP_KINDS`;
     a Sugeno output takes the Sugeno kinds (``constant``, ``linear``) and
-    nothing else does.
+    nothing else does. fuzzylite's own kinds are refused in a ``compat`` mode
+    other than ``fuzzylite`` (``None``: any mode).
 
     Example:
         >>> kind_problem("trimf", "input", "sugeno") is None
@@ -392,11 +406,18 @@ def kind_problem(kind: str, role: str, sys_type: str) -> str | None:
         "a sugeno output takes 'constant' or 'linear' sets, got 'trimf'"
         >>> kind_problem("linear", "output", "mamdani")
         "'linear' is not allowed in an output of a mamdani system"
+        >>> kind_problem("cosinemf", "input", "mamdani", "octave")
+        "'cosinemf' is fuzzylite's Cosine term: it is only read and evaluated with compat='fuzzylite'"
     """
     spec = MEMBERSHIP_KINDS.get(kind)
     if spec is None:
         return (
             f"unknown membership function {show_text(kind)} (expected one of {', '.join(MEMBERSHIP_KINDS)})"
+        )
+    if spec.fuzzylite is not None and compat not in (None, "fuzzylite"):
+        return (
+            f"{show_text(kind)} is fuzzylite's {spec.fuzzylite} term: "
+            "it is only read and evaluated with compat='fuzzylite'"
         )
     sugeno_out = sys_type == "sugeno" and role == "output"
     if sugeno_out and not spec.sugeno:
@@ -416,12 +437,44 @@ def params_problem(kind: str, params: tuple[float, ...], n_inputs: int) -> str |
         'expected 3 parameters for trimf, got 2'
         >>> params_problem("linear", (1.0, 2.0, 0.5), 2) is None
         True
+        >>> params_problem("discretemf", (0.0, 0.0, 1.0, 1.0, 0.5, 0.0), 1)
+        'the x values of discretemf must increase, got [0 1 0.5]'
     """
-    want = MEMBERSHIP_KINDS[kind].param_count(n_inputs)
-    if len(params) != want:
+    spec = MEMBERSHIP_KINDS[kind]
+    want = spec.param_count(n_inputs)
+    if spec.pairs:
+        if len(params) < want or len(params) % 2:
+            return f"expected x y pairs for {kind}, got {len(params)} parameters"
+    elif len(params) != want:
         return f"expected {want} parameters for {kind}, got {len(params)}"
     if not all(math.isfinite(p) for p in params):
         return "parameters must be finite"
+    if spec.pairs and any(a >= b for a, b in zip(params[0:-2:2], params[2::2], strict=True)):
+        xs = " ".join(number_text(p) for p in params[0::2])
+        return f"the x values of {kind} must increase, got [{xs}]"
+    return None
+
+
+def compat_problem(system: FuzzySystem, compat: str) -> str | None:
+    """What keeps a valid system from being evaluated in the mode ``compat`` (fuzzylite's own kinds and types).
+
+    Example:
+        >>> v = Variable("x", (0.0, 1.0), (Term("a", "cosinemf", (0.5, 1.0)),))
+        >>> s = FuzzySystem("s", "mamdani", (v,), (v,), (Rule((1,), (1,)),))
+        >>> compat_problem(s, "fuzzylite") is None
+        True
+        >>> compat_problem(s, "matlab")
+        "input 'x', set 'a': 'cosinemf' is fuzzylite's Cosine term: it is only read and evaluated with compat='fuzzylite'"
+    """  # noqa: E501
+    problem = type_problem(system.type, compat)
+    if problem is not None:
+        return problem
+    for role, variables in (("input", system.inputs), ("output", system.outputs)):
+        for v in variables:
+            for t in v.terms:
+                problem = kind_problem(t.kind, role, system.type, compat)
+                if problem is not None:
+                    return f"{role} {v.name!r}, set {t.name!r}: {problem}"
     return None
 
 

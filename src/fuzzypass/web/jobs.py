@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from fuzzypass.fuzzy import FuzzySystem, explain, loads
+from fuzzypass.fuzzy.system import SystemError_, compat_problem
 from fuzzypass.model import PASS_MODELS, PassModel, get_model
 from fuzzypass.physics import PHYSICS, Physics
 from fuzzypass.planner import evaluate_pass, grade_map, plan
@@ -131,6 +132,8 @@ def parse_job(
 
     Raises:
         FisFormatError: The text is malformed (naming the line).
+        SystemError_: The system uses fuzzylite's own kinds or Tsukamoto inference, which the
+            page's MATLAB mode does not evaluate.
         ModelError: The system does not fit the model.
 
     Example:
@@ -145,5 +148,8 @@ def parse_job(
     m = get_model(model)
     with no_gc():  # in a thread of the server, full collections would stall its event loop
         parsed = loads(text, source=name)
+    problem = compat_problem(parsed, "matlab")
+    if problem is not None:  # fuzzylite's own kinds and Tsukamoto: the page plans in MATLAB's mode
+        raise SystemError_(f"{name}: {problem}; the page plans with compat='matlab'")
     m.check(parsed)
     return pack_system(parsed), m.warnings(parsed)

@@ -1,0 +1,188 @@
+"""fuzzylite's Tsukamoto inference: reading, writing, refusals, and a system of edge cases against the CLI.
+
+The live checks run the fuzzylite 6.0 CLI and skip without it. The Debian
+examples ``tsukamoto/tsukamoto.fll`` (and ``original/``) are compared in
+``tests/test_fll.py``, the ``.fis`` version in ``tests/test_interop.py``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fuzzypass.fuzzy import fis, fll, tsukamoto
+from fuzzypass.fuzzy.engine import infer
+from fuzzypass.fuzzy.fis import FisFormatError
+from fuzzypass.fuzzy.system import SystemError_
+from test_fll import _fuzzylite, _run_fll
+
+# Every monotonic term, both directions, degrees of exactly 0 and 1 (triangle peaks and feet, a
+# ramp's flat side), NOT consequents (degree 1 - w), rule weights, an AND of two inputs, and the
+# weighted sum (the same engine with WeightedSum) beside the weighted average.
+EDGES = """Engine: edges
+InputVariable: a
+  enabled: true
+  range: 0.0 1.0
+  lock-range: false
+  term: low Triangle 0.0 0.0 0.6
+  term: mid Triangle 0.2 0.5 0.8
+  term: high Ramp 0.4 0.9
+InputVariable: b
+  enabled: true
+  range: -1.0 1.0
+  lock-range: false
+  term: neg ZShape -1.0 0.25
+  term: pos Sigmoid 0.0 8.0
+OutputVariable: ramps
+  enabled: true
+  range: 0.0 10.0
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage Tsukamoto
+  default: nan
+  lock-previous: false
+  term: up Ramp 1.0 9.0
+  term: down Ramp 8.0 3.0
+OutputVariable: sigmoids
+  enabled: true
+  range: -2.0 3.0
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage Automatic
+  default: nan
+  lock-previous: false
+  term: up Sigmoid 0.5 6.0
+  term: down Sigmoid 1.5 -4.0
+OutputVariable: splines
+  enabled: true
+  range: 0.0 1.0
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage Tsukamoto
+  default: nan
+  lock-previous: false
+  term: up SShape 0.1 0.7
+  term: down ZShape 0.2 0.9
+OutputVariable: concaves
+  enabled: true
+  range: 0.0 1.0
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage Tsukamoto
+  default: nan
+  lock-previous: false
+  term: up Concave 0.3 0.8
+  term: down Concave 0.7 0.2
+RuleBlock:
+  enabled: true
+  conjunction: Minimum
+  disjunction: Maximum
+  implication: none
+  activation: General
+  rule: if a is low then ramps is up and sigmoids is up and splines is up and concaves is up
+  rule: if a is mid and b is pos then ramps is down and sigmoids is down and splines is down and concaves is down
+  rule: if a is high then ramps is not up and sigmoids is up and splines is down and concaves is down with 0.5
+  rule: if b is neg then ramps is down and sigmoids is not down and splines is up and concaves is up with 0.75
+"""
+
+
+def test_reads_tsukamoto_from_fll() -> None:
+    engine = fll.read(EDGES)
+    s = engine.system
+    assert (s.type, s.defuzz_method, engine.resolution) == ("tsukamoto", "wtaver", None)
+    assert fll.loads(EDGES.replace("WeightedAverage", "WeightedSum")).defuzz_method == "wtsum"
+    assert s.outputs[0].terms[1].params == tsukamoto.ramp_trapezoid(8.0, 3.0)
+    assert [t.kind for t in s.outputs[3].terms] == ["concavemf", "concavemf"]
+    assert fll.loads(fll.dumps(s)) == s
+
+
+def test_edge_cases_against_the_cli(tmp_path: Path) -> None:
+    exe = _fuzzylite()
+    path = tmp_path / "edges.fll"
+    path.write_text(EDGES)
+    for name, body in (("average", EDGES), ("sum", EDGES.replace("WeightedAverage", "WeightedSum"))):
+        path.write_text(body)
+        system = fll.loads(body)
+        rng = np.random.default_rng(15)
+        x = np.c_[rng.random(1000), rng.uniform(-1.0, 1.0, 1000)]
+        grid = np.array([0.0, 0.2, 0.4, 0.5, 0.6, 0.8, 0.9, 1.0])
+        x = np.r_[x, np.c_[grid, np.full(grid.size, -1.0)], np.c_[grid, np.zeros(grid.size)]]
+        ref = _run_fll(exe, path, system, x, tmp_path)
+        ours = infer(system, x, compat="fuzzylite").outputs
+        span = np.array([hi - lo for lo, hi in (v.range for v in system.outputs)])
+        assert np.array_equal(np.isnan(ours), np.isnan(ref)), name
+        err = np.abs(np.nan_to_num(ours - ref)) / span
+        assert err.max() <= 1e-9, f"{name}: {err.max():.3g} at {x[np.argmax(err.max(axis=1))]}"
+        assert np.isnan(ref).sum() < len(x) // 2  # most rows trigger a rule
+
+
+def test_inverses_at_the_ends() -> None:
+    w = np.array([0.0, 1e-7, 0.5, 1.0 - 1e-7, 1.0])
+    up = tsukamoto.inverse("sigmf", (6.0, 0.5), w, -2.0, 3.0)
+    down = tsukamoto.inverse("sigmf", (-4.0, 1.5), w, -2.0, 3.0)
+    assert (up[0], up[1], up[2], up[-2], up[-1]) == (-2.0, -2.0, 0.5, 3.0, 3.0)  # within 1e-6: the range
+    assert (down[0], down[2], down[-1]) == (3.0, 1.5, -2.0)
+    ramp = tsukamoto.inverse("trapmf", tsukamoto.ramp_trapezoid(8.0, 3.0), w, 0.0, 10.0)
+    np.testing.assert_allclose(ramp[[0, 2, 4]], [8.0, 5.5, 3.0], rtol=0, atol=1e-15)
+    with pytest.raises(ValueError, match="has no Tsukamoto inverse"):
+        tsukamoto.inverse("trimf", (0.0, 0.5, 1.0), w, 0.0, 1.0)
+
+
+def test_tsukamoto_is_fuzzylite_only() -> None:
+    system = fll.loads(EDGES)
+    for compat in ("matlab", "octave"):
+        with pytest.raises(SystemError_, match="Type 'tsukamoto' is fuzzylite's Tsukamoto inference"):
+            infer(system, [[0.5, 0.0]], compat=compat)
+    text = fis.dumps(system)
+    assert "Type='tsukamoto'" in text and "MF2='down':'rampmf',[8 3]" in text
+    with pytest.raises(FisFormatError, match=r"line 3: Type 'tsukamoto' is fuzzylite's .*compat='fuzzylite'"):
+        fis.loads(text)
+    assert fis.loads(text, compat="fuzzylite") == system.with_(version="2.0")  # .fis round trip
+    assert fll.loads(fll.dumps(fis.loads(text, compat="fuzzylite"))) == system  # .fis -> FLL
+
+
+def test_written_fis_evaluates_as_the_fll_in_the_cli(tmp_path: Path) -> None:
+    exe = _fuzzylite()
+    system = fll.loads(EDGES)
+    path = tmp_path / "edges.fis"
+    fis.dump(system, path)
+    x = np.c_[np.linspace(0.0, 1.0, 101), np.linspace(-1.0, 1.0, 101)]
+    rows, out = tmp_path / "rows.fld", tmp_path / "out.fld"
+    rows.write_text("a b\n" + "\n".join(f"{float(p)!r} {float(q)!r}" for p, q in x) + "\n")
+    import subprocess
+
+    cmd = [exe, "-i", str(path), "-if", "fis", "-of", "fld", "-d", str(rows), "-dheader", "true",
+           "-dinputs", "true", "-decimals", "15", "-o", str(out)]  # fmt: skip
+    assert subprocess.run(cmd, capture_output=True, text=True, timeout=60).returncode == 0
+    ref = np.array([[float(v) for v in ln.split()] for ln in out.read_text().splitlines()[1:] if ln.strip()])[
+        :, 2:
+    ]
+    ours = infer(system, x, compat="fuzzylite").outputs
+    np.testing.assert_allclose(ours, ref, rtol=0, atol=1e-9 * 10, equal_nan=True)
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "message"),
+    [
+        ("term: up SShape 0.1 0.7", "term: up Triangle 0.1 0.4 0.7", "over term 'up' is not supported"),
+        (
+            "WeightedAverage Automatic",
+            "WeightedAverage TakagiSugeno",
+            "Takagi-Sugeno takes Constant and Linear",
+        ),
+        ("WeightedAverage Automatic", "Centroid 100", "hybrid engines (mamdani and tsukamoto outputs"),
+    ],
+)
+def test_refusals_name_the_line(old: str, new: str, message: str) -> None:
+    text = EDGES.replace(old, new)
+    assert text != EDGES
+    with pytest.raises(FisFormatError, match=r"line \d+: .*" + message.replace("(", r"\(")):
+        fll.loads(text)
+
+
+def test_fis_reader_checks_tsukamoto_outputs() -> None:
+    text = fis.dumps(fll.loads(EDGES)).replace("'rampmf',[8 3]", "'trimf',[3 5 8]")
+    with pytest.raises(FisFormatError, match=r"line \d+: a tsukamoto output takes monotonic sets .*'trimf'"):
+        fis.loads(text, compat="fuzzylite")
