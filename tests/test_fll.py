@@ -561,3 +561,17 @@ def test_page_refuses_fuzzylites_kinds_it_cannot_plan_with() -> None:
         "cos.fll: input 'distance', set 'near': 'cosinemf' is fuzzylite's Cosine term: it is only read and "
         "evaluated with compat='fuzzylite'; the page plans with compat='matlab'"
     )
+
+
+@pytest.mark.parametrize("path", EXAMPLE_FILES, ids=_example_id)
+def test_debian_examples_round_trip(path: Path) -> None:
+    """FLL -> system -> FLL, and system -> .fis -> system in fuzzylite mode (its kinds and Tsukamoto too)."""
+    try:
+        engine = fll.read(path.read_text(), source=_example_id(path))
+    except FisFormatError:
+        pytest.skip("refused (test_examples_are_there lists why)")
+    s = engine.system
+    text = fll.dumps(s, resolution=engine.resolution or 100)
+    assert fll.read(text) == engine
+    assert fll.dumps(fll.loads(text), resolution=engine.resolution or 100) == text
+    assert fis.loads(fis.dumps(s), compat="fuzzylite") == s.with_(version="2.0")

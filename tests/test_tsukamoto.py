@@ -87,6 +87,62 @@ RuleBlock:
   rule: if b is neg then ramps is down and sigmoids is not down and splines is up and concaves is up with 0.75
 """
 
+# Flat and degenerate terms: SShape / ZShape with start == end, a reversed SShape, a Concave whose
+# inflection is its end (0 / 0: NaN), one beyond the range, Sigmoids of slope 0 (infinite values),
+# 1000 and 1e-7 (values far outside the range: fuzzylite does not clip them).
+FLAT = """Engine: flat
+InputVariable: a
+  enabled: true
+  range: 0.0 1.0
+  lock-range: false
+  term: low Triangle 0.0 0.0 0.6
+  term: mid Triangle 0.2 0.5 0.8
+  term: high Triangle 0.4 1.0 1.0
+OutputVariable: s
+  enabled: true
+  range: 0.0 1.0
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage Tsukamoto
+  default: nan
+  lock-previous: false
+  term: flat SShape 0.5 0.5
+  term: zflat ZShape 0.3 0.3
+  term: back SShape 0.8 0.2
+OutputVariable: c
+  enabled: true
+  range: 0.0 1.0
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage Tsukamoto
+  default: nan
+  lock-previous: false
+  term: flat Concave 0.5 0.5
+  term: far Concave 0.1 0.9
+  term: out Concave 2.0 1.5
+OutputVariable: g
+  enabled: true
+  range: -1.0 2.0
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage Tsukamoto
+  default: nan
+  lock-previous: false
+  term: zero Sigmoid 0.5 0.0
+  term: steep Sigmoid 0.5 1000.0
+  term: tiny Sigmoid 0.5 1e-7
+RuleBlock:
+  enabled: true
+  conjunction: Minimum
+  disjunction: Maximum
+  implication: none
+  activation: General
+  rule: if a is low then s is flat and c is flat and g is zero
+  rule: if a is mid then s is zflat and c is far and g is steep
+  rule: if a is high then s is back and c is out and g is tiny
+  rule: if a is not mid then s is not back and c is not far and g is not steep with 0.5
+"""
+
 
 def test_reads_tsukamoto_from_fll() -> None:
     engine = fll.read(EDGES)
@@ -116,6 +172,20 @@ def test_edge_cases_against_the_cli(tmp_path: Path) -> None:
         err = np.abs(np.nan_to_num(ours - ref)) / span
         assert err.max() <= 1e-9, f"{name}: {err.max():.3g} at {x[np.argmax(err.max(axis=1))]}"
         assert np.isnan(ref).sum() < len(x) // 2  # most rows trigger a rule
+
+
+def test_flat_terms_against_the_cli(tmp_path: Path) -> None:
+    exe = _fuzzylite()
+    path = tmp_path / "flat.fll"
+    path.write_text(FLAT)
+    system = fll.loads(FLAT)
+    x = np.r_[np.random.default_rng(16).random(1000), np.linspace(0.0, 1.0, 21)][:, None]
+    ref = _run_fll(exe, path, system, x, tmp_path)
+    ours = infer(system, x, compat="fuzzylite").outputs
+    for o, v in enumerate(system.outputs):  # inf and NaN where fuzzylite has them
+        span = v.range[1] - v.range[0]
+        np.testing.assert_allclose(ours[:, o], ref[:, o], rtol=1e-12, atol=1e-9 * span, err_msg=v.name)
+    assert np.isinf(ref[:, 2]).any() and np.isnan(ref[:, 1]).any() and np.isfinite(ref).mean() > 0.5
 
 
 def test_inverses_at_the_ends() -> None:
