@@ -256,3 +256,23 @@ def test_fis_reader_checks_tsukamoto_outputs() -> None:
     text = fis.dumps(fll.loads(EDGES)).replace("'rampmf',[8 3]", "'trimf',[3 5 8]")
     with pytest.raises(FisFormatError, match=r"line \d+: a tsukamoto output takes monotonic sets .*'trimf'"):
         fis.loads(text, compat="fuzzylite")
+
+
+def test_cli_evaluates_tsukamoto_in_fuzzylite_mode_only(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from fuzzypass.cli import main
+
+    path, rows = tmp_path / "edges.fll", tmp_path / "rows.txt"
+    path.write_text(EDGES)
+    rows.write_text("0.0 -1.0\n0.5 0.0\n")
+    assert main(["fis", "eval", str(path), str(rows), "--compat", "fuzzylite"]) == 0
+    out = np.array([[float(v) for v in ln.split()] for ln in capsys.readouterr().out.splitlines()])
+    np.testing.assert_array_equal(
+        out, infer(fll.loads(EDGES), [[0.0, -1.0], [0.5, 0.0]], compat="fuzzylite").outputs
+    )
+    assert main(["fis", "eval", str(path), str(rows)]) == 2
+    err = capsys.readouterr().err
+    assert (
+        "edges.fll: Type 'tsukamoto' is fuzzylite's Tsukamoto inference: it is only read and evaluated" in err
+    )

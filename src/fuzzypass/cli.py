@@ -39,6 +39,7 @@ from fuzzypass.fuzzy import (
     infer,
     load_system,
 )
+from fuzzypass.fuzzy.system import compat_problem
 from fuzzypass.fuzzy.text import printable, show_text
 from fuzzypass.matrix_text import MatrixError, format_matrix, matrix_chunks
 from fuzzypass.matrix_text import read_matrix as _read_matrix
@@ -166,7 +167,11 @@ def read_matrix(text: str, columns: int, source: str = "<input>", first_line: in
 
 def _system(arg: str, compat: str = "matlab") -> FuzzySystem:
     try:
-        return load_system(arg, compat=compat)
+        system = load_system(arg, compat=compat)
+        problem = compat_problem(system, compat)  # fuzzylite's own kinds and Tsukamoto in another mode
+        if problem is not None:
+            raise SystemError_(problem)
+        return system
     except FisFormatError as exc:
         raise UsageError(str(exc)) from None
     except SystemError_ as exc:
