@@ -16,7 +16,9 @@ refuse them, naming the line.
 The writer produces MATLAB's layout, which GNU Octave's fuzzy-logic-toolkit
 (``readfis``) and the fuzzylite CLI also read. Numbers are written with
 ``repr`` precision, so ``loads(dumps(s)) == s`` holds exactly (when
-``s.version`` is not ``None``: ``None`` is written as ``Version=2.0``).
+``s.version`` is not ``None``: ``None`` is written as ``Version=2.0``). The
+ramps of a Tsukamoto output are written as fuzzylite's ``rampmf`` (what its
+importer reads as a monotonic Ramp), and read back as the same ``trapmf``.
 
 Example:
     >>> text = '''
