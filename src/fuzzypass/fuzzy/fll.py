@@ -8,10 +8,13 @@ The reader takes what fuzzypass evaluates: one rule block, Mamdani outputs
 a ``tsukamoto`` system, see :mod:`fuzzypass.fuzzy.tsukamoto`), the terms that
 map onto a ``.fis`` kind (:data:`FLL_TERMS`; fuzzylite's own Concave, Cosine,
 Spike, Discrete and SemiEllipse map onto the kinds only ``compat="fuzzylite"``
-evaluates), rules in fuzzylite's text form (``if a is x and b is not y then z
-is w with 0.5``), fuzzylite's norm names and the defuzzifier's resolution.
-Everything else is a :class:`~fuzzypass.fuzzy.fis.FisFormatError` that names
-the line and the missing part (hedges other than ``not``, ``Function`` terms,
+evaluates), rules in fuzzylite's text form (``if a is x and b is not very y
+then z is w with 0.5``; the hedges ``seldom``, ``somewhat``, ``very``,
+``extremely`` and ``very very`` become fuzzylite's ``.fis`` codes, see
+:data:`~fuzzypass.fuzzy.system.FUZZYLITE_HEDGES`), fuzzylite's norm names and
+the defuzzifier's resolution. Everything else is a
+:class:`~fuzzypass.fuzzy.fis.FisFormatError` that names the line and the
+missing part (``any``, a hedge before ``not``, ``Function`` terms,
 hybrid engines, chained rules with an output in an antecedent, outputs with
 different resolutions, ``lock-range``, a ``default`` other than ``nan``, ...).
 The system it returns evaluates as fuzzylite does in ``compat="fuzzylite"``,
