@@ -352,22 +352,16 @@ _HEDGED_RULES = """RuleBlock:
   rule: if b is extremely mid then y is not very lo and z is seldom hi
   rule: if a is hi and b is not lo then z is lo and y is hi
 """
+_MAMDANI_Y = """OutputVariable: y
+  range: 0.0 1.0
+  aggregation: Maximum
+  defuzzifier: Centroid 100
+  term: lo Triangle 0.0 0.2 0.5
+  term: mid Triangle 0.2 0.5 0.8
+  term: hi Triangle 0.5 0.8 1.0
+"""
 _HEDGED_OUTPUTS = {
-    "mamdani": """OutputVariable: y
-  range: 0.0 1.0
-  aggregation: Maximum
-  defuzzifier: Centroid 100
-  term: lo Triangle 0.0 0.2 0.5
-  term: mid Triangle 0.2 0.5 0.8
-  term: hi Triangle 0.5 0.8 1.0
-OutputVariable: z
-  range: 0.0 1.0
-  aggregation: Maximum
-  defuzzifier: Centroid 100
-  term: lo Triangle 0.0 0.2 0.5
-  term: mid Triangle 0.2 0.5 0.8
-  term: hi Triangle 0.5 0.8 1.0
-""",
+    "mamdani": _MAMDANI_Y + _MAMDANI_Y.replace("OutputVariable: y", "OutputVariable: z"),
     "sugeno": """OutputVariable: y
   range: 0.0 1.0
   aggregation: none
