@@ -187,8 +187,19 @@ def _records(reader: Any, path: str) -> Iterator[Any]:
         raise UsageError(f"{path}: cannot read ({exc})") from None
 
 
+def _many(args: argparse.Namespace) -> bool:
+    """Whether ``replay`` runs the many-logs mode (several files, or one of its options)."""
+    options = (args.summary, args.out_dir, args.ray, args.jobs, args.part_seconds, args.chance_grade)
+    return len(args.files) > 1 or any(v is not None for v in options)
+
+
 def _cmd_replay(args: argparse.Namespace, io: Streams) -> int:
     _ssl()
+    args.file = args.files[0]
+    if _many(args):
+        return _replay_many(args, io)
+    if len(args.files) > 1:
+        raise UsageError("replay: one log file (several need --summary)")
     if args.moments is not None:
         return _moments(args, io)
     with _reader(args.file) as reader:
@@ -217,6 +228,101 @@ def _moments(args: argparse.Namespace, io: Streams) -> int:
     if game.truncated:
         io.err.write(f"fuzzypass: note: {game.truncated}; the log ends there\n")
     return 0
+
+
+def _replay_many(args: argparse.Namespace, io: Streams) -> int:
+    """``replay LOG... --summary out.json``: the decision files of the logs and the tournament summary."""
+    import os
+
+    from fuzzypass.games import DeciderSpec
+    from fuzzypass.replay_many import CHANCE_GRADE, ReplayJob, check_log, replay_logs, write_summary
+
+    for option in (
+        "realtime",
+        "no_plan",
+        "send",
+        "send_vision",
+        "send_tracker",
+        "send_referee",
+        "max_frames",
+    ):
+        if getattr(args, option):
+            raise UsageError(f"--{option.replace('_', '-')} replays one log (not with several or --summary)")
+    if args.summary is not None:
+        folder = os.path.dirname(os.path.abspath(args.summary))
+        if not os.path.isdir(folder):
+            raise UsageError(f"--summary {args.summary}: the folder {folder} does not exist")
+    if args.out_dir is not None and os.path.exists(args.out_dir) and not os.path.isdir(args.out_dir):
+        raise UsageError(f"--out-dir {args.out_dir}: not a folder")
+    if args.ray is not None and args.jobs is not None:
+        raise UsageError("--jobs runs local worker processes; with --ray the cluster's CPUs do the work")
+    model = _model(args)
+    physics = _with_params(PHYSICS[args.physics], _physics_params(args.physics_param))
+    spec = DeciderSpec(
+        team=args.team, side=args.side, preset=args.field, system=_pass_system(args.fis, model, io),
+        model=model, physics=physics, dynamic=not args.static,
+    )  # fmt: skip
+    try:
+        spec()
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    paths = list(dict.fromkeys(args.files))  # a log given twice is replayed once
+    for path in paths:
+        try:
+            check_log(path)
+        except ValueError as exc:
+            raise UsageError(str(exc)) from None
+    job = ReplayJob(
+        spec,
+        tracker=args.tracker,
+        moments=args.moments,
+        samples_per_second=args.samples_per_second,
+        min_gap=args.min_gap,
+        chance_grade=CHANCE_GRADE if args.chance_grade is None else args.chance_grade,
+    )
+    from fuzzypass.cluster import ClusterError
+    from fuzzypass.parallel import WorkerError
+
+    mapper = _mapper(args, job)
+    try:
+        summary = replay_logs(paths, job, out_dir=args.out_dir, part_seconds=args.part_seconds, mapper=mapper)
+    except (ClusterError, WorkerError) as exc:
+        io.err.write(printable(f"fuzzypass: error: {exc}", one_line=True) + "\n")
+        return 1
+    if args.summary is not None:
+        try:
+            write_summary(args.summary, summary)
+        except OSError as exc:
+            raise UsageError(f"--summary {args.summary}: cannot write ({exc.strerror or exc})") from None
+    import json
+
+    for m in summary.get("moments", []):
+        io.out.write(json.dumps(m, allow_nan=False) + "\n")
+    io.out.flush()
+    t = summary["totals"]
+    io.err.write(
+        f"fuzzypass: {t['logs']} logs, {t['duration']:.1f} s, {t['decisions']} decisions "
+        f"({t['plans']} with a plan, {t['teams'][args.team]['passing_chances']} passing chances)\n"
+    )
+    for entry in summary["logs"]:
+        for note in entry["notes"]:
+            io.err.write(printable(f"fuzzypass: note: {entry['file']}: {note}", one_line=True) + "\n")
+    return 0
+
+
+def _mapper(args: argparse.Namespace, job: Any) -> Any:
+    """Where the tasks run: the Ray cluster of ``--ray``, else here or on ``--jobs`` processes."""
+    from fuzzypass.replay_many import local_mapper, ray_mapper
+
+    if args.ray is None:
+        return local_mapper(job, 1 if args.jobs is None else args.jobs)
+    from fuzzypass.cluster import ClusterError, connect
+
+    try:
+        connect(args.ray)
+    except ClusterError as exc:
+        raise UsageError(str(exc)) from None
+    return ray_mapper(job)
 
 
 def _replay(args: argparse.Namespace, reader: Any, io: Streams) -> int:
@@ -438,6 +544,45 @@ def _add_sockets(p: argparse.ArgumentParser, vision_default: str | None) -> None
     p.add_argument("--duration", type=float, default=None, help="stop after this many seconds")
 
 
+def _add_many(p: argparse.ArgumentParser) -> None:
+    from fuzzypass.parallel import MAX_JOBS
+
+    g = p.add_argument_group("many logs (a tournament)")
+    g.add_argument(
+        "--summary", metavar="OUT.json", default=None, help="write the tournament summary there (JSON)"
+    )
+    g.add_argument(
+        "--out-dir", metavar="DIR", default=None, help="the decision files go there, not beside each log"
+    )
+    g.add_argument(
+        "--ray",
+        metavar="ADDRESS",
+        default=None,
+        help="run the logs as tasks on a Ray cluster: auto, local or HOST:PORT (the cluster extra)",
+    )
+    g.add_argument(
+        "--jobs",
+        type=_int_in(1, MAX_JOBS),
+        default=None,
+        metavar="N",
+        help="local worker processes (default 1)",
+    )
+    g.add_argument(
+        "--part-seconds",
+        type=_float_in(10.0, 86_400.0),
+        default=None,
+        metavar="S",
+        help="split each log into tasks of S seconds (the same decisions; default: one task a log)",
+    )
+    g.add_argument(
+        "--chance-grade",
+        type=_float_in(-1e6, 1e6),
+        default=None,
+        metavar="G",
+        help="a decision whose best grade is at least G is a passing chance (default 18)",
+    )
+
+
 def add_parsers(sub: Any) -> None:
     """Add ``live``, ``replay`` and ``record`` to the CLI's subparsers."""
     p = sub.add_parser("live", help="plan a pass on every frame of a live game (vision, tracker, referee)")
@@ -450,7 +595,12 @@ def add_parsers(sub: Any) -> None:
     p.set_defaults(handler=_cmd_live)
 
     p = sub.add_parser("replay", help="plan every frame of a recorded SSL log (.log or .log.gz)")
-    p.add_argument("file", help="the log file")
+    p.add_argument(
+        "files",
+        nargs="+",
+        metavar="FILE",
+        help="the log file; several (or --summary) replay each one into NAME.decisions.jsonl beside it",
+    )
     _add_world(p)
     p.add_argument("--tracker", action="store_true", help="plan on the log's tracker frames, not vision")
     p.add_argument("--realtime", action="store_true", help="keep the recorded pace")
@@ -485,6 +635,7 @@ def add_parsers(sub: Any) -> None:
         default=3.0,
         help="with --moments: seconds between two (default 3)",
     )
+    _add_many(p)
     p.set_defaults(handler=_cmd_replay)
 
     p = sub.add_parser("record", help="write what `live` would receive to an SSL log file")

@@ -36,7 +36,7 @@ import tempfile
 import threading
 import time
 import zlib
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -253,11 +253,22 @@ class GameLog:
         ('g.log.gz', 2.5, 2, True)
     """
 
-    def __init__(self, path: str, name: str, *, tracker: bool = False, delete: bool = False) -> None:
+    def __init__(
+        self,
+        path: str,
+        name: str,
+        *,
+        tracker: bool = False,
+        delete: bool = False,
+        damaged_ok: bool = False,
+        note: str | None = None,
+    ) -> None:
         self.path = path
         self.name = name
         self.tracker = tracker
         self._delete = delete
+        self._damaged_ok = damaged_ok
+        self._note = note
         self._fd: int | None = os.open(path, os.O_RDONLY)
         self._strip = _Strip()
         self._strip_lock = threading.Lock()
@@ -276,6 +287,7 @@ class GameLog:
         *,
         tracker: bool = False,
         delete: bool = False,
+        damaged_ok: bool = False,
     ) -> GameLog:
         """Open and index a log (``.gz`` decompressed once to a temporary file).
 
@@ -284,6 +296,8 @@ class GameLog:
             name: What to call it (its base name when ``None``).
             tracker: Frames are the log's tracker records (vision then gives the geometry only).
             delete: Delete ``path`` itself on :meth:`close` (an uploaded temporary file).
+            damaged_ok: A log damaged after its header (a bad record, a broken gzip stream) is used
+                up to the damage, said in :attr:`truncated`, instead of refused.
 
         Raises:
             LogFormatError: A file that is not a log (``"byte <n>: ..."``).
@@ -294,12 +308,12 @@ class GameLog:
         with open(path, "rb") as fh:
             gz = fh.read(2) == _GZIP_MAGIC
         if not gz:
-            return cls(path, name, tracker=tracker, delete=delete)
-        plain = _gunzip(path)
+            return cls(path, name, tracker=tracker, delete=delete, damaged_ok=damaged_ok)
+        plain, note = _gunzip(path, damaged_ok)
         if delete:
             os.unlink(path)
         try:
-            return cls(plain, name, tracker=tracker, delete=True)
+            return cls(plain, name, tracker=tracker, delete=True, damaged_ok=damaged_ok, note=note)
         except BaseException:
             with contextlib.suppress(OSError):
                 os.unlink(plain)
@@ -316,7 +330,7 @@ class GameLog:
         decode = _referee_decoder()
         reader = LogReader(self.path)
         with reader:
-            for rec in reader:
+            for rec in self._records_until_damage(reader):
                 if rec.kind not in _STREAM:
                     continue
                 number = -1
@@ -333,7 +347,7 @@ class GameLog:
                 size.append(len(rec.payload))
                 kind.append(rec.kind)
                 frame_no.append(number)
-        self.truncated = reader.truncated
+        self.truncated = self._note or reader.truncated
         self._t = np.frombuffer(t_ns, dtype=np.int64).copy()
         self._t_search = np.maximum.accumulate(self._t) if self._t.size else self._t
         self._offset = np.frombuffer(offset, dtype=np.int64).copy()
@@ -354,6 +368,15 @@ class GameLog:
             ends[:-1] = (numbers[1:] != numbers[:-1]) | (numbers[:-1] < 0)
         self._ticks: IntArray = self._t_search[self._frames[ends]]
         self.stages, self.commands = _timeline(referee, self.t_start_ns)
+
+    def _records_until_damage(self, reader: LogReader) -> Iterator[Any]:
+        """The reader's records; with ``damaged_ok``, a damaged record ends them with a note instead."""
+        try:
+            yield from reader
+        except LogFormatError as exc:
+            if not self._damaged_ok:
+                raise
+            reader.truncated = f"damaged at byte {exc.offset} ({exc.problem}); used up to there"
 
     def frame_times(self) -> FloatArray:
         """The times of the world frames, s from the start, ascending (a frame: all cameras of one number)."""
@@ -656,8 +679,12 @@ def _strip_child(
         conn.close()
 
 
-def _gunzip(path: str) -> str:
-    """Decompress a ``.gz`` log to a temporary file (a cut stream keeps what came before the cut)."""
+def _gunzip(path: str, damaged_ok: bool = False) -> tuple[str, str | None]:
+    """Decompress a ``.gz`` log to a temporary file: ``(its path, a note or None)``.
+
+    A cut stream keeps what came before the cut; so does a broken one with ``damaged_ok`` (said in the note).
+    """
+    note: str | None = None
     fd, plain = tempfile.mkstemp(prefix="fuzzypass-", suffix=".log")
     position = 0
     try:
@@ -668,7 +695,10 @@ def _gunzip(path: str) -> str:
                 except EOFError:  # cut short
                     break
                 except (gzip.BadGzipFile, zlib.error) as exc:
-                    raise LogFormatError(position, f"broken gzip stream ({exc})") from None
+                    if not damaged_ok or position == 0:
+                        raise LogFormatError(position, f"broken gzip stream ({exc})") from None
+                    note = f"damaged at byte {position} (broken gzip stream: {exc}); used up to there"
+                    break
                 if not chunk:
                     break
                 out.write(chunk)
@@ -677,7 +707,7 @@ def _gunzip(path: str) -> str:
         with contextlib.suppress(OSError):
             os.unlink(plain)
         raise
-    return plain
+    return plain, note
 
 
 def _referee_decoder() -> Callable[[bytes], tuple[int, int, int] | None] | None:

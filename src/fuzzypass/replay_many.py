@@ -1,0 +1,574 @@
+"""Replay of many logs at once (a tournament): ``fuzzypass replay logs/*.log.gz --summary out.json``.
+
+Each log is one task, or with ``part_seconds`` one task per part of that many
+seconds of the log. The tasks run in this process, on worker processes
+(:func:`fuzzypass.parallel.ordered_map`) or on a Ray cluster
+(:func:`fuzzypass.cluster.ray_map`); a task gets the log's *path* and reads the
+log itself (shared storage), so the results do not depend on where it ran.
+
+**Decisions.** A task plans every world frame of its log (or part) as
+``fuzzypass replay FILE`` does and writes the decision lines to
+``NAME.decisions.jsonl`` beside the log or in an output folder, atomically
+(the file is whole or absent; the parts of a log are joined by the driver).
+Two things differ from ``replay FILE``, so that a file is the same bytes
+wherever and however fast it was computed: the world model is fed the
+receive times *recorded in the log* (as the page's seek and grade strip are),
+not the time the replay reads a record; and the lines have no ``latency_ms``.
+
+**Parts.** A part plans the frames whose record time (from the log's first
+record) is in ``[start, end)``. Before its first frame it warms up a fresh
+world model without planning: every referee and geometry record before the
+warm-up, then every record of the last :data:`PART_WARMUP` seconds before
+``start``, each frame taken as a replay takes it (possession counts it). When
+the last referee command before the warm-up is a restart of the other team
+that waits for the ball to move (their free kick, or ``NORMAL_START`` after
+their kick-off), the warm-up starts at that command instead, so the
+"ball moved" rule sees the same ball. The world model forgets cameras after
+0.25 s, the ball after 1 s and needs 3 frames for possession, all well inside
+the warm-up, so a part's decisions are those of a run from the start except in
+two cases, which the tests' games do not contain:
+
+- an opponent is nearer the ball than our possessor during the whole warm-up
+  (a tackle of 2 s): from the start our robot keeps the ball through it, the
+  part gives it to him 3 frames after the opponent leaves;
+- several ball candidates in every frame of the warm-up: the ball chosen
+  follows the previous choice, which the part does not know.
+
+**Summary.** Per log: its file, duration, frame packets, decisions, plans,
+decisions in possession per team, passing chances (decisions of our team whose
+best grade is at least ``chance_grade``, :data:`CHANCE_GRADE` by default, on
+the shipped systems' 0-20 scale), a histogram of the best grades in
+:data:`GRADE_BINS` (grades outside go to the end bins), notes (a cut or
+damaged log is used up to the damage and noted), and with ``moments`` its best
+moments; totals across logs; and the best moments across all logs, each with
+its file. The moments are those of ``replay FILE --moments N``: the grade
+sampled ``samples_per_second`` times a second (the decision on the newest frame
+at or before the sample time), its local maxima ``min_gap`` s apart.
+
+Example:
+    >>> import os, tempfile
+    >>> from fuzzypass.games import DeciderSpec
+    >>> from fuzzypass.world.sources.ssl_game import write_game_log
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     log = os.path.join(d, "final.log")
+    ...     _ = write_game_log(log, 2.0, players=4, cameras=1, hz=10)
+    ...     job = ReplayJob(DeciderSpec(team="yellow", preset="ssl-a"))
+    ...     summary = replay_logs([log], job)
+    ...     sorted(os.listdir(d)), summary["totals"]["decisions"]
+    (['final.decisions.jsonl', 'final.log'], 20)
+"""
+
+from __future__ import annotations
+
+import contextlib
+import functools
+import json
+import math
+import os
+import secrets
+import shutil
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from fuzzypass.games import DeciderSpec, GameLog, Sample, _sample, moments
+from fuzzypass.util import atomic_open, atomic_write
+
+__all__ = [
+    "CHANCE_GRADE",
+    "GRADE_BINS",
+    "PART_WARMUP",
+    "LogPart",
+    "PartResult",
+    "ReplayJob",
+    "decisions_paths",
+    "plan_parts",
+    "replay_logs",
+    "run_part",
+]
+
+#: The best grade from which a decision counts as a passing chance (the shipped systems grade 0 to 20).
+CHANCE_GRADE = 18.0
+
+#: Edges of the grade histogram: 20 bins of 1 from 0 to 20 (the last one closed).
+GRADE_BINS = tuple(float(v) for v in range(21))
+
+#: Seconds of records a part of a log is warmed up with before its first frame.
+PART_WARMUP = 2.0
+
+_NS = 1_000_000_000
+_STREAM = {4: "vision", 5: "tracker", 3: "referee"}
+_NO_FRAME = {"plan": None, "possessor": None, "reason": "no frame yet"}
+
+
+@dataclass(frozen=True)
+class ReplayJob:
+    """What every task of a run needs (sent to each worker once).
+
+    Attributes:
+        spec: The decider's settings (team, side, field, system, model, physics).
+        tracker: Plan on the log's tracker frames, not vision.
+        moments: How many best moments (per log and across logs), or ``None``.
+        samples_per_second: The grade samples per second the moments are picked from.
+        min_gap: Seconds between two moments of a log.
+        chance_grade: The best grade from which a decision is a passing chance.
+        batch: Frames planned together (the decisions do not depend on it).
+    """
+
+    spec: DeciderSpec
+    tracker: bool = False
+    moments: int | None = None
+    samples_per_second: float = 4.0
+    min_gap: float = 3.0
+    chance_grade: float = CHANCE_GRADE
+    batch: int = 16
+
+
+@dataclass(frozen=True)
+class LogPart:
+    """One task: the frames of ``path`` whose time is in ``[start, end)`` s from its first record.
+
+    Attributes:
+        path: The log (read by the worker).
+        out: Where the decision lines go (for a part of several: a hidden part file beside it).
+        index: The part's number in its log (0 first).
+        count: The log's number of parts.
+        start: Seconds from the log's first record (0 for the first part).
+        end: The end, exclusive (``math.inf`` for the last part).
+    """
+
+    path: str
+    out: str
+    index: int = 0
+    count: int = 1
+    start: float = 0.0
+    end: float = math.inf
+
+
+@dataclass
+class PartResult:
+    """What one task found (added up per log by :func:`replay_logs`)."""
+
+    path: str
+    index: int
+    duration: float = 0.0
+    frames: int = 0
+    decisions: int = 0
+    plans: int = 0
+    possession: dict[str, int] = field(default_factory=dict)
+    chances: int = 0
+    histogram: list[int] = field(default_factory=lambda: [0] * (len(GRADE_BINS) - 1))
+    samples: list[Sample] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+
+def decisions_paths(paths: Sequence[str], out_dir: str | None = None) -> list[str]:
+    """The decision file of each log: ``NAME.decisions.jsonl`` beside it or in ``out_dir``, all distinct.
+
+    ``NAME`` is the file name less ``.gz`` and ``.log``; a name taken by an earlier log gets
+    ``~2``, ``~3``, ... in input order.
+
+    Example:
+        >>> decisions_paths(["a/game.log.gz", "b/game.log", "b/x.log"], "out")
+        ['out/game.decisions.jsonl', 'out/game~2.decisions.jsonl', 'out/x.decisions.jsonl']
+    """
+    taken: set[str] = set()
+    out: list[str] = []
+    for path in paths:
+        name = os.path.basename(path)
+        for ext in (".gz", ".log"):
+            if name.endswith(ext) and len(name) > len(ext):
+                name = name[: -len(ext)]
+        folder = out_dir if out_dir is not None else os.path.dirname(path)
+        target = os.path.join(folder, f"{name}.decisions.jsonl")
+        k = 1
+        while os.path.realpath(target) in taken:
+            k += 1
+            target = os.path.join(folder, f"{name}~{k}.decisions.jsonl")
+        taken.add(os.path.realpath(target))
+        out.append(target)
+    return out
+
+
+def _part_file(out: str, index: int, token: str) -> str:
+    head, name = os.path.split(out)
+    return os.path.join(head, f".{name}.part{index}.{token}")
+
+
+def _duration(path: str) -> float:
+    """A log's duration (s), from its index (a task: the worker reads the log)."""
+    with GameLog.open(path, damaged_ok=True) as game:
+        return float(game.duration)
+
+
+def plan_parts(
+    paths: Sequence[str],
+    outs: Sequence[str],
+    part_seconds: float | None = None,
+    durations: Sequence[float] | None = None,
+    token: str = "",
+) -> list[LogPart]:
+    """The tasks: one per log, or with ``part_seconds`` one per ``part_seconds`` of each log.
+
+    Args:
+        paths: The logs.
+        outs: Their decision files (:func:`decisions_paths`).
+        part_seconds: The length of a part (``None``: whole logs).
+        durations: The logs' durations (needed with ``part_seconds``).
+        token: Names the part files of this run.
+
+    Example:
+        >>> [(p.index, p.start, p.end) for p in plan_parts(["g.log"], ["g.jsonl"], 10.0, [25.0])]
+        [(0, 0.0, 10.0), (1, 10.0, 20.0), (2, 20.0, inf)]
+    """
+    parts: list[LogPart] = []
+    for i, (path, out) in enumerate(zip(paths, outs, strict=True)):
+        n = 1
+        if part_seconds is not None and durations is not None:
+            n = max(1, math.ceil(durations[i] / part_seconds - 1e-9))
+        for k in range(n):
+            start = 0.0 if k == 0 else k * float(part_seconds or 0.0)
+            end = math.inf if k == n - 1 else (k + 1) * float(part_seconds or 0.0)
+            parts.append(LogPart(path, out if n == 1 else _part_file(out, k, token), k, n, start, end))
+    return parts
+
+
+def _waits_for_ball(name: str, previous: str | None, them: str) -> bool:
+    """Whether a referee command is a restart of ``them`` that waits for the ball to move."""
+    if name.startswith(("DIRECT_FREE_", "INDIRECT_FREE_")):
+        return name.endswith("_" + them.upper())
+    return name == "NORMAL_START" and previous == f"PREPARE_KICKOFF_{them.upper()}"
+
+
+def _warm_start_ns(game: GameLog, start_ns: int, them: str) -> int:
+    """Where a part's warm-up begins (ns from the log's start)."""
+    warm = start_ns - round(PART_WARMUP * _NS)
+    previous: str | None = None
+    last: tuple[int, str, str | None] | None = None
+    for c in game.commands:
+        t = round(c["t"] * _NS)
+        if t > warm:
+            break
+        last = (t, c["command"], previous)
+        previous = c["command"]
+    if last is not None and _waits_for_ball(last[1], last[2], them):
+        warm = min(warm, last[0])
+    return warm
+
+
+def run_part(job: ReplayJob, part: LogPart) -> PartResult:
+    """Plan one part of a log and write its decision lines (the task of every run).
+
+    A log that cannot be read gives a result with a note and no decisions.
+
+    Example:
+        >>> import os, tempfile
+        >>> from fuzzypass.world.sources.ssl_game import write_game_log
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     log = os.path.join(d, "g.log")
+        ...     _ = write_game_log(log, 1.0, players=4, cameras=1, hz=10)
+        ...     r = run_part(ReplayJob(DeciderSpec(team="yellow")), LogPart(log, log + ".jsonl"))
+        ...     with open(log + ".jsonl") as fh:
+        ...         r.decisions == len(fh.readlines()) == 10
+        True
+    """
+    from fuzzypass.world.sources.ssl_log import LogFormatError
+
+    result = PartResult(part.path, part.index)
+    try:
+        with (
+            GameLog.open(part.path, tracker=job.tracker, damaged_ok=True) as game,
+            atomic_open(part.out) as fh,
+        ):
+            _run(job, part, game, fh, result)
+    except (LogFormatError, OSError, ValueError) as exc:
+        result.notes.append(f"not replayed: {exc}")
+    return result
+
+
+def _run(job: ReplayJob, part: LogPart, game: GameLog, fh: Any, result: PartResult) -> None:
+    decider = job.spec()
+    if job.tracker:
+        decider.frame_streams = ("tracker",)
+    feed, snapshot = decider.feed, decider.world.snapshot
+    us = job.spec.team
+    them = "blue" if us == "yellow" else "yellow"
+    result.possession = {us: 0, them: 0}
+    result.duration = float(game.duration)
+    if game.truncated and part.index == part.count - 1:
+        result.notes.append(str(game.truncated))
+    rel = game._t_search - game.t_start_ns
+    start_ns = round(part.start * _NS)
+    end_ns = round(part.end * _NS) if math.isfinite(part.end) else None
+    first = int(np.searchsorted(rel, start_ns, side="left"))
+    stop = int(rel.size if end_ns is None else np.searchsorted(rel, end_ns, side="left"))
+    frame_t = rel[game._frames]
+    result.frames = int(
+        np.count_nonzero((frame_t >= start_ns) & (frame_t < (end_ns or np.iinfo(np.int64).max)))
+    )
+    warm = first
+    if part.index > 0:
+        warm = int(np.searchsorted(rel, _warm_start_ns(game, start_ns, them), side="left"))
+        history = np.union1d(
+            game._referee_pos[game._referee_pos < warm], game._geometry[game._geometry < warm]
+        )
+        for i in history.tolist():
+            feed(_STREAM[int(game._kind[i])], game._read(i, i), int(game._t_search[i]))
+        decider.discard()
+    # sample times: the decision on the newest frame at or before each (as ``replay --moments``)
+    sps = job.samples_per_second
+    count = math.floor(game.duration * sps + 1e-9) + 1
+    at_ns = np.round(np.arange(count) / sps * _NS).astype(np.int64)
+    j: int | None = 0 if part.index == 0 else None  # a later part: from its first frame on
+    last_line: dict[str, Any] = _NO_FRAME
+    taken: list[tuple[int, Any]] = []
+    grades: list[float] = []
+
+    def flush() -> None:
+        nonlocal j, last_line
+        if not taken:
+            return
+        for (t, _), line in zip(taken, decider.finish([tk for _, tk in taken]), strict=True):
+            line.pop("latency_ms", None)
+            fh.write((json.dumps(line, allow_nan=False) + "\n").encode())
+            if j is None:
+                j = int(np.searchsorted(at_ns, t, side="left"))
+            while j < count and at_ns[j] < t:
+                result.samples.append(_sample(float(at_ns[j] / _NS), last_line))
+                j += 1
+            last_line = line
+            _count(line, result, job, us, them, grades)
+        taken.clear()
+
+    next_frame: int | None = None
+    for lo in range(warm, rel.size, 4096):
+        hi = min(lo + 4096, int(rel.size))
+        block = game._read(lo, hi - 1)
+        base = int(game._offset[lo])
+        rows = zip(
+            (game._offset[lo:hi] - base).tolist(),
+            game._size[lo:hi].tolist(),
+            game._kind[lo:hi].tolist(),
+            game._t_search[lo:hi].tolist(),
+            rel[lo:hi].tolist(),
+            strict=True,
+        )
+        for i, (o, size, kind, tn, t) in enumerate(rows, start=lo):
+            made = feed(_STREAM[kind], block[o : o + size], tn)
+            if not made:
+                continue
+            if i < first:
+                snapshot()  # warm-up: every frame counts for possession, as in a replay
+                decider.discard()
+            elif i < stop:
+                taken.append((t, decider.take()))
+                if len(taken) >= job.batch:
+                    flush()
+            else:
+                next_frame = t  # the next part's first frame: this part's samples end there
+                break
+        if next_frame is not None:
+            break
+    flush()
+    while j is not None and j < count and (next_frame is None or at_ns[j] < next_frame):
+        result.samples.append(_sample(float(at_ns[j] / _NS), last_line))
+        j += 1
+    if grades:
+        g = np.clip(np.asarray(grades), GRADE_BINS[0], GRADE_BINS[-1])
+        result.histogram = np.histogram(g, bins=np.asarray(GRADE_BINS))[0].tolist()
+
+
+def _count(
+    line: dict[str, Any], result: PartResult, job: ReplayJob, us: str, them: str, grades: list[float]
+) -> None:
+    """Add one decision line to a part's figures."""
+    result.decisions += 1
+    if line.get("possessor") is not None:
+        result.possession[us] += 1
+    elif str(line.get("reason") or "").startswith("opponent has the ball"):
+        result.possession[them] += 1
+    plan = line.get("plan")
+    if not isinstance(plan, dict):
+        return
+    result.plans += 1
+    best = plan.get("best")
+    grade = best.get("grade") if isinstance(best, dict) else None
+    if grade is not None and math.isfinite(float(grade)):
+        grades.append(float(grade))
+        result.chances += float(grade) >= job.chance_grade
+
+
+def check_log(path: str) -> None:
+    """Refuse, before any work, a path that is missing or not a log (its header is read).
+
+    Raises:
+        ValueError: ``"PATH: why"``.
+
+    Example:
+        >>> check_log("/nonexistent/game.log")
+        Traceback (most recent call last):
+        ...
+        ValueError: /nonexistent/game.log: cannot read (No such file or directory)
+    """
+    from fuzzypass.world.sources.ssl_log import LogFormatError, LogReader
+
+    if os.path.isdir(path):
+        raise ValueError(f"{path}: is a folder, not a log file")
+    try:
+        LogReader(path).close()
+    except LogFormatError as exc:
+        raise ValueError(f"{path}: {exc}") from None
+    except (OSError, EOFError) as exc:
+        why = getattr(exc, "strerror", None) or exc
+        raise ValueError(f"{path}: cannot read ({why})") from None
+
+
+def _duration_task(job: ReplayJob, path: str) -> float:
+    return _duration(path)
+
+
+Mapper = Callable[[Callable[[ReplayJob, Any], Any], Iterable[Any]], Iterator[Any]]
+
+
+def local_mapper(job: ReplayJob, jobs: int | None = 1) -> Mapper:
+    """Tasks in this process (``jobs=1``) or on worker processes, results in input order."""
+    from fuzzypass.parallel import ordered_map
+
+    def run(fn: Callable[[ReplayJob, Any], Any], items: Iterable[Any]) -> Iterator[Any]:
+        return ordered_map(functools.partial(fn, job), items, jobs=jobs, min_items=2)
+
+    return run
+
+
+def ray_mapper(job: ReplayJob) -> Mapper:
+    """Tasks on the connected Ray cluster (:func:`fuzzypass.cluster.ray_map`), results in input order."""
+    from fuzzypass.cluster import ray_map
+
+    def run(fn: Callable[[ReplayJob, Any], Any], items: Iterable[Any]) -> Iterator[Any]:
+        return ray_map(fn, items, shared=job)
+
+    return run
+
+
+def replay_logs(
+    paths: Sequence[str],
+    job: ReplayJob,
+    *,
+    out_dir: str | None = None,
+    part_seconds: float | None = None,
+    mapper: Mapper | None = None,
+) -> dict[str, Any]:
+    """Replay many logs: write each one's decision lines and give the tournament summary.
+
+    Args:
+        paths: The logs (checked first: see :func:`check_log`).
+        job: The settings of every task.
+        out_dir: Where the decision files go (created if missing); beside each log when ``None``.
+        part_seconds: Split each log into parts of this many seconds (``None``: one task per log).
+        mapper: Runs the tasks (:func:`local_mapper`, the default, or :func:`ray_mapper`).
+
+    Returns:
+        The summary (JSON-ready; see the module docstring).
+
+    Raises:
+        ValueError: A path is missing or not a log (before any work).
+    """
+    for path in paths:
+        check_log(path)
+    run = mapper if mapper is not None else local_mapper(job)
+    if out_dir is not None:
+        os.makedirs(out_dir, exist_ok=True)
+    full = [os.path.abspath(p) for p in paths]
+    outs = decisions_paths(full, None if out_dir is None else os.path.abspath(out_dir))
+    durations = list(run(_duration_task, full)) if part_seconds is not None else None
+    token = secrets.token_hex(6)
+    parts = plan_parts(full, outs, part_seconds, durations, token)
+    by_log: list[list[PartResult]] = [[] for _ in paths]
+    which = {p: i for i, p in enumerate(full)}
+    try:
+        for part, result in zip(parts, run(run_part, parts), strict=True):
+            i = which[part.path]
+            by_log[i].append(result)
+            if part.count > 1 and part.index == part.count - 1:
+                _join([q.out for q in parts if q.path == part.path], outs[i])
+    finally:
+        for q in parts:
+            if q.count > 1:
+                with contextlib.suppress(OSError):
+                    os.unlink(q.out)
+    return _summary(paths, outs, by_log, job)
+
+
+def _join(pieces: Sequence[str], out: str) -> None:
+    """The part files of a log, in order, as its decision file (atomically)."""
+    with atomic_open(out) as dst:
+        for piece in pieces:
+            with open(piece, "rb") as src:
+                shutil.copyfileobj(src, dst, 1 << 20)
+
+
+def _summary(
+    paths: Sequence[str], outs: Sequence[str], by_log: Sequence[Sequence[PartResult]], job: ReplayJob
+) -> dict[str, Any]:
+    us = job.spec.team
+    them = "blue" if us == "yellow" else "yellow"
+    logs: list[dict[str, Any]] = []
+    best: list[tuple[float, int, float, dict[str, Any]]] = []
+    hist_total = np.zeros(len(GRADE_BINS) - 1, dtype=np.int64)
+    for i, (path, out, results) in enumerate(zip(paths, outs, by_log, strict=True)):
+        hist = np.sum([r.histogram for r in results], axis=0, dtype=np.int64)
+        hist_total += hist
+        possession = {c: sum(r.possession.get(c, 0) for r in results) for c in (us, them)}
+        entry: dict[str, Any] = {
+            "file": path,
+            "decisions_file": out,
+            "duration": max(r.duration for r in results),
+            "frames": sum(r.frames for r in results),
+            "decisions": sum(r.decisions for r in results),
+            "plans": sum(r.plans for r in results),
+            "teams": {
+                us: {"in_possession": possession[us], "passing_chances": sum(r.chances for r in results)},
+                them: {"in_possession": possession[them], "passing_chances": None},
+            },
+            "grade_histogram": hist.tolist(),
+            "notes": [n for r in results for n in r.notes],
+        }
+        if job.moments is not None:
+            samples = [s for r in results for s in r.samples]
+            entry["moments"] = moments(samples, job.moments, job.min_gap)
+            best += [(-float(m["grade"]), i, float(m["t"]), m) for m in entry["moments"]]
+        logs.append(entry)
+    teams = {
+        c: {
+            "in_possession": sum(e["teams"][c]["in_possession"] for e in logs),
+            "passing_chances": None if c == them else sum(e["teams"][c]["passing_chances"] for e in logs),
+        }
+        for c in (us, them)
+    }
+    summary: dict[str, Any] = {
+        "team": us,
+        "chance_grade": job.chance_grade,
+        "grade_bins": list(GRADE_BINS),
+        "logs": logs,
+        "totals": {
+            "logs": len(logs),
+            "duration": round(sum(e["duration"] for e in logs), 9),
+            "frames": sum(e["frames"] for e in logs),
+            "decisions": sum(e["decisions"] for e in logs),
+            "plans": sum(e["plans"] for e in logs),
+            "teams": teams,
+            "grade_histogram": hist_total.tolist(),
+            "logs_with_notes": sum(bool(e["notes"]) for e in logs),
+        },
+    }
+    if job.moments is not None:
+        best.sort(key=lambda b: b[:3])
+        summary["moments"] = [{"file": paths[i], **m} for _, i, _, m in best[: job.moments]]
+    return summary
+
+
+def write_summary(path: str, summary: dict[str, Any]) -> None:
+    """Write the summary as JSON, atomically."""
+    atomic_write(path, json.dumps(summary, indent=1, allow_nan=False) + "\n")

@@ -1,0 +1,284 @@
+"""Replay of many logs (``fuzzypass replay LOG... --summary``): locally, on worker processes and on Ray.
+
+The logs are small games written by :func:`fuzzypass.world.sources.ssl_game.write_game_log`
+(5 v 5, 2 cameras, 30 Hz); the Ray tests use the session's local instance with 2 CPUs
+(``ray_local``) and skip without the ``cluster`` extra.
+"""
+
+from __future__ import annotations
+
+import gzip
+import io
+import json
+import shutil
+import struct
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from fuzzypass.cli import main
+from fuzzypass.games import DeciderSpec
+from fuzzypass.replay_many import GRADE_BINS, ReplayJob, replay_logs
+from fuzzypass.world.sources.ssl_game import write_game_log
+from fuzzypass.world.sources.ssl_log import LogReader
+
+pytest.importorskip("google.protobuf")
+
+TEAM = ("--team", "yellow", "--field", "ssl-a")
+
+
+def run(*argv: str) -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()
+    code = main(list(argv), stdout=out, stderr=err, stdin=io.StringIO(""))
+    return code, out.getvalue(), err.getvalue()
+
+
+def small_game(path: Path, seconds: float, seed: int) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_game_log(str(path), seconds, players=5, cameras=2, hz=30, seed=seed)
+    return path
+
+
+@pytest.fixture(scope="module")
+def logs(tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
+    """Three games: two share the base name ``game`` (one compressed), one is 25 s long."""
+    root = tmp_path_factory.mktemp("tournament")
+    return [
+        small_game(root / "day1" / "game.log", 12.0, 1),
+        small_game(root / "day2" / "game.log.gz", 9.0, 2),
+        small_game(root / "day2" / "final.log", 25.0, 3),
+    ]
+
+
+@pytest.fixture(scope="module")
+def local(logs: list[Path], tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    """The local run in this process: its summary, decision files and the moments it printed."""
+    out = tmp_path_factory.mktemp("local")
+    summary = out / "summary.json"
+    code, stdout, err = run(
+        "replay",
+        *map(str, logs),
+        *TEAM,
+        "--moments",
+        "4",
+        "--summary",
+        str(summary),
+        "--out-dir",
+        str(out / "d"),
+    )
+    assert code == 0, err
+    return {"summary": json.loads(summary.read_text()), "dir": out / "d", "stdout": stdout, "err": err}
+
+
+def decision_files(folder: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
+
+
+def without_paths(summary: dict[str, Any]) -> dict[str, Any]:
+    """The summary less where the decision files went (runs into different folders)."""
+    s = json.loads(json.dumps(summary))
+    for entry in s["logs"]:
+        entry.pop("decisions_file")
+    return s
+
+
+def best_grade(line: dict[str, Any]) -> float | None:
+    plan = line["plan"]
+    return None if plan is None or plan["best"] is None else float(plan["best"]["grade"])
+
+
+def test_each_log_gets_its_decision_file_with_distinct_names_and_nothing_half_written(
+    local: dict[str, Any], logs: list[Path]
+) -> None:
+    files = decision_files(local["dir"])
+    assert sorted(files) == ["final.decisions.jsonl", "game.decisions.jsonl", "game~2.decisions.jsonl"]
+    s = local["summary"]
+    assert [e["file"] for e in s["logs"]] == [str(p) for p in logs]
+    assert [Path(e["decisions_file"]).name for e in s["logs"]] == [
+        "game.decisions.jsonl",
+        "game~2.decisions.jsonl",
+        "final.decisions.jsonl",
+    ]
+    for entry in s["logs"]:
+        lines = [json.loads(t) for t in Path(entry["decisions_file"]).read_text().splitlines()]
+        assert len(lines) == entry["decisions"] > 0
+        assert all("latency_ms" not in line and {"frame", "possessor", "plan"} <= set(line) for line in lines)
+
+
+def test_the_lines_are_those_replay_file_writes_less_the_latency(
+    local: dict[str, Any], logs: list[Path]
+) -> None:
+    code, out, err = run("replay", str(logs[0]), *TEAM)
+    assert code == 0, err
+    want = [json.loads(t) for t in out.splitlines()]
+    for line in want:
+        line.pop("latency_ms")
+    got = [json.loads(t) for t in (local["dir"] / "game.decisions.jsonl").read_text().splitlines()]
+    assert got == want
+
+
+def test_the_summary_counts_decisions_chances_and_grades_per_log_and_in_total(local: dict[str, Any]) -> None:
+    s = local["summary"]
+    assert s["team"] == "yellow" and s["grade_bins"] == list(GRADE_BINS) and s["chance_grade"] == 18.0
+    for entry in s["logs"]:
+        lines = [json.loads(t) for t in Path(entry["decisions_file"]).read_text().splitlines()]
+        grades = [g for g in map(best_grade, lines) if g is not None]
+        assert entry["plans"] == sum(line["plan"] is not None for line in lines)
+        assert sum(entry["grade_histogram"]) == len(grades)
+        yellow = entry["teams"]["yellow"]
+        assert yellow["passing_chances"] == sum(g >= 18.0 for g in grades)
+        assert 0 < yellow["passing_chances"] < len(grades)  # the threshold separates this game's grades
+        assert yellow["in_possession"] == sum(line["possessor"] is not None for line in lines)
+        assert entry["teams"]["blue"]["passing_chances"] is None
+        assert entry["frames"] >= entry["decisions"] and entry["notes"] == []
+    assert [e["duration"] for e in s["logs"]] == pytest.approx([12.0, 9.0, 25.0], abs=0.05)
+    t = s["totals"]
+    assert t["logs"] == 3 and t["logs_with_notes"] == 0
+    for key in ("frames", "decisions", "plans"):
+        assert t[key] == sum(e[key] for e in s["logs"])
+    columns = zip(*(e["grade_histogram"] for e in s["logs"]), strict=True)
+    assert t["grade_histogram"] == [sum(col) for col in columns]
+    assert t["teams"]["yellow"]["passing_chances"] == sum(
+        e["teams"]["yellow"]["passing_chances"] for e in s["logs"]
+    )
+
+
+def test_the_moments_are_those_of_replay_moments_and_the_best_across_logs(
+    local: dict[str, Any], logs: list[Path]
+) -> None:
+    s = local["summary"]
+    for path, entry in zip(logs, s["logs"], strict=True):
+        code, out, err = run("replay", str(path), *TEAM, "--moments", "4")
+        assert code == 0, err
+        assert entry["moments"] == [json.loads(t) for t in out.splitlines()]
+    every = [{"file": e["file"], **m} for e in s["logs"] for m in e["moments"]]
+    best = sorted(every, key=lambda m: -m["grade"])[:4]
+    assert [m["grade"] for m in s["moments"]] == [m["grade"] for m in best]
+    assert all(m in every for m in s["moments"])
+    assert [set(m) for m in s["moments"]] == [
+        {"file", "t", "possessor", "receiver", "grade", "pass_point"}
+    ] * 4
+    assert [json.loads(t) for t in local["stdout"].splitlines()] == s["moments"]  # also printed
+
+
+def test_worker_processes_and_parts_of_logs_give_the_same_outputs(
+    local: dict[str, Any], logs: list[Path], tmp_path: Path
+) -> None:
+    summary = tmp_path / "s.json"
+    code, out, err = run(
+        "replay", *map(str, logs), *TEAM, "--moments", "4", "--summary", str(summary),
+        "--out-dir", str(tmp_path / "d"), "--jobs", "2", "--part-seconds", "10",
+    )  # fmt: skip
+    assert code == 0, err
+    assert without_paths(json.loads(summary.read_text())) == without_paths(local["summary"])
+    assert decision_files(tmp_path / "d") == decision_files(local["dir"])  # no part file left behind
+    assert out == local["stdout"]
+
+
+def test_parts_warm_up_from_their_restarts_and_match_a_whole_run_for_either_team(tmp_path: Path) -> None:
+    # the warm-up of a part starts at a restart of theirs that waits for the ball to move
+    from fuzzypass.replay_many import _waits_for_ball
+
+    assert _waits_for_ball("NORMAL_START", "PREPARE_KICKOFF_BLUE", "blue")
+    assert _waits_for_ball("DIRECT_FREE_BLUE", "STOP", "blue")
+    assert not _waits_for_ball("DIRECT_FREE_YELLOW", "STOP", "blue")
+    assert not _waits_for_ball("NORMAL_START", "PREPARE_KICKOFF_YELLOW", "blue")
+    log = small_game(tmp_path / "g.log", 25.0, 5)
+    job = ReplayJob(DeciderSpec(team="blue", preset="ssl-a"), moments=3)  # the game's scenes are yellow's
+    whole = replay_logs([str(log)], job, out_dir=str(tmp_path / "a"))
+    parts = replay_logs([str(log)], job, out_dir=str(tmp_path / "b"), part_seconds=10.0)
+    assert without_paths(parts) == without_paths(whole)
+    assert decision_files(tmp_path / "a") == decision_files(tmp_path / "b")
+
+
+def test_ray_gives_the_local_outputs(
+    ray_local: Any, local: dict[str, Any], logs: list[Path], tmp_path: Path
+) -> None:
+    for extra in ((), ("--part-seconds", "10")):
+        out_dir = tmp_path / f"ray{len(extra)}"
+        summary = out_dir / "s.json"
+        out_dir.mkdir()
+        code, out, err = run(
+            "replay", *map(str, logs), *TEAM, "--moments", "4", "--summary", str(summary),
+            "--out-dir", str(out_dir / "d"), "--ray", "auto", *extra,
+        )  # fmt: skip
+        assert code == 0, err
+        assert without_paths(json.loads(summary.read_text())) == without_paths(local["summary"])
+        assert decision_files(out_dir / "d") == decision_files(local["dir"])
+        assert out == local["stdout"]
+
+
+def test_without_out_dir_the_decisions_go_beside_each_log(tmp_path: Path) -> None:
+    a = small_game(tmp_path / "x" / "a.log", 2.0, 7)
+    b = small_game(tmp_path / "y" / "a.log.gz", 2.0, 8)
+    code, _, err = run("replay", str(a), str(b), *TEAM)
+    assert code == 0, err
+    assert (tmp_path / "x" / "a.decisions.jsonl").stat().st_size > 0
+    assert (tmp_path / "y" / "a.decisions.jsonl").stat().st_size > 0
+    assert "2 logs" in err
+
+
+def test_bad_input_fails_before_any_work(tmp_path: Path, logs: list[Path]) -> None:
+    not_log = tmp_path / "notes.log"
+    not_log.write_bytes(b"hello, not a log")
+    out_dir = tmp_path / "d"
+    cases = [
+        ((str(logs[0]), str(tmp_path / "missing.log")), "missing.log: cannot read"),
+        ((str(logs[0]), str(not_log)), "notes.log: byte 0: not an SSL log file"),
+        ((str(logs[0]), str(tmp_path)), "is a folder"),
+    ]
+    for files, message in cases:
+        code, out, err = run(
+            "replay", *files, *TEAM, "--out-dir", str(out_dir), "--summary", str(tmp_path / "s")
+        )
+        assert code == 2 and out == "" and message in err and "Traceback" not in err
+        assert not out_dir.exists() and not (tmp_path / "s").exists()
+    code, _, err = run("replay", str(logs[0]), *TEAM, "--summary", str(tmp_path / "nowhere" / "s.json"))
+    assert code == 2 and "nowhere" in err and "does not exist" in err
+    assert not (logs[0].parent / "game.decisions.jsonl").exists()
+    code, _, err = run("replay", str(logs[0]), str(logs[1]), *TEAM, "--realtime")
+    assert code == 2 and "--realtime" in err
+
+
+def test_a_cut_or_damaged_log_is_replayed_up_to_the_damage_and_noted(
+    tmp_path: Path, logs: list[Path]
+) -> None:
+    data = logs[0].read_bytes()
+    cut = tmp_path / "cut.log"
+    cut.write_bytes(data[: len(data) * 2 // 3])
+    with LogReader(logs[0]) as reader:
+        offsets = [rec.offset for rec in reader]
+    broken = bytearray(data)
+    middle = offsets[len(offsets) // 2]
+    broken[middle + 12 : middle + 16] = struct.pack(">i", 2**31 - 1)  # a payload size no log has
+    damaged = tmp_path / "damaged.log"
+    damaged.write_bytes(bytes(broken))
+    bad_gz = tmp_path / "bad.log.gz"
+    packed = bytearray(gzip.compress(data))
+    packed[len(packed) // 2 : len(packed) // 2 + 64] = bytes(64)
+    bad_gz.write_bytes(bytes(packed))
+    summary = tmp_path / "s.json"
+    code, _, err = run(
+        "replay", str(logs[0]), str(cut), str(damaged), str(bad_gz), *TEAM, "--summary", str(summary)
+    )
+    assert code == 0 and "Traceback" not in err
+    whole, *rest = json.loads(summary.read_text())["logs"]
+    assert whole["notes"] == []
+    for entry in rest:
+        assert len(entry["notes"]) == 1, entry["notes"]
+        assert 0 < entry["decisions"] < whole["decisions"]
+        assert entry["decisions"] == len(Path(entry["decisions_file"]).read_text().splitlines())
+    assert "cut short" in rest[0]["notes"][0] and "damaged at byte" in rest[1]["notes"][0]
+    assert err.count("note:") == 3
+    # cut in parts, the same decisions and the same note (on the last part only)
+    parts = replay_logs([str(cut)], ReplayJob(DeciderSpec(team="yellow", preset="ssl-a")), part_seconds=3.0)
+    assert without_paths(parts)["logs"][0] == {k: v for k, v in rest[0].items() if k != "decisions_file"}
+
+
+def test_one_file_without_the_new_options_keeps_its_behaviour(tmp_path: Path, logs: list[Path]) -> None:
+    log = tmp_path / "one.log"
+    shutil.copy(logs[0], log)
+    code, out, err = run("replay", str(log), *TEAM, "--max-frames", "5")
+    assert code == 0 and len(out.splitlines()) == 5 and "latency_ms" in out and "frames 5" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["one.log"]
