@@ -15,6 +15,7 @@ import struct
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 
 from fuzzypass.cli import main
@@ -190,6 +191,88 @@ def test_parts_warm_up_from_their_restarts_and_match_a_whole_run_for_either_team
     parts = replay_logs([str(log)], job, out_dir=str(tmp_path / "b"), part_seconds=10.0)
     assert without_paths(parts) == without_paths(whole)
     assert decision_files(tmp_path / "a") == decision_files(tmp_path / "b")
+
+
+def kick_off_game(path: Path, seconds: float = 14.0) -> Path:
+    """Their kick-off, then NORMAL_START; the ball rolls 0.5 m to our possessor at 1.5 s and stays there."""
+    import fuzzypass
+    from fuzzypass.world.sources.ssl_log import MSG_REFEREE, MSG_VISION_2014, LogWriter
+    from fuzzypass.world.sources.ssl_synthetic import _ball_of, referee_packet, vision_packets
+
+    scene = fuzzypass.random_scenario(5, "ssl-a")
+    t0 = 1_700_000_000.0
+    with LogWriter(path) as w:
+        w.write(int((t0 - 1.0) * 1e9), MSG_REFEREE, referee_packet("PREPARE_KICKOFF_BLUE", timestamp=t0 - 1))
+        w.write(int((t0 - 0.5) * 1e9), MSG_REFEREE, referee_packet("NORMAL_START", counter=1, timestamp=t0))
+        for i in range(int(seconds * 30)):
+            t = t0 + i / 30
+            ball = _ball_of(scene) + (0.5 if t < t0 + 1.5 else 0.0)
+            for j, packet in enumerate(
+                vision_packets(scene, cameras=2, frame_number=i, t_capture=t, ball_xy=ball)
+            ):
+                w.write(int((t + 0.005 + j * 1e-4) * 1e9), MSG_VISION_2014, packet)
+    return path
+
+
+def test_a_part_after_their_kick_off_knows_the_ball_was_kicked(tmp_path: Path, monkeypatch: Any) -> None:
+    import fuzzypass.replay_many as rm
+
+    log = kick_off_game(tmp_path / "kick.log")
+    job = ReplayJob(DeciderSpec(team="yellow", preset="ssl-a"))
+    whole = replay_logs([str(log)], job, out_dir=str(tmp_path / "a"))
+    lines = [json.loads(t) for t in (tmp_path / "a" / "kick.decisions.jsonl").read_text().splitlines()]
+    assert lines[0]["reason"].startswith("referee: NORMAL_START after PREPARE_KICKOFF_BLUE")
+    assert lines[-1]["plan"] is not None  # in play since the ball rolled, for the rest of the game
+    parts = replay_logs([str(log)], job, out_dir=str(tmp_path / "b"), part_seconds=10.0)
+    assert without_paths(parts) == without_paths(whole)
+    assert decision_files(tmp_path / "a") == decision_files(tmp_path / "b")
+    # warmed up over the last 2 s only, the part would wait for a kick that happened long before
+    monkeypatch.setattr(rm, "_waits_for_ball", lambda *a: False)
+    short = replay_logs([str(log)], job, out_dir=str(tmp_path / "c"), part_seconds=10.0)
+    assert short["logs"][0]["plans"] < whole["logs"][0]["plans"]
+
+
+def tackle_game(path: Path) -> Path:
+    """Our possessor has the ball; from 4 s to 9 s a nearer opponent challenges it, then leaves."""
+    import dataclasses
+
+    import fuzzypass
+    from fuzzypass.world.sources.ssl_log import MSG_REFEREE, MSG_VISION_2014, LogWriter
+    from fuzzypass.world.sources.ssl_synthetic import _ball_of, referee_packet, vision_packets
+
+    scene = fuzzypass.random_scenario(5, "ssl-a")
+    ball = _ball_of(scene)
+    challenger = scene.opponent_xy.copy()
+    challenger[0] = ball + np.array([0.10, 0.0])  # nearer the ball than our robot (0.11 m), within reach
+    tackle = dataclasses.replace(scene, opponent_xy=challenger)
+    t0 = 1_700_000_000.0
+    with LogWriter(path) as w:
+        w.write(int((t0 - 0.5) * 1e9), MSG_REFEREE, referee_packet("FORCE_START", timestamp=t0))
+        for i in range(14 * 30):
+            t = t0 + i / 30
+            now = tackle if 4.0 <= i / 30 < 9.0 else scene
+            for j, packet in enumerate(vision_packets(now, cameras=2, frame_number=i, t_capture=t)):
+                w.write(int((t + 0.005 + j * 1e-4) * 1e9), MSG_VISION_2014, packet)
+    return path
+
+
+def test_a_part_cut_inside_a_long_tackle_gives_the_ball_back_three_frames_late(tmp_path: Path) -> None:
+    # the one documented difference the tests can build: our possessor kept the ball through
+    # the whole warm-up only because it stayed in range while an opponent was nearer
+    log = tackle_game(tmp_path / "tackle.log")
+    job = ReplayJob(DeciderSpec(team="yellow", preset="ssl-a"))
+    replay_logs([str(log)], job, out_dir=str(tmp_path / "a"))
+    replay_logs([str(log)], job, out_dir=str(tmp_path / "b"), part_seconds=8.0)
+    whole, parts = (
+        [json.loads(t) for t in (tmp_path / d / "tackle.decisions.jsonl").read_text().splitlines()]
+        for d in ("a", "b")
+    )
+    assert len(whole) == len(parts) == 14 * 30 * 2
+    differ = [i for i, (a, b) in enumerate(zip(whole, parts, strict=True)) if a != b]
+    back = 9 * 30 * 2  # the first decision after the opponent left
+    assert differ == [back, back + 1]
+    assert whole[back]["possessor"] is not None and whole[back]["plan"] is not None
+    assert parts[back]["reason"].endswith("near it for 1 of 3 frames)") and parts[back + 2] == whole[back + 2]
 
 
 def test_ray_gives_the_local_outputs(

@@ -29,8 +29,10 @@ the warm-up, so a part's decisions are those of a run from the start except in
 two cases, which the tests' games do not contain:
 
 - an opponent is nearer the ball than our possessor during the whole warm-up
-  (a tackle of 2 s): from the start our robot keeps the ball through it, the
-  part gives it to him 3 frames after the opponent leaves;
+  (a tackle of 2 s or more): from the start our robot keeps the ball through it
+  and has it again at the first frame after the opponent leaves; the part gives
+  it to him at the third (the world model's ``hold_frames``), so the two
+  decisions before say ``nobody has the ball yet``;
 - several ball candidates in every frame of the warm-up: the ball chosen
   follows the previous choice, which the part does not know.
 
