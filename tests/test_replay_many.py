@@ -43,12 +43,12 @@ def small_game(path: Path, seconds: float, seed: int) -> Path:
 
 @pytest.fixture(scope="module")
 def logs(tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
-    """Three games: two share the base name ``game`` (one compressed), one is 25 s long."""
+    """Three games: two share the base name ``game`` (one compressed), one is 21 s long."""
     root = tmp_path_factory.mktemp("tournament")
     return [
-        small_game(root / "day1" / "game.log", 12.0, 1),
-        small_game(root / "day2" / "game.log.gz", 9.0, 2),
-        small_game(root / "day2" / "final.log", 25.0, 3),
+        small_game(root / "day1" / "game.log", 8.0, 1),
+        small_game(root / "day2" / "game.log.gz", 6.0, 2),
+        small_game(root / "day2" / "final.log", 21.0, 3),
     ]
 
 
@@ -107,16 +107,20 @@ def test_each_log_gets_its_decision_file_with_distinct_names_and_nothing_half_wr
         assert all("latency_ms" not in line and {"frame", "possessor", "plan"} <= set(line) for line in lines)
 
 
-def test_the_lines_are_those_replay_file_writes_less_the_latency(
-    local: dict[str, Any], logs: list[Path]
-) -> None:
-    code, out, err = run("replay", str(logs[0]), *TEAM)
+def test_the_lines_are_those_replay_file_writes_less_the_latency(tmp_path: Path) -> None:
+    # one camera: ``replay FILE`` feeds the time it reads a record, the summary run the recorded
+    # one; with several cameras a stall of this machine over 0.25 s would make replay FILE forget one
+    log = tmp_path / "one.log"
+    write_game_log(str(log), 6.0, players=5, cameras=1, hz=30, seed=4)
+    code, out, err = run("replay", str(log), *TEAM)
     assert code == 0, err
     want = [json.loads(t) for t in out.splitlines()]
     for line in want:
         line.pop("latency_ms")
-    got = [json.loads(t) for t in (local["dir"] / "game.decisions.jsonl").read_text().splitlines()]
-    assert got == want
+    code, _, err = run("replay", str(log), *TEAM, "--out-dir", str(tmp_path / "d"))
+    assert code == 0, err
+    got = [json.loads(t) for t in (tmp_path / "d" / "one.decisions.jsonl").read_text().splitlines()]
+    assert got == want and sum(line["plan"] is not None for line in got) > 100
 
 
 def test_the_summary_counts_decisions_chances_and_grades_per_log_and_in_total(local: dict[str, Any]) -> None:
@@ -133,7 +137,7 @@ def test_the_summary_counts_decisions_chances_and_grades_per_log_and_in_total(lo
         assert yellow["in_possession"] == sum(line["possessor"] is not None for line in lines)
         assert entry["teams"]["blue"]["passing_chances"] is None
         assert entry["frames"] >= entry["decisions"] and entry["notes"] == []
-    assert [e["duration"] for e in s["logs"]] == pytest.approx([12.0, 9.0, 25.0], abs=0.05)
+    assert [e["duration"] for e in s["logs"]] == pytest.approx([8.0, 6.0, 21.0], abs=0.05)
     t = s["totals"]
     assert t["logs"] == 3 and t["logs_with_notes"] == 0
     for key in ("frames", "decisions", "plans"):
@@ -193,7 +197,7 @@ def test_parts_warm_up_from_their_restarts_and_match_a_whole_run_for_either_team
     assert decision_files(tmp_path / "a") == decision_files(tmp_path / "b")
 
 
-def kick_off_game(path: Path, seconds: float = 14.0) -> Path:
+def kick_off_game(path: Path, seconds: float = 12.0) -> Path:
     """Their kick-off, then NORMAL_START; the ball rolls 0.5 m to our possessor at 1.5 s and stays there."""
     import fuzzypass
     from fuzzypass.world.sources.ssl_log import MSG_REFEREE, MSG_VISION_2014, LogWriter
@@ -365,3 +369,19 @@ def test_one_file_without_the_new_options_keeps_its_behaviour(tmp_path: Path, lo
     code, out, err = run("replay", str(log), *TEAM, "--max-frames", "5")
     assert code == 0 and len(out.splitlines()) == 5 and "latency_ms" in out and "frames 5" in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["one.log"]
+
+
+def test_ray_that_cannot_start_fails_before_any_work(
+    tmp_path: Path, logs: list[Path], monkeypatch: Any
+) -> None:
+    import fuzzypass.cluster as cluster
+
+    def refuse(address: str, **kw: Any) -> None:
+        raise cluster.ClusterError("--ray needs Ray: pip install 'fuzzypass[cluster]'")
+
+    monkeypatch.setattr(cluster, "connect", refuse)
+    out_dir = tmp_path / "d"
+    code, out, err = run("replay", str(logs[0]), *TEAM, "--ray", "auto", "--out-dir", str(out_dir))
+    assert code == 2 and out == "" and "fuzzypass[cluster]" in err and not out_dir.exists()
+    code, _, err = run("replay", str(logs[0]), *TEAM, "--ray", "auto", "--jobs", "2")
+    assert code == 2 and "--jobs" in err
