@@ -200,9 +200,17 @@ def _part_file(out: str, index: int, token: str) -> str:
 
 
 def _duration(path: str) -> float:
-    """A log's duration (s), from its index (a task: the worker reads the log)."""
-    with GameLog.open(path, damaged_ok=True) as game:
-        return float(game.duration)
+    """A log's duration (s), from its index (a task: the worker reads the log); 0 when unreadable.
+
+    A log that cannot be read is then one part, whose task says why in its notes.
+    """
+    from fuzzypass.world.sources.ssl_log import LogFormatError
+
+    try:
+        with GameLog.open(path, damaged_ok=True) as game:
+            return float(game.duration)
+    except (LogFormatError, OSError):
+        return 0.0
 
 
 def plan_parts(
@@ -322,7 +330,8 @@ def _run(job: ReplayJob, part: LogPart, game: GameLog, fh: Any, result: PartResu
     # sample times: the decision on the newest frame at or before each (as ``replay --moments``)
     sps = job.samples_per_second
     count = math.floor(game.duration * sps + 1e-9) + 1
-    at_ns = np.round(np.arange(count) / sps * _NS).astype(np.int64)
+    times = np.arange(count) / sps
+    at_ns = np.round(times * _NS).astype(np.int64)
     j: int | None = 0 if part.index == 0 else None  # a later part: from its first frame on
     last_line: dict[str, Any] = _NO_FRAME
     taken: list[tuple[int, Any]] = []
@@ -338,7 +347,7 @@ def _run(job: ReplayJob, part: LogPart, game: GameLog, fh: Any, result: PartResu
             if j is None:
                 j = int(np.searchsorted(at_ns, t, side="left"))
             while j < count and at_ns[j] < t:
-                result.samples.append(_sample(float(at_ns[j] / _NS), last_line))
+                result.samples.append(_sample(float(times[j]), last_line))
                 j += 1
             last_line = line
             _count(line, result, job, us, them, grades)
@@ -375,7 +384,7 @@ def _run(job: ReplayJob, part: LogPart, game: GameLog, fh: Any, result: PartResu
             break
     flush()
     while j is not None and j < count and (next_frame is None or at_ns[j] < next_frame):
-        result.samples.append(_sample(float(at_ns[j] / _NS), last_line))
+        result.samples.append(_sample(float(times[j]), last_line))
         j += 1
     if grades:
         g = np.clip(np.asarray(grades), GRADE_BINS[0], GRADE_BINS[-1])
