@@ -80,8 +80,14 @@ def without_paths(summary: dict[str, Any]) -> dict[str, Any]:
     """The summary less where the decision files went (runs into different folders)."""
     s = json.loads(json.dumps(summary))
     for entry in s["logs"]:
-        entry.pop("decisions_file")
+        for team in entry["teams"].values():
+            team.pop("decisions_file", None)
     return s
+
+
+def ours(entry: dict[str, Any], team: str = "yellow") -> dict[str, Any]:
+    """A log's figures for a team that was planned for."""
+    return entry["teams"][team]
 
 
 def best_grade(line: dict[str, Any]) -> float | None:
@@ -96,14 +102,14 @@ def test_each_log_gets_its_decision_file_with_distinct_names_and_nothing_half_wr
     assert sorted(files) == ["final.decisions.jsonl", "game.decisions.jsonl", "game~2.decisions.jsonl"]
     s = local["summary"]
     assert [e["file"] for e in s["logs"]] == [str(p) for p in logs]
-    assert [Path(e["decisions_file"]).name for e in s["logs"]] == [
+    assert [Path(ours(e)["decisions_file"]).name for e in s["logs"]] == [
         "game.decisions.jsonl",
         "game~2.decisions.jsonl",
         "final.decisions.jsonl",
     ]
     for entry in s["logs"]:
-        lines = [json.loads(t) for t in Path(entry["decisions_file"]).read_text().splitlines()]
-        assert len(lines) == entry["decisions"] > 0
+        lines = [json.loads(t) for t in Path(ours(entry)["decisions_file"]).read_text().splitlines()]
+        assert len(lines) == ours(entry)["decisions"] > 0
         assert all("latency_ms" not in line and {"frame", "possessor", "plan"} <= set(line) for line in lines)
 
 
@@ -125,28 +131,30 @@ def test_the_lines_are_those_replay_file_writes_less_the_latency(tmp_path: Path)
 
 def test_the_summary_counts_decisions_chances_and_grades_per_log_and_in_total(local: dict[str, Any]) -> None:
     s = local["summary"]
-    assert s["team"] == "yellow" and s["grade_bins"] == list(GRADE_BINS) and s["chance_grade"] == 18.0
+    assert s["teams"] == ["yellow"] and s["grade_bins"] == list(GRADE_BINS) and s["chance_grade"] == 18.0
     for entry in s["logs"]:
-        lines = [json.loads(t) for t in Path(entry["decisions_file"]).read_text().splitlines()]
+        yellow = ours(entry)
+        lines = [json.loads(t) for t in Path(yellow["decisions_file"]).read_text().splitlines()]
         grades = [g for g in map(best_grade, lines) if g is not None]
-        assert entry["plans"] == sum(line["plan"] is not None for line in lines)
-        assert sum(entry["grade_histogram"]) == len(grades)
-        yellow = entry["teams"]["yellow"]
+        assert yellow["plans"] == sum(line["plan"] is not None for line in lines)
+        assert sum(yellow["grade_histogram"]) == len(grades)
         assert yellow["passing_chances"] == sum(g >= 18.0 for g in grades)
         assert 0 < yellow["passing_chances"] < len(grades)  # the threshold separates this game's grades
         assert yellow["in_possession"] == sum(line["possessor"] is not None for line in lines)
         assert entry["teams"]["blue"]["passing_chances"] is None
-        assert entry["frames"] >= entry["decisions"] and entry["notes"] == []
+        assert entry["teams"]["blue"]["in_possession"] == sum(
+            str(line["reason"]).startswith("opponent has the ball") for line in lines
+        )
+        assert entry["frames"] >= yellow["decisions"] and entry["notes"] == []
     assert [e["duration"] for e in s["logs"]] == pytest.approx([8.0, 6.0, 21.0], abs=0.05)
     t = s["totals"]
     assert t["logs"] == 3 and t["logs_with_notes"] == 0
-    for key in ("frames", "decisions", "plans"):
-        assert t[key] == sum(e[key] for e in s["logs"])
-    columns = zip(*(e["grade_histogram"] for e in s["logs"]), strict=True)
-    assert t["grade_histogram"] == [sum(col) for col in columns]
-    assert t["teams"]["yellow"]["passing_chances"] == sum(
-        e["teams"]["yellow"]["passing_chances"] for e in s["logs"]
-    )
+    assert t["frames"] == sum(e["frames"] for e in s["logs"])
+    for key in ("decisions", "plans", "in_possession", "passing_chances"):
+        assert t["teams"]["yellow"][key] == sum(ours(e)[key] for e in s["logs"])
+    columns = zip(*(ours(e)["grade_histogram"] for e in s["logs"]), strict=True)
+    assert t["teams"]["yellow"]["grade_histogram"] == [sum(col) for col in columns]
+    assert t["teams"]["blue"]["passing_chances"] is None
 
 
 def test_the_moments_are_those_of_replay_moments_and_the_best_across_logs(
@@ -156,15 +164,51 @@ def test_the_moments_are_those_of_replay_moments_and_the_best_across_logs(
     for path, entry in zip(logs, s["logs"], strict=True):
         code, out, err = run("replay", str(path), *TEAM, "--moments", "4")
         assert code == 0, err
-        assert entry["moments"] == [json.loads(t) for t in out.splitlines()]
-    every = [{"file": e["file"], **m} for e in s["logs"] for m in e["moments"]]
+        assert ours(entry)["moments"] == [json.loads(t) for t in out.splitlines()]
+    every = [{"file": e["file"], "team": "yellow", **m} for e in s["logs"] for m in ours(e)["moments"]]
     best = sorted(every, key=lambda m: -m["grade"])[:4]
     assert [m["grade"] for m in s["moments"]] == [m["grade"] for m in best]
     assert all(m in every for m in s["moments"])
     assert [set(m) for m in s["moments"]] == [
-        {"file", "t", "possessor", "receiver", "grade", "pass_point"}
+        {"file", "team", "t", "possessor", "receiver", "grade", "pass_point"}
     ] * 4
     assert [json.loads(t) for t in local["stdout"].splitlines()] == s["moments"]  # also printed
+
+
+def test_both_teams_are_each_the_run_for_that_team(
+    local: dict[str, Any], logs: list[Path], tmp_path: Path
+) -> None:
+    """``--team both``: each team's decision files and figures are those of a run for it alone."""
+
+    def summary_of(team: str, folder: Path) -> dict[str, Any]:
+        out = tmp_path / f"{team}.json"
+        code, _, err = run(
+            "replay", *map(str, logs), "--team", team, "--field", "ssl-a", "--moments", "4",
+            "--summary", str(out), "--out-dir", str(folder),
+        )  # fmt: skip
+        assert code == 0, err
+        return dict(json.loads(out.read_text()))
+
+    both = summary_of("both", tmp_path / "both")
+    blue = summary_of("blue", tmp_path / "blue")
+    yellow = local["summary"]
+    assert both["teams"] == ["yellow", "blue"]
+    files = decision_files(tmp_path / "both")
+    for team, alone, folder in (("yellow", yellow, local["dir"]), ("blue", blue, tmp_path / "blue")):
+        mine = {name.replace(f".{team}.", "."): data for name, data in files.items() if f".{team}." in name}
+        assert mine == decision_files(folder)
+        for e_both, e_alone in zip(both["logs"], alone["logs"], strict=True):
+            got, want = (
+                without_paths({"logs": [e_both]})["logs"][0],
+                without_paths({"logs": [e_alone]})["logs"][0],
+            )
+            assert got["teams"][team] == want["teams"][team]
+        assert both["totals"]["teams"][team] == alone["totals"]["teams"][team]
+    assert all(isinstance(t["passing_chances"], int) for t in both["totals"]["teams"].values())
+    # the best moments across logs and teams: the best of either run, each with its team
+    every = [m for alone in (yellow, blue) for m in alone["moments"]]
+    assert [m["grade"] for m in both["moments"]] == sorted((m["grade"] for m in every), reverse=True)[:4]
+    assert all(m in every for m in both["moments"])
 
 
 def test_worker_processes_and_parts_of_logs_give_the_same_outputs(
@@ -233,7 +277,7 @@ def test_a_part_after_their_kick_off_knows_the_ball_was_kicked(tmp_path: Path, m
     # warmed up over the last 2 s only, the part would wait for a kick that happened long before
     monkeypatch.setattr(rm, "_waits_for_ball", lambda *a: False)
     short = replay_logs([str(log)], job, out_dir=str(tmp_path / "c"), part_seconds=10.0)
-    assert short["logs"][0]["plans"] < whole["logs"][0]["plans"]
+    assert ours(short["logs"][0])["plans"] < ours(whole["logs"][0])["plans"]
 
 
 def tackle_game(path: Path) -> Path:
@@ -354,13 +398,13 @@ def test_a_cut_or_damaged_log_is_replayed_up_to_the_damage_and_noted(
     assert whole["notes"] == []
     for entry in rest:
         assert len(entry["notes"]) == 1, entry["notes"]
-        assert 0 < entry["decisions"] < whole["decisions"]
-        assert entry["decisions"] == len(Path(entry["decisions_file"]).read_text().splitlines())
+        assert 0 < ours(entry)["decisions"] < ours(whole)["decisions"]
+        assert ours(entry)["decisions"] == len(Path(ours(entry)["decisions_file"]).read_text().splitlines())
     assert "cut short" in rest[0]["notes"][0] and "damaged at byte" in rest[1]["notes"][0]
     assert err.count("note:") == 3
     # cut in parts, the same decisions and the same note (on the last part only)
     parts = replay_logs([str(cut)], ReplayJob(DeciderSpec(team="yellow", preset="ssl-a")), part_seconds=3.0)
-    assert without_paths(parts)["logs"][0] == {k: v for k, v in rest[0].items() if k != "decisions_file"}
+    assert without_paths(parts)["logs"][0] == without_paths({"logs": rest})["logs"][0]
 
 
 def test_one_file_without_the_new_options_keeps_its_behaviour(tmp_path: Path, logs: list[Path]) -> None:

@@ -190,7 +190,7 @@ def _records(reader: Any, path: str) -> Iterator[Any]:
 def _many(args: argparse.Namespace) -> bool:
     """Whether ``replay`` runs the many-logs mode (several files, or one of its options)."""
     options = (args.summary, args.out_dir, args.ray, args.jobs, args.part_seconds, args.chance_grade)
-    return len(args.files) > 1 or any(v is not None for v in options)
+    return len(args.files) > 1 or args.team == "both" or any(v is not None for v in options)
 
 
 def _cmd_replay(args: argparse.Namespace, io: Streams) -> int:
@@ -258,9 +258,10 @@ def _replay_many(args: argparse.Namespace, io: Streams) -> int:
         raise UsageError("--jobs runs local worker processes; with --ray the cluster's CPUs do the work")
     model = _model(args)
     physics = _with_params(PHYSICS[args.physics], _physics_params(args.physics_param))
+    both = args.team == "both"
     spec = DeciderSpec(
-        team=args.team, side=args.side, preset=args.field, system=_pass_system(args.fis, model, io),
-        model=model, physics=physics, dynamic=not args.static,
+        team="yellow" if both else args.team, side=args.side, preset=args.field,
+        system=_pass_system(args.fis, model, io), model=model, physics=physics, dynamic=not args.static,
     )  # fmt: skip
     try:
         spec()
@@ -279,6 +280,7 @@ def _replay_many(args: argparse.Namespace, io: Streams) -> int:
         samples_per_second=args.samples_per_second,
         min_gap=args.min_gap,
         chance_grade=CHANCE_GRADE if args.chance_grade is None else args.chance_grade,
+        teams=("yellow", "blue") if both else (),
     )
     from fuzzypass.cluster import ClusterError
     from fuzzypass.parallel import WorkerError
@@ -300,10 +302,12 @@ def _replay_many(args: argparse.Namespace, io: Streams) -> int:
         io.out.write(json.dumps(m, allow_nan=False) + "\n")
     io.out.flush()
     t = summary["totals"]
-    io.err.write(
-        f"fuzzypass: {t['logs']} logs, {t['duration']:.1f} s, {t['decisions']} decisions "
-        f"({t['plans']} with a plan, {t['teams'][args.team]['passing_chances']} passing chances)\n"
+    per_team = "; ".join(
+        f"{team}: {t['teams'][team]['decisions']} decisions, {t['teams'][team]['plans']} with a plan, "
+        f"{t['teams'][team]['passing_chances']} passing chances"
+        for team in summary["teams"]
     )
+    io.err.write(f"fuzzypass: {t['logs']} logs, {t['duration']:.1f} s ({per_team})\n")
     for entry in summary["logs"]:
         for note in entry["notes"]:
             io.err.write(printable(f"fuzzypass: note: {entry['file']}: {note}", one_line=True) + "\n")
@@ -477,8 +481,17 @@ def _cmd_record(args: argparse.Namespace, io: Streams) -> int:
     return 0
 
 
-def _add_world(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--team", choices=("yellow", "blue"), required=True, help="our colour")
+def _add_world(p: argparse.ArgumentParser, both: bool = False) -> None:
+    if both:
+        p.add_argument(
+            "--team",
+            choices=("yellow", "blue", "both"),
+            required=True,
+            help="our colour; both: plan for each team (the many-logs mode: NAME.TEAM.decisions.jsonl, "
+            "each team's passing chances in the summary; a fixed --side is yellow's half)",
+        )
+    else:
+        p.add_argument("--team", choices=("yellow", "blue"), required=True, help="our colour")
     p.add_argument(
         "--side",
         choices=("auto", "positive", "negative"),
@@ -601,7 +614,7 @@ def add_parsers(sub: Any) -> None:
         metavar="FILE",
         help="the log file; several (or --summary) replay each one into NAME.decisions.jsonl beside it",
     )
-    _add_world(p)
+    _add_world(p, both=True)
     p.add_argument("--tracker", action="store_true", help="plan on the log's tracker frames, not vision")
     p.add_argument("--realtime", action="store_true", help="keep the recorded pace")
     p.add_argument("--no-plan", action="store_true", help="decode and track only (no decisions)")

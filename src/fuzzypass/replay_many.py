@@ -36,16 +36,20 @@ two cases, which the tests' games do not contain:
 - several ball candidates in every frame of the warm-up: the ball chosen
   follows the previous choice, which the part does not know.
 
-**Summary.** Per log: its file, duration, frame packets, decisions, plans,
-decisions in possession per team, passing chances (decisions of our team whose
-best grade is at least ``chance_grade``, :data:`CHANCE_GRADE` by default, on
-the shipped systems' 0-20 scale), a histogram of the best grades in
-:data:`GRADE_BINS` (grades outside go to the end bins), notes (a cut or
-damaged log is used up to the damage and noted), and with ``moments`` its best
-moments; totals across logs; and the best moments across all logs, each with
-its file. The moments are those of ``replay FILE --moments N``: the grade
-sampled ``samples_per_second`` times a second (the decision on the newest frame
-at or before the sample time), its local maxima ``min_gap`` s apart.
+**Summary.** Per log: its file, duration, frame packets and notes (a cut or
+damaged log is used up to the damage and noted), and per team: for a team
+planned for, its decision file, decisions, plans, decisions in possession,
+passing chances (decisions whose best grade is at least ``chance_grade``,
+:data:`CHANCE_GRADE` by default, on the shipped systems' 0-20 scale), a
+histogram of the best grades in :data:`GRADE_BINS` (grades outside go to the
+end bins) and with ``moments`` its best moments; for a team not planned for,
+the decisions in which it had the ball as the planned team saw it (passing
+chances ``None``). Then the totals across logs, and the best moments across all
+logs and planned teams, each with its file and team. The moments are those of
+``replay FILE --moments N``: the grade sampled ``samples_per_second`` times a
+second (the decision on the newest frame at or before the sample time), its
+local maxima ``min_gap`` s apart. ``ReplayJob(teams=("yellow", "blue"))`` (the
+CLI's ``--team both``) plans for both teams, into ``NAME.TEAM.decisions.jsonl``.
 
 Example:
     >>> import os, tempfile
@@ -56,13 +60,14 @@ Example:
     ...     _ = write_game_log(log, 2.0, players=4, cameras=1, hz=10)
     ...     job = ReplayJob(DeciderSpec(team="yellow", preset="ssl-a"))
     ...     summary = replay_logs([log], job)
-    ...     sorted(os.listdir(d)), summary["totals"]["decisions"]
+    ...     sorted(os.listdir(d)), summary["totals"]["teams"]["yellow"]["decisions"]
     (['final.decisions.jsonl', 'final.log'], 20)
 """
 
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import functools
 import json
 import math
@@ -112,6 +117,9 @@ class ReplayJob:
     Attributes:
         spec: The decider's settings (team, side, field, system, model, physics).
         tracker: Plan on the log's tracker frames, not vision.
+        teams: Plan for each of these teams (``("yellow", "blue")``: both), each into its own
+            decision files; empty: for ``spec.team`` alone. A fixed ``spec.side`` is the half of
+            ``spec.team``; the other team defends the other half.
         moments: How many best moments (per log and across logs), or ``None``.
         samples_per_second: The grade samples per second the moments are picked from.
         min_gap: Seconds between two moments of a log.
@@ -126,6 +134,19 @@ class ReplayJob:
     min_gap: float = 3.0
     chance_grade: float = CHANCE_GRADE
     batch: int = 16
+    teams: tuple[str, ...] = ()
+
+    @property
+    def planned(self) -> tuple[str, ...]:
+        """The teams planned for: ``teams``, or the spec's team alone when it is empty."""
+        return self.teams or (self.spec.team,)
+
+    def spec_for(self, team: str) -> DeciderSpec:
+        """The decider settings for ``team``: the spec's, with the other team's half when it is fixed."""
+        if team == self.spec.team:
+            return self.spec
+        side = {"positive": "negative", "negative": "positive"}.get(self.spec.side, self.spec.side)
+        return dataclasses.replace(self.spec, team=team, side=side)
 
 
 @dataclass(frozen=True)
@@ -139,6 +160,7 @@ class LogPart:
         count: The log's number of parts.
         start: Seconds from the log's first record (0 for the first part).
         end: The end, exclusive (``math.inf`` for the last part).
+        team: The team planned for (empty: the job's ``spec.team``).
     """
 
     path: str
@@ -147,6 +169,7 @@ class LogPart:
     count: int = 1
     start: float = 0.0
     end: float = math.inf
+    team: str = ""
 
 
 @dataclass
@@ -166,16 +189,20 @@ class PartResult:
     notes: list[str] = field(default_factory=list)
 
 
-def decisions_paths(paths: Sequence[str], out_dir: str | None = None) -> list[str]:
+def decisions_paths(paths: Sequence[str], out_dir: str | None = None, team: str | None = None) -> list[str]:
     """The decision file of each log: ``NAME.decisions.jsonl`` beside it or in ``out_dir``, all distinct.
 
     ``NAME`` is the file name less ``.gz`` and ``.log``; a name taken by an earlier log gets
-    ``~2``, ``~3``, ... in input order.
+    ``~2``, ``~3``, ... in input order. With ``team`` (a run for both teams) the file is
+    ``NAME.TEAM.decisions.jsonl``.
 
     Example:
         >>> decisions_paths(["a/game.log.gz", "b/game.log", "b/x.log"], "out")
         ['out/game.decisions.jsonl', 'out/game~2.decisions.jsonl', 'out/x.decisions.jsonl']
+        >>> decisions_paths(["a/game.log.gz"], team="blue")
+        ['a/game.blue.decisions.jsonl']
     """
+    suffix = f".{team}.decisions.jsonl" if team else ".decisions.jsonl"
     taken: set[str] = set()
     out: list[str] = []
     for path in paths:
@@ -184,11 +211,11 @@ def decisions_paths(paths: Sequence[str], out_dir: str | None = None) -> list[st
             if name.endswith(ext) and len(name) > len(ext):
                 name = name[: -len(ext)]
         folder = out_dir if out_dir is not None else os.path.dirname(path)
-        target = os.path.join(folder, f"{name}.decisions.jsonl")
+        target = os.path.join(folder, f"{name}{suffix}")
         k = 1
         while os.path.realpath(target) in taken:
             k += 1
-            target = os.path.join(folder, f"{name}~{k}.decisions.jsonl")
+            target = os.path.join(folder, f"{name}~{k}{suffix}")
         taken.add(os.path.realpath(target))
         out.append(target)
     return out
@@ -219,6 +246,7 @@ def plan_parts(
     part_seconds: float | None = None,
     durations: Sequence[float] | None = None,
     token: str = "",
+    team: str = "",
 ) -> list[LogPart]:
     """The tasks: one per log, or with ``part_seconds`` one per ``part_seconds`` of each log.
 
@@ -228,6 +256,7 @@ def plan_parts(
         part_seconds: The length of a part (``None``: whole logs).
         durations: The logs' durations (needed with ``part_seconds``).
         token: Names the part files of this run.
+        team: The team the parts plan for (empty: the job's).
 
     Example:
         >>> [(p.index, p.start, p.end) for p in plan_parts(["g.log"], ["g.jsonl"], 10.0, [25.0])]
@@ -241,7 +270,7 @@ def plan_parts(
         for k in range(n):
             start = 0.0 if k == 0 else k * float(part_seconds or 0.0)
             end = math.inf if k == n - 1 else (k + 1) * float(part_seconds or 0.0)
-            parts.append(LogPart(path, out if n == 1 else _part_file(out, k, token), k, n, start, end))
+            parts.append(LogPart(path, out if n == 1 else _part_file(out, k, token), k, n, start, end, team))
     return parts
 
 
@@ -299,11 +328,12 @@ def run_part(job: ReplayJob, part: LogPart) -> PartResult:
 
 
 def _run(job: ReplayJob, part: LogPart, game: GameLog, fh: Any, result: PartResult) -> None:
-    decider = job.spec()
+    spec = job.spec_for(part.team or job.spec.team)
+    decider = spec()
     if job.tracker:
         decider.frame_streams = ("tracker",)
     feed, snapshot = decider.feed, decider.world.snapshot
-    us = job.spec.team
+    us = spec.team
     them = "blue" if us == "yellow" else "yellow"
     result.possession = {us: 0, them: 0}
     result.duration = float(game.duration)
@@ -492,24 +522,31 @@ def replay_logs(
     if out_dir is not None:
         os.makedirs(out_dir, exist_ok=True)
     full = [os.path.abspath(p) for p in paths]
-    outs = decisions_paths(full, None if out_dir is None else os.path.abspath(out_dir))
+    folder = None if out_dir is None else os.path.abspath(out_dir)
+    both = len(job.planned) > 1
+    outs = {team: decisions_paths(full, folder, team if both else None) for team in job.planned}
     durations = list(run(_duration_task, full)) if part_seconds is not None else None
     token = secrets.token_hex(6)
-    parts = plan_parts(full, outs, part_seconds, durations, token)
-    by_log: list[list[PartResult]] = [[] for _ in paths]
+    parts = [
+        part
+        for team in job.planned
+        for part in plan_parts(full, outs[team], part_seconds, durations, token, team)
+    ]
+    results: dict[tuple[str, int], list[PartResult]] = {}
     which = {p: i for i, p in enumerate(full)}
     try:
         for part, result in zip(parts, run(run_part, parts), strict=True):
             i = which[part.path]
-            by_log[i].append(result)
+            results.setdefault((part.team, i), []).append(result)
             if part.count > 1 and part.index == part.count - 1:
-                _join([q.out for q in parts if q.path == part.path], outs[i])
+                pieces = [q.out for q in parts if q.path == part.path and q.team == part.team]
+                _join(pieces, outs[part.team][i])
     finally:
         for q in parts:
             if q.count > 1:
                 with contextlib.suppress(OSError):
                     os.unlink(q.out)
-    return _summary(paths, outs, by_log, job)
+    return _summary(paths, outs, results, job)
 
 
 def _join(pieces: Sequence[str], out: str) -> None:
@@ -520,46 +557,71 @@ def _join(pieces: Sequence[str], out: str) -> None:
                 shutil.copyfileobj(src, dst, 1 << 20)
 
 
+def _team_entry(results: Sequence[PartResult], team: str, out: str) -> dict[str, Any]:
+    """One planned team's figures in one log."""
+    return {
+        "decisions_file": out,
+        "decisions": sum(r.decisions for r in results),
+        "plans": sum(r.plans for r in results),
+        "in_possession": sum(r.possession.get(team, 0) for r in results),
+        "passing_chances": sum(r.chances for r in results),
+        "grade_histogram": np.sum([r.histogram for r in results], axis=0, dtype=np.int64).tolist(),
+    }
+
+
 def _summary(
-    paths: Sequence[str], outs: Sequence[str], by_log: Sequence[Sequence[PartResult]], job: ReplayJob
+    paths: Sequence[str],
+    outs: dict[str, list[str]],
+    results: dict[tuple[str, int], list[PartResult]],
+    job: ReplayJob,
 ) -> dict[str, Any]:
-    us = job.spec.team
-    them = "blue" if us == "yellow" else "yellow"
+    planned = job.planned
+    colours = ("yellow", "blue")
     logs: list[dict[str, Any]] = []
-    best: list[tuple[float, int, float, dict[str, Any]]] = []
-    hist_total = np.zeros(len(GRADE_BINS) - 1, dtype=np.int64)
-    for i, (path, out, results) in enumerate(zip(paths, outs, by_log, strict=True)):
-        hist = np.sum([r.histogram for r in results], axis=0, dtype=np.int64)
-        hist_total += hist
-        possession = {c: sum(r.possession.get(c, 0) for r in results) for c in (us, them)}
+    best: list[tuple[float, int, int, float, dict[str, Any]]] = []
+    for i, path in enumerate(paths):
+        first = results[(planned[0], i)]
+        teams: dict[str, dict[str, Any]] = {}
+        for team in colours:
+            if team in planned:
+                teams[team] = _team_entry(results[(team, i)], team, outs[team][i])
+            else:  # not planned for: its possession as the planned team saw it
+                teams[team] = {
+                    "in_possession": sum(r.possession.get(team, 0) for r in first),
+                    "passing_chances": None,
+                }
         entry: dict[str, Any] = {
             "file": path,
-            "decisions_file": out,
-            "duration": max(r.duration for r in results),
-            "frames": sum(r.frames for r in results),
-            "decisions": sum(r.decisions for r in results),
-            "plans": sum(r.plans for r in results),
-            "teams": {
-                us: {"in_possession": possession[us], "passing_chances": sum(r.chances for r in results)},
-                them: {"in_possession": possession[them], "passing_chances": None},
-            },
-            "grade_histogram": hist.tolist(),
-            "notes": [n for r in results for n in r.notes],
+            "duration": max(r.duration for r in first),
+            "frames": sum(r.frames for r in first),
+            "teams": teams,
+            "notes": [n for r in first for n in r.notes],
         }
         if job.moments is not None:
-            samples = [s for r in results for s in r.samples]
-            entry["moments"] = moments(samples, job.moments, job.min_gap)
-            best += [(-float(m["grade"]), i, float(m["t"]), m) for m in entry["moments"]]
+            for k, team in enumerate(planned):
+                samples = [s for r in results[(team, i)] for s in r.samples]
+                found = moments(samples, job.moments, job.min_gap)
+                teams[team]["moments"] = found
+                best += [(-float(m["grade"]), i, k, float(m["t"]), {"team": team, **m}) for m in found]
         logs.append(entry)
-    teams = {
-        c: {
-            "in_possession": sum(e["teams"][c]["in_possession"] for e in logs),
-            "passing_chances": None if c == them else sum(e["teams"][c]["passing_chances"] for e in logs),
-        }
-        for c in (us, them)
-    }
+    totals_teams: dict[str, dict[str, Any]] = {}
+    for team in colours:
+        entries = [e["teams"][team] for e in logs]
+        if team in planned:
+            totals_teams[team] = {
+                key: sum(e[key] for e in entries)
+                for key in ("decisions", "plans", "in_possession", "passing_chances")
+            }
+            totals_teams[team]["grade_histogram"] = np.sum(
+                [e["grade_histogram"] for e in entries], axis=0, dtype=np.int64
+            ).tolist()
+        else:
+            totals_teams[team] = {
+                "in_possession": sum(e["in_possession"] for e in entries),
+                "passing_chances": None,
+            }
     summary: dict[str, Any] = {
-        "team": us,
+        "teams": list(planned),
         "chance_grade": job.chance_grade,
         "grade_bins": list(GRADE_BINS),
         "logs": logs,
@@ -567,16 +629,13 @@ def _summary(
             "logs": len(logs),
             "duration": round(sum(e["duration"] for e in logs), 9),
             "frames": sum(e["frames"] for e in logs),
-            "decisions": sum(e["decisions"] for e in logs),
-            "plans": sum(e["plans"] for e in logs),
-            "teams": teams,
-            "grade_histogram": hist_total.tolist(),
+            "teams": totals_teams,
             "logs_with_notes": sum(bool(e["notes"]) for e in logs),
         },
     }
     if job.moments is not None:
-        best.sort(key=lambda b: b[:3])
-        summary["moments"] = [{"file": paths[i], **m} for _, i, _, m in best[: job.moments]]
+        best.sort(key=lambda b: b[:4])
+        summary["moments"] = [{"file": paths[i], **m} for _, i, _, _, m in best[: job.moments]]
     return summary
 
 
