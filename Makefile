@@ -68,6 +68,7 @@ bench-baseline: $(BASELINE)/.stamp
 bench: $(VENV)/.bench-stamp $(BASELINE)/.stamp
 	$(PY) benchmarks/speed.py --baseline-python $(BASELINE)/venv/bin/python
 	$(PY) benchmarks/run.py
+	$(PY) benchmarks/cluster.py
 
 # The attack suite. Each fuzz target runs FUZZ_SECONDS; new inputs go to build/fuzz/<target>/,
 # a finding (the input that raised) to build/fuzz/finding-<target>-*, and the seed corpus in

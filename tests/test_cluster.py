@@ -74,3 +74,12 @@ def test_connect_without_a_cluster_names_the_address(monkeypatch: pytest.MonkeyP
     monkeypatch.setattr(ray, "init", refuse)
     with pytest.raises(cluster.ClusterError, match=r"cannot join the Ray cluster at '10\.9\.9\.9:6379'"):
         cluster.connect("10.9.9.9:6379")
+
+
+def test_a_shared_object_is_put_once_for_many_maps_and_read_once_per_worker(ray_local: Any) -> None:
+    data = cluster.share({"big": 1})
+    got = [p for _ in range(3) for p in cluster.ray_map(_pid_and_shared_id, range(20), shared=data)]
+    by_pid: dict[int, set[int]] = {}
+    for pid, ident in got:
+        by_pid.setdefault(pid, set()).add(ident)
+    assert len(got) == 60 and all(len(ids) == 1 for ids in by_pid.values())  # kept across the maps

@@ -527,11 +527,13 @@ def _progress(total: int, what: str, err: TextIO) -> tuple[Callable[[int], None]
 
 
 def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
+    from fuzzypass.cluster import ClusterError
     from fuzzypass.evaluation import evaluate_policies
     from fuzzypass.physics import PHYSICS
     from fuzzypass.policies import select_policies
     from fuzzypass.world import ScenarioError
 
+    _check_ray(args)
     model = _model(args)
     system = _pass_system(args.fis, model, io)
     names = None
@@ -576,10 +578,13 @@ def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
                     physics=named[judged],
                     planned_with=named[planned],
                     jobs=args.jobs,
+                    ray=args.ray,
                 )
             )
     except (ScenarioError, ValueError) as exc:
         raise UsageError(str(exc)) from None
+    except ClusterError as exc:
+        raise UsageError(f"--ray: {exc}") from None
     finally:
         close()
     if len(reports) > 1:
@@ -674,11 +679,13 @@ def _write_evaluations(reports: list[EvaluationReport], as_json: bool, out: Text
 
 
 def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
+    from fuzzypass.cluster import ClusterError
     from fuzzypass.physics import PHYSICS
     from fuzzypass.report import holdout_table
-    from fuzzypass.tune import HOLDOUT_SEED_OFFSET, holdout_comparison, tune
+    from fuzzypass.tune import HOLDOUT_SEED_OFFSET, Generation, holdout_comparison, tune
     from fuzzypass.world import ScenarioError
 
+    _check_ray(args)
     model = _model(args)
     base = _pass_system(args.fis, model, io)
     folder = os.path.dirname(os.path.abspath(args.out))
@@ -688,14 +695,19 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
         raise UsageError(f"{args.out}: folder {folder} does not exist")
     if not os.access(folder, os.W_OK):
         raise UsageError(f"{args.out}: folder {folder} is not writable")
-    checkpoint = args.out + ".ckpt"
+    checkpoint = args.checkpoint or args.out + ".ckpt"
     if args.resume and not os.path.isfile(checkpoint):
         raise UsageError(f"--resume: there is no checkpoint {checkpoint} to resume from")
+    if os.path.isdir(checkpoint):
+        raise UsageError(f"--checkpoint {checkpoint}: is a folder; it names the checkpoint file")
 
     physics = _with_params(PHYSICS[args.physics], _physics_params(args.physics_param))
 
-    def report(gen: int, gain: float) -> None:
-        io.err.write(f"generation {gen}: best training gain {gain:.4f} m per pass\n")
+    def report(gen: Generation) -> None:
+        io.err.write(
+            f"generation {gen.generation}: best training gain {gen.best_gain:.4f} m per pass, "
+            f"{gen.scenes_per_second:,.0f} scenes/s\n"
+        )
 
     try:
         result = tune(
@@ -709,10 +721,12 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
             kicks=args.kicks,
             popsize=args.popsize,
             jobs=args.jobs,
+            checkpoint=checkpoint,
             resume=args.resume,
-            on_generation=report,
+            progress=report,
             model=model,
             physics=physics,
+            ray=args.ray,
         )
     except KeyboardInterrupt:
         io.err.write(
@@ -723,18 +737,24 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
     except (ScenarioError, ValueError) as exc:
         raise UsageError(str(exc)) from None
     except OSError as exc:
-        raise UsageError(f"{args.out}: cannot write ({exc.strerror or exc})") from None
+        raise UsageError(f"{exc.filename or args.out}: cannot write ({exc.strerror or exc})") from None
+    except ClusterError as exc:
+        raise UsageError(f"--ray: {exc}") from None
     holdout = args.holdout or args.scenarios
-    rows = holdout_comparison(
-        {"start": base, "tuned": result.system},
-        scenes=holdout,
-        seed=args.seed,
-        preset=args.preset,
-        kicks=args.kicks,
-        model=model,
-        physics=physics,
-        jobs=args.jobs,
-    )
+    try:
+        rows = holdout_comparison(
+            {"start": base, "tuned": result.system},
+            scenes=holdout,
+            seed=args.seed,
+            preset=args.preset,
+            kicks=args.kicks,
+            model=model,
+            physics=physics,
+            jobs=args.jobs,
+            ray=args.ray,
+        )
+    except ClusterError as exc:
+        raise UsageError(f"--ray: {exc}") from None
     io.out.write(
         (f"physics: {physics.name}\n" if physics.name != "paper" else "")
         + f"training: {args.scenarios} scenes, seed {args.seed}; gain {result.start_gain:.4f} -> "
@@ -744,6 +764,31 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
         f"written: {args.out}\n"
     )
     return 0
+
+
+def _check_ray(args: argparse.Namespace) -> None:
+    """``--ray``: not with ``--jobs``, and Ray must be installed (checked before any work)."""
+    if args.ray is None:
+        return
+    if args.jobs is not None:
+        raise UsageError(
+            "--ray and --jobs: give one (--jobs: worker processes here; --ray: tasks on a Ray cluster)"
+        )
+    from fuzzypass.cluster import ray_available
+
+    if not ray_available():
+        raise UsageError("--ray needs Ray: pip install 'fuzzypass[cluster]'")
+
+
+def _add_ray(p: argparse.ArgumentParser, what: str) -> None:
+    p.add_argument(
+        "--ray",
+        metavar="ADDRESS",
+        default=None,
+        help=f"{what} as tasks on a Ray cluster: local (a Ray instance on this machine), auto (the "
+        "cluster this machine joined with ray start) or HOST:PORT of its head; the same results "
+        "as without it; not with --jobs (needs fuzzypass[cluster])",
+    )
 
 
 def _loopback(host: str) -> bool:
@@ -1212,6 +1257,7 @@ def _add_evaluate_parser(sub: Any) -> None:
     _add_physics_params(p)
     _add_model(p)
     _add_jobs(p, "runs of 300 scenes or more (the same report whatever N)")
+    _add_ray(p, "play the scene chunks")
     p.set_defaults(handler=_cmd_evaluate)
 
 
@@ -1262,7 +1308,14 @@ def _add_tune_parser(sub: Any) -> None:
         metavar="N",
         help="worker processes scoring the candidates (default: every core; 1: none)",
     )
-    p.add_argument("--resume", action="store_true", help="continue from OUT.ckpt")
+    p.add_argument(
+        "--checkpoint",
+        metavar="PATH",
+        default=None,
+        help="checkpoint file, rewritten after every generation (default OUT.ckpt; may be on shared storage)",
+    )
+    p.add_argument("--resume", action="store_true", help="continue from the checkpoint")
+    _add_ray(p, "score every generation's candidates")
     p.add_argument(
         "--physics",
         choices=sorted(PHYSICS),

@@ -30,16 +30,19 @@ from __future__ import annotations
 import os
 import uuid
 from collections import deque
-from collections.abc import Callable, Iterable, Iterator
-from typing import Any, TypeVar
+from collections.abc import Callable, Generator, Iterable
+from dataclasses import dataclass
+from typing import Any, Generic, TypeVar
 
 __all__ = [
     "DEFAULT_RETRIES",
     "ClusterError",
+    "Shared",
     "cluster_cpus",
     "connect",
     "ray_available",
     "ray_map",
+    "share",
 ]
 
 S = TypeVar("S")
@@ -122,6 +125,39 @@ def cluster_cpus() -> int:
     return max(1, int(ray.cluster_resources().get("CPU", 1)))
 
 
+@dataclass(frozen=True)
+class Shared(Generic[S]):
+    """An object put in the object store once, for several :func:`ray_map` calls (see :func:`share`).
+
+    Attributes:
+        token: Names the object: a worker that has read it keeps it while its tasks carry this token.
+        ref: The object's reference, in a list so that Ray does not read it for every task.
+    """
+
+    token: str
+    ref: list[Any]
+
+
+def share(value: S) -> Shared[S]:
+    """Put ``value`` in the object store once, for every :func:`ray_map` of a run (a tuning run's data).
+
+    Each worker process reads it once, on its first task that needs it, and
+    keeps it for the following tasks and calls.
+
+    Example:
+        >>> data = share({"scenes": [1, 2, 3]})  # doctest: +SKIP
+        >>> list(ray_map(lambda d, i: d["scenes"][i], [0, 2], shared=data))  # doctest: +SKIP
+        [1, 3]
+
+    Raises:
+        ClusterError: Not connected (see :func:`connect`).
+    """
+    ray = _ray()
+    if not ray.is_initialized():
+        raise ClusterError("not connected to a Ray cluster (fuzzypass.cluster.connect)")
+    return Shared(uuid.uuid4().hex, [ray.put(value)])
+
+
 # In each worker process: the shared object of the run it last served.
 _WORKER_SHARED: dict[str, Any] = {}
 
@@ -149,10 +185,10 @@ def ray_map(
     fn: Callable[[S, T], R],
     items: Iterable[T],
     *,
-    shared: S,
+    shared: S | Shared[S],
     ahead: int | None = None,
     retries: int = DEFAULT_RETRIES,
-) -> Iterator[R]:
+) -> Generator[R, None, None]:
     """``fn(shared, item)`` for every item as Ray tasks, yielded in input order.
 
     At most ``ahead`` tasks (default twice the cluster's CPUs) are submitted
@@ -164,7 +200,8 @@ def ray_map(
     Args:
         fn: The work of one item (a module-level function: workers import it).
         items: The items (picklable), consumed lazily.
-        shared: What every task needs (put in the object store once).
+        shared: What every task needs (put in the object store once), or a
+            :class:`Shared` object already there (:func:`share`).
         ahead: Most tasks in flight.
         retries: Tries after a worker's death.
 
@@ -177,8 +214,8 @@ def ray_map(
     ray = _ray()
     limit = ahead if ahead is not None else 2 * cluster_cpus()
     remote = _remote(retries)
-    token = uuid.uuid4().hex
-    shared_ref = [ray.put(shared)]
+    handle = shared if isinstance(shared, Shared) else share(shared)
+    token, shared_ref = handle.token, handle.ref
     pending: deque[Any] = deque()
     source = iter(items)
     try:

@@ -21,7 +21,7 @@ from __future__ import annotations
 import contextlib
 import math
 from collections import deque
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Generator, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -272,9 +272,18 @@ def _play(
 
 
 def _play_share(task: tuple[SceneBatch, FloatArray]) -> _Piece:
-    """A worker's share of a chunk: its scenes and their kick errors; the policies that draw nothing."""
+    """A worker process's share of a chunk (the settings :func:`_setup` gave it)."""
+    return _play_part(_SHARED, task)
+
+
+def _play_part(s: Mapping[str, Any], task: tuple[SceneBatch, FloatArray]) -> _Piece:
+    """A share of a chunk, its scenes and their kick errors: the policies that draw nothing.
+
+    ``s`` holds the system, model, judging and planning physics, the policies
+    to play (``pure``) and whether to measure the calibration; a process-pool
+    worker and a Ray task get the same pieces for the same share.
+    """
     scenes, errors = task
-    s = _SHARED
     sit = Situation.draw(
         scenes,
         s["system"],
@@ -287,6 +296,62 @@ def _play_share(task: tuple[SceneBatch, FloatArray]) -> _Piece:
     )
     sit.errors = errors
     return _play(sit, s["pure"], POLICIES, s["calibrate"], s["judge"])
+
+
+def _streams(
+    seed: int, scenes: int, preset: str, players: int | None, m: PassModel
+) -> tuple[SceneBatch, np.random.Generator, np.random.Generator]:
+    """The scenes of a run with ``seed``, and its streams of kick errors and random-policy choices.
+
+    All three are spawned from one ``SeedSequence(seed)``: a run draws the same
+    scenes and kicks wherever its chunks are played.
+    """
+    scene_seq, kick_seq, policy_seq = np.random.SeedSequence(seed).spawn(3)
+    batch = random_scenes(np.random.default_rng(scene_seq), scenes, preset, players, speeds=m.speeds)
+    return batch, np.random.default_rng(kick_seq), np.random.default_rng(policy_seq)
+
+
+def _situations(
+    batch: SceneBatch,
+    chunk: int,
+    system: FuzzySystem,
+    kicks: int,
+    kick_rng: np.random.Generator,
+    policy_rng: np.random.Generator,
+    sigma: float,
+    m: PassModel,
+    judge: Physics,
+    planned_with: Physics,
+) -> Iterator[tuple[SceneBatch, Situation]]:
+    """The chunks of ``batch`` in order, each with its kick errors drawn (the one stream of kick errors)."""
+    for start in range(0, len(batch), chunk):
+        part = batch[start : start + chunk]
+        sit = Situation.draw(
+            part,
+            system,
+            kicks=kicks,
+            rng=kick_rng,
+            kick_sigma_deg=sigma,
+            model=m,
+            physics=judge,
+            planned_with=planned_with,
+        )
+        sit.rng = policy_rng
+        yield part, sit
+
+
+def _cuts_per_chunk(cpus: int, chunks: int) -> int:
+    """Shares to cut each of ``chunks`` chunks into on a Ray cluster with ``cpus`` CPUs.
+
+    As few as give every CPU two tasks (a chunk is already a worker's worth of
+    memory, and each task costs the same to send): a long run sends whole
+    chunks, a short one (or a big cluster) cuts them, at most into ``cpus`` shares.
+
+    Example:
+        >>> _cuts_per_chunk(2, 26), _cuts_per_chunk(2, 1), _cuts_per_chunk(64, 10)
+        (1, 2, 13)
+    """
+    return max(1, min(cpus, -(-2 * cpus // max(1, chunks))))
 
 
 def _shares(n: int, jobs: int) -> list[tuple[int, int]]:
@@ -313,6 +378,7 @@ def evaluate_policies(
     physics: Physics | str | None = None,
     planned_with: Physics | str | None = None,
     jobs: int | None = None,
+    ray: str | None = None,
 ) -> EvaluationReport:
     """Compare pass policies on random scenes with Monte Carlo kicks.
 
@@ -348,6 +414,12 @@ def evaluate_policies(
             core, 1 this process only); runs under :data:`MIN_PARALLEL_SCENES` scenes
             stay in this process. The report is the same, bit for bit, whatever ``jobs``:
             the scenes, kick errors and random choices are all drawn here, in order.
+        ray: Play the chunks as tasks on the Ray cluster at this address
+            (:func:`fuzzypass.cluster.connect`: ``"local"``, ``"auto"`` or
+            ``HOST:PORT``; joined on first use) instead of worker processes:
+            a task is a chunk, or a share of one when there are fewer than two
+            chunks per CPU of the cluster. The report
+            is the same as the local run's, as with ``jobs``. Not with ``jobs``.
 
     Returns:
         The :class:`EvaluationReport`; the same seed gives the same report.
@@ -360,8 +432,11 @@ def evaluate_policies(
         ('realistic', True)
 
     Raises:
-        ValueError: For an unknown policy or bad counts.
+        ValueError: For an unknown policy or bad counts, or both ``jobs`` and ``ray``.
+        fuzzypass.cluster.ClusterError: Ray is not installed, or the cluster cannot be reached.
     """
+    if ray is not None and jobs is not None:
+        raise ValueError("jobs and ray: give one (worker processes here, or tasks on a Ray cluster)")
     chosen = select_policies(policies)
     names = list(chosen)
     m = get_model(model)
@@ -376,11 +451,7 @@ def evaluate_policies(
     sys_ = load_system(m.default_system) if system is None else system
     low, high = m.check(sys_)
     edges = np.linspace(low, high, CALIBRATION_BINS + 1)
-    seq = np.random.SeedSequence(seed)
-    scene_seq, kick_seq, policy_seq = seq.spawn(3)
-    batch = random_scenes(np.random.default_rng(scene_seq), scenes, preset, players, speeds=m.speeds)
-    kick_rng = np.random.default_rng(kick_seq)
-    policy_rng = np.random.default_rng(policy_seq)
+    batch, kick_rng, policy_rng = _streams(seed, scenes, preset, players, m)
     n_players = batch.team_xy.shape[1]
     calibrate = calibration or any(p.simulates_candidates for p in chosen.values())
     chunk = _chunk_size(max(n_players, batch.opponent_xy.shape[1]), m.candidate_count(), kicks, calibrate)
@@ -389,8 +460,15 @@ def evaluate_policies(
     bin_count = np.zeros(n_bins, dtype=np.int64)
     bin_grade = np.zeros(n_bins)
     bin_done = np.zeros(n_bins)
-    n_jobs = resolve_jobs(jobs) if scenes >= MIN_PARALLEL_SCENES else 1
-    pure = [n for n in names if n in _PURE_POLICIES and chosen[n] is POLICIES[n]] if n_jobs > 1 else []
+    if ray is not None:
+        from fuzzypass import cluster
+
+        cluster.connect(ray)
+        n_jobs = _cuts_per_chunk(cluster.cluster_cpus(), -(-scenes // chunk))
+    else:
+        n_jobs = resolve_jobs(jobs) if scenes >= MIN_PARALLEL_SCENES else 1
+    remote = n_jobs > 1 or ray is not None
+    pure = [n for n in names if n in _PURE_POLICIES and chosen[n] is POLICIES[n]] if remote else []
     local = [n for n in names if n not in pure]
     shared = {
         "system": sys_,
@@ -402,21 +480,7 @@ def evaluate_policies(
     }
 
     def drawn() -> Iterator[tuple[SceneBatch, Situation]]:
-        """The chunks in order, each with its kick errors drawn (the one stream of kick errors)."""
-        for start in range(0, scenes, chunk):
-            part = batch[start : start + chunk]
-            sit = Situation.draw(
-                part,
-                sys_,
-                kicks=kicks,
-                rng=kick_rng,
-                kick_sigma_deg=sigma,
-                model=m,
-                physics=judge,
-                planned_with=planner_physics,
-            )
-            sit.rng = policy_rng
-            yield part, sit
+        return _situations(batch, chunk, sys_, kicks, kick_rng, policy_rng, sigma, m, judge, planner_physics)
 
     # Each chunk on its way: (its size, the policies played here, how many shares went to the workers).
     chunks: deque[tuple[int, _Piece, int]] = deque()
@@ -435,9 +499,15 @@ def evaluate_policies(
             for part, sit in drawn():
                 yield len(part), _play(sit, local, chosen, calibration, judge), []
             return
-        results = ordered_map(
-            _play_share, shares(), jobs=n_jobs, initializer=_setup, initargs=(shared,), min_items=2
-        )
+        results: Generator[_Piece, None, None]
+        if ray is not None:
+            from fuzzypass import cluster
+
+            results = cluster.ray_map(_play_part, shares(), shared=shared)
+        else:
+            results = ordered_map(
+                _play_share, shares(), jobs=n_jobs, initializer=_setup, initargs=(shared,), min_items=2
+            )
         with contextlib.closing(results):
             got: list[_Piece] = []
             for piece in results:

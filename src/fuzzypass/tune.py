@@ -18,22 +18,42 @@ from __future__ import annotations
 
 import os
 import pickle
-from collections.abc import Callable
+import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from fuzzypass.evaluation import PolicyStats, evaluate_policies
+from fuzzypass.evaluation import (
+    PolicyStats,
+    _chunk_size,
+    _cuts_per_chunk,
+    _play_part,
+    _shares,
+    _situations,
+    _streams,
+    _Tally,
+    evaluate_policies,
+)
 from fuzzypass.fuzzy import FuzzySystem, Rule, dump, load_system
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.parallel import WorkerPool
 from fuzzypass.physics import Physics, get_physics
+from fuzzypass.policies import planning_physics
 from fuzzypass.util import FloatArray, atomic_write
 from fuzzypass.world import DEFAULT_PRESET
 
-__all__ = ["HOLDOUT_SEED_OFFSET", "SearchSpace", "TuneResult", "holdout_comparison", "score", "tune"]
+__all__ = [
+    "HOLDOUT_SEED_OFFSET",
+    "Generation",
+    "SearchSpace",
+    "TuneResult",
+    "holdout_comparison",
+    "score",
+    "tune",
+]
 
 #: The held-out scenes of a tuning run with seed ``s`` are drawn with seed ``s + HOLDOUT_SEED_OFFSET``.
 HOLDOUT_SEED_OFFSET = 1_000_003
@@ -122,13 +142,23 @@ def score(
     model: PassModel | str | None = None,
     physics: Physics | str | None = None,
     jobs: int | None = None,
+    ray: str | None = None,
 ) -> float:
     """Expected gain (m per pass) of the ``fuzzy-dynamic`` policy with ``system``.
 
     The passes are planned and judged with ``physics`` (the paper's when ``None``),
-    on up to ``jobs`` processes (as :func:`~fuzzypass.evaluation.evaluate_policies`).
+    on up to ``jobs`` processes or on the Ray cluster at ``ray`` (as
+    :func:`~fuzzypass.evaluation.evaluate_policies`: the same number either way).
+
+    Example:
+        >>> import fuzzypass
+        >>> gain = score(fuzzypass.load_system("paper"), scenes=8, seed=2, kicks=2)
+        >>> gain == score(fuzzypass.load_system("paper"), scenes=8, seed=2, kicks=2, jobs=1)
+        True
     """
-    return _fuzzy_dynamic(system, scenes, seed, preset, kicks, penalty, model, physics, jobs).expected_gain
+    return _fuzzy_dynamic(
+        system, scenes, seed, preset, kicks, penalty, model, physics, jobs, ray
+    ).expected_gain
 
 
 def _fuzzy_dynamic(
@@ -141,6 +171,7 @@ def _fuzzy_dynamic(
     model: PassModel | str | None,
     physics: Physics | str | None = None,
     jobs: int | None = None,
+    ray: str | None = None,
 ) -> PolicyStats:
     r = evaluate_policies(
         scenes,
@@ -154,6 +185,7 @@ def _fuzzy_dynamic(
         model=model,
         physics=get_physics(physics),
         jobs=jobs,
+        ray=ray,
     )
     return r.policies["fuzzy-dynamic"]
 
@@ -169,12 +201,13 @@ def holdout_comparison(
     model: PassModel | str | None = None,
     physics: Physics | str | None = None,
     jobs: int | None = None,
+    ray: str | None = None,
 ) -> dict[str, PolicyStats]:
     """The ``fuzzy-dynamic`` results of each system on held-out scenes of a run with ``seed``.
 
     The scenes are drawn with seed ``seed + HOLDOUT_SEED_OFFSET``: none of them is a
     training scene of that run. Each pass is planned and judged with ``physics``, on up
-    to ``jobs`` processes.
+    to ``jobs`` processes or on the Ray cluster at ``ray``.
 
     Example:
         >>> import fuzzypass
@@ -184,7 +217,7 @@ def holdout_comparison(
     """
     held = seed + HOLDOUT_SEED_OFFSET
     return {
-        label: _fuzzy_dynamic(system, scenes, held, preset, kicks, penalty, model, physics, jobs)
+        label: _fuzzy_dynamic(system, scenes, held, preset, kicks, penalty, model, physics, jobs, ray)
         for label, system in systems.items()
     }
 
@@ -192,6 +225,124 @@ def holdout_comparison(
 def _score_vector(x: FloatArray) -> float:
     space: SearchSpace = _WORKER["space"]
     return score(space.decode(x), **_WORKER["score"], jobs=1)  # the candidates share the cores
+
+
+# A candidate on Ray: its vector (None: the starting system), a training chunk and a share of it.
+_Item = tuple[FloatArray | None, int, int, int]
+
+
+def _training_data(space: SearchSpace, score_args: dict[str, Any]) -> dict[str, Any]:
+    """The training chunks (scenes and kick errors), drawn as :func:`score` draws them, and the settings.
+
+    What every Ray task of a run reads: put in the object store once per run.
+    """
+    m: PassModel = score_args["model"]
+    judge: Physics = score_args["physics"]
+    planner = planning_physics(judge)
+    batch, kick_rng, policy_rng = _streams(
+        score_args["seed"], score_args["scenes"], score_args["preset"], None, m
+    )
+    players = max(batch.team_xy.shape[1], batch.opponent_xy.shape[1])
+    chunk = _chunk_size(players, m.candidate_count(), score_args["kicks"], False)
+    parts = [
+        (part, sit.errors)
+        for part, sit in _situations(
+            batch,
+            chunk,
+            space.base,
+            score_args["kicks"],
+            kick_rng,
+            policy_rng,
+            m.kick_sigma_deg,
+            m,
+            judge,
+            planner,
+        )
+    ]
+    return {"space": space, "parts": parts, "model": m, "judge": judge, "planned_with": planner}
+
+
+def _score_part(data: dict[str, Any], item: _Item) -> tuple[Any, FloatArray]:
+    """One Ray task: the ``fuzzy-dynamic`` kicks (outcomes, progress) of a candidate on a share of a chunk."""
+    x, c, lo, hi = item
+    space: SearchSpace = data["space"]
+    part, errors = data["parts"][c]
+    settings = {
+        "system": space.base if x is None else space.decode(x),
+        "model": data["model"],
+        "judge": data["judge"],
+        "planned_with": data["planned_with"],
+        "pure": ["fuzzy-dynamic"],
+        "calibrate": False,
+    }
+    return _play_part(settings, (part[lo:hi], errors[lo:hi])).kicks["fuzzy-dynamic"]
+
+
+class _RayScorer:
+    """Scores candidates on a Ray cluster: (candidate, share) tasks, each candidate's shares put together.
+
+    The training chunks go to the object store once (:func:`fuzzypass.cluster.share`). A
+    candidate's shares are joined chunk by chunk in chunk order and tallied as
+    :func:`score` tallies them, so its gain is the same number as the local score.
+    """
+
+    def __init__(self, address: str, space: SearchSpace, score_args: dict[str, Any]) -> None:
+        from fuzzypass import cluster
+
+        cluster.connect(address)
+        self._cluster = cluster
+        self._penalty = float(score_args["penalty"])
+        data = _training_data(space, score_args)
+        self._sizes = [len(part) for part, _ in data["parts"]]
+        self._data = cluster.share(data)
+
+    def gains(self, xs: Sequence[FloatArray | None]) -> list[float]:
+        """The training gain of each candidate (``None``: the starting system), in order."""
+        cpus = self._cluster.cluster_cpus()
+        per_chunk = _cuts_per_chunk(cpus, len(xs) * len(self._sizes))  # the gains do not depend on it
+        cuts = [_shares(n, per_chunk) for n in self._sizes]
+        items: list[_Item] = [(x, c, lo, hi) for x in xs for c, cut in enumerate(cuts) for lo, hi in cut]
+        results = self._cluster.ray_map(_score_part, items, shared=self._data)
+        gains = []
+        for _ in xs:
+            tally = _Tally()
+            for cut in cuts:
+                got = [next(results) for _ in cut]
+                tally.add(
+                    np.concatenate([outcome for outcome, _ in got]),
+                    np.concatenate([gained for _, gained in got]),
+                    self._penalty,
+                )
+            gains.append(tally.stats().expected_gain)
+        results.close()
+        return gains
+
+
+@dataclass(frozen=True)
+class Generation:
+    """Progress of a tuning run after one generation.
+
+    Attributes:
+        generation: Generations run in total (across resumes).
+        best_gain: Best training gain so far (m per pass).
+        scenes: Training scenes played in this generation (candidates x scenes).
+        seconds: Wall time of the generation.
+    """
+
+    generation: int
+    best_gain: float
+    scenes: int
+    seconds: float
+
+    @property
+    def scenes_per_second(self) -> float:
+        """Scenes played per second, across every process or machine that played them.
+
+        Example:
+            >>> Generation(1, 0.5, scenes=6000, seconds=2.0).scenes_per_second
+            3000.0
+        """
+        return self.scenes / self.seconds if self.seconds > 0 else float("inf")
 
 
 @dataclass
@@ -233,8 +384,14 @@ def tune(
     on_generation: Callable[[int, float], None] | None = None,
     model: PassModel | str | None = None,
     physics: Physics | str | None = None,
+    ray: str | None = None,
+    progress: Callable[[Generation], None] | None = None,
 ) -> TuneResult:
     """Run CMA-ES; write the best system to ``out`` after every generation.
+
+    This process keeps the optimiser state; the candidates are scored in
+    worker processes (``jobs``) or as tasks on a Ray cluster (``ray``), with
+    the same result either way: the same seed gives the same run.
 
     Args:
         out: Where the best ``.fis`` so far is kept (written atomically).
@@ -252,21 +409,43 @@ def tune(
             every core when ``None``, 1 for this process only); started once for the run.
         workers: The former name of ``jobs`` (used when ``jobs`` is ``None``).
         checkpoint: Checkpoint file (default: ``out`` + ``.ckpt``), written
-            after every generation.
-        resume: Continue from the checkpoint if it exists.
+            atomically after every generation (it may be on shared storage: a
+            run whose driver died resumes from it on any machine).
+        resume: Continue from the checkpoint if it exists; the run goes on as
+            if it had not stopped.
         on_generation: Called with (generation, best gain so far).
         model: The pass model (:data:`~fuzzypass.model.PAPER` when ``None``).
         physics: The physics that plans and judges every training pass (the
             paper's when ``None``).
+        ray: Score each generation as tasks on the Ray cluster at this
+            address (:func:`fuzzypass.cluster.connect`), one per candidate and
+            share of a training chunk; the training chunks are drawn here once
+            and put in the object store once. A task whose worker died is run
+            again by Ray and counted once. Not with ``jobs``/``workers``.
+        progress: Called after every generation with its :class:`Generation`
+            (best gain so far, scenes per second across every worker).
 
     Returns:
         The :class:`TuneResult`. On Ctrl-C the best system so far is already on
         disk and the ``KeyboardInterrupt`` propagates.
+
+    Raises:
+        ValueError: The checkpoint was made with other settings, or both ``jobs`` and ``ray``.
+        fuzzypass.cluster.ClusterError: Ray is not installed, the cluster cannot be
+            reached, or a task's worker died on every try.
+
+    Example:
+        >>> import tempfile
+        >>> with tempfile.TemporaryDirectory() as d:  # doctest: +SKIP
+        ...     r = tune(f"{d}/t.fis", scenes=200, generations=2, ray="local")
     """
     try:
         import cma
     except ImportError:  # pragma: no cover - depends on the environment
         raise ImportError("tuning needs the cma package: pip install 'fuzzypass[tune]'") from None
+    n_jobs = jobs if jobs is not None else workers
+    if ray is not None and n_jobs is not None:
+        raise ValueError("jobs and ray: give one (worker processes here, or tasks on a Ray cluster)")
     m = get_model(model)
     base_sys = load_system(m.default_system) if base is None else base
     m.check(base_sys)
@@ -282,6 +461,7 @@ def tune(
         "physics": get_physics(physics),
     }
     space = SearchSpace(base_sys, rules=rules)
+    scorer = _RayScorer(ray, space, score_args) if ray is not None else None
     state: dict[str, Any]
     if resume and ckpt.exists():
         with open(ckpt, "rb") as fh:
@@ -289,12 +469,16 @@ def tune(
         if state.get("score") != score_args or state.get("rules") != rules:
             raise ValueError(f"{ckpt}: checkpoint was made with other settings; remove it or match them")
         es = state["es"]
+        if "numpy_random" in state:  # CMA-ES samples from numpy's global generator
+            np.random.set_state(state["numpy_random"])  # noqa: NPY002 - cma's generator
     else:
         opts = {"seed": seed + 1, "verbose": -9, "bounds": [-10.0, 10.0]}
         if popsize:
             opts["popsize"] = popsize
         es = cma.CMAEvolutionStrategy(space.x0, sigma0, opts)
-        start_gain = score(base_sys, **score_args, jobs=jobs if jobs is not None else workers)
+        start_gain = (
+            scorer.gains([None])[0] if scorer is not None else score(base_sys, **score_args, jobs=n_jobs)
+        )
         state = {
             "es": es,
             "best_x": space.x0.copy(),
@@ -305,15 +489,22 @@ def tune(
             "score": score_args,
             "rules": rules,
         }
-    pool = WorkerPool(
-        jobs if jobs is not None else workers,
-        initializer=_init_worker,
-        initargs=({"space": space, "score": score_args},),
-    )
+    pool = None
+    gains_of: Callable[[list[FloatArray]], list[float]]
+    if scorer is not None:
+        gains_of = scorer.gains
+    else:
+        pool = WorkerPool(n_jobs, initializer=_init_worker, initargs=({"space": space, "score": score_args},))
+        local = pool
+
+        def gains_of(xs: list[FloatArray]) -> list[float]:
+            return local.map(_score_vector, xs)
+
     try:
         for _ in range(generations):
+            started = time.perf_counter()
             xs = es.ask()
-            gains = pool.map(_score_vector, xs)
+            gains = gains_of(xs)
             es.tell(xs, [-g for g in gains])
             i = int(np.argmax(gains))
             if gains[i] > state["best_f"]:
@@ -321,12 +512,17 @@ def tune(
                 state["best_x"] = np.array(xs[i])
             state["generation"] += 1
             state["history"].append(state["best_f"])
+            state["numpy_random"] = np.random.get_state()  # noqa: NPY002 - cma's generator
             dump(space.decode(state["best_x"]), out_path)
             atomic_write(ckpt, pickle.dumps(state))
             if on_generation is not None:
                 on_generation(state["generation"], state["best_f"])
+            if progress is not None:
+                seconds = time.perf_counter() - started
+                progress(Generation(state["generation"], state["best_f"], len(xs) * scenes, seconds))
     finally:
-        pool.close()
+        if pool is not None:
+            pool.close()
         dump(space.decode(state["best_x"]), out_path)
     best = space.decode(state["best_x"])
     return TuneResult(
