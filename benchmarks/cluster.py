@@ -43,9 +43,10 @@ CPUS = 2
 
 def _timed_share(shared: Any, task: Any) -> Any:
     """A Ray task that plays its share as evaluate_policies' own task does, and times itself."""
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     piece = evaluation._play_part(shared, task)
     piece.body_seconds = time.perf_counter() - start  # travels back with the piece
+    piece.body_cpu = time.process_time() - cpu
     return piece
 
 
@@ -53,14 +54,16 @@ def _nothing(shared: Any, task: Any) -> int:
     return 0
 
 
-def instrumented(run: Callable[[], object]) -> tuple[float, list[float]]:
-    """Wall time of ``run`` (an evaluation on Ray) and the body time of each of its tasks."""
+def instrumented(run: Callable[[], object]) -> tuple[float, list[float], list[float]]:
+    """Wall time of ``run`` (an evaluation on Ray), and the wall and CPU time of each task's body."""
     bodies: list[float] = []
+    cpus: list[float] = []
     real = cluster.ray_map
 
     def recording(fn: Any, items: Any, **kwargs: Any) -> Iterator[Any]:
         for piece in real(_timed_share, items, **kwargs):
             bodies.append(piece.body_seconds)
+            cpus.append(piece.body_cpu)
             yield piece
 
     cluster.ray_map = recording  # type: ignore[assignment]
@@ -70,7 +73,7 @@ def instrumented(run: Callable[[], object]) -> tuple[float, list[float]]:
         wall = time.perf_counter() - start
     finally:
         cluster.ray_map = real
-    return wall, bodies
+    return wall, bodies, cpus
 
 
 def same_shares(scenes: int, seed: int) -> list[Any]:
@@ -148,7 +151,7 @@ def main() -> int:
             f"(target >= {SPEEDUP_TARGET}x, ratio {speedup / SPEEDUP_TARGET:.2f})"
         )
 
-        wall, bodies = instrumented(lambda: evaluate_policies(**settings, ray="local"))
+        wall, bodies, body_cpu = instrumented(lambda: evaluate_policies(**settings, ray="local"))
         tasks = len(bodies)
         mean = float(np.mean(bodies))
         per_task = (wall * CPUS - sum(bodies)) / tasks
@@ -157,6 +160,10 @@ def main() -> int:
             f"{per_task * 1e3:.2f} ms = {per_task / mean:.1%} of a task "
             f"(target < {OVERHEAD_TARGET:.0%}, ratio {per_task / mean / OVERHEAD_TARGET:.2f}; "
             "(wall x CPUs - sum of task bodies) / tasks)"
+        )
+        print(
+            f"  the task bodies got {sum(body_cpu) / sum(bodies):.0%} of a core while they ran "
+            "(CPU / wall time: under 100%, other programs took the cores and the figures above count it)"
         )
         shares = same_shares(args.scenes, args.seed)
         list(cluster.ray_map(_nothing, shares[: 4 * CPUS], shared=None))

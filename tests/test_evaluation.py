@@ -165,6 +165,14 @@ def test_tiny_tuning_run_improves_training_gain_and_resumes(tmp_path: Path) -> N
         tune(out, scenes=61, seed=3, generations=1, workers=1, resume=True)
 
 
+def test_a_resumed_tuning_run_goes_on_as_the_unbroken_run(tmp_path: Path) -> None:
+    whole = tune(tmp_path / "whole.fis", scenes=60, seed=5, generations=2, popsize=4, jobs=1)
+    tune(tmp_path / "part.fis", scenes=60, seed=5, generations=1, popsize=4, jobs=1)
+    np.random.seed(123)  # noqa: NPY002 - something else moved numpy's global generator
+    resumed = tune(tmp_path / "part.fis", scenes=60, seed=5, generations=1, popsize=4, jobs=1, resume=True)
+    assert resumed.history == whole.history and resumed.system == whole.system
+
+
 def test_ctrl_c_leaves_the_best_system_on_disk(tmp_path: Path) -> None:
     import os
     import signal

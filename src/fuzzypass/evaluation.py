@@ -414,6 +414,7 @@ def evaluate_policies(
             core, 1 this process only); runs under :data:`MIN_PARALLEL_SCENES` scenes
             stay in this process. The report is the same, bit for bit, whatever ``jobs``:
             the scenes, kick errors and random choices are all drawn here, in order.
+            Not with ``ray``.
         ray: Play the chunks as tasks on the Ray cluster at this address
             (:func:`fuzzypass.cluster.connect`: ``"local"``, ``"auto"`` or
             ``HOST:PORT``; joined on first use) instead of worker processes:

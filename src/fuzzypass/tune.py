@@ -16,6 +16,7 @@ Example:
 
 from __future__ import annotations
 
+import contextlib
 import os
 import pickle
 import time
@@ -304,17 +305,17 @@ class _RayScorer:
         items: list[_Item] = [(x, c, lo, hi) for x in xs for c, cut in enumerate(cuts) for lo, hi in cut]
         results = self._cluster.ray_map(_score_part, items, shared=self._data)
         gains = []
-        for _ in xs:
-            tally = _Tally()
-            for cut in cuts:
-                got = [next(results) for _ in cut]
-                tally.add(
-                    np.concatenate([outcome for outcome, _ in got]),
-                    np.concatenate([gained for _, gained in got]),
-                    self._penalty,
-                )
-            gains.append(tally.stats().expected_gain)
-        results.close()
+        with contextlib.closing(results):  # Ctrl-C or a failed task: the tasks in flight are cancelled
+            for _ in xs:
+                tally = _Tally()
+                for cut in cuts:
+                    got = [next(results) for _ in cut]
+                    tally.add(
+                        np.concatenate([outcome for outcome, _ in got]),
+                        np.concatenate([gained for _, gained in got]),
+                        self._penalty,
+                    )
+                gains.append(tally.stats().expected_gain)
         return gains
 
 
@@ -468,9 +469,7 @@ def tune(
             state = pickle.load(fh)  # our own checkpoint file
         if state.get("score") != score_args or state.get("rules") != rules:
             raise ValueError(f"{ckpt}: checkpoint was made with other settings; remove it or match them")
-        es = state["es"]
-        if "numpy_random" in state:  # CMA-ES samples from numpy's global generator
-            np.random.set_state(state["numpy_random"])  # noqa: NPY002 - cma's generator
+        es = state["es"]  # with its generator's state: the run goes on as if it had not stopped
     else:
         opts = {"seed": seed + 1, "verbose": -9, "bounds": [-10.0, 10.0]}
         if popsize:
@@ -512,7 +511,6 @@ def tune(
                 state["best_x"] = np.array(xs[i])
             state["generation"] += 1
             state["history"].append(state["best_f"])
-            state["numpy_random"] = np.random.get_state()  # noqa: NPY002 - cma's generator
             dump(space.decode(state["best_x"]), out_path)
             atomic_write(ckpt, pickle.dumps(state))
             if on_generation is not None:
