@@ -5,7 +5,8 @@ chunk size), and their reports must be equal. Printed: the times, the speed-up a
 overhead, each with its target and its ratio to it, all measured in this run.
 
 - **Speed-up**: best time of one process (``jobs=1``) over best time on Ray, the runs interleaved
-  (A, B, A, B, ...) because the machine is shared. The Ray workers are started (and warmed up)
+  (A, B, C, A, B, C, ...) because the machine is shared; C is two worker processes (``--jobs 2``),
+  for comparison. The Ray workers are started (and warmed up)
   before the timing: a cluster starts them once, not once per run.
 - **Per-task overhead**: in an instrumented Ray run every task times its own body (playing its
   share of a chunk); overhead per task = (wall time x CPUs - sum of the bodies) / tasks, relative
@@ -130,14 +131,18 @@ def main() -> int:
 
             return go
 
-        cases = {"one process": case("one process", jobs=1), "Ray, 2 CPUs": case("Ray, 2 CPUs", ray="local")}
+        cases = {
+            "one process": case("one process", jobs=1),
+            "Ray, 2 CPUs": case("Ray, 2 CPUs", ray="local"),
+            "2 processes": case("2 processes", jobs=2),  # --jobs 2, for comparison
+        }
         times: dict[str, list[float]] = {k: [] for k in cases}
         for _ in range(args.rounds):
             for name, fn in cases.items():
                 start = time.perf_counter()
                 fn()
                 times[name].append(time.perf_counter() - start)
-        equal = reports["one process"] == reports["Ray, 2 CPUs"]
+        equal = reports["one process"] == reports["Ray, 2 CPUs"] == reports["2 processes"]
         for name, v in times.items():
             v.sort()
             print(
@@ -146,6 +151,7 @@ def main() -> int:
             )
         speedup = times["one process"][0] / times["Ray, 2 CPUs"][0]
         print(f"  reports equal: {'yes' if equal else 'NO'}")
+        print(f"  (--jobs 2 over one process: {times['one process'][0] / times['2 processes'][0]:.2f}x)")
         print(
             f"speed-up of evaluate on local Ray with {CPUS} CPUs over one process: {speedup:.2f}x "
             f"(target >= {SPEEDUP_TARGET}x, ratio {speedup / SPEEDUP_TARGET:.2f})"

@@ -419,8 +419,8 @@ def evaluate_policies(
             (:func:`fuzzypass.cluster.connect`: ``"local"``, ``"auto"`` or
             ``HOST:PORT``; joined on first use) instead of worker processes:
             a task is a chunk, or a share of one when there are fewer than two
-            chunks per CPU of the cluster. The report
-            is the same as the local run's, as with ``jobs``. Not with ``jobs``.
+            chunks per CPU of the cluster. The report is the same as the local
+            run's, as with ``jobs``, whatever the cluster. Not with ``jobs``.
 
     Returns:
         The :class:`EvaluationReport`; the same seed gives the same report.
