@@ -55,8 +55,8 @@ def _nothing(shared: Any, task: Any) -> int:
     return 0
 
 
-def instrumented(run: Callable[[], object]) -> tuple[float, list[float], list[float]]:
-    """Wall time of ``run`` (an evaluation on Ray), and the wall and CPU time of each task's body."""
+def instrumented(run: Callable[[], object]) -> tuple[float, float, list[float], list[float]]:
+    """Wall and driver CPU time of ``run`` (an evaluation on Ray), and the wall and CPU time of each task's body."""
     bodies: list[float] = []
     cpus: list[float] = []
     real = cluster.ray_map
@@ -69,12 +69,12 @@ def instrumented(run: Callable[[], object]) -> tuple[float, list[float], list[fl
 
     cluster.ray_map = recording  # type: ignore[assignment]
     try:
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         run()
-        wall = time.perf_counter() - start
+        wall, driver = time.perf_counter() - start, time.process_time() - cpu
     finally:
         cluster.ray_map = real
-    return wall, bodies, cpus
+    return wall, driver, bodies, cpus
 
 
 def same_shares(scenes: int, seed: int) -> list[Any]:
@@ -157,7 +157,7 @@ def main() -> int:
             f"(target >= {SPEEDUP_TARGET}x, ratio {speedup / SPEEDUP_TARGET:.2f})"
         )
 
-        wall, bodies, body_cpu = instrumented(lambda: evaluate_policies(**settings, ray="local"))
+        wall, driver, bodies, body_cpu = instrumented(lambda: evaluate_policies(**settings, ray="local"))
         tasks = len(bodies)
         mean = float(np.mean(bodies))
         per_task = (wall * CPUS - sum(bodies)) / tasks
@@ -166,6 +166,11 @@ def main() -> int:
             f"{per_task * 1e3:.2f} ms = {per_task / mean:.1%} of a task "
             f"(target < {OVERHEAD_TARGET:.0%}, ratio {per_task / mean / OVERHEAD_TARGET:.2f}; "
             "(wall x CPUs - sum of task bodies) / tasks)"
+        )
+        print(
+            f"  of which the driver's own work (its CPU time: drawing, the random policy, the tallies, "
+            f"Ray's client): {driver / tasks * 1e3:.2f} ms = {driver / tasks / mean:.1%} of a task; the rest "
+            f"({(per_task - driver / tasks) / mean:.1%}) is Ray, the start and the idle CPU at the end"
         )
         print(
             f"  the task bodies got {sum(body_cpu) / sum(bodies):.0%} of a core while they ran "
