@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import os
+import socket
+import time
 from pathlib import Path
 from typing import Any
 
@@ -72,6 +74,7 @@ def test_connect_without_a_cluster_names_the_address(monkeypatch: pytest.MonkeyP
         raise ConnectionError("Could not find any running Ray instance")
 
     monkeypatch.setattr(ray, "init", refuse)
+    monkeypatch.setattr(cluster, "_probe", lambda address: None)  # as if the port answered
     with pytest.raises(cluster.ClusterError, match=r"cannot join the Ray cluster at '10\.9\.9\.9:6379'"):
         cluster.connect("10.9.9.9:6379")
 
@@ -83,3 +86,16 @@ def test_a_shared_object_is_put_once_for_many_maps_and_read_once_per_worker(ray_
     for pid, ident in got:
         by_pid.setdefault(pid, set()).add(ident)
     assert len(got) == 60 and all(len(ids) == 1 for ids in by_pid.values())  # kept across the maps
+
+
+def test_connect_to_a_port_nobody_listens_on_fails_fast_naming_it(monkeypatch: pytest.MonkeyPatch) -> None:
+    ray = pytest.importorskip("ray")
+    monkeypatch.setattr(ray, "is_initialized", lambda: False)
+    monkeypatch.setattr(ray, "init", lambda **kwargs: pytest.fail("Ray was asked to join a dead address"))
+    with socket.socket() as sock:  # a free port, closed again: connections to it are refused
+        sock.bind(("127.0.0.1", 0))
+        port = sock.getsockname()[1]
+    started = time.monotonic()
+    with pytest.raises(cluster.ClusterError, match=rf"cannot join the Ray cluster at '127\.0\.0\.1:{port}'"):
+        cluster.connect(f"127.0.0.1:{port}")
+    assert time.monotonic() - started < cluster.PROBE_SECONDS

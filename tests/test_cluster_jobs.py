@@ -201,3 +201,11 @@ def test_cli_ray_without_ray_installed_says_what_to_install(
     assert code == 2 and out == ""
     assert "pip install 'fuzzypass[cluster]'" in err and err.count("\n") == 1
     assert "Traceback" not in err
+
+
+def test_cli_tune_refuses_a_checkpoint_in_a_missing_folder_before_any_work(tmp_path: Path) -> None:
+    ckpt = tmp_path / "not-there" / "t.ckpt"
+    code, out, err = run("tune", "--out", str(tmp_path / "t.fis"), "--checkpoint", str(ckpt))
+    assert code == 2 and out == ""
+    assert err.startswith(f"fuzzypass: error: --checkpoint {ckpt}: folder ") and err.count("\n") == 1
+    assert not (tmp_path / "t.fis").exists()

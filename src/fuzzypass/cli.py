@@ -700,6 +700,9 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
         raise UsageError(f"--resume: there is no checkpoint {checkpoint} to resume from")
     if os.path.isdir(checkpoint):
         raise UsageError(f"--checkpoint {checkpoint}: is a folder; it names the checkpoint file")
+    ckpt_folder = os.path.dirname(os.path.abspath(checkpoint))
+    if not os.path.isdir(ckpt_folder) or not os.access(ckpt_folder, os.W_OK):
+        raise UsageError(f"--checkpoint {checkpoint}: folder {ckpt_folder} does not exist or is not writable")
 
     physics = _with_params(PHYSICS[args.physics], _physics_params(args.physics_param))
 

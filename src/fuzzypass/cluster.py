@@ -28,6 +28,7 @@ Example:
 from __future__ import annotations
 
 import os
+import socket
 import uuid
 from collections import deque
 from collections.abc import Callable, Generator, Iterable
@@ -51,6 +52,9 @@ R = TypeVar("R")
 
 #: How many times Ray runs a task again whose worker process (or machine) died.
 DEFAULT_RETRIES = 3
+
+#: Seconds :func:`connect` waits for a ``HOST:PORT`` to answer (Ray itself would wait minutes).
+PROBE_SECONDS = 5.0
 
 
 class ClusterError(RuntimeError):
@@ -92,11 +96,13 @@ def connect(address: str, *, ship_package: bool | None = None) -> None:
             installed. Default: ship it to every cluster but a local instance.
 
     Raises:
-        ClusterError: Ray is not installed, or the cluster cannot be reached.
+        ClusterError: Ray is not installed, or the cluster cannot be reached
+            (a ``HOST:PORT`` that does not answer within :data:`PROBE_SECONDS`).
     """
     ray = _ray()
     if ray.is_initialized():
         return
+    _probe(address)
     if ship_package is None:
         ship_package = address != "local"
     kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
@@ -111,6 +117,26 @@ def connect(address: str, *, ship_package: bool | None = None) -> None:
             ray.init(address=address, **kwargs)
     except Exception as exc:  # Ray raises ConnectionError, ValueError, RuntimeError, ...
         raise ClusterError(f"cannot join the Ray cluster at {address!r}: {exc}") from None
+
+
+def _probe(address: str) -> None:
+    """Fail fast, naming the address, when the head at ``HOST:PORT`` (or ``ray://HOST:PORT``) does not answer.
+
+    Example:
+        >>> _probe("local"), _probe("auto")  # nothing to probe: Ray starts or finds the instance
+        (None, None)
+    """
+    if address in ("local", "auto"):
+        return
+    host, sep, port = address.removeprefix("ray://").rpartition(":")
+    if not sep or not port.isdigit():
+        return  # not HOST:PORT: Ray says what is wrong with it
+    try:
+        with socket.create_connection((host.strip("[]"), int(port)), timeout=PROBE_SECONDS):
+            pass
+    except OSError as exc:
+        reason = exc.strerror or type(exc).__name__
+        raise ClusterError(f"cannot join the Ray cluster at {address!r}: {reason}") from None
 
 
 def cluster_cpus() -> int:
