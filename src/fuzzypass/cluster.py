@@ -28,18 +28,22 @@ Example:
 from __future__ import annotations
 
 import os
+import socket
 import uuid
 from collections import deque
-from collections.abc import Callable, Iterable, Iterator
-from typing import Any, TypeVar
+from collections.abc import Callable, Generator, Iterable
+from dataclasses import dataclass
+from typing import Any, Generic, TypeVar
 
 __all__ = [
     "DEFAULT_RETRIES",
     "ClusterError",
+    "Shared",
     "cluster_cpus",
     "connect",
     "ray_available",
     "ray_map",
+    "share",
 ]
 
 S = TypeVar("S")
@@ -48,6 +52,9 @@ R = TypeVar("R")
 
 #: How many times Ray runs a task again whose worker process (or machine) died.
 DEFAULT_RETRIES = 3
+
+#: Seconds :func:`connect` waits for a ``HOST:PORT`` to answer (Ray itself would wait minutes).
+PROBE_SECONDS = 5.0
 
 
 class ClusterError(RuntimeError):
@@ -89,11 +96,13 @@ def connect(address: str, *, ship_package: bool | None = None) -> None:
             installed. Default: ship it to every cluster but a local instance.
 
     Raises:
-        ClusterError: Ray is not installed, or the cluster cannot be reached.
+        ClusterError: Ray is not installed, or the cluster cannot be reached
+            (a ``HOST:PORT`` that does not answer within :data:`PROBE_SECONDS`).
     """
     ray = _ray()
     if ray.is_initialized():
         return
+    _probe(address)
     if ship_package is None:
         ship_package = address != "local"
     kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
@@ -110,6 +119,26 @@ def connect(address: str, *, ship_package: bool | None = None) -> None:
         raise ClusterError(f"cannot join the Ray cluster at {address!r}: {exc}") from None
 
 
+def _probe(address: str) -> None:
+    """Fail fast, naming the address, when the head at ``HOST:PORT`` (or ``ray://HOST:PORT``) does not answer.
+
+    Example:
+        >>> _probe("local"), _probe("auto")  # nothing to probe: Ray starts or finds the instance
+        (None, None)
+    """
+    if address in ("local", "auto"):
+        return
+    host, sep, port = address.removeprefix("ray://").rpartition(":")
+    if not sep or not port.isdigit():
+        return  # not HOST:PORT: Ray says what is wrong with it
+    try:
+        with socket.create_connection((host.strip("[]"), int(port)), timeout=PROBE_SECONDS):
+            pass
+    except OSError as exc:
+        reason = exc.strerror or type(exc).__name__
+        raise ClusterError(f"cannot join the Ray cluster at {address!r}: {reason}") from None
+
+
 def cluster_cpus() -> int:
     """CPUs of the connected cluster (at least 1).
 
@@ -120,6 +149,39 @@ def cluster_cpus() -> int:
     if not ray.is_initialized():
         raise ClusterError("not connected to a Ray cluster (fuzzypass.cluster.connect)")
     return max(1, int(ray.cluster_resources().get("CPU", 1)))
+
+
+@dataclass(frozen=True)
+class Shared(Generic[S]):
+    """An object put in the object store once, for several :func:`ray_map` calls (see :func:`share`).
+
+    Attributes:
+        token: Names the object: a worker that has read it keeps it while its tasks carry this token.
+        ref: The object's reference, in a list so that Ray does not read it for every task.
+    """
+
+    token: str
+    ref: list[Any]
+
+
+def share(value: S) -> Shared[S]:
+    """Put ``value`` in the object store once, for every :func:`ray_map` of a run (a tuning run's data).
+
+    Each worker process reads it once, on its first task that needs it, and
+    keeps it for the following tasks and calls.
+
+    Example:
+        >>> data = share({"scenes": [1, 2, 3]})  # doctest: +SKIP
+        >>> list(ray_map(lambda d, i: d["scenes"][i], [0, 2], shared=data))  # doctest: +SKIP
+        [1, 3]
+
+    Raises:
+        ClusterError: Not connected (see :func:`connect`).
+    """
+    ray = _ray()
+    if not ray.is_initialized():
+        raise ClusterError("not connected to a Ray cluster (fuzzypass.cluster.connect)")
+    return Shared(uuid.uuid4().hex, [ray.put(value)])
 
 
 # In each worker process: the shared object of the run it last served.
@@ -149,10 +211,10 @@ def ray_map(
     fn: Callable[[S, T], R],
     items: Iterable[T],
     *,
-    shared: S,
+    shared: S | Shared[S],
     ahead: int | None = None,
     retries: int = DEFAULT_RETRIES,
-) -> Iterator[R]:
+) -> Generator[R, None, None]:
     """``fn(shared, item)`` for every item as Ray tasks, yielded in input order.
 
     At most ``ahead`` tasks (default twice the cluster's CPUs) are submitted
@@ -164,7 +226,8 @@ def ray_map(
     Args:
         fn: The work of one item (a module-level function: workers import it).
         items: The items (picklable), consumed lazily.
-        shared: What every task needs (put in the object store once).
+        shared: What every task needs (put in the object store once), or a
+            :class:`Shared` object already there (:func:`share`).
         ahead: Most tasks in flight.
         retries: Tries after a worker's death.
 
@@ -177,8 +240,8 @@ def ray_map(
     ray = _ray()
     limit = ahead if ahead is not None else 2 * cluster_cpus()
     remote = _remote(retries)
-    token = uuid.uuid4().hex
-    shared_ref = [ray.put(shared)]
+    handle = shared if isinstance(shared, Shared) else share(shared)
+    token, shared_ref = handle.token, handle.ref
     pending: deque[Any] = deque()
     source = iter(items)
     try:
