@@ -788,7 +788,7 @@ def _check_ray(args: argparse.Namespace) -> None:
         raise UsageError("--ray needs Ray: pip install 'fuzzypass[cluster]'")
 
 
-def _add_ray(p: argparse.ArgumentParser, what: str) -> None:
+def _add_ray(p: argparse.ArgumentParser | argparse._ArgumentGroup, what: str) -> None:
     p.add_argument(
         "--ray",
         metavar="ADDRESS",

@@ -19,6 +19,8 @@ from fuzzypass.cli import (
     UsageError,
     _add_model,
     _add_physics_params,
+    _add_ray,
+    _check_ray,
     _float_in,
     _int_in,
     _model,
@@ -254,8 +256,7 @@ def _replay_many(args: argparse.Namespace, io: Streams) -> int:
             raise UsageError(f"--summary {args.summary}: the folder {folder} does not exist")
     if args.out_dir is not None and os.path.exists(args.out_dir) and not os.path.isdir(args.out_dir):
         raise UsageError(f"--out-dir {args.out_dir}: not a folder")
-    if args.ray is not None and args.jobs is not None:
-        raise UsageError("--jobs runs local worker processes; with --ray the cluster's CPUs do the work")
+    _check_ray(args)
     model = _model(args)
     physics = _with_params(PHYSICS[args.physics], _physics_params(args.physics_param))
     both = args.team == "both"
@@ -567,12 +568,7 @@ def _add_many(p: argparse.ArgumentParser) -> None:
     g.add_argument(
         "--out-dir", metavar="DIR", default=None, help="the decision files go there, not beside each log"
     )
-    g.add_argument(
-        "--ray",
-        metavar="ADDRESS",
-        default=None,
-        help="run the logs as tasks on a Ray cluster: auto, local or HOST:PORT (the cluster extra)",
-    )
+    _add_ray(g, "replay the logs (one task per log, or per --part-seconds)")
     g.add_argument(
         "--jobs",
         type=_int_in(1, MAX_JOBS),
