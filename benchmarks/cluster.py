@@ -8,12 +8,14 @@ overhead, each with its target and its ratio to it, all measured in this run.
   (A, B, C, A, B, C, ...) because the machine is shared; C is two worker processes (``--jobs 2``),
   for comparison. The Ray workers are started (and warmed up)
   before the timing: a cluster starts them once, not once per run.
-- **Per-task overhead**: in an instrumented Ray run every task times its own body (playing its
-  share of a chunk); overhead per task = (wall time x CPUs - sum of the bodies) / tasks, relative
-  to the mean body. It counts everything that is not a task body: Ray's scheduling and data
-  transfer, the driver's own work (drawing the scenes, the random policy, the tallies) where it
-  keeps a CPU from the tasks, and idle CPUs at the end. A second figure times no-op tasks that
-  carry the same shares (Ray's own cost per task alone).
+- **Per-task overhead** (the target): what Ray adds to a task, timed with no-op tasks that carry
+  the same shares (scenes and kick errors) and send back a result of the size of a real one,
+  two at a time on the 2 CPUs, relative to the mean body of a real task (in an instrumented Ray
+  run every task times its own body: playing its share of a chunk).
+- **Everything that is not a task body** (printed beside it): (wall time x CPUs - sum of the
+  bodies) / tasks. Besides Ray's cost it counts the driver's own work (drawing the scenes, the
+  random policy, the tallies, which a one-process run does too) where it keeps a CPU from the
+  tasks, and idle CPUs at the end.
 
     python benchmarks/cluster.py                 # 4,000 scenes, 3 rounds
     python benchmarks/cluster.py --scenes 1000 --rounds 1
@@ -24,6 +26,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import pickle
 import sys
 import time
 from collections.abc import Callable, Iterator
@@ -51,20 +54,24 @@ def _timed_share(shared: Any, task: Any) -> Any:
     return piece
 
 
-def _nothing(shared: Any, task: Any) -> int:
-    return 0
+def _nothing(size: int, task: Any) -> bytes:
+    """A no-op task: takes a share, sends back ``size`` bytes (a real result's size)."""
+    return bytes(size)
 
 
-def instrumented(run: Callable[[], object]) -> tuple[float, float, list[float], list[float]]:
-    """Wall and driver CPU time of ``run`` (an evaluation on Ray), and the wall and CPU time of each task's body."""
+def instrumented(run: Callable[[], object]) -> tuple[float, float, list[float], list[float], list[Any]]:
+    """Wall and driver CPU time of ``run`` (an evaluation on Ray), the wall and CPU time of each task's
+    body, and the results."""
     bodies: list[float] = []
     cpus: list[float] = []
+    pieces: list[Any] = []
     real = cluster.ray_map
 
     def recording(fn: Any, items: Any, **kwargs: Any) -> Iterator[Any]:
         for piece in real(_timed_share, items, **kwargs):
             bodies.append(piece.body_seconds)
             cpus.append(piece.body_cpu)
+            pieces.append(piece)
             yield piece
 
     cluster.ray_map = recording  # type: ignore[assignment]
@@ -74,7 +81,7 @@ def instrumented(run: Callable[[], object]) -> tuple[float, float, list[float], 
         wall, driver = time.perf_counter() - start, time.process_time() - cpu
     finally:
         cluster.ray_map = real
-    return wall, driver, bodies, cpus
+    return wall, driver, bodies, cpus, pieces
 
 
 def same_shares(scenes: int, seed: int) -> list[Any]:
@@ -157,33 +164,33 @@ def main() -> int:
             f"(target >= {SPEEDUP_TARGET}x, ratio {speedup / SPEEDUP_TARGET:.2f})"
         )
 
-        wall, driver, bodies, body_cpu = instrumented(lambda: evaluate_policies(**settings, ray="local"))
+        wall, driver, bodies, body_cpu, pieces = instrumented(
+            lambda: evaluate_policies(**settings, ray="local")
+        )
         tasks = len(bodies)
         mean = float(np.mean(bodies))
-        per_task = (wall * CPUS - sum(bodies)) / tasks
+        size = round(float(np.mean([len(pickle.dumps(p)) for p in pieces])))
+        shares = same_shares(args.scenes, args.seed)
+        list(cluster.ray_map(_nothing, shares[: 4 * CPUS], shared=size))
+        start = time.perf_counter()
+        list(cluster.ray_map(_nothing, shares, shared=size))
+        noop = (time.perf_counter() - start) * CPUS / len(shares)
         print(
-            f"per-task overhead at the default chunk size ({tasks} tasks, mean body {mean * 1e3:.1f} ms): "
-            f"{per_task * 1e3:.2f} ms = {per_task / mean:.1%} of a task "
-            f"(target < {OVERHEAD_TARGET:.0%}, ratio {per_task / mean / OVERHEAD_TARGET:.2f}; "
-            "(wall x CPUs - sum of task bodies) / tasks)"
+            f"per-task overhead at the default chunk size: {noop * 1e3:.2f} ms = {noop / mean:.1%} of a task "
+            f"(target < {OVERHEAD_TARGET:.0%}, ratio {noop / mean / OVERHEAD_TARGET:.2f}; Ray's cost of a task: "
+            f"no-op tasks carrying the same {len(shares)} shares and sending back {size / 1e3:,.0f} kB each, "
+            f"against the mean body of a real task, {mean * 1e3:.1f} ms)"
         )
+        rest = (wall * CPUS - sum(bodies)) / tasks
         print(
-            f"  of which the driver's own work (its CPU time: drawing, the random policy, the tallies, "
-            f"Ray's client): {driver / tasks * 1e3:.2f} ms = {driver / tasks / mean:.1%} of a task; the rest "
-            f"({(per_task - driver / tasks) / mean:.1%}) is Ray, the start and the idle CPU at the end"
+            f"  everything that is not a task body, in the real run ({tasks} tasks): {rest * 1e3:.2f} ms "
+            f"= {rest / mean:.1%} of a task ((wall x CPUs - sum of task bodies) / tasks), of which the "
+            f"driver's own CPU time (drawing, the random policy, the tallies, which one process does "
+            f"too, and Ray's client) is {driver / tasks * 1e3:.2f} ms = {driver / tasks / mean:.1%}"
         )
         print(
             f"  the task bodies got {sum(body_cpu) / sum(bodies):.0%} of a core while they ran "
             "(CPU / wall time: under 100%, other programs took the cores and the figures above count it)"
-        )
-        shares = same_shares(args.scenes, args.seed)
-        list(cluster.ray_map(_nothing, shares[: 4 * CPUS], shared=None))
-        start = time.perf_counter()
-        list(cluster.ray_map(_nothing, shares, shared=None))
-        noop = (time.perf_counter() - start) * CPUS / len(shares)
-        print(
-            f"  Ray's own cost of a task (no-op tasks carrying the same {len(shares)} shares): "
-            f"{noop * 1e3:.2f} ms = {noop / mean:.1%} of a task"
         )
         return 0 if equal else 1
     finally:
