@@ -209,3 +209,31 @@ def test_cli_tune_refuses_a_checkpoint_in_a_missing_folder_before_any_work(tmp_p
     assert code == 2 and out == ""
     assert err.startswith(f"fuzzypass: error: --checkpoint {ckpt}: folder ") and err.count("\n") == 1
     assert not (tmp_path / "t.fis").exists()
+
+
+@pytest.mark.parametrize("command", [("evaluate", "--scenarios", "20"), ("tune", "--scenarios", "10")])
+def test_cli_unreachable_cluster_exits_2_and_a_cluster_failing_mid_run_exits_1(
+    command: tuple[str, ...], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    extra = ("--out", str(tmp_path / "t.fis"), "--generations", "1") if command[0] == "tune" else ()
+
+    def unreachable(address: str, **kw: Any) -> None:
+        raise cluster.ClusterError(f"cannot join the Ray cluster at {address!r}: no answer within 5 s")
+
+    monkeypatch.setattr(cluster, "connect", unreachable)
+    code, out, err = run(*command, *extra, "--ray", "127.0.0.1:1")
+    assert code == 2 and out == "" and "--ray 127.0.0.1:1: cannot join" in err and err.count("\n") == 1
+
+    def fails(*args: Any, **kw: Any) -> Any:
+        raise cluster.ClusterError("a task failed on every try: NodeDiedError")
+
+    monkeypatch.setattr(cluster, "connect", lambda address, **kw: None)
+    monkeypatch.setattr(cluster, "cluster_cpus", lambda: 2)
+    monkeypatch.setattr(cluster, "share", lambda value: value)
+    monkeypatch.setattr(cluster, "ray_map", fails)
+    code, out, err = run(*command, *extra, "--ray", "127.0.0.1:1")
+    assert code == 1 and "Traceback" not in err
+    assert (
+        err.splitlines()[-1]
+        == "fuzzypass: error: the Ray cluster failed: a task failed on every try: NodeDiedError"
+    )

@@ -563,6 +563,7 @@ def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
     if params and args.physics == "paper":
         _with_params(PHYSICS["paper"], params)
     named = {name: _with_params(ph, params) if name != "paper" else ph for name, ph in PHYSICS.items()}
+    _join_ray(args)
     update, close = _progress(args.scenarios * len(runs), "evaluate", io.err)
     reports = []
     try:
@@ -589,7 +590,7 @@ def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
     except (ScenarioError, ValueError) as exc:
         raise UsageError(str(exc)) from None
     except ClusterError as exc:
-        raise UsageError(f"--ray: {exc}") from None
+        return _cluster_failed(exc, io)
     finally:
         close()
     if len(reports) > 1:
@@ -717,6 +718,7 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
             f"{gen.scenes_per_second:,.0f} scenes/s\n"
         )
 
+    _join_ray(args)
     try:
         result = tune(
             args.out,
@@ -747,7 +749,7 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
     except OSError as exc:
         raise UsageError(f"{exc.filename or args.out}: cannot write ({exc.strerror or exc})") from None
     except ClusterError as exc:
-        raise UsageError(f"--ray: {exc}") from None
+        return _cluster_failed(exc, io)
     holdout = args.holdout or args.scenarios
     try:
         rows = holdout_comparison(
@@ -762,7 +764,7 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
             ray=args.ray,
         )
     except ClusterError as exc:
-        raise UsageError(f"--ray: {exc}") from None
+        return _cluster_failed(exc, io)
     io.out.write(
         (f"physics: {physics.name}\n" if physics.name != "paper" else "")
         + f"training: {args.scenarios} scenes, seed {args.seed}; gain {result.start_gain:.4f} -> "
@@ -786,6 +788,28 @@ def _check_ray(args: argparse.Namespace) -> None:
 
     if not ray_available():
         raise UsageError("--ray needs Ray: pip install 'fuzzypass[cluster]'")
+
+
+def _join_ray(args: argparse.Namespace) -> None:
+    """Join the cluster of ``--ray`` once the other options are checked, before any work.
+
+    A cluster that cannot be reached is a usage error (exit 2); one that fails later, in
+    the middle of the work, is an error of the run (exit 1).
+    """
+    if args.ray is None:
+        return
+    from fuzzypass.cluster import ClusterError, connect
+
+    try:
+        connect(args.ray)
+    except ClusterError as exc:
+        raise UsageError(f"--ray {args.ray}: {exc}") from None
+
+
+def _cluster_failed(exc: Exception, io: Streams) -> int:
+    """A cluster that failed in the middle of the work: one line on stderr, exit status 1."""
+    io.err.write(printable(f"fuzzypass: error: the Ray cluster failed: {exc}", one_line=True) + "\n")
+    return 1
 
 
 def _add_ray(p: argparse.ArgumentParser | argparse._ArgumentGroup, what: str) -> None:

@@ -23,6 +23,7 @@ from fuzzypass.cli import (
     _check_ray,
     _float_in,
     _int_in,
+    _join_ray,
     _model,
     _pass_system,
     _physics_params,
@@ -321,12 +322,7 @@ def _mapper(args: argparse.Namespace, job: Any) -> Any:
 
     if args.ray is None:
         return local_mapper(job, 1 if args.jobs is None else args.jobs)
-    from fuzzypass.cluster import ClusterError, connect
-
-    try:
-        connect(args.ray)
-    except ClusterError as exc:
-        raise UsageError(str(exc)) from None
+    _join_ray(args)
     return ray_mapper(job)
 
 
