@@ -39,6 +39,9 @@ import numpy as np
 
 from fuzzypass import cluster, evaluation
 from fuzzypass.evaluation import evaluate_policies
+from fuzzypass.memory import keep_freed_memory
+
+keep_freed_memory()  # as the fuzzypass command does (its Ray workers do it too): the same for every run
 
 SPEEDUP_TARGET = 1.6
 OVERHEAD_TARGET = 0.05

@@ -191,6 +191,9 @@ _WORKER_SHARED: dict[str, Any] = {}
 def _task(fn: Callable[[Any, Any], Any], token: str, shared: list[Any], item: Any) -> Any:
     """One item on a worker: ``fn(shared, item)``, the shared object read once per run and process."""
     if _WORKER_SHARED.get("token") != token:
+        from fuzzypass.memory import keep_freed_memory
+
+        keep_freed_memory()  # as the fuzzypass command does: a worker process is a fresh interpreter
         ray = _ray()
         value = ray.get(shared[0])  # wrapped in a list so that Ray does not read it for every task
         _WORKER_SHARED.clear()
