@@ -74,7 +74,7 @@ bench: $(VENV)/.bench-stamp $(BASELINE)/.stamp
 # a finding (the input that raised) to build/fuzz/finding-<target>-*, and the seed corpus in
 # tests/fuzz/corpus/<target>/ is only read. Every target runs; make fails if any found something.
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS := fis scene ssl
+FUZZ_TARGETS := fis fll scene ssl
 fuzz: $(VENV)/.fuzz-stamp
 	@failed=""; for t in $(FUZZ_TARGETS); do \
 	  mkdir -p build/fuzz/$$t; \

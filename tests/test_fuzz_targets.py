@@ -21,7 +21,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from fuzzypass.fuzzy import FisFormatError, loads
+from fuzzypass.fuzzy import FisFormatError, fll, loads
 from fuzzypass.world import Scenario, ScenarioError
 from fuzzypass.world.sources.ssl_decode import PacketError
 from fuzzypass.world.sources.ssl_log import LogFormatError, LogReader
@@ -42,6 +42,8 @@ FIS_CORPUS = targets.corpus("fis")
 SCENE_CORPUS = targets.corpus("scene")
 SSL_CORPUS = targets.corpus("ssl")
 FIS_LINES = sorted({line for data in FIS_CORPUS for line in data.splitlines()})
+FLL_CORPUS = targets.corpus("fll")
+FLL_LINES = sorted({line for data in FLL_CORPUS for line in data.splitlines()})
 
 SHORT = settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
@@ -86,6 +88,8 @@ def _accepted(name: str, data: bytes) -> bool:
     try:
         if name == "fis":
             loads(targets.decode_fis(data))
+        elif name == "fll":
+            fll.read(targets.decode_fis(data))
         elif name == "scene":
             Scenario.from_json(data.decode("utf-8"))
         else:
@@ -179,6 +183,38 @@ def test_fis_reader_raises_only_its_own_error_for_edited_corpus_files(data: byte
 @given(st.lists(st.sampled_from(FIS_LINES), max_size=80))
 def test_fis_reader_raises_only_its_own_error_for_recombined_corpus_lines(lines: list[bytes]) -> None:
     targets.fis_target(b"\n".join(lines))
+
+
+# -- the FLL reader ---------------------------------------------------------------------------------
+
+
+@SHORT
+@given(st.binary(max_size=3000))
+def test_fll_reader_raises_only_its_own_error_for_random_bytes(data: bytes) -> None:
+    targets.fll_target(data)
+
+
+@SHORT
+@given(edited(FLL_CORPUS))
+def test_fll_reader_raises_only_its_own_error_for_edited_corpus_files(data: bytes) -> None:
+    targets.fll_target(data)
+
+
+@SHORT
+@given(st.lists(st.sampled_from(FLL_LINES), max_size=80))
+def test_fll_reader_raises_only_its_own_error_for_recombined_corpus_lines(lines: list[bytes]) -> None:
+    targets.fll_target(b"\n".join(lines))
+
+
+def test_fll_target_lets_an_unexpected_exception_escape(monkeypatch: pytest.MonkeyPatch) -> None:
+    """An FLL reader failing with anything but FisFormatError is reported, not swallowed."""
+
+    def broken(text: str, **kwargs: object) -> None:
+        raise KeyError("term")
+
+    monkeypatch.setattr(targets.fll, "read", broken)
+    with pytest.raises(KeyError):
+        targets.fll_target(FLL_CORPUS[0])
 
 
 # -- the scene reader --------------------------------------------------------------------------------

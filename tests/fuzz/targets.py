@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fuzzypass.fuzzy import FisFormatError, dumps, loads
+from fuzzypass.fuzzy import FisFormatError, dumps, fll, loads
 from fuzzypass.world import Scenario, ScenarioError
 from fuzzypass.world.sources.ssl_decode import PacketError, decode_referee, decode_tracker, decode_vision
 from fuzzypass.world.sources.ssl_frames import RobotDetections, TrackedFrame, VisionFrame
@@ -27,8 +27,9 @@ from fuzzypass.world.sources.ssl_log import LogFormatError, LogReader, LogWriter
 #: The seed corpus of each target, one folder per target.
 CORPUS = Path(__file__).resolve().parent / "corpus"
 
-#: The reader modes a ``.fis`` input is read in (``fuzzylite`` reads as ``matlab`` does).
-FIS_MODES = ("matlab", "octave")
+#: The reader modes a ``.fis`` input is read in (``fuzzylite`` also reads its hedge codes, term kinds
+#: and Tsukamoto type).
+FIS_MODES = ("matlab", "octave", "fuzzylite")
 
 
 def decode_fis(data: bytes) -> str:
@@ -56,6 +57,35 @@ def fis_target(data: bytes) -> None:
         expected = system if system.version is not None else dataclasses.replace(system, version="2.0")
         if again != expected:
             raise AssertionError(f"{compat}: loads(dumps(s)) != s for input {data[:200]!r}")
+
+
+def fll_target(data: bytes) -> None:
+    """Read ``data`` as an FLL file; only :class:`FisFormatError` may come out.
+
+    An accepted engine must write back (or be refused by the writer with :class:`FisFormatError`:
+    a name FLL cannot hold) and read back to the same system and resolution; its ``.fis`` text in
+    fuzzylite mode too.
+    """
+    text = decode_fis(data)
+    try:
+        engine = fll.read(text, source="fuzz.fll")
+    except FisFormatError:
+        return
+    system = engine.system
+    try:
+        written = fll.dumps(system, resolution=engine.resolution or 100)
+    except FisFormatError:
+        return
+    again = fll.read(written, source="written.fll")
+    if again.system != system:
+        raise AssertionError(f"fll: read(dumps(s)) != s for input {data[:200]!r}")
+    try:
+        as_fis = dumps(system)
+    except FisFormatError:
+        return
+    back = loads(as_fis, compat="fuzzylite", source="written.fis")
+    if dataclasses.replace(back, version=None) != system:
+        raise AssertionError(f"fll: the .fis text of s does not read back to s for input {data[:200]!r}")
 
 
 def scene_target(data: bytes) -> None:
@@ -122,7 +152,7 @@ def ssl_target(data: bytes) -> None:
 
 
 #: Each target by the name of its corpus folder (and of its ``fuzz_<name>.py`` script).
-TARGETS = {"fis": fis_target, "scene": scene_target, "ssl": ssl_target}
+TARGETS = {"fis": fis_target, "fll": fll_target, "scene": scene_target, "ssl": ssl_target}
 
 
 def corpus(name: str) -> list[bytes]:
