@@ -431,6 +431,14 @@ def test_cli_reads_fll_by_extension(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert main(["fis", "show", str(path)]) == 0
     assert "System 'dimmer': mamdani, 2 rules" in capsys.readouterr().out
     assert main(["fis", "explain", str(path), "0.3"]) == 0
+    assert "compat=fuzzylite" in capsys.readouterr().out  # a .fll file: fuzzylite's mode by default
+    assert main(["fis", "eval", str(path), str(rows)]) == 0
+    np.testing.assert_array_equal([float(v) for v in capsys.readouterr().out.split()], want)
+    # a hedge is fuzzylite's (or Octave's): in MATLAB's mode a usage error naming the rule
+    path.write_text(DIMMER.replace("is DARK then", "is very DARK then"))
+    assert main(["fis", "eval", str(path), str(rows), "--compat", "matlab"]) == 2
+    err = capsys.readouterr().err
+    assert "dimmer.fll: rule 1: fractional index 1.2 for input 'ambient'" in err and "internal" not in err
     path.write_text(DIMMER.replace("Bell 0.750 0.200 2.000", "Function 0.5"))
     assert main(["fis", "show", str(path)]) == 2
     assert "dimmer.fll, line 17: term 'HIGH': Function terms are not supported" in capsys.readouterr().err

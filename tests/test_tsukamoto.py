@@ -271,7 +271,10 @@ def test_cli_evaluates_tsukamoto_in_fuzzylite_mode_only(
     np.testing.assert_array_equal(
         out, infer(fll.loads(EDGES), [[0.0, -1.0], [0.5, 0.0]], compat="fuzzylite").outputs
     )
-    assert main(["fis", "eval", str(path), str(rows)]) == 2
+    assert main(["fis", "eval", str(path), str(rows)]) == 0  # a .fll file: fuzzylite's mode by default
+    again = np.array([[float(v) for v in ln.split()] for ln in capsys.readouterr().out.splitlines()])
+    np.testing.assert_array_equal(again, out)
+    assert main(["fis", "eval", str(path), str(rows), "--compat", "matlab"]) == 2
     err = capsys.readouterr().err
     assert (
         "edges.fll: Type 'tsukamoto' is fuzzylite's Tsukamoto inference: it is only read and evaluated" in err

@@ -165,6 +165,15 @@ def read_matrix(text: str, columns: int, source: str = "<input>", first_line: in
         raise UsageError(str(exc)) from None
 
 
+def _compat_of(args: argparse.Namespace) -> str:
+    """``--compat``, or by the file: fuzzylite's conventions for a ``.fll`` file, MATLAB's otherwise."""
+    if args.compat is None:
+        from fuzzypass.fuzzy import format_of
+
+        args.compat = "fuzzylite" if format_of(args.system) == "fll" else "matlab"
+    return str(args.compat)
+
+
 def _system(arg: str, compat: str = "matlab") -> FuzzySystem:
     try:
         system = load_system(arg, compat=compat)
@@ -223,7 +232,7 @@ def _eval_piece(piece: tuple[str, int]) -> str:
 
 
 def _cmd_fis_eval(args: argparse.Namespace, io: Streams) -> int:
-    system = _system(args.system, args.compat)
+    system = _system(args.system, _compat_of(args))
     points = _points(args.system, args.points)
     _check_samples(args.system, system, points)
     name = "<stdin>" if args.inputs == "-" else args.inputs
@@ -263,7 +272,7 @@ def _cmd_fis_eval(args: argparse.Namespace, io: Streams) -> int:
 def _cmd_fis_show(args: argparse.Namespace, io: Streams) -> int:
     from fuzzypass.fuzzy.system import fuzzylite_name_warnings
 
-    system = _system(args.system, args.compat)
+    system = _system(args.system, _compat_of(args))
     io.out.write(printable(system.describe()) + "\n")
     for warning in fuzzylite_name_warnings(system):
         io.err.write(printable(f"fuzzypass: warning: {args.system}: {warning}", one_line=True) + "\n")
@@ -276,7 +285,7 @@ def _bar(v: float, width: int = 20) -> str:
 
 
 def _cmd_fis_explain(args: argparse.Namespace, io: Streams) -> int:
-    system = _system(args.system, args.compat)
+    system = _system(args.system, _compat_of(args))
     if len(args.values) != system.n_inputs:
         names = ", ".join(v.name for v in system.inputs)
         raise UsageError(
@@ -1112,8 +1121,8 @@ def _add_compat(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--compat",
         choices=sorted(COMPAT_MODES),
-        default="matlab",
-        help="whose conventions to follow (default: matlab)",
+        default=None,
+        help="whose conventions to follow (default: fuzzylite for a .fll file, else matlab)",
     )
     p.add_argument(
         "--points",
@@ -1162,7 +1171,12 @@ def _add_fis_parser(sub: Any) -> None:
 
     p = fis_sub.add_parser("show", help="variables, sets and rules in words")
     p.add_argument("system", help=system_help)
-    p.add_argument("--compat", choices=sorted(COMPAT_MODES), default="matlab")
+    p.add_argument(
+        "--compat",
+        choices=sorted(COMPAT_MODES),
+        default=None,
+        help="the reader's mode (default: fuzzylite for a .fll file, else matlab)",
+    )
     p.set_defaults(handler=_cmd_fis_show)
 
     p = fis_sub.add_parser("explain", help="which rules fire for one input row, and why")

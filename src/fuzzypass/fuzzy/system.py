@@ -456,7 +456,10 @@ def params_problem(kind: str, params: tuple[float, ...], n_inputs: int) -> str |
 
 
 def compat_problem(system: FuzzySystem, compat: str) -> str | None:
-    """What keeps a valid system from being evaluated in the mode ``compat`` (fuzzylite's own kinds and types).
+    """What keeps a valid system from being evaluated in the mode ``compat``.
+
+    fuzzylite's own kinds and types outside ``compat="fuzzylite"``, hedges in
+    ``compat="matlab"``, and hedge codes fuzzylite does not know in its mode.
 
     Example:
         >>> v = Variable("x", (0.0, 1.0), (Term("a", "cosinemf", (0.5, 1.0)),))
@@ -475,6 +478,17 @@ def compat_problem(system: FuzzySystem, compat: str) -> str | None:
                 problem = kind_problem(t.kind, role, system.type, compat)
                 if problem is not None:
                     return f"{role} {v.name!r}, set {t.name!r}: {problem}"
+    for r_i, rule in enumerate(system.rules, start=1):  # hedges: Octave's any, fuzzylite's its own
+        for role, variables, indices in (
+            ("input", system.inputs, rule.antecedent),
+            ("output", system.outputs, rule.consequent),
+        ):
+            for v, idx in zip(variables, indices, strict=True):
+                problem = index_problem(idx, role, v, allow_hedges=compat != "matlab")
+                if problem is None and compat == "fuzzylite":
+                    problem = fuzzylite_hedge_problem(idx, role, v)
+                if problem is not None:
+                    return f"rule {r_i}: {problem}"
     return None
 
 
