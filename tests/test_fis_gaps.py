@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fuzzylite_cli import need_fuzzylite, run_fuzzylite
 from fuzzypass.budget import Limits, evaluation_cost
 from fuzzypass.cli import main
 from fuzzypass.fuzzy import dumps, explain, fis, infer, load, load_system, loads
@@ -29,28 +30,6 @@ from fuzzypass.fuzzy.system import FuzzyliteNameWarning, fuzzylite_name, fuzzyli
 
 SYSTEMS = Path(__file__).parent / "systems"
 LOW = SYSTEMS / "mom_low_plateau.fis"
-
-
-def _fuzzylite() -> str:
-    exe = shutil.which("fuzzylite")
-    if exe is None:
-        pytest.skip("the fuzzylite CLI is not on PATH (make test installs the Debian package fuzzylite)")
-    return exe
-
-
-def _run_fuzzylite(path: Path, names: list[str], x: np.ndarray, tmp_path: Path) -> np.ndarray:
-    """Outputs (N, n_out) of the fuzzylite CLI on the rows ``x`` (N, n_in), with 15 decimals."""
-    rows, out = tmp_path / "rows.fld", tmp_path / "out.fld"
-    rows.write_text(" ".join(names) + "\n" + "\n".join(" ".join(repr(float(v)) for v in r) for r in x) + "\n")
-    cmd = [_fuzzylite(), "-i", str(path), "-if", "fis", "-of", "fld", "-d", str(rows), "-dheader", "true",
-           "-dinputs", "true", "-decimals", "15", "-o", str(out)]  # fmt: skip
-    r = subprocess.run(cmd, capture_output=True, text=True, timeout=60, check=False)
-    assert r.returncode == 0, r.stderr
-    table = np.array(
-        [[float(v) for v in ln.split()] for ln in out.read_text().splitlines()[1:] if ln.strip()]
-    )
-    np.testing.assert_allclose(table[:, : x.shape[1]], x, rtol=0, atol=1e-12)
-    return table[:, x.shape[1] :]
 
 
 def _scan_reference(method: str, y: np.ndarray, agg: np.ndarray) -> float:
@@ -100,11 +79,11 @@ def test_fuzzylite_scan_matches_a_plain_loop(method: str, tmp_path: Path) -> Non
 
 @pytest.mark.parametrize("method", ["som", "mom", "lom"])
 def test_low_plateau_live_against_the_cli(method: str, tmp_path: Path) -> None:
-    _fuzzylite()
+    need_fuzzylite()
     path = _with_defuzz(method, tmp_path)
     system = load(path)
     x = _low_rows()
-    ref = _run_fuzzylite(path, [v.name for v in system.inputs], x, tmp_path)
+    ref = run_fuzzylite(path, system, x, tmp_path)
     ours = infer(system, x, compat="fuzzylite").outputs
     assert np.array_equal(np.isnan(ours), np.isnan(ref))
     ok = ~np.isnan(ref)
@@ -164,7 +143,7 @@ def test_grid_sugeno_with_2401_outputs_is_read_and_evaluated(tmp_path: Path) -> 
     path = tmp_path / "grid.fis"
     path.write_text(text)
     if shutil.which("fuzzylite"):
-        ref = _run_fuzzylite(path, [v.name for v in system.inputs], x, tmp_path)
+        ref = run_fuzzylite(path, system, x, tmp_path)
         np.testing.assert_allclose(infer(system, x, compat="fuzzylite").outputs, ref, rtol=0, atol=1e-9)
     assert loads(dumps(system)) == system
 
@@ -283,7 +262,7 @@ def test_fuzzylite_name_keeps_letters_digits_underscore_and_dot() -> None:
 
 def test_fuzzylite_name_is_what_the_cli_reads(tmp_path: Path) -> None:
     """Each set and variable name, exported by the fuzzylite CLI to FLL, comes out as fuzzylite_name says."""
-    exe = _fuzzylite()
+    exe = need_fuzzylite()
     odd = ["A1", "!A1x", "a b", "x.y_z-w", "1abc", "(p)[q]{r}", "é€ü", 'm@$%^&*+/|<>?;~`"', "u\\v", "c,d"]
     for name in odd:
         text = TYPE1.replace("MF2='s2'", f"MF2='{name}'").replace("Name='x1'", f"Name='{name}'")
@@ -300,7 +279,7 @@ def test_fuzzylite_name_is_what_the_cli_reads(tmp_path: Path) -> None:
 
 def test_colliding_sets_really_merge_in_fuzzylite(tmp_path: Path) -> None:
     """The warning's claim: fuzzylite's rule on the second set uses the first."""
-    exe = _fuzzylite()
+    exe = need_fuzzylite()
     (tmp_path / "n.fis").write_text(NAMES)
     r = subprocess.run([exe, "-i", "n.fis", "-if", "fis", "-of", "fll"], cwd=tmp_path, capture_output=True,
                        text=True, timeout=60, check=False)  # fmt: skip

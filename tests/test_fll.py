@@ -9,13 +9,13 @@ system, and every FLL example it ships that fuzzypass reads must evaluate in
 
 from __future__ import annotations
 
-import shutil
 import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from fuzzylite_cli import need_fuzzylite, run_fuzzylite
 from fuzzypass import fuzzy
 from fuzzypass.fuzzy import fis, fll, membership
 from fuzzypass.fuzzy.engine import infer
@@ -101,17 +101,10 @@ def test_round_trip_fll_system_fll() -> None:
     assert fll.read(fll.dumps(s, resolution=200)).resolution == 200
 
 
-def _fuzzylite() -> str:
-    exe = shutil.which("fuzzylite")
-    if exe is None:
-        pytest.skip("the fuzzylite CLI is not on PATH (make test installs the Debian package fuzzylite)")
-    return exe
-
-
 @pytest.mark.parametrize("path", _fis_systems(), ids=lambda p: p.stem)
 def test_fuzzylites_own_export_reads_as_the_fis(path: Path) -> None:
     """fuzzylite's .fis importer and FLL exporter agree with our reader on every term, norm and rule."""
-    exe = _fuzzylite()
+    exe = need_fuzzylite()
     r = subprocess.run(
         # 15 decimals: at its default of 3 the exporter would write a weight of 2e-5 as 0.000
         [exe, "-i", str(path), "-if", "fis", "-of", "fll", "-decimals", "15"],
@@ -274,22 +267,6 @@ def _rows(system: FuzzySystem, seed: int) -> np.ndarray:
     return lo + rng.random((ROWS, system.n_inputs)) * (hi - lo)
 
 
-def _run_fll(exe: str, path: Path, system: FuzzySystem, x: np.ndarray, tmp_path: Path) -> np.ndarray:
-    rows, out = tmp_path / "rows.fld", tmp_path / "out.fld"
-    header = " ".join(v.name for v in system.inputs)
-    rows.write_text(header + "\n" + "\n".join(" ".join(repr(float(v)) for v in row) for row in x) + "\n")
-    cmd = [exe, "-i", str(path), "-if", "fll", "-of", "fld", "-d", str(rows), "-dheader", "true",
-           "-dinputs", "true", "-decimals", "15", "-o", str(out)]  # fmt: skip
-    r = subprocess.run(cmd, capture_output=True, text=True, timeout=120, check=False)
-    assert r.returncode == 0 and out.exists(), f"fuzzylite failed on {path}: {r.stderr}"
-    table = np.array(
-        [[float(v) for v in ln.split()] for ln in out.read_text().splitlines()[1:] if ln.strip()]
-    )
-    assert table.shape == (len(x), system.n_inputs + system.n_outputs)
-    np.testing.assert_allclose(table[:, : system.n_inputs], x, rtol=0, atol=1e-12 * (1 + np.abs(x).max()))
-    return table[:, system.n_inputs :]
-
-
 def test_examples_are_there() -> None:
     if not EXAMPLES.is_dir():
         pytest.skip("the Debian package fuzzylite is not installed")
@@ -309,7 +286,7 @@ def test_examples_are_there() -> None:
 
 @pytest.mark.parametrize("path", EXAMPLE_FILES, ids=_example_id)
 def test_debian_example_against_the_cli(path: Path, tmp_path: Path) -> None:
-    exe = _fuzzylite()
+    need_fuzzylite()
     try:
         engine = fll.read(path.read_text(), source=_example_id(path))
     except FisFormatError as exc:
@@ -319,7 +296,7 @@ def test_debian_example_against_the_cli(path: Path, tmp_path: Path) -> None:
         return
     system = engine.system
     x = _rows(system, seed=sum(path.name.encode()))
-    ref = _run_fll(exe, path, system, x, tmp_path)
+    ref = run_fuzzylite(path, system, x, tmp_path)
     ours = infer(system, x, compat="fuzzylite", points=engine.resolution).outputs
     span = np.array([hi - lo for lo, hi in (v.range for v in system.outputs)])
     assert np.array_equal(np.isnan(ours), np.isnan(ref)), f"{path}: NaN differs"
@@ -384,7 +361,7 @@ OutputVariable: z
 def test_fuzzylite_hedges_against_the_cli(kind: str, tmp_path: Path) -> None:
     """Every hedge fuzzypass reads, after NOT, in antecedents and in consequents, where
     fuzzylite applies them to the degree and carries them over to the outputs after."""
-    exe = _fuzzylite()
+    need_fuzzylite()
     text = _HEDGED_INPUTS + _HEDGED_OUTPUTS[kind]
     text += _HEDGED_RULES.format(implication="AlgebraicProduct" if kind == "mamdani" else "none")
     if kind == "sugeno":
@@ -396,7 +373,7 @@ def test_fuzzylite_hedges_against_the_cli(kind: str, tmp_path: Path) -> None:
     assert system.rules[2].antecedent == (2.4, -2.01) and system.rules[2].consequent == (3.3, -1.05)
     corners = np.array([[0.5, 0.5], [0.0, 1.0], [1.0, 0.0], [0.5000005, 0.25], [0.4999995, 0.75]])
     x = np.vstack([_rows(system, seed=5), corners])
-    ref = _run_fll(exe, path, system, x, tmp_path)
+    ref = run_fuzzylite(path, system, x, tmp_path)
     ours = infer(system, x, compat="fuzzylite", points=engine.resolution).outputs
     assert np.array_equal(np.isnan(ours), np.isnan(ref))
     assert np.nanmax(np.abs(ours - ref)) <= TOLERANCE
@@ -509,7 +486,7 @@ def _degree_engine(term: str) -> str:
 
 @pytest.mark.parametrize("term", TERMS)
 def test_term_kind_against_the_cli(term: str, tmp_path: Path) -> None:
-    exe = _fuzzylite()
+    need_fuzzylite()
     text = _degree_engine(term)
     path = tmp_path / "degree.fll"
     path.write_text(text)
@@ -518,7 +495,7 @@ def test_term_kind_against_the_cli(term: str, tmp_path: Path) -> None:
     rng = np.random.default_rng(15)
     breakpoints = [float(v) for v in term.split()[1:] if np.isfinite(float(v))]
     x = np.concatenate([rng.uniform(-0.5, 1.5, 1000), breakpoints, [-1e300, 1e300]])[:, None]
-    ref = _run_fll(exe, path, system, x, tmp_path)
+    ref = run_fuzzylite(path, system, x, tmp_path)
     ours = infer(system, x, compat="fuzzylite").outputs
     # fuzzylite's NaN: the rule did not trigger (a degree of 0, or within its 1e-6 of 0).
     assert np.array_equal(np.isnan(ours), np.isnan(ref)), (
@@ -570,12 +547,12 @@ def test_fuzzylite_only_functions_against_the_cli(
     term: str, kind: str, function: membership.MembershipFunction, params: tuple[float, ...], tmp_path: Path
 ) -> None:
     """fuzzylite's other shapes as :mod:`fuzzypass.fuzzy.membership` computes them, and as FLL reads them."""
-    exe = _fuzzylite()
+    need_fuzzylite()
     path = tmp_path / "degree.fll"
     path.write_text(_degree_engine(term))
     x = np.concatenate([np.random.default_rng(15).uniform(-0.5, 1.5, 1000), params[0::2]])
     one = Variable("x", (0.0, 1.0), (Term("t", "trimf", (0.0, 0.5, 1.0)),))
-    ref = _run_fll(exe, path, FuzzySystem("d", "sugeno", (one,), (one,), ()), x[:, None], tmp_path)[:, 0]
+    ref = run_fuzzylite(path, FuzzySystem("d", "sugeno", (one,), (one,), ()), x[:, None], tmp_path)[:, 0]
     ours = function(x, params)
     fired = ~np.isnan(ref)  # fuzzylite triggers the rule on a degree above its 1e-6
     np.testing.assert_allclose(ours[fired], ref[fired], rtol=0, atol=1e-12, err_msg=term)

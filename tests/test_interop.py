@@ -20,7 +20,6 @@ that nothing fired (and gives NaN there).
 from __future__ import annotations
 
 import importlib.util
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -30,6 +29,7 @@ from typing import Any
 import numpy as np
 import pytest
 
+from fuzzylite_cli import need_fuzzylite, run_fuzzylite
 from fuzzypass.fuzzy.engine import explain, infer
 from fuzzypass.fuzzy.fis import FisFormatError, dump, load
 from fuzzypass.fuzzy.norms import NORMS, Norm
@@ -129,31 +129,6 @@ def is_rounding_tie(system: FuzzySystem, row: np.ndarray, o: int, tool: float, c
 # (a) fuzzylite, live.
 
 
-def _need_fuzzylite() -> str:
-    exe = shutil.which("fuzzylite")
-    if exe is None:
-        pytest.skip("the fuzzylite CLI is not on PATH (make test installs the Debian package fuzzylite)")
-    return exe
-
-
-def run_fuzzylite(path: Path, system: FuzzySystem, x: np.ndarray, tmp_path: Path) -> np.ndarray:
-    """Outputs (N, n_out) of the fuzzylite CLI on the rows ``x``, from its .fld export with 15 decimals."""
-    exe = _need_fuzzylite()
-    rows, out = tmp_path / "rows.fld", tmp_path / "out.fld"
-    header = " ".join(v.name for v in system.inputs)
-    rows.write_text(header + "\n" + "\n".join(" ".join(repr(float(v)) for v in row) for row in x) + "\n")
-    cmd = [exe, "-i", str(path), "-if", "fis", "-of", "fld", "-d", str(rows), "-dheader", "true",
-           "-dinputs", "true", "-decimals", "15", "-o", str(out)]  # fmt: skip
-    r = subprocess.run(cmd, capture_output=True, text=True, timeout=60, check=False)
-    assert r.returncode == 0 and out.exists(), f"fuzzylite failed on {path}: {r.stderr}"
-    lines = [ln.split() for ln in out.read_text().splitlines()[1:] if ln.strip()]
-    table = np.array([[float(v) for v in ln] for ln in lines])
-    assert table.shape == (len(x), system.n_inputs + system.n_outputs), f"fuzzylite output of {path}"
-    # The inputs it echoes are ours (15 decimals): the rows line up.
-    np.testing.assert_allclose(table[:, : system.n_inputs], x, rtol=0, atol=1e-12 * (1 + np.abs(x).max()))
-    return table[:, system.n_inputs :]
-
-
 @pytest.mark.parametrize("sf", FL_SYSTEMS, ids=_ids(FL_SYSTEMS))
 def test_fuzzylite_live(sf: Any, tmp_path: Path) -> None:
     system = load(sf.path, compat=sf.compat_for_loading)
@@ -169,7 +144,7 @@ def test_fuzzylite_live(sf: Any, tmp_path: Path) -> None:
 @pytest.mark.parametrize("norm", list(NORMS.values()), ids=lambda n: n.name)
 def test_fuzzylite_reads_norm_names_as_recorded(norm: Norm, tmp_path: Path) -> None:
     """fuzzylite's .fis importer maps each name to the norm ``NORMS`` records, or rejects it."""
-    exe = _need_fuzzylite()
+    exe = need_fuzzylite()
     v = Variable("x", (0.0, 1.0), (Term("a", "trimf", (0.0, 0.5, 1.0)),))
     t_norm = norm.kind == "t"
     system = FuzzySystem(

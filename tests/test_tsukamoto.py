@@ -12,11 +12,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fuzzylite_cli import need_fuzzylite, run_fuzzylite
 from fuzzypass.fuzzy import fis, fll, tsukamoto
 from fuzzypass.fuzzy.engine import infer
 from fuzzypass.fuzzy.fis import FisFormatError
 from fuzzypass.fuzzy.system import SystemError_
-from test_fll import _fuzzylite, _run_fll
 
 # Every monotonic term, both directions, degrees of exactly 0 and 1 (triangle peaks and feet, a
 # ramp's flat side), NOT consequents (degree 1 - w), rule weights, an AND of two inputs, and the
@@ -155,7 +155,7 @@ def test_reads_tsukamoto_from_fll() -> None:
 
 
 def test_edge_cases_against_the_cli(tmp_path: Path) -> None:
-    exe = _fuzzylite()
+    need_fuzzylite()
     path = tmp_path / "edges.fll"
     path.write_text(EDGES)
     for name, body in (("average", EDGES), ("sum", EDGES.replace("WeightedAverage", "WeightedSum"))):
@@ -165,7 +165,7 @@ def test_edge_cases_against_the_cli(tmp_path: Path) -> None:
         x = np.c_[rng.random(1000), rng.uniform(-1.0, 1.0, 1000)]
         grid = np.array([0.0, 0.2, 0.4, 0.5, 0.6, 0.8, 0.9, 1.0])
         x = np.r_[x, np.c_[grid, np.full(grid.size, -1.0)], np.c_[grid, np.zeros(grid.size)]]
-        ref = _run_fll(exe, path, system, x, tmp_path)
+        ref = run_fuzzylite(path, system, x, tmp_path)
         ours = infer(system, x, compat="fuzzylite").outputs
         span = np.array([hi - lo for lo, hi in (v.range for v in system.outputs)])
         assert np.array_equal(np.isnan(ours), np.isnan(ref)), name
@@ -175,12 +175,12 @@ def test_edge_cases_against_the_cli(tmp_path: Path) -> None:
 
 
 def test_flat_terms_against_the_cli(tmp_path: Path) -> None:
-    exe = _fuzzylite()
+    need_fuzzylite()
     path = tmp_path / "flat.fll"
     path.write_text(FLAT)
     system = fll.loads(FLAT)
     x = np.r_[np.random.default_rng(16).random(1000), np.linspace(0.0, 1.0, 21)][:, None]
-    ref = _run_fll(exe, path, system, x, tmp_path)
+    ref = run_fuzzylite(path, system, x, tmp_path)
     ours = infer(system, x, compat="fuzzylite").outputs
     for o, v in enumerate(system.outputs):  # inf and NaN where fuzzylite has them
         span = v.range[1] - v.range[0]
@@ -214,21 +214,12 @@ def test_tsukamoto_is_fuzzylite_only() -> None:
 
 
 def test_written_fis_evaluates_as_the_fll_in_the_cli(tmp_path: Path) -> None:
-    exe = _fuzzylite()
+    need_fuzzylite()
     system = fll.loads(EDGES)
     path = tmp_path / "edges.fis"
     fis.dump(system, path)
     x = np.c_[np.linspace(0.0, 1.0, 101), np.linspace(-1.0, 1.0, 101)]
-    rows, out = tmp_path / "rows.fld", tmp_path / "out.fld"
-    rows.write_text("a b\n" + "\n".join(f"{float(p)!r} {float(q)!r}" for p, q in x) + "\n")
-    import subprocess
-
-    cmd = [exe, "-i", str(path), "-if", "fis", "-of", "fld", "-d", str(rows), "-dheader", "true",
-           "-dinputs", "true", "-decimals", "15", "-o", str(out)]  # fmt: skip
-    assert subprocess.run(cmd, capture_output=True, text=True, timeout=60).returncode == 0
-    ref = np.array([[float(v) for v in ln.split()] for ln in out.read_text().splitlines()[1:] if ln.strip()])[
-        :, 2:
-    ]
+    ref = run_fuzzylite(path, system, x, tmp_path)
     ours = infer(system, x, compat="fuzzylite").outputs
     np.testing.assert_allclose(ours, ref, rtol=0, atol=1e-9 * 10, equal_nan=True)
 
