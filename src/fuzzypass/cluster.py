@@ -139,16 +139,21 @@ def _probe(address: str) -> None:
         raise ClusterError(f"cannot join the Ray cluster at {address!r}: {reason}") from None
 
 
+def _connected() -> Any:
+    """The ``ray`` module, once this process has joined a cluster (else :class:`ClusterError`)."""
+    ray = _ray()
+    if not ray.is_initialized():
+        raise ClusterError("not connected to a Ray cluster (fuzzypass.cluster.connect)")
+    return ray
+
+
 def cluster_cpus() -> int:
     """CPUs of the connected cluster (at least 1).
 
     Raises:
         ClusterError: Not connected (see :func:`connect`).
     """
-    ray = _ray()
-    if not ray.is_initialized():
-        raise ClusterError("not connected to a Ray cluster (fuzzypass.cluster.connect)")
-    return max(1, int(ray.cluster_resources().get("CPU", 1)))
+    return max(1, int(_connected().cluster_resources().get("CPU", 1)))
 
 
 @dataclass(frozen=True)
@@ -178,10 +183,7 @@ def share(value: S) -> Shared[S]:
     Raises:
         ClusterError: Not connected (see :func:`connect`).
     """
-    ray = _ray()
-    if not ray.is_initialized():
-        raise ClusterError("not connected to a Ray cluster (fuzzypass.cluster.connect)")
-    return Shared(uuid.uuid4().hex, [ray.put(value)])
+    return Shared(uuid.uuid4().hex, [_connected().put(value)])
 
 
 # In each worker process: the shared object of the run it last served.

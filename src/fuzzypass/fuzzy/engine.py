@@ -78,7 +78,6 @@ from fuzzypass.fuzzy.system import (
     FuzzySystem,
     SystemError_,
     compat_problem,
-    fuzzylite_hedge_problem,
     hedge_code,
 )
 from fuzzypass.fuzzy.tsukamoto import inverse as tsukamoto_inverse
@@ -342,9 +341,7 @@ class _Compiled:
 
 def _compile(system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
     system.validate(allow_hedges=compat.hedges)
-    if compat.hedges and compat.not_on_degree:
-        _check_fuzzylite_hedges(system)
-    problem = compat_problem(system, compat.name)
+    problem = compat_problem(system, compat.name)  # fuzzylite's kinds, types and hedge codes
     if problem is not None:
         raise SystemError_(problem)
     n_in = system.n_inputs
@@ -434,19 +431,6 @@ def _compile(system: FuzzySystem, compat: Compat, points: int) -> _Compiled:
         ante_hedge=tuple((int(k), ante_code == k) for k in np.unique(ante_code[ante_code != 0])),
     )
     return replace(compiled, fast=plan_for(compiled))
-
-
-def _check_fuzzylite_hedges(system: FuzzySystem) -> None:
-    """Raise :class:`SystemError_` for a fractional rule index that is not a fuzzylite hedge."""
-    for r_i, rule in enumerate(system.rules, start=1):
-        for role, variables, indices in (
-            ("input", system.inputs, rule.antecedent),
-            ("output", system.outputs, rule.consequent),
-        ):
-            for v, idx in zip(variables, indices, strict=True):
-                problem = fuzzylite_hedge_problem(idx, role, v)
-                if problem is not None:
-                    raise SystemError_(f"rule {r_i}: {problem}")
 
 
 def _set_curve(system: FuzzySystem, o: int, idx: float, y: FloatArray, compat: Compat) -> FloatArray:
