@@ -1,34 +1,47 @@
-# fuzzypass: set-up and the main commands. Everything installs into .venv.
+# fuzzypass: set-up and the main commands. Everything installs into .venv, at exactly the versions
+# in uv.lock (every package, with its hashes); `make lock` refreshes the lock on purpose.
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 PY     := $(BIN)/python
+# uv itself, pinned with its hashes in requirements/uv.txt, in a venv of its own
+TOOLS  := .tools
+UV     := $(TOOLS)/bin/uv
 # Debian packages the tests use: the fuzzylite CLI (cross-checks) and chromium (browser tests).
 DEB_TEST_PKGS := fuzzylite chromium
 
-.PHONY: run test bench bench-baseline fuzz loadtest lint deb-test-deps clean
+# uv uses this machine's Python and never downloads one; it installs into .venv
+export UV_PYTHON_DOWNLOADS := never
+export UV_PROJECT_ENVIRONMENT := $(VENV)
+# --locked: install what uv.lock pins, and stop if pyproject.toml asks for something the lock does not
+# hold (nothing is resolved anew). Each target syncs the extras it needs; the run, bench and fuzz
+# sets keep what else is installed (--inexact), the test set is exactly the lock's test set.
+SYNC := $(UV) sync --locked --python $(PYTHON)
+RUN_EXTRAS := --extra web --extra plot --extra tune --extra ssl
 
-$(PY):
-	$(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --upgrade pip
+.PHONY: run test bench bench-baseline fuzz loadtest lint lock cluster sync-test deb-test-deps clean
 
-$(VENV)/.run-stamp: pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e ".[web,plot,tune,ssl]"
+$(UV): requirements/uv.txt
+	rm -rf $(TOOLS)
+	$(PYTHON) -m venv $(TOOLS)
+	$(TOOLS)/bin/python -m pip install --isolated --quiet --disable-pip-version-check \
+	  --no-deps --only-binary=:all: --require-hashes -r requirements/uv.txt
 	touch $@
 
-$(VENV)/.test-stamp: pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e ".[test]"
-	touch $@
+sync-test: $(UV)
+	$(SYNC) --extra test
 
-$(VENV)/.bench-stamp: pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e ".[test,bench]"
-	touch $@
+# The cluster extra (Ray) at the lock's versions, for every machine of a Ray cluster (README).
+cluster: $(UV)
+	$(SYNC) --inexact --extra cluster
 
-$(VENV)/.fuzz-stamp: pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e ".[test,fuzz]"
-	touch $@
+# Refresh uv.lock to the newest releases that pyproject.toml allows, for this project's Python.
+# Commit the new lock together with a full `make test` run on it (see the README).
+lock: $(UV)
+	$(UV) lock --upgrade --python $(PYTHON)
 
-run: $(VENV)/.run-stamp
+run: $(UV)
+	$(SYNC) --inexact $(RUN_EXTRAS)
 	$(BIN)/fuzzypass serve
 
 deb-test-deps:
@@ -41,31 +54,38 @@ deb-test-deps:
 	  else echo "warning: missing Debian packages (run as root to install):$$missing"; fi; \
 	fi
 
-lint: $(VENV)/.test-stamp
+lint: sync-test
 	$(BIN)/ruff check src tests benchmarks scripts
 	$(BIN)/ruff format --check src tests benchmarks scripts
 	$(BIN)/mypy
 
-test: $(VENV)/.test-stamp deb-test-deps lint
+test: sync-test deb-test-deps lint
 	$(BIN)/pytest
 
-# The code before the compiled evaluation path, installed from this repository's own history into a
-# scratch environment (same Python, same numpy), so that `make bench` measures both in one run.
+# The code before the compiled evaluation path, from this repository's own history, in a scratch
+# environment (same Python, the locked numpy), so that `make bench` measures both in one run.
 BASELINE_REV := 55af331
 BASELINE     := build/baseline/$(BASELINE_REV)
-$(BASELINE)/.stamp: | $(PY)
+$(BASELINE)/.stamp: uv.lock $(UV)
 	@git cat-file -e $(BASELINE_REV)^{commit} 2>/dev/null || { \
 	  echo "commit $(BASELINE_REV) is not in this clone (a shallow clone?): git fetch --unshallow"; exit 1; }
 	rm -rf $(BASELINE) && mkdir -p $(BASELINE)/src
 	git archive $(BASELINE_REV) | tar -x -C $(BASELINE)/src
-	$(PYTHON) -m venv $(BASELINE)/venv
-	$(BASELINE)/venv/bin/python -m pip install --quiet \
-	  "numpy==$$($(PY) -c 'import numpy; print(numpy.__version__)')" $(BASELINE)/src
+	$(UV) venv --quiet --python $(PYTHON) $(BASELINE)/venv
+	$(UV) export --quiet --frozen --no-dev --no-emit-project -o $(BASELINE)/numpy.txt
+	$(UV) pip install --quiet --python $(BASELINE)/venv/bin/python --require-hashes -r $(BASELINE)/numpy.txt
+	@# the baseline's source on the path and its `fuzzypass` command: nothing to build or resolve
+	$(BASELINE)/venv/bin/python -c 'import site; print(site.getsitepackages()[0])' \
+	  | xargs -I{} sh -c 'echo "$(abspath $(BASELINE)/src/src)" > {}/fuzzypass_baseline.pth'
+	printf '#!%s\nimport sys\nfrom fuzzypass.cli import main\nsys.exit(main())\n' \
+	  "$(abspath $(BASELINE)/venv/bin/python)" > $(BASELINE)/venv/bin/fuzzypass
+	chmod +x $(BASELINE)/venv/bin/fuzzypass
 	touch $@
 
 bench-baseline: $(BASELINE)/.stamp
 
-bench: $(VENV)/.bench-stamp $(BASELINE)/.stamp
+bench: $(BASELINE)/.stamp $(UV)
+	$(SYNC) --inexact --extra test --extra bench
 	$(PY) benchmarks/speed.py --baseline-python $(BASELINE)/venv/bin/python
 	$(PY) benchmarks/run.py
 	$(PY) benchmarks/cluster.py
@@ -75,7 +95,8 @@ bench: $(VENV)/.bench-stamp $(BASELINE)/.stamp
 # tests/fuzz/corpus/<target>/ is only read. Every target runs; make fails if any found something.
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS := fis fll scene ssl
-fuzz: $(VENV)/.fuzz-stamp
+fuzz: $(UV)
+	$(SYNC) --inexact --extra test --extra fuzz
 	@failed=""; for t in $(FUZZ_TARGETS); do \
 	  mkdir -p build/fuzz/$$t; \
 	  echo "fuzz $$t: $(FUZZ_SECONDS) s"; \
@@ -89,8 +110,8 @@ fuzz: $(VENV)/.fuzz-stamp
 
 # A bounded load test of `fuzzypass serve` on 127.0.0.1 (LOAD_SECONDS, at most 60).
 LOAD_SECONDS ?= 30
-loadtest: $(VENV)/.test-stamp
+loadtest: sync-test
 	$(PY) scripts/loadtest.py --seconds $(LOAD_SECONDS)
 
 clean:
-	rm -rf $(VENV) build .pytest_cache .mypy_cache .ruff_cache
+	rm -rf $(VENV) $(TOOLS) build .pytest_cache .mypy_cache .ruff_cache

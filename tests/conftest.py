@@ -5,6 +5,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Iterator
 from pathlib import Path
@@ -35,7 +36,16 @@ def ray_local() -> Iterator[Any]:
 
     started = not ray.is_initialized()
     if started:
-        ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+        os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
+        # A busy machine (both cores taken by other work) can starve the node's processes for
+        # seconds: Ray's default health check declares a node dead after 5 missed checks of
+        # 10 s each; here it takes 60 missed checks, so a slow node is waited for, not lost.
+        ray.init(
+            num_cpus=2,
+            include_dashboard=False,
+            log_to_driver=False,
+            _system_config={"health_check_timeout_ms": 30_000, "health_check_failure_threshold": 60},
+        )
     for name, module in list(sys.modules.items()):
         if name.startswith("test_") and getattr(module, "__file__", "").startswith(str(_TESTS)):
             cloudpickle.register_pickle_by_value(module)

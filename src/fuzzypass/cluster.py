@@ -112,11 +112,36 @@ def connect(address: str, *, ship_package: bool | None = None) -> None:
         kwargs["runtime_env"] = {"py_modules": [os.path.dirname(fuzzypass.__file__)]}
     try:
         if address == "local":
+            os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")  # a local instance reports nothing out
             ray.init(**kwargs)
         else:
             ray.init(address=address, **kwargs)
     except Exception as exc:  # Ray raises ConnectionError, ValueError, RuntimeError, ...
+        if type(exc).__name__ == "AuthenticationError":
+            raise ClusterError(_token_message(address)) from None
         raise ClusterError(f"cannot join the Ray cluster at {address!r}: {exc}") from None
+
+
+#: Where Ray (2.5x and newer, token authentication on by default) looks for the cluster's token.
+TOKEN_SOURCES = "RAY_AUTH_TOKEN (the token), RAY_AUTH_TOKEN_PATH (a file holding it) or ~/.ray/auth_token"
+
+
+def _token_message(address: str) -> str:
+    """What to do when the cluster refused this machine's token, or it has none.
+
+    Example:
+        >>> "ray get-auth-token" in _token_message("head:6379")
+        True
+    """
+    has = any(os.environ.get(v) for v in ("RAY_AUTH_TOKEN", "RAY_AUTH_TOKEN_PATH")) or os.path.exists(
+        os.path.expanduser("~/.ray/auth_token")
+    )
+    found = "its token does not match this machine's" if has else "this machine has no token"
+    return (
+        f"cannot join the Ray cluster at {address!r}: it uses token authentication and {found}. "
+        "Run `ray get-auth-token` on the head to print the cluster's token, then give it to this "
+        f"machine in {TOKEN_SOURCES}"
+    )
 
 
 def _probe(address: str) -> None:

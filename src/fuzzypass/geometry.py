@@ -276,8 +276,8 @@ def project_on_lines(a: ArrayLike, c: ArrayLike, o: ArrayLike) -> tuple[FloatArr
         np.divide(dot, l2, out=t, where=has_line)
         am = t * length
         np.divide(cross, length, out=h, where=has_line)
-    shape = (*p.batch, dot.shape[0])
-    return t.T.reshape(shape), am.T.reshape(shape), h.T.reshape(shape)
+    out_shape = (*p.batch, dot.shape[0])
+    return t.T.reshape(out_shape), am.T.reshape(out_shape), h.T.reshape(out_shape)
 
 
 def line_danger(a: ArrayLike, c: ArrayLike, o: ArrayLike, k: float = 3.0) -> FloatArray:
