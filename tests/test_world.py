@@ -664,7 +664,7 @@ def test_item10_4_hostile_scene_files_raise_scenario_error(case: str, text: str,
 
 
 def test_item10_4_depth_and_digit_limits_are_exact() -> None:
-    from fuzzypass.world.validation import MAX_JSON_DEPTH, MAX_NUMBER_DIGITS, parse_json
+    from fuzzypass.validation import MAX_JSON_DEPTH, MAX_NUMBER_DIGITS, parse_json
 
     ok = "[" * MAX_JSON_DEPTH + "]" * MAX_JSON_DEPTH
     assert parse_json(ok) is not None
@@ -704,7 +704,7 @@ _JSON = st.recursive(
 
 @given(_JSON)
 def test_item10_4_parse_json_reads_what_json_reads(value: Any) -> None:
-    from fuzzypass.world.validation import parse_json
+    from fuzzypass.validation import parse_json
 
     text = json.dumps(value)
     assert parse_json(text) == json.loads(text)
@@ -712,7 +712,7 @@ def test_item10_4_parse_json_reads_what_json_reads(value: Any) -> None:
 
 @given(st.text(alphabet='[]{}"\\:,0123456789-eE.aNInfinty \n', max_size=200))
 def test_item10_4_parse_json_raises_only_scenario_error(text: str) -> None:
-    from fuzzypass.world.validation import parse_json
+    from fuzzypass.validation import parse_json
 
     with contextlib.suppress(ScenarioError):  # any other exception fails the test
         parse_json(text)

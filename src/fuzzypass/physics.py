@@ -37,11 +37,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from fuzzypass.util import BoolArray, FloatArray
-from fuzzypass.world.fields import BALL_RADIUS, MAX_MAGNITUDE, ROBOT_RADIUS
-from fuzzypass.world.validation import ScenarioError, json_object, number, positive, prefixed, show
+from fuzzypass.validation import MAX_MAGNITUDE, ScenarioError, json_object, number, positive, prefixed, show
 
 __all__ = [
+    "BALL_RADIUS",
     "PHYSICS",
+    "ROBOT_RADIUS",
     "BallModel",
     "Kick",
     "PaperPhysics",
@@ -52,6 +53,12 @@ __all__ = [
     "physics_from_dict",
     "resolve_physics",
 ]
+
+
+ROBOT_RADIUS = 0.09
+"""Robot radius in metres (SSL maximum robot diameter 0.18 m)."""
+BALL_RADIUS = 0.0215
+"""Ball radius in metres (SSL golf ball)."""
 
 
 def _f(x: ArrayLike) -> FloatArray:

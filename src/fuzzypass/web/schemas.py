@@ -17,6 +17,7 @@ from fuzzypass.model import PAPER
 from fuzzypass.physics import PHYSICS, Physics, get_physics, physics_from_dict
 from fuzzypass.planner import Plan
 from fuzzypass.util import FloatArray, IndexArray, finite_or_none, rounded_or_none
+from fuzzypass.validation import show
 from fuzzypass.world import (
     CUSTOM_MAX_PLAYERS,
     DEFAULT_PRESET,
@@ -25,7 +26,6 @@ from fuzzypass.world import (
     Scenario,
     ScenarioError,
 )
-from fuzzypass.world.validation import show
 
 __all__ = [
     "ChooseRequest",

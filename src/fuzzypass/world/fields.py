@@ -1,4 +1,7 @@
-"""Fields and speeds: the field presets, robot and ball sizes, ball and robot speeds.
+"""Fields and speeds: the field presets, player limits, ball and robot speeds.
+
+The robot and ball radii are physical facts of :mod:`fuzzypass.physics`; they are
+named here too, beside the field they are played on.
 
 Example:
     >>> FIELD_PRESETS["ssl-a"].field, Speeds().k
@@ -15,8 +18,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from fuzzypass.geometry import inside_field
+from fuzzypass.physics import BALL_RADIUS, ROBOT_RADIUS
 from fuzzypass.util import BoolArray, FloatArray
-from fuzzypass.world.validation import MAX_MAGNITUDE, ScenarioError, positive, show
+from fuzzypass.validation import MAX_MAGNITUDE, ScenarioError, positive, show
 
 __all__ = [
     "BALL_RADIUS",
@@ -32,10 +36,6 @@ __all__ = [
     "get_preset",
 ]
 
-ROBOT_RADIUS = 0.09
-"""Robot radius in metres (SSL maximum robot diameter 0.18 m)."""
-BALL_RADIUS = 0.0215
-"""Ball radius in metres (SSL golf ball)."""
 CUSTOM_MAX_PLAYERS = 11
 """Maximum players per side on a custom (non-preset) field."""
 MIN_PLAYERS = 2

@@ -147,6 +147,7 @@ from numpy.typing import ArrayLike
 
 from fuzzypass.physics import BallModel, RealisticPhysics
 from fuzzypass.util import FloatArray, IntArray
+from fuzzypass.validation import MAX_ID, MAX_MAGNITUDE, ScenarioError
 from fuzzypass.world.fields import BALL_RADIUS, DEFAULT_PRESET, ROBOT_RADIUS, Field, get_preset
 from fuzzypass.world.scenario import Scenario
 from fuzzypass.world.sources.ssl_frames import (
@@ -158,7 +159,6 @@ from fuzzypass.world.sources.ssl_frames import (
     TrackedFrame,
     VisionFrame,
 )
-from fuzzypass.world.validation import MAX_ID, MAX_MAGNITUDE, ScenarioError
 
 __all__ = ["DEFAULT_BOUNDARY", "LiveFrame", "WorldModel", "turn_half"]
 

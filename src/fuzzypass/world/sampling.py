@@ -20,6 +20,7 @@ import math
 import numpy as np
 
 from fuzzypass.util import BoolArray, FloatArray, generator
+from fuzzypass.validation import ScenarioError
 from fuzzypass.world.fields import (
     CUSTOM_MAX_PLAYERS,
     DEFAULT_PRESET,
@@ -31,7 +32,6 @@ from fuzzypass.world.fields import (
     get_preset,
 )
 from fuzzypass.world.scenario import Scenario, SceneBatch
-from fuzzypass.world.validation import ScenarioError
 
 __all__ = ["random_layouts", "random_scenario", "random_scenes"]
 

@@ -32,22 +32,14 @@ import dataclasses
 import json
 import math
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, Any, Literal, TypeAlias
+from typing import Any, Literal, TypeAlias
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from fuzzypass.physics import PaperPhysics, Physics, RealisticPhysics, physics_from_dict
 from fuzzypass.util import FloatArray, IndexArray, IntArray
-from fuzzypass.world.fields import (
-    CUSTOM_MAX_PLAYERS,
-    DEFAULT_PRESET,
-    FIELD_PRESETS,
-    ROBOT_RADIUS,
-    Field,
-    Speeds,
-    get_preset,
-)
-from fuzzypass.world.validation import (
+from fuzzypass.validation import (
     MAX_ID,
     ScenarioError,
     integer,
@@ -58,9 +50,15 @@ from fuzzypass.world.validation import (
     prefixed,
     show,
 )
-
-if TYPE_CHECKING:  # fuzzypass.physics imports fuzzypass.world: read it at run time inside functions
-    from fuzzypass.physics import Physics
+from fuzzypass.world.fields import (
+    CUSTOM_MAX_PLAYERS,
+    DEFAULT_PRESET,
+    FIELD_PRESETS,
+    ROBOT_RADIUS,
+    Field,
+    Speeds,
+    get_preset,
+)
 
 __all__ = ["Scenario", "SceneBatch", "Side"]
 
@@ -276,7 +274,7 @@ class Scenario:
             ScenarioError: At path ``json`` for text that is not JSON, has a
                 repeated key, nests deeper than 64 levels or has an integer of
                 more than 400 digits (all with line and column, see
-                :func:`~fuzzypass.world.validation.parse_json`); else as
+                :func:`~fuzzypass.validation.parse_json`); else as
                 :meth:`from_dict`.
 
         Example:
@@ -331,8 +329,6 @@ class Scenario:
             speeds = prefixed("speeds", lambda: Speeds(**spec))
         physics = None
         if "physics" in top:
-            from fuzzypass.physics import physics_from_dict
-
             physics = physics_from_dict(top["physics"], "physics")
         team_ids, team_xy = _players(top["team"], "team")
         opp_ids, opp_xy = _players(top["opponents"], "opponents")
@@ -377,8 +373,6 @@ class Scenario:
 def _check_physics(physics: object) -> None:
     if physics is None:
         return
-    from fuzzypass.physics import PaperPhysics, RealisticPhysics
-
     if not isinstance(physics, PaperPhysics | RealisticPhysics):
         raise ScenarioError("physics", f"expected a physics model or None, got {physics!r}")
 

@@ -49,6 +49,7 @@ import numpy as np
 
 from fuzzypass.physics import BallModel
 from fuzzypass.util import FloatArray
+from fuzzypass.validation import ScenarioError
 from fuzzypass.world.sources.ssl_frames import (
     FieldGeometry,
     RefereeState,
@@ -57,7 +58,6 @@ from fuzzypass.world.sources.ssl_frames import (
     VisionFrame,
 )
 from fuzzypass.world.sources.ssl_schema import NO_ID, Referee, TrackerWrapperPacket, WrapperPacket
-from fuzzypass.world.validation import ScenarioError
 
 try:
     from google.protobuf.message import DecodeError
