@@ -99,3 +99,20 @@ def test_connect_to_a_port_nobody_listens_on_fails_fast_naming_it(monkeypatch: p
     with pytest.raises(cluster.ClusterError, match=rf"cannot join the Ray cluster at '127\.0\.0\.1:{port}'"):
         cluster.connect(f"127.0.0.1:{port}")
     assert time.monotonic() - started < cluster.PROBE_SECONDS
+
+
+def test_connect_ships_the_package_folder_to_a_remote_cluster(monkeypatch: pytest.MonkeyPatch) -> None:
+    # The folder is found without importing the package (cluster sits below the public API).
+    import fuzzypass
+
+    ray = pytest.importorskip("ray")
+    monkeypatch.setattr(ray, "is_initialized", lambda: False)
+    seen: dict[str, Any] = {}
+    monkeypatch.setattr(ray, "init", lambda **kwargs: seen.update(kwargs))
+    monkeypatch.setattr(cluster, "_probe", lambda address: None)
+    cluster.connect("10.9.9.9:6379")
+    assert seen["runtime_env"] == {"py_modules": [os.path.dirname(fuzzypass.__file__)]}
+    seen.clear()
+    monkeypatch.setenv("RAY_USAGE_STATS_ENABLED", "0")  # what connect("local") sets, undone after the test
+    cluster.connect("local")
+    assert "runtime_env" not in seen

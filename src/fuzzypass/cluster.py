@@ -41,6 +41,7 @@ __all__ = [
     "Shared",
     "cluster_cpus",
     "connect",
+    "package_folder",
     "ray_available",
     "ray_map",
     "share",
@@ -107,9 +108,7 @@ def connect(address: str, *, ship_package: bool | None = None) -> None:
         ship_package = address != "local"
     kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
     if ship_package:
-        import fuzzypass
-
-        kwargs["runtime_env"] = {"py_modules": [os.path.dirname(fuzzypass.__file__)]}
+        kwargs["runtime_env"] = {"py_modules": [package_folder()]}
     try:
         if address == "local":
             os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")  # a local instance reports nothing out
@@ -120,6 +119,17 @@ def connect(address: str, *, ship_package: bool | None = None) -> None:
         if type(exc).__name__ == "AuthenticationError":
             raise ClusterError(_token_message(address)) from None
         raise ClusterError(f"cannot join the Ray cluster at {address!r}: {exc}") from None
+
+
+def package_folder() -> str:
+    """The folder of this fuzzypass package (what :func:`connect` ships), found without importing the package.
+
+    Example:
+        >>> import fuzzypass, os
+        >>> package_folder() == os.path.dirname(fuzzypass.__file__)
+        True
+    """
+    return os.path.dirname(os.path.abspath(__file__))  # this module sits at the package's top
 
 
 #: Where Ray (2.5x and newer, token authentication on by default) looks for the cluster's token.
