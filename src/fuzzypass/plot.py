@@ -12,6 +12,7 @@ Example:
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 from fuzzypass.planner import Plan
@@ -21,10 +22,19 @@ from fuzzypass.world import Scenario
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["plot_plan", "save_figure"]
+__all__ = ["plot_plan", "pyplot", "save_figure"]
 
 
-def _pyplot() -> Any:
+def pyplot() -> Any:
+    """The ``pyplot`` module of matplotlib, on the Agg backend unless one was chosen (imported on first call).
+
+    Raises:
+        ImportError: matplotlib is not installed (the message names the ``plot`` extra).
+
+    Example:
+        >>> pyplot().__name__
+        'matplotlib.pyplot'
+    """
     try:
         import matplotlib
 
@@ -33,6 +43,9 @@ def _pyplot() -> Any:
     except ImportError:  # pragma: no cover - depends on the environment
         raise ImportError("plotting needs matplotlib: pip install 'fuzzypass[plot]'") from None
     return pyplot
+
+
+_pyplot = pyplot  # the former name, until every caller has moved to pyplot()
 
 
 def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Figure:
@@ -46,12 +59,35 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
     Returns:
         A matplotlib figure.
     """
-    plt = _pyplot()
+    plt = pyplot()
     from matplotlib.colors import Normalize
-    from matplotlib.patches import Circle, Polygon, Rectangle
 
     f = scenario.field
     fig, ax = plt.subplots(figsize=(9, 9 * f.width / f.length + 0.8), dpi=110)
+    _draw_field(ax, scenario)
+    cmap = plt.get_cmap("RdYlGn")
+    norm = Normalize(*plan.grade_range)
+    _draw_options(ax, scenario, plan, lambda grade: cmap(norm(grade)))
+    _draw_robots(ax, scenario)
+    sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
+    fig.colorbar(sm, ax=ax, fraction=0.03, pad=0.02, label=f"pass {plan.model.grade_label}")
+    top = plan.best
+    ax.set_title(
+        title
+        or f"possessor {plan.possessor} -> {top.receiver}: grade {top.grade:.2f} "
+        f"(static {top.static_grade:.2f}), move {top.move:.2f} m"
+    )
+    _frame(ax, scenario)
+    fig.tight_layout()
+    figure: Figure = fig
+    return figure
+
+
+def _draw_field(ax: Any, scenario: Scenario) -> None:
+    """The pitch, its halfway line and centre circle, and both goals (the attacked one in yellow)."""
+    from matplotlib.patches import Circle, Rectangle
+
+    f = scenario.field
     ax.add_patch(
         Rectangle((-f.half_length, -f.half_width), f.length, f.width, fc="#35503a", ec="white", lw=2)
     )
@@ -65,8 +101,12 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
             color="#ffd54f" if side > 0 else "white",
             lw=5,
         )
-    cmap = plt.get_cmap("RdYlGn")
-    norm = Normalize(*plan.grade_range)
+
+
+def _draw_options(ax: Any, scenario: Scenario, plan: Plan, color_of: Callable[[float], Any]) -> None:
+    """Each receiver's option, worst first: its region (disk or reach region), candidates, pass and grade."""
+    from matplotlib.patches import Circle, Polygon
+
     a = scenario.possessor_xy
     ids = list(plan.receivers)
     for opt in plan.options[::-1]:
@@ -81,12 +121,11 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
         pts = plan.candidates[i][plan.valid[i]]
         ax.scatter(pts[:, 0], pts[:, 1], s=4, c="white", alpha=0.35, zorder=2)
         best = opt is plan.best
-        color = cmap(norm(opt.grade))
         ax.annotate(
             "",
             xy=opt.pass_point,
             xytext=tuple(a),
-            arrowprops={"arrowstyle": "-|>", "color": color, "lw": 3.5 if best else 1.8},
+            arrowprops={"arrowstyle": "-|>", "color": color_of(opt.grade), "lw": 3.5 if best else 1.8},
             zorder=3,
         )
         b = scenario.team_xy[list(scenario.team_ids).index(opt.receiver)]
@@ -107,6 +146,13 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
             ha="center",
             zorder=6,
         )
+
+
+def _draw_robots(ax: Any, scenario: Scenario) -> None:
+    """Both teams with their ids (ours blue, theirs red) and the ball at the possessor's feet."""
+    from matplotlib.patches import Circle
+
+    a = scenario.possessor_xy
     rr = max(scenario.robot_radius * 2.2, 0.15)
     for rid, (x, y) in zip(scenario.team_ids, scenario.team_xy, strict=True):
         ax.add_patch(Circle((x, y), rr, fc="#1565c0", ec="white", zorder=4))
@@ -115,14 +161,13 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
         ax.add_patch(Circle((x, y), rr, fc="#c62828", ec="white", zorder=4))
         ax.text(x, y, str(rid), color="white", fontsize=8, ha="center", va="center", zorder=5)
     ax.add_patch(Circle((a[0] + rr, a[1] + rr * 0.3), rr * 0.45, fc="#ff9800", ec="black", zorder=6))
-    sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
-    fig.colorbar(sm, ax=ax, fraction=0.03, pad=0.02, label=f"pass {plan.model.grade_label}")
-    top = plan.best
-    ax.set_title(
-        title
-        or f"possessor {plan.possessor} -> {top.receiver}: grade {top.grade:.2f} "
-        f"(static {top.static_grade:.2f}), move {top.move:.2f} m"
-    )
+
+
+def _frame(ax: Any, scenario: Scenario) -> None:
+    """Limits just beyond the field, equal axes, axis labels and the teams' legend."""
+    from matplotlib.patches import Circle
+
+    f = scenario.field
     ax.set_xlim(-f.half_length - 0.4, f.half_length + 0.4)
     ax.set_ylim(-f.half_width - 0.4, f.half_width + 0.4)
     ax.set_aspect("equal")
@@ -137,9 +182,6 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
         fontsize=8,
         framealpha=0.8,
     )
-    fig.tight_layout()
-    figure: Figure = fig
-    return figure
 
 
 def save_figure(fig: Figure, path: str | os.PathLike[str]) -> None:
@@ -153,4 +195,4 @@ def save_figure(fig: Figure, path: str | os.PathLike[str]) -> None:
         with atomic_open(target) as fh:
             fig.savefig(fh, format=ext)
     finally:
-        _pyplot().close(fig)
+        pyplot().close(fig)

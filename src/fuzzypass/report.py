@@ -17,7 +17,7 @@ import os
 from pathlib import Path
 
 from fuzzypass.evaluation import EvaluationReport, PolicyStats
-from fuzzypass.plot import _pyplot, save_figure
+from fuzzypass.plot import pyplot, save_figure
 from fuzzypass.util import atomic_write
 
 __all__ = ["holdout_table", "policy_table", "write_report"]
@@ -78,7 +78,7 @@ def holdout_table(rows: dict[str, PolicyStats]) -> str:
 
 def plot_policies(report: EvaluationReport):  # type: ignore[no-untyped-def]
     """Stacked outcome shares and expected gain per policy."""
-    plt = _pyplot()
+    plt = pyplot()
     names = list(report.policies)
     stats = [report.policies[n] for n in names]
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2), dpi=110)
@@ -107,7 +107,7 @@ def plot_policies(report: EvaluationReport):  # type: ignore[no-untyped-def]
 
 def plot_calibration(report: EvaluationReport):  # type: ignore[no-untyped-def]
     """Completion rate against pass grade, in bins, with bin sizes."""
-    plt = _pyplot()
+    plt = pyplot()
     bins = [b for b in report.calibration if b.count]
     fig, ax = plt.subplots(figsize=(6.5, 4.2), dpi=110)
     ax.plot([b.mean_grade for b in bins], [b.completion for b in bins], "o-", color="#1565c0")
