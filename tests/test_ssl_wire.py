@@ -35,6 +35,15 @@ from fuzzypass.world.sources.ssl_synthetic import (
     tracker_packet,
     vision_packets,
 )
+from fuzzypass.world.sources.streams import (
+    STREAM_OF_LOG_TYPE,
+    STREAMS,
+    WIRES,
+    StreamAddressError,
+    carried_by,
+    frame_streams,
+    stream_addresses,
+)
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -265,6 +274,58 @@ SCENE = Scenario(
     possessor=3,
     preset="ssl-a",
 )
+
+
+# -- the table of streams ---------------------------------------------------------------------------
+
+
+def test_the_table_of_streams_names_decoders_and_world_model_handlers_that_exist() -> None:
+    from fuzzypass.world.live import WorldModel
+    from fuzzypass.world.sources import ssl_decode
+    from fuzzypass.world.sources.ssl_log import KIND_NAMES, LogRecord
+
+    assert WIRES == ("vision", "tracker", "referee")
+    for s in STREAMS.values():
+        assert callable(getattr(ssl_decode, s.decoder)) and callable(getattr(WorldModel, s.handler))
+        assert s.decode_function() is getattr(ssl_decode, s.decoder)
+        carrier = STREAMS[s.wire]
+        assert (s.address, s.log_type, s.decoder) == (carrier.address, carrier.log_type, carrier.decoder)
+        assert KIND_NAMES[s.log_type] == s.wire == LogRecord(0, s.log_type, b"", 16).stream
+    # grSim's packet: one decode, geometry first, then the detections it carries
+    vision, geometry = carried_by("vision")[1], carried_by("vision")[0]
+    frame_geometry = decode_vision(geometry_packet(FIELD_PRESETS["ssl-b"].field))
+    assert (vision.part, geometry.part, frame_geometry[0]) == (0, 1, None)
+    assert sorted(STREAM_OF_LOG_TYPE.items()) == [(3, "referee"), (4, "vision"), (5, "tracker")]
+
+
+@pytest.mark.parametrize(
+    ("given", "expected"),
+    [
+        ({}, {"vision": "224.5.23.2:10006"}),
+        ({"referee": "224.5.23.1:10003"}, {"vision": "224.5.23.2:10006", "referee": "224.5.23.1:10003"}),
+        ({"vision": "127.0.0.1:9"}, {"vision": "127.0.0.1:9"}),
+        ({"tracker": "[::1]:10010"}, {"tracker": "[::1]:10010"}),
+        (
+            {"tracker": "h:1", "vision": "h:2", "referee": "h:3"},
+            {"tracker": "h:1", "vision": "h:2", "referee": "h:3"},
+        ),
+    ],
+)
+def test_stream_addresses_follow_the_league_defaults(given: dict[str, str], expected: dict[str, str]) -> None:
+    got = stream_addresses(**given)
+    assert [(k, str(a)) for k, a in got.items()] == list(expected.items())
+    assert frame_streams(got) == (("tracker",) if "tracker" in got else ("vision",))
+
+
+@pytest.mark.parametrize(
+    ("stream", "text"),
+    [("vision", "224.5.23.2"), ("tracker", "h:0"), ("referee", ":10003"), ("vision", "h:65536")],
+)
+def test_a_stream_address_that_does_not_parse_names_its_stream(stream: str, text: str) -> None:
+    with pytest.raises(StreamAddressError) as caught:
+        stream_addresses(**{stream: text, **({"tracker": "h:1"} if stream == "vision" else {})})
+    assert caught.value.stream == stream
+    assert str(caught.value) == f"{text!r}: expected HOST:PORT, e.g. 224.5.23.2:10006"
 
 
 def _frames(packets: list[bytes]) -> list[VisionFrame]:

@@ -33,7 +33,7 @@ from array import array
 from collections import Counter
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
-from typing import IO, Any
+from typing import IO, TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -41,11 +41,17 @@ from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.physics import Physics, RealisticPhysics, get_physics
 from fuzzypass.planner import plan_many
+from fuzzypass.world.sources.streams import STREAMS as STREAMS_TABLE
+from fuzzypass.world.sources.streams import WIRES, carried_by
+
+if TYPE_CHECKING:
+    from fuzzypass.world.live import LiveFrame, WorldModel
+    from fuzzypass.world.scenario import Scenario
 
 __all__ = ["DROP_KINDS", "STREAMS", "Decider", "DecisionStats"]
 
-#: The streams a decider reads, by the name used on the command line and in counts.
-STREAMS = ("vision", "tracker", "referee")
+#: The streams a decider reads, by the name used on the command line and in counts (the table's wires).
+STREAMS = WIRES
 
 #: Why a datagram was not used (the summary's ``dropped`` keys).
 DROP_KINDS = ("malformed", "missing", "bad_value", "wrong_type", "stale", "unknown_source")
@@ -130,7 +136,7 @@ class Decider:
 
     def __init__(
         self,
-        world: Any,
+        world: WorldModel,
         system: FuzzySystem | None = None,
         *,
         dynamic: bool = True,
@@ -141,13 +147,21 @@ class Decider:
     ) -> None:
         from fuzzypass.world.sources import ssl_decode
 
-        self.world = world
+        self.world: WorldModel = world
         self.model = get_model(model)
         self.system = system
         self.dynamic = dynamic
         self.physics = get_physics(physics)
         self.stats = stats if stats is not None else DecisionStats()
-        self._decode = ssl_decode
+        self._packet_error = ssl_decode.PacketError
+        # per stream of the table: its decoder, and what its datagrams carry with the world's handler
+        self._routes = {
+            wire: (
+                STREAMS_TABLE[wire].decode_function(),
+                tuple((s, getattr(world, s.handler)) for s in carried_by(wire)),
+            )
+            for wire in STREAMS
+        }
         self.frame_streams = frame_streams
         self._t_frame_ns: int | None = None
         self._pending = 0
@@ -155,36 +169,41 @@ class Decider:
     def feed(self, stream: str, data: bytes, t_recv_ns: int) -> bool:
         """Take one datagram; whether it made a new world frame (a decision is due).
 
-        A datagram that cannot be used is counted in ``stats.dropped`` by kind.
+        The datagram is decoded by its stream's decoder and each frame it carries goes to its
+        handler on the world model (geometry before detections); world frames count only from
+        :attr:`frame_streams`. A datagram that cannot be used is counted in ``stats.dropped``
+        by kind (``unknown_stream``: a stream that is not in the table, or whose frames are not used).
         """
-        dec = self._decode
         self.stats.packets[stream] += 1
-        t_recv = t_recv_ns * 1e-9
+        route = self._routes.get(stream)
+        used = (
+            ()
+            if route is None
+            else tuple(
+                (s, handle) for s, handle in route[1] if not s.frame_rank or s.name in self.frame_streams
+            )
+        )
+        if route is None or not used:
+            self.stats.dropped["unknown_stream"] += 1
+            return False
         try:
-            if stream == "vision":
-                frame, geometry = dec.decode_vision(data)
-                if geometry is not None:
-                    self.world.on_geometry(geometry)
-                if frame is None or "vision" not in self.frame_streams:
-                    return False
-                if not self.world.on_vision(frame, t_recv):
-                    self.stats.dropped["stale"] += 1
-                    return False
-            elif stream == "tracker" and "tracker" in self.frame_streams:
-                tracked = dec.decode_tracker(data)
-                if tracked is None:
-                    return False
-                if not self.world.on_tracker(tracked, t_recv):
-                    self.stats.dropped["stale"] += 1
-                    return False
-            elif stream == "referee":
-                self.world.on_referee(dec.decode_referee(data))
-                return False
-            else:
-                self.stats.dropped["unknown_stream"] += 1
-                return False
-        except dec.PacketError as exc:
+            decoded = route[0](data)
+        except self._packet_error as exc:
             self.stats.dropped[exc.kind] += 1
+            return False
+        made = False
+        for s, handle in used:
+            frame = decoded if s.part is None else decoded[s.part]
+            if frame is None:
+                continue
+            if not s.frame_rank:
+                handle(frame)
+            elif handle(frame, t_recv_ns * 1e-9):
+                made = True
+            else:
+                self.stats.dropped["stale"] += 1
+                return False
+        if not made:
             return False
         self.stats.frames += 1
         self._pending += 1
@@ -195,7 +214,7 @@ class Decider:
         """Forget the frames that came since the last decision (decode-and-track-only runs)."""
         self._pending = 0
 
-    def _physics_for(self, frame: Any) -> Physics:
+    def _physics_for(self, frame: LiveFrame) -> Physics:
         own = getattr(frame, "physics", None)
         if isinstance(self.physics, RealisticPhysics) and isinstance(own, RealisticPhysics):
             return dataclasses.replace(self.physics, ball=own.ball)  # the league's ball, our settings
@@ -267,8 +286,8 @@ class Decider:
 class _Taken:
     """A world frame taken for a decision: its snapshot, the scene to plan (or why none), and when it came."""
 
-    frame: Any
-    scene: Any
+    frame: LiveFrame
+    scene: Scenario | None
     reason: str | None
     skipped: int
     t_recv_ns: int

@@ -50,13 +50,13 @@ from fuzzypass.world.sources.ssl_log import (
     LogFormatError,
     LogReader,
 )
+from fuzzypass.world.sources.streams import STREAM_OF_LOG_TYPE
 
 __all__ = ["WARMUP", "GameLog", "Sample", "dumps", "frame_json", "moments", "possession"]
 
 #: Seconds of records fed before the frame a seek shows (cameras, ball and possession settle in it).
 WARMUP = 0.25
 
-_STREAM = {MSG_VISION_2014: "vision", MSG_TRACKER_2020: "tracker", MSG_REFEREE: "referee"}
 _GZIP_MAGIC = b"\x1f\x8b"
 _CHUNK = 1 << 20
 _NS = 1_000_000_000
@@ -331,7 +331,7 @@ class GameLog:
         reader = LogReader(self.path)
         with reader:
             for rec in self._records_until_damage(reader):
-                if rec.kind not in _STREAM:
+                if rec.kind not in STREAM_OF_LOG_TYPE:
                     continue
                 number = -1
                 if rec.kind == MSG_VISION_2014:
@@ -454,7 +454,7 @@ class GameLog:
         if r >= 0:
             before.append(int(self._referee_pos[r]))
         for i in sorted(before):
-            feed(_STREAM[int(self._kind[i])], self._read(i, i), int(self._t[i]))
+            feed(STREAM_OF_LOG_TYPE[int(self._kind[i])], self._read(i, i), int(self._t[i]))
         block = self._read(first, last)
         base = int(self._offset[first])
         offsets = (self._offset[first : last + 1] - base).tolist()
@@ -463,7 +463,7 @@ class GameLog:
         times = self._t[first : last + 1].tolist()
         snapshot = decider.world.snapshot
         for o, n, k, tn in zip(offsets, sizes, kinds, times, strict=True):
-            if feed(_STREAM[k], block[o : o + n], tn):
+            if feed(STREAM_OF_LOG_TYPE[k], block[o : o + n], tn):
                 snapshot()  # every frame counts for possession, as in a replay
         taken = decider.take()
         if taken is None:  # every frame of the window was refused (stale or broken packets)
@@ -552,7 +552,7 @@ class GameLog:
                     k += 1
                     if len(pending) >= batch:
                         flush()
-                if decider.feed(_STREAM[kind], block[o : o + size], tn):
+                if decider.feed(STREAM_OF_LOG_TYPE[kind], block[o : o + size], tn):
                     snapshot()  # every frame counts for possession, as in a replay
         while k < count:
             pending.append((k, decider.take()))

@@ -82,6 +82,7 @@ import numpy as np
 
 from fuzzypass.games import DeciderSpec, GameLog, Sample, _sample, moments
 from fuzzypass.util import atomic_open, atomic_write
+from fuzzypass.world.sources.streams import STREAM_OF_LOG_TYPE
 
 __all__ = [
     "CHANCE_GRADE",
@@ -106,7 +107,6 @@ GRADE_BINS = tuple(float(v) for v in range(21))
 PART_WARMUP = 2.0
 
 _NS = 1_000_000_000
-_STREAM = {4: "vision", 5: "tracker", 3: "referee"}
 _NO_FRAME = {"plan": None, "possessor": None, "reason": "no frame yet"}
 
 
@@ -355,7 +355,7 @@ def _run(job: ReplayJob, part: LogPart, game: GameLog, fh: Any, result: PartResu
             game._referee_pos[game._referee_pos < warm], game._geometry[game._geometry < warm]
         )
         for i in history.tolist():
-            feed(_STREAM[int(game._kind[i])], game._read(i, i), int(game._t_search[i]))
+            feed(STREAM_OF_LOG_TYPE[int(game._kind[i])], game._read(i, i), int(game._t_search[i]))
         decider.discard()
     # sample times: the decision on the newest frame at or before each (as ``replay --moments``)
     sps = job.samples_per_second
@@ -397,7 +397,7 @@ def _run(job: ReplayJob, part: LogPart, game: GameLog, fh: Any, result: PartResu
             strict=True,
         )
         for i, (o, size, kind, tn, t) in enumerate(rows, start=lo):
-            made = feed(_STREAM[kind], block[o : o + size], tn)
+            made = feed(STREAM_OF_LOG_TYPE[kind], block[o : o + size], tn)
             if not made:
                 continue
             if i < first:

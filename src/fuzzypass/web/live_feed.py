@@ -31,6 +31,7 @@ from typing import Any
 
 from fuzzypass.decisions import DROP_KINDS, Decider, run_loop
 from fuzzypass.games import dumps, frame_json
+from fuzzypass.world.sources.streams import STREAMS, frame_streams
 
 __all__ = ["MAX_VIEWERS", "LiveFeed"]
 
@@ -51,20 +52,17 @@ class LiveFeed:
     """
 
     def __init__(self, streams: dict[str, Any], decider: Decider, *, interface: str | None = None) -> None:
-        from fuzzypass.world.sources import ssl_decode
+        from fuzzypass.world.sources.ssl_decode import PacketError
+        from fuzzypass.world.sources.ssl_frames import STAGE_NAMES
         from fuzzypass.world.sources.udp import Receiver
 
         self.streams = dict(streams)
         self.decider = decider
-        if "tracker" in streams:
-            decider.frame_streams = ("tracker",)
+        decider.frame_streams = frame_streams(streams)  # with the tracker, vision for the geometry only
         self.receiver = Receiver(self.streams, interface=interface)
-        self._decode_referee = ssl_decode.decode_referee
-        self._packet_error = ssl_decode.PacketError
-        self._stage_names: dict[int, str] = {}
-        from fuzzypass.world.sources.ssl_frames import STAGE_NAMES
-
-        self._stage_names = dict(STAGE_NAMES)
+        self._decode_referee = STREAMS["referee"].decode_function()
+        self._packet_error = PacketError
+        self._stage_names: dict[int, str] = dict(STAGE_NAMES)
         self._stage: str | None = None
         self._lock = threading.Lock()
         self._seq = 0

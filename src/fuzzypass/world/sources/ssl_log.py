@@ -42,6 +42,7 @@ from types import TracebackType
 from typing import IO, Any, NamedTuple
 
 from fuzzypass.util import atomic_open
+from fuzzypass.world.sources.streams import STREAM_OF_LOG_TYPE, STREAMS
 
 __all__ = [
     "HEADER",
@@ -68,24 +69,27 @@ VERSION = 1
 MAX_PAYLOAD = 16 * 1024 * 1024
 """The largest payload accepted, bytes (a datagram is at most 64 KiB; more is a broken file)."""
 
+# The record types (docs/ssl.md); the streams' own are their entries' in the table of streams.
 MSG_BLANK = 0
 MSG_UNKNOWN = 1
 MSG_VISION_2010 = 2
-MSG_REFEREE = 3
-MSG_VISION_2014 = 4
-MSG_TRACKER_2020 = 5
+MSG_REFEREE = STREAMS["referee"].log_type  # 3
+MSG_VISION_2014 = STREAMS["vision"].log_type  # 4
+MSG_TRACKER_2020 = STREAMS["tracker"].log_type  # 5
 MSG_INDEX = 6
 
-#: The message types by number.
-KIND_NAMES = {
-    MSG_BLANK: "blank",
-    MSG_UNKNOWN: "unknown",
-    MSG_VISION_2010: "vision 2010",
-    MSG_REFEREE: "referee",
-    MSG_VISION_2014: "vision",
-    MSG_TRACKER_2020: "tracker",
-    MSG_INDEX: "index",
-}
+#: The message types by number (a stream's type by the stream's name).
+KIND_NAMES = dict(
+    sorted(
+        {
+            MSG_BLANK: "blank",
+            MSG_UNKNOWN: "unknown",
+            MSG_VISION_2010: "vision 2010",
+            MSG_INDEX: "index",
+        }.items()
+        | STREAM_OF_LOG_TYPE.items()
+    )
+)
 
 _RECORD = struct.Struct(">qii")
 _VERSION = struct.Struct(">i")
@@ -127,6 +131,16 @@ class LogRecord(NamedTuple):
     kind: int
     payload: bytes
     offset: int
+
+    @property
+    def stream(self) -> str | None:
+        """The stream the record's datagram came in (``"vision"``, ...), ``None`` for other types.
+
+        Example:
+            >>> LogRecord(0, MSG_TRACKER_2020, b"", 16).stream, LogRecord(0, MSG_VISION_2010, b"", 16).stream
+            ('tracker', None)
+        """
+        return STREAM_OF_LOG_TYPE.get(self.kind)
 
 
 class LogReader:

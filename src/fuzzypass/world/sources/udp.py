@@ -1,9 +1,10 @@
 """UDP endpoints of the league's streams: join a multicast group or bind a unicast port, and drain it.
 
-An address is ``HOST:PORT``. A multicast ``HOST`` (224.0.0.0/4) is joined on
-the interface given (``--interface``; the system's choice when ``None``) with
-the port bound for every address, so several programs on one machine share
-the group, as the league's tools do. Any other ``HOST`` is bound as is: a
+An address is ``HOST:PORT`` (:class:`Address`, read by :func:`parse_address`; both live
+beside the table of streams, :mod:`.streams`, and are named here too). A multicast
+``HOST`` (224.0.0.0/4) is joined on the interface given (``--interface``; the
+system's choice when ``None``) with the port bound for every address, so several
+programs on one machine share the group, as the league's tools do. Any other ``HOST`` is bound as is: a
 unicast or loopback address, which is what the tests use (``127.0.0.1``).
 
 A :class:`Receiver` reads every socket without blocking and hands back all
@@ -34,6 +35,8 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
+from fuzzypass.world.sources.streams import Address, parse_address
+
 __all__ = [
     "MAX_DATAGRAM",
     "Address",
@@ -50,16 +53,6 @@ __all__ = [
 MAX_DATAGRAM = 65535
 
 
-class Address(NamedTuple):
-    """A host and a port."""
-
-    host: str
-    port: int
-
-    def __str__(self) -> str:
-        return f"[{self.host}]:{self.port}" if ":" in self.host else f"{self.host}:{self.port}"
-
-
 class Datagram(NamedTuple):
     """One datagram: its stream's name, its bytes, its sender and its receive time (``time.time_ns``)."""
 
@@ -67,19 +60,6 @@ class Datagram(NamedTuple):
     data: bytes
     sender: tuple[str, int]
     t_recv_ns: int
-
-
-def parse_address(text: str) -> Address:
-    """``HOST:PORT`` (``[v6]:PORT`` for IPv6) as an :class:`Address`.
-
-    Raises:
-        ValueError: Without a port, or with a port outside 1..65535, naming the text.
-    """
-    host, sep, port = text.strip().rpartition(":")
-    host = host.strip("[]")
-    if not sep or not host or not port.isdigit() or not 0 < int(port) < 65536:
-        raise ValueError(f"{text!r}: expected HOST:PORT, e.g. 224.5.23.2:10006")
-    return Address(host, int(port))
 
 
 def _ip(host: str) -> ipaddress.IPv4Address | ipaddress.IPv6Address | None:
