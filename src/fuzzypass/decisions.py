@@ -27,7 +27,6 @@ from __future__ import annotations
 import dataclasses
 import gc
 import json
-import math
 import time
 from array import array
 from collections import Counter
@@ -41,6 +40,7 @@ from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.physics import Physics, RealisticPhysics, get_physics
 from fuzzypass.planner import plan_many
+from fuzzypass.util import json_default
 from fuzzypass.world.sources.streams import STREAMS as STREAMS_TABLE
 from fuzzypass.world.sources.streams import WIRES, carried_by
 
@@ -296,18 +296,9 @@ class _Taken:
 
 def write_line(line: dict[str, Any], out: IO[str]) -> str:
     """Write one decision as a JSON line (no NaN: ``null``); the text written."""
-    text = json.dumps(line, allow_nan=False, default=_jsonable) + "\n"
+    text = json.dumps(line, allow_nan=False, default=json_default) + "\n"
     out.write(text)
     return text
-
-
-def _jsonable(x: Any) -> Any:
-    if isinstance(x, np.integer):
-        return int(x)
-    if isinstance(x, np.floating):
-        v = float(x)
-        return v if math.isfinite(v) else None
-    raise TypeError(f"not JSON: {type(x).__name__}")
 
 
 def run_loop(

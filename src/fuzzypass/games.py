@@ -42,7 +42,7 @@ from typing import Any
 
 import numpy as np
 
-from fuzzypass.util import FloatArray, IndexArray, IntArray
+from fuzzypass.util import FloatArray, IndexArray, IntArray, json_default
 from fuzzypass.world.sources.ssl_log import (
     MSG_REFEREE,
     MSG_TRACKER_2020,
@@ -880,15 +880,4 @@ def dumps(value: Any) -> str:
         >>> dumps({"a": np.float32("nan"), "b": np.int64(3)})
         '{"a": null, "b": 3}'
     """
-    return json.dumps(value, allow_nan=False, default=_jsonable)
-
-
-def _jsonable(x: Any) -> Any:
-    if isinstance(x, np.integer):
-        return int(x)
-    if isinstance(x, np.floating):
-        v = float(x)
-        return v if math.isfinite(v) else None
-    if isinstance(x, np.ndarray):
-        return [_jsonable(v) if isinstance(v, np.generic) else v for v in x.tolist()]
-    raise TypeError(f"not JSON: {type(x).__name__}")
+    return json.dumps(value, allow_nan=False, default=json_default)

@@ -30,6 +30,7 @@ __all__ = [
     "finite_or_none",
     "fresh_seed",
     "generator",
+    "json_default",
     "rounded_or_none",
 ]
 
@@ -94,6 +95,35 @@ def finite_or_none(value: float) -> float | None:
     """
     v = float(value)
     return v if math.isfinite(v) else None
+
+
+def json_default(x: object) -> object:
+    """The ``default=`` of :func:`json.dumps` for numpy values (the one numpy-to-JSON rule of fuzzypass).
+
+    A numpy integer becomes an int, a numpy float a float (``None`` where not finite: JSON has
+    no number for it), an array its ``tolist()`` (Python numbers, nested; a NaN in an array
+    stays a float, which ``allow_nan=False`` refuses); anything else is refused as
+    :func:`json.dumps` refuses it.
+
+    Raises:
+        TypeError: For a value that is not a numpy number or array.
+
+    Example:
+        >>> import json
+        >>> json.dumps({"a": np.float32("nan"), "b": np.int64(3), "c": np.arange(2)}, default=json_default)
+        '{"a": null, "b": 3, "c": [0, 1]}'
+        >>> json_default({1})
+        Traceback (most recent call last):
+        ...
+        TypeError: not JSON: set
+    """
+    if isinstance(x, np.integer):
+        return int(x)
+    if isinstance(x, np.floating):
+        return finite_or_none(float(x))
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    raise TypeError(f"not JSON: {type(x).__name__}")
 
 
 def rounded_or_none(values: NDArray[np.float64], digits: int = 6) -> list[float | None]:
