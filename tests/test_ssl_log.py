@@ -8,7 +8,7 @@ import struct
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from fuzzypass.world import random_scenario
@@ -26,6 +26,7 @@ from fuzzypass.world.sources.ssl_log import (
     LogWriter,
 )
 from fuzzypass.world.sources.ssl_synthetic import referee_packet, tracker_packet, vision_packets
+from mutation import FUZZ, mutated
 
 SCENE = random_scenario(5, "ssl-a", 11)
 
@@ -185,7 +186,6 @@ def test_log_record_is_a_plain_tuple() -> None:
 
 # -- fuzzing: only LogFormatError escapes ---------------------------------------------------------------
 
-FUZZ = settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 _buf = io.BytesIO()
 with LogWriter(_buf, index=True) as _w:
     for _rec in _records()[:4]:
@@ -203,21 +203,6 @@ def _read_all(data: bytes) -> None:
         assert str(e).startswith(f"byte {e.offset}: ")
 
 
-@st.composite
-def mutated_log(draw: st.DrawFn) -> bytes:
-    data = bytearray(draw(st.sampled_from([VALID_LOG, VALID_GZ])))
-    for _ in range(draw(st.integers(1, 5))):
-        at = draw(st.integers(0, len(data)))
-        op = draw(st.sampled_from(("flip", "cut", "insert")))
-        if op == "flip" and at < len(data):
-            data[at] = draw(st.integers(0, 255))
-        elif op == "cut":
-            del data[at:]
-        else:
-            data[at:at] = draw(st.binary(min_size=1, max_size=12))
-    return bytes(data)
-
-
 @FUZZ
 @given(st.binary(max_size=300))
 def test_reader_raises_only_log_format_errors_for_random_bytes(data: bytes) -> None:
@@ -226,6 +211,6 @@ def test_reader_raises_only_log_format_errors_for_random_bytes(data: bytes) -> N
 
 
 @FUZZ
-@given(mutated_log())
+@given(mutated([VALID_LOG, VALID_GZ], ops=("flip", "cut", "insert"), edits=5, insert_max=12))
 def test_reader_raises_only_log_format_errors_for_mutated_logs(data: bytes) -> None:
     _read_all(data)

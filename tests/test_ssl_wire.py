@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from fuzzypass.physics import BallModel
@@ -44,6 +44,7 @@ from fuzzypass.world.sources.streams import (
     frame_streams,
     stream_addresses,
 )
+from mutation import FUZZ, mutated
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -239,6 +240,37 @@ def test_docs_proto_file_is_the_schema_written_by_the_script() -> None:
     text = proto_text()
     assert "optional uint32 camera_id = 4;" in text and "repeated SSL_DetectionRobot robots_blue = 7;" in text
     assert "optional sint64 stage_time_left = 3;" in text and "message TeamInfo {" in text
+
+
+def _doc_tables() -> dict[str, list[list[str]]]:
+    """docs/ssl.md's tables: the rows under each ``#### `Name``` heading, and under ``## Streams``."""
+    tables: dict[str, list[list[str]]] = {}
+    heading = ""
+    for line in (ROOT / "docs" / "ssl.md").read_text(encoding="utf-8").splitlines():
+        if line.startswith("#"):
+            heading = line.lstrip("#").strip().strip("`")
+        elif line.startswith("| ") and not line.startswith("| number") and not line.startswith("| stream"):
+            tables.setdefault(heading, []).append([c.strip() for c in line.strip("|").split("|")])
+    return tables
+
+
+def test_docs_ssl_md_gives_every_field_of_the_schema_with_its_number_and_type() -> None:
+    from google.protobuf.descriptor import FieldDescriptor
+
+    scalar = {v: k[5:].lower() for k, v in vars(FieldDescriptor).items() if k.startswith("TYPE_")}
+    tables = _doc_tables()
+    for name, cls in MESSAGES.items():
+        want = []
+        for fd in cls.DESCRIPTOR.fields:
+            kind = fd.message_type.full_name.split("ssl.", 1)[1] if fd.message_type else scalar[fd.type]
+            want.append([str(fd.number), fd.name, f"{kind} (repeated)" if fd.is_repeated else kind])
+        assert [row[:3] for row in tables[name]] == want, name
+    streams = {row[0]: row[1:] for row in tables["Streams"]}
+    assert streams == {
+        s.name: [s.address.host, str(s.address.port), streams[s.name][2], str(s.log_type)]
+        for s in STREAMS.values()
+        if s.name in WIRES
+    }
 
 
 def _run(code: str) -> subprocess.CompletedProcess[str]:
@@ -574,28 +606,9 @@ def test_another_league_message_is_the_wrong_type() -> None:
 
 # -- fuzzing: only PacketError ever escapes ------------------------------------------------------------
 
-FUZZ = settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 VALID = [VALID_VISION, VALID_TRACKER, VALID_REFEREE, geometry_packet(SCENE.field, BallModel())]
 VALID += vision_packets(SCENE, cameras=4, extra_balls=2, noise=0.01, geometry=True)
 DECODERS = (decode_vision, decode_tracker, decode_referee)
-
-
-@st.composite
-def mutated(draw: st.DrawFn) -> bytes:
-    data = bytearray(draw(st.sampled_from(VALID)))
-    for _ in range(draw(st.integers(1, 6))):
-        at = draw(st.integers(0, len(data)))
-        op = draw(st.sampled_from(("flip", "delete", "insert", "copy")))
-        if op == "flip" and at < len(data):
-            data[at] = draw(st.integers(0, 255))
-        elif op == "delete":
-            del data[at : at + draw(st.integers(1, 16))]
-        elif op == "insert":
-            data[at:at] = draw(st.binary(min_size=1, max_size=9))
-        elif op == "copy" and data:
-            start = draw(st.integers(0, len(data) - 1))
-            data[at:at] = data[start : start + draw(st.integers(1, 60))]
-    return bytes(data)
 
 
 def _decode_all(data: bytes) -> None:
@@ -621,7 +634,7 @@ def test_decoders_raise_only_packet_errors_for_random_bytes(data: bytes) -> None
 
 
 @FUZZ
-@given(mutated())
+@given(mutated(VALID))
 def test_decoders_raise_only_packet_errors_for_mutated_valid_packets(data: bytes) -> None:
     _decode_all(data)
 
