@@ -1,0 +1,86 @@
+/* The replay's moments: the best passing chances of the log (GET /api/replay/moments?n=, best
+ * first as the server orders them), a button each that goes there, and the link that exports
+ * them as JSON lines. Its state is one object (`{list}`); what the list shows is `momentsView`,
+ * without the DOM.
+ */
+
+import { NOT_ANSWERING } from "./api.js";
+import { el } from "./dom.js";
+import { momentText } from "./games.js";
+
+/** How many moments the list asks for. */
+export const MOMENTS = 10;
+
+/**
+ * The request of the moments (`format`: "jsonl" for the export link).
+ * @param {number} [n]
+ * @param {string|null} [format]
+ * @returns {string}
+ */
+export function momentsQuery(n = MOMENTS, format = null) {
+  return `/api/replay/moments?n=${n}${format ? `&format=${format}` : ""}`;
+}
+
+/**
+ * What the moments list shows: a row per moment in the server's order (best first), the status
+ * line, and whether the export link is hidden.
+ * @param {object[]} list the moments (`{t, possessor, receiver, grade}`)
+ * @param {boolean} stripWhole whether the grade strip is computed (an empty list then says so)
+ * @returns {{rows: {t: number, index: number, text: string}[], status: string, exportHidden: boolean}}
+ */
+export function momentsView(list, stripWhole) {
+  const rows = list.map((m, index) => ({ t: m.t, index, text: momentText(m) }));
+  const status = rows.length ? "" : stripWhole ? "moments: no passing chance in this log" : "";
+  return { rows, status, exportHidden: !rows.length };
+}
+
+/**
+ * The moments list of the replay.
+ * @param {{moments: HTMLElement, momentsStatus: HTMLElement, exportMoments: HTMLAnchorElement}} els
+ * @param {object} bar the Games bar (games-view.js): `api`, `session`
+ * @param {{seek: (t: number) => void, stripWhole: () => boolean}} hooks a moment's button seeks
+ * @returns {{state: {list: object[]}, reset(), load(my: number), render()}}
+ */
+export function createMoments(els, bar, hooks) {
+  const state = { list: [] };
+  els.moments.addEventListener("click", (ev) => {
+    const b = ev.target.closest("button.moment");
+    if (b) hooks.seek(Number(b.dataset.t));
+  });
+
+  function render() {
+    const v = momentsView(state.list, hooks.stripWhole());
+    const items = v.rows.map((r) => {
+      const li = el("li");
+      li.appendChild(el("button", { type: "button", class: "moment", "data-t": r.t, "data-index": r.index }, r.text));
+      return li;
+    });
+    els.moments.replaceChildren(...items);
+    els.momentsStatus.textContent = v.status;
+    els.exportMoments.hidden = v.exportHidden;
+  }
+
+  /** A new replay: no moments yet, the export link for its moments. */
+  function reset() {
+    state.list = [];
+    els.exportMoments.href = momentsQuery(MOMENTS, "jsonl");
+    render();
+  }
+
+  /** Load the moments (an answer for an older action than `my` is dropped). */
+  async function load(my) {
+    els.momentsStatus.textContent = "moments: loading…";
+    let list;
+    try {
+      list = await bar.api(momentsQuery());
+    } catch (e) {
+      if (my === bar.session.gen) els.momentsStatus.textContent = `moments: ${e.network ? NOT_ANSWERING : e.message}`;
+      return;
+    }
+    if (my !== bar.session.gen) return;
+    state.list = Array.isArray(list) ? list : [];
+    render();
+  }
+
+  return { state, reset, load, render };
+}
