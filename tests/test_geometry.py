@@ -12,6 +12,7 @@ from fuzzypass.geometry import (
     apollonius_disk,
     candidate_points,
     clip_inputs,
+    goal_angle,
     goal_distance,
     inside_field,
     line_danger,
@@ -155,6 +156,28 @@ def test_pass_inputs_match_the_separate_functions() -> None:
 
 def test_goal_distance() -> None:
     assert goal_distance([[7.5, 0.0], [4.5, 4.0]], GOAL).tolist() == [0.0, 5.0]
+
+
+def test_goal_angle_hand_checked() -> None:
+    c = [[6.6, 0.0], [7.5, 0.0], [7.5, 0.9], [0.0, 0.0], [0.0, 3.0], [0.0, -3.0]]
+    got = goal_angle(c, GOAL, 1.8)
+    assert got.shape == (6,)
+    assert got[:3] == pytest.approx([math.pi / 2, math.pi, 0.0])  # in front, between the posts, on one
+    assert got[3] == pytest.approx(2 * math.atan(0.9 / 7.5))
+    assert got[4] == got[5]  # mirrored in y
+    assert goal_angle([6.6, 0.0], GOAL, 1.8).shape == ()
+
+
+def test_goal_angle_is_the_difference_of_the_bearings_to_the_posts() -> None:
+    rng = np.random.default_rng(3)
+    c = np.stack([rng.uniform(-7.5, 7.4, 500), rng.uniform(-5, 5, 500)], axis=-1).reshape(10, 50, 2)
+    up = np.arctan2(0.9 - c[..., 1], 7.5 - c[..., 0])
+    down = np.arctan2(-0.9 - c[..., 1], 7.5 - c[..., 0])
+    np.testing.assert_allclose(goal_angle(c, GOAL, 1.8), up - down, rtol=1e-12, atol=1e-15)
+    # farther back, the mouth looks smaller
+    assert np.all(
+        np.diff(goal_angle(np.stack([np.linspace(7.0, -7.5, 20), np.zeros(20)], -1), GOAL, 1.8)) < 0
+    )
 
 
 def test_clip_inputs() -> None:

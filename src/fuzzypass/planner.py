@@ -34,13 +34,13 @@ from numpy.typing import ArrayLike
 
 from fuzzypass.fuzzy import FuzzySystem, load_system
 from fuzzypass.geometry import (
-    _by_pass,
-    _check_apollonius_k,
-    _disk_candidates,
-    _input_columns,
-    _inside,
     apollonius_disk,
+    check_apollonius_k,
     clip_inputs,
+    disk_candidates,
+    input_columns,
+    inputs_by_pass,
+    inside_by_axis,
 )
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.physics import PaperPhysics, Physics, RealisticPhysics, resolve_physics
@@ -497,14 +497,14 @@ def _decide(
     if dynamic and isinstance(ph, RealisticPhysics):
         cand, regions, valid = reach_candidates(a_[:, None, :], b_, ph, radii, angles)
         c2 = cand.transpose(3, 0, 1, 2)
-        valid &= _inside(c2, fld.length, fld.width)  # in time (the ball gets there) and on the field
+        valid &= inside_by_axis(c2, fld.length, fld.width)  # in time (the ball gets there) and on the field
         valid[:, :, 0] = True
     else:
         if dynamic:
-            c2, centre, radius = _disk_candidates(
-                a_[:, None, :], b_, _check_apollonius_k(speeds.k), radii, angles
+            c2, centre, radius = disk_candidates(
+                a_[:, None, :], b_, check_apollonius_k(speeds.k), radii, angles
             )
-            valid = _inside(c2, fld.length, fld.width)  # (S, n, n_c)
+            valid = inside_by_axis(c2, fld.length, fld.width)  # (S, n, n_c)
             valid[:, :, 0] = True  # B itself: robots stand on the field
         else:
             c2 = np.ascontiguousarray(b_.transpose(2, 0, 1))[..., None]
@@ -516,19 +516,19 @@ def _decide(
         # One frame: the features of the valid candidates only (a quarter are off the field).
         at = np.flatnonzero(ok)
         pts = c2.reshape(2, 1, -1).take(at, axis=2).transpose(1, 2, 0)  # (1, N_valid, 2), x then y
-        sel = _input_columns(m.features_many(a_, pts, scenes.opponent_xy, fld, speeds, ph))
+        sel = input_columns(m.features_many(a_, pts, scenes.opponent_xy, fld, speeds, ph))
         g = m.grades(sys_, sel.T, compat)  # one evaluation for every valid candidate
         cols = np.full((sel.shape[0], ok.shape[0]), np.nan)
         cols[:, at] = sel
-        inputs = _by_pass(cols, cand.shape[:-1])
+        inputs = inputs_by_pass(cols, cand.shape[:-1])
     else:
         # The features read the coordinate-major view (no copy); the plan keeps ``cand``.
         inputs = m.features_many(a_, c2.transpose(1, 2, 3, 0), scenes.opponent_xy, fld, speeds, ph)
-        cols = _input_columns(inputs)  # (n_inputs, N), one row per input
+        cols = input_columns(inputs)  # (n_inputs, N), one row per input
         if dynamic:
             at = np.flatnonzero(ok)
             g = m.grades(sys_, cols.take(at, axis=1).T, compat)  # one evaluation for every valid candidate
-            inputs = _by_pass(np.where(ok, cols, np.nan), cand.shape[:-1])
+            inputs = inputs_by_pass(np.where(ok, cols, np.nan), cand.shape[:-1])
     if dynamic:
         flat_grades = np.full(ok.shape, -np.inf)
         flat_grades[at] = np.fmax(g, -np.inf)  # NaN (nothing fired) is -inf

@@ -33,7 +33,7 @@ import functools
 import numpy as np
 from numpy.typing import ArrayLike
 
-from fuzzypass.geometry import _Passes, _ring_offsets
+from fuzzypass.geometry import PassBatch, ring_offsets
 from fuzzypass.physics import PaperPhysics, Physics, RealisticPhysics
 from fuzzypass.util import BoolArray, FloatArray
 from fuzzypass.world import Speeds
@@ -134,7 +134,7 @@ def time_dangers_many(
         >>> [round(float(x[0, 0]), 3) for x in time_dangers_many(a, c, o, PHYSICS["realistic"], Speeds())]
         [2.247, 2.561]
     """
-    p = _Passes.many(a, c, o)
+    p = PassBatch.many(a, c, o)
     dot, cross = p.dot_cross()  # (m, S, P): flattened to (m, N)
     shape = (dot.shape[0], p.l2.size)
     dot, cross, l2 = dot.reshape(shape), cross.reshape(shape), p.l2.reshape(-1)
@@ -245,7 +245,7 @@ def reach_edges(
         (True, False)
     """
     a_, b_ = _f(a), _f(b)
-    unit = _ring_offsets(1, int(angles))  # (n_a, 2) unit vectors
+    unit = ring_offsets(1, int(angles))  # (n_a, 2) unit vectors
     ux, uy = unit[:, 0], unit[:, 1]
     abx = (b_[..., 0] - a_[..., 0])[..., None]
     aby = (b_[..., 1] - a_[..., 1])[..., None]
@@ -476,7 +476,7 @@ def reach_candidates(
     if isinstance(radii, bool) or isinstance(angles, bool) or radii < 0 or angles < 0:
         raise ValueError(f"radii and angles must be non-negative integers, got {radii}, {angles}")
     a_, b_ = _f(a), _f(b)
-    unit = _ring_offsets(1, int(angles))
+    unit = ring_offsets(1, int(angles))
     r = reach_edges(a_, b_, physics, angles)  # (..., n_a)
     edge = b_[..., None, :] + r[..., None] * unit  # (..., n_a, 2)
     batch = np.broadcast_shapes(a_.shape[:-1], b_.shape[:-1])
