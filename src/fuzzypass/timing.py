@@ -35,7 +35,7 @@ from numpy.typing import ArrayLike
 
 from fuzzypass.geometry import PassBatch, ring_offsets
 from fuzzypass.physics import PaperPhysics, Physics, RealisticPhysics
-from fuzzypass.util import BoolArray, FloatArray
+from fuzzypass.util import BoolArray, FloatArray, IndexArray
 from fuzzypass.world import Speeds
 
 __all__ = [
@@ -244,26 +244,14 @@ def reach_edges(
         >>> bool(inside), bool(outside)
         (True, False)
     """
-    a_, b_ = _f(a), _f(b)
-    unit = ring_offsets(1, int(angles))  # (n_a, 2) unit vectors
-    ux, uy = unit[:, 0], unit[:, 1]
-    abx = (b_[..., 0] - a_[..., 0])[..., None]
-    aby = (b_[..., 1] - a_[..., 1])[..., None]
-    reach = float(physics.ball.reach(physics.v_kick_max)) * (1.0 - 1e-12)  # inside it after rounding
-    proj = abx * ux + aby * uy  # (..., n_a)
-    ab2 = abx * abx + aby * aby
-    disc = proj * proj - ab2 + reach * reach
-    hi = np.maximum(np.sqrt(np.maximum(disc, 0.0)) - proj, 0.0)
-    hi[disc < 0.0] = 0.0  # the ray misses the ball's reach (a receiver beyond it)
-
-    clock = _clock(physics)
+    ab2, proj, hi = _ray_spans(_f(a), _f(b), physics, int(angles))
     n = REACH_SCAN
     if n < 2 or n & (n - 1):
         raise ValueError(f"REACH_SCAN must be a power of 2, got {n}")
+    clock = _clock(physics)
     grid = np.arange(1, n + 1, dtype=np.float64) / n
     # |AP|^2 = |AB|^2 + r (2 AB.u + r) for P = B + r u
     ab2_3, proj2_3 = ab2[..., None], 2.0 * proj[..., None]
-    proj2 = 2.0 * proj
     lo = np.zeros_like(hi)
     span = hi
     anywhere: BoolArray = np.ones(hi.shape, dtype=bool)
@@ -278,21 +266,54 @@ def reach_edges(
                 out_of_time[..., -1] = True  # the bracket's end: out of time in the step before
             first = np.argmax(out_of_time, axis=-1)  # the first point out of time; the one before is in
         else:
-            # Many rays: find the same first point by bisection over the section's points
-            # (log2(n) probes of one point, the same arithmetic, instead of n points at once).
-            low = np.zeros(hi.shape, dtype=np.intp)
-            high = np.full(hi.shape, n - 1, dtype=np.intp)  # the last point: out of time
-            for _ in range(n.bit_length() - 1):
-                mid = (low + high) // 2
-                r1 = lo + span * grid[mid]
-                out1 = clock.out_of_time_sq(ab2 + r1 * (proj2 + r1), r1)
-                high = np.where(out1, mid, high)
-                low = np.where(out1, low, mid + 1)
-            first = low
+            first = _first_out_by_bisection(clock, ab2, proj, lo, span, grid)
         lo = lo + span * (first / n)
         span = span / n
     out: FloatArray = np.where(anywhere, lo, hi)
     return out
+
+
+def _ray_spans(
+    a: FloatArray, b: FloatArray, physics: RealisticPhysics, angles: int
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``|AB|^2`` (..., 1), ``AB . u`` (..., n_a) and the length of each ray inside the ball's reach.
+
+    The ray ``B + r u`` leaves the disk ``|AP| <= reach(v_kick_max)`` (less 1e-12 of it, so
+    that rounding keeps the end inside) at ``r = sqrt(disc) - AB . u``; a ray that misses the
+    disk (a receiver beyond the ball's reach) has length 0.
+    """
+    unit = ring_offsets(1, angles)  # (n_a, 2) unit vectors
+    abx = (b[..., 0] - a[..., 0])[..., None]
+    aby = (b[..., 1] - a[..., 1])[..., None]
+    reach = float(physics.ball.reach(physics.v_kick_max)) * (1.0 - 1e-12)  # inside it after rounding
+    proj = abx * unit[:, 0] + aby * unit[:, 1]  # (..., n_a)
+    ab2 = abx * abx + aby * aby
+    disc = proj * proj - ab2 + reach * reach
+    hi: FloatArray = np.maximum(np.sqrt(np.maximum(disc, 0.0)) - proj, 0.0)
+    hi[disc < 0.0] = 0.0  # the ray misses the ball's reach (a receiver beyond it)
+    return ab2, proj, hi
+
+
+def _first_out_by_bisection(
+    clock: _Clock, ab2: FloatArray, proj: FloatArray, lo: FloatArray, span: FloatArray, grid: FloatArray
+) -> IndexArray:
+    """The index of the first of a section's points out of time, by bisection over them (many rays).
+
+    The same point as scanning all ``n`` points at once and taking the first out of time (the
+    same arithmetic), in ``log2(n)`` probes of one point per ray; the section's last point
+    is out of time (it was in the step before).
+    """
+    n = grid.shape[0]
+    proj2 = 2.0 * proj
+    low = np.zeros(lo.shape, dtype=np.intp)
+    high = np.full(lo.shape, n - 1, dtype=np.intp)  # the last point: out of time
+    for _ in range(n.bit_length() - 1):
+        mid = (low + high) // 2
+        r1 = lo + span * grid[mid]
+        out1 = clock.out_of_time_sq(ab2 + r1 * (proj2 + r1), r1)
+        high = np.where(out1, mid, high)
+        low = np.where(out1, low, mid + 1)
+    return low
 
 
 class _Clock:
