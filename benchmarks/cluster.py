@@ -37,7 +37,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import numpy as np
 
-from fuzzypass import cluster, evaluation
+from fuzzypass import chunks, cluster
 from fuzzypass.evaluation import evaluate_policies
 from fuzzypass.memory import keep_freed_memory
 
@@ -51,7 +51,7 @@ CPUS = 2
 def _timed_share(shared: Any, task: Any) -> Any:
     """A Ray task that plays its share as evaluate_policies' own task does, and times itself."""
     start, cpu = time.perf_counter(), time.process_time()
-    piece = evaluation._play_part(shared, task)
+    piece = chunks.play_share(shared, task)
     piece.body_seconds = time.perf_counter() - start  # travels back with the piece
     piece.body_cpu = time.process_time() - cpu
     return piece
@@ -92,21 +92,20 @@ def same_shares(scenes: int, seed: int) -> list[Any]:
     from fuzzypass.fuzzy import load_system
     from fuzzypass.model import get_model
     from fuzzypass.physics import get_physics
-    from fuzzypass.policies import planning_physics
     from fuzzypass.world import DEFAULT_PRESET
 
     m = get_model(None)
     judge = get_physics(None)
-    batch, kick_rng, policy_rng = evaluation._streams(seed, scenes, DEFAULT_PRESET, None, m)
+    batch, kick_rng, policy_rng = chunks.run_streams(seed, scenes, DEFAULT_PRESET, None, m)
     players = max(batch.team_xy.shape[1], batch.opponent_xy.shape[1])
-    chunk = evaluation._chunk_size(players, m.candidate_count(), 20, True)
+    chunk = chunks.chunk_size(players, m.candidate_count(), 20, True)
     system = load_system(m.default_system)
-    per_chunk = evaluation._cuts_per_chunk(CPUS, -(-scenes // chunk))
+    per_chunk = chunks.cuts_per_chunk(CPUS, -(-scenes // chunk))
     shares = []
-    for part, sit in evaluation._situations(
-        batch, chunk, system, 20, kick_rng, policy_rng, m.kick_sigma_deg, m, judge, planning_physics(judge)
+    for part, sit in chunks.chunk_situations(
+        batch, chunk, system, 20, kick_rng, policy_rng, m.kick_sigma_deg, m, judge, judge
     ):
-        shares += [(part[lo:hi], sit.errors[lo:hi]) for lo, hi in evaluation._shares(len(part), per_chunk)]
+        shares += [(part[lo:hi], sit.errors[lo:hi]) for lo, hi in chunks.share_ranges(len(part), per_chunk)]
     return shares
 
 

@@ -6,6 +6,7 @@ the command-line checks of ``--ray`` that need no cluster run everywhere.
 
 from __future__ import annotations
 
+import functools
 import io
 import json
 import os
@@ -16,6 +17,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 
 import fuzzypass
@@ -57,6 +59,27 @@ def test_evaluation_on_ray_under_realistic_physics_is_the_local_report(ray_local
     got = evaluate_policies(**settings, ray="local")
     assert json.dumps(got.to_dict()) == _report(**settings, jobs=1)
     assert got.policies["fuzzy-dynamic"].stopped_rate is not None
+
+
+def _stay_and_log(log: Path, sit: Any) -> Any:
+    with open(log, "a") as fh:
+        fh.write(f"{os.getpid()}\n")
+    return sit.at_receiver(np.zeros(len(sit.a), dtype=np.intp))
+
+
+def test_a_pure_policy_of_the_caller_plays_on_ray_and_gives_the_local_report(
+    ray_local: Any, tmp_path: Path
+) -> None:
+    from fuzzypass.policies import POLICIES, Policy
+
+    log = tmp_path / "pids"
+    stay = Policy("stay", functools.partial(_stay_and_log, log), pure=True)
+    settings: dict[str, Any] = {"scenes": 60, "seed": 2, "kicks": 3, "calibration": False}
+    settings["policies"] = {"stay": stay, "random": POLICIES["random"]}
+    local = _report(**settings, jobs=1)
+    log.unlink()
+    assert _report(**settings, ray="local") == local
+    assert str(os.getpid()) not in set(log.read_text().split())  # Ray's workers played it
 
 
 def test_evaluation_takes_jobs_or_ray_not_both() -> None:

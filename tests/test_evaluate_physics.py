@@ -10,7 +10,6 @@ import pytest
 from fuzzypass.cli import main
 from fuzzypass.evaluation import evaluate_policies
 from fuzzypass.physics import RealisticPhysics
-from fuzzypass.policies import planning_physics
 
 
 def run(argv: list[str]) -> tuple[int, str, str]:
@@ -26,7 +25,7 @@ def test_the_realistic_judge_gives_other_results_with_a_stopped_rate() -> None:
     assert "physics" not in paper.settings and paper.policies["nearest"].stopped_rate is None
     assert real.settings["physics"] == "realistic"
     assert real.settings["judge_parameters"] == {**RealisticPhysics().to_dict()}
-    assert real.settings["planned_with"] == planning_physics("realistic").name
+    assert real.settings["planned_with"] == "realistic"
     st = real.policies["nearest"]
     assert st.stopped_rate is not None
     total = st.completion_rate + st.interception_rate + st.out_rate + st.stopped_rate
@@ -47,9 +46,8 @@ def test_evaluate_physics_both_prints_each_model_and_the_cross_table() -> None:
     code, text, err = run([*argv, "--physics", "both"])
     assert code == 0, err
     assert "planned with paper physics, judged with paper" in text
-    planned = planning_physics("realistic").name  # paper until the planner takes physics=
-    assert f"planned with {planned} physics, judged with realistic" in text
-    assert f"planned paper, judged realistic | planned {planned}, judged paper |" in text
+    assert "planned with realistic physics, judged with realistic" in text
+    assert "planned paper, judged realistic | planned realistic, judged paper |" in text
     assert text.count("| nearest |") == 3  # two model tables and the cross table
     code, text, err = run([*argv, "--physics", "both", "--json"])
     assert code == 0, err
@@ -76,7 +74,7 @@ def test_evaluate_physics_refuses_unknown_models_and_both_with_a_report(tmp_path
     assert code == 2 and err.count("\n") == 1 and "--report" in err
 
 
-def test_planned_with_reaches_a_planner_that_takes_physics(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_planned_with_reaches_the_planner(monkeypatch: pytest.MonkeyPatch) -> None:
     import fuzzypass.policies as policies
 
     seen: list[str] = []
@@ -84,26 +82,11 @@ def test_planned_with_reaches_a_planner_that_takes_physics(monkeypatch: pytest.M
 
     def decide_with_physics(scenes, system=None, *, model=None, dynamic=True, physics=None):  # type: ignore[no-untyped-def]
         seen.append(getattr(physics, "name", "none"))
-        return real_decide(scenes, system, model=model, dynamic=dynamic)
+        return real_decide(scenes, system, model=model, dynamic=dynamic, physics=physics)
 
     monkeypatch.setattr(policies, "decide", decide_with_physics)
-    assert planning_physics("realistic").name == "realistic"
     r = evaluate_policies(
         10, 1, kicks=2, policies=["fuzzy-dynamic"], calibration=False, planned_with="realistic"
     )
     assert seen == ["realistic"]
     assert (r.settings["physics"], r.settings["planned_with"]) == ("paper", "realistic")
-
-
-def test_without_a_physics_planner_the_settings_say_it_planned_with_the_papers(
-    monkeypatch: pytest.MonkeyPatch,
-) -> None:
-    import fuzzypass.policies as policies
-
-    def decide_without_physics(scenes, system=None, *, model=None, dynamic=True):  # type: ignore[no-untyped-def]
-        raise AssertionError("not called")
-
-    monkeypatch.setattr(policies, "decide", decide_without_physics)
-    assert planning_physics("realistic").name == "paper"
-    r = evaluate_policies(5, 1, kicks=2, policies=["nearest"], calibration=False, physics="realistic")
-    assert r.settings["planned_with"] == "paper"

@@ -8,6 +8,12 @@ completed passes and the expected gain (progress when completed, minus a
 turnover penalty otherwise). It also measures calibration: the grade of every
 candidate pass against its completion rate.
 
+The run is played chunk by chunk (:mod:`fuzzypass.chunks`) and counted as it
+goes (:mod:`fuzzypass.tallies`). The pure policies
+(:attr:`~fuzzypass.policies.Policy.pure`) may be played on worker processes
+or Ray tasks, on shares of each chunk; the others, and every random draw, stay
+in the calling process, so the report is the same wherever the work is done.
+
 Example:
     >>> r = evaluate_policies(scenes=40, seed=1, kicks=5)
     >>> sorted(r.policies)[:3]
@@ -26,16 +32,26 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
+from fuzzypass.chunks import (
+    Piece,
+    ShareSettings,
+    chunk_situations,
+    chunk_size,
+    cuts_per_chunk,
+    play,
+    play_share,
+    run_streams,
+    share_ranges,
+)
 from fuzzypass.fuzzy import FuzzySystem, load_system
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.parallel import ordered_map, resolve_jobs
 from fuzzypass.physics import Physics, get_physics
-from fuzzypass.policies import POLICIES, Choice, Policy, Situation, planning_physics, select_policies
-from fuzzypass.simulate import COMPLETED, INTERCEPTED, OUT, STOPPED, simulate_kicks
-from fuzzypass.util import FloatArray, finite_or_none
-from fuzzypass.world import DEFAULT_PRESET, SceneBatch, random_scenes
+from fuzzypass.policies import Choice, Policy, Situation, select_policies
+from fuzzypass.tallies import CALIBRATION_BINS, CalibrationBin, CalibrationTally, PolicyStats, Tally
+from fuzzypass.util import FloatArray
+from fuzzypass.world import DEFAULT_PRESET, SceneBatch
 
 __all__ = [
     "CALIBRATION_BINS",
@@ -46,87 +62,8 @@ __all__ = [
     "evaluate_policies",
 ]
 
-#: Number of equal grade bins of the calibration table, over the system's grade range.
-CALIBRATION_BINS = 10
-
-
-@dataclass(frozen=True)
-class PolicyStats:
-    """One policy's results.
-
-    Attributes:
-        completion_rate: Share of kicks completed.
-        interception_rate: Share intercepted.
-        out_rate: Share that went out.
-        ci95: 95% interval of the completion rate (over scenes).
-        ci95_interception: 95% interval of the interception rate.
-        ci95_out: 95% interval of the out rate.
-        mean_progress: Mean forward progress of completed passes (m): goal
-            distance of the ball holder minus that of the receive point.
-        expected_gain: Mean over all kicks of progress when completed, minus
-            the turnover penalty otherwise (m).
-        passes: Number of kicks.
-        stopped_rate: Share that stopped on the field untouched (``None`` under
-            the paper's physics, where the ball never stops).
-        ci95_stopped: 95% interval of the stopped rate (``None`` likewise).
-    """
-
-    completion_rate: float
-    interception_rate: float
-    out_rate: float
-    ci95: tuple[float, float]
-    ci95_interception: tuple[float, float]
-    ci95_out: tuple[float, float]
-    mean_progress: float
-    expected_gain: float
-    passes: int
-    stopped_rate: float | None = None
-    ci95_stopped: tuple[float, float] | None = None
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON object of ``fuzzypass evaluate --json`` (NaN, e.g. no completed pass, is ``null``).
-
-        ``stopped_rate`` and ``ci95_stopped`` are written when they are not ``None``.
-        """
-        stopped: dict[str, Any] = {}
-        if self.stopped_rate is not None and self.ci95_stopped is not None:
-            stopped = {
-                "stopped_rate": finite_or_none(self.stopped_rate),
-                "ci95_stopped": [finite_or_none(v) for v in self.ci95_stopped],
-            }
-        return {
-            "completion_rate": finite_or_none(self.completion_rate),
-            "interception_rate": finite_or_none(self.interception_rate),
-            "out_rate": finite_or_none(self.out_rate),
-            "ci95": [finite_or_none(v) for v in self.ci95],
-            "ci95_interception": [finite_or_none(v) for v in self.ci95_interception],
-            "ci95_out": [finite_or_none(v) for v in self.ci95_out],
-            "mean_progress": finite_or_none(self.mean_progress),
-            "expected_gain": finite_or_none(self.expected_gain),
-            "passes": self.passes,
-            **stopped,
-        }
-
-
-@dataclass(frozen=True)
-class CalibrationBin:
-    """Candidate passes with grades in ``[low, high)`` (the last bin includes the top grade)."""
-
-    low: float
-    high: float
-    count: int
-    mean_grade: float
-    completion: float
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON object."""
-        return {
-            "grade_low": self.low,
-            "grade_high": self.high,
-            "count": self.count,
-            "mean_grade": self.mean_grade if self.count else None,
-            "completion": self.completion if self.count else None,
-        }
+#: Fewest scenes worth starting worker processes for (about 0.1 s of work on one core).
+MIN_PARALLEL_SCENES = 300
 
 
 @dataclass(frozen=True)
@@ -154,213 +91,6 @@ class EvaluationReport:
         }
 
 
-class _Tally:
-    """Per-scene sums of one policy, over chunks."""
-
-    def __init__(self, stops: bool = False) -> None:
-        self.stops = stops  # the ball can stop (realistic physics): tally a fourth outcome
-        self.rates: list[FloatArray] = []  # (S, 4) per-scene shares of the four outcomes
-        self.progress_sum = 0.0
-        self.completed = 0
-        self.gain_sum = 0.0
-        self.kicks = 0
-
-    def add(self, outcome: NDArray[np.int8], progress: FloatArray, penalty: float) -> None:
-        done = outcome == COMPLETED
-        self.rates.append(
-            np.stack(
-                [
-                    done.mean(1),
-                    (outcome == INTERCEPTED).mean(1),
-                    (outcome == OUT).mean(1),
-                    (outcome == STOPPED).mean(1),
-                ],
-                axis=1,
-            )
-        )
-        self.progress_sum += float(progress[done].sum())
-        self.completed += int(done.sum())
-        self.gain_sum += float(np.where(done, progress, -penalty).sum())
-        self.kicks += outcome.size
-
-    def stats(self) -> PolicyStats:
-        rates = np.concatenate(self.rates) if self.rates else np.zeros((0, 4))
-        n = rates.shape[0]
-        mean = rates.mean(axis=0) if n else np.full(4, math.nan)
-        half = 1.96 * rates.std(axis=0, ddof=1) / math.sqrt(n) if n > 1 else np.full(4, math.nan)
-        ci = [(max(0.0, float(m - h)), min(1.0, float(m + h))) for m, h in zip(mean, half, strict=True)]
-        return PolicyStats(
-            completion_rate=float(mean[0]),
-            interception_rate=float(mean[1]),
-            out_rate=float(mean[2]),
-            ci95=ci[0],
-            ci95_interception=ci[1],
-            ci95_out=ci[2],
-            mean_progress=self.progress_sum / self.completed if self.completed else math.nan,
-            expected_gain=self.gain_sum / self.kicks if self.kicks else math.nan,
-            passes=self.kicks,
-            stopped_rate=float(mean[3]) if self.stops else None,
-            ci95_stopped=ci[3] if self.stops else None,
-        )
-
-
-def _chunk_size(players: int, candidates: int, kicks: int, calibrate: bool) -> int:
-    if not calibrate:
-        return 2000
-    # Candidate simulation (calibration, the oracle) is S x R x n_c x K x m values.
-    per_scene = max(1, (players - 1) * candidates * kicks * players)
-    return max(4, min(2000, (1 << 21) // per_scene))
-
-
-#: The shipped policies that draw nothing from :attr:`Situation.rng`: a worker process can play
-#: them on its share of a chunk. Any other policy plays in the calling process, in chunk order,
-#: so every random draw comes from the same stream whatever the number of jobs.
-_PURE_POLICIES = frozenset(
-    {"fuzzy-dynamic", "fuzzy-static", "nearest", "most-advanced", "open-line", "oracle"}
-)
-
-#: Fewest scenes worth starting worker processes for (about 0.1 s of work on one core).
-MIN_PARALLEL_SCENES = 300
-
-_SHARED: dict[str, Any] = {}
-"""What every piece of an evaluation shares (set in each worker by :func:`_setup`)."""
-
-
-def _setup(settings: dict[str, Any]) -> None:
-    _SHARED.clear()
-    _SHARED.update(settings)
-
-
-@dataclass
-class _Piece:
-    """What the policies played on some scenes: per policy (outcome, progress), and the calibration."""
-
-    kicks: dict[str, tuple[NDArray[np.int8], FloatArray]]
-    grades: FloatArray | None = None  # (n,) grades of the candidates on the field, in scene order
-    completion: FloatArray | None = None  # (n,) their completion rates
-
-
-def _play(
-    sit: Situation, names: Sequence[str], policies: Mapping[str, Policy], calibrate: bool, judge: Physics
-) -> _Piece:
-    """Play ``names`` on ``sit`` and kick each choice (with ``judge``); the calibration when asked."""
-    goal = sit.scenes.field.goal
-    before = np.hypot(*(sit.a - goal).T)  # (S,)
-    rows = np.arange(len(sit.a))
-    kicks = {}
-    for name in names:
-        r, point = policies[name](sit)
-        out = simulate_kicks(
-            sit.a,
-            sit.receiver_xy[rows, r],
-            point,
-            sit.opponents,
-            sit.scenes.field,
-            sit.scenes.speeds,
-            sit.errors,
-            physics=judge,
-        )
-        after = np.hypot(out.point[..., 0] - goal[0], out.point[..., 1] - goal[1])
-        kicks[name] = (out.outcome, before[:, None] - after)
-    piece = _Piece(kicks)
-    if calibrate:
-        comp = sit.completion()
-        grades = sit.decision(True).grades
-        ok = comp >= 0.0
-        piece.grades, piece.completion = grades[ok], comp[ok]
-    return piece
-
-
-def _play_share(task: tuple[SceneBatch, FloatArray]) -> _Piece:
-    """A worker process's share of a chunk (the settings :func:`_setup` gave it)."""
-    return _play_part(_SHARED, task)
-
-
-def _play_part(s: Mapping[str, Any], task: tuple[SceneBatch, FloatArray]) -> _Piece:
-    """A share of a chunk, its scenes and their kick errors: the policies that draw nothing.
-
-    ``s`` holds the system, model, judging and planning physics, the policies
-    to play (``pure``) and whether to measure the calibration; a process-pool
-    worker and a Ray task get the same pieces for the same share.
-    """
-    scenes, errors = task
-    sit = Situation.draw(
-        scenes,
-        s["system"],
-        kicks=errors.shape[1],
-        rng=0,  # the errors are the parent's: these are replaced
-        kick_sigma_deg=0.0,
-        model=s["model"],
-        physics=s["judge"],
-        planned_with=s["planned_with"],
-    )
-    sit.errors = errors
-    return _play(sit, s["pure"], POLICIES, s["calibrate"], s["judge"])
-
-
-def _streams(
-    seed: int, scenes: int, preset: str, players: int | None, m: PassModel
-) -> tuple[SceneBatch, np.random.Generator, np.random.Generator]:
-    """The scenes of a run with ``seed``, and its streams of kick errors and random-policy choices.
-
-    All three are spawned from one ``SeedSequence(seed)``: a run draws the same
-    scenes and kicks wherever its chunks are played.
-    """
-    scene_seq, kick_seq, policy_seq = np.random.SeedSequence(seed).spawn(3)
-    batch = random_scenes(np.random.default_rng(scene_seq), scenes, preset, players, speeds=m.speeds)
-    return batch, np.random.default_rng(kick_seq), np.random.default_rng(policy_seq)
-
-
-def _situations(
-    batch: SceneBatch,
-    chunk: int,
-    system: FuzzySystem,
-    kicks: int,
-    kick_rng: np.random.Generator,
-    policy_rng: np.random.Generator,
-    sigma: float,
-    m: PassModel,
-    judge: Physics,
-    planned_with: Physics,
-) -> Iterator[tuple[SceneBatch, Situation]]:
-    """The chunks of ``batch`` in order, each with its kick errors drawn (the one stream of kick errors)."""
-    for start in range(0, len(batch), chunk):
-        part = batch[start : start + chunk]
-        sit = Situation.draw(
-            part,
-            system,
-            kicks=kicks,
-            rng=kick_rng,
-            kick_sigma_deg=sigma,
-            model=m,
-            physics=judge,
-            planned_with=planned_with,
-        )
-        sit.rng = policy_rng
-        yield part, sit
-
-
-def _cuts_per_chunk(cpus: int, chunks: int) -> int:
-    """Shares to cut each of ``chunks`` chunks into on a Ray cluster with ``cpus`` CPUs.
-
-    As few as give every CPU two tasks (a chunk is already a worker's worth of
-    memory, and each task costs the same to send): a long run sends whole
-    chunks, a short one (or a big cluster) cuts them, at most into ``cpus`` shares.
-
-    Example:
-        >>> _cuts_per_chunk(2, 26), _cuts_per_chunk(2, 1), _cuts_per_chunk(64, 10)
-        (1, 2, 13)
-    """
-    return max(1, min(cpus, -(-2 * cpus // max(1, chunks))))
-
-
-def _shares(n: int, jobs: int) -> list[tuple[int, int]]:
-    """``jobs`` near-equal consecutive ranges of ``0..n`` (fewer when ``n`` is small)."""
-    k = max(1, min(jobs, n))
-    edges = [round(i * n / k) for i in range(k + 1)]
-    return [(edges[i], edges[i + 1]) for i in range(k) if edges[i + 1] > edges[i]]
-
-
 def evaluate_policies(
     scenes: int,
     seed: int,
@@ -382,11 +112,10 @@ def evaluate_policies(
 ) -> EvaluationReport:
     """Compare pass policies on random scenes with Monte Carlo kicks.
 
-    Every pass is judged (kicked) with ``physics``; the planner of the fuzzy
-    policies plans with ``planned_with`` (``physics`` when ``None``), so a
-    cross run (planned with one model, judged with the other) says whether a
-    plan holds up under the other model. The same seed gives the same scenes
-    and kick errors whatever the physics.
+    Every pass is judged (kicked) with ``physics``; the fuzzy policies plan with ``planned_with``, so a
+    cross run (planned with one model, judged with the other) says whether a plan holds up under the
+    other model. The same seed gives the same scenes and kick errors whatever the physics, and the same
+    report, bit for bit, whatever ``jobs`` or ``ray``: every random draw is made here, in order.
 
     Args:
         scenes: Number of random scenes.
@@ -396,36 +125,24 @@ def evaluate_policies(
         system: Fuzzy system of the fuzzy policies (the paper's by default).
         kicks: Kicks per chosen pass.
         penalty: Turnover penalty (m) of a pass that is not completed.
-        kick_sigma_deg: Kick direction error (standard deviation, degrees; the
-            model's default when ``None``).
-        policies: Names from :data:`~fuzzypass.policies.POLICIES`, or a
-            mapping of names to policies (all of :data:`POLICIES` by default).
-        calibration: Also measure the grade/completion calibration of every
-            candidate.
+        kick_sigma_deg: Kick direction error (standard deviation, degrees; the model's default for ``None``).
+        policies: Names from :data:`~fuzzypass.policies.POLICIES`, or a mapping of names to policies (all
+            of :data:`POLICIES` by default). Pure ones (:attr:`~fuzzypass.policies.Policy.pure`) may be
+            played on workers; the others play here.
+        calibration: Also measure the grade/completion calibration of every candidate.
         progress: Called with the number of scenes finished after each chunk.
         model: The pass model (:data:`~fuzzypass.model.PAPER` when ``None``).
         physics: The physics that judges the passes (the paper's when ``None``), or its name.
-        planned_with: The physics the planner plans with (``physics`` when
-            ``None``). HOOK: until :func:`~fuzzypass.planner.decide` takes
-            ``physics=``, the planner plans with the paper's physics
-            (:func:`~fuzzypass.policies.planning_physics`); the report's
-            settings name the physics it actually planned with.
-        jobs: Worker processes (:func:`fuzzypass.parallel.resolve_jobs`: ``None`` is every
-            core, 1 this process only); runs under :data:`MIN_PARALLEL_SCENES` scenes
-            stay in this process. The report is the same, bit for bit, whatever ``jobs``:
-            the scenes, kick errors and random choices are all drawn here, in order.
-            Not with ``ray``.
-        ray: Play the chunks as tasks on the Ray cluster at this address
-            (:func:`fuzzypass.cluster.connect`: ``"local"``, ``"auto"`` or
-            ``HOST:PORT``; joined on first use) instead of worker processes:
-            a task is a chunk, or a share of one when there are fewer than two
-            chunks per CPU of the cluster. The report is the same as the local
-            run's, as with ``jobs``, whatever the cluster. Not with ``jobs``.
+        planned_with: The physics the planner plans with (``physics`` when ``None``), or its name.
+        jobs: Worker processes (:func:`fuzzypass.parallel.resolve_jobs`: ``None`` is every core, 1 this
+            process only); runs under :data:`MIN_PARALLEL_SCENES` scenes stay here. Not with ``ray``.
+        ray: Play on the Ray cluster at this address instead (:func:`fuzzypass.cluster.connect`:
+            ``"local"``, ``"auto"`` or ``HOST:PORT``; joined on first use): a task is a chunk, or a
+            share of one when there are fewer than two chunks per CPU of the cluster. Not with ``jobs``.
 
     Returns:
-        The :class:`EvaluationReport`; the same seed gives the same report.
-        Under physics other than the paper's its settings hold ``physics``
-        and ``planned_with``, and each policy its ``stopped_rate``.
+        The :class:`EvaluationReport`. Under physics other than the paper's its settings hold
+        ``physics`` and ``planned_with``, and each policy its ``stopped_rate``.
 
     Example:
         >>> r = evaluate_policies(20, 3, kicks=4, policies=["nearest"], physics="realistic")
@@ -438,132 +155,242 @@ def evaluate_policies(
     """
     if ray is not None and jobs is not None:
         raise ValueError("jobs and ray: give one (worker processes here, or tasks on a Ray cluster)")
+    chosen, m, sigma = _checked(policies, model, scenes, kicks, penalty, kick_sigma_deg)
+    run = _Run.draw(
+        chosen, m, system, physics, planned_with, scenes, seed, preset, players, kicks, sigma, calibration
+    )
+    tallies = {name: Tally(stops=run.judge.name != "paper") for name in chosen}
+    bins = CalibrationTally(*run.grade_range) if calibration else None
+    for size, here, pieces in _played(run, _workers(run, jobs, ray), ray):
+        _count(here, pieces, tallies, bins, penalty)
+        if progress is not None:
+            progress(size)
+    stats = {name: tally.stats() for name, tally in tallies.items()}
+    binned = bins.bins() if bins is not None else ()
+    return EvaluationReport(stats, binned, run.grade_range, run.settings(seed, penalty))
+
+
+def _checked(
+    policies: Mapping[str, Policy | Callable[[Situation], Choice]] | Sequence[str] | None,
+    model: PassModel | str | None,
+    scenes: int,
+    kicks: int,
+    penalty: float,
+    kick_sigma_deg: float | None,
+) -> tuple[dict[str, Policy], PassModel, float]:
+    """The policies, the model and the kick error (degrees) of :func:`evaluate_policies`, checked.
+
+    Raises:
+        ValueError: An unknown policy, no scene or kick, a penalty or kick error not finite, a
+            negative kick error.
+    """
     chosen = select_policies(policies)
-    names = list(chosen)
     m = get_model(model)
     sigma = m.kick_sigma_deg if kick_sigma_deg is None else kick_sigma_deg
     if scenes < 1 or kicks < 1:
         raise ValueError(f"scenes and kicks must be >= 1, got {scenes} and {kicks}")
     if not (math.isfinite(penalty) and math.isfinite(sigma) and sigma >= 0):
         raise ValueError("penalty and kick_sigma_deg must be finite, sigma >= 0")
-    sigma = float(sigma) + 0.0  # -0.0 is 0
-    judge = get_physics(physics)
-    planner_physics = planning_physics(judge if planned_with is None else planned_with)
-    sys_ = load_system(m.default_system) if system is None else system
-    low, high = m.check(sys_)
-    edges = np.linspace(low, high, CALIBRATION_BINS + 1)
-    batch, kick_rng, policy_rng = _streams(seed, scenes, preset, players, m)
-    n_players = batch.team_xy.shape[1]
-    calibrate = calibration or any(p.simulates_candidates for p in chosen.values())
-    chunk = _chunk_size(max(n_players, batch.opponent_xy.shape[1]), m.candidate_count(), kicks, calibrate)
-    tallies = {n: _Tally(stops=judge.name != "paper") for n in names}
-    n_bins = CALIBRATION_BINS
-    bin_count = np.zeros(n_bins, dtype=np.int64)
-    bin_grade = np.zeros(n_bins)
-    bin_done = np.zeros(n_bins)
+    return chosen, m, float(sigma) + 0.0  # -0.0 is 0
+
+
+@dataclass
+class _Run:
+    """What an evaluation plays: its policies, system and physics, its scenes and streams, its chunks."""
+
+    policies: dict[str, Policy]
+    model: PassModel
+    system: FuzzySystem
+    grade_range: tuple[float, float]
+    judge: Physics
+    planned_with: Physics
+    kicks: int
+    sigma: float
+    calibration: bool
+    batch: SceneBatch
+    kick_rng: np.random.Generator
+    policy_rng: np.random.Generator
+    chunk: int
+
+    @classmethod
+    def draw(
+        cls,
+        chosen: dict[str, Policy],
+        m: PassModel,
+        system: FuzzySystem | None,
+        physics: Physics | str | None,
+        planned_with: Physics | str | None,
+        scenes: int,
+        seed: int,
+        preset: str,
+        players: int | None,
+        kicks: int,
+        sigma: float,
+        calibration: bool,
+    ) -> _Run:
+        """The physics and system resolved, the scenes and streams of ``seed`` drawn, the chunk size chosen.
+
+        Chunks are smaller when every candidate pass is simulated (the calibration, or a policy
+        such as the oracle that needs it).
+        """
+        judge = get_physics(physics)
+        planner = get_physics(judge if planned_with is None else planned_with)
+        sys_ = load_system(m.default_system) if system is None else system
+        grade_range = m.check(sys_)
+        batch, kick_rng, policy_rng = run_streams(seed, scenes, preset, players, m)
+        simulates = calibration or any(p.simulates_candidates for p in chosen.values())
+        players_most = max(batch.team_xy.shape[1], batch.opponent_xy.shape[1])
+        chunk = chunk_size(players_most, m.candidate_count(), kicks, simulates)
+        return cls(
+            chosen,
+            m,
+            sys_,
+            grade_range,
+            judge,
+            planner,
+            kicks,
+            sigma,
+            calibration,
+            batch,
+            kick_rng,
+            policy_rng,
+            chunk,
+        )
+
+    def situations(self) -> Iterator[tuple[SceneBatch, Situation]]:
+        """The chunks in order, each with its kick errors drawn (the run's one stream of them)."""
+        return chunk_situations(
+            self.batch,
+            self.chunk,
+            self.system,
+            self.kicks,
+            self.kick_rng,
+            self.policy_rng,
+            self.sigma,
+            self.model,
+            self.judge,
+            self.planned_with,
+        )
+
+    def settings(self, seed: int, penalty: float) -> dict[str, Any]:
+        """The report's ``settings``: what was run (the physics only when either is not the paper's)."""
+        settings = {
+            "scenarios": len(self.batch),
+            "seed": seed,
+            "preset": self.batch.preset,
+            "players": self.batch.team_xy.shape[1],
+            "system": self.system.name,
+            "kicks": self.kicks,
+            "penalty": penalty,
+            "kick_sigma_deg": self.sigma,
+            "ball_speed": self.batch.speeds.ball,
+            "robot_speed": self.batch.speeds.robot,
+        }
+        if self.judge.name != "paper" or self.planned_with.name != "paper":
+            settings["physics"] = self.judge.name
+            settings["planned_with"] = self.planned_with.name
+            settings["judge_parameters"] = self.judge.to_dict()  # ball_speed and robot_speed are the paper's
+        return settings
+
+
+def _workers(run: _Run, jobs: int | None, ray: str | None) -> int:
+    """Shares to cut each chunk into: on Ray, by the cluster's CPUs; else the worker processes.
+
+    Runs under :data:`MIN_PARALLEL_SCENES` scenes stay in this process (1).
+    """
     if ray is not None:
         from fuzzypass import cluster
 
         cluster.connect(ray)
-        n_jobs = _cuts_per_chunk(cluster.cluster_cpus(), -(-scenes // chunk))
-    else:
-        n_jobs = resolve_jobs(jobs) if scenes >= MIN_PARALLEL_SCENES else 1
+        return cuts_per_chunk(cluster.cluster_cpus(), -(-len(run.batch) // run.chunk))
+    return resolve_jobs(jobs) if len(run.batch) >= MIN_PARALLEL_SCENES else 1
+
+
+def _played(run: _Run, n_jobs: int, ray: str | None) -> Iterator[tuple[int, Piece, list[Piece]]]:
+    """Each chunk, in order: its size, what this process played of it, and the workers' pieces of it.
+
+    With workers (``n_jobs`` shares a chunk, or Ray) the pure policies go to them, shares of each
+    chunk, and this process plays the others on each chunk as it draws it; without workers, or
+    with no pure policy, everything is played here, the calibration too, one chunk at a time.
+    """
     remote = n_jobs > 1 or ray is not None
-    pure = [n for n in names if n in _PURE_POLICIES and chosen[n] is POLICIES[n]] if remote else []
-    local = [n for n in names if n not in pure]
-    shared = {
-        "system": sys_,
-        "model": m,
-        "judge": judge,
-        "planned_with": planner_physics,
-        "pure": pure,
-        "calibrate": calibration,
-    }
+    pure = {name: p for name, p in run.policies.items() if p.pure} if remote else {}
+    local = {name: p for name, p in run.policies.items() if name not in pure}
+    if not pure:
+        for part, sit in run.situations():
+            yield len(part), play(sit, local, run.calibration), []
+        return
+    settings = ShareSettings(run.system, run.model, run.judge, run.planned_with, pure, run.calibration)
+    waiting: deque[tuple[int, Piece, int]] = deque()  # each chunk on its way: size, its piece here, shares
+    results = _on_workers(settings, _shares(run, local, n_jobs, waiting), n_jobs, ray)
+    with contextlib.closing(results):
+        got: list[Piece] = []
+        for piece in results:
+            got.append(piece)
+            while waiting and len(got) >= waiting[0][2]:
+                size, here, count = waiting.popleft()
+                yield size, here, got[:count]
+                got = got[count:]
 
-    def drawn() -> Iterator[tuple[SceneBatch, Situation]]:
-        return _situations(batch, chunk, sys_, kicks, kick_rng, policy_rng, sigma, m, judge, planner_physics)
 
-    # Each chunk on its way: (its size, the policies played here, how many shares went to the workers).
-    chunks: deque[tuple[int, _Piece, int]] = deque()
+def _shares(
+    run: _Run, local: Mapping[str, Policy], n_jobs: int, waiting: deque[tuple[int, Piece, int]]
+) -> Iterator[tuple[SceneBatch, FloatArray]]:
+    """The workers' shares of the chunks (scenes, kick errors); this process plays ``local`` on each chunk.
 
-    def shares() -> Iterator[tuple[SceneBatch, FloatArray]]:
-        """The workers' shares of the chunks; this process plays its own policies as it draws each."""
-        for part, sit in drawn():
-            cuts = _shares(len(part), n_jobs)
-            chunks.append((len(part), _play(sit, local, chosen, False, judge), len(cuts)))
-            for lo, hi in cuts:
-                yield part[lo:hi], sit.errors[lo:hi]
+    Each chunk, as it is drawn, goes on ``waiting`` with its size, the piece played here and how
+    many shares it was cut into.
+    """
+    for part, sit in run.situations():
+        cuts = share_ranges(len(part), n_jobs)
+        waiting.append((len(part), play(sit, local), len(cuts)))
+        for lo, hi in cuts:
+            yield part[lo:hi], sit.errors[lo:hi]
 
-    def finished() -> Iterator[tuple[int, _Piece, list[_Piece]]]:
-        """Each chunk, in order: its size, what was played here, and the workers' pieces."""
-        if not pure:  # everything here, the calibration too, one chunk at a time
-            for part, sit in drawn():
-                yield len(part), _play(sit, local, chosen, calibration, judge), []
-            return
-        results: Generator[_Piece, None, None]
-        if ray is not None:
-            from fuzzypass import cluster
 
-            results = cluster.ray_map(_play_part, shares(), shared=shared)
-        else:
-            results = ordered_map(
-                _play_share, shares(), jobs=n_jobs, initializer=_setup, initargs=(shared,), min_items=2
-            )
-        with contextlib.closing(results):
-            got: list[_Piece] = []
-            for piece in results:
-                got.append(piece)
-                while chunks and len(got) >= chunks[0][2]:
-                    size, here, count = chunks.popleft()
-                    yield size, here, got[:count]
-                    got = got[count:]
+def _on_workers(
+    settings: ShareSettings, tasks: Iterator[tuple[SceneBatch, FloatArray]], n_jobs: int, ray: str | None
+) -> Generator[Piece, None, None]:
+    """The pieces of ``tasks`` in order: Ray tasks at ``ray``, else ``n_jobs`` forked worker processes."""
+    if ray is not None:
+        from fuzzypass import cluster
 
-    for size, here, pieces in finished():
-        for name in names:
-            if name in here.kicks:
-                outcome, gained = here.kicks[name]
-            else:
-                outcome = np.concatenate([p.kicks[name][0] for p in pieces])
-                gained = np.concatenate([p.kicks[name][1] for p in pieces])
-            tallies[name].add(outcome, gained, penalty)
-        if calibration:
-            done = [here] if here.grades is not None else pieces
-            g = np.concatenate([p.grades for p in done if p.grades is not None])
-            comp = np.concatenate([p.completion for p in done if p.completion is not None])
-            which = np.clip(np.searchsorted(edges, g, side="right") - 1, 0, n_bins - 1)
-            bin_count += np.bincount(which, minlength=n_bins)
-            bin_grade += np.bincount(which, weights=g, minlength=n_bins)
-            bin_done += np.bincount(which, weights=comp, minlength=n_bins)
-        if progress is not None:
-            progress(size)
-    bins = (
-        tuple(
-            CalibrationBin(
-                low=float(edges[i]),
-                high=float(edges[i + 1]),
-                count=int(bin_count[i]),
-                mean_grade=float(bin_grade[i] / bin_count[i]) if bin_count[i] else math.nan,
-                completion=float(bin_done[i] / bin_count[i]) if bin_count[i] else math.nan,
-            )
-            for i in range(n_bins)
-        )
-        if calibration
-        else ()
+        return cluster.ray_map(play_share, tasks, shared=settings)
+    return ordered_map(
+        _play_shared, tasks, jobs=n_jobs, initializer=_share_settings, initargs=(settings,), min_items=2
     )
-    settings = {
-        "scenarios": scenes,
-        "seed": seed,
-        "preset": batch.preset,
-        "players": n_players,
-        "system": sys_.name,
-        "kicks": kicks,
-        "penalty": penalty,
-        "kick_sigma_deg": sigma,
-        "ball_speed": batch.speeds.ball,
-        "robot_speed": batch.speeds.robot,
-    }
-    if judge.name != "paper" or planner_physics.name != "paper":
-        settings["physics"] = judge.name
-        settings["planned_with"] = planner_physics.name
-        settings["judge_parameters"] = judge.to_dict()  # ball_speed and robot_speed are the paper's
-    return EvaluationReport({n: tallies[n].stats() for n in names}, bins, (low, high), settings)
+
+
+_SHARED: dict[str, ShareSettings] = {}
+"""The settings of the run a worker process serves (set in each worker by :func:`_share_settings`)."""
+
+
+def _share_settings(settings: ShareSettings) -> None:
+    _SHARED["settings"] = settings
+
+
+def _play_shared(task: tuple[SceneBatch, FloatArray]) -> Piece:
+    """A worker process's share of a chunk, played with the settings :func:`_share_settings` gave it."""
+    return play_share(_SHARED["settings"], task)
+
+
+def _count(
+    here: Piece,
+    pieces: list[Piece],
+    tallies: dict[str, Tally],
+    bins: CalibrationTally | None,
+    penalty: float,
+) -> None:
+    """Count a chunk: each policy's kicks (played here or joined from the workers' pieces), its bins."""
+    for name, tally in tallies.items():
+        if name in here.kicks:
+            outcome, gained = here.kicks[name]
+        else:
+            outcome = np.concatenate([p.kicks[name][0] for p in pieces])
+            gained = np.concatenate([p.kicks[name][1] for p in pieces])
+        tally.add(outcome, gained, penalty)
+    if bins is not None:
+        done = [here] if here.grades is not None else pieces
+        grades = np.concatenate([p.grades for p in done if p.grades is not None])
+        completion = np.concatenate([p.completion for p in done if p.completion is not None])
+        bins.add(grades, completion)

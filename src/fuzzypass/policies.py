@@ -2,15 +2,17 @@
 
 A :class:`Policy` is a value: a name, a function of a :class:`Situation` (a
 chunk of scenes with their kicks) returning, per scene, the index of the chosen
-receiver and the pass point, and whether it needs every candidate pass
-simulated (as the Monte Carlo oracle does). Adding one is a few lines::
+receiver and the pass point, whether it needs every candidate pass simulated
+(as the Monte Carlo oracle does), and whether it is pure (draws nothing at
+random, so an evaluation may play it on worker processes). Adding one is a few
+lines::
 
     def longest(sit: Situation) -> Choice:
         d = np.hypot(*(sit.receiver_xy - sit.a[:, None, :]).transpose(2, 0, 1))
         r = d.argmax(axis=1)
         return r, sit.receiver_xy[np.arange(len(r)), r]
 
-    evaluate_policies(1000, 1, policies={**POLICIES, "longest": Policy("longest", longest)})
+    evaluate_policies(1000, 1, policies={**POLICIES, "longest": Policy("longest", longest, pure=True)})
 
 Example:
     >>> import fuzzypass
@@ -23,7 +25,6 @@ Example:
 
 from __future__ import annotations
 
-import inspect
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -33,33 +34,15 @@ import numpy as np
 
 from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.model import PassModel, get_model
-from fuzzypass.physics import PHYSICS, Physics, get_physics
+from fuzzypass.physics import Physics, get_physics
 from fuzzypass.planner import Decision, decide
 from fuzzypass.simulate import COMPLETED, simulate_kicks
 from fuzzypass.util import FloatArray, IndexArray, generator
 from fuzzypass.world import SceneBatch
 
-__all__ = ["POLICIES", "Choice", "Policy", "Situation", "planning_physics", "select_policies"]
+__all__ = ["POLICIES", "Choice", "Policy", "Situation", "select_policies"]
 
 Choice = tuple[IndexArray, FloatArray]
-
-
-def planning_physics(planned_with: Physics | str | None) -> Physics:
-    """The physics the planner will actually plan with when asked for ``planned_with``.
-
-    HOOK (issue 11, planning with realistic physics): the planner plans with
-    ``planned_with`` once :func:`~fuzzypass.planner.decide` takes a
-    ``physics=`` argument; until then it plans with the paper's physics, and
-    this says so (evaluation reports write it in their settings).
-
-    Example:
-        >>> planning_physics(None).name
-        'paper'
-    """
-    wanted = get_physics(planned_with)
-    if wanted.name == "paper" or "physics" in inspect.signature(decide).parameters:
-        return wanted
-    return PHYSICS["paper"]
 
 
 @dataclass
@@ -77,7 +60,7 @@ class Situation:
         rng: Randomness for randomised policies.
         model: The pass model of the fuzzy policies.
         physics: The physics that judges the passes (:meth:`completion` kicks with it).
-        planned_with: The physics the planner plans with (see :func:`planning_physics`).
+        planned_with: The physics the planner plans with.
     """
 
     scenes: SceneBatch
@@ -110,8 +93,7 @@ class Situation:
 
         The kick error is the model's default when ``kick_sigma_deg`` is ``None``.
         ``physics`` judges the passes (the paper's when ``None``); the planner
-        plans with ``planned_with`` (``physics`` when ``None``; see
-        :func:`planning_physics`).
+        plans with ``planned_with`` (``physics`` when ``None``).
 
         Raises:
             ValueError: ``kick_sigma_deg`` is negative or not finite (``-0.0`` is 0).
@@ -136,7 +118,7 @@ class Situation:
             rng=gen,
             model=m,
             physics=get_physics(physics),
-            planned_with=planning_physics(physics if planned_with is None else planned_with),
+            planned_with=get_physics(physics if planned_with is None else planned_with),
         )
 
     @property
@@ -145,16 +127,17 @@ class Situation:
         return self.scenes.field.goal
 
     def decision(self, dynamic: bool = True) -> Decision:
-        """The planner's :class:`~fuzzypass.planner.Decision` for every scene (cached)."""
+        """The planner's :class:`~fuzzypass.planner.Decision` for every scene (cached).
+
+        It plans with :attr:`planned_with`; for the paper's physics it asks for the planner's
+        default, which is the batch's own physics where the batch names one.
+        """
         key = f"decision-{dynamic}"
         if key not in self._cache:
-            if self.planned_with.name == "paper":
-                self._cache[key] = decide(self.scenes, self.system, model=self.model, dynamic=dynamic)
-            else:  # the planner takes physics= (planning_physics checked it)
-                plan_with: Callable[..., Decision] = decide
-                self._cache[key] = plan_with(
-                    self.scenes, self.system, model=self.model, dynamic=dynamic, physics=self.planned_with
-                )
+            physics = None if self.planned_with.name == "paper" else self.planned_with
+            self._cache[key] = decide(
+                self.scenes, self.system, model=self.model, dynamic=dynamic, physics=physics
+            )
         d = self._cache[key]
         assert isinstance(d, Decision)
         return d
@@ -198,6 +181,15 @@ class Policy:
         simulates_candidates: Whether it needs every candidate pass simulated
             (:meth:`Situation.completion`); an evaluation sizes its chunks by it.
         description: One line for people.
+        pure: Whether it draws nothing from :attr:`Situation.rng` (nor from any
+            other random source) and keeps nothing between calls, so that its
+            choice in a scene depends on that scene and its kicks alone. An
+            evaluation may then play it on worker processes or Ray tasks, on
+            shares of each chunk (on Ray it must pickle: a module-level
+            function pickles by name). A policy that is not pure plays in the
+            calling process, chunk by chunk, so that its random draws come
+            from the run's one stream whatever the number of jobs. Off by
+            default: a new policy runs in one process until it says otherwise.
 
     Example:
         >>> Policy("stay", lambda sit: sit.at_receiver(np.zeros(len(sit.a), dtype=np.intp))).name
@@ -208,6 +200,7 @@ class Policy:
     choose: Callable[[Situation], Choice]
     simulates_candidates: bool = False
     description: str = ""
+    pure: bool = False
 
     def __call__(self, sit: Situation) -> Choice:
         """The choice of this policy in ``sit``."""
@@ -272,8 +265,10 @@ def oracle(sit: Situation) -> Choice:
     return r, points
 
 
-def _policy(fn: Callable[[Situation], Choice], name: str, simulates: bool = False) -> Policy:
-    return Policy(name, fn, simulates, (fn.__doc__ or "").strip().split("\n")[0])
+def _policy(
+    fn: Callable[[Situation], Choice], name: str, *, simulates: bool = False, pure: bool = True
+) -> Policy:
+    return Policy(name, fn, simulates, (fn.__doc__ or "").strip().split("\n")[0], pure)
 
 
 #: The policies ``fuzzypass evaluate`` compares, by name (read-only).
@@ -286,7 +281,7 @@ POLICIES: Mapping[str, Policy] = MappingProxyType(
             _policy(nearest, "nearest"),
             _policy(most_advanced, "most-advanced"),
             _policy(open_line, "open-line"),
-            _policy(random_teammate, "random"),
+            _policy(random_teammate, "random", pure=False),  # draws from Situation.rng
             _policy(oracle, "oracle", simulates=True),
         )
     }
@@ -299,7 +294,7 @@ def select_policies(
     """Policies by name: all of :data:`POLICIES` (``None``), some of them by name, or your own.
 
     A plain function in a mapping becomes a :class:`Policy` that needs no
-    candidate simulation.
+    candidate simulation and is not pure (it plays in the calling process).
 
     Raises:
         ValueError: For an unknown name.

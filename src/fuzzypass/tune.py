@@ -27,22 +27,22 @@ from typing import Any
 
 import numpy as np
 
-from fuzzypass.evaluation import (
-    PolicyStats,
-    _chunk_size,
-    _cuts_per_chunk,
-    _play_part,
-    _shares,
-    _situations,
-    _streams,
-    _Tally,
-    evaluate_policies,
+from fuzzypass.chunks import (
+    ShareSettings,
+    chunk_situations,
+    chunk_size,
+    cuts_per_chunk,
+    play_share,
+    run_streams,
+    share_ranges,
 )
+from fuzzypass.evaluation import evaluate_policies
 from fuzzypass.fuzzy import FuzzySystem, Rule, dump, load_system
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.parallel import WorkerPool
 from fuzzypass.physics import Physics, get_physics
-from fuzzypass.policies import planning_physics
+from fuzzypass.policies import POLICIES
+from fuzzypass.tallies import PolicyStats, Tally
 from fuzzypass.util import FloatArray, atomic_write
 from fuzzypass.world import DEFAULT_PRESET
 
@@ -239,28 +239,16 @@ def _training_data(space: SearchSpace, score_args: dict[str, Any]) -> dict[str, 
     """
     m: PassModel = score_args["model"]
     judge: Physics = score_args["physics"]
-    planner = planning_physics(judge)
-    batch, kick_rng, policy_rng = _streams(
+    batch, kick_rng, policy_rng = run_streams(
         score_args["seed"], score_args["scenes"], score_args["preset"], None, m
     )
     players = max(batch.team_xy.shape[1], batch.opponent_xy.shape[1])
-    chunk = _chunk_size(players, m.candidate_count(), score_args["kicks"], False)
-    parts = [
-        (part, sit.errors)
-        for part, sit in _situations(
-            batch,
-            chunk,
-            space.base,
-            score_args["kicks"],
-            kick_rng,
-            policy_rng,
-            m.kick_sigma_deg,
-            m,
-            judge,
-            planner,
-        )
-    ]
-    return {"space": space, "parts": parts, "model": m, "judge": judge, "planned_with": planner}
+    chunk = chunk_size(players, m.candidate_count(), score_args["kicks"], False)
+    chunks = chunk_situations(
+        batch, chunk, space.base, score_args["kicks"], kick_rng, policy_rng, m.kick_sigma_deg, m, judge
+    )
+    parts = [(part, sit.errors) for part, sit in chunks]
+    return {"space": space, "parts": parts, "model": m, "judge": judge}
 
 
 def _score_part(data: dict[str, Any], item: _Item) -> tuple[Any, FloatArray]:
@@ -268,15 +256,15 @@ def _score_part(data: dict[str, Any], item: _Item) -> tuple[Any, FloatArray]:
     x, c, lo, hi = item
     space: SearchSpace = data["space"]
     part, errors = data["parts"][c]
-    settings = {
-        "system": space.base if x is None else space.decode(x),
-        "model": data["model"],
-        "judge": data["judge"],
-        "planned_with": data["planned_with"],
-        "pure": ["fuzzy-dynamic"],
-        "calibrate": False,
-    }
-    return _play_part(settings, (part[lo:hi], errors[lo:hi])).kicks["fuzzy-dynamic"]
+    settings = ShareSettings(
+        system=space.base if x is None else space.decode(x),
+        model=data["model"],
+        judge=data["judge"],
+        planned_with=data["judge"],
+        policies={"fuzzy-dynamic": POLICIES["fuzzy-dynamic"]},
+        calibrate=False,
+    )
+    return play_share(settings, (part[lo:hi], errors[lo:hi])).kicks["fuzzy-dynamic"]
 
 
 class _RayScorer:
@@ -300,14 +288,14 @@ class _RayScorer:
     def gains(self, xs: Sequence[FloatArray | None]) -> list[float]:
         """The training gain of each candidate (``None``: the starting system), in order."""
         cpus = self._cluster.cluster_cpus()
-        per_chunk = _cuts_per_chunk(cpus, len(xs) * len(self._sizes))  # the gains do not depend on it
-        cuts = [_shares(n, per_chunk) for n in self._sizes]
+        per_chunk = cuts_per_chunk(cpus, len(xs) * len(self._sizes))  # the gains do not depend on it
+        cuts = [share_ranges(n, per_chunk) for n in self._sizes]
         items: list[_Item] = [(x, c, lo, hi) for x in xs for c, cut in enumerate(cuts) for lo, hi in cut]
         results = self._cluster.ray_map(_score_part, items, shared=self._data)
         gains = []
         with contextlib.closing(results):  # Ctrl-C or a failed task: the tasks in flight are cancelled
             for _ in xs:
-                tally = _Tally()
+                tally = Tally()
                 for cut in cuts:
                     got = [next(results) for _ in cut]
                     tally.add(
@@ -317,6 +305,29 @@ class _RayScorer:
                     )
                 gains.append(tally.stats().expected_gain)
         return gains
+
+    def close(self) -> None:
+        """Nothing to stop: the cluster stays for the process."""
+
+
+class _PoolScorer:
+    """Scores candidates on worker processes started once a run (:class:`~fuzzypass.parallel.WorkerPool`).
+
+    Each worker scores whole candidates in its one process (``jobs=1``): the candidates share the cores.
+    """
+
+    def __init__(self, jobs: int | None, space: SearchSpace, score_args: dict[str, Any]) -> None:
+        self._pool = WorkerPool(
+            jobs, initializer=_init_worker, initargs=({"space": space, "score": score_args},)
+        )
+
+    def gains(self, xs: Sequence[FloatArray]) -> list[float]:
+        """The training gain of each candidate, in order."""
+        return self._pool.map(_score_vector, xs)
+
+    def close(self) -> None:
+        """Stop the workers."""
+        self._pool.close()
 
 
 @dataclass(frozen=True)
@@ -390,9 +401,8 @@ def tune(
 ) -> TuneResult:
     """Run CMA-ES; write the best system to ``out`` after every generation.
 
-    This process keeps the optimiser state; the candidates are scored in
-    worker processes (``jobs``) or as tasks on a Ray cluster (``ray``), with
-    the same result either way: the same seed gives the same run.
+    This process keeps the optimiser state; the candidates are scored on worker processes (``jobs``) or
+    as tasks on a Ray cluster (``ray``), with the same result either way: the same seed gives the same run.
 
     Args:
         out: Where the best ``.fis`` so far is kept (written atomically).
@@ -406,52 +416,81 @@ def tune(
         penalty: Turnover penalty (m).
         popsize: CMA-ES population (its default when ``None``).
         sigma0: Initial step, in tenths of each input's universe.
-        jobs: Processes evaluating candidates (:func:`fuzzypass.parallel.resolve_jobs`:
-            every core when ``None``, 1 for this process only); started once for the run.
+        jobs: Processes scoring candidates (:func:`fuzzypass.parallel.resolve_jobs`), started once a run.
         workers: The former name of ``jobs`` (used when ``jobs`` is ``None``).
-        checkpoint: Checkpoint file (default: ``out`` + ``.ckpt``), written
-            atomically after every generation (it may be on shared storage: a
-            run whose driver died resumes from it on any machine).
-        resume: Continue from the checkpoint if it exists; the run goes on as
-            if it had not stopped.
+        checkpoint: Checkpoint file (default: ``out`` + ``.ckpt``), written atomically after every generation
+            (on shared storage, a run whose driver died resumes from it on any machine).
+        resume: Continue from the checkpoint if it exists; the run goes on as if it had not stopped.
         on_generation: Called with (generation, best gain so far).
         model: The pass model (:data:`~fuzzypass.model.PAPER` when ``None``).
-        physics: The physics that plans and judges every training pass (the
-            paper's when ``None``).
-        ray: Score each generation as tasks on the Ray cluster at this
-            address (:func:`fuzzypass.cluster.connect`), one per candidate and
-            share of a training chunk; the training chunks are drawn here once
-            and put in the object store once. A task whose worker died is run
-            again by Ray and counted once. Not with ``jobs``/``workers``.
-        progress: Called after every generation with its :class:`Generation`
-            (best gain so far, scenes per second across every worker).
+        physics: The physics that plans and judges every training pass (the paper's when ``None``).
+        ray: Score on the Ray cluster at this address (:func:`fuzzypass.cluster.connect`), a task per
+            candidate and share of a training chunk; the chunks are drawn here and put in the object store
+            once, and a task whose worker died is run again and counted once. Not with ``jobs``/``workers``.
+        progress: Called after every generation with its :class:`Generation` (scenes per second too).
 
     Returns:
-        The :class:`TuneResult`. On Ctrl-C the best system so far is already on
-        disk and the ``KeyboardInterrupt`` propagates.
+        The :class:`TuneResult`. On Ctrl-C the best system so far is on disk and the interrupt propagates.
 
     Raises:
         ValueError: The checkpoint was made with other settings, or both ``jobs`` and ``ray``.
-        fuzzypass.cluster.ClusterError: Ray is not installed, the cluster cannot be
-            reached, or a task's worker died on every try.
+        fuzzypass.cluster.ClusterError: No Ray, no cluster, or a task's worker died on every try.
 
     Example:
         >>> import tempfile
-        >>> with tempfile.TemporaryDirectory() as d:  # doctest: +SKIP
-        ...     r = tune(f"{d}/t.fis", scenes=200, generations=2, ray="local")
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     tune(f"{d}/t.fis", scenes=10, generations=1, popsize=3, kicks=2, jobs=1).generations
+        1
+    """
+    cma = _cma()
+    n_jobs = jobs if jobs is not None else workers
+    if ray is not None and n_jobs is not None:
+        raise ValueError("jobs and ray: give one (worker processes here, or tasks on a Ray cluster)")
+    space, score_args = _setup(base, model, rules, scenes, seed, preset, kicks, penalty, physics)
+    out_path = Path(out)
+    ckpt = Path(checkpoint) if checkpoint is not None else out_path.with_name(out_path.name + ".ckpt")
+    on_ray = _RayScorer(ray, space, score_args) if ray is not None else None
+    state = _start(cma, ckpt, resume, space, score_args, popsize, sigma0, on_ray, n_jobs)
+    scorer = on_ray if on_ray is not None else _PoolScorer(n_jobs, space, score_args)
+    try:
+        _generations(state, space, scorer.gains, generations, out_path, ckpt, on_generation, progress)
+    finally:
+        scorer.close()
+        dump(space.decode(state["best_x"]), out_path)
+    return _result(space, state)
+
+
+def _cma() -> Any:
+    """The ``cma`` package (the ``tune`` extra).
+
+    Raises:
+        ImportError: It is not installed (the message says how to install it).
     """
     try:
         import cma
     except ImportError:  # pragma: no cover - depends on the environment
         raise ImportError("tuning needs the cma package: pip install 'fuzzypass[tune]'") from None
-    n_jobs = jobs if jobs is not None else workers
-    if ray is not None and n_jobs is not None:
-        raise ValueError("jobs and ray: give one (worker processes here, or tasks on a Ray cluster)")
+    return cma
+
+
+def _setup(
+    base: FuzzySystem | None,
+    model: PassModel | str | None,
+    rules: bool,
+    scenes: int,
+    seed: int,
+    preset: str,
+    kicks: int,
+    penalty: float,
+    physics: Physics | str | None,
+) -> tuple[SearchSpace, dict[str, Any]]:
+    """The search space around ``base`` (checked against the model), and :func:`score`'s settings.
+
+    The settings are what a checkpoint is checked against on resume.
+    """
     m = get_model(model)
     base_sys = load_system(m.default_system) if base is None else base
     m.check(base_sys)
-    out_path = Path(out)
-    ckpt = Path(checkpoint) if checkpoint is not None else out_path.with_name(out_path.name + ".ckpt")
     score_args: dict[str, Any] = {
         "scenes": scenes,
         "seed": seed,
@@ -461,70 +500,88 @@ def tune(
         "model": m,
         "physics": get_physics(physics),
     }
-    space = SearchSpace(base_sys, rules=rules)
-    scorer = _RayScorer(ray, space, score_args) if ray is not None else None
-    state: dict[str, Any]
+    return SearchSpace(base_sys, rules=rules), score_args
+
+
+def _start(
+    cma: Any,
+    ckpt: Path,
+    resume: bool,
+    space: SearchSpace,
+    score_args: dict[str, Any],
+    popsize: int | None,
+    sigma0: float,
+    on_ray: _RayScorer | None,
+    jobs: int | None,
+) -> dict[str, Any]:
+    """The run's state: the checkpoint's when resuming from one, else a new CMA-ES and the start gain.
+
+    The state (the checkpoint) holds the CMA-ES with its generator's state, the best vector and
+    gain so far, the start gain, the generations run, the best gain after each, and the settings.
+
+    Raises:
+        ValueError: The checkpoint was made with other settings.
+    """
     if resume and ckpt.exists():
         with open(ckpt, "rb") as fh:
-            state = pickle.load(fh)  # our own checkpoint file
-        if state.get("score") != score_args or state.get("rules") != rules:
+            state: dict[str, Any] = pickle.load(fh)  # our own checkpoint file
+        if state.get("score") != score_args or state.get("rules") != space.rules:
             raise ValueError(f"{ckpt}: checkpoint was made with other settings; remove it or match them")
-        es = state["es"]  # with its generator's state: the run goes on as if it had not stopped
-    else:
-        opts = {"seed": seed + 1, "verbose": -9, "bounds": [-10.0, 10.0]}
-        if popsize:
-            opts["popsize"] = popsize
-        es = cma.CMAEvolutionStrategy(space.x0, sigma0, opts)
-        start_gain = (
-            scorer.gains([None])[0] if scorer is not None else score(base_sys, **score_args, jobs=n_jobs)
-        )
-        state = {
-            "es": es,
-            "best_x": space.x0.copy(),
-            "best_f": start_gain,
-            "start_gain": start_gain,
-            "generation": 0,
-            "history": [],
-            "score": score_args,
-            "rules": rules,
-        }
-    pool = None
-    gains_of: Callable[[list[FloatArray]], list[float]]
-    if scorer is not None:
-        gains_of = scorer.gains
-    else:
-        pool = WorkerPool(n_jobs, initializer=_init_worker, initargs=({"space": space, "score": score_args},))
-        local = pool
+        return state  # with its CMA-ES's generator: the run goes on as if it had not stopped
+    opts = {"seed": score_args["seed"] + 1, "verbose": -9, "bounds": [-10.0, 10.0]}
+    if popsize:
+        opts["popsize"] = popsize
+    es = cma.CMAEvolutionStrategy(space.x0, sigma0, opts)
+    gain = on_ray.gains([None])[0] if on_ray is not None else score(space.base, **score_args, jobs=jobs)
+    return {
+        "es": es,
+        "best_x": space.x0.copy(),
+        "best_f": gain,
+        "start_gain": gain,
+        "generation": 0,
+        "history": [],
+        "score": score_args,
+        "rules": space.rules,
+    }
 
-        def gains_of(xs: list[FloatArray]) -> list[float]:
-            return local.map(_score_vector, xs)
 
-    try:
-        for _ in range(generations):
-            started = time.perf_counter()
-            xs = es.ask()
-            gains = gains_of(xs)
-            es.tell(xs, [-g for g in gains])
-            i = int(np.argmax(gains))
-            if gains[i] > state["best_f"]:
-                state["best_f"] = float(gains[i])
-                state["best_x"] = np.array(xs[i])
-            state["generation"] += 1
-            state["history"].append(state["best_f"])
-            dump(space.decode(state["best_x"]), out_path)
-            atomic_write(ckpt, pickle.dumps(state))
-            if on_generation is not None:
-                on_generation(state["generation"], state["best_f"])
-            if progress is not None:
-                seconds = time.perf_counter() - started
-                progress(Generation(state["generation"], state["best_f"], len(xs) * scenes, seconds))
-    finally:
-        if pool is not None:
-            pool.close()
-        dump(space.decode(state["best_x"]), out_path)
-    best = space.decode(state["best_x"])
+def _generations(
+    state: dict[str, Any],
+    space: SearchSpace,
+    gains_of: Callable[[list[FloatArray]], list[float]],
+    generations: int,
+    out: Path,
+    ckpt: Path,
+    on_generation: Callable[[int, float], None] | None,
+    progress: Callable[[Generation], None] | None,
+) -> None:
+    """Run ``generations`` more generations of ``state``; save the best system and checkpoint after each."""
+    es = state["es"]
+    for _ in range(generations):
+        started = time.perf_counter()
+        xs = es.ask()
+        gains = gains_of(xs)
+        es.tell(xs, [-g for g in gains])
+        i = int(np.argmax(gains))
+        if gains[i] > state["best_f"]:
+            state["best_f"] = float(gains[i])
+            state["best_x"] = np.array(xs[i])
+        state["generation"] += 1
+        state["history"].append(state["best_f"])
+        dump(space.decode(state["best_x"]), out)
+        atomic_write(ckpt, pickle.dumps(state))
+        if on_generation is not None:
+            on_generation(state["generation"], state["best_f"])
+        if progress is not None:
+            seconds = time.perf_counter() - started
+            scenes = len(xs) * state["score"]["scenes"]
+            progress(Generation(state["generation"], state["best_f"], scenes, seconds))
+
+
+def _result(space: SearchSpace, state: dict[str, Any]) -> TuneResult:
+    """The :class:`TuneResult` of a run's state."""
     return TuneResult(
-        best,
+        space.decode(state["best_x"]),
         float(state["best_f"]),
         float(state["start_gain"]),
         int(state["generation"]),

@@ -1,0 +1,212 @@
+"""What an evaluation counts: each policy's outcomes, progress and gain, and the grade calibration.
+
+A run is played chunk by chunk (:mod:`fuzzypass.chunks`). A :class:`Tally` keeps, for one policy,
+the share of each scene's kicks that ended in each outcome and the sums of progress and gain, and
+turns them into :class:`PolicyStats` (95% intervals over scenes); a :class:`CalibrationTally` bins
+the grade of every candidate pass against its completion rate. Evaluation and tuning both count
+with these, so a tuning run's gain is the number an evaluation of the same system reports.
+
+Example:
+    >>> t = Tally()
+    >>> t.add(np.array([[0, 0, 1], [2, 0, 0]], dtype=np.int8), np.ones((2, 3)), penalty=3.0)
+    >>> s = t.stats()
+    >>> round(s.completion_rate, 4), round(s.out_rate, 4), round(s.expected_gain, 4), s.passes
+    (0.6667, 0.1667, -0.3333, 6)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from fuzzypass.simulate import COMPLETED, INTERCEPTED, OUT, STOPPED
+from fuzzypass.util import FloatArray, finite_or_none
+
+__all__ = ["CALIBRATION_BINS", "CalibrationBin", "CalibrationTally", "PolicyStats", "Tally"]
+
+#: Number of equal grade bins of the calibration table, over the system's grade range.
+CALIBRATION_BINS = 10
+
+
+@dataclass(frozen=True)
+class PolicyStats:
+    """One policy's results.
+
+    Attributes:
+        completion_rate: Share of kicks completed.
+        interception_rate: Share intercepted.
+        out_rate: Share that went out.
+        ci95: 95% interval of the completion rate (over scenes).
+        ci95_interception: 95% interval of the interception rate.
+        ci95_out: 95% interval of the out rate.
+        mean_progress: Mean forward progress of completed passes (m): goal
+            distance of the ball holder minus that of the receive point.
+        expected_gain: Mean over all kicks of progress when completed, minus
+            the turnover penalty otherwise (m).
+        passes: Number of kicks.
+        stopped_rate: Share that stopped on the field untouched (``None`` under
+            the paper's physics, where the ball never stops).
+        ci95_stopped: 95% interval of the stopped rate (``None`` likewise).
+    """
+
+    completion_rate: float
+    interception_rate: float
+    out_rate: float
+    ci95: tuple[float, float]
+    ci95_interception: tuple[float, float]
+    ci95_out: tuple[float, float]
+    mean_progress: float
+    expected_gain: float
+    passes: int
+    stopped_rate: float | None = None
+    ci95_stopped: tuple[float, float] | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON object of ``fuzzypass evaluate --json`` (NaN, e.g. no completed pass, is ``null``).
+
+        ``stopped_rate`` and ``ci95_stopped`` are written when they are not ``None``.
+        """
+        stopped: dict[str, Any] = {}
+        if self.stopped_rate is not None and self.ci95_stopped is not None:
+            stopped = {
+                "stopped_rate": finite_or_none(self.stopped_rate),
+                "ci95_stopped": [finite_or_none(v) for v in self.ci95_stopped],
+            }
+        return {
+            "completion_rate": finite_or_none(self.completion_rate),
+            "interception_rate": finite_or_none(self.interception_rate),
+            "out_rate": finite_or_none(self.out_rate),
+            "ci95": [finite_or_none(v) for v in self.ci95],
+            "ci95_interception": [finite_or_none(v) for v in self.ci95_interception],
+            "ci95_out": [finite_or_none(v) for v in self.ci95_out],
+            "mean_progress": finite_or_none(self.mean_progress),
+            "expected_gain": finite_or_none(self.expected_gain),
+            "passes": self.passes,
+            **stopped,
+        }
+
+
+@dataclass(frozen=True)
+class CalibrationBin:
+    """Candidate passes with grades in ``[low, high)`` (the last bin includes the top grade)."""
+
+    low: float
+    high: float
+    count: int
+    mean_grade: float
+    completion: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON object."""
+        return {
+            "grade_low": self.low,
+            "grade_high": self.high,
+            "count": self.count,
+            "mean_grade": self.mean_grade if self.count else None,
+            "completion": self.completion if self.count else None,
+        }
+
+
+class Tally:
+    """One policy's per-scene outcome shares and its progress and gain sums, over the chunks of a run.
+
+    Args:
+        stops: The ball can stop (realistic physics): the stats carry the stopped rate.
+    """
+
+    def __init__(self, stops: bool = False) -> None:
+        self.stops = stops
+        self.rates: list[FloatArray] = []  # per chunk, (S, 4) each scene's shares of the four outcomes
+        self.progress_sum = 0.0
+        self.completed = 0
+        self.gain_sum = 0.0
+        self.kicks = 0
+
+    def add(self, outcome: NDArray[np.int8], progress: FloatArray, penalty: float) -> None:
+        """Count a chunk: ``outcome`` (S, K) codes and ``progress`` (S, K) m of each kick.
+
+        A completed kick gains its progress, any other loses ``penalty`` (m).
+        """
+        done = outcome == COMPLETED
+        self.rates.append(
+            np.stack(
+                [
+                    done.mean(1),
+                    (outcome == INTERCEPTED).mean(1),
+                    (outcome == OUT).mean(1),
+                    (outcome == STOPPED).mean(1),
+                ],
+                axis=1,
+            )
+        )
+        self.progress_sum += float(progress[done].sum())
+        self.completed += int(done.sum())
+        self.gain_sum += float(np.where(done, progress, -penalty).sum())
+        self.kicks += outcome.size
+
+    def stats(self) -> PolicyStats:
+        """The :class:`PolicyStats` of what was counted (NaN where nothing was: no scene, no completion)."""
+        rates = np.concatenate(self.rates) if self.rates else np.zeros((0, 4))
+        n = rates.shape[0]
+        mean = rates.mean(axis=0) if n else np.full(4, math.nan)
+        half = 1.96 * rates.std(axis=0, ddof=1) / math.sqrt(n) if n > 1 else np.full(4, math.nan)
+        ci = [(max(0.0, float(m - h)), min(1.0, float(m + h))) for m, h in zip(mean, half, strict=True)]
+        return PolicyStats(
+            completion_rate=float(mean[0]),
+            interception_rate=float(mean[1]),
+            out_rate=float(mean[2]),
+            ci95=ci[0],
+            ci95_interception=ci[1],
+            ci95_out=ci[2],
+            mean_progress=self.progress_sum / self.completed if self.completed else math.nan,
+            expected_gain=self.gain_sum / self.kicks if self.kicks else math.nan,
+            passes=self.kicks,
+            stopped_rate=float(mean[3]) if self.stops else None,
+            ci95_stopped=ci[3] if self.stops else None,
+        )
+
+
+class CalibrationTally:
+    """Candidate grades against their completion rates, in :data:`CALIBRATION_BINS` equal grade bins.
+
+    Args:
+        low: The system's lowest grade.
+        high: Its highest grade.
+
+    Example:
+        >>> c = CalibrationTally(0.0, 20.0)
+        >>> c.add(np.array([1.0, 19.0, 20.0]), np.array([0.2, 0.9, 1.0]))
+        >>> [(b.count, round(b.completion, 2)) for b in c.bins() if b.count]
+        [(1, 0.2), (2, 0.95)]
+    """
+
+    def __init__(self, low: float, high: float) -> None:
+        self.edges = np.linspace(low, high, CALIBRATION_BINS + 1)
+        self.count = np.zeros(CALIBRATION_BINS, dtype=np.int64)
+        self.grade = np.zeros(CALIBRATION_BINS)
+        self.done = np.zeros(CALIBRATION_BINS)
+
+    def add(self, grades: FloatArray, completion: FloatArray) -> None:
+        """Count candidates: ``grades`` (n,) and completion rates (n,); the top grade goes in the last bin."""
+        n_bins = CALIBRATION_BINS
+        which = np.clip(np.searchsorted(self.edges, grades, side="right") - 1, 0, n_bins - 1)
+        self.count += np.bincount(which, minlength=n_bins)
+        self.grade += np.bincount(which, weights=grades, minlength=n_bins)
+        self.done += np.bincount(which, weights=completion, minlength=n_bins)
+
+    def bins(self) -> tuple[CalibrationBin, ...]:
+        """The bins, lowest grades first (NaN means where a bin is empty)."""
+        return tuple(
+            CalibrationBin(
+                low=float(self.edges[i]),
+                high=float(self.edges[i + 1]),
+                count=int(self.count[i]),
+                mean_grade=float(self.grade[i] / self.count[i]) if self.count[i] else math.nan,
+                completion=float(self.done[i] / self.count[i]) if self.count[i] else math.nan,
+            )
+            for i in range(CALIBRATION_BINS)
+        )
