@@ -140,18 +140,29 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Literal, NamedTuple
+from typing import Literal
 
 import numpy as np
-from numpy.typing import ArrayLike
 
 from fuzzypass.physics import BallModel, RealisticPhysics
-from fuzzypass.util import FloatArray, IntArray
-from fuzzypass.validation import MAX_ID, MAX_MAGNITUDE, ScenarioError
+from fuzzypass.util import FloatArray
+from fuzzypass.validation import MAX_MAGNITUDE, ScenarioError
+from fuzzypass.world.detections import (
+    EMPTY_SET,
+    RobotSet,
+    clean_detections,
+    frozen_detections,
+    merge_sets,
+    pick_ball,
+    turn_half,
+    turned,
+    valid_detections,
+)
 from fuzzypass.world.fields import BALL_RADIUS, DEFAULT_PRESET, ROBOT_RADIUS, Field, get_preset
+from fuzzypass.world.possession import Possession, nearest_to_ball
+from fuzzypass.world.referee_gate import RefereeGate
 from fuzzypass.world.scenario import Scenario
 from fuzzypass.world.sources.ssl_frames import (
-    COMMAND_NAMES,
     Color,
     FieldGeometry,
     RefereeState,
@@ -184,108 +195,44 @@ _COUNTERS = (
     "scene_refused",
 )
 
-
-def _wrap(angle: FloatArray) -> FloatArray:
-    """Angles into ``[-pi, pi)``."""
-    out: FloatArray = np.mod(angle + math.pi, 2.0 * math.pi) - math.pi
-    return out
-
-
-def turn_half(xy: ArrayLike, orientation: ArrayLike) -> tuple[FloatArray, FloatArray]:
-    """The 180 degree turn of the field: ``(x, y) -> (-x, -y)``, orientation ``+ pi``.
-
-    Args:
-        xy: Positions, ``(..., 2)``.
-        orientation: Headings, rad, any shape (NaN stays NaN).
-
-    Returns:
-        The turned positions (same shape) and headings wrapped into ``[-pi, pi)``.
-
-    Example:
-        >>> xy, o = turn_half([[1.0, 2.0]], [0.5])
-        >>> xy.tolist(), round(float(o[0]), 4)
-        ([[-1.0, -2.0]], -2.6416)
-    """
-    return -np.asarray(xy, dtype=np.float64), _wrap(np.asarray(orientation, dtype=np.float64) + math.pi)
+#: The world model's numeric settings that must be finite and ``>= 0``, by name.
+_NUMBERS = (
+    "margin",
+    "stale_after",
+    "ball_jump",
+    "min_confidence",
+    "jump_confidence",
+    "ball_merge",
+    "ball_memory",
+    "restart_frames",
+    "restart_seconds",
+    "kick_moved",
+)
 
 
-class _Set(NamedTuple):
-    """Robots of one colour: ids ``(k,)``, xy ``(k, 2)``, orientation ``(k,)``, confidence ``(k,)``."""
-
-    ids: IntArray
-    xy: FloatArray
-    ori: FloatArray
-    conf: FloatArray
-
-
-_EMPTY = _Set(np.zeros(0, np.int64), np.zeros((0, 2)), np.zeros(0), np.zeros(0))
-
-
-def _valid(ids: IntArray, xy: FloatArray) -> np.ndarray:
-    """Detections with an id in range and a finite, not huge position, ``(k,)`` booleans."""
-    inside = np.isfinite(xy).all(axis=1) & (np.abs(xy) <= MAX_MAGNITUDE).all(axis=1)
-    ok: np.ndarray = inside & (ids >= 0) & (ids <= MAX_ID)
-    return ok
-
-
-def _merge(parts: list[_Set]) -> _Set:
-    """Detections of one colour over cameras merged by id (weighted by confidence), sorted by id."""
-    parts = [p for p in parts if p.ids.size]
-    if not parts:
-        return _EMPTY
-    if len(parts) == 1:
-        p = parts[0]
-        ids, xy, ori, conf = p.ids, p.xy, p.ori, p.conf
-    else:
-        ids = np.concatenate([p.ids for p in parts])
-        xy = np.concatenate([p.xy for p in parts])
-        ori = np.concatenate([p.ori for p in parts])
-        conf = np.concatenate([p.conf for p in parts])
-    uniq, inv = np.unique(ids, return_inverse=True)
-    n = uniq.shape[0]
-    if n == ids.shape[0]:  # no duplicates: the detections as they are, in id order
-        order = np.argsort(ids, kind="stable")
-        return _Set(ids[order], xy[order], ori[order], conf[order])
-    w = np.maximum(conf, 1e-12)
-    total = np.bincount(inv, w, n)
-    sums: FloatArray = np.stack([np.bincount(inv, w * xy[:, 0], n), np.bincount(inv, w * xy[:, 1], n)], 1)
-    mean: FloatArray = sums / total[:, None]
-    has = ~np.isnan(ori)
-    wo = np.where(has, w, 0.0)
-    o = np.where(has, ori, 0.0)
-    s = np.bincount(inv, wo * np.sin(o), n)
-    c = np.bincount(inv, wo * np.cos(o), n)
-    angle = np.where(np.bincount(inv, wo, n) > 0, np.arctan2(s, c), np.nan)
-    best = np.zeros(n)
-    np.maximum.at(best, inv, conf)
-    return _Set(uniq.astype(np.int64), mean, angle, best)
-
-
-def _clean(d: RobotDetections, min_confidence: float) -> tuple[_Set, int, int]:
-    """The usable detections of one frame, and how many were too unsure and how many invalid."""
-    ok = _valid(d.ids, d.xy) & ~np.isnan(d.confidence)
-    sure = d.confidence >= min_confidence
-    keep = ok & sure
-    low = int(np.count_nonzero(ok & ~sure))
-    bad = int(ok.shape[0] - np.count_nonzero(ok))
-    if keep.all():
-        return _Set(d.ids, d.xy, d.orientation, d.confidence), low, bad
-    return _Set(d.ids[keep], d.xy[keep], d.orientation[keep], d.confidence[keep]), low, bad
-
-
-def _frozen_detections(s: _Set) -> RobotDetections:
-    for a in s:
-        a.flags.writeable = False
-    return RobotDetections(ids=s.ids, xy=s.xy, orientation=s.ori, confidence=s.conf)
+def _check_settings(team: object, side: object, hold_frames: object, numbers: dict[str, object]) -> None:
+    """Refuse a bad colour, side, ``hold_frames`` or numeric setting, naming it (``ValueError``)."""
+    if team not in ("yellow", "blue"):
+        raise ValueError(f"team: {team!r} is not 'yellow' or 'blue'")
+    if side not in ("auto", "positive", "negative"):
+        raise ValueError(f"side: {side!r} is not 'auto', 'positive' or 'negative'")
+    if isinstance(hold_frames, bool) or not isinstance(hold_frames, int) or hold_frames < 1:
+        raise ValueError(f"hold_frames: {hold_frames!r} must be an integer >= 1")
+    for name in _NUMBERS:
+        value = numbers[name]
+        if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
+            raise ValueError(f"{name}: {value!r} must be a finite number >= 0")
 
 
 @dataclass
 class _Camera:
+    """One camera's latest frame: its number and times, its robots by colour and its ball candidates."""
+
     frame_number: int
     t_capture: float
     t_recv: float
-    yellow: _Set
-    blue: _Set
+    yellow: RobotSet
+    blue: RobotSet
     balls_xy: FloatArray
     balls_conf: FloatArray
 
@@ -386,26 +333,9 @@ class WorldModel:
         kick_moved: float = 0.05,
         allow_without_referee: bool = True,
     ) -> None:
-        if team not in ("yellow", "blue"):
-            raise ValueError(f"team: {team!r} is not 'yellow' or 'blue'")
-        if side not in ("auto", "positive", "negative"):
-            raise ValueError(f"side: {side!r} is not 'auto', 'positive' or 'negative'")
-        if isinstance(hold_frames, bool) or not isinstance(hold_frames, int) or hold_frames < 1:
-            raise ValueError(f"hold_frames: {hold_frames!r} must be an integer >= 1")
-        for name, value in (
-            ("margin", margin),
-            ("stale_after", stale_after),
-            ("ball_jump", ball_jump),
-            ("min_confidence", min_confidence),
-            ("jump_confidence", jump_confidence),
-            ("ball_merge", ball_merge),
-            ("ball_memory", ball_memory),
-            ("restart_frames", restart_frames),
-            ("restart_seconds", restart_seconds),
-            ("kick_moved", kick_moved),
-        ):
-            if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
-                raise ValueError(f"{name}: {value!r} must be a finite number >= 0")
+        given: tuple[float, ...] = (margin, stale_after, ball_jump, min_confidence, jump_confidence)
+        given += (ball_merge, ball_memory, restart_frames, restart_seconds, kick_moved)
+        _check_settings(team, side, hold_frames, dict(zip(_NUMBERS, given, strict=True)))
         self.team: Color = team
         self.them: Color = "blue" if team == "yellow" else "yellow"
         self.side = side
@@ -421,8 +351,6 @@ class WorldModel:
         self.ball_memory = float(ball_memory)
         self.restart_frames = int(restart_frames)
         self.restart_seconds = float(restart_seconds)
-        self.kick_moved = float(kick_moved)
-        self.allow_without_referee = bool(allow_without_referee)
         self.counters: dict[str, int] = dict.fromkeys(_COUNTERS, 0)
         """What happened so far, by kind (see the module docstring)."""
         # geometry
@@ -436,7 +364,7 @@ class WorldModel:
         # inputs
         self._cameras: dict[int, _Camera] = {}
         self._tracker: TrackedFrame | None = None
-        self._tracker_sets: tuple[_Set, _Set] = (_EMPTY, _EMPTY)
+        self._tracker_sets: tuple[RobotSet, RobotSet] = (EMPTY_SET, EMPTY_SET)
         self._mode: Literal["vision", "tracker"] | None = None
         self._latest: tuple[float, int, str] = (0.0, 0, "")
         self._now = -math.inf
@@ -444,18 +372,20 @@ class WorldModel:
         # state over frames
         self._last_ball: FloatArray | None = None  # league coordinates
         self._last_ball_t = -math.inf
-        self._possessor: int | None = None
-        self._out = 0
-        self._challenger: int | None = None
-        self._challenger_n = 0
+        self._possession = Possession(hold_frames)
         self._possession_seq = -1
-        self._referee: RefereeState | None = None
-        self._blue_on_positive: bool | None = None  # the last the referee said
-        self._command_key: tuple[int, int] | None = None
-        self._previous_command: str | None = None
-        self._restart_ball: FloatArray | None = None
-        self._in_play = False
+        self._referee = RefereeGate(kick_moved, allow_without_referee)
         self._cache: LiveFrame | None = None
+
+    @property
+    def kick_moved(self) -> float:
+        """How far the ball must move to be in play after their restart, m."""
+        return self._referee.kick_moved
+
+    @property
+    def allow_without_referee(self) -> bool:
+        """Whether a pass is allowed before any referee packet."""
+        return self._referee.allow_without_referee
 
     # -- inputs ------------------------------------------------------------------------
 
@@ -466,7 +396,7 @@ class WorldModel:
             return True
         if self.side == "positive":
             return False
-        bop = self._blue_on_positive
+        bop = self._referee.blue_on_positive
         if bop is None:
             return self.attack_positive_default
         ours_on_positive = bop if self.team == "blue" else not bop
@@ -508,8 +438,8 @@ class WorldModel:
             elif frame.frame_number <= cam.frame_number or frame.t_capture < cam.t_capture:
                 c["stale"] += 1
                 return False
-        yellow, low_y, bad_y = _clean(frame.yellow, self.min_confidence)
-        blue, low_b, bad_b = _clean(frame.blue, self.min_confidence)
+        yellow, low_y, bad_y = clean_detections(frame.yellow, self.min_confidence)
+        blue, low_b, bad_b = clean_detections(frame.blue, self.min_confidence)
         c["low_confidence"] += low_y + low_b
         c["invalid"] += bad_y + bad_b
         bxy = np.asarray(frame.balls_xy, dtype=np.float64).reshape(-1, 2)
@@ -564,9 +494,9 @@ class WorldModel:
                 return False
         sets = []
         for d in (frame.yellow, frame.blue):
-            ok = _valid(d.ids, d.xy)
+            ok = valid_detections(d.ids, d.xy)
             c["invalid"] += int(ok.shape[0] - np.count_nonzero(ok))
-            sets.append(_merge([_Set(d.ids[ok], d.xy[ok], d.orientation[ok], d.confidence[ok])]))
+            sets.append(merge_sets([RobotSet(d.ids[ok], d.xy[ok], d.orientation[ok], d.confidence[ok])]))
         self._tracker_sets = (sets[0], sets[1])
         self._tracker = frame
         self._mode = "tracker"
@@ -617,101 +547,13 @@ class WorldModel:
             >>> wm.attack_positive, wm.snapshot().command
             (False, 'STOP')
         """
-        key = (int(state.command), int(state.command_counter))
-        old = self._referee
-        if key != self._command_key:
-            if self._command_key is not None and old is not None:
-                self._previous_command = old.command_name
-            self._command_key = key
-            self._restart_ball = None
-            self._in_play = False
+        new, changed = self._referee.take(state)
+        if new:
             self.counters["referee_commands"] += 1
+        if changed:
             self._cache = None
-        if state.blue_on_positive is not None and state.blue_on_positive != self._blue_on_positive:
-            self._blue_on_positive = bool(state.blue_on_positive)
-            self._cache = None
-        self._referee = state
 
     # -- the world ---------------------------------------------------------------------
-
-    def _pick_ball(self, xy: FloatArray, conf: FloatArray) -> FloatArray | None:
-        """The ball among the candidates (league coordinates), by the module's rule."""
-        if xy.shape[0] == 0:
-            return None
-        last = self._last_ball if self._now - self._last_ball_t <= self.ball_memory else None
-        if last is None:
-            i = int(np.argmax(conf))
-        else:
-            d = np.hypot(xy[:, 0] - last[0], xy[:, 1] - last[1])
-            near = d <= self.ball_jump
-            if near.any():
-                key = np.where(near, conf, -np.inf)
-                best = np.flatnonzero(key == key.max())
-                i = int(best[np.argmin(d[best])])
-                if not near.all():
-                    far = np.where(near, -np.inf, conf)
-                    j = int(np.argmax(far))
-                    if conf[j] >= conf[i] + self.jump_confidence:
-                        i = j
-            else:
-                i = int(np.argmax(conf))
-        same = np.hypot(xy[:, 0] - xy[i, 0], xy[:, 1] - xy[i, 1]) <= self.ball_merge
-        w = np.maximum(conf[same], 1e-12)
-        ball: FloatArray = (w @ xy[same]) / w.sum()
-        return ball
-
-    def _gate(self, ball: FloatArray | None) -> tuple[bool, str]:
-        """Whether the referee lets us pass, and the reason when not (``ball`` in league coordinates)."""
-        ref = self._referee
-        if ref is None:
-            return self.allow_without_referee, "" if self.allow_without_referee else "referee: none seen yet"
-        name = COMMAND_NAMES.get(ref.command, f"UNKNOWN_{ref.command}")
-        ours = self.team.upper()
-        theirs = self.them.upper()
-        wait = ""
-        if name == "FORCE_START":
-            return True, ""
-        if name == "NORMAL_START":
-            prev = self._previous_command or ""
-            if prev.startswith("PREPARE_PENALTY_"):
-                return False, f"referee: NORMAL_START after {prev} (penalty)"
-            if prev != f"PREPARE_KICKOFF_{theirs}":
-                return True, ""
-            wait = f"referee: NORMAL_START after {prev} (their kick-off, ball not in play yet)"
-        elif name.startswith(("DIRECT_FREE_", "INDIRECT_FREE_", "PREPARE_KICKOFF_")):
-            if name.endswith("_" + ours):
-                return True, ""
-            if name.startswith("PREPARE_KICKOFF_"):
-                return False, f"referee: {name} (theirs)"
-            wait = f"referee: {name} (theirs)"
-        else:
-            return False, f"referee: {name}"
-        # their restart: not ours until the ball moved
-        if not self._in_play and ball is not None:
-            if self._restart_ball is None:
-                self._restart_ball = ball
-            elif math.hypot(*(ball - self._restart_ball)) > self.kick_moved:
-                self._in_play = True
-        return (True, "") if self._in_play else (False, wait)
-
-    def _possession(self, candidate: int | None, held_in_range: bool) -> None:
-        """One frame of the possession hysteresis."""
-        hold = self.hold_frames
-        if candidate is not None and candidate != self._possessor:
-            if candidate == self._challenger:
-                self._challenger_n += 1
-            else:
-                self._challenger, self._challenger_n = candidate, 1
-            if self._challenger_n >= hold:
-                self._possessor, self._out = candidate, 0
-                self._challenger, self._challenger_n = None, 0
-                return
-        else:
-            self._challenger, self._challenger_n = None, 0
-        if self._possessor is not None:
-            self._out = 0 if held_in_range else self._out + 1
-            if self._out >= hold:
-                self._possessor, self._out = None, 0
 
     def snapshot(self) -> LiveFrame:
         """The current world in our frame (we attack ``+x``), and the scene when a pass may be planned.
@@ -726,124 +568,33 @@ class WorldModel:
         return frame
 
     def _compute(self) -> LiveFrame:
+        """The world now (see :meth:`snapshot`): one frame of possession when new data came."""
         timestamp, number, source = self._latest
-        gate_ball: FloatArray | None
+        command = self._referee.command_name
         if self._mode is None:
             return LiveFrame(
                 timestamp, number, source, None, "no frame yet", None, None, 0, 0, self.physics,
-                attack_positive=self.attack_positive, command=self._command_name(), field=self.field,
+                attack_positive=self.attack_positive, command=command, field=self.field,
             )  # fmt: skip
         new_frame = self._possession_seq != self._seq
-        if self._mode == "vision":
-            self._forget(self._now)
-            cams = list(self._cameras.values())
-            yellow = _merge([c.yellow for c in cams])
-            blue = _merge([c.blue for c in cams])
-            bxy = np.concatenate([c.balls_xy for c in cams]) if cams else np.zeros((0, 2))
-            bconf = np.concatenate([c.balls_conf for c in cams]) if cams else np.zeros(0)
-            ball = self._pick_ball(bxy, bconf)
-        else:
-            yellow, blue = self._tracker_sets
-            tb = None if self._tracker is None else self._tracker.ball_xy
-            ball = None
-            if tb is not None:
-                b = np.asarray(tb, dtype=np.float64).reshape(-1)
-                if b.shape == (2,) and np.isfinite(b).all() and (np.abs(b) <= MAX_MAGNITUDE).all():
-                    ball = b
+        yellow, blue, ball = self._inputs()
         if new_frame and ball is not None:
             self._last_ball, self._last_ball_t = ball, self._now
-        gate_ball = ball
+        gate_ball = ball  # the referee's "ball moved" is measured in league coordinates
         ours, theirs = (yellow, blue) if self.team == "yellow" else (blue, yellow)
         attack_positive = self.attack_positive
         if not attack_positive:
-            oxy, oori = turn_half(ours.xy, ours.ori)
-            txy, tori = turn_half(theirs.xy, theirs.ori)
-            ours = _Set(ours.ids, oxy, oori, ours.conf)
-            theirs = _Set(theirs.ids, txy, tori, theirs.conf)
+            ours, theirs = turned(ours), turned(theirs)
             ball = None if ball is None else -ball
-
-        # on the field, clipped onto it, or beyond the boundary
-        half = np.array([self.field.half_length, self.field.half_width])
-        outer = half + self.boundary
-        n_ours = ours.ids.shape[0]
-        xy_all = np.concatenate([ours.xy, theirs.xy])
-        a = np.abs(xy_all)
-        beyond = (a > outer).any(axis=1)
-        off = (a > half).any(axis=1) & ~beyond
-        clipped, dropped = int(np.count_nonzero(off)), int(np.count_nonzero(beyond))
-        if dropped:
-            k_o, k_t = ~beyond[:n_ours], ~beyond[n_ours:]
-            ours = _Set(ours.ids[k_o], ours.xy[k_o], ours.ori[k_o], ours.conf[k_o])
-            theirs = _Set(theirs.ids[k_t], theirs.xy[k_t], theirs.ori[k_t], theirs.conf[k_t])
+        ours, theirs, clipped, dropped = self._on_the_field(ours, theirs)
         if new_frame:
             self.counters["clipped"] += clipped
             self.counters["dropped"] += dropped
-
-        # possession
-        reach = self.robot_radius + self.ball_radius + self.margin
-        candidate: int | None = None
-        held_in_range = False
-        opponent: int | None = None
-        if ball is not None and ours.ids.shape[0] + theirs.ids.shape[0]:
-            d_us = np.hypot(ours.xy[:, 0] - ball[0], ours.xy[:, 1] - ball[1])
-            d_them = np.hypot(theirs.xy[:, 0] - ball[0], theirs.xy[:, 1] - ball[1])
-            near_us = float(d_us.min()) if d_us.size else math.inf
-            near_them = float(d_them.min()) if d_them.size else math.inf
-            if near_them <= reach and near_them < near_us:
-                opponent = int(theirs.ids[int(np.argmin(d_them))])
-            elif near_us <= reach:
-                candidate = int(ours.ids[int(np.argmin(d_us))])
-            if self._possessor is not None:
-                held = d_us[ours.ids == self._possessor]
-                held_in_range = bool(held.size and held[0] <= reach)
-        if new_frame:
-            self._possession(candidate, held_in_range)
-            self._possession_seq = self._seq
-        possessor = self._possessor
-        if possessor is not None and not bool(np.any(ours.ids == possessor)):
-            possessor = None
-        if opponent is not None:
-            possessor = None
-
-        allowed, why = self._gate(gate_ball)
-        if not allowed:
-            reason = why
-        elif ours.ids.shape[0] == 0:
-            reason = "no robots of ours"
-        elif ball is None:
-            reason = "no ball"
-        elif opponent is not None:
-            reason = f"opponent has the ball ({self.them} {opponent})"
-        elif possessor is None:
-            if self._challenger is not None:
-                reason = (
-                    f"nobody has the ball yet ({self.team} {self._challenger} near it for "
-                    f"{self._challenger_n} of {self.hold_frames} frames)"
-                )
-            else:
-                reason = "nobody has the ball"
-        else:
-            reason = ""
+        possessor, opponent = self._who_has_the_ball(ours, theirs, ball, new_frame)
+        reason = self._reason(gate_ball, ours, ball, possessor, opponent)
         scene: Scenario | None = None
         if not reason and possessor is not None:
-            lo, hi = -half, half
-            preset = self.preset
-            if preset is not None and max(ours.ids.shape[0], theirs.ids.shape[0]) > self._preset.max_players:
-                preset = None
-            try:
-                scene = Scenario(
-                    field=self.field,
-                    team_ids=ours.ids,
-                    team_xy=np.clip(ours.xy, lo, hi),
-                    opponent_ids=theirs.ids,
-                    opponent_xy=np.clip(theirs.xy, lo, hi),
-                    possessor=possessor,
-                    preset=preset,
-                    robot_radius=self.robot_radius,
-                )
-            except ScenarioError as e:
-                self.counters["scene_refused"] += int(new_frame)
-                reason = f"scene refused: {e}"
+            scene, reason = self._scene(ours, theirs, possessor, new_frame)
         return LiveFrame(
             timestamp=timestamp,
             frame_number=number,
@@ -855,15 +606,129 @@ class WorldModel:
             clipped=clipped,
             dropped=dropped,
             physics=self.physics,
-            team=_frozen_detections(_Set(ours.ids.copy(), ours.xy.copy(), ours.ori.copy(), ours.conf.copy())),
-            opponents=_frozen_detections(
-                _Set(theirs.ids.copy(), theirs.xy.copy(), theirs.ori.copy(), theirs.conf.copy())
+            team=frozen_detections(
+                RobotSet(ours.ids.copy(), ours.xy.copy(), ours.ori.copy(), ours.conf.copy())
+            ),
+            opponents=frozen_detections(
+                RobotSet(theirs.ids.copy(), theirs.xy.copy(), theirs.ori.copy(), theirs.conf.copy())
             ),
             attack_positive=attack_positive,
-            command=self._command_name(),
+            command=command,
             field=self.field,
         )
 
-    def _command_name(self) -> str | None:
-        ref = self._referee
-        return None if ref is None else COMMAND_NAMES.get(ref.command, f"UNKNOWN_{ref.command}")
+    def _inputs(self) -> tuple[RobotSet, RobotSet, FloatArray | None]:
+        """Yellow, blue and the ball in league coordinates, from the cameras or the tracker."""
+        if self._mode == "vision":
+            self._forget(self._now)
+            cams = list(self._cameras.values())
+            yellow = merge_sets([c.yellow for c in cams])
+            blue = merge_sets([c.blue for c in cams])
+            bxy = np.concatenate([c.balls_xy for c in cams]) if cams else np.zeros((0, 2))
+            bconf = np.concatenate([c.balls_conf for c in cams]) if cams else np.zeros(0)
+            last = self._last_ball if self._now - self._last_ball_t <= self.ball_memory else None
+            ball = pick_ball(
+                bxy,
+                bconf,
+                last,
+                jump=self.ball_jump,
+                jump_confidence=self.jump_confidence,
+                merge=self.ball_merge,
+            )
+            return yellow, blue, ball
+        yellow, blue = self._tracker_sets
+        tb = None if self._tracker is None else self._tracker.ball_xy
+        if tb is not None:
+            b = np.asarray(tb, dtype=np.float64).reshape(-1)
+            if b.shape == (2,) and np.isfinite(b).all() and (np.abs(b) <= MAX_MAGNITUDE).all():
+                return yellow, blue, b
+        return yellow, blue, None
+
+    def _on_the_field(self, ours: RobotSet, theirs: RobotSet) -> tuple[RobotSet, RobotSet, int, int]:
+        """Both teams without the robots beyond the boundary: ``(ours, theirs, clipped, dropped)``.
+
+        ``clipped`` counts the robots between the lines and the boundary (clipped for planning).
+        """
+        half = np.array([self.field.half_length, self.field.half_width])
+        outer = half + self.boundary
+        n_ours = ours.ids.shape[0]
+        a = np.abs(np.concatenate([ours.xy, theirs.xy]))
+        beyond = (a > outer).any(axis=1)
+        off = (a > half).any(axis=1) & ~beyond
+        clipped, dropped = int(np.count_nonzero(off)), int(np.count_nonzero(beyond))
+        if dropped:
+            ours, theirs = ours.where(~beyond[:n_ours]), theirs.where(~beyond[n_ours:])
+        return ours, theirs, clipped, dropped
+
+    def _who_has_the_ball(
+        self, ours: RobotSet, theirs: RobotSet, ball: FloatArray | None, new_frame: bool
+    ) -> tuple[int | None, int | None]:
+        """``(our possessor, the opponent with the ball)``, each ``None`` when nobody.
+
+        A new frame steps the possession hysteresis; a snapshot of the same frame does not.
+        """
+        reach = self.robot_radius + self.ball_radius + self.margin
+        held = self._possession
+        candidate, held_in_range, opponent = nearest_to_ball(ours, theirs, ball, reach, held.possessor)
+        if new_frame:
+            held.step(candidate, held_in_range)
+            self._possession_seq = self._seq
+        possessor = held.possessor
+        if possessor is not None and not bool(np.any(ours.ids == possessor)):
+            possessor = None
+        if opponent is not None:
+            possessor = None
+        return possessor, opponent
+
+    def _reason(
+        self,
+        gate_ball: FloatArray | None,
+        ours: RobotSet,
+        ball: FloatArray | None,
+        possessor: int | None,
+        opponent: int | None,
+    ) -> str:
+        """Why no pass may be planned (the first reason of the module docstring), ``""`` when one may."""
+        allowed, why = self._referee.allows(gate_ball, self.team, self.them)
+        if not allowed:
+            return why
+        if ours.ids.shape[0] == 0:
+            return "no robots of ours"
+        if ball is None:
+            return "no ball"
+        if opponent is not None:
+            return f"opponent has the ball ({self.them} {opponent})"
+        if possessor is not None:
+            return ""
+        challenger = self._possession.challenger
+        if challenger is None:
+            return "nobody has the ball"
+        return (
+            f"nobody has the ball yet ({self.team} {challenger} near it for "
+            f"{self._possession.challenger_frames} of {self.hold_frames} frames)"
+        )
+
+    def _scene(
+        self, ours: RobotSet, theirs: RobotSet, possessor: int, new_frame: bool
+    ) -> tuple[Scenario | None, str]:
+        """The scene to plan in (robots clipped onto the lines) and ``""``, or ``None`` and why not."""
+        half = np.array([self.field.half_length, self.field.half_width])
+        lo, hi = -half, half
+        preset = self.preset
+        if preset is not None and max(ours.ids.shape[0], theirs.ids.shape[0]) > self._preset.max_players:
+            preset = None
+        try:
+            scene = Scenario(
+                field=self.field,
+                team_ids=ours.ids,
+                team_xy=np.clip(ours.xy, lo, hi),
+                opponent_ids=theirs.ids,
+                opponent_xy=np.clip(theirs.xy, lo, hi),
+                possessor=possessor,
+                preset=preset,
+                robot_radius=self.robot_radius,
+            )
+        except ScenarioError as e:
+            self.counters["scene_refused"] += int(new_frame)
+            return None, f"scene refused: {e}"
+        return scene, ""
