@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import fuzzypass
-from fuzzypass.fuzzy import engine
+from fuzzypass.fuzzy import inference
 from fuzzypass.fuzzy.engine import evaluate, explain, infer
 from fuzzypass.fuzzy.norms import NORMS
 from fuzzypass.fuzzy.system import FuzzySystem, Rule, Term, Variable
@@ -214,7 +214,7 @@ def test_chunks_do_not_change_results(monkeypatch: pytest.MonkeyPatch) -> None:
     s = fuzzypass.load_system("paper")
     x = np.random.default_rng(2).uniform(0, [18, 6, 6, 18], size=(5000, 4))
     whole = evaluate(s, x)
-    monkeypatch.setattr(engine, "_CHUNK_ELEMENTS", 1000)
+    monkeypatch.setattr(inference, "CHUNK_ELEMENTS", 1000)
     np.testing.assert_array_equal(evaluate(s, x), whole)
 
 

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 import fuzzypass
-from fuzzypass.fuzzy import engine, kernels
+from fuzzypass.fuzzy import engine, inference, kernels
+from fuzzypass.fuzzy.compiler import compiled
 from fuzzypass.fuzzy.fis import load
 from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS
 from fuzzypass.fuzzy.system import FuzzySystem, Rule, Term, Variable
@@ -23,8 +24,8 @@ FL_KINDS = tuple(name for name, kind in MEMBERSHIP_KINDS.items() if kind.fuzzyli
 
 def reference(system: FuzzySystem, x: np.ndarray, compat: str) -> tuple[np.ndarray, np.ndarray]:
     """The general path (what the engine did before the fast form), one chunk."""
-    cp = engine._compiled(system, compat, None)
-    return engine._infer_chunk(cp, np.asarray(x, dtype=float))
+    cp = compiled(system, compat, None)
+    return inference.infer_chunk(cp, np.asarray(x, dtype=float))
 
 
 def bits(a: np.ndarray) -> np.ndarray:
@@ -114,7 +115,7 @@ def edge_rows(system: FuzzySystem, rng: np.random.Generator, n: int) -> np.ndarr
 @pytest.mark.parametrize("compat", MODES)
 def test_shipped_systems_take_the_fast_path_with_the_same_bits(name: str, compat: str) -> None:
     system = fuzzypass.load_system(name)
-    assert engine._compiled(system, compat, None).fast is not None
+    assert compiled(system, compat, None).fast is not None
     rng = np.random.default_rng(7)
     x = edge_rows(system, rng, 3000)
     x[:500] = np.round(x[:500] * 4) / 4  # on the breakpoints of the shipped sets
@@ -126,7 +127,7 @@ def test_shipped_systems_take_the_fast_path_with_the_same_bits(name: str, compat
 def test_interop_systems_same_bits(path: Path, compat: str) -> None:
     system = load(path, compat="octave")
     try:
-        engine._compiled(system, compat, None)
+        compiled(system, compat, None)
     except ValueError:
         pytest.skip("not valid in this mode")
     assert_same_bits(system, edge_rows(system, np.random.default_rng(3), 400), compat)
@@ -140,7 +141,7 @@ def test_generated_systems_same_bits(chunk: int) -> None:
         rng = np.random.default_rng(seed)
         x = edge_rows(system, rng, 200)
         for compat in MODES:
-            fast += engine._compiled(system, compat, None).fast is not None
+            fast += compiled(system, compat, None).fast is not None
             assert_same_bits(system, x, compat)
     assert fast >= 40  # most generated systems exercise the fast form, not only the fallback
 
@@ -152,7 +153,7 @@ def test_generated_systems_with_fuzzylites_kinds_same_bits(chunk: int) -> None:
         system = random_system(1000 + seed, fuzzylite=True)
         assert {t.kind for v in system.inputs for t in v.terms} - {"trimf", *FL_KINDS} == set()
         x = edge_rows(system, np.random.default_rng(seed), 200)
-        fast += engine._compiled(system, "fuzzylite", None).fast is not None
+        fast += compiled(system, "fuzzylite", None).fast is not None
         assert_same_bits(system, x, "fuzzylite")
     assert fast >= 10
 
@@ -162,10 +163,10 @@ def test_points_other_than_the_default() -> None:
     x = edge_rows(system, np.random.default_rng(1), 500)
     for compat in MODES:
         for points in (2, 3, 57, 400):
-            cp = engine._compiled(system, compat, points)
+            cp = compiled(system, compat, points)
             assert cp.fast is not None
             got = engine.infer(system, x, compat=compat, points=points)
-            want = engine._infer_chunk(cp, x)
+            want = inference.infer_chunk(cp, x)
             np.testing.assert_array_equal(bits(got.outputs), bits(want[0]))
 
 
@@ -182,8 +183,8 @@ def test_a_row_gives_the_same_bits_alone_and_in_any_batch(compat: str) -> None:
 
 def test_systems_outside_the_fast_form_keep_the_general_path() -> None:
     paper = fuzzypass.load_system("paper")
-    assert engine._compiled(paper.with_(agg_method="sum"), "matlab", None).fast is None
-    assert engine._compiled(paper.with_(and_method="prod"), "matlab", None).fast is None
+    assert compiled(paper.with_(agg_method="sum"), "matlab", None).fast is None
+    assert compiled(paper.with_(and_method="prod"), "matlab", None).fast is None
     x = np.random.default_rng(0).uniform(0, [18, 6, 6, 18], size=(50, 4))
     s = paper.with_(agg_method="probor")
     np.testing.assert_array_equal(engine.evaluate(s, x), reference(s, x, "matlab")[0])
@@ -208,19 +209,19 @@ def test_threads_share_a_compiled_system() -> None:
 def test_big_batches_sorted_into_windows_same_bits(compat: str) -> None:
     system = fuzzypass.load_system("paper")
     x = edge_rows(system, np.random.default_rng(11), 9000)  # above the size from which rows are sorted
-    assert x.shape[0] >= engine._SORT_MIN
+    assert x.shape[0] >= inference.SORT_MIN
     assert_same_bits(system, x, compat)
 
 
 def test_sorted_windows_on_generated_systems(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(engine, "_SORT_MIN", 2)
-    monkeypatch.setattr(engine, "_SORT_BLOCK", 97)  # several blocks, odd sizes
+    monkeypatch.setattr(inference, "SORT_MIN", 2)
+    monkeypatch.setattr(inference, "SORT_BLOCK", 97)  # several blocks, odd sizes
     sorted_runs = 0
     for seed in range(300):
         system = random_system(seed)
         x = edge_rows(system, np.random.default_rng(seed), 300)
         for compat in MODES:
-            plan = engine._compiled(system, compat, None).fast
+            plan = compiled(system, compat, None).fast
             if plan is not None and plan.sortable:
                 sorted_runs += kernels.sort_order(plan, np.ascontiguousarray(x.T)) is not None
             assert_same_bits(system, x, compat)

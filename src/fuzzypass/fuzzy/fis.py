@@ -70,17 +70,9 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS, fuzzylite_trapezoid
-from fuzzypass.fuzzy.system import (
-    FuzzyliteNameWarning,
-    FuzzySystem,
-    Rule,
-    SystemError_,
-    Term,
-    Variable,
+from fuzzypass.fuzzy.checks import (
     connection_problem,
     fuzzylite_hedge_problem,
-    fuzzylite_name_warnings,
     index_count_problem,
     index_problem,
     kind_problem,
@@ -90,6 +82,16 @@ from fuzzypass.fuzzy.system import (
     type_problem,
     variables_problem,
     weight_problem,
+)
+from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS, fuzzylite_trapezoid
+from fuzzypass.fuzzy.system import (
+    FuzzyliteNameWarning,
+    FuzzySystem,
+    Rule,
+    SystemError_,
+    Term,
+    Variable,
+    fuzzylite_name_warnings,
 )
 from fuzzypass.fuzzy.text import number_text as _fmt
 from fuzzypass.fuzzy.text import show_text as _show

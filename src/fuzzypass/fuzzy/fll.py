@@ -61,20 +61,11 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from fuzzypass.fuzzy.checks import FUZZYLITE_HEDGES, fuzzylite_hedge_problem, hedge_code, params_problem
 from fuzzypass.fuzzy.fis import COMPAT_MODES, MAX_BYTES, FisFormatError
 from fuzzypass.fuzzy.membership import fuzzylite_trapezoid
 from fuzzypass.fuzzy.norms import NORMS
-from fuzzypass.fuzzy.system import (
-    FUZZYLITE_HEDGES,
-    FuzzySystem,
-    Rule,
-    SystemError_,
-    Term,
-    Variable,
-    fuzzylite_hedge_problem,
-    hedge_code,
-    params_problem,
-)
+from fuzzypass.fuzzy.system import FuzzySystem, Rule, SystemError_, Term, Variable
 from fuzzypass.fuzzy.tsukamoto import FAR as _FAR
 from fuzzypass.fuzzy.tsukamoto import term_problem as tsukamoto_term_problem
 from fuzzypass.util import atomic_write

@@ -1,9 +1,10 @@
 """The fast evaluation form of a Mamdani system: a few whole-array numpy steps per chunk of rows.
 
-:func:`plan_for` looks at a system once (from the engine's compiled form) and,
-when the system has the structure real systems have, returns a
-:class:`FastPlan`: everything the evaluation needs laid out for the fewest and
-cheapest array operations. The engine then runs each chunk of rows through
+:func:`~fuzzypass.fuzzy.fast_planner.plan_for` looks at a system once (from
+the engine's compiled form) and, when the system has the structure real systems
+have, returns a :class:`FastPlan` (defined here, with :class:`FastOutput`):
+everything the evaluation needs laid out for the fewest and cheapest array
+operations. The engine then runs each chunk of rows through
 :func:`strengths` and :func:`aggregate` (and :func:`centroid` for the
 centroid defuzzifier) instead of its general path; systems outside the covered
 structure keep the general path.
@@ -63,8 +64,8 @@ and NaN outputs are NaN whatever their payload.
 Example:
     >>> import numpy as np
     >>> import fuzzypass
-    >>> from fuzzypass.fuzzy.engine import _compiled
-    >>> cp = _compiled(fuzzypass.load_system("paper"), "matlab", None)
+    >>> from fuzzypass.fuzzy.compiler import compiled
+    >>> cp = compiled(fuzzypass.load_system("paper"), "matlab", None)
     >>> plan = cp.fast
     >>> plan is not None, plan.n_rules, [o.n_groups for o in plan.outputs]
     (True, 42, [16])
@@ -78,31 +79,24 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
-from fuzzypass.fuzzy import membership
 from fuzzypass.fuzzy.membership import MembershipFunction
 from fuzzypass.util import FloatArray, IndexArray
 
-if TYPE_CHECKING:
-    from fuzzypass.fuzzy.engine import _Compiled
-
 __all__ = [
-    "CHUNK", "FastOutput", "FastPlan", "aggregate", "centroid", "centroid_window", "plan_for",
+    "CHUNK", "FastOutput", "FastPlan", "Level", "OtherTerms", "aggregate", "centroid", "centroid_window",
     "sort_order", "strengths", "window",
 ]  # fmt: skip
-
-_HUGE = 2.0**500  # as the engine's: larger output samples are scaled there first
 
 #: Rows per chunk: the (P, n) temporaries of a chunk stay in the L2 cache.
 CHUNK = 512
 
 
 @dataclass(frozen=True)
-class _OtherTerms:
+class OtherTerms:
     """Input sets of one kind without a kernel of their own: the kind's function, called once."""
 
     function: MembershipFunction
@@ -112,7 +106,7 @@ class _OtherTerms:
 
 
 @dataclass(frozen=True)
-class _Level:
+class Level:
     """One level of pairwise minima (or maxima): rows ``start:start + len(left)`` of the work matrix."""
 
     op: np.ufunc
@@ -226,257 +220,23 @@ class FastPlan:
     n_rows: int
     trap_inputs: IndexArray
     trap: tuple[FloatArray, FloatArray, FloatArray, FloatArray]
-    others: tuple[_OtherTerms, ...]
+    others: tuple[OtherTerms, ...]
     one_row: int
     zero_row: int
     uses_constants: bool
     neg_src: IndexArray
     neg_start: int
-    levels: tuple[_Level, ...]
+    levels: tuple[Level, ...]
     weight_src: IndexArray
     weights: FloatArray
     weight_start: int
-    group_levels: tuple[_Level, ...]
+    group_levels: tuple[Level, ...]
     tolerance: float
     outputs: tuple[FastOutput, ...]
     centroid: bool
     breaks: tuple[FloatArray, ...]
     sortable: bool
     _keys: list[NDArray[np.int16] | None] = field(default_factory=list, compare=False, repr=False)
-
-
-def _trapezoid(kind: str, function: MembershipFunction, p: tuple[float, ...]) -> tuple[float, ...] | None:
-    """``(a, b, c, d)`` when the trapezoid kernel computes the set exactly, else ``None``."""
-    if not all(np.isfinite(p)):
-        return None
-    if kind == "trimf" and function is membership.trimf and p[0] < p[1] < p[2]:
-        return (p[0], p[1], p[1], p[2])
-    if kind == "trapmf" and function is membership.trapmf and p[0] < p[1] <= p[2] < p[3]:
-        return (p[0], p[1], p[2], p[3])
-    return None
-
-
-def _tree(
-    lists: list[list[int]], op: np.ufunc, pad: int, next_row: int
-) -> tuple[list[_Level], list[int], int]:
-    """Levels of pairwise ``op`` reducing each list of rows to one row; shared pairs once.
-
-    Returns the levels, the row of each list's result and the next free row.
-    """
-    levels: list[_Level] = []
-    cur = [list(ls) if ls else [pad] for ls in lists]
-    while True:
-        pairs: dict[tuple[int, int], int] = {}
-        nxt: list[list[int]] = []
-        final = all(len(ls) <= 2 for ls in cur)
-        for ls in cur:
-            if final and len(ls) == 2:
-                key = (min(ls[0], ls[1]), max(ls[0], ls[1]))
-                nxt.append([pairs.setdefault(key, next_row + len(pairs))])
-                continue
-            if len(ls) == 1:
-                nxt.append(ls)
-                continue
-            row = []
-            for i in range(0, len(ls) - 1, 2):
-                key = (min(ls[i], ls[i + 1]), max(ls[i], ls[i + 1]))
-                row.append(pairs.setdefault(key, next_row + len(pairs)))
-            if len(ls) % 2:
-                row.append(ls[-1])
-            nxt.append(row)
-        if pairs:
-            keys = list(pairs)  # dicts keep insertion order: row next_row + i is keys[i]
-            levels.append(
-                _Level(
-                    op,
-                    np.array([k[0] for k in keys], dtype=np.intp),
-                    np.array([k[1] for k in keys], dtype=np.intp),
-                    next_row,
-                )
-            )
-            next_row += len(pairs)
-        cur = nxt
-        if final:
-            return levels, [ls[0] for ls in cur], next_row
-
-
-def plan_for(cp: _Compiled) -> FastPlan | None:
-    """The fast form of the engine's compiled system, or ``None`` where the general path is needed.
-
-    Example:
-        >>> import fuzzypass
-        >>> from fuzzypass.fuzzy.engine import _compiled
-        >>> plan_for(_compiled(fuzzypass.load_system("paper"), "octave", None)).outputs[0].trapezoid
-        True
-    """
-    system = cp.system
-    c = cp.compat
-    rules = system.rules
-    if system.type != "mamdani" or system.agg_method != "max" or not rules:
-        return None
-    if system.imp_method not in ("min", "prod") or cp.ante_pow is not None or cp.ante_hedge:
-        return None
-    if (cp.and_rules.size and system.and_method != "min") or (cp.or_rules.size and system.or_method != "max"):
-        return None
-    for out in cp.mamdani:
-        if out.chains or not out.grouped or out.members.shape[0] == 0:
-            return None
-        big = max(abs(float(out.y[0])), abs(float(out.y[-1])))
-        if not big <= _HUGE:
-            return None
-    if any(t.kind in ("constant", "linear") for v in system.inputs for t in v.terms):
-        return None
-    if c.tolerance > 0.0 and any(all(i == 0 for i in r.antecedent) for r in rules):
-        return None  # fuzzylite: rules without antecedent never fire (the engine's weights say so)
-
-    # Work-matrix rows: trapezoid-kernel sets, other sets by kind, 1, 0, negated degrees, tree.
-    row_of: dict[tuple[int, int], int] = {}
-    trap_inputs: list[int] = []
-    trap_params: list[tuple[float, ...]] = []
-    other: dict[tuple[str, int], list[tuple[int, int, tuple[float, ...]]]] = {}  # by kind and count
-    for i, var in enumerate(system.inputs):
-        for j, term in enumerate(var.terms):
-            fn = _mf_of(cp, term.kind)
-            tp = _trapezoid(term.kind, fn, tuple(float(v) for v in term.params))
-            if tp is not None:
-                row_of[(i, j)] = len(trap_inputs)
-                trap_inputs.append(i)
-                trap_params.append(tp)
-            else:
-                other.setdefault((term.kind, len(term.params)), []).append((i, j, term.params))
-    row = len(trap_inputs)
-    others: list[_OtherTerms] = []
-    for (kind, _), items in other.items():
-        start = row
-        for i, j, _ in items:
-            row_of[(i, j)] = row
-            row += 1
-        pmat = np.array([p for _, _, p in items], dtype=float).reshape(len(items), -1)
-        others.append(
-            _OtherTerms(
-                _mf_of(cp, kind),
-                slice(start, row),
-                np.array([i for i, _, _ in items], dtype=np.intp),
-                tuple(col[:, None].copy() for col in pmat.T),
-            )
-        )
-    one_row, zero_row = row, row + 1
-    row += 2
-    neg_rows: dict[int, int] = {}
-    neg_start = row
-    and_lists: list[list[int]] = []
-    or_lists: list[list[int]] = []
-    kind_of_rule: list[bool] = []  # True: AND
-    for r, rule in enumerate(rules):
-        ls = []
-        for i, idx in enumerate(rule.antecedent):
-            if idx == 0:
-                continue
-            base = row_of[(i, int(abs(idx)) - 1)]
-            if cp.ante_neg[r, i]:
-                base = neg_rows.setdefault(base, neg_start + len(neg_rows))
-            ls.append(base)
-        is_and = rule.connection == 1
-        kind_of_rule.append(is_and)
-        (and_lists if is_and else or_lists).append(ls)
-    row = neg_start + len(neg_rows)
-    levels_and, res_and, row = _tree(and_lists, np.minimum, one_row, row)
-    levels_or, res_or, row = _tree(or_lists, np.maximum, zero_row, row)
-    it_and, it_or = iter(res_and), iter(res_or)
-    rule_row = [next(it_and) if is_and else next(it_or) for is_and in kind_of_rule]
-
-    # Weighted rules get rows of their own (two rules may share a strength row, not a weight).
-    weighted = [r for r, rule in enumerate(rules) if rule.weight != 1.0]
-    weight_src = np.array([rule_row[r] for r in weighted], dtype=np.intp)
-    weight_start = row
-    for r in weighted:
-        rule_row[r], row = row, row + 1
-    outputs = []
-    group_levels: list[_Level] = []
-    for out in cp.mamdani:
-        groups = [[rule_row[r] for r in dict.fromkeys(m.tolist())] for m in out.members]
-        levels_g, group_rows, row = _tree(groups, np.maximum, zero_row, row)
-        group_levels.extend(levels_g)
-        p = out.y.size
-        keep_all = not (system.defuzz_method == "centroid" and not c.trapezoid)
-        covered = (out.sparse_curve > 0.0).any(axis=1)
-        samples = np.arange(p) if keep_all else np.flatnonzero(covered)
-        if samples.size == 0:
-            samples = np.arange(1)
-        k = out.sparse_idx.shape[1]
-        first = np.full(len(groups), samples.size, dtype=np.intp)
-        stop = np.zeros(len(groups), dtype=np.intp)
-        for j in range(k):
-            pos = np.flatnonzero(out.sparse_curve[samples, j] > 0.0)
-            np.minimum.at(first, out.sparse_idx[samples, j][pos], pos)
-            np.maximum.at(stop, out.sparse_idx[samples, j][pos], pos + 1)
-        outputs.append(
-            FastOutput(
-                n_groups=len(groups),
-                rows=np.array(group_rows, dtype=np.intp),
-                idx_all=out.sparse_idx[samples].T.ravel().copy(),
-                row_idx_all=np.array(group_rows, dtype=np.intp)[out.sparse_idx[samples].T.ravel()],
-                imp=np.minimum if system.imp_method == "min" else np.multiply,
-                idx=tuple(out.sparse_idx[samples, j].copy() for j in range(k)),
-                curve=tuple(out.sparse_curve[samples, j][:, None].copy() for j in range(k)),
-                y=out.y[samples][:, None].copy(),
-                samples=samples,
-                all_samples=samples.size == p,
-                trapezoid=c.trapezoid,
-                h=np.diff(out.y)[:, None].copy(),
-                first=first,
-                stop=stop,
-            )
-        )
-    used = np.concatenate(
-        [np.zeros(0, np.intp), weight_src]
-        + [a for lv in (*levels_and, *levels_or, *group_levels) for a in (lv.left, lv.right)]
-        + [o.rows for o in outputs]
-    )
-    tpar = np.array(trap_params, dtype=float).reshape(-1, 4)
-    return FastPlan(
-        n_inputs=system.n_inputs,
-        n_rules=len(rules),
-        n_rows=row,
-        trap_inputs=np.array(trap_inputs, dtype=np.intp),
-        trap=(
-            tpar[:, :1].copy(),
-            tpar[:, 1:2] - tpar[:, :1],
-            tpar[:, 3:4].copy(),
-            tpar[:, 3:4] - tpar[:, 2:3],
-        ),
-        others=tuple(others),
-        one_row=one_row,
-        zero_row=zero_row,
-        uses_constants=bool(np.isin([one_row, zero_row], used).any()),
-        neg_src=np.array(list(neg_rows), dtype=np.intp),
-        neg_start=neg_start,
-        levels=(*levels_and, *levels_or),
-        weight_src=weight_src,
-        weights=np.array([rules[r].weight for r in weighted], dtype=float)[:, None],
-        weight_start=weight_start,
-        group_levels=tuple(group_levels),
-        tolerance=c.tolerance,
-        outputs=tuple(outputs),
-        centroid=system.defuzz_method == "centroid",
-        breaks=tuple(
-            np.unique(
-                [
-                    v
-                    for (i, tp) in zip(trap_inputs, trap_params, strict=True)
-                    if i == k
-                    for v in (tp[0], tp[3])
-                ]
-            )
-            for k in range(system.n_inputs)
-        ),
-        sortable=system.defuzz_method == "centroid" and len(outputs) == 1,
-    )
-
-
-def _mf_of(cp: _Compiled, kind: str) -> MembershipFunction:
-    spec = membership.MEMBERSHIP_KINDS[kind]
-    return spec.octave_function if cp.compat.octave_mf else spec.function
 
 
 def strengths(plan: FastPlan, xt: FloatArray) -> FloatArray:
