@@ -159,38 +159,73 @@ def vision_packets(
         det = packet.detection
         det.frame_number, det.camera_id = frame_number, cam
         det.t_capture, det.t_sent = t_capture, t_capture + _LATENCY
-        for xy, conf in _seen(ball[None, :], tile, overlap):
-            xy = xy + gen.normal(0.0, noise, 2) if noise > 0 else xy
-            b = det.balls.add(confidence=conf * _BALL_CONFIDENCE / _SEEN_CONFIDENCE, area=80)
-            b.x, b.y, b.z = xy[0] * 1000.0, xy[1] * 1000.0, 0.0
-            b.pixel_x, b.pixel_y = xy[0] * 100.0, xy[1] * 100.0
-        for (xy, conf), seen_conf in zip(_seen(false_balls, tile, overlap), false_conf, strict=False):
-            b = det.balls.add(confidence=float(seen_conf) * conf / _SEEN_CONFIDENCE, area=20)
-            b.x, b.y, b.pixel_x, b.pixel_y = xy[0] * 1000.0, xy[1] * 1000.0, 0.0, 0.0
-        for ids, xy_all, robots in ((y_ids, y_xy, det.robots_yellow), (b_ids, b_xy, det.robots_blue)):
-            mask = _inside(xy_all, tile, overlap)
-            for rid, xy, edge in zip(
-                np.asarray(ids)[mask], xy_all[mask], ~_inside(xy_all[mask], tile, 0.0), strict=True
-            ):
-                xy = xy + gen.normal(0.0, noise, 2) if noise > 0 else xy
-                conf = _EDGE_CONFIDENCE if edge else _SEEN_CONFIDENCE
-                if noise > 0:
-                    conf = float(np.clip(conf + gen.normal(0.0, 0.02), 0.0, 1.0))
-                heading = float(np.arctan2(ball[1] - xy[1], ball[0] - xy[0]))
-                robots.add(
-                    robot_id=int(rid),
-                    confidence=conf,
-                    x=xy[0] * 1000.0,
-                    y=xy[1] * 1000.0,
-                    orientation=heading,
-                    pixel_x=xy[0] * 100.0,
-                    pixel_y=xy[1] * 100.0,
-                    height=150.0,
-                )
+        _add_balls(det.balls, ball, (false_balls, false_conf), tile, overlap, gen, noise)
+        _add_robots(det.robots_yellow, y_ids, y_xy, ball, tile, overlap, gen, noise)
+        _add_robots(det.robots_blue, b_ids, b_xy, ball, tile, overlap, gen, noise)
         if geometry and cam == 0:
             _fill_geometry(packet.geometry, scene.field, ball_model)
         packets.append(packet.SerializeToString())
     return packets
+
+
+def _add_balls(
+    balls: Any,
+    ball: FloatArray,
+    false: tuple[FloatArray, FloatArray],
+    tile: FloatArray,
+    overlap: float,
+    gen: np.random.Generator,
+    noise: float,
+) -> None:
+    """One camera's ball detections: the ball ``(2,)`` when it sees it, then the false balls it sees.
+
+    ``false`` is the false balls' positions ``(k, 2)`` and confidences ``(k,)``; noise (the
+    generator's draws in camera order) moves the real ball only.
+    """
+    for xy, conf in _seen(ball[None, :], tile, overlap):
+        xy = xy + gen.normal(0.0, noise, 2) if noise > 0 else xy
+        b = balls.add(confidence=conf * _BALL_CONFIDENCE / _SEEN_CONFIDENCE, area=80)
+        b.x, b.y, b.z = xy[0] * 1000.0, xy[1] * 1000.0, 0.0
+        b.pixel_x, b.pixel_y = xy[0] * 100.0, xy[1] * 100.0
+    for (xy, conf), seen_conf in zip(_seen(false[0], tile, overlap), false[1], strict=False):
+        b = balls.add(confidence=float(seen_conf) * conf / _SEEN_CONFIDENCE, area=20)
+        b.x, b.y, b.pixel_x, b.pixel_y = xy[0] * 1000.0, xy[1] * 1000.0, 0.0, 0.0
+
+
+def _add_robots(
+    robots: Any,
+    ids: Any,
+    xy_all: FloatArray,
+    ball: FloatArray,
+    tile: FloatArray,
+    overlap: float,
+    gen: np.random.Generator,
+    noise: float,
+) -> None:
+    """One camera's detections of one colour: the robots ``(k, 2)`` it sees, each facing the ball.
+
+    A robot in the tile's own area gets confidence 0.95, one in the overlap margin 0.6;
+    noise jitters both position and confidence (draws in robot order).
+    """
+    mask = _inside(xy_all, tile, overlap)
+    for rid, xy, edge in zip(
+        np.asarray(ids)[mask], xy_all[mask], ~_inside(xy_all[mask], tile, 0.0), strict=True
+    ):
+        xy = xy + gen.normal(0.0, noise, 2) if noise > 0 else xy
+        conf = _EDGE_CONFIDENCE if edge else _SEEN_CONFIDENCE
+        if noise > 0:
+            conf = float(np.clip(conf + gen.normal(0.0, 0.02), 0.0, 1.0))
+        heading = float(np.arctan2(ball[1] - xy[1], ball[0] - xy[0]))
+        robots.add(
+            robot_id=int(rid),
+            confidence=conf,
+            x=xy[0] * 1000.0,
+            y=xy[1] * 1000.0,
+            orientation=heading,
+            pixel_x=xy[0] * 100.0,
+            pixel_y=xy[1] * 100.0,
+            height=150.0,
+        )
 
 
 def _inside(xy: FloatArray, tile: FloatArray, grow: float) -> Any:
