@@ -173,34 +173,59 @@ def ordered_map(
     """
     n = resolve_jobs(jobs)
     source = iter(items)
-    head: list[T] = []
-    failure: BaseException | None = None  # raised by ``items``: after the items before it are done
-    if n > 1:
-        try:
-            for item in source:
-                head.append(item)
-                if len(head) >= min_items:
-                    break
-        except Exception as exc:
-            failure = exc
+    head, failure = _head(source, min_items) if n > 1 else ([], None)
     if n <= 1 or len(head) < min_items:
-        if initializer is not None:
-            initializer(*initargs)
-        for item in head:
-            yield fn(item)
-        if failure is not None:
-            raise failure
-        for item in source:
-            yield fn(item)
+        yield from _here(fn, head, failure, source, initializer, initargs)
         return
     limit = ahead if ahead is not None else 4 * n
-    pool = _process_pool(n, initializer, initargs)
+    yield from _on_pool(fn, _chain(head, source), _process_pool(n, initializer, initargs), limit)
+
+
+def _head(source: Iterator[T], count: int) -> tuple[list[T], Exception | None]:
+    """Up to ``count`` items of ``source``, and the exception that stopped it short, if one did."""
+    head: list[T] = []
+    try:
+        for item in source:
+            head.append(item)
+            if len(head) >= count:
+                break
+    except Exception as exc:
+        return head, exc
+    return head, None
+
+
+def _here(
+    fn: Callable[[T], R],
+    head: list[T],
+    failure: Exception | None,
+    source: Iterator[T],
+    initializer: Callable[..., None] | None,
+    initargs: tuple[Any, ...],
+) -> Generator[R, None, None]:
+    """:func:`ordered_map` here: ``head``, then ``failure`` if it stopped the items short, then the rest."""
+    if initializer is not None:
+        initializer(*initargs)
+    for item in head:
+        yield fn(item)
+    if failure is not None:
+        raise failure
+    for item in source:
+        yield fn(item)
+
+
+def _on_pool(
+    fn: Callable[[T], R], items: Iterator[T], pool: ProcessPoolExecutor, limit: int
+) -> Generator[R, None, None]:
+    """:func:`ordered_map` on ``pool``, at most ``limit`` items in flight; the pool is shut down at the end.
+
+    An exception of ``items`` comes after the results of every item before it.
+    """
     pending: deque[Future[R]] = deque()
-    rest = _chain(head, source)
+    failure: Exception | None = None
     try:
         while True:
             try:
-                item = next(rest)
+                item = next(items)
             except StopIteration:
                 break
             except Exception as exc:

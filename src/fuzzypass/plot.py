@@ -45,9 +45,6 @@ def pyplot() -> Any:
     return pyplot
 
 
-_pyplot = pyplot  # the former name, until every caller has moved to pyplot()
-
-
 def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Figure:
     """Draw the field, both teams, the ball, pass lines coloured by grade, disks and the best pass.
 

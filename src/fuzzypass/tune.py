@@ -1,9 +1,10 @@
 """Tune the fuzzy passer on what happens: CMA-ES over membership functions (and rules).
 
-The search moves every membership-function breakpoint of the four inputs that
-lies inside its universe (points on or beyond the universe's ends are
-shoulders and stay), keeping each set's points in order; with ``rules=True``
-it also moves every rule's consequent grade. A candidate system is scored by
+The search (:class:`~fuzzypass.search_space.SearchSpace`) moves every
+membership-function breakpoint of the four inputs that lies inside its universe
+(points on or beyond the universe's ends are shoulders and stay), keeping each
+set's points in order; with ``rules=True`` it also moves every rule's
+consequent grade. A candidate system is scored by
 the expected gain of the ``fuzzy-dynamic`` policy on fixed training scenes and
 kicks (common random numbers, so candidates are compared on the same passes).
 
@@ -21,7 +22,7 @@ import os
 import pickle
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -37,11 +38,12 @@ from fuzzypass.chunks import (
     share_ranges,
 )
 from fuzzypass.evaluation import evaluate_policies
-from fuzzypass.fuzzy import FuzzySystem, Rule, dump, load_system
+from fuzzypass.fuzzy import FuzzySystem, dump, load_system
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.parallel import WorkerPool
 from fuzzypass.physics import Physics, get_physics
 from fuzzypass.policies import POLICIES
+from fuzzypass.search_space import SearchSpace
 from fuzzypass.tallies import PolicyStats, Tally
 from fuzzypass.util import FloatArray, atomic_write
 from fuzzypass.world import DEFAULT_PRESET
@@ -58,70 +60,6 @@ __all__ = [
 
 #: The held-out scenes of a tuning run with seed ``s`` are drawn with seed ``s + HOLDOUT_SEED_OFFSET``.
 HOLDOUT_SEED_OFFSET = 1_000_003
-
-
-@dataclass(frozen=True)
-class _Slot:
-    var: int
-    term: int
-    param: int
-    scale: float
-
-
-class SearchSpace:
-    """Maps a real vector to a valid pass system around a starting one.
-
-    Attributes:
-        base: The starting system.
-        rules: Whether rule consequents are searched too.
-        x0: The starting vector (all zeros: the base system).
-        size: Number of dimensions.
-    """
-
-    def __init__(self, base: FuzzySystem, *, rules: bool = False) -> None:
-        self.base = base
-        self.rules = rules
-        slots = []
-        for vi, var in enumerate(base.inputs):
-            lo, hi = var.range
-            for ti, t in enumerate(var.terms):
-                if t.kind not in ("trimf", "trapmf"):
-                    continue
-                for pi, p in enumerate(t.params):
-                    if lo < p < hi:
-                        slots.append(_Slot(vi, ti, pi, (hi - lo) / 10.0))
-        self._slots = tuple(slots)
-        out = base.outputs[0]
-        self._n_out = len(out.terms)
-        self._rule_slots = tuple(
-            i
-            for i, r in enumerate(base.rules)
-            if rules and float(r.consequent[0]).is_integer() and r.consequent[0] > 0
-        )
-        self.size = len(self._slots) + len(self._rule_slots)
-        self.x0 = np.zeros(self.size)
-
-    def decode(self, x: FloatArray) -> FuzzySystem:
-        """The system of vector ``x`` (breakpoints clipped to the universe, each set sorted)."""
-        x = np.asarray(x, dtype=float)
-        params = [[list(t.params) for t in var.terms] for var in self.base.inputs]
-        for z, s in zip(x, self._slots, strict=False):
-            lo, hi = self.base.inputs[s.var].range
-            start = self.base.inputs[s.var].terms[s.term].params[s.param]
-            params[s.var][s.term][s.param] = float(np.clip(start + z * s.scale, lo, hi))
-        inputs = tuple(
-            replace(
-                var,
-                terms=tuple(replace(t, params=tuple(sorted(p))) for t, p in zip(var.terms, ps, strict=True)),
-            )
-            for var, ps in zip(self.base.inputs, params, strict=True)
-        )
-        rules = list(self.base.rules)
-        for z, ri in zip(x[len(self._slots) :], self._rule_slots, strict=True):
-            r = rules[ri]
-            grade = int(np.clip(round(r.consequent[0] + 2.0 * z), 1, self._n_out))
-            rules[ri] = Rule(r.antecedent, (grade, *r.consequent[1:]), r.weight, r.connection)
-        return self.base.with_(inputs=inputs, rules=tuple(rules))
 
 
 _WORKER: dict[str, Any] = {}
@@ -424,9 +362,8 @@ def tune(
         on_generation: Called with (generation, best gain so far).
         model: The pass model (:data:`~fuzzypass.model.PAPER` when ``None``).
         physics: The physics that plans and judges every training pass (the paper's when ``None``).
-        ray: Score on the Ray cluster at this address (:func:`fuzzypass.cluster.connect`), a task per
-            candidate and share of a training chunk; the chunks are drawn here and put in the object store
-            once, and a task whose worker died is run again and counted once. Not with ``jobs``/``workers``.
+        ray: Score on the Ray cluster at this address (:func:`fuzzypass.cluster.connect`): a task per
+            candidate and share of a training chunk (one whose worker died runs again). Not with ``jobs``.
         progress: Called after every generation with its :class:`Generation` (scenes per second too).
 
     Returns:
@@ -447,8 +384,7 @@ def tune(
     if ray is not None and n_jobs is not None:
         raise ValueError("jobs and ray: give one (worker processes here, or tasks on a Ray cluster)")
     space, score_args = _setup(base, model, rules, scenes, seed, preset, kicks, penalty, physics)
-    out_path = Path(out)
-    ckpt = Path(checkpoint) if checkpoint is not None else out_path.with_name(out_path.name + ".ckpt")
+    out_path, ckpt = _paths(out, checkpoint)
     on_ray = _RayScorer(ray, space, score_args) if ray is not None else None
     state = _start(cma, ckpt, resume, space, score_args, popsize, sigma0, on_ray, n_jobs)
     scorer = on_ray if on_ray is not None else _PoolScorer(n_jobs, space, score_args)
@@ -458,6 +394,13 @@ def tune(
         scorer.close()
         dump(space.decode(state["best_x"]), out_path)
     return _result(space, state)
+
+
+def _paths(out: str | os.PathLike[str], checkpoint: str | os.PathLike[str] | None) -> tuple[Path, Path]:
+    """Where the best system and the checkpoint go (by default ``out`` + ``.ckpt``)."""
+    out_path = Path(out)
+    ckpt = Path(checkpoint) if checkpoint is not None else out_path.with_name(out_path.name + ".ckpt")
+    return out_path, ckpt
 
 
 def _cma() -> Any:
