@@ -16,8 +16,9 @@ import math
 import os
 from pathlib import Path
 
-from fuzzypass.evaluation import EvaluationReport, PolicyStats
+from fuzzypass.evaluation import EvaluationReport
 from fuzzypass.plot import pyplot, save_figure
+from fuzzypass.tallies import PolicyStats
 from fuzzypass.util import atomic_write
 
 __all__ = ["holdout_table", "policy_table", "write_report"]
