@@ -11,7 +11,7 @@ Spike, Discrete and SemiEllipse map onto the kinds only ``compat="fuzzylite"``
 evaluates), rules in fuzzylite's text form (``if a is x and b is not very y
 then z is w with 0.5``; the hedges ``seldom``, ``somewhat``, ``very``,
 ``extremely`` and ``very very`` become fuzzylite's ``.fis`` codes, see
-:data:`~fuzzypass.fuzzy.system.FUZZYLITE_HEDGES`), fuzzylite's norm names and
+:data:`~fuzzypass.fuzzy.checks.FUZZYLITE_HEDGES`), fuzzylite's norm names and
 the defuzzifier's resolution. Everything else is a
 :class:`~fuzzypass.fuzzy.fis.FisFormatError` that names the line and the
 missing part (``any``, a hedge before ``not``, ``Function`` terms,
