@@ -16,7 +16,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fuzzypass.fuzzy import fis
+from fuzzypass.fuzzy import fis, fis_read
 from fuzzypass.fuzzy.fis import FisFormatError, dump, dumps, load, loads
 from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS, MembershipKind
 from fuzzypass.fuzzy.norms import NORMS, Norm
@@ -1336,6 +1336,7 @@ def test_fuzzylite_reads_written_file_and_we_read_its_file(tmp_path: Path) -> No
 
 
 def test_module_has_no_eval() -> None:
-    source = Path(fis.__file__).read_text(encoding="utf-8")
-    for word in ("eval(", "exec(", "literal_eval", "pickle", "import_module", "__import__"):
-        assert word not in source
+    for module in (fis, fis_read):
+        source = Path(module.__file__ or "").read_text(encoding="utf-8")
+        for word in ("eval(", "exec(", "literal_eval", "pickle", "import_module", "__import__"):
+            assert word not in source
