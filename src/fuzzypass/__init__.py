@@ -67,7 +67,7 @@ if TYPE_CHECKING:  # the names below, for type checkers; at run time each is imp
         random_scenes,
     )
 
-__version__ = "0.1.0"
+from fuzzypass.version import __version__
 
 #: Where each public name lives: ``import fuzzypass`` stays cheap (the command line starts fast),
 #: and a name's module is imported the first time the name is used.
