@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 import fuzzypass
-from fuzzypass.cli_live import REPLAY_BATCH
+from fuzzypass.cli.replay import REPLAY_BATCH
 from fuzzypass.decisions import Decider
 from fuzzypass.world.live import WorldModel
 from fuzzypass.world.sources.ssl_decode import decode_vision

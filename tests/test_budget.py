@@ -32,7 +32,8 @@ from fuzzypass.budget import (
     row_cost,
     system_bytes,
 )
-from fuzzypass.cli import _loopback, main
+from fuzzypass.cli import main
+from fuzzypass.cli.serve import is_loopback_host as _loopback
 from fuzzypass.fuzzy import builtin_path, loads
 from fuzzypass.web import create_app
 from fuzzypass.web.sessions import Sessions

@@ -323,11 +323,12 @@ def test_item10_5_fis_explain_with_a_nan_input_draws_its_curve() -> None:
 
 def test_item10_5_the_last_resort_handler_prints_one_line(monkeypatch: pytest.MonkeyPatch) -> None:
     import fuzzypass.cli as cli
+    from fuzzypass.cli import planning
 
     def broken(args: object, io: object) -> int:
         raise KeyError("a bug")
 
-    monkeypatch.setattr(cli, "_cmd_random", broken)
+    monkeypatch.setattr(planning, "_cmd_random", broken)
     code, _, err = run("random", "--seed", "1")
     assert code == 70
     assert err == f"fuzzypass: internal error: KeyError: 'a bug' ({cli.ISSUES_HINT})\n"
@@ -337,6 +338,7 @@ def test_item10_5_third_party_warnings_do_not_reach_the_user(monkeypatch: pytest
     import warnings
 
     import fuzzypass.cli as cli
+    from fuzzypass.cli import planning
 
     def noisy(args: object, io: cli.Streams) -> int:
         warnings.warn("a library's complaint", UserWarning, stacklevel=1)  # attributed to this test module
@@ -344,7 +346,7 @@ def test_item10_5_third_party_warnings_do_not_reach_the_user(monkeypatch: pytest
         io.out.write("done\n")
         return 0
 
-    monkeypatch.setattr(cli, "_cmd_random", noisy)
+    monkeypatch.setattr(planning, "_cmd_random", noisy)
     assert run("random") == (0, "done\n", "")
 
 
@@ -399,9 +401,9 @@ def _eval_peak(rows: int) -> int:
 def test_item10_6_fis_eval_streams_so_memory_does_not_grow_with_the_input(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    import fuzzypass.cli as cli
+    from fuzzypass.cli import fis_commands
 
-    monkeypatch.setattr(cli, "EVAL_CHUNK_CHARS", 1 << 16)
+    monkeypatch.setattr(fis_commands, "EVAL_CHUNK_CHARS", 1 << 16)
     chunk_rows = (1 << 16) // len("11 3 2 3\n")
     _eval_peak(10)  # compile and cache the system first
     one = _eval_peak(chunk_rows)
@@ -411,9 +413,9 @@ def test_item10_6_fis_eval_streams_so_memory_does_not_grow_with_the_input(
 
 
 def test_item10_6_fis_eval_errors_name_the_line_across_chunks(monkeypatch: pytest.MonkeyPatch) -> None:
-    import fuzzypass.cli as cli
+    from fuzzypass.cli import fis_commands
 
-    monkeypatch.setattr(cli, "EVAL_CHUNK_CHARS", 100)
+    monkeypatch.setattr(fis_commands, "EVAL_CHUNK_CHARS", 100)
     text = "11 3 2 3\n" * 50 + "11 3 x 3\n"
     code, out, err = run("fis", "eval", "paper", "-", stdin=text)
     assert code == 2 and err == "fuzzypass: error: <stdin>, line 51: 'x' is not a number\n"

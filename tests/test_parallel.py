@@ -15,9 +15,8 @@ import numpy as np
 import pytest
 
 import fuzzypass
-import fuzzypass.cli as cli
 import fuzzypass.parallel as par
-from fuzzypass.cli import main
+from fuzzypass.cli import fis_commands, main, planning
 from fuzzypass.evaluation import evaluate_policies
 from fuzzypass.policies import POLICIES, Policy, Situation
 
@@ -161,7 +160,7 @@ def _rows_text(n: int, seed: int = 0) -> tuple[np.ndarray, str]:
 
 
 def test_fis_eval_in_pieces_on_workers_prints_the_same_bytes(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(cli, "EVAL_CHUNK_CHARS", 4096)
+    monkeypatch.setattr(fis_commands, "EVAL_CHUNK_CHARS", 4096)
     x, text = _rows_text(3000)
     code1, out1, _ = run("fis", "eval", "paper", "-", "--jobs", "1", stdin=text)
     code2, out2, _ = run("fis", "eval", "paper", "-", "--jobs", "2", stdin=text)
@@ -174,7 +173,7 @@ def test_fis_eval_in_pieces_on_workers_prints_the_same_bytes(monkeypatch: pytest
 def test_fis_eval_errors_on_workers_name_the_line_after_the_rows_before(
     monkeypatch: pytest.MonkeyPatch, jobs: str
 ) -> None:
-    monkeypatch.setattr(cli, "EVAL_CHUNK_CHARS", 200)
+    monkeypatch.setattr(fis_commands, "EVAL_CHUNK_CHARS", 200)
     _, text = _rows_text(400)
     lines = text.splitlines(keepends=True)
     lines[300] = "1 2 three 4\n"
@@ -196,7 +195,7 @@ def test_fis_eval_rejects_bad_jobs() -> None:
 
 def test_plan_many_files_on_workers_prints_what_one_job_prints(tmp_path: Path) -> None:
     paths = []
-    for i in range(cli.MIN_PARALLEL_FILES + 5):
+    for i in range(planning.MIN_PARALLEL_FILES + 5):
         p = tmp_path / f"s{i:03d}.json"
         p.write_text(fuzzypass.random_scenario(i).to_json() if i != 7 else "{not json")
         paths.append(str(p))

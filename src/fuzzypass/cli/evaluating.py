@@ -1,0 +1,293 @@
+"""``fuzzypass evaluate``: pass policies compared on random scenes (completion, gain, calibration).
+
+One physics plans and judges every pass, or ``--physics both`` runs each, and
+each planned with the other's, and prints the cross table. The results are a
+table (or JSON), and ``--report DIR`` writes the Markdown report with plots.
+
+Example:
+    >>> from fuzzypass.cli.options import CommandParser
+    >>> sub = CommandParser(prog="fuzzypass").add_subparsers(dest="command")
+    >>> add_evaluate_parser(sub)
+    >>> sub.choices["evaluate"].parse_args([]).scenarios
+    1000
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any, TextIO
+
+from fuzzypass.cli.options import (
+    MAX_KICKS,
+    MAX_SCENES,
+    MAX_SEED,
+    Streams,
+    UsageError,
+    add_jobs,
+    add_model,
+    add_physics_params,
+    add_ray,
+    check_ray,
+    cluster_failed,
+    float_in,
+    int_in,
+    join_ray,
+    model_of,
+    pass_system,
+    physics_params,
+    presets_text,
+    with_params,
+)
+from fuzzypass.fuzzy import BUILTIN_SYSTEMS
+
+if TYPE_CHECKING:
+    from fuzzypass.evaluation import EvaluationReport
+    from fuzzypass.physics import Physics
+
+__all__ = ["add_evaluate_parser"]
+
+MAX_KICK_SIGMA = 45.0
+"""Largest kick direction error of ``evaluate``, degrees."""
+
+
+def _progress(total: int, what: str, err: TextIO) -> tuple[Callable[[int], None], Callable[[], None]]:
+    """A progress bar on ``err`` that shows itself after a second, on a terminal only (tqdm)."""
+    try:
+        from tqdm import tqdm
+    except ImportError:  # pragma: no cover - tqdm ships with the tune extra
+        return (lambda n: None), (lambda: None)
+    quiet = not (hasattr(err, "isatty") and err.isatty())  # no bar in logs and pipes
+    bar = tqdm(total=total, desc=what, unit="scene", delay=1.0, file=err, leave=False, disable=quiet)
+    return bar.update, bar.close
+
+
+def _policy_names(text: str | None) -> list[str] | None:
+    """The policies of ``--policies a,b`` (``None``: every one)."""
+    from fuzzypass.policies import select_policies
+
+    if not text:
+        return None
+    try:
+        return list(select_policies([n.strip() for n in text.split(",") if n.strip()]))
+    except ValueError as exc:
+        raise UsageError(f"--policies: {exc}") from None
+
+
+def _runs(args: argparse.Namespace) -> list[tuple[str, str]]:
+    """The runs as (planned with, judged with): one physics, or both and the cross table."""
+    if args.physics != "both":
+        return [(args.physics, args.physics)]
+    if args.report:
+        raise UsageError("--report: takes one physics (--physics paper or realistic), not both")
+    # each model on its own, then the cross table
+    return [("paper", "paper"), ("realistic", "realistic"), ("paper", "realistic"), ("realistic", "paper")]
+
+
+def _named_physics(args: argparse.Namespace) -> dict[str, Physics]:
+    """Every physics by name, the realistic one with the ``--physics-param`` values."""
+    from fuzzypass.physics import PHYSICS
+
+    params = physics_params(args.physics_param)
+    if params and args.physics == "paper":
+        with_params(PHYSICS["paper"], params)
+    return {name: with_params(ph, params) if name != "paper" else ph for name, ph in PHYSICS.items()}
+
+
+def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
+    from fuzzypass.cluster import ClusterError
+    from fuzzypass.evaluation import evaluate_policies
+    from fuzzypass.world import ScenarioError
+
+    check_ray(args)
+    model = model_of(args)
+    system = pass_system(args.fis, model, io)
+    names = _policy_names(args.policies)
+    runs = _runs(args)
+    named = _named_physics(args)
+    join_ray(args)
+    update, close = _progress(args.scenarios * len(runs), "evaluate", io.err)
+    common: dict[str, Any] = {
+        "preset": args.preset,
+        "players": args.players,
+        "system": system,
+        "kicks": args.kicks,
+        "penalty": args.penalty,
+        "kick_sigma_deg": args.kick_sigma,
+        "policies": names,
+        "progress": update,
+        "model": model,
+    }
+    try:
+        reports = [
+            evaluate_policies(
+                args.scenarios,
+                args.seed,
+                **common,
+                physics=named[judged],
+                planned_with=named[planned],
+                jobs=args.jobs,
+                ray=args.ray,
+            )
+            for planned, judged in runs
+        ]
+    except (ScenarioError, ValueError) as exc:
+        raise UsageError(str(exc)) from None
+    except ClusterError as exc:
+        return cluster_failed(exc, io)
+    finally:
+        close()
+    if len(reports) > 1:
+        _write_evaluations(reports, args.json, io.out)
+        return 0
+    _write_evaluation(reports[0], args.json, io.out)
+    if args.report:
+        _write_report(reports[0], args)
+    return 0
+
+
+def _write_evaluation(report: EvaluationReport, as_json: bool, out: TextIO) -> None:
+    """One run's results: its JSON, or the header, the policy table, stopped balls and calibration."""
+    if as_json:
+        out.write(json.dumps(report.to_dict(), allow_nan=False) + "\n")
+        return
+    from fuzzypass.report import policy_table
+
+    st = report.settings
+    out.write(
+        f"{st['scenarios']} scenes ({st['preset']}, {st['players']} per side), {st['kicks']} kicks "
+        f"per pass, seed {st['seed']}, system {st['system']!r}{_physics_note(st)}\n\n"
+        f"{policy_table(report)}\n"
+    )
+    _write_stopped(report, out)
+    if report.calibration:
+        out.write("\ncalibration (grade bin: candidates, completion):\n")
+        for b in report.calibration:
+            if b.count:
+                out.write(f"  {b.low:>4g}-{b.high:<4g} {b.count:>9} {100 * b.completion:6.1f}%\n")
+
+
+def _write_report(report: EvaluationReport, args: argparse.Namespace) -> None:
+    """``--report DIR``: the Markdown report with plots, naming the command that made it."""
+    from fuzzypass.report import write_report
+
+    command = "fuzzypass " + " ".join(args.argv) if args.argv[:1] == ["evaluate"] else "fuzzypass evaluate"
+    try:
+        write_report(report, args.report, command=command)
+    except OSError as exc:
+        raise UsageError(f"{args.report}: cannot write the report ({exc.strerror or exc})") from None
+
+
+def _physics_note(settings: dict[str, Any]) -> str:
+    """``, physics ...`` of an evaluation's header line ("" under the paper's physics)."""
+    if "physics" not in settings:
+        return ""
+    note = f", judged with {settings['physics']} physics"
+    if settings["planned_with"] != settings["physics"]:
+        note += f", planned with {settings['planned_with']} physics"
+    return note
+
+
+def _write_stopped(report: EvaluationReport, out: TextIO) -> None:
+    """The share of balls that stopped untouched, per policy (realistic physics only)."""
+    stopped = {n: s.stopped_rate for n, s in report.policies.items() if s.stopped_rate is not None}
+    if stopped:
+        out.write("stopped untouched: " + ", ".join(f"{n} {100 * r:.1f}%" for n, r in stopped.items()) + "\n")
+
+
+def _judged(report: EvaluationReport) -> str:
+    return str(report.settings.get("physics", "paper"))
+
+
+def _planned(report: EvaluationReport) -> str:
+    return str(report.settings.get("planned_with", "paper"))
+
+
+def _write_evaluations(reports: list[EvaluationReport], as_json: bool, out: TextIO) -> None:
+    """``evaluate --physics both``: each model's table, then the cross table.
+
+    The cross table has every run: planned and judged with the same physics,
+    and planned with one and judged with the other.
+    """
+    from fuzzypass.report import policy_table
+
+    if as_json:
+        out.write(json.dumps({"runs": [r.to_dict() for r in reports]}, allow_nan=False) + "\n")
+        return
+    st = reports[0].settings
+    out.write(
+        f"{st['scenarios']} scenes ({st['preset']}, {st['players']} per side), {st['kicks']} kicks "
+        f"per pass, seed {st['seed']}, system {st['system']!r}\n"
+    )
+    for r in reports[:2]:
+        out.write(f"\nplanned with {_planned(r)} physics, judged with {_judged(r)}\n{policy_table(r)}\n")
+        _write_stopped(r, out)
+    out.write("\ncross table: completed / expected gain (m), by planning and judging physics\n")
+    heads = [f"planned {_planned(r)}, judged {_judged(r)}" for r in reports]
+    out.write("| policy | " + " | ".join(heads) + " |\n|---|" + "---|" * len(reports) + "\n")
+    for name in reports[0].policies:
+        stats = [r.policies[name] for r in reports]
+        cells = [f"{100 * st.completion_rate:.1f}% / {st.expected_gain:.2f}" for st in stats]
+        out.write(f"| {name} | " + " | ".join(cells) + " |\n")
+    planned = {_planned(r) for r in reports}
+    if planned == {"paper"}:
+        out.write("(the planner has no realistic physics yet: every run was planned with the paper's)\n")
+
+
+def add_evaluate_parser(sub: Any) -> None:
+    """Add ``evaluate`` to the CLI's subparsers."""
+    from fuzzypass.model import PAPER
+    from fuzzypass.world import CUSTOM_MAX_PLAYERS, DEFAULT_PRESET, MAX_MAGNITUDE, MIN_PLAYERS
+
+    p = sub.add_parser(
+        "evaluate", help="compare pass policies on random scenes (completion, gain, calibration)"
+    )
+    p.add_argument(
+        "--scenarios",
+        type=int_in(1, MAX_SCENES),
+        default=1000,
+        help=f"random scenes, 1..{MAX_SCENES} (default 1000)",
+    )
+    p.add_argument("--seed", type=int_in(0, MAX_SEED), default=0, help="seed of scenes and kicks (default 0)")
+    p.add_argument("--preset", default=DEFAULT_PRESET, help=f"field preset: {presets_text()}")
+    p.add_argument(
+        "--players",
+        type=int_in(MIN_PLAYERS, CUSTOM_MAX_PLAYERS),
+        default=None,
+        help="players per side (default: the preset's)",
+    )
+    p.add_argument(
+        "--fis",
+        default=None,
+        help=f"system of the fuzzy policies (default: the model's): {', '.join(BUILTIN_SYSTEMS)} or a path",
+    )
+    p.add_argument(
+        "--kicks", type=int_in(1, MAX_KICKS), default=20, help=f"kicks per pass, 1..{MAX_KICKS} (default 20)"
+    )
+    p.add_argument(
+        "--penalty",
+        type=float_in(-MAX_MAGNITUDE, MAX_MAGNITUDE),
+        default=3.0,
+        help="turnover penalty in metres (default 3)",
+    )
+    p.add_argument(
+        "--kick-sigma",
+        type=float_in(0.0, MAX_KICK_SIGMA),
+        default=None,
+        help=f"kick direction error, degrees (default {PAPER.kick_sigma_deg:g})",
+    )
+    p.add_argument("--policies", default=None, help="comma-separated subset (default: all)")
+    p.add_argument("--json", action="store_true", help="print the results as JSON")
+    p.add_argument("--report", metavar="DIR", help="write a Markdown report with plots into DIR")
+    p.add_argument(
+        "--physics",
+        choices=("paper", "realistic", "both"),
+        default="paper",
+        help="physics that plans and judges the passes; both: each, and the cross table (default paper)",
+    )
+    add_physics_params(p)
+    add_model(p)
+    add_jobs(p, "runs of 300 scenes or more (the same report whatever N)")
+    add_ray(p, "play the scene chunks")
+    p.set_defaults(handler=_cmd_evaluate)

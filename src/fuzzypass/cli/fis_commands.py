@@ -1,0 +1,251 @@
+r"""``fuzzypass fis eval``, ``fis show`` and ``fis explain``: fuzzy systems on their own.
+
+``fis eval`` streams its input: it reads, evaluates and writes pieces of about
+:data:`EVAL_CHUNK_CHARS` characters (on worker processes when there are enough
+of them), so its memory does not grow with the input. None of these commands
+imports the planner or the simulator.
+
+Example:
+    >>> import io, sys
+    >>> from fuzzypass.cli.options import CommandParser, Streams
+    >>> sub = CommandParser(prog="fuzzypass").add_subparsers(dest="command")
+    >>> add_fis_parser(sub)
+    >>> args = sub.choices["fis"].parse_args(["eval", "paper", "-"])
+    >>> args.handler(args, Streams(sys.stdout, sys.stderr, io.StringIO("11 3 2 3\n")))
+    14.637362637362637
+    0
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from fuzzypass.cli.options import CommandParser, Streams, UsageError, add_jobs, int_in, read_system
+from fuzzypass.fuzzy import BUILTIN_SYSTEMS, COMPAT_MODES, FisFormatError, FuzzySystem, explain, infer
+from fuzzypass.fuzzy.text import printable
+from fuzzypass.matrix_text import MatrixError, format_matrix, matrix_chunks
+from fuzzypass.matrix_text import read_matrix as parse_matrix
+from fuzzypass.parallel import WorkerError, ordered_map
+
+__all__ = ["add_fis_parser", "read_matrix"]
+
+EVAL_CHUNK_CHARS = 1 << 20
+"""``fis eval`` reads, evaluates and writes its input in pieces of about this many characters."""
+EVAL_PARALLEL_PIECES = 4
+"""Fewest pieces of ``fis eval`` input worth the worker processes (about 50,000 rows of 4 values)."""
+MAX_POINTS = 100_000
+"""Most output samples of ``fis eval`` / ``fis explain``."""
+MAX_RULE_SAMPLES = 10_000_000
+"""Most rules x output samples (the size of the curves ``fis`` computes)."""
+
+
+def read_matrix(text: str, columns: int, source: str = "<input>", first_line: int = 1) -> NDArray[np.float64]:
+    r""":func:`fuzzypass.matrix_text.read_matrix`, its errors as a :class:`UsageError` (exit status 2).
+
+    Example:
+        >>> read_matrix("1 2\n% note\n3,4\n", 2)
+        array([[1., 2.],
+               [3., 4.]])
+    """
+    try:
+        return parse_matrix(text, columns, source, first_line)
+    except MatrixError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def _compat_of(args: argparse.Namespace) -> str:
+    """``--compat``, or by the file: fuzzylite's conventions for a ``.fll`` file, MATLAB's otherwise."""
+    if args.compat is None:
+        from fuzzypass.fuzzy import format_of
+
+        args.compat = "fuzzylite" if format_of(args.system) == "fll" else "matlab"
+    return str(args.compat)
+
+
+def _points(arg: str, points: int | None) -> int | None:
+    """``--points``, or else a ``.fll`` file's defuzzifier resolution (``None``: the mode's default)."""
+    if points is not None or not arg.lower().endswith(".fll"):
+        return points
+    from fuzzypass.fuzzy import fll
+
+    try:
+        return fll.read(fll.load_text(arg), source=arg).resolution
+    except (FisFormatError, OSError) as exc:  # read once already: only a file changed since
+        raise UsageError(f"{arg}: {exc}") from None
+
+
+def _check_samples(name: str, system: FuzzySystem, points: int | None) -> None:
+    samples = points if points is not None else 101
+    if system.type == "mamdani" and len(system.rules) * samples > MAX_RULE_SAMPLES:
+        raise UsageError(
+            f"{name}: {len(system.rules)} rules x {samples} output samples is more than {MAX_RULE_SAMPLES}; "
+            "use fewer --points"
+        )
+
+
+_EVAL: dict[str, Any] = {}
+"""What every piece of a ``fis eval`` run shares (set in each worker by :func:`_eval_setup`)."""
+
+
+def _eval_setup(settings: dict[str, Any]) -> None:
+    _EVAL.clear()
+    _EVAL.update(settings)
+
+
+def _eval_piece(piece: tuple[str, int]) -> str:
+    """The output text of one piece of a ``fis eval`` input (its text and its first line number)."""
+    text, first_line = piece
+    s = _EVAL
+    x = parse_matrix(text, s["system"].n_inputs, s["source"], first_line)
+    return format_matrix(infer(s["system"], x, compat=s["compat"], points=s["points"]).outputs)
+
+
+def _cmd_fis_eval(args: argparse.Namespace, io: Streams) -> int:
+    system = read_system(args.system, _compat_of(args))
+    points = _points(args.system, args.points)
+    _check_samples(args.system, system, points)
+    name = "<stdin>" if args.inputs == "-" else args.inputs
+    settings = {"system": system, "compat": args.compat, "points": points, "source": name}
+    with contextlib.ExitStack() as stack:
+        try:
+            stream = (
+                io.inp if args.inputs == "-" else stack.enter_context(open(args.inputs, encoding="utf-8"))
+            )
+            # Pieces of about EVAL_CHUNK_CHARS characters: an input of EVAL_PARALLEL_PIECES or more goes
+            # to the workers, which parse, evaluate and print it; the texts come back in order. (Starting
+            # the pool costs about 40 ms: multiprocessing's import and the forks.)
+            outputs = ordered_map(
+                _eval_piece,
+                matrix_chunks(stream, name, EVAL_CHUNK_CHARS),
+                jobs=args.jobs,
+                initializer=_eval_setup,
+                initargs=(settings,),
+                min_items=EVAL_PARALLEL_PIECES,
+            )
+            for text in stack.enter_context(contextlib.closing(outputs)):
+                if text:
+                    io.out.write(text)
+        except MatrixError as exc:
+            raise UsageError(str(exc)) from None
+        except WorkerError as exc:
+            raise UsageError(f"{name}: {exc}") from None
+        except UnicodeDecodeError as exc:
+            raise UsageError(f"{name}: not a text file ({exc.reason})") from None
+        except OSError as exc:
+            if isinstance(exc, BrokenPipeError):
+                raise
+            raise UsageError(f"{name}: cannot read ({exc.strerror or exc})") from None
+    return 0
+
+
+def _cmd_fis_show(args: argparse.Namespace, io: Streams) -> int:
+    from fuzzypass.fuzzy.system import fuzzylite_name_warnings
+
+    system = read_system(args.system, _compat_of(args))
+    io.out.write(printable(system.describe()) + "\n")
+    for warning in fuzzylite_name_warnings(system):
+        io.err.write(printable(f"fuzzypass: warning: {args.system}: {warning}", one_line=True) + "\n")
+    return 0
+
+
+def _bar(v: float, width: int = 20) -> str:
+    n = round(max(0.0, min(1.0, v)) * width)
+    return "#" * n + "." * (width - n)
+
+
+def _sparkline(curve: NDArray[np.float64], width: int = 50) -> str:
+    marks = " .:-=+*#%@"
+    idx = np.linspace(0, curve.size - 1, width).round().astype(int)
+    vals = curve[idx]
+    level = np.round(np.clip(np.nan_to_num(vals, nan=0.0), 0.0, 1.0) * (len(marks) - 1)).astype(int)
+    return "".join("?" if np.isnan(v) else marks[i] for v, i in zip(vals, level, strict=True))
+
+
+def _explain_row(args: argparse.Namespace, system: FuzzySystem) -> NDArray[np.float64]:
+    """The input row of ``fis explain``: one number per input of the system."""
+    if len(args.values) != system.n_inputs:
+        names = ", ".join(v.name for v in system.inputs)
+        raise UsageError(
+            f"{args.system}: expected {system.n_inputs} input values ({names}), got {len(args.values)}"
+        )
+    try:
+        return np.array([float(v) for v in args.values])
+    except ValueError:
+        raise UsageError(f"input values must be numbers, got {' '.join(args.values)}") from None
+
+
+def _cmd_fis_explain(args: argparse.Namespace, io: Streams) -> int:
+    system = read_system(args.system, _compat_of(args))
+    row = _explain_row(args, system)
+    points = _points(args.system, args.points)
+    _check_samples(args.system, system, points)
+    e = explain(system, row, compat=args.compat, points=points)
+    lines: list[str] = []
+    w = lines.append
+    w(f"System {system.name!r} ({system.type}, {len(system.rules)} rules, compat={args.compat})\n\n")
+    w("Inputs and membership degrees:\n")
+    for var, value, deg in zip(system.inputs, e.inputs, e.degrees, strict=True):
+        sets = "  ".join(f"{t.name}={d:.4f}" for t, d in zip(var.terms, deg, strict=True))
+        w(f"  {var.name:<18} {value:>10.4g}   {sets}\n")
+    fired = np.flatnonzero(e.firing > 0)
+    w(f"\nRules that fired ({fired.size} of {len(system.rules)}):\n")
+    for r in fired[np.argsort(-e.firing[fired], kind="stable")]:
+        w(f"  {r + 1:>3}. {e.firing[r]:.4f} {_bar(e.firing[r])}  {system.rules[r].describe(system)}\n")
+    w("\nOutputs:\n")
+    for o, var in enumerate(system.outputs):
+        note = "  (no rule fired)" if e.nothing_fired[o] else ""
+        w(f"  {var.name} = {float(e.outputs[o])!r}{note}\n")
+        if e.aggregated[o].size:
+            w(f"  aggregated set: {_sparkline(e.aggregated[o])}  [{var.range[0]:g} .. {var.range[1]:g}]\n")
+    io.out.write(printable("".join(lines)))
+    return 0
+
+
+def _add_compat(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--compat",
+        choices=sorted(COMPAT_MODES),
+        default=None,
+        help="whose conventions to follow (default: fuzzylite for a .fll file, else matlab)",
+    )
+    p.add_argument(
+        "--points",
+        type=int_in(2, MAX_POINTS),
+        default=None,
+        help=f"output samples, 2..{MAX_POINTS} (default: a .fll file's resolution, else the mode's)",
+    )
+
+
+def add_fis_parser(sub: Any) -> None:
+    """Add ``fis`` and its commands (``eval``, ``show``, ``explain``) to the CLI's subparsers."""
+    fis = sub.add_parser("fis", help="evaluate, show and explain MATLAB .fis and fuzzylite .fll systems")
+    fis_sub = fis.add_subparsers(dest="fis_command", required=True, parser_class=CommandParser)
+    system_help = f"a .fis or .fll file (by its extension), or a shipped system: {', '.join(BUILTIN_SYSTEMS)}"
+
+    p = fis_sub.add_parser("eval", help="evaluate a matrix of inputs, one row per line")
+    p.add_argument("system", help=system_help)
+    p.add_argument("inputs", help="whitespace-separated matrix file, or - for standard input")
+    _add_compat(p)
+    add_jobs(p, "inputs over 4 MB")
+    p.set_defaults(handler=_cmd_fis_eval)
+
+    p = fis_sub.add_parser("show", help="variables, sets and rules in words")
+    p.add_argument("system", help=system_help)
+    p.add_argument(
+        "--compat",
+        choices=sorted(COMPAT_MODES),
+        default=None,
+        help="the reader's mode (default: fuzzylite for a .fll file, else matlab)",
+    )
+    p.set_defaults(handler=_cmd_fis_show)
+
+    p = fis_sub.add_parser("explain", help="which rules fire for one input row, and why")
+    p.add_argument("system", help=system_help)
+    p.add_argument("values", nargs="+", help="one value per input")
+    _add_compat(p)
+    p.set_defaults(handler=_cmd_fis_explain)

@@ -1,0 +1,411 @@
+"""The options and checks that several ``fuzzypass`` commands share.
+
+The user's error (:class:`UsageError`), the streams a command writes to
+(:class:`Streams`), the parser that turns argparse's complaints into usage
+errors, the range-checked argument types, and the options of the pass model,
+the fuzzy system, the physics, worker processes and the Ray cluster with the
+checks that go with them. Every check runs before any work starts; a failed
+one is a :class:`UsageError` (one line, exit status 2).
+
+Only the standard library and the fuzzy engine are imported here; what an
+option needs beyond them (models, physics, presets, Ray) is imported when the
+option is added or checked, so that ``fis eval`` starts fast.
+
+Example:
+    >>> parse = int_in(1, 3)
+    >>> parse("2")
+    2
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, TextIO
+
+from fuzzypass.fuzzy import FisFormatError, FuzzySystem, SystemError_, load_system
+from fuzzypass.fuzzy.system import compat_problem
+from fuzzypass.fuzzy.text import printable, show_text
+from fuzzypass.parallel import MAX_JOBS
+
+if TYPE_CHECKING:
+    from fuzzypass.model import PassModel
+    from fuzzypass.physics import Physics
+
+__all__ = [
+    "MAX_KICKS",
+    "MAX_SCENES",
+    "MAX_SEED",
+    "CommandParser",
+    "Handler",
+    "Streams",
+    "UsageError",
+    "add_jobs",
+    "add_model",
+    "add_physics_params",
+    "add_ray",
+    "check_ray",
+    "cluster_failed",
+    "float_in",
+    "int_in",
+    "join_ray",
+    "model_of",
+    "pass_system",
+    "physics_of",
+    "physics_params",
+    "presets_text",
+    "read_system",
+    "with_params",
+]
+
+# The ranges of the arguments several commands take, checked before any work starts (the same
+# as the API's where they overlap: seeds, players, kick error, candidate rings and angles).
+MAX_SCENES = 50_000
+"""Most random scenes of ``evaluate`` and ``tune`` (and held-out scenes)."""
+MAX_KICKS = 200
+"""Most simulated kicks per pass."""
+MAX_SEED = 2**63 - 1
+"""Largest seed of ``random`` and ``evaluate``."""
+
+
+class UsageError(Exception):
+    """A user error: printed as one line, exit status 2."""
+
+
+@dataclass(frozen=True)
+class Streams:
+    """The streams a command reads and writes: those :func:`fuzzypass.cli.main` was given."""
+
+    out: TextIO
+    err: TextIO
+    inp: TextIO
+
+
+Handler = Callable[[argparse.Namespace, Streams], int]
+"""A command: its parsed arguments and streams in, its exit status out."""
+
+
+class CommandParser(argparse.ArgumentParser):
+    """An argument parser whose errors are :class:`UsageError` (one line, exit 2), not argparse's exit.
+
+    Example:
+        >>> CommandParser(prog="fuzzypass x").parse_args(["--nope"])
+        Traceback (most recent call last):
+        ...
+        fuzzypass.cli.options.UsageError: fuzzypass x: unrecognized arguments: --nope
+    """
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        """Raise the message as a :class:`UsageError` naming the command."""
+        raise UsageError(f"{self.prog}: {message}")
+
+
+def int_in(lo: int, hi: int) -> Callable[[str], int]:
+    """An argparse ``type=``: an integer in ``lo..hi``.
+
+    Example:
+        >>> int_in(0, 9)("7")
+        7
+        >>> int_in(0, 9)("10")
+        Traceback (most recent call last):
+        ...
+        argparse.ArgumentTypeError: must be in 0..9, got '10'
+    """
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected an integer in {lo}..{hi}, got {show_text(text)}"
+            ) from None
+        if not lo <= value <= hi:
+            raise argparse.ArgumentTypeError(f"must be in {lo}..{hi}, got {show_text(text)}")
+        return value
+
+    return parse
+
+
+def float_in(lo: float, hi: float) -> Callable[[str], float]:
+    """An argparse ``type=``: a finite number in ``[lo, hi]`` (``-0`` is 0).
+
+    Example:
+        >>> float_in(-1.0, 1.0)("-0")
+        0.0
+    """
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected a number in {lo:g}..{hi:g}, got {show_text(text)}"
+            ) from None
+        if not (math.isfinite(value) and lo <= value <= hi):
+            raise argparse.ArgumentTypeError(f"must be a number in {lo:g}..{hi:g}, got {show_text(text)}")
+        return value + 0.0
+
+    return parse
+
+
+def read_system(arg: str, compat: str = "matlab") -> FuzzySystem:
+    """The fuzzy system ``arg`` names (a shipped one or a file), read in the ``compat`` mode.
+
+    Raises:
+        UsageError: A file that cannot be read or parsed, or a system the mode refuses
+            (fuzzylite's own kinds or Tsukamoto in another mode), naming the file.
+
+    Example:
+        >>> read_system("paper").n_inputs
+        4
+    """
+    try:
+        system = load_system(arg, compat=compat)
+        problem = compat_problem(system, compat)  # fuzzylite's own kinds and Tsukamoto in another mode
+        if problem is not None:
+            raise SystemError_(problem)
+        return system
+    except FisFormatError as exc:
+        raise UsageError(str(exc)) from None
+    except SystemError_ as exc:
+        raise UsageError(f"{arg}: {exc}") from None
+    except OSError as exc:
+        raise UsageError(f"{arg}: cannot read ({exc.strerror or exc})") from None
+
+
+def add_model(p: argparse.ArgumentParser) -> None:
+    """Add ``--model``: the pass model, by name (default: the paper's).
+
+    Example:
+        >>> p = CommandParser()
+        >>> add_model(p)
+        >>> p.parse_args([]).model
+        'paper'
+    """
+    from fuzzypass.model import PAPER, PASS_MODELS
+
+    p.add_argument(
+        "--model",
+        choices=sorted(PASS_MODELS),
+        default=PAPER.name,
+        help=f"the pass model: its inputs and defaults (default: {PAPER.name})",
+    )
+
+
+def model_of(args: argparse.Namespace) -> PassModel:
+    """The pass model of ``--model``.
+
+    Example:
+        >>> model_of(argparse.Namespace(model="paper")).name
+        'paper'
+    """
+    from fuzzypass.model import PASS_MODELS
+
+    return PASS_MODELS[args.model]
+
+
+def pass_system(arg: str | None, model: PassModel, io: Streams) -> FuzzySystem:
+    """A system for the planner (the model's default for ``None``): its inputs in order, a grade output.
+
+    What looks wrong but is valid (a renamed input, a set out of order) is a warning on ``io.err``.
+
+    Raises:
+        UsageError: The system cannot be read, or does not fit the model.
+
+    Example:
+        >>> import io as _io, sys
+        >>> from fuzzypass.model import PAPER
+        >>> pass_system(None, PAPER, Streams(sys.stdout, sys.stderr, _io.StringIO())).name
+        'pass'
+    """
+    from fuzzypass.model import ModelError
+
+    arg = model.default_system if arg is None else arg
+    system = read_system(arg)
+    try:
+        model.check(system)
+    except ModelError as exc:
+        raise UsageError(f"{arg}: {exc}") from None
+    for warning in model.warnings(system):
+        io.err.write(printable(f"fuzzypass: warning: {arg}: {warning}", one_line=True) + "\n")
+    return system
+
+
+def add_physics_params(p: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
+    """Add ``--physics-param KEY=VALUE`` (repeatable): one realistic-physics parameter each."""
+    p.add_argument(
+        "--physics-param",
+        action="append",
+        metavar="KEY=VALUE",
+        default=None,
+        help="set one realistic-physics parameter (repeatable): ball.acc_slide, ball.acc_roll, "
+        "ball.k_switch, robot.a_max, robot.v_max, v_receive, v_kick_max, delay_receiver, "
+        "delay_opponent, ball_radius, robot_radius (SI units: m, s, m/s, m/s^2)",
+    )
+
+
+def physics_params(pairs: Sequence[str] | None) -> dict[str, float]:
+    """``--physics-param KEY=VALUE`` options as ``{"robot.v_max": 3.0, ...}``, each checked for form.
+
+    Raises:
+        UsageError: A pair that is not ``KEY=VALUE``, or a value that is not a number.
+
+    Example:
+        >>> physics_params(["robot.v_max=3", "delay_opponent=0.1"])
+        {'robot.v_max': 3.0, 'delay_opponent': 0.1}
+    """
+    out: dict[str, float] = {}
+    for pair in pairs or ():
+        key, sep, value = pair.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise UsageError(f"--physics-param {pair!r}: expected KEY=VALUE, e.g. robot.v_max=3")
+        try:
+            number = float(value)
+        except ValueError:
+            raise UsageError(f"--physics-param {key}: expected a number, got {value.strip()!r}") from None
+        out[key] = number
+    return out
+
+
+def with_params(physics: Physics, params: dict[str, float]) -> Physics:
+    """``physics`` with the ``--physics-param`` values set; each value and key checked by the model.
+
+    Raises:
+        UsageError: Under the paper's physics (it has no parameters), or for a bad key or value,
+            naming it.
+
+    Example:
+        >>> from fuzzypass.physics import PHYSICS
+        >>> with_params(PHYSICS["realistic"], {"robot.v_max": 3.0}).robot.v_max
+        3.0
+        >>> with_params(PHYSICS["realistic"], {"robot.a_max": -1.0})
+        Traceback (most recent call last):
+        ...
+        fuzzypass.cli.options.UsageError: --physics-param robot.a_max: -1.0 must be positive
+    """
+    from fuzzypass.physics import physics_from_dict
+    from fuzzypass.world import ScenarioError
+
+    if not params:
+        return physics
+    if physics.name == "paper":
+        raise UsageError(
+            f"--physics-param {next(iter(params))}: the paper's physics has no parameters; "
+            "add --physics realistic"
+        )
+    obj: dict[str, Any] = physics.to_dict()
+    for key, value in params.items():
+        *parents, leaf = key.split(".")
+        node = obj
+        for part in parents:
+            child = node.get(part)
+            if not isinstance(child, dict):
+                known = ", ".join(k for k in obj if k != "model")
+                raise UsageError(f"--physics-param {key}: unknown key (known: {known})")
+            node = child
+        node[leaf] = value
+    try:
+        return physics_from_dict(obj)
+    except ScenarioError as exc:
+        raise UsageError(f"--physics-param {str(exc).removeprefix('physics.')}") from None
+
+
+def physics_of(args: argparse.Namespace) -> Physics:
+    """The physics of ``--physics NAME`` with its ``--physics-param`` values.
+
+    Example:
+        >>> physics_of(argparse.Namespace(physics="realistic", physics_param=["robot.v_max=2"])).robot.v_max
+        2.0
+    """
+    from fuzzypass.physics import PHYSICS
+
+    return with_params(PHYSICS[args.physics], physics_params(args.physics_param))
+
+
+def add_jobs(p: argparse.ArgumentParser, what: str) -> None:
+    """Add ``--jobs N``: worker processes for ``what`` (default: every core)."""
+    p.add_argument(
+        "--jobs",
+        type=int_in(1, MAX_JOBS),
+        default=None,
+        metavar="N",
+        help=f"worker processes for {what} (default: every core; 1: none; smaller jobs run in-process)",
+    )
+
+
+def presets_text() -> str:
+    """The field presets' names for a help text: ``a, b or c``.
+
+    Example:
+        >>> presets_text()
+        'paper, ssl-a or ssl-b'
+    """
+    from fuzzypass.world import FIELD_PRESETS
+
+    names = list(FIELD_PRESETS)
+    return ", ".join(names[:-1]) + f" or {names[-1]}"
+
+
+def add_ray(p: argparse.ArgumentParser | argparse._ArgumentGroup, what: str) -> None:
+    """Add ``--ray ADDRESS``: do ``what`` as tasks on a Ray cluster."""
+    p.add_argument(
+        "--ray",
+        metavar="ADDRESS",
+        default=None,
+        help=f"{what} as tasks on a Ray cluster: local (a Ray instance on this machine), auto (the "
+        "cluster this machine joined with ray start) or HOST:PORT of its head; the same results "
+        "as without it; not with --jobs (needs fuzzypass[cluster])",
+    )
+
+
+def check_ray(args: argparse.Namespace) -> None:
+    """``--ray``: not with ``--jobs``, and Ray must be installed (checked before any work).
+
+    Raises:
+        UsageError: Both options are given, or Ray is not installed.
+    """
+    if args.ray is None:
+        return
+    if args.jobs is not None:
+        raise UsageError(
+            "--ray and --jobs: give one (--jobs: worker processes here; --ray: tasks on a Ray cluster)"
+        )
+    from fuzzypass.cluster import ray_available
+
+    if not ray_available():
+        raise UsageError("--ray needs Ray: pip install 'fuzzypass[cluster]'")
+
+
+def join_ray(args: argparse.Namespace) -> None:
+    """Join the cluster of ``--ray`` once the other options are checked, before any work.
+
+    A cluster that cannot be reached is a usage error (exit 2); one that fails later, in
+    the middle of the work, is an error of the run (exit 1, :func:`cluster_failed`).
+
+    Raises:
+        UsageError: The cluster cannot be reached, naming its address.
+    """
+    if args.ray is None:
+        return
+    from fuzzypass.cluster import ClusterError, connect
+
+    try:
+        connect(args.ray)
+    except ClusterError as exc:
+        raise UsageError(f"--ray {args.ray}: {exc}") from None
+
+
+def cluster_failed(exc: Exception, io: Streams) -> int:
+    """A cluster that failed in the middle of the work: one line on stderr, exit status 1.
+
+    Example:
+        >>> import io as _io, sys
+        >>> cluster_failed(RuntimeError("node lost"), Streams(sys.stdout, sys.stdout, _io.StringIO()))
+        fuzzypass: error: the Ray cluster failed: node lost
+        1
+    """
+    io.err.write(printable(f"fuzzypass: error: the Ray cluster failed: {exc}", one_line=True) + "\n")
+    return 1

@@ -1,0 +1,213 @@
+"""``fuzzypass tune``: the membership functions (and rules) tuned with CMA-ES on simulated passes.
+
+Every file option is checked before any work: ``--out`` names a ``.fis`` file
+in a writable folder, and the checkpoint (``--checkpoint``, by default
+``OUT.ckpt``) is a file in one too. The best system so far is in ``--out``
+after every generation; Ctrl-C says so (exit status 130). After training, the
+start and the tuned system are compared on held-out scenes.
+
+Example:
+    >>> from fuzzypass.cli.options import CommandParser
+    >>> sub = CommandParser(prog="fuzzypass").add_subparsers(dest="command")
+    >>> add_tune_parser(sub)
+    >>> sub.choices["tune"].parse_args(["--out", "t.fis"]).generations
+    30
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+from typing import TYPE_CHECKING, Any
+
+from fuzzypass.cli.options import (
+    MAX_KICKS,
+    MAX_SCENES,
+    Streams,
+    UsageError,
+    add_model,
+    add_physics_params,
+    add_ray,
+    check_ray,
+    cluster_failed,
+    int_in,
+    join_ray,
+    model_of,
+    pass_system,
+    physics_of,
+)
+from fuzzypass.fuzzy.text import printable
+from fuzzypass.parallel import MAX_JOBS
+
+if TYPE_CHECKING:
+    from fuzzypass.tune import Generation
+
+__all__ = ["add_tune_parser"]
+
+MAX_GENERATIONS = 10_000
+"""Most CMA-ES generations."""
+MAX_POPSIZE = 1_000
+"""Largest CMA-ES population."""
+MAX_WORKERS = MAX_JOBS
+"""Most ``--jobs`` (``--workers``) of ``tune``."""
+MAX_TUNE_SEED = 2**32 - 2
+"""CMA-ES seeds numpy's legacy generator with ``seed + 1``, which stops at 2**32 - 1."""
+
+
+def _check_out(out: str) -> None:
+    """``--out``: a file (not a folder) in a folder that exists and is writable."""
+    folder = os.path.dirname(os.path.abspath(out))
+    if os.path.isdir(out):
+        raise UsageError(f"{out}: is a folder; --out names the .fis file to write")
+    if not os.path.isdir(folder):
+        raise UsageError(f"{out}: folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise UsageError(f"{out}: folder {folder} is not writable")
+
+
+def _checkpoint_of(args: argparse.Namespace) -> str:
+    """The checkpoint file (``--checkpoint``, else ``OUT.ckpt``), checked; with ``--resume`` it exists."""
+    checkpoint: str = args.checkpoint or args.out + ".ckpt"
+    if args.resume and not os.path.isfile(checkpoint):
+        raise UsageError(f"--resume: there is no checkpoint {checkpoint} to resume from")
+    if os.path.isdir(checkpoint):
+        raise UsageError(f"--checkpoint {checkpoint}: is a folder; it names the checkpoint file")
+    ckpt_folder = os.path.dirname(os.path.abspath(checkpoint))
+    if not os.path.isdir(ckpt_folder) or not os.access(ckpt_folder, os.W_OK):
+        raise UsageError(f"--checkpoint {checkpoint}: folder {ckpt_folder} does not exist or is not writable")
+    return checkpoint
+
+
+def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
+    from fuzzypass.cluster import ClusterError
+    from fuzzypass.report import holdout_table
+    from fuzzypass.tune import HOLDOUT_SEED_OFFSET, holdout_comparison, tune
+    from fuzzypass.world import ScenarioError
+
+    check_ray(args)
+    model = model_of(args)
+    base = pass_system(args.fis, model, io)
+    _check_out(args.out)
+    checkpoint = _checkpoint_of(args)
+    physics = physics_of(args)
+    common: dict[str, Any] = {
+        "seed": args.seed,
+        "preset": args.preset,
+        "kicks": args.kicks,
+        "model": model,
+        "physics": physics,
+        "jobs": args.jobs,
+        "ray": args.ray,
+    }
+
+    def report(gen: Generation) -> None:
+        io.err.write(
+            f"generation {gen.generation}: best training gain {gen.best_gain:.4f} m per pass, "
+            f"{gen.scenes_per_second:,.0f} scenes/s\n"
+        )
+
+    join_ray(args)
+    try:
+        result = tune(
+            args.out,
+            scenes=args.scenarios,
+            generations=args.generations,
+            rules=args.rules,
+            base=base,
+            popsize=args.popsize,
+            checkpoint=checkpoint,
+            resume=args.resume,
+            progress=report,
+            **common,
+        )
+    except KeyboardInterrupt:
+        line = f"fuzzypass: interrupted; the best system so far is in {args.out}"
+        io.err.write(printable(line, one_line=True) + "\n")
+        return 130
+    except (ScenarioError, ValueError) as exc:
+        raise UsageError(str(exc)) from None
+    except OSError as exc:
+        raise UsageError(f"{exc.filename or args.out}: cannot write ({exc.strerror or exc})") from None
+    except ClusterError as exc:
+        return cluster_failed(exc, io)
+    holdout = args.holdout or args.scenarios
+    try:
+        rows = holdout_comparison({"start": base, "tuned": result.system}, scenes=holdout, **common)
+    except ClusterError as exc:
+        return cluster_failed(exc, io)
+    io.out.write(
+        (f"physics: {physics.name}\n" if physics.name != "paper" else "")
+        + f"training: {args.scenarios} scenes, seed {args.seed}; gain {result.start_gain:.4f} -> "
+        f"{result.train_gain:.4f} m per pass after {result.generations} generations\n"
+        f"held-out: {holdout} scenes, seed {args.seed + HOLDOUT_SEED_OFFSET}\n"
+        f"{holdout_table(rows)}\n"
+        f"written: {args.out}\n"
+    )
+    return 0
+
+
+def add_tune_parser(sub: Any) -> None:
+    """Add ``tune`` to the CLI's subparsers."""
+    from fuzzypass.physics import PHYSICS
+    from fuzzypass.world import DEFAULT_PRESET
+
+    p = sub.add_parser(
+        "tune", help="tune the membership functions (and rules) with CMA-ES on simulated passes"
+    )
+    p.add_argument(
+        "--scenarios",
+        type=int_in(1, MAX_SCENES),
+        default=1000,
+        help=f"training scenes, 1..{MAX_SCENES} (default 1000)",
+    )
+    p.add_argument(
+        "--seed",
+        type=int_in(0, MAX_TUNE_SEED),
+        default=0,
+        help="seed of scenes, kicks and CMA-ES (default 0)",
+    )
+    p.add_argument(
+        "--out", required=True, help="where the tuned .fis goes (rewritten after every generation)"
+    )
+    p.add_argument(
+        "--generations", type=int_in(1, MAX_GENERATIONS), default=30, help="CMA-ES generations (default 30)"
+    )
+    p.add_argument("--rules", action="store_true", help="also tune the rule consequents")
+    p.add_argument("--fis", default=None, help="starting system (default: the model's)")
+    p.add_argument("--preset", default=DEFAULT_PRESET, help="field preset of the scenes")
+    p.add_argument("--kicks", type=int_in(1, MAX_KICKS), default=20, help="kicks per pass (default 20)")
+    p.add_argument(
+        "--popsize", type=int_in(2, MAX_POPSIZE), default=None, help="CMA-ES population (default: CMA-ES's)"
+    )
+    p.add_argument(
+        "--holdout",
+        type=int_in(1, MAX_SCENES),
+        default=None,
+        help="held-out scenes (default: as many as training)",
+    )
+    p.add_argument(
+        "--jobs",
+        "--workers",
+        dest="jobs",
+        type=int_in(1, MAX_WORKERS),
+        default=None,
+        metavar="N",
+        help="worker processes scoring the candidates (default: every core; 1: none)",
+    )
+    p.add_argument(
+        "--checkpoint",
+        metavar="PATH",
+        default=None,
+        help="checkpoint file, rewritten after every generation (default OUT.ckpt; may be on shared storage)",
+    )
+    p.add_argument("--resume", action="store_true", help="continue from the checkpoint")
+    add_ray(p, "score every generation's candidates")
+    p.add_argument(
+        "--physics",
+        choices=sorted(PHYSICS),
+        default="paper",
+        help="physics that plans and judges every training and held-out pass (default paper)",
+    )
+    add_physics_params(p)
+    add_model(p)
+    p.set_defaults(handler=_cmd_tune)
