@@ -19,7 +19,7 @@ import os
 import secrets
 import threading
 from collections.abc import AsyncIterator, Callable, Iterable
-from contextlib import asynccontextmanager
+from contextlib import AbstractAsyncContextManager, asynccontextmanager
 from typing import Any
 
 from fastapi import FastAPI, Request
@@ -32,6 +32,7 @@ from fuzzypass.budget import BudgetError, Limits
 from fuzzypass.fuzzy import FuzzySystem, load_system
 from fuzzypass.games import DeciderSpec, GameLog
 from fuzzypass.model import PassModel, get_model
+from fuzzypass.version import __version__
 from fuzzypass.web.middleware import (
     COOKIE,
     MAX_BODY,
@@ -90,6 +91,30 @@ def create_app(
     watched = games.Games(replay_decider or _yellow(m, system), live, max_upload=max_upload)
     if log is not None:
         watched.use(log if isinstance(log, GameLog) else GameLog.open(log))
+    app = FastAPI(
+        title="fuzzypass simulator",
+        description="Plan, grade and simulate passes with the paper's fuzzy system.\n\n" + limits.describe(),
+        version=__version__,
+        docs_url=None,  # served by the pages router from packaged assets
+        redoc_url=None,
+        lifespan=_lifespan(workers, watched, live),
+    )
+    app.state.model = m
+    app.state.limits = limits
+    app.state.workers = workers
+    app.state.scheduler = Scheduler()  # in-process work: one per core, cheapest first
+    app.state.sessions = Sessions((source or system.name, system), max_bytes=limits.upload_memory)
+    app.state.games = watched
+    _add_error_handlers(app)
+    _add_routes(app)
+    _add_middleware(app, allowed_hosts, max_upload)
+    return app
+
+
+def _lifespan(
+    workers: WorkerPool, watched: games.Games, live: Any
+) -> Callable[[FastAPI], AbstractAsyncContextManager[None]]:
+    """The app's lifespan: warm the workers and start the live feed; then stop the workers and the games."""
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
@@ -100,20 +125,11 @@ def create_app(
         workers.close()
         watched.close()
 
-    app = FastAPI(
-        title="fuzzypass simulator",
-        description="Plan, grade and simulate passes with the paper's fuzzy system.\n\n" + limits.describe(),
-        version="0.1.0",
-        docs_url=None,  # served by the pages router from packaged assets
-        redoc_url=None,
-        lifespan=lifespan,
-    )
-    app.state.model = m
-    app.state.limits = limits
-    app.state.workers = workers
-    app.state.scheduler = Scheduler()  # in-process work: one per core, cheapest first
-    app.state.sessions = Sessions((source or system.name, system), max_bytes=limits.upload_memory)
-    app.state.games = watched
+    return lifespan
+
+
+def _add_error_handlers(app: FastAPI) -> None:
+    """The answers to errors: a bad request, scene or value and over budget (422), a stopped worker (503)."""
 
     @app.exception_handler(RequestValidationError)
     async def bad_request(request: Request, exc: RequestValidationError) -> JSONResponse:
@@ -141,6 +157,9 @@ def create_app(
     async def bad_value(request: Request, exc: ValueError) -> JSONResponse:
         return JSONResponse({"detail": str(exc)}, status_code=422)
 
+
+def _add_routes(app: FastAPI) -> None:
+    """The routers (pages, planning, systems, games) and the packaged static files."""
     app.include_router(pages.router)
     app.include_router(planning.router)
     app.include_router(systems.router)
@@ -148,11 +167,14 @@ def create_app(
     games.install(app)
     app.mount("/static", StaticFiles(directory=pages.static_dir()), name="static")
     app.mount("/docs-assets", StaticFiles(directory=str(swagger_ui_path)), name="docs-assets")
+
+
+def _add_middleware(app: FastAPI, allowed_hosts: Iterable[str] | None, max_upload: int) -> None:
+    """Ours, innermost first: the session cookie, the body limits, the Host allow-list, the headers."""
     app.add_middleware(SessionCookie, secret=secrets.token_bytes(32))
     app.add_middleware(games.BodyLimits, upload_limit=max_upload)  # the middleware's cap; uploads: theirs
     app.add_middleware(HostAllowList, extra=tuple(allowed_hosts or ()))
     app.add_middleware(SecurityHeaders)  # outermost of ours: every answer has the headers
-    return app
 
 
 def _yellow(model: PassModel, system: FuzzySystem) -> Callable[[], Any]:
