@@ -1,11 +1,12 @@
 /* Rendering modules fed with detached elements: the plan table's columns come from the
- * model (plan-table.js), the legend from the ramp (controls.js); and the simulation's
+ * model (plan-table.js), the legend from the ramp (overlays-panel.js); and the simulation's
  * playback (simulation.js).
  */
 
 import { assert, test } from "./harness.js";
 import { planFor, servedModel } from "./fixtures.js";
-import { renderLegend, renderPlayersChoice, renderPresetChoice } from "/static/js/controls.js";
+import { renderLegend } from "/static/js/overlays-panel.js";
+import { renderPlayersChoice, renderPresetChoice } from "/static/js/random-positioning.js";
 import { makeRamp } from "/static/js/model.js";
 import { renderPlanHead, renderPlanRows } from "/static/js/plan-table.js";
 import { animationAt, outcomeText, runsOf } from "/static/js/simulation.js";

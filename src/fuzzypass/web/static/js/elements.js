@@ -1,83 +1,125 @@
 /* The page's elements, looked up once by id: the one place that queries the document.
- * Every other module gets the elements it draws into from this object.
+ * They are grouped by the panel that shows them (one function per panel, in the page's order);
+ * each panel's module gets its group.
  */
 
 /**
- * Look up the page's elements.
+ * A lookup by id that fails loudly, naming the missing id.
  * @param {Document} doc
- * @returns {object} grouped as the modules take them (`field`, `choosers`, `best`, `ruleViewer`, ...)
+ * @returns {(id: string) => HTMLElement}
  */
-export function lookUpElements(doc) {
-  const byId = (id) => {
+function finder(doc) {
+  return (id) => {
     const e = doc.getElementById(id);
     if (!e) throw new Error(`the page has no #${id}`);
     return e;
   };
+}
+
+/** The field: the root `<svg>`, its layers and the clip rectangle. */
+function fieldElements(byId) {
+  const field = { svg: byId("field"), clipRect: byId("field-clip-rect") };
+  for (const layer of ["pitch", "lines", "heatmap", "disks", "passes", "trails", "hits", "robots", "ball"]) field[layer] = byId(`layer-${layer}`);
+  return field;
+}
+
+/** The Games bar and the games view (live and replay). */
+function gamesElements(byId) {
+  const ids = {
+    live: "games-live",
+    served: "games-served",
+    upload: "log-upload",
+    message: "games-message",
+    view: "games-view",
+    modeTitle: "games-mode",
+    liveBox: "live-box",
+    pause: "live-pause",
+    close: "games-close",
+    stats: "games-stats",
+    replay: "replay",
+    timeline: "replay-timeline",
+    strip: "replay-strip",
+    stripStatus: "strip-status",
+    time: "replay-time",
+    clock: "replay-clock",
+    back: "replay-back",
+    play: "replay-play",
+    forward: "replay-forward",
+    speed: "replay-speed",
+    jump: "replay-jump",
+    go: "replay-go",
+    jumpError: "replay-jump-error",
+    moments: "moments-list",
+    momentsStatus: "moments-status",
+    exportMoments: "moments-export",
+  };
+  return Object.fromEntries(Object.entries(ids).map(([key, id]) => [key, byId(id)]));
+}
+
+/** Under the field: the overlays with the grade legend, the sliders, the pass's outcome line. */
+function underFieldElements(byId) {
   const legend = byId("grade-legend");
   return {
-    status: byId("status"),
-    field: {
-      svg: byId("field"),
-      pitch: byId("layer-pitch"),
-      lines: byId("layer-lines"),
-      heatmap: byId("layer-heatmap"),
-      disks: byId("layer-disks"),
-      passes: byId("layer-passes"),
-      trails: byId("layer-trails"),
-      hits: byId("layer-hits"),
-      robots: byId("layer-robots"),
-      ball: byId("layer-ball"),
-      clipRect: byId("field-clip-rect"),
+    overlays: {
+      lines: byId("overlay-lines"),
+      disks: byId("overlay-disks"),
+      heatmap: byId("overlay-heatmap"),
+      legend: { root: legend, title: legend.querySelector(".legend-title"), bar: legend.querySelector(".legend-bar"), ticks: legend.querySelector(".legend-ticks") },
     },
-    overlayLines: byId("overlay-lines"),
-    overlayDisks: byId("overlay-disks"),
-    overlayHeatmap: byId("overlay-heatmap"),
-    legend: { root: legend, title: legend.querySelector(".legend-title"), bar: legend.querySelector(".legend-bar"), ticks: legend.querySelector(".legend-ticks") },
-    choosers: {
-      possessor: byId("possessor"),
-      destination: byId("destination"),
-      sliderPlayer: byId("slider-player"),
-      sliderX: byId("slider-x"),
-      sliderY: byId("slider-y"),
-      sliderXValue: byId("slider-x-value"),
-      sliderYValue: byId("slider-y-value"),
+    sliders: {
+      player: byId("slider-player"),
+      x: byId("slider-x"),
+      y: byId("slider-y"),
+      xValue: byId("slider-x-value"),
+      yValue: byId("slider-y-value"),
     },
     outcome: byId("outcome"),
-    preset: byId("preset"),
-    players: byId("players"),
-    randomSeed: byId("random-seed"),
-    randomSeedError: byId("random-seed-error"),
-    presetError: byId("preset-error"),
-    simSeedError: byId("sim-seed-error"),
-    randomPositioning: byId("random-positioning"),
-    randomSeedUsed: byId("random-seed-used"),
-    calculate: byId("calculate"),
-    live: byId("live"),
-    dynamic: byId("dynamic"),
-    physics: byId("physics"),
-    physicsParams: { panel: byId("physics-params"), list: byId("physics-params-list"), error: byId("physics-error"), defaults: byId("physics-defaults") },
-    timing: byId("timing"),
-    sendDest: byId("send-dest"),
-    sendBest: byId("send-best"),
-    undoPass: byId("undo-pass"),
-    simSeed: byId("sim-seed"),
-    kickSigma: byId("kick-sigma"),
-    kickSigmaError: byId("kick-sigma-error"),
-    animSpeed: byId("anim-speed"),
+  };
+}
+
+/** The side panels: Random Positioning, the pass panel (possessor, Calculate, physics, send, speeds, kick options). */
+function sidePanelElements(byId) {
+  return {
+    random: {
+      preset: byId("preset"),
+      players: byId("players"),
+      presetError: byId("preset-error"),
+      seed: byId("random-seed"),
+      seedError: byId("random-seed-error"),
+      button: byId("random-positioning"),
+      seedUsed: byId("random-seed-used"),
+    },
+    possessor: { possessor: byId("possessor"), destination: byId("destination") },
+    calculate: { button: byId("calculate"), live: byId("live"), dynamic: byId("dynamic"), timing: byId("timing") },
+    physics: { chooser: byId("physics"), panel: byId("physics-params"), list: byId("physics-params-list"), error: byId("physics-error"), defaults: byId("physics-defaults") },
+    send: {
+      dest: byId("send-dest"),
+      best: byId("send-best"),
+      undo: byId("undo-pass"),
+      simSeed: byId("sim-seed"),
+      simSeedError: byId("sim-seed-error"),
+      kickSigma: byId("kick-sigma"),
+      kickSigmaError: byId("kick-sigma-error"),
+      animSpeed: byId("anim-speed"),
+    },
+    speeds: { ball: byId("speed-ball"), robot: byId("speed-robot"), ballError: byId("speed-ball-error"), robotError: byId("speed-robot-error") },
+  };
+}
+
+/** The results: Best Pass, the table of every teammate, their out-of-date notes. */
+function resultElements(byId) {
+  return {
     best: { box: byId("best-pass"), player: byId("best-player"), point: byId("best-point"), move: byId("best-move"), grade: byId("best-grade"), kick: byId("best-kick"), kickLabel: byId("best-kick-label") },
     passTable: byId("pass-table"),
     stale: { best: byId("best-stale"), table: byId("table-stale"), rules: byId("rv-stale"), heatmap: byId("heatmap-stale") },
-    position: { tables: { team: byId("ps-me").tBodies[0], opponents: byId("ps-rival").tBodies[0] }, status: byId("set-status") },
-    set: byId("set"),
-    ruleViewer: {
-      root: byId("rule-viewer"),
-      subject: byId("rv-subject"),
-      inputs: byId("rv-inputs"),
-      output: byId("rv-output"),
-      grade: byId("rv-grade"),
-      rules: byId("rv-rules"),
-    },
-    onlyFiring: byId("rv-only-firing"),
+  };
+}
+
+/** The panels under the field: Position Setting, Rule Viewer, Fuzzy system, Scene, the key. */
+function lowerPanelElements(byId) {
+  return {
+    position: { tables: { team: byId("ps-me").tBodies[0], opponents: byId("ps-rival").tBodies[0] }, status: byId("set-status"), set: byId("set") },
+    ruleViewer: { root: byId("rule-viewer"), subject: byId("rv-subject"), inputs: byId("rv-inputs"), output: byId("rv-output"), grade: byId("rv-grade"), rules: byId("rv-rules"), onlyFiring: byId("rv-only-firing") },
     system: {
       source: byId("system-source"),
       methods: byId("system-methods"),
@@ -86,41 +128,28 @@ export function lookUpElements(doc) {
       rules: byId("rules-list"),
       warnings: byId("system-warnings"),
       warningsBox: byId("system-warnings-box"),
+      error: byId("fis-error"),
+      upload: byId("fis-upload"),
     },
-    speeds: { ball: byId("speed-ball"), robot: byId("speed-robot"), ballError: byId("speed-ball-error"), robotError: byId("speed-robot-error") },
+    scene: { download: byId("scene-download"), upload: byId("scene-upload"), error: byId("scene-error") },
     key: { markers: byId("key-markers"), notes: byId("key-notes") },
-    fisError: byId("fis-error"),
-    fisUpload: byId("fis-upload"),
-    sceneDownload: byId("scene-download"),
-    sceneUpload: byId("scene-upload"),
-    sceneError: byId("scene-error"),
-    games: {
-      live: byId("games-live"),
-      served: byId("games-served"),
-      upload: byId("log-upload"),
-      message: byId("games-message"),
-      view: byId("games-view"),
-      modeTitle: byId("games-mode"),
-      liveBox: byId("live-box"),
-      pause: byId("live-pause"),
-      close: byId("games-close"),
-      stats: byId("games-stats"),
-      replay: byId("replay"),
-      timeline: byId("replay-timeline"),
-      strip: byId("replay-strip"),
-      stripStatus: byId("strip-status"),
-      time: byId("replay-time"),
-      clock: byId("replay-clock"),
-      back: byId("replay-back"),
-      play: byId("replay-play"),
-      forward: byId("replay-forward"),
-      speed: byId("replay-speed"),
-      jump: byId("replay-jump"),
-      go: byId("replay-go"),
-      jumpError: byId("replay-jump-error"),
-      moments: byId("moments-list"),
-      momentsStatus: byId("moments-status"),
-      exportMoments: byId("moments-export"),
-    },
-};
+  };
+}
+
+/**
+ * Look up the page's elements.
+ * @param {Document} doc
+ * @returns {object} grouped as the modules take them (`field`, `games`, `overlays`, `random`, ...)
+ */
+export function lookUpElements(doc) {
+  const byId = finder(doc);
+  return {
+    status: byId("status"),
+    games: gamesElements(byId),
+    field: fieldElements(byId),
+    ...underFieldElements(byId),
+    ...sidePanelElements(byId),
+    ...resultElements(byId),
+    ...lowerPanelElements(byId),
+  };
 }

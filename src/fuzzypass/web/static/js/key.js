@@ -1,4 +1,4 @@
-/* The key of the field and a short "how to read this": its markers and what the numbers mean.
+/* The key panel: the field's markers and a short "how to read this" (what the numbers mean).
  * The model's facts (the grade's range, the inputs' labels) come from /api/model.
  */
 
@@ -70,4 +70,19 @@ export function renderKey(els, model, range, speeds) {
     }),
   );
   els.notes.replaceChildren(...readingNotes(model, range, speeds).map((n) => el("li", { "data-topic": n.topic }, n.text)));
+}
+
+/**
+ * The key panel of the page: the grade's range of the current system, the scene's speeds.
+ * @param {object} page the page (main.js): `els.key`, `state`, `model`, `ramp`
+ * @returns {{render: () => void}}
+ */
+export function createKeyPanel(page) {
+  return {
+    render() {
+      const { state, model } = page;
+      const sp = (state.scene && state.scene.speeds) || model.speeds;
+      renderKey(page.els.key, model, page.ramp.range, sp);
+    },
+  };
 }

@@ -1,5 +1,6 @@
-/* The plan: the Best Pass box and the table of every teammate. Columns of the model's
- * inputs come from the model (one per input, in its order).
+/* The table of every teammate (the plan's options, best first): a row per receiver, one
+ * column per input of the model (in its order); a click, Enter or Space on a row makes that
+ * teammate the Destination.
  */
 
 import { el } from "./dom.js";
@@ -32,37 +33,6 @@ export function renderPlanHead(thead, model, ramp) {
     tr.appendChild(th);
   }
   thead.replaceChildren(tr);
-}
-
-/**
- * Fill the Best Pass box (the kick row only when the plan carries a kick: realistic physics).
- * @param {object} els `{box, player, point, move, grade, kick, kickLabel}`
- * @param {object} view `{plan, current, error, version, from}`: `from` is the best receiver's robot
- */
-export function renderBestPass(els, { plan, current, error, version, from }) {
-  els.box.classList.toggle("stale", !current);
-  const kick = plan && plan.best && plan.best.kick_speed !== undefined ? plan.best : null;
-  if (els.kick) {
-    // the kick: only under realistic physics (the paper's ball has one speed)
-    els.kick.hidden = !kick;
-    els.kickLabel.hidden = !kick;
-    els.kick.textContent = kick
-      ? `${fmt(kick.kick_speed)} m/s, ball ${fmt(kick.ball_time)} s, arrives at ${fmt(kick.receive_speed)} m/s`
-      : "—";
-  }
-  if (!plan) {
-    for (const k of ["player", "point", "move", "grade"]) els[k].textContent = "—";
-    delete els.box.dataset.receiver;
-    if (error) els.player.textContent = error;
-    return;
-  }
-  const b = plan.best;
-  els.player.textContent = `me ${b.receiver}`;
-  els.point.textContent = fmtPoint(b.pass_point);
-  els.move.textContent =
-    b.move > 1e-6 && from ? `${fmtPoint(b.pass_point)} — ${fmt(b.move)} m from ${fmtPoint([from.x, from.y])}` : `stays at ${fmtPoint(b.pass_point)}`;
-  els.grade.textContent = `${fmt(b.grade)} (static ${fmt(b.static_grade)})`;
-  Object.assign(els.box.dataset, { receiver: b.receiver, grade: b.grade, x: b.pass_point[0], y: b.pass_point[1], version });
 }
 
 /**
@@ -143,4 +113,28 @@ function setText(node, text) {
 
 function setAttr(node, name, value) {
   if (node.getAttribute(name) !== value) node.setAttribute(name, value);
+}
+
+/**
+ * Make a row's teammate the Destination on a click, or on Enter or Space on a focused row
+ * (tabindex 0; the row keeps the focus).
+ * @param {HTMLTableElement} table
+ * @param {(receiver: number) => void} choose
+ */
+export function wireRows(table, choose) {
+  const body = table.tBodies[0];
+  body.addEventListener("click", (ev) => {
+    const tr = ev.target.closest("tr");
+    if (tr && tr.dataset.receiver) choose(Number(tr.dataset.receiver));
+  });
+  body.addEventListener("keydown", (ev) => {
+    if (ev.key !== "Enter" && ev.key !== " ") return;
+    const tr = ev.target.closest("tr");
+    if (!tr || !tr.dataset.receiver) return;
+    ev.preventDefault();
+    const receiver = Number(tr.dataset.receiver);
+    choose(receiver);
+    const again = body.querySelector(`tr[data-receiver="${receiver}"]`);
+    if (again) again.focus();
+  });
 }

@@ -1,11 +1,20 @@
-/* The Rule Viewer (the paper's Fig. 19): the inputs of one pass on their membership
- * functions, every rule with its degrees and strength, and the aggregated output.
+/* The Rule Viewer (the paper's Fig. 19): the inputs of one pass (the Destination's, POST
+ * /api/pass) on their membership functions, every rule with its degrees and strength, and the
+ * aggregated output. It is a big table: it waits for the end of a drag, and follows at most every 150 ms.
  */
 
+import { api } from "./api.js";
 import { el } from "./dom.js";
 import { fmt, fmtPoint } from "./format.js";
 import { inputLabel } from "./model.js";
+import { requestParts } from "./physics.js";
 import { mfPlot, termName } from "./plots.js";
+import { coalesced } from "./schedule.js";
+import * as S from "./state.js";
+import { timed } from "./stats.js";
+
+/** The Rule Viewer's pass is asked for at most this often (ms). */
+export const PASS_INTERVAL_MS = 150;
 
 /**
  * The pass-input name of the system's i-th input: its own name when the pass has such an
@@ -21,6 +30,88 @@ export function passInputName(model, passInputs, variable, i) {
   return model.inputs[i] ? model.inputs[i].name : variable.name;
 }
 
+/** One input of the pass: its value (and the value before clipping), its membership plot, its degrees. */
+function inputFigure(e, model, v, i) {
+  const x = e.explain;
+  const fig = el("figure", { class: "rv-input", "data-input": v.name });
+  const raw = e.inputs[passInputName(model, e.inputs, v, i)];
+  const val = x.inputs[i];
+  const cap = el("figcaption", {});
+  cap.appendChild(el("strong", {}, inputLabel(model, v.name)));
+  cap.appendChild(document.createTextNode(` = ${fmt(val)}`));
+  if (raw === null || (raw !== undefined && Math.abs(raw - val) > 1e-9)) cap.appendChild(el("span", { class: "muted" }, ` (clipped from ${fmt(raw)})`));
+  fig.appendChild(cap);
+  fig.appendChild(mfPlot(v, { w: 200, h: 80, value: val, degrees: x.degrees[i], labels: false }));
+  const degs = el("div", { class: "degrees" });
+  v.terms.forEach((t, j) => {
+    const d = x.degrees[i][j] ?? 0;
+    degs.appendChild(el("span", { class: d > 0 ? "deg hot" : "deg" }, `${t.name} ${fmt(d)}`));
+  });
+  fig.appendChild(degs);
+  return fig;
+}
+
+/** The rules table's head: #, one column per input, the strength, the consequent. */
+function rulesHead(sys, model) {
+  const hr = el("tr");
+  hr.appendChild(el("th", { scope: "col" }, "#"));
+  for (const v of sys.inputs) hr.appendChild(el("th", { scope: "col" }, inputLabel(model, v.name)));
+  hr.appendChild(el("th", { scope: "col" }, "strength"));
+  hr.appendChild(el("th", { scope: "col" }, "THEN"));
+  return hr;
+}
+
+/** One rule: a cell per input (its set and degree), the firing strength, the output's set. */
+function ruleRow(r, sys, out, k) {
+  const tr = el("tr", { class: r.firing > 0 ? "fires" : "", title: r.text, "data-rule": r.index });
+  tr.appendChild(el("td", { class: "num" }, String(r.index)));
+  sys.inputs.forEach((v, i) => {
+    const n = termName(v, r.antecedent[i]);
+    const d = r.degrees[i];
+    const td = el("td", { class: "ante" });
+    if (n === null) td.textContent = "·";
+    else {
+      td.textContent = `${n} ${fmt(d ?? 0)}`;
+      td.style.background = `linear-gradient(90deg, rgba(33,145,140,0.35) ${Math.round((d ?? 0) * 100)}%, transparent 0)`;
+    }
+    tr.appendChild(td);
+  });
+  const fire = el("td", { class: "firing" });
+  const bar = el("span", { class: "bar" });
+  bar.style.width = `${Math.round(r.firing * 100)}%`;
+  fire.appendChild(bar);
+  fire.appendChild(el("span", { class: "bar-num" }, fmt(r.firing)));
+  tr.appendChild(fire);
+  tr.appendChild(el("td", {}, termName(out, r.consequent[k]) || "·"));
+  return tr;
+}
+
+/** Every rule (only the firing ones when asked), and a row saying how many are not listed. */
+function ruleRows(x, sys, out, k, onlyFiring) {
+  const rows = document.createDocumentFragment();
+  for (const r of x.rules) {
+    if (onlyFiring && !(r.firing > 0)) continue;
+    rows.appendChild(ruleRow(r, sys, out, k));
+  }
+  const hidden = (x.rules_total ?? x.rules.length) - x.rules.length;
+  if (hidden > 0) {
+    const tr = el("tr", { class: "more", "data-more": hidden });
+    tr.appendChild(el("td", { colspan: String(sys.inputs.length + 3) }, `${x.rules.length} rules that fire most shown of ${x.rules_total.toLocaleString("en")}`));
+    rows.appendChild(tr);
+  }
+  return rows;
+}
+
+/** Nothing for this scene: no pass of an older one stays on screen. */
+function clearViewer(els) {
+  els.subject.textContent = "";
+  els.inputs.replaceChildren();
+  els.output.replaceChildren();
+  els.grade.textContent = "";
+  els.rules.tBodies[0].replaceChildren();
+  delete els.root.dataset.grade;
+}
+
 /**
  * Draw the Rule Viewer for one pass.
  * @param {object} els `{root, subject, inputs, output, grade, rules}` (`rules`: the rules table)
@@ -29,13 +120,7 @@ export function passInputName(model, passInputs, variable, i) {
  */
 export function renderRuleViewer(els, { explain: e, system: sys, model, planPoint, onlyFiring }) {
   if (!e || !sys) {
-    // nothing for this scene: no pass of an older one stays on screen
-    els.subject.textContent = "";
-    els.inputs.replaceChildren();
-    els.output.replaceChildren();
-    els.grade.textContent = "";
-    els.rules.tBodies[0].replaceChildren();
-    delete els.root.dataset.grade;
+    clearViewer(els);
     return;
   }
   const x = e.explain;
@@ -43,65 +128,11 @@ export function renderRuleViewer(els, { explain: e, system: sys, model, planPoin
   const out = sys.outputs[k] || sys.outputs[0];
   els.subject.textContent = `— pass to me ${e.receiver} at ${fmtPoint(e.pass_point)}${planPoint ? " (the plan's pass point)" : ""}`;
   const figures = document.createDocumentFragment();
-  sys.inputs.forEach((v, i) => {
-    const fig = el("figure", { class: "rv-input", "data-input": v.name });
-    const raw = e.inputs[passInputName(model, e.inputs, v, i)];
-    const val = x.inputs[i];
-    const cap = el("figcaption", {});
-    cap.appendChild(el("strong", {}, inputLabel(model, v.name)));
-    cap.appendChild(document.createTextNode(` = ${fmt(val)}`));
-    if (raw === null || (raw !== undefined && Math.abs(raw - val) > 1e-9)) cap.appendChild(el("span", { class: "muted" }, ` (clipped from ${fmt(raw)})`));
-    fig.appendChild(cap);
-    fig.appendChild(mfPlot(v, { w: 200, h: 80, value: val, degrees: x.degrees[i], labels: false }));
-    const degs = el("div", { class: "degrees" });
-    v.terms.forEach((t, j) => {
-      const d = x.degrees[i][j] ?? 0;
-      degs.appendChild(el("span", { class: d > 0 ? "deg hot" : "deg" }, `${t.name} ${fmt(d)}`));
-    });
-    fig.appendChild(degs);
-    figures.appendChild(fig);
-  });
+  sys.inputs.forEach((v, i) => figures.appendChild(inputFigure(e, model, v, i)));
   els.inputs.replaceChildren(figures);
   els.inputs.style.setProperty("--inputs", String(sys.inputs.length || 1));
-  // rules: one row per rule, a cell per input (its set and degree) and the firing strength
-  const hr = el("tr");
-  hr.appendChild(el("th", { scope: "col" }, "#"));
-  for (const v of sys.inputs) hr.appendChild(el("th", { scope: "col" }, inputLabel(model, v.name)));
-  hr.appendChild(el("th", { scope: "col" }, "strength"));
-  hr.appendChild(el("th", { scope: "col" }, "THEN"));
-  els.rules.tHead.replaceChildren(hr);
-  const rows = document.createDocumentFragment();
-  for (const r of x.rules) {
-    if (onlyFiring && !(r.firing > 0)) continue;
-    const tr = el("tr", { class: r.firing > 0 ? "fires" : "", title: r.text, "data-rule": r.index });
-    tr.appendChild(el("td", { class: "num" }, String(r.index)));
-    sys.inputs.forEach((v, i) => {
-      const n = termName(v, r.antecedent[i]);
-      const d = r.degrees[i];
-      const td = el("td", { class: "ante" });
-      if (n === null) td.textContent = "·";
-      else {
-        td.textContent = `${n} ${fmt(d ?? 0)}`;
-        td.style.background = `linear-gradient(90deg, rgba(33,145,140,0.35) ${Math.round((d ?? 0) * 100)}%, transparent 0)`;
-      }
-      tr.appendChild(td);
-    });
-    const fire = el("td", { class: "firing" });
-    const bar = el("span", { class: "bar" });
-    bar.style.width = `${Math.round(r.firing * 100)}%`;
-    fire.appendChild(bar);
-    fire.appendChild(el("span", { class: "bar-num" }, fmt(r.firing)));
-    tr.appendChild(fire);
-    tr.appendChild(el("td", {}, termName(out, r.consequent[k]) || "·"));
-    rows.appendChild(tr);
-  }
-  const hidden = (x.rules_total ?? x.rules.length) - x.rules.length;
-  if (hidden > 0) {
-    const tr = el("tr", { class: "more", "data-more": hidden });
-    tr.appendChild(el("td", { colspan: String(sys.inputs.length + 3) }, `${x.rules.length} rules that fire most shown of ${x.rules_total.toLocaleString("en")}`));
-    rows.appendChild(tr);
-  }
-  els.rules.tBodies[0].replaceChildren(rows);
+  els.rules.tHead.replaceChildren(rulesHead(sys, model));
+  els.rules.tBodies[0].replaceChildren(ruleRows(x, sys, out, k, onlyFiring));
   const y = x.outputs[k];
   els.output.replaceChildren(
     el("div", { class: "rv-out-cap" }, `${out.name}: aggregated output, centroid in red`),
@@ -111,4 +142,42 @@ export function renderRuleViewer(els, { explain: e, system: sys, model, planPoin
     ? "no rule fires: the grade is the middle of the range"
     : `${out.name} = ${fmt(y)}${Math.abs((y ?? 0) - e.grade) > 1e-6 ? ` (pass grade ${fmt(e.grade)})` : ""}`;
   els.root.dataset.grade = String(y);
+}
+
+/**
+ * The Rule Viewer panel: the Destination's pass, asked for and drawn.
+ * @param {object} page the page (main.js): `els.ruleViewer`, `state`, `model`, `stats`
+ * @param {object} parts the page's parts: `status` (errors), `stale`
+ * @returns {{render: () => void, schedule: () => void, idle: () => Promise<void>}}
+ */
+export function createRuleViewerPanel(page, parts) {
+  const els = page.els.ruleViewer;
+  const render = timed(page.stats, "renderRuleViewer", () => {
+    const { state, model } = page;
+    const e = state.explain;
+    const planPoint = !!e && !!S.optionOf(state, e.receiver) && S.planCurrent(state);
+    renderRuleViewer(els, { explain: e, system: state.system, model, planPoint, onlyFiring: els.onlyFiring.checked });
+    parts.stale.render();
+  });
+  const schedule = coalesced(() => runPass(page, render), { minInterval: PASS_INTERVAL_MS, onError: (e) => parts.status.report(e) });
+  els.onlyFiring.addEventListener("change", render);
+  return { render, schedule, idle: schedule.idle };
+}
+
+/** Ask for the Destination's pass (after the drag, when one runs). */
+async function runPass(page, render) {
+  const { state } = page;
+  if (!state || !state.scene || state.destination === null) return;
+  if (state.dragging) {
+    state.passAfterDrag = true;
+    return;
+  }
+  const dest = state.destination;
+  const v = state.version;
+  const opt = S.planCurrent(state) ? S.optionOf(state, dest) : null;
+  const body = { ...requestParts(state.scene), receiver: dest };
+  if (opt) body.pass_point = opt.pass_point;
+  state.explain = await api("/api/pass", body);
+  state.explainVersion = v;
+  render();
 }

@@ -1,9 +1,16 @@
-/* The fuzzy-system panel: which system, its methods, membership functions and rules. */
+/* The Fuzzy system panel: which system (a built-in one, POST /api/system/choose, or an uploaded
+ * .fis / .fll, POST /api/system/upload), its methods, membership functions, rules and warnings.
+ * A new system brings its grade range: the colour ramp, the legend, the table head and the key
+ * follow, and the plan is asked again.
+ */
 
+import { api } from "./api.js";
 import { el } from "./dom.js";
-import { inputLabel } from "./model.js";
+import { gradeRamp, inputLabel } from "./model.js";
+import { renderPlanHead } from "./plan-table.js";
 import { mfPlot } from "./plots.js";
 import { tick } from "./format.js";
+import * as S from "./state.js";
 
 /** The built-in systems the chooser offers (its options' values). */
 const BUILT_IN = (choice) => [...choice.options].filter((o) => !o.dataset.uploaded).map((o) => o.value);
@@ -66,4 +73,79 @@ export function renderWarnings(els, warnings) {
  */
 export function isBuiltIn(choice, value) {
   return BUILT_IN(choice).includes(value);
+}
+
+/**
+ * The panel.
+ * @param {object} page the page (main.js): `els.system`, `els.passTable`, `state`, `model`, `ramp` (set here)
+ * @param {object} parts the page's parts: `calculate`, `overlays` (the legend), `key`, `games`
+ * @returns {{render: () => void, updateRamp: () => void}}
+ */
+export function createSystemPanel(page, parts) {
+  const els = page.els.system;
+  const panel = { page, parts, els };
+  els.choice.addEventListener("change", (ev) => {
+    const v = ev.target.value;
+    if (isBuiltIn(els.choice, v)) chooseSystem(panel, v);
+  });
+  els.upload.addEventListener("change", async (ev) => {
+    const f = ev.target.files[0];
+    if (f) await uploadSystem(panel, f);
+    ev.target.value = "";
+  });
+  return { render: () => render(panel), updateRamp: () => updateRamp(panel) };
+}
+
+function render({ page, els }) {
+  if (page.state.system) renderSystemPanel(els, page.state.system, page.model);
+}
+
+/** A new grade ramp (the system's output range may differ): the legend and the table head follow. */
+function updateRamp({ page, parts }) {
+  const { state, model } = page;
+  page.ramp = gradeRamp(model, state.system);
+  renderPlanHead(page.els.passTable.tHead, model, page.ramp);
+  if (state.scene) parts.key.render();
+  parts.overlays.legend();
+  if (parts.games) parts.games.redraw();
+}
+
+/** The session's system changed: the ramp, this panel, and a new plan (and heatmap). */
+function systemChanged(panel, sys) {
+  const { page, parts } = panel;
+  const { state } = page;
+  state.system = sys;
+  state.systemVersion += 1;
+  state.gradeKey = null;
+  updateRamp(panel);
+  render(panel);
+  S.invalidatePlan(state);
+  parts.calculate.plan();
+  if (page.els.overlays.heatmap.checked) parts.calculate.gradeMap();
+}
+
+async function chooseSystem(panel, name) {
+  const { els } = panel;
+  els.error.textContent = "";
+  try {
+    systemChanged(panel, await api("/api/system/choose", { name }));
+  } catch (e) {
+    els.error.textContent = e.status === 404 ? `The ${name} system is not installed yet; the current system stays.` : e.message;
+    render(panel);
+  }
+}
+
+async function uploadSystem(panel, file) {
+  const text = await file.text();
+  const err = panel.els.error;
+  err.textContent = "";
+  delete err.dataset.line;
+  try {
+    // the upload answers a summary; the panel draws the whole system
+    await api(`/api/system/upload?name=${encodeURIComponent(file.name)}`, text, { raw: true });
+    systemChanged(panel, await api("/api/system"));
+  } catch (e) {
+    err.textContent = `${e.message} — the current system stays.`;
+    if (e.data && e.data.line !== null && e.data.line !== undefined) err.dataset.line = e.data.line;
+  }
 }

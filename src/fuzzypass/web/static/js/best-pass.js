@@ -1,0 +1,36 @@
+/* The Best Pass box: who gets the best pass, its pass point, the receiver's run, its grade, and
+ * the kick under realistic physics.
+ */
+
+import { fmt, fmtPoint } from "./format.js";
+
+/**
+ * Fill the Best Pass box (the kick row only when the plan carries a kick: realistic physics).
+ * @param {object} els `{box, player, point, move, grade, kick, kickLabel}`
+ * @param {object} view `{plan, current, error, version, from}`: `from` is the best receiver's robot
+ */
+export function renderBestPass(els, { plan, current, error, version, from }) {
+  els.box.classList.toggle("stale", !current);
+  const kick = plan && plan.best && plan.best.kick_speed !== undefined ? plan.best : null;
+  if (els.kick) {
+    // the kick: only under realistic physics (the paper's ball has one speed)
+    els.kick.hidden = !kick;
+    els.kickLabel.hidden = !kick;
+    els.kick.textContent = kick
+      ? `${fmt(kick.kick_speed)} m/s, ball ${fmt(kick.ball_time)} s, arrives at ${fmt(kick.receive_speed)} m/s`
+      : "—";
+  }
+  if (!plan) {
+    for (const k of ["player", "point", "move", "grade"]) els[k].textContent = "—";
+    delete els.box.dataset.receiver;
+    if (error) els.player.textContent = error;
+    return;
+  }
+  const b = plan.best;
+  els.player.textContent = `me ${b.receiver}`;
+  els.point.textContent = fmtPoint(b.pass_point);
+  els.move.textContent =
+    b.move > 1e-6 && from ? `${fmtPoint(b.pass_point)} — ${fmt(b.move)} m from ${fmtPoint([from.x, from.y])}` : `stays at ${fmtPoint(b.pass_point)}`;
+  els.grade.textContent = `${fmt(b.grade)} (static ${fmt(b.static_grade)})`;
+  Object.assign(els.box.dataset, { receiver: b.receiver, grade: b.grade, x: b.pass_point[0], y: b.pass_point[1], version });
+}

@@ -1,0 +1,143 @@
+/* The plan on the field: a pass line per option (casings, the line in its grade's colour, the
+ * receiver's run, the pass point, the grade label), the best drawn last, and the Apollonius disks
+ * (or realistic reach regions) with their candidate points. Only what changed is redrawn.
+ */
+
+import { svg } from "./dom.js";
+import { fmt } from "./format.js";
+import { MARGIN } from "./field-pitch.js";
+
+/**
+ * Where a pass's grade label goes: beside the receiver, kept inside the drawing (its width
+ * estimated from the text).
+ * @param {{length: number, width: number}} dims
+ * @param {{x: number, y: number}} b the receiver
+ * @param {number} r the drawing radius (m)
+ * @param {string} text
+ * @returns {{x: number, y: number, fontSize: number}} in drawing coordinates (y down)
+ */
+export function gradeLabelAt(dims, b, r, text) {
+  const fs = r * 1.1;
+  const tw = text.length * fs * 0.62;
+  const x = Math.min(dims.length / 2 + MARGIN - tw - 0.02, Math.max(-dims.length / 2 - MARGIN + 0.02, b.x + r * 1.1));
+  const y = Math.min(dims.width / 2 + MARGIN - fs * 0.25, Math.max(-dims.width / 2 - MARGIN + fs, -b.y - r * 1.1));
+  return { x, y, fontSize: fs };
+}
+
+/**
+ * The plan's drawing.
+ * @param {object} f the field (field.js): `els`, `dims`, `radius()`
+ * @returns {{render: (view: object) => void, reset: () => void}}
+ */
+export function createPasses(f) {
+  const passes = { f, lines: new Map(), disks: null }; // receiver id -> {key, g}; {plan, ramp, radius} the disks layer shows
+  return {
+    render: (view) => render(passes, view),
+    /** A new pitch: nothing drawn is kept. */
+    reset() {
+      passes.disks = null;
+      passes.lines.clear();
+      f.els.passes.replaceChildren();
+    },
+  };
+}
+
+/**
+ * Pass lines (with grades) and Apollonius disks with candidates.
+ * @param {object} passes
+ * @param {object} view `{plan, stale, possessor, destination, robotOf(id), linesOn, disksOn, ramp}`
+ */
+function render(passes, { plan, stale, possessor, destination, robotOf, linesOn, disksOn, ramp }) {
+  const { els } = passes.f;
+  els.passes.setAttribute("visibility", linesOn ? "visible" : "hidden");
+  els.disks.setAttribute("visibility", disksOn ? "visible" : "hidden");
+  const r = passes.f.radius();
+  // hundreds of candidate dots: redrawn only for a new plan, ramp or size (not on every drag frame)
+  const wanted = { plan: disksOn ? plan : null, ramp, radius: r };
+  const d = passes.disks;
+  const redraw = !d || d.plan !== wanted.plan || d.ramp !== ramp || d.radius !== r;
+  if (redraw) {
+    els.disks.replaceChildren();
+    passes.disks = wanted;
+  }
+  if (plan && disksOn && redraw) drawDisks(els.disks, plan, r, ramp);
+  if (!(plan && linesOn && possessor)) {
+    els.passes.replaceChildren();
+    passes.lines.clear();
+    return;
+  }
+  drawLines(passes, { plan, stale, a: possessor, destination, robotOf, ramp, r });
+}
+
+/** Each receiver's disk (or reach region) and its candidates. */
+function drawDisks(layer, plan, r, ramp) {
+  for (const rec of plan.receivers || []) {
+    const d = rec.disk;
+    if (rec.region && rec.region.length > 2) {
+      // realistic physics: the reach region's edge along the candidate rays
+      const points = rec.region.map(([x, y]) => `${x},${-y}`).join(" ");
+      svg("polygon", { points, class: "disk", "data-receiver": rec.receiver }, layer);
+    } else svg("circle", { cx: d.x, cy: -d.y, r: d.r, class: "disk", "data-receiver": rec.receiver }, layer);
+    for (const c of rec.candidates) {
+      // a dark casing and a light ring: one of them stands out on the pitch and on any heatmap colour
+      svg("circle", { cx: c[0], cy: -c[1], r: r * 0.3, class: "candidate-casing" }, layer);
+      svg("circle", { cx: c[0], cy: -c[1], r: r * 0.22, fill: ramp.css(c[2]), class: "candidate" }, layer);
+    }
+  }
+}
+
+/** Every option's line, best last; a line is rebuilt only when something it shows changed. */
+function drawLines(passes, { plan, stale, a, destination, robotOf, ramp, r }) {
+  const layer = passes.f.els.passes;
+  const lw = Math.max(0.04, passes.f.dims.length / 250);
+  const keep = new Set();
+  let previous = null;
+  for (const o of [...plan.options].reverse()) {
+    const best = !!plan.best && o.receiver === plan.best.receiver;
+    const b = robotOf(o.receiver);
+    const dest = o.receiver === destination;
+    // during a drag only the dragged robot's lines are redrawn, not the whole field (software raster is the cost)
+    const key = [a.x, a.y, b ? b.x : "", b ? b.y : "", o.pass_point[0], o.pass_point[1], o.grade, o.move, best, dest, stale, lw, r, ramp.range].join(" ");
+    let entry = passes.lines.get(o.receiver);
+    if (!entry || entry.key !== key) {
+      const g = svg("g", { "data-pass": o.receiver });
+      drawPass(passes.f.dims, g, { a, b, o, best, dest, stale, lw, r, ramp });
+      if (entry) entry.g.replaceWith(g);
+      entry = { key, g };
+      passes.lines.set(o.receiver, entry);
+    }
+    keep.add(o.receiver);
+    // order: best last; a node is moved only when it is out of place
+    const want = previous ? previous.nextSibling : layer.firstChild;
+    if (entry.g !== want) layer.insertBefore(entry.g, want);
+    previous = entry.g;
+  }
+  for (const [rid, entry] of passes.lines) {
+    if (!keep.has(rid)) {
+      entry.g.remove();
+      passes.lines.delete(rid);
+    }
+  }
+}
+
+/** One pass: casings, the line in its grade's colour, the receiver's run, the pass point, the grade label. */
+function drawPass(dims, g, { a, b, o, best, dest, stale, lw, r, ramp }) {
+  const c = o.pass_point;
+  const colour = ramp.css(o.grade);
+  const cls = `pass-line${best ? " best" : ""}${dest ? " dest" : ""}${stale ? " stale" : ""}`;
+  const ends = { x1: a.x, y1: -a.y, x2: c[0], y2: -c[1] };
+  // casings: dark outside, light inside, so the line stays >= 3:1 against the pitch and the heatmap
+  svg("line", { ...ends, class: "pass-casing dark", "stroke-width": lw * (best ? 3.2 : 2.5) }, g);
+  svg("line", { ...ends, class: "pass-casing light", "stroke-width": lw * (best ? 2.5 : 1.8) }, g);
+  svg("line", { ...ends, class: cls, stroke: colour, "stroke-width": lw * (best ? 1.8 : 1.1), "data-receiver": o.receiver }, g);
+  if (b && o.move > 1e-6) {
+    svg("line", { x1: b.x, y1: -b.y, x2: c[0], y2: -c[1], class: "move-line", "stroke-width": lw * 0.7, "marker-end": "url(#arrow-head)" }, g);
+  }
+  svg("circle", { cx: c[0], cy: -c[1], r: r * 0.35, class: "pass-point", fill: colour }, g);
+  if (b) {
+    const text = fmt(o.grade);
+    const at = gradeLabelAt(dims, b, r, text);
+    const t = svg("text", { x: at.x, y: at.y, class: "grade-label", "font-size": at.fontSize, "data-receiver": o.receiver }, g);
+    t.textContent = text;
+  }
+}

@@ -1,0 +1,54 @@
+/* The Overlays under the field: pass lines, Apollonius disks with candidates, the grade heatmap
+ * (each kept with the scene), and the grade's colour legend.
+ */
+
+import { el } from "./dom.js";
+import { tick } from "./format.js";
+
+/**
+ * The colour legend of the grade: the ramp's gradient and ticks over its range.
+ * @param {object} els `{root, title, bar, ticks}`
+ * @param {object} ramp from model.js makeRamp()
+ * @param {string} label the grade's name
+ */
+export function renderLegend(els, ramp, label) {
+  const [lo, hi] = ramp.range;
+  els.root.setAttribute("aria-label", `Colour legend of the pass ${label}, ${tick(lo)} to ${tick(hi)}`);
+  els.title.textContent = label;
+  els.bar.style.background = ramp.gradient();
+  els.ticks.replaceChildren(...ramp.ticks(5).map((t) => el("span", {}, tick(t))));
+}
+
+/**
+ * The overlays' boxes.
+ * @param {object} page the page (main.js): `els.overlays` (`{lines, disks, heatmap, legend}`), `model`, `ramp`
+ * @param {object} parts the page's parts: `view`, `calculate`, `stale`, `scene` (saves)
+ * @returns {{legend: () => void, saved: () => object, restore: (saved: object|null) => void}}
+ */
+export function createOverlaysPanel(page, parts) {
+  const els = page.els.overlays;
+  for (const box of [els.lines, els.disks]) {
+    box.addEventListener("change", () => {
+      parts.view.overlays();
+      parts.scene.saveSoon(50);
+    });
+  }
+  els.heatmap.addEventListener("change", () => {
+    if (els.heatmap.checked) parts.calculate.gradeMap();
+    parts.view.heatmap();
+    parts.stale.render();
+    parts.scene.saveSoon(50);
+  });
+  return {
+    legend: () => renderLegend(els.legend, page.ramp, page.model.grade.label || "grade"),
+    /** What is kept with the scene. */
+    saved: () => ({ lines: els.lines.checked, disks: els.disks.checked, heatmap: els.heatmap.checked }),
+    /** The boxes as they were kept (nothing: as the page has them). */
+    restore(saved) {
+      if (!saved) return;
+      els.lines.checked = !!saved.lines;
+      els.disks.checked = !!saved.disks;
+      els.heatmap.checked = !!saved.heatmap;
+    },
+  };
+}
