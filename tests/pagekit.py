@@ -2,8 +2,13 @@
 
 ``tests/conftest.py`` puts this folder on ``sys.path``, so the page test files import it as
 ``pagekit`` (they also run as scripts from this folder, for the README screenshots). Nothing
-here imports uvicorn or Playwright until it is used: the test files skip first when those are
-missing.
+here imports uvicorn or Playwright until it is used: the test files call :func:`require_browser`
+first, which skips them when those are missing.
+
+The fixtures are written once, here, and taken by each page test file as its own
+(``browser = pagekit.browser``): :func:`browser` (chromium, one per module), :func:`server` (the
+real app in a thread, one per module; a file with another app defines its own ``server``) and
+:func:`page` (a fresh page of the module's ``server`` for each test).
 """
 
 from __future__ import annotations
@@ -16,8 +21,11 @@ import threading
 import time
 import urllib.request
 from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
+
+import pytest
 
 #: The browser the tests drive (never a downloaded one).
 CHROMIUM = Path("/usr/bin/chromium")
@@ -34,6 +42,24 @@ ARGS = [
     "--disable-sync",
 ]
 VIEWPORT = {"width": 1280, "height": 800}
+
+
+def require_browser() -> Any:
+    """Skip the calling test module unless the page can be tested: Debian's chromium, the web extra, Playwright.
+
+    Returns:
+        ``playwright.sync_api``.
+    """
+    if not CHROMIUM.exists():
+        pytest.skip(
+            "the page tests drive Debian's chromium at /usr/bin/chromium, which is missing",
+            allow_module_level=True,
+        )
+    for name in ("fastapi", "uvicorn"):
+        pytest.importorskip(name, reason="the page tests need the web extra (pip install fuzzypass[web])")
+    return pytest.importorskip(
+        "playwright.sync_api", reason="the page tests need playwright (pip install playwright)"
+    )
 
 
 def free_port() -> int:
@@ -173,14 +199,23 @@ class ServerProcess(Server):
                 self.proc.wait()
 
 
-def launch_browser() -> Iterator[Any]:
-    """Debian's chromium through Playwright, closed when the generator ends (a fixture body)."""
+@contextmanager
+def chromium() -> Iterator[Any]:
+    """Debian's chromium through Playwright, closed at the end of the ``with`` block."""
     from playwright import sync_api
 
     with sync_api.sync_playwright() as p:
         b = p.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
+        try:
+            yield b
+        finally:
+            b.close()
+
+
+def launch_browser() -> Iterator[Any]:
+    """Debian's chromium through Playwright, closed when the generator ends (a fixture body)."""
+    with chromium() as b:
         yield b
-        b.close()
 
 
 class Page:
@@ -228,3 +263,27 @@ class Page:
     def wait_plan_current(self) -> None:
         wait_for(self.page, "window.fuzzypassPage.planCurrent()")
         self.idle()
+
+
+# ---------------------------------------------------------------- the page tests' fixtures
+
+
+@pytest.fixture(scope="module")
+def browser() -> Iterator[Any]:
+    """Debian's chromium, one per test module."""
+    yield from launch_browser()
+
+
+@pytest.fixture(scope="module")
+def server() -> Iterator[Server]:
+    """The real app (``create_app()``) on 127.0.0.1 in a thread, one per test module."""
+    with Server() as s:
+        yield s
+
+
+@pytest.fixture
+def page(browser: Any, server: Server) -> Iterator[Page]:
+    """A fresh page (its own browser context) of the module's ``server``, closed after the test."""
+    p = Page(browser, server)
+    yield p
+    p.context.close()

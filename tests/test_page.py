@@ -18,52 +18,28 @@ import sys
 import time
 import urllib.error
 import urllib.request
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 
-from pagekit import ARGS, CHROMIUM, Page, Server, ServerProcess, launch_browser, wait_for
+import pagekit
+from pagekit import Page, Server, ServerProcess, chromium, require_browser, wait_for
 
-if not CHROMIUM.exists():
-    pytest.skip(
-        "the page tests drive Debian's chromium at /usr/bin/chromium, which is missing",
-        allow_module_level=True,
-    )
+require_browser()
 
-pytest.importorskip("fastapi", reason="the page tests need the web extra (pip install fuzzypass[web])")
-pytest.importorskip("uvicorn", reason="the page tests need the web extra (pip install fuzzypass[web])")
-sync_api = pytest.importorskip(
-    "playwright.sync_api", reason="the page tests need playwright (pip install playwright)"
-)
+# the shared fixtures (tests/pagekit.py): chromium and the real app per module, a page per test
+browser = pagekit.browser
+server = pagekit.server
+page = pagekit.page
+
 BROKEN_FIS = """[System]
 Name='broken'
 Type='mamdani'
 NumInputs=four
 NumOutputs=1
 """
-
-
-@pytest.fixture(scope="module")
-def server() -> Iterator[Server]:
-    s = Server()
-    s.start()
-    yield s
-    s.stop()
-
-
-@pytest.fixture(scope="module")
-def browser() -> Iterator[Any]:
-    yield from launch_browser()
-
-
-@pytest.fixture
-def page(browser: Any, server: Server) -> Iterator[Page]:
-    p = Page(browser, server)
-    yield p
-    p.context.close()
 
 
 def seeded_scene(server: Server, seed: int = 11, preset: str = "paper") -> dict[str, Any]:
@@ -1136,8 +1112,7 @@ def save_screenshot(path: Path) -> None:
     s = Server()
     s.start()
     try:
-        with sync_api.sync_playwright() as p:
-            b = p.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
+        with chromium() as b:
             page = Page(b, s)
             pg = page.open(seeded_scene(s, seed=11))
             for box in ("#overlay-lines", "#overlay-disks", "#overlay-heatmap"):
@@ -1150,7 +1125,6 @@ def save_screenshot(path: Path) -> None:
             pg.click("#key summary")
             pg.locator("#key-panel").scroll_into_view_if_needed()
             pg.locator("#key-panel").screenshot(path=str(path.with_name(path.stem + "-key" + path.suffix)))
-            b.close()
             assert page.errors == [], page.errors
     finally:
         s.stop()

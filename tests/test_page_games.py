@@ -28,25 +28,20 @@ from typing import Any
 import numpy as np
 import pytest
 
+import pagekit
 from loopback import LoopbackSender
-from pagekit import ARGS, CHROMIUM, Page, ServerProcess, launch_browser, wait_for
+from pagekit import Page, ServerProcess, chromium, require_browser, wait_for
 from pagekit import Server as _ThreadServer
 
-if not CHROMIUM.exists():
-    pytest.skip(
-        "the page tests drive Debian's chromium at /usr/bin/chromium, which is missing",
-        allow_module_level=True,
-    )
-
-pytest.importorskip("fastapi", reason="the page tests need the web extra (pip install fuzzypass[web])")
-pytest.importorskip("uvicorn", reason="the page tests need the web extra (pip install fuzzypass[web])")
-sync_api = pytest.importorskip(
-    "playwright.sync_api", reason="the page tests need playwright (pip install playwright)"
-)
+require_browser()
 
 from fuzzypass.web.app import create_app  # noqa: E402
 
 # ---------------------------------------------------------------- server, browser, page
+
+# the shared fixtures (tests/pagekit.py): chromium per module, a page per test (of the server below)
+browser = pagekit.browser
+page = pagekit.page
 
 
 class Server(_ThreadServer):
@@ -91,18 +86,6 @@ def server(logs: dict[str, Path]) -> Iterator[Server]:
             yield s
     finally:
         s.stop()
-
-
-@pytest.fixture(scope="module")
-def browser() -> Iterator[Any]:
-    yield from launch_browser()
-
-
-@pytest.fixture
-def page(browser: Any, server: Server) -> Iterator[Page]:
-    p = Page(browser, server)
-    yield p
-    p.context.close()
 
 
 def robot_positions(pg: Any) -> dict[str, tuple[float, float]]:
@@ -499,8 +482,7 @@ def save_screenshot(path: Path) -> None:
         s = Server(create_app(log=str(log)))
         s.start()
         try:
-            with sync_api.sync_playwright() as p:
-                b = p.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
+            with chromium() as b:
                 page = Page(b, s)
                 page.page.set_viewport_size({"width": 1280, "height": 1000})
                 pg = page.page
@@ -528,7 +510,6 @@ def save_screenshot(path: Path) -> None:
                 page.idle()
                 path.parent.mkdir(parents=True, exist_ok=True)
                 pg.screenshot(path=str(path))
-                b.close()
                 assert page.errors == [], page.errors
                 print(
                     f"{path}: {log.name} at {clock(best['t'])}, best pass {best['possessor']} -> {best['receiver']}"

@@ -17,25 +17,20 @@ import json
 import mimetypes
 import re
 import urllib.request
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import pytest
 
-from pagekit import ARGS, CHROMIUM, Server
+import pagekit
+from pagekit import Server, require_browser
 
-if not CHROMIUM.exists():
-    pytest.skip(
-        "the page tests drive Debian's chromium at /usr/bin/chromium, which is missing",
-        allow_module_level=True,
-    )
+require_browser()
 
-pytest.importorskip("fastapi", reason="the page tests need the web extra (pip install fuzzypass[web])")
-pytest.importorskip("uvicorn", reason="the page tests need the web extra (pip install fuzzypass[web])")
-sync_api = pytest.importorskip(
-    "playwright.sync_api", reason="the page tests need playwright (pip install playwright)"
-)
+# the shared fixtures (tests/pagekit.py): chromium and the real app, once for the module
+browser = pagekit.browser
+server = pagekit.server
 
 JS_DIR = Path(__file__).parent / "js"
 PREFIX = "/__js_tests__/"
@@ -77,36 +72,31 @@ RUN_FILE = """async file => {
 
 
 @pytest.fixture(scope="module")
-def js_results() -> Iterator[Callable[[str], dict[str, Any]]]:
+def js_results(browser: Any, server: Server) -> Callable[[str], dict[str, Any]]:
     """``results(file)``: that file's cases run in a fresh page, by name (run once per file)."""
-    with Server() as server, sync_api.sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
-        done: dict[str, dict[str, Any]] = {}
+    done: dict[str, dict[str, Any]] = {}
 
-        def results(file: str) -> dict[str, Any]:
-            if file not in done:
-                context = browser.new_context()
-                context.route(f"{server.url}{PREFIX}**", serve_tests_folder)
-                page = context.new_page()
-                errors: list[str] = []
-                page.on("pageerror", lambda e: errors.append(f"pageerror: {e}"))
-                page.on(
-                    "console", lambda m: errors.append(f"console: {m.text}") if m.type == "error" else None
-                )
-                page.goto(f"{server.url}{PREFIX}runner.html")
-                try:
-                    ran = page.evaluate(RUN_FILE, file)
-                finally:
-                    context.close()
-                done[file] = {
-                    "cases": {r["name"]: r for r in ran},
-                    "order": [r["name"] for r in ran],
-                    "errors": errors,
-                }
-            return done[file]
+    def results(file: str) -> dict[str, Any]:
+        if file not in done:
+            context = browser.new_context()
+            context.route(f"{server.url}{PREFIX}**", serve_tests_folder)
+            page = context.new_page()
+            errors: list[str] = []
+            page.on("pageerror", lambda e: errors.append(f"pageerror: {e}"))
+            page.on("console", lambda m: errors.append(f"console: {m.text}") if m.type == "error" else None)
+            page.goto(f"{server.url}{PREFIX}runner.html")
+            try:
+                ran = page.evaluate(RUN_FILE, file)
+            finally:
+                context.close()
+            done[file] = {
+                "cases": {r["name"]: r for r in ran},
+                "order": [r["name"] for r in ran],
+                "errors": errors,
+            }
+        return done[file]
 
-        yield results
-        browser.close()
+    return results
 
 
 @pytest.mark.parametrize(("file", "name"), CASES, ids=[f"{f}::{n}" for f, n in CASES])
