@@ -75,14 +75,22 @@ import os
 import secrets
 import shutil
 from collections.abc import Callable, Iterable, Iterator, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from fuzzypass.games import DeciderSpec, GameLog, Sample, _sample, moments
-from fuzzypass.util import atomic_open, atomic_write
-from fuzzypass.world.sources.streams import STREAM_OF_LOG_TYPE
+from fuzzypass.games import DeciderSpec, GameLog, sample_of
+from fuzzypass.replay_summary import (
+    CHANCE_GRADE,
+    GRADE_BINS,
+    PartResult,
+    count_line,
+    grade_histogram,
+    summarize,
+    write_summary,
+)
+from fuzzypass.util import atomic_open
 
 __all__ = [
     "CHANCE_GRADE",
@@ -95,13 +103,8 @@ __all__ = [
     "plan_parts",
     "replay_logs",
     "run_part",
+    "write_summary",
 ]
-
-#: The best grade from which a decision counts as a passing chance (the shipped systems grade 0 to 20).
-CHANCE_GRADE = 18.0
-
-#: Edges of the grade histogram: 20 bins of 1 from 0 to 20 (the last one closed).
-GRADE_BINS = tuple(float(v) for v in range(21))
 
 #: Seconds of records a part of a log is warmed up with before its first frame.
 PART_WARMUP = 2.0
@@ -170,23 +173,6 @@ class LogPart:
     start: float = 0.0
     end: float = math.inf
     team: str = ""
-
-
-@dataclass
-class PartResult:
-    """What one task found (added up per log by :func:`replay_logs`)."""
-
-    path: str
-    index: int
-    duration: float = 0.0
-    frames: int = 0
-    decisions: int = 0
-    plans: int = 0
-    possession: dict[str, int] = field(default_factory=dict)
-    chances: int = 0
-    histogram: list[int] = field(default_factory=lambda: [0] * (len(GRADE_BINS) - 1))
-    samples: list[Sample] = field(default_factory=list)
-    notes: list[str] = field(default_factory=list)
 
 
 def decisions_paths(paths: Sequence[str], out_dir: str | None = None, team: str | None = None) -> list[str]:
@@ -321,124 +307,111 @@ def run_part(job: ReplayJob, part: LogPart) -> PartResult:
             GameLog.open(part.path, tracker=job.tracker, damaged_ok=True) as game,
             atomic_open(part.out) as fh,
         ):
-            _run(job, part, game, fh, result)
+            _PartReplay(job, part, game, fh, result).run()
     except (LogFormatError, OSError, ValueError) as exc:
         result.notes.append(f"not replayed: {exc}")
     return result
 
 
-def _run(job: ReplayJob, part: LogPart, game: GameLog, fh: Any, result: PartResult) -> None:
-    spec = job.spec_for(part.team or job.spec.team)
-    decider = spec()
-    if job.tracker:
-        decider.frame_streams = ("tracker",)
-    feed, snapshot = decider.feed, decider.world.snapshot
-    us = spec.team
-    them = "blue" if us == "yellow" else "yellow"
-    result.possession = {us: 0, them: 0}
-    result.duration = float(game.duration)
-    if game.truncated and part.index == part.count - 1:
-        result.notes.append(str(game.truncated))
-    rel = game._t_search - game.t_start_ns
-    start_ns = round(part.start * _NS)
-    end_ns = round(part.end * _NS) if math.isfinite(part.end) else None
-    first = int(np.searchsorted(rel, start_ns, side="left"))
-    stop = int(rel.size if end_ns is None else np.searchsorted(rel, end_ns, side="left"))
-    frame_t = rel[game._frames]
-    result.frames = int(
-        np.count_nonzero((frame_t >= start_ns) & (frame_t < (end_ns or np.iinfo(np.int64).max)))
-    )
-    warm = first
-    if part.index > 0:
-        warm = int(np.searchsorted(rel, _warm_start_ns(game, start_ns, them), side="left"))
-        history = np.union1d(
-            game._referee_pos[game._referee_pos < warm], game._geometry[game._geometry < warm]
+class _PartReplay:
+    """One task's pass over its part of a log: the warm-up, the decisions, the samples and the figures."""
+
+    def __init__(self, job: ReplayJob, part: LogPart, game: GameLog, fh: Any, result: PartResult) -> None:
+        self.job, self.part, self.game, self.fh, self.result = job, part, game, fh, result
+        spec = job.spec_for(part.team or job.spec.team)
+        self.decider = spec()
+        if job.tracker:
+            self.decider.frame_streams = ("tracker",)
+        self.us = spec.team
+        self.them = "blue" if self.us == "yellow" else "yellow"
+        # sample times: the decision on the newest frame at or before each (as ``replay --moments``)
+        sps = job.samples_per_second
+        self.count = math.floor(game.duration * sps + 1e-9) + 1
+        self.times = np.arange(self.count) / sps
+        self.at_ns = np.round(self.times * _NS).astype(np.int64)
+        self.j: int | None = 0 if part.index == 0 else None  # a later part: from its first frame on
+        self.last_line: dict[str, Any] = _NO_FRAME
+        self.taken: list[tuple[int, Any]] = []
+        self.grades: list[float] = []
+
+    def run(self) -> None:
+        """Warm up, plan the part's frames, write their lines and fill the result."""
+        game, part, result = self.game, self.part, self.result
+        result.possession = {self.us: 0, self.them: 0}
+        result.duration = float(game.duration)
+        if game.truncated and part.index == part.count - 1:
+            result.notes.append(str(game.truncated))
+        ix = game.index
+        rel = ix.t_search - game.t_start_ns
+        start_ns = round(part.start * _NS)
+        end_ns = round(part.end * _NS) if math.isfinite(part.end) else None
+        first = int(np.searchsorted(rel, start_ns, side="left"))
+        stop = int(rel.size if end_ns is None else np.searchsorted(rel, end_ns, side="left"))
+        frame_t = rel[ix.frames]
+        result.frames = int(
+            np.count_nonzero((frame_t >= start_ns) & (frame_t < (end_ns or np.iinfo(np.int64).max)))
         )
+        warm = first
+        if part.index > 0:
+            warm = int(np.searchsorted(rel, _warm_start_ns(game, start_ns, self.them), side="left"))
+            self._history(warm)
+        next_frame = self._frames(warm, first, stop)
+        self._flush()
+        self._samples_until(next_frame)
+        if self.grades:
+            result.histogram = grade_histogram(self.grades)
+
+    def _history(self, warm: int) -> None:
+        """Every referee and geometry record before the warm-up, fed without planning."""
+        ix = self.game.index
+        history = np.union1d(ix.referee[ix.referee < warm], ix.geometry[ix.geometry < warm])
         for i in history.tolist():
-            feed(STREAM_OF_LOG_TYPE[int(game._kind[i])], game._read(i, i), int(game._t_search[i]))
-        decider.discard()
-    # sample times: the decision on the newest frame at or before each (as ``replay --moments``)
-    sps = job.samples_per_second
-    count = math.floor(game.duration * sps + 1e-9) + 1
-    times = np.arange(count) / sps
-    at_ns = np.round(times * _NS).astype(np.int64)
-    j: int | None = 0 if part.index == 0 else None  # a later part: from its first frame on
-    last_line: dict[str, Any] = _NO_FRAME
-    taken: list[tuple[int, Any]] = []
-    grades: list[float] = []
+            for _, stream, payload, tn in self.game.records(i, i + 1):
+                self.decider.feed(stream, payload, tn)
+        self.decider.discard()
 
-    def flush() -> None:
-        nonlocal j, last_line
-        if not taken:
-            return
-        for (t, _), line in zip(taken, decider.finish([tk for _, tk in taken]), strict=True):
-            line.pop("latency_ms", None)
-            fh.write((json.dumps(line, allow_nan=False) + "\n").encode())
-            if j is None:
-                j = int(np.searchsorted(at_ns, t, side="left"))
-            while j < count and at_ns[j] < t:
-                result.samples.append(_sample(float(times[j]), last_line))
-                j += 1
-            last_line = line
-            _count(line, result, job, us, them, grades)
-        taken.clear()
+    def _frames(self, warm: int, first: int, stop: int) -> int | None:
+        """Feed the records from ``warm`` on; plan the frames of rows ``[first, stop)``.
 
-    next_frame: int | None = None
-    for lo in range(warm, rel.size, 4096):
-        hi = min(lo + 4096, int(rel.size))
-        block = game._read(lo, hi - 1)
-        base = int(game._offset[lo])
-        rows = zip(
-            (game._offset[lo:hi] - base).tolist(),
-            game._size[lo:hi].tolist(),
-            game._kind[lo:hi].tolist(),
-            game._t_search[lo:hi].tolist(),
-            rel[lo:hi].tolist(),
-            strict=True,
-        )
-        for i, (o, size, kind, tn, t) in enumerate(rows, start=lo):
-            made = feed(STREAM_OF_LOG_TYPE[kind], block[o : o + size], tn)
-            if not made:
+        Returns:
+            The time of the next part's first frame (ns from the log's start), ``None`` at the log's end.
+        """
+        decider, t_start = self.decider, self.game.t_start_ns
+        feed, snapshot = decider.feed, decider.world.snapshot
+        for i, stream, payload, tn in self.game.records(warm, int(self.game.index.t.size)):
+            if not feed(stream, payload, tn):
                 continue
             if i < first:
                 snapshot()  # warm-up: every frame counts for possession, as in a replay
                 decider.discard()
             elif i < stop:
-                taken.append((t, decider.take()))
-                if len(taken) >= job.batch:
-                    flush()
+                self.taken.append((tn - t_start, decider.take()))
+                if len(self.taken) >= self.job.batch:
+                    self._flush()
             else:
-                next_frame = t  # the next part's first frame: this part's samples end there
-                break
-        if next_frame is not None:
-            break
-    flush()
-    while j is not None and j < count and (next_frame is None or at_ns[j] < next_frame):
-        result.samples.append(_sample(float(times[j]), last_line))
-        j += 1
-    if grades:
-        g = np.clip(np.asarray(grades), GRADE_BINS[0], GRADE_BINS[-1])
-        result.histogram = np.histogram(g, bins=np.asarray(GRADE_BINS))[0].tolist()
+                return tn - t_start  # the next part's first frame: this part's samples end there
+        return None
 
+    def _flush(self) -> None:
+        """Plan the frames taken, write their lines, count them and sample the grade up to each."""
+        if not self.taken:
+            return
+        lines = self.decider.finish([tk for _, tk in self.taken])
+        for (t, _), line in zip(self.taken, lines, strict=True):
+            line.pop("latency_ms", None)
+            self.fh.write((json.dumps(line, allow_nan=False) + "\n").encode())
+            if self.j is None:
+                self.j = int(np.searchsorted(self.at_ns, t, side="left"))
+            self._samples_until(t)
+            self.last_line = line
+            count_line(line, self.result, self.us, self.them, self.grades, chance_grade=self.job.chance_grade)
+        self.taken.clear()
 
-def _count(
-    line: dict[str, Any], result: PartResult, job: ReplayJob, us: str, them: str, grades: list[float]
-) -> None:
-    """Add one decision line to a part's figures."""
-    result.decisions += 1
-    if line.get("possessor") is not None:
-        result.possession[us] += 1
-    elif str(line.get("reason") or "").startswith("opponent has the ball"):
-        result.possession[them] += 1
-    plan = line.get("plan")
-    if not isinstance(plan, dict):
-        return
-    result.plans += 1
-    best = plan.get("best")
-    grade = best.get("grade") if isinstance(best, dict) else None
-    if grade is not None and math.isfinite(float(grade)):
-        grades.append(float(grade))
-        result.chances += float(grade) >= job.chance_grade
+    def _samples_until(self, t: int | None) -> None:
+        """The samples before time ``t`` (ns from the log's start; ``None``: to the end): the last line's."""
+        while self.j is not None and self.j < self.count and (t is None or self.at_ns[self.j] < t):
+            self.result.samples.append(sample_of(float(self.times[self.j]), self.last_line))
+            self.j += 1
 
 
 def check_log(path: str) -> None:
@@ -546,7 +519,15 @@ def replay_logs(
             if q.count > 1:
                 with contextlib.suppress(OSError):
                     os.unlink(q.out)
-    return _summary(paths, outs, results, job)
+    return summarize(
+        paths,
+        outs,
+        results,
+        job.planned,
+        n_moments=job.moments,
+        min_gap=job.min_gap,
+        chance_grade=job.chance_grade,
+    )
 
 
 def _join(pieces: Sequence[str], out: str) -> None:
@@ -555,90 +536,3 @@ def _join(pieces: Sequence[str], out: str) -> None:
         for piece in pieces:
             with open(piece, "rb") as src:
                 shutil.copyfileobj(src, dst, 1 << 20)
-
-
-def _team_entry(results: Sequence[PartResult], team: str, out: str) -> dict[str, Any]:
-    """One planned team's figures in one log."""
-    return {
-        "decisions_file": out,
-        "decisions": sum(r.decisions for r in results),
-        "plans": sum(r.plans for r in results),
-        "in_possession": sum(r.possession.get(team, 0) for r in results),
-        "passing_chances": sum(r.chances for r in results),
-        "grade_histogram": np.sum([r.histogram for r in results], axis=0, dtype=np.int64).tolist(),
-    }
-
-
-def _summary(
-    paths: Sequence[str],
-    outs: dict[str, list[str]],
-    results: dict[tuple[str, int], list[PartResult]],
-    job: ReplayJob,
-) -> dict[str, Any]:
-    planned = job.planned
-    colours = ("yellow", "blue")
-    logs: list[dict[str, Any]] = []
-    best: list[tuple[float, int, int, float, dict[str, Any]]] = []
-    for i, path in enumerate(paths):
-        first = results[(planned[0], i)]
-        teams: dict[str, dict[str, Any]] = {}
-        for team in colours:
-            if team in planned:
-                teams[team] = _team_entry(results[(team, i)], team, outs[team][i])
-            else:  # not planned for: its possession as the planned team saw it
-                teams[team] = {
-                    "in_possession": sum(r.possession.get(team, 0) for r in first),
-                    "passing_chances": None,
-                }
-        entry: dict[str, Any] = {
-            "file": path,
-            "duration": max(r.duration for r in first),
-            "frames": sum(r.frames for r in first),
-            "teams": teams,
-            "notes": [n for r in first for n in r.notes],
-        }
-        if job.moments is not None:
-            for k, team in enumerate(planned):
-                samples = [s for r in results[(team, i)] for s in r.samples]
-                found = moments(samples, job.moments, job.min_gap)
-                teams[team]["moments"] = found
-                best += [(-float(m["grade"]), i, k, float(m["t"]), {"team": team, **m}) for m in found]
-        logs.append(entry)
-    totals_teams: dict[str, dict[str, Any]] = {}
-    for team in colours:
-        entries = [e["teams"][team] for e in logs]
-        if team in planned:
-            totals_teams[team] = {
-                key: sum(e[key] for e in entries)
-                for key in ("decisions", "plans", "in_possession", "passing_chances")
-            }
-            totals_teams[team]["grade_histogram"] = np.sum(
-                [e["grade_histogram"] for e in entries], axis=0, dtype=np.int64
-            ).tolist()
-        else:
-            totals_teams[team] = {
-                "in_possession": sum(e["in_possession"] for e in entries),
-                "passing_chances": None,
-            }
-    summary: dict[str, Any] = {
-        "teams": list(planned),
-        "chance_grade": job.chance_grade,
-        "grade_bins": list(GRADE_BINS),
-        "logs": logs,
-        "totals": {
-            "logs": len(logs),
-            "duration": round(sum(e["duration"] for e in logs), 9),
-            "frames": sum(e["frames"] for e in logs),
-            "teams": totals_teams,
-            "logs_with_notes": sum(bool(e["notes"]) for e in logs),
-        },
-    }
-    if job.moments is not None:
-        best.sort(key=lambda b: b[:4])
-        summary["moments"] = [{"file": paths[i], **m} for _, i, _, _, m in best[: job.moments]]
-    return summary
-
-
-def write_summary(path: str, summary: dict[str, Any]) -> None:
-    """Write the summary as JSON, atomically."""
-    atomic_write(path, json.dumps(summary, indent=1, allow_nan=False) + "\n")

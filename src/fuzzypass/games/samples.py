@@ -1,0 +1,137 @@
+"""The grade strip's samples and what is read from them: the best moments and the spans of possession.
+
+A :class:`Sample` is the decision at one sample time of a log (:func:`sample_of` makes
+one from a decision line); :func:`moments` picks the best passing chances (local maxima
+of the grade, a few seconds apart) and :func:`possession` the spans where a side had the
+ball. The page's strip, ``replay --moments`` and the tournament summary of
+:mod:`fuzzypass.replay_many` all read them.
+
+Example:
+    >>> line = {"possessor": 4, "reason": None, "plan": {"best": {"grade": 17.5, "receiver": 2,
+    ...         "pass_point": [1.0, 0.5]}}}
+    >>> sample_of(2.25, line)
+    Sample(t=2.25, grade=17.5, possessor=4, receiver=2, pass_point=[1.0, 0.5], ours=True)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+__all__ = ["Sample", "moments", "possession", "sample_of"]
+
+
+@dataclass(frozen=True)
+class Sample:
+    """The decision at one sample time of the strip.
+
+    Attributes:
+        t: Seconds from the log's start.
+        grade: The best pass's grade, or ``None`` (no plan).
+        possessor: Our robot with the ball, or ``None``.
+        receiver: The best pass's receiver, or ``None``.
+        pass_point: The best pass's point ``[x, y]`` (our frame), or ``None``.
+        ours: ``True`` when we have the ball, ``False`` when an opponent has it, ``None`` otherwise.
+    """
+
+    t: float
+    grade: float | None
+    possessor: int | None
+    receiver: int | None = None
+    pass_point: list[float] | None = None
+    ours: bool | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """The strip's JSON sample: ``{"t", "grade", "possessor"}``."""
+        return {"t": self.t, "grade": self.grade, "possessor": self.possessor}
+
+
+def sample_of(t: float, line: dict[str, Any]) -> Sample:
+    """The sample at ``t`` s of a decision line (:mod:`fuzzypass.decisions`): its best pass, who has the ball.
+
+    Example:
+        >>> sample_of(1.0, {"plan": None, "possessor": None, "reason": "opponent has the ball (blue 3)"})
+        Sample(t=1.0, grade=None, possessor=None, receiver=None, pass_point=None, ours=False)
+    """
+    plan = line.get("plan")
+    best = plan.get("best") if isinstance(plan, dict) else None
+    reason = line.get("reason") or ""
+    ours = True if line.get("possessor") is not None else (False if reason.startswith("opponent") else None)
+    if not isinstance(best, dict):
+        return Sample(round(t, 6), None, line.get("possessor"), ours=ours)
+    grade = best.get("grade")
+    return Sample(
+        round(t, 6),
+        None if grade is None else float(grade),
+        line.get("possessor"),
+        best.get("receiver"),
+        [float(v) for v in best["pass_point"]] if best.get("pass_point") is not None else None,
+        ours,
+    )
+
+
+def moments(samples: Sequence[Sample], n: int, min_gap: float = 3.0) -> list[dict[str, Any]]:
+    """The ``n`` best passing chances: local maxima of the strip's grade, at least ``min_gap`` s apart.
+
+    Args:
+        samples: The strip (ascending times).
+        n: How many (at most).
+        min_gap: Seconds between two moments, at least.
+
+    Returns:
+        ``[{"t", "possessor", "receiver", "grade", "pass_point"}]``, best first (ties: earlier first).
+
+    Example:
+        >>> grades = [(0.0, 1.0), (1.0, 5.0), (2.0, 4.0), (3.0, 4.5), (8.0, 1.0), (9.0, 3.0), (10.0, 2.0)]
+        >>> s = [Sample(t, g, 1, 2) for t, g in grades]
+        >>> [(m["t"], m["grade"]) for m in moments(s, 5, min_gap=3.0)]
+        [(1.0, 5.0), (9.0, 3.0)]
+    """
+    grades = np.array([np.nan if s.grade is None else s.grade for s in samples], dtype=np.float64)
+    if grades.size == 0 or n <= 0:
+        return []
+    padded = np.concatenate([[-np.inf], np.where(np.isnan(grades), -np.inf, grades), [-np.inf]])
+    peak = ~np.isnan(grades) & (padded[1:-1] >= padded[:-2]) & (padded[1:-1] >= padded[2:])
+    idx = np.flatnonzero(peak)
+    order = idx[np.lexsort((idx, -grades[idx]))]
+    times = np.array([s.t for s in samples])
+    chosen: list[int] = []
+    for i in order.tolist():
+        if all(abs(times[i] - times[j]) >= min_gap for j in chosen):
+            chosen.append(i)
+            if len(chosen) >= n:
+                break
+    return [
+        {
+            "t": samples[i].t,
+            "possessor": samples[i].possessor,
+            "receiver": samples[i].receiver,
+            "grade": samples[i].grade,
+            "pass_point": samples[i].pass_point,
+        }
+        for i in chosen
+    ]
+
+
+def possession(samples: Sequence[Sample], duration: float) -> list[dict[str, Any]]:
+    """Spans where a side had the ball: ``[{"t0", "t1", "ours"}]`` from the strip's samples.
+
+    Example:
+        >>> s = [Sample(0.0, None, 1, ours=True), Sample(1.0, None, None, ours=False)]
+        >>> s.append(Sample(2.0, None, None))
+        >>> possession(s, 3.0)
+        [{'t0': 0.0, 't1': 1.0, 'ours': True}, {'t0': 1.0, 't1': 2.0, 'ours': False}]
+    """
+    spans: list[dict[str, Any]] = []
+    for i, s in enumerate(samples):
+        end = samples[i + 1].t if i + 1 < len(samples) else duration
+        if s.ours is None:
+            continue
+        if spans and spans[-1]["ours"] == s.ours and spans[-1]["t1"] == s.t:
+            spans[-1]["t1"] = end
+        else:
+            spans.append({"t0": s.t, "t1": end, "ours": s.ours})
+    return spans

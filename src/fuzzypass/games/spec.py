@@ -1,0 +1,65 @@
+"""How a recorded game makes its deciders: :data:`DeciderFactory` and :class:`DeciderSpec`.
+
+A seek (:meth:`fuzzypass.games.GameLog.state_at`), the grade strip and each task of
+:mod:`fuzzypass.replay_many` rebuild the world in a fresh
+:class:`~fuzzypass.decisions.Decider` with its own world model, made by a factory. A
+:class:`DeciderSpec` is a factory that is plain data, so that it can be sent to another
+process (the strip's, a worker's, a Ray task's).
+
+Example:
+    >>> spec = DeciderSpec(team="blue")
+    >>> d = spec()
+    >>> d.world.team, d.dynamic, d.physics.name
+    ('blue', True, 'paper')
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, TypeAlias
+
+if TYPE_CHECKING:
+    from fuzzypass.decisions import Decider
+
+__all__ = ["DeciderFactory", "DeciderSpec"]
+
+DeciderFactory: TypeAlias = "Callable[[], Decider]"
+"""Makes a fresh :class:`~fuzzypass.decisions.Decider` (its own world model) for one seek or pass."""
+
+
+@dataclass(frozen=True)
+class DeciderSpec:
+    """A :data:`DeciderFactory` that can be sent to another process: the settings of a decider.
+
+    Calling it makes a fresh :class:`~fuzzypass.decisions.Decider` with a new
+    :class:`~fuzzypass.world.live.WorldModel`. The grade strip is computed in a child
+    process from such a spec, so that it never holds the server's interpreter while a
+    seek waits.
+
+    Attributes:
+        team: Our colour.
+        side: The half we defend (``"auto"``: from the referee).
+        preset: The field until geometry arrives (``None``: the world model's default).
+        system: The fuzzy system (``None``: the model's).
+        model: The pass model.
+        physics: The physics planned with.
+        dynamic: Plan with the dynamic analysis.
+    """
+
+    team: str = "yellow"
+    side: str = "auto"
+    preset: str | None = None
+    system: Any = None
+    model: Any = None
+    physics: Any = None
+    dynamic: bool = True
+
+    def __call__(self) -> Decider:
+        """A fresh decider with a new world model, of these settings."""
+        from fuzzypass.decisions import Decider
+        from fuzzypass.world.live import WorldModel
+
+        extra: dict[str, Any] = {} if self.preset is None else {"preset": self.preset}
+        world = WorldModel(team=self.team, side=self.side, **extra)  # type: ignore[arg-type]
+        return Decider(world, self.system, dynamic=self.dynamic, physics=self.physics, model=self.model)
