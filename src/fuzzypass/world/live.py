@@ -87,26 +87,8 @@ range takes the decision away: ``"opponent has the ball (blue 3)"``. A frame
 here is a snapshot of new world data (a camera or tracker frame); a snapshot
 after only a referee or geometry change does not count as a frame.
 
-**Referee.** Which commands allow a pass (``ours``: a command of our colour):
-
-=====================================================  =======================================
-command                                                pass
-=====================================================  =======================================
-none seen yet                                          allowed (``allow_without_referee``)
-``NORMAL_START``, ``FORCE_START``                      allowed (game running)
-``NORMAL_START`` after their ``PREPARE_KICKOFF``       not until the ball moved > 0.05 m
-``NORMAL_START`` after a ``PREPARE_PENALTY_*``         no (a penalty is a shot, not a pass)
-our ``DIRECT_FREE`` / ``INDIRECT_FREE``                allowed
-their ``DIRECT_FREE`` / ``INDIRECT_FREE``              not until the ball moved > 0.05 m
-our ``PREPARE_KICKOFF``                                allowed (the kick-off pass)
-their ``PREPARE_KICKOFF``                              no
-``HALT``, ``STOP``, ``TIMEOUT_*``, ``GOAL_*``          no
-``BALL_PLACEMENT_*``, ``PREPARE_PENALTY_*``, unknown   no
-=====================================================  =======================================
-
-"The ball moved" is measured from the first ball seen after the command
-arrived; once it moved, the game runs until the next command. A new command is
-a change of ``command`` or ``command_counter``.
+**Referee.** Which commands allow a pass, and when "the ball moved" after their
+restart: the table of :mod:`fuzzypass.world.referee_gate`.
 
 **Reasons**, first that applies: the referee (``"referee: STOP"``,
 ``"referee: DIRECT_FREE_BLUE (theirs)"``), ``"no robots of ours"``,
@@ -137,9 +119,7 @@ Example:
 
 from __future__ import annotations
 
-import dataclasses
 import math
-from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
@@ -147,10 +127,10 @@ import numpy as np
 from fuzzypass.physics import BallModel, RealisticPhysics
 from fuzzypass.util import FloatArray
 from fuzzypass.validation import MAX_MAGNITUDE, ScenarioError
+from fuzzypass.world.cameras import Cameras
 from fuzzypass.world.detections import (
     EMPTY_SET,
     RobotSet,
-    clean_detections,
     frozen_detections,
     merge_sets,
     pick_ball,
@@ -159,6 +139,7 @@ from fuzzypass.world.detections import (
     valid_detections,
 )
 from fuzzypass.world.fields import BALL_RADIUS, DEFAULT_PRESET, ROBOT_RADIUS, Field, get_preset
+from fuzzypass.world.live_frame import LiveFrame, on_the_field, planning_scene
 from fuzzypass.world.possession import Possession, nearest_to_ball
 from fuzzypass.world.referee_gate import RefereeGate
 from fuzzypass.world.scenario import Scenario
@@ -166,7 +147,6 @@ from fuzzypass.world.sources.ssl_frames import (
     Color,
     FieldGeometry,
     RefereeState,
-    RobotDetections,
     TrackedFrame,
     VisionFrame,
 )
@@ -222,58 +202,6 @@ def _check_settings(team: object, side: object, hold_frames: object, numbers: di
         value = numbers[name]
         if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
             raise ValueError(f"{name}: {value!r} must be a finite number >= 0")
-
-
-@dataclass
-class _Camera:
-    """One camera's latest frame: its number and times, its robots by colour and its ball candidates."""
-
-    frame_number: int
-    t_capture: float
-    t_recv: float
-    yellow: RobotSet
-    blue: RobotSet
-    balls_xy: FloatArray
-    balls_conf: FloatArray
-
-
-@dataclass(frozen=True, eq=False)
-class LiveFrame:
-    """The world at one moment, in our frame of reference (we attack ``+x``).
-
-    Attributes:
-        timestamp: The newest frame's time (vision: ``t_capture``; tracker: its timestamp), s.
-        frame_number: The newest frame's number.
-        source: ``"vision:<camera>"`` or ``"tracker"`` (``""`` before any frame).
-        scene: The scene to plan in, or ``None`` (then ``reason`` says why).
-        reason: ``""`` when ``scene`` is given, else why not (see the module docstring).
-        possessor: Our robot holding the ball, or ``None``.
-        ball_xy: The ball, ``(2,)`` m, or ``None``.
-        clipped: Robots between the field lines and the boundary, clipped onto the lines for planning.
-        dropped: Robots beyond the boundary, left out.
-        physics: ``RealisticPhysics`` with the geometry's ball model, or ``None`` without one.
-        team: Our robots (merged, unclipped, without the dropped ones), sorted by id.
-        opponents: The opponents, likewise.
-        attack_positive: Whether we attack ``+x`` in league coordinates (``False``: the world was turned).
-        command: The referee's current command name, ``None`` before any referee packet.
-        field: The field the scene uses.
-    """
-
-    timestamp: float
-    frame_number: int
-    source: str
-    scene: Scenario | None
-    reason: str
-    possessor: int | None
-    ball_xy: FloatArray | None
-    clipped: int
-    dropped: int
-    physics: RealisticPhysics | None
-    team: RobotDetections = dataclasses.field(default_factory=RobotDetections.empty)
-    opponents: RobotDetections = dataclasses.field(default_factory=RobotDetections.empty)
-    attack_positive: bool = True
-    command: str | None = None
-    field: Field | None = None
 
 
 class WorldModel:
@@ -362,12 +290,17 @@ class WorldModel:
         self.physics: RealisticPhysics | None = None
         self.geometry_error = ""
         # inputs
-        self._cameras: dict[int, _Camera] = {}
+        self._cameras = Cameras(
+            self.counters,
+            stale_after=self.stale_after,
+            restart_frames=self.restart_frames,
+            restart_seconds=self.restart_seconds,
+            min_confidence=self.min_confidence,
+        )
         self._tracker: TrackedFrame | None = None
         self._tracker_sets: tuple[RobotSet, RobotSet] = (EMPTY_SET, EMPTY_SET)
         self._mode: Literal["vision", "tracker"] | None = None
         self._latest: tuple[float, int, str] = (0.0, 0, "")
-        self._now = -math.inf
         self._seq = 0
         # state over frames
         self._last_ball: FloatArray | None = None  # league coordinates
@@ -402,14 +335,6 @@ class WorldModel:
         ours_on_positive = bop if self.team == "blue" else not bop
         return not ours_on_positive
 
-    def _forget(self, t_recv: float) -> None:
-        if math.isfinite(t_recv):
-            self._now = max(self._now, t_recv)
-        old = [k for k, cam in self._cameras.items() if self._now - cam.t_recv > self.stale_after]
-        for k in old:
-            del self._cameras[k]
-        self.counters["forgotten"] += len(old)
-
     def on_vision(self, frame: VisionFrame, t_recv: float) -> bool:
         """Take one camera's frame received at ``t_recv`` (s); ``False`` when it was dropped as stale.
 
@@ -427,35 +352,9 @@ class WorldModel:
         c["vision_frames"] += 1
         c["duplicates"] += int(frame.duplicates)
         c["unnamed"] += int(frame.unnamed)
-        self._forget(t_recv)
-        cam = self._cameras.get(frame.camera_id)
-        if cam is not None:
-            if (
-                cam.frame_number - frame.frame_number > self.restart_frames
-                or cam.t_capture - frame.t_capture > self.restart_seconds
-            ):
-                c["restarts"] += 1
-            elif frame.frame_number <= cam.frame_number or frame.t_capture < cam.t_capture:
-                c["stale"] += 1
-                return False
-        yellow, low_y, bad_y = clean_detections(frame.yellow, self.min_confidence)
-        blue, low_b, bad_b = clean_detections(frame.blue, self.min_confidence)
-        c["low_confidence"] += low_y + low_b
-        c["invalid"] += bad_y + bad_b
-        bxy = np.asarray(frame.balls_xy, dtype=np.float64).reshape(-1, 2)
-        bconf = np.asarray(frame.balls_confidence, dtype=np.float64).reshape(-1)
-        if bconf.shape[0] != bxy.shape[0]:
-            c["invalid"] += bxy.shape[0]
-            bxy, bconf = bxy[:0], bconf[:0]
         lim = np.array([self.field.half_length, self.field.half_width]) + self.boundary
-        keep = np.isfinite(bxy).all(axis=1) & (np.abs(bxy) <= lim).all(axis=1)
-        keep &= bconf >= self.min_confidence
-        if not keep.all():
-            c["balls_ignored"] += int(keep.shape[0] - np.count_nonzero(keep))
-            bxy, bconf = bxy[keep], bconf[keep]
-        self._cameras[frame.camera_id] = _Camera(
-            frame.frame_number, frame.t_capture, t_recv, yellow, blue, bxy, bconf
-        )
+        if not self._cameras.take(frame, t_recv, lim):
+            return False
         self._mode = "vision"
         self._latest = (float(frame.t_capture), int(frame.frame_number), f"vision:{frame.camera_id}")
         self._seq += 1
@@ -480,7 +379,7 @@ class WorldModel:
         """
         c = self.counters
         c["tracker_frames"] += 1
-        self._forget(t_recv)
+        self._cameras.forget(t_recv)
         last = self._tracker
         if last is not None:
             if (
@@ -579,14 +478,14 @@ class WorldModel:
         new_frame = self._possession_seq != self._seq
         yellow, blue, ball = self._inputs()
         if new_frame and ball is not None:
-            self._last_ball, self._last_ball_t = ball, self._now
+            self._last_ball, self._last_ball_t = ball, self._cameras.now
         gate_ball = ball  # the referee's "ball moved" is measured in league coordinates
         ours, theirs = (yellow, blue) if self.team == "yellow" else (blue, yellow)
         attack_positive = self.attack_positive
         if not attack_positive:
             ours, theirs = turned(ours), turned(theirs)
             ball = None if ball is None else -ball
-        ours, theirs, clipped, dropped = self._on_the_field(ours, theirs)
+        ours, theirs, clipped, dropped = on_the_field(ours, theirs, self.field, self.boundary)
         if new_frame:
             self.counters["clipped"] += clipped
             self.counters["dropped"] += dropped
@@ -594,7 +493,14 @@ class WorldModel:
         reason = self._reason(gate_ball, ours, ball, possessor, opponent)
         scene: Scenario | None = None
         if not reason and possessor is not None:
-            scene, reason = self._scene(ours, theirs, possessor, new_frame)
+            preset = self.preset
+            if preset is not None and max(ours.ids.shape[0], theirs.ids.shape[0]) > self._preset.max_players:
+                preset = None
+            try:
+                scene = planning_scene(ours, theirs, possessor, self.field, preset, self.robot_radius)
+            except ScenarioError as e:
+                self.counters["scene_refused"] += int(new_frame)
+                reason = f"scene refused: {e}"
         return LiveFrame(
             timestamp=timestamp,
             frame_number=number,
@@ -620,13 +526,8 @@ class WorldModel:
     def _inputs(self) -> tuple[RobotSet, RobotSet, FloatArray | None]:
         """Yellow, blue and the ball in league coordinates, from the cameras or the tracker."""
         if self._mode == "vision":
-            self._forget(self._now)
-            cams = list(self._cameras.values())
-            yellow = merge_sets([c.yellow for c in cams])
-            blue = merge_sets([c.blue for c in cams])
-            bxy = np.concatenate([c.balls_xy for c in cams]) if cams else np.zeros((0, 2))
-            bconf = np.concatenate([c.balls_conf for c in cams]) if cams else np.zeros(0)
-            last = self._last_ball if self._now - self._last_ball_t <= self.ball_memory else None
+            yellow, blue, bxy, bconf = self._cameras.merged()
+            last = self._last_ball if self._cameras.now - self._last_ball_t <= self.ball_memory else None
             ball = pick_ball(
                 bxy,
                 bconf,
@@ -643,22 +544,6 @@ class WorldModel:
             if b.shape == (2,) and np.isfinite(b).all() and (np.abs(b) <= MAX_MAGNITUDE).all():
                 return yellow, blue, b
         return yellow, blue, None
-
-    def _on_the_field(self, ours: RobotSet, theirs: RobotSet) -> tuple[RobotSet, RobotSet, int, int]:
-        """Both teams without the robots beyond the boundary: ``(ours, theirs, clipped, dropped)``.
-
-        ``clipped`` counts the robots between the lines and the boundary (clipped for planning).
-        """
-        half = np.array([self.field.half_length, self.field.half_width])
-        outer = half + self.boundary
-        n_ours = ours.ids.shape[0]
-        a = np.abs(np.concatenate([ours.xy, theirs.xy]))
-        beyond = (a > outer).any(axis=1)
-        off = (a > half).any(axis=1) & ~beyond
-        clipped, dropped = int(np.count_nonzero(off)), int(np.count_nonzero(beyond))
-        if dropped:
-            ours, theirs = ours.where(~beyond[:n_ours]), theirs.where(~beyond[n_ours:])
-        return ours, theirs, clipped, dropped
 
     def _who_has_the_ball(
         self, ours: RobotSet, theirs: RobotSet, ball: FloatArray | None, new_frame: bool
@@ -707,28 +592,3 @@ class WorldModel:
             f"nobody has the ball yet ({self.team} {challenger} near it for "
             f"{self._possession.challenger_frames} of {self.hold_frames} frames)"
         )
-
-    def _scene(
-        self, ours: RobotSet, theirs: RobotSet, possessor: int, new_frame: bool
-    ) -> tuple[Scenario | None, str]:
-        """The scene to plan in (robots clipped onto the lines) and ``""``, or ``None`` and why not."""
-        half = np.array([self.field.half_length, self.field.half_width])
-        lo, hi = -half, half
-        preset = self.preset
-        if preset is not None and max(ours.ids.shape[0], theirs.ids.shape[0]) > self._preset.max_players:
-            preset = None
-        try:
-            scene = Scenario(
-                field=self.field,
-                team_ids=ours.ids,
-                team_xy=np.clip(ours.xy, lo, hi),
-                opponent_ids=theirs.ids,
-                opponent_xy=np.clip(theirs.xy, lo, hi),
-                possessor=possessor,
-                preset=preset,
-                robot_radius=self.robot_radius,
-            )
-        except ScenarioError as e:
-            self.counters["scene_refused"] += int(new_frame)
-            return None, f"scene refused: {e}"
-        return scene, ""

@@ -1,10 +1,30 @@
 """The referee's say in a pass: which commands allow one, and "the ball moved" after their restart.
 
 A :class:`RefereeGate` takes the referee's states (:meth:`RefereeGate.take`) and says for
-each world frame whether we may pass and, when not, why (:meth:`RefereeGate.allows`), by
-the table in the module docstring of :mod:`fuzzypass.world.live`. It also remembers the
-last half the referee gave blue (``blue_team_on_positive_half``), which the world model's
-``side="auto"`` reads.
+each world frame whether we may pass and, when not, why (:meth:`RefereeGate.allows`). It
+also remembers the last half the referee gave blue (``blue_team_on_positive_half``), which
+the world model's ``side="auto"`` reads.
+
+Which commands allow a pass (``ours``: a command of our colour):
+
+=====================================================  =======================================
+command                                                pass
+=====================================================  =======================================
+none seen yet                                          allowed (``allow_without_referee``)
+``NORMAL_START``, ``FORCE_START``                      allowed (game running)
+``NORMAL_START`` after their ``PREPARE_KICKOFF``       not until the ball moved > 0.05 m
+``NORMAL_START`` after a ``PREPARE_PENALTY_*``         no (a penalty is a shot, not a pass)
+our ``DIRECT_FREE`` / ``INDIRECT_FREE``                allowed
+their ``DIRECT_FREE`` / ``INDIRECT_FREE``              not until the ball moved > 0.05 m
+our ``PREPARE_KICKOFF``                                allowed (the kick-off pass)
+their ``PREPARE_KICKOFF``                              no
+``HALT``, ``STOP``, ``TIMEOUT_*``, ``GOAL_*``          no
+``BALL_PLACEMENT_*``, ``PREPARE_PENALTY_*``, unknown   no
+=====================================================  =======================================
+
+"The ball moved" is measured from the first ball seen after the command
+arrived; once it moved, the game runs until the next command. A new command is
+a change of ``command`` or ``command_counter``.
 
 Example:
     >>> import numpy as np
