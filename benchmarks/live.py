@@ -1,4 +1,5 @@
-"""Live-game benchmarks: decision latency of ``fuzzypass live`` over loopback, and replay speed.
+"""Live-game benchmarks: decision latency of ``fuzzypass live`` over loopback, replay speed, seeking
+in a recorded game and the page's live stream.
 
 Run alone (``python benchmarks/live.py``) or from ``make bench``. Every socket is
 on 127.0.0.1; every loop is bounded.
@@ -9,11 +10,14 @@ from __future__ import annotations
 import io
 import json
 import os
+import random
 import socket
 import subprocess
 import sys
 import tempfile
+import threading
 import time
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -31,14 +35,21 @@ T0 = 1_700_000_000.0
 LATENCY_P99_MS = 3.0
 REPLAY_PLAN_FPS = 2000.0
 REPLAY_PARSE_FPS = 50000.0
+#: Targets of the games page (issue 13): the slowest seek in a 10-minute 11 v 11 log, on the server,
+#: and world frames a second on the page's live stream (``/api/live/stream``).
+SEEK_MS = 200.0
+STREAM_FPS = 30.0
 
 
-def game_packets(captures: int, cameras: int = 4, seed: int = 0) -> list[tuple[float, bytes]]:
-    """``captures`` 60 Hz captures of an 11 v 11 ssl-a game where we hold the ball: (send time, datagram).
+def game_packets(
+    captures: int, cameras: int = 4, seed: int = 0, players: int | None = None
+) -> list[tuple[float, bytes]]:
+    """``captures`` 60 Hz captures of an 11 v 11 (or ``players`` a side) ssl-a game where we hold the
+    ball: (send time, datagram).
 
     The robots move a little every capture (sensor noise of 2 mm), so no two frames are alike.
     """
-    scene = fuzzypass.random_scenario(seed, "ssl-a")
+    scene = fuzzypass.random_scenario(seed, "ssl-a", players)
     rng = np.random.default_rng(seed)
     out = []
     for i in range(captures):
@@ -160,8 +171,93 @@ def bench_live(seconds: float = 10.0) -> None:
     )
 
 
+def bench_seek(minutes: float = 10.0, seeks: int = 30) -> None:
+    """Seeking in a written ``minutes`` 11 v 11 60 Hz 4-camera log, as the page's replay asks the server."""
+    from fuzzypass.games import GameLog
+    from fuzzypass.world.sources.ssl_game import write_game_log
+
+    with tempfile.TemporaryDirectory() as d:
+        path = Path(d) / "game.log"
+        start = time.perf_counter()
+        info = write_game_log(str(path), minutes * 60)
+        wrote = time.perf_counter() - start
+        start = time.perf_counter()
+        with GameLog.open(path) as game:
+            indexed = time.perf_counter() - start
+            rng = random.Random(13)
+            times = []
+            for _ in range(seeks):
+                start = time.perf_counter()
+                game.state_at(
+                    rng.uniform(0.0, minutes * 60), lambda: Decider(WorldModel(team="yellow", preset="ssl-a"))
+                )
+                times.append((time.perf_counter() - start) * 1e3)
+        size = path.stat().st_size
+    worst = max(times)
+    print(
+        f"seek    {minutes:g}-minute 11v11 60 Hz 4-camera log ({size / 1e6:.0f} MB, {info['vision']:,} vision packets): "
+        f"written in {wrote:.1f} s, indexed in {indexed:.2f} s; {seeks} seeks: median {float(np.median(times)):.1f} ms, "
+        f"max {worst:.1f} ms (target max <= {SEEK_MS:g} ms: {'met' if worst <= SEEK_MS else 'NOT met'}, "
+        f"ratio {worst / SEEK_MS:.2f})"
+    )
+
+
+def bench_stream(players: int = 11, cameras: int = 4, events: int = 300) -> None:
+    """World frames a second on ``/api/live/stream`` of the app watching a game at 60 Hz over loopback."""
+    from fastapi.testclient import TestClient
+
+    from fuzzypass.web import create_app
+    from fuzzypass.web.live_feed import LiveFeed
+    from fuzzypass.world.sources.udp import Address
+
+    # more captures than the events need at the target rate (the sender stops when the stream has them)
+    packets = game_packets(int(events / STREAM_FPS * 60) + 600, cameras=cameras, players=players)
+    streams = {"vision": Address("127.0.0.1", 0), "referee": Address("127.0.0.1", 0)}
+    feed = LiveFeed(streams, Decider(WorldModel(team="yellow", preset="ssl-a")))
+    vision, referee = feed.receiver.bound("vision").port, feed.receiver.bound("referee").port
+    stop = threading.Event()
+
+    def send() -> None:
+        with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as tx:
+            tx.sendto(referee_packet("FORCE_START"), ("127.0.0.1", referee))
+            start = time.monotonic()
+            for t, p in packets:
+                wait = start + (t - T0) - time.monotonic()
+                if wait > 0 and stop.wait(wait):
+                    return
+                tx.sendto(p, ("127.0.0.1", vision))
+
+    sender = threading.Thread(target=send, daemon=True)
+    with TestClient(create_app(live=feed)) as client:
+        sender.start()
+        try:
+            deadline = time.monotonic() + 30
+            while client.get("/api/live/frame").status_code == 404 and time.monotonic() < deadline:
+                time.sleep(0.05)
+            with client.stream("GET", "/api/live/stream", params={"max_events": events}) as r:
+                text = r.read().decode()
+        finally:
+            stop.set()
+            sender.join(5)
+    frames = [json.loads(line[6:]) for line in text.splitlines() if line.startswith("data: ")]
+    if len(frames) < 2:
+        print(f"stream  no frames on the live stream ({len(frames)})")
+        return
+    numbers = {f["frame"] for f in frames}
+    span = frames[-1]["t"] - frames[0]["t"]
+    rate = (len(numbers) - 1) / span  # world frames shown per second of the game
+    print(
+        f"stream  /api/live/stream, {players}v{players}, {cameras} cameras at 60 Hz: {len(frames)} events over {span:.2f} s of the game, "
+        f"{rate:.1f} world frames/s (target >= {STREAM_FPS:g}: {'met' if rate >= STREAM_FPS else 'NOT met'}, "
+        f"ratio {rate / STREAM_FPS:.2f})"
+    )
+
+
 def main() -> None:
     bench_replay()
+    bench_seek()
+    bench_stream(6, 2)  # the live game of the page tests (tests/loopback.py)
+    bench_stream()
     bench_live()
 
 

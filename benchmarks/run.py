@@ -211,6 +211,10 @@ def main() -> int:
 
     live.bench_replay()
     live.bench_live(args.live_seconds)
+    # issue 13: the games page's server side (seeking in a recorded game, the live stream)
+    live.bench_seek()
+    live.bench_stream(6, 2)  # the live game of the page tests (tests/loopback.py)
+    live.bench_stream()
     return 0
 
 
