@@ -52,6 +52,17 @@ def scene(players: int = 11) -> dict[str, Any]:
     return fuzzypass.random_scenario(3, players=players).to_dict()
 
 
+#: What the tests of time limits ask for: the hostile system's grade map at 240 x 160 on an 11 v 11
+#: scene, 4.2e10 units, about 110 s of one core (at the default 120 x 80: 28 s on an idle machine).
+#: They raise ``max_cost`` to LONG_COST so that it runs in a worker until the time limit stops it,
+#: instead of being refused up front: the work they stop is far longer than any of their bounds.
+LONG_COST = 10**11
+
+
+def long_grade_map() -> dict[str, Any]:
+    return {"scenario": scene(), "nx": 240, "ny": 160}
+
+
 def test_paper_system_on_an_11v11_scene_stays_in_process() -> None:
     paper, s = fuzzypass.load_system("paper"), fuzzypass.random_scenario(3, players=11)
     limits = Limits()
@@ -125,9 +136,12 @@ def test_hostile_upload_then_default_grade_map_is_refused_up_front() -> None:
     assert client.post("/api/system/upload?name=h.fis", content=hostile_fis().encode()).status_code == 200
     start = time.perf_counter()
     r = client.post("/api/grade_map", json={"scenario": scene()})
+    took = time.perf_counter() - start
     assert r.status_code == 422
     assert "over the limit" in r.json()["detail"] and r.json()["cost"] > r.json()["limit"]
-    assert time.perf_counter() - start < 5.0  # nothing ran (it would take minutes)
+    # nothing ran: measured 18 ms on an idle machine; bound 5 s; the grade map itself takes 28 s
+    print(f"hostile grade map refused in {took * 1e3:.1f} ms")
+    assert took < 5.0
 
 
 def test_cheap_plan_stays_in_process() -> None:
@@ -138,18 +152,21 @@ def test_cheap_plan_stays_in_process() -> None:
     assert app.state.workers.pids == []  # no worker was ever started
 
 
-def test_expensive_plan_is_stopped_at_the_time_limit_and_its_worker_replaced() -> None:
-    app = create_app(limits=Limits(time_limit=1.0, workers=1))
+def test_expensive_work_is_stopped_at_the_time_limit_and_its_worker_replaced() -> None:
+    app = create_app(limits=Limits(time_limit=1.0, workers=1, max_cost=LONG_COST))
     with TestClient(app) as client:
         r = client.post("/api/system/upload?name=h.fis", content=hostile_fis().encode())
         assert r.status_code == 200
         app.state.workers.start()  # begun by the lifespan: wait until the worker is there
         before = app.state.workers.pids
         start = time.perf_counter()
-        r = client.post("/api/plan", json={"scenario": scene()})  # ~7 s of work
+        r = client.post("/api/grade_map", json=long_grade_map())  # about 110 s of work
         took = time.perf_counter() - start
         assert r.status_code == 503 and "time limit of 1 s" in r.json()["detail"]
-        assert took < 4.0
+        # measured 1.03 s on an idle machine (the time limit, then the kill); bound 15 s; the whole
+        # grade map would take about 110 s
+        print(f"stopped at the time limit of 1 s: answered in {took:.2f} s")
+        assert took < 15.0
         after = app.state.workers.pids
         assert len(after) == 1 and after != before and app.state.workers.killed == 1
         with pytest.raises(ProcessLookupError):
@@ -157,32 +174,35 @@ def test_expensive_plan_is_stopped_at_the_time_limit_and_its_worker_replaced() -
         start = time.perf_counter()
         assert client.get("/api/health").json() == {"status": "ok"}
         print(f"health after a kill: {(time.perf_counter() - start) * 1e3:.1f} ms")
-        # the fresh worker serves the next request of the same session
+        # the next request of the same session is served (with the session's system)
         r = client.post("/api/plan", json={"scenario": scene(3), "radii": 0, "angles": 0, "dynamic": False})
         assert r.status_code == 200
 
 
 def test_many_expensive_requests_at_once_all_end_in_bounded_time() -> None:
-    app = create_app(limits=Limits(time_limit=1.0, workers=1))
+    app = create_app(limits=Limits(time_limit=1.0, workers=1, max_cost=LONG_COST))
     with TestClient(app) as client:
         assert client.post("/api/system/upload?name=h.fis", content=hostile_fis().encode()).status_code == 200
         app.state.workers.start()
         answers: list[int] = []
 
         def one() -> None:
-            answers.append(client.post("/api/plan", json={"scenario": scene()}).status_code)
+            answers.append(client.post("/api/grade_map", json=long_grade_map()).status_code)
 
         threads = [threading.Thread(target=one) for _ in range(4)]
         start = time.perf_counter()
         for t in threads:
             t.start()
         time.sleep(0.3)
+        # none answers before its time limit of 1 s (health: a few ms on an idle machine)
         assert client.get("/api/health").status_code == 200 and len(answers) == 0
         for t in threads:
-            t.join(10)
+            t.join(120)  # bounded; a request that is still running fails the next line
         took = time.perf_counter() - start
-        # each one either waits at most a time limit for the worker or runs at most one
-        assert answers == [503] * 4 and took < 6.0
+        # each one either waits at most a time limit for the worker or runs at most one: measured
+        # 2.1 s on an idle machine; bound 30 s; one grade map alone would take about 110 s
+        print(f"four requests over the limit with one worker: all answered in {took:.2f} s")
+        assert answers == [503] * 4 and took < 30.0
         assert len(app.state.workers.pids) == 1
 
 
@@ -278,72 +298,119 @@ def _post(url: str, data: bytes, timeout: float, content_type: str = "applicatio
         return exc.code
 
 
+def _cpu_under(root: int) -> dict[int, float]:
+    """CPU seconds (user + system) of each process under ``root``, its descendants only (Linux)."""
+    parent: dict[int, int] = {}
+    cpu: dict[int, float] = {}
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                text = (entry / "stat").read_text()
+            except OSError:
+                continue  # gone meanwhile
+            fields = text[text.rindex(")") + 2 :].split()
+            parent[int(entry.name)] = int(fields[1])
+            cpu[int(entry.name)] = (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+    def under(pid: int) -> bool:
+        for _ in range(64):
+            pid = parent.get(pid, 0)
+            if pid == root:
+                return True
+            if pid <= 1:
+                return False
+        return False
+
+    return {pid: c for pid, c in cpu.items() if under(pid)}
+
+
+def _wait_until_a_worker_computes(server: int, seconds: float = 60.0) -> None:
+    """Return once a process under ``server`` (a worker) has run 0.3 s of CPU more than before."""
+    if not sys.platform.startswith("linux"):
+        time.sleep(1.0)  # no /proc to watch: a fixed wait instead
+        return
+    before = _cpu_under(server)
+    deadline = time.monotonic() + seconds
+    while not any(c - before.get(pid, 0.0) >= 0.3 for pid, c in _cpu_under(server).items()):
+        assert time.monotonic() < deadline, f"no worker of the server computed anything in {seconds:g} s"
+        time.sleep(0.05)
+
+
 def test_health_answers_while_a_worker_is_busy_and_sigterm_stops_the_server() -> None:
     port = _free_port()
     base = f"http://127.0.0.1:{port}"
     cmd = [sys.executable, "-m", "fuzzypass.cli", "serve", "--port", str(port), "--workers", "1"]
-    cmd += ["--time-limit", "30"]
+    # the long grade map (about 110 s of work) runs in the worker, for up to 60 s
+    cmd += ["--time-limit", "60", "--max-cost", str(LONG_COST)]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     try:
-        for _ in range(200):  # bounded: up to 20 s for the server to come up
+        for _ in range(600):  # bounded: up to 60 s for the server to come up (about 2 s idle)
             try:
                 with urllib.request.urlopen(base + "/api/health", timeout=1):
                     break
             except OSError:
+                assert proc.poll() is None, "the server exited"
                 time.sleep(0.1)
-        # one client: the cookie of the upload goes with the plan
+        # one client: the cookie of the upload goes with the grade map
         jar = http.cookiejar.CookieJar()
         opener = urllib.request.build_opener(urllib.request.HTTPCookieProcessor(jar))
         req = urllib.request.Request(base + "/api/system/upload?name=h.fis", data=hostile_fis().encode())
-        with opener.open(req, timeout=30) as r:
+        with opener.open(req, timeout=60) as r:
             assert r.status == 200
-        body = json.dumps({"scenario": scene()}).encode()
+        body = json.dumps(long_grade_map()).encode()
         # a client that gives up: its job is stopped, so the one worker is free again at once
         cookie = "; ".join(f"{c.name}={c.value}" for c in jar)
         gone = http.client.HTTPConnection("127.0.0.1", port, timeout=1.0)
         try:
             headers = {"Content-Type": "application/json", "Cookie": cookie}
-            gone.request("POST", "/api/plan", body=body, headers=headers)
+            gone.request("POST", "/api/grade_map", body=body, headers=headers)
             with pytest.raises(TimeoutError):
                 gone.getresponse()
         finally:
             gone.close()
         start = time.perf_counter()
-        with opener.open(req, timeout=30) as r:  # a large upload: parsed in the worker
+        with opener.open(req, timeout=60) as r:  # a large upload: parsed in the worker
             assert r.status == 200
-        print(f"worker free again after a client gave up: {time.perf_counter() - start:.2f} s")
-        assert time.perf_counter() - start < 3.0  # not after the ~7 s the abandoned plan needs
-        plan_req = urllib.request.Request(
-            base + "/api/plan", data=body, headers={"Content-Type": "application/json"}
+        took = time.perf_counter() - start
+        # measured 0.3-0.8 s on an idle machine; bound 10 s; the abandoned grade map needs about 110 s
+        print(f"worker free again after a client gave up: {took:.2f} s")
+        assert took < 10.0
+        map_req = urllib.request.Request(
+            base + "/api/grade_map", data=body, headers={"Content-Type": "application/json"}
         )
         outcome: list[object] = []
 
-        def long_plan() -> None:
+        def long_request() -> None:
             try:
-                with opener.open(plan_req, timeout=30) as r:
+                with opener.open(map_req, timeout=60) as r:
                     outcome.append(r.status)
+            except urllib.error.HTTPError as exc:  # a 503 when the server stops: its socket is closed
+                with exc:
+                    outcome.append(exc.code)
             except Exception as exc:
                 outcome.append(exc)
 
-        t = threading.Thread(target=long_plan, daemon=True)
+        t = threading.Thread(target=long_request, daemon=True)
         t.start()
-        time.sleep(1.0)  # the plan is in the worker now (about 7 s of work)
+        _wait_until_a_worker_computes(proc.pid)  # the grade map is in the worker now (for 60 s)
         times = []
         for path in ["/api/health", "/static/style.css", "/"] * 4:
             start = time.perf_counter()
-            with urllib.request.urlopen(base + path, timeout=5) as r:
+            with urllib.request.urlopen(base + path, timeout=30) as r:
                 assert r.status == 200
             times.append(time.perf_counter() - start)
-        assert not outcome  # the plan was still running all along
+        assert not outcome  # the grade map was still running all along
         print(f"/api/health and static files while a worker is busy: max {max(times) * 1e3:.1f} ms")
-        assert max(times) < 1.0
+        # measured 24-57 ms on an idle machine; bound 5 s; behind the grade map they would wait 60 s
+        assert max(times) < 5.0
         start = time.perf_counter()
         proc.send_signal(signal.SIGTERM)
-        proc.wait(timeout=10)
+        proc.wait(timeout=60)
         took = time.perf_counter() - start
+        # measured 0.7-0.8 s on an idle machine; bound 10 s; the grade map has more than 55 s to go
         print(f"SIGTERM to exit during a long request: {took:.2f} s")
-        assert took < 2.0
-        t.join(5)
+        assert took < 10.0
+        t.join(30)
     finally:
         if proc.poll() is None:
             proc.kill()
