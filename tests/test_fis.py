@@ -860,14 +860,17 @@ def test_truncated_mid_line() -> None:
 
 @contextlib.contextmanager
 def _fast(seconds: float = 1.0) -> Iterator[None]:
+    """The block takes less than ``seconds``: at least ten times what it takes on an idle machine,
+    and far less than the work it must not do (each use says both)."""
     start = time.perf_counter()
     yield
     assert time.perf_counter() - start < seconds
 
 
 def test_text_over_1mb_refused_fast() -> None:
-    big = BASE + "% " + "x" * fis.MAX_BYTES
-    with _fast(0.5):
+    # 50 MB of the slowest kind of text to parse (a zero padding: 0.4 s a MB), refused on its size
+    big = sub(BASE, "[-10 0 10]", "[" + "0 " * (25 * fis.MAX_BYTES) + "]")
+    with _fast(0.5):  # measured 0.003 ms on an idle machine; bound 0.5 s; parsing it would take 20 s
         err = fails(big)
     assert err.line is None
     assert "larger" in err.message
@@ -888,6 +891,8 @@ def test_text_over_1mb_refused_fast() -> None:
     ],
 )
 def test_absurd_counts_refused(old: str, new: str) -> None:
+    # measured 0.15 ms at most on an idle machine; bound 1 s; making what such a count asks for (up to
+    # 10**5000 rules) would not end
     with _fast():
         err = fails(sub(BASE, old, new))
     assert err.line == line_of(BASE, old)
@@ -905,7 +910,9 @@ def test_large_hostile_bodies_are_fast() -> None:
         "\n" * near_limit,
     ]
     for text in cases:
-        with _fast(2.0), contextlib.suppress(FisFormatError):
+        # measured 0.4 s on an idle machine for the slowest (the zero padding); bound 5 s; a parse
+        # quadratic in the length of these 1 MB lines would take 1e12 steps
+        with _fast(5.0), contextlib.suppress(FisFormatError):
             loads(text)
 
 
@@ -1049,6 +1056,8 @@ def test_load_refuses_big_file_without_reading_it(tmp_path: Path) -> None:
     with path.open("wb") as f:
         f.write(BASE.encode())
         f.truncate(1 << 30)  # 1 GiB, sparse
+    # measured 0.02 ms on an idle machine; bound 0.5 s; reading the 1 GiB (and parsing it) would
+    # take seconds to minutes
     with _fast(0.5), pytest.raises(FisFormatError) as info:
         load(path)
     assert info.value.source == "huge.fis"
