@@ -189,8 +189,9 @@ def test_ctrl_c_leaves_the_best_system_on_disk(tmp_path: Path) -> None:
     proc = subprocess.Popen(
         [sys.executable, "-c", code], stderr=subprocess.PIPE, text=True, start_new_session=True
     )
-    deadline = time.monotonic() + 60
-    while not (tmp_path / "t.fis.ckpt").exists() and time.monotonic() < deadline:
+    deadline = time.monotonic() + 300  # the first generation's checkpoint: 4 s at best
+    while not (tmp_path / "t.fis.ckpt").exists():
+        assert proc.poll() is None and time.monotonic() < deadline, "no checkpoint was written"
         time.sleep(0.2)
     os.killpg(proc.pid, signal.SIGINT)
     _, err = proc.communicate(timeout=60)

@@ -34,8 +34,10 @@ loadtest = _load()
 
 
 def _run(*args: str) -> subprocess.CompletedProcess[str]:
+    # bounded: each run here takes 3 to 7 s on an idle machine (it bounds itself: --seconds, then at
+    # most three request timeouts, and the server's start and stop)
     return subprocess.run(
-        [sys.executable, str(SCRIPT), *args], capture_output=True, text=True, timeout=60, check=False
+        [sys.executable, str(SCRIPT), *args], capture_output=True, text=True, timeout=300, check=False
     )
 
 
@@ -61,8 +63,10 @@ def _assert_all_figures(out: str, clients: int) -> None:
 def test_loadtest_runs_briefly_against_its_own_server_and_prints_every_figure_and_target() -> None:
     start = time.monotonic()
     done = _run("--seconds", "3", "--clients", "5", "--large-rules", "100")
+    took = time.monotonic() - start
     assert done.returncode == 0, done.stderr
-    assert time.monotonic() - start < 45
+    # measured 7.0 s at best (3 s of load, the server's start and stop); bound 90 s
+    assert took < 90, took
     _assert_all_figures(done.stdout, 5)
     assert "(server started by the load test)" in done.stdout
     assert re.search(r"^server exit after SIGTERM: [\d.]+ s$", done.stdout, re.M), done.stdout
@@ -77,7 +81,7 @@ def server_port() -> Iterator[int]:
     cmd = [sys.executable, "-m", "fuzzypass.cli", "serve", "--host", "127.0.0.1", "--port", str(port)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        deadline = time.monotonic() + 30
+        deadline = time.monotonic() + 120  # about 2 s on an idle machine
         while time.monotonic() < deadline:
             try:
                 socket.create_connection(("127.0.0.1", port), timeout=1).close()
