@@ -20,8 +20,6 @@ import time
 from typing import Any
 
 from fuzzypass.cli.game_options import (
-    DEFAULT_VISION,
-    LOG_KIND,
     add_stream_options,
     add_world,
     address,
@@ -40,6 +38,7 @@ __all__ = ["add_live_parser", "add_record_parser"]
 def _cmd_live(args: argparse.Namespace, io: Streams) -> int:
     require_ssl()
     from fuzzypass.decisions import run_loop, write_line
+    from fuzzypass.world.sources.streams import frame_streams
     from fuzzypass.world.sources.udp import Receiver, Sender
 
     streams = listen_addresses(args)
@@ -48,8 +47,7 @@ def _cmd_live(args: argparse.Namespace, io: Streams) -> int:
         out = address("--out", args.out)
         loopback_only("--out", out, args.allow_remote)
     decider = decider_of(args, io)
-    if "tracker" in streams:
-        decider.frame_streams = ("tracker",)  # vision, when given, for the geometry only
+    decider.frame_streams = frame_streams(streams)  # with the tracker, vision for the geometry only
     try:
         receiver = Receiver(streams, interface=args.interface)
     except OSError as exc:
@@ -86,13 +84,16 @@ def _cmd_live(args: argparse.Namespace, io: Streams) -> int:
 def _cmd_record(args: argparse.Namespace, io: Streams) -> int:
     require_ssl()
     from fuzzypass.world.sources.ssl_log import LogWriter
+    from fuzzypass.world.sources.streams import STREAMS
     from fuzzypass.world.sources.udp import Receiver
 
-    streams: dict[str, Any] = {"vision": address("--vision", args.vision)}
+    # Everything `live` could listen to: vision always, the tracker when asked, the referee unless not.
+    wanted = ["vision"]
     if args.tracker is not None:
-        streams["tracker"] = address("--tracker", args.tracker)
+        wanted.append("tracker")
     if not args.no_referee:
-        streams["referee"] = address("--referee", args.referee)
+        wanted.append("referee")
+    streams = {name: address(f"--{name}", getattr(args, name)) for name in wanted}
     try:
         receiver = Receiver(streams, interface=args.interface)
     except OSError as exc:
@@ -107,7 +108,7 @@ def _cmd_record(args: argparse.Namespace, io: Streams) -> int:
                 while end is None or time.monotonic() < end:
                     timeout = 0.1 if end is None else max(0.0, min(0.1, end - time.monotonic()))
                     for d in receiver.poll(timeout):
-                        writer.write(d.t_recv_ns, LOG_KIND[d.stream], d.data)
+                        writer.write(d.t_recv_ns, STREAMS[d.stream].log_type, d.data)
                         counts[d.stream] = counts.get(d.stream, 0) + 1
                     if args.max_packets is not None and sum(counts.values()) >= args.max_packets:
                         break
@@ -122,7 +123,7 @@ def _cmd_record(args: argparse.Namespace, io: Streams) -> int:
     return 0
 
 
-def _add_sockets(p: argparse.ArgumentParser, vision_default: str | None) -> None:
+def _add_sockets(p: argparse.ArgumentParser, vision_default: bool) -> None:
     add_stream_options(p, vision_default)
     p.add_argument("--duration", type=float, default=None, help="stop after this many seconds")
 
@@ -130,7 +131,7 @@ def _add_sockets(p: argparse.ArgumentParser, vision_default: str | None) -> None
 def add_live_parser(sub: Any) -> None:
     """Add ``live`` to the CLI's subparsers."""
     p = sub.add_parser("live", help="plan a pass on every frame of a live game (vision, tracker, referee)")
-    _add_sockets(p, None)
+    _add_sockets(p, False)
     add_world(p)
     p.add_argument(
         "--out", metavar="HOST:PORT", default=None, help="also send each decision as a JSON datagram"
@@ -143,6 +144,6 @@ def add_record_parser(sub: Any) -> None:
     """Add ``record`` to the CLI's subparsers."""
     p = sub.add_parser("record", help="write what `live` would receive to an SSL log file")
     p.add_argument("out", metavar="OUT.log", help="the log file to write (.gz: compressed)")
-    _add_sockets(p, DEFAULT_VISION)
+    _add_sockets(p, True)
     p.add_argument("--max-packets", type=int_in(1, 10**9), default=None, help="stop after this many packets")
     p.set_defaults(handler=_cmd_record)

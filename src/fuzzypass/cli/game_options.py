@@ -1,12 +1,14 @@
 """What the commands of games share: ``live``, ``record``, ``replay`` and ``serve --live`` / ``--log``.
 
 The ``ssl`` extra check, the stream addresses (one parser for every address
-option), the check that a sender stays on this machine, the decider of the
-world options, SIGTERM as Ctrl-C, the decision loop's summary line, and the
-argparse builders of the world options and the stream options.
+option; the streams, their default addresses and log record types are the
+table :data:`fuzzypass.world.sources.streams.STREAMS`), the check that a sender
+stays on this machine, the decider of the world options, SIGTERM as Ctrl-C,
+the decision loop's summary line, and the argparse builders of the world
+options and the stream options.
 
-Nothing here imports the network or protobuf code at import time: the
-commands that need them import them when they run, so the other commands
+Nothing here imports the world, the network or protobuf code at import time:
+the commands that need them import them when they run, so the other commands
 never load them.
 
 Example:
@@ -20,7 +22,7 @@ import argparse
 import signal
 from collections.abc import Iterator
 from contextlib import contextmanager
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from fuzzypass.cli.options import (
     Streams,
@@ -36,33 +38,20 @@ from fuzzypass.fuzzy.text import printable
 
 if TYPE_CHECKING:
     from fuzzypass.decisions import Decider, DecisionStats
-    from fuzzypass.world.sources.udp import Address
+    from fuzzypass.world.sources.streams import Address
 
 __all__ = [
-    "DEFAULT_REFEREE",
-    "DEFAULT_TRACKER",
-    "DEFAULT_VISION",
-    "LOG_KIND",
-    "STREAM_OF_KIND",
     "add_stream_options",
     "add_world",
     "address",
     "decider_of",
+    "default_address",
     "listen_addresses",
     "loopback_only",
     "require_ssl",
     "stop_on_sigterm",
     "write_summary",
 ]
-
-#: The league's addresses (ssl-wire: vision, tracker, referee).
-DEFAULT_VISION = "224.5.23.2:10006"
-DEFAULT_TRACKER = "224.5.23.2:10010"
-DEFAULT_REFEREE = "224.5.23.1:10003"
-
-#: Log message types of the streams (the league's log format).
-LOG_KIND = {"referee": 3, "vision": 4, "tracker": 5}
-STREAM_OF_KIND = {v: k for k, v in LOG_KIND.items()}
 
 
 def require_ssl() -> None:
@@ -81,6 +70,18 @@ def require_ssl() -> None:
         raise UsageError("live games need the ssl extra: pip install 'fuzzypass[ssl]'")
 
 
+def default_address(stream: str) -> str:
+    """The league's address of a stream, as the command line writes it (``HOST:PORT``).
+
+    Example:
+        >>> default_address("vision"), default_address("referee")
+        ('224.5.23.2:10006', '224.5.23.1:10003')
+    """
+    from fuzzypass.world.sources.streams import STREAMS
+
+    return str(STREAMS[stream].address)
+
+
 def address(option: str, text: str) -> Address:
     """The ``HOST:PORT`` of an address option, a usage error naming the option if it does not parse.
 
@@ -90,7 +91,7 @@ def address(option: str, text: str) -> Address:
         ...
         fuzzypass.cli.options.UsageError: --referee: '224.5.23.1': expected HOST:PORT, e.g. 224.5.23.2:10006
     """
-    from fuzzypass.world.sources.udp import parse_address
+    from fuzzypass.world.sources.streams import parse_address
 
     try:
         return parse_address(text)
@@ -101,25 +102,27 @@ def address(option: str, text: str) -> Address:
 def listen_addresses(args: argparse.Namespace) -> dict[str, Address]:
     """The streams ``live`` and ``serve --live`` listen to, by name, from the stream options.
 
-    With ``--tracker``: the tracker, and vision if ``--vision`` is given (for the geometry
-    only); else vision (the league's address by default). Then the referee unless
+    The table's rule (:func:`~fuzzypass.world.sources.streams.stream_addresses`): with
+    ``--tracker``, the tracker, and vision if ``--vision`` is given (for the geometry only);
+    else vision (the league's address when not given). Then the referee unless
     ``--no-referee``.
+
+    Raises:
+        UsageError: An address that does not parse, naming its option.
 
     Example:
         >>> ns = argparse.Namespace(tracker="127.0.0.1:10010", vision=None, referee="", no_referee=True)
         >>> listen_addresses(ns)
         {'tracker': Address(host='127.0.0.1', port=10010)}
     """
-    streams: dict[str, Any] = {}
-    if args.tracker is not None:
-        streams["tracker"] = address("--tracker", args.tracker)
-        if args.vision is not None:  # then vision gives the geometry only
-            streams["vision"] = address("--vision", args.vision)
-    else:
-        streams["vision"] = address("--vision", args.vision or DEFAULT_VISION)
-    if not args.no_referee:
-        streams["referee"] = address("--referee", args.referee)
-    return streams
+    from fuzzypass.world.sources.streams import StreamAddressError, stream_addresses
+
+    # Without a tracker an empty --vision is the league's address, as it always was.
+    vision = args.vision if args.tracker is not None else (args.vision or None)
+    try:
+        return stream_addresses(vision, args.tracker, None if args.no_referee else args.referee)
+    except StreamAddressError as exc:
+        raise UsageError(f"--{exc.stream}: {exc}") from None
 
 
 def loopback_only(option: str, target: Address, allow: bool) -> None:
@@ -229,33 +232,34 @@ def add_world(p: argparse.ArgumentParser, both: bool = False) -> None:
     p.add_argument("--max-frames", type=int_in(1, 10**9), default=None, help="stop after this many frames")
 
 
-def add_stream_options(
-    p: argparse.ArgumentParser | argparse._ArgumentGroup, vision_default: str | None
-) -> None:
+def add_stream_options(p: argparse.ArgumentParser | argparse._ArgumentGroup, vision_default: bool) -> None:
     """Add the stream options of ``live``, ``record`` and ``serve --live`` to a parser or group.
 
-    They are ``--vision``, ``--tracker``, ``--referee``, ``--no-referee`` and ``--interface``.
+    They are ``--vision``, ``--tracker``, ``--referee``, ``--no-referee`` and ``--interface``;
+    ``--vision`` defaults to the league's address with ``vision_default`` (``record``), else
+    to ``None`` (``live`` and ``serve``: the address then depends on ``--tracker``).
     """
+    vision, tracker, referee = (default_address(s) for s in ("vision", "tracker", "referee"))
     p.add_argument(
         "--vision",
         metavar="HOST:PORT",
-        default=vision_default,
-        help=f"SSL-Vision (or grSim) detections (default {DEFAULT_VISION}); a unicast or loopback "
+        default=vision if vision_default else None,
+        help=f"SSL-Vision (or grSim) detections (default {vision}); a unicast or loopback "
         "address binds that address",
     )
     p.add_argument(
         "--tracker",
         metavar="HOST:PORT",
         nargs="?",
-        const=DEFAULT_TRACKER,
+        const=tracker,
         default=None,
-        help=f"use a tracker's frames instead of vision (default {DEFAULT_TRACKER})",
+        help=f"use a tracker's frames instead of vision (default {tracker})",
     )
     p.add_argument(
         "--referee",
         metavar="HOST:PORT",
-        default=DEFAULT_REFEREE,
-        help=f"the game controller ({DEFAULT_REFEREE})",
+        default=referee,
+        help=f"the game controller ({referee})",
     )
     p.add_argument("--no-referee", action="store_true", help="do not listen to the referee")
     p.add_argument(

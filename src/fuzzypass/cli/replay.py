@@ -26,10 +26,6 @@ from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
 from fuzzypass.cli.game_options import (
-    DEFAULT_REFEREE,
-    DEFAULT_TRACKER,
-    DEFAULT_VISION,
-    STREAM_OF_KIND,
     add_world,
     address,
     decider_of,
@@ -225,14 +221,14 @@ def _mapper(args: argparse.Namespace, job: Any) -> Any:
 
 def _replay(args: argparse.Namespace, reader: Any, io: Streams) -> int:
     from fuzzypass.decisions import write_line
+    from fuzzypass.world.sources.streams import STREAM_OF_LOG_TYPE, frame_streams
 
     if args.send or args.send_vision or args.send_referee or args.send_tracker:
         return _send(args, reader, io)
     decider = decider_of(args, io)
-    if args.tracker:
-        decider.frame_streams = ("tracker",)  # the log's vision for the geometry only
-    stats = decider.stats
     use = {"vision", "referee"} | ({"tracker"} if args.tracker else set())
+    decider.frame_streams = frame_streams(use)  # with the tracker, the log's vision for the geometry only
+    stats = decider.stats
     pace: tuple[int, float] | None = None
     # As fast as it can, frames are planned in batches (the same plans, less fixed cost per frame);
     # at the recorded pace each frame is planned when it comes.
@@ -246,7 +242,7 @@ def _replay(args: argparse.Namespace, reader: Any, io: Streams) -> int:
 
     try:
         for rec in _records(reader, args.file):
-            stream = STREAM_OF_KIND.get(rec.kind)
+            stream = STREAM_OF_LOG_TYPE.get(rec.kind)
             if stream is None or stream not in use:
                 stats.packets[f"ignored {stream or rec.kind}"] += 1
                 continue
@@ -289,13 +285,13 @@ def _wait(pace: tuple[int, float] | None, t_ns: int, speed: float = 1.0) -> tupl
 
 def _send_targets(args: argparse.Namespace) -> dict[str, Any]:
     """Where ``--send HOST`` (the league's ports) and ``--send-STREAM HOST:PORT`` send, each checked."""
+    from fuzzypass.world.sources.streams import STREAMS, WIRES
+
     targets: dict[str, Any] = {}
     if args.send:
-        defaults = (("vision", DEFAULT_VISION), ("tracker", DEFAULT_TRACKER), ("referee", DEFAULT_REFEREE))
-        for stream, default in defaults:
-            port = default.rsplit(":", 1)[1]
-            targets[stream] = address("--send", f"{args.send}:{port}")
-    for stream in ("vision", "tracker", "referee"):
+        for stream in WIRES:
+            targets[stream] = address("--send", f"{args.send}:{STREAMS[stream].address.port}")
+    for stream in WIRES:
         text = getattr(args, f"send_{stream}")
         if text:
             targets[stream] = address(f"--send-{stream}", text)
@@ -305,6 +301,7 @@ def _send_targets(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _send(args: argparse.Namespace, reader: Any, io: Streams) -> int:
+    from fuzzypass.world.sources.streams import STREAM_OF_LOG_TYPE
     from fuzzypass.world.sources.udp import Sender
 
     targets = _send_targets(args)
@@ -313,7 +310,7 @@ def _send(args: argparse.Namespace, reader: Any, io: Streams) -> int:
     with Sender() as sender:
         try:
             for rec in _records(reader, args.file):
-                stream = STREAM_OF_KIND.get(rec.kind)
+                stream = STREAM_OF_LOG_TYPE.get(rec.kind)
                 if stream is None or stream not in targets:
                     continue
                 if args.speed > 0:

@@ -216,7 +216,7 @@ def _add_serve_games(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("watched games (need the ssl extra)")
     g.add_argument("--live", action="store_true", help="watch a running game on the page (the options below)")
     g.add_argument("--log", metavar="FILE", default=None, help="a recorded log (.log or .log.gz) to replay")
-    add_stream_options(g, None)
+    add_stream_options(g, False)
     g.add_argument(
         "--team",
         choices=("yellow", "blue"),
