@@ -236,7 +236,15 @@ def _write_evaluations(reports: list[EvaluationReport], as_json: bool, out: Text
 
 
 def add_evaluate_parser(sub: Any) -> None:
-    """Add ``evaluate`` to the CLI's subparsers."""
+    """Add ``evaluate`` to the CLI's subparsers.
+
+    Example:
+        >>> from fuzzypass.cli.options import CommandParser
+        >>> sub = CommandParser(prog="fuzzypass").add_subparsers(dest="command")
+        >>> add_evaluate_parser(sub)
+        >>> sub.choices["evaluate"].parse_args(["--physics", "both"]).physics
+        'both'
+    """
     from fuzzypass.model import PAPER
     from fuzzypass.world import CUSTOM_MAX_PLAYERS, DEFAULT_PRESET, MAX_MAGNITUDE, MIN_PLAYERS
 

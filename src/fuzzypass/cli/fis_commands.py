@@ -222,7 +222,15 @@ def _add_compat(p: argparse.ArgumentParser) -> None:
 
 
 def add_fis_parser(sub: Any) -> None:
-    """Add ``fis`` and its commands (``eval``, ``show``, ``explain``) to the CLI's subparsers."""
+    """Add ``fis`` and its commands (``eval``, ``show``, ``explain``) to the CLI's subparsers.
+
+    Example:
+        >>> from fuzzypass.cli.options import CommandParser
+        >>> sub = CommandParser(prog="fuzzypass").add_subparsers(dest="command")
+        >>> add_fis_parser(sub)
+        >>> sub.choices["fis"].parse_args(["show", "paper"]).fis_command
+        'show'
+    """
     fis = sub.add_parser("fis", help="evaluate, show and explain MATLAB .fis and fuzzylite .fll systems")
     fis_sub = fis.add_subparsers(dest="fis_command", required=True, parser_class=CommandParser)
     system_help = f"a .fis or .fll file (by its extension), or a shipped system: {', '.join(BUILTIN_SYSTEMS)}"

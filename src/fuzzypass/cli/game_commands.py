@@ -129,7 +129,15 @@ def _add_sockets(p: argparse.ArgumentParser, vision_default: bool) -> None:
 
 
 def add_live_parser(sub: Any) -> None:
-    """Add ``live`` to the CLI's subparsers."""
+    """Add ``live`` to the CLI's subparsers.
+
+    Example:
+        >>> from fuzzypass.cli.options import CommandParser
+        >>> sub = CommandParser(prog="fuzzypass").add_subparsers(dest="command")
+        >>> add_live_parser(sub)
+        >>> sub.choices["live"].parse_args(["--team", "yellow", "--out", "127.0.0.1:9"]).out
+        '127.0.0.1:9'
+    """
     p = sub.add_parser("live", help="plan a pass on every frame of a live game (vision, tracker, referee)")
     _add_sockets(p, False)
     add_world(p)
@@ -141,7 +149,15 @@ def add_live_parser(sub: Any) -> None:
 
 
 def add_record_parser(sub: Any) -> None:
-    """Add ``record`` to the CLI's subparsers."""
+    """Add ``record`` to the CLI's subparsers.
+
+    Example:
+        >>> from fuzzypass.cli.options import CommandParser
+        >>> sub = CommandParser(prog="fuzzypass").add_subparsers(dest="command")
+        >>> add_record_parser(sub)
+        >>> sub.choices["record"].parse_args(["game.log"]).vision
+        '224.5.23.2:10006'
+    """
     p = sub.add_parser("record", help="write what `live` would receive to an SSL log file")
     p.add_argument("out", metavar="OUT.log", help="the log file to write (.gz: compressed)")
     _add_sockets(p, True)

@@ -59,6 +59,9 @@ def require_ssl() -> None:
 
     Raises:
         UsageError: protobuf is not installed.
+
+    Example:
+        >>> require_ssl()  # the test environment has the ssl extra
     """
     import importlib.util
 
@@ -148,6 +151,15 @@ def decider_of(args: argparse.Namespace, io: Streams) -> Decider:
 
     Raises:
         UsageError: A bad system, physics parameter or world option.
+
+    Example:
+        >>> import io as _io, sys
+        >>> from fuzzypass.cli.options import CommandParser
+        >>> p = CommandParser()
+        >>> add_world(p)
+        >>> io = Streams(sys.stdout, sys.stderr, _io.StringIO())
+        >>> decider_of(p.parse_args(["--team", "blue"]), io).world.team
+        'blue'
     """
     from fuzzypass.decisions import Decider
     from fuzzypass.world.live import WorldModel
@@ -186,13 +198,31 @@ def stop_on_sigterm() -> Iterator[None]:
 
 
 def write_summary(stats: DecisionStats, io: Streams, extra: str = "") -> None:
-    """The decision loop's counts on ``io.err``, then ``extra`` (a note, or nothing)."""
+    """The decision loop's counts on ``io.err``, then ``extra`` (a note, or nothing).
+
+    Example:
+        >>> import io as _io, sys
+        >>> from fuzzypass.decisions import DecisionStats
+        >>> err = _io.StringIO()
+        >>> write_summary(DecisionStats(), Streams(sys.stdout, err, _io.StringIO()))
+        >>> err.getvalue().startswith("fuzzypass: ")
+        True
+    """
     io.err.write(printable("fuzzypass: " + stats.text().rstrip("\n"), one_line=False) + "\n" + extra)
     io.err.flush()
 
 
 def add_world(p: argparse.ArgumentParser, both: bool = False) -> None:
-    """Add the world options of ``live`` and ``replay`` (``both``: ``--team both`` too, replay's)."""
+    """Add the world options of ``live`` and ``replay`` (``both``: ``--team both`` too, replay's).
+
+    Example:
+        >>> from fuzzypass.cli.options import CommandParser
+        >>> p = CommandParser()
+        >>> add_world(p, both=True)
+        >>> args = p.parse_args(["--team", "both"])
+        >>> args.team, args.side, args.physics
+        ('both', 'auto', 'paper')
+    """
     from fuzzypass.physics import PHYSICS
     from fuzzypass.world import DEFAULT_PRESET, FIELD_PRESETS
 
@@ -238,6 +268,14 @@ def add_stream_options(p: argparse.ArgumentParser | argparse._ArgumentGroup, vis
     They are ``--vision``, ``--tracker``, ``--referee``, ``--no-referee`` and ``--interface``;
     ``--vision`` defaults to the league's address with ``vision_default`` (``record``), else
     to ``None`` (``live`` and ``serve``: the address then depends on ``--tracker``).
+
+    Example:
+        >>> from fuzzypass.cli.options import CommandParser
+        >>> p = CommandParser()
+        >>> add_stream_options(p, False)
+        >>> args = p.parse_args(["--tracker"])
+        >>> args.vision, args.tracker, args.referee
+        (None, '224.5.23.2:10010', '224.5.23.1:10003')
     """
     vision, tracker, referee = (default_address(s) for s in ("vision", "tracker", "referee"))
     p.add_argument(

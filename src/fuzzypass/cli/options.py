@@ -234,7 +234,14 @@ def pass_system(arg: str | None, model: PassModel, io: Streams) -> FuzzySystem:
 
 
 def add_physics_params(p: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
-    """Add ``--physics-param KEY=VALUE`` (repeatable): one realistic-physics parameter each."""
+    """Add ``--physics-param KEY=VALUE`` (repeatable): one realistic-physics parameter each.
+
+    Example:
+        >>> p = CommandParser()
+        >>> add_physics_params(p)
+        >>> p.parse_args(["--physics-param", "robot.v_max=3", "--physics-param", "v_receive=2"]).physics_param
+        ['robot.v_max=3', 'v_receive=2']
+    """
     p.add_argument(
         "--physics-param",
         action="append",
@@ -326,7 +333,14 @@ def physics_of(args: argparse.Namespace) -> Physics:
 
 
 def add_jobs(p: argparse.ArgumentParser, what: str) -> None:
-    """Add ``--jobs N``: worker processes for ``what`` (default: every core)."""
+    """Add ``--jobs N``: worker processes for ``what`` (default: every core).
+
+    Example:
+        >>> p = CommandParser()
+        >>> add_jobs(p, "big inputs")
+        >>> p.parse_args([]).jobs, p.parse_args(["--jobs", "2"]).jobs
+        (None, 2)
+    """
     p.add_argument(
         "--jobs",
         type=int_in(1, MAX_JOBS),
@@ -350,7 +364,14 @@ def presets_text() -> str:
 
 
 def add_ray(p: argparse.ArgumentParser | argparse._ArgumentGroup, what: str) -> None:
-    """Add ``--ray ADDRESS``: do ``what`` as tasks on a Ray cluster."""
+    """Add ``--ray ADDRESS``: do ``what`` as tasks on a Ray cluster.
+
+    Example:
+        >>> p = CommandParser()
+        >>> add_ray(p, "play the scenes")
+        >>> p.parse_args(["--ray", "local"]).ray
+        'local'
+    """
     p.add_argument(
         "--ray",
         metavar="ADDRESS",
@@ -366,6 +387,13 @@ def check_ray(args: argparse.Namespace) -> None:
 
     Raises:
         UsageError: Both options are given, or Ray is not installed.
+
+    Example:
+        >>> try:
+        ...     check_ray(argparse.Namespace(ray="local", jobs=2))
+        ... except UsageError as exc:
+        ...     print(str(exc)[:30])
+        --ray and --jobs: give one (--
     """
     if args.ray is None:
         return
@@ -387,6 +415,9 @@ def join_ray(args: argparse.Namespace) -> None:
 
     Raises:
         UsageError: The cluster cannot be reached, naming its address.
+
+    Example:
+        >>> join_ray(argparse.Namespace(ray=None))  # no --ray: nothing to join
     """
     if args.ray is None:
         return

@@ -273,7 +273,15 @@ def _cmd_random(args: argparse.Namespace, io: Streams) -> int:
 
 
 def add_plan_parser(sub: Any) -> None:
-    """Add ``plan`` to the CLI's subparsers."""
+    """Add ``plan`` to the CLI's subparsers.
+
+    Example:
+        >>> from fuzzypass.cli.options import CommandParser
+        >>> sub = CommandParser(prog="fuzzypass").add_subparsers(dest="command")
+        >>> add_plan_parser(sub)
+        >>> sub.choices["plan"].parse_args(["a.json", "--json"]).json
+        True
+    """
     from fuzzypass.model import PAPER, PASS_MODELS
     from fuzzypass.physics import PHYSICS
 
@@ -316,7 +324,15 @@ def add_plan_parser(sub: Any) -> None:
 
 
 def add_random_parser(sub: Any) -> None:
-    """Add ``random`` to the CLI's subparsers."""
+    """Add ``random`` to the CLI's subparsers.
+
+    Example:
+        >>> from fuzzypass.cli.options import CommandParser
+        >>> sub = CommandParser(prog="fuzzypass").add_subparsers(dest="command")
+        >>> add_random_parser(sub)
+        >>> sub.choices["random"].parse_args(["--seed", "3"]).seed
+        3
+    """
     from fuzzypass.world import CUSTOM_MAX_PLAYERS, DEFAULT_PRESET, MIN_PLAYERS
 
     p = sub.add_parser("random", help="print a random scenario file (the paper's Random Positioning)")

@@ -364,7 +364,15 @@ def _add_many(p: argparse.ArgumentParser) -> None:
 
 
 def add_replay_parser(sub: Any) -> None:
-    """Add ``replay`` to the CLI's subparsers."""
+    """Add ``replay`` to the CLI's subparsers.
+
+    Example:
+        >>> from fuzzypass.cli.options import CommandParser
+        >>> sub = CommandParser(prog="fuzzypass").add_subparsers(dest="command")
+        >>> add_replay_parser(sub)
+        >>> sub.choices["replay"].parse_args(["a.log", "--team", "blue"]).min_gap
+        3.0
+    """
     p = sub.add_parser("replay", help="plan every frame of a recorded SSL log (.log or .log.gz)")
     p.add_argument(
         "files",

@@ -243,7 +243,15 @@ def _add_serve_games(p: argparse.ArgumentParser) -> None:
 
 
 def add_serve_parser(sub: Any) -> None:
-    """Add ``serve`` to the CLI's subparsers."""
+    """Add ``serve`` to the CLI's subparsers.
+
+    Example:
+        >>> from fuzzypass.cli.options import CommandParser
+        >>> sub = CommandParser(prog="fuzzypass").add_subparsers(dest="command")
+        >>> add_serve_parser(sub)
+        >>> sub.choices["serve"].parse_args(["--port", "8080"]).port
+        8080
+    """
     from fuzzypass.budget import Limits
 
     p = sub.add_parser("serve", help="the simulation page in the browser (needs the web extra)")

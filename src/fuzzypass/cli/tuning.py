@@ -147,7 +147,15 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
 
 
 def add_tune_parser(sub: Any) -> None:
-    """Add ``tune`` to the CLI's subparsers."""
+    """Add ``tune`` to the CLI's subparsers.
+
+    Example:
+        >>> from fuzzypass.cli.options import CommandParser
+        >>> sub = CommandParser(prog="fuzzypass").add_subparsers(dest="command")
+        >>> add_tune_parser(sub)
+        >>> sub.choices["tune"].parse_args(["--out", "t.fis"]).kicks
+        20
+    """
     from fuzzypass.physics import PHYSICS
     from fuzzypass.world import DEFAULT_PRESET
 
