@@ -219,7 +219,7 @@ def test_a_realistic_pass_evaluation_matches_the_plan() -> None:
 
 
 def test_a_model_without_realistic_features_refuses_realistic_physics() -> None:
-    bare = dataclasses.replace(PAPER, name="bare", realistic_features=None)
+    bare = dataclasses.replace(PAPER, name="bare", features={**PAPER.features, "realistic": None})
     s = fuzzypass.random_scenario(14)
     plan(s, model=bare)  # the paper's physics works
     with pytest.raises(ModelError, match="no feature function for realistic physics"):

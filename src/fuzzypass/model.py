@@ -1,13 +1,23 @@
-"""The pass model: what a pass is rated on, and every default that goes with it.
+"""The pass model: the one door to what a pass is rated on, and every default that goes with it.
 
 A :class:`PassModel` owns the contract between the world, the fuzzy system and
 everything that shows a plan: the inputs (names, labels, units, default
-universes), the feature function that computes them for one scene or a batch
-(the kernels live in :mod:`fuzzypass.geometry`), which output of a system is
-the grade and its range, the candidate pass points of the dynamic analysis,
-and the default speeds and kick error. The planner, simulator, evaluation,
-CLI, plots and the page all read these facts from a model, so a new input is
-a new model (plus its kernel and its ``.fis``), not an edit across modules.
+universes), a feature function for each physics it supports (the kernels live
+in :mod:`fuzzypass.geometry` and :mod:`fuzzypass.timing`), which output of a
+system is the grade and its range, the candidate pass points of the dynamic
+analysis, and the default speeds and kick error. The planner asks a model for
+everything about a pass: the settings of a plan (:meth:`PassModel.settings`),
+the candidates (:meth:`~PassModel.candidates`), their inputs and grades
+(:meth:`~PassModel.rate`, :meth:`~PassModel.features_one`,
+:meth:`~PassModel.grades`), the kick (:meth:`~PassModel.kick`). The
+simulator, evaluation, CLI, plots and the page read the same facts, so a new
+input is a new model (plus its kernel and its ``.fis``), not an edit across
+modules (``docs/layout.md``, "Adding an input to the pass model").
+
+A model is checked when it is built: it names every physics of
+:data:`~fuzzypass.physics.PHYSICS`, with a feature function for each one it
+supports and ``None`` for each one it does not, and every feature function
+computes the model's inputs, in order.
 
 :data:`PAPER` is the paper's model and the default everywhere.
 
@@ -17,24 +27,30 @@ Example:
     (('distance', 'line_danger', 'receiver_danger', 'goal_distance'), 66)
     >>> PAPER.check(fuzzypass.load_system("paper"))
     (0.0, 20.0)
+    >>> dataclasses.replace(PAPER, inputs=PAPER.inputs[:3])  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    fuzzypass.model.ModelError: model 'paper': the feature function for paper physics computes ...
 """
 
 from __future__ import annotations
 
 import dataclasses
 import functools
-from collections.abc import Callable
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from fuzzypass.fuzzy import FuzzySystem, infer
-from fuzzypass.geometry import clip_inputs, goal_distance, pass_inputs, pass_inputs_many
+from fuzzypass.analysis import Candidates, PlanSettings, candidates, rate_candidates
+from fuzzypass.features import PAPER_GEOMETRY, PAPER_INPUTS, PAPER_TIMES, FeatureFunction, Kernel, PassInput
+from fuzzypass.fuzzy import FuzzySystem, infer, load_system
+from fuzzypass.geometry import clip_inputs
 from fuzzypass.parallel import MIN_THREAD_ROWS, evaluate_rows
-from fuzzypass.physics import Physics, RealisticPhysics
-from fuzzypass.timing import time_dangers_many
-from fuzzypass.util import FloatArray
+from fuzzypass.physics import PHYSICS, Physics, RealisticPhysics, resolve_physics
+from fuzzypass.timing import kick_of, reaches
+from fuzzypass.util import BoolArray, FloatArray
 from fuzzypass.world import (
     BALL_RADIUS,
     CUSTOM_MAX_PLAYERS,
@@ -51,10 +67,12 @@ __all__ = [
     "KICK_SIGMA_DEG",
     "PAPER",
     "PASS_MODELS",
-    "Features",
+    "FeatureFunction",
+    "Kernel",
     "ModelError",
     "PassInput",
     "PassModel",
+    "PlanSettings",
     "get_model",
 ]
 
@@ -70,52 +88,9 @@ GRADE_RAMP: tuple[tuple[int, int, int], ...] = (
     (253, 231, 37),
 )
 
-Features = Callable[[FloatArray, FloatArray, FloatArray, Field, Speeds], FloatArray]
-"""A feature function: passers ``a`` (S, 2), pass points ``c`` (S, ..., 2),
-opponents ``o`` (S, m, 2) (NaN rows absent), the field and the speeds, to the
-unclipped inputs (S, ..., n_inputs)."""
-
-SceneFeatures = Callable[[FloatArray, FloatArray, FloatArray, Field, Speeds], FloatArray]
-"""The same for one scene: ``a`` (2,), ``c`` (..., 2), ``o`` (m, 2) to (..., n_inputs)."""
-
-PhysicsFeatures = Callable[[FloatArray, FloatArray, FloatArray, Field, Speeds, RealisticPhysics], FloatArray]
-"""A feature function over a batch under realistic physics: :data:`Features` and the physics last."""
-
 
 class ModelError(ValueError):
-    """A fuzzy system does not fit a pass model (wrong inputs, no grade output)."""
-
-
-@dataclasses.dataclass(frozen=True)
-class PassInput:
-    """One input of a pass model.
-
-    Attributes:
-        name: The name in plans and JSON, e.g. ``"line_danger"``.
-        label: Words for people, e.g. ``"line danger"``.
-        short: A column header of at most 6 characters, e.g. ``"line"``.
-        unit: ``"m"``, ``"s"``, or ``""`` for a ratio.
-        universe: Default ``(min, max)`` of the input in a ``.fis``.
-        description: One sentence: what the input measures.
-    """
-
-    name: str
-    label: str
-    short: str
-    unit: str
-    universe: tuple[float, float]
-    description: str
-
-    def to_dict(self) -> dict[str, Any]:
-        """The JSON object of ``GET /api/model``."""
-        return {
-            "name": self.name,
-            "label": self.label,
-            "short": self.short,
-            "unit": self.unit,
-            "universe": [float(self.universe[0]), float(self.universe[1])],
-            "description": self.description,
-        }
+    """A fuzzy system does not fit a pass model (wrong inputs, no grade output), or a model is ill-formed."""
 
 
 def _floats(x: ArrayLike) -> FloatArray:
@@ -125,27 +100,6 @@ def _floats(x: ArrayLike) -> FloatArray:
     return np.asarray(x, dtype=np.float64)
 
 
-def _paper_features(a: FloatArray, c: FloatArray, o: FloatArray, field: Field, speeds: Speeds) -> FloatArray:
-    return pass_inputs_many(a, c, o, field.goal, speeds.k)
-
-
-def _paper_realistic_features(
-    a: FloatArray, c: FloatArray, o: FloatArray, field: Field, speeds: Speeds, physics: RealisticPhysics
-) -> FloatArray:
-    ac = c - a.reshape(a.shape[0], *([1] * (c.ndim - 2)), 2)
-    out = np.empty((*c.shape[:-1], 4))
-    out[..., 0] = np.sqrt(ac[..., 0] * ac[..., 0] + ac[..., 1] * ac[..., 1])
-    out[..., 1], out[..., 2] = time_dangers_many(a, c, o, physics, speeds)
-    out[..., 3] = goal_distance(c, field.goal)
-    return out
-
-
-def _paper_scene_features(
-    a: FloatArray, c: FloatArray, o: FloatArray, field: Field, speeds: Speeds
-) -> FloatArray:
-    return pass_inputs(a, c, o, field.goal, speeds.k)
-
-
 @dataclasses.dataclass(frozen=True)
 class PassModel:
     """What a pass is rated on, and the defaults of planning and simulating with it.
@@ -153,17 +107,12 @@ class PassModel:
     Attributes:
         name: The model's name (``"paper"``).
         description: One sentence for people.
-        inputs: The inputs, in the order of the feature function's last axis
-            and of the system's inputs.
-        features: The feature function over a batch of scenes (:data:`Features`).
-        scene_features: The same for one scene; derived from ``features`` when
-            ``None``. Give it when a one-scene kernel is faster.
-        realistic_features: The feature function under
-            :class:`~fuzzypass.physics.RealisticPhysics` (:data:`PhysicsFeatures`),
-            or ``None`` if the model has none. The paper's physics always uses
-            ``features`` (so its answers stay bit for bit); the physics is a
-            parameter of :meth:`features_many` and :meth:`features_one`, not a
-            second model.
+        inputs: The inputs, in the order of the feature functions' last axis and of the
+            system's inputs.
+        features: For every physics of :data:`~fuzzypass.physics.PHYSICS`, by name, the
+            :class:`~fuzzypass.features.FeatureFunction` that computes the inputs under it,
+            or ``None`` if the model does not support that physics. Checked when the model
+            is built (:class:`ModelError` naming what is wrong).
         grade_output: Which output of the system is the grade.
         grade_label: What the grade is called.
         radii: Default candidate rings of the dynamic analysis.
@@ -172,20 +121,23 @@ class PassModel:
         max_angles: Most angles per ring a request may ask for.
         speeds: Default ball and robot speeds.
         kick_sigma_deg: Default kick direction error (standard deviation, degrees).
-        default_system: The shipped system planned with by default.
+        default_system: The system planned with by default: a shipped system's name
+            (:data:`fuzzypass.fuzzy.BUILTIN_SYSTEMS`) or a ``.fis`` / ``.fll`` path.
 
     Example:
         >>> m = dataclasses.replace(PAPER, radii=2, angles=8)
         >>> m.candidate_count(), m.candidate_count(0, 0)
         (18, 2)
+        >>> dataclasses.replace(PAPER, features={"paper": PAPER.features["paper"]})  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        fuzzypass.model.ModelError: model 'paper' says nothing of realistic physics: give a ...
     """
 
     name: str
     description: str
     inputs: tuple[PassInput, ...]
-    features: Features
-    scene_features: SceneFeatures | None = None
-    realistic_features: PhysicsFeatures | None = None
+    features: Mapping[str, FeatureFunction | None]
     grade_output: int = 0
     grade_label: str = "grade"
     radii: int = 4
@@ -195,6 +147,41 @@ class PassModel:
     speeds: Speeds = Speeds()  # noqa: RUF009 - frozen, shared safely
     kick_sigma_deg: float = KICK_SIGMA_DEG
     default_system: str = "paper"
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.features, Mapping):
+            raise ModelError(
+                f"model {self.name!r}: features must map each physics name to a FeatureFunction "
+                f"or None, got {self.features!r}"
+            )
+        features = dict(self.features)
+        unknown = [p for p in features if p not in PHYSICS]
+        if unknown:
+            raise ModelError(
+                f"model {self.name!r}: no physics called {unknown[0]!r} (known: {', '.join(PHYSICS)})"
+            )
+        silent = [p for p in PHYSICS if p not in features]
+        if silent:
+            raise ModelError(
+                f"model {self.name!r} says nothing of {' and '.join(silent)} physics: give a "
+                "feature function for each physics it supports and None for each it does not"
+            )
+        for physics, f in features.items():
+            if f is not None and not isinstance(f, FeatureFunction):
+                raise ModelError(
+                    f"model {self.name!r}: expected a FeatureFunction or None for {physics}, got {f!r}"
+                )
+            if f is not None and tuple(f.computes) != self.input_names:
+                raise ModelError(
+                    f"model {self.name!r}: the feature function for {physics} physics computes "
+                    f"({', '.join(f.computes)}), not the model's inputs ({', '.join(self.input_names)})"
+                )
+        if all(f is None for f in features.values()):
+            raise ModelError(f"model {self.name!r} supports no physics (every feature function is None)")
+        object.__setattr__(self, "features", features)  # a copy: the caller's mapping may change
+
+    def __hash__(self) -> int:
+        return hash((self.name, self.inputs))
 
     @functools.cached_property
     def input_names(self) -> tuple[str, ...]:
@@ -264,6 +251,22 @@ class PassModel:
         ]
         return out + order_warnings(system)
 
+    def feature_function(self, physics: Physics | None) -> FeatureFunction:
+        """The feature function under ``physics`` (the paper's when ``None``).
+
+        Raises:
+            ModelError: The model does not support that physics.
+
+        Example:
+            >>> PAPER.feature_function(None).computes == PAPER.input_names
+            True
+        """
+        name = "paper" if physics is None else physics.name
+        f = self.features.get(name)
+        if f is None:
+            raise ModelError(f"model {self.name!r} has no feature function for {name} physics")
+        return f
+
     def features_many(
         self,
         a: ArrayLike,
@@ -287,27 +290,18 @@ class PassModel:
             (S, ..., n_inputs) inputs.
 
         Raises:
-            ModelError: Realistic physics for a model without :attr:`realistic_features`.
+            ModelError: A physics the model does not support, or a feature function that
+                returns the wrong shape.
 
         Example:
             >>> a, c, o = np.zeros((1, 2)), np.array([[[3.0, 4.0]]]), np.array([[[1.5, 2.0]]])
             >>> PAPER.features_many(a, c, o, Field(15, 10, 1.8), Speeds())
             array([[[5.        ,        inf, 2.        , 6.02079729]]])
         """
+        f = self.feature_function(physics)
         a_, c_, o_ = _floats(a), _floats(c), _floats(o)
-        realistic = self._realistic(physics)
-        if realistic is not None:
-            assert self.realistic_features is not None
-            return self._shaped(self.realistic_features(a_, c_, o_, field, speeds, realistic), c_.shape[:-1])
-        return self._shaped(self.features(a_, c_, o_, field, speeds), c_.shape[:-1])
-
-    def _realistic(self, physics: Physics | None) -> RealisticPhysics | None:
-        """``physics`` if it is realistic (checking that the model has features for it), else ``None``."""
-        if physics is None or physics.name == "paper":
-            return None
-        if self.realistic_features is None or not isinstance(physics, RealisticPhysics):
-            raise ModelError(f"model {self.name!r} has no feature function for {physics.name} physics")
-        return physics
+        out = f.many(a_, c_, o_, field, speeds, PHYSICS["paper"] if physics is None else physics)
+        return self._shaped(out, c_.shape[:-1])
 
     def features_one(
         self,
@@ -326,18 +320,16 @@ class PassModel:
             >>> PAPER.features_one([0, 0], [3, 4], [[1.5, 2.0]], Field(15, 10, 1.8), Speeds())
             array([5.        ,        inf, 2.        , 6.02079729])
         """
+        f = self.feature_function(physics)
+        ph = PHYSICS["paper"] if physics is None else physics
         a_ = np.asarray(a, dtype=np.float64)
         c_ = np.asarray(c, dtype=np.float64)
         o_ = np.asarray(o, dtype=np.float64)
-        if self._realistic(physics) is not None:
-            o3 = o_.reshape(1, -1, 2) if o_.size else np.zeros((1, 0, 2))
-            many: FloatArray = self.features_many(a_[None], c_[None], o3, field, speeds, physics)[0]
-            return many
-        if self.scene_features is not None:
-            out = self.scene_features(a_, c_, o_, field, speeds)
+        if f.one is not None:
+            out = f.one(a_, c_, o_, field, speeds, ph)
         else:
             o3 = o_.reshape(1, -1, 2) if o_.size else np.zeros((1, 0, 2))
-            out = self.features(a_[None], c_[None], o3, field, speeds)[0]
+            out = f.many(a_[None], c_[None], o3, field, speeds, ph)[0]
         return self._shaped(out, c_.shape[:-1])
 
     def _shaped(self, out: FloatArray, batch: tuple[int, ...]) -> FloatArray:
@@ -348,6 +340,16 @@ class PassModel:
                 f"expected {(*batch, self.n_inputs)}"
             )
         return arr
+
+    def clip(self, system: FuzzySystem, inputs: ArrayLike) -> FloatArray:
+        """Inputs ``(..., n_inputs)`` clipped to the system's universes, as the system sees them.
+
+        Example:
+            >>> import fuzzypass
+            >>> PAPER.clip(fuzzypass.load_system("paper"), [[20.0, np.inf, 2.0, 3.0]])
+            array([[18.,  6.,  2.,  3.]])
+        """
+        return clip_inputs(inputs, np.array([v.range for v in system.inputs], dtype=float))
 
     def grades(
         self, system: FuzzySystem, inputs: FloatArray, compat: str = "matlab", *, jobs: int | None = None
@@ -361,13 +363,159 @@ class PassModel:
             >>> PAPER.grades(fuzzypass.load_system("paper"), np.array([[11.0, 3, 2, 3]])).round(4)
             array([14.6374])
         """
-        ranges = np.array([v.range for v in system.inputs], dtype=float)
-        clipped = clip_inputs(inputs, ranges)
+        clipped = self.clip(system, inputs)
         if clipped.shape[0] >= MIN_THREAD_ROWS and jobs != 1:  # a big batch: on threads (same bits)
             big: FloatArray = evaluate_rows(system, clipped, compat=compat, jobs=jobs)[:, self.grade_output]
             return big
         grades: FloatArray = infer(system, clipped, compat=compat).outputs[:, self.grade_output]
         return grades
+
+    def settings(
+        self,
+        system: FuzzySystem | None = None,
+        *,
+        dynamic: bool = True,
+        radii: int | None = None,
+        angles: int | None = None,
+        compat: str = "matlab",
+        physics: Physics | str | None = None,
+        scene_physics: Physics | None = None,
+    ) -> PlanSettings:
+        """The settings of a plan with this model: the planner's keyword arguments as one value.
+
+        Args:
+            system: The fuzzy system (this model's default when ``None``), checked.
+            dynamic: Run the dynamic analysis.
+            radii: Candidate rings (the model's default when ``None``).
+            angles: Candidates per ring (the model's default when ``None``).
+            compat: The engine's conventions.
+            physics: The physics or its name; ``None``: ``scene_physics``, else the paper's.
+            scene_physics: The scene's own physics (its file's ``"physics"``), if any.
+
+        Raises:
+            ModelError: The system does not fit the model.
+            ValueError: An unknown physics name.
+
+        Example:
+            >>> s = PAPER.settings(dynamic=False, radii=2)
+            >>> s.system.name, s.dynamic, s.radii, s.angles, s.physics.name
+            ('pass', False, 2, 16, 'paper')
+        """
+        s = load_system(self.default_system) if system is None else system
+        grade_range = self.check(s)
+        return PlanSettings(
+            system=s,
+            grade_range=grade_range,
+            dynamic=dynamic,
+            physics=resolve_physics(physics, scene_physics),
+            compat=compat,
+            radii=self.radii if radii is None else radii,
+            angles=self.angles if angles is None else angles,
+        )
+
+    def candidates(
+        self, a: FloatArray, b: FloatArray, field: Field, speeds: Speeds, settings: PlanSettings
+    ) -> Candidates:
+        """The candidate pass points of receivers ``b`` (S, n, 2) of passers ``a`` (S, 2).
+
+        :func:`fuzzypass.analysis.candidates`: the receivers' spots (static analysis), or
+        points in each receiver's reach region under the settings' physics (dynamic).
+        """
+        return candidates(a, b, field, speeds, settings)
+
+    def rate(
+        self,
+        a: FloatArray,
+        o: FloatArray,
+        cands: Candidates,
+        field: Field,
+        speeds: Speeds,
+        settings: PlanSettings,
+    ) -> tuple[FloatArray, FloatArray]:
+        """Inputs and grades of the valid candidates, in one evaluation of the settings' system.
+
+        Args:
+            a: (S, 2) passers.
+            o: (S, m, 2) opponents (NaN rows: absent).
+            cands: The candidates (:meth:`candidates`).
+            field: The field of every scene.
+            speeds: The speeds of every scene.
+            settings: The system, compat and physics.
+
+        Returns:
+            ``(inputs (S, n, n_c, n_inputs), grades (S, n, n_c))``: unclipped inputs (NaN where
+            a candidate is not valid) and grades (``-inf`` where not valid or nothing fired).
+        """
+        physics, system, compat = settings.physics, settings.system, settings.compat
+
+        def features(c: FloatArray) -> FloatArray:
+            return self.features_many(a, c, o, field, speeds, physics)
+
+        def grades(rows: FloatArray) -> FloatArray:
+            return self.grades(system, rows, compat)
+
+        return rate_candidates(cands, features, grades)
+
+    def kick(
+        self, physics: Physics, distance: ArrayLike, speeds: Speeds
+    ) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray]:
+        """The kick of passes over ``distance``: speed, ball time, receive speed, whether it gets there.
+
+        :func:`fuzzypass.timing.kick_of` (the paper's physics: the constant ball speed of ``speeds``).
+        """
+        return kick_of(physics, distance, speeds)
+
+    def in_reach(self, a: FloatArray, b: FloatArray, c: FloatArray, speeds: Speeds, physics: Physics) -> bool:
+        """Whether the receiver at ``b`` (2,) gets to ``c`` (2,) no later than the ball from ``a`` (2,).
+
+        The paper's physics: ``k |BC| <= |AC|`` (to 1e-12); realistic physics: its times,
+        and the ball gets there at all (:func:`fuzzypass.timing.reaches`).
+
+        Example:
+            >>> from fuzzypass.physics import PHYSICS
+            >>> a, b, c = np.zeros(2), np.array([4.0, 0.0]), np.array([5.0, 0.0])
+            >>> [PAPER.in_reach(a, b, c, Speeds(), PHYSICS[p]) for p in ("paper", "realistic")]
+            [True, True]
+        """
+        if isinstance(physics, RealisticPhysics):
+            return bool(reaches(a, b, c, physics))
+        move = float(np.hypot(*(c - b)))
+        distance = float(np.hypot(*(c - a)))
+        return bool(speeds.k * move <= distance + 1e-12)
+
+    def with_input(
+        self,
+        new: PassInput,
+        column: Kernel,
+        *,
+        name: str,
+        description: str,
+        default_system: str | None = None,
+    ) -> PassModel:
+        """This model with one more input, last, computed by ``column`` under every physics it supports.
+
+        ``column`` takes a feature kernel's batch arguments (:data:`~fuzzypass.features.Kernel`)
+        and returns one value per pass, ``(S, ...)``. A physics this model does not support
+        stays unsupported. ``default_system`` (this model's when ``None``) must have the new
+        input too for the model to plan without a system given.
+
+        Example:
+            >>> def x(a, c, o, field, speeds, physics):
+            ...     return c[..., 0]
+            >>> five = PAPER.with_input(PassInput("x", "x", "x", "m", (-9.0, 9.0), "C.x (m)"), x,
+            ...                         name="x", description="The paper's inputs and C.x.")
+            >>> five.input_names[-1], [f.computes[-1] for f in five.features.values()]
+            ('x', ['x', 'x'])
+        """
+        features = {p: None if f is None else f.then(new.name, column) for p, f in self.features.items()}
+        return dataclasses.replace(
+            self,
+            name=name,
+            description=description,
+            inputs=(*self.inputs, new),
+            features=features,
+            default_system=self.default_system if default_system is None else default_system,
+        )
 
     def to_dict(self, grade_range: tuple[float, float] | None = None) -> dict[str, Any]:
         """The JSON of ``GET /api/model``: inputs, grade, candidates, defaults and the field presets.
@@ -376,8 +524,6 @@ class PassModel:
             grade_range: The grade range to report (the default system's when ``None``).
         """
         if grade_range is None:
-            from fuzzypass.fuzzy import load_system
-
             grade_range = self.check(load_system(self.default_system))
         return {
             "name": self.name,
@@ -413,36 +559,8 @@ class PassModel:
 PAPER = PassModel(
     name="paper",
     description="The paper's four inputs, a constant-speed ball and robots at full speed at once.",
-    inputs=(
-        PassInput("distance", "distance", "dist", "m", (0.0, 18.0), "pass distance |AC| (m)"),
-        PassInput(
-            "line_danger",
-            "line danger",
-            "line",
-            "",
-            (0.0, 6.0),
-            "danger of an opponent on the pass line: the largest AM/h, scaled by 3/k",
-        ),
-        PassInput(
-            "receiver_danger",
-            "receiver danger",
-            "recv",
-            "",
-            (0.0, 6.0),
-            "danger of an opponent near the pass point: the largest |AC|/|CO|, scaled by 3/k",
-        ),
-        PassInput(
-            "goal_distance",
-            "goal distance",
-            "goal",
-            "m",
-            (0.0, 18.0),
-            "distance from the pass point to the goal centre (m)",
-        ),
-    ),
-    features=_paper_features,
-    scene_features=_paper_scene_features,
-    realistic_features=_paper_realistic_features,
+    inputs=PAPER_INPUTS,
+    features={"paper": PAPER_GEOMETRY, "realistic": PAPER_TIMES},
 )
 """The paper's pass model: the default of every planner, simulator and page call."""
 

@@ -65,11 +65,17 @@ def get_system(request: Request) -> dict[str, Any]:
 
 @router.post("/choose")
 def choose(body: ChooseRequest, request: Request) -> Any:
-    """Plan with a shipped system in this session."""
+    """Plan with a shipped system in this session (a 400 if it does not fit the server's model)."""
     try:
         system = load_system(body.name)
     except OSError:
         return JSONResponse({"detail": f"name: the {body.name!r} system is not installed"}, status_code=404)
+    model: PassModel = request.app.state.model
+    try:
+        model.check(system)
+    except ModelError as exc:
+        detail = f"name: the {body.name!r} system does not fit the {model.name!r} model: {exc}"
+        return JSONResponse({"detail": detail}, status_code=400)
     request.app.state.sessions.set(request.state.sid, body.name, system)
     return _body(request, system, body.name)
 

@@ -1,0 +1,209 @@
+"""The analysis a plan runs: its settings, and the candidate pass points they give.
+
+:class:`PlanSettings` is every knob of a plan in one frozen value: the fuzzy
+system (and its grade range), the static or dynamic analysis, the physics, the
+engine's conventions and the candidate grid (rings and angles). A pass model
+builds it from the planner's keyword arguments
+(:meth:`fuzzypass.model.PassModel.settings`) and the planner hands it on.
+
+:func:`candidates` gives the pass points the analysis rates, for every
+receiver of every scene at once: under the static analysis the receiver's own
+spot; under the dynamic one the receiver's spot, the centre of its reach region
+and rings of points inside the region (the Apollonius disk of the paper's
+physics, :func:`fuzzypass.geometry.disk_candidates`; the region found along
+rays under realistic physics, :func:`fuzzypass.timing.reach_candidates`),
+marked valid on the field (and, under realistic physics, in time).
+
+Example:
+    >>> import fuzzypass
+    >>> from fuzzypass.model import PAPER
+    >>> s = fuzzypass.random_scenario(7)
+    >>> settings = PAPER.settings(radii=2, angles=8)
+    >>> c = candidates(s.possessor_xy[None], s.receivers[1][None], s.field, s.speeds, settings)
+    >>> c.points.shape[2], c.every, c.regions is None
+    (18, False, True)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from typing import NamedTuple
+
+import numpy as np
+
+from fuzzypass.fuzzy import FuzzySystem
+from fuzzypass.geometry import (
+    apollonius_disk,
+    check_apollonius_k,
+    disk_candidates,
+    input_columns,
+    inputs_by_pass,
+    inside_by_axis,
+)
+from fuzzypass.physics import Physics, RealisticPhysics, resolve_physics
+from fuzzypass.timing import reach_candidates
+from fuzzypass.util import BoolArray, FloatArray
+from fuzzypass.world import Field, Speeds
+
+__all__ = ["Candidates", "PlanSettings", "candidates", "rate_candidates"]
+
+
+@dataclasses.dataclass(frozen=True)
+class PlanSettings:
+    """Every knob of a plan: what :func:`fuzzypass.planner.plan` and its siblings were asked for.
+
+    Attributes:
+        system: The fuzzy system (checked against the model).
+        grade_range: Its grade range ``(low, high)``.
+        dynamic: Run the dynamic analysis (candidates in the reach region); else only the
+            receivers' spots.
+        physics: The physics planned with.
+        compat: The engine's conventions (``"matlab"``, ...).
+        radii: Candidate rings ``n_r`` (checked by the planner: ``>= 0``).
+        angles: Candidates per ring ``n_a`` (checked by the planner: ``>= 0``).
+
+    Example:
+        >>> from fuzzypass.model import PAPER
+        >>> s = PAPER.settings(physics="realistic")
+        >>> s.physics.name, s.radii, s.angles, s.grade_range
+        ('realistic', 4, 16, (0.0, 20.0))
+    """
+
+    system: FuzzySystem
+    grade_range: tuple[float, float]
+    dynamic: bool
+    physics: Physics
+    compat: str
+    radii: int
+    angles: int
+
+    def for_scene(self, physics: Physics | str | None, own: Physics | None) -> PlanSettings:
+        """These settings with the physics a scene is planned with (:func:`~.physics.resolve_physics`).
+
+        ``physics`` as the planner was given it (``None``: the scene's own, else the
+        paper's), ``own`` the scene's own (its file's ``"physics"``).
+
+        Example:
+            >>> from fuzzypass.model import PAPER
+            >>> s = PAPER.settings()
+            >>> s.for_scene(None, None) is s, s.for_scene("realistic", None).physics.name
+            (True, 'realistic')
+        """
+        wanted = resolve_physics(physics, own)
+        return self if wanted is self.physics else dataclasses.replace(self, physics=wanted)
+
+
+class Candidates(NamedTuple):
+    """The candidate pass points of ``S`` scenes' ``n`` receivers, ``n_c`` each (index 0: the receiver).
+
+    Attributes:
+        points: (S, n, n_c, 2) the points.
+        xy: (2, S, n, n_c) the same, coordinate-major (what the feature kernels read; one of
+            ``points`` and ``xy`` is a view of the other).
+        valid: (S, n, n_c) the points the analysis rates (on the field; realistic: in time).
+        every: Whether every point is valid (the static analysis).
+        disks: (S, n, 3) each receiver's reach region as a circle: centre x, centre y, radius
+            (realistic physics: about the mean of the region's edge points, through the farthest).
+        regions: (S, n, n_a, 2) the edge points of the realistic reach regions, else ``None``.
+    """
+
+    points: FloatArray
+    xy: FloatArray
+    valid: BoolArray
+    every: bool
+    disks: FloatArray
+    regions: FloatArray | None
+
+
+def candidates(
+    a: FloatArray, b: FloatArray, field: Field, speeds: Speeds, settings: PlanSettings
+) -> Candidates:
+    """The candidate pass points of every receiver (static, paper's disk, or realistic region).
+
+    Args:
+        a: (S, 2) the passers.
+        b: (S, n, 2) the receivers.
+        field: The field of every scene.
+        speeds: The speeds of every scene (the paper's ``k``).
+        settings: The analysis (``dynamic``, ``physics``, ``radii``, ``angles``).
+
+    Returns:
+        The :class:`Candidates`.
+    """
+    physics = settings.physics
+    if settings.dynamic and isinstance(physics, RealisticPhysics):
+        return _reach_region(a, b, field, physics, settings)
+    n_s, n = b.shape[:2]
+    if settings.dynamic:
+        k = check_apollonius_k(speeds.k)
+        c2, centre, radius = disk_candidates(a[:, None, :], b, k, settings.radii, settings.angles)
+        valid = inside_by_axis(c2, field.length, field.width)  # (S, n, n_c)
+        valid[:, :, 0] = True  # B itself: robots stand on the field
+    else:
+        c2 = np.ascontiguousarray(b.transpose(2, 0, 1))[..., None]
+        valid = np.ones((n_s, n, 1), dtype=bool)
+        centre, radius = apollonius_disk(a[:, None, :], b, speeds.k)
+    points = np.ascontiguousarray(c2.transpose(1, 2, 3, 0))  # (S, n, n_c, 2)
+    return Candidates(points, c2, valid, not settings.dynamic, _disks(centre, radius), None)
+
+
+def _reach_region(
+    a: FloatArray, b: FloatArray, field: Field, physics: RealisticPhysics, settings: PlanSettings
+) -> Candidates:
+    """:func:`candidates` of the dynamic analysis under realistic physics."""
+    points, regions, valid = reach_candidates(a[:, None, :], b, physics, settings.radii, settings.angles)
+    c2 = points.transpose(3, 0, 1, 2)
+    valid &= inside_by_axis(c2, field.length, field.width)  # in time (the ball gets there) and on the field
+    valid[:, :, 0] = True
+    centre = points[:, :, 1]  # the mean of the edge points; the circle about it through the farthest
+    reach = np.hypot(regions[..., 0] - centre[:, :, None, 0], regions[..., 1] - centre[:, :, None, 1])
+    return Candidates(points, c2, valid, False, _disks(centre, reach.max(axis=2, initial=0.0)), regions)
+
+
+def rate_candidates(
+    cands: Candidates,
+    features: Callable[[FloatArray], FloatArray],
+    grades: Callable[[FloatArray], FloatArray],
+) -> tuple[FloatArray, FloatArray]:
+    """Inputs and grades of the valid candidates, in one evaluation (what a model's ``rate`` runs).
+
+    Args:
+        cands: The candidates of ``S`` scenes.
+        features: Unclipped inputs ``(S, ..., n_inputs)`` of pass points ``(S, ..., 2)``.
+        grades: Grades ``(N,)`` of unclipped input rows ``(N, n_inputs)``.
+
+    Returns:
+        ``(inputs (S, n, n_c, n_inputs), grades (S, n, n_c))``: NaN inputs and ``-inf`` grades
+        where a candidate is not valid; ``-inf`` too where nothing fired.
+    """
+    batch = cands.valid.shape
+    c2 = cands.xy
+    if cands.every:
+        inputs = features(c2.transpose(1, 2, 3, 0))
+        cols = input_columns(inputs)  # (n_inputs, N), one row per input
+        return inputs, np.fmax(grades(cols.T), -np.inf).reshape(batch)
+    ok = cands.valid.reshape(-1)
+    at = np.flatnonzero(ok)
+    if batch[0] == 1:
+        # One frame: the features of the valid candidates only (a quarter are off the field).
+        pts = c2.reshape(2, 1, -1).take(at, axis=2).transpose(1, 2, 0)  # (1, N_valid, 2), x then y
+        sel = input_columns(features(pts))
+        g = grades(sel.T)  # one evaluation for every valid candidate
+        cols = np.full((sel.shape[0], ok.shape[0]), np.nan)
+        cols[:, at] = sel
+    else:
+        cols = input_columns(features(c2.transpose(1, 2, 3, 0)))  # the coordinate-major view: no copy
+        g = grades(cols.take(at, axis=1).T)  # one evaluation for every valid candidate
+        cols = np.where(ok, cols, np.nan)
+    flat = np.full(ok.shape, -np.inf)
+    flat[at] = np.fmax(g, -np.inf)  # NaN (nothing fired) is -inf
+    return inputs_by_pass(cols, batch), flat.reshape(batch)
+
+
+def _disks(centre: FloatArray, radius: FloatArray) -> FloatArray:
+    """(S, n, 3): centre x, centre y, radius."""
+    disks = np.empty((*radius.shape, 3))
+    disks[..., :2] = centre
+    disks[..., 2] = radius
+    return disks
