@@ -167,7 +167,7 @@ def evaluate_policies(
             progress(size)
     stats = {name: tally.stats() for name, tally in tallies.items()}
     binned = bins.bins() if bins is not None else ()
-    return EvaluationReport(stats, binned, run.grade_range, run.settings(seed, penalty))
+    return EvaluationReport(stats, binned, run.grade_range, run.settings(scenes, seed, penalty))
 
 
 def _checked(
@@ -236,7 +236,7 @@ class _Run:
         judge = get_physics(physics)
         planner = get_physics(judge if planned_with is None else planned_with)
         sys_ = load_system(m.default_system) if system is None else system
-        grade_range = m.check(sys_)
+        low, high = m.check(sys_)
         batch, kick_rng, policy_rng = run_streams(seed, scenes, preset, players, m)
         simulates = calibration or any(p.simulates_candidates for p in chosen.values())
         players_most = max(batch.team_xy.shape[1], batch.opponent_xy.shape[1])
@@ -245,7 +245,7 @@ class _Run:
             chosen,
             m,
             sys_,
-            grade_range,
+            (low, high),
             judge,
             planner,
             kicks,
@@ -272,10 +272,10 @@ class _Run:
             self.planned_with,
         )
 
-    def settings(self, seed: int, penalty: float) -> dict[str, Any]:
+    def settings(self, scenes: int, seed: int, penalty: float) -> dict[str, Any]:
         """The report's ``settings``: what was run (the physics only when either is not the paper's)."""
         settings = {
-            "scenarios": len(self.batch),
+            "scenarios": scenes,
             "seed": seed,
             "preset": self.batch.preset,
             "players": self.batch.team_xy.shape[1],
