@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import fuzzypass
-from fuzzypass.fuzzy import engine, inference, kernels
+from fuzzypass.fuzzy import BUILTIN_SYSTEMS, engine, inference, kernels
 from fuzzypass.fuzzy.compiler import compiled
 from fuzzypass.fuzzy.fis import load
 from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS
@@ -111,7 +111,7 @@ def edge_rows(system: FuzzySystem, rng: np.random.Generator, n: int) -> np.ndarr
     return x
 
 
-@pytest.mark.parametrize("name", ["paper", "tuned", "tuned-realistic"])
+@pytest.mark.parametrize("name", list(BUILTIN_SYSTEMS))
 @pytest.mark.parametrize("compat", MODES)
 def test_shipped_systems_take_the_fast_path_with_the_same_bits(name: str, compat: str) -> None:
     system = fuzzypass.load_system(name)

@@ -1,11 +1,14 @@
-"""The registries of set kinds (membership.MEMBERSHIP_KINDS) and norms (norms.NORMS), record by record."""
+"""The registries of set kinds (membership.MEMBERSHIP_KINDS), norms (norms.NORMS) and shipped systems (BUILTIN_SYSTEMS)."""
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from fuzzypass.fuzzy import membership, norms, system
+import fuzzypass
+from fuzzypass.fuzzy import BUILTIN_SYSTEMS, builtin_path, load_system, membership, norms, system
 from fuzzypass.fuzzy.membership import MEMBERSHIP, MEMBERSHIP_KINDS, MembershipKind, evaluate_term
 from fuzzypass.fuzzy.norms import NORMS, T_NORM_NAMES, Norm, binary_norm, identity, reduce_norm
 
@@ -203,3 +206,27 @@ def test_unknown_norm_is_value_error() -> None:
         with pytest.raises(ValueError, match="unknown norm 'nilpotent_min'"):
             call()
     assert norms.NORMS is NORMS
+
+
+# --------------------------------------------------------------------------- shipped systems
+
+DATA = Path(fuzzypass.__file__).parent / "data"
+
+
+def test_the_shipped_systems_are_the_data_folders_files() -> None:
+    assert sorted(BUILTIN_SYSTEMS.values()) == sorted(p.name for p in DATA.glob("*.fis"))
+    assert len(set(BUILTIN_SYSTEMS.values())) == len(BUILTIN_SYSTEMS)
+    assert fuzzypass.PAPER.default_system in BUILTIN_SYSTEMS
+
+
+@pytest.mark.parametrize("name", list(BUILTIN_SYSTEMS))
+def test_every_shipped_system_loads_and_fits_the_papers_model(name: str) -> None:
+    assert Path(builtin_path(name)) == DATA / BUILTIN_SYSTEMS[name]
+    shipped = load_system(name)
+    assert shipped is load_system(name)  # read once, then shared
+    assert fuzzypass.PAPER.check(shipped) == (0.0, 20.0) and fuzzypass.PAPER.warnings(shipped) == []
+
+
+def test_an_unknown_shipped_system_names_the_registry() -> None:
+    with pytest.raises(ValueError, match="expected one of " + ", ".join(BUILTIN_SYSTEMS)):
+        builtin_path("nope")

@@ -60,7 +60,10 @@ __all__ = [
     "output_samples",
 ]
 
-#: Systems shipped with the package, by the name the CLI and the page use.
+#: The systems shipped with the package: the name the CLI, the page and ``load_system`` take, and the
+#: file in ``fuzzypass/data/``. The one list of them: the command line's help, ``GET /api/system``'s
+#: ``available``, ``POST /api/system/choose`` and the tests read it, and every ``.fis`` in
+#: ``fuzzypass/data/`` is in it (``tests/test_registry.py``).
 BUILTIN_SYSTEMS: dict[str, str] = {
     "paper": "pass.fis",
     "tuned": "pass_tuned.fis",
@@ -74,7 +77,7 @@ _LOADED: dict[tuple[str, str], FuzzySystem] = {}
 
 
 def builtin_path(name: str) -> str:
-    """File path of a shipped system (``"paper"``, ``"tuned"`` or ``"tuned-realistic"``)."""
+    """File path of a shipped system, by its name in :data:`BUILTIN_SYSTEMS` (``"paper"``, ...)."""
     try:
         filename = BUILTIN_SYSTEMS[name]
     except KeyError:
