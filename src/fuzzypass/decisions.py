@@ -42,7 +42,7 @@ from fuzzypass.physics import Physics, RealisticPhysics, get_physics
 from fuzzypass.planner import plan_many
 from fuzzypass.util import json_default
 from fuzzypass.world.sources.streams import STREAMS as STREAMS_TABLE
-from fuzzypass.world.sources.streams import WIRES, carried_by
+from fuzzypass.world.sources.streams import WIRES, Stream, carried_by
 
 if TYPE_CHECKING:
     from fuzzypass.world.live import LiveFrame, WorldModel
@@ -163,6 +163,7 @@ class Decider:
             for wire in STREAMS
         }
         self.frame_streams = frame_streams
+        self._used: dict[tuple[str, tuple[str, ...]], Any] = {}  # _route by stream and frame_streams
         self._t_frame_ns: int | None = None
         self._pending = 0
 
@@ -175,19 +176,16 @@ class Decider:
         by kind (``unknown_stream``: a stream that is not in the table, or whose frames are not used).
         """
         self.stats.packets[stream] += 1
-        route = self._routes.get(stream)
-        used = (
-            ()
-            if route is None
-            else tuple(
-                (s, handle) for s, handle in route[1] if not s.frame_rank or s.name in self.frame_streams
-            )
-        )
-        if route is None or not used:
+        key = (stream, self.frame_streams)
+        route = self._used.get(key)
+        if route is None:
+            route = self._used[key] = self._route(stream)
+        decode, used = route
+        if decode is None:
             self.stats.dropped["unknown_stream"] += 1
             return False
         try:
-            decoded = route[0](data)
+            decoded = decode(data)
         except self._packet_error as exc:
             self.stats.dropped[exc.kind] += 1
             return False
@@ -209,6 +207,16 @@ class Decider:
         self._pending += 1
         self._t_frame_ns = t_recv_ns
         return True
+
+    def _route(self, stream: str) -> tuple[Callable[[bytes], Any] | None, tuple[tuple[Stream, Any], ...]]:
+        """A stream's decoder and what of its datagrams is used, with the handlers (``None``: nothing)."""
+        route = self._routes.get(stream)
+        if route is None:
+            return None, ()
+        used = tuple(
+            (s, handle) for s, handle in route[1] if not s.frame_rank or s.name in self.frame_streams
+        )
+        return (route[0] if used else None), used
 
     def discard(self) -> None:
         """Forget the frames that came since the last decision (decode-and-track-only runs)."""
