@@ -12,8 +12,10 @@ to plan (no ball, no possessor).
 The league's streams (issue 12) live here too. Without protobuf this package
 gives the decoded frames (:mod:`.ssl_frames`: ``VisionFrame``, ``TrackedFrame``,
 ``FieldGeometry``, ``RefereeState``, loaded on first use so that
-:mod:`fuzzypass.physics` and this package can import each other) and the log
-files (:mod:`.ssl_log`); the schema, the decoders and the synthetic packets need
+:mod:`fuzzypass.physics` and this package can import each other), the log
+files (:mod:`.ssl_log`), the table of streams (:mod:`.streams`: each stream's
+address, log record type, decoder and world-model handler) and a vision packet's
+facts read from its bytes (:mod:`.ssl_peek`); the schema, the decoders and the synthetic packets need
 the ``ssl`` extra and are imported from their modules:
 ``fuzzypass.world.sources.ssl_decode``, ``.ssl_schema``, ``.ssl_synthetic``.
 
