@@ -131,7 +131,7 @@ class Server:
 
     def start(self) -> None:
         self.thread.start()
-        wait_healthy(self.url, 15)
+        wait_healthy(self.url, 60)  # up in 0.1 s, 2.7 s for the first (its imports), on a busy machine
 
     def stop(self) -> None:
         self.server.should_exit = True
@@ -165,7 +165,7 @@ class ServerProcess(Server):
     interpreter lock with the test that drives the browser.
     """
 
-    def __init__(self, *args: str, seconds: float = 30.0) -> None:
+    def __init__(self, *args: str, seconds: float = 120.0) -> None:  # up in 5-7 s on a busy machine
         self.port = free_port()
         self.url = f"http://127.0.0.1:{self.port}"
         self.args = args

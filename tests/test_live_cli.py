@@ -263,7 +263,9 @@ def test_live_over_udp_plans_frames_and_counts_bad_datagrams() -> None:
     for i in range(6):
         for packet in vision_packets(SCENE, frame_number=i, t_capture=T0 + i / 60):
             live.send(packet, live.vision)
-            time.sleep(0.002)
+            # a packet's decision takes 1-3 ms (up to 30 ms seen on a busy machine); sent faster than
+            # live decides, it skips to the newest packet and may never see a possessor for 3 frames
+            time.sleep(0.05)
     code, out, err = live.finish()
     assert code == 0, err
     got = lines(out)

@@ -237,7 +237,9 @@ def test_drag_updates_table_and_latency(page: Page, server: Server) -> None:
         f"\n  single moves: {summary(lat[n_fast:])}; to the next frame: {summary(paint[n_fast:])}"
         f"\n  single moves timed from Python (CDP round trip included): {summary(python_ms)}"
     )
-    assert max(lat) < 2000
+    # every move answered in time: the slowest measured 0.36 s at best (0.9 s with the cores busy);
+    # bound 5 s (a move never answered fails the wait for its table instead)
+    assert max(lat) < 5000
     assert page.errors == []
 
 

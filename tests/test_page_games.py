@@ -165,7 +165,9 @@ def test_live_frames_move_the_robots_and_change_the_best_pass(page: Page, server
     assert robot_positions(pg).keys() == first.keys()
     assert sum(1 for d in farthest.values() if d > 0.05) >= 3, farthest
     assert len(bests) >= 2, bests
-    assert fps >= 10  # frames keep coming (the figure is printed; speed is not asserted here)
+    # frames keep coming (the figure is printed; speed is not asserted here): 41 frames/s at best,
+    # 9.6 with the cores busy; a view that stopped drawing has none
+    assert fps >= 3
     status = pg.inner_text("#games-stats")
     assert "frames/s drawn" in status and re.search(r"latency [0-9.]+ ms", status), status
     assert "referee FORCE_START" in status and "best pass to me" in status, status
@@ -551,7 +553,7 @@ def test_real_live_server_fed_over_loopback_udp(browser: Any) -> None:
                 pg.wait_for_timeout(50)
             fps = (page.games()["drawn"] - n0) / (time.perf_counter() - t0)
             print(f"\nreal live server over loopback UDP: {fps:.1f} frames/s drawn in the browser")
-            assert fps >= 10  # frames keep coming (the figure is printed; speed is not asserted here)
+            assert fps >= 3  # frames keep coming: 52 frames/s at best, 10.4 with the cores busy
             assert len(bests) >= 2, bests
             assert "referee FORCE_START" in pg.inner_text("#games-stats")
             pg.click("#live-pause")
@@ -639,7 +641,7 @@ def test_real_seek_time_on_a_ten_minute_11v11_60hz_log(browser: Any, tmp_path: P
 
     path = tmp_path / "ten.log"
     write_game_log(str(path), 600.0)
-    s = ServerProcess("--log", str(path), seconds=60)
+    s = ServerProcess("--log", str(path))  # up in 10 s on a busy machine (the log indexed)
     s.start()
     try:
         page = Page(browser, s)  # type: ignore[arg-type]
