@@ -26,7 +26,9 @@ def test_every_installed_package_is_at_its_locked_version() -> None:
     pins = _pins()
     installed = {_name(d.metadata["Name"]): d.version for d in importlib.metadata.distributions()}
     assert {"numpy", "pytest", "mypy", "ruff", "ray", "fastapi", "protobuf"} <= installed.keys()
-    off = {name: (version, pins.get(name)) for name, version in installed.items() if pins.get(name) != version}
+    off = {
+        name: (version, pins.get(name)) for name, version in installed.items() if pins.get(name) != version
+    }
     assert off == {}, "installed (version, locked version) that differ: run `make test` to sync"
 
 
