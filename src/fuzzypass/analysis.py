@@ -26,7 +26,6 @@ Example:
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Callable
 from typing import NamedTuple
 
@@ -49,9 +48,11 @@ from fuzzypass.world import Field, Speeds
 __all__ = ["Candidates", "PlanSettings", "candidates", "rate_candidates"]
 
 
-@dataclasses.dataclass(frozen=True)
-class PlanSettings:
+class PlanSettings(NamedTuple):
     """Every knob of a plan: what :func:`fuzzypass.planner.plan` and its siblings were asked for.
+
+    A named tuple: immutable, and built once per call at the cost of a tuple (the planner's
+    fixed cost per frame counts).
 
     Attributes:
         system: The fuzzy system (checked against the model).
@@ -91,7 +92,7 @@ class PlanSettings:
             (True, 'realistic')
         """
         wanted = resolve_physics(physics, own)
-        return self if wanted is self.physics else dataclasses.replace(self, physics=wanted)
+        return self if wanted is self.physics else self._replace(physics=wanted)
 
 
 class Candidates(NamedTuple):
