@@ -40,12 +40,21 @@ def ray_local() -> Iterator[Any]:
         # A busy machine (both cores taken by other work) can starve the node's processes for
         # seconds: Ray's default health check declares a node dead after 5 missed checks of
         # 10 s each; here it takes 60 missed checks, so a slow node is waited for, not lost.
-        ray.init(
-            num_cpus=2,
-            include_dashboard=False,
-            log_to_driver=False,
-            _system_config={"health_check_timeout_ms": 30_000, "health_check_failure_threshold": 60},
-        )
+        # Ray gives a starting node 30 s to register (a constant of its own); a starved machine can
+        # miss that, so the start is tried up to three times.
+        for attempt in range(3):
+            try:
+                ray.init(
+                    num_cpus=2,
+                    include_dashboard=False,
+                    log_to_driver=False,
+                    _system_config={"health_check_timeout_ms": 30_000, "health_check_failure_threshold": 60},
+                )
+                break
+            except Exception:
+                ray.shutdown()
+                if attempt == 2:
+                    raise
     for name, module in list(sys.modules.items()):
         if name.startswith("test_") and getattr(module, "__file__", "").startswith(str(_TESTS)):
             cloudpickle.register_pickle_by_value(module)

@@ -59,43 +59,53 @@ def head() -> Iterator[tuple[str, Path]]:
     )
     assert made.returncode == 0, made.stderr
     assert (home / ".ray" / "auth_token").read_text().strip() == made.stdout.strip()
-    port = _free_port()
-    proc = subprocess.Popen(
-        [
-            RAY,
-            "start",
-            "--head",
-            f"--port={port}",
-            "--node-ip-address=127.0.0.1",
-            "--num-cpus=2",
-            "--include-dashboard=false",
-            "--disable-usage-stats",
-            f"--temp-dir={root / 'ray'}",
-            "--block",
-        ],
-        env=_env(home),
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-        start_new_session=True,
-    )
+    # Ray gives a starting node 30 s to register (a constant of its own); a starved machine can
+    # miss that and `ray start` then stops, so the head is started up to three times.
+    for attempt in range(3):
+        port = _free_port()
+        log = root / f"start{attempt}.log"
+        proc = _start_head(port, home, root / f"ray{attempt}", log)
+        if _started(proc, log):
+            break
+        _stop(proc)
+    else:
+        pytest.fail("the Ray head did not start in three tries")
     try:
-        began = time.monotonic()
-        while True:
-            assert proc.poll() is None, "ray start --head stopped"
-            assert time.monotonic() - began < START_SECONDS, "the Ray head did not answer"
-            try:
-                socket.create_connection(("127.0.0.1", port), timeout=1.0).close()
-                break
-            except OSError:
-                time.sleep(0.5)
         yield f"127.0.0.1:{port}", home
     finally:
-        os.killpg(proc.pid, signal.SIGTERM)  # --block: ray start stops the node's processes
-        with contextlib.suppress(subprocess.TimeoutExpired):
-            proc.wait(timeout=60)
-        with contextlib.suppress(ProcessLookupError):
-            os.killpg(proc.pid, signal.SIGKILL)
+        _stop(proc)
         shutil.rmtree(root, ignore_errors=True)
+
+
+def _start_head(port: int, home: Path, temp: Path, log: Path) -> subprocess.Popen[bytes]:
+    with log.open("wb") as out:
+        return subprocess.Popen(
+            [RAY, "start", "--head", f"--port={port}", "--node-ip-address=127.0.0.1", "--num-cpus=2",
+             "--include-dashboard=false", "--disable-usage-stats", f"--temp-dir={temp}", "--block"],
+            env=_env(home),
+            stdout=out,
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
+        )  # fmt: skip
+
+
+def _started(proc: subprocess.Popen[bytes], log: Path) -> bool:
+    """Whether ``ray start`` says the node is up before it stops (or START_SECONDS pass)."""
+    began = time.monotonic()
+    while proc.poll() is None and time.monotonic() - began < START_SECONDS:
+        if b"Ray runtime started." in log.read_bytes():
+            return True
+        time.sleep(0.5)
+    return False
+
+
+def _stop(proc: subprocess.Popen[bytes]) -> None:
+    with contextlib.suppress(ProcessLookupError):
+        os.killpg(proc.pid, signal.SIGTERM)  # --block: ray start stops the node's processes
+    with contextlib.suppress(subprocess.TimeoutExpired):
+        proc.wait(timeout=60)
+    with contextlib.suppress(ProcessLookupError):
+        os.killpg(proc.pid, signal.SIGKILL)
 
 
 def _fuzzypass(argv: list[str], env: dict[str, str]) -> subprocess.CompletedProcess[str]:
