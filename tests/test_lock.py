@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib.metadata
 import re
+import sysconfig
 import tomllib
 from pathlib import Path
 
@@ -24,7 +25,10 @@ def _pins() -> dict[str, str]:
 @pytest.mark.skipif(not LOCK.exists(), reason="not run from a checkout (no uv.lock)")
 def test_every_installed_package_is_at_its_locked_version() -> None:
     pins = _pins()
-    installed = {_name(d.metadata["Name"]): d.version for d in importlib.metadata.distributions()}
+    # the environment's own packages (Ray puts copies of its own, vendored, on the path once imported)
+    site = sorted({sysconfig.get_path("purelib"), sysconfig.get_path("platlib")})
+    dists = importlib.metadata.distributions(path=site)
+    installed = {_name(d.metadata["Name"]): d.version for d in dists}
     assert {"numpy", "pytest", "mypy", "ruff", "ray", "fastapi", "protobuf"} <= installed.keys()
     off = {
         name: (version, pins.get(name)) for name, version in installed.items() if pins.get(name) != version
