@@ -26,6 +26,8 @@ Example:
 
 from __future__ import annotations
 
+import threading
+import weakref
 from collections.abc import Callable
 from typing import NamedTuple
 
@@ -45,7 +47,7 @@ from fuzzypass.timing import reach_candidates
 from fuzzypass.util import BoolArray, FloatArray
 from fuzzypass.world import Field, Speeds
 
-__all__ = ["Candidates", "PlanSettings", "candidates", "rate_candidates"]
+__all__ = ["Candidates", "PlanSettings", "candidates", "input_ranges", "rate_candidates"]
 
 
 class PlanSettings(NamedTuple):
@@ -208,3 +210,32 @@ def _disks(centre: FloatArray, radius: FloatArray) -> FloatArray:
     disks[..., :2] = centre
     disks[..., 2] = radius
     return disks
+
+
+_RANGES: dict[int, tuple[weakref.ref[FuzzySystem], FloatArray]] = {}
+_RANGES_LOCK = threading.Lock()
+
+
+def input_ranges(system: FuzzySystem) -> FloatArray:
+    """(n_inputs, 2) the universes of a system's inputs, read once per system (a read-only array).
+
+    A system is immutable, so its ranges are kept by its identity while it lives (every plan
+    clips its candidates' inputs to them).
+
+    Example:
+        >>> import fuzzypass
+        >>> paper = fuzzypass.load_system("paper")
+        >>> input_ranges(paper).tolist(), input_ranges(paper) is input_ranges(paper)
+        ([[0.0, 18.0], [0.0, 6.0], [0.0, 6.0], [0.0, 18.0]], True)
+    """
+    item = _RANGES.get(id(system))
+    if item is not None and item[0]() is system:
+        return item[1]
+    ranges = np.array([v.range for v in system.inputs], dtype=float)
+    ranges.flags.writeable = False
+    with _RANGES_LOCK:  # the server plans on threads
+        if len(_RANGES) > 256:
+            for key in [k for k, (ref, _) in _RANGES.items() if ref() is None]:
+                del _RANGES[key]
+        _RANGES[id(system)] = (weakref.ref(system), ranges)
+    return ranges

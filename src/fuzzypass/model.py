@@ -43,7 +43,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from fuzzypass.analysis import Candidates, PlanSettings, candidates, rate_candidates
+from fuzzypass.analysis import Candidates, PlanSettings, candidates, input_ranges, rate_candidates
 from fuzzypass.features import PAPER_GEOMETRY, PAPER_INPUTS, PAPER_TIMES, FeatureFunction, Kernel, PassInput
 from fuzzypass.fuzzy import FuzzySystem, infer, load_system
 from fuzzypass.geometry import clip_inputs
@@ -349,7 +349,7 @@ class PassModel:
             >>> PAPER.clip(fuzzypass.load_system("paper"), [[20.0, np.inf, 2.0, 3.0]])
             array([[18.,  6.,  2.,  3.]])
         """
-        return clip_inputs(inputs, np.array([v.range for v in system.inputs], dtype=float))
+        return clip_inputs(inputs, input_ranges(system))
 
     def grades(
         self, system: FuzzySystem, inputs: FloatArray, compat: str = "matlab", *, jobs: int | None = None
@@ -363,7 +363,7 @@ class PassModel:
             >>> PAPER.grades(fuzzypass.load_system("paper"), np.array([[11.0, 3, 2, 3]])).round(4)
             array([14.6374])
         """
-        clipped = self.clip(system, inputs)
+        clipped = clip_inputs(inputs, input_ranges(system))  # self.clip, one call less on the hot path
         if clipped.shape[0] >= MIN_THREAD_ROWS and jobs != 1:  # a big batch: on threads (same bits)
             big: FloatArray = evaluate_rows(system, clipped, compat=compat, jobs=jobs)[:, self.grade_output]
             return big
@@ -446,14 +446,10 @@ class PassModel:
             ``(inputs (S, n, n_c, n_inputs), grades (S, n, n_c))``: unclipped inputs (NaN where
             a candidate is not valid) and grades (``-inf`` where not valid or nothing fired).
         """
-        physics, system, compat = settings.physics, settings.system, settings.compat
-
-        def features(c: FloatArray) -> FloatArray:
-            return self.features_many(a, c, o, field, speeds, physics)
-
-        def grades(rows: FloatArray) -> FloatArray:
-            return self.grades(system, rows, compat)
-
+        features = functools.partial(
+            self.features_many, a, o=o, field=field, speeds=speeds, physics=settings.physics
+        )
+        grades = functools.partial(self.grades, settings.system, compat=settings.compat)
         return rate_candidates(cands, features, grades)
 
     def kick(
