@@ -132,7 +132,7 @@ def package_folder() -> str:
     return os.path.dirname(os.path.abspath(__file__))  # this module sits at the package's top
 
 
-#: Where Ray (2.5x and newer, token authentication on by default) looks for the cluster's token.
+#: Where Ray looks for the cluster's token (the locked Ray, 2.61, has token authentication on by default).
 TOKEN_SOURCES = "RAY_AUTH_TOKEN (the token), RAY_AUTH_TOKEN_PATH (a file holding it) or ~/.ray/auth_token"
 
 
