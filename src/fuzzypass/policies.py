@@ -34,6 +34,8 @@ import numpy as np
 
 from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.model import PassModel, get_model
+from fuzzypass.peers import thunderbots as thunderbots_peer
+from fuzzypass.peers import tigers as tigers_peer
 from fuzzypass.physics import Physics, get_physics
 from fuzzypass.planner import Decision, decide
 from fuzzypass.simulate import COMPLETED, simulate_kicks
@@ -244,6 +246,26 @@ def open_line(sit: Situation) -> Choice:
     return sit.at_receiver(np.argmax(clearance, axis=1))
 
 
+def thunderbots(sit: Situation) -> Choice:
+    """UBC Thunderbots' cost_function.cpp (our re-implementation): its best of the candidates.
+
+    :mod:`fuzzypass.peers.thunderbots` rates every valid candidate of the dynamic planner's
+    (:meth:`Situation.decision`); the judge kicks the chosen pass with its own kick rule.
+    """
+    d = sit.decision(True)
+    return thunderbots_peer.choose(sit.scenes, d.candidates, d.valid)
+
+
+def tigers(sit: Situation) -> Choice:
+    """TIGERs Mannheim's Sumatra pass raters and phases (our re-implementation): its choice of the candidates.
+
+    :mod:`fuzzypass.peers.tigers` rates every valid candidate of the dynamic planner's
+    (:meth:`Situation.decision`); the judge kicks the chosen pass with its own kick rule.
+    """
+    d = sit.decision(True)
+    return tigers_peer.choose(sit.scenes, d.candidates, d.valid)
+
+
 def random_teammate(sit: Situation) -> Choice:
     """A teammate drawn uniformly."""
     n_s, n_r = sit.receiver_index.shape
@@ -281,6 +303,8 @@ POLICIES: Mapping[str, Policy] = MappingProxyType(
             _policy(nearest, "nearest"),
             _policy(most_advanced, "most-advanced"),
             _policy(open_line, "open-line"),
+            _policy(thunderbots, "thunderbots"),
+            _policy(tigers, "tigers"),
             _policy(random_teammate, "random", pure=False),  # draws from Situation.rng
             _policy(oracle, "oracle", simulates=True),
         )
