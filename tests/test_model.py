@@ -251,6 +251,8 @@ def test_model_json_is_what_the_page_reads() -> None:
         "length": 9.0,
         "width": 6.0,
         "goal_width": 1.0,
+        "defense_width": 2.0,
+        "defense_depth": 1.0,
         "default_players": 6,
         "max_players": 6,
     }

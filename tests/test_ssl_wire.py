@@ -298,7 +298,7 @@ def test_without_protobuf_the_core_imports_and_the_schema_names_the_extra() -> N
 # -- decoding synthetic packets ------------------------------------------------------------------------
 
 SCENE = Scenario(
-    field=Field(12.0, 9.0, 1.8),
+    field=Field(12.0, 9.0, 1.8, 3.6, 1.8),
     team_ids=[1, 2, 3, 4],
     team_xy=[[-4.0, -3.0], [0.05, 0.05], [4.0, 3.0], [0.1, -2.0]],
     opponent_ids=[1, 7],

@@ -294,7 +294,7 @@ ERRORS: list[tuple[str, Any, str]] = [
     (
         "unknown field key",
         scenario(field={"length": 15, "width": 10, "goal_width": 1, "depth": 1}),
-        "field.depth: unknown key (allowed: length, width, goal_width)",
+        "field.depth: unknown key (allowed: length, width, goal_width, defense_width, defense_depth)",
     ),
     (
         "zero field length",

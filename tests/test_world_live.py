@@ -239,13 +239,37 @@ def test_the_preset_is_used_until_geometry_arrives_then_the_geometry_and_its_bal
         FieldGeometry(12.0, 9.0, 1.8, 0.3, ball_radius=0.0215, robot_radius=0.085, ball_model=model)
     )
     f = wm.snapshot()
-    assert f.scene is not None and f.scene.field == Field(12.0, 9.0, 1.8) and f.scene.preset is None
+    # no penalty area in the packet: the preset's defense areas stay (they fit)
+    assert f.scene is not None and f.scene.field == Field(12.0, 9.0, 1.8, 2.0, 1.0) and f.scene.preset is None
     assert f.scene.robot_radius == 0.085
     assert isinstance(f.physics, RealisticPhysics) and f.physics.ball == model
     assert f.physics.robot_radius == 0.085 and f.physics.v_receive == RealisticPhysics().v_receive
     # geometry without a ball model: the latest geometry decides, so no physics
-    wm.on_geometry(FieldGeometry(12.0, 9.0, 1.8, 0.3))
+    wm.on_geometry(FieldGeometry(12.0, 9.0, 1.8, 0.3, defense_width=3.6, defense_depth=1.8))
     assert wm.snapshot().physics is None
+    assert wm.field == Field(12.0, 9.0, 1.8, 3.6, 1.8)  # the packet's penalty area
+
+
+def test_geometry_packets_carry_the_defense_areas_and_refuse_bad_ones():
+    from fuzzypass.world.sources.ssl_decode import PacketError, decode_vision
+    from fuzzypass.world.sources.ssl_schema import WrapperPacket
+    from fuzzypass.world.sources.ssl_synthetic import geometry_packet
+
+    packet = geometry_packet(FIELD_PRESETS["ssl-b"].field)
+    geo = decode_vision(packet)[1]
+    assert geo is not None and (geo.defense_width, geo.defense_depth) == (2.0, 1.0)
+    wm = WorldModel(team="yellow", side="negative", hold_frames=1)
+    wm.on_geometry(geo)
+    assert wm.field == FIELD_PRESETS["ssl-b"].field
+    msg = WrapperPacket.FromString(packet)
+    msg.geometry.field.penalty_area_width = -5
+    with pytest.raises(PacketError, match=r"geometry.field.penalty_area_width: -5 mm must be in \[0, "):
+        decode_vision(msg.SerializeToString())
+    msg.geometry.field.penalty_area_width = 20000  # wider than the 9 m field: refused by the world model
+    geo = decode_vision(msg.SerializeToString())[1]
+    wm.on_geometry(geo)
+    assert wm.counters["geometry_refused"] == 1 and "defense_width" in (wm.geometry_error or "")
+    assert wm.field == FIELD_PRESETS["ssl-b"].field
 
 
 @pytest.mark.parametrize(

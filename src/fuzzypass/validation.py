@@ -28,6 +28,7 @@ __all__ = [
     "MAX_MAGNITUDE",
     "MAX_NUMBER_DIGITS",
     "ScenarioError",
+    "at_least_zero",
     "integer",
     "json_object",
     "no_duplicate_keys",
@@ -122,6 +123,25 @@ def positive(value: object, path: str) -> float:
     if x > MAX_MAGNITUDE:
         raise ScenarioError(path, f"{x} is too large (at most {MAX_MAGNITUDE:g})")
     return x
+
+
+def at_least_zero(value: object, path: str) -> float:
+    """A JSON number in ``[0, MAX_MAGNITUDE]`` as a float (``-0.0`` is 0).
+
+    Example:
+        >>> at_least_zero(0, "x"), at_least_zero(-0.0, "x")
+        (0.0, 0.0)
+        >>> at_least_zero(-1, "field.defense_width")
+        Traceback (most recent call last):
+        ...
+        fuzzypass.world.ScenarioError: field.defense_width: -1.0 must be at least 0
+    """
+    x = number(value, path)
+    if x < 0.0:
+        raise ScenarioError(path, f"{x} must be at least 0")
+    if x > MAX_MAGNITUDE:
+        raise ScenarioError(path, f"{x} is too large (at most {MAX_MAGNITUDE:g})")
+    return x + 0.0
 
 
 def integer(value: object, path: str) -> int:

@@ -7,6 +7,8 @@
   (:func:`pass_inputs`, :func:`pass_inputs_many`), their clipping and column layouts.
 - :mod:`~fuzzypass.geometry.disks`: Apollonius disks, the candidate pass points inside them,
   the ring offsets and the field tests.
+- :mod:`~fuzzypass.geometry.rules`: the game's rules as distances: the defense areas, and how
+  close robots stand to a pass line.
 
 Every function is a pure function over numpy arrays, following the formulas of
 ``docs/pass-model.md``; nothing loops over pass points or opponents in Python.
@@ -44,6 +46,7 @@ from fuzzypass.geometry.inputs import (
     project_on_lines,
     receiver_danger,
 )
+from fuzzypass.geometry.rules import defense_area_gap, in_defense_area, segment_defense_gap, segment_gap
 
 __all__ = [
     "CHUNK_PAIRS",
@@ -56,9 +59,11 @@ __all__ = [
     "check_apollonius_k",
     "checked_many",
     "clip_inputs",
+    "defense_area_gap",
     "disk_candidates",
     "goal_angle",
     "goal_distance",
+    "in_defense_area",
     "input_columns",
     "inputs_by_pass",
     "inside_by_axis",
@@ -69,4 +74,6 @@ __all__ = [
     "project_on_lines",
     "receiver_danger",
     "ring_offsets",
+    "segment_defense_gap",
+    "segment_gap",
 ]

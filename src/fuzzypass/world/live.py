@@ -413,12 +413,12 @@ class WorldModel:
             >>> wm.on_geometry(FieldGeometry(12.0, 9.0, 1.8, 0.3))
             >>> wm.on_geometry(FieldGeometry(12.0, 9.0, 10.0, 0.3))
             >>> wm.field, wm.preset, wm.counters["geometry_refused"]
-            (Field(length=12.0, width=9.0, goal_width=1.8), None, 1)
+            (Field(length=12.0, width=9.0, goal_width=1.8, defense_width=0.0, defense_depth=0.0), None, 1)
             >>> wm.geometry_error
             'goal_width: 10.0 is wider than the field (9.0)'
         """
         try:
-            fld = Field(g.length, g.width, g.goal_width)
+            fld = g.to_field(self.field)
             boundary = float(g.boundary_width)
             if not (math.isfinite(boundary) and 0.0 <= boundary <= MAX_MAGNITUDE):
                 raise ScenarioError("boundary_width", f"{boundary} must be a finite number >= 0")

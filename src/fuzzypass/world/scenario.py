@@ -319,7 +319,12 @@ class Scenario:
         elif isinstance(top["field"], str):
             preset, fld = top["field"], get_preset(top["field"]).field
         elif isinstance(top["field"], dict):
-            spec = json_object(top["field"], "field", required=("length", "width", "goal_width"))
+            spec = json_object(
+                top["field"],
+                "field",
+                required=("length", "width", "goal_width"),
+                optional=("defense_width", "defense_depth"),
+            )
             preset, fld = None, prefixed("field", lambda: Field(**spec))
         else:
             raise ScenarioError("field", f"expected a preset name or an object, got {show(top['field'])}")

@@ -338,6 +338,13 @@ def _geometry(geo: Any) -> FieldGeometry:
     if values["goal_width"] > values["field_width"]:
         raise PacketError("bad_value", f"{path}goal_width: {size.goal_width} mm is wider than the field")
     radii: dict[str, float | None] = {}
+    for name in ("penalty_area_width", "penalty_area_depth"):
+        radii[name] = None
+        if size.HasField(name):
+            v = getattr(size, name)
+            if not 0 <= v <= _LIMIT_MM:
+                raise PacketError("bad_value", f"{path}{name}: {v} mm must be in [0, {_LIMIT_MM:.0f}]")
+            radii[name] = v * _MM
     for name in ("ball_radius", "max_robot_radius"):
         radii[name] = None
         if size.HasField(name):
@@ -362,6 +369,8 @@ def _geometry(geo: Any) -> FieldGeometry:
         ball_radius=radii["ball_radius"],
         robot_radius=radii["max_robot_radius"],
         ball_model=model,
+        defense_width=radii["penalty_area_width"],
+        defense_depth=radii["penalty_area_depth"],
     )
 
 

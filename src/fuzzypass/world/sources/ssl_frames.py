@@ -26,6 +26,7 @@ from numpy.typing import ArrayLike
 
 from fuzzypass.physics import BallModel
 from fuzzypass.util import FloatArray, IntArray
+from fuzzypass.world.fields import Field
 
 __all__ = [
     "COMMAND_NAMES",
@@ -177,6 +178,8 @@ class FieldGeometry:
         ball_radius: The ball's radius if the packet gives it, m.
         robot_radius: The largest robot radius if the packet gives it, m.
         ball_model: The straight two-phase ball model if the packet carries one.
+        defense_width: The penalty (defense) area's width if the packet gives it, m.
+        defense_depth: Its depth if the packet gives it, m.
     """
 
     length: float
@@ -186,6 +189,31 @@ class FieldGeometry:
     ball_radius: float | None = None
     robot_radius: float | None = None
     ball_model: BallModel | None = None
+    defense_width: float | None = None
+    defense_depth: float | None = None
+
+    def to_field(self, before: Field) -> Field:
+        """The :class:`~fuzzypass.world.fields.Field` this geometry describes.
+
+        A packet without the penalty area's sizes keeps the defense areas of the field
+        ``before`` it (a preset's) where they fit on the new field, else it has none.
+
+        Raises:
+            ScenarioError: A size fuzzypass refuses (a goal wider than the field, an area larger).
+
+        Example:
+            >>> from fuzzypass.world.fields import FIELD_PRESETS
+            >>> g = FieldGeometry(12.0, 9.0, 1.8, 0.3, defense_width=3.6, defense_depth=1.8)
+            >>> g.to_field(FIELD_PRESETS["paper"].field).has_defense_areas
+            True
+            >>> FieldGeometry(9.0, 6.0, 1.0, 0.3).to_field(FIELD_PRESETS["ssl-b"].field).defense_width
+            2.0
+        """
+        width, depth = self.defense_width, self.defense_depth
+        if width is None or depth is None:
+            fits = before.defense_width <= self.width and before.defense_depth <= 0.5 * self.length
+            width, depth = (before.defense_width, before.defense_depth) if fits else (0.0, 0.0)
+        return Field(self.length, self.width, self.goal_width, width, depth)
 
 
 @dataclass(frozen=True, eq=False)

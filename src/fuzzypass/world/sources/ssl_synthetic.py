@@ -256,6 +256,8 @@ def _fill_geometry(geo: Any, field: Field, ball_model: BallModel | None, boundar
     size.field_width = round(field.width * 1000.0)
     size.goal_width = round(field.goal_width * 1000.0)
     size.goal_depth = 180
+    size.penalty_area_width = round(field.defense_width * 1000.0)
+    size.penalty_area_depth = round(field.defense_depth * 1000.0)
     size.boundary_width = round(boundary_width * 1000.0)
     size.ball_radius = BALL_RADIUS * 1000.0
     size.max_robot_radius = 90.0
