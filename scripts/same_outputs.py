@@ -82,9 +82,10 @@ def make_inputs(work: Path) -> tuple[list[Path], list[Path]]:
         path.write_text(json.dumps(scene.to_dict()))
         scenes.append(path)
     logs = []
-    for i, seconds in enumerate((20.0, 30.0, 45.0)):
+    # The scenes' team is yellow in two logs and blue in one, so that both colours hold the ball.
+    for i, (seconds, colour) in enumerate(((20.0, "yellow"), (30.0, "blue"), (45.0, "yellow"))):
         path = work / f"game{i}.log"
-        write_game_log(path, seconds=seconds, seed=40 + i)
+        write_game_log(path, seconds=seconds, seed=40 + i, our_color=colour)
         logs.append(path)
     return scenes, logs
 
@@ -102,9 +103,9 @@ def commands(scenes: list[Path], logs: list[Path], out: Path) -> list[list[str]]
         ["evaluate", "--json", "--scenarios", "150", "--seed", "6", "--physics", "both", "--kicks", "5"],
         ["evaluate", "--json", "--scenarios", "200", "--seed", "8", "--preset", "ssl-b"],
     ]
-    for log in logs:
-        cmds.append(["replay", str(log), "--team", "yellow"])
-        cmds.append(["replay", str(log), "--team", "blue", "--physics", "realistic", "--moments", "10"])
+    for log, colour in zip(logs, ("yellow", "blue", "yellow"), strict=True):
+        cmds.append(["replay", str(log), "--team", colour])
+        cmds.append(["replay", str(log), "--team", colour, "--physics", "realistic", "--moments", "10"])
     many = [*(str(p) for p in logs), "--team", "both", "--moments", "5"]
     cmds.append(["replay", *many, "--summary", str(out / "summary.json"), "--out-dir", str(out / "dec")])
     return cmds
@@ -141,6 +142,10 @@ def main() -> int:
             a, b = outputs(base, argv, out), outputs(ours, argv, out)
             label = " ".join(x if not x.startswith(tmp) else Path(x).name for x in argv[:6])
             if a == b:
+                if not a:
+                    failed += 1
+                    print(f"[{i}] EMPTY on both sides (nothing compared): {label}")
+                    continue
                 print(f"[{i}] same ({len(a)} lines): {label}")
                 continue
             failed += 1
