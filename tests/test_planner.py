@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from typing import Any
 
 import jsonschema
@@ -47,15 +48,22 @@ INPUTS = {
 }
 OPTION = {
     "type": "object",
-    "required": ["receiver", "grade", "static_grade", "pass_point", "move", "inputs"],
+    "required": ["receiver", "grade", "static_grade", "pass_point", "move", "inputs", "refused"],
     "additionalProperties": False,
     "properties": {
         "receiver": {"type": "integer"},
-        "grade": NUMBER,
-        "static_grade": NUMBER,
+        "grade": {"type": ["number", "null"]},
+        "static_grade": {"type": ["number", "null"]},
         "pass_point": {"type": "array", "items": NUMBER, "minItems": 2, "maxItems": 2},
         "move": {"type": "number", "minimum": 0},
         "inputs": INPUTS,
+        "refused": {
+            "type": "object",
+            "additionalProperties": False,
+            "properties": {
+                k: {"type": "integer", "minimum": 1} for k in ("defense_area", "defense_area_run", "teammate")
+            },
+        },
     },
 }
 PLAN_SCHEMA: dict[str, Any] = {
@@ -116,7 +124,7 @@ def test_plan_json_validates_and_is_ordered() -> None:
     for seed in range(20):
         d = plan(random_scenario(seed, "ssl-a")).to_dict()
         jsonschema.validate(d, PLAN_SCHEMA)
-        grades = [o["grade"] for o in d["options"]]
+        grades = [-math.inf if o["grade"] is None else o["grade"] for o in d["options"]]
         assert grades == sorted(grades, reverse=True)
         assert d["best"] == d["options"][0]
         assert len(d["options"]) == 10
@@ -194,9 +202,14 @@ def test_batch_planning_equals_one_by_one(s: Scenario) -> None:
     p = plan(s)
     for opt in p.options:
         one = evaluate_pass(s, opt.receiver, opt.pass_point)
-        assert one.grade == opt.grade
-        assert one.inputs == opt.inputs
-        assert evaluate_pass(s, opt.receiver).grade == opt.static_grade
+        if math.isfinite(opt.grade):  # a receiver with no legal candidate keeps its spot, refused
+            assert one.grade == opt.grade and one.refused is None
+            assert one.inputs == opt.inputs
+        spot = evaluate_pass(s, opt.receiver)
+        if spot.refused is None:
+            assert spot.grade == opt.static_grade
+        else:  # the rules refuse the pass to the receiver's spot: never rated by the plan
+            assert opt.static_grade == -math.inf
 
 
 def mirrored(s: Scenario) -> Scenario:

@@ -12,7 +12,9 @@ spot; under the dynamic one the receiver's spot, the centre of its reach region
 and rings of points inside the region (the Apollonius disk of the paper's
 physics, :func:`fuzzypass.geometry.disk_candidates`; the region found along
 rays under realistic physics, :func:`fuzzypass.timing.reach_candidates`),
-marked valid on the field (and, under realistic physics, in time).
+marked valid on the field (and, under realistic physics, in time) and where the game's rules
+allow the pass (:mod:`fuzzypass.pass_rules`: not in or through a defense area, no teammate on
+the line).
 
 Example:
     >>> import fuzzypass
@@ -32,6 +34,7 @@ from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
+from numpy.typing import NDArray
 
 from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.geometry import (
@@ -42,6 +45,7 @@ from fuzzypass.geometry import (
     inputs_by_pass,
     inside_by_axis,
 )
+from fuzzypass.pass_rules import RATED, refusals
 from fuzzypass.physics import Physics, RealisticPhysics, resolve_physics
 from fuzzypass.timing import reach_candidates
 from fuzzypass.util import BoolArray, FloatArray
@@ -109,6 +113,9 @@ class Candidates(NamedTuple):
         disks: (S, n, 3) each receiver's reach region as a circle: centre x, centre y, radius
             (realistic physics: about the mean of the region's edge points, through the farthest).
         regions: (S, n, n_a, 2) the edge points of the realistic reach regions, else ``None``.
+        refused: (S, n, n_c) int8: why each candidate is not rated (:data:`~.pass_rules.RATED`,
+            0, where it is; :data:`~.pass_rules.REFUSALS` in words): off the field or out of
+            reach, or a rule of the game (:mod:`fuzzypass.pass_rules`).
     """
 
     points: FloatArray
@@ -117,6 +124,7 @@ class Candidates(NamedTuple):
     every: bool
     disks: FloatArray
     regions: FloatArray | None
+    refused: NDArray[np.int8]
 
 
 def candidates(
@@ -148,7 +156,10 @@ def candidates(
         valid = np.ones((n_s, n, 1), dtype=bool)
         centre, radius = apollonius_disk(a[:, None, :], b, speeds.k)
     points = np.ascontiguousarray(c2.transpose(1, 2, 3, 0))  # (S, n, n_c, 2)
-    return Candidates(points, c2, valid, not settings.dynamic, _disks(centre, radius), None)
+    refused = refusals(a, b, points, valid, field, physics)
+    valid = refused == RATED
+    every = not settings.dynamic and bool(valid.all())
+    return Candidates(points, c2, valid, every, _disks(centre, radius), None, refused)
 
 
 def _reach_region(
@@ -159,9 +170,11 @@ def _reach_region(
     c2 = points.transpose(3, 0, 1, 2)
     valid &= inside_by_axis(c2, field.length, field.width)  # in time (the ball gets there) and on the field
     valid[:, :, 0] = True
+    refused = refusals(a, b, points, valid, field, physics)
     centre = points[:, :, 1]  # the mean of the edge points; the circle about it through the farthest
     reach = np.hypot(regions[..., 0] - centre[:, :, None, 0], regions[..., 1] - centre[:, :, None, 1])
-    return Candidates(points, c2, valid, False, _disks(centre, reach.max(axis=2, initial=0.0)), regions)
+    disks = _disks(centre, reach.max(axis=2, initial=0.0))
+    return Candidates(points, c2, refused == RATED, False, disks, regions, refused)
 
 
 def rate_candidates(

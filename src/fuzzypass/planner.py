@@ -41,6 +41,7 @@ from numpy.typing import ArrayLike
 from fuzzypass.analysis import PlanSettings
 from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.model import PassModel, get_model
+from fuzzypass.pass_rules import REFUSAL_KEYS, refusals
 from fuzzypass.physics import Physics
 from fuzzypass.plans import Decision, GradeMap, PassEvaluation, PassOption, Plan, frozen_value, plan_of
 from fuzzypass.util import FloatArray, IndexArray, IntArray
@@ -299,6 +300,7 @@ def decide_batch(scenes: SceneBatch, model: PassModel, settings: PlanSettings) -
             "ball_time": ball_time,
             "receive_speed": receive,
             "regions": cands.regions,
+            "refused": cands.refused,
         },
     )
 
@@ -334,7 +336,9 @@ def evaluate_pass(
 ) -> PassEvaluation:
     """Grade one pass: to ``pass_point``, or to where ``receiver`` stands when ``None``.
 
-    ``physics`` as in :func:`plan`.
+    ``physics`` as in :func:`plan`. The grade is the system's for the pass whatever the rules
+    say; ``refused`` names the rule of the game that refuses it (:mod:`fuzzypass.pass_rules`),
+    so the planner would never choose it.
 
     Example:
         >>> import fuzzypass
@@ -373,6 +377,9 @@ def evaluate_pass(
     distance = float(np.hypot(*(c - a)))
     reach = m.in_reach(a, bi, c, scenario.speeds, ph)
     kick, ball_time, receive, _ = m.kick(ph, distance, scenario.speeds)
+    points = np.broadcast_to(c, (1, b.shape[0], 1, 2))
+    code = refusals(a[None], b[None], points, np.ones((1, b.shape[0], 1), bool), scenario.field, ph)
+    rule = REFUSAL_KEYS.get(int(code[0, hits[0], 0]))
     return PassEvaluation(
         receiver=int(receiver),
         pass_point=(float(c[0]), float(c[1])),
@@ -385,6 +392,7 @@ def evaluate_pass(
         ball_time=float(ball_time),
         receive_speed=float(receive),
         physics=ph.name,
+        refused=rule,
     )
 
 

@@ -20,15 +20,18 @@ from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
 import numpy as np
+from numpy.typing import NDArray
 
 from fuzzypass.analysis import PlanSettings
 from fuzzypass.model import PassModel
+from fuzzypass.pass_rules import RULE_KEYS, UNREACHABLE
 from fuzzypass.physics import PaperPhysics, Physics
 from fuzzypass.util import BoolArray, FloatArray, IndexArray, IntArray, finite_or_none
 
 __all__ = ["Decision", "GradeMap", "PassEvaluation", "PassOption", "Plan", "frozen_value", "plan_of"]
 
 _T = TypeVar("_T")
+_RULE_CODES = np.array(list(RULE_KEYS.values()), dtype=np.int8)
 
 
 @dataclass(frozen=True)
@@ -46,6 +49,10 @@ class PassOption:
         ball_time: The ball's travel time to the pass point, s (the paper's: ``|AC| / v_ball``).
         receive_speed: The ball's speed on arrival, m/s (the paper's: the ball speed).
         physics: The name of the physics planned with.
+        refused: How many of the receiver's candidates each rule of the game refused, by
+            :data:`~fuzzypass.pass_rules.RULE_KEYS` name (``defense_area``, ``defense_area_run``,
+            ``teammate``), the rules that refused none left out. A receiver with no candidate
+            left has a ``-inf`` grade (``null`` in JSON) and its spot as pass point.
     """
 
     receiver: int
@@ -58,6 +65,7 @@ class PassOption:
     ball_time: float = float("nan")
     receive_speed: float = float("nan")
     physics: str = "paper"
+    refused: dict[str, int] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON object of ``pass-model.md`` ("Plan output").
@@ -72,6 +80,7 @@ class PassOption:
             "pass_point": [self.pass_point[0], self.pass_point[1]],
             "move": self.move,
             "inputs": {k: finite_or_none(v) for k, v in self.inputs.items()},
+            "refused": dict(self.refused),
         }
         if self.physics != "paper":
             out["kick_speed"] = finite_or_none(self.kick_speed)
@@ -90,7 +99,7 @@ class Plan:
         dynamic: Whether the dynamic analysis ran.
         receivers: (n,) receiver ids in scene order (the arrays below follow it).
         candidates: (n, n_cand, 2) every candidate pass point (index 0 is ``B``).
-        valid: (n, n_cand) candidates on the field.
+        valid: (n, n_cand) candidates rated (on the field, in time, allowed by the rules).
         candidate_grades: (n, n_cand) their grades (``-inf`` where not valid).
         disks: (n, 3) each receiver's Apollonius disk: centre x, centre y, radius (under
             realistic physics: the circle about the mean of the region's edge points through
@@ -100,6 +109,8 @@ class Plan:
         physics: The physics planned with.
         regions: (n, n_a, 2) under realistic physics the edge of each receiver's reach region
             along the candidate rays; ``None`` under the paper's (the disks are exact).
+        refused: (n, n_cand) int8: why each candidate was not rated
+            (:data:`~fuzzypass.pass_rules.REFUSALS`; 0: it was).
     """
 
     possessor: int
@@ -114,6 +125,7 @@ class Plan:
     model: PassModel = field(repr=False)
     physics: Physics = field(default=PaperPhysics(), repr=False)
     regions: FloatArray | None = field(default=None, repr=False)
+    refused: NDArray[np.int8] | None = field(default=None, repr=False)
 
     @property
     def best(self) -> PassOption:
@@ -141,7 +153,7 @@ class Decision:
         receivers: (S, n) the receivers' ids, in scene (file) order.
         receiver_index: (S, n) their rows in the batch's ``team_xy``.
         candidates: (S, n, n_c, 2) candidate pass points (index 0: the receiver).
-        valid: (S, n, n_c) candidates on the field.
+        valid: (S, n, n_c) candidates rated (on the field, in time, allowed by the rules).
         inputs: (S, n, n_c, n_inputs) unclipped inputs (NaN where not valid).
         grades: (S, n, n_c) grades (``-inf`` where not valid).
         move: (S, n, n_c) distance from the receiver to each candidate.
@@ -155,6 +167,7 @@ class Decision:
         ball_time: (S, n) its ball travel time, s.
         receive_speed: (S, n) its speed on arrival, m/s.
         regions: (S, n, n_a, 2) the reach regions' edge points (realistic physics), else ``None``.
+        refused: (S, n, n_c) int8: why each candidate was not rated (:mod:`fuzzypass.pass_rules`).
     """
 
     receivers: IntArray
@@ -173,6 +186,7 @@ class Decision:
     ball_time: FloatArray
     receive_speed: FloatArray
     regions: FloatArray | None = None
+    refused: NDArray[np.int8] | None = None
 
     def pass_points(self) -> FloatArray:
         """(S, n, 2) each receiver's chosen pass point."""
@@ -203,6 +217,8 @@ class PassEvaluation:
         ball_time: The ball's travel time to the pass point, s.
         receive_speed: The ball's speed on arrival, m/s.
         physics: The name of the physics graded with.
+        refused: The rule of the game that refuses the pass (``"defense_area"``,
+            ``"defense_area_run"``, ``"teammate"``; :mod:`fuzzypass.pass_rules`), else ``None``.
     """
 
     receiver: int
@@ -216,6 +232,7 @@ class PassEvaluation:
     ball_time: float = float("nan")
     receive_speed: float = float("nan")
     physics: str = "paper"
+    refused: str | None = None
 
 
 @dataclass(frozen=True)
@@ -282,6 +299,11 @@ def plan_of(d: Decision, row: int, possessor: int, model: PassModel, settings: P
     receive = d.receive_speed[row].tolist()
     ph = settings.physics
     name = ph.name
+    codes = d.refused[row] if d.refused is not None else None
+    refused: list[dict[str, int]] = [{} for _ in range(n)]
+    if codes is not None and (codes > UNREACHABLE).any():
+        counts = (codes[..., None] == _RULE_CODES).sum(axis=1).tolist()  # (n, rules)
+        refused = [{k: c for k, c in zip(RULE_KEYS, row_counts, strict=True) if c} for row_counts in counts]
     options = tuple(
         frozen_value(
             PassOption,
@@ -296,6 +318,7 @@ def plan_of(d: Decision, row: int, possessor: int, model: PassModel, settings: P
                 "ball_time": ball_time[i],
                 "receive_speed": receive[i],
                 "physics": name,
+                "refused": refused[i],
             },
         )
         for i in order
@@ -315,5 +338,6 @@ def plan_of(d: Decision, row: int, possessor: int, model: PassModel, settings: P
             "model": model,
             "physics": ph,
             "regions": None if d.regions is None else d.regions[row],
+            "refused": codes,
         },
     )

@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
+import math
 import os
 import sys
 from typing import TYPE_CHECKING, Any, TextIO
@@ -98,23 +99,32 @@ def _plan_table(name: str, result: Plan, model: PassModel) -> str:
     cols += "".join(f" {i.short:>6}" for i in model.inputs)
     if realistic:  # the kick: speed (m/s), ball travel time (s), speed on arrival (m/s)
         cols += f" {'kick':>6} {'t_ball':>6} {'v_recv':>6}"
+    cols += "  refused"  # candidates the game's rules refused, by rule
     lines = [head, cols]
     for rank, o in enumerate(result.options, start=1):
         point = f"({o.pass_point[0]:.2f}, {o.pass_point[1]:.2f})"
         values = "".join(f" {o.inputs[name]:>6.2f}" for name in model.input_names)
         if realistic:
             values += f" {o.kick_speed:>6.2f} {o.ball_time:>6.2f} {o.receive_speed:>6.2f}"
+        refused = ", ".join(f"{_RULE_WORDS[k]} {n}" for k, n in o.refused.items()) or "-"
         lines.append(
             f"  {rank:>4} {o.receiver:>8} {o.grade:>7.3f} {o.static_grade:>7.3f} {point:>15} "
-            f"{o.move:>6.2f}{values}"
+            f"{o.move:>6.2f}{values}  {refused}"
         )
     b = result.best
+    if not math.isfinite(b.grade):
+        lines.append("  best pass: none (no candidate the rules allow was rated)")
+        return "\n".join(lines) + "\n"
     kick = f", kick {b.kick_speed:.2f} m/s, ball {b.ball_time:.2f} s" if realistic else ""
     lines.append(
         f"  best pass: to {b.receiver} at ({b.pass_point[0]:.2f}, {b.pass_point[1]:.2f}), "
         f"grade {b.grade:.3f}{kick}"
     )
     return "\n".join(lines) + "\n"
+
+
+#: The refusal counts' short words in the text table (``plan``'s "refused" column).
+_RULE_WORDS = {"defense_area": "area", "defense_area_run": "run", "teammate": "teammate"}
 
 
 def _plot_name(base: str, index: int, count: int) -> str:

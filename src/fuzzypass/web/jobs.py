@@ -117,6 +117,7 @@ def pass_job(
         "clipped": e.clipped,
         "move": e.move,
         "reachable": e.reachable,
+        "refused": e.refused,
         "explain": explanation_json(system, explain(system, x)),
         **kick,
     }

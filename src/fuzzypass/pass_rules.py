@@ -1,0 +1,130 @@
+"""The rules of the game a candidate pass must keep, and why a candidate was refused.
+
+The analysis rates a candidate pass point only if the game allows the pass:
+
+- **defense areas**: only the goalkeeper may be in either one, and a robot is in it as soon
+  as any part of it is. A field player cannot take a pass there, so a pass point within a
+  robot radius of either area is refused (:data:`DEFENSE_AREA`), and so is one the receiver
+  reaches only by running through an area (:data:`AREA_RUN`: its straight run from where it
+  stands comes within a robot radius of an area; a receiver already standing in one may run
+  out of it). The sizes are the field's (:attr:`fuzzypass.world.Field.defense_width`,
+  ``defense_depth``: the presets', the scene file's, or the geometry packet's penalty area).
+- **teammates on the line**: a flat ball stops at any robot. A teammate other than the
+  receiver stands still for the pass (it is not trying to play the ball), so a pass whose
+  line from the passer to the pass point comes within the touch distance (robot radius plus
+  ball radius) of one is refused (:data:`TEAMMATE`). This is a feasibility check, not a
+  change to the line danger: a teammate cannot be outrun or beaten to the ball (the line
+  danger compares arrival times, which a robot standing on the line always loses), the
+  fuzzy systems' rules were written for opponents, and the check is exact where a danger
+  would be a matter of tuning.
+
+The radii are the physics' (:class:`~fuzzypass.physics.RealisticPhysics`' ``robot_radius``
+and ``touch``) or, under the paper's physics, the league's (:data:`~fuzzypass.physics.ROBOT_RADIUS`
+and :data:`~fuzzypass.physics.BALL_RADIUS`). A refused candidate is not valid: it gets no
+inputs and a grade of ``-inf``, so it is never a best pass.
+
+Example:
+    >>> import numpy as np
+    >>> from fuzzypass.world import FIELD_PRESETS
+    >>> a = np.array([[0.0, 0.0]])                       # the passer
+    >>> b = np.array([[[4.0, 0.0], [2.0, 0.05]]])        # two receivers, the second on the first's line
+    >>> pts = np.array([[[[4.0, 0.0], [5.0, 0.0]], [[2.0, 0.05], [2.0, 1.0]]]])
+    >>> codes = refusals(a, b, pts, np.ones((1, 2, 2), bool), FIELD_PRESETS["ssl-a"].field, "paper")
+    >>> [[REFUSALS[c] for c in row] for row in codes[0]]
+    [['blocked by a teammate', 'in a defense area'], ['rated', 'rated']]
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from fuzzypass.geometry import segment_defense_gap, segment_gap
+from fuzzypass.physics import BALL_RADIUS, ROBOT_RADIUS, Physics, RealisticPhysics, get_physics
+from fuzzypass.util import BoolArray, FloatArray
+from fuzzypass.world import Field
+
+__all__ = [
+    "AREA_RUN",
+    "DEFENSE_AREA",
+    "RATED",
+    "REFUSALS",
+    "REFUSAL_KEYS",
+    "RULE_KEYS",
+    "TEAMMATE",
+    "UNREACHABLE",
+    "radii",
+    "refusals",
+]
+
+#: Refusal codes of a candidate (int8): rated, or why not.
+RATED, UNREACHABLE, DEFENSE_AREA, AREA_RUN, TEAMMATE = 0, 1, 2, 3, 4
+#: Each code in words (what the page and the docs say).
+REFUSALS = (
+    "rated",
+    "off the field or out of reach",
+    "in a defense area",
+    "run through a defense area",
+    "blocked by a teammate",
+)
+#: The rules' codes by their key in a plan option's ``"refused"`` counts.
+RULE_KEYS = {"defense_area": DEFENSE_AREA, "defense_area_run": AREA_RUN, "teammate": TEAMMATE}
+#: The other way round: a rule's key by its code.
+REFUSAL_KEYS = {code: key for key, code in RULE_KEYS.items()}
+
+
+def radii(physics: Physics | str | None) -> tuple[float, float]:
+    """``(robot radius, touch distance)`` of a physics: how far a robot's body and its touch reach.
+
+    Example:
+        >>> radii("paper") == (ROBOT_RADIUS, ROBOT_RADIUS + BALL_RADIUS)
+        True
+    """
+    phys = get_physics(physics)
+    if isinstance(phys, RealisticPhysics):
+        return phys.robot_radius, phys.touch
+    return ROBOT_RADIUS, ROBOT_RADIUS + BALL_RADIUS
+
+
+def refusals(
+    a: FloatArray,
+    b: FloatArray,
+    points: FloatArray,
+    valid: BoolArray,
+    field: Field,
+    physics: Physics | str | None,
+) -> NDArray[np.int8]:
+    """Why each candidate is refused (:data:`RATED` if it is not), for every receiver at once.
+
+    The receivers ``b`` are every teammate but the passer, so the teammates that may block
+    receiver ``i``'s pass are the other rows of ``b``. The first rule broken is reported, in
+    the order of the codes.
+
+    Args:
+        a: (S, 2) passers.
+        b: (S, n, 2) receivers (NaN rows: absent).
+        points: (S, n, n_c, 2) candidate pass points.
+        valid: (S, n, n_c) the candidates the analysis can rate (on the field, in time).
+        field: The field (its defense areas).
+        physics: The physics planned with (its radii).
+
+    Returns:
+        (S, n, n_c) int8 codes.
+    """
+    robot, touch = radii(physics)
+    codes = np.where(valid, RATED, UNREACHABLE).astype(np.int8)
+    if field.has_defense_areas:
+        hl, w, d = field.half_length, field.defense_width, field.defense_depth
+        inside = field.in_defense_area(points, robot)
+        standing = field.in_defense_area(b, robot)[..., None]
+        run = ~standing & (segment_defense_gap(b[:, :, None, :], points, hl, w, d) <= robot)
+        codes = np.where(
+            codes == RATED, np.where(inside, DEFENSE_AREA, np.where(run, AREA_RUN, RATED)), codes
+        )
+    n = b.shape[1]
+    if n > 1:
+        gap = segment_gap(a[:, None, None, :], points, b[:, None, None, :, :])  # (S, n, n_c, n)
+        others = ~np.eye(n, dtype=bool)[None, :, None, :]
+        blocked = ((gap <= touch) & others).any(axis=-1)
+        codes = np.where((codes == RATED) & blocked, np.int8(TEAMMATE), codes).astype(np.int8)
+    return codes
