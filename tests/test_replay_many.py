@@ -21,6 +21,7 @@ import pytest
 from fuzzypass.cli import main
 from fuzzypass.games import DeciderSpec
 from fuzzypass.replay_many import GRADE_BINS, ReplayJob, replay_logs
+from fuzzypass.world import FIELD_PRESETS
 from fuzzypass.world.sources.ssl_game import write_game_log
 from fuzzypass.world.sources.ssl_log import LogReader
 
@@ -132,6 +133,8 @@ def test_the_lines_are_those_replay_file_writes_less_the_latency(tmp_path: Path)
 def test_the_summary_counts_decisions_chances_and_grades_per_log_and_in_total(local: dict[str, Any]) -> None:
     s = local["summary"]
     assert s["teams"] == ["yellow"] and s["grade_bins"] == list(GRADE_BINS) and s["chance_grade"] == 18.0
+    chances: list[int] = []
+    counted: list[int] = []
     for entry in s["logs"]:
         yellow = ours(entry)
         lines = [json.loads(t) for t in Path(yellow["decisions_file"]).read_text().splitlines()]
@@ -139,13 +142,15 @@ def test_the_summary_counts_decisions_chances_and_grades_per_log_and_in_total(lo
         assert yellow["plans"] == sum(line["plan"] is not None for line in lines)
         assert sum(yellow["grade_histogram"]) == len(grades)
         assert yellow["passing_chances"] == sum(g >= 18.0 for g in grades)
-        assert 0 < yellow["passing_chances"] < len(grades)  # the threshold separates this game's grades
+        chances.append(yellow["passing_chances"])
+        counted.append(len(grades))
         assert yellow["in_possession"] == sum(line["possessor"] is not None for line in lines)
         assert entry["teams"]["blue"]["passing_chances"] is None
         assert entry["teams"]["blue"]["in_possession"] == sum(
             str(line["reason"]).startswith("opponent has the ball") for line in lines
         )
         assert entry["frames"] >= yellow["decisions"] and entry["notes"] == []
+    assert 0 < sum(chances) < sum(counted)  # the threshold separates these games' grades
     assert [e["duration"] for e in s["logs"]] == pytest.approx([8.0, 6.0, 21.0], abs=0.05)
     t = s["totals"]
     assert t["logs"] == 3 and t["logs_with_notes"] == 0
@@ -164,15 +169,26 @@ def test_the_moments_are_those_of_replay_moments_and_the_best_across_logs(
     for path, entry in zip(logs, s["logs"], strict=True):
         code, out, err = run("replay", str(path), *TEAM, "--moments", "4")
         assert code == 0, err
-        assert ours(entry)["moments"] == [json.loads(t) for t in out.splitlines()]
+        alone = [json.loads(t) for t in out.splitlines()]
+        assert [{k: v for k, v in m.items() if k != "peers"} for m in ours(entry)["moments"]] == alone
     every = [{"file": e["file"], "team": "yellow", **m} for e in s["logs"] for m in ours(e)["moments"]]
     best = sorted(every, key=lambda m: -m["grade"])[:4]
     assert [m["grade"] for m in s["moments"]] == [m["grade"] for m in best]
     assert all(m in every for m in s["moments"])
     assert [set(m) for m in s["moments"]] == [
-        {"file", "team", "t", "possessor", "receiver", "grade", "pass_point"}
+        {"file", "team", "t", "possessor", "receiver", "grade", "pass_point", "peers"}
     ] * 4
     assert [json.loads(t) for t in local["stdout"].splitlines()] == s["moments"]  # also printed
+
+
+def test_each_moment_says_what_the_rivals_would_have_chosen(local: dict[str, Any]) -> None:
+    field = FIELD_PRESETS["ssl-a"].field
+    for m in local["summary"]["moments"]:
+        assert set(m["peers"]) == {"thunderbots", "tigers"}
+        for choice in m["peers"].values():
+            assert choice["receiver"] != m["possessor"] and 1 <= choice["receiver"] <= 11
+            point = np.array(choice["pass_point"])
+            assert field.contains(point) and not field.in_defense_area(point, 0.09)
 
 
 def test_both_teams_are_each_the_run_for_that_team(

@@ -48,7 +48,10 @@ chances ``None``). Then the totals across logs, and the best moments across all
 logs and planned teams, each with its file and team. The moments are those of
 ``replay FILE --moments N``: the grade sampled ``samples_per_second`` times a
 second (the decision on the newest frame at or before the sample time), its
-local maxima ``min_gap`` s apart. ``ReplayJob(teams=("yellow", "blue"))`` (the
+local maxima ``min_gap`` s apart. Each moment also carries ``peers``: what the
+rival policies (``thunderbots``, ``tigers``; :mod:`fuzzypass.peers`) would have
+chosen in the same scene, ``{name: {"receiver", "pass_point"}}``, computed at
+the sample times only. ``ReplayJob(teams=("yellow", "blue"))`` (the
 CLI's ``--team both``) plans for both teams, into ``NAME.TEAM.decisions.jsonl``.
 
 Example:
@@ -81,6 +84,7 @@ from typing import Any
 import numpy as np
 
 from fuzzypass.games import DeciderSpec, GameLog, sample_of
+from fuzzypass.peers.choices import peer_choices
 from fuzzypass.replay_summary import (
     CHANCE_GRADE,
     GRADE_BINS,
@@ -331,6 +335,8 @@ class _PartReplay:
         self.at_ns = np.round(self.times * _NS).astype(np.int64)
         self.j: int | None = 0 if part.index == 0 else None  # a later part: from its first frame on
         self.last_line: dict[str, Any] = _NO_FRAME
+        self.last_taken: Any = None  # the frame of the last line (its scene, for the peers)
+        self.peers: dict[str, Any] | None = None  # the peers' choices on it, once asked
         self.taken: list[tuple[int, Any]] = []
         self.grades: list[float] = []
 
@@ -397,21 +403,33 @@ class _PartReplay:
         if not self.taken:
             return
         lines = self.decider.finish([tk for _, tk in self.taken])
-        for (t, _), line in zip(self.taken, lines, strict=True):
+        for (t, taken), line in zip(self.taken, lines, strict=True):
             line.pop("latency_ms", None)
             self.fh.write((json.dumps(line, allow_nan=False) + "\n").encode())
             if self.j is None:
                 self.j = int(np.searchsorted(self.at_ns, t, side="left"))
             self._samples_until(t)
-            self.last_line = line
+            self.last_line, self.last_taken, self.peers = line, taken, None
             count_line(line, self.result, self.us, self.them, self.grades, chance_grade=self.job.chance_grade)
         self.taken.clear()
 
     def _samples_until(self, t: int | None) -> None:
         """The samples before time ``t`` (ns from the log's start; ``None``: to the end): the last line's."""
         while self.j is not None and self.j < self.count and (t is None or self.at_ns[self.j] < t):
-            self.result.samples.append(sample_of(float(self.times[self.j]), self.last_line))
+            sample = sample_of(float(self.times[self.j]), self.last_line)
+            if self.job.moments is not None and sample.grade is not None:
+                sample = dataclasses.replace(sample, peers=self._peers())
+            self.result.samples.append(sample)
             self.j += 1
+
+    def _peers(self) -> dict[str, Any] | None:
+        """The rivals' choices on the last line's scene (computed once per line; at sample times only)."""
+        if self.peers is None and self.last_taken is not None and self.last_taken.scene is not None:
+            d = self.decider
+            self.peers = peer_choices(
+                self.last_taken.scene, d.system, model=d.model, physics=self.last_taken.physics
+            )
+        return self.peers
 
 
 def check_log(path: str) -> None:

@@ -35,6 +35,8 @@ class Sample:
         receiver: The best pass's receiver, or ``None``.
         pass_point: The best pass's point ``[x, y]`` (our frame), or ``None``.
         ours: ``True`` when we have the ball, ``False`` when an opponent has it, ``None`` otherwise.
+        peers: The rival policies' choices in the same scene
+            (:func:`fuzzypass.peers.choices.peer_choices`), where they were asked for.
     """
 
     t: float
@@ -43,6 +45,7 @@ class Sample:
     receiver: int | None = None
     pass_point: list[float] | None = None
     ours: bool | None = None
+    peers: dict[str, Any] | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """The strip's JSON sample: ``{"t", "grade", "possessor"}``."""
@@ -82,7 +85,8 @@ def moments(samples: Sequence[Sample], n: int, min_gap: float = 3.0) -> list[dic
         min_gap: Seconds between two moments, at least.
 
     Returns:
-        ``[{"t", "possessor", "receiver", "grade", "pass_point"}]``, best first (ties: earlier first).
+        ``[{"t", "possessor", "receiver", "grade", "pass_point"}]``, best first (ties: earlier first),
+        with ``"peers"`` too where the samples carry the rivals' choices.
 
     Example:
         >>> grades = [(0.0, 1.0), (1.0, 5.0), (2.0, 4.0), (3.0, 4.5), (8.0, 1.0), (9.0, 3.0), (10.0, 2.0)]
@@ -104,16 +108,19 @@ def moments(samples: Sequence[Sample], n: int, min_gap: float = 3.0) -> list[dic
             chosen.append(i)
             if len(chosen) >= n:
                 break
-    return [
-        {
+    found = []
+    for i in chosen:
+        m = {
             "t": samples[i].t,
             "possessor": samples[i].possessor,
             "receiver": samples[i].receiver,
             "grade": samples[i].grade,
             "pass_point": samples[i].pass_point,
         }
-        for i in chosen
-    ]
+        if samples[i].peers is not None:
+            m["peers"] = samples[i].peers
+        found.append(m)
+    return found
 
 
 def possession(samples: Sequence[Sample], duration: float) -> list[dict[str, Any]]:
