@@ -5,8 +5,8 @@ measurement starts ``fuzzypass serve`` in its own process). No browser is
 downloaded: the module is skipped when ``/usr/bin/chromium`` is missing.
 
 ``python tests/test_page.py --screenshot docs/simulator.png`` saves the README screenshots
-(a planned scene with every overlay on, 1280x800, and the key opened, ``simulator-key.png``);
-it is not part of the test run.
+(a planned ssl-a scene with every overlay on, the rivals too, 1280x800, and the key opened,
+``simulator-key.png``); it is not part of the test run.
 """
 
 from __future__ import annotations
@@ -1109,17 +1109,23 @@ def test_item11_speeds_are_editable_and_the_plan_follows(page: Page, server: Ser
 # ---------------------------------------------------------------- the README screenshot
 
 
+#: The README's scene: an SSL Division A field (its defense areas), 6 a side, with refused
+#: candidates of each rule and the rivals choosing other receivers than fuzzypass's best.
+SCREENSHOT_SCENE = {"seed": 33, "preset": "ssl-a", "players": 6}
+
+
 def save_screenshot(path: Path) -> None:
-    """A planned scene with the heatmap, pass lines and disks on, at 1280x800; and its key (``<stem>-key``)."""
+    """A planned ssl-a scene with the heatmap, pass lines, disks and rivals on, at 1280x800; and its key (``<stem>-key``)."""
     s = Server()
     s.start()
     try:
         with chromium() as b:
             page = Page(b, s)
-            pg = page.open(seeded_scene(s, seed=11))
-            for box in ("#overlay-lines", "#overlay-disks", "#overlay-heatmap"):
+            pg = page.open(s.post("/api/random", SCREENSHOT_SCENE)["scenario"])
+            for box in ("#overlay-lines", "#overlay-disks", "#overlay-heatmap", "#overlay-rivals"):
                 pg.check(box)
             wait_for(pg, "document.querySelector('#layer-heatmap').getAttribute('visibility') === 'visible'")
+            wait_for(pg, "!!(window.fuzzypassPage.plan() && window.fuzzypassPage.plan().peers)")
             page.idle()
             path.parent.mkdir(parents=True, exist_ok=True)
             pg.screenshot(path=str(path))

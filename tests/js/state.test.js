@@ -167,10 +167,11 @@ test("the field: a preset's size, a custom field's, the model's default", async 
   const m = await servedModel();
   const state = await fresh();
   const paper = m.presets.paper;
-  assert.deepEqual(S.fieldOf(state), { length: paper.length, width: paper.width, goal_width: paper.goal_width });
+  const none = { defense_width: 0, defense_depth: 0 }; // the paper's field has no defense areas
+  assert.deepEqual(S.fieldOf(state), { length: paper.length, width: paper.width, goal_width: paper.goal_width, ...none });
   assert.equal(S.presetOf(state), "paper");
   state.scene.field = { length: "10", width: 8, goal_width: 1 };
-  assert.deepEqual(S.fieldOf(state), { length: 10, width: 8, goal_width: 1 });
+  assert.deepEqual(S.fieldOf(state), { length: 10, width: 8, goal_width: 1, ...none });
   assert.equal(S.presetOf(state), null);
   delete state.scene.field;
   assert.equal(S.presetOf(state), m.default_preset);

@@ -23,6 +23,7 @@ from fuzzypass.model import PASS_MODELS, PassModel, get_model
 from fuzzypass.physics import PHYSICS, Physics
 from fuzzypass.planner import evaluate_pass, grade_map, plan
 from fuzzypass.util import finite_or_none
+from fuzzypass.web.rivals import rival_choices
 from fuzzypass.web.schemas import explanation_json, plan_json
 from fuzzypass.web.workers import Packed, no_gc, pack_system
 from fuzzypass.world import Scenario
@@ -60,12 +61,20 @@ def plan_job(
     angles: int | None,
     model: PassModel | str,
     physics: Physics | str | None = None,
+    peers: bool = False,
 ) -> dict[str, Any]:
-    """The body of ``POST /api/plan`` (without its ``system`` name); ``physics`` as in :func:`plan`."""
+    """The body of ``POST /api/plan`` (without its ``system`` name); ``physics`` as in :func:`plan`.
+
+    With ``peers`` also ``"peers"``: the rival policies' choices
+    (:func:`~fuzzypass.web.rivals.rival_choices`).
+    """
     result = plan(
         scene, system, dynamic=dynamic, radii=radii, angles=angles, model=get_model(model), physics=physics
     )
-    return plan_json(result)
+    body = plan_json(result)
+    if peers:
+        body["peers"] = rival_choices(scene, result, system, radii, angles)
+    return body
 
 
 def grade_map_job(

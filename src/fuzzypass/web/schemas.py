@@ -14,6 +14,7 @@ from pydantic import AfterValidator, BaseModel, ConfigDict, Field, PlainValidato
 
 from fuzzypass.fuzzy import BUILTIN_SYSTEMS, Explanation, FuzzySystem
 from fuzzypass.model import PAPER
+from fuzzypass.pass_rules import UNREACHABLE
 from fuzzypass.physics import PHYSICS, Physics, get_physics, physics_from_dict
 from fuzzypass.planner import Plan
 from fuzzypass.util import FloatArray, IndexArray, finite_or_none, rounded_or_none
@@ -108,6 +109,10 @@ class PlanRequest(_Body):
     radii: int | None = Field(default=None, ge=0, le=PAPER.max_radii, description="default: the model's")
     angles: int | None = Field(default=None, ge=0, le=PAPER.max_angles, description="default: the model's")
     physics: PhysicsParam = Field(default=None, description=_PHYSICS_HELP)
+    peers: bool = Field(
+        default=False,
+        description='also "peers": the rival policies\' choices (thunderbots, tigers) of the same candidates',
+    )
 
 
 class PassRequest(_Body):
@@ -186,6 +191,12 @@ def scenario_of(obj: dict[str, Any]) -> Scenario:
 def plan_json(p: Plan) -> dict[str, Any]:
     """The plan of ``pass-model.md`` plus what the page draws: candidates, grades and disks.
 
+    Each receiver's ``"candidates"`` are its rated ones ``[x, y, grade]``; its ``"refused"`` are
+    the ones a rule of the game refused, ``[x, y, code]`` (the codes of
+    :mod:`fuzzypass.pass_rules` above ``UNREACHABLE``, in words in ``GET /api/model``'s
+    ``"refusals"``; the points to 0.1 mm; the candidates off the field or out of reach are in
+    neither list).
+
     Under realistic physics also ``"physics"`` (its name) and each receiver's ``"region"``: the
     edge points of its reach region (the disk is then only a bound); the paper's answer is unchanged.
     """
@@ -200,6 +211,7 @@ def plan_json(p: Plan) -> dict[str, Any]:
                 for c, g, ok in zip(p.candidates[i], p.candidate_grades[i], p.valid[i], strict=True)
                 if ok
             ],
+            "refused": _refused(p, i),
         }
         for i, rid in enumerate(p.receivers)
     ]
@@ -209,6 +221,20 @@ def plan_json(p: Plan) -> dict[str, Any]:
             for i, row in enumerate(body["receivers"]):
                 row["region"] = np.round(p.regions[i], 6).tolist()
     return body
+
+
+def _refused(p: Plan, i: int) -> list[list[float]]:
+    """Receiver ``i``'s candidates a rule of the game refused: ``[x, y, code]`` each (none without codes).
+
+    The points are rounded to 0.1 mm: the page only draws them (an 11 v 11 scene on an SSL
+    field has a hundred or more).
+    """
+    if p.refused is None:
+        return []
+    codes = p.refused[i]
+    keep = np.flatnonzero(codes > UNREACHABLE)
+    points = np.round(p.candidates[i][keep], 4).tolist()
+    return [[x, y, c] for (x, y), c in zip(points, codes[keep].tolist(), strict=True)]
 
 
 #: The most rules an answer lists (the system panel and the Rule Viewer); the answer says how

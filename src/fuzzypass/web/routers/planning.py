@@ -22,6 +22,7 @@ from fastapi.responses import JSONResponse
 from fuzzypass.budget import BudgetError, Limits, grade_map_cost, pass_cost, plan_cost, simulate_cost
 from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.model import PassModel
+from fuzzypass.pass_rules import REFUSAL_KEYS, REFUSALS
 from fuzzypass.physics import Physics
 from fuzzypass.simulate import PassResult, simulate_pass
 from fuzzypass.util import fresh_seed
@@ -90,10 +91,18 @@ async def health() -> dict[str, str]:
 
 @router.get("/model")
 def model_route(request: Request) -> dict[str, Any]:
-    """The pass model: inputs, grade (range of this session's system), candidates, defaults, presets."""
+    """The pass model: inputs, grade (range of this session's system), candidates, defaults, presets.
+
+    Also ``"refusals"``: why a candidate is not rated, by code (the codes of a plan's
+    ``receivers[].refused``), each ``{"key", "text"}``: the rule's key in an option's
+    ``"refused"`` counts and in ``POST /api/pass``'s ``"refused"`` (``null`` for a code that is
+    no rule: rated, off the field or out of reach), and its words.
+    """
     model = _model(request)
     _, system = _system(request)
-    return model.to_dict(model.check(system))
+    body = model.to_dict(model.check(system))
+    body["refusals"] = [{"key": REFUSAL_KEYS.get(code), "text": text} for code, text in enumerate(REFUSALS)]
+    return body
 
 
 @router.get("/physics")
@@ -122,14 +131,21 @@ def _timed_json(body: dict[str, Any], name: str, start: float) -> JSONResponse:
 
 @router.post("/plan", response_class=JSONResponse)
 async def plan_route(body: PlanRequest, request: Request) -> JSONResponse:
-    """The plan of a scene with this session's system (``Server-Timing: plan;dur=<ms>``)."""
+    """The plan of a scene with this session's system (``Server-Timing: plan;dur=<ms>``).
+
+    Each receiver also lists the candidates a rule of the game refused (``refused``: ``[x, y,
+    code]``, the codes' words in ``GET /api/model``'s ``refusals``); with ``"peers": true`` the
+    answer adds ``peers``, the rival policies' choices (:mod:`fuzzypass.web.rivals`).
+    """
     start = time.perf_counter()
     scene = scenario_of(body.scenario)
     source, system = _system(request)
     model = _model(request)
     physics = physics_of(body.physics, scene)
     cost = plan_cost(scene, system, body.dynamic, body.radii, body.angles, model, physics)
-    args = (scene, body.dynamic, body.radii, body.angles, model_ref(model), physics_ref(physics))
+    if body.peers:  # the rivals rate the dynamic candidates: about one and a half plans (web.rivals)
+        cost += 2 * plan_cost(scene, system, True, body.radii, body.angles, model, physics)
+    args = (scene, body.dynamic, body.radii, body.angles, model_ref(model), physics_ref(physics), body.peers)
     out = await run_budgeted(request, "plan", cost, plan_job, system, *args)
     out["system"] = source
     return _timed_json(out, "plan", start)

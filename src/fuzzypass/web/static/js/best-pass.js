@@ -1,16 +1,35 @@
-/* The Best Pass box: who gets the best pass, its pass point, the receiver's run, its grade, and
- * the kick under realistic physics.
+/* The Best Pass box: who gets the best pass, its pass point, the receiver's run, its grade, the
+ * kick under realistic physics, and the rivals' choices beside it (the "rivals" overlay on).
  */
 
-import { fmt, fmtPoint } from "./format.js";
+import { rivalChoices } from "./field-rivals.js";
+import { fmt, fmtPoint, gradeText } from "./format.js";
+
+/**
+ * The rivals' choices in words: "T me 9 at (x, y) · TM me 9 at (x, y)", or "" when the plan has none.
+ * @param {object|null} plan
+ * @returns {string}
+ */
+export function rivalsText(plan) {
+  return rivalChoices(plan)
+    .map((c) => `${c.label} me ${c.receiver} at ${fmtPoint(c.point)}`)
+    .join(" · ");
+}
 
 /**
  * Fill the Best Pass box (the kick row only when the plan carries a kick: realistic physics).
- * @param {object} els `{box, player, point, move, grade, kick, kickLabel}`
- * @param {object} view `{plan, current, error, version, from}`: `from` is the best receiver's robot
+ * @param {object} els `{box, player, point, move, grade, kick, kickLabel, rivals, rivalsLabel}`
+ * @param {object} view `{plan, current, error, version, from, rivals}`: `from` is the best
+ *   receiver's robot; `rivals` whether the rivals' choices are shown
  */
-export function renderBestPass(els, { plan, current, error, version, from }) {
+export function renderBestPass(els, { plan, current, error, version, from, rivals = false }) {
   els.box.classList.toggle("stale", !current);
+  if (els.rivals) {
+    const text = rivals ? rivalsText(plan) : "";
+    els.rivals.hidden = !text;
+    els.rivalsLabel.hidden = !text;
+    els.rivals.textContent = text || "—";
+  }
   const kick = plan && plan.best && plan.best.kick_speed !== undefined ? plan.best : null;
   if (els.kick) {
     // the kick: only under realistic physics (the paper's ball has one speed)
@@ -31,6 +50,6 @@ export function renderBestPass(els, { plan, current, error, version, from }) {
   els.point.textContent = fmtPoint(b.pass_point);
   els.move.textContent =
     b.move > 1e-6 && from ? `${fmtPoint(b.pass_point)} — ${fmt(b.move)} m from ${fmtPoint([from.x, from.y])}` : `stays at ${fmtPoint(b.pass_point)}`;
-  els.grade.textContent = `${fmt(b.grade)} (static ${fmt(b.static_grade)})`;
+  els.grade.textContent = `${gradeText(b.grade, b.refused)} (static ${gradeText(b.static_grade, b.refused)})`;
   Object.assign(els.box.dataset, { receiver: b.receiver, grade: b.grade, x: b.pass_point[0], y: b.pass_point[1], version });
 }

@@ -1,5 +1,6 @@
 /* Calculate, "live" and "dynamic analysis": the plan of the scene (POST /api/plan, at most one in
- * flight, always the latest scene) with its timing line, and the grade heatmap (POST /api/grade_map).
+ * flight, always the latest scene; with the rivals' choices while the "rivals" overlay is on) with
+ * its timing line, and the grade heatmap (POST /api/grade_map).
  */
 
 import { api, serverTimingMs } from "./api.js";
@@ -88,7 +89,8 @@ async function runPlan(page, parts) {
     serverMs = serverTimingMs(r.headers.get("Server-Timing"), "plan");
   };
   try {
-    p = await api("/api/plan", { ...body, dynamic: els.calculate.dynamic.checked }, { onResponse });
+    const ask = { ...body, dynamic: els.calculate.dynamic.checked, peers: els.overlays.rivals.checked };
+    p = await api("/api/plan", ask, { onResponse });
   } catch (e) {
     planRefused(page, parts, v, e);
     return;

@@ -19,7 +19,7 @@ function finder(doc) {
 /** The field: the root `<svg>`, its layers and the clip rectangle. */
 function fieldElements(byId) {
   const field = { svg: byId("field"), clipRect: byId("field-clip-rect") };
-  for (const layer of ["pitch", "lines", "heatmap", "disks", "passes", "trails", "hits", "robots", "ball"]) field[layer] = byId(`layer-${layer}`);
+  for (const layer of ["pitch", "lines", "heatmap", "disks", "passes", "rivals", "trails", "hits", "robots", "ball"]) field[layer] = byId(`layer-${layer}`);
   return field;
 }
 
@@ -64,6 +64,8 @@ function underFieldElements(byId) {
       lines: byId("overlay-lines"),
       disks: byId("overlay-disks"),
       heatmap: byId("overlay-heatmap"),
+      rivals: byId("overlay-rivals"),
+      rivalsLegend: byId("rivals-legend"),
       legend: { root: legend, title: legend.querySelector(".legend-title"), bar: legend.querySelector(".legend-bar"), ticks: legend.querySelector(".legend-ticks") },
     },
     sliders: {
@@ -109,7 +111,7 @@ function sidePanelElements(byId) {
 /** The results: Best Pass, the table of every teammate, their out-of-date notes. */
 function resultElements(byId) {
   return {
-    best: { box: byId("best-pass"), player: byId("best-player"), point: byId("best-point"), move: byId("best-move"), grade: byId("best-grade"), kick: byId("best-kick"), kickLabel: byId("best-kick-label") },
+    best: { box: byId("best-pass"), player: byId("best-player"), point: byId("best-point"), move: byId("best-move"), grade: byId("best-grade"), kick: byId("best-kick"), kickLabel: byId("best-kick-label"), rivals: byId("best-rivals"), rivalsLabel: byId("best-rivals-label") },
     passTable: byId("pass-table"),
     stale: { best: byId("best-stale"), table: byId("table-stale"), rules: byId("rv-stale"), heatmap: byId("heatmap-stale") },
   };
@@ -119,7 +121,7 @@ function resultElements(byId) {
 function lowerPanelElements(byId) {
   return {
     position: { tables: { team: byId("ps-me").tBodies[0], opponents: byId("ps-rival").tBodies[0] }, status: byId("set-status"), set: byId("set") },
-    ruleViewer: { root: byId("rule-viewer"), subject: byId("rv-subject"), inputs: byId("rv-inputs"), output: byId("rv-output"), grade: byId("rv-grade"), rules: byId("rv-rules"), onlyFiring: byId("rv-only-firing") },
+    ruleViewer: { root: byId("rule-viewer"), subject: byId("rv-subject"), refused: byId("rv-refused"), inputs: byId("rv-inputs"), output: byId("rv-output"), grade: byId("rv-grade"), rules: byId("rv-rules"), onlyFiring: byId("rv-only-firing") },
     system: {
       source: byId("system-source"),
       methods: byId("system-methods"),

@@ -1,10 +1,12 @@
 /* The plan on the field: a pass line per option (casings, the line in its grade's colour, the
  * receiver's run, the pass point, the grade label), the best drawn last, and the Apollonius disks
- * (or realistic reach regions) with their candidate points. Only what changed is redrawn.
+ * (or realistic reach regions) with their candidate points: the rated ones in their grade's
+ * colour, the ones a rule of the game refused as small grey crosses (the rule in their hover
+ * text). Only what changed is redrawn.
  */
 
 import { svg } from "./dom.js";
-import { fmt } from "./format.js";
+import { gradeText } from "./format.js";
 import { MARGIN } from "./field-pitch.js";
 
 /**
@@ -60,7 +62,7 @@ function render(passes, { plan, stale, possessor, destination, robotOf, linesOn,
     els.disks.replaceChildren();
     passes.disks = wanted;
   }
-  if (plan && disksOn && redraw) drawDisks(els.disks, plan, r, ramp);
+  if (plan && disksOn && redraw) drawDisks(els.disks, plan, r, ramp, passes.f.refusalText);
   if (!(plan && linesOn && possessor)) {
     els.passes.replaceChildren();
     passes.lines.clear();
@@ -69,8 +71,8 @@ function render(passes, { plan, stale, possessor, destination, robotOf, linesOn,
   drawLines(passes, { plan, stale, a: possessor, destination, robotOf, ramp, r });
 }
 
-/** Each receiver's disk (or reach region) and its candidates. */
-function drawDisks(layer, plan, r, ramp) {
+/** Each receiver's disk (or reach region), its rated candidates and its refused ones. */
+function drawDisks(layer, plan, r, ramp, words) {
   for (const rec of plan.receivers || []) {
     const d = rec.disk;
     if (rec.region && rec.region.length > 2) {
@@ -83,7 +85,26 @@ function drawDisks(layer, plan, r, ramp) {
       svg("circle", { cx: c[0], cy: -c[1], r: r * 0.3, class: "candidate-casing" }, layer);
       svg("circle", { cx: c[0], cy: -c[1], r: r * 0.22, fill: ramp.css(c[2]), class: "candidate" }, layer);
     }
+    for (const c of rec.refused || []) drawRefused(layer, c, r, words);
   }
+}
+
+/**
+ * A candidate a rule of the game refused: a small grey cross with a dark casing, the rule in
+ * its hover text (an invisible disk under it takes the pointer).
+ * @param {SVGGElement} layer
+ * @param {number[]} c `[x, y, code]`
+ * @param {number} r the drawing radius (m)
+ * @param {(code: number) => string} words the rule of a code
+ */
+function drawRefused(layer, [x, y, code], r, words) {
+  const g = svg("g", { class: "refused-candidate", "data-refused": code }, layer);
+  svg("title", {}, g).textContent = `refused: ${words(code)}`;
+  svg("circle", { cx: x, cy: -y, r: r * 0.32, class: "refused-hit" }, g);
+  const s = r * 0.21;
+  const d = `M ${x - s} ${-y - s} L ${x + s} ${-y + s} M ${x - s} ${-y + s} L ${x + s} ${-y - s}`;
+  svg("path", { d, class: "refused-casing", "stroke-width": r * 0.2 }, g);
+  svg("path", { d, class: "refused-cross", "stroke-width": r * 0.1 }, g);
 }
 
 /** Every option's line, best last; a line is rebuilt only when something it shows changed. */
@@ -135,7 +156,7 @@ function drawPass(dims, g, { a, b, o, best, dest, stale, lw, r, ramp }) {
   }
   svg("circle", { cx: c[0], cy: -c[1], r: r * 0.35, class: "pass-point", fill: colour }, g);
   if (b) {
-    const text = fmt(o.grade);
+    const text = gradeText(o.grade, o.refused);
     const at = gradeLabelAt(dims, b, r, text);
     const t = svg("text", { x: at.x, y: at.y, class: "grade-label", "font-size": at.fontSize, "data-receiver": o.receiver }, g);
     t.textContent = text;

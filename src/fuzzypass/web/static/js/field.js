@@ -1,37 +1,45 @@
-/* The field: SVG drawing of the pitch (field-pitch.js), the robots and the ball
- * (field-robots.js), pass lines and disks (field-passes.js), trails and the grade heatmap. Every
- * element it draws into is passed in.
+/* The field: SVG drawing of the pitch with its defense areas (field-pitch.js), the robots and
+ * the ball (field-robots.js), pass lines and disks (field-passes.js), the rivals' choices
+ * (field-rivals.js), trails and the grade heatmap. Every element it draws into is passed in.
  */
 
 import { svg } from "./dom.js";
 import { drawPitch } from "./field-pitch.js";
 import { createPasses } from "./field-passes.js";
+import { createRivals } from "./field-rivals.js";
 import { createRobots } from "./field-robots.js";
 import { LABEL } from "./state.js";
 
 /**
  * The field view.
- * @param {object} els `{svg, pitch, lines, heatmap, disks, passes, trails, hits, robots, ball, clipRect}`:
+ * @param {object} els `{svg, pitch, lines, heatmap, disks, passes, rivals, trails, hits, robots, ball, clipRect}`:
  *   the root `<svg>`, its layers and the clip rectangle
- * @param {{robotRadius: number}} sizes the robots' true radius (m)
+ * @param {{robotRadius: number, refusalText?: (code: number) => string}} options the robots' true
+ *   radius (m); the words of a refused candidate's code
  */
-export function createField(els, { robotRadius }) {
-  const f = { els, robotRadius, dims: { length: 1, width: 1, goal_width: 0 } };
+export function createField(els, { robotRadius, refusalText = String }) {
+  const f = { els, robotRadius, refusalText, dims: { length: 1, width: 1, goal_width: 0 } };
   /** Drawing radius of a robot: its true size, larger on big fields so it stays visible. */
   f.radius = () => Math.max(robotRadius, f.dims.length * 0.017);
   const robots = createRobots(f);
   const passes = createPasses(f);
+  const rivals = createRivals(f);
   return {
     drawPitch(d) {
       f.dims = d;
       robots.invalidate();
       passes.reset();
+      rivals.reset();
       drawPitch(els, d);
     },
     rebuildRobots: robots.rebuild,
     renderRobots: robots.render,
     renderBall: robots.ball,
-    renderOverlays: passes.render,
+    /** The plan's drawing: `view` as field-passes.js and field-rivals.js take it. */
+    renderOverlays(view) {
+      passes.render(view);
+      rivals.render(view);
+    },
     renderTrails: (tr) => renderTrails(f, tr),
     renderHeatmap: (map, ramp, version) => renderHeatmap(els.heatmap, map, ramp, version),
     toField: (ev) => toField(els.svg, ev),

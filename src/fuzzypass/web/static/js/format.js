@@ -16,6 +16,18 @@ export function fmt(v, digits = 2) {
 }
 
 /**
+ * A pass's grade as the page writes it: "refused" when it has none because the rules of the
+ * game refuse every candidate (an option's `refused` counts say which), else as fmt().
+ * @param {number|null|undefined} grade
+ * @param {object|null|undefined} refused the option's `refused` counts (rule key -> count)
+ * @returns {string}
+ */
+export function gradeText(grade, refused) {
+  if ((grade === null || grade === undefined) && refused && Object.keys(refused).length) return "refused";
+  return fmt(grade);
+}
+
+/**
  * Format a point as `(x, y)`.
  * @param {number[]} p `[x, y]`
  * @param {number} [digits=2]

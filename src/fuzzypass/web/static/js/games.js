@@ -28,11 +28,23 @@ export function frameScene(frame, fallbackField = null) {
       .filter((p) => p && Number.isFinite(p.x) && Number.isFinite(p.y) && Number.isInteger(p.id))
       .map((p) => ({ id: p.id, x: p.x, y: p.y }));
   return {
-    field: { length: f.length, width: f.width, goal_width: Number.isFinite(f.goal_width) ? f.goal_width : 0 },
+    field: fieldOfFrame(f),
     team: robots(w.team),
     opponents: robots(w.opponents),
     possessor: Number.isInteger(w.possessor) ? w.possessor : null,
   };
+}
+
+/**
+ * A frame's field as the page draws it: its size, and its defense areas' when it has them
+ * (as a scene file's custom field: `defense_width`, `defense_depth` only when both are positive).
+ * @param {object} f the frame's `world.field`
+ * @returns {{length: number, width: number, goal_width: number, defense_width?: number, defense_depth?: number}}
+ */
+function fieldOfFrame(f) {
+  const out = { length: f.length, width: f.width, goal_width: Number.isFinite(f.goal_width) ? f.goal_width : 0 };
+  if (f.defense_width > 0 && f.defense_depth > 0) Object.assign(out, { defense_width: f.defense_width, defense_depth: f.defense_depth });
+  return out;
 }
 
 /**
@@ -76,12 +88,13 @@ export function sameRobots(a, b) {
 
 /**
  * Whether two field objects have the same size.
- * @param {object|null} a `{length, width, goal_width}`
+ * @param {object|null} a `{length, width, goal_width, defense_width, defense_depth}`
  * @param {object|null} b
  * @returns {boolean}
  */
 export function sameField(a, b) {
-  return !!a && !!b && a.length === b.length && a.width === b.width && a.goal_width === b.goal_width;
+  const same = (k) => (a[k] || 0) === (b[k] || 0);
+  return !!a && !!b && ["length", "width", "goal_width", "defense_width", "defense_depth"].every(same);
 }
 
 /**

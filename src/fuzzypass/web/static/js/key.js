@@ -22,6 +22,9 @@ export function keyMarkers() {
     { marker: "receiver-run", name: "receiver's run", text: "dashed white arrow: where the receiver runs to meet the ball (dynamic analysis)" },
     { marker: "disk", name: "Apollonius disks", text: "dashed outlines: the points a teammate reaches no later than the ball; circles under the paper's physics (the ball is k times faster), other shapes under realistic physics (a ball that slows down, robots that accelerate)" },
     { marker: "candidate", name: "candidate dots", text: "the pass points tried inside each disk, coloured by their grade" },
+    { marker: "refused-candidate", name: "refused candidates", text: "small grey crosses: pass points a rule of the game refuses (in a defense area, a run through one, a teammate on the line); hover one for its rule. They are never rated, so never the best pass" },
+    { marker: "defense-area", name: "defense areas", text: "hatched rectangles with their boundary at each goal (SSL fields): only the goalkeeper may be in one, so no pass goes into it" },
+    { marker: "rivals", name: "rivals' choices (rivals on)", text: "hollow diamond T (UBC Thunderbots) and triangle TM (TIGERs Mannheim), dashed from the passer: the passes those teams' published ratings (our re-implementations) choose among the same candidates" },
     { marker: "trail", name: "trails", text: "after a pass: the ball's dashed orange path, the runners' dashed paths, and a red cross where the ball was lost" },
   ];
 }

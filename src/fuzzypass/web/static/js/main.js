@@ -20,7 +20,7 @@ import { createField } from "./field.js";
 import { attachFieldInput } from "./field-input.js";
 import { createGames } from "./games-view.js";
 import { createKeyPanel } from "./key.js";
-import { loadModel } from "./model.js";
+import { loadModel, refusalText } from "./model.js";
 import { createOverlaysPanel } from "./overlays-panel.js";
 import { createPhysicsPanel } from "./physics-panel.js";
 import { wireRows } from "./plan-table.js";
@@ -81,7 +81,7 @@ async function load() {
 
 /** Every part of the page, in the page's order (each panel draws its own controls). */
 function createParts() {
-  parts.field = createField(page.els.field, { robotRadius: page.model.robot_radius });
+  parts.field = createField(page.els.field, { robotRadius: page.model.robot_radius, refusalText: (code) => refusalText(page.model, code) });
   parts.stale = createStaleMarks(page, parts);
   parts.view = createSceneView(page, parts);
   parts.watching = createWatching(page, parts);

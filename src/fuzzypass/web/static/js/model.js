@@ -42,6 +42,20 @@ export function inputLabel(model, name) {
 }
 
 /**
+ * The words of why a candidate or a pass is refused (GET /api/model's `refusals`): by its code
+ * (a plan's `receivers[].refused` entries) or by its rule's key (POST /api/pass's `refused`,
+ * an option's `refused` counts). The code or key itself when the model does not know it.
+ * @param {object} model
+ * @param {number|string} codeOrKey
+ * @returns {string} e.g. "in a defense area"
+ */
+export function refusalText(model, codeOrKey) {
+  const list = Array.isArray(model.refusals) ? model.refusals : [];
+  const r = typeof codeOrKey === "number" ? list[codeOrKey] : list.find((x) => x && x.key === codeOrKey);
+  return r && typeof r.text === "string" ? r.text : String(codeOrKey);
+}
+
+/**
  * The grade range: the current system's grade output range when it has one, else the model's.
  * @param {object} model
  * @param {object|null} system the body of /api/system (or null)

@@ -1,5 +1,5 @@
-/* The Overlays under the field: pass lines, Apollonius disks with candidates, the grade heatmap
- * (each kept with the scene), and the grade's colour legend.
+/* The Overlays under the field: pass lines, Apollonius disks with candidates, the grade heatmap,
+ * the rivals' choices (each kept with the scene), the grade's colour legend and the rivals' key.
  */
 
 import { el } from "./dom.js";
@@ -21,7 +21,8 @@ export function renderLegend(els, ramp, label) {
 
 /**
  * The overlays' boxes.
- * @param {object} page the page (main.js): `els.overlays` (`{lines, disks, heatmap, legend}`), `model`, `ramp`
+ * @param {object} page the page (main.js): `els.overlays` (`{lines, disks, heatmap, rivals, rivalsLegend, legend}`),
+ *   `model`, `ramp`, `state`
  * @param {object} parts the page's parts: `view`, `calculate`, `stale`, `scene` (saves)
  * @returns {{legend: () => void, saved: () => object, restore: (saved: object|null) => void}}
  */
@@ -33,6 +34,18 @@ export function createOverlaysPanel(page, parts) {
       parts.scene.saveSoon(50);
     });
   }
+  const rivalsKey = () => {
+    els.rivalsLegend.hidden = !els.rivals.checked;
+  };
+  els.rivals.addEventListener("change", () => {
+    rivalsKey();
+    // a plan asked for without the rivals: asked for again (the one shown stays meanwhile)
+    const { state } = page;
+    if (els.rivals.checked && state && state.plan && !state.plan.peers) parts.calculate.plan();
+    parts.view.overlays();
+    parts.view.plan();
+    parts.scene.saveSoon(50);
+  });
   els.heatmap.addEventListener("change", () => {
     if (els.heatmap.checked) parts.calculate.gradeMap();
     parts.view.heatmap();
@@ -42,13 +55,15 @@ export function createOverlaysPanel(page, parts) {
   return {
     legend: () => renderLegend(els.legend, page.ramp, page.model.grade.label || "grade"),
     /** What is kept with the scene. */
-    saved: () => ({ lines: els.lines.checked, disks: els.disks.checked, heatmap: els.heatmap.checked }),
+    saved: () => ({ lines: els.lines.checked, disks: els.disks.checked, heatmap: els.heatmap.checked, rivals: els.rivals.checked }),
     /** The boxes as they were kept (nothing: as the page has them). */
     restore(saved) {
       if (!saved) return;
       els.lines.checked = !!saved.lines;
       els.disks.checked = !!saved.disks;
       els.heatmap.checked = !!saved.heatmap;
+      els.rivals.checked = !!saved.rivals;
+      rivalsKey();
     },
   };
 }

@@ -4,7 +4,7 @@
  */
 
 import { el } from "./dom.js";
-import { fmt, fmtPoint, tick } from "./format.js";
+import { fmt, fmtPoint, gradeText, tick } from "./format.js";
 
 /**
  * Build the table head: the page's own columns, then one per model input
@@ -72,8 +72,8 @@ export function renderPlanRows(table, { plan, current, destination, model, ramp 
       sw.style.background = colour;
       sw.dataset.colour = colour;
     }
-    setText(g.lastChild, fmt(o.grade));
-    setText(st.firstChild, fmt(o.static_grade));
+    setText(g.lastChild, gradeText(o.grade, o.refused));
+    setText(st.firstChild, gradeText(o.static_grade, o.refused));
     setText(point.firstChild, fmtPoint(o.pass_point));
     setText(move.firstChild, fmt(o.move));
     const inputs = o.inputs || {};

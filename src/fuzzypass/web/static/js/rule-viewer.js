@@ -1,12 +1,13 @@
 /* The Rule Viewer (the paper's Fig. 19): the inputs of one pass (the Destination's, POST
  * /api/pass) on their membership functions, every rule with its degrees and strength, and the
- * aggregated output. It is a big table: it waits for the end of a drag, and follows at most every 150 ms.
+ * aggregated output; a note when a rule of the game refuses the pass. It is a big table: it
+ * waits for the end of a drag, and follows at most every 150 ms.
  */
 
 import { api } from "./api.js";
 import { el } from "./dom.js";
 import { fmt, fmtPoint } from "./format.js";
-import { inputLabel } from "./model.js";
+import { inputLabel, refusalText } from "./model.js";
 import { requestParts } from "./physics.js";
 import { mfPlot, termName } from "./plots.js";
 import { coalesced } from "./schedule.js";
@@ -102,8 +103,29 @@ function ruleRows(x, sys, out, k, onlyFiring) {
   return rows;
 }
 
+/**
+ * What the Rule Viewer says of a pass a rule of the game refuses, or "" when none does.
+ * @param {object} model
+ * @param {object|null} e the body of /api/pass
+ * @returns {string}
+ */
+export function refusedNote(model, e) {
+  if (!e || !e.refused) return "";
+  return `Refused by the rules: ${refusalText(model, e.refused)}. The grade below is the fuzzy system's, but the planner never chooses this pass.`;
+}
+
+/** The refusal note of a pass (hidden when no rule refuses it). */
+function showRefused(els, model, e) {
+  const note = refusedNote(model, e);
+  els.refused.textContent = note;
+  els.refused.hidden = !note;
+  if (e && e.refused) els.root.dataset.refused = e.refused;
+  else delete els.root.dataset.refused;
+}
+
 /** Nothing for this scene: no pass of an older one stays on screen. */
 function clearViewer(els) {
+  showRefused(els, null, null);
   els.subject.textContent = "";
   els.inputs.replaceChildren();
   els.output.replaceChildren();
@@ -114,7 +136,7 @@ function clearViewer(els) {
 
 /**
  * Draw the Rule Viewer for one pass.
- * @param {object} els `{root, subject, inputs, output, grade, rules}` (`rules`: the rules table)
+ * @param {object} els `{root, subject, refused, inputs, output, grade, rules}` (`rules`: the rules table)
  * @param {object} view `{explain, system, model, planPoint, onlyFiring}`: `explain` is the body
  *   of /api/pass; `planPoint` whether its pass point is the current plan's
  */
@@ -127,6 +149,7 @@ export function renderRuleViewer(els, { explain: e, system: sys, model, planPoin
   const k = model.grade.output || 0;
   const out = sys.outputs[k] || sys.outputs[0];
   els.subject.textContent = `— pass to me ${e.receiver} at ${fmtPoint(e.pass_point)}${planPoint ? " (the plan's pass point)" : ""}`;
+  showRefused(els, model, e);
   const figures = document.createDocumentFragment();
   sys.inputs.forEach((v, i) => figures.appendChild(inputFigure(e, model, v, i)));
   els.inputs.replaceChildren(figures);

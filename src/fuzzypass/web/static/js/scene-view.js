@@ -29,6 +29,7 @@ export function createSceneView(page, parts) {
       robotOf: (id) => S.robot(state, "team", id),
       linesOn: els.overlays.lines.checked,
       disksOn: els.overlays.disks.checked,
+      rivalsOn: els.overlays.rivals.checked,
       ramp: page.ramp,
     });
   });
@@ -47,7 +48,8 @@ export function createSceneView(page, parts) {
     const { state, model, ramp } = page;
     const current = !parts.stale.planShown();
     const from = state.plan && state.plan.best ? S.robot(state, "team", state.plan.best.receiver) : null;
-    renderBestPass(els.best, { plan: state.plan, current, error: state.planError, version: state.planVersion, from });
+    const rivals = els.overlays.rivals.checked;
+    renderBestPass(els.best, { plan: state.plan, current, error: state.planError, version: state.planVersion, from, rivals });
     renderPlanRows(els.passTable, { plan: state.plan, current, destination: state.destination, model, ramp });
     parts.stale.render();
   });

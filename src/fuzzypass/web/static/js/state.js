@@ -54,18 +54,16 @@ export function createState(model) {
 }
 
 /**
- * The field of the scene: a preset's size or the custom field's, as numbers.
+ * The field of the scene: a preset's size or the custom field's, as numbers (the defense
+ * areas' sizes 0 when it has none).
  * @param {object} state
- * @returns {{length: number, width: number, goal_width: number}}
+ * @returns {{length: number, width: number, goal_width: number, defense_width: number, defense_depth: number}}
  */
 export function fieldOf(state) {
   const m = state.model;
   const f = state.scene ? state.scene.field : undefined;
-  if (f === undefined || f === null || typeof f === "string") {
-    const p = m.presets[f || m.default_preset] || m.presets[m.default_preset];
-    return { length: p.length, width: p.width, goal_width: p.goal_width };
-  }
-  return { length: +f.length, width: +f.width, goal_width: +f.goal_width };
+  const p = f === undefined || f === null || typeof f === "string" ? m.presets[f || m.default_preset] || m.presets[m.default_preset] : f;
+  return { length: +p.length, width: +p.width, goal_width: +p.goal_width, defense_width: +p.defense_width || 0, defense_depth: +p.defense_depth || 0 };
 }
 
 /**
