@@ -265,6 +265,8 @@ def test_the_replay_routes_serve_the_timeline_frames_strip_and_moments(
             "length": 12.0,
             "width": 9.0,
             "goal_width": 1.8,
+            "defense_width": 3.6,  # the geometry packet's penalty area
+            "defense_depth": 1.8,
         }
         scene = Scenario.from_dict(frame["scenario"])  # pause: the page edits this scene
         assert scene.possessor == line["possessor"]

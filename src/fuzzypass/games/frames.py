@@ -73,7 +73,7 @@ def frame_json(
             "possessor": frame.possessor,
             "field": None
             if fld is None
-            else {"length": fld.length, "width": fld.width, "goal_width": fld.goal_width},
+            else fld.to_dict(),  # with the defense areas' sizes where the field has them
             "command": frame.command,
             "stage": stage,
         },

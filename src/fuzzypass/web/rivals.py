@@ -22,21 +22,18 @@ Example:
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from typing import Any
 
 from fuzzypass.fuzzy import FuzzySystem
-from fuzzypass.peers import thunderbots, tigers
+from fuzzypass.peers.choices import PEERS
 from fuzzypass.plans import Plan
-from fuzzypass.util import BoolArray, FloatArray, IndexArray
+from fuzzypass.util import BoolArray, FloatArray
 from fuzzypass.world import Scenario, SceneBatch
 
 __all__ = ["RIVALS", "rival_choices"]
 
-Choose = Callable[[SceneBatch, FloatArray, BoolArray], tuple[IndexArray, FloatArray]]
-
 #: The rival policies by the name the answer gives them, in the order the page lists them.
-RIVALS: dict[str, Choose] = {"thunderbots": thunderbots.choose, "tigers": tigers.choose}
+RIVALS = PEERS
 
 
 def dynamic_candidates(
@@ -58,6 +55,9 @@ def rival_choices(
     scene: Scenario, p: Plan, system: FuzzySystem, radii: int | None, angles: int | None
 ) -> dict[str, dict[str, Any]]:
     """Each rival's choice in ``scene``: ``{name: {"receiver": id, "pass_point": [x, y]}}``.
+
+    What :func:`fuzzypass.peers.choices.peer_choices` gives, on the plan's own candidates
+    when it has them (one planner run, not two).
 
     Args:
         scene: The scene planned.
