@@ -29,6 +29,7 @@ def test_the_realistic_judge_gives_other_results_with_a_stopped_rate() -> None:
     st = real.policies["nearest"]
     assert st.stopped_rate is not None
     total = st.completion_rate + st.interception_rate + st.out_rate + st.stopped_rate
+    total += st.blocked_rate + st.illegal_rate
     assert abs(total - 1.0) < 1e-12
     assert paper.policies["nearest"].to_dict() != st.to_dict()
     assert "stopped_rate" in st.to_dict() and "stopped_rate" not in paper.policies["nearest"].to_dict()

@@ -40,6 +40,7 @@ def test_oracle_beats_every_policy_scene_by_scene() -> None:
             sit.scenes.field,
             sit.scenes.speeds,
             sit.errors,
+            teammates=sit.teammates[rows, r],  # as the judge kicks it
         )
         return (out.outcome == COMPLETED).sum(axis=1)
 
@@ -81,12 +82,14 @@ def test_same_seed_same_report_and_json_shape() -> None:
             "completion_rate",
             "interception_rate",
             "out_rate",
+            "blocked_rate",
+            "illegal_rate",
             "ci95",
             "mean_progress",
             "expected_gain",
         }
-        total = stats["completion_rate"] + stats["interception_rate"] + stats["out_rate"]
-        assert total == pytest.approx(1.0)
+        rates = ("completion_rate", "interception_rate", "out_rate", "blocked_rate", "illegal_rate")
+        assert sum(stats[k] for k in rates) == pytest.approx(1.0)
         assert stats["ci95"][0] <= stats["completion_rate"] <= stats["ci95"][1]
     assert sum(b["count"] for b in a["calibration"]) > 0
     assert a["settings"]["seed"] == 5

@@ -164,6 +164,7 @@ class Piece:
 def play(sit: Situation, policies: Mapping[str, Policy], calibrate: bool = False) -> Piece:
     """Play ``policies`` on ``sit`` in order, kick each choice (with ``sit.physics``), and calibrate if asked.
 
+    Every kick is judged with the scene's other teammates standing (:attr:`Situation.teammates`).
     The progress of a kick is how much nearer the goal the ball ends than the passer stands.
     """
     goal = sit.scenes.field.goal
@@ -181,6 +182,7 @@ def play(sit: Situation, policies: Mapping[str, Policy], calibrate: bool = False
             sit.scenes.speeds,
             sit.errors,
             physics=sit.physics,
+            teammates=sit.teammates[rows, r],
         )
         after = np.hypot(out.point[..., 0] - goal[0], out.point[..., 1] - goal[1])
         kicks[name] = (out.outcome, before[:, None] - after)

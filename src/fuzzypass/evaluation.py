@@ -2,11 +2,14 @@
 
 :func:`evaluate_policies` draws random scenes (the paper's Random positioning),
 lets every policy choose a pass, kicks each chosen pass ``K`` times with the
-same kick errors for every policy, and measures completion, interception and
-out rates (95% confidence intervals over scenes), the forward progress of
-completed passes and the expected gain (progress when completed, minus a
-turnover penalty otherwise). It also measures calibration: the grade of every
-candidate pass against its completion rate.
+same kick errors for every policy, and measures completion, interception, out,
+blocked and illegal rates (95% confidence intervals over scenes; the stopped
+rate too under realistic physics), the forward progress of completed passes and
+the expected gain (progress when completed, minus a turnover penalty otherwise).
+The judge applies the rules of :mod:`fuzzypass.judge_rules`: the passer's other
+teammates stand and block the ball, and a reception in a defense area is
+illegal; only a legal completion is completed. It also measures calibration:
+the grade of every candidate pass against its (legal) completion rate.
 
 The run is played chunk by chunk (:mod:`fuzzypass.chunks`) and counted as it
 goes (:mod:`fuzzypass.tallies`). The pure policies

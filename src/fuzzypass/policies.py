@@ -33,6 +33,7 @@ from types import MappingProxyType
 import numpy as np
 
 from fuzzypass.fuzzy import FuzzySystem
+from fuzzypass.judge_rules import other_teammates
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.peers import thunderbots as thunderbots_peer
 from fuzzypass.peers import tigers as tigers_peer
@@ -144,10 +145,25 @@ class Situation:
         assert isinstance(d, Decision)
         return d
 
+    @property
+    def teammates(self) -> FloatArray:
+        """(S, R, n, 2) the teammates who stand still during a pass to each receiver (cached).
+
+        ``scenes.team_xy`` with NaN rows for the passer and for that receiver: what the judge
+        gives :func:`~fuzzypass.simulate.simulate_kicks` as ``teammates``.
+        """
+        if "teammates" not in self._cache:
+            passer = self.scenes.possessor_index
+            self._cache["teammates"] = other_teammates(self.scenes.team_xy, passer, self.receiver_index)
+        t = self._cache["teammates"]
+        assert isinstance(t, np.ndarray)
+        return t
+
     def completion(self) -> FloatArray:
         """(S, R, n_c) share of this situation's kicks that complete (by :attr:`physics`), per candidate.
 
-        ``-1`` for candidates off the field. Cached.
+        Only a legal completion counts (a blocked or illegal pass is not completed). ``-1`` for
+        candidates off the field. Cached.
         """
         if "completion" not in self._cache:
             d = self.decision(True)
@@ -160,6 +176,7 @@ class Situation:
                 self.scenes.speeds,
                 self.errors[:, None, None, :],
                 physics=self.physics,
+                teammates=self.teammates[:, :, None, :, :],
             )
             rate = (out.outcome == COMPLETED).mean(axis=-1)
             self._cache["completion"] = np.where(d.valid, rate, -1.0)

@@ -29,16 +29,21 @@ def _pct(v: float) -> str:
 
 
 def policy_table(report: EvaluationReport) -> str:
-    """The policy comparison as a Markdown table."""
+    """The policy comparison as a Markdown table.
+
+    ``blocked`` is the share a standing teammate stopped, ``illegal`` the share received in a
+    defense area (:mod:`fuzzypass.judge_rules`); both are failed passes.
+    """
     lines = [
-        "| policy | completed (95% CI) | intercepted | out | mean progress (m) | expected gain (m) |",
-        "|---|---|---|---|---|---|",
+        "| policy | completed (95% CI) | intercepted | out | blocked | illegal | mean progress (m) "
+        "| expected gain (m) |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for name, s in report.policies.items():
         lines.append(
             f"| {name} | {_pct(s.completion_rate)} ({_pct(s.ci95[0])} - {_pct(s.ci95[1])}) | "
-            f"{_pct(s.interception_rate)} | {_pct(s.out_rate)} | "
-            f"{s.mean_progress:.2f} | {s.expected_gain:.2f} |"
+            f"{_pct(s.interception_rate)} | {_pct(s.out_rate)} | {_pct(s.blocked_rate)} | "
+            f"{_pct(s.illegal_rate)} | {s.mean_progress:.2f} | {s.expected_gain:.2f} |"
         )
     return "\n".join(lines)
 
@@ -58,19 +63,19 @@ def holdout_table(rows: dict[str, PolicyStats]) -> str:
         >>> from fuzzypass.evaluation import evaluate_policies
         >>> r = evaluate_policies(scenes=5, seed=0, kicks=2, policies=["fuzzy-dynamic"], calibration=False)
         >>> print(holdout_table({"start": r.policies["fuzzy-dynamic"]}).splitlines()[0])
-        | system | completed | intercepted | out | mean progress (m) | expected gain (m) |
+        | system | completed | intercepted | out | blocked | illegal | mean progress (m) | expected gain (m) |
     """
     stopped = any(r.stopped_rate is not None for r in rows.values())  # realistic physics only
     lines = [
-        "| system | completed | intercepted | out |"
+        "| system | completed | intercepted | out | blocked | illegal |"
         + (" stopped |" if stopped else "")
         + " mean progress (m) | expected gain (m) |",
-        "|---|---|---|---|" + ("---|" if stopped else "") + "---|---|",
+        "|---|---|---|---|---|---|" + ("---|" if stopped else "") + "---|---|",
     ]
     for label, r in rows.items():
         lines.append(
             f"| {label} | {100 * r.completion_rate:.1f}% | {100 * r.interception_rate:.1f}% | "
-            f"{100 * r.out_rate:.1f}% | "
+            f"{100 * r.out_rate:.1f}% | {100 * r.blocked_rate:.1f}% | {100 * r.illegal_rate:.1f}% | "
             + (f"{100 * (r.stopped_rate or 0.0):.1f}% | " if stopped else "")
             + f"{r.mean_progress:.3f} | {r.expected_gain:.3f} |"
         )
@@ -84,11 +89,19 @@ def plot_policies(report: EvaluationReport):  # type: ignore[no-untyped-def]
     stats = [report.policies[n] for n in names]
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2), dpi=110)
     comp = [s.completion_rate for s in stats]
-    inter = [s.interception_rate for s in stats]
-    out = [s.out_rate for s in stats]
-    ax1.barh(names, comp, color="#2e7d32", label="completed")
-    ax1.barh(names, inter, left=comp, color="#c62828", label="intercepted")
-    ax1.barh(names, out, left=[c + i for c, i in zip(comp, inter, strict=True)], color="#9e9e9e", label="out")
+    shares = [
+        ("completed", comp, "#2e7d32"),
+        ("intercepted", [s.interception_rate for s in stats], "#c62828"),
+        ("out", [s.out_rate for s in stats], "#9e9e9e"),
+        ("blocked", [s.blocked_rate for s in stats], "#6a1b9a"),
+        ("illegal", [s.illegal_rate for s in stats], "#f9a825"),
+    ]
+    if any(s.stopped_rate is not None for s in stats):  # realistic physics
+        shares.append(("stopped", [s.stopped_rate or 0.0 for s in stats], "#8d6e63"))
+    left = [0.0] * len(stats)
+    for label, share, color in shares:  # the stacked bars, one outcome at a time
+        ax1.barh(names, share, left=left, color=color, label=label)
+        left = [a + b for a, b in zip(left, share, strict=True)]
     err = [[s.completion_rate - s.ci95[0] for s in stats], [s.ci95[1] - s.completion_rate for s in stats]]
     ax1.errorbar(comp, names, xerr=err, fmt="none", ecolor="black", capsize=3, lw=1)
     ax1.set_xlim(0, 1)

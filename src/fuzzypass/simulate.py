@@ -19,6 +19,10 @@ covered by ``t`` plus the touch distance: see :mod:`fuzzypass.realistic_reach`
 for the method and its error bound. A ball that comes to rest on the field
 before anyone touches it is :data:`STOPPED`.
 
+Under either physics the rules of the game then judge (:mod:`fuzzypass.judge_rules`):
+a standing teammate the ball meets first makes the pass :data:`BLOCKED`, and a
+reception within a robot radius of a defense area makes it :data:`ILLEGAL`.
+
 Example:
     >>> import fuzzypass
     >>> s = fuzzypass.Scenario.from_json('''{"team": [{"id": 1, "x": 0, "y": 0},
@@ -38,6 +42,8 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fuzzypass import judge_rules as rules
+from fuzzypass.judge_rules import BLOCKED, COMPLETED, ILLEGAL, INTERCEPTED, OUT, OUTCOME_NAMES, STOPPED
 from fuzzypass.model import KICK_SIGMA_DEG, PassModel, get_model
 from fuzzypass.physics import PaperPhysics, Physics, RealisticPhysics, get_physics, resolve_physics
 from fuzzypass.realistic_reach import realistic_reach_times
@@ -45,11 +51,14 @@ from fuzzypass.util import FloatArray, IntArray, generator
 from fuzzypass.world import BALL_RADIUS, ROBOT_RADIUS, Field, Scenario, Speeds
 
 __all__ = [
+    "BLOCKED",
     "CAPTURE_RADIUS",
     "COMPLETED",
+    "ILLEGAL",
     "INTERCEPTED",
     "KICK_SIGMA_DEG",
     "OUT",
+    "OUTCOME_NAMES",
     "STOPPED",
     "KickOutcomes",
     "PassResult",
@@ -63,10 +72,6 @@ __all__ = [
 
 #: A robot controls the ball within robot radius + ball radius.
 CAPTURE_RADIUS = ROBOT_RADIUS + BALL_RADIUS
-#: Outcome codes of :class:`KickOutcomes` (:data:`STOPPED` only under realistic physics:
-#: the ball came to rest on the field before any robot touched it).
-COMPLETED, INTERCEPTED, OUT, STOPPED = 0, 1, 2, 3
-OUTCOME_NAMES = ("completed", "intercepted", "out", "stopped")
 #: Robot-kicks per block of a realistic simulation (blocks that stay in the cache run fastest).
 REALISTIC_BLOCK = 1 << 15
 
@@ -140,9 +145,11 @@ class KickOutcomes:
     """Outcomes of K kicks of each of a batch of passes.
 
     Attributes:
-        outcome: (..., K) :data:`COMPLETED`, :data:`INTERCEPTED` or :data:`OUT`.
+        outcome: (..., K) :data:`COMPLETED`, :data:`INTERCEPTED`, :data:`OUT`, :data:`STOPPED`,
+            :data:`BLOCKED` or :data:`ILLEGAL` (:mod:`fuzzypass.judge_rules`).
         interceptor: (..., K) index of the intercepting opponent (-1 if none).
-        time: (..., K) when the pass ended: reception, interception or exit.
+        blocker: (..., K) index into the teammates of the one that blocked the ball (-1 if none).
+        time: (..., K) when the pass ended: reception (legal or not), interception, block, exit or stop.
         point: (..., K, 2) where the ball was then.
         receiver_time: (..., K) when the receiver would reach the ball (inf: never).
         opponent_times: (..., K, m) when each opponent would reach it.
@@ -151,6 +158,7 @@ class KickOutcomes:
 
     outcome: NDArray[np.int8]
     interceptor: IntArray
+    blocker: IntArray
     time: FloatArray
     point: FloatArray
     receiver_time: FloatArray
@@ -169,6 +177,7 @@ def simulate_kicks(
     capture: float = CAPTURE_RADIUS,
     *,
     physics: Physics | str | None = None,
+    teammates: ArrayLike | None = None,
 ) -> KickOutcomes:
     """Simulate passes with given kick direction errors (vectorised over everything).
 
@@ -178,7 +187,9 @@ def simulate_kicks(
     (the passer aims there), robots react after their delays (the receiver's,
     the opponents') and touch at the physics' touch distance (``speeds`` and
     ``capture`` are then unused), and a ball that stops on the field untouched
-    is :data:`STOPPED`.
+    is :data:`STOPPED`. Under both, the rules of :mod:`fuzzypass.judge_rules`:
+    a standing teammate met first blocks the ball, and a reception within a
+    robot radius of a defense area is :data:`ILLEGAL`.
 
     Args:
         a: (..., 2) passers.
@@ -190,6 +201,8 @@ def simulate_kicks(
         errors: (..., K) direction errors in radians (broadcasting against the batch).
         capture: Capture radius.
         physics: The pass physics (the paper's when ``None``), or its name.
+        teammates: (..., t, 2) the passer's teammates who stand still: neither the passer nor
+            the receiver (NaN rows: absent). ``None``: none, and nothing is blocked.
 
     Returns:
         The :class:`KickOutcomes` (``velocity`` is the ball's velocity at the kick).
@@ -202,53 +215,56 @@ def simulate_kicks(
         >>> o = simulate_kicks([0, 0], [4, 0], [4, 0], np.zeros((0, 2)), f, sp, [0, 0.1], physics="realistic")
         >>> o.outcome.tolist(), o.point.round(2).tolist(), o.velocity.round(2).tolist()
         ([0, 0], [[2.92, 0.0], [2.94, 0.29]], [[4.56, 0.0], [4.54, 0.46]])
+        >>> o = simulate_kicks([0, 0], [4, 0], [4, 0], np.zeros((0, 2)), f, sp, [0, 0.1], teammates=[[2, 0]])
+        >>> o.outcome.tolist(), o.blocker.tolist(), o.point.round(3).tolist()
+        ([4, 0], [0, -1], [[1.889, 0.0], [2.943, 0.295]])
     """
     phys = get_physics(physics)
-    a_, b_, c_, o_, e = _broadcast(a, receiver, target, opponents, errors)
+    a_, b_, c_, o_, e, t_ = _broadcast(a, receiver, target, opponents, errors, teammates)
     heading = np.arctan2(c_[..., 1] - a_[..., 1], c_[..., 0] - a_[..., 0])[..., None] + e  # (..., K)
     if isinstance(phys, RealisticPhysics):
-        return _realistic_kicks(a_, b_, c_, o_, field, heading, phys)
-    return _paper_kicks(a_, b_, o_, field, speeds, heading, capture)
+        return _realistic_kicks(a_, b_, c_, o_, t_, field, heading, phys)
+    return _paper_kicks(a_, b_, o_, t_, field, speeds, heading, capture)
 
 
 def _broadcast(
-    a: ArrayLike, receiver: ArrayLike, target: ArrayLike, opponents: ArrayLike, errors: ArrayLike
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    a: ArrayLike,
+    receiver: ArrayLike,
+    target: ArrayLike,
+    opponents: ArrayLike,
+    errors: ArrayLike,
+    teammates: ArrayLike | None,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray | None]:
     """The arguments of :func:`simulate_kicks` as float arrays broadcast to one batch shape ``(...)``.
 
-    Returns ``a`` (..., 2), ``receiver`` (..., 2), ``target`` (..., 2), ``opponents`` (..., m, 2) and
-    ``errors`` (..., K).
+    Returns ``a`` (..., 2), ``receiver`` (..., 2), ``target`` (..., 2), ``opponents`` (..., m, 2),
+    ``errors`` (..., K) and ``teammates`` (..., t, 2) (``None`` stays ``None``).
     """
     a_ = np.asarray(a, dtype=float)
     b_ = np.asarray(receiver, dtype=float)
     c_ = np.asarray(target, dtype=float)
     o_ = np.asarray(opponents, dtype=float)
     e = np.asarray(errors, dtype=float)
-    batch = np.broadcast_shapes(a_.shape[:-1], b_.shape[:-1], c_.shape[:-1], o_.shape[:-2], e.shape[:-1])
+    t_ = None if teammates is None else np.asarray(teammates, dtype=float)
+    if t_ is not None and t_.ndim < 2:
+        t_ = t_.reshape(-1, 2)  # [] is no teammate
+    shapes = [a_.shape[:-1], b_.shape[:-1], c_.shape[:-1], o_.shape[:-2], e.shape[:-1]]
+    batch = np.broadcast_shapes(*shapes, *([] if t_ is None else [t_.shape[:-2]]))
     return (
         np.broadcast_to(a_, (*batch, 2)),
         np.broadcast_to(b_, (*batch, 2)),
         np.broadcast_to(c_, (*batch, 2)),
         np.broadcast_to(o_, (*batch, *o_.shape[-2:])),
         np.broadcast_to(e, (*batch, e.shape[-1])),
+        None if t_ is None else np.broadcast_to(t_, (*batch, *t_.shape[-2:])),
     )
-
-
-def _first_opponent(t_opp: FloatArray) -> tuple[IntArray, FloatArray]:
-    """Which opponent reaches the ball first (..., K) and when (``-1`` and ``inf`` with no opponents).
-
-    ``t_opp`` is (..., K, m): when each opponent reaches the ball.
-    """
-    if t_opp.shape[-1]:
-        who = np.argmin(t_opp, axis=-1)
-        return who, np.take_along_axis(t_opp, who[..., None], axis=-1)[..., 0]
-    return np.full(t_opp.shape[:-1], -1), np.full(t_opp.shape[:-1], np.inf)
 
 
 def _paper_kicks(
     a: FloatArray,
     b: FloatArray,
     o: FloatArray,
+    mates: FloatArray | None,
     field: Field,
     speeds: Speeds,
     heading: FloatArray,
@@ -258,19 +274,26 @@ def _paper_kicks(
 
     The ball runs at ``speeds.ball`` and the robots at ``speeds.robot``: every time in closed form.
     """
-    v = speeds.ball * np.stack([np.cos(heading), np.sin(heading)], axis=-1)  # (..., K, 2)
+    u = np.stack([np.cos(heading), np.sin(heading)], axis=-1)  # (..., K, 2)
+    v = speeds.ball * u
     t_recv = reach_times(b[..., None, :], a, v, speeds.robot, capture)[..., 0]  # (..., K)
     t_opp = reach_times(o, a, v, speeds.robot, capture)  # (..., K, m)
     t_out = exit_times(a, v, field)
-    who, first = _first_opponent(t_opp)
+    who, first = rules.first_robot(t_opp)
     intercepted = (first < t_recv) & (first <= t_out)
     completed = ~intercepted & (t_recv <= t_out)
     outcome = np.where(intercepted, INTERCEPTED, np.where(completed, COMPLETED, OUT)).astype(np.int8)
     time = np.where(intercepted, first, np.where(completed, t_recv, t_out))
+    block = None if mates is None else rules.standing_blocker(a, u, mates, capture, lambda s: s / speeds.ball)
+    interceptor = np.where(intercepted, who, -1).astype(np.int64)
+    outcome, time, interceptor, blocker = rules.apply_rules(
+        outcome, time, interceptor, block, first, t_recv, t_out
+    )
     point = a[..., None, :] + v * time[..., None]
     return KickOutcomes(
-        outcome=outcome,
-        interceptor=np.where(intercepted, who, -1).astype(np.int64),
+        outcome=rules.illegal_receptions(outcome, point, field, ROBOT_RADIUS),
+        interceptor=interceptor,
+        blocker=blocker,
         time=time,
         point=point,
         receiver_time=t_recv,
@@ -284,6 +307,7 @@ def _realistic_kicks(
     b: FloatArray,
     c: FloatArray,
     o: FloatArray,
+    mates: FloatArray | None,
     field: Field,
     heading: FloatArray,
     phys: RealisticPhysics,
@@ -298,20 +322,16 @@ def _realistic_kicks(
     n = math.prod(batch)
     rows = max(1, REALISTIC_BLOCK // max(1, k * (m + 1)))
     if n <= rows:
-        return _realistic_block(a, b, c, o, field, heading, phys)
-    a2, b2, c2, o2, h2 = (
-        a.reshape(n, 2),
-        b.reshape(n, 2),
-        c.reshape(n, 2),
-        o.reshape(n, m, 2),
-        heading.reshape(n, k),
-    )
+        return _realistic_block(a, b, c, o, mates, field, heading, phys)
+    a2, b2, c2, o2, h2 = (x.reshape(n, *x.shape[len(batch) :]) for x in (a, b, c, o, heading))
+    t2 = None if mates is None else mates.reshape(n, *mates.shape[-2:])
     parts = [
         _realistic_block(
             a2[i : i + rows],
             b2[i : i + rows],
             c2[i : i + rows],
             o2[i : i + rows],
+            None if t2 is None else t2[i : i + rows],
             field,
             h2[i : i + rows],
             phys,
@@ -331,6 +351,7 @@ def _realistic_block(
     b: FloatArray,
     c: FloatArray,
     o: FloatArray,
+    mates: FloatArray | None,
     field: Field,
     heading: FloatArray,
     phys: RealisticPhysics,
@@ -342,19 +363,30 @@ def _realistic_block(
     s_out = exit_times(a, u, field)  # unit speed: the distance to the field's edge
     reach = phys.ball.reach(v0k)
     goes_out = s_out <= reach
-    t_end = phys.ball.time_to(v0k, np.minimum(s_out, reach))
+    s_end = np.minimum(s_out, reach)
+    t_end = phys.ball.time_to(v0k, s_end)
     t_recv = realistic_reach_times(b[..., None, :], a, u, v0k, t_end, phys, phys.delay_receiver)[..., 0]
     t_opp = realistic_reach_times(o, a, u, v0k, t_end, phys, phys.delay_opponent)
-    who, first = _first_opponent(t_opp)
+    who, first = rules.first_robot(t_opp)
     intercepted = np.isfinite(first) & (first < t_recv)
     completed = ~intercepted & np.isfinite(t_recv)
     ended = np.where(goes_out, OUT, STOPPED)
     outcome = np.where(intercepted, INTERCEPTED, np.where(completed, COMPLETED, ended)).astype(np.int8)
     time = np.where(intercepted, first, np.where(completed, t_recv, t_end))
+    interceptor = np.where(intercepted, who, -1).astype(np.int64)
+
+    def time_at(s: FloatArray) -> FloatArray:  # only a meeting before the ball leaves or stops counts
+        return np.where(s <= s_end, phys.ball.time_to(v0k, np.minimum(s, s_end)), np.inf)
+
+    block = None if mates is None else rules.standing_blocker(a, u, mates, phys.touch, time_at)
+    outcome, time, interceptor, blocker = rules.apply_rules(
+        outcome, time, interceptor, block, first, t_recv, np.inf
+    )
     point = a[..., None, :] + u * phys.ball.distance(v0k, time)[..., None]
     return KickOutcomes(
-        outcome=outcome,
-        interceptor=np.where(intercepted, who, -1).astype(np.int64),
+        outcome=rules.illegal_receptions(outcome, point, field, phys.robot_radius),
+        interceptor=interceptor,
+        blocker=blocker,
         time=time,
         point=point,
         receiver_time=t_recv,
@@ -387,20 +419,22 @@ class PassResult:
     """One simulated pass.
 
     Attributes:
-        outcome: ``"completed"``, ``"intercepted"`` or ``"out"``.
+        outcome: One of :data:`OUTCOME_NAMES`: ``"completed"``, ``"intercepted"``, ``"out"``,
+            ``"stopped"`` (realistic physics), ``"blocked"`` or ``"illegal"``.
         receiver: The intended receiver's id.
         interceptor: The intercepting opponent's id, or ``None``.
         time: When the pass ended (s).
-        point: ``(x, y)`` of the ball then (the receive point when completed).
+        point: ``(x, y)`` of the ball then (the receive point when completed or illegal).
         kick_error_deg: The direction error of this kick, degrees.
         start: ``(x, y)`` where the ball started.
         velocity: ``(vx, vy)`` of the ball.
-        runs: Every robot that runs: the receiver and all opponents.
+        runs: Every robot that runs: the receiver and all opponents (the other teammates stand).
         seed: The seed used, when one was given.
         physics: The physics of the kick (``None``: the paper's, the ball at
             constant velocity). Under realistic physics the ball slows down
             along ``velocity``: its run after ``t`` s is
             ``physics.ball.distance(|velocity|, t)``.
+        blocker: The id of the standing teammate that stopped the ball, or ``None``.
     """
 
     outcome: str
@@ -414,6 +448,7 @@ class PassResult:
     runs: tuple[RobotRun, ...]
     seed: int | None
     physics: RealisticPhysics | None = None
+    blocker: int | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-friendly dict (with ``"physics"``, the scene file's object, under realistic physics)."""
@@ -422,6 +457,7 @@ class PassResult:
             "outcome": self.outcome,
             "receiver": self.receiver,
             "interceptor": self.interceptor,
+            "blocker": self.blocker,
             "time": self.time,
             "point": list(self.point),
             "kick_error_deg": self.kick_error_deg,
@@ -468,8 +504,8 @@ def simulate_pass(
             name keeps the scene's parameters when the scene names that model.
 
     Returns:
-        The :class:`PassResult`, with each robot's run for an animation
-        (``outcome`` may be ``"stopped"`` under realistic physics).
+        The :class:`PassResult`, with each robot's run for an animation. The scene's other
+        teammates stand (they may block the ball: :mod:`fuzzypass.judge_rules`).
 
     Example:
         >>> import fuzzypass
@@ -497,14 +533,16 @@ def simulate_pass(
     err = gen.normal(0.0, math.radians(sigma), size=1)
     a = scenario.possessor_xy
     phys = resolve_physics(physics, scenario.physics)
-    res = simulate_kicks(a, bi, c, scenario.opponent_xy, scenario.field, scenario.speeds, err, physics=phys)
+    stand = (scenario.team_ids != scenario.possessor) & (scenario.team_ids != receiver)
+    o, mates = scenario.opponent_xy, scenario.team_xy[stand]
+    res = simulate_kicks(a, bi, c, o, scenario.field, scenario.speeds, err, physics=phys, teammates=mates)
     v = res.velocity[0]
     outcome = OUTCOME_NAMES[int(res.outcome[0])]
     end = float(res.time[0])
     runs = [_run("team", int(receiver), bi, a, v, float(res.receiver_time[0]), end, phys)]
     for j, (oid, oxy) in enumerate(zip(scenario.opponent_ids, scenario.opponent_xy, strict=True)):
         runs.append(_run("opponents", int(oid), oxy, a, v, float(res.opponent_times[0, j]), end, phys))
-    who = int(res.interceptor[0])
+    who, mate = int(res.interceptor[0]), int(res.blocker[0])
     return PassResult(
         outcome=outcome,
         receiver=int(receiver),
@@ -517,6 +555,7 @@ def simulate_pass(
         runs=tuple(runs),
         seed=seed,
         physics=phys if isinstance(phys, RealisticPhysics) else None,
+        blocker=int(scenario.team_ids[stand][mate]) if mate >= 0 else None,
     )
 
 

@@ -1,17 +1,21 @@
 """What an evaluation counts: each policy's outcomes, progress and gain, and the grade calibration.
 
 A run is played chunk by chunk (:mod:`fuzzypass.chunks`). A :class:`Tally` keeps, for one policy,
-the share of each scene's kicks that ended in each outcome and the sums of progress and gain, and
-turns them into :class:`PolicyStats` (95% intervals over scenes); a :class:`CalibrationTally` bins
-the grade of every candidate pass against its completion rate. Evaluation and tuning both count
-with these, so a tuning run's gain is the number an evaluation of the same system reports.
+the share of each scene's kicks that ended in each of the six outcomes and the sums of progress and
+gain, and turns them into :class:`PolicyStats` (95% intervals over scenes); a
+:class:`CalibrationTally` bins the grade of every candidate pass against its completion rate.
+Evaluation and tuning both count with these, so a tuning run's gain is the number an evaluation of
+the same system reports. Only a legal completion is completed: a pass a standing teammate blocked
+and one received in a defense area (:mod:`fuzzypass.judge_rules`) fail, with the turnover penalty.
 
 Example:
     >>> t = Tally()
-    >>> t.add(np.array([[0, 0, 1], [2, 0, 0]], dtype=np.int8), np.ones((2, 3)), penalty=3.0)
+    >>> t.add(np.array([[0, 0, 1], [2, 4, 5]], dtype=np.int8), np.ones((2, 3)), penalty=3.0)
     >>> s = t.stats()
     >>> round(s.completion_rate, 4), round(s.out_rate, 4), round(s.expected_gain, 4), s.passes
-    (0.6667, 0.1667, -0.3333, 6)
+    (0.3333, 0.1667, -1.6667, 6)
+    >>> round(s.blocked_rate, 4), round(s.illegal_rate, 4)  # a blocked and an illegal pass: failed
+    (0.1667, 0.1667)
 """
 
 from __future__ import annotations
@@ -23,7 +27,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from fuzzypass.simulate import COMPLETED, INTERCEPTED, OUT, STOPPED
+from fuzzypass.judge_rules import BLOCKED, COMPLETED, ILLEGAL, INTERCEPTED, OUT, STOPPED
 from fuzzypass.util import FloatArray, finite_or_none
 
 __all__ = ["CALIBRATION_BINS", "CalibrationBin", "CalibrationTally", "PolicyStats", "Tally"]
@@ -36,8 +40,11 @@ CALIBRATION_BINS = 10
 class PolicyStats:
     """One policy's results.
 
+    The rates (with ``stopped_rate`` under realistic physics) sum to 1.
+
     Attributes:
-        completion_rate: Share of kicks completed.
+        completion_rate: Share of kicks completed (legally: the receiver's touch outside the
+            defense areas).
         interception_rate: Share intercepted.
         out_rate: Share that went out.
         ci95: 95% interval of the completion rate (over scenes).
@@ -51,6 +58,10 @@ class PolicyStats:
         stopped_rate: Share that stopped on the field untouched (``None`` under
             the paper's physics, where the ball never stops).
         ci95_stopped: 95% interval of the stopped rate (``None`` likewise).
+        blocked_rate: Share a standing teammate stopped before anyone touched it.
+        illegal_rate: Share the receiver touched in a defense area (grown by a robot radius).
+        ci95_blocked: 95% interval of the blocked rate.
+        ci95_illegal: 95% interval of the illegal rate.
     """
 
     completion_rate: float
@@ -64,11 +75,17 @@ class PolicyStats:
     passes: int
     stopped_rate: float | None = None
     ci95_stopped: tuple[float, float] | None = None
+    blocked_rate: float = 0.0
+    illegal_rate: float = 0.0
+    ci95_blocked: tuple[float, float] = (0.0, 0.0)
+    ci95_illegal: tuple[float, float] = (0.0, 0.0)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON object of ``fuzzypass evaluate --json`` (NaN, e.g. no completed pass, is ``null``).
 
-        ``stopped_rate`` and ``ci95_stopped`` are written when they are not ``None``.
+        The rates first (completed, intercepted, out, blocked, illegal), then their intervals in
+        that order, progress, gain and passes; ``stopped_rate`` and ``ci95_stopped`` last, when
+        they are not ``None``.
         """
         stopped: dict[str, Any] = {}
         if self.stopped_rate is not None and self.ci95_stopped is not None:
@@ -80,9 +97,13 @@ class PolicyStats:
             "completion_rate": finite_or_none(self.completion_rate),
             "interception_rate": finite_or_none(self.interception_rate),
             "out_rate": finite_or_none(self.out_rate),
+            "blocked_rate": finite_or_none(self.blocked_rate),
+            "illegal_rate": finite_or_none(self.illegal_rate),
             "ci95": [finite_or_none(v) for v in self.ci95],
             "ci95_interception": [finite_or_none(v) for v in self.ci95_interception],
             "ci95_out": [finite_or_none(v) for v in self.ci95_out],
+            "ci95_blocked": [finite_or_none(v) for v in self.ci95_blocked],
+            "ci95_illegal": [finite_or_none(v) for v in self.ci95_illegal],
             "mean_progress": finite_or_none(self.mean_progress),
             "expected_gain": finite_or_none(self.expected_gain),
             "passes": self.passes,
@@ -120,7 +141,7 @@ class Tally:
 
     def __init__(self, stops: bool = False) -> None:
         self.stops = stops
-        self.rates: list[FloatArray] = []  # per chunk, (S, 4) each scene's shares of the four outcomes
+        self.rates: list[FloatArray] = []  # per chunk, (S, 6) each scene's shares of the six outcomes
         self.progress_sum = 0.0
         self.completed = 0
         self.gain_sum = 0.0
@@ -129,20 +150,11 @@ class Tally:
     def add(self, outcome: NDArray[np.int8], progress: FloatArray, penalty: float) -> None:
         """Count a chunk: ``outcome`` (S, K) codes and ``progress`` (S, K) m of each kick.
 
-        A completed kick gains its progress, any other loses ``penalty`` (m).
+        A completed kick gains its progress, any other (blocked and illegal too) loses ``penalty`` (m).
         """
         done = outcome == COMPLETED
-        self.rates.append(
-            np.stack(
-                [
-                    done.mean(1),
-                    (outcome == INTERCEPTED).mean(1),
-                    (outcome == OUT).mean(1),
-                    (outcome == STOPPED).mean(1),
-                ],
-                axis=1,
-            )
-        )
+        codes = (COMPLETED, INTERCEPTED, OUT, STOPPED, BLOCKED, ILLEGAL)  # the columns of ``rates``
+        self.rates.append(np.stack([(outcome == code).mean(1) for code in codes], axis=1))
         self.progress_sum += float(progress[done].sum())
         self.completed += int(done.sum())
         self.gain_sum += float(np.where(done, progress, -penalty).sum())
@@ -150,10 +162,10 @@ class Tally:
 
     def stats(self) -> PolicyStats:
         """The :class:`PolicyStats` of what was counted (NaN where nothing was: no scene, no completion)."""
-        rates = np.concatenate(self.rates) if self.rates else np.zeros((0, 4))
+        rates = np.concatenate(self.rates) if self.rates else np.zeros((0, 6))
         n = rates.shape[0]
-        mean = rates.mean(axis=0) if n else np.full(4, math.nan)
-        half = 1.96 * rates.std(axis=0, ddof=1) / math.sqrt(n) if n > 1 else np.full(4, math.nan)
+        mean = rates.mean(axis=0) if n else np.full(6, math.nan)
+        half = 1.96 * rates.std(axis=0, ddof=1) / math.sqrt(n) if n > 1 else np.full(6, math.nan)
         ci = [(max(0.0, float(m - h)), min(1.0, float(m + h))) for m, h in zip(mean, half, strict=True)]
         return PolicyStats(
             completion_rate=float(mean[0]),
@@ -167,6 +179,10 @@ class Tally:
             passes=self.kicks,
             stopped_rate=float(mean[3]) if self.stops else None,
             ci95_stopped=ci[3] if self.stops else None,
+            blocked_rate=float(mean[4]),
+            illegal_rate=float(mean[5]),
+            ci95_blocked=ci[4],
+            ci95_illegal=ci[5],
         )
 
 

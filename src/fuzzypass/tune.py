@@ -6,7 +6,9 @@ membership-function breakpoint of the four inputs that lies inside its universe
 set's points in order; with ``rules=True`` it also moves every rule's
 consequent grade. A candidate system is scored by
 the expected gain of the ``fuzzy-dynamic`` policy on fixed training scenes and
-kicks (common random numbers, so candidates are compared on the same passes).
+kicks (common random numbers, so candidates are compared on the same passes),
+judged by the evaluation's rules: a pass a standing teammate blocks, or one
+received in a defense area, loses the turnover penalty like any pass not completed.
 
 Example:
     >>> import fuzzypass

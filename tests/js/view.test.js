@@ -122,6 +122,8 @@ test("the outcome sentence", () => {
   );
   assert.ok(outcomeText({ ...base, outcome: "intercepted", interceptor: 2 }).startsWith("intercepted by rival 2 at"));
   assert.ok(outcomeText({ ...base, outcome: "out" }).startsWith("out: the ball left the field"));
+  assert.ok(outcomeText({ ...base, outcome: "blocked", blocker: 4 }).startsWith("blocked: the ball hit me 4, standing in its way, at"));
+  assert.ok(outcomeText({ ...base, outcome: "illegal", receiver: 3 }).startsWith("illegal: me 3 received the ball in a defense area at"));
 });
 
 test("the outcome sentence says which kick error σ was used", () => {

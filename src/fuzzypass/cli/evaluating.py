@@ -2,7 +2,9 @@
 
 One physics plans and judges every pass, or ``--physics both`` runs each, and
 each planned with the other's, and prints the cross table. The results are a
-table (or JSON), and ``--report DIR`` writes the Markdown report with plots.
+table (or JSON) with each policy's completed, intercepted, out, blocked and
+illegal shares (stopped too under realistic physics), and ``--report DIR``
+writes the Markdown report with plots.
 
 Example:
     >>> from fuzzypass.cli.options import CommandParser

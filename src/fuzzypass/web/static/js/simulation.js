@@ -81,6 +81,8 @@ export function outcomeText(res, sigma = null) {
   if (res.outcome === "completed") text = `completed: me ${res.receiver} received the ball at ${where} after ${fmt(res.time)} s`;
   else if (res.outcome === "intercepted") text = `intercepted by rival ${res.interceptor} at ${where} after ${fmt(res.time)} s`;
   else if (res.outcome === "stopped") text = `stopped: the ball came to rest at ${where} after ${fmt(res.time)} s, before anyone reached it`;
+  else if (res.outcome === "blocked") text = `blocked: the ball hit me ${res.blocker}, standing in its way, at ${where} after ${fmt(res.time)} s`;
+  else if (res.outcome === "illegal") text = `illegal: me ${res.receiver} received the ball in a defense area at ${where} after ${fmt(res.time)} s`;
   else text = `out: the ball left the field at ${where} after ${fmt(res.time)} s`;
   const used = sigma ? ` (σ ${fmt(sigma.value)}°${sigma.defaulted ? ", the default" : ""})` : "";
   return `${text} — kick error ${fmt(res.kick_error_deg)}°${used}, seed ${res.seed}`;
