@@ -110,7 +110,7 @@ def moments(samples: Sequence[Sample], n: int, min_gap: float = 3.0) -> list[dic
                 break
     found = []
     for i in chosen:
-        m = {
+        m: dict[str, Any] = {
             "t": samples[i].t,
             "possessor": samples[i].possessor,
             "receiver": samples[i].receiver,
