@@ -246,3 +246,20 @@ def test_calibration_bins_follow_the_systems_grade_range() -> None:
     assert r.grade_range == (0.0, 40.0)
     assert [b.low for b in r.calibration] == [4.0 * i for i in range(10)]
     assert r.calibration[-1].high == 40.0
+
+
+def test_the_gain_interval_is_the_mean_over_scenes_plus_minus_its_standard_error() -> None:
+    from fuzzypass.tallies import Tally
+
+    t = Tally()
+    outcome = np.array([[0, 0], [0, 1], [1, 1]], dtype=np.int8)  # per scene: gains 2, -0.5, -3
+    progress = np.array([[2.0, 2.0], [2.0, 5.0], [1.0, 1.0]])
+    t.add(outcome, progress, penalty=3.0)
+    s = t.stats()
+    per_scene = np.array([2.0, -0.5, -3.0])
+    half = 1.96 * per_scene.std(ddof=1) / np.sqrt(3)
+    assert s.expected_gain == pytest.approx(per_scene.mean())
+    assert s.ci95_gain == pytest.approx((per_scene.mean() - half, per_scene.mean() + half))
+    r = evaluate_policies(60, 3, policies=["nearest"], calibration=False).policies["nearest"]
+    assert r.ci95_gain[0] < r.expected_gain < r.ci95_gain[1]
+    assert r.to_dict()["ci95_gain"] == list(r.ci95_gain)

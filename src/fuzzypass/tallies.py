@@ -62,6 +62,7 @@ class PolicyStats:
         illegal_rate: Share the receiver touched in a defense area (grown by a robot radius).
         ci95_blocked: 95% interval of the blocked rate.
         ci95_illegal: 95% interval of the illegal rate.
+        ci95_gain: 95% interval of the expected gain (over scenes, m).
     """
 
     completion_rate: float
@@ -79,13 +80,14 @@ class PolicyStats:
     illegal_rate: float = 0.0
     ci95_blocked: tuple[float, float] = (0.0, 0.0)
     ci95_illegal: tuple[float, float] = (0.0, 0.0)
+    ci95_gain: tuple[float, float] = (math.nan, math.nan)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON object of ``fuzzypass evaluate --json`` (NaN, e.g. no completed pass, is ``null``).
 
         The rates first (completed, intercepted, out, blocked, illegal), then their intervals in
-        that order, progress, gain and passes; ``stopped_rate`` and ``ci95_stopped`` last, when
-        they are not ``None``.
+        that order, progress, gain and its interval, and passes; ``stopped_rate`` and
+        ``ci95_stopped`` last, when they are not ``None``.
         """
         stopped: dict[str, Any] = {}
         if self.stopped_rate is not None and self.ci95_stopped is not None:
@@ -106,6 +108,7 @@ class PolicyStats:
             "ci95_illegal": [finite_or_none(v) for v in self.ci95_illegal],
             "mean_progress": finite_or_none(self.mean_progress),
             "expected_gain": finite_or_none(self.expected_gain),
+            "ci95_gain": [finite_or_none(v) for v in self.ci95_gain],
             "passes": self.passes,
             **stopped,
         }
@@ -142,6 +145,7 @@ class Tally:
     def __init__(self, stops: bool = False) -> None:
         self.stops = stops
         self.rates: list[FloatArray] = []  # per chunk, (S, 6) each scene's shares of the six outcomes
+        self.gains: list[FloatArray] = []  # per chunk, (S,) each scene's mean gain
         self.progress_sum = 0.0
         self.completed = 0
         self.gain_sum = 0.0
@@ -157,7 +161,9 @@ class Tally:
         self.rates.append(np.stack([(outcome == code).mean(1) for code in codes], axis=1))
         self.progress_sum += float(progress[done].sum())
         self.completed += int(done.sum())
-        self.gain_sum += float(np.where(done, progress, -penalty).sum())
+        gained = np.where(done, progress, -penalty)
+        self.gains.append(gained.mean(1))
+        self.gain_sum += float(gained.sum())
         self.kicks += outcome.size
 
     def stats(self) -> PolicyStats:
@@ -167,6 +173,8 @@ class Tally:
         mean = rates.mean(axis=0) if n else np.full(6, math.nan)
         half = 1.96 * rates.std(axis=0, ddof=1) / math.sqrt(n) if n > 1 else np.full(6, math.nan)
         ci = [(max(0.0, float(m - h)), min(1.0, float(m + h))) for m, h in zip(mean, half, strict=True)]
+        gains = np.concatenate(self.gains) if self.gains else np.zeros(0)
+        g_half = 1.96 * float(gains.std(ddof=1)) / math.sqrt(n) if n > 1 else math.nan
         return PolicyStats(
             completion_rate=float(mean[0]),
             interception_rate=float(mean[1]),
@@ -183,6 +191,9 @@ class Tally:
             illegal_rate=float(mean[5]),
             ci95_blocked=ci[4],
             ci95_illegal=ci[5],
+            ci95_gain=(self.gain_sum / self.kicks - g_half, self.gain_sum / self.kicks + g_half)
+            if self.kicks
+            else (math.nan, math.nan),
         )
 
 
