@@ -1,7 +1,8 @@
 """The judge with the game's rules, Division A and B: the fuzzy systems against the rivals (README table).
 
-Every policy is judged with realistic physics and the rules (a pass a standing teammate stops is
-``blocked``, one received in a defense area ``illegal``, both failed), on the same held-out
+Every policy plans and is judged with one physics (realistic by default) and the rules (a pass
+a standing teammate stops is ``blocked``, one received in a defense area ``illegal``, both
+failed), on the same held-out
 scenes and kicks: ``fuzzy-dynamic`` with each system given, and ``thunderbots``, ``tigers`` and
 ``nearest`` once (they do not depend on the system). Completion and expected gain come with their
 95% intervals over scenes.
@@ -41,11 +42,12 @@ def main() -> int:
     ap.add_argument("--seed", type=int, default=7070)
     ap.add_argument("--kicks", type=int, default=20)
     ap.add_argument("--system", action="append", default=[], help="NAME or LABEL=PATH (repeatable)")
+    ap.add_argument("--physics", choices=("paper", "realistic"), default="realistic", help="plans and judges")
     ap.add_argument("--out", default=None, help="also write the tables to this Markdown file")
     args = ap.parse_args()
     systems = [s.split("=", 1) if "=" in s else (s, s) for s in args.system or ["paper"]]
     lines = [
-        f"Judged with realistic physics and the rules, {args.scenarios} scenes a division "
+        f"Planned and judged with {args.physics} physics and the rules, {args.scenarios} scenes a division "
         f"(seed {args.seed}), {args.kicks} kicks a pass; in brackets the 95% intervals over scenes.",
         "",
     ]
@@ -66,7 +68,7 @@ def main() -> int:
                 kicks=args.kicks,
                 policies=["fuzzy-dynamic"],
                 calibration=False,
-                physics="realistic",
+                physics=args.physics,
             )
             lines.append(row(f"fuzzy-dynamic, `{label}`", report.policies["fuzzy-dynamic"]))
         report = evaluate_policies(
@@ -76,7 +78,7 @@ def main() -> int:
             kicks=args.kicks,
             policies=list(RIVALS),
             calibration=False,
-            physics="realistic",
+            physics=args.physics,
         )
         lines += [row(f"`{name}`", report.policies[name]) for name in RIVALS]
         lines.append("")
