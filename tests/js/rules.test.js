@@ -50,7 +50,7 @@ test("a refusal in words, by its code or its rule's key", async () => {
   const m = await servedModel();
   assert.equal(refusalText(m, 2), "in a defense area");
   assert.equal(refusalText(m, "defense_area"), "in a defense area");
-  assert.equal(refusalText(m, "defense_area_run"), "run through a defense area");
+  assert.equal(refusalText(m, "defense_area_run"), "run from or through a defense area");
   assert.equal(refusalText(m, 4), "blocked by a teammate");
   assert.equal(refusalText(m, 99), "99", "an unknown code: itself");
   assert.equal(refusalText({}, "teammate"), "teammate", "a model without the table: the key");
