@@ -263,3 +263,30 @@ def test_the_gain_interval_is_the_mean_over_scenes_plus_minus_its_standard_error
     r = evaluate_policies(60, 3, policies=["nearest"], calibration=False).policies["nearest"]
     assert r.ci95_gain[0] < r.expected_gain < r.ci95_gain[1]
     assert r.to_dict()["ci95_gain"] == list(r.ci95_gain)
+
+
+def test_tune_penalty_is_the_objectives_turnover_penalty(tmp_path: Path) -> None:
+    def start_gain(penalty: str) -> float:
+        out = io.StringIO()
+        argv = ["tune", "--scenarios", "40", "--seed", "2", "--generations", "1", "--popsize", "4"]
+        argv += [
+            "--jobs",
+            "1",
+            "--holdout",
+            "40",
+            "--penalty",
+            penalty,
+            "--out",
+            str(tmp_path / f"p{penalty}.fis"),
+        ]
+        assert main(argv, stdout=out, stderr=io.StringIO()) == 0
+        line = next(t for t in out.getvalue().splitlines() if t.startswith("training:"))
+        return float(line.split("gain ")[1].split(" ->")[0])
+
+    default, harsh = start_gain("3"), start_gain("10")
+    assert harsh < default  # every pass not completed now costs 10 m
+    err = io.StringIO()
+    assert (
+        main(["tune", "--penalty", "nan", "--out", str(tmp_path / "x.fis")], stdout=io.StringIO(), stderr=err)
+        == 2
+    )

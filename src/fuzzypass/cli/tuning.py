@@ -30,6 +30,7 @@ from fuzzypass.cli.options import (
     add_ray,
     check_ray,
     cluster_failed,
+    float_in,
     int_in,
     join_ray,
     model_of,
@@ -94,6 +95,7 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
         "seed": args.seed,
         "preset": args.preset,
         "kicks": args.kicks,
+        "penalty": args.penalty,
         "model": model,
         "physics": physics,
         "jobs": args.jobs,
@@ -157,7 +159,7 @@ def add_tune_parser(sub: Any) -> None:
         20
     """
     from fuzzypass.physics import PHYSICS
-    from fuzzypass.world import DEFAULT_PRESET
+    from fuzzypass.world import DEFAULT_PRESET, MAX_MAGNITUDE
 
     p = sub.add_parser(
         "tune", help="tune the membership functions (and rules) with CMA-ES on simulated passes"
@@ -184,6 +186,12 @@ def add_tune_parser(sub: Any) -> None:
     p.add_argument("--fis", default=None, help="starting system (default: the model's)")
     p.add_argument("--preset", default=DEFAULT_PRESET, help="field preset of the scenes")
     p.add_argument("--kicks", type=int_in(1, MAX_KICKS), default=20, help="kicks per pass (default 20)")
+    p.add_argument(
+        "--penalty",
+        type=float_in(-MAX_MAGNITUDE, MAX_MAGNITUDE),
+        default=3.0,
+        help="turnover penalty in metres of a pass not completed, in the objective (default 3)",
+    )
     p.add_argument(
         "--popsize", type=int_in(2, MAX_POPSIZE), default=None, help="CMA-ES population (default: CMA-ES's)"
     )
