@@ -54,15 +54,19 @@ def markdown(rows: dict[tuple[str, str, str], PolicyStats], scenes: int, seed: i
         "policy fuzzy-dynamic.",
         f"Written by `python scripts/physics_comparison.py --scenarios {scenes} --kicks {kicks}`.",
         "",
-        "| system | planned with | judged with | completed | intercepted | out | stopped | "
+        "With the rules of the game: a pass a standing teammate stops is blocked (the paper's field "
+        "has no defense areas, so nothing is illegal here).",
+        "",
+        "| system | planned with | judged with | completed | intercepted | out | blocked | stopped | "
         "mean progress (m) | expected gain (m) |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for (name, planned, judged), r in rows.items():
         stopped = "" if r.stopped_rate is None else f"{100 * r.stopped_rate:.1f}%"
         lines.append(
             f"| {name} | {planned} | {judged} | {100 * r.completion_rate:.1f}% | "
-            f"{100 * r.interception_rate:.1f}% | {100 * r.out_rate:.1f}% | {stopped} | "
+            f"{100 * r.interception_rate:.1f}% | {100 * r.out_rate:.1f}% | {100 * r.blocked_rate:.1f}% | "
+            f"{stopped} | "
             f"{r.mean_progress:.3f} | {r.expected_gain:.3f} |"
         )
     target = rows[("tuned-realistic", "realistic", "realistic")].expected_gain

@@ -47,3 +47,25 @@ def test_no_live_best_pass_breaks_a_rule(tmp_path, physics):
             assert (gap > touch).all()
             checked += 1
     assert checked >= 30
+
+
+@pytest.mark.parametrize("physics", ["paper", "realistic"])
+def test_no_best_pass_of_a_thousand_scenes_breaks_a_rule(physics):
+    import fuzzypass
+    from fuzzypass.world import random_scenes
+
+    robot, touch = radii(physics)
+    for preset, seed in (("ssl-a", 11), ("ssl-b", 12)):
+        scenes = random_scenes(seed, 500, preset)
+        d = fuzzypass.decide(scenes, physics=None if physics == "paper" else physics)
+        rows = np.arange(len(scenes))
+        point = d.pass_points()[rows, d.best]
+        legal = np.isfinite(d.grade[rows, d.best])
+        assert legal.all()
+        assert not (scenes.field.in_defense_area(point, robot) & legal).any()
+        n = scenes.team_xy.shape[1]
+        receiver = d.receiver_index[rows, d.best]
+        passer = (scenes.team_ids == scenes.possessor[:, None]).argmax(axis=1)
+        others = (np.arange(n) != receiver[:, None]) & (np.arange(n) != passer[:, None])
+        gap = segment_gap(scenes.possessor_xy, point, scenes.team_xy)  # (S, n)
+        assert not ((gap <= touch) & others).any()
