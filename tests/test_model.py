@@ -142,7 +142,7 @@ def test_a_fifth_input_reaches_the_cli_json(monkeypatch: pytest.MonkeyPatch) -> 
         assert all("open_angle" in o["inputs"] for o in body["options"])
     out = io.StringIO()
     assert main(["plan", "--model", "open-angle", "--fis", str(FIVE_FIS), str(EXAMPLE)], stdout=out) == 0
-    assert out.getvalue().splitlines()[1].split()[-5:] == ["dist", "line", "recv", "goal", "open"]
+    assert out.getvalue().splitlines()[1].split()[-6:] == ["dist", "line", "recv", "goal", "open", "refused"]
     # The paper's model refuses the five-input system, naming both counts.
     err = io.StringIO()
     assert main(["plan", "--fis", str(FIVE_FIS), str(EXAMPLE)], stdout=io.StringIO(), stderr=err) == 2
@@ -257,7 +257,12 @@ def test_model_json_is_what_the_page_reads() -> None:
         "max_players": 6,
     }
     client = TestClient(create_app())
-    assert client.get("/api/model").json() == json.loads(json.dumps(body))
+    served = client.get("/api/model").json()
+    # the page's one addition: why a candidate is not rated, by refusal code
+    from fuzzypass.pass_rules import REFUSAL_KEYS, REFUSALS
+
+    assert served.pop("refusals") == [{"key": REFUSAL_KEYS.get(c), "text": t} for c, t in enumerate(REFUSALS)]
+    assert served == json.loads(json.dumps(body))
 
 
 def test_serve_refuses_a_system_that_does_not_fit() -> None:

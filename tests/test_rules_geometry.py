@@ -112,3 +112,16 @@ def test_presets_and_scene_files_carry_the_areas():
 def test_bad_area_sizes_are_refused_by_name(args, message):
     with pytest.raises(ScenarioError, match=message):
         Field(*args)
+
+
+@settings(max_examples=150, deadline=None)
+@given(coord, coord, coord, coord, st.floats(0.0, 1.0))
+def test_the_fast_near_test_says_what_the_distance_says(ax, ay, bx, by, margin):
+    from fuzzypass.geometry import segment_near_defense_area
+
+    exact = bool(segment_defense_gap([ax, ay], [bx, by], HALF, W, D) <= margin)
+    assert bool(segment_near_defense_area([ax, ay], [bx, by], HALF, W, D, margin)) == exact
+    many = np.array([[ax, ay], [bx, by], [ax, by]])
+    other = many[::-1]
+    got = segment_near_defense_area(many, other, HALF, W, D, margin)
+    assert got.tolist() == (segment_defense_gap(many, other, HALF, W, D) <= margin).tolist()

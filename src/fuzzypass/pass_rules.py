@@ -48,7 +48,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from fuzzypass.geometry import segment_defense_gap, segment_gap
+from fuzzypass.geometry import segment_gap, segment_near_defense_area
 from fuzzypass.physics import BALL_RADIUS, ROBOT_RADIUS, Physics, RealisticPhysics, get_physics
 from fuzzypass.util import BoolArray, FloatArray
 from fuzzypass.world import Field
@@ -134,7 +134,7 @@ def refusals(
         hl, w, d = field.half_length, field.defense_width, field.defense_depth
         inside = field.in_defense_area(points, robot)
         standing = field.in_defense_area(b, robot)[..., None]
-        run = standing | (segment_defense_gap(b[:, :, None, :], points, hl, w, d) <= robot)
+        run = standing | segment_near_defense_area(b[:, :, None, :], points, hl, w, d, robot)
         codes = np.where(
             codes == RATED, np.where(inside, DEFENSE_AREA, np.where(run, AREA_RUN, RATED)), codes
         )

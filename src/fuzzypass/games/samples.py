@@ -16,7 +16,7 @@ Example:
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -45,7 +45,7 @@ class Sample:
     receiver: int | None = None
     pass_point: list[float] | None = None
     ours: bool | None = None
-    peers: dict[str, Any] | None = None
+    peers: dict[str, Any] | None = field(default=None, repr=False)
 
     def to_dict(self) -> dict[str, Any]:
         """The strip's JSON sample: ``{"t", "grade", "possessor"}``."""

@@ -46,7 +46,13 @@ from fuzzypass.geometry.inputs import (
     project_on_lines,
     receiver_danger,
 )
-from fuzzypass.geometry.rules import defense_area_gap, in_defense_area, segment_defense_gap, segment_gap
+from fuzzypass.geometry.rules import (
+    defense_area_gap,
+    in_defense_area,
+    segment_defense_gap,
+    segment_gap,
+    segment_near_defense_area,
+)
 
 __all__ = [
     "CHUNK_PAIRS",
@@ -76,4 +82,5 @@ __all__ = [
     "ring_offsets",
     "segment_defense_gap",
     "segment_gap",
+    "segment_near_defense_area",
 ]

@@ -30,7 +30,13 @@ from numpy.typing import ArrayLike
 
 from fuzzypass.util import BoolArray, FloatArray
 
-__all__ = ["defense_area_gap", "in_defense_area", "segment_defense_gap", "segment_gap"]
+__all__ = [
+    "defense_area_gap",
+    "in_defense_area",
+    "segment_defense_gap",
+    "segment_gap",
+    "segment_near_defense_area",
+]
 
 
 def defense_area_gap(
@@ -105,7 +111,7 @@ def segment_gap(a: ArrayLike, b: ArrayLike, points: ArrayLike) -> FloatArray:
     d = np.asarray(b, dtype=float)[..., None, :] - a_
     w = np.asarray(points, dtype=float) - a_
     dd = d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1]
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         t = np.clip((w[..., 0] * d[..., 0] + w[..., 1] * d[..., 1]) / dd, 0.0, 1.0)
     t = np.where(dd > 0, t, 0.0)
     return np.asarray(np.hypot(w[..., 0] - t * d[..., 0], w[..., 1] - t * d[..., 1]), dtype=float)
@@ -152,6 +158,55 @@ def segment_defense_gap(
     return np.asarray(np.where(crosses, 0.0, np.minimum(ends, to_corners)), dtype=float)
 
 
+def segment_near_defense_area(
+    a: ArrayLike, b: ArrayLike, half_length: float, area_width: float, area_depth: float, margin: float
+) -> BoolArray:
+    """Whether each segment ``a -> b`` comes within ``margin`` of a defense area (exact).
+
+    What ``segment_defense_gap(...) <= margin`` says, faster: only the segments whose bounding
+    box meets an area grown by ``margin`` (on a field, the few that end near a goal) are
+    measured exactly.
+
+    Args:
+        a: Segment starts, shape ``(..., 2)``.
+        b: Segment ends, shape ``(..., 2)``.
+        half_length: Half the field's length.
+        area_width: The areas' width (0: no areas).
+        area_depth: Their depth (0: no areas).
+        margin: The distance that counts as near (a robot's radius, say).
+
+    Returns:
+        Booleans, shape ``(...,)``.
+
+    Example:
+        >>> a, b = [[0.0, 0.0], [4.0, -3.0], [3.9, 0.0]], [[0.0, 3.0], [4.0, 3.0], [3.9, 0.5]]
+        >>> segment_near_defense_area(a, b, 6.0, 3.6, 1.8, 0.25).tolist()
+        [False, True, False]
+    """
+    a_ = np.asarray(a, dtype=float)
+    b_ = np.asarray(b, dtype=float)
+    shape = np.broadcast_shapes(a_.shape, b_.shape)[:-1]
+    out = np.zeros(shape, dtype=bool)
+    if not (area_width > 0 and area_depth > 0):
+        return out
+    a_, b_ = np.broadcast_to(a_, (*shape, 2)), np.broadcast_to(b_, (*shape, 2))
+    x_lo, x_hi = np.minimum(a_[..., 0], b_[..., 0]), np.maximum(a_[..., 0], b_[..., 0])
+    y_lo, y_hi = np.minimum(a_[..., 1], b_[..., 1]), np.maximum(a_[..., 1], b_[..., 1])
+    inner, outer, hy = half_length - area_depth - margin, half_length + margin, 0.5 * area_width + margin
+    boxes = (
+        (y_lo <= hy)
+        & (y_hi >= -hy)
+        & (((x_hi >= inner) & (x_lo <= outer)) | ((x_lo <= -inner) & (x_hi >= -outer)))
+    )
+    at = np.flatnonzero(boxes)
+    if at.size:
+        gap = segment_defense_gap(
+            a_.reshape(-1, 2)[at], b_.reshape(-1, 2)[at], half_length, area_width, area_depth
+        )
+        out.reshape(-1)[at] = gap <= margin
+    return out
+
+
 def _crosses_box(a: FloatArray, b: FloatArray, x0: float, x1: float, hy: float) -> BoolArray:
     """Whether segments ``a -> b`` (..., 2) meet the box ``[x0, x1] x [-hy, hy]`` (slab clipping)."""
     d = b - a
@@ -159,7 +214,7 @@ def _crosses_box(a: FloatArray, b: FloatArray, x0: float, x1: float, hy: float) 
     hi = np.ones(a.shape[:-1])
     for axis, (low, high) in enumerate(((x0, x1), (-hy, hy))):  # two axes, not a loop over data
         p, q = d[..., axis], a[..., axis]
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             t1, t2 = (low - q) / p, (high - q) / p
         flat = p == 0
         inside = (q >= low) & (q <= high)
