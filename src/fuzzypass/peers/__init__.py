@@ -27,14 +27,18 @@ Example:
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from fuzzypass.util import BoolArray, FloatArray, IndexArray
+from fuzzypass.world import Field, SceneBatch
 
-__all__ = ["BLOCK_VALUES", "best_valid", "open_goal_angle", "scene_blocks"]
+__all__ = ["BLOCK_VALUES", "best_valid", "choose_in_blocks", "open_goal_angle", "scene_blocks"]
+
+#: A peer's scores of one block of scenes: ``(a, points, receivers, opponents, field, valid) -> (s, R, n_c)``.
+BlockScore = Callable[[FloatArray, FloatArray, FloatArray, FloatArray, Field, BoolArray], FloatArray]
 
 BLOCK_VALUES = 2_000_000
 """Values per scene block of the widest temporary (candidates x robots): about 16 MB each."""
@@ -53,6 +57,34 @@ def scene_blocks(n_scenes: int, per_scene: int, budget: int = BLOCK_VALUES) -> I
     step = max(1, budget // max(1, per_scene))
     for start in range(0, n_scenes, step):
         yield slice(start, min(n_scenes, start + step))
+
+
+def choose_in_blocks(
+    scenes: SceneBatch, candidates: FloatArray, valid: BoolArray, per_scene: int, score: BlockScore
+) -> tuple[IndexArray, FloatArray]:
+    """Each scene's valid candidate of the highest ``score``, the scenes rated in blocks of bounded memory.
+
+    Invalid candidates are rated at the receiver's spot (any finite point) and never chosen
+    (:func:`best_valid`); ``per_scene`` is the size of a scene's widest temporary.
+
+    Args:
+        scenes: The scenes.
+        candidates: (S, R, n_c, 2) the candidate points.
+        valid: (S, R, n_c) the ones allowed.
+        per_scene: Values of one scene's widest temporary (for :func:`scene_blocks`).
+        score: The peer's scores of one block (higher is better).
+
+    Returns:
+        (S,) receiver indices and (S, 2) pass points.
+    """
+    a, receivers, opponents = scenes.possessor_xy, scenes.receiver_xy(), scenes.opponent_xy
+    points = np.where(valid[..., None], candidates, receivers[:, :, None, :])
+    scores = np.empty(valid.shape)
+    for block in scene_blocks(valid.shape[0], per_scene):  # blocks bound the memory; each is one batch
+        scores[block] = score(
+            a[block], points[block], receivers[block], opponents[block], scenes.field, valid[block]
+        )
+    return best_valid(scores, valid, candidates, receivers)
 
 
 def open_goal_angle(

@@ -60,7 +60,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from fuzzypass.peers import best_valid, open_goal_angle, scene_blocks
+from fuzzypass.peers import choose_in_blocks, open_goal_angle
 from fuzzypass.physics import ROBOT_RADIUS, BallModel, RobotModel
 from fuzzypass.util import BoolArray, FloatArray, IndexArray
 from fuzzypass.world import Field, SceneBatch
@@ -414,12 +414,12 @@ def choose(scenes: SceneBatch, candidates: FloatArray, valid: BoolArray) -> tupl
         >>> r.shape, point.shape
         ((4,), (4, 2))
     """
-    a, receivers, opponents = scenes.possessor_xy, scenes.receiver_xy(), scenes.opponent_xy
-    points = np.where(valid[..., None], candidates, receivers[:, :, None, :])
-    n_s, n_r, n_c = valid.shape
-    key = np.empty((n_s, n_r, n_c))
-    per_scene = 2 * n_r * n_c * (opponents.shape[1] + n_r)
-    for block in scene_blocks(n_s, per_scene):  # blocks of scenes bound the memory; each is one batch
-        part = rate(a[block], points[block], receivers[block], opponents[block], scenes.field)
-        key[block] = selection_key(part, valid[block])
-    return best_valid(key, valid, candidates, receivers)
+    _, n_r, n_c = valid.shape
+    per_scene = 2 * n_r * n_c * (scenes.opponent_xy.shape[1] + n_r)
+    return choose_in_blocks(
+        scenes,
+        candidates,
+        valid,
+        per_scene,
+        lambda a, pts, b, o, f, ok: selection_key(rate(a, pts, b, o, f), ok),
+    )
