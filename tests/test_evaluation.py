@@ -290,3 +290,39 @@ def test_tune_penalty_is_the_objectives_turnover_penalty(tmp_path: Path) -> None
         main(["tune", "--penalty", "nan", "--out", str(tmp_path / "x.fis")], stdout=io.StringIO(), stderr=err)
         == 2
     )
+
+
+@pytest.mark.parametrize("name", ["paper", "tuned", "tuned-realistic"])
+def test_search_space_never_collapses_an_edge_octave_needs(name: str) -> None:
+    from fuzzypass.fuzzy.system import octave_warnings
+    from fuzzypass.search_space import MIN_EDGE
+
+    base = fuzzypass.load_system(name)
+    space = SearchSpace(base)
+    assert space.decode(space.x0) == base
+    rng = np.random.default_rng(1)
+    # Large steps drive many breakpoints onto the universe's ends and onto each other.
+    for scale in (1.0, 5.0, 50.0):
+        for _ in range(40):
+            s = space.decode(rng.normal(0, scale, space.size))
+            assert octave_warnings(s) == []
+            for var, var0 in zip(s.inputs, base.inputs, strict=True):
+                lo, hi = var.range
+                for t, t0 in zip(var.terms, var0.terms, strict=True):
+                    assert list(t.params) == sorted(t.params)
+                    inside = [p for p in t.params if lo < p < hi]
+                    assert all(lo <= p <= hi for p in inside)
+                    if t.kind == "trapmf":
+                        a, b, c, d = t.params
+                        assert b - a >= min(MIN_EDGE * (hi - lo), t0.params[1] - t0.params[0]) - 1e-12
+                        assert d - c >= min(MIN_EDGE * (hi - lo), t0.params[3] - t0.params[2]) - 1e-12
+
+
+def test_octave_warnings_name_the_collapsed_set() -> None:
+    from fuzzypass.fuzzy.system import Term, Variable, octave_warnings
+
+    paper = fuzzypass.load_system("paper")
+    v = paper.inputs[0]
+    tri = Term("spike", "trimf", (1.0, 1.0, 2.0))
+    (w,) = octave_warnings(paper.with_(inputs=(Variable(v.name, v.range, (tri,)), *paper.inputs[1:])))
+    assert "'spike'" in w and "trimf [1 1 2]" in w and "a < b < c" in w

@@ -242,14 +242,14 @@ class PassModel:
             >>> PAPER.warnings(paper.with_(inputs=renamed))
             ["input 1 is called 'speed', but the model feeds it distance (pass distance |AC| (m))"]
         """
-        from fuzzypass.fuzzy.system import order_warnings
+        from fuzzypass.fuzzy.system import octave_warnings, order_warnings
 
         out = [
             f"input {i + 1} is called {v.name!r}, but the model feeds it {inp.name} ({inp.description})"
             for i, (v, inp) in enumerate(zip(system.inputs, self.inputs, strict=False))
             if v.name.casefold() != inp.name.casefold()
         ]
-        return out + order_warnings(system)
+        return out + order_warnings(system) + octave_warnings(system)
 
     def feature_function(self, physics: Physics | None) -> FeatureFunction:
         """The feature function under ``physics`` (the paper's when ``None``).

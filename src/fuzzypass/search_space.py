@@ -2,8 +2,11 @@
 
 Every membership-function breakpoint of the inputs that lies inside its universe is a dimension
 (points on or beyond the universe's ends are shoulders and stay), in tenths of the universe; each
-set's points stay in order. With ``rules=True`` every rule's consequent grade is one too, two grades
-per unit. The zero vector is the starting system.
+set's points stay in order, and an edge GNU Octave needs to be of positive width (``trimf``
+``a < b < c``, ``trapmf`` ``a < b <= c < d``) stays at least :data:`MIN_EDGE` of the universe wide
+(or as wide as the starting system's, if that is narrower), so a tuned set never collapses to the
+vertical edge or the point that Octave's ``evalfis`` refuses. With ``rules=True`` every rule's
+consequent grade is one too, two grades per unit. The zero vector is the starting system.
 
 Example:
     >>> import fuzzypass
@@ -19,9 +22,42 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from fuzzypass.fuzzy import FuzzySystem, Rule
+from fuzzypass.fuzzy.system import OCTAVE_STRICT_STEPS
 from fuzzypass.util import FloatArray
 
-__all__ = ["SearchSpace"]
+__all__ = ["MIN_EDGE", "SearchSpace"]
+
+#: The narrowest edge a decoded set keeps, as a share of its universe.
+MIN_EDGE = 0.01
+
+
+def _keep_edges(
+    points: list[float], free: list[bool], gaps: list[float], lo: float, hi: float
+) -> tuple[float, ...]:
+    """A set's points in order with each step at least its gap, moving only the free points.
+
+    Args:
+        points: The set's points, a free one inside ``[lo, hi]``, a fixed one (a shoulder) on or
+            beyond an end of the universe.
+        free: Whether each point is searched.
+        gaps: The least width of each step (``len(points) - 1``; zero where any order will do).
+        lo: The universe's low end.
+        hi: The universe's high end.
+
+    Returns:
+        The points sorted (ties: a fixed point at the low end first, at the high end last), the
+        free ones pushed up to keep the gaps, then down below ``hi`` again; a fixed point never moves.
+    """
+    order = sorted(range(len(points)), key=lambda i: (points[i], free[i] == (points[i] <= lo)))
+    vals = [points[i] for i in order]
+    moves = [free[i] for i in order]
+    for i in range(1, len(vals)):
+        if moves[i]:
+            vals[i] = max(vals[i], vals[i - 1] + gaps[i - 1], lo)
+    for i in range(len(vals) - 2, -1, -1):
+        if moves[i]:
+            vals[i] = min(vals[i], vals[i + 1] - gaps[i], hi)
+    return tuple(vals)
 
 
 @dataclass(frozen=True)
@@ -64,23 +100,40 @@ class SearchSpace:
             for i, r in enumerate(base.rules)
             if rules and float(r.consequent[0]).is_integer() and r.consequent[0] > 0
         )
+        self._gaps = tuple(
+            tuple(
+                tuple(
+                    min(MIN_EDGE * (var.range[1] - var.range[0]), max(b - a, 0.0)) if must else 0.0
+                    for a, b, must in zip(t.params, t.params[1:], OCTAVE_STRICT_STEPS[t.kind], strict=False)
+                )
+                if t.kind in OCTAVE_STRICT_STEPS and len(t.params) == len(OCTAVE_STRICT_STEPS[t.kind]) + 1
+                else (0.0,) * max(len(t.params) - 1, 0)
+                for t in var.terms
+            )
+            for var in base.inputs
+        )
         self.size = len(self._slots) + len(self._rule_slots)
         self.x0 = np.zeros(self.size)
 
     def decode(self, x: FloatArray) -> FuzzySystem:
-        """The system of vector ``x`` (breakpoints clipped to the universe, each set sorted)."""
+        """The system of vector ``x`` (breakpoints clipped to the universe, sorted, edges kept)."""
         x = np.asarray(x, dtype=float)
         params = [[list(t.params) for t in var.terms] for var in self.base.inputs]
+        free = [[[False] * len(t.params) for t in var.terms] for var in self.base.inputs]
         for z, s in zip(x, self._slots, strict=False):
             lo, hi = self.base.inputs[s.var].range
             start = self.base.inputs[s.var].terms[s.term].params[s.param]
             params[s.var][s.term][s.param] = float(np.clip(start + z * s.scale, lo, hi))
+            free[s.var][s.term][s.param] = True
         inputs = tuple(
             replace(
                 var,
-                terms=tuple(replace(t, params=tuple(sorted(p))) for t, p in zip(var.terms, ps, strict=True)),
+                terms=tuple(
+                    replace(t, params=_keep_edges(p, f, list(g), *var.range))
+                    for t, p, f, g in zip(var.terms, ps, fs, gs, strict=True)
+                ),
             )
-            for var, ps in zip(self.base.inputs, params, strict=True)
+            for var, ps, fs, gs in zip(self.base.inputs, params, free, self._gaps, strict=True)
         )
         rules = list(self.base.rules)
         for z, ri in zip(x[len(self._slots) :], self._rule_slots, strict=True):

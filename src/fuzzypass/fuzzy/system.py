@@ -71,6 +71,7 @@ __all__ = [
     "index_problem",
     "kind_problem",
     "method_problem",
+    "octave_warnings",
     "order_warnings",
     "params_problem",
     "range_problem",
@@ -312,6 +313,53 @@ def compat_problem(system: FuzzySystem, compat: str) -> str | None:
 
 #: Kinds whose parameters MATLAB documents as ordered (``a <= b <= c [<= d]``).
 _ORDERED_KINDS = frozenset({"trimf", "trapmf"})
+
+
+#: The steps GNU Octave's fuzzy-logic-toolkit requires to be strictly positive (``b - a`` is
+#: step 0): ``trimf`` ``a < b < c``, ``trapmf`` ``a < b <= c < d`` (its ``are_mf_params``).
+OCTAVE_STRICT_STEPS: dict[str, tuple[bool, ...]] = {
+    "trimf": (True, True),
+    "trapmf": (True, False, True),
+}
+
+
+def octave_warnings(system: FuzzySystem) -> list[str]:
+    """Sets that GNU Octave's toolkit refuses: an edge of width zero (``evalfis`` errors out).
+
+    MATLAB and fuzzylite read a triangle or trapezoid with a vertical edge (``trapmf [-1 0 0 0]``),
+    but Octave's fuzzy-logic-toolkit 0.4.6 asks for ``trimf`` ``a < b < c`` and ``trapmf``
+    ``a < b <= c < d`` (:data:`OCTAVE_STRICT_STEPS`).
+
+    Example:
+        >>> from fuzzypass.fuzzy import load_system
+        >>> paper = load_system("paper")
+        >>> octave_warnings(paper)
+        []
+        >>> v = paper.inputs[0]
+        >>> point = Term("near", "trapmf", (-1.0, 0.0, 0.0, 0.0))
+        >>> collapsed = paper.with_(inputs=(Variable(v.name, v.range, (point,)), *paper.inputs[1:]))
+        >>> (w,) = octave_warnings(collapsed)
+        >>> w.split(": ")[1]
+        'trapmf [-1 0 0 0] has an edge of width zero, which GNU Octave refuses (a < b <= c < d)'
+    """
+    out = []
+    for role, variables in (("input", system.inputs), ("output", system.outputs)):
+        for v in variables:
+            for t in v.terms:
+                strict = OCTAVE_STRICT_STEPS.get(t.kind)
+                if strict is None or len(t.params) != len(strict) + 1:
+                    continue
+                steps = zip(t.params, t.params[1:], strict, strict=False)
+                if any(must and not y > x for x, y, must in steps):
+                    names = "abcd"[: len(t.params)]
+                    order = names[0] + "".join(
+                        (" < " if must else " <= ") + n for n, must in zip(names[1:], strict, strict=True)
+                    )
+                    params = " ".join(f"{x:g}" for x in t.params)
+                    where = f"{role} {v.name!r}, set {t.name!r}"
+                    problem = f"{t.kind} [{params}] has an edge of width zero, which GNU Octave refuses"
+                    out.append(f"{where}: {problem} ({order})")
+    return out
 
 
 def order_warnings(system: FuzzySystem) -> list[str]:
