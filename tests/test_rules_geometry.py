@@ -7,7 +7,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fuzzypass.geometry import defense_area_gap, in_defense_area, segment_defense_gap, segment_gap
+from fuzzypass.geometry import (
+    defense_area_gap,
+    in_defense_area,
+    segment_defense_gap,
+    segment_gap,
+    segments_blocked,
+)
 from fuzzypass.world import FIELD_PRESETS, Field, Scenario, ScenarioError
 
 HALF, W, D = 6.0, 3.6, 1.8  # Division A
@@ -125,3 +131,39 @@ def test_the_fast_near_test_says_what_the_distance_says(ax, ay, bx, by, margin):
     other = many[::-1]
     got = segment_near_defense_area(many, other, HALF, W, D, margin)
     assert got.tolist() == (segment_defense_gap(many, other, HALF, W, D) <= margin).tolist()
+
+
+@pytest.mark.parametrize(
+    ("a", "b"),
+    [
+        ((0.0, 1.8), (8.0, 1.8)),  # along the area's side line
+        ((4.2, -3.0), (4.2, 3.0)),  # along its front line
+        ((5.0, 2.0), (5.0, 2.0)),  # a point beside it
+        ((5.0, 1.0), (5.0, 1.0)),  # a point in it
+        ((-4.5, 2.5), (-4.5, 2.5)),  # a point near the other area's corner
+        ((-7.0, 0.0), (7.0, 0.0)),  # through both
+        ((3.0, 1.9), (4.2, 1.9)),  # ending beside a corner
+    ],
+)
+def test_segments_parallel_to_a_side_or_of_no_length_are_exact(a, b):
+    t = np.linspace(0.0, 1.0, 4001)[:, None]
+    along = np.array(a) + t * (np.array(b) - np.array(a))
+    brute = defense_area_gap(along, HALF, W, D).min()
+    assert float(segment_defense_gap(a, b, HALF, W, D)) == pytest.approx(brute, abs=2e-3)
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.floats(0.05, 1.0))
+def test_blocked_lines_are_the_lines_a_robot_stands_near(seed, reach):
+    rng = np.random.default_rng(seed)
+    a = rng.uniform(-6, 6, (2, 2))
+    robots = rng.uniform(-6, 6, (2, 5, 2))
+    robots[1, 3] = np.nan  # an absent robot is never in the way
+    points = robots[:, :, None, :] + rng.normal(0, 1.5, (2, 5, 7, 2))
+    points[0, 1, 0] = a[0]  # a pass of no length
+    got = segments_blocked(a, points, robots, reach)
+    gap = segment_gap(a[:, None, None, :], points, robots[:, None, None, :, :])  # (2, 5, 7, 5)
+    others = ~np.eye(5, dtype=bool)[None, :, None, :]
+    want = ((gap <= reach) & others).any(axis=-1)
+    close = (np.abs(gap - reach) < 1e-9).any(axis=-1)
+    assert (got == want)[~close].all()

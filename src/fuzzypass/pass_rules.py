@@ -48,7 +48,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from fuzzypass.geometry import segment_gap, segment_near_defense_area
+from fuzzypass.geometry import segment_near_defense_area, segments_blocked
 from fuzzypass.physics import BALL_RADIUS, ROBOT_RADIUS, Physics, RealisticPhysics, get_physics
 from fuzzypass.util import BoolArray, FloatArray
 from fuzzypass.world import Field
@@ -138,10 +138,6 @@ def refusals(
         codes = np.where(
             codes == RATED, np.where(inside, DEFENSE_AREA, np.where(run, AREA_RUN, RATED)), codes
         )
-    n = b.shape[1]
-    if n > 1:
-        gap = segment_gap(a[:, None, None, :], points, b[:, None, None, :, :])  # (S, n, n_c, n)
-        others = ~np.eye(n, dtype=bool)[None, :, None, :]
-        blocked = ((gap <= touch) & others).any(axis=-1)
-        codes = np.where((codes == RATED) & blocked, np.int8(TEAMMATE), codes).astype(np.int8)
+    if b.shape[1] > 1:
+        codes[(codes == RATED) & segments_blocked(a, points, b, touch)] = TEAMMATE
     return codes

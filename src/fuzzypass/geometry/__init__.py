@@ -52,6 +52,7 @@ from fuzzypass.geometry.rules import (
     segment_defense_gap,
     segment_gap,
     segment_near_defense_area,
+    segments_blocked,
 )
 
 __all__ = [
@@ -83,4 +84,5 @@ __all__ = [
     "segment_defense_gap",
     "segment_gap",
     "segment_near_defense_area",
+    "segments_blocked",
 ]

@@ -36,6 +36,7 @@ __all__ = [
     "segment_defense_gap",
     "segment_gap",
     "segment_near_defense_area",
+    "segments_blocked",
 ]
 
 
@@ -122,8 +123,10 @@ def segment_defense_gap(
 ) -> FloatArray:
     """Distance from each segment ``a -> b`` to the nearer defense area (0 where it enters one).
 
-    Exact: a segment that misses a rectangle is nearest it at one of its own ends or at one
-    of the rectangle's corners.
+    Exact: the squared distance from a point moving along the segment to a rectangle is convex
+    and piecewise quadratic in the segment's parameter, so it is least at an end, where the point
+    crosses one of the rectangle's four side lines, or where it passes nearest a corner; the
+    distance is the least over those ten points, for each area.
 
     Args:
         a: Segment starts, shape ``(..., 2)``.
@@ -145,17 +148,14 @@ def segment_defense_gap(
     shape = np.broadcast_shapes(a_.shape, b_.shape)[:-1]
     if not (area_width > 0 and area_depth > 0):
         return np.full(shape, np.inf)
-    a_, b_ = np.broadcast_to(a_, (*shape, 2)), np.broadcast_to(b_, (*shape, 2))
-    ends = np.minimum(
-        defense_area_gap(a_, half_length, area_width, area_depth),
-        defense_area_gap(b_, half_length, area_width, area_depth),
+    a_ = np.broadcast_to(a_, (*shape, 2)).reshape(-1, 2)
+    b_ = np.broadcast_to(b_, (*shape, 2)).reshape(-1, 2)
+    k = a_.shape[0]
+    flip = np.array([-1.0, 1.0])
+    both = _box_gap2(
+        np.concatenate([a_, a_ * flip]), np.concatenate([b_, b_ * flip]), half_length, area_width, area_depth
     )
-    x0, x1, hy = half_length - area_depth, half_length, 0.5 * area_width
-    corners = np.array([[x0, -hy], [x0, hy], [x1, -hy], [x1, hy]])
-    corners = np.concatenate([corners, corners * [-1.0, 1.0]])  # both areas: (8, 2)
-    to_corners = segment_gap(a_, b_, np.broadcast_to(corners, (*shape, 8, 2))).min(axis=-1)
-    crosses = _crosses_box(a_, b_, x0, x1, hy) | _crosses_box(a_ * [-1.0, 1.0], b_ * [-1.0, 1.0], x0, x1, hy)
-    return np.asarray(np.where(crosses, 0.0, np.minimum(ends, to_corners)), dtype=float)
+    return np.asarray(np.sqrt(np.minimum(both[:k], both[k:])).reshape(shape), dtype=float)
 
 
 def segment_near_defense_area(
@@ -165,7 +165,7 @@ def segment_near_defense_area(
 
     What ``segment_defense_gap(...) <= margin`` says, faster: only the segments whose bounding
     box meets an area grown by ``margin`` (on a field, the few that end near a goal) are
-    measured exactly.
+    measured exactly, each against the area or areas its box meets.
 
     Args:
         a: Segment starts, shape ``(..., 2)``.
@@ -189,37 +189,105 @@ def segment_near_defense_area(
     out = np.zeros(shape, dtype=bool)
     if not (area_width > 0 and area_depth > 0):
         return out
-    a_, b_ = np.broadcast_to(a_, (*shape, 2)), np.broadcast_to(b_, (*shape, 2))
-    x_lo, x_hi = np.minimum(a_[..., 0], b_[..., 0]), np.maximum(a_[..., 0], b_[..., 0])
-    y_lo, y_hi = np.minimum(a_[..., 1], b_[..., 1]), np.maximum(a_[..., 1], b_[..., 1])
+    a_ = np.broadcast_to(a_, (*shape, 2)).reshape(-1, 2)
+    b_ = np.broadcast_to(b_, (*shape, 2)).reshape(-1, 2)
+    x_lo, x_hi = np.minimum(a_[:, 0], b_[:, 0]), np.maximum(a_[:, 0], b_[:, 0])
+    y_lo, y_hi = np.minimum(a_[:, 1], b_[:, 1]), np.maximum(a_[:, 1], b_[:, 1])
     inner, outer, hy = half_length - area_depth - margin, half_length + margin, 0.5 * area_width + margin
-    boxes = (
-        (y_lo <= hy)
-        & (y_hi >= -hy)
-        & (((x_hi >= inner) & (x_lo <= outer)) | ((x_lo <= -inner) & (x_hi >= -outer)))
-    )
-    at = np.flatnonzero(boxes)
-    if at.size:
-        gap = segment_defense_gap(
-            a_.reshape(-1, 2)[at], b_.reshape(-1, 2)[at], half_length, area_width, area_depth
+    band = (y_lo <= hy) & (y_hi >= -hy)
+    ours = np.flatnonzero(band & (x_hi >= inner) & (x_lo <= outer))  # near the area at +x
+    theirs = np.flatnonzero(band & (x_lo <= -inner) & (x_hi >= -outer))  # near the one at -x
+    if ours.size + theirs.size:
+        flip = np.array([-1.0, 1.0])
+        gap2 = _box_gap2(
+            np.concatenate([a_[ours], a_[theirs] * flip]),
+            np.concatenate([b_[ours], b_[theirs] * flip]),
+            half_length,
+            area_width,
+            area_depth,
         )
-        out.reshape(-1)[at] = gap <= margin
+        near = gap2 <= margin * margin
+        flat = out.reshape(-1)
+        flat[ours] = near[: ours.size]
+        flat[theirs] |= near[ours.size :]
     return out
 
 
-def _crosses_box(a: FloatArray, b: FloatArray, x0: float, x1: float, hy: float) -> BoolArray:
-    """Whether segments ``a -> b`` (..., 2) meet the box ``[x0, x1] x [-hy, hy]`` (slab clipping)."""
+def _box_gap2(
+    a: FloatArray, b: FloatArray, half_length: float, area_width: float, area_depth: float
+) -> FloatArray:
+    """Squared distance from segments ``a -> b`` (k, 2) to the defense area at ``+x`` (k,).
+
+    The least of the squared distance at the ten points of :func:`segment_defense_gap`'s
+    docstring (parameters outside ``[0, 1]``, or undefined for a segment parallel to a side or of
+    length zero, are clipped onto the segment: any point of it is a fair candidate).
+    """
+    x0, x1, hy = half_length - area_depth, half_length, 0.5 * area_width
     d = b - a
-    lo = np.zeros(a.shape[:-1])
-    hi = np.ones(a.shape[:-1])
-    for axis, (low, high) in enumerate(((x0, x1), (-hy, hy))):  # two axes, not a loop over data
-        p, q = d[..., axis], a[..., axis]
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            t1, t2 = (low - q) / p, (high - q) / p
-        flat = p == 0
-        inside = (q >= low) & (q <= high)
-        t_in = np.where(flat, np.where(inside, -np.inf, np.inf), np.minimum(t1, t2))
-        t_out = np.where(flat, np.where(inside, np.inf, -np.inf), np.maximum(t1, t2))
-        lo, hi = np.maximum(lo, t_in), np.minimum(hi, t_out)
-    result: BoolArray = lo <= hi
+    ax, ay, dx, dy = a[:, 0:1], a[:, 1:2], d[:, 0:1], d[:, 1:2]
+    corner_x = np.array([x0, x0, x1, x1])
+    corner_y = np.array([-hy, hy, -hy, hy])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        t = np.concatenate(
+            [
+                np.zeros_like(ax),
+                np.ones_like(ax),
+                (np.array([x0, x1]) - ax) / dx,
+                (np.array([-hy, hy]) - ay) / dy,
+                ((corner_x - ax) * dx + (corner_y - ay) * dy) / (dx * dx + dy * dy),
+            ],
+            axis=1,
+        )
+    t = np.fmax(np.fmin(t, 1.0), 0.0)  # NaN (0 / 0) becomes an end
+    x, y = ax + t * dx, ay + t * dy
+    ex = np.maximum(np.maximum(x0 - x, x - x1), 0.0)
+    ey = np.maximum(np.abs(y) - hy, 0.0)
+    gap2: FloatArray = (ex * ex + ey * ey).min(axis=1)
+    return gap2
+
+
+def segments_blocked(
+    a: ArrayLike, points: ArrayLike, robots: ArrayLike, reach: float, skip_own: bool = True
+) -> BoolArray:
+    """Whether a robot other than each receiver stands within ``reach`` of each pass line.
+
+    The pass lines run from the passer ``a`` to every candidate point of every receiver; every
+    robot of ``robots`` may stand in the way, except (with ``skip_own``) receiver ``i`` of its own
+    passes. The squared distance to the line is found from dot products with the robots' offsets
+    from the passer, shared by all of a receiver's candidates (what :func:`segment_gap` gives, in
+    fewer steps).
+
+    Args:
+        a: Passers, shape ``(S, 2)``.
+        points: Candidate points, shape ``(S, n, n_c, 2)``.
+        robots: Robots, shape ``(S, n, 2)`` (NaN rows: absent, never in the way); with
+            ``skip_own``, robot ``i`` is receiver ``i``.
+        reach: The distance that counts as in the way (robot radius plus ball radius, say).
+        skip_own: Leave robot ``i`` out of receiver ``i``'s lines.
+
+    Returns:
+        Booleans, shape ``(S, n, n_c)``.
+
+    Example:
+        >>> a = np.zeros((1, 2))
+        >>> robots = np.array([[[3.0, 0.0], [1.5, 0.05]]])
+        >>> pts = np.array([[[[3.0, 0.0], [5.0, 1.0]], [[1.5, 0.05], [0.0, 2.0]]]])
+        >>> segments_blocked(a, pts, robots, 0.1).tolist()
+        [[[True, False], [False, False]]]
+    """
+    a_ = np.asarray(a, dtype=float)
+    d = np.asarray(points, dtype=float) - a_[:, None, None, :]  # (S, n, n_c, 2)
+    w = np.asarray(robots, dtype=float) - a_[:, None, :]  # (S, m, 2)
+    wx, wy = w[:, None, None, :, 0], w[:, None, None, :, 1]  # (S, 1, 1, m)
+    dx, dy = d[..., 0:1], d[..., 1:2]  # (S, n, n_c, 1)
+    dot = dx * wx + dy * wy  # (S, n, n_c, m)
+    dd = dx * dx + dy * dy
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(dd > 0, np.clip(dot / dd, 0.0, 1.0), 0.0)
+    gap2 = (wx * wx + wy * wy) - t * (2.0 * dot - t * dd)
+    hit = gap2 <= reach * reach
+    if skip_own:
+        n = d.shape[1]
+        hit &= ~np.eye(n, w.shape[1], dtype=bool)[None, :, None, :]
+    result: BoolArray = hit.any(axis=-1)
     return result
