@@ -107,6 +107,14 @@ def test_tuning_on_ray_is_the_local_run(ray_local: Any, tmp_path: Path) -> None:
     assert all(g.scenes == 6 * 150 and g.scenes_per_second > 0 for g in seen)
 
 
+def test_tuning_on_two_presets_on_ray_is_the_local_run(ray_local: Any, tmp_path: Path) -> None:
+    both = {"scenes": 40, "seed": 5, "popsize": 4, "preset": ("ssl-a", "ssl-b")}
+    local = tune(tmp_path / "local.fis", **both, generations=1, jobs=1)
+    on_ray = tune(tmp_path / "ray.fis", **both, generations=1, ray="local")
+    assert on_ray.start_gain == local.start_gain and on_ray.history == local.history
+    assert _fis(tmp_path / "ray.fis") == _fis(tmp_path / "local.fis")
+
+
 def test_tuning_on_ray_resumed_after_a_generation_is_the_unbroken_run(ray_local: Any, tmp_path: Path) -> None:
     whole = tune(tmp_path / "whole.fis", **_TUNE, generations=2, ray="local")
     ckpt = tmp_path / "shared" / "run.ckpt"

@@ -326,3 +326,24 @@ def test_octave_warnings_name_the_collapsed_set() -> None:
     tri = Term("spike", "trimf", (1.0, 1.0, 2.0))
     (w,) = octave_warnings(paper.with_(inputs=(Variable(v.name, v.range, (tri,)), *paper.inputs[1:])))
     assert "'spike'" in w and "trimf [1 1 2]" in w and "a < b < c" in w
+
+
+def test_tuning_on_two_presets_scores_the_mean_of_their_gains(tmp_path: Path) -> None:
+    from fuzzypass.tune import score
+
+    paper = fuzzypass.load_system("paper")
+    one = {p: score(paper, scenes=30, seed=4, kicks=2, preset=p, jobs=1) for p in ("ssl-a", "ssl-b")}
+    both = score(paper, scenes=30, seed=4, kicks=2, preset=("ssl-a", "ssl-b"), jobs=1)
+    assert both == pytest.approx((one["ssl-a"] + one["ssl-b"]) / 2, abs=1e-12)
+    assert one["ssl-a"] != one["ssl-b"]
+    out, err = io.StringIO(), io.StringIO()
+    argv = ["tune", "--preset", "ssl-a,ssl-b", "--scenarios", "20", "--seed", "4", "--generations", "1"]
+    argv += ["--popsize", "3", "--kicks", "2", "--jobs", "1", "--out", str(tmp_path / "ab.fis")]
+    assert main(argv, stdout=out, stderr=err) == 0, err.getvalue()
+    rows = [line.split(" |")[0] for line in out.getvalue().splitlines() if line.startswith("| ")][1:]
+    assert rows == ["| start, ssl-a", "| start, ssl-b", "| tuned, ssl-a", "| tuned, ssl-b"]
+    for bad, message in (("ssl-a,ssl-c", "'ssl-c'"), ("ssl-b,ssl-b", "named twice")):
+        err = io.StringIO()
+        argv = ["tune", "--preset", bad, "--out", str(tmp_path / "x.fis")]
+        assert main(argv, stdout=io.StringIO(), stderr=err) == 2 and message in err.getvalue()
+    assert not (tmp_path / "x.fis").exists()

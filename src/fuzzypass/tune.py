@@ -9,6 +9,9 @@ the expected gain of the ``fuzzy-dynamic`` policy on fixed training scenes and
 kicks (common random numbers, so candidates are compared on the same passes),
 judged by the evaluation's rules: a pass a standing teammate blocks, or one
 received in a defense area, loses the turnover penalty like any pass not completed.
+Tuned on several field presets at once (``preset=("ssl-a", "ssl-b")``), a candidate's
+score is the mean of its expected gains on each preset's scenes (as many of each,
+drawn with the run's seed), so one system is trained for every field it will play on.
 
 Example:
     >>> import fuzzypass
@@ -56,9 +59,24 @@ __all__ = [
     "SearchSpace",
     "TuneResult",
     "holdout_comparison",
+    "presets_of",
     "score",
     "tune",
 ]
+
+#: One field preset, or several that a run trains on together.
+Presets = str | Sequence[str]
+
+
+def presets_of(preset: Presets) -> tuple[str, ...]:
+    """The presets of ``preset`` as a tuple (one name: a tuple of one).
+
+    Example:
+        >>> presets_of("ssl-a"), presets_of(["ssl-a", "ssl-b"])
+        (('ssl-a',), ('ssl-a', 'ssl-b'))
+    """
+    return (preset,) if isinstance(preset, str) else tuple(preset)
+
 
 #: The held-out scenes of a tuning run with seed ``s`` are drawn with seed ``s + HOLDOUT_SEED_OFFSET``.
 HOLDOUT_SEED_OFFSET = 1_000_003
@@ -77,7 +95,7 @@ def score(
     *,
     scenes: int,
     seed: int,
-    preset: str = DEFAULT_PRESET,
+    preset: Presets = DEFAULT_PRESET,
     kicks: int = 20,
     penalty: float = 3.0,
     model: PassModel | str | None = None,
@@ -87,6 +105,7 @@ def score(
 ) -> float:
     """Expected gain (m per pass) of the ``fuzzy-dynamic`` policy with ``system``.
 
+    With several presets, the mean of the expected gains on ``scenes`` scenes of each.
     The passes are planned and judged with ``physics`` (the paper's when ``None``),
     on up to ``jobs`` processes or on the Ray cluster at ``ray`` (as
     :func:`~fuzzypass.evaluation.evaluate_policies`: the same number either way).
@@ -97,9 +116,11 @@ def score(
         >>> gain == score(fuzzypass.load_system("paper"), scenes=8, seed=2, kicks=2, jobs=1)
         True
     """
-    return _fuzzy_dynamic(
-        system, scenes, seed, preset, kicks, penalty, model, physics, jobs, ray
-    ).expected_gain
+    gains = [
+        _fuzzy_dynamic(system, scenes, seed, p, kicks, penalty, model, physics, jobs, ray).expected_gain
+        for p in presets_of(preset)
+    ]
+    return float(np.mean(gains))
 
 
 def _fuzzy_dynamic(
@@ -136,7 +157,7 @@ def holdout_comparison(
     *,
     scenes: int,
     seed: int,
-    preset: str = DEFAULT_PRESET,
+    preset: Presets = DEFAULT_PRESET,
     kicks: int = 20,
     penalty: float = 3.0,
     model: PassModel | str | None = None,
@@ -146,6 +167,7 @@ def holdout_comparison(
 ) -> dict[str, PolicyStats]:
     """The ``fuzzy-dynamic`` results of each system on held-out scenes of a run with ``seed``.
 
+    With several presets, a row per system and preset, labelled ``"LABEL, PRESET"``.
     The scenes are drawn with seed ``seed + HOLDOUT_SEED_OFFSET``: none of them is a
     training scene of that run. Each pass is planned and judged with ``physics``, on up
     to ``jobs`` processes or on the Ray cluster at ``ray``.
@@ -157,9 +179,13 @@ def holdout_comparison(
         (['start'], 10)
     """
     held = seed + HOLDOUT_SEED_OFFSET
+    presets = presets_of(preset)
     return {
-        label: _fuzzy_dynamic(system, scenes, held, preset, kicks, penalty, model, physics, jobs, ray)
+        label if len(presets) == 1 else f"{label}, {p}": _fuzzy_dynamic(
+            system, scenes, held, p, kicks, penalty, model, physics, jobs, ray
+        )
         for label, system in systems.items()
+        for p in presets
     }
 
 
@@ -175,20 +201,23 @@ _Item = tuple[FloatArray | None, int, int, int]
 def _training_data(space: SearchSpace, score_args: dict[str, Any]) -> dict[str, Any]:
     """The training chunks (scenes and kick errors), drawn as :func:`score` draws them, and the settings.
 
-    What every Ray task of a run reads: put in the object store once per run.
+    What every Ray task of a run reads: put in the object store once per run. ``"groups"`` is the
+    number of chunks of each preset, in order (the parts are every preset's chunks, one after another).
     """
     m: PassModel = score_args["model"]
     judge: Physics = score_args["physics"]
-    batch, kick_rng, policy_rng = run_streams(
-        score_args["seed"], score_args["scenes"], score_args["preset"], None, m
-    )
-    players = max(batch.team_xy.shape[1], batch.opponent_xy.shape[1])
-    chunk = chunk_size(players, m.candidate_count(), score_args["kicks"], False)
-    chunks = chunk_situations(
-        batch, chunk, space.base, score_args["kicks"], kick_rng, policy_rng, m.kick_sigma_deg, m, judge
-    )
-    parts = [(part, sit.errors) for part, sit in chunks]
-    return {"space": space, "parts": parts, "model": m, "judge": judge}
+    parts, groups = [], []
+    for preset in presets_of(score_args["preset"]):
+        batch, kick_rng, policy_rng = run_streams(score_args["seed"], score_args["scenes"], preset, None, m)
+        players = max(batch.team_xy.shape[1], batch.opponent_xy.shape[1])
+        chunk = chunk_size(players, m.candidate_count(), score_args["kicks"], False)
+        chunks = chunk_situations(
+            batch, chunk, space.base, score_args["kicks"], kick_rng, policy_rng, m.kick_sigma_deg, m, judge
+        )
+        mine = [(part, sit.errors) for part, sit in chunks]
+        parts += mine
+        groups.append(len(mine))
+    return {"space": space, "parts": parts, "groups": groups, "model": m, "judge": judge}
 
 
 def _score_part(data: dict[str, Any], item: _Item) -> tuple[Any, FloatArray]:
@@ -223,6 +252,7 @@ class _RayScorer:
         self._penalty = float(score_args["penalty"])
         data = _training_data(space, score_args)
         self._sizes = [len(part) for part, _ in data["parts"]]
+        self._groups: list[int] = data["groups"]
         self._data = cluster.share(data)
 
     def gains(self, xs: Sequence[FloatArray | None]) -> list[float]:
@@ -235,15 +265,19 @@ class _RayScorer:
         gains = []
         with contextlib.closing(results):  # Ctrl-C or a failed task: the tasks in flight are cancelled
             for _ in xs:
-                tally = Tally()
-                for cut in cuts:
-                    got = [next(results) for _ in cut]
-                    tally.add(
-                        np.concatenate([outcome for outcome, _ in got]),
-                        np.concatenate([gained for _, gained in got]),
-                        self._penalty,
-                    )
-                gains.append(tally.stats().expected_gain)
+                per_preset, chunk = [], 0
+                for n_chunks in self._groups:
+                    tally = Tally()
+                    for cut in cuts[chunk : chunk + n_chunks]:
+                        got = [next(results) for _ in cut]
+                        tally.add(
+                            np.concatenate([outcome for outcome, _ in got]),
+                            np.concatenate([gained for _, gained in got]),
+                            self._penalty,
+                        )
+                    per_preset.append(tally.stats().expected_gain)
+                    chunk += n_chunks
+                gains.append(float(np.mean(per_preset)))
         return gains
 
     def close(self) -> None:
@@ -324,7 +358,7 @@ def tune(
     generations: int = 30,
     rules: bool = False,
     base: FuzzySystem | None = None,
-    preset: str = DEFAULT_PRESET,
+    preset: Presets = DEFAULT_PRESET,
     kicks: int = 20,
     penalty: float = 3.0,
     popsize: int | None = None,
@@ -346,12 +380,12 @@ def tune(
 
     Args:
         out: Where the best ``.fis`` so far is kept (written atomically).
-        scenes: Training scenes.
+        scenes: Training scenes (of each preset).
         seed: Seed of the training scenes, kicks and CMA-ES.
         generations: Generations to run (in this call).
         rules: Also search the rule consequents.
         base: Starting system (the paper's by default).
-        preset: Field preset of the training scenes.
+        preset: Field preset of the training scenes, or several (the score is the mean of theirs).
         kicks: Kicks per pass.
         penalty: Turnover penalty (m).
         popsize: CMA-ES population (its default when ``None``).
@@ -424,7 +458,7 @@ def _setup(
     rules: bool,
     scenes: int,
     seed: int,
-    preset: str,
+    preset: Presets,
     kicks: int,
     penalty: float,
     physics: Physics | str | None,
@@ -439,7 +473,7 @@ def _setup(
     score_args: dict[str, Any] = {
         "scenes": scenes,
         "seed": seed,
-        "preset": preset,
+        "preset": preset if isinstance(preset, str) else presets_of(preset),
         "kicks": kicks,
         "penalty": penalty,
         "model": m,
@@ -519,7 +553,7 @@ def _generations(
             on_generation(state["generation"], state["best_f"])
         if progress is not None:
             seconds = time.perf_counter() - started
-            scenes = len(xs) * state["score"]["scenes"]
+            scenes = len(xs) * state["score"]["scenes"] * len(presets_of(state["score"]["preset"]))
             progress(Generation(state["generation"], state["best_f"], scenes, seconds))
 
 

@@ -36,6 +36,7 @@ from fuzzypass.cli.options import (
     model_of,
     pass_system,
     physics_of,
+    presets_text,
 )
 from fuzzypass.fuzzy.text import printable
 from fuzzypass.parallel import MAX_JOBS
@@ -79,6 +80,24 @@ def _checkpoint_of(args: argparse.Namespace) -> str:
     return checkpoint
 
 
+def _presets_of(text: str) -> str | tuple[str, ...]:
+    """``--preset``: one preset's name, or several separated by commas (each named, none twice).
+
+    Example:
+        >>> _presets_of("ssl-a"), _presets_of("ssl-a,ssl-b")
+        ('ssl-a', ('ssl-a', 'ssl-b'))
+    """
+    from fuzzypass.world import FIELD_PRESETS
+
+    names = [n.strip() for n in text.split(",")]
+    for n in names:
+        if n not in FIELD_PRESETS:
+            raise UsageError(f"--preset: unknown field preset {n!r} (known: {presets_text()})")
+    if len(set(names)) < len(names):
+        raise UsageError(f"--preset {text}: a preset is named twice")
+    return names[0] if len(names) == 1 else tuple(names)
+
+
 def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
     from fuzzypass.cluster import ClusterError
     from fuzzypass.report import holdout_table
@@ -93,7 +112,7 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
     physics = physics_of(args)
     common: dict[str, Any] = {
         "seed": args.seed,
-        "preset": args.preset,
+        "preset": _presets_of(args.preset),
         "kicks": args.kicks,
         "penalty": args.penalty,
         "model": model,
@@ -184,7 +203,12 @@ def add_tune_parser(sub: Any) -> None:
     )
     p.add_argument("--rules", action="store_true", help="also tune the rule consequents")
     p.add_argument("--fis", default=None, help="starting system (default: the model's)")
-    p.add_argument("--preset", default=DEFAULT_PRESET, help="field preset of the scenes")
+    p.add_argument(
+        "--preset",
+        default=DEFAULT_PRESET,
+        help=f"field preset of the scenes ({presets_text()}), or several separated by commas: "
+        "the objective is then the mean of their gains, on --scenarios scenes of each",
+    )
     p.add_argument("--kicks", type=int_in(1, MAX_KICKS), default=20, help="kicks per pass (default 20)")
     p.add_argument(
         "--penalty",
