@@ -28,10 +28,14 @@ brute-force time stepping at 1 ms (``tests/test_simulate_realistic.py``), outcom
 99.5% of random kicks (measured: 11,999 of 12,000 on four seeds; times within the reference's step
 where they agree).
 
+The robots move as the given :class:`~fuzzypass.physics.RobotModel` does: the caller says whose
+(ours for the receiver, :attr:`~fuzzypass.physics.RealisticPhysics.opponent_robot` for opponents).
+
 Example:
     >>> from fuzzypass.physics import RealisticPhysics
+    >>> p = RealisticPhysics()
     >>> t = realistic_reach_times([[[0.0, 2.0]]], [[0.0, 0.0]], [[[1.0, 0.0]]], [[3.0]], [[5.0]],
-    ...                           RealisticPhysics(), 0.1)
+    ...                           p, 0.1, p.opponent_robot)
     >>> bool(np.isfinite(t).all())        # 2 m off the line: it gets there before the ball has gone by
     True
 """
@@ -43,7 +47,7 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import ArrayLike
 
-from fuzzypass.physics import RealisticPhysics
+from fuzzypass.physics import RealisticPhysics, RobotModel
 from fuzzypass.util import BoolArray, FloatArray, IndexArray
 
 __all__ = [
@@ -80,9 +84,15 @@ class _Race:
     """
 
     def __init__(
-        self, physics: RealisticPhysics, delay: float, v0: FloatArray, along: FloatArray, h2: FloatArray
+        self,
+        physics: RealisticPhysics,
+        robot: RobotModel,
+        delay: float,
+        v0: FloatArray,
+        along: FloatArray,
+        h2: FloatArray,
     ) -> None:
-        ball, robot = physics.ball, physics.robot
+        ball = physics.ball
         self.a1, self.a2 = ball.acc_slide, ball.acc_roll
         self.v0, self.along, self.h2 = v0, along, h2
         self.v1 = ball.k_switch * v0
@@ -141,6 +151,7 @@ def realistic_reach_times(
     t_end: ArrayLike,
     physics: RealisticPhysics,
     delay: float,
+    robot: RobotModel,
 ) -> FloatArray:
     """Earliest time each robot touches a two-phase ball, up to ``t_end`` (``inf``: not by then).
 
@@ -156,8 +167,10 @@ def realistic_reach_times(
         u: (..., K, 2) unit directions of the ball.
         v0: (..., K) kick speeds.
         t_end: (..., K) when the ball leaves the field or stops (no touch after it).
-        physics: The ball, the robots and the touch distance.
+        physics: The ball and the touch distance.
         delay: The robots' reaction delay, s.
+        robot: How the robots move (:attr:`~fuzzypass.physics.RealisticPhysics.robot` for ours,
+            :attr:`~fuzzypass.physics.RealisticPhysics.opponent_robot` for the opponents).
 
     Returns:
         (..., K, m) times.
@@ -166,12 +179,17 @@ def realistic_reach_times(
         >>> from fuzzypass.physics import RealisticPhysics
         >>> p = RealisticPhysics(delay_receiver=0.0)
         >>> t = realistic_reach_times([[[3.0, 0.0], [-1.0, 0.0]]], [[0.0, 0.0]], [[[1.0, 0.0]]],
-        ...                           [[4.0]], [[10.0]], p, 0.0)
+        ...                           [[4.0]], [[10.0]], p, 0.0, p.robot)
         >>> t.round(4).tolist()               # ahead on the line; behind the passer: when the ball slows
         [[[0.7123, 5.3977]]]
         >>> ta = t[0, 0, 0]                   # they meet: ball run + robot run + touch = 3 m
         >>> round(float(p.ball.distance(4.0, ta) + p.robot.distance(ta, 0.0) + p.touch), 9)
         3.0
+        >>> from fuzzypass.physics import RobotModel
+        >>> slow = RobotModel(a_max=1.5, v_max=2.2)   # a slower robot meets the ball later
+        >>> bool(realistic_reach_times([[[3.0, 0.0]]], [[0.0, 0.0]], [[[1.0, 0.0]]], [[4.0]], [[10.0]],
+        ...                            p, 0.0, slow)[0, 0, 0] > ta)
+        True
     """
     r = np.asarray(robots, dtype=float)
     a_ = np.asarray(a, dtype=float)
@@ -184,7 +202,7 @@ def realistic_reach_times(
     h2 = np.maximum(dx * dx + dy * dy - along * along, 0.0)
     v = np.broadcast_to(np.asarray(v0, dtype=float)[..., None], along.shape)
     end = np.broadcast_to(np.asarray(t_end, dtype=float)[..., None], along.shape)
-    race = _Race(physics, delay, v, along, h2)
+    race = _Race(physics, robot, delay, v, along, h2)
     # at the kick the ball has not moved and a robot covers its touch distance only
     w2_0 = physics.touch * physics.touch - h2
     ahead_0 = (w2_0 >= 0.0) & (np.sqrt(np.maximum(w2_0, 0.0)) >= along)

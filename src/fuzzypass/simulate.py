@@ -13,7 +13,8 @@ field, it is completed; else it went out.
 Under :class:`~fuzzypass.physics.RealisticPhysics` (``physics="realistic"``)
 the passer kicks at :meth:`~fuzzypass.physics.RealisticPhysics.kick_speed`
 for the pass point's distance, the ball slides, rolls and stops along its
-line, and each robot (from rest, after its reaction delay) touches it at the
+line, and each robot (from rest, after its reaction delay, with its team's limits:
+``robot`` for the receiver, ``opponent_robot`` for the opponents) touches it at the
 earliest ``t`` with ``|R - P(t)| <= rho(t)``, ``rho`` the robot's distance
 covered by ``t`` plus the touch distance: see :mod:`fuzzypass.realistic_reach`
 for the method and its error bound. A ball that comes to rest on the field
@@ -185,7 +186,8 @@ def simulate_kicks(
     ``speeds.ball`` and robots at ``speeds.robot``. Under realistic physics
     the kick speed is the physics' choice for the distance to ``target``
     (the passer aims there), robots react after their delays (the receiver's,
-    the opponents') and touch at the physics' touch distance (``speeds`` and
+    the opponents'), run as their team's robots do (the receiver as ``robot``, the
+    opponents as ``opponent_robot``) and touch at the physics' touch distance (``speeds`` and
     ``capture`` are then unused), and a ball that stops on the field untouched
     is :data:`STOPPED`. Under both, the rules of :mod:`fuzzypass.judge_rules`:
     a standing teammate met first blocks the ball, and a reception within a
@@ -365,8 +367,10 @@ def _realistic_block(
     goes_out = s_out <= reach
     s_end = np.minimum(s_out, reach)
     t_end = phys.ball.time_to(v0k, s_end)
-    t_recv = realistic_reach_times(b[..., None, :], a, u, v0k, t_end, phys, phys.delay_receiver)[..., 0]
-    t_opp = realistic_reach_times(o, a, u, v0k, t_end, phys, phys.delay_opponent)
+    t_recv = realistic_reach_times(b[..., None, :], a, u, v0k, t_end, phys, phys.delay_receiver, phys.robot)[
+        ..., 0
+    ]
+    t_opp = realistic_reach_times(o, a, u, v0k, t_end, phys, phys.delay_opponent, phys.opponent_robot)
     who, first = rules.first_robot(t_opp)
     intercepted = np.isfinite(first) & (first < t_recv)
     completed = ~intercepted & np.isfinite(t_recv)

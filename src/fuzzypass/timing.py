@@ -9,7 +9,9 @@ fuzzy system, its universes and "3 is the crisp threshold" keep their meaning.
 Under realistic physics the kick speed is the one chosen for ``|AC|``
 (:meth:`~fuzzypass.physics.RealisticPhysics.kick_speed`), and ``t_ball(M)`` is
 the time of that same kick to travel ``|AM|``; the opponents start at rest,
-react after ``delay_opponent`` and touch the ball at ``touch``.
+react after ``delay_opponent``, move as the opponents' robots do
+(:attr:`~fuzzypass.physics.RealisticPhysics.opponent_robot`) and touch the ball at
+``touch``. The receiver, in the reach region, moves as ours do (``robot``).
 
 The reach region of a receiver ``B`` is the set of points it reaches no later
 than the ball. Under the paper's physics it is the Apollonius disk
@@ -133,6 +135,10 @@ def time_dangers_many(
         [4.0, 1.9402850002906638]
         >>> [round(float(x[0, 0]), 3) for x in time_dangers_many(a, c, o, PHYSICS["realistic"], Speeds())]
         [2.247, 2.561]
+        >>> from fuzzypass.physics import RealisticPhysics, RobotModel
+        >>> slow = RealisticPhysics(opponent=RobotModel(a_max=1.5, v_max=2.2))     # slower to start
+        >>> [round(float(x[0, 0]), 3) for x in time_dangers_many(a, c, o, slow, Speeds())]
+        [1.732, 2.123]
     """
     p = PassBatch.many(a, c, o)
     dot, cross = p.dot_cross()  # (m, S, P): flattened to (m, N)
@@ -155,15 +161,14 @@ def time_dangers_many(
         else:
             # only the opponents that count (about half): gathered, timed, scattered back
             clock = _clock(physics)
-            delay = physics.delay_opponent
             rows, cols = np.nonzero(counts)
             at = length[cols]
             tb_k = clock.kick_time(at, dot[rows, cols] / at, clock.kick_speed(length)[cols])
-            to_k = clock.robot_time(np.abs(cross[rows, cols]) / at, delay)
+            to_k = clock.opponent_time(np.abs(cross[rows, cols]) / at)
             line_r = np.zeros(counts.shape)
             line_r[rows, cols] = np.where(to_k > 0.0, 3.0 * tb_k / to_k, np.inf)
             tb_c = clock.ball_time(length)
-            to_c = clock.robot_time(np.fmin.reduce(co, axis=0, initial=np.inf), delay)
+            to_c = clock.opponent_time(np.fmin.reduce(co, axis=0, initial=np.inf))
         recv = np.where(to_c > 0.0, 3.0 * tb_c / to_c, np.inf)
     recv = np.where(np.isinf(to_c), 0.0, recv)  # no opponent
     line: FloatArray = np.fmax.reduce(line_r, axis=0, initial=0.0)
@@ -322,7 +327,9 @@ class _Clock:
     :meth:`in_time` is :func:`reaches` for a point at ``(px, py)`` from the passer and ``r`` from
     the receiver, written out: the chosen kick's travel time in closed form (uncapped, it arrives
     at exactly ``v_receive``, sliding up to ``d_sw`` and rolling beyond; capped past ``d_cap``),
-    and the receiver's reaction, acceleration and cruise without branches.
+    and the receiver's reaction, acceleration and cruise without branches. The receiver runs as
+    our robots do (``robot``); :meth:`opponent_time` times an opponent (``opponent_robot``,
+    ``delay_opponent``).
     """
 
     def __init__(self, p: RealisticPhysics) -> None:
@@ -356,6 +363,10 @@ class _Clock:
         self.delay, self.touch = p.delay_receiver, p.touch
         self.a_max, self.v_top = robot.a_max, robot.v_max
         self.d_acc = 0.5 * robot.v_max**2 / robot.a_max
+        theirs = p.opponent_robot
+        self.delay_opp = p.delay_opponent
+        self.a_opp, self.v_opp = theirs.a_max, theirs.v_max
+        self.d_acc_opp = 0.5 * theirs.v_max**2 / theirs.a_max
 
     def ball_time(self, d: FloatArray) -> FloatArray:
         """The travel time of the kick chosen for ``d`` (``inf`` beyond the ball's reach), s.
@@ -421,10 +432,18 @@ class _Clock:
         return out
 
     def robot_time(self, d: FloatArray, delay: float) -> FloatArray:
-        """A robot's time to touch a ball ``d`` from its centre (:meth:`RealisticPhysics.robot_time`)."""
+        """Our robot's time to touch a ball ``d`` from its centre (:meth:`RealisticPhysics.robot_time`)."""
+        return self._run_time(d, delay, self.a_max, self.v_top, self.d_acc)
+
+    def opponent_time(self, d: FloatArray) -> FloatArray:
+        """An opponent's time to touch a ball ``d`` from its centre (``RealisticPhysics.opponent_time``)."""
+        return self._run_time(d, self.delay_opp, self.a_opp, self.v_opp, self.d_acc_opp)
+
+    def _run_time(self, d: FloatArray, delay: float, a_max: float, v_top: float, d_acc: float) -> FloatArray:
+        """Time to touch a ball ``d`` away: ``delay``, then ``a_max`` up to ``v_top`` (at ``d_acc``)."""
         run = np.maximum(d - self.touch, 0.0)
-        t: FloatArray = delay + np.sqrt(2.0 * np.minimum(run, self.d_acc) / self.a_max)
-        t += np.maximum(run - self.d_acc, 0.0) / self.v_top
+        t: FloatArray = delay + np.sqrt(2.0 * np.minimum(run, d_acc) / a_max)
+        t += np.maximum(run - d_acc, 0.0) / v_top
         return t
 
     def ball_distance_by(self, t: FloatArray) -> FloatArray:

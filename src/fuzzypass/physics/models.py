@@ -71,7 +71,10 @@ class RealisticPhysics:
 
     Attributes:
         ball: The ball model.
-        robot: The robots' motion (both teams).
+        robot: Our robots' motion (the passer's team: the receiver, and the standing teammates).
+        opponent: The opponents' motion; ``None`` (the default) is the same as :attr:`robot`. An
+            opponent model equal to :attr:`robot` is stored as ``None``, so the two spellings are
+            one physics (equal, one hash, one scene file). :attr:`opponent_robot` resolves it.
         v_receive: The fastest arrival a receiver can control, m/s, in ``(0, v_kick_max]``.
         v_kick_max: The fastest kick (the league's 6.5 m/s), m/s.
         delay_receiver: The receiver's reaction delay (it knows the plan), s, ``>= 0``.
@@ -90,6 +93,11 @@ class RealisticPhysics:
         ([4.195, 6.5], [True, True], [2.5, 2.089])
         >>> round(float(p.ball_time(20.0, 6.5)), 3), round(float(p.robot_time(1.0, p.delay_receiver)), 3)
         (6.04, 0.828)
+        >>> slow = RealisticPhysics(opponent=RobotModel(a_max=1.5, v_max=2.2))   # luhbots' limits
+        >>> round(float(slow.opponent_time(1.0)), 3), round(float(slow.receiver_time(1.0)), 3)
+        (1.288, 0.828)
+        >>> RealisticPhysics(opponent=RobotModel()).opponent is None          # the same as ours
+        True
         >>> RealisticPhysics(v_receive=7.0)
         Traceback (most recent call last):
         ...
@@ -114,12 +122,17 @@ class RealisticPhysics:
     delay_opponent: float = 0.2
     ball_radius: float = BALL_RADIUS
     robot_radius: float = ROBOT_RADIUS
+    opponent: RobotModel | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.ball, BallModel):
             raise ScenarioError("ball", f"expected a BallModel, got {self.ball!r}")
         if not isinstance(self.robot, RobotModel):
             raise ScenarioError("robot", f"expected a RobotModel, got {self.robot!r}")
+        if self.opponent is not None and not isinstance(self.opponent, RobotModel):
+            raise ScenarioError("opponent", f"expected a RobotModel or None, got {self.opponent!r}")
+        if self.opponent == self.robot:
+            store(self, "opponent", None)  # the same as ours: one spelling
         store(self, "v_kick_max", positive(self.v_kick_max, "v_kick_max"))
         v_receive = positive(self.v_receive, "v_receive")
         if v_receive > self.v_kick_max:
@@ -131,6 +144,18 @@ class RealisticPhysics:
         store(self, "delay_opponent", non_negative(self.delay_opponent, "delay_opponent"))
         store(self, "ball_radius", non_negative(self.ball_radius, "ball_radius"))
         store(self, "robot_radius", positive(self.robot_radius, "robot_radius"))
+
+    @property
+    def opponent_robot(self) -> RobotModel:
+        """The opponents' motion: :attr:`opponent`, or :attr:`robot` when it is ``None``.
+
+        Example:
+            >>> RealisticPhysics().opponent_robot == RealisticPhysics().robot
+            True
+            >>> RealisticPhysics(opponent=RobotModel(v_max=3.2, a_max=3.3)).opponent_robot.v_max
+            3.2
+        """
+        return self.robot if self.opponent is None else self.opponent
 
     @property
     def touch(self) -> float:
@@ -183,37 +208,56 @@ class RealisticPhysics:
         """The ball's time to distance ``d`` when kicked at ``v0`` (:meth:`BallModel.time_to`), s."""
         return self.ball.time_to(v0, d)
 
-    def robot_time(self, d: ArrayLike, delay: ArrayLike) -> FloatArray:
+    def robot_time(self, d: ArrayLike, delay: ArrayLike, robot: RobotModel | None = None) -> FloatArray:
         """A robot's time to touch a ball ``d`` from its centre (:attr:`touch` less to go), s.
 
         Args:
             d: Centre distances to the ball, m, any shape.
             delay: Reaction delays, s (:attr:`delay_receiver`, :attr:`delay_opponent`), broadcast.
+            robot: The robot's motion (``None``: ours, :attr:`robot`; the opponents' is
+                :attr:`opponent_robot`).
+
+        Returns:
+            The broadcast shape of ``d`` and ``delay``, s.
         """
-        return self.robot.time_to(np.maximum(floats(d) - self.touch, 0.0), delay)
+        model = self.robot if robot is None else robot
+        return model.time_to(np.maximum(floats(d) - self.touch, 0.0), delay)
 
     def receiver_time(self, d: ArrayLike) -> FloatArray:
-        """:meth:`robot_time` with the receiver's delay, s."""
+        """:meth:`robot_time` of our robot (:attr:`robot`) with the receiver's delay, s."""
         return self.robot_time(d, self.delay_receiver)
 
     def opponent_time(self, d: ArrayLike) -> FloatArray:
-        """:meth:`robot_time` with the opponents' delay, s."""
-        return self.robot_time(d, self.delay_opponent)
+        """:meth:`robot_time` of an opponent (:attr:`opponent_robot`) with the opponents' delay, s.
+
+        Example:
+            >>> p = RealisticPhysics(opponent=RobotModel(a_max=2.0, v_max=2.0), delay_opponent=0.5)
+            >>> p.opponent_time(p.touch + np.array([0.25, 3.0])).tolist()   # 1 s and 1 m to full speed
+            [1.0, 2.5]
+        """
+        return self.robot_time(d, self.delay_opponent, self.opponent_robot)
 
     def to_dict(self) -> dict[str, Any]:
         """The scene file's ``physics`` object (every parameter written).
 
+        ``"opponent"`` (both its keys) only when the opponents' motion differs from ours, so a
+        file written before it existed reads and writes back unchanged.
+
         Example:
             >>> d = RealisticPhysics().to_dict()
-            >>> d["model"], d["ball"]["k_switch"], d["robot"]["a_max"], d["v_receive"]
-            ('realistic', 0.6, 3.0, 2.5)
+            >>> d["model"], d["ball"]["k_switch"], d["robot"]["a_max"], d["v_receive"], "opponent" in d
+            ('realistic', 0.6, 3.0, 2.5, False)
             >>> RealisticPhysics.from_dict(d) == RealisticPhysics()
             True
+            >>> RealisticPhysics(opponent=RobotModel(v_max=2.2, a_max=1.5)).to_dict()["opponent"]
+            {'a_max': 1.5, 'v_max': 2.2}
         """
+        theirs = {} if self.opponent is None else {"opponent": self.opponent.to_dict()}
         return {
             "model": self.name,
             "ball": self.ball.to_dict(),
             "robot": self.robot.to_dict(),
+            **theirs,
             **{name: getattr(self, name) for name in self.SCALARS},
         }
 
@@ -225,18 +269,27 @@ class RealisticPhysics:
             obj: The parsed JSON object.
             path: Its JSON path, in front of every error's path.
 
+        ``"opponent"`` is the opponents' ``{"a_max", "v_max"}``, each key optional: a missing one
+        takes ``robot``'s value (the file's, else the default).
+
         Raises:
             ScenarioError: For an unknown key or a bad value, naming it (``physics.robot.v_max: ...``).
 
         Example:
             >>> RealisticPhysics.from_dict({"robot": {"v_max": 3}, "delay_opponent": 0.1}).robot.v_max
             3.0
+            >>> RealisticPhysics.from_dict({"robot": {"a_max": 2}, "opponent": {"v_max": 2.2}}).opponent
+            RobotModel(a_max=2.0, v_max=2.2)
             >>> RealisticPhysics.from_dict({"robot": {"vmax": 3}})
             Traceback (most recent call last):
             ...
             fuzzypass.world.ScenarioError: physics.robot.vmax: unknown key (allowed: a_max, v_max)
+            >>> RealisticPhysics.from_dict({"opponent": {"v_max": -1}})
+            Traceback (most recent call last):
+            ...
+            fuzzypass.world.ScenarioError: physics.opponent.v_max: -1.0 must be positive
         """
-        top = json_object(obj, path, optional=("model", "ball", "robot", *cls.SCALARS))
+        top = json_object(obj, path, optional=("model", "ball", "robot", *cls.SCALARS, "opponent"))
         if "model" in top and top["model"] != cls.name:
             raise ScenarioError(f"{path}.model", f'expected "{cls.name}", got {show(top["model"])}')
         parts: dict[str, Any] = {}
@@ -246,6 +299,10 @@ class RealisticPhysics:
         if "robot" in top:
             robot = json_object(top["robot"], f"{path}.robot", optional=RobotModel.FIELDS)
             parts["robot"] = prefixed(f"{path}.robot", lambda: RobotModel(**robot))
+        if "opponent" in top:
+            theirs = json_object(top["opponent"], f"{path}.opponent", optional=RobotModel.FIELDS)
+            ours = parts.get("robot", RobotModel()).to_dict()
+            parts["opponent"] = prefixed(f"{path}.opponent", lambda: RobotModel(**{**ours, **theirs}))
         scalars = {name: top[name] for name in cls.SCALARS if name in top}
         return prefixed(path, lambda: cls(**parts, **scalars))
 
