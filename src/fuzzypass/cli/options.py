@@ -248,7 +248,8 @@ def add_physics_params(p: argparse.ArgumentParser | argparse._ArgumentGroup) -> 
         metavar="KEY=VALUE",
         default=None,
         help="set one realistic-physics parameter (repeatable): ball.acc_slide, ball.acc_roll, "
-        "ball.k_switch, robot.a_max, robot.v_max, v_receive, v_kick_max, delay_receiver, "
+        "ball.k_switch, robot.a_max, robot.v_max (our robots), opponent.a_max, opponent.v_max "
+        "(the opponents'; unset: the same as ours), v_receive, v_kick_max, delay_receiver, "
         "delay_opponent, ball_radius, robot_radius (SI units: m, s, m/s, m/s^2)",
     )
 
@@ -280,6 +281,9 @@ def physics_params(pairs: Sequence[str] | None) -> dict[str, float]:
 def with_params(physics: Physics, params: dict[str, float]) -> Physics:
     """``physics`` with the ``--physics-param`` values set; each value and key checked by the model.
 
+    ``opponent.a_max`` and ``opponent.v_max`` set the opponents' limits; one left unset is the
+    same as ours (``robot.*``, after this call's values), as in the scene file.
+
     Raises:
         UsageError: Under the paper's physics (it has no parameters), or for a bad key or value,
             naming it.
@@ -288,6 +292,8 @@ def with_params(physics: Physics, params: dict[str, float]) -> Physics:
         >>> from fuzzypass.physics import PHYSICS
         >>> with_params(PHYSICS["realistic"], {"robot.v_max": 3.0}).robot.v_max
         3.0
+        >>> with_params(PHYSICS["realistic"], {"robot.a_max": 2.0, "opponent.v_max": 2.2}).opponent
+        RobotModel(a_max=2.0, v_max=2.2)
         >>> with_params(PHYSICS["realistic"], {"robot.a_max": -1.0})
         Traceback (most recent call last):
         ...
@@ -304,13 +310,18 @@ def with_params(physics: Physics, params: dict[str, float]) -> Physics:
             "add --physics realistic"
         )
     obj: dict[str, Any] = physics.to_dict()
+    keys = [k for k in obj if k != "model"]
+    if "opponent" not in keys:
+        keys.insert(keys.index("robot") + 1, "opponent")
+    known = ", ".join(keys)
     for key, value in params.items():
         *parents, leaf = key.split(".")
+        if parents[:1] == ["opponent"]:
+            obj.setdefault("opponent", {})  # the same as ours until set: what is unset stays ours
         node = obj
         for part in parents:
             child = node.get(part)
             if not isinstance(child, dict):
-                known = ", ".join(k for k in obj if k != "model")
                 raise UsageError(f"--physics-param {key}: unknown key (known: {known})")
             node = child
         node[leaf] = value
