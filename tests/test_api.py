@@ -522,7 +522,9 @@ def test_a_weak_kick_far_from_everyone_stops_and_says_when(client: TestClient) -
 
 def test_the_physics_route_gives_the_defaults_and_a_row_for_every_parameter(client: TestClient) -> None:
     body = client.get("/api/physics").json()
-    realistic = fuzzypass.physics.RealisticPhysics().to_dict()
+    physics = fuzzypass.physics.RealisticPhysics()
+    # the scene file's object, and the opponents' limits (the same as ours): every box has a default
+    realistic = {**physics.to_dict(), "opponent": physics.opponent_robot.to_dict()}
     assert body["models"] == {"paper": {"model": "paper"}, "realistic": json.loads(json.dumps(realistic))}
     flat = {f"{k}.{kk}" for k, v in realistic.items() if isinstance(v, dict) for kk in v}
     flat |= {k for k, v in realistic.items() if not isinstance(v, dict) and k != "model"}

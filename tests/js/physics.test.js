@@ -5,11 +5,13 @@ import { assert, test } from "./harness.js";
 import {
   ballDistance,
   getPath,
+  parameterOf,
   parameterOfError,
   parameterValue,
   physicsModel,
   requestParts,
   robotDistance,
+  robotOf,
   withParameter,
 } from "/static/js/physics.js";
 import { animationAt, isRealistic, outcomeText, runsOf } from "/static/js/simulation.js";
@@ -84,6 +86,44 @@ test("realistic playback: the ball slows, runners start late and speed up; the p
   assert.ok(!isRealistic(paper));
   assert.deepEqual(animationAt(paper, runsOf(paper), 2, 1.5).ball, [6, 8]);
   assert.close(animationAt(paper, runsOf(paper), 2, 1.5).positions.get("me-2")[1], 4, 1e-12);
+});
+
+test("the opponents run with their own limits; without them, with ours", () => {
+  const ours = { a_max: 2, v_max: 2 };
+  const physics = { model: "realistic", robot: ours, opponent: { a_max: 1, v_max: 1 } };
+  assert.deepEqual(robotOf(physics, "team"), ours);
+  assert.deepEqual(robotOf(physics, "opponents"), { a_max: 1, v_max: 1 });
+  assert.deepEqual(robotOf({ model: "realistic", robot: ours }, "opponents"), ours);
+  assert.deepEqual(robotOf({ model: "realistic", robot: ours, opponent: { v_max: 3 } }, "opponents"), { a_max: 2, v_max: 3 });
+  // a box shows what the server reads: an opponent limit the scene lacks is ours
+  assert.equal(parameterOf({ robot: { v_max: 2.5 } }, "opponent.v_max"), 2.5);
+  assert.equal(parameterOf({ robot: { v_max: 2.5 }, opponent: { v_max: 2.2 } }, "opponent.v_max"), 2.2);
+  assert.equal(parameterOf({ robot: { v_max: 2.5 } }, "opponent.a_max"), undefined);
+  assert.equal(parameterOf({ robot: { v_max: 2.5 } }, "robot.a_max"), undefined);
+  // playback: after 1.5 s (delay 0.5) ours has gone 1 m, the slower opponent 0.5 m
+  const res = {
+    start: [0, 0],
+    velocity: [6, 0],
+    kick_speed: 6,
+    physics: { ...physics, ball: { acc_slide: -3, acc_roll: -0.5, k_switch: 0.5 } },
+    delays: { team: 0.5, opponents: 0.5 },
+    runs: [
+      { side: "team", id: 2, start: [0, 1], target: [0, 9] },
+      { side: "opponents", id: 1, start: [0, -1], target: [0, -9] },
+    ],
+  };
+  const at = animationAt(res, runsOf(res), 1.5, 99).positions;
+  assert.close(at.get("me-2")[1], 2, 1e-12);
+  assert.close(at.get("rival-1")[1], -1.5, 1e-12);
+});
+
+test("the server's answer carries the opponents' limits the page plays them with", async () => {
+  const slow = { model: "realistic", opponent: { a_max: 1.5, v_max: 2.2 } };
+  const { status, body: res } = await post("/api/simulate", { scenario: TWO, receiver: 2, seed: 3, physics: slow });
+  assert.equal(status, 200);
+  assert.deepEqual(res.physics.opponent, { a_max: 1.5, v_max: 2.2 });
+  assert.deepEqual(robotOf(res.physics, "opponents"), { a_max: 1.5, v_max: 2.2 });
+  assert.deepEqual(robotOf(res.physics, "team"), { a_max: 3, v_max: 2 });
 });
 
 test("a ball that stops untouched is said, with where and when", () => {

@@ -201,7 +201,9 @@ def simulation_motion(result: PassResult) -> dict[str, Any]:
 
     The page moves the ball ``BallModel.distance(kick_speed, t)`` along ``velocity`` (the closed
     form, over ``physics.ball`` of the answer) and each runner ``RobotModel.distance(t, delay)``
-    toward its target (``physics.robot``, ``delays[side]``); ``stop_time`` is when the ball stops.
+    toward its target (``physics.robot`` for ours, ``physics.opponent`` for the opponents when the
+    answer's physics has it, else ``physics.robot``; ``delays[side]``); ``stop_time`` is when the
+    ball stops.
     Under the paper's physics: nothing (a constant-speed ball, robots at the scene's speed).
 
     Example:

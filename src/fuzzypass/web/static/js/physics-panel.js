@@ -5,7 +5,7 @@
  */
 
 import { el } from "./dom.js";
-import { getPath, parameterOfError, parameterValue, physicsModel, withParameter, withPath } from "./physics.js";
+import { getPath, parameterOf, parameterOfError, parameterValue, physicsModel, withParameter, withPath } from "./physics.js";
 import * as S from "./state.js";
 
 const idOf = (path) => `phys-${path.replace(/\./g, "-")}`;
@@ -121,7 +121,7 @@ function sync(panel, scene) {
   panel.filled = true;
   const values = realistic ? scene.physics : info.models.realistic;
   for (const [path, { input }] of boxes) {
-    const v = getPath(values, path);
+    const v = parameterOf(values, path); // an opponent limit the scene does not give is ours
     const shown = v === undefined ? getPath(info.models.realistic, path) : v;
     // a box being typed in keeps its text; null (a box left empty) shows empty
     if (document.activeElement !== input) input.value = typeof shown === "number" ? String(shown) : "";

@@ -1,7 +1,7 @@
 /* The pass physics on the page: the scene file's "physics" object (GET /api/physics gives the
  * defaults and the panel's parameters), and the closed forms the animation plays: the
- * two-phase ball of BallModel.distance and the robots of RobotModel.distance
- * (fuzzypass.physics). Pure: no DOM.
+ * two-phase ball of BallModel.distance and the robots of RobotModel.distance, ours with
+ * `robot` and the opponents with `opponent` (fuzzypass.physics). Pure: no DOM.
  */
 
 /**
@@ -17,6 +17,32 @@ export function getPath(obj, path) {
     o = o[k];
   }
   return o;
+}
+
+/**
+ * A parameter's value in a physics object, as the server reads it: an opponent limit the object
+ * does not give ("opponent.v_max") is ours ("robot.v_max"); undefined when neither is given.
+ * @param {object|null|undefined} physics the scene file's "physics" object
+ * @param {string} path e.g. "opponent.a_max"
+ * @returns {*}
+ */
+export function parameterOf(physics, path) {
+  const v = getPath(physics, path);
+  if (v !== undefined || !path.startsWith("opponent.")) return v;
+  return getPath(physics, `robot.${path.slice("opponent.".length)}`);
+}
+
+/**
+ * The limits a side's robots move with under a realistic physics object: ours ("team": `robot`)
+ * or the opponents' ("opponents": `opponent`, a key it lacks taking `robot`'s).
+ * @param {object} physics the answer's "physics" object
+ * @param {string} side "team" or "opponents"
+ * @returns {{a_max: number, v_max: number}}
+ */
+export function robotOf(physics, side) {
+  const ours = (physics && physics.robot) || {};
+  if (side !== "opponents" || !physics || !physics.opponent) return ours;
+  return { ...ours, ...physics.opponent };
 }
 
 /**

@@ -3,11 +3,12 @@
  * Under the paper's physics the ball runs at its constant velocity and the robots at the
  * scene's speed. Under realistic physics (the answer carries `physics`, `kick_speed` and
  * `delays`) the ball slides, rolls and stops along its direction (BallModel.distance) and each
- * robot waits its side's reaction delay, then accelerates up to its top speed (RobotModel).
+ * robot waits its side's reaction delay, then accelerates up to its side's top speed (RobotModel:
+ * `physics.robot` for ours, `physics.opponent` for the opponents when the answer gives it).
  */
 
 import { fmt, fmtPoint } from "./format.js";
-import { ballDistance, robotDistance } from "./physics.js";
+import { ballDistance, robotDistance, robotOf } from "./physics.js";
 import { keyOf } from "./state.js";
 
 /**
@@ -45,7 +46,7 @@ export function animationAt(res, runs, t, speed) {
   const positions = new Map();
   const realistic = isRealistic(res);
   for (const r of runs) {
-    const go = realistic ? robotDistance(res.physics.robot, t, res.delays[r.side] || 0) : speed * t;
+    const go = realistic ? robotDistance(robotOf(res.physics, r.side), t, res.delays[r.side] || 0) : speed * t;
     const s = Math.min(r.d, go);
     positions.set(r.key, [r.start[0] + r.dir[0] * s, r.start[1] + r.dir[1] * s]);
   }
