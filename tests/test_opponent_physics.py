@@ -27,10 +27,11 @@ from fuzzypass.simulate import KickOutcomes, simulate_kicks
 from fuzzypass.timing import kick_of, time_dangers_many
 from fuzzypass.world import ScenarioError, Speeds, random_scenes
 
-#: The league's slowest and fastest opponents in TIGERs' bot-parameter database (2025).
-LUHBOTS = RobotModel(a_max=1.5, v_max=2.2)
+#: The league's lowest figures in TIGERs' bot-parameter database (2025): RoboTeam Twente's top
+#: speed and luhbots' acceleration; and its fastest robot, Immortals'.
+SLOWEST = RobotModel(a_max=1.5, v_max=2.2)
 IMMORTALS = RobotModel(a_max=3.3, v_max=3.2)
-SLOW = RealisticPhysics(opponent=LUHBOTS)
+SLOW = RealisticPhysics(opponent=SLOWEST)
 FAST = RealisticPhysics(opponent=IMMORTALS)
 
 #: A contested pass: 4 m along +x, one opponent 0.5 m off the line half-way.
@@ -69,7 +70,7 @@ def test_none_and_an_equal_model_are_one_physics() -> None:
     p = RealisticPhysics(opponent=RobotModel())
     assert p.opponent is None and p == RealisticPhysics() and hash(p) == hash(RealisticPhysics())
     assert p.opponent_robot is p.robot
-    assert SLOW.opponent == LUHBOTS and SLOW.opponent_robot == LUHBOTS and SLOW.robot == RobotModel()
+    assert SLOW.opponent == SLOWEST and SLOW.opponent_robot == SLOWEST and SLOW.robot == RobotModel()
     # None follows ours: a faster robot of ours is a faster opponent too
     fast_ours = RealisticPhysics(robot=RobotModel(v_max=3.0))
     assert fast_ours.opponent_robot.v_max == 3.0
@@ -80,12 +81,12 @@ def test_none_and_an_equal_model_are_one_physics() -> None:
 def test_opponent_time_is_the_opponents_closed_form_and_receiver_time_ours() -> None:
     for d in (0.05, 0.5, 1.0, 3.0, 9.0):
         run = max(d - SLOW.touch, 0.0)
-        want = closed_form_time(LUHBOTS, run, SLOW.delay_opponent)
+        want = closed_form_time(SLOWEST, run, SLOW.delay_opponent)
         assert float(SLOW.opponent_time(d)) == pytest.approx(want, rel=1e-15, abs=1e-15)
-        assert float(SLOW.opponent_time(d)) == float(LUHBOTS.time_to(run, SLOW.delay_opponent))
+        assert float(SLOW.opponent_time(d)) == float(SLOWEST.time_to(run, SLOW.delay_opponent))
         ours = closed_form_time(RobotModel(), run, SLOW.delay_receiver)
         assert float(SLOW.receiver_time(d)) == pytest.approx(ours, rel=1e-15, abs=1e-15)
-    # by hand: 1 m away, 0.8885 m to run (inside luhbots' 1.613 m of acceleration), 0.2 s late
+    # by hand: 1 m away, 0.8885 m to run (inside the slow opponents' 1.613 m of acceleration), 0.2 s late
     assert float(SLOW.opponent_time(1.0)) == pytest.approx(0.2 + math.sqrt(2 * 0.8885 / 1.5), abs=1e-12)
 
 
@@ -101,10 +102,10 @@ def test_slower_opponents_make_a_contested_pass_less_dangerous_and_its_grade_no_
     # by hand: 3 t_ball(|AM| = 2 m, the kick chosen for 4 m) over the opponent's time to cover h = 0.5 m
     v0 = float(kick_of(SLOW, 4.0, Speeds())[0])
     t_ball = float(SLOW.ball.time_to(v0, 2.0))
-    t_opp = closed_form_time(LUHBOTS, 0.5 - SLOW.touch, SLOW.delay_opponent)  # 0.2 + sqrt(2 * 0.3885 / 1.5)
+    t_opp = closed_form_time(SLOWEST, 0.5 - SLOW.touch, SLOW.delay_opponent)  # 0.2 + sqrt(2 * 0.3885 / 1.5)
     assert t_opp == pytest.approx(0.9197, abs=1e-4)
     assert line_slow == pytest.approx(3.0 * t_ball / t_opp, rel=1e-12)
-    t_near = closed_form_time(LUHBOTS, math.hypot(2.0, 0.5) - SLOW.touch, SLOW.delay_opponent)
+    t_near = closed_form_time(SLOWEST, math.hypot(2.0, 0.5) - SLOW.touch, SLOW.delay_opponent)
     assert recv_slow == pytest.approx(3.0 * float(kick_of(SLOW, 4.0, Speeds())[1]) / t_near, rel=1e-12)
     # the plans: the same candidates (the receiver is ours), each rated safer
     system = fuzzypass.load_system("paper")
@@ -207,7 +208,7 @@ def test_an_opponent_meeting_the_ball_head_on_is_timed_with_the_opponents_closed
     )
     t_meet = float(t[0, 0, 0])
     run = 3.0 - p.touch - float(p.ball.distance(4.0, t_meet))
-    assert t_meet == pytest.approx(closed_form_time(LUHBOTS, run, p.delay_opponent), abs=1e-6)
+    assert t_meet == pytest.approx(closed_form_time(SLOWEST, run, p.delay_opponent), abs=1e-6)
     ours = realistic_reach_times(
         [[[3.0, 0.0]]], [[0.0, 0.0]], [[[1.0, 0.0]]], [[4.0]], [[10.0]], p, p.delay_opponent, p.robot
     )
@@ -219,7 +220,7 @@ def test_an_opponent_meeting_the_ball_head_on_is_timed_with_the_opponents_closed
     v0 = float(np.hypot(*res.velocity[0]))
     t_judge = float(res.opponent_times[0, 0])
     run = 3.0 - p.touch - float(p.ball.distance(v0, t_judge))
-    assert t_judge == pytest.approx(float(LUHBOTS.time_to(run, p.delay_opponent)), abs=1e-6)
+    assert t_judge == pytest.approx(float(SLOWEST.time_to(run, p.delay_opponent)), abs=1e-6)
     assert res.outcome.tolist() == [INTERCEPTED]
 
 

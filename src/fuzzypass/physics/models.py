@@ -93,7 +93,7 @@ class RealisticPhysics:
         ([4.195, 6.5], [True, True], [2.5, 2.089])
         >>> round(float(p.ball_time(20.0, 6.5)), 3), round(float(p.robot_time(1.0, p.delay_receiver)), 3)
         (6.04, 0.828)
-        >>> slow = RealisticPhysics(opponent=RobotModel(a_max=1.5, v_max=2.2))   # luhbots' limits
+        >>> slow = RealisticPhysics(opponent=RobotModel(a_max=1.5, v_max=2.2))   # the league's lowest
         >>> round(float(slow.opponent_time(1.0)), 3), round(float(slow.receiver_time(1.0)), 3)
         (1.288, 0.828)
         >>> RealisticPhysics(opponent=RobotModel()).opponent is None          # the same as ours
