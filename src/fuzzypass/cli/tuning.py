@@ -80,6 +80,12 @@ def _checkpoint_of(args: argparse.Namespace) -> str:
     return checkpoint
 
 
+_PRESET_HELP = (
+    "field preset of the scenes ({}), or several separated by commas: "
+    "the objective is then the mean of their gains, on --scenarios scenes of each"
+)
+
+
 def _presets_of(text: str) -> str | tuple[str, ...]:
     """``--preset``: one preset's name, or several separated by commas (each named, none twice).
 
@@ -203,12 +209,7 @@ def add_tune_parser(sub: Any) -> None:
     )
     p.add_argument("--rules", action="store_true", help="also tune the rule consequents")
     p.add_argument("--fis", default=None, help="starting system (default: the model's)")
-    p.add_argument(
-        "--preset",
-        default=DEFAULT_PRESET,
-        help=f"field preset of the scenes ({presets_text()}), or several separated by commas: "
-        "the objective is then the mean of their gains, on --scenarios scenes of each",
-    )
+    p.add_argument("--preset", default=DEFAULT_PRESET, help=_PRESET_HELP.format(presets_text()))
     p.add_argument("--kicks", type=int_in(1, MAX_KICKS), default=20, help="kicks per pass (default 20)")
     p.add_argument(
         "--penalty",
