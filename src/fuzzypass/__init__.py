@@ -38,7 +38,15 @@ if TYPE_CHECKING:  # the names below, for type checkers; at run time each is imp
     from fuzzypass.fuzzy import load as load_fis
     from fuzzypass.fuzzy import loads as loads_fis
     from fuzzypass.model import PAPER, PASS_MODELS, ModelError, PassInput, PassModel, get_model
-    from fuzzypass.physics import PHYSICS, BallModel, PaperPhysics, RealisticPhysics, RobotModel, get_physics
+    from fuzzypass.physics import (
+        PHYSICS,
+        BallModel,
+        PaperPhysics,
+        PhysicsRange,
+        RealisticPhysics,
+        RobotModel,
+        get_physics,
+    )
     from fuzzypass.planner import (
         Decision,
         GradeMap,
@@ -95,6 +103,7 @@ _LAZY: dict[str, tuple[str, str]] = {
     "PassModel": ("fuzzypass.model", "PassModel"),
     "PassOption": ("fuzzypass.planner", "PassOption"),
     "PassResult": ("fuzzypass.simulate", "PassResult"),
+    "PhysicsRange": ("fuzzypass.physics", "PhysicsRange"),
     "Plan": ("fuzzypass.planner", "Plan"),
     "Policy": ("fuzzypass.policies", "Policy"),
     "PolicyStats": ("fuzzypass.evaluation", "PolicyStats"),
@@ -192,6 +201,7 @@ __all__ = [
     "PassModel",
     "PassOption",
     "PassResult",
+    "PhysicsRange",
     "Plan",
     "Policy",
     "PolicyStats",

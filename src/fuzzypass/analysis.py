@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import threading
 import weakref
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -181,6 +181,7 @@ def rate_candidates(
     cands: Candidates,
     features: Callable[[FloatArray], FloatArray],
     grades: Callable[[FloatArray], FloatArray],
+    corners: Sequence[Callable[[FloatArray], FloatArray]] = (),
 ) -> tuple[FloatArray, FloatArray]:
     """Inputs and grades of the valid candidates, in one evaluation (what a model's ``rate`` runs).
 
@@ -188,11 +189,18 @@ def rate_candidates(
         cands: The candidates of ``S`` scenes.
         features: Unclipped inputs ``(S, ..., n_inputs)`` of pass points ``(S, ..., 2)``.
         grades: Grades ``(N,)`` of unclipped input rows ``(N, n_inputs)``.
+        corners: More feature functions like ``features`` (the robust rating's corner physics,
+            :class:`~fuzzypass.physics.PhysicsRange`): each candidate's grade is then the least
+            of its grades under ``features`` and under each of these, all rows in one
+            evaluation, and its inputs are those that gave it (the first on a tie: ``features``').
+            None: the plain rating, unchanged.
 
     Returns:
         ``(inputs (S, n, n_c, n_inputs), grades (S, n, n_c))``: NaN inputs and ``-inf`` grades
         where a candidate is not valid; ``-inf`` too where nothing fired.
     """
+    if corners:
+        return _rate_robust(cands, (features, *corners), grades)
     batch = cands.valid.shape
     c2 = cands.xy
     if cands.every:
@@ -214,6 +222,38 @@ def rate_candidates(
         cols = np.where(ok, cols, np.nan)
     flat = np.full(ok.shape, -np.inf)
     flat[at] = np.fmax(g, -np.inf)  # NaN (nothing fired) is -inf
+    return inputs_by_pass(cols, batch), flat.reshape(batch)
+
+
+def _rate_robust(
+    cands: Candidates,
+    features: Sequence[Callable[[FloatArray], FloatArray]],
+    grades: Callable[[FloatArray], FloatArray],
+) -> tuple[FloatArray, FloatArray]:
+    """:func:`rate_candidates` with corners: ``K`` feature functions, the least grade of each candidate.
+
+    The valid candidates' inputs under each function are stacked into one ``(K N, n_inputs)``
+    evaluation (one call of the engine whatever ``K``); a loop over the ``K`` functions only,
+    each a batched feature call.
+    """
+    batch = cands.valid.shape
+    ok = cands.valid.reshape(-1)
+    at = ok.nonzero()[0]
+    n_valid = at.shape[0]
+    if batch[0] == 1:
+        pts = cands.xy.reshape(2, 1, -1).take(at, axis=2).transpose(1, 2, 0)  # (1, N_valid, 2)
+        sel = [input_columns(f(pts)) for f in features]  # K x (n_inputs, N_valid)
+    else:
+        pts = cands.xy.transpose(1, 2, 3, 0)
+        sel = [input_columns(f(pts)).take(at, axis=1) for f in features]
+    stacked = np.concatenate(sel, axis=1)  # (n_inputs, K N_valid)
+    g = np.fmax(grades(stacked.T), -np.inf).reshape(len(features), n_valid)  # NaN (nothing fired) is -inf
+    worst = np.argmin(g, axis=0)  # the first least: the nominal physics' on a tie
+    pick = worst * n_valid + np.arange(n_valid)
+    cols = np.full((stacked.shape[0], ok.shape[0]), np.nan)
+    cols[:, at] = stacked.take(pick, axis=1)
+    flat = np.full(ok.shape, -np.inf)
+    flat[at] = g.reshape(-1).take(pick)
     return inputs_by_pass(cols, batch), flat.reshape(batch)
 
 

@@ -50,7 +50,7 @@ from fuzzypass.chunks import (
 from fuzzypass.fuzzy import FuzzySystem, load_system
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.parallel import ordered_map, resolve_jobs
-from fuzzypass.physics import Physics, get_physics
+from fuzzypass.physics import Physics, PhysicsRange, get_physics
 from fuzzypass.policies import Choice, Policy, Situation, select_policies
 from fuzzypass.tallies import CALIBRATION_BINS, CalibrationBin, CalibrationTally, PolicyStats, Tally
 from fuzzypass.util import FloatArray
@@ -135,8 +135,11 @@ def evaluate_policies(
         calibration: Also measure the grade/completion calibration of every candidate.
         progress: Called with the number of scenes finished after each chunk.
         model: The pass model (:data:`~fuzzypass.model.PAPER` when ``None``).
-        physics: The physics that judges the passes (the paper's when ``None``), or its name.
-        planned_with: The physics the planner plans with (``physics`` when ``None``), or its name.
+        physics: The physics that judges the passes (the paper's when ``None``), or its name; a
+            :class:`~fuzzypass.physics.PhysicsRange` judges with its nominal physics.
+        planned_with: The physics the planner plans with (``physics`` when ``None``), or its name;
+            a :class:`~fuzzypass.physics.PhysicsRange` plans robustly (its corners too), so a judge
+            at one end of the range (``physics``) says what the robust rating buys.
         jobs: Worker processes (:func:`fuzzypass.parallel.resolve_jobs`: ``None`` is every core, 1 this
             process only); runs under :data:`MIN_PARALLEL_SCENES` scenes stay here. Not with ``ray``.
         ray: Play on the Ray cluster at this address instead (:func:`fuzzypass.cluster.connect`:
@@ -238,6 +241,8 @@ class _Run:
         """
         judge = get_physics(physics)
         planner = get_physics(judge if planned_with is None else planned_with)
+        if isinstance(judge, PhysicsRange):
+            judge = judge.nominal  # a judge plays one physics: a range's nominal one
         sys_ = load_system(m.default_system) if system is None else system
         low, high = m.check(sys_)
         batch, kick_rng, policy_rng = run_streams(seed, scenes, preset, players, m)
@@ -293,6 +298,8 @@ class _Run:
             settings["physics"] = self.judge.name
             settings["planned_with"] = self.planned_with.name
             settings["judge_parameters"] = self.judge.to_dict()  # ball_speed and robot_speed are the paper's
+            if self.planned_with.name == self.judge.name == "realistic" and self.planned_with != self.judge:
+                settings["planned_parameters"] = self.planned_with.to_dict()  # a range, or other values
         return settings
 
 

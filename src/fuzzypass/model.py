@@ -48,7 +48,7 @@ from fuzzypass.features import PAPER_GEOMETRY, PAPER_INPUTS, PAPER_TIMES, Featur
 from fuzzypass.fuzzy import FuzzySystem, infer, load_system
 from fuzzypass.geometry import clip_inputs
 from fuzzypass.parallel import MIN_THREAD_ROWS, evaluate_rows
-from fuzzypass.physics import PHYSICS, Physics, RealisticPhysics, resolve_physics
+from fuzzypass.physics import PHYSICS, Physics, RealisticPhysics, corners_of, resolve_physics
 from fuzzypass.timing import kick_of, reaches
 from fuzzypass.util import BoolArray, FloatArray
 from fuzzypass.world import (
@@ -442,6 +442,10 @@ class PassModel:
             speeds: The speeds of every scene.
             settings: The system, compat and physics.
 
+        Under a :class:`~fuzzypass.physics.PhysicsRange` each candidate is rated at the nominal
+        physics and at the range's corners, and keeps the least grade and the inputs that gave
+        it (the robust rating of :mod:`fuzzypass.physics.ranges`), all in one evaluation.
+
         Returns:
             ``(inputs (S, n, n_c, n_inputs), grades (S, n, n_c))``: unclipped inputs (NaN where
             a candidate is not valid) and grades (``-inf`` where not valid or nothing fired).
@@ -450,7 +454,11 @@ class PassModel:
             self.features_many, a, o=o, field=field, speeds=speeds, physics=settings.physics
         )
         grades = functools.partial(self.grades, settings.system, compat=settings.compat)
-        return rate_candidates(cands, features, grades)
+        corners = [
+            functools.partial(self.features_many, a, o=o, field=field, speeds=speeds, physics=corner)
+            for corner in corners_of(settings.physics)
+        ]
+        return rate_candidates(cands, features, grades, corners)
 
     def kick(
         self, physics: Physics, distance: ArrayLike, speeds: Speeds

@@ -42,7 +42,7 @@ from fuzzypass.analysis import PlanSettings
 from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.pass_rules import REFUSAL_KEYS, refusals
-from fuzzypass.physics import Physics
+from fuzzypass.physics import Physics, corners_of
 from fuzzypass.plans import Decision, GradeMap, PassEvaluation, PassOption, Plan, frozen_value, plan_of
 from fuzzypass.util import FloatArray, IndexArray, IntArray
 from fuzzypass.world import Scenario, SceneBatch
@@ -371,8 +371,19 @@ def evaluate_pass(
         raise ValueError(f"pass_point: ({c[0]:g}, {c[1]:g}) is off the field")
     a = scenario.possessor_xy
     raw = m.features_one(a, c[None, :], scenario.opponent_xy, scenario.field, scenario.speeds, ph)
+    corners = corners_of(ph)
+    if corners:  # the robust rating: the least grade over the nominal physics and the corners
+        more = [
+            m.features_one(a, c[None, :], scenario.opponent_xy, scenario.field, scenario.speeds, p)
+            for p in corners
+        ]
+        rows = np.concatenate([raw, *more])  # (K, n_inputs), one evaluation
+        every = m.grades(settings.system, rows, compat)
+        worst = int(np.argmin(np.fmax(every, -np.inf)))  # nothing fired (NaN) is the least
+        raw, grade = rows[worst : worst + 1], float(every[worst])
+    else:
+        grade = float(m.grades(settings.system, raw, compat)[0])
     clipped = m.clip(settings.system, raw)
-    grade = float(m.grades(settings.system, raw, compat)[0])
     move = float(np.hypot(*(c - bi)))
     distance = float(np.hypot(*(c - a)))
     reach = m.in_reach(a, bi, c, scenario.speeds, ph)
@@ -425,7 +436,8 @@ def grade_map(
     xs = np.asarray((np.arange(nx) + 0.5) * (f.length / nx) - f.half_length, dtype=np.float64)
     ys = np.asarray((np.arange(ny) + 0.5) * (f.width / ny) - f.half_width, dtype=np.float64)
     pts = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
-    inputs = m.features_one(
-        scenario.possessor_xy, pts, scenario.opponent_xy, f, scenario.speeds, settings.physics
-    )
-    return GradeMap(xs, ys, m.grades(settings.system, inputs, compat, jobs=jobs).reshape(ny, nx))
+    every: tuple[Physics, ...] = (settings.physics, *corners_of(settings.physics))  # a range: its corners too
+    a, o = scenario.possessor_xy, scenario.opponent_xy
+    inputs = np.concatenate([m.features_one(a, pts, o, f, scenario.speeds, p) for p in every])
+    grades = m.grades(settings.system, inputs, compat, jobs=jobs).reshape(len(every), ny, nx)
+    return GradeMap(xs, ys, grades[0] if len(every) == 1 else grades.min(axis=0))

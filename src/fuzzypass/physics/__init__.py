@@ -4,6 +4,8 @@
   checks of their parameters.
 - :mod:`~fuzzypass.physics.models`: :class:`PaperPhysics`, :class:`RealisticPhysics` and its
   :class:`Kick`, :data:`PHYSICS`, the scene file's ``"physics"`` object, the robot and ball radii.
+- :mod:`~fuzzypass.physics.ranges`: :class:`PhysicsRange`, realistic physics with intervals
+  (the scene file's ``"interval"``), and the corners the planner's robust rating grades at.
 
 Two models, chosen per call:
 
@@ -42,10 +44,10 @@ from fuzzypass.physics.models import (
     Physics,
     RealisticPhysics,
     get_physics,
-    physics_from_dict,
     resolve_physics,
 )
 from fuzzypass.physics.motion import BallModel, RobotModel
+from fuzzypass.physics.ranges import PhysicsRange, corners_of, physics_from_dict
 
 __all__ = [
     "BALL_RADIUS",
@@ -55,8 +57,10 @@ __all__ = [
     "Kick",
     "PaperPhysics",
     "Physics",
+    "PhysicsRange",
     "RealisticPhysics",
     "RobotModel",
+    "corners_of",
     "get_physics",
     "physics_from_dict",
     "resolve_physics",
