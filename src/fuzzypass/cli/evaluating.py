@@ -97,6 +97,35 @@ def _named_physics(args: argparse.Namespace) -> dict[str, Physics]:
     return {name: with_params(ph, params) if name != "paper" else ph for name, ph in PHYSICS.items()}
 
 
+def _judge(args: argparse.Namespace, named: dict[str, Physics]) -> Physics | None:
+    """The judge of ``--judge-param``: realistic physics, the planner's nominal values with these set.
+
+    ``None`` without ``--judge-param`` (each run's own physics judges). Planning with the paper's
+    physics, the values are set on the realistic defaults (``--physics-param`` is refused there).
+
+    Raises:
+        UsageError: With ``--physics both``, an interval (a judge plays one physics), or a bad key
+            or value, naming it.
+    """
+    from fuzzypass.physics import PHYSICS, PhysicsRange
+
+    if not args.judge_param:
+        return None
+    if args.physics == "both":
+        raise UsageError("--judge-param: takes one planning physics (--physics paper or realistic), not both")
+    params = physics_params(args.judge_param, "--judge-param")
+    for key, value in params.items():
+        if isinstance(value, tuple):
+            raise UsageError(
+                f"--judge-param {key}: a judge plays one physics: give KEY=VALUE, not an interval"
+            )
+    planned = named[args.physics]
+    base = planned.nominal if isinstance(planned, PhysicsRange) else planned
+    if base.name == "paper":
+        base = PHYSICS["realistic"]
+    return with_params(base, params, "--judge-param")
+
+
 def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
     from fuzzypass.cluster import ClusterError
     from fuzzypass.evaluation import evaluate_policies
@@ -108,6 +137,7 @@ def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
     names = _policy_names(args.policies)
     runs = _runs(args)
     named = _named_physics(args)
+    judge = _judge(args, named)
     join_ray(args)
     update, close = _progress(args.scenarios * len(runs), "evaluate", io.err)
     common: dict[str, Any] = {
@@ -127,7 +157,7 @@ def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
                 args.scenarios,
                 args.seed,
                 **common,
-                physics=named[judged],
+                physics=named[judged] if judge is None else judge,
                 planned_with=named[planned],
                 jobs=args.jobs,
                 ray=args.ray,
@@ -188,6 +218,9 @@ def _physics_note(settings: dict[str, Any]) -> str:
     note = f", judged with {settings['physics']} physics"
     if settings["planned_with"] != settings["physics"]:
         note += f", planned with {settings['planned_with']} physics"
+    elif "planned_parameters" in settings:  # the same model, other parameters (--judge-param)
+        over = " over an interval" if "interval" in settings["planned_parameters"] else ""
+        note += f", planned with other {settings['planned_with']} parameters{over}"
     return note
 
 
@@ -297,6 +330,15 @@ def add_evaluate_parser(sub: Any) -> None:
         help="physics that plans and judges the passes; both: each, and the cross table (default paper)",
     )
     add_physics_params(p)
+    p.add_argument(
+        "--judge-param",
+        action="append",
+        metavar="KEY=VALUE",
+        default=None,
+        help="judge with realistic physics whose KEY is VALUE (repeatable; the keys of --physics-param): "
+        "the planner's nominal values with these set, while the planner plans with --physics and "
+        "--physics-param, e.g. an interval of them; not with --physics both",
+    )
     add_model(p)
     add_jobs(p, "runs of 300 scenes or more (the same report whatever N)")
     add_ray(p, "play the scene chunks")

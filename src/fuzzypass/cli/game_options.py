@@ -166,7 +166,7 @@ def decider_of(args: argparse.Namespace, io: Streams) -> Decider:
 
     model = model_of(args)
     system = pass_system(args.fis, model, io)
-    physics = physics_of(args)
+    physics = physics_of(args, intervals=False)
     try:
         world = WorldModel(team=args.team, side=args.side, preset=args.field)
     except ValueError as exc:

@@ -40,6 +40,7 @@ __all__ = [
     "MAX_SEED",
     "CommandParser",
     "Handler",
+    "ParamValue",
     "Streams",
     "UsageError",
     "add_jobs",
@@ -234,7 +235,7 @@ def pass_system(arg: str | None, model: PassModel, io: Streams) -> FuzzySystem:
 
 
 def add_physics_params(p: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
-    """Add ``--physics-param KEY=VALUE`` (repeatable): one realistic-physics parameter each.
+    """Add ``--physics-param KEY=VALUE`` or ``KEY=LOW:HIGH`` (repeatable): one realistic parameter each.
 
     Example:
         >>> p = CommandParser()
@@ -250,43 +251,68 @@ def add_physics_params(p: argparse.ArgumentParser | argparse._ArgumentGroup) -> 
         help="set one realistic-physics parameter (repeatable): ball.acc_slide, ball.acc_roll, "
         "ball.k_switch, robot.a_max, robot.v_max (our robots), opponent.a_max, opponent.v_max "
         "(the opponents'; unset: the same as ours), v_receive, v_kick_max, delay_receiver, "
-        "delay_opponent, ball_radius, robot_radius (SI units: m, s, m/s, m/s^2)",
+        "delay_opponent, ball_radius, robot_radius (SI units: m, s, m/s, m/s^2); KEY=LOW:HIGH "
+        "gives an interval (its middle is the nominal value): the planner then grades every pass "
+        "at the interval's ends too and keeps the lowest grade",
     )
 
 
-def physics_params(pairs: Sequence[str] | None) -> dict[str, float]:
-    """``--physics-param KEY=VALUE`` options as ``{"robot.v_max": 3.0, ...}``, each checked for form.
+ParamValue = float | tuple[float, float]
+"""A ``--physics-param`` value: a number, or an interval ``(low, high)`` (``KEY=LOW:HIGH``)."""
+
+
+def physics_params(pairs: Sequence[str] | None, option: str = "--physics-param") -> dict[str, ParamValue]:
+    """``--physics-param`` options as ``{"robot.v_max": 3.0, "ball.acc_roll": (-0.4, -0.26), ...}``.
+
+    ``KEY=VALUE`` is a number, ``KEY=LOW:HIGH`` an interval (a pair), each checked for form here
+    (finite numbers); the values themselves are checked by :func:`with_params`.
 
     Raises:
-        UsageError: A pair that is not ``KEY=VALUE``, or a value that is not a number.
+        UsageError: A pair that is not ``KEY=VALUE`` or ``KEY=LOW:HIGH``, or a value that is not a
+            finite number, naming the key.
 
     Example:
-        >>> physics_params(["robot.v_max=3", "delay_opponent=0.1"])
-        {'robot.v_max': 3.0, 'delay_opponent': 0.1}
+        >>> physics_params(["robot.v_max=3", "delay_opponent=0.1", "ball.acc_roll=-0.40:-0.26"])
+        {'robot.v_max': 3.0, 'delay_opponent': 0.1, 'ball.acc_roll': (-0.4, -0.26)}
+        >>> physics_params(["ball.acc_roll=-0.4:x"])
+        Traceback (most recent call last):
+        ...
+        fuzzypass.cli.options.UsageError: --physics-param ball.acc_roll: expected a number, got 'x'
     """
-    out: dict[str, float] = {}
+    out: dict[str, ParamValue] = {}
     for pair in pairs or ():
         key, sep, value = pair.partition("=")
         key = key.strip()
         if not sep or not key:
-            raise UsageError(f"--physics-param {pair!r}: expected KEY=VALUE, e.g. robot.v_max=3")
-        try:
-            number = float(value)
-        except ValueError:
-            raise UsageError(f"--physics-param {key}: expected a number, got {value.strip()!r}") from None
-        out[key] = number
+            raise UsageError(f"{option} {pair!r}: expected KEY=VALUE or KEY=LOW:HIGH, e.g. robot.v_max=3")
+        parts = value.split(":")
+        if len(parts) > 2:
+            raise UsageError(f"{option} {key}: expected VALUE or LOW:HIGH, got {value.strip()!r}")
+        numbers = []
+        for part in parts:
+            try:
+                number = float(part)
+            except ValueError:
+                raise UsageError(f"{option} {key}: expected a number, got {part.strip()!r}") from None
+            if not math.isfinite(number):
+                raise UsageError(f"{option} {key}: {number} is not a finite number")
+            numbers.append(number)
+        out[key] = numbers[0] if len(numbers) == 1 else (numbers[0], numbers[1])
     return out
 
 
-def with_params(physics: Physics, params: dict[str, float]) -> Physics:
+def with_params(physics: Physics, params: dict[str, ParamValue], option: str = "--physics-param") -> Physics:
     """``physics`` with the ``--physics-param`` values set; each value and key checked by the model.
 
     ``opponent.a_max`` and ``opponent.v_max`` set the opponents' limits; one left unset is the
-    same as ours (``robot.*``, after this call's values), as in the scene file.
+    same as ours (``robot.*``, after this call's values), as in the scene file. An interval
+    ``(low, high)`` makes the answer a :class:`~fuzzypass.physics.PhysicsRange` whose nominal
+    value for that key is the interval's middle; a scene's own intervals stay, but for the keys
+    set here (a number makes its key a point again).
 
     Raises:
-        UsageError: Under the paper's physics (it has no parameters), or for a bad key or value,
-            naming it.
+        UsageError: Under the paper's physics (it has no parameters), or for a bad key, value or
+            interval, naming it.
 
     Example:
         >>> from fuzzypass.physics import PHYSICS
@@ -294,27 +320,35 @@ def with_params(physics: Physics, params: dict[str, float]) -> Physics:
         3.0
         >>> with_params(PHYSICS["realistic"], {"robot.a_max": 2.0, "opponent.v_max": 2.2}).opponent
         RobotModel(a_max=2.0, v_max=2.2)
+        >>> r = with_params(PHYSICS["realistic"], {"ball.acc_roll": (-0.40, -0.26)})
+        >>> r.ball.acc_roll, r.intervals
+        (-0.33, {'ball.acc_roll': (-0.4, -0.26)})
         >>> with_params(PHYSICS["realistic"], {"robot.a_max": -1.0})
         Traceback (most recent call last):
         ...
         fuzzypass.cli.options.UsageError: --physics-param robot.a_max: -1.0 must be positive
+        >>> with_params(PHYSICS["realistic"], {"ball.acc_roll": (0.26, 0.40)})  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        fuzzypass.cli.options.UsageError: --physics-param ball.acc_roll: 0.26 must be negative ...
     """
-    from fuzzypass.physics import physics_from_dict
+    from fuzzypass.physics import PhysicsRange, RealisticPhysics, physics_from_dict
     from fuzzypass.world import ScenarioError
 
     if not params:
         return physics
-    if physics.name == "paper":
+    if not isinstance(physics, RealisticPhysics):
         raise UsageError(
-            f"--physics-param {next(iter(params))}: the paper's physics has no parameters; "
-            "add --physics realistic"
+            f"{option} {next(iter(params))}: the paper's physics has no parameters; add --physics realistic"
         )
-    obj: dict[str, Any] = physics.to_dict()
+    points = {k: v for k, v in params.items() if not isinstance(v, tuple)}
+    ranges = {k: v for k, v in params.items() if isinstance(v, tuple)}
+    obj: dict[str, Any] = RealisticPhysics.to_dict(physics)  # the nominal values (a range's too)
     keys = [k for k in obj if k != "model"]
     if "opponent" not in keys:
         keys.insert(keys.index("robot") + 1, "opponent")
     known = ", ".join(keys)
-    for key, value in params.items():
+    for key, value in points.items():
         *parents, leaf = key.split(".")
         if parents[:1] == ["opponent"]:
             obj.setdefault("opponent", {})  # the same as ours until set: what is unset stays ours
@@ -322,25 +356,48 @@ def with_params(physics: Physics, params: dict[str, float]) -> Physics:
         for part in parents:
             child = node.get(part)
             if not isinstance(child, dict):
-                raise UsageError(f"--physics-param {key}: unknown key (known: {known})")
+                raise UsageError(f"{option} {key}: unknown key (known: {known})")
             node = child
         node[leaf] = value
     try:
-        return physics_from_dict(obj)
+        point = physics_from_dict(obj)
     except ScenarioError as exc:
-        raise UsageError(f"--physics-param {str(exc).removeprefix('physics.')}") from None
+        raise UsageError(f"{option} {str(exc).removeprefix('physics.')}") from None
+    assert isinstance(point, RealisticPhysics)
+    kept = physics.intervals if isinstance(physics, PhysicsRange) else {}
+    kept = {k: v for k, v in kept.items() if k not in params}  # a number makes its key a point again
+    if not ranges and not kept:
+        return point
+    try:
+        nominal = PhysicsRange.from_params({}, ranges, base=point)  # the new keys at their middles
+        return PhysicsRange.of(nominal, {**kept, **nominal.intervals}) if kept else nominal
+    except ScenarioError as exc:
+        key = exc.path.removeprefix("interval.").partition("[")[0]
+        raise UsageError(f"{option} {key}: {exc.problem}") from None
 
 
-def physics_of(args: argparse.Namespace) -> Physics:
+def physics_of(args: argparse.Namespace, *, intervals: bool = True) -> Physics:
     """The physics of ``--physics NAME`` with its ``--physics-param`` values.
+
+    ``intervals=False``: a command that plans live games refuses ``KEY=LOW:HIGH`` (the geometry
+    packet gives their ball, so a range of ball values would not hold it).
+
+    Raises:
+        UsageError: A bad parameter, or an interval where ``intervals`` is off.
 
     Example:
         >>> physics_of(argparse.Namespace(physics="realistic", physics_param=["robot.v_max=2"])).robot.v_max
         2.0
     """
-    from fuzzypass.physics import PHYSICS
+    from fuzzypass.physics import PHYSICS, PhysicsRange
 
-    return with_params(PHYSICS[args.physics], physics_params(args.physics_param))
+    physics = with_params(PHYSICS[args.physics], physics_params(args.physics_param))
+    if not intervals and isinstance(physics, PhysicsRange):
+        raise UsageError(
+            f"--physics-param {physics.interval[0][0]}: an interval (LOW:HIGH) is for plan, evaluate "
+            "and tune; give one value"
+        )
+    return physics
 
 
 def add_jobs(p: argparse.ArgumentParser, what: str) -> None:

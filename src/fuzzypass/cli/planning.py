@@ -95,6 +95,8 @@ def _plan_table(name: str, result: Plan, model: PassModel) -> str:
     )
     if realistic:
         head += f", {result.physics.name} physics"
+        if getattr(result.physics, "interval", ()):  # a PhysicsRange: graded at its ends too
+            head += " over an interval (each grade the least at its nominal values and ends)"
     cols = f"  {'rank':>4} {'receiver':>8} {'grade':>7} {'static':>7} {'pass point':>15} {'move':>6}"
     cols += "".join(f" {i.short:>6}" for i in model.inputs)
     if realistic:  # the kick: speed (m/s), ball travel time (s), speed on arrival (m/s)

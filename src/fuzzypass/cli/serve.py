@@ -165,7 +165,7 @@ def _game_decider(
     from fuzzypass.games import DeciderSpec
 
     plan_system = system if system is not None else pass_system(None, model, io)
-    physics = physics_of(args)
+    physics = physics_of(args, intervals=False)
     decider = DeciderSpec(
         team=args.team or "yellow", side=args.side, preset=args.field, system=plan_system, model=model,
         physics=physics, dynamic=not args.static,

@@ -27,27 +27,36 @@ Under a range a candidate's grade is the least of its grades at the nominal phys
 
 - the slowest carpet and the fastest one: every ball key (:data:`BALL_KEYS`: the two
   decelerations, ``k_switch``, ``v_receive``, ``v_kick_max``) at its low end, and every one at
-  its high end. Both are needed, because the passer kicks for the ball it has (the judge's
-  rule): on a faster-rolling carpet the kick that arrives at ``v_receive`` is softer and slower
-  on the way (short passes are more dangerous there), while a capped long kick is slower on the
-  slow carpet;
+  its high end. Each corner rates a pass as the judge plays it there: the passer kicks for the
+  ball it has (that corner's kick speed). Both ends are needed: on a faster-rolling carpet the
+  kick that arrives at ``v_receive`` is softer and slower on the way (short passes are more
+  dangerous there), while a capped long kick is slower on the slow carpet;
 - with the opponents at their fast end in both: the highest ``opponent.v_max`` and
   ``opponent.a_max`` (and ``robot.*``, which time the opponents when they have no limits of their
   own), the largest radii (a robot touches sooner) and the lowest ``delay_opponent``.
 
 Why not the opponents' slow end: an opponent's time to any point only shrinks as it gets faster,
 reacts sooner or touches sooner, so every danger ``3 t_ball / t_opponent`` is at least as high at
-the fast end, for every candidate. The slow end can only grade lower where the system's grade
-rises with a danger. Measured on 200 random Division A scenes (seeds 0..199, 11 v 11, 83,564
-rated candidates, the whole range of the README; ``tests/test_robust_physics.py`` checks the
-count), for ``pass_tuned_realistic.fis`` the slow-opponent corner grades below the fast one for
-0.21% of the candidates (the largest difference 0.54 of a 20-point grade) and for the paper's
-system for none: a third corner would cost a third more rating for that. The nominal physics is
-in the minimum too, so a robust grade is never above the nominal one, whatever the system.
+the fast end, for every candidate. The slow end can grade lower only where a system's grade
+rises with a danger: by the system's surface, not because the pass is any more dangerous.
+Measured on 200 random Division A scenes (seeds 0..199, 11 v 11, 58,068 rated candidates, the
+whole range of the README), same candidates, each ball end: for the paper's system the slow end
+never grades lower; for ``pass_tuned.fis`` it does for 5.3-5.6% of the candidates (by at most
+0.59 of a 20-point grade), for ``pass_tuned_realistic.fis`` for 5.4% (by at most 1.0), and
+adding both slow corners would lower 3.8% of its robust grades. It buys nothing: judged at both
+ends of the range (the README's table, 500 scenes) four corners complete exactly as many passes
+as two (91.3% and 97.3%) and gain 0.002 and 0.001 m less, for five ratings of a candidate
+instead of three. Both ball ends
+are needed: the slow carpet gives the least grade for 10.3% of those candidates, the fast one
+for 30.2% (``pass_tuned_realistic.fis``; the nominal physics or a tie for the rest). The nominal
+physics is in the minimum too, so a robust grade is never above the nominal one, whatever the
+system (``python scripts/robust_comparison.py --corners`` counts these).
 
-What stays nominal: the kick (its speed is chosen for the nominal ball, so the plan's
-``kick_speed``, ``ball_time`` and ``receive_speed`` are the nominal's) and the reach region: the
-receiver assumes the nominal ball when it runs to the pass point. ``delay_receiver`` (and
+What stays nominal: the kick the plan gives (its speed is chosen for the nominal ball: the
+plan's ``kick_speed``, ``ball_time`` and ``receive_speed`` are the nominal's) and the reach
+region: the receiver assumes the nominal ball, and runs to a pass point it reaches in time for
+the nominal kick (the region is not searched again at the corners: that search is most of a
+realistic plan's cost). ``delay_receiver`` (and
 ``robot.*`` once the opponents have their own limits) only move the receiver, so an interval on
 them is carried but does not change the grades. A range whose intervals are all points has no
 corners, and its plans are its nominal physics' bit for bit.
