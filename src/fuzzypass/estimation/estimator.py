@@ -1,0 +1,655 @@
+"""The physics of a game measured from its own vision stream: :class:`PhysicsEstimator` and its estimate.
+
+Feed :class:`PhysicsEstimator` the decoded camera frames
+(:class:`~fuzzypass.world.sources.ssl_frames.VisionFrame`, with
+:meth:`~PhysicsEstimator.on_vision`) and the geometry
+(:meth:`~PhysicsEstimator.on_geometry`), live or from a log alike (or the raw
+datagrams with :meth:`~PhysicsEstimator.feed`); ask
+:meth:`~PhysicsEstimator.estimate` for a :class:`PhysicsEstimate` whenever you
+like.
+
+**Why camera frames and not the world model's frames.** The ball model is a
+fit of positions against time at the 1 mm level: every detection must keep its
+own camera's capture time. :class:`~fuzzypass.world.live.WorldModel` merges the
+*latest* frame of each camera, so its snapshot mixes capture times up to a frame
+apart (10 cm for a ball at 6 m/s) and stamps them with the newest one; it also
+clips robots onto the field lines and turns the world to our side. The
+estimator keeps every camera's detections as they were seen, with the same
+handler names and arguments as the world model (``on_vision(frame, t_recv)``,
+``on_geometry(g)``), so a live loop hands each decoded frame to both.
+
+**Cheap per frame.** A frame is copied into preallocated numpy arrays (the most
+confident ball, every robot), nothing more: a few microseconds. Repeats are
+dropped (a frame no newer than its camera's last, or a camera that sends the
+very same detections again, a frozen image). When the arrays fill up, the older
+part is analysed once (:mod:`.ball`, :mod:`.robots`), only its findings (one fit
+per kick, one value per run of a robot, one delay per reaction) are kept, and
+the arrays are compacted, keeping ``keep`` s for what is still going on.
+:meth:`~PhysicsEstimator.estimate` analyses what is left in the arrays and
+pools everything: call it once a second, not once a frame.
+
+**Priors.** Until evidence comes in, each parameter is the prior: the geometry
+packet's ball model when one was sent (``source`` ``"geometry"``), else the
+defaults of :class:`~fuzzypass.physics.RealisticPhysics` (``"default"``), each
+with the spread of :data:`PRIOR_SD`. A measured parameter is the
+precision-weighted blend of the prior and the pooled measurement (its weight
+grows with the kicks, runs or reactions measured), so the estimate moves to the
+measurement as evidence comes in; its interval is the blend's.
+
+Example:
+    >>> import os, tempfile
+    >>> from fuzzypass.physics import BallModel, RobotModel
+    >>> from fuzzypass.world.sources.ssl_kicks import write_physics_log
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     log = write_physics_log(os.path.join(d, "k.log"), ball=BallModel(-3.4, -0.3, 0.66),
+    ...                             ours=RobotModel(2.5, 2.8), theirs=RobotModel(2.0, 2.4),
+    ...                             delay_opponent=0.15, seed=3, kicks=8, chips=0)
+    ...     est = estimate_logs([log.path], team="yellow")
+    >>> est.source, round(est.params["ball.acc_roll"], 2), est.samples["ball.acc_roll"] >= 5
+    ('measured', -0.3, True)
+    >>> sorted(est.to_dict())
+    ['interval', 'notes', 'params', 'physics', 'samples', 'source']
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Iterable, Mapping
+from types import MappingProxyType
+from typing import Any, Literal
+
+import numpy as np
+
+from fuzzypass.estimation.ball import (
+    BALL_KEYS,
+    KickFit,
+    RobotPoints,
+    ball_parameters,
+    ball_track,
+    find_segments,
+    fit_segment,
+    segments_air,
+)
+from fuzzypass.estimation.robots import (
+    COLOR_SHIFT,
+    HURRY_SPEED,
+    Reaction,
+    Run,
+    reaction_delays,
+    robot_runs,
+    robot_tracks,
+    team_limits,
+)
+from fuzzypass.estimation.stats import Combined, combine
+from fuzzypass.physics import BallModel, RealisticPhysics, RobotModel
+from fuzzypass.physics.models import BALL_RADIUS, ROBOT_RADIUS
+from fuzzypass.util import FloatArray
+from fuzzypass.world.fields import DEFAULT_PRESET, get_preset
+from fuzzypass.world.sources.ssl_frames import Color, FieldGeometry, VisionFrame
+
+__all__ = [
+    "BLOCK",
+    "KEYS",
+    "MIN_REACTIONS",
+    "PRIOR_SD",
+    "PhysicsEstimate",
+    "PhysicsEstimator",
+    "estimate_logs",
+]
+
+BLOCK = 64
+"""Camera frames staged (only referenced) before they are copied into the arrays together."""
+MIN_REACTIONS = 3
+"""The fewest reactions (to at least two kicks) that measure ``delay_opponent``."""
+
+KEYS = (
+    "ball.acc_slide",
+    "ball.acc_roll",
+    "ball.k_switch",
+    "robot.v_max",
+    "robot.a_max",
+    "opponent.v_max",
+    "opponent.a_max",
+    "delay_opponent",
+)
+"""The estimated parameters by the keys of ``--physics-param`` (``robot.*``: ours; ``opponent.*``: theirs)."""
+
+PRIOR_SD: Mapping[str, float] = MappingProxyType(
+    {
+        "ball.acc_slide": 0.5,
+        "ball.acc_roll": 0.06,
+        "ball.k_switch": 0.05,
+        "robot.v_max": 0.5,
+        "robot.a_max": 1.0,
+        "opponent.v_max": 0.5,
+        "opponent.a_max": 1.0,
+        "delay_opponent": 0.1,
+    }
+)
+"""How far each prior may be off (one standard deviation): about the league's spread of fields and robots."""
+
+#: Where each estimate must stay (signs and ranges of the physics' own checks).
+_RANGE = {
+    "ball.acc_slide": (-1e3, -1e-3),
+    "ball.acc_roll": (-1e3, -1e-3),
+    "ball.k_switch": (1e-3, 1.0),
+    "robot.v_max": (1e-3, 1e3),
+    "robot.a_max": (1e-3, 1e3),
+    "opponent.v_max": (1e-3, 1e3),
+    "opponent.a_max": (1e-3, 1e3),
+    "delay_opponent": (0.0, 1e3),
+}
+
+
+@dataclasses.dataclass(frozen=True)
+class PhysicsEstimate:
+    """What the stream says about the physics (:meth:`PhysicsEstimator.estimate`).
+
+    Attributes:
+        params: Every key of :data:`KEYS` with its value (measured, blended with the prior, or the prior).
+        interval: Each key's ``(low, high)`` at 95%.
+        samples: How many measurements each key pooled (kicks, robot runs, reactions), and the totals
+            ``kicks`` (kicks fitted), ``kicks_left_out``, ``robot_tracks``, ``opponent_tracks`` (robots
+            whose runs were pooled) and ``reactions``.
+        notes: What could not be measured, and why.
+        source: ``"measured"`` (at least one key measured), ``"geometry"`` (the geometry's ball model,
+            nothing measured) or ``"default"``.
+        prior: Where the ball's prior came from: ``"geometry"`` or ``"default"``.
+    """
+
+    params: dict[str, float]
+    interval: dict[str, tuple[float, float]]
+    samples: dict[str, int]
+    notes: tuple[str, ...]
+    source: Literal["default", "geometry", "measured"]
+    prior: Literal["default", "geometry"] = "default"
+
+    def physics(self, base: RealisticPhysics | None = None) -> RealisticPhysics:
+        """``base`` (the defaults when ``None``) with the estimated ball, both teams' limits and the delay.
+
+        Our limits are ``robot``, the opponents' ``opponent`` (stored as ``None`` when they equal ours).
+
+        Example:
+            >>> est = PhysicsEstimator().estimate()
+            >>> est.physics().ball == RealisticPhysics().ball, est.physics().opponent, est.source
+            (True, None, 'default')
+        """
+        p = self.params
+        return dataclasses.replace(
+            base or RealisticPhysics(),
+            ball=BallModel(p["ball.acc_slide"], p["ball.acc_roll"], p["ball.k_switch"]),
+            robot=RobotModel(a_max=p["robot.a_max"], v_max=p["robot.v_max"]),
+            opponent=RobotModel(a_max=p["opponent.a_max"], v_max=p["opponent.v_max"]),
+            delay_opponent=p["delay_opponent"],
+        )
+
+    def scene_physics(self) -> dict[str, Any]:
+        """The scene file's ``"physics"`` object with these values (paste it into a scene file).
+
+        Only what was estimated is written (``ball``, ``robot``, ``opponent`` when it differs from
+        ``robot``, ``delay_opponent``); the scene file's other keys keep their defaults.
+
+        Example:
+            >>> d = PhysicsEstimator().estimate().scene_physics()
+            >>> d["model"], d["ball"]
+            ('realistic', {'acc_slide': -3.0, 'acc_roll': -0.35, 'k_switch': 0.6})
+            >>> d["robot"], d["delay_opponent"], "opponent" in d
+            ({'a_max': 3.0, 'v_max': 2.0}, 0.2, False)
+        """
+        out: dict[str, Any] = self.physics().to_dict()
+        for key in ("v_receive", "v_kick_max", "delay_receiver", "ball_radius", "robot_radius"):
+            out.pop(key, None)
+        for key, value in out.items():
+            if isinstance(value, dict):
+                out[key] = {k: round(v, 5) for k, v in value.items()}
+            elif isinstance(value, float):
+                out[key] = round(value, 5)
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON object of the estimate (numbers rounded to 5 decimals).
+
+        Its keys: ``params``, ``interval`` (``[low, high]``), ``samples``, ``notes``, ``source`` and
+        ``physics`` (:meth:`scene_physics`).
+        """
+        return {
+            "params": {k: round(v, 5) for k, v in self.params.items()},
+            "interval": {k: [round(lo, 5), round(hi, 5)] for k, (lo, hi) in self.interval.items()},
+            "samples": dict(self.samples),
+            "notes": list(self.notes),
+            "source": self.source,
+            "physics": self.scene_physics(),
+        }
+
+
+@dataclasses.dataclass
+class _Evidence:
+    """What an analysed stretch of the stream showed."""
+
+    fits: list[tuple[KickFit, bool]] = dataclasses.field(default_factory=list)
+    runs: list[Run] = dataclasses.field(default_factory=list)
+    reactions: list[Reaction] = dataclasses.field(default_factory=list)
+    our_kicks: int = 0
+
+    def extend(self, other: _Evidence) -> None:
+        self.fits += other.fits
+        self.runs += other.runs
+        self.reactions += other.reactions
+        self.our_kicks += other.our_kicks
+
+
+class PhysicsEstimator:
+    """Measures the ball's two-phase model, both teams' limits and the opponents' delay from vision frames.
+
+    Args:
+        team: Our colour: ``robot.*`` are its limits, ``opponent.*`` the other colour's, and
+            ``delay_opponent`` is how long the other colour takes to react to our kicks.
+        preset: The field until geometry arrives (it says where the ball leaves the field).
+        capacity: Seconds of an 11 v 11 game at 60 Hz on 4 cameras the arrays hold before the
+            older part is analysed (more players or cameras fill them sooner).
+        keep: Seconds of the newest data kept unanalysed when the arrays are compacted.
+
+    Raises:
+        ValueError: For a bad colour, capacity or ``keep``.
+
+    Example:
+        >>> from fuzzypass.world.sources.ssl_frames import RobotDetections
+        >>> est = PhysicsEstimator(team="blue")
+        >>> e = RobotDetections.of([1], [[0.0, 0.0]])
+        >>> frame = VisionFrame(0, 1, 10.0, 10.0, np.array([[0.2, 0.0]]), np.array([0.9]), e, e)
+        >>> est.on_vision(frame), est.on_vision(frame), est.counters["stale"]
+        (True, False, 1)
+    """
+
+    def __init__(
+        self,
+        *,
+        team: Color = "yellow",
+        preset: str = DEFAULT_PRESET,
+        capacity: float = 60.0,
+        keep: float = 20.0,
+    ) -> None:
+        if team not in ("yellow", "blue"):
+            raise ValueError(f"team: {team!r} is not 'yellow' or 'blue'")
+        if not (math.isfinite(capacity) and capacity >= 2.0 * keep > 0):
+            raise ValueError(f"capacity: {capacity} must be at least twice keep ({keep}), and keep positive")
+        self.team: Color = team
+        self._ours = 0 if team == "yellow" else 1
+        field = get_preset(preset, "preset").field
+        self.half = (field.half_length, field.half_width)
+        self.touch = ROBOT_RADIUS + BALL_RADIUS
+        self.prior_ball: BallModel | None = None
+        self.keep = float(keep)
+        frames = int(capacity * 60.0 * 4)
+        self._bt = np.empty(frames)
+        self._bxy = np.empty((frames, 2))
+        self._nb = 0
+        self._rt = np.empty(frames * 22)
+        self._rkey = np.empty(frames * 22, dtype=np.int64)
+        self._rxy = np.empty((frames * 22, 2))
+        self._nr = 0
+        self._cameras: dict[int, tuple[float, bytes]] = {}
+        self._staged: list[tuple[float, Any, Any, Any, Any, Any]] = []
+        self._t_ref: float | None = None
+        self._latest = -math.inf
+        self._done = -math.inf  # data before this was analysed and kept as evidence
+        self._evidence = _Evidence()
+        self._cache: tuple[int, int, _Evidence] | None = None
+        self._version = 0
+        self.counters: dict[str, int] = dict.fromkeys(
+            ("frames", "stale", "repeats", "restarts", "geometry", "analyses"), 0
+        )
+        """What happened to the input: frames taken, dropped as ``stale`` or ``repeats``, ..."""
+
+    # -- input -------------------------------------------------------------------------
+
+    def on_geometry(self, g: FieldGeometry) -> None:
+        """Take the field's geometry: its size, the radii, and its ball model as the prior."""
+        if g.length > 0 and g.width > 0:
+            self.half = (0.5 * g.length, 0.5 * g.width)
+        robot = ROBOT_RADIUS if g.robot_radius is None else float(g.robot_radius)
+        ball = BALL_RADIUS if g.ball_radius is None else float(g.ball_radius)
+        if math.isfinite(robot + ball) and robot > 0 and ball >= 0:
+            self.touch = robot + ball
+        if g.ball_model is not None:
+            self.prior_ball = g.ball_model
+        self.counters["geometry"] += 1
+
+    def on_vision(self, frame: VisionFrame, t_recv: float | None = None) -> bool:
+        """Take one camera's frame (``t_recv`` is not used: capture times are); ``False`` when dropped.
+
+        A frame no newer than its camera's last is ``stale``; one whose detections are exactly
+        its camera's last ones is a ``repeat`` (a frozen image). A capture time more than a
+        second back is a restart: what came before is analysed as a log of its own. The
+        frame's arrays (read-only) are only referenced here; every :data:`BLOCK` frames they
+        are copied into the arrays at once.
+        """
+        cam, tc = frame.camera_id, frame.t_capture
+        balls, yellow, blue = frame.balls_xy, frame.yellow, frame.blue
+        sig = balls.tobytes() + yellow.xy.tobytes() + blue.xy.tobytes()
+        last = self._cameras.get(cam)
+        if last is not None:
+            if tc <= last[0]:
+                if last[0] - tc <= 1.0:
+                    self.counters["stale"] += 1
+                    return False
+                self.counters["restarts"] += 1
+                self.end_log()
+            elif sig == last[1] and sig:
+                self._cameras[cam] = (tc, sig)
+                self.counters["repeats"] += 1
+                return False
+        self._cameras[cam] = (tc, sig)
+        if self._t_ref is None:
+            self._t_ref = tc
+        ball = None
+        if balls.shape[0]:
+            ball = balls[int(np.argmax(frame.balls_confidence))] if balls.shape[0] > 1 else balls[0]
+        self._staged.append((tc - self._t_ref, ball, yellow.ids, yellow.xy, blue.ids, blue.xy))
+        if len(self._staged) >= BLOCK:
+            self._flush()
+        self._version += 1
+        self.counters["frames"] += 1
+        return True
+
+    def _flush(self) -> None:
+        """Copy the staged frames into the arrays (compacting them first when they are full)."""
+        staged = self._staged
+        if not staged:
+            return
+        self._staged = []
+        times = np.array([f[0] for f in staged])
+        with_ball = [i for i, f in enumerate(staged) if f[1] is not None]
+        ids = [a for f in staged for a in (f[2], f[4])]  # yellow, blue, yellow, blue, ...
+        xys = [a for f in staged for a in (f[3], f[5])]
+        counts = np.array([a.shape[0] for a in ids])
+        nb, nr = len(with_ball), int(counts.sum())
+        self._latest = max(self._latest, float(times.max()))
+        if self._nb + nb > self._bt.shape[0] or self._nr + nr > self._rt.shape[0]:
+            self._compact()
+            while self._nb + nb > self._bt.shape[0] or self._nr + nr > self._rt.shape[0]:
+                self._grow()
+        if nb:
+            self._bt[self._nb : self._nb + nb] = times[with_ball]
+            self._bxy[self._nb : self._nb + nb] = np.stack([staged[i][1] for i in with_ball])
+            self._nb += nb
+        if nr:
+            r = self._nr
+            self._rt[r : r + nr] = np.repeat(np.repeat(times, 2), counts)
+            blue = np.repeat(np.tile([0, COLOR_SHIFT], len(staged)), counts)
+            self._rkey[r : r + nr] = np.concatenate(ids) + blue
+            self._rxy[r : r + nr] = np.concatenate(xys)
+            self._nr += nr
+
+    def feed(self, stream: str, data: bytes, t_recv_ns: int | None = None) -> bool:
+        """Decode one vision datagram (the ``ssl`` extra), take its geometry and frame; ignore other streams.
+
+        Returns whether a camera frame was taken. Raises
+        :class:`~fuzzypass.world.sources.ssl_decode.PacketError` for bytes that are not a vision packet.
+        """
+        if stream != "vision":
+            return False
+        from fuzzypass.world.sources.ssl_decode import decode_vision
+
+        frame, geometry = decode_vision(data)
+        if geometry is not None:
+            self.on_geometry(geometry)
+        return frame is not None and self.on_vision(frame)
+
+    def end_log(self) -> None:
+        """The end of a recording (or a restart): analyse all that is left, and forget the cameras.
+
+        The next frames start afresh (no kick or run spans two logs); the evidence stays.
+        """
+        self._flush()
+        self._evidence.extend(self._analyse(self._done, math.inf))
+        self._nb = self._nr = 0
+        self._cameras.clear()
+        self._t_ref = None
+        self._latest = self._done = -math.inf
+        self._cache = None
+        self._version += 1
+
+    # -- buffers -----------------------------------------------------------------------
+
+    def _compact(self) -> None:
+        """Analyse all but the newest ``keep`` s, keep its evidence, and drop it from the arrays."""
+        cut = self._latest - self.keep
+        if cut <= self._done:
+            return
+        self._evidence.extend(self._analyse(self._done, cut))
+        self._done = cut
+        margin = cut - 1.5  # what the next analysis needs before its first kick or run
+        kb = int(np.count_nonzero(self._bt[: self._nb] < margin))
+        kr = int(np.count_nonzero(self._rt[: self._nr] < margin))
+        nb, nr = self._nb, self._nr
+        self._bt[: nb - kb] = self._bt[kb:nb]
+        self._bxy[: nb - kb] = self._bxy[kb:nb]
+        self._rt[: nr - kr] = self._rt[kr:nr]
+        self._rkey[: nr - kr] = self._rkey[kr:nr]
+        self._rxy[: nr - kr] = self._rxy[kr:nr]
+        self._nb -= kb
+        self._nr -= kr
+        self._cache = None
+
+    def _grow(self) -> None:
+        """Double the arrays (data that keeps coming faster than ``keep`` s fit in them)."""
+        self._bt = np.concatenate([self._bt, np.empty_like(self._bt)])
+        self._bxy = np.concatenate([self._bxy, np.empty_like(self._bxy)])
+        self._rt = np.concatenate([self._rt, np.empty_like(self._rt)])
+        self._rkey = np.concatenate([self._rkey, np.empty_like(self._rkey)])
+        self._rxy = np.concatenate([self._rxy, np.empty_like(self._rxy)])
+
+    # -- analysis ----------------------------------------------------------------------
+
+    def _analyse(self, t_from: float, t_to: float) -> _Evidence:
+        """Kicks, runs and reactions that start in ``[t_from, t_to)`` in the arrays."""
+        out = _Evidence()
+        if self._nb + self._nr == 0:
+            return out
+        self.counters["analyses"] += 1
+        track = ball_track(self._bt[: self._nb].copy(), self._bxy[: self._nb].copy())
+        points = RobotPoints.of(
+            self._rt[: self._nr].copy(), self._rkey[: self._nr].copy(), self._rxy[: self._nr].copy()
+        )
+        segments = [
+            s for s in find_segments(track, points, self.half, self.touch) if t_from <= track.t[s.kick] < t_to
+        ]
+        air = segments_air(track, segments)
+        ours: list[tuple[float, FloatArray, float]] = []
+        t_ref = self._t_ref or 0.0
+        for seg, in_air in zip(segments, air.tolist(), strict=True):
+            fit = fit_segment(
+                track.t[seg.start : seg.stop], track.xy[seg.start : seg.stop], seg.rest, seg.still
+            )
+            if fit is not None:
+                kept = dataclasses.replace(fit, t0=fit.t0 + t_ref, t_first=fit.t_first + t_ref)
+                out.fits.append((kept, bool(in_air)))
+            if seg.kicker >= 0 and seg.kicker // COLOR_SHIFT == self._ours:
+                good = fit is not None and not in_air and fit.rms < 0.004 and math.isfinite(fit.t0)
+                # a fit gives the kick time to a millisecond; without one, between the two samples
+                t_kick = (
+                    fit.t0
+                    if good and fit is not None
+                    else 0.5 * float(track.t[seg.kick] + track.t[seg.start])
+                )
+                ours.append((t_kick, seg.rest, float(track.t[max(seg.stop - 1, seg.start)])))
+        out.our_kicks = len(ours)
+        tracks = robot_tracks(points)
+        runs = [r for r in robot_runs(tracks) if t_from <= r.t < t_to]
+        out.runs = [dataclasses.replace(r, t=r.t + t_ref) for r in runs]
+        reactions = reaction_delays(tracks, ours, 1 - self._ours, track)
+        out.reactions = [dataclasses.replace(r, t_kick=r.t_kick + t_ref) for r in reactions]
+        return out
+
+    def _current(self) -> _Evidence:
+        """Everything so far: the kept evidence and the arrays' (analysed once per new data)."""
+        self._flush()
+        if self._cache is None or self._cache[0] != self._version:
+            self._cache = (self._version, 0, self._analyse(self._done, math.inf))
+        total = _Evidence()
+        total.extend(self._evidence)
+        total.extend(self._cache[2])
+        return total
+
+    # -- the estimate ------------------------------------------------------------------
+
+    def kicks(self) -> list[tuple[KickFit, str]]:
+        """Every kick fitted so far (times in the capture times' clock), each with why it was left out.
+
+        The reason is ``""`` for a kick that was used, else ``"air"`` (the cameras disagreed: a
+        chip), ``"bad fit"``, ``"impossible acc_roll"``, ...
+
+        Example:
+            >>> PhysicsEstimator().kicks()
+            []
+        """
+        fits = self._current().fits
+        return list(zip((f for f, _ in fits), ball_parameters(fits).reasons, strict=True))
+
+    def priors(self) -> dict[str, float]:
+        """Each key's prior: the geometry's ball model when one came, else ``RealisticPhysics``'s defaults."""
+        base = RealisticPhysics()
+        ball = self.prior_ball or base.ball
+        return {
+            "ball.acc_slide": ball.acc_slide,
+            "ball.acc_roll": ball.acc_roll,
+            "ball.k_switch": ball.k_switch,
+            "robot.v_max": base.robot.v_max,
+            "robot.a_max": base.robot.a_max,
+            "opponent.v_max": base.robot.v_max,
+            "opponent.a_max": base.robot.a_max,
+            "delay_opponent": base.delay_opponent,
+        }
+
+    def estimate(self) -> PhysicsEstimate:
+        """The physics measured so far, blended with the priors (see the module docstring)."""
+        ev = self._current()
+        measured: dict[str, Combined] = {}
+        notes: list[str] = []
+        samples: dict[str, int] = {}
+        prior_name = "the geometry's ball model" if self.prior_ball is not None else "the defaults"
+        # the ball
+        ball = ball_parameters(ev.fits)
+        measured.update(ball.combined)
+        samples["kicks"] = ball.kicks
+        samples["kicks_left_out"] = sum(ball.left_out.values())
+        if ball.kicks == 0:
+            notes.append(
+                f"no kick was seen: ball.acc_slide, ball.acc_roll and ball.k_switch are {prior_name}"
+            )
+        else:
+            if ball.left_out:
+                why = ", ".join(f"{n} {reason}" for reason, n in sorted(ball.left_out.items()))
+                notes.append(f"{sum(ball.left_out.values())} of {ball.kicks} kicks left out ({why})")
+            for key in BALL_KEYS:
+                if key not in measured:
+                    what = {
+                        "ball.acc_slide": "no kick was seen sliding",
+                        "ball.acc_roll": "no kick was seen rolling",
+                        "ball.k_switch": "no kick from a ball lying still was seen both sliding and rolling",
+                    }[key]
+                    notes.append(f"{key}: {what}: it is {prior_name}'s value")
+        # the robots
+        for prefix, color in (("robot", self._ours), ("opponent", 1 - self._ours)):
+            name = ("yellow", "blue")[color]
+            lim = team_limits(ev.runs, color)
+            samples[f"{'robot' if prefix == 'robot' else 'opponent'}_tracks"] = lim.robots
+            if not lim.hurried:
+                seen = f"the fastest {lim.top:.2f} m/s" if math.isfinite(lim.top) else "no run seen"
+                notes.append(
+                    f"no robot of {name} hurried ({seen}, under {HURRY_SPEED:g} m/s): "
+                    f"{prefix}.v_max and {prefix}.a_max are the defaults"
+                )
+                continue
+            if lim.v_max is not None:
+                measured[f"{prefix}.v_max"] = lim.v_max
+            else:
+                notes.append(
+                    f"no robot of {name} was seen cruising at its top speed (the fastest reached "
+                    f"{lim.top:.2f} m/s, a lower bound): {prefix}.v_max is the default"
+                )
+            if lim.a_max is not None:
+                measured[f"{prefix}.a_max"] = lim.a_max
+            else:
+                notes.append(f"no robot of {name} was seen speeding up: {prefix}.a_max is the default")
+        # the opponents' reaction
+        delays = combine([r.delay for r in ev.reactions], [r.se for r in ev.reactions], floor=0.005)
+        samples["reactions"] = len(ev.reactions)
+        kicked = len({r.t_kick for r in ev.reactions})
+        if delays is not None and len(ev.reactions) >= MIN_REACTIONS and kicked >= 2:
+            measured["delay_opponent"] = delays
+        else:
+            them = ("yellow", "blue")[1 - self._ours]
+            seen = (
+                f"only {len(ev.reactions)} reactions of {them} to {kicked} of the {ev.our_kicks} kicks by "
+                f"{self.team} were seen (at least {MIN_REACTIONS}, to two kicks, are needed)"
+                if ev.reactions
+                else f"no robot of {them} was seen reacting to the {ev.our_kicks} kicks by {self.team}"
+            )
+            notes.append(f"delay_opponent: {seen}: it is the default")
+        if self.counters["stale"] or self.counters["repeats"]:
+            notes.append(
+                f"{self.counters['stale']} camera frames no newer than their camera's last and "
+                f"{self.counters['repeats']} repeating its detections were left out"
+            )
+        return self._blend(measured, samples, notes)
+
+    def _blend(
+        self, measured: dict[str, Combined], samples: dict[str, int], notes: list[str]
+    ) -> PhysicsEstimate:
+        priors = self.priors()
+        params: dict[str, float] = {}
+        interval: dict[str, tuple[float, float]] = {}
+        counts: dict[str, int] = {}
+        z = 1.959963984540054
+        for key in KEYS:
+            p, sp = priors[key], PRIOR_SD[key]
+            lo_r, hi_r = _RANGE[key]
+            c = measured.get(key)
+            if c is None:
+                value, lo, hi = p, p - z * sp, p + z * sp
+                counts[key] = 0
+            else:
+                half = c.interval[1] - c.value
+                q = half / c.se if c.se > 0 else z
+                wm, wp = 1.0 / max(c.se, 1e-12) ** 2, 1.0 / (sp * sp)
+                value = (wm * c.value + wp * p) / (wm + wp)
+                sd = 1.0 / math.sqrt(wm + wp)
+                lo, hi = value - q * sd, value + q * sd
+                counts[key] = c.n
+            value = min(max(value, lo_r), hi_r)
+            params[key] = value
+            interval[key] = (min(max(lo, lo_r), value), max(min(hi, hi_r), value))
+        source: Literal["default", "geometry", "measured"] = (
+            "measured" if measured else "geometry" if self.prior_ball is not None else "default"
+        )
+        prior: Literal["default", "geometry"] = "geometry" if self.prior_ball is not None else "default"
+        return PhysicsEstimate(params, interval, counts | samples, tuple(notes), source, prior)
+
+
+def estimate_logs(
+    paths: Iterable[str], *, team: Color = "yellow", preset: str = DEFAULT_PRESET
+) -> PhysicsEstimate:
+    """Measure the physics over league logs (one field, one team's colour throughout).
+
+    Raises:
+        LogFormatError: A file that is not a log (naming the byte offset).
+        OSError: A file that cannot be read.
+    """
+    from fuzzypass.world.sources.ssl_decode import PacketError
+    from fuzzypass.world.sources.ssl_log import MSG_VISION_2014, LogReader
+
+    est = PhysicsEstimator(team=team, preset=preset)
+    for path in paths:
+        with LogReader(path) as reader:
+            for rec in reader:
+                if rec.kind != MSG_VISION_2014:
+                    continue
+                try:
+                    est.feed("vision", rec.payload)
+                except PacketError:
+                    continue
+        est.end_log()
+    return est.estimate()
