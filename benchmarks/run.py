@@ -70,6 +70,51 @@ def bench_plan_physics(preset: str, scenes: int) -> None:
     )
 
 
+#: The league's spread of fields and opponents: the interval of the robust plan's benchmark.
+LEAGUE_RANGE = {
+    "ball.acc_roll": (-0.40, -0.26),
+    "ball.acc_slide": (-3.9, -2.8),
+    "ball.k_switch": (0.64, 0.70),
+    "opponent.v_max": (2.2, 3.2),
+    "opponent.a_max": (1.5, 3.5),
+    "delay_opponent": (0.15, 0.25),
+}
+
+
+def bench_plan_range(scenes: int = 200, rounds: int = 5) -> float:
+    """Realistic plan() 11 v 11 (ssl-a, seeds 0..scenes-1) without and with an interval (target: < 2x).
+
+    Each round plans every scene with each physics (interleaved by scene); a figure is the best
+    round's mean time per plan.
+    """
+    from fuzzypass.physics import PhysicsRange, RealisticPhysics
+
+    sc = [fuzzypass.random_scenario(i, "ssl-a") for i in range(scenes)]
+    physics = {
+        "realistic": RealisticPhysics(),
+        "with the interval": PhysicsRange.from_params({}, LEAGUE_RANGE),
+    }
+    for ph in physics.values():
+        fuzzypass.plan(sc[0], physics=ph)
+    best = dict.fromkeys(physics, float("inf"))
+    for _ in range(rounds):
+        total = dict.fromkeys(physics, 0.0)
+        for s in sc:
+            for name, ph in physics.items():
+                t = time.perf_counter()
+                fuzzypass.plan(s, physics=ph)
+                total[name] += time.perf_counter() - t
+        best = {name: min(best[name], total[name] / scenes) for name in physics}
+    plain, robust = best["realistic"], best["with the interval"]
+    ratio = robust / plain
+    print(
+        f"plan    ssl-a  11v11 realistic {plain * 1e3:.3f} ms, with the league's range as an interval "
+        f"(robust: 2 corners) {robust * 1e3:.3f} ms, ratio {ratio:.2f}x (target < 2x: "
+        f"{'met' if ratio < 2.0 else 'NOT met'}), best of {rounds} rounds of {scenes} scenes"
+    )
+    return ratio
+
+
 def bench_decide_physics(scenes: int) -> None:
     """decide() over one batch under both physics (the planner part of an evaluation)."""
     batch = fuzzypass.random_scenes(0, scenes)
@@ -192,7 +237,11 @@ def main() -> int:
     ap.add_argument("--eval-scenes", type=int, default=10_000, help="scenes for the evaluate benchmark")
     ap.add_argument("--live-seconds", type=float, default=10.0, help="length of the live latency run")
     ap.add_argument("--no-tuning", action="store_true", help="leave glibc's malloc settings alone")
+    ap.add_argument("--range-only", action="store_true", help="only the robust plan's cost (an interval)")
     args = ap.parse_args()
+    if args.range_only:
+        bench_plan_range()
+        return 0
     tuned = False if args.no_tuning else keep_freed_memory()
     print(
         f"fuzzypass {fuzzypass.__version__}, numpy {np.__version__}, Python {platform.python_version()}, "
@@ -203,6 +252,7 @@ def main() -> int:
         if args.sk_scenes > 0:
             bench_vs_skfuzzy(preset, args.sk_scenes, ours)
         bench_plan_physics(preset, args.scenes)
+    bench_plan_range()
     bench_decide_physics(2000)
     bench_evaluate(args.eval_scenes)
     # issue 12: live games (loopback only)
