@@ -81,11 +81,11 @@ LEAGUE_RANGE = {
 }
 
 
-def bench_plan_range(scenes: int = 200, rounds: int = 5) -> float:
+def bench_plan_range(scenes: int = 200, rounds: int = 5, system: str = "paper") -> float:
     """Realistic plan() 11 v 11 (ssl-a, seeds 0..scenes-1) without and with an interval (target: < 2x).
 
     Each round plans every scene with each physics (interleaved by scene); a figure is the best
-    round's mean time per plan.
+    round's mean time per plan. ``system``: the fuzzy system planned with (a shipped name).
     """
     from fuzzypass.physics import PhysicsRange, RealisticPhysics
 
@@ -94,21 +94,22 @@ def bench_plan_range(scenes: int = 200, rounds: int = 5) -> float:
         "realistic": RealisticPhysics(),
         "with the interval": PhysicsRange.from_params({}, LEAGUE_RANGE),
     }
+    fis = fuzzypass.load_system(system)
     for ph in physics.values():
-        fuzzypass.plan(sc[0], physics=ph)
+        fuzzypass.plan(sc[0], fis, physics=ph)
     best = dict.fromkeys(physics, float("inf"))
     for _ in range(rounds):
         total = dict.fromkeys(physics, 0.0)
         for s in sc:
             for name, ph in physics.items():
                 t = time.perf_counter()
-                fuzzypass.plan(s, physics=ph)
+                fuzzypass.plan(s, fis, physics=ph)
                 total[name] += time.perf_counter() - t
         best = {name: min(best[name], total[name] / scenes) for name in physics}
     plain, robust = best["realistic"], best["with the interval"]
     ratio = robust / plain
     print(
-        f"plan    ssl-a  11v11 realistic {plain * 1e3:.3f} ms, with the league's range as an interval "
+        f"plan    ssl-a  11v11 {system}: realistic {plain * 1e3:.3f} ms, with the league's range as an interval "
         f"(robust: 2 corners) {robust * 1e3:.3f} ms, ratio {ratio:.2f}x (target < 2x: "
         f"{'met' if ratio < 2.0 else 'NOT met'}), best of {rounds} rounds of {scenes} scenes"
     )
@@ -241,6 +242,7 @@ def main() -> int:
     args = ap.parse_args()
     if args.range_only:
         bench_plan_range()
+        bench_plan_range(system="tuned-realistic")
         return 0
     tuned = False if args.no_tuning else keep_freed_memory()
     print(
@@ -253,6 +255,7 @@ def main() -> int:
             bench_vs_skfuzzy(preset, args.sk_scenes, ours)
         bench_plan_physics(preset, args.scenes)
     bench_plan_range()
+    bench_plan_range(system="tuned-realistic")
     bench_decide_physics(2000)
     bench_evaluate(args.eval_scenes)
     # issue 12: live games (loopback only)

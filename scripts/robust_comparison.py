@@ -14,9 +14,9 @@ Division A scenes and kicks, ``fuzzy-dynamic`` planned
 every realistic row with ``pass_tuned_realistic.fis``. The same runs from the command line:
 ``fuzzypass evaluate --preset ssl-a --physics realistic --fis tuned-realistic --policies
 fuzzy-dynamic --physics-param ball.acc_roll=-0.40:-0.26 ... --judge-param ball.acc_roll=-0.40 ...``
-(its calibration, off here, does not change the policy's figures). ``--cost`` measures the
-planning cost of the range (realistic ``plan()``, 11 v 11, Division A, best of several rounds),
-``--corners`` which corner gives the least grade (the figures of ``fuzzypass.physics.ranges``).
+(its calibration, off here, does not change the policy's figures). ``--corners`` counts which
+corner gives the least grade (the figures of ``fuzzypass.physics.ranges``). The planning cost
+of the range is ``make bench``'s (``python benchmarks/run.py --range-only``).
 
     python scripts/robust_comparison.py --scenarios 500 --seed 2027
 """
@@ -115,21 +115,6 @@ def markdown(rows: dict[tuple[str, str], PolicyStats]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def cost(scenes: int, rounds: int) -> tuple[float, float]:
-    """Median-free best-of-``rounds`` mean time of a realistic ``plan()`` without and with the range, ms."""
-    system = fuzzypass.load_system("tuned-realistic")
-    batch = [fuzzypass.random_scenario(i, "ssl-a") for i in range(scenes)]
-    whole = PhysicsRange.from_params({}, RANGE)
-    best = {"plain": float("inf"), "range": float("inf")}
-    for _ in range(rounds):
-        for name, physics in (("plain", RealisticPhysics()), ("range", whole)):
-            start = time.perf_counter()
-            for s in batch:
-                fuzzypass.plan(s, system, physics=physics)
-            best[name] = min(best[name], (time.perf_counter() - start) / scenes * 1e3)
-    return best["plain"], best["range"]
-
-
 def corner_counts(scenes: int = 200) -> None:
     """How often each corner gives the least grade, and whether the opponents' slow end would grade lower.
 
@@ -188,18 +173,10 @@ def main() -> int:
     p.add_argument("--scenarios", type=int, default=500)
     p.add_argument("--seed", type=int, default=2027)
     p.add_argument("--kicks", type=int, default=20)
-    p.add_argument("--cost", action="store_true", help="only measure the planning cost (200 scenes)")
     p.add_argument("--corners", action="store_true", help="only count which corner grades least (200 scenes)")
     args = p.parse_args()
     if args.corners:
         corner_counts()
-        return 0
-    if args.cost:
-        plain, robust = cost(200, 5)
-        print(
-            f"plan() 11 v 11 ssl-a: realistic {plain:.3f} ms, with the range {robust:.3f} ms "
-            f"({robust / plain:.2f}x)"
-        )
         return 0
     print(
         f"{args.scenarios} scenes of ssl-a (11 v 11), seed {args.seed}, {args.kicks} kicks a pass, "
