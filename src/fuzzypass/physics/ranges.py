@@ -52,6 +52,11 @@ for 30.2% (``pass_tuned_realistic.fis``; the nominal physics or a tie for the re
 physics is in the minimum too, so a robust grade is never above the nominal one, whatever the
 system (``python scripts/robust_comparison.py --corners`` counts these).
 
+Why each corner kicks for its own ball rather than at the nominal kick speed: that is how the
+judge plays a pass, and it rates better. Rating the corners with the nominal kick running on the
+corner's carpet instead completed 91.0% and 97.2% of the passes of the README's table and gained
+0.632 and 0.865 m a pass, against 91.3% and 97.3%, 0.712 and 0.942 m with each corner's own kick.
+
 What stays nominal: the kick the plan gives (its speed is chosen for the nominal ball: the
 plan's ``kick_speed``, ``ball_time`` and ``receive_speed`` are the nominal's) and the reach
 region: the receiver assumes the nominal ball, and runs to a pass point it reaches in time for
