@@ -115,6 +115,20 @@ def test_tuning_on_two_presets_on_ray_is_the_local_run(ray_local: Any, tmp_path:
     assert _fis(tmp_path / "ray.fis") == _fis(tmp_path / "local.fis")
 
 
+def test_tuning_against_two_judges_on_ray_is_the_local_run(ray_local: Any, tmp_path: Path) -> None:
+    import dataclasses
+
+    from fuzzypass.physics import RealisticPhysics, RobotModel
+
+    plan_with = RealisticPhysics()
+    judges = [plan_with, dataclasses.replace(plan_with, opponent=RobotModel(v_max=2.2, a_max=1.5))]
+    args = {"scenes": 30, "seed": 5, "popsize": 3, "kicks": 2, "physics": plan_with, "judges": judges}
+    local = tune(tmp_path / "local.fis", **args, generations=1, jobs=1)
+    on_ray = tune(tmp_path / "ray.fis", **args, generations=1, ray="local")
+    assert on_ray.start_gain == local.start_gain and on_ray.history == local.history
+    assert _fis(tmp_path / "ray.fis") == _fis(tmp_path / "local.fis")
+
+
 def test_tuning_on_ray_resumed_after_a_generation_is_the_unbroken_run(ray_local: Any, tmp_path: Path) -> None:
     whole = tune(tmp_path / "whole.fis", **_TUNE, generations=2, ray="local")
     ckpt = tmp_path / "shared" / "run.ckpt"

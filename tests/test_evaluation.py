@@ -347,3 +347,25 @@ def test_tuning_on_two_presets_scores_the_mean_of_their_gains(tmp_path: Path) ->
         argv = ["tune", "--preset", bad, "--out", str(tmp_path / "x.fis")]
         assert main(argv, stdout=io.StringIO(), stderr=err) == 2 and message in err.getvalue()
     assert not (tmp_path / "x.fis").exists()
+
+
+def test_tuning_against_two_judges_scores_the_mean_of_their_gains(tmp_path: Path) -> None:
+    import dataclasses
+
+    from fuzzypass.physics import RealisticPhysics, RobotModel
+    from fuzzypass.tune import holdout_comparison, score
+
+    plan_with = RealisticPhysics()
+    slow = dataclasses.replace(plan_with, opponent=RobotModel(v_max=2.2, a_max=1.5))
+    fast = dataclasses.replace(plan_with, opponent=RobotModel(v_max=3.2, a_max=3.5), delay_opponent=0.15)
+    system = fuzzypass.load_system("tuned-realistic")
+    args = {"scenes": 30, "seed": 6, "kicks": 2, "preset": "ssl-b", "physics": plan_with, "jobs": 1}
+    each = [score(system, **args, judges=[j]) for j in (slow, fast)]
+    assert each[0] > each[1]  # faster opponents intercept more
+    both = score(system, **args, judges=[slow, fast])
+    assert both == pytest.approx(sum(each) / 2, abs=1e-12)
+    rows = holdout_comparison({"s": system}, **args, judges=[slow, fast])
+    assert list(rows) == ["s, judge 1", "s, judge 2"]
+    assert rows["s, judge 1"].expected_gain > rows["s, judge 2"].expected_gain
+    run = tune(tmp_path / "j.fis", **args, generations=1, popsize=3, base=system, judges=[slow, fast])
+    assert run.start_gain == pytest.approx(both, abs=1e-12)

@@ -12,6 +12,9 @@ received in a defense area, loses the turnover penalty like any pass not complet
 Tuned on several field presets at once (``preset=("ssl-a", "ssl-b")``), a candidate's
 score is the mean of its expected gains on each preset's scenes (as many of each,
 drawn with the run's seed), so one system is trained for every field it will play on.
+Tuned against several judges (``judges=``: physics that kick every training pass, for
+example the two ends of a range of real fields and opponents), the planner plans with
+``physics`` and the score is the mean over every preset and judge.
 
 Example:
     >>> import fuzzypass
@@ -102,11 +105,14 @@ def score(
     physics: Physics | str | None = None,
     jobs: int | None = None,
     ray: str | None = None,
+    judges: Sequence[Physics] | None = None,
 ) -> float:
     """Expected gain (m per pass) of the ``fuzzy-dynamic`` policy with ``system``.
 
-    With several presets, the mean of the expected gains on ``scenes`` scenes of each.
-    The passes are planned and judged with ``physics`` (the paper's when ``None``),
+    With several presets, the mean of the expected gains on ``scenes`` scenes of each; with
+    ``judges``, the passes are planned with ``physics`` and kicked by each judge, and the score is
+    the mean over every preset and judge.
+    Else the passes are planned and judged with ``physics`` (the paper's when ``None``),
     on up to ``jobs`` processes or on the Ray cluster at ``ray`` (as
     :func:`~fuzzypass.evaluation.evaluate_policies`: the same number either way).
 
@@ -117,10 +123,16 @@ def score(
         True
     """
     gains = [
-        _fuzzy_dynamic(system, scenes, seed, p, kicks, penalty, model, physics, jobs, ray).expected_gain
+        _fuzzy_dynamic(system, scenes, seed, p, kicks, penalty, model, j, jobs, ray, physics).expected_gain
         for p in presets_of(preset)
+        for j in _judges(physics, judges)
     ]
     return float(np.mean(gains))
+
+
+def _judges(physics: Physics | str | None, judges: Sequence[Physics] | None) -> tuple[Physics, ...]:
+    """The physics that kick the passes: ``judges``, or the planner's own."""
+    return (get_physics(physics),) if not judges else tuple(judges)
 
 
 def _fuzzy_dynamic(
@@ -134,6 +146,7 @@ def _fuzzy_dynamic(
     physics: Physics | str | None = None,
     jobs: int | None = None,
     ray: str | None = None,
+    planned_with: Physics | str | None = None,
 ) -> PolicyStats:
     r = evaluate_policies(
         scenes,
@@ -146,6 +159,7 @@ def _fuzzy_dynamic(
         calibration=False,
         model=model,
         physics=get_physics(physics),
+        planned_with=None if planned_with is None else get_physics(planned_with),
         jobs=jobs,
         ray=ray,
     )
@@ -164,10 +178,12 @@ def holdout_comparison(
     physics: Physics | str | None = None,
     jobs: int | None = None,
     ray: str | None = None,
+    judges: Sequence[Physics] | None = None,
 ) -> dict[str, PolicyStats]:
     """The ``fuzzy-dynamic`` results of each system on held-out scenes of a run with ``seed``.
 
-    With several presets, a row per system and preset, labelled ``"LABEL, PRESET"``.
+    With several presets, a row per system and preset, labelled ``"LABEL, PRESET"``; with several
+    ``judges``, a row per judge too (``"LABEL, judge K"``, K from 1, in the order given).
     The scenes are drawn with seed ``seed + HOLDOUT_SEED_OFFSET``: none of them is a
     training scene of that run. Each pass is planned and judged with ``physics``, on up
     to ``jobs`` processes or on the Ray cluster at ``ray``.
@@ -180,12 +196,19 @@ def holdout_comparison(
     """
     held = seed + HOLDOUT_SEED_OFFSET
     presets = presets_of(preset)
+    kickers = _judges(physics, judges)
+
+    def name(label: str, p: str, k: int) -> str:
+        parts = [label] + ([p] if len(presets) > 1 else []) + ([f"judge {k + 1}"] if len(kickers) > 1 else [])
+        return ", ".join(parts)
+
     return {
-        label if len(presets) == 1 else f"{label}, {p}": _fuzzy_dynamic(
-            system, scenes, held, p, kicks, penalty, model, physics, jobs, ray
+        name(label, p, k): _fuzzy_dynamic(
+            system, scenes, held, p, kicks, penalty, model, judge, jobs, ray, physics
         )
         for label, system in systems.items()
         for p in presets
+        for k, judge in enumerate(kickers)
     }
 
 
@@ -205,31 +228,33 @@ def _training_data(space: SearchSpace, score_args: dict[str, Any]) -> dict[str, 
     number of chunks of each preset, in order (the parts are every preset's chunks, one after another).
     """
     m: PassModel = score_args["model"]
-    judge: Physics = score_args["physics"]
+    planner: Physics = score_args["physics"]
     parts, groups = [], []
+    seed, scenes, kicks = score_args["seed"], score_args["scenes"], score_args["kicks"]
     for preset in presets_of(score_args["preset"]):
-        batch, kick_rng, policy_rng = run_streams(score_args["seed"], score_args["scenes"], preset, None, m)
-        players = max(batch.team_xy.shape[1], batch.opponent_xy.shape[1])
-        chunk = chunk_size(players, m.candidate_count(), score_args["kicks"], False)
-        chunks = chunk_situations(
-            batch, chunk, space.base, score_args["kicks"], kick_rng, policy_rng, m.kick_sigma_deg, m, judge
-        )
-        mine = [(part, sit.errors) for part, sit in chunks]
-        parts += mine
-        groups.append(len(mine))
-    return {"space": space, "parts": parts, "groups": groups, "model": m, "judge": judge}
+        for judge in _judges(planner, score_args.get("judges")):
+            batch, kick_rng, policy_rng = run_streams(seed, scenes, preset, None, m)
+            players = max(batch.team_xy.shape[1], batch.opponent_xy.shape[1])
+            chunk = chunk_size(players, m.candidate_count(), kicks, False)
+            chunks = chunk_situations(
+                batch, chunk, space.base, kicks, kick_rng, policy_rng, m.kick_sigma_deg, m, judge
+            )
+            mine = [(part, sit.errors, judge) for part, sit in chunks]
+            parts += mine
+            groups.append(len(mine))
+    return {"space": space, "parts": parts, "groups": groups, "model": m, "planner": planner}
 
 
 def _score_part(data: dict[str, Any], item: _Item) -> tuple[Any, FloatArray]:
     """One Ray task: the ``fuzzy-dynamic`` kicks (outcomes, progress) of a candidate on a share of a chunk."""
     x, c, lo, hi = item
     space: SearchSpace = data["space"]
-    part, errors = data["parts"][c]
+    part, errors, judge = data["parts"][c]
     settings = ShareSettings(
         system=space.base if x is None else space.decode(x),
         model=data["model"],
-        judge=data["judge"],
-        planned_with=data["judge"],
+        judge=judge,
+        planned_with=data["planner"],
         policies={"fuzzy-dynamic": POLICIES["fuzzy-dynamic"]},
         calibrate=False,
     )
@@ -251,7 +276,7 @@ class _RayScorer:
         self._cluster = cluster
         self._penalty = float(score_args["penalty"])
         data = _training_data(space, score_args)
-        self._sizes = [len(part) for part, _ in data["parts"]]
+        self._sizes = [len(part) for part, _, _ in data["parts"]]
         self._groups: list[int] = data["groups"]
         self._data = cluster.share(data)
 
@@ -372,6 +397,7 @@ def tune(
     physics: Physics | str | None = None,
     ray: str | None = None,
     progress: Callable[[Generation], None] | None = None,
+    judges: Sequence[Physics] | None = None,
 ) -> TuneResult:
     """Run CMA-ES; write the best system to ``out`` after every generation.
 
@@ -401,6 +427,8 @@ def tune(
         ray: Score on the Ray cluster at this address (:func:`fuzzypass.cluster.connect`): a task per
             candidate and share of a training chunk (one whose worker died runs again). Not with ``jobs``.
         progress: Called after every generation with its :class:`Generation` (scenes per second too).
+        judges: Physics that kick every training pass in turn (the planner plans with ``physics``);
+            the score is the mean over them. ``None``: ``physics`` judges.
 
     Returns:
         The :class:`TuneResult`. On Ctrl-C the best system so far is on disk and the interrupt propagates.
@@ -419,7 +447,7 @@ def tune(
     n_jobs = jobs if jobs is not None else workers
     if ray is not None and n_jobs is not None:
         raise ValueError("jobs and ray: give one (worker processes here, or tasks on a Ray cluster)")
-    space, score_args = _setup(base, model, rules, scenes, seed, preset, kicks, penalty, physics)
+    space, score_args = _setup(base, model, rules, scenes, seed, preset, kicks, penalty, physics, judges)
     out_path, ckpt = _paths(out, checkpoint)
     on_ray = _RayScorer(ray, space, score_args) if ray is not None else None
     state = _start(cma, ckpt, resume, space, score_args, popsize, sigma0, on_ray, n_jobs)
@@ -462,6 +490,7 @@ def _setup(
     kicks: int,
     penalty: float,
     physics: Physics | str | None,
+    judges: Sequence[Physics] | None = None,
 ) -> tuple[SearchSpace, dict[str, Any]]:
     """The search space around ``base`` (checked against the model), and :func:`score`'s settings.
 
@@ -479,6 +508,8 @@ def _setup(
         "model": m,
         "physics": get_physics(physics),
     }
+    if judges:
+        score_args["judges"] = tuple(get_physics(j) for j in judges)
     return SearchSpace(base_sys, rules=rules), score_args
 
 
@@ -553,7 +584,8 @@ def _generations(
             on_generation(state["generation"], state["best_f"])
         if progress is not None:
             seconds = time.perf_counter() - started
-            scenes = len(xs) * state["score"]["scenes"] * len(presets_of(state["score"]["preset"]))
+            groups = len(presets_of(state["score"]["preset"])) * len(state["score"].get("judges") or (None,))
+            scenes = len(xs) * state["score"]["scenes"] * groups
             progress(Generation(state["generation"], state["best_f"], scenes, seconds))
 
 
