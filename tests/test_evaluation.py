@@ -369,3 +369,25 @@ def test_tuning_against_two_judges_scores_the_mean_of_their_gains(tmp_path: Path
     assert rows["s, judge 1"].expected_gain > rows["s, judge 2"].expected_gain
     run = tune(tmp_path / "j.fis", **args, generations=1, popsize=3, base=system, judges=[slow, fast])
     assert run.start_gain == pytest.approx(both, abs=1e-12)
+
+
+def test_cli_tune_against_judges_reports_a_row_per_judge_and_refuses_bad_ones(tmp_path: Path) -> None:
+    out = io.StringIO()
+    argv = ["tune", "--physics", "realistic", "--preset", "ssl-b", "--scenarios", "15", "--generations", "1"]
+    argv += ["--popsize", "3", "--kicks", "2", "--jobs", "1", "--out", str(tmp_path / "j.fis")]
+    argv += ["--judge", "opponent.v_max=2.2,opponent.a_max=1.5", "--judge", "delay_opponent=0.1"]
+    assert main(argv, stdout=out, stderr=io.StringIO()) == 0
+    text = out.getvalue()
+    assert "judge 1: opponent.v_max=2.2 opponent.a_max=1.5" in text and "judge 2: delay_opponent=0.1" in text
+    assert "| tuned, judge 2 |" in text
+    for extra, message in (
+        (["--judge", "opponent.v_max=2:3"], "not an interval"),
+        (["--judge", "robot.speed=2"], "robot.speed"),
+    ):
+        err = io.StringIO()
+        bad = ["tune", "--physics", "realistic", "--out", str(tmp_path / "x.fis"), *extra]
+        assert main(bad, stdout=io.StringIO(), stderr=err) == 2 and message in err.getvalue()
+    err = io.StringIO()
+    bad = ["tune", "--out", str(tmp_path / "x.fis"), "--judge", "delay_opponent=0.1"]
+    assert main(bad, stdout=io.StringIO(), stderr=err) == 2 and "realistic" in err.getvalue()
+    assert not (tmp_path / "x.fis").exists()

@@ -36,12 +36,15 @@ from fuzzypass.cli.options import (
     model_of,
     pass_system,
     physics_of,
+    physics_params,
     presets_text,
+    with_params,
 )
 from fuzzypass.fuzzy.text import printable
 from fuzzypass.parallel import MAX_JOBS
 
 if TYPE_CHECKING:
+    from fuzzypass.physics import Physics
     from fuzzypass.tune import Generation
 
 __all__ = ["add_tune_parser"]
@@ -104,6 +107,29 @@ def _presets_of(text: str) -> str | tuple[str, ...]:
     return names[0] if len(names) == 1 else tuple(names)
 
 
+def _judges_of(args: argparse.Namespace, physics: Physics) -> list[Physics] | None:
+    """``--judge`` (repeatable): each a realistic judge, the planning values with its ``KEY=VALUE``s set.
+
+    Raises:
+        UsageError: A judge with the paper's physics planning, an interval, or a bad key or value.
+    """
+    from fuzzypass.physics import PhysicsRange
+
+    if not args.judge:
+        return None
+    if physics.name == "paper":
+        raise UsageError("--judge: needs realistic physics to plan with (--physics realistic)")
+    base = physics.nominal if isinstance(physics, PhysicsRange) else physics
+    judges = []
+    for text in args.judge:
+        params = physics_params([p for p in text.split(",") if p.strip()], "--judge")
+        for key, value in params.items():
+            if isinstance(value, tuple):
+                raise UsageError(f"--judge {key}: a judge plays one physics: give KEY=VALUE, not an interval")
+        judges.append(with_params(base, params, "--judge"))
+    return judges
+
+
 def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
     from fuzzypass.cluster import ClusterError
     from fuzzypass.report import holdout_table
@@ -125,6 +151,7 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
         "physics": physics,
         "jobs": args.jobs,
         "ray": args.ray,
+        "judges": _judges_of(args, physics),
     }
 
     def report(gen: Generation) -> None:
@@ -164,6 +191,7 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
         return cluster_failed(exc, io)
     io.out.write(
         (f"physics: {physics.name}\n" if physics.name != "paper" else "")
+        + "".join(f"judge {k + 1}: {' '.join(text.split(','))}\n" for k, text in enumerate(args.judge or []))
         + f"training: {args.scenarios} scenes, seed {args.seed}; gain {result.start_gain:.4f} -> "
         f"{result.train_gain:.4f} m per pass after {result.generations} generations\n"
         f"held-out: {holdout} scenes, seed {args.seed + HOLDOUT_SEED_OFFSET}\n"
@@ -250,5 +278,12 @@ def add_tune_parser(sub: Any) -> None:
         help="physics that plans and judges every training and held-out pass (default paper)",
     )
     add_physics_params(p)
+    p.add_argument(
+        "--judge",
+        action="append",
+        metavar="KEY=VALUE,...",
+        help="a judge that kicks every training and held-out pass (repeatable): the planning physics' "
+        "values with these set, as --physics-param takes them; the objective is the mean over the judges",
+    )
     add_model(p)
     p.set_defaults(handler=_cmd_tune)
