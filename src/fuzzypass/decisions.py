@@ -13,7 +13,22 @@ A decision line holds ``timestamp`` (the frame's capture time, Unix s),
 we attack ``+x``), ``clipped`` (robots moved onto the field lines for
 planning), ``skipped`` (frames that arrived while this one waited and were
 superseded by it) and ``latency_ms`` (from the datagram's receipt to the
-decision).
+decision). With ``physics="measured"`` it also holds ``physics``: where the
+numbers planned with come from (``source``: ``"default"``, ``"geometry"`` or
+``"measured"``), the parameters in use (``params``, keyed as
+``--physics-param``), their 95% intervals (``interval``) and the kicks
+measured so far (``kicks``).
+
+**Measured physics.** A decider made with ``physics="measured"`` feeds every
+camera frame and geometry packet to a
+:class:`~fuzzypass.estimation.PhysicsEstimator` as well as to the world
+model (vision must be the frame stream: the tracker's frames are filtered
+already) and plans with realistic physics at what it measured, as a
+:class:`~fuzzypass.physics.PhysicsRange` over the estimate's intervals: each
+pass is rated at the interval's ends as well as at its middle (the planner's
+robust rating), so while few kicks are measured the plans are safe, and as the
+intervals tighten they become the plans of the measured values. The estimate
+is renewed once every :data:`ESTIMATE_EVERY` seconds of the stream's time.
 
 Bad input never stops the loop: every datagram that cannot be used is counted
 by kind (``malformed``, ``missing``, ``bad_value``, ``wrong_type``, ``stale``,
@@ -45,10 +60,16 @@ from fuzzypass.world.sources.streams import STREAMS as STREAMS_TABLE
 from fuzzypass.world.sources.streams import WIRES, Stream, carried_by
 
 if TYPE_CHECKING:
+    from fuzzypass.estimation import PhysicsEstimate, PhysicsEstimator
     from fuzzypass.world.live import LiveFrame, WorldModel
     from fuzzypass.world.scenario import Scenario
 
-__all__ = ["DROP_KINDS", "STREAMS", "Decider", "DecisionStats"]
+__all__ = ["DROP_KINDS", "ESTIMATE_EVERY", "MEASURED", "STREAMS", "Decider", "DecisionStats"]
+
+#: The physics name that plans with what the stream measures.
+MEASURED = "measured"
+#: Seconds of stream time between two estimates of the physics (an estimate costs milliseconds).
+ESTIMATE_EVERY = 1.0
 
 #: The streams a decider reads, by the name used on the command line and in counts (the table's wires).
 STREAMS = WIRES
@@ -125,9 +146,9 @@ class Decider:
         world: The world model (:class:`fuzzypass.world.live.WorldModel`).
         system: The fuzzy system (the model's when ``None``).
         dynamic: Plan with the dynamic analysis.
-        physics: ``"paper"``, ``"realistic"`` or a physics model. Under realistic
-            physics the geometry's two-phase ball model replaces the given one's
-            ball when a geometry packet carried it.
+        physics: ``"paper"``, ``"realistic"``, :data:`MEASURED` or a physics model. Under
+            realistic physics the geometry's two-phase ball model replaces the given one's
+            ball when a geometry packet carried it; measured, see the module docstring.
         model: The pass model.
         stats: Where the counts go (a new :class:`DecisionStats` when ``None``).
         frame_streams: The streams whose frames are world frames: ``("vision",)``, or
@@ -151,7 +172,19 @@ class Decider:
         self.model = get_model(model)
         self.system = system
         self.dynamic = dynamic
+        self.estimator: PhysicsEstimator | None = None
+        self._estimate: PhysicsEstimate | None = None
+        self._estimated_at = -float("inf")
+        self._measured: Physics | None = None  # the range of the current estimate, built once
+        taps: dict[str, Callable[..., Any]] = {}
+        if isinstance(physics, str) and physics == MEASURED:
+            from fuzzypass.estimation import PhysicsEstimator
+
+            physics = "realistic"
+            self.estimator = PhysicsEstimator(team=world.team, preset=world.preset or "ssl-a")
+            taps = {"on_vision": self.estimator.on_vision, "on_geometry": self.estimator.on_geometry}
         self.physics = get_physics(physics)
+        self._taps = taps
         self.stats = stats if stats is not None else DecisionStats()
         self._packet_error = ssl_decode.PacketError
         # per stream of the table: its decoder, and what its datagrams carry with the world's handler
@@ -194,6 +227,11 @@ class Decider:
             frame = decoded if s.part is None else decoded[s.part]
             if frame is None:
                 continue
+            tap = self._taps.get(s.handler)
+            if tap is not None and s.frame_rank:
+                tap(frame, t_recv_ns * 1e-9)
+            elif tap is not None:
+                tap(frame)
             if not s.frame_rank:
                 handle(frame)
             elif handle(frame, t_recv_ns * 1e-9):
@@ -222,7 +260,28 @@ class Decider:
         """Forget the frames that came since the last decision (decode-and-track-only runs)."""
         self._pending = 0
 
+    def estimate(self, now: float) -> PhysicsEstimate | None:
+        """The estimate of the physics (``None`` unless the decider measures).
+
+        It is renewed when :data:`ESTIMATE_EVERY` s of stream time (``now``, s) passed since the last.
+        """
+        if self.estimator is None:
+            return None
+        if self._estimate is None or not (0.0 <= now - self._estimated_at < ESTIMATE_EVERY):
+            self._estimate, self._estimated_at = self.estimator.estimate(), now
+            self._measured = None
+        return self._estimate
+
     def _physics_for(self, frame: LiveFrame) -> Physics:
+        if self.estimator is not None:
+            from fuzzypass.physics import PhysicsRange
+
+            est = self.estimate(frame.timestamp)
+            if self._measured is None and est is not None:
+                base = self.physics if isinstance(self.physics, RealisticPhysics) else None
+                self._measured = PhysicsRange.from_params(est.params, est.interval, base=base)
+            assert self._measured is not None
+            return self._measured
         own = getattr(frame, "physics", None)
         if isinstance(self.physics, RealisticPhysics) and isinstance(own, RealisticPhysics):
             return dataclasses.replace(self.physics, ball=own.ball)  # the league's ball, our settings
@@ -281,6 +340,8 @@ class Decider:
                 "clipped": int(frame.clipped),
                 "skipped": t.skipped,
             }
+            if self._estimate is not None:
+                line["physics"] = _physics_line(self._estimate)
             latency = (time.time_ns() - t.t_recv_ns) / 1e6
             line["latency_ms"] = round(latency, 3)
             self.stats.decisions += 1
@@ -288,6 +349,16 @@ class Decider:
             self.stats.latency(latency)
             lines.append(line)
         return lines
+
+
+def _physics_line(est: PhysicsEstimate) -> dict[str, Any]:
+    """A decision line's ``physics`` object: the source, the values, their intervals and the kicks."""
+    return {
+        "source": est.source,
+        "params": {k: round(v, 5) for k, v in est.params.items()},
+        "interval": {k: [round(lo, 5), round(hi, 5)] for k, (lo, hi) in est.interval.items()},
+        "kicks": int(est.samples.get("kicks", 0)),
+    }
 
 
 @dataclass(frozen=True)

@@ -38,6 +38,7 @@ from fuzzypass.fuzzy.text import printable
 
 if TYPE_CHECKING:
     from fuzzypass.decisions import Decider, DecisionStats
+    from fuzzypass.physics import Physics
     from fuzzypass.world.sources.streams import Address
 
 __all__ = [
@@ -46,6 +47,7 @@ __all__ = [
     "address",
     "decider_of",
     "default_address",
+    "game_physics",
     "listen_addresses",
     "loopback_only",
     "require_ssl",
@@ -166,12 +168,27 @@ def decider_of(args: argparse.Namespace, io: Streams) -> Decider:
 
     model = model_of(args)
     system = pass_system(args.fis, model, io)
-    physics = physics_of(args, intervals=False)
+    physics = game_physics(args)
     try:
         world = WorldModel(team=args.team, side=args.side, preset=args.field)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     return Decider(world, system, dynamic=not args.static, physics=physics, model=model)
+
+
+def game_physics(args: argparse.Namespace) -> Physics | str:
+    """The physics a game is planned with: ``--physics``, or ``"measured"`` (learned from the stream).
+
+    Raises:
+        UsageError: ``--physics-param`` with ``measured`` (the stream gives the values), or a bad one.
+    """
+    from fuzzypass.decisions import MEASURED
+
+    if args.physics == MEASURED:
+        if args.physics_param:
+            raise UsageError("--physics-param: with --physics measured the stream gives the values")
+        return MEASURED
+    return physics_of(args, intervals=False)
 
 
 @contextmanager
@@ -253,9 +270,10 @@ def add_world(p: argparse.ArgumentParser, both: bool = False) -> None:
     p.add_argument("--static", action="store_true", help="no dynamic analysis (the receiver does not move)")
     p.add_argument(
         "--physics",
-        choices=sorted(PHYSICS),
+        choices=[*sorted(PHYSICS), "measured"],
         default="paper",
-        help="the pass physics (realistic: the geometry's two-phase ball model when it has one)",
+        help="the pass physics (realistic: the geometry's two-phase ball model when it has one; "
+        "measured: realistic, with the ball and both teams' robots measured from the stream as it goes)",
     )
     add_physics_params(p)
     add_model(p)

@@ -29,6 +29,7 @@ from fuzzypass.cli.game_options import (
     add_world,
     address,
     decider_of,
+    game_physics,
     loopback_only,
     require_ssl,
     write_summary,
@@ -43,7 +44,6 @@ from fuzzypass.cli.options import (
     join_ray,
     model_of,
     pass_system,
-    physics_of,
 )
 from fuzzypass.fuzzy.text import printable
 
@@ -141,7 +141,7 @@ def _replay_job(args: argparse.Namespace, io: Streams) -> ReplayJob:
     from fuzzypass.replay_many import CHANCE_GRADE, ReplayJob
 
     model = model_of(args)
-    physics = physics_of(args)
+    physics = game_physics(args)
     both = args.team == "both"
     spec = DeciderSpec(
         team="yellow" if both else args.team, side=args.side, preset=args.field,

@@ -1,0 +1,81 @@
+"""``--physics measured``: live and replay plan with the physics the stream shows, and say so."""
+
+from __future__ import annotations
+
+import io
+import json
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("google.protobuf")
+
+from fuzzypass.cli import main
+from fuzzypass.physics import BallModel, RobotModel
+from fuzzypass.world.sources.ssl_kicks import write_physics_log
+
+TRUTH = {"ball": BallModel(-3.4, -0.3, 0.66), "ours": RobotModel(2.5, 2.8), "theirs": RobotModel(2.0, 2.4)}
+
+
+@pytest.fixture(scope="module")
+def lines(tmp_path_factory: pytest.TempPathFactory) -> list[dict]:
+    log = write_physics_log(
+        str(tmp_path_factory.mktemp("measured") / "k.log"), **TRUTH, delay_opponent=0.15, seed=3, kicks=12
+    )
+    out, err = io.StringIO(), io.StringIO()
+    assert (
+        main(["replay", log.path, "--team", "yellow", "--physics", "measured"], stdout=out, stderr=err) == 0
+    )
+    return [json.loads(line) for line in out.getvalue().splitlines()]
+
+
+def test_decision_lines_say_where_the_physics_comes_from(lines: list[dict]) -> None:
+    first, last = lines[0]["physics"], lines[-1]["physics"]
+    assert first["source"] == "default" and first["kicks"] == 0
+    assert last["source"] == "measured" and last["kicks"] >= 10
+    assert (
+        set(last["params"]) == set(last["interval"]) >= {"ball.acc_roll", "opponent.v_max", "delay_opponent"}
+    )
+    kicks = [line["physics"]["kicks"] for line in lines]
+    assert kicks == sorted(kicks)  # the kicks seen so far only grow
+    assert sum(line["plan"] is not None for line in lines) > 100
+
+
+def test_after_ten_kicks_the_parameters_are_within_the_tolerances(lines: list[dict]) -> None:
+    later = [line["physics"]["params"] for line in lines if line["physics"]["kicks"] >= 10]
+    assert later
+    for p in later:
+        assert p["ball.acc_roll"] == pytest.approx(-0.3, rel=0.10)
+        assert p["ball.acc_slide"] == pytest.approx(-3.4, rel=0.15)
+        assert p["ball.k_switch"] == pytest.approx(0.66, abs=0.05)
+        assert p["robot.v_max"] == pytest.approx(2.8, rel=0.10)
+        assert p["robot.a_max"] == pytest.approx(2.5, rel=0.20)
+        assert p["opponent.v_max"] == pytest.approx(2.4, rel=0.10)
+        assert p["opponent.a_max"] == pytest.approx(2.0, rel=0.20)
+
+
+def test_other_physics_keep_their_decision_lines_and_measured_takes_no_parameters(tmp_path: Path) -> None:
+    log = write_physics_log(str(tmp_path / "k.log"), **TRUTH, delay_opponent=0.15, seed=4, kicks=1, tail=0.2)
+    out = io.StringIO()
+    assert (
+        main(
+            ["replay", log.path, "--team", "yellow", "--physics", "realistic"],
+            stdout=out,
+            stderr=io.StringIO(),
+        )
+        == 0
+    )
+    assert all("physics" not in json.loads(line) for line in out.getvalue().splitlines())
+    err = io.StringIO()
+    argv = [
+        "replay",
+        log.path,
+        "--team",
+        "yellow",
+        "--physics",
+        "measured",
+        "--physics-param",
+        "robot.v_max=3",
+    ]
+    assert main(argv, stdout=io.StringIO(), stderr=err) == 2
+    assert "stream gives the values" in err.getvalue()
