@@ -79,3 +79,18 @@ def test_other_physics_keep_their_decision_lines_and_measured_takes_no_parameter
     ]
     assert main(argv, stdout=io.StringIO(), stderr=err) == 2
     assert "stream gives the values" in err.getvalue()
+
+
+def test_the_replay_summary_says_what_was_measured_in_each_log(tmp_path: Path) -> None:
+    log = write_physics_log(str(tmp_path / "k.log"), **TRUTH, delay_opponent=0.15, seed=5, kicks=4)
+    summary = tmp_path / "s.json"
+    argv = ["replay", log.path, "--team", "yellow", "--physics", "measured", "--summary", str(summary)]
+    argv += ["--out-dir", str(tmp_path / "out"), "--jobs", "1"]
+    assert main(argv, stdout=io.StringIO(), stderr=io.StringIO()) == 0
+    (entry,) = json.loads(summary.read_text())["logs"]
+    physics = entry["teams"]["yellow"]["physics"]
+    assert physics["source"] == "measured" and physics["kicks"] >= 3
+    assert physics["params"]["ball.acc_roll"] == pytest.approx(-0.3, rel=0.10)
+    err = io.StringIO()
+    assert main([*argv, "--part-seconds", "10"], stdout=io.StringIO(), stderr=err) == 2
+    assert "whole logs" in err.getvalue()

@@ -64,6 +64,8 @@ class PartResult:
         histogram: Counts of the best grades in :data:`GRADE_BINS`.
         samples: The grade samples the moments are picked from.
         notes: What went wrong or was cut short.
+        physics: The last decision line's ``physics`` object (``--physics measured``: what was
+            measured by the end of the part), else ``None``.
     """
 
     path: str
@@ -77,6 +79,7 @@ class PartResult:
     histogram: list[int] = field(default_factory=lambda: [0] * (len(GRADE_BINS) - 1))
     samples: list[Sample] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
+    physics: dict[str, Any] | None = None
 
 
 def count_line(
@@ -84,6 +87,8 @@ def count_line(
 ) -> None:
     """Add one decision line to a part's figures (its best grade, if any, to ``grades``)."""
     result.decisions += 1
+    if isinstance(line.get("physics"), dict):
+        result.physics = line["physics"]
     if line.get("possessor") is not None:
         result.possession[us] += 1
     elif str(line.get("reason") or "").startswith("opponent has the ball"):
@@ -121,7 +126,13 @@ def _team_entry(results: Sequence[PartResult], team: str, out: str) -> dict[str,
         "in_possession": sum(r.possession.get(team, 0) for r in results),
         "passing_chances": sum(r.chances for r in results),
         "grade_histogram": np.sum([r.histogram for r in results], axis=0, dtype=np.int64).tolist(),
-    }
+    } | _measured(results)
+
+
+def _measured(results: Sequence[PartResult]) -> dict[str, Any]:
+    """``{"physics": ...}``: what was measured by the end of the log (the last part that says), or ``{}``."""
+    said = [r.physics for r in results if r.physics is not None]
+    return {"physics": said[-1]} if said else {}
 
 
 def _log_entry(

@@ -143,6 +143,8 @@ def _replay_job(args: argparse.Namespace, io: Streams) -> ReplayJob:
     model = model_of(args)
     physics = game_physics(args)
     both = args.team == "both"
+    if physics == "measured" and args.part_seconds is not None:
+        raise UsageError("--part-seconds: --physics measured learns from whole logs; a part starts again")
     spec = DeciderSpec(
         team="yellow" if both else args.team, side=args.side, preset=args.field,
         system=pass_system(args.fis, model, io), model=model, physics=physics, dynamic=not args.static,
