@@ -94,3 +94,10 @@ def test_the_replay_summary_says_what_was_measured_in_each_log(tmp_path: Path) -
     err = io.StringIO()
     assert main([*argv, "--part-seconds", "10"], stdout=io.StringIO(), stderr=err) == 2
     assert "whole logs" in err.getvalue()
+
+
+def test_the_page_measures_live_games_only(tmp_path: Path) -> None:
+    log = write_physics_log(str(tmp_path / "k.log"), **TRUTH, delay_opponent=0.15, seed=6, kicks=1, tail=0.2)
+    err = io.StringIO()
+    assert main(["serve", "--physics", "measured", "--log", log.path], stdout=io.StringIO(), stderr=err) == 2
+    assert "--live" in err.getvalue()

@@ -12,6 +12,7 @@ import {
   momentText,
   noDecisionReason,
   parseClock,
+  physicsText,
   playbackTime,
   possessionOfStrip,
   sameField,
@@ -96,6 +97,16 @@ test("the status line names fps, latency, command, stage and the best pass or wh
   const t = frameStatus(none, null);
   assert.ok(!t.includes("frames/s drawn"), t);
   assert.ok(t.includes("referee —") && t.endsWith("no decision: the referee says STOP"), t);
+});
+
+test("a measured physics is in the status line, in words", () => {
+  const physics = { source: "measured", kicks: 12, params: { "ball.acc_roll": -0.3, "opponent.v_max": 2.4, "opponent.a_max": 2.0 } };
+  assert.equal(physicsText(physics), "physics measured, 12 kicks: rolling 0.30 m/s², opponents 2.4 m/s, 2.0 m/s²");
+  assert.equal(physicsText({ source: "default", kicks: 1, params: {} }), "physics default, 1 kick");
+  assert.equal(physicsText(null), "");
+  const s = frameStatus(frame({ decision: { ...frame().decision, physics } }), null);
+  assert.ok(s.includes(" · physics measured, 12 kicks: rolling 0.30 m/s²"), s);
+  assert.ok(!frameStatus(frame(), null).includes("physics"));
 });
 
 test("same robots and same field", () => {

@@ -18,7 +18,7 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING, Any
 
-from fuzzypass.cli.game_options import add_stream_options, listen_addresses, require_ssl
+from fuzzypass.cli.game_options import add_stream_options, game_physics, listen_addresses, require_ssl
 from fuzzypass.cli.options import (
     Streams,
     UsageError,
@@ -26,7 +26,6 @@ from fuzzypass.cli.options import (
     add_physics_params,
     model_of,
     pass_system,
-    physics_of,
 )
 
 if TYPE_CHECKING:
@@ -165,7 +164,9 @@ def _game_decider(
     from fuzzypass.games import DeciderSpec
 
     plan_system = system if system is not None else pass_system(None, model, io)
-    physics = physics_of(args, intervals=False)
+    if args.physics == "measured" and args.log:
+        raise UsageError("--physics measured: for --live games (the page sees a log a moment at a time)")
+    physics = game_physics(args)
     decider = DeciderSpec(
         team=args.team or "yellow", side=args.side, preset=args.field, system=plan_system, model=model,
         physics=physics, dynamic=not args.static,
@@ -236,7 +237,10 @@ def _add_serve_games(p: argparse.ArgumentParser) -> None:
         help=f"field preset until a geometry packet arrives (default {DEFAULT_PRESET})",
     )
     g.add_argument(
-        "--physics", choices=sorted(PHYSICS), default="paper", help="the pass physics of the games"
+        "--physics",
+        choices=[*sorted(PHYSICS), "measured"],
+        default="paper",
+        help="the pass physics of the games (measured: learned from the live stream as it goes)",
     )
     g.add_argument("--static", action="store_true", help="no dynamic analysis in the games' decisions")
     add_physics_params(g)

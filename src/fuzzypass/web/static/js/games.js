@@ -253,9 +253,28 @@ export function frameStatus(frame, fps) {
   const w = (frame && frame.world) || {};
   parts.push(`referee ${w.command || "—"}`);
   parts.push(`stage ${w.stage || "—"}`);
+  const measured = physicsText(d.physics);
+  if (measured) parts.push(measured);
   const why = noDecisionReason(frame);
   parts.push(why ? `no decision: ${why}` : `best pass to me ${framePlan(frame).best.receiver}`);
   return parts.join(" · ");
+}
+
+/**
+ * A decision line's measured physics in words (`--physics measured`), or "" without one.
+ * @param {{source: string, kicks: number, params: Object<string, number>}|undefined|null} p
+ * @returns {string} e.g. "physics measured, 12 kicks: rolling 0.30 m/s², opponents 2.4 m/s, 2.0 m/s²"
+ */
+export function physicsText(p) {
+  if (!p || typeof p !== "object" || !p.params) return "";
+  const v = p.params;
+  const roll = Number.isFinite(v["ball.acc_roll"]) ? `rolling ${fmt(Math.abs(v["ball.acc_roll"]))} m/s²` : null;
+  const speed = Number.isFinite(v["opponent.v_max"]) ? `${fmt(v["opponent.v_max"], 1)} m/s` : null;
+  const acc = Number.isFinite(v["opponent.a_max"]) ? `${fmt(v["opponent.a_max"], 1)} m/s²` : null;
+  const opp = [speed, acc].filter(Boolean).join(", ");
+  const what = [roll, opp ? `opponents ${opp}` : null].filter(Boolean).join(", ");
+  const kicks = Number.isInteger(p.kicks) ? `, ${p.kicks} kick${p.kicks === 1 ? "" : "s"}` : "";
+  return `physics ${p.source || "?"}${kicks}${what ? `: ${what}` : ""}`;
 }
 
 /**
