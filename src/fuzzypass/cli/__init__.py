@@ -6,7 +6,7 @@ status 2; never a traceback.
 
 Each command lives in the module of its group (:mod:`.fis_commands`,
 :mod:`.planning`, :mod:`.evaluating`, :mod:`.tuning`, :mod:`.game_commands`,
-:mod:`.replay`, :mod:`.serve`); what they share is in :mod:`.options` and
+:mod:`.replay`, :mod:`.physics_command`, :mod:`.serve`); what they share is in :mod:`.options` and
 :mod:`.game_options`. Only the named command's parser is built, and each
 command imports what it needs when it runs, so ``fis eval`` does not load the
 planner and no command but those of games loads the network and protobuf code.
@@ -30,6 +30,7 @@ from fuzzypass.cli.evaluating import add_evaluate_parser
 from fuzzypass.cli.fis_commands import add_fis_parser, read_matrix
 from fuzzypass.cli.game_commands import add_live_parser, add_record_parser
 from fuzzypass.cli.options import CommandParser, Handler, Streams, UsageError
+from fuzzypass.cli.physics_command import add_physics_parser
 from fuzzypass.cli.planning import add_plan_parser, add_random_parser
 from fuzzypass.cli.replay import add_replay_parser
 from fuzzypass.cli.serve import add_serve_parser
@@ -52,6 +53,7 @@ COMMANDS: dict[str, Callable[[Any], None]] = {
     "live": add_live_parser,
     "replay": add_replay_parser,
     "record": add_record_parser,
+    "physics": add_physics_parser,
     "serve": add_serve_parser,
 }
 

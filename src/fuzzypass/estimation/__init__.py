@@ -7,12 +7,15 @@ shows how fast it goes and accelerates; this package measures them
 (docs/physics-estimation.md):
 
 - :mod:`~fuzzypass.estimation.estimator`: :class:`PhysicsEstimator` (fed camera
-  frames and geometry, live or from logs; cheap per frame), its
-  :class:`PhysicsEstimate` (``params`` by the keys of ``--physics-param``,
-  ``interval``, ``samples``, ``notes``, ``source``; ``physics()`` builds
-  :class:`~fuzzypass.physics.RealisticPhysics`), :func:`estimate_logs`.
-- :mod:`~fuzzypass.estimation.ball`: kicks, free-rolling segments and the fit of
-  ``acc_slide``, ``acc_roll`` and ``k_switch``; chips left out.
+  frames and geometry, live or from logs; cheap per frame), :func:`estimate_logs`.
+- :mod:`~fuzzypass.estimation.estimate`: :class:`PhysicsEstimate` (``params`` by
+  the keys of ``--physics-param``, ``interval``, ``samples``, ``notes``,
+  ``source``; ``physics()`` builds :class:`~fuzzypass.physics.RealisticPhysics`),
+  the priors and the blend.
+- :mod:`~fuzzypass.estimation.segments`: the ball's track, kicks and their
+  free-rolling segments.
+- :mod:`~fuzzypass.estimation.ball`: the fit of ``acc_slide``, ``acc_roll`` and
+  ``k_switch`` to each segment, and their pooling; chips left out.
 - :mod:`~fuzzypass.estimation.robots`: robot tracks, their cruises and
   accelerations, each team's ``v_max`` and ``a_max``, the opponents' reaction delay.
 - :mod:`~fuzzypass.estimation.stats`: pooling measurements with a robust
@@ -29,6 +32,7 @@ Example:
 
 from __future__ import annotations
 
-from fuzzypass.estimation.estimator import KEYS, PRIOR_SD, PhysicsEstimate, PhysicsEstimator, estimate_logs
+from fuzzypass.estimation.estimate import KEYS, PRIOR_SD, PhysicsEstimate
+from fuzzypass.estimation.estimator import PhysicsEstimator, estimate_logs
 
 __all__ = ["KEYS", "PRIOR_SD", "PhysicsEstimate", "PhysicsEstimator", "estimate_logs"]

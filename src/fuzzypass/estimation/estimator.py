@@ -28,13 +28,10 @@ the arrays are compacted, keeping ``keep`` s for what is still going on.
 :meth:`~PhysicsEstimator.estimate` analyses what is left in the arrays and
 pools everything: call it once a second, not once a frame.
 
-**Priors.** Until evidence comes in, each parameter is the prior: the geometry
-packet's ball model when one was sent (``source`` ``"geometry"``), else the
-defaults of :class:`~fuzzypass.physics.RealisticPhysics` (``"default"``), each
-with the spread of :data:`PRIOR_SD`. A measured parameter is the
-precision-weighted blend of the prior and the pooled measurement (its weight
-grows with the kicks, runs or reactions measured), so the estimate moves to the
-measurement as evidence comes in; its interval is the blend's.
+**Priors.** Until evidence comes in, each parameter is its prior (the
+geometry packet's ball model when one was sent, else the defaults of
+:class:`~fuzzypass.physics.RealisticPhysics`); a measured one is blended with
+it by precision (:mod:`.estimate`).
 
 Example:
     >>> import os, tempfile
@@ -55,22 +52,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Iterable, Mapping
-from types import MappingProxyType
-from typing import Any, Literal
+from collections.abc import Iterable
+from typing import Any
 
 import numpy as np
 
-from fuzzypass.estimation.ball import (
-    BALL_KEYS,
-    KickFit,
-    RobotPoints,
-    ball_parameters,
-    ball_track,
-    find_segments,
-    fit_segment,
-    segments_air,
-)
+from fuzzypass.estimation.ball import BALL_KEYS, KickFit, ball_parameters, fit_segment
+from fuzzypass.estimation.estimate import PhysicsEstimate, blend
 from fuzzypass.estimation.robots import (
     COLOR_SHIFT,
     HURRY_SPEED,
@@ -81,146 +69,20 @@ from fuzzypass.estimation.robots import (
     robot_tracks,
     team_limits,
 )
+from fuzzypass.estimation.segments import RobotPoints, ball_track, find_segments, segments_air
 from fuzzypass.estimation.stats import Combined, combine
-from fuzzypass.physics import BallModel, RealisticPhysics, RobotModel
+from fuzzypass.physics import BallModel, RealisticPhysics
 from fuzzypass.physics.models import BALL_RADIUS, ROBOT_RADIUS
 from fuzzypass.util import FloatArray
 from fuzzypass.world.fields import DEFAULT_PRESET, get_preset
 from fuzzypass.world.sources.ssl_frames import Color, FieldGeometry, VisionFrame
 
-__all__ = [
-    "BLOCK",
-    "KEYS",
-    "MIN_REACTIONS",
-    "PRIOR_SD",
-    "PhysicsEstimate",
-    "PhysicsEstimator",
-    "estimate_logs",
-]
+__all__ = ["BLOCK", "MIN_REACTIONS", "PhysicsEstimator", "estimate_logs"]
 
 BLOCK = 64
 """Camera frames staged (only referenced) before they are copied into the arrays together."""
 MIN_REACTIONS = 3
 """The fewest reactions (to at least two kicks) that measure ``delay_opponent``."""
-
-KEYS = (
-    "ball.acc_slide",
-    "ball.acc_roll",
-    "ball.k_switch",
-    "robot.v_max",
-    "robot.a_max",
-    "opponent.v_max",
-    "opponent.a_max",
-    "delay_opponent",
-)
-"""The estimated parameters by the keys of ``--physics-param`` (``robot.*``: ours; ``opponent.*``: theirs)."""
-
-PRIOR_SD: Mapping[str, float] = MappingProxyType(
-    {
-        "ball.acc_slide": 0.5,
-        "ball.acc_roll": 0.06,
-        "ball.k_switch": 0.05,
-        "robot.v_max": 0.5,
-        "robot.a_max": 1.0,
-        "opponent.v_max": 0.5,
-        "opponent.a_max": 1.0,
-        "delay_opponent": 0.1,
-    }
-)
-"""How far each prior may be off (one standard deviation): about the league's spread of fields and robots."""
-
-#: Where each estimate must stay (signs and ranges of the physics' own checks).
-_RANGE = {
-    "ball.acc_slide": (-1e3, -1e-3),
-    "ball.acc_roll": (-1e3, -1e-3),
-    "ball.k_switch": (1e-3, 1.0),
-    "robot.v_max": (1e-3, 1e3),
-    "robot.a_max": (1e-3, 1e3),
-    "opponent.v_max": (1e-3, 1e3),
-    "opponent.a_max": (1e-3, 1e3),
-    "delay_opponent": (0.0, 1e3),
-}
-
-
-@dataclasses.dataclass(frozen=True)
-class PhysicsEstimate:
-    """What the stream says about the physics (:meth:`PhysicsEstimator.estimate`).
-
-    Attributes:
-        params: Every key of :data:`KEYS` with its value (measured, blended with the prior, or the prior).
-        interval: Each key's ``(low, high)`` at 95%.
-        samples: How many measurements each key pooled (kicks, robot runs, reactions), and the totals
-            ``kicks`` (kicks fitted), ``kicks_left_out``, ``robot_tracks``, ``opponent_tracks`` (robots
-            whose runs were pooled) and ``reactions``.
-        notes: What could not be measured, and why.
-        source: ``"measured"`` (at least one key measured), ``"geometry"`` (the geometry's ball model,
-            nothing measured) or ``"default"``.
-        prior: Where the ball's prior came from: ``"geometry"`` or ``"default"``.
-    """
-
-    params: dict[str, float]
-    interval: dict[str, tuple[float, float]]
-    samples: dict[str, int]
-    notes: tuple[str, ...]
-    source: Literal["default", "geometry", "measured"]
-    prior: Literal["default", "geometry"] = "default"
-
-    def physics(self, base: RealisticPhysics | None = None) -> RealisticPhysics:
-        """``base`` (the defaults when ``None``) with the estimated ball, both teams' limits and the delay.
-
-        Our limits are ``robot``, the opponents' ``opponent`` (stored as ``None`` when they equal ours).
-
-        Example:
-            >>> est = PhysicsEstimator().estimate()
-            >>> est.physics().ball == RealisticPhysics().ball, est.physics().opponent, est.source
-            (True, None, 'default')
-        """
-        p = self.params
-        return dataclasses.replace(
-            base or RealisticPhysics(),
-            ball=BallModel(p["ball.acc_slide"], p["ball.acc_roll"], p["ball.k_switch"]),
-            robot=RobotModel(a_max=p["robot.a_max"], v_max=p["robot.v_max"]),
-            opponent=RobotModel(a_max=p["opponent.a_max"], v_max=p["opponent.v_max"]),
-            delay_opponent=p["delay_opponent"],
-        )
-
-    def scene_physics(self) -> dict[str, Any]:
-        """The scene file's ``"physics"`` object with these values (paste it into a scene file).
-
-        Only what was estimated is written (``ball``, ``robot``, ``opponent`` when it differs from
-        ``robot``, ``delay_opponent``); the scene file's other keys keep their defaults.
-
-        Example:
-            >>> d = PhysicsEstimator().estimate().scene_physics()
-            >>> d["model"], d["ball"]
-            ('realistic', {'acc_slide': -3.0, 'acc_roll': -0.35, 'k_switch': 0.6})
-            >>> d["robot"], d["delay_opponent"], "opponent" in d
-            ({'a_max': 3.0, 'v_max': 2.0}, 0.2, False)
-        """
-        out: dict[str, Any] = self.physics().to_dict()
-        for key in ("v_receive", "v_kick_max", "delay_receiver", "ball_radius", "robot_radius"):
-            out.pop(key, None)
-        for key, value in out.items():
-            if isinstance(value, dict):
-                out[key] = {k: round(v, 5) for k, v in value.items()}
-            elif isinstance(value, float):
-                out[key] = round(value, 5)
-        return out
-
-    def to_dict(self) -> dict[str, Any]:
-        """The JSON object of the estimate (numbers rounded to 5 decimals).
-
-        Its keys: ``params``, ``interval`` (``[low, high]``), ``samples``, ``notes``, ``source`` and
-        ``physics`` (:meth:`scene_physics`).
-        """
-        return {
-            "params": {k: round(v, 5) for k, v in self.params.items()},
-            "interval": {k: [round(lo, 5), round(hi, 5)] for k, (lo, hi) in self.interval.items()},
-            "samples": dict(self.samples),
-            "notes": list(self.notes),
-            "source": self.source,
-            "physics": self.scene_physics(),
-        }
 
 
 @dataclasses.dataclass
@@ -594,39 +456,7 @@ class PhysicsEstimator:
                 f"{self.counters['stale']} camera frames no newer than their camera's last and "
                 f"{self.counters['repeats']} repeating its detections were left out"
             )
-        return self._blend(measured, samples, notes)
-
-    def _blend(
-        self, measured: dict[str, Combined], samples: dict[str, int], notes: list[str]
-    ) -> PhysicsEstimate:
-        priors = self.priors()
-        params: dict[str, float] = {}
-        interval: dict[str, tuple[float, float]] = {}
-        counts: dict[str, int] = {}
-        z = 1.959963984540054
-        for key in KEYS:
-            p, sp = priors[key], PRIOR_SD[key]
-            lo_r, hi_r = _RANGE[key]
-            c = measured.get(key)
-            if c is None:
-                value, lo, hi = p, p - z * sp, p + z * sp
-                counts[key] = 0
-            else:
-                half = c.interval[1] - c.value
-                q = half / c.se if c.se > 0 else z
-                wm, wp = 1.0 / max(c.se, 1e-12) ** 2, 1.0 / (sp * sp)
-                value = (wm * c.value + wp * p) / (wm + wp)
-                sd = 1.0 / math.sqrt(wm + wp)
-                lo, hi = value - q * sd, value + q * sd
-                counts[key] = c.n
-            value = min(max(value, lo_r), hi_r)
-            params[key] = value
-            interval[key] = (min(max(lo, lo_r), value), max(min(hi, hi_r), value))
-        source: Literal["default", "geometry", "measured"] = (
-            "measured" if measured else "geometry" if self.prior_ball is not None else "default"
-        )
-        prior: Literal["default", "geometry"] = "geometry" if self.prior_ball is not None else "default"
-        return PhysicsEstimate(params, interval, counts | samples, tuple(notes), source, prior)
+        return blend(measured, self.priors(), samples, notes, geometry=self.prior_ball is not None)
 
 
 def estimate_logs(

@@ -49,7 +49,7 @@ from typing import Literal
 
 import numpy as np
 
-from fuzzypass.estimation.ball import BallTrack, RobotPoints
+from fuzzypass.estimation.segments import BallTrack, RobotPoints
 from fuzzypass.estimation.stats import Combined, combine
 from fuzzypass.util import BoolArray, FloatArray, IntArray
 
