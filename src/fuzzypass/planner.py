@@ -369,14 +369,11 @@ def evaluate_pass(
         raise ValueError(f"pass_point: {c.tolist()} is not finite")
     if not scenario.field.contains(c):
         raise ValueError(f"pass_point: ({c[0]:g}, {c[1]:g}) is off the field")
-    a = scenario.possessor_xy
-    raw = m.features_one(a, c[None, :], scenario.opponent_xy, scenario.field, scenario.speeds, ph)
+    a, o, fld, speeds = scenario.possessor_xy, scenario.opponent_xy, scenario.field, scenario.speeds
+    raw = m.features_one(a, c[None, :], o, fld, speeds, ph)
     corners = corners_of(ph)
     if corners:  # the robust rating: the least grade over the nominal physics and the corners
-        more = [
-            m.features_one(a, c[None, :], scenario.opponent_xy, scenario.field, scenario.speeds, p)
-            for p in corners
-        ]
+        more = [m.features_one(a, c[None, :], o, fld, speeds, p) for p in corners]
         rows = np.concatenate([raw, *more])  # (K, n_inputs), one evaluation
         every = m.grades(settings.system, rows, compat)
         worst = int(np.argmin(np.fmax(every, -np.inf)))  # nothing fired (NaN) is the least

@@ -12,6 +12,11 @@ received in a defense area, loses the turnover penalty like any pass not complet
 Tuned on several field presets at once (``preset=("ssl-a", "ssl-b")``), a candidate's
 score is the mean of its expected gains on each preset's scenes (as many of each,
 drawn with the run's seed), so one system is trained for every field it will play on.
+The calling process keeps the optimiser state; the candidates are scored on worker processes
+(``jobs``) or as tasks on a Ray cluster (``ray``: a task per candidate and share of a training
+chunk; one whose worker died runs again), with the same result either way: the same seed gives
+the same run. The checkpoint is written atomically after every generation; on shared storage a
+run whose driver died resumes from it on any machine.
 Tuned against several judges (``judges=``: physics that kick every training pass, for
 example the two ends of a range of real fields and opponents), the planner plans with
 ``physics`` and the score is the mean over every preset and judge.
@@ -399,10 +404,7 @@ def tune(
     progress: Callable[[Generation], None] | None = None,
     judges: Sequence[Physics] | None = None,
 ) -> TuneResult:
-    """Run CMA-ES; write the best system to ``out`` after every generation.
-
-    This process keeps the optimiser state; the candidates are scored on worker processes (``jobs``) or
-    as tasks on a Ray cluster (``ray``), with the same result either way: the same seed gives the same run.
+    """Run CMA-ES; write the best system to ``out`` after every generation (the module docstring says how).
 
     Args:
         out: Where the best ``.fis`` so far is kept (written atomically).
@@ -418,17 +420,14 @@ def tune(
         sigma0: Initial step, in tenths of each input's universe.
         jobs: Processes scoring candidates (:func:`fuzzypass.parallel.resolve_jobs`), started once a run.
         workers: The former name of ``jobs`` (used when ``jobs`` is ``None``).
-        checkpoint: Checkpoint file (default: ``out`` + ``.ckpt``), written atomically after every generation
-            (on shared storage, a run whose driver died resumes from it on any machine).
+        checkpoint: Checkpoint file (default: ``out`` + ``.ckpt``), written after every generation.
         resume: Continue from the checkpoint if it exists; the run goes on as if it had not stopped.
         on_generation: Called with (generation, best gain so far).
         model: The pass model (:data:`~fuzzypass.model.PAPER` when ``None``).
         physics: The physics that plans and judges every training pass (the paper's when ``None``).
-        ray: Score on the Ray cluster at this address (:func:`fuzzypass.cluster.connect`): a task per
-            candidate and share of a training chunk (one whose worker died runs again). Not with ``jobs``.
+        ray: Score on the Ray cluster at this address (:func:`fuzzypass.cluster.connect`), not with ``jobs``.
         progress: Called after every generation with its :class:`Generation` (scenes per second too).
-        judges: Physics that kick every training pass in turn (the planner plans with ``physics``);
-            the score is the mean over them. ``None``: ``physics`` judges.
+        judges: Physics that each kick every training pass (``physics`` plans); ``None``: ``physics``.
 
     Returns:
         The :class:`TuneResult`. On Ctrl-C the best system so far is on disk and the interrupt propagates.

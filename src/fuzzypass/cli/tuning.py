@@ -83,6 +83,10 @@ def _checkpoint_of(args: argparse.Namespace) -> str:
     return checkpoint
 
 
+_JUDGE_HELP = (
+    "a judge that kicks every training and held-out pass (repeatable): the planning physics' "
+    "values with these set, as --physics-param takes them; the objective is the mean over the judges"
+)
 _PRESET_HELP = (
     "field preset of the scenes ({}), or several separated by commas: "
     "the objective is then the mean of their gains, on --scenarios scenes of each"
@@ -278,12 +282,6 @@ def add_tune_parser(sub: Any) -> None:
         help="physics that plans and judges every training and held-out pass (default paper)",
     )
     add_physics_params(p)
-    p.add_argument(
-        "--judge",
-        action="append",
-        metavar="KEY=VALUE,...",
-        help="a judge that kicks every training and held-out pass (repeatable): the planning physics' "
-        "values with these set, as --physics-param takes them; the objective is the mean over the judges",
-    )
+    p.add_argument("--judge", action="append", metavar="KEY=VALUE,...", help=_JUDGE_HELP)
     add_model(p)
     p.set_defaults(handler=_cmd_tune)
