@@ -101,3 +101,41 @@ def test_the_page_measures_live_games_only(tmp_path: Path) -> None:
     err = io.StringIO()
     assert main(["serve", "--physics", "measured", "--log", log.path], stdout=io.StringIO(), stderr=err) == 2
     assert "--live" in err.getvalue()
+
+
+def test_planning_with_the_measured_physics_is_as_good_as_with_the_truth(tmp_path: Path) -> None:
+    import dataclasses
+
+    import fuzzypass
+    from fuzzypass.estimation import estimate_logs
+    from fuzzypass.evaluation import evaluate_policies
+    from fuzzypass.physics import PhysicsRange, RealisticPhysics
+
+    truth = {
+        "ball": BallModel(-3.9, -0.40, 0.64),
+        "ours": RobotModel(a_max=3.0, v_max=3.0),
+        "theirs": RobotModel(a_max=3.5, v_max=3.2),
+    }
+    log = write_physics_log(str(tmp_path / "k.log"), **truth, delay_opponent=0.15, seed=11, preset="ssl-a")
+    est = estimate_logs([log.path], team="yellow")
+    true = dataclasses.replace(
+        RealisticPhysics(),
+        ball=truth["ball"],
+        robot=truth["ours"],
+        opponent=truth["theirs"],
+        delay_opponent=0.15,
+    )
+    system = fuzzypass.load_system("tuned-realistic")
+
+    def played(planned: object) -> tuple[float, float]:
+        r = evaluate_policies(
+            300, 2027, preset="ssl-a", system=system, policies=["fuzzy-dynamic"], calibration=False,
+            physics=true, planned_with=planned,
+        ).policies["fuzzy-dynamic"]  # fmt: skip
+        return r.completion_rate, r.expected_gain
+
+    (c_true, g_true), (c_est, g_est) = (
+        played(true),
+        played(PhysicsRange.from_params(est.params, est.interval)),
+    )
+    assert abs(c_est - c_true) <= 0.02 and abs(g_est - g_true) <= 0.1
