@@ -88,6 +88,7 @@ bench: $(BASELINE)/.stamp $(UV)
 	$(SYNC) --inexact --extra test --extra bench
 	$(PY) benchmarks/speed.py --baseline-python $(BASELINE)/venv/bin/python
 	$(PY) benchmarks/run.py
+	$(PY) benchmarks/estimation.py
 	$(PY) benchmarks/cluster.py
 
 # The attack suite. Each fuzz target runs FUZZ_SECONDS; new inputs go to build/fuzz/<target>/,

@@ -321,6 +321,17 @@ def test_several_logs_pool_their_kicks(folder: Path) -> None:
         assert close(key, both.params[key], a.params[key])
 
 
+def test_the_newest_data_counts_unless_asked_not_to(folder: Path) -> None:
+    a, ea = measured(folder, "middle", 0)
+    est = PhysicsEstimator()
+    for rec in LogReader(a.path):
+        est.feed("vision", rec.payload)
+    older, newest = est.estimate(newest=False), est.estimate()
+    assert 0 < older.samples["kicks"] < newest.samples["kicks"] == ea.samples["kicks"]
+    est.end_log()  # the end of the log: everything is analysed
+    assert est.estimate(newest=False).samples["kicks"] == ea.samples["kicks"]
+
+
 def test_a_restart_of_the_cameras_is_a_new_log(folder: Path) -> None:
     a, ea = measured(folder, "middle", 0)
     est = PhysicsEstimator()

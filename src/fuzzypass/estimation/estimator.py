@@ -21,12 +21,15 @@ handler names and arguments as the world model (``on_vision(frame, t_recv)``,
 **Cheap per frame.** A frame is copied into preallocated numpy arrays (the most
 confident ball, every robot), nothing more: a few microseconds. Repeats are
 dropped (a frame no newer than its camera's last, or a camera that sends the
-very same detections again, a frozen image). When the arrays fill up, the older
-part is analysed once (:mod:`.ball`, :mod:`.robots`), only its findings (one fit
-per kick, one value per run of a robot, one delay per reaction) are kept, and
-the arrays are compacted, keeping ``keep`` s for what is still going on.
-:meth:`~PhysicsEstimator.estimate` analyses what is left in the arrays and
-pools everything: call it once a second, not once a frame.
+very same detections again, a frozen image). Every ``every`` s of new data (or
+when the arrays fill up), all but the newest ``keep`` s is analysed once
+(:mod:`.segments`, :mod:`.ball`, :mod:`.robots`), only its findings are kept
+(one fit per kick, one value per run of a robot, one delay per reaction), and
+the arrays are compacted. :meth:`~PhysicsEstimator.estimate` analyses what is
+left in the arrays (at most ``keep + every`` s) and pools everything: a few
+tens of milliseconds for an 11 v 11 game, so call it once a second or so, not
+once a frame (``estimate(newest=False)`` pools only what was analysed already,
+up to ``keep + every`` s behind, in about a millisecond).
 
 **Priors.** Until evidence comes in, each parameter is its prior (the
 geometry packet's ball model when one was sent, else the defaults of
@@ -64,6 +67,7 @@ from fuzzypass.estimation.robots import (
     HURRY_SPEED,
     Reaction,
     Run,
+    contenders,
     reaction_delays,
     robot_runs,
     robot_tracks,
@@ -108,12 +112,15 @@ class PhysicsEstimator:
         team: Our colour: ``robot.*`` are its limits, ``opponent.*`` the other colour's, and
             ``delay_opponent`` is how long the other colour takes to react to our kicks.
         preset: The field until geometry arrives (it says where the ball leaves the field).
-        capacity: Seconds of an 11 v 11 game at 60 Hz on 4 cameras the arrays hold before the
-            older part is analysed (more players or cameras fill them sooner).
-        keep: Seconds of the newest data kept unanalysed when the arrays are compacted.
+        capacity: Seconds of an 11 v 11 game at 60 Hz on 4 cameras the arrays hold at first
+            (they grow when more comes before it is analysed).
+        keep: Seconds of the newest data kept unanalysed when the older part is (a kick's
+            segment or a robot's run must end within it).
+        every: The older part is analysed every this many seconds of new data.
 
     Raises:
-        ValueError: For a bad colour, capacity or ``keep``.
+        ValueError: For a bad colour, or ``keep``, ``every`` and ``capacity`` that are not
+            positive with ``capacity >= keep + every``.
 
     Example:
         >>> from fuzzypass.world.sources.ssl_frames import RobotDetections
@@ -129,20 +136,23 @@ class PhysicsEstimator:
         *,
         team: Color = "yellow",
         preset: str = DEFAULT_PRESET,
-        capacity: float = 60.0,
-        keep: float = 20.0,
+        capacity: float = 40.0,
+        keep: float = 12.0,
+        every: float = 12.0,
     ) -> None:
         if team not in ("yellow", "blue"):
             raise ValueError(f"team: {team!r} is not 'yellow' or 'blue'")
-        if not (math.isfinite(capacity) and capacity >= 2.0 * keep > 0):
-            raise ValueError(f"capacity: {capacity} must be at least twice keep ({keep}), and keep positive")
+        if not (keep > 0 and every > 0 and math.isfinite(capacity) and capacity >= keep + every):
+            raise ValueError(
+                f"keep ({keep}) and every ({every}) must be positive, their sum at most capacity"
+            )
         self.team: Color = team
         self._ours = 0 if team == "yellow" else 1
         field = get_preset(preset, "preset").field
         self.half = (field.half_length, field.half_width)
         self.touch = ROBOT_RADIUS + BALL_RADIUS
         self.prior_ball: BallModel | None = None
-        self.keep = float(keep)
+        self.keep, self.every = float(keep), float(every)
         frames = int(capacity * 60.0 * 4)
         self._bt = np.empty(frames)
         self._bxy = np.empty((frames, 2))
@@ -228,7 +238,9 @@ class PhysicsEstimator:
         counts = np.array([a.shape[0] for a in ids])
         nb, nr = len(with_ball), int(counts.sum())
         self._latest = max(self._latest, float(times.max()))
-        if self._nb + nb > self._bt.shape[0] or self._nr + nr > self._rt.shape[0]:
+        since = self._done if math.isfinite(self._done) else 0.0
+        full = self._nb + nb > self._bt.shape[0] or self._nr + nr > self._rt.shape[0]
+        if full or self._latest - since >= self.keep + self.every:
             self._compact()
             while self._nb + nb > self._bt.shape[0] or self._nr + nr > self._rt.shape[0]:
                 self._grow()
@@ -266,6 +278,7 @@ class PhysicsEstimator:
         """
         self._flush()
         self._evidence.extend(self._analyse(self._done, math.inf))
+        self._evidence.runs = contenders(self._evidence.runs)
         self._nb = self._nr = 0
         self._cameras.clear()
         self._t_ref = None
@@ -281,6 +294,7 @@ class PhysicsEstimator:
         if cut <= self._done:
             return
         self._evidence.extend(self._analyse(self._done, cut))
+        self._evidence.runs = contenders(self._evidence.runs)  # the others never count
         self._done = cut
         margin = cut - 1.5  # what the next analysis needs before its first kick or run
         kb = int(np.count_nonzero(self._bt[: self._nb] < margin))
@@ -345,14 +359,15 @@ class PhysicsEstimator:
         out.reactions = [dataclasses.replace(r, t_kick=r.t_kick + t_ref) for r in reactions]
         return out
 
-    def _current(self) -> _Evidence:
-        """Everything so far: the kept evidence and the arrays' (analysed once per new data)."""
+    def _current(self, newest: bool = True) -> _Evidence:
+        """The kept evidence, and with ``newest`` the arrays' (analysed once per new data)."""
         self._flush()
-        if self._cache is None or self._cache[0] != self._version:
-            self._cache = (self._version, 0, self._analyse(self._done, math.inf))
         total = _Evidence()
         total.extend(self._evidence)
-        total.extend(self._cache[2])
+        if newest:
+            if self._cache is None or self._cache[0] != self._version:
+                self._cache = (self._version, 0, self._analyse(self._done, math.inf))
+            total.extend(self._cache[2])
         return total
 
     # -- the estimate ------------------------------------------------------------------
@@ -385,9 +400,15 @@ class PhysicsEstimator:
             "delay_opponent": base.delay_opponent,
         }
 
-    def estimate(self) -> PhysicsEstimate:
-        """The physics measured so far, blended with the priors (see the module docstring)."""
-        ev = self._current()
+    def estimate(self, newest: bool = True) -> PhysicsEstimate:
+        """The physics measured so far, blended with the priors (see the module docstring).
+
+        Args:
+            newest: Whether the newest data (the last ``keep`` to ``keep + every`` s, not analysed
+                yet) counts: a few tens of milliseconds for an 11 v 11 game. ``False`` pools only
+                what was analysed already, in about a millisecond (for polling a live game often).
+        """
+        ev = self._current(newest)
         measured: dict[str, Combined] = {}
         notes: list[str] = []
         samples: dict[str, int] = {}

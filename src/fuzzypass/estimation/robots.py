@@ -60,6 +60,7 @@ __all__ = [
     "Run",
     "TeamLimits",
     "Tracks",
+    "contenders",
     "reaction_delays",
     "robot_runs",
     "robot_tracks",
@@ -310,6 +311,36 @@ class TeamLimits:
     hurried: bool
 
 
+def _usable(runs: list[Run], color: int) -> tuple[list[Run], list[Run], float, float, float]:
+    """Colour ``color``'s cruises and accelerations (impossible ones left out); fastest, hardest, top."""
+    mine = [r for r in runs if r.key // COLOR_SHIFT == color]
+    speeds = [r for r in mine if r.kind == "speed" and r.value < 6.0]
+    accels = [r for r in mine if r.kind == "accel" and r.value < 10.0]
+    fastest = max((r.value for r in speeds), default=math.nan)
+    hardest = max((r.value for r in accels), default=math.nan)
+    top = max((r.top for r in speeds + accels), default=math.nan)
+    return speeds, accels, fastest, hardest, top
+
+
+def contenders(runs: list[Run], *, band: float = 0.9) -> list[Run]:
+    """The runs that can still count for :func:`team_limits`: the rest never will.
+
+    The fastest, hardest and top speeds only grow as runs come in, so a run outside the band
+    of today's stays outside it: an estimator keeps only these, however long the game.
+
+    Example:
+        >>> runs = [Run(3, "speed", v, 0.01, 0.0, 1.0, v) for v in (2.5, 1.0, 7.0)]
+        >>> [r.value for r in contenders(runs)]
+        [2.5]
+    """
+    out: list[Run] = []
+    for color in (0, 1):
+        speeds, accels, fastest, hardest, top = _usable(runs, color)
+        out += [r for r in speeds if r.value >= band * max(fastest, top) or r.top >= top]
+        out += [r for r in accels if r.value >= band * hardest or r.top >= top]  # (and the top speed's)
+    return out
+
+
 def team_limits(runs: list[Run], color: int, *, band: float = 0.9) -> TeamLimits:
     """Colour ``color``'s (0 yellow, 1 blue) top speed and acceleration from its runs' top ``1 - band``.
 
@@ -325,12 +356,7 @@ def team_limits(runs: list[Run], color: int, *, band: float = 0.9) -> TeamLimits
         >>> round(lim.v_max.value, 2), lim.v_max.n, round(lim.a_max.value, 2), lim.robots, lim.hurried
         (2.5, 3, 3.01, 2, True)
     """
-    mine = [r for r in runs if r.key // COLOR_SHIFT == color]
-    speeds = [r for r in mine if r.kind == "speed" and r.value < 6.0]
-    accels = [r for r in mine if r.kind == "accel" and r.value < 10.0]
-    fastest = max((r.value for r in speeds), default=math.nan)
-    hardest = max((r.value for r in accels), default=math.nan)
-    top = max((r.top for r in speeds + accels), default=math.nan)
+    speeds, accels, fastest, hardest, top = _usable(runs, color)
     hurried = top >= HURRY_SPEED
     if not hurried:
         return TeamLimits(None, None, 0, fastest, hardest, top, False)

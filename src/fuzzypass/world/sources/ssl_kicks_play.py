@@ -159,6 +159,16 @@ class Game:
             ts = np.where(u > 0, (self.half - p) / u, np.where(u < 0, (-self.half - p) / u, np.inf))
         return float(np.min(ts))
 
+    def _clear(self, b: FloatArray, u: FloatArray, kicker: int, receiver: int) -> bool:
+        """Whether no robot but the kicker and the receiver stands within touch of the ball's first 0.6 m."""
+        rel = self.p - b
+        along = np.clip(rel @ u, 0.0, 0.6)
+        dist = np.linalg.norm(rel - along[:, None] * u, axis=1)
+        dist[kicker] = np.inf
+        if receiver >= 0:
+            dist[receiver] = np.inf
+        return bool(dist.min() > _TOUCH + 0.05)
+
     def _go(self, i: int, target: FloatArray, a: float, v: float, mode: int) -> None:
         self.target[i], self.a_lim[i], self.v_lim[i], self.mode[i] = target, a, v, mode
 
@@ -227,7 +237,8 @@ class Game:
                 a = self.rng.uniform(0.0, 2.0 * np.pi)
                 to = np.array([math.cos(a), math.sin(a)])
             u = to / max(float(np.linalg.norm(to)), 1e-9)
-            free = self._free(b, u)
+            # how far the ball runs on the field, nothing if a robot stands in its way right away
+            free = self._free(b, u) if self._clear(b, u, k, receiver) else 0.0
             if free > best[0]:
                 best = (free, u, receiver)
             if free > 2.5:
