@@ -22,7 +22,7 @@ import argparse
 import signal
 from collections.abc import Iterator
 from contextlib import contextmanager
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from fuzzypass.cli.options import (
     Streams,
@@ -42,6 +42,7 @@ if TYPE_CHECKING:
     from fuzzypass.world.sources.streams import Address
 
 __all__ = [
+    "add_field",
     "add_stream_options",
     "add_world",
     "address",
@@ -49,6 +50,7 @@ __all__ = [
     "default_address",
     "game_physics",
     "listen_addresses",
+    "log_reader",
     "loopback_only",
     "require_ssl",
     "stop_on_sigterm",
@@ -176,6 +178,42 @@ def decider_of(args: argparse.Namespace, io: Streams) -> Decider:
     return Decider(world, system, dynamic=not args.static, physics=physics, model=model)
 
 
+def add_field(p: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
+    """Add ``--field PRESET``: the field until a geometry packet arrives.
+
+    Example:
+        >>> from fuzzypass.cli.options import CommandParser
+        >>> p = CommandParser()
+        >>> add_field(p)
+        >>> p.parse_args(["--field", "ssl-b"]).field
+        'ssl-b'
+    """
+    from fuzzypass.world import DEFAULT_PRESET, FIELD_PRESETS
+
+    p.add_argument(
+        "--field",
+        default=DEFAULT_PRESET,
+        choices=sorted(FIELD_PRESETS),
+        help=f"field preset used until a geometry packet arrives (default {DEFAULT_PRESET})",
+    )
+
+
+def log_reader(path: str) -> Any:
+    """A :class:`~fuzzypass.world.sources.ssl_log.LogReader` of ``path``.
+
+    Raises:
+        UsageError: A file that is not a league log (naming the byte offset), or one that cannot be read.
+    """
+    from fuzzypass.world.sources.ssl_log import LogFormatError, LogReader
+
+    try:
+        return LogReader(path)
+    except LogFormatError as exc:
+        raise UsageError(f"{path}: {exc}") from None
+    except OSError as exc:
+        raise UsageError(f"{path}: cannot read ({exc.strerror or exc})") from None
+
+
 def game_physics(args: argparse.Namespace) -> Physics | str:
     """The physics a game is planned with: ``--physics``, or ``"measured"`` (learned from the stream).
 
@@ -241,7 +279,6 @@ def add_world(p: argparse.ArgumentParser, both: bool = False) -> None:
         ('both', 'auto', 'paper')
     """
     from fuzzypass.physics import PHYSICS
-    from fuzzypass.world import DEFAULT_PRESET, FIELD_PRESETS
 
     if both:
         p.add_argument(
@@ -260,12 +297,7 @@ def add_world(p: argparse.ArgumentParser, both: bool = False) -> None:
         help="the half we defend: positive (our goal on +x), negative, or auto: the referee's "
         "blue_team_on_positive_half, else negative (we attack +x)",
     )
-    p.add_argument(
-        "--field",
-        default=DEFAULT_PRESET,
-        choices=sorted(FIELD_PRESETS),
-        help=f"field preset used until a geometry packet arrives (default {DEFAULT_PRESET})",
-    )
+    add_field(p)
     p.add_argument("--fis", default=None, help="the fuzzy system (default: the model's)")
     p.add_argument("--static", action="store_true", help="no dynamic analysis (the receiver does not move)")
     p.add_argument(

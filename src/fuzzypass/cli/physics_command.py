@@ -27,7 +27,7 @@ import argparse
 import json
 from typing import TYPE_CHECKING, Any
 
-from fuzzypass.cli.game_options import require_ssl
+from fuzzypass.cli.game_options import add_field, log_reader, require_ssl
 from fuzzypass.cli.options import Streams, UsageError
 from fuzzypass.fuzzy.text import printable
 
@@ -40,24 +40,13 @@ __all__ = ["add_physics_parser", "format_estimate"]
 _UNITS = {"ball": "kicks", "robot": "runs", "opponent": "runs", "delay_opponent": "reactions"}
 
 
-def _open(path: str) -> Any:
-    from fuzzypass.world.sources.ssl_log import LogFormatError, LogReader
-
-    try:
-        return LogReader(path)
-    except LogFormatError as exc:
-        raise UsageError(f"{path}: {exc}") from None
-    except OSError as exc:
-        raise UsageError(f"{path}: cannot read ({exc.strerror or exc})") from None
-
-
 def _feed(est: PhysicsEstimator, path: str, io: Streams) -> dict[str, int]:
     """Feed one log's vision to ``est``; what was skipped, by kind."""
     from fuzzypass.world.sources.ssl_decode import PacketError
     from fuzzypass.world.sources.ssl_log import MSG_VISION_2014, LogFormatError
 
     skipped: dict[str, int] = {}
-    reader = _open(path)
+    reader = log_reader(path)
     try:
         for rec in reader:
             if rec.kind != MSG_VISION_2014:
@@ -116,7 +105,7 @@ def _cmd_physics(args: argparse.Namespace, io: Streams) -> int:
     from fuzzypass.estimation import PhysicsEstimator
 
     for path in args.files:  # every file is a log before any is read through
-        _open(path).close()
+        log_reader(path).close()
     est = PhysicsEstimator(team=args.team, preset=args.field)
     skipped: dict[str, int] = {}
     for path in args.files:
@@ -135,8 +124,6 @@ def _cmd_physics(args: argparse.Namespace, io: Streams) -> int:
 
 def add_physics_parser(sub: Any) -> None:
     """Add ``physics`` to the CLI's subparsers."""
-    from fuzzypass.world.fields import DEFAULT_PRESET, FIELD_PRESETS
-
     p = sub.add_parser(
         "physics",
         help="measure the ball's two-phase model, both teams' robot limits and the opponents' delay "
@@ -152,12 +139,7 @@ def add_physics_parser(sub: Any) -> None:
         default="yellow",
         help="our colour: its limits are robot.*, the other's opponent.* (default yellow)",
     )
-    p.add_argument(
-        "--field",
-        default=DEFAULT_PRESET,
-        choices=sorted(FIELD_PRESETS),
-        help=f"field preset used until a geometry packet arrives (default {DEFAULT_PRESET})",
-    )
+    add_field(p)
     p.add_argument(
         "--json",
         action="store_true",

@@ -30,6 +30,7 @@ from fuzzypass.cli.game_options import (
     address,
     decider_of,
     game_physics,
+    log_reader,
     loopback_only,
     require_ssl,
     write_summary,
@@ -59,17 +60,6 @@ REPLAY_BATCH = 16
 ONE_LOG_OPTIONS = ("realtime", "no_plan", "send", "send_vision", "send_tracker", "send_referee", "max_frames")
 
 
-def _reader(path: str) -> Any:
-    from fuzzypass.world.sources.ssl_log import LogFormatError, LogReader
-
-    try:
-        return LogReader(path)
-    except LogFormatError as exc:
-        raise UsageError(f"{path}: {exc}") from None
-    except OSError as exc:
-        raise UsageError(f"{path}: cannot read ({exc.strerror or exc})") from None
-
-
 def _records(reader: Any, path: str) -> Iterator[Any]:
     from fuzzypass.world.sources.ssl_log import LogFormatError
 
@@ -96,7 +86,7 @@ def _cmd_replay(args: argparse.Namespace, io: Streams) -> int:
         raise UsageError("replay: one log file (several need --summary)")
     if args.moments is not None:
         return _moments(args, io)
-    with _reader(args.file) as reader:
+    with log_reader(args.file) as reader:
         return _replay(args, reader, io)
 
 

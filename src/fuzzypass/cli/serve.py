@@ -18,7 +18,13 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING, Any
 
-from fuzzypass.cli.game_options import add_stream_options, game_physics, listen_addresses, require_ssl
+from fuzzypass.cli.game_options import (
+    add_field,
+    add_stream_options,
+    game_physics,
+    listen_addresses,
+    require_ssl,
+)
 from fuzzypass.cli.options import (
     Streams,
     UsageError,
@@ -212,7 +218,6 @@ def _live_feed(args: argparse.Namespace, io: Streams, decider: DeciderSpec, log:
 def _add_serve_games(p: argparse.ArgumentParser) -> None:
     """``serve``'s options of watched games: ``--live`` with the stream options of ``live``, ``--log``."""
     from fuzzypass.physics import PHYSICS
-    from fuzzypass.world import DEFAULT_PRESET, FIELD_PRESETS
 
     g = p.add_argument_group("watched games (need the ssl extra)")
     g.add_argument("--live", action="store_true", help="watch a running game on the page (the options below)")
@@ -230,12 +235,7 @@ def _add_serve_games(p: argparse.ArgumentParser) -> None:
         default="auto",
         help="the half we defend (as `live`: auto follows the referee)",
     )
-    g.add_argument(
-        "--field",
-        default=DEFAULT_PRESET,
-        choices=sorted(FIELD_PRESETS),
-        help=f"field preset until a geometry packet arrives (default {DEFAULT_PRESET})",
-    )
+    add_field(g)
     g.add_argument(
         "--physics",
         choices=[*sorted(PHYSICS), "measured"],
