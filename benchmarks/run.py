@@ -70,17 +70,6 @@ def bench_plan_physics(preset: str, scenes: int) -> None:
     )
 
 
-#: The league's spread of fields and opponents: the interval of the robust plan's benchmark.
-LEAGUE_RANGE = {
-    "ball.acc_roll": (-0.40, -0.26),
-    "ball.acc_slide": (-3.9, -2.8),
-    "ball.k_switch": (0.64, 0.70),
-    "opponent.v_max": (2.2, 3.2),
-    "opponent.a_max": (1.5, 3.5),
-    "delay_opponent": (0.15, 0.25),
-}
-
-
 def bench_plan_range(scenes: int = 200, rounds: int = 5, system: str = "paper") -> float:
     """Realistic plan() 11 v 11 (ssl-a, seeds 0..scenes-1) without and with an interval (target: < 2x).
 
@@ -88,6 +77,7 @@ def bench_plan_range(scenes: int = 200, rounds: int = 5, system: str = "paper") 
     round's mean time per plan. ``system``: the fuzzy system planned with (a shipped name).
     """
     from fuzzypass.physics import PhysicsRange, RealisticPhysics
+    from fuzzypass.physics.ranges import LEAGUE_RANGE
 
     sc = [fuzzypass.random_scenario(i, "ssl-a") for i in range(scenes)]
     physics = {

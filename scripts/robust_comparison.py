@@ -30,17 +30,9 @@ import time
 import fuzzypass
 from fuzzypass.evaluation import PolicyStats, evaluate_policies
 from fuzzypass.physics import PhysicsRange, RealisticPhysics
-from fuzzypass.physics.ranges import with_values
+from fuzzypass.physics.ranges import LEAGUE_RANGE, with_values
 
-RANGE: dict[str, tuple[float, float]] = {
-    "ball.acc_roll": (-0.40, -0.26),
-    "ball.acc_slide": (-3.9, -2.8),
-    "ball.k_switch": (0.64, 0.70),
-    "opponent.v_max": (2.2, 3.2),
-    "opponent.a_max": (1.5, 3.5),
-    "delay_opponent": (0.15, 0.25),
-}
-"""The league's spread of fields and opponents (README, "Planning while the physics is uncertain")."""
+RANGE = LEAGUE_RANGE
 
 JUDGES: dict[str, dict[str, float]] = {
     "judge 1 (slow carpet, fast opponents)": {

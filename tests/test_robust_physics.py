@@ -17,21 +17,13 @@ from fuzzypass.cli.options import UsageError, physics_of
 from fuzzypass.evaluation import evaluate_policies
 from fuzzypass.model import PAPER
 from fuzzypass.physics import PhysicsRange, RealisticPhysics, RobotModel, physics_from_dict
-from fuzzypass.physics.ranges import KEYS, value_of, with_values
+from fuzzypass.physics.ranges import KEYS, LEAGUE_RANGE, value_of, with_values
 from fuzzypass.planner import _passers_and_receivers, decide
 from fuzzypass.simulate import COMPLETED, INTERCEPTED, simulate_kicks
 from fuzzypass.web import create_app
 from fuzzypass.world import Scenario, ScenarioError, SceneBatch
 
-#: The league's spread (README, "Planning while the physics is uncertain").
-LEAGUE = {
-    "ball.acc_roll": (-0.40, -0.26),
-    "ball.acc_slide": (-3.9, -2.8),
-    "ball.k_switch": (0.64, 0.70),
-    "opponent.v_max": (2.2, 3.2),
-    "opponent.a_max": (1.5, 3.5),
-    "delay_opponent": (0.15, 0.25),
-}
+LEAGUE = LEAGUE_RANGE  # the league's spread (README, "Planning while the physics is uncertain")
 WHOLE = PhysicsRange.from_params({}, LEAGUE)
 
 

@@ -84,6 +84,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Mapping, Sequence
+from types import MappingProxyType
 from typing import Any
 
 from fuzzypass.physics.models import Physics, RealisticPhysics
@@ -94,6 +95,7 @@ from fuzzypass.validation import ScenarioError, json_object, number, show
 __all__ = [
     "BALL_KEYS",
     "KEYS",
+    "LEAGUE_RANGE",
     "PhysicsRange",
     "corners_of",
     "physics_from_dict",
@@ -111,6 +113,20 @@ KEYS: tuple[str, ...] = (
 
 BALL_KEYS: tuple[str, ...] = ("ball.acc_slide", "ball.acc_roll", "ball.k_switch", "v_receive", "v_kick_max")
 """The ball's and the kick's keys: all at their low ends in one corner, all at their high ends in another."""
+
+LEAGUE_RANGE: Mapping[str, tuple[float, float]] = MappingProxyType(
+    {
+        "ball.acc_roll": (-0.40, -0.26),
+        "ball.acc_slide": (-3.9, -2.8),
+        "ball.k_switch": (0.64, 0.70),
+        "opponent.v_max": (2.2, 3.2),
+        "opponent.a_max": (1.5, 3.5),
+        "delay_opponent": (0.15, 0.25),
+    }
+)
+"""The league's spread of fields and opponents (teams' configuration files and TIGERs' bot-parameter
+database, 2025; README, "Planning while the physics is uncertain"): ``PhysicsRange.from_params({},
+LEAGUE_RANGE)`` plans across it."""
 
 _FAST_LOW = ("delay_opponent",)
 """Keys whose low end is the opponents' fast end (every other key but the receiver's: the high end)."""
