@@ -109,6 +109,15 @@ test("a measured physics is in the status line, in words", () => {
   assert.ok(!frameStatus(frame(), null).includes("physics"));
 });
 
+test("a replayed frame's measured physics says when nothing is measured and how far the server got", () => {
+  const none = { source: "default", kicks: 0, params: { "ball.acc_roll": -0.35 } };
+  assert.equal(physicsText(none), "physics default, 0 kicks: rolling 0.35 m/s² (nothing measured yet)");
+  const learning = { source: "measured", kicks: 3, params: {}, learning: { read: 83.5, duration: 600 } };
+  assert.ok(physicsText(learning).startsWith("physics measured, 3 kicks (learned from the log up to 1:23.5 of 10:00.0 so far"), physicsText(learning));
+  const broken = { ...learning, learning: { read: 0, duration: 600, error: "the process ended early" } };
+  assert.ok(physicsText(broken).endsWith("(the server could not learn it: the process ended early)"), physicsText(broken));
+});
+
 test("same robots and same field", () => {
   const a = frameScene(frame());
   const b = frameScene(frame());

@@ -170,8 +170,6 @@ def _game_decider(
     from fuzzypass.games import DeciderSpec
 
     plan_system = system if system is not None else pass_system(None, model, io)
-    if args.physics == "measured" and args.log:
-        raise UsageError("--physics measured: for --live games (the page sees a log a moment at a time)")
     physics = game_physics(args)
     decider = DeciderSpec(
         team=args.team or "yellow", side=args.side, preset=args.field, system=plan_system, model=model,
@@ -240,7 +238,8 @@ def _add_serve_games(p: argparse.ArgumentParser) -> None:
         "--physics",
         choices=[*sorted(PHYSICS), "measured"],
         default="paper",
-        help="the pass physics of the games (measured: learned from the live stream as it goes)",
+        help="the pass physics of the games (measured: learned from the stream as it goes; a --log's "
+        "frames plan with what a replay had learned by then, from one pass over the log)",
     )
     g.add_argument("--static", action="store_true", help="no dynamic analysis in the games' decisions")
     add_physics_params(g)

@@ -9,6 +9,12 @@ that time; its decision is the one ``fuzzypass replay`` writes for that frame (t
 world model, the same planner). Deterministic, and cheap: a seek reads and decodes about
 a quarter of a second of the log. The strip (:mod:`fuzzypass.games.strip`) runs in the
 background once started.
+
+A decider that measures the physics (``DeciderSpec(physics="measured")``) cannot learn
+it from a quarter of a second: its seeks plan with the estimate a replay would be using
+at that frame, from the log's :class:`~fuzzypass.games.physics_timeline.PhysicsTimeline`
+(one pass over the log, in the background: :meth:`GameLog.start_physics`, or at the
+first such seek), and their decision lines carry its ``physics`` object.
 """
 
 from __future__ import annotations
@@ -22,18 +28,22 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from fuzzypass.games.index import NS, LogFile, gunzip, is_gzip
+from fuzzypass.games.physics_timeline import PhysicsTimeline, pin_estimate
 from fuzzypass.games.samples import Sample
-from fuzzypass.games.spec import DeciderFactory
+from fuzzypass.games.spec import DeciderFactory, DeciderSpec
 from fuzzypass.games.strip import Progress, Strip, strip_samples
 from fuzzypass.util import FloatArray
 
 if TYPE_CHECKING:
+    from fuzzypass.decisions import Decider
     from fuzzypass.world.live import LiveFrame
 
-__all__ = ["WARMUP", "GameLog"]
+__all__ = ["PHYSICS_WAIT", "WARMUP", "GameLog"]
 
 #: Seconds of records fed before the frame a seek shows (cameras, ball and possession settle in it).
 WARMUP = 0.25
+#: Seconds a measured seek ahead of the physics timeline's pass waits for it (then: what is known so far).
+PHYSICS_WAIT = 0.5
 
 
 class GameLog(LogFile):
@@ -74,6 +84,7 @@ class GameLog(LogFile):
     ) -> None:
         self._delete = delete
         self._strip = Strip()
+        self._physics: dict[tuple[str, str | None], PhysicsTimeline] = {}  # by the spec's team and field
         try:
             super().__init__(path, name, tracker=tracker, damaged_ok=damaged_ok, note=note)
         except BaseException:
@@ -187,6 +198,7 @@ class GameLog(LogFile):
         decider = factory()
         if self.tracker:
             decider.frame_streams = ("tracker",)
+        learning = None if decider.estimator is None else self._pin_physics(decider, factory, last)
         # the state before the window: the last geometry and the last referee record
         before: list[int] = []
         g = int(np.searchsorted(ix.geometry, first)) - 1
@@ -206,9 +218,64 @@ class GameLog(LogFile):
         if taken is None:  # every frame of the window was refused (stale or broken packets)
             raise ValueError(f"t: no usable frame in the {WARMUP} s before {t:g} s")
         line = decider.finish([taken])[0]
+        if learning is not None:
+            line["physics"]["learning"] = learning
         line["latency_ms"] = round((time.perf_counter() - began) * 1e3, 3)
         line["t"] = round((int(ix.t[last]) - self.t_start_ns) / NS, 9)
         return line, taken.frame
+
+    # -- the measured physics ----------------------------------------------------------
+
+    def start_physics(self, spec: DeciderSpec, *, background: bool = True) -> PhysicsTimeline:
+        """Start learning the log's physics for a measured ``spec`` (once per team and field): its timeline.
+
+        The pass runs in a child process (:meth:`~fuzzypass.games.physics_timeline.PhysicsTimeline.start`),
+        or here and now without ``background``; a measured seek starts it too, when it was not started.
+
+        Raises:
+            ValueError: A spec that does not measure.
+        """
+        key = (spec.team, spec.preset)
+        timeline = self._physics.get(key)
+        if timeline is None:
+            if not spec.measures:
+                raise ValueError(f"the physics timeline needs physics='measured', not {spec.physics!r}")
+            if background:
+                timeline = PhysicsTimeline()
+                timeline.start(self, spec)
+            else:
+                timeline = PhysicsTimeline.build(self, spec)
+            self._physics[key] = timeline
+        return timeline
+
+    def physics_state(self) -> dict[str, Any] | None:
+        """The measured physics' pass: ``{"done", "estimates", "seconds", "error"}`` (``None``: none runs)."""
+        if not self._physics:
+            return None
+        return next(iter(self._physics.values())).state()
+
+    def _pin_physics(self, decider: Decider, factory: DeciderFactory, row: int) -> dict[str, Any] | None:
+        """Make a measured seek plan with the timeline's estimate at ``row``: ``None``, or what is not known.
+
+        Raises:
+            ValueError: The factory is not a :class:`~fuzzypass.games.spec.DeciderSpec` (the pass needs one).
+        """
+        if not isinstance(factory, DeciderSpec):
+            raise ValueError("measured physics on a log needs a DeciderSpec (its pass makes deciders)")
+        timeline = self.start_physics(factory)
+        estimate, whole = timeline.at(row, PHYSICS_WAIT)
+        if estimate is not None:
+            pin_estimate(decider, estimate)
+        if whole:
+            return None
+        ix, read = self.index, timeline.read
+        note: dict[str, Any] = {
+            "read": round((int(ix.t_search[read - 1]) - self.t_start_ns) / NS, 3) if read else 0.0,
+            "duration": self.duration,
+        }
+        if timeline.error is not None:
+            note["error"] = timeline.error
+        return note
 
     # -- the strip ---------------------------------------------------------------------
 
@@ -248,8 +315,10 @@ class GameLog(LogFile):
             self._delete = False
 
     def close(self) -> None:
-        """Stop the strip, close the file and delete a temporary one."""
+        """Stop the strip and the physics' pass, close the file and delete a temporary one."""
         self._strip.close()
+        for timeline in self._physics.values():
+            timeline.close()
         super().close()
         self._delete_file()
 

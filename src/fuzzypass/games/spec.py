@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any, TypeAlias
 
 if TYPE_CHECKING:
     from fuzzypass.decisions import Decider
+    from fuzzypass.world.live import WorldModel
 
 __all__ = ["DeciderFactory", "DeciderSpec"]
 
@@ -55,11 +56,30 @@ class DeciderSpec:
     physics: Any = None
     dynamic: bool = True
 
+    @property
+    def measures(self) -> bool:
+        """Whether its deciders plan with the physics they measure (``physics="measured"``).
+
+        Example:
+            >>> DeciderSpec(physics="measured").measures, DeciderSpec().measures
+            (True, False)
+        """
+        return isinstance(self.physics, str) and self.physics == "measured"
+
     def __call__(self) -> Decider:
         """A fresh decider with a new world model, of these settings."""
+        return self.decider()
+
+    def decider(self, world_type: type[WorldModel] | None = None) -> Decider:
+        """A fresh decider of these settings, its world model a ``world_type`` (``WorldModel``: ``None``).
+
+        A subclass of :class:`~fuzzypass.world.live.WorldModel` can watch the frames the world
+        takes (the physics timeline's pass reads their times so).
+        """
         from fuzzypass.decisions import Decider
         from fuzzypass.world.live import WorldModel
 
         extra: dict[str, Any] = {} if self.preset is None else {"preset": self.preset}
-        world = WorldModel(team=self.team, side=self.side, **extra)  # type: ignore[arg-type]
+        kind = WorldModel if world_type is None else world_type
+        world = kind(team=self.team, side=self.side, **extra)  # type: ignore[arg-type]
         return Decider(world, self.system, dynamic=self.dynamic, physics=self.physics, model=self.model)

@@ -2,11 +2,12 @@
 
 :func:`strip_samples` runs the log once from the start, as ``fuzzypass replay`` does,
 and takes the decision on the newest frame at or before each sample time (frames
-planned in batches). :class:`Strip` computes it in the background for the page: in a
-child process when the factory is a :class:`~fuzzypass.games.spec.DeciderSpec` (plain
-data, so the minute of planning never competes with a seek for the server's
-interpreter), else in a thread; the samples so far and the fraction done can be read at
-any time.
+planned in batches; a measured decider renews its physics at the frames a replay renews
+it at, so each sample plans with the replay's estimate). :class:`Strip` computes it in
+the background for the page: in a child process when the factory is a
+:class:`~fuzzypass.games.spec.DeciderSpec` (plain data, so the minute of planning never
+competes with a seek for the server's interpreter), else in a thread; the samples so
+far and the fraction done can be read at any time.
 
 Example:
     >>> import os, tempfile
@@ -91,6 +92,7 @@ def strip_samples(
             progress(len(samples) / count, samples)
 
     snapshot = decider.world.snapshot
+    measures = decider.estimator is not None
     k = 0
     for i, stream, payload, tn in log.records(0, int(log.index.t.size)):
         if i % BLOCK == 0 and stop is not None and stop.is_set():
@@ -101,7 +103,9 @@ def strip_samples(
             if len(pending) >= batch:
                 flush()
         if decider.feed(stream, payload, tn):
-            snapshot()  # every frame counts for possession, as in a replay
+            frame = snapshot()  # every frame counts for possession, as in a replay
+            if measures:  # and the measured physics is renewed at the frames a replay renews it at
+                decider.estimate(frame.timestamp)
     while k < count:
         pending.append((k, decider.take()))
         k += 1

@@ -30,7 +30,7 @@ from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import JSONResponse, Response, StreamingResponse
 from starlette.types import ASGIApp, Receive, Scope, Send
 
-from fuzzypass.games import GameLog, dumps, frame_json, moments, possession
+from fuzzypass.games import DeciderSpec, GameLog, dumps, frame_json, moments, possession
 from fuzzypass.web.middleware import MAX_BODY, BodyLimit
 
 __all__ = ["MAX_UPLOAD", "UPLOAD_PATH", "BodyLimits", "Games", "router"]
@@ -95,11 +95,16 @@ class Games:
         self._uploading = False
 
     def use(self, log: GameLog) -> None:
-        """Make ``log`` the open log (the previous one is closed) and start its strip."""
+        """Make ``log`` the open log (the previous one is closed) and start its strip.
+
+        A factory that measures the physics starts the log's physics pass too (its seeks plan with it).
+        """
         with self._lock:
             old, self.log = self.log, log
         if old is not None:
             old.close()
+        if isinstance(self.factory, DeciderSpec) and self.factory.measures:
+            log.start_physics(self.factory)
         log.start_strip(self.factory, self.samples_per_second)
 
     def close(self) -> None:
@@ -223,12 +228,17 @@ def _info(log: GameLog) -> dict[str, Any]:
         "commands": log.commands,
         "possession": possession(samples, log.duration),
         "truncated": log.truncated,
+        "physics": log.physics_state(),
     }
 
 
 @router.get("/api/replay/info", tags=["games"])
 def replay_info(request: Request) -> Response:
-    """The open log's timeline: name, duration, t_start (Unix s), frames, stages, commands, possession."""
+    """The open log's timeline: name, duration, t_start (Unix s), frames, stages, commands, possession.
+
+    ``physics``: with measured physics, how far the pass that learns it got
+    (``{"done", "estimates", "seconds", "error"}``), else ``null``.
+    """
     return _json(_info(_log(request)))
 
 

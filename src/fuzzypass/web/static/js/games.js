@@ -261,11 +261,25 @@ export function frameStatus(frame, fps) {
 }
 
 /**
- * A decision line's measured physics in words (`--physics measured`), or "" without one.
- * @param {{source: string, kicks: number, params: Object<string, number>}|undefined|null} p
+ * A decision line's measured physics in words (`--physics measured`), or "" without one; live and
+ * replay alike. Before anything is measured it says so; a replayed frame the server's pass over
+ * the log has not reached yet (`learning`: `{read, duration}` s, maybe `error`) says how far it got.
+ * @param {{source: string, kicks: number, params: Object<string, number>, learning?: {read: number, duration: number, error?: string}}|undefined|null} p
  * @returns {string} e.g. "physics measured, 12 kicks: rolling 0.30 m/s², opponents 2.4 m/s, 2.0 m/s²"
  */
 export function physicsText(p) {
+  const text = physicsWords(p);
+  if (!text) return "";
+  const none = p.source !== "measured" && p.kicks === 0 ? " (nothing measured yet)" : "";
+  const l = p.learning;
+  if (!l || typeof l !== "object") return text + none;
+  const where = l.error
+    ? `the server could not learn it: ${l.error}`
+    : `learned from the log up to ${clock(Number(l.read) || 0)} of ${clock(Number(l.duration) || 0)} so far; ask again for this frame's own`;
+  return `${text}${none} (${where})`;
+}
+
+function physicsWords(p) {
   if (!p || typeof p !== "object" || !p.params) return "";
   const v = p.params;
   const roll = Number.isFinite(v["ball.acc_roll"]) ? `rolling ${fmt(Math.abs(v["ball.acc_roll"]))} m/s²` : null;
