@@ -6,16 +6,18 @@ alert opponents; judge 2: the fastest carpet and the slowest opponents) judge, o
 Division A scenes and kicks, ``fuzzy-dynamic`` planned
 
 - (a) with realistic physics and its defaults,
-- (b) with the whole range as an interval (:class:`fuzzypass.physics.PhysicsRange`, robust),
+- (b) with the whole range as an interval (:class:`fuzzypass.physics.PhysicsRange`, robust) and
+  ``pass_tuned_range.fis``, the system tuned so (what ``--physics measured`` plans with),
+- (b') the same with ``pass_tuned_realistic.fis``,
 - (c) with the paper's physics and ``pass_tuned.fis``,
 - (d) with realistic physics told the judge's exact parameters,
 - (e) with the range's middle as a point (the nominal of (b) without its corners),
 
-every realistic row with ``pass_tuned_realistic.fis``. The same runs from the command line:
+every other realistic row with ``pass_tuned_realistic.fis``. The same runs from the command line:
 ``fuzzypass evaluate --preset ssl-a --physics realistic --fis tuned-realistic --policies
 fuzzy-dynamic --physics-param ball.acc_roll=-0.40:-0.26 ... --judge-param ball.acc_roll=-0.40 ...``
 (its calibration, off here, does not change the policy's figures). ``--corners`` counts which
-corner gives the least grade (the figures of ``fuzzypass.physics.ranges``). The planning cost
+physics gives the robust grade (the figures of ``fuzzypass.physics.ranges``). The planning cost
 of the range is ``make bench``'s (``python benchmarks/run.py --range-only``).
 
     python scripts/robust_comparison.py --scenarios 500 --seed 2027
@@ -60,7 +62,8 @@ def planners(judge: RealisticPhysics) -> dict[str, tuple[str, object]]:
     whole = PhysicsRange.from_params({}, RANGE)
     return {
         "(a) realistic, defaults": ("tuned-realistic", RealisticPhysics()),
-        "(b) realistic, the range as an interval (robust)": ("tuned-realistic", whole),
+        "(b) realistic, the range as an interval (robust), `pass_tuned_range.fis`": ("tuned-range", whole),
+        "(b') the same with `pass_tuned_realistic.fis`": ("tuned-realistic", whole),
         "(c) paper physics, `pass_tuned.fis`": ("tuned", "paper"),
         "(d) realistic, told the judge's parameters": ("tuned-realistic", judge),
         "(e) realistic, the range's middle as a point": ("tuned-realistic", whole.nominal),
@@ -108,14 +111,15 @@ def markdown(rows: dict[tuple[str, str], PolicyStats]) -> str:
 
 
 def corner_counts(scenes: int = 200) -> None:
-    """How often each corner gives the least grade, and whether the opponents' slow end would grade lower.
+    """Which physics gives the robust grade, and how often slower opponents would grade a pass lower.
 
     Every candidate of the range's nominal physics (Division A, 11 v 11, seeds ``0..scenes-1``) is
-    rated with each corner physics: the two ball ends with the fast opponents (the robust
-    rating's corners) and with the slow ones (which it leaves out; ``fuzzypass.physics.ranges``).
+    rated at the nominal physics and with each ball end against the fast opponents (the robust
+    rating's corners) and against the slow ones (which it leaves out; ``fuzzypass.physics.ranges``).
     """
     import numpy as np
 
+    from fuzzypass.analysis import robust_pick
     from fuzzypass.model import PAPER
     from fuzzypass.planner import _passers_and_receivers
     from fuzzypass.world import SceneBatch
@@ -128,7 +132,7 @@ def corner_counts(scenes: int = 200) -> None:
         for i, e in enumerate(("slow carpet", "fast carpet"))
         for side, opp in ends.items()
     }
-    for name in ("paper", "tuned", "tuned-realistic"):
+    for name in ("paper", "tuned", "tuned-realistic", "tuned-range"):
         settings = PAPER.settings(fuzzypass.load_system(name), physics=nominal)
         grades: dict[str, list[np.ndarray]] = {k: [] for k in ("nominal", *corners)}
         for seed in range(scenes):
@@ -145,14 +149,14 @@ def corner_counts(scenes: int = 200) -> None:
             d = g[f"{e}-fast"] - g[f"{e}-slow"]
             share = 100 * np.mean(d > 0)
             print(f"  {e}: the slow opponents grade lower for {share:.2f}% (by at most {d.max():.2f})")
-        two = np.stack([g["nominal"], g["slow carpet-fast"], g["fast carpet-fast"]])
-        four = np.minimum(two.min(axis=0), np.minimum(g["slow carpet-slow"], g["fast carpet-slow"]))
-        lower = 100 * np.mean(four < two.min(axis=0))
-        print(f"  the slow corners would lower {lower:.2f}% of the robust grades")
-        least = np.bincount(np.argmin(two, axis=0), minlength=3) / two.shape[1]
+        three = np.stack([g["nominal"], g["slow carpet-fast"], g["fast carpet-fast"]])
+        kept = np.bincount(robust_pick(three), minlength=3) / three.shape[1]
+        least = np.min(three, axis=0)
+        robust = np.take_along_axis(three, robust_pick(three)[None], axis=0)[0]
         print(
-            f"  least grade: nominal or a tie {100 * least[0]:.1f}%, slow carpet {100 * least[1]:.1f}%, "
-            f"fast carpet {100 * least[2]:.1f}%"
+            f"  robust grade: nominal or a tie {100 * kept[0]:.1f}%, slow carpet {100 * kept[1]:.1f}%, "
+            f"fast carpet {100 * kept[2]:.1f}%; above the least of the three for "
+            f"{100 * np.mean(robust > least):.1f}% (by {np.mean(robust - least):.2f} on average)"
         )
 
 

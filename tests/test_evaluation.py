@@ -12,6 +12,7 @@ import pytest
 import fuzzypass
 from fuzzypass.cli import main
 from fuzzypass.evaluation import evaluate_policies
+from fuzzypass.fuzzy import BUILTIN_SYSTEMS
 from fuzzypass.policies import POLICIES, Situation
 from fuzzypass.simulate import COMPLETED, simulate_kicks
 from fuzzypass.tune import SearchSpace, tune
@@ -292,7 +293,7 @@ def test_tune_penalty_is_the_objectives_turnover_penalty(tmp_path: Path) -> None
     )
 
 
-@pytest.mark.parametrize("name", ["paper", "tuned", "tuned-realistic"])
+@pytest.mark.parametrize("name", list(BUILTIN_SYSTEMS))
 def test_search_space_never_collapses_an_edge_octave_needs(name: str) -> None:
     from fuzzypass.fuzzy.system import octave_warnings
     from fuzzypass.search_space import MIN_EDGE

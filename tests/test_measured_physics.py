@@ -139,3 +139,22 @@ def test_planning_with_the_measured_physics_is_as_good_as_with_the_truth(tmp_pat
         played(PhysicsRange.from_params(est.params, est.interval)),
     )
     assert abs(c_est - c_true) <= 0.02 and abs(g_est - g_true) <= 0.1
+
+
+def test_measured_games_plan_with_the_system_tuned_across_the_range_unless_told(tmp_path: Path) -> None:
+    from fuzzypass.decisions import Decider
+    from fuzzypass.fuzzy import load_system
+    from fuzzypass.world.live import WorldModel
+
+    assert Decider(WorldModel(team="blue"), physics="measured").system is load_system("tuned-range")
+    assert Decider(WorldModel(team="blue"), physics="realistic").system is None  # the model's default
+    log = write_physics_log(str(tmp_path / "k.log"), **TRUTH, delay_opponent=0.15, seed=5, kicks=3)
+    runs = {}
+    for fis in (None, "tuned-range", "paper"):
+        out, err = io.StringIO(), io.StringIO()
+        extra = [] if fis is None else ["--fis", fis]
+        argv = ["replay", log.path, "--team", "yellow", "--physics", "measured", *extra]
+        assert main(argv, stdout=out, stderr=err) == 0, err.getvalue()
+        runs[fis] = [json.loads(line)["plan"] for line in out.getvalue().splitlines()]
+    assert runs[None] == runs["tuned-range"]
+    assert runs[None] != runs["paper"]

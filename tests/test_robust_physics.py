@@ -201,7 +201,7 @@ def test_a_robust_grade_is_never_above_the_nominal_grade() -> None:
         kicks = {o.pass_point: o.kick_speed for o in nominal.options}
         assert all(kicks[o.pass_point] == o.kick_speed for o in robust.options if o.pass_point in kicks)
     s = fuzzypass.random_scenario(5, "ssl-a")
-    batch = SceneBatch.one(s)  # the rating itself: the least over the nominal physics and the corners
+    batch = SceneBatch.one(s)  # the rating itself: the kinder corner, never above the nominal
     a, b, _, _ = _passers_and_receivers(batch)
     settings = PAPER.settings(systems[2], physics=WHOLE)
     cands = PAPER.candidates(a, b, batch.field, batch.speeds, settings)
@@ -210,7 +210,7 @@ def test_a_robust_grade_is_never_above_the_nominal_grade() -> None:
         PAPER.rate(a, batch.opponent_xy, cands, batch.field, batch.speeds, settings._replace(physics=p))[1]
         for p in (WHOLE.nominal, *WHOLE.corners)
     ]
-    assert np.array_equal(robust_g, np.minimum.reduce(each))
+    assert np.array_equal(robust_g, robust_of(each))
 
 
 def test_the_paper_systems_grade_is_never_lower_against_slower_opponents() -> None:
@@ -256,7 +256,9 @@ def test_a_contested_scene_the_robust_plan_passes_safely_against_fast_opponents(
         and round(plain.inputs["receiver_danger"], 3) == 2.961
     )
     assert round(at_fast.grade, 3) == 9.722
-    assert fuzzypass.evaluate_pass(s, 2, plain.pass_point, physics=r).grade == at_fast.grade  # robust = worst
+    assert (
+        fuzzypass.evaluate_pass(s, 2, plain.pass_point, physics=r).grade == at_fast.grade
+    )  # one corner: robust = worst
     assert fuzzypass.evaluate_pass(s, 5, robust.pass_point, physics=r).grade == robust.grade
     # and the judge with fast opponents: 20 kicks each, the same errors
     errors = np.radians(np.random.default_rng(0).normal(0.0, 2.0, 20))
@@ -271,11 +273,17 @@ def test_a_contested_scene_the_robust_plan_passes_safely_against_fast_opponents(
     assert np.all(outcomes["robust"] == COMPLETED)
 
 
-def test_the_grade_map_under_a_range_is_the_least_over_its_physics() -> None:
+def robust_of(each: list[np.ndarray]) -> np.ndarray:
+    """The robust grade from the grades at the nominal physics (first) and at the corners."""
+    return np.minimum(each[0], np.maximum.reduce(each[1:]))
+
+
+def test_the_grade_map_under_a_range_is_the_kinder_corner_never_above_the_nominal() -> None:
     s = fuzzypass.random_scenario(2, "ssl-b")
     got = fuzzypass.grade_map(s, 30, 20, physics=WHOLE).grades
     each = [fuzzypass.grade_map(s, 30, 20, physics=p).grades for p in (WHOLE.nominal, *WHOLE.corners)]
-    assert np.array_equal(got, np.minimum.reduce(each))
+    assert np.array_equal(got, robust_of(each), equal_nan=True)
+    assert np.any(got > np.minimum.reduce(each))  # not the least of the three: the kinder carpet counts
 
 
 # -- evaluate with a judge at one end -----------------------------------------------------------

@@ -48,10 +48,10 @@ from fuzzypass.geometry import (
 from fuzzypass.pass_rules import RATED, refusals
 from fuzzypass.physics import Physics, RealisticPhysics, resolve_physics
 from fuzzypass.timing import reach_candidates
-from fuzzypass.util import BoolArray, FloatArray
+from fuzzypass.util import BoolArray, FloatArray, IndexArray
 from fuzzypass.world import Field, Speeds
 
-__all__ = ["Candidates", "PlanSettings", "candidates", "input_ranges", "rate_candidates"]
+__all__ = ["Candidates", "PlanSettings", "candidates", "input_ranges", "rate_candidates", "robust_pick"]
 
 
 class PlanSettings(NamedTuple):
@@ -190,9 +190,10 @@ def rate_candidates(
         features: Unclipped inputs ``(S, ..., n_inputs)`` of pass points ``(S, ..., 2)``.
         grades: Grades ``(N,)`` of unclipped input rows ``(N, n_inputs)``.
         corners: More feature functions like ``features`` (the robust rating's corner physics,
-            :class:`~fuzzypass.physics.PhysicsRange`): each candidate's grade is then the least
-            of its grades under ``features`` and under each of these, all rows in one
-            evaluation, and its inputs are those that gave it (the first on a tie: ``features``').
+            :class:`~fuzzypass.physics.PhysicsRange`): each candidate's grade is then the
+            highest of its grades under these, but never above its grade under ``features``
+            (:mod:`fuzzypass.physics.ranges`, "The robust rating"), all rows in one evaluation,
+            and its inputs are those that gave it (``features``' on a tie).
             None: the plain rating, unchanged.
 
     Returns:
@@ -230,7 +231,7 @@ def _rate_robust(
     features: Sequence[Callable[[FloatArray], FloatArray]],
     grades: Callable[[FloatArray], FloatArray],
 ) -> tuple[FloatArray, FloatArray]:
-    """:func:`rate_candidates` with corners: ``K`` feature functions, the least grade of each candidate.
+    """:func:`rate_candidates` with corners: ``K`` feature functions, each candidate's robust grade.
 
     The valid candidates' inputs under each function are stacked into one ``(K N, n_inputs)``
     evaluation (one call of the engine whatever ``K``); a loop over the ``K`` functions only,
@@ -248,13 +249,29 @@ def _rate_robust(
         sel = [input_columns(f(pts)).take(at, axis=1) for f in features]
     stacked = np.concatenate(sel, axis=1)  # (n_inputs, K N_valid)
     g = np.fmax(grades(stacked.T), -np.inf).reshape(len(features), n_valid)  # NaN (nothing fired) is -inf
-    worst = np.argmin(g, axis=0)  # the first least: the nominal physics' on a tie
-    pick = worst * n_valid + np.arange(n_valid)
+    pick = robust_pick(g) * n_valid + np.arange(n_valid)
     cols = np.full((stacked.shape[0], ok.shape[0]), np.nan)
     cols[:, at] = stacked.take(pick, axis=1)
     flat = np.full(ok.shape, -np.inf)
     flat[at] = g.reshape(-1).take(pick)
     return inputs_by_pass(cols, batch), flat.reshape(batch)
+
+
+def robust_pick(g: FloatArray) -> IndexArray:
+    """(N,) the row of grades ``g`` ``(K, N)`` that gives each candidate's robust grade.
+
+    Row 0 is the nominal physics, rows ``1..K-1`` (``K >= 2``) the corners: the grade is the
+    better corner's, never above the nominal one (row 0 on a tie, else the first better corner).
+    The robust rating of :mod:`fuzzypass.physics.ranges`; ``g`` holds no NaN (``-inf`` for
+    nothing fired).
+
+    Example:
+        >>> robust_pick(np.array([[5.0, 5.0, 2.0], [3.0, 6.0, 1.0], [4.0, 7.0, 3.0]]))
+        array([2, 0, 0])
+    """
+    best = 1 + np.argmax(g[1:], axis=0)  # the kinder corner, the first on a tie
+    kept = g[0] <= np.take_along_axis(g, best[None], axis=0)[0]
+    return np.where(kept, 0, best)
 
 
 def _disks(centre: FloatArray, radius: FloatArray) -> FloatArray:

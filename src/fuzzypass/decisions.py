@@ -51,7 +51,7 @@ from typing import IO, TYPE_CHECKING, Any
 
 import numpy as np
 
-from fuzzypass.fuzzy import FuzzySystem
+from fuzzypass.fuzzy import FuzzySystem, load_system
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.physics import Physics, RealisticPhysics, get_physics
 from fuzzypass.planner import plan_many
@@ -144,7 +144,8 @@ class Decider:
 
     Args:
         world: The world model (:class:`fuzzypass.world.live.WorldModel`).
-        system: The fuzzy system (the model's when ``None``).
+        system: The fuzzy system (the model's when ``None``; under :data:`MEASURED` the
+            model's ``measured_system``, when it has one).
         dynamic: Plan with the dynamic analysis.
         physics: ``"paper"``, ``"realistic"``, :data:`MEASURED` or a physics model. Under
             realistic physics the geometry's two-phase ball model replaces the given one's
@@ -170,6 +171,9 @@ class Decider:
 
         self.world: WorldModel = world
         self.model = get_model(model)
+        measured = isinstance(physics, str) and physics == MEASURED
+        if system is None and measured and self.model.measured_system:
+            system = load_system(self.model.measured_system)  # the system tuned across the range
         self.system = system
         self.dynamic = dynamic
         self.estimator: PhysicsEstimator | None = None
@@ -177,7 +181,7 @@ class Decider:
         self._estimated_at = -float("inf")
         self._measured: Physics | None = None  # the range of the current estimate, built once
         taps: dict[str, Callable[..., Any]] = {}
-        if isinstance(physics, str) and physics == MEASURED:
+        if measured:
             from fuzzypass.estimation import PhysicsEstimator
 
             physics = "realistic"

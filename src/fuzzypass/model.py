@@ -123,6 +123,10 @@ class PassModel:
         kick_sigma_deg: Default kick direction error (standard deviation, degrees).
         default_system: The system planned with by default: a shipped system's name
             (:data:`fuzzypass.fuzzy.BUILTIN_SYSTEMS`) or a ``.fis`` / ``.fll`` path.
+        measured_system: The system a game planned with measured physics uses when none is
+            given (``live``, ``replay`` and ``serve`` with ``--physics measured``,
+            :class:`fuzzypass.decisions.Decider`): one tuned to plan robustly across the
+            league's range; ``None``: ``default_system``.
 
     Example:
         >>> m = dataclasses.replace(PAPER, radii=2, angles=8)
@@ -147,6 +151,7 @@ class PassModel:
     speeds: Speeds = Speeds()  # noqa: RUF009 - frozen, shared safely
     kick_sigma_deg: float = KICK_SIGMA_DEG
     default_system: str = "paper"
+    measured_system: str | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.features, Mapping):
@@ -443,8 +448,9 @@ class PassModel:
             settings: The system, compat and physics.
 
         Under a :class:`~fuzzypass.physics.PhysicsRange` each candidate is rated at the nominal
-        physics and at the range's corners, and keeps the least grade and the inputs that gave
-        it (the robust rating of :mod:`fuzzypass.physics.ranges`), all in one evaluation.
+        physics and at the range's corners, and keeps the robust grade (the better corner's, never
+        above the nominal one: :mod:`fuzzypass.physics.ranges`) and the inputs that gave it, all
+        in one evaluation.
 
         Returns:
             ``(inputs (S, n, n_c, n_inputs), grades (S, n, n_c))``: unclipped inputs (NaN where
@@ -519,6 +525,7 @@ class PassModel:
             inputs=(*self.inputs, new),
             features=features,
             default_system=self.default_system if default_system is None else default_system,
+            measured_system=None,  # a shipped system has none of the new input
         )
 
     def to_dict(self, grade_range: tuple[float, float] | None = None) -> dict[str, Any]:
@@ -565,6 +572,7 @@ PAPER = PassModel(
     description="The paper's four inputs, a constant-speed ball and robots at full speed at once.",
     inputs=PAPER_INPUTS,
     features={"paper": PAPER_GEOMETRY, "realistic": PAPER_TIMES},
+    measured_system="tuned-range",
 )
 """The paper's pass model: the default of every planner, simulator and page call."""
 

@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from fuzzypass.analysis import PlanSettings
+from fuzzypass.analysis import PlanSettings, robust_pick
 from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.pass_rules import REFUSAL_KEYS, refusals
@@ -372,12 +372,12 @@ def evaluate_pass(
     a, o, fld, speeds = scenario.possessor_xy, scenario.opponent_xy, scenario.field, scenario.speeds
     raw = m.features_one(a, c[None, :], o, fld, speeds, ph)
     corners = corners_of(ph)
-    if corners:  # the robust rating: the least grade over the nominal physics and the corners
+    if corners:  # the robust rating over the nominal physics and the corners
         more = [m.features_one(a, c[None, :], o, fld, speeds, p) for p in corners]
         rows = np.concatenate([raw, *more])  # (K, n_inputs), one evaluation
         every = m.grades(settings.system, rows, compat)
-        worst = int(np.argmin(np.fmax(every, -np.inf)))  # nothing fired (NaN) is the least
-        raw, grade = rows[worst : worst + 1], float(every[worst])
+        kept = int(robust_pick(np.fmax(every, -np.inf)[:, None])[0])  # nothing fired (NaN) is -inf
+        raw, grade = rows[kept : kept + 1], float(every[kept])
     else:
         grade = float(m.grades(settings.system, raw, compat)[0])
     clipped = m.clip(settings.system, raw)
@@ -436,5 +436,8 @@ def grade_map(
     every: tuple[Physics, ...] = (settings.physics, *corners_of(settings.physics))  # a range: its corners too
     a, o = scenario.possessor_xy, scenario.opponent_xy
     inputs = np.concatenate([m.features_one(a, pts, o, f, scenario.speeds, p) for p in every])
-    grades = m.grades(settings.system, inputs, compat, jobs=jobs).reshape(len(every), ny, nx)
-    return GradeMap(xs, ys, grades[0] if len(every) == 1 else grades.min(axis=0))
+    grades = m.grades(settings.system, inputs, compat, jobs=jobs).reshape(len(every), -1)
+    if len(every) > 1:  # the robust rating (NaN, nothing fired, stays NaN)
+        pick = robust_pick(np.fmax(grades, -np.inf))
+        grades = np.take_along_axis(grades, pick[None], axis=0)
+    return GradeMap(xs, ys, grades[0].reshape(ny, nx))

@@ -169,8 +169,8 @@ def decider_of(args: argparse.Namespace, io: Streams) -> Decider:
     from fuzzypass.world.live import WorldModel
 
     model = model_of(args)
-    system = pass_system(args.fis, model, io)
     physics = game_physics(args)
+    system = pass_system(args.fis, model, io, measured=physics == "measured")
     try:
         world = WorldModel(team=args.team, side=args.side, preset=args.field)
     except ValueError as exc:

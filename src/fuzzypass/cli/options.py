@@ -207,8 +207,11 @@ def model_of(args: argparse.Namespace) -> PassModel:
     return PASS_MODELS[args.model]
 
 
-def pass_system(arg: str | None, model: PassModel, io: Streams) -> FuzzySystem:
+def pass_system(arg: str | None, model: PassModel, io: Streams, *, measured: bool = False) -> FuzzySystem:
     """A system for the planner (the model's default for ``None``): its inputs in order, a grade output.
+
+    ``measured``: the game plans with measured physics, whose default is the model's
+    ``measured_system`` when it has one.
 
     What looks wrong but is valid (a renamed input, a set out of order) is a warning on ``io.err``.
 
@@ -223,7 +226,8 @@ def pass_system(arg: str | None, model: PassModel, io: Streams) -> FuzzySystem:
     """
     from fuzzypass.model import ModelError
 
-    arg = model.default_system if arg is None else arg
+    if arg is None:
+        arg = model.measured_system if measured and model.measured_system else model.default_system
     system = read_system(arg)
     try:
         model.check(system)
@@ -253,7 +257,8 @@ def add_physics_params(p: argparse.ArgumentParser | argparse._ArgumentGroup) -> 
         "(the opponents'; unset: the same as ours), v_receive, v_kick_max, delay_receiver, "
         "delay_opponent, ball_radius, robot_radius (SI units: m, s, m/s, m/s^2); KEY=LOW:HIGH "
         "gives an interval (its middle is the nominal value): the planner then grades every pass "
-        "at the interval's ends too and keeps the lowest grade",
+        "at the interval's ends too (the kinder carpet against the fastest opponents, never above "
+        "the middle's grade)",
     )
 
 

@@ -137,7 +137,8 @@ def _replay_job(args: argparse.Namespace, io: Streams) -> ReplayJob:
         raise UsageError("--part-seconds: --physics measured learns from whole logs; a part starts again")
     spec = DeciderSpec(
         team="yellow" if both else args.team, side=args.side, preset=args.field,
-        system=pass_system(args.fis, model, io), model=model, physics=physics, dynamic=not args.static,
+        system=pass_system(args.fis, model, io, measured=physics == "measured"), model=model,
+        physics=physics, dynamic=not args.static,
     )  # fmt: skip
     try:
         spec()

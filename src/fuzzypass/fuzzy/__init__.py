@@ -68,6 +68,7 @@ BUILTIN_SYSTEMS: dict[str, str] = {
     "paper": "pass.fis",
     "tuned": "pass_tuned.fis",
     "tuned-realistic": "pass_tuned_realistic.fis",
+    "tuned-range": "pass_tuned_range.fis",
 }
 
 #: The file formats :func:`load` and :func:`dump` read and write: MATLAB's and fuzzylite's.

@@ -7,8 +7,8 @@ accelerate at 1.5-3.5 m/s^2. A :class:`PhysicsRange` says so: it *is* a
 everything that is not told about intervals - the judge, the simulator, the reach region, the
 kick - runs with them) and it carries an interval for any of the keys ``--physics-param`` takes
 (:data:`KEYS`). The planner rates each candidate pass at the nominal physics and at the
-interval's :attr:`~PhysicsRange.corners`, and keeps the lowest grade (:mod:`fuzzypass.model`'s
-``rate``); see "The robust rating" below.
+interval's :attr:`~PhysicsRange.corners`, and keeps the better corner's grade, never above the
+nominal one (:mod:`fuzzypass.model`'s ``rate``); see "The robust rating" below.
 
 The scene file's ``"physics"`` object takes it as ``"interval"``, keyed like ``--physics-param``
 (:func:`physics_from_dict`)::
@@ -22,40 +22,45 @@ object does not set takes the interval's middle as its nominal value.
 
 The robust rating
 -----------------
-Under a range a candidate's grade is the least of its grades at the nominal physics and at two
-*corners*, each a plain :class:`~fuzzypass.physics.RealisticPhysics`:
+Under a range a candidate is rated at the nominal physics and at (at most) two *corners*, each a
+plain :class:`~fuzzypass.physics.RealisticPhysics`:
 
 - the slowest carpet and the fastest one: every ball key (:data:`BALL_KEYS`: the two
   decelerations, ``k_switch``, ``v_receive``, ``v_kick_max``) at its low end, and every one at
   its high end. Each corner rates a pass as the judge plays it there: the passer kicks for the
-  ball it has (that corner's kick speed). Both ends are needed: on a faster-rolling carpet the
-  kick that arrives at ``v_receive`` is softer and slower on the way (short passes are more
-  dangerous there), while a capped long kick is slower on the slow carpet;
+  ball it has (that corner's kick speed). A carpet's effect on a pass goes either way: on a
+  faster-rolling carpet the kick that arrives at ``v_receive`` is softer and slower on the way
+  (short passes are more dangerous there), while a capped long kick is slower on the slow one;
 - with the opponents at their fast end in both: the highest ``opponent.v_max`` and
   ``opponent.a_max`` (and ``robot.*``, which time the opponents when they have no limits of their
   own), the largest radii (a robot touches sooner) and the lowest ``delay_opponent``.
 
-Why not the opponents' slow end: an opponent's time to any point only shrinks as it gets faster,
+The candidate's grade is its grade at the *kinder* corner (the higher of the two), but never
+above its nominal grade: ``min(nominal, max(corners))`` (:func:`fuzzypass.analysis.robust_pick`;
+with one corner, when no ball key has an interval, the lower of the two). So a range never makes
+a pass look better than the middle of it, the opponents count at their worst, and the carpet at
+the end that suits the pass.
+
+Why the opponents' fast end: an opponent's time to any point only shrinks as it gets faster,
 reacts sooner or touches sooner, so every danger ``3 t_ball / t_opponent`` is at least as high at
-the fast end, for every candidate. The slow end can grade lower only where a system's grade
-rises with a danger: by the system's surface, not because the pass is any more dangerous.
-Measured on 200 random Division A scenes (seeds 0..199, 11 v 11, 58,068 rated candidates, the
-whole range of the README), same candidates, each ball end: for the paper's system the slow end
-never grades lower; for ``pass_tuned.fis`` it does for 5.3-5.6% of the candidates (by at most
-0.59 of a 20-point grade), for ``pass_tuned_realistic.fis`` for 5.4% (by at most 1.0), and
-adding both slow corners would lower 3.8% of its robust grades. It buys nothing: judged at both
-ends of the range (the README's table, 500 scenes) four corners complete exactly as many passes
-as two (91.3% and 97.3%) and gain 0.002 and 0.001 m less, for five ratings of a candidate
-instead of three. Both ball ends
-are needed: the slow carpet gives the least grade for 10.3% of those candidates, the fast one
-for 30.2% (``pass_tuned_realistic.fis``; the nominal physics or a tie for the rest). The nominal
-physics is in the minimum too, so a robust grade is never above the nominal one, whatever the
-system (``python scripts/robust_comparison.py --corners`` counts these).
+the fast end, for every candidate (a test checks it with the paper's system). Why the kinder
+carpet rather than the least of all three grades: the least punishes every pass for two opposite
+worst cases that cannot both hold on one field, and it gives away gain where the opponents are
+slow. Measured with the system tuned across the range (``pass_tuned_range.fis``) on 1,000
+Division A scenes (seed 3033), judged at both ends of the range (the README's judges): the least
+of the three completed 88.2% and 96.5% of the passes and gained 0.906 and 1.249 m a pass; this
+rule 82.5% and 96.0%, 0.716 and 1.334 m (before that system's last tuning run under this rule);
+the paper's physics with ``pass_tuned.fis`` 79.0% and 92.5%, 0.543 and 1.281 m. The median of the
+three (which may rate above the nominal) gave 83.2% and 96.1%, 0.738 and 1.329 m: close, without
+the promise. ``python scripts/robust_comparison.py --corners`` counts which physics gives the
+robust grade.
 
 Why each corner kicks for its own ball rather than at the nominal kick speed: that is how the
-judge plays a pass, and it rates better. Rating the corners with the nominal kick running on the
-corner's carpet instead completed 91.0% and 97.2% of the passes of the README's table and gained
-0.632 and 0.865 m a pass, against 91.3% and 97.3%, 0.712 and 0.942 m with each corner's own kick.
+judge plays a pass, and it rates better. Measured while the rating was the least of the three
+grades, with ``pass_tuned_realistic.fis`` on the README's 500 scenes: rating the corners with
+the nominal kick running on the corner's carpet instead completed 91.0% and 97.2% of the passes
+and gained 0.632 and 0.865 m a pass, against 91.3% and 97.3%, 0.712 and 0.942 m with each
+corner's own kick.
 
 What stays nominal: the kick the plan gives (its speed is chosen for the nominal ball: the
 plan's ``kick_speed``, ``ball_time`` and ``receive_speed`` are the nominal's) and the reach
