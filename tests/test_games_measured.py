@@ -173,3 +173,17 @@ def test_serve_takes_a_log_with_measured_physics(kicks_log: str) -> None:
     args = sub.choices["serve"].parse_args(["--log", kicks_log, "--physics", "measured"])
     spec = _game_decider(args, Streams(io.StringIO(), io.StringIO(), io.StringIO()), get_model(None), None)
     assert spec.measures and spec.team == "yellow"
+
+
+def test_the_measured_strip_grades_what_a_seek_shows(game: Any) -> None:
+    """The strip's samples plan with the replay's estimates too: a moment's grade is the seek's."""
+    from fuzzypass.games import moments
+
+    game.start_physics(SPEC, background=False)
+    samples = game.strip(SPEC, 2.0)
+    best = moments(samples, 4, min_gap=5.0)
+    assert best
+    for m in best:
+        line, _ = game.state_at(m["t"], SPEC)
+        assert line["plan"]["best"]["grade"] == pytest.approx(m["grade"], abs=1e-9), m
+        assert line["plan"]["best"]["receiver"] == m["receiver"]

@@ -667,3 +667,48 @@ def test_real_seek_time_on_a_ten_minute_11v11_60hz_log(browser: Any, tmp_path: P
         page.context.close()
     finally:
         s.stop()
+
+
+def test_real_replay_with_measured_physics_shows_it_as_live_does(browser: Any, tmp_path: Path) -> None:
+    """``serve --log LOG --physics measured``: the replay view's status line says the frame's measured physics."""
+    from fuzzypass.physics import BallModel, RobotModel
+    from fuzzypass.world.sources.ssl_kicks import write_physics_log
+
+    log = write_physics_log(
+        str(tmp_path / "kicks.log"), ball=BallModel(-3.4, -0.3, 0.66), ours=RobotModel(2.5, 2.8),
+        theirs=RobotModel(2.0, 2.4), delay_opponent=0.15, seed=3, kicks=8,
+    )  # fmt: skip
+    s = ServerProcess("--log", log.path, "--team", "yellow", "--physics", "measured")
+    s.start()
+    try:
+        deadline = time.monotonic() + 120
+        while (state := s.get("/api/replay/info")["physics"])["done"] < 1.0:  # the pass over the log
+            assert time.monotonic() < deadline, state
+            time.sleep(0.2)
+        print(
+            f"\nthe measured physics' pass over the log: {state['seconds']:.1f} s, {state['estimates']} estimates"
+        )
+        page = Page(browser, s)  # type: ignore[arg-type]
+        pg = page.open()
+        pg.wait_for_selector("#games-served:not([hidden])")
+        pg.click("#games-served")
+        wait_for(
+            pg,
+            "window.fuzzypassPage.games().mode === 'replay' && window.fuzzypassPage.games().frame !== null",
+        )
+        for t in (40.0, 0.5):
+            want = frame_from_server(s, t)  # type: ignore[arg-type]
+            p = want["decision"]["physics"]
+            pg.fill("#replay-jump", str(t))
+            pg.click("#replay-go")
+            wait_shown(pg, want["t"])
+            stats = pg.inner_text("#games-stats")
+            kicks = f"{p['kicks']} kick{'' if p['kicks'] == 1 else 's'}"
+            words = f"physics {p['source']}, {kicks}: rolling {abs(p['params']['ball.acc_roll']):.2f} m/s²"
+            assert words in stats, stats
+            assert "learning" not in p and (p["source"] == "measured" if t > 1.0 else p["kicks"] == 0)
+            assert ("nothing measured yet" in stats) == (p["kicks"] == 0 and p["source"] != "measured")
+        assert page.errors == []
+        page.context.close()
+    finally:
+        s.stop()

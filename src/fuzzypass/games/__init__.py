@@ -20,8 +20,13 @@ the decision at a few sample times per second: the best grade and the possessor;
 :func:`frame_json` is the frame JSON the page draws, shared with the live feed
 (:mod:`fuzzypass.web.live_feed`).
 
+With a measured decider (``DeciderSpec(physics="measured")``) a seek plans with the
+estimate ``replay --physics measured`` used at that frame: :class:`PhysicsTimeline`, one
+pass over the log in the background (:meth:`GameLog.start_physics`).
+
 The modules: :mod:`.index` (the log on disk and its index), :mod:`.log` (``GameLog``:
-seeks and the strip), :mod:`.strip` (the strip's pass, in the background), :mod:`.samples`
+seeks and the strip), :mod:`.strip` (the strip's pass, in the background),
+:mod:`.physics_timeline` (the measured physics at every frame), :mod:`.samples`
 (``Sample``, moments, possession), :mod:`.frames` (the page's frame JSON), :mod:`.spec`
 (``DeciderSpec``: deciders as data).
 
@@ -34,6 +39,7 @@ from __future__ import annotations
 from fuzzypass.games.frames import dumps, frame_json
 from fuzzypass.games.index import LogFile, LogIndex
 from fuzzypass.games.log import WARMUP, GameLog
+from fuzzypass.games.physics_timeline import PhysicsTimeline
 from fuzzypass.games.samples import Sample, moments, possession, sample_of
 from fuzzypass.games.spec import DeciderFactory, DeciderSpec
 
@@ -44,6 +50,7 @@ __all__ = [
     "GameLog",
     "LogFile",
     "LogIndex",
+    "PhysicsTimeline",
     "Sample",
     "dumps",
     "frame_json",

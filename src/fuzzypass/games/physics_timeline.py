@@ -12,13 +12,15 @@ The physics of the frame at a row is then the last estimate at or before that ro
 very estimate the replay planned that frame with, looked up with one ``searchsorted``,
 the same whichever way the page seeks.
 
-The pass decodes every record once and plans nothing: about 26 s for a 10-minute
-11 v 11 game of 4 cameras at 60 Hz (144,000 camera frames; 17 s of it decoding and the
-world model, 9 s the 600 estimates), about 23 times faster than the game was played.
-:meth:`PhysicsTimeline.start` runs it in a child process, so it never holds the
-server's interpreter while a seek waits; the estimates come in as the pass reads, so a
-seek behind the pass is answered at once and one ahead of it waits a little
-(:meth:`PhysicsTimeline.at`) and is then answered with what was learned so far, saying so.
+The pass decodes every record once and plans nothing: on a 10-minute 11 v 11 game of 4
+cameras at 60 Hz (144,000 camera frames, 600 estimates) 20 s in-process on a quiet
+machine of two cores (about 17 s of it decoding and the world model, 9 s the estimates,
+timed apart), up to 40 s when the machine was busy, and 28 to 62 s in its child process
+beside a server that seeks. :meth:`PhysicsTimeline.start` runs it in a child process,
+so it never holds the server's interpreter while a seek waits; the estimates come in as
+the pass reads, so a seek behind the pass is answered at once and one ahead of it waits
+a little (:meth:`PhysicsTimeline.at`) and is then answered with what was learned so far,
+saying so.
 
 Example:
     >>> import os, tempfile
