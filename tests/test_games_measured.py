@@ -163,7 +163,9 @@ def test_measured_seeks_need_a_spec_and_other_physics_carry_none(kicks_log: str)
         PhysicsTimeline.build(g, DeciderSpec(team="yellow"))
 
 
-def test_serve_takes_a_log_with_measured_physics(kicks_log: str) -> None:
+def test_serve_takes_a_log_with_measured_physics_and_plans_as_replay(
+    kicks_log: str, game: Any, lines: dict[tuple[float, str], dict[str, Any]]
+) -> None:
     from fuzzypass.cli.options import CommandParser, Streams
     from fuzzypass.cli.serve import _game_decider, add_serve_parser
     from fuzzypass.model import get_model
@@ -173,6 +175,12 @@ def test_serve_takes_a_log_with_measured_physics(kicks_log: str) -> None:
     args = sub.choices["serve"].parse_args(["--log", kicks_log, "--physics", "measured"])
     spec = _game_decider(args, Streams(io.StringIO(), io.StringIO(), io.StringIO()), get_model(None), None)
     assert spec.measures and spec.team == "yellow"
+    game.start_physics(spec, background=False)
+    for t in (17.5, 28.5, 51.7):  # the same system as replay's (the model's measured one), the same physics
+        line, _ = game.state_at(t, spec)
+        want = lines[(line["timestamp"], line["source"])]
+        assert line["plan"] is not None and line["physics"] == want["physics"]
+        assert line["plan"] == json.loads(json.dumps(want["plan"])), t
 
 
 def test_the_measured_strip_grades_what_a_seek_shows(game: Any) -> None:

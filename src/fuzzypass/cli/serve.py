@@ -166,11 +166,15 @@ def _serve_games(
 def _game_decider(
     args: argparse.Namespace, io: Streams, model: PassModel, system: FuzzySystem | None
 ) -> DeciderSpec:
-    """The decider of the watched games (the server's system, else the model's), checked now."""
+    """The decider of the watched games (the server's system, else the model's), checked now.
+
+    Without ``--fis`` a measured game plans with the model's ``measured_system``, as ``replay`` does.
+    """
     from fuzzypass.games import DeciderSpec
 
-    plan_system = system if system is not None else pass_system(None, model, io)
     physics = game_physics(args)
+    measured = physics == "measured"
+    plan_system = system if system is not None else pass_system(None, model, io, measured=measured)
     decider = DeciderSpec(
         team=args.team or "yellow", side=args.side, preset=args.field, system=plan_system, model=model,
         physics=physics, dynamic=not args.static,
