@@ -233,7 +233,7 @@ class PhysicsTimeline:
         try:
             child = ctx.Process(
                 target=_timeline_child,
-                args=(log.path, log.name, log.tracker, spec, send),
+                args=(log.path, log.name, log.tracker, log.truncated is not None, spec, send),
                 name="fuzzypass-physics",
                 daemon=True,
             )
@@ -306,10 +306,12 @@ class PhysicsTimeline:
             thread.join(timeout=5)
 
 
-def _timeline_child(path: str, name: str, tracker: bool, spec: DeciderSpec, conn: Any) -> None:
-    """The timeline's process: index the file again, run :func:`timeline_pass`, send its reports."""
+def _timeline_child(
+    path: str, name: str, tracker: bool, damaged_ok: bool, spec: DeciderSpec, conn: Any
+) -> None:
+    """The timeline's process: index the file again (up to its damage, as the parent did), run the pass."""
     try:
-        with LogFile(path, name, tracker=tracker) as log:
+        with LogFile(path, name, tracker=tracker, damaged_ok=damaged_ok) as log:
             total = int(log.index.t.size)
 
             def report(read: int, rows: list[int], estimates: list[PhysicsEstimate]) -> None:
