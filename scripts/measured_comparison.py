@@ -2,12 +2,14 @@
 
 For two fields at opposite ends of the league's range, a synthetic log with known physics
 (:func:`fuzzypass.world.sources.ssl_kicks.write_physics_log`, 20 kicks, Division A) is measured
-(:func:`fuzzypass.estimation.estimate_logs`), and ``fuzzy-dynamic`` with ``pass_tuned_realistic.fis``
-is judged by the true physics on the same held-out scenes, planned with the true parameters, with
-the estimate as a :class:`~fuzzypass.physics.PhysicsRange` over its intervals (what
-``--physics measured`` plans with), and with the estimate's values as a point.
+(:func:`fuzzypass.estimation.estimate_logs`), and ``fuzzy-dynamic`` with ``--fis`` (default
+``tuned-range``, what ``--physics measured`` plans with when no system is given) is judged by
+the true physics on the same held-out scenes, planned with the true parameters, with the
+estimate as a :class:`~fuzzypass.physics.PhysicsRange` over its intervals (what ``--physics
+measured`` plans with), and with the estimate's values as a point.
 
     python scripts/measured_comparison.py --scenarios 500 --seed 2027
+    python scripts/measured_comparison.py --scenarios 500 --seed 2027 --fis tuned-realistic
 """
 
 from __future__ import annotations
@@ -44,8 +46,9 @@ def main() -> int:
     ap.add_argument("--scenarios", type=int, default=500)
     ap.add_argument("--seed", type=int, default=2027)
     ap.add_argument("--log-seed", type=int, default=11)
+    ap.add_argument("--fis", default="tuned-range", help="the system planned with (a shipped name or a path)")
     args = ap.parse_args()
-    system = fuzzypass.load_system("tuned-realistic")
+    system = fuzzypass.load_system(args.fis)
     print("| field | planned with | completed | expected gain (m) |\n|---|---|---|---|")
     for name, truth in FIELDS.items():
         with tempfile.TemporaryDirectory() as folder:

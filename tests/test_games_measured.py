@@ -84,19 +84,14 @@ def test_a_seek_plans_with_the_estimate_the_replay_used_at_that_frame(
     assert {game.state_at(t, SPEC)[0]["physics"]["source"] for t in TIMES[1:]} == {"measured"}
 
 
-def test_the_replays_default_batches_label_a_few_frames_with_the_next_estimate(kicks_log: str) -> None:
-    """``replay`` plans 16 frames together and writes the newest estimate on all of them (decisions.py).
-
-    The plans use each frame's own physics; only the label of the frames just before a renewal is
-    the next estimate's. The page follows the plans, so it matches ``replay`` where a batch does not
-    straddle a renewal.
-    """
+def test_the_replays_batches_label_every_frame_with_its_own_estimate(kicks_log: str) -> None:
+    """``replay`` plans 16 frames together; a batch that straddles a renewal keeps each frame's own."""
     alone = replay_lines(kicks_log, batch=1)
     batched = replay_lines(kicks_log)
-    differ = [a for a, b in zip(alone, batched, strict=True) if a["physics"] != b["physics"]]
-    plans = all(a["plan"] == b["plan"] for a, b in zip(alone, batched, strict=True))
-    print(f"\nlines labelled with the next estimate in batches of 16: {len(differ)} of {len(alone)}")
-    assert plans and len(differ) < len(alone) // 8
+    assert len(alone) == len(batched) > 100
+    for a, b in zip(alone, batched, strict=True):
+        assert (a["frame"], a["physics"], a["plan"]) == (b["frame"], b["physics"], b["plan"])
+    assert len({json.dumps(a["physics"], sort_keys=True) for a in alone}) > 10  # many renewals crossed
 
 
 def test_the_page_gets_the_replays_physics_and_says_how_far_the_pass_got(

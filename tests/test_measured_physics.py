@@ -96,13 +96,6 @@ def test_the_replay_summary_says_what_was_measured_in_each_log(tmp_path: Path) -
     assert "whole logs" in err.getvalue()
 
 
-def test_the_page_measures_live_games_only(tmp_path: Path) -> None:
-    log = write_physics_log(str(tmp_path / "k.log"), **TRUTH, delay_opponent=0.15, seed=6, kicks=1, tail=0.2)
-    err = io.StringIO()
-    assert main(["serve", "--physics", "measured", "--log", log.path], stdout=io.StringIO(), stderr=err) == 2
-    assert "--live" in err.getvalue()
-
-
 def test_planning_with_the_measured_physics_is_as_good_as_with_the_truth(tmp_path: Path) -> None:
     import dataclasses
 
@@ -158,3 +151,24 @@ def test_measured_games_plan_with_the_system_tuned_across_the_range_unless_told(
         runs[fis] = [json.loads(line)["plan"] for line in out.getvalue().splitlines()]
     assert runs[None] == runs["tuned-range"]
     assert runs[None] != runs["paper"]
+
+
+def test_replay_runs_on_the_logs_clock_so_a_slow_machine_changes_no_line(tmp_path: Path) -> None:
+    import fuzzypass.cli.replay as replay
+
+    log = write_physics_log(str(tmp_path / "k.log"), **TRUTH, delay_opponent=0.15, seed=7, kicks=2, tail=0.5)
+    argv = ["replay", log.path, "--team", "yellow", "--physics", "measured"]
+
+    def lines() -> list[dict]:
+        out = io.StringIO()
+        assert main(argv, stdout=out, stderr=io.StringIO()) == 0
+        return [
+            {k: v for k, v in json.loads(x).items() if k != "latency_ms"} for x in out.getvalue().splitlines()
+        ]
+
+    quick = lines()
+    clock = iter(range(0, 10**15, 2 * 10**9))  # every reading of the clock 2 s after the last
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(replay.time, "time_ns", lambda: next(clock))
+        slow = lines()
+    assert len(quick) > 50 and slow == quick

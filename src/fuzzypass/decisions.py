@@ -204,13 +204,21 @@ class Decider:
         self._t_frame_ns: int | None = None
         self._pending = 0
 
-    def feed(self, stream: str, data: bytes, t_recv_ns: int) -> bool:
+    def feed(self, stream: str, data: bytes, t_recv_ns: int, t_wall_ns: int | None = None) -> bool:
         """Take one datagram; whether it made a new world frame (a decision is due).
 
         The datagram is decoded by its stream's decoder and each frame it carries goes to its
         handler on the world model (geometry before detections); world frames count only from
         :attr:`frame_streams`. A datagram that cannot be used is counted in ``stats.dropped``
         by kind (``unknown_stream``: a stream that is not in the table, or whose frames are not used).
+
+        Args:
+            stream: The stream's name (:data:`STREAMS`).
+            data: The datagram.
+            t_recv_ns: When it was received, ns: the world model's clock (silent cameras, the
+                estimator), so a log replays with its records' times whatever the machine's pace.
+            t_wall_ns: When it came to this decider by the wall clock, ns, which a decision's
+                ``latency_ms`` is measured from (``None``: ``t_recv_ns``, as in a live game).
         """
         self.stats.packets[stream] += 1
         key = (stream, self.frame_streams)
@@ -247,7 +255,7 @@ class Decider:
             return False
         self.stats.frames += 1
         self._pending += 1
-        self._t_frame_ns = t_recv_ns
+        self._t_frame_ns = t_recv_ns if t_wall_ns is None else t_wall_ns
         return True
 
     def _route(self, stream: str) -> tuple[Callable[[bytes], Any] | None, tuple[tuple[Stream, Any], ...]]:
@@ -307,7 +315,8 @@ class Decider:
         scene, reason = frame.scene, frame.reason or None
         if scene is not None and scene.team_ids.shape[0] < 2:
             scene, reason = None, "no teammate to pass to"
-        return _Taken(frame, scene, reason, skipped, self._t_frame_ns, self._physics_for(frame))
+        physics = self._physics_for(frame)  # renews the estimate when it is due
+        return _Taken(frame, scene, reason, skipped, self._t_frame_ns, physics, self._estimate)
 
     def finish(self, taken: list[_Taken]) -> list[dict[str, Any]]:
         """The decision lines of frames from :meth:`take`, planned together (a replay plans in batches).
@@ -344,8 +353,8 @@ class Decider:
                 "clipped": int(frame.clipped),
                 "skipped": t.skipped,
             }
-            if self._estimate is not None:
-                line["physics"] = _physics_line(self._estimate)
+            if t.estimate is not None:  # the frame's own estimate, also in a batch that straddles a renewal
+                line["physics"] = _physics_line(t.estimate)
             latency = (time.time_ns() - t.t_recv_ns) / 1e6
             line["latency_ms"] = round(latency, 3)
             self.stats.decisions += 1
@@ -367,7 +376,10 @@ def _physics_line(est: PhysicsEstimate) -> dict[str, Any]:
 
 @dataclass(frozen=True)
 class _Taken:
-    """A world frame taken for a decision: its snapshot, the scene to plan (or why none), and when it came."""
+    """A world frame taken for a decision: its scene (or why none), when it came, and its physics.
+
+    ``estimate`` is the estimate behind ``physics`` when the decider measures.
+    """
 
     frame: LiveFrame
     scene: Scenario | None
@@ -375,6 +387,7 @@ class _Taken:
     skipped: int
     t_recv_ns: int
     physics: Physics
+    estimate: PhysicsEstimate | None = None
 
 
 def write_line(line: dict[str, Any], out: IO[str]) -> str:

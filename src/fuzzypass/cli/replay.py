@@ -241,7 +241,7 @@ def _replay(args: argparse.Namespace, reader: Any, io: Streams) -> int:
                 continue
             if args.realtime:
                 pace = _wait(pace, rec.t_ns)
-            if decider.feed(stream, rec.payload, time.time_ns()):
+            if decider.feed(stream, rec.payload, rec.t_ns, time.time_ns()):  # the log's clock, not ours
                 if args.no_plan:
                     decider.discard()
                 else:

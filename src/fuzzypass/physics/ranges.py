@@ -46,14 +46,15 @@ reacts sooner or touches sooner, so every danger ``3 t_ball / t_opponent`` is at
 the fast end, for every candidate (a test checks it with the paper's system). Why the kinder
 carpet rather than the least of all three grades: the least punishes every pass for two opposite
 worst cases that cannot both hold on one field, and it gives away gain where the opponents are
-slow. Measured with the system tuned across the range (``pass_tuned_range.fis``) on 1,000
-Division A scenes (seed 3033), judged at both ends of the range (the README's judges): the least
-of the three completed 88.2% and 96.5% of the passes and gained 0.906 and 1.249 m a pass; this
-rule 82.5% and 96.0%, 0.716 and 1.334 m (before that system's last tuning run under this rule);
-the paper's physics with ``pass_tuned.fis`` 79.0% and 92.5%, 0.543 and 1.281 m. The median of the
-three (which may rate above the nominal) gave 83.2% and 96.1%, 0.738 and 1.329 m: close, without
-the promise. ``python scripts/robust_comparison.py --corners`` counts which physics gives the
-robust grade.
+slow. Measured with the system tuned across the range under each rule on 1,000 Division A scenes
+(seed 3033), judged at both ends of the range (the README's judges): the least of the three with
+its system completed 88.2% and 96.5% of the passes and gained 0.906 and 1.249 m a pass; this rule
+with ``pass_tuned_range.fis`` 82.1% and 95.7%, 0.719 and 1.347 m; the paper's physics with
+``pass_tuned.fis`` 79.0% and 92.5%, 0.543 and 1.281 m (the README has fresh scenes). On 200
+random Division A scenes (58,068 rated candidates) the robust grade of ``pass_tuned_range.fis``
+is the nominal one (or a tie) for 54.3% of them, the slow carpet's for 43.1% and the fast
+carpet's for 2.6%, and above the least of the three for 41.1% (``python
+scripts/robust_comparison.py --corners`` counts these for every shipped system).
 
 Why each corner kicks for its own ball rather than at the nominal kick speed: that is how the
 judge plays a pass, and it rates better. Measured while the rating was the least of the three
