@@ -12,12 +12,15 @@ A decision line holds ``timestamp`` (the frame's capture time, Unix s),
 ``fuzzypass plan --json``, or ``null``), ``ball`` (``[x, y]`` in our frame:
 we attack ``+x``), ``clipped`` (robots moved onto the field lines for
 planning), ``skipped`` (frames that arrived while this one waited and were
-superseded by it) and ``latency_ms`` (from the datagram's receipt to the
-decision). With ``physics="measured"`` it also holds ``physics``: where the
-numbers planned with come from (``source``: ``"default"``, ``"geometry"`` or
-``"measured"``), the parameters in use (``params``, keyed as
-``--physics-param``), their 95% intervals (``interval``) and the kicks
-measured so far (``kicks``).
+superseded by it), ``choice`` (the action held over frames,
+:mod:`fuzzypass.hysteresis`: ``kind``, ``receiver``, ``pass_point``,
+``grade``, ``kept``, and when kept although the plan's best graded higher
+``best_receiver`` and ``best_grade``; ``null`` without a plan) and
+``latency_ms`` (from the datagram's receipt to the decision). With
+``physics="measured"`` it also holds ``physics``: where the numbers planned
+with come from (``source``: ``"default"``, ``"geometry"`` or ``"measured"``),
+the parameters in use (``params``, keyed as ``--physics-param``), their 95%
+intervals (``interval``) and the kicks measured so far (``kicks``).
 
 **Measured physics.** A decider made with ``physics="measured"`` feeds every
 camera frame and geometry packet to a
@@ -52,6 +55,7 @@ from typing import IO, TYPE_CHECKING, Any
 import numpy as np
 
 from fuzzypass.fuzzy import FuzzySystem, load_system
+from fuzzypass.hysteresis import HOLD, Choice, HoldRule, hold_choice
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.physics import Physics, RealisticPhysics, get_physics
 from fuzzypass.planner import plan_many
@@ -154,6 +158,8 @@ class Decider:
         stats: Where the counts go (a new :class:`DecisionStats` when ``None``).
         frame_streams: The streams whose frames are world frames: ``("vision",)``, or
             ``("tracker",)`` (vision then gives the geometry only).
+        hold: The hysteresis' margin (:mod:`fuzzypass.hysteresis`; 0 or ``None``: none, each
+            line's choice is its plan's best), applied line by line in frame order.
     """
 
     def __init__(
@@ -166,8 +172,12 @@ class Decider:
         model: PassModel | str | None = None,
         stats: DecisionStats | None = None,
         frame_streams: tuple[str, ...] = ("vision",),
+        hold: float | None = HOLD,
     ) -> None:
         from fuzzypass.world.sources import ssl_decode
+
+        if hold is not None:
+            HoldRule(margin=hold)  # checked now, not at the first plan
 
         self.world: WorldModel = world
         self.model = get_model(model)
@@ -203,6 +213,9 @@ class Decider:
         self._used: dict[tuple[str, tuple[str, ...]], Any] = {}  # _route by stream and frame_streams
         self._t_frame_ns: int | None = None
         self._pending = 0
+        self.hold = hold or 0.0
+        self._rules: dict[tuple[float, float], HoldRule] = {}  # by grade range
+        self._choice: Choice | None = None
 
     def feed(self, stream: str, data: bytes, t_recv_ns: int, t_wall_ns: int | None = None) -> bool:
         """Take one datagram; whether it made a new world frame (a decision is due).
@@ -325,6 +338,7 @@ class Decider:
         """
         todo = [t for t in taken if t.scene is not None]
         plans: dict[int, dict[str, Any]] = {}
+        ranges: dict[int, tuple[float, float]] = {}
         errors: dict[int, str] = {}
         if todo:
             try:
@@ -336,6 +350,7 @@ class Decider:
                     physics=[t.physics for t in todo],
                 )
                 plans = {id(t): r.to_dict() for t, r in zip(todo, results, strict=True)}
+                ranges = {id(t): r.grade_range for t, r in zip(todo, results, strict=True)}
             except ValueError as exc:  # a scene the planner cannot rate: say so, keep going
                 errors = {id(t): f"no plan: {exc}" for t in todo}
         lines = []
@@ -352,6 +367,7 @@ class Decider:
                 "ball": None if ball is None else [round(float(ball[0]), 4), round(float(ball[1]), 4)],
                 "clipped": int(frame.clipped),
                 "skipped": t.skipped,
+                "choice": self._hold(plan_json, ranges.get(id(t))),
             }
             if t.estimate is not None:  # the frame's own estimate, also in a batch that straddles a renewal
                 line["physics"] = _physics_line(t.estimate)
@@ -362,6 +378,16 @@ class Decider:
             self.stats.latency(latency)
             lines.append(line)
         return lines
+
+    def _hold(self, plan: dict[str, Any] | None, grade_range: tuple[float, float] | None) -> Any:
+        """The line's ``choice``: the previous frame's held or switched by this plan (frame order)."""
+        rule = None
+        if grade_range is not None and self.hold > 0.0:
+            rule = self._rules.get(grade_range)
+            if rule is None:
+                rule = self._rules[grade_range] = HoldRule.for_range(grade_range, self.hold)
+        self._choice = hold_choice(self._choice, plan, rule)
+        return None if self._choice is None else self._choice.to_dict()
 
 
 def _physics_line(est: PhysicsEstimate) -> dict[str, Any]:

@@ -29,6 +29,7 @@ from fuzzypass.cli.options import (
     UsageError,
     add_model,
     add_physics_params,
+    float_in,
     int_in,
     model_of,
     pass_system,
@@ -43,6 +44,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "add_field",
+    "add_hold",
     "add_stream_options",
     "add_world",
     "address",
@@ -175,7 +177,11 @@ def decider_of(args: argparse.Namespace, io: Streams) -> Decider:
         world = WorldModel(team=args.team, side=args.side, preset=args.field)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
-    return Decider(world, system, dynamic=not args.static, physics=physics, model=model)
+    hold = getattr(args, "hold", None)
+    return Decider(
+        world, system, dynamic=not args.static, physics=physics, model=model,
+        **({} if hold is None else {"hold": hold}),
+    )  # fmt: skip
 
 
 def add_field(p: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
@@ -309,7 +315,30 @@ def add_world(p: argparse.ArgumentParser, both: bool = False) -> None:
     )
     add_physics_params(p)
     add_model(p)
+    add_hold(p)
     p.add_argument("--max-frames", type=int_in(1, 10**9), default=None, help="stop after this many frames")
+
+
+def add_hold(p: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
+    """Add ``--hold MARGIN``: the hysteresis of the decision lines' ``choice`` (0: none).
+
+    Example:
+        >>> from fuzzypass.cli.options import CommandParser
+        >>> p = CommandParser()
+        >>> add_hold(p)
+        >>> p.parse_args([]).hold, p.parse_args(["--hold", "0"]).hold
+        (None, 0.0)
+    """
+    from fuzzypass.hysteresis import HOLD
+
+    p.add_argument(
+        "--hold",
+        type=float_in(0.0, 10.0),
+        default=None,
+        metavar="MARGIN",
+        help=f"keep the chosen pass over frames unless another is better by this fraction of its grade "
+        f"or it is no longer feasible (default {HOLD}; 0: the best of each frame)",
+    )
 
 
 def add_stream_options(p: argparse.ArgumentParser | argparse._ArgumentGroup, vision_default: bool) -> None:

@@ -1,8 +1,9 @@
 """``fuzzypass replay``: every frame of a recorded SSL log planned, as ``live`` would have (``ssl`` extra).
 
 One log: its decision lines on standard output, as fast as it can (frames
-planned in batches of :data:`REPLAY_BATCH`) or at the recorded pace
-(``--realtime``); ``--send`` sends the raw packets instead; ``--moments N``
+planned in batches of :data:`REPLAY_BATCH`, each line's held ``choice`` of
+``--hold`` made in frame order after planning, so batching changes nothing)
+or at the recorded pace (``--realtime``); ``--send`` sends the raw packets instead; ``--moments N``
 prints the log's N best passing chances. Several logs (or ``--summary``,
 ``--team both``, ``--ray``, ...) are the many-logs mode of
 :mod:`fuzzypass.replay_many`: a decision file per log and team, and the
@@ -128,6 +129,7 @@ def _check_many_options(args: argparse.Namespace) -> None:
 def _replay_job(args: argparse.Namespace, io: Streams) -> ReplayJob:
     """The many-logs replay's task description: the decider (checked here) and what to collect."""
     from fuzzypass.games import DeciderSpec
+    from fuzzypass.hysteresis import HOLD
     from fuzzypass.replay_many import CHANCE_GRADE, ReplayJob
 
     model = model_of(args)
@@ -135,6 +137,10 @@ def _replay_job(args: argparse.Namespace, io: Streams) -> ReplayJob:
     both = args.team == "both"
     if physics == "measured" and args.part_seconds is not None:
         raise UsageError("--part-seconds: --physics measured learns from whole logs; a part starts again")
+    if args.hold is not None and args.hold != HOLD:
+        raise UsageError(
+            f"--hold: the many-logs mode holds with the default margin ({HOLD}); replay one log for another"
+        )
     spec = DeciderSpec(
         team="yellow" if both else args.team, side=args.side, preset=args.field,
         system=pass_system(args.fis, model, io, measured=physics == "measured"), model=model,
