@@ -43,7 +43,17 @@ from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.pass_rules import REFUSAL_KEYS, refusals
 from fuzzypass.physics import Physics, corners_of
-from fuzzypass.plans import Decision, GradeMap, PassEvaluation, PassOption, Plan, frozen_value, plan_of
+from fuzzypass.plans import (
+    Decision,
+    GradeMap,
+    PassEvaluation,
+    PassOption,
+    Plan,
+    ShotOption,
+    frozen_value,
+    plan_of,
+)
+from fuzzypass.shots import check_model, rate_shots
 from fuzzypass.util import FloatArray, IndexArray, IntArray
 from fuzzypass.world import Scenario, SceneBatch
 
@@ -53,6 +63,7 @@ __all__ = [
     "PassEvaluation",
     "PassOption",
     "Plan",
+    "ShotOption",
     "decide",
     "decide_batch",
     "evaluate_pass",
@@ -72,6 +83,7 @@ def plan(
     compat: str = "matlab",
     model: PassModel | str | None = None,
     physics: Physics | str | None = None,
+    shots: bool = False,
 ) -> Plan:
     """Rate every pass of a scene and pick the best.
 
@@ -86,6 +98,8 @@ def plan(
         compat: Engine conventions (``matlab`` by default).
         model: The pass model (:data:`~fuzzypass.model.PAPER` when ``None``).
         physics: The pass physics, or its name; ``None``: the scene's own, else the paper's.
+        shots: Rate a shot on goal too (:mod:`fuzzypass.shots`): the plan's JSON then has an
+            ``"action"`` in every option, the shot among them, and ``best`` the best action.
 
     Returns:
         The :class:`Plan`.
@@ -115,7 +129,7 @@ def plan(
         physics=physics,
         scene_physics=scenario.physics,
     )
-    d = decide_batch(SceneBatch.one(scenario), m, settings)
+    d = decide_batch(SceneBatch.one(scenario), m, settings, shots=shots)
     return plan_of(d, 0, int(scenario.possessor), m, settings)
 
 
@@ -129,6 +143,7 @@ def plan_many(
     compat: str = "matlab",
     model: PassModel | str | None = None,
     physics: Physics | str | Sequence[Physics | str | None] | None = None,
+    shots: bool = False,
 ) -> list[Plan]:
     """:func:`plan` of many scenes at once: the same plans, in one batched evaluation per kind of scene.
 
@@ -146,6 +161,7 @@ def plan_many(
         compat: As in :func:`plan`.
         model: As in :func:`plan`.
         physics: One physics for every scene, or one per scene (as in :func:`plan`).
+        shots: As in :func:`plan`.
 
     Returns:
         The plans, in the order of ``scenarios``.
@@ -179,7 +195,7 @@ def plan_many(
     out: list[Plan | None] = [None] * len(scenarios)
     for members in groups.values():
         settings = each[members[0]]
-        d = decide_batch(SceneBatch.of([scenarios[i] for i in members]), m, settings)
+        d = decide_batch(SceneBatch.of([scenarios[i] for i in members]), m, settings, shots=shots)
         for row, i in enumerate(members):
             out[i] = plan_of(d, row, int(scenarios[i].possessor), m, settings)
     return [p for p in out if p is not None]
@@ -195,6 +211,7 @@ def decide(
     angles: int | None = None,
     compat: str = "matlab",
     physics: Physics | str | None = None,
+    shots: bool = False,
 ) -> Decision:
     """The planner over many scenes of the same shape at once (what :func:`plan` runs).
 
@@ -210,6 +227,7 @@ def decide(
         angles: Candidates per ring (the model's default when ``None``).
         compat: Engine conventions.
         physics: The pass physics, or its name; ``None``: the batch's own, else the paper's.
+        shots: Rate each scene's shot on goal too (:attr:`Decision.shots`).
 
     Returns:
         The :class:`Decision` arrays.
@@ -231,7 +249,7 @@ def decide(
         physics=physics,
         scene_physics=scenes.physics,
     )
-    return decide_batch(scenes, m, settings)
+    return decide_batch(scenes, m, settings, shots=shots)
 
 
 @lru_cache(maxsize=64)
@@ -243,13 +261,16 @@ def _others(n: int) -> IndexArray:
     return rows
 
 
-def decide_batch(scenes: SceneBatch, model: PassModel, settings: PlanSettings) -> Decision:
+def decide_batch(
+    scenes: SceneBatch, model: PassModel, settings: PlanSettings, *, shots: bool = False
+) -> Decision:
     """The planner's kernel: :func:`decide` with the model and the settings already made.
 
     The passers pass to every teammate (in file order); the model gives the
     candidates of each receiver and rates them in one evaluation; each receiver's
     pass is its best candidate (ties: the smallest move), each scene's the best
     receiver (ties: the first), and the model gives the kick of each chosen pass.
+    With ``shots``, each scene's shot on goal too (:func:`fuzzypass.shots.rate_shots`).
     Whole-batch array operations, no loop over scenes, receivers or candidates.
 
     Raises:
@@ -265,6 +286,8 @@ def decide_batch(scenes: SceneBatch, model: PassModel, settings: PlanSettings) -
     """
     if settings.radii < 0 or settings.angles < 0:
         raise ValueError(f"radii and angles must be >= 0, got {settings.radii} and {settings.angles}")
+    if shots:
+        check_model(model)
     fld, speeds = scenes.field, scenes.speeds
     a, b, index, ids = _passers_and_receivers(scenes)
     cands = model.candidates(a, b, fld, speeds, settings)
@@ -301,6 +324,7 @@ def decide_batch(scenes: SceneBatch, model: PassModel, settings: PlanSettings) -
             "receive_speed": receive,
             "regions": cands.regions,
             "refused": cands.refused,
+            "shots": rate_shots(a, scenes.opponent_xy, b, fld, speeds, model, settings) if shots else None,
         },
     )
 

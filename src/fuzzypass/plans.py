@@ -24,11 +24,21 @@ from numpy.typing import NDArray
 
 from fuzzypass.analysis import PlanSettings
 from fuzzypass.model import PassModel
-from fuzzypass.pass_rules import RULE_KEYS, UNREACHABLE
+from fuzzypass.pass_rules import RATED, REFUSAL_KEYS, RULE_KEYS, UNREACHABLE
 from fuzzypass.physics import PaperPhysics, Physics
 from fuzzypass.util import BoolArray, FloatArray, IndexArray, IntArray, finite_or_none
 
-__all__ = ["Decision", "GradeMap", "PassEvaluation", "PassOption", "Plan", "frozen_value", "plan_of"]
+__all__ = [
+    "Decision",
+    "GradeMap",
+    "PassEvaluation",
+    "PassOption",
+    "Plan",
+    "ShotArrays",
+    "ShotOption",
+    "frozen_value",
+    "plan_of",
+]
 
 _T = TypeVar("_T")
 _RULE_CODES = np.array(list(RULE_KEYS.values()), dtype=np.int8)
@@ -66,14 +76,17 @@ class PassOption:
     receive_speed: float = float("nan")
     physics: str = "paper"
     refused: dict[str, int] = field(default_factory=dict)
+    action: str | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON object of ``pass-model.md`` ("Plan output").
 
         The kick (``kick_speed``, ``ball_time``, ``receive_speed``) is written
         under realistic physics only: the paper-physics JSON stays what it was.
+        ``"action": "pass"`` comes first in a plan asked for shots only (``action`` set).
         """
-        out: dict[str, Any] = {
+        out: dict[str, Any] = {} if self.action is None else {"action": self.action}
+        out |= {
             "receiver": self.receiver,
             "grade": finite_or_none(self.grade),
             "static_grade": finite_or_none(self.static_grade),
@@ -87,6 +100,88 @@ class PassOption:
             out["ball_time"] = finite_or_none(self.ball_time)
             out["receive_speed"] = finite_or_none(self.receive_speed)
         return out
+
+
+@dataclass(frozen=True)
+class ShotOption:
+    """The planner's shot on goal (:mod:`fuzzypass.shots`): the goal as a receiver that does not move.
+
+    Attributes:
+        grade: Its grade on the passes' scale (``-inf``, ``null`` in JSON, when a rule refuses it).
+        pass_point: ``(x, y)`` the aim point on the goal line.
+        length: The shot's length ``|A aim|``, m (``inputs["distance"]`` is never below
+            :func:`fuzzypass.shots.free_distance`).
+        inputs: The unclipped inputs, by the model's input names.
+        open_angle: The angle of the open interval aimed at, seen from the ball, degrees.
+        kick_speed: The kick speed, m/s (the fastest kick; the paper's: the ball speed).
+        ball_time: The ball's time to the goal line, s.
+        receive_speed: The ball's speed there, m/s.
+        physics: The name of the physics planned with.
+        refused: ``{"teammate": 1}`` when a teammate stands on the shot's line, else ``{}``.
+    """
+
+    grade: float
+    pass_point: tuple[float, float]
+    length: float
+    inputs: dict[str, float]
+    open_angle: float
+    kick_speed: float
+    ball_time: float
+    receive_speed: float
+    physics: str = "paper"
+    refused: dict[str, int] = field(default_factory=dict)
+    action: str = "shot"
+    receiver: None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """The shot's JSON object (``pass-model.md``, "Plan output"): a pass option's keys in order, and more.
+
+        ``receiver`` is ``null``, ``static_grade`` the grade and ``move`` 0 (the goal does not
+        move); the kick is written under either physics, then ``length`` and ``open_angle``.
+        """
+        return {
+            "action": "shot",
+            "receiver": None,
+            "grade": finite_or_none(self.grade),
+            "static_grade": finite_or_none(self.grade),
+            "pass_point": [self.pass_point[0], self.pass_point[1]],
+            "move": 0.0,
+            "inputs": {k: finite_or_none(v) for k, v in self.inputs.items()},
+            "refused": dict(self.refused),
+            "kick_speed": finite_or_none(self.kick_speed),
+            "ball_time": finite_or_none(self.ball_time),
+            "receive_speed": finite_or_none(self.receive_speed),
+            "length": self.length,
+            "open_angle": self.open_angle,
+        }
+
+
+@dataclass(frozen=True)
+class ShotArrays:
+    """The shots of ``S`` scenes (:func:`fuzzypass.shots.rate_shots`).
+
+    Attributes:
+        aim: (S, 2) aim points (NaN: no open interval, no shot).
+        length: (S,) the shots' lengths ``|A aim|``, m.
+        open_angle: (S,) the open interval's angle, degrees (0: none).
+        inputs: (S, n_inputs) unclipped inputs (NaN: no shot).
+        grade: (S,) grades (``-inf``: no shot, or refused).
+        kick_speed: (S,) m/s.
+        ball_time: (S,) s.
+        receive_speed: (S,) m/s.
+        refused: (S,) int8 :mod:`fuzzypass.pass_rules` codes: ``RATED``, ``UNREACHABLE`` (no
+            open interval, or the goal beyond the kick's reach: no shot option), ``TEAMMATE``.
+    """
+
+    aim: FloatArray
+    length: FloatArray
+    open_angle: FloatArray
+    inputs: FloatArray
+    grade: FloatArray
+    kick_speed: FloatArray
+    ball_time: FloatArray
+    receive_speed: FloatArray
+    refused: NDArray[np.int8]
 
 
 @dataclass(frozen=True)
@@ -111,6 +206,8 @@ class Plan:
             along the candidate rays; ``None`` under the paper's (the disks are exact).
         refused: (n, n_cand) int8: why each candidate was not rated
             (:data:`~fuzzypass.pass_rules.REFUSALS`; 0: it was).
+        shots: Whether shots were asked for (``plan(..., shots=True)``).
+        shot: The shot option, ``None`` without shots or with no open interval.
     """
 
     possessor: int
@@ -126,11 +223,27 @@ class Plan:
     physics: Physics = field(default=PaperPhysics(), repr=False)
     regions: FloatArray | None = field(default=None, repr=False)
     refused: NDArray[np.int8] | None = field(default=None, repr=False)
+    shots: bool = False
+    shot: ShotOption | None = None
 
     @property
     def best(self) -> PassOption:
-        """The best pass: highest grade, ties to the lower id."""
+        """The best pass: highest grade, ties to the lower id (:attr:`best_action` may be a shot)."""
         return self.options[0]
+
+    @property
+    def actions(self) -> tuple[PassOption | ShotOption, ...]:
+        """Every option, the shot among the passes by grade (a tie goes to the shot), best first."""
+        if self.shot is None:
+            return self.options
+        g = self.shot.grade
+        at = next((i for i, o in enumerate(self.options) if o.grade <= g), len(self.options))
+        return (*self.options[:at], self.shot, *self.options[at:])
+
+    @property
+    def best_action(self) -> PassOption | ShotOption:
+        """The best action: the best pass, or the shot when it grades at least as well."""
+        return self.actions[0]
 
     def option(self, receiver: int) -> PassOption:
         """The option of one receiver (``KeyError`` if it is not a receiver)."""
@@ -140,8 +253,11 @@ class Plan:
         raise KeyError(f"robot {receiver} is not a receiver in this plan")
 
     def to_dict(self) -> dict[str, Any]:
-        """Exactly the plan JSON of ``pass-model.md``: possessor, best, options (best first)."""
-        options = [o.to_dict() for o in self.options]
+        """Exactly the plan JSON of ``pass-model.md``: possessor, best, options (best first).
+
+        With shots asked for, ``best`` is the best action and the options hold the shot too.
+        """
+        options = [o.to_dict() for o in self.actions]
         return {"possessor": self.possessor, "best": options[0], "options": options}
 
 
@@ -168,6 +284,7 @@ class Decision:
         receive_speed: (S, n) its speed on arrival, m/s.
         regions: (S, n, n_a, 2) the reach regions' edge points (realistic physics), else ``None``.
         refused: (S, n, n_c) int8: why each candidate was not rated (:mod:`fuzzypass.pass_rules`).
+        shots: Each scene's shot (``decide(..., shots=True)``), else ``None``.
     """
 
     receivers: IntArray
@@ -187,6 +304,7 @@ class Decision:
     receive_speed: FloatArray
     regions: FloatArray | None = None
     refused: NDArray[np.int8] | None = None
+    shots: ShotArrays | None = None
 
     def pass_points(self) -> FloatArray:
         """(S, n, 2) each receiver's chosen pass point."""
@@ -319,6 +437,7 @@ def plan_of(d: Decision, row: int, possessor: int, model: PassModel, settings: P
                 "receive_speed": receive[i],
                 "physics": name,
                 "refused": refused[i],
+                "action": None if d.shots is None else "pass",
             },
         )
         for i in order
@@ -339,5 +458,30 @@ def plan_of(d: Decision, row: int, possessor: int, model: PassModel, settings: P
             "physics": ph,
             "regions": None if d.regions is None else d.regions[row],
             "refused": codes,
+            "shots": d.shots is not None,
+            "shot": None if d.shots is None else _shot_of(d.shots, row, names, name),
+        },
+    )
+
+
+def _shot_of(shots: ShotArrays, row: int, names: tuple[str, ...], physics: str) -> ShotOption | None:
+    """Scene ``row``'s shot as a :class:`ShotOption`; ``None`` when it has none (nothing open)."""
+    code = int(shots.refused[row])
+    if code == UNREACHABLE:
+        return None
+    aim = shots.aim[row].tolist()
+    return frozen_value(
+        ShotOption,
+        {
+            "grade": float(shots.grade[row]),
+            "pass_point": (aim[0], aim[1]),
+            "length": float(shots.length[row]),
+            "inputs": dict(zip(names, shots.inputs[row].tolist(), strict=True)),
+            "open_angle": float(shots.open_angle[row]),
+            "kick_speed": float(shots.kick_speed[row]),
+            "ball_time": float(shots.ball_time[row]),
+            "receive_speed": float(shots.receive_speed[row]),
+            "physics": physics,
+            "refused": {} if code == RATED else {REFUSAL_KEYS[code]: 1},
         },
     )

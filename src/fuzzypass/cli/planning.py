@@ -113,16 +113,37 @@ def _plan_table(name: str, result: Plan, model: PassModel) -> str:
             f"  {rank:>4} {o.receiver:>8} {o.grade:>7.3f} {o.static_grade:>7.3f} {point:>15} "
             f"{o.move:>6.2f}{values}  {refused}"
         )
+    if result.shots:
+        lines.append(_shot_line(result))
     b = result.best
+    shoots = result.shot is not None and result.best_action is result.shot
     if not math.isfinite(b.grade):
         lines.append("  best pass: none (no candidate the rules allow was rated)")
+        lines += ["  best action: the shot"] if shoots else []
         return "\n".join(lines) + "\n"
     kick = f", kick {b.kick_speed:.2f} m/s, ball {b.ball_time:.2f} s" if realistic else ""
     lines.append(
         f"  best pass: to {b.receiver} at ({b.pass_point[0]:.2f}, {b.pass_point[1]:.2f}), "
         f"grade {b.grade:.3f}{kick}"
     )
+    if result.shots:
+        lines.append(f"  best action: {'the shot' if shoots else 'the pass'}")
     return "\n".join(lines) + "\n"
+
+
+def _shot_line(result: Plan) -> str:
+    """The text table's shot line (``plan --shots``)."""
+    sh = result.shot
+    if sh is None:
+        return "  shot: none (no open interval of the goal mouth)"
+    where = f"at ({sh.pass_point[0]:.2f}, {sh.pass_point[1]:.2f}), open {sh.open_angle:.1f} deg"
+    if sh.refused:
+        return f"  shot: {where}, refused (a teammate on its line)"
+    line = (
+        f"  shot: {where}, grade {sh.grade:.3f}, length {sh.length:.2f} m, "
+        f"line danger {sh.inputs['line_danger']:.2f}, kick {sh.kick_speed:.2f} m/s"
+    )
+    return line
 
 
 #: The refusal counts' short words in the text table (``plan``'s "refused" column).
@@ -169,6 +190,13 @@ def _plan_settings(args: argparse.Namespace, io: Streams) -> dict[str, Any]:
         with_params(PHYSICS["paper"], params)  # the paper's physics has no parameters: say so now
     if args.plot:
         _check_plot(args.plot)
+    if args.shots:
+        from fuzzypass.shots import check_model
+
+        try:
+            check_model(model)
+        except ValueError as exc:
+            raise UsageError(f"--shots: {exc}".replace("--shots: shots: ", "--shots: ")) from None
     return {
         "system": system,
         "model": model,
@@ -178,6 +206,7 @@ def _plan_settings(args: argparse.Namespace, io: Streams) -> dict[str, Any]:
         "json": args.json,
         "physics": args.physics,
         "params": params,
+        "shots": args.shots,
     }
 
 
@@ -260,6 +289,7 @@ def _plan_one(
         angles=settings["angles"],
         model=model,
         physics=physics,
+        shots=settings["shots"],
     )
     if settings["json"]:
         out = json.dumps(result.to_dict(), allow_nan=False) + "\n"
@@ -328,6 +358,11 @@ def add_plan_parser(sub: Any) -> None:
         help="the pass physics: paper (constant-speed ball) or realistic (rolling ball, accelerating "
         "robots, a chosen kick speed) with the scene file's parameters if it names the same model, else "
         'the defaults; default: the scene file\'s "physics", else paper',
+    )
+    p.add_argument(
+        "--shots",
+        action="store_true",
+        help='rate a shot on goal too (each JSON option gains "action": pass or shot; best: the best action)',
     )
     add_physics_params(p)
     add_model(p)
