@@ -170,7 +170,7 @@ def test_live_frames_move_the_robots_and_change_the_best_pass(page: Page, server
     assert fps >= 3
     status = pg.inner_text("#games-stats")
     assert "frames/s drawn" in status and re.search(r"latency [0-9.]+ ms", status), status
-    assert "referee FORCE_START" in status and "best pass to me" in status, status
+    assert "referee FORCE_START" in status and re.search(r"(best|held) pass to me", status), status
     # the plan panels show the game's plan: a row for each teammate but the one on the ball
     assert pg.inner_text("#best-player").startswith("me ")
     assert pg.locator("#pass-table tbody tr").count() == len(world["team"]) - 1
@@ -708,6 +708,71 @@ def test_real_replay_with_measured_physics_shows_it_as_live_does(browser: Any, t
             assert words in stats, stats
             assert "learning" not in p and (p["source"] == "measured" if t > 1.0 else p["kicks"] == 0)
             assert ("nothing measured yet" in stats) == (p["kicks"] == 0 and p["source"] != "measured")
+        assert page.errors == []
+        page.context.close()
+    finally:
+        s.stop()
+
+
+def test_replay_steps_and_play_show_the_held_choice(browser: Any, tmp_path: Path) -> None:
+    """Stepping on from the log's start, the status says the pass held though another grades higher;
+    playing, the field draws the held choice as the pass to make."""
+    from fuzzypass.games import DeciderSpec
+    from test_hysteresis import write_smooth_game
+
+    smooth = tmp_path / "smooth.log"
+    write_smooth_game(smooth, 12.0)
+    s = Server(create_app(log=str(smooth), replay_decider=DeciderSpec(team="yellow")))
+    s.start()
+    try:
+        page = Page(browser, s)
+        pg = page.open()
+        pg.wait_for_selector("#games-served:not([hidden])")
+        pg.click("#games-served")
+        wait_for(
+            pg,
+            "window.fuzzypassPage.games().mode === 'replay' && window.fuzzypassPage.games().frame !== null",
+        )
+        pg.fill("#replay-jump", "0")
+        pg.click("#replay-go")
+        wait_for(pg, "window.fuzzypassPage.games().frame.t < 0.05")
+        assert page.games()["frame"]["hold"]["fresh"] is True  # a seek: no history
+        status = ""
+        for _ in range(60):  # frame by frame until a pass is held though another grades higher
+            t = shown_t(page)
+            pg.click("#replay-forward")
+            wait_for(pg, "t => window.fuzzypassPage.games().frame.t > t", arg=t, timeout=5000)
+            choice = page.games()["frame"]["choice"]
+            status = pg.inner_text("#games-stats")
+            if choice and choice["kept"]:
+                break
+        assert choice and choice["kept"], "no kept choice in the first second"
+        assert (
+            f"held pass to me {choice['receiver']} ({choice['grade']:.2f}), though me {choice['best_receiver']} "
+            f"grades {choice['best_grade']:.2f} · choice held since 0:00.0"
+        ) in status, status
+        pg.select_option("#replay-speed", "0.25")
+        pg.click("#replay-play")
+        wait_for(pg, "window.fuzzypassPage.games().playing && window.fuzzypassPage.games().drawn > 0")
+        seen = []
+        for _ in range(40):
+            seen.append(
+                pg.evaluate(
+                    "(() => { const f = window.fuzzypassPage.games().frame; const c = f.choice;"
+                    " const l = document.querySelector('#field .pass-line.best');"
+                    " const box = document.getElementById('best-player').textContent;"
+                    " return [c && c.receiver, c && c.kept, l ? Number(l.dataset.receiver) : null, box,"
+                    " f.hold.fresh]; })()"
+                )
+            )
+            pg.wait_for_timeout(50)
+        pg.click("#replay-play")
+        drawn = [x for x in seen if x[0] is not None and x[2] is not None]
+        assert drawn and all(x[4] is False for x in seen)  # playing walks on: the choice has history
+        agree = sum(x[0] == x[2] for x in drawn)
+        assert agree >= 0.8 * len(drawn), seen  # the drawn best is the held choice (the table lags a frame)
+        kept = [x for x in drawn if x[1]]
+        assert not kept or any("held: me" in x[3] for x in kept), kept
         assert page.errors == []
         page.context.close()
     finally:

@@ -6,9 +6,11 @@ import {
   clock,
   colourOf,
   createFpsMeter,
+  choiceText,
   framePlan,
   frameScene,
   frameStatus,
+  heldPlan,
   momentText,
   noDecisionReason,
   parseClock,
@@ -87,6 +89,31 @@ test("the plan and the reason of no decision", () => {
   assert.equal(framePlan(none), null);
   assert.equal(noDecisionReason(none), "the referee says STOP");
   assert.equal(noDecisionReason(frame({ decision: null })), "no decision in this frame");
+});
+
+test("the held choice is the pass drawn; kept though another graded higher, both grades are said", () => {
+  const options = [
+    { receiver: 3, grade: 16.3, pass_point: [1, 2], move: 0.5 },
+    { receiver: 2, grade: 15.9, pass_point: [2.2, 0.1], move: 0.2 },
+  ];
+  const plan = { possessor: 1, best: options[0], options };
+  const choice = { kind: "pass", receiver: 2, pass_point: [2.26, 0.1], grade: 15.9, kept: true, switched: null, best_receiver: 3, best_grade: 16.3 };
+  const kept = frame({ decision: { plan, choice, latency_ms: 2.3 } });
+  const drawn = heldPlan(kept);
+  assert.equal(drawn.best.receiver, 2);
+  assert.deepEqual(drawn.best.pass_point, [2.26, 0.1]);
+  assert.equal(drawn.best.move, 0.2);
+  assert.equal(drawn.plannedBest, options[0]);
+  assert.equal(drawn.options, options); // the table's options as planned
+  assert.equal(choiceText(kept), "held pass to me 2 (15.90), though me 3 grades 16.30");
+  assert.ok(frameStatus(kept, null).endsWith("held pass to me 2 (15.90), though me 3 grades 16.30"));
+  const same = frame({ decision: { plan, choice: { ...choice, receiver: 3, kept: false }, hold: { fresh: true, since: 4 } } });
+  assert.equal(heldPlan(same), plan);
+  assert.equal(choiceText(same), "best pass to me 3 · choice fresh after a seek");
+  const walked = frame({ decision: { plan, choice, hold: { fresh: false, since: 72.5 } } });
+  assert.ok(choiceText(walked).endsWith(" · choice held since 1:12.5"), choiceText(walked));
+  assert.equal(heldPlan(frame()), PLAN); // no choice (an older server): the plan's best
+  assert.equal(choiceText(frame({ decision: { plan: null } })), "");
 });
 
 test("the status line names fps, latency, command, stage and the best pass or why there is none", () => {

@@ -137,14 +137,10 @@ def _replay_job(args: argparse.Namespace, io: Streams) -> ReplayJob:
     both = args.team == "both"
     if physics == "measured" and args.part_seconds is not None:
         raise UsageError("--part-seconds: --physics measured learns from whole logs; a part starts again")
-    if args.hold is not None and args.hold != HOLD:
-        raise UsageError(
-            f"--hold: the many-logs mode holds with the default margin ({HOLD}); replay one log for another"
-        )
     spec = DeciderSpec(
         team="yellow" if both else args.team, side=args.side, preset=args.field,
         system=pass_system(args.fis, model, io, measured=physics == "measured"), model=model,
-        physics=physics, dynamic=not args.static,
+        physics=physics, dynamic=not args.static, hold=HOLD if args.hold is None else args.hold,
     )  # fmt: skip
     try:
         spec()

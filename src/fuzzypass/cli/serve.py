@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 
 from fuzzypass.cli.game_options import (
     add_field,
+    add_hold,
     add_stream_options,
     game_physics,
     listen_addresses,
@@ -171,13 +172,14 @@ def _game_decider(
     Without ``--fis`` a measured game plans with the model's ``measured_system``, as ``replay`` does.
     """
     from fuzzypass.games import DeciderSpec
+    from fuzzypass.hysteresis import HOLD
 
     physics = game_physics(args)
     measured = physics == "measured"
     plan_system = system if system is not None else pass_system(None, model, io, measured=measured)
     decider = DeciderSpec(
         team=args.team or "yellow", side=args.side, preset=args.field, system=plan_system, model=model,
-        physics=physics, dynamic=not args.static,
+        physics=physics, dynamic=not args.static, hold=HOLD if args.hold is None else args.hold,
     )  # fmt: skip
     try:
         decider()
@@ -247,6 +249,7 @@ def _add_serve_games(p: argparse.ArgumentParser) -> None:
     )
     g.add_argument("--static", action="store_true", help="no dynamic analysis in the games' decisions")
     add_physics_params(g)
+    add_hold(g)
 
 
 def add_serve_parser(sub: Any) -> None:

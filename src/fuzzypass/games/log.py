@@ -186,6 +186,18 @@ class GameLog(LogFile):
             >>> line["frame"], world.possessor == line["possessor"] is not None, round(nxt - line["t"], 4)
             (59, True, 0.0333)
         """
+        line, frame, _, _ = self.seek(t, factory)
+        return line, frame
+
+    def seek(self, t: float, factory: DeciderFactory) -> tuple[dict[str, Any], LiveFrame, Decider, int]:
+        """:meth:`state_at`, with the fresh decider it rebuilt the world in and the frame's record row.
+
+        A viewer that steps on from this frame feeds that decider the records after the row
+        (:class:`fuzzypass.games.follow.Follower`), so its choices hold as a replay's do.
+
+        Raises:
+            ValueError: ``t`` is not finite, or the log has no frame.
+        """
         began = time.perf_counter()
         ix = self.index
         if ix.frames.size == 0:
@@ -222,7 +234,7 @@ class GameLog(LogFile):
             line["physics"]["learning"] = learning
         line["latency_ms"] = round((time.perf_counter() - began) * 1e3, 3)
         line["t"] = round((int(ix.t[last]) - self.t_start_ns) / NS, 9)
-        return line, taken.frame
+        return line, taken.frame, decider, last
 
     # -- the measured physics ----------------------------------------------------------
 

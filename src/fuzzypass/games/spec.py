@@ -9,8 +9,10 @@ process (the strip's, a worker's, a Ray task's).
 Example:
     >>> spec = DeciderSpec(team="blue")
     >>> d = spec()
-    >>> d.world.team, d.dynamic, d.physics.name
-    ('blue', True, 'paper')
+    >>> d.world.team, d.dynamic, d.physics.name, d.hold
+    ('blue', True, 'paper', 0.1)
+    >>> DeciderSpec(hold=0.0)().hold  # no hold: each line's choice is its plan's best
+    0.0
 """
 
 from __future__ import annotations
@@ -18,6 +20,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, TypeAlias
+
+from fuzzypass.hysteresis import HOLD
 
 if TYPE_CHECKING:
     from fuzzypass.decisions import Decider
@@ -46,6 +50,8 @@ class DeciderSpec:
         model: The pass model.
         physics: The physics planned with.
         dynamic: Plan with the dynamic analysis.
+        hold: The margin of the decision lines' held ``choice``
+            (:mod:`fuzzypass.hysteresis`; 0: none, each line's choice is its plan's best).
     """
 
     team: str = "yellow"
@@ -55,6 +61,7 @@ class DeciderSpec:
     model: Any = None
     physics: Any = None
     dynamic: bool = True
+    hold: float = HOLD
 
     @property
     def measures(self) -> bool:
@@ -82,4 +89,6 @@ class DeciderSpec:
         extra: dict[str, Any] = {} if self.preset is None else {"preset": self.preset}
         kind = WorldModel if world_type is None else world_type
         world = kind(team=self.team, side=self.side, **extra)  # type: ignore[arg-type]
-        return Decider(world, self.system, dynamic=self.dynamic, physics=self.physics, model=self.model)
+        return Decider(
+            world, self.system, dynamic=self.dynamic, physics=self.physics, model=self.model, hold=self.hold
+        )

@@ -31,9 +31,13 @@ from fastapi.responses import JSONResponse, Response, StreamingResponse
 from starlette.types import ASGIApp, Receive, Scope, Send
 
 from fuzzypass.games import DeciderSpec, GameLog, dumps, frame_json, moments, possession
+from fuzzypass.games.follow import Follower
 from fuzzypass.web.middleware import MAX_BODY, BodyLimit
 
-__all__ = ["MAX_UPLOAD", "UPLOAD_PATH", "BodyLimits", "Games", "router"]
+__all__ = ["FOLLOWERS", "MAX_UPLOAD", "UPLOAD_PATH", "BodyLimits", "Games", "router"]
+
+#: The replay walks kept (one per browser session, the least recently used dropped past it).
+FOLLOWERS = 16
 
 #: The largest log an upload may send, bytes.
 MAX_UPLOAD = 2 << 30
@@ -93,6 +97,18 @@ class Games:
         self.log: GameLog | None = None
         self._lock = threading.Lock()
         self._uploading = False
+        self._followers: dict[str, Follower] = {}  # by session, least recently used first
+
+    def follower(self, sid: str, log: GameLog) -> Follower:
+        """The replay walk of session ``sid`` through ``log`` (:class:`~fuzzypass.games.follow.Follower`)."""
+        with self._lock:
+            walk = self._followers.pop(sid, None)
+            if walk is None or walk.log is not log:
+                walk = Follower(log, self.factory)
+            self._followers[sid] = walk
+            while len(self._followers) > FOLLOWERS:
+                self._followers.pop(next(iter(self._followers)))
+            return walk
 
     def use(self, log: GameLog) -> None:
         """Make ``log`` the open log (the previous one is closed) and start its strip.
@@ -101,6 +117,7 @@ class Games:
         """
         with self._lock:
             old, self.log = self.log, log
+            self._followers.clear()
         if old is not None:
             old.close()
         if isinstance(self.factory, DeciderSpec) and self.factory.measures:
@@ -248,11 +265,17 @@ def replay_frame(
     t: float = Query(..., ge=-1e9, le=1e9, description="seconds from the log's start"),
     step: int = Query(0, ge=-1, le=1, description="-1: the previous frame, 1: the next one"),
 ) -> Response:
-    """The frame shown at ``t`` (or the frame before or after it) as frame JSON with ``"scenario"``."""
+    """The frame shown at ``t`` (or the frame before or after it) as frame JSON with ``"scenario"``.
+
+    The decision's held ``choice`` goes on from the frame this browser was shown last when
+    this one is later by at most a second (every frame between planned, as ``replay`` does);
+    earlier or farther is a seek, and the choice starts fresh. The decision's ``"hold"`` says
+    which: ``{"fresh": bool, "since": t}`` (see :mod:`fuzzypass.games.follow`).
+    """
     log = _log(request)
     if step:
         t = log.step(t, step)
-    line, world = log.state_at(t, _games(request).factory)
+    line, world = _games(request).follower(request.state.sid, log).frame_at(t)
     stage, _ = log.referee_at(line["t"])
     stats = {"seek_ms": line["latency_ms"], "latency_ms": line["latency_ms"], "skipped": 0, "dropped": {}}
     return _json(frame_json(line["t"], world, line, stage=stage, stats=stats, scenario=True))

@@ -19,10 +19,11 @@ export function rivalsText(plan) {
 /**
  * Fill the Best Pass box (the kick row only when the plan carries a kick: realistic physics).
  * @param {object} els `{box, player, point, move, grade, kick, kickLabel, rivals, rivalsLabel}`
- * @param {object} view `{plan, current, error, version, from, rivals}`: `from` is the best
- *   receiver's robot; `rivals` whether the rivals' choices are shown
+ * @param {object} view `{plan, current, error, version, from, rivals, held}`: `from` is the best
+ *   receiver's robot; `rivals` whether the rivals' choices are shown; `held` a game's held choice
+ *   (the decision's `choice`) when it is kept though another graded higher: said beside the receiver
  */
-export function renderBestPass(els, { plan, current, error, version, from, rivals = false }) {
+export function renderBestPass(els, { plan, current, error, version, from, rivals = false, held = null }) {
   els.box.classList.toggle("stale", !current);
   if (els.rivals) {
     const text = rivals ? rivalsText(plan) : "";
@@ -46,7 +47,9 @@ export function renderBestPass(els, { plan, current, error, version, from, rival
     return;
   }
   const b = plan.best;
-  els.player.textContent = `me ${b.receiver}`;
+  els.player.textContent = held && held.kept
+    ? `me ${b.receiver}, held: me ${held.best_receiver} grades ${fmt(held.best_grade)} (this pass ${fmt(held.grade)})`
+    : `me ${b.receiver}`;
   els.point.textContent = fmtPoint(b.pass_point);
   els.move.textContent =
     b.move > 1e-6 && from ? `${fmtPoint(b.pass_point)} — ${fmt(b.move)} m from ${fmtPoint([from.x, from.y])}` : `stays at ${fmtPoint(b.pass_point)}`;

@@ -350,6 +350,12 @@ async function openReplay(g, my = g.session.next()) {
   await g.player.seek(0, my);
 }
 
+/** A frame's held choice and whether it has history (`{choice, hold}`, null where it has none). */
+function heldOf(frame) {
+  const d = frame.decision || {};
+  return { choice: d.choice || null, hold: d.hold || null };
+}
+
 /** What the tests read (window.fuzzypassPage.games). */
 function view(g) {
   const now = performance.now();
@@ -362,7 +368,7 @@ function view(g) {
     t: g.player.state.cur,
     drawn: g.meter.count(),
     fps: g.meter.fps(now),
-    frame: g.lastShown ? { t: g.lastShown.t, frame: g.lastShown.frame } : null,
+    frame: g.lastShown ? { t: g.lastShown.t, frame: g.lastShown.frame, ...heldOf(g.lastShown) } : null,
     stripDone: g.strip.done(),
     moments: g.moments.state.list.length,
   };

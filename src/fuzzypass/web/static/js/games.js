@@ -59,6 +59,42 @@ export function framePlan(frame) {
 }
 
 /**
+ * The plan the page draws for a frame: its plan with the decision's held `choice` (the pass to
+ * make, `fuzzypass.hysteresis`) as `best`, the planner's own best kept as `plannedBest`; the plan
+ * itself when the choice is the plan's best or the frame has none (or null without a plan).
+ * @param {object} frame
+ * @returns {object|null}
+ */
+export function heldPlan(frame) {
+  const plan = framePlan(frame);
+  const c = plan && frame.decision.choice;
+  if (!c || typeof c !== "object" || c.receiver === plan.best.receiver || !Array.isArray(c.pass_point)) return plan;
+  const option = plan.options.find((o) => o && o.receiver === c.receiver);
+  if (!option) return plan;
+  return { ...plan, best: { ...option, pass_point: c.pass_point }, plannedBest: plan.best };
+}
+
+/**
+ * The held choice in words: "best pass to me 3", or when it is kept though another graded
+ * higher "held pass to me 2 (15.9), though me 10 grades 16.3"; a replayed frame adds whether the
+ * choice has history ("held since 0:12.0": the frames since then planned in order, or "fresh
+ * after a seek"). "" without a plan.
+ * @param {object} frame
+ * @returns {string}
+ */
+export function choiceText(frame) {
+  const plan = framePlan(frame);
+  if (!plan) return "";
+  const d = frame.decision;
+  const c = d.choice && typeof d.choice === "object" ? d.choice : null;
+  let text = `best pass to me ${c ? c.receiver : plan.best.receiver}`;
+  if (c && c.kept) text = `held pass to me ${c.receiver} (${fmt(c.grade)}), though me ${c.best_receiver} grades ${fmt(c.best_grade)}`;
+  const h = d.hold;
+  if (h && typeof h === "object") text += h.fresh ? " · choice fresh after a seek" : ` · choice held since ${clock(Number(h.since))}`;
+  return text;
+}
+
+/**
  * Why a frame has no decision ("" when it has one).
  * @param {object} frame
  * @returns {string}
@@ -256,7 +292,7 @@ export function frameStatus(frame, fps) {
   const measured = physicsText(d.physics);
   if (measured) parts.push(measured);
   const why = noDecisionReason(frame);
-  parts.push(why ? `no decision: ${why}` : `best pass to me ${framePlan(frame).best.receiver}`);
+  parts.push(why ? `no decision: ${why}` : choiceText(frame));
   return parts.join(" · ");
 }
 

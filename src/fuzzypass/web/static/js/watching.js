@@ -4,7 +4,7 @@
  */
 
 import { renderBestPass } from "./best-pass.js";
-import { framePlan, frameScene, noDecisionReason, sameField, sameRobots } from "./games.js";
+import { framePlan, frameScene, heldPlan, noDecisionReason, sameField, sameRobots } from "./games.js";
 import { renderPlanRows } from "./plan-table.js";
 import { clone } from "./scene.js";
 import * as S from "./state.js";
@@ -57,12 +57,15 @@ function setWatching(w, on) {
   parts.stale.render();
 }
 
-/** Draw a game's frame: its robots, ball, possessor, every option with its grade and the best pass. */
+/**
+ * Draw a game's frame: its robots, ball, possessor, every option with its grade, and the pass to
+ * make: the decision's held choice (the table lists the plan's options as planned).
+ */
 function showFrame(w, frame) {
   const { page, parts } = w;
   const { field } = parts;
   const scene = frameScene(frame, w.scene ? w.scene.field : S.fieldOf(page.state));
-  const plan = framePlan(frame);
+  const plan = heldPlan(frame);
   if (!w.scene || !sameField(w.scene.field, scene.field)) {
     field.drawPitch(scene.field);
     w.scene = null;
@@ -81,6 +84,7 @@ function showFrame(w, frame) {
   if (now - w.tableAt < GAME_TABLE_MS) return;
   w.tableAt = now;
   const error = plan ? null : `no decision: ${noDecisionReason(frame)}`;
-  renderBestPass(els.best, { plan, current: true, error, version: frame.frame, from: plan ? robotOf(plan.best.receiver) : null });
-  renderPlanRows(els.passTable, { plan, current: true, destination: null, model, ramp });
+  const held = plan && plan.plannedBest ? frame.decision.choice : null;
+  renderBestPass(els.best, { plan, current: true, error, version: frame.frame, from: plan ? robotOf(plan.best.receiver) : null, held });
+  renderPlanRows(els.passTable, { plan: framePlan(frame), current: true, destination: null, model, ramp });
 }
