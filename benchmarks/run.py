@@ -106,6 +106,35 @@ def bench_plan_range(scenes: int = 200, rounds: int = 5, system: str = "paper") 
     return ratio
 
 
+def bench_plan_shots(scenes: int = 300, rounds: int = 5) -> float:
+    """Realistic plan() 11 v 11 (ssl-a, seeds 0..scenes-1) with and without the shot (target: < 1.5x).
+
+    Each round plans every scene both ways (interleaved by scene); a figure is the best round's
+    mean time per plan.
+    """
+    sc = [fuzzypass.random_scenario(i, "ssl-a") for i in range(scenes)]
+    ways = {"passes": False, "with the shot": True}
+    for shots in ways.values():
+        fuzzypass.plan(sc[0], physics="realistic", shots=shots)
+    best = dict.fromkeys(ways, float("inf"))
+    for _ in range(rounds):
+        total = dict.fromkeys(ways, 0.0)
+        for s in sc:
+            for name, shots in ways.items():
+                t = time.perf_counter()
+                fuzzypass.plan(s, physics="realistic", shots=shots)
+                total[name] += time.perf_counter() - t
+        best = {name: min(best[name], total[name] / scenes) for name in ways}
+    plain, shot = best["passes"], best["with the shot"]
+    ratio = shot / plain
+    print(
+        f"plan    ssl-a  11v11 realistic: passes {plain * 1e3:.3f} ms, with the shot {shot * 1e3:.3f} ms, "
+        f"ratio {ratio:.2f}x (target < 1.5x: {'met' if ratio < 1.5 else 'NOT met'}), "
+        f"best of {rounds} rounds of {scenes} scenes"
+    )
+    return ratio
+
+
 def bench_decide_physics(scenes: int) -> None:
     """decide() over one batch under both physics (the planner part of an evaluation)."""
     batch = fuzzypass.random_scenes(0, scenes)
@@ -229,7 +258,11 @@ def main() -> int:
     ap.add_argument("--live-seconds", type=float, default=10.0, help="length of the live latency run")
     ap.add_argument("--no-tuning", action="store_true", help="leave glibc's malloc settings alone")
     ap.add_argument("--range-only", action="store_true", help="only the robust plan's cost (an interval)")
+    ap.add_argument("--shots-only", action="store_true", help="only the shot's cost (plan --shots)")
     args = ap.parse_args()
+    if args.shots_only:
+        bench_plan_shots()
+        return 0
     if args.range_only:
         bench_plan_range()
         bench_plan_range(system="tuned-realistic")
@@ -246,6 +279,7 @@ def main() -> int:
         bench_plan_physics(preset, args.scenes)
     bench_plan_range()
     bench_plan_range(system="tuned-realistic")
+    bench_plan_shots()
     bench_decide_physics(2000)
     bench_evaluate(args.eval_scenes)
     # issue 12: live games (loopback only)

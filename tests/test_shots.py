@@ -43,7 +43,7 @@ def open_goal():
 
 def keeper_and_teammate():
     """The same holder, a goalkeeper in the middle of the goal, an open teammate in front of it."""
-    return scene([(HL - 2, 0.0), (HL - 3.5, -2.6), (-2.0, -3.0)], [(HL - 0.15, 0.0), (0.0, 3.0)])
+    return scene([(HL - 2, 0.0), (HL - 3.5, -2.6), (-2.0, -3.0)], [(HL - 0.15, 0.0), (-2.3, -3.0)])
 
 
 @pytest.mark.parametrize("physics", PHYSICS)
@@ -84,6 +84,7 @@ def test_keeper_in_the_middle() -> None:
     assert paper.shot is not None and real.shot is not None
     assert paper.shot.inputs["line_danger"] > 3.0  # the crisp threshold: the keeper gets there
     assert paper.best_action is paper.best and paper.best.grade > paper.shot.grade
+    assert paper.best.receiver == 2  # the open teammate in front of the goal
     assert real.shot.inputs["line_danger"] < 3.0
     assert real.best_action is real.shot
 
