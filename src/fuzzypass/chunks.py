@@ -22,15 +22,17 @@ Example:
 from __future__ import annotations
 
 from collections.abc import Iterator, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 
 from fuzzypass.fuzzy import FuzzySystem
+from fuzzypass.judge_rules import GOAL
 from fuzzypass.model import PassModel
 from fuzzypass.physics import Physics
-from fuzzypass.policies import Policy, Situation
+from fuzzypass.policies import SHOT, Policy, Situation
+from fuzzypass.shot_judge import simulate_shots
 from fuzzypass.simulate import simulate_kicks
 from fuzzypass.util import FloatArray
 from fuzzypass.world import SceneBatch, random_scenes
@@ -96,13 +98,16 @@ def chunk_situations(
     model: PassModel,
     judge: Physics | None = None,
     planned_with: Physics | None = None,
+    shots: bool = False,
+    goal_gain: float = 0.0,
 ) -> Iterator[tuple[SceneBatch, Situation]]:
     """The chunks of ``batch`` in order, each with its :class:`~fuzzypass.policies.Situation`.
 
     Each chunk's kick errors (``kicks`` per scene, ``sigma`` degrees) are drawn from ``kick_rng``
     as the chunk is reached, the one stream of kick errors of the run; the random policy draws
     from ``policy_rng``. ``judge`` kicks the passes (the paper's physics when ``None``) and the
-    planner plans with ``planned_with`` (``judge`` when ``None``).
+    planner plans with ``planned_with`` (``judge`` when ``None``); with ``shots`` the fuzzy
+    policies may shoot, a goal worth ``goal_gain`` m.
     """
     for start in range(0, len(batch), chunk):
         part = batch[start : start + chunk]
@@ -115,6 +120,8 @@ def chunk_situations(
             model=model,
             physics=judge,
             planned_with=planned_with,
+            shots=shots,
+            goal_gain=goal_gain,
         )
         sit.rng = policy_rng
         yield part, sit
@@ -154,25 +161,32 @@ class Piece:
         kicks: Per policy, the (S, K) outcome codes and (S, K) forward progress (m) of its kicks.
         grades: (n,) grades of the candidates on the field, in scene order (``None``: no calibration).
         completion: (n,) their completion rates.
+        shots: Per policy, (S,) which scenes it shot in (only when the situation allows shots).
     """
 
     kicks: dict[str, tuple[NDArray[np.int8], FloatArray]]
     grades: FloatArray | None = None
     completion: FloatArray | None = None
+    shots: dict[str, NDArray[np.bool_]] = field(default_factory=dict)
 
 
 def play(sit: Situation, policies: Mapping[str, Policy], calibrate: bool = False) -> Piece:
     """Play ``policies`` on ``sit`` in order, kick each choice (with ``sit.physics``), and calibrate if asked.
 
     Every kick is judged with the scene's other teammates standing (:attr:`Situation.teammates`).
-    The progress of a kick is how much nearer the goal the ball ends than the passer stands.
+    The progress of a kick is how much nearer the goal the ball ends than the passer stands. A
+    shot (receiver :data:`~fuzzypass.policies.SHOT`, with ``sit.shots``) is judged by
+    :func:`~fuzzypass.shot_judge.simulate_shots`; a goal's progress is ``sit.goal_gain``.
     """
     goal = sit.scenes.field.goal
     before = np.hypot(*(sit.a - goal).T)  # (S,)
     rows = np.arange(len(sit.a))
     kicks = {}
+    shots = {}
     for name, policy in policies.items():
         r, point = policy(sit)
+        shot = r == SHOT
+        r = np.where(shot, 0, r) if sit.shots else r
         out = simulate_kicks(
             sit.a,
             sit.receiver_xy[rows, r],
@@ -185,14 +199,40 @@ def play(sit: Situation, policies: Mapping[str, Policy], calibrate: bool = False
             teammates=sit.teammates[rows, r],
         )
         after = np.hypot(out.point[..., 0] - goal[0], out.point[..., 1] - goal[1])
-        kicks[name] = (out.outcome, before[:, None] - after)
-    piece = Piece(kicks)
+        outcome, progress = out.outcome, before[:, None] - after
+        if sit.shots:
+            outcome, progress = _with_shots(sit, shot, point, outcome, progress)
+            shots[name] = shot
+        kicks[name] = (outcome, progress)
+    piece = Piece(kicks, shots=shots)
     if calibrate:
         comp = sit.completion()
         grades = sit.decision(True).grades
         ok = comp >= 0.0
         piece.grades, piece.completion = grades[ok], comp[ok]
     return piece
+
+
+def _with_shots(
+    sit: Situation, shot: NDArray[np.bool_], aim: FloatArray, outcome: NDArray[np.int8], progress: FloatArray
+) -> tuple[NDArray[np.int8], FloatArray]:
+    """The kicks' outcomes and progress with the shots' rows judged as shots (a goal gains ``goal_gain``)."""
+    if not shot.any():
+        return outcome, progress
+    res = simulate_shots(
+        sit.a[shot],
+        aim[shot],
+        sit.opponents[shot],
+        sit.scenes.field,
+        sit.scenes.speeds,
+        sit.errors[shot],
+        physics=sit.physics,
+        teammates=sit.shooter_mates[shot],
+    )
+    outcome, progress = outcome.copy(), progress.copy()
+    outcome[shot] = res.outcome
+    progress[shot] = np.where(res.outcome == GOAL, sit.goal_gain, 0.0)
+    return outcome, progress
 
 
 @dataclass(frozen=True)
@@ -206,6 +246,8 @@ class ShareSettings:
         planned_with: The physics the planner plans with.
         policies: The policies played on the shares (pure ones: :attr:`~fuzzypass.policies.Policy.pure`).
         calibrate: Whether the shares measure the calibration.
+        shots: Whether the fuzzy policies may shoot.
+        goal_gain: What a goal is worth, m.
     """
 
     system: FuzzySystem
@@ -214,6 +256,8 @@ class ShareSettings:
     planned_with: Physics
     policies: Mapping[str, Policy]
     calibrate: bool
+    shots: bool = False
+    goal_gain: float = 0.0
 
 
 def play_share(settings: ShareSettings, task: tuple[SceneBatch, FloatArray]) -> Piece:
@@ -232,6 +276,8 @@ def play_share(settings: ShareSettings, task: tuple[SceneBatch, FloatArray]) -> 
         model=settings.model,
         physics=settings.judge,
         planned_with=settings.planned_with,
+        shots=settings.shots,
+        goal_gain=settings.goal_gain,
     )
     sit.errors = errors
     return play(sit, settings.policies, settings.calibrate)

@@ -63,6 +63,7 @@ __all__ = [
     "EvaluationReport",
     "PolicyStats",
     "evaluate_policies",
+    "goal_value",
 ]
 
 #: Fewest scenes worth starting worker processes for (about 0.1 s of work on one core).
@@ -112,6 +113,8 @@ def evaluate_policies(
     planned_with: Physics | str | None = None,
     jobs: int | None = None,
     ray: str | None = None,
+    shots: bool = False,
+    goal_gain: float | None = None,
 ) -> EvaluationReport:
     """Compare pass policies on random scenes with Monte Carlo kicks.
 
@@ -129,26 +132,25 @@ def evaluate_policies(
         kicks: Kicks per chosen pass.
         penalty: Turnover penalty (m) of a pass that is not completed.
         kick_sigma_deg: Kick direction error (standard deviation, degrees; the model's default for ``None``).
-        policies: Names from :data:`~fuzzypass.policies.POLICIES`, or a mapping of names to policies (all
-            of :data:`POLICIES` by default). Pure ones (:attr:`~fuzzypass.policies.Policy.pure`) may be
-            played on workers; the others play here.
+        policies: Names from :data:`~fuzzypass.policies.POLICIES` (all by default), or a mapping of names
+            to policies. Pure ones (:attr:`~fuzzypass.policies.Policy.pure`) may play on workers.
         calibration: Also measure the grade/completion calibration of every candidate.
         progress: Called with the number of scenes finished after each chunk.
         model: The pass model (:data:`~fuzzypass.model.PAPER` when ``None``).
         physics: The physics that judges the passes (the paper's when ``None``), or its name; a
             :class:`~fuzzypass.physics.PhysicsRange` judges with its nominal physics.
-        planned_with: The physics the planner plans with (``physics`` when ``None``), or its name;
-            a :class:`~fuzzypass.physics.PhysicsRange` plans robustly (its corners too), so a judge
-            at one end of the range (``physics``) says what the robust rating buys.
+        planned_with: The physics the planner plans with (``physics`` when ``None``), or its name; a
+            ``PhysicsRange`` plans robustly, so a judge at one end of it says what that buys.
         jobs: Worker processes (:func:`fuzzypass.parallel.resolve_jobs`: ``None`` is every core, 1 this
             process only); runs under :data:`MIN_PARALLEL_SCENES` scenes stay here. Not with ``ray``.
-        ray: Play on the Ray cluster at this address instead (:func:`fuzzypass.cluster.connect`:
-            ``"local"``, ``"auto"`` or ``HOST:PORT``; joined on first use): a task is a chunk, or a
-            share of one when there are fewer than two chunks per CPU of the cluster. Not with ``jobs``.
+        ray: Play on the Ray cluster at this address (``"local"``, ``"auto"`` or ``HOST:PORT``, joined
+            on first use) instead: a task is a chunk, or a share when chunks are few. Not with ``jobs``.
+        shots: The fuzzy policies may shoot (judged by :func:`fuzzypass.shot_judge.simulate_shots`)
+            and the stats count shots and goals; a missed shot loses ``penalty``. Off: today's report.
+        goal_gain: A goal's worth, m of progress (:func:`goal_value`; ``None``: the field's length).
 
     Returns:
-        The :class:`EvaluationReport`. Under physics other than the paper's its settings hold
-        ``physics`` and ``planned_with``, and each policy its ``stopped_rate``.
+        The :class:`EvaluationReport` (``physics``, ``planned_with``, ``stopped_rate``: not the paper's).
 
     Example:
         >>> r = evaluate_policies(20, 3, kicks=4, policies=["nearest"], physics="realistic")
@@ -159,13 +161,12 @@ def evaluate_policies(
         ValueError: For an unknown policy or bad counts, or both ``jobs`` and ``ray``.
         fuzzypass.cluster.ClusterError: Ray is not installed, or the cluster cannot be reached.
     """
-    if ray is not None and jobs is not None:
-        raise ValueError("jobs and ray: give one (worker processes here, or tasks on a Ray cluster)")
-    chosen, m, sigma = _checked(policies, model, scenes, kicks, penalty, kick_sigma_deg)
+    chosen, m, sigma = _checked(policies, model, scenes, kicks, penalty, kick_sigma_deg, jobs, ray)
     run = _Run.draw(
         chosen, m, system, physics, planned_with, scenes, seed, preset, players, kicks, sigma, calibration
     )
-    tallies = {name: Tally(stops=run.judge.name != "paper") for name in chosen}
+    run.shots, run.goal_gain = shots, goal_value(run.batch.field.length, goal_gain) if shots else 0.0
+    tallies = {name: Tally(stops=run.judge.name != "paper", shots=shots) for name in chosen}
     bins = CalibrationTally(*run.grade_range) if calibration else None
     for size, here, pieces in _played(run, _workers(run, jobs, ray), ray):
         _count(here, pieces, tallies, bins, penalty)
@@ -176,6 +177,27 @@ def evaluate_policies(
     return EvaluationReport(stats, binned, run.grade_range, run.settings(scenes, seed, penalty))
 
 
+def goal_value(field_length: float, goal_gain: float | None = None) -> float:
+    """What a goal is worth in metres of progress: ``goal_gain``, or the field's length.
+
+    The default says a goal is worth the ball carried from our goal line to theirs: more than any
+    pass can gain (a pass gains at most the passer's distance to the goal), and a shot that
+    scores ends the move with the best result a move can have.
+
+    Raises:
+        ValueError: ``goal_gain`` not finite.
+
+    Example:
+        >>> goal_value(12.0), goal_value(12.0, 5.0)
+        (12.0, 5.0)
+    """
+    if goal_gain is None:
+        return float(field_length)
+    if not math.isfinite(goal_gain):
+        raise ValueError(f"goal_gain: must be finite, not {goal_gain!r}")
+    return float(goal_gain)
+
+
 def _checked(
     policies: Mapping[str, Policy | Callable[[Situation], Choice]] | Sequence[str] | None,
     model: PassModel | str | None,
@@ -183,13 +205,17 @@ def _checked(
     kicks: int,
     penalty: float,
     kick_sigma_deg: float | None,
+    jobs: int | None = None,
+    ray: str | None = None,
 ) -> tuple[dict[str, Policy], PassModel, float]:
     """The policies, the model and the kick error (degrees) of :func:`evaluate_policies`, checked.
 
     Raises:
         ValueError: An unknown policy, no scene or kick, a penalty or kick error not finite, a
-            negative kick error.
+            negative kick error, both ``jobs`` and ``ray``.
     """
+    if ray is not None and jobs is not None:
+        raise ValueError("jobs and ray: give one (worker processes here, or tasks on a Ray cluster)")
     chosen = select_policies(policies)
     m = get_model(model)
     sigma = m.kick_sigma_deg if kick_sigma_deg is None else kick_sigma_deg
@@ -217,6 +243,8 @@ class _Run:
     kick_rng: np.random.Generator
     policy_rng: np.random.Generator
     chunk: int
+    shots: bool = False
+    goal_gain: float = 0.0
 
     @classmethod
     def draw(
@@ -278,6 +306,8 @@ class _Run:
             self.model,
             self.judge,
             self.planned_with,
+            self.shots,
+            self.goal_gain,
         )
 
     def settings(self, scenes: int, seed: int, penalty: float) -> dict[str, Any]:
@@ -294,6 +324,9 @@ class _Run:
             "ball_speed": self.batch.speeds.ball,
             "robot_speed": self.batch.speeds.robot,
         }
+        if self.shots:
+            settings["shots"] = True
+            settings["goal_gain"] = self.goal_gain
         if self.judge.name != "paper" or self.planned_with.name != "paper":
             settings["physics"] = self.judge.name
             settings["planned_with"] = self.planned_with.name
@@ -330,7 +363,9 @@ def _played(run: _Run, n_jobs: int, ray: str | None) -> Iterator[tuple[int, Piec
         for part, sit in run.situations():
             yield len(part), play(sit, local, run.calibration), []
         return
-    settings = ShareSettings(run.system, run.model, run.judge, run.planned_with, pure, run.calibration)
+    settings = ShareSettings(
+        run.system, run.model, run.judge, run.planned_with, pure, run.calibration, run.shots, run.goal_gain
+    )
     waiting: deque[tuple[int, Piece, int]] = deque()  # each chunk on its way: size, its piece here, shares
     results = _on_workers(settings, _shares(run, local, n_jobs, waiting), n_jobs, ray)
     with contextlib.closing(results):
@@ -395,10 +430,12 @@ def _count(
     for name, tally in tallies.items():
         if name in here.kicks:
             outcome, gained = here.kicks[name]
+            shots = here.shots.get(name)
         else:
             outcome = np.concatenate([p.kicks[name][0] for p in pieces])
             gained = np.concatenate([p.kicks[name][1] for p in pieces])
-        tally.add(outcome, gained, penalty)
+            shots = np.concatenate([p.shots[name] for p in pieces]) if pieces[0].shots else None
+        tally.add(outcome, gained, penalty, shots)
     if bins is not None:
         done = [here] if here.grades is not None else pieces
         grades = np.concatenate([p.grades for p in done if p.grades is not None])

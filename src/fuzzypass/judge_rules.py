@@ -54,6 +54,7 @@ from fuzzypass.world import Field
 __all__ = [
     "BLOCKED",
     "COMPLETED",
+    "GOAL",
     "ILLEGAL",
     "INTERCEPTED",
     "OUT",
@@ -69,10 +70,12 @@ __all__ = [
 
 #: Outcome codes of :class:`~fuzzypass.simulate.KickOutcomes`: :data:`STOPPED` only under realistic
 #: physics (the ball came to rest on the field before any robot touched it), :data:`BLOCKED` a
-#: standing teammate stopped the ball, :data:`ILLEGAL` received in a defense area.
-COMPLETED, INTERCEPTED, OUT, STOPPED, BLOCKED, ILLEGAL = 0, 1, 2, 3, 4, 5
+#: standing teammate stopped the ball, :data:`ILLEGAL` received in a defense area, :data:`GOAL` a
+#: shot that crossed the goal line between the posts untouched (only a shot scores:
+#: :mod:`fuzzypass.shot_judge`).
+COMPLETED, INTERCEPTED, OUT, STOPPED, BLOCKED, ILLEGAL, GOAL = 0, 1, 2, 3, 4, 5, 6
 #: The outcomes' names, by code.
-OUTCOME_NAMES = ("completed", "intercepted", "out", "stopped", "blocked", "illegal")
+OUTCOME_NAMES = ("completed", "intercepted", "out", "stopped", "blocked", "illegal", "goal")
 
 
 def line_entries(a: ArrayLike, u: ArrayLike, robots: ArrayLike, radius: float) -> FloatArray:

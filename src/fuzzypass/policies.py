@@ -43,9 +43,11 @@ from fuzzypass.simulate import COMPLETED, simulate_kicks
 from fuzzypass.util import FloatArray, IndexArray, generator
 from fuzzypass.world import SceneBatch
 
-__all__ = ["POLICIES", "Choice", "Policy", "Situation", "select_policies"]
+__all__ = ["POLICIES", "SHOT", "Choice", "Policy", "Situation", "select_policies", "shot_or"]
 
 Choice = tuple[IndexArray, FloatArray]
+#: The receiver index of a choice that is a shot (its point is the aim).
+SHOT = -1
 
 
 @dataclass
@@ -64,6 +66,11 @@ class Situation:
         model: The pass model of the fuzzy policies.
         physics: The physics that judges the passes (:meth:`completion` kicks with it).
         planned_with: The physics the planner plans with.
+        shots: The fuzzy policies may shoot (:func:`fuzzypass.planner.decide` rates each
+            scene's shot; a shot that grades at least as well as the best pass is the choice,
+            as :attr:`fuzzypass.Plan.best_action` is). A shot is chosen as receiver ``-1``
+            (:data:`SHOT`) with its aim as the point.
+        goal_gain: What a goal is worth, m of progress (:func:`fuzzypass.chunks.play` credits it).
     """
 
     scenes: SceneBatch
@@ -77,6 +84,8 @@ class Situation:
     model: PassModel = field(default_factory=lambda: get_model(None))
     physics: Physics = field(default_factory=lambda: get_physics(None))
     planned_with: Physics = field(default_factory=lambda: get_physics(None))
+    shots: bool = False
+    goal_gain: float = 0.0
     _cache: dict[str, object] = field(default_factory=dict, repr=False)
 
     @classmethod
@@ -91,12 +100,15 @@ class Situation:
         model: PassModel | str | None = None,
         physics: Physics | str | None = None,
         planned_with: Physics | str | None = None,
+        shots: bool = False,
+        goal_gain: float = 0.0,
     ) -> Situation:
         """Set up ``scenes`` with ``kicks`` kick errors each, drawn from ``rng``.
 
         The kick error is the model's default when ``kick_sigma_deg`` is ``None``.
         ``physics`` judges the passes (the paper's when ``None``); the planner
-        plans with ``planned_with`` (``physics`` when ``None``).
+        plans with ``planned_with`` (``physics`` when ``None``); ``shots`` lets the fuzzy
+        policies shoot, a goal worth ``goal_gain`` m.
 
         Raises:
             ValueError: ``kick_sigma_deg`` is negative or not finite (``-0.0`` is 0).
@@ -122,6 +134,8 @@ class Situation:
             model=m,
             physics=get_physics(physics),
             planned_with=get_physics(physics if planned_with is None else planned_with),
+            shots=shots,
+            goal_gain=goal_gain,
         )
 
     @property
@@ -138,8 +152,12 @@ class Situation:
         key = f"decision-{dynamic}"
         if key not in self._cache:
             physics = None if self.planned_with.name == "paper" else self.planned_with
-            self._cache[key] = decide(
-                self.scenes, self.system, model=self.model, dynamic=dynamic, physics=physics
+            self._cache[key] = (
+                decide(
+                    self.scenes, self.system, model=self.model, dynamic=dynamic, physics=physics, shots=True
+                )
+                if self.shots
+                else decide(self.scenes, self.system, model=self.model, dynamic=dynamic, physics=physics)
             )
         d = self._cache[key]
         assert isinstance(d, Decision)
@@ -158,6 +176,13 @@ class Situation:
         t = self._cache["teammates"]
         assert isinstance(t, np.ndarray)
         return t
+
+    @property
+    def shooter_mates(self) -> FloatArray:
+        """(S, n, 2) the teammates who stand during a shot: ``scenes.team_xy``, the shooter's row NaN."""
+        rows = np.arange(self.scenes.team_xy.shape[1])
+        gone = rows == self.scenes.possessor_index[:, None]
+        return np.asarray(np.where(gone[..., None], np.nan, self.scenes.team_xy), dtype=float)
 
     def completion(self) -> FloatArray:
         """(S, R, n_c) share of this situation's kicks that complete (by :attr:`physics`), per candidate.
@@ -226,16 +251,41 @@ class Policy:
         return self.choose(sit)
 
 
+def shot_or(d: Decision, choice: Choice) -> Choice:
+    """``choice``, or the shot (:data:`SHOT` and its aim) where the decision's shot grades at least as well.
+
+    The rule of :attr:`fuzzypass.Plan.best_action`: a rated shot (finite grade) at least as good
+    as the best pass is the best action. A decision without shots leaves ``choice`` as it is.
+
+    Example:
+        >>> import fuzzypass
+        >>> from fuzzypass.world import SceneBatch
+        >>> s = fuzzypass.Scenario.from_json('''{"team": [{"id": 1, "x": 5.5, "y": 0},
+        ...   {"id": 2, "x": -3, "y": 2}], "opponents": [{"id": 1, "x": -5, "y": -3}], "possessor": 1}''')
+        >>> d = decide(SceneBatch.one(s), shots=True)
+        >>> r, point = shot_or(d, (d.best, d.pass_points()[[0], d.best]))
+        >>> r.tolist(), point.round(2).tolist()
+        ([-1], [[7.5, 0.0]])
+    """
+    if d.shots is None:
+        return choice
+    r, point = choice
+    best = d.grade[np.arange(r.shape[0]), d.best]
+    shoot = np.isfinite(d.shots.grade) & (d.shots.grade >= best)
+    return np.where(shoot, SHOT, r).astype(np.intp), np.where(shoot[:, None], d.shots.aim, point)
+
+
 def fuzzy_dynamic(sit: Situation) -> Choice:
-    """The planner with the dynamic analysis: its best pass."""
+    """The planner with the dynamic analysis: its best pass (or its shot, with shots)."""
     d = sit.decision(True)
     rows = np.arange(d.best.shape[0])
-    return d.best, d.pass_points()[rows, d.best]
+    return shot_or(d, (d.best, d.pass_points()[rows, d.best]))
 
 
 def fuzzy_static(sit: Situation) -> Choice:
-    """The planner without receiver motion: its best receiver, at its spot."""
-    return sit.at_receiver(sit.decision(False).best)
+    """The planner without receiver motion: its best receiver, at its spot (or its shot, with shots)."""
+    d = sit.decision(False)
+    return shot_or(d, sit.at_receiver(d.best))
 
 
 def nearest(sit: Situation) -> Choice:

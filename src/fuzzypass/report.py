@@ -32,18 +32,25 @@ def policy_table(report: EvaluationReport) -> str:
     """The policy comparison as a Markdown table.
 
     ``blocked`` is the share a standing teammate stopped, ``illegal`` the share received in a
-    defense area (:mod:`fuzzypass.judge_rules`); both are failed passes.
+    defense area (:mod:`fuzzypass.judge_rules`); both are failed passes. A run with shots
+    (``evaluate --shots``) adds each policy's shots, goals, shot share and goal rate (goals per
+    shot); a missed shot counts in intercepted, out, blocked (or stopped) as a pass would.
     """
+    shots = report.settings.get("shots", False)
+    more = " shots | goals | shot share | goal rate |" if shots else ""
     lines = [
         "| policy | completed (95% CI) | intercepted | out | blocked | illegal | mean progress (m) "
-        "| expected gain (m) |",
-        "|---|---|---|---|---|---|---|---|",
+        "| expected gain (m) |" + more,
+        "|---|---|---|---|---|---|---|---|" + ("---|" * 4 if shots else ""),
     ]
     for name, s in report.policies.items():
+        cells = ""
+        if shots and s.shots is not None and s.shot_share is not None and s.goal_rate is not None:
+            cells = f" {s.shots} | {s.goals} | {_pct(s.shot_share)} | {_pct(s.goal_rate)} |"
         lines.append(
             f"| {name} | {_pct(s.completion_rate)} ({_pct(s.ci95[0])} - {_pct(s.ci95[1])}) | "
             f"{_pct(s.interception_rate)} | {_pct(s.out_rate)} | {_pct(s.blocked_rate)} | "
-            f"{_pct(s.illegal_rate)} | {s.mean_progress:.2f} | {s.expected_gain:.2f} |"
+            f"{_pct(s.illegal_rate)} | {s.mean_progress:.2f} | {s.expected_gain:.2f} |" + cells
         )
     return "\n".join(lines)
 
@@ -170,7 +177,8 @@ def write_report(report: EvaluationReport, folder: str | os.PathLike[str], *, co
         f"{st.get('scenarios')} random scenes ({st.get('preset')}, {st.get('players')} per side), "
         f"{st.get('kicks')} kicks per pass with a {st.get('kick_sigma_deg')} degree direction error, "
         f"ball {st.get('ball_speed')} m/s, robots {st.get('robot_speed')} m/s, system `{st.get('system')}`, "
-        f"seed {st.get('seed')}.",
+        f"seed {st.get('seed')}."
+        + (f" With shots: a goal is worth {st.get('goal_gain'):g} m." if st.get("shots") else ""),
         "",
         "## Policies",
         "",

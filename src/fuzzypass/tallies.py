@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from fuzzypass.judge_rules import BLOCKED, COMPLETED, ILLEGAL, INTERCEPTED, OUT, STOPPED
+from fuzzypass.judge_rules import BLOCKED, COMPLETED, GOAL, ILLEGAL, INTERCEPTED, OUT, STOPPED
 from fuzzypass.util import FloatArray, finite_or_none
 
 __all__ = ["CALIBRATION_BINS", "CalibrationBin", "CalibrationTally", "PolicyStats", "Tally"]
@@ -40,7 +40,8 @@ CALIBRATION_BINS = 10
 class PolicyStats:
     """One policy's results.
 
-    The rates (with ``stopped_rate`` under realistic physics) sum to 1.
+    The rates (with ``stopped_rate`` under realistic physics) sum to 1; with shots, they and
+    ``goals / passes`` do (a goal is none of the six outcomes of a pass).
 
     Attributes:
         completion_rate: Share of kicks completed (legally: the receiver's touch outside the
@@ -63,6 +64,11 @@ class PolicyStats:
         ci95_blocked: 95% interval of the blocked rate.
         ci95_illegal: 95% interval of the illegal rate.
         ci95_gain: 95% interval of the expected gain (over scenes, m).
+        shots: Kicks that were shots (``None``: the run had no shots; then none of the four
+            shot fields is in the JSON).
+        goals: Shots that scored.
+        shot_share: ``shots / passes``, the share of decisions that were shots.
+        goal_rate: ``goals / shots`` (NaN: no shot).
     """
 
     completion_rate: float
@@ -81,19 +87,32 @@ class PolicyStats:
     ci95_blocked: tuple[float, float] = (0.0, 0.0)
     ci95_illegal: tuple[float, float] = (0.0, 0.0)
     ci95_gain: tuple[float, float] = (math.nan, math.nan)
+    shots: int | None = None
+    goals: int | None = None
+    shot_share: float | None = None
+    goal_rate: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON object of ``fuzzypass evaluate --json`` (NaN, e.g. no completed pass, is ``null``).
 
         The rates first (completed, intercepted, out, blocked, illegal), then their intervals in
         that order, progress, gain and its interval, and passes; ``stopped_rate`` and
-        ``ci95_stopped`` last, when they are not ``None``.
+        ``ci95_stopped`` last, when they are not ``None``; with shots, ``shots``, ``goals``,
+        ``shot_share`` and ``goal_rate`` after ``passes``.
         """
         stopped: dict[str, Any] = {}
         if self.stopped_rate is not None and self.ci95_stopped is not None:
             stopped = {
                 "stopped_rate": finite_or_none(self.stopped_rate),
                 "ci95_stopped": [finite_or_none(v) for v in self.ci95_stopped],
+            }
+        shot: dict[str, Any] = {}
+        if self.shots is not None:
+            shot = {
+                "shots": self.shots,
+                "goals": self.goals,
+                "shot_share": finite_or_none(math.nan if self.shot_share is None else self.shot_share),
+                "goal_rate": finite_or_none(math.nan if self.goal_rate is None else self.goal_rate),
             }
         return {
             "completion_rate": finite_or_none(self.completion_rate),
@@ -110,6 +129,7 @@ class PolicyStats:
             "expected_gain": finite_or_none(self.expected_gain),
             "ci95_gain": [finite_or_none(v) for v in self.ci95_gain],
             "passes": self.passes,
+            **shot,
             **stopped,
         }
 
@@ -140,10 +160,14 @@ class Tally:
 
     Args:
         stops: The ball can stop (realistic physics): the stats carry the stopped rate.
+        shots: The policy may shoot: the stats carry the shots, goals and their shares.
     """
 
-    def __init__(self, stops: bool = False) -> None:
+    def __init__(self, stops: bool = False, shots: bool = False) -> None:
         self.stops = stops
+        self.shots = shots
+        self.shot_kicks = 0
+        self.goals = 0
         self.rates: list[FloatArray] = []  # per chunk, (S, 6) each scene's shares of the six outcomes
         self.gains: list[FloatArray] = []  # per chunk, (S,) each scene's mean gain
         self.progress_sum = 0.0
@@ -151,17 +175,29 @@ class Tally:
         self.gain_sum = 0.0
         self.kicks = 0
 
-    def add(self, outcome: NDArray[np.int8], progress: FloatArray, penalty: float) -> None:
+    def add(
+        self,
+        outcome: NDArray[np.int8],
+        progress: FloatArray,
+        penalty: float,
+        shots: NDArray[np.bool_] | None = None,
+    ) -> None:
         """Count a chunk: ``outcome`` (S, K) codes and ``progress`` (S, K) m of each kick.
 
-        A completed kick gains its progress, any other (blocked and illegal too) loses ``penalty`` (m).
+        A completed kick gains its progress, and so does a goal (its progress is what a goal is
+        worth); any other (blocked and illegal too, a missed shot too) loses ``penalty`` (m).
+        ``shots`` (S,): the scenes whose kicks were shots.
         """
         done = outcome == COMPLETED
+        scored = outcome == GOAL
+        if shots is not None:
+            self.shot_kicks += int(shots.sum()) * outcome.shape[1]
+            self.goals += int(scored.sum())
         codes = (COMPLETED, INTERCEPTED, OUT, STOPPED, BLOCKED, ILLEGAL)  # the columns of ``rates``
         self.rates.append(np.stack([(outcome == code).mean(1) for code in codes], axis=1))
         self.progress_sum += float(progress[done].sum())
         self.completed += int(done.sum())
-        gained = np.where(done, progress, -penalty)
+        gained = np.where(done | scored, progress, -penalty)
         self.gains.append(gained.mean(1))
         self.gain_sum += float(gained.sum())
         self.kicks += outcome.size
@@ -194,7 +230,19 @@ class Tally:
             ci95_gain=(self.gain_sum / self.kicks - g_half, self.gain_sum / self.kicks + g_half)
             if self.kicks
             else (math.nan, math.nan),
+            **self._shot_stats(),
         )
+
+    def _shot_stats(self) -> dict[str, Any]:
+        """The shot fields of :class:`PolicyStats` (none without shots)."""
+        if not self.shots:
+            return {}
+        return {
+            "shots": self.shot_kicks,
+            "goals": self.goals,
+            "shot_share": self.shot_kicks / self.kicks if self.kicks else math.nan,
+            "goal_rate": self.goals / self.shot_kicks if self.shot_kicks else math.nan,
+        }
 
 
 class CalibrationTally:

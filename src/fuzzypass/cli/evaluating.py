@@ -151,6 +151,10 @@ def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
         "progress": update,
         "model": model,
     }
+    if args.shots:
+        common.update(shots=True, goal_gain=args.goal_gain)
+    elif args.goal_gain is not None:
+        raise UsageError("--goal-gain: takes --shots (without shots nothing scores)")
     try:
         reports = [
             evaluate_policies(
@@ -270,6 +274,24 @@ def _write_evaluations(reports: list[EvaluationReport], as_json: bool, out: Text
         out.write("(the planner has no realistic physics yet: every run was planned with the paper's)\n")
 
 
+def _add_shot_options(p: argparse.ArgumentParser) -> None:
+    """``--shots`` and ``--goal-gain``."""
+    from fuzzypass.world import MAX_MAGNITUDE
+
+    p.add_argument(
+        "--shots",
+        action="store_true",
+        help="the fuzzy policies plan with shots and shoot when the shot grades at least as well as "
+        "the best pass; the table adds shots, goals, shot share and goal rate",
+    )
+    p.add_argument(
+        "--goal-gain",
+        type=float_in(0.0, MAX_MAGNITUDE),
+        default=None,
+        help="what a goal is worth in metres of progress, with --shots (default: the field's length)",
+    )
+
+
 def add_evaluate_parser(sub: Any) -> None:
     """Add ``evaluate`` to the CLI's subparsers.
 
@@ -329,6 +351,7 @@ def add_evaluate_parser(sub: Any) -> None:
         default="paper",
         help="physics that plans and judges the passes; both: each, and the cross table (default paper)",
     )
+    _add_shot_options(p)
     add_physics_params(p)
     p.add_argument(
         "--judge-param",
