@@ -106,6 +106,35 @@ def bench_plan_range(scenes: int = 200, rounds: int = 5, system: str = "paper") 
     return ratio
 
 
+def bench_plan_chips(scenes: int = 300, rounds: int = 5) -> float:
+    """Realistic plan() 11 v 11 with the shot, with and without chips (target: < 1.5x).
+
+    Seeds 0..scenes-1 of ssl-a; each round plans every scene both ways (interleaved by scene);
+    a figure is the best round's mean time per plan.
+    """
+    sc = [fuzzypass.random_scenario(i, "ssl-a") for i in range(scenes)]
+    ways = {"with the shot": False, "with the shot and chips": True}
+    for chips in ways.values():
+        fuzzypass.plan(sc[0], physics="realistic", shots=True, chips=chips)
+    best = dict.fromkeys(ways, float("inf"))
+    for _ in range(rounds):
+        total = dict.fromkeys(ways, 0.0)
+        for s in sc:
+            for name, chips in ways.items():
+                t = time.perf_counter()
+                fuzzypass.plan(s, physics="realistic", shots=True, chips=chips)
+                total[name] += time.perf_counter() - t
+        best = {name: min(best[name], total[name] / scenes) for name in ways}
+    plain, chip = best["with the shot"], best["with the shot and chips"]
+    ratio = chip / plain
+    print(
+        f"plan    ssl-a  11v11 realistic: with the shot {plain * 1e3:.3f} ms, with the shot and chips "
+        f"{chip * 1e3:.3f} ms, ratio {ratio:.2f}x (target < 1.5x: {'met' if ratio < 1.5 else 'NOT met'}), "
+        f"best of {rounds} rounds of {scenes} scenes"
+    )
+    return ratio
+
+
 def bench_plan_shots(scenes: int = 300, rounds: int = 5) -> float:
     """Realistic plan() 11 v 11 (ssl-a, seeds 0..scenes-1) with and without the shot (target: < 1.5x).
 
@@ -259,9 +288,13 @@ def main() -> int:
     ap.add_argument("--no-tuning", action="store_true", help="leave glibc's malloc settings alone")
     ap.add_argument("--range-only", action="store_true", help="only the robust plan's cost (an interval)")
     ap.add_argument("--shots-only", action="store_true", help="only the shot's cost (plan --shots)")
+    ap.add_argument("--chips-only", action="store_true", help="only the chips' cost (plan --shots --chips)")
     args = ap.parse_args()
     if args.shots_only:
         bench_plan_shots()
+        return 0
+    if args.chips_only:
+        bench_plan_chips()
         return 0
     if args.range_only:
         bench_plan_range()
@@ -280,6 +313,7 @@ def main() -> int:
     bench_plan_range()
     bench_plan_range(system="tuned-realistic")
     bench_plan_shots()
+    bench_plan_chips()
     bench_decide_physics(2000)
     bench_evaluate(args.eval_scenes)
     # issue 12: live games (loopback only)

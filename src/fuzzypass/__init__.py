@@ -17,6 +17,7 @@ import types
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:  # the names below, for type checkers; at run time each is imported on first use
+    from fuzzypass.chips import ChipOption
     from fuzzypass.evaluation import EvaluationReport, PolicyStats, evaluate_policies
     from fuzzypass.fuzzy import (
         COMPAT_MODES,
@@ -41,6 +42,7 @@ if TYPE_CHECKING:  # the names below, for type checkers; at run time each is imp
     from fuzzypass.physics import (
         PHYSICS,
         BallModel,
+        ChipModel,
         PaperPhysics,
         PhysicsRange,
         RealisticPhysics,
@@ -107,6 +109,8 @@ _LAZY: dict[str, tuple[str, str]] = {
     "PhysicsRange": ("fuzzypass.physics", "PhysicsRange"),
     "Plan": ("fuzzypass.planner", "Plan"),
     "ShotOption": ("fuzzypass.planner", "ShotOption"),
+    "ChipModel": ("fuzzypass.physics", "ChipModel"),
+    "ChipOption": ("fuzzypass.chips", "ChipOption"),
     "Policy": ("fuzzypass.policies", "Policy"),
     "PolicyStats": ("fuzzypass.evaluation", "PolicyStats"),
     "Preset": ("fuzzypass.world", "Preset"),
@@ -187,6 +191,8 @@ __all__ = [
     "PHYSICS",
     "POLICIES",
     "BallModel",
+    "ChipModel",
+    "ChipOption",
     "Decision",
     "EvaluationReport",
     "Explanation",

@@ -39,6 +39,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from fuzzypass.analysis import PlanSettings, robust_pick
+from fuzzypass.chips import ChipArrays, better_chips, rate_chips
+from fuzzypass.chips import check_model as check_chip_model
 from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.pass_rules import REFUSAL_KEYS, refusals
@@ -55,7 +57,7 @@ from fuzzypass.plans import (
 )
 from fuzzypass.shots import check_model, rate_shots
 from fuzzypass.util import FloatArray, IndexArray, IntArray
-from fuzzypass.world import Scenario, SceneBatch
+from fuzzypass.world import Field, Scenario, SceneBatch
 
 __all__ = [
     "Decision",
@@ -84,6 +86,7 @@ def plan(
     model: PassModel | str | None = None,
     physics: Physics | str | None = None,
     shots: bool = False,
+    chips: bool = False,
 ) -> Plan:
     """Rate every pass of a scene and pick the best.
 
@@ -100,6 +103,8 @@ def plan(
         physics: The pass physics, or its name; ``None``: the scene's own, else the paper's.
         shots: Rate a shot on goal too (:mod:`fuzzypass.shots`): the plan's JSON then has an
             ``"action"`` in every option, the shot among them, and ``best`` the best action.
+        chips: Rate a chip to each receiver's pass point too (:mod:`fuzzypass.chips`; realistic
+            physics only, none under the paper's): ``"action"`` in every option as with shots.
 
     Returns:
         The :class:`Plan`.
@@ -129,7 +134,7 @@ def plan(
         physics=physics,
         scene_physics=scenario.physics,
     )
-    d = decide_batch(SceneBatch.one(scenario), m, settings, shots=shots)
+    d = decide_batch(SceneBatch.one(scenario), m, settings, shots=shots, chips=chips)
     return plan_of(d, 0, int(scenario.possessor), m, settings)
 
 
@@ -144,6 +149,7 @@ def plan_many(
     model: PassModel | str | None = None,
     physics: Physics | str | Sequence[Physics | str | None] | None = None,
     shots: bool = False,
+    chips: bool = False,
 ) -> list[Plan]:
     """:func:`plan` of many scenes at once: the same plans, in one batched evaluation per kind of scene.
 
@@ -162,6 +168,7 @@ def plan_many(
         model: As in :func:`plan`.
         physics: One physics for every scene, or one per scene (as in :func:`plan`).
         shots: As in :func:`plan`.
+        chips: As in :func:`plan`.
 
     Returns:
         The plans, in the order of ``scenarios``.
@@ -195,7 +202,9 @@ def plan_many(
     out: list[Plan | None] = [None] * len(scenarios)
     for members in groups.values():
         settings = each[members[0]]
-        d = decide_batch(SceneBatch.of([scenarios[i] for i in members]), m, settings, shots=shots)
+        d = decide_batch(
+            SceneBatch.of([scenarios[i] for i in members]), m, settings, shots=shots, chips=chips
+        )
         for row, i in enumerate(members):
             out[i] = plan_of(d, row, int(scenarios[i].possessor), m, settings)
     return [p for p in out if p is not None]
@@ -212,6 +221,7 @@ def decide(
     compat: str = "matlab",
     physics: Physics | str | None = None,
     shots: bool = False,
+    chips: bool = False,
 ) -> Decision:
     """The planner over many scenes of the same shape at once (what :func:`plan` runs).
 
@@ -228,6 +238,7 @@ def decide(
         compat: Engine conventions.
         physics: The pass physics, or its name; ``None``: the batch's own, else the paper's.
         shots: Rate each scene's shot on goal too (:attr:`Decision.shots`).
+        chips: Rate a chip to each receiver's pass point too (:attr:`Decision.chips`).
 
     Returns:
         The :class:`Decision` arrays.
@@ -249,7 +260,7 @@ def decide(
         physics=physics,
         scene_physics=scenes.physics,
     )
-    return decide_batch(scenes, m, settings, shots=shots)
+    return decide_batch(scenes, m, settings, shots=shots, chips=chips)
 
 
 @lru_cache(maxsize=64)
@@ -262,7 +273,7 @@ def _others(n: int) -> IndexArray:
 
 
 def decide_batch(
-    scenes: SceneBatch, model: PassModel, settings: PlanSettings, *, shots: bool = False
+    scenes: SceneBatch, model: PassModel, settings: PlanSettings, *, shots: bool = False, chips: bool = False
 ) -> Decision:
     """The planner's kernel: :func:`decide` with the model and the settings already made.
 
@@ -270,7 +281,8 @@ def decide_batch(
     candidates of each receiver and rates them in one evaluation; each receiver's
     pass is its best candidate (ties: the smallest move), each scene's the best
     receiver (ties: the first), and the model gives the kick of each chosen pass.
-    With ``shots``, each scene's shot on goal too (:func:`fuzzypass.shots.rate_shots`).
+    With ``shots``, each scene's shot on goal too (:func:`fuzzypass.shots.rate_shots`); with
+    ``chips``, a chip to each receiver's chosen point (:func:`fuzzypass.chips.rate_chips`).
     Whole-batch array operations, no loop over scenes, receivers or candidates.
 
     Raises:
@@ -288,6 +300,8 @@ def decide_batch(
         raise ValueError(f"radii and angles must be >= 0, got {settings.radii} and {settings.angles}")
     if shots:
         check_model(model)
+    if chips:
+        check_chip_model(model)
     fld, speeds = scenes.field, scenes.speeds
     a, b, index, ids = _passers_and_receivers(scenes)
     cands = model.candidates(a, b, fld, speeds, settings)
@@ -325,8 +339,33 @@ def decide_batch(
             "regions": cands.regions,
             "refused": cands.refused,
             "shots": rate_shots(a, scenes.opponent_xy, b, fld, speeds, model, settings) if shots else None,
+            "chips": _chips(a, b, scenes.opponent_xy, chosen, choice, fld, cands.refused, model, settings)
+            if chips
+            else None,
         },
     )
+
+
+def _chips(
+    a: FloatArray,
+    b: FloatArray,
+    o: FloatArray,
+    chosen: FloatArray,
+    choice: IndexArray,
+    fld: Field,
+    refused: Any,
+    model: PassModel,
+    settings: PlanSettings,
+) -> ChipArrays:
+    """Each receiver's better chip, to its spot or its chosen point (``chosen`` (2, S, n))."""
+    n = choice.shape[1]
+    c = np.concatenate([b, chosen.transpose(1, 2, 0)], axis=1)  # (S, 2n, 2): the spots, the chosen points
+    at = np.concatenate([np.zeros_like(choice), choice], axis=1)  # candidate 0 is the spot
+    own = np.concatenate([np.arange(n)] * 2)
+    rows = np.arange(n_s := choice.shape[0])[:, None]
+    codes = np.zeros(at.shape, np.int8) if refused is None else refused[rows, own[None, :], at]
+    both = rate_chips(a, c, b, o, fld, codes, model, settings, own=own)
+    return better_chips(both) if n_s else both
 
 
 def _passers_and_receivers(scenes: SceneBatch) -> tuple[FloatArray, FloatArray, IndexArray, IntArray]:

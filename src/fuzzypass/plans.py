@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzypass.analysis import PlanSettings
+from fuzzypass.chips import ChipArrays, ChipOption, chip_options
 from fuzzypass.model import PassModel
 from fuzzypass.pass_rules import RATED, REFUSAL_KEYS, RULE_KEYS, UNREACHABLE
 from fuzzypass.physics import PaperPhysics, Physics
@@ -208,6 +209,8 @@ class Plan:
             (:data:`~fuzzypass.pass_rules.REFUSALS`; 0: it was).
         shots: Whether shots were asked for (``plan(..., shots=True)``).
         shot: The shot option, ``None`` without shots or with no open interval.
+        chips: Whether chips were asked for (``plan(..., chips=True)``).
+        chip_options: The chips (:mod:`fuzzypass.chips`), best first; none under the paper's physics.
     """
 
     possessor: int
@@ -225,6 +228,8 @@ class Plan:
     refused: NDArray[np.int8] | None = field(default=None, repr=False)
     shots: bool = False
     shot: ShotOption | None = None
+    chips: bool = False
+    chip_options: tuple[ChipOption, ...] = ()
 
     @property
     def best(self) -> PassOption:
@@ -232,17 +237,26 @@ class Plan:
         return self.options[0]
 
     @property
-    def actions(self) -> tuple[PassOption | ShotOption, ...]:
-        """Every option, the shot among the passes by grade (a tie goes to the shot), best first."""
-        if self.shot is None:
-            return self.options
-        g = self.shot.grade
-        at = next((i for i, o in enumerate(self.options) if o.grade <= g), len(self.options))
-        return (*self.options[:at], self.shot, *self.options[at:])
+    def actions(self) -> tuple[PassOption | ShotOption | ChipOption, ...]:
+        """Every option best first.
+
+        The shot among the passes by grade (a tie goes to the shot), the chips among those by
+        grade (a tie goes to what is not a chip).
+        """
+        base: tuple[PassOption | ShotOption | ChipOption, ...] = self.options
+        if self.shot is not None:
+            g = self.shot.grade
+            at = next((i for i, o in enumerate(self.options) if o.grade <= g), len(self.options))
+            base = (*self.options[:at], self.shot, *self.options[at:])
+        if not self.chip_options:
+            return base
+        keyed = [(-o.grade, 0, i, o) for i, o in enumerate(base)]
+        keyed += [(-o.grade, 1, i, o) for i, o in enumerate(self.chip_options)]
+        return tuple(k[3] for k in sorted(keyed, key=lambda k: k[:3]))
 
     @property
-    def best_action(self) -> PassOption | ShotOption:
-        """The best action: the best pass, or the shot when it grades at least as well."""
+    def best_action(self) -> PassOption | ShotOption | ChipOption:
+        """The best action: the best pass, the shot or a chip, whichever grades best (ties as in actions)."""
         return self.actions[0]
 
     def option(self, receiver: int) -> PassOption:
@@ -285,6 +299,7 @@ class Decision:
         regions: (S, n, n_a, 2) the reach regions' edge points (realistic physics), else ``None``.
         refused: (S, n, n_c) int8: why each candidate was not rated (:mod:`fuzzypass.pass_rules`).
         shots: Each scene's shot (``decide(..., shots=True)``), else ``None``.
+        chips: Each receiver's chip (``decide(..., chips=True)``), else ``None``.
     """
 
     receivers: IntArray
@@ -305,6 +320,7 @@ class Decision:
     regions: FloatArray | None = None
     refused: NDArray[np.int8] | None = None
     shots: ShotArrays | None = None
+    chips: ChipArrays | None = None
 
     def pass_points(self) -> FloatArray:
         """(S, n, 2) each receiver's chosen pass point."""
@@ -416,7 +432,7 @@ def plan_of(d: Decision, row: int, possessor: int, model: PassModel, settings: P
     kick, ball_time = d.kick_speed[row].tolist(), d.ball_time[row].tolist()
     receive = d.receive_speed[row].tolist()
     ph = settings.physics
-    name = ph.name
+    name, chips = ph.name, d.chips
     codes = d.refused[row] if d.refused is not None else None
     refused: list[dict[str, int]] = [{} for _ in range(n)]
     if codes is not None and (codes > UNREACHABLE).any():
@@ -437,7 +453,7 @@ def plan_of(d: Decision, row: int, possessor: int, model: PassModel, settings: P
                 "receive_speed": receive[i],
                 "physics": name,
                 "refused": refused[i],
-                "action": None if d.shots is None else "pass",
+                "action": None if d.shots is None and chips is None else "pass",
             },
         )
         for i in order
@@ -460,6 +476,8 @@ def plan_of(d: Decision, row: int, possessor: int, model: PassModel, settings: P
             "refused": codes,
             "shots": d.shots is not None,
             "shot": None if d.shots is None else _shot_of(d.shots, row, names, name),
+            "chips": chips is not None,
+            "chip_options": () if chips is None else chip_options(chips, row, id_list, names, name),
         },
     )
 

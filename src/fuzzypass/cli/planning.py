@@ -115,20 +115,47 @@ def _plan_table(name: str, result: Plan, model: PassModel) -> str:
         )
     if result.shots:
         lines.append(_shot_line(result))
+    if result.chips:
+        lines += _chip_lines(result)
     b = result.best
-    shoots = result.shot is not None and result.best_action is result.shot
     if not math.isfinite(b.grade):
         lines.append("  best pass: none (no candidate the rules allow was rated)")
-        lines += ["  best action: the shot"] if shoots else []
+        lines += [_best_action(result)] if result.best_action is not b else []
         return "\n".join(lines) + "\n"
     kick = f", kick {b.kick_speed:.2f} m/s, ball {b.ball_time:.2f} s" if realistic else ""
     lines.append(
         f"  best pass: to {b.receiver} at ({b.pass_point[0]:.2f}, {b.pass_point[1]:.2f}), "
         f"grade {b.grade:.3f}{kick}"
     )
-    if result.shots:
-        lines.append(f"  best action: {'the shot' if shoots else 'the pass'}")
+    if result.shots or result.chips:
+        lines.append(_best_action(result))
     return "\n".join(lines) + "\n"
+
+
+def _best_action(result: Plan) -> str:
+    """The text table's ``best action`` line (``plan --shots`` or ``--chips``)."""
+    best = result.best_action
+    what = (
+        "the pass"
+        if best is result.best
+        else "the shot"
+        if best is result.shot
+        else f"the chip to {best.receiver}"
+    )
+    return f"  best action: {what}"
+
+
+def _chip_lines(result: Plan) -> list[str]:
+    """The text table's chip lines (``plan --chips``)."""
+    if not result.chip_options:
+        why = "the paper's physics has none" if result.physics.name == "paper" else "none can be taken"
+        return [f"  chips: none ({why})"]
+    return [
+        f"  chip to {c.receiver} at ({c.pass_point[0]:.2f}, {c.pass_point[1]:.2f}): "
+        + (f"grade {c.grade:.3f}" if math.isfinite(c.grade) else "refused (a teammate where the ball is low)")
+        + f", {c.kick_speed:.2f} m/s at {c.angle:g} deg, lands at {c.landing:.2f} m, ball {c.ball_time:.2f} s"
+        for c in result.chip_options
+    ]
 
 
 def _shot_line(result: Plan) -> str:
@@ -190,13 +217,14 @@ def _plan_settings(args: argparse.Namespace, io: Streams) -> dict[str, Any]:
         with_params(PHYSICS["paper"], params)  # the paper's physics has no parameters: say so now
     if args.plot:
         _check_plot(args.plot)
-    if args.shots:
-        from fuzzypass.shots import check_model
+    for flag, asked in (("--shots", args.shots), ("--chips", args.chips)):
+        if asked:
+            from fuzzypass import chips, shots
 
-        try:
-            check_model(model)
-        except ValueError as exc:
-            raise UsageError(f"--shots: {exc}".replace("--shots: shots: ", "--shots: ")) from None
+            try:
+                (shots if flag == "--shots" else chips).check_model(model)
+            except ValueError as exc:
+                raise UsageError(f"{flag}: {str(exc).split(': ', 1)[1]}") from None
     return {
         "system": system,
         "model": model,
@@ -207,6 +235,7 @@ def _plan_settings(args: argparse.Namespace, io: Streams) -> dict[str, Any]:
         "physics": args.physics,
         "params": params,
         "shots": args.shots,
+        "chips": args.chips,
     }
 
 
@@ -290,6 +319,7 @@ def _plan_one(
         model=model,
         physics=physics,
         shots=settings["shots"],
+        chips=settings["chips"],
     )
     if settings["json"]:
         out = json.dumps(result.to_dict(), allow_nan=False) + "\n"
@@ -363,6 +393,12 @@ def add_plan_parser(sub: Any) -> None:
         "--shots",
         action="store_true",
         help='rate a shot on goal too (each JSON option gains "action": pass or shot; best: the best action)',
+    )
+    p.add_argument(
+        "--chips",
+        action="store_true",
+        help="rate a chip to each receiver too, realistic physics only (the paper has none; each JSON option "
+        'gains "action": pass or chip; best: the best action)',
     )
     add_physics_params(p)
     add_model(p)

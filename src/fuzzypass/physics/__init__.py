@@ -35,6 +35,7 @@ Every parameter is checked when a model is built; a bad one raises
 
 from __future__ import annotations
 
+from fuzzypass.physics.chip import ChipModel
 from fuzzypass.physics.models import (
     BALL_RADIUS,
     PHYSICS,
@@ -54,6 +55,7 @@ __all__ = [
     "PHYSICS",
     "ROBOT_RADIUS",
     "BallModel",
+    "ChipModel",
     "Kick",
     "PaperPhysics",
     "Physics",
