@@ -143,3 +143,28 @@ def test_cli_evaluate_shots() -> None:
     assert (
         main(["evaluate", "--shots", "--goal-gain", "x"], stderr=err) == 2 and "--goal-gain" in err.getvalue()
     )
+
+
+def test_a_held_shot_and_a_pass_compare_by_the_same_rule() -> None:
+    from fuzzypass.hysteresis import SHOT, HoldRule, hold_choice
+
+    def plan(shot: float, pass_: float) -> dict[str, object]:
+        options = [
+            {"action": "shot", "receiver": None, "grade": shot, "pass_point": [6.0, 0.4]},
+            {"action": "pass", "receiver": 2, "grade": pass_, "pass_point": [1.0, 0.0]},
+        ]
+        return {"possessor": 1, "options": sorted(options, key=lambda o: -float(o["grade"]))}  # type: ignore[arg-type]
+
+    rule = HoldRule()
+    first = hold_choice(None, plan(16.0, 15.0), rule)
+    assert first is not None and (first.kind, first.receiver) == (SHOT, None)
+    held = hold_choice(first, plan(16.0, 16.5), rule)  # the pass is better, by less than 10%
+    assert held is not None and held.key == ("shot", None) and held.kept and held.best_receiver == 2
+    gone = hold_choice(held, plan(14.0, 16.5), rule)  # now by more: the pass
+    assert gone is not None and gone.key == ("pass", 2) and gone.switched == "better"
+    back = hold_choice(gone, plan(17.0, 16.5), rule)  # the shot is better by less: the pass is kept
+    assert back is not None and back.key == ("pass", 2) and back.kept and back.best_receiver is None
+    assert back.to_dict()["kind"] == "pass" and first.to_dict()["receiver"] is None
+    no_shot = {"possessor": 1, "options": [{"receiver": 2, "grade": 15.0, "pass_point": [1.0, 0.0]}]}
+    lost = hold_choice(first, no_shot, rule)
+    assert lost is not None and lost.key == ("pass", 2) and lost.switched == "infeasible"

@@ -40,9 +40,11 @@ it replaced the one held (``switched``: ``"infeasible"`` or ``"better"``).
 teammate), or a plan of another possessor, starts again: the next plan's best
 is the choice.
 
-**Identity.** A choice is an action kind and a receiver (:attr:`Choice.key`):
-today every action is a ``"pass"``; a later kind (a chip, a shot) is another
-key, so holding it or switching from it follows the same rule.
+**Identity.** A choice is an action kind and a receiver (:attr:`Choice.key`),
+the option's ``"action"`` (a ``"pass"`` when the plan has none): a plan with
+shots holds the shot as ``("shot", None)``, another key, so holding it or
+switching from it follows the same rule as a pass (a later kind, a chip, too).
+A shot held is infeasible when this frame's plan has no shot.
 
 Example:
     >>> plan = {"possessor": 1, "options": [
@@ -73,6 +75,7 @@ __all__ = [
     "INFEASIBLE",
     "JUMP",
     "PASS",
+    "SHOT",
     "Choice",
     "HoldRule",
     "hold_choice",
@@ -81,8 +84,10 @@ __all__ = [
 
 #: The default margin: the best takes over when it is 10% better than the kept choice.
 HOLD = 0.1
-#: The one action kind of today's plans.
+#: The action kind of a pass (every option of a plan without shots).
 PASS = "pass"
+#: The kind of a shot on goal (a plan with shots, ``"action": "shot"``): its receiver is ``None``.
+SHOT = "shot"
 #: Metres the held pass point may move in one frame; farther, the pass held is gone (refused, blocked).
 JUMP = 0.5
 #: Why a choice replaced the one held (:attr:`Choice.switched`): it was no longer feasible ...
@@ -135,19 +140,20 @@ class Choice:
 
     Attributes:
         possessor: The ball holder it was chosen for.
-        receiver: The receiver's id.
+        receiver: The receiver's id (``None``: a shot).
         pass_point: Where the ball is played (this frame's plan for the receiver).
         grade: Its grade in this frame's plan (``None``: not rated).
         kept: Whether it was kept although the plan's best graded higher.
         best_receiver: When kept, the plan's best receiver.
         best_grade: When kept, the plan's best grade.
-        kind: The action's kind (:data:`PASS`).
+        kind: The action's kind (:data:`PASS`, or :data:`SHOT` in a plan with shots: a held shot
+            and a pass compare by the same rule, identity ``("shot", None)``).
         switched: Why it replaced the choice held until this frame (:data:`INFEASIBLE`,
             :data:`BETTER`), ``None`` when it is held or there was none to replace.
     """
 
     possessor: int
-    receiver: int
+    receiver: int | None
     pass_point: tuple[float, float]
     grade: float | None
     kept: bool = False
@@ -157,7 +163,7 @@ class Choice:
     switched: str | None = None
 
     @property
-    def key(self) -> tuple[str, int]:
+    def key(self) -> tuple[str, int | None]:
         """The choice's identity: ``(kind, receiver)``."""
         return self.kind, self.receiver
 
@@ -182,9 +188,16 @@ def _grade(option: dict[str, Any]) -> float | None:
     return None if g is None or not math.isfinite(g) else float(g)
 
 
+def _key(option: dict[str, Any]) -> tuple[str, int | None]:
+    """An option's identity: its ``action`` (a pass when the plan has none) and receiver."""
+    kind = str(option.get("action", PASS))
+    return kind, None if kind == SHOT or option["receiver"] is None else int(option["receiver"])
+
+
 def _choice(possessor: int, option: dict[str, Any]) -> Choice:
     x, y = option["pass_point"]
-    return Choice(possessor, int(option["receiver"]), (float(x), float(y)), _grade(option))
+    kind, receiver = _key(option)
+    return Choice(possessor, receiver, (float(x), float(y)), _grade(option), kind=kind)
 
 
 def _gone(previous: Choice, now: Choice, rule: HoldRule) -> bool:
@@ -221,11 +234,11 @@ def hold_choice(previous: Choice | None, plan: dict[str, Any] | None, rule: Hold
     best = _choice(possessor, options[0])
     if rule is None or rule.margin == 0.0 or previous is None or previous.possessor != possessor:
         return best
-    mine = next((o for o in options if o["receiver"] == previous.receiver), None)
-    if mine is None or previous.kind != PASS:  # gone, or another kind of action than this plan's passes
+    mine = next((o for o in options if _key(o) == previous.key), None)
+    if mine is None:  # gone (a receiver the plan does not name, a shot a plan without shots has not)
         return dataclasses.replace(best, switched=INFEASIBLE)
     kept = _choice(possessor, mine)
-    if kept.receiver == best.receiver:
+    if kept.key == best.key:
         return best
     if kept.grade is None or kept.grade < rule.floor or _gone(previous, kept, rule):
         return dataclasses.replace(best, switched=INFEASIBLE)
