@@ -107,29 +107,32 @@ def bench_plan_range(scenes: int = 200, rounds: int = 5, system: str = "paper") 
 
 
 def bench_plan_chips(scenes: int = 300, rounds: int = 5) -> float:
-    """Realistic plan() 11 v 11 with the shot, with and without chips (target: < 1.5x).
+    """Realistic plan() 11 v 11 with the shot and chips against the plain plan (the issue's target: < 1.5x).
 
-    Seeds 0..scenes-1 of ssl-a; each round plans every scene both ways (interleaved by scene);
-    a figure is the best round's mean time per plan.
+    Seeds 0..scenes-1 of ssl-a; each round plans every scene three ways (plain, with the shot,
+    with the shot and chips; interleaved by scene); a figure is the best round's mean time per
+    plan. The target compares the decision with chips and the shot to the same decision without
+    them; the shot-only figure says how much of it is the chips'.
     """
     sc = [fuzzypass.random_scenario(i, "ssl-a") for i in range(scenes)]
-    ways = {"with the shot": False, "with the shot and chips": True}
-    for chips in ways.values():
-        fuzzypass.plan(sc[0], physics="realistic", shots=True, chips=chips)
+    ways = {"plain": (False, False), "with the shot": (True, False), "with the shot and chips": (True, True)}
+    for shots, chips in ways.values():
+        fuzzypass.plan(sc[0], physics="realistic", shots=shots, chips=chips)
     best = dict.fromkeys(ways, float("inf"))
     for _ in range(rounds):
         total = dict.fromkeys(ways, 0.0)
         for s in sc:
-            for name, chips in ways.items():
+            for name, (shots, chips) in ways.items():
                 t = time.perf_counter()
-                fuzzypass.plan(s, physics="realistic", shots=True, chips=chips)
+                fuzzypass.plan(s, physics="realistic", shots=shots, chips=chips)
                 total[name] += time.perf_counter() - t
         best = {name: min(best[name], total[name] / scenes) for name in ways}
-    plain, chip = best["with the shot"], best["with the shot and chips"]
+    plain, shot, chip = best["plain"], best["with the shot"], best["with the shot and chips"]
     ratio = chip / plain
     print(
-        f"plan    ssl-a  11v11 realistic: with the shot {plain * 1e3:.3f} ms, with the shot and chips "
-        f"{chip * 1e3:.3f} ms, ratio {ratio:.2f}x (target < 1.5x: {'met' if ratio < 1.5 else 'NOT met'}), "
+        f"plan    ssl-a  11v11 realistic: plain {plain * 1e3:.3f} ms, with the shot {shot * 1e3:.3f} ms, "
+        f"with the shot and chips {chip * 1e3:.3f} ms, ratio to plain {ratio:.2f}x (target < 1.5x: "
+        f"{'met' if ratio < 1.5 else 'NOT met'}; the chips alone {chip / shot:.2f}x), "
         f"best of {rounds} rounds of {scenes} scenes"
     )
     return ratio
