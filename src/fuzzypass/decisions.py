@@ -21,6 +21,9 @@ superseded by it), ``choice`` (the action held over frames,
 with come from (``source``: ``"default"``, ``"geometry"`` or ``"measured"``),
 the parameters in use (``params``, keyed as ``--physics-param``), their 95%
 intervals (``interval``) and the kicks measured so far (``kicks``).
+With ``shots`` (``chips``) the plan's options carry ``"action"`` and the
+``choice``'s ``kind`` may be ``"shot"`` (``"chip"``); without them every
+line is what it was before shots and chips existed.
 
 **Measured physics.** A decider made with ``physics="measured"`` feeds every
 camera frame and geometry packet to a
@@ -54,11 +57,13 @@ from typing import IO, TYPE_CHECKING, Any
 
 import numpy as np
 
+from fuzzypass.chips import check_model as check_chip_model
 from fuzzypass.fuzzy import FuzzySystem, load_system
 from fuzzypass.hysteresis import HOLD, Choice, HoldRule, hold_choice
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.physics import Physics, RealisticPhysics, get_physics
 from fuzzypass.planner import plan_many
+from fuzzypass.shots import check_model as check_shot_model
 from fuzzypass.util import json_default
 from fuzzypass.world.sources.streams import STREAMS as STREAMS_TABLE
 from fuzzypass.world.sources.streams import WIRES, Stream, carried_by
@@ -160,6 +165,19 @@ class Decider:
             ``("tracker",)`` (vision then gives the geometry only).
         hold: The hysteresis' margin (:mod:`fuzzypass.hysteresis`; 0 or ``None``: none, each
             line's choice is its plan's best), applied line by line in frame order.
+        shots: Plan the shot on goal too (``plan_many(..., shots=True)``): each plan's options
+            carry ``"action"`` and the held choice may be a shot (``kind`` ``"shot"``).
+        chips: Plan chip passes too (realistic physics only: under the paper's the plan has
+            none, as the planner's); the held choice may be a chip (``kind`` ``"chip"``).
+
+    Raises:
+        ValueError: A bad hold margin, or shots or chips with a model that cannot rate them.
+
+    Example:
+        >>> from fuzzypass.world.live import WorldModel
+        >>> d = Decider(WorldModel(team="blue"), shots=True)
+        >>> d.shots, d.chips
+        (True, False)
     """
 
     def __init__(
@@ -173,6 +191,8 @@ class Decider:
         stats: DecisionStats | None = None,
         frame_streams: tuple[str, ...] = ("vision",),
         hold: float | None = HOLD,
+        shots: bool = False,
+        chips: bool = False,
     ) -> None:
         from fuzzypass.world.sources import ssl_decode
 
@@ -181,6 +201,11 @@ class Decider:
 
         self.world: WorldModel = world
         self.model = get_model(model)
+        self.shots, self.chips = bool(shots), bool(chips)
+        if shots:
+            check_shot_model(self.model)  # checked now, not at the first plan
+        if chips:
+            check_chip_model(self.model)
         measured = isinstance(physics, str) and physics == MEASURED
         if system is None and measured and self.model.measured_system:
             system = load_system(self.model.measured_system)  # the system tuned across the range
@@ -348,6 +373,8 @@ class Decider:
                     dynamic=self.dynamic,
                     model=self.model,
                     physics=[t.physics for t in todo],
+                    shots=self.shots,
+                    chips=self.chips,
                 )
                 plans = {id(t): r.to_dict() for t, r in zip(todo, results, strict=True)}
                 ranges = {id(t): r.grade_range for t, r in zip(todo, results, strict=True)}

@@ -51,7 +51,9 @@ second (the decision on the newest frame at or before the sample time), its
 local maxima ``min_gap`` s apart. Each moment also carries ``peers``: what the
 rival policies (``thunderbots``, ``tigers``; :mod:`fuzzypass.peers`) would have
 chosen in the same scene, ``{name: {"receiver", "pass_point"}}``, computed at
-the sample times only. ``ReplayJob(teams=("yellow", "blue"))`` (the
+the sample times only; with shots or chips (``DeciderSpec(shots=True)``) it
+carries ``action`` too, the best action's kind (``"shot"``: the receiver is
+``null`` and the point is the aim). ``ReplayJob(teams=("yellow", "blue"))`` (the
 CLI's ``--team both``) plans for both teams, into ``NAME.TEAM.decisions.jsonl``.
 
 Example:
@@ -419,6 +421,9 @@ class _PartReplay:
             sample = sample_of(float(self.times[self.j]), self.last_line)
             if self.job.moments is not None and sample.grade is not None:
                 sample = dataclasses.replace(sample, peers=self._peers())
+                kind = _best_action(self.last_line)
+                if kind is not None:  # a decider with shots or chips: the moment says which
+                    self.result.actions[sample.t] = kind
             self.result.samples.append(sample)
             self.j += 1
 
@@ -430,6 +435,19 @@ class _PartReplay:
                 self.last_taken.scene, d.system, model=d.model, physics=self.last_taken.physics
             )
         return self.peers
+
+
+def _best_action(line: dict[str, Any]) -> str | None:
+    """The kind of a decision line's best action when its plan names one (shots or chips on), else ``None``.
+
+    Example:
+        >>> _best_action({"plan": {"best": {"action": "shot"}}}), _best_action({"plan": None})
+        ('shot', None)
+    """
+    plan = line.get("plan")
+    best = plan.get("best") if isinstance(plan, dict) else None
+    kind = best.get("action") if isinstance(best, dict) else None
+    return None if kind is None else str(kind)
 
 
 def check_log(path: str) -> None:

@@ -66,6 +66,9 @@ class PartResult:
         notes: What went wrong or was cut short.
         physics: The last decision line's ``physics`` object (``--physics measured``: what was
             measured by the end of the part), else ``None``.
+        actions: The best action's kind (``"pass"``, ``"shot"``, ``"chip"``) by sample time, for
+            the samples whose plan names it (a decider with shots or chips); a moment at such
+            a time carries it as ``"action"``.
     """
 
     path: str
@@ -80,6 +83,7 @@ class PartResult:
     samples: list[Sample] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
     physics: dict[str, Any] | None = None
+    actions: dict[float, str] = field(default_factory=dict)
 
 
 def count_line(
@@ -211,7 +215,8 @@ def summarize(
         if n_moments is not None:
             for k, team in enumerate(planned):
                 samples = [s for r in results[(team, i)] for s in r.samples]
-                found = moments(samples, n_moments, min_gap)
+                actions = {t: a for r in results[(team, i)] for t, a in r.actions.items()}
+                found = [_with_action(m, actions) for m in moments(samples, n_moments, min_gap)]
                 entry["teams"][team]["moments"] = found
                 best += [(-float(m["grade"]), i, k, float(m["t"]), {"team": team, **m}) for m in found]
         logs.append(entry)
@@ -232,6 +237,19 @@ def summarize(
         best.sort(key=lambda b: b[:4])
         summary["moments"] = [{"file": paths[i], **m} for _, i, _, _, m in best[:n_moments]]
     return summary
+
+
+def _with_action(moment: dict[str, Any], actions: dict[float, str]) -> dict[str, Any]:
+    """A moment with its best action's kind (``"action"``) when its sample's plan named one.
+
+    Example:
+        >>> _with_action({"t": 1.5, "receiver": None}, {1.5: "shot"})
+        {'t': 1.5, 'receiver': None, 'action': 'shot'}
+        >>> _with_action({"t": 2.0}, {1.5: "shot"})
+        {'t': 2.0}
+    """
+    kind = actions.get(moment["t"])
+    return moment if kind is None else {**moment, "action": kind}
 
 
 def write_summary(path: str, summary: dict[str, Any]) -> None:

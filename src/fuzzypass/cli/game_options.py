@@ -43,6 +43,7 @@ if TYPE_CHECKING:
     from fuzzypass.world.sources.streams import Address
 
 __all__ = [
+    "add_actions",
     "add_field",
     "add_hold",
     "add_stream_options",
@@ -178,10 +179,14 @@ def decider_of(args: argparse.Namespace, io: Streams) -> Decider:
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     hold = getattr(args, "hold", None)
-    return Decider(
-        world, system, dynamic=not args.static, physics=physics, model=model,
-        **({} if hold is None else {"hold": hold}),
-    )  # fmt: skip
+    try:
+        return Decider(
+            world, system, dynamic=not args.static, physics=physics, model=model,
+            shots=getattr(args, "shots", False), chips=getattr(args, "chips", False),
+            **({} if hold is None else {"hold": hold}),
+        )  # fmt: skip
+    except ValueError as exc:  # shots or chips with a model that cannot rate them
+        raise UsageError(str(exc)) from None
 
 
 def add_field(p: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
@@ -316,6 +321,7 @@ def add_world(p: argparse.ArgumentParser, both: bool = False) -> None:
     add_physics_params(p)
     add_model(p)
     add_hold(p)
+    add_actions(p)
     p.add_argument("--max-frames", type=int_in(1, 10**9), default=None, help="stop after this many frames")
 
 
@@ -338,6 +344,31 @@ def add_hold(p: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
         metavar="MARGIN",
         help=f"keep the chosen pass over frames unless another is better by this fraction of its grade "
         f"or it is no longer feasible (default {HOLD}; 0: the best of each frame)",
+    )
+
+
+def add_actions(p: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
+    """Add ``--shots`` and ``--chips``: the actions planned beside the flat passes (default: passes only).
+
+    Example:
+        >>> from fuzzypass.cli.options import CommandParser
+        >>> p = CommandParser()
+        >>> add_actions(p)
+        >>> a = p.parse_args(["--shots"])
+        >>> a.shots, a.chips
+        (True, False)
+    """
+    p.add_argument(
+        "--shots",
+        action="store_true",
+        help="plan the shot on goal too: the plan's options carry their action and the held choice "
+        "may be a shot (choice kind 'shot')",
+    )
+    p.add_argument(
+        "--chips",
+        action="store_true",
+        help="plan chip passes too (realistic physics only: under the paper's physics the plan has "
+        "no chip, as the planner's); the held choice may be a chip (choice kind 'chip')",
     )
 
 

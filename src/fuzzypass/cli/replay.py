@@ -141,6 +141,7 @@ def _replay_job(args: argparse.Namespace, io: Streams) -> ReplayJob:
         team="yellow" if both else args.team, side=args.side, preset=args.field,
         system=pass_system(args.fis, model, io, measured=physics == "measured"), model=model,
         physics=physics, dynamic=not args.static, hold=HOLD if args.hold is None else args.hold,
+        shots=args.shots, chips=args.chips,
     )  # fmt: skip
     try:
         spec()

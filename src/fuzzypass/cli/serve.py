@@ -19,6 +19,7 @@ import argparse
 from typing import TYPE_CHECKING, Any
 
 from fuzzypass.cli.game_options import (
+    add_actions,
     add_field,
     add_hold,
     add_stream_options,
@@ -180,6 +181,7 @@ def _game_decider(
     decider = DeciderSpec(
         team=args.team or "yellow", side=args.side, preset=args.field, system=plan_system, model=model,
         physics=physics, dynamic=not args.static, hold=HOLD if args.hold is None else args.hold,
+        shots=args.shots, chips=args.chips,
     )  # fmt: skip
     try:
         decider()
@@ -250,6 +252,7 @@ def _add_serve_games(p: argparse.ArgumentParser) -> None:
     g.add_argument("--static", action="store_true", help="no dynamic analysis in the games' decisions")
     add_physics_params(g)
     add_hold(g)
+    add_actions(g)
 
 
 def add_serve_parser(sub: Any) -> None:

@@ -13,6 +13,9 @@ Example:
     ('blue', True, 'paper', 0.1)
     >>> DeciderSpec(hold=0.0)().hold  # no hold: each line's choice is its plan's best
     0.0
+    >>> d = DeciderSpec(shots=True, chips=True)()
+    >>> d.shots, d.chips
+    (True, True)
 """
 
 from __future__ import annotations
@@ -52,6 +55,8 @@ class DeciderSpec:
         dynamic: Plan with the dynamic analysis.
         hold: The margin of the decision lines' held ``choice``
             (:mod:`fuzzypass.hysteresis`; 0: none, each line's choice is its plan's best).
+        shots: Plan the shot on goal too (the held choice may be a shot).
+        chips: Plan chip passes too (realistic physics only; the paper's has none).
     """
 
     team: str = "yellow"
@@ -62,6 +67,8 @@ class DeciderSpec:
     physics: Any = None
     dynamic: bool = True
     hold: float = HOLD
+    shots: bool = False
+    chips: bool = False
 
     @property
     def measures(self) -> bool:
@@ -90,5 +97,6 @@ class DeciderSpec:
         kind = WorldModel if world_type is None else world_type
         world = kind(team=self.team, side=self.side, **extra)  # type: ignore[arg-type]
         return Decider(
-            world, self.system, dynamic=self.dynamic, physics=self.physics, model=self.model, hold=self.hold
-        )
+            world, self.system, dynamic=self.dynamic, physics=self.physics, model=self.model, hold=self.hold,
+            shots=self.shots, chips=self.chips,
+        )  # fmt: skip
