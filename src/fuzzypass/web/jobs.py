@@ -62,14 +62,26 @@ def plan_job(
     model: PassModel | str,
     physics: Physics | str | None = None,
     peers: bool = False,
+    shots: bool = False,
+    chips: bool = False,
 ) -> dict[str, Any]:
-    """The body of ``POST /api/plan`` (without its ``system`` name); ``physics`` as in :func:`plan`.
+    """The body of ``POST /api/plan`` (without its ``system`` name).
+
+    ``physics``, ``shots`` and ``chips`` as in :func:`plan`.
 
     With ``peers`` also ``"peers"``: the rival policies' choices
     (:func:`~fuzzypass.web.rivals.rival_choices`).
     """
     result = plan(
-        scene, system, dynamic=dynamic, radii=radii, angles=angles, model=get_model(model), physics=physics
+        scene,
+        system,
+        dynamic=dynamic,
+        radii=radii,
+        angles=angles,
+        model=get_model(model),
+        physics=physics,
+        shots=shots,
+        chips=chips,
     )
     body = plan_json(result)
     if peers:

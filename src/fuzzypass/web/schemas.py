@@ -10,7 +10,16 @@ from __future__ import annotations
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, PlainValidator, StrictInt, WithJsonSchema
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    ConfigDict,
+    Field,
+    PlainValidator,
+    StrictBool,
+    StrictInt,
+    WithJsonSchema,
+)
 
 from fuzzypass.fuzzy import BUILTIN_SYSTEMS, Explanation, FuzzySystem
 from fuzzypass.model import PAPER
@@ -112,6 +121,10 @@ class PlanRequest(_Body):
     peers: bool = Field(
         default=False,
         description='also "peers": the rival policies\' choices (thunderbots, tigers) of the same candidates',
+    )
+    shots: StrictBool = Field(default=False, description='also rate a shot on goal (options carry "action")')
+    chips: StrictBool = Field(
+        default=False, description="also rate chip passes (realistic physics only; none under the paper's)"
     )
 
 

@@ -135,7 +135,8 @@ async def plan_route(body: PlanRequest, request: Request) -> JSONResponse:
 
     Each receiver also lists the candidates a rule of the game refused (``refused``: ``[x, y,
     code]``, the codes' words in ``GET /api/model``'s ``refusals``); with ``"peers": true`` the
-    answer adds ``peers``, the rival policies' choices (:mod:`fuzzypass.web.rivals`).
+    answer adds ``peers``, the rival policies' choices (:mod:`fuzzypass.web.rivals`); with
+    ``"shots"``/``"chips"`` the plan rates a shot and chips too (every option then has ``"action"``).
     """
     start = time.perf_counter()
     scene = scenario_of(body.scenario)
@@ -145,7 +146,20 @@ async def plan_route(body: PlanRequest, request: Request) -> JSONResponse:
     cost = plan_cost(scene, system, body.dynamic, body.radii, body.angles, model, physics)
     if body.peers:  # the rivals rate the dynamic candidates: about one and a half plans (web.rivals)
         cost += 2 * plan_cost(scene, system, True, body.radii, body.angles, model, physics)
-    args = (scene, body.dynamic, body.radii, body.angles, model_ref(model), physics_ref(physics), body.peers)
+    if body.shots or body.chips:  # a shot is one row more; the chips two per receiver
+        extra = plan_cost(scene, system, False, body.radii, body.angles, model, physics)
+        cost += extra * (1 + 2 * body.chips)
+    args = (
+        scene,
+        body.dynamic,
+        body.radii,
+        body.angles,
+        model_ref(model),
+        physics_ref(physics),
+        body.peers,
+        body.shots,
+        body.chips,
+    )
     out = await run_budgeted(request, "plan", cost, plan_job, system, *args)
     out["system"] = source
     return _timed_json(out, "plan", start)

@@ -1,7 +1,8 @@
-/* The Best Pass box: who gets the best pass, its pass point, the receiver's run, its grade, the
+/* The Best Pass box (and the best action when a shot or a chip beats every flat pass): who gets the best pass, its pass point, the receiver's run, its grade, the
  * kick under realistic physics, and the rivals' choices beside it (the "rivals" overlay on).
  */
 
+import { actionKind } from "./actions.js";
 import { rivalChoices } from "./field-rivals.js";
 import { fmt, fmtPoint, gradeText } from "./format.js";
 
@@ -50,6 +51,12 @@ export function renderBestPass(els, { plan, current, error, version, from, rival
   els.player.textContent = held && held.kept
     ? `me ${b.receiver}, held: me ${held.best_receiver} grades ${fmt(held.best_grade)} (this pass ${fmt(held.grade)})`
     : `me ${b.receiver}`;
+  const top = plan.bestAction;
+  if (top && actionKind(top) !== "pass") {
+    // a shot or a chip grades above every flat pass: said beside the best pass
+    const who = actionKind(top) === "shot" ? "a shot on goal" : `a chip to me ${top.receiver}`;
+    els.player.textContent += ` (best action: ${who}, ${gradeText(top.grade, top.refused)})`;
+  }
   els.point.textContent = fmtPoint(b.pass_point);
   els.move.textContent =
     b.move > 1e-6 && from ? `${fmtPoint(b.pass_point)} — ${fmt(b.move)} m from ${fmtPoint([from.x, from.y])}` : `stays at ${fmtPoint(b.pass_point)}`;

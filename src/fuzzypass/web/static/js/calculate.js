@@ -1,8 +1,9 @@
-/* Calculate, "live" and "dynamic analysis": the plan of the scene (POST /api/plan, at most one in
+/* Calculate, "live", "dynamic analysis", "Shots" and "Chips": the plan of the scene (POST /api/plan, at most one in
  * flight, always the latest scene; with the rivals' choices while the "rivals" overlay is on) with
  * its timing line, and the grade heatmap (POST /api/grade_map).
  */
 
+import { splitActions } from "./actions.js";
 import { api, serverTimingMs } from "./api.js";
 import { timingText } from "./format.js";
 import { requestParts } from "./physics.js";
@@ -26,7 +27,7 @@ export function heatmapGrid(f) {
 
 /**
  * The plan's requests and controls.
- * @param {object} page the page (main.js): `els.calculate` (`{button, live, dynamic, timing}`), `state`, `stats`
+ * @param {object} page the page (main.js): `els.calculate` (`{button, live, dynamic, shots, chips, timing}`), `state`, `stats`
  * @param {object} parts the page's parts: `status`, `view`, `rules`, `physics`, `possessor`, `stale`
  * @returns {object} `{plan(), gradeMap(), ensurePlan(), idle()}`: plan() and gradeMap() ask for them
  */
@@ -43,10 +44,12 @@ export function createCalculate(page, parts) {
     if (els.live.checked) plan();
     parts.stale.render();
   });
-  els.dynamic.addEventListener("change", () => {
-    S.invalidatePlan(page.state);
-    plan();
-  });
+  for (const box of [els.dynamic, els.shots, els.chips]) {
+    box.addEventListener("change", () => {
+      S.invalidatePlan(page.state);
+      plan();
+    });
+  }
 
   /** The plan of the current scene, asked for when it is not there yet (null when none comes). */
   async function ensurePlan() {
@@ -89,8 +92,9 @@ async function runPlan(page, parts) {
     serverMs = serverTimingMs(r.headers.get("Server-Timing"), "plan");
   };
   try {
-    const ask = { ...body, dynamic: els.calculate.dynamic.checked, peers: els.overlays.rivals.checked };
-    p = await api("/api/plan", ask, { onResponse });
+    const c = els.calculate;
+    const ask = { ...body, dynamic: c.dynamic.checked, peers: els.overlays.rivals.checked, shots: c.shots.checked, chips: c.chips.checked };
+    p = splitActions(await api("/api/plan", ask, { onResponse }));
   } catch (e) {
     planRefused(page, parts, v, e);
     return;

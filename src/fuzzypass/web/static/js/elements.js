@@ -92,7 +92,7 @@ function sidePanelElements(byId) {
       seedUsed: byId("random-seed-used"),
     },
     possessor: { possessor: byId("possessor"), destination: byId("destination") },
-    calculate: { button: byId("calculate"), live: byId("live"), dynamic: byId("dynamic"), timing: byId("timing") },
+    calculate: { button: byId("calculate"), live: byId("live"), dynamic: byId("dynamic"), shots: byId("shots"), chips: byId("chips"), timing: byId("timing") },
     physics: { chooser: byId("physics"), panel: byId("physics-params"), list: byId("physics-params-list"), error: byId("physics-error"), defaults: byId("physics-defaults") },
     send: {
       dest: byId("send-dest"),

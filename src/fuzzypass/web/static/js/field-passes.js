@@ -2,9 +2,11 @@
  * receiver's run, the pass point, the grade label), the best drawn last, and the Apollonius disks
  * (or realistic reach regions) with their candidate points: the rated ones in their grade's
  * colour, the ones a rule of the game refused as small grey crosses (the rule in their hover
- * text). Only what changed is redrawn.
+ * text). A shot: its line into the goal mouth, the open interval and a cross at the aim; a chip:
+ * dashed in the air up to its first landing, solid after. Only what changed is redrawn.
  */
 
+import { actionKey, actionKind, landingPoint, openInterval, sameAction } from "./actions.js";
 import { svg } from "./dom.js";
 import { gradeText } from "./format.js";
 import { MARGIN } from "./field-pitch.js";
@@ -107,42 +109,68 @@ function drawRefused(layer, [x, y, code], r, words) {
   svg("path", { d, class: "refused-cross", "stroke-width": r * 0.1 }, g);
 }
 
-/** Every option's line, best last; a line is rebuilt only when something it shows changed. */
+/** Every action's line (passes, a shot, chips), best last; a line is rebuilt only when something it shows changed. */
 function drawLines(passes, { plan, stale, a, destination, robotOf, ramp, r }) {
   const layer = passes.f.els.passes;
   const lw = Math.max(0.04, passes.f.dims.length / 250);
   const keep = new Set();
   let previous = null;
-  for (const o of [...plan.options].reverse()) {
-    const best = !!plan.best && o.receiver === plan.best.receiver;
-    const b = robotOf(o.receiver);
-    const dest = o.receiver === destination;
+  const bestOne = plan.bestAction || plan.best;
+  for (const o of [...(plan.actions || plan.options)].reverse()) {
+    const kind = actionKind(o);
+    const id = actionKey(o);
+    const best = sameAction(o, bestOne);
+    const b = kind === "shot" ? null : robotOf(o.receiver);
+    const dest = kind !== "shot" && o.receiver === destination;
     // during a drag only the dragged robot's lines are redrawn, not the whole field (software raster is the cost)
     const key = [a.x, a.y, b ? b.x : "", b ? b.y : "", o.pass_point[0], o.pass_point[1], o.grade, o.move, best, dest, stale, lw, r, ramp.range].join(" ");
-    let entry = passes.lines.get(o.receiver);
+    let entry = passes.lines.get(id);
     if (!entry || entry.key !== key) {
-      const g = svg("g", { "data-pass": o.receiver });
-      drawPass(passes.f.dims, g, { a, b, o, best, dest, stale, lw, r, ramp });
+      const attrs = kind === "pass" ? { "data-pass": o.receiver } : { "data-action": kind, "data-receiver": o.receiver ?? "" };
+      const g = svg("g", attrs);
+      const draw = kind === "shot" ? drawShot : drawPass;
+      draw(passes.f.dims, g, { a, b, o, best, dest, stale, lw, r, ramp, kind });
       if (entry) entry.g.replaceWith(g);
       entry = { key, g };
-      passes.lines.set(o.receiver, entry);
+      passes.lines.set(id, entry);
     }
-    keep.add(o.receiver);
+    keep.add(id);
     // order: best last; a node is moved only when it is out of place
     const want = previous ? previous.nextSibling : layer.firstChild;
     if (entry.g !== want) layer.insertBefore(entry.g, want);
     previous = entry.g;
   }
-  for (const [rid, entry] of passes.lines) {
-    if (!keep.has(rid)) {
+  for (const [id, entry] of passes.lines) {
+    if (!keep.has(id)) {
       entry.g.remove();
-      passes.lines.delete(rid);
+      passes.lines.delete(id);
     }
   }
 }
 
+/**
+ * A shot: the line from the ball to its aim in the goal mouth, the open interval on the goal
+ * line and a mark across the line at the aim, with its grade beside the aim.
+ */
+function drawShot(dims, g, { a, o, best, stale, lw, r, ramp }) {
+  const c = o.pass_point;
+  const colour = ramp.css(o.grade);
+  const ends = { x1: a.x, y1: -a.y, x2: c[0], y2: -c[1] };
+  svg("line", { ...ends, class: "pass-casing dark", "stroke-width": lw * (best ? 3.2 : 2.5) }, g);
+  const cls = `shot-line${best ? " best" : ""}${stale ? " stale" : ""}`;
+  svg("line", { ...ends, class: cls, stroke: colour, "stroke-width": lw * (best ? 1.8 : 1.1), "data-action": "shot" }, g);
+  const open = openInterval(a, c, o.open_angle);
+  if (open) svg("line", { x1: c[0], y1: -open[0], x2: c[0], y2: -open[1], class: "shot-open", stroke: colour, "stroke-width": lw * 2.2 }, g);
+  const s = r * 0.6; // the aim's mark: a cross on the goal line
+  const d = `M ${c[0] - s} ${-c[1] - s} L ${c[0] + s} ${-c[1] + s} M ${c[0] - s} ${-c[1] + s} L ${c[0] + s} ${-c[1] - s}`;
+  svg("path", { d, class: "shot-aim", stroke: colour, "stroke-width": lw * 1.4, "data-testid": "shot-aim" }, g);
+  const text = `shot ${gradeText(o.grade, o.refused)}`;
+  const at = gradeLabelAt(dims, { x: c[0] - r * 4, y: c[1] + r * 2 }, r, text);
+  svg("text", { x: at.x, y: at.y, class: "grade-label", "font-size": at.fontSize, "data-action": "shot" }, g).textContent = text;
+}
+
 /** One pass: casings, the line in its grade's colour, the receiver's run, the pass point, the grade label. */
-function drawPass(dims, g, { a, b, o, best, dest, stale, lw, r, ramp }) {
+function drawPass(dims, g, { a, b, o, best, dest, stale, lw, r, ramp, kind = "pass" }) {
   const c = o.pass_point;
   const colour = ramp.css(o.grade);
   const cls = `pass-line${best ? " best" : ""}${dest ? " dest" : ""}${stale ? " stale" : ""}`;
@@ -150,7 +178,8 @@ function drawPass(dims, g, { a, b, o, best, dest, stale, lw, r, ramp }) {
   // casings: dark outside, light inside, so the line stays >= 3:1 against the pitch and the heatmap
   svg("line", { ...ends, class: "pass-casing dark", "stroke-width": lw * (best ? 3.2 : 2.5) }, g);
   svg("line", { ...ends, class: "pass-casing light", "stroke-width": lw * (best ? 2.5 : 1.8) }, g);
-  svg("line", { ...ends, class: cls, stroke: colour, "stroke-width": lw * (best ? 1.8 : 1.1), "data-receiver": o.receiver }, g);
+  if (kind === "chip") drawChip(g, { a, o, cls, colour, lw: lw * (best ? 1.8 : 1.1) });
+  else svg("line", { ...ends, class: cls, stroke: colour, "stroke-width": lw * (best ? 1.8 : 1.1), "data-receiver": o.receiver }, g);
   if (b && o.move > 1e-6) {
     svg("line", { x1: b.x, y1: -b.y, x2: c[0], y2: -c[1], class: "move-line", "stroke-width": lw * 0.7, "marker-end": "url(#arrow-head)" }, g);
   }
@@ -161,4 +190,14 @@ function drawPass(dims, g, { a, b, o, best, dest, stale, lw, r, ramp }) {
     const t = svg("text", { x: at.x, y: at.y, class: "grade-label", "font-size": at.fontSize, "data-receiver": o.receiver }, g);
     t.textContent = text;
   }
+}
+
+/** A chip's flight: dashed in the air up to its first landing, solid on from there, a ring where it lands. */
+function drawChip(g, { a, o, cls, colour, lw }) {
+  const c = o.pass_point;
+  const [lx, ly] = landingPoint(a, c, o.landing);
+  const air = { x1: a.x, y1: -a.y, x2: lx, y2: -ly, stroke: colour, "stroke-width": lw };
+  svg("line", { ...air, class: `${cls} chip-air`, "stroke-dasharray": `${lw * 3} ${lw * 2}`, "data-receiver": o.receiver }, g);
+  svg("line", { x1: lx, y1: -ly, x2: c[0], y2: -c[1], class: `${cls} chip-ground`, stroke: colour, "stroke-width": lw }, g);
+  svg("circle", { cx: lx, cy: -ly, r: lw * 2, class: "chip-landing", stroke: colour, "data-testid": "chip-landing" }, g);
 }

@@ -1,8 +1,10 @@
 /* The table of every teammate (the plan's options, best first): a row per receiver, one
  * column per input of the model (in its order); a click, Enter or Space on a row makes that
- * teammate the Destination.
+ * teammate the Destination. A plan with a shot or chips (plan.actions) has a row per action,
+ * its kind in a badge ("shot": no teammate; "chip"); a shot's row chooses no Destination.
  */
 
+import { actionKind, sameAction } from "./actions.js";
 import { el } from "./dom.js";
 import { fmt, fmtPoint, gradeText, tick } from "./format.js";
 
@@ -48,22 +50,29 @@ export function renderPlanRows(table, { plan, current, destination, model, ramp 
     body.replaceChildren();
     return;
   }
-  const best = plan.best;
-  const n = plan.options.length;
+  const best = plan.bestAction || plan.best;
+  const rows = plan.actions || plan.options;
+  const n = rows.length;
   // rows are kept and only their changed texts rewritten: a plan per drag frame then costs
   // little layout and paint, and a focused row keeps the keyboard focus
   while (body.rows.length > n) body.lastElementChild.remove();
   while (body.rows.length < n) body.appendChild(emptyRow(model));
-  plan.options.forEach((o, i) => {
+  rows.forEach((o, i) => {
     const tr = body.rows[i];
-    const isBest = !!best && o.receiver === best.receiver;
-    const isDest = o.receiver === destination;
-    setAttr(tr, "data-receiver", String(o.receiver));
+    const kind = actionKind(o);
+    const isBest = sameAction(o, best);
+    const isDest = kind === "pass" && o.receiver === destination;
+    if (kind === "shot") tr.removeAttribute("data-receiver");
+    else setAttr(tr, "data-receiver", String(o.receiver));
+    setAttr(tr, "data-action", kind);
     setAttr(tr, "class", `${isBest ? "best" : ""} ${isDest ? "dest" : ""}`.trim());
     if (isDest) setAttr(tr, "aria-current", "true");
     else tr.removeAttribute("aria-current");
     const [who, g, st, point, move, ...ins] = tr.cells;
-    setText(who.firstChild, `me ${o.receiver}`);
+    setText(who.firstChild, kind === "shot" ? "goal" : `me ${o.receiver}`);
+    const badge = who.querySelector(".action-badge");
+    badge.hidden = kind === "pass";
+    setText(badge.firstChild, kind);
     who.querySelector(".dest-badge").hidden = !isDest;
     who.querySelector(".best-badge").hidden = !isBest;
     const sw = g.firstChild;
@@ -87,7 +96,8 @@ function emptyRow(model) {
   const tr = el("tr", { tabindex: "0" });
   const who = el("th", { scope: "row" });
   who.append(text(), el("span", { class: "badge dest-badge", title: "Destination" }, "DEST"));
-  who.appendChild(el("span", { class: "badge best-badge", title: "best pass" }, "best"));
+  who.appendChild(el("span", { class: "badge best-badge", title: "best action" }, "best"));
+  who.appendChild(el("span", { class: "badge action-badge", title: "the action: a shot on goal or a chip" }, "pass"));
   // data-label: the column's name, shown beside the value where the table is drawn as cards (phones)
   const g = el("td", { class: "num grade", "data-label": model.grade.label || "grade" });
   g.append(el("span", { class: "swatch" }), text());
