@@ -3,6 +3,7 @@
 import { assert, test } from "./harness.js";
 import {
   SPEEDS,
+  actionWords,
   clock,
   colourOf,
   createFpsMeter,
@@ -265,4 +266,30 @@ test("a frame without a field takes the fallback field", () => {
   f.world.field = null;
   assert.deepEqual(frameScene(f, FIELD).field, FIELD);
   assert.throws(() => frameScene(f), /"field"/);
+});
+
+test("a held choice names its action: a shot has no receiver, a chip says so", () => {
+  assert.equal(actionWords("shot", null), "shot at goal");
+  assert.equal(actionWords("chip", 4), "chip to me 4");
+  assert.equal(actionWords(undefined, 2), "pass to me 2");
+  const shotPlan = {
+    possessor: 1,
+    best: { action: "shot", receiver: null, grade: 19.7, pass_point: [6, 0] },
+    options: [
+      { action: "shot", receiver: null, grade: 19.7, pass_point: [6, 0] },
+      { action: "chip", receiver: 2, grade: 17.0, pass_point: [1, 1] },
+      { action: "pass", receiver: 2, grade: 16.0, pass_point: [1, 2] },
+    ],
+  };
+  const held = {
+    decision: {
+      plan: shotPlan,
+      choice: { kind: "pass", receiver: 2, grade: 16.0, pass_point: [1, 2], kept: true, best_receiver: null, best_grade: 19.7 },
+    },
+  };
+  assert.equal(choiceText(held), "held pass to me 2 (16.00), though the shot grades 19.70");
+  assert.equal(heldPlan(held).best.action, "pass"); // the pass to me 2, not the chip to it
+  const shooting = { decision: { plan: shotPlan, choice: { kind: "shot", receiver: null, grade: 19.7, pass_point: [6, 0] } } };
+  assert.equal(choiceText(shooting), "best shot at goal");
+  assert.equal(heldPlan(shooting), shotPlan);
 });

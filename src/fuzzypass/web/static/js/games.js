@@ -68,10 +68,23 @@ export function framePlan(frame) {
 export function heldPlan(frame) {
   const plan = framePlan(frame);
   const c = plan && frame.decision.choice;
-  if (!c || typeof c !== "object" || c.receiver === plan.best.receiver || !Array.isArray(c.pass_point)) return plan;
-  const option = plan.options.find((o) => o && o.receiver === c.receiver);
+  const kind = (o) => (o && o.action) || "pass";
+  const same = (o) => o && o.receiver === c.receiver && kind(o) === (c.kind || "pass");
+  if (!c || typeof c !== "object" || same(plan.best) || !Array.isArray(c.pass_point)) return plan;
+  const option = plan.options.find(same);
   if (!option) return plan;
   return { ...plan, best: { ...option, pass_point: c.pass_point }, plannedBest: plan.best };
+}
+
+/**
+ * An action in words: "pass to me 3", "chip to me 3" or "shot at goal" (a shot has no receiver).
+ * @param {string|undefined} kind
+ * @param {number|null} receiver
+ * @returns {string}
+ */
+export function actionWords(kind, receiver) {
+  if (kind === "shot" || receiver === null || receiver === undefined) return "shot at goal";
+  return `${kind === "chip" ? "chip" : "pass"} to me ${receiver}`;
 }
 
 /**
@@ -87,8 +100,11 @@ export function choiceText(frame) {
   if (!plan) return "";
   const d = frame.decision;
   const c = d.choice && typeof d.choice === "object" ? d.choice : null;
-  let text = `best pass to me ${c ? c.receiver : plan.best.receiver}`;
-  if (c && c.kept) text = `held pass to me ${c.receiver} (${fmt(c.grade)}), though me ${c.best_receiver} grades ${fmt(c.best_grade)}`;
+  let text = c ? `best ${actionWords(c.kind, c.receiver)}` : `best ${actionWords(plan.best.action, plan.best.receiver)}`;
+  if (c && c.kept) {
+    const other = c.best_receiver === null || c.best_receiver === undefined ? "the shot" : `me ${c.best_receiver}`;
+    text = `held ${actionWords(c.kind, c.receiver)} (${fmt(c.grade)}), though ${other} grades ${fmt(c.best_grade)}`;
+  }
   const h = d.hold;
   if (h && typeof h === "object") text += h.fresh ? " · choice fresh after a seek" : ` · choice held since ${clock(Number(h.since))}`;
   return text;
