@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import fuzzypass
+from action_scenes import CHIP, scene
 from fuzzypass.chips import chip_speed
 from fuzzypass.cli import main
 from fuzzypass.physics import ChipModel, RealisticPhysics
@@ -20,23 +21,9 @@ from fuzzypass.world import ScenarioError, SceneBatch
 ACC_ROLL = RealisticPhysics().ball.acc_roll
 
 
-def scene(team: list[tuple[float, float]], opponents: list[tuple[float, float]]) -> fuzzypass.Scenario:
-    """A scene on the Division A field whose possessor is the first teammate."""
-    return fuzzypass.Scenario.from_json(
-        json.dumps(
-            {
-                "field": "ssl-a",
-                "team": [{"id": i + 1, "x": x, "y": y} for i, (x, y) in enumerate(team)],
-                "opponents": [{"id": i + 1, "x": x, "y": y} for i, (x, y) in enumerate(opponents)],
-                "possessor": 1,
-            }
-        )
-    )
-
-
 def acceptance() -> fuzzypass.Scenario:
     """The issue's scene: a receiver 4 m away, an opponent 0.6 m in front of the passer on the line."""
-    return scene([(-3.0, 0.0), (1.0, 0.0)], [(-2.4, 0.0)])
+    return scene(*CHIP)
 
 
 def step_flight(

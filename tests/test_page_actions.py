@@ -14,30 +14,19 @@ from fastapi.testclient import TestClient
 
 import fuzzypass
 import pagekit
+from action_scenes import CHIP, HL, OPEN_GOAL, scene_dict
 from fuzzypass.web.app import create_app
 from pagekit import Page, wait_for
-
-HL = 6.0  # the Division A field's half length
-
-
-def scene(team: list[tuple[float, float]], opponents: list[tuple[float, float]]) -> dict[str, Any]:
-    """A scene file on the Division A field whose possessor is the first teammate."""
-    return {
-        "field": "ssl-a",
-        "team": [{"id": i + 1, "x": x, "y": y} for i, (x, y) in enumerate(team)],
-        "opponents": [{"id": i + 1, "x": x, "y": y} for i, (x, y) in enumerate(opponents)],
-        "possessor": 1,
-    }
 
 
 def open_goal() -> dict[str, Any]:
     """The holder 2 m in front of an open goal; teammates and opponents far away (tests/test_shots.py)."""
-    return scene([(HL - 2, 0.0), (-3.0, 2.0), (-2.0, -3.0)], [(-5.0, -3.0), (0.0, 3.0)])
+    return scene_dict(*OPEN_GOAL)
 
 
 def acceptance() -> dict[str, Any]:
     """The chips' acceptance scene (tests/test_chips.py): an opponent 0.6 m in front on the line to the receiver."""
-    return scene([(-3.0, 0.0), (1.0, 0.0)], [(-2.4, 0.0)])
+    return scene_dict(*CHIP)
 
 
 @pytest.fixture()

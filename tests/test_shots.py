@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import fuzzypass
+from action_scenes import HL, KEEPER_AND_TEAMMATE, OPEN_GOAL, scene
 from fuzzypass.cli import main
 from fuzzypass.model import PAPER, PassInput
 from fuzzypass.physics import BALL_RADIUS, ROBOT_RADIUS
@@ -19,31 +20,16 @@ from fuzzypass.shots import free_distance, open_aim
 from fuzzypass.world import FIELD_PRESETS, SceneBatch
 
 PHYSICS = ("paper", "realistic")
-HL = FIELD_PRESETS["ssl-a"].field.half_length  # 6.0
 
 
-def scene(team: list[tuple[float, float]], opponents: list[tuple[float, float]], field: str = "ssl-a"):
-    """A scene whose possessor is the first teammate."""
-    return fuzzypass.Scenario.from_json(
-        json.dumps(
-            {
-                "field": field,
-                "team": [{"id": i + 1, "x": x, "y": y} for i, (x, y) in enumerate(team)],
-                "opponents": [{"id": i + 1, "x": x, "y": y} for i, (x, y) in enumerate(opponents)],
-                "possessor": 1,
-            }
-        )
-    )
-
-
-def open_goal():
+def open_goal() -> fuzzypass.Scenario:
     """The holder 2 m in front of an open goal; teammates and opponents far away."""
-    return scene([(HL - 2, 0.0), (-3.0, 2.0), (-2.0, -3.0)], [(-5.0, -3.0), (0.0, 3.0)])
+    return scene(*OPEN_GOAL)
 
 
-def keeper_and_teammate():
+def keeper_and_teammate() -> fuzzypass.Scenario:
     """The same holder, a goalkeeper in the middle of the goal, an open teammate in front of it."""
-    return scene([(HL - 2, 0.0), (HL - 3.5, -2.6), (-2.0, -3.0)], [(HL - 0.15, 0.0), (-2.3, -3.0)])
+    return scene(*KEEPER_AND_TEAMMATE)
 
 
 @pytest.mark.parametrize("physics", PHYSICS)

@@ -17,33 +17,18 @@ import numpy as np
 import pytest
 
 import fuzzypass
+from action_scenes import HL, OPEN_GOAL, scene
 from fuzzypass.cli import main
-from fuzzypass.world import FIELD_PRESETS
 
 pytest.importorskip("google.protobuf")
 
-HL = FIELD_PRESETS["ssl-a"].field.half_length  # 6.0
 HZ = 60.0
 T0 = 1_700_000_000.0
 
 
-def scene(team: list[tuple[float, float]], opponents: list[tuple[float, float]]) -> fuzzypass.Scenario:
-    """A Division A scene whose possessor is the first teammate."""
-    return fuzzypass.Scenario.from_json(
-        json.dumps(
-            {
-                "field": "ssl-a",
-                "team": [{"id": i + 1, "x": x, "y": y} for i, (x, y) in enumerate(team)],
-                "opponents": [{"id": i + 1, "x": x, "y": y} for i, (x, y) in enumerate(opponents)],
-                "possessor": 1,
-            }
-        )
-    )
-
-
 def open_goal() -> fuzzypass.Scenario:
     """The holder 2 m in front of an open goal; teammates and opponents far away (tests/test_shots.py)."""
-    return scene([(HL - 2, 0.0), (-3.0, 2.0), (-2.0, -3.0)], [(-5.0, -3.0), (0.0, 3.0)])
+    return scene(*OPEN_GOAL)
 
 
 def chip_scene() -> fuzzypass.Scenario:
