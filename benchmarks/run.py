@@ -15,6 +15,7 @@ import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -70,6 +71,25 @@ def bench_plan_physics(preset: str, scenes: int) -> None:
     )
 
 
+def best_interleaved(scenes: list, ways: dict[str, Callable[[Any], Any]], rounds: int) -> dict[str, float]:
+    """Each way's best round's mean time per scene: every round runs every way on every scene, interleaved.
+
+    ``ways`` maps a name to a call on one scene; each is run once on the first scene first (warm-up).
+    """
+    for call in ways.values():
+        call(scenes[0])
+    best = dict.fromkeys(ways, float("inf"))
+    for _ in range(rounds):
+        total = dict.fromkeys(ways, 0.0)
+        for s in scenes:
+            for name, call in ways.items():
+                t = time.perf_counter()
+                call(s)
+                total[name] += time.perf_counter() - t
+        best = {name: min(best[name], total[name] / len(scenes)) for name in ways}
+    return best
+
+
 def bench_plan_range(scenes: int = 200, rounds: int = 5, system: str = "paper") -> float:
     """Realistic plan() 11 v 11 (ssl-a, seeds 0..scenes-1) without and with an interval (target: < 2x).
 
@@ -85,17 +105,11 @@ def bench_plan_range(scenes: int = 200, rounds: int = 5, system: str = "paper") 
         "with the interval": PhysicsRange.from_params({}, LEAGUE_RANGE),
     }
     fis = fuzzypass.load_system(system)
-    for ph in physics.values():
-        fuzzypass.plan(sc[0], fis, physics=ph)
-    best = dict.fromkeys(physics, float("inf"))
-    for _ in range(rounds):
-        total = dict.fromkeys(physics, 0.0)
-        for s in sc:
-            for name, ph in physics.items():
-                t = time.perf_counter()
-                fuzzypass.plan(s, fis, physics=ph)
-                total[name] += time.perf_counter() - t
-        best = {name: min(best[name], total[name] / scenes) for name in physics}
+    best = best_interleaved(
+        sc,
+        {name: (lambda s, ph=ph: fuzzypass.plan(s, fis, physics=ph)) for name, ph in physics.items()},
+        rounds,
+    )
     plain, robust = best["realistic"], best["with the interval"]
     ratio = robust / plain
     print(
@@ -116,17 +130,14 @@ def bench_plan_chips(scenes: int = 300, rounds: int = 5) -> float:
     """
     sc = [fuzzypass.random_scenario(i, "ssl-a") for i in range(scenes)]
     ways = {"plain": (False, False), "with the shot": (True, False), "with the shot and chips": (True, True)}
-    for shots, chips in ways.values():
-        fuzzypass.plan(sc[0], physics="realistic", shots=shots, chips=chips)
-    best = dict.fromkeys(ways, float("inf"))
-    for _ in range(rounds):
-        total = dict.fromkeys(ways, 0.0)
-        for s in sc:
-            for name, (shots, chips) in ways.items():
-                t = time.perf_counter()
-                fuzzypass.plan(s, physics="realistic", shots=shots, chips=chips)
-                total[name] += time.perf_counter() - t
-        best = {name: min(best[name], total[name] / scenes) for name in ways}
+    best = best_interleaved(
+        sc,
+        {
+            name: (lambda s, sh=sh, ch=ch: fuzzypass.plan(s, physics="realistic", shots=sh, chips=ch))
+            for name, (sh, ch) in ways.items()
+        },
+        rounds,
+    )
     plain, shot, chip = best["plain"], best["with the shot"], best["with the shot and chips"]
     ratio = chip / plain
     print(
@@ -146,17 +157,14 @@ def bench_plan_shots(scenes: int = 300, rounds: int = 5) -> float:
     """
     sc = [fuzzypass.random_scenario(i, "ssl-a") for i in range(scenes)]
     ways = {"passes": False, "with the shot": True}
-    for shots in ways.values():
-        fuzzypass.plan(sc[0], physics="realistic", shots=shots)
-    best = dict.fromkeys(ways, float("inf"))
-    for _ in range(rounds):
-        total = dict.fromkeys(ways, 0.0)
-        for s in sc:
-            for name, shots in ways.items():
-                t = time.perf_counter()
-                fuzzypass.plan(s, physics="realistic", shots=shots)
-                total[name] += time.perf_counter() - t
-        best = {name: min(best[name], total[name] / scenes) for name in ways}
+    best = best_interleaved(
+        sc,
+        {
+            name: (lambda s, sh=sh: fuzzypass.plan(s, physics="realistic", shots=sh))
+            for name, sh in ways.items()
+        },
+        rounds,
+    )
     plain, shot = best["passes"], best["with the shot"]
     ratio = shot / plain
     print(
