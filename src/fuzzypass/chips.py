@@ -50,7 +50,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzypass.analysis import PlanSettings, robust_pick
-from fuzzypass.features import PAPER_INPUTS
+from fuzzypass.features import require_paper_inputs
 from fuzzypass.geometry import goal_distance
 from fuzzypass.model import PassModel
 from fuzzypass.pass_rules import (
@@ -91,12 +91,7 @@ def check_model(model: PassModel) -> None:
         >>> from fuzzypass.model import PAPER
         >>> check_model(PAPER)
     """
-    names = tuple(i.name for i in PAPER_INPUTS)
-    if model.input_names != names:
-        raise ValueError(
-            f"chips: model {model.name!r} has inputs {', '.join(model.input_names)}; "
-            f"chips are rated on {', '.join(names)}"
-        )
+    require_paper_inputs(model.name, model.input_names, "chips")
 
 
 #: The default chip model.

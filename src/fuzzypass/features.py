@@ -45,6 +45,7 @@ __all__ = [
     "Kernel",
     "PassInput",
     "WithColumn",
+    "require_paper_inputs",
 ]
 
 Kernel = Callable[[FloatArray, FloatArray, FloatArray, Field, Speeds, Physics], FloatArray]
@@ -209,3 +210,29 @@ PAPER_GEOMETRY = FeatureFunction(_PAPER_NAMES, geometric_inputs, geometric_input
 
 PAPER_TIMES = FeatureFunction(_PAPER_NAMES, time_inputs)
 """The paper's inputs under realistic physics: the dangers as ``3 * t_ball / t_opponent``."""
+
+
+def require_paper_inputs(model_name: str, input_names: tuple[str, ...], what: str) -> None:
+    """Refuse a model whose inputs are not the paper's four, for ``what`` (shots, chips) defined on them.
+
+    Args:
+        model_name: The model's name.
+        input_names: Its inputs' names, in order.
+        what: What is rated on the paper's inputs (``"shots"``, ``"chips"``), for the message.
+
+    Raises:
+        ValueError: Naming ``what``, the model and its inputs.
+
+    Example:
+        >>> require_paper_inputs("paper", tuple(i.name for i in PAPER_INPUTS), "shots")
+        >>> require_paper_inputs("x", ("distance",), "chips")  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        ValueError: chips: model 'x' has inputs distance; chips are rated on distance, line_danger, ...
+    """
+    names = tuple(i.name for i in PAPER_INPUTS)
+    if input_names != names:
+        raise ValueError(
+            f"{what}: model {model_name!r} has inputs {', '.join(input_names)}; "
+            f"{what} are rated on {', '.join(names)}"
+        )

@@ -48,7 +48,7 @@ import weakref
 import numpy as np
 
 from fuzzypass.analysis import PlanSettings, input_ranges, robust_pick
-from fuzzypass.features import PAPER_INPUTS
+from fuzzypass.features import require_paper_inputs
 from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.geometry import segments_blocked
 from fuzzypass.model import PassModel
@@ -58,16 +58,13 @@ from fuzzypass.plans import ShotArrays, frozen_value
 from fuzzypass.util import FloatArray
 from fuzzypass.world import Field, Speeds
 
-__all__ = ["SHOT_INPUTS", "check_model", "free_distance", "open_aim", "rate_shots", "shot_kick"]
+__all__ = ["check_model", "free_distance", "open_aim", "rate_shots", "shot_kick"]
 
 #: Distances of :func:`free_distance`'s scan over the distance universe.
 FREE_SCAN = 181
 
 _FREE: dict[tuple[int, str], tuple[weakref.ref[FuzzySystem], float]] = {}
 _FREE_LOCK = threading.Lock()
-
-#: The inputs a model must have, in order, to rate shots.
-SHOT_INPUTS = tuple(i.name for i in PAPER_INPUTS)
 
 
 def check_model(model: PassModel) -> None:
@@ -80,11 +77,7 @@ def check_model(model: PassModel) -> None:
         >>> from fuzzypass.model import PAPER
         >>> check_model(PAPER)
     """
-    if model.input_names != SHOT_INPUTS:
-        raise ValueError(
-            f"shots: model {model.name!r} has inputs {', '.join(model.input_names)}; "
-            f"shots are rated on {', '.join(SHOT_INPUTS)}"
-        )
+    require_paper_inputs(model.name, model.input_names, "shots")
 
 
 def free_distance(system: FuzzySystem, model: PassModel, compat: str = "matlab") -> float:
