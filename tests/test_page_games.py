@@ -35,6 +35,7 @@ from pagekit import Server as _ThreadServer
 
 require_browser()
 
+from fuzzypass.judge_rules import OUTCOME_NAMES  # noqa: E402
 from fuzzypass.web.app import create_app  # noqa: E402
 
 # ---------------------------------------------------------------- server, browser, page
@@ -213,7 +214,7 @@ def test_live_pause_makes_the_frame_the_scene_drag_changes_the_table_resume(
     pg.click("#send-best")
     wait_for(
         pg,
-        "['completed', 'intercepted', 'out', 'stopped'].includes(document.querySelector('#outcome').dataset.outcome)",
+        f"{list(OUTCOME_NAMES)!r}.includes(document.querySelector('#outcome').dataset.outcome)",
         timeout=20000,
     )
     # Resume: live frames again, drawn over the edited scene
