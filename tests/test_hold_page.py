@@ -143,3 +143,32 @@ def test_the_frame_route_walks_per_browser(smooth: Path, replayed: dict[int, Any
         assert other["decision"]["hold"]["fresh"] is True  # another browser: its own walk
         seek = a.get("/api/replay/frame", params={"t": 0.5}).json()
         assert seek["decision"]["hold"] == {"fresh": True, "since": seek["t"]}
+
+
+def test_a_log_whose_clock_steps_back_walks_on(smooth: Path, tmp_path: Path) -> None:
+    """Frames after the receive clock stepped back are named by the time seeks search (its running maximum).
+
+    Play asks for times from the frame shown on; a frame named by its own earlier time would be
+    found before the frame shown, and every such step would be a seek that starts the choice afresh.
+    """
+    from fuzzypass.world.sources.ssl_log import LogReader, LogWriter
+
+    stepped = tmp_path / "stepped.log"
+    with LogReader(smooth) as r, LogWriter(stepped) as w:
+        records = list(r)
+        t0 = records[0].t_ns
+        for rec in records:
+            late = rec.t_ns - t0 > 2_000_000_000
+            w.write(rec.t_ns - (12_000_000 if late else 0), rec.kind, rec.payload)
+    with GameLog.open(stepped) as game:
+        assert (game.index.t_search > game.index.t)[game.index.frames].any()  # frames in the step
+        walk = Follower(game, SPEC)
+        line, _ = walk.frame_at(1.9)
+        got = []
+        for _ in range(12):  # over the step, frame by frame, and as Play asks: just after the frame shown
+            line, _ = walk.frame_at(game.step(line["t"], 1))
+            got.append(line)
+            line, _ = walk.frame_at(line["t"] + 1e-4)
+            got.append(line)
+        assert all(g["hold"]["fresh"] is False for g in got), [g["hold"] for g in got]
+        assert [g["t"] for g in got] == sorted(g["t"] for g in got)

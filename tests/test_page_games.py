@@ -769,10 +769,8 @@ def test_replay_steps_and_play_show_the_held_choice(browser: Any, tmp_path: Path
             pg.wait_for_timeout(50)
         pg.click("#replay-play")
         drawn = [x for x in seen if x[0] is not None and x[2] is not None]
-        # playing walks on: the choice has history. The first frame after Play may be a seek: seen once
-        # in five CI runs (play's first request went to an earlier frame than the one stepped to; not
-        # understood yet), so it is left out here.
-        assert drawn and all(x[4] is False for x in seen[1:])
+        # playing walks on from the frame stepped to: the choice has history from the first frame on
+        assert drawn and all(x[4] is False for x in seen)
         agree = sum(x[0] == x[2] for x in drawn)
         assert agree >= 0.8 * len(drawn), seen  # the drawn best is the held choice (the table lags a frame)
         kept = [x for x in drawn if x[1]]

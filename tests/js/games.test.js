@@ -209,6 +209,7 @@ test("a replay's time runs at its speed and stops at the end", () => {
   assert.close(playbackTime(run, 1500, 60), 12);
   assert.close(playbackTime({ ...run, speed: 0.25 }, 3000, 60), 10.5);
   assert.equal(playbackTime(run, 1e6, 60), 60);
+  assert.equal(playbackTime(run, 990, 60), 10); // a frame stamped before the click: still at t0
   assert.deepEqual(SPEEDS, [0.25, 0.5, 1, 2, 4]);
 });
 

@@ -90,7 +90,7 @@ class Follower:
             log = self.log
             if self._decider is not None and self._shown is not None and row == self._row:
                 return self._shown
-            span = (int(log.index.t[row]) - int(log.index.t[max(self._row, 0)])) / NS
+            span = (int(log.index.t_search[row]) - int(log.index.t_search[max(self._row, 0)])) / NS
             if self._decider is None or row < self._row or span > self.gap:
                 line, frame, self._decider, self._row = log.seek(t, self.factory)
                 self._since = line["t"]
@@ -133,5 +133,5 @@ class Follower:
         lines += decider.finish(taken)
         self._row = row
         line = lines[-1] if lines else dict(self._shown[0])
-        line["t"] = round((int(ix.t[row]) - log.t_start_ns) / NS, 9)
+        line["t"] = round((int(ix.t_search[row]) - log.t_start_ns) / NS, 9)
         return line, frame

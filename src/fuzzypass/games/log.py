@@ -233,7 +233,7 @@ class GameLog(LogFile):
         if learning is not None:
             line["physics"]["learning"] = learning
         line["latency_ms"] = round((time.perf_counter() - began) * 1e3, 3)
-        line["t"] = round((int(ix.t[last]) - self.t_start_ns) / NS, 9)
+        line["t"] = round((int(ix.t_search[last]) - self.t_start_ns) / NS, 9)
         return line, taken.frame, decider, last
 
     # -- the measured physics ----------------------------------------------------------

@@ -284,7 +284,9 @@ export function createFpsMeter(windowMs = 1000) {
  * @returns {number} s
  */
 export function playbackTime({ t0, wall0, speed }, now, duration) {
-  return Math.min(duration, t0 + ((now - wall0) / 1000) * speed);
+  // never before t0: an animation frame's timestamp is when the frame began, which can precede
+  // the click that started the run (an earlier time would be a step back: a seek, a fresh choice)
+  return Math.min(duration, t0 + (Math.max(0, now - wall0) / 1000) * speed);
 }
 
 /**
