@@ -1,6 +1,12 @@
 """Pictures of planned scenes and fuzzy systems (matplotlib, the ``plot`` extra).
 
-matplotlib is imported only when a function here is called.
+matplotlib is imported only when a function here is called. A plan asked for shots or
+chips (``plan(..., shots=True, chips=True)``) is drawn as the page draws it: the shot
+as a line from the ball to its aim with the open interval of the goal mouth and a cross
+at the aim, each chip dashed in the air up to its first landing (a ring there) and solid
+after, and the best action, whichever kind it is, drawn thickest and last. Their artists
+carry a ``gid`` (``"shot-line"``, ``"shot-aim"``, ``"shot-open"``, ``"chip-air-R"``,
+``"chip-ground-R"``, ``"chip-landing-R"`` for receiver ``R``) so they can be found.
 
 Example:
     >>> import fuzzypass, io
@@ -11,11 +17,16 @@ Example:
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
+from fuzzypass.chips import ChipOption
 from fuzzypass.planner import Plan
+from fuzzypass.plans import ShotOption
 from fuzzypass.util import atomic_open
 from fuzzypass.world import Scenario
 
@@ -46,15 +57,27 @@ def pyplot() -> Any:
 
 
 def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Figure:
-    """Draw the field, both teams, the ball, pass lines coloured by grade, disks and the best pass.
+    """Draw the field, both teams, the ball, pass lines coloured by grade, disks and the best action.
+
+    A plan with shots or chips draws them too and marks its best action (the module docstring
+    says how); a plan without them is drawn as it always was.
 
     Args:
         scenario: The scene.
         plan: Its plan (from :func:`fuzzypass.plan`).
-        title: Figure title (default: the best pass).
+        title: Figure title (default: the best pass, or the best action when it is a shot or a chip).
 
     Returns:
         A matplotlib figure.
+
+    Example:
+        >>> import fuzzypass
+        >>> s = fuzzypass.random_scenario(3)
+        >>> p = fuzzypass.plan(s, shots=True)
+        >>> fig = plot_plan(s, p)
+        >>> any(line.get_gid() == "shot-line" for line in fig.axes[0].lines) == (p.shot is not None)
+        True
+        >>> pyplot().close(fig)
     """
     plt = pyplot()
     from matplotlib.colors import Normalize
@@ -64,20 +87,38 @@ def plot_plan(scenario: Scenario, plan: Plan, *, title: str | None = None) -> Fi
     _draw_field(ax, scenario)
     cmap = plt.get_cmap("RdYlGn")
     norm = Normalize(*plan.grade_range)
-    _draw_options(ax, scenario, plan, lambda grade: cmap(norm(grade)))
+
+    def colour(grade: float) -> Any:
+        return cmap(norm(grade))
+
+    _draw_options(ax, scenario, plan, colour)
+    _draw_shot(ax, scenario, plan, colour)
+    _draw_chips(ax, scenario, plan, colour)
     _draw_robots(ax, scenario)
     sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
     fig.colorbar(sm, ax=ax, fraction=0.03, pad=0.02, label=f"pass {plan.model.grade_label}")
-    top = plan.best
-    ax.set_title(
-        title
-        or f"possessor {plan.possessor} -> {top.receiver}: grade {top.grade:.2f} "
-        f"(static {top.static_grade:.2f}), move {top.move:.2f} m"
-    )
+    ax.set_title(title or _title(plan))
     _frame(ax, scenario)
     fig.tight_layout()
     figure: Figure = fig
     return figure
+
+
+def _title(plan: Plan) -> str:
+    """The default title: the best pass, or the best action when a shot or a chip grades better."""
+    top = plan.best_action
+    if isinstance(top, ShotOption):
+        x, y = top.pass_point
+        return f"possessor {plan.possessor} -> shot at ({x:.2f}, {y:.2f}): grade {top.grade:.2f}"
+    if isinstance(top, ChipOption):
+        return (
+            f"possessor {plan.possessor} -> chip to {top.receiver}: grade {top.grade:.2f}, "
+            f"lands at {top.landing:.2f} m"
+        )
+    return (
+        f"possessor {plan.possessor} -> {top.receiver}: grade {top.grade:.2f} "
+        f"(static {top.static_grade:.2f}), move {top.move:.2f} m"
+    )
 
 
 def _draw_field(ax: Any, scenario: Scenario) -> None:
@@ -117,7 +158,7 @@ def _draw_options(ax: Any, scenario: Scenario, plan: Plan, color_of: Callable[[f
             ax.add_patch(Circle((cx, cy), r, fill=False, ec="white", lw=0.8, ls="--", alpha=0.6))
         pts = plan.candidates[i][plan.valid[i]]
         ax.scatter(pts[:, 0], pts[:, 1], s=4, c="white", alpha=0.35, zorder=2)
-        best = opt is plan.best
+        best = opt is plan.best_action
         ax.annotate(
             "",
             xy=opt.pass_point,
@@ -143,6 +184,54 @@ def _draw_options(ax: Any, scenario: Scenario, plan: Plan, color_of: Callable[[f
             ha="center",
             zorder=6,
         )
+
+
+def _draw_shot(ax: Any, scenario: Scenario, plan: Plan, color_of: Callable[[float], Any]) -> None:
+    """The shot, if the plan has one: ball to aim, the open interval on the goal line, a cross at the aim."""
+    sh = plan.shot
+    if sh is None:
+        return
+    a, (cx, cy) = scenario.possessor_xy, sh.pass_point
+    best = sh is plan.best_action
+    colour = color_of(sh.grade)
+    z = 3.5 if best else 3
+    ax.plot([a[0], cx], [a[1], cy], color=colour, lw=3.5 if best else 1.8, zorder=z, gid="shot-line")
+    dx = cx - a[0]
+    if sh.open_angle > 0 and abs(dx) > 1e-9:  # the open interval, met with the goal line
+        bearing, half = np.arctan2(cy - a[1], dx), np.radians(sh.open_angle) / 2
+        ys = a[1] + dx * np.tan(np.array([bearing - half, bearing + half]))
+        ax.plot([cx, cx], ys, color=colour, lw=6, solid_capstyle="butt", zorder=z, gid="shot-open")
+    ax.plot([cx], [cy], marker="x", ms=11, mew=2.5, color=colour, ls="none", zorder=z + 0.1, gid="shot-aim")
+    words = f"shot {sh.grade:.1f}" if math.isfinite(sh.grade) else "shot refused"
+    ax.text(cx - 0.3, cy + 0.3, words, color="white", fontsize=8, ha="right", zorder=6)
+
+
+def _draw_chips(ax: Any, scenario: Scenario, plan: Plan, color_of: Callable[[float], Any]) -> None:
+    """Each chip: dashed from the ball to its first landing (a ring there), solid on to its pass point."""
+    a = scenario.possessor_xy
+    for c in plan.chip_options[::-1]:
+        best = c is plan.best_action
+        colour, lw, z = color_of(c.grade), 3.5 if best else 1.8, 3.5 if best else 3
+        end = np.asarray(c.pass_point, dtype=float)
+        d = float(np.hypot(*(end - a)))
+        land = end if not (d > 0 and c.landing < d) else a + (end - a) * max(0.0, c.landing) / d
+        r = c.receiver
+        ax.plot([a[0], land[0]], [a[1], land[1]], color=colour, lw=lw, ls="--", zorder=z, gid=f"chip-air-{r}")
+        ax.plot([land[0], end[0]], [land[1], end[1]], color=colour, lw=lw, zorder=z, gid=f"chip-ground-{r}")
+        ax.plot(
+            [land[0]],
+            [land[1]],
+            marker="o",
+            ms=7,
+            mfc="none",
+            mec=colour,
+            mew=1.5,
+            ls="none",
+            zorder=z,
+            gid=f"chip-landing-{r}",
+        )
+        words = f"chip {c.grade:.1f}" if math.isfinite(c.grade) else "chip refused"
+        ax.text(land[0], land[1] - 0.35, words, color="white", fontsize=8, ha="center", zorder=6)
 
 
 def _draw_robots(ax: Any, scenario: Scenario) -> None:

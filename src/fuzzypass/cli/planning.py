@@ -379,7 +379,10 @@ def add_plan_parser(sub: Any) -> None:
         help=f"candidates per ring, 0..{PAPER.max_angles} (default {PAPER.angles})",
     )
     p.add_argument(
-        "--plot", metavar="OUT.png", help="draw the planned scene (OUT-2.png, ... for more scenes)"
+        "--plot",
+        metavar="OUT.png",
+        help="draw the planned scene (OUT-2.png, ... for more scenes); with --shots or --chips the shot "
+        "and chips too, the best action drawn thickest",
     )
     p.add_argument(
         "--physics",

@@ -92,7 +92,11 @@ def _cmd_replay(args: argparse.Namespace, io: Streams) -> int:
 
 
 def _moments(args: argparse.Namespace, io: Streams) -> int:
-    """``replay --moments N``: the N best passing chances of the log, one JSON line each, best first."""
+    """``replay --moments N``: the N best passing chances of the log, one JSON line each, best first.
+
+    With ``--shots`` or ``--chips`` each names its best action (``"action"``, from the samples:
+    :func:`fuzzypass.games.moments`), as the summary's moments do.
+    """
     from fuzzypass.games import GameLog, moments
     from fuzzypass.world.sources.ssl_log import LogFormatError
 
@@ -396,7 +400,7 @@ def add_replay_parser(sub: Any) -> None:
         default=None,
         metavar="N",
         help="print the N best passing chances of the log instead (JSON lines: t, possessor, receiver, "
-        "grade, pass_point; best first)",
+        "grade, pass_point; with --shots or --chips action too: pass, shot or chip; best first)",
     )
     p.add_argument(
         "--samples-per-second",

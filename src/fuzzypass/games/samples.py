@@ -4,13 +4,16 @@ A :class:`Sample` is the decision at one sample time of a log (:func:`sample_of`
 one from a decision line); :func:`moments` picks the best passing chances (local maxima
 of the grade, a few seconds apart) and :func:`possession` the spans where a side had the
 ball. The page's strip, ``replay --moments`` and the tournament summary of
-:mod:`fuzzypass.replay_many` all read them.
+:mod:`fuzzypass.replay_many` all read them. A decider that plans shots or chips names its
+best action's kind on every plan (``"action"``: ``"pass"``, ``"shot"``, ``"chip"``); a sample
+keeps it and a moment, and the strip's JSON sample, say it, so the one log's moments, the
+page's and the summary's name it alike. Without shots or chips there is no ``"action"``.
 
 Example:
     >>> line = {"possessor": 4, "reason": None, "plan": {"best": {"grade": 17.5, "receiver": 2,
     ...         "pass_point": [1.0, 0.5]}}}
     >>> sample_of(2.25, line)
-    Sample(t=2.25, grade=17.5, possessor=4, receiver=2, pass_point=[1.0, 0.5], ours=True)
+    Sample(t=2.25, grade=17.5, possessor=4, receiver=2, pass_point=[1.0, 0.5], ours=True, action=None)
 """
 
 from __future__ import annotations
@@ -35,6 +38,8 @@ class Sample:
         receiver: The best pass's receiver, or ``None``.
         pass_point: The best pass's point ``[x, y]`` (our frame), or ``None``.
         ours: ``True`` when we have the ball, ``False`` when an opponent has it, ``None`` otherwise.
+        action: The best action's kind (``"pass"``, ``"shot"``, ``"chip"``) when the plan names
+            it (a decider with shots or chips), else ``None``.
         peers: The rival policies' choices in the same scene
             (:func:`fuzzypass.peers.choices.peer_choices`), where they were asked for.
     """
@@ -45,19 +50,26 @@ class Sample:
     receiver: int | None = None
     pass_point: list[float] | None = None
     ours: bool | None = None
+    action: str | None = None
     peers: dict[str, Any] | None = field(default=None, repr=False)
 
     def to_dict(self) -> dict[str, Any]:
-        """The strip's JSON sample: ``{"t", "grade", "possessor"}``."""
-        return {"t": self.t, "grade": self.grade, "possessor": self.possessor}
+        """The strip's JSON sample: ``{"t", "grade", "possessor"}`` (and ``"action"`` where named)."""
+        out: dict[str, Any] = {"t": self.t, "grade": self.grade, "possessor": self.possessor}
+        if self.action is not None:
+            out["action"] = self.action
+        return out
 
 
 def sample_of(t: float, line: dict[str, Any]) -> Sample:
-    """The sample at ``t`` s of a decision line (:mod:`fuzzypass.decisions`): its best pass, who has the ball.
+    """The sample at ``t`` s of a decision line (:mod:`fuzzypass.decisions`): its best action and possessor.
 
     Example:
         >>> sample_of(1.0, {"plan": None, "possessor": None, "reason": "opponent has the ball (blue 3)"})
-        Sample(t=1.0, grade=None, possessor=None, receiver=None, pass_point=None, ours=False)
+        Sample(t=1.0, grade=None, possessor=None, receiver=None, pass_point=None, ours=False, action=None)
+        >>> shot = {"action": "shot", "receiver": None, "grade": 19.0, "pass_point": [6.0, 0.1]}
+        >>> sample_of(2.0, {"possessor": 4, "plan": {"best": shot}}).action
+        'shot'
     """
     plan = line.get("plan")
     best = plan.get("best") if isinstance(plan, dict) else None
@@ -65,7 +77,7 @@ def sample_of(t: float, line: dict[str, Any]) -> Sample:
     ours = True if line.get("possessor") is not None else (False if reason.startswith("opponent") else None)
     if not isinstance(best, dict):
         return Sample(round(t, 6), None, line.get("possessor"), ours=ours)
-    grade = best.get("grade")
+    grade, kind = best.get("grade"), best.get("action")
     return Sample(
         round(t, 6),
         None if grade is None else float(grade),
@@ -73,6 +85,7 @@ def sample_of(t: float, line: dict[str, Any]) -> Sample:
         best.get("receiver"),
         [float(v) for v in best["pass_point"]] if best.get("pass_point") is not None else None,
         ours,
+        None if kind is None else str(kind),
     )
 
 
@@ -86,13 +99,17 @@ def moments(samples: Sequence[Sample], n: int, min_gap: float = 3.0) -> list[dic
 
     Returns:
         ``[{"t", "possessor", "receiver", "grade", "pass_point"}]``, best first (ties: earlier first),
-        with ``"peers"`` too where the samples carry the rivals' choices.
+        with ``"peers"`` too where the samples carry the rivals' choices, and last ``"action"``
+        (the best action's kind, a shot's receiver ``None``) where they name it.
 
     Example:
         >>> grades = [(0.0, 1.0), (1.0, 5.0), (2.0, 4.0), (3.0, 4.5), (8.0, 1.0), (9.0, 3.0), (10.0, 2.0)]
         >>> s = [Sample(t, g, 1, 2) for t, g in grades]
         >>> [(m["t"], m["grade"]) for m in moments(s, 5, min_gap=3.0)]
         [(1.0, 5.0), (9.0, 3.0)]
+        >>> moments([Sample(0.0, 19.0, 1, None, [6.0, 0.0], True, "shot")], 1)[0]["action"]
+        'shot'
+
     """
     grades = np.array([np.nan if s.grade is None else s.grade for s in samples], dtype=np.float64)
     if grades.size == 0 or n <= 0:
@@ -119,6 +136,8 @@ def moments(samples: Sequence[Sample], n: int, min_gap: float = 3.0) -> list[dic
         }
         if samples[i].peers is not None:
             m["peers"] = samples[i].peers
+        if samples[i].action is not None:
+            m["action"] = samples[i].action
         found.append(m)
     return found
 

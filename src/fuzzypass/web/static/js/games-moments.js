@@ -11,6 +11,19 @@ import { momentText } from "./games.js";
 /** How many moments the list asks for. */
 export const MOMENTS = 10;
 
+/** The word a moment's row ends with when its best action is not a pass (a decider with shots or chips). */
+export const ACTION_WORDS = { shot: "shot", chip: "chip" };
+
+/**
+ * A moment's row text: `momentText`, and the best action's word when it is a shot or a chip.
+ * @param {object} m a moment (`{t, possessor, receiver, grade, action?}`)
+ * @returns {string}
+ */
+export function momentRowText(m) {
+  const word = ACTION_WORDS[m.action];
+  return word ? `${momentText(m)} (${word})` : momentText(m);
+}
+
 /**
  * The request of the moments (`format`: "jsonl" for the export link).
  * @param {number} [n]
@@ -23,13 +36,17 @@ export function momentsQuery(n = MOMENTS, format = null) {
 
 /**
  * What the moments list shows: a row per moment in the server's order (best first), the status
- * line, and whether the export link is hidden.
- * @param {object[]} list the moments (`{t, possessor, receiver, grade}`)
+ * line, and whether the export link is hidden. A moment whose best action is a shot or a chip
+ * says so (its row's `action`, and the word at the end of its text).
+ * @param {object[]} list the moments (`{t, possessor, receiver, grade, action?}`)
  * @param {boolean} stripWhole whether the grade strip is computed (an empty list then says so)
- * @returns {{rows: {t: number, index: number, text: string}[], status: string, exportHidden: boolean}}
+ * @returns {{rows: {t: number, index: number, text: string, action?: string}[], status: string, exportHidden: boolean}}
  */
 export function momentsView(list, stripWhole) {
-  const rows = list.map((m, index) => ({ t: m.t, index, text: momentText(m) }));
+  const rows = list.map((m, index) => {
+    const row = { t: m.t, index, text: momentRowText(m) };
+    return ACTION_WORDS[m.action] ? { ...row, action: m.action } : row;
+  });
   const status = rows.length ? "" : stripWhole ? "moments: no passing chance in this log" : "";
   return { rows, status, exportHidden: !rows.length };
 }
@@ -52,7 +69,9 @@ export function createMoments(els, bar, hooks) {
     const v = momentsView(state.list, hooks.stripWhole());
     const items = v.rows.map((r) => {
       const li = el("li");
-      li.appendChild(el("button", { type: "button", class: "moment", "data-t": r.t, "data-index": r.index }, r.text));
+      const attrs = { type: "button", class: "moment", "data-t": r.t, "data-index": r.index };
+      if (r.action) attrs["data-action"] = r.action;
+      li.appendChild(el("button", attrs, r.text));
       return li;
     });
     els.moments.replaceChildren(...items);

@@ -15,6 +15,21 @@ export const STRIP_RETRY_MS = STRIP_POLL_MS * 4;
 const BACKGROUND = "#f3f5f7";
 /** The part of the log not computed yet, over the bars. */
 const NOT_YET = "rgba(150, 160, 170, 0.35)";
+/** The mark on top of a bar whose best action is a shot or a chip (a decider with shots or chips). */
+export const ACTION_MARKS = { shot: "#263238", chip: "#7e57c2" };
+/** The marks' height, a share of the strip's. */
+const MARK_SHARE = 0.18;
+
+/**
+ * How many samples' best action is a shot and how many a chip.
+ * @param {object[]} samples the strip's samples (`action` where the decider names it)
+ * @returns {{shot: number, chip: number}}
+ */
+export function actionCounts(samples) {
+  const counts = { shot: 0, chip: 0 };
+  for (const s of samples) if (s && s.action in counts) counts[s.action] += 1;
+  return counts;
+}
 
 /**
  * What an answer of /api/replay/strip means.
@@ -30,7 +45,10 @@ export function stripProgress(body) {
     const status = `grade strip: ${Math.floor(done * 100)}% computed…`;
     return { status, momentsStatus: "moments: waiting for the grade strip…", again: STRIP_POLL_MS, moments: false, whole: false };
   }
-  return { status: `grade strip: ${body.samples.length} samples — click it to go there`, momentsStatus: null, again: null, moments: true, whole: true };
+  const c = actionCounts(body.samples);
+  const named = [c.shot ? `a shot best in ${c.shot}` : "", c.chip ? `a chip best in ${c.chip}` : ""].filter(Boolean);
+  const samples = `${body.samples.length} samples${named.length ? `, ${named.join(", ")}` : ""}`;
+  return { status: `grade strip: ${samples} — click it to go there`, momentsStatus: null, again: null, moments: true, whole: true };
 }
 
 /**
@@ -44,7 +62,8 @@ export function stripFailure(e) {
 
 /**
  * The strip's rectangles, back to front (the cursor not included): the background, a bar per
- * sample in its grade's colour and height, and the part not computed yet greyed.
+ * sample in its grade's colour and height, a mark on top of the bars whose best action is a shot
+ * or a chip (`ACTION_MARKS`), and the part not computed yet greyed.
  * @param {object|null} body the last answer of /api/replay/strip
  * @param {{range: number[], css: (g: number) => string}} ramp the grade's colour ramp
  * @param {number} duration
@@ -55,11 +74,17 @@ export function stripFailure(e) {
 export function stripRects(body, ramp, duration, w, h) {
   const rects = [{ x: 0, y: 0, w, h, fill: BACKGROUND }];
   const samples = body && Array.isArray(body.samples) ? body.samples : [];
+  const actionAt = new Map(samples.filter((s) => s && ACTION_MARKS[s.action]).map((s) => [s.t, s.action]));
+  const marks = [];
   for (const b of stripBars(samples, ramp.range, duration)) {
     const x = xOfTime(b.t0, w, duration);
     const bh = Math.max(2, b.h * h);
-    rects.push({ x, y: h - bh, w: Math.max(1, xOfTime(b.t1, w, duration) - x), h: bh, fill: ramp.css(b.grade) });
+    const bw = Math.max(1, xOfTime(b.t1, w, duration) - x);
+    rects.push({ x, y: h - bh, w: bw, h: bh, fill: ramp.css(b.grade) });
+    const kind = actionAt.get(b.t0);
+    if (kind) marks.push({ x, y: 0, w: bw, h: Math.max(2, h * MARK_SHARE), fill: ACTION_MARKS[kind] });
   }
+  rects.push(...marks);
   if (body && body.done < 1 && samples.length) {
     rects.push({ x: xOfTime(samples[samples.length - 1].t, w, duration), y: 0, w, h, fill: NOT_YET });
   }
