@@ -21,10 +21,11 @@ from pydantic import (
     WithJsonSchema,
 )
 
+from fuzzypass.chips import CHIP
 from fuzzypass.fuzzy import BUILTIN_SYSTEMS, Explanation, FuzzySystem
 from fuzzypass.model import PAPER
 from fuzzypass.pass_rules import UNREACHABLE
-from fuzzypass.physics import PHYSICS, Physics, get_physics, physics_from_dict
+from fuzzypass.physics import PHYSICS, Physics, RealisticPhysics, get_physics, physics_from_dict
 from fuzzypass.planner import Plan
 from fuzzypass.util import FloatArray, IndexArray, finite_or_none, rounded_or_none
 from fuzzypass.validation import show
@@ -147,14 +148,49 @@ class GradeMapRequest(_Body):
 
 
 class SimulateRequest(_Body):
-    """``POST /api/simulate``: send the ball."""
+    """``POST /api/simulate``: send the ball: a pass (the default), a shot or a chip.
+
+    A pass and a chip need ``receiver``; a shot has none, and its ``pass_point`` is its aim (the
+    middle of the goal mouth when absent). ``kick_speed`` is a chip's alone (the planner's chip
+    speed for the distance when absent), at most the chip model's ``v_max``. :meth:`check` says
+    what does not go with the action.
+    """
 
     scenario: dict[str, Any]
-    receiver: StrictInt
-    pass_point: tuple[Coordinate, Coordinate] | None = None
+    action: Literal["pass", "shot", "chip"] = Field(default="pass", description="what is kicked")
+    receiver: StrictInt | None = Field(default=None, description="a pass's or chip's receiver (a shot: none)")
+    pass_point: tuple[Coordinate, Coordinate] | None = Field(default=None, description="a shot's: its aim")
+    kick_speed: float | None = Field(
+        default=None, gt=0.0, le=CHIP.v_max, description="a chip's speed, m/s (default: the planner's)"
+    )
     seed: int | None = Field(default=None, ge=0, le=2**63 - 1)
     kick_sigma_deg: KickSigma | None = Field(default=None, description="default: the model's")
     physics: PhysicsParam = Field(default=None, description=_PHYSICS_HELP)
+
+    def check(self, physics: Physics) -> None:
+        """Refuse what does not go with the action under ``physics``, naming the field.
+
+        Raises:
+            ScenarioError: A pass or chip without a receiver, a shot with one, a kick speed
+                for anything but a chip, a chip under the paper's physics.
+
+        Example:
+            >>> req = SimulateRequest(scenario={}, action="chip", receiver=2)
+            >>> req.check(get_physics("paper"))
+            Traceback (most recent call last):
+            ...
+            fuzzypass.world.ScenarioError: action: the paper's physics has no chip (only realistic physics)
+        """
+        if self.action == "shot" and self.receiver is not None:
+            raise ScenarioError("receiver", "a shot has no receiver (it goes at the goal)")
+        if self.action != "shot" and self.receiver is None:
+            raise ScenarioError("receiver", f"a {self.action} needs its receiver")
+        if self.action != "chip" and self.kick_speed is not None:
+            own = f"a {self.action}'s is the physics' own"
+            raise ScenarioError("kick_speed", f"only a chip takes a kick speed ({own})")
+        if self.action == "chip" and not isinstance(physics, RealisticPhysics):
+            no = f"the {physics.name}'s physics has no chip"
+            raise ScenarioError("action", f"{no} (only realistic physics)")
 
 
 class ChooseRequest(_Body):

@@ -19,6 +19,7 @@ from typing import Any
 from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse
 
+from fuzzypass.action_sim import ActionResult, simulate_shot
 from fuzzypass.budget import BudgetError, Limits, grade_map_cost, pass_cost, plan_cost, simulate_cost
 from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.model import PassModel
@@ -40,7 +41,7 @@ from fuzzypass.web.schemas import (
     scenario_of,
 )
 from fuzzypass.web.workers import WorkerPool
-from fuzzypass.world import Scenario, random_scenario
+from fuzzypass.world import Scenario, ScenarioError, random_scenario
 
 __all__ = ["router", "run_budgeted", "simulation_motion"]
 
@@ -192,18 +193,23 @@ async def grade_map_route(body: GradeMapRequest, request: Request) -> JSONRespon
     return _timed_json(out, "grade_map", start)
 
 
+def _kick(
+    body: SimulateRequest, scene: Scenario, seed: int, model: PassModel, physics: Physics
+) -> PassResult:
+    """The request's action kicked once: a pass, a shot or a chip."""
+    how: dict[str, Any] = {"kick_sigma_deg": body.kick_sigma_deg, "model": model, "physics": physics}
+    if body.action == "shot":
+        return simulate_shot(scene, body.pass_point, seed, **how)
+    assert body.receiver is not None  # SimulateRequest.check
+    if body.action == "chip":
+        raise ScenarioError("action", "chips are not played yet")
+    return simulate_pass(scene, body.receiver, body.pass_point, seed, **how)
+
+
 def _simulate(
     body: SimulateRequest, scene: Scenario, seed: int, model: PassModel, physics: Physics
 ) -> dict[str, Any]:
-    result = simulate_pass(
-        scene,
-        body.receiver,
-        body.pass_point,
-        seed,
-        kick_sigma_deg=body.kick_sigma_deg,
-        model=model,
-        physics=physics,
-    )
+    result = _kick(body, scene, seed, model, physics)
     out = result.to_dict()
     out["speeds"] = {"ball": scene.speeds.ball, "robot": scene.speeds.robot}
     out.update(simulation_motion(result))
@@ -234,20 +240,32 @@ def simulation_motion(result: PassResult) -> dict[str, Any]:
     if phys is None:
         return {}
     v0 = math.hypot(*result.velocity)
+    stop = None
+    if isinstance(result, ActionResult) and result.kick_speed is not None:  # a shot's, a chip's own
+        v0, stop = result.kick_speed, result.stop_time
+    if stop is None:
+        stop = float(phys.ball.stop_time(v0))
     return {
         "kick_speed": v0,
-        "stop_time": float(phys.ball.stop_time(v0)),
+        "stop_time": stop,
         "delays": {"team": phys.delay_receiver, "opponents": phys.delay_opponent},
     }
 
 
 @router.post("/simulate")
 async def simulate_route(body: SimulateRequest, request: Request) -> dict[str, Any]:
-    """Send the ball: one kick (a fresh seed, returned, when none is given; no fuzzy system: cheap)."""
+    """Send the ball: one kick of a pass, a shot or a chip (a fresh seed, returned, when none is given).
+
+    No fuzzy system: cheap. ``"action"`` (default ``"pass"``: the answer as it always was) names
+    what is kicked; a shot's and a chip's answers add ``"action"``, ``"kick_speed"``, a shot's
+    ``"aim"`` (``"receiver"`` null, outcome ``"goal"`` among the others) and a chip's ``"path"``,
+    its flight as ``[t, x, y, z]`` samples (:mod:`fuzzypass.action_sim`).
+    """
     scene = scenario_of(body.scenario)
     cost = simulate_cost(scene)
     _limits(request).check("simulate", cost)
     physics = physics_of(body.physics, scene)
+    body.check(physics)
     seed = body.seed if body.seed is not None else fresh_seed()
     scheduler: Scheduler = request.app.state.scheduler
     out: dict[str, Any] = await scheduler.run(cost, _simulate, body, scene, seed, _model(request), physics)

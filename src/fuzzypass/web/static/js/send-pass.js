@@ -1,27 +1,39 @@
-/* Sending a pass: "send to DEST" and "send to best DEST" (POST /api/simulate), the kick options
- * (seed, kick error, animation speed), the pass played on the field, its outcome line, and Undo pass.
+/* Sending the ball: "send to DEST" (a flat pass) and "send to best DEST" (the plan's best action:
+ * a pass, a shot or a chip; POST /api/simulate), the kick options (seed, kick error, animation
+ * speed), the kick played on the field (a chip in the air: its shadow on the ground and the ball
+ * growing with its height, dashed while above the robots), its outcome line, and Undo pass.
  */
 
+import { actionKind } from "./actions.js";
 import { api } from "./api.js";
 import { readSeed, setBusy } from "./controls.js";
+import { svg } from "./dom.js";
 import { requestParts } from "./physics.js";
 import { parseKickSigma } from "./scene.js";
-import { animationAt, outcomeText, runsOf, trailsOf } from "./simulation.js";
+import { animationAt, outcomeText, runsOf, sendingText, simulateBody, trailsOf } from "./simulation.js";
 import * as S from "./state.js";
 
 /** The outcome line stays this long (ms) on the last frame of a pass before the scene follows. */
 const LAST_FRAME_MS = 150;
 
+/** How much bigger the chipped ball is drawn per metre of height (at 0.5 m: 2.5 times). */
+const GROWTH_PER_M = 3;
+
 /**
- * The pass to send: the best pass, or the one to the Destination (its pass point when the plan has it).
+ * What to send: the plan's best action (a pass, or a shot or chip that grades above every pass),
+ * or the pass to the Destination (its pass point when the plan has it).
  * @param {"best"|"dest"} which
  * @param {object|null} plan the current plan (null: none)
  * @param {object} state
- * @returns {{receiver: number, passPoint: number[]|undefined}|{problem: string}}
+ * @returns {{receiver: number, passPoint: number[]|undefined}|{action: string, receiver: number|null, passPoint: number[], kickSpeed?: number}|{problem: string}}
  */
 export function passToSend(which, plan, state) {
   if (which === "best") {
     if (!plan) return { problem: "Calculate first: there is no best pass." };
+    const top = plan.bestAction || plan.best;
+    const kind = actionKind(top);
+    if (kind === "shot") return { action: "shot", receiver: null, passPoint: top.pass_point };
+    if (kind === "chip") return { action: "chip", receiver: top.receiver, passPoint: top.pass_point, kickSpeed: top.kick_speed };
     return { receiver: plan.best.receiver, passPoint: plan.best.pass_point };
   }
   const receiver = state.destination;
@@ -99,9 +111,7 @@ async function send(sender, which) {
   }
   const kick = kickOptions(page);
   if (!kick) return;
-  const body = { ...requestParts(state.scene), receiver: pass.receiver, kick_sigma_deg: kick.sigma.value };
-  if (pass.passPoint) body.pass_point = pass.passPoint;
-  if (kick.seed !== undefined) body.seed = kick.seed;
+  const body = simulateBody(pass, requestParts(state.scene), kick);
   let res;
   try {
     res = await api("/api/simulate", body);
@@ -112,7 +122,7 @@ async function send(sender, which) {
     return;
   }
   page.lastSimulation = res;
-  out.textContent = `sending to me ${pass.receiver}…`;
+  out.textContent = sendingText(pass);
   out.dataset.outcome = "running";
   await animate(sender, res);
   out.textContent = outcomeText(res, kick.sigma);
@@ -148,6 +158,7 @@ function animate({ page, parts }, res) {
     state.anim = animationAt(res, runs, t, vp);
     state.trails = { start: res.start, ball: state.anim.ball, outcome: "completed", runs: [] };
     parts.view.scene();
+    drawFlight(els.field.ball, state.anim.height, res.low_height);
   };
   return new Promise((resolve) => {
     const t0 = performance.now();
@@ -160,4 +171,27 @@ function animate({ page, parts }, res) {
     step(0);
     requestAnimationFrame(frame);
   });
+}
+
+/**
+ * A chip in the air, drawn over the ball the field drew at its ground point: the ball grows with
+ * its height and is dashed while above the robots (`low`: the height they reach), and a dark
+ * shadow marks its ground point. Nothing for a ball on the ground.
+ * @param {SVGGElement} layer the field's ball layer
+ * @param {number|undefined} height the ball's height, m
+ * @param {number|undefined} low the robots' height, m
+ */
+function drawFlight(layer, height, low) {
+  const ball = layer.querySelector("#ball");
+  if (!ball || !(height > 0)) return;
+  const r = Number(ball.getAttribute("r"));
+  ball.setAttribute("r", String(r * (1 + GROWTH_PER_M * height)));
+  ball.setAttribute("fill-opacity", "0.75");
+  ball.dataset.height = String(height);
+  if (height > (low || 0)) {
+    ball.setAttribute("stroke-dasharray", String(r * 0.6));
+    ball.classList.add("ball-high");
+  }
+  const at = { cx: ball.getAttribute("cx"), cy: ball.getAttribute("cy"), r: r * 0.6 };
+  svg("circle", { ...at, fill: "#000", "fill-opacity": "0.45", class: "ball-shadow", "data-testid": "ball-shadow" }, layer);
 }
