@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from fuzzypass.chip_judge import simulate_chips
 from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.judge_rules import GOAL
 from fuzzypass.model import PassModel
@@ -100,6 +101,7 @@ def chunk_situations(
     planned_with: Physics | None = None,
     shots: bool = False,
     goal_gain: float = 0.0,
+    chips: bool = False,
 ) -> Iterator[tuple[SceneBatch, Situation]]:
     """The chunks of ``batch`` in order, each with its :class:`~fuzzypass.policies.Situation`.
 
@@ -107,7 +109,7 @@ def chunk_situations(
     as the chunk is reached, the one stream of kick errors of the run; the random policy draws
     from ``policy_rng``. ``judge`` kicks the passes (the paper's physics when ``None``) and the
     planner plans with ``planned_with`` (``judge`` when ``None``); with ``shots`` the fuzzy
-    policies may shoot, a goal worth ``goal_gain`` m.
+    policies may shoot, a goal worth ``goal_gain`` m; with ``chips`` they may chip.
     """
     for start in range(0, len(batch), chunk):
         part = batch[start : start + chunk]
@@ -122,6 +124,7 @@ def chunk_situations(
             planned_with=planned_with,
             shots=shots,
             goal_gain=goal_gain,
+            chips=chips,
         )
         sit.rng = policy_rng
         yield part, sit
@@ -162,12 +165,14 @@ class Piece:
         grades: (n,) grades of the candidates on the field, in scene order (``None``: no calibration).
         completion: (n,) their completion rates.
         shots: Per policy, (S,) which scenes it shot in (only when the situation allows shots).
+        chips: Per policy, (S,) which scenes it chipped in (only when the situation allows chips).
     """
 
     kicks: dict[str, tuple[NDArray[np.int8], FloatArray]]
     grades: FloatArray | None = None
     completion: FloatArray | None = None
     shots: dict[str, NDArray[np.bool_]] = field(default_factory=dict)
+    chips: dict[str, NDArray[np.bool_]] = field(default_factory=dict)
 
 
 def play(sit: Situation, policies: Mapping[str, Policy], calibrate: bool = False) -> Piece:
@@ -176,15 +181,20 @@ def play(sit: Situation, policies: Mapping[str, Policy], calibrate: bool = False
     Every kick is judged with the scene's other teammates standing (:attr:`Situation.teammates`).
     The progress of a kick is how much nearer the goal the ball ends than the passer stands. A
     shot (receiver :data:`~fuzzypass.policies.SHOT`, with ``sit.shots``) is judged by
-    :func:`~fuzzypass.shot_judge.simulate_shots`; a goal's progress is ``sit.goal_gain``.
+    :func:`~fuzzypass.shot_judge.simulate_shots`; a goal's progress is ``sit.goal_gain``. A chip
+    (a choice's third array, its speed, finite; with ``sit.chips``) is judged by
+    :func:`~fuzzypass.chip_judge.simulate_chips`.
     """
     goal = sit.scenes.field.goal
     before = np.hypot(*(sit.a - goal).T)  # (S,)
     rows = np.arange(len(sit.a))
     kicks = {}
     shots = {}
+    chips = {}
     for name, policy in policies.items():
-        r, point = policy(sit)
+        choice = policy(sit)
+        r, point = choice[0], choice[1]
+        speed = choice[2] if len(choice) == 3 else None
         shot = r == SHOT
         r = np.where(shot, 0, r) if sit.shots else r
         out = simulate_kicks(
@@ -203,8 +213,12 @@ def play(sit: Situation, policies: Mapping[str, Policy], calibrate: bool = False
         if sit.shots:
             outcome, progress = _with_shots(sit, shot, point, outcome, progress)
             shots[name] = shot
+        if sit.chips:
+            chip = np.zeros(len(r), dtype=bool) if speed is None else np.isfinite(speed)
+            outcome, progress = _with_chips(sit, chip, r, point, speed, outcome, progress)
+            chips[name] = chip
         kicks[name] = (outcome, progress)
-    piece = Piece(kicks, shots=shots)
+    piece = Piece(kicks, shots=shots, chips=chips)
     if calibrate:
         comp = sit.completion()
         grades = sit.decision(True).grades
@@ -235,6 +249,38 @@ def _with_shots(
     return outcome, progress
 
 
+def _with_chips(
+    sit: Situation,
+    chip: NDArray[np.bool_],
+    r: NDArray[np.intp],
+    point: FloatArray,
+    speed: FloatArray | None,
+    outcome: NDArray[np.int8],
+    progress: FloatArray,
+) -> tuple[NDArray[np.int8], FloatArray]:
+    """The kicks' outcomes and progress with the chips' rows judged as chips (progress as a pass's)."""
+    if speed is None or not chip.any():
+        return outcome, progress
+    rows = np.flatnonzero(chip)
+    res = simulate_chips(
+        sit.a[rows],
+        point[rows],
+        speed[rows],
+        sit.receiver_xy[rows, r[rows]],
+        sit.opponents[rows],
+        sit.scenes.field,
+        sit.errors[rows],
+        physics=sit.physics,
+        teammates=sit.teammates[rows, r[rows]],
+    )
+    goal = sit.scenes.field.goal
+    before = np.hypot(sit.a[rows, 0] - goal[0], sit.a[rows, 1] - goal[1])
+    after = np.hypot(res.point[..., 0] - goal[0], res.point[..., 1] - goal[1])
+    outcome, progress = outcome.copy(), progress.copy()
+    outcome[rows], progress[rows] = res.outcome, before[:, None] - after
+    return outcome, progress
+
+
 @dataclass(frozen=True)
 class ShareSettings:
     """What every share of a run is played with (sent once to each worker process or Ray worker).
@@ -248,6 +294,7 @@ class ShareSettings:
         calibrate: Whether the shares measure the calibration.
         shots: Whether the fuzzy policies may shoot.
         goal_gain: What a goal is worth, m.
+        chips: Whether the fuzzy policies may chip.
     """
 
     system: FuzzySystem
@@ -258,6 +305,7 @@ class ShareSettings:
     calibrate: bool
     shots: bool = False
     goal_gain: float = 0.0
+    chips: bool = False
 
 
 def play_share(settings: ShareSettings, task: tuple[SceneBatch, FloatArray]) -> Piece:
@@ -278,6 +326,7 @@ def play_share(settings: ShareSettings, task: tuple[SceneBatch, FloatArray]) -> 
         planned_with=settings.planned_with,
         shots=settings.shots,
         goal_gain=settings.goal_gain,
+        chips=settings.chips,
     )
     sit.errors = errors
     return play(sit, settings.policies, settings.calibrate)

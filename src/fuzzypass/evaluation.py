@@ -50,7 +50,7 @@ from fuzzypass.chunks import (
 from fuzzypass.fuzzy import FuzzySystem, load_system
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.parallel import ordered_map, resolve_jobs
-from fuzzypass.physics import Physics, PhysicsRange, get_physics
+from fuzzypass.physics import Physics, PhysicsRange, RealisticPhysics, get_physics
 from fuzzypass.policies import Choice, Policy, Situation, select_policies
 from fuzzypass.tallies import CALIBRATION_BINS, CalibrationBin, CalibrationTally, PolicyStats, Tally
 from fuzzypass.util import FloatArray
@@ -115,6 +115,7 @@ def evaluate_policies(
     ray: str | None = None,
     shots: bool = False,
     goal_gain: float | None = None,
+    chips: bool = False,
 ) -> EvaluationReport:
     """Compare pass policies on random scenes with Monte Carlo kicks.
 
@@ -148,6 +149,7 @@ def evaluate_policies(
         shots: The fuzzy policies may shoot (judged by :func:`fuzzypass.shot_judge.simulate_shots`)
             and the stats count shots and goals; a missed shot loses ``penalty``. Off: today's report.
         goal_gain: A goal's worth, m of progress (:func:`goal_value`; ``None``: the field's length).
+        chips: The fuzzy policies may chip (:mod:`fuzzypass.chip_judge`; realistic physics only).
 
     Returns:
         The :class:`EvaluationReport` (``physics``, ``planned_with``, ``stopped_rate``: not the paper's).
@@ -158,23 +160,21 @@ def evaluate_policies(
         ('realistic', True)
 
     Raises:
-        ValueError: For an unknown policy or bad counts, or both ``jobs`` and ``ray``.
+        ValueError: For an unknown policy or bad counts, both ``jobs`` and ``ray``, chips and paper physics.
         fuzzypass.cluster.ClusterError: Ray is not installed, or the cluster cannot be reached.
     """
     chosen, m, sigma = _checked(policies, model, scenes, kicks, penalty, kick_sigma_deg, jobs, ray)
     run = _Run.draw(
         chosen, m, system, physics, planned_with, scenes, seed, preset, players, kicks, sigma, calibration
     )
-    run.shots, run.goal_gain = shots, goal_value(run.batch.field.length, goal_gain) if shots else 0.0
-    tallies = {name: Tally(stops=run.judge.name != "paper", shots=shots) for name in chosen}
+    run.with_actions(shots, goal_gain, chips)
+    tallies = {name: Tally(stops=run.judge.name != "paper", shots=shots, chips=chips) for name in chosen}
     bins = CalibrationTally(*run.grade_range) if calibration else None
     for size, here, pieces in _played(run, _workers(run, jobs, ray), ray):
         _count(here, pieces, tallies, bins, penalty)
         if progress is not None:
             progress(size)
-    stats = {name: tally.stats() for name, tally in tallies.items()}
-    binned = bins.bins() if bins is not None else ()
-    return EvaluationReport(stats, binned, run.grade_range, run.settings(scenes, seed, penalty))
+    return run.report(tallies, bins, scenes, seed, penalty)
 
 
 def goal_value(field_length: float, goal_gain: float | None = None) -> float:
@@ -245,6 +245,7 @@ class _Run:
     chunk: int
     shots: bool = False
     goal_gain: float = 0.0
+    chips: bool = False
 
     @classmethod
     def draw(
@@ -293,6 +294,29 @@ class _Run:
             chunk,
         )
 
+    def report(
+        self, tallies: dict[str, Tally], bins: CalibrationTally | None, scenes: int, seed: int, penalty: float
+    ) -> EvaluationReport:
+        """The report of what ``tallies`` and ``bins`` counted."""
+        stats = {name: tally.stats() for name, tally in tallies.items()}
+        binned = bins.bins() if bins is not None else ()
+        return EvaluationReport(stats, binned, self.grade_range, self.settings(scenes, seed, penalty))
+
+    def with_actions(self, shots: bool, goal_gain: float | None, chips: bool) -> None:
+        """Let the fuzzy policies shoot (a goal worth ``goal_gain``, :func:`goal_value`) and chip.
+
+        Raises:
+            ValueError: Chips without realistic physics in both the judge and the planner, naming
+                the physics: the paper's has no chip.
+        """
+        self.shots, self.goal_gain = shots, goal_value(self.batch.field.length, goal_gain) if shots else 0.0
+        for what, ph in (("physics", self.judge), ("planned_with", self.planned_with)):
+            if chips and not isinstance(ph, RealisticPhysics):
+                raise ValueError(
+                    f"chips: need realistic physics ({what} is {ph.name}; the paper's physics has no chip)"
+                )
+        self.chips = chips
+
     def situations(self) -> Iterator[tuple[SceneBatch, Situation]]:
         """The chunks in order, each with its kick errors drawn (the run's one stream of them)."""
         return chunk_situations(
@@ -308,6 +332,7 @@ class _Run:
             self.planned_with,
             self.shots,
             self.goal_gain,
+            self.chips,
         )
 
     def settings(self, scenes: int, seed: int, penalty: float) -> dict[str, Any]:
@@ -327,6 +352,8 @@ class _Run:
         if self.shots:
             settings["shots"] = True
             settings["goal_gain"] = self.goal_gain
+        if self.chips:
+            settings["chips"] = True
         if self.judge.name != "paper" or self.planned_with.name != "paper":
             settings["physics"] = self.judge.name
             settings["planned_with"] = self.planned_with.name
@@ -364,7 +391,15 @@ def _played(run: _Run, n_jobs: int, ray: str | None) -> Iterator[tuple[int, Piec
             yield len(part), play(sit, local, run.calibration), []
         return
     settings = ShareSettings(
-        run.system, run.model, run.judge, run.planned_with, pure, run.calibration, run.shots, run.goal_gain
+        run.system,
+        run.model,
+        run.judge,
+        run.planned_with,
+        pure,
+        run.calibration,
+        run.shots,
+        run.goal_gain,
+        run.chips,
     )
     waiting: deque[tuple[int, Piece, int]] = deque()  # each chunk on its way: size, its piece here, shares
     results = _on_workers(settings, _shares(run, local, n_jobs, waiting), n_jobs, ray)
@@ -431,11 +466,13 @@ def _count(
         if name in here.kicks:
             outcome, gained = here.kicks[name]
             shots = here.shots.get(name)
+            chips = here.chips.get(name)
         else:
             outcome = np.concatenate([p.kicks[name][0] for p in pieces])
             gained = np.concatenate([p.kicks[name][1] for p in pieces])
             shots = np.concatenate([p.shots[name] for p in pieces]) if pieces[0].shots else None
-        tally.add(outcome, gained, penalty, shots)
+            chips = np.concatenate([p.chips[name] for p in pieces]) if pieces[0].chips else None
+        tally.add(outcome, gained, penalty, shots, chips)
     if bins is not None:
         done = [here] if here.grades is not None else pieces
         grades = np.concatenate([p.grades for p in done if p.grades is not None])

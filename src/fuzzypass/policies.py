@@ -43,9 +43,23 @@ from fuzzypass.simulate import COMPLETED, simulate_kicks
 from fuzzypass.util import FloatArray, IndexArray, generator
 from fuzzypass.world import SceneBatch
 
-__all__ = ["POLICIES", "SHOT", "Choice", "Policy", "Situation", "select_policies", "shot_or"]
+__all__ = [
+    "POLICIES",
+    "SHOT",
+    "Action",
+    "Choice",
+    "Policy",
+    "Situation",
+    "best_action",
+    "select_policies",
+    "shot_or",
+]
 
+#: A policy's choice: the receivers (S,) and pass points (S, 2).
 Choice = tuple[IndexArray, FloatArray]
+#: What a policy returns: a :data:`Choice`, or with chips a third array, (S,) the chip speeds
+#: (NaN: a flat kick; :func:`best_action`).
+Action = Choice | tuple[IndexArray, FloatArray, FloatArray]
 #: The receiver index of a choice that is a shot (its point is the aim).
 SHOT = -1
 
@@ -70,6 +84,9 @@ class Situation:
             scene's shot; a shot that grades at least as well as the best pass is the choice,
             as :attr:`fuzzypass.Plan.best_action` is). A shot is chosen as receiver ``-1``
             (:data:`SHOT`) with its aim as the point.
+        chips: The fuzzy policies may chip (``decide(..., chips=True)``, realistic physics): a
+            chip that grades better than the best pass (and the shot) is the choice, its
+            receiver and point with its speed as the choice's third array (:func:`best_action`).
         goal_gain: What a goal is worth, m of progress (:func:`fuzzypass.chunks.play` credits it).
     """
 
@@ -86,6 +103,7 @@ class Situation:
     planned_with: Physics = field(default_factory=lambda: get_physics(None))
     shots: bool = False
     goal_gain: float = 0.0
+    chips: bool = False
     _cache: dict[str, object] = field(default_factory=dict, repr=False)
 
     @classmethod
@@ -102,13 +120,14 @@ class Situation:
         planned_with: Physics | str | None = None,
         shots: bool = False,
         goal_gain: float = 0.0,
+        chips: bool = False,
     ) -> Situation:
         """Set up ``scenes`` with ``kicks`` kick errors each, drawn from ``rng``.
 
         The kick error is the model's default when ``kick_sigma_deg`` is ``None``.
         ``physics`` judges the passes (the paper's when ``None``); the planner
         plans with ``planned_with`` (``physics`` when ``None``); ``shots`` lets the fuzzy
-        policies shoot, a goal worth ``goal_gain`` m.
+        policies shoot, a goal worth ``goal_gain`` m; ``chips`` lets them chip.
 
         Raises:
             ValueError: ``kick_sigma_deg`` is negative or not finite (``-0.0`` is 0).
@@ -136,6 +155,7 @@ class Situation:
             planned_with=get_physics(physics if planned_with is None else planned_with),
             shots=shots,
             goal_gain=goal_gain,
+            chips=chips,
         )
 
     @property
@@ -152,12 +172,14 @@ class Situation:
         key = f"decision-{dynamic}"
         if key not in self._cache:
             physics = None if self.planned_with.name == "paper" else self.planned_with
-            self._cache[key] = (
-                decide(
-                    self.scenes, self.system, model=self.model, dynamic=dynamic, physics=physics, shots=True
-                )
-                if self.shots
-                else decide(self.scenes, self.system, model=self.model, dynamic=dynamic, physics=physics)
+            self._cache[key] = decide(
+                self.scenes,
+                self.system,
+                model=self.model,
+                dynamic=dynamic,
+                physics=physics,
+                shots=self.shots,
+                chips=self.chips,
             )
         d = self._cache[key]
         assert isinstance(d, Decision)
@@ -241,12 +263,12 @@ class Policy:
     """
 
     name: str
-    choose: Callable[[Situation], Choice]
+    choose: Callable[[Situation], Action]
     simulates_candidates: bool = False
     description: str = ""
     pure: bool = False
 
-    def __call__(self, sit: Situation) -> Choice:
+    def __call__(self, sit: Situation) -> Action:
         """The choice of this policy in ``sit``."""
         return self.choose(sit)
 
@@ -275,17 +297,52 @@ def shot_or(d: Decision, choice: Choice) -> Choice:
     return np.where(shoot, SHOT, r).astype(np.intp), np.where(shoot[:, None], d.shots.aim, point)
 
 
-def fuzzy_dynamic(sit: Situation) -> Choice:
-    """The planner with the dynamic analysis: its best pass (or its shot, with shots)."""
+def best_action(d: Decision, choice: Choice) -> Action:
+    """The best action of each scene: ``choice`` (the best pass), the shot or the best chip.
+
+    The rule of :attr:`fuzzypass.Plan.best_action`: the shot where it grades at least as well as
+    the best pass (:func:`shot_or`), a chip where it grades better than both (a tie goes to what
+    is not a chip; among chips of one grade, the lower receiver id). Without chips in ``d`` this is
+    :func:`shot_or`; with them the choice has a third array, the chip speed (NaN: no chip).
+
+    Example:
+        >>> import fuzzypass
+        >>> from fuzzypass.world import SceneBatch
+        >>> s = fuzzypass.Scenario.from_json('''{"team": [{"id": 1, "x": 0, "y": 0},
+        ...   {"id": 2, "x": 4, "y": 0}], "opponents": [{"id": 1, "x": 0.6, "y": 0}], "possessor": 1}''')
+        >>> d = decide(SceneBatch.one(s), physics="realistic", chips=True, dynamic=False)
+        >>> r, point, speed = best_action(d, (d.best, d.pass_points()[[0], d.best]))
+        >>> r.tolist(), point.tolist(), speed.round(3).tolist()
+        ([0], [[4.0, 0.0]], [5.156])
+    """
+    r, point = shot_or(d, choice)
+    if d.chips is None:
+        return r, point
+    rows = np.arange(r.shape[0])
+    top = d.grade[rows, choice[0]]
+    if d.shots is not None:
+        top = np.fmax(top, np.where(np.isfinite(d.shots.grade), d.shots.grade, -np.inf))
+    g = d.chips.grade
+    best = g.max(axis=1, initial=-np.inf)
+    tied = (g == best[:, None]) & np.isfinite(g)
+    j = np.argmin(np.where(tied, d.receivers, np.iinfo(np.int64).max), axis=1)  # the lower id
+    chip = np.isfinite(best) & (best > top)
+    r = np.where(chip, j, r).astype(np.intp)
+    point = np.where(chip[:, None], d.chips.point[rows, j], point)
+    return r, point, np.where(chip, d.chips.kick_speed[rows, j], np.nan)
+
+
+def fuzzy_dynamic(sit: Situation) -> Action:
+    """The planner with the dynamic analysis: its best pass (or its shot or chip, with them)."""
     d = sit.decision(True)
     rows = np.arange(d.best.shape[0])
-    return shot_or(d, (d.best, d.pass_points()[rows, d.best]))
+    return best_action(d, (d.best, d.pass_points()[rows, d.best]))
 
 
-def fuzzy_static(sit: Situation) -> Choice:
-    """The planner without receiver motion: its best receiver, at its spot (or its shot, with shots)."""
+def fuzzy_static(sit: Situation) -> Action:
+    """The planner without receiver motion: its best receiver, at its spot (or its shot or chip, if asked)."""
     d = sit.decision(False)
-    return shot_or(d, sit.at_receiver(d.best))
+    return best_action(d, sit.at_receiver(d.best))
 
 
 def nearest(sit: Situation) -> Choice:
@@ -355,7 +412,7 @@ def oracle(sit: Situation) -> Choice:
 
 
 def _policy(
-    fn: Callable[[Situation], Choice], name: str, *, simulates: bool = False, pure: bool = True
+    fn: Callable[[Situation], Action], name: str, *, simulates: bool = False, pure: bool = True
 ) -> Policy:
     return Policy(name, fn, simulates, (fn.__doc__ or "").strip().split("\n")[0], pure)
 
@@ -380,7 +437,7 @@ POLICIES: Mapping[str, Policy] = MappingProxyType(
 
 
 def select_policies(
-    policies: Mapping[str, Policy | Callable[[Situation], Choice]] | Sequence[str] | None,
+    policies: Mapping[str, Policy | Callable[[Situation], Action]] | Sequence[str] | None,
 ) -> dict[str, Policy]:
     """Policies by name: all of :data:`POLICIES` (``None``), some of them by name, or your own.
 

@@ -37,16 +37,20 @@ def policy_table(report: EvaluationReport) -> str:
     shot); a missed shot counts in intercepted, out, blocked (or stopped) as a pass would.
     """
     shots = report.settings.get("shots", False)
+    chips = report.settings.get("chips", False)
     more = " shots | goals | shot share | goal rate |" if shots else ""
+    more += " chips | chip share | chip completion |" if chips else ""
     lines = [
         "| policy | completed (95% CI) | intercepted | out | blocked | illegal | mean progress (m) "
         "| expected gain (m) |" + more,
-        "|---|---|---|---|---|---|---|---|" + ("---|" * 4 if shots else ""),
+        "|---|---|---|---|---|---|---|---|" + ("---|" * 4 if shots else "") + ("---|" * 3 if chips else ""),
     ]
     for name, s in report.policies.items():
         cells = ""
         if shots and s.shots is not None and s.shot_share is not None and s.goal_rate is not None:
             cells = f" {s.shots} | {s.goals} | {_pct(s.shot_share)} | {_pct(s.goal_rate)} |"
+        if chips and s.chips is not None and s.chip_share is not None and s.chip_completion_rate is not None:
+            cells += f" {s.chips} | {_pct(s.chip_share)} | {_pct(s.chip_completion_rate)} |"
         lines.append(
             f"| {name} | {_pct(s.completion_rate)} ({_pct(s.ci95[0])} - {_pct(s.ci95[1])}) | "
             f"{_pct(s.interception_rate)} | {_pct(s.out_rate)} | {_pct(s.blocked_rate)} | "
@@ -178,7 +182,8 @@ def write_report(report: EvaluationReport, folder: str | os.PathLike[str], *, co
         f"{st.get('kicks')} kicks per pass with a {st.get('kick_sigma_deg')} degree direction error, "
         f"ball {st.get('ball_speed')} m/s, robots {st.get('robot_speed')} m/s, system `{st.get('system')}`, "
         f"seed {st.get('seed')}."
-        + (f" With shots: a goal is worth {st.get('goal_gain'):g} m." if st.get("shots") else ""),
+        + (f" With shots: a goal is worth {st.get('goal_gain'):g} m." if st.get("shots") else "")
+        + (" With chips (judged over their flight)." if st.get("chips") else ""),
         "",
         "## Policies",
         "",

@@ -69,6 +69,10 @@ class PolicyStats:
         goals: Shots that scored.
         shot_share: ``shots / passes``, the share of decisions that were shots.
         goal_rate: ``goals / shots`` (NaN: no shot).
+        chips: Kicks that were chips (``None``: the run had no chips; then none of the three
+            chip fields is in the JSON).
+        chip_share: ``chips / passes``, the share of decisions that were chips.
+        chip_completion_rate: Completed chips per chip (NaN: no chip).
     """
 
     completion_rate: float
@@ -91,6 +95,9 @@ class PolicyStats:
     goals: int | None = None
     shot_share: float | None = None
     goal_rate: float | None = None
+    chips: int | None = None
+    chip_share: float | None = None
+    chip_completion_rate: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON object of ``fuzzypass evaluate --json`` (NaN, e.g. no completed pass, is ``null``).
@@ -98,7 +105,8 @@ class PolicyStats:
         The rates first (completed, intercepted, out, blocked, illegal), then their intervals in
         that order, progress, gain and its interval, and passes; ``stopped_rate`` and
         ``ci95_stopped`` last, when they are not ``None``; with shots, ``shots``, ``goals``,
-        ``shot_share`` and ``goal_rate`` after ``passes``.
+        ``shot_share`` and ``goal_rate`` after ``passes``; with chips, ``chips``, ``chip_share``
+        and ``chip_completion_rate`` after those.
         """
         stopped: dict[str, Any] = {}
         if self.stopped_rate is not None and self.ci95_stopped is not None:
@@ -113,6 +121,14 @@ class PolicyStats:
                 "goals": self.goals,
                 "shot_share": finite_or_none(math.nan if self.shot_share is None else self.shot_share),
                 "goal_rate": finite_or_none(math.nan if self.goal_rate is None else self.goal_rate),
+            }
+        if self.chips is not None:
+            shot |= {
+                "chips": self.chips,
+                "chip_share": finite_or_none(math.nan if self.chip_share is None else self.chip_share),
+                "chip_completion_rate": finite_or_none(
+                    math.nan if self.chip_completion_rate is None else self.chip_completion_rate
+                ),
             }
         return {
             "completion_rate": finite_or_none(self.completion_rate),
@@ -161,11 +177,15 @@ class Tally:
     Args:
         stops: The ball can stop (realistic physics): the stats carry the stopped rate.
         shots: The policy may shoot: the stats carry the shots, goals and their shares.
+        chips: The policy may chip: the stats carry the chips, their share and completion.
     """
 
-    def __init__(self, stops: bool = False, shots: bool = False) -> None:
+    def __init__(self, stops: bool = False, shots: bool = False, chips: bool = False) -> None:
         self.stops = stops
         self.shots = shots
+        self.chips = chips
+        self.chip_kicks = 0
+        self.chips_completed = 0
         self.shot_kicks = 0
         self.goals = 0
         self.rates: list[FloatArray] = []  # per chunk, (S, 6) each scene's shares of the six outcomes
@@ -181,18 +201,22 @@ class Tally:
         progress: FloatArray,
         penalty: float,
         shots: NDArray[np.bool_] | None = None,
+        chips: NDArray[np.bool_] | None = None,
     ) -> None:
         """Count a chunk: ``outcome`` (S, K) codes and ``progress`` (S, K) m of each kick.
 
         A completed kick gains its progress, and so does a goal (its progress is what a goal is
         worth); any other (blocked and illegal too, a missed shot too) loses ``penalty`` (m).
-        ``shots`` (S,): the scenes whose kicks were shots.
+        ``shots`` (S,): the scenes whose kicks were shots; ``chips`` (S,): those that were chips.
         """
         done = outcome == COMPLETED
         scored = outcome == GOAL
         if shots is not None:
             self.shot_kicks += int(shots.sum()) * outcome.shape[1]
             self.goals += int(scored.sum())
+        if chips is not None:
+            self.chip_kicks += int(chips.sum()) * outcome.shape[1]
+            self.chips_completed += int(done[chips].sum())
         codes = (COMPLETED, INTERCEPTED, OUT, STOPPED, BLOCKED, ILLEGAL)  # the columns of ``rates``
         self.rates.append(np.stack([(outcome == code).mean(1) for code in codes], axis=1))
         self.progress_sum += float(progress[done].sum())
@@ -234,10 +258,19 @@ class Tally:
         )
 
     def _shot_stats(self) -> dict[str, Any]:
-        """The shot fields of :class:`PolicyStats` (none without shots)."""
+        """The shot and chip fields of :class:`PolicyStats` (none without shots and chips)."""
+        chip: dict[str, Any] = {}
+        if self.chips:
+            chip = {
+                "chips": self.chip_kicks,
+                "chip_share": self.chip_kicks / self.kicks if self.kicks else math.nan,
+                "chip_completion_rate": self.chips_completed / self.chip_kicks
+                if self.chip_kicks
+                else math.nan,
+            }
         if not self.shots:
-            return {}
-        return {
+            return chip
+        return chip | {
             "shots": self.shot_kicks,
             "goals": self.goals,
             "shot_share": self.shot_kicks / self.kicks if self.kicks else math.nan,

@@ -155,6 +155,13 @@ def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
         common.update(shots=True, goal_gain=args.goal_gain)
     elif args.goal_gain is not None:
         raise UsageError("--goal-gain: takes --shots (without shots nothing scores)")
+    if args.chips:
+        if args.physics != "realistic":
+            raise UsageError(
+                "--chips: needs --physics realistic "
+                f"(the paper's physics has no chip; got --physics {args.physics})"
+            )
+        common.update(chips=True)
     try:
         reports = [
             evaluate_policies(
@@ -292,6 +299,16 @@ def _add_shot_options(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_chip_option(p: argparse.ArgumentParser) -> None:
+    """``--chips``."""
+    p.add_argument(
+        "--chips",
+        action="store_true",
+        help="the fuzzy policies plan with chips and chip when a chip grades better than the best pass "
+        "(and the shot); realistic physics only; the table adds chips, chip share and chip completion",
+    )
+
+
 def add_evaluate_parser(sub: Any) -> None:
     """Add ``evaluate`` to the CLI's subparsers.
 
@@ -352,6 +369,7 @@ def add_evaluate_parser(sub: Any) -> None:
         help="physics that plans and judges the passes; both: each, and the cross table (default paper)",
     )
     _add_shot_options(p)
+    _add_chip_option(p)
     add_physics_params(p)
     p.add_argument(
         "--judge-param",
