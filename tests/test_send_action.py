@@ -5,11 +5,16 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 
-from action_scenes import HL, KEEPER_AND_TEAMMATE, OPEN_GOAL, scene, scene_dict
+from action_scenes import CHIP, HL, KEEPER_AND_TEAMMATE, OPEN_GOAL, scene, scene_dict
 from fuzzypass.action_sim import simulate_shot
+from fuzzypass.chip_judge import simulate_chips
+from fuzzypass.chips import chip_speed
+from fuzzypass.judge_rules import OUTCOME_NAMES
+from fuzzypass.physics import RealisticPhysics
 from fuzzypass.shot_judge import simulate_shots
 from fuzzypass.web.app import create_app
 
@@ -103,3 +108,56 @@ def test_a_chip_under_the_papers_physics_says_it_has_none(client: TestClient) ->
         "/api/simulate", json={"scenario": scene_dict(*OPEN_GOAL), "action": "chip", "receiver": 2}
     )
     assert "paper's physics has no chip" in r.json()["detail"]
+
+
+# ---------------------------------------------------------------- chips
+
+
+def chip_request(seed: int, **extra: Any) -> dict[str, Any]:
+    ask = {
+        "scenario": scene_dict(*CHIP),
+        "receiver": 2,
+        "pass_point": [1.0, 0.0],
+        "seed": seed,
+        "physics": "realistic",
+    }
+    return {**ask, **extra}
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3, 4])
+def test_a_chip_over_a_standing_opponent_completes_where_the_flat_pass_is_intercepted(
+    client: TestClient, seed: int
+) -> None:
+    flat = client.post("/api/simulate", json=chip_request(seed)).json()
+    assert flat["outcome"] == "intercepted" and flat["interceptor"] == 1
+    r = client.post("/api/simulate", json=chip_request(seed, action="chip"))
+    assert r.status_code == 200, r.text
+    chip = r.json()
+    assert chip["outcome"] == "completed" and chip["action"] == "chip" and chip["receiver"] == 2
+    assert chip["kick_error_deg"] == pytest.approx(flat["kick_error_deg"])  # the same draw of the seed
+    assert client.post("/api/simulate", json=chip_request(seed, action="chip")).json() == chip
+    # the planner's chip speed when none is given; the playback's motion is the chip's own
+    assert chip["kick_speed"] == pytest.approx(chip_speed(np.array([4.0]), RealisticPhysics())[0])
+    assert chip["stop_time"] > chip["time"] and chip["delays"] == {"team": 0.05, "opponents": 0.2}
+    path = np.array(chip["path"])
+    assert path.shape[1] == 4 and path[0].tolist() == [0.0, -3.0, 0.0, 0.0]
+    assert np.all(np.diff(path[:, 0]) > 0) and path[-1, 0] == pytest.approx(chip["time"])
+    assert path[-1, 1:3] == pytest.approx(chip["point"], abs=1e-9)  # the flight ends where the judge says
+    over = path[np.argmin(np.abs(path[:, 1] + 2.4)), 3]
+    assert over > chip["low_height"] == 0.15  # over the opponent 0.6 m in front
+    assert {(r["side"], r["id"]) for r in chip["runs"]} == {("team", 2), ("opponents", 1)}
+
+
+def test_a_chip_at_a_given_speed_is_the_chip_judges(client: TestClient) -> None:
+    chip = client.post("/api/simulate", json=chip_request(5, action="chip", kick_speed=3.0)).json()
+    s = scene(*CHIP)
+    err = [math.radians(chip["kick_error_deg"])]
+    batch = simulate_chips(s.possessor_xy, [1.0, 0.0], 3.0, [1.0, 0.0], s.opponent_xy, s.field, err)
+    assert chip["outcome"] == OUTCOME_NAMES[int(batch.outcome[0])]
+    assert chip["time"] == pytest.approx(float(batch.time[0]))
+    assert chip["kick_speed"] == 3.0
+
+
+def test_a_chip_to_no_teammate_is_a_422(client: TestClient) -> None:
+    r = client.post("/api/simulate", json=chip_request(0, action="chip", receiver=9))
+    assert r.status_code == 422 and r.json()["detail"].startswith("receiver: 9")

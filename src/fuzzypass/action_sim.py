@@ -32,15 +32,25 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
+from fuzzypass.chip_judge import simulate_chips
+from fuzzypass.chips import CHIP, chip_speed
 from fuzzypass.judge_rules import OUTCOME_NAMES
 from fuzzypass.model import PassModel, get_model
-from fuzzypass.physics import Physics, RealisticPhysics, resolve_physics
+from fuzzypass.physics import ChipModel, Physics, RealisticPhysics, resolve_physics
 from fuzzypass.shot_judge import shot_speed, simulate_shots
 from fuzzypass.simulate import PassResult, RobotRun
 from fuzzypass.util import FloatArray, generator
 from fuzzypass.world import Scenario
 
-__all__ = ["ACTIONS", "PATH_STEP", "ActionResult", "simulate_shot"]
+__all__ = [
+    "ACTIONS",
+    "MAX_PATH_SAMPLES",
+    "PATH_STEP",
+    "ActionResult",
+    "chip_path",
+    "simulate_chip",
+    "simulate_shot",
+]
 
 #: The actions the page can send.
 ACTIONS = ("pass", "shot", "chip")
@@ -65,6 +75,7 @@ class ActionResult(PassResult):
         aim: The shot's aim ``(x, y)`` (``None`` for a chip).
         path: The chip's flight, ``(t, x, y, z)`` samples from the kick to ``time`` (empty for a shot).
         stop_time: When the chip would come to rest untouched, s (``None`` for a shot).
+        low_height: A chip's ball at most this high (m) can be touched: the chip model's robot height.
     """
 
     action: Literal["pass", "shot", "chip"] = "pass"
@@ -72,6 +83,7 @@ class ActionResult(PassResult):
     aim: tuple[float, float] | None = None
     path: tuple[Sample, ...] = ()
     stop_time: float | None = None
+    low_height: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """:meth:`PassResult.to_dict` with ``"action"``, ``"kick_speed"``, and ``"aim"`` or ``"path"``."""
@@ -84,6 +96,7 @@ class ActionResult(PassResult):
             out["aim"] = [self.aim[0], self.aim[1]]
         if self.path:
             out["path"] = [list(p) for p in self.path]
+            out["low_height"] = self.low_height
         return out
 
 
@@ -205,4 +218,127 @@ def simulate_shot(
         action="shot",
         kick_speed=v0,
         aim=(float(c[0]), float(c[1])),
+    )
+
+
+def chip_path(
+    a: ArrayLike, u: ArrayLike, speed: float, end: float, acc_roll: float, chip: ChipModel = CHIP
+) -> FloatArray:
+    """A chip's flight from ``a`` along the unit ``u`` up to ``end`` s as ``(t, x, y, z)`` samples.
+
+    Every :data:`PATH_STEP` s (a longer step when more than :data:`MAX_PATH_SAMPLES` would be
+    needed), every bounce before ``end`` (the ball on the ground there), and ``end``.
+
+    Returns:
+        (N, 4) samples, ``t`` ascending from 0 to ``end``.
+
+    Example:
+        >>> p = chip_path([0.0, 0.0], [1.0, 0.0], 4.5, 1.0, -0.35)
+        >>> p.shape, p[0].tolist(), round(float(p[:, 3].max()), 3), float(p[-1, 0])
+        ((52, 4), [0.0, 0.0, 0.0, 0.0], 0.516, 1.0)
+    """
+    end = max(float(end), 0.0)
+    step = max(PATH_STEP, end / (MAX_PATH_SAMPLES - 1))
+    h = chip.hops(speed)
+    bounces = h.t0[h.active & (h.t0 > 0.0) & (h.t0 < end)]
+    t = np.unique(np.concatenate([np.arange(0.0, end, step), bounces, [end]]))
+    s, z = chip.position(speed, t, acc_roll)
+    xy = np.asarray(a, dtype=float) + s[:, None] * np.asarray(u, dtype=float)
+    out: FloatArray = np.column_stack([t, xy, z])
+    return out
+
+
+def simulate_chip(
+    scenario: Scenario,
+    receiver: int,
+    point: ArrayLike | None,
+    speed: float | None,
+    rng: int | np.random.Generator,
+    *,
+    kick_sigma_deg: float | None = None,
+    model: PassModel | str | None = None,
+    physics: Physics | str | None = None,
+    chip: ChipModel = CHIP,
+) -> ActionResult:
+    """Chip the ball once to ``receiver`` and see what happens (:func:`~fuzzypass.chip_judge.simulate_chips`).
+
+    Args:
+        scenario: The scene.
+        receiver: The teammate the chip is for.
+        point: Where the chip is aimed (the plan's chip's ``pass_point``); ``None``: the receiver's spot.
+        speed: The chip speed, m/s, in ``(0, chip.v_max]``; ``None``: the planner's for the
+            distance (:func:`~fuzzypass.chips.chip_speed`).
+        rng: A seed or a numpy Generator (the kick error is drawn from it).
+        kick_sigma_deg: Standard deviation of the direction error (the model's default when ``None``).
+        model: The pass model (its kick error).
+        physics: Realistic physics or its name, as in :func:`~fuzzypass.simulate.simulate_pass`.
+        chip: The chip model.
+
+    Returns:
+        The :class:`ActionResult` with the flight (:func:`chip_path`) up to the end: the receiver
+        and every opponent run, the other teammates stand.
+
+    Raises:
+        ValueError: Not realistic physics (the paper's has no chip), a receiver that is no
+            teammate, a bad point, speed or kick error.
+
+    Example:
+        >>> import fuzzypass
+        >>> s = fuzzypass.Scenario.from_json('''{"field": "ssl-a", "team": [{"id": 1, "x": -3, "y": 0},
+        ...   {"id": 2, "x": 1, "y": 0}], "opponents": [{"id": 1, "x": -2.4, "y": 0}], "possessor": 1}''')
+        >>> r = simulate_chip(s, 2, (1, 0), None, rng=0, physics="realistic")
+        >>> r.outcome, r.kick_speed, round(max(p[3] for p in r.path), 2)
+        ('completed', 5.15625, 0.68)
+    """
+    phys = resolve_physics(physics, scenario.physics)
+    if not isinstance(phys, RealisticPhysics):
+        raise ValueError(f"action: the {phys.name}'s physics has no chip (only realistic physics)")
+    ids, b = scenario.receivers
+    hit = np.flatnonzero(ids == receiver)
+    if hit.size == 0:
+        raise ValueError(f"receiver: {receiver} is not a teammate of the possessor")
+    bi = b[hit[0]]
+    c = bi if point is None else _point(point, "pass_point")
+    a = scenario.possessor_xy
+    v0 = float(chip_speed(np.array([np.hypot(*(c - a))]), phys, chip)[0]) if speed is None else float(speed)
+    if not 0.0 < v0 <= chip.v_max:  # NaN too: no chip can be taken there
+        raise ValueError(f"kick_speed: {v0:g} must be in (0, {chip.v_max:g}] m/s (no chip is taken there)")
+    err, seed = _kick_error(rng, kick_sigma_deg, model)
+    stand = (scenario.team_ids != scenario.possessor) & (scenario.team_ids != receiver)
+    mates = scenario.team_xy[stand]
+    o = scenario.opponent_xy
+    res = simulate_chips(a, c, v0, bi, o, scenario.field, [err], physics=phys, teammates=mates, chip=chip)
+    v = res.velocity[0]
+    u = v / np.hypot(*v)
+    acc = phys.ball.acc_roll
+
+    def where(t: float) -> FloatArray:  # the ball's ground point t s after the kick
+        s, _ = chip.position(v0, t, acc)
+        out: FloatArray = a + u * float(s)
+        return out
+
+    end = float(res.time[0])
+    who, mate = int(res.interceptor[0]), int(res.blocker[0])
+    h = chip.hops(v0)
+    path = chip_path(a, u, v0, end, acc, chip)
+    return ActionResult(
+        outcome=OUTCOME_NAMES[int(res.outcome[0])],
+        receiver=int(receiver),
+        interceptor=int(scenario.opponent_ids[who]) if who >= 0 else None,
+        time=end,
+        point=(float(res.point[0, 0]), float(res.point[0, 1])),
+        kick_error_deg=math.degrees(err),
+        start=(float(a[0]), float(a[1])),
+        velocity=(float(v[0]), float(v[1])),
+        runs=_runs(
+            scenario, (int(receiver), bi, float(res.receiver_time[0])), res.opponent_times[0], end, where
+        ),
+        seed=seed,
+        physics=phys,
+        blocker=int(scenario.team_ids[stand][mate]) if mate >= 0 else None,
+        action="chip",
+        kick_speed=v0,
+        path=tuple((t, x, y, z) for t, x, y, z in path.tolist()),
+        stop_time=float(h.t_roll + h.v_roll / -acc),
+        low_height=chip.height,
     )

@@ -19,7 +19,7 @@ from typing import Any
 from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse
 
-from fuzzypass.action_sim import ActionResult, simulate_shot
+from fuzzypass.action_sim import ActionResult, simulate_chip, simulate_shot
 from fuzzypass.budget import BudgetError, Limits, grade_map_cost, pass_cost, plan_cost, simulate_cost
 from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.model import PassModel
@@ -41,7 +41,7 @@ from fuzzypass.web.schemas import (
     scenario_of,
 )
 from fuzzypass.web.workers import WorkerPool
-from fuzzypass.world import Scenario, ScenarioError, random_scenario
+from fuzzypass.world import Scenario, random_scenario
 
 __all__ = ["router", "run_budgeted", "simulation_motion"]
 
@@ -202,7 +202,7 @@ def _kick(
         return simulate_shot(scene, body.pass_point, seed, **how)
     assert body.receiver is not None  # SimulateRequest.check
     if body.action == "chip":
-        raise ScenarioError("action", "chips are not played yet")
+        return simulate_chip(scene, body.receiver, body.pass_point, body.kick_speed, seed, **how)
     return simulate_pass(scene, body.receiver, body.pass_point, seed, **how)
 
 
