@@ -19,7 +19,9 @@ the same run. The checkpoint is written atomically after every generation; on sh
 run whose driver died resumes from it on any machine.
 Tuned against several judges (``judges=``: physics that kick every training pass, for
 example the two ends of a range of real fields and opponents), the planner plans with
-``physics`` and the score is the mean over every preset and judge.
+``physics`` and the score is the mean over every preset and judge. With ``shots=True`` the
+policy scored may shoot (a goal worth ``goal_gain``), so the system is tuned for the shot it
+rates too. The objective and its scorers are :mod:`fuzzypass.tune_objective`'s.
 
 Example:
     >>> import fuzzypass
@@ -30,7 +32,6 @@ Example:
 
 from __future__ import annotations
 
-import contextlib
 import os
 import pickle
 import time
@@ -41,23 +42,19 @@ from typing import Any
 
 import numpy as np
 
-from fuzzypass.chunks import (
-    ShareSettings,
-    chunk_situations,
-    chunk_size,
-    cuts_per_chunk,
-    play_share,
-    run_streams,
-    share_ranges,
-)
-from fuzzypass.evaluation import evaluate_policies
 from fuzzypass.fuzzy import FuzzySystem, dump, load_system
 from fuzzypass.model import PassModel, get_model
-from fuzzypass.parallel import WorkerPool
 from fuzzypass.physics import Physics, get_physics
-from fuzzypass.policies import POLICIES
 from fuzzypass.search_space import SearchSpace
-from fuzzypass.tallies import PolicyStats, Tally
+from fuzzypass.tune_objective import (
+    HOLDOUT_SEED_OFFSET,
+    PoolScorer,
+    Presets,
+    RayScorer,
+    holdout_comparison,
+    presets_of,
+    score,
+)
 from fuzzypass.util import FloatArray, atomic_write
 from fuzzypass.world import DEFAULT_PRESET
 
@@ -71,267 +68,6 @@ __all__ = [
     "score",
     "tune",
 ]
-
-#: One field preset, or several that a run trains on together.
-Presets = str | Sequence[str]
-
-
-def presets_of(preset: Presets) -> tuple[str, ...]:
-    """The presets of ``preset`` as a tuple (one name: a tuple of one).
-
-    Example:
-        >>> presets_of("ssl-a"), presets_of(["ssl-a", "ssl-b"])
-        (('ssl-a',), ('ssl-a', 'ssl-b'))
-    """
-    return (preset,) if isinstance(preset, str) else tuple(preset)
-
-
-#: The held-out scenes of a tuning run with seed ``s`` are drawn with seed ``s + HOLDOUT_SEED_OFFSET``.
-HOLDOUT_SEED_OFFSET = 1_000_003
-
-
-_WORKER: dict[str, Any] = {}
-
-
-def _init_worker(settings: dict[str, Any]) -> None:
-    # In a worker Ctrl-C is ignored (fuzzypass.parallel): the parent stops the run, keeping the best.
-    _WORKER.update(settings)
-
-
-def score(
-    system: FuzzySystem,
-    *,
-    scenes: int,
-    seed: int,
-    preset: Presets = DEFAULT_PRESET,
-    kicks: int = 20,
-    penalty: float = 3.0,
-    model: PassModel | str | None = None,
-    physics: Physics | str | None = None,
-    jobs: int | None = None,
-    ray: str | None = None,
-    judges: Sequence[Physics] | None = None,
-) -> float:
-    """Expected gain (m per pass) of the ``fuzzy-dynamic`` policy with ``system``.
-
-    With several presets, the mean of the expected gains on ``scenes`` scenes of each; with
-    ``judges``, the passes are planned with ``physics`` and kicked by each judge, and the score is
-    the mean over every preset and judge.
-    Else the passes are planned and judged with ``physics`` (the paper's when ``None``),
-    on up to ``jobs`` processes or on the Ray cluster at ``ray`` (as
-    :func:`~fuzzypass.evaluation.evaluate_policies`: the same number either way).
-
-    Example:
-        >>> import fuzzypass
-        >>> gain = score(fuzzypass.load_system("paper"), scenes=8, seed=2, kicks=2)
-        >>> gain == score(fuzzypass.load_system("paper"), scenes=8, seed=2, kicks=2, jobs=1)
-        True
-    """
-    gains = [
-        _fuzzy_dynamic(system, scenes, seed, p, kicks, penalty, model, j, jobs, ray, physics).expected_gain
-        for p in presets_of(preset)
-        for j in _judges(physics, judges)
-    ]
-    return float(np.mean(gains))
-
-
-def _judges(physics: Physics | str | None, judges: Sequence[Physics] | None) -> tuple[Physics, ...]:
-    """The physics that kick the passes: ``judges``, or the planner's own."""
-    return (get_physics(physics),) if not judges else tuple(judges)
-
-
-def _fuzzy_dynamic(
-    system: FuzzySystem,
-    scenes: int,
-    seed: int,
-    preset: str,
-    kicks: int,
-    penalty: float,
-    model: PassModel | str | None,
-    physics: Physics | str | None = None,
-    jobs: int | None = None,
-    ray: str | None = None,
-    planned_with: Physics | str | None = None,
-) -> PolicyStats:
-    r = evaluate_policies(
-        scenes,
-        seed,
-        preset=preset,
-        system=system,
-        kicks=kicks,
-        penalty=penalty,
-        policies=["fuzzy-dynamic"],
-        calibration=False,
-        model=model,
-        physics=get_physics(physics),
-        planned_with=None if planned_with is None else get_physics(planned_with),
-        jobs=jobs,
-        ray=ray,
-    )
-    return r.policies["fuzzy-dynamic"]
-
-
-def holdout_comparison(
-    systems: dict[str, FuzzySystem],
-    *,
-    scenes: int,
-    seed: int,
-    preset: Presets = DEFAULT_PRESET,
-    kicks: int = 20,
-    penalty: float = 3.0,
-    model: PassModel | str | None = None,
-    physics: Physics | str | None = None,
-    jobs: int | None = None,
-    ray: str | None = None,
-    judges: Sequence[Physics] | None = None,
-) -> dict[str, PolicyStats]:
-    """The ``fuzzy-dynamic`` results of each system on held-out scenes of a run with ``seed``.
-
-    With several presets, a row per system and preset, labelled ``"LABEL, PRESET"``; with several
-    ``judges``, a row per judge too (``"LABEL, judge K"``, K from 1, in the order given).
-    The scenes are drawn with seed ``seed + HOLDOUT_SEED_OFFSET``: none of them is a
-    training scene of that run. Each pass is planned and judged with ``physics``, on up
-    to ``jobs`` processes or on the Ray cluster at ``ray``.
-
-    Example:
-        >>> import fuzzypass
-        >>> rows = holdout_comparison({"start": fuzzypass.load_system("paper")}, scenes=5, seed=0, kicks=2)
-        >>> list(rows), rows["start"].passes
-        (['start'], 10)
-    """
-    held = seed + HOLDOUT_SEED_OFFSET
-    presets = presets_of(preset)
-    kickers = _judges(physics, judges)
-
-    def name(label: str, p: str, k: int) -> str:
-        parts = [label] + ([p] if len(presets) > 1 else []) + ([f"judge {k + 1}"] if len(kickers) > 1 else [])
-        return ", ".join(parts)
-
-    return {
-        name(label, p, k): _fuzzy_dynamic(
-            system, scenes, held, p, kicks, penalty, model, judge, jobs, ray, physics
-        )
-        for label, system in systems.items()
-        for p in presets
-        for k, judge in enumerate(kickers)
-    }
-
-
-def _score_vector(x: FloatArray) -> float:
-    space: SearchSpace = _WORKER["space"]
-    return score(space.decode(x), **_WORKER["score"], jobs=1)  # the candidates share the cores
-
-
-# A candidate on Ray: its vector (None: the starting system), a training chunk and a share of it.
-_Item = tuple[FloatArray | None, int, int, int]
-
-
-def _training_data(space: SearchSpace, score_args: dict[str, Any]) -> dict[str, Any]:
-    """The training chunks (scenes and kick errors), drawn as :func:`score` draws them, and the settings.
-
-    What every Ray task of a run reads: put in the object store once per run. ``"groups"`` is the
-    number of chunks of each preset, in order (the parts are every preset's chunks, one after another).
-    """
-    m: PassModel = score_args["model"]
-    planner: Physics = score_args["physics"]
-    parts, groups = [], []
-    seed, scenes, kicks = score_args["seed"], score_args["scenes"], score_args["kicks"]
-    for preset in presets_of(score_args["preset"]):
-        for judge in _judges(planner, score_args.get("judges")):
-            batch, kick_rng, policy_rng = run_streams(seed, scenes, preset, None, m)
-            players = max(batch.team_xy.shape[1], batch.opponent_xy.shape[1])
-            chunk = chunk_size(players, m.candidate_count(), kicks, False)
-            chunks = chunk_situations(
-                batch, chunk, space.base, kicks, kick_rng, policy_rng, m.kick_sigma_deg, m, judge
-            )
-            mine = [(part, sit.errors, judge) for part, sit in chunks]
-            parts += mine
-            groups.append(len(mine))
-    return {"space": space, "parts": parts, "groups": groups, "model": m, "planner": planner}
-
-
-def _score_part(data: dict[str, Any], item: _Item) -> tuple[Any, FloatArray]:
-    """One Ray task: the ``fuzzy-dynamic`` kicks (outcomes, progress) of a candidate on a share of a chunk."""
-    x, c, lo, hi = item
-    space: SearchSpace = data["space"]
-    part, errors, judge = data["parts"][c]
-    settings = ShareSettings(
-        system=space.base if x is None else space.decode(x),
-        model=data["model"],
-        judge=judge,
-        planned_with=data["planner"],
-        policies={"fuzzy-dynamic": POLICIES["fuzzy-dynamic"]},
-        calibrate=False,
-    )
-    return play_share(settings, (part[lo:hi], errors[lo:hi])).kicks["fuzzy-dynamic"]
-
-
-class _RayScorer:
-    """Scores candidates on a Ray cluster: (candidate, share) tasks, each candidate's shares put together.
-
-    The training chunks go to the object store once (:func:`fuzzypass.cluster.share`). A
-    candidate's shares are joined chunk by chunk in chunk order and tallied as
-    :func:`score` tallies them, so its gain is the same number as the local score.
-    """
-
-    def __init__(self, address: str, space: SearchSpace, score_args: dict[str, Any]) -> None:
-        from fuzzypass import cluster
-
-        cluster.connect(address)
-        self._cluster = cluster
-        self._penalty = float(score_args["penalty"])
-        data = _training_data(space, score_args)
-        self._sizes = [len(part) for part, _, _ in data["parts"]]
-        self._groups: list[int] = data["groups"]
-        self._data = cluster.share(data)
-
-    def gains(self, xs: Sequence[FloatArray | None]) -> list[float]:
-        """The training gain of each candidate (``None``: the starting system), in order."""
-        cpus = self._cluster.cluster_cpus()
-        per_chunk = cuts_per_chunk(cpus, len(xs) * len(self._sizes))  # the gains do not depend on it
-        cuts = [share_ranges(n, per_chunk) for n in self._sizes]
-        items: list[_Item] = [(x, c, lo, hi) for x in xs for c, cut in enumerate(cuts) for lo, hi in cut]
-        results = self._cluster.ray_map(_score_part, items, shared=self._data)
-        gains = []
-        with contextlib.closing(results):  # Ctrl-C or a failed task: the tasks in flight are cancelled
-            for _ in xs:
-                per_preset, chunk = [], 0
-                for n_chunks in self._groups:
-                    tally = Tally()
-                    for cut in cuts[chunk : chunk + n_chunks]:
-                        got = [next(results) for _ in cut]
-                        tally.add(
-                            np.concatenate([outcome for outcome, _ in got]),
-                            np.concatenate([gained for _, gained in got]),
-                            self._penalty,
-                        )
-                    per_preset.append(tally.stats().expected_gain)
-                    chunk += n_chunks
-                gains.append(float(np.mean(per_preset)))
-        return gains
-
-    def close(self) -> None:
-        """Nothing to stop: the cluster stays for the process."""
-
-
-class _PoolScorer:
-    """Scores candidates on worker processes started once a run (:class:`~fuzzypass.parallel.WorkerPool`).
-
-    Each worker scores whole candidates in its one process (``jobs=1``): the candidates share the cores.
-    """
-
-    def __init__(self, jobs: int | None, space: SearchSpace, score_args: dict[str, Any]) -> None:
-        self._pool = WorkerPool(
-            jobs, initializer=_init_worker, initargs=({"space": space, "score": score_args},)
-        )
-
-    def gains(self, xs: Sequence[FloatArray]) -> list[float]:
-        """The training gain of each candidate, in order."""
-        return self._pool.map(_score_vector, xs)
-
-    def close(self) -> None:
-        """Stop the workers."""
-        self._pool.close()
 
 
 @dataclass(frozen=True)
@@ -403,6 +139,8 @@ def tune(
     ray: str | None = None,
     progress: Callable[[Generation], None] | None = None,
     judges: Sequence[Physics] | None = None,
+    shots: bool = False,
+    goal_gain: float | None = None,
 ) -> TuneResult:
     """Run CMA-ES; write the best system to ``out`` after every generation (the module docstring says how).
 
@@ -428,12 +166,14 @@ def tune(
         ray: Score on the Ray cluster at this address (:func:`fuzzypass.cluster.connect`), not with ``jobs``.
         progress: Called after every generation with its :class:`Generation` (scenes per second too).
         judges: Physics that each kick every training pass (``physics`` plans); ``None``: ``physics``.
+        shots: The policy scored may shoot (:func:`~fuzzypass.tune_objective.score`).
+        goal_gain: A goal's worth with ``shots``, m (``None``: the field's length).
 
     Returns:
         The :class:`TuneResult`. On Ctrl-C the best system so far is on disk and the interrupt propagates.
 
     Raises:
-        ValueError: The checkpoint was made with other settings, or both ``jobs`` and ``ray``.
+        ValueError: Other settings in the checkpoint, ``jobs`` and ``ray``, ``goal_gain`` without ``shots``.
         fuzzypass.cluster.ClusterError: No Ray, no cluster, or a task's worker died on every try.
 
     Example:
@@ -442,21 +182,31 @@ def tune(
         ...     tune(f"{d}/t.fis", scenes=10, generations=1, popsize=3, kicks=2, jobs=1).generations
         1
     """
-    cma = _cma()
-    n_jobs = jobs if jobs is not None else workers
-    if ray is not None and n_jobs is not None:
-        raise ValueError("jobs and ray: give one (worker processes here, or tasks on a Ray cluster)")
-    space, score_args = _setup(base, model, rules, scenes, seed, preset, kicks, penalty, physics, judges)
+    n_jobs = _jobs(jobs, workers, ray)
+    setup = (base, model, rules, scenes, seed, preset, kicks, penalty, physics, judges, (shots, goal_gain))
+    space, score_args = _setup(*setup)
     out_path, ckpt = _paths(out, checkpoint)
-    on_ray = _RayScorer(ray, space, score_args) if ray is not None else None
-    state = _start(cma, ckpt, resume, space, score_args, popsize, sigma0, on_ray, n_jobs)
-    scorer = on_ray if on_ray is not None else _PoolScorer(n_jobs, space, score_args)
+    on_ray = RayScorer(ray, space, score_args) if ray is not None else None
+    state = _start(ckpt, resume, space, score_args, popsize, sigma0, on_ray, n_jobs)
+    scorer = on_ray if on_ray is not None else PoolScorer(n_jobs, space, score_args)
     try:
         _generations(state, space, scorer.gains, generations, out_path, ckpt, on_generation, progress)
     finally:
         scorer.close()
         dump(space.decode(state["best_x"]), out_path)
     return _result(space, state)
+
+
+def _jobs(jobs: int | None, workers: int | None, ray: str | None) -> int | None:
+    """The worker processes of a run (``jobs``, else its former name ``workers``), none with ``ray``.
+
+    Raises:
+        ValueError: Both processes and ``ray``.
+    """
+    n_jobs = jobs if jobs is not None else workers
+    if ray is not None and n_jobs is not None:
+        raise ValueError("jobs and ray: give one (worker processes here, or tasks on a Ray cluster)")
+    return n_jobs
 
 
 def _paths(out: str | os.PathLike[str], checkpoint: str | os.PathLike[str] | None) -> tuple[Path, Path]:
@@ -490,11 +240,19 @@ def _setup(
     penalty: float,
     physics: Physics | str | None,
     judges: Sequence[Physics] | None = None,
+    aims: tuple[bool, float | None] = (False, None),
 ) -> tuple[SearchSpace, dict[str, Any]]:
     """The search space around ``base`` (checked against the model), and :func:`score`'s settings.
 
-    The settings are what a checkpoint is checked against on resume.
+    The settings are what a checkpoint is checked against on resume; ``aims`` is ``(shots,
+    goal_gain)``, in the settings only with shots, so a checkpoint made before shots still resumes.
+
+    Raises:
+        ValueError: ``goal_gain`` without shots.
     """
+    shots, goal_gain = aims
+    if goal_gain is not None and not shots:
+        raise ValueError("goal_gain: takes shots (without shots nothing scores)")
     m = get_model(model)
     base_sys = load_system(m.default_system) if base is None else base
     m.check(base_sys)
@@ -509,18 +267,19 @@ def _setup(
     }
     if judges:
         score_args["judges"] = tuple(get_physics(j) for j in judges)
+    if shots:
+        score_args |= {"shots": True, "goal_gain": goal_gain}
     return SearchSpace(base_sys, rules=rules), score_args
 
 
 def _start(
-    cma: Any,
     ckpt: Path,
     resume: bool,
     space: SearchSpace,
     score_args: dict[str, Any],
     popsize: int | None,
     sigma0: float,
-    on_ray: _RayScorer | None,
+    on_ray: RayScorer | None,
     jobs: int | None,
 ) -> dict[str, Any]:
     """The run's state: the checkpoint's when resuming from one, else a new CMA-ES and the start gain.
@@ -530,7 +289,9 @@ def _start(
 
     Raises:
         ValueError: The checkpoint was made with other settings.
+        ImportError: No ``cma`` package.
     """
+    cma = _cma()
     if resume and ckpt.exists():
         with open(ckpt, "rb") as fh:
             state: dict[str, Any] = pickle.load(fh)  # our own checkpoint file

@@ -4,7 +4,10 @@ Every file option is checked before any work: ``--out`` names a ``.fis`` file
 in a writable folder, and the checkpoint (``--checkpoint``, by default
 ``OUT.ckpt``) is a file in one too. The best system so far is in ``--out``
 after every generation; Ctrl-C says so (exit status 130). After training, the
-start and the tuned system are compared on held-out scenes.
+start and the tuned system are compared on held-out scenes. With ``--shots`` the
+policy the objective plays may shoot (a goal worth ``--goal-gain``, the field's length by
+default), in training and on the held-out scenes, whose rows then say how often each
+system shot and scored.
 
 Example:
     >>> from fuzzypass.cli.options import CommandParser
@@ -45,6 +48,7 @@ from fuzzypass.parallel import MAX_JOBS
 
 if TYPE_CHECKING:
     from fuzzypass.physics import Physics
+    from fuzzypass.tallies import PolicyStats
     from fuzzypass.tune import Generation
 
 __all__ = ["add_tune_parser"]
@@ -134,6 +138,46 @@ def _judges_of(args: argparse.Namespace, physics: Physics) -> list[Physics] | No
     return judges
 
 
+def _shots_of(args: argparse.Namespace, model: Any) -> dict[str, Any]:
+    """``--shots`` and ``--goal-gain`` as keywords of the objective (none without ``--shots``).
+
+    Raises:
+        UsageError: ``--goal-gain`` without ``--shots``, or a model that cannot rate shots.
+    """
+    if not args.shots:
+        if args.goal_gain is not None:
+            raise UsageError("--goal-gain: takes --shots (without shots nothing scores)")
+        return {}
+    from fuzzypass import shots
+
+    try:
+        shots.check_model(model)
+    except ValueError as exc:
+        raise UsageError(f"--shots: {str(exc).split(': ', 1)[1]}") from None
+    return {"shots": True, "goal_gain": args.goal_gain}
+
+
+def _shot_lines(rows: dict[str, PolicyStats]) -> str:
+    """The held-out rows' shots and goals (``--shots``): one line per row, none without shots.
+
+    Example:
+        >>> from fuzzypass.tallies import Tally
+        >>> _shot_lines({"start": Tally().stats()})
+        ''
+    """
+    return "".join(
+        f"{label}: {r.shots} shots of {r.passes} kicks ({100 * (r.shot_share or 0.0):.1f}%), "
+        f"{r.goals} goals ({100 * r.goal_rate:.1f}% of the shots)\n"
+        for label, r in rows.items()
+        if r.shots is not None and r.goal_rate is not None
+    )
+
+
+def _goal_words(goal_gain: float | None) -> str:
+    """What a goal is worth, in words (``--goal-gain``; the field's length by default)."""
+    return "the field's length" if goal_gain is None else f"{goal_gain:g} m"
+
+
 def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
     from fuzzypass.cluster import ClusterError
     from fuzzypass.report import holdout_table
@@ -156,7 +200,7 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
         "jobs": args.jobs,
         "ray": args.ray,
         "judges": _judges_of(args, physics),
-    }
+    } | _shots_of(args, model)
 
     def report(gen: Generation) -> None:
         io.err.write(
@@ -196,13 +240,35 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
     io.out.write(
         (f"physics: {physics.name}\n" if physics.name != "paper" else "")
         + "".join(f"judge {k + 1}: {' '.join(text.split(','))}\n" for k, text in enumerate(args.judge or []))
+        + (f"shots: on, a goal worth {_goal_words(args.goal_gain)}\n" if args.shots else "")
         + f"training: {args.scenarios} scenes, seed {args.seed}; gain {result.start_gain:.4f} -> "
         f"{result.train_gain:.4f} m per pass after {result.generations} generations\n"
         f"held-out: {holdout} scenes, seed {args.seed + HOLDOUT_SEED_OFFSET}\n"
         f"{holdout_table(rows)}\n"
+        f"{_shot_lines(rows)}"
         f"written: {args.out}\n"
     )
     return 0
+
+
+def _add_objective_options(p: argparse.ArgumentParser) -> None:
+    """``--judge``, ``--shots`` and ``--goal-gain``: who kicks the objective's passes, whether it shoots."""
+    from fuzzypass.world import MAX_MAGNITUDE
+
+    p.add_argument("--judge", action="append", metavar="KEY=VALUE,...", help=_JUDGE_HELP)
+    p.add_argument(
+        "--shots",
+        action="store_true",
+        help="the objective's policy plans the shot too and shoots when it grades at least as well as the "
+        "best pass (a goal gains --goal-gain, a missed shot loses the penalty), in training and held out: "
+        "the system, which rates the shot too, is tuned for shooting",
+    )
+    p.add_argument(
+        "--goal-gain",
+        type=float_in(0.0, MAX_MAGNITUDE),
+        default=None,
+        help="what a goal is worth in metres of progress, with --shots (default: the field's length)",
+    )
 
 
 def add_tune_parser(sub: Any) -> None:
@@ -282,6 +348,6 @@ def add_tune_parser(sub: Any) -> None:
         help="physics that plans and judges every training and held-out pass (default paper)",
     )
     add_physics_params(p)
-    p.add_argument("--judge", action="append", metavar="KEY=VALUE,...", help=_JUDGE_HELP)
+    _add_objective_options(p)
     add_model(p)
     p.set_defaults(handler=_cmd_tune)
