@@ -13,8 +13,9 @@ import pytest
 
 import fuzzypass
 from action_scenes import CHIP, scene
-from fuzzypass.chips import chip_speed
+from fuzzypass.chips import SPEEDS, chip_speed, rate_chips
 from fuzzypass.cli import main
+from fuzzypass.pass_rules import UNREACHABLE
 from fuzzypass.physics import ChipModel, RealisticPhysics
 from fuzzypass.world import ScenarioError, SceneBatch
 
@@ -156,6 +157,74 @@ def test_the_chip_speed() -> None:
     chip = ChipModel()
     _, z, speed = chip.at_distance(v[1:4], np.array([2.0, 4.0, 8.0]), ph.ball.acc_roll)
     assert np.all(z <= chip.height) and np.all(speed <= ph.v_receive)
+
+
+def grid_speed(d: np.ndarray, ph: RealisticPhysics, chip: ChipModel) -> np.ndarray:
+    """The chip speed by its definition: fly every grid speed to every distance, keep the fastest taken."""
+    grid = chip.v_max * np.arange(1, SPEEDS + 1) / SPEEDS
+    _, _, speed = chip.at_distance(grid, d[:, None], ph.ball.acc_roll)
+    ok = chip.low(grid, d[:, None], ph.ball.acc_roll) & (speed <= ph.v_receive)
+    best = np.where(ok, grid, -1.0).max(axis=1)
+    return np.where(best > 0.0, best, np.nan)
+
+
+@pytest.mark.parametrize(
+    ("chip", "v_receive"),
+    [
+        (ChipModel(), 2.5),
+        (ChipModel(angle=30.0, v_max=6.0, z_damping=0.8, max_hops=12), 4.0),
+        (ChipModel(height=0.05, xy_damping_first=1.0, xy_damping=1.0, max_hops=2), 1.0),
+    ],
+)
+def test_the_chip_speed_is_the_grid_search(chip: ChipModel, v_receive: float) -> None:
+    # chip_speed reads the speed off pieces of ground distance worked out once; it must be the
+    # fastest grid speed that flies low enough and slow enough there, at every distance,
+    # including where one speed's piece starts or ends (a bounce, the robots' height)
+    ph = RealisticPhysics(v_receive=v_receive)
+    grid = chip.v_max * np.arange(1, SPEEDS + 1) / SPEEDS
+    h = chip.hops(grid)
+    ends = np.concatenate([h.s0[h.active], h.s_roll, chip.max_distance(grid, ph.ball.acc_roll)])
+    d = np.concatenate(
+        [np.linspace(0.0, 14.0, 4001), ends, np.nextafter(ends, 0.0), np.nextafter(ends, 99.0)]
+    )
+    np.testing.assert_array_equal(chip_speed(d, ph, chip), grid_speed(d, ph, chip))
+
+
+def test_the_hop_first_layout_flies_the_same() -> None:
+    chip = ChipModel()
+    h = chip.hops(np.array([[2.0], [4.5], [5.5]]))
+    s = np.linspace(0.0, 9.0, 50)[None, :]
+    last = chip.at_distance(0, s, ACC_ROLL, h)
+    first = chip.at_distance(0, s, ACC_ROLL, h.hop_first(), hop_axis=0)
+    for x, y in zip(last, first, strict=True):
+        np.testing.assert_array_equal(x, y)
+    with pytest.raises(ValueError, match="hop_axis"):
+        chip.at_distance(4.0, s, ACC_ROLL, h, hop_axis=1)
+
+
+def test_one_evaluation_gives_the_chips_and_shot_of_their_own() -> None:
+    # the planner grades the shot's and the chips' rows in one evaluation; each must be what
+    # rate_shots and rate_chips give on their own
+    from fuzzypass.model import PAPER
+    from fuzzypass.shots import rate_shots
+
+    for seed in range(5):
+        s = fuzzypass.random_scenario(seed, "ssl-a")
+        batch = SceneBatch.one(s)
+        d = fuzzypass.decide(batch, physics="realistic", shots=True, chips=True)
+        st = PAPER.settings(physics="realistic")
+        a, (_, b) = s.possessor_xy[None], s.receivers
+        alone = rate_shots(a, s.opponent_xy[None], b[None], s.field, s.speeds, PAPER, st)
+        assert d.shots is not None and d.chips is not None
+        for name in ("grade", "inputs", "aim", "refused"):
+            np.testing.assert_array_equal(getattr(d.shots, name), getattr(alone, name))
+        own = np.arange(b.shape[0])
+        chips = rate_chips(a, d.chips.point, b[None], s.opponent_xy[None], s.field,
+                           np.zeros(own.shape, np.int8)[None], PAPER, st, own=own)  # fmt: skip
+        keep = d.chips.refused[0] != UNREACHABLE  # (the flat pass's codes there can refuse a chip)
+        assert keep.any()
+        for name in ("grade", "inputs", "kick_speed", "refused"):
+            np.testing.assert_array_equal(getattr(chips, name)[0][keep], getattr(d.chips, name)[0][keep])
 
 
 def test_a_physics_range_rates_the_corners() -> None:

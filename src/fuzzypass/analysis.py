@@ -31,7 +31,7 @@ from __future__ import annotations
 import threading
 import weakref
 from collections.abc import Callable, Sequence
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -51,7 +51,16 @@ from fuzzypass.timing import reach_candidates
 from fuzzypass.util import BoolArray, FloatArray, IndexArray
 from fuzzypass.world import Field, Speeds
 
-__all__ = ["Candidates", "PlanSettings", "candidates", "input_ranges", "rate_candidates", "robust_pick"]
+__all__ = [
+    "Candidates",
+    "Pending",
+    "PlanSettings",
+    "candidates",
+    "grade_pending",
+    "input_ranges",
+    "rate_candidates",
+    "robust_pick",
+]
 
 
 class PlanSettings(NamedTuple):
@@ -255,6 +264,44 @@ def _rate_robust(
     flat = np.full(ok.shape, -np.inf)
     flat[at] = g.reshape(-1).take(pick)
     return inputs_by_pass(cols, batch), flat.reshape(batch)
+
+
+class Pending(NamedTuple):
+    """Input rows waiting for their grades, and what makes the answer of them.
+
+    What a rater that is not a pass (the shot, the chips) hands :func:`grade_pending`, so that
+    several raters share one evaluation of the system.
+
+    Attributes:
+        rows: (N, n_inputs) unclipped input rows to grade (N may be 0).
+        finish: The answer from the rows' grades (N,) (NaN where nothing fired).
+    """
+
+    rows: FloatArray
+    finish: Callable[[FloatArray], Any]
+
+
+def grade_pending(pending: Sequence[Pending], grades: Callable[[FloatArray], FloatArray]) -> list[Any]:
+    """Each pending rater's answer, every row graded in one evaluation (none when there is no row).
+
+    Rows are graded independently, so the answers are those of one evaluation each.
+
+    Example:
+        >>> import fuzzypass
+        >>> from fuzzypass.model import PAPER
+        >>> paper = fuzzypass.load_system("paper")
+        >>> rows = np.array([[11.0, 3, 2, 3], [5.0, 0, 0, 0]])
+        >>> out = lambda g: g.tolist()
+        >>> grade_pending([Pending(rows[:1], out), Pending(rows[1:], out), Pending(rows[:0], out)],
+        ...               lambda x: PAPER.grades(paper, x).round(2))
+        [[14.64], [19.73], []]
+    """
+    if not pending:
+        return []
+    sizes = [p.rows.shape[0] for p in pending]
+    g = grades(np.concatenate([p.rows for p in pending])) if sum(sizes) else np.empty(0)
+    ends = np.cumsum([0, *sizes]).tolist()
+    return [p.finish(g[lo:hi]) for p, lo, hi in zip(pending, ends, ends[1:], strict=False)]
 
 
 def robust_pick(g: FloatArray) -> IndexArray:

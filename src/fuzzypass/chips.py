@@ -42,14 +42,15 @@ Example:
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from functools import lru_cache
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
-from fuzzypass.analysis import PlanSettings, robust_pick
+from fuzzypass.analysis import Pending, PlanSettings, grade_pending, robust_pick
 from fuzzypass.features import require_paper_inputs
 from fuzzypass.geometry import goal_distance
 from fuzzypass.model import PassModel
@@ -77,6 +78,7 @@ __all__ = [
     "check_model",
     "chip_options",
     "chip_speed",
+    "pending_chips",
     "rate_chips",
 ]
 
@@ -101,6 +103,7 @@ SPEEDS = 32
 #: Samples of the path inside a pass for the line danger.
 SAMPLES = 16
 _ACROSS = np.array([-1.0, -0.5, 0.0, 0.5, 1.0])
+_FRACTIONS = np.arange(1, SAMPLES + 1) / SAMPLES  # inside the pass, and last the pass point
 
 
 @dataclass(frozen=True)
@@ -189,81 +192,188 @@ def _grid(chip: ChipModel) -> tuple[FloatArray, Hops]:
     return grid, chip.hops(grid)
 
 
+@lru_cache(maxsize=32)
+def _grid_first(chip: ChipModel) -> tuple[Hops, IndexArray]:
+    """The grid's hops laid out hop first (:meth:`~fuzzypass.physics.chip.Hops.hop_first`), their counts."""
+    _, h = _grid(chip)
+    counts = h.active.sum(axis=-1)  # the hops that happen are a prefix
+    counts.flags.writeable = False
+    return h.hop_first(), counts
+
+
+def _hops_at(chip: ChipModel, index: IndexArray) -> Hops:
+    """The hops of grid speeds ``index`` (any shape), hop first: ``(H, *index.shape)``, ``hops``' values.
+
+    The hop axis is cut after the last hop any of these chips makes (the hops that do not
+    happen count nowhere), so the flights work on fewer hops.
+    """
+    first, counts = _grid_first(chip)
+    last = int(counts.take(index).max(initial=1))
+    hop = (x[:last].take(index, axis=1) for x in first[:5])
+    return Hops._make([*hop, *(x.take(index) for x in first[5:])])
+
+
+#: Ground distance (m) about each end of :func:`_table`'s pieces inside which the grid decides.
+_MARGIN = 1e-9
+
+
+@lru_cache(maxsize=32)
+def _table(
+    chip: ChipModel, acc_roll: float, v_receive: float
+) -> tuple[FloatArray, FloatArray, IndexArray, FloatArray, FloatArray]:
+    """Where each grid speed can be taken, as pieces of ground distance (built once per chip and physics).
+
+    Each hop is low on its way down below :attr:`~ChipModel.height` and, after the first, on its
+    way up to it too (the roots of ``vz tau - g tau^2 / 2 = height``; the whole hop when its apex
+    is not higher); it can be taken there when its ground speed is at most ``v_receive``. The roll
+    can be taken from where it has slowed to ``v_receive`` to where it stops. Returns the pieces'
+    ``lo``, ``hi`` (m), their grid speed index, and the distances near which rounding decides
+    with a margin each: the pieces' ends (the root of a hop whose apex is near the height is
+    ill-conditioned: a wider margin) and every hop's start and end.
+    """
+    grid, h = _grid(chip)
+    g = chip.g
+    vz, vxy, s0 = h.vz, h.vxy, h.s0  # (G, H)
+    end = s0 + vxy * (2.0 * vz / g)
+    disc = vz * vz - 2.0 * g * chip.height
+    root = np.sqrt(np.maximum(disc, 0.0))
+    high = disc > 0.0
+    first = np.arange(vz.shape[1]) == 0
+    up = np.where(high, s0 + vxy * (vz - root) / g, end)  # the way up is low to here (not the first hop's)
+    down = np.where(high, s0 + vxy * (vz + root) / g, np.where(first, s0 + vxy * vz / g, end))
+    fast = h.active & (vxy <= v_receive)
+    with np.errstate(divide="ignore"):
+        wide = np.where(high, _MARGIN + vxy * 1e-12 / root, _MARGIN)
+    r_stop = h.v_roll * h.v_roll / (-2.0 * acc_roll)
+    r_slow = np.maximum((h.v_roll * h.v_roll - v_receive * v_receive) / (-2.0 * acc_roll), 0.0)
+    index = np.broadcast_to(np.arange(grid.shape[0])[:, None], vz.shape)
+    keep_up, keep_down = fast & ~first, fast & (down < end)
+    lo = np.concatenate([s0[keep_up], down[keep_down], h.s_roll + r_slow])
+    hi = np.concatenate([up[keep_up], end[keep_down], h.s_roll + r_stop])
+    at = np.concatenate([index[keep_up], index[keep_down], np.arange(grid.shape[0])])
+    # Every hop's start and end too: rounding can leave a point between two hops in neither.
+    bounds = np.concatenate([s0[h.active], end[h.active]])
+    ends = np.concatenate([lo, hi, bounds])
+    n_up, n_down, n_g = int(keep_up.sum()), int(keep_down.sum()), grid.shape[0]
+    margin = np.concatenate(  # lo's, hi's, the bounds'
+        [np.full(n_up, _MARGIN), wide[keep_down], np.full(n_g, _MARGIN), wide[keep_up]]
+    )
+    margin = np.concatenate([margin, np.full(n_down + n_g + bounds.shape[0], _MARGIN)])
+    for x in (lo, hi, at, ends, margin):
+        x.flags.writeable = False
+    return lo, hi, at, ends, margin
+
+
+def _grid_index(distance: FloatArray, physics: RealisticPhysics, chip: ChipModel) -> IndexArray:
+    """:func:`_speed_index` by evaluating the flight at every grid speed (the definition)."""
+    grid, h = _grid(chip)
+    time, z, speed = chip.at_distance(grid, distance[..., None], physics.ball.acc_roll, h)
+    ok = chip.reachable(h, time, z) & (speed <= physics.v_receive)
+    last = SPEEDS - 1 - np.argmax(ok[..., ::-1], axis=-1)
+    out: IndexArray = np.where(ok.any(axis=-1), last, -1)
+    return out
+
+
+def _speed_index(distance: FloatArray, physics: RealisticPhysics, chip: ChipModel) -> IndexArray:
+    """The grid index of :func:`chip_speed` for each distance (-1: none), from :func:`_table`'s pieces.
+
+    A distance within a piece end's margin is left to :func:`_grid_index` (rounding decides
+    there), so the index is the grid's exactly.
+    """
+    lo, hi, at, ends, margin = _table(chip, physics.ball.acc_roll, physics.v_receive)
+    dd = distance[..., None]
+    out: IndexArray = np.where((dd >= lo) & (dd <= hi), at, -1).max(axis=-1, initial=-1)
+    near = (np.abs(dd - ends) < margin).any(axis=-1)
+    if near.any():
+        out[near] = _grid_index(distance[near], physics, chip)
+    return out
+
+
 def chip_speed(distance: FloatArray, physics: RealisticPhysics, chip: ChipModel = CHIP) -> FloatArray:
     """The chip speed for each pass distance: the fastest on the grid that can be taken there (NaN: none).
 
     Taken: low enough (:meth:`~fuzzypass.physics.ChipModel.low`) and no faster along the ground
-    than ``physics.v_receive``.
+    than ``physics.v_receive``. Found from the pieces of ground distance where each grid speed
+    can be taken (worked out once per chip model and physics), not by flying every grid speed.
 
     Example:
         >>> from fuzzypass.physics import RealisticPhysics
         >>> chip_speed(np.array([0.5, 4.0, 30.0]), RealisticPhysics()).round(3).tolist()
         [2.578, 5.156, nan]
     """
-    grid, h = _grid(chip)
-    time, z, speed = chip.at_distance(grid, distance[..., None], physics.ball.acc_roll, h)
-    ok = chip.reachable(h, time, z) & (speed <= physics.v_receive)
-    last = SPEEDS - 1 - np.argmax(ok[..., ::-1], axis=-1)
-    out: FloatArray = np.where(ok.any(axis=-1), grid[last], np.nan)
+    grid, _ = _grid(chip)
+    index = _speed_index(np.asarray(distance, dtype=float), physics, chip)
+    out: FloatArray = np.where(index >= 0, grid[index], np.nan)
     return out
 
 
+class _Ball(NamedTuple):
+    """Chips of (S, k) passes: each one's vector ``ac`` (S, k, 2), length ``d``, speed ``v``, hops ``h``."""
+
+    ac: FloatArray
+    d: FloatArray
+    v: FloatArray
+    h: Hops
+
+
 def _dangers(
-    a: FloatArray, c: FloatArray, o: FloatArray, v: FloatArray, p: RealisticPhysics, chip: ChipModel
+    a: FloatArray, o: FloatArray, ball: _Ball, p: RealisticPhysics, chip: ChipModel
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    """(S, k) line danger, receiver danger, the ball's time to ``c`` and its ground speed there."""
-    ac = c - a[:, None, :]
-    d = np.hypot(ac[..., 0], ac[..., 1])
-    acc = p.ball.acc_roll
-    frac = np.arange(1, SAMPLES + 1) / SAMPLES  # inside the pass, and last the pass point
-    s = d[..., None] * frac  # (S, k, K)
-    h = chip.hops(v).widen()
-    t_s, z_s, v_s = chip.at_distance(v, s, acc, h)
-    low = chip.reachable(h, t_s, z_s)
+    """(S, k) line danger, receiver danger, the ball's time to the pass point and its ground speed there.
+
+    ``ball.h``: the hops hop first, widened over the samples: ``(H, S, k, 1)``. An opponent's time to
+    touch the ball grows
+    with its distance, so the danger at each sample is the nearest opponent's: the opponents'
+    distances are reduced to their minimum before any time is worked out.
+    """
+    ac, d, v, h = ball
+    s = d[..., None] * _FRACTIONS  # (S, k, K)
+    t_s, z_s, v_s = chip.at_distance(v[..., None], s, p.ball.acc_roll, h, hop_axis=0)
+    low = chip.reachable(h, t_s, z_s, hop_axis=0)
     low[..., -1] = False  # the pass point is the receiver's (receiver danger)
-    pts = a[:, None, None, :] + ac[:, :, None, :] * frac[:, None]  # (S, k, K, 2)
-    rel = pts[:, :, None] - o[:, None, :, None, :]  # (S, k, m, K, 2)
-    dist = np.hypot(rel[..., 0], rel[..., 1])
-    present = np.isfinite(dist)
+    px, py = (a[:, None, None, i] + ac[:, :, None, i] * _FRACTIONS for i in (0, 1))  # (S, k, K) the samples
+    ox, oy = (o[..., i].T[:, :, None, None] for i in (0, 1))  # (m, S, 1, 1): the opponents first
+    dist = np.hypot(px - ox, py - oy)  # (m, S, k, K)
+    near = np.fmin.reduce(dist, axis=0, initial=np.inf)  # (S, k, K) the nearest opponent (none: inf)
     with np.errstate(divide="ignore", invalid="ignore"):
-        t_o = p.opponent_time(np.where(present, dist, np.inf))
-        ratio = np.where(t_o > 0.0, 3.0 * t_s[:, :, None] / t_o, np.inf)
-        line = np.where(low[:, :, None] & present, ratio, 0.0).max(axis=(2, 3), initial=0.0)
-        t_c, v_c = t_s[..., -1], v_s[..., -1]
-        to_c = t_o[..., -1].min(axis=2, initial=np.inf)  # the nearest opponent is the quickest
+        t_o = p.opponent_time(near)
+        ratio = np.where(t_o > 0.0, 3.0 * t_s / t_o, np.inf)
+        line = np.where(low, ratio, 0.0).max(axis=2, initial=0.0)
+        t_c, v_c, to_c = t_s[..., -1], v_s[..., -1], t_o[..., -1]
         recv = np.where(np.isinf(to_c), 0.0, np.where(to_c > 0.0, 3.0 * t_c / to_c, np.inf))
     return line, recv, t_c, v_c
 
 
 def _blocked(
-    a: FloatArray,
-    c: FloatArray,
-    team: FloatArray,
-    own: IndexArray,
-    v: FloatArray,
-    p: RealisticPhysics,
-    chip: ChipModel,
+    a: FloatArray, team: FloatArray, own: IndexArray, ball: _Ball, p: RealisticPhysics, chip: ChipModel
 ) -> Any:
-    """(S, k) whether a standing teammate (receiver ``j != own[i]``) is near a low part of chip ``i``."""
-    ac = c - a[:, None, :]  # (S, n, 2)
-    d = np.hypot(ac[..., 0], ac[..., 1])
-    rel = team[:, None, :, :] - a[:, None, None, :]  # (S, 1, n, 2): teammate j from the passer
+    """(S, k) whether a standing teammate (receiver ``j != own[i]``) is near a low part of chip ``i``.
+
+    ``ball.h``: the chips' hops, hop first (:func:`_hops_at`).
+    """
+    ac, d, v, h = ball
+    rx, ry = (team[..., i] - a[:, None, i] for i in (0, 1))  # (S, n): teammate j from the passer
+    ax, ay = ac[..., 0, None], ac[..., 1, None]  # (S, k, 1)
     with np.errstate(divide="ignore", invalid="ignore"):
-        u = (rel[..., 0] * ac[:, :, None, 0] + rel[..., 1] * ac[:, :, None, 1]) / d[..., None]  # (S, n, n)
-        hh = np.abs(rel[..., 0] * ac[:, :, None, 1] - rel[..., 1] * ac[:, :, None, 0]) / d[..., None]
+        u = (rx[:, None] * ax + ry[:, None] * ay) / d[..., None]  # (S, k, n)
+        hh = np.abs(rx[:, None] * ay - ry[:, None] * ax) / d[..., None]
     r = p.touch + TEAMMATE_MARGIN
     mine = own[:, None] == np.arange(team.shape[1])
     near = (hh <= r) & (u + r >= 0.0) & (u - r <= d[..., None]) & ~mine  # NaN rows: False
-    hit = np.zeros(near.shape, dtype=bool)
-    si, ci, ti = np.nonzero(near)  # the few teammates near a line: gathered, checked, scattered back
-    if si.size:
-        w = np.sqrt(np.maximum(r * r - hh[si, ci, ti] ** 2, 0.0))
-        s = np.clip(u[si, ci, ti, None] + w[:, None] * _ACROSS, 0.0, d[si, ci, None])  # (q, 5)
-        vq = v[si, ci]
-        h = chip.hops(vq).widen()
-        t_s, z_s, _ = chip.at_distance(vq, s, p.ball.acc_roll, h)
-        hit[si, ci, ti] = chip.reachable(h, t_s, z_s).any(axis=-1)
-    return hit.any(axis=-1)
+    hit = np.zeros(d.size, dtype=bool)
+    at = np.flatnonzero(near)  # the few teammates near a line: gathered, checked, scattered back
+    if at.size:
+        q = at // near.shape[-1]  # their chips, flat
+        hq = hh.reshape(-1).take(at)
+        w = np.sqrt(np.maximum(r * r - hq**2, 0.0))
+        s = np.maximum(u.reshape(-1).take(at)[:, None] + w[:, None] * _ACROSS, 0.0)
+        s = np.minimum(s, d.reshape(-1).take(q)[:, None])  # (q, 5) along the chip, inside it
+        n_h = h.vz.shape[0]
+        hop = [x.reshape(n_h, -1).take(q, axis=1)[..., None] for x in h[:5]]  # (H, q, 1)
+        flight = Hops._make([*hop, *(x.reshape(-1).take(q)[:, None] for x in h[5:])])
+        t_s, z_s, _ = chip.at_distance(v.reshape(-1).take(q)[:, None], s, p.ball.acc_roll, flight, hop_axis=0)
+        hit[q[chip.reachable(flight, t_s, z_s, hop_axis=0).any(axis=-1)]] = True
+    return hit.reshape(d.shape)
 
 
 def rate_chips(
@@ -301,48 +411,91 @@ def rate_chips(
         >>> round(float(r.kick_speed[0, 0]), 3), int(r.refused[0, 0])
         (5.156, 0)
     """
+    pending = pending_chips(a, c, b, o, field, flat_refused, settings, chip, own)
+    out: ChipArrays = grade_pending(
+        [pending], functools.partial(model.grades, settings.system, compat=settings.compat)
+    )[0]
+    return out
+
+
+def pending_chips(
+    a: FloatArray,
+    c: FloatArray,
+    b: FloatArray,
+    o: FloatArray,
+    field: Field,
+    flat_refused: NDArray[np.int8],
+    settings: PlanSettings,
+    chip: ChipModel = CHIP,
+    own: IndexArray | None = None,
+) -> Pending:
+    """:func:`rate_chips` up to the evaluation: the chips' input rows, and what makes their arrays of them.
+
+    The arguments are :func:`rate_chips`'s (the model aside); the planner grades these rows
+    in one evaluation with the shot's (:func:`~fuzzypass.analysis.grade_pending`).
+
+    Example:
+        >>> from fuzzypass.model import PAPER
+        >>> from fuzzypass.world import FIELD_PRESETS
+        >>> a, c = np.zeros((1, 2)), np.array([[[4.0, 0.0]]])
+        >>> st = PAPER.settings(physics="realistic")
+        >>> p = pending_chips(a, c, c, np.array([[[0.6, 0.0]]]), FIELD_PRESETS["ssl-a"].field,
+        ...                   np.zeros((1, 1), np.int8), st)
+        >>> p.rows.shape, round(float(p.finish(PAPER.grades(st.system, p.rows)).grade[0, 0]), 2)
+        ((1, 4), 16.38)
+    """
     ph = settings.physics
     s_n = c.shape[:2]
     own = np.arange(b.shape[1]) if own is None else own
     mine = b[:, own]
     move = np.hypot(c[..., 0] - mine[..., 0], c[..., 1] - mine[..., 1])
-    nan = np.full(s_n, np.nan)
     if not isinstance(ph, RealisticPhysics):
-        return ChipArrays(c, move, np.full((*s_n, 4), np.nan), np.full(s_n, -np.inf), nan, nan, nan, nan,
+        nan = np.full(s_n, np.nan)
+        none = ChipArrays(c, move, np.full((*s_n, 4), np.nan), np.full(s_n, -np.inf), nan, nan, nan, nan,
                           np.full(s_n, UNREACHABLE, np.int8))  # fmt: skip
-    d = np.hypot(c[..., 0] - a[:, None, 0], c[..., 1] - a[:, None, 1])
-    v = chip_speed(d, ph, chip)
-    ok = np.isfinite(v) & (flat_refused != DEFENSE_AREA) & (flat_refused != AREA_RUN)
-    v = np.where(ok, v, chip.v_max)
+        return Pending(np.empty((0, 4)), lambda _: none)
+    ac = c - a[:, None, :]
+    d = np.hypot(ac[..., 0], ac[..., 1])
+    index = _speed_index(d, ph, chip)
+    ok = (index >= 0) & (flat_refused != DEFENSE_AREA) & (flat_refused != AREA_RUN)
+    index = np.where(ok, index, SPEEDS - 1)  # the grid's last speed is v_max
+    v, h = _grid(chip)[0].take(index), _hops_at(chip, index)
     every = (ph, *corners_of(ph))
     rows = np.empty((len(every), *s_n, 4))  # (K, S, k, 4): the paper's four inputs
     rows[..., 0], rows[..., 3] = d, goal_distance(c, field.goal)
-    rows[0, ..., 1], rows[0, ..., 2], t_nominal, receive = _dangers(a, c, o, v, ph, chip)
+    ball = _Ball(ac, d, v, Hops._make([x[..., None] for x in h]))  # the hops widened over the samples
+    rows[0, ..., 1], rows[0, ..., 2], t_nominal, receive = _dangers(a, o, ball, ph, chip)
     for k, p in enumerate(every[1:], start=1):  # a range's corners (at most two)
-        rows[k, ..., 1], rows[k, ..., 2], _, _ = _dangers(a, c, o, v, p, chip)
+        rows[k, ..., 1], rows[k, ..., 2], _, _ = _dangers(a, o, ball, p, chip)
     ok &= ph.receiver_time(move) <= t_nominal
-    flat = rows.reshape(-1, 4)
-    grades = np.full(flat.shape[0], -np.inf)
     good = np.tile(ok.reshape(-1), len(every))
-    if good.any():
-        grades[good] = np.fmax(model.grades(settings.system, flat[good], settings.compat), -np.inf)
-    g = grades.reshape(len(every), -1)
-    kept = robust_pick(g) if len(every) > 1 else np.zeros(g.shape[1], dtype=np.intp)
-    cols = np.arange(g.shape[1])
-    grade, inputs = g[kept, cols].reshape(s_n), rows.reshape(len(every), -1, 4)[kept, cols].reshape(*s_n, 4)
-    blocked = _blocked(a, c, b, own, v, ph, chip) & ok
-    refused = np.where(ok, np.where(blocked, TEAMMATE, RATED), UNREACHABLE).astype(np.int8)
-    return ChipArrays(
-        point=c,
-        move=move,
-        inputs=np.where(ok[..., None], inputs, np.nan),
-        grade=np.where(refused == RATED, grade, -np.inf),
-        kick_speed=np.where(ok, v, np.nan),
-        ball_time=np.where(ok, t_nominal, np.nan),
-        receive_speed=np.where(ok, receive, np.nan),
-        landing=np.where(ok, chip.first_landing(v), np.nan),
-        refused=refused,
-    )
+    flat = rows.reshape(-1, 4)
+
+    def finish(graded: FloatArray) -> ChipArrays:
+        grades = np.full(flat.shape[0], -np.inf)
+        grades[good] = np.fmax(graded, -np.inf)
+        g = grades.reshape(len(every), -1)
+        kept = robust_pick(g) if len(every) > 1 else np.zeros(g.shape[1], dtype=np.intp)
+        cols = np.arange(g.shape[1])
+        grade, inputs = (
+            g[kept, cols].reshape(s_n),
+            rows.reshape(len(every), -1, 4)[kept, cols].reshape(*s_n, 4),
+        )
+        blocked = _blocked(a, b, own, _Ball(ac, d, v, h), ph, chip) & ok
+        refused = np.where(ok, np.where(blocked, TEAMMATE, RATED), UNREACHABLE).astype(np.int8)
+        return ChipArrays(
+            point=c,
+            move=move,
+            inputs=np.where(ok[..., None], inputs, np.nan),
+            grade=np.where(refused == RATED, grade, -np.inf),
+            kick_speed=np.where(ok, v, np.nan),
+            ball_time=np.where(ok, t_nominal, np.nan),
+            receive_speed=np.where(ok, receive, np.nan),
+            landing=np.where(ok, chip.first_landing(v), np.nan),
+            refused=refused,
+        )
+
+    return Pending(flat[good], finish)
 
 
 def better_chips(both: ChipArrays) -> ChipArrays:
@@ -389,19 +542,29 @@ def chip_options(
     )
     land = chips.landing[row].tolist()
     return tuple(
-        ChipOption(
-            receiver=ids[i],
-            grade=grade[i],
-            pass_point=(pts[i][0], pts[i][1]),
-            move=move[i],
-            inputs=dict(zip(names, inputs[i], strict=True)),
-            kick_speed=kick[i],
-            ball_time=t[i],
-            receive_speed=vr[i],
-            angle=chip.angle,
-            landing=land[i],
-            physics=physics,
-            refused={} if code[i] == RATED else {REFUSAL_KEYS[code[i]]: 1},
+        _option(
+            {
+                "receiver": ids[i],
+                "grade": grade[i],
+                "pass_point": (pts[i][0], pts[i][1]),
+                "move": move[i],
+                "inputs": dict(zip(names, inputs[i], strict=True)),
+                "kick_speed": kick[i],
+                "ball_time": t[i],
+                "receive_speed": vr[i],
+                "angle": chip.angle,
+                "landing": land[i],
+                "physics": physics,
+                "refused": {} if code[i] == RATED else {REFUSAL_KEYS[code[i]]: 1},
+                "action": "chip",
+            }
         )
         for i in keep
     )
+
+
+def _option(values: dict[str, Any]) -> ChipOption:
+    """A :class:`ChipOption` of every field's value, without ``__init__``'s cost (one a receiver)."""
+    obj = object.__new__(ChipOption)
+    obj.__dict__.update(values)
+    return obj

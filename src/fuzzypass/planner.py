@@ -31,6 +31,7 @@ Example:
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from functools import lru_cache
 from typing import Any
@@ -38,8 +39,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from fuzzypass.analysis import PlanSettings, robust_pick
-from fuzzypass.chips import ChipArrays, better_chips, rate_chips
+from fuzzypass.analysis import Pending, PlanSettings, grade_pending, robust_pick
+from fuzzypass.chips import better_chips, pending_chips
 from fuzzypass.chips import check_model as check_chip_model
 from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.model import PassModel, get_model
@@ -55,7 +56,7 @@ from fuzzypass.plans import (
     frozen_value,
     plan_of,
 )
-from fuzzypass.shots import check_model, rate_shots
+from fuzzypass.shots import check_model, pending_shots
 from fuzzypass.util import FloatArray, IndexArray, IntArray
 from fuzzypass.world import Field, Scenario, SceneBatch
 
@@ -282,7 +283,8 @@ def decide_batch(
     pass is its best candidate (ties: the smallest move), each scene's the best
     receiver (ties: the first), and the model gives the kick of each chosen pass.
     With ``shots``, each scene's shot on goal too (:func:`fuzzypass.shots.rate_shots`); with
-    ``chips``, a chip to each receiver's chosen point (:func:`fuzzypass.chips.rate_chips`).
+    ``chips``, a chip to each receiver's chosen point (:func:`fuzzypass.chips.rate_chips`); the
+    shot's and the chips' rows are graded in one evaluation (:func:`~fuzzypass.analysis.grade_pending`).
     Whole-batch array operations, no loop over scenes, receivers or candidates.
 
     Raises:
@@ -338,12 +340,37 @@ def decide_batch(
             "receive_speed": receive,
             "regions": cands.regions,
             "refused": cands.refused,
-            "shots": rate_shots(a, scenes.opponent_xy, b, fld, speeds, model, settings) if shots else None,
-            "chips": _chips(a, b, scenes.opponent_xy, chosen, choice, fld, cands.refused, model, settings)
-            if chips
-            else None,
+            **_actions(a, b, scenes, chosen, choice, cands.refused, model, settings, shots, chips),
         },
     )
+
+
+def _actions(
+    a: FloatArray,
+    b: FloatArray,
+    scenes: SceneBatch,
+    chosen: FloatArray,
+    choice: IndexArray,
+    refused: Any,
+    model: PassModel,
+    settings: PlanSettings,
+    shots: bool,
+    chips: bool,
+) -> dict[str, Any]:
+    """The decision's ``shots`` and ``chips`` (``None`` when not asked), all their rows in one evaluation."""
+    if not (shots or chips):
+        return {"shots": None, "chips": None}
+    o, fld = scenes.opponent_xy, scenes.field
+    pending = {}
+    if shots:
+        pending["shots"] = pending_shots(a, o, b, fld, scenes.speeds, model, settings)
+    if chips:
+        pending["chips"] = _chips(a, b, o, chosen, choice, fld, refused, settings)
+    grades = functools.partial(model.grades, settings.system, compat=settings.compat)
+    done = dict(zip(pending, grade_pending(list(pending.values()), grades), strict=True))
+    if chips:
+        done["chips"] = better_chips(done["chips"]) if choice.shape[0] else done["chips"]
+    return {"shots": done.get("shots"), "chips": done.get("chips")}
 
 
 def _chips(
@@ -354,18 +381,20 @@ def _chips(
     choice: IndexArray,
     fld: Field,
     refused: Any,
-    model: PassModel,
     settings: PlanSettings,
-) -> ChipArrays:
-    """Each receiver's better chip, to its spot or its chosen point (``chosen`` (2, S, n))."""
+) -> Pending:
+    """The chips to each receiver's spot and to its chosen point (``chosen`` (2, S, n)), to be graded.
+
+    Their :class:`~fuzzypass.chips.ChipArrays` hold ``2n`` chips, the spots' first (for
+    :func:`~fuzzypass.chips.better_chips`).
+    """
     n = choice.shape[1]
     c = np.concatenate([b, chosen.transpose(1, 2, 0)], axis=1)  # (S, 2n, 2): the spots, the chosen points
     at = np.concatenate([np.zeros_like(choice), choice], axis=1)  # candidate 0 is the spot
     own = np.concatenate([np.arange(n)] * 2)
-    rows = np.arange(n_s := choice.shape[0])[:, None]
+    rows = np.arange(choice.shape[0])[:, None]
     codes = np.zeros(at.shape, np.int8) if refused is None else refused[rows, own[None, :], at]
-    both = rate_chips(a, c, b, o, fld, codes, model, settings, own=own)
-    return better_chips(both) if n_s else both
+    return pending_chips(a, c, b, o, fld, codes, settings, own=own)
 
 
 def _passers_and_receivers(scenes: SceneBatch) -> tuple[FloatArray, FloatArray, IndexArray, IntArray]:

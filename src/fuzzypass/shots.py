@@ -42,12 +42,13 @@ Example:
 
 from __future__ import annotations
 
+import functools
 import threading
 import weakref
 
 import numpy as np
 
-from fuzzypass.analysis import PlanSettings, input_ranges, robust_pick
+from fuzzypass.analysis import Pending, PlanSettings, grade_pending, input_ranges, robust_pick
 from fuzzypass.features import require_paper_inputs
 from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.geometry import segments_blocked
@@ -58,7 +59,7 @@ from fuzzypass.plans import ShotArrays, frozen_value
 from fuzzypass.util import FloatArray
 from fuzzypass.world import Field, Speeds
 
-__all__ = ["check_model", "free_distance", "open_aim", "rate_shots", "shot_kick"]
+__all__ = ["check_model", "free_distance", "open_aim", "pending_shots", "rate_shots", "shot_kick"]
 
 #: Distances of :func:`free_distance`'s scan over the distance universe.
 FREE_SCAN = 181
@@ -152,16 +153,20 @@ def open_aim(a: FloatArray, o: FloatArray, field: Field, reach: float) -> tuple[
     lo_, hi_ = low[:, None], high[:, None]
     start = np.where(shades, np.clip(bearing - half, lo_, hi_), lo_)  # (S, m); none: empty at low
     end = np.where(shades, np.clip(bearing + half, lo_, hi_), lo_)
-    order = np.argsort(start, axis=1)
-    start, end = np.take_along_axis(start, order, 1), np.take_along_axis(end, order, 1)
+    n_s, m = start.shape
+    order = (
+        np.argsort(start, axis=1) + (np.arange(n_s) * m)[:, None]
+    )  # flat takes: cheaper than along an axis
+    start, end = start.take(order), end.take(order)
     lefts = np.maximum.accumulate(np.concatenate([lo_, end], axis=1), axis=1)  # (S, m + 1)
     rights = np.concatenate([start, hi_], axis=1)
     gaps = rights - lefts
-    pick = np.argmax(gaps, axis=1)[:, None]  # the widest, the first (lowest angle) on a tie
-    width = np.take_along_axis(gaps, pick, 1)[:, 0]
-    centre = 0.5 * (np.take_along_axis(lefts, pick, 1) + np.take_along_axis(rights, pick, 1))[:, 0]
+    pick = np.argmax(gaps, axis=1) + np.arange(n_s) * (m + 1)  # the widest, the first (lowest angle) on a tie
+    width = gaps.take(pick)
+    centre = 0.5 * (lefts.take(pick) + rights.take(pick))
     ok = (dx > 0.0) & (width > 0.0)
-    aim = np.stack([np.full(dx.shape, hl), a[:, 1] + dx * np.tan(centre)], axis=1)
+    aim = np.empty((n_s, 2))
+    aim[:, 0], aim[:, 1] = hl, a[:, 1] + dx * np.tan(centre)
     aim[~ok] = np.nan
     return aim, np.where(ok, width, 0.0)
 
@@ -182,32 +187,38 @@ def shot_kick(physics: Physics, distance: FloatArray, speeds: Speeds) -> tuple[f
         v0 = physics.v_kick_max
         ok = distance <= physics.ball.reach(v0)
         with np.errstate(invalid="ignore"):
-            time, speed = physics.ball.arrival(np.full(distance.shape, v0), np.where(ok, distance, 0.0))
+            time, speed = physics.ball.arrival(v0, np.where(ok, distance, 0.0))
         return v0, np.where(ok, time, np.inf), np.where(ok, speed, 0.0)
     v = speeds.ball
     return v, distance / v, np.full(distance.shape, v)
 
 
 def _line_danger(
-    a: FloatArray, aim: FloatArray, o: FloatArray, physics: Physics, speeds: Speeds
-) -> FloatArray:
-    """(S,) the shot's line danger ``3 * t_ball / t_opponent`` (the pass model's, with the shot's kick)."""
+    a: FloatArray, aim: FloatArray, o: FloatArray, physics: Physics, speeds: Speeds, length: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """(S,) the shot's line danger ``3 * t_ball / t_opponent`` (the pass model's, with the shot's kick).
+
+    Also the kick over ``length`` (S,): :func:`shot_kick`'s ball time and speed there, under
+    realistic physics from the same call of the ball model as the opponents' feet.
+    """
     ac = aim - a  # (S, 2)
     l2 = (ac * ac).sum(axis=1)[:, None]
-    length = np.sqrt(l2)
+    norm = np.sqrt(l2)
     rel = o - a[:, None, :]  # (S, m, 2)
     with np.errstate(invalid="ignore", divide="ignore"):
         dot = rel[..., 0] * ac[:, None, 0] + rel[..., 1] * ac[:, None, 1]
         cross = rel[..., 0] * ac[:, None, 1] - rel[..., 1] * ac[:, None, 0]
         counts = (dot > 0.0) & (dot <= l2)
-        am, h = np.where(counts, dot / length, 0.0), np.where(counts, np.abs(cross) / length, 1.0)
+        am, h = np.where(counts, dot / norm, 0.0), np.where(counts, np.abs(cross) / norm, 1.0)
         if isinstance(physics, PaperPhysics):
             t_ball, t_opp = physics.ball_time(am, speeds.ball), physics.robot_time(h, speeds.robot)
+            _, time, speed = shot_kick(physics, length, speeds)
         else:
-            t_ball, t_opp = shot_kick(physics, am, speeds)[1], physics.opponent_time(h)
+            _, t_all, v_all = shot_kick(physics, np.concatenate([am, length[:, None]], axis=1), speeds)
+            t_ball, t_opp, time, speed = t_all[:, :-1], physics.opponent_time(h), t_all[:, -1], v_all[:, -1]
         ratio = np.where(t_opp > 0.0, 3.0 * t_ball / t_opp, np.inf)
     line: FloatArray = np.where(counts, ratio, 0.0).max(axis=1, initial=0.0)
-    return line
+    return line, time, speed
 
 
 def rate_shots(
@@ -246,43 +257,80 @@ def rate_shots(
         ((1,), (1, 4))
     """
     check_model(model)
+    pending = pending_shots(a, o, team, field, speeds, model, settings)
+    out: ShotArrays = grade_pending(
+        [pending], functools.partial(model.grades, settings.system, compat=settings.compat)
+    )[0]
+    return out
+
+
+def pending_shots(
+    a: FloatArray,
+    o: FloatArray,
+    team: FloatArray,
+    field: Field,
+    speeds: Speeds,
+    model: PassModel,
+    settings: PlanSettings,
+) -> Pending:
+    """:func:`rate_shots` up to the evaluation: the shots' input rows and what makes their ``ShotArrays``.
+
+    The arguments are :func:`rate_shots`'s (``model`` for :func:`free_distance`); the planner
+    grades these rows in one evaluation with the chips' (:func:`~fuzzypass.analysis.grade_pending`).
+
+    Example:
+        >>> import fuzzypass
+        >>> from fuzzypass.model import PAPER
+        >>> s, st = fuzzypass.random_scenario(1, "ssl-a"), PAPER.settings()
+        >>> p = pending_shots(s.possessor_xy[None], s.opponent_xy[None], s.receivers[1][None], s.field,
+        ...                   s.speeds, PAPER, st)
+        >>> p.finish(PAPER.grades(st.system, p.rows)).grade.shape
+        (1,)
+    """
     ph = settings.physics
     _, touch = radii(ph)
     aim, width = open_aim(a, o, field, touch)
     distance = np.hypot(aim[:, 0] - a[:, 0], aim[:, 1] - a[:, 1])
-    v0, ball_time, receive = shot_kick(ph, distance, speeds)
-    ok = np.isfinite(distance) & np.isfinite(ball_time)
+    v0 = ph.v_kick_max if isinstance(ph, RealisticPhysics) else speeds.ball  # shot_kick's speed
     n_s = a.shape[0]
     every = (ph, *corners_of(ph))
     rows = np.zeros((len(every), n_s, 4))
     rows[..., 0] = np.maximum(distance, free_distance(settings.system, model, settings.compat))
-    for k, p in enumerate(every):  # the nominal physics and a range's corners (at most three)
-        rows[k, :, 1] = _line_danger(a, np.where(ok[:, None], aim, a + 1.0), o, p, speeds)
+    towards = np.where(np.isfinite(distance)[:, None], aim, a + 1.0)  # no aim: any line (not graded)
+    rows[0, :, 1], ball_time, receive = _line_danger(a, towards, o, ph, speeds, distance)
+    ok = np.isfinite(distance) & np.isfinite(ball_time)
+    for k, p in enumerate(every[1:], start=1):  # a range's corners (at most two)
+        rows[k, :, 1] = _line_danger(a, towards, o, p, speeds, distance)[0]
     flat = rows.reshape(-1, 4)
-    grades = np.full(len(every) * n_s, -np.inf)
     good = np.tile(ok, len(every))
-    if good.any():
-        grades[good] = np.fmax(model.grades(settings.system, flat[good], settings.compat), -np.inf)
-    g = grades.reshape(len(every), n_s)
-    kept = robust_pick(g) if len(every) > 1 else np.zeros(n_s, dtype=np.intp)
-    grade, inputs = g[kept, np.arange(n_s)], rows[kept, np.arange(n_s)]
-    inputs[~ok] = np.nan
-    blocked = np.zeros(n_s, dtype=bool)
-    if team.shape[1]:
-        blocked = segments_blocked(a, aim[:, None, None, :], team, touch + TEAMMATE_MARGIN, skip_own=False)
-        blocked = blocked.reshape(n_s, -1).any(axis=1) & ok
-    refused = np.where(ok, np.where(blocked, TEAMMATE, RATED), UNREACHABLE).astype(np.int8)
-    return frozen_value(
-        ShotArrays,
-        {
-            "aim": aim,
-            "length": np.where(ok, distance, np.nan),
-            "open_angle": np.degrees(width),
-            "inputs": inputs,
-            "grade": np.where(refused == RATED, grade, -np.inf),
-            "kick_speed": np.where(ok, v0, np.nan),
-            "ball_time": np.where(ok, ball_time, np.nan),
-            "receive_speed": np.where(ok, receive, np.nan),
-            "refused": refused,
-        },
-    )
+
+    def finish(graded: FloatArray) -> ShotArrays:
+        grades = np.full(len(every) * n_s, -np.inf)
+        grades[good] = np.fmax(graded, -np.inf)
+        g = grades.reshape(len(every), n_s)
+        kept = robust_pick(g) if len(every) > 1 else np.zeros(n_s, dtype=np.intp)
+        grade, inputs = g[kept, np.arange(n_s)], rows[kept, np.arange(n_s)]
+        inputs[~ok] = np.nan
+        blocked = np.zeros(n_s, dtype=bool)
+        if team.shape[1]:
+            blocked = segments_blocked(
+                a, aim[:, None, None, :], team, touch + TEAMMATE_MARGIN, skip_own=False
+            )
+            blocked = blocked.reshape(n_s, -1).any(axis=1) & ok
+        refused = np.where(ok, np.where(blocked, TEAMMATE, RATED), UNREACHABLE).astype(np.int8)
+        return frozen_value(
+            ShotArrays,
+            {
+                "aim": aim,
+                "length": np.where(ok, distance, np.nan),
+                "open_angle": np.degrees(width),
+                "inputs": inputs,
+                "grade": np.where(refused == RATED, grade, -np.inf),
+                "kick_speed": np.where(ok, v0, np.nan),
+                "ball_time": np.where(ok, ball_time, np.nan),
+                "receive_speed": np.where(ok, receive, np.nan),
+                "refused": refused,
+            },
+        )
+
+    return Pending(flat[good], finish)

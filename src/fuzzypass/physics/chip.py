@@ -30,16 +30,19 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import ClassVar, NamedTuple
+from collections.abc import Callable
+from typing import ClassVar, NamedTuple, TypeVar
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from fuzzypass.physics.motion import floats, fraction, store
 from fuzzypass.util import BoolArray, FloatArray
 from fuzzypass.validation import ScenarioError, positive
 
 __all__ = ["ChipModel", "Hops"]
+
+_A = TypeVar("_A", bound=np.generic)
 
 
 class Hops(NamedTuple):
@@ -78,8 +81,36 @@ class Hops(NamedTuple):
             h.active[..., None, :], h.t_roll[..., None], h.s_roll[..., None], h.v_roll[..., None],
         )  # fmt: skip
 
+    def hop_first(self) -> Hops:
+        """The same hops laid out hop first: ``vz`` ... ``active`` of shape ``(H, ...)``, contiguous.
+
+        What :meth:`ChipModel.at_distance` and :meth:`ChipModel.reachable` take with
+        ``hop_axis=0``; the roll's fields are unchanged.
+
+        Example:
+            >>> ChipModel().hops([3.0, 4.0]).hop_first().s0.shape
+            (8, 2)
+        """
+        first = [np.ascontiguousarray(np.moveaxis(x, -1, 0)) for x in self[:5]]
+        return Hops._make([*first, self.t_roll, self.s_roll, self.v_roll])
+
 
 _FRACTIONS = ("z_damping", "xy_damping_first", "xy_damping")
+
+
+def _hop_first(hop_axis: int, extra: int) -> Callable[[NDArray[_A]], NDArray[_A]]:
+    """A view of a hop field with the hop axis first and ``extra`` axes of 1 after it.
+
+    Example:
+        >>> _hop_first(-1, 1)(np.zeros((3, 8))).shape
+        (8, 1, 3)
+    """
+
+    def view(x: NDArray[_A]) -> NDArray[_A]:
+        y = x.transpose(x.ndim - 1, *range(x.ndim - 1)) if hop_axis == -1 else x
+        return y[(slice(None),) + (None,) * extra] if extra else y
+
+    return view
 
 
 @dataclasses.dataclass(frozen=True)
@@ -188,7 +219,7 @@ class ChipModel:
         return out
 
     def at_distance(
-        self, v: ArrayLike, s: ArrayLike, acc_roll: float, h: Hops | None = None
+        self, v: ArrayLike, s: ArrayLike, acc_roll: float, h: Hops | None = None, *, hop_axis: int = -1
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """When a chip at ``v`` is over ground distance ``s``, how high it is and its ground speed.
 
@@ -197,27 +228,44 @@ class ChipModel:
             s: Ground distances along the chip, m, broadcast against ``v``.
             acc_roll: The rolling deceleration, m/s^2, negative.
             h: ``hops(v)`` if already made (``v``'s shape then broadcasts with ``s``'s).
+            hop_axis: Where ``h``'s hop axis is: ``-1`` as :meth:`hops` makes them, ``0`` for
+                :meth:`Hops.hop_first`'s layout (the same values; the reductions over the hops
+                are then cheaper on many points).
 
         Returns:
             ``(time, height, ground_speed)``: time ``inf``, height 0 and speed 0 beyond where
             the ball stops.
+
+        Example:
+            >>> c = ChipModel()
+            >>> h = c.hops(np.array([[4.5], [5.5]]))   # hops of (2, 1) chips, over (2, 3) points
+            >>> s = np.array([[0.5, 2.0, 4.0]])
+            >>> [np.array_equal(x, y) for x, y in zip(c.at_distance(0, s, -0.35, h),
+            ...                                       c.at_distance(0, s, -0.35, h.hop_first(), hop_axis=0))]
+            [True, True, True]
         """
         h = self.hops(v) if h is None else h
-        sa = floats(s)[..., None]
-        tau = (sa - h.s0) / np.where(h.vxy > 0.0, h.vxy, np.inf)
-        inside = h.active & (tau >= 0.0) & (tau * self.g < 2.0 * h.vz)
-        z_hop = np.where(inside, h.vz * tau - 0.5 * self.g * tau * tau, 0.0)
-        t_hop = np.where(inside, h.t0 + tau, np.inf).min(axis=-1)
-        v_hop = np.where(inside, h.vxy, 0.0).max(axis=-1)
-        hopping = inside.any(axis=-1)
-        r = sa[..., 0] - h.s_roll
+        if hop_axis not in (-1, 0):
+            raise ValueError(f"hop_axis: {hop_axis} must be -1 or 0")
+        sa = floats(s)
+        extra = sa.ndim - h.vz.ndim + 1  # the points' axes beyond the chips'
+        first = _hop_first(hop_axis, max(extra, 0))
+        vz, vxy, t0, s0 = first(h.vz), first(h.vxy), first(h.t0), first(h.s0)
+        active: BoolArray = first(h.active)
+        tau = (sa - s0) / np.where(vxy > 0.0, vxy, np.inf)  # (H, ...): the hops first
+        inside = active & (tau >= 0.0) & (tau * self.g < 2.0 * vz)
+        z_hop = np.where(inside, vz * tau - 0.5 * self.g * tau * tau, 0.0)
+        t_hop = np.where(inside, t0 + tau, np.inf).min(axis=0)
+        v_hop = np.where(inside, vxy, 0.0).max(axis=0)
+        hopping = inside.any(axis=0)
+        r = sa - h.s_roll
         v2 = h.v_roll * h.v_roll + 2.0 * acc_roll * r
         v_end = np.sqrt(np.maximum(v2, 0.0))
         with np.errstate(divide="ignore", invalid="ignore"):
             t_roll = np.where(v2 >= 0.0, h.t_roll + 2.0 * r / (h.v_roll + v_end), np.inf)
         time: FloatArray = np.where(hopping, t_hop, t_roll)
         speed: FloatArray = np.where(hopping, v_hop, np.where(v2 >= 0.0, v_end, 0.0))
-        return time, np.where(hopping, z_hop.max(axis=-1), 0.0), speed
+        return time, np.where(hopping, z_hop.max(axis=0), 0.0), speed
 
     def low(self, v: ArrayLike, s: ArrayLike, acc_roll: float, h: Hops | None = None) -> BoolArray:
         """Whether a robot can touch the chip over ``s``: at most :attr:`height` high, not the first rise.
@@ -233,8 +281,10 @@ class ChipModel:
         time, z, _ = self.at_distance(v, s, acc_roll, h)
         return self.reachable(h, time, z)
 
-    def reachable(self, h: Hops, time: FloatArray, z: FloatArray) -> BoolArray:
+    def reachable(self, h: Hops, time: FloatArray, z: FloatArray, *, hop_axis: int = -1) -> BoolArray:
         """:meth:`low` from :meth:`at_distance`'s time and height (``h`` the hops they were found with).
+
+        ``hop_axis`` as in :meth:`at_distance`.
 
         Example:
             >>> c = ChipModel()
@@ -243,7 +293,8 @@ class ChipModel:
             >>> bool(c.reachable(h, t, z))
             True
         """
-        half = h.vz[..., 0] / self.g  # the first apex
+        first = h.vz[0] if hop_axis == 0 else h.vz[..., 0]
+        half = first / self.g  # the first apex
         ok: BoolArray = np.isfinite(time) & (z <= self.height) & (time >= half)
         return ok
 
