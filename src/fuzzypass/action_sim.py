@@ -248,6 +248,31 @@ def chip_path(
     return out
 
 
+def _chip_kick(
+    scenario: Scenario,
+    receiver: int,
+    point: ArrayLike | None,
+    speed: float | None,
+    physics: Physics | str | None,
+    chip: ChipModel,
+) -> tuple[RealisticPhysics, FloatArray, FloatArray, float]:
+    """A chip's checked physics, the receiver's spot, the aim point and the speed (:func:`simulate_chip`)."""
+    phys = resolve_physics(physics, scenario.physics)
+    if not isinstance(phys, RealisticPhysics):
+        raise ValueError(f"action: the {phys.name}'s physics has no chip (only realistic physics)")
+    ids, b = scenario.receivers
+    hit = np.flatnonzero(ids == receiver)
+    if hit.size == 0:
+        raise ValueError(f"receiver: {receiver} is not a teammate of the possessor")
+    bi = b[hit[0]]
+    c = bi if point is None else _point(point, "pass_point")
+    a = scenario.possessor_xy
+    v0 = float(chip_speed(np.array([np.hypot(*(c - a))]), phys, chip)[0]) if speed is None else float(speed)
+    if not 0.0 < v0 <= chip.v_max:  # NaN too: no chip can be taken there
+        raise ValueError(f"kick_speed: {v0:g} must be in (0, {chip.v_max:g}] m/s (no chip is taken there)")
+    return phys, bi, c, v0
+
+
 def simulate_chip(
     scenario: Scenario,
     receiver: int,
@@ -290,19 +315,8 @@ def simulate_chip(
         >>> r.outcome, r.kick_speed, round(max(p[3] for p in r.path), 2)
         ('completed', 5.15625, 0.68)
     """
-    phys = resolve_physics(physics, scenario.physics)
-    if not isinstance(phys, RealisticPhysics):
-        raise ValueError(f"action: the {phys.name}'s physics has no chip (only realistic physics)")
-    ids, b = scenario.receivers
-    hit = np.flatnonzero(ids == receiver)
-    if hit.size == 0:
-        raise ValueError(f"receiver: {receiver} is not a teammate of the possessor")
-    bi = b[hit[0]]
-    c = bi if point is None else _point(point, "pass_point")
+    phys, bi, c, v0 = _chip_kick(scenario, receiver, point, speed, physics, chip)
     a = scenario.possessor_xy
-    v0 = float(chip_speed(np.array([np.hypot(*(c - a))]), phys, chip)[0]) if speed is None else float(speed)
-    if not 0.0 < v0 <= chip.v_max:  # NaN too: no chip can be taken there
-        raise ValueError(f"kick_speed: {v0:g} must be in (0, {chip.v_max:g}] m/s (no chip is taken there)")
     err, seed = _kick_error(rng, kick_sigma_deg, model)
     stand = (scenario.team_ids != scenario.possessor) & (scenario.team_ids != receiver)
     mates = scenario.team_xy[stand]
