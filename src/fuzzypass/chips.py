@@ -65,7 +65,7 @@ from fuzzypass.pass_rules import (
 )
 from fuzzypass.physics import ChipModel, RealisticPhysics, corners_of
 from fuzzypass.physics.chip import Hops
-from fuzzypass.util import FloatArray, IndexArray, finite_or_none
+from fuzzypass.util import BoolArray, FloatArray, IndexArray, finite_or_none
 from fuzzypass.world import Field
 
 __all__ = [
@@ -104,6 +104,7 @@ SPEEDS = 32
 SAMPLES = 16
 _ACROSS = np.array([-1.0, -0.5, 0.0, 0.5, 1.0])
 _FRACTIONS = np.arange(1, SAMPLES + 1) / SAMPLES  # inside the pass, and last the pass point
+_INSIDE = _FRACTIONS < 1.0
 
 
 @dataclass(frozen=True)
@@ -269,8 +270,7 @@ def _grid_index(distance: FloatArray, physics: RealisticPhysics, chip: ChipModel
     grid, h = _grid(chip)
     time, z, speed = chip.at_distance(grid, distance[..., None], physics.ball.acc_roll, h)
     ok = chip.reachable(h, time, z) & (speed <= physics.v_receive)
-    last = SPEEDS - 1 - np.argmax(ok[..., ::-1], axis=-1)
-    out: IndexArray = np.where(ok.any(axis=-1), last, -1)
+    out: IndexArray = np.where(ok.any(axis=-1), SPEEDS - 1 - np.argmax(ok[..., ::-1], axis=-1), -1)
     return out
 
 
@@ -308,29 +308,52 @@ def chip_speed(distance: FloatArray, physics: RealisticPhysics, chip: ChipModel 
 
 
 class _Ball(NamedTuple):
-    """Chips of (S, k) passes: each one's vector ``ac`` (S, k, 2), length ``d``, speed ``v``, hops ``h``."""
+    """Chips of (S, k) passes: each one's vector ``ac`` (S, k, 2), length ``d``, grid speed ``at``."""
 
     ac: FloatArray
     d: FloatArray
-    v: FloatArray
-    h: Hops
+    at: IndexArray
+
+
+class _Flight(NamedTuple):
+    """Chips over ground distances: the ball's time there, its ground speed, whether it is low."""
+
+    time: FloatArray
+    speed: FloatArray
+    low: BoolArray
+
+
+def _flight(chip: ChipModel, index: IndexArray, s: FloatArray, acc_roll: float) -> _Flight:
+    """``(time, ground speed, low)`` (P, K) of the grid's chips ``index`` (P,) over distances ``s`` (P, K)."""
+    h = Hops._make([x[..., None] for x in _hops_at(chip, index)])  # (H, P, 1): over the distances
+    v = _grid(chip)[0].take(index)[:, None]
+    t, z, speed = chip.at_distance(v, s, acc_roll, h, hop_axis=0)
+    return _Flight(t, speed, chip.reachable(h, t, z, hop_axis=0))
 
 
 def _dangers(
-    a: FloatArray, o: FloatArray, ball: _Ball, p: RealisticPhysics, chip: ChipModel
+    a: FloatArray,
+    o: FloatArray,
+    ball: _Ball,
+    p: RealisticPhysics,
+    chip: ChipModel,
+    flight: _Flight | None = None,
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """(S, k) line danger, receiver danger, the ball's time to the pass point and its ground speed there.
 
-    ``ball.h``: the hops hop first, widened over the samples: ``(H, S, k, 1)``. An opponent's time to
-    touch the ball grows
-    with its distance, so the danger at each sample is the nearest opponent's: the opponents'
-    distances are reduced to their minimum before any time is worked out.
+    ``flight``: the chips' :func:`_flight` over the samples (S, k, K) under ``p``, if made. An
+    opponent's time to touch the ball grows with its distance, so the danger at each sample is
+    the nearest opponent's: the opponents' distances are reduced to their minimum before any
+    time is worked out.
     """
-    ac, d, v, h = ball
-    s = d[..., None] * _FRACTIONS  # (S, k, K)
-    t_s, z_s, v_s = chip.at_distance(v[..., None], s, p.ball.acc_roll, h, hop_axis=0)
-    low = chip.reachable(h, t_s, z_s, hop_axis=0)
-    low[..., -1] = False  # the pass point is the receiver's (receiver danger)
+    ac, d, at = ball
+    if flight is None:
+        s = (d[..., None] * _FRACTIONS).reshape(-1, SAMPLES)
+        flight = _Flight._make(
+            x.reshape(*d.shape, SAMPLES) for x in _flight(chip, at.reshape(-1), s, p.ball.acc_roll)
+        )
+    t_s, v_s, low = flight
+    low = low & _INSIDE  # the pass point is the receiver's (receiver danger)
     px, py = (a[:, None, None, i] + ac[:, :, None, i] * _FRACTIONS for i in (0, 1))  # (S, k, K) the samples
     ox, oy = (o[..., i].T[:, :, None, None] for i in (0, 1))  # (m, S, 1, 1): the opponents first
     dist = np.hypot(px - ox, py - oy)  # (m, S, k, K)
@@ -344,36 +367,47 @@ def _dangers(
     return line, recv, t_c, v_c
 
 
-def _blocked(
-    a: FloatArray, team: FloatArray, own: IndexArray, ball: _Ball, p: RealisticPhysics, chip: ChipModel
-) -> Any:
-    """(S, k) whether a standing teammate (receiver ``j != own[i]``) is near a low part of chip ``i``.
+def _near_teammates(
+    a: FloatArray, team: FloatArray, own: IndexArray, ball: _Ball, r: float
+) -> tuple[IndexArray, FloatArray]:
+    """Standing teammates (receiver ``j != own[i]``) within ``r`` of chip ``i``'s line: the chips and where.
 
-    ``ball.h``: the chips' hops, hop first (:func:`_hops_at`).
+    Returns ``(q, s)``: each such pair's chip (flat) and five distances along it across the
+    teammate's disk (q, 5), where :func:`_flight` tells whether the ball is low.
     """
-    ac, d, v, h = ball
+    ac, d, _ = ball
     rx, ry = (team[..., i] - a[:, None, i] for i in (0, 1))  # (S, n): teammate j from the passer
     ax, ay = ac[..., 0, None], ac[..., 1, None]  # (S, k, 1)
     with np.errstate(divide="ignore", invalid="ignore"):
         u = (rx[:, None] * ax + ry[:, None] * ay) / d[..., None]  # (S, k, n)
         hh = np.abs(rx[:, None] * ay - ry[:, None] * ax) / d[..., None]
-    r = p.touch + TEAMMATE_MARGIN
     mine = own[:, None] == np.arange(team.shape[1])
     near = (hh <= r) & (u + r >= 0.0) & (u - r <= d[..., None]) & ~mine  # NaN rows: False
-    hit = np.zeros(d.size, dtype=bool)
-    at = np.flatnonzero(near)  # the few teammates near a line: gathered, checked, scattered back
-    if at.size:
-        q = at // near.shape[-1]  # their chips, flat
-        hq = hh.reshape(-1).take(at)
-        w = np.sqrt(np.maximum(r * r - hq**2, 0.0))
-        s = np.maximum(u.reshape(-1).take(at)[:, None] + w[:, None] * _ACROSS, 0.0)
-        s = np.minimum(s, d.reshape(-1).take(q)[:, None])  # (q, 5) along the chip, inside it
-        n_h = h.vz.shape[0]
-        hop = [x.reshape(n_h, -1).take(q, axis=1)[..., None] for x in h[:5]]  # (H, q, 1)
-        flight = Hops._make([*hop, *(x.reshape(-1).take(q)[:, None] for x in h[5:])])
-        t_s, z_s, _ = chip.at_distance(v.reshape(-1).take(q)[:, None], s, p.ball.acc_roll, flight, hop_axis=0)
-        hit[q[chip.reachable(flight, t_s, z_s, hop_axis=0).any(axis=-1)]] = True
-    return hit.reshape(d.shape)
+    at = np.flatnonzero(near)  # the few teammates near a line
+    q = at // near.shape[-1]
+    w = np.sqrt(np.maximum(r * r - hh.reshape(-1).take(at) ** 2, 0.0))
+    s = np.maximum(u.reshape(-1).take(at)[:, None] + w[:, None] * _ACROSS, 0.0)
+    return q, np.minimum(s, d.reshape(-1).take(q)[:, None])  # (q, 5) along the chip, inside it
+
+
+def _fly(
+    a: FloatArray, b: FloatArray, own: IndexArray, ball: _Ball, ph: RealisticPhysics, chip: ChipModel
+) -> tuple[_Flight, BoolArray]:
+    """The chips' :func:`_flight` over their samples (S, k, K), and whether a teammate blocks each (S, k).
+
+    One flight for the samples of every path and the points where a teammate is near a line
+    (:func:`_near_teammates`; it blocks only where the ball is low there).
+    """
+    d, n = ball.d, ball.d.size
+    q, s_b = _near_teammates(a, b, own, ball, ph.touch + TEAMMATE_MARGIN)
+    s = np.zeros((n + q.shape[0], SAMPLES))
+    s[:n], s[n:, : _ACROSS.shape[0]] = (d[..., None] * _FRACTIONS).reshape(n, SAMPLES), s_b
+    flat = ball.at.reshape(-1)
+    t, speed, low = _flight(chip, np.concatenate([flat, flat.take(q)]), s, ph.ball.acc_roll)
+    hit = np.zeros(n, dtype=bool)
+    hit[q[low[n:, : _ACROSS.shape[0]].any(axis=-1)]] = True
+    samples = _Flight._make(x[:n].reshape(*d.shape, SAMPLES) for x in (t, speed, low))
+    return samples, hit.reshape(d.shape)
 
 
 def rate_chips(
@@ -411,9 +445,9 @@ def rate_chips(
         >>> round(float(r.kick_speed[0, 0]), 3), int(r.refused[0, 0])
         (5.156, 0)
     """
-    pending = pending_chips(a, c, b, o, field, flat_refused, settings, chip, own)
+    pending = [pending_chips(a, c, b, o, field, flat_refused, settings, chip, own)]
     out: ChipArrays = grade_pending(
-        [pending], functools.partial(model.grades, settings.system, compat=settings.compat)
+        pending, functools.partial(model.grades, settings.system, compat=settings.compat)
     )[0]
     return out
 
@@ -447,8 +481,7 @@ def pending_chips(
     ph = settings.physics
     s_n = c.shape[:2]
     own = np.arange(b.shape[1]) if own is None else own
-    mine = b[:, own]
-    move = np.hypot(c[..., 0] - mine[..., 0], c[..., 1] - mine[..., 1])
+    move = np.hypot(*(c - b[:, own]).transpose(2, 0, 1))  # to each chip's receiver
     if not isinstance(ph, RealisticPhysics):
         nan = np.full(s_n, np.nan)
         none = ChipArrays(c, move, np.full((*s_n, 4), np.nan), np.full(s_n, -np.inf), nan, nan, nan, nan,
@@ -459,20 +492,21 @@ def pending_chips(
     index = _speed_index(d, ph, chip)
     ok = (index >= 0) & (flat_refused != DEFENSE_AREA) & (flat_refused != AREA_RUN)
     index = np.where(ok, index, SPEEDS - 1)  # the grid's last speed is v_max
-    v, h = _grid(chip)[0].take(index), _hops_at(chip, index)
+    v, ball = _grid(chip)[0].take(index), _Ball(ac, d, index)
+    nominal, blocked = _fly(a, b, own, ball, ph, chip)
     every = (ph, *corners_of(ph))
     rows = np.empty((len(every), *s_n, 4))  # (K, S, k, 4): the paper's four inputs
     rows[..., 0], rows[..., 3] = d, goal_distance(c, field.goal)
-    ball = _Ball(ac, d, v, Hops._make([x[..., None] for x in h]))  # the hops widened over the samples
-    rows[0, ..., 1], rows[0, ..., 2], t_nominal, receive = _dangers(a, o, ball, ph, chip)
+    rows[0, ..., 1], rows[0, ..., 2], t_nominal, receive = _dangers(a, o, ball, ph, chip, nominal)
     for k, p in enumerate(every[1:], start=1):  # a range's corners (at most two)
         rows[k, ..., 1], rows[k, ..., 2], _, _ = _dangers(a, o, ball, p, chip)
     ok &= ph.receiver_time(move) <= t_nominal
+    blocked &= ok
     good = np.tile(ok.reshape(-1), len(every))
-    flat = rows.reshape(-1, 4)
+    flat_rows = rows.reshape(-1, 4)
 
     def finish(graded: FloatArray) -> ChipArrays:
-        grades = np.full(flat.shape[0], -np.inf)
+        grades = np.full(flat_rows.shape[0], -np.inf)
         grades[good] = np.fmax(graded, -np.inf)
         g = grades.reshape(len(every), -1)
         kept = robust_pick(g) if len(every) > 1 else np.zeros(g.shape[1], dtype=np.intp)
@@ -481,7 +515,6 @@ def pending_chips(
             g[kept, cols].reshape(s_n),
             rows.reshape(len(every), -1, 4)[kept, cols].reshape(*s_n, 4),
         )
-        blocked = _blocked(a, b, own, _Ball(ac, d, v, h), ph, chip) & ok
         refused = np.where(ok, np.where(blocked, TEAMMATE, RATED), UNREACHABLE).astype(np.int8)
         return ChipArrays(
             point=c,
@@ -495,7 +528,7 @@ def pending_chips(
             refused=refused,
         )
 
-    return Pending(flat[good], finish)
+    return Pending(flat_rows[good], finish)
 
 
 def better_chips(both: ChipArrays) -> ChipArrays:
@@ -535,12 +568,9 @@ def chip_options(
     grade = chips.grade[row].tolist()
     keep = sorted((i for i, k in enumerate(code) if k != UNREACHABLE), key=lambda i: (-grade[i], ids[i]))
     pts, move, inputs = chips.point[row].tolist(), chips.move[row].tolist(), chips.inputs[row].tolist()
-    kick, t, vr = (
-        chips.kick_speed[row].tolist(),
-        chips.ball_time[row].tolist(),
-        chips.receive_speed[row].tolist(),
+    kick, t, vr, land = (
+        getattr(chips, k)[row].tolist() for k in ("kick_speed", "ball_time", "receive_speed", "landing")
     )
-    land = chips.landing[row].tolist()
     return tuple(
         _option(
             {
@@ -565,6 +595,5 @@ def chip_options(
 
 def _option(values: dict[str, Any]) -> ChipOption:
     """A :class:`ChipOption` of every field's value, without ``__init__``'s cost (one a receiver)."""
-    obj = object.__new__(ChipOption)
-    obj.__dict__.update(values)
+    (obj := object.__new__(ChipOption)).__dict__.update(values)
     return obj
