@@ -319,8 +319,7 @@ def simulate_chip(
     a = scenario.possessor_xy
     err, seed = _kick_error(rng, kick_sigma_deg, model)
     stand = (scenario.team_ids != scenario.possessor) & (scenario.team_ids != receiver)
-    mates = scenario.team_xy[stand]
-    o = scenario.opponent_xy
+    o, mates = scenario.opponent_xy, scenario.team_xy[stand]
     res = simulate_chips(a, c, v0, bi, o, scenario.field, [err], physics=phys, teammates=mates, chip=chip)
     v = res.velocity[0]
     u = v / np.hypot(*v)
@@ -333,8 +332,8 @@ def simulate_chip(
 
     end = float(res.time[0])
     who, mate = int(res.interceptor[0]), int(res.blocker[0])
-    h = chip.hops(v0)
-    path = chip_path(a, u, v0, end, acc, chip)
+    h, path = chip.hops(v0), chip_path(a, u, v0, end, acc, chip)
+    me = (int(receiver), bi, float(res.receiver_time[0]))
     return ActionResult(
         outcome=OUTCOME_NAMES[int(res.outcome[0])],
         receiver=int(receiver),
@@ -344,9 +343,7 @@ def simulate_chip(
         kick_error_deg=math.degrees(err),
         start=(float(a[0]), float(a[1])),
         velocity=(float(v[0]), float(v[1])),
-        runs=_runs(
-            scenario, (int(receiver), bi, float(res.receiver_time[0])), res.opponent_times[0], end, where
-        ),
+        runs=_runs(scenario, me, res.opponent_times[0], end, where),
         seed=seed,
         physics=phys,
         blocker=int(scenario.team_ids[stand][mate]) if mate >= 0 else None,
