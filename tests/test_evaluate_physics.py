@@ -81,9 +81,9 @@ def test_planned_with_reaches_the_planner(monkeypatch: pytest.MonkeyPatch) -> No
     seen: list[str] = []
     real_decide = policies.decide
 
-    def decide_with_physics(scenes, system=None, *, model=None, dynamic=True, physics=None):  # type: ignore[no-untyped-def]
+    def decide_with_physics(scenes, system=None, *, physics=None, **kw):  # type: ignore[no-untyped-def]
         seen.append(getattr(physics, "name", "none"))
-        return real_decide(scenes, system, model=model, dynamic=dynamic, physics=physics)
+        return real_decide(scenes, system, physics=physics, **kw)
 
     monkeypatch.setattr(policies, "decide", decide_with_physics)
     r = evaluate_policies(
