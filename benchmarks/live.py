@@ -253,12 +253,39 @@ def bench_stream(players: int = 11, cameras: int = 4, events: int = 300) -> None
     )
 
 
+def bench_floods() -> None:
+    """``fuzzypass live`` on a 60 Hz loopback game under floods (issue 28): decisions a second and the p99
+    frame age during each flood, against the targets, with the flood's datagrams as counted."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+    import test_live_floods as floods
+
+    for kind, what in (
+        ("garbage", "garbage from another sender, 20k/s"),
+        ("small", "valid small frames from another sender, 20k/s"),
+        ("big", "60 kB frames of 2,000 robots from another sender, 1k/s"),
+        ("garbage_from_sender", "garbage from the game's own sender, 20k/s"),
+    ):
+        got = floods.run_live(kind)
+        if not got["during"]:
+            print(f"flood   {what}: no decision during the flood; {got['err'].strip()}")
+            continue
+        rate, p99 = floods.rate_and_age(got)
+        fig = floods.summary_figures(got["err"])
+        counted = ", ".join(f"{k} {int(fig.get(k, 0))}" for k in ("unknown_source", "kernel", "malformed"))
+        print(
+            f"flood   {what}: {rate:.1f} decisions/s (target >= {floods.TARGET_RATE:g}, ratio "
+            f"{rate / floods.TARGET_RATE:.2f}), p99 frame age {p99:.1f} ms (target <= {floods.TARGET_AGE_MS:g}, "
+            f"ratio {p99 / floods.TARGET_AGE_MS:.2f}); {got['sent']} sent, counted {counted}"
+        )
+
+
 def main() -> None:
     bench_replay()
     bench_seek()
     bench_stream(6, 2)  # the live game of the page tests (tests/loopback.py)
     bench_stream()
     bench_live()
+    bench_floods()
 
 
 if __name__ == "__main__":

@@ -333,6 +333,7 @@ def main() -> int:
 
     live.bench_replay()
     live.bench_live(args.live_seconds)
+    live.bench_floods()  # issue 28: floods beside the game
     # issue 13: the games page's server side (seeking in a recorded game, the live stream)
     live.bench_seek()
     live.bench_stream(6, 2)  # the live game of the page tests (tests/loopback.py)

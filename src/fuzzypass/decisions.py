@@ -16,7 +16,10 @@ superseded by it), ``choice`` (the action held over frames,
 :mod:`fuzzypass.hysteresis`: ``kind``, ``receiver``, ``pass_point``,
 ``grade``, ``kept``, and when kept although the plan's best graded higher
 ``best_receiver`` and ``best_grade``; ``null`` without a plan) and
-``latency_ms`` (from the datagram's receipt to the decision). With
+``latency_ms``: the decided frame's age, from the kernel's arrival time of the
+datagram that made it (:class:`fuzzypass.world.sources.udp.Receiver`: the time it
+waited in the socket's buffer counts) to the decision; in a replay, from when the
+record was read. With
 ``physics="measured"`` it also holds ``physics``: where the numbers planned
 with come from (``source``: ``"default"``, ``"geometry"`` or ``"measured"``),
 the parameters in use (``params``, keyed as ``--physics-param``), their 95%
@@ -38,9 +41,17 @@ is renewed once every :data:`ESTIMATE_EVERY` seconds of the stream's time.
 
 Bad input never stops the loop: every datagram that cannot be used is counted
 by kind (``malformed``, ``missing``, ``bad_value``, ``wrong_type``, ``stale``,
-``unknown_source``) and skipped. The loop never queues work: all datagrams
-waiting are read, the world model takes every one (cheap), and the planner
-runs once, on the newest frame.
+``unknown_source``; ``kernel``: dropped by the kernel, its buffer full) and skipped.
+
+**Bounded work.** The loop never queues work. Each poll reads a bounded batch of
+the datagrams waiting (:class:`~fuzzypass.world.sources.udp.Receiver`), keeps the
+newest of each kind (:func:`newest_only`: a camera's detections, geometry, a
+tracker frame, a referee state, garbage; told apart from the bytes by
+:func:`~fuzzypass.world.sources.ssl_peek.datagram_key`, no decoding), counts the
+others as ``unread`` and decodes only the kept ones; the decoder reads at most the
+league's number of robots a frame (``capped`` counts the rest); the planner runs
+once, on the newest frame. So a flood costs microseconds a datagram and the
+decisions go on at the stream's pace.
 """
 
 from __future__ import annotations
@@ -65,6 +76,7 @@ from fuzzypass.physics import Physics, RealisticPhysics, get_physics
 from fuzzypass.planner import plan_many
 from fuzzypass.shots import check_model as check_shot_model
 from fuzzypass.util import json_default
+from fuzzypass.world.sources.ssl_peek import datagram_key
 from fuzzypass.world.sources.streams import STREAMS as STREAMS_TABLE
 from fuzzypass.world.sources.streams import WIRES, Stream, carried_by
 
@@ -73,7 +85,7 @@ if TYPE_CHECKING:
     from fuzzypass.world.live import LiveFrame, WorldModel
     from fuzzypass.world.scenario import Scenario
 
-__all__ = ["DROP_KINDS", "ESTIMATE_EVERY", "MEASURED", "STREAMS", "Decider", "DecisionStats"]
+__all__ = ["DROP_KINDS", "ESTIMATE_EVERY", "MEASURED", "STREAMS", "Decider", "DecisionStats", "newest_only"]
 
 #: The physics name that plans with what the stream measures.
 MEASURED = "measured"
@@ -91,6 +103,10 @@ DROP_KINDS = ("malformed", "missing", "bad_value", "wrong_type", "stale", "unkno
 class DecisionStats:
     """What a run did: frames, decisions, drops by kind and decision latencies.
 
+    ``unread`` counts datagrams superseded in their poll by a newer one of their kind and
+    never decoded, ``capped`` the robots and balls a decoder left unread beyond its caps,
+    ``seconds`` the run's length (set by :func:`run_loop`; ``decisions_per_s`` in the summary).
+
     Example:
         >>> s = DecisionStats()
         >>> s.latency(1.0); s.latency(3.0); s.frames = 2
@@ -102,6 +118,9 @@ class DecisionStats:
     decisions: int = 0
     plans: int = 0
     skipped: int = 0
+    unread: int = 0
+    capped: int = 0
+    seconds: float = 0.0
     packets: Counter[str] = field(default_factory=Counter)
     dropped: Counter[str] = field(default_factory=Counter)
     _latencies: array[float] = field(default_factory=lambda: array("d"))
@@ -127,6 +146,9 @@ class DecisionStats:
             "decisions": self.decisions,
             "plans": self.plans,
             "skipped": self.skipped,
+            "unread": self.unread,
+            "capped": self.capped,
+            "decisions_per_s": round(self.decisions / self.seconds, 2) if self.seconds > 0 else None,
             "packets": dict(self.packets),
             "dropped": {k: self.dropped.get(k, 0) for k in DROP_KINDS}
             | {k: v for k, v in self.dropped.items() if k not in DROP_KINDS},
@@ -139,12 +161,14 @@ class DecisionStats:
         lat = s["latency_ms"]
         drops = ", ".join(f"{k} {v}" for k, v in s["dropped"].items())
         p = "n/a" if lat["p50"] is None else f"p50 {lat['p50']:.3f} ms, p99 {lat['p99']:.3f} ms"
+        rate = "" if s["decisions_per_s"] is None else f", {s['decisions_per_s']:.1f} decisions/s"
         return (
             f"frames {s['frames']}, decisions {s['decisions']} ({s['plans']} with a plan), "
             f"skipped {s['skipped']}\n"
-            f"packets: {', '.join(f'{k} {v}' for k, v in s['packets'].items()) or 'none'}\n"
+            f"packets: {', '.join(f'{k} {v}' for k, v in s['packets'].items()) or 'none'}; "
+            f"unread {s['unread']} (superseded in their poll); robots over the cap {s['capped']}\n"
             f"dropped: {drops}\n"
-            f"latency: {p}\n"
+            f"latency: {p} (frame age since the kernel's arrival){rate}\n"
         )
 
 
@@ -277,6 +301,7 @@ class Decider:
             frame = decoded if s.part is None else decoded[s.part]
             if frame is None:
                 continue
+            self.stats.capped += getattr(frame, "capped", 0)
             tap = self._taps.get(s.handler)
             if tap is not None and s.frame_rank:
                 tap(frame, t_recv_ns * 1e-9)
@@ -469,19 +494,54 @@ def run_loop(
         duration: Stop after this many seconds.
         should_stop: Polled between reads.
     """
-    end = None if duration is None else time.monotonic() + duration
+    began = time.monotonic()
+    end = None if duration is None else began + duration
     # What exists now (modules, the system, the world model) lives for the whole run: out of the
     # garbage collector's sight, so that its full collections do not stall a decision.
     gc.collect()
     gc.freeze()
-    while not should_stop():
-        timeout = 0.1 if end is None else max(0.0, min(0.1, end - time.monotonic()))
-        for stream, data, t_ns in poll(timeout):
-            decider.feed(stream, data, t_ns)
-        line = decider.decide()
-        if line is not None:
-            emit(line)
-            if max_frames is not None and decider.stats.decisions >= max_frames:
+    stats = decider.stats
+    try:
+        while not should_stop():
+            timeout = 0.1 if end is None else max(0.0, min(0.1, end - time.monotonic()))
+            kept, stats.unread = newest_only(list(poll(timeout)), stats.unread)
+            for stream, data, t_ns in kept:
+                decider.feed(stream, data, t_ns)
+            line = decider.decide()
+            if line is not None:
+                emit(line)
+                if max_frames is not None and stats.decisions >= max_frames:
+                    return
+            if end is not None and time.monotonic() >= end:
                 return
-        if end is not None and time.monotonic() >= end:
-            return
+    finally:
+        stats.seconds = time.monotonic() - began
+
+
+def newest_only(
+    batch: list[tuple[str, bytes, int]], unread: int = 0
+) -> tuple[list[tuple[str, bytes, int]], int]:
+    """The newest datagram of each kind in ``batch`` (in batch order), and ``unread`` plus the others.
+
+    A kind is a stream with :func:`~fuzzypass.world.sources.ssl_peek.datagram_key`'s key: one
+    camera's detections, geometry, a tracker frame, a referee state, or bytes that are none of
+    these (the newest of those is decoded, to be counted by its fault). The bytes' top-level
+    fields are walked, nothing is decoded.
+
+    Example:
+        >>> det = lambda camera, n: bytes([0x0A, 0x04, 0x08, n, 0x20, camera])
+        >>> batch = [("vision", det(0, 1), 1), ("vision", det(1, 1), 2), ("vision", det(0, 2), 3),
+        ...          ("vision", b"junk", 4), ("vision", b"more junk", 5)]
+        >>> kept, unread = newest_only(batch)
+        >>> [t for _, _, t in kept], unread
+        ([2, 3, 5], 2)
+    """
+    if len(batch) < 2:
+        return batch, unread
+    newest: dict[tuple[str, tuple[str, int]], int] = {}
+    for i, (stream, data, _) in enumerate(batch):
+        newest[(stream, datagram_key(stream, data))] = i
+    if len(newest) == len(batch):
+        return batch, unread
+    keep = sorted(newest.values())
+    return [batch[i] for i in keep], unread + len(batch) - len(keep)

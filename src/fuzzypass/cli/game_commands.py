@@ -5,6 +5,12 @@ need the ``ssl`` extra; ``live`` writes one decision line per planned frame
 (and may send it as a datagram), ``record`` writes what it receives to a log
 file. Ctrl-C or SIGTERM ends either with its summary on standard error.
 
+``live``'s summary gives the decisions a second, the p99 age of the decided frames
+(``latency``: from the kernel's arrival time of their datagrams), the datagrams
+dropped by kind (``unknown_source``: refused senders; ``kernel``: dropped by the
+kernel, its buffer full), those read but superseded unread, and, for a stream that
+two senders sent its packets to at once, one line naming both.
+
 Example:
     >>> from fuzzypass.cli.options import CommandParser
     >>> sub = CommandParser(prog="fuzzypass").add_subparsers(dest="command")
@@ -57,7 +63,7 @@ def _cmd_live(args: argparse.Namespace, io: Streams) -> int:
 
     def poll(timeout: float) -> list[tuple[str, bytes, int]]:
         got = [(d.stream, d.data, d.t_recv_ns) for d in receiver.poll(timeout)]
-        stats.dropped["unknown_source"] = receiver.counts["unknown_source"]
+        stats.dropped.update(receiver.take_dropped())  # refused senders, the kernel's drops
         return got
 
     def emit(line: dict[str, Any]) -> None:
@@ -75,9 +81,10 @@ def _cmd_live(args: argparse.Namespace, io: Streams) -> int:
     except KeyboardInterrupt:
         pass
     finally:
+        stats.dropped.update(receiver.take_dropped())
         receiver.close()
         sender.close()
-        write_summary(stats, io)
+        write_summary(stats, io, receiver.senders_text())
     return 0
 
 

@@ -23,6 +23,19 @@ is kept and the others counted (``VisionFrame.duplicates``). The tracker's
 robots without an id or a team are left out, and of duplicates the most
 visible is kept.
 
+**Bounded work.** A packet's robots and balls are read up to a cap, the rest
+left unread and counted (``capped`` on the frame), so a packet of thousands of
+robots costs what a real one does. The league's rules (RoboCup SSL rules 2024,
+"Number of Robots") allow at most 11 robots a team on the field in Division A
+(6 in Division B); SSL-Vision may see a few more per colour (a robot being
+substituted, a false detection), so a camera frame keeps :data:`MAX_ROBOTS`
+``= 11 + 5 = 16`` robots per colour in wire order, and :data:`MAX_BALLS` ``= 16``
+ball candidates (one ball, the rest blobs). A tracker frame covers both teams:
+:data:`MAX_TRACKED` ``= 2 * 16 = 32`` robots.
+
+Range checks are written as they read (``0 <= c <= 1``, ``lo <= x <= hi``), never
+as ``|c - 0.5| <= 0.5``, whose rounding lets ``-1e-30`` pass.
+
 Example:
     >>> from fuzzypass.world.sources.ssl_schema import WrapperPacket
     >>> p = WrapperPacket()
@@ -65,8 +78,11 @@ except ImportError as exc:  # pragma: no cover - ssl_schema raises first
     raise ImportError("live input needs the ssl extra: pip install 'fuzzypass[ssl]'") from exc
 
 __all__ = [
+    "MAX_BALLS",
     "MAX_CAMERA_ID",
     "MAX_COORDINATE",
+    "MAX_ROBOTS",
+    "MAX_TRACKED",
     "PacketError",
     "PacketErrorKind",
     "decode_referee",
@@ -80,6 +96,12 @@ MAX_CAMERA_ID = 63
 """The largest camera id SSL-Vision uses."""
 MAX_COORDINATE = 100.0
 """The largest ``|coordinate|`` accepted, in metres (``1e5`` mm on the vision wire)."""
+MAX_ROBOTS = 11 + 5
+"""Robots of one colour read from a camera frame: Division A's 11 a team and a margin of 5."""
+MAX_BALLS = 16
+"""Ball candidates read from a camera frame (one ball and blobs taken for balls)."""
+MAX_TRACKED = 2 * MAX_ROBOTS
+"""Robots read from a tracker frame (both teams)."""
 
 _MM = 0.001
 _US = 1e-6
@@ -202,22 +224,22 @@ def decode_vision(data: bytes) -> tuple[VisionFrame | None, FieldGeometry | None
     return frame, geometry
 
 
-#: Vision rows are (id, x, y, orientation, confidence); a row is fine when ``|row - centre| <= half``
+#: Vision rows are (id, x, y, orientation, confidence); a row is fine when ``low <= row <= high``
 #: (orientation may also be NaN: absent). A ball's row repeats its confidence as id and orientation.
-_ROW_CENTRE = np.array([0.0, 0.0, 0.0, 0.0, 0.5])
-_ROW_HALF = np.array([np.inf, _LIMIT_MM, _LIMIT_MM, 1e3, 0.5])
+_ROW_LOW = np.array([-np.inf, -_LIMIT_MM, -_LIMIT_MM, -1e3, 0.0])
+_ROW_HIGH = np.array([np.inf, _LIMIT_MM, _LIMIT_MM, 1e3, 1.0])
 _ROW_SCALE = np.array([1.0, _MM, _MM, 1.0, 1.0])
 _ROBOT_ROW = operator.attrgetter("robot_id", "x", "y", "orientation", "confidence")
 _BALL_ROW = operator.attrgetter("confidence", "x", "y", "confidence", "confidence")
 
 
-def _rows_fine(flat: list[float], rows: Any, centre: Any = _ROW_CENTRE, half: Any = _ROW_HALF) -> bool:
+def _rows_fine(flat: list[float], rows: Any, low: Any = _ROW_LOW, high: Any = _ROW_HIGH) -> bool:
     """Whether all rows (id, x, y, orientation, confidence, ...) hold fine values.
 
     Fine: every coordinate finite and within the limit, every confidence in [0, 1], every
     orientation NaN (absent) or a finite angle. A sum and one pass of array operations.
     """
-    if bool((np.abs(rows - centre) > half).any()):  # NaN passes here
+    if bool(((rows < low) | (rows > high)).any()):  # NaN passes here
         return False
     # NaN anywhere but in the orientations: the sum of the flat list catches the usual case at once
     return math.isfinite(sum(flat)) or not math.isnan(float(rows[:, 1:3].sum()) + float(rows[:, 4].sum()))
@@ -288,6 +310,10 @@ def _vision_frame(det: Any) -> VisionFrame:
     t_capture = _finite(det.t_capture, "detection.t_capture")
     t_sent = _finite(det.t_sent, "detection.t_sent")
     balls, yellow_msgs, blue_msgs = det.balls, det.robots_yellow, det.robots_blue
+    capped = max(0, len(balls) - MAX_BALLS) + max(0, len(yellow_msgs) - MAX_ROBOTS)
+    capped += max(0, len(blue_msgs) - MAX_ROBOTS)
+    if capped:  # read no further than the caps
+        balls, yellow_msgs, blue_msgs = balls[:MAX_BALLS], yellow_msgs[:MAX_ROBOTS], blue_msgs[:MAX_ROBOTS]
     # one flat list of every row (balls as robot rows), one array, one check: the protobuf boundary
     flat = list(
         chain.from_iterable(
@@ -319,6 +345,7 @@ def _vision_frame(det: Any) -> VisionFrame:
         blue=blue,
         duplicates=y_dup + b_dup,
         unnamed=y_unnamed + b_unnamed,
+        capped=capped,
     )
 
 
@@ -421,8 +448,8 @@ def decode_tracker(data: bytes) -> TrackedFrame | None:
 _TRACKED_ROW = operator.attrgetter(
     "robot_id.id", "pos.x", "pos.y", "orientation", "visibility", "robot_id.team"
 )
-_TRACKED_CENTRE = np.array([0.0, 0.0, 0.0, 0.0, 0.5, 0.0])
-_TRACKED_HALF = np.array([np.inf, MAX_COORDINATE, MAX_COORDINATE, 1e3, 0.5, np.inf])
+_TRACKED_LOW = np.array([-np.inf, -MAX_COORDINATE, -MAX_COORDINATE, -1e3, 0.0, -np.inf])
+_TRACKED_HIGH = np.array([np.inf, MAX_COORDINATE, MAX_COORDINATE, 1e3, 1.0, np.inf])
 _TEAM_EDGES = np.array([_YELLOW, _BLUE, _BLUE + 1])
 
 
@@ -440,9 +467,12 @@ def _tracked_frame(frame: Any, uuid: str, source: str) -> TrackedFrame:
         if ball.HasField("vel"):
             ball_velocity = _point(ball.vel.x, ball.vel.y, f"{path}balls[0].vel")
     robots = frame.robots
+    capped = max(0, len(robots) - MAX_TRACKED)
+    if capped:  # read no further than the cap
+        robots = robots[:MAX_TRACKED]
     flat = list(chain.from_iterable(map(_TRACKED_ROW, robots)))
     rows = np.array(flat, dtype=np.float64).reshape(-1, 6)
-    if not _rows_fine(flat, rows, _TRACKED_CENTRE, _TRACKED_HALF):
+    if not _rows_fine(flat, rows, _TRACKED_LOW, _TRACKED_HIGH):
         _bad_tracked_robot(robots, f"{path}robots")
     # the teams as two contiguous blocks (stable: wire order within a team); unknown teams fall outside
     rows = _readonly(rows[np.argsort(rows[:, 5], kind="stable")])
@@ -460,6 +490,7 @@ def _tracked_frame(frame: Any, uuid: str, source: str) -> TrackedFrame:
         blue=blue,
         source=source,
         uuid=uuid,
+        capped=capped,
     )
 
 

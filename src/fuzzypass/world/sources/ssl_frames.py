@@ -152,6 +152,9 @@ class VisionFrame:
         duplicates: Robots the decoder dropped because another of the same colour and id was
             more confident in this frame.
         unnamed: Robots the decoder dropped because they had no id.
+        capped: Robots and balls the decoder left unread beyond its caps
+            (:data:`~fuzzypass.world.sources.ssl_decode.MAX_ROBOTS` a colour,
+            :data:`~fuzzypass.world.sources.ssl_decode.MAX_BALLS`).
     """
 
     camera_id: int
@@ -164,6 +167,7 @@ class VisionFrame:
     blue: RobotDetections
     duplicates: int = 0
     unnamed: int = 0
+    capped: int = 0
 
 
 @dataclass(frozen=True)
@@ -229,6 +233,8 @@ class TrackedFrame:
         blue: The blue robots.
         source: The tracker's ``source_name`` ("" when absent).
         uuid: The tracker's ``uuid`` (one per running tracker: a new one is a restart).
+        capped: Robots the decoder left unread beyond
+            :data:`~fuzzypass.world.sources.ssl_decode.MAX_TRACKED`.
     """
 
     frame_number: int
@@ -239,6 +245,7 @@ class TrackedFrame:
     blue: RobotDetections
     source: str = ""
     uuid: str = ""
+    capped: int = 0
 
 
 @dataclass(frozen=True)
