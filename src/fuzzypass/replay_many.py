@@ -36,8 +36,18 @@ two cases, which the tests' games do not contain:
 - several ball candidates in every frame of the warm-up: the ball chosen
   follows the previous choice, which the part does not know.
 
-**Summary.** Per log: its file, duration, frame packets and notes (a cut or
-damaged log is used up to the damage and noted), and per team: for a team
+**One bad log is a note.** A log cut or damaged after its header is used up to
+the damage; records whose time is out of line
+(:class:`~fuzzypass.world.sources.ssl_log.LogReader`) are skipped, so the duration
+and the grade samples (at most :data:`~fuzzypass.games.samples.MAX_SAMPLES`) span
+the times that make sense; a log that cannot be replayed at all (past the caps of a
+``.gz`` stream, or any error in its task) gets no decision file and the note
+``not replayed: ...``. Each is a note in its entry and counted in the totals'
+``logs_with_notes``; the other logs' decisions and the summary are written, and the
+CLI exits 0. Exit 2: a missing file or one that is not a log (its header), before any
+work; exit 1: a worker or the cluster failed.
+
+**Summary.** Per log: its file, duration, frame packets and notes, and per team: for a team
 planned for, its decision file, decisions, plans, decisions in possession,
 passing chances (decisions whose best grade is at least ``chance_grade``,
 :data:`CHANCE_GRADE` by default, on the shipped systems' 0-20 scale), a
@@ -86,6 +96,8 @@ from typing import Any
 import numpy as np
 
 from fuzzypass.games import DeciderSpec, GameLog, sample_of
+from fuzzypass.games.index import damaged_note
+from fuzzypass.games.samples import sample_times
 from fuzzypass.peers.choices import peer_choices
 from fuzzypass.replay_summary import (
     CHANCE_GRADE,
@@ -101,6 +113,7 @@ from fuzzypass.util import atomic_open
 __all__ = [
     "CHANCE_GRADE",
     "GRADE_BINS",
+    "MAX_PARTS",
     "PART_WARMUP",
     "LogPart",
     "PartResult",
@@ -114,6 +127,8 @@ __all__ = [
 
 #: Seconds of records a part of a log is warmed up with before its first frame.
 PART_WARMUP = 2.0
+#: The most parts a log is split into (the last one runs to the log's end).
+MAX_PARTS = 10_000
 
 _NS = 1_000_000_000
 _NO_FRAME = {"plan": None, "possessor": None, "reason": "no frame yet"}
@@ -228,7 +243,7 @@ def _duration(path: str) -> float:
     try:
         with GameLog.open(path, damaged_ok=True) as game:
             return float(game.duration)
-    except (LogFormatError, OSError):
+    except (LogFormatError, OSError, ValueError, MemoryError):
         return 0.0
 
 
@@ -245,7 +260,7 @@ def plan_parts(
     Args:
         paths: The logs.
         outs: Their decision files (:func:`decisions_paths`).
-        part_seconds: The length of a part (``None``: whole logs).
+        part_seconds: The length of a part (``None``: whole logs); at most :data:`MAX_PARTS` a log.
         durations: The logs' durations (needed with ``part_seconds``).
         token: Names the part files of this run.
         team: The team the parts plan for (empty: the job's).
@@ -258,7 +273,7 @@ def plan_parts(
     for i, (path, out) in enumerate(zip(paths, outs, strict=True)):
         n = 1
         if part_seconds is not None and durations is not None:
-            n = max(1, math.ceil(durations[i] / part_seconds - 1e-9))
+            n = min(max(1, math.ceil(durations[i] / part_seconds - 1e-9)), MAX_PARTS)
         for k in range(n):
             start = 0.0 if k == 0 else k * float(part_seconds or 0.0)
             end = math.inf if k == n - 1 else (k + 1) * float(part_seconds or 0.0)
@@ -316,6 +331,8 @@ def run_part(job: ReplayJob, part: LogPart) -> PartResult:
             _PartReplay(job, part, game, fh, result).run()
     except (LogFormatError, OSError, ValueError) as exc:
         result.notes.append(f"not replayed: {exc}")
+    except Exception as exc:  # one log never ends the run: its note says what went wrong
+        result.notes.append(f"not replayed: {type(exc).__name__}: {exc}")
     return result
 
 
@@ -331,9 +348,8 @@ class _PartReplay:
         self.us = spec.team
         self.them = "blue" if self.us == "yellow" else "yellow"
         # sample times: the decision on the newest frame at or before each (as ``replay --moments``)
-        sps = job.samples_per_second
-        self.count = math.floor(game.duration * sps + 1e-9) + 1
-        self.times = np.arange(self.count) / sps
+        self.times = sample_times(game.duration, job.samples_per_second)  # bounded: MAX_SAMPLES
+        self.count = int(self.times.size)
         self.at_ns = np.round(self.times * _NS).astype(np.int64)
         self.j: int | None = 0 if part.index == 0 else None  # a later part: from its first frame on
         self.last_line: dict[str, Any] = _NO_FRAME
@@ -347,8 +363,9 @@ class _PartReplay:
         game, part, result = self.game, self.part, self.result
         result.possession = {self.us: 0, self.them: 0}
         result.duration = float(game.duration)
-        if game.truncated and part.index == part.count - 1:
-            result.notes.append(str(game.truncated))
+        if part.index == part.count - 1:
+            damaged = damaged_note(game.index.damaged, game.index.first_damaged)
+            result.notes += [str(n) for n in (damaged, game.truncated) if n]
         ix = game.index
         rel = ix.t_search - game.t_start_ns
         start_ns = round(part.start * _NS)

@@ -112,6 +112,7 @@ def _moments(args: argparse.Namespace, io: Streams) -> int:
         for m in moments(samples, args.moments, args.min_gap):
             io.out.write(json.dumps(m, allow_nan=False) + "\n")
     io.out.flush()
+    io.err.write(_damaged(game.index))
     if game.truncated:
         io.err.write(f"fuzzypass: note: {game.truncated}; the log ends there\n")
     return 0
@@ -265,8 +266,16 @@ def _replay(args: argparse.Namespace, reader: Any, io: Streams) -> int:
         flush()
     io.out.flush()
     note = f"fuzzypass: note: {reader.truncated}; the replay ends there\n" if reader.truncated else ""
-    write_summary(stats, io, note)
+    write_summary(stats, io, _damaged(reader) + note)
     return 0
+
+
+def _damaged(reader: Any) -> str:
+    """The note on the records a reader (or an index) skipped for a time out of line (empty when none)."""
+    from fuzzypass.games.index import damaged_note
+
+    said = damaged_note(reader.damaged, reader.first_damaged)
+    return f"fuzzypass: note: {said}\n" if said else ""
 
 
 def _wait(pace: tuple[int, float] | None, t_ns: int, speed: float = 1.0) -> tuple[int, float]:

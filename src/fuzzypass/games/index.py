@@ -8,7 +8,14 @@ numpy arrays; which vision records carry geometry and the frame number of each
 timeline of stages and commands. The file itself is never held in memory: records are
 read by offset (``os.pread``), a block of them at a time (:meth:`LogFile.records`).
 
-A ``.gz`` log is decompressed once to a temporary file first (:func:`gunzip`).
+A ``.gz`` log is decompressed once to a temporary file first (:func:`gunzip`; an
+upload as it arrives, :class:`PlainSink`): its header is checked on the first
+decompressed piece, and the caps of :class:`~fuzzypass.world.sources.ssl_log.Inflater`
+(:data:`~fuzzypass.world.sources.ssl_log.MAX_LOG_BYTES`,
+:data:`~fuzzypass.world.sources.ssl_log.MAX_RATIO`) bound the file: a gzip bomb costs
+at most the cap on disk and is refused at the piece that passes it. Records whose
+time is out of line (the reader's rule) are skipped and counted (:attr:`LogIndex.damaged`),
+so the duration spans the times that make sense.
 
 Example:
     >>> import os, tempfile
@@ -27,10 +34,9 @@ Example:
 from __future__ import annotations
 
 import contextlib
-import gzip
+import dataclasses
 import os
 import tempfile
-import zlib
 from array import array
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
@@ -40,11 +46,31 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzypass.util import IndexArray, IntArray
-from fuzzypass.world.sources.ssl_log import LogFormatError, LogReader, LogRecord
+from fuzzypass.world.sources.ssl_log import (
+    MAX_LOG_BYTES,
+    MAX_RATIO,
+    Inflater,
+    LogFormatError,
+    LogReader,
+    LogRecord,
+    LogTooLarge,
+    check_header,
+)
 from fuzzypass.world.sources.ssl_peek import vision_facts
 from fuzzypass.world.sources.streams import STREAM_OF_LOG_TYPE, STREAMS
 
-__all__ = ["BLOCK", "NS", "LogFile", "LogIndex", "gunzip", "index_log", "is_gzip", "timeline"]
+__all__ = [
+    "BLOCK",
+    "NS",
+    "LogFile",
+    "LogIndex",
+    "PlainSink",
+    "damaged_note",
+    "gunzip",
+    "index_log",
+    "is_gzip",
+    "timeline",
+]
 
 #: Nanoseconds in a second.
 NS = 1_000_000_000
@@ -52,8 +78,9 @@ NS = 1_000_000_000
 BLOCK = 4096
 
 _GZIP_MAGIC = b"\x1f\x8b"
-_CHUNK = 1 << 20
+_CHUNK = 1 << 16  # compressed bytes read at once (the caps are judged at this grain, and each piece)
 _RECORD_HEADER = 16  # bytes before a record's payload
+_HEADER_SIZE = 16  # the file's header: SSL_LOG_FILE and the version
 
 
 @dataclass(frozen=True)
@@ -76,6 +103,8 @@ class LogIndex:
         stages: ``[{"t", "stage"}]``: where the referee's stage changes (``t`` in s from the start).
         commands: ``[{"t", "command"}]``: every new referee command.
         truncated: ``None``, or where a cut or damaged file ends (the log is used up to there).
+        damaged: Records skipped for a time out of line (not in the arrays).
+        first_damaged: The byte offset of the first of them, or ``None``.
     """
 
     t: IntArray
@@ -92,6 +121,22 @@ class LogIndex:
     stages: list[dict[str, Any]]
     commands: list[dict[str, Any]]
     truncated: str | None
+    damaged: int = 0
+    first_damaged: int | None = None
+
+
+def damaged_note(damaged: int, first: int | None) -> str | None:
+    """The note on records skipped for their time, or ``None`` when there are none.
+
+    Example:
+        >>> damaged_note(2, 4096)
+        '2 records with a time out of line skipped (the first at byte 4096)'
+    """
+    if not damaged:
+        return None
+    return (
+        f"{damaged} record{'s' * (damaged != 1)} with a time out of line skipped (the first at byte {first})"
+    )
 
 
 def _records_until_damage(reader: LogReader, damaged_ok: bool) -> Iterator[LogRecord]:
@@ -142,7 +187,8 @@ def index_log(
             size.append(len(rec.payload))
             kind.append(rec.kind)
             frame_no.append(number)
-    return _arrays(t_ns, offset, size, kind, frame_no, geometry, referee, tracker, note or reader.truncated)
+    ix = _arrays(t_ns, offset, size, kind, frame_no, geometry, referee, tracker, note or reader.truncated)
+    return dataclasses.replace(ix, damaged=reader.damaged, first_damaged=reader.first_damaged)
 
 
 def _arrays(
@@ -200,7 +246,7 @@ class LogFile:
 
     Attributes:
         index: The :class:`LogIndex`.
-        t_start_ns, duration, stages, commands, truncated: The index's.
+        t_start_ns, duration, stages, commands, truncated, damaged: The index's.
         frames: How many records of the frame stream (vision, or tracker) the log holds.
 
     Raises:
@@ -228,6 +274,7 @@ class LogFile:
             raise
         ix = self.index
         self.t_start_ns, self.duration, self.truncated = ix.t_start_ns, ix.duration, ix.truncated
+        self.damaged = ix.damaged
         self.stages, self.commands = ix.stages, ix.commands
         self.frames = int(ix.frames.size)
 
@@ -286,33 +333,116 @@ class LogFile:
         self.close()
 
 
-def gunzip(path: str, damaged_ok: bool = False) -> tuple[str, str | None]:
+class PlainSink:
+    r"""Write a log given in pieces (plain or ``.gz``, by its magic bytes) to a file, uncompressed.
+
+    The header is checked as soon as 16 bytes of it are known (of a ``.gz`` stream, after
+    its first decompressed piece), and a ``.gz`` stream goes through an
+    :class:`~fuzzypass.world.sources.ssl_log.Inflater` with the given caps, so a file
+    that is not a log or a gzip bomb is refused before more than the cap is written.
+
+    Args:
+        out: Where the plain log goes (a binary file open for writing).
+        max_bytes: The cap on what a ``.gz`` stream decompresses to.
+        max_ratio: The cap on decompressed bytes per compressed byte.
+
+    Attributes:
+        written: Bytes written to ``out``.
+
+    Raises:
+        LogFormatError: (:meth:`write`, :meth:`finish`) not a log, or a broken gzip stream.
+        LogTooLarge: (:meth:`write`) a ``.gz`` stream past a cap.
+
+    Example:
+        >>> import gzip, io
+        >>> out = io.BytesIO()
+        >>> sink = PlainSink(out)
+        >>> packed = gzip.compress(b"SSL_LOG_FILE\x00\x00\x00\x01" + b"records")
+        >>> for i in range(0, len(packed), 5):
+        ...     sink.write(packed[i : i + 5])
+        >>> sink.finish(), out.getvalue()[12:], sink.written
+        (None, b'\x00\x00\x00\x01records', 23)
+        >>> try:
+        ...     PlainSink(io.BytesIO()).write(b"GIF89a" + bytes(20))
+        ... except LogFormatError as exc:
+        ...     exc.offset, exc.problem[:19]
+        (0, 'not an SSL log file')
+    """
+
+    def __init__(self, out: Any, max_bytes: int = MAX_LOG_BYTES, max_ratio: float = MAX_RATIO) -> None:
+        self._out = out
+        self._inflater: Inflater | None = None
+        self._caps = (max_bytes, max_ratio)
+        self._start = b""  # the first bytes, until the kind and the header are known
+        self._kind: str | None = None  # "gz" or "plain"
+        self._checked = False
+        self.written = 0
+
+    def write(self, data: bytes) -> None:
+        """Take the next piece of the file."""
+        if self._kind is None:  # the magic bytes decide
+            self._start += data
+            if len(self._start) < len(_GZIP_MAGIC):
+                return
+            data, self._start = self._start, b""
+            self._kind = "gz" if data.startswith(_GZIP_MAGIC) else "plain"
+            if self._kind == "gz":
+                self._inflater = Inflater(*self._caps)
+        if self._inflater is None:
+            self._plain(data)
+            return
+        for piece in self._inflater.inflate(data):
+            self._plain(piece)
+
+    def _plain(self, data: bytes) -> None:
+        """Write plain bytes; the first 16 are checked as the header before any is written."""
+        if not self._checked:
+            self._start += data
+            if len(self._start) < _HEADER_SIZE:
+                return
+            check_header(self._start)
+            data, self._start, self._checked = self._start, b"", True
+        self._out.write(data)
+        self.written += len(data)
+
+    def finish(self) -> str | None:
+        """The end of the file: its header checked if it was too short to be; ``None`` (or a note).
+
+        A ``.gz`` stream cut short keeps what came before (the index says where a record is cut).
+        """
+        if not self._checked:
+            check_header(self._start)
+        return None
+
+
+def gunzip(
+    path: str, damaged_ok: bool = False, *, max_bytes: int = MAX_LOG_BYTES, max_ratio: float = MAX_RATIO
+) -> tuple[str, str | None]:
     """Decompress a ``.gz`` log to a temporary file: ``(its path, a note or None)``.
 
+    The header is checked on the first decompressed piece, and the caps hold (:class:`PlainSink`).
     A cut stream keeps what came before the cut; so does a broken one with ``damaged_ok`` (said in the note).
 
     Raises:
-        LogFormatError: A broken stream (without ``damaged_ok``, or at its very start).
+        LogFormatError: Not a log, or a broken stream (without ``damaged_ok``, or before any record).
+        LogTooLarge: Past a cap (always; the temporary file is deleted).
     """
     note: str | None = None
     fd, plain = tempfile.mkstemp(prefix="fuzzypass-", suffix=".log")
-    position = 0
     try:
-        with os.fdopen(fd, "wb") as out, gzip.open(path, "rb") as gz:
-            while True:
+        with os.fdopen(fd, "wb") as out, open(path, "rb") as packed:
+            sink = PlainSink(out, max_bytes, max_ratio)
+            while chunk := packed.read(_CHUNK):
                 try:
-                    chunk = gz.read1(_CHUNK)
-                except EOFError:  # cut short
+                    sink.write(chunk)
+                except LogTooLarge:
+                    raise
+                except LogFormatError as exc:
+                    if not damaged_ok or sink.written == 0:
+                        raise
+                    note = f"damaged at byte {sink.written} ({exc.problem}); used up to there"
                     break
-                except (gzip.BadGzipFile, zlib.error) as exc:
-                    if not damaged_ok or position == 0:
-                        raise LogFormatError(position, f"broken gzip stream ({exc})") from None
-                    note = f"damaged at byte {position} (broken gzip stream: {exc}); used up to there"
-                    break
-                if not chunk:
-                    break
-                out.write(chunk)
-                position += len(chunk)
+            note = sink.finish() or note
     except BaseException:
         with contextlib.suppress(OSError):
             os.unlink(plain)

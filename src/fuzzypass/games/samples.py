@@ -18,13 +18,18 @@ Example:
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
-__all__ = ["Sample", "moments", "possession", "sample_of"]
+__all__ = ["MAX_SAMPLES", "Sample", "moments", "possession", "sample_of", "sample_times"]
+
+#: The most sample times a strip has (every array sized by a log's duration is bounded by it).
+MAX_SAMPLES = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -59,6 +64,21 @@ class Sample:
         if self.action is not None:
             out["action"] = self.action
         return out
+
+
+def sample_times(duration: float, samples_per_second: float) -> NDArray[np.float64]:
+    """The strip's sample times, s: ``k / samples_per_second`` to ``duration``, at most :data:`MAX_SAMPLES`.
+
+    A log of more than ``MAX_SAMPLES / samples_per_second`` s (a clock that stepped by years,
+    say) has its samples over that much of its start only.
+
+    Example:
+        >>> sample_times(1.0, 4.0).tolist(), sample_times(1.7e9, 4.0).size == MAX_SAMPLES
+        ([0.0, 0.25, 0.5, 0.75, 1.0], True)
+    """
+    count = min(math.floor(max(duration, 0.0) * samples_per_second + 1e-9) + 1, MAX_SAMPLES)
+    out: NDArray[np.float64] = np.arange(count) / samples_per_second
+    return out
 
 
 def sample_of(t: float, line: dict[str, Any]) -> Sample:

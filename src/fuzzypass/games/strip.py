@@ -23,7 +23,6 @@ Example:
 
 from __future__ import annotations
 
-import math
 import threading
 from collections.abc import Callable
 from typing import Any
@@ -31,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from fuzzypass.games.index import BLOCK, NS, LogFile
-from fuzzypass.games.samples import Sample, sample_of
+from fuzzypass.games.samples import Sample, sample_of, sample_times
 from fuzzypass.games.spec import DeciderFactory, DeciderSpec
 
 __all__ = ["Progress", "Strip", "strip_samples"]
@@ -54,7 +53,8 @@ def strip_samples(
     """The decision at ``samples_per_second`` sample times, from one pass over the log.
 
     Sample ``k`` (at ``k / samples_per_second`` s) is the decision on the newest frame at or
-    before its time, with the world model run from the start of the log.
+    before its time, with the world model run from the start of the log; there are at most
+    :data:`~fuzzypass.games.samples.MAX_SAMPLES` (:func:`~fuzzypass.games.samples.sample_times`).
 
     Args:
         log: The log.
@@ -69,8 +69,8 @@ def strip_samples(
     """
     if not (0.1 <= samples_per_second <= 60.0):
         raise ValueError(f"samples_per_second: {samples_per_second} is not in [0.1, 60]")
-    count = math.floor(log.duration * samples_per_second + 1e-9) + 1
-    times = np.arange(count) / samples_per_second
+    times = sample_times(log.duration, samples_per_second)  # bounded: MAX_SAMPLES
+    count = int(times.size)
     at_ns = log.t_start_ns + np.round(times * NS).astype(np.int64)
     decider = factory()
     if log.tracker:

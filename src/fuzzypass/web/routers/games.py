@@ -12,7 +12,12 @@ while one is being read 409.
 An upload is the request body: the log's bytes as they are
 (``Content-Type: application/octet-stream``, ``?name=`` for its name), or a
 ``multipart/form-data`` form with one file field; either way streamed to a
-temporary file, never held in memory.
+temporary file, never held in memory. A ``.gz`` upload is decompressed as it
+comes (:class:`~fuzzypass.games.index.PlainSink`): its header is checked on
+the first decompressed bytes (400 at once for a file that is not a log), and a
+stream past :data:`~fuzzypass.world.sources.ssl_log.MAX_LOG_BYTES` decompressed,
+or past :data:`~fuzzypass.world.sources.ssl_log.MAX_RATIO` times its compressed
+size, is refused with 413 at the piece that passes the cap; nothing is left on disk.
 """
 
 from __future__ import annotations
@@ -32,7 +37,9 @@ from starlette.types import ASGIApp, Receive, Scope, Send
 
 from fuzzypass.games import DeciderSpec, GameLog, dumps, frame_json, moments, possession
 from fuzzypass.games.follow import Follower
+from fuzzypass.games.index import PlainSink
 from fuzzypass.web.middleware import MAX_BODY, BodyLimit
+from fuzzypass.world.sources.ssl_log import MAX_LOG_BYTES, MAX_RATIO, LogFormatError, LogTooLarge
 
 __all__ = ["FOLLOWERS", "MAX_UPLOAD", "UPLOAD_PATH", "BodyLimits", "Games", "router"]
 
@@ -80,6 +87,8 @@ class Games:
         live: The live feed, if the server watches a stream.
         samples_per_second: The strip's samples per second of the log.
         max_upload: The largest upload, bytes.
+        max_log_bytes: The most a ``.gz`` upload may decompress to, bytes.
+        max_ratio: The most a ``.gz`` upload may decompress to per compressed byte.
     """
 
     def __init__(
@@ -89,8 +98,11 @@ class Games:
         *,
         samples_per_second: float = 4.0,
         max_upload: int = MAX_UPLOAD,
+        max_log_bytes: int = MAX_LOG_BYTES,
+        max_ratio: float = MAX_RATIO,
     ) -> None:
         self.factory = factory
+        self.max_log_bytes, self.max_ratio = max_log_bytes, max_ratio
         self.live = live
         self.samples_per_second = samples_per_second
         self.max_upload = max_upload
@@ -323,21 +335,25 @@ async def replay_open(request: Request, name: str | None = Query(None, max_lengt
         g._uploading = True
     fd, path = tempfile.mkstemp(prefix="fuzzypass-upload-", suffix=".log")
     kept = False
+    note: str | None = None
     try:
         with os.fdopen(fd, "wb") as out:
-            ctype = request.headers.get("content-type", "")
-            if ctype.startswith("multipart/form-data"):
-                size, filename = await _multipart(request, ctype, out, g.max_upload)
-                name = name or filename
-            else:
-                size = await _raw(request, out, g.max_upload)
+            sink = PlainSink(out, g.max_log_bytes, g.max_ratio)  # a .gz upload decompressed as it comes
+            try:
+                size, name = await _body(request, sink, g.max_upload, name)
+                if size > 0:
+                    note = sink.finish()
+            except LogTooLarge as exc:  # a gzip bomb: refused at the piece past the cap
+                return _json({"detail": f"{_label(name)}: {exc}"}, 413)
+            except LogFormatError as exc:  # "byte <n>: ...", from the first bytes for a wrong header
+                return _json({"detail": f"{_label(name)}: {exc}"}, 400)
         if size < 0:
             return _json({"detail": f"the log is larger than {g.max_upload} bytes"}, 413)
         if size == 0:
             return _json({"detail": "body: the upload is empty (send the log file's bytes)"}, 400)
-        label = os.path.basename(name or "uploaded.log") or "uploaded.log"
+        label = _label(name)
         try:
-            log = await run_in_threadpool(GameLog.open, path, label, delete=True)
+            log = await run_in_threadpool(lambda: GameLog(path, label, delete=True, note=note))
         except ValueError as exc:  # LogFormatError: "byte <n>: ..."
             return _json({"detail": f"{label}: {exc}"}, 400)
         kept = True
@@ -349,6 +365,19 @@ async def replay_open(request: Request, name: str | None = Query(None, max_lengt
         if not kept:
             with contextlib.suppress(OSError):
                 os.unlink(path)
+
+
+def _label(name: str | None) -> str:
+    return os.path.basename(name or "uploaded.log") or "uploaded.log"
+
+
+async def _body(request: Request, sink: PlainSink, cap: int, name: str | None) -> tuple[int, str | None]:
+    """Stream the upload (raw or a form's file) to ``sink``: ``(its size or -1 past cap, its name)``."""
+    ctype = request.headers.get("content-type", "")
+    if ctype.startswith("multipart/form-data"):
+        size, filename = await _multipart(request, ctype, sink, cap)
+        return size, name or filename
+    return await _raw(request, sink, cap), name
 
 
 async def _raw(request: Request, out: Any, cap: int) -> int:
