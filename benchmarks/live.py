@@ -11,6 +11,7 @@ import io
 import json
 import os
 import random
+import re
 import socket
 import subprocess
 import sys
@@ -264,6 +265,8 @@ def bench_floods() -> None:
         ("small", "valid small frames from another sender, 20k/s"),
         ("big", "60 kB frames of 2,000 robots from another sender, 1k/s"),
         ("garbage_from_sender", "garbage from the game's own sender, 20k/s"),
+        ("small_from_sender", "valid small frames from the game's own sender, 20k/s"),
+        ("big_from_sender", "60 kB frames of 2,000 robots from the game's own sender, 1k/s"),
     ):
         got = floods.run_live(kind)
         if not got["during"]:
@@ -271,7 +274,11 @@ def bench_floods() -> None:
             continue
         rate, p99 = floods.rate_and_age(got)
         fig = floods.summary_figures(got["err"])
-        counted = ", ".join(f"{k} {int(fig.get(k, 0))}" for k in ("unknown_source", "kernel", "malformed"))
+        unread = re.search(r"unread (\d+)", got["err"])
+        fig["unread"] = float(unread.group(1)) if unread else 0.0
+        counted = ", ".join(
+            f"{k} {int(fig.get(k, 0))}" for k in ("unknown_source", "kernel", "malformed", "unread")
+        )
         print(
             f"flood   {what}: {rate:.1f} decisions/s (target >= {floods.TARGET_RATE:g}, ratio "
             f"{rate / floods.TARGET_RATE:.2f}), p99 frame age {p99:.1f} ms (target <= {floods.TARGET_AGE_MS:g}, "

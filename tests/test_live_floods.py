@@ -130,6 +130,8 @@ def run_live(kind: str) -> dict[str, Any]:
         "small": (small_frames, 20_000.0),
         "big": (lambda: [big_frame()], 1_000.0),
         "garbage_from_sender": (garbage, 20_000.0),
+        "small_from_sender": (small_frames, 20_000.0),
+        "big_from_sender": (lambda: [big_frame()], 1_000.0),
     }[kind]
     packets = make()
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
@@ -141,7 +143,7 @@ def run_live(kind: str) -> dict[str, Any]:
             with LoopbackSender(vision, referee, seconds=CALM_S + FLOOD_S + 3.0) as game:
                 time.sleep(CALM_S)
                 t0 = time.time()
-                own = game.sock if kind == "garbage_from_sender" else None
+                own = game.sock if kind.endswith("_from_sender") else None
                 sent = flood(packets, vision, rate, FLOOD_S, own)
                 t1 = time.time()
                 _, err = proc.communicate(timeout=60)
@@ -206,3 +208,14 @@ def test_garbage_flood_from_the_locked_sender_is_read_not_decoded() -> None:
     # the garbage is read and counted: most of it superseded unread, the newest of each poll malformed
     bad = sum(figures.get(k, 0) for k in ("malformed", "missing", "bad_value", "wrong_type", "kernel"))
     assert unread + bad > 0.5 * got["sent"], got["err"]
+
+
+def test_valid_frames_flooding_from_the_locked_sender_leave_the_decisions_going() -> None:
+    """The issue's worst case: the locked sender itself floods valid frames; the newest per camera is decoded."""
+    for kind in ("small_from_sender", "big_from_sender"):
+        got = run_live(kind)
+        rate, p99 = rate_and_age(got)
+        assert rate >= MIN_RATE and p99 <= MAX_AGE_MS, (kind, rate, p99, got["err"])
+        unread = int(re.search(r"unread (\d+)", got["err"]).group(1))  # type: ignore[union-attr]
+        figures = summary_figures(got["err"])
+        assert unread + figures.get("kernel", 0) > 0.5 * got["sent"], (kind, got["err"])
