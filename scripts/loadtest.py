@@ -598,10 +598,15 @@ def report(samples: list[Sample], run: Run) -> list[tuple[str, bool | None]]:
             None if run.rss_after is None else bool(run.rss_after[0] <= TARGET_RSS_MB),
         ),
     ]
-    print("targets:")
-    for name, figure, target, passed in rows:
+    limits = {1: (plan_p99, TARGET_PLAN_P99_MS), 2: (health_p99, TARGET_HEALTH_P99_MS)}
+    if run.rss_after is not None:
+        limits[3] = (run.rss_after[0], TARGET_RSS_MB)
+    print("targets (ratio: the figure over its target; at most 1.00x meets it):")
+    for i, (name, figure, target, passed) in enumerate(rows):
         verdict = "n/a" if passed is None else "pass" if passed else "MISS"
-        print(f"  {name:<30}{figure:>12}   target {target:<12}{verdict}")
+        value, limit = limits.get(i, (float("nan"), 1.0))
+        ratio = "" if np.isnan(value) else f"{value / limit:.2f}x"
+        print(f"  {name:<30}{figure:>12}   target {target:<12}{ratio:>7}  {verdict}")
     missed = sum(passed is False for *_, passed in rows)
     print("result: all targets met" if missed == 0 else f"result: {missed} of {len(rows)} targets missed")
     return [(name, passed) for name, _, _, passed in rows]

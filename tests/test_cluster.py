@@ -74,7 +74,7 @@ def test_connect_without_a_cluster_names_the_address(monkeypatch: pytest.MonkeyP
         raise ConnectionError("Could not find any running Ray instance")
 
     monkeypatch.setattr(ray, "init", refuse)
-    monkeypatch.setattr(cluster, "_probe", lambda address: None)  # as if the port answered
+    monkeypatch.setattr(cluster, "_probe", lambda address, timeout=0: None)  # as if the port answered
     with pytest.raises(cluster.ClusterError, match=r"cannot join the Ray cluster at '10\.9\.9\.9:6379'"):
         cluster.connect("10.9.9.9:6379")
 
@@ -109,7 +109,7 @@ def test_connect_ships_the_package_folder_to_a_remote_cluster(monkeypatch: pytes
     monkeypatch.setattr(ray, "is_initialized", lambda: False)
     seen: dict[str, Any] = {}
     monkeypatch.setattr(ray, "init", lambda **kwargs: seen.update(kwargs))
-    monkeypatch.setattr(cluster, "_probe", lambda address: None)
+    monkeypatch.setattr(cluster, "_probe", lambda address, timeout=0: None)
     cluster.connect("10.9.9.9:6379")
     assert seen["runtime_env"] == {"py_modules": [os.path.dirname(fuzzypass.__file__)]}
     seen.clear()

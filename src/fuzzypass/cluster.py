@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import os
 import socket
+import time
 import uuid
 from collections import deque
 from collections.abc import Callable, Generator, Iterable
@@ -36,6 +37,7 @@ from dataclasses import dataclass
 from typing import Any, Generic, TypeVar
 
 __all__ = [
+    "CONNECT_TIMEOUT",
     "DEFAULT_RETRIES",
     "ClusterError",
     "Shared",
@@ -54,8 +56,13 @@ R = TypeVar("R")
 #: How many times Ray runs a task again whose worker process (or machine) died.
 DEFAULT_RETRIES = 3
 
-#: Seconds :func:`connect` waits for a ``HOST:PORT`` to answer (Ray itself would wait minutes).
-PROBE_SECONDS = 5.0
+#: Seconds :func:`connect` waits by default for a ``HOST:PORT`` to answer (Ray itself would wait minutes).
+CONNECT_TIMEOUT = 10.0
+#: The earlier name of :data:`CONNECT_TIMEOUT`.
+PROBE_SECONDS = CONNECT_TIMEOUT
+
+#: HTTP/2's client preface and an empty SETTINGS frame: a Ray head (gRPC) answers with its SETTINGS.
+_HTTP2_HELLO = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n" + bytes([0, 0, 0, 4, 0, 0, 0, 0, 0])
 
 
 class ClusterError(RuntimeError):
@@ -84,7 +91,7 @@ def _ray() -> Any:
     return ray
 
 
-def connect(address: str, *, ship_package: bool | None = None) -> None:
+def connect(address: str, *, ship_package: bool | None = None, timeout: float = CONNECT_TIMEOUT) -> None:
     """Join the Ray cluster at ``address`` (once per process; later calls keep the first).
 
     Args:
@@ -95,15 +102,18 @@ def connect(address: str, *, ship_package: bool | None = None) -> None:
         ship_package: Send this copy of the fuzzypass package to the workers
             (Ray's ``py_modules``), for clusters whose machines do not have it
             installed. Default: ship it to every cluster but a local instance.
+        timeout: Seconds a ``HOST:PORT`` has to accept the connection and answer
+            as a Ray head does (HTTP/2, which gRPC speaks); a port that accepts
+            and says nothing fails here instead of hanging in Ray.
 
     Raises:
         ClusterError: Ray is not installed, or the cluster cannot be reached
-            (a ``HOST:PORT`` that does not answer within :data:`PROBE_SECONDS`).
+            (a ``HOST:PORT`` that does not answer within ``timeout``), naming the address.
     """
     ray = _ray()
     if ray.is_initialized():
         return
-    _probe(address)
+    _probe(address, timeout)
     if ship_package is None:
         ship_package = address != "local"
     kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
@@ -154,8 +164,11 @@ def _token_message(address: str) -> str:
     )
 
 
-def _probe(address: str) -> None:
-    """Fail fast, naming the address, when the head at ``HOST:PORT`` (or ``ray://HOST:PORT``) does not answer.
+def _probe(address: str, timeout: float = CONNECT_TIMEOUT) -> None:
+    """Fail within ``timeout`` s, naming the address, when the head at ``HOST:PORT`` does not answer.
+
+    The head must accept the connection and answer HTTP/2's preface (``ray://HOST:PORT`` too:
+    both are gRPC servers). With ``RAY_USE_TLS`` set, any answer will do.
 
     Example:
         >>> _probe("local"), _probe("auto")  # nothing to probe: Ray starts or finds the instance
@@ -166,12 +179,50 @@ def _probe(address: str) -> None:
     host, sep, port = address.removeprefix("ray://").rpartition(":")
     if not sep or not port.isdigit():
         return  # not HOST:PORT: Ray says what is wrong with it
+    deadline = time.monotonic() + timeout
     try:
-        with socket.create_connection((host.strip("[]"), int(port)), timeout=PROBE_SECONDS):
-            pass
+        sock = socket.create_connection((host.strip("[]"), int(port)), timeout=timeout)
+    except TimeoutError:
+        raise ClusterError(
+            f"cannot join the Ray cluster at {address!r}: no answer within {timeout:g} s"
+        ) from None
     except OSError as exc:
         reason = exc.strerror or type(exc).__name__
         raise ClusterError(f"cannot join the Ray cluster at {address!r}: {reason}") from None
+    with sock:
+        answer = _first_answer(sock, deadline)
+    if answer is None:
+        raise ClusterError(
+            f"cannot join the Ray cluster at {address!r}: it accepted the connection but did not answer "
+            f"within {timeout:g} s (--ray-timeout sets the wait)"
+        )
+    tls = os.environ.get("RAY_USE_TLS", "0").lower() in ("1", "true")
+    if not tls and not (len(answer) >= 4 and answer[3] == 4):  # the first frame: the server's SETTINGS
+        raise ClusterError(
+            f"cannot join the Ray cluster at {address!r}: it answers, but not as a Ray head does "
+            "(no HTTP/2 answer; is it the head's GCS port, 6379 by default?)"
+        )
+
+
+def _first_answer(sock: socket.socket, deadline: float) -> bytes | None:
+    """The first bytes ``sock`` answers HTTP/2's preface with (``b""``: closed; ``None``: nothing in time)."""
+    got = b""
+    try:
+        sock.sendall(_HTTP2_HELLO)
+        while len(got) < 9:  # one frame header
+            left = deadline - time.monotonic()
+            if left <= 0:
+                break
+            sock.settimeout(left)
+            chunk = sock.recv(9 - len(got))
+            if not chunk:
+                return got
+            got += chunk
+    except TimeoutError:
+        pass
+    except OSError:
+        return got  # reset: something is there, and Ray says what
+    return got or None
 
 
 def _connected() -> Any:

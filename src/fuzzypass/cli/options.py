@@ -442,8 +442,8 @@ def add_ray(p: argparse.ArgumentParser | argparse._ArgumentGroup, what: str) -> 
     Example:
         >>> p = CommandParser()
         >>> add_ray(p, "play the scenes")
-        >>> p.parse_args(["--ray", "local"]).ray
-        'local'
+        >>> p.parse_args(["--ray", "local"]).ray, p.parse_args(["--ray-timeout", "2"]).ray_timeout
+        ('local', 2.0)
     """
     p.add_argument(
         "--ray",
@@ -452,6 +452,13 @@ def add_ray(p: argparse.ArgumentParser | argparse._ArgumentGroup, what: str) -> 
         help=f"{what} as tasks on a Ray cluster: local (a Ray instance on this machine), auto (the "
         "cluster this machine joined with ray start) or HOST:PORT of its head; the same results "
         "as without it; not with --jobs (needs fuzzypass[cluster])",
+    )
+    p.add_argument(
+        "--ray-timeout",
+        type=float_in(0.1, 600.0),
+        default=10.0,
+        metavar="SECONDS",
+        help="how long --ray's HOST:PORT has to answer before the command gives up, exit 2 (default 10)",
     )
 
 
@@ -483,8 +490,9 @@ def check_ray(args: argparse.Namespace) -> None:
 def join_ray(args: argparse.Namespace) -> None:
     """Join the cluster of ``--ray`` once the other options are checked, before any work.
 
-    A cluster that cannot be reached is a usage error (exit 2); one that fails later, in
-    the middle of the work, is an error of the run (exit 1, :func:`cluster_failed`).
+    A cluster that cannot be reached, or does not answer within ``--ray-timeout`` seconds,
+    is a usage error (exit 2); one that fails later, in the middle of the work, is an error
+    of the run (exit 1, :func:`cluster_failed`).
 
     Raises:
         UsageError: The cluster cannot be reached, naming its address.
@@ -497,7 +505,7 @@ def join_ray(args: argparse.Namespace) -> None:
     from fuzzypass.cluster import ClusterError, connect
 
     try:
-        connect(args.ray)
+        connect(args.ray, timeout=getattr(args, "ray_timeout", None) or 10.0)
     except ClusterError as exc:
         raise UsageError(f"--ray {args.ray}: {exc}") from None
 

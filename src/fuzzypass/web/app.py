@@ -15,12 +15,13 @@ Example:
 
 from __future__ import annotations
 
+import errno
 import os
 import secrets
 import threading
 from collections.abc import AsyncIterator, Callable, Iterable
 from contextlib import AbstractAsyncContextManager, asynccontextmanager
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
@@ -45,6 +46,9 @@ from fuzzypass.web.scheduler import Scheduler
 from fuzzypass.web.sessions import MAX_SESSIONS, Sessions
 from fuzzypass.web.workers import WorkerError, WorkerPool
 from fuzzypass.world import ScenarioError
+
+if TYPE_CHECKING:
+    from fuzzypass.web.guard import Shedding
 
 __all__ = ["COOKIE", "MAX_BODY", "MAX_SESSIONS", "create_app", "serve"]
 
@@ -129,7 +133,7 @@ def _lifespan(
 
 
 def _add_error_handlers(app: FastAPI) -> None:
-    """The answers to errors: a bad request, scene or value and over budget (422), a stopped worker (503)."""
+    """The answers to errors: bad requests, scenes, values, over budget (422); no worker or file (503)."""
 
     @app.exception_handler(RequestValidationError)
     async def bad_request(request: Request, exc: RequestValidationError) -> JSONResponse:
@@ -156,6 +160,13 @@ def _add_error_handlers(app: FastAPI) -> None:
     @app.exception_handler(ValueError)
     async def bad_value(request: Request, exc: ValueError) -> JSONResponse:
         return JSONResponse({"detail": str(exc)}, status_code=422)
+
+    @app.exception_handler(OSError)
+    async def out_of_files(request: Request, exc: OSError) -> JSONResponse:
+        if exc.errno not in (errno.EMFILE, errno.ENFILE):
+            raise exc  # any other: the server's error (500), as without this handler
+        detail = "the server is at its open-file limit; try again shortly"
+        return JSONResponse({"detail": detail}, status_code=503, headers={"Retry-After": "1"})
 
 
 def _add_routes(app: FastAPI) -> None:
@@ -204,15 +215,20 @@ def serve(
     live: Any = None,
     log: Any = None,
     replay_decider: Callable[[], Any] | None = None,
+    shedding: Shedding | None = None,
 ) -> None:  # pragma: no cover - runs forever
     """Run the server (blocking); the arguments are :func:`create_app`'s.
 
     The bound ``host`` is always an allowed ``Host`` name, besides ``allowed_hosts``.
+    ``shedding`` sets the connections' timeouts and cap
+    (:class:`~fuzzypass.web.guard.Shedding`; its defaults when ``None``).
 
     On SIGTERM or Ctrl-C the server waits at most half a second for running
     requests (expensive ones run in worker processes, which are then killed).
     """
     import uvicorn
+
+    from fuzzypass.web.guard import Shedding, guarded_protocol
 
     app = create_app(
         model,
@@ -224,6 +240,15 @@ def serve(
         log=log,
         replay_decider=replay_decider,
     )
-    config = uvicorn.Config(app, host=host, port=port, log_level="warning")
+    shedding = Shedding() if shedding is None else shedding
+    workers = (limits or Limits()).workers
+    config = uvicorn.Config(
+        app,
+        host=host,
+        port=port,
+        log_level="warning",
+        http=guarded_protocol(shedding, extra_files=8 + 4 * workers),  # the listening socket, the pipes
+        timeout_keep_alive=shedding.keep_alive,  # type: ignore[arg-type]  # (typed int; a float works)
+    )
     config.timeout_graceful_shutdown = 0.5  # type: ignore[assignment]  # (typed int; a float works)
     uvicorn.Server(config).run()

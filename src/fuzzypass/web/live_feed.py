@@ -10,7 +10,10 @@ last second, the decision's latency, frames skipped and datagrams dropped by
 kind). Nothing is queued: a viewer that is slow sees the newest frame when it
 is ready for one, never a backlog.
 
-Viewers (``GET /api/live/stream``) are limited to :data:`MAX_VIEWERS`.
+Viewers (``GET /api/live/stream``) are limited to :data:`MAX_VIEWERS`
+(:class:`Viewers`): one whose writes have been stuck for :data:`IDLE_AFTER`
+seconds (it stopped reading) gives way to a new viewer, and one stuck for
+:data:`WRITE_TIMEOUT` seconds loses its place in any case.
 
 Example:
     >>> from fuzzypass.decisions import Decider
@@ -33,10 +36,89 @@ from fuzzypass.decisions import DROP_KINDS, Decider, run_loop
 from fuzzypass.games import dumps, frame_json
 from fuzzypass.world.sources.streams import STREAMS, frame_streams
 
-__all__ = ["MAX_VIEWERS", "LiveFeed"]
+__all__ = ["IDLE_AFTER", "MAX_VIEWERS", "WRITE_TIMEOUT", "LiveFeed", "Viewer", "Viewers"]
 
-#: Viewers of the stream at once (more get 503).
+#: Viewers of the stream at once (more get 503, unless one of them is idle).
 MAX_VIEWERS = 16
+#: Seconds a viewer's write may take before its place is given to a new viewer.
+IDLE_AFTER = 2.0
+#: Seconds a viewer's write may take before it loses its place anyway.
+WRITE_TIMEOUT = 10.0
+
+
+class Viewer:
+    """One viewer's place: when its last write ended, and whether it lost its place.
+
+    The stream calls :meth:`wrote` after every write that went through; a viewer that
+    stops reading stops doing so once the buffers between it and the server are full.
+    """
+
+    __slots__ = ("dropped", "since")
+
+    def __init__(self, now: float) -> None:
+        self.since = now
+        self.dropped = False
+
+    def wrote(self, now: float | None = None) -> None:
+        """A write went through at ``now`` (monotonic seconds)."""
+        self.since = time.monotonic() if now is None else now
+
+
+class Viewers:
+    """The places of the live stream's viewers: at most ``limit``; the idle give way.
+
+    Args:
+        limit: Most viewers at once.
+        idle_after: Seconds without a write after which a viewer gives way to a new one.
+        write_timeout: Seconds without a write after which a viewer loses its place anyway.
+
+    Example:
+        >>> v = Viewers(limit=1, idle_after=2.0, write_timeout=10.0)
+        >>> first = v.admit(0.0)
+        >>> v.admit(1.0) is None  # the first wrote a second ago: still reading
+        True
+        >>> second = v.admit(3.0)  # the first has been stuck for 3 s: it gives way
+        >>> first.dropped, second.dropped, len(v)
+        (True, False, 1)
+    """
+
+    def __init__(
+        self, limit: int = MAX_VIEWERS, idle_after: float = IDLE_AFTER, write_timeout: float = WRITE_TIMEOUT
+    ) -> None:
+        self.limit, self.idle_after, self.write_timeout = limit, idle_after, write_timeout
+        self._lock = threading.Lock()
+        self._places: list[Viewer] = []
+        #: Viewers that lost their place: to a new viewer, or at the write timeout.
+        self.dropped = 0
+
+    def __len__(self) -> int:
+        with self._lock:
+            return len(self._places)
+
+    def _drop(self, viewer: Viewer) -> None:
+        viewer.dropped = True
+        self._places.remove(viewer)
+        self.dropped += 1
+
+    def admit(self, now: float) -> Viewer | None:
+        """A place for a new viewer at ``now``, or ``None`` when every place is taken and none is idle."""
+        with self._lock:
+            for stuck in [v for v in self._places if now - v.since >= self.write_timeout]:
+                self._drop(stuck)
+            if len(self._places) >= self.limit:
+                oldest = min(self._places, key=lambda v: v.since)
+                if now - oldest.since < self.idle_after:
+                    return None
+                self._drop(oldest)
+            viewer = Viewer(now)
+            self._places.append(viewer)
+            return viewer
+
+    def leave(self, viewer: Viewer) -> None:
+        """Give ``viewer``'s place back (nothing when it lost it already)."""
+        with self._lock:
+            if viewer in self._places:
+                self._places.remove(viewer)
 
 
 class LiveFeed:
@@ -72,7 +154,7 @@ class LiveFeed:
         self._times: deque[float] = deque(maxlen=256)
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
-        self._viewers = 0
+        self.viewers = Viewers()
         self.error: str | None = None
 
     # -- the loop ----------------------------------------------------------------------
@@ -143,15 +225,14 @@ class LiveFeed:
             return None
         return frame | {"scenario": None if world.scene is None else world.scene.to_dict()}
 
-    def subscribe(self) -> bool:
-        """Count a viewer in (``False``: already :data:`MAX_VIEWERS`)."""
-        with self._lock:
-            if self._viewers >= MAX_VIEWERS:
-                return False
-            self._viewers += 1
-            return True
+    def subscribe(self, now: float | None = None) -> Viewer | None:
+        """A new viewer's place (``None``: :data:`MAX_VIEWERS` viewers, none of them idle).
 
-    def unsubscribe(self) -> None:
-        """Count a viewer out."""
-        with self._lock:
-            self._viewers = max(0, self._viewers - 1)
+        Viewers stuck on a write for :data:`WRITE_TIMEOUT` lose their place first; when every
+        place is still taken, the viewer idle longest (:data:`IDLE_AFTER` at least) gives way.
+        """
+        return self.viewers.admit(time.monotonic() if now is None else now)
+
+    def unsubscribe(self, viewer: Viewer) -> None:
+        """Give a viewer's place back."""
+        self.viewers.leave(viewer)

@@ -67,6 +67,8 @@ _INLINE_SEND = 32 << 10
 _START_TIMEOUT = 60.0
 #: How often a waiting request checks whether its client is still there (s).
 _POLL = 0.25
+#: Seconds before a worker that could not start (no file descriptors left, say) is tried again.
+_RETRY_START = 1.0
 
 
 class WorkerError(Exception):
@@ -219,10 +221,19 @@ class _Worker:
     """One worker process, its pipe, and the tokens of the systems it holds."""
 
     def __init__(self, ctx: Any) -> None:
-        self.conn, child = ctx.Pipe()
-        alive_r, self.alive = ctx.Pipe(duplex=False)
-        self.process = ctx.Process(target=_worker_main, args=(child, alive_r), daemon=True)
-        self.process.start()
+        opened: list[Connection] = []
+        try:  # at the open-file limit any step may fail: what was opened is closed again
+            self.conn, child = ctx.Pipe()
+            opened += [self.conn, child]
+            alive_r, self.alive = ctx.Pipe(duplex=False)
+            opened += [alive_r, self.alive]
+            self.process = ctx.Process(target=_worker_main, args=(child, alive_r), daemon=True)
+            self.process.start()
+        except BaseException:
+            for c in opened:
+                with contextlib.suppress(Exception):
+                    c.close()
+            raise
         child.close()
         alive_r.close()
         self.tokens: OrderedDict[int, None] = OrderedDict()
@@ -247,6 +258,7 @@ class WorkerPool:
 
     Attributes:
         killed: How many workers were killed at the time limit (or for a gone client).
+        start_error: Why the last worker that could not start did not (``None``: none failed).
     """
 
     def __init__(self, workers: int = 2, time_limit: float = 10.0) -> None:
@@ -267,6 +279,9 @@ class WorkerPool:
         self._ready = threading.Event()
         self._tokens: dict[int, tuple[weakref.ref[FuzzySystem], int]] = {}
         self._next_token = 1
+        self._starting = 0
+        self._failed_at = -float("inf")
+        self.start_error: str | None = None
         weakref.finalize(self, _kill_all, self._all)
 
     @property
@@ -281,16 +296,37 @@ class WorkerPool:
                 return
             self._started = True
         try:
-            for _ in range(self.size):  # outside the lock: the first fork waits for the forkserver
-                w = _Worker(self._ctx)
-                with self._lock:
-                    if self._closed.is_set():
-                        w.kill()
-                        return
-                    self._all.append(w)
-                    self._idle.append(w)
+            self._fill()
         finally:
             self._ready.set()
+
+    def _fill(self) -> None:
+        """Start workers up to the pool's size; fewer when one cannot start (the open-file limit, say).
+
+        A worker that cannot start is noted in :attr:`start_error` and tried again later
+        (:meth:`_acquire`); no exception leaves, so no thread dies of it.
+        """
+        while True:
+            with self._lock:
+                if self._closed.is_set() or len(self._all) + self._starting >= self.size:
+                    return
+                self._starting += 1
+            try:  # outside the lock: the first fork waits for the forkserver
+                w = _Worker(self._ctx)
+            except OSError as exc:
+                self.start_error = f"{exc.strerror or exc}"
+                self._failed_at = time.monotonic()
+                return
+            finally:
+                with self._lock:
+                    self._starting -= 1
+            with self._lock:
+                if not self._closed.is_set():
+                    self._all.append(w)
+                    self._idle.append(w)
+                    continue
+            w.kill()
+            return
 
     def _token(self, system: FuzzySystem) -> int:
         with self._lock:
@@ -324,6 +360,18 @@ class WorkerPool:
                     raise WorkerError("the server is shutting down")
                 if self._idle:
                     return self._idle.pop()
+                short = len(self._all) + self._starting < self.size
+                none = not self._all and not self._starting
+            if short and time.monotonic() - self._failed_at > _RETRY_START:
+                await anyio.to_thread.run_sync(self._fill)  # a worker that could not start: try again
+                with self._lock:
+                    if self._idle:
+                        return self._idle.pop()
+                    none = not self._all and not self._starting
+            if none:
+                raise WorkerError(
+                    f"no worker process could start ({self.start_error or 'unknown'}); try again shortly"
+                )
             if time.monotonic() >= deadline:
                 raise WorkerBusy(
                     f"every worker stayed busy for {self.time_limit:g} s (the time limit); try again later"
@@ -342,15 +390,7 @@ class WorkerPool:
         with self._lock:
             if w in self._all:
                 self._all.remove(w)
-            if self._closed.is_set():
-                return
-        fresh = _Worker(self._ctx)
-        with self._lock:
-            if self._closed.is_set():
-                fresh.kill()
-                return
-            self._all.append(fresh)
-            self._idle.append(fresh)
+        self._fill()
 
     async def run(
         self,

@@ -204,10 +204,15 @@ def live_frame(request: Request) -> Response:
 async def live_stream(
     request: Request, max_events: int | None = Query(None, ge=1, le=10**9, description="end after this many")
 ) -> Response:
-    """Server-sent events: ``data: <frame JSON>`` for every new frame (the newest only: never a backlog)."""
+    """Server-sent events: ``data: <frame JSON>`` for every new frame (the newest only: never a backlog).
+
+    A viewer whose writes stay stuck (it stopped reading) gives its place to a new one
+    (:class:`~fuzzypass.web.live_feed.Viewers`) and its stream ends.
+    """
     live = _live(request)
-    if not live.subscribe():
-        return _json({"detail": "too many viewers of the live stream"}, 503)
+    viewer = live.subscribe()
+    if viewer is None:
+        return _json({"detail": "too many viewers of the live stream, all of them reading"}, 503)
 
     async def events() -> AsyncIterator[str]:
         loop = asyncio.get_running_loop()
@@ -215,7 +220,8 @@ async def live_stream(
         quiet_since = checked = loop.time()
         try:
             yield "retry: 500\n\n"
-            while True:
+            while not viewer.dropped:
+                viewer.wrote()  # running here, the stream is not stuck on a write
                 got = live.latest()
                 now = loop.time()
                 if got is not None and got[0] != last:
@@ -234,7 +240,7 @@ async def live_stream(
                         return
                 await asyncio.sleep(_POLL)
         finally:
-            live.unsubscribe()
+            live.unsubscribe(viewer)
 
     return StreamingResponse(
         events(),
