@@ -157,3 +157,32 @@ def test_live_decides_on_the_real_stream_after_a_stray_datagram() -> None:
     lines = [json.loads(x) for x in out.getvalue().splitlines() if x.strip()]
     assert len(lines) == 20, err.getvalue()
     assert "malformed 1" in err.getvalue() and "unknown_source 0" in err.getvalue(), err.getvalue()
+
+
+def test_the_page_live_feed_counts_what_live_counts() -> None:
+    """The page's live feed takes the receiver's drops as ``live`` does: a stray sender's garbage is counted."""
+    from fuzzypass.decisions import Decider
+    from fuzzypass.web.live_feed import LiveFeed
+    from fuzzypass.world.live import WorldModel
+
+    feed = LiveFeed({"vision": Address("127.0.0.1", 0)}, Decider(WorldModel(team="yellow", preset="ssl-a")))
+    try:
+        to = tuple(feed.receiver.bound("vision"))
+        with (
+            socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as stray,
+            socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as vision,
+        ):
+            stray.sendto(b"\x00garbage", to)
+            for p in frames(12):
+                vision.sendto(p, to)
+            deadline = time.monotonic() + 5.0
+            got = []
+            while time.monotonic() < deadline and not any(s == "vision" for s, _, _ in got):
+                got += feed._poll(0.05)
+            stray.sendto(b"\x00more garbage", to)  # refused: another sender than the locked one
+            time.sleep(0.05)
+            feed._poll(0.05)
+        dropped = feed.decider.stats.dropped
+        assert got and dropped["malformed"] + dropped["unknown_source"] >= 2, dict(dropped)
+    finally:
+        feed.close()

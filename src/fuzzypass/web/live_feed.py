@@ -169,7 +169,8 @@ class LiveFeed:
                 except self._packet_error:
                     pass  # the decider counts it
             got.append((d.stream, d.data, d.t_recv_ns))
-        self.decider.stats.dropped["unknown_source"] = self.receiver.counts["unknown_source"]
+        # refused senders, the kernel's drops and what failed before a stream locked, as `live` counts them
+        self.decider.stats.dropped.update(self.receiver.take_dropped())
         return got
 
     def _emit(self, line: dict[str, Any]) -> None:
@@ -183,7 +184,8 @@ class LiveFeed:
             "fps": float(len(self._times)),
             "latency_ms": line.get("latency_ms"),
             "skipped": int(line.get("skipped", 0)),
-            "dropped": {k: int(dropped.get(k, 0)) for k in DROP_KINDS},
+            "dropped": {k: int(dropped.get(k, 0)) for k in DROP_KINDS}
+            | {k: int(v) for k, v in dropped.items() if k not in DROP_KINDS},
         }
         frame = frame_json(world.timestamp, world, line, stage=self._stage, stats=stats)
         text = dumps(frame)
