@@ -98,3 +98,28 @@ def test_a_client_that_leaves_while_queued_loses_no_slot() -> None:
 def test_slots_must_be_positive() -> None:
     with pytest.raises(ValueError, match="slots must be at least 1"):
         Scheduler(slots=0)
+
+
+def test_interactive_requests_keep_their_arrival_order() -> None:
+    """A plan queued before a kick is not overtaken by it: cheap work waits by arrival alone."""
+    s = Scheduler(slots=1)
+    order: list[str] = []
+    gate = threading.Event()
+
+    async def main() -> None:
+        first = asyncio.create_task(s.run(1, gate.wait, 5))
+        await asyncio.sleep(0.01)
+        plan = asyncio.create_task(s.run(1.7e6, order.append, "plan"))  # an 11 v 11 plan, ~17 ms
+        await asyncio.sleep(0.01)
+        kick = asyncio.create_task(s.run(240, order.append, "kick"))
+        await asyncio.sleep(0.01)
+        dear = asyncio.create_task(s.run(2.5e7, order.append, "grade map"))  # ~0.25 s: bulk
+        await asyncio.sleep(0.01)
+        late = asyncio.create_task(s.run(240, order.append, "late kick"))
+        await asyncio.sleep(0.01)
+        gate.set()
+        await asyncio.gather(first, plan, kick, dear, late)
+
+    asyncio.run(main())
+    assert order == ["plan", "kick", "late kick", "grade map"]
+    assert s.delay(1.7e6) == 0.0 and s.delay(2.5e7) == pytest.approx(8 * 0.25)

@@ -16,8 +16,10 @@ Example:
 from __future__ import annotations
 
 import errno
+import gc
 import os
 import secrets
+import sys
 import threading
 from collections.abc import AsyncIterator, Callable, Iterable
 from contextlib import AbstractAsyncContextManager, asynccontextmanager
@@ -50,7 +52,12 @@ from fuzzypass.world import ScenarioError
 if TYPE_CHECKING:
     from fuzzypass.web.guard import Shedding
 
-__all__ = ["COOKIE", "MAX_BODY", "MAX_SESSIONS", "create_app", "serve"]
+__all__ = ["COOKIE", "MAX_BODY", "MAX_SESSIONS", "SWITCH_INTERVAL", "create_app", "serve"]
+
+#: The server's interpreter switch interval (s; Python's default is 0.005). The event loop shares
+#: the interpreter lock with the threads that plan: each time it wakes it may wait this long for the
+#: lock, several times per answer, so ``/api/health`` waited behind plans.
+SWITCH_INTERVAL = 0.001
 
 
 def create_app(
@@ -242,6 +249,9 @@ def serve(
     )
     shedding = Shedding() if shedding is None else shedding
     workers = (limits or Limits()).workers
+    sys.setswitchinterval(SWITCH_INTERVAL)
+    gc.collect()
+    gc.freeze()  # the imports and the app live as long as the server: full collections skip them
     config = uvicorn.Config(
         app,
         host=host,
