@@ -10,7 +10,9 @@ host is refused), then for ``--seconds`` (30 by default, at most 60) runs ``--cl
   system), broken ``.fis`` files, and bodies over the server's limit;
 
 while a prober asks ``/api/health`` every 50 ms (on a connection of its own each, at most 5
-waiting). It prints requests/s, per-endpoint p50/p95/p99 latency (as the clients saw it, send to last
+waiting), from a process of its own: in the clients' process its probes would wait for the
+clients' threads too, and the figure would be partly the load test's own latency.
+It prints requests/s, per-endpoint p50/p95/p99 latency (as the clients saw it, send to last
 byte), errors, the prober's latency, the server's RSS (the process and its children) before, at the
 peak and after, and its CPU time; then each target beside its figure with pass or MISS. An error is
 a connection error or timeout, a 5xx, or a status the request did not expect: a hostile upload
@@ -28,6 +30,7 @@ import contextlib
 import dataclasses
 import http.client
 import json
+import multiprocessing
 import os
 import signal
 import socket
@@ -39,6 +42,7 @@ import time
 import urllib.parse
 from collections import defaultdict
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -487,6 +491,35 @@ def run_prober(port: int, recorder: Recorder, stop: threading.Event, skipped: li
         t.join(REQUEST_TIMEOUT + 1)
 
 
+def _prober_process(port: int, stop: Any, out: Any) -> None:
+    """:func:`run_prober` in a child process; its samples and skipped count go back through ``out``."""
+    recorder, skipped = Recorder(), [0]
+    run_prober(port, recorder, stop, skipped)
+    out.put(([dataclasses.astuple(x) for x in recorder.samples], skipped[0]))
+
+
+def start_prober(port: int) -> tuple[Any, Any, Any]:
+    """Start the prober in its own process (before any client thread): ``(process, stop, results)``."""
+    ctx = multiprocessing.get_context("fork")
+    stop, results = ctx.Event(), ctx.Queue()
+    proc = ctx.Process(target=_prober_process, args=(port, stop, results), daemon=True)
+    proc.start()
+    return proc, stop, results
+
+
+def finish_prober(prober: tuple[Any, Any, Any], recorder: Recorder, skipped: list[int]) -> None:
+    """Stop the prober's process and add its samples to ``recorder`` (none if it died)."""
+    proc, stop, results = prober
+    stop.set()
+    try:
+        samples, skipped[0] = results.get(timeout=REQUEST_TIMEOUT + 5)
+    except Exception:  # the queue is empty: the prober died; its samples are missing, not made up
+        samples = []
+    for x in samples:
+        recorder.add(Sample(*x))
+    proc.join(5)
+
+
 def run_rss_sampler(pid: int | None, peak: list[float], stop: threading.Event) -> None:
     while pid is not None and not stop.wait(0.5):
         now = rss_mb(pid)
@@ -656,10 +689,8 @@ def main(argv: list[str] | None = None) -> int:
     peak = [rss_before[0] if rss_before else 0.0]
     stop = threading.Event()
     skipped = [0]
-    helpers = [
-        threading.Thread(target=run_prober, args=(port, recorder, stop, skipped), daemon=True),
-        threading.Thread(target=run_rss_sampler, args=(pid, peak, stop), daemon=True),
-    ]
+    prober = start_prober(port)  # forked before any thread of this process starts
+    helpers = [threading.Thread(target=run_rss_sampler, args=(pid, peak, stop), daemon=True)]
     for t in helpers:
         t.start()
     start = time.monotonic()
@@ -676,6 +707,7 @@ def main(argv: list[str] | None = None) -> int:
         t.join(max(0.0, deadline + REQUEST_TIMEOUT * 3 - time.monotonic()))
     elapsed = time.monotonic() - start
     stop.set()
+    finish_prober(prober, recorder, skipped)
     for t in helpers:
         t.join(REQUEST_TIMEOUT + 1)
     rss_after = rss_mb(pid) if pid is not None else None
