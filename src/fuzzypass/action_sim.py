@@ -38,8 +38,8 @@ from fuzzypass.judge_rules import OUTCOME_NAMES
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.physics import ChipModel, Physics, RealisticPhysics, resolve_physics
 from fuzzypass.shot_judge import shot_speed, simulate_shots
-from fuzzypass.simulate import PassResult, RobotRun
-from fuzzypass.util import FloatArray, generator
+from fuzzypass.simulate import KickOutcomes, PassResult, RobotRun
+from fuzzypass.util import BoolArray, FloatArray, generator
 from fuzzypass.world import Scenario
 
 __all__ = [
@@ -148,6 +148,24 @@ def _runs(
     return tuple(out)
 
 
+def _outcome(
+    res: KickOutcomes, scenario: Scenario, stand: BoolArray, a: FloatArray, err: float
+) -> dict[str, Any]:
+    """The fields of an :class:`ActionResult` that one judged kick (row 0 of ``res``) gives, by name."""
+    who, mate = int(res.interceptor[0]), int(res.blocker[0])
+    v = res.velocity[0]
+    return {
+        "outcome": OUTCOME_NAMES[int(res.outcome[0])],
+        "interceptor": int(scenario.opponent_ids[who]) if who >= 0 else None,
+        "time": float(res.time[0]),
+        "point": (float(res.point[0, 0]), float(res.point[0, 1])),
+        "kick_error_deg": math.degrees(err),
+        "start": (float(a[0]), float(a[1])),
+        "velocity": (float(v[0]), float(v[1])),
+        "blocker": int(scenario.team_ids[stand][mate]) if mate >= 0 else None,
+    }
+
+
 def simulate_shot(
     scenario: Scenario,
     aim: ArrayLike | None,
@@ -201,20 +219,12 @@ def simulate_shot(
         return out
 
     end = float(res.time[0])
-    who, mate = int(res.interceptor[0]), int(res.blocker[0])
     return ActionResult(
-        outcome=OUTCOME_NAMES[int(res.outcome[0])],
+        **_outcome(res, scenario, stand, a, err),
         receiver=int(scenario.possessor),
-        interceptor=int(scenario.opponent_ids[who]) if who >= 0 else None,
-        time=end,
-        point=(float(res.point[0, 0]), float(res.point[0, 1])),
-        kick_error_deg=math.degrees(err),
-        start=(float(a[0]), float(a[1])),
-        velocity=(float(v[0]), float(v[1])),
         runs=_runs(scenario, None, res.opponent_times[0], end, where),
         seed=seed,
         physics=phys if isinstance(phys, RealisticPhysics) else None,
-        blocker=int(scenario.team_ids[stand][mate]) if mate >= 0 else None,
         action="shot",
         kick_speed=v0,
         aim=(float(c[0]), float(c[1])),
@@ -331,22 +341,14 @@ def simulate_chip(
         return out
 
     end = float(res.time[0])
-    who, mate = int(res.interceptor[0]), int(res.blocker[0])
     h, path = chip.hops(v0), chip_path(a, u, v0, end, acc, chip)
     me = (int(receiver), bi, float(res.receiver_time[0]))
     return ActionResult(
-        outcome=OUTCOME_NAMES[int(res.outcome[0])],
+        **_outcome(res, scenario, stand, a, err),
         receiver=int(receiver),
-        interceptor=int(scenario.opponent_ids[who]) if who >= 0 else None,
-        time=end,
-        point=(float(res.point[0, 0]), float(res.point[0, 1])),
-        kick_error_deg=math.degrees(err),
-        start=(float(a[0]), float(a[1])),
-        velocity=(float(v[0]), float(v[1])),
         runs=_runs(scenario, me, res.opponent_times[0], end, where),
         seed=seed,
         physics=phys,
-        blocker=int(scenario.team_ids[stand][mate]) if mate >= 0 else None,
         action="chip",
         kick_speed=v0,
         path=tuple((t, x, y, z) for t, x, y, z in path.tolist()),
