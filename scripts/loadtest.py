@@ -330,7 +330,7 @@ class Client:
     ) -> tuple[int | None, bytes]:
         headers = {"Content-Type": ctype} if body is not None else {}
         if self.cookie is not None:
-            headers["Cookie"] = f"{COOKIE}={self.cookie}"
+            headers["Cookie"] = f"{COOKIE}_{self.port}={self.cookie}"
         start = time.perf_counter()
         try:
             if self.conn is None:
@@ -339,9 +339,11 @@ class Client:
             resp = self.conn.getresponse()
             data = resp.read()
             status = resp.status
+            renewed = False
             for value in resp.headers.get_all("Set-Cookie") or []:
                 key, _, rest = value.partition("=")
-                if key.strip() == COOKIE:
+                if key.strip() == f"{COOKIE}_{self.port}":  # the server's cookie names its port
+                    renewed = self.cookie is not None  # the session this client had was lost
                     self.cookie = rest.split(";", 1)[0]
             if resp.will_close:
                 self.close()
@@ -354,6 +356,8 @@ class Client:
         error = None
         if status not in expect:
             error = f"status {status} (expected {'/'.join(map(str, sorted(expect)))}): {data[:160]!r}"
+        elif renewed:
+            error = "a new session cookie: the server did not take the one it had issued to this client"
         self.recorder.add(Sample(endpoint, status, ms, error))
         return status, data
 

@@ -226,3 +226,49 @@ def test_sorted_windows_on_generated_systems(monkeypatch: pytest.MonkeyPatch) ->
                 sorted_runs += kernels.sort_order(plan, np.ascontiguousarray(x.T)) is not None
             assert_same_bits(system, x, compat)
     assert sorted_runs >= 30  # the sorted path ran, not only the fallbacks
+
+
+def test_compiled_systems_do_not_outlive_the_cache() -> None:
+    """A server compiles every uploaded system: the cache keeps the MAX_COMPILED latest, not all."""
+    import gc
+    import weakref
+
+    from fuzzypass.fuzzy.compiler import MAX_COMPILED
+
+    paper = fuzzypass.load_system("paper")
+    refs = []
+    for i in range(MAX_COMPILED + 40):
+        system = paper.with_(name=f"upload{i}")
+        compiled(system, "matlab", None)
+        refs.append(weakref.ref(system))
+        del system
+    gc.collect()
+    alive = [i for i, r in enumerate(refs) if r() is not None]
+    assert len(alive) <= MAX_COMPILED
+    assert alive == list(range(len(refs) - len(alive), len(refs)))  # the latest ones
+    latest = refs[-1]()
+    assert latest is not None and compiled(latest, "matlab", None).system is latest
+
+
+def test_compiled_cache_is_bounded_by_rules_too() -> None:
+    """Large systems count by their rules: a few of them fill the cache, the latest always stays."""
+    import gc
+    import weakref
+
+    from fuzzypass.fuzzy.compiler import MAX_COMPILED_RULES
+
+    paper = fuzzypass.load_system("paper")
+    per = MAX_COMPILED_RULES // 4 + 1  # four of them are over the budget
+    big = paper.with_(rules=(paper.rules * (per // len(paper.rules) + 1))[:per])
+    refs = []
+    for i in range(8):
+        system = big.with_(name=f"big{i}")
+        compiled(system, "matlab", None)
+        refs.append(weakref.ref(system))
+        del system
+    gc.collect()
+    alive = [i for i, r in enumerate(refs) if r() is not None]
+    assert alive == [5, 6, 7]
+    huge = paper.with_(rules=paper.rules * (MAX_COMPILED_RULES // len(paper.rules) + 1))
+    cp = compiled(huge, "matlab", None)
+    assert compiled(huge, "matlab", None) is cp  # over the budget alone, and still cached

@@ -106,6 +106,26 @@ def test_loadtest_measures_a_running_server_given_by_url_including_its_rss(serve
     assert "server exit after SIGTERM" not in done.stdout  # a server it did not start is left running
 
 
+def test_a_load_test_client_keeps_the_session_the_server_gave_it(server_port: int) -> None:
+    """Each client is one browser: the large upload and the plan with it land in one session."""
+    recorder = loadtest.Recorder()
+    client = loadtest.Client(server_port, recorder)
+    try:
+        client.call("/api/health", "GET", "/api/health")
+        first = client.cookie
+        assert first is not None
+        body = b'{"name": "paper"}'
+        client.call("/api/system/choose", "POST", "/api/system/choose", body)
+        client.call("/api/health", "GET", "/api/health")
+        assert client.cookie == first
+        assert [s.error for s in recorder.samples] == [None, None, None]
+        client.cookie = "0" * len(first)  # a cookie the server did not issue: the client notices
+        client.call("/api/health", "GET", "/api/health")
+        assert recorder.samples[-1].error is not None and "new session cookie" in recorder.samples[-1].error
+    finally:
+        client.close()
+
+
 @pytest.mark.parametrize(
     "url",
     [

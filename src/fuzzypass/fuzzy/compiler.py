@@ -2,7 +2,7 @@
 
 :func:`compiled` returns the :class:`~fuzzypass.fuzzy.compiled_form.Compiled` form of
 a system for a compat mode and a number of output samples, from a cache keyed
-by the system's identity (entries die with their system), building it with
+by the system's identity (the most recently used; :data:`MAX_COMPILED`), building it with
 :func:`compile_system` the first time: the system is validated, its input sets
 grouped by kind, its rules' clauses laid out as index arrays, each output's
 consequent curves sampled, and the fast form planned
@@ -19,7 +19,7 @@ Example:
 from __future__ import annotations
 
 import threading
-import weakref
+from collections import OrderedDict
 from dataclasses import replace
 
 import numpy as np
@@ -33,7 +33,7 @@ from fuzzypass.fuzzy.norms import NORMS
 from fuzzypass.fuzzy.system import FuzzySystem, SystemError_, compat_problem
 from fuzzypass.util import BoolArray, FloatArray, IndexArray
 
-__all__ = ["compile_system", "compiled", "degree_chains", "set_curve"]
+__all__ = ["MAX_COMPILED", "MAX_COMPILED_RULES", "compile_system", "compiled", "degree_chains", "set_curve"]
 
 
 def compile_system(system: FuzzySystem, compat: Compat, points: int) -> Compiled:
@@ -299,23 +299,50 @@ def _compile_sugeno_output(system: FuzzySystem, compat: Compat, o: int) -> Sugen
     )
 
 
-class _Cache:
-    """Compiled systems keyed by identity; entries die with their system."""
+#: Compiled forms kept (the least recently used goes first). A compiled form holds its system,
+#: so the cache holds at most this many systems alive: a server that compiles every uploaded
+#: system does not keep them all.
+MAX_COMPILED = 64
+#: Rules of all the cached forms' systems together, beyond which the least recently used go
+#: (the latest form stays whatever its size). Every rule is an object the garbage collector
+#: walks on each full collection: 130,000 of them (64 uploads of 2,000 rules) made the server's
+#: full collections take 60-100 ms, during which it answered nothing.
+MAX_COMPILED_RULES = 20_000
 
-    def __init__(self) -> None:
+
+class _Cache:
+    """Compiled systems keyed by identity, the most recently used.
+
+    At most :data:`MAX_COMPILED` of them and :data:`MAX_COMPILED_RULES` rules in all.
+
+    An entry holds its system (through :attr:`Compiled.system`), so an identity in the cache
+    cannot be reused by another system while the entry lives.
+    """
+
+    def __init__(self, size: int = MAX_COMPILED, rules: int = MAX_COMPILED_RULES) -> None:
         self._lock = threading.Lock()
-        self._items: dict[tuple[int, str, int], tuple[weakref.ref[FuzzySystem], Compiled]] = {}
+        self._size = size
+        self._max_rules = rules
+        self._rules = 0
+        self._items: OrderedDict[tuple[int, str, int], Compiled] = OrderedDict()
 
     def get(self, system: FuzzySystem, compat: Compat, points: int) -> Compiled:
         key = (id(system), compat.name, points)
-        item = self._items.get(key)
-        if item is not None and item[0]() is system and item[1].compat is compat:
-            return item[1]
+        with self._lock:
+            item = self._items.get(key)
+            if item is not None and item.system is system and item.compat is compat:
+                self._items.move_to_end(key)
+                return item
         built = compile_system(system, compat, points)
         with self._lock:
-            if len(self._items) > 256:
-                self._items = {k: v for k, v in self._items.items() if v[0]() is not None}
-            self._items[key] = (weakref.ref(system), built)
+            old = self._items.pop(key, None)
+            if old is not None:
+                self._rules -= len(old.system.rules)
+            self._items[key] = built
+            self._rules += len(system.rules)
+            while len(self._items) > 1 and (len(self._items) > self._size or self._rules > self._max_rules):
+                _, dropped = self._items.popitem(last=False)
+                self._rules -= len(dropped.system.rules)
         return built
 
 

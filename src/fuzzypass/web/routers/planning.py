@@ -16,8 +16,9 @@ import time
 from collections.abc import Callable
 from typing import Any
 
+import orjson
 from fastapi import APIRouter, Request
-from fastapi.responses import JSONResponse
+from fastapi.responses import JSONResponse, Response
 
 from fuzzypass.action_sim import ActionResult, simulate_chip, simulate_shot
 from fuzzypass.budget import BudgetError, Limits, grade_map_cost, pass_cost, plan_cost, simulate_cost
@@ -120,18 +121,23 @@ def random(body: RandomRequest, request: Request) -> dict[str, Any]:
     return {"scenario": scene.to_dict(), "seed": seed}
 
 
-def _timed_json(body: dict[str, Any], name: str, start: float) -> JSONResponse:
+def _timed_json(body: dict[str, Any], name: str, start: float) -> Response:
     """Answer ``body`` as JSON, saying in a ``Server-Timing`` header how long the server computed.
 
     The body holds only JSON types already, so it is encoded directly (no second walk through
-    FastAPI's encoder: a 11 v 11 plan is about 700 numbers, and that walk cost more than the plan).
+    FastAPI's encoder: a 11 v 11 plan is about 700 numbers, and that walk cost more than the plan),
+    and by orjson: the encoding runs on the event loop, where ``json`` took 0.6 ms for an 11 v 11
+    dynamic plan and 1.5 ms for a 120 x 80 grade map (orjson: 0.03 and 0.18 ms). Floats are written
+    as ``json`` writes them (the shortest text that reads back the same number).
     """
     ms = (time.perf_counter() - start) * 1e3
-    return JSONResponse(body, headers={"Server-Timing": f"{name};dur={ms:.3f}"})
+    return Response(
+        orjson.dumps(body), media_type="application/json", headers={"Server-Timing": f"{name};dur={ms:.3f}"}
+    )
 
 
 @router.post("/plan", response_class=JSONResponse)
-async def plan_route(body: PlanRequest, request: Request) -> JSONResponse:
+async def plan_route(body: PlanRequest, request: Request) -> Response:
     """The plan of a scene with this session's system (``Server-Timing: plan;dur=<ms>``).
 
     Each receiver also lists the candidates a rule of the game refused (``refused``: ``[x, y,
@@ -180,7 +186,7 @@ async def pass_route(body: PassRequest, request: Request) -> dict[str, Any]:
 
 
 @router.post("/grade_map", response_class=JSONResponse)
-async def grade_map_route(body: GradeMapRequest, request: Request) -> JSONResponse:
+async def grade_map_route(body: GradeMapRequest, request: Request) -> Response:
     """The grade of a pass to every cell of a grid (``Server-Timing: grade_map;dur=<ms>``)."""
     start = time.perf_counter()
     scene = scenario_of(body.scenario)
