@@ -228,46 +228,40 @@ def test_sorted_windows_on_generated_systems(monkeypatch: pytest.MonkeyPatch) ->
     assert sorted_runs >= 30  # the sorted path ran, not only the fallbacks
 
 
-def test_compiled_systems_do_not_outlive_the_cache() -> None:
-    """A server compiles every uploaded system: the cache keeps the MAX_COMPILED latest, not all."""
+def _compiled_then_alive(base: FuzzySystem, count: int) -> tuple[list[int], FuzzySystem | None]:
+    """Compile ``count`` renamed copies of ``base``, dropping each: which copies are still alive, and the last."""
     import gc
     import weakref
 
-    from fuzzypass.fuzzy.compiler import MAX_COMPILED
-
-    paper = fuzzypass.load_system("paper")
     refs = []
-    for i in range(MAX_COMPILED + 40):
-        system = paper.with_(name=f"upload{i}")
+    for i in range(count):
+        system = base.with_(name=f"upload{i}")
         compiled(system, "matlab", None)
         refs.append(weakref.ref(system))
         del system
     gc.collect()
-    alive = [i for i, r in enumerate(refs) if r() is not None]
+    return [i for i, r in enumerate(refs) if r() is not None], refs[-1]()
+
+
+def test_compiled_systems_do_not_outlive_the_cache() -> None:
+    """A server compiles every uploaded system: the cache keeps the MAX_COMPILED latest, not all."""
+    from fuzzypass.fuzzy.compiler import MAX_COMPILED
+
+    count = MAX_COMPILED + 40
+    alive, latest = _compiled_then_alive(fuzzypass.load_system("paper"), count)
     assert len(alive) <= MAX_COMPILED
-    assert alive == list(range(len(refs) - len(alive), len(refs)))  # the latest ones
-    latest = refs[-1]()
+    assert alive == list(range(count - len(alive), count))  # the latest ones
     assert latest is not None and compiled(latest, "matlab", None).system is latest
 
 
 def test_compiled_cache_is_bounded_by_rules_too() -> None:
     """Large systems count by their rules: a few of them fill the cache, the latest always stays."""
-    import gc
-    import weakref
-
     from fuzzypass.fuzzy.compiler import MAX_COMPILED_RULES
 
     paper = fuzzypass.load_system("paper")
     per = MAX_COMPILED_RULES // 4 + 1  # four of them are over the budget
     big = paper.with_(rules=(paper.rules * (per // len(paper.rules) + 1))[:per])
-    refs = []
-    for i in range(8):
-        system = big.with_(name=f"big{i}")
-        compiled(system, "matlab", None)
-        refs.append(weakref.ref(system))
-        del system
-    gc.collect()
-    alive = [i for i, r in enumerate(refs) if r() is not None]
+    alive, _ = _compiled_then_alive(big, 8)
     assert alive == [5, 6, 7]
     huge = paper.with_(rules=paper.rules * (MAX_COMPILED_RULES // len(paper.rules) + 1))
     cp = compiled(huge, "matlab", None)
