@@ -124,6 +124,7 @@ function planRefused(page, parts, v, e) {
   S.planFailed(state, v, e.message);
   parts.physics.showError(e);
   parts.view.plan();
+  parts.stale.refused(); // the field's lines and the Rule Viewer of an earlier scene go (stale-marks.js)
   parts.status.set(`Calculate: ${e.message}`, "error");
 }
 

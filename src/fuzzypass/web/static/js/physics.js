@@ -121,6 +121,37 @@ export function parameterOfError(field) {
 }
 
 /**
+ * A physics parameter's label on the page (GET /api/physics `parameters`), or null.
+ * @param {{parameters?: {path: string, label: string}[]}|null} info the body of GET /api/physics
+ * @param {string} path e.g. "robot.v_max"
+ * @returns {string|null} e.g. "robot top speed"
+ */
+export function parameterLabel(info, path) {
+  const list = info && Array.isArray(info.parameters) ? info.parameters : [];
+  const p = list.find((q) => q.path === path);
+  return p && p.label ? p.label : null;
+}
+
+/**
+ * The key's sentence on speeds: the paper's ball and robot speeds, or under realistic physics
+ * the kick chosen for each pass (up to the fastest kick) and the robots' top speed.
+ * @param {{ball: number, robot: number}} speeds the scene's paper speeds (m/s)
+ * @param {object|null|undefined} physics the scene's "physics" object
+ * @param {(v: number) => string} num how a number is written
+ * @returns {string}
+ */
+export function speedsText(speeds, physics, num) {
+  if (physicsModel({ physics }) !== "realistic") {
+    return `Speeds: the ball travels at ${num(speeds.ball)} m/s, robots run at ${num(speeds.robot)} m/s (editable above; the ball must be faster).`;
+  }
+  const m = (path) => {
+    const v = getPath(physics, path);
+    return Number.isFinite(v) ? `${num(v)} m/s` : "the value under physics parameters";
+  };
+  return `Speeds: under realistic physics the kick speed is chosen for each pass so that the ball arrives at ${m("v_receive")} (at most ${m("v_kick_max")}; the best pass's kick is in Best Pass), and robots run up to ${m("robot.v_max")}; the paper's ball and robot speeds do not apply.`;
+}
+
+/**
  * How far a ball kicked at `v0` has gone after `t` s: BallModel.distance (slides at
  * `acc_slide` down to `k_switch * v0`, rolls at `acc_roll`, then stays).
  * @param {{acc_slide: number, acc_roll: number, k_switch: number}} ball

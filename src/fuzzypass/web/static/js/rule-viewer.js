@@ -1,7 +1,8 @@
 /* The Rule Viewer (the paper's Fig. 19): the inputs of one pass (the Destination's, POST
  * /api/pass) on their membership functions, every rule with its degrees and strength, and the
  * aggregated output; a note when a rule of the game refuses the pass. It is a big table: it
- * waits for the end of a drag, and follows at most every 150 ms.
+ * waits for the end of a drag, and follows at most every 150 ms. A scene the server refuses
+ * clears it (the marks say what to fix): no pass of an earlier scene waits there for ever.
  */
 
 import { api } from "./api.js";
@@ -11,6 +12,7 @@ import { inputLabel, refusalText } from "./model.js";
 import { requestParts } from "./physics.js";
 import { mfPlot, termName } from "./plots.js";
 import { coalesced } from "./schedule.js";
+import { sceneRefused } from "./stale-marks.js";
 import * as S from "./state.js";
 import { timed } from "./stats.js";
 
@@ -175,20 +177,30 @@ export function renderRuleViewer(els, { explain: e, system: sys, model, planPoin
  */
 export function createRuleViewerPanel(page, parts) {
   const els = page.els.ruleViewer;
+  const viewer = { refused: null }; // {message, version, destination}: the server refused this pass
+  /** The message of the server's refusal of the current scene's pass, or null. */
+  const refusal = () => {
+    const r = viewer.refused;
+    const { state } = page;
+    return r && state && r.version === state.version && r.destination === state.destination ? r.message : null;
+  };
   const render = timed(page.stats, "renderRuleViewer", () => {
     const { state, model } = page;
-    const e = state.explain;
+    const e = sceneRefused(state) || refusal() !== null ? null : state.explain;
     const planPoint = !!e && !!S.optionOf(state, e.receiver) && S.planCurrent(state);
     renderRuleViewer(els, { explain: e, system: state.system, model, planPoint, onlyFiring: els.onlyFiring.checked });
     parts.stale.render();
   });
-  const schedule = coalesced(() => runPass(page, render), { minInterval: PASS_INTERVAL_MS, onError: (e) => parts.status.report(e) });
+  const schedule = coalesced(() => runPass(page, viewer, render), { minInterval: PASS_INTERVAL_MS, onError: (e) => parts.status.report(e) });
   els.onlyFiring.addEventListener("change", render);
-  return { render, schedule, idle: schedule.idle };
+  return { render, schedule, idle: schedule.idle, refusal };
 }
 
-/** Ask for the Destination's pass (after the drag, when one runs). */
-async function runPass(page, render) {
+/**
+ * Ask for the Destination's pass (after the drag, when one runs). A refusal (not a server that
+ * does not answer) is kept for the scene it was asked for, and the viewer cleared.
+ */
+async function runPass(page, viewer, render) {
   const { state } = page;
   if (!state || !state.scene || state.destination === null) return;
   if (state.dragging) {
@@ -200,7 +212,15 @@ async function runPass(page, render) {
   const opt = S.planCurrent(state) ? S.optionOf(state, dest) : null;
   const body = { ...requestParts(state.scene), receiver: dest };
   if (opt) body.pass_point = opt.pass_point;
-  state.explain = await api("/api/pass", body);
+  try {
+    state.explain = await api("/api/pass", body);
+  } catch (e) {
+    if (e.network) throw e;
+    viewer.refused = { message: String(e.message), version: v, destination: dest };
+    render();
+    throw e;
+  }
+  viewer.refused = null;
   state.explainVersion = v;
   render();
 }
