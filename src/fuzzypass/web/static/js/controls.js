@@ -1,5 +1,5 @@
-/* Form helpers the panels share: a seed box read with its error beside it, a choice made when
- * the chooser offers it, the controls disabled while a pass runs.
+/* Form helpers the panels share: a seed box read with its error beside it, a box checked as it
+ * loses the focus, a choice made when the chooser offers it, the controls disabled while a pass runs.
  */
 
 import { parseSeed } from "./scene.js";
@@ -21,6 +21,19 @@ export function readSeed(input, error) {
     input.setAttribute("aria-invalid", "true");
     return null;
   }
+}
+
+/**
+ * Check a box as it loses the focus (Tab), and again at each keystroke while it is flagged, so
+ * that a mended value clears its message at once (a box being typed in is not flagged early).
+ * @param {HTMLInputElement} input
+ * @param {() => void} check says the problem beside the box (or clears it) and sets `aria-invalid`
+ */
+export function checkOnBlur(input, check) {
+  input.addEventListener("blur", check);
+  input.addEventListener("input", () => {
+    if (input.getAttribute("aria-invalid") === "true") check();
+  });
 }
 
 /**

@@ -2,15 +2,19 @@
  * a pass, a shot or a chip; POST /api/simulate), the kick options (seed, kick error, animation
  * speed), the kick played on the field (a chip in the air: its shadow on the ground and the ball
  * growing with its height, dashed while above the robots), its outcome line, and Undo pass.
+ * The kick options are checked as they lose the focus (and again as a wrong one is mended); a
+ * scene the server refuses is not sent, and the line says what to fix. After a pass the focus
+ * goes back to the button that sent it (it is disabled while the ball runs).
  */
 
 import { actionKind } from "./actions.js";
 import { api } from "./api.js";
-import { readSeed, setBusy } from "./controls.js";
+import { checkOnBlur, readSeed, setBusy } from "./controls.js";
 import { svg } from "./dom.js";
-import { requestParts } from "./physics.js";
+import { parameterLabel, requestParts } from "./physics.js";
 import { parseKickSigma } from "./scene.js";
 import { animationAt, outcomeText, runsOf, sendingText, simulateBody, trailsOf } from "./simulation.js";
+import { fixText, sceneRefused } from "./stale-marks.js";
 import * as S from "./state.js";
 
 /** The outcome line stays this long (ms) on the last frame of a pass before the scene follows. */
@@ -55,7 +59,41 @@ export function createSendPass(page, parts) {
   els.dest.addEventListener("click", () => send(sender, "dest"));
   els.best.addEventListener("click", () => send(sender, "best"));
   els.undo.addEventListener("click", () => undoPass(sender));
+  checkOnBlur(els.kickSigma, () => kickChecked(page, checkSigma(page) !== null));
+  checkOnBlur(els.simSeed, () => kickChecked(page, readSeed(els.simSeed, els.simSeedError) !== null));
   return { syncUndo: () => syncUndo(page) };
+}
+
+/** The kick error σ box checked: its value, or null (the problem said beside it). */
+function checkSigma(page) {
+  const { els, model } = page;
+  const sigma = parseKickSigma(els.send.kickSigma.value, model.kick_sigma_deg);
+  els.send.kickSigmaError.textContent = sigma.problem;
+  els.send.kickSigma.setAttribute("aria-invalid", sigma.problem ? "true" : "false");
+  return sigma.problem ? null : sigma;
+}
+
+/** A kick option checked on its own: once both are right, the line's "nothing was sent" for them goes. */
+function kickChecked(page, ok) {
+  const out = page.els.outcome;
+  const send = page.els.send;
+  const bothOk = ok && send.kickSigma.getAttribute("aria-invalid") !== "true" && send.simSeed.getAttribute("aria-invalid") !== "true";
+  if (bothOk && out.dataset.outcome === "refused-kick") say(out, "", undefined);
+}
+
+/**
+ * Say a line on the outcome line.
+ * @param {HTMLElement} out
+ * @param {string} text
+ * @param {string|undefined} outcome its `data-outcome` (none: removed)
+ * @param {number} [version] the scene it speaks of (it goes once the scene changes: stale-marks.js)
+ */
+function say(out, text, outcome, version) {
+  out.textContent = text;
+  if (outcome === undefined) delete out.dataset.outcome;
+  else out.dataset.outcome = outcome;
+  if (version === undefined) delete out.dataset.version;
+  else out.dataset.version = String(version);
 }
 
 /** The controls disabled while a pass runs. */
@@ -73,30 +111,28 @@ function undoPass({ page, parts }) {
   if (state.animating) return;
   const change = S.undoPass(state, performance.now());
   if (!change) return;
-  els.outcome.textContent = "pass undone: the scene is as it was before the kick.";
-  delete els.outcome.dataset.outcome;
+  say(els.outcome, "pass undone: the scene is as it was before the kick.", undefined);
   parts.editor.afterChange(change, "undo");
+  els.outcome.dataset.version = String(state.version);
   syncUndo(page);
 }
 
 /** The kick's seed and error from their boxes (said beside them when wrong), or null (nothing is sent). */
 function kickOptions(page) {
-  const { els, model } = page;
-  const out = els.outcome;
+  const { els } = page;
   const seed = readSeed(els.send.simSeed, els.send.simSeedError);
-  if (seed === null) {
-    out.textContent = "";
-    delete out.dataset.outcome;
-    return null;
-  }
-  const sigma = parseKickSigma(els.send.kickSigma.value, model.kick_sigma_deg);
-  els.send.kickSigmaError.textContent = sigma.problem;
-  els.send.kickSigma.setAttribute("aria-invalid", sigma.problem ? "true" : "false");
-  if (sigma.problem) {
-    out.textContent = `${sigma.problem}; nothing was sent.`;
-    return null;
-  }
-  return { seed, sigma };
+  const sigma = checkSigma(page);
+  if (seed !== null && sigma !== null) return { seed, sigma };
+  const problem = [sigma === null ? els.send.kickSigmaError.textContent : "", seed === null ? els.send.simSeedError.textContent : ""];
+  say(els.outcome, `${problem.filter(Boolean).join("; ")}; nothing was sent (fix it under "kick options").`, "refused-kick");
+  els.send.kickSigma.closest("details").open = true;
+  return null;
+}
+
+/** What stops a send, in words ("" when nothing does): a scene the server refuses. */
+function refusedScene(page) {
+  if (!sceneRefused(page.state)) return "";
+  return `nothing was sent — ${fixText(page.state.planError, (path) => parameterLabel(page.physicsInfo, path))}.`;
 }
 
 async function send(sender, which) {
@@ -104,35 +140,39 @@ async function send(sender, which) {
   const { state, els } = page;
   if (state.animating || !state.scene) return;
   const out = els.outcome;
-  const pass = passToSend(which, await parts.calculate.ensurePlan(), state);
-  if (pass.problem) {
-    out.textContent = pass.problem;
-    return;
-  }
+  const back = document.activeElement; // the button pressed (by keyboard: it has the focus)
   const kick = kickOptions(page);
   if (!kick) return;
+  const plan = await parts.calculate.ensurePlan();
+  const refused = refusedScene(page);
+  const pass = refused ? { problem: refused } : passToSend(which, plan, state);
+  if (pass.problem) {
+    say(out, pass.problem, refused ? "refused" : undefined, refused ? state.version : undefined);
+    return;
+  }
   const body = simulateBody(pass, requestParts(state.scene), kick);
   let res;
   try {
     res = await api("/api/simulate", body);
   } catch (e) {
-    out.textContent = `send: ${e.message}`;
+    say(out, `send: ${e.message}`, undefined);
     parts.physics.showError(e);
     if (e.network) parts.status.down();
     return;
   }
   page.lastSimulation = res;
-  out.textContent = sendingText(pass);
-  out.dataset.outcome = "running";
+  say(out, sendingText(pass), "running");
   await animate(sender, res);
-  out.textContent = outcomeText(res, kick.sigma);
-  out.dataset.outcome = res.outcome;
+  say(out, outcomeText(res, kick.sigma), res.outcome);
   out.dataset.seed = String(res.seed);
-  passDone(sender, res);
+  passDone(sender, res, back);
 }
 
-/** The pass has been played: the trails stay, and a completed pass moves the scene on (undoable). */
-function passDone({ page, parts }, res) {
+/**
+ * The pass has been played: the trails stay, and a completed pass moves the scene on (undoable).
+ * The outcome line speaks of the scene it leaves; the focus goes back to the button that sent it.
+ */
+function passDone({ page, parts }, res, back) {
   const { state } = page;
   const positions = state.anim.positions;
   state.trails = trailsOf(res, positions);
@@ -142,7 +182,10 @@ function passDone({ page, parts }, res) {
   const change = S.applySimulation(state, res, performance.now(), positions);
   if (change) parts.editor.afterChange(change, "sim");
   else parts.view.scene();
+  page.els.outcome.dataset.version = String(state.version);
   syncUndo(page);
+  const lost = !document.activeElement || document.activeElement === document.body;
+  if (lost && back && back !== document.body && back.isConnected && !back.disabled) back.focus();
 }
 
 /** Play the pass on the field at the animation speed; resolves a moment after its last frame. */
