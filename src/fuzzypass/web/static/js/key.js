@@ -4,6 +4,7 @@
 
 import { el } from "./dom.js";
 import { inputLabel } from "./model.js";
+import { speedsText } from "./physics.js";
 import { tick } from "./format.js";
 
 /**
@@ -48,7 +49,7 @@ export function readingNotes(model, range, speeds) {
     },
     { topic: "heatmap", text: `The heatmap colours each spot of the field by the ${grade} of a pass to it (legend under the field).` },
     { topic: "danger", text: `${line} and ${recv} above 3 mean an opponent can get there first (to the pass line, or to the pass point).` },
-    { topic: "speeds", text: `Speeds: the ball travels at ${tick(speeds.ball)} m/s, robots run at ${tick(speeds.robot)} m/s (editable above; the ball must be faster).` },
+    { topic: "speeds", text: speedsText(speeds, speeds.physics, tick) }, // under realistic physics: the kick chosen per pass
     {
       topic: "physics",
       text: "Physics: the paper's (the speeds above) or realistic: the ball slides, rolls and stops, robots react after a delay and accelerate, and the kick is chosen to arrive controllably (its values under \"physics parameters\"). A sent pass plays the same way: under realistic physics the ball slows, and it may stop before anyone reaches it.",
@@ -84,7 +85,7 @@ export function createKeyPanel(page) {
   return {
     render() {
       const { state, model } = page;
-      const sp = (state.scene && state.scene.speeds) || model.speeds;
+      const sp = { ...((state.scene && state.scene.speeds) || model.speeds), physics: state.scene ? state.scene.physics : undefined };
       renderKey(page.els.key, model, page.ramp.range, sp);
     },
   };
