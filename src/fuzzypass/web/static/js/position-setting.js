@@ -72,6 +72,7 @@ export function createPositionSetting(els, onEnter) {
       }
     },
     read: (dims) => read(ps, dims),
+    check: (input, dims) => check(ps, input, dims),
     done: () => done(ps),
     refuse: (robots, message) => refuse(ps, robots, message),
   };
@@ -90,6 +91,7 @@ function read(ps, dims) {
   for (const b of ps.boxes) {
     const { value, problem } = parseCoordinate(b.input.value, b.axis, half[b.axis]);
     b.error.textContent = problem;
+    delete b.error.dataset.overlap;
     b.input.classList.toggle("invalid", !!problem);
     b.input.setAttribute("aria-invalid", problem ? "true" : "false");
     if (problem) bad += 1;
@@ -100,6 +102,23 @@ function read(ps, dims) {
     return null;
   }
   return updates;
+}
+
+/**
+ * Check one box as it loses the focus (or is typed in while flagged): its problem is said beside
+ * it, or a problem of its own value goes once mended (an overlap SET refused stays until SET).
+ * @param {object} ps
+ * @param {EventTarget} input
+ * @param {{length: number, width: number}} dims
+ */
+function check(ps, input, dims) {
+  const b = ps.boxes.find((q) => q.input === input);
+  if (!b) return;
+  const { problem } = parseCoordinate(b.input.value, b.axis, (b.axis === "x" ? dims.length : dims.width) / 2);
+  if (!problem && b.error.dataset.overlap) return;
+  b.error.textContent = problem;
+  b.input.classList.toggle("invalid", !!problem);
+  b.input.setAttribute("aria-invalid", problem ? "true" : "false");
 }
 
 /** The values read were applied: the boxes follow the scene again. */
@@ -124,6 +143,7 @@ function refuse(ps, robots, message) {
   for (const r of edited.length ? edited : robots) {
     for (const b of of(r)) {
       b.error.textContent = b.axis === "x" ? message : "";
+      b.error.dataset.overlap = "1";
       b.input.classList.add("invalid");
       b.input.setAttribute("aria-invalid", "true");
     }
@@ -158,5 +178,12 @@ export function createPositionPanel(page, parts) {
     return true;
   }
   page.els.position.set.addEventListener("click", apply);
+  // a box is checked as it loses the focus (Tab), and again as a flagged one is typed in
+  for (const tbody of Object.values(page.els.position.tables)) {
+    tbody.addEventListener("focusout", (ev) => boxes.check(ev.target, fieldOf(page.state)));
+    tbody.addEventListener("input", (ev) => {
+      if (ev.target.getAttribute("aria-invalid") === "true") boxes.check(ev.target, fieldOf(page.state));
+    });
+  }
   return { ...boxes, apply };
 }

@@ -3,7 +3,7 @@
  */
 
 import { api } from "./api.js";
-import { chooseIfPresent, readSeed } from "./controls.js";
+import { checkOnBlur, chooseIfPresent, readSeed } from "./controls.js";
 import { el } from "./dom.js";
 import { tick } from "./format.js";
 import { presetLabel } from "./model.js";
@@ -79,6 +79,7 @@ export function createRandomPositioning(page, parts) {
   });
   const draw = () => drawScene(page, parts);
   els.button.addEventListener("click", draw);
+  checkOnBlur(els.seed, () => readSeed(els.seed, els.seedError)); // a wrong seed is said as the box loses the focus
   return {
     draw,
     /** A new scene was installed: the choosers show its field and players, the line where it came from. */
