@@ -123,7 +123,11 @@ def _cmd_serve(args: argparse.Namespace, io: Streams) -> int:
     _check_port(args, io)
     live, log, factory = _serve_games(args, io, model, system)
     host = f"[{args.host}]" if ":" in args.host else args.host
-    io.out.write(f"fuzzypass simulator: http://{host}:{args.port}/  (Ctrl-C to stop)\n")
+    # the page opens in the game named on the command line: the log's replay, else the live game
+    opens = "replay" if log is not None else "live" if live is not None else None
+    where = f"the page opens in the replay of {log.name}; " if log is not None else ""
+    where = "the page opens in the live game; " if opens == "live" else where
+    io.out.write(f"fuzzypass simulator: http://{host}:{args.port}/  ({where}Ctrl-C to stop)\n")
     io.out.flush()
     try:
         serve(
@@ -137,6 +141,7 @@ def _cmd_serve(args: argparse.Namespace, io: Streams) -> int:
             live=live,
             log=log,
             replay_decider=factory,
+            opens=opens,
         )
     finally:
         if live is not None:

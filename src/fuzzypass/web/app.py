@@ -71,6 +71,7 @@ def create_app(
     log: str | os.PathLike[str] | Any = None,
     replay_decider: Callable[[], Any] | None = None,
     max_upload: int = games.MAX_UPLOAD,
+    opens: str | None = None,
 ) -> FastAPI:
     """Build the application (one per server; sessions live in it).
 
@@ -89,9 +90,12 @@ def create_app(
         replay_decider: Makes the decider a replayed log's world is rebuilt in (default: we play
             yellow, the server's system and model).
         max_upload: The largest log an upload may send, bytes.
+        opens: The mode the page opens in (``GET /api/games``'s ``opens``): ``"replay"`` of
+            ``log``, ``"live"`` (needs ``live``), or ``None``: the sandbox.
 
     Raises:
         ModelError: The system does not fit the model.
+        ValueError: ``opens`` names a mode without its game.
     """
     m = get_model(model)
     if system is None:
@@ -99,7 +103,9 @@ def create_app(
     m.check(system)
     limits = Limits() if limits is None else limits
     workers = WorkerPool(limits.workers, limits.time_limit)
-    watched = games.Games(replay_decider or _yellow(m, system), live, max_upload=max_upload)
+    if opens == "replay" and log is None:
+        raise ValueError("opens='replay' needs a log")
+    watched = games.Games(replay_decider or _yellow(m, system), live, max_upload=max_upload, opens=opens)
     if log is not None:
         watched.use(log if isinstance(log, GameLog) else GameLog.open(log))
     app = FastAPI(
@@ -223,6 +229,7 @@ def serve(
     log: Any = None,
     replay_decider: Callable[[], Any] | None = None,
     shedding: Shedding | None = None,
+    opens: str | None = None,
 ) -> None:  # pragma: no cover - runs forever
     """Run the server (blocking); the arguments are :func:`create_app`'s.
 
@@ -246,6 +253,7 @@ def serve(
         live=live,
         log=log,
         replay_decider=replay_decider,
+        opens=opens,
     )
     shedding = Shedding() if shedding is None else shedding
     workers = (limits or Limits()).workers

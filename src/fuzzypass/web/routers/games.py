@@ -89,6 +89,8 @@ class Games:
         max_upload: The largest upload, bytes.
         max_log_bytes: The most a ``.gz`` upload may decompress to, bytes.
         max_ratio: The most a ``.gz`` upload may decompress to per compressed byte.
+        opens: What the page opens in: ``"replay"`` (of the open log), ``"live"``, or ``None``
+            (the sandbox: a scene of its own).
     """
 
     def __init__(
@@ -100,7 +102,11 @@ class Games:
         max_upload: int = MAX_UPLOAD,
         max_log_bytes: int = MAX_LOG_BYTES,
         max_ratio: float = MAX_RATIO,
+        opens: str | None = None,
     ) -> None:
+        if opens not in (None, "replay", "live") or (opens == "live" and live is None):
+            raise ValueError(f"opens: {opens!r} is not None, 'replay' or 'live' (with a live feed)")
+        self.opens = opens
         self.factory = factory
         self.max_log_bytes, self.max_ratio = max_log_bytes, max_ratio
         self.live = live
@@ -168,17 +174,41 @@ def _json(value: Any, status: int = 200) -> Response:
 
 @router.get("/api/games", tags=["games"])
 def games(request: Request) -> Response:
-    """What can be watched: ``{"live": bool, "log": {"name", "duration", "frames"} | null}``."""
+    """What can be watched and what the page opens in.
+
+    ``{"live": bool, "log": {"name", "duration", "frames"} | null, "opens": "replay" | "live" | null,
+    "team": {"live": colour | null, "replay": colour | null}}``: ``opens`` is the mode the page
+    starts in (``serve --log FILE``: the replay of that log; ``serve --live``: the live game;
+    otherwise ``null``, the sandbox); ``team`` is our colour ("me") in each.
+    """
     g = _games(request)
     log = g.log
+    opens = g.opens if g.opens != "replay" or log is not None else None
     return _json(
         {
             "live": g.live is not None,
             "log": None
             if log is None
             else {"name": log.name, "duration": log.duration, "frames": log.frames},
+            "opens": opens,
+            "team": {
+                "live": _colour(getattr(getattr(g.live, "decider", None), "world", None)),
+                "replay": _colour(g.factory),
+            },
         }
     )
+
+
+def _colour(owner: Any) -> str | None:
+    """Our colour of a decider spec or a world model (its ``team``), or ``None`` when it has none.
+
+    Example:
+        >>> from fuzzypass.games import DeciderSpec
+        >>> _colour(DeciderSpec(team="blue")), _colour(None)
+        ('blue', None)
+    """
+    team = getattr(owner, "team", None)
+    return team if team in ("yellow", "blue") else None
 
 
 # -- live --------------------------------------------------------------------------------

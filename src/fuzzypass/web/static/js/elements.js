@@ -147,6 +147,8 @@ export function lookUpElements(doc) {
   const byId = finder(doc);
   return {
     status: byId("status"),
+    // the page's mode (page-mode.js): its line, our colour beside me/rival, the panels' no-scene notes
+    mode: { line: byId("mode-line"), me: byId("me-colour"), rival: byId("rival-colour"), notes: [...doc.querySelectorAll(".no-scene-note")] },
     games: gamesElements(byId),
     field: fieldElements(byId),
     ...underFieldElements(byId),

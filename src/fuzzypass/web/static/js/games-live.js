@@ -3,8 +3,6 @@
  * scene) and Resume. Its state is one object (`createLive`) changed by the pure transitions below.
  */
 
-import { frameStatus } from "./games.js";
-
 /** Live frames that stop for this long (ms) are said in the status. */
 export const LIVE_SILENT_MS = 1500;
 /** EventSource.readyState of an open stream, and of one the browser gave up. */
@@ -66,7 +64,7 @@ export function isSilent(live, now) {
  * The live view of the Games bar.
  * @param {object} els from elements.js (`games`): `pause`, `message`, `stats`
  * @param {object} bar the Games bar (games-view.js): `api`, `session`, `say`, `failed`, `draw`,
- *   `freeze`, `fps(now)`
+ *   `freeze`, `fps(now)`, `status(frame, fps)` (the status line, our colour first)
  * @returns {object} `{state, start(), stop(), pause(), tick(now), running()}`
  */
 export function createLiveView(els, bar) {
@@ -142,5 +140,5 @@ function tick({ state, els, bar }, now) {
   if (isSilent(state, now) && state.source && state.source.readyState === OPEN && els.message.dataset.kind !== "warn") {
     bar.say(`Live: no frame for over ${LIVE_SILENT_MS / 1000} s — is the game running?`, "warn");
   }
-  els.stats.textContent = state.newest ? frameStatus(state.newest, bar.fps(now)) : "";
+  els.stats.textContent = state.newest ? bar.status(state.newest, bar.fps(now)) : "";
 }

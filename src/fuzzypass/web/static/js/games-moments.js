@@ -1,6 +1,7 @@
 /* The replay's moments: the best passing chances of the log (GET /api/replay/moments?n=, best
- * first as the server orders them), a button each that goes there, and the link that exports
- * them as JSON lines. Its state is one object (`{list}`); what the list shows is `momentsView`,
+ * first as the server orders them), a row each that goes there (a click anywhere on the row, or
+ * its button by keyboard: Enter or Space; the arrow keys, Home and End move between the rows),
+ * and the link that exports them as JSON lines. Its state is one object (`{list}`); what the list shows is `momentsView`,
  * without the DOM.
  */
 
@@ -52,23 +53,46 @@ export function momentsView(list, stripWhole) {
 }
 
 /**
+ * Where a key moves the focus in the moments list: a row up or down, the first or the last.
+ * @param {string} key a KeyboardEvent's `key`
+ * @returns {number|"first"|"last"|null} null: not a key of the list
+ * @example
+ * [rowStep("ArrowDown"), rowStep("ArrowUp"), rowStep("Home"), rowStep("a")]; // [1, -1, "first", null]
+ */
+export function rowStep(key) {
+  return { ArrowDown: 1, ArrowUp: -1, Home: "first", End: "last" }[key] ?? null;
+}
+
+/**
  * The moments list of the replay.
  * @param {{moments: HTMLElement, momentsStatus: HTMLElement, exportMoments: HTMLAnchorElement}} els
  * @param {object} bar the Games bar (games-view.js): `api`, `session`
- * @param {{seek: (t: number) => void, stripWhole: () => boolean}} hooks a moment's button seeks
+ * @param {{seek: (t: number) => void, stripWhole: () => boolean}} hooks a moment's row seeks
  * @returns {{state: {list: object[]}, reset(), load(my: number), render()}}
  */
 export function createMoments(els, bar, hooks) {
   const state = { list: [] };
   els.moments.addEventListener("click", (ev) => {
-    const b = ev.target.closest("button.moment");
+    const li = ev.target.closest("li");
+    const b = li && li.querySelector("button.moment");
     if (b) hooks.seek(Number(b.dataset.t));
+  });
+  els.moments.addEventListener("keydown", (ev) => {
+    const to = rowStep(ev.key);
+    const b = ev.target.closest("button.moment");
+    if (to === null || !b) return;
+    const all = [...els.moments.querySelectorAll("button.moment")];
+    const i = all.indexOf(b);
+    const next = all[to === "first" ? 0 : to === "last" ? all.length - 1 : Math.min(all.length - 1, Math.max(0, i + to))];
+    if (!next) return;
+    ev.preventDefault();
+    next.focus();
   });
 
   function render() {
     const v = momentsView(state.list, hooks.stripWhole());
     const items = v.rows.map((r) => {
-      const li = el("li");
+      const li = el("li", { "data-t": r.t, title: "go to this moment" });
       const attrs = { type: "button", class: "moment", "data-t": r.t, "data-index": r.index };
       if (r.action) attrs["data-action"] = r.action;
       li.appendChild(el("button", attrs, r.text));

@@ -5,7 +5,7 @@
  * (GET /api/replay/frame?t= and &step=-1|1).
  */
 
-import { clock, frameStatus, parseClock, playbackTime } from "./games.js";
+import { clock, parseClock, playbackTime } from "./games.js";
 
 /**
  * A playback at the start of the log, paused.
@@ -83,7 +83,8 @@ export function frameShown(p, frame) {
  * @param {object} els from elements.js (`games`): `play`, `back`, `forward`, `speed`, `time`,
  *   `clock`, `jump`, `go`, `jumpError`, `stats`, `view`
  * @param {object} bar the Games bar (games-view.js): `api`, `session`, `duration()`, `say`,
- *   `failed`, `watching(on)`, `draw(frame, now)`, `freeze(frame, what)`, `loop()`, `fps(now)`
+ *   `failed`, `watching(on)`, `draw(frame, now)`, `freeze(frame, what)`, `loop()`, `fps(now)`,
+ *   `status(frame, fps)` (the status line, our colour first)
  * @param {{moved: (t: number) => void}} hooks the time shown changed (the timeline and strip follow)
  * @returns {object} `{state, open(), seek(t, my), stop(), playing(), tick(now)}`
  */
@@ -231,7 +232,7 @@ async function playbackFrame(player, t) {
   if (!bar.session.is(my) || !state.run) return;
   frameShown(state, frame);
   bar.draw(frame, performance.now());
-  player.els.stats.textContent = frameStatus(frame, bar.fps(performance.now()));
+  player.els.stats.textContent = bar.status(frame, bar.fps(performance.now()));
   showTime(player);
 }
 

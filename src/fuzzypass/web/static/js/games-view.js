@@ -3,7 +3,9 @@
  * games-moments.js, games-player.js) into the bar's buttons, one drawing loop and one message
  * line. The field itself is drawn by the page through the hooks given here: `show(frame)` draws a
  * frame as it is (watching), `edit(frame)` makes the frame's "scenario" the page's editable scene
- * (pause) and says whether it could.
+ * (pause) and says whether it could; `changed(game)` hears what is watched (`{mode, name, team}`).
+ * The page opens in the mode the server names (GET /api/games `opens`: `serve --log FILE` the
+ * replay, `serve --live` the live game).
  *
  * Requests: GET /api/games; EventSource /api/live/stream; GET /api/live/frame;
  * POST /api/replay/open (multipart, field "file"); GET /api/replay/info, /api/replay/frame?t=
@@ -17,6 +19,7 @@ import { MOMENTS, createMoments } from "./games-moments.js";
 import { createPlayer } from "./games-player.js";
 import { createStrip } from "./games-strip.js";
 import { createTimeline } from "./games-timeline.js";
+import { colourWords } from "./page-mode.js";
 
 export { MOMENTS };
 
@@ -52,11 +55,11 @@ export function modeTitle(mode, info) {
 /**
  * The games controller.
  * @param {object} els from elements.js (`games`)
- * @param {object} hooks `{api, ramp(), show(frame), edit(frame) -> boolean, watching(on)}`
+ * @param {object} hooks `{api, ramp(), show(frame), edit(frame) -> boolean, watching(on), changed(game)}`
  * @returns {object} `{start(), interrupt(), view(), redraw()}`
  */
 export function createGames(els, hooks) {
-  const g = { els, hooks, session: createSession(), meter: createFpsMeter(), info: null, lastShown: null, loop: 0 };
+  const g = { els, hooks, session: createSession(), meter: createFpsMeter(), info: null, offer: null, lastShown: null, loop: 0 };
   g.bar = barOf(g);
   g.live = createLiveView(els, g.bar);
   const seek = (t) => g.player.seek(t);
@@ -93,7 +96,14 @@ function barOf(g) {
     freeze: (frame, what) => freeze(g, frame, what),
     loop: () => ensureLoop(g),
     fps: (now) => g.meter.fps(now),
+    status: (frame, fps) => [colourWords(teamOf(g)), frameStatus(frame, fps)].filter(Boolean).join(" · "),
   };
+}
+
+/** Our colour in what is watched (GET /api/games `team`), or null. */
+function teamOf(g) {
+  const team = g.offer && g.offer.team;
+  return team && g.session.mode ? team[g.session.mode] || null : null;
 }
 
 function wire(g) {
@@ -127,6 +137,7 @@ function showView(g) {
   els.replay.hidden = mode !== "replay";
   els.live.setAttribute("aria-pressed", mode === "live" ? "true" : "false");
   els.modeTitle.textContent = modeTitle(mode, g.info);
+  g.hooks.changed({ mode, name: mode === "replay" && g.info ? g.info.name : null, team: teamOf(g) });
 }
 
 /** The timeline and the strip, with the cursor at the time shown. */
@@ -169,6 +180,7 @@ async function start(g) {
     g.bar.failed("Games", e);
     return;
   }
+  g.offer = offer;
   els.live.hidden = !(offer && offer.live);
   const served = offer && offer.log ? offer.log : null;
   els.served.hidden = !served;
@@ -176,6 +188,9 @@ async function start(g) {
     els.served.textContent = `watch ${served.name}`;
     els.served.title = `the log the server was started with (${clock(served.duration)}, ${served.frames} frames)`;
   }
+  // the page opens in the game the server was started with
+  if (offer && offer.opens === "replay" && served) await openReplay(g);
+  else if (offer && offer.opens === "live" && offer.live) watchLive(g);
 }
 
 // ---------------------------------------------------------------- leaving a mode
@@ -249,15 +264,15 @@ function freeze(g, frame, what) {
   const { els, hooks, bar } = g;
   g.lastShown = frame;
   els.view.dataset.frame = String(frame.frame);
-  els.stats.textContent = frameStatus(frame, null);
-  setWatching(g, false);
-  let edited = false;
+  els.stats.textContent = bar.status(frame, null);
+  let edited = false; // the frame's scene is installed (and watching ends) by the hook
   try {
     edited = hooks.edit(frame);
   } catch (e) {
     bar.say(`${what}: this frame cannot be edited (${e.message}).`, "error");
   }
   if (edited) {
+    setWatching(g, false);
     bar.say(`${what} at frame ${frame.frame}: it is the scene now — drag, Calculate and every panel work on it.`);
     return;
   }

@@ -21,6 +21,7 @@ import { attachFieldInput } from "./field-input.js";
 import { createGames } from "./games-view.js";
 import { createKeyPanel } from "./key.js";
 import { loadModel, refusalText } from "./model.js";
+import { createPageMode } from "./page-mode.js";
 import { createOverlaysPanel } from "./overlays-panel.js";
 import { createPhysicsPanel } from "./physics-panel.js";
 import { wireRows } from "./plan-table.js";
@@ -51,6 +52,7 @@ const page = {
   state: null, // state.js
   ramp: null, // the grade's colour ramp for the current system
   watching: false, // a game's frame is on the field (not the editable scene)
+  game: { mode: null, name: null, team: null }, // what the Games bar watches (games-view.js)
   lastSimulation: null, // the body of the last /api/simulate (for the tests)
 };
 /** The page's parts by name; each finds the others here when it needs them. */
@@ -81,6 +83,7 @@ async function load() {
 
 /** Every part of the page, in the page's order (each panel draws its own controls). */
 function createParts() {
+  parts.mode = createPageMode(page, parts);
   parts.field = createField(page.els.field, { robotRadius: page.model.robot_radius, refusalText: (code) => refusalText(page.model, code) });
   parts.stale = createStaleMarks(page, parts);
   parts.view = createSceneView(page, parts);
@@ -109,7 +112,11 @@ function connect() {
 
 function watchGames() {
   const { show, edit, set } = parts.watching;
-  parts.games = createGames(page.els.games, { api, ramp: () => page.ramp, show, edit, watching: set });
+  const changed = (game) => {
+    page.game = game;
+    parts.mode.refresh();
+  };
+  parts.games = createGames(page.els.games, { api, ramp: () => page.ramp, show, edit, watching: set, changed });
   return parts.games.start();
 }
 
@@ -134,6 +141,7 @@ window.fuzzypassPage = {
   version: () => (page.state ? page.state.version : 0),
   stats: page.stats,
   games: () => (parts.games ? parts.games.view() : null),
+  mode: () => (parts.mode ? parts.mode.mode() : null),
   idle: async () => {
     if (!parts.calculate) return;
     await parts.calculate.idlePlan();

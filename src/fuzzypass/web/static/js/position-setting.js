@@ -44,7 +44,7 @@ function coordinateBox(side, label, p, axis, onEnter) {
  * The boxes of the Position Setting, flagged beside them when wrong.
  * @param {object} els `{tables: {team: tbody, opponents: tbody}, status}`
  * @param {() => void} onEnter called when Enter is pressed in a box
- * @returns {object} `{rebuild(state), sync(state), read(dims), done(), refuse(robots, message)}`
+ * @returns {object} `{rebuild(state), clear(), sync(state), read(dims), done(), refuse(robots, message)}`
  */
 export function createPositionSetting(els, onEnter) {
   const ps = { els, boxes: [] }; // {input, error, side, id, axis}
@@ -64,6 +64,12 @@ export function createPositionSetting(els, onEnter) {
         });
         els.tables[side].replaceChildren(...rows);
       }
+    },
+    /** No editable scene (a game's frame is on the field): no boxes, nothing said. */
+    clear() {
+      ps.boxes = [];
+      for (const [side] of SIDES) els.tables[side].replaceChildren();
+      els.status.textContent = "";
     },
     sync(state) {
       for (const b of ps.boxes) {

@@ -20,7 +20,7 @@ export function destinationChoices(state) {
  * The choosers.
  * @param {object} page the page (main.js): `els.possessor` (`{possessor, destination}`), `state`
  * @param {object} parts the page's parts: `editor` (the scene's changes)
- * @returns {{rebuild: () => void, sync: () => void, showDestination: () => void}}
+ * @returns {{rebuild: () => void, clear: () => void, sync: () => void, showDestination: () => void}}
  */
 export function createPossessorPanel(page, parts) {
   const els = page.els.possessor;
@@ -32,6 +32,10 @@ export function createPossessorPanel(page, parts) {
     /** New robots: the possessor chooser lists our team. */
     rebuild() {
       els.possessor.replaceChildren(...S.players(page.state, "team").map((p) => el("option", { value: p.id }, `me ${p.id}`)));
+    },
+    /** No editable scene (a game's frame is on the field): both choosers say so (and are disabled, page-mode.js). */
+    clear() {
+      for (const select of [els.possessor, els.destination]) select.replaceChildren(el("option", { value: "" }, "— no scene"));
     },
     /** Show the scene's possessor and Destination (the Destination's options rebuilt when the teammates changed). */
     sync() {

@@ -66,7 +66,7 @@ export function renderPlayersChoice(select, model, preset, keep = true) {
  * The panel.
  * @param {object} page the page (main.js): `els.random`, `els.outcome`, `model`, `state`
  * @param {object} parts the page's parts: `editor` (installs the scene), `status`
- * @returns {{draw: () => Promise<void>, showScene: (source: string) => void}}
+ * @returns {{draw: () => Promise<void>, showScene: (source: string) => void, showGame: (scene: object) => void}}
  */
 export function createRandomPositioning(page, parts) {
   const { model } = page;
@@ -80,18 +80,41 @@ export function createRandomPositioning(page, parts) {
   const draw = () => drawScene(page, parts);
   els.button.addEventListener("click", draw);
   checkOnBlur(els.seed, () => readSeed(els.seed, els.seedError)); // a wrong seed is said as the box loses the focus
+  const show = (scene) => {
+    const preset = showSceneField(els.preset, model, presetOfField(model, scene.field));
+    els.presetError.textContent = "";
+    renderPlayersChoice(els.players, model, preset || model.default_preset, false);
+    chooseIfPresent(els.players, String(Math.max(scene.team.length, scene.opponents.length)));
+  };
   return {
     draw,
     /** A new scene was installed: the choosers show its field and players, the line where it came from. */
     showScene(source) {
-      const { scene } = page.state;
-      const preset = showSceneField(els.preset, model, scene.field);
-      els.presetError.textContent = "";
-      renderPlayersChoice(els.players, model, preset || model.default_preset, false);
-      chooseIfPresent(els.players, String(Math.max(scene.team.length, scene.opponents.length)));
+      show(page.state.scene);
       if (SCENE_FROM[source]) els.seedUsed.textContent = SCENE_FROM[source];
+      if (parts.mode) parts.mode.refresh();
+    },
+    /** A game's frame is on the field: the choosers show its field and players (a draw on them leaves the game). */
+    showGame(scene) {
+      show(scene);
+      els.seedUsed.textContent = "the game's field: a draw leaves the game";
     },
   };
+}
+
+/**
+ * The preset a field is (same length, width and goal width), else the field itself.
+ * @param {object} model
+ * @param {string|object|undefined} field a scene's `field`: a preset's name or a custom field
+ * @returns {string|object|undefined} the preset's name, or `field` as it was
+ * @example
+ * presetOfField({ presets: { "ssl-a": { length: 12, width: 9, goal_width: 1.8 } } }, { length: 12, width: 9, goal_width: 1.8 }); // "ssl-a"
+ */
+export function presetOfField(model, field) {
+  if (!field || typeof field !== "object") return field;
+  const same = (p) => ["length", "width", "goal_width"].every((k) => Math.abs(+p[k] - +field[k]) < 1e-6);
+  const hit = Object.entries(model.presets).find(([, p]) => same(p));
+  return hit ? hit[0] : field;
 }
 
 /** Draw a scene on the chosen preset (with the seed, when one is typed). */

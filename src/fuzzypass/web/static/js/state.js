@@ -24,6 +24,7 @@ export function createState(model) {
   return {
     model,
     scene: null,
+    origin: null, // {text}: the game the scene was paused out of ("replay game.log at 0:05.5"), null for a sandbox scene
     version: 0, // bumped by every scene change
     changedAt: 0,
     changeSource: "init",
@@ -260,17 +261,20 @@ export function neighbour(state, step) {
 }
 
 /**
- * Install a new scene (random, uploaded, restored). The scene is copied; missing speeds
- * take the model's. The plan and the Rule Viewer's pass are dropped.
+ * Install a new scene (random, uploaded, restored, a game's frame). The scene is copied; missing
+ * speeds take the model's. The plan and the Rule Viewer's pass are dropped, and so is the origin
+ * of the scene before (the caller names a game's, `origin`).
  * @param {object} state
  * @param {object} scene
- * @param {{source: string, now: number, destination?: number|null}} options `destination`:
- *   the one to keep (a restored page's); none makes it follow the first plan's best pass
+ * @param {{source: string, now: number, destination?: number|null, origin?: {text: string}|null}} options
+ *   `destination`: the one to keep (a restored page's); none makes it follow the first plan's best
+ *   pass; `origin`: the game it was paused out of
  * @returns {{version: number, structureChanged: boolean}}
  */
-export function installScene(state, scene, { source, now, destination = null }) {
+export function installScene(state, scene, { source, now, destination = null, origin = null }) {
   const s = clone(scene);
   state.beforePass = null;
+  state.origin = origin;
   if (!s.speeds) s.speeds = { ball: state.model.speeds.ball, robot: state.model.speeds.robot };
   state.scene = s;
   state.destination = destination;

@@ -1,10 +1,12 @@
 /* A game's frame on the field (live or replay): while it is watched, the editable scene's own
  * drawing and plan panels stand aside, and the field, the Best Pass box and the table show the
- * frame's robots, ball, options and best pass. A frame with a scenario can become the editable scene.
+ * frame's robots, ball, options and best pass; Random Positioning shows its field, and the panels
+ * that work on an editable scene are emptied and disabled (page-mode.js). A frame with a scenario
+ * can become the editable scene, its origin named ("pause into a scene").
  */
 
 import { renderBestPass } from "./best-pass.js";
-import { framePlan, frameScene, heldPlan, noDecisionReason, sameField, sameRobots } from "./games.js";
+import { clock, framePlan, frameScene, heldPlan, noDecisionReason, sameField, sameRobots } from "./games.js";
 import { renderPlanRows } from "./plan-table.js";
 import { clone } from "./scene.js";
 import * as S from "./state.js";
@@ -14,8 +16,10 @@ export const GAME_TABLE_MS = 200;
 
 /**
  * The game's frames on the field.
- * @param {object} page the page (main.js): `els`, `state`, `model`, `ramp`, `watching` (set here)
- * @param {object} parts the page's parts: `field`, `editor`, `view`, `stale`
+ * @param {object} page the page (main.js): `els`, `state`, `model`, `ramp`, `game` (the Games bar's
+ *   `{mode, name}`), `watching` (set here)
+ * @param {object} parts the page's parts: `field`, `editor`, `view`, `stale`, `positions`,
+ *   `possessor`, `random`, `mode`
  * @returns {{set: (on: boolean) => void, show: (frame: object) => void, edit: (frame: object) => boolean}}
  */
 export function createWatching(page, parts) {
@@ -23,18 +27,34 @@ export function createWatching(page, parts) {
   return {
     set: (on) => setWatching(w, on),
     show: (frame) => showFrame(w, frame),
-    /** A game's frame becomes the editable scene (false when it has none: no "scenario"). */
+    /** A game's frame becomes the editable scene, its origin named (false when it has none: no "scenario"). */
     edit(frame) {
       if (!frame.scenario || typeof frame.scenario !== "object") return false;
-      setWatching(w, false);
+      setWatching(w, false, true); // the new scene is drawn next: the old one is not drawn on the way
       parts.editor.setScene(clone(frame.scenario), "game");
+      page.state.origin = { text: originText(page.game, frame) };
+      parts.mode.refresh();
       return true;
     },
   };
 }
 
-/** A game's frame goes on the field, or the editable scene comes back. */
-function setWatching(w, on) {
+/**
+ * Where a paused scene came from, in words.
+ * @param {{mode: null|"live"|"replay", name: string|null}|null} game what the Games bar watches
+ * @param {{t: number, frame: number}} frame
+ * @returns {string} e.g. "replay game.log at 0:05.5", "the live game (frame 1234)"
+ */
+export function originText(game, frame) {
+  if (game && game.mode === "live") return `the live game (frame ${frame.frame})`;
+  return `replay ${(game && game.name) || "of a log"} at ${clock(frame.t)}`;
+}
+
+/**
+ * A game's frame goes on the field (the scene's panels emptied), or the editable scene comes back
+ * (redrawn, unless `quiet`: a new scene is installed next).
+ */
+function setWatching(w, on, quiet = false) {
   const { page, parts } = w;
   if (page.watching === on) return;
   page.watching = on;
@@ -46,9 +66,16 @@ function setWatching(w, on) {
     parts.field.renderTrails(null);
     for (const note of Object.values(page.els.stale)) note.textContent = "";
     page.els.field.heatmap.classList.remove("stale");
+    // the editable scene's own words leave with it: its boxes, its choosers, its pass's outcome
+    parts.positions.clear();
+    parts.possessor.clear();
+    page.els.outcome.textContent = "";
+    delete page.els.outcome.dataset.outcome;
+    parts.mode.refresh();
     return;
   }
-  if (!page.state.scene) return;
+  parts.mode.refresh();
+  if (!page.state.scene || quiet) return;
   parts.editor.rebuild();
   parts.view.scene();
   parts.view.plan();
@@ -70,7 +97,10 @@ function showFrame(w, frame) {
     field.drawPitch(scene.field);
     w.scene = null;
   }
-  if (!w.scene || !sameRobots(w.scene, scene)) field.rebuildRobots(scene);
+  if (!w.scene || !sameRobots(w.scene, scene)) {
+    field.rebuildRobots(scene);
+    parts.random.showGame(scene); // Random Positioning shows the game's field and players
+  }
   w.scene = scene;
   const robotOf = (id) => scene.team.find((p) => p.id === id);
   const possessor = scene.possessor === null ? undefined : robotOf(scene.possessor);
