@@ -16,10 +16,11 @@ function finder(doc) {
   };
 }
 
-/** The field: the root `<svg>`, its layers and the clip rectangle. */
+/** The field: the root `<svg>`, its layers, the clip rectangle and the zoom buttons. */
 function fieldElements(byId) {
   const field = { svg: byId("field"), clipRect: byId("field-clip-rect") };
   for (const layer of ["pitch", "lines", "heatmap", "disks", "passes", "rivals", "trails", "hits", "robots", "ball"]) field[layer] = byId(`layer-${layer}`);
+  for (const [key, id] of [["zoomIn", "zoom-in"], ["zoomOut", "zoom-out"], ["zoomFit", "zoom-fit"]]) field[key] = byId(id);
   return field;
 }
 
@@ -134,7 +135,7 @@ function lowerPanelElements(byId) {
       upload: byId("fis-upload"),
     },
     scene: { download: byId("scene-download"), upload: byId("scene-upload"), error: byId("scene-error") },
-    key: { markers: byId("key-markers"), notes: byId("key-notes") },
+    key: { markers: byId("key-markers"), notes: byId("key-notes"), details: byId("key"), panel: byId("key-panel"), link: byId("key-link") },
   };
 }
 

@@ -1,5 +1,7 @@
 /* Pointer and keyboard on the field: turns events into the page's actions (drag a robot,
- * select, move by arrow keys, next/previous player, make a teammate the Destination).
+ * select, move by arrow keys, next/previous player, make a teammate the Destination), and into
+ * the field's zoom: Ctrl + wheel (a touchpad's pinch) or a two-finger pinch zooms, a drag on the
+ * empty pitch pans a zoomed field, + / − / 0 on the field zoom in, out and to the whole field.
  */
 
 /** Arrow keys: direction on the field (y up). */
@@ -8,7 +10,8 @@ const ARROWS = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, 1], ArrowD
 /**
  * Listen to the field's pointer and keyboard events.
  * @param {SVGSVGElement} root the field's `<svg>`
- * @param {object} view the field view (field.js): `toField`, `robotOfTarget`
+ * @param {object} view the field view (field.js): `toField`, `robotOfTarget`, `zoom` (optional,
+ *   field-zoom.js: `zoomAt`, `zoomBy`, `fit`, `panBy`, `level`)
  * @param {object} actions callbacks of the page:
  *   `busy()` (an animation runs), `position(side, id)` → `[x, y]`, `selected()` → `{side, id}|null`,
  *   `select(side, id)`, `grab(side, id)`, `move(side, id, x, y, source, stamp)`, `release()`,
@@ -16,11 +19,16 @@ const ARROWS = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, 1], ArrowD
  */
 export function attachFieldInput(root, view, actions) {
   let drag = null; // {side, id, dx, dy, pointerId}
+  const pan = view.zoom ? attachZoomGestures(root, view.zoom) : null;
 
   root.addEventListener("pointerdown", (ev) => {
-    if (actions.busy() || ev.button !== 0) return;
+    if (ev.button !== 0) return;
     const hit = view.robotOfTarget(ev.target);
-    if (!hit) return;
+    if (!hit || (pan && pan.active())) {
+      if (pan) pan.down(ev);
+      return;
+    }
+    if (actions.busy()) return;
     ev.preventDefault();
     const [px, py] = actions.position(hit.side, hit.id);
     const [x, y] = view.toField(ev);
@@ -54,6 +62,7 @@ export function attachFieldInput(root, view, actions) {
     if (hit && !(sel && sel.side === hit.side && sel.id === hit.id)) actions.select(hit.side, hit.id);
   });
   root.addEventListener("keydown", (ev) => {
+    if (view.zoom && zoomKey(view.zoom, ev)) return;
     const sel = actions.selected();
     if (ev.key in ARROWS && sel && !actions.busy()) {
       ev.preventDefault();
@@ -70,4 +79,69 @@ export function attachFieldInput(root, view, actions) {
       actions.activate(hit.side, hit.id);
     }
   });
+}
+
+/** + / = zoom in, − / - zoom out, 0 the whole field; true when the key was one of them. */
+function zoomKey(zoom, ev) {
+  if (ev.ctrlKey || ev.metaKey || ev.altKey) return false;
+  const act = { "+": () => zoom.zoomBy(1.5), "=": () => zoom.zoomBy(1.5), "-": () => zoom.zoomBy(1 / 1.5), "−": () => zoom.zoomBy(1 / 1.5), 0: () => zoom.fit() }[ev.key];
+  if (!act) return false;
+  ev.preventDefault();
+  act();
+  return true;
+}
+
+/**
+ * The zoom's gestures on the field: Ctrl + wheel, and pointers on the empty pitch (one pans a
+ * zoomed field, two pinch).
+ * @param {SVGSVGElement} root
+ * @param {object} zoom field-zoom.js's controller
+ * @returns {{down: (ev: PointerEvent) => void, active: () => boolean}}
+ */
+function attachZoomGestures(root, zoom) {
+  const pointers = new Map(); // pointerId -> [clientX, clientY], pointers on the empty pitch
+  let pinch = null; // the two pointers' last distance and midpoint
+  root.addEventListener(
+    "wheel",
+    (ev) => {
+      if (!ev.ctrlKey) return; // a plain wheel scrolls the page
+      ev.preventDefault();
+      zoom.zoomAt(Math.exp(-ev.deltaY * 0.01), ev.clientX, ev.clientY);
+    },
+    { passive: false },
+  );
+  const spread = () => {
+    const [a, b] = [...pointers.values()];
+    return { d: Math.hypot(a[0] - b[0], a[1] - b[1]), mid: [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2] };
+  };
+  root.addEventListener("pointermove", (ev) => {
+    const last = pointers.get(ev.pointerId);
+    if (!last) return;
+    pointers.set(ev.pointerId, [ev.clientX, ev.clientY]);
+    if (pointers.size === 2 && pinch) {
+      const now = spread();
+      if (pinch.d > 0 && now.d > 0) zoom.zoomAt(now.d / pinch.d, now.mid[0], now.mid[1]);
+      zoom.panBy(now.mid[0] - pinch.mid[0], now.mid[1] - pinch.mid[1]);
+      pinch = now;
+    } else if (pointers.size === 1 && zoom.level() > 1) {
+      zoom.panBy(ev.clientX - last[0], ev.clientY - last[1]);
+    }
+  });
+  const up = (ev) => {
+    if (!pointers.delete(ev.pointerId)) return;
+    pinch = pointers.size === 2 ? spread() : null;
+    if (!pointers.size) root.classList.remove("panning");
+  };
+  root.addEventListener("pointerup", up);
+  root.addEventListener("pointercancel", up);
+  return {
+    down(ev) {
+      if (pointers.size >= 2) return;
+      pointers.set(ev.pointerId, [ev.clientX, ev.clientY]);
+      if (root.setPointerCapture) root.setPointerCapture(ev.pointerId);
+      if (pointers.size === 2) pinch = spread();
+      if (zoom.level() > 1 || pointers.size === 2) root.classList.add("panning");
+    },
+    active: () => pointers.size > 0,
+  };
 }

@@ -1,19 +1,22 @@
 /* The field: SVG drawing of the pitch with its defense areas (field-pitch.js), the robots and
  * the ball (field-robots.js), pass lines and disks (field-passes.js), the rivals' choices
- * (field-rivals.js), trails and the grade heatmap. Every element it draws into is passed in.
+ * (field-rivals.js), trails and the grade heatmap; its zoom and pan (field-zoom.js: the zoom
+ * buttons, and the window follows the ball of a pass played while zoomed in). Every element it
+ * draws into is passed in.
  */
 
 import { svg } from "./dom.js";
-import { drawPitch } from "./field-pitch.js";
+import { MARGIN, drawPitch } from "./field-pitch.js";
 import { createPasses } from "./field-passes.js";
 import { createRivals } from "./field-rivals.js";
 import { createRobots } from "./field-robots.js";
+import { createZoom } from "./field-zoom.js";
 import { LABEL } from "./state.js";
 
 /**
  * The field view.
- * @param {object} els `{svg, pitch, lines, heatmap, disks, passes, rivals, trails, hits, robots, ball, clipRect}`:
- *   the root `<svg>`, its layers and the clip rectangle
+ * @param {object} els `{svg, pitch, lines, heatmap, disks, passes, rivals, trails, hits, robots, ball, clipRect,
+ *   zoomIn?, zoomOut?, zoomFit?}`: the root `<svg>`, its layers, the clip rectangle and the zoom buttons
  * @param {{robotRadius: number, refusalText?: (code: number) => string}} options the robots' true
  *   radius (m); the words of a refused candidate's code
  */
@@ -24,6 +27,17 @@ export function createField(els, { robotRadius, refusalText = String }) {
   const robots = createRobots(f);
   const passes = createPasses(f);
   const rivals = createRivals(f);
+  let lastRobots = null; // the robots' last drawing: redrawn when the zoom changes their hit size
+  const zoom = createZoom(els.svg, {
+    full: () => ({ x: -f.dims.length / 2 - MARGIN, y: -f.dims.width / 2 - MARGIN, w: f.dims.length + 2 * MARGIN, h: f.dims.width + 2 * MARGIN }),
+    // the smallest label drawn: the grade labels (field-passes.js: 1.1 drawing radii)
+    labelM: () => f.radius() * 1.1,
+    changed: () => {
+      robots.invalidate();
+      if (lastRobots) robots.render(...lastRobots);
+    },
+  });
+  wireZoomButtons(els, zoom);
   return {
     drawPitch(d) {
       f.dims = d;
@@ -31,10 +45,20 @@ export function createField(els, { robotRadius, refusalText = String }) {
       passes.reset();
       rivals.reset();
       drawPitch(els, d);
+      zoom.reset();
     },
     rebuildRobots: robots.rebuild,
-    renderRobots: robots.render,
-    renderBall: robots.ball,
+    renderRobots(scene, view) {
+      lastRobots = [scene, view];
+      robots.render(scene, view);
+    },
+    renderBall(view) {
+      robots.ball(view);
+      // a pass played while zoomed in: the window follows the ball; else it starts on the ball
+      if (view.anim && view.anim.ball) zoom.follow(view.anim.ball[0], -view.anim.ball[1]);
+      else if (view.possessor) zoom.centreOnce(view.possessor.x, -view.possessor.y);
+    },
+    zoom,
     /** The plan's drawing: `view` as field-passes.js and field-rivals.js take it. */
     renderOverlays(view) {
       passes.render(view);
@@ -46,6 +70,14 @@ export function createField(els, { robotRadius, refusalText = String }) {
     robotOfTarget: robots.ofTarget,
     robotElement: robots.element,
   };
+}
+
+/** The zoom buttons (when the page has them). */
+function wireZoomButtons(els, zoom) {
+  const on = (button, act) => button && button.addEventListener("click", act);
+  on(els.zoomIn, () => zoom.zoomBy(1.5));
+  on(els.zoomOut, () => zoom.zoomBy(1 / 1.5));
+  on(els.zoomFit, () => zoom.fit());
 }
 
 /**

@@ -2,6 +2,9 @@
  * column per input of the model (in its order); a click, Enter or Space on a row makes that
  * teammate the Destination. A plan with a shot or chips (plan.actions) has a row per action,
  * its kind in a badge ("shot": no teammate; "chip"); a shot's row chooses no Destination.
+ * In a narrow box (a laptop's side column, a phone) the table shows its main columns (player,
+ * grade, pass point, move); a button shows the rest, and a table wider than its box says that it
+ * scrolls sideways (a note under it and a shadow at the hidden edge).
  */
 
 import { actionKind, sameAction } from "./actions.js";
@@ -19,18 +22,18 @@ export function renderPlanHead(thead, model, ramp) {
   const g = model.grade.label || "grade";
   const [lo, hi] = ramp.range;
   const tr = el("tr");
-  const col = (text, title = null) => {
-    const th = el("th", { scope: "col" }, text);
+  const col = (text, title = null, cls = null) => {
+    const th = el("th", cls ? { scope: "col", class: cls } : { scope: "col" }, text);
     if (title) th.title = title;
     tr.appendChild(th);
   };
   col("player");
   col(g, `dynamic ${g} (${tick(lo)}..${tick(hi)})`);
-  col("static", `static ${g}: the pass to where the player stands`);
+  col("static", `static ${g}: the pass to where the player stands`, "extra");
   col("pass point");
   col("move", "distance the receiver moves (m)");
   for (const v of model.inputs) {
-    const th = el("th", { scope: "col", "data-input": v.name }, v.short || v.label || v.name);
+    const th = el("th", { scope: "col", class: "extra", "data-input": v.name }, v.short || v.label || v.name);
     th.title = v.description || v.label || v.name;
     tr.appendChild(th);
   }
@@ -103,7 +106,7 @@ function emptyRow(model) {
   g.append(el("span", { class: "swatch" }), text());
   tr.append(who, g);
   for (const [cls, label] of [
-    ["num", "static"],
+    ["num extra", "static"],
     ["num point", "pass point"],
     ["num", "move"],
   ]) {
@@ -111,7 +114,7 @@ function emptyRow(model) {
   }
   for (const v of model.inputs) {
     const label = v.short || v.label || v.name;
-    tr.appendChild(el("td", { class: "num", "data-input": v.name, "data-label": label })).appendChild(text());
+    tr.appendChild(el("td", { class: "num extra", "data-input": v.name, "data-label": label })).appendChild(text());
   }
   return tr;
 }
@@ -132,6 +135,7 @@ function setAttr(node, name, value) {
  * @param {(receiver: number) => void} choose
  */
 export function wireRows(table, choose) {
+  wireColumns(table);
   const body = table.tBodies[0];
   body.addEventListener("click", (ev) => {
     const tr = ev.target.closest("tr");
@@ -147,4 +151,40 @@ export function wireRows(table, choose) {
     const again = body.querySelector(`tr[data-receiver="${receiver}"]`);
     if (again) again.focus();
   });
+}
+
+/**
+ * The narrow box's button for the columns it leaves out, and the sign that the table scrolls:
+ * `data-more` on the table's scroll box ("right", "left", "left right" or ""), a note under it.
+ * Both are made here, beside the table (its card holds them; style.css shows them).
+ * @param {HTMLTableElement} table
+ */
+export function wireColumns(table) {
+  const wrap = table.parentElement;
+  const card = table.closest(".card");
+  if (!wrap || !card) return;
+  const toggle = el("button", { type: "button", class: "columns-toggle", "data-testid": "columns-toggle", "aria-pressed": "false" }, "all columns");
+  wrap.before(toggle);
+  const hint = el("p", { class: "scroll-hint", "data-testid": "scroll-hint", "aria-hidden": "true" }, "more columns → scroll sideways");
+  wrap.after(hint);
+  const mark = () => {
+    const more = [];
+    if (wrap.scrollLeft > 1) more.push("left");
+    if (wrap.scrollLeft + wrap.clientWidth < wrap.scrollWidth - 1) more.push("right");
+    const v = more.join(" ");
+    if (wrap.dataset.more !== v) wrap.dataset.more = v;
+  };
+  toggle.addEventListener("click", () => {
+    const all = card.classList.toggle("all-columns");
+    toggle.setAttribute("aria-pressed", String(all));
+    toggle.textContent = all ? "fewer columns" : "all columns";
+    mark();
+  });
+  wrap.addEventListener("scroll", mark, { passive: true });
+  // the table's own size changes with its columns and rows; the box's with the window
+  if (typeof ResizeObserver !== "undefined") {
+    const ro = new ResizeObserver(mark);
+    ro.observe(table);
+    ro.observe(wrap);
+  }
 }
