@@ -123,8 +123,9 @@ function kickOptions(page) {
   const seed = readSeed(els.send.simSeed, els.send.simSeedError);
   const sigma = checkSigma(page);
   if (seed !== null && sigma !== null) return { seed, sigma };
-  const problem = [sigma === null ? els.send.kickSigmaError.textContent : "", seed === null ? els.send.simSeedError.textContent : ""];
-  say(els.outcome, `${problem.filter(Boolean).join("; ")}; nothing was sent (fix it under "kick options").`, "refused-kick");
+  // a wrong seed is said beside its box only; a wrong σ on the line too (it is what the kick's error reads)
+  if (sigma === null) say(els.outcome, `${els.send.kickSigmaError.textContent}; nothing was sent.`, "refused-kick");
+  else say(els.outcome, "", undefined);
   els.send.kickSigma.closest("details").open = true;
   return null;
 }
