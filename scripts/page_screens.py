@@ -45,6 +45,8 @@ def planned_page(browser: Any, server: pagekit.Server, viewport: dict[str, int])
     page.wait_plan_current()
     pg.click("#calculate")
     page.wait_plan_current()
+    pg.evaluate("window.scrollTo(0, 0)")  # the top of the page: the header, the field and its actions
+    page.idle()
     return page
 
 

@@ -134,9 +134,15 @@ def test_problem_2_phone_field_zooms_and_pans(page: Page, server: Server) -> Non
     pg.keyboard.down("Control")
     pg.mouse.wheel(0, 120)
     pg.keyboard.up("Control")
-    wait_for(pg, "([w]) => parseFloat(document.getElementById('field').getAttribute('viewBox').split(' ')[2]) > w + 0.5", [panned[2]])
+    wait_for(
+        pg,
+        "([w]) => parseFloat(document.getElementById('field').getAttribute('viewBox').split(' ')[2]) > w + 0.5",
+        [panned[2]],
+    )
     # the robots' touch targets stay 36 px at every zoom
-    hit = pg.evaluate("Math.min(...[...document.querySelectorAll('#field .robot-hit')].map(c => c.getBoundingClientRect().width))")
+    hit = pg.evaluate(
+        "Math.min(...[...document.querySelectorAll('#field .robot-hit')].map(c => c.getBoundingClientRect().width))"
+    )
     assert hit >= 32
     assert page.errors == []
 
@@ -153,7 +159,9 @@ def test_problem_2_phone_actions_in_reach_while_the_field_is_in_view(page: Page,
         assert b["width"] >= 32 and b["height"] >= 32, (button, b)
         assert uncovered(pg, button), button
     # scrolled so that only the field's lower part shows, the actions are still on screen
-    pg.evaluate("window.scrollTo(0, document.getElementById('field').getBoundingClientRect().top + scrollY + 200)")
+    pg.evaluate(
+        "window.scrollTo(0, document.getElementById('field').getBoundingClientRect().top + scrollY + 200)"
+    )
     assert inside_viewport(box(pg, "#send-best"))
     pg.evaluate("window.scrollTo(0, 0)")
     # the pass plays in view: the page does not scroll and the ball stays on the field's box
@@ -179,7 +187,9 @@ def test_problem_2_phone_actions_in_reach_while_the_field_is_in_view(page: Page,
 # ---------------------------------------------------------------- problem 4: 1024x768
 
 
-def test_problem_4_best_pass_and_field_in_view_after_calculate_at_1024x768(page: Page, server: Server) -> None:
+def test_problem_4_best_pass_and_field_in_view_after_calculate_at_1024x768(
+    page: Page, server: Server
+) -> None:
     page.page.set_viewport_size(LAPTOP)
     pg = page.open(server.post("/api/random", SCENE)["scenario"])
     pg.select_option("#physics", "realistic")
@@ -225,7 +235,9 @@ def test_problem_4_table_shows_its_columns_or_a_compact_form(page: Page, server:
     cols = table_columns(pg)
     assert cols["shown"] == 9 and cols["scrolls"] and cols["hint"] and "right" in cols["more"], cols
     # scrolled to its end: nothing more to its right, the note goes
-    pg.evaluate("(() => { const w = document.querySelector('#table-panel .table-wrap'); w.scrollLeft = w.scrollWidth; })()")
+    pg.evaluate(
+        "(() => { const w = document.querySelector('#table-panel .table-wrap'); w.scrollLeft = w.scrollWidth; })()"
+    )
     wait_for(pg, "!(document.querySelector('#table-panel .table-wrap').dataset.more || '').includes('right')")
     assert not table_columns(pg)["hint"]
     pg.click("#table-panel .columns-toggle")
@@ -246,7 +258,10 @@ def test_problem_12_header_links_to_the_key_which_says_crowded_robots_are_smalle
     assert not pg.evaluate("document.getElementById('key').open")
     pg.click("#key-link")
     assert pg.evaluate("document.getElementById('key').open")
-    wait_for(pg, "(() => { const b = document.querySelector('#key summary').getBoundingClientRect(); return b.top >= 0 && b.bottom <= innerHeight; })()")
+    wait_for(
+        pg,
+        "(() => { const b = document.querySelector('#key summary').getBoundingClientRect(); return b.top >= 0 && b.bottom <= innerHeight; })()",
+    )
     assert pg.evaluate("location.hash") == hash_before  # the scene's link stays in the address
     crowded = pg.inner_text("#key-markers li[data-marker='crowded']")
     assert "smaller" in crowded and "crowded" in crowded.lower()
@@ -270,7 +285,12 @@ DRAWN = {
 def test_problem_12_the_key_explains_every_new_output(page: Page, server: Server) -> None:
     page.page.set_viewport_size(DESKTOP)
     # a scene where shots, chips, refused candidates and the rivals are all drawn
-    pg = planned(page, server, DESKTOP, server.post("/api/random", {"seed": 33, "preset": "ssl-a", "players": 6})["scenario"])
+    pg = planned(
+        page,
+        server,
+        DESKTOP,
+        server.post("/api/random", {"seed": 33, "preset": "ssl-a", "players": 6})["scenario"],
+    )
     for check in ("#shots", "#chips", "#overlay-disks", "#overlay-rivals"):
         pg.check(check)
     page.wait_plan_current()
