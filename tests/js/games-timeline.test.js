@@ -2,7 +2,7 @@
 
 import { assert, test } from "./harness.js";
 import { colourOf } from "/static/js/games.js";
-import { cursorRect, timelineLabel, timelineRects } from "/static/js/games-timeline.js";
+import { OURS, THEIRS, cursorRect, timelineLabel, timelineRects } from "/static/js/games-timeline.js";
 
 const INFO = {
   duration: 10,
@@ -19,8 +19,8 @@ test("the timeline's bands: stages on top, possession in the middle, commands wi
   assert.deepEqual(rects, [
     { x: 0, y: 0, w: 100, h: 10, fill: colourOf("NORMAL_FIRST_HALF") },
     { x: 0, y: 10, w: 100, h: 10, fill: "#e6eaee" },
-    { x: 20, y: 10, w: 20, h: 10, fill: "#0b6e4f" },
-    { x: 60, y: 10, w: 10, h: 10, fill: "#c62828" },
+    { x: 20, y: 10, w: 20, h: 10, fill: OURS },
+    { x: 60, y: 10, w: 10, h: 10, fill: THEIRS },
     { x: 0, y: 20, w: 50, h: 11, fill: colourOf("HALT"), alpha: 0.55 },
     { x: 0, y: 20, w: 1, h: 11, fill: "#1d232b" },
     { x: 50, y: 20, w: 50, h: 11, fill: colourOf("FORCE_START"), alpha: 0.55 },
@@ -33,8 +33,8 @@ test("without the log's possession the strip's samples say where we had the ball
     { t: 1, possessor: 3 },
     { t: 2, possessor: null },
   ];
-  const middle = timelineRects(INFO, samples, 100, 30).filter((r) => r.y === 10 && r.fill === "#0b6e4f");
-  assert.deepEqual(middle, [{ x: 10, y: 10, w: 10, h: 10, fill: "#0b6e4f" }]);
+  const middle = timelineRects(INFO, samples, 100, 30).filter((r) => r.y === 10 && r.fill === OURS);
+  assert.deepEqual(middle, [{ x: 10, y: 10, w: 10, h: 10, fill: OURS }]);
 });
 
 test("a span shorter than a pixel is drawn a pixel wide", () => {

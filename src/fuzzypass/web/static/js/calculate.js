@@ -12,8 +12,9 @@ import * as S from "./state.js";
 
 /** Columns of the grade heatmap (its rows follow the field's shape). */
 export const HEATMAP_COLUMNS = 120;
-/** How many plan round trips the figures keep. */
+/** How many plan round trips (and drag plans' phases) the figures keep. */
 const ROUND_TRIPS_KEPT = 200;
+const PHASES_KEPT = 2000;
 
 /**
  * The heatmap's grid for a field: HEATMAP_COLUMNS along it, rows in proportion (at least 2).
@@ -99,6 +100,7 @@ async function runPlan(page, parts) {
     planRefused(page, parts, v, e);
     return;
   }
+  const tAnswer = performance.now();
   parts.status.up();
   const wasAuto = state.destinationAuto;
   if (!S.acceptPlan(state, p, v)) return;
@@ -106,7 +108,7 @@ async function runPlan(page, parts) {
   if (wasAuto && !state.destinationAuto) parts.possessor.showDestination();
   parts.view.plan();
   parts.view.scene();
-  planTimed(page, v, changedAt, t0, serverMs);
+  planTimed(page, v, changedAt, { t0, tAnswer, serverMs });
   parts.status.calculated();
   parts.rules.schedule();
 }
@@ -128,8 +130,13 @@ function planRefused(page, parts, v, e) {
   parts.status.set(`Calculate: ${e.message}`, "error");
 }
 
-/** The figures of a plan shown (window.fuzzypassPage.stats) and the timing line. */
-function planTimed(page, v, changedAt, t0, serverMs) {
+/**
+ * The figures of a plan shown (window.fuzzypassPage.stats) and the timing line. A plan that
+ * answers drag moves also records where their time went (`stats.planPhases`): `wait` from the
+ * oldest move it answers to its request leaving (the request in flight before it), `fetch` the
+ * round trip (of which `server` on the server) and `render` its drawing up to the table.
+ */
+function planTimed(page, v, changedAt, { t0, tAnswer, serverMs }) {
   const { stats, state, els } = page;
   const now = performance.now();
   stats.plans += 1;
@@ -140,6 +147,9 @@ function planTimed(page, v, changedAt, t0, serverMs) {
   const answered = S.answeredMoves(state, v);
   for (const t of answered) stats.dragLatencies.push(now - t);
   if (answered.length) {
+    const wait = Math.max(0, t0 - answered[0]);
+    stats.planPhases.push({ wait, fetch: tAnswer - t0, server: serverMs, render: now - tAnswer, moves: answered.length });
+    if (stats.planPhases.length > PHASES_KEPT) stats.planPhases.shift();
     requestAnimationFrame(() => {
       const painted = performance.now();
       for (const t of answered) stats.dragPaintLatencies.push(painted - t);

@@ -28,19 +28,115 @@ export function gradeLabelAt(dims, b, r, text) {
   return { x, y, fontSize: fs };
 }
 
+/** Where around its marker a grade label may go, tried in this order: [dx, dy] in marker radii (y down). */
+const LABEL_SPOTS = [
+  [1, -1], [1, 0], [-1, -1], [-1, 0], [0, -1], [0, 1], [1, 1], [-1, 1],
+  [2, -1.5], [2, 0], [-2, -1.5], [-2, 0], [0, -2], [0, 2], [2, 1.5], [-2, 1.5],
+];
+
+/**
+ * A grade label's box from its text: measured in the page's font (a canvas), else estimated.
+ * @param {string} text
+ * @param {number} fs the font size (drawing units)
+ * @param {string} [font] the CSS font family
+ * @returns {{w: number, ascent: number, descent: number}} drawing units
+ */
+export function labelSize(text, fs, font = "") {
+  const m = measureText(text, font);
+  return { w: m.w * fs, ascent: m.ascent * fs, descent: m.descent * fs };
+}
+
+const measured = new Map(); // font + text -> {w, ascent, descent} per unit of font size
+let measureCtx;
+function measureText(text, font) {
+  const k = `${font}|${text}`;
+  let m = measured.get(k);
+  if (m) return m;
+  if (measureCtx === undefined) measureCtx = typeof document !== "undefined" ? document.createElement("canvas").getContext("2d") : null;
+  m = { w: text.length * 0.62, ascent: 0.95, descent: 0.26 }; // a generous estimate without a canvas
+  if (measureCtx && font) {
+    measureCtx.font = `700 100px ${font}`;
+    const t = measureCtx.measureText(text);
+    // 4 % wider than measured: SVG text at other sizes may lay out a little wider
+    m = { w: (t.width / 100) * 1.04, ascent: Math.max(0.8, (t.fontBoundingBoxAscent || 95) / 100), descent: Math.max(0.2, (t.fontBoundingBoxDescent || 26) / 100) };
+  }
+  measured.set(k, m);
+  return m;
+}
+
+/**
+ * Grade labels placed so that no two overlap: each, in order of priority (best first), takes the
+ * first spot around its marker (LABEL_SPOTS) whose box stays clear of the labels placed before
+ * it and, if one can, of every robot; a label with no clear spot is folded (null: its grade is
+ * in its marker's hover text). Boxes are kept inside `bounds`.
+ * @param {{id: *, x: number, y: number, r: number, w: number, ascent: number, descent: number}[]} items
+ *   in priority order: marker centre (drawing coordinates, y down), its radius, the text's box
+ * @param {{x0: number, y0: number, x1: number, y1: number}} bounds the drawing
+ * @param {{x: number, y: number, r: number}[]} [avoid] robots (drawing coordinates)
+ * @param {number} [gap] clearance between two labels (drawing units)
+ * @returns {Map<*, {x: number, y: number, box: number[]}|null>} baseline start of the text, box `[x0, y0, x1, y1]`
+ */
+export function placeLabels(items, bounds, avoid = [], gap = 0) {
+  const placed = [];
+  const out = new Map();
+  for (const it of items) {
+    let free = null;
+    let clearOfLabels = null;
+    for (const [sx, sy] of LABEL_SPOTS) {
+      const box = spotBox(it, sx, sy, bounds);
+      if (placed.some((b) => boxesMeet(b, box, gap))) continue;
+      if (!clearOfLabels) clearOfLabels = box;
+      if (!avoid.some((a) => boxMeetsDisk(box, a))) {
+        free = box;
+        break;
+      }
+    }
+    const box = free || clearOfLabels;
+    if (!box) {
+      out.set(it.id, null);
+      continue;
+    }
+    placed.push(box);
+    out.set(it.id, { x: box[0], y: box[1] + it.ascent, box });
+  }
+  return out;
+}
+
+/** The box of a label at spot (sx, sy) of its marker, moved inside the bounds: [x0, y0, x1, y1]. */
+function spotBox(it, sx, sy, bounds) {
+  const h = it.ascent + it.descent;
+  const d = it.r * 1.1;
+  let x = sx > 0 ? it.x + d * sx : sx < 0 ? it.x + d * sx - it.w : it.x - it.w / 2;
+  let y = sy < 0 ? it.y + d * sy - h : sy > 0 ? it.y + d * sy : it.y - h / 2;
+  x = Math.min(bounds.x1 - it.w, Math.max(bounds.x0, x));
+  y = Math.min(bounds.y1 - h, Math.max(bounds.y0, y));
+  return [x, y, x + it.w, y + h];
+}
+
+function boxesMeet(a, b, gap) {
+  return a[0] < b[2] + gap && b[0] < a[2] + gap && a[1] < b[3] + gap && b[1] < a[3] + gap;
+}
+
+function boxMeetsDisk(b, { x, y, r }) {
+  const dx = x - Math.min(b[2], Math.max(b[0], x));
+  const dy = y - Math.min(b[3], Math.max(b[1], y));
+  return dx * dx + dy * dy < r * r;
+}
+
 /**
  * The plan's drawing.
  * @param {object} f the field (field.js): `els`, `dims`, `radius()`
  * @returns {{render: (view: object) => void, reset: () => void}}
  */
 export function createPasses(f) {
-  const passes = { f, lines: new Map(), disks: null }; // receiver id -> {key, g}; {plan, ramp, radius} the disks layer shows
+  const passes = { f, lines: new Map(), disks: new Map() }; // action key -> {key, g}; receiver -> {key, g} of its disk
   return {
     render: (view) => render(passes, view),
     /** A new pitch: nothing drawn is kept. */
     reset() {
-      passes.disks = null;
+      passes.disks.clear();
       passes.lines.clear();
+      f.els.disks.replaceChildren();
       f.els.passes.replaceChildren();
     },
   };
@@ -56,15 +152,12 @@ function render(passes, { plan, stale, possessor, destination, robotOf, linesOn,
   els.passes.setAttribute("visibility", linesOn ? "visible" : "hidden");
   els.disks.setAttribute("visibility", disksOn ? "visible" : "hidden");
   const r = passes.f.radius();
-  // hundreds of candidate dots: redrawn only for a new plan, ramp or size (not on every drag frame)
-  const wanted = { plan: disksOn ? plan : null, ramp, radius: r };
-  const d = passes.disks;
-  const redraw = !d || d.plan !== wanted.plan || d.ramp !== ramp || d.radius !== r;
-  if (redraw) {
+  // hundreds of candidate dots: a receiver's are redrawn only when its own candidates, the ramp or the size changed
+  if (plan && disksOn) drawDisks(passes, plan, r, ramp);
+  else if (passes.disks.size) {
     els.disks.replaceChildren();
-    passes.disks = wanted;
+    passes.disks.clear();
   }
-  if (plan && disksOn && redraw) drawDisks(els.disks, plan, r, ramp, passes.f.refusalText);
   if (!(plan && linesOn && possessor)) {
     els.passes.replaceChildren();
     passes.lines.clear();
@@ -73,22 +166,48 @@ function render(passes, { plan, stale, possessor, destination, robotOf, linesOn,
   drawLines(passes, { plan, stale, a: possessor, destination, robotOf, ramp, r });
 }
 
-/** Each receiver's disk (or reach region), its rated candidates and its refused ones. */
-function drawDisks(layer, plan, r, ramp, words) {
+/**
+ * Each receiver's disk (or reach region), its rated candidates and its refused ones, a group per
+ * receiver, rebuilt only when what it shows changed (during a drag: mostly the dragged robot's).
+ */
+function drawDisks(passes, plan, r, ramp) {
+  const layer = passes.f.els.disks;
+  const keep = new Set();
   for (const rec of plan.receivers || []) {
-    const d = rec.disk;
-    if (rec.region && rec.region.length > 2) {
-      // realistic physics: the reach region's edge along the candidate rays
-      const points = rec.region.map(([x, y]) => `${x},${-y}`).join(" ");
-      svg("polygon", { points, class: "disk", "data-receiver": rec.receiver }, layer);
-    } else svg("circle", { cx: d.x, cy: -d.y, r: d.r, class: "disk", "data-receiver": rec.receiver }, layer);
-    for (const c of rec.candidates) {
-      // a dark casing and a light ring: one of them stands out on the pitch and on any heatmap colour
-      svg("circle", { cx: c[0], cy: -c[1], r: r * 0.3, class: "candidate-casing" }, layer);
-      svg("circle", { cx: c[0], cy: -c[1], r: r * 0.22, fill: ramp.css(c[2]), class: "candidate" }, layer);
+    const key = JSON.stringify([rec.disk, rec.region, rec.candidates, rec.refused, r, ramp.range]);
+    let entry = passes.disks.get(rec.receiver);
+    if (!entry || entry.key !== key || entry.ramp !== ramp) {
+      const g = svg("g", { "data-disk": rec.receiver });
+      drawDisk(g, rec, r, ramp, passes.f.refusalText);
+      if (entry) entry.g.replaceWith(g);
+      else layer.appendChild(g);
+      entry = { key, ramp, g };
+      passes.disks.set(rec.receiver, entry);
     }
-    for (const c of rec.refused || []) drawRefused(layer, c, r, words);
+    keep.add(rec.receiver);
   }
+  for (const [id, entry] of passes.disks) {
+    if (!keep.has(id)) {
+      entry.g.remove();
+      passes.disks.delete(id);
+    }
+  }
+}
+
+/** One receiver's disk (or reach region) and its candidates, into `g`. */
+function drawDisk(g, rec, r, ramp, words) {
+  const d = rec.disk;
+  if (rec.region && rec.region.length > 2) {
+    // realistic physics: the reach region's edge along the candidate rays
+    const points = rec.region.map(([x, y]) => `${x},${-y}`).join(" ");
+    svg("polygon", { points, class: "disk", "data-receiver": rec.receiver }, g);
+  } else svg("circle", { cx: d.x, cy: -d.y, r: d.r, class: "disk", "data-receiver": rec.receiver }, g);
+  for (const c of rec.candidates) {
+    // a dark casing and a light ring: one of them stands out on the pitch and on any heatmap colour
+    svg("circle", { cx: c[0], cy: -c[1], r: r * 0.3, class: "candidate-casing" }, g);
+    svg("circle", { cx: c[0], cy: -c[1], r: r * 0.22, fill: ramp.css(c[2]), class: "candidate" }, g);
+  }
+  for (const c of rec.refused || []) drawRefused(g, c, r, words);
 }
 
 /**
@@ -116,20 +235,24 @@ function drawLines(passes, { plan, stale, a, destination, robotOf, ramp, r }) {
   const keep = new Set();
   let previous = null;
   const bestOne = plan.bestAction || plan.best;
-  for (const o of [...(plan.actions || plan.options)].reverse()) {
+  const actions = [...(plan.actions || plan.options)];
+  const labels = layOutLabels(passes, actions, { a, bestOne, destination, robotOf, r });
+  for (const o of actions.reverse()) {
     const kind = actionKind(o);
     const id = actionKey(o);
     const best = sameAction(o, bestOne);
     const b = kind === "shot" ? null : robotOf(o.receiver);
     const dest = kind !== "shot" && o.receiver === destination;
+    const label = labels.get(id);
+    const at = label ? `${label.x} ${label.y}` : "folded";
     // during a drag only the dragged robot's lines are redrawn, not the whole field (software raster is the cost)
-    const key = [a.x, a.y, b ? b.x : "", b ? b.y : "", o.pass_point[0], o.pass_point[1], o.grade, o.move, best, dest, stale, lw, r, ramp.range].join(" ");
+    const key = [a.x, a.y, b ? b.x : "", b ? b.y : "", o.pass_point[0], o.pass_point[1], o.grade, o.move, best, dest, stale, lw, r, ramp.range, at].join(" ");
     let entry = passes.lines.get(id);
     if (!entry || entry.key !== key) {
       const attrs = kind === "pass" ? { "data-pass": o.receiver } : { "data-action": kind, "data-receiver": o.receiver ?? "" };
       const g = svg("g", attrs);
       const draw = kind === "shot" ? drawShot : drawPass;
-      draw(passes.f.dims, g, { a, b, o, best, dest, stale, lw, r, ramp, kind });
+      draw(g, { a, b, o, best, dest, stale, lw, r, ramp, kind, label });
       if (entry) entry.g.replaceWith(g);
       entry = { key, g };
       passes.lines.set(id, entry);
@@ -149,10 +272,60 @@ function drawLines(passes, { plan, stale, a, destination, robotOf, ramp, r }) {
 }
 
 /**
+ * Where each action's grade label goes (placeLabels): the best first, then the Destination's,
+ * then by grade; a receiver's label around its robot, the shot's around its aim.
+ * @returns {Map<string, {x: number, y: number, text: string, fontSize: number}|null>} by action key; null: folded
+ */
+function layOutLabels(passes, actions, { a, bestOne, destination, robotOf, r }) {
+  const { dims } = passes.f;
+  if (passes.font === undefined) passes.font = typeof getComputedStyle === "function" ? getComputedStyle(passes.f.els.passes).fontFamily : "";
+  const fs = r * 1.1;
+  const rank = (o) => (sameAction(o, bestOne) ? 2 : actionKind(o) !== "shot" && o.receiver === destination ? 1 : 0);
+  const items = [];
+  const avoid = [{ x: a.x, y: -a.y, r }];
+  for (const o of actions) {
+    const shot = actionKind(o) === "shot";
+    const b = shot ? null : robotOf(o.receiver);
+    if (!shot && !b) continue;
+    const text = shot ? `shot ${gradeText(o.grade, o.refused)}` : gradeText(o.grade, o.refused);
+    const at = shot ? { x: o.pass_point[0], y: -o.pass_point[1] } : { x: b.x, y: -b.y };
+    if (b) avoid.push({ ...at, r });
+    items.push({ id: actionKey(o), o, text, ...at, r, ...labelSize(text, fs, passes.font) });
+  }
+  items.sort((p, q) => rank(q.o) - rank(p.o) || (q.o.grade ?? -Infinity) - (p.o.grade ?? -Infinity));
+  const m = MARGIN - 0.02;
+  const bounds = { x0: -dims.length / 2 - m, y0: -dims.width / 2 - m, x1: dims.length / 2 + m, y1: dims.width / 2 + m };
+  const spots = placeLabels(items, bounds, avoid, fs * 0.08);
+  const out = new Map();
+  for (const it of items) {
+    const at = spots.get(it.id);
+    out.set(it.id, at ? { x: at.x, y: at.y, text: it.text, fontSize: fs } : null);
+  }
+  return out;
+}
+
+/**
+ * A grade label, or (folded: no room for it) its text in the group's hover text.
+ * @param {SVGGElement} g
+ * @param {{x: number, y: number, text: string, fontSize: number}|null|undefined} label
+ * @param {string} text
+ * @param {object} attrs the label's data attributes
+ */
+function drawLabel(g, label, text, attrs) {
+  if (!label) {
+    g.dataset.folded = "1";
+    svg("title", {}, g).textContent = `grade ${text} (no room for its label)`;
+    return;
+  }
+  const t = svg("text", { x: label.x, y: label.y, class: "grade-label", "font-size": label.fontSize, ...attrs }, g);
+  t.textContent = text;
+}
+
+/**
  * A shot: the line from the ball to its aim in the goal mouth, the open interval on the goal
  * line and a mark across the line at the aim, with its grade beside the aim.
  */
-function drawShot(dims, g, { a, o, best, stale, lw, r, ramp }) {
+function drawShot(g, { a, o, best, stale, lw, r, ramp, label }) {
   const c = o.pass_point;
   const colour = ramp.css(o.grade);
   const ends = { x1: a.x, y1: -a.y, x2: c[0], y2: -c[1] };
@@ -164,13 +337,11 @@ function drawShot(dims, g, { a, o, best, stale, lw, r, ramp }) {
   const s = r * 0.6; // the aim's mark: a cross on the goal line
   const d = `M ${c[0] - s} ${-c[1] - s} L ${c[0] + s} ${-c[1] + s} M ${c[0] - s} ${-c[1] + s} L ${c[0] + s} ${-c[1] - s}`;
   svg("path", { d, class: "shot-aim", stroke: colour, "stroke-width": lw * 1.4, "data-testid": "shot-aim" }, g);
-  const text = `shot ${gradeText(o.grade, o.refused)}`;
-  const at = gradeLabelAt(dims, { x: c[0] - r * 4, y: c[1] + r * 2 }, r, text);
-  svg("text", { x: at.x, y: at.y, class: "grade-label", "font-size": at.fontSize, "data-action": "shot" }, g).textContent = text;
+  drawLabel(g, label, `shot ${gradeText(o.grade, o.refused)}`, { "data-action": "shot" });
 }
 
 /** One pass: casings, the line in its grade's colour, the receiver's run, the pass point, the grade label. */
-function drawPass(dims, g, { a, b, o, best, dest, stale, lw, r, ramp, kind = "pass" }) {
+function drawPass(g, { a, b, o, best, dest, stale, lw, r, ramp, kind = "pass", label }) {
   const c = o.pass_point;
   const colour = ramp.css(o.grade);
   const cls = `pass-line${best ? " best" : ""}${dest ? " dest" : ""}${stale ? " stale" : ""}`;
@@ -184,12 +355,7 @@ function drawPass(dims, g, { a, b, o, best, dest, stale, lw, r, ramp, kind = "pa
     svg("line", { x1: b.x, y1: -b.y, x2: c[0], y2: -c[1], class: "move-line", "stroke-width": lw * 0.7, "marker-end": "url(#arrow-head)" }, g);
   }
   svg("circle", { cx: c[0], cy: -c[1], r: r * 0.35, class: "pass-point", fill: colour }, g);
-  if (b) {
-    const text = gradeText(o.grade, o.refused);
-    const at = gradeLabelAt(dims, b, r, text);
-    const t = svg("text", { x: at.x, y: at.y, class: "grade-label", "font-size": at.fontSize, "data-receiver": o.receiver }, g);
-    t.textContent = text;
-  }
+  if (b) drawLabel(g, label, gradeText(o.grade, o.refused), { "data-receiver": o.receiver });
 }
 
 /** A chip's flight: dashed in the air up to its first landing, solid on from there, a ring where it lands. */

@@ -79,10 +79,12 @@ function robotGroup(f, side, label, p, r) {
  * @returns {object} `{invalidate, rebuild, render, ball, ofTarget, element}`
  */
 export function createRobots(f) {
-  const robots = { f, g: new Map(), hits: new Map(), hitsDirty: true }; // key -> <g>, key -> hit circle
+  // key -> <g>, key -> hit circle, key -> what its <g> shows now (render skips an unchanged robot)
+  const robots = { f, g: new Map(), hits: new Map(), drawn: new Map(), hitsDirty: true };
   // reading the screen transform forces a layout: done once per new size, not on every frame of a drag
   const invalidate = () => {
     robots.hitsDirty = true;
+    robots.drawn.clear();
   };
   if (typeof ResizeObserver !== "undefined") new ResizeObserver(invalidate).observe(f.els.svg);
   else if (typeof window !== "undefined") window.addEventListener("resize", invalidate);
@@ -103,6 +105,7 @@ function rebuild(robots, scene) {
   els.hits.replaceChildren();
   robots.g.clear();
   robots.hits.clear();
+  robots.drawn.clear();
   robots.hitsDirty = true;
   const r = robots.f.radius();
   for (const [side, label] of SIDES) {
@@ -128,6 +131,8 @@ function fitHitTargets(robots) {
 }
 
 /**
+ * Place each robot and mark its roles; a robot whose drawing is unchanged is not touched (a drag
+ * rewrites the dragged robot and the neighbours whose size changed, not all of them).
  * @param {object} robots
  * @param {object} scene
  * @param {{anim: object|null, destination: number|null, selected: object|null}} view
@@ -147,16 +152,21 @@ function render(robots, scene, { anim, destination, selected }) {
     for (const p of scene[side]) {
       const [x, y] = at[k];
       const scale = scales[k++];
-      const g = robots.g.get(keyOf(side, p.id));
+      const key = keyOf(side, p.id);
+      const g = robots.g.get(key);
       if (!g) continue;
       const isPoss = side === "team" && p.id === scene.possessor;
+      const sel = !!selected && selected.side === side && selected.id === p.id;
+      const dest = side === "team" && p.id === destination;
+      const drawn = [x, y, scale, p.x, p.y, isPoss, sel, dest].join(" ");
+      if (robots.drawn.get(key) === drawn) continue;
+      robots.drawn.set(key, drawn);
       g.setAttribute("transform", `translate(${x} ${-y}) scale(${scale})`);
       g.dataset.scale = String(scale);
-      robots.hits.get(keyOf(side, p.id)).setAttribute("transform", `translate(${x} ${-y})`);
+      robots.hits.get(key).setAttribute("transform", `translate(${x} ${-y})`);
       g.setAttribute("aria-label", `${label} ${p.id} at x ${fmt(p.x)}, y ${fmt(p.y)}${isPoss ? ", possessor" : ""}`);
       g.classList.toggle("possessor", isPoss);
-      g.classList.toggle("dest", side === "team" && p.id === destination);
-      const sel = !!selected && selected.side === side && selected.id === p.id;
+      g.classList.toggle("dest", dest);
       g.classList.toggle("selected", sel);
       g.setAttribute("tabindex", sel ? "0" : "-1"); // one tab stop on the field: the selected player
       g.dataset.x = p.x;
@@ -171,12 +181,24 @@ function render(robots, scene, { anim, destination, selected }) {
  * @param {{anim: object|null, possessor: object|undefined, toward: number[]|null}} view
  */
 function renderBall(f, { anim, possessor, toward }) {
-  f.els.ball.replaceChildren();
   let at;
   if (anim) at = anim.ball;
   else if (possessor) at = ballAt(possessor, toward, f.radius());
-  else return;
-  svg("circle", { cx: at[0], cy: -at[1], r: Math.max(0.06, f.radius() * 0.42), id: "ball", "data-testid": "ball", class: "ball" }, f.els.ball);
+  else {
+    f.els.ball.replaceChildren();
+    return;
+  }
+  const attrs = { cx: at[0], cy: -at[1], r: Math.max(0.06, f.radius() * 0.42) };
+  const layer = f.els.ball;
+  const ball = layer.firstElementChild;
+  // a still ball moves in place (no new node a drag frame); a played one (send-pass.js draws a
+  // chip's height and shadow on it) is drawn afresh
+  if (!anim && ball && layer.childElementCount === 1 && !ball.dataset.height) {
+    for (const [k, v] of Object.entries(attrs)) ball.setAttribute(k, v);
+    return;
+  }
+  layer.replaceChildren();
+  svg("circle", { ...attrs, id: "ball", "data-testid": "ball", class: "ball" }, layer);
 }
 
 /**

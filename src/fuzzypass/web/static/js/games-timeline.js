@@ -8,8 +8,8 @@ import { clock, colourOf, possessionOfStrip, segments, timeOfX, valueAt, xOfTime
 
 /** Colours of the middle band: no one known, our ball, theirs. */
 const BAND = "#e6eaee";
-const OURS = "#0b6e4f";
-const THEIRS = "#c62828";
+export const OURS = "#1565c0"; // blue and orange: apart under protanopia, deuteranopia and tritanopia
+export const THEIRS = "#e66100";
 /** The referee's commands: a band of their colour at this opacity and a dark tick where each starts. */
 const COMMAND_ALPHA = 0.55;
 const COMMAND_TICK = "#1d232b";

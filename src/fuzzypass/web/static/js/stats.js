@@ -15,6 +15,7 @@ export function createStats() {
     errors: [],
     timings: {}, // function name -> [calls, total ms]
     planRoundTrips: [], // ms from sending /api/plan to its table rendered (the last 200)
+    planPhases: [], // a drag plan's {wait, fetch, server, render, moves} (ms; calculate.js planTimed)
   };
 }
 
