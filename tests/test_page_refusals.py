@@ -28,7 +28,7 @@ PARAM_ERROR = "[data-testid='param-error-robot.v_max']"
 
 
 def seeded_scene(server: Server, seed: int, preset: str = "paper") -> dict[str, Any]:
-    return server.post("/api/random", {"seed": seed, "preset": preset})["scenario"]
+    return dict(server.post("/api/random", {"seed": seed, "preset": preset})["scenario"])
 
 
 def realistic(page: Page, server: Server, seed: int = 5) -> Any:
@@ -186,7 +186,11 @@ def test_problem_10_realistic_physics_hides_the_papers_speeds(page: Page, server
     page.wait_plan_current()
     assert not pg.is_visible("#speed-ball") and not pg.is_visible("#speed-robot")
     note = text(pg, "[data-testid='speeds-note']")
-    assert pg.is_visible("[data-testid='speeds-note']") and "do not apply" in note and "robot top speed 2" in note
+    assert (
+        pg.is_visible("[data-testid='speeds-note']")
+        and "do not apply" in note
+        and "robot top speed 2" in note
+    )
     key = text(pg, "#key-notes [data-topic='speeds']")
     assert "travels at 6" not in key and "kick speed is chosen" in key and "6.5 m/s" in key
     # the key follows the physics parameters

@@ -203,6 +203,10 @@ export function createRuleViewerPanel(page, parts) {
 async function runPass(page, viewer, render) {
   const { state } = page;
   if (!state || !state.scene || state.destination === null) return;
+  if (sceneRefused(state)) {
+    render(); // the server refused the scene's plan: it would refuse its pass too; the marks say what to fix
+    return;
+  }
   if (state.dragging) {
     state.passAfterDrag = true;
     return;
