@@ -219,7 +219,12 @@ def test_without_a_game_the_routes_say_what_to_do() -> None:
     from fuzzypass.web import create_app
 
     client = TestClient(create_app())
-    assert client.get("/api/games").json() == {"live": False, "log": None}
+    assert client.get("/api/games").json() == {
+        "live": False,
+        "log": None,
+        "opens": None,  # the page opens in the sandbox
+        "team": {"live": None, "replay": "yellow"},
+    }
     for path in ("/api/replay/info", "/api/replay/frame?t=1", "/api/replay/strip", "/api/replay/moments"):
         r = client.get(path)
         assert r.status_code == 404 and "serve --log" in r.json()["detail"], path
@@ -349,7 +354,12 @@ def test_the_live_stream_shows_the_moving_game_frame_after_frame() -> None:
     ports = feed.receiver.bound("vision").port, feed.receiver.bound("referee").port
     # the sender stops when the block ends; its 120 s only bound a stream that never ends
     with TestClient(create_app(live=feed)) as client, LoopbackSender(*ports, seconds=120.0, step=0.002):
-        assert client.get("/api/games").json() == {"live": True, "log": None}
+        assert client.get("/api/games").json() == {
+            "live": True,
+            "log": None,
+            "opens": None,
+            "team": {"live": "yellow", "replay": "yellow"},
+        }
         deadline = time.monotonic() + 60
         while client.get("/api/live/frame").status_code == 404:
             assert time.monotonic() < deadline, "no live frame in 60 s"
@@ -437,6 +447,8 @@ def test_serve_live_and_log_in_a_process(short_log: Path) -> None:
                 assert get("/api/games") == {
                     "live": True,
                     "log": {"name": "short.log", "duration": pytest.approx(36.0, abs=0.02), "frames": 8640},
+                    "opens": "replay",  # the page opens in the log named on the command line
+                    "team": {"live": "yellow", "replay": "yellow"},
                 }
                 break
             except OSError:
