@@ -175,7 +175,8 @@ def test_problem_2_phone_actions_in_reach_while_the_field_is_in_view(page: Page,
                const ball = document.getElementById('ball'); const f = field.getBoundingClientRect();
                if (ball) { const b = ball.getBoundingClientRect(); frames++;
                  if (b.left < f.left || b.right > f.right || b.top < f.top || b.bottom > f.bottom || f.top < 0 || f.bottom > innerHeight) out++; }
-               if (document.querySelector('#outcome').dataset.outcome || performance.now() > end) resolve({frames, out});
+               const o = document.querySelector('#outcome').dataset.outcome;
+               if ((o && o !== 'running') || performance.now() > end) resolve({frames, out, o});
                else requestAnimationFrame(step); };
              step(); })"""
     )
