@@ -184,11 +184,10 @@ def test_problem_1_replay_shows_one_scene_and_serve_log_opens_in_it(
     # a page with a 5 v 5 scene of its own: the log named on the command line (11 v 11) is on
     # the field at once, no button to press, and no panel keeps the 5 v 5 scene
     five = replay_server.post("/api/random", {"preset": "paper", "players": 5, "seed": 1})["scenario"]
-    pg = page.open(five)
-    assert replay_server.get("/api/games")["opens"] == "replay"
-    wait_for(pg, "window.fuzzypassPage.games() && window.fuzzypassPage.games().mode === 'replay'")
-    wait_for(pg, "window.fuzzypassPage.games().frame !== null")
+    pg = page.open(five)  # the page is ready once the log's first frame is in
+    assert page.games()["mode"] == "replay" and page.games()["frame"] is not None, page.games()
     assert pg.inner_text("#games-mode") == "Replay: game.log"
+    assert replay_server.get("/api/games")["opens"] == "replay"
     t0 = page.games()["frame"]["t"]
     frame0 = replay_server.get(f"/api/replay/frame?t={t0!r}")
     mode = "replay" if frame0["scenario"] is None else "scene"
@@ -212,16 +211,23 @@ def test_problem_1_replay_shows_one_scene_and_serve_log_opens_in_it(
     assert page.errors == []
 
 
-def test_problem_5_replay_says_which_colour_me_is(replay_page: Page, replay_server: ServerProcess) -> None:
-    pg = replay_page.open()
+def open_replay(page: Page) -> Any:
+    """The page in the replay of the served log, its first frame in (the button pressed if need be)."""
+    pg = page.open()
+    if page.games()["mode"] != "replay":
+        pg.click("#games-served")
     wait_for(
         pg, "window.fuzzypassPage.games().mode === 'replay' && window.fuzzypassPage.games().frame !== null"
     )
-    colour = replay_server.get("/api/games")["team"]["replay"]
-    assert colour == "yellow"  # `serve --log` without --team: we play yellow
+    return pg
+
+
+def test_problem_5_replay_says_which_colour_me_is(replay_page: Page, replay_server: ServerProcess) -> None:
+    pg = open_replay(replay_page)
     # the field's legend and the status line say the same
     assert pg.inner_text("header .sub").startswith("Our team (me = yellow)")
     assert "rival = blue" in pg.inner_text("header .sub")
+    assert replay_server.get("/api/games")["team"]["replay"] == "yellow"  # `serve --log` without --team
     wait_for(pg, "document.getElementById('games-stats').textContent !== ''")
     assert pg.inner_text("#games-stats").startswith("me = yellow · "), pg.inner_text("#games-stats")
     # a sandbox scene of one's own has no colour
@@ -234,8 +240,7 @@ def test_problem_5_replay_says_which_colour_me_is(replay_page: Page, replay_serv
 def test_problem_13_a_moment_responds_on_its_whole_row(
     replay_page: Page, replay_server: ServerProcess
 ) -> None:
-    pg = replay_page.open()
-    wait_for(pg, "window.fuzzypassPage.games().mode === 'replay'")
+    pg = open_replay(replay_page)
     wait_for(pg, "window.fuzzypassPage.games().moments > 1", timeout=120000)
     moments = replay_server.get("/api/replay/moments?n=10")
     # a click at the row's far right, past its words
