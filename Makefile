@@ -90,6 +90,7 @@ bench: $(BASELINE)/.stamp $(UV)
 	$(PY) benchmarks/run.py
 	$(PY) benchmarks/estimation.py
 	$(PY) benchmarks/cluster.py
+	$(PY) benchmarks/page_drag.py
 
 # The attack suite. Each fuzz target runs FUZZ_SECONDS; new inputs go to build/fuzz/<target>/,
 # a finding (the input that raised) to build/fuzz/finding-<target>-*, and the seed corpus in

@@ -19,6 +19,7 @@ import platform
 import statistics
 import sys
 import time
+import urllib.error
 from pathlib import Path
 from typing import Any
 
@@ -144,6 +145,14 @@ def main(argv: list[str] | None = None) -> int:
     srv = ServerProcess()
     srv.start()
     try:
+        try:
+            srv.post("/api/random", {"seed": 1, "preset": args.preset})
+        except urllib.error.HTTPError as e:
+            print(
+                f"page_drag: the server refused --preset {args.preset!r}: {e.read().decode()[:200]}",
+                file=sys.stderr,
+            )
+            return 2
         with chromium() as browser:
             for name, target in TARGETS.items():
                 stats = measure(browser, srv, name, args)

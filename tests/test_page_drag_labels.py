@@ -266,14 +266,14 @@ def test_problem_6_grade_labels_never_overlap_in_an_11v11_replay(page: Page, tmp
     from fuzzypass.world.sources.ssl_game import write_game_log
 
     log = tmp_path / "eleven.log"
-    write_game_log(str(log), 12.0, players=11, cameras=2, hz=30, seed=3)
+    write_game_log(str(log), 12.0, players=11, cameras=2, hz=30, seed=2)  # receivers close at 5.5-10 s
     pg = page.open()
     pg.get_by_label("Open log").set_input_files(str(log))
     wait_for(
         pg, "window.fuzzypassPage.games().mode === 'replay' && window.fuzzypassPage.games().frame !== null"
     )
     drawn = 0
-    for t in ("0:01.0", "0:03.0", "0:05.0", "0:07.0", "0:09.0", "0:11.0"):
+    for t in ("0:01.0", "0:05.5", "0:06.5", "0:07.5", "0:08.5", "0:09.5"):
         pg.fill("#replay-jump", t)
         pg.click("#replay-go")
         secs = float(t.split(":")[1])

@@ -129,12 +129,14 @@ function boxMeetsDisk(b, { x, y, r }) {
  * @returns {{render: (view: object) => void, reset: () => void}}
  */
 export function createPasses(f) {
-  const passes = { f, lines: new Map(), disks: new Map() }; // action key -> {key, g}; receiver -> {key, g} of its disk
+  // action key -> {key, g}; receiver -> {key, ramp, g} of its disk; the {plan, r, ramp} the disks show
+  const passes = { f, lines: new Map(), disks: new Map(), disksOf: null };
   return {
     render: (view) => render(passes, view),
     /** A new pitch: nothing drawn is kept. */
     reset() {
       passes.disks.clear();
+      passes.disksOf = null;
       passes.lines.clear();
       f.els.disks.replaceChildren();
       f.els.passes.replaceChildren();
@@ -149,14 +151,15 @@ export function createPasses(f) {
  */
 function render(passes, { plan, stale, possessor, destination, robotOf, linesOn, disksOn, ramp }) {
   const { els } = passes.f;
-  els.passes.setAttribute("visibility", linesOn ? "visible" : "hidden");
-  els.disks.setAttribute("visibility", disksOn ? "visible" : "hidden");
+  show(els.passes, linesOn);
+  show(els.disks, disksOn);
   const r = passes.f.radius();
   // hundreds of candidate dots: a receiver's are redrawn only when its own candidates, the ramp or the size changed
   if (plan && disksOn) drawDisks(passes, plan, r, ramp);
   else if (passes.disks.size) {
     els.disks.replaceChildren();
     passes.disks.clear();
+    passes.disksOf = null;
   }
   if (!(plan && linesOn && possessor)) {
     els.passes.replaceChildren();
@@ -166,11 +169,20 @@ function render(passes, { plan, stale, possessor, destination, robotOf, linesOn,
   drawLines(passes, { plan, stale, a: possessor, destination, robotOf, ramp, r });
 }
 
+/** A layer shown or hidden; its attribute is written only when it changes (a drag frame writes nothing). */
+function show(layer, on) {
+  const v = on ? "visible" : "hidden";
+  if (layer.getAttribute("visibility") !== v) layer.setAttribute("visibility", v);
+}
+
 /**
  * Each receiver's disk (or reach region), its rated candidates and its refused ones, a group per
  * receiver, rebuilt only when what it shows changed (during a drag: mostly the dragged robot's).
  */
 function drawDisks(passes, plan, r, ramp) {
+  const drawn = passes.disksOf;
+  if (drawn && drawn.plan === plan && drawn.r === r && drawn.ramp === ramp) return; // a drag frame: the same plan
+  passes.disksOf = { plan, r, ramp };
   const layer = passes.f.els.disks;
   const keep = new Set();
   for (const rec of plan.receivers || []) {
