@@ -207,6 +207,8 @@ def test_problem_1_replay_shows_one_scene_and_serve_log_opens_in_it(
     page.wait_plan_current()
     v = check_one_scene(page, "scene")
     assert "scene from replay game.log at 0:" in v["line"], v["line"]
+    assert "it is the scene now" in pg.inner_text("#games-message")
+    assert pg.inner_text("#games-stats").startswith("me = yellow · ")  # the paused frame's status stays
     assert len(page.scene()["team"]) == 11
     assert page.errors == []
 
@@ -296,9 +298,11 @@ def test_every_mode_and_switch_shows_one_scene(replay_page: Page, replay_server:
     if mode == "scene":
         page.wait_plan_current()
     check_one_scene(page, mode)
-    # a drawn scene is the sandbox (the replay stops, its view stays open)
+    # a drawn scene is the sandbox (the replay stops, its view stays open, the frame's status goes)
     draw_scene(page)
     check_one_scene(page, "sandbox")
+    assert pg.inner_text("#games-stats") == ""
+    assert "you changed the scene" in pg.inner_text("#games-message")
     # an uploaded-by-link scene is the sandbox too, and a reload opens the replay again
     pg.reload()
     pg.wait_for_selector("body[data-ready='1']")

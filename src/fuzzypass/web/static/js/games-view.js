@@ -56,7 +56,7 @@ export function modeTitle(mode, info) {
  * The games controller.
  * @param {object} els from elements.js (`games`)
  * @param {object} hooks `{api, ramp(), show(frame), edit(frame) -> boolean, watching(on), changed(game)}`
- * @returns {object} `{start(), interrupt(), view(), redraw()}`
+ * @returns {object} `{start(), interrupt(), left(), view(), redraw()}`
  */
 export function createGames(els, hooks) {
   const g = { els, hooks, session: createSession(), meter: createFpsMeter(), info: null, offer: null, lastShown: null, loop: 0 };
@@ -71,6 +71,7 @@ export function createGames(els, hooks) {
   return {
     start: () => start(g),
     interrupt: () => interrupt(g),
+    left: () => left(g),
     view: () => view(g),
     redraw: () => g.session.mode === "replay" && redraw(g),
   };
@@ -223,6 +224,18 @@ function interrupt(g) {
     g.bar.say(`Replay stopped at ${clock(g.player.state.cur)}: you changed the scene.`);
   }
   setWatching(g, false);
+}
+
+/**
+ * A scene of the user's own replaced the game's (its frame, or a scene paused from it) on the
+ * field: the status line of the game's frame goes, and the message says where the game waits.
+ */
+function left(g) {
+  const mode = g.session.mode;
+  if (mode === null) return;
+  g.els.stats.textContent = "";
+  if (mode === "live") g.bar.say("Live paused: you changed the scene. Resume goes back to the game.");
+  else g.bar.say(`Replay stopped at ${clock(g.player.state.cur)}: you changed the scene.`);
 }
 
 // ---------------------------------------------------------------- the drawing loop

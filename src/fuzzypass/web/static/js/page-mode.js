@@ -60,7 +60,7 @@ export function modeLine(mode, { name = null, origin = null } = {}) {
 /** What a panel without a scene says. */
 export function noSceneText(mode) {
   const game = mode === "live" ? "the live game" : "the replay";
-  const how = mode === "live" ? "Pause" : "pause on a frame with a decision";
+  const how = mode === "live" ? "Pause" : "Pause or go to a frame with a decision";
   return `No scene here: the field shows ${game}'s frame. ${how} to make it the scene, or Stop watching.`;
 }
 
@@ -68,7 +68,8 @@ export function noSceneText(mode) {
  * The page's mode part.
  * @param {object} page the page (main.js): `els.mode` (`{line, me, rival, notes}`), `watching`,
  *   `state` (its `origin`), `game` (`{mode, name, team}` of the Games bar)
- * @param {object} parts the page's parts: `send` (the Undo button's own state)
+ * @param {object} parts the page's parts: `send` (the Undo button's own state), `games` (told when
+ *   a scene of the user's own replaces the game's)
  * @returns {{refresh: () => string, mode: () => string}}
  */
 export function createPageMode(page, parts) {
@@ -83,7 +84,7 @@ export function createPageMode(page, parts) {
 function refresh(m) {
   const { page } = m;
   const game = page.game || { mode: null, name: null, team: null };
-  const origin = page.state ? page.state.origin : null;
+  const origin = page.state ? page.state.nextOrigin || page.state.origin : null;
   const mode = pageMode({ watching: page.watching, games: game.mode, origin });
   const team = mode === "sandbox" ? null : game.team;
   const els = page.els.mode;
@@ -98,6 +99,7 @@ function refresh(m) {
   }
   if (none) disableControls(m);
   else enableControls(m);
+  if (mode === "sandbox" && m.mode && m.mode !== "sandbox" && m.parts.games) m.parts.games.left();
   m.mode = mode;
   return mode;
 }

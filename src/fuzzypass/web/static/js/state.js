@@ -25,6 +25,7 @@ export function createState(model) {
     model,
     scene: null,
     origin: null, // {text}: the game the scene was paused out of ("replay game.log at 0:05.5"), null for a sandbox scene
+    nextOrigin: null, // the origin the next installed scene takes (set just before a game's frame is installed)
     version: 0, // bumped by every scene change
     changedAt: 0,
     changeSource: "init",
@@ -268,13 +269,14 @@ export function neighbour(state, step) {
  * @param {object} scene
  * @param {{source: string, now: number, destination?: number|null, origin?: {text: string}|null}} options
  *   `destination`: the one to keep (a restored page's); none makes it follow the first plan's best
- *   pass; `origin`: the game it was paused out of
+ *   pass; `origin`: the game it was paused out of (else `state.nextOrigin`, taken once)
  * @returns {{version: number, structureChanged: boolean}}
  */
 export function installScene(state, scene, { source, now, destination = null, origin = null }) {
   const s = clone(scene);
   state.beforePass = null;
-  state.origin = origin;
+  state.origin = origin || state.nextOrigin;
+  state.nextOrigin = null;
   if (!s.speeds) s.speeds = { ball: state.model.speeds.ball, robot: state.model.speeds.robot };
   state.scene = s;
   state.destination = destination;

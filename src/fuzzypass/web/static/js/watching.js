@@ -30,10 +30,9 @@ export function createWatching(page, parts) {
     /** A game's frame becomes the editable scene, its origin named (false when it has none: no "scenario"). */
     edit(frame) {
       if (!frame.scenario || typeof frame.scenario !== "object") return false;
+      page.state.nextOrigin = { text: originText(page.game, frame) }; // the mode is "scene" from here on
       setWatching(w, false, true); // the new scene is drawn next: the old one is not drawn on the way
       parts.editor.setScene(clone(frame.scenario), "game");
-      page.state.origin = { text: originText(page.game, frame) };
-      parts.mode.refresh();
       return true;
     },
   };
