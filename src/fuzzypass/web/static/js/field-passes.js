@@ -60,6 +60,7 @@ function measureText(text, font) {
     // 4 % wider than measured: SVG text at other sizes may lay out a little wider
     m = { w: (t.width / 100) * 1.04, ascent: Math.max(0.8, (t.fontBoundingBoxAscent || 95) / 100), descent: Math.max(0.2, (t.fontBoundingBoxDescent || 26) / 100) };
   }
+  if (measured.size > 5000) measured.clear(); // grades are few distinct texts; a bound all the same
   measured.set(k, m);
   return m;
 }
