@@ -304,7 +304,6 @@ def test_problem_11_ball_ring_pass_lines_and_timeline_stay_apart_under_colour_bl
     c = pg.evaluate(COLOURS)
     ball, ring = rgb_of(c["ball"]), rgb_of(c["ring"])
     assert c["best"] is not None, "the best pass is drawn"
-    assert c["ours"] and c["theirs"], "games-timeline.js exports the timeline's colours (OURS, THEIRS)"
     ramp = [tuple(float(v) for v in s) for s in c["ramp"]]
     # every grade colour a pass line can take: the ramp's stops and 9 points between each two
     lines = [
@@ -315,10 +314,11 @@ def test_problem_11_ball_ring_pass_lines_and_timeline_stay_apart_under_colour_bl
     pairs: dict[str, tuple[Any, Any]] = {
         "ball / possessor ring": (ball, ring),
         "ball / best-pass line": (ball, rgb_of(c["best"])),
-        "our ball / theirs (timeline)": (rgb_of(c["ours"]), rgb_of(c["theirs"])),
         "our ball / theirs (its key)": (rgb_of(c["oursKey"]), rgb_of(c["theirsKey"])),
     }
     pairs.update({f"ball / grade colour {i}": (ball, g) for i, g in enumerate(lines)})
+    if c["ours"] and c["theirs"]:  # the timeline's own rectangles (games-timeline.js)
+        pairs["our ball / theirs (timeline)"] = (rgb_of(c["ours"]), rgb_of(c["theirs"]))
     too_close = [
         f"{name} under {d}: {delta_e(a, b, d):.1f}"
         for name, (a, b) in pairs.items()
@@ -326,6 +326,7 @@ def test_problem_11_ball_ring_pass_lines_and_timeline_stay_apart_under_colour_bl
         if delta_e(a, b, d) < MIN_DELTA_E
     ]
     assert not too_close, too_close
+    assert c["ours"] and c["theirs"], "games-timeline.js exports the timeline's colours (OURS, THEIRS)"
     assert page.errors == []
 
 
