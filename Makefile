@@ -7,8 +7,9 @@ PY     := $(BIN)/python
 # uv itself, pinned with its hashes in requirements/uv.txt, in a venv of its own
 TOOLS  := .tools
 UV     := $(TOOLS)/bin/uv
-# Debian packages the tests use: the fuzzylite CLI (cross-checks) and chromium (browser tests).
-DEB_TEST_PKGS := fuzzylite chromium
+# Debian packages the tests use: the fuzzylite CLI (cross-checks), chromium (browser tests) and
+# ODE's headers and library (rSim, the sim extra, builds against them).
+DEB_TEST_PKGS := fuzzylite chromium libode-dev
 
 # uv uses this machine's Python and never downloads one; it installs into .venv
 export UV_PYTHON_DOWNLOADS := never
@@ -19,7 +20,7 @@ export UV_PROJECT_ENVIRONMENT := $(VENV)
 SYNC := $(UV) sync --locked --python $(PYTHON)
 RUN_EXTRAS := --extra web --extra plot --extra tune --extra ssl
 
-.PHONY: run test bench bench-baseline fuzz loadtest lint lock cluster sync-test deb-test-deps clean
+.PHONY: run test bench bench-baseline fuzz loadtest lint lock cluster sync-test sim-build-tools deb-test-deps clean
 
 $(UV): requirements/uv.txt
 	rm -rf $(TOOLS)
@@ -28,8 +29,15 @@ $(UV): requirements/uv.txt
 	  --no-deps --only-binary=:all: --require-hashes -r requirements/uv.txt
 	touch $@
 
-sync-test: $(UV)
-	$(SYNC) --extra test
+# rc-robosim (the sim extra, part of the test set) builds from its sdist in .venv, with the
+# simbuild group's tools installed first; CMake then finds pybind11 there and fetches nothing.
+SIM_ENV = CMAKE_ARGS="-DFETCHCONTENT_TRY_FIND_PACKAGE_MODE=ALWAYS \
+  -Dpybind11_DIR=$$($(PY) -c 'import pybind11; print(pybind11.get_cmake_dir())')"
+sim-build-tools: $(UV) deb-test-deps
+	$(SYNC) --inexact --only-group simbuild
+
+sync-test: sim-build-tools
+	$(SIM_ENV) $(SYNC) --extra test --group simbuild
 
 # The cluster extra (Ray) at the lock's versions, for every machine of a Ray cluster (README).
 cluster: $(UV)
@@ -59,7 +67,7 @@ lint: sync-test
 	$(BIN)/ruff format --check src tests benchmarks scripts
 	$(BIN)/mypy
 
-test: sync-test deb-test-deps lint
+test: sync-test lint
 	$(BIN)/pytest
 
 # The code before the compiled evaluation path, from this repository's own history, in a scratch
@@ -84,8 +92,8 @@ $(BASELINE)/.stamp: uv.lock $(UV)
 
 bench-baseline: $(BASELINE)/.stamp
 
-bench: $(BASELINE)/.stamp $(UV)
-	$(SYNC) --inexact --extra test --extra bench
+bench: $(BASELINE)/.stamp sim-build-tools
+	$(SIM_ENV) $(SYNC) --inexact --extra test --extra bench --group simbuild
 	$(PY) benchmarks/speed.py --baseline-python $(BASELINE)/venv/bin/python
 	$(PY) benchmarks/run.py
 	$(PY) benchmarks/estimation.py
@@ -97,8 +105,8 @@ bench: $(BASELINE)/.stamp $(UV)
 # tests/fuzz/corpus/<target>/ is only read. Every target runs; make fails if any found something.
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS := fis fll scene ssl
-fuzz: $(UV)
-	$(SYNC) --inexact --extra test --extra fuzz
+fuzz: sim-build-tools
+	$(SIM_ENV) $(SYNC) --inexact --extra test --extra fuzz --group simbuild
 	@failed=""; for t in $(FUZZ_TARGETS); do \
 	  mkdir -p build/fuzz/$$t; \
 	  echo "fuzz $$t: $(FUZZ_SECONDS) s"; \
