@@ -50,6 +50,7 @@ READ = """() => {
     players: document.getElementById('players').value,
     send: { best: off('send-best'), dest: off('send-dest'), calculate: off('calculate') },
     passNote: note('pass-no-scene'),
+    timing: document.getElementById('timing').textContent,
     rvNote: note('rv-no-scene'),
     rvShown: !!document.getElementById('rv-rules').offsetParent,
     bestPlayer: document.getElementById('best-player').textContent,
@@ -126,6 +127,7 @@ def check_one_scene(page: Page, mode: str) -> dict[str, Any]:
         assert v["send"] == {"best": True, "dest": True, "calculate": True}, v["send"]
         assert v["passNote"].startswith("No scene here") and v["rvNote"].startswith("No scene here"), v
         assert not v["rvShown"] and v["download"], v
+        assert v["timing"] == "", v["timing"]  # no plan of the page's own: no sandbox figure left
         # Random Positioning shows the game's field: its players per side
         count = max(
             sum(r.startswith("robot-me-") for r in v["fieldRobots"]),

@@ -97,8 +97,15 @@ function refresh(m) {
     note.hidden = !none;
     note.textContent = none ? noSceneText(mode) : "";
   }
-  if (none) disableControls(m);
-  else enableControls(m);
+  if (none) {
+    disableControls(m);
+    // the plan timing line speaks of the page's own scene, which this mode has not: no stale figure
+    const timing = page.els.calculate && page.els.calculate.timing;
+    if (timing) {
+      timing.textContent = "";
+      timing.dataset.serverMs = "";
+    }
+  } else enableControls(m);
   if (mode === "sandbox" && m.mode && m.mode !== "sandbox" && m.parts.games) m.parts.games.left();
   m.mode = mode;
   return mode;
