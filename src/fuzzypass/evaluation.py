@@ -54,10 +54,11 @@ from fuzzypass.physics import Physics, PhysicsRange, RealisticPhysics, get_physi
 from fuzzypass.policies import Choice, Policy, Situation, select_policies
 from fuzzypass.tallies import CALIBRATION_BINS, CalibrationBin, CalibrationTally, PolicyStats, Tally
 from fuzzypass.util import FloatArray
-from fuzzypass.world import DEFAULT_PRESET, SceneBatch
+from fuzzypass.world import DEFAULT_PRESET, Field, SceneBatch
 
 __all__ = [
     "CALIBRATION_BINS",
+    "JUDGES",
     "MIN_PARALLEL_SCENES",
     "CalibrationBin",
     "EvaluationReport",
@@ -116,6 +117,7 @@ def evaluate_policies(
     shots: bool = False,
     goal_gain: float | None = None,
     chips: bool = False,
+    judge: str = "fuzzypass",
 ) -> EvaluationReport:
     """Compare pass policies on random scenes with Monte Carlo kicks.
 
@@ -140,16 +142,15 @@ def evaluate_policies(
         model: The pass model (:data:`~fuzzypass.model.PAPER` when ``None``).
         physics: The physics that judges the passes (the paper's when ``None``), or its name; a
             :class:`~fuzzypass.physics.PhysicsRange` judges with its nominal physics.
-        planned_with: The physics the planner plans with (``physics`` when ``None``), or its name; a
-            ``PhysicsRange`` plans robustly, so a judge at one end of it says what that buys.
+        planned_with: The planner's physics (``physics`` when ``None``), or its name; a range plans robustly.
         jobs: Worker processes (:func:`fuzzypass.parallel.resolve_jobs`: ``None`` is every core, 1 this
             process only); runs under :data:`MIN_PARALLEL_SCENES` scenes stay here. Not with ``ray``.
         ray: Play on the Ray cluster at this address (``"local"``, ``"auto"`` or ``HOST:PORT``, joined
             on first use) instead: a task is a chunk, or a share when chunks are few. Not with ``jobs``.
-        shots: The fuzzy policies may shoot (judged by :func:`fuzzypass.shot_judge.simulate_shots`)
-            and the stats count shots and goals; a missed shot loses ``penalty``. Off: today's report.
+        shots: The fuzzy policies may shoot (:mod:`fuzzypass.shot_judge`); a miss loses ``penalty``.
         goal_gain: A goal's worth, m of progress (:func:`goal_value`; ``None``: the field's length).
         chips: The fuzzy policies may chip (:mod:`fuzzypass.chip_judge`; realistic physics only).
+        judge: Who plays the kicks: ``"fuzzypass"`` or ``"rsim"`` (:mod:`fuzzypass.rsim_judge`).
 
     Returns:
         The :class:`EvaluationReport` (``physics``, ``planned_with``, ``stopped_rate``: not the paper's).
@@ -167,14 +168,51 @@ def evaluate_policies(
     run = _Run.draw(
         chosen, m, system, physics, planned_with, scenes, seed, preset, players, kicks, sigma, calibration
     )
-    run.with_actions(shots, goal_gain, chips)
-    tallies = {name: Tally(stops=run.judge.name != "paper", shots=shots, chips=chips) for name in chosen}
-    bins = CalibrationTally(*run.grade_range) if calibration else None
-    for size, here, pieces in _played(run, _workers(run, jobs, ray), ray):
+    run.with_actions(shots, goal_gain, chips, judge)
+    tallies = {name: Tally(stops=run.stops, shots=shots, chips=chips) for name in chosen}
+    bins = CalibrationTally(*run.grade_range) if run.calibration else None
+    for size, here, pieces in _plays(run, jobs, ray):
         _count(here, pieces, tallies, bins, penalty)
         if progress is not None:
             progress(size)
     return run.report(tallies, bins, scenes, seed, penalty)
+
+
+#: Who may play an evaluation's kicks (``evaluate_policies(judge=...)``).
+JUDGES = ("fuzzypass", "rsim")
+
+
+def _rsim_checked(judge: str, field: Field, shots: bool, chips: bool) -> bool:
+    """Whether the rSim judge plays the kicks, checked: rSim importable, its field, no shots or chips.
+
+    Raises:
+        ValueError: An unknown judge; rSim with shots, chips or a field it does not have.
+        fuzzypass.rsim_judge.RsimMissing: rSim is not installed.
+    """
+    if judge not in JUDGES:
+        raise ValueError(f"judge: {judge!r} is not one of {', '.join(JUDGES)}")
+    if judge == "fuzzypass":
+        return False
+    from fuzzypass.rsim_judge import field_type, load_robosim
+
+    load_robosim()
+    if shots or chips:
+        raise ValueError("the rSim judge plays passes only: not with shots or chips (yet)")
+    field_type(field)
+    return True
+
+
+def _plays(run: _Run, jobs: int | None, ray: str | None) -> Iterator[tuple[int, Piece, list[Piece]]]:
+    """The chunks played: in rSim (:func:`_in_rsim`), else by :func:`_played` on its workers."""
+    return _in_rsim(run, jobs, ray) if run.rsim else _played(run, _workers(run, jobs, ray), ray)
+
+
+def _in_rsim(run: _Run, jobs: int | None, ray: str | None) -> Iterator[tuple[int, Piece, list[Piece]]]:
+    """Each chunk, in order, with every kick played in rSim (on ``jobs`` workers or ``ray``)."""
+    from fuzzypass.rsim_judge import play_rsim
+
+    for part, sit in run.situations():
+        yield len(part), play_rsim(sit, run.policies, jobs, ray), []
 
 
 def goal_value(field_length: float, goal_gain: float | None = None) -> float:
@@ -246,6 +284,7 @@ class _Run:
     shots: bool = False
     goal_gain: float = 0.0
     chips: bool = False
+    rsim: bool = False
 
     @classmethod
     def draw(
@@ -302,13 +341,22 @@ class _Run:
         binned = bins.bins() if bins is not None else ()
         return EvaluationReport(stats, binned, self.grade_range, self.settings(scenes, seed, penalty))
 
-    def with_actions(self, shots: bool, goal_gain: float | None, chips: bool) -> None:
-        """Let the fuzzy policies shoot (a goal worth ``goal_gain``, :func:`goal_value`) and chip.
+    def with_actions(
+        self, shots: bool, goal_gain: float | None, chips: bool, judge: str = "fuzzypass"
+    ) -> None:
+        """Let the fuzzy policies shoot (a goal worth ``goal_gain``, :func:`goal_value`) and chip; the judge.
+
+        ``judge`` ``"rsim"`` plays the kicks in rSim (:func:`fuzzypass.rsim_judge.play_rsim`; ``jobs``
+        and ``ray`` share out its kicks): passes only, on its fields, and no calibration.
 
         Raises:
             ValueError: Chips without realistic physics in both the judge and the planner, naming
-                the physics: the paper's has no chip.
+                the physics: the paper's has no chip. An unknown judge; rSim with shots, chips or
+                a field it does not have.
+            fuzzypass.rsim_judge.RsimMissing: The rSim judge without the ``sim`` extra.
         """
+        self.rsim = _rsim_checked(judge, self.batch.field, shots, chips)
+        self.calibration = self.calibration and not self.rsim
         self.shots, self.goal_gain = shots, goal_value(self.batch.field.length, goal_gain) if shots else 0.0
         for what, ph in (("physics", self.judge), ("planned_with", self.planned_with)):
             if chips and not isinstance(ph, RealisticPhysics):
@@ -316,6 +364,11 @@ class _Run:
                     f"chips: need realistic physics ({what} is {ph.name}; the paper's physics has no chip)"
                 )
         self.chips = chips
+
+    @property
+    def stops(self) -> bool:
+        """Whether a ball may stop untouched: under realistic physics, or in rSim."""
+        return self.rsim or self.judge.name != "paper"
 
     def situations(self) -> Iterator[tuple[SceneBatch, Situation]]:
         """The chunks in order, each with its kick errors drawn (the run's one stream of them)."""
@@ -354,6 +407,10 @@ class _Run:
             settings["goal_gain"] = self.goal_gain
         if self.chips:
             settings["chips"] = True
+        if self.rsim:
+            from fuzzypass.rsim_judge import STEP_MS
+
+            settings.update(judge="rsim", rsim_step_ms=STEP_MS)
         if self.judge.name != "paper" or self.planned_with.name != "paper":
             settings["physics"] = self.judge.name
             settings["planned_with"] = self.planned_with.name

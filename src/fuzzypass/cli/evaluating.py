@@ -129,6 +129,7 @@ def _judge(args: argparse.Namespace, named: dict[str, Physics]) -> Physics | Non
 def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
     from fuzzypass.cluster import ClusterError
     from fuzzypass.evaluation import evaluate_policies
+    from fuzzypass.rsim_judge import RsimMissing
     from fuzzypass.world import ScenarioError
 
     check_ray(args)
@@ -150,6 +151,7 @@ def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
         "policies": names,
         "progress": update,
         "model": model,
+        "judge": args.judge,
     }
     if args.shots:
         common.update(shots=True, goal_gain=args.goal_gain)
@@ -175,6 +177,8 @@ def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
             )
             for planned, judged in runs
         ]
+    except RsimMissing as exc:
+        raise UsageError(f"--judge rsim: {exc}") from None
     except (ScenarioError, ValueError) as exc:
         raise UsageError(str(exc)) from None
     except ClusterError as exc:
@@ -224,6 +228,9 @@ def _write_report(report: EvaluationReport, args: argparse.Namespace) -> None:
 
 def _physics_note(settings: dict[str, Any]) -> str:
     """``, physics ...`` of an evaluation's header line ("" under the paper's physics)."""
+    if settings.get("judge") == "rsim":
+        limits = settings.get("physics", "paper")
+        return f", judged in rSim ({settings['rsim_step_ms']} ms steps, {limits} physics' kicks and robots)"
     if "physics" not in settings:
         return ""
     note = f", judged with {settings['physics']} physics"
@@ -309,6 +316,16 @@ def _add_chip_option(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_judge_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--judge",
+        choices=("fuzzypass", "rsim"),
+        default="fuzzypass",
+        help="who plays the kicks: fuzzypass's simulator, or rSim (the sim extra: pip install "
+        "'fuzzypass[sim]'; --preset ssl-a or ssl-b, passes only, no calibration) (default fuzzypass)",
+    )
+
+
 def add_evaluate_parser(sub: Any) -> None:
     """Add ``evaluate`` to the CLI's subparsers.
 
@@ -380,6 +397,7 @@ def add_evaluate_parser(sub: Any) -> None:
         "the planner's nominal values with these set, while the planner plans with --physics and "
         "--physics-param, e.g. an interval of them; not with --physics both",
     )
+    _add_judge_option(p)
     add_model(p)
     add_jobs(p, "runs of 300 scenes or more (the same report whatever N)")
     add_ray(p, "play the scene chunks")
