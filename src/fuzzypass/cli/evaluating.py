@@ -250,7 +250,8 @@ def _write_stopped(report: EvaluationReport, out: TextIO) -> None:
 
 
 def _judged(report: EvaluationReport) -> str:
-    return str(report.settings.get("physics", "paper"))
+    physics = str(report.settings.get("physics", "paper"))
+    return f"rSim ({physics} limits)" if report.settings.get("judge") == "rsim" else physics
 
 
 def _planned(report: EvaluationReport) -> str:
