@@ -158,6 +158,9 @@ function planTimed(page, v, changedAt, { t0, tAnswer, serverMs }) {
   stats.planRoundTrips.push(now - t0);
   if (stats.planRoundTrips.length > ROUND_TRIPS_KEPT) stats.planRoundTrips.shift();
   stats.planServerMs = serverMs;
+  // a plan that answers after the page went into a replay or a live game speaks of no scene shown
+  const mode = document.body.dataset.mode;
+  if (mode === "replay" || mode === "live") return;
   els.calculate.timing.textContent = timingText(serverMs, now - t0);
   els.calculate.timing.dataset.serverMs = serverMs === null ? "" : String(serverMs);
 }
