@@ -16,6 +16,12 @@ marked valid on the field (and, under realistic physics, in time) and where the 
 allow the pass (:mod:`fuzzypass.pass_rules`: not in or through a defense area, no teammate on
 the line).
 
+A plan's system is a :data:`~fuzzypass.fuzzy.PassSystem`, type-1 or interval type-2; the one
+place the two are told apart is here: :func:`system_outputs` (the outputs of clipped rows, by
+the type-1 engine or :func:`fuzzypass.fuzzy.type2.evaluate`), :func:`compat_refusal` (type-2 is
+evaluated in MATLAB's conventions only) and :func:`type1_form` (the type-1 system whose sets a
+type-2 system's are the upper ones of).
+
 Example:
     >>> import fuzzypass
     >>> from fuzzypass.model import PAPER
@@ -36,7 +42,8 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from fuzzypass.fuzzy import FuzzySystem
+from fuzzypass.fuzzy import FuzzySystem, PassSystem, infer
+from fuzzypass.fuzzy.type2 import Type2System, evaluate_threaded
 from fuzzypass.geometry import (
     apollonius_disk,
     check_apollonius_k,
@@ -45,6 +52,7 @@ from fuzzypass.geometry import (
     inputs_by_pass,
     inside_by_axis,
 )
+from fuzzypass.parallel import MIN_THREAD_ROWS, evaluate_rows, resolve_jobs
 from fuzzypass.pass_rules import RATED, refusals
 from fuzzypass.physics import Physics, RealisticPhysics, resolve_physics
 from fuzzypass.timing import reach_candidates
@@ -56,10 +64,13 @@ __all__ = [
     "Pending",
     "PlanSettings",
     "candidates",
+    "compat_refusal",
     "grade_pending",
     "input_ranges",
     "rate_candidates",
     "robust_pick",
+    "system_outputs",
+    "type1_form",
 ]
 
 
@@ -70,7 +81,7 @@ class PlanSettings(NamedTuple):
     fixed cost per frame counts).
 
     Attributes:
-        system: The fuzzy system (checked against the model).
+        system: The fuzzy system, type-1 or interval type-2 (checked against the model).
         grade_range: Its grade range ``(low, high)``.
         dynamic: Run the dynamic analysis (candidates in the reach region); else only the
             receivers' spots.
@@ -86,7 +97,7 @@ class PlanSettings(NamedTuple):
         ('realistic', 4, 16, (0.0, 20.0))
     """
 
-    system: FuzzySystem
+    system: PassSystem
     grade_range: tuple[float, float]
     dynamic: bool
     physics: Physics
@@ -329,12 +340,14 @@ def _disks(centre: FloatArray, radius: FloatArray) -> FloatArray:
     return disks
 
 
-_RANGES: dict[int, tuple[weakref.ref[FuzzySystem], FloatArray]] = {}
+_RANGES: dict[int, tuple[weakref.ref[PassSystem], FloatArray]] = {}
 _RANGES_LOCK = threading.Lock()
 
 
-def input_ranges(system: FuzzySystem) -> FloatArray:
+def input_ranges(system: PassSystem) -> FloatArray:
     """(n_inputs, 2) the universes of a system's inputs, read once per system (a read-only array).
+
+    A type-2 system's universes are those of its inputs (the upper sets' variables).
 
     A system is immutable, so its ranges are kept by its identity while it lives (every plan
     clips its candidates' inputs to them).
@@ -356,3 +369,63 @@ def input_ranges(system: FuzzySystem) -> FloatArray:
                 del _RANGES[key]
         _RANGES[id(system)] = (weakref.ref(system), ranges)
     return ranges
+
+
+def compat_refusal(system: PassSystem, compat: str) -> str | None:
+    """Why ``system`` cannot be evaluated in the ``compat`` conventions (``None``: it can).
+
+    Example:
+        >>> from fuzzypass.fuzzy import load_pass_system
+        >>> compat_refusal(load_pass_system("paper"), "octave") is None
+        True
+        >>> print(compat_refusal(load_pass_system("paper-type2"), "octave"))  # doctest: +ELLIPSIS
+        'pass_type2' is an interval type-2 system, evaluated in MATLAB's conventions only: compat 'octave' ...
+    """
+    if isinstance(system, Type2System) and compat != "matlab":
+        return (
+            f"{system.name!r} is an interval type-2 system, evaluated in MATLAB's conventions only: "
+            f"compat {compat!r} is refused"
+        )
+    return None
+
+
+def type1_form(system: PassSystem) -> FuzzySystem:
+    """The system itself (type-1), or the system of a type-2 system's upper sets (its rules and operators).
+
+    Example:
+        >>> from fuzzypass.fuzzy import load_pass_system
+        >>> type1_form(load_pass_system("paper-type2")).rules == load_pass_system("paper").rules
+        True
+    """
+    return system.upper if isinstance(system, Type2System) else system
+
+
+def system_outputs(
+    system: PassSystem, rows: FloatArray, compat: str = "matlab", jobs: int | None = None
+) -> FloatArray:
+    """The outputs (N, n_outputs) of ``system`` for input rows (N, n_inputs), in one evaluation.
+
+    Type-1: :func:`fuzzypass.fuzzy.infer` (a batch of :data:`~fuzzypass.parallel.MIN_THREAD_ROWS`
+    rows or more on ``jobs`` threads, :func:`~fuzzypass.parallel.evaluate_rows`); type-2: the
+    crisp outputs of :func:`fuzzypass.fuzzy.type2.evaluate` (big batches on threads,
+    :func:`~fuzzypass.fuzzy.type2.evaluate_threaded`). Threads give the same bits.
+
+    Raises:
+        ValueError: A type-2 system with ``compat`` other than ``"matlab"``.
+
+    Example:
+        >>> from fuzzypass.fuzzy import load_pass_system
+        >>> x = np.array([[11.0, 3, 2, 3]])
+        >>> [system_outputs(load_pass_system(n), x).round(4).tolist() for n in ("paper", "paper-type2")]
+        [[[14.6374]], [[14.6936]]]
+    """
+    threaded = rows.shape[0] >= MIN_THREAD_ROWS and jobs != 1
+    if isinstance(system, Type2System):
+        problem = compat_refusal(system, compat)
+        if problem is not None:
+            raise ValueError(problem)
+        return evaluate_threaded(system, rows, resolve_jobs(jobs) if threaded else 1)
+    if threaded:
+        return evaluate_rows(system, rows, compat=compat, jobs=jobs)
+    out: FloatArray = infer(system, rows, compat=compat).outputs
+    return out

@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzypass.chip_judge import simulate_chips
-from fuzzypass.fuzzy import FuzzySystem
+from fuzzypass.fuzzy import PassSystem
 from fuzzypass.judge_rules import GOAL
 from fuzzypass.model import PassModel
 from fuzzypass.physics import Physics
@@ -91,7 +91,7 @@ def chunk_size(players: int, candidates: int, kicks: int, simulates_candidates: 
 def chunk_situations(
     batch: SceneBatch,
     chunk: int,
-    system: FuzzySystem,
+    system: PassSystem,
     kicks: int,
     kick_rng: np.random.Generator,
     policy_rng: np.random.Generator,
@@ -297,7 +297,7 @@ class ShareSettings:
         chips: Whether the fuzzy policies may chip.
     """
 
-    system: FuzzySystem
+    system: PassSystem
     model: PassModel
     judge: Physics
     planned_with: Physics

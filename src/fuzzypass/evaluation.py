@@ -47,7 +47,7 @@ from fuzzypass.chunks import (
     run_streams,
     share_ranges,
 )
-from fuzzypass.fuzzy import FuzzySystem, load_system
+from fuzzypass.fuzzy import PassSystem, load_system
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.parallel import ordered_map, resolve_jobs
 from fuzzypass.physics import Physics, PhysicsRange, RealisticPhysics, get_physics
@@ -102,7 +102,7 @@ def evaluate_policies(
     *,
     preset: str = DEFAULT_PRESET,
     players: int | None = None,
-    system: FuzzySystem | None = None,
+    system: PassSystem | None = None,
     kicks: int = 20,
     penalty: float = 3.0,
     kick_sigma_deg: float | None = None,
@@ -274,7 +274,7 @@ class _Run:
 
     policies: dict[str, Policy]
     model: PassModel
-    system: FuzzySystem
+    system: PassSystem
     grade_range: tuple[float, float]
     judge: Physics
     planned_with: Physics
@@ -295,7 +295,7 @@ class _Run:
         cls,
         chosen: dict[str, Policy],
         m: PassModel,
-        system: FuzzySystem | None,
+        system: PassSystem | None,
         physics: Physics | str | None,
         planned_with: Physics | str | None,
         scenes: int,

@@ -1,25 +1,20 @@
 """The pass model: the one door to what a pass is rated on, and every default that goes with it.
 
-A :class:`PassModel` owns the contract between the world, the fuzzy system and
-everything that shows a plan: the inputs (names, labels, units, default
-universes), a feature function for each physics it supports (the kernels live
-in :mod:`fuzzypass.geometry` and :mod:`fuzzypass.timing`), which output of a
-system is the grade and its range, the candidate pass points of the dynamic
-analysis, and the default speeds and kick error. The planner asks a model for
-everything about a pass: the settings of a plan (:meth:`PassModel.settings`),
-the candidates (:meth:`~PassModel.candidates`), their inputs and grades
-(:meth:`~PassModel.rate`, :meth:`~PassModel.features_one`,
-:meth:`~PassModel.grades`), the kick (:meth:`~PassModel.kick`). The
-simulator, evaluation, CLI, plots and the page read the same facts, so a new
-input is a new model (plus its kernel and its ``.fis``), not an edit across
-modules (``docs/layout.md``, "Adding an input to the pass model").
+A :class:`PassModel` owns the contract between the world, the fuzzy system and everything that shows a
+plan: the inputs (names, labels, units, default universes), a feature function for each physics it
+supports (the kernels live in :mod:`fuzzypass.geometry` and :mod:`fuzzypass.timing`), which output of a
+system is the grade and its range, the candidate pass points of the dynamic analysis, and the default
+speeds and kick error. The planner asks a model for everything about a pass: the settings of a plan
+(:meth:`PassModel.settings`), the candidates (:meth:`~PassModel.candidates`), their inputs and grades
+(:meth:`~PassModel.rate`, :meth:`~PassModel.features_one`, :meth:`~PassModel.grades`), the kick
+(:meth:`~PassModel.kick`). The simulator, evaluation, CLI, plots and the page read the same facts, so a
+new input is a new model (plus its kernel and its ``.fis``), not an edit across modules
+(``docs/layout.md``, "Adding an input to the pass model").
 
-A model is checked when it is built: it names every physics of
-:data:`~fuzzypass.physics.PHYSICS`, with a feature function for each one it
-supports and ``None`` for each one it does not, and every feature function
-computes the model's inputs, in order.
-
-:data:`PAPER` is the paper's model and the default everywhere.
+A model is checked when it is built: it names every physics of :data:`~fuzzypass.physics.PHYSICS`, with
+a feature function for each one it supports and ``None`` for each one it does not, and every feature
+function computes the model's inputs, in order. :data:`PAPER` is the paper's model and the default
+everywhere.
 
 Example:
     >>> import fuzzypass
@@ -43,11 +38,19 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from fuzzypass.analysis import Candidates, PlanSettings, candidates, input_ranges, rate_candidates
+from fuzzypass.analysis import (
+    Candidates,
+    PlanSettings,
+    candidates,
+    compat_refusal,
+    input_ranges,
+    rate_candidates,
+    system_outputs,
+    type1_form,
+)
 from fuzzypass.features import PAPER_GEOMETRY, PAPER_INPUTS, PAPER_TIMES, FeatureFunction, Kernel, PassInput
-from fuzzypass.fuzzy import FuzzySystem, infer, load_system
+from fuzzypass.fuzzy import PassSystem, load_system
 from fuzzypass.geometry import clip_inputs
-from fuzzypass.parallel import MIN_THREAD_ROWS, evaluate_rows
 from fuzzypass.physics import PHYSICS, Physics, RealisticPhysics, corners_of, resolve_physics
 from fuzzypass.timing import kick_of, reaches
 from fuzzypass.util import BoolArray, FloatArray
@@ -209,8 +212,8 @@ class PassModel:
         n = self.angles if angles is None else angles
         return 2 + r * n
 
-    def check(self, system: FuzzySystem) -> tuple[float, float]:
-        """Check that ``system`` can rate passes of this model; return its grade range.
+    def check(self, system: PassSystem) -> tuple[float, float]:
+        """Check that a type-1 or type-2 ``system`` can rate this model's passes; return its grade range.
 
         Raises:
             ModelError: Naming what is wrong.
@@ -232,7 +235,7 @@ class PassModel:
         lo, hi = system.outputs[self.grade_output].range
         return float(lo), float(hi)
 
-    def warnings(self, system: FuzzySystem) -> list[str]:
+    def warnings(self, system: PassSystem) -> list[str]:
         """What looks wrong in a system that :meth:`check` accepts: renamed inputs, sets out of order.
 
         The planner feeds the model's inputs in order whatever the system calls
@@ -254,7 +257,8 @@ class PassModel:
             for i, (v, inp) in enumerate(zip(system.inputs, self.inputs, strict=False))
             if v.name.casefold() != inp.name.casefold()
         ]
-        return out + order_warnings(system) + octave_warnings(system)
+        upper = type1_form(system)  # a type-2 system's upper sets
+        return out + order_warnings(upper) + octave_warnings(upper)
 
     def feature_function(self, physics: Physics | None) -> FeatureFunction:
         """The feature function under ``physics`` (the paper's when ``None``).
@@ -346,7 +350,7 @@ class PassModel:
             )
         return arr
 
-    def clip(self, system: FuzzySystem, inputs: ArrayLike) -> FloatArray:
+    def clip(self, system: PassSystem, inputs: ArrayLike) -> FloatArray:
         """Inputs ``(..., n_inputs)`` clipped to the system's universes, as the system sees them.
 
         Example:
@@ -357,11 +361,11 @@ class PassModel:
         return clip_inputs(inputs, input_ranges(system))
 
     def grades(
-        self, system: FuzzySystem, inputs: FloatArray, compat: str = "matlab", *, jobs: int | None = None
+        self, system: PassSystem, inputs: FloatArray, compat: str = "matlab", *, jobs: int | None = None
     ) -> FloatArray:
         """Grades (N,) of unclipped inputs (N, n_inputs): clipped to the system's universes, one batch.
 
-        ``jobs``: threads of a big batch (:func:`fuzzypass.parallel.evaluate_rows`; same bits).
+        A type-2 system's grade is its crisp output; ``jobs``: threads of a big batch (same bits).
 
         Example:
             >>> import fuzzypass
@@ -369,15 +373,11 @@ class PassModel:
             array([14.6374])
         """
         clipped = clip_inputs(inputs, input_ranges(system))  # self.clip, one call less on the hot path
-        if clipped.shape[0] >= MIN_THREAD_ROWS and jobs != 1:  # a big batch: on threads (same bits)
-            big: FloatArray = evaluate_rows(system, clipped, compat=compat, jobs=jobs)[:, self.grade_output]
-            return big
-        grades: FloatArray = infer(system, clipped, compat=compat).outputs[:, self.grade_output]
-        return grades
+        return system_outputs(system, clipped, compat, jobs)[:, self.grade_output]
 
     def settings(
         self,
-        system: FuzzySystem | None = None,
+        system: PassSystem | None = None,
         *,
         dynamic: bool = True,
         radii: int | None = None,
@@ -398,7 +398,7 @@ class PassModel:
             scene_physics: The scene's own physics (its file's ``"physics"``), if any.
 
         Raises:
-            ModelError: The system does not fit the model.
+            ModelError: The system does not fit the model (or is type-2 and ``compat`` not matlab).
             ValueError: An unknown physics name.
 
         Example:
@@ -408,6 +408,9 @@ class PassModel:
         """
         s = load_system(self.default_system) if system is None else system
         grade_range = self.check(s)
+        refused = compat_refusal(s, compat)
+        if refused is not None:
+            raise ModelError(refused)
         return PlanSettings(
             system=s,
             grade_range=grade_range,
@@ -447,10 +450,9 @@ class PassModel:
             speeds: The speeds of every scene.
             settings: The system, compat and physics.
 
-        Under a :class:`~fuzzypass.physics.PhysicsRange` each candidate is rated at the nominal
-        physics and at the range's corners, and keeps the robust grade (the better corner's, never
-        above the nominal one: :mod:`fuzzypass.physics.ranges`) and the inputs that gave it, all
-        in one evaluation.
+        Under a :class:`~fuzzypass.physics.PhysicsRange` each candidate is rated at the nominal physics and
+        at the range's corners, and keeps the robust grade (the better corner's, never above the nominal
+        one: :mod:`fuzzypass.physics.ranges`) and the inputs that gave it, all in one evaluation.
 
         Returns:
             ``(inputs (S, n, n_c, n_inputs), grades (S, n, n_c))``: unclipped inputs (NaN where
@@ -489,9 +491,7 @@ class PassModel:
         """
         if isinstance(physics, RealisticPhysics):
             return bool(reaches(a, b, c, physics))
-        move = float(np.hypot(*(c - b)))
-        distance = float(np.hypot(*(c - a)))
-        return bool(speeds.k * move <= distance + 1e-12)
+        return bool(speeds.k * float(np.hypot(*(c - b))) <= float(np.hypot(*(c - a))) + 1e-12)
 
     def with_input(
         self,
@@ -504,10 +504,10 @@ class PassModel:
     ) -> PassModel:
         """This model with one more input, last, computed by ``column`` under every physics it supports.
 
-        ``column`` takes a feature kernel's batch arguments (:data:`~fuzzypass.features.Kernel`)
-        and returns one value per pass, ``(S, ...)``. A physics this model does not support
-        stays unsupported. ``default_system`` (this model's when ``None``) must have the new
-        input too for the model to plan without a system given.
+        ``column`` takes a feature kernel's batch arguments (:data:`~fuzzypass.features.Kernel`) and returns
+        one value per pass, ``(S, ...)``. A physics this model does not support stays unsupported.
+        ``default_system`` (this model's when ``None``) must have the new input too for the model to plan
+        without a system given.
 
         Example:
             >>> def x(a, c, o, field, speeds, physics):

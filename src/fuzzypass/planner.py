@@ -42,7 +42,7 @@ from numpy.typing import ArrayLike
 from fuzzypass.analysis import Pending, PlanSettings, grade_pending, robust_pick
 from fuzzypass.chips import better_chips, pending_chips
 from fuzzypass.chips import check_model as check_chip_model
-from fuzzypass.fuzzy import FuzzySystem
+from fuzzypass.fuzzy import PassSystem
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.pass_rules import REFUSAL_KEYS, refusals
 from fuzzypass.physics import Physics, corners_of
@@ -78,7 +78,7 @@ __all__ = [
 
 def plan(
     scenario: Scenario,
-    system: FuzzySystem | None = None,
+    system: PassSystem | None = None,
     dynamic: bool = True,
     radii: int | None = None,
     angles: int | None = None,
@@ -141,7 +141,7 @@ def plan(
 
 def plan_many(
     scenarios: Sequence[Scenario],
-    system: FuzzySystem | None = None,
+    system: PassSystem | None = None,
     *,
     dynamic: bool = True,
     radii: int | None = None,
@@ -213,7 +213,7 @@ def plan_many(
 
 def decide(
     scenes: SceneBatch,
-    system: FuzzySystem | None = None,
+    system: PassSystem | None = None,
     *,
     model: PassModel | str | None = None,
     dynamic: bool = True,
@@ -420,7 +420,7 @@ def evaluate_pass(
     scenario: Scenario,
     receiver: int,
     pass_point: ArrayLike | None = None,
-    system: FuzzySystem | None = None,
+    system: PassSystem | None = None,
     *,
     compat: str = "matlab",
     model: PassModel | str | None = None,
@@ -500,7 +500,7 @@ def grade_map(
     scenario: Scenario,
     nx: int = 120,
     ny: int = 80,
-    system: FuzzySystem | None = None,
+    system: PassSystem | None = None,
     *,
     compat: str = "matlab",
     model: PassModel | str | None = None,

@@ -32,7 +32,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from fuzzypass.fuzzy import FuzzySystem
+from fuzzypass.fuzzy import PassSystem
 from fuzzypass.judge_rules import other_teammates
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.peers import thunderbots as thunderbots_peer
@@ -91,7 +91,7 @@ class Situation:
     """
 
     scenes: SceneBatch
-    system: FuzzySystem
+    system: PassSystem
     a: FloatArray
     receiver_index: IndexArray
     receiver_xy: FloatArray
@@ -110,7 +110,7 @@ class Situation:
     def draw(
         cls,
         scenes: SceneBatch,
-        system: FuzzySystem,
+        system: PassSystem,
         *,
         kicks: int,
         rng: int | np.random.Generator,

@@ -50,7 +50,7 @@ import numpy as np
 
 from fuzzypass.analysis import Pending, PlanSettings, grade_pending, input_ranges, robust_pick
 from fuzzypass.features import require_paper_inputs
-from fuzzypass.fuzzy import FuzzySystem
+from fuzzypass.fuzzy import PassSystem
 from fuzzypass.geometry import segments_blocked
 from fuzzypass.model import PassModel
 from fuzzypass.pass_rules import RATED, TEAMMATE, TEAMMATE_MARGIN, UNREACHABLE, radii
@@ -64,7 +64,7 @@ __all__ = ["check_model", "free_distance", "open_aim", "pending_shots", "rate_sh
 #: Distances of :func:`free_distance`'s scan over the distance universe.
 FREE_SCAN = 181
 
-_FREE: dict[tuple[int, str], tuple[weakref.ref[FuzzySystem], float]] = {}
+_FREE: dict[tuple[int, str], tuple[weakref.ref[PassSystem], float]] = {}
 _FREE_LOCK = threading.Lock()
 
 
@@ -81,7 +81,7 @@ def check_model(model: PassModel) -> None:
     require_paper_inputs(model.name, model.input_names, "shots")
 
 
-def free_distance(system: FuzzySystem, model: PassModel, compat: str = "matlab") -> float:
+def free_distance(system: PassSystem, model: PassModel, compat: str = "matlab") -> float:
     """The shortest distance at which ``system`` grades a free pass into the goal best.
 
     The grade of ``(d, 0, 0, 0)`` (the other inputs at their universes' low ends, clipped) for

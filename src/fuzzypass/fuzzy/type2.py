@@ -48,6 +48,7 @@ from typing import NamedTuple
 import numpy as np
 
 from fuzzypass.fuzzy.compat import output_samples
+from fuzzypass.fuzzy.inference import SORT_BLOCK
 from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS, evaluate_term
 from fuzzypass.fuzzy.norms import binary_norm, identity, reduce_norm
 from fuzzypass.fuzzy.system import FuzzySystem, Rule, SystemError_, Variable
@@ -62,6 +63,7 @@ __all__ = [
     "Type2System",
     "evaluate",
     "evaluate_interval",
+    "evaluate_threaded",
     "fast_plan",
     "firing_interval",
     "input_degrees",
@@ -460,3 +462,36 @@ def evaluate(system: Type2System, x: FloatArray, *, points: int = 101, fast: boo
     See :func:`evaluate_interval`, which also returns the intervals.
     """
     return evaluate_interval(system, x, points=points, fast=fast).y
+
+
+def evaluate_threaded(system: Type2System, x: FloatArray, threads: int, *, points: int = 101) -> FloatArray:
+    """:func:`evaluate` of rows ``x`` (n, n_inputs) on up to ``threads`` threads: the same bits.
+
+    The rows are cut at multiples of the fast form's sort block
+    (:data:`~fuzzypass.fuzzy.inference.SORT_BLOCK` rows), so every piece sorts and chunks its
+    rows as the whole batch would; a batch of one block runs in this thread. The engine's time
+    is in numpy loops, which run without the GIL.
+
+    Example:
+        >>> from fuzzypass.fuzzy.type2_fis import EXAMPLE, loads
+        >>> s = loads(EXAMPLE)
+        >>> x = np.linspace(0.0, 100.0, 2 * SORT_BLOCK + 5)[:, None]
+        >>> bool(np.array_equal(evaluate_threaded(s, x, 2), evaluate(s, x)))
+        True
+    """
+    from concurrent.futures import ThreadPoolExecutor
+
+    x = _rows(system, x)
+    blocks = -(-x.shape[0] // SORT_BLOCK)
+    parts = min(threads, blocks)
+    if parts <= 1:
+        return evaluate(system, x, points=points)
+    system.validate()
+    fast_plan(system, points)  # planned once, before the threads share it
+    bounds = (np.linspace(0, blocks, parts + 1).astype(int) * SORT_BLOCK).tolist()
+
+    def one(i: int) -> FloatArray:
+        return evaluate(system, x[bounds[i] : bounds[i + 1]], points=points)
+
+    with ThreadPoolExecutor(parts) as pool:
+        return np.concatenate(list(pool.map(one, range(parts))), axis=0)
