@@ -40,13 +40,13 @@ from fuzzypass.cli.options import (
     int_in,
     join_ray,
     model_of,
-    pass_system,
     physics_file,
     physics_params,
     presets_text,
     with_params,
 )
-from fuzzypass.fuzzy import BUILTIN_SYSTEMS
+from fuzzypass.cli.pass_systems import plan_system
+from fuzzypass.fuzzy import PASS_SYSTEMS
 
 if TYPE_CHECKING:
     from fuzzypass.evaluation import EvaluationReport
@@ -193,7 +193,7 @@ def _cmd_evaluate(args: argparse.Namespace, io: Streams) -> int:
 
     check_ray(args)
     model = model_of(args)
-    system = pass_system(args.fis, model, io)
+    system = plan_system(args.fis, model, io)
     names = _policy_names(args.policies)
     runs = _runs(args)
     named = _named_physics(args)
@@ -441,7 +441,8 @@ def add_evaluate_parser(sub: Any) -> None:
     p.add_argument(
         "--fis",
         default=None,
-        help=f"system of the fuzzy policies (default: the model's): {', '.join(BUILTIN_SYSTEMS)} or a path",
+        help=f"system of the fuzzy policies (default: the model's): {', '.join(PASS_SYSTEMS)} or a path "
+        "(a .fis may be interval type-2)",
     )
     p.add_argument(
         "--kicks", type=int_in(1, MAX_KICKS), default=20, help=f"kicks per pass, 1..{MAX_KICKS} (default 20)"

@@ -36,11 +36,11 @@ from fuzzypass.cli.options import (
     given_params,
     int_in,
     model_of,
-    pass_system,
     presets_text,
     with_params,
 )
-from fuzzypass.fuzzy import BUILTIN_SYSTEMS
+from fuzzypass.cli.pass_systems import plan_system
+from fuzzypass.fuzzy import PASS_SYSTEMS
 from fuzzypass.fuzzy.text import printable
 from fuzzypass.parallel import ordered_map
 
@@ -211,7 +211,7 @@ def _plan_settings(args: argparse.Namespace, io: Streams) -> dict[str, Any]:
             f"--radii must be in 0..{model.max_radii} and --angles in 0..{model.max_angles} "
             f"(model {model.name!r}), got {radii} and {angles}"
         )
-    system = pass_system(args.fis, model, io)
+    system = plan_system(args.fis, model, io)
     params = given_params(args)
     if params and args.physics == "paper":
         with_params(PHYSICS["paper"], params)  # the paper's physics has no parameters: say so now
@@ -364,7 +364,8 @@ def add_plan_parser(sub: Any) -> None:
     p.add_argument(
         "--fis",
         default=None,
-        help=f"the fuzzy system: {', '.join(BUILTIN_SYSTEMS)} or a .fis / .fll path (default: the model's)",
+        help=f"the fuzzy system: {', '.join(PASS_SYSTEMS)} or a .fis (type-1 or interval type-2) / .fll path "
+        "(default: the model's)",
     )
     p.add_argument(
         "--radii",
