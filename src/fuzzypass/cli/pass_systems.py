@@ -81,7 +81,8 @@ def tunable_system(arg: str | None, model: PassModel, io: Streams) -> FuzzySyste
     Example:
         >>> import io, sys
         >>> from fuzzypass.model import PAPER
-        >>> tunable_system("paper-type2", PAPER, Streams(sys.stdout, sys.stderr, io.StringIO()))  # doctest: +ELLIPSIS
+        >>> streams = Streams(sys.stdout, sys.stderr, io.StringIO())
+        >>> tunable_system("paper-type2", PAPER, streams)  # doctest: +ELLIPSIS
         Traceback (most recent call last):
         ...
         fuzzypass.cli.options.UsageError: paper-type2: an interval type-2 system; tune searches ...
