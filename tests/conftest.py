@@ -61,3 +61,23 @@ def ray_local() -> Iterator[Any]:
     yield ray
     if started:
         ray.shutdown()
+
+
+# What runs on which worker of ``pytest -n`` (addopts: two workers, ``--dist loadgroup``). Each test
+# file is one unit, so that its module fixtures (a server, chromium, a tuned system) are built once.
+# Tests that want the machine to themselves run one after another on one worker, in groups: the
+# browser tests (chromium, frame rates, drag latency), everything on Ray (the session's local
+# instance, or a head of its own) and Octave. The other worker meanwhile runs the rest.
+_GROUP_BY_FIXTURE = {"browser": "browser", "ray_local": "ray", "octave_live": "octave"}
+_GROUP_BY_FILE = {"test_cluster_token.py": "ray"}
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Give each test its ``xdist_group``: its own mark, the group of a fixture it takes or of its file, else its file."""
+    for item in items:
+        if item.get_closest_marker("xdist_group") is not None:  # a file's own mark wins
+            continue
+        names = getattr(item, "fixturenames", ())
+        group = next((g for name, g in _GROUP_BY_FIXTURE.items() if name in names), None)
+        group = group or _GROUP_BY_FILE.get(item.path.name) or item.nodeid.split("::", 1)[0]
+        item.add_marker(pytest.mark.xdist_group(group))

@@ -185,20 +185,25 @@ def test_many_expensive_requests_at_once_all_end_in_bounded_time() -> None:
         assert client.post("/api/system/upload?name=h.fis", content=hostile_fis().encode()).status_code == 200
         app.state.workers.start()
         answers: list[int] = []
+        answered: list[float] = []  # when each answer came, on the clock of `start`
 
         def one() -> None:
             answers.append(client.post("/api/grade_map", json=long_grade_map()).status_code)
+            answered.append(time.perf_counter())
 
         threads = [threading.Thread(target=one) for _ in range(4)]
         start = time.perf_counter()
         for t in threads:
             t.start()
         time.sleep(0.3)
-        # none answers before its time limit of 1 s (health: a few ms on an idle machine)
-        assert client.get("/api/health").status_code == 200 and len(answers) == 0
+        # the server answers while all four wait or run (health: a few ms on an idle machine)
+        assert client.get("/api/health").status_code == 200
         for t in threads:
             t.join(120)  # bounded; a request that is still running fails the next line
         took = time.perf_counter() - start
+        # none answers before its time limit of 1 s (timed by each answer, not by when health came
+        # back: on a busy machine health itself can take longer than the rest of that second)
+        assert len(answered) == 4 and min(answered) - start >= 1.0, [t - start for t in answered]
         # each one either waits at most a time limit for the worker or runs at most one: measured
         # 2.1 s on an idle machine; bound 30 s; one grade map alone would take about 110 s
         print(f"four requests over the limit with one worker: all answered in {took:.2f} s")
