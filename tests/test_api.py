@@ -12,7 +12,7 @@ import pytest
 from fastapi.testclient import TestClient
 
 import fuzzypass
-from fuzzypass.fuzzy import BUILTIN_SYSTEMS, builtin_path
+from fuzzypass.fuzzy import PASS_SYSTEMS, builtin_path
 from fuzzypass.web import MAX_BODY, create_app
 
 
@@ -92,7 +92,7 @@ def test_validate_scene_and_available_systems(client: TestClient) -> None:
     sc["opponents"][0]["y"] = float("1e9")
     r = client.post("/api/scenario/validate", json={"scenario": sc})
     assert r.status_code == 422 and "scenario.opponents[0].y" in r.json()["detail"]
-    assert client.get("/api/system").json()["available"] == list(BUILTIN_SYSTEMS)
+    assert client.get("/api/system").json()["available"] == list(PASS_SYSTEMS)
 
 
 def test_system_upload_is_per_session(client: TestClient) -> None:

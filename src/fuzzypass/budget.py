@@ -37,6 +37,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, ClassVar, Literal
 
 from fuzzypass.fuzzy import COMPAT_MODES, FuzzySystem
+from fuzzypass.fuzzy.type2 import Type2System
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.world import Scenario
 
@@ -364,20 +365,28 @@ def parse_cost(n_bytes: int) -> int:
     return max(0, n_bytes) * PARSE_UNITS_PER_BYTE
 
 
-def system_bytes(system: FuzzySystem, text_bytes: int = 0) -> int:
+def system_bytes(system: FuzzySystem | Type2System, text_bytes: int = 0) -> int:
     """Estimated bytes a system holds in memory: its objects and the engine's compiled arrays.
 
     Per rule: the rule's Python objects (about 100 bytes plus 40 per index)
     and, once evaluated, its compiled indices and (other aggregations than
     ``max``) one curve of output samples per output. ``text_bytes`` (the
     ``.fis`` text's length) is a floor: a system holds at least 4x its text.
+    An interval type-2 system holds its upper system twice over (its fast
+    form works on two columns per row) and a lower MF per set.
 
     Example:
         >>> from fuzzypass.fuzzy import load_system
+        >>> from fuzzypass.fuzzy.type2_fis import EXAMPLE, loads
         >>> paper = load_system("paper")
         >>> 10_000 < system_bytes(paper) < system_bytes(paper.with_(rules=paper.rules * 10))
         True
+        >>> system_bytes(loads(EXAMPLE)) > 2 * system_bytes(loads(EXAMPLE).upper)
+        True
     """
+    if isinstance(system, Type2System):
+        sets = sum(len(lows) for lows in (*system.input_lowers, *system.output_lowers))
+        return max(2 * system_bytes(system.upper) + 200 * sets, 4 * text_bytes)
     p = COMPAT_MODES["matlab"].points
     per_rule = 100 + 40 * (system.n_inputs + system.n_outputs) + 24 * system.n_inputs
     if system.type == "mamdani" and system.agg_method != "max":

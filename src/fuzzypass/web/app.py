@@ -32,7 +32,7 @@ from fastapi.staticfiles import StaticFiles
 from swagger_ui_bundle import swagger_ui_path
 
 from fuzzypass.budget import BudgetError, Limits
-from fuzzypass.fuzzy import FuzzySystem, load_system
+from fuzzypass.fuzzy import PassSystem, load_pass_system
 from fuzzypass.games import DeciderSpec, GameLog
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.version import __version__
@@ -62,7 +62,7 @@ SWITCH_INTERVAL = 0.001
 
 def create_app(
     model: PassModel | str | None = None,
-    system: FuzzySystem | None = None,
+    system: PassSystem | None = None,
     source: str | None = None,
     allowed_hosts: Iterable[str] | None = None,
     *,
@@ -99,7 +99,7 @@ def create_app(
     """
     m = get_model(model)
     if system is None:
-        system, source = load_system(m.default_system), m.default_system
+        system, source = load_pass_system(m.default_system), m.default_system
     m.check(system)
     limits = Limits() if limits is None else limits
     workers = WorkerPool(limits.workers, limits.time_limit)
@@ -201,7 +201,7 @@ def _add_middleware(app: FastAPI, allowed_hosts: Iterable[str] | None, max_uploa
     app.add_middleware(SecurityHeaders)  # outermost of ours: every answer has the headers
 
 
-def _yellow(model: PassModel, system: FuzzySystem) -> Callable[[], Any]:
+def _yellow(model: PassModel, system: PassSystem) -> Callable[[], Any]:
     """The default replay decider: we play yellow, with the server's system and model."""
     return DeciderSpec(team="yellow", system=system, model=model)
 
@@ -220,7 +220,7 @@ def serve(
     host: str = "127.0.0.1",
     port: int = 8000,
     model: PassModel | str | None = None,
-    system: FuzzySystem | None = None,
+    system: PassSystem | None = None,
     source: str | None = None,
     limits: Limits | None = None,
     allowed_hosts: Iterable[str] | None = None,

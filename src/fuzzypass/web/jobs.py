@@ -17,18 +17,22 @@ from typing import Any
 
 import numpy as np
 
-from fuzzypass.fuzzy import FuzzySystem, explain, loads
+from fuzzypass.fuzzy import explain, format_of, loads
 from fuzzypass.fuzzy.system import SystemError_, compat_problem
+from fuzzypass.fuzzy.type2 import Type2System
+from fuzzypass.fuzzy.type2_fis import is_type2 as is_type2_text
+from fuzzypass.fuzzy.type2_fis import loads as loads_type2
 from fuzzypass.model import PASS_MODELS, PassModel, get_model
 from fuzzypass.physics import PHYSICS, Physics
 from fuzzypass.planner import evaluate_pass, grade_map, plan
-from fuzzypass.util import finite_or_none
+from fuzzypass.util import FloatArray, finite_or_none
 from fuzzypass.web.rivals import rival_choices
-from fuzzypass.web.schemas import explanation_json, plan_json
+from fuzzypass.web.schemas import explanation_json, plan_json, type2_explanation_json
+from fuzzypass.web.type2_view import AnySystem, explain_type2, upper_of
 from fuzzypass.web.workers import Packed, no_gc, pack_system
 from fuzzypass.world import Scenario
 
-__all__ = ["grade_map_job", "model_ref", "parse_job", "pass_job", "physics_ref", "plan_job"]
+__all__ = ["explain_json", "grade_map_job", "model_ref", "parse_job", "pass_job", "physics_ref", "plan_job"]
 
 
 def model_ref(model: PassModel) -> PassModel | str:
@@ -54,7 +58,7 @@ def physics_ref(physics: Physics) -> Physics | str:
 
 
 def plan_job(
-    system: FuzzySystem,
+    system: AnySystem,
     scene: Scenario,
     dynamic: bool,
     radii: int | None,
@@ -90,7 +94,7 @@ def plan_job(
 
 
 def grade_map_job(
-    system: FuzzySystem,
+    system: AnySystem,
     scene: Scenario,
     nx: int,
     ny: int,
@@ -110,7 +114,7 @@ def grade_map_job(
 
 
 def pass_job(
-    system: FuzzySystem,
+    system: AnySystem,
     scene: Scenario,
     receiver: int,
     pass_point: tuple[float, float] | None,
@@ -139,15 +143,32 @@ def pass_job(
         "move": e.move,
         "reachable": e.reachable,
         "refused": e.refused,
-        "explain": explanation_json(system, explain(system, x)),
+        "explain": explain_json(system, x),
         **kick,
     }
 
 
+def explain_json(system: AnySystem, x: FloatArray) -> dict[str, Any]:
+    """The Rule Viewer's JSON of one input row (n_inputs,): type-1's, or type-2's with its intervals.
+
+    Example:
+        >>> import fuzzypass
+        >>> body = explain_json(fuzzypass.load_system("paper"), np.array([11.0, 3, 2, 3]))
+        >>> round(body["outputs"][0], 4), "intervals" in body
+        (14.6374, False)
+    """
+    if isinstance(system, Type2System):
+        return type2_explanation_json(system, explain_type2(system, x))
+    return explanation_json(system, explain(system, x))
+
+
 def parse_job(
-    system: FuzzySystem | None, text: str, name: str, model: PassModel | str
+    system: AnySystem | None, text: str, name: str, model: PassModel | str
 ) -> tuple[Packed, list[str]]:
-    """Parse an uploaded ``.fis`` and check it against the model: the system (packed) and its warnings.
+    """Parse an uploaded ``.fis`` or ``.fll`` and check it against the model: the system (packed), warnings.
+
+    A ``.fis`` text of an interval type-2 system (MATLAB's ``Version=3.0`` form,
+    :func:`~fuzzypass.fuzzy.type2_fis.is_type2`) is read as one.
 
     The system comes packed (:func:`~fuzzypass.web.workers.pack_system`): it may travel
     back from a worker process.
@@ -168,9 +189,11 @@ def parse_job(
     """
     del system
     m = get_model(model)
+    type2 = format_of(name) == "fis" and is_type2_text(text)
+    parsed: AnySystem
     with no_gc():  # in a thread of the server, full collections would stall its event loop
-        parsed = loads(text, source=name)
-    problem = compat_problem(parsed, "matlab")
+        parsed = loads_type2(text, source=name) if type2 else loads(text, source=name)
+    problem = compat_problem(upper_of(parsed), "matlab")
     if problem is not None:  # fuzzylite's own kinds and Tsukamoto: the page plans in MATLAB's mode
         raise SystemError_(f"{name}: {problem}; the page plans with compat='matlab'")
     m.check(parsed)

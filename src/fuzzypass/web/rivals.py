@@ -24,10 +24,10 @@ from __future__ import annotations
 
 from typing import Any
 
-from fuzzypass.fuzzy import FuzzySystem
 from fuzzypass.peers.choices import PEERS
 from fuzzypass.plans import Plan
 from fuzzypass.util import BoolArray, FloatArray
+from fuzzypass.web.type2_view import AnySystem
 from fuzzypass.world import Scenario, SceneBatch
 
 __all__ = ["RIVALS", "rival_choices"]
@@ -37,7 +37,7 @@ RIVALS = PEERS
 
 
 def dynamic_candidates(
-    scene: Scenario, p: Plan, system: FuzzySystem, radii: int | None, angles: int | None
+    scene: Scenario, p: Plan, system: AnySystem, radii: int | None, angles: int | None
 ) -> tuple[FloatArray, BoolArray]:
     """The dynamic planner's candidates of the scene ``(1, n, n_c, 2)`` and which are valid ``(1, n, n_c)``.
 
@@ -52,7 +52,7 @@ def dynamic_candidates(
 
 
 def rival_choices(
-    scene: Scenario, p: Plan, system: FuzzySystem, radii: int | None, angles: int | None
+    scene: Scenario, p: Plan, system: AnySystem, radii: int | None, angles: int | None
 ) -> dict[str, dict[str, Any]]:
     """Each rival's choice in ``scene``: ``{name: {"receiver": id, "pass_point": [x, y]}}``.
 

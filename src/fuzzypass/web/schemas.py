@@ -22,13 +22,14 @@ from pydantic import (
 )
 
 from fuzzypass.chips import CHIP
-from fuzzypass.fuzzy import BUILTIN_SYSTEMS, Explanation, FuzzySystem
+from fuzzypass.fuzzy import PASS_SYSTEMS, Explanation, FuzzySystem
 from fuzzypass.model import PAPER
 from fuzzypass.pass_rules import UNREACHABLE
 from fuzzypass.physics import PHYSICS, Physics, RealisticPhysics, get_physics, physics_from_dict
 from fuzzypass.planner import Plan
 from fuzzypass.util import FloatArray, IndexArray, finite_or_none, rounded_or_none
 from fuzzypass.validation import show
+from fuzzypass.web.type2_view import AnySystem, Type2Explanation, is_type2, lower_curve, upper_of
 from fuzzypass.world import (
     CUSTOM_MAX_PLAYERS,
     DEFAULT_PRESET,
@@ -52,6 +53,7 @@ __all__ = [
     "plus_zero",
     "scenario_of",
     "system_json",
+    "type2_explanation_json",
 ]
 
 
@@ -194,9 +196,9 @@ class SimulateRequest(_Body):
 
 
 class ChooseRequest(_Body):
-    """``POST /api/system/choose``."""
+    """``POST /api/system/choose``: a shipped system, type-1 or interval type-2 (``"paper-type2"``)."""
 
-    name: Literal[tuple(BUILTIN_SYSTEMS)]  # type: ignore[valid-type]
+    name: Literal[tuple(PASS_SYSTEMS)]  # type: ignore[valid-type]
 
 
 def physics_of(value: str | dict[str, Any] | None, scene: Scenario) -> Physics:
@@ -338,45 +340,103 @@ def explanation_json(system: FuzzySystem, e: Explanation) -> dict[str, Any]:
     }
 
 
-def system_json(system: FuzzySystem, source: str, points: int = 121) -> dict[str, Any]:
+def type2_explanation_json(system: AnySystem, e: Type2Explanation) -> dict[str, Any]:
+    """What the Rule Viewer draws for a type-2 system: :func:`explanation_json`'s keys, and the intervals.
+
+    ``"degrees"``, each rule's ``"degrees"`` and ``"firing"``, and ``"aggregated"`` are the upper
+    ends (what a type-1 viewer draws); ``"lower_degrees"``, each rule's ``"lower_degrees"`` and
+    ``"firing_interval"`` (``[lower, upper]``), ``"aggregated_lower"`` and ``"intervals"`` (each
+    output's ``[y_l, y_r]``) the rest; ``"outputs"`` the crisp ``(y_l + y_r) / 2``; ``"type2"`` is
+    ``true`` and ``"type_reduction"`` names the method.
+    """
+    rules = []
+    for r in shown_rules(e.firing_upper, len(system.rules)).tolist():
+        rule = system.rules[r]
+        rules.append(
+            {
+                "index": r + 1,
+                "text": rule.describe(upper_of(system)),
+                "antecedent": [float(v) for v in rule.antecedent],
+                "consequent": [float(v) for v in rule.consequent],
+                "degrees": rounded_or_none(e.antecedents_upper[r]),
+                "lower_degrees": rounded_or_none(e.antecedents_lower[r]),
+                "firing": float(e.firing_upper[r]),
+                "firing_interval": [float(e.firing_lower[r]), float(e.firing_upper[r])],
+            }
+        )
+    return {
+        "type2": True,
+        "type_reduction": getattr(system, "type_reduction", None),
+        "inputs": [float(v) for v in e.inputs],
+        "degrees": [rounded_or_none(d) for d in e.degrees_upper],
+        "lower_degrees": [rounded_or_none(d) for d in e.degrees_lower],
+        "rules": rules,
+        "rules_total": len(system.rules),
+        "samples": [rounded_or_none(s) for s in e.samples],
+        "aggregated": [rounded_or_none(a) for a in e.aggregated_upper],
+        "aggregated_lower": [rounded_or_none(a) for a in e.aggregated_lower],
+        "outputs": [finite_or_none(v) for v in e.outputs],
+        "intervals": [[finite_or_none(a), finite_or_none(b)] for a, b in zip(e.y_l, e.y_r, strict=True)],
+        "nothing_fired": [bool(v) for v in e.nothing_fired],
+    }
+
+
+def system_json(system: AnySystem, source: str, points: int = 121) -> dict[str, Any]:
     """The current fuzzy system: variables with sampled membership curves, rules in words.
 
-    The rules are the first :data:`MAX_RULES_SHOWN`, with ``rules_total``.
+    The rules are the first :data:`MAX_RULES_SHOWN`, with ``rules_total``. A type-2 system's
+    body adds ``"type2": true`` and ``"type_reduction"``, and each of its type-2 sets a
+    ``"lower"`` curve beside its ``"curve"`` (the upper one), on the same ``x``; a type-1
+    system's body has neither (it is as it always was).
+
+    Example:
+        >>> from fuzzypass.fuzzy.type2_fis import EXAMPLE, loads
+        >>> body = system_json(loads(EXAMPLE), "gate.fis", points=5)
+        >>> body["type2"], body["inputs"][0]["terms"][0]["lower"]
+        (True, [0.0, 0.2888, 0.8276, 0.0, 0.0])
+        >>> "lower" in system_json(upper_of(loads(EXAMPLE)), "gate.fis")["inputs"][0]["terms"][0]
+        False
     """
     from fuzzypass.fuzzy import MEMBERSHIP_KINDS
 
-    def variables(vs: tuple[Any, ...]) -> list[dict[str, Any]]:
+    def variables(vs: tuple[Any, ...], lowers: tuple[tuple[Any, ...], ...]) -> list[dict[str, Any]]:
         out = []
-        for v in vs:
+        for i, v in enumerate(vs):
             xs = np.linspace(v.range[0], v.range[1], points)
             terms = []
-            for t in v.terms:
+            for k, t in enumerate(v.terms):
                 kind = MEMBERSHIP_KINDS[t.kind]  # a valid system's kinds are all known
                 curve = np.zeros(0) if kind.sugeno else kind.function(xs, t.params)
-                terms.append(
-                    {
-                        "name": t.name,
-                        "kind": t.kind,
-                        "params": list(t.params),
-                        "curve": rounded_or_none(curve, 4),
-                    }
-                )
+                term = {
+                    "name": t.name,
+                    "kind": t.kind,
+                    "params": list(t.params),
+                    "curve": rounded_or_none(curve, 4),
+                }
+                if i < len(lowers) and not kind.sugeno:
+                    term["lower"] = rounded_or_none(lower_curve(t, lowers[i][k], xs), 4)
+                terms.append(term)
             out.append({"name": v.name, "range": list(v.range), "x": rounded_or_none(xs, 4), "terms": terms})
         return out
 
-    return {
+    upper = upper_of(system)
+    body: dict[str, Any] = {
         "source": source,
-        "name": system.name,
-        "type": system.type,
+        "name": upper.name,
+        "type": upper.type,
         "methods": {
-            "and": system.and_method,
-            "or": system.or_method,
-            "implication": system.imp_method,
-            "aggregation": system.agg_method,
-            "defuzzification": system.defuzz_method,
+            "and": upper.and_method,
+            "or": upper.or_method,
+            "implication": upper.imp_method,
+            "aggregation": upper.agg_method,
+            "defuzzification": upper.defuzz_method,
         },
-        "inputs": variables(system.inputs),
-        "outputs": variables(system.outputs),
-        "rules": [system.rules[i].describe(system) for i in shown_rules(None, len(system.rules)).tolist()],
-        "rules_total": len(system.rules),
+        "inputs": variables(upper.inputs, system.input_lowers if is_type2(system) else ()),
+        "outputs": variables(upper.outputs, system.output_lowers if is_type2(system) else ()),
+        "rules": [upper.rules[i].describe(upper) for i in shown_rules(None, len(upper.rules)).tolist()],
+        "rules_total": len(upper.rules),
     }
+    if is_type2(system):
+        body["type2"] = True
+        body["type_reduction"] = system.type_reduction
+    return body

@@ -1,4 +1,4 @@
-"""Per-browser state of the server: which fuzzy system each session plans with.
+"""Per-browser state of the server: which fuzzy system (type-1 or interval type-2) each session plans with.
 
 Sessions are a least-recently-used store with two bounds: a count
 (:data:`MAX_SESSIONS`) and one byte budget over all sessions together for the
@@ -23,7 +23,7 @@ from __future__ import annotations
 import threading
 from collections import OrderedDict
 
-from fuzzypass.fuzzy import FuzzySystem
+from fuzzypass.web.type2_view import AnySystem
 
 __all__ = ["MAX_SESSIONS", "SESSION_BYTES", "Sessions"]
 
@@ -43,9 +43,9 @@ class Sessions:
     """
 
     def __init__(
-        self, default: tuple[str, FuzzySystem], limit: int = MAX_SESSIONS, max_bytes: int = 256 << 20
+        self, default: tuple[str, AnySystem], limit: int = MAX_SESSIONS, max_bytes: int = 256 << 20
     ) -> None:
-        self._items: OrderedDict[str, tuple[str, FuzzySystem, int]] = OrderedDict()
+        self._items: OrderedDict[str, tuple[str, AnySystem, int]] = OrderedDict()
         self._lock = threading.Lock()
         self.limit = limit
         self.max_bytes = max_bytes
@@ -56,7 +56,7 @@ class Sessions:
         """How many sessions have their own system."""
         return len(self._items)
 
-    def get(self, sid: str | None) -> tuple[str, FuzzySystem]:
+    def get(self, sid: str | None) -> tuple[str, AnySystem]:
         """The session's system source and system (the shared default for a new session)."""
         with self._lock:
             item = self._items.get(sid) if sid is not None else None
@@ -65,7 +65,7 @@ class Sessions:
                 return item[0], item[1]
         return self.default
 
-    def set(self, sid: str, source: str, system: FuzzySystem, size: int = SESSION_BYTES) -> None:
+    def set(self, sid: str, source: str, system: AnySystem, size: int = SESSION_BYTES) -> None:
         """Give session ``sid`` its own system, which holds about ``size`` bytes.
 
         Raises:

@@ -8,8 +8,9 @@ while every worker is busy. A job that passes the time limit gets
 replaced, so no CPU keeps burning for it; the same happens when the client
 goes away or the request is cancelled (the server shutting down).
 
-A fuzzy system goes to a worker once, packed (:func:`pack_system`: its rules
-as one array), under a token; the worker keeps the last few it was sent, so
+A fuzzy system (type-1, or interval type-2: its upper system and lower MFs)
+goes to a worker once, packed (:func:`pack_system`: its rules as one array),
+under a token; the worker keeps the last few it was sent, so
 the next job with the same system sends only the token.
 
 Workers are forked from a ``forkserver`` (Linux) that has imported the jobs
@@ -45,8 +46,9 @@ from typing import Any
 import anyio
 import numpy as np
 
-from fuzzypass.fuzzy import FuzzySystem, Rule
+from fuzzypass.fuzzy import Rule
 from fuzzypass.util import FloatArray
+from fuzzypass.web.type2_view import AnySystem, is_type2, upper_of
 
 __all__ = [
     "WorkerBusy",
@@ -83,7 +85,7 @@ class WorkerBusy(WorkerError):
     """Every worker stayed busy for a whole time limit."""
 
 
-def rule_count(system: FuzzySystem | None) -> int:
+def rule_count(system: AnySystem | None) -> int:
     """How many rules ``system`` has (a trivial job, for tests and examples).
 
     Example:
@@ -97,11 +99,13 @@ def _dumps(obj: object) -> bytes:
     return pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
 
 
-Packed = tuple[FuzzySystem, FloatArray]
+Packed = tuple[AnySystem, FloatArray]
 
 
-def pack_system(system: FuzzySystem) -> Packed:
+def pack_system(system: AnySystem) -> Packed:
     """A system as its description without rules plus one (R, inputs + outputs + 2) array of rules.
+
+    A type-2 system keeps its lower MFs and type reduction; its upper system loses its rules.
 
     Pickling tens of thousands of rule objects is one C call that holds the GIL (the event
     loop of the server stalls); an array pickles at memory speed, and the rules are built
@@ -112,13 +116,18 @@ def pack_system(system: FuzzySystem) -> Packed:
         >>> paper = load_system("paper")
         >>> unpack_system(pack_system(paper)) == paper
         True
+        >>> from fuzzypass.fuzzy.type2_fis import EXAMPLE, loads
+        >>> unpack_system(pack_system(loads(EXAMPLE))) == loads(EXAMPLE)
+        True
     """
     width = system.n_inputs + system.n_outputs + 2
     rows = [(*r.antecedent, *r.consequent, r.weight, r.connection) for r in system.rules]
-    return system.with_(rules=()), np.array(rows, dtype=np.float64).reshape(len(rows), width)
+    table = np.array(rows, dtype=np.float64).reshape(len(rows), width)
+    bare = upper_of(system).with_(rules=())
+    return (system.with_(upper=bare) if is_type2(system) else bare), table
 
 
-def _pack_dumps(system: FuzzySystem) -> bytes:
+def _pack_dumps(system: AnySystem) -> bytes:
     return _dumps(pack_system(system))
 
 
@@ -157,13 +166,13 @@ def no_gc() -> Iterator[None]:
                 gc.enable()
 
 
-def unpack_system(packed: Packed) -> FuzzySystem:
+def unpack_system(packed: Packed) -> AnySystem:
     """The system that :func:`pack_system` packed (equal to it, rule for rule)."""
     with no_gc():
         return _unpack(packed)
 
 
-def _unpack(packed: Packed) -> FuzzySystem:
+def _unpack(packed: Packed) -> AnySystem:
     base, table = packed
     n_in, n_out = base.n_inputs, base.n_outputs
     rules = tuple(
@@ -175,6 +184,8 @@ def _unpack(packed: Packed) -> FuzzySystem:
         )
         for row in table.tolist()
     )
+    if is_type2(base):
+        return base.with_(upper=base.upper.with_(rules=rules))
     return base.with_(rules=rules)
 
 
@@ -188,7 +199,7 @@ def _watch_parent(alive: Connection) -> None:
 def _worker_main(conn: Connection, alive: Connection) -> None:  # pragma: no cover - in the worker
     """A worker's loop: read a job, run it, send ``("ok", value)`` or ``("error", exception)``."""
     threading.Thread(target=_watch_parent, args=(alive,), daemon=True).start()
-    systems: OrderedDict[int, FuzzySystem] = OrderedDict()
+    systems: OrderedDict[int, AnySystem] = OrderedDict()
     while True:
         try:
             msg = conn.recv_bytes()
@@ -277,7 +288,7 @@ class WorkerPool:
         self._started = False
         self._closed = threading.Event()
         self._ready = threading.Event()
-        self._tokens: dict[int, tuple[weakref.ref[FuzzySystem], int]] = {}
+        self._tokens: dict[int, tuple[weakref.ref[AnySystem], int]] = {}
         self._next_token = 1
         self._starting = 0
         self._failed_at = -float("inf")
@@ -328,7 +339,7 @@ class WorkerPool:
             w.kill()
             return
 
-    def _token(self, system: FuzzySystem) -> int:
+    def _token(self, system: AnySystem) -> int:
         with self._lock:
             item = self._tokens.get(id(system))
             if item is not None and item[0]() is system:
@@ -395,7 +406,7 @@ class WorkerPool:
     async def run(
         self,
         fn: Callable[..., Any],
-        system: FuzzySystem | None,
+        system: AnySystem | None,
         *args: Any,
         disconnected: Callable[[], Awaitable[bool]] | None = None,
     ) -> Any:
@@ -435,7 +446,7 @@ class WorkerPool:
         self,
         w: _Worker,
         token: int | None,
-        system: FuzzySystem | None,
+        system: AnySystem | None,
         fn: Callable[..., Any],
         args: tuple[Any, ...],
         deadline: float,

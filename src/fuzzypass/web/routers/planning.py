@@ -41,6 +41,7 @@ from fuzzypass.web.schemas import (
     physics_of,
     scenario_of,
 )
+from fuzzypass.web.type2_view import AnySystem, cost_system
 from fuzzypass.web.workers import WorkerPool
 from fuzzypass.world import Scenario, random_scenario
 
@@ -60,7 +61,7 @@ def _limits(request: Request) -> Limits:
 
 
 async def run_budgeted(
-    request: Request, what: str, cost: int, job: Callable[..., Any], system: FuzzySystem | None, *args: Any
+    request: Request, what: str, cost: int, job: Callable[..., Any], system: AnySystem | None, *args: Any
 ) -> Any:
     """Run ``job(system, *args)`` within the app's :class:`~fuzzypass.budget.Limits`.
 
@@ -80,9 +81,16 @@ async def run_budgeted(
     return await pool.run(job, system, *args, disconnected=request.is_disconnected)
 
 
-def _system(request: Request) -> tuple[str, FuzzySystem]:
-    current: tuple[str, FuzzySystem] = request.app.state.sessions.get(request.state.sid)
+def _system(request: Request) -> tuple[str, AnySystem]:
+    current: tuple[str, AnySystem] = request.app.state.sessions.get(request.state.sid)
     return current
+
+
+def _costed(request: Request) -> tuple[str, AnySystem, FuzzySystem, int]:
+    """The session's source and system, the type-1 system its cost is estimated on, and the factor."""
+    source, system = _system(request)
+    costed, factor = cost_system(system)
+    return source, system, costed, factor
 
 
 @router.get("/health")
@@ -147,15 +155,16 @@ async def plan_route(body: PlanRequest, request: Request) -> Response:
     """
     start = time.perf_counter()
     scene = scenario_of(body.scenario)
-    source, system = _system(request)
+    source, system, costed, factor = _costed(request)
     model = _model(request)
     physics = physics_of(body.physics, scene)
-    cost = plan_cost(scene, system, body.dynamic, body.radii, body.angles, model, physics)
+    cost = plan_cost(scene, costed, body.dynamic, body.radii, body.angles, model, physics)
     if body.peers:  # the rivals rate the dynamic candidates: about one and a half plans (web.rivals)
-        cost += 2 * plan_cost(scene, system, True, body.radii, body.angles, model, physics)
+        cost += 2 * plan_cost(scene, costed, True, body.radii, body.angles, model, physics)
     if body.shots or body.chips:  # a shot is one row more; the chips two per receiver
-        extra = plan_cost(scene, system, False, body.radii, body.angles, model, physics)
+        extra = plan_cost(scene, costed, False, body.radii, body.angles, model, physics)
         cost += extra * (1 + 2 * body.chips)
+    cost *= factor
     args = (
         scene,
         body.dynamic,
@@ -176,10 +185,10 @@ async def plan_route(body: PlanRequest, request: Request) -> Response:
 async def pass_route(body: PassRequest, request: Request) -> dict[str, Any]:
     """One pass (the Destination panel) and its rule viewer."""
     scene = scenario_of(body.scenario)
-    _, system = _system(request)
+    _, system, costed, factor = _costed(request)
     model = _model(request)
     physics = physics_of(body.physics, scene)
-    cost = pass_cost(scene, system, model, physics)
+    cost = pass_cost(scene, costed, model, physics) * factor
     args = (scene, body.receiver, body.pass_point, model_ref(model), physics_ref(physics))
     out: dict[str, Any] = await run_budgeted(request, "pass", cost, pass_job, system, *args)
     return out
@@ -190,10 +199,10 @@ async def grade_map_route(body: GradeMapRequest, request: Request) -> Response:
     """The grade of a pass to every cell of a grid (``Server-Timing: grade_map;dur=<ms>``)."""
     start = time.perf_counter()
     scene = scenario_of(body.scenario)
-    _, system = _system(request)
+    _, system, costed, factor = _costed(request)
     model = _model(request)
     physics = physics_of(body.physics, scene)
-    cost = grade_map_cost(scene, body.nx, body.ny, system, model, physics)
+    cost = grade_map_cost(scene, body.nx, body.ny, costed, model, physics) * factor
     args = (scene, body.nx, body.ny, model_ref(model), physics_ref(physics))
     out = await run_budgeted(request, "grade_map", cost, grade_map_job, system, *args)
     return _timed_json(out, "grade_map", start)

@@ -1,5 +1,10 @@
 """The fuzzy system of a session: see it, choose a shipped one, upload or download a ``.fis`` or ``.fll``.
 
+A session's system may be interval type-2 (a ``Version=3.0`` ``.fis``, MATLAB's
+``mamfistype2``/``sugfistype2``): it is uploaded, chosen, planned with and
+downloaded as a type-1 one is, and ``GET /api/system`` adds each set's lower
+curve (:func:`~fuzzypass.web.schemas.system_json`). It has no ``.fll`` form.
+
 Example:
     >>> sorted(r.path for r in router.routes)
     ['/api/system', '/api/system/choose', '/api/system/download', '/api/system/upload']
@@ -17,19 +22,13 @@ from fastapi.responses import JSONResponse, PlainTextResponse
 from starlette.concurrency import run_in_threadpool
 
 from fuzzypass.budget import parse_cost, system_bytes
-from fuzzypass.fuzzy import (
-    BUILTIN_SYSTEMS,
-    FORMATS,
-    FisFormatError,
-    FuzzySystem,
-    SystemError_,
-    dumps,
-    load_system,
-)
+from fuzzypass.fuzzy import FORMATS, PASS_SYSTEMS, FisFormatError, SystemError_, dumps
+from fuzzypass.fuzzy.type2_fis import dumps as dumps_type2
 from fuzzypass.model import ModelError, PassModel
 from fuzzypass.web.jobs import model_ref, parse_job
 from fuzzypass.web.routers.planning import run_budgeted
 from fuzzypass.web.schemas import ChooseRequest, system_json
+from fuzzypass.web.type2_view import AnySystem, builtin_system, is_type2
 from fuzzypass.web.workers import unpack_system
 
 __all__ = ["attachment", "router"]
@@ -39,16 +38,16 @@ router = APIRouter(prefix="/api/system")
 
 def _available() -> list[str]:
     names = []
-    for name in BUILTIN_SYSTEMS:
+    for name in PASS_SYSTEMS:
         try:
-            load_system(name)
-        except OSError:
+            builtin_system(name)
+        except (OSError, FisFormatError, SystemError_):
             continue
         names.append(name)
     return names
 
 
-def _body(request: Request, system: FuzzySystem, source: str) -> dict[str, Any]:
+def _body(request: Request, system: AnySystem, source: str) -> dict[str, Any]:
     body = system_json(system, source)
     body["available"] = _available()
     model: PassModel = request.app.state.model
@@ -67,7 +66,7 @@ def get_system(request: Request) -> dict[str, Any]:
 def choose(body: ChooseRequest, request: Request) -> Any:
     """Plan with a shipped system in this session (a 400 if it does not fit the server's model)."""
     try:
-        system = load_system(body.name)
+        system = builtin_system(body.name)
     except OSError:
         return JSONResponse({"detail": f"name: the {body.name!r} system is not installed"}, status_code=404)
     model: PassModel = request.app.state.model
@@ -115,6 +114,7 @@ async def upload(request: Request) -> Any:
         "source": source,
         "name": system.name,
         "type": system.type,
+        **({"type2": True, "type_reduction": system.type_reduction} if is_type2(system) else {}),
         "inputs": [v.name for v in system.inputs],
         "outputs": [v.name for v in system.outputs],
         "rules": len(system.rules),
@@ -127,13 +127,18 @@ async def upload(request: Request) -> Any:
 def download(request: Request, format: str = "fis") -> PlainTextResponse | JSONResponse:
     """This session's system as a ``.fis`` file (``?format=fll``: fuzzylite's ``.fll``), named after it.
 
-    A system FLL cannot express (a name with a space, an Octave hedge, ...) gets a 400 that says why.
+    A system FLL cannot express (a name with a space, an Octave hedge, an interval type-2
+    system, ...) gets a 400 that says why. A type-2 system's ``.fis`` is MATLAB's ``Version=3.0``
+    form, as it was read.
     """
     if format not in FORMATS:
         return JSONResponse({"detail": f"format must be one of {', '.join(FORMATS)}"}, status_code=400)
     _, system = request.app.state.sessions.get(request.state.sid)
+    if is_type2(system) and format != "fis":
+        detail = f"cannot write a .{format} file: an interval type-2 system is written as a .fis only"
+        return JSONResponse({"detail": detail}, status_code=400)
     try:
-        text = dumps(system, format=format)
+        text = dumps_type2(system) if is_type2(system) else dumps(system, format=format)
     except FisFormatError as exc:
         return JSONResponse({"detail": f"cannot write a .{format} file: {exc}"}, status_code=400)
     return PlainTextResponse(text, headers={"Content-Disposition": attachment(system.name, f".{format}")})

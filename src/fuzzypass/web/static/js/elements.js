@@ -133,6 +133,7 @@ function lowerPanelElements(byId) {
       warningsBox: byId("system-warnings-box"),
       error: byId("fis-error"),
       upload: byId("fis-upload"),
+      fllDownload: byId("fll-download"),
     },
     scene: { download: byId("scene-download"), upload: byId("scene-upload"), error: byId("scene-error") },
     key: { markers: byId("key-markers"), notes: byId("key-notes"), details: byId("key"), panel: byId("key-panel"), link: byId("key-link") },

@@ -3,6 +3,8 @@
  * aggregated output; a note when a rule of the game refuses the pass. It is a big table: it
  * waits for the end of a drag, and follows at most every 150 ms. A scene the server refuses
  * clears it (the marks say what to fix): no pass of an earlier scene waits there for ever.
+ * An interval type-2 system's pass (`explain.type2`) shows each set's and rule's [lower, upper]
+ * degrees, the upper and lower aggregated curves and the type-reduced [y_l, y_r] beside the grade.
  */
 
 import { api } from "./api.js";
@@ -48,20 +50,46 @@ function inputFigure(e, model, v, i) {
   const degs = el("div", { class: "degrees" });
   v.terms.forEach((t, j) => {
     const d = x.degrees[i][j] ?? 0;
-    degs.appendChild(el("span", { class: d > 0 ? "deg hot" : "deg" }, `${t.name} ${fmt(d)}`));
+    const text = x.type2 ? `${t.name} ${intervalText(x.lower_degrees[i][j], d)}` : `${t.name} ${fmt(d)}`;
+    degs.appendChild(el("span", { class: d > 0 ? "deg hot" : "deg" }, text));
   });
   fig.appendChild(degs);
   return fig;
 }
 
-/** The rules table's head: #, one column per input, the strength, the consequent. */
-function rulesHead(sys, model) {
+/**
+ * An interval as the Rule Viewer writes it: `[lower, upper]`, or one number when both ends agree.
+ * @param {number|null} lower
+ * @param {number|null} upper
+ * @returns {string}
+ */
+export function intervalText(lower, upper) {
+  const a = fmt(lower ?? 0);
+  const b = fmt(upper ?? 0);
+  return a === b ? a : `[${a}, ${b}]`;
+}
+
+/** The rules table's head: #, one column per input, the strength (a type-2 rule's firing interval), the consequent. */
+function rulesHead(sys, model, type2) {
   const hr = el("tr");
   hr.appendChild(el("th", { scope: "col" }, "#"));
   for (const v of sys.inputs) hr.appendChild(el("th", { scope: "col" }, inputLabel(model, v.name)));
-  hr.appendChild(el("th", { scope: "col" }, "strength"));
+  hr.appendChild(el("th", { scope: "col" }, type2 ? "firing [lower, upper]" : "strength"));
   hr.appendChild(el("th", { scope: "col" }, "THEN"));
   return hr;
+}
+
+/** A type-2 rule's firing interval: a light bar to the upper end, a dark one to the lower, and the numbers. */
+function firingInterval(fire, [lower, upper]) {
+  const range = el("span", { class: "bar-range" });
+  const up = el("span", { class: "bar bar-upper" });
+  up.style.width = `${Math.round(upper * 100)}%`;
+  const low = el("span", { class: "bar bar-lower" });
+  low.style.width = `${Math.round(lower * 100)}%`;
+  range.append(up, low);
+  fire.dataset.lower = String(lower);
+  fire.dataset.upper = String(upper);
+  fire.append(range, el("span", { class: "bar-num" }, intervalText(lower, upper)));
 }
 
 /** One rule: a cell per input (its set and degree), the firing strength, the output's set. */
@@ -74,16 +102,19 @@ function ruleRow(r, sys, out, k) {
     const td = el("td", { class: "ante" });
     if (n === null) td.textContent = "·";
     else {
-      td.textContent = `${n} ${fmt(d ?? 0)}`;
+      td.textContent = r.lower_degrees ? `${n} ${intervalText(r.lower_degrees[i], d)}` : `${n} ${fmt(d ?? 0)}`;
       td.style.background = `linear-gradient(90deg, rgba(33,145,140,0.35) ${Math.round((d ?? 0) * 100)}%, transparent 0)`;
     }
     tr.appendChild(td);
   });
   const fire = el("td", { class: "firing" });
-  const bar = el("span", { class: "bar" });
-  bar.style.width = `${Math.round(r.firing * 100)}%`;
-  fire.appendChild(bar);
-  fire.appendChild(el("span", { class: "bar-num" }, fmt(r.firing)));
+  if (r.firing_interval) firingInterval(fire, r.firing_interval);
+  else {
+    const bar = el("span", { class: "bar" });
+    bar.style.width = `${Math.round(r.firing * 100)}%`;
+    fire.appendChild(bar);
+    fire.appendChild(el("span", { class: "bar-num" }, fmt(r.firing)));
+  }
   tr.appendChild(fire);
   tr.appendChild(el("td", {}, termName(out, r.consequent[k]) || "·"));
   return tr;
@@ -134,6 +165,7 @@ function clearViewer(els) {
   els.grade.textContent = "";
   els.rules.tBodies[0].replaceChildren();
   delete els.root.dataset.grade;
+  delete els.root.dataset.interval;
 }
 
 /**
@@ -156,17 +188,39 @@ export function renderRuleViewer(els, { explain: e, system: sys, model, planPoin
   sys.inputs.forEach((v, i) => figures.appendChild(inputFigure(e, model, v, i)));
   els.inputs.replaceChildren(figures);
   els.inputs.style.setProperty("--inputs", String(sys.inputs.length || 1));
-  els.rules.tHead.replaceChildren(rulesHead(sys, model));
+  els.rules.tHead.replaceChildren(rulesHead(sys, model, !!x.type2));
   els.rules.tBodies[0].replaceChildren(ruleRows(x, sys, out, k, onlyFiring));
   const y = x.outputs[k];
-  els.output.replaceChildren(
-    el("div", { class: "rv-out-cap" }, `${out.name}: aggregated output, centroid in red`),
-    mfPlot(out, { w: 240, h: 80, value: y, labels: false, fillCurve: [x.samples[k], x.aggregated[k]], marker: "centroid-line" }),
-  );
-  els.grade.textContent = x.nothing_fired[k]
-    ? "no rule fires: the grade is the middle of the range"
-    : `${out.name} = ${fmt(y)}${Math.abs((y ?? 0) - e.grade) > 1e-6 ? ` (pass grade ${fmt(e.grade)})` : ""}`;
+  const interval = x.type2 ? x.intervals[k] : null;
+  const plot = { w: 240, h: 80, value: y, labels: false, fillCurve: [x.samples[k], x.aggregated[k]], marker: "centroid-line" };
+  if (interval) Object.assign(plot, { fillLower: [x.samples[k], x.aggregated_lower[k]], interval });
+  const caption = interval
+    ? `${out.name}: upper (light) and lower (dark) aggregated output, [y_l, y_r] marked, centroid in red`
+    : `${out.name}: aggregated output, centroid in red`;
+  els.output.replaceChildren(el("div", { class: "rv-out-cap" }, caption), mfPlot(out, plot));
+  const [line, detail] = outputLine(x, k, out, e.grade);
+  els.grade.textContent = line;
+  if (detail) els.grade.appendChild(el("span", { class: "rv-interval" }, detail));
   els.root.dataset.grade = String(y);
+  if (interval) els.root.dataset.interval = interval.join(" ");
+  else delete els.root.dataset.interval;
+}
+
+/**
+ * The Rule Viewer's grade line: the output, and for a type-2 output its interval and type reduction.
+ * @param {object} x `explain` of /api/pass
+ * @param {number} k the grade's output
+ * @param {{name: string}} out that output's variable
+ * @param {number} grade the pass's grade
+ * @returns {[string, string]} the line and what follows it in small print ("" for type-1)
+ */
+export function outputLine(x, k, out, grade) {
+  if (x.nothing_fired[k]) return ["no rule fires: the grade is the middle of the range", ""];
+  const y = x.outputs[k];
+  const line = `${out.name} = ${fmt(y)}${Math.abs((y ?? 0) - grade) > 1e-6 ? ` (pass grade ${fmt(grade)})` : ""}`;
+  if (!x.type2) return [line, ""];
+  const [yl, yr] = x.intervals[k];
+  return [line, ` the middle of [y_l, y_r] = [${fmt(yl)}, ${fmt(yr)}] (${x.type_reduction} type reduction)`];
 }
 
 /**

@@ -1,7 +1,8 @@
 /* The Fuzzy system panel: which system (a built-in one, POST /api/system/choose, or an uploaded
  * .fis / .fll, POST /api/system/upload), its methods, membership functions, rules and warnings.
  * A new system brings its grade range: the colour ramp, the legend, the table head and the key
- * follow, and the plan is asked again.
+ * follow, and the plan is asked again. An interval type-2 system's sets are drawn as their
+ * footprints of uncertainty (plots.js), and it has no .fll form (its link is hidden).
  */
 
 import { api } from "./api.js";
@@ -23,8 +24,11 @@ const BUILT_IN = (choice) => [...choice.options].filter((o) => !o.dataset.upload
  */
 export function renderSystemPanel(els, system, model) {
   const s = system;
-  els.source.textContent = `${s.source} — ${s.name} (${s.type})`;
+  els.source.textContent = `${s.source} — ${s.name} (${systemKind(s)})`;
   els.source.dataset.source = s.source;
+  if (s.type2) els.source.dataset.type2 = "1";
+  else delete els.source.dataset.type2;
+  if (els.fllDownload) els.fllDownload.hidden = !!s.type2;
   const m = s.methods;
   els.methods.textContent = `AND ${m.and}, OR ${m.or}, implication ${m.implication}, aggregation ${m.aggregation}, defuzzification ${m.defuzzification}`;
   const choice = els.choice;
@@ -38,6 +42,7 @@ export function renderSystemPanel(els, system, model) {
     choice.value = s.source;
   }
   const plots = document.createDocumentFragment();
+  if (s.type2) plots.appendChild(el("p", { class: "fou-note muted small" }, FOU_NOTE));
   const k = model.grade.output || 0;
   for (const v of [...s.inputs, ...s.outputs]) {
     const fig = el("figure", { class: "mf-fig", "data-variable": v.name });
@@ -50,6 +55,18 @@ export function renderSystemPanel(els, system, model) {
   const more = (s.rules_total ?? s.rules.length) - s.rules.length;
   if (more > 0) els.rules.appendChild(el("li", { class: "muted", "data-more": more }, `… and ${more.toLocaleString("en")} more rules (download the .fis to see them all)`));
   renderWarnings(els, s.warnings);
+}
+
+/** What the plots of a type-2 system show. */
+export const FOU_NOTE = "Interval type-2: each set's shaded band is its footprint of uncertainty, from its lower membership function (dashed) up to its upper one (solid).";
+
+/**
+ * The kind of system the panel names: "mamdani", or "interval type-2 mamdani, karnikmendel type reduction".
+ * @param {{type: string, type2?: boolean, type_reduction?: string}} s the body of /api/system
+ * @returns {string}
+ */
+export function systemKind(s) {
+  return s.type2 ? `interval type-2 ${s.type}, ${s.type_reduction} type reduction` : s.type;
 }
 
 /**
