@@ -156,7 +156,7 @@ RULE = "rule: if ambient is DARK then power is HIGH"
             25,
             "an output in an antecedent (chained rules): this engine is no single fuzzy system",
         ),
-        ("Triangle 0.000 0.250 0.500", "Function 0.25*x", 6, "Function terms are not supported (they need a"),
+        ("Triangle 0.000 0.250 0.500", "Function 0.25*x", 6, "Function terms are not supported in inputs"),
         ("Triangle 0.000 0.250 0.500", "Wobble 1", 6, "unknown term kind 'Wobble'"),
         ("aggregation: Maximum", "aggregation: Minimum", 12, "unknown aggregation 'Minimum'"),
         ("Centroid 200", "Centre 200", 13, "unknown defuzzifier 'Centre 200'"),
@@ -167,7 +167,13 @@ RULE = "rule: if ambient is DARK then power is HIGH"
         ("lock-range: false", "lock-range: yes", 5, "lock-range: expected true or false, got 'yes'"),
         ("lock-previous: false", "lock-previous: true", 15, "lock-previous: true: this engine is no single"),
         ("enabled: true", "enabled: false", 3, "enabled: false"),
-        ("is DARK then", "is any then", 24, "'is any' (fuzzylite's Any hedge: always true) is not supported"),
+        ("is DARK then", "is any then", 24, "a clause 'is any': this engine is no single fuzzy system"),
+        (
+            "is DARK then",
+            "is very any then",
+            24,
+            "'any' (fuzzylite's Any hedge) is read alone only",
+        ),
         ("is DARK then", "is very not DARK then", 24, "'very not' (a hedge before 'not') is not supported"),
         ("is DARK then", "is somewhat very DARK then", 24, "hedges 'somewhat very' are not supported"),
         ("is DARK then", "is DIM then", 24, "input 'ambient' has no term 'DIM'"),
@@ -292,9 +298,8 @@ def test_examples_are_there() -> None:
         except FisFormatError as exc:
             refused.append(str(exc))
     print(f"{len(read)} of {len(EXAMPLE_FILES)} read; refused:", *refused, sep="\n  ")
-    # Every example but the two approximation.fll, whose outputs are Function terms (sin(inputX)/inputX).
-    assert len(read) >= 29
-    assert all("Function terms are not supported" in r for r in refused)
+    # All of them: the two approximation.fll with their Function terms (sin(inputX)/inputX) and 'is any'.
+    assert refused == [] and len(read) == len(EXAMPLE_FILES)
 
 
 @pytest.mark.parametrize("path", EXAMPLE_FILES, ids=_example_id)
@@ -440,7 +445,10 @@ def test_cli_reads_fll_by_extension(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert "dimmer.fll: rule 1: fractional index 1.2 for input 'ambient'" in err and "internal" not in err
     path.write_text(DIMMER.replace("Bell 0.750 0.200 2.000", "Function 0.5"))
     assert main(["fis", "show", str(path)]) == 2
-    assert "dimmer.fll, line 17: term 'HIGH': Function terms are not supported" in capsys.readouterr().err
+    assert (
+        "dimmer.fll, line 17: term 'HIGH': Function terms are read in Takagi-Sugeno outputs only"
+        in capsys.readouterr().err
+    )
 
 
 def test_page_uploads_and_downloads_fll() -> None:
@@ -461,7 +469,9 @@ def test_page_uploads_and_downloads_fll() -> None:
         "/api/system/upload?name=bad.fll", content=text.replace("Trapezoid", "Function", 1).encode()
     )
     assert r.status_code == 400 and r.json()["line"] == 6
-    assert r.json()["detail"].startswith("bad.fll, line 6: term 'near': Function terms are not supported")
+    assert r.json()["detail"].startswith(
+        "bad.fll, line 6: term 'near': Function terms are not supported in inputs"
+    )
 
 
 # ---------------------------------------------------------------------------
@@ -540,11 +550,13 @@ def test_ramps_steps_and_rectangles_are_exact_trapezoids() -> None:
         fll.loads(_degree_engine("Binary 0.5 0.5"))
 
 
-def test_a_missing_term_kind_is_refused_in_engines_of_blocks_too() -> None:
+def test_a_function_term_of_a_mamdani_output_is_refused_in_engines_of_blocks_too() -> None:
     text = DIMMER.replace("Bell 0.750 0.200 2.000", "Function 0.5")
     hybrid = text + "RuleBlock: second\n  rule: if ambient is DARK then power is LOW\n"
     for t in (text, hybrid):
-        with pytest.raises(FisFormatError, match="line 17: term 'HIGH': Function terms are not supported"):
+        with pytest.raises(
+            FisFormatError, match="line 17: term 'HIGH': Function terms are read in Takagi-Sugeno"
+        ):
             fll.read(t)
 
 

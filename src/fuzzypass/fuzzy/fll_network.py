@@ -71,6 +71,7 @@ from numpy.typing import ArrayLike
 from fuzzypass.fuzzy.compat import COMPAT_MODES, FL_EPS, mf_function
 from fuzzypass.fuzzy.compiler import compiled
 from fuzzypass.fuzzy.defuzz import defuzz
+from fuzzypass.fuzzy.fll_formula import Formula
 from fuzzypass.fuzzy.general import aggregate_mamdani
 from fuzzypass.fuzzy.hedges import fuzzylite_hedge
 from fuzzypass.fuzzy.inference import infer
@@ -227,6 +228,8 @@ class FllNetwork:
         blocks: Its rule blocks, in the order they fire.
         settings: One :class:`FllOutput` per output.
         input_locks: Per input: ``lock-range: true``.
+        formulas: The ``Function`` terms of Takagi-Sugeno outputs as (output, term,
+            formula); the term itself stands in as a ``constant``.
     """
 
     name: str
@@ -235,6 +238,7 @@ class FllNetwork:
     blocks: tuple[FllBlock, ...]
     settings: tuple[FllOutput, ...]
     input_locks: tuple[bool, ...] = field(default=())
+    formulas: tuple[tuple[int, int, Formula], ...] = field(default=())
 
     @property
     def sequential(self) -> bool:
@@ -331,7 +335,10 @@ class FllNetwork:
         out = np.empty((x.shape[0], len(self.outputs)))
         last = previous.copy()
         for o, s in enumerate(self.settings):
-            value, fired = self._defuzzify(o, x, firing)
+            if any(p == o for p, _, _ in self.formulas):
+                value, fired = self._weighted(o, x, firing, out)
+            else:
+                value, fired = self._defuzzify(o, x, firing)
             base = np.where(fired, value, s.default)
             if s.lock_range:
                 base = np.clip(base, *self.outputs[o].range)
@@ -367,6 +374,9 @@ class FllNetwork:
             for r, rule in enumerate(block.rules):
                 clauses = []
                 for k, idx in rule.clauses:
+                    if idx == 0:  # 'variable is any'
+                        clauses.append(np.ones(n))
+                        continue
                     t, code, neg = _split(idx)
                     d = inputs[k][t] if k < n_in else fuzzy[k - n_in][t]
                     clauses.append(_hedged(d, code, neg))
@@ -413,4 +423,45 @@ class FllNetwork:
                 else reduce_norm(s.aggregation or "max", np.stack(curves), axis=0, tolerance=FL_EPS)
             )
             value = defuzz(cp, cp.mamdani[o].y, agg)
+        return np.where(fired, value, np.nan), fired
+
+    def _weighted(
+        self, o: int, x: FloatArray, firing: dict[tuple[int, int], FloatArray], done: FloatArray
+    ) -> tuple[FloatArray, BoolArray]:
+        """A Takagi-Sugeno output with ``Function`` terms: fuzzylite's weighted average (or sum).
+
+        Each triggered rule adds its degree ``d`` (the consequent's hedges and NOT
+        carried on as fuzzylite does) times its term's value at ``d``: a constant,
+        a linear function of the inputs, or a formula of the inputs, of the
+        outputs defuzzified before this one (``done``, this row's values) and of
+        ``x = d``; the rules in the order of the blocks, as fuzzylite sums them.
+        """
+        n = x.shape[0]
+        terms = self.outputs[o].terms
+        formulas = {t: f for p, t, f in self.formulas if p == o}
+        values: dict[str, FloatArray | float] = {v.name: x[:, i] for i, v in enumerate(self.inputs)}
+        values.update({v.name: done[:, p] for p, v in enumerate(self.outputs[:o])})
+        num, den, fired = np.zeros(n), np.zeros(n), np.zeros(n, dtype=bool)
+        for b, block in enumerate(self.blocks):
+            for r, rule in enumerate(block.rules):
+                if rule.consequent[o] == 0:
+                    continue
+                w = firing[(b, r)]
+                d = w
+                for idx in rule.consequent[: o + 1]:
+                    if idx != 0:
+                        _, code, neg = _split(idx)
+                        d = _hedged(d, code, neg)
+                t = _split(rule.consequent[o])[0]
+                if t in formulas:
+                    z = formulas[t].evaluate({**values, "x": d})
+                elif terms[t].kind == "constant":
+                    z = np.full(n, terms[t].params[0])
+                else:  # linear: a coefficient per input, then the constant
+                    z = x @ np.asarray(terms[t].params[:-1]) + terms[t].params[-1]
+                triggered = w >= FL_EPS
+                num = num + np.where(triggered, d * z, 0.0)
+                den = den + np.where(triggered, d, 0.0)
+                fired |= triggered
+        value = num / den if self.settings[o].defuzzifier == "wtaver" else num
         return np.where(fired, value, np.nan), fired

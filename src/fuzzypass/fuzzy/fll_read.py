@@ -16,10 +16,12 @@ Example:
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field, replace
 
 from fuzzypass.fuzzy.checks import FUZZYLITE_HEDGES, params_problem
 from fuzzypass.fuzzy.file_format import FisFormatError
+from fuzzypass.fuzzy.fll_formula import Formula, FormulaError, function_term
 from fuzzypass.fuzzy.fll_network import FllBlock, FllEngine, FllNetwork, FllOutput, FllRule
 from fuzzypass.fuzzy.fll_vocabulary import (
     FLL_AS_TRAPEZOID,
@@ -41,6 +43,7 @@ _NORM_NAMES = {n.fuzzylite: n.name for n in NORMS.values() if n.fuzzylite is not
 # The hedge words fuzzypass reads -> their .fis code (the hundredths of a rule index).
 _HEDGE_CODES = {word: code for code, word in FUZZYLITE_HEDGES.items()}
 _TOLERATED = {"description", "enabled", "lock-range", "lock-previous", "default", "activation"}
+_ANY = -1  # the hedge code of a clause 'variable is any' (always true)
 
 
 @dataclass
@@ -65,6 +68,7 @@ class _Var:
     lock_previous: bool = False
     default: float = math.nan
     settings: list[tuple[str, int]] = field(default_factory=list)  # (key: value, line) that need a network
+    formulas: dict[str, tuple[Formula, int]] = field(default_factory=dict)  # Function terms: (formula, line)
 
 
 def _number(text: str, line: int, source: str | None, what: str) -> float:
@@ -130,7 +134,7 @@ class _Reader:
                 )
             elif key == "term":
                 try:
-                    var.terms.append(self.term(value, n))
+                    var.terms.append(self.term(value, n, var))
                 except FisFormatError as exc:
                     # A kind fuzzypass lacks: reported after the engine-level refusals (hybrid, Tsukamoto).
                     if "terms are not supported" not in exc.message:
@@ -205,7 +209,7 @@ class _Reader:
             resolution = int(r)
         return name, resolution, n
 
-    def term(self, value: str, n: int) -> Term:
+    def term(self, value: str, n: int, var: _Var | None = None) -> Term:
         parts = value.split()
         if len(parts) < 2:
             raise self.fail("a term needs a name and a kind ('term: name Triangle a b c')", n)
@@ -213,9 +217,13 @@ class _Reader:
         if NAME.fullmatch(name) is None or name in KEYWORDS:
             raise self.fail(f"term name {name!r} is not a name fuzzylite rules can use", n)
         if kind == "Function":
-            raise self.fail(
-                f"term {name!r}: Function terms are not supported (they need a formula parser)", n
-            )
+            if var is None or not var.output:
+                raise self.fail(f"term {name!r}: Function terms are not supported in inputs", n)
+            try:
+                var.formulas[name] = (function_term(value), n)
+            except FormulaError as exc:
+                raise self.fail(f"term {name!r}: {exc}", n) from None
+            return Term(name, "constant", (0.0,))  # its value comes from the formula
         if kind in FLL_AS_TRAPEZOID:
             return Term(name, "trapmf", self.trapezoid(name, kind, args, n))
         if kind not in FLL_TERMS:
@@ -312,6 +320,11 @@ class _Reader:
         chained = self.chained(outputs)
         if chained is not None:
             return "an output in an antecedent (chained rules)", chained
+        functions = sorted(line for o in outputs for _, line in o.formulas.values())
+        anys = [n for b in self.blocks for n, text in b.rules if re.search(r"\bis any\b", text)]
+        for what, lines in (("a Function term", functions), ("a clause 'is any'", anys)):
+            if lines:
+                return what, lines[0]
         for o, t, d in zip(outputs, types, defuzz, strict=True):
             if t != types[0]:
                 return f"hybrid engines ({' and '.join(sorted({t, types[0]}))} outputs in one engine)", d[2]
@@ -385,12 +398,26 @@ class _Reader:
             for o, d, t in zip(outputs, defuzz, types, strict=True)
         )
         locks = tuple(v.lock_range for v in inputs)
-        network = FllNetwork(self.name, ins, outs, tuple(blocks), settings, locks)
+        formulas = self.formulas(inputs, outputs)
+        network = FllNetwork(self.name, ins, outs, tuple(blocks), settings, locks, formulas)
         return FllEngine(None, defuzz[0][1], network)
+
+    def formulas(self, inputs: list[_Var], outputs: list[_Var]) -> tuple[tuple[int, int, Formula], ...]:
+        """Each Function term as (output, term, formula), checked for the names it reads."""
+        out, names = [], ([v.name for v in inputs], [v.name for v in outputs])
+        for o, var in enumerate(outputs):
+            for name, (formula, line) in var.formulas.items():
+                if (problem := formula.reads_problem(*names, o)) is not None:
+                    raise self.fail(f"term {name!r}: {problem}", line)
+                out.append((o, [t.name for t in var.terms].index(name), formula))
+        return tuple(out)
 
     def output_type(self, o: _Var, d: tuple[str, int | None, int]) -> str:
         """``mamdani``, ``sugeno`` or ``tsukamoto``: what an output's defuzzifier and terms make it."""
         kinds = {t.kind for t in o.terms}
+        if o.formulas and (d[0] not in ("wtaver", "wtsum") or o.weighted == "Tsukamoto"):
+            name, (_, line) = next(iter(o.formulas.items()))
+            raise self.fail(f"term {name!r}: Function terms are read in Takagi-Sugeno outputs only", line)
         if d[0] not in ("wtaver", "wtsum"):
             if kinds & {"constant", "linear"}:
                 raise self.fail(f"output {o.name!r}: Constant and Linear terms need WeightedAverage", d[2])
@@ -505,13 +532,17 @@ class _Reader:
             negated = False
             if words[j] == "not":
                 negated, j = True, j + 1
-            k = j
-            while j < len(words) and words[j] in HEDGE_WORDS:
-                j += 1
-            code = self.hedge(words[k:j], words[j] if j < len(words) else "", n)
-            if j >= len(words):
-                raise self.fail(f"incomplete {part}: expected a term after {var!r} is", n)
-            out.append((var, negated, words[j], code))
+            alone = words[j + 1 : j + 2] in ([], *([w] for w in joiners))
+            if words[j] == "any" and not negated and part == "antecedent" and alone:
+                out.append((var, False, "", _ANY))  # fuzzylite's Any hedge alone: always true
+            else:
+                k = j
+                while j < len(words) and words[j] in HEDGE_WORDS:
+                    j += 1
+                code = self.hedge(words[k:j], words[j] if j < len(words) else "", n)
+                if j >= len(words):
+                    raise self.fail(f"incomplete {part}: expected a term after {var!r} is", n)
+                out.append((var, negated, words[j], code))
             i = j + 1
             if i == len(words):
                 return out, joins
@@ -526,7 +557,7 @@ class _Reader:
         """The ``.fis`` hedge code of the hedge words of a clause (0: none)."""
         text = " ".join(hedges)
         if "any" in hedges:
-            raise self.fail("'is any' (fuzzylite's Any hedge: always true) is not supported", n)
+            raise self.fail("'any' (fuzzylite's Any hedge) is read alone only ('variable is any')", n)
         if after == "not":
             raise self.fail(
                 f"'{text} not' (a hedge before 'not') is not supported: a clause is "
@@ -548,6 +579,8 @@ class _Reader:
                 raise self.fail(f"unknown {role} variable {var!r}", n)
             if idx[k] != 0:
                 raise self.fail(f"{role} {var!r} appears twice in the rule", n)
+            if code == _ANY:  # index 0: always true in an engine of blocks (which every 'is any' makes)
+                continue
             names = [t.name for t in variables[k].terms]
             if term not in names:
                 raise self.fail(f"{role} {var!r} has no term {term!r}", n)
