@@ -8,7 +8,18 @@ import numpy as np
 import pytest
 
 import fuzzypass
-from fuzzypass.fuzzy import BUILTIN_SYSTEMS, builtin_path, load_system, membership, norms, system
+from fuzzypass.fuzzy import (
+    BUILTIN_SYSTEMS,
+    PASS_SYSTEMS,
+    TYPE2_SYSTEMS,
+    FisFormatError,
+    builtin_path,
+    load_pass_system,
+    load_system,
+    membership,
+    norms,
+    system,
+)
 from fuzzypass.fuzzy.membership import MEMBERSHIP, MEMBERSHIP_KINDS, MembershipKind, evaluate_term
 from fuzzypass.fuzzy.norms import NORMS, T_NORM_NAMES, Norm, binary_norm, identity, reduce_norm
 
@@ -214,9 +225,16 @@ DATA = Path(fuzzypass.__file__).parent / "data"
 
 
 def test_the_shipped_systems_are_the_data_folders_files() -> None:
-    assert sorted(BUILTIN_SYSTEMS.values()) == sorted(p.name for p in DATA.glob("*.fis"))
-    assert len(set(BUILTIN_SYSTEMS.values())) == len(BUILTIN_SYSTEMS)
+    assert sorted(PASS_SYSTEMS.values()) == sorted(p.name for p in DATA.glob("*.fis"))
+    assert len(set(PASS_SYSTEMS.values())) == len(PASS_SYSTEMS)
+    assert PASS_SYSTEMS == {**BUILTIN_SYSTEMS, **TYPE2_SYSTEMS} and not set(BUILTIN_SYSTEMS) & set(
+        TYPE2_SYSTEMS
+    )
     assert fuzzypass.PAPER.default_system in BUILTIN_SYSTEMS
+    for name in TYPE2_SYSTEMS:  # type-2: read by load_pass_system, fitting the paper's model
+        assert fuzzypass.PAPER.check(load_pass_system(name)) == (0.0, 20.0)
+        with pytest.raises(FisFormatError, match="load_pass_system"):
+            load_system(name)
 
 
 @pytest.mark.parametrize("name", list(BUILTIN_SYSTEMS))

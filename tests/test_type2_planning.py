@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import fuzzypass
-from fuzzypass.analysis import input_ranges, settled
+from fuzzypass.analysis import input_ranges
 from fuzzypass.cli import main
 from fuzzypass.evaluation import evaluate_policies
 from fuzzypass.fuzzy import (
@@ -81,7 +81,7 @@ def test_the_plan_is_the_best_of_type2_evaluate_over_its_own_candidates(
         valid = d.valid[0]
         rows = np.clip(d.inputs[0][valid], input_ranges(t2)[:, 0], input_ranges(t2)[:, 1])
         want = np.full(valid.shape, -np.inf)
-        want[valid] = evaluate(t2, rows)[:, 0]  # recomputed from the plan's own inputs (not settled)
+        want[valid] = evaluate(t2, rows)[:, 0]  # recomputed from the plan's own inputs
         np.testing.assert_allclose(d.grades[0][valid], want[valid], rtol=0, atol=1e-9)
         best = fuzzypass.plan(scene, t2, physics=physics).best
         per_receiver = want.max(axis=1)
@@ -128,8 +128,11 @@ def test_big_batches_on_threads_have_the_same_bits(t2: Type2System) -> None:
     x = rng.uniform([0, 0, 0, 0], [18, 6, 6, 18], size=(2 * SORT_BLOCK + 1234, 4))
     one = PAPER.grades(t2, x, jobs=1)
     assert np.array_equal(PAPER.grades(t2, x, jobs=2), one)
-    assert np.array_equal(one, settled(t2, evaluate(t2, x))[:, 0])  # the grades, settled
-    assert np.abs(one - evaluate(t2, x)[:, 0]).max() <= 2.0**-33  # half a step of the grid
+    assert np.array_equal(one, evaluate(t2, x)[:, 0])
+    # every row the same bits alone, in pieces of any size, and in the whole batch
+    pieces = np.concatenate([PAPER.grades(t2, x[i : i + 37], jobs=1) for i in range(0, len(x), 37)])
+    assert np.array_equal(pieces, one)
+    assert np.array_equal([PAPER.grades(t2, x[i : i + 1], jobs=1)[0] for i in range(0, 400, 7)], one[:400:7])
 
 
 # --------------------------------------------------------------------------- evaluation

@@ -69,7 +69,6 @@ __all__ = [
     "input_ranges",
     "rate_candidates",
     "robust_pick",
-    "settled",
     "system_outputs",
     "type1_form",
 ]
@@ -409,7 +408,9 @@ def system_outputs(
     Type-1: :func:`fuzzypass.fuzzy.infer` (a batch of :data:`~fuzzypass.parallel.MIN_THREAD_ROWS`
     rows or more on ``jobs`` threads, :func:`~fuzzypass.parallel.evaluate_rows`); type-2: the
     crisp outputs of :func:`fuzzypass.fuzzy.type2.evaluate` (big batches on threads,
-    :func:`~fuzzypass.fuzzy.type2.evaluate_threaded`), :func:`settled`. Threads give the same bits.
+    :func:`~fuzzypass.fuzzy.type2.evaluate_threaded`). A row gets the same bits alone, in any
+    batch and on threads (the type reduction sums in point order:
+    :func:`~fuzzypass.fuzzy.type_reduction.interval_ends`), so plans do not depend on batching.
 
     Raises:
         ValueError: A type-2 system with ``compat`` other than ``"matlab"``.
@@ -425,37 +426,8 @@ def system_outputs(
         problem = compat_refusal(system, compat)
         if problem is not None:
             raise ValueError(problem)
-        return settled(system, evaluate_threaded(system, rows, resolve_jobs(jobs) if threaded else 1))
+        return evaluate_threaded(system, rows, resolve_jobs(jobs) if threaded else 1)
     if threaded:
         return evaluate_rows(system, rows, compat=compat, jobs=jobs)
     out: FloatArray = infer(system, rows, compat=compat).outputs
-    return out
-
-
-#: The grid a type-2 grade is settled on: a power of two about this fraction of its output's range.
-SETTLE = 2.0**-36
-
-
-def settled(system: Type2System, y: FloatArray) -> FloatArray:
-    """Type-2 outputs (N, n_outputs) rounded to a grid of about :data:`SETTLE` of each output's range.
-
-    The grid's step is a power of two (``2**-32`` for a range of 0..20, 2.3e-10), so whole and
-    dyadic values (a plateau's grade, 2.0 or 18.0) are on it.
-
-    The fast form's sums differ in the last bits (about 1e-15 of the range) with the rows that
-    share a chunk, which a plan of one scene, of many (:func:`~fuzzypass.planner.plan_many`) and
-    an evaluation on workers group differently; such differences break the planner's ties
-    (equal grades: the smallest move) and so change choices. On this grid the noise almost
-    never crosses a step (for ties, the plateaus' values, never), and a grade moves by at most
-    half a step.
-
-    Example:
-        >>> from fuzzypass.fuzzy import load_pass_system
-        >>> t2 = load_pass_system("paper-type2")
-        >>> settled(t2, np.array([[2.0 - 4e-16], [2.0 + 8e-16]])).tolist()
-        [[2.0], [2.0]]
-    """
-    span = np.array([v.range[1] - v.range[0] for v in system.outputs], dtype=np.float64)
-    step = np.exp2(np.floor(np.log2(span * SETTLE)))
-    out: FloatArray = np.round(y / step) * step
     return out

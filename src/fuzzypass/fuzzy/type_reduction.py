@@ -105,24 +105,28 @@ def interval_ends(
     """
     w, n = upper.shape
     # (N, 4, n): d and y d, then both upside down (their prefix sums are the suffix sums), the
-    # all-lower sums added to the first row of each, then prefix sums by doubling steps
+    # all-lower sums added to the first row of each, then running sums down the points. Every sum
+    # runs in point order, one point after the other, so the points of zero weight before a
+    # row's first weight or after its last change no bit: a row gets the same ends in any window
+    # that holds its weights (a plan of one scene, of many and on workers batch rows differently).
+    # One step per point, each over every row: at most N steps, far faster than numpy's
+    # accumulate along the first axis or log2(N) doubling passes over the whole array.
     if work is None:
         work = (np.empty(4 * w * n), np.empty(4 * w * n))
     sums = work[0][: 4 * w * n].reshape(w, 4, n)
     np.subtract(upper, lower, out=sums[:, 0])
     np.multiply(sums[:, 0], y, out=sums[:, 1])
     sums[:, 2:] = sums[::-1, :2]
-    points = np.ascontiguousarray(y[:, 0])
-    base = np.ones(w) @ lower, points @ lower
+    terms = work[1][: 2 * w * n].reshape(w, 2, n)  # lower and y lower, summed in point order
+    terms[:, 0] = lower
+    np.multiply(lower, y, out=terms[:, 1])
+    for k in range(1, w):
+        np.add(terms[k], terms[k - 1], out=terms[k])
+    base = terms[-1, 0], terms[-1, 1]  # the all-lower sums
     sums[0, 0::2] += base[0]
     sums[0, 1::2] += base[1]
-    spare = work[1][: 4 * w * n].reshape(w, 4, n)
-    step = 1
-    while step < w:  # log2(N) steps over the whole array, from one buffer to the other
-        spare[:step] = sums[:step]
-        np.add(sums[step:], sums[:-step], out=spare[step:])
-        sums, spare = spare, sums
-        step *= 2
+    for k in range(1, w):
+        np.add(sums[k], sums[k - 1], out=sums[k])
     with np.errstate(invalid="ignore", divide="ignore"):
         averages = sums[:, 1::2] / sums[:, 0::2]  # (N, 2, n): upper weights left of k, right of k
         every_lower = base[1] / base[0]  # the left end's k = 0, the right end's k = N
