@@ -42,7 +42,7 @@ from __future__ import annotations
 
 import threading
 from collections import OrderedDict
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import NamedTuple
 
 import numpy as np
@@ -155,6 +155,7 @@ class Type2System:
     input_lowers: tuple[tuple[LowerMF, ...], ...]
     output_lowers: tuple[tuple[LowerMF, ...], ...]
     type_reduction: str = "karnikmendel"
+    _valid: bool = field(default=False, init=False, compare=False, repr=False)  # validate() passed
 
     @property
     def name(self) -> str:
@@ -198,12 +199,18 @@ class Type2System:
     def validate(self) -> None:
         """Check the description is consistent.
 
+        A system found consistent is not checked again (it is immutable; ``replace`` makes a
+        new one, checked anew).
+
         Raises:
             SystemError_: Naming the first problem found.
         """
+        if self._valid:
+            return
         problem = self.problem()
         if problem is not None:
             raise SystemError_(problem)
+        object.__setattr__(self, "_valid", True)
 
     def problem(self) -> str | None:
         """The first problem of the description in words (``None``: it is consistent)."""

@@ -191,7 +191,7 @@ class _Scratch:
         return cls(
             np.empty(tp.plan.n_rows * 2 * n),
             np.empty(k * p * 2 * n),
-            (np.empty(4 * p * n), np.empty(4 * p * n)),
+            (np.empty(6 * p * n), np.empty(0)),
         )
 
 

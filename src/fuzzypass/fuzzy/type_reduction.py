@@ -94,7 +94,7 @@ def interval_ends(
         y: (N, 1) points, ascending.
         lower: (N, n) lower weight bounds, ``0 <= lower``.
         upper: (N, n) upper weight bounds, ``lower <= upper``.
-        work: Two flat scratch arrays of at least ``4 N n`` floats each (``None``: new ones).
+        work: Scratch: the first a flat array of at least ``6 N n`` floats (``None``: new ones).
 
     Example:
         >>> y = np.array([[0.0], [1.0], [2.0], [3.0]])
@@ -104,31 +104,27 @@ def interval_ends(
         11.0 16.0
     """
     w, n = upper.shape
-    # (N, 4, n): d and y d, then both upside down (their prefix sums are the suffix sums), the
-    # all-lower sums added to the first row of each, then running sums down the points. Every sum
-    # runs in point order, one point after the other, so the points of zero weight before a
-    # row's first weight or after its last change no bit: a row gets the same ends in any window
-    # that holds its weights (a plan of one scene, of many and on workers batch rows differently).
-    # One step per point, each over every row: at most N steps, far faster than numpy's
-    # accumulate along the first axis or log2(N) doubling passes over the whole array.
+    # (N, 6, n): d and y d, both upside down (their prefix sums are the suffix sums), lower and
+    # y lower, then running sums down the points; the all-lower sums are the last running sums
+    # of the last two. Every sum runs in point order, one point after the other, so the points
+    # of zero weight before a row's first weight or after its last change no bit: a row gets the
+    # same ends in any window that holds its weights (a plan of one scene, of many and on
+    # workers batch rows differently). One step per point, each over every row: far faster than
+    # numpy's accumulate along the first axis or log2(N) doubling passes over the whole array.
     if work is None:
-        work = (np.empty(4 * w * n), np.empty(4 * w * n))
-    sums = work[0][: 4 * w * n].reshape(w, 4, n)
+        work = (np.empty(6 * w * n), np.empty(0))
+    sums = work[0][: 6 * w * n].reshape(w, 6, n)
     np.subtract(upper, lower, out=sums[:, 0])
     np.multiply(sums[:, 0], y, out=sums[:, 1])
-    sums[:, 2:] = sums[::-1, :2]
-    terms = work[1][: 2 * w * n].reshape(w, 2, n)  # lower and y lower, summed in point order
-    terms[:, 0] = lower
-    np.multiply(lower, y, out=terms[:, 1])
-    for k in range(1, w):
-        np.add(terms[k], terms[k - 1], out=terms[k])
-    base = terms[-1, 0], terms[-1, 1]  # the all-lower sums
-    sums[0, 0::2] += base[0]
-    sums[0, 1::2] += base[1]
+    sums[:, 2:4] = sums[::-1, :2]
+    sums[:, 4] = lower
+    np.multiply(lower, y, out=sums[:, 5])
     for k in range(1, w):
         np.add(sums[k], sums[k - 1], out=sums[k])
+    base = sums[-1, 4], sums[-1, 5]  # the all-lower sums
     with np.errstate(invalid="ignore", divide="ignore"):
-        averages = sums[:, 1::2] / sums[:, 0::2]  # (N, 2, n): upper weights left of k, right of k
+        # (N, 2, n): upper weights left of k, right of k
+        averages = (sums[:, 1:4:2] + base[1]) / (sums[:, 0:4:2] + base[0])
         every_lower = base[1] / base[0]  # the left end's k = 0, the right end's k = N
     y_l = np.fmin(np.fmin.reduce(averages[:, 0], axis=0), every_lower)
     y_r = np.fmax(np.fmax.reduce(averages[:, 1], axis=0), every_lower)
