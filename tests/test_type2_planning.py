@@ -197,3 +197,28 @@ def test_cli_evaluate_type2_on_one_and_two_workers_is_identical() -> None:
     one_, two_ = json.loads(one), json.loads(two)
     assert one_["policies"] == two_["policies"] and one_["calibration"] == two_["calibration"]
     assert "fuzzy-dynamic" in one_["policies"]
+
+
+def test_replay_and_the_pages_server_take_a_type2_system(tmp_path: Path, t2: Type2System) -> None:
+    from fastapi.testclient import TestClient
+
+    from fuzzypass.web.app import create_app
+    from fuzzypass.world.sources.ssl_game import write_game_log
+
+    log = tmp_path / "game.log"
+    write_game_log(str(log), 2.0, players=4, cameras=1, seed=3)
+    code, out, err = run("replay", str(log), "--team", "yellow", "--fis", "paper-type2")
+    lines = [json.loads(line) for line in out.splitlines()]
+    assert code == 0 and lines, err
+    planned = [line for line in lines if line["plan"] is not None]
+    assert planned and all(
+        0.0 <= line["plan"]["best"]["grade"] <= 20.0 for line in planned if line["plan"]["best"]
+    )
+    text = Path(builtin_path("paper-type2")).read_text().replace("[1],[0.2 0.2]", "[1],[1.5 0.2]", 1)
+    broken = tmp_path / "broken.fis"
+    broken.write_text(text)
+    code, _, err = run("replay", str(log), "--team", "yellow", "--fis", str(broken))
+    assert code == 2 and "broken.fis, line" in err and "Traceback" not in err
+    # serve --fis FILE hands the system to the app: the page shows it as type-2
+    body = TestClient(create_app(system=t2)).get("/api/system").json()
+    assert body["type2"] is True and body["type_reduction"] == "karnikmendel"

@@ -69,7 +69,7 @@ from typing import IO, TYPE_CHECKING, Any
 import numpy as np
 
 from fuzzypass.chips import check_model as check_chip_model
-from fuzzypass.fuzzy import FuzzySystem, load_system
+from fuzzypass.fuzzy import PassSystem, load_system
 from fuzzypass.hysteresis import HOLD, Choice, HoldRule, hold_choice
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.physics import Physics, RealisticPhysics, get_physics
@@ -207,7 +207,7 @@ class Decider:
     def __init__(
         self,
         world: WorldModel,
-        system: FuzzySystem | None = None,
+        system: PassSystem | None = None,
         *,
         dynamic: bool = True,
         physics: Physics | str | None = None,

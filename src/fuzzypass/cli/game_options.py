@@ -32,9 +32,9 @@ from fuzzypass.cli.options import (
     float_in,
     int_in,
     model_of,
-    pass_system,
     physics_of,
 )
+from fuzzypass.cli.pass_systems import plan_system
 from fuzzypass.fuzzy.text import printable
 
 if TYPE_CHECKING:
@@ -173,7 +173,7 @@ def decider_of(args: argparse.Namespace, io: Streams) -> Decider:
 
     model = model_of(args)
     physics = game_physics(args)
-    system = pass_system(args.fis, model, io, measured=physics == "measured")
+    system = plan_system(args.fis, model, io, measured=physics == "measured")
     try:
         world = WorldModel(team=args.team, side=args.side, preset=args.field)
     except ValueError as exc:

@@ -40,7 +40,7 @@ if TYPE_CHECKING:
 __all__ = ["plan_system", "tunable_system"]
 
 
-def plan_system(arg: str | None, model: PassModel, io: Streams) -> PassSystem:
+def plan_system(arg: str | None, model: PassModel, io: Streams, *, measured: bool = False) -> PassSystem:
     """The system ``--fis`` names (the model's default for ``None``), type-1 or interval type-2, checked.
 
     Type-1 names and ``.fll`` files go through :func:`~fuzzypass.cli.options.pass_system`;
@@ -54,7 +54,7 @@ def plan_system(arg: str | None, model: PassModel, io: Streams) -> PassSystem:
     from fuzzypass.model import ModelError
 
     if arg is None or arg in BUILTIN_SYSTEMS or arg.lower().endswith(".fll"):
-        return pass_system(arg, model, io)
+        return pass_system(arg, model, io, measured=measured)
     try:
         system = load_pass_system(arg)
         problem = compat_problem(system, "matlab") if isinstance(system, FuzzySystem) else None

@@ -45,8 +45,8 @@ from fuzzypass.cli.options import (
     int_in,
     join_ray,
     model_of,
-    pass_system,
 )
+from fuzzypass.cli.pass_systems import plan_system
 from fuzzypass.fuzzy.text import printable
 
 if TYPE_CHECKING:
@@ -144,7 +144,7 @@ def _replay_job(args: argparse.Namespace, io: Streams) -> ReplayJob:
         raise UsageError("--part-seconds: --physics measured learns from whole logs; a part starts again")
     spec = DeciderSpec(
         team="yellow" if both else args.team, side=args.side, preset=args.field,
-        system=pass_system(args.fis, model, io, measured=physics == "measured"), model=model,
+        system=plan_system(args.fis, model, io, measured=physics == "measured"), model=model,
         physics=physics, dynamic=not args.static, hold=HOLD if args.hold is None else args.hold,
         shots=args.shots, chips=args.chips,
     )  # fmt: skip

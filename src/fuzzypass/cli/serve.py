@@ -35,10 +35,11 @@ from fuzzypass.cli.options import (
     model_of,
     pass_system,
 )
+from fuzzypass.cli.pass_systems import plan_system
 
 if TYPE_CHECKING:
     from fuzzypass.budget import Limits
-    from fuzzypass.fuzzy import FuzzySystem
+    from fuzzypass.fuzzy import PassSystem
     from fuzzypass.games import DeciderSpec, GameLog
     from fuzzypass.model import PassModel
     from fuzzypass.web.live_feed import LiveFeed
@@ -115,7 +116,7 @@ def _cmd_serve(args: argparse.Namespace, io: Streams) -> int:
         raise UsageError(f"--port must be in 1..65535, got {args.port}")
     limits = _serve_limits(args)
     model = model_of(args)
-    system = pass_system(args.fis, model, io) if args.fis is not None else None
+    system = plan_system(args.fis, model, io) if args.fis is not None else None
     try:
         from fuzzypass.web import serve
     except ImportError as exc:
@@ -152,7 +153,7 @@ def _cmd_serve(args: argparse.Namespace, io: Streams) -> int:
 
 
 def _serve_games(
-    args: argparse.Namespace, io: Streams, model: PassModel, system: FuzzySystem | None
+    args: argparse.Namespace, io: Streams, model: PassModel, system: PassSystem | None
 ) -> tuple[LiveFeed | None, GameLog | None, DeciderSpec | None]:
     """``serve --live`` and ``--log``: the live feed (sockets open), the indexed log, the replay decider."""
     stream_options = ("vision", "tracker", "interface")
@@ -171,7 +172,7 @@ def _serve_games(
 
 
 def _game_decider(
-    args: argparse.Namespace, io: Streams, model: PassModel, system: FuzzySystem | None
+    args: argparse.Namespace, io: Streams, model: PassModel, system: PassSystem | None
 ) -> DeciderSpec:
     """The decider of the watched games (the server's system, else the model's), checked now.
 

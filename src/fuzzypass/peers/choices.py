@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from fuzzypass.fuzzy import FuzzySystem
+from fuzzypass.fuzzy import PassSystem
 from fuzzypass.model import PassModel
 from fuzzypass.peers import thunderbots, tigers
 from fuzzypass.physics import Physics
@@ -38,7 +38,7 @@ PEERS: dict[str, Callable[[SceneBatch, FloatArray, BoolArray], tuple[IndexArray,
 
 def peer_choices(
     scene: Scenario,
-    system: FuzzySystem | None = None,
+    system: PassSystem | None = None,
     *,
     model: PassModel | str | None = None,
     physics: Physics | str | None = None,
