@@ -10,7 +10,7 @@ import pytest
 
 from fuzzypass.fuzzy import fis, load_system
 from fuzzypass.fuzzy.file_format import FisFormatError
-from fuzzypass.fuzzy.system import FuzzySystem, Rule, SystemError_, Variable
+from fuzzypass.fuzzy.system import FuzzySystem, Rule, SystemError_, Term, Variable
 from fuzzypass.fuzzy.type2 import (
     LowerMF,
     Type2System,
@@ -325,3 +325,27 @@ def test_interval_ends_is_the_exhaustive_interval_column_by_column() -> None:
     for col in range(1, 200, 7):
         want = exhaustive(y[:, 0], lower[:, col], upper[:, col])
         assert abs(yl[col] - want[0]) < 1e-12 and abs(yr[col] - want[1]) < 1e-12
+
+
+@pytest.mark.parametrize("kind", ["constant", "linear"])
+@pytest.mark.parametrize("method", TYPE_REDUCTIONS)
+def test_sugeno_fast_reduction_equals_each_methods_iteration(kind: str, method: str) -> None:
+    paper = load_system("paper")
+    out = paper.outputs[0]
+    rng = np.random.default_rng(5)
+    if kind == "constant":  # sorted once for every row
+        terms = tuple(Term(t.name, "constant", (float(t.params[1]),)) for t in out.terms)
+    else:  # each row its own order of the rules' values
+        terms = tuple(Term(t.name, "linear", tuple(rng.normal(size=5).round(3))) for t in out.terms)
+    sugeno = paper.with_(
+        type="sugeno", outputs=(Variable(out.name, out.range, terms),), defuzz_method="wtaver",
+        imp_method="prod", agg_method="sum",
+    )  # fmt: skip
+    low = LowerMF(0.9, (0.1, 0.1))
+    s = Type2System(sugeno, tuple(tuple(low for _ in v.terms) for v in sugeno.inputs), (), method)
+    x = rows_for(s, 2000, 7)
+    fast, general = evaluate_interval(s, x), evaluate_interval(s, x, fast=False)
+    for a, b in zip(fast, general, strict=True):
+        assert np.array_equal(np.isnan(a), np.isnan(b))
+        assert np.nanmax(np.abs(a - b)) < 1e-12
+    assert fast.y_l[1, 0] == fast.y_r[1, 0] == 10.0 and np.all(fast.y_l[2:] <= fast.y_r[2:])

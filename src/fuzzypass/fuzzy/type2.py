@@ -53,7 +53,7 @@ from fuzzypass.fuzzy.membership import MEMBERSHIP_KINDS, evaluate_term
 from fuzzypass.fuzzy.norms import binary_norm, identity, reduce_norm
 from fuzzypass.fuzzy.system import FuzzySystem, Rule, SystemError_, Variable
 from fuzzypass.fuzzy.type2_fast import LowerSpec, Type2Plan, evaluate_fast, lower_degrees, plan_type2
-from fuzzypass.fuzzy.type_reduction import TYPE_REDUCTIONS, reduce_interval
+from fuzzypass.fuzzy.type_reduction import TYPE_REDUCTIONS, interval_ends, reduce_interval
 from fuzzypass.util import FloatArray
 
 __all__ = [
@@ -291,25 +291,29 @@ def firing_interval(system: Type2System, x: FloatArray) -> tuple[FloatArray, Flo
     s = system.upper
     degrees = input_degrees(system, x)
     ante = np.array([r.antecedent for r in s.rules], dtype=np.intp).reshape(len(s.rules), s.n_inputs)
+    connection = np.array([r.connection for r in s.rules])
+    # a clause that is not in a rule holds its norm's neutral element (1 for AND, 0 for OR)
+    ident = np.where(connection == 2, identity(s.or_method), identity(s.and_method))[:, None]
     lo = np.empty((len(s.rules), s.n_inputs, x.shape[0]))
     up = np.empty_like(lo)
     for i, (d_lo, d_up) in enumerate(degrees):
         idx = np.abs(ante[:, i]) - 1
         neg = (ante[:, i] < 0)[:, None]
+        care = (idx >= 0)[:, None]
         a_lo, a_up = d_lo[np.maximum(idx, 0)], d_up[np.maximum(idx, 0)]
-        lo[:, i] = np.where(neg, 1.0 - a_up, a_lo)  # NOT swaps the ends
-        up[:, i] = np.where(neg, 1.0 - a_lo, a_up)
+        lo[:, i] = np.where(care, np.where(neg, 1.0 - a_up, a_lo), ident)  # NOT swaps the ends
+        up[:, i] = np.where(care, np.where(neg, 1.0 - a_lo, a_up), ident)
     weights = np.array([r.weight for r in s.rules])[:, None]
     f_lo = np.empty((len(s.rules), x.shape[0]))
     f_up = np.empty_like(f_lo)
-    for connection, method in ((1, s.and_method), (2, s.or_method)):
-        rules = np.array([r.connection == connection for r in s.rules], dtype=bool)
-        if not rules.any():
-            continue
-        care = (ante[rules] != 0)[:, :, None]
-        ident = identity(method)
-        f_lo[rules] = reduce_norm(method, np.where(care, lo[rules], ident), axis=1)
-        f_up[rules] = reduce_norm(method, np.where(care, up[rules], ident), axis=1)
+    for kind, method in ((1, s.and_method), (2, s.or_method)):
+        rules = connection == kind
+        if rules.all():  # no copy of the clauses
+            f_lo[:] = reduce_norm(method, lo, axis=1)
+            f_up[:] = reduce_norm(method, up, axis=1)
+        elif rules.any():
+            f_lo[rules] = reduce_norm(method, lo[rules], axis=1)
+            f_up[rules] = reduce_norm(method, up[rules], axis=1)
     return f_lo * weights, f_up * weights
 
 
@@ -360,9 +364,14 @@ def _mamdani_output(
 
 
 def _sugeno_output(
-    system: Type2System, j: int, x: FloatArray, f_lo: FloatArray, f_up: FloatArray
+    system: Type2System, j: int, x: FloatArray, f_lo: FloatArray, f_up: FloatArray, *, fast: bool = False
 ) -> tuple[FloatArray, FloatArray]:
-    """``(y_l, y_r)`` (n,) of Sugeno output ``j``: the rule values' interval weighted average."""
+    """``(y_l, y_r)`` (n,) of Sugeno output ``j``: the rule values' interval weighted average.
+
+    ``fast``: the extremes over every switch point (:func:`~.type_reduction.interval_ends`,
+    where every method ends), with constant consequents sorted once for all rows; else the
+    type reduction method's own iteration (:func:`~.type_reduction.reduce_interval`).
+    """
     s = system.upper
     v = s.outputs[j]
     cons = np.array([r.consequent[j] for r in s.rules], dtype=np.intp)
@@ -370,15 +379,23 @@ def _sugeno_output(
     n = x.shape[0]
     if active.size == 0:
         return np.full(n, np.nan), np.full(n, np.nan)
+    terms = [v.terms[abs(int(cons[rule])) - 1] for rule in active]
+    if fast and all(t.kind == "constant" for t in terms):  # one order of the rules for every row
+        values = np.array([t.params[0] for t in terms])
+        order = np.argsort(values, kind="stable")
+        return interval_ends(values[order][:, None], f_lo[active[order]], f_up[active[order]])
     z = np.empty((n, active.size))
-    for k, rule in enumerate(active):  # a loop over rules, not rows
-        t = v.terms[abs(int(cons[rule])) - 1]
+    for k, t in enumerate(terms):  # a loop over rules, not rows
         spec = MEMBERSHIP_KINDS[t.kind]
         z[:, k] = spec.function(x if spec.on_rows else x[:, 0], t.params)
     order = np.argsort(z, axis=1, kind="stable")
     zs = np.take_along_axis(z, order, axis=1)
     lo = np.take_along_axis(f_lo[active].T, order, axis=1)
     up = np.take_along_axis(f_up[active].T, order, axis=1)
+    if fast:  # the rules' values ascend down each column
+        return interval_ends(
+            np.ascontiguousarray(zs.T), np.ascontiguousarray(lo.T), np.ascontiguousarray(up.T)
+        )
     return reduce_interval(zs, lo, up, system.type_reduction)
 
 
@@ -453,7 +470,7 @@ def evaluate_interval(
         if system.type == "mamdani":
             lo, hi = _mamdani_output(system, j, f_lo, f_up, points)
         else:
-            lo, hi = _sugeno_output(system, j, x, f_lo, f_up)
+            lo, hi = _sugeno_output(system, j, x, f_lo, f_up, fast=fast)
         middle = (v.range[0] + v.range[1]) / 2.0
         y_l[:, j] = np.where(np.isnan(lo), middle, lo)
         y_r[:, j] = np.where(np.isnan(hi), middle, hi)
