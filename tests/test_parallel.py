@@ -100,9 +100,9 @@ def test_evaluate_rows_on_threads_gives_the_same_bits(monkeypatch: pytest.Monkey
 
 
 def test_grade_map_is_the_same_whatever_the_jobs(monkeypatch: pytest.MonkeyPatch) -> None:
-    import fuzzypass.model as model
+    import fuzzypass.analysis as analysis
 
-    monkeypatch.setattr(model, "MIN_THREAD_ROWS", 100)
+    monkeypatch.setattr(analysis, "MIN_THREAD_ROWS", 100)
     monkeypatch.setattr(par, "MIN_THREAD_ROWS", 100)
     scene = fuzzypass.random_scenario(4)
     a = fuzzypass.grade_map(scene, 60, 40, jobs=1).grades

@@ -14,8 +14,9 @@ then z is w with 0.5``; the hedges ``seldom``, ``somewhat``, ``very``,
 :data:`~fuzzypass.fuzzy.checks.FUZZYLITE_HEDGES`), fuzzylite's norm names and
 the defuzzifier's resolution. Everything else is a
 :class:`~fuzzypass.fuzzy.fis.FisFormatError` that names the line and the
-missing part (``any``, a hedge before ``not``, ``Function`` terms, a disabled
-variable or block, activations other than ``General``, ...).
+missing part (``any`` beside other words, a hedge before ``not``, ``Function``
+terms outside Takagi-Sugeno outputs, a disabled variable or block, activations
+other than ``General``, ...).
 
 An engine with one rule block and outputs of one kind and defuzzifier is a
 :class:`~fuzzypass.fuzzy.system.FuzzySystem` (``read(text).system``, and what
@@ -106,10 +107,10 @@ def read(text: str, *, source: str | None = None) -> FllEngine:
         FisFormatError: Naming the line and what is wrong or not supported.
 
     Example:
-        >>> read("InputVariable: x\n range: 0 1\n term: a Function x*x")  # doctest: +ELLIPSIS
+        >>> read("InputVariable: x\n range: 0 1\n term: a Function x*x")
         Traceback (most recent call last):
             ...
-        fuzzypass.fuzzy.fis.FisFormatError: line 3: term 'a': Function terms are not supported (...)
+        fuzzypass.fuzzy.fis.FisFormatError: line 3: term 'a': Function terms are not supported in inputs
     """
     if len(text) > MAX_BYTES:
         raise FisFormatError(f"text is larger than {MAX_BYTES} characters", None, source)
