@@ -667,12 +667,12 @@ def test_page_refuses_fuzzylites_kinds_it_cannot_plan_with() -> None:
 @pytest.mark.parametrize("path", EXAMPLE_FILES, ids=_example_id)
 def test_debian_examples_round_trip(path: Path) -> None:
     """FLL -> system -> FLL, and system -> .fis -> system in fuzzylite mode (its kinds and Tsukamoto too)."""
-    try:
-        engine = fll.read(path.read_text(), source=_example_id(path))
-    except FisFormatError:
-        pytest.skip("refused (test_examples_are_there lists why)")
-    if engine.system is None:
-        pytest.skip("an engine of rule blocks: the writer writes single systems")
+    engine = fll.read(path.read_text(), source=_example_id(path))  # all 31 are read
+    if engine.system is None:  # an engine of rule blocks: written by dumps_engine, read back equal
+        text = fll.dumps_engine(engine)
+        assert repr(fll.read(text).network) == repr(engine.network)  # repr: a default of NaN
+        assert fll.dumps_engine(fll.read(text)) == text
+        return
     s = engine.system
     text = fll.dumps(s, resolution=engine.resolution or 100)
     assert fll.read(text) == engine

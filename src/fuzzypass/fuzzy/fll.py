@@ -31,7 +31,9 @@ naming what makes it one, since it is no single system.
 
 The writer produces fuzzylite's layout, with numbers in ``repr`` precision,
 so ``loads(dumps(s)) == s`` for every system FLL can express (``version`` is
-``None`` after reading).
+``None`` after reading); :func:`dumps_engine` writes what :func:`read` gives,
+an engine of rule blocks too, which reads back to the same bits
+(:mod:`fuzzypass.fuzzy.fll_engine_write`).
 
 This module is the format's public face: the reader is in
 :mod:`fuzzypass.fuzzy.fll_read`, the writer (:func:`dumps`, :func:`dump`) in
@@ -74,6 +76,7 @@ from pathlib import Path
 
 from fuzzypass.fuzzy import fll_read
 from fuzzypass.fuzzy.file_format import MAX_BYTES, FisFormatError, check_compat
+from fuzzypass.fuzzy.fll_engine_write import dump_engine, dumps_engine
 from fuzzypass.fuzzy.fll_read import FllEngine
 from fuzzypass.fuzzy.fll_vocabulary import FLL_AS_TRAPEZOID, FLL_DEFUZZIFIERS, FLL_TERMS
 from fuzzypass.fuzzy.fll_write import dump, dumps
@@ -85,7 +88,9 @@ __all__ = [
     "FLL_TERMS",
     "FllEngine",
     "dump",
+    "dump_engine",
     "dumps",
+    "dumps_engine",
     "load",
     "load_text",
     "loads",

@@ -23,17 +23,23 @@ from fuzzypass.fuzzy.system import FuzzySystem, Rule, Term, Variable
 from fuzzypass.fuzzy.tsukamoto import FAR as _FAR
 from fuzzypass.util import atomic_write
 
-__all__ = ["dump", "dumps"]
+__all__ = ["FLL_NORM", "dump", "dumps", "fll_number", "term_text"]
 
 _FIS_TERMS = {kind: (name, order) for name, (kind, order) in FLL_TERMS.items()}
 _FIS_DEFUZZ = {v: k for k, v in FLL_DEFUZZIFIERS.items()}
-# .fis norm name -> fuzzylite name.
-_FLL_NORM = {n.name: n.fuzzylite for n in NORMS.values() if n.fuzzylite is not None}
-_FLL_NORM["algebraic_product"] = "AlgebraicProduct"
-_FLL_NORM["algebraic_sum"] = "AlgebraicSum"
+#: ``.fis`` norm name -> fuzzylite name.
+FLL_NORM = {n.name: n.fuzzylite for n in NORMS.values() if n.fuzzylite is not None}
+FLL_NORM["algebraic_product"] = "AlgebraicProduct"
+FLL_NORM["algebraic_sum"] = "AlgebraicSum"
 
 
-def _num(v: float) -> str:
+def fll_number(v: float) -> str:
+    """A number as FLL writes it: ``repr`` precision, ``nan``, ``inf`` and ``-inf``.
+
+    Example:
+        >>> fll_number(0.1), fll_number(float("-inf"))
+        ('0.1', '-inf')
+    """
     if math.isnan(v):
         return "nan"
     if math.isinf(v):
@@ -82,7 +88,7 @@ def dumps(system: FuzzySystem | None, *, resolution: int = 100) -> str:
         ("disjunction", system.or_method),
         ("implication", system.imp_method),
     ):
-        fll = _FLL_NORM.get(method)
+        fll = FLL_NORM.get(method)
         if fll is None:
             raise FisFormatError(f"{key} {method!r} has no fuzzylite name")
         norms.append(f"  {key}: {fll}")
@@ -97,12 +103,12 @@ def _variable_lines(system: FuzzySystem, role: str, v: Variable, resolution: int
     out = [
         f"{role}Variable: {_name(v.name, f'{role.lower()} name')}",
         "  enabled: true",
-        f"  range: {_num(v.range[0])} {_num(v.range[1])}",
+        f"  range: {fll_number(v.range[0])} {fll_number(v.range[1])}",
         "  lock-range: false",
     ]
     if role == "Output":
         weighted = {"sugeno": "TakagiSugeno", "tsukamoto": "Tsukamoto"}.get(system.type)
-        agg = _FLL_NORM.get(system.agg_method)
+        agg = FLL_NORM.get(system.agg_method)
         if agg is None:
             raise FisFormatError(f"AggMethod {system.agg_method!r} has no fuzzylite name")
         defuzz = _FIS_DEFUZZ[system.defuzz_method]
@@ -112,21 +118,28 @@ def _variable_lines(system: FuzzySystem, role: str, v: Variable, resolution: int
             "  default: nan",
             "  lock-previous: false",
         ]
-    for t in v.terms:
-        special = _as_ramp(t)
-        if special is not None:
-            out.append(f"  term: {_name(t.name, f'set name of {v.name!r}')} {special}")
-            continue
-        kind, order = _FIS_TERMS[t.kind]
-        params = list(t.params)
-        if order is not None:
-            inv = [0.0] * len(order)
-            for fis_i, fll_i in enumerate(order):
-                inv[fll_i] = params[fis_i]
-            params = inv
-        values = " ".join(_num(p) for p in params)
-        out.append(f"  term: {_name(t.name, f'set name of {v.name!r}')} {kind} {values}")
-    return out
+    return out + [f"  term: {term_text(t, v.name)}" for t in v.terms]
+
+
+def term_text(t: Term, owner: str) -> str:
+    """A ``term:`` line's value for set ``t`` of variable ``owner``: name, FLL kind, parameters.
+
+    Example:
+        >>> term_text(Term("near", "gaussmf", (2.0, 0.5)), "d")
+        'near Gaussian 0.5 2.0'
+    """
+    name = _name(t.name, f"set name of {owner!r}")
+    special = _as_ramp(t)
+    if special is not None:
+        return f"{name} {special}"
+    kind, order = _FIS_TERMS[t.kind]
+    params = list(t.params)
+    if order is not None:
+        inv = [0.0] * len(order)
+        for fis_i, fll_i in enumerate(order):
+            inv[fll_i] = params[fis_i]
+        params = inv
+    return f"{name} {kind} {' '.join(fll_number(p) for p in params)}"
 
 
 def _as_ramp(t: Term) -> str | None:
@@ -135,9 +148,9 @@ def _as_ramp(t: Term) -> str | None:
         return None
     a, b, c, d = t.params
     if c == d == _FAR:
-        return f"Binary {_num(a)} inf" if a == b else f"Ramp {_num(a)} {_num(b)}"
+        return f"Binary {fll_number(a)} inf" if a == b else f"Ramp {fll_number(a)} {fll_number(b)}"
     if a == b == -_FAR:
-        return f"Binary {_num(d)} -inf" if c == d else f"Ramp {_num(d)} {_num(c)}"
+        return f"Binary {fll_number(d)} -inf" if c == d else f"Ramp {fll_number(d)} {fll_number(c)}"
     return None
 
 
@@ -161,7 +174,7 @@ def _rule_text(system: FuzzySystem, r: Rule, k: int) -> str:
     if not ant or not cons:
         raise FisFormatError(f"rule {k}: a rule without antecedent or consequent cannot be written to FLL")
     text = f"if {(' and ' if r.connection == 1 else ' or ').join(ant)} then {' and '.join(cons)}"
-    return text if r.weight == 1.0 else f"{text} with {_num(r.weight)}"
+    return text if r.weight == 1.0 else f"{text} with {fll_number(r.weight)}"
 
 
 def dump(system: FuzzySystem, path: str | os.PathLike[str], *, resolution: int = 100) -> None:
