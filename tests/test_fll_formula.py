@@ -117,6 +117,9 @@ def test_x_of_one_rule_and_rows_that_divide_by_zero_are_nan_like_the_cli(tmp_pat
     assert ours[1, 1] == pytest.approx(np.sin(0.5) / 0.5, rel=1e-15)
     assert ours[4, 0] == ours[3, 0]  # x = 12: no NEAR set fires, lock-previous keeps 10's value
     assert ours[4, 2] == pytest.approx(abs(ours[4, 0] - np.sin(12) / 12), rel=1e-12)
+    shown = fll.read(text.read_text()).network.describe()  # type: ignore[union-attr]
+    assert "  1. fx: Function sin(inputX)/inputX" in shown
+    assert "  10. IF inputX IS any THEN trueFx IS fx, diffFx IS diff (weight 1)" in shown
 
 
 @pytest.mark.parametrize(

@@ -165,7 +165,12 @@ def test_fis_eval_runs_an_engine_in_row_order(
     np.testing.assert_array_equal(out, fll.read(PREVIOUS).evaluate(x)[:, 0])
     assert main(["fis", "eval", str(path), str(rows), "--compat", "matlab"]) == 2
     assert "evaluated as fuzzylite does (--compat fuzzylite)" in capsys.readouterr().err
-    assert main(["fis", "show", str(path)]) == 2
+    assert main(["fis", "show", str(path)]) == 0  # an engine of rule blocks in words
+    out = capsys.readouterr().out
+    assert out.startswith("Engine 'previous': 1 rule block, 1 outputs, in fuzzylite's order")
+    assert "Output 1: y in [0, 1]: mamdani, centroid 100, aggregation max, default 0.9, lock-previous" in out
+    assert "  1. IF x IS very high THEN y IS low (weight 1)" in out
+    assert main(["fis", "explain", str(path), "0.5"]) == 2
     err = capsys.readouterr().err
     assert "previous.fll, line 12: default: 0.9: this engine is no single fuzzy system" in err
 

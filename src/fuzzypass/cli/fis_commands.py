@@ -291,6 +291,10 @@ def _cmd_fis_show(args: argparse.Namespace, io: Streams) -> int:
     if type2 is not None:
         io.out.write(printable(_type2_text(type2, None, 101)))
         return 0
+    network = _network_of(args.system)
+    if network is not None:  # an engine of rule blocks: its blocks and chained rules in words
+        io.out.write(printable(network.describe()) + "\n")
+        return 0
     system = _read_system(args, io)
     io.out.write(printable(system.describe()) + "\n")
     for warning in fuzzylite_name_warnings(system):

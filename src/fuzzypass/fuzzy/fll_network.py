@@ -68,6 +68,7 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike
 
+from fuzzypass.fuzzy.checks import FUZZYLITE_HEDGES
 from fuzzypass.fuzzy.compat import COMPAT_MODES, FL_EPS, mf_function
 from fuzzypass.fuzzy.compiler import compiled
 from fuzzypass.fuzzy.defuzz import defuzz
@@ -192,6 +193,15 @@ class FllEngine:
         return infer(self.system, x, compat="fuzzylite", points=self.resolution).outputs
 
 
+def _words(v: Variable, idx: float) -> str:
+    """A clause on ``v`` in words, with fuzzylite's hedge words (``v IS NOT very t``; 0: ``v IS any``)."""
+    if idx == 0:
+        return f"{v.name} IS any"
+    t, code, neg = _split(idx)
+    hedge = f"{FUZZYLITE_HEDGES[code]} " if code else ""
+    return f"{v.name} IS {'NOT ' * neg}{hedge}{v.terms[t].name}"
+
+
 def _split(idx: float) -> tuple[int, int, bool]:
     """(0-based term, fuzzylite hedge code, NOT) of a rule index."""
     a = abs(idx)
@@ -244,6 +254,62 @@ class FllNetwork:
     def sequential(self) -> bool:
         """A row's outputs can depend on the rows before it (some output has ``lock-previous``)."""
         return any(s.lock_previous for s in self.settings)
+
+    def describe(self) -> str:
+        """Variables, sets, blocks and rules in words (what ``fuzzypass fis show`` prints).
+
+        Example:
+            >>> v = Variable("v", (0.0, 1.0), (Term("a", "trimf", (0.0, 0.0, 0.5)),))
+            >>> y = Variable("y", (0.0, 1.0), (Term("c", "constant", (0.75,)),))
+            >>> block = FllBlock("b", "min", "max", None, (FllRule(((0, 1),), (1,)),))
+            >>> setting = FllOutput("sugeno", "wtaver", None, None, default=0.0, lock_previous=True)
+            >>> net = FllNetwork("n", (v,), (y,), (block,), (setting,))
+            >>> print(net.describe())
+            Engine 'n': 1 rule block, 1 outputs, in fuzzylite's order
+            Input 1: v in [0, 1]
+              1. a: trimf [0 0 0.5]
+            Output 1: y in [0, 1]: sugeno, wtaver, default 0, lock-previous
+              1. c: constant [0.75]
+            Block 1 'b': AND=min OR=max implication=none
+              1. IF v IS a THEN y IS c (weight 1)
+        """
+        blocks = f"{len(self.blocks)} rule block{'s' * (len(self.blocks) != 1)}"
+        lines = [f"Engine {self.name!r}: {blocks}, {len(self.outputs)} outputs, in fuzzylite's order"]
+        formulas = {(o, t): f.text for o, t, f in self.formulas}
+        locks = self.input_locks or (False,) * len(self.inputs)
+        for i, (v, lock) in enumerate(zip(self.inputs, locks, strict=True), start=1):
+            lines.append(f"Input {i}: {v.name} in [{v.range[0]:g}, {v.range[1]:g}]" + ", lock-range" * lock)
+            lines += [
+                f"  {j}. {t.name}: {t.kind} [{' '.join(f'{p:g}' for p in t.params)}]"
+                for j, t in enumerate(v.terms, 1)
+            ]
+        for o, (v, s) in enumerate(zip(self.outputs, self.settings, strict=True)):
+            how = [s.kind, s.defuzzifier if s.resolution is None else f"{s.defuzzifier} {s.resolution}"]
+            how += [f"aggregation {s.aggregation}"] * (s.aggregation is not None) + [f"default {s.default:g}"]
+            how += ["lock-previous"] * s.lock_previous + ["lock-range"] * s.lock_range
+            lines.append(f"Output {o + 1}: {v.name} in [{v.range[0]:g}, {v.range[1]:g}]: {', '.join(how)}")
+            for j, t in enumerate(v.terms):
+                kind = (
+                    f"Function {formulas[(o, j)]}"
+                    if (o, j) in formulas
+                    else f"{t.kind} [{' '.join(f'{p:g}' for p in t.params)}]"
+                )
+                lines.append(f"  {j + 1}. {t.name}: {kind}")
+        variables = (*self.inputs, *self.outputs)
+        for b, block in enumerate(self.blocks, start=1):
+            norms = (
+                f"AND={block.conjunction} OR={block.disjunction} implication={block.implication or 'none'}"
+            )
+            lines.append(f"Block {b} {block.name!r}: {norms}")
+            for r, rule in enumerate(block.rules, start=1):
+                ant = (" AND " if rule.connection == 1 else " OR ").join(
+                    _words(variables[k], idx) for k, idx in rule.clauses
+                )
+                then = ", ".join(
+                    _words(v, i) for v, i in zip(self.outputs, rule.consequent, strict=True) if i
+                )
+                lines.append(f"  {r}. IF {ant} THEN {then} (weight {rule.weight:g})")
+        return "\n".join(lines)
 
     @cached_property
     def _stages(self) -> tuple[tuple[tuple[FuzzySystem, tuple[tuple[int, int], ...]], ...], ...]:
