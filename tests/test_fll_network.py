@@ -170,9 +170,20 @@ def test_fis_eval_runs_an_engine_in_row_order(
     assert out.startswith("Engine 'previous': 1 rule block, 1 outputs, in fuzzylite's order")
     assert "Output 1: y in [0, 1]: mamdani, centroid 100, aggregation max, default 0.9, lock-previous" in out
     assert "  1. IF x IS very high THEN y IS low (weight 1)" in out
-    assert main(["fis", "explain", str(path), "0.5"]) == 2
-    err = capsys.readouterr().err
-    assert "previous.fll, line 12: default: 0.9: this engine is no single fuzzy system" in err
+    assert main(["fis", "explain", str(path), "0.95"]) == 0  # the row alone: its rule fires
+    out = capsys.readouterr().out
+    assert "Block 1 '' (AND=min OR=max implication=min): rules that fired, in order (1 of 1):" in out
+    assert "IF x IS very high THEN y IS low (weight 1)" in out
+    assert f"  y = {float(fll.read(PREVIOUS).evaluate([[0.95]])[0, 0])!r}" in out
+    assert main(["fis", "explain", str(path), "0.2"]) == 0  # nothing fires: the default, nothing carried
+    out = capsys.readouterr().out
+    assert "(0 of 1)" in out and "  y = 0.9" in out
+    assert main(["fis", "explain", str(path), "0.2", "--compat", "matlab"]) == 2
+    assert "evaluated as fuzzylite does" in capsys.readouterr().err
+    locked = tmp_path / "locked.fll"
+    locked.write_text(LOCKED)
+    assert main(["fis", "explain", str(locked), "1.25"]) == 0
+    assert "1.25   low=0.0000  high=1.0000 (read as 1: lock-range)" in capsys.readouterr().out
 
 
 def test_what_an_engine_of_blocks_still_refuses() -> None:

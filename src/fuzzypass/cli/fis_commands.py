@@ -30,6 +30,7 @@ from numpy.typing import NDArray
 
 from fuzzypass.cli.options import CommandParser, Streams, UsageError, add_jobs, int_in, read_system
 from fuzzypass.fuzzy import BUILTIN_SYSTEMS, COMPAT_MODES, FisFormatError, FuzzySystem, explain, infer
+from fuzzypass.fuzzy.compat import FL_EPS
 from fuzzypass.fuzzy.file_format import MAX_BYTES, FisFormatWarning
 from fuzzypass.fuzzy.fll_network import FllNetwork
 from fuzzypass.fuzzy.text import printable
@@ -328,7 +329,40 @@ def _explain_row(args: argparse.Namespace, system: FuzzySystem) -> NDArray[np.fl
         raise UsageError(f"input values must be numbers, got {' '.join(args.values)}") from None
 
 
+def _explain_network(args: argparse.Namespace, io: Streams, net: FllNetwork) -> int:
+    """``fis explain`` of an engine of rule blocks: degrees, each block's rules that fired, outputs."""
+    if args.compat not in (None, "fuzzylite"):
+        raise UsageError(
+            f"{args.system}: an engine of rule blocks is evaluated as fuzzylite does (--compat fuzzylite)"
+        )
+    row = _explain_row(args, FuzzySystem(net.name, "mamdani", net.inputs, net.outputs, ()))
+    e = net.explain(row)
+    lines: list[str] = []
+    w = lines.append
+    blocks = f"{len(net.blocks)} rule block{'s' * (len(net.blocks) != 1)}"
+    w(f"Engine {net.name!r} ({blocks}, compat=fuzzylite)\n\nInputs and membership degrees:\n")
+    for var, given, value, deg in zip(net.inputs, row, e.inputs, e.degrees, strict=True):
+        sets = "  ".join(f"{t.name}={d:.4f}" for t, d in zip(var.terms, deg, strict=True))
+        clipped = f" (read as {value:g}: lock-range)" if value != given else ""
+        w(f"  {var.name:<18} {given:>10.4g}   {sets}{clipped}\n")
+    for b, block in enumerate(net.blocks):
+        fired = [r for r in range(len(block.rules)) if e.firing[(b, r)] >= FL_EPS]
+        w(f"\nBlock {b + 1} {block.name!r} ({block.norms()}): rules that fired, in order ")
+        w(f"({len(fired)} of {len(block.rules)}):\n")
+        for r in fired:
+            d = float(e.firing[(b, r)])
+            w(f"  {r + 1:>3}. {d:.4f} {_bar(d)}  {net.rule_words(block.rules[r])}\n")
+    w("\nOutputs (this row alone, nothing carried from rows before):\n")
+    for var, value in zip(net.outputs, e.outputs, strict=True):
+        w(f"  {var.name} = {float(value)!r}\n")
+    io.out.write(printable("".join(lines)))
+    return 0
+
+
 def _cmd_fis_explain(args: argparse.Namespace, io: Streams) -> int:
+    network = _network_of(args.system)
+    if network is not None:
+        return _explain_network(args, io, network)
     type2 = _type2_of(args, io)
     if type2 is not None:
         _check_samples(args.system, type2.upper, args.points)

@@ -81,7 +81,7 @@ from fuzzypass.fuzzy.sugeno import sugeno
 from fuzzypass.fuzzy.system import FuzzySystem, Rule, Term, Variable
 from fuzzypass.util import BoolArray, FloatArray
 
-__all__ = ["CHUNK", "FllBlock", "FllEngine", "FllNetwork", "FllOutput", "FllRule"]
+__all__ = ["CHUNK", "FllBlock", "FllEngine", "FllNetwork", "FllOutput", "FllRule", "NetworkExplanation"]
 
 #: Rows evaluated together (the carry of ``lock-previous`` goes from one chunk to the next).
 CHUNK = 4096
@@ -147,6 +147,10 @@ class FllBlock:
     disjunction: str
     implication: str | None
     rules: tuple[FllRule, ...]
+
+    def norms(self) -> str:
+        """``AND=min OR=max implication=none``: the block's norms by their ``.fis`` names."""
+        return f"AND={self.conjunction} OR={self.disjunction} implication={self.implication or 'none'}"
 
 
 @dataclass(frozen=True)
@@ -228,6 +232,23 @@ def _ffill_previous(base: FloatArray, fired: BoolArray, previous: float) -> tupl
 
 
 @dataclass(frozen=True)
+class NetworkExplanation:
+    """What :meth:`FllNetwork.explain` tells of one row.
+
+    Attributes:
+        inputs: (n_inputs,) the inputs as read (``lock-range`` applied).
+        degrees: Per input, (n_terms,) its sets' degrees.
+        firing: Per (block, rule), the rule's degree (its weight applied).
+        outputs: (n_outputs,) the outputs of the row alone.
+    """
+
+    inputs: FloatArray
+    degrees: list[FloatArray]
+    firing: dict[tuple[int, int], FloatArray]
+    outputs: FloatArray
+
+
+@dataclass(frozen=True)
 class FllNetwork:
     """An engine of rule blocks, evaluated in fuzzylite's order (see the module).
 
@@ -254,6 +275,15 @@ class FllNetwork:
     def sequential(self) -> bool:
         """A row's outputs can depend on the rows before it (some output has ``lock-previous``)."""
         return any(s.lock_previous for s in self.settings)
+
+    def rule_words(self, rule: FllRule) -> str:
+        """A rule in words: ``IF v IS NOT very t AND w IS any THEN y IS c (weight 1)``."""
+        variables = (*self.inputs, *self.outputs)
+        ant = (" AND " if rule.connection == 1 else " OR ").join(
+            _words(variables[k], i) for k, i in rule.clauses
+        )
+        then = ", ".join(_words(v, i) for v, i in zip(self.outputs, rule.consequent, strict=True) if i)
+        return f"IF {ant} THEN {then} (weight {rule.weight:g})"
 
     def describe(self) -> str:
         """Variables, sets, blocks and rules in words (what ``fuzzypass fis show`` prints).
@@ -295,20 +325,9 @@ class FllNetwork:
                     else f"{t.kind} [{' '.join(f'{p:g}' for p in t.params)}]"
                 )
                 lines.append(f"  {j + 1}. {t.name}: {kind}")
-        variables = (*self.inputs, *self.outputs)
         for b, block in enumerate(self.blocks, start=1):
-            norms = (
-                f"AND={block.conjunction} OR={block.disjunction} implication={block.implication or 'none'}"
-            )
-            lines.append(f"Block {b} {block.name!r}: {norms}")
-            for r, rule in enumerate(block.rules, start=1):
-                ant = (" AND " if rule.connection == 1 else " OR ").join(
-                    _words(variables[k], idx) for k, idx in rule.clauses
-                )
-                then = ", ".join(
-                    _words(v, i) for v, i in zip(self.outputs, rule.consequent, strict=True) if i
-                )
-                lines.append(f"  {r}. IF {ant} THEN {then} (weight {rule.weight:g})")
+            lines.append(f"Block {b} {block.name!r}: {block.norms()}")
+            lines += [f"  {r}. {self.rule_words(rule)}" for r, rule in enumerate(block.rules, start=1)]
         return "\n".join(lines)
 
     @cached_property
@@ -391,12 +410,38 @@ class FllNetwork:
                 out[start : start + CHUNK], prev = self._chunk(rows[start : start + CHUNK], prev)
         return out, prev
 
-    def _chunk(self, x: FloatArray, previous: FloatArray) -> tuple[FloatArray, FloatArray]:
-        if any(self.input_locks):  # fuzzylite clips such an input's value to its range
+    def _locked(self, x: FloatArray) -> FloatArray:
+        """The rows as fuzzylite reads them: an input with ``lock-range`` clipped to its range."""
+        if any(self.input_locks):
             x = x.copy()
             for i, (v, lock) in enumerate(zip(self.inputs, self.input_locks, strict=True)):
                 if lock:
                     x[:, i] = np.clip(x[:, i], *v.range)
+        return x
+
+    def explain(self, row: ArrayLike) -> NetworkExplanation:
+        """One row's inputs as read, their sets' degrees, every rule's degree and the outputs.
+
+        The outputs are those of the row alone (nothing carried from rows before it).
+
+        Example:
+            >>> v = Variable("v", (0.0, 1.0), (Term("a", "trimf", (0.0, 0.0, 0.5)),))
+            >>> y = Variable("y", (0.0, 1.0), (Term("c", "constant", (0.75,)),))
+            >>> block = FllBlock("b", "min", "max", None, (FllRule(((0, 1),), (1,)),))
+            >>> net = FllNetwork("n", (v,), (y,), (block,), (FllOutput("sugeno", "wtaver", None, None),))
+            >>> e = net.explain([0.1])
+            >>> e.degrees[0].round(3).tolist(), e.firing[(0, 0)].round(3).item(), e.outputs.tolist()
+            ([0.8], 0.8, [0.75])
+        """
+        x = self._locked(np.asarray(row, dtype=float).reshape(1, len(self.inputs)))
+        with np.errstate(all="ignore"):
+            degrees = [d[:, 0] for d in self._memberships(x)]
+            firing = {key: w[0] for key, w in self._fire(x).items()}
+            outputs = self.evaluate(x)[0][0]
+        return NetworkExplanation(x[0], degrees, firing, outputs)
+
+    def _chunk(self, x: FloatArray, previous: FloatArray) -> tuple[FloatArray, FloatArray]:
+        x = self._locked(x)  # fuzzylite clips such an input's value to its range
         firing = self._fire(x)
         out = np.empty((x.shape[0], len(self.outputs)))
         last = previous.copy()
