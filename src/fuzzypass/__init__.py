@@ -25,6 +25,7 @@ if TYPE_CHECKING:  # the names below, for type checkers; at run time each is imp
         FisFormatError,
         FuzzySystem,
         Inference,
+        PassSystem,
         Rule,
         Term,
         Variable,
@@ -32,12 +33,14 @@ if TYPE_CHECKING:  # the names below, for type checkers; at run time each is imp
         evaluate,
         explain,
         infer,
+        load_pass_system,
         load_system,
     )
     from fuzzypass.fuzzy import dump as dump_fis
     from fuzzypass.fuzzy import dumps as dumps_fis
     from fuzzypass.fuzzy import load as load_fis
     from fuzzypass.fuzzy import loads as loads_fis
+    from fuzzypass.fuzzy.type2 import Type2System
     from fuzzypass.model import PAPER, PASS_MODELS, ModelError, PassInput, PassModel, get_model
     from fuzzypass.physics import (
         PHYSICS,
@@ -106,6 +109,7 @@ _LAZY: dict[str, tuple[str, str]] = {
     "PassModel": ("fuzzypass.model", "PassModel"),
     "PassOption": ("fuzzypass.planner", "PassOption"),
     "PassResult": ("fuzzypass.simulate", "PassResult"),
+    "PassSystem": ("fuzzypass.fuzzy", "PassSystem"),
     "PhysicsRange": ("fuzzypass.physics", "PhysicsRange"),
     "Plan": ("fuzzypass.planner", "Plan"),
     "ShotOption": ("fuzzypass.planner", "ShotOption"),
@@ -125,6 +129,7 @@ _LAZY: dict[str, tuple[str, str]] = {
     "Speeds": ("fuzzypass.world", "Speeds"),
     "Term": ("fuzzypass.fuzzy", "Term"),
     "TuneResult": ("fuzzypass.tune", "TuneResult"),
+    "Type2System": ("fuzzypass.fuzzy.type2", "Type2System"),
     "Variable": ("fuzzypass.fuzzy", "Variable"),
     "builtin_path": ("fuzzypass.fuzzy", "builtin_path"),
     "decide": ("fuzzypass.planner", "decide"),
@@ -139,6 +144,7 @@ _LAZY: dict[str, tuple[str, str]] = {
     "grade_map": ("fuzzypass.planner", "grade_map"),
     "infer": ("fuzzypass.fuzzy", "infer"),
     "load_fis": ("fuzzypass.fuzzy", "load"),
+    "load_pass_system": ("fuzzypass.fuzzy", "load_pass_system"),
     "load_system": ("fuzzypass.fuzzy", "load_system"),
     "loads_fis": ("fuzzypass.fuzzy", "loads"),
     "plan": ("fuzzypass.planner", "plan"),
@@ -209,6 +215,7 @@ __all__ = [
     "PassModel",
     "PassOption",
     "PassResult",
+    "PassSystem",
     "PhysicsRange",
     "Plan",
     "Policy",
@@ -226,6 +233,7 @@ __all__ = [
     "Speeds",
     "Term",
     "TuneResult",
+    "Type2System",
     "Variable",
     "__version__",
     "builtin_path",
@@ -241,6 +249,7 @@ __all__ = [
     "grade_map",
     "infer",
     "load_fis",
+    "load_pass_system",
     "load_system",
     "loads_fis",
     "plan",
