@@ -1514,7 +1514,8 @@ def test_an_invalid_physics_parameter_is_said_beside_its_box_and_the_plan_is_not
     assert error.inner_text().startswith("physics.robot.v_max: ") and "positive" in error.inner_text()
     assert box.get_attribute("aria-invalid") == "true"
     assert not pg.evaluate("window.fuzzypassPage.planCurrent()")
-    assert "physics.robot.v_max" in pg.inner_text("#best-player")  # no old plan shown as if current
+    assert pg.inner_text("#best-player") == "—"  # no old plan shown as if current
+    assert "robot top speed is refused" in pg.inner_text("#best-stale")  # what to fix, by its label
     assert "physics.robot.v_max" in pg.inner_text("#status")
     # mended: the message goes and the plan is the scene's again
     box.fill("2.5")

@@ -20,8 +20,9 @@ export function rivalsText(plan) {
 /**
  * Fill the Best Pass box (the kick row only when the plan carries a kick: realistic physics).
  * @param {object} els `{box, player, point, move, grade, kick, kickLabel, rivals, rivalsLabel}`
- * @param {object} view `{plan, current, error, version, from, rivals, held}`: `from` is the best
- *   receiver's robot; `rivals` whether the rivals' choices are shown; `held` a game's held choice
+ * @param {object} view `{plan, current, error, version, from, rivals, held}`: `error` is said on the
+ *   player's line when there is no plan (a game's frame without a decision; the editable scene
+ *   passes none: its refusal is the note beside the box); `from` is the best receiver's robot; `rivals` whether the rivals' choices are shown; `held` a game's held choice
  *   (the decision's `choice`) when it is kept though another graded higher: said beside the receiver
  */
 export function renderBestPass(els, { plan, current, error, version, from, rivals = false, held = null }) {

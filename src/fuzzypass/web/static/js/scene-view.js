@@ -49,7 +49,9 @@ export function createSceneView(page, parts) {
     const current = !parts.stale.planShown();
     const from = state.plan && state.plan.best ? S.robot(state, "team", state.plan.best.receiver) : null;
     const rivals = els.overlays.rivals.checked;
-    renderBestPass(els.best, { plan: state.plan, current, error: state.planError, version: state.planVersion, from, rivals });
+    // a refused scene's words are the note beside Best Pass (stale-marks.js: what to fix, by the
+    // parameter's label), not the server's raw detail on the best player's line
+    renderBestPass(els.best, { plan: state.plan, current, error: null, version: state.planVersion, from, rivals });
     renderPlanRows(els.passTable, { plan: state.plan, current, destination: state.destination, model, ramp });
     parts.stale.render();
   });
