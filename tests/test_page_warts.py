@@ -72,6 +72,67 @@ def test_refused_physics_leaves_no_raw_server_detail_in_best_player(page: Page, 
     assert [e for e in page.errors if "status of 422" not in e] == []
 
 
+# ---------------------------------------------------------------- 2: a server that does not answer
+
+
+def moved_mover(pg: Any, page: Page, scene: dict[str, Any]) -> None:
+    """Move a teammate who is neither the possessor nor the Destination one step (by keyboard)."""
+    dest = int(pg.input_value("#destination"))
+    mover = next(p["id"] for p in scene["team"] if p["id"] not in (scene["possessor"], dest))
+    pg.focus(f"#robot-me-{mover}")
+    pg.keyboard.press("ArrowUp")
+
+
+def test_send_best_with_the_plan_unanswered_says_the_server_did_not_answer(
+    page: Page, server: Server
+) -> None:
+    scene = seeded(server, 5)
+    pg = page.open(scene)
+    page.wait_plan_current()
+    pg.route("**/api/plan", lambda route: route.abort())  # the plan request fails on the network
+    moved_mover(pg, page, scene)  # the plan shown is no longer this scene's
+    page.idle()
+    assert not pg.evaluate("window.fuzzypassPage.planCurrent()")
+    pg.evaluate(f"delete {OUTCOME}.dataset.outcome")
+    pg.click("#send-best")
+    wait_for(pg, f"{OUTCOME}.textContent !== ''", timeout=20000)
+    page.idle()  # nothing is left waiting: the page goes idle
+    said = text(pg, "#outcome")
+    assert "Calculate first" not in said, said
+    assert "not answering" in said and "nothing was sent" in said, said
+    assert pg.get_attribute("#outcome", "data-outcome") == "offline"
+    assert pg.evaluate("window.fuzzypassPage.simulation()") is None
+    assert not pg.is_disabled("#send-best") and not pg.is_disabled("#send-dest")
+    assert "not answering" in text(pg, "#status")
+    # the server answers again: a send goes through
+    pg.unroute("**/api/plan")
+    pg.evaluate(f"delete {OUTCOME}.dataset.outcome")
+    pg.click("#send-best")
+    wait_outcome_ended(pg)
+    assert pg.evaluate("window.fuzzypassPage.simulation()") is not None
+    assert [e for e in page.errors if "ERR_FAILED" not in e] == []
+
+
+def test_send_dest_with_the_simulation_unanswered_says_the_server_did_not_answer(
+    page: Page, server: Server
+) -> None:
+    pg = page.open(seeded(server, 5))
+    page.wait_plan_current()
+    pg.route("**/api/simulate", lambda route: route.abort())
+    for button in ("#send-dest", "#send-best"):
+        pg.evaluate(f"{OUTCOME}.textContent = ''; delete {OUTCOME}.dataset.outcome")
+        pg.click(button)
+        wait_for(pg, f"{OUTCOME}.textContent !== ''", timeout=20000)
+        page.idle()
+        said = text(pg, "#outcome")
+        assert "Calculate first" not in said and "not answering" in said, (button, said)
+        assert "nothing was sent" in said, (button, said)
+        assert pg.get_attribute("#outcome", "data-outcome") == "offline", button
+        assert not pg.is_disabled(button), button
+        assert pg.evaluate("window.fuzzypassPage.simulation()") is None
+    assert [e for e in page.errors if "ERR_FAILED" not in e] == []
+
+
 # ---------------------------------------------------------------- 3: an intercepted pass's marks
 
 

@@ -8,7 +8,7 @@
  */
 
 import { actionKind } from "./actions.js";
-import { api } from "./api.js";
+import { NOT_ANSWERING, api } from "./api.js";
 import { checkOnBlur, readSeed, setBusy } from "./controls.js";
 import { svg } from "./dom.js";
 import { parameterLabel, requestParts } from "./physics.js";
@@ -23,16 +23,24 @@ const LAST_FRAME_MS = 150;
 /** How much bigger the chipped ball is drawn per metre of height (at 0.5 m: 2.5 times). */
 const GROWTH_PER_M = 3;
 
+/** The outcome line when a send found the server not answering (`data-outcome` "offline"). */
+export const NOT_SENT_OFFLINE = `nothing was sent — ${NOT_ANSWERING}.`;
+
 /**
  * What to send: the plan's best action (a pass, or a shot or chip that grades above every pass),
- * or the pass to the Destination (its pass point when the plan has it).
+ * or the pass to the Destination (its pass point when the plan has it). Without a plan because
+ * the server does not answer (`state.offline`), "best" says so (`offline: true`), not "Calculate first".
  * @param {"best"|"dest"} which
  * @param {object|null} plan the current plan (null: none)
  * @param {object} state
- * @returns {{receiver: number, passPoint: number[]|undefined}|{action: string, receiver: number|null, passPoint: number[], kickSpeed?: number}|{problem: string}}
+ * @returns {{receiver: number, passPoint: number[]|undefined}|{action: string, receiver: number|null, passPoint: number[], kickSpeed?: number}|{problem: string, offline?: boolean}}
+ * @example
+ * passToSend("best", null, { offline: true }); // { problem: NOT_SENT_OFFLINE, offline: true }
+ * passToSend("best", null, { offline: false }); // { problem: "Calculate first: there is no best pass." }
  */
 export function passToSend(which, plan, state) {
   if (which === "best") {
+    if (!plan && state.offline) return { problem: NOT_SENT_OFFLINE, offline: true };
     if (!plan) return { problem: "Calculate first: there is no best pass." };
     const top = plan.bestAction || plan.best;
     const kind = actionKind(top);
@@ -148,7 +156,8 @@ async function send(sender, which) {
   const refused = refusedScene(page);
   const pass = refused ? { problem: refused } : passToSend(which, plan, state);
   if (pass.problem) {
-    say(out, pass.problem, refused ? "refused" : undefined, refused ? state.version : undefined);
+    const outcome = refused ? "refused" : pass.offline ? "offline" : undefined;
+    say(out, pass.problem, outcome, refused ? state.version : undefined);
     return;
   }
   const body = simulateBody(pass, requestParts(state.scene), kick);
@@ -156,7 +165,9 @@ async function send(sender, which) {
   try {
     res = await api("/api/simulate", body);
   } catch (e) {
-    say(out, `send: ${e.message}`, undefined);
+    // no answer: said as such (the buttons stay usable; nothing waits for an answer)
+    if (e.network) say(out, NOT_SENT_OFFLINE, "offline");
+    else say(out, `send: ${e.message}`, undefined);
     parts.physics.showError(e);
     if (e.network) parts.status.down();
     return;
