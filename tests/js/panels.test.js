@@ -7,7 +7,7 @@ import { planFor, servedModel, smallScene } from "./fixtures.js";
 import { HEATMAP_COLUMNS, heatmapGrid } from "/static/js/calculate.js";
 import { physicsOfBoxes } from "/static/js/physics-panel.js";
 import { destinationChoices } from "/static/js/possessor-panel.js";
-import { passToSend } from "/static/js/send-pass.js";
+import { NOT_SENT_OFFLINE, passToSend } from "/static/js/send-pass.js";
 import { sliderRanges } from "/static/js/sliders-panel.js";
 import { staleMarks, staleNote } from "/static/js/stale-marks.js";
 import * as S from "/static/js/state.js";
@@ -49,6 +49,11 @@ test("the pass to send: the best pass needs a plan, the Destination's takes its 
   assert.deepEqual(passToSend("dest", null, state), { receiver: 2, passPoint: undefined });
   state.destination = null;
   assert.deepEqual(passToSend("dest", plan, state), { problem: "Choose a Destination first." });
+  // no plan because the server did not answer: say so, not "Calculate first"
+  state.offline = true;
+  assert.deepEqual(passToSend("best", null, state), { problem: NOT_SENT_OFFLINE, offline: true });
+  assert.deepEqual(passToSend("best", plan, state), { receiver: 3, passPoint: [3, -3] }); // a plan still sends
+  assert.ok(NOT_SENT_OFFLINE.startsWith("nothing was sent — the server is not answering"));
 });
 
 test("the Destination chooser lists every teammate but the possessor, in order", async () => {
