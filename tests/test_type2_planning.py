@@ -184,8 +184,32 @@ def test_cli_refuses_a_broken_type2_file_naming_it_and_the_line(tmp_path: Path) 
         code, _, err = run(*argv, "--fis", str(broken))
         assert code == 2 and "Traceback" not in err
         assert f"broken.fis, line {at + 1}" in err and "LowerLag 1.5 is outside [0, 1)" in err
-    code, _, err = run("tune", "--fis", "paper-type2", "--out", str(tmp_path / "x.fis"))
-    assert code == 2 and len(err.splitlines()) == 1 and "tune searches the sets of a type-1 system" in err
+    code, _, err = run("tune", "--fis", str(broken), "--out", str(tmp_path / "x.fis"))
+    assert code == 2 and f"broken.fis, line {at + 1}" in err and not (tmp_path / "x.fis").exists()
+
+
+def test_tuning_a_type2_system_searches_its_upper_sets_and_keeps_each_lower_mf(
+    tmp_path: Path, t2: Type2System
+) -> None:
+    from fuzzypass.search_space import SearchSpace
+
+    space = SearchSpace(t2)
+    assert space.size == SearchSpace(t2.upper).size and space.decode(space.x0) == t2
+    moved = space.decode(np.random.default_rng(1).normal(size=space.size))
+    assert isinstance(moved, Type2System)
+    assert moved.input_lowers == t2.input_lowers and moved.output_lowers == t2.output_lowers
+    assert moved.upper != t2.upper and moved.upper.rules == t2.upper.rules
+    moved.validate()  # every lower MF still fits its (moved) upper set
+    out = tmp_path / "tuned.fis"
+    argv = ("--fis", "paper-type2", "--out", str(out), "--scenarios", "8", "--generations", "1")
+    code, out_text, err = run(
+        "tune", *argv, "--popsize", "3", "--kicks", "2", "--jobs", "1", "--holdout", "8"
+    )
+    assert code == 0 and f"written: {out}" in out_text, err
+    assert "| start |" in out_text and "| tuned |" in out_text  # the held-out comparison ran type-2
+    tuned = fuzzypass.load_pass_system(str(out))  # MATLAB's Version=3.0 form, read back as type-2
+    assert isinstance(tuned, Type2System) and tuned.input_lowers == t2.input_lowers
+    assert PAPER.check(tuned) == (0.0, 20.0)
 
 
 def test_cli_evaluate_type2_on_one_and_two_workers_is_identical() -> None:

@@ -21,8 +21,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from fuzzypass.fuzzy import FuzzySystem, Rule
+from fuzzypass.fuzzy import PassSystem, Rule
 from fuzzypass.fuzzy.system import OCTAVE_STRICT_STEPS
+from fuzzypass.fuzzy.type2 import Type2System
 from fuzzypass.util import FloatArray
 
 __all__ = ["MIN_EDGE", "SearchSpace"]
@@ -80,11 +81,14 @@ class SearchSpace:
         size: Number of dimensions.
     """
 
-    def __init__(self, base: FuzzySystem, *, rules: bool = False) -> None:
+    def __init__(self, base: PassSystem, *, rules: bool = False) -> None:
         self.base = base
         self.rules = rules
+        # an interval type-2 system: its upper sets are searched, each keeping its lower MF
+        self._upper = base.upper if isinstance(base, Type2System) else base
+        upper = self._upper
         slots = []
-        for vi, var in enumerate(base.inputs):
+        for vi, var in enumerate(upper.inputs):
             lo, hi = var.range
             for ti, t in enumerate(var.terms):
                 if t.kind not in ("trimf", "trapmf"):
@@ -93,11 +97,11 @@ class SearchSpace:
                     if lo < p < hi:
                         slots.append(_Slot(vi, ti, pi, (hi - lo) / 10.0))
         self._slots = tuple(slots)
-        out = base.outputs[0]
+        out = upper.outputs[0]
         self._n_out = len(out.terms)
         self._rule_slots = tuple(
             i
-            for i, r in enumerate(base.rules)
+            for i, r in enumerate(upper.rules)
             if rules and float(r.consequent[0]).is_integer() and r.consequent[0] > 0
         )
         self._gaps = tuple(
@@ -110,19 +114,23 @@ class SearchSpace:
                 else (0.0,) * max(len(t.params) - 1, 0)
                 for t in var.terms
             )
-            for var in base.inputs
+            for var in upper.inputs
         )
         self.size = len(self._slots) + len(self._rule_slots)
         self.x0 = np.zeros(self.size)
 
-    def decode(self, x: FloatArray) -> FuzzySystem:
-        """The system of vector ``x`` (breakpoints clipped to the universe, sorted, edges kept)."""
+    def decode(self, x: FloatArray) -> PassSystem:
+        """The system of vector ``x`` (breakpoints clipped to the universe, sorted, edges kept).
+
+        A type-2 base gives a type-2 system: the searched upper sets, each with its lower MF.
+        """
         x = np.asarray(x, dtype=float)
-        params = [[list(t.params) for t in var.terms] for var in self.base.inputs]
-        free = [[[False] * len(t.params) for t in var.terms] for var in self.base.inputs]
+        base = self._upper
+        params = [[list(t.params) for t in var.terms] for var in base.inputs]
+        free = [[[False] * len(t.params) for t in var.terms] for var in base.inputs]
         for z, s in zip(x, self._slots, strict=False):
-            lo, hi = self.base.inputs[s.var].range
-            start = self.base.inputs[s.var].terms[s.term].params[s.param]
+            lo, hi = base.inputs[s.var].range
+            start = base.inputs[s.var].terms[s.term].params[s.param]
             params[s.var][s.term][s.param] = float(np.clip(start + z * s.scale, lo, hi))
             free[s.var][s.term][s.param] = True
         inputs = tuple(
@@ -133,11 +141,12 @@ class SearchSpace:
                     for t, p, f, g in zip(var.terms, ps, fs, gs, strict=True)
                 ),
             )
-            for var, ps, fs, gs in zip(self.base.inputs, params, free, self._gaps, strict=True)
+            for var, ps, fs, gs in zip(base.inputs, params, free, self._gaps, strict=True)
         )
-        rules = list(self.base.rules)
+        rules = list(base.rules)
         for z, ri in zip(x[len(self._slots) :], self._rule_slots, strict=True):
             r = rules[ri]
             grade = int(np.clip(round(r.consequent[0] + 2.0 * z), 1, self._n_out))
             rules[ri] = Rule(r.antecedent, (grade, *r.consequent[1:]), r.weight, r.connection)
-        return self.base.with_(inputs=inputs, rules=tuple(rules))
+        system = base.with_(inputs=inputs, rules=tuple(rules))
+        return replace(self.base, upper=system) if isinstance(self.base, Type2System) else system

@@ -42,7 +42,8 @@ from typing import Any
 
 import numpy as np
 
-from fuzzypass.fuzzy import FuzzySystem, dump, load_system
+from fuzzypass.fuzzy import PassSystem, dump, load_system, type2_fis
+from fuzzypass.fuzzy.type2 import Type2System
 from fuzzypass.model import PassModel, get_model
 from fuzzypass.physics import Physics, get_physics
 from fuzzypass.search_space import SearchSpace
@@ -109,7 +110,7 @@ class TuneResult:
         history: Best training gain after each generation.
     """
 
-    system: FuzzySystem
+    system: PassSystem
     train_gain: float
     start_gain: float
     generations: int
@@ -123,7 +124,7 @@ def tune(
     seed: int = 0,
     generations: int = 30,
     rules: bool = False,
-    base: FuzzySystem | None = None,
+    base: PassSystem | None = None,
     preset: Presets = DEFAULT_PRESET,
     kicks: int = 20,
     penalty: float = 3.0,
@@ -193,8 +194,16 @@ def tune(
         _generations(state, space, scorer.gains, generations, out_path, ckpt, on_generation, progress)
     finally:
         scorer.close()
-        dump(space.decode(state["best_x"]), out_path)
+        _dump(space.decode(state["best_x"]), out_path)
     return _result(space, state)
+
+
+def _dump(system: PassSystem, path: str | os.PathLike[str]) -> None:
+    """Write the system as ``.fis``, atomically: MATLAB's Version=3.0 form for an interval type-2 one."""
+    if isinstance(system, Type2System):
+        type2_fis.dump(system, path)
+    else:
+        dump(system, path)
 
 
 def _jobs(jobs: int | None, workers: int | None, ray: str | None) -> int | None:
@@ -230,7 +239,7 @@ def _cma() -> Any:
 
 
 def _setup(
-    base: FuzzySystem | None,
+    base: PassSystem | None,
     model: PassModel | str | None,
     rules: bool,
     scenes: int,
@@ -338,7 +347,7 @@ def _generations(
             state["best_x"] = np.array(xs[i])
         state["generation"] += 1
         state["history"].append(state["best_f"])
-        dump(space.decode(state["best_x"]), out)
+        _dump(space.decode(state["best_x"]), out)
         atomic_write(ckpt, pickle.dumps(state))
         if on_generation is not None:
             on_generation(state["generation"], state["best_f"])

@@ -36,7 +36,7 @@ from fuzzypass.chunks import (
     share_ranges,
 )
 from fuzzypass.evaluation import evaluate_policies, goal_value
-from fuzzypass.fuzzy import FuzzySystem
+from fuzzypass.fuzzy import PassSystem
 from fuzzypass.model import PassModel
 from fuzzypass.parallel import WorkerPool
 from fuzzypass.physics import Physics, get_physics
@@ -83,7 +83,7 @@ def _init_worker(settings: dict[str, Any]) -> None:
 
 
 def score(
-    system: FuzzySystem,
+    system: PassSystem,
     *,
     scenes: int,
     seed: int,
@@ -143,7 +143,7 @@ def _judges(physics: Physics | str | None, judges: Sequence[Physics] | None) -> 
 
 
 def _fuzzy_dynamic(
-    system: FuzzySystem,
+    system: PassSystem,
     scenes: int,
     seed: int,
     preset: str,
@@ -180,7 +180,7 @@ def _fuzzy_dynamic(
 
 
 def holdout_comparison(
-    systems: dict[str, FuzzySystem],
+    systems: dict[str, PassSystem],
     *,
     scenes: int,
     seed: int,

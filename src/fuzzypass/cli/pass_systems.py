@@ -5,8 +5,8 @@ takes (a shipped name, a ``.fis`` or ``.fll`` file) and also an interval type-2
 system: the shipped ``paper-type2`` (:data:`fuzzypass.fuzzy.TYPE2_SYSTEMS`) or a
 ``Version=3.0`` ``.fis`` (read as type-1 or type-2, whichever it describes:
 :func:`fuzzypass.fuzzy.load_pass_system`). A file that cannot be read is one
-line naming it (and its line), exit status 2. ``tune`` refuses a type-2 system
-(:func:`tunable_system`): its search space is a type-1 system's sets.
+line naming it (and its line), exit status 2. ``tune`` takes one too: it searches
+the upper sets, each keeping its lower MF, and writes a Version=3.0 ``.fis``.
 
 Example:
     >>> import io, sys
@@ -37,7 +37,7 @@ from fuzzypass.fuzzy.text import printable
 if TYPE_CHECKING:
     from fuzzypass.model import PassModel
 
-__all__ = ["plan_system", "tunable_system"]
+__all__ = ["plan_system"]
 
 
 def plan_system(arg: str | None, model: PassModel, io: Streams, *, measured: bool = False) -> PassSystem:
@@ -72,25 +72,4 @@ def plan_system(arg: str | None, model: PassModel, io: Streams, *, measured: boo
         raise UsageError(f"{arg}: {exc}") from None
     for warning in model.warnings(system):
         io.err.write(printable(f"fuzzypass: warning: {arg}: {warning}", one_line=True) + "\n")
-    return system
-
-
-def tunable_system(arg: str | None, model: PassModel, io: Streams) -> FuzzySystem:
-    """:func:`plan_system` for ``tune``, which refuses an interval type-2 system in one line.
-
-    Example:
-        >>> import io, sys
-        >>> from fuzzypass.model import PAPER
-        >>> streams = Streams(sys.stdout, sys.stderr, io.StringIO())
-        >>> tunable_system("paper-type2", PAPER, streams)  # doctest: +ELLIPSIS
-        Traceback (most recent call last):
-        ...
-        fuzzypass.cli.options.UsageError: paper-type2: an interval type-2 system; tune searches ...
-    """
-    system = plan_system(arg, model, io)
-    if not isinstance(system, FuzzySystem):
-        raise UsageError(
-            f"{arg}: an interval type-2 system; tune searches the sets of a type-1 system "
-            "(its search space has no lower sets): tune its upper system as a type-1 .fis"
-        )
     return system

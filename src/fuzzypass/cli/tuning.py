@@ -42,7 +42,7 @@ from fuzzypass.cli.options import (
     presets_text,
     with_params,
 )
-from fuzzypass.cli.pass_systems import tunable_system
+from fuzzypass.cli.pass_systems import plan_system
 from fuzzypass.fuzzy.text import printable
 from fuzzypass.parallel import MAX_JOBS
 
@@ -186,7 +186,7 @@ def _cmd_tune(args: argparse.Namespace, io: Streams) -> int:
 
     check_ray(args)
     model = model_of(args)
-    base = tunable_system(args.fis, model, io)
+    base = plan_system(args.fis, model, io)
     _check_out(args.out)
     checkpoint = _checkpoint_of(args)
     physics = physics_of(args)
