@@ -101,7 +101,7 @@ def test_failed_write_leaves_the_old_file(tmp_path: Path) -> None:
         (_header(7), "byte 12: unknown format version 7 (this reader knows 1)"),
         (_header(-1), "byte 12: unknown format version -1"),
         (HEADER + b"\x00\x00", "byte 12: the file ends inside its format version"),
-        (gzip.compress(b"PK\x03\x04 a zip file"), "byte 0: not an SSL log file"),
+        (gzip.compress(b"PK\x03\x04 a zip file", mtime=0), "byte 0: not an SSL log file"),
     ],
 )
 def test_wrong_header_names_the_byte_offset(data: bytes, message: str) -> None:
@@ -191,7 +191,7 @@ with LogWriter(_buf, index=True) as _w:
     for _rec in _records()[:4]:
         _w.write(*_rec)
 VALID_LOG = _buf.getvalue()
-VALID_GZ = gzip.compress(VALID_LOG)
+VALID_GZ = gzip.compress(VALID_LOG, mtime=0)
 
 
 def _read_all(data: bytes) -> None:
