@@ -28,7 +28,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from fuzzypass.cli.options import CommandParser, Streams, UsageError, add_jobs, int_in, read_system
+from fuzzypass.cli.options import CommandParser, Streams, UsageError, add_jobs, int_in
+from fuzzypass.cli.pass_systems import read_system
 from fuzzypass.fuzzy import BUILTIN_SYSTEMS, COMPAT_MODES, FisFormatError, FuzzySystem, explain, infer
 from fuzzypass.fuzzy.compat import FL_EPS
 from fuzzypass.fuzzy.file_format import MAX_BYTES, FisFormatWarning

@@ -26,8 +26,6 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, TextIO
 
-from fuzzypass.fuzzy import FisFormatError, FuzzySystem, SystemError_, load_system
-from fuzzypass.fuzzy.system import compat_problem
 from fuzzypass.fuzzy.text import printable, show_text
 from fuzzypass.parallel import MAX_JOBS
 
@@ -54,11 +52,9 @@ __all__ = [
     "int_in",
     "join_ray",
     "model_of",
-    "pass_system",
     "physics_of",
     "physics_params",
     "presets_text",
-    "read_system",
     "with_params",
 ]
 
@@ -152,31 +148,6 @@ def float_in(lo: float, hi: float) -> Callable[[str], float]:
     return parse
 
 
-def read_system(arg: str, compat: str = "matlab") -> FuzzySystem:
-    """The fuzzy system ``arg`` names (a shipped one or a file), read in the ``compat`` mode.
-
-    Raises:
-        UsageError: A file that cannot be read or parsed, or a system the mode refuses
-            (fuzzylite's own kinds or Tsukamoto in another mode), naming the file.
-
-    Example:
-        >>> read_system("paper").n_inputs
-        4
-    """
-    try:
-        system = load_system(arg, compat=compat)
-        problem = compat_problem(system, compat)  # fuzzylite's own kinds and Tsukamoto in another mode
-        if problem is not None:
-            raise SystemError_(problem)
-        return system
-    except FisFormatError as exc:
-        raise UsageError(str(exc)) from None
-    except SystemError_ as exc:
-        raise UsageError(f"{arg}: {exc}") from None
-    except OSError as exc:
-        raise UsageError(f"{arg}: cannot read ({exc.strerror or exc})") from None
-
-
 def add_model(p: argparse.ArgumentParser) -> None:
     """Add ``--model``: the pass model, by name (default: the paper's).
 
@@ -206,37 +177,6 @@ def model_of(args: argparse.Namespace) -> PassModel:
     from fuzzypass.model import PASS_MODELS
 
     return PASS_MODELS[args.model]
-
-
-def pass_system(arg: str | None, model: PassModel, io: Streams, *, measured: bool = False) -> FuzzySystem:
-    """A system for the planner (the model's default for ``None``): its inputs in order, a grade output.
-
-    ``measured``: the game plans with measured physics, whose default is the model's
-    ``measured_system`` when it has one.
-
-    What looks wrong but is valid (a renamed input, a set out of order) is a warning on ``io.err``.
-
-    Raises:
-        UsageError: The system cannot be read, or does not fit the model.
-
-    Example:
-        >>> import io as _io, sys
-        >>> from fuzzypass.model import PAPER
-        >>> pass_system(None, PAPER, Streams(sys.stdout, sys.stderr, _io.StringIO())).name
-        'pass'
-    """
-    from fuzzypass.model import ModelError
-
-    if arg is None:
-        arg = model.measured_system if measured and model.measured_system else model.default_system
-    system = read_system(arg)
-    try:
-        model.check(system)
-    except ModelError as exc:
-        raise UsageError(f"{arg}: {exc}") from None
-    for warning in model.warnings(system):
-        io.err.write(printable(f"fuzzypass: warning: {arg}: {warning}", one_line=True) + "\n")
-    return system
 
 
 def add_physics_params(p: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:

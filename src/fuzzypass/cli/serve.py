@@ -33,9 +33,8 @@ from fuzzypass.cli.options import (
     add_model,
     add_physics_params,
     model_of,
-    pass_system,
 )
-from fuzzypass.cli.pass_systems import plan_system
+from fuzzypass.cli.pass_systems import pass_system, plan_system
 
 if TYPE_CHECKING:
     from fuzzypass.budget import Limits

@@ -61,6 +61,7 @@ __all__ = [
     "LowerMF",
     "Type2Result",
     "Type2System",
+    "clause_intervals",
     "evaluate",
     "evaluate_interval",
     "evaluate_threaded",
@@ -68,6 +69,8 @@ __all__ = [
     "firing_interval",
     "input_degrees",
     "lower_membership",
+    "output_curves",
+    "set_curves",
 ]
 
 # Shapes with a left and a right side: the parameters where each side's peak ends.
@@ -264,18 +267,54 @@ def _rows(system: Type2System, x: FloatArray) -> FloatArray:
     return x
 
 
+def set_curves(v: Variable, lowers: tuple[LowerMF, ...], x: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """(n_terms, n) lower and upper degrees of variable ``v``'s sets at ``x`` (n,); lower never above upper.
+
+    Example:
+        >>> from fuzzypass.fuzzy.system import Term
+        >>> v = Variable("v", (0.0, 100.0), (Term("lw", "trimf", (0.0, 58.0, 78.0)),))
+        >>> lo, up = set_curves(v, (LowerMF(0.8, (0.2, 0.2)),), np.array([11.6, 58.0]))
+        >>> lo.round(12).tolist(), up.round(12).tolist()
+        ([[0.0, 0.8]], [[0.2, 1.0]])
+    """
+    up = np.stack([evaluate_term(t.kind, t.params, x) for t in v.terms])
+    lo = np.stack([lower_membership(t.kind, t.params, lw, x) for t, lw in zip(v.terms, lowers, strict=True)])
+    return np.minimum(lo, up), up
+
+
 def input_degrees(system: Type2System, x: FloatArray) -> list[tuple[FloatArray, FloatArray]]:
     """Each input's ``(lower, upper)`` degrees of its sets, each (n_terms, n), for rows ``x`` (n, n_in)."""
     x = _rows(system, x)
-    out = []
-    for i, (v, lows) in enumerate(zip(system.inputs, system.input_lowers, strict=True)):
-        col = x[:, i]
-        up = np.stack([evaluate_term(t.kind, t.params, col) for t in v.terms])
-        lo = np.stack(
-            [lower_membership(t.kind, t.params, lw, col) for t, lw in zip(v.terms, lows, strict=True)]
-        )
-        out.append((np.minimum(lo, up), up))
-    return out
+    pairs = zip(system.inputs, system.input_lowers, strict=True)
+    return [set_curves(v, lows, x[:, i]) for i, (v, lows) in enumerate(pairs)]
+
+
+def clause_intervals(
+    system: Type2System, degrees: list[tuple[FloatArray, FloatArray]], fill: float | None = None
+) -> tuple[FloatArray, FloatArray]:
+    """(R, n_inputs, n) lower and upper degree of every rule's clause, from :func:`input_degrees`.
+
+    NOT swaps the ends. A clause a rule does not have holds ``fill``, or with ``None`` its
+    connection's neutral element (1 for AND, 0 for OR), so the rule's norm folds over all.
+    """
+    s = system.upper
+    ante = np.array([r.antecedent for r in s.rules], dtype=np.intp).reshape(len(s.rules), s.n_inputs)
+    connection = np.array([r.connection for r in s.rules])
+    if fill is None:
+        missing = np.where(connection == 2, identity(s.or_method), identity(s.and_method))[:, None]
+    else:
+        missing = np.full((len(s.rules), 1), fill)
+    n = degrees[0][0].shape[1] if degrees else 0
+    lo = np.empty((len(s.rules), s.n_inputs, n))
+    up = np.empty_like(lo)
+    for i, (d_lo, d_up) in enumerate(degrees):  # a loop over inputs
+        idx = np.abs(ante[:, i]) - 1
+        neg = (ante[:, i] < 0)[:, None]
+        care = (idx >= 0)[:, None]
+        a_lo, a_up = d_lo[np.maximum(idx, 0)], d_up[np.maximum(idx, 0)]
+        lo[:, i] = np.where(care, np.where(neg, 1.0 - a_up, a_lo), missing)  # NOT swaps the ends
+        up[:, i] = np.where(care, np.where(neg, 1.0 - a_lo, a_up), missing)
+    return lo, up
 
 
 def firing_interval(system: Type2System, x: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -289,20 +328,8 @@ def firing_interval(system: Type2System, x: FloatArray) -> tuple[FloatArray, Flo
     """
     x = _rows(system, x)
     s = system.upper
-    degrees = input_degrees(system, x)
-    ante = np.array([r.antecedent for r in s.rules], dtype=np.intp).reshape(len(s.rules), s.n_inputs)
+    lo, up = clause_intervals(system, input_degrees(system, x))
     connection = np.array([r.connection for r in s.rules])
-    # a clause that is not in a rule holds its norm's neutral element (1 for AND, 0 for OR)
-    ident = np.where(connection == 2, identity(s.or_method), identity(s.and_method))[:, None]
-    lo = np.empty((len(s.rules), s.n_inputs, x.shape[0]))
-    up = np.empty_like(lo)
-    for i, (d_lo, d_up) in enumerate(degrees):
-        idx = np.abs(ante[:, i]) - 1
-        neg = (ante[:, i] < 0)[:, None]
-        care = (idx >= 0)[:, None]
-        a_lo, a_up = d_lo[np.maximum(idx, 0)], d_up[np.maximum(idx, 0)]
-        lo[:, i] = np.where(care, np.where(neg, 1.0 - a_up, a_lo), ident)  # NOT swaps the ends
-        up[:, i] = np.where(care, np.where(neg, 1.0 - a_lo, a_up), ident)
     weights = np.array([r.weight for r in s.rules])[:, None]
     f_lo = np.empty((len(s.rules), x.shape[0]))
     f_up = np.empty_like(f_lo)
@@ -317,13 +344,9 @@ def firing_interval(system: Type2System, x: FloatArray) -> tuple[FloatArray, Flo
     return f_lo * weights, f_up * weights
 
 
-def _output_curves(system: Type2System, j: int, y: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """(T, P) lower and upper curves of output ``j``'s sets on the samples ``y``."""
-    v = system.outputs[j]
-    up = np.stack([evaluate_term(t.kind, t.params, y) for t in v.terms])
-    lows = system.output_lowers[j]
-    lo = np.stack([lower_membership(t.kind, t.params, lw, y) for t, lw in zip(v.terms, lows, strict=True)])
-    return np.minimum(lo, up), up
+def output_curves(system: Type2System, j: int, y: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """(T, P) lower and upper curves of Mamdani output ``j``'s sets on the samples ``y`` (P,)."""
+    return set_curves(system.outputs[j], system.output_lowers[j], y)
 
 
 def _mamdani_output(
@@ -333,7 +356,7 @@ def _mamdani_output(
     s = system.upper
     v = s.outputs[j]
     y = output_samples(v.range[0], v.range[1], points, "matlab")
-    c_lo, c_up = _output_curves(system, j, y)
+    c_lo, c_up = output_curves(system, j, y)
     cons = np.array([r.consequent[j] for r in s.rules], dtype=np.intp)
     active = np.flatnonzero(cons != 0)
     n = f_lo.shape[1]

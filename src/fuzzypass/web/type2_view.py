@@ -33,7 +33,7 @@ from fuzzypass.fuzzy import (
     FuzzySystem,
     PassSystem,
     Term,
-    evaluate_term,
+    Variable,
     load_pass_system,
     output_samples,
 )
@@ -41,11 +41,13 @@ from fuzzypass.fuzzy.norms import binary_norm, reduce_norm
 from fuzzypass.fuzzy.type2 import (
     LowerMF,
     Type2System,
+    clause_intervals,
     evaluate_interval,
     fast_plan,
     firing_interval,
     input_degrees,
-    lower_membership,
+    output_curves,
+    set_curves,
 )
 from fuzzypass.util import BoolArray, FloatArray
 
@@ -118,9 +120,8 @@ def lower_curve(term: Term, lower: LowerMF, x: FloatArray) -> FloatArray:
         >>> lower_curve(t, LowerMF(0.8, (0.2, 0.2)), np.array([11.6, 58.0])).round(12).tolist()
         [0.0, 0.8]
     """
-    return np.minimum(
-        lower_membership(term.kind, term.params, lower, x), evaluate_term(term.kind, term.params, x)
-    )
+    lower_degrees: FloatArray = set_curves(Variable("", (0.0, 0.0), (term,)), (lower,), x)[0][0]
+    return lower_degrees
 
 
 def builtin_system(name: str) -> AnySystem:
@@ -178,23 +179,6 @@ class Type2Explanation:
     nothing_fired: BoolArray
 
 
-def _clauses(
-    system: Type2System, degrees: list[tuple[FloatArray, FloatArray]]
-) -> tuple[FloatArray, FloatArray]:
-    """(R, n_inputs) lower and upper degrees of every rule's clauses (NOT swaps the ends; NaN: any)."""
-    ante = np.array([r.antecedent for r in system.rules], dtype=np.intp).reshape(-1, system.n_inputs)
-    lo = np.full(ante.shape, np.nan)
-    up = np.full(ante.shape, np.nan)
-    for i, (d_lo, d_up) in enumerate(degrees):  # a loop over inputs
-        idx = np.maximum(np.abs(ante[:, i]) - 1, 0)
-        a_lo, a_up = d_lo[idx, 0], d_up[idx, 0]
-        neg = ante[:, i] < 0
-        care = ante[:, i] != 0
-        lo[:, i] = np.where(care, np.where(neg, 1.0 - a_up, a_lo), np.nan)
-        up[:, i] = np.where(care, np.where(neg, 1.0 - a_lo, a_up), np.nan)
-    return lo, up
-
-
 def _aggregated(
     system: Type2System, j: int, f_lo: FloatArray, f_up: FloatArray, points: int
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -206,9 +190,7 @@ def _aggregated(
     active = np.flatnonzero(cons != 0)
     if active.size == 0:
         return y, np.zeros_like(y), np.zeros_like(y)
-    lows = system.output_lowers[j]
-    c_up = np.stack([evaluate_term(t.kind, t.params, y) for t in v.terms])
-    c_lo = np.stack([lower_curve(t, lw, y) for t, lw in zip(v.terms, lows, strict=True)])
+    c_lo, c_up = output_curves(system, j, y)
     idx = np.abs(cons[active]) - 1
     neg = (cons[active] < 0)[:, None]
     curve_lo = np.where(neg, 1.0 - c_up[idx], c_lo[idx])  # (A, P)
@@ -234,7 +216,7 @@ def explain_type2(system: Type2System, row: ArrayLike, *, points: int = 101) -> 
     degrees = input_degrees(system, x)
     f_lo, f_up = (f[:, 0] for f in firing_interval(system, x))
     res = evaluate_interval(system, x, points=points)
-    a_lo, a_up = _clauses(system, degrees)
+    a_lo, a_up = (a[:, :, 0] for a in clause_intervals(system, degrees, fill=np.nan))
     samples, agg_lo, agg_up, nothing = [], [], [], []
     for j in range(system.n_outputs):  # a loop over outputs
         cons = np.array([r.consequent[j] != 0 for r in system.rules], dtype=bool)
